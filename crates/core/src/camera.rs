@@ -1,0 +1,121 @@
+//! Cameras: projection, viewport and clear colour.
+
+use glam::{Mat4, Vec3};
+
+/// A rectangle of the render target, in pixels, origin at the top-left corner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Viewport {
+    /// Left edge.
+    pub x: u32,
+    /// Top edge.
+    pub y: u32,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+}
+
+impl Viewport {
+    /// A viewport covering a whole `width × height` target.
+    pub const fn full(width: u32, height: u32) -> Self {
+        Self {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        }
+    }
+
+    /// Width over height (1 for an empty viewport, so a minimized window never
+    /// produces a NaN projection).
+    pub fn aspect(&self) -> f32 {
+        if self.width == 0 || self.height == 0 {
+            1.0
+        } else {
+            self.width as f32 / self.height as f32
+        }
+    }
+}
+
+/// How a camera projects eye space to clip space (OpenGL clip depth `[-w, w]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Projection {
+    /// Perspective with a vertical field of view; the aspect follows the viewport.
+    Perspective {
+        /// Vertical field of view in degrees.
+        fov_y_degrees: f32,
+        /// Near plane distance (> 0).
+        near: f32,
+        /// Far plane distance (> near).
+        far: f32,
+    },
+    /// Any matrix, used as given.
+    Matrix(Mat4),
+}
+
+/// A camera entity's lens: projection, viewport and clear colour. Its view matrix
+/// is the inverse of its entity's transform (it looks down its local −Z).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// Projection.
+    pub projection: Projection,
+    /// Target rectangle.
+    pub viewport: Viewport,
+    /// Colour the viewport is cleared to before drawing.
+    pub clear_color: Vec3,
+}
+
+impl Camera {
+    /// A perspective camera (`fov_y_degrees` vertical) over `viewport`, cleared to black.
+    pub fn perspective(fov_y_degrees: f32, near: f32, far: f32, viewport: Viewport) -> Self {
+        Self {
+            projection: Projection::Perspective {
+                fov_y_degrees,
+                near,
+                far,
+            },
+            viewport,
+            clear_color: Vec3::ZERO,
+        }
+    }
+
+    /// The projection matrix for the current viewport.
+    pub fn projection_matrix(&self) -> Mat4 {
+        match self.projection {
+            Projection::Perspective {
+                fov_y_degrees,
+                near,
+                far,
+            } => glam::camera::rh::proj::opengl::perspective(
+                fov_y_degrees.to_radians(),
+                self.viewport.aspect(),
+                near,
+                far,
+            ),
+            Projection::Matrix(m) => m,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec4;
+
+    use super::*;
+
+    #[test]
+    fn perspective_maps_near_and_far_to_gl_depth() {
+        let cam = Camera::perspective(60.0, 0.5, 10.0, Viewport::full(800, 600));
+        let p = cam.projection_matrix();
+        let ndc = |z: f32| {
+            let c = p * Vec4::new(0.0, 0.0, z, 1.0);
+            c.z / c.w
+        };
+        assert!((ndc(-0.5) + 1.0).abs() < 1e-5);
+        assert!((ndc(-10.0) - 1.0).abs() < 1e-4);
+        // The top of the frustum at distance 1 is tan(30°).
+        let c = p * Vec4::new(0.0, 30f32.to_radians().tan(), -1.0, 1.0);
+        assert!((c.y / c.w - 1.0).abs() < 1e-5);
+        assert_eq!(Viewport::full(0, 0).aspect(), 1.0);
+    }
+}

@@ -1,0 +1,198 @@
+//! Entities: things in the world with a transform — models, cameras, lights.
+
+use std::fmt;
+use std::sync::Arc;
+
+use glam::{Quat, Vec3};
+
+use crate::camera::Camera;
+use crate::light::Light;
+use crate::mesh::Mesh;
+use crate::transform::Transform;
+
+/// Identifies an entity in its [`crate::World`]. Ids are never reused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct EntityId(pub(crate) u64);
+
+/// A drawable entity's content: a shared mesh.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The mesh (shared: many models may draw one mesh).
+    pub mesh: Arc<Mesh>,
+}
+
+impl Model {
+    /// A model drawing `mesh`.
+    pub fn new(mesh: Arc<Mesh>) -> Self {
+        Self { mesh }
+    }
+}
+
+/// What an entity is. Fixed when the entity is made, so the world's camera and
+/// light lists stay true.
+#[derive(Debug, Clone)]
+pub enum EntityKind {
+    /// Only a transform (a pivot, a marker).
+    Empty,
+    /// A mesh to draw.
+    Model(Model),
+    /// A viewpoint to draw from.
+    Camera(Camera),
+    /// A light source.
+    Light(Light),
+}
+
+/// Called once per frame with the entity and the frame's delta time in seconds.
+pub type UpdateFn = Box<dyn FnMut(&mut Entity, f32)>;
+
+/// A thing in the world: a name, a transform, what it is, and an optional
+/// per-frame update hook.
+pub struct Entity {
+    /// Free-form name, for people and logs.
+    pub name: String,
+    /// Position, rotation, scale.
+    pub transform: Transform,
+    kind: EntityKind,
+    update: Option<UpdateFn>,
+}
+
+impl fmt::Debug for Entity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Entity")
+            .field("name", &self.name)
+            .field("transform", &self.transform)
+            .field("kind", &self.kind)
+            .field("has_update", &self.update.is_some())
+            .finish()
+    }
+}
+
+impl Entity {
+    /// An entity of a given kind at the origin.
+    pub fn new(name: impl Into<String>, kind: EntityKind) -> Self {
+        Self {
+            name: name.into(),
+            transform: Transform::IDENTITY,
+            kind,
+            update: None,
+        }
+    }
+    /// A model entity.
+    pub fn model(name: impl Into<String>, mesh: Arc<Mesh>) -> Self {
+        Self::new(name, EntityKind::Model(Model::new(mesh)))
+    }
+    /// A camera entity.
+    pub fn camera(name: impl Into<String>, camera: Camera) -> Self {
+        Self::new(name, EntityKind::Camera(camera))
+    }
+    /// A light entity.
+    pub fn light(name: impl Into<String>, light: Light) -> Self {
+        Self::new(name, EntityKind::Light(light))
+    }
+
+    /// Places the entity.
+    pub fn with_position(mut self, position: Vec3) -> Self {
+        self.transform.position = position;
+        self
+    }
+    /// Sets the whole transform.
+    pub fn with_transform(mut self, transform: Transform) -> Self {
+        self.transform = transform;
+        self
+    }
+    /// Installs the per-frame update hook.
+    pub fn with_update(mut self, update: impl FnMut(&mut Entity, f32) + 'static) -> Self {
+        self.update = Some(Box::new(update));
+        self
+    }
+    /// Replaces or removes the per-frame update hook.
+    pub fn set_update(&mut self, update: Option<UpdateFn>) {
+        self.update = update;
+    }
+
+    /// What the entity is.
+    pub fn kind(&self) -> &EntityKind {
+        &self.kind
+    }
+    /// The model, if this is a model.
+    pub fn as_model(&self) -> Option<&Model> {
+        match &self.kind {
+            EntityKind::Model(m) => Some(m),
+            _ => None,
+        }
+    }
+    /// The model, mutably.
+    pub fn as_model_mut(&mut self) -> Option<&mut Model> {
+        match &mut self.kind {
+            EntityKind::Model(m) => Some(m),
+            _ => None,
+        }
+    }
+    /// The camera, if this is a camera.
+    pub fn as_camera(&self) -> Option<&Camera> {
+        match &self.kind {
+            EntityKind::Camera(c) => Some(c),
+            _ => None,
+        }
+    }
+    /// The camera, mutably.
+    pub fn as_camera_mut(&mut self) -> Option<&mut Camera> {
+        match &mut self.kind {
+            EntityKind::Camera(c) => Some(c),
+            _ => None,
+        }
+    }
+    /// The light, if this is a light.
+    pub fn as_light(&self) -> Option<&Light> {
+        match &self.kind {
+            EntityKind::Light(l) => Some(l),
+            _ => None,
+        }
+    }
+    /// The light, mutably.
+    pub fn as_light_mut(&mut self) -> Option<&mut Light> {
+        match &mut self.kind {
+            EntityKind::Light(l) => Some(l),
+            _ => None,
+        }
+    }
+
+    /// Runs the update hook, if any, with the frame's delta time in seconds.
+    pub fn update(&mut self, dt: f32) {
+        if let Some(mut f) = self.update.take() {
+            f(self, dt);
+            // The hook may have installed a successor; keep it if so.
+            if self.update.is_none() {
+                self.update = Some(f);
+            }
+        }
+    }
+}
+
+/// An update hook that orbits the entity about `axis` through `center` at
+/// `degrees_per_second` (right-hand rule), keeping its distance to the axis.
+pub fn orbit(center: Vec3, axis: Vec3, degrees_per_second: f32) -> impl FnMut(&mut Entity, f32) {
+    let axis = axis.try_normalize().unwrap_or(Vec3::Y);
+    move |entity, dt| {
+        let turn = Quat::from_axis_angle(axis, (degrees_per_second * dt).to_radians());
+        let t = &mut entity.transform;
+        t.position = center + turn * (t.position - center);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orbit_keeps_distance_and_turns() {
+        let mut e = Entity::light("red", Light::point(Vec3::X, 0.2))
+            .with_position(Vec3::new(0.0, 0.0, 5.0))
+            .with_update(orbit(Vec3::ZERO, Vec3::Y, 30.0));
+        for _ in 0..3 {
+            e.update(1.0);
+        }
+        // 90° about +Y takes +Z to +X.
+        assert!((e.transform.position - Vec3::new(5.0, 0.0, 0.0)).length() < 1e-4);
+    }
+}

@@ -1,0 +1,41 @@
+//! # farol-core
+//!
+//! The backend-agnostic heart of farol: the scene model (entities, models, cameras,
+//! lights, the world), the per-draw [`State`], the [`Shader`] contract every backend
+//! implements, the single definition of the uniform layout ([`uniforms`]) and the
+//! lighting formula evaluated on the CPU ([`lighting::shade`]), which is the oracle of
+//! every conformance test.
+//!
+//! Nothing here talks to a GPU. A backend implements [`Shader`] (a sink for uniform
+//! values) and [`Renderer`] (draws one buffer with one material); [`World::draw`]
+//! drives both through the same [`Material::prepare`] / [`Light::prepare`] code
+//! whatever the backend.
+//!
+//! Conventions (as in the course and in OpenGL): right-handed, Y up, cameras look
+//! down −Z, matrices are column-major and multiply column vectors (`P · V · M · v`),
+//! projections map depth to the OpenGL clip range `[-w, w]`.
+
+pub mod camera;
+pub mod entity;
+pub mod light;
+pub mod lighting;
+pub mod material;
+pub mod mesh;
+pub mod shader;
+pub mod state;
+pub mod transform;
+pub mod uniforms;
+pub mod world;
+
+pub use camera::{Camera, Projection, Viewport};
+pub use entity::{Entity, EntityId, EntityKind, Model};
+pub use glam;
+pub use light::{Light, LightKind};
+pub use lighting::{LightUniform, shade};
+pub use material::{BlendMode, Material, TextureSource};
+pub use mesh::{Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, Vertex, VertexSkin};
+pub use shader::{Location, Shader, ShaderHandle};
+pub use state::{ActiveLight, State};
+pub use transform::Transform;
+pub use uniforms::{MAX_LIGHTS, UniformId, UniformType};
+pub use world::{Renderer, World};

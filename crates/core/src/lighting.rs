@@ -1,0 +1,187 @@
+//! The lighting formula on the CPU: the contract every backend's shader obeys,
+//! written once in plain f32 arithmetic so tests can evaluate it per fragment.
+//!
+//! Per-fragment Blinn-Phong in eye space (the camera sits at the origin, looking
+//! down −Z). With lights:
+//!
+//! ```text
+//! diffuse = ambient, specular = 0
+//! for each light:
+//!     L = light.vector.xyz, att = 1
+//!     if light.vector.w == 1:  L -= P;  att = 1 / (1 + linearAtt · |L|)
+//!     L = normalize(L);  NdotL = max(N·L, 0)
+//!     diffuse += NdotL · light.color · att
+//!     if shininess > 0 and NdotL > 0:
+//!         H = normalize(L − normalize(P));  specular += max(N·H, 0)^shininess · att
+//! color = base · vec4(diffuse, 1) + vec4(specular, 0)     (base without lights)
+//! ```
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec3, Vec4};
+
+/// One light as the shader receives it: already in eye space.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Pod, Zeroable)]
+pub struct LightUniform {
+    /// `(direction toward the light, 0)` for directional lights, `(position, 1)`
+    /// for point lights; both in eye space.
+    pub vector: Vec4,
+    /// RGB colour.
+    pub color: Vec3,
+    /// Linear attenuation `k` in `1 / (1 + k · d)`.
+    pub linear_attenuation: f32,
+}
+
+/// What a fragment shader knows about one fragment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fragment {
+    /// Eye-space position `P`.
+    pub position: Vec3,
+    /// Interpolated eye-space normal; normalized here, as the shader does.
+    pub normal: Vec3,
+    /// `materialColor × texture(uv)` (the material colour alone without texture).
+    pub base_color: Vec4,
+}
+
+/// Shades one fragment by the formula above. `lights` is `lights[0..numLights]`;
+/// an empty slice gives the base colour unlit. The result is not clamped: the
+/// UNORM target clamps it (see [`to_rgba8`]).
+pub fn shade(fragment: &Fragment, shininess: f32, ambient: Vec3, lights: &[LightUniform]) -> Vec4 {
+    if lights.is_empty() {
+        return fragment.base_color;
+    }
+    let p = fragment.position;
+    let n = fragment.normal.normalize();
+    let mut diffuse = ambient;
+    let mut specular = 0.0f32;
+    for light in lights {
+        let mut l = light.vector.truncate();
+        let mut att = 1.0;
+        if light.vector.w == 1.0 {
+            l -= p;
+            att = 1.0 / (1.0 + light.linear_attenuation * l.length());
+        }
+        let l = l.normalize();
+        let n_dot_l = n.dot(l).max(0.0);
+        diffuse += n_dot_l * light.color * att;
+        if shininess > 0.0 && n_dot_l > 0.0 {
+            let h = (l - p.normalize()).normalize();
+            specular += n.dot(h).max(0.0).powf(shininess) * att;
+        }
+    }
+    fragment.base_color * diffuse.extend(1.0) + Vec4::new(specular, specular, specular, 0.0)
+}
+
+/// Converts a colour to RGBA8 as a UNORM render target stores it: clamped to
+/// `[0, 1]`, scaled by 255, rounded to nearest. No sRGB conversion.
+pub fn to_rgba8(color: Vec4) -> [u8; 4] {
+    color
+        .clamp(Vec4::ZERO, Vec4::ONE)
+        .to_array()
+        .map(|c| (c * 255.0).round() as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASE: Vec4 = Vec4::new(1.0, 0.7, 0.4, 1.0);
+
+    fn frag(position: Vec3, normal: Vec3) -> Fragment {
+        Fragment {
+            position,
+            normal,
+            base_color: BASE,
+        }
+    }
+
+    fn close(a: Vec4, b: Vec4) {
+        assert!((a - b).abs().max_element() < 1e-5, "{a} != {b}");
+    }
+
+    #[test]
+    fn no_lights_is_base_color() {
+        let f = frag(Vec3::new(0.0, 0.0, -3.0), Vec3::Z);
+        assert_eq!(shade(&f, 64.0, Vec3::splat(0.2), &[]), BASE);
+    }
+
+    #[test]
+    fn directional_is_ambient_plus_cosine() {
+        // Normal +Z; light toward (0, 1, 1): cos = 1/√2. Unnormalized normal on purpose.
+        let f = frag(Vec3::new(0.0, 0.0, -3.0), Vec3::new(0.0, 0.0, 5.0));
+        let light = LightUniform {
+            vector: Vec4::new(0.0, 1.0, 1.0, 0.0),
+            color: Vec3::new(1.0, 0.5, 0.0),
+            linear_attenuation: 7.0, // ignored for directional lights
+        };
+        let c = 1.0 / 2f32.sqrt();
+        let diffuse = Vec3::splat(0.2) + c * light.color;
+        close(
+            shade(&f, 0.0, Vec3::splat(0.2), &[light]),
+            BASE * diffuse.extend(1.0),
+        );
+    }
+
+    #[test]
+    fn point_light_attenuates_with_distance() {
+        // Light 4 units straight in front of the surface: N·L = 1, att = 1/(1 + 0.25·4) = 0.5.
+        let f = frag(Vec3::new(0.0, 0.0, -6.0), Vec3::Z);
+        let light = LightUniform {
+            vector: Vec4::new(0.0, 0.0, -2.0, 1.0),
+            color: Vec3::ONE,
+            linear_attenuation: 0.25,
+        };
+        let expected = BASE * (Vec3::splat(0.1) + Vec3::splat(0.5)).extend(1.0);
+        close(shade(&f, 0.0, Vec3::splat(0.1), &[light]), expected);
+        // Shininess 10: H = normalize(L - normalize(P)) = normalize((0,0,1)+(0,0,1)) = N, so spec = att.
+        close(
+            shade(&f, 10.0, Vec3::splat(0.1), &[light]),
+            expected + Vec4::new(0.5, 0.5, 0.5, 0.0),
+        );
+    }
+
+    #[test]
+    fn specular_needs_shininess_and_a_lit_side() {
+        let f = frag(Vec3::new(0.0, 0.0, -2.0), Vec3::Z);
+        let front = LightUniform {
+            vector: Vec4::new(0.0, 0.0, 1.0, 0.0),
+            color: Vec3::ONE,
+            linear_attenuation: 0.0,
+        };
+        // Shininess 0: no specular even facing the light.
+        close(shade(&f, 0.0, Vec3::ZERO, &[front]), BASE);
+        // Facing: H = N so the highlight is full (1) whatever the exponent.
+        close(
+            shade(&f, 255.0, Vec3::ZERO, &[front]),
+            BASE + Vec4::new(1.0, 1.0, 1.0, 0.0),
+        );
+        // Light behind the surface: N·L = 0, no diffuse and no specular.
+        let behind = LightUniform {
+            vector: Vec4::new(0.0, 0.0, -1.0, 0.0),
+            ..front
+        };
+        close(
+            shade(&f, 255.0, Vec3::ZERO, &[behind]),
+            Vec4::new(0.0, 0.0, 0.0, 1.0),
+        );
+        // Oblique light at 60° from N: H halfway between L and V=(0,0,1), N·H = cos 30°.
+        let oblique = LightUniform {
+            vector: Vec4::new(3f32.sqrt() / 2.0, 0.0, 0.5, 0.0),
+            ..front
+        };
+        let spec = (30f32.to_radians().cos()).powf(8.0);
+        close(
+            shade(&f, 8.0, Vec3::ZERO, &[oblique]),
+            BASE * Vec4::new(0.5, 0.5, 0.5, 1.0) + Vec4::new(spec, spec, spec, 0.0),
+        );
+    }
+
+    #[test]
+    fn rgba8_clamps_and_rounds() {
+        assert_eq!(to_rgba8(Vec4::new(-1.0, 0.5, 2.0, 1.0)), [0, 128, 255, 255]);
+        assert_eq!(
+            to_rgba8(Vec4::new(0.2, 0.0, 1.0 / 255.0, 0.0)),
+            [51, 0, 1, 0]
+        );
+    }
+}

@@ -1,0 +1,232 @@
+//! How a surface looks: colour, shininess, textures and render states.
+
+use std::path::PathBuf;
+
+use glam::{Mat3, Vec4};
+
+use crate::shader::{Shader, ShaderHandle};
+use crate::state::State;
+use crate::uniforms::UniformId;
+
+/// The texture unit the lighting shaders sample the colour texture from.
+pub const COLOR_TEXTURE_UNIT: i32 = 0;
+
+/// An image a material samples, named by path (backends load and cache it).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum TextureSource {
+    /// A 2D image.
+    Image(PathBuf),
+    /// A cube map: left, right, front, back, top, bottom (the course's order).
+    CubeMap(Box<[PathBuf; 6]>),
+}
+
+/// How a material's colour is combined with what is already drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum BlendMode {
+    /// `src·α + dst·(1 − α)` (the default).
+    #[default]
+    Alpha,
+    /// `src + dst`.
+    Add,
+    /// `src · dst`.
+    Mul,
+}
+
+/// A material: colour, shininess, textures and render states, and optionally
+/// a shader of its own.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    color: Vec4,
+    shininess: u8,
+    texture: Option<TextureSource>,
+    normal_texture: Option<PathBuf>,
+    reflect_texture: Option<TextureSource>,
+    refract_texture: Option<TextureSource>,
+    refract_coef: f32,
+    blend: BlendMode,
+    culling: bool,
+    depth_write: bool,
+    shader: Option<ShaderHandle>,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            color: Vec4::ONE,
+            shininess: 0,
+            texture: None,
+            normal_texture: None,
+            reflect_texture: None,
+            refract_texture: None,
+            refract_coef: 1.0,
+            blend: BlendMode::Alpha,
+            culling: true,
+            depth_write: true,
+            shader: None,
+        }
+    }
+}
+
+impl Material {
+    /// White, shininess 0, untextured, alpha blending, culling and depth writes on.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A material of a given colour (RGBA), otherwise default.
+    pub fn with_color(color: Vec4) -> Self {
+        Self {
+            color,
+            ..Self::default()
+        }
+    }
+
+    /// Diffuse colour (RGBA).
+    pub fn color(&self) -> Vec4 {
+        self.color
+    }
+    /// Sets the diffuse colour.
+    pub fn set_color(&mut self, color: Vec4) {
+        self.color = color;
+    }
+    /// Specular exponent 0..255; 0 disables the highlight.
+    pub fn shininess(&self) -> u8 {
+        self.shininess
+    }
+    /// Sets the specular exponent.
+    pub fn set_shininess(&mut self, shininess: u8) {
+        self.shininess = shininess;
+    }
+    /// The colour texture, multiplied with the colour.
+    pub fn texture(&self) -> Option<&TextureSource> {
+        self.texture.as_ref()
+    }
+    /// Sets or clears the colour texture.
+    pub fn set_texture(&mut self, texture: Option<TextureSource>) {
+        self.texture = texture;
+    }
+    /// The normal map (kept for the normal-mapping practice; not yet sampled).
+    pub fn normal_texture(&self) -> Option<&PathBuf> {
+        self.normal_texture.as_ref()
+    }
+    /// Sets or clears the normal map.
+    pub fn set_normal_texture(&mut self, path: Option<PathBuf>) {
+        self.normal_texture = path;
+    }
+    /// The reflection cube map (kept for a later practice).
+    pub fn reflect_texture(&self) -> Option<&TextureSource> {
+        self.reflect_texture.as_ref()
+    }
+    /// Sets or clears the reflection cube map.
+    pub fn set_reflect_texture(&mut self, texture: Option<TextureSource>) {
+        self.reflect_texture = texture;
+    }
+    /// The refraction cube map (kept for a later practice).
+    pub fn refract_texture(&self) -> Option<&TextureSource> {
+        self.refract_texture.as_ref()
+    }
+    /// Sets or clears the refraction cube map.
+    pub fn set_refract_texture(&mut self, texture: Option<TextureSource>) {
+        self.refract_texture = texture;
+    }
+    /// Refraction coefficient (ratio of indices of refraction; default 1).
+    pub fn refract_coef(&self) -> f32 {
+        self.refract_coef
+    }
+    /// Sets the refraction coefficient.
+    pub fn set_refract_coef(&mut self, coef: f32) {
+        self.refract_coef = coef;
+    }
+    /// Blend mode.
+    pub fn blend(&self) -> BlendMode {
+        self.blend
+    }
+    /// Sets the blend mode.
+    pub fn set_blend(&mut self, blend: BlendMode) {
+        self.blend = blend;
+    }
+    /// Whether back faces are culled.
+    pub fn culling(&self) -> bool {
+        self.culling
+    }
+    /// Enables or disables back-face culling.
+    pub fn set_culling(&mut self, culling: bool) {
+        self.culling = culling;
+    }
+    /// Whether the material writes depth.
+    pub fn depth_write(&self) -> bool {
+        self.depth_write
+    }
+    /// Enables or disables depth writes.
+    pub fn set_depth_write(&mut self, depth_write: bool) {
+        self.depth_write = depth_write;
+    }
+    /// The material's own shader, if any.
+    pub fn shader(&self) -> Option<ShaderHandle> {
+        self.shader
+    }
+    /// Sets or clears the material's own shader.
+    pub fn set_shader(&mut self, shader: Option<ShaderHandle>) {
+        self.shader = shader;
+    }
+    /// The shader to draw with: the material's own, else the state's default
+    /// (`None`: the backend's built-in lighting shader).
+    pub fn shader_or_default(&self, state: &State) -> Option<ShaderHandle> {
+        self.shader.or(state.default_shader)
+    }
+
+    /// Writes every uniform of the lighting contract for one draw: `mvp`,
+    /// `modelView`, `normalMatrix` (transpose of the inverse of modelView),
+    /// `numLights`, `materialColor`, `shininess`, `ambient`, `useTexture`, the
+    /// sampler unit, then each active light through [`crate::Light::prepare`].
+    pub fn prepare(&self, state: &State, shader: &mut dyn Shader) {
+        let model_view = state.view * state.model;
+        let mvp = state.projection * model_view;
+        shader.write_mat4(UniformId::MVP, &mvp);
+        shader.write_mat4(UniformId::MODEL_VIEW, &model_view);
+        shader.write_mat3(UniformId::NORMAL_MATRIX, &normal_matrix(&model_view));
+        shader.write_int(UniformId::NUM_LIGHTS, state.lights.len() as i32);
+        shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
+        shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
+        shader.write_vec3(UniformId::AMBIENT, state.ambient);
+        shader.write_int(UniformId::USE_TEXTURE, i32::from(self.texture.is_some()));
+        shader.write_int(UniformId::TEX_SAMPLER, COLOR_TEXTURE_UNIT);
+        for (index, active) in state.lights.iter().enumerate() {
+            active.light.prepare(index, active.position, state, shader);
+        }
+    }
+}
+
+/// `transpose(inverse(modelView))`, as the 3×3 that transforms normals.
+pub fn normal_matrix(model_view: &glam::Mat4) -> Mat3 {
+    Mat3::from_mat4(*model_view).inverse().transpose()
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{Mat4, Quat, Vec3};
+
+    use super::*;
+
+    #[test]
+    fn normal_matrix_keeps_normals_perpendicular_under_non_uniform_scale() {
+        let model = Mat4::from_scale_rotation_translation(
+            Vec3::new(4.0, 1.0, 0.5),
+            Quat::from_rotation_y(0.7),
+            Vec3::new(1.0, 2.0, 3.0),
+        );
+        let view = Mat4::from_rotation_x(-0.3) * Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0));
+        let mv = view * model;
+        let nm = normal_matrix(&mv);
+        // A plane through the origin with normal n contains tangents t with t·n = 0.
+        let n = Vec3::new(1.0, 1.0, 0.0).normalize();
+        for t in [Vec3::new(1.0, -1.0, 0.0), Vec3::Z] {
+            let t_eye = mv.transform_vector3(t);
+            assert!((nm * n).dot(t_eye).abs() < 1e-5);
+            // The naive modelView upper 3×3 does not keep it perpendicular.
+            if t.z == 0.0 {
+                assert!((Mat3::from_mat4(mv) * n).dot(t_eye).abs() > 0.1);
+            }
+        }
+    }
+}

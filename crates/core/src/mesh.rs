@@ -1,0 +1,364 @@
+//! Geometry: vertices, index buffers, meshes and the skeletal data later
+//! practices animate.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Quat, Vec2, Vec3};
+
+use crate::material::Material;
+
+/// One vertex as the GPU receives it (`#[repr(C)]`, 32 bytes).
+///
+/// Attributes that only later practices use (tangents, bone influences) live
+/// beside the vertices in [`Buffer`], so this layout stays what the lighting
+/// shaders read.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Pod, Zeroable)]
+pub struct Vertex {
+    /// Object-space position (`vpos`).
+    pub position: Vec3,
+    /// Texture coordinate (`vtex`).
+    pub texcoord: Vec2,
+    /// Object-space normal (`vnormal`); need not be unit length.
+    pub normal: Vec3,
+}
+
+impl Vertex {
+    /// A vertex from its three attributes.
+    pub const fn new(position: Vec3, texcoord: Vec2, normal: Vec3) -> Self {
+        Self {
+            position,
+            texcoord,
+            normal,
+        }
+    }
+}
+
+/// Up to four bone influences of one vertex (`bone_indices` / `bone_weights`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VertexSkin {
+    /// Bone indices; −1 marks an unused slot.
+    pub indices: [i32; 4],
+    /// Weights of the bones in `indices`.
+    pub weights: [f32; 4],
+}
+
+/// Why a [`Buffer`] could not be built.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BufferError {
+    /// The index count is not a multiple of 3.
+    #[error("{count} indices is not a whole number of triangles")]
+    NotTriangles {
+        /// Number of indices.
+        count: usize,
+    },
+    /// An index refers past the last vertex.
+    #[error("index {value} at position {position} is out of range for {vertex_count} vertices")]
+    IndexOutOfRange {
+        /// Position in the index list.
+        position: usize,
+        /// The index.
+        value: u32,
+        /// Number of vertices.
+        vertex_count: usize,
+    },
+    /// A per-vertex attribute has a different count than the vertices.
+    #[error("{attribute} has {count} entries for {vertex_count} vertices")]
+    AttributeCount {
+        /// Which attribute.
+        attribute: &'static str,
+        /// Its count.
+        count: usize,
+        /// Number of vertices.
+        vertex_count: usize,
+    },
+}
+
+/// Identifies a [`Buffer`]'s contents; backends key their GPU copies by it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct BufferId(u64);
+
+fn next_buffer_id() -> BufferId {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    BufferId(NEXT.fetch_add(1, Ordering::Relaxed))
+}
+
+/// An indexed triangle list: vertices, `u32` indices (3 per triangle), and the
+/// optional per-vertex tangents and bone influences.
+///
+/// Immutable once built and validated (every index is in range), so a backend can
+/// upload it once and key the upload by [`Buffer::id`]. A clone is new contents
+/// as far as backends know: it gets a fresh id.
+#[derive(Debug)]
+pub struct Buffer {
+    id: BufferId,
+    vertices: Vec<Vertex>,
+    indices: Vec<u32>,
+    tangents: Option<Vec<Vec3>>,
+    skin: Option<Vec<VertexSkin>>,
+}
+
+impl Clone for Buffer {
+    fn clone(&self) -> Self {
+        Self {
+            id: next_buffer_id(),
+            vertices: self.vertices.clone(),
+            indices: self.indices.clone(),
+            tangents: self.tangents.clone(),
+            skin: self.skin.clone(),
+        }
+    }
+}
+
+impl Buffer {
+    /// Builds a buffer, checking that the indices form whole triangles and stay
+    /// in range.
+    pub fn new(vertices: Vec<Vertex>, indices: Vec<u32>) -> Result<Self, BufferError> {
+        if !indices.len().is_multiple_of(3) {
+            return Err(BufferError::NotTriangles {
+                count: indices.len(),
+            });
+        }
+        if let Some((position, &value)) = indices
+            .iter()
+            .enumerate()
+            .find(|&(_, &i)| i as usize >= vertices.len())
+        {
+            return Err(BufferError::IndexOutOfRange {
+                position,
+                value,
+                vertex_count: vertices.len(),
+            });
+        }
+        Ok(Self {
+            id: next_buffer_id(),
+            vertices,
+            indices,
+            tangents: None,
+            skin: None,
+        })
+    }
+
+    /// Adds per-vertex tangents.
+    pub fn with_tangents(mut self, tangents: Vec<Vec3>) -> Result<Self, BufferError> {
+        self.check_count("tangents", tangents.len())?;
+        self.tangents = Some(tangents);
+        Ok(self)
+    }
+
+    /// Adds per-vertex bone influences.
+    pub fn with_skin(mut self, skin: Vec<VertexSkin>) -> Result<Self, BufferError> {
+        self.check_count("bone influences", skin.len())?;
+        self.skin = Some(skin);
+        Ok(self)
+    }
+
+    fn check_count(&self, attribute: &'static str, count: usize) -> Result<(), BufferError> {
+        if count == self.vertices.len() {
+            Ok(())
+        } else {
+            Err(BufferError::AttributeCount {
+                attribute,
+                count,
+                vertex_count: self.vertices.len(),
+            })
+        }
+    }
+
+    /// Identity of these contents, for backends' upload caches.
+    pub fn id(&self) -> BufferId {
+        self.id
+    }
+    /// The vertices.
+    pub fn vertices(&self) -> &[Vertex] {
+        &self.vertices
+    }
+    /// The indices, three per triangle.
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+    /// Per-vertex tangents, if the buffer has them.
+    pub fn tangents(&self) -> Option<&[Vec3]> {
+        self.tangents.as_deref()
+    }
+    /// Per-vertex bone influences, if the buffer has them.
+    pub fn skin(&self) -> Option<&[VertexSkin]> {
+        self.skin.as_deref()
+    }
+
+    /// Object-space bounds `(min, max)`; `None` without vertices.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        bounds(self.vertices.iter().map(|v| v.position))
+    }
+}
+
+fn bounds(points: impl Iterator<Item = Vec3>) -> Option<(Vec3, Vec3)> {
+    points.fold(None, |acc, p| match acc {
+        None => Some((p, p)),
+        Some((lo, hi)) => Some((lo.min(p), hi.max(p))),
+    })
+}
+
+/// Smooth per-vertex normals of a triangle list: each vertex gets the normalized
+/// sum of its triangles' area-weighted face normals (counter-clockwise front
+/// faces). A vertex touched by no triangle of non-zero area gets `+Z`.
+pub fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
+    let mut normals = vec![Vec3::ZERO; positions.len()];
+    for tri in indices.chunks_exact(3) {
+        let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
+        let (Some(&pa), Some(&pb), Some(&pc)) =
+            (positions.get(a), positions.get(b), positions.get(c))
+        else {
+            continue;
+        };
+        // The cross product's length is twice the area: area weighting for free.
+        let face = (pb - pa).cross(pc - pa);
+        for i in [a, b, c] {
+            normals[i] += face;
+        }
+    }
+    for n in &mut normals {
+        *n = n.try_normalize().unwrap_or(Vec3::Z);
+    }
+    normals
+}
+
+/// One keyframe of a bone track.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Keyframe<T> {
+    /// Frame number.
+    pub frame: u32,
+    /// The value at that frame.
+    pub value: T,
+}
+
+/// One bone of a skeleton, with its animation tracks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bone {
+    /// Unique name.
+    pub name: String,
+    /// Parent bone's name; `None` for the root.
+    pub parent: Option<String>,
+    /// Inverse bind pose.
+    pub inverse_pose: Mat4,
+    /// Translation keys.
+    pub positions: Vec<Keyframe<Vec3>>,
+    /// Rotation keys.
+    pub rotations: Vec<Keyframe<Quat>>,
+    /// Scale keys.
+    pub scales: Vec<Keyframe<Vec3>>,
+}
+
+/// The bones of an animated mesh.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Skeleton {
+    /// Last frame of the animation.
+    pub last_frame: u32,
+    /// Bones, parents before children as the file lists them.
+    pub bones: Vec<Bone>,
+}
+
+/// One draw of a mesh: a buffer and the material it is drawn with.
+#[derive(Debug, Clone)]
+pub struct MeshPart {
+    /// Geometry (shared: several meshes may draw the same buffer).
+    pub buffer: Arc<Buffer>,
+    /// How it looks.
+    pub material: Material,
+}
+
+/// An ordered list of (buffer, material) draws, plus an optional skeleton.
+#[derive(Debug, Clone, Default)]
+pub struct Mesh {
+    /// The draws, in order.
+    pub parts: Vec<MeshPart>,
+    /// Bones and animation, for the practices that skin.
+    pub skeleton: Option<Skeleton>,
+}
+
+impl Mesh {
+    /// An empty mesh.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Appends a draw.
+    pub fn add_buffer(&mut self, buffer: Arc<Buffer>, material: Material) {
+        self.parts.push(MeshPart { buffer, material });
+    }
+
+    /// Object-space bounds over every buffer.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        bounds(
+            self.parts
+                .iter()
+                .flat_map(|p| p.buffer.vertices().iter().map(|v| v.position)),
+        )
+    }
+
+    /// Number of vertices over every buffer.
+    pub fn vertex_count(&self) -> usize {
+        self.parts.iter().map(|p| p.buffer.vertices().len()).sum()
+    }
+
+    /// Number of triangles over every buffer.
+    pub fn triangle_count(&self) -> usize {
+        self.parts.iter().map(|p| p.buffer.triangle_count()).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f32, y: f32, z: f32) -> Vertex {
+        Vertex::new(Vec3::new(x, y, z), Vec2::ZERO, Vec3::Z)
+    }
+
+    #[test]
+    fn buffer_validates_indices() {
+        let verts = vec![v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)];
+        assert!(Buffer::new(verts.clone(), vec![0, 1, 2]).is_ok());
+        assert_eq!(
+            Buffer::new(verts.clone(), vec![0, 1]).unwrap_err(),
+            BufferError::NotTriangles { count: 2 }
+        );
+        assert_eq!(
+            Buffer::new(verts.clone(), vec![0, 1, 3]).unwrap_err(),
+            BufferError::IndexOutOfRange {
+                position: 2,
+                value: 3,
+                vertex_count: 3
+            }
+        );
+        let b = Buffer::new(verts, vec![0, 1, 2]).unwrap();
+        assert!(b.clone().with_tangents(vec![Vec3::X; 2]).is_err());
+        assert_ne!(b.clone().id(), b.id());
+    }
+
+    #[test]
+    fn smooth_normals_weight_by_area() {
+        // Two triangles sharing vertex 0: one in the XY plane (normal +Z, area 2),
+        // one in the XZ plane (wound to +Y, area 0.5).
+        let p = [
+            Vec3::ZERO,
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, 0.0),
+        ];
+        let n = smooth_normals(&p, &[0, 1, 2, 0, 4, 3]);
+        assert!((n[2] - Vec3::Z).length() < 1e-6);
+        let expected = (Vec3::new(0.0, 0.0, 4.0) + Vec3::new(0.0, 1.0, 0.0)).normalize();
+        assert!((n[0] - expected).length() < 1e-6, "{}", n[0]);
+        // A degenerate triangle leaves +Z.
+        let n = smooth_normals(&[Vec3::ZERO; 3], &[0, 1, 2]);
+        assert_eq!(n, vec![Vec3::Z; 3]);
+    }
+}

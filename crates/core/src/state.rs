@@ -1,0 +1,49 @@
+//! The per-draw state the course keeps in statics, as a value passed down the draw.
+
+use glam::{Mat4, Vec3};
+
+use crate::light::Light;
+use crate::shader::ShaderHandle;
+
+/// A light that takes part in this frame, with its entity's world position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveLight {
+    /// The light's parameters.
+    pub light: Light,
+    /// Its entity's world position (used by point lights).
+    pub position: Vec3,
+}
+
+/// What a draw needs to know beyond the material: the matrices, the active
+/// lights and the ambient colour. [`crate::World::draw`] fills it (lights and ambient
+/// once per frame, projection and view per camera, model per model) and hands it
+/// to the [`crate::Renderer`]; the `Vec` keeps its capacity, so steady-state frames do
+/// not allocate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Projection matrix of the current camera.
+    pub projection: Mat4,
+    /// View matrix (inverse of the camera's transform).
+    pub view: Mat4,
+    /// Model matrix of the model being drawn.
+    pub model: Mat4,
+    /// This frame's lights, at most [`crate::MAX_LIGHTS`], in the world's order.
+    pub lights: Vec<ActiveLight>,
+    /// World ambient colour.
+    pub ambient: Vec3,
+    /// Shader for materials without one of their own; `None`: the backend's built-in one.
+    pub default_shader: Option<ShaderHandle>,
+}
+
+impl Default for State {
+    fn default() -> Self {
+        Self {
+            projection: Mat4::IDENTITY,
+            view: Mat4::IDENTITY,
+            model: Mat4::IDENTITY,
+            lights: Vec::with_capacity(crate::MAX_LIGHTS),
+            ambient: Vec3::ZERO,
+            default_shader: None,
+        }
+    }
+}

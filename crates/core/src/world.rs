@@ -1,0 +1,372 @@
+//! The world: owns the entities, updates them, and draws them through a backend.
+
+use glam::Vec3;
+
+use crate::camera::Camera;
+use crate::entity::{Entity, EntityId, EntityKind};
+use crate::mesh::MeshPart;
+use crate::shader::ShaderHandle;
+use crate::state::{ActiveLight, State};
+use crate::uniforms::MAX_LIGHTS;
+
+/// What a backend does for [`World::draw`]. It owns the GPU objects; core hands it
+/// the camera and each (buffer, material) with the [`State`] of the draw.
+///
+/// A backend's `draw` selects the shader ([`crate::Material::shader_or_default`]),
+/// calls [`crate::Material::prepare`] on it, binds the buffer (uploading it the first
+/// time it sees its [`crate::mesh::BufferId`]) and issues the draw.
+pub trait Renderer {
+    /// What can go wrong while drawing.
+    type Error;
+    /// Starts drawing from `camera`: sets its viewport and clears it.
+    fn begin_camera(&mut self, camera: &Camera, state: &State) -> Result<(), Self::Error>;
+    /// Draws one buffer of a mesh with its material.
+    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), Self::Error>;
+    /// Finishes drawing from `camera`.
+    fn end_camera(&mut self, _camera: &Camera, _state: &State) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+/// Owns every entity, keeps cameras and lights in their own lists, and draws.
+#[derive(Debug)]
+pub struct World {
+    /// Entities in insertion order; ids increase, so the list is sorted by id.
+    entities: Vec<(EntityId, Entity)>,
+    next_id: u64,
+    cameras: Vec<EntityId>,
+    lights: Vec<EntityId>,
+    ambient: Vec3,
+    state: State,
+    warned_too_many_lights: bool,
+}
+
+impl Default for World {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl World {
+    /// An empty world with black ambient light.
+    pub fn new() -> Self {
+        Self {
+            entities: Vec::new(),
+            next_id: 1,
+            cameras: Vec::new(),
+            lights: Vec::new(),
+            ambient: Vec3::ZERO,
+            state: State::default(),
+            warned_too_many_lights: false,
+        }
+    }
+
+    /// Adds an entity; cameras and lights also join their lists.
+    pub fn add(&mut self, entity: Entity) -> EntityId {
+        let id = EntityId(self.next_id);
+        self.next_id += 1;
+        match entity.kind() {
+            EntityKind::Camera(_) => self.cameras.push(id),
+            EntityKind::Light(_) => self.lights.push(id),
+            EntityKind::Model(_) | EntityKind::Empty => {}
+        }
+        self.entities.push((id, entity));
+        id
+    }
+
+    /// Removes an entity (and from the camera or light list), returning it.
+    pub fn remove(&mut self, id: EntityId) -> Option<Entity> {
+        let at = self.position(id)?;
+        let (_, entity) = self.entities.remove(at);
+        self.cameras.retain(|&c| c != id);
+        self.lights.retain(|&l| l != id);
+        Some(entity)
+    }
+
+    fn position(&self, id: EntityId) -> Option<usize> {
+        self.entities.binary_search_by_key(&id, |(i, _)| *i).ok()
+    }
+
+    /// The entity with this id.
+    pub fn get(&self, id: EntityId) -> Option<&Entity> {
+        self.position(id).map(|at| &self.entities[at].1)
+    }
+    /// The entity with this id, mutably.
+    pub fn get_mut(&mut self, id: EntityId) -> Option<&mut Entity> {
+        self.position(id).map(|at| &mut self.entities[at].1)
+    }
+    /// Every entity in insertion order.
+    pub fn entities(&self) -> impl ExactSizeIterator<Item = (EntityId, &Entity)> {
+        self.entities.iter().map(|(id, e)| (*id, e))
+    }
+    /// Number of entities.
+    pub fn len(&self) -> usize {
+        self.entities.len()
+    }
+    /// Whether the world has no entities.
+    pub fn is_empty(&self) -> bool {
+        self.entities.is_empty()
+    }
+    /// The camera entities, in insertion order.
+    pub fn cameras(&self) -> &[EntityId] {
+        &self.cameras
+    }
+    /// The light entities, in insertion order.
+    pub fn lights(&self) -> &[EntityId] {
+        &self.lights
+    }
+
+    /// The ambient colour.
+    pub fn ambient(&self) -> Vec3 {
+        self.ambient
+    }
+    /// Sets the ambient colour.
+    pub fn set_ambient(&mut self, ambient: Vec3) {
+        self.ambient = ambient;
+    }
+    /// Sets the shader for materials without one of their own (`None`: built-in).
+    pub fn set_default_shader(&mut self, shader: Option<ShaderHandle>) {
+        self.state.default_shader = shader;
+    }
+    /// The state of the last draw.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Runs every entity's update hook with the frame's delta time in seconds.
+    pub fn update(&mut self, dt: f32) {
+        for (_, e) in &mut self.entities {
+            e.update(dt);
+        }
+    }
+
+    /// Draws the world: fills the state's lights (the first [`MAX_LIGHTS`] enabled
+    /// ones, in insertion order) and ambient, then for each camera sets projection
+    /// and view and draws every model's buffers through `renderer`.
+    pub fn draw<R: Renderer>(&mut self, renderer: &mut R) -> Result<(), R::Error> {
+        self.collect_lights();
+        self.state.ambient = self.ambient;
+        for &camera_id in &self.cameras {
+            let Some(at) = self
+                .entities
+                .binary_search_by_key(&camera_id, |(i, _)| *i)
+                .ok()
+            else {
+                continue;
+            };
+            let entity = &self.entities[at].1;
+            let Some(camera) = entity.as_camera() else {
+                continue;
+            };
+            self.state.projection = camera.projection_matrix();
+            self.state.view = entity.transform.matrix().inverse();
+            renderer.begin_camera(camera, &self.state)?;
+            for (_, e) in &self.entities {
+                if let Some(model) = e.as_model() {
+                    self.state.model = e.transform.matrix();
+                    for part in &model.mesh.parts {
+                        renderer.draw(part, &self.state)?;
+                    }
+                }
+            }
+            renderer.end_camera(camera, &self.state)?;
+        }
+        Ok(())
+    }
+
+    fn collect_lights(&mut self) {
+        self.state.lights.clear();
+        let mut enabled = 0;
+        for &id in &self.lights {
+            let Some(at) = self.entities.binary_search_by_key(&id, |(i, _)| *i).ok() else {
+                continue;
+            };
+            let entity = &self.entities[at].1;
+            let Some(light) = entity.as_light().filter(|l| l.enabled) else {
+                continue;
+            };
+            enabled += 1;
+            if self.state.lights.len() < MAX_LIGHTS {
+                self.state.lights.push(ActiveLight {
+                    light: *light,
+                    position: entity.transform.position,
+                });
+            }
+        }
+        if enabled > MAX_LIGHTS && !self.warned_too_many_lights {
+            self.warned_too_many_lights = true;
+            log::warn!(
+                "{enabled} lights are enabled but shaders take {MAX_LIGHTS}: using the first {MAX_LIGHTS}"
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use glam::{Mat4, Vec4};
+
+    use super::*;
+    use crate::camera::Viewport;
+    use crate::light::Light;
+    use crate::material::Material;
+    use crate::mesh::{Buffer, Mesh, Vertex};
+    use crate::uniforms::{UniformBlock, UniformId};
+
+    fn camera() -> Entity {
+        Entity::camera(
+            "cam",
+            Camera::perspective(60.0, 0.1, 100.0, Viewport::full(64, 48)),
+        )
+    }
+
+    #[test]
+    fn add_and_remove_keep_camera_and_light_lists() {
+        let mut w = World::new();
+        let c1 = w.add(camera());
+        let l1 = w.add(Entity::light(
+            "sun",
+            Light::directional(Vec3::ONE, Vec3::ONE),
+        ));
+        let m = w.add(Entity::model("m", Arc::new(Mesh::new())));
+        let c2 = w.add(camera());
+        let l2 = w.add(Entity::light("bulb", Light::point(Vec3::X, 0.2)));
+        assert_eq!(w.cameras(), &[c1, c2]);
+        assert_eq!(w.lights(), &[l1, l2]);
+        assert_eq!(w.len(), 5);
+
+        assert!(w.remove(l1).and_then(|e| e.as_light().copied()).is_some());
+        assert_eq!(w.lights(), &[l2]);
+        assert!(w.remove(c2).is_some());
+        assert_eq!(w.cameras(), &[c1]);
+        assert!(w.remove(m).is_some());
+        assert_eq!(w.cameras(), &[c1]);
+        assert_eq!(w.lights(), &[l2]);
+        assert!(w.remove(m).is_none(), "removed twice");
+        assert!(w.get(m).is_none());
+        // Ids are not reused.
+        let l3 = w.add(Entity::light("again", Light::point(Vec3::Y, 0.0)));
+        assert_ne!(l3, l1);
+        assert_eq!(w.lights(), &[l2, l3]);
+        assert_eq!(w.len(), 3);
+    }
+
+    /// Records every draw as the uniform block the draw produced.
+    #[derive(Default)]
+    struct Recorder {
+        cameras: usize,
+        draws: Vec<UniformBlock>,
+    }
+
+    impl Renderer for Recorder {
+        type Error = std::convert::Infallible;
+        fn begin_camera(&mut self, _: &Camera, _: &State) -> Result<(), Self::Error> {
+            self.cameras += 1;
+            Ok(())
+        }
+        fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), Self::Error> {
+            let mut block = UniformBlock::new();
+            part.material.prepare(state, &mut block);
+            self.draws.push(block);
+            Ok(())
+        }
+    }
+
+    fn triangle_mesh(color: Vec4) -> Arc<Mesh> {
+        let v = |x, y| Vertex::new(Vec3::new(x, y, 0.0), glam::Vec2::ZERO, Vec3::Z);
+        let buffer =
+            Buffer::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0)], vec![0, 1, 2]).unwrap();
+        let mut mesh = Mesh::new();
+        mesh.add_buffer(Arc::new(buffer), Material::with_color(color));
+        Arc::new(mesh)
+    }
+
+    #[test]
+    fn draw_fills_state_and_prepares_every_buffer() {
+        let mut w = World::new();
+        w.set_ambient(Vec3::splat(0.2));
+        let cam = w.add(camera().with_position(Vec3::new(0.0, 0.0, 4.0)));
+        w.add(Entity::light(
+            "sun",
+            Light::directional(Vec3::ONE, Vec3::ONE),
+        ));
+        let mut off = Light::point(Vec3::Y, 0.0);
+        off.enabled = false;
+        w.add(Entity::light("off", off));
+        w.add(
+            Entity::light("bulb", Light::point(Vec3::X, 0.2))
+                .with_position(Vec3::new(0.0, 0.0, 5.0)),
+        );
+        w.add(Entity::model("a", triangle_mesh(Vec4::ONE)).with_position(Vec3::X));
+        w.add(Entity::model(
+            "b",
+            triangle_mesh(Vec4::new(1.0, 0.0, 0.0, 1.0)),
+        ));
+
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        assert_eq!(r.cameras, 1);
+        assert_eq!(r.draws.len(), 2);
+        let first = &r.draws[0];
+        assert_eq!(
+            first.int(UniformId::NUM_LIGHTS),
+            2,
+            "disabled light skipped"
+        );
+        assert_eq!(first.vec3(UniformId::AMBIENT), Vec3::splat(0.2));
+        let lights: Vec<_> = first.lights().collect();
+        // The bulb at z = 5 is 1 unit behind the camera at z = 4.
+        assert!((lights[1].vector - Vec4::new(0.0, 0.0, 1.0, 1.0)).length() < 1e-6);
+        assert_eq!(lights[0].vector.w, 0.0);
+        let view = Mat4::from_translation(Vec3::new(0.0, 0.0, -4.0));
+        let mv = first.mat4(UniformId::MODEL_VIEW);
+        assert!(mv.abs_diff_eq(view * Mat4::from_translation(Vec3::X), 1e-6));
+        assert_eq!(
+            r.draws[1].vec4(UniformId::MATERIAL_COLOR),
+            Vec4::new(1.0, 0.0, 0.0, 1.0)
+        );
+
+        // Removing the camera draws nothing.
+        w.remove(cam);
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        assert_eq!((r.cameras, r.draws.len()), (0, 0));
+    }
+
+    #[test]
+    fn lights_beyond_max_are_dropped() {
+        let mut w = World::new();
+        w.add(camera());
+        for i in 0..MAX_LIGHTS + 3 {
+            w.add(Entity::light(
+                format!("l{i}"),
+                Light::point(Vec3::ONE, i as f32),
+            ));
+        }
+        w.add(Entity::model("m", triangle_mesh(Vec4::ONE)));
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        assert_eq!(r.draws[0].int(UniformId::NUM_LIGHTS), MAX_LIGHTS as i32);
+        // The first MAX_LIGHTS in the world's order are kept.
+        let atts: Vec<f32> = r.draws[0].lights().map(|l| l.linear_attenuation).collect();
+        assert_eq!(atts, (0..MAX_LIGHTS).map(|i| i as f32).collect::<Vec<_>>());
+        assert!(w.warned_too_many_lights);
+    }
+
+    #[test]
+    fn update_runs_hooks_with_dt() {
+        let mut w = World::new();
+        let id = w.add(
+            Entity::new("mover", EntityKind::Empty)
+                .with_update(|e, dt| e.transform.move_by(Vec3::X * dt)),
+        );
+        w.update(0.5);
+        w.update(0.25);
+        assert_eq!(
+            w.get(id).unwrap().transform.position,
+            Vec3::new(0.75, 0.0, 0.0)
+        );
+    }
+}
