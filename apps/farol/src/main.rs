@@ -1,1 +1,47 @@
-fn main() {}
+//! `farol`: the command line of the farol engine.
+
+mod info;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// farol — a small, exact 3D engine for the course's practices.
+#[derive(Parser)]
+#[command(name = "farol", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Describe .msh.xml files: per buffer, counts, attributes, material and textures.
+    Info {
+        /// The .msh.xml files to describe.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
+        .format(|buf, record| {
+            use std::io::Write;
+            let level = record.level().as_str().to_ascii_lowercase();
+            writeln!(buf, "farol: {level}: {}", record.args())
+        })
+        .init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("farol: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

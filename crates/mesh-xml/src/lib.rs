@@ -1,1 +1,74 @@
-//! placeholder
+//! # farol-mesh-xml
+//!
+//! The course's mesh format, `.msh.xml`, as real files write it: both layouts
+//! (`mesh/buffers/buffer/material` and the older `mesh/submeshes/submesh`), one
+//! comma-separated list per element, `%f`-style numbers, CRLF or LF, texture
+//! paths relative to the file (backslashes allowed).
+//!
+//! - [`load`] reads a file into a [`farol_core::Mesh`] (smooth normals where the
+//!   file has none, with a warning).
+//! - [`load_document`] / [`parse_document`] give the file's own data model,
+//!   [`MeshDocument`], element by element.
+//! - [`write_document`] writes a document back; with [`NumberStyle::Exact`] the
+//!   round trip is exact.
+//!
+//! Bad input is a [`LoadError`] naming the file, the line and column, the
+//! buffer and the element — never a panic.
+//!
+//! Speed: one pass of [quick-xml](quick_xml) events over the text, numbers parsed
+//! in place from the borrowed text with a correctly rounded fast path for
+//! `%f`-style floats (see `benches/load.rs`).
+
+mod convert;
+mod document;
+mod error;
+mod numbers;
+mod parse;
+pub mod synthetic;
+mod write;
+
+use std::path::Path;
+
+pub use convert::resolve_texture_path;
+pub use document::{BoneElement, BufferElement, Layout, MaterialElement, MeshDocument};
+pub use error::{ErrorKind, LineColumn, LoadError, LoadErrorDetails};
+pub use write::{NumberStyle, write_document};
+
+/// Parses .msh.xml text; `file` names the source in errors.
+pub fn parse_document(text: &str, file: &Path) -> Result<MeshDocument, LoadError> {
+    parse::parse(text, file)
+}
+
+/// Reads and parses a .msh.xml file.
+pub fn load_document(path: &Path) -> Result<MeshDocument, LoadError> {
+    let bytes = std::fs::read(path).map_err(|e| error_at(path, ErrorKind::Io(e)))?;
+    let text = std::str::from_utf8(&bytes).map_err(|_| error_at(path, ErrorKind::NotText))?;
+    parse_document(text, path)
+}
+
+/// Loads a .msh.xml file as a mesh; texture paths are resolved against the
+/// file's folder.
+pub fn load(path: &Path) -> Result<farol_core::Mesh, LoadError> {
+    let doc = load_document(path)?;
+    Ok(doc.to_mesh(path.parent().unwrap_or(Path::new(""))))
+}
+
+/// Writes `mesh` to `path` as .msh.xml (texture paths relative to the file's folder).
+pub fn save(mesh: &farol_core::Mesh, path: &Path, style: NumberStyle) -> std::io::Result<()> {
+    let base = path.parent().unwrap_or(Path::new(""));
+    std::fs::write(
+        path,
+        write_document(&MeshDocument::from_mesh(mesh, base), style),
+    )
+}
+
+fn error_at(path: &Path, kind: ErrorKind) -> LoadError {
+    LoadErrorDetails {
+        file: path.to_path_buf(),
+        position: None,
+        buffer: None,
+        element: None,
+        kind,
+    }
+    .into()
+}

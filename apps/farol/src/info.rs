@@ -1,0 +1,174 @@
+//! `farol info`: what a .msh.xml file holds, as the loader sees it.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use farol_core::{BlendMode, Material, TextureSource};
+use farol_mesh_xml::{BufferElement, Layout, MeshDocument, load_document};
+
+/// Describes each file in turn; stops at the first that does not load.
+pub fn run(files: &[PathBuf], out: &mut impl Write) -> Result<()> {
+    for (i, file) in files.iter().enumerate() {
+        if i > 0 {
+            writeln!(out)?;
+        }
+        let doc = load_document(file)?;
+        describe(file, &doc, out)?;
+    }
+    Ok(())
+}
+
+fn describe(file: &Path, doc: &MeshDocument, out: &mut impl Write) -> Result<()> {
+    let base = file.parent().unwrap_or(Path::new(""));
+    let mesh = doc.to_mesh(base);
+    let layout = match doc.layout {
+        Layout::Buffers => "mesh/buffers/buffer",
+        Layout::Submeshes => "mesh/submeshes/submesh (older layout)",
+    };
+    writeln!(out, "{}", file.display())?;
+    writeln!(out, "  layout     {layout}")?;
+    writeln!(
+        out,
+        "  total      {} buffer(s), {} vertices, {} triangles",
+        mesh.parts.len(),
+        mesh.vertex_count(),
+        mesh.triangle_count()
+    )?;
+    if let Some((lo, hi)) = mesh.bounds() {
+        writeln!(out, "  bounds     {lo} .. {hi} (size {})", hi - lo)?;
+    }
+    for (i, (element, part)) in doc.buffers.iter().zip(&mesh.parts).enumerate() {
+        writeln!(out, "  buffer {i}")?;
+        writeln!(
+            out,
+            "    vertices   {}\n    triangles  {}",
+            element.vertex_count(),
+            part.buffer.triangle_count()
+        )?;
+        writeln!(out, "    attributes {}", attributes(element))?;
+        material(element, &part.material, out)?;
+    }
+    if let Some(skeleton) = &mesh.skeleton {
+        writeln!(
+            out,
+            "  skeleton   {} bone(s), last frame {}",
+            skeleton.bones.len(),
+            skeleton.last_frame
+        )?;
+        for bone in &skeleton.bones {
+            writeln!(
+                out,
+                "    {:<12} parent {:<12} keys: {} position, {} rotation, {} scale",
+                bone.name,
+                bone.parent.as_deref().unwrap_or("-"),
+                bone.positions.len(),
+                bone.rotations.len(),
+                bone.scales.len()
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn attributes(b: &BufferElement) -> String {
+    let mut list = vec!["coords".to_owned()];
+    list.push(if b.normals.is_some() {
+        "normals".to_owned()
+    } else {
+        "normals (computed: the file has none)".to_owned()
+    });
+    list.push(if b.texcoords.is_some() {
+        "texcoords".to_owned()
+    } else {
+        "texcoords (zero: the file has none)".to_owned()
+    });
+    if b.tangents.is_some() {
+        list.push("tangents".to_owned());
+    }
+    if b.bone_indices.is_some() || b.bone_weights.is_some() {
+        list.push("bone_indices/bone_weights".to_owned());
+    }
+    list.join(", ")
+}
+
+fn material(e: &BufferElement, m: &Material, out: &mut impl Write) -> Result<()> {
+    let given = &e.material;
+    let mark = |present: bool| if present { "" } else { " (default)" };
+    let c = m.color();
+    writeln!(out, "    material")?;
+    writeln!(
+        out,
+        "      color          {}, {}, {}, {}{}",
+        c.x,
+        c.y,
+        c.z,
+        c.w,
+        mark(given.color.is_some())
+    )?;
+    writeln!(
+        out,
+        "      shininess      {}{}",
+        m.shininess(),
+        mark(given.shininess.is_some())
+    )?;
+    let blend = match m.blend() {
+        BlendMode::Alpha => "alpha",
+        BlendMode::Add => "add",
+        BlendMode::Mul => "mul",
+    };
+    writeln!(
+        out,
+        "      blend          {blend}{}",
+        mark(given.blend.is_some())
+    )?;
+    writeln!(
+        out,
+        "      culling        {}{}",
+        m.culling(),
+        mark(given.culling.is_some())
+    )?;
+    writeln!(
+        out,
+        "      depthwrite     {}{}",
+        m.depth_write(),
+        mark(given.depth_write.is_some())
+    )?;
+    texture(out, "texture", m.texture())?;
+    if let Some(p) = m.normal_texture() {
+        writeln!(out, "      normal_texture {}", shown(p))?;
+    }
+    texture(out, "reflect", m.reflect_texture())?;
+    texture(out, "refract", m.refract_texture())?;
+    if given.refract_coef.is_some() {
+        writeln!(out, "      refract_coef   {}", m.refract_coef())?;
+    }
+    Ok(())
+}
+
+fn texture(out: &mut impl Write, label: &str, t: Option<&TextureSource>) -> Result<()> {
+    match t {
+        None if label == "texture" => writeln!(out, "      texture        none")?,
+        None => {}
+        Some(TextureSource::Image(p)) => writeln!(out, "      {label:<14} {}", shown(p))?,
+        Some(TextureSource::CubeMap(faces)) => {
+            writeln!(out, "      {label:<14} cube map")?;
+            for (face, p) in ["left", "right", "front", "back", "top", "bottom"]
+                .iter()
+                .zip(faces.iter())
+            {
+                writeln!(out, "        {face:<12} {}", shown(p))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A resolved texture path, flagged when the file is not there.
+fn shown(p: &Path) -> String {
+    if p.is_file() {
+        p.display().to_string()
+    } else {
+        format!("{} (missing)", p.display())
+    }
+}

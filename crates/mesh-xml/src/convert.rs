@@ -1,0 +1,267 @@
+//! Between the file's data model and core's: [`MeshDocument`] ⇄ [`Mesh`].
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use farol_core::glam::{Mat4, Quat, Vec2, Vec3, Vec4};
+use farol_core::mesh::smooth_normals;
+use farol_core::{
+    Bone, Buffer, Keyframe, Material, Mesh, Skeleton, TextureSource, Vertex, VertexSkin,
+};
+
+use crate::document::{BoneElement, BufferElement, MaterialElement, MeshDocument};
+
+/// Resolves a texture name as course files write it: backslashes become
+/// slashes, and a relative name is relative to the mesh file's folder.
+pub fn resolve_texture_path(base_dir: &Path, name: &str) -> PathBuf {
+    let name = name.trim().replace('\\', "/");
+    let path = Path::new(&name);
+    if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        base_dir.join(path)
+    }
+}
+
+fn texture_source(base_dir: &Path, names: &[String]) -> Option<TextureSource> {
+    match names {
+        [one] => Some(TextureSource::Image(resolve_texture_path(base_dir, one))),
+        [_, _, _, _, _, _] => Some(TextureSource::CubeMap(Box::new(std::array::from_fn(|i| {
+            resolve_texture_path(base_dir, &names[i])
+        })))),
+        _ => None,
+    }
+}
+
+impl MaterialElement {
+    /// The core material these fields describe (defaults where a field is absent);
+    /// texture names are resolved against `base_dir`.
+    pub fn to_material(&self, base_dir: &Path) -> Material {
+        let mut m = Material::new();
+        if let Some(c) = self.color {
+            m.set_color(Vec4::from_array(c));
+        }
+        if let Some(s) = self.shininess {
+            m.set_shininess(s);
+        }
+        m.set_texture(
+            self.texture
+                .as_deref()
+                .and_then(|t| texture_source(base_dir, t)),
+        );
+        m.set_normal_texture(
+            self.normal_texture
+                .as_deref()
+                .map(|n| resolve_texture_path(base_dir, n)),
+        );
+        m.set_reflect_texture(
+            self.reflect_texture
+                .as_deref()
+                .and_then(|t| texture_source(base_dir, t)),
+        );
+        m.set_refract_texture(
+            self.refract_texture
+                .as_deref()
+                .and_then(|t| texture_source(base_dir, t)),
+        );
+        if let Some(c) = self.refract_coef {
+            m.set_refract_coef(c);
+        }
+        if let Some(b) = self.blend {
+            m.set_blend(b);
+        }
+        if let Some(c) = self.culling {
+            m.set_culling(c);
+        }
+        if let Some(d) = self.depth_write {
+            m.set_depth_write(d);
+        }
+        m
+    }
+}
+
+impl BufferElement {
+    /// The core buffer: vertices from the flat lists, texcoords zero where the
+    /// file has none, smooth normals computed where it has none.
+    pub fn to_buffer(&self) -> Buffer {
+        let n = self.vertex_count();
+        let positions: Vec<Vec3> = self.coords.chunks_exact(3).map(Vec3::from_slice).collect();
+        let normals: Vec<Vec3> = match &self.normals {
+            Some(v) => v.chunks_exact(3).map(Vec3::from_slice).collect(),
+            None => smooth_normals(&positions, &self.indices),
+        };
+        let texcoords = self.texcoords.as_deref();
+        let vertices: Vec<Vertex> = (0..n)
+            .map(|i| {
+                let uv = texcoords.map_or(Vec2::ZERO, |t| Vec2::from_slice(&t[2 * i..]));
+                Vertex::new(positions[i], uv, normals[i])
+            })
+            .collect();
+        let mut buffer =
+            Buffer::new(vertices, self.indices.clone()).expect("the loader checked the indices");
+        if let Some(t) = &self.tangents {
+            buffer = buffer
+                .with_tangents(t.chunks_exact(3).map(Vec3::from_slice).collect())
+                .expect("the loader checked the counts");
+        }
+        if self.bone_indices.is_some() || self.bone_weights.is_some() {
+            let skin = (0..n)
+                .map(|i| VertexSkin {
+                    indices: self
+                        .bone_indices
+                        .as_deref()
+                        .map_or([-1; 4], |b| std::array::from_fn(|k| b[4 * i + k])),
+                    weights: self
+                        .bone_weights
+                        .as_deref()
+                        .map_or([0.0; 4], |w| std::array::from_fn(|k| w[4 * i + k])),
+                })
+                .collect();
+            buffer = buffer
+                .with_skin(skin)
+                .expect("the loader checked the counts");
+        }
+        buffer
+    }
+}
+
+impl BoneElement {
+    fn to_bone(&self) -> Bone {
+        let keys3 = |v: &[f32]| {
+            v.chunks_exact(4)
+                .map(|k| Keyframe {
+                    frame: k[0] as u32,
+                    value: Vec3::new(k[1], k[2], k[3]),
+                })
+                .collect()
+        };
+        Bone {
+            name: self.name.clone(),
+            parent: self.parent.clone(),
+            inverse_pose: if self.inv_pose.len() == 16 {
+                Mat4::from_cols_slice(&self.inv_pose)
+            } else {
+                Mat4::IDENTITY
+            },
+            positions: keys3(&self.positions),
+            rotations: self
+                .rotations
+                .chunks_exact(5)
+                .map(|k| Keyframe {
+                    frame: k[0] as u32,
+                    value: Quat::from_xyzw(k[2], k[3], k[4], k[1]),
+                })
+                .collect(),
+            scales: keys3(&self.scales),
+        }
+    }
+}
+
+impl MeshDocument {
+    /// The core mesh, with texture paths resolved against `base_dir` (the mesh
+    /// file's folder). Buffers without normals get smooth ones, with a warning.
+    pub fn to_mesh(&self, base_dir: &Path) -> Mesh {
+        let mut mesh = Mesh::new();
+        for (i, b) in self.buffers.iter().enumerate() {
+            if b.normals.is_none() {
+                log::warn!(
+                    "buffer {i} has no <normals>: using smooth normals computed from its triangles"
+                );
+            }
+            mesh.add_buffer(Arc::new(b.to_buffer()), b.material.to_material(base_dir));
+        }
+        if self.last_frame.is_some() || !self.bones.is_empty() {
+            mesh.skeleton = Some(Skeleton {
+                last_frame: self.last_frame.unwrap_or(0),
+                bones: self.bones.iter().map(BoneElement::to_bone).collect(),
+            });
+        }
+        mesh
+    }
+
+    /// The document that writes `mesh` back: every buffer with its normals,
+    /// texcoords, tangents and skin; texture paths written relative to
+    /// `base_dir` where they lie below it.
+    pub fn from_mesh(mesh: &Mesh, base_dir: &Path) -> Self {
+        let rel = |p: &PathBuf| {
+            p.strip_prefix(base_dir)
+                .unwrap_or(p)
+                .to_string_lossy()
+                .into_owned()
+        };
+        let names = |t: Option<&TextureSource>| match t {
+            None => None,
+            Some(TextureSource::Image(p)) => Some(vec![rel(p)]),
+            Some(TextureSource::CubeMap(faces)) => Some(faces.iter().map(rel).collect()),
+        };
+        let buffers = mesh
+            .parts
+            .iter()
+            .map(|part| {
+                let b = &part.buffer;
+                let m = &part.material;
+                let v = b.vertices();
+                BufferElement {
+                    material: MaterialElement {
+                        texture: names(m.texture()),
+                        color: Some(m.color().to_array()),
+                        shininess: Some(m.shininess()),
+                        normal_texture: m.normal_texture().map(rel),
+                        reflect_texture: names(m.reflect_texture()),
+                        refract_texture: names(m.refract_texture()),
+                        refract_coef: (m.refract_texture().is_some()).then(|| m.refract_coef()),
+                        blend: Some(m.blend()),
+                        culling: Some(m.culling()),
+                        depth_write: Some(m.depth_write()),
+                    },
+                    indices: b.indices().to_vec(),
+                    coords: v.iter().flat_map(|v| v.position.to_array()).collect(),
+                    texcoords: Some(v.iter().flat_map(|v| v.texcoord.to_array()).collect()),
+                    normals: Some(v.iter().flat_map(|v| v.normal.to_array()).collect()),
+                    tangents: b
+                        .tangents()
+                        .map(|t| t.iter().flat_map(|t| t.to_array()).collect()),
+                    bone_indices: b.skin().map(|s| s.iter().flat_map(|s| s.indices).collect()),
+                    bone_weights: b.skin().map(|s| s.iter().flat_map(|s| s.weights).collect()),
+                }
+            })
+            .collect();
+        let (last_frame, bones) = match &mesh.skeleton {
+            None => (None, Vec::new()),
+            Some(s) => (
+                Some(s.last_frame),
+                s.bones
+                    .iter()
+                    .map(|b| BoneElement {
+                        name: b.name.clone(),
+                        parent: b.parent.clone(),
+                        inv_pose: b.inverse_pose.to_cols_array().to_vec(),
+                        positions: b
+                            .positions
+                            .iter()
+                            .flat_map(|k| [k.frame as f32, k.value.x, k.value.y, k.value.z])
+                            .collect(),
+                        rotations: b
+                            .rotations
+                            .iter()
+                            .flat_map(|k| {
+                                [k.frame as f32, k.value.w, k.value.x, k.value.y, k.value.z]
+                            })
+                            .collect(),
+                        scales: b
+                            .scales
+                            .iter()
+                            .flat_map(|k| [k.frame as f32, k.value.x, k.value.y, k.value.z])
+                            .collect(),
+                    })
+                    .collect(),
+            ),
+        };
+        Self {
+            layout: Default::default(),
+            buffers,
+            last_frame,
+            bones,
+        }
+    }
+}
