@@ -1,1 +1,44 @@
-//! placeholder
+//! # farol-gl
+//!
+//! The OpenGL 3.3 core backend of farol, on [glow] and [glutin]: the course's
+//! engine in its faithful, modern form.
+//!
+//! - [`HeadlessGl`]: a context with no window and no X server — EGL's *device*
+//!   platform, a surfaceless current context, rendering into an FBO. On a
+//!   machine without a GPU this is Mesa's llvmpipe.
+//! - [`window`]: a winit window with a glutin context, vsync, resizes.
+//! - [`GlProgram`]: core's [`farol_core::Shader`] over a GL program; every uniform of
+//!   core's layout resolved once at link time.
+//! - [`GlRenderer`]: core's [`farol_core::Renderer`]: buffers (VAO + VBO + IBO)
+//!   uploaded once per [`farol_core::mesh::BufferId`], textures loaded once per path.
+//! - [`OffscreenTarget`]: an RGBA8 UNORM colour + 24-bit depth FBO, read back
+//!   into an [`image::RgbaImage`] top row first.
+//!
+//! The lighting shader is `shaders/glsl/lighting.{vert,frag}` at the workspace
+//! root; `MAX_LIGHTS` is defined into it from farol-core when it is compiled.
+
+mod buffer;
+mod context;
+mod error;
+mod program;
+mod renderer;
+mod target;
+mod texture;
+pub mod window;
+
+pub use window::GlWindowContext;
+
+pub use buffer::GpuBuffer;
+pub use context::{DebugLog, GlMessage, HeadlessGl};
+pub use error::GlError;
+pub use program::{GlProgram, ShaderSource};
+pub use renderer::GlRenderer;
+pub use target::OffscreenTarget;
+pub use texture::GlTexture;
+
+/// The lighting shader's vertex stage, as shipped.
+pub const LIGHTING_VERT: ShaderSource =
+    ShaderSource::new("shaders/glsl/lighting.vert", include_str!("../../../shaders/glsl/lighting.vert"));
+/// The lighting shader's fragment stage, as shipped.
+pub const LIGHTING_FRAG: ShaderSource =
+    ShaderSource::new("shaders/glsl/lighting.frag", include_str!("../../../shaders/glsl/lighting.frag"));

@@ -177,7 +177,8 @@ impl Material {
 
     /// Writes every uniform of the lighting contract for one draw: `mvp`,
     /// `modelView`, `normalMatrix` (transpose of the inverse of modelView),
-    /// `numLights`, `materialColor`, `shininess`, `ambient`, `useTexture`, the
+    /// `numLights`, `materialColor`, `shininess`, `ambient`, `useTexture` (1 for a
+    /// 2D image texture), the
     /// sampler unit, then each active light through [`crate::Light::prepare`].
     pub fn prepare(&self, state: &State, shader: &mut dyn Shader) {
         let model_view = state.view * state.model;
@@ -189,7 +190,9 @@ impl Material {
         shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
         shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
         shader.write_vec3(UniformId::AMBIENT, state.ambient);
-        shader.write_int(UniformId::USE_TEXTURE, i32::from(self.texture.is_some()));
+        // Only a 2D image feeds the colour sampler; cube maps belong to later practices.
+        let textured = matches!(self.texture, Some(TextureSource::Image(_)));
+        shader.write_int(UniformId::USE_TEXTURE, i32::from(textured));
         shader.write_int(UniformId::TEX_SAMPLER, COLOR_TEXTURE_UNIT);
         for (index, active) in state.lights.iter().enumerate() {
             active.light.prepare(index, active.position, state, shader);

@@ -96,6 +96,36 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 9] = [
     decl("texSampler", UniformType::Sampler2D),
 ];
 
+/// A vertex attribute of the lighting shaders: its name and its fixed location.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AttributeDecl {
+    /// Name in the shaders.
+    pub name: &'static str,
+    /// Location (GL attribute index, WGSL `@location`).
+    pub location: u32,
+    /// Number of `f32` components.
+    pub components: u32,
+}
+
+/// The vertex attributes, in [`crate::Vertex`] order: position, texcoord, normal.
+pub const ATTRIBUTES: [AttributeDecl; 3] = [
+    AttributeDecl {
+        name: "vpos",
+        location: 0,
+        components: 3,
+    },
+    AttributeDecl {
+        name: "vtex",
+        location: 1,
+        components: 2,
+    },
+    AttributeDecl {
+        name: "vnormal",
+        location: 2,
+        components: 3,
+    },
+];
+
 /// The name of the light array (`uniform Light lights[MAX_LIGHTS]`).
 pub const LIGHT_ARRAY: &str = "lights";
 /// The name of the light struct type.

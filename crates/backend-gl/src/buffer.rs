@@ -1,0 +1,93 @@
+//! A mesh buffer on the GPU: VAO + VBO + IBO.
+
+use std::rc::Rc;
+
+use farol_core::uniforms::ATTRIBUTES;
+use farol_core::{Buffer, Vertex};
+use glow::HasContext;
+
+use crate::error::GlError;
+
+/// One [`Buffer`] uploaded: a vertex array with its vertex and index buffers.
+pub struct GpuBuffer {
+    gl: Rc<glow::Context>,
+    vao: glow::VertexArray,
+    vbo: glow::Buffer,
+    ibo: glow::Buffer,
+    index_count: i32,
+}
+
+impl std::fmt::Debug for GpuBuffer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GpuBuffer").field("index_count", &self.index_count).finish()
+    }
+}
+
+impl GpuBuffer {
+    /// Uploads a buffer and lays out its attributes.
+    pub fn new(gl: Rc<glow::Context>, buffer: &Buffer) -> Result<Self, GlError> {
+        let index_count = i32::try_from(buffer.indices().len())
+            .map_err(|_| GlError::Gl(format!("{} indices exceed what one GL draw takes", buffer.indices().len())))?;
+        // SAFETY: a current context; objects are bound to this new VAO only.
+        unsafe {
+            let vao = gl.create_vertex_array().map_err(GlError::Gl)?;
+            let vbo = gl.create_buffer().map_err(GlError::Gl)?;
+            let ibo = gl.create_buffer().map_err(GlError::Gl)?;
+            gl.bind_vertex_array(Some(vao));
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
+            gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, bytemuck::cast_slice(buffer.vertices()), glow::STATIC_DRAW);
+            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
+            gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, bytemuck::cast_slice(buffer.indices()), glow::STATIC_DRAW);
+            Self::setup_attribs(&gl);
+            gl.bind_vertex_array(None);
+            Ok(Self {
+                gl,
+                vao,
+                vbo,
+                ibo,
+                index_count,
+            })
+        }
+    }
+
+    /// Enables and lays out `vpos`, `vtex`, `vnormal` over the bound VBO.
+    ///
+    /// # Safety
+    /// A VAO and the VBO of [`Vertex`] data must be bound.
+    unsafe fn setup_attribs(gl: &glow::Context) {
+        let stride = size_of::<Vertex>() as i32;
+        let offsets = [
+            std::mem::offset_of!(Vertex, position),
+            std::mem::offset_of!(Vertex, texcoord),
+            std::mem::offset_of!(Vertex, normal),
+        ];
+        for (a, offset) in ATTRIBUTES.iter().zip(offsets) {
+            // SAFETY: the caller bound the VAO and VBO.
+            unsafe {
+                gl.enable_vertex_attrib_array(a.location);
+                gl.vertex_attrib_pointer_f32(a.location, a.components as i32, glow::FLOAT, false, stride, offset as i32);
+            }
+        }
+    }
+
+    /// Draws the triangles with the current program.
+    pub fn draw(&self) {
+        // SAFETY: the VAO is alive and complete.
+        unsafe {
+            self.gl.bind_vertex_array(Some(self.vao));
+            self.gl.draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
+            self.gl.bind_vertex_array(None);
+        }
+    }
+}
+
+impl Drop for GpuBuffer {
+    fn drop(&mut self) {
+        // SAFETY: these objects belong to this context.
+        unsafe {
+            self.gl.delete_vertex_array(self.vao);
+            self.gl.delete_buffer(self.vbo);
+            self.gl.delete_buffer(self.ibo);
+        }
+    }
+}

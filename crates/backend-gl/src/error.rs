@@ -1,0 +1,40 @@
+//! What can go wrong in the GL backend.
+
+use std::path::PathBuf;
+
+/// An error of the GL backend.
+#[derive(Debug, thiserror::Error)]
+pub enum GlError {
+    /// No OpenGL 3.3 context could be made.
+    #[error("no OpenGL 3.3 core context could be made: {0}")]
+    Context(String),
+    /// A shader stage did not compile.
+    #[error("{file}: the {stage} shader does not compile:\n{log}")]
+    Compile {
+        /// The shader's file name.
+        file: String,
+        /// "vertex" or "fragment".
+        stage: &'static str,
+        /// The driver's info log.
+        log: String,
+    },
+    /// The program did not link.
+    #[error("{files}: the program does not link:\n{log}")]
+    Link {
+        /// The shaders' file names.
+        files: String,
+        /// The driver's info log.
+        log: String,
+    },
+    /// A texture could not be loaded.
+    #[error("texture {}: {reason}", path.display())]
+    Texture {
+        /// The image file.
+        path: PathBuf,
+        /// Why.
+        reason: String,
+    },
+    /// A GL object could not be created, or a framebuffer is incomplete.
+    #[error("OpenGL: {0}")]
+    Gl(String),
+}

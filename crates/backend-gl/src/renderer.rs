@@ -1,0 +1,212 @@
+//! Core's [`Renderer`] over OpenGL.
+
+use std::collections::HashMap;
+use std::collections::hash_map::Entry;
+use std::path::PathBuf;
+use std::rc::Rc;
+use std::sync::{Arc, Weak};
+
+use farol_core::material::COLOR_TEXTURE_UNIT;
+use farol_core::mesh::BufferId;
+use farol_core::{BlendMode, Buffer, Camera, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, TextureSource, World};
+use glow::HasContext;
+
+use crate::buffer::GpuBuffer;
+use crate::error::GlError;
+use crate::program::GlProgram;
+use crate::target::OffscreenTarget;
+use crate::texture::GlTexture;
+
+/// Draws [`World`]s with OpenGL: the lighting program, custom programs by
+/// [`ShaderHandle`], buffers uploaded once per [`BufferId`] (freed once their
+/// [`Buffer`] is dropped), textures loaded once per path.
+pub struct GlRenderer {
+    gl: Rc<glow::Context>,
+    lighting: GlProgram,
+    programs: Vec<GlProgram>,
+    buffers: HashMap<BufferId, (Weak<Buffer>, GpuBuffer)>,
+    textures: HashMap<PathBuf, GlTexture>,
+    target_height: u32,
+}
+
+impl std::fmt::Debug for GlRenderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GlRenderer")
+            .field("programs", &self.programs.len())
+            .field("buffers", &self.buffers.len())
+            .field("textures", &self.textures.len())
+            .finish()
+    }
+}
+
+impl GlRenderer {
+    /// A renderer on a current context, with farol's lighting program compiled.
+    pub fn new(gl: Rc<glow::Context>) -> Result<Self, GlError> {
+        let lighting = GlProgram::lighting(gl.clone())?;
+        Ok(Self {
+            gl,
+            lighting,
+            programs: Vec::new(),
+            buffers: HashMap::new(),
+            textures: HashMap::new(),
+            target_height: 1,
+        })
+    }
+
+    /// The GL function table.
+    pub fn gl(&self) -> &Rc<glow::Context> {
+        &self.gl
+    }
+
+    /// The built-in lighting program.
+    pub fn lighting_program(&self) -> &GlProgram {
+        &self.lighting
+    }
+
+    /// Registers a program for materials to name with [`Material::set_shader`].
+    pub fn add_program(&mut self, program: GlProgram) -> ShaderHandle {
+        self.programs.push(program);
+        ShaderHandle((self.programs.len() - 1) as u32)
+    }
+
+    /// Uploads a mesh's buffers and loads its textures now, so that a missing
+    /// texture is reported when the model is loaded, not mid-frame.
+    pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), GlError> {
+        for part in &mesh.parts {
+            self.upload(&part.buffer)?;
+            self.texture_for(&part.material)?;
+        }
+        Ok(())
+    }
+
+    fn upload(&mut self, buffer: &Arc<Buffer>) -> Result<&GpuBuffer, GlError> {
+        match self.buffers.entry(buffer.id()) {
+            Entry::Occupied(e) => Ok(&e.into_mut().1),
+            Entry::Vacant(e) => {
+                let gpu = GpuBuffer::new(self.gl.clone(), buffer)?;
+                Ok(&e.insert((Arc::downgrade(buffer), gpu)).1)
+            }
+        }
+    }
+
+    fn texture_for(&mut self, material: &Material) -> Result<Option<&GlTexture>, GlError> {
+        let Some(TextureSource::Image(path)) = material.texture() else {
+            return Ok(None);
+        };
+        if !self.textures.contains_key(path) {
+            let t = GlTexture::load(self.gl.clone(), path)?;
+            self.textures.insert(path.clone(), t);
+        }
+        Ok(self.textures.get(path))
+    }
+
+    /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists.
+    pub fn collect_garbage(&mut self) {
+        self.buffers.retain(|_, (buffer, _)| buffer.strong_count() > 0);
+    }
+
+    /// Number of buffers held on the GPU.
+    pub fn gpu_buffer_count(&self) -> usize {
+        self.buffers.len()
+    }
+
+    /// Draws `world` into `target`.
+    pub fn render(&mut self, world: &mut World, target: &OffscreenTarget) -> Result<(), GlError> {
+        target.bind();
+        self.render_bound(world, target.size().1)
+    }
+
+    /// Draws `world` into the bound framebuffer of height `height` (a window's).
+    pub fn render_bound(&mut self, world: &mut World, height: u32) -> Result<(), GlError> {
+        self.target_height = height;
+        world.draw(self)?;
+        self.collect_garbage();
+        self.check_errors()
+    }
+
+    /// Drains `glGetError`; any error is returned.
+    pub fn check_errors(&self) -> Result<(), GlError> {
+        let mut codes = Vec::new();
+        // SAFETY: a plain query; bounded in case of a lost context.
+        unsafe {
+            for _ in 0..16 {
+                match self.gl.get_error() {
+                    glow::NO_ERROR => break,
+                    code => codes.push(format!("{code:#x}")),
+                }
+            }
+        }
+        if codes.is_empty() {
+            Ok(())
+        } else {
+            Err(GlError::Gl(format!("glGetError reported {}", codes.join(", "))))
+        }
+    }
+}
+
+impl Renderer for GlRenderer {
+    type Error = GlError;
+
+    fn begin_camera(&mut self, camera: &Camera, _state: &State) -> Result<(), GlError> {
+        let v = camera.viewport;
+        // Viewports are top-left based; GL's origin is the bottom-left corner.
+        let y = self.target_height as i32 - (v.y + v.height) as i32;
+        let c = camera.clear_color;
+        // SAFETY: plain state changes on the current context.
+        unsafe {
+            let gl = &self.gl;
+            gl.disable(glow::FRAMEBUFFER_SRGB);
+            gl.viewport(v.x as i32, y, v.width as i32, v.height as i32);
+            gl.scissor(v.x as i32, y, v.width as i32, v.height as i32);
+            gl.enable(glow::SCISSOR_TEST);
+            gl.clear_color(c.x, c.y, c.z, 1.0);
+            gl.depth_mask(true);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            gl.disable(glow::SCISSOR_TEST);
+            gl.enable(glow::DEPTH_TEST);
+            gl.depth_func(glow::LESS);
+            gl.front_face(glow::CCW);
+            gl.cull_face(glow::BACK);
+        }
+        Ok(())
+    }
+
+    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), GlError> {
+        let material = &part.material;
+        let textured = self.texture_for(material)?.is_some();
+        if textured {
+            if let Some(TextureSource::Image(path)) = material.texture() {
+                if let Some(t) = self.textures.get(path) {
+                    t.bind(COLOR_TEXTURE_UNIT as u32);
+                }
+            }
+        }
+        let gl = self.gl.clone();
+        // SAFETY: plain state changes on the current context.
+        unsafe {
+            if material.culling() {
+                gl.enable(glow::CULL_FACE);
+            } else {
+                gl.disable(glow::CULL_FACE);
+            }
+            gl.depth_mask(material.depth_write());
+            gl.enable(glow::BLEND);
+            match material.blend() {
+                BlendMode::Alpha => gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA),
+                BlendMode::Add => gl.blend_func(glow::ONE, glow::ONE),
+                BlendMode::Mul => gl.blend_func(glow::DST_COLOR, glow::ZERO),
+            }
+        }
+        let program = match material.shader_or_default(state) {
+            None => &mut self.lighting,
+            Some(h) => self
+                .programs
+                .get_mut(h.0 as usize)
+                .ok_or_else(|| GlError::Gl(format!("no program registered as shader handle {}", h.0)))?,
+        };
+        program.bind();
+        material.prepare(state, program);
+        self.upload(&part.buffer)?.draw();
+        Ok(())
+    }
+}
