@@ -1,6 +1,14 @@
-//! Helpers for farol's workspace-level conformance tests: a [`Renderer`] that
-//! records what every draw would send to a GPU, so tests can evaluate the
-//! lighting formula per vertex exactly as a shader would see it.
+//! Helpers for farol's workspace-level conformance tests:
+//!
+//! - [`RecordingRenderer`] records what every draw would send to a GPU;
+//! - [`probe`] ray-casts pixel centres against those draws and evaluates
+//!   `farol_core::lighting::shade` there — the per-pixel oracle;
+//! - [`scenes`] builds the test scenes every backend renders;
+//! - [`compare`] measures two images against each other and saves evidence.
+
+pub mod compare;
+pub mod probe;
+pub mod scenes;
 
 use std::convert::Infallible;
 
@@ -41,5 +49,14 @@ impl Renderer for RecordingRenderer {
             uniforms,
         });
         Ok(())
+    }
+}
+
+/// Records one `World::draw`.
+pub fn record(world: &mut farol_core::World) -> RecordingRenderer {
+    let mut r = RecordingRenderer::default();
+    match world.draw(&mut r) {
+        Ok(()) => r,
+        Err(never) => match never {},
     }
 }

@@ -19,15 +19,21 @@ pub struct GpuBuffer {
 
 impl std::fmt::Debug for GpuBuffer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GpuBuffer").field("index_count", &self.index_count).finish()
+        f.debug_struct("GpuBuffer")
+            .field("index_count", &self.index_count)
+            .finish()
     }
 }
 
 impl GpuBuffer {
     /// Uploads a buffer and lays out its attributes.
     pub fn new(gl: Rc<glow::Context>, buffer: &Buffer) -> Result<Self, GlError> {
-        let index_count = i32::try_from(buffer.indices().len())
-            .map_err(|_| GlError::Gl(format!("{} indices exceed what one GL draw takes", buffer.indices().len())))?;
+        let index_count = i32::try_from(buffer.indices().len()).map_err(|_| {
+            GlError::Gl(format!(
+                "{} indices exceed what one GL draw takes",
+                buffer.indices().len()
+            ))
+        })?;
         // SAFETY: a current context; objects are bound to this new VAO only.
         unsafe {
             let vao = gl.create_vertex_array().map_err(GlError::Gl)?;
@@ -35,9 +41,17 @@ impl GpuBuffer {
             let ibo = gl.create_buffer().map_err(GlError::Gl)?;
             gl.bind_vertex_array(Some(vao));
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-            gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, bytemuck::cast_slice(buffer.vertices()), glow::STATIC_DRAW);
+            gl.buffer_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                bytemuck::cast_slice(buffer.vertices()),
+                glow::STATIC_DRAW,
+            );
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
-            gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, bytemuck::cast_slice(buffer.indices()), glow::STATIC_DRAW);
+            gl.buffer_data_u8_slice(
+                glow::ELEMENT_ARRAY_BUFFER,
+                bytemuck::cast_slice(buffer.indices()),
+                glow::STATIC_DRAW,
+            );
             Self::setup_attribs(&gl);
             gl.bind_vertex_array(None);
             Ok(Self {
@@ -65,7 +79,14 @@ impl GpuBuffer {
             // SAFETY: the caller bound the VAO and VBO.
             unsafe {
                 gl.enable_vertex_attrib_array(a.location);
-                gl.vertex_attrib_pointer_f32(a.location, a.components as i32, glow::FLOAT, false, stride, offset as i32);
+                gl.vertex_attrib_pointer_f32(
+                    a.location,
+                    a.components as i32,
+                    glow::FLOAT,
+                    false,
+                    stride,
+                    offset as i32,
+                );
             }
         }
     }
@@ -75,7 +96,8 @@ impl GpuBuffer {
         // SAFETY: the VAO is alive and complete.
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
-            self.gl.draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
+            self.gl
+                .draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
             self.gl.bind_vertex_array(None);
         }
     }

@@ -30,7 +30,10 @@ impl GlMessage {
     /// Whether this is an error or a high/medium-severity warning (not a notification).
     pub fn is_problem(&self) -> bool {
         self.kind == glow::DEBUG_TYPE_ERROR
-            || matches!(self.severity, glow::DEBUG_SEVERITY_HIGH | glow::DEBUG_SEVERITY_MEDIUM)
+            || matches!(
+                self.severity,
+                glow::DEBUG_SEVERITY_HIGH | glow::DEBUG_SEVERITY_MEDIUM
+            )
     }
 }
 
@@ -93,7 +96,9 @@ pub struct HeadlessGl {
 
 impl std::fmt::Debug for HeadlessGl {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("HeadlessGl").field("renderer", &self.renderer).finish()
+        f.debug_struct("HeadlessGl")
+            .field("renderer", &self.renderer)
+            .finish()
     }
 }
 
@@ -105,13 +110,18 @@ impl HeadlessGl {
             .map_err(|e| GlError::Context(format!("EGL devices cannot be listed ({e}); is libEGL (libegl1, libegl-mesa0) installed?")))?
             .collect();
         if devices.is_empty() {
-            return Err(GlError::Context("EGL lists no device (install libegl-mesa0 for llvmpipe)".into()));
+            return Err(GlError::Context(
+                "EGL lists no device (install libegl-mesa0 for llvmpipe)".into(),
+            ));
         }
         let mut reasons = Vec::new();
         for device in &devices {
             match Self::on_device(device) {
                 Ok(ctx) => return Ok(ctx),
-                Err(e) => reasons.push(format!("{:?}: {e}", device.name().unwrap_or("unnamed device"))),
+                Err(e) => reasons.push(format!(
+                    "{:?}: {e}",
+                    device.name().unwrap_or("unnamed device")
+                )),
             }
         }
         Err(GlError::Context(reasons.join("; ")))
@@ -135,8 +145,11 @@ impl HeadlessGl {
             .with_debug(cfg!(debug_assertions))
             .build(None);
         // SAFETY: the config comes from this display.
-        let context = unsafe { display.create_context(&config, &attributes) }.map_err(|e| e.to_string())?;
-        let context = context.make_current_surfaceless().map_err(|e| e.to_string())?;
+        let context =
+            unsafe { display.create_context(&config, &attributes) }.map_err(|e| e.to_string())?;
+        let context = context
+            .make_current_surfaceless()
+            .map_err(|e| e.to_string())?;
         // SAFETY: the context is current; symbols come from this display.
         let mut gl = unsafe {
             glow::Context::from_loader_function(|s| {

@@ -37,8 +37,12 @@ pub use target::OffscreenTarget;
 pub use texture::GlTexture;
 
 /// The lighting shader's vertex stage, as shipped.
-pub const LIGHTING_VERT: ShaderSource =
-    ShaderSource::new("shaders/glsl/lighting.vert", include_str!("../../../shaders/glsl/lighting.vert"));
+pub const LIGHTING_VERT: ShaderSource = ShaderSource::new(
+    "shaders/glsl/lighting.vert",
+    include_str!("../../../shaders/glsl/lighting.vert"),
+);
 /// The lighting shader's fragment stage, as shipped.
-pub const LIGHTING_FRAG: ShaderSource =
-    ShaderSource::new("shaders/glsl/lighting.frag", include_str!("../../../shaders/glsl/lighting.frag"));
+pub const LIGHTING_FRAG: ShaderSource = ShaderSource::new(
+    "shaders/glsl/lighting.frag",
+    include_str!("../../../shaders/glsl/lighting.frag"),
+);

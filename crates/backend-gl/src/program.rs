@@ -35,7 +35,9 @@ pub struct GlProgram {
 
 impl std::fmt::Debug for GlProgram {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GlProgram").field("program", &self.program).finish()
+        f.debug_struct("GlProgram")
+            .field("program", &self.program)
+            .finish()
     }
 }
 
@@ -51,7 +53,11 @@ pub(crate) fn with_defines(text: &str) -> String {
 }
 
 fn compile(gl: &glow::Context, stage: u32, source: &ShaderSource) -> Result<glow::Shader, GlError> {
-    let name = if stage == glow::VERTEX_SHADER { "vertex" } else { "fragment" };
+    let name = if stage == glow::VERTEX_SHADER {
+        "vertex"
+    } else {
+        "fragment"
+    };
     // SAFETY: a current context; the shader is deleted on failure.
     unsafe {
         let shader = gl.create_shader(stage).map_err(GlError::Gl)?;
@@ -73,7 +79,11 @@ fn compile(gl: &glow::Context, stage: u32, source: &ShaderSource) -> Result<glow
 
 impl GlProgram {
     /// Compiles and links a program; errors carry the driver's log and the file names.
-    pub fn new(gl: Rc<glow::Context>, vertex: &ShaderSource, fragment: &ShaderSource) -> Result<Self, GlError> {
+    pub fn new(
+        gl: Rc<glow::Context>,
+        vertex: &ShaderSource,
+        fragment: &ShaderSource,
+    ) -> Result<Self, GlError> {
         let vs = compile(&gl, glow::VERTEX_SHADER, vertex)?;
         let fs = match compile(&gl, glow::FRAGMENT_SHADER, fragment) {
             Ok(fs) => fs,
@@ -162,7 +172,9 @@ impl Shader for GlProgram {
         match UniformId::from_name(name) {
             Some(id) => self.uniform_location(id),
             // SAFETY: a query on a linked program (not on the per-draw path).
-            None => unsafe { self.gl.get_uniform_location(self.program, name) }.map(|l| Location(l.0)),
+            None => {
+                unsafe { self.gl.get_uniform_location(self.program, name) }.map(|l| Location(l.0))
+            }
         }
     }
     fn uniform_location(&self, id: UniformId) -> Option<Location> {
@@ -178,11 +190,17 @@ impl Shader for GlProgram {
     }
     fn set_vec3(&mut self, location: Location, v: Vec3) {
         // SAFETY: as above.
-        unsafe { self.gl.uniform_3_f32(Some(&native(location)), v.x, v.y, v.z) }
+        unsafe {
+            self.gl
+                .uniform_3_f32(Some(&native(location)), v.x, v.y, v.z)
+        }
     }
     fn set_vec4(&mut self, location: Location, v: Vec4) {
         // SAFETY: as above.
-        unsafe { self.gl.uniform_4_f32(Some(&native(location)), v.x, v.y, v.z, v.w) }
+        unsafe {
+            self.gl
+                .uniform_4_f32(Some(&native(location)), v.x, v.y, v.z, v.w)
+        }
     }
     fn set_mat3(&mut self, location: Location, m: &Mat3) {
         // SAFETY: as above.

@@ -8,7 +8,10 @@ use std::sync::{Arc, Weak};
 
 use farol_core::material::COLOR_TEXTURE_UNIT;
 use farol_core::mesh::BufferId;
-use farol_core::{BlendMode, Buffer, Camera, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, TextureSource, World};
+use farol_core::{
+    BlendMode, Buffer, Camera, Material, Mesh, MeshPart, Renderer, ShaderHandle, State,
+    TextureSource, World,
+};
 use glow::HasContext;
 
 use crate::buffer::GpuBuffer;
@@ -102,7 +105,8 @@ impl GlRenderer {
 
     /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists.
     pub fn collect_garbage(&mut self) {
-        self.buffers.retain(|_, (buffer, _)| buffer.strong_count() > 0);
+        self.buffers
+            .retain(|_, (buffer, _)| buffer.strong_count() > 0);
     }
 
     /// Number of buffers held on the GPU.
@@ -139,7 +143,10 @@ impl GlRenderer {
         if codes.is_empty() {
             Ok(())
         } else {
-            Err(GlError::Gl(format!("glGetError reported {}", codes.join(", "))))
+            Err(GlError::Gl(format!(
+                "glGetError reported {}",
+                codes.join(", ")
+            )))
         }
     }
 }
@@ -199,10 +206,9 @@ impl Renderer for GlRenderer {
         }
         let program = match material.shader_or_default(state) {
             None => &mut self.lighting,
-            Some(h) => self
-                .programs
-                .get_mut(h.0 as usize)
-                .ok_or_else(|| GlError::Gl(format!("no program registered as shader handle {}", h.0)))?,
+            Some(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
+                GlError::Gl(format!("no program registered as shader handle {}", h.0))
+            })?,
         };
         program.bind();
         material.prepare(state, program);

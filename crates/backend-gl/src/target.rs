@@ -37,11 +37,26 @@ impl OffscreenTarget {
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(color));
             gl.renderbuffer_storage(glow::RENDERBUFFER, glow::RGBA8, width as i32, height as i32);
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
-            gl.renderbuffer_storage(glow::RENDERBUFFER, glow::DEPTH_COMPONENT24, width as i32, height as i32);
+            gl.renderbuffer_storage(
+                glow::RENDERBUFFER,
+                glow::DEPTH_COMPONENT24,
+                width as i32,
+                height as i32,
+            );
             gl.bind_renderbuffer(glow::RENDERBUFFER, None);
             gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
-            gl.framebuffer_renderbuffer(glow::FRAMEBUFFER, glow::COLOR_ATTACHMENT0, glow::RENDERBUFFER, Some(color));
-            gl.framebuffer_renderbuffer(glow::FRAMEBUFFER, glow::DEPTH_ATTACHMENT, glow::RENDERBUFFER, Some(depth));
+            gl.framebuffer_renderbuffer(
+                glow::FRAMEBUFFER,
+                glow::COLOR_ATTACHMENT0,
+                glow::RENDERBUFFER,
+                Some(color),
+            );
+            gl.framebuffer_renderbuffer(
+                glow::FRAMEBUFFER,
+                glow::DEPTH_ATTACHMENT,
+                glow::RENDERBUFFER,
+                Some(depth),
+            );
             let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
             gl.bind_framebuffer(glow::FRAMEBUFFER, None);
             let target = Self {
@@ -53,7 +68,9 @@ impl OffscreenTarget {
                 height,
             };
             if status != glow::FRAMEBUFFER_COMPLETE {
-                return Err(GlError::Gl(format!("framebuffer incomplete (status {status:#x})")));
+                return Err(GlError::Gl(format!(
+                    "framebuffer incomplete (status {status:#x})"
+                )));
             }
             Ok(target)
         }
@@ -73,7 +90,10 @@ impl OffscreenTarget {
     /// Reads the colour back, top row first.
     pub fn read(&self) -> image::RgbaImage {
         // SAFETY: the FBO is alive.
-        unsafe { self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo)) };
+        unsafe {
+            self.gl
+                .bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo))
+        };
         let img = read_bound_framebuffer(&self.gl, self.width, self.height);
         // SAFETY: restores the default read framebuffer.
         unsafe { self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, None) };
@@ -98,7 +118,8 @@ pub fn read_bound_framebuffer(gl: &glow::Context, width: u32, height: u32) -> im
             glow::PixelPackData::Slice(Some(&mut pixels)),
         );
     }
-    let img = image::RgbaImage::from_raw(width, height, pixels).unwrap_or_else(|| image::RgbaImage::new(width, height));
+    let img = image::RgbaImage::from_raw(width, height, pixels)
+        .unwrap_or_else(|| image::RgbaImage::new(width, height));
     // GL's rows run bottom to top.
     image::imageops::flip_vertical(&img)
 }

@@ -17,7 +17,9 @@ pub struct GlTexture {
 
 impl std::fmt::Debug for GlTexture {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GlTexture").field("size", &self.size).finish()
+        f.debug_struct("GlTexture")
+            .field("size", &self.size)
+            .finish()
     }
 }
 
@@ -32,7 +34,9 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, GlError> {
         .map_err(|e| err(format!("cannot open: {e}")))?
         .with_guessed_format()
         .map_err(|e| err(format!("cannot read: {e}")))?;
-    let img = reader.decode().map_err(|e| err(format!("cannot decode: {e}")))?;
+    let img = reader
+        .decode()
+        .map_err(|e| err(format!("cannot decode: {e}")))?;
     if img.width() == 0 || img.height() == 0 {
         return Err(err("the image is empty (0 pixels)".into()));
     }
@@ -66,8 +70,16 @@ impl GlTexture {
                 glow::PixelUnpackData::Slice(Some(img.as_raw())),
             );
             gl.generate_mipmap(glow::TEXTURE_2D);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MIN_FILTER, glow::LINEAR_MIPMAP_LINEAR as i32);
-            gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAG_FILTER, glow::LINEAR as i32);
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MIN_FILTER,
+                glow::LINEAR_MIPMAP_LINEAR as i32,
+            );
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MAG_FILTER,
+                glow::LINEAR as i32,
+            );
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_S, glow::REPEAT as i32);
             gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_WRAP_T, glow::REPEAT as i32);
             gl.bind_texture(glow::TEXTURE_2D, None);

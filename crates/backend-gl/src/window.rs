@@ -5,7 +5,9 @@ use std::num::NonZeroU32;
 use std::rc::Rc;
 
 use glutin::config::{ConfigTemplateBuilder, GlConfig};
-use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version};
+use glutin::context::{
+    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
+};
 use glutin::display::GetGlDisplay;
 use glutin::prelude::*;
 use glutin::surface::{Surface, SwapInterval, WindowSurface};
@@ -31,13 +33,18 @@ pub struct GlWindowContext {
 
 impl std::fmt::Debug for GlWindowContext {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GlWindowContext").field("size", &self.window.inner_size()).finish()
+        f.debug_struct("GlWindowContext")
+            .field("size", &self.window.inner_size())
+            .finish()
     }
 }
 
 impl GlWindowContext {
     /// Opens a window and makes a GL context current on it.
-    pub fn new(event_loop: &ActiveEventLoop, attributes: WindowAttributes) -> Result<Self, GlError> {
+    pub fn new(
+        event_loop: &ActiveEventLoop,
+        attributes: WindowAttributes,
+    ) -> Result<Self, GlError> {
         let err = |what: &str, e: &dyn std::fmt::Display| GlError::Context(format!("{what}: {e}"));
         let template = ConfigTemplateBuilder::new().with_depth_size(24);
         let (window, config) = DisplayBuilder::new()
@@ -49,7 +56,10 @@ impl GlWindowContext {
             })
             .map_err(|e| err("cannot create the window", &e))?;
         let window = window.ok_or_else(|| GlError::Context("no window was created".into()))?;
-        let handle = window.window_handle().map_err(|e| err("no window handle", &e))?.as_raw();
+        let handle = window
+            .window_handle()
+            .map_err(|e| err("no window handle", &e))?
+            .as_raw();
         let display = config.display();
         let attributes = ContextAttributesBuilder::new()
             .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
@@ -64,7 +74,9 @@ impl GlWindowContext {
         // SAFETY: as above.
         let surface = unsafe { display.create_window_surface(&config, &surface_attributes) }
             .map_err(|e| err("cannot create the surface", &e))?;
-        let context = context.make_current(&surface).map_err(|e| err("cannot make the context current", &e))?;
+        let context = context
+            .make_current(&surface)
+            .map_err(|e| err("cannot make the context current", &e))?;
         if let Err(e) = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN)) {
             log::warn!("vsync is not available: {e}");
         }
@@ -87,7 +99,8 @@ impl GlWindowContext {
     /// Follows a window resize; a 0 × 0 (minimized) size is ignored.
     pub fn resize(&self, width: u32, height: u32) {
         if width > 0 && height > 0 {
-            self.surface.resize(&self.context, non_zero(width), non_zero(height));
+            self.surface
+                .resize(&self.context, non_zero(width), non_zero(height));
         }
     }
 

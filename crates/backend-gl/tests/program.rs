@@ -32,21 +32,33 @@ fn lighting_program_declares_exactly_cores_layout() {
             (name, ty)
         })
         .collect();
-    let expected: BTreeSet<(String, u32)> = UniformId::all().map(|id| (id.name().to_owned(), gl_type(id.ty()))).collect();
+    let expected: BTreeSet<(String, u32)> = UniformId::all()
+        .map(|id| (id.name().to_owned(), gl_type(id.ty())))
+        .collect();
     assert_eq!(active, expected);
-    assert_eq!(expected.len(), GLOBAL_UNIFORMS.len() + MAX_LIGHTS * LIGHT_FIELDS.len());
+    assert_eq!(
+        expected.len(),
+        GLOBAL_UNIFORMS.len() + MAX_LIGHTS * LIGHT_FIELDS.len()
+    );
     use farol_core::Shader;
     for id in UniformId::all() {
         assert!(program.uniform_location(id).is_some(), "{id:?}");
     }
     assert!(program.location("noSuchUniform").is_none());
-    assert!(ctx.debug.problems().is_empty(), "{:?}", ctx.debug.problems());
+    assert!(
+        ctx.debug.problems().is_empty(),
+        "{:?}",
+        ctx.debug.problems()
+    );
 }
 
 #[test]
 fn syntax_error_is_a_typed_error_with_the_log_and_the_file() {
     let ctx = HeadlessGl::new().unwrap();
-    let broken = ShaderSource::new("broken.frag", "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0) }\n");
+    let broken = ShaderSource::new(
+        "broken.frag",
+        "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0) }\n",
+    );
     let err = GlProgram::new(ctx.gl.clone(), &farol_gl::LIGHTING_VERT, &broken).unwrap_err();
     match &err {
         GlError::Compile { file, stage, log } => {
@@ -58,7 +70,10 @@ fn syntax_error_is_a_typed_error_with_the_log_and_the_file() {
         }
         other => panic!("expected a compile error, got {other}"),
     }
-    assert!(err.to_string().starts_with("broken.frag: the fragment shader does not compile"));
+    assert!(
+        err.to_string()
+            .starts_with("broken.frag: the fragment shader does not compile")
+    );
     // A link error: a function declared but defined nowhere.
     let lonely = ShaderSource::new(
         "lonely.frag",
@@ -74,18 +89,30 @@ fn missing_or_unreadable_texture_is_a_typed_error_naming_the_path() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
     let missing = dir.join("no-such-texture.png");
     let err = GlTexture::load(ctx.gl.clone(), &missing).unwrap_err();
-    assert!(matches!(&err, GlError::Texture { path, .. } if path == &missing), "{err}");
+    assert!(
+        matches!(&err, GlError::Texture { path, .. } if path == &missing),
+        "{err}"
+    );
     assert!(err.to_string().contains("no-such-texture.png"));
     let garbage = dir.join("garbage.png");
     std::fs::write(&garbage, b"this is not an image").unwrap();
     let err = GlTexture::load(ctx.gl.clone(), &garbage).unwrap_err();
-    assert!(matches!(&err, GlError::Texture { path, .. } if path == &garbage), "{err}");
+    assert!(
+        matches!(&err, GlError::Texture { path, .. } if path == &garbage),
+        "{err}"
+    );
     // The renderer surfaces it when a model is prepared.
     let mut renderer = GlRenderer::new(ctx.gl.clone()).unwrap();
     let mut material = farol_core::Material::new();
     material.set_texture(Some(farol_core::TextureSource::Image(missing.clone())));
     let mut mesh = farol_core::Mesh::new();
     let v = farol_core::Vertex::default();
-    mesh.add_buffer(std::sync::Arc::new(farol_core::Buffer::new(vec![v; 3], vec![0, 1, 2]).unwrap()), material);
-    assert!(matches!(renderer.prepare(&mesh), Err(GlError::Texture { .. })));
+    mesh.add_buffer(
+        std::sync::Arc::new(farol_core::Buffer::new(vec![v; 3], vec![0, 1, 2]).unwrap()),
+        material,
+    );
+    assert!(matches!(
+        renderer.prepare(&mesh),
+        Err(GlError::Texture { .. })
+    ));
 }

@@ -73,12 +73,14 @@ pub fn shade(fragment: &Fragment, shininess: f32, ambient: Vec3, lights: &[Light
 }
 
 /// Converts a colour to RGBA8 as a UNORM render target stores it: clamped to
-/// `[0, 1]`, scaled by 255, rounded to nearest. No sRGB conversion.
+/// `[0, 1]`, scaled by 255, rounded to nearest. No sRGB conversion. The scaling
+/// is done in f64 so that, e.g., `0.7f32` (0.69999999) gives 178, not the 179
+/// that f32 rounding of `178.4999…` to `178.5` would give.
 pub fn to_rgba8(color: Vec4) -> [u8; 4] {
     color
         .clamp(Vec4::ZERO, Vec4::ONE)
         .to_array()
-        .map(|c| (c * 255.0).round() as u8)
+        .map(|c| (f64::from(c) * 255.0).round() as u8)
 }
 
 #[cfg(test)]

@@ -1,0 +1,101 @@
+//! Image comparison: against the oracle, or image against image; evidence on failure.
+
+use std::path::{Path, PathBuf};
+
+use crate::probe::Oracle;
+
+/// How far an image is from what it should be.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Difference {
+    /// Pixels compared.
+    pub compared: usize,
+    /// Pixels with any channel more than `tolerance` away.
+    pub beyond: usize,
+    /// Largest difference in any channel, in 1/255.
+    pub max: u8,
+    /// Mean absolute difference per channel, in 1/255.
+    pub mean: f64,
+}
+
+impl std::fmt::Display for Difference {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} pixels compared, {} ({:.3} %) beyond tolerance, max {}/255, mean {:.3}/255",
+            self.compared,
+            self.beyond,
+            100.0 * self.beyond as f64 / self.compared.max(1) as f64,
+            self.max,
+            self.mean
+        )
+    }
+}
+
+fn accumulate(d: &mut Difference, sum: &mut u64, a: [u8; 4], b: [u8; 4], tolerance: u8) {
+    let worst = (0..4).map(|i| a[i].abs_diff(b[i])).max().unwrap_or(0);
+    d.compared += 1;
+    d.max = d.max.max(worst);
+    d.beyond += usize::from(worst > tolerance);
+    *sum += (0..4).map(|i| u64::from(a[i].abs_diff(b[i]))).sum::<u64>();
+}
+
+/// Compares every interior pixel of `actual` with the oracle's colour there.
+/// Returns the difference and the expected image (interior pixels only, the
+/// rest transparent black).
+pub fn against_oracle(
+    actual: &image::RgbaImage,
+    oracle: &Oracle,
+    tolerance: u8,
+) -> (Difference, image::RgbaImage) {
+    let (w, h) = actual.dimensions();
+    let mut expected = image::RgbaImage::new(w, h);
+    let mut d = Difference::default();
+    let mut sum = 0;
+    for y in 0..h {
+        for x in 0..w {
+            if let Some(want) = oracle.interior_pixel(x, y) {
+                expected.put_pixel(x, y, image::Rgba(want));
+                accumulate(&mut d, &mut sum, actual.get_pixel(x, y).0, want, tolerance);
+            }
+        }
+    }
+    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
+    (d, expected)
+}
+
+/// Compares two images of the same size, pixel by pixel.
+pub fn images(a: &image::RgbaImage, b: &image::RgbaImage, tolerance: u8) -> Difference {
+    assert_eq!(a.dimensions(), b.dimensions(), "images of different sizes");
+    let mut d = Difference::default();
+    let mut sum = 0;
+    for (pa, pb) in a.pixels().zip(b.pixels()) {
+        accumulate(&mut d, &mut sum, pa.0, pb.0, tolerance);
+    }
+    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
+    d
+}
+
+/// Where evidence goes: `target/conformance/` of this workspace.
+pub fn evidence_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/conformance")
+}
+
+/// Writes `NAME-actual.png`, `NAME-expected.png` and `NAME-diff.png` (differences
+/// ×16) under [`evidence_dir`]; returns the folder.
+pub fn save_evidence(
+    name: &str,
+    actual: &image::RgbaImage,
+    expected: &image::RgbaImage,
+) -> PathBuf {
+    let dir = evidence_dir();
+    let _ = std::fs::create_dir_all(&dir);
+    let diff = image::RgbaImage::from_fn(actual.width(), actual.height(), |x, y| {
+        let (a, e) = (actual.get_pixel(x, y).0, expected.get_pixel(x, y).0);
+        let c = |i: usize| a[i].abs_diff(e[i]).saturating_mul(16);
+        image::Rgba([c(0), c(1), c(2), 255])
+    });
+    for (suffix, img) in [("actual", actual), ("expected", expected), ("diff", &diff)] {
+        let _ = img.save(dir.join(format!("{name}-{suffix}.png")));
+    }
+    dir
+}

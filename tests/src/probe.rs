@@ -1,0 +1,251 @@
+//! The per-pixel oracle: cast a ray through a pixel centre, find the nearest
+//! front-facing triangle among the recorded draws, interpolate what the vertex
+//! shader outputs (eye-space position, normalized eye-space normal, texcoord)
+//! at the hit, and evaluate `farol_core::lighting::shade` there.
+//!
+//! Perspective-correct interpolation on the GPU equals barycentric
+//! interpolation at the 3D hit point, so for interior pixels this is what the
+//! fragment shader sees, up to float rounding.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use farol_core::TextureSource;
+use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use farol_core::lighting::{Fragment, LightUniform, shade, to_rgba8};
+use farol_core::uniforms::UniformId;
+
+use crate::RecordedDraw;
+
+/// A texture as the oracle samples it: RGBA8, bottom row first (flipped on load).
+#[derive(Debug, Clone)]
+pub struct OracleTexture {
+    image: image::RgbaImage,
+}
+
+impl OracleTexture {
+    /// Loads an image file and flips it as the backends do.
+    pub fn load(path: &Path) -> image::ImageResult<Self> {
+        let img = image::open(path)?.to_rgba8();
+        Ok(Self {
+            image: image::imageops::flip_vertical(&img),
+        })
+    }
+
+    /// Bilinear sample of level 0 with repeat wrap, as GL's LINEAR magnification.
+    pub fn sample(&self, uv: Vec2) -> Vec4 {
+        let (w, h) = self.image.dimensions();
+        let s = uv.x * w as f32 - 0.5;
+        let t = uv.y * h as f32 - 0.5;
+        let (s0, t0) = (s.floor(), t.floor());
+        let (fs, ft) = (s - s0, t - t0);
+        let texel = |x: f32, y: f32| {
+            let xi = (x as i64).rem_euclid(i64::from(w)) as u32;
+            let yi = (y as i64).rem_euclid(i64::from(h)) as u32;
+            let p = self.image.get_pixel(xi, yi).0;
+            Vec4::from_array(p.map(|c| f32::from(c) / 255.0))
+        };
+        let top = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
+        let bottom = texel(s0, t0 + 1.0).lerp(texel(s0 + 1.0, t0 + 1.0), fs);
+        top.lerp(bottom, ft)
+    }
+}
+
+/// What the ray through one pixel centre found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    /// Index of the draw hit.
+    pub draw: usize,
+    /// Eye-space depth along the ray (for interior tests).
+    pub distance: f32,
+    /// The formula's colour at the hit.
+    pub color: Vec4,
+}
+
+/// The scene as the oracle sees it: every draw's triangles in eye space.
+#[derive(Debug)]
+pub struct Oracle {
+    draws: Vec<OracleDraw>,
+    projection_inverse: Mat4,
+    width: u32,
+    height: u32,
+}
+
+#[derive(Debug)]
+struct OracleDraw {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    texcoords: Vec<Vec2>,
+    indices: Vec<u32>,
+    culling: bool,
+    base: Vec4,
+    texture: Option<OracleTexture>,
+    shininess: f32,
+    ambient: Vec3,
+    lights: Vec<LightUniform>,
+}
+
+impl Oracle {
+    /// Builds the oracle for draws recorded from one camera whose viewport is
+    /// the whole `width × height` target.
+    pub fn new(draws: &[RecordedDraw], width: u32, height: u32) -> Self {
+        let mut textures: HashMap<PathBuf, OracleTexture> = HashMap::new();
+        let mut projection_inverse = Mat4::IDENTITY;
+        let draws = draws
+            .iter()
+            .map(|d| {
+                let u = &d.uniforms;
+                let model_view = u.mat4(UniformId::MODEL_VIEW);
+                // The projection, recovered from what the GPU gets: mvp · modelView⁻¹.
+                projection_inverse = (u.mat4(UniformId::MVP) * model_view.inverse()).inverse();
+                // Computed here, not read from the uniforms, to check core's normalMatrix too.
+                let normal_matrix = Mat3::from_mat4(model_view).inverse().transpose();
+                let b = &d.part.buffer;
+                let m = &d.part.material;
+                let texture = match m.texture() {
+                    Some(TextureSource::Image(p)) => Some(
+                        textures
+                            .entry(p.clone())
+                            .or_insert_with(|| OracleTexture::load(p).expect("test textures load"))
+                            .clone(),
+                    ),
+                    _ => None,
+                };
+                OracleDraw {
+                    positions: b
+                        .vertices()
+                        .iter()
+                        .map(|v| model_view.transform_point3(v.position))
+                        .collect(),
+                    normals: b
+                        .vertices()
+                        .iter()
+                        .map(|v| (normal_matrix * v.normal).normalize())
+                        .collect(),
+                    texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
+                    indices: b.indices().to_vec(),
+                    culling: m.culling(),
+                    base: m.color(),
+                    texture,
+                    shininess: f32::from(m.shininess()),
+                    ambient: u.vec3(UniformId::AMBIENT),
+                    lights: u.lights().collect(),
+                }
+            })
+            .collect();
+        Self {
+            draws,
+            projection_inverse,
+            width,
+            height,
+        }
+    }
+
+    /// The eye-space ray through a point of the target (pixel units, top-left origin).
+    fn ray(&self, px: f32, py: f32) -> (Vec3, Vec3) {
+        let x = 2.0 * px / self.width as f32 - 1.0;
+        let y = 1.0 - 2.0 * py / self.height as f32;
+        let near = self
+            .projection_inverse
+            .project_point3(Vec3::new(x, y, -1.0));
+        let far = self.projection_inverse.project_point3(Vec3::new(x, y, 1.0));
+        (near, (far - near).normalize())
+    }
+
+    /// What the ray through the centre of pixel `(x, y)` hits, shaded.
+    pub fn pixel(&self, x: u32, y: u32) -> Option<Hit> {
+        self.trace(x as f32 + 0.5, y as f32 + 0.5)
+    }
+
+    fn trace(&self, px: f32, py: f32) -> Option<Hit> {
+        let (origin, dir) = self.ray(px, py);
+        let mut best: Option<(usize, f32, usize, f32, f32)> = None;
+        for (di, d) in self.draws.iter().enumerate() {
+            for (ti, tri) in d.indices.chunks_exact(3).enumerate() {
+                let [a, b, c] = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
+                let n = (b - a).cross(c - a);
+                // Counter-clockwise seen from the eye is front-facing.
+                if d.culling && n.dot(a) >= 0.0 {
+                    continue;
+                }
+                if let Some((t, u, v)) = intersect(origin, dir, a, b, c) {
+                    if best.is_none_or(|(_, bt, ..)| t < bt) {
+                        best = Some((di, t, ti, u, v));
+                    }
+                }
+            }
+        }
+        let (di, t, ti, u, v) = best?;
+        let d = &self.draws[di];
+        let tri = &d.indices[ti * 3..ti * 3 + 3];
+        let w = 1.0 - u - v;
+        let lerp3 = |attr: &[Vec3]| {
+            attr[tri[0] as usize] * w + attr[tri[1] as usize] * u + attr[tri[2] as usize] * v
+        };
+        let uv = d.texcoords[tri[0] as usize] * w
+            + d.texcoords[tri[1] as usize] * u
+            + d.texcoords[tri[2] as usize] * v;
+        let base = match &d.texture {
+            Some(tex) => d.base * tex.sample(uv),
+            None => d.base,
+        };
+        let fragment = Fragment {
+            position: lerp3(&d.positions),
+            normal: lerp3(&d.normals),
+            base_color: base,
+        };
+        Some(Hit {
+            draw: di,
+            distance: t,
+            color: shade(&fragment, d.shininess, d.ambient, &d.lights),
+        })
+    }
+
+    /// `Some(rgba8)` when pixel `(x, y)` and its eight neighbours one pixel away
+    /// all hit the same draw: away from silhouettes, where rasterization
+    /// coverage and the oracle agree.
+    pub fn interior_pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
+        let centre = self.pixel(x, y)?;
+        for (dx, dy) in [
+            (-1.0, -1.0),
+            (0.0, -1.0),
+            (1.0, -1.0),
+            (-1.0, 0.0),
+            (1.0, 0.0),
+            (-1.0, 1.0),
+            (0.0, 1.0),
+            (1.0, 1.0),
+        ] {
+            let n = self.trace(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy)?;
+            if n.draw != centre.draw || (n.distance - centre.distance).abs() > 0.1 * centre.distance
+            {
+                return None;
+            }
+        }
+        Some(to_rgba8(centre.color))
+    }
+}
+
+/// Möller–Trumbore: `(t, u, v)` with the hit at `a + u (b − a) + v (c − a)`.
+fn intersect(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<(f32, f32, f32)> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = origin - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = dir.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(q) * inv;
+    (t > 0.0).then_some((t, u, v))
+}

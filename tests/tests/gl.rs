@@ -1,0 +1,129 @@
+//! The GL backend against the formula, headless (EGL device, no X server):
+//! every interior pixel of every scene within 2/255 of
+//! `farol_core::lighting::shade` evaluated for that fragment.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::path::{Path, PathBuf};
+
+use farol_conformance::compare::{against_oracle, save_evidence};
+use farol_conformance::probe::Oracle;
+use farol_conformance::record;
+use farol_conformance::scenes::{self, CHECKER, Scene};
+use farol_gl::{GlRenderer, HeadlessGl, OffscreenTarget};
+
+fn texture_dir() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("gl-textures")
+}
+
+fn render(ctx: &HeadlessGl, scene: &mut Scene) -> image::RgbaImage {
+    let mut renderer = GlRenderer::new(ctx.gl.clone()).unwrap();
+    let target = OffscreenTarget::new(ctx.gl.clone(), scene.width, scene.height).unwrap();
+    renderer.render(&mut scene.world, &target).unwrap();
+    target.read()
+}
+
+/// Renders, compares with the oracle, saves evidence on failure; returns the image.
+fn check(scene: &mut Scene) -> image::RgbaImage {
+    let ctx = HeadlessGl::new().unwrap();
+    let actual = render(&ctx, scene);
+    let oracle = Oracle::new(&record(&mut scene.world).draws, scene.width, scene.height);
+    let (diff, expected) = against_oracle(&actual, &oracle, 2);
+    println!("{}: gl vs formula: {diff}", scene.name);
+    let min = (scene.width * scene.height / 8) as usize;
+    assert!(
+        diff.compared > min,
+        "{}: only {} pixels could be compared",
+        scene.name,
+        diff.compared
+    );
+    if std::env::var_os("FAROL_KEEP_IMAGES").is_some() {
+        save_evidence(&format!("gl-{}", scene.name), &actual, &expected);
+    }
+    if diff.beyond > 0 {
+        let dir = save_evidence(&format!("gl-{}", scene.name), &actual, &expected);
+        panic!("{}: {diff}; images in {}", scene.name, dir.display());
+    }
+    assert!(
+        ctx.debug.problems().is_empty(),
+        "GL reported {:?}",
+        ctx.debug.problems()
+    );
+    actual
+}
+
+#[test]
+fn lit_sphere_matches_the_formula() {
+    let img = check(&mut scenes::lit_sphere());
+    // The red point light is visible: some pixel has red well above green.
+    assert!(img.pixels().any(|p| p[0] > p[1].saturating_add(60)));
+}
+
+#[test]
+fn non_uniformly_scaled_model_matches_the_formula() {
+    check(&mut scenes::scaled_sphere());
+}
+
+#[test]
+fn max_lights_match_the_formula() {
+    check(&mut scenes::max_lights());
+}
+
+#[test]
+fn textured_quad_lit_matches_the_formula() {
+    check(&mut scenes::textured_quad(
+        &scenes::checker_texture(&texture_dir()),
+        true,
+    ));
+}
+
+#[test]
+fn textured_quad_unlit_is_material_color_times_texture_flipped_as_the_course() {
+    let img = check(&mut scenes::textured_quad(
+        &scenes::checker_texture(&texture_dir()),
+        false,
+    ));
+    // The image's top-left quadrant shows at the quad's top-left on screen.
+    let s = scenes::SIZE;
+    let tint = [1.0, 0.8, 0.6, 1.0];
+    for (quadrant, (x, y)) in [
+        (0, (s / 3, s / 3)),
+        (1, (2 * s / 3, s / 3)),
+        (2, (s / 3, 2 * s / 3)),
+        (3, (2 * s / 3, 2 * s / 3)),
+    ] {
+        let want = CHECKER[quadrant]
+            .map(|c| c as f32)
+            .iter()
+            .zip(tint)
+            .map(|(c, t)| (c * t).round() as i32)
+            .collect::<Vec<_>>();
+        let got = img.get_pixel(x, y).0;
+        for ch in 0..4 {
+            assert!(
+                (i32::from(got[ch]) - want[ch]).abs() <= 2,
+                "quadrant {quadrant}: {got:?} vs {want:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn zero_lights_give_the_material_color() {
+    let img = check(&mut scenes::zero_lights());
+    let centre = img.get_pixel(scenes::SIZE / 2, scenes::SIZE / 2).0;
+    assert_eq!(
+        centre,
+        farol_core::lighting::to_rgba8(scenes::BUNNY_COLOR),
+        "unlit material colour"
+    );
+}
+
+#[test]
+fn two_renders_are_bit_identical() {
+    let ctx = HeadlessGl::new().unwrap();
+    let a = render(&ctx, &mut scenes::lit_sphere());
+    let b = render(&ctx, &mut scenes::lit_sphere());
+    assert!(a.as_raw() == b.as_raw(), "renders differ");
+    assert!(ctx.debug.problems().is_empty());
+}
