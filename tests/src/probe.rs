@@ -168,10 +168,10 @@ impl Oracle {
                 if d.culling && n.dot(a) >= 0.0 {
                     continue;
                 }
-                if let Some((t, u, v)) = intersect(origin, dir, a, b, c) {
-                    if best.is_none_or(|(_, bt, ..)| t < bt) {
-                        best = Some((di, t, ti, u, v));
-                    }
+                if let Some((t, u, v)) = intersect(origin, dir, a, b, c)
+                    && best.is_none_or(|(_, bt, ..)| t < bt)
+                {
+                    best = Some((di, t, ti, u, v));
                 }
             }
         }

@@ -180,13 +180,8 @@ impl Renderer for GlRenderer {
 
     fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), GlError> {
         let material = &part.material;
-        let textured = self.texture_for(material)?.is_some();
-        if textured {
-            if let Some(TextureSource::Image(path)) = material.texture() {
-                if let Some(t) = self.textures.get(path) {
-                    t.bind(COLOR_TEXTURE_UNIT as u32);
-                }
-            }
+        if let Some(texture) = self.texture_for(material)? {
+            texture.bind(COLOR_TEXTURE_UNIT as u32);
         }
         let gl = self.gl.clone();
         // SAFETY: plain state changes on the current context.
