@@ -99,3 +99,39 @@ pub fn save_evidence(
     }
     dir
 }
+
+/// Compares a backend's render of `scene` with the oracle: every interior pixel
+/// within 2/255. Prints the figures, saves evidence on failure (and always with
+/// `FAROL_KEEP_IMAGES=1`), panics on failure.
+pub fn assert_matches_formula(
+    backend: &str,
+    scene: &mut crate::scenes::Scene,
+    actual: &image::RgbaImage,
+) {
+    let oracle = Oracle::new(
+        &crate::record(&mut scene.world).draws,
+        scene.width,
+        scene.height,
+    );
+    let (diff, expected) = against_oracle(actual, &oracle, 2);
+    println!("{}: {backend} vs formula: {diff}", scene.name);
+    let min = (scene.width * scene.height / 8) as usize;
+    assert!(
+        diff.compared > min,
+        "{}: only {} pixels could be compared",
+        scene.name,
+        diff.compared
+    );
+    let name = format!("{backend}-{}", scene.name);
+    if std::env::var_os("FAROL_KEEP_IMAGES").is_some() {
+        save_evidence(&name, actual, &expected);
+    }
+    if diff.beyond > 0 {
+        let dir = save_evidence(&name, actual, &expected);
+        panic!(
+            "{}: {backend}: {diff}; images in {}",
+            scene.name,
+            dir.display()
+        );
+    }
+}

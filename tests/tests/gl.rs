@@ -6,9 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use farol_conformance::compare::{against_oracle, save_evidence};
-use farol_conformance::probe::Oracle;
-use farol_conformance::record;
+use farol_conformance::compare::assert_matches_formula;
 use farol_conformance::scenes::{self, CHECKER, Scene};
 use farol_gl::{GlRenderer, HeadlessGl, OffscreenTarget};
 
@@ -23,27 +21,11 @@ fn render(ctx: &HeadlessGl, scene: &mut Scene) -> image::RgbaImage {
     target.read()
 }
 
-/// Renders, compares with the oracle, saves evidence on failure; returns the image.
+/// Renders, compares with the oracle; returns the image.
 fn check(scene: &mut Scene) -> image::RgbaImage {
     let ctx = HeadlessGl::new().unwrap();
     let actual = render(&ctx, scene);
-    let oracle = Oracle::new(&record(&mut scene.world).draws, scene.width, scene.height);
-    let (diff, expected) = against_oracle(&actual, &oracle, 2);
-    println!("{}: gl vs formula: {diff}", scene.name);
-    let min = (scene.width * scene.height / 8) as usize;
-    assert!(
-        diff.compared > min,
-        "{}: only {} pixels could be compared",
-        scene.name,
-        diff.compared
-    );
-    if std::env::var_os("FAROL_KEEP_IMAGES").is_some() {
-        save_evidence(&format!("gl-{}", scene.name), &actual, &expected);
-    }
-    if diff.beyond > 0 {
-        let dir = save_evidence(&format!("gl-{}", scene.name), &actual, &expected);
-        panic!("{}: {diff}; images in {}", scene.name, dir.display());
-    }
+    assert_matches_formula("gl", scene, &actual);
     assert!(
         ctx.debug.problems().is_empty(),
         "GL reported {:?}",

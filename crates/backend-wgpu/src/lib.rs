@@ -1,1 +1,53 @@
-//! placeholder
+//! # farol-wgpu
+//!
+//! The wgpu backend of farol: the same core contract as `farol-gl`, in WGSL.
+//!
+//! - [`Gpu`]: instance, adapter, device and queue, headless, on the backend of
+//!   your choice ([`BackendChoice`]: Vulkan — lavapipe on a CPU-only machine —,
+//!   GL over EGL, or `WGPU_BACKEND`); validation errors are collected.
+//! - [`check_uniform_layout`]: naga's reflection of a WGSL source checked against
+//!   core's uniform layout, member by member.
+//! - [`WgpuProgram`]: a shader module whose `Uniforms` struct is core's layout.
+//!   Core writes it through core's CPU-side `UniformBlock` (a `farol_core::Shader`);
+//!   every draw's block goes into one dynamic-offset uniform buffer, uploaded
+//!   with one `write_buffer` per frame.
+//! - [`WgpuRenderer`]: core's `farol_core::Renderer`: records the frame's draws,
+//!   then encodes one render pass per camera.
+//! - [`OffscreenTarget`]: `Rgba8Unorm` colour + `Depth32Float`, read back into an
+//!   [`image::RgbaImage`] (rows padded to 256 bytes on the GPU, stripped here).
+//! - [`window`]: a winit window surface, preferring a non-sRGB format.
+//!
+//! farol's projections use OpenGL's clip depth (`[-w, w]`); the WGSL vertex
+//! stage maps it to wgpu's `[0, w]` (`z' = (z + w) / 2`), which changes nothing
+//! that the lighting formula sees.
+
+mod device;
+mod error;
+mod layout;
+mod program;
+mod renderer;
+mod target;
+mod texture;
+pub mod window;
+
+pub use device::{BackendChoice, Gpu};
+pub use error::WgpuError;
+pub use layout::check_uniform_layout;
+pub use program::WgpuProgram;
+pub use renderer::WgpuRenderer;
+pub use target::OffscreenTarget;
+pub use texture::load_image;
+
+/// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`.
+pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/wgsl/lighting.wgsl");
+
+/// Its file name, for errors.
+pub const LIGHTING_WGSL_FILE: &str = "shaders/wgsl/lighting.wgsl";
+
+/// `source` with `const MAX_LIGHTS: u32 = …;` from farol-core prepended.
+pub fn with_defines(source: &str) -> String {
+    format!(
+        "const MAX_LIGHTS: u32 = {}u;\n{source}",
+        farol_core::MAX_LIGHTS
+    )
+}

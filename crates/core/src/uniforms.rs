@@ -149,6 +149,11 @@ pub enum LightField {
     LinearAtt = 2,
 }
 
+impl LightField {
+    /// Every field, in [`LIGHT_FIELDS`] order.
+    pub const ALL: [LightField; 3] = [LightField::Vector, LightField::Color, LightField::LinearAtt];
+}
+
 /// Identifies one uniform of the layout: a global or a field of `lights[i]`.
 ///
 /// Ids are dense, `0..UniformId::COUNT`, so a backend can keep its resolved
@@ -198,12 +203,10 @@ impl UniformId {
     /// `Some((light index, field))` for a light field, `None` for a global.
     pub fn as_light(self) -> Option<(usize, LightField)> {
         let i = self.index().checked_sub(GLOBAL_UNIFORMS.len())?;
-        let field = match i % LIGHT_FIELDS.len() {
-            0 => LightField::Vector,
-            1 => LightField::Color,
-            _ => LightField::LinearAtt,
-        };
-        Some((i / LIGHT_FIELDS.len(), field))
+        Some((
+            i / LIGHT_FIELDS.len(),
+            LightField::ALL[i % LIGHT_FIELDS.len()],
+        ))
     }
 
     /// Its declaration (for a light field, the field's).
@@ -248,11 +251,7 @@ impl UniformId {
             return None;
         }
         let index: usize = index.parse().ok()?;
-        let field = match LIGHT_FIELDS.iter().position(|d| d.name == field)? {
-            0 => LightField::Vector,
-            1 => LightField::Color,
-            _ => LightField::LinearAtt,
-        };
+        let field = LightField::ALL[LIGHT_FIELDS.iter().position(|d| d.name == field)?];
         (index < MAX_LIGHTS).then(|| Self::light(index, field))
     }
 }

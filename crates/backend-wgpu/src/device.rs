@@ -1,0 +1,132 @@
+//! The device: headless on the backend of your choice.
+
+use std::sync::{Arc, Mutex};
+
+use crate::error::WgpuError;
+
+/// Which wgpu backend to run on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BackendChoice {
+    /// Vulkan (lavapipe on a machine without GPU).
+    Vulkan,
+    /// OpenGL / GLES over EGL (llvmpipe on a machine without GPU).
+    Gl,
+    /// `WGPU_BACKEND` if set, else any of the above.
+    FromEnv,
+}
+
+impl BackendChoice {
+    fn backends(self) -> wgpu::Backends {
+        match self {
+            Self::Vulkan => wgpu::Backends::VULKAN,
+            Self::Gl => wgpu::Backends::GL,
+            Self::FromEnv => {
+                wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL)
+            }
+        }
+    }
+
+    /// Its name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Vulkan => "vulkan",
+            Self::Gl => "gl",
+            Self::FromEnv => "WGPU_BACKEND or any",
+        }
+    }
+}
+
+/// Instance, adapter, device and queue, with wgpu's uncaptured errors collected.
+pub struct Gpu {
+    /// The instance.
+    pub instance: wgpu::Instance,
+    /// The adapter.
+    pub adapter: wgpu::Adapter,
+    /// The device.
+    pub device: wgpu::Device,
+    /// The queue.
+    pub queue: wgpu::Queue,
+    errors: Arc<Mutex<Vec<String>>>,
+}
+
+impl std::fmt::Debug for Gpu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Gpu")
+            .field("adapter", &self.adapter.get_info().name)
+            .finish()
+    }
+}
+
+impl Gpu {
+    /// A headless device on `backend`.
+    pub fn headless(backend: BackendChoice) -> Result<Self, WgpuError> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backend.backends();
+        let instance = wgpu::Instance::new(desc);
+        Self::with_instance(instance, backend, None)
+    }
+
+    /// A device on `instance` able to present to `surface` (if given).
+    pub fn with_instance(
+        instance: wgpu::Instance,
+        backend: BackendChoice,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self, WgpuError> {
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: surface,
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| WgpuError::NoAdapter {
+            backend: backend.name().into(),
+            reason: e.to_string(),
+        })?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("farol"),
+            required_features: wgpu::Features::empty(),
+            required_limits:
+                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| WgpuError::Device(e.to_string()))?;
+        let errors = Arc::new(Mutex::new(Vec::new()));
+        let sink = errors.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            log::error!("wgpu: {e}");
+            if let Ok(mut v) = sink.lock() {
+                v.push(e.to_string());
+            }
+        }));
+        log::info!("wgpu on {:?}", adapter.get_info());
+        Ok(Self {
+            instance,
+            adapter,
+            device,
+            queue,
+            errors,
+        })
+    }
+
+    /// The adapter's name and backend, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)".
+    pub fn describe(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?})", info.name, info.backend)
+    }
+
+    /// Validation and out-of-memory errors wgpu reported and nobody caught, drained.
+    pub fn take_errors(&self) -> Vec<String> {
+        self.errors
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default()
+    }
+
+    /// Fails with the first uncaught error, if any.
+    pub fn check(&self) -> Result<(), WgpuError> {
+        match self.take_errors().into_iter().next() {
+            None => Ok(()),
+            Some(e) => Err(WgpuError::Validation(e)),
+        }
+    }
+}

@@ -1,0 +1,382 @@
+//! Core's [`Renderer`] over wgpu: a frame's draws are recorded, their uniform
+//! blocks packed into one dynamic-offset buffer (one `write_buffer`), then one
+//! render pass per camera is encoded and submitted.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Weak};
+
+use farol_core::mesh::BufferId;
+use farol_core::uniforms::{UniformBlock, block_layout};
+use farol_core::{
+    Buffer, Camera, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, TextureSource,
+    Viewport, World,
+};
+use wgpu::util::DeviceExt;
+
+use crate::device::Gpu;
+use crate::error::WgpuError;
+use crate::program::{BindLayouts, PipelineKey, WgpuProgram};
+use crate::target::{COLOR_FORMAT, OffscreenTarget};
+use crate::texture::{load_image, upload};
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+struct DrawRecord {
+    pipeline: wgpu::RenderPipeline,
+    texture: wgpu::BindGroup,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+    uniform_offset: u32,
+}
+
+struct PassRecord {
+    viewport: Viewport,
+    clear: wgpu::Color,
+    draws: std::ops::Range<usize>,
+}
+
+/// Draws [`World`]s with wgpu.
+pub struct WgpuRenderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    layouts: BindLayouts,
+    lighting: WgpuProgram,
+    programs: Vec<WgpuProgram>,
+    sampler: wgpu::Sampler,
+    untextured: wgpu::BindGroup,
+    meshes: HashMap<BufferId, (Weak<Buffer>, GpuMesh)>,
+    textures: HashMap<PathBuf, wgpu::BindGroup>,
+    uniform_buffer: wgpu::Buffer,
+    uniform_group: wgpu::BindGroup,
+    stride: usize,
+    // The frame being recorded (capacities kept between frames).
+    block: UniformBlock,
+    staging: Vec<u8>,
+    passes: Vec<PassRecord>,
+    draws: Vec<DrawRecord>,
+    format: wgpu::TextureFormat,
+}
+
+impl std::fmt::Debug for WgpuRenderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WgpuRenderer")
+            .field("meshes", &self.meshes.len())
+            .field("textures", &self.textures.len())
+            .finish()
+    }
+}
+
+fn uniform_group(
+    device: &wgpu::Device,
+    layouts: &BindLayouts,
+    buffer: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("farol uniforms"),
+        layout: &layouts.uniforms,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(block_layout().size as u64),
+            }),
+        }],
+    })
+}
+
+fn texture_group(
+    device: &wgpu::Device,
+    layouts: &BindLayouts,
+    sampler: &wgpu::Sampler,
+    texture: &wgpu::Texture,
+) -> wgpu::BindGroup {
+    let view = texture.create_view(&Default::default());
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("farol texture"),
+        layout: &layouts.texture,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&view),
+            },
+        ],
+    })
+}
+
+impl WgpuRenderer {
+    /// A renderer on `gpu`, with farol's lighting program.
+    pub fn new(gpu: &Gpu) -> Result<Self, WgpuError> {
+        let device = gpu.device.clone();
+        let layouts = BindLayouts::new(&device);
+        let lighting = WgpuProgram::new(gpu, crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL)?;
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("farol linear repeat"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
+        let white = upload(
+            &device,
+            &gpu.queue,
+            &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
+            "farol white",
+        );
+        let untextured = texture_group(&device, &layouts, &sampler, &white);
+        let align = device.limits().min_uniform_buffer_offset_alignment as usize;
+        let stride = block_layout().size.div_ceil(align) * align;
+        let uniform_buffer = Self::uniform_buffer(&device, stride * 16);
+        let uniform_group = uniform_group(&device, &layouts, &uniform_buffer);
+        Ok(Self {
+            queue: gpu.queue.clone(),
+            layouts,
+            lighting,
+            programs: Vec::new(),
+            sampler,
+            untextured,
+            meshes: HashMap::new(),
+            textures: HashMap::new(),
+            uniform_buffer,
+            uniform_group,
+            stride,
+            block: UniformBlock::new(),
+            staging: Vec::new(),
+            passes: Vec::new(),
+            draws: Vec::new(),
+            format: COLOR_FORMAT,
+            device,
+        })
+    }
+
+    fn uniform_buffer(device: &wgpu::Device, size: usize) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("farol uniform blocks"),
+            size: size as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Compiles a WGSL program (checked against core's layout) for materials to
+    /// name with [`Material::set_shader`].
+    pub fn add_program(
+        &mut self,
+        gpu: &Gpu,
+        file: &str,
+        source: &str,
+    ) -> Result<ShaderHandle, WgpuError> {
+        self.programs.push(WgpuProgram::new(gpu, file, source)?);
+        Ok(ShaderHandle((self.programs.len() - 1) as u32))
+    }
+
+    /// Uploads a mesh's buffers and loads its textures now, so that a missing
+    /// texture is reported when the model is loaded, not mid-frame.
+    pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), WgpuError> {
+        for part in &mesh.parts {
+            self.mesh_for(&part.buffer);
+            self.texture_for(&part.material)?;
+        }
+        Ok(())
+    }
+
+    fn mesh_for(&mut self, buffer: &Arc<Buffer>) -> &GpuMesh {
+        let device = &self.device;
+        &self
+            .meshes
+            .entry(buffer.id())
+            .or_insert_with(|| {
+                let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("farol vertices"),
+                    contents: bytemuck::cast_slice(buffer.vertices()),
+                    usage: wgpu::BufferUsages::VERTEX,
+                });
+                let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("farol indices"),
+                    contents: bytemuck::cast_slice(buffer.indices()),
+                    usage: wgpu::BufferUsages::INDEX,
+                });
+                let mesh = GpuMesh {
+                    vertices,
+                    indices,
+                    count: buffer.indices().len() as u32,
+                };
+                (Arc::downgrade(buffer), mesh)
+            })
+            .1
+    }
+
+    fn texture_for(&mut self, material: &Material) -> Result<wgpu::BindGroup, WgpuError> {
+        let Some(TextureSource::Image(path)) = material.texture() else {
+            return Ok(self.untextured.clone());
+        };
+        if let Some(g) = self.textures.get(path) {
+            return Ok(g.clone());
+        }
+        let img = load_image(path)?;
+        let texture = upload(&self.device, &self.queue, &img, &path.to_string_lossy());
+        let group = texture_group(&self.device, &self.layouts, &self.sampler, &texture);
+        self.textures.insert(path.clone(), group.clone());
+        Ok(group)
+    }
+
+    /// Number of buffers held on the GPU.
+    pub fn gpu_buffer_count(&self) -> usize {
+        self.meshes.len()
+    }
+
+    /// Draws `world` into `target` and submits.
+    pub fn render(&mut self, world: &mut World, target: &OffscreenTarget) -> Result<(), WgpuError> {
+        let (color, depth) = target.views();
+        self.render_to_view(world, color, depth, COLOR_FORMAT)
+    }
+
+    /// Draws `world` into a colour view of `format` (a window's surface texture)
+    /// with a `Depth32Float` view of the same size, and submits.
+    pub fn render_to_view(
+        &mut self,
+        world: &mut World,
+        color: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+    ) -> Result<(), WgpuError> {
+        self.format = format;
+        self.staging.clear();
+        self.passes.clear();
+        self.draws.clear();
+        world.draw(self)?;
+        if self.staging.len() as u64 > self.uniform_buffer.size() {
+            self.uniform_buffer =
+                Self::uniform_buffer(&self.device, self.staging.len().next_power_of_two());
+            self.uniform_group = uniform_group(&self.device, &self.layouts, &self.uniform_buffer);
+        }
+        if !self.staging.is_empty() {
+            self.queue
+                .write_buffer(&self.uniform_buffer, 0, &self.staging);
+        }
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        for (i, pass) in self.passes.iter().enumerate() {
+            let load = if i == 0 {
+                wgpu::LoadOp::Clear(pass.clear)
+            } else {
+                wgpu::LoadOp::Load
+            };
+            let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("farol camera"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: color,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let v = pass.viewport;
+            if v.width == 0 || v.height == 0 {
+                continue;
+            }
+            rp.set_viewport(
+                v.x as f32,
+                v.y as f32,
+                v.width as f32,
+                v.height as f32,
+                0.0,
+                1.0,
+            );
+            for d in &self.draws[pass.draws.clone()] {
+                rp.set_pipeline(&d.pipeline);
+                rp.set_bind_group(0, &self.uniform_group, &[d.uniform_offset]);
+                rp.set_bind_group(1, &d.texture, &[]);
+                rp.set_vertex_buffer(0, d.vertices.slice(..));
+                rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
+                rp.draw_indexed(0..d.count, 0, 0..1);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+        self.meshes
+            .retain(|_, (buffer, _)| buffer.strong_count() > 0);
+        Ok(())
+    }
+}
+
+impl Renderer for WgpuRenderer {
+    type Error = WgpuError;
+
+    fn begin_camera(&mut self, camera: &Camera, _state: &State) -> Result<(), WgpuError> {
+        let c = camera.clear_color;
+        self.passes.push(PassRecord {
+            viewport: camera.viewport,
+            clear: wgpu::Color {
+                r: f64::from(c.x),
+                g: f64::from(c.y),
+                b: f64::from(c.z),
+                a: 1.0,
+            },
+            draws: self.draws.len()..self.draws.len(),
+        });
+        Ok(())
+    }
+
+    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), WgpuError> {
+        let material = &part.material;
+        material.prepare(state, &mut self.block);
+        let uniform_offset = self.staging.len() as u32;
+        self.staging.extend_from_slice(self.block.bytes());
+        self.staging
+            .resize(uniform_offset as usize + self.stride, 0);
+        let key = PipelineKey {
+            culling: material.culling(),
+            depth_write: material.depth_write(),
+            blend: material.blend(),
+            format: self.format,
+        };
+        let program = match material.shader_or_default(state) {
+            None => &mut self.lighting,
+            Some(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
+                WgpuError::Validation(format!("no program registered as shader handle {}", h.0))
+            })?,
+        };
+        let pipeline = program.pipeline(&self.device, &self.layouts, key);
+        let texture = self.texture_for(material)?;
+        let mesh = self.mesh_for(&part.buffer);
+        let record = DrawRecord {
+            pipeline,
+            texture,
+            vertices: mesh.vertices.clone(),
+            indices: mesh.indices.clone(),
+            count: mesh.count,
+            uniform_offset,
+        };
+        self.draws.push(record);
+        if let Some(pass) = self.passes.last_mut() {
+            pass.draws.end = self.draws.len();
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,110 @@
+//! 2D textures: decoded with `image`, flipped as the course loads them,
+//! mipmapped on the CPU (wgpu has no `glGenerateMipmap`).
+
+use std::path::Path;
+
+use crate::error::WgpuError;
+
+/// Decodes an image file to RGBA8, flipped vertically (bottom row first), as
+/// the backends upload it.
+pub fn load_image(path: &Path) -> Result<image::RgbaImage, WgpuError> {
+    let err = |reason: String| WgpuError::Texture {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let reader = image::ImageReader::open(path)
+        .map_err(|e| err(format!("cannot open: {e}")))?
+        .with_guessed_format()
+        .map_err(|e| err(format!("cannot read: {e}")))?;
+    let img = reader
+        .decode()
+        .map_err(|e| err(format!("cannot decode: {e}")))?;
+    if img.width() == 0 || img.height() == 0 {
+        return Err(err("the image is empty (0 pixels)".into()));
+    }
+    Ok(image::imageops::flip_vertical(&img.to_rgba8()))
+}
+
+/// The next mip level: each texel the mean of (up to) 2 × 2 texels, rounded.
+fn half(img: &image::RgbaImage) -> image::RgbaImage {
+    let (w, h) = img.dimensions();
+    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+    image::RgbaImage::from_fn(nw, nh, |x, y| {
+        let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
+        let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
+        let mut sum = [0u32; 4];
+        for &sy in &ys {
+            for &sx in &xs {
+                for (s, c) in sum.iter_mut().zip(img.get_pixel(sx, sy).0) {
+                    *s += u32::from(c);
+                }
+            }
+        }
+        image::Rgba(sum.map(|s| ((s + 2) / 4) as u8))
+    })
+}
+
+/// Uploads RGBA8 pixels (bottom row first) with a full mip chain.
+pub(crate) fn upload(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    img: &image::RgbaImage,
+    label: &str,
+) -> wgpu::Texture {
+    let (w, h) = img.dimensions();
+    let levels = 32 - w.max(h).leading_zeros();
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: levels,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    let mut level = img.clone();
+    for mip in 0..levels {
+        let (lw, lh) = level.dimensions();
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: mip,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            level.as_raw(),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * lw),
+                rows_per_image: Some(lh),
+            },
+            wgpu::Extent3d {
+                width: lw,
+                height: lh,
+                depth_or_array_layers: 1,
+            },
+        );
+        if mip + 1 < levels {
+            level = half(&level);
+        }
+    }
+    texture
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mip_levels_average_and_handle_odd_sizes() {
+        let img = image::RgbaImage::from_fn(3, 2, |x, _| image::Rgba([(x * 100) as u8, 0, 0, 255]));
+        let m = half(&img);
+        assert_eq!(m.dimensions(), (1, 1));
+        assert_eq!(m.get_pixel(0, 0).0, [50, 0, 0, 255]);
+    }
+}

@@ -1,0 +1,192 @@
+//! Window smoke test: a winit window with a wgpu surface (Vulkan, then wgpu's GL
+//! backend) renders a lit sphere for a few frames each, survives a 0 × 0 size,
+//! and exits 0.
+//!
+//! Without a display it re-runs itself under `xvfb-run -a`. It has its own
+//! `main` (no test harness) because winit wants its event loop on the main thread.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::path::Path;
+use std::process::{Command, ExitCode};
+use std::sync::Arc;
+
+use farol_core::glam::Vec3;
+use farol_core::{Camera, Entity, Light, Viewport, World};
+use farol_mesh_xml::{NumberStyle, parse_document, synthetic, write_document};
+use farol_wgpu::window::WgpuWindow;
+use farol_wgpu::{BackendChoice, WgpuRenderer};
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::window::{Window, WindowId};
+
+const FRAMES: u32 = 5;
+const BACKENDS: [BackendChoice; 2] = [BackendChoice::Vulkan, BackendChoice::Gl];
+
+fn main() -> ExitCode {
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        if std::env::var_os("FAROL_UNDER_XVFB").is_some() {
+            eprintln!("window_smoke: still no display under xvfb-run");
+            return ExitCode::FAILURE;
+        }
+        let me = std::env::current_exe().unwrap();
+        return match Command::new("xvfb-run")
+            .args(["-a"])
+            .arg(&me)
+            .env("FAROL_UNDER_XVFB", "1")
+            .status()
+        {
+            Ok(s) if s.success() => ExitCode::SUCCESS,
+            Ok(s) => {
+                eprintln!("window_smoke: failed under xvfb-run ({s})");
+                ExitCode::FAILURE
+            }
+            Err(e) => {
+                eprintln!(
+                    "window_smoke: no display and xvfb-run cannot start ({e}); install xvfb (cargo xtask packages)"
+                );
+                ExitCode::FAILURE
+            }
+        };
+    }
+    let event_loop = EventLoop::new().unwrap();
+    let mut app = App::default();
+    event_loop.run_app(&mut app).unwrap();
+    match app.outcome {
+        Some(Ok(())) => {
+            println!(
+                "window_smoke: {FRAMES} frames in a wgpu window on each of {BACKENDS:?}, 0x0 survived"
+            );
+            println!("{} passed, 0 failed", BACKENDS.len());
+            ExitCode::SUCCESS
+        }
+        Some(Err(e)) => {
+            eprintln!("window_smoke: {e}");
+            ExitCode::FAILURE
+        }
+        None => {
+            eprintln!("window_smoke: the event loop ended before any frame");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+#[derive(Default)]
+struct App {
+    current: Option<(WgpuWindow, WgpuRenderer, World)>,
+    backend: usize,
+    frames: u32,
+    outcome: Option<Result<(), String>>,
+}
+
+fn world(width: u32, height: u32) -> World {
+    let text = write_document(&synthetic::uv_sphere(16, 24), NumberStyle::Fixed6);
+    let mesh = parse_document(&text, Path::new("sphere.msh.xml"))
+        .unwrap()
+        .to_mesh(Path::new(""));
+    let mut w = World::new();
+    w.set_ambient(Vec3::splat(0.2));
+    w.add(
+        Entity::camera(
+            "camera",
+            Camera::perspective(60.0, 0.1, 10.0, Viewport::full(width, height)),
+        )
+        .with_position(Vec3::new(0.0, 0.0, 1.8)),
+    );
+    w.add(Entity::light(
+        "sun",
+        Light::directional(Vec3::ONE, Vec3::ONE),
+    ));
+    w.add(Entity::light("red", Light::point(Vec3::X, 0.2)).with_position(Vec3::new(0.0, 0.0, 5.0)));
+    w.add(Entity::model("sphere", Arc::new(mesh)));
+    w
+}
+
+impl App {
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<(), String> {
+        let backend = BACKENDS[self.backend];
+        let attributes = Window::default_attributes()
+            .with_title(format!("farol wgpu smoke test ({backend:?})"))
+            .with_inner_size(PhysicalSize::new(160, 120));
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| e.to_string())?,
+        );
+        let surface = WgpuWindow::new(window, backend).map_err(|e| e.to_string())?;
+        let renderer = WgpuRenderer::new(&surface.gpu).map_err(|e| e.to_string())?;
+        let size = surface.window.inner_size();
+        surface.window.request_redraw();
+        self.current = Some((surface, renderer, world(size.width, size.height)));
+        self.frames = 0;
+        Ok(())
+    }
+
+    /// Renders one frame; `Ok(true)` when this backend is done.
+    fn frame(&mut self) -> Result<bool, String> {
+        let (surface, renderer, world) = self.current.as_mut().ok_or("no window")?;
+        let size = surface.window.inner_size();
+        let camera = world.cameras()[0];
+        if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
+            c.viewport = Viewport::full(size.width, size.height);
+        }
+        surface.render(renderer, world).map_err(|e| e.to_string())?;
+        self.frames += 1;
+        if self.frames == FRAMES {
+            // Minimized: resizing to 0 × 0 is ignored and rendering skips the frame.
+            surface.resize(0, 0);
+            let _ = surface.window.request_inner_size(PhysicalSize::new(0, 0));
+            surface.render(renderer, world).map_err(|e| e.to_string())?;
+            return Ok(true);
+        }
+        Ok(false)
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, message: String) {
+        self.outcome = Some(Err(message));
+        event_loop.exit();
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.current.is_none()
+            && self.outcome.is_none()
+            && let Err(e) = self.open(event_loop)
+        {
+            self.fail(event_loop, format!("{:?}: {e}", BACKENDS[self.backend]));
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                if let Some((surface, ..)) = &mut self.current {
+                    surface.resize(size.width, size.height);
+                }
+            }
+            WindowEvent::RedrawRequested => match self.frame() {
+                Ok(true) => {
+                    self.current = None;
+                    self.backend += 1;
+                    if self.backend == BACKENDS.len() {
+                        self.outcome = Some(Ok(()));
+                        event_loop.exit();
+                    } else if let Err(e) = self.open(event_loop) {
+                        self.fail(event_loop, format!("{:?}: {e}", BACKENDS[self.backend]));
+                    }
+                }
+                Ok(false) => {
+                    if let Some((surface, ..)) = &self.current {
+                        surface.window.request_redraw();
+                    }
+                }
+                Err(e) => self.fail(event_loop, format!("{:?}: {e}", BACKENDS[self.backend])),
+            },
+            _ => {}
+        }
+    }
+}

@@ -1,0 +1,82 @@
+// farol's lighting shader in WGSL: per-fragment Blinn-Phong in eye space,
+// exactly farol_core::lighting::shade (crates/core/src/lighting.rs).
+//
+// The members of `Uniforms` are farol-core's uniform layout, in its order and
+// with its names (crates/core/src/uniforms.rs); the backend checks them against
+// naga's reflection of this file when it creates the shader. MAX_LIGHTS is not
+// written here: the backend prepends `const MAX_LIGHTS: u32 = …;` from farol-core.
+
+struct Light {
+    vector: vec4<f32>,   // eye space: (direction toward the light, 0) or (position, 1)
+    color: vec3<f32>,
+    linearAtt: f32,      // attenuation 1 / (1 + linearAtt * distance)
+}
+
+struct Uniforms {
+    mvp: mat4x4<f32>,
+    modelView: mat4x4<f32>,
+    normalMatrix: mat3x3<f32>,
+    ambient: vec3<f32>,
+    numLights: i32,
+    materialColor: vec4<f32>,
+    shininess: f32,
+    useTexture: i32,
+    lights: array<Light, MAX_LIGHTS>,
+}
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+@group(1) @binding(0) var texSampler: sampler;
+@group(1) @binding(1) var texImage: texture_2d<f32>;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) fpos: vec3<f32>,    // eye-space position P
+    @location(1) fnormal: vec3<f32>, // eye-space normal, normalized here and again per fragment
+    @location(2) ftex: vec2<f32>,
+}
+
+@vertex
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>) -> VertexOut {
+    var out: VertexOut;
+    out.fpos = (u.modelView * vec4<f32>(vpos, 1.0)).xyz;
+    out.fnormal = normalize(u.normalMatrix * vnormal);
+    out.ftex = vtex;
+    let clip = u.mvp * vec4<f32>(vpos, 1.0);
+    // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
+    out.clip = vec4<f32>(clip.xy, 0.5 * (clip.z + clip.w), clip.w);
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    var base = u.materialColor;
+    // Sampled unconditionally (uniform control flow); used only with a texture.
+    let texel = textureSample(texImage, texSampler, in.ftex);
+    if (u.useTexture == 1) {
+        base = base * texel;
+    }
+    if (u.numLights <= 0) {
+        return base;
+    }
+    let N = normalize(in.fnormal);
+    let V = normalize(in.fpos); // from the eye toward the fragment
+    var diffuse = u.ambient;
+    var specular = 0.0;
+    for (var i = 0; i < u.numLights; i++) {
+        let light = u.lights[i];
+        var L = light.vector.xyz;
+        var att = 1.0;
+        if (light.vector.w == 1.0) {
+            L = L - in.fpos;
+            att = 1.0 / (1.0 + light.linearAtt * length(L));
+        }
+        L = normalize(L);
+        let NdotL = max(dot(N, L), 0.0);
+        diffuse += NdotL * light.color * att;
+        if (u.shininess > 0.0 && NdotL > 0.0) {
+            let H = normalize(L - V);
+            specular += pow(max(dot(N, H), 0.0), u.shininess) * att;
+        }
+    }
+    return base * vec4<f32>(diffuse, 1.0) + vec4<f32>(vec3<f32>(specular), 0.0);
+}
