@@ -7,6 +7,7 @@
 //! - [`compare`] measures two images against each other and saves evidence.
 
 pub mod compare;
+pub mod fixtures;
 pub mod probe;
 pub mod scenes;
 

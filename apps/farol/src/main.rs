@@ -1,6 +1,8 @@
 //! `farol`: the command line of the farol engine.
 
+mod backend;
 mod info;
+mod render;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -23,6 +25,20 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Render one frame of a scene file (TOML) headless, to a PNG.
+    Render {
+        /// The scene file.
+        scene: PathBuf,
+        /// The backend to draw with.
+        #[arg(long, value_enum, default_value = "gl")]
+        backend: backend::Backend,
+        /// The PNG to write.
+        #[arg(long, default_value = "render.png")]
+        out: PathBuf,
+        /// Advance the scene's animations to this time, in seconds.
+        #[arg(long, default_value_t = 0.0)]
+        time: f32,
+    },
 }
 
 fn main() -> ExitCode {
@@ -36,6 +52,12 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
+        Command::Render {
+            scene,
+            backend,
+            out,
+            time,
+        } => render::run(&scene, backend, &out, time),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

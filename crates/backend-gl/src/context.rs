@@ -90,7 +90,7 @@ pub struct HeadlessGl {
     /// The driver's debug messages.
     pub debug: DebugLog,
     renderer: String,
-    _context: PossiblyCurrentContext,
+    context_: PossiblyCurrentContext,
     _display: Display,
 }
 
@@ -164,9 +164,17 @@ impl HeadlessGl {
             gl: Rc::new(gl),
             debug,
             renderer,
-            _context: context,
+            context_: context,
             _display: display,
         })
+    }
+
+    /// Makes this context current on the calling thread again — needed after
+    /// something else (another GL context, wgpu's GL backend) took the thread.
+    pub fn make_current(&self) -> Result<(), GlError> {
+        self.context_
+            .make_current_surfaceless()
+            .map_err(|e| GlError::Context(format!("cannot make the context current again: {e}")))
     }
 
     /// The driver's renderer string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").

@@ -1,0 +1,480 @@
+//! # farol-scene
+//!
+//! Scene files: a TOML description of one camera, the world's ambient light,
+//! models (course `.msh.xml` meshes, paths relative to the scene file) and
+//! lights, with optional orbit animation. Unknown keys are errors that name the
+//! key and the file.
+//!
+//! ```toml
+//! [render]
+//! size = [800, 600]
+//! clear = [0.0, 0.0, 0.0]
+//!
+//! [camera]
+//! position = [0.0, 0.2, 0.2]
+//! euler = [-20.0, 0.0, 0.0]   # degrees, X then Y then Z; or look_at = [x, y, z] (up +Y)
+//! fov_y = 60.0
+//! near = 0.01
+//! far = 100.0
+//!
+//! [world]
+//! ambient = [0.2, 0.2, 0.2]
+//!
+//! [[model]]
+//! mesh = "../data/bunny.msh.xml"
+//! color = [1.0, 0.7, 0.4, 1.0]    # optional: overrides every buffer's colour
+//! shininess = 255                 # optional override
+//!
+//! [[light]]
+//! kind = "point"
+//! position = [0.0, 0.0, 5.0]
+//! color = [1.0, 0.0, 0.0]
+//! linear_attenuation = 0.2
+//! orbit = { center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], degrees_per_second = 30.0 }
+//! ```
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use farol_core::entity::orbit;
+use farol_core::glam::{Vec3, Vec4};
+use farol_core::{Camera, Entity, Light, Transform, Viewport, World};
+use serde::Deserialize;
+
+/// Why a scene could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The scene file could not be read.
+    #[error("{}: cannot read the file: {source}", file.display())]
+    Io {
+        /// The scene file.
+        file: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The TOML is malformed, has an unknown key, or a value of the wrong type.
+    #[error("{}: {message}", file.display())]
+    Toml {
+        /// The scene file.
+        file: PathBuf,
+        /// toml's message (it names the key, line and column).
+        message: String,
+    },
+    /// A value is out of its range.
+    #[error("{}: {key}: {problem}", file.display())]
+    Invalid {
+        /// The scene file.
+        file: PathBuf,
+        /// The key at fault.
+        key: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A mesh did not load.
+    #[error("{}: model {index}: {source}", file.display())]
+    Mesh {
+        /// The scene file.
+        file: PathBuf,
+        /// Which `[[model]]`, from 0.
+        index: usize,
+        /// The loader's error.
+        source: farol_mesh_xml::LoadError,
+    },
+}
+
+fn default_size() -> [u32; 2] {
+    [800, 600]
+}
+fn default_fov() -> f32 {
+    60.0
+}
+fn default_near() -> f32 {
+    0.01
+}
+fn default_far() -> f32 {
+    100.0
+}
+fn one3() -> [f32; 3] {
+    [1.0; 3]
+}
+
+/// `[render]`: image size and clear colour.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RenderSection {
+    /// Width and height in pixels.
+    #[serde(default = "default_size")]
+    pub size: [u32; 2],
+    /// Clear colour (RGB).
+    #[serde(default)]
+    pub clear: [f32; 3],
+}
+
+impl Default for RenderSection {
+    fn default() -> Self {
+        Self {
+            size: default_size(),
+            clear: [0.0; 3],
+        }
+    }
+}
+
+/// `[camera]`: where it is and how it looks.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSection {
+    /// Position.
+    #[serde(default)]
+    pub position: [f32; 3],
+    /// Orientation, degrees, X then Y then Z (glm's `quat(vec3)`).
+    pub euler: Option<[f32; 3]>,
+    /// A point to look at (up is +Y); instead of `euler`.
+    pub look_at: Option<[f32; 3]>,
+    /// Vertical field of view in degrees.
+    #[serde(default = "default_fov")]
+    pub fov_y: f32,
+    /// Near plane.
+    #[serde(default = "default_near")]
+    pub near: f32,
+    /// Far plane.
+    #[serde(default = "default_far")]
+    pub far: f32,
+}
+
+/// `[world]`.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldSection {
+    /// Ambient colour.
+    #[serde(default)]
+    pub ambient: [f32; 3],
+}
+
+/// One `[[model]]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSection {
+    /// The .msh.xml file, relative to the scene file.
+    pub mesh: PathBuf,
+    /// Position.
+    #[serde(default)]
+    pub position: [f32; 3],
+    /// Orientation, degrees, X then Y then Z.
+    #[serde(default)]
+    pub euler: [f32; 3],
+    /// Scale.
+    #[serde(default = "one3")]
+    pub scale: [f32; 3],
+    /// Overrides every buffer's material colour.
+    pub color: Option<[f32; 4]>,
+    /// Overrides every buffer's shininess (0..255).
+    pub shininess: Option<u16>,
+}
+
+/// The kind of a `[[light]]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LightKindSection {
+    /// A directional light (`direction` toward the light).
+    Directional,
+    /// A point light (`position`, `linear_attenuation`).
+    Point,
+}
+
+/// An orbit animation: about `axis` through `center`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrbitSection {
+    /// A point on the axis.
+    #[serde(default)]
+    pub center: [f32; 3],
+    /// The axis direction.
+    pub axis: [f32; 3],
+    /// Angular speed (right-hand rule).
+    pub degrees_per_second: f32,
+}
+
+/// One `[[light]]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightSection {
+    /// Directional or point.
+    pub kind: LightKindSection,
+    /// Toward the light (directional).
+    pub direction: Option<[f32; 3]>,
+    /// Position (point).
+    pub position: Option<[f32; 3]>,
+    /// Colour.
+    #[serde(default = "one3")]
+    pub color: [f32; 3],
+    /// Linear attenuation (point).
+    #[serde(default)]
+    pub linear_attenuation: f32,
+    /// Optional orbit.
+    pub orbit: Option<OrbitSection>,
+}
+
+/// A whole scene file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// `[render]`.
+    #[serde(default)]
+    pub render: RenderSection,
+    /// `[camera]`.
+    pub camera: CameraSection,
+    /// `[world]`.
+    #[serde(default)]
+    pub world: WorldSection,
+    /// `[[model]]`s.
+    #[serde(default)]
+    pub model: Vec<ModelSection>,
+    /// `[[light]]`s.
+    #[serde(default)]
+    pub light: Vec<LightSection>,
+}
+
+/// A scene ready to draw.
+#[derive(Debug)]
+pub struct Scene {
+    /// The world: one camera over the whole image, the models, the lights.
+    pub world: World,
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+}
+
+impl SceneFile {
+    /// Parses scene text; `file` names it in errors.
+    pub fn parse(text: &str, file: &Path) -> Result<Self, SceneError> {
+        let scene: Self = toml::from_str(text).map_err(|e| SceneError::Toml {
+            file: file.to_path_buf(),
+            message: e.to_string().trim_end().to_owned(),
+        })?;
+        scene.validate(file)?;
+        Ok(scene)
+    }
+
+    /// Reads and parses a scene file.
+    pub fn load(file: &Path) -> Result<Self, SceneError> {
+        let text = std::fs::read_to_string(file).map_err(|source| SceneError::Io {
+            file: file.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, file)
+    }
+
+    fn validate(&self, file: &Path) -> Result<(), SceneError> {
+        let bad = |key: &str, problem: &str| {
+            Err(SceneError::Invalid {
+                file: file.to_path_buf(),
+                key: key.into(),
+                problem: problem.into(),
+            })
+        };
+        let [w, h] = self.render.size;
+        if w == 0 || h == 0 || w > 16384 || h > 16384 {
+            return bad("render.size", "each side must be 1..=16384");
+        }
+        let c = &self.camera;
+        if c.euler.is_some() && c.look_at.is_some() {
+            return bad("camera", "give euler or look_at, not both");
+        }
+        if !(c.fov_y > 0.0 && c.fov_y < 180.0) {
+            return bad("camera.fov_y", "must be in (0, 180) degrees");
+        }
+        if !(c.near > 0.0 && c.far > c.near) {
+            return bad("camera.near/far", "need 0 < near < far");
+        }
+        if let Some(t) = c.look_at
+            && Vec3::from_array(t) == Vec3::from_array(c.position)
+        {
+            return bad("camera.look_at", "is the camera's own position");
+        }
+        for (i, m) in self.model.iter().enumerate() {
+            if m.shininess.is_some_and(|s| s > 255) {
+                return bad(&format!("model[{i}].shininess"), "must be 0..255");
+            }
+        }
+        for (i, l) in self.light.iter().enumerate() {
+            match l.kind {
+                LightKindSection::Directional if l.direction.is_none() => {
+                    return bad(
+                        &format!("light[{i}].direction"),
+                        "a directional light needs a direction",
+                    );
+                }
+                LightKindSection::Point if l.position.is_none() => {
+                    return bad(
+                        &format!("light[{i}].position"),
+                        "a point light needs a position",
+                    );
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Builds the world: meshes loaded relative to `base_dir`, overrides
+    /// applied, animations advanced to `time` seconds.
+    pub fn build(&self, file: &Path, time: f32) -> Result<Scene, SceneError> {
+        let base_dir = file.parent().unwrap_or(Path::new(""));
+        let [width, height] = self.render.size;
+        let mut world = World::new();
+        world.set_ambient(Vec3::from_array(self.world.ambient));
+        let c = &self.camera;
+        let mut camera = Camera::perspective(c.fov_y, c.near, c.far, Viewport::full(width, height));
+        camera.clear_color = Vec3::from_array(self.render.clear);
+        let position = Vec3::from_array(c.position);
+        let rotation = match (c.euler, c.look_at) {
+            (_, Some(target)) => {
+                let forward = (Vec3::from_array(target) - position).normalize();
+                let up = if forward.cross(Vec3::Y).length_squared() < 1e-8 {
+                    Vec3::Z
+                } else {
+                    Vec3::Y
+                };
+                farol_core::glam::camera::rh::view::look_to_quat(forward, up).inverse()
+            }
+            (Some(e), None) => Transform::rotation_from_euler(Vec3::from_array(e)),
+            (None, None) => farol_core::glam::Quat::IDENTITY,
+        };
+        world.add(Entity::camera("camera", camera).with_transform(Transform {
+            position,
+            rotation,
+            scale: Vec3::ONE,
+        }));
+        for (index, m) in self.model.iter().enumerate() {
+            let path = base_dir.join(&m.mesh);
+            let mut mesh = farol_mesh_xml::load(&path).map_err(|source| SceneError::Mesh {
+                file: file.to_path_buf(),
+                index,
+                source,
+            })?;
+            for part in &mut mesh.parts {
+                if let Some(color) = m.color {
+                    part.material.set_color(Vec4::from_array(color));
+                }
+                if let Some(s) = m.shininess {
+                    part.material.set_shininess(s as u8);
+                }
+            }
+            let transform = Transform {
+                position: Vec3::from_array(m.position),
+                rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
+                scale: Vec3::from_array(m.scale),
+            };
+            let name = m.mesh.display().to_string();
+            world.add(Entity::model(name, Arc::new(mesh)).with_transform(transform));
+        }
+        for (i, l) in self.light.iter().enumerate() {
+            let color = Vec3::from_array(l.color);
+            let (light, at) = match l.kind {
+                LightKindSection::Directional => (
+                    Light::directional(
+                        Vec3::from_array(l.direction.unwrap_or([0.0, 0.0, 1.0])),
+                        color,
+                    ),
+                    Vec3::ZERO,
+                ),
+                LightKindSection::Point => (
+                    Light::point(color, l.linear_attenuation),
+                    Vec3::from_array(l.position.unwrap_or_default()),
+                ),
+            };
+            let mut entity = Entity::light(format!("light {i}"), light).with_position(at);
+            if let Some(o) = &l.orbit {
+                entity = entity.with_update(orbit(
+                    Vec3::from_array(o.center),
+                    Vec3::from_array(o.axis),
+                    o.degrees_per_second,
+                ));
+            }
+            world.add(entity);
+        }
+        if time != 0.0 {
+            // Orbits turn at a constant rate: one step of `time` is exact.
+            world.update(time);
+        }
+        Ok(Scene {
+            world,
+            width,
+            height,
+        })
+    }
+}
+
+/// Loads and builds a scene file at `time` seconds.
+pub fn load(file: &Path, time: f32) -> Result<Scene, SceneError> {
+    SceneFile::load(file)?.build(file, time)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = "[camera]\nposition = [0.0, 0.0, 3.0]\n";
+
+    #[test]
+    fn defaults_and_unknown_keys() {
+        let s = SceneFile::parse(MINIMAL, Path::new("s.toml")).unwrap();
+        assert_eq!(s.render.size, [800, 600]);
+        assert_eq!(s.camera.fov_y, 60.0);
+        let e = SceneFile::parse(
+            "[camera]\nposition = [0.0, 0.0, 3.0]\nzoom = 2.0\n",
+            Path::new("bad.toml"),
+        )
+        .unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("bad.toml: ") && msg.contains("zoom"),
+            "{msg}"
+        );
+        let e = SceneFile::parse(
+            &format!("{MINIMAL}[[light]]\nkind = \"spot\"\n"),
+            Path::new("k.toml"),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("spot"), "{e}");
+        let e = SceneFile::parse(
+            &format!("{MINIMAL}[[light]]\nkind = \"point\"\n"),
+            Path::new("p.toml"),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("light[0].position"), "{e}");
+        let e = SceneFile::parse(
+            &format!("{MINIMAL}[[model]]\nmesh = \"a.msh.xml\"\nshininess = 300\n"),
+            Path::new("m.toml"),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("model[0].shininess"), "{e}");
+    }
+
+    #[test]
+    fn look_at_points_the_camera_at_the_target() {
+        let text = "[camera]\nposition = [3.0, 0.0, 0.0]\nlook_at = [0.0, 0.0, 0.0]\n";
+        let scene = SceneFile::parse(text, Path::new("s.toml"))
+            .unwrap()
+            .build(Path::new("s.toml"), 0.0)
+            .unwrap();
+        let (_, cam) = scene.world.entities().next().unwrap();
+        let forward = cam.transform.rotation * Vec3::NEG_Z;
+        assert!((forward - Vec3::NEG_X).length() < 1e-6, "{forward}");
+    }
+
+    #[test]
+    fn orbit_is_advanced_to_the_time() {
+        let text = format!(
+            "{MINIMAL}[[light]]\nkind = \"point\"\nposition = [0.0, 0.0, 5.0]\norbit = {{ axis = [0.0, 1.0, 0.0], degrees_per_second = 30.0 }}\n"
+        );
+        let scene = SceneFile::parse(&text, Path::new("s.toml"))
+            .unwrap()
+            .build(Path::new("s.toml"), 3.0)
+            .unwrap();
+        let id = scene.world.lights()[0];
+        let p = scene.world.get(id).unwrap().transform.position;
+        assert!((p - Vec3::new(5.0, 0.0, 0.0)).length() < 1e-4, "{p}");
+    }
+}

@@ -1,0 +1,225 @@
+//! Cross-backend conformance on the scene files of `tests/scenes/`: each is
+//! rendered by the GL backend, by wgpu on Vulkan and on GL, and by the CPU
+//! reference rasterizer, and compared:
+//!
+//! - GPU backends with each other: at most 0.1 % of pixels with a channel
+//!   more than 2/255 apart;
+//! - each GPU backend with the reference, and with the scene's committed golden
+//!   (a reference render): at most 0.5 % beyond 2/255, and no pixel more than
+//!   8/255 away except on edges. The edge mask comes from the reference: a
+//!   pixel is an edge pixel when its 3 × 3 neighbourhood holds more than one
+//!   draw id (a silhouette against the background, or one draw against another),
+//!   where rasterizers legitimately disagree on coverage.
+//!
+//! A missing golden is an error; `FAROL_BLESS=1` writes it (and the fixtures).
+//! Failures leave actual/expected/diff PNGs in `target/conformance/`.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::path::{Path, PathBuf};
+
+use farol_conformance::compare::{Difference, images, save_evidence};
+use farol_conformance::fixtures;
+use farol_gl::{GlRenderer, HeadlessGl};
+use farol_reference::ReferenceRenderer;
+use farol_wgpu::{BackendChoice, Gpu, WgpuRenderer};
+
+fn bless() -> bool {
+    std::env::var_os("FAROL_BLESS").is_some_and(|v| v == "1")
+}
+
+#[test]
+fn fixtures_are_up_to_date() {
+    for (rel, bytes) in fixtures::files() {
+        let path = fixtures::scenes_dir().join(rel);
+        if bless() {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, &bytes).unwrap();
+        }
+        let committed = std::fs::read(&path)
+            .unwrap_or_else(|e| panic!("{}: {e} (FAROL_BLESS=1 writes it)", path.display()));
+        assert!(
+            committed == bytes,
+            "{} differs from what tests/src/fixtures.rs makes (FAROL_BLESS=1 rewrites it)",
+            path.display()
+        );
+    }
+}
+
+fn scene_files() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(fixtures::scenes_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
+}
+
+/// Differences outside the edge mask: the largest channel difference.
+fn max_off_edges(a: &image::RgbaImage, b: &image::RgbaImage, edges: &[bool]) -> u8 {
+    a.pixels()
+        .zip(b.pixels())
+        .zip(edges)
+        .filter(|(_, e)| !**e)
+        .map(|((p, q), _)| (0..4).map(|i| p[i].abs_diff(q[i])).max().unwrap_or(0))
+        .max()
+        .unwrap_or(0)
+}
+
+fn edge_mask(ids: &[u32], w: u32, h: u32) -> Vec<bool> {
+    let at = |x: i64, y: i64| {
+        ids[(y.clamp(0, i64::from(h) - 1) * i64::from(w) + x.clamp(0, i64::from(w) - 1)) as usize]
+    };
+    (0..h as i64)
+        .flat_map(|y| (0..w as i64).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let c = at(x, y);
+            (-1..=1).any(|dy| (-1..=1).any(|dx| at(x + dx, y + dy) != c))
+        })
+        .collect()
+}
+
+struct Row {
+    scene: String,
+    pair: String,
+    diff: Difference,
+    max_off_edges: Option<u8>,
+}
+
+#[test]
+fn every_scene_matches_across_backends_the_reference_and_its_golden() {
+    let files = scene_files();
+    assert!(
+        files.len() >= 12,
+        "expected the twelve scenes, found {}",
+        files.len()
+    );
+    let gl = HeadlessGl::new().unwrap();
+    let mut gl_renderer = GlRenderer::new(gl.gl.clone()).unwrap();
+    let vk = Gpu::headless(BackendChoice::Vulkan).unwrap();
+    let mut vk_renderer = WgpuRenderer::new(&vk).unwrap();
+    let wgl = Gpu::headless(BackendChoice::Gl).unwrap();
+    let mut wgl_renderer = WgpuRenderer::new(&wgl).unwrap();
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for file in &files {
+        let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+        let load = || farol_scene::load(file, 0.0).unwrap_or_else(|e| panic!("{e}"));
+        let mut s = load();
+        let (w, h) = (s.width, s.height);
+        // wgpu's GL backend makes its own EGL context current on this thread.
+        gl.make_current().unwrap();
+        let target = farol_gl::OffscreenTarget::new(gl.gl.clone(), w, h).unwrap();
+        gl_renderer.render(&mut s.world, &target).unwrap();
+        let gl_img = target.read();
+        let wgpu_render = |gpu: &Gpu, r: &mut WgpuRenderer| {
+            let mut s = load();
+            let t = farol_wgpu::OffscreenTarget::new(gpu, w, h);
+            r.render(&mut s.world, &t).unwrap();
+            let img = t.read(gpu).unwrap();
+            assert_eq!(gpu.take_errors(), Vec::<String>::new());
+            img
+        };
+        let vk_img = wgpu_render(&vk, &mut vk_renderer);
+        let wgl_img = wgpu_render(&wgl, &mut wgl_renderer);
+        let mut reference = ReferenceRenderer::new(w, h);
+        let ref_img = reference.render(&mut load().world).unwrap();
+        let edges = edge_mask(reference.draw_ids(), w, h);
+
+        let golden_path = golden_dir().join(format!("{name}.png"));
+        if bless() {
+            std::fs::create_dir_all(golden_dir()).unwrap();
+            ref_img.save(&golden_path).unwrap();
+        }
+        let golden = match image::open(&golden_path) {
+            Ok(g) => g.to_rgba8(),
+            Err(e) => {
+                failures.push(format!(
+                    "{name}: golden {} missing or unreadable ({e}); FAROL_BLESS=1 writes it",
+                    golden_path.display()
+                ));
+                continue;
+            }
+        };
+        let gpus = [
+            ("gl", &gl_img),
+            ("wgpu-vulkan", &vk_img),
+            ("wgpu-gl", &wgl_img),
+        ];
+        for i in 0..gpus.len() {
+            for j in i + 1..gpus.len() {
+                let d = images(gpus[i].1, gpus[j].1, 2);
+                if d.beyond * 1000 > d.compared {
+                    save_evidence(
+                        &format!("{name}-{}-vs-{}", gpus[i].0, gpus[j].0),
+                        gpus[i].1,
+                        gpus[j].1,
+                    );
+                    failures.push(format!("{name}: {} vs {}: {d}", gpus[i].0, gpus[j].0));
+                }
+                rows.push(Row {
+                    scene: name.clone(),
+                    pair: format!("{} vs {}", gpus[i].0, gpus[j].0),
+                    diff: d,
+                    max_off_edges: None,
+                });
+            }
+        }
+        for (gpu, img) in gpus {
+            for (what, expected) in [("reference", &ref_img), ("golden", &golden)] {
+                let d = images(img, expected, 2);
+                let off = max_off_edges(img, expected, &edges);
+                if d.beyond * 200 > d.compared || off > 8 {
+                    save_evidence(&format!("{name}-{gpu}-vs-{what}"), img, expected);
+                    failures.push(format!(
+                        "{name}: {gpu} vs {what}: {d}, max off edges {off}/255"
+                    ));
+                }
+                rows.push(Row {
+                    scene: name.clone(),
+                    pair: format!("{gpu} vs {what}"),
+                    diff: d,
+                    max_off_edges: Some(off),
+                });
+            }
+        }
+        let d = images(&ref_img, &golden, 0);
+        if d.beyond > 0 {
+            save_evidence(&format!("{name}-reference-vs-golden"), &ref_img, &golden);
+            failures.push(format!(
+                "{name}: the reference renderer no longer reproduces its golden: {d}"
+            ));
+        }
+    }
+    println!(
+        "{:<16} {:<26} {:>8} {:>6} {:>6} {:>9}",
+        "scene", "pair", ">2/255", "max", "mean", "max-edge"
+    );
+    for r in &rows {
+        println!(
+            "{:<16} {:<26} {:>7.3}% {:>6} {:>6.3} {:>9}",
+            r.scene,
+            r.pair,
+            100.0 * r.diff.beyond as f64 / r.diff.compared as f64,
+            r.diff.max,
+            r.diff.mean,
+            r.max_off_edges.map_or("-".into(), |m| m.to_string())
+        );
+    }
+    assert!(
+        gl.debug.problems().is_empty(),
+        "GL reported {:?}",
+        gl.debug.problems()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
