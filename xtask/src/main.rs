@@ -28,13 +28,15 @@ fn main() -> ExitCode {
         Some("test") => test(&args[1..]),
         Some("demo") => demo(&args[1..]),
         Some("packages") => system_packages(),
+        Some("bunny") => bunny(),
         _ => {
             eprintln!(
                 "usage: cargo xtask <command>\n\n\
                  commands:\n  \
                  test      install what the tests need, then fmt --check, clippy -D warnings, all tests\n  \
                  demo      install what the demo needs, then run it\n  \
-                 packages  install (or print the command for) the system packages only"
+                 packages  install (or print the command for) the system packages only\n  \
+                 bunny     re-make data/bunny.msh.xml from the npm package `bunny` (needs npm and the network)"
             );
             Err("no command given".into())
         }
@@ -166,4 +168,104 @@ fn test(extra: &[String]) -> Result {
 fn demo(_extra: &[String]) -> Result {
     system_packages()?;
     Err("the demo needs a rendering backend, which is not built yet (see the issues for the GL and wgpu backends and the demo)".into())
+}
+
+/// Largest side of the course's bunny, in its units.
+const COURSE_BUNNY_SIZE: f64 = 0.15;
+
+/// The numbers in a slice of JavaScript array text, in order.
+fn numbers(text: &str) -> Result<Vec<f64>> {
+    text.split(|c: char| !(c.is_ascii_digit() || matches!(c, '-' | '+' | '.' | 'e' | 'E')))
+        .filter(|t| !t.is_empty())
+        .map(|t| t.parse::<f64>().map_err(|e| format!("bad number {t:?} in the bunny package: {e}")))
+        .collect()
+}
+
+/// `cargo xtask bunny`: the Stanford bunny from the npm registry's `bunny`
+/// package (public domain), converted to the course format by `farol convert`
+/// with smooth normals and the course bunny's material.
+fn bunny() -> Result {
+    let root = env::current_dir().map_err(|e| e.to_string())?;
+    let work = env::temp_dir().join("farol-bunny");
+    let _ = std::fs::remove_dir_all(&work);
+    std::fs::create_dir_all(&work).map_err(|e| e.to_string())?;
+    let status = Command::new("npm")
+        .args(["pack", "bunny@1.0.1", "--silent"])
+        .current_dir(&work)
+        .status()
+        .map_err(|e| format!("cannot run npm (install Node.js): {e}"))?;
+    if !status.success() {
+        return Err("npm pack bunny failed".into());
+    }
+    let status = Command::new("tar")
+        .args(["xzf", "bunny-1.0.1.tgz"])
+        .current_dir(&work)
+        .status()
+        .map_err(|e| e.to_string())?;
+    if !status.success() {
+        return Err("cannot unpack bunny-1.0.1.tgz".into());
+    }
+    let js = std::fs::read_to_string(work.join("package/index.js")).map_err(|e| e.to_string())?;
+    let (positions, cells) = js
+        .split_once("exports.cells")
+        .ok_or("index.js has no exports.cells")?;
+    let positions = numbers(positions.split_once("exports.positions").ok_or("index.js has no exports.positions")?.1)?;
+    let cells: Vec<usize> = numbers(cells)?.into_iter().map(|c| c as usize).collect();
+    if positions.len() % 3 != 0 || cells.len() % 3 != 0 || cells.iter().any(|&c| c >= positions.len() / 3) {
+        return Err("the bunny package does not hold triangles over its positions".into());
+    }
+    let p = |i: usize| [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]];
+    // Outward-facing (counter-clockwise) triangles enclose a positive volume.
+    let volume: f64 = cells
+        .chunks_exact(3)
+        .map(|t| {
+            let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
+            a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
+        })
+        .sum();
+    let flip = volume < 0.0;
+    // Centre on the origin and scale to the course bunny's size (0.15 units
+    // across its largest side), so the demo's light distances mean what they
+    // mean in the course.
+    let (mut lo, mut hi) = ([f64::MAX; 3], [f64::MIN; 3]);
+    for v in positions.chunks_exact(3) {
+        for k in 0..3 {
+            lo[k] = lo[k].min(v[k]);
+            hi[k] = hi[k].max(v[k]);
+        }
+    }
+    let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    let scale = COURSE_BUNNY_SIZE / extent;
+    let centre: Vec<f64> = (0..3).map(|k| 0.5 * (lo[k] + hi[k])).collect();
+    let positions: Vec<f64> = positions
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c - centre[i % 3]) * scale)
+        .collect();
+    let mut obj = String::from("# The Stanford bunny, from the npm package bunny@1.0.1\nmtllib bunny.mtl\nusemtl bunny\n");
+    for v in positions.chunks_exact(3) {
+        obj += &format!("v {:.6} {:.6} {:.6}\n", v[0], v[1], v[2]);
+    }
+    for t in cells.chunks_exact(3) {
+        let (b, c) = if flip { (t[2], t[1]) } else { (t[1], t[2]) };
+        obj += &format!("f {} {} {}\n", t[0] + 1, b + 1, c + 1);
+    }
+    std::fs::write(work.join("bunny.obj"), obj).map_err(|e| e.to_string())?;
+    // The course bunny's material: colour 1, 0.7, 0.4 and shininess 255.
+    std::fs::write(work.join("bunny.mtl"), "newmtl bunny\nKd 1 0.7 0.4\nNs 255\n").map_err(|e| e.to_string())?;
+    let out = root.join("data/bunny.msh.xml");
+    std::fs::create_dir_all(root.join("data")).map_err(|e| e.to_string())?;
+    let obj_path = work.join("bunny.obj");
+    run(
+        &cargo(),
+        &["run", "--quiet", "--release", "-p", "farol", "--", "convert", &obj_path.to_string_lossy(), &out.to_string_lossy()],
+    )?;
+    eprintln!(
+        "xtask: wrote {} ({} vertices, {} triangles, scaled by {scale:.6} to {COURSE_BUNNY_SIZE} units{})",
+        out.display(),
+        positions.len() / 3,
+        cells.len() / 3,
+        if flip { ", winding flipped to counter-clockwise" } else { "" }
+    );
+    Ok(())
 }

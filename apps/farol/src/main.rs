@@ -1,6 +1,7 @@
 //! `farol`: the command line of the farol engine.
 
 mod backend;
+mod convert;
 mod info;
 mod render;
 
@@ -24,6 +25,13 @@ enum Command {
         /// The .msh.xml files to describe.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+    },
+    /// Convert an OBJ file to the course's .msh.xml (smooth normals where it has none).
+    Convert {
+        /// The OBJ file.
+        input: PathBuf,
+        /// The .msh.xml file to write.
+        output: PathBuf,
     },
     /// Render one frame of a scene file (TOML) headless, to a PNG.
     Render {
@@ -52,6 +60,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
+        Command::Convert { input, output } => convert::run(&input, &output),
         Command::Render {
             scene,
             backend,
