@@ -34,7 +34,7 @@ fn main() -> ExitCode {
                 "usage: cargo xtask <command>\n\n\
                  commands:\n  \
                  test      install what the tests need, then fmt --check, clippy -D warnings, all tests\n  \
-                 demo      install what the demo needs, then run it\n  \
+                 demo      install what the demo needs, then run `farol demo` (extra arguments pass through)\n  \
                  packages  install (or print the command for) the system packages only\n  \
                  bunny     re-make data/bunny.msh.xml from the npm package `bunny` (needs npm and the network)"
             );
@@ -165,9 +165,14 @@ fn test(extra: &[String]) -> Result {
     run(&cargo, &args)
 }
 
-fn demo(_extra: &[String]) -> Result {
+/// Runs `farol demo` (release build), passing extra arguments through: a
+/// window where there is a display, else the animation as a GIF.
+fn demo(extra: &[String]) -> Result {
     system_packages()?;
-    Err("the demo needs a rendering backend, which is not built yet (see the issues for the GL and wgpu backends and the demo)".into())
+    let cargo = cargo();
+    let mut args = vec!["run", "--release", "--quiet", "-p", "farol", "--", "demo"];
+    args.extend(extra.iter().map(String::as_str));
+    run(&cargo, &args)
 }
 
 /// Largest side of the course's bunny, in its units.
@@ -177,7 +182,10 @@ const COURSE_BUNNY_SIZE: f64 = 0.15;
 fn numbers(text: &str) -> Result<Vec<f64>> {
     text.split(|c: char| !(c.is_ascii_digit() || matches!(c, '-' | '+' | '.' | 'e' | 'E')))
         .filter(|t| !t.is_empty())
-        .map(|t| t.parse::<f64>().map_err(|e| format!("bad number {t:?} in the bunny package: {e}")))
+        .map(|t| {
+            t.parse::<f64>()
+                .map_err(|e| format!("bad number {t:?} in the bunny package: {e}"))
+        })
         .collect()
 }
 
@@ -209,9 +217,17 @@ fn bunny() -> Result {
     let (positions, cells) = js
         .split_once("exports.cells")
         .ok_or("index.js has no exports.cells")?;
-    let positions = numbers(positions.split_once("exports.positions").ok_or("index.js has no exports.positions")?.1)?;
+    let positions = numbers(
+        positions
+            .split_once("exports.positions")
+            .ok_or("index.js has no exports.positions")?
+            .1,
+    )?;
     let cells: Vec<usize> = numbers(cells)?.into_iter().map(|c| c as usize).collect();
-    if positions.len() % 3 != 0 || cells.len() % 3 != 0 || cells.iter().any(|&c| c >= positions.len() / 3) {
+    if !positions.len().is_multiple_of(3)
+        || !cells.len().is_multiple_of(3)
+        || cells.iter().any(|&c| c >= positions.len() / 3)
+    {
         return Err("the bunny package does not hold triangles over its positions".into());
     }
     let p = |i: usize| [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]];
@@ -220,7 +236,8 @@ fn bunny() -> Result {
         .chunks_exact(3)
         .map(|t| {
             let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
-            a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])
+            a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0])
         })
         .sum();
     let flip = volume < 0.0;
@@ -242,7 +259,9 @@ fn bunny() -> Result {
         .enumerate()
         .map(|(i, c)| (c - centre[i % 3]) * scale)
         .collect();
-    let mut obj = String::from("# The Stanford bunny, from the npm package bunny@1.0.1\nmtllib bunny.mtl\nusemtl bunny\n");
+    let mut obj = String::from(
+        "# The Stanford bunny, from the npm package bunny@1.0.1\nmtllib bunny.mtl\nusemtl bunny\n",
+    );
     for v in positions.chunks_exact(3) {
         obj += &format!("v {:.6} {:.6} {:.6}\n", v[0], v[1], v[2]);
     }
@@ -252,20 +271,38 @@ fn bunny() -> Result {
     }
     std::fs::write(work.join("bunny.obj"), obj).map_err(|e| e.to_string())?;
     // The course bunny's material: colour 1, 0.7, 0.4 and shininess 255.
-    std::fs::write(work.join("bunny.mtl"), "newmtl bunny\nKd 1 0.7 0.4\nNs 255\n").map_err(|e| e.to_string())?;
+    std::fs::write(
+        work.join("bunny.mtl"),
+        "newmtl bunny\nKd 1 0.7 0.4\nNs 255\n",
+    )
+    .map_err(|e| e.to_string())?;
     let out = root.join("data/bunny.msh.xml");
     std::fs::create_dir_all(root.join("data")).map_err(|e| e.to_string())?;
     let obj_path = work.join("bunny.obj");
     run(
         &cargo(),
-        &["run", "--quiet", "--release", "-p", "farol", "--", "convert", &obj_path.to_string_lossy(), &out.to_string_lossy()],
+        &[
+            "run",
+            "--quiet",
+            "--release",
+            "-p",
+            "farol",
+            "--",
+            "convert",
+            &obj_path.to_string_lossy(),
+            &out.to_string_lossy(),
+        ],
     )?;
     eprintln!(
         "xtask: wrote {} ({} vertices, {} triangles, scaled by {scale:.6} to {COURSE_BUNNY_SIZE} units{})",
         out.display(),
         positions.len() / 3,
         cells.len() / 3,
-        if flip { ", winding flipped to counter-clockwise" } else { "" }
+        if flip {
+            ", winding flipped to counter-clockwise"
+        } else {
+            ""
+        }
     );
     Ok(())
 }

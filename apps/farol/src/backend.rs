@@ -29,6 +29,83 @@ impl Backend {
     }
 }
 
+/// A headless renderer and its target, kept across frames.
+#[allow(clippy::large_enum_variant)] // one per process: boxing would buy nothing
+pub enum Headless {
+    /// The OpenGL backend.
+    #[cfg(feature = "gl")]
+    Gl(
+        farol_gl::HeadlessGl,
+        farol_gl::GlRenderer,
+        farol_gl::OffscreenTarget,
+    ),
+    /// The wgpu backend.
+    #[cfg(feature = "wgpu")]
+    Wgpu(
+        farol_wgpu::Gpu,
+        farol_wgpu::WgpuRenderer,
+        farol_wgpu::OffscreenTarget,
+    ),
+    /// The CPU reference.
+    Reference(farol_reference::ReferenceRenderer),
+}
+
+impl Headless {
+    /// A `width × height` headless renderer on `backend`.
+    pub fn new(backend: Backend, width: u32, height: u32) -> Result<Self> {
+        match backend {
+            Backend::Reference => Ok(Self::Reference(farol_reference::ReferenceRenderer::new(
+                width, height,
+            ))),
+            #[cfg(feature = "gl")]
+            Backend::Gl => {
+                let ctx = farol_gl::HeadlessGl::new()?;
+                let renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), width, height)?;
+                Ok(Self::Gl(ctx, renderer, target))
+            }
+            #[cfg(feature = "wgpu")]
+            Backend::Wgpu | Backend::WgpuGl => {
+                let choice = if backend == Backend::Wgpu {
+                    farol_wgpu::BackendChoice::Vulkan
+                } else {
+                    farol_wgpu::BackendChoice::Gl
+                };
+                let gpu = farol_wgpu::Gpu::headless(choice)?;
+                let renderer = farol_wgpu::WgpuRenderer::new(&gpu)?;
+                let target = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
+                Ok(Self::Wgpu(gpu, renderer, target))
+            }
+            #[allow(unreachable_patterns)]
+            other => anyhow::bail!(
+                "this farol was built without the `{}` backend (cargo feature)",
+                other.name()
+            ),
+        }
+    }
+
+    /// Draws `world` and reads the image back.
+    pub fn frame(&mut self, world: &mut World) -> Result<image::RgbaImage> {
+        match self {
+            Self::Reference(r) => Ok(r.render(world)?),
+            #[cfg(feature = "gl")]
+            Self::Gl(ctx, renderer, target) => {
+                // Another GL user on this thread (wgpu's GL backend) may have taken it.
+                ctx.make_current()?;
+                renderer.render(world, target)?;
+                Ok(target.read())
+            }
+            #[cfg(feature = "wgpu")]
+            Self::Wgpu(gpu, renderer, target) => {
+                renderer.render(world, target)?;
+                let img = target.read(gpu)?;
+                gpu.check()?;
+                Ok(img)
+            }
+        }
+    }
+}
+
 /// Renders `world` once, headless, into a `width × height` RGBA8 image.
 pub fn render(
     backend: Backend,
@@ -36,61 +113,5 @@ pub fn render(
     width: u32,
     height: u32,
 ) -> Result<image::RgbaImage> {
-    match backend {
-        Backend::Reference => {
-            Ok(farol_reference::ReferenceRenderer::new(width, height).render(world)?)
-        }
-        Backend::Gl => render_gl(world, width, height),
-        Backend::Wgpu => render_wgpu(farol_wgpu_choice(false), world, width, height),
-        Backend::WgpuGl => render_wgpu(farol_wgpu_choice(true), world, width, height),
-    }
-}
-
-#[cfg(feature = "gl")]
-fn render_gl(world: &mut World, width: u32, height: u32) -> Result<image::RgbaImage> {
-    let ctx = farol_gl::HeadlessGl::new()?;
-    let mut renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
-    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), width, height)?;
-    renderer.render(world, &target)?;
-    Ok(target.read())
-}
-
-#[cfg(not(feature = "gl"))]
-fn render_gl(_: &mut World, _: u32, _: u32) -> Result<image::RgbaImage> {
-    anyhow::bail!("this farol was built without the `gl` feature")
-}
-
-#[cfg(feature = "wgpu")]
-fn farol_wgpu_choice(gl: bool) -> farol_wgpu::BackendChoice {
-    if gl {
-        farol_wgpu::BackendChoice::Gl
-    } else {
-        farol_wgpu::BackendChoice::Vulkan
-    }
-}
-
-#[cfg(not(feature = "wgpu"))]
-fn farol_wgpu_choice(gl: bool) -> bool {
-    gl
-}
-
-#[cfg(feature = "wgpu")]
-fn render_wgpu(
-    choice: farol_wgpu::BackendChoice,
-    world: &mut World,
-    width: u32,
-    height: u32,
-) -> Result<image::RgbaImage> {
-    let gpu = farol_wgpu::Gpu::headless(choice)?;
-    let mut renderer = farol_wgpu::WgpuRenderer::new(&gpu)?;
-    let target = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
-    renderer.render(world, &target)?;
-    let img = target.read(&gpu)?;
-    anyhow::Context::context(gpu.check(), "wgpu reported an error")?;
-    Ok(img)
-}
-
-#[cfg(not(feature = "wgpu"))]
-fn render_wgpu(_: bool, _: &mut World, _: u32, _: u32) -> Result<image::RgbaImage> {
-    anyhow::bail!("this farol was built without the `wgpu` feature")
+    Headless::new(backend, width, height)?.frame(world)
 }

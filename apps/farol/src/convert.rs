@@ -15,7 +15,8 @@ pub fn obj_to_document(input: &Path) -> Result<MeshDocument> {
         triangulate: true,
         ..Default::default()
     };
-    let (models, materials) = tobj::load_obj(input, &options).with_context(|| format!("{}: cannot read the OBJ", input.display()))?;
+    let (models, materials) = tobj::load_obj(input, &options)
+        .with_context(|| format!("{}: cannot read the OBJ", input.display()))?;
     let materials = materials.unwrap_or_else(|e| {
         log::warn!("{}: materials not loaded: {e}", input.display());
         Vec::new()
@@ -34,8 +35,15 @@ pub fn obj_to_document(input: &Path) -> Result<MeshDocument> {
             m.normals.clone()
         } else {
             let positions: Vec<Vec3> = m.positions.chunks_exact(3).map(Vec3::from_slice).collect();
-            log::info!("{}: {:?} has no normals: computing smooth ones", input.display(), model.name);
-            smooth_normals(&positions, &m.indices).iter().flat_map(|n| n.to_array()).collect()
+            log::info!(
+                "{}: {:?} has no normals: computing smooth ones",
+                input.display(),
+                model.name
+            );
+            smooth_normals(&positions, &m.indices)
+                .iter()
+                .flat_map(|n| n.to_array())
+                .collect()
         };
         let texcoords = (m.texcoords.len() == 2 * count).then(|| m.texcoords.clone());
         let mut material = MaterialElement::default();
@@ -67,12 +75,20 @@ pub fn obj_to_document(input: &Path) -> Result<MeshDocument> {
 
 /// Converts `input` (OBJ) to `output` (.msh.xml, `%f` numbers as the course writes).
 pub fn run(input: &Path, output: &Path) -> Result<()> {
-    let ext = input.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let ext = input
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
     let doc = match ext.as_str() {
         "obj" => obj_to_document(input)?,
-        other => bail!("{}: cannot convert .{other} files (OBJ only)", input.display()),
+        other => bail!(
+            "{}: cannot convert .{other} files (OBJ only)",
+            input.display()
+        ),
     };
-    std::fs::write(output, write_document(&doc, NumberStyle::Fixed6)).with_context(|| format!("cannot write {}", output.display()))?;
+    std::fs::write(output, write_document(&doc, NumberStyle::Fixed6))
+        .with_context(|| format!("cannot write {}", output.display()))?;
     let vertices: usize = doc.buffers.iter().map(BufferElement::vertex_count).sum();
     let triangles: usize = doc.buffers.iter().map(|b| b.indices.len() / 3).sum();
     println!(

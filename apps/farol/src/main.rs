@@ -2,8 +2,10 @@
 
 mod backend;
 mod convert;
+mod demo;
 mod info;
 mod render;
+mod viewer;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -18,8 +20,76 @@ struct Cli {
     command: Command,
 }
 
+/// Window or headless output, shared by `demo` and `view`.
+#[derive(clap::Args, Debug, Clone)]
+struct ShowArgs {
+    /// The backend to draw with.
+    #[arg(long, value_enum, default_value = "gl")]
+    backend: backend::Backend,
+    /// Window or image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "800x600", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Render offscreen (no window) to --out.
+    #[arg(long)]
+    headless: bool,
+    /// Stop after this many frames (headless default: 90, three seconds at 30 fps).
+    #[arg(long)]
+    frames: Option<u32>,
+    /// Headless output: a .png (the last frame) or a .gif (every frame).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or("expected WIDTHxHEIGHT, e.g. 800x600")?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| (1..=16384).contains(&n))
+    };
+    match (parse(w), parse(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => Err(format!("{s:?}: each side must be 1..=16384")),
+    }
+}
+
+impl ShowArgs {
+    fn options(&self, title: &str, default_out: &str, headlight: bool) -> viewer::ViewOptions {
+        viewer::ViewOptions {
+            backend: self.backend,
+            size: self.size,
+            headless: self.headless,
+            frames: self.frames,
+            out: self.out.clone(),
+            title: title.to_owned(),
+            default_out: PathBuf::from(default_out),
+            headlight,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// The course's Practice 5: the lit bunny with an orbiting red light
+    /// (mouse: left-drag orbit, right-drag pan, wheel zoom; keys: 1/2 toggle
+    /// the lights, space pauses the orbit, Esc quits).
+    Demo {
+        #[command(flatten)]
+        show: ShowArgs,
+        /// Show this .msh.xml instead of the bunny.
+        #[arg(long)]
+        mesh: Option<PathBuf>,
+    },
+    /// Show any .msh.xml or .obj file under a headlight and ambient 0.2.
+    View {
+        /// The mesh file.
+        file: PathBuf,
+        #[command(flatten)]
+        show: ShowArgs,
+    },
     /// Describe .msh.xml files: per buffer, counts, attributes, material and textures.
     Info {
         /// The .msh.xml files to describe.
@@ -61,6 +131,24 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
         Command::Convert { input, output } => convert::run(&input, &output),
+        Command::Demo { show, mesh } => {
+            demo::demo_world(mesh.as_deref(), show.size).and_then(|w| {
+                viewer::run(
+                    w,
+                    show.options("farol — Practice 5", "farol-demo.gif", false),
+                )
+            })
+        }
+        Command::View { file, show } => demo::view_world(&file, show.size).and_then(|w| {
+            viewer::run(
+                w,
+                show.options(
+                    &format!("farol — {}", file.display()),
+                    "farol-view.gif",
+                    true,
+                ),
+            )
+        }),
         Command::Render {
             scene,
             backend,

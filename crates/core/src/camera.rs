@@ -79,6 +79,25 @@ impl Camera {
         }
     }
 
+    /// Where a camera with this lens and orientation `rotation` must stand to
+    /// frame the box `bounds` (min, max): on the box centre's line of sight, far
+    /// enough that the box's bounding sphere fits the narrower field of view,
+    /// with a 10 % margin. Perspective projections only (else: 2 radii back).
+    pub fn framing_position(&self, rotation: glam::Quat, bounds: (Vec3, Vec3)) -> Vec3 {
+        let (lo, hi) = bounds;
+        let centre = 0.5 * (lo + hi);
+        let radius = (0.5 * (hi - lo).length()).max(1e-6);
+        let distance = match self.projection {
+            Projection::Perspective { fov_y_degrees, .. } => {
+                let half_v = (0.5 * fov_y_degrees).to_radians();
+                let half_h = (half_v.tan() * self.viewport.aspect()).atan();
+                1.1 * radius / half_v.min(half_h).sin()
+            }
+            Projection::Matrix(_) => 2.0 * radius,
+        };
+        centre + rotation * Vec3::new(0.0, 0.0, distance)
+    }
+
     /// The projection matrix for the current viewport.
     pub fn projection_matrix(&self) -> Mat4 {
         match self.projection {
@@ -117,5 +136,24 @@ mod tests {
         let c = p * Vec4::new(0.0, 30f32.to_radians().tan(), -1.0, 1.0);
         assert!((c.y / c.w - 1.0).abs() < 1e-5);
         assert_eq!(Viewport::full(0, 0).aspect(), 1.0);
+    }
+
+    #[test]
+    fn framing_puts_the_bounding_sphere_inside_the_view() {
+        let cam = Camera::perspective(60.0, 0.1, 100.0, Viewport::full(400, 300));
+        let bounds = (Vec3::new(-1.0, -1.0, -1.0), Vec3::new(3.0, 1.0, 1.0));
+        let rotation = glam::Quat::from_rotation_y(0.5);
+        let p = cam.framing_position(rotation, bounds);
+        let centre = Vec3::new(1.0, 0.0, 0.0);
+        // On the line of sight through the centre.
+        let forward = rotation * Vec3::NEG_Z;
+        assert!(((centre - p).normalize() - forward).length() < 1e-5);
+        // The sphere's angular radius is within the vertical half-angle (the narrower).
+        let radius = 0.5 * (bounds.1 - bounds.0).length();
+        let angular = (radius / (centre - p).length()).asin();
+        assert!(
+            angular < 30f32.to_radians() && angular > 25f32.to_radians(),
+            "{angular}"
+        );
     }
 }

@@ -130,6 +130,11 @@ pub struct CameraSection {
     pub euler: Option<[f32; 3]>,
     /// A point to look at (up is +Y); instead of `euler`.
     pub look_at: Option<[f32; 3]>,
+    /// Frame the models: the camera keeps its orientation and backs away from
+    /// the centre of the models' bounds until their bounding sphere fits the
+    /// view (with a 10 % margin); `position` is then not given.
+    #[serde(default)]
+    pub fit: bool,
     /// Vertical field of view in degrees.
     #[serde(default = "default_fov")]
     pub fov_y: f32,
@@ -287,6 +292,12 @@ impl SceneFile {
         if !(c.near > 0.0 && c.far > c.near) {
             return bad("camera.near/far", "need 0 < near < far");
         }
+        if c.fit && (c.look_at.is_some() || c.position != [0.0; 3]) {
+            return bad(
+                "camera.fit",
+                "frames the models itself: give euler, not position or look_at",
+            );
+        }
         if let Some(t) = c.look_at
             && Vec3::from_array(t) == Vec3::from_array(c.position)
         {
@@ -324,28 +335,7 @@ impl SceneFile {
         let [width, height] = self.render.size;
         let mut world = World::new();
         world.set_ambient(Vec3::from_array(self.world.ambient));
-        let c = &self.camera;
-        let mut camera = Camera::perspective(c.fov_y, c.near, c.far, Viewport::full(width, height));
-        camera.clear_color = Vec3::from_array(self.render.clear);
-        let position = Vec3::from_array(c.position);
-        let rotation = match (c.euler, c.look_at) {
-            (_, Some(target)) => {
-                let forward = (Vec3::from_array(target) - position).normalize();
-                let up = if forward.cross(Vec3::Y).length_squared() < 1e-8 {
-                    Vec3::Z
-                } else {
-                    Vec3::Y
-                };
-                farol_core::glam::camera::rh::view::look_to_quat(forward, up).inverse()
-            }
-            (Some(e), None) => Transform::rotation_from_euler(Vec3::from_array(e)),
-            (None, None) => farol_core::glam::Quat::IDENTITY,
-        };
-        world.add(Entity::camera("camera", camera).with_transform(Transform {
-            position,
-            rotation,
-            scale: Vec3::ONE,
-        }));
+        let mut bounds: Option<(Vec3, Vec3)> = None;
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
             let mut mesh = farol_mesh_xml::load(&path).map_err(|source| SceneError::Mesh {
@@ -366,9 +356,48 @@ impl SceneFile {
                 rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
                 scale: Vec3::from_array(m.scale),
             };
+            if let Some((lo, hi)) = mesh.bounds() {
+                let m = transform.matrix();
+                for corner in 0..8 {
+                    let p = Vec3::new(
+                        if corner & 1 == 0 { lo.x } else { hi.x },
+                        if corner & 2 == 0 { lo.y } else { hi.y },
+                        if corner & 4 == 0 { lo.z } else { hi.z },
+                    );
+                    let p = m.transform_point3(p);
+                    bounds = Some(bounds.map_or((p, p), |(a, b)| (a.min(p), b.max(p))));
+                }
+            }
             let name = m.mesh.display().to_string();
             world.add(Entity::model(name, Arc::new(mesh)).with_transform(transform));
         }
+        let c = &self.camera;
+        let mut camera = Camera::perspective(c.fov_y, c.near, c.far, Viewport::full(width, height));
+        camera.clear_color = Vec3::from_array(self.render.clear);
+        let mut position = Vec3::from_array(c.position);
+        let rotation = match (c.euler, c.look_at) {
+            (_, Some(target)) => {
+                let forward = (Vec3::from_array(target) - position).normalize();
+                let up = if forward.cross(Vec3::Y).length_squared() < 1e-8 {
+                    Vec3::Z
+                } else {
+                    Vec3::Y
+                };
+                farol_core::glam::camera::rh::view::look_to_quat(forward, up).inverse()
+            }
+            (Some(e), None) => Transform::rotation_from_euler(Vec3::from_array(e)),
+            (None, None) => farol_core::glam::Quat::IDENTITY,
+        };
+        if c.fit
+            && let Some(b) = bounds
+        {
+            position = camera.framing_position(rotation, b);
+        }
+        world.add(Entity::camera("camera", camera).with_transform(Transform {
+            position,
+            rotation,
+            scale: Vec3::ONE,
+        }));
         for (i, l) in self.light.iter().enumerate() {
             let color = Vec3::from_array(l.color);
             let (light, at) = match l.kind {

@@ -1,0 +1,449 @@
+//! Showing a world: in a window with mouse and keyboard controls, or headless
+//! into a PNG or an animated GIF. `farol demo` and `farol view` both use it.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use farol_core::glam::{Quat, Vec3};
+use farol_core::{EntityId, Transform, Viewport, World};
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::keyboard::{Key, NamedKey};
+use winit::window::{Window, WindowId};
+
+use crate::backend::{Backend, Headless};
+
+/// Frames per second of animations and GIFs.
+pub const FPS: u32 = 30;
+
+/// How to show the world.
+#[derive(Debug, Clone)]
+pub struct ViewOptions {
+    /// The backend.
+    pub backend: Backend,
+    /// Window or image size.
+    pub size: (u32, u32),
+    /// Render offscreen instead of opening a window.
+    pub headless: bool,
+    /// Stop after this many frames (headless default: 90, three seconds).
+    pub frames: Option<u32>,
+    /// Where headless output goes (`.png`: the last frame; `.gif`: all frames).
+    pub out: Option<PathBuf>,
+    /// Window title prefix.
+    pub title: String,
+    /// Default output when there is no display.
+    pub default_out: PathBuf,
+    /// Keep a headlight: the first light's direction follows the camera.
+    pub headlight: bool,
+}
+
+/// An orbit/zoom/pan camera around a target.
+#[derive(Debug, Clone, Copy)]
+struct OrbitControl {
+    target: Vec3,
+    yaw: f32,
+    pitch: f32,
+    distance: f32,
+}
+
+impl OrbitControl {
+    fn from_camera(camera: &Transform, target: Vec3) -> Self {
+        let offset = camera.position - target;
+        let distance = offset.length().max(1e-4);
+        let dir = offset / distance;
+        Self {
+            target,
+            yaw: dir.x.atan2(dir.z),
+            pitch: (-dir.y).asin(),
+            distance,
+        }
+    }
+
+    fn transform(&self) -> Transform {
+        let rotation = Quat::from_rotation_y(self.yaw) * Quat::from_rotation_x(self.pitch);
+        Transform {
+            position: self.target + rotation * Vec3::new(0.0, 0.0, self.distance),
+            rotation,
+            scale: Vec3::ONE,
+        }
+    }
+}
+
+fn camera_id(world: &World) -> Result<EntityId> {
+    world
+        .cameras()
+        .first()
+        .copied()
+        .context("the scene has no camera")
+}
+
+fn models_centre(world: &World) -> Vec3 {
+    let mut bounds: Option<(Vec3, Vec3)> = None;
+    for (_, e) in world.entities() {
+        if let Some((lo, hi)) = e.as_model().and_then(|m| m.mesh.bounds()) {
+            let m = e.transform.matrix();
+            let (lo, hi) = (m.transform_point3(lo), m.transform_point3(hi));
+            let (a, b) = (lo.min(hi), lo.max(hi));
+            bounds = Some(bounds.map_or((a, b), |(x, y)| (x.min(a), y.max(b))));
+        }
+    }
+    bounds.map_or(Vec3::ZERO, |(lo, hi)| 0.5 * (lo + hi))
+}
+
+/// Points the first (directional) light along the camera's view, so what the
+/// camera sees is lit.
+fn follow_headlight(world: &mut World) {
+    let Some(cam) = world.cameras().first().and_then(|&id| world.get(id)) else {
+        return;
+    };
+    let back = cam.transform.rotation * Vec3::Z;
+    if let Some(light) = world
+        .lights()
+        .first()
+        .copied()
+        .and_then(|id| world.get_mut(id))
+        .and_then(|e| e.as_light_mut())
+    {
+        light.direction = back;
+    }
+}
+
+fn set_viewport(world: &mut World, width: u32, height: u32) -> Result<()> {
+    let id = camera_id(world)?;
+    if let Some(c) = world.get_mut(id).and_then(|e| e.as_camera_mut()) {
+        c.viewport = Viewport::full(width, height);
+    }
+    Ok(())
+}
+
+/// Whether a window can be opened here.
+pub fn display_available() -> bool {
+    std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some()
+}
+
+/// Shows `world` as the options say.
+pub fn run(mut world: World, mut options: ViewOptions) -> Result<()> {
+    set_viewport(&mut world, options.size.0, options.size.1)?;
+    if !options.headless && !display_available() {
+        let out = options
+            .out
+            .clone()
+            .unwrap_or_else(|| options.default_out.clone());
+        println!(
+            "farol: no display here; rendering the animation to {} instead",
+            out.display()
+        );
+        options.out = Some(out);
+        options.headless = true;
+    }
+    if options.headless {
+        headless(world, &options)
+    } else {
+        let event_loop = EventLoop::new().context("cannot start the window system")?;
+        let mut app = ViewerApp::new(world, options);
+        event_loop.run_app(&mut app)?;
+        app.outcome.unwrap_or(Ok(()))
+    }
+}
+
+fn headless(mut world: World, options: &ViewOptions) -> Result<()> {
+    let frames = options.frames.unwrap_or(3 * FPS).max(1);
+    let out = options
+        .out
+        .clone()
+        .unwrap_or_else(|| options.default_out.clone());
+    let gif = out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gif"));
+    let (w, h) = options.size;
+    let mut renderer = Headless::new(options.backend, w, h)?;
+    let bar = indicatif::ProgressBar::new(u64::from(frames));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} frames, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("rendering with {}", options.backend.name()));
+    if frames < 10 {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let mut images = Vec::with_capacity(if gif { frames as usize } else { 1 });
+    for i in 0..frames {
+        if options.headlight {
+            follow_headlight(&mut world);
+        }
+        let img = renderer.frame(&mut world)?;
+        if gif || i + 1 == frames {
+            images.push(img);
+        }
+        world.update(1.0 / FPS as f32);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if gif {
+        write_gif(&out, images)?;
+    } else if let Some(last) = images.pop() {
+        last.save(&out)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+    }
+    println!(
+        "farol: {frames} frame(s) at {w}×{h} with {} → {}",
+        options.backend.name(),
+        out.display()
+    );
+    Ok(())
+}
+
+fn write_gif(path: &Path, frames: Vec<image::RgbaImage>) -> Result<()> {
+    use image::codecs::gif::{GifEncoder, Repeat};
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut encoder = GifEncoder::new_with_speed(std::io::BufWriter::new(file), 10);
+    encoder.set_repeat(Repeat::Infinite)?;
+    let delay = image::Delay::from_numer_denom_ms(1000, FPS);
+    encoder.encode_frames(
+        frames
+            .into_iter()
+            .map(|f| image::Frame::from_parts(f, 0, 0, delay)),
+    )?;
+    Ok(())
+}
+
+#[allow(clippy::large_enum_variant)] // one per process: boxing would buy nothing
+enum WindowBackend {
+    #[cfg(feature = "gl")]
+    Gl(farol_gl::GlWindowContext, farol_gl::GlRenderer),
+    #[cfg(feature = "wgpu")]
+    Wgpu(farol_wgpu::window::WgpuWindow, farol_wgpu::WgpuRenderer),
+}
+
+impl WindowBackend {
+    fn window(&self) -> &Window {
+        match self {
+            #[cfg(feature = "gl")]
+            Self::Gl(c, _) => &c.window,
+            #[cfg(feature = "wgpu")]
+            Self::Wgpu(w, _) => &w.window,
+        }
+    }
+}
+
+struct ViewerApp {
+    world: World,
+    options: ViewOptions,
+    backend: Option<WindowBackend>,
+    control: Option<OrbitControl>,
+    paused: bool,
+    drag: Option<(MouseButton, (f64, f64))>,
+    cursor: (f64, f64),
+    last: Instant,
+    frames: u32,
+    title_clock: (Instant, u32),
+    outcome: Option<Result<()>>,
+}
+
+impl ViewerApp {
+    fn new(world: World, options: ViewOptions) -> Self {
+        Self {
+            world,
+            options,
+            backend: None,
+            control: None,
+            paused: false,
+            drag: None,
+            cursor: (0.0, 0.0),
+            last: Instant::now(),
+            frames: 0,
+            title_clock: (Instant::now(), 0),
+            outcome: None,
+        }
+    }
+
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<()> {
+        let (w, h) = self.options.size;
+        let attributes = Window::default_attributes()
+            .with_title(self.options.title.clone())
+            .with_inner_size(PhysicalSize::new(w, h));
+        let backend = match self.options.backend {
+            #[cfg(feature = "gl")]
+            Backend::Gl => {
+                let ctx = farol_gl::GlWindowContext::new(event_loop, attributes)?;
+                let renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                WindowBackend::Gl(ctx, renderer)
+            }
+            #[cfg(feature = "wgpu")]
+            Backend::Wgpu | Backend::WgpuGl => {
+                let choice = if self.options.backend == Backend::Wgpu {
+                    farol_wgpu::BackendChoice::Vulkan
+                } else {
+                    farol_wgpu::BackendChoice::Gl
+                };
+                let window = Arc::new(event_loop.create_window(attributes)?);
+                let surface = farol_wgpu::window::WgpuWindow::new(window, choice)?;
+                let renderer = farol_wgpu::WgpuRenderer::new(&surface.gpu)?;
+                WindowBackend::Wgpu(surface, renderer)
+            }
+            other => anyhow::bail!("the {} backend has no window; use --headless", other.name()),
+        };
+        let cam = camera_id(&self.world)?;
+        let transform = self.world.get(cam).map(|e| e.transform).unwrap_or_default();
+        self.control = Some(OrbitControl::from_camera(
+            &transform,
+            models_centre(&self.world),
+        ));
+        backend.window().request_redraw();
+        self.backend = Some(backend);
+        self.last = Instant::now();
+        Ok(())
+    }
+
+    fn frame(&mut self) -> Result<bool> {
+        let now = Instant::now();
+        let dt = (now - self.last).as_secs_f32();
+        self.last = now;
+        self.world.update(if self.paused { 0.0 } else { dt });
+        let Some(backend) = self.backend.as_mut() else {
+            return Ok(false);
+        };
+        let size = backend.window().inner_size();
+        set_viewport(&mut self.world, size.width, size.height)?;
+        if let Some(control) = self.control {
+            let id = camera_id(&self.world)?;
+            if let Some(e) = self.world.get_mut(id) {
+                e.transform = control.transform();
+            }
+        }
+        if self.options.headlight {
+            follow_headlight(&mut self.world);
+        }
+        match backend {
+            #[cfg(feature = "gl")]
+            WindowBackend::Gl(ctx, renderer) => {
+                if size.width > 0 && size.height > 0 {
+                    ctx.bind();
+                    renderer.render_bound(&mut self.world, size.height)?;
+                    ctx.swap_buffers()?;
+                }
+            }
+            #[cfg(feature = "wgpu")]
+            WindowBackend::Wgpu(surface, renderer) => surface.render(renderer, &mut self.world)?,
+        }
+        self.frames += 1;
+        let (since, count) = self.title_clock;
+        if now.duration_since(since).as_secs_f32() > 0.5 {
+            let ms = now.duration_since(since).as_secs_f32() * 1000.0
+                / (self.frames - count).max(1) as f32;
+            let state = if self.paused { " — paused" } else { "" };
+            backend.window().set_title(&format!(
+                "{} — {} — {ms:.1} ms/frame{state}",
+                self.options.title,
+                self.options.backend.name()
+            ));
+            self.title_clock = (now, self.frames);
+        }
+        Ok(self.options.frames.is_some_and(|n| self.frames >= n))
+    }
+
+    fn key(&mut self, event_loop: &ActiveEventLoop, key: &Key) {
+        match key {
+            Key::Named(NamedKey::Escape) => event_loop.exit(),
+            Key::Named(NamedKey::Space) => self.paused = !self.paused,
+            Key::Character(c) => {
+                if let Some(d) = c
+                    .chars()
+                    .next()
+                    .and_then(|c| c.to_digit(10))
+                    .filter(|&d| d > 0)
+                {
+                    let lights = self.world.lights().to_vec();
+                    if let Some(light) = lights
+                        .get(d as usize - 1)
+                        .and_then(|&id| self.world.get_mut(id))
+                        .and_then(|e| e.as_light_mut())
+                    {
+                        light.enabled = !light.enabled;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+impl ApplicationHandler for ViewerApp {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.backend.is_none()
+            && self.outcome.is_none()
+            && let Err(e) = self.open(event_loop)
+        {
+            self.outcome = Some(Err(e));
+            event_loop.exit();
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => match &mut self.backend {
+                #[cfg(feature = "gl")]
+                Some(WindowBackend::Gl(ctx, _)) => ctx.resize(size.width, size.height),
+                #[cfg(feature = "wgpu")]
+                Some(WindowBackend::Wgpu(surface, _)) => surface.resize(size.width, size.height),
+                None => {}
+            },
+            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
+                self.key(event_loop, &event.logical_key);
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                self.drag = (state == ElementState::Pressed).then_some((button, self.cursor));
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let (x, y) = (position.x, position.y);
+                if let (Some((button, (px, py))), Some(c)) = (self.drag, self.control.as_mut()) {
+                    let (dx, dy) = ((x - px) as f32, (y - py) as f32);
+                    match button {
+                        MouseButton::Left => {
+                            c.yaw -= dx * 0.01;
+                            c.pitch = (c.pitch - dy * 0.01).clamp(-1.55, 1.55);
+                        }
+                        _ => {
+                            let t = c.transform();
+                            let scale = c.distance * 0.002;
+                            c.target += t.rotation * Vec3::new(-dx * scale, dy * scale, 0.0);
+                        }
+                    }
+                    self.drag = Some((button, (x, y)));
+                }
+                self.cursor = (x, y);
+            }
+            WindowEvent::MouseWheel { delta, .. } => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                if let Some(c) = self.control.as_mut() {
+                    c.distance = (c.distance * 0.9f32.powf(steps)).max(1e-4);
+                }
+            }
+            WindowEvent::RedrawRequested => match self.frame() {
+                Ok(true) => {
+                    self.outcome = Some(Ok(()));
+                    event_loop.exit();
+                }
+                Ok(false) => {
+                    if let Some(b) = &self.backend {
+                        b.window().request_redraw();
+                    }
+                }
+                Err(e) => {
+                    self.outcome = Some(Err(e));
+                    event_loop.exit();
+                }
+            },
+            _ => {}
+        }
+    }
+}

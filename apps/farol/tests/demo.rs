@@ -1,0 +1,257 @@
+//! The demo and the tools users touch, end to end: `farol render` on the
+//! Practice-5 scene for every backend, `farol demo --headless`, the same frame
+//! from both, `farol view`, `farol convert`, and window smoke tests under Xvfb.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn out(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("demo");
+    std::fs::create_dir_all(&d).unwrap();
+    let p = d.join(name);
+    let _ = std::fs::remove_file(&p);
+    p
+}
+
+fn farol(args: &[&str]) -> Output {
+    let o = Command::new(env!("CARGO_BIN_EXE_farol"))
+        .args(args)
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "farol {args:?}: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// The lit bunny is there, and lit red: some pixel's red exceeds 1.6 × its green,
+/// which the white light alone cannot do on the (1, 0.7, 0.4) material.
+fn assert_lit_bunny(img: &image::RgbaImage, what: &str) {
+    let clear = img.get_pixel(0, 0).0;
+    let covered = img.pixels().filter(|p| p.0 != clear).count();
+    assert!(
+        covered * 20 > (img.width() * img.height()) as usize,
+        "{what}: nearly blank ({covered} pixels)"
+    );
+    assert!(
+        img.pixels()
+            .any(|p| f32::from(p[0]) > 1.6 * f32::from(p[1]) && p[0] > 60),
+        "{what}: the red light does not show"
+    );
+}
+
+#[test]
+fn render_practice5_with_every_backend() {
+    let scene = repo().join("scenes/practice5.toml");
+    for backend in ["gl", "wgpu", "wgpu-gl", "reference"] {
+        let png = out(&format!("p5-{backend}.png"));
+        farol(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--backend",
+            backend,
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        let img = image::open(&png).unwrap().to_rgba8();
+        assert_eq!(img.dimensions(), (800, 600), "{backend}");
+        assert_lit_bunny(&img, backend);
+    }
+}
+
+#[test]
+fn demo_headless_writes_a_gif_and_a_png() {
+    let gif = out("demo.gif");
+    farol(&[
+        "demo",
+        "--headless",
+        "--frames",
+        "3",
+        "--size",
+        "200x150",
+        "--out",
+        gif.to_str().unwrap(),
+    ]);
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&gif).unwrap(),
+    ))
+    .unwrap();
+    let frames = image::AnimationDecoder::into_frames(decoder)
+        .collect_frames()
+        .unwrap();
+    assert_eq!(frames.len(), 3);
+    for f in &frames {
+        assert_eq!(f.buffer().dimensions(), (200, 150));
+    }
+    let png = out("demo.png");
+    farol(&[
+        "demo",
+        "--headless",
+        "--frames",
+        "3",
+        "--size",
+        "200x150",
+        "--out",
+        png.to_str().unwrap(),
+        "--backend",
+        "wgpu",
+    ]);
+    let img = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (200, 150));
+    assert_lit_bunny(&img, "demo");
+}
+
+#[test]
+fn demo_and_render_give_the_same_frame() {
+    let scene = repo().join("scenes/practice5.toml");
+    let demo = out("same-demo.png");
+    let render = out("same-render.png");
+    // The demo's 31st frame is at t = 30/30 s; render the scene file at t = 1 s.
+    farol(&[
+        "demo",
+        "--headless",
+        "--frames",
+        "31",
+        "--out",
+        demo.to_str().unwrap(),
+    ]);
+    farol(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--time",
+        "1",
+        "--out",
+        render.to_str().unwrap(),
+    ]);
+    let (a, b) = (
+        image::open(&demo).unwrap().to_rgba8(),
+        image::open(&render).unwrap().to_rgba8(),
+    );
+    assert_eq!(a.dimensions(), b.dimensions());
+    // Thirty small orbit steps against one step of a second: equal up to rounding.
+    let beyond = a
+        .pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| (0..4).any(|i| p[i].abs_diff(q[i]) > 2))
+        .count();
+    assert!(
+        beyond * 1000 <= (a.width() * a.height()) as usize,
+        "{beyond} pixels differ"
+    );
+    assert_lit_bunny(&a, "demo frame");
+}
+
+#[test]
+fn view_shows_msh_xml_and_obj_files() {
+    let obj = out("tetra.obj");
+    std::fs::write(
+        &obj,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+    )
+    .unwrap();
+    for file in [repo().join("tests/scenes/meshes/sphere.msh.xml"), obj] {
+        let png = out("view.png");
+        farol(&[
+            "view",
+            file.to_str().unwrap(),
+            "--headless",
+            "--frames",
+            "1",
+            "--size",
+            "96x96",
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        let img = image::open(&png).unwrap().to_rgba8();
+        let lit = img.pixels().filter(|p| p[0] > 40).count();
+        assert!(lit > 300, "{}: {lit} lit pixels", file.display());
+    }
+}
+
+#[test]
+fn convert_round_trips_an_obj() {
+    let obj = out("quad.obj");
+    let mtl = out("quad.mtl");
+    std::fs::write(
+        &mtl,
+        "newmtl paint\nKd 0.25 0.5 1\nNs 64\nmap_Kd paint.png\n",
+    )
+    .unwrap();
+    std::fs::write(
+        &obj,
+        "mtllib quad.mtl\nusemtl paint\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n",
+    )
+    .unwrap();
+    let xml = out("quad.msh.xml");
+    farol(&["convert", obj.to_str().unwrap(), xml.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&xml).unwrap();
+    assert!(!text.contains('='), "no attributes");
+    assert!(
+        text.contains("<coords>-1.000000,-1.000000,0.000000,"),
+        "%f style: {text}"
+    );
+    let mesh = farol_mesh_xml::load(&xml).unwrap();
+    assert_eq!(mesh.parts.len(), 1);
+    let b = &mesh.parts[0].buffer;
+    assert_eq!(
+        (b.vertices().len(), b.triangle_count()),
+        (4, 2),
+        "the quad is triangulated"
+    );
+    assert!(
+        b.vertices()
+            .iter()
+            .all(|v| (v.normal - farol_core::glam::Vec3::Z).length() < 1e-6),
+        "smooth normals computed"
+    );
+    assert_eq!(
+        b.vertices()[2].texcoord,
+        farol_core::glam::Vec2::new(1.0, 1.0)
+    );
+    let m = &mesh.parts[0].material;
+    assert_eq!(m.color(), farol_core::glam::Vec4::new(0.25, 0.5, 1.0, 1.0));
+    assert_eq!(m.shininess(), 64);
+    assert!(
+        matches!(m.texture(), Some(farol_core::TextureSource::Image(p)) if p.ends_with("paint.png"))
+    );
+}
+
+#[test]
+fn demo_window_runs_30_frames_on_both_backends_under_xvfb() {
+    for backend in ["gl", "wgpu"] {
+        let o = Command::new("xvfb-run")
+            .args([
+                "-a",
+                env!("CARGO_BIN_EXE_farol"),
+                "demo",
+                "--frames",
+                "30",
+                "--size",
+                "160x120",
+                "--backend",
+                backend,
+            ])
+            .env("NODEVICE_SELECT", "1")
+            .output()
+            .expect("xvfb-run is installed (cargo xtask packages)");
+        assert!(
+            o.status.success(),
+            "{backend}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            !String::from_utf8_lossy(&o.stdout).contains("no display"),
+            "{backend}: did not open a window"
+        );
+    }
+}
