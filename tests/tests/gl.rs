@@ -109,3 +109,38 @@ fn two_renders_are_bit_identical() {
     assert!(a.as_raw() == b.as_raw(), "renders differ");
     assert!(ctx.debug.problems().is_empty());
 }
+
+#[test]
+fn textures_load_from_png_jpeg_and_tga_flipped() {
+    let dir = texture_dir();
+    let png = scenes::checker_texture(&dir);
+    let img = image::open(&png).unwrap().to_rgba8();
+    let tga = dir.join("checker.tga");
+    let jpg = dir.join("checker.jpg");
+    img.save(&tga).unwrap();
+    image::DynamicImage::ImageRgba8(img.clone())
+        .to_rgb8()
+        .save(&jpg)
+        .unwrap();
+    let from_png = farol_gl::load_image(&png).unwrap();
+    // Flipped: the first row uploaded is the file's bottom row.
+    assert_eq!(from_png.get_pixel(0, 0).0, CHECKER[2]);
+    assert_eq!(
+        farol_gl::load_image(&tga).unwrap(),
+        from_png,
+        "TGA decodes to the same pixels"
+    );
+    assert_eq!(
+        farol_wgpu::load_image(&tga).unwrap(),
+        from_png,
+        "both backends decode alike"
+    );
+    let from_jpg = farol_gl::load_image(&jpg).unwrap();
+    assert_eq!(from_jpg.dimensions(), (8, 8));
+    let ctx = HeadlessGl::new().unwrap();
+    for path in [&png, &tga, &jpg] {
+        let t = farol_gl::GlTexture::load(ctx.gl.clone(), path).unwrap();
+        assert_eq!(t.size(), (8, 8), "{}", path.display());
+    }
+    assert!(ctx.debug.problems().is_empty());
+}

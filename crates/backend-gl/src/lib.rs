@@ -34,7 +34,7 @@ pub use error::GlError;
 pub use program::{GlProgram, ShaderSource};
 pub use renderer::GlRenderer;
 pub use target::OffscreenTarget;
-pub use texture::GlTexture;
+pub use texture::{GlTexture, load_image};
 
 /// The lighting shader's vertex stage, as shipped.
 pub const LIGHTING_VERT: ShaderSource = ShaderSource::new(
