@@ -1,6 +1,7 @@
 //! `farol`: the command line of the farol engine.
 
 mod backend;
+mod bench;
 mod convert;
 mod demo;
 mod info;
@@ -96,6 +97,13 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Print the benchmark tables (loader, engine overhead against bare
+    /// programs, light scaling, CPU cost of a frame, time to first frame).
+    Bench {
+        /// Fewer rounds: a quick look, noisier.
+        #[arg(long)]
+        quick: bool,
+    },
     /// Convert an OBJ file to the course's .msh.xml (smooth normals where it has none).
     Convert {
         /// The OBJ file.
@@ -131,6 +139,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
         Command::Convert { input, output } => convert::run(&input, &output),
+        Command::Bench { quick } => bench::run(quick),
         Command::Demo { show, mesh } => {
             demo::demo_world(mesh.as_deref(), show.size).and_then(|w| {
                 viewer::run(

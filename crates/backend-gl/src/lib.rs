@@ -31,7 +31,7 @@ pub use window::GlWindowContext;
 pub use buffer::GpuBuffer;
 pub use context::{DebugLog, GlMessage, HeadlessGl};
 pub use error::GlError;
-pub use program::{GlProgram, ShaderSource};
+pub use program::{GlProgram, ShaderSource, with_defines};
 pub use renderer::GlRenderer;
 pub use target::OffscreenTarget;
 pub use texture::{GlTexture, load_image};

@@ -42,7 +42,7 @@ impl std::fmt::Debug for GlProgram {
 }
 
 /// Inserts `#define MAX_LIGHTS n` (from farol-core) after the `#version` line.
-pub(crate) fn with_defines(text: &str) -> String {
+pub fn with_defines(text: &str) -> String {
     let define = format!("#define MAX_LIGHTS {MAX_LIGHTS}\n");
     match text.split_once('\n') {
         Some((version, rest)) if version.trim_start().starts_with("#version") => {

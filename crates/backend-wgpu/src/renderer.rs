@@ -253,11 +253,29 @@ impl WgpuRenderer {
         depth: &wgpu::TextureView,
         format: wgpu::TextureFormat,
     ) -> Result<(), WgpuError> {
+        self.record(world, format)?;
+        self.submit(color, depth);
+        Ok(())
+    }
+
+    /// Runs `World::draw` into this renderer: every draw's uniform block is
+    /// packed into the frame's staging bytes and its commands recorded. No GPU
+    /// work and, once capacities have grown, no allocation.
+    pub fn record(
+        &mut self,
+        world: &mut World,
+        format: wgpu::TextureFormat,
+    ) -> Result<(), WgpuError> {
         self.format = format;
         self.staging.clear();
         self.passes.clear();
         self.draws.clear();
-        world.draw(self)?;
+        world.draw(self)
+    }
+
+    /// Uploads the recorded frame's uniforms (one `write_buffer`), encodes one
+    /// render pass per camera into `color` and `depth`, and submits.
+    pub fn submit(&mut self, color: &wgpu::TextureView, depth: &wgpu::TextureView) {
         if self.staging.len() as u64 > self.uniform_buffer.size() {
             self.uniform_buffer =
                 Self::uniform_buffer(&self.device, self.staging.len().next_power_of_two());
@@ -321,7 +339,6 @@ impl WgpuRenderer {
         self.queue.submit([encoder.finish()]);
         self.meshes
             .retain(|_, (buffer, _)| buffer.strong_count() > 0);
-        Ok(())
     }
 }
 

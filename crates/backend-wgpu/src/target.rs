@@ -70,7 +70,8 @@ impl OffscreenTarget {
         (self.width, self.height)
     }
 
-    pub(crate) fn views(&self) -> (&wgpu::TextureView, &wgpu::TextureView) {
+    /// The colour and depth views, for [`crate::WgpuRenderer::submit`].
+    pub fn views(&self) -> (&wgpu::TextureView, &wgpu::TextureView) {
         (&self.color_view, &self.depth_view)
     }
 

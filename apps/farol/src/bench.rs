@@ -1,0 +1,132 @@
+//! `farol bench`: the benchmark table, every speed figure a ratio against a
+//! baseline measured in the same process (see the farol-bench crate).
+
+use std::time::Duration;
+
+use anyhow::Result;
+use farol_bench::bare::{BareGl, BareWgpu};
+use farol_bench::{
+    FarolFrames, FrameBackend, FrameRunner, compare, cpu_frame, first_frame, loader, practice5,
+    with_point_lights,
+};
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+/// Runs every scenario and prints Markdown tables.
+pub fn run(quick: bool) -> Result<()> {
+    let (rounds, frames) = if quick { (2, 5) } else { (5, 20) };
+    let (w, h) = (800, 600);
+    println!("# farol bench{}\n", if quick { " (quick)" } else { "" });
+
+    println!("## Loader\n\n| file | size | ms per load | MB/s |\n| --- | ---: | ---: | ---: |");
+    let small = farol_mesh_xml::synthetic::course_bunny_sized();
+    let large = farol_mesh_xml::write_document(
+        &farol_mesh_xml::synthetic::uv_sphere(475, 756),
+        farol_mesh_xml::NumberStyle::Fixed6,
+    );
+    for (name, text, runs) in [
+        ("course-bunny-sized (36k vertices)", &small, 40),
+        ("10× (359k vertices)", &large, 4),
+    ] {
+        let (bytes, t) = loader(text, if quick { runs / 4 } else { runs })?;
+        println!(
+            "| {name} | {:.1} MB | {:.2} | {:.0} |",
+            bytes as f64 / 1e6,
+            ms(t),
+            bytes as f64 / 1e6 / t.as_secs_f64()
+        );
+    }
+
+    println!(
+        "\n## Engine overhead: the Practice-5 frame at {w}×{h}, farol against a bare program\n"
+    );
+    println!(
+        "| backend | farol ms/frame | bare ms/frame | farol / bare |\n| --- | ---: | ---: | ---: |"
+    );
+    for backend in FrameBackend::ALL {
+        let mut world_a = practice5(w, h)?;
+        let mut world_b = practice5(w, h)?;
+        let mut farol = FarolFrames::new(backend, w, h)?;
+        let mut bare: Box<dyn FrameRunner> = match backend {
+            FrameBackend::Gl => Box::new(BareGl::new(&world_b)?),
+            FrameBackend::WgpuVulkan => {
+                Box::new(BareWgpu::new(&world_b, farol_wgpu::BackendChoice::Vulkan)?)
+            }
+            FrameBackend::WgpuGl => {
+                Box::new(BareWgpu::new(&world_b, farol_wgpu::BackendChoice::Gl)?)
+            }
+        };
+        let t = compare(
+            &mut [(&mut farol, &mut world_a), (bare.as_mut(), &mut world_b)],
+            rounds,
+            frames,
+        )?;
+        println!(
+            "| {} | {:.2} | {:.2} | {:.3} |",
+            backend.name(),
+            ms(t[0]),
+            ms(t[1]),
+            t[0].as_secs_f64() / t[1].as_secs_f64()
+        );
+    }
+
+    let counts = [1usize, 2, 8, farol_core::MAX_LIGHTS, 64];
+    println!(
+        "\n## Light scaling: point lights around the bunny at {w}×{h} (at most MAX_LIGHTS = {} are used)\n",
+        farol_core::MAX_LIGHTS
+    );
+    print!("| backend |");
+    for n in counts {
+        print!(" {n} |");
+    }
+    println!("\n| --- |{}", " ---: |".repeat(counts.len()));
+    for backend in FrameBackend::ALL {
+        let mut farol = FarolFrames::new(backend, w, h)?;
+        let mut worlds: Vec<_> = counts
+            .iter()
+            .map(|&n| with_point_lights(w, h, n))
+            .collect::<Result<_>>()?;
+        let mut totals = vec![Duration::ZERO; counts.len()];
+        for _ in 0..rounds {
+            for (i, world) in worlds.iter_mut().enumerate() {
+                totals[i] += farol_bench::time_frames(&mut farol, world, frames)?;
+            }
+        }
+        print!("| {} |", backend.name());
+        for t in &totals {
+            print!(
+                " {:.2} ms ({:.2}×) |",
+                ms(*t / (rounds * frames)),
+                t.as_secs_f64() / totals[0].as_secs_f64()
+            );
+        }
+        println!();
+    }
+
+    println!("\n## CPU cost of a frame (no GPU): World::draw into a null renderer\n");
+    let one = cpu_frame(1, 8, if quick { 200 } else { 2000 })?;
+    let many = cpu_frame(1000, 8, if quick { 5 } else { 50 })?;
+    println!("| models | lights | µs per frame | ns per model |\n| ---: | ---: | ---: | ---: |");
+    println!(
+        "| 1 | 8 | {:.2} | {:.0} |",
+        one.as_secs_f64() * 1e6,
+        one.as_secs_f64() * 1e9
+    );
+    println!(
+        "| 1000 | 8 | {:.1} | {:.0} |",
+        many.as_secs_f64() * 1e6,
+        many.as_secs_f64() * 1e9 / 1000.0
+    );
+
+    println!(
+        "\n## Time to first frame ({w}×{h}): context or device, compile, upload, draw, readback\n"
+    );
+    println!("| backend | ms |\n| --- | ---: |");
+    for backend in FrameBackend::ALL {
+        let t = first_frame(backend, w, h)?;
+        println!("| {} | {:.0} |", backend.name(), ms(t));
+    }
+    Ok(())
+}

@@ -1,0 +1,127 @@
+//! A steady-state frame of the demo scene performs zero heap allocations in
+//! core (`World::update` + `World::draw` + `Material::prepare`) and in each
+//! backend's draw path: the GL renderer's whole frame, and the wgpu renderer's
+//! recording of the frame (its submission, inside wgpu, is measured and
+//! printed, not asserted: those allocations are wgpu-core's own).
+//!
+//! Counted by a global allocator that counts only on the measuring thread.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::path::Path;
+
+use farol_core::World;
+
+struct Counting;
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: forwards to the system allocator; the counters are plain thread-locals.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            COUNT.with(|c| c.set(c.get() + 1));
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            COUNT.with(|c| c.set(c.get() + 1));
+        }
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    COUNT.with(|c| c.set(0));
+    COUNTING.with(|c| c.set(true));
+    f();
+    COUNTING.with(|c| c.set(false));
+    COUNT.with(Cell::get)
+}
+
+fn demo_world() -> World {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/practice5.toml");
+    let mut file = farol_scene::SceneFile::load(&scene).unwrap();
+    file.render.size = [160, 120];
+    file.build(&scene, 0.0).unwrap().world
+}
+
+const WARM_UP: usize = 3;
+const MEASURED: usize = 20;
+
+#[test]
+fn steady_state_frames_do_not_allocate() {
+    // Core: update + draw + prepare into a shader that keeps nothing.
+    let mut world = demo_world();
+    let mut null = farol_bench::NullRenderer::default();
+    for _ in 0..WARM_UP {
+        world.update(1.0 / 30.0);
+        world.draw(&mut null).unwrap();
+    }
+    let core = allocations(|| {
+        for _ in 0..MEASURED {
+            world.update(1.0 / 30.0);
+            world.draw(&mut null).unwrap();
+        }
+    });
+
+    // GL: the renderer's whole frame (uniforms, state, draw calls, error check).
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
+    let mut world = demo_world();
+    for _ in 0..WARM_UP {
+        world.update(1.0 / 30.0);
+        gl.render(&mut world, &target).unwrap();
+    }
+    let gl_frame = allocations(|| {
+        for _ in 0..MEASURED {
+            world.update(1.0 / 30.0);
+            gl.render(&mut world, &target).unwrap();
+        }
+    });
+
+    // wgpu: recording the frame (World::draw into the renderer); then, measured
+    // apart, wgpu's own encoding and submission.
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
+    let mut world = demo_world();
+    for _ in 0..WARM_UP {
+        world.update(1.0 / 30.0);
+        wgpu.render(&mut world, &target).unwrap();
+    }
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let mut wgpu_record = 0;
+    let mut wgpu_submit = 0;
+    for _ in 0..MEASURED {
+        wgpu_record += allocations(|| {
+            world.update(1.0 / 30.0);
+            wgpu.record(&mut world, format).unwrap();
+        });
+        let (color, depth) = target.views();
+        wgpu_submit += allocations(|| wgpu.submit(color, depth));
+    }
+    println!(
+        "allocations over {MEASURED} steady-state frames: core {core}, gl {gl_frame}, wgpu recording {wgpu_record}, wgpu submission (inside wgpu) {wgpu_submit}"
+    );
+    assert_eq!(core, 0, "core allocates per frame");
+    assert_eq!(gl_frame, 0, "the GL draw path allocates per frame");
+    assert_eq!(wgpu_record, 0, "the wgpu draw path allocates per frame");
+}
