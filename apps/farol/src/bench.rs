@@ -9,6 +9,7 @@ use farol_bench::{
     FarolFrames, FrameBackend, FrameRunner, compare, cpu_frame, first_frame, loader, practice5,
     with_point_lights,
 };
+use farol_core::World;
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
@@ -43,32 +44,55 @@ pub fn run(quick: bool) -> Result<()> {
         "\n## Engine overhead: the Practice-5 frame at {w}×{h}, farol against a bare program\n"
     );
     println!(
-        "| backend | farol ms/frame | bare ms/frame | farol / bare |\n| --- | ---: | ---: | ---: |"
+        "Each pair is measured twice, once with each side created first (on llvmpipe and\n\
+         lavapipe the order of creation moves the figures by up to ~20 %), and the two\n\
+         ratios are shown with their mean.\n"
     );
+    println!(
+        "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first |"
+    );
+    println!("| --- | ---: | ---: | ---: | ---: | ---: |");
     for backend in FrameBackend::ALL {
-        let mut world_a = practice5(w, h)?;
-        let mut world_b = practice5(w, h)?;
-        let mut farol = FarolFrames::new(backend, w, h)?;
-        let mut bare: Box<dyn FrameRunner> = match backend {
-            FrameBackend::Gl => Box::new(BareGl::new(&world_b)?),
-            FrameBackend::WgpuVulkan => {
-                Box::new(BareWgpu::new(&world_b, farol_wgpu::BackendChoice::Vulkan)?)
-            }
-            FrameBackend::WgpuGl => {
-                Box::new(BareWgpu::new(&world_b, farol_wgpu::BackendChoice::Gl)?)
-            }
+        let make_bare = |world: &World| -> Result<Box<dyn FrameRunner>> {
+            Ok(match backend {
+                FrameBackend::Gl => Box::new(BareGl::new(world)?),
+                FrameBackend::WgpuVulkan => {
+                    Box::new(BareWgpu::new(world, farol_wgpu::BackendChoice::Vulkan)?)
+                }
+                FrameBackend::WgpuGl => {
+                    Box::new(BareWgpu::new(world, farol_wgpu::BackendChoice::Gl)?)
+                }
+            })
         };
-        let t = compare(
-            &mut [(&mut farol, &mut world_a), (bare.as_mut(), &mut world_b)],
-            rounds,
-            frames,
-        )?;
+        let mut sums = [Duration::ZERO; 2];
+        let mut ratios = [0.0; 2];
+        for (order, ratio) in ratios.iter_mut().enumerate() {
+            let mut world_a = practice5(w, h)?;
+            let mut world_b = practice5(w, h)?;
+            let (mut farol, mut bare) = if order == 0 {
+                let f = FarolFrames::new(backend, w, h)?;
+                (f, make_bare(&world_b)?)
+            } else {
+                let b = make_bare(&world_b)?;
+                (FarolFrames::new(backend, w, h)?, b)
+            };
+            let t = compare(
+                &mut [(&mut farol, &mut world_a), (bare.as_mut(), &mut world_b)],
+                rounds,
+                frames,
+            )?;
+            sums[0] += t[0];
+            sums[1] += t[1];
+            *ratio = t[0].as_secs_f64() / t[1].as_secs_f64();
+        }
         println!(
-            "| {} | {:.2} | {:.2} | {:.3} |",
+            "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} |",
             backend.name(),
-            ms(t[0]),
-            ms(t[1]),
-            t[0].as_secs_f64() / t[1].as_secs_f64()
+            ms(sums[0] / 2),
+            ms(sums[1] / 2),
+            0.5 * (ratios[0] + ratios[1]),
+            ratios[0],
+            ratios[1]
         );
     }
 

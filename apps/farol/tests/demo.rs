@@ -112,6 +112,45 @@ fn demo_headless_writes_a_gif_and_a_png() {
 }
 
 #[test]
+fn demo_mesh_swaps_the_model() {
+    let bunny = out("bunny.png");
+    let sphere = out("sphere.png");
+    farol(&[
+        "demo",
+        "--headless",
+        "--frames",
+        "1",
+        "--size",
+        "120x90",
+        "--out",
+        bunny.to_str().unwrap(),
+    ]);
+    let mesh = repo().join("tests/scenes/meshes/sphere.msh.xml");
+    farol(&[
+        "demo",
+        "--headless",
+        "--frames",
+        "1",
+        "--size",
+        "120x90",
+        "--mesh",
+        mesh.to_str().unwrap(),
+        "--out",
+        sphere.to_str().unwrap(),
+    ]);
+    let (a, b) = (
+        image::open(&bunny).unwrap().to_rgba8(),
+        image::open(&sphere).unwrap().to_rgba8(),
+    );
+    assert_ne!(a.as_raw(), b.as_raw(), "--mesh changed nothing");
+    // The sphere (1 unit across, the bunny 0.15) is framed from its own bounds:
+    // neither overflowing the view as the bunny's camera would make it, nor tiny.
+    let lit = b.pixels().filter(|p| p.0 != b.get_pixel(0, 0).0).count();
+    let all = (120 * 90) as usize;
+    assert!(lit > all / 20 && lit < all / 2, "{lit} of {all} pixels");
+}
+
+#[test]
 fn demo_and_render_give_the_same_frame() {
     let scene = repo().join("scenes/practice5.toml");
     let demo = out("same-demo.png");

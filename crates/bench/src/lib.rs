@@ -71,6 +71,7 @@ pub trait FrameRunner {
 }
 
 /// farol's own renderer on a backend, with an offscreen target.
+#[allow(clippy::large_enum_variant)] // a handful per benchmark run
 pub enum FarolFrames {
     /// GL.
     Gl(
@@ -80,11 +81,9 @@ pub enum FarolFrames {
     ),
     /// wgpu.
     Wgpu(
-        Box<(
-            farol_wgpu::Gpu,
-            farol_wgpu::WgpuRenderer,
-            farol_wgpu::OffscreenTarget,
-        )>,
+        farol_wgpu::Gpu,
+        farol_wgpu::WgpuRenderer,
+        farol_wgpu::OffscreenTarget,
     ),
 }
 
@@ -107,7 +106,7 @@ impl FarolFrames {
                 let gpu = farol_wgpu::Gpu::headless(choice)?;
                 let r = farol_wgpu::WgpuRenderer::new(&gpu)?;
                 let t = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
-                Self::Wgpu(Box::new((gpu, r, t)))
+                Self::Wgpu(gpu, r, t)
             }
         })
     }
@@ -123,8 +122,7 @@ impl FrameRunner for FarolFrames {
                 // SAFETY: waits for the current context's work.
                 unsafe { ctx.gl.finish() };
             }
-            Self::Wgpu(b) => {
-                let (gpu, r, t) = &mut **b;
+            Self::Wgpu(gpu, r, t) => {
                 r.render(world, t)?;
                 gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
             }
