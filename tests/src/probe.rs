@@ -8,48 +8,15 @@
 //! fragment shader sees, up to float rounding.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use farol_core::TextureSource;
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use farol_core::lighting::{Fragment, LightUniform, shade, to_rgba8};
 use farol_core::uniforms::UniformId;
+use farol_reference::Texture2D;
 
 use crate::RecordedDraw;
-
-/// A texture as the oracle samples it: RGBA8, bottom row first (flipped on load).
-#[derive(Debug, Clone)]
-pub struct OracleTexture {
-    image: image::RgbaImage,
-}
-
-impl OracleTexture {
-    /// Loads an image file and flips it as the backends do.
-    pub fn load(path: &Path) -> image::ImageResult<Self> {
-        let img = image::open(path)?.to_rgba8();
-        Ok(Self {
-            image: image::imageops::flip_vertical(&img),
-        })
-    }
-
-    /// Bilinear sample of level 0 with repeat wrap, as GL's LINEAR magnification.
-    pub fn sample(&self, uv: Vec2) -> Vec4 {
-        let (w, h) = self.image.dimensions();
-        let s = uv.x * w as f32 - 0.5;
-        let t = uv.y * h as f32 - 0.5;
-        let (s0, t0) = (s.floor(), t.floor());
-        let (fs, ft) = (s - s0, t - t0);
-        let texel = |x: f32, y: f32| {
-            let xi = (x as i64).rem_euclid(i64::from(w)) as u32;
-            let yi = (y as i64).rem_euclid(i64::from(h)) as u32;
-            let p = self.image.get_pixel(xi, yi).0;
-            Vec4::from_array(p.map(|c| f32::from(c) / 255.0))
-        };
-        let top = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
-        let bottom = texel(s0, t0 + 1.0).lerp(texel(s0 + 1.0, t0 + 1.0), fs);
-        top.lerp(bottom, ft)
-    }
-}
 
 /// What the ray through one pixel centre found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,7 +46,7 @@ struct OracleDraw {
     indices: Vec<u32>,
     culling: bool,
     base: Vec4,
-    texture: Option<OracleTexture>,
+    texture: Option<Texture2D>,
     shininess: f32,
     ambient: Vec3,
     lights: Vec<LightUniform>,
@@ -89,7 +56,7 @@ impl Oracle {
     /// Builds the oracle for draws recorded from one camera whose viewport is
     /// the whole `width × height` target.
     pub fn new(draws: &[RecordedDraw], width: u32, height: u32) -> Self {
-        let mut textures: HashMap<PathBuf, OracleTexture> = HashMap::new();
+        let mut textures: HashMap<PathBuf, Texture2D> = HashMap::new();
         let mut projection_inverse = Mat4::IDENTITY;
         let draws = draws
             .iter()
@@ -106,7 +73,7 @@ impl Oracle {
                     Some(TextureSource::Image(p)) => Some(
                         textures
                             .entry(p.clone())
-                            .or_insert_with(|| OracleTexture::load(p).expect("test textures load"))
+                            .or_insert_with(|| Texture2D::load(p).expect("test textures load"))
                             .clone(),
                     ),
                     _ => None,

@@ -28,7 +28,9 @@ pub struct GlRenderer {
     lighting: GlProgram,
     programs: Vec<GlProgram>,
     buffers: HashMap<BufferId, (Weak<Buffer>, GpuBuffer)>,
-    textures: HashMap<PathBuf, GlTexture>,
+    /// Loaded textures; `None` for one that failed (drawn untextured, warned once).
+    textures: HashMap<PathBuf, Option<GlTexture>>,
+    white: GlTexture,
     target_height: u32,
 }
 
@@ -46,7 +48,12 @@ impl GlRenderer {
     /// A renderer on a current context, with farol's lighting program compiled.
     pub fn new(gl: Rc<glow::Context>) -> Result<Self, GlError> {
         let lighting = GlProgram::lighting(gl.clone())?;
+        let white = GlTexture::from_rgba(
+            gl.clone(),
+            &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
+        )?;
         Ok(Self {
+            white,
             gl,
             lighting,
             programs: Vec::new(),
@@ -73,11 +80,18 @@ impl GlRenderer {
     }
 
     /// Uploads a mesh's buffers and loads its textures now, so that a missing
-    /// texture is reported when the model is loaded, not mid-frame.
+    /// or unreadable texture is reported, as an error naming the file, when the
+    /// model is loaded. (Drawing a model whose texture fails does not fail: it
+    /// is drawn untextured, with one warning.)
     pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), GlError> {
         for part in &mesh.parts {
             self.upload(&part.buffer)?;
-            self.texture_for(&part.material)?;
+            if let Some(TextureSource::Image(path)) = part.material.texture()
+                && !self.textures.contains_key(path)
+            {
+                let t = GlTexture::load(self.gl.clone(), path)?;
+                self.textures.insert(path.clone(), Some(t));
+            }
         }
         Ok(())
     }
@@ -92,15 +106,22 @@ impl GlRenderer {
         }
     }
 
-    fn texture_for(&mut self, material: &Material) -> Result<Option<&GlTexture>, GlError> {
+    /// The texture to bind for a material: its image, or white (no change to
+    /// the colour) when it has none or its image failed to load (warned once).
+    fn texture_for(&mut self, material: &Material) -> &GlTexture {
         let Some(TextureSource::Image(path)) = material.texture() else {
-            return Ok(None);
+            return &self.white;
         };
         if !self.textures.contains_key(path) {
-            let t = GlTexture::load(self.gl.clone(), path)?;
-            self.textures.insert(path.clone(), t);
+            let loaded = GlTexture::load(self.gl.clone(), path)
+                .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
+                .ok();
+            self.textures.insert(path.clone(), loaded);
         }
-        Ok(self.textures.get(path))
+        self.textures
+            .get(path)
+            .and_then(Option::as_ref)
+            .unwrap_or(&self.white)
     }
 
     /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists.
@@ -125,6 +146,10 @@ impl GlRenderer {
         self.target_height = height;
         world.draw(self)?;
         self.collect_garbage();
+        // Hand the frame to the driver: without it llvmpipe keeps queueing
+        // frames (and the storage of deleted buffers) until something waits.
+        // SAFETY: a plain call on the current context.
+        unsafe { self.gl.flush() };
         self.check_errors()
     }
 
@@ -180,9 +205,7 @@ impl Renderer for GlRenderer {
 
     fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), GlError> {
         let material = &part.material;
-        if let Some(texture) = self.texture_for(material)? {
-            texture.bind(COLOR_TEXTURE_UNIT as u32);
-        }
+        self.texture_for(material).bind(COLOR_TEXTURE_UNIT as u32);
         let gl = self.gl.clone();
         // SAFETY: plain state changes on the current context.
         unsafe {

@@ -23,24 +23,13 @@ impl std::fmt::Debug for GlTexture {
     }
 }
 
-/// Decodes an image file to RGBA8, flipped vertically (bottom row first), as
-/// the backends upload it.
+/// Decodes an image file as every backend uploads it (see
+/// [`farol_core::texture::load_image`]).
 pub fn load_image(path: &Path) -> Result<image::RgbaImage, GlError> {
-    let err = |reason: String| GlError::Texture {
-        path: path.to_path_buf(),
-        reason,
-    };
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| err(format!("cannot open: {e}")))?
-        .with_guessed_format()
-        .map_err(|e| err(format!("cannot read: {e}")))?;
-    let img = reader
-        .decode()
-        .map_err(|e| err(format!("cannot decode: {e}")))?;
-    if img.width() == 0 || img.height() == 0 {
-        return Err(err("the image is empty (0 pixels)".into()));
-    }
-    Ok(image::imageops::flip_vertical(&img.to_rgba8()))
+    farol_core::texture::load_image(path).map_err(|e| GlError::Texture {
+        path: e.path,
+        reason: e.reason,
+    })
 }
 
 impl GlTexture {

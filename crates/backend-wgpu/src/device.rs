@@ -36,6 +36,17 @@ impl BackendChoice {
     }
 }
 
+/// Set when wgpu reports the device lost (or destroyed), with the reason.
+#[derive(Debug, Clone, Default)]
+pub struct LostFlag(Arc<Mutex<Option<String>>>);
+
+impl LostFlag {
+    /// The reason, once the device is lost.
+    pub fn reason(&self) -> Option<String> {
+        self.0.lock().ok().and_then(|g| g.clone())
+    }
+}
+
 /// Instance, adapter, device and queue, with wgpu's uncaptured errors collected.
 pub struct Gpu {
     /// The instance.
@@ -47,6 +58,7 @@ pub struct Gpu {
     /// The queue.
     pub queue: wgpu::Queue,
     errors: Arc<Mutex<Vec<String>>>,
+    lost: LostFlag,
 }
 
 impl std::fmt::Debug for Gpu {
@@ -98,8 +110,17 @@ impl Gpu {
                 v.push(e.to_string());
             }
         }));
+        let lost = LostFlag::default();
+        let flag = lost.0.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            log::error!("wgpu device lost ({reason:?}): {message}");
+            if let Ok(mut g) = flag.lock() {
+                *g = Some(format!("{reason:?}: {message}"));
+            }
+        });
         log::info!("wgpu on {:?}", adapter.get_info());
         Ok(Self {
+            lost,
             instance,
             adapter,
             device,
@@ -114,6 +135,11 @@ impl Gpu {
         format!("{} ({:?})", info.name, info.backend)
     }
 
+    /// The flag a lost device sets (renderers check it before each frame).
+    pub fn lost_flag(&self) -> LostFlag {
+        self.lost.clone()
+    }
+
     /// Validation and out-of-memory errors wgpu reported and nobody caught, drained.
     pub fn take_errors(&self) -> Vec<String> {
         self.errors
@@ -124,6 +150,9 @@ impl Gpu {
 
     /// Fails with the first uncaught error, if any.
     pub fn check(&self) -> Result<(), WgpuError> {
+        if let Some(reason) = self.lost.reason() {
+            return Err(WgpuError::DeviceLost(reason));
+        }
         match self.take_errors().into_iter().next() {
             None => Ok(()),
             Some(e) => Err(WgpuError::Validation(e)),

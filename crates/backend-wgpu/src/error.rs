@@ -48,6 +48,9 @@ pub enum WgpuError {
     /// Reading a target back failed.
     #[error("readback failed: {0}")]
     Readback(String),
+    /// The device is lost (driver reset, or destroyed): the renderer cannot go on.
+    #[error("the wgpu device is lost ({0}); restart the program")]
+    DeviceLost(String),
     /// A surface could not be made or used.
     #[error("surface: {0}")]
     Surface(String),

@@ -30,7 +30,7 @@ mod target;
 mod texture;
 pub mod window;
 
-pub use device::{BackendChoice, Gpu};
+pub use device::{BackendChoice, Gpu, LostFlag};
 pub use error::WgpuError;
 pub use layout::check_uniform_layout;
 pub use program::WgpuProgram;

@@ -12,7 +12,6 @@ use farol_core::{
     Buffer, Camera, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, TextureSource,
     Viewport, World,
 };
-use wgpu::util::DeviceExt;
 
 use crate::device::Gpu;
 use crate::error::WgpuError;
@@ -61,6 +60,7 @@ pub struct WgpuRenderer {
     passes: Vec<PassRecord>,
     draws: Vec<DrawRecord>,
     format: wgpu::TextureFormat,
+    lost: crate::device::LostFlag,
 }
 
 impl std::fmt::Debug for WgpuRenderer {
@@ -158,6 +158,7 @@ impl WgpuRenderer {
             passes: Vec::new(),
             draws: Vec::new(),
             format: COLOR_FORMAT,
+            lost: gpu.lost_flag(),
             device,
         })
     }
@@ -184,31 +185,77 @@ impl WgpuRenderer {
     }
 
     /// Uploads a mesh's buffers and loads its textures now, so that a missing
-    /// texture is reported when the model is loaded, not mid-frame.
+    /// or unreadable texture is reported, as an error naming the file, when the
+    /// model is loaded. (Drawing a model whose texture fails does not fail: it
+    /// is drawn untextured, with one warning.)
     pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), WgpuError> {
         for part in &mesh.parts {
-            self.mesh_for(&part.buffer);
-            self.texture_for(&part.material)?;
+            self.mesh_for(&part.buffer)?;
+            if let Some(TextureSource::Image(path)) = part.material.texture()
+                && !self.textures.contains_key(path)
+            {
+                let group = self.load_texture(path)?;
+                self.textures.insert(path.clone(), group);
+            }
         }
         Ok(())
     }
 
-    fn mesh_for(&mut self, buffer: &Arc<Buffer>) -> &GpuMesh {
-        let device = &self.device;
-        &self
+    fn load_texture(&self, path: &std::path::Path) -> Result<wgpu::BindGroup, WgpuError> {
+        let img = load_image(path)?;
+        let texture = upload(&self.device, &self.queue, &img, &path.to_string_lossy());
+        Ok(texture_group(
+            &self.device,
+            &self.layouts,
+            &self.sampler,
+            &texture,
+        ))
+    }
+
+    fn mesh_for(&mut self, buffer: &Arc<Buffer>) -> Result<&GpuMesh, WgpuError> {
+        let bytes = std::mem::size_of_val(buffer.vertices())
+            .max(std::mem::size_of_val(buffer.indices())) as u64;
+        let limit = self.device.limits().max_buffer_size;
+        if bytes > limit {
+            return Err(WgpuError::Validation(format!(
+                "a mesh buffer of {bytes} bytes exceeds this device's limit of {limit} bytes"
+            )));
+        }
+        let (device, queue) = (&self.device, &self.queue);
+        Ok(&self
             .meshes
             .entry(buffer.id())
             .or_insert_with(|| {
-                let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("farol vertices"),
-                    contents: bytemuck::cast_slice(buffer.vertices()),
-                    usage: wgpu::BufferUsages::VERTEX,
-                });
-                let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("farol indices"),
-                    contents: bytemuck::cast_slice(buffer.indices()),
-                    usage: wgpu::BufferUsages::INDEX,
-                });
+                // Created unmapped and filled through the queue: a lost device
+                // then yields an error, where mapped-at-creation would panic.
+                let make = |label, bytes: &[u8], usage| {
+                    let b = device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some(label),
+                        size: (bytes.len() as u64)
+                            .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
+                            .max(4),
+                        usage: usage | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    });
+                    let whole = bytes.len() - bytes.len() % 4;
+                    queue.write_buffer(&b, 0, &bytes[..whole]);
+                    if whole < bytes.len() {
+                        let mut tail = [0u8; 4];
+                        tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
+                        queue.write_buffer(&b, whole as u64, &tail);
+                    }
+                    b
+                };
+                let vertices = make(
+                    "farol vertices",
+                    bytemuck::cast_slice(buffer.vertices()),
+                    wgpu::BufferUsages::VERTEX,
+                );
+                let indices = make(
+                    "farol indices",
+                    bytemuck::cast_slice(buffer.indices()),
+                    wgpu::BufferUsages::INDEX,
+                );
                 let mesh = GpuMesh {
                     vertices,
                     indices,
@@ -216,21 +263,24 @@ impl WgpuRenderer {
                 };
                 (Arc::downgrade(buffer), mesh)
             })
-            .1
+            .1)
     }
 
-    fn texture_for(&mut self, material: &Material) -> Result<wgpu::BindGroup, WgpuError> {
+    /// The texture bind group for a material: its image, or white (no change
+    /// to the colour) when it has none or its image failed to load (warned once).
+    fn texture_for(&mut self, material: &Material) -> wgpu::BindGroup {
         let Some(TextureSource::Image(path)) = material.texture() else {
-            return Ok(self.untextured.clone());
+            return self.untextured.clone();
         };
         if let Some(g) = self.textures.get(path) {
-            return Ok(g.clone());
+            return g.clone();
         }
-        let img = load_image(path)?;
-        let texture = upload(&self.device, &self.queue, &img, &path.to_string_lossy());
-        let group = texture_group(&self.device, &self.layouts, &self.sampler, &texture);
+        let group = self.load_texture(path).unwrap_or_else(|e| {
+            log::warn!("{e}; drawing the material untextured");
+            self.untextured.clone()
+        });
         self.textures.insert(path.clone(), group.clone());
-        Ok(group)
+        group
     }
 
     /// Number of buffers held on the GPU.
@@ -266,6 +316,9 @@ impl WgpuRenderer {
         world: &mut World,
         format: wgpu::TextureFormat,
     ) -> Result<(), WgpuError> {
+        if let Some(reason) = self.lost.reason() {
+            return Err(WgpuError::DeviceLost(reason));
+        }
         self.format = format;
         self.staging.clear();
         self.passes.clear();
@@ -380,8 +433,8 @@ impl Renderer for WgpuRenderer {
             })?,
         };
         let pipeline = program.pipeline(&self.device, &self.layouts, key);
-        let texture = self.texture_for(material)?;
-        let mesh = self.mesh_for(&part.buffer);
+        let texture = self.texture_for(material);
+        let mesh = self.mesh_for(&part.buffer)?;
         let record = DrawRecord {
             pipeline,
             texture,

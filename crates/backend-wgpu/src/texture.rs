@@ -5,24 +5,13 @@ use std::path::Path;
 
 use crate::error::WgpuError;
 
-/// Decodes an image file to RGBA8, flipped vertically (bottom row first), as
-/// the backends upload it.
+/// Decodes an image file as every backend uploads it (see
+/// [`farol_core::texture::load_image`]).
 pub fn load_image(path: &Path) -> Result<image::RgbaImage, WgpuError> {
-    let err = |reason: String| WgpuError::Texture {
-        path: path.to_path_buf(),
-        reason,
-    };
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| err(format!("cannot open: {e}")))?
-        .with_guessed_format()
-        .map_err(|e| err(format!("cannot read: {e}")))?;
-    let img = reader
-        .decode()
-        .map_err(|e| err(format!("cannot decode: {e}")))?;
-    if img.width() == 0 || img.height() == 0 {
-        return Err(err("the image is empty (0 pixels)".into()));
-    }
-    Ok(image::imageops::flip_vertical(&img.to_rgba8()))
+    farol_core::texture::load_image(path).map_err(|e| WgpuError::Texture {
+        path: e.path,
+        reason: e.reason,
+    })
 }
 
 /// The next mip level: each texel the mean of (up to) 2 × 2 texels, rounded.

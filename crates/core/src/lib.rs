@@ -23,6 +23,7 @@ pub mod material;
 pub mod mesh;
 pub mod shader;
 pub mod state;
+pub mod texture;
 pub mod transform;
 pub mod uniforms;
 pub mod world;

@@ -45,7 +45,8 @@ pub enum ReferenceError {
 pub struct ReferenceRenderer {
     framebuffer: Framebuffer,
     block: UniformBlock,
-    textures: HashMap<PathBuf, Texture2D>,
+    /// Loaded textures; `None` for one that failed (drawn untextured, warned once).
+    textures: HashMap<PathBuf, Option<Texture2D>>,
     viewport: Viewport,
 }
 
@@ -92,13 +93,14 @@ impl Renderer for ReferenceRenderer {
         let texture = match material.texture() {
             Some(TextureSource::Image(path)) => {
                 if !self.textures.contains_key(path) {
-                    let t = Texture2D::load(path).map_err(|e| ReferenceError::Texture {
-                        path: path.clone(),
-                        reason: e.to_string(),
-                    })?;
+                    let t = Texture2D::load(path)
+                        .inspect_err(|e| {
+                            eprintln!("farol-reference: {e}; drawing the material untextured")
+                        })
+                        .ok();
                     self.textures.insert(path.clone(), t);
                 }
-                self.textures.get(path)
+                self.textures.get(path).and_then(Option::as_ref)
             }
             _ => None,
         };

@@ -13,9 +13,11 @@ pub struct Texture2D {
 }
 
 impl Texture2D {
-    /// Loads an image file and flips it as the backends do.
-    pub fn load(path: &Path) -> image::ImageResult<Self> {
-        Ok(Self::from_image(&image::open(path)?.to_rgba8()))
+    /// Loads an image file as the backends do ([`farol_core::texture::load_image`]).
+    pub fn load(path: &Path) -> Result<Self, farol_core::texture::TextureError> {
+        Ok(Self {
+            image: farol_core::texture::load_image(path)?,
+        })
     }
 
     /// From an image stored top row first.

@@ -1,0 +1,288 @@
+//! Hostile assets and resource limits: textures that are not images, truncated,
+//! decompression bombs or empty; a model whose only fault is its texture; a
+//! mesh larger than the device allows; a destroyed device; and GPU objects
+//! freed when their meshes go (1,000 load/draw/drop cycles per backend).
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use farol_conformance::compare::images;
+use farol_conformance::scenes;
+use farol_core::glam::{Vec2, Vec3, Vec4};
+use farol_core::lighting::to_rgba8;
+use farol_core::texture::load_image;
+use farol_core::{Buffer, Vertex};
+
+fn dir() -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("robustness");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+/// A PNG that is only a header declaring `w × h` pixels, then its end.
+fn png_header_only(w: u32, h: u32) -> Vec<u8> {
+    let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut chunk = |kind: &[u8], data: &[u8]| {
+        out.extend((data.len() as u32).to_be_bytes());
+        let mut body = kind.to_vec();
+        body.extend(data);
+        out.extend(&body);
+        out.extend(crc32(&body).to_be_bytes());
+    };
+    let mut ihdr = Vec::new();
+    ihdr.extend(w.to_be_bytes());
+    ihdr.extend(h.to_be_bytes());
+    ihdr.extend([8, 6, 0, 0, 0]);
+    chunk(b"IHDR", &ihdr);
+    chunk(b"IEND", &[]);
+    out
+}
+
+#[test]
+fn hostile_textures_are_typed_errors_naming_the_file() {
+    let d = dir();
+    let good = scenes::checker_texture(&d);
+    let bytes = std::fs::read(&good).unwrap();
+    let cases: [(&str, Vec<u8>, &str); 4] = [
+        ("not-an-image.png", b"hello, I am text".to_vec(), "decode"),
+        ("truncated.png", bytes[..bytes.len() / 2].to_vec(), "decode"),
+        ("bomb.png", png_header_only(100_000, 100_000), "limit"),
+        ("empty.png", png_header_only(0, 0), "decode"),
+    ];
+    for (name, data, reason) in cases {
+        let path = d.join(name);
+        std::fs::write(&path, data).unwrap();
+        let e = load_image(&path).unwrap_err();
+        assert_eq!(e.path, path);
+        assert!(e.reason.to_lowercase().contains(reason), "{name}: {e}");
+        assert!(e.to_string().contains(name), "{e}");
+    }
+    // 20k × 20k pixels is over the side limit even if it fitted the byte limit.
+    let wide = d.join("wide.png");
+    std::fs::write(&wide, png_header_only(20_000, 4)).unwrap();
+    assert!(
+        load_image(&wide)
+            .unwrap_err()
+            .reason
+            .to_lowercase()
+            .contains("limit")
+    );
+}
+
+/// A model whose only fault is its texture still loads and draws: untextured
+/// (the material colour), with one warning, on every backend.
+#[test]
+fn a_model_with_a_broken_texture_draws_untextured_everywhere() {
+    let missing = dir().join("no-such-texture.png");
+    let make = || {
+        let mut s = scenes::textured_quad(&missing, false);
+        s.name = "broken-texture";
+        s
+    };
+    let want = to_rgba8(Vec4::new(1.0, 0.8, 0.6, 1.0));
+    let mut renders = Vec::new();
+    {
+        let ctx = farol_gl::HeadlessGl::new().unwrap();
+        let mut r = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+        let t = farol_gl::OffscreenTarget::new(ctx.gl.clone(), scenes::SIZE, scenes::SIZE).unwrap();
+        let mut s = make();
+        // Preparing reports it, as an error naming the file …
+        let mesh = s
+            .world
+            .entities()
+            .find_map(|(_, e)| e.as_model().map(|m| m.mesh.clone()))
+            .unwrap();
+        assert!(
+            r.prepare(&mesh)
+                .unwrap_err()
+                .to_string()
+                .contains("no-such-texture.png")
+        );
+        // … drawing goes on without it.
+        r.render(&mut s.world, &t).unwrap();
+        r.render(&mut s.world, &t).unwrap();
+        renders.push(("gl", t.read()));
+    }
+    for choice in [
+        farol_wgpu::BackendChoice::Vulkan,
+        farol_wgpu::BackendChoice::Gl,
+    ] {
+        let gpu = farol_wgpu::Gpu::headless(choice).unwrap();
+        let mut r = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+        let t = farol_wgpu::OffscreenTarget::new(&gpu, scenes::SIZE, scenes::SIZE);
+        r.render(&mut make().world, &t).unwrap();
+        renders.push(("wgpu", t.read(&gpu).unwrap()));
+        assert!(gpu.take_errors().is_empty());
+    }
+    let mut reference = farol_reference::ReferenceRenderer::new(scenes::SIZE, scenes::SIZE);
+    renders.push(("reference", reference.render(&mut make().world).unwrap()));
+    for (name, img) in &renders {
+        assert_eq!(
+            img.get_pixel(scenes::SIZE / 2, scenes::SIZE / 2).0,
+            want,
+            "{name}"
+        );
+        let d = images(img, &renders[0].1, 2);
+        assert!(d.beyond * 1000 <= d.compared, "{name} vs gl: {d}");
+    }
+}
+
+#[test]
+fn a_mesh_larger_than_the_device_allows_is_an_error() {
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let limit = gpu.device.limits().max_buffer_size;
+    let count = (limit / size_of::<Vertex>() as u64 + 1) as usize;
+    let buffer = Buffer::new(
+        vec![Vertex::new(Vec3::ZERO, Vec2::ZERO, Vec3::Z); count],
+        vec![0, 1, 2],
+    )
+    .unwrap();
+    let mut mesh = farol_core::Mesh::new();
+    mesh.add_buffer(Arc::new(buffer), farol_core::Material::new());
+    let mut r = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let e = r.prepare(&mesh).unwrap_err();
+    assert!(e.to_string().contains("exceeds this device's limit"), "{e}");
+    assert!(gpu.take_errors().is_empty());
+}
+
+#[test]
+fn a_destroyed_device_gives_a_clear_error_not_a_crash() {
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut r = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let t = farol_wgpu::OffscreenTarget::new(&gpu, 32, 32);
+    gpu.device.destroy();
+    let mut s = scenes::zero_lights();
+    let rendered = r
+        .render(&mut s.world, &t)
+        .and_then(|()| t.read(&gpu).map(|_| ()));
+    let e = rendered
+        .err()
+        .or_else(|| gpu.check().err())
+        .expect("an error after the device is gone");
+    println!("after destroy: {e}");
+}
+
+/// Resident memory in bytes, from /proc.
+fn rss() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
+    statm
+        .split_whitespace()
+        .nth(1)
+        .unwrap()
+        .parse::<u64>()
+        .unwrap()
+        * 4096
+}
+
+#[test]
+fn a_thousand_load_draw_drop_cycles_leave_memory_flat() {
+    let sphere_text = std::fs::read_to_string(
+        farol_conformance::fixtures::scenes_dir().join("meshes/sphere.msh.xml"),
+    )
+    .unwrap();
+    let mut world = scenes::zero_lights();
+    let model = world
+        .world
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .map(|(id, _)| id)
+        .unwrap();
+    world.world.remove(model);
+    let load = || {
+        Arc::new(
+            farol_mesh_xml::parse_document(&sphere_text, Path::new("s.msh.xml"))
+                .unwrap()
+                .to_mesh(Path::new("")),
+        )
+    };
+
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    let gl_target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 32, 32).unwrap();
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut wg = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let wg_target = farol_wgpu::OffscreenTarget::new(&gpu, 32, 32);
+
+    let mut cycle = |w: &mut farol_core::World| {
+        let id = w.add(farol_core::Entity::model("sphere", load()));
+        ctx.make_current().unwrap();
+        gl.render(w, &gl_target).unwrap();
+        wg.render(w, &wg_target).unwrap();
+        w.remove(id);
+    };
+    for _ in 0..100 {
+        cycle(&mut world.world);
+    }
+    let after_100 = rss();
+    for _ in 100..1000 {
+        cycle(&mut world.world);
+    }
+    // One more frame frees the last mesh's GPU copies.
+    gl.render(&mut world.world, &gl_target).unwrap();
+    wg.render(&mut world.world, &wg_target).unwrap();
+    gpu.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .unwrap();
+    let after_1000 = rss();
+    let growth = after_1000.saturating_sub(after_100);
+    println!(
+        "resident memory: {} MiB after 100 cycles, {} MiB after 1000 (+{} KiB)",
+        after_100 >> 20,
+        after_1000 >> 20,
+        growth >> 10
+    );
+    assert_eq!(
+        gl.gpu_buffer_count(),
+        0,
+        "GL buffers of dropped meshes are freed"
+    );
+    assert_eq!(
+        wg.gpu_buffer_count(),
+        0,
+        "wgpu buffers of dropped meshes are freed"
+    );
+    // 900 meshes of 925 vertices would be ~30 MiB if kept; allow 8 MiB of allocator noise.
+    assert!(
+        growth < 8 << 20,
+        "resident memory grew by {} KiB over 900 cycles",
+        growth >> 10
+    );
+    // Every GL buffer the cycles made is deleted: of all the
+    // names handed out, none is still a live object. (Mesa does not hand freed
+    // names out again right away, so the names themselves keep counting up.)
+    use glow::HasContext;
+    // SAFETY: plain queries and object creation on the current context.
+    let (highest, live_buffers) = unsafe {
+        let probe = ctx.gl.create_buffer().unwrap();
+        let highest = probe.0.get();
+        ctx.gl.delete_buffer(probe);
+        let live = |f: &dyn Fn(std::num::NonZeroU32) -> bool| {
+            (1..highest)
+                .filter_map(std::num::NonZeroU32::new)
+                .filter(|&n| f(n))
+                .count()
+        };
+        (highest, live(&|n| ctx.gl.is_buffer(glow::NativeBuffer(n))))
+    };
+    println!("GL: {highest} buffer names handed out, {live_buffers} buffers still alive");
+    assert!(highest > 1000, "the cycles did upload: {highest}");
+    assert_eq!(live_buffers, 0, "GL buffers of dropped meshes are deleted");
+    assert!(gpu.take_errors().is_empty());
+}
