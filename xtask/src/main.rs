@@ -162,7 +162,57 @@ fn test(extra: &[String]) -> Result {
     )?;
     let mut args = vec!["test", "--workspace"];
     args.extend(extra.iter().map(String::as_str));
-    run(&cargo, &args)
+    run(&cargo, &args)?;
+    fuzz_smoke()
+}
+
+/// The fuzz targets of `fuzz/`, each for a short run, when a nightly toolchain
+/// is there (cargo-fuzz needs one); skipped with a line otherwise.
+const FUZZ_TARGETS: [&str; 2] = ["msh_xml", "scene_toml"];
+
+/// Seconds each fuzz target runs in `cargo xtask test`.
+const FUZZ_SMOKE_SECONDS: u32 = 60;
+
+fn fuzz_smoke() -> Result {
+    let nightly = Command::new("rustup")
+        .args(["run", "nightly", "rustc", "--version"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !nightly {
+        eprintln!(
+            "xtask: fuzz smoke skipped: no nightly toolchain (rustup toolchain install nightly)"
+        );
+        return Ok(());
+    }
+    let has_cargo_fuzz = Command::new(cargo())
+        .args(["fuzz", "--version"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_cargo_fuzz {
+        run(&cargo(), &["install", "cargo-fuzz", "--locked"])?;
+    }
+    let root = env::current_dir().map_err(|e| e.to_string())?;
+    for target in FUZZ_TARGETS {
+        let corpus = root.join("target/fuzz-corpus").join(target);
+        std::fs::create_dir_all(&corpus).map_err(|e| e.to_string())?;
+        let seeds = root.join("fuzz/seeds").join(target);
+        let time = format!("-max_total_time={FUZZ_SMOKE_SECONDS}");
+        let status = Command::new("rustup")
+            .args(["run", "nightly", "cargo", "fuzz", "run", "-O", target])
+            .arg(&corpus)
+            .arg(&seeds)
+            .args(["--", &time, "-rss_limit_mb=2048", "-timeout=10"])
+            .current_dir(root.join("fuzz"))
+            .status()
+            .map_err(|e| format!("cannot run cargo fuzz: {e}"))?;
+        if !status.success() {
+            return Err(format!(
+                "fuzz target {target} failed (its input is under fuzz/artifacts/{target}/)"
+            ));
+        }
+        eprintln!("xtask: fuzz smoke {target}: {FUZZ_SMOKE_SECONDS} s, no crash");
+    }
+    Ok(())
 }
 
 /// Runs `farol demo` (release build), passing extra arguments through: a

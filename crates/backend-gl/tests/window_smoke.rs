@@ -125,12 +125,15 @@ impl App {
                     "the window shows almost nothing ({lit} lit pixels)"
                 ));
             }
-            // Minimized: the surface ignores 0 × 0 and a frame still renders.
-            ctx.resize(0, 0);
-            if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
-                c.viewport = Viewport::full(0, 0);
+            // Minimized and restored, repeatedly: the surface ignores 0 × 0 and
+            // frames still render.
+            for (w, h) in [(0, 0), (160, 120), (0, 0), (1, 1), (0, 0), (200, 90)].repeat(3) {
+                ctx.resize(w, h);
+                if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
+                    c.viewport = Viewport::full(w, h);
+                }
+                renderer.render_bound(world, h).map_err(|e| e.to_string())?;
             }
-            renderer.render_bound(world, 0).map_err(|e| e.to_string())?;
             if let Some(p) = ctx.debug.problems().first() {
                 return Err(format!("GL reported: {}", p.text));
             }

@@ -135,8 +135,12 @@ impl App {
         surface.render(renderer, world).map_err(|e| e.to_string())?;
         self.frames += 1;
         if self.frames == FRAMES {
-            // Minimized: resizing to 0 × 0 is ignored and rendering skips the frame.
-            surface.resize(0, 0);
+            // Minimized and restored, repeatedly: 0 × 0 is ignored and
+            // rendering skips such frames.
+            for (w, h) in [(0, 0), (160, 120), (0, 0), (1, 1), (0, 0), (200, 90)].repeat(3) {
+                surface.resize(w, h);
+                surface.render(renderer, world).map_err(|e| e.to_string())?;
+            }
             let _ = surface.window.request_inner_size(PhysicalSize::new(0, 0));
             surface.render(renderer, world).map_err(|e| e.to_string())?;
             return Ok(true);

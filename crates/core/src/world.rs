@@ -346,8 +346,33 @@ mod tests {
             ));
         }
         w.add(Entity::model("m", triangle_mesh(Vec4::ONE)));
+        static WARNINGS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        struct CountWarnings;
+        impl log::Log for CountWarnings {
+            fn enabled(&self, m: &log::Metadata<'_>) -> bool {
+                m.level() == log::Level::Warn
+            }
+            fn log(&self, r: &log::Record<'_>) {
+                if r.level() == log::Level::Warn
+                    && r.args().to_string().contains("lights are enabled")
+                {
+                    WARNINGS.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                }
+            }
+            fn flush(&self) {}
+        }
+        let _ = log::set_logger(&CountWarnings);
+        log::set_max_level(log::LevelFilter::Warn);
         let mut r = Recorder::default();
-        w.draw(&mut r).unwrap();
+        for _ in 0..5 {
+            r.draws.clear();
+            w.draw(&mut r).unwrap();
+        }
+        assert_eq!(
+            WARNINGS.load(std::sync::atomic::Ordering::SeqCst),
+            1,
+            "warned once, not every frame"
+        );
         assert_eq!(r.draws[0].int(UniformId::NUM_LIGHTS), MAX_LIGHTS as i32);
         // The first MAX_LIGHTS in the world's order are kept.
         let atts: Vec<f32> = r.draws[0].lights().map(|l| l.linear_attenuation).collect();

@@ -1,0 +1,31 @@
+<mesh>
+	<buffers>
+		<buffer>
+			<material>
+				<blend>add</blend>
+				<color>1,0.7,0.4,0.5</color>
+				<texture>a.png,b.png,c.png,d.png,e.png,f.png</texture>
+				<shininess>255</shininess>
+				<culling>false</culling>
+				<depthwrite>false</depthwrite>
+				<refract_coef>0.66</refract_coef>
+			</material>
+			<indices>0,1,2</indices>
+			<coords>0,0,0,1,0,0,0,1,-1e-3</coords>
+			<normals>0,0,1,0,0,1,0,0,1</normals>
+			<tangents>1,0,0,1,0,0,1,0,0</tangents>
+			<bone_indices>0,-1,-1,-1,0,1,-1,-1,1,-1,-1,-1</bone_indices>
+			<bone_weights>1,0,0,0,0.5,0.5,0,0,1,0,0,0</bone_weights>
+		</buffer>
+	</buffers>
+	<last_frame>30</last_frame>
+	<bones>
+		<bone>
+			<name>root</name>
+			<inv_pose>1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1</inv_pose>
+			<positions>0,0,0,0,30,0,1,0</positions>
+			<rotations>0,1,0,0,0</rotations>
+			<scales>0,1,1,1</scales>
+		</bone>
+	</bones>
+</mesh>
