@@ -18,6 +18,16 @@ pub enum Backend {
 }
 
 impl Backend {
+    /// The wgpu backend for `wgpu` (Vulkan) and `wgpu-gl` (GL).
+    #[cfg(feature = "wgpu")]
+    pub fn wgpu_choice(self) -> farol_wgpu::BackendChoice {
+        if self == Self::WgpuGl {
+            farol_wgpu::BackendChoice::Gl
+        } else {
+            farol_wgpu::BackendChoice::Vulkan
+        }
+    }
+
     /// The name on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -66,12 +76,7 @@ impl Headless {
             }
             #[cfg(feature = "wgpu")]
             Backend::Wgpu | Backend::WgpuGl => {
-                let choice = if backend == Backend::Wgpu {
-                    farol_wgpu::BackendChoice::Vulkan
-                } else {
-                    farol_wgpu::BackendChoice::Gl
-                };
-                let gpu = farol_wgpu::Gpu::headless(choice)?;
+                let gpu = farol_wgpu::Gpu::headless(backend.wgpu_choice())?;
                 let renderer = farol_wgpu::WgpuRenderer::new(&gpu)?;
                 let target = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
                 Ok(Self::Wgpu(gpu, renderer, target))

@@ -56,12 +56,8 @@ pub fn run(quick: bool) -> Result<()> {
         let make_bare = |world: &World| -> Result<Box<dyn FrameRunner>> {
             Ok(match backend {
                 FrameBackend::Gl => Box::new(BareGl::new(world)?),
-                FrameBackend::WgpuVulkan => {
-                    Box::new(BareWgpu::new(world, farol_wgpu::BackendChoice::Vulkan)?)
-                }
-                FrameBackend::WgpuGl => {
-                    Box::new(BareWgpu::new(world, farol_wgpu::BackendChoice::Gl)?)
-                }
+                FrameBackend::WgpuVulkan => Box::new(BareWgpu::new(world, backend.wgpu_choice())?),
+                FrameBackend::WgpuGl => Box::new(BareWgpu::new(world, backend.wgpu_choice())?),
             })
         };
         let mut sums = [Duration::ZERO; 2];

@@ -128,13 +128,24 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn"))
-        .format(|buf, record| {
-            use std::io::Write;
-            let level = record.level().as_str().to_ascii_lowercase();
+    // wgpu-hal reports the EGL platforms it tries and abandons as errors; the
+    // real failures reach farol through wgpu's error handler. RUST_LOG overrides.
+    env_logger::Builder::from_env(
+        env_logger::Env::default().default_filter_or("warn,wgpu_hal=off"),
+    )
+    .format(|buf, record| {
+        use std::io::Write;
+        let level = record.level().as_str().to_ascii_lowercase();
+        // Name the crate when the message is not farol's own.
+        let target = record.target();
+        if target.starts_with("farol") {
             writeln!(buf, "farol: {level}: {}", record.args())
-        })
-        .init();
+        } else {
+            let krate = target.split("::").next().unwrap_or(target);
+            writeln!(buf, "farol: {level} ({krate}): {}", record.args())
+        }
+    })
+    .init();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),

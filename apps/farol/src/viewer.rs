@@ -1,7 +1,15 @@
 //! Showing a world: in a window with mouse and keyboard controls, or headless
 //! into a PNG or an animated GIF. `farol demo` and `farol view` both use it.
 
+// Built without any window backend (no `gl`, no `wgpu` feature) only the
+// headless path remains; the window machinery is then unused, not wrong.
+#![cfg_attr(
+    not(any(feature = "gl", feature = "wgpu")),
+    allow(unused_imports, dead_code)
+)]
+
 use std::path::{Path, PathBuf};
+#[cfg(feature = "wgpu")]
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -141,13 +149,19 @@ pub fn run(mut world: World, mut options: ViewOptions) -> Result<()> {
         options.headless = true;
     }
     if options.headless {
-        headless(world, &options)
-    } else {
+        return headless(world, &options);
+    }
+    #[cfg(any(feature = "gl", feature = "wgpu"))]
+    {
         let event_loop = EventLoop::new().context("cannot start the window system")?;
         let mut app = ViewerApp::new(world, options);
         event_loop.run_app(&mut app)?;
         app.outcome.unwrap_or(Ok(()))
     }
+    #[cfg(not(any(feature = "gl", feature = "wgpu")))]
+    anyhow::bail!(
+        "this farol was built without a window backend (cargo features gl, wgpu): use --headless"
+    )
 }
 
 fn headless(mut world: World, options: &ViewOptions) -> Result<()> {
@@ -212,6 +226,7 @@ fn write_gif(path: &Path, frames: Vec<image::RgbaImage>) -> Result<()> {
     Ok(())
 }
 
+#[cfg(any(feature = "gl", feature = "wgpu"))]
 #[allow(clippy::large_enum_variant)] // one per process: boxing would buy nothing
 enum WindowBackend {
     #[cfg(feature = "gl")]
@@ -220,6 +235,7 @@ enum WindowBackend {
     Wgpu(farol_wgpu::window::WgpuWindow, farol_wgpu::WgpuRenderer),
 }
 
+#[cfg(any(feature = "gl", feature = "wgpu"))]
 impl WindowBackend {
     fn window(&self) -> &Window {
         match self {
@@ -231,6 +247,7 @@ impl WindowBackend {
     }
 }
 
+#[cfg(any(feature = "gl", feature = "wgpu"))]
 struct ViewerApp {
     world: World,
     options: ViewOptions,
@@ -245,6 +262,7 @@ struct ViewerApp {
     outcome: Option<Result<()>>,
 }
 
+#[cfg(any(feature = "gl", feature = "wgpu"))]
 impl ViewerApp {
     fn new(world: World, options: ViewOptions) -> Self {
         Self {
@@ -276,11 +294,7 @@ impl ViewerApp {
             }
             #[cfg(feature = "wgpu")]
             Backend::Wgpu | Backend::WgpuGl => {
-                let choice = if self.options.backend == Backend::Wgpu {
-                    farol_wgpu::BackendChoice::Vulkan
-                } else {
-                    farol_wgpu::BackendChoice::Gl
-                };
+                let choice = self.options.backend.wgpu_choice();
                 let window = Arc::new(event_loop.create_window(attributes)?);
                 let surface = farol_wgpu::window::WgpuWindow::new(window, choice)?;
                 let renderer = farol_wgpu::WgpuRenderer::new(&surface.gpu)?;
@@ -373,6 +387,7 @@ impl ViewerApp {
     }
 }
 
+#[cfg(any(feature = "gl", feature = "wgpu"))]
 impl ApplicationHandler for ViewerApp {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.backend.is_none()

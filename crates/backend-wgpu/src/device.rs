@@ -16,7 +16,8 @@ pub enum BackendChoice {
 }
 
 impl BackendChoice {
-    fn backends(self) -> wgpu::Backends {
+    /// The wgpu backends this choice enables.
+    pub fn backends(self) -> wgpu::Backends {
         match self {
             Self::Vulkan => wgpu::Backends::VULKAN,
             Self::Gl => wgpu::Backends::GL,

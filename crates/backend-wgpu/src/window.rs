@@ -38,13 +38,7 @@ impl WgpuWindow {
     pub fn new(window: Arc<Window>, backend: BackendChoice) -> Result<Self, WgpuError> {
         // wgpu's GL backend needs the display connection to make EGL surfaces.
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(window.clone()));
-        desc.backends = match backend {
-            BackendChoice::Vulkan => wgpu::Backends::VULKAN,
-            BackendChoice::Gl => wgpu::Backends::GL,
-            BackendChoice::FromEnv => {
-                wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL)
-            }
-        };
+        desc.backends = backend.backends();
         let instance = wgpu::Instance::new(desc);
         let surface = instance
             .create_surface(window.clone())

@@ -54,6 +54,15 @@ pub enum FrameBackend {
 impl FrameBackend {
     /// All three.
     pub const ALL: [FrameBackend; 3] = [Self::Gl, Self::WgpuVulkan, Self::WgpuGl];
+    /// The wgpu backend it runs on (GL for [`FrameBackend::Gl`] is farol-gl, not wgpu).
+    pub fn wgpu_choice(self) -> farol_wgpu::BackendChoice {
+        if self == Self::WgpuVulkan {
+            farol_wgpu::BackendChoice::Vulkan
+        } else {
+            farol_wgpu::BackendChoice::Gl
+        }
+    }
+
     /// Its name in tables.
     pub fn name(self) -> &'static str {
         match self {
@@ -98,12 +107,7 @@ impl FarolFrames {
                 Self::Gl(ctx, r, t)
             }
             FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
-                let choice = if backend == FrameBackend::WgpuVulkan {
-                    farol_wgpu::BackendChoice::Vulkan
-                } else {
-                    farol_wgpu::BackendChoice::Gl
-                };
-                let gpu = farol_wgpu::Gpu::headless(choice)?;
+                let gpu = farol_wgpu::Gpu::headless(backend.wgpu_choice())?;
                 let r = farol_wgpu::WgpuRenderer::new(&gpu)?;
                 let t = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
                 Self::Wgpu(gpu, r, t)
@@ -246,12 +250,7 @@ pub fn first_frame(backend: FrameBackend, width: u32, height: u32) -> Result<Dur
             std::hint::black_box(target.read());
         }
         FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
-            let choice = if backend == FrameBackend::WgpuVulkan {
-                farol_wgpu::BackendChoice::Vulkan
-            } else {
-                farol_wgpu::BackendChoice::Gl
-            };
-            let gpu = farol_wgpu::Gpu::headless(choice)?;
+            let gpu = farol_wgpu::Gpu::headless(backend.wgpu_choice())?;
             let mut r = farol_wgpu::WgpuRenderer::new(&gpu)?;
             let target = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
             r.render(&mut world, &target)?;
