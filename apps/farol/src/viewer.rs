@@ -90,16 +90,9 @@ fn camera_id(world: &World) -> Result<EntityId> {
 }
 
 fn models_centre(world: &World) -> Vec3 {
-    let mut bounds: Option<(Vec3, Vec3)> = None;
-    for (_, e) in world.entities() {
-        if let Some((lo, hi)) = e.as_model().and_then(|m| m.mesh.bounds()) {
-            let m = e.transform.matrix();
-            let (lo, hi) = (m.transform_point3(lo), m.transform_point3(hi));
-            let (a, b) = (lo.min(hi), lo.max(hi));
-            bounds = Some(bounds.map_or((a, b), |(x, y)| (x.min(a), y.max(b))));
-        }
-    }
-    bounds.map_or(Vec3::ZERO, |(lo, hi)| 0.5 * (lo + hi))
+    world
+        .model_bounds()
+        .map_or(Vec3::ZERO, |(lo, hi)| 0.5 * (lo + hi))
 }
 
 /// Points the first (directional) light along the camera's view, so what the

@@ -133,6 +133,26 @@ impl World {
         &self.state
     }
 
+    /// The world-space box `(min, max)` around every model: each mesh's
+    /// object-space box, its eight corners through the model's transform.
+    /// `None` without models (or vertices).
+    pub fn model_bounds(&self) -> Option<(Vec3, Vec3)> {
+        crate::mesh::bounds(self.entities.iter().flat_map(|(_, e)| {
+            let corners = e.as_model().and_then(|m| m.mesh.bounds()).map(|(lo, hi)| {
+                let m = e.transform.matrix();
+                (0..8).map(move |c| {
+                    let pick = |bit: usize, l: f32, h: f32| if c & bit == 0 { l } else { h };
+                    m.transform_point3(Vec3::new(
+                        pick(1, lo.x, hi.x),
+                        pick(2, lo.y, hi.y),
+                        pick(4, lo.z, hi.z),
+                    ))
+                })
+            });
+            corners.into_iter().flatten()
+        }))
+    }
+
     /// Runs every entity's update hook with the frame's delta time in seconds.
     pub fn update(&mut self, dt: f32) {
         for (_, e) in &mut self.entities {
@@ -378,6 +398,26 @@ mod tests {
         let atts: Vec<f32> = r.draws[0].lights().map(|l| l.linear_attenuation).collect();
         assert_eq!(atts, (0..MAX_LIGHTS).map(|i| i as f32).collect::<Vec<_>>());
         assert!(w.warned_too_many_lights);
+    }
+
+    #[test]
+    fn model_bounds_follow_the_model_transforms() {
+        let mut w = World::new();
+        assert_eq!(w.model_bounds(), None);
+        // The triangle spans (0,0,0)..(1,1,0); turned 90° about Z it spans (-1,0,0)..(0,1,0).
+        let turned = crate::transform::Transform {
+            position: Vec3::new(0.0, 0.0, 2.0),
+            rotation: glam::Quat::from_rotation_z(std::f32::consts::FRAC_PI_2),
+            scale: Vec3::ONE,
+        };
+        w.add(Entity::model("a", triangle_mesh(Vec4::ONE)).with_transform(turned));
+        w.add(
+            Entity::light("not a model", Light::point(Vec3::ONE, 0.0))
+                .with_position(Vec3::splat(9.0)),
+        );
+        let (lo, hi) = w.model_bounds().unwrap();
+        assert!((lo - Vec3::new(-1.0, 0.0, 2.0)).length() < 1e-6, "{lo}");
+        assert!((hi - Vec3::new(0.0, 1.0, 2.0)).length() < 1e-6, "{hi}");
     }
 
     #[test]

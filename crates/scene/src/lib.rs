@@ -335,7 +335,6 @@ impl SceneFile {
         let [width, height] = self.render.size;
         let mut world = World::new();
         world.set_ambient(Vec3::from_array(self.world.ambient));
-        let mut bounds: Option<(Vec3, Vec3)> = None;
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
             let mut mesh = farol_mesh_xml::load(&path).map_err(|source| SceneError::Mesh {
@@ -356,18 +355,6 @@ impl SceneFile {
                 rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
                 scale: Vec3::from_array(m.scale),
             };
-            if let Some((lo, hi)) = mesh.bounds() {
-                let m = transform.matrix();
-                for corner in 0..8 {
-                    let p = Vec3::new(
-                        if corner & 1 == 0 { lo.x } else { hi.x },
-                        if corner & 2 == 0 { lo.y } else { hi.y },
-                        if corner & 4 == 0 { lo.z } else { hi.z },
-                    );
-                    let p = m.transform_point3(p);
-                    bounds = Some(bounds.map_or((p, p), |(a, b)| (a.min(p), b.max(p))));
-                }
-            }
             let name = m.mesh.display().to_string();
             world.add(Entity::model(name, Arc::new(mesh)).with_transform(transform));
         }
@@ -389,7 +376,7 @@ impl SceneFile {
             (None, None) => farol_core::glam::Quat::IDENTITY,
         };
         if c.fit
-            && let Some(b) = bounds
+            && let Some(b) = world.model_bounds()
         {
             position = camera.framing_position(rotation, b);
         }
