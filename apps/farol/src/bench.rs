@@ -6,8 +6,8 @@ use std::time::Duration;
 use anyhow::Result;
 use farol_bench::bare::{BareGl, BareWgpu};
 use farol_bench::{
-    FarolFrames, FrameBackend, FrameRunner, compare, cpu_frame, first_frame, loader, practice5,
-    with_point_lights,
+    FarolFrames, FrameBackend, FrameRunner, compare, cpu_frame, first_frame, interleave, loader,
+    practice5, with_point_lights,
 };
 use farol_core::World;
 
@@ -15,13 +15,19 @@ fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
+fn ratio_of(a: Duration, b: Duration) -> f64 {
+    a.as_secs_f64() / b.as_secs_f64()
+}
+
 /// Runs every scenario and prints Markdown tables.
 pub fn run(quick: bool) -> Result<()> {
-    let (rounds, frames) = if quick { (2, 5) } else { (5, 20) };
+    let frames = if quick { 40 } else { 300 };
     let (w, h) = (800, 600);
     println!("# farol bench{}\n", if quick { " (quick)" } else { "" });
 
-    println!("## Loader\n\n| file | size | ms per load | MB/s |\n| --- | ---: | ---: | ---: |");
+    println!(
+        "## Loader\n\n| file | size | ms per load (median) | MB/s |\n| --- | ---: | ---: | ---: |"
+    );
     let small = farol_mesh_xml::synthetic::course_bunny_sized();
     let large = farol_mesh_xml::write_document(
         &farol_mesh_xml::synthetic::uv_sphere(475, 756),
@@ -44,24 +50,28 @@ pub fn run(quick: bool) -> Result<()> {
         "\n## Engine overhead: the Practice-5 frame at {w}×{h}, farol against a bare program\n"
     );
     println!(
-        "Each pair is measured twice, once with each side created first (on llvmpipe and\n\
-         lavapipe the order of creation moves the figures by up to ~20 %), and the two\n\
-         ratios are shown with their mean.\n"
+        "{frames} frames of each side, interleaved one by one; times are per-frame medians.\n\
+         Each pair is measured twice, once with each side created first (on llvmpipe and\n\
+         lavapipe the order of creation has moved figures by up to ~20 %), and the ratio\n\
+         of medians is shown for both orders with their mean; the last column compares\n\
+         the 10th percentiles (the frames least disturbed by the rest of the machine).\n"
     );
     println!(
-        "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first |"
+        "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | p10 ratio |"
     );
-    println!("| --- | ---: | ---: | ---: | ---: | ---: |");
+    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
     for backend in FrameBackend::ALL {
         let make_bare = |world: &World| -> Result<Box<dyn FrameRunner>> {
             Ok(match backend {
                 FrameBackend::Gl => Box::new(BareGl::new(world)?),
-                FrameBackend::WgpuVulkan => Box::new(BareWgpu::new(world, backend.wgpu_choice())?),
-                FrameBackend::WgpuGl => Box::new(BareWgpu::new(world, backend.wgpu_choice())?),
+                FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
+                    Box::new(BareWgpu::new(world, backend.wgpu_choice())?)
+                }
             })
         };
-        let mut sums = [Duration::ZERO; 2];
+        let mut medians = [Duration::ZERO; 2];
         let mut ratios = [0.0; 2];
+        let mut p10 = 0.0;
         for (order, ratio) in ratios.iter_mut().enumerate() {
             let mut world_a = practice5(w, h)?;
             let mut world_b = practice5(w, h)?;
@@ -74,21 +84,23 @@ pub fn run(quick: bool) -> Result<()> {
             };
             let t = compare(
                 &mut [(&mut farol, &mut world_a), (bare.as_mut(), &mut world_b)],
-                rounds,
+                5,
                 frames,
             )?;
-            sums[0] += t[0];
-            sums[1] += t[1];
-            *ratio = t[0].as_secs_f64() / t[1].as_secs_f64();
+            medians[0] += t[0].median() / 2;
+            medians[1] += t[1].median() / 2;
+            *ratio = ratio_of(t[0].median(), t[1].median());
+            p10 += ratio_of(t[0].quantile(0.1), t[1].quantile(0.1)) / 2.0;
         }
         println!(
-            "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} |",
+            "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} |",
             backend.name(),
-            ms(sums[0] / 2),
-            ms(sums[1] / 2),
+            ms(medians[0]),
+            ms(medians[1]),
             0.5 * (ratios[0] + ratios[1]),
             ratios[0],
-            ratios[1]
+            ratios[1],
+            p10
         );
     }
 
@@ -97,6 +109,7 @@ pub fn run(quick: bool) -> Result<()> {
         "\n## Light scaling: point lights around the bunny at {w}×{h} (at most MAX_LIGHTS = {} are used)\n",
         farol_core::MAX_LIGHTS
     );
+    println!("Per-frame medians, the light counts interleaved frame by frame.\n");
     print!("| backend |");
     for n in counts {
         print!(" {n} |");
@@ -108,18 +121,13 @@ pub fn run(quick: bool) -> Result<()> {
             .iter()
             .map(|&n| with_point_lights(w, h, n))
             .collect::<Result<_>>()?;
-        let mut totals = vec![Duration::ZERO; counts.len()];
-        for _ in 0..rounds {
-            for (i, world) in worlds.iter_mut().enumerate() {
-                totals[i] += farol_bench::time_frames(&mut farol, world, frames)?;
-            }
-        }
+        let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
         print!("| {} |", backend.name());
-        for t in &totals {
+        for t in &times {
             print!(
                 " {:.2} ms ({:.2}×) |",
-                ms(*t / (rounds * frames)),
-                t.as_secs_f64() / totals[0].as_secs_f64()
+                ms(t.median()),
+                ratio_of(t.median(), times[0].median())
             );
         }
         println!();

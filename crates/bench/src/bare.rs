@@ -180,6 +180,9 @@ impl FrameRunner for BareGl {
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
             gl.enable(glow::DEPTH_TEST);
             gl.enable(glow::CULL_FACE);
+            // The material's alpha blending, as farol (and the course) set it.
+            gl.enable(glow::BLEND);
+            gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
             gl.use_program(Some(self.program));
             gl.uniform_matrix_4_f32_slice(l[0].as_ref(), false, &u.mvp.to_cols_array());
             gl.uniform_matrix_4_f32_slice(l[1].as_ref(), false, &u.model_view.to_cols_array());
@@ -201,6 +204,11 @@ impl FrameRunner for BareGl {
             gl.finish();
         }
         Ok(())
+    }
+
+    fn read(&mut self) -> Result<image::RgbaImage> {
+        self.ctx.make_current()?;
+        Ok(self.fbo.read())
     }
 }
 
@@ -336,7 +344,16 @@ impl BareWgpu {
             Default::default(),
             &[255; 4],
         );
-        let sampler = d.create_sampler(&Default::default());
+        // The course's texture state, as farol sets it: linear, mipmapped, repeat.
+        let sampler = d.create_sampler(&wgpu::SamplerDescriptor {
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
         let view = white.create_view(&Default::default());
         let groups = [
             d.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -470,5 +487,9 @@ impl FrameRunner for BareWgpu {
         gpu.queue.submit([encoder.finish()]);
         gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
         Ok(())
+    }
+
+    fn read(&mut self) -> Result<image::RgbaImage> {
+        Ok(self.target.read(&self.gpu)?)
     }
 }

@@ -2,14 +2,15 @@
 //!
 //! The benchmark scenarios behind `cargo bench -p farol-bench` and
 //! `farol bench`. Every figure that claims speed is a ratio against a baseline
-//! measured in the same process, on the same adapter, interleaved round by
-//! round; absolute times are printed too but mean little off a real GPU.
+//! measured in the same process, on the same adapter, interleaved frame by
+//! frame ([`interleave`]); absolute times are printed too but mean little off
+//! a real GPU.
 //!
 //! - [`loader`]: `.msh.xml` throughput on course-shaped files.
 //! - [`bare`]: the Practice-5 frame drawn by farol and by a bare program that
 //!   uploads the same mesh and draws it with the same shader and uniforms
 //!   written by hand, per backend.
-//! - [`lights`]: frame time against the number of point lights.
+//! - [`with_point_lights`]: the scenes of the light-scaling table.
 //! - [`cpu_frame`]: `World::draw` of 1,000 models with 8 lights into a
 //!   [`NullRenderer`].
 //! - [`first_frame`]: context + compile + upload + first readback.
@@ -77,6 +78,8 @@ impl FrameBackend {
 pub trait FrameRunner {
     /// Draws one frame of `world` and waits until the GPU is done with it.
     fn frame(&mut self, world: &mut World) -> Result<()>;
+    /// Reads the last frame's colour back, top row first.
+    fn read(&mut self) -> Result<image::RgbaImage>;
 }
 
 /// farol's own renderer on a backend, with an offscreen target.
@@ -133,49 +136,110 @@ impl FrameRunner for FarolFrames {
         }
         Ok(())
     }
-}
 
-/// Times `frames` frames of `runner`, after one warm-up frame.
-pub fn time_frames(
-    runner: &mut dyn FrameRunner,
-    world: &mut World,
-    frames: u32,
-) -> Result<Duration> {
-    runner.frame(world)?;
-    let t = Instant::now();
-    for _ in 0..frames {
-        runner.frame(world)?;
+    fn read(&mut self) -> Result<image::RgbaImage> {
+        Ok(match self {
+            Self::Gl(ctx, _, t) => {
+                ctx.make_current()?;
+                t.read()
+            }
+            Self::Wgpu(gpu, _, t) => t.read(gpu)?,
+        })
     }
-    Ok(t.elapsed())
 }
 
-/// Interleaves `rounds` rounds of `frames` frames of each runner; returns the
-/// mean time per frame of each, in the order given.
-pub fn compare(
-    runners: &mut [(&mut dyn FrameRunner, &mut World)],
-    rounds: u32,
+/// Per-frame times of one side of a comparison.
+#[derive(Debug, Clone)]
+pub struct FrameTimes {
+    /// Every frame's time, sorted.
+    sorted: Vec<Duration>,
+}
+
+impl FrameTimes {
+    /// The time below which a fraction `q` (0..=1) of the frames fell.
+    pub fn quantile(&self, q: f64) -> Duration {
+        let last = self.sorted.len().saturating_sub(1);
+        self.sorted
+            .get((last as f64 * q.clamp(0.0, 1.0)).round() as usize)
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The median frame.
+    pub fn median(&self) -> Duration {
+        self.quantile(0.5)
+    }
+
+    /// The mean frame.
+    pub fn mean(&self) -> Duration {
+        self.sorted.iter().sum::<Duration>() / self.sorted.len().max(1) as u32
+    }
+}
+
+/// Times `frames` frames of each of `sides` sides, interleaved frame by frame
+/// (side 0, side 1, …, side 0, …) after `warmup` untimed rounds; `frame(i)`
+/// draws and waits for one frame of side `i`.
+///
+/// Interleaving single frames exposes both sides to the same drift of clock,
+/// caches and neighbours, and the per-frame times let the caller compare
+/// medians, which shrug off the frames a preemption stretched. On this
+/// project's CPU drivers, rounds of 10 frames each varied 0.4–2.5× between
+/// rounds, while the ratio of per-frame medians moved by a few percent.
+pub fn interleave(
+    sides: usize,
+    warmup: u32,
     frames: u32,
-) -> Result<Vec<Duration>> {
-    let mut totals = vec![Duration::ZERO; runners.len()];
-    for _ in 0..rounds {
-        for (i, (runner, world)) in runners.iter_mut().enumerate() {
-            totals[i] += time_frames(*runner, world, frames)?;
+    mut frame: impl FnMut(usize) -> Result<()>,
+) -> Result<Vec<FrameTimes>> {
+    for _ in 0..warmup {
+        for i in 0..sides {
+            frame(i)?;
         }
     }
-    Ok(totals.into_iter().map(|t| t / (rounds * frames)).collect())
+    let mut times = vec![Vec::with_capacity(frames as usize); sides];
+    for _ in 0..frames {
+        for (i, side) in times.iter_mut().enumerate() {
+            let t = Instant::now();
+            frame(i)?;
+            side.push(t.elapsed());
+        }
+    }
+    Ok(times
+        .into_iter()
+        .map(|mut sorted| {
+            sorted.sort_unstable();
+            FrameTimes { sorted }
+        })
+        .collect())
 }
 
-/// Loader throughput on a generated file: `(bytes, mean time per load)`.
+/// [`interleave`] over runners, each drawing its own world.
+pub fn compare(
+    runners: &mut [(&mut dyn FrameRunner, &mut World)],
+    warmup: u32,
+    frames: u32,
+) -> Result<Vec<FrameTimes>> {
+    interleave(runners.len(), warmup, frames, |i| {
+        let (runner, world) = &mut runners[i];
+        runner.frame(world)
+    })
+}
+
+/// Loader throughput on a generated file: `(bytes, median time per load)`
+/// over `runs` loads after one untimed load.
 pub fn loader(text: &str, runs: u32) -> Result<(usize, Duration)> {
     farol_mesh_xml::parse_document(text, Path::new("bench.msh.xml"))?;
-    let t = Instant::now();
-    for _ in 0..runs {
+    let mut times = Vec::with_capacity(runs as usize);
+    for _ in 0..runs.max(1) {
+        let t = Instant::now();
         std::hint::black_box(farol_mesh_xml::parse_document(
             std::hint::black_box(text),
             Path::new("bench.msh.xml"),
         )?);
+        times.push(t.elapsed());
     }
-    Ok((text.len(), t.elapsed() / runs))
+    times.sort_unstable();
+    Ok((text.len(), times[times.len() / 2]))
 }
 
 /// The Practice-5 bunny with `n` coloured point lights around it instead of its
