@@ -1,6 +1,6 @@
 //! `cargo bench -p farol-bench`: criterion timings of the loader, the CPU cost
-//! of a frame, and the Practice-5 frame through farol and through the bare
-//! programs, per backend. The ratios (farol / bare, N lights / 1 light) are
+//! of a frame, the Practice-5 frame through farol and through the bare
+//! programs, light scaling and time to first frame, per backend. The ratios (farol / bare, N lights / 1 light) are
 //! printed by `farol bench`, which interleaves both sides in one process.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items
@@ -66,5 +66,38 @@ fn frames(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, loader, cpu_frame, frames);
+fn light_scaling(c: &mut Criterion) {
+    let mut g = c.benchmark_group("frame 800x600 point lights");
+    g.sample_size(10);
+    for backend in FrameBackend::ALL {
+        let mut farol = FarolFrames::new(backend, 800, 600).expect("the backend starts");
+        for n in [1, 2, 8, farol_core::MAX_LIGHTS, 64] {
+            let mut world = farol_bench::with_point_lights(800, 600, n).expect("the scene builds");
+            g.bench_function(format!("{}/{n}", backend.name()), |b| {
+                b.iter(|| farol.frame(&mut world))
+            });
+        }
+    }
+    g.finish();
+}
+
+fn first_frame(c: &mut Criterion) {
+    let mut g = c.benchmark_group("first frame 800x600");
+    g.sample_size(10);
+    for backend in FrameBackend::ALL {
+        g.bench_function(backend.name(), |b| {
+            b.iter(|| farol_bench::first_frame(backend, 800, 600))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    loader,
+    cpu_frame,
+    frames,
+    light_scaling,
+    first_frame
+);
 criterion_main!(benches);
