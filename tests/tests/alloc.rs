@@ -84,6 +84,11 @@ fn steady_state_frames_do_not_allocate() {
     // GL: the renderer's whole frame (uniforms, state, draw calls, error check).
     let ctx = farol_gl::HeadlessGl::new().unwrap();
     let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    gl.watch_resets(ctx.reset_watch());
+    assert!(
+        ctx.reset_watch().is_active(),
+        "llvmpipe gives a robust context"
+    );
     let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
     let mut world = demo_world();
     for _ in 0..WARM_UP {

@@ -1,6 +1,7 @@
 //! Hostile assets and resource limits: textures that are not images, truncated,
 //! decompression bombs or empty; a model whose only fault is its texture; a
-//! mesh larger than the device allows; a destroyed device; and GPU objects
+//! mesh larger than the device allows; a destroyed device; a lost GL context;
+//! and GPU objects
 //! freed when their meshes go (1,000 load/draw/drop cycles per backend).
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
@@ -179,6 +180,49 @@ fn a_destroyed_device_gives_a_clear_error_not_a_crash() {
     println!("after destroy: {e}");
 }
 
+/// The stand-in `glGetGraphicsResetStatus` of the context-loss test.
+static SIMULATED_STATUS: std::sync::atomic::AtomicU32 =
+    std::sync::atomic::AtomicU32::new(glow::NO_ERROR);
+
+extern "system" fn simulated_reset_status() -> u32 {
+    SIMULATED_STATUS.load(std::sync::atomic::Ordering::SeqCst)
+}
+
+#[test]
+fn a_lost_gl_context_gives_a_clear_error_not_a_crash() {
+    use farol_gl::{GlError, ResetCause, ResetWatch};
+    use glow::HasContext;
+    // The real context is robust and loses itself on a reset, and is not lost.
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    assert!(
+        ctx.reset_watch().is_active(),
+        "no robust context on {}",
+        ctx.renderer()
+    );
+    // SAFETY: a plain query on the current context.
+    let strategy = unsafe { ctx.gl.get_parameter_i32(glow::RESET_NOTIFICATION_STRATEGY) };
+    assert_eq!(strategy as u32, glow::LOSE_CONTEXT_ON_RESET);
+    ctx.reset_watch().check().unwrap();
+
+    // llvmpipe cannot be made to reset, so a stand-in status reports one.
+    let mut r = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    r.watch_resets(ResetWatch::from_status_fn(simulated_reset_status));
+    let t = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 32, 32).unwrap();
+    let mut s = scenes::zero_lights();
+    r.render(&mut s.world, &t).unwrap();
+    for (status, cause) in [
+        (glow::GUILTY_CONTEXT_RESET, ResetCause::Guilty),
+        (glow::INNOCENT_CONTEXT_RESET, ResetCause::Innocent),
+        (glow::UNKNOWN_CONTEXT_RESET, ResetCause::Unknown),
+    ] {
+        SIMULATED_STATUS.store(status, std::sync::atomic::Ordering::SeqCst);
+        let e = r.render(&mut s.world, &t).unwrap_err();
+        assert!(matches!(e, GlError::ContextLost(c) if c == cause), "{e}");
+        assert!(e.to_string().contains("OpenGL context was lost"), "{e}");
+        println!("{e}");
+    }
+}
+
 /// Resident memory in bytes, from /proc.
 fn rss() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
@@ -264,9 +308,10 @@ fn a_thousand_load_draw_drop_cycles_leave_memory_flat() {
         "resident memory grew by {} KiB over 900 cycles",
         growth >> 10
     );
-    // Every GL buffer the cycles made is deleted: of all the
-    // names handed out, none is still a live object. (Mesa does not hand freed
-    // names out again right away, so the names themselves keep counting up.)
+    // Every GL buffer the cycles made is deleted: of all the names handed out,
+    // none is still a live object. (By default Mesa does not hand freed names
+    // out again, so the names keep counting up; `gl_object_names_are_recycled`
+    // turns reuse on and shows them recycled.)
     use glow::HasContext;
     // SAFETY: plain queries and object creation on the current context.
     let (highest, live_buffers) = unsafe {
@@ -285,4 +330,153 @@ fn a_thousand_load_draw_drop_cycles_leave_memory_flat() {
     assert!(highest > 1000, "the cycles did upload: {highest}");
     assert_eq!(live_buffers, 0, "GL buffers of dropped meshes are deleted");
     assert!(gpu.take_errors().is_empty());
+}
+
+/// Mesa's driconf switch that makes freed GL names be handed out again.
+const NAME_REUSE: &str = "force_gl_names_reuse";
+
+#[test]
+fn gl_object_names_are_recycled() {
+    // The switch must be set before the driver loads, hence a child process
+    // running the ignored test below.
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", "gl_names_with_reuse", "--ignored", "--nocapture"])
+        .env(NAME_REUSE, "true")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("1 passed"),
+        "the child test did not run: {stdout}"
+    );
+}
+
+#[test]
+#[ignore = "run by gl_object_names_are_recycled, with Mesa's force_gl_names_reuse set"]
+fn gl_names_with_reuse() {
+    use glow::HasContext;
+    assert_eq!(
+        std::env::var(NAME_REUSE).as_deref(),
+        Ok("true"),
+        "run through gl_object_names_are_recycled"
+    );
+    let texture = scenes::checker_texture(&dir());
+    let quad = || {
+        Arc::new(scenes::quad_mesh(
+            Some(texture.clone()),
+            Vec4::new(1.0, 1.0, 1.0, 1.0),
+        ))
+    };
+    let mut world = scenes::zero_lights();
+    let model = world
+        .world
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .map(|(id, _)| id)
+        .unwrap();
+    world.world.remove(model);
+    let w = &mut world.world;
+
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let gl = ctx.gl.clone();
+    // The next free name of each kind: made and deleted at once.
+    // SAFETY: object creation and deletion on the current context.
+    let next_names = || unsafe {
+        let b = gl.create_buffer().unwrap();
+        let t = gl.create_texture().unwrap();
+        let p = gl.create_program().unwrap();
+        gl.delete_buffer(b);
+        gl.delete_texture(t);
+        gl.delete_program(p);
+        [b.0.get(), t.0.get(), p.0.get()]
+    };
+    let target = farol_gl::OffscreenTarget::new(gl.clone(), 32, 32).unwrap();
+    let mut highest = [0u32; 3];
+    let track = |highest: &mut [u32; 3]| {
+        for (h, n) in highest.iter_mut().zip(next_names()) {
+            *h = (*h).max(n);
+        }
+    };
+
+    // One renderer, 1,000 textured meshes loaded, drawn and dropped.
+    let mut r = farol_gl::GlRenderer::new(gl.clone()).unwrap();
+    for _ in 0..1000 {
+        let id = w.add(farol_core::Entity::model("quad", quad()));
+        r.render(w, &target).unwrap();
+        w.remove(id);
+        track(&mut highest);
+    }
+    r.render(w, &target).unwrap();
+    let buffers_after_meshes = highest[0];
+    drop(r);
+    // 50 renderers (a program, the white texture, the checker) made, used, dropped.
+    for _ in 0..50 {
+        let mut r = farol_gl::GlRenderer::new(gl.clone()).unwrap();
+        let id = w.add(farol_core::Entity::model("quad", quad()));
+        r.render(w, &target).unwrap();
+        w.remove(id);
+        drop(r);
+        track(&mut highest);
+    }
+    assert!(
+        ctx.debug.problems().is_empty(),
+        "{:?}",
+        ctx.debug.problems()
+    );
+    // VAOs are per-context objects whose names Mesa never reuses: show them
+    // deleted instead. glow has no glIsVertexArray; binding a name that is no
+    // VAO is GL_INVALID_OPERATION in a core context (debug output off for it).
+    // SAFETY: plain state changes, queries and object creation on the current context.
+    let (vaos, live_vaos) = unsafe {
+        let probe = gl.create_vertex_array().unwrap();
+        gl.delete_vertex_array(probe);
+        let n = probe.0.get();
+        gl.disable(glow::DEBUG_OUTPUT);
+        while gl.get_error() != glow::NO_ERROR {}
+        let live = (1..n)
+            .filter_map(std::num::NonZeroU32::new)
+            .filter(|&v| {
+                gl.bind_vertex_array(Some(glow::NativeVertexArray(v)));
+                gl.get_error() == glow::NO_ERROR
+            })
+            .count();
+        gl.bind_vertex_array(None);
+        (n, live)
+    };
+    println!(
+        "over 1,000 meshes and 50 renderers: highest buffer name {} ({} after the meshes), \
+         texture {}, program/shader {}; {vaos} VAO names handed out, {live_vaos} alive",
+        highest[0], buffers_after_meshes, highest[1], highest[2]
+    );
+    // Each mesh holds a VBO and an IBO; the previous mesh's pair is freed by the
+    // frame after it goes, so a handful of names serve all 2,100 buffers.
+    assert!(
+        highest[0] <= 8,
+        "buffer names are not recycled: {}",
+        highest[0]
+    );
+    // A renderer holds two textures and a program of two shaders.
+    assert!(
+        highest[1] <= 4,
+        "texture names are not recycled: {}",
+        highest[1]
+    );
+    assert!(
+        highest[2] <= 6,
+        "program names are not recycled: {}",
+        highest[2]
+    );
+    assert!(vaos > 1000, "the cycles made VAOs: {vaos}");
+    assert_eq!(live_vaos, 0, "VAOs of dropped meshes are deleted");
+    assert!(
+        ctx.debug.problems().is_empty(),
+        "{:?}",
+        ctx.debug.problems()
+    );
 }

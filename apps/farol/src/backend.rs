@@ -70,7 +70,8 @@ impl Headless {
             #[cfg(feature = "gl")]
             Backend::Gl => {
                 let ctx = farol_gl::HeadlessGl::new()?;
-                let renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                let mut renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                renderer.watch_resets(ctx.reset_watch());
                 let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), width, height)?;
                 Ok(Self::Gl(ctx, renderer, target))
             }

@@ -282,7 +282,8 @@ impl ViewerApp {
             #[cfg(feature = "gl")]
             Backend::Gl => {
                 let ctx = farol_gl::GlWindowContext::new(event_loop, attributes)?;
-                let renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                let mut renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                renderer.watch_resets(ctx.reset_watch());
                 WindowBackend::Gl(ctx, renderer)
             }
             #[cfg(feature = "wgpu")]

@@ -10,10 +10,11 @@ use glutin::api::egl::context::PossiblyCurrentContext;
 use glutin::api::egl::device::Device;
 use glutin::api::egl::display::Display;
 use glutin::config::{Api, ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
-use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
+use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Robustness, Version};
 use glutin::prelude::*;
 
 use crate::error::GlError;
+use crate::reset::ResetWatch;
 
 /// One message from the driver's debug output (KHR_debug).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -90,6 +91,7 @@ pub struct HeadlessGl {
     /// The driver's debug messages.
     pub debug: DebugLog,
     renderer: String,
+    reset: ResetWatch,
     context_: PossiblyCurrentContext,
     _display: Display,
 }
@@ -139,14 +141,29 @@ impl HeadlessGl {
             .map_err(|e| e.to_string())?
             .max_by_key(|c| (c.depth_size(), c.alpha_size()))
             .ok_or("no PBUFFER config with OpenGL")?;
-        let attributes = ContextAttributesBuilder::new()
-            .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
-            .with_profile(GlProfile::Core)
-            .with_debug(cfg!(debug_assertions))
-            .build(None);
+        let attributes = |robustness| {
+            ContextAttributesBuilder::new()
+                .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
+                .with_profile(GlProfile::Core)
+                .with_debug(cfg!(debug_assertions))
+                .with_robustness(robustness)
+                .build(None)
+        };
+        // A robust context where the driver has one, so that a GPU reset is seen.
         // SAFETY: the config comes from this display.
-        let context =
-            unsafe { display.create_context(&config, &attributes) }.map_err(|e| e.to_string())?;
+        let (context, robust) = match unsafe {
+            display.create_context(&config, &attributes(Robustness::RobustLoseContextOnReset))
+        } {
+            Ok(context) => (context, true),
+            Err(e) => {
+                log::info!("no robust OpenGL context ({e}); a GPU reset will not be detected");
+                // SAFETY: as above.
+                let context =
+                    unsafe { display.create_context(&config, &attributes(Robustness::NotRobust)) }
+                        .map_err(|e| e.to_string())?;
+                (context, false)
+            }
+        };
         let context = context
             .make_current_surfaceless()
             .map_err(|e| e.to_string())?;
@@ -157,6 +174,12 @@ impl HeadlessGl {
             })
         };
         let (debug, _) = DebugLog::install(&mut gl);
+        let reset = if robust {
+            // SAFETY: symbols of this display, for this context, current here.
+            unsafe { ResetWatch::load(|name| display.get_proc_address(name)) }
+        } else {
+            ResetWatch::NONE
+        };
         // SAFETY: plain queries on the current context.
         let renderer = unsafe { gl.get_parameter_string(glow::RENDERER) };
         log::info!("headless OpenGL on {renderer}");
@@ -164,6 +187,7 @@ impl HeadlessGl {
             gl: Rc::new(gl),
             debug,
             renderer,
+            reset,
             context_: context,
             _display: display,
         })
@@ -175,6 +199,12 @@ impl HeadlessGl {
         self.context_
             .make_current_surfaceless()
             .map_err(|e| GlError::Context(format!("cannot make the context current again: {e}")))
+    }
+
+    /// The context's reset watch, for [`crate::GlRenderer::watch_resets`]
+    /// ([`ResetWatch::NONE`] where the driver gave no robust context).
+    pub fn reset_watch(&self) -> ResetWatch {
+        self.reset
     }
 
     /// The driver's renderer string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").

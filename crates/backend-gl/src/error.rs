@@ -34,6 +34,12 @@ pub enum GlError {
         /// Why.
         reason: String,
     },
+    /// The context was lost to a GPU reset; nothing drawn with it shows again.
+    #[error(
+        "the OpenGL context was lost ({0}); its objects are gone, so farol stops drawing with it \
+         (restart, or make a new context and renderer)"
+    )]
+    ContextLost(crate::reset::ResetCause),
     /// A GL object could not be created, or a framebuffer is incomplete.
     #[error("OpenGL: {0}")]
     Gl(String),

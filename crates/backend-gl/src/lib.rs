@@ -11,6 +11,8 @@
 //!   core's layout resolved once at link time.
 //! - [`GlRenderer`]: core's [`farol_core::Renderer`]: buffers (VAO + VBO + IBO)
 //!   uploaded once per [`farol_core::mesh::BufferId`], textures loaded once per path.
+//! - [`ResetWatch`]: context loss on robust contexts (`glGetGraphicsResetStatus`),
+//!   checked by the renderer every frame.
 //! - [`OffscreenTarget`]: an RGBA8 UNORM colour + 24-bit depth FBO, read back
 //!   into an [`image::RgbaImage`] top row first.
 //!
@@ -22,6 +24,7 @@ mod context;
 mod error;
 mod program;
 mod renderer;
+mod reset;
 mod target;
 mod texture;
 pub mod window;
@@ -33,6 +36,7 @@ pub use context::{DebugLog, GlMessage, HeadlessGl};
 pub use error::GlError;
 pub use program::{GlProgram, ShaderSource, with_defines};
 pub use renderer::GlRenderer;
+pub use reset::{ResetCause, ResetStatusFn, ResetWatch};
 pub use target::OffscreenTarget;
 pub use texture::{GlTexture, load_image};
 

@@ -17,6 +17,7 @@ use glow::HasContext;
 use crate::buffer::GpuBuffer;
 use crate::error::GlError;
 use crate::program::GlProgram;
+use crate::reset::{ResetCause, ResetWatch};
 use crate::target::OffscreenTarget;
 use crate::texture::GlTexture;
 
@@ -32,6 +33,7 @@ pub struct GlRenderer {
     textures: HashMap<PathBuf, Option<GlTexture>>,
     white: GlTexture,
     target_height: u32,
+    reset: ResetWatch,
 }
 
 impl std::fmt::Debug for GlRenderer {
@@ -60,7 +62,14 @@ impl GlRenderer {
             buffers: HashMap::new(),
             textures: HashMap::new(),
             target_height: 1,
+            reset: ResetWatch::NONE,
         })
+    }
+
+    /// Checks `watch` before every frame: once the context is lost, rendering
+    /// fails with [`GlError::ContextLost`] instead of drawing nothing.
+    pub fn watch_resets(&mut self, watch: ResetWatch) {
+        self.reset = watch;
     }
 
     /// The GL function table.
@@ -146,6 +155,7 @@ impl GlRenderer {
 
     /// Draws `world` into the bound framebuffer of height `height` (a window's).
     pub fn render_bound(&mut self, world: &mut World, height: u32) -> Result<(), GlError> {
+        self.reset.check()?;
         self.target_height = height;
         world.draw(self)?;
         self.collect_garbage();
@@ -164,6 +174,10 @@ impl GlRenderer {
             for _ in 0..16 {
                 match self.gl.get_error() {
                     glow::NO_ERROR => break,
+                    glow::CONTEXT_LOST => {
+                        self.reset.check()?;
+                        return Err(GlError::ContextLost(ResetCause::Unknown));
+                    }
                     code => codes.push(format!("{code:#x}")),
                 }
             }

@@ -6,7 +6,7 @@ use std::rc::Rc;
 
 use glutin::config::{ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
-    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
+    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Robustness, Version,
 };
 use glutin::display::GetGlDisplay;
 use glutin::prelude::*;
@@ -18,6 +18,7 @@ use winit::window::{Window, WindowAttributes};
 
 use crate::context::{DebugLog, non_zero};
 use crate::error::GlError;
+use crate::reset::ResetWatch;
 
 /// A window with a current GL 3.3 core context and its surface.
 pub struct GlWindowContext {
@@ -26,6 +27,7 @@ pub struct GlWindowContext {
     /// The driver's debug messages.
     pub debug: DebugLog,
     surface: Surface<WindowSurface>,
+    reset: ResetWatch,
     context: PossiblyCurrentContext,
     /// The window (dropped last).
     pub window: Window,
@@ -61,13 +63,28 @@ impl GlWindowContext {
             .map_err(|e| err("no window handle", &e))?
             .as_raw();
         let display = config.display();
-        let attributes = ContextAttributesBuilder::new()
-            .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
-            .with_profile(GlProfile::Core)
-            .build(Some(handle));
+        let attributes = |robustness| {
+            ContextAttributesBuilder::new()
+                .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
+                .with_profile(GlProfile::Core)
+                .with_robustness(robustness)
+                .build(Some(handle))
+        };
+        // A robust context where the driver has one, so that a GPU reset is seen.
         // SAFETY: the config and handle come from this display and window.
-        let context = unsafe { display.create_context(&config, &attributes) }
-            .map_err(|e| err("cannot create the context", &e))?;
+        let (context, robust) = match unsafe {
+            display.create_context(&config, &attributes(Robustness::RobustLoseContextOnReset))
+        } {
+            Ok(context) => (context, true),
+            Err(e) => {
+                log::info!("no robust OpenGL context ({e}); a GPU reset will not be detected");
+                // SAFETY: as above.
+                let context =
+                    unsafe { display.create_context(&config, &attributes(Robustness::NotRobust)) }
+                        .map_err(|e| err("cannot create the context", &e))?;
+                (context, false)
+            }
+        };
         let surface_attributes = window
             .build_surface_attributes(Default::default())
             .map_err(|e| err("no surface attributes", &e))?;
@@ -87,13 +104,26 @@ impl GlWindowContext {
             })
         };
         let (debug, _) = DebugLog::install(&mut gl);
+        let reset = if robust {
+            // SAFETY: symbols of this display, for this context, current here.
+            unsafe { ResetWatch::load(|name| display.get_proc_address(name)) }
+        } else {
+            ResetWatch::NONE
+        };
         Ok(Self {
             gl: Rc::new(gl),
             debug,
             surface,
+            reset,
             context,
             window,
         })
+    }
+
+    /// The context's reset watch, for [`crate::GlRenderer::watch_resets`]
+    /// ([`ResetWatch::NONE`] where the driver gave no robust context).
+    pub fn reset_watch(&self) -> ResetWatch {
+        self.reset
     }
 
     /// Follows a window resize; a 0 × 0 (minimized) size is ignored.

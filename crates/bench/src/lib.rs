@@ -105,7 +105,8 @@ impl FarolFrames {
         Ok(match backend {
             FrameBackend::Gl => {
                 let ctx = farol_gl::HeadlessGl::new()?;
-                let r = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                let mut r = farol_gl::GlRenderer::new(ctx.gl.clone())?;
+                r.watch_resets(ctx.reset_watch());
                 let t = farol_gl::OffscreenTarget::new(ctx.gl.clone(), width, height)?;
                 Self::Gl(ctx, r, t)
             }

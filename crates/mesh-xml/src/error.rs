@@ -37,6 +37,14 @@ pub enum ErrorKind {
     /// The file could not be read.
     #[error("cannot read the file: {0}")]
     Io(#[from] std::io::Error),
+    /// The file is larger than [`crate::MAX_FILE_BYTES`]; nothing of it was parsed.
+    #[error("the file is {} bytes; farol reads .msh.xml files of at most {limit} bytes", bytes.map_or_else(|| format!("over {limit}"), |b| b.to_string()))]
+    TooLarge {
+        /// Its size, where the file system tells it (a regular file).
+        bytes: Option<u64>,
+        /// [`crate::MAX_FILE_BYTES`].
+        limit: u64,
+    },
     /// The file is not UTF-8 text.
     #[error("the file is not UTF-8 text")]
     NotText,

@@ -39,9 +39,39 @@ pub fn parse_document(text: &str, file: &Path) -> Result<MeshDocument, LoadError
     parse::parse(text, file)
 }
 
-/// Reads and parses a .msh.xml file.
+/// The largest .msh.xml file read: 1 GiB, some 30 million vertices with
+/// normals and texture coordinates — past what a GPU buffer takes by default
+/// (wgpu's 256 MiB holds 8 million vertices). A larger file is refused from its
+/// size before anything is read; a stream that never ends (`/dev/zero`) stops
+/// at this many bytes.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// Reads and parses a .msh.xml file (at most [`MAX_FILE_BYTES`]).
 pub fn load_document(path: &Path) -> Result<MeshDocument, LoadError> {
-    let bytes = std::fs::read(path).map_err(|e| error_at(path, ErrorKind::Io(e)))?;
+    use std::io::Read;
+    let at = |kind| error_at(path, kind);
+    let too_large = |bytes| {
+        at(ErrorKind::TooLarge {
+            bytes,
+            limit: MAX_FILE_BYTES,
+        })
+    };
+    let file = std::fs::File::open(path).map_err(|e| at(ErrorKind::Io(e)))?;
+    let size = file
+        .metadata()
+        .ok()
+        .filter(|m| m.is_file())
+        .map(|m| m.len());
+    if let Some(bytes) = size.filter(|&b| b > MAX_FILE_BYTES) {
+        return Err(too_large(Some(bytes)));
+    }
+    let mut bytes = Vec::with_capacity(size.unwrap_or(0) as usize);
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| at(ErrorKind::Io(e)))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_large(None));
+    }
     let text = std::str::from_utf8(&bytes).map_err(|_| error_at(path, ErrorKind::NotText))?;
     parse_document(text, path)
 }
