@@ -152,7 +152,12 @@ impl ApplicationHandler for App {
             .with_title("farol window smoke test")
             .with_inner_size(PhysicalSize::new(160, 120));
         let made = GlWindowContext::new(event_loop, attributes).and_then(|ctx| {
-            let renderer = GlRenderer::new(ctx.gl.clone())?;
+            let mut renderer = GlRenderer::new(ctx.gl.clone())?;
+            renderer.watch_resets(ctx.reset_watch());
+            println!(
+                "window_smoke: robust context (reset status watched): {}",
+                ctx.reset_watch().is_active()
+            );
             let size = ctx.window.inner_size();
             Ok((ctx, renderer, world(size.width, size.height)))
         });
