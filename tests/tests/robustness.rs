@@ -223,6 +223,18 @@ fn a_lost_gl_context_gives_a_clear_error_not_a_crash() {
     }
 }
 
+/// Empties a scene of its models (its camera stays).
+fn remove_models(world: &mut farol_core::World) {
+    let models: Vec<_> = world
+        .entities()
+        .filter(|(_, e)| e.as_model().is_some())
+        .map(|(id, _)| id)
+        .collect();
+    for id in models {
+        world.remove(id);
+    }
+}
+
 /// Resident memory in bytes, from /proc.
 fn rss() -> u64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
@@ -242,13 +254,7 @@ fn a_thousand_load_draw_drop_cycles_leave_memory_flat() {
     )
     .unwrap();
     let mut world = scenes::zero_lights();
-    let model = world
-        .world
-        .entities()
-        .find(|(_, e)| e.as_model().is_some())
-        .map(|(id, _)| id)
-        .unwrap();
-    world.world.remove(model);
+    remove_models(&mut world.world);
     let load = || {
         Arc::new(
             farol_mesh_xml::parse_document(&sphere_text, Path::new("s.msh.xml"))
@@ -374,13 +380,7 @@ fn gl_names_with_reuse() {
         ))
     };
     let mut world = scenes::zero_lights();
-    let model = world
-        .world
-        .entities()
-        .find(|(_, e)| e.as_model().is_some())
-        .map(|(id, _)| id)
-        .unwrap();
-    world.world.remove(model);
+    remove_models(&mut world.world);
     let w = &mut world.world;
 
     let ctx = farol_gl::HeadlessGl::new().unwrap();

@@ -10,7 +10,9 @@ use glutin::api::egl::context::PossiblyCurrentContext;
 use glutin::api::egl::device::Device;
 use glutin::api::egl::display::Display;
 use glutin::config::{Api, ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
-use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Robustness, Version};
+use glutin::context::{
+    ContextApi, ContextAttributes, ContextAttributesBuilder, GlProfile, Robustness, Version,
+};
 use glutin::prelude::*;
 
 use crate::error::GlError;
@@ -149,21 +151,9 @@ impl HeadlessGl {
                 .with_robustness(robustness)
                 .build(None)
         };
-        // A robust context where the driver has one, so that a GPU reset is seen.
         // SAFETY: the config comes from this display.
-        let (context, robust) = match unsafe {
-            display.create_context(&config, &attributes(Robustness::RobustLoseContextOnReset))
-        } {
-            Ok(context) => (context, true),
-            Err(e) => {
-                log::info!("no robust OpenGL context ({e}); a GPU reset will not be detected");
-                // SAFETY: as above.
-                let context =
-                    unsafe { display.create_context(&config, &attributes(Robustness::NotRobust)) }
-                        .map_err(|e| e.to_string())?;
-                (context, false)
-            }
-        };
+        let (context, reset) =
+            unsafe { create_context(&display, &config, attributes) }.map_err(|e| e.to_string())?;
         let context = context
             .make_current_surfaceless()
             .map_err(|e| e.to_string())?;
@@ -174,12 +164,6 @@ impl HeadlessGl {
             })
         };
         let (debug, _) = DebugLog::install(&mut gl);
-        let reset = if robust {
-            // SAFETY: symbols of this display, for this context, current here.
-            unsafe { ResetWatch::load(|name| display.get_proc_address(name)) }
-        } else {
-            ResetWatch::NONE
-        };
         // SAFETY: plain queries on the current context.
         let renderer = unsafe { gl.get_parameter_string(glow::RENDERER) };
         log::info!("headless OpenGL on {renderer}");
@@ -210,6 +194,37 @@ impl HeadlessGl {
     /// The driver's renderer string (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)").
     pub fn renderer(&self) -> &str {
         &self.renderer
+    }
+}
+
+/// Creates a context with `LOSE_CONTEXT_ON_RESET` robustness where the driver
+/// offers it (so that a GPU reset is seen), else a plain one; returns it with
+/// its reset watch ([`ResetWatch::NONE`] for a plain one).
+///
+/// # Safety
+/// `config` must come from `display`, and the attributes' window handle (if
+/// any) must be a live window of that display.
+pub(crate) unsafe fn create_context<D: GlDisplay>(
+    display: &D,
+    config: &D::Config,
+    attributes: impl Fn(Robustness) -> ContextAttributes,
+) -> glutin::error::Result<(D::NotCurrentContext, ResetWatch)> {
+    // SAFETY: the caller's contract.
+    match unsafe {
+        display.create_context(config, &attributes(Robustness::RobustLoseContextOnReset))
+    } {
+        Ok(context) => {
+            // SAFETY: symbols of this display, used while the context is current.
+            let reset = unsafe { ResetWatch::load(|name| display.get_proc_address(name)) };
+            Ok((context, reset))
+        }
+        Err(e) => {
+            log::info!("no robust OpenGL context ({e}); a GPU reset will not be detected");
+            // SAFETY: the caller's contract.
+            let context =
+                unsafe { display.create_context(config, &attributes(Robustness::NotRobust)) }?;
+            Ok((context, ResetWatch::NONE))
+        }
     }
 }
 

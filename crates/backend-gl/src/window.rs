@@ -6,7 +6,7 @@ use std::rc::Rc;
 
 use glutin::config::{ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
-    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Robustness, Version,
+    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
 };
 use glutin::display::GetGlDisplay;
 use glutin::prelude::*;
@@ -16,7 +16,7 @@ use raw_window_handle::HasWindowHandle;
 use winit::event_loop::ActiveEventLoop;
 use winit::window::{Window, WindowAttributes};
 
-use crate::context::{DebugLog, non_zero};
+use crate::context::{DebugLog, create_context, non_zero};
 use crate::error::GlError;
 use crate::reset::ResetWatch;
 
@@ -70,21 +70,9 @@ impl GlWindowContext {
                 .with_robustness(robustness)
                 .build(Some(handle))
         };
-        // A robust context where the driver has one, so that a GPU reset is seen.
         // SAFETY: the config and handle come from this display and window.
-        let (context, robust) = match unsafe {
-            display.create_context(&config, &attributes(Robustness::RobustLoseContextOnReset))
-        } {
-            Ok(context) => (context, true),
-            Err(e) => {
-                log::info!("no robust OpenGL context ({e}); a GPU reset will not be detected");
-                // SAFETY: as above.
-                let context =
-                    unsafe { display.create_context(&config, &attributes(Robustness::NotRobust)) }
-                        .map_err(|e| err("cannot create the context", &e))?;
-                (context, false)
-            }
-        };
+        let (context, reset) = unsafe { create_context(&display, &config, attributes) }
+            .map_err(|e| err("cannot create the context", &e))?;
         let surface_attributes = window
             .build_surface_attributes(Default::default())
             .map_err(|e| err("no surface attributes", &e))?;
@@ -104,12 +92,6 @@ impl GlWindowContext {
             })
         };
         let (debug, _) = DebugLog::install(&mut gl);
-        let reset = if robust {
-            // SAFETY: symbols of this display, for this context, current here.
-            unsafe { ResetWatch::load(|name| display.get_proc_address(name)) }
-        } else {
-            ResetWatch::NONE
-        };
         Ok(Self {
             gl: Rc::new(gl),
             debug,
