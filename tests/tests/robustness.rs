@@ -180,6 +180,51 @@ fn a_destroyed_device_gives_a_clear_error_not_a_crash() {
     println!("after destroy: {e}");
 }
 
+#[test]
+fn textures_go_with_the_last_mesh_that_draws_them() {
+    let d = dir().join("textures-go");
+    std::fs::create_dir_all(&d).unwrap();
+    let a = scenes::checker_texture(&d);
+    let b = d.join("other.png");
+    std::fs::copy(&a, &b).unwrap();
+    let quad = |t: &Path| Arc::new(scenes::quad_mesh(Some(t.to_path_buf()), Vec4::ONE));
+
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    let gl_target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 32, 32).unwrap();
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut wg = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let wg_target = farol_wgpu::OffscreenTarget::new(&gpu, 32, 32);
+
+    let mut world = scenes::zero_lights();
+    remove_models(&mut world.world);
+    let w = &mut world.world;
+    let ids = [quad(&a), quad(&a), quad(&b)].map(|m| w.add(farol_core::Entity::model("quad", m)));
+    let mut counts = Vec::new();
+    let mut frame = |w: &mut farol_core::World| {
+        ctx.make_current().unwrap();
+        gl.render(w, &gl_target).unwrap();
+        wg.render(w, &wg_target).unwrap();
+        let c = (gl.gpu_texture_count(), wg.gpu_texture_count());
+        counts.push(c);
+        c
+    };
+    assert_eq!(frame(w), (2, 2), "two images, loaded once each");
+    w.remove(ids[2]);
+    assert_eq!(frame(w), (1, 1), "the second image went with its only mesh");
+    w.remove(ids[0]);
+    assert_eq!(
+        frame(w),
+        (1, 1),
+        "the first is still drawn by the other quad"
+    );
+    w.remove(ids[1]);
+    assert_eq!(frame(w), (0, 0), "and goes with it");
+    println!("textures held (GL, wgpu) frame by frame: {counts:?}");
+    assert!(ctx.debug.problems().is_empty());
+    assert!(gpu.take_errors().is_empty());
+}
+
 /// The stand-in `glGetGraphicsResetStatus` of the context-loss test.
 static SIMULATED_STATUS: std::sync::atomic::AtomicU32 =
     std::sync::atomic::AtomicU32::new(glow::NO_ERROR);

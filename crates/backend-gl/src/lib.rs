@@ -10,7 +10,8 @@
 //! - [`GlProgram`]: core's [`farol_core::Shader`] over a GL program; every uniform of
 //!   core's layout resolved once at link time.
 //! - [`GlRenderer`]: core's [`farol_core::Renderer`]: buffers (VAO + VBO + IBO)
-//!   uploaded once per [`farol_core::mesh::BufferId`], textures loaded once per path.
+//!   uploaded once per [`farol_core::mesh::BufferId`], textures loaded once per path,
+//!   each freed once nothing alive uses it ([`farol_core::GpuCache`]).
 //! - [`ResetWatch`]: context loss on robust contexts (`glGetGraphicsResetStatus`),
 //!   checked by the renderer every frame.
 //! - [`OffscreenTarget`]: an RGBA8 UNORM colour + 24-bit depth FBO, read back

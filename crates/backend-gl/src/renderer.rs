@@ -1,15 +1,10 @@
 //! Core's [`Renderer`] over OpenGL.
 
-use std::collections::HashMap;
-use std::collections::hash_map::Entry;
-use std::path::PathBuf;
 use std::rc::Rc;
-use std::sync::{Arc, Weak};
 
 use farol_core::material::COLOR_TEXTURE_UNIT;
-use farol_core::mesh::BufferId;
 use farol_core::{
-    BlendMode, Buffer, Camera, Material, Mesh, MeshPart, Renderer, ShaderHandle, State,
+    BlendMode, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State,
     TextureSource, World,
 };
 use glow::HasContext;
@@ -22,15 +17,16 @@ use crate::target::OffscreenTarget;
 use crate::texture::GlTexture;
 
 /// Draws [`World`]s with OpenGL: the lighting program, custom programs by
-/// [`ShaderHandle`], buffers uploaded once per [`BufferId`] (freed once their
-/// [`Buffer`] is dropped), textures loaded once per path.
+/// [`ShaderHandle`], buffers uploaded once per [`farol_core::mesh::BufferId`],
+/// textures loaded once per path, each freed once nothing alive uses it
+/// ([`GpuCache`]).
 pub struct GlRenderer {
     gl: Rc<glow::Context>,
     lighting: GlProgram,
     programs: Vec<GlProgram>,
-    buffers: HashMap<BufferId, (Weak<Buffer>, GpuBuffer)>,
-    /// Loaded textures; `None` for one that failed (drawn untextured, warned once).
-    textures: HashMap<PathBuf, Option<GlTexture>>,
+    /// Uploaded buffers, and loaded textures (`None` for one that failed:
+    /// drawn untextured, warned once).
+    cache: GpuCache<GpuBuffer, Option<GlTexture>>,
     white: GlTexture,
     target_height: u32,
     reset: ResetWatch,
@@ -40,8 +36,8 @@ impl std::fmt::Debug for GlRenderer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("GlRenderer")
             .field("programs", &self.programs.len())
-            .field("buffers", &self.buffers.len())
-            .field("textures", &self.textures.len())
+            .field("buffers", &self.cache.buffer_count())
+            .field("textures", &self.cache.texture_count())
             .finish()
     }
 }
@@ -59,8 +55,7 @@ impl GlRenderer {
             gl,
             lighting,
             programs: Vec::new(),
-            buffers: HashMap::new(),
-            textures: HashMap::new(),
+            cache: GpuCache::default(),
             target_height: 1,
             reset: ResetWatch::NONE,
         })
@@ -94,25 +89,18 @@ impl GlRenderer {
     /// is drawn untextured, with one warning.)
     pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), GlError> {
         for part in &mesh.parts {
-            self.upload(&part.buffer)?;
-            if let Some(TextureSource::Image(path)) = part.material.texture()
-                && !self.textures.contains_key(path)
-            {
-                let t = GlTexture::load(self.gl.clone(), path)?;
-                self.textures.insert(path.clone(), Some(t));
+            let gl = &self.gl;
+            self.cache
+                .buffer(&part.buffer, |b| GpuBuffer::new(gl.clone(), b))?;
+            if let Some(TextureSource::Image(path)) = part.material.texture() {
+                if self.cache.get_texture(path).is_none() {
+                    let t = GlTexture::load(gl.clone(), path)?;
+                    self.cache.texture(path, |_| Some(t));
+                }
+                self.cache.drawn_with(part.buffer.id(), Some(path));
             }
         }
         Ok(())
-    }
-
-    fn upload(&mut self, buffer: &Arc<Buffer>) -> Result<&GpuBuffer, GlError> {
-        match self.buffers.entry(buffer.id()) {
-            Entry::Occupied(e) => Ok(&e.into_mut().1),
-            Entry::Vacant(e) => {
-                let gpu = GpuBuffer::new(self.gl.clone(), buffer)?;
-                Ok(&e.insert((Arc::downgrade(buffer), gpu)).1)
-            }
-        }
     }
 
     /// The texture to bind for a material: its image, white (no change to the
@@ -122,29 +110,29 @@ impl GlRenderer {
         let Some(TextureSource::Image(path)) = material.texture() else {
             return None;
         };
-        if !self.textures.contains_key(path) {
-            let loaded = GlTexture::load(self.gl.clone(), path)
+        let gl = &self.gl;
+        let loaded = self.cache.texture(path, |path| {
+            GlTexture::load(gl.clone(), path)
                 .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
-                .ok();
-            self.textures.insert(path.clone(), loaded);
-        }
-        Some(
-            self.textures
-                .get(path)
-                .and_then(Option::as_ref)
-                .unwrap_or(&self.white),
-        )
+                .ok()
+        });
+        Some(loaded.as_ref().unwrap_or(&self.white))
     }
 
-    /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists.
+    /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists, and
+    /// the textures no remaining buffer is drawn with (see [`GpuCache`]).
     pub fn collect_garbage(&mut self) {
-        self.buffers
-            .retain(|_, (buffer, _)| buffer.strong_count() > 0);
+        self.cache.collect_garbage();
     }
 
     /// Number of buffers held on the GPU.
     pub fn gpu_buffer_count(&self) -> usize {
-        self.buffers.len()
+        self.cache.buffer_count()
+    }
+
+    /// Number of textures held on the GPU (the white stand-in not counted).
+    pub fn gpu_texture_count(&self) -> usize {
+        self.cache.texture_count()
     }
 
     /// Draws `world` into `target`.
@@ -257,7 +245,15 @@ impl Renderer for GlRenderer {
         };
         program.bind();
         material.prepare(state, program);
-        self.upload(&part.buffer)?.draw();
+        let gl = &self.gl;
+        self.cache
+            .buffer(&part.buffer, |b| GpuBuffer::new(gl.clone(), b))?
+            .draw();
+        let texture = match material.texture() {
+            Some(TextureSource::Image(path)) => Some(path.as_path()),
+            _ => None,
+        };
+        self.cache.drawn_with(part.buffer.id(), texture);
         Ok(())
     }
 }

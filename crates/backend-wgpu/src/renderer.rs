@@ -2,15 +2,12 @@
 //! blocks packed into one dynamic-offset buffer (one `write_buffer`), then one
 //! render pass per camera is encoded and submitted.
 
-use std::collections::HashMap;
-use std::path::PathBuf;
-use std::sync::{Arc, Weak};
+use std::sync::Arc;
 
-use farol_core::mesh::BufferId;
 use farol_core::uniforms::{UniformBlock, block_layout};
 use farol_core::{
-    Buffer, Camera, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, TextureSource,
-    Viewport, World,
+    Buffer, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State,
+    TextureSource, Viewport, World,
 };
 
 use crate::device::Gpu;
@@ -49,8 +46,9 @@ pub struct WgpuRenderer {
     programs: Vec<WgpuProgram>,
     sampler: wgpu::Sampler,
     untextured: wgpu::BindGroup,
-    meshes: HashMap<BufferId, (Weak<Buffer>, GpuMesh)>,
-    textures: HashMap<PathBuf, wgpu::BindGroup>,
+    /// Uploaded buffers and texture bind groups (a failed image: the
+    /// untextured group, warned once).
+    cache: GpuCache<GpuMesh, wgpu::BindGroup>,
     uniform_buffer: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
     stride: usize,
@@ -66,8 +64,8 @@ pub struct WgpuRenderer {
 impl std::fmt::Debug for WgpuRenderer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("WgpuRenderer")
-            .field("meshes", &self.meshes.len())
-            .field("textures", &self.textures.len())
+            .field("meshes", &self.cache.buffer_count())
+            .field("textures", &self.cache.texture_count())
             .finish()
     }
 }
@@ -148,8 +146,7 @@ impl WgpuRenderer {
             programs: Vec::new(),
             sampler,
             untextured,
-            meshes: HashMap::new(),
-            textures: HashMap::new(),
+            cache: GpuCache::default(),
             uniform_buffer,
             uniform_group,
             stride,
@@ -191,11 +188,12 @@ impl WgpuRenderer {
     pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), WgpuError> {
         for part in &mesh.parts {
             self.mesh_for(&part.buffer)?;
-            if let Some(TextureSource::Image(path)) = part.material.texture()
-                && !self.textures.contains_key(path)
-            {
-                let group = self.load_texture(path)?;
-                self.textures.insert(path.clone(), group);
+            if let Some(TextureSource::Image(path)) = part.material.texture() {
+                if self.cache.get_texture(path).is_none() {
+                    let group = self.load_texture(path)?;
+                    self.cache.texture(path, |_| group);
+                }
+                self.cache.drawn_with(part.buffer.id(), Some(path));
             }
         }
         Ok(())
@@ -222,48 +220,8 @@ impl WgpuRenderer {
             )));
         }
         let (device, queue) = (&self.device, &self.queue);
-        Ok(&self
-            .meshes
-            .entry(buffer.id())
-            .or_insert_with(|| {
-                // Created unmapped and filled through the queue: a lost device
-                // then yields an error, where mapped-at-creation would panic.
-                let make = |label, bytes: &[u8], usage| {
-                    let b = device.create_buffer(&wgpu::BufferDescriptor {
-                        label: Some(label),
-                        size: (bytes.len() as u64)
-                            .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
-                            .max(4),
-                        usage: usage | wgpu::BufferUsages::COPY_DST,
-                        mapped_at_creation: false,
-                    });
-                    let whole = bytes.len() - bytes.len() % 4;
-                    queue.write_buffer(&b, 0, &bytes[..whole]);
-                    if whole < bytes.len() {
-                        let mut tail = [0u8; 4];
-                        tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
-                        queue.write_buffer(&b, whole as u64, &tail);
-                    }
-                    b
-                };
-                let vertices = make(
-                    "farol vertices",
-                    bytemuck::cast_slice(buffer.vertices()),
-                    wgpu::BufferUsages::VERTEX,
-                );
-                let indices = make(
-                    "farol indices",
-                    bytemuck::cast_slice(buffer.indices()),
-                    wgpu::BufferUsages::INDEX,
-                );
-                let mesh = GpuMesh {
-                    vertices,
-                    indices,
-                    count: buffer.indices().len() as u32,
-                };
-                (Arc::downgrade(buffer), mesh)
-            })
-            .1)
+        self.cache
+            .buffer(buffer, |b| Ok(upload_mesh(device, queue, b)))
     }
 
     /// The texture bind group for a material: its image, or white (no change
@@ -272,20 +230,24 @@ impl WgpuRenderer {
         let Some(TextureSource::Image(path)) = material.texture() else {
             return self.untextured.clone();
         };
-        if let Some(g) = self.textures.get(path) {
-            return g.clone();
+        if let Some(group) = self.cache.get_texture(path) {
+            return group.clone();
         }
         let group = self.load_texture(path).unwrap_or_else(|e| {
             log::warn!("{e}; drawing the material untextured");
             self.untextured.clone()
         });
-        self.textures.insert(path.clone(), group.clone());
-        group
+        self.cache.texture(path, |_| group).clone()
     }
 
     /// Number of buffers held on the GPU.
     pub fn gpu_buffer_count(&self) -> usize {
-        self.meshes.len()
+        self.cache.buffer_count()
+    }
+
+    /// Number of textures held on the GPU (the white stand-in not counted).
+    pub fn gpu_texture_count(&self) -> usize {
+        self.cache.texture_count()
     }
 
     /// Draws `world` into `target` and submits.
@@ -390,8 +352,7 @@ impl WgpuRenderer {
             }
         }
         self.queue.submit([encoder.finish()]);
-        self.meshes
-            .retain(|_, (buffer, _)| buffer.strong_count() > 0);
+        self.cache.collect_garbage();
     }
 }
 
@@ -435,12 +396,18 @@ impl Renderer for WgpuRenderer {
         let pipeline = program.pipeline(&self.device, &self.layouts, key);
         let texture = self.texture_for(material);
         let mesh = self.mesh_for(&part.buffer)?;
+        let (vertices, indices, count) = (mesh.vertices.clone(), mesh.indices.clone(), mesh.count);
+        let image = match material.texture() {
+            Some(TextureSource::Image(path)) => Some(path.as_path()),
+            _ => None,
+        };
+        self.cache.drawn_with(part.buffer.id(), image);
         let record = DrawRecord {
             pipeline,
             texture,
-            vertices: mesh.vertices.clone(),
-            indices: mesh.indices.clone(),
-            count: mesh.count,
+            vertices,
+            indices,
+            count,
             uniform_offset,
         };
         self.draws.push(record);
@@ -448,5 +415,44 @@ impl Renderer for WgpuRenderer {
             pass.draws.end = self.draws.len();
         }
         Ok(())
+    }
+}
+
+/// Uploads a buffer's vertices and indices. Created unmapped and filled through
+/// the queue: a lost device then yields an error, where mapped-at-creation
+/// would panic.
+fn upload_mesh(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &Buffer) -> GpuMesh {
+    let make = |label, bytes: &[u8], usage| {
+        let b = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: (bytes.len() as u64)
+                .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
+                .max(4),
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let whole = bytes.len() - bytes.len() % 4;
+        queue.write_buffer(&b, 0, &bytes[..whole]);
+        if whole < bytes.len() {
+            let mut tail = [0u8; 4];
+            tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
+            queue.write_buffer(&b, whole as u64, &tail);
+        }
+        b
+    };
+    let vertices = make(
+        "farol vertices",
+        bytemuck::cast_slice(buffer.vertices()),
+        wgpu::BufferUsages::VERTEX,
+    );
+    let indices = make(
+        "farol indices",
+        bytemuck::cast_slice(buffer.indices()),
+        wgpu::BufferUsages::INDEX,
+    );
+    GpuMesh {
+        vertices,
+        indices,
+        count: buffer.indices().len() as u32,
     }
 }

@@ -17,6 +17,7 @@
 
 pub mod camera;
 pub mod entity;
+pub mod gpu_cache;
 pub mod light;
 pub mod lighting;
 pub mod material;
@@ -31,6 +32,7 @@ pub mod world;
 pub use camera::{Camera, Projection, Viewport};
 pub use entity::{Entity, EntityId, EntityKind, Model};
 pub use glam;
+pub use gpu_cache::GpuCache;
 pub use light::{Light, LightKind};
 pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};

@@ -1,0 +1,167 @@
+//! The one rule by which every backend keeps and frees its GPU copies.
+//!
+//! A backend uploads a [`Buffer`] the first time it is drawn and loads a
+//! texture the first time a material names it. [`GpuCache`] keeps those
+//! copies and frees them when nothing alive uses them any more:
+//!
+//! - a buffer's copy goes on the first [`GpuCache::collect_garbage`] after the
+//!   last `Arc<Buffer>` is dropped (the cache holds only a `Weak`);
+//! - a texture goes in the same collection once no buffer still held was last
+//!   drawn with it. (A buffer drawn with several textures, by meshes that
+//!   share it under different materials, keeps only the last; another is
+//!   loaded again if it is drawn after a collection.)
+//!
+//! Collections free textures only when buffers went, so a steady frame costs a
+//! scan of the buffers and allocates nothing.
+
+use std::collections::HashMap;
+use std::collections::hash_map::Entry;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Weak};
+
+use crate::mesh::{Buffer, BufferId};
+
+/// One uploaded buffer.
+#[derive(Debug)]
+struct CachedBuffer<B> {
+    source: Weak<Buffer>,
+    gpu: B,
+    /// The texture it was last drawn with.
+    texture: Option<PathBuf>,
+}
+
+/// A backend's GPU copies: buffers of type `B` by [`BufferId`], textures of
+/// type `T` by path.
+#[derive(Debug)]
+pub struct GpuCache<B, T> {
+    buffers: HashMap<BufferId, CachedBuffer<B>>,
+    textures: HashMap<PathBuf, T>,
+}
+
+impl<B, T> Default for GpuCache<B, T> {
+    fn default() -> Self {
+        Self {
+            buffers: HashMap::new(),
+            textures: HashMap::new(),
+        }
+    }
+}
+
+impl<B, T> GpuCache<B, T> {
+    /// The copy of `buffer`, made by `upload` on first sight.
+    pub fn buffer<E>(
+        &mut self,
+        buffer: &Arc<Buffer>,
+        upload: impl FnOnce(&Buffer) -> Result<B, E>,
+    ) -> Result<&B, E> {
+        match self.buffers.entry(buffer.id()) {
+            Entry::Occupied(e) => Ok(&e.into_mut().gpu),
+            Entry::Vacant(e) => {
+                let gpu = upload(buffer)?;
+                Ok(&e
+                    .insert(CachedBuffer {
+                        source: Arc::downgrade(buffer),
+                        gpu,
+                        texture: None,
+                    })
+                    .gpu)
+            }
+        }
+    }
+
+    /// The texture at `path`, made by `load` on first sight.
+    pub fn texture(&mut self, path: &Path, load: impl FnOnce(&Path) -> T) -> &T {
+        if !self.textures.contains_key(path) {
+            let t = load(path);
+            self.textures.insert(path.to_path_buf(), t);
+        }
+        // Present: inserted just above if it was not.
+        &self.textures[path]
+    }
+
+    /// The texture at `path`, if held.
+    pub fn get_texture(&self, path: &Path) -> Option<&T> {
+        self.textures.get(path)
+    }
+
+    /// Records that `buffer` (already uploaded) is drawn with `texture`, which
+    /// keeps the texture while the buffer lives. Allocates only when it changes.
+    pub fn drawn_with(&mut self, buffer: BufferId, texture: Option<&Path>) {
+        if let Some(b) = self.buffers.get_mut(&buffer)
+            && b.texture.as_deref() != texture
+        {
+            b.texture = texture.map(Path::to_path_buf);
+        }
+    }
+
+    /// Frees the copies of buffers whose [`Buffer`] is gone and, if any went,
+    /// the textures no remaining buffer was last drawn with. Returns how many
+    /// buffers and textures were freed.
+    pub fn collect_garbage(&mut self) -> (usize, usize) {
+        let buffers = self.buffers.len();
+        self.buffers.retain(|_, b| b.source.strong_count() > 0);
+        let freed_buffers = buffers - self.buffers.len();
+        if freed_buffers == 0 {
+            return (0, 0);
+        }
+        let textures = self.textures.len();
+        let held = &self.buffers;
+        self.textures.retain(|path, _| {
+            held.values()
+                .any(|b| b.texture.as_deref() == Some(path.as_path()))
+        });
+        (freed_buffers, textures - self.textures.len())
+    }
+
+    /// Number of buffers held.
+    pub fn buffer_count(&self) -> usize {
+        self.buffers.len()
+    }
+
+    /// Number of textures held.
+    pub fn texture_count(&self) -> usize {
+        self.textures.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vertex;
+
+    fn buffer() -> Arc<Buffer> {
+        Arc::new(Buffer::new(vec![Vertex::default(); 3], vec![0, 1, 2]).expect("a triangle"))
+    }
+
+    #[test]
+    fn copies_live_as_long_as_what_uses_them() {
+        let mut cache: GpuCache<u32, &'static str> = GpuCache::default();
+        let (a, b) = (buffer(), buffer());
+        let brick = Path::new("brick.png");
+        for (buf, n) in [(&a, 1), (&b, 2)] {
+            assert_eq!(*cache.buffer(buf, |_| Ok::<_, ()>(n)).unwrap(), n);
+            cache.texture(brick, |_| "brick");
+            cache.drawn_with(buf.id(), Some(brick));
+        }
+        // Second sight: no upload.
+        assert_eq!(*cache.buffer(&a, |_| Err(())).unwrap(), 1);
+        assert_eq!(cache.collect_garbage(), (0, 0));
+
+        drop(a);
+        assert_eq!(cache.collect_garbage(), (1, 0), "b still uses the brick");
+        assert!(cache.get_texture(brick).is_some());
+        cache.drawn_with(b.id(), None);
+        drop(b);
+        assert_eq!(cache.collect_garbage(), (1, 1));
+        assert_eq!((cache.buffer_count(), cache.texture_count()), (0, 0));
+    }
+
+    #[test]
+    fn a_failed_upload_is_not_kept() {
+        let mut cache: GpuCache<u32, ()> = GpuCache::default();
+        let a = buffer();
+        assert!(cache.buffer(&a, |_| Err("too large")).is_err());
+        assert_eq!(cache.buffer_count(), 0);
+        assert_eq!(*cache.buffer(&a, |_| Ok::<_, ()>(7)).unwrap(), 7);
+    }
+}
