@@ -4,8 +4,7 @@ use std::rc::Rc;
 
 use farol_core::material::COLOR_TEXTURE_UNIT;
 use farol_core::{
-    BlendMode, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State,
-    TextureSource, World,
+    BlendMode, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, World,
 };
 use glow::HasContext;
 
@@ -90,14 +89,14 @@ impl GlRenderer {
     pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), GlError> {
         for part in &mesh.parts {
             let gl = &self.gl;
+            let image = part.material.image();
             self.cache
-                .buffer(&part.buffer, |b| GpuBuffer::new(gl.clone(), b))?;
-            if let Some(TextureSource::Image(path)) = part.material.texture() {
-                if self.cache.get_texture(path).is_none() {
-                    let t = GlTexture::load(gl.clone(), path)?;
-                    self.cache.texture(path, |_| Some(t));
-                }
-                self.cache.drawn_with(part.buffer.id(), Some(path));
+                .buffer(&part.buffer, image, |b| GpuBuffer::new(gl.clone(), b))?;
+            if let Some(path) = image
+                && self.cache.get_texture(path).is_none()
+            {
+                let t = GlTexture::load(gl.clone(), path)?;
+                self.cache.texture(path, |_| Some(t));
             }
         }
         Ok(())
@@ -107,9 +106,7 @@ impl GlRenderer {
     /// colour) when its image failed to load (warned once), or none when it
     /// has no image and the shader does not sample.
     fn texture_for(&mut self, material: &Material) -> Option<&GlTexture> {
-        let Some(TextureSource::Image(path)) = material.texture() else {
-            return None;
-        };
+        let path = material.image()?;
         let gl = &self.gl;
         let loaded = self.cache.texture(path, |path| {
             GlTexture::load(gl.clone(), path)
@@ -247,13 +244,10 @@ impl Renderer for GlRenderer {
         material.prepare(state, program);
         let gl = &self.gl;
         self.cache
-            .buffer(&part.buffer, |b| GpuBuffer::new(gl.clone(), b))?
+            .buffer(&part.buffer, material.image(), |b| {
+                GpuBuffer::new(gl.clone(), b)
+            })?
             .draw();
-        let texture = match material.texture() {
-            Some(TextureSource::Image(path)) => Some(path.as_path()),
-            _ => None,
-        };
-        self.cache.drawn_with(part.buffer.id(), texture);
         Ok(())
     }
 }

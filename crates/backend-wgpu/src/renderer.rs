@@ -2,12 +2,13 @@
 //! blocks packed into one dynamic-offset buffer (one `write_buffer`), then one
 //! render pass per camera is encoded and submitted.
 
+use std::path::Path;
 use std::sync::Arc;
 
 use farol_core::uniforms::{UniformBlock, block_layout};
 use farol_core::{
-    Buffer, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State,
-    TextureSource, Viewport, World,
+    Buffer, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, Viewport,
+    World,
 };
 
 use crate::device::Gpu;
@@ -187,13 +188,13 @@ impl WgpuRenderer {
     /// is drawn untextured, with one warning.)
     pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), WgpuError> {
         for part in &mesh.parts {
-            self.mesh_for(&part.buffer)?;
-            if let Some(TextureSource::Image(path)) = part.material.texture() {
-                if self.cache.get_texture(path).is_none() {
-                    let group = self.load_texture(path)?;
-                    self.cache.texture(path, |_| group);
-                }
-                self.cache.drawn_with(part.buffer.id(), Some(path));
+            let image = part.material.image();
+            self.mesh_for(&part.buffer, image)?;
+            if let Some(path) = image
+                && self.cache.get_texture(path).is_none()
+            {
+                let group = self.load_texture(path)?;
+                self.cache.texture(path, |_| group);
             }
         }
         Ok(())
@@ -210,7 +211,12 @@ impl WgpuRenderer {
         ))
     }
 
-    fn mesh_for(&mut self, buffer: &Arc<Buffer>) -> Result<&GpuMesh, WgpuError> {
+    /// The GPU copy of `buffer`, drawn with the texture at `image`.
+    fn mesh_for(
+        &mut self,
+        buffer: &Arc<Buffer>,
+        image: Option<&Path>,
+    ) -> Result<&GpuMesh, WgpuError> {
         let bytes = std::mem::size_of_val(buffer.vertices())
             .max(std::mem::size_of_val(buffer.indices())) as u64;
         let limit = self.device.limits().max_buffer_size;
@@ -221,13 +227,13 @@ impl WgpuRenderer {
         }
         let (device, queue) = (&self.device, &self.queue);
         self.cache
-            .buffer(buffer, |b| Ok(upload_mesh(device, queue, b)))
+            .buffer(buffer, image, |b| Ok(upload_mesh(device, queue, b)))
     }
 
     /// The texture bind group for a material: its image, or white (no change
     /// to the colour) when it has none or its image failed to load (warned once).
     fn texture_for(&mut self, material: &Material) -> wgpu::BindGroup {
-        let Some(TextureSource::Image(path)) = material.texture() else {
+        let Some(path) = material.image() else {
             return self.untextured.clone();
         };
         if let Some(group) = self.cache.get_texture(path) {
@@ -395,19 +401,13 @@ impl Renderer for WgpuRenderer {
         };
         let pipeline = program.pipeline(&self.device, &self.layouts, key);
         let texture = self.texture_for(material);
-        let mesh = self.mesh_for(&part.buffer)?;
-        let (vertices, indices, count) = (mesh.vertices.clone(), mesh.indices.clone(), mesh.count);
-        let image = match material.texture() {
-            Some(TextureSource::Image(path)) => Some(path.as_path()),
-            _ => None,
-        };
-        self.cache.drawn_with(part.buffer.id(), image);
+        let mesh = self.mesh_for(&part.buffer, material.image())?;
         let record = DrawRecord {
             pipeline,
             texture,
-            vertices,
-            indices,
-            count,
+            vertices: mesh.vertices.clone(),
+            indices: mesh.indices.clone(),
+            count: mesh.count,
             uniform_offset,
         };
         self.draws.push(record);

@@ -48,25 +48,27 @@ impl<B, T> Default for GpuCache<B, T> {
 }
 
 impl<B, T> GpuCache<B, T> {
-    /// The copy of `buffer`, made by `upload` on first sight.
+    /// The copy of `buffer`, made by `upload` on first sight, drawn with
+    /// `texture`: the texture is kept while the buffer lives. Allocates only
+    /// on an upload or when the buffer's texture changes.
     pub fn buffer<E>(
         &mut self,
         buffer: &Arc<Buffer>,
+        texture: Option<&Path>,
         upload: impl FnOnce(&Buffer) -> Result<B, E>,
     ) -> Result<&B, E> {
-        match self.buffers.entry(buffer.id()) {
-            Entry::Occupied(e) => Ok(&e.into_mut().gpu),
-            Entry::Vacant(e) => {
-                let gpu = upload(buffer)?;
-                Ok(&e
-                    .insert(CachedBuffer {
-                        source: Arc::downgrade(buffer),
-                        gpu,
-                        texture: None,
-                    })
-                    .gpu)
-            }
+        let cached = match self.buffers.entry(buffer.id()) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(e) => e.insert(CachedBuffer {
+                source: Arc::downgrade(buffer),
+                gpu: upload(buffer)?,
+                texture: None,
+            }),
+        };
+        if cached.texture.as_deref() != texture {
+            cached.texture = texture.map(Path::to_path_buf);
         }
+        Ok(&cached.gpu)
     }
 
     /// The texture at `path`, made by `load` on first sight.
@@ -82,16 +84,6 @@ impl<B, T> GpuCache<B, T> {
     /// The texture at `path`, if held.
     pub fn get_texture(&self, path: &Path) -> Option<&T> {
         self.textures.get(path)
-    }
-
-    /// Records that `buffer` (already uploaded) is drawn with `texture`, which
-    /// keeps the texture while the buffer lives. Allocates only when it changes.
-    pub fn drawn_with(&mut self, buffer: BufferId, texture: Option<&Path>) {
-        if let Some(b) = self.buffers.get_mut(&buffer)
-            && b.texture.as_deref() != texture
-        {
-            b.texture = texture.map(Path::to_path_buf);
-        }
     }
 
     /// Frees the copies of buffers whose [`Buffer`] is gone and, if any went,
@@ -139,18 +131,20 @@ mod tests {
         let (a, b) = (buffer(), buffer());
         let brick = Path::new("brick.png");
         for (buf, n) in [(&a, 1), (&b, 2)] {
-            assert_eq!(*cache.buffer(buf, |_| Ok::<_, ()>(n)).unwrap(), n);
             cache.texture(brick, |_| "brick");
-            cache.drawn_with(buf.id(), Some(brick));
+            assert_eq!(
+                *cache.buffer(buf, Some(brick), |_| Ok::<_, ()>(n)).unwrap(),
+                n
+            );
         }
         // Second sight: no upload.
-        assert_eq!(*cache.buffer(&a, |_| Err(())).unwrap(), 1);
+        assert_eq!(*cache.buffer(&a, Some(brick), |_| Err(())).unwrap(), 1);
         assert_eq!(cache.collect_garbage(), (0, 0));
 
         drop(a);
         assert_eq!(cache.collect_garbage(), (1, 0), "b still uses the brick");
         assert!(cache.get_texture(brick).is_some());
-        cache.drawn_with(b.id(), None);
+        assert_eq!(*cache.buffer(&b, None, |_| Err(())).unwrap(), 2);
         drop(b);
         assert_eq!(cache.collect_garbage(), (1, 1));
         assert_eq!((cache.buffer_count(), cache.texture_count()), (0, 0));
@@ -160,8 +154,8 @@ mod tests {
     fn a_failed_upload_is_not_kept() {
         let mut cache: GpuCache<u32, ()> = GpuCache::default();
         let a = buffer();
-        assert!(cache.buffer(&a, |_| Err("too large")).is_err());
+        assert!(cache.buffer(&a, None, |_| Err("too large")).is_err());
         assert_eq!(cache.buffer_count(), 0);
-        assert_eq!(*cache.buffer(&a, |_| Ok::<_, ()>(7)).unwrap(), 7);
+        assert_eq!(*cache.buffer(&a, None, |_| Ok::<_, ()>(7)).unwrap(), 7);
     }
 }

@@ -1,6 +1,6 @@
 //! How a surface looks: colour, shininess, textures and render states.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use glam::{Mat3, Vec4};
 
@@ -101,6 +101,14 @@ impl Material {
     pub fn texture(&self) -> Option<&TextureSource> {
         self.texture.as_ref()
     }
+    /// The 2D image the lighting shaders sample, if any: the colour texture
+    /// when it is an image (cube maps belong to later practices).
+    pub fn image(&self) -> Option<&Path> {
+        match &self.texture {
+            Some(TextureSource::Image(path)) => Some(path),
+            _ => None,
+        }
+    }
     /// Sets or clears the colour texture.
     pub fn set_texture(&mut self, texture: Option<TextureSource>) {
         self.texture = texture;
@@ -190,9 +198,7 @@ impl Material {
         shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
         shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
         shader.write_vec3(UniformId::AMBIENT, state.ambient);
-        // Only a 2D image feeds the colour sampler; cube maps belong to later practices.
-        let textured = matches!(self.texture, Some(TextureSource::Image(_)));
-        shader.write_int(UniformId::USE_TEXTURE, i32::from(textured));
+        shader.write_int(UniformId::USE_TEXTURE, i32::from(self.image().is_some()));
         shader.write_int(UniformId::TEX_SAMPLER, COLOR_TEXTURE_UNIT);
         for (index, active) in state.lights.iter().enumerate() {
             active.light.prepare(index, active.position, state, shader);

@@ -22,7 +22,7 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use farol_core::uniforms::UniformBlock;
-use farol_core::{Camera, MeshPart, Renderer, State, TextureSource, Viewport, World};
+use farol_core::{Camera, MeshPart, Renderer, State, Viewport, World};
 
 pub use raster::Framebuffer;
 pub use texture::Texture2D;
@@ -90,19 +90,19 @@ impl Renderer for ReferenceRenderer {
     fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), ReferenceError> {
         let material = &part.material;
         material.prepare(state, &mut self.block);
-        let texture = match material.texture() {
-            Some(TextureSource::Image(path)) => {
+        let texture = match material.image() {
+            Some(path) => {
                 if !self.textures.contains_key(path) {
                     let t = Texture2D::load(path)
                         .inspect_err(|e| {
                             eprintln!("farol-reference: {e}; drawing the material untextured")
                         })
                         .ok();
-                    self.textures.insert(path.clone(), t);
+                    self.textures.insert(path.to_path_buf(), t);
                 }
                 self.textures.get(path).and_then(Option::as_ref)
             }
-            _ => None,
+            None => None,
         };
         self.framebuffer
             .draw(&part.buffer, material, &self.block, texture, self.viewport);
