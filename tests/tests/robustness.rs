@@ -188,13 +188,7 @@ fn textures_go_with_the_last_mesh_that_draws_them() {
     let b = d.join("other.png");
     std::fs::copy(&a, &b).unwrap();
     let quad = |t: &Path| Arc::new(scenes::quad_mesh(Some(t.to_path_buf()), Vec4::ONE));
-
-    let ctx = farol_gl::HeadlessGl::new().unwrap();
-    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
-    let gl_target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 32, 32).unwrap();
-    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
-    let mut wg = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-    let wg_target = farol_wgpu::OffscreenTarget::new(&gpu, 32, 32);
+    let mut both = BothBackends::new();
 
     let mut world = scenes::zero_lights();
     remove_models(&mut world.world);
@@ -202,10 +196,8 @@ fn textures_go_with_the_last_mesh_that_draws_them() {
     let ids = [quad(&a), quad(&a), quad(&b)].map(|m| w.add(farol_core::Entity::model("quad", m)));
     let mut counts = Vec::new();
     let mut frame = |w: &mut farol_core::World| {
-        ctx.make_current().unwrap();
-        gl.render(w, &gl_target).unwrap();
-        wg.render(w, &wg_target).unwrap();
-        let c = (gl.gpu_texture_count(), wg.gpu_texture_count());
+        both.render(w);
+        let c = (both.gl.gpu_texture_count(), both.wg.gpu_texture_count());
         counts.push(c);
         c
     };
@@ -221,8 +213,8 @@ fn textures_go_with_the_last_mesh_that_draws_them() {
     w.remove(ids[1]);
     assert_eq!(frame(w), (0, 0), "and goes with it");
     println!("textures held (GL, wgpu) frame by frame: {counts:?}");
-    assert!(ctx.debug.problems().is_empty());
-    assert!(gpu.take_errors().is_empty());
+    assert!(both.ctx.debug.problems().is_empty());
+    assert!(both.gpu.take_errors().is_empty());
 }
 
 /// The stand-in `glGetGraphicsResetStatus` of the context-loss test.
@@ -268,6 +260,42 @@ fn a_lost_gl_context_gives_a_clear_error_not_a_crash() {
     }
 }
 
+/// A GL and a wgpu (Vulkan) renderer with 32 × 32 targets.
+struct BothBackends {
+    ctx: farol_gl::HeadlessGl,
+    gl: farol_gl::GlRenderer,
+    gl_target: farol_gl::OffscreenTarget,
+    gpu: farol_wgpu::Gpu,
+    wg: farol_wgpu::WgpuRenderer,
+    wg_target: farol_wgpu::OffscreenTarget,
+}
+
+impl BothBackends {
+    fn new() -> Self {
+        let ctx = farol_gl::HeadlessGl::new().unwrap();
+        let gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+        let gl_target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 32, 32).unwrap();
+        let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+        let wg = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+        let wg_target = farol_wgpu::OffscreenTarget::new(&gpu, 32, 32);
+        Self {
+            ctx,
+            gl,
+            gl_target,
+            gpu,
+            wg,
+            wg_target,
+        }
+    }
+
+    /// Draws `world` with both.
+    fn render(&mut self, world: &mut farol_core::World) {
+        self.ctx.make_current().unwrap();
+        self.gl.render(world, &self.gl_target).unwrap();
+        self.wg.render(world, &self.wg_target).unwrap();
+    }
+}
+
 /// Empties a scene of its models (its camera stays).
 fn remove_models(world: &mut farol_core::World) {
     let models: Vec<_> = world
@@ -308,18 +336,11 @@ fn a_thousand_load_draw_drop_cycles_leave_memory_flat() {
         )
     };
 
-    let ctx = farol_gl::HeadlessGl::new().unwrap();
-    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
-    let gl_target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 32, 32).unwrap();
-    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
-    let mut wg = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-    let wg_target = farol_wgpu::OffscreenTarget::new(&gpu, 32, 32);
+    let mut both = BothBackends::new();
 
     let mut cycle = |w: &mut farol_core::World| {
         let id = w.add(farol_core::Entity::model("sphere", load()));
-        ctx.make_current().unwrap();
-        gl.render(w, &gl_target).unwrap();
-        wg.render(w, &wg_target).unwrap();
+        both.render(w);
         w.remove(id);
     };
     for _ in 0..100 {
@@ -330,8 +351,10 @@ fn a_thousand_load_draw_drop_cycles_leave_memory_flat() {
         cycle(&mut world.world);
     }
     // One more frame frees the last mesh's GPU copies.
-    gl.render(&mut world.world, &gl_target).unwrap();
-    wg.render(&mut world.world, &wg_target).unwrap();
+    both.render(&mut world.world);
+    let BothBackends {
+        ctx, gl, gpu, wg, ..
+    } = both;
     gpu.device
         .poll(wgpu::PollType::wait_indefinitely())
         .unwrap();
