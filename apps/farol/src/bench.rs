@@ -4,12 +4,10 @@
 use std::time::Duration;
 
 use anyhow::Result;
-use farol_bench::bare::{BareGl, BareWgpu};
 use farol_bench::{
-    FarolFrames, FrameBackend, FrameRunner, compare, cpu_frame, first_frame, interleave, loader,
-    practice5, with_point_lights,
+    FarolFrames, FrameBackend, FrameRunner, bare, compare, cpu_frame, first_frame, interleave,
+    loader, practice5, with_point_lights,
 };
-use farol_core::World;
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
@@ -61,29 +59,24 @@ pub fn run(quick: bool) -> Result<()> {
     );
     println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
     for backend in FrameBackend::ALL {
-        let make_bare = |world: &World| -> Result<Box<dyn FrameRunner>> {
-            Ok(match backend {
-                FrameBackend::Gl => Box::new(BareGl::new(world)?),
-                FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
-                    Box::new(BareWgpu::new(world, backend.wgpu_choice())?)
-                }
-            })
-        };
         let mut medians = [Duration::ZERO; 2];
         let mut ratios = [0.0; 2];
         let mut p10 = 0.0;
         for (order, ratio) in ratios.iter_mut().enumerate() {
             let mut world_a = practice5(w, h)?;
             let mut world_b = practice5(w, h)?;
-            let (mut farol, mut bare) = if order == 0 {
+            let (mut farol, mut baseline) = if order == 0 {
                 let f = FarolFrames::new(backend, w, h)?;
-                (f, make_bare(&world_b)?)
+                (f, bare::for_backend(backend, &world_b)?)
             } else {
-                let b = make_bare(&world_b)?;
+                let b = bare::for_backend(backend, &world_b)?;
                 (FarolFrames::new(backend, w, h)?, b)
             };
             let t = compare(
-                &mut [(&mut farol, &mut world_a), (bare.as_mut(), &mut world_b)],
+                &mut [
+                    (&mut farol, &mut world_a),
+                    (baseline.as_mut(), &mut world_b),
+                ],
                 5,
                 frames,
             )?;

@@ -1,7 +1,8 @@
 //! `cargo bench -p farol-bench`: criterion timings of the loader, the CPU cost
 //! of a frame, the Practice-5 frame through farol and through the bare
-//! programs, light scaling and time to first frame, per backend. The ratios (farol / bare, N lights / 1 light) are
-//! printed by `farol bench`, which interleaves both sides in one process.
+//! programs, light scaling and time to first frame, per backend. The ratios
+//! (farol / bare, N lights / 1 light) are printed by `farol bench`, which
+//! interleaves both sides in one process.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
@@ -9,8 +10,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use farol_bench::bare::{BareGl, BareWgpu};
-use farol_bench::{FarolFrames, FrameBackend, FrameRunner, NullRenderer, practice5};
+use farol_bench::{FarolFrames, FrameBackend, FrameRunner, NullRenderer, bare, practice5};
 
 fn loader(c: &mut Criterion) {
     let text = farol_mesh_xml::synthetic::course_bunny_sized();
@@ -50,17 +50,9 @@ fn frames(c: &mut Criterion) {
         g.bench_function(format!("{}/farol", backend.name()), |b| {
             b.iter(|| farol.frame(&mut world))
         });
-        let mut bare: Box<dyn FrameRunner> = match backend {
-            FrameBackend::Gl => Box::new(BareGl::new(&world).expect("bare gl")),
-            FrameBackend::WgpuVulkan => Box::new(
-                BareWgpu::new(&world, farol_wgpu::BackendChoice::Vulkan).expect("bare wgpu"),
-            ),
-            FrameBackend::WgpuGl => Box::new(
-                BareWgpu::new(&world, farol_wgpu::BackendChoice::Gl).expect("bare wgpu-gl"),
-            ),
-        };
+        let mut baseline = bare::for_backend(backend, &world).expect("the bare program starts");
         g.bench_function(format!("{}/bare", backend.name()), |b| {
-            b.iter(|| bare.frame(&mut world))
+            b.iter(|| baseline.frame(&mut world))
         });
     }
     g.finish();

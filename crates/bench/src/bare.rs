@@ -9,7 +9,17 @@ use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
 use farol_core::{LightKind, Vertex, World};
 use glow::HasContext;
 
-use crate::FrameRunner;
+use crate::{FrameBackend, FrameRunner};
+
+/// The bare program for `backend`, drawing `world`'s first model.
+pub fn for_backend(backend: FrameBackend, world: &World) -> Result<Box<dyn FrameRunner>> {
+    Ok(match backend {
+        FrameBackend::Gl => Box::new(BareGl::new(world)?),
+        FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
+            Box::new(BareWgpu::new(world, backend.wgpu_choice())?)
+        }
+    })
+}
 
 /// Everything the shader needs, computed once from the world by plain glam.
 struct HandUniforms {

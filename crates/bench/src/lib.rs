@@ -170,11 +170,6 @@ impl FrameTimes {
     pub fn median(&self) -> Duration {
         self.quantile(0.5)
     }
-
-    /// The mean frame.
-    pub fn mean(&self) -> Duration {
-        self.sorted.iter().sum::<Duration>() / self.sorted.len().max(1) as u32
-    }
 }
 
 /// Times `frames` frames of each of `sides` sides, interleaved frame by frame

@@ -2,18 +2,9 @@
 //! work as farol: same mesh, shader, uniforms and pipeline state. They must
 //! therefore draw the same pixels.
 
-use farol_bench::bare::{BareGl, BareWgpu};
-use farol_bench::{FarolFrames, FrameBackend, FrameRunner, practice5};
+use farol_bench::{FarolFrames, FrameBackend, FrameRunner, bare, practice5};
 
 const SIZE: (u32, u32) = (160, 120);
-
-fn bare(backend: FrameBackend) -> Box<dyn FrameRunner> {
-    let world = practice5(SIZE.0, SIZE.1).expect("the Practice-5 scene loads");
-    match backend {
-        FrameBackend::Gl => Box::new(BareGl::new(&world).expect("bare GL starts")),
-        _ => Box::new(BareWgpu::new(&world, backend.wgpu_choice()).expect("bare wgpu starts")),
-    }
-}
 
 #[test]
 fn bare_programs_draw_farols_frame() {
@@ -22,9 +13,9 @@ fn bare_programs_draw_farols_frame() {
         let mut farol = FarolFrames::new(backend, SIZE.0, SIZE.1).expect("farol starts");
         farol.frame(&mut world).expect("farol draws");
         let ours = farol.read().expect("farol reads back");
-        let mut bare = bare(backend);
-        bare.frame(&mut world).expect("the bare program draws");
-        let theirs = bare.read().expect("the bare program reads back");
+        let mut baseline = bare::for_backend(backend, &world).expect("the bare program starts");
+        baseline.frame(&mut world).expect("the bare program draws");
+        let theirs = baseline.read().expect("the bare program reads back");
 
         let lit = ours.pixels().filter(|p| p.0[..3] != [0, 0, 0]).count();
         assert!(
