@@ -322,6 +322,19 @@ fn rss() -> u64 {
 
 #[test]
 fn a_thousand_load_draw_drop_cycles_leave_memory_flat() {
+    // Resident memory is the whole process's: the other tests of this file,
+    // run on parallel threads, would count in it. Measured alone in a child.
+    run_alone("memory_cycles_alone", &[]);
+}
+
+#[test]
+#[ignore = "run alone by a_thousand_load_draw_drop_cycles_leave_memory_flat"]
+fn memory_cycles_alone() {
+    assert_eq!(
+        std::env::var(ALONE).as_deref(),
+        Ok("1"),
+        "run through a_thousand_load_draw_drop_cycles_leave_memory_flat"
+    );
     let sphere_text = std::fs::read_to_string(
         farol_conformance::fixtures::scenes_dir().join("meshes/sphere.msh.xml"),
     )
@@ -413,9 +426,19 @@ const NAME_REUSE: &str = "force_gl_names_reuse";
 fn gl_object_names_are_recycled() {
     // The switch must be set before the driver loads, hence a child process
     // running the ignored test below.
+    run_alone("gl_names_with_reuse", &[(NAME_REUSE, "true")]);
+}
+
+/// Set in a child process that [`run_alone`] starts.
+const ALONE: &str = "FAROL_TEST_ALONE";
+
+/// Runs the ignored test `name` of this file in a child process of its own,
+/// with `env` added, and fails if it fails or did not run.
+fn run_alone(name: &str, env: &[(&str, &str)]) {
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "gl_names_with_reuse", "--ignored", "--nocapture"])
-        .env(NAME_REUSE, "true")
+        .args(["--exact", name, "--ignored", "--nocapture"])
+        .env(ALONE, "1")
+        .envs(env.iter().copied())
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -427,7 +450,7 @@ fn gl_object_names_are_recycled() {
     );
     assert!(
         stdout.contains("1 passed"),
-        "the child test did not run: {stdout}"
+        "the child test {name} did not run: {stdout}"
     );
 }
 
