@@ -1,7 +1,8 @@
 //! `cargo xtask`: the project's automation, in Rust so it runs wherever cargo does.
 //!
 //! - `cargo xtask test`: system packages, then `cargo fmt --check`, clippy with
-//!   `-D warnings`, and the whole test suite.
+//!   `-D warnings` (also on `farol` built with one backend or none), and the
+//!   whole test suite.
 //! - `cargo xtask demo`: system packages, then the demo.
 
 use std::env;
@@ -160,10 +161,68 @@ fn test(extra: &[String]) -> Result {
             "warnings",
         ],
     )?;
+    backend_features()?;
     let mut args = vec!["test", "--workspace"];
     args.extend(extra.iter().map(String::as_str));
     run(&cargo, &args)?;
     fuzz_smoke()
+}
+
+/// The `farol` builds with fewer backends, and the crates each must leave out.
+const FEATURE_SETS: [(&str, &[&str]); 3] = [
+    ("gl", &["farol-wgpu", "wgpu"]),
+    ("wgpu", &["farol-gl", "glutin"]),
+    ("", &["farol-gl", "farol-wgpu", "wgpu", "glutin"]),
+];
+
+/// Shows that a backend is chosen by cargo feature: `farol` with only `gl`,
+/// only `wgpu` or neither passes clippy, and its dependency tree holds no
+/// crate of the backend left out.
+fn backend_features() -> Result {
+    let cargo = cargo();
+    for (features, absent) in FEATURE_SETS {
+        let mut args = vec!["-p", "farol", "--no-default-features"];
+        if !features.is_empty() {
+            args.extend(["--features", features]);
+        }
+        let clippy = [&["clippy"][..], &args, &["--", "-D", "warnings"]].concat();
+        run(&cargo, &clippy)?;
+        let tree = Command::new(&cargo)
+            .args([
+                "tree", "-e", "normal", "--prefix", "none", "--format", "{p}",
+            ])
+            .args(&args)
+            .output()
+            .map_err(|e| format!("cannot run cargo tree: {e}"))?;
+        if !tree.status.success() {
+            return Err(format!(
+                "cargo tree failed: {}",
+                String::from_utf8_lossy(&tree.stderr)
+            ));
+        }
+        let tree = String::from_utf8_lossy(&tree.stdout);
+        // "name vX.Y.Z", with " (*)" where a crate is listed again.
+        let crates: std::collections::BTreeSet<(&str, &str)> = tree
+            .lines()
+            .filter_map(|l| {
+                let mut words = l.split_whitespace();
+                Some((words.next()?, words.next()?))
+            })
+            .collect();
+        if let Some(found) = absent
+            .iter()
+            .find(|a| crates.iter().any(|(name, _)| name == *a))
+        {
+            return Err(format!(
+                "farol with features [{features}] still depends on {found}"
+            ));
+        }
+        eprintln!(
+            "xtask: farol with features [{features}]: clippy clean, {} crates, none of {absent:?}",
+            crates.len()
+        );
+    }
+    Ok(())
 }
 
 /// The fuzz targets of `fuzz/`, each for a short run, when a nightly toolchain

@@ -18,6 +18,15 @@ pub enum Backend {
 }
 
 impl Backend {
+    /// The default `--backend`: GL where it is built, else wgpu, else the reference.
+    pub const DEFAULT: Self = if cfg!(feature = "gl") {
+        Self::Gl
+    } else if cfg!(feature = "wgpu") {
+        Self::Wgpu
+    } else {
+        Self::Reference
+    };
+
     /// The wgpu backend for `wgpu` (Vulkan) and `wgpu-gl` (GL).
     #[cfg(feature = "wgpu")]
     pub fn wgpu_choice(self) -> farol_wgpu::BackendChoice {

@@ -1,6 +1,7 @@
 //! `farol`: the command line of the farol engine.
 
 mod backend;
+#[cfg(feature = "bench")]
 mod bench;
 mod convert;
 mod demo;
@@ -25,7 +26,7 @@ struct Cli {
 #[derive(clap::Args, Debug, Clone)]
 struct ShowArgs {
     /// The backend to draw with.
-    #[arg(long, value_enum, default_value = "gl")]
+    #[arg(long, value_enum, default_value_t = backend::Backend::DEFAULT)]
     backend: backend::Backend,
     /// Window or image size, WIDTHxHEIGHT.
     #[arg(long, default_value = "800x600", value_parser = parse_size)]
@@ -97,6 +98,7 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    #[cfg(feature = "bench")]
     /// Print the benchmark tables (loader, engine overhead against bare
     /// programs, light scaling, CPU cost of a frame, time to first frame).
     Bench {
@@ -116,7 +118,7 @@ enum Command {
         /// The scene file.
         scene: PathBuf,
         /// The backend to draw with.
-        #[arg(long, value_enum, default_value = "gl")]
+        #[arg(long, value_enum, default_value_t = backend::Backend::DEFAULT)]
         backend: backend::Backend,
         /// The PNG to write.
         #[arg(long, default_value = "render.png")]
@@ -150,6 +152,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
         Command::Convert { input, output } => convert::run(&input, &output),
+        #[cfg(feature = "bench")]
         Command::Bench { quick } => bench::run(quick),
         Command::Demo { show, mesh } => {
             demo::demo_world(mesh.as_deref(), show.size).and_then(|w| {
