@@ -8,23 +8,20 @@ use std::path::Path;
 
 use farol_conformance::compare::{images, save_evidence};
 use farol_conformance::scenes::{self, Scene};
-use farol_gl::{GlRenderer, HeadlessGl};
-use farol_wgpu::{BackendChoice, Gpu, WgpuRenderer};
+use farol_wgpu::BackendChoice;
 
 fn gl(scene: &mut Scene) -> image::RgbaImage {
-    let ctx = HeadlessGl::new().unwrap();
-    let mut r = GlRenderer::new(ctx.gl.clone()).unwrap();
-    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), scene.width, scene.height).unwrap();
-    r.render(&mut scene.world, &target).unwrap();
-    target.read()
+    farol_gl::OffscreenRenderer::new(scene.width, scene.height)
+        .unwrap()
+        .render(&mut scene.world)
+        .unwrap()
 }
 
 fn wgpu(backend: BackendChoice, scene: &mut Scene) -> image::RgbaImage {
-    let gpu = Gpu::headless(backend).unwrap();
-    let mut r = WgpuRenderer::new(&gpu).unwrap();
-    let target = farol_wgpu::OffscreenTarget::new(&gpu, scene.width, scene.height);
-    r.render(&mut scene.world, &target).unwrap();
-    target.read(&gpu).unwrap()
+    farol_wgpu::OffscreenRenderer::new(backend, scene.width, scene.height)
+        .unwrap()
+        .render(&mut scene.world)
+        .unwrap()
 }
 
 #[test]

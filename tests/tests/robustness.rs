@@ -197,7 +197,10 @@ fn textures_go_with_the_last_mesh_that_draws_them() {
     let mut counts = Vec::new();
     let mut frame = |w: &mut farol_core::World| {
         both.render(w);
-        let c = (both.gl.gpu_texture_count(), both.wg.gpu_texture_count());
+        let c = (
+            both.gl.renderer.gpu_texture_count(),
+            both.wg.renderer.gpu_texture_count(),
+        );
         counts.push(c);
         c
     };
@@ -213,8 +216,8 @@ fn textures_go_with_the_last_mesh_that_draws_them() {
     w.remove(ids[1]);
     assert_eq!(frame(w), (0, 0), "and goes with it");
     println!("textures held (GL, wgpu) frame by frame: {counts:?}");
-    assert!(both.ctx.debug.problems().is_empty());
-    assert!(both.gpu.take_errors().is_empty());
+    assert!(both.gl.context.debug.problems().is_empty());
+    assert!(both.wg.gpu.take_errors().is_empty());
 }
 
 /// The stand-in `glGetGraphicsResetStatus` of the context-loss test.
@@ -262,37 +265,23 @@ fn a_lost_gl_context_gives_a_clear_error_not_a_crash() {
 
 /// A GL and a wgpu (Vulkan) renderer with 32 × 32 targets.
 struct BothBackends {
-    ctx: farol_gl::HeadlessGl,
-    gl: farol_gl::GlRenderer,
-    gl_target: farol_gl::OffscreenTarget,
-    gpu: farol_wgpu::Gpu,
-    wg: farol_wgpu::WgpuRenderer,
-    wg_target: farol_wgpu::OffscreenTarget,
+    gl: farol_gl::OffscreenRenderer,
+    wg: farol_wgpu::OffscreenRenderer,
 }
 
 impl BothBackends {
     fn new() -> Self {
-        let ctx = farol_gl::HeadlessGl::new().unwrap();
-        let gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
-        let gl_target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 32, 32).unwrap();
-        let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
-        let wg = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-        let wg_target = farol_wgpu::OffscreenTarget::new(&gpu, 32, 32);
         Self {
-            ctx,
-            gl,
-            gl_target,
-            gpu,
-            wg,
-            wg_target,
+            gl: farol_gl::OffscreenRenderer::new(32, 32).unwrap(),
+            wg: farol_wgpu::OffscreenRenderer::new(farol_wgpu::BackendChoice::Vulkan, 32, 32)
+                .unwrap(),
         }
     }
 
     /// Draws `world` with both.
     fn render(&mut self, world: &mut farol_core::World) {
-        self.ctx.make_current().unwrap();
-        self.gl.render(world, &self.gl_target).unwrap();
-        self.wg.render(world, &self.wg_target).unwrap();
+        self.gl.draw(world).unwrap();
+        self.wg.draw(world).unwrap();
     }
 }
 
@@ -365,12 +354,8 @@ fn memory_cycles_alone() {
     }
     // One more frame frees the last mesh's GPU copies.
     both.render(&mut world.world);
-    let BothBackends {
-        ctx, gl, gpu, wg, ..
-    } = both;
-    gpu.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .unwrap();
+    let BothBackends { gl, wg } = both;
+    wg.finish().unwrap();
     let after_1000 = rss();
     let growth = after_1000.saturating_sub(after_100);
     println!(
@@ -380,12 +365,12 @@ fn memory_cycles_alone() {
         growth >> 10
     );
     assert_eq!(
-        gl.gpu_buffer_count(),
+        gl.renderer.gpu_buffer_count(),
         0,
         "GL buffers of dropped meshes are freed"
     );
     assert_eq!(
-        wg.gpu_buffer_count(),
+        wg.renderer.gpu_buffer_count(),
         0,
         "wgpu buffers of dropped meshes are freed"
     );
@@ -402,21 +387,24 @@ fn memory_cycles_alone() {
     use glow::HasContext;
     // SAFETY: plain queries and object creation on the current context.
     let (highest, live_buffers) = unsafe {
-        let probe = ctx.gl.create_buffer().unwrap();
+        let probe = gl.context.gl.create_buffer().unwrap();
         let highest = probe.0.get();
-        ctx.gl.delete_buffer(probe);
+        gl.context.gl.delete_buffer(probe);
         let live = |f: &dyn Fn(std::num::NonZeroU32) -> bool| {
             (1..highest)
                 .filter_map(std::num::NonZeroU32::new)
                 .filter(|&n| f(n))
                 .count()
         };
-        (highest, live(&|n| ctx.gl.is_buffer(glow::NativeBuffer(n))))
+        (
+            highest,
+            live(&|n| gl.context.gl.is_buffer(glow::NativeBuffer(n))),
+        )
     };
     println!("GL: {highest} buffer names handed out, {live_buffers} buffers still alive");
     assert!(highest > 1000, "the cycles did upload: {highest}");
     assert_eq!(live_buffers, 0, "GL buffers of dropped meshes are deleted");
-    assert!(gpu.take_errors().is_empty());
+    assert!(wg.gpu.take_errors().is_empty());
 }
 
 /// Mesa's driconf switch that makes freed GL names be handed out again.

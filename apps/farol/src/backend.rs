@@ -53,18 +53,10 @@ impl Backend {
 pub enum Headless {
     /// The OpenGL backend.
     #[cfg(feature = "gl")]
-    Gl(
-        farol_gl::HeadlessGl,
-        farol_gl::GlRenderer,
-        farol_gl::OffscreenTarget,
-    ),
+    Gl(farol_gl::OffscreenRenderer),
     /// The wgpu backend.
     #[cfg(feature = "wgpu")]
-    Wgpu(
-        farol_wgpu::Gpu,
-        farol_wgpu::WgpuRenderer,
-        farol_wgpu::OffscreenTarget,
-    ),
+    Wgpu(farol_wgpu::OffscreenRenderer),
     /// The CPU reference.
     Reference(farol_reference::ReferenceRenderer),
 }
@@ -77,20 +69,13 @@ impl Headless {
                 width, height,
             ))),
             #[cfg(feature = "gl")]
-            Backend::Gl => {
-                let ctx = farol_gl::HeadlessGl::new()?;
-                let mut renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
-                renderer.watch_resets(ctx.reset_watch());
-                let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), width, height)?;
-                Ok(Self::Gl(ctx, renderer, target))
-            }
+            Backend::Gl => Ok(Self::Gl(farol_gl::OffscreenRenderer::new(width, height)?)),
             #[cfg(feature = "wgpu")]
-            Backend::Wgpu | Backend::WgpuGl => {
-                let gpu = farol_wgpu::Gpu::headless(backend.wgpu_choice())?;
-                let renderer = farol_wgpu::WgpuRenderer::new(&gpu)?;
-                let target = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
-                Ok(Self::Wgpu(gpu, renderer, target))
-            }
+            Backend::Wgpu | Backend::WgpuGl => Ok(Self::Wgpu(farol_wgpu::OffscreenRenderer::new(
+                backend.wgpu_choice(),
+                width,
+                height,
+            )?)),
             #[allow(unreachable_patterns)]
             other => anyhow::bail!(
                 "this farol was built without the `{}` backend (cargo feature)",
@@ -101,23 +86,13 @@ impl Headless {
 
     /// Draws `world` and reads the image back.
     pub fn frame(&mut self, world: &mut World) -> Result<image::RgbaImage> {
-        match self {
-            Self::Reference(r) => Ok(r.render(world)?),
+        Ok(match self {
+            Self::Reference(r) => r.render(world)?,
             #[cfg(feature = "gl")]
-            Self::Gl(ctx, renderer, target) => {
-                // Another GL user on this thread (wgpu's GL backend) may have taken it.
-                ctx.make_current()?;
-                renderer.render(world, target)?;
-                Ok(target.read())
-            }
+            Self::Gl(r) => r.render(world)?,
             #[cfg(feature = "wgpu")]
-            Self::Wgpu(gpu, renderer, target) => {
-                renderer.render(world, target)?;
-                let img = target.read(gpu)?;
-                gpu.check()?;
-                Ok(img)
-            }
-        }
+            Self::Wgpu(r) => r.render(world)?,
+        })
     }
 }
 

@@ -16,6 +16,8 @@
 //!   checked by the renderer every frame.
 //! - [`OffscreenTarget`]: an RGBA8 UNORM colour + 24-bit depth FBO, read back
 //!   into an [`image::RgbaImage`] top row first.
+//! - [`OffscreenRenderer`]: the three above put together, a world in and an
+//!   image out: `OffscreenRenderer::new(w, h)?.render(&mut world)?`.
 //!
 //! The lighting shader is `shaders/glsl/lighting.{vert,frag}` at the workspace
 //! root; `MAX_LIGHTS` is defined into it from farol-core when it is compiled.
@@ -23,6 +25,7 @@
 mod buffer;
 mod context;
 mod error;
+mod offscreen;
 mod program;
 mod renderer;
 mod reset;
@@ -35,6 +38,7 @@ pub use window::GlWindowContext;
 pub use buffer::GpuBuffer;
 pub use context::{DebugLog, GlMessage, HeadlessGl};
 pub use error::GlError;
+pub use offscreen::OffscreenRenderer;
 pub use program::{GlProgram, ShaderSource, with_defines};
 pub use renderer::GlRenderer;
 pub use reset::{ResetCause, ResetStatusFn, ResetWatch};

@@ -15,6 +15,9 @@
 //!   then encodes one render pass per camera.
 //! - [`OffscreenTarget`]: `Rgba8Unorm` colour + `Depth32Float`, read back into an
 //!   [`image::RgbaImage`] (rows padded to 256 bytes on the GPU, stripped here).
+//! - [`OffscreenRenderer`]: a headless `Gpu`, a renderer and a target put
+//!   together, a world in and an image out:
+//!   `OffscreenRenderer::new(BackendChoice::Vulkan, w, h)?.render(&mut world)?`.
 //! - [`window`]: a winit window surface, preferring a non-sRGB format.
 //!
 //! farol's projections use OpenGL's clip depth (`[-w, w]`); the WGSL vertex
@@ -24,6 +27,7 @@
 mod device;
 mod error;
 mod layout;
+mod offscreen;
 mod program;
 mod renderer;
 mod target;
@@ -33,6 +37,7 @@ pub mod window;
 pub use device::{BackendChoice, Gpu, LostFlag};
 pub use error::WgpuError;
 pub use layout::check_uniform_layout;
+pub use offscreen::OffscreenRenderer;
 pub use program::WgpuProgram;
 pub use renderer::WgpuRenderer;
 pub use target::OffscreenTarget;

@@ -86,53 +86,33 @@ pub trait FrameRunner {
 #[allow(clippy::large_enum_variant)] // a handful per benchmark run
 pub enum FarolFrames {
     /// GL.
-    Gl(
-        farol_gl::HeadlessGl,
-        farol_gl::GlRenderer,
-        farol_gl::OffscreenTarget,
-    ),
+    Gl(farol_gl::OffscreenRenderer),
     /// wgpu.
-    Wgpu(
-        farol_wgpu::Gpu,
-        farol_wgpu::WgpuRenderer,
-        farol_wgpu::OffscreenTarget,
-    ),
+    Wgpu(farol_wgpu::OffscreenRenderer),
 }
 
 impl FarolFrames {
     /// A renderer and target of `width × height` on `backend`.
     pub fn new(backend: FrameBackend, width: u32, height: u32) -> Result<Self> {
         Ok(match backend {
-            FrameBackend::Gl => {
-                let ctx = farol_gl::HeadlessGl::new()?;
-                let mut r = farol_gl::GlRenderer::new(ctx.gl.clone())?;
-                r.watch_resets(ctx.reset_watch());
-                let t = farol_gl::OffscreenTarget::new(ctx.gl.clone(), width, height)?;
-                Self::Gl(ctx, r, t)
-            }
-            FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
-                let gpu = farol_wgpu::Gpu::headless(backend.wgpu_choice())?;
-                let r = farol_wgpu::WgpuRenderer::new(&gpu)?;
-                let t = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
-                Self::Wgpu(gpu, r, t)
-            }
+            FrameBackend::Gl => Self::Gl(farol_gl::OffscreenRenderer::new(width, height)?),
+            FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => Self::Wgpu(
+                farol_wgpu::OffscreenRenderer::new(backend.wgpu_choice(), width, height)?,
+            ),
         })
     }
 }
 
 impl FrameRunner for FarolFrames {
     fn frame(&mut self, world: &mut World) -> Result<()> {
-        use glow::HasContext;
         match self {
-            Self::Gl(ctx, r, t) => {
-                ctx.make_current()?;
-                r.render(world, t)?;
-                // SAFETY: waits for the current context's work.
-                unsafe { ctx.gl.finish() };
+            Self::Gl(r) => {
+                r.draw(world)?;
+                r.finish()?;
             }
-            Self::Wgpu(gpu, r, t) => {
-                r.render(world, t)?;
-                gpu.device.poll(wgpu::PollType::wait_indefinitely())?;
+            Self::Wgpu(r) => {
+                r.draw(world)?;
+                r.finish()?;
             }
         }
         Ok(())
@@ -140,11 +120,8 @@ impl FrameRunner for FarolFrames {
 
     fn read(&mut self) -> Result<image::RgbaImage> {
         Ok(match self {
-            Self::Gl(ctx, _, t) => {
-                ctx.make_current()?;
-                t.read()
-            }
-            Self::Wgpu(gpu, _, t) => t.read(gpu)?,
+            Self::Gl(r) => r.read()?,
+            Self::Wgpu(r) => r.read()?,
         })
     }
 }
