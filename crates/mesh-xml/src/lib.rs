@@ -42,38 +42,48 @@ pub fn parse_document(text: &str, file: &Path) -> Result<MeshDocument, LoadError
 /// The largest .msh.xml file read: 1 GiB, some 30 million vertices with
 /// normals and texture coordinates — past what a GPU buffer takes by default
 /// (wgpu's 256 MiB holds 8 million vertices). A larger file is refused from its
-/// size before anything is read; a stream that never ends (`/dev/zero`) stops
-/// at this many bytes.
+/// size before anything is read; a stream that never ends (`/dev/zero`) is
+/// refused once it has given one byte more.
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
 /// Reads and parses a .msh.xml file (at most [`MAX_FILE_BYTES`]).
 pub fn load_document(path: &Path) -> Result<MeshDocument, LoadError> {
-    use std::io::Read;
     let at = |kind| error_at(path, kind);
-    let too_large = |bytes| {
-        at(ErrorKind::TooLarge {
-            bytes,
-            limit: MAX_FILE_BYTES,
-        })
-    };
     let file = std::fs::File::open(path).map_err(|e| at(ErrorKind::Io(e)))?;
     let size = file
         .metadata()
         .ok()
         .filter(|m| m.is_file())
         .map(|m| m.len());
-    if let Some(bytes) = size.filter(|&b| b > MAX_FILE_BYTES) {
-        return Err(too_large(Some(bytes)));
+    let bytes = read_capped(file, size, MAX_FILE_BYTES).map_err(at)?;
+    let text = std::str::from_utf8(&bytes).map_err(|_| at(ErrorKind::NotText))?;
+    parse_document(text, path)
+}
+
+/// Reads `reader` to its end, refusing more than `limit` bytes: from `size`
+/// (what the file system says) before reading anything, or once `limit + 1`
+/// bytes have come from a stream that does not say.
+fn read_capped(
+    reader: impl std::io::Read,
+    size: Option<u64>,
+    limit: u64,
+) -> Result<Vec<u8>, ErrorKind> {
+    use std::io::Read;
+    if let Some(bytes) = size.filter(|&b| b > limit) {
+        return Err(ErrorKind::TooLarge {
+            bytes: Some(bytes),
+            limit,
+        });
     }
     let mut bytes = Vec::with_capacity(size.unwrap_or(0) as usize);
-    file.take(MAX_FILE_BYTES + 1)
+    reader
+        .take(limit + 1)
         .read_to_end(&mut bytes)
-        .map_err(|e| at(ErrorKind::Io(e)))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(too_large(None));
+        .map_err(ErrorKind::Io)?;
+    if bytes.len() as u64 > limit {
+        return Err(ErrorKind::TooLarge { bytes: None, limit });
     }
-    let text = std::str::from_utf8(&bytes).map_err(|_| error_at(path, ErrorKind::NotText))?;
-    parse_document(text, path)
+    Ok(bytes)
 }
 
 /// Loads a .msh.xml file as a mesh; texture paths are resolved against the
@@ -101,4 +111,48 @@ fn error_at(path: &Path, kind: ErrorKind) -> LoadError {
         kind,
     }
     .into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stream_that_never_ends_is_cut_at_the_limit() {
+        // `/dev/zero` at 1 GiB would allocate the GiB; the same path, at 1 MiB.
+        let limit = 1 << 20;
+        match read_capped(std::io::repeat(b' '), None, limit) {
+            Err(ErrorKind::TooLarge {
+                bytes: None,
+                limit: l,
+            }) => assert_eq!(l, limit),
+            other => panic!("not refused: {other:?}"),
+        }
+        // A stream of exactly the limit is read whole.
+        let exact = read_capped(
+            std::io::Read::take(std::io::repeat(b' '), limit),
+            None,
+            limit,
+        )
+        .unwrap();
+        assert_eq!(exact.len() as u64, limit);
+    }
+
+    #[test]
+    fn a_claimed_size_over_the_limit_is_refused_before_reading() {
+        // The reader would fail if read at all.
+        struct Unreadable;
+        impl std::io::Read for Unreadable {
+            fn read(&mut self, _: &mut [u8]) -> std::io::Result<usize> {
+                panic!("read although the size was refused")
+            }
+        }
+        match read_capped(Unreadable, Some(11), 10) {
+            Err(ErrorKind::TooLarge {
+                bytes: Some(11),
+                limit: 10,
+            }) => {}
+            other => panic!("not refused from its size: {other:?}"),
+        }
+    }
 }
