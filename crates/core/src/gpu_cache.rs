@@ -6,10 +6,9 @@
 //!
 //! - a buffer's copy goes on the first [`GpuCache::collect_garbage`] after the
 //!   last `Arc<Buffer>` is dropped (the cache holds only a `Weak`);
-//! - a texture goes in the same collection once no buffer still held was last
-//!   drawn with it. (A buffer drawn with several textures, by meshes that
-//!   share it under different materials, keeps only the last; another is
-//!   loaded again if it is drawn after a collection.)
+//! - a texture goes in the same collection once no buffer still held has been
+//!   drawn with it. (A buffer shared by meshes under different materials keeps
+//!   each texture it was drawn with.)
 //!
 //! Collections free textures only when buffers went, so a steady frame costs a
 //! scan of the buffers and allocates nothing.
@@ -26,8 +25,8 @@ use crate::mesh::{Buffer, BufferId};
 struct CachedBuffer<B> {
     source: Weak<Buffer>,
     gpu: B,
-    /// The texture it was last drawn with.
-    texture: Option<PathBuf>,
+    /// The textures it has been drawn with (one, nearly always).
+    textures: Vec<PathBuf>,
 }
 
 /// A backend's GPU copies: buffers of type `B` by [`BufferId`], textures of
@@ -50,7 +49,7 @@ impl<B, T> Default for GpuCache<B, T> {
 impl<B, T> GpuCache<B, T> {
     /// The copy of `buffer`, made by `upload` on first sight, drawn with
     /// `texture`: the texture is kept while the buffer lives. Allocates only
-    /// on an upload or when the buffer's texture changes.
+    /// on an upload or the first time the buffer is drawn with a texture.
     pub fn buffer<E>(
         &mut self,
         buffer: &Arc<Buffer>,
@@ -62,11 +61,13 @@ impl<B, T> GpuCache<B, T> {
             Entry::Vacant(e) => e.insert(CachedBuffer {
                 source: Arc::downgrade(buffer),
                 gpu: upload(buffer)?,
-                texture: None,
+                textures: Vec::new(),
             }),
         };
-        if cached.texture.as_deref() != texture {
-            cached.texture = texture.map(Path::to_path_buf);
+        if let Some(texture) = texture
+            && !cached.textures.iter().any(|t| t == texture)
+        {
+            cached.textures.push(texture.to_path_buf());
         }
         Ok(&cached.gpu)
     }
@@ -87,7 +88,7 @@ impl<B, T> GpuCache<B, T> {
     }
 
     /// Frees the copies of buffers whose [`Buffer`] is gone and, if any went,
-    /// the textures no remaining buffer was last drawn with. Returns how many
+    /// the textures no remaining buffer has been drawn with. Returns how many
     /// buffers and textures were freed.
     pub fn collect_garbage(&mut self) -> (usize, usize) {
         let buffers = self.buffers.len();
@@ -98,10 +99,8 @@ impl<B, T> GpuCache<B, T> {
         }
         let textures = self.textures.len();
         let held = &self.buffers;
-        self.textures.retain(|path, _| {
-            held.values()
-                .any(|b| b.texture.as_deref() == Some(path.as_path()))
-        });
+        self.textures
+            .retain(|path, _| held.values().any(|b| b.textures.iter().any(|t| t == path)));
         (freed_buffers, textures - self.textures.len())
     }
 
@@ -148,6 +147,26 @@ mod tests {
         drop(b);
         assert_eq!(cache.collect_garbage(), (1, 1));
         assert_eq!((cache.buffer_count(), cache.texture_count()), (0, 0));
+    }
+
+    #[test]
+    fn a_shared_buffer_keeps_every_texture_it_is_drawn_with() {
+        let mut cache: GpuCache<u32, &'static str> = GpuCache::default();
+        let (shared, other) = (buffer(), buffer());
+        let (brick, wood) = (Path::new("brick.png"), Path::new("wood.png"));
+        // Two meshes share a buffer under two materials, each frame.
+        for _ in 0..3 {
+            for t in [brick, wood] {
+                cache.texture(t, |_| "loaded");
+                cache.buffer(&shared, Some(t), |_| Ok::<_, ()>(1)).unwrap();
+            }
+        }
+        cache.buffer(&other, None, |_| Ok::<_, ()>(2)).unwrap();
+        drop(other);
+        assert_eq!(cache.collect_garbage(), (1, 0), "both still drawn");
+        assert!(cache.get_texture(brick).is_some() && cache.get_texture(wood).is_some());
+        drop(shared);
+        assert_eq!(cache.collect_garbage(), (1, 2));
     }
 
     #[test]
