@@ -4,9 +4,11 @@
 //! - [`probe`] ray-casts pixel centres against those draws and evaluates
 //!   `farol_core::lighting::shade` there — the per-pixel oracle;
 //! - [`scenes`] builds the test scenes every backend renders;
-//! - [`compare`] measures two images against each other and saves evidence.
+//! - [`compare`] measures two images against each other and saves evidence;
+//! - [`display`] gives the window tests a display (Xvfb where there is none).
 
 pub mod compare;
+pub mod display;
 pub mod fixtures;
 pub mod probe;
 pub mod scenes;

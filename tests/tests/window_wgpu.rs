@@ -7,13 +7,12 @@
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
-use std::path::Path;
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 use std::sync::Arc;
 
-use farol_core::glam::Vec3;
-use farol_core::{Camera, Entity, Light, Viewport, World};
-use farol_mesh_xml::{NumberStyle, parse_document, synthetic, write_document};
+use farol_conformance::display::{exit_with, rerun_without_display};
+use farol_conformance::scenes;
+use farol_core::{Viewport, World};
 use farol_wgpu::window::WgpuWindow;
 use farol_wgpu::{BackendChoice, WgpuRenderer};
 use winit::application::ApplicationHandler;
@@ -26,51 +25,18 @@ const FRAMES: u32 = 5;
 const BACKENDS: [BackendChoice; 2] = [BackendChoice::Vulkan, BackendChoice::Gl];
 
 fn main() -> ExitCode {
-    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        if std::env::var_os("FAROL_UNDER_XVFB").is_some() {
-            eprintln!("window_smoke: still no display under xvfb-run");
-            return ExitCode::FAILURE;
-        }
-        let me = std::env::current_exe().unwrap();
-        return match Command::new("xvfb-run")
-            .args(["-a"])
-            .arg(&me)
-            .env("FAROL_UNDER_XVFB", "1")
-            .status()
-        {
-            Ok(s) if s.success() => ExitCode::SUCCESS,
-            Ok(s) => {
-                eprintln!("window_smoke: failed under xvfb-run ({s})");
-                ExitCode::FAILURE
-            }
-            Err(e) => {
-                eprintln!(
-                    "window_smoke: no display and xvfb-run cannot start ({e}); install xvfb (cargo xtask packages)"
-                );
-                ExitCode::FAILURE
-            }
-        };
+    if let Some(exit) = rerun_without_display("window_wgpu") {
+        return exit;
     }
     let event_loop = EventLoop::new().unwrap();
     let mut app = App::default();
     event_loop.run_app(&mut app).unwrap();
-    match app.outcome {
-        Some(Ok(())) => {
-            println!(
-                "window_smoke: {FRAMES} frames in a wgpu window on each of {BACKENDS:?}, 0x0 survived"
-            );
-            println!("{} passed, 0 failed", BACKENDS.len());
-            ExitCode::SUCCESS
-        }
-        Some(Err(e)) => {
-            eprintln!("window_smoke: {e}");
-            ExitCode::FAILURE
-        }
-        None => {
-            eprintln!("window_smoke: the event loop ended before any frame");
-            ExitCode::FAILURE
-        }
-    }
+    exit_with(
+        "window_wgpu",
+        app.outcome,
+        &format!("{FRAMES} frames in a wgpu window on each of {BACKENDS:?}, 0x0 survived"),
+        BACKENDS.len(),
+    )
 }
 
 #[derive(Default)]
@@ -79,29 +45,6 @@ struct App {
     backend: usize,
     frames: u32,
     outcome: Option<Result<(), String>>,
-}
-
-fn world(width: u32, height: u32) -> World {
-    let text = write_document(&synthetic::uv_sphere(16, 24), NumberStyle::Fixed6);
-    let mesh = parse_document(&text, Path::new("sphere.msh.xml"))
-        .unwrap()
-        .to_mesh(Path::new(""));
-    let mut w = World::new();
-    w.set_ambient(Vec3::splat(0.2));
-    w.add(
-        Entity::camera(
-            "camera",
-            Camera::perspective(60.0, 0.1, 10.0, Viewport::full(width, height)),
-        )
-        .with_position(Vec3::new(0.0, 0.0, 1.8)),
-    );
-    w.add(Entity::light(
-        "sun",
-        Light::directional(Vec3::ONE, Vec3::ONE),
-    ));
-    w.add(Entity::light("red", Light::point(Vec3::X, 0.2)).with_position(Vec3::new(0.0, 0.0, 5.0)));
-    w.add(Entity::model("sphere", Arc::new(mesh)));
-    w
 }
 
 impl App {
@@ -117,9 +60,8 @@ impl App {
         );
         let surface = WgpuWindow::new(window, backend).map_err(|e| e.to_string())?;
         let renderer = WgpuRenderer::new(&surface.gpu).map_err(|e| e.to_string())?;
-        let size = surface.window.inner_size();
         surface.window.request_redraw();
-        self.current = Some((surface, renderer, world(size.width, size.height)));
+        self.current = Some((surface, renderer, scenes::lit_sphere().world));
         self.frames = 0;
         Ok(())
     }
