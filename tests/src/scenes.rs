@@ -17,7 +17,7 @@ use farol_mesh_xml::{NumberStyle, parse_document, synthetic, write_document};
 pub struct Scene {
     /// Short name, for file names and messages.
     pub name: &'static str,
-    /// The world (one camera covering the whole target).
+    /// The world (one camera covering the whole target, but in [`two_cameras`]).
     pub world: World,
     /// Target width.
     pub width: u32,
@@ -205,4 +205,43 @@ pub fn zero_lights() -> Scene {
     w.add(camera_at(Vec3::new(0.0, 0.0, 1.8)));
     w.add(Entity::model("sphere", Arc::new(sphere_mesh(16, 24, 64))));
     scene("zero-lights", w)
+}
+
+/// Clear colour of [`two_cameras`]' left camera.
+pub const LEFT_CLEAR: Vec3 = Vec3::new(0.1, 0.1, 0.4);
+/// Clear colour of [`two_cameras`]' right camera.
+pub const RIGHT_CLEAR: Vec3 = Vec3::new(0.4, 0.1, 0.1);
+
+/// Two cameras on one target, overlapping: the left one over columns 0..64
+/// clears to [`LEFT_CLEAR`], the right one over 48..96 (drawn second, so the
+/// overlap is its) to [`RIGHT_CLEAR`]. Each viewport is cleared to its own
+/// colour, as GL's scissored clear does.
+pub fn two_cameras() -> Scene {
+    let mut w = World::new();
+    w.set_ambient(Vec3::splat(0.2));
+    let view = |x, width, clear| {
+        let mut c = Camera::perspective(
+            50.0,
+            0.1,
+            50.0,
+            Viewport {
+                x,
+                y: 0,
+                width,
+                height: SIZE,
+            },
+        );
+        c.clear_color = clear;
+        c
+    };
+    w.add(Entity::camera("left", view(0, 64, LEFT_CLEAR)).with_position(Vec3::new(0.0, 0.0, 1.8)));
+    w.add(
+        Entity::camera("right", view(48, 48, RIGHT_CLEAR)).with_position(Vec3::new(0.3, 0.2, 2.2)),
+    );
+    w.add(Entity::light(
+        "sun",
+        Light::directional(Vec3::ONE, Vec3::ONE),
+    ));
+    w.add(Entity::model("sphere", Arc::new(sphere_mesh(16, 24, 32))));
+    scene("two-cameras", w)
 }

@@ -59,3 +59,62 @@ fn gl_and_wgpu_render_matching_images() {
         }
     }
 }
+
+#[test]
+fn each_camera_clears_its_own_viewport_on_every_backend() {
+    let make = scenes::two_cameras;
+    let s = make();
+
+    let reference = farol_reference::ReferenceRenderer::new(s.width, s.height)
+        .render(&mut make().world)
+        .unwrap();
+    let renders = [
+        ("gl", gl(&mut make())),
+        ("wgpu-vulkan", wgpu(BackendChoice::Vulkan, &mut make())),
+        ("wgpu-gl", wgpu(BackendChoice::Gl, &mut make())),
+    ];
+    let rgba = |c: farol_core::glam::Vec3| {
+        let q = |v: f32| (v * 255.0).round() as u8;
+        [q(c.x), q(c.y), q(c.z), 255]
+    };
+    // Background corners: the left camera's alone, then the overlap and the
+    // right camera's alone, both the right camera's.
+    let corners = [
+        ((1, 1), scenes::LEFT_CLEAR),
+        ((50, 1), scenes::RIGHT_CLEAR),
+        ((94, 94), scenes::RIGHT_CLEAR),
+    ];
+    for (name, img) in renders.iter().chain([&("reference", reference.clone())]) {
+        for ((x, y), clear) in corners {
+            let want = rgba(clear);
+            let got = img.get_pixel(x, y).0;
+            assert!(
+                got.iter().zip(want).all(|(g, w)| g.abs_diff(w) <= 1),
+                "{name}: pixel ({x}, {y}) is {got:?}, its camera clears to {want:?}"
+            );
+        }
+    }
+    // The sphere is seen by both cameras: lit pixels left of the overlap and right of it.
+    let lit = |cols: std::ops::Range<u32>| {
+        cols.flat_map(|x| (0..s.height).map(move |y| (x, y)))
+            .filter(|&(x, y)| reference.get_pixel(x, y).0[1] > 80)
+            .count()
+    };
+    let (left, right) = (lit(0..48), lit(64..96));
+    assert!(
+        left > 200 && right > 200,
+        "sphere pixels: {left} left, {right} right"
+    );
+    for (name, img) in &renders {
+        let d = images(img, &reference, 2);
+        println!("two-cameras: {name} vs reference: {d}");
+        // The reference's bar elsewhere: 0.5 % of pixels beyond 2/255 (edges).
+        if d.beyond * 200 > d.compared {
+            let dir = save_evidence(&format!("two-cameras-{name}-vs-reference"), img, &reference);
+            panic!(
+                "two-cameras: {name} vs reference: {d}; images in {}",
+                dir.display()
+            );
+        }
+    }
+}

@@ -24,6 +24,7 @@
 //! stage maps it to wgpu's `[0, w]` (`z' = (z + w) / 2`), which changes nothing
 //! that the lighting formula sees.
 
+mod clear;
 mod device;
 mod error;
 mod layout;

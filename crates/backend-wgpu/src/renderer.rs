@@ -11,6 +11,7 @@ use farol_core::{
     World,
 };
 
+use crate::clear::ViewportClear;
 use crate::device::Gpu;
 use crate::error::WgpuError;
 use crate::program::{BindLayouts, PipelineKey, WgpuProgram};
@@ -59,6 +60,7 @@ pub struct WgpuRenderer {
     passes: Vec<PassRecord>,
     draws: Vec<DrawRecord>,
     format: wgpu::TextureFormat,
+    viewport_clear: ViewportClear,
     lost: crate::device::LostFlag,
 }
 
@@ -156,6 +158,7 @@ impl WgpuRenderer {
             passes: Vec::new(),
             draws: Vec::new(),
             format: COLOR_FORMAT,
+            viewport_clear: ViewportClear::new(&device),
             lost: gpu.lost_flag(),
             device,
         })
@@ -296,7 +299,17 @@ impl WgpuRenderer {
 
     /// Uploads the recorded frame's uniforms (one `write_buffer`), encodes one
     /// render pass per camera into `color` and `depth`, and submits.
+    ///
+    /// Each camera's viewport is cleared to its own colour and depth 1, as GL's
+    /// scissored clear does: by the pass's load operation where the viewport is
+    /// the whole target, else by a triangle over the viewport.
     pub fn submit(&mut self, color: &wgpu::TextureView, depth: &wgpu::TextureView) {
+        let size = color.texture().size();
+        let target = (size.width, size.height);
+        let whole = Viewport::full(target.0, target.1);
+        if self.passes.iter().any(|p| p.viewport != whole) {
+            self.viewport_clear.prepare(&self.device, self.format);
+        }
         if self.staging.len() as u64 > self.uniform_buffer.size() {
             self.uniform_buffer =
                 Self::uniform_buffer(&self.device, self.staging.len().next_power_of_two());
@@ -307,8 +320,8 @@ impl WgpuRenderer {
                 .write_buffer(&self.uniform_buffer, 0, &self.staging);
         }
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        for (i, pass) in self.passes.iter().enumerate() {
-            let load = if i == 0 {
+        for pass in &self.passes {
+            let load = if pass.viewport == whole {
                 wgpu::LoadOp::Clear(pass.clear)
             } else {
                 wgpu::LoadOp::Load
@@ -348,6 +361,20 @@ impl WgpuRenderer {
                 0.0,
                 1.0,
             );
+            if pass.viewport != whole {
+                // The part of the viewport inside the target.
+                let (x, y) = (v.x.min(target.0), v.y.min(target.1));
+                let (w, h) = (v.width.min(target.0 - x), v.height.min(target.1 - y));
+                if w > 0 && h > 0 {
+                    self.viewport_clear.clear(
+                        &mut rp,
+                        self.format,
+                        [x, y, w, h],
+                        target,
+                        pass.clear,
+                    );
+                }
+            }
             for d in &self.draws[pass.draws.clone()] {
                 rp.set_pipeline(&d.pipeline);
                 rp.set_bind_group(0, &self.uniform_group, &[d.uniform_offset]);
