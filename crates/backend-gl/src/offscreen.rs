@@ -10,12 +10,14 @@ use crate::{GlError, GlRenderer, HeadlessGl, OffscreenTarget};
 /// and a `width × height` RGBA8 [`OffscreenTarget`].
 #[derive(Debug)]
 pub struct OffscreenRenderer {
-    /// The context; its `debug` log holds the driver's messages.
-    pub context: HeadlessGl,
     /// The renderer, on `context`.
     pub renderer: GlRenderer,
     /// The framebuffer frames are drawn into.
     pub target: OffscreenTarget,
+    /// The context; its `debug` log holds the driver's messages. Declared
+    /// last so that it is dropped last: the renderer and the target delete
+    /// their GL objects on it.
+    pub context: HeadlessGl,
 }
 
 impl OffscreenRenderer {
@@ -26,9 +28,9 @@ impl OffscreenRenderer {
         renderer.watch_resets(context.reset_watch());
         let target = OffscreenTarget::new(context.gl.clone(), width, height)?;
         Ok(Self {
-            context,
             renderer,
             target,
+            context,
         })
     }
 
