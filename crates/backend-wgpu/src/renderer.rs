@@ -220,17 +220,9 @@ impl WgpuRenderer {
         buffer: &Arc<Buffer>,
         image: Option<&Path>,
     ) -> Result<&GpuMesh, WgpuError> {
-        let bytes = std::mem::size_of_val(buffer.vertices())
-            .max(std::mem::size_of_val(buffer.indices())) as u64;
-        let limit = self.device.limits().max_buffer_size;
-        if bytes > limit {
-            return Err(WgpuError::Validation(format!(
-                "a mesh buffer of {bytes} bytes exceeds this device's limit of {limit} bytes"
-            )));
-        }
         let (device, queue) = (&self.device, &self.queue);
         self.cache
-            .buffer(buffer, image, |b| Ok(upload_mesh(device, queue, b)))
+            .buffer(buffer, image, |b| upload_mesh(device, queue, b))
     }
 
     /// The texture bind group for a material: its image, or white (no change
@@ -445,10 +437,22 @@ impl Renderer for WgpuRenderer {
     }
 }
 
-/// Uploads a buffer's vertices and indices. Created unmapped and filled through
-/// the queue: a lost device then yields an error, where mapped-at-creation
-/// would panic.
-fn upload_mesh(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &Buffer) -> GpuMesh {
+/// Uploads a buffer's vertices and indices, refusing one larger than the
+/// device's buffer limit. Created unmapped and filled through the queue: a
+/// lost device then yields an error, where mapped-at-creation would panic.
+fn upload_mesh(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &Buffer,
+) -> Result<GpuMesh, WgpuError> {
+    let bytes = std::mem::size_of_val(buffer.vertices())
+        .max(std::mem::size_of_val(buffer.indices())) as u64;
+    let limit = device.limits().max_buffer_size;
+    if bytes > limit {
+        return Err(WgpuError::Validation(format!(
+            "a mesh buffer of {bytes} bytes exceeds this device's limit of {limit} bytes"
+        )));
+    }
     let make = |label, bytes: &[u8], usage| {
         let b = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
@@ -477,9 +481,9 @@ fn upload_mesh(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &Buffer) -> G
         bytemuck::cast_slice(buffer.indices()),
         wgpu::BufferUsages::INDEX,
     );
-    GpuMesh {
+    Ok(GpuMesh {
         vertices,
         indices,
         count: buffer.indices().len() as u32,
-    }
+    })
 }
