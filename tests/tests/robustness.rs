@@ -100,9 +100,7 @@ fn a_model_with_a_broken_texture_draws_untextured_everywhere() {
     let want = to_rgba8(Vec4::new(1.0, 0.8, 0.6, 1.0));
     let mut renders = Vec::new();
     {
-        let ctx = farol_gl::HeadlessGl::new().unwrap();
-        let mut r = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
-        let t = farol_gl::OffscreenTarget::new(ctx.gl.clone(), scenes::SIZE, scenes::SIZE).unwrap();
+        let mut gl = farol_gl::OffscreenRenderer::new(scenes::SIZE, scenes::SIZE).unwrap();
         let mut s = make();
         // Preparing reports it, as an error naming the file …
         let mesh = s
@@ -111,26 +109,24 @@ fn a_model_with_a_broken_texture_draws_untextured_everywhere() {
             .find_map(|(_, e)| e.as_model().map(|m| m.mesh.clone()))
             .unwrap();
         assert!(
-            r.prepare(&mesh)
+            gl.renderer
+                .prepare(&mesh)
                 .unwrap_err()
                 .to_string()
                 .contains("no-such-texture.png")
         );
         // … drawing goes on without it.
-        r.render(&mut s.world, &t).unwrap();
-        r.render(&mut s.world, &t).unwrap();
-        renders.push(("gl", t.read()));
+        gl.draw(&mut s.world).unwrap();
+        renders.push(("gl", gl.render(&mut s.world).unwrap()));
     }
     for choice in [
         farol_wgpu::BackendChoice::Vulkan,
         farol_wgpu::BackendChoice::Gl,
     ] {
-        let gpu = farol_wgpu::Gpu::headless(choice).unwrap();
-        let mut r = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-        let t = farol_wgpu::OffscreenTarget::new(&gpu, scenes::SIZE, scenes::SIZE);
-        r.render(&mut make().world, &t).unwrap();
-        renders.push(("wgpu", t.read(&gpu).unwrap()));
-        assert!(gpu.take_errors().is_empty());
+        let mut wg =
+            farol_wgpu::OffscreenRenderer::new(choice, scenes::SIZE, scenes::SIZE).unwrap();
+        renders.push(("wgpu", wg.render(&mut make().world).unwrap()));
+        assert!(wg.gpu.take_errors().is_empty());
     }
     let mut reference = farol_reference::ReferenceRenderer::new(scenes::SIZE, scenes::SIZE);
     renders.push(("reference", reference.render(&mut make().world).unwrap()));

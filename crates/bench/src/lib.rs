@@ -278,21 +278,13 @@ pub fn cpu_frame(models: usize, lights: usize, frames: u32) -> Result<Duration> 
 pub fn first_frame(backend: FrameBackend, width: u32, height: u32) -> Result<Duration> {
     let mut world = practice5(width, height)?;
     let t = Instant::now();
-    match backend {
-        FrameBackend::Gl => {
-            let ctx = farol_gl::HeadlessGl::new()?;
-            let mut r = farol_gl::GlRenderer::new(ctx.gl.clone())?;
-            let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), width, height)?;
-            r.render(&mut world, &target)?;
-            std::hint::black_box(target.read());
-        }
+    let image = match backend {
+        FrameBackend::Gl => farol_gl::OffscreenRenderer::new(width, height)?.render(&mut world)?,
         FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
-            let gpu = farol_wgpu::Gpu::headless(backend.wgpu_choice())?;
-            let mut r = farol_wgpu::WgpuRenderer::new(&gpu)?;
-            let target = farol_wgpu::OffscreenTarget::new(&gpu, width, height);
-            r.render(&mut world, &target)?;
-            std::hint::black_box(target.read(&gpu)?);
+            farol_wgpu::OffscreenRenderer::new(backend.wgpu_choice(), width, height)?
+                .render(&mut world)?
         }
-    }
+    };
+    std::hint::black_box(image);
     Ok(t.elapsed())
 }
