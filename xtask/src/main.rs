@@ -148,6 +148,7 @@ fn rust_components() -> Result {
 fn test(extra: &[String]) -> Result {
     system_packages()?;
     rust_components()?;
+    disk_space();
     let cargo = cargo();
     run(&cargo, &["fmt", "--all", "--", "--check"])?;
     run(
@@ -166,6 +167,39 @@ fn test(extra: &[String]) -> Result {
     args.extend(extra.iter().map(String::as_str));
     run(&cargo, &args)?;
     fuzz_smoke()
+}
+
+/// Disk a cold `cargo xtask test` fills under `target/` and `fuzz/target/`,
+/// in GiB, as measured from a clean clone (see ARCHITECTURE.md, "CI").
+const COLD_TEST_BUILD_GIB: f64 = 4.0;
+
+/// Says how much disk is free where cargo builds, and warns when a cold
+/// build would not fit: a full disk otherwise shows up as a linker's bus
+/// error deep in the build.
+fn disk_space() {
+    let target = env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| ".".into());
+    let Ok(out) = Command::new("df").args(["-Pk", &target]).output() else {
+        return;
+    };
+    // POSIX `df -P`: a header, then "device blocks used available capacity mount".
+    let text = String::from_utf8_lossy(&out.stdout);
+    let available_kib = text
+        .lines()
+        .nth(1)
+        .and_then(|l| l.split_whitespace().nth(3))
+        .and_then(|n| n.parse::<f64>().ok());
+    let Some(available_kib) = available_kib else {
+        return;
+    };
+    let free_gib = available_kib / (1024.0 * 1024.0);
+    if free_gib < COLD_TEST_BUILD_GIB {
+        eprintln!(
+            "xtask: warning: {free_gib:.1} GiB free on the disk under {target}; a cold test \
+             build needs about {COLD_TEST_BUILD_GIB} GiB (cargo clean frees the old one)"
+        );
+    } else {
+        eprintln!("xtask: {free_gib:.1} GiB free for the build");
+    }
 }
 
 /// The `farol` builds with fewer backends, and the crates each must leave out.
