@@ -34,7 +34,8 @@ struct ShowArgs {
     /// Render offscreen (no window) to --out.
     #[arg(long)]
     headless: bool,
-    /// Stop after this many frames (headless default: 90, three seconds at 30 fps).
+    /// Stop after this many frames (headless default: 90, three seconds at
+    /// 30 fps; `farol view` to a .png: 1, since nothing in a view moves).
     #[arg(long)]
     frames: Option<u32>,
     /// Headless output: a .png (the last frame) or a .gif (every frame).
@@ -59,7 +60,13 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 }
 
 impl ShowArgs {
-    fn options(&self, title: &str, default_out: &str, headlight: bool) -> viewer::ViewOptions {
+    fn options(
+        &self,
+        title: &str,
+        default_out: &str,
+        headlight: bool,
+        still: bool,
+    ) -> viewer::ViewOptions {
         viewer::ViewOptions {
             backend: self.backend,
             size: self.size,
@@ -69,6 +76,7 @@ impl ShowArgs {
             title: title.to_owned(),
             default_out: PathBuf::from(default_out),
             headlight,
+            still,
         }
     }
 }
@@ -130,6 +138,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    quiet_device_select();
     // wgpu-hal reports the EGL platforms it tries and abandons as errors; the
     // real failures reach farol through wgpu's error handler. RUST_LOG overrides.
     env_logger::Builder::from_env(
@@ -158,7 +167,7 @@ fn main() -> ExitCode {
             demo::demo_world(mesh.as_deref(), show.size).and_then(|w| {
                 viewer::run(
                     w,
-                    show.options("farol — Practice 5", "farol-demo.gif", false),
+                    show.options("farol — Practice 5", "farol-demo.gif", false, false),
                 )
             })
         }
@@ -168,6 +177,7 @@ fn main() -> ExitCode {
                 show.options(
                     &format!("farol — {}", file.display()),
                     "farol-view.gif",
+                    true,
                     true,
                 ),
             )
@@ -182,8 +192,40 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("farol: error: {e:#}");
+            eprintln!("farol: error: {}", error_line(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// Mesa's Vulkan device-select layer prints `error: XDG_RUNTIME_DIR is
+/// invalid or not set in the environment.` a dozen times on machines without
+/// that variable (CI, servers). It is harmless, and `NODEVICE_SELECT=1` turns
+/// the layer off; farol sets it for itself unless the user chose a value.
+/// It must happen before any Vulkan loader runs, which is why it is the first
+/// thing `main` does.
+fn quiet_device_select() {
+    if std::env::var_os("NODEVICE_SELECT").is_none() {
+        // SAFETY: the first statement of `main`: no other thread exists yet
+        // that could read the environment while it changes.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+    }
+}
+
+/// An error and its causes on one line, `outer: inner: …`, each cause said
+/// once: a cause whose text the line already holds (a library error that
+/// quotes its own source) is not printed again.
+fn error_line(error: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if line.contains(text.trim()) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(text.trim_end());
+    }
+    line
 }

@@ -37,7 +37,8 @@ pub struct ViewOptions {
     pub size: (u32, u32),
     /// Render offscreen instead of opening a window.
     pub headless: bool,
-    /// Stop after this many frames (headless default: 90, three seconds).
+    /// Stop after this many frames (headless default: 90, three seconds; one
+    /// for a PNG of a [`ViewOptions::still`] world).
     pub frames: Option<u32>,
     /// Where headless output goes (`.png`: the last frame; `.gif`: all frames).
     pub out: Option<PathBuf>,
@@ -47,6 +48,9 @@ pub struct ViewOptions {
     pub default_out: PathBuf,
     /// Keep a headlight: the first light's direction follows the camera.
     pub headlight: bool,
+    /// Nothing in the world moves by itself (`farol view`): a headless PNG
+    /// then takes one frame, not the GIF's default count.
+    pub still: bool,
 }
 
 /// An orbit/zoom/pan camera around a target.
@@ -158,7 +162,6 @@ pub fn run(mut world: World, mut options: ViewOptions) -> Result<()> {
 }
 
 fn headless(mut world: World, options: &ViewOptions) -> Result<()> {
-    let frames = options.frames.unwrap_or(3 * FPS).max(1);
     let out = options
         .out
         .clone()
@@ -166,6 +169,8 @@ fn headless(mut world: World, options: &ViewOptions) -> Result<()> {
     let gif = out
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("gif"));
+    let default_frames = if options.still && !gif { 1 } else { 3 * FPS };
+    let frames = options.frames.unwrap_or(default_frames).max(1);
     let (w, h) = options.size;
     let mut renderer = Headless::new(options.backend, w, h)?;
     let bar = indicatif::ProgressBar::new(u64::from(frames));

@@ -34,9 +34,10 @@ impl LineColumn {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ErrorKind {
-    /// The file could not be read.
+    /// The file could not be read. The I/O error is part of the message and
+    /// not also a `source()`, so that a chain printer says it once.
     #[error("cannot read the file: {0}")]
-    Io(#[from] std::io::Error),
+    Io(std::io::Error),
     /// The file is larger than [`crate::MAX_FILE_BYTES`]; nothing of it was parsed.
     #[error("the file is {} bytes; farol reads .msh.xml files of at most {limit} bytes", bytes.map_or_else(|| format!("over {limit}"), |b| b.to_string()))]
     TooLarge {
@@ -185,11 +186,6 @@ impl fmt::Display for LoadError {
     }
 }
 
-impl std::error::Error for LoadError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match &self.kind {
-            ErrorKind::Io(e) => Some(e),
-            _ => None,
-        }
-    }
-}
+/// No `source()`: the message already says the cause (an I/O error's text
+/// included), and printing a chain would say it twice.
+impl std::error::Error for LoadError {}

@@ -2,8 +2,16 @@
 //!
 //! Scene files: a TOML description of one camera, the world's ambient light,
 //! models (course `.msh.xml` meshes, paths relative to the scene file) and
-//! lights, with optional orbit animation. Unknown keys are errors that name the
-//! key and the file.
+//! lights, with optional orbit animation.
+//!
+//! - Every section is optional: the smallest scene is one `[[model]]` table,
+//!   and without `[camera]` the camera frames the models
+//!   ([`CameraSection::default`]).
+//! - Unknown keys and values of the wrong type are errors naming the file,
+//!   line and column; a number that is not finite (`inf`, `nan`) is an error
+//!   naming its key.
+//! - Models that name the same mesh file share one loaded [`Mesh`] (and so
+//!   one upload of its buffers).
 //!
 //! ```toml
 //! [render]
@@ -33,31 +41,37 @@
 //! orbit = { center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], degrees_per_second = 30.0 }
 //! ```
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use farol_core::entity::orbit;
 use farol_core::glam::{Vec3, Vec4};
-use farol_core::{Camera, Entity, Light, Transform, Viewport, World};
+use farol_core::{Camera, Entity, Light, Mesh, Transform, Viewport, World};
 use serde::Deserialize;
 
 /// Why a scene could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     /// The scene file could not be read.
-    #[error("{}: cannot read the file: {source}", file.display())]
+    ///
+    /// The cause is part of the message and not also a `source()`, so that a
+    /// chain printer (`anyhow`'s `{:#}`) says it once.
+    #[error("{}: cannot read the file: {cause}", file.display())]
     Io {
         /// The scene file.
         file: PathBuf,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The TOML is malformed, has an unknown key, or a value of the wrong type.
-    #[error("{}: {message}", file.display())]
+    #[error("{}{}: {message}", file.display(), position.map_or_else(String::new, |(l, c)| format!(":{l}:{c}")))]
     Toml {
         /// The scene file.
         file: PathBuf,
-        /// toml's message (it names the key, line and column).
+        /// Line and column (from 1) where toml found the problem, if it says.
+        position: Option<(usize, usize)>,
+        /// toml's message (it names the key).
         message: String,
     },
     /// A value is out of its range.
@@ -70,15 +84,16 @@ pub enum SceneError {
         /// What is wrong.
         problem: String,
     },
-    /// A mesh did not load.
-    #[error("{}: model {index}: {source}", file.display())]
+    /// A mesh did not load. (The loader's error is part of the message, not
+    /// a `source()`: see [`SceneError::Io`].)
+    #[error("{}: model {index}: {cause}", file.display())]
     Mesh {
         /// The scene file.
         file: PathBuf,
         /// Which `[[model]]`, from 0.
         index: usize,
         /// The loader's error.
-        source: farol_mesh_xml::LoadError,
+        cause: farol_mesh_xml::LoadError,
     },
 }
 
@@ -144,6 +159,22 @@ pub struct CameraSection {
     /// Far plane.
     #[serde(default = "default_far")]
     pub far: f32,
+}
+
+/// A scene without `[camera]` gets this one: looking down −Z from wherever
+/// frames the models (`fit = true`), 60°, near 0.01, far 100.
+impl Default for CameraSection {
+    fn default() -> Self {
+        Self {
+            position: [0.0; 3],
+            euler: None,
+            look_at: None,
+            fit: true,
+            fov_y: default_fov(),
+            near: default_near(),
+            far: default_far(),
+        }
+    }
 }
 
 /// `[world]`.
@@ -226,7 +257,8 @@ pub struct SceneFile {
     /// `[render]`.
     #[serde(default)]
     pub render: RenderSection,
-    /// `[camera]`.
+    /// `[camera]`; without one, the camera frames the models ([`CameraSection::default`]).
+    #[serde(default)]
     pub camera: CameraSection,
     /// `[world]`.
     #[serde(default)]
@@ -255,7 +287,8 @@ impl SceneFile {
     pub fn parse(text: &str, file: &Path) -> Result<Self, SceneError> {
         let scene: Self = toml::from_str(text).map_err(|e| SceneError::Toml {
             file: file.to_path_buf(),
-            message: e.to_string().trim_end().to_owned(),
+            position: e.span().map(|span| line_column(text, span.start)),
+            message: e.message().trim_end().to_owned(),
         })?;
         scene.validate(file)?;
         Ok(scene)
@@ -263,9 +296,9 @@ impl SceneFile {
 
     /// Reads and parses a scene file.
     pub fn load(file: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(file).map_err(|source| SceneError::Io {
+        let text = std::fs::read_to_string(file).map_err(|cause| SceneError::Io {
             file: file.to_path_buf(),
-            source,
+            cause,
         })?;
         Self::parse(&text, file)
     }
@@ -278,6 +311,9 @@ impl SceneFile {
                 problem: problem.into(),
             })
         };
+        if let Some((key, value)) = self.first_non_finite() {
+            return bad(&key, &format!("{value} is not a finite number"));
+        }
         let [w, h] = self.render.size;
         if w == 0 || h == 0 || w > 16384 || h > 16384 {
             return bad("render.size", "each side must be 1..=16384");
@@ -328,6 +364,60 @@ impl SceneFile {
         Ok(())
     }
 
+    /// Every number of the file with its key, in file order.
+    fn numbers(&self) -> Vec<(String, &[f32])> {
+        let mut v: Vec<(String, &[f32])> = vec![("render.clear".into(), &self.render.clear)];
+        let c = &self.camera;
+        v.push(("camera.position".into(), &c.position));
+        if let Some(e) = &c.euler {
+            v.push(("camera.euler".into(), e));
+        }
+        if let Some(t) = &c.look_at {
+            v.push(("camera.look_at".into(), t));
+        }
+        v.push(("camera.fov_y".into(), std::slice::from_ref(&c.fov_y)));
+        v.push(("camera.near".into(), std::slice::from_ref(&c.near)));
+        v.push(("camera.far".into(), std::slice::from_ref(&c.far)));
+        v.push(("world.ambient".into(), &self.world.ambient));
+        for (i, m) in self.model.iter().enumerate() {
+            v.push((format!("model[{i}].position"), &m.position));
+            v.push((format!("model[{i}].euler"), &m.euler));
+            v.push((format!("model[{i}].scale"), &m.scale));
+            if let Some(color) = &m.color {
+                v.push((format!("model[{i}].color"), color));
+            }
+        }
+        for (i, l) in self.light.iter().enumerate() {
+            if let Some(d) = &l.direction {
+                v.push((format!("light[{i}].direction"), d));
+            }
+            if let Some(p) = &l.position {
+                v.push((format!("light[{i}].position"), p));
+            }
+            v.push((format!("light[{i}].color"), &l.color));
+            v.push((
+                format!("light[{i}].linear_attenuation"),
+                std::slice::from_ref(&l.linear_attenuation),
+            ));
+            if let Some(o) = &l.orbit {
+                v.push((format!("light[{i}].orbit.center"), &o.center));
+                v.push((format!("light[{i}].orbit.axis"), &o.axis));
+                v.push((
+                    format!("light[{i}].orbit.degrees_per_second"),
+                    std::slice::from_ref(&o.degrees_per_second),
+                ));
+            }
+        }
+        v
+    }
+
+    /// The first number that is NaN or infinite, with its key.
+    fn first_non_finite(&self) -> Option<(String, f32)> {
+        self.numbers()
+            .into_iter()
+            .find_map(|(key, values)| values.iter().find(|x| !x.is_finite()).map(|&x| (key, x)))
+    }
+
     /// Builds the world: meshes loaded relative to `base_dir`, overrides
     /// applied, animations advanced to `time` seconds.
     pub fn build(&self, file: &Path, time: f32) -> Result<Scene, SceneError> {
@@ -335,28 +425,56 @@ impl SceneFile {
         let [width, height] = self.render.size;
         let mut world = World::new();
         world.set_ambient(Vec3::from_array(self.world.ambient));
+        // Each distinct file is loaded once, and each distinct set of
+        // overrides of it is made once: models that agree share one `Mesh`
+        // (and every model of a file shares its buffers, so the GPU uploads
+        // them once too).
+        let mut loaded: HashMap<PathBuf, Arc<Mesh>> = HashMap::new();
+        // (file, colour override as bits, shininess override) → the mesh.
+        type Variant = (PathBuf, Option<[u32; 4]>, Option<u16>);
+        let mut variants: HashMap<Variant, Arc<Mesh>> = HashMap::new();
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
-            let mut mesh = farol_mesh_xml::load(&path).map_err(|source| SceneError::Mesh {
-                file: file.to_path_buf(),
-                index,
-                source,
-            })?;
-            for part in &mut mesh.parts {
-                if let Some(color) = m.color {
-                    part.material.set_color(Vec4::from_array(color));
+            let key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+            let base = match loaded.get(&key) {
+                Some(mesh) => Arc::clone(mesh),
+                None => {
+                    let mesh = farol_mesh_xml::load(&path).map_err(|cause| SceneError::Mesh {
+                        file: file.to_path_buf(),
+                        index,
+                        cause,
+                    })?;
+                    let mesh = Arc::new(mesh);
+                    loaded.insert(key.clone(), Arc::clone(&mesh));
+                    mesh
                 }
-                if let Some(s) = m.shininess {
-                    part.material.set_shininess(s as u8);
-                }
-            }
+            };
+            let variant = (key, m.color.map(|c| c.map(f32::to_bits)), m.shininess);
+            let mesh = variants
+                .entry(variant)
+                .or_insert_with(|| {
+                    if m.color.is_none() && m.shininess.is_none() {
+                        return base;
+                    }
+                    let mut mesh = Mesh::clone(&base);
+                    for part in &mut mesh.parts {
+                        if let Some(color) = m.color {
+                            part.material.set_color(Vec4::from_array(color));
+                        }
+                        if let Some(s) = m.shininess {
+                            part.material.set_shininess(s as u8);
+                        }
+                    }
+                    Arc::new(mesh)
+                })
+                .clone();
             let transform = Transform {
                 position: Vec3::from_array(m.position),
                 rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
                 scale: Vec3::from_array(m.scale),
             };
             let name = m.mesh.display().to_string();
-            world.add(Entity::model(name, Arc::new(mesh)).with_transform(transform));
+            world.add(Entity::model(name, mesh).with_transform(transform));
         }
         let c = &self.camera;
         let mut camera = Camera::perspective(c.fov_y, c.near, c.far, Viewport::full(width, height));
@@ -422,6 +540,20 @@ impl SceneFile {
     }
 }
 
+/// Line and column (from 1, columns in characters) of a byte offset in `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let mut end = offset.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let before = &text[..end];
+    let line_start = before.rfind('\n').map_or(0, |p| p + 1);
+    (
+        before.matches('\n').count() + 1,
+        before[line_start..].chars().count() + 1,
+    )
+}
+
 /// Loads and builds a scene file at `time` seconds.
 pub fn load(file: &Path, time: f32) -> Result<Scene, SceneError> {
     SceneFile::load(file)?.build(file, time)
@@ -444,8 +576,9 @@ mod tests {
         )
         .unwrap_err();
         let msg = e.to_string();
+        // FILE:LINE:COL: as every other error of farol, then toml's message.
         assert!(
-            msg.starts_with("bad.toml: ") && msg.contains("zoom"),
+            msg.starts_with("bad.toml:3:1: ") && msg.contains("zoom"),
             "{msg}"
         );
         let e = SceneFile::parse(
@@ -492,5 +625,119 @@ mod tests {
         let id = scene.world.lights()[0];
         let p = scene.world.get(id).unwrap().transform.position;
         assert!((p - Vec3::new(5.0, 0.0, 0.0)).length() < 1e-4, "{p}");
+    }
+
+    #[test]
+    fn a_scene_needs_no_camera_section() {
+        let s =
+            SceneFile::parse("[world]\nambient = [0.2, 0.2, 0.2]\n", Path::new("s.toml")).unwrap();
+        assert!(s.camera.fit, "the default camera frames the models");
+        assert_eq!(s.camera, CameraSection::default());
+        // An explicit [camera] keeps fit off unless it says so.
+        let s = SceneFile::parse(MINIMAL, Path::new("s.toml")).unwrap();
+        assert!(!s.camera.fit);
+    }
+
+    #[test]
+    fn a_type_error_names_the_file_line_and_column() {
+        let e = SceneFile::parse(
+            "[world]\nambient = [0.2, 0.2, 0.2]\n\n[[model]]\nmesh = 3\n",
+            Path::new("t.toml"),
+        )
+        .unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("t.toml:5:8: "), "{msg}");
+        assert!(!msg.contains('\n'), "one line: {msg}");
+    }
+
+    #[test]
+    fn every_non_finite_number_is_an_error_naming_its_key() {
+        let full = "[render]\nclear = [0.0, 0.0, 0.0]\n\
+                    [camera]\nposition = [0.0, 0.0, 3.0]\neuler = [0.0, 0.0, 0.0]\nfov_y = 60.0\nnear = 0.1\nfar = 10.0\n\
+                    [world]\nambient = [0.2, 0.2, 0.2]\n\
+                    [[model]]\nmesh = \"m.msh.xml\"\nposition = [0.0, 0.0, 0.0]\neuler = [0.0, 0.0, 0.0]\nscale = [1.0, 1.0, 1.0]\ncolor = [1.0, 1.0, 1.0, 1.0]\n\
+                    [[light]]\nkind = \"directional\"\ndirection = [1.0, 1.0, 1.0]\ncolor = [1.0, 1.0, 1.0]\n\
+                    [[light]]\nkind = \"point\"\nposition = [0.0, 0.0, 5.0]\ncolor = [1.0, 0.0, 0.0]\nlinear_attenuation = 0.2\n\
+                    orbit = { center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], degrees_per_second = 30.0 }\n";
+        let parsed = SceneFile::parse(full, Path::new("f.toml")).unwrap();
+        let keys: Vec<String> = parsed.numbers().into_iter().map(|(k, _)| k).collect();
+        assert!(keys.len() >= 20, "{keys:?}");
+        // Poison each number in turn: the error names that number's key.
+        let mut poisoned = 0;
+        for (at, _) in full.match_indices(|c: char| c.is_ascii_digit()) {
+            // Only the first digit of each number.
+            let prev = full[..at].chars().next_back().unwrap_or(' ');
+            if prev.is_ascii_digit() || prev == '.' {
+                continue;
+            }
+            let end = at
+                + full[at..]
+                    .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+                    .unwrap();
+            for bad in ["inf", "-inf", "nan"] {
+                let text = format!("{}{bad}{}", &full[..at], &full[end..]);
+                let Err(e) = SceneFile::parse(&text, Path::new("f.toml")) else {
+                    // render.size and shininess are integers: inf is a type error there.
+                    panic!("{bad} at {at} accepted");
+                };
+                let msg = e.to_string();
+                let line = full[..at].lines().last().unwrap_or("");
+                let key = line.split([' ', '=']).next().unwrap_or("");
+                assert!(msg.contains(key), "{bad} in {line:?}: {msg}");
+                if msg.contains("not a finite number") {
+                    poisoned += 1;
+                }
+            }
+        }
+        assert!(
+            poisoned >= 3 * 20,
+            "{poisoned} poisonings refused as non-finite"
+        );
+    }
+
+    #[test]
+    fn models_of_one_file_share_one_mesh() {
+        let dir = std::env::temp_dir().join(format!("farol-scene-share-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mesh = farol_mesh_xml::synthetic::uv_sphere(4, 6);
+        std::fs::write(
+            dir.join("s.msh.xml"),
+            farol_mesh_xml::write_document(&mesh, farol_mesh_xml::NumberStyle::Fixed6),
+        )
+        .unwrap();
+        let mut text = String::new();
+        for i in 0..300 {
+            text += &format!("[[model]]\nmesh = \"s.msh.xml\"\nposition = [{i}.0, 0.0, 0.0]\n");
+        }
+        // Another spelling of the same file, and one model with its own colour.
+        text += "[[model]]\nmesh = \"./s.msh.xml\"\n";
+        text += "[[model]]\nmesh = \"s.msh.xml\"\ncolor = [1.0, 0.0, 0.0, 1.0]\n";
+        let file = dir.join("many.toml");
+        std::fs::write(&file, &text).unwrap();
+        let scene = load(&file, 0.0).unwrap();
+        let meshes: Vec<&Arc<Mesh>> = scene
+            .world
+            .entities()
+            .filter_map(|(_, e)| e.as_model().map(|m| &m.mesh))
+            .collect();
+        assert_eq!(meshes.len(), 302);
+        assert!(meshes[..301].iter().all(|m| Arc::ptr_eq(m, meshes[0])));
+        let red = meshes[301];
+        assert!(!Arc::ptr_eq(red, meshes[0]));
+        assert_eq!(red.parts[0].material.color(), Vec4::new(1.0, 0.0, 0.0, 1.0));
+        let file_color = farol_mesh_xml::load(&dir.join("s.msh.xml")).unwrap().parts[0]
+            .material
+            .color();
+        assert_eq!(
+            meshes[0].parts[0].material.color(),
+            file_color,
+            "left as the file says"
+        );
+        // The recoloured mesh still draws the same buffer.
+        assert!(Arc::ptr_eq(
+            &red.parts[0].buffer,
+            &meshes[0].parts[0].buffer
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
