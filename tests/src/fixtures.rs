@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use farol_core::BlendMode;
 use farol_mesh_xml::{
     BufferElement, MaterialElement, MeshDocument, NumberStyle, synthetic, write_document,
 };
@@ -15,15 +16,33 @@ pub fn scenes_dir() -> PathBuf {
 }
 
 fn quad(x0: f32, x1: f32, material: MaterialElement) -> BufferElement {
+    rect([x0, -1.0], [x1, 1.0], 0.0, material)
+}
+
+/// A rectangle from `lo` to `hi` in the plane `z`, facing +Z, uv (0,0)–(1,1).
+fn rect(lo: [f32; 2], hi: [f32; 2], z: f32, material: MaterialElement) -> BufferElement {
+    let ([x0, y0], [x1, y1]) = (lo, hi);
     BufferElement {
         material,
         indices: vec![0, 1, 2, 0, 2, 3],
-        coords: vec![x0, -1.0, 0.0, x1, -1.0, 0.0, x1, 1.0, 0.0, x0, 1.0, 0.0],
+        coords: vec![x0, y0, z, x1, y0, z, x1, y1, z, x0, y1, z],
         texcoords: Some(vec![0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0]),
         normals: Some([0.0, 0.0, 1.0].repeat(4)),
         ..Default::default()
     }
 }
+
+/// The colours of `blend-quads.msh.xml`: the opaque background, then the
+/// quads drawn over it with alpha, add and mul blending (alpha 0.5).
+pub const BLEND_BACKGROUND: [f32; 4] = [0.2, 0.6, 0.8, 1.0];
+/// See [`BLEND_BACKGROUND`]: the alpha, add and mul quads' colours, in order.
+pub const BLEND_QUADS: [(BlendMode, [f32; 4]); 3] = [
+    (BlendMode::Alpha, [1.0, 0.2, 0.2, 0.5]),
+    (BlendMode::Add, [0.6, 0.6, 0.2, 0.5]),
+    (BlendMode::Mul, [0.5, 1.0, 0.5, 0.5]),
+];
+/// The x range of each of the [`BLEND_QUADS`] (y from −0.5 to 0.5, z = 0).
+pub const BLEND_QUAD_X: [[f32; 2]; 3] = [[-1.2, -0.45], [-0.35, 0.35], [0.45, 1.2]];
 
 /// Every fixture file: its path relative to [`scenes_dir`] and its bytes.
 pub fn files() -> Vec<(&'static str, Vec<u8>)> {
@@ -58,7 +77,87 @@ pub fn files() -> Vec<(&'static str, Vec<u8>)> {
     });
     img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .expect("a PNG can be encoded in memory");
+    // Blending: an opaque background behind three half-transparent quads.
+    let mut blend = vec![rect(
+        [-1.4, -1.0],
+        [1.4, 1.0],
+        -0.5,
+        MaterialElement {
+            color: Some(BLEND_BACKGROUND),
+            ..Default::default()
+        },
+    )];
+    for ((mode, color), [x0, x1]) in BLEND_QUADS.into_iter().zip(BLEND_QUAD_X) {
+        blend.push(rect(
+            [x0, -0.5],
+            [x1, 0.5],
+            0.0,
+            MaterialElement {
+                color: Some(color),
+                blend: Some(mode),
+                ..Default::default()
+            },
+        ));
+    }
+    let blend = MeshDocument {
+        buffers: blend,
+        ..Default::default()
+    };
+    // Culling: two quads the scene turns away from the camera; only the one
+    // with culling off is drawn (its back face, lit as its front: the normal
+    // is not flipped, as in the course).
+    let culling = |flag: bool, color: [f32; 4]| MaterialElement {
+        color: Some(color),
+        shininess: Some(24),
+        culling: Some(flag),
+        ..Default::default()
+    };
+    let backs = MeshDocument {
+        buffers: vec![
+            quad(-1.2, -0.1, culling(false, [0.9, 0.5, 0.3, 1.0])),
+            quad(0.1, 1.2, culling(true, [0.3, 0.5, 0.9, 1.0])),
+        ],
+        ..Default::default()
+    };
+    // Depth writes: a near quad that writes no depth, drawn first, then a
+    // far quad drawn over it where they overlap (the course's order).
+    let depth = MeshDocument {
+        buffers: vec![
+            rect(
+                [-1.0, -0.6],
+                [0.4, 0.6],
+                0.4,
+                MaterialElement {
+                    color: Some([0.9, 0.3, 0.3, 1.0]),
+                    depth_write: Some(false),
+                    ..Default::default()
+                },
+            ),
+            rect(
+                [-0.4, -0.8],
+                [1.0, 0.8],
+                -0.4,
+                MaterialElement {
+                    color: Some([0.3, 0.4, 0.9, 1.0]),
+                    ..Default::default()
+                },
+            ),
+        ],
+        ..Default::default()
+    };
     vec![
+        (
+            "meshes/blend-quads.msh.xml",
+            write_document(&blend, NumberStyle::Fixed6).into_bytes(),
+        ),
+        (
+            "meshes/back-faces.msh.xml",
+            write_document(&backs, NumberStyle::Fixed6).into_bytes(),
+        ),
+        (
+            "meshes/depth-write.msh.xml",
+            write_document(&depth, NumberStyle::Fixed6).into_bytes(),
+        ),
         ("meshes/sphere.msh.xml", sphere.into_bytes()),
         (
             "meshes/quad.msh.xml",

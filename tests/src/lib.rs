@@ -55,11 +55,65 @@ impl Renderer for RecordingRenderer {
     }
 }
 
+/// Whether this run rewrites the goldens and fixtures: `FAROL_BLESS=1`.
+///
+/// Refused (a panic) when `CI` is set too: a CI run that blessed would make
+/// every golden check pass by rewriting what it compares with.
+pub fn bless() -> bool {
+    match bless_requested(std::env::var_os("CI"), std::env::var_os("FAROL_BLESS")) {
+        Ok(b) => b,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// [`bless`]'s rule, on the values of `CI` and `FAROL_BLESS`.
+pub fn bless_requested(
+    ci: Option<std::ffi::OsString>,
+    bless: Option<std::ffi::OsString>,
+) -> Result<bool, &'static str> {
+    let asked = bless.is_some_and(|v| v == "1");
+    let under_ci = ci.is_some_and(|v| !v.is_empty() && v != "0" && v != "false");
+    if asked && under_ci {
+        Err(
+            "FAROL_BLESS=1 is refused when CI is set: blessing would make the golden checks pass by rewriting them",
+        )
+    } else {
+        Ok(asked)
+    }
+}
+
 /// Records one `World::draw`.
 pub fn record(world: &mut farol_core::World) -> RecordingRenderer {
     let mut r = RecordingRenderer::default();
     match world.draw(&mut r) {
         Ok(()) => r,
         Err(never) => match never {},
+    }
+}
+
+/// Whether the per-pixel oracle applies to these draws: every part opaque
+/// (alpha blending of an alpha-1 colour, and the fixtures' textures are
+/// opaque) and writing depth, so that the nearest surface under a pixel is
+/// what it shows, whatever the order of the draws.
+pub fn oracle_applies(draws: &[RecordedDraw]) -> bool {
+    draws.iter().all(|d| {
+        let m = &d.part.material;
+        m.blend() == farol_core::BlendMode::Alpha && m.color().w == 1.0 && m.depth_write()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blessing_is_refused_under_ci() {
+        let v = |s: &str| Some(std::ffi::OsString::from(s));
+        assert_eq!(bless_requested(None, None), Ok(false));
+        assert_eq!(bless_requested(None, v("1")), Ok(true));
+        assert_eq!(bless_requested(v("true"), None), Ok(false));
+        assert!(bless_requested(v("true"), v("1")).is_err());
+        assert!(bless_requested(v("1"), v("1")).is_err());
+        assert_eq!(bless_requested(v("false"), v("1")), Ok(true));
     }
 }

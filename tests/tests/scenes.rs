@@ -2,31 +2,35 @@
 //! rendered by the GL backend, by wgpu on Vulkan and on GL, and by the CPU
 //! reference rasterizer, and compared:
 //!
+//! - with the formula, pixel by pixel, wherever the per-pixel oracle applies
+//!   (every part opaque and writing depth): every interior pixel of every
+//!   renderer, the reference included, within 2/255 of
+//!   `farol_core::lighting::shade` evaluated for the fragment under it;
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
-//!   more than 2/255 apart;
+//!   more than 2/255 apart, no pixel more than 8/255 apart anywhere, and none
+//!   more than 2/255 apart off the edge mask;
 //! - each GPU backend with the reference, and with the scene's committed golden
 //!   (a reference render): at most 0.5 % beyond 2/255, and no pixel more than
 //!   8/255 away except on edges. The edge mask comes from the reference: a
 //!   pixel is an edge pixel when its 3 × 3 neighbourhood holds more than one
 //!   draw id (a silhouette against the background, or one draw against another),
-//!   where rasterizers legitimately disagree on coverage.
+//!   where rasterizers legitimately disagree on coverage;
+//! - the reference with its golden: identical.
 //!
-//! A missing golden is an error; `FAROL_BLESS=1` writes it (and the fixtures).
-//! Failures leave actual/expected/diff PNGs in `target/conformance/`.
+//! A missing golden is an error; `FAROL_BLESS=1` writes it (and the fixtures),
+//! and is refused when `CI` is set. Failures leave actual/expected/diff PNGs in
+//! `target/conformance/`.
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
 use std::path::{Path, PathBuf};
 
-use farol_conformance::compare::{Difference, images, save_evidence};
-use farol_conformance::fixtures;
+use farol_conformance::compare::{Difference, against_oracle, images, save_evidence};
+use farol_conformance::probe::Oracle;
+use farol_conformance::{bless, fixtures, oracle_applies, record};
 use farol_gl::{GlRenderer, HeadlessGl};
 use farol_reference::ReferenceRenderer;
 use farol_wgpu::{BackendChoice, Gpu, WgpuRenderer};
-
-fn bless() -> bool {
-    std::env::var_os("FAROL_BLESS").is_some_and(|v| v == "1")
-}
 
 #[test]
 fn fixtures_are_up_to_date() {
@@ -91,12 +95,16 @@ struct Row {
     max_off_edges: Option<u8>,
 }
 
+/// The scenes of the issue that asked for them (16 with blending, culling,
+/// depth writes and the bunny).
+const SCENE_COUNT: usize = 16;
+
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     let files = scene_files();
     assert!(
-        files.len() >= 12,
-        "expected the twelve scenes, found {}",
+        files.len() >= SCENE_COUNT,
+        "expected {SCENE_COUNT} scenes, found {}",
         files.len()
     );
     let gl = HeadlessGl::new().unwrap();
@@ -107,6 +115,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     let mut wgl_renderer = WgpuRenderer::new(&wgl).unwrap();
     let mut rows = Vec::new();
     let mut failures = Vec::new();
+    let mut with_oracle = 0;
     for file in &files {
         let name = file.file_stem().unwrap().to_string_lossy().into_owned();
         let load = || farol_scene::load(file, 0.0).unwrap_or_else(|e| panic!("{e}"));
@@ -130,9 +139,37 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         let mut reference = ReferenceRenderer::new(w, h);
         let ref_img = reference.render(&mut load().world).unwrap();
         let edges = edge_mask(reference.draw_ids(), w, h);
+        let gpus = [
+            ("gl", &gl_img),
+            ("wgpu-vulkan", &vk_img),
+            ("wgpu-gl", &wgl_img),
+        ];
+
+        // The formula, per pixel, on every renderer.
+        let recorded = record(&mut load().world);
+        if oracle_applies(&recorded.draws) {
+            with_oracle += 1;
+            let oracle = Oracle::new(&recorded.draws, w, h);
+            for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
+                let (d, expected) = against_oracle(img, &oracle, 2);
+                if d.beyond > 0 || d.compared < 500 {
+                    save_evidence(&format!("{name}-{renderer}-vs-formula"), img, &expected);
+                    failures.push(format!("{name}: {renderer} vs formula: {d}"));
+                }
+                rows.push(Row {
+                    scene: name.clone(),
+                    pair: format!("{renderer} vs formula"),
+                    diff: d,
+                    max_off_edges: None,
+                });
+            }
+        }
 
         let golden_path = golden_dir().join(format!("{name}.png"));
-        if bless() {
+        let golden_pixels = image::open(&golden_path).ok().map(|g| g.to_rgba8());
+        if bless() && golden_pixels.as_ref() != Some(&ref_img) {
+            // Only what changed is written: a golden whose pixels hold stays
+            // byte for byte as committed.
             std::fs::create_dir_all(golden_dir()).unwrap();
             ref_img.save(&golden_path).unwrap();
         }
@@ -146,27 +183,26 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                 continue;
             }
         };
-        let gpus = [
-            ("gl", &gl_img),
-            ("wgpu-vulkan", &vk_img),
-            ("wgpu-gl", &wgl_img),
-        ];
         for i in 0..gpus.len() {
             for j in i + 1..gpus.len() {
                 let d = images(gpus[i].1, gpus[j].1, 2);
-                if d.beyond * 1000 > d.compared {
+                let off = max_off_edges(gpus[i].1, gpus[j].1, &edges);
+                if d.beyond * 1000 > d.compared || d.max > 8 || off > 2 {
                     save_evidence(
                         &format!("{name}-{}-vs-{}", gpus[i].0, gpus[j].0),
                         gpus[i].1,
                         gpus[j].1,
                     );
-                    failures.push(format!("{name}: {} vs {}: {d}", gpus[i].0, gpus[j].0));
+                    failures.push(format!(
+                        "{name}: {} vs {}: {d}, max off edges {off}/255",
+                        gpus[i].0, gpus[j].0
+                    ));
                 }
                 rows.push(Row {
                     scene: name.clone(),
                     pair: format!("{} vs {}", gpus[i].0, gpus[j].0),
                     diff: d,
-                    max_off_edges: None,
+                    max_off_edges: Some(off),
                 });
             }
         }
@@ -205,16 +241,24 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             "{:<16} {:<26} {:>7.3}% {:>6} {:>6.3} {:>9}",
             r.scene,
             r.pair,
-            100.0 * r.diff.beyond as f64 / r.diff.compared as f64,
+            100.0 * r.diff.beyond as f64 / r.diff.compared.max(1) as f64,
             r.diff.max,
             r.diff.mean,
             r.max_off_edges.map_or("-".into(), |m| m.to_string())
         );
     }
+    println!(
+        "the oracle ran on {with_oracle} of {} scenes (the others blend or draw without depth writes)",
+        files.len()
+    );
     assert!(
         gl.debug.problems().is_empty(),
         "GL reported {:?}",
         gl.debug.problems()
+    );
+    assert!(
+        with_oracle + 2 >= files.len(),
+        "the oracle applies to all but the blending and depth-write scenes"
     );
     assert!(
         failures.is_empty(),

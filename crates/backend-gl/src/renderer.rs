@@ -230,8 +230,8 @@ impl Renderer for GlRenderer {
             gl.enable(glow::BLEND);
             match material.blend() {
                 BlendMode::Alpha => gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA),
-                BlendMode::Add => gl.blend_func(glow::ONE, glow::ONE),
-                BlendMode::Mul => gl.blend_func(glow::DST_COLOR, glow::ZERO),
+                BlendMode::Add => gl.blend_func(glow::SRC_ALPHA, glow::ONE),
+                BlendMode::Mul => gl.blend_func(glow::ZERO, glow::SRC_COLOR),
             }
         }
         let program = match material.shader_or_default(state) {

@@ -98,8 +98,8 @@ fn blend_state(blend: BlendMode) -> wgpu::BlendState {
             wgpu::BlendFactor::SrcAlpha,
             wgpu::BlendFactor::OneMinusSrcAlpha,
         ),
-        BlendMode::Add => component(wgpu::BlendFactor::One, wgpu::BlendFactor::One),
-        BlendMode::Mul => component(wgpu::BlendFactor::Dst, wgpu::BlendFactor::Zero),
+        BlendMode::Add => component(wgpu::BlendFactor::SrcAlpha, wgpu::BlendFactor::One),
+        BlendMode::Mul => component(wgpu::BlendFactor::Zero, wgpu::BlendFactor::Src),
     };
     wgpu::BlendState { color: c, alpha: c }
 }

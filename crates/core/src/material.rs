@@ -20,15 +20,17 @@ pub enum TextureSource {
     CubeMap(Box<[PathBuf; 6]>),
 }
 
-/// How a material's colour is combined with what is already drawn.
+/// How a material's colour is combined with what is already drawn: the
+/// course's `glBlendFunc` factors, applied alike to colour and alpha, on every
+/// backend and in the reference.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum BlendMode {
-    /// `src·α + dst·(1 − α)` (the default).
+    /// `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`: `src·α + dst·(1 − α)` (the default).
     #[default]
     Alpha,
-    /// `src + dst`.
+    /// `(SRC_ALPHA, ONE)`: `src·α + dst`.
     Add,
-    /// `src · dst`.
+    /// `(ZERO, SRC_COLOR)`: `dst·src`.
     Mul,
 }
 

@@ -58,6 +58,20 @@ fn edge(a: Vec2, b: Vec2, p: Vec2) -> f32 {
     (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
 }
 
+/// [`edge`] evaluated the same way for a → b and for b → a: from the
+/// vertex that sorts first, negated for the other direction. Two triangles
+/// sharing an edge then see exactly opposite values at every pixel centre, so
+/// with the top-left rule each centre is inside exactly one of them (no crack,
+/// no pixel drawn twice), whatever the rounding. Plain [`edge`] computes the
+/// two directions from different origins, which can round both outside.
+fn shared_edge(a: Vec2, b: Vec2, p: Vec2) -> f32 {
+    if (a.x, a.y) <= (b.x, b.y) {
+        edge(a, b, p)
+    } else {
+        -edge(b, a, p)
+    }
+}
+
 /// With interior positive, whether edge a → b is a top or a left edge (the
 /// top-left fill rule: pixel centres exactly on such an edge are inside).
 fn is_top_left(a: Vec2, b: Vec2) -> bool {
@@ -212,10 +226,13 @@ impl Framebuffer {
         for y in y_lo..y_hi {
             for x in x_lo..x_hi {
                 let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                let w = edges.map(|(e0, e1)| edge(e0, e1, p));
-                if !(0..3).all(|i| w[i] > 0.0 || (w[i] == 0.0 && top_left[i])) {
+                // Coverage from the direction-independent edge values; the
+                // weights from the plain ones.
+                let inside = edges.map(|(e0, e1)| shared_edge(e0, e1, p));
+                if !(0..3).all(|i| inside[i] > 0.0 || (inside[i] == 0.0 && top_left[i])) {
                     continue;
                 }
+                let w = edges.map(|(e0, e1)| edge(e0, e1, p));
                 let l = [w[0] / area, w[1] / area, w[2] / area];
                 let z = l[0] * a.z + l[1] * b.z + l[2] * c.z;
                 if !(0.0..=1.0).contains(&z) {
@@ -244,10 +261,11 @@ impl Framebuffer {
                 let src = shade(&fragment, ctx.shininess, ctx.ambient, ctx.lights)
                     .clamp(Vec4::ZERO, Vec4::ONE);
                 let dst = Vec4::from_array(self.color[i].map(|c| f32::from(c) / 255.0));
+                // glBlendFunc's factors, the same for colour and alpha.
                 let out = match ctx.material.blend() {
                     BlendMode::Alpha => src * src.w + dst * (1.0 - src.w),
-                    BlendMode::Add => src + dst,
-                    BlendMode::Mul => src * dst,
+                    BlendMode::Add => src * src.w + dst,
+                    BlendMode::Mul => dst * src,
                 };
                 self.color[i] = to_rgba8(out);
                 self.covered[i] = true;
@@ -322,6 +340,54 @@ mod tests {
             fb.color.iter().all(|&c| c[0] == 64),
             "top-left rule: no pixel twice"
         );
+    }
+
+    #[test]
+    fn a_shared_edge_leaves_no_crack_and_draws_no_pixel_twice() {
+        // Quads whose shared diagonal runs through pixel centres, from
+        // vertices that are not on the pixel grid, drawn with additive
+        // blending over black: every centre on the diagonal is covered once.
+        // (Plain edge functions, evaluated from different origins for the
+        // two triangles, rounded some of those centres outside both: a
+        // blend-mode scene showed the clear colour through its background.)
+        let mut add = Material::with_color(Vec4::new(0.25, 0.0, 0.0, 1.0));
+        add.set_blend(BlendMode::Add);
+        add.set_culling(false);
+        let size = 64;
+        let ndc = |x: f32, y: f32| Vec3::new(x / 32.0 - 1.0, 1.0 - y / 32.0, 0.0);
+        let mut on_the_line = 0;
+        for run in 0..40 {
+            let slope = 1.0 / (2.0 + 0.173 * run as f32);
+            let start = -0.3 - 0.011 * run as f32;
+            let at = |k: f32| (0.5 + k, 0.5 + 7.0 + k * slope);
+            let (ax, ay) = at(start);
+            let (cx, cy) = at(63.7);
+            let v = |x: f32, y: f32| Vertex::new(ndc(x, y), Vec2::ZERO, Vec3::Z);
+            let buffer = Buffer::new(
+                vec![v(ax, ay), v(ax, 63.9), v(cx, cy), v(cx, 0.1)],
+                vec![0, 1, 2, 0, 2, 3],
+            )
+            .unwrap();
+            let mut fb = Framebuffer::new(size, size);
+            let mut block = UniformBlock::new();
+            add.prepare(&State::default(), &mut block);
+            fb.draw(&buffer, &add, &block, None, Viewport::full(size, size));
+            for px in 0..size {
+                let k = px as f32;
+                let (x, y) = at(k);
+                if y.fract() != 0.5 || y >= size as f32 {
+                    continue; // the line misses this column's centres
+                }
+                on_the_line += 1;
+                let c = fb.color[(y as u32 * size + x as u32) as usize][0];
+                assert_eq!(c, 64, "run {run}: centre ({x}, {y}) on the diagonal is {c}");
+            }
+            assert!(
+                fb.color.iter().all(|c| c[0] == 0 || c[0] == 64),
+                "run {run}"
+            );
+        }
+        assert!(on_the_line > 40, "{on_the_line} centres on the diagonals");
     }
 
     #[test]
