@@ -75,6 +75,34 @@ pub fn images(a: &image::RgbaImage, b: &image::RgbaImage, tolerance: u8) -> Diff
     d
 }
 
+/// The largest channel difference between `a` and `b` outside the edge mask.
+pub fn max_off_edges(a: &image::RgbaImage, b: &image::RgbaImage, edges: &[bool]) -> u8 {
+    a.pixels()
+        .zip(b.pixels())
+        .zip(edges)
+        .filter(|(_, e)| !**e)
+        .map(|((p, q), _)| (0..4).map(|i| p[i].abs_diff(q[i])).max().unwrap_or(0))
+        .max()
+        .unwrap_or(0)
+}
+
+/// The edge mask of a `w × h` image from the reference's draw ids
+/// ([`farol_reference::ReferenceRenderer::draw_ids`]): a pixel is an edge pixel
+/// when its 3 × 3 neighbourhood holds more than one id (a silhouette, or one
+/// draw against another), where rasterizers may disagree on coverage.
+pub fn edge_mask(ids: &[u32], w: u32, h: u32) -> Vec<bool> {
+    let at = |x: i64, y: i64| {
+        ids[(y.clamp(0, i64::from(h) - 1) * i64::from(w) + x.clamp(0, i64::from(w) - 1)) as usize]
+    };
+    (0..h as i64)
+        .flat_map(|y| (0..w as i64).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let c = at(x, y);
+            (-1..=1).any(|dy| (-1..=1).any(|dx| at(x + dx, y + dy) != c))
+        })
+        .collect()
+}
+
 /// Where evidence goes: `target/conformance/` of this workspace.
 pub fn evidence_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/conformance")

@@ -4,12 +4,14 @@
 //! - [`probe`] ray-casts pixel centres against those draws and evaluates
 //!   `farol_core::lighting::shade` there — the per-pixel oracle;
 //! - [`scenes`] builds the test scenes every backend renders;
+//! - [`formula64`] is the formula again, in f64, independent of core's;
 //! - [`compare`] measures two images against each other and saves evidence;
 //! - [`display`] gives the window tests a display (Xvfb where there is none).
 
 pub mod compare;
 pub mod display;
 pub mod fixtures;
+pub mod formula64;
 pub mod probe;
 pub mod scenes;
 

@@ -1,12 +1,14 @@
 //! The backends against each other: every scene rendered by GL, by wgpu on
 //! Vulkan and by wgpu on GL, compared over the whole image (silhouettes
-//! included). Bar: at most 0.1 % of pixels with a channel beyond 2/255.
+//! included). Bars for each pair: at most 0.1 % of pixels with a channel
+//! beyond 2/255, no pixel beyond 8/255 anywhere, and none beyond 2/255 off
+//! the edge mask (from the reference's draw ids, see `compare::edge_mask`).
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
 use std::path::Path;
 
-use farol_conformance::compare::{images, save_evidence};
+use farol_conformance::compare::{edge_mask, images, max_off_edges, save_evidence};
 use farol_conformance::scenes::{self, Scene};
 use farol_wgpu::BackendChoice;
 
@@ -38,6 +40,10 @@ fn gl_and_wgpu_render_matching_images() {
     ];
     for make in makers {
         let name = make().name;
+        let probe = make();
+        let mut reference = farol_reference::ReferenceRenderer::new(probe.width, probe.height);
+        reference.render(&mut make().world).unwrap();
+        let edges = edge_mask(reference.draw_ids(), probe.width, probe.height);
         let renders = [
             ("gl", gl(&mut make())),
             ("wgpu-vulkan", wgpu(BackendChoice::Vulkan, &mut make())),
@@ -47,8 +53,9 @@ fn gl_and_wgpu_render_matching_images() {
             for j in i + 1..renders.len() {
                 let ((a_name, a), (b_name, b)) = (&renders[i], &renders[j]);
                 let d = images(a, b, 2);
-                println!("{name}: {a_name} vs {b_name}: {d}");
-                if d.beyond * 1000 > d.compared {
+                let off = max_off_edges(a, b, &edges);
+                println!("{name}: {a_name} vs {b_name}: {d}, max off edges {off}/255");
+                if d.beyond * 1000 > d.compared || d.max > 8 || off > 2 {
                     let dir = save_evidence(&format!("{name}-{a_name}-vs-{b_name}"), a, b);
                     panic!(
                         "{name}: {a_name} vs {b_name}: {d}; images in {}",

@@ -25,7 +25,9 @@
 
 use std::path::{Path, PathBuf};
 
-use farol_conformance::compare::{Difference, against_oracle, images, save_evidence};
+use farol_conformance::compare::{
+    Difference, against_oracle, edge_mask, images, max_off_edges, save_evidence,
+};
 use farol_conformance::probe::Oracle;
 use farol_conformance::{bless, fixtures, oracle_applies, record};
 use farol_gl::{GlRenderer, HeadlessGl};
@@ -62,30 +64,6 @@ fn scene_files() -> Vec<PathBuf> {
 
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
-}
-
-/// Differences outside the edge mask: the largest channel difference.
-fn max_off_edges(a: &image::RgbaImage, b: &image::RgbaImage, edges: &[bool]) -> u8 {
-    a.pixels()
-        .zip(b.pixels())
-        .zip(edges)
-        .filter(|(_, e)| !**e)
-        .map(|((p, q), _)| (0..4).map(|i| p[i].abs_diff(q[i])).max().unwrap_or(0))
-        .max()
-        .unwrap_or(0)
-}
-
-fn edge_mask(ids: &[u32], w: u32, h: u32) -> Vec<bool> {
-    let at = |x: i64, y: i64| {
-        ids[(y.clamp(0, i64::from(h) - 1) * i64::from(w) + x.clamp(0, i64::from(w) - 1)) as usize]
-    };
-    (0..h as i64)
-        .flat_map(|y| (0..w as i64).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            let c = at(x, y);
-            (-1..=1).any(|dy| (-1..=1).any(|dx| at(x + dx, y + dy) != c))
-        })
-        .collect()
 }
 
 struct Row {
