@@ -65,8 +65,8 @@ pub fn shade64(p: V3, n: V3, base: V4, shininess: f64, ambient: V3, lights: &[Li
         }
         let l = normalize(l);
         let n_dot_l = dot(n, l).max(0.0);
-        for c in 0..3 {
-            diffuse[c] += n_dot_l * light.color[c] * att;
+        for (d, c) in diffuse.iter_mut().zip(light.color) {
+            *d += n_dot_l * c * att;
         }
         if shininess > 0.0 && n_dot_l > 0.0 {
             let h = normalize(sub(l, normalize(p)));
