@@ -63,6 +63,35 @@ pub fn against_oracle(
     (d, expected)
 }
 
+/// Compares `actual` with an expected image that says `None` where it makes
+/// no claim (see [`crate::scene_oracle::SceneOracle::expected`]). Returns the
+/// difference and the expected image (the pixels without a claim transparent
+/// black).
+pub fn against_expected(
+    actual: &image::RgbaImage,
+    expected: &[Option<[u8; 4]>],
+    tolerance: u8,
+) -> (Difference, image::RgbaImage) {
+    let (w, h) = actual.dimensions();
+    assert_eq!(
+        expected.len(),
+        (w * h) as usize,
+        "images of different sizes"
+    );
+    let mut image = image::RgbaImage::new(w, h);
+    let mut d = Difference::default();
+    let mut sum = 0;
+    for (i, want) in expected.iter().enumerate() {
+        if let Some(want) = *want {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            image.put_pixel(x, y, image::Rgba(want));
+            accumulate(&mut d, &mut sum, actual.get_pixel(x, y).0, want, tolerance);
+        }
+    }
+    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
+    (d, image)
+}
+
 /// Compares two images of the same size, pixel by pixel.
 pub fn images(a: &image::RgbaImage, b: &image::RgbaImage, tolerance: u8) -> Difference {
     assert_eq!(a.dimensions(), b.dimensions(), "images of different sizes");

@@ -3,6 +3,8 @@
 //! - [`RecordingRenderer`] records what every draw would send to a GPU;
 //! - [`probe`] ray-casts pixel centres against those draws and evaluates
 //!   `farol_core::lighting::shade` there — the per-pixel oracle;
+//! - [`scene_oracle`] computes a scene file's image from the file alone, in
+//!   f64 (the end-to-end oracle);
 //! - [`scenes`] builds the test scenes every backend renders;
 //! - [`formula64`] is the formula again, in f64, independent of core's;
 //! - [`compare`] measures two images against each other and saves evidence;
@@ -13,6 +15,7 @@ pub mod display;
 pub mod fixtures;
 pub mod formula64;
 pub mod probe;
+pub mod scene_oracle;
 pub mod scenes;
 
 use std::convert::Infallible;

@@ -5,7 +5,10 @@
 //! - with the formula, pixel by pixel, wherever the per-pixel oracle applies
 //!   (every part opaque and writing depth): every interior pixel of every
 //!   renderer, the reference included, within 2/255 of
-//!   `farol_core::lighting::shade` evaluated for the fragment under it;
+//!   `farol_core::lighting::shade` evaluated for the fragment under it from
+//!   the uniforms core wrote (`probe::Oracle`), and within 2/255 of the
+//!   independent f64 formula evaluated from the scene file's own numbers,
+//!   every matrix and light built in f64 by the test (`scene_oracle`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
 //!   more than 2/255 apart, no pixel more than 8/255 apart anywhere, and none
 //!   more than 2/255 apart off the edge mask;
@@ -26,9 +29,10 @@
 use std::path::{Path, PathBuf};
 
 use farol_conformance::compare::{
-    Difference, against_oracle, edge_mask, images, max_off_edges, save_evidence,
+    Difference, against_expected, against_oracle, edge_mask, images, max_off_edges, save_evidence,
 };
 use farol_conformance::probe::Oracle;
+use farol_conformance::scene_oracle::SceneOracle;
 use farol_conformance::{bless, fixtures, oracle_applies, record};
 use farol_gl::{GlRenderer, HeadlessGl};
 use farol_reference::ReferenceRenderer;
@@ -141,6 +145,22 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                     max_off_edges: None,
                 });
             }
+            // End to end: the expected image from the file's own numbers,
+            // in f64, independent of core's matrices and uniforms.
+            let expected = SceneOracle::new(file).unwrap().expected();
+            for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
+                let (d, image) = against_expected(img, &expected, 2);
+                if d.beyond > 0 || d.compared < 500 {
+                    save_evidence(&format!("{name}-{renderer}-vs-scene-oracle"), img, &image);
+                    failures.push(format!("{name}: {renderer} vs the file's own numbers: {d}"));
+                }
+                rows.push(Row {
+                    scene: name.clone(),
+                    pair: format!("{renderer} vs file (f64)"),
+                    diff: d,
+                    max_off_edges: None,
+                });
+            }
         }
 
         let golden_path = golden_dir().join(format!("{name}.png"));
@@ -244,4 +264,39 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// The end-to-end oracle can fail: a world built with its (non-uniformly
+/// scaled) model turned by 3° more than the file says, or with the camera
+/// looking at a point 2 % away from the file's, does not pass against the
+/// file's own numbers.
+#[test]
+fn the_file_oracle_sees_a_wrong_transform() {
+    type Edit = fn(&mut farol_scene::SceneFile);
+    let turn: Edit = |s| s.model[0].euler[2] += 3.0;
+    let look_off: Edit = |s| {
+        if let Some(t) = &mut s.camera.look_at {
+            t[0] *= 1.02;
+        }
+    };
+    for (scene, what, edit) in [
+        ("scaled.toml", "a model turned 3° more", turn),
+        ("camera-moved.toml", "the camera looking 2 % off", look_off),
+    ] {
+        let file = fixtures::scenes_dir().join(scene);
+        let expected = SceneOracle::new(&file).unwrap().expected();
+        let render = |edit: Edit| {
+            let mut s = farol_scene::SceneFile::load(&file).unwrap();
+            edit(&mut s);
+            let mut scene = s.build(&file, 0.0).unwrap();
+            ReferenceRenderer::new(scene.width, scene.height)
+                .render(&mut scene.world)
+                .unwrap()
+        };
+        let (right, _) = against_expected(&render(|_| {}), &expected, 2);
+        assert_eq!(right.beyond, 0, "{scene} as written: {right}");
+        let (wrong, _) = against_expected(&render(edit), &expected, 2);
+        println!("{scene}, {what}: {wrong}");
+        assert!(wrong.beyond * 20 > wrong.compared, "{what}: only {wrong}");
+    }
 }
