@@ -1,6 +1,7 @@
 //! Window smoke test: a winit window with a wgpu surface (Vulkan, then wgpu's GL
-//! backend) renders a lit sphere for a few frames each, survives a 0 × 0 size,
-//! and exits 0.
+//! backend) renders a lit sphere for a few frames each — the last one read
+//! back from the surface, where lit pixels must show —, survives a 0 × 0
+//! size, and exits 0.
 //!
 //! Without a display it re-runs itself under `xvfb-run -a`. It has its own
 //! `main` (no test harness) because winit wants its event loop on the main thread.
@@ -34,7 +35,9 @@ fn main() -> ExitCode {
     exit_with(
         "window_wgpu",
         app.outcome,
-        &format!("{FRAMES} frames in a wgpu window on each of {BACKENDS:?}, 0x0 survived"),
+        &format!(
+            "{FRAMES} frames in a wgpu window on each of {BACKENDS:?}, the last read back and lit, 0x0 survived"
+        ),
         BACKENDS.len(),
     )
 }
@@ -74,9 +77,28 @@ impl App {
         if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
             c.viewport = Viewport::full(size.width, size.height);
         }
-        surface.render(renderer, world).map_err(|e| e.to_string())?;
         self.frames += 1;
-        if self.frames == FRAMES {
+        if self.frames < FRAMES {
+            surface.render(renderer, world).map_err(|e| e.to_string())?;
+        } else {
+            // The last frame is read back from the surface: the sphere shows.
+            let shot = surface
+                .render_and_capture(renderer, world)
+                .map_err(|e| e.to_string())?
+                .ok_or("no frame could be drawn")?;
+            let lit = shot.pixels().filter(|p| p[0] > 40).count();
+            println!(
+                "window_wgpu: {:?}: {lit} lit pixels of {}×{} in the window ({:?})",
+                BACKENDS[self.backend],
+                shot.width(),
+                shot.height(),
+                surface.format()
+            );
+            if lit < 50 {
+                return Err(format!(
+                    "the window shows almost nothing ({lit} lit pixels)"
+                ));
+            }
             // Minimized and restored, repeatedly: 0 × 0 is ignored and
             // rendering skips such frames.
             for (w, h) in [(0, 0), (160, 120), (0, 0), (1, 1), (0, 0), (200, 90)].repeat(3) {

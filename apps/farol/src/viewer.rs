@@ -153,7 +153,16 @@ pub fn run(mut world: World, mut options: ViewOptions) -> Result<()> {
         let event_loop = EventLoop::new().context("cannot start the window system")?;
         let mut app = ViewerApp::new(world, options);
         event_loop.run_app(&mut app)?;
-        app.outcome.unwrap_or(Ok(()))
+        app.outcome.unwrap_or(Ok(()))?;
+        if app.drawn == 0 {
+            anyhow::bail!("the window closed before any frame was drawn");
+        }
+        println!(
+            "farol: {} frame(s) drawn in the window with {}",
+            app.drawn,
+            app.options.backend.name()
+        );
+        Ok(())
     }
     #[cfg(not(any(feature = "gl", feature = "wgpu")))]
     anyhow::bail!(
@@ -256,6 +265,8 @@ struct ViewerApp {
     cursor: (f64, f64),
     last: Instant,
     frames: u32,
+    /// Frames actually drawn and presented (none while the window is 0 × 0).
+    drawn: u32,
     title_clock: (Instant, u32),
     outcome: Option<Result<()>>,
 }
@@ -273,6 +284,7 @@ impl ViewerApp {
             cursor: (0.0, 0.0),
             last: Instant::now(),
             frames: 0,
+            drawn: 0,
             title_clock: (Instant::now(), 0),
             outcome: None,
         }
@@ -339,10 +351,15 @@ impl ViewerApp {
                     ctx.bind();
                     renderer.render_bound(&mut self.world, size.height)?;
                     ctx.swap_buffers()?;
+                    self.drawn += 1;
                 }
             }
             #[cfg(feature = "wgpu")]
-            WindowBackend::Wgpu(surface, renderer) => surface.render(renderer, &mut self.world)?,
+            WindowBackend::Wgpu(surface, renderer) => {
+                if surface.render(renderer, &mut self.world)? {
+                    self.drawn += 1;
+                }
+            }
         }
         self.frames += 1;
         let (since, count) = self.title_clock;

@@ -288,9 +288,17 @@ fn demo_window_runs_30_frames_on_both_backends_under_xvfb() {
             "{backend}: {}",
             String::from_utf8_lossy(&o.stderr)
         );
+        let stdout = String::from_utf8_lossy(&o.stdout);
         assert!(
-            !String::from_utf8_lossy(&o.stdout).contains("no display"),
+            !stdout.contains("no display"),
             "{backend}: did not open a window"
+        );
+        // The viewer reports the frames it drew and presented.
+        assert!(
+            stdout.contains(&format!(
+                "farol: 30 frame(s) drawn in the window with {backend}"
+            )),
+            "{backend}: {stdout}"
         );
     }
 }

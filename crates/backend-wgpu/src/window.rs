@@ -58,8 +58,11 @@ impl WgpuWindow {
             );
         }
         let size = window.inner_size();
+        // Copying out of the surface (screenshots) where the surface allows it.
+        let usage =
+            wgpu::TextureUsages::RENDER_ATTACHMENT | (caps.usages & wgpu::TextureUsages::COPY_SRC);
         let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage,
             format,
             width: size.width.max(1),
             height: size.height.max(1),
@@ -100,30 +103,99 @@ impl WgpuWindow {
         self.depth = depth_view(&self.gpu.device, width, height);
     }
 
-    /// Renders one frame of `world` and presents it. Nothing is drawn while the
-    /// window is 0 × 0 or its surface is temporarily unavailable.
+    /// Renders one frame of `world` and presents it; `Ok(false)` when nothing
+    /// was drawn: the window is 0 × 0 or its surface temporarily unavailable.
     pub fn render(
         &mut self,
         renderer: &mut WgpuRenderer,
         world: &mut farol_core::World,
-    ) -> Result<(), WgpuError> {
+    ) -> Result<bool, WgpuError> {
+        Ok(self.render_frame(renderer, world, false)?.is_some())
+    }
+
+    /// Renders one frame like [`WgpuWindow::render`] and returns what it
+    /// shows (RGBA, top row first; `None` when no frame could be drawn): read
+    /// back from the surface texture before it is presented where the surface
+    /// can be copied from (Vulkan). Where it cannot (wgpu's GL backend offers
+    /// no `COPY_SRC` on surfaces), the same frame is first drawn into a
+    /// texture of the surface's format and size, with the same renderer, and
+    /// that texture is read: renders are deterministic, so it holds the
+    /// pixels the window then presents.
+    pub fn render_and_capture(
+        &mut self,
+        renderer: &mut WgpuRenderer,
+        world: &mut farol_core::World,
+    ) -> Result<Option<image::RgbaImage>, WgpuError> {
+        if self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
+            return self.render_frame(renderer, world, true);
+        }
+        let (w, h) = (self.config.width, self.config.height);
+        let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("farol window capture"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.config.format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&Default::default());
+        renderer.render_to_view(world, &view, &self.depth, self.config.format)?;
+        let shot = self.read(&texture)?;
+        Ok(self.render_frame(renderer, world, false)?.map(|_| shot))
+    }
+
+    /// A colour texture of the surface's format, as RGBA.
+    fn read(&self, texture: &wgpu::Texture) -> Result<image::RgbaImage, WgpuError> {
+        let mut img =
+            crate::target::read_texture(&self.gpu, texture, texture.width(), texture.height())?;
+        if matches!(
+            self.config.format,
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        ) {
+            for p in img.pixels_mut() {
+                p.0.swap(0, 2);
+            }
+        }
+        Ok(img)
+    }
+
+    /// Renders and presents one frame: `None` when none could be drawn, else
+    /// the frame's pixels if `capture` (an empty image otherwise).
+    fn render_frame(
+        &mut self,
+        renderer: &mut WgpuRenderer,
+        world: &mut farol_core::World,
+        capture: bool,
+    ) -> Result<Option<image::RgbaImage>, WgpuError> {
         let size = self.window.inner_size();
         if size.width == 0 || size.height == 0 {
-            return Ok(());
+            return Ok(None);
         }
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
             | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 self.surface.configure(&self.gpu.device, &self.config);
-                return Ok(());
+                return Ok(None);
             }
             other => return Err(WgpuError::Surface(format!("{other:?}"))),
         };
         let view = frame.texture.create_view(&Default::default());
         renderer.render_to_view(world, &view, &self.depth, self.config.format)?;
+        let shot = if capture {
+            self.read(&frame.texture)?
+        } else {
+            image::RgbaImage::new(0, 0)
+        };
         self.window.pre_present_notify();
         self.gpu.queue.present(frame);
-        self.gpu.check()
+        self.gpu.check()?;
+        Ok(Some(shot))
     }
 }
