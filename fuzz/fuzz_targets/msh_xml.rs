@@ -17,7 +17,8 @@ fuzz_target!(|data: &[u8]| {
     let mesh = doc.to_mesh(Path::new(""));
     assert_eq!(mesh.parts.len(), doc.buffers.len());
     let written = farol_mesh_xml::write_document(&doc, farol_mesh_xml::NumberStyle::Exact);
-    let back = farol_mesh_xml::parse_document(&written, Path::new("fuzz.msh.xml")).expect("the writer's output loads");
+    let back = farol_mesh_xml::parse_document(&written, Path::new("fuzz.msh.xml"))
+        .expect("the writer's output loads");
     let mut expected = doc.clone();
     expected.layout = Default::default();
     assert_eq!(format!("{back:?}"), format!("{expected:?}"));

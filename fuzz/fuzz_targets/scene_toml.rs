@@ -14,7 +14,9 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     if scene.model.is_empty() {
-        let built = scene.build(Path::new("fuzz.toml"), 1.5).expect("a valid scene without meshes builds");
+        let built = scene
+            .build(Path::new("fuzz.toml"), 1.5)
+            .expect("a valid scene without meshes builds");
         assert_eq!(built.world.cameras().len(), 1);
     }
 });

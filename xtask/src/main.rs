@@ -1,8 +1,10 @@
 //! `cargo xtask`: the project's automation, in Rust so it runs wherever cargo does.
 //!
 //! - `cargo xtask test`: system packages, then `cargo fmt --check`, clippy with
-//!   `-D warnings` (also on `farol` built with one backend or none), and the
-//!   whole test suite.
+//!   `-D warnings` (also on `farol` built with one backend or none, and on the
+//!   fuzz targets, which are also built on stable), the whole test suite, and
+//!   60-s fuzz smokes where a nightly toolchain exists (else a `SKIPPED` line,
+//!   counted in the closing summary).
 //! - `cargo xtask demo`: system packages, then the demo.
 
 use std::env;
@@ -163,10 +165,44 @@ fn test(extra: &[String]) -> Result {
         ],
     )?;
     backend_features()?;
+    fuzz_compiles()?;
     let mut args = vec!["test", "--workspace"];
     args.extend(extra.iter().map(String::as_str));
     run(&cargo, &args)?;
-    fuzz_smoke()
+    let skipped = fuzz_smoke()?;
+    for s in &skipped {
+        eprintln!("xtask: SKIPPED: {s}");
+    }
+    eprintln!(
+        "xtask: every check passed: fmt, clippy (workspace, farol with gl / wgpu / neither, fuzz \
+         targets), the fuzz targets built on stable, the test suite, fuzz smokes; {} skipped{}",
+        skipped.len(),
+        if skipped.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", skipped.join("; "))
+        }
+    );
+    Ok(())
+}
+
+/// The fuzz targets (`fuzz/`, a workspace of its own) on the stable
+/// toolchain, in every run: formatted, built and clippy-clean, so they cannot
+/// rot where no nightly toolchain runs them.
+fn fuzz_compiles() -> Result {
+    let cargo = cargo();
+    let manifest = ["--manifest-path", "fuzz/Cargo.toml"];
+    run(&cargo, &[&["fmt"][..], &manifest, &["--", "--check"]].concat())?;
+    run(&cargo, &[&["build"][..], &manifest, &["--bins"]].concat())?;
+    run(
+        &cargo,
+        &[
+            &["clippy"][..],
+            &manifest,
+            &["--all-targets", "--", "-D", "warnings"],
+        ]
+        .concat(),
+    )
 }
 
 /// Disk a cold `cargo xtask test` fills under `target/` and `fuzz/target/`,
@@ -260,22 +296,26 @@ fn backend_features() -> Result {
 }
 
 /// The fuzz targets of `fuzz/`, each for a short run, when a nightly toolchain
-/// is there (cargo-fuzz needs one); skipped with a line otherwise.
+/// is there (cargo-fuzz needs one); otherwise skipped, loudly, and counted in
+/// the summary.
 const FUZZ_TARGETS: [&str; 2] = ["msh_xml", "scene_toml"];
 
 /// Seconds each fuzz target runs in `cargo xtask test`.
 const FUZZ_SMOKE_SECONDS: u32 = 60;
 
-fn fuzz_smoke() -> Result {
+/// Runs the fuzz smokes; returns what was skipped, and why.
+fn fuzz_smoke() -> Result<Vec<String>> {
     let nightly = Command::new("rustup")
         .args(["run", "nightly", "rustc", "--version"])
         .output()
         .is_ok_and(|o| o.status.success());
     if !nightly {
-        eprintln!(
-            "xtask: fuzz smoke skipped: no nightly toolchain (rustup toolchain install nightly)"
+        let why = format!(
+            "fuzz smokes of {} (no nightly toolchain: rustup toolchain install nightly)",
+            FUZZ_TARGETS.join(", ")
         );
-        return Ok(());
+        eprintln!("xtask: SKIPPED: {why}");
+        return Ok(vec![why]);
     }
     let has_cargo_fuzz = Command::new(cargo())
         .args(["fuzz", "--version"])
@@ -305,7 +345,7 @@ fn fuzz_smoke() -> Result {
         }
         eprintln!("xtask: fuzz smoke {target}: {FUZZ_SMOKE_SECONDS} s, no crash");
     }
-    Ok(())
+    Ok(Vec::new())
 }
 
 /// Runs `farol demo` (release build), passing extra arguments through: a
