@@ -192,7 +192,10 @@ fn test(extra: &[String]) -> Result {
 fn fuzz_compiles() -> Result {
     let cargo = cargo();
     let manifest = ["--manifest-path", "fuzz/Cargo.toml"];
-    run(&cargo, &[&["fmt"][..], &manifest, &["--", "--check"]].concat())?;
+    run(
+        &cargo,
+        &[&["fmt"][..], &manifest, &["--", "--check"]].concat(),
+    )?;
     run(&cargo, &[&["build"][..], &manifest, &["--bins"]].concat())?;
     run(
         &cargo,

@@ -5,9 +5,10 @@ use std::time::Duration;
 
 use anyhow::Result;
 use farol_bench::{
-    FarolFrames, FrameBackend, FrameRunner, bare, compare, cpu_frame, first_frame, interleave,
-    loader, practice5, with_point_lights,
+    DRAW_BOUND_SIZE, FarolFrames, FrameBackend, FrameRunner, bare, compare, cpu_frame, draw_bound,
+    first_frame, interleave, loader, practice5, with_point_lights,
 };
+use farol_core::World;
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
@@ -17,137 +18,233 @@ fn ratio_of(a: Duration, b: Duration) -> f64 {
     a.as_secs_f64() / b.as_secs_f64()
 }
 
-/// Runs every scenario and prints Markdown tables.
-pub fn run(quick: bool) -> Result<()> {
+/// farol against the bare program on one backend: per-frame medians of each
+/// side (the mean over both creation orders), the ratio of medians in each
+/// order, and the mean ratio of 10th percentiles.
+struct Overhead {
+    medians: [Duration; 2],
+    ratios: [f64; 2],
+    p10: f64,
+}
+
+impl Overhead {
+    fn ratio(&self) -> f64 {
+        0.5 * (self.ratios[0] + self.ratios[1])
+    }
+}
+
+/// Measures [`Overhead`]: `frames` frames a side, interleaved frame by frame
+/// after 5 untimed rounds, once with farol created first and once with the
+/// bare program first (on llvmpipe and lavapipe the order of creation has
+/// moved figures by up to ~20 %).
+fn overhead(
+    backend: FrameBackend,
+    make: &dyn Fn() -> Result<World>,
+    (w, h): (u32, u32),
+    frames: u32,
+) -> Result<Overhead> {
+    let mut o = Overhead {
+        medians: [Duration::ZERO; 2],
+        ratios: [0.0; 2],
+        p10: 0.0,
+    };
+    for order in 0..2 {
+        let mut world_a = make()?;
+        let mut world_b = make()?;
+        let (mut farol, mut baseline) = if order == 0 {
+            let f = FarolFrames::new(backend, w, h)?;
+            (f, bare::for_backend(backend, &world_b)?)
+        } else {
+            let b = bare::for_backend(backend, &world_b)?;
+            (FarolFrames::new(backend, w, h)?, b)
+        };
+        let t = compare(
+            &mut [
+                (&mut farol, &mut world_a),
+                (baseline.as_mut(), &mut world_b),
+            ],
+            5,
+            frames,
+        )?;
+        o.medians[0] += t[0].median() / 2;
+        o.medians[1] += t[1].median() / 2;
+        o.ratios[order] = ratio_of(t[0].median(), t[1].median());
+        o.p10 += ratio_of(t[0].quantile(0.1), t[1].quantile(0.1)) / 2.0;
+    }
+    Ok(o)
+}
+
+/// The tables `farol bench` prints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Table {
+    /// Loader throughput.
+    Loader,
+    /// farol against a bare program on the Practice-5 frame.
+    Overhead,
+    /// farol against a bare program on 10,000 small models.
+    DrawBound,
+    /// Frame time by number of point lights.
+    Lights,
+    /// World::draw into a null renderer.
+    Cpu,
+    /// Context to first frame read back.
+    FirstFrame,
+}
+
+/// Runs the scenarios (`only` those, if any) and prints Markdown tables.
+pub fn run(quick: bool, only: &[Table]) -> Result<()> {
+    let wanted = |t: Table| only.is_empty() || only.contains(&t);
     let frames = if quick { 40 } else { 300 };
     let (w, h) = (800, 600);
     println!("# farol bench{}\n", if quick { " (quick)" } else { "" });
 
-    println!(
-        "## Loader\n\n| file | size | ms per load (median) | MB/s |\n| --- | ---: | ---: | ---: |"
-    );
-    let small = farol_mesh_xml::synthetic::course_bunny_sized();
-    let large = farol_mesh_xml::write_document(
-        &farol_mesh_xml::synthetic::uv_sphere(475, 756),
-        farol_mesh_xml::NumberStyle::Fixed6,
-    );
-    for (name, text, runs) in [
-        ("course-bunny-sized (36k vertices)", &small, 40),
-        ("10× (359k vertices)", &large, 4),
-    ] {
-        let (bytes, t) = loader(text, if quick { runs / 4 } else { runs })?;
+    if wanted(Table::Loader) {
         println!(
-            "| {name} | {:.1} MB | {:.2} | {:.0} |",
-            bytes as f64 / 1e6,
-            ms(t),
-            bytes as f64 / 1e6 / t.as_secs_f64()
+            "## Loader\n\n| file | size | ms per load (median) | MB/s |\n| --- | ---: | ---: | ---: |"
         );
+        let small = farol_mesh_xml::synthetic::course_bunny_sized();
+        let large = farol_mesh_xml::write_document(
+            &farol_mesh_xml::synthetic::uv_sphere(475, 756),
+            farol_mesh_xml::NumberStyle::Fixed6,
+        );
+        for (name, text, runs) in [
+            ("course-bunny-sized (36k vertices)", &small, 40),
+            ("10× (359k vertices)", &large, 4),
+        ] {
+            let (bytes, t) = loader(text, if quick { runs / 4 } else { runs })?;
+            println!(
+                "| {name} | {:.1} MB | {:.2} | {:.0} |",
+                bytes as f64 / 1e6,
+                ms(t),
+                bytes as f64 / 1e6 / t.as_secs_f64()
+            );
+        }
     }
-
-    println!(
-        "\n## Engine overhead: the Practice-5 frame at {w}×{h}, farol against a bare program\n"
-    );
-    println!(
-        "{frames} frames of each side, interleaved one by one; times are per-frame medians.\n\
+    if wanted(Table::Overhead) {
+        println!(
+            "\n## Engine overhead: the Practice-5 frame at {w}×{h}, farol against a bare program\n"
+        );
+        println!(
+            "{frames} frames of each side, interleaved one by one; times are per-frame medians.\n\
          Each pair is measured twice, once with each side created first (on llvmpipe and\n\
          lavapipe the order of creation has moved figures by up to ~20 %), and the ratio\n\
          of medians is shown for both orders with their mean; the last column compares\n\
          the 10th percentiles (the frames least disturbed by the rest of the machine).\n"
-    );
-    println!(
-        "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | p10 ratio |"
-    );
-    println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
-    for backend in FrameBackend::ALL {
-        let mut medians = [Duration::ZERO; 2];
-        let mut ratios = [0.0; 2];
-        let mut p10 = 0.0;
-        for (order, ratio) in ratios.iter_mut().enumerate() {
-            let mut world_a = practice5(w, h)?;
-            let mut world_b = practice5(w, h)?;
-            let (mut farol, mut baseline) = if order == 0 {
-                let f = FarolFrames::new(backend, w, h)?;
-                (f, bare::for_backend(backend, &world_b)?)
-            } else {
-                let b = bare::for_backend(backend, &world_b)?;
-                (FarolFrames::new(backend, w, h)?, b)
-            };
-            let t = compare(
-                &mut [
-                    (&mut farol, &mut world_a),
-                    (baseline.as_mut(), &mut world_b),
-                ],
-                5,
-                frames,
-            )?;
-            medians[0] += t[0].median() / 2;
-            medians[1] += t[1].median() / 2;
-            *ratio = ratio_of(t[0].median(), t[1].median());
-            p10 += ratio_of(t[0].quantile(0.1), t[1].quantile(0.1)) / 2.0;
-        }
-        println!(
-            "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} |",
-            backend.name(),
-            ms(medians[0]),
-            ms(medians[1]),
-            0.5 * (ratios[0] + ratios[1]),
-            ratios[0],
-            ratios[1],
-            p10
         );
-    }
-
-    let counts = [1usize, 2, 8, farol_core::MAX_LIGHTS, 64];
-    println!(
-        "\n## Light scaling: point lights around the bunny at {w}×{h} (at most MAX_LIGHTS = {} are used)\n",
-        farol_core::MAX_LIGHTS
-    );
-    println!("Per-frame medians, the light counts interleaved frame by frame.\n");
-    print!("| backend |");
-    for n in counts {
-        print!(" {n} |");
-    }
-    println!("\n| --- |{}", " ---: |".repeat(counts.len()));
-    for backend in FrameBackend::ALL {
-        let mut farol = FarolFrames::new(backend, w, h)?;
-        let mut worlds: Vec<_> = counts
-            .iter()
-            .map(|&n| with_point_lights(w, h, n))
-            .collect::<Result<_>>()?;
-        let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
-        print!("| {} |", backend.name());
-        for t in &times {
-            print!(
-                " {:.2} ms ({:.2}×) |",
-                ms(t.median()),
-                ratio_of(t.median(), times[0].median())
+        println!(
+            "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | p10 ratio |"
+        );
+        println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+        for backend in FrameBackend::ALL {
+            let o = overhead(backend, &|| practice5(w, h), (w, h), frames)?;
+            println!(
+                "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                backend.name(),
+                ms(o.medians[0]),
+                ms(o.medians[1]),
+                o.ratio(),
+                o.ratios[0],
+                o.ratios[1],
+                o.p10
             );
         }
-        println!();
     }
-
-    println!("\n## CPU cost of a frame (no GPU): World::draw into a null renderer\n");
-    let one = cpu_frame(1, 8, if quick { 200 } else { 2000 })?;
-    let many = cpu_frame(1000, 8, if quick { 5 } else { 50 })?;
-    println!("| models | lights | µs per frame | ns per model |\n| ---: | ---: | ---: | ---: |");
-    println!(
-        "| 1 | 8 | {:.2} | {:.0} |",
-        one.as_secs_f64() * 1e6,
-        one.as_secs_f64() * 1e9
-    );
-    println!(
-        "| 1000 | 8 | {:.1} | {:.0} |",
-        many.as_secs_f64() * 1e6,
-        many.as_secs_f64() * 1e9 / 1000.0
-    );
-
-    println!(
-        "\n## Time to first frame ({w}×{h}): context or device, compile, upload, draw, readback\n"
-    );
-    println!("| backend | ms |\n| --- | ---: |");
-    for backend in FrameBackend::ALL {
-        let t = first_frame(backend, w, h)?;
-        println!("| {} | {:.0} |", backend.name(), ms(t));
+    if wanted(Table::DrawBound) {
+        let models = 10_000;
+        let (dw, dh) = DRAW_BOUND_SIZE;
+        let draw_frames = if quick { 10 } else { 60 };
+        println!(
+            "\n## Engine overhead, draw-bound: {models} small models at {dw}×{dh}, farol against a bare program\n"
+        );
+        println!(
+            "Each model a tetrahedron (4 triangles) with its own transform, 2 lights: the engine's\n\
+         per-draw work dominates the frame. The bare program reads the camera, the lights\n\
+         and every model's transform from the world each frame and writes each draw's\n\
+         uniforms by hand (on GL, what every draw shares once per frame). {draw_frames} frames\n\
+         a side, interleaved, both creation orders, as above.\n"
+        );
+        println!(
+            "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | farol ns/draw | bare ns/draw |"
+        );
+        println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+        for backend in FrameBackend::ALL {
+            let o = overhead(
+                backend,
+                &|| Ok(draw_bound(models)),
+                DRAW_BOUND_SIZE,
+                draw_frames,
+            )?;
+            let per_draw = |d: Duration| d.as_secs_f64() * 1e9 / models as f64;
+            println!(
+                "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.0} | {:.0} |",
+                backend.name(),
+                ms(o.medians[0]),
+                ms(o.medians[1]),
+                o.ratio(),
+                o.ratios[0],
+                o.ratios[1],
+                per_draw(o.medians[0]),
+                per_draw(o.medians[1]),
+            );
+        }
+    }
+    if wanted(Table::Lights) {
+        let counts = [1usize, 2, 8, farol_core::MAX_LIGHTS, 64];
+        println!(
+            "\n## Light scaling: point lights around the bunny at {w}×{h} (at most MAX_LIGHTS = {} are used)\n",
+            farol_core::MAX_LIGHTS
+        );
+        println!("Per-frame medians, the light counts interleaved frame by frame.\n");
+        print!("| backend |");
+        for n in counts {
+            print!(" {n} |");
+        }
+        println!("\n| --- |{}", " ---: |".repeat(counts.len()));
+        for backend in FrameBackend::ALL {
+            let mut farol = FarolFrames::new(backend, w, h)?;
+            let mut worlds: Vec<_> = counts
+                .iter()
+                .map(|&n| with_point_lights(w, h, n))
+                .collect::<Result<_>>()?;
+            let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
+            print!("| {} |", backend.name());
+            for t in &times {
+                print!(
+                    " {:.2} ms ({:.2}×) |",
+                    ms(t.median()),
+                    ratio_of(t.median(), times[0].median())
+                );
+            }
+            println!();
+        }
+    }
+    if wanted(Table::Cpu) {
+        println!("\n## CPU cost of a frame (no GPU): World::draw into a null renderer\n");
+        let one = cpu_frame(1, 8, if quick { 200 } else { 2000 })?;
+        let many = cpu_frame(1000, 8, if quick { 5 } else { 50 })?;
+        println!(
+            "| models | lights | µs per frame | ns per model |\n| ---: | ---: | ---: | ---: |"
+        );
+        println!(
+            "| 1 | 8 | {:.2} | {:.0} |",
+            one.as_secs_f64() * 1e6,
+            one.as_secs_f64() * 1e9
+        );
+        println!(
+            "| 1000 | 8 | {:.1} | {:.0} |",
+            many.as_secs_f64() * 1e6,
+            many.as_secs_f64() * 1e9 / 1000.0
+        );
+    }
+    if wanted(Table::FirstFrame) {
+        println!(
+            "\n## Time to first frame ({w}×{h}): context or device, compile, upload, draw, readback\n"
+        );
+        println!("| backend | ms |\n| --- | ---: |");
+        for backend in FrameBackend::ALL {
+            let t = first_frame(backend, w, h)?;
+            println!("| {} | {:.0} |", backend.name(), ms(t));
+        }
     }
     Ok(())
 }

@@ -113,6 +113,9 @@ enum Command {
         /// Fewer rounds: a quick look, noisier.
         #[arg(long)]
         quick: bool,
+        /// Only these tables (repeatable); all of them when not given.
+        #[arg(long, value_enum)]
+        only: Vec<bench::Table>,
     },
     /// Convert an OBJ file to the course's .msh.xml (smooth normals where it has none).
     Convert {
@@ -162,7 +165,7 @@ fn main() -> ExitCode {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
         Command::Convert { input, output } => convert::run(&input, &output),
         #[cfg(feature = "bench")]
-        Command::Bench { quick } => bench::run(quick),
+        Command::Bench { quick, only } => bench::run(quick, &only),
         Command::Demo { show, mesh } => {
             demo::demo_world(mesh.as_deref(), show.size).and_then(|w| {
                 viewer::run(

@@ -91,14 +91,33 @@ impl GpuBuffer {
         }
     }
 
-    /// Draws the triangles with the current program.
+    /// Draws the triangles with the current program (binds the vertex array,
+    /// draws, unbinds it).
     pub fn draw(&self) {
+        self.bind();
+        self.draw_bound();
+        // SAFETY: unbinding on the current context.
+        unsafe { self.gl.bind_vertex_array(None) };
+    }
+
+    /// The vertex array object.
+    pub fn vao(&self) -> glow::VertexArray {
+        self.vao
+    }
+
+    /// Binds the vertex array.
+    pub fn bind(&self) {
         // SAFETY: the VAO is alive and complete.
+        unsafe { self.gl.bind_vertex_array(Some(self.vao)) };
+    }
+
+    /// Draws the triangles with the current program and the vertex array
+    /// [`GpuBuffer::bind`] bound.
+    pub fn draw_bound(&self) {
+        // SAFETY: the caller bound this VAO; its element buffer holds `index_count` u32s.
         unsafe {
-            self.gl.bind_vertex_array(Some(self.vao));
             self.gl
                 .draw_elements(glow::TRIANGLES, self.index_count, glow::UNSIGNED_INT, 0);
-            self.gl.bind_vertex_array(None);
         }
     }
 }

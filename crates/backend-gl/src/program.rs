@@ -27,10 +27,26 @@ impl ShaderSource {
 
 /// A linked GL program. Attribute locations are bound before linking to core's
 /// [`ATTRIBUTES`]; every uniform of core's layout is looked up once.
+///
+/// A uniform keeps its value in the program object between draws, so the
+/// program remembers the last value it wrote at each location of core's
+/// layout and skips a write of the same bits: the per-frame values every draw
+/// repeats (lights, ambient, the material of a mesh drawn many times) reach
+/// the driver once.
 pub struct GlProgram {
     gl: Rc<glow::Context>,
     program: glow::Program,
     locations: Vec<Option<glow::UniformLocation>>,
+    /// The last bits written at each location below `shadow.len()`, and
+    /// whether anything was written there yet.
+    shadow: Vec<Option<[u32; 16]>>,
+    /// The [`farol_core::State::serial`] whose frame uniforms this program
+    /// holds (0: none).
+    frame_serial: u64,
+    /// The pass serial and the address of the material whose uniforms it
+    /// holds: within one pass the world is not changed, so the same material
+    /// (the same mesh part, drawn for many models) is written once.
+    material_key: (u64, usize),
 }
 
 impl std::fmt::Debug for GlProgram {
@@ -117,14 +133,59 @@ impl GlProgram {
             program
         };
         // SAFETY: the program is linked.
-        let locations = UniformId::all()
+        let locations: Vec<Option<glow::UniformLocation>> = UniformId::all()
             .map(|id| unsafe { gl.get_uniform_location(program, id.name()) })
             .collect();
+        // Drivers number locations densely from 0; the shadow covers core's
+        // (a location beyond it, or a user's own uniform by name, is written
+        // through every time).
+        let slots = locations
+            .iter()
+            .flatten()
+            .map(|l| l.0 as usize + 1)
+            .max()
+            .unwrap_or(0)
+            .min(MAX_SHADOWED_LOCATIONS);
         Ok(Self {
             gl,
             program,
             locations,
+            shadow: vec![None; slots],
+            frame_serial: 0,
+            material_key: (0, 0),
         })
+    }
+
+    /// Writes every uniform of core's contract for a draw in `state`: the
+    /// frame uniforms only when this program does not hold `state`'s yet
+    /// (see [`farol_core::State::serial`]), the material's only when it
+    /// holds another material's, then the draw's. The program must be bound.
+    pub fn prepare(&mut self, material: &farol_core::Material, state: &farol_core::State) {
+        if state.serial == 0 || state.serial != self.frame_serial {
+            state.prepare_frame(self);
+            self.frame_serial = state.serial;
+        }
+        let key = (state.serial, std::ptr::from_ref(material) as usize);
+        if state.serial == 0 || key != self.material_key {
+            material.prepare_material(self);
+            self.material_key = key;
+        }
+        farol_core::Material::prepare_draw(state, self);
+    }
+
+    /// Whether `bits` differ from the last write at `location` (recording
+    /// them); `true` for a location without a shadow.
+    fn changes(&mut self, location: Location, bits: &[u32]) -> bool {
+        let Some(slot) = self.shadow.get_mut(location.0 as usize) else {
+            return true;
+        };
+        let mut value = [0u32; 16];
+        value[..bits.len()].copy_from_slice(bits);
+        if *slot == Some(value) {
+            return false;
+        }
+        *slot = Some(value);
+        true
     }
 
     /// The lighting program shipped with farol.
@@ -166,6 +227,13 @@ fn native(location: Location) -> glow::UniformLocation {
     glow::NativeUniformLocation(location.0)
 }
 
+/// The most uniform locations a program shadows (core's layout has 57).
+const MAX_SHADOWED_LOCATIONS: usize = 1024;
+
+fn bits<const N: usize>(values: [f32; N]) -> [u32; N] {
+    values.map(f32::to_bits)
+}
+
 /// Uniform writes go to the current program: [`GlProgram::bind`] it first.
 impl Shader for GlProgram {
     fn location(&self, name: &str) -> Option<Location> {
@@ -181,39 +249,53 @@ impl Shader for GlProgram {
         self.locations[id.index()].as_ref().map(|l| Location(l.0))
     }
     fn set_int(&mut self, location: Location, value: i32) {
-        // SAFETY: a location of this program; the program is current.
-        unsafe { self.gl.uniform_1_i32(Some(&native(location)), value) }
+        if self.changes(location, &[value.cast_unsigned()]) {
+            // SAFETY: a location of this program; the program is current.
+            unsafe { self.gl.uniform_1_i32(Some(&native(location)), value) }
+        }
     }
     fn set_float(&mut self, location: Location, value: f32) {
-        // SAFETY: as above.
-        unsafe { self.gl.uniform_1_f32(Some(&native(location)), value) }
+        if self.changes(location, &[value.to_bits()]) {
+            // SAFETY: as above.
+            unsafe { self.gl.uniform_1_f32(Some(&native(location)), value) }
+        }
     }
     fn set_vec3(&mut self, location: Location, v: Vec3) {
-        // SAFETY: as above.
-        unsafe {
-            self.gl
-                .uniform_3_f32(Some(&native(location)), v.x, v.y, v.z)
+        if self.changes(location, &bits(v.to_array())) {
+            // SAFETY: as above.
+            unsafe {
+                self.gl
+                    .uniform_3_f32(Some(&native(location)), v.x, v.y, v.z)
+            }
         }
     }
     fn set_vec4(&mut self, location: Location, v: Vec4) {
-        // SAFETY: as above.
-        unsafe {
-            self.gl
-                .uniform_4_f32(Some(&native(location)), v.x, v.y, v.z, v.w)
+        if self.changes(location, &bits(v.to_array())) {
+            // SAFETY: as above.
+            unsafe {
+                self.gl
+                    .uniform_4_f32(Some(&native(location)), v.x, v.y, v.z, v.w)
+            }
         }
     }
     fn set_mat3(&mut self, location: Location, m: &Mat3) {
-        // SAFETY: as above.
-        unsafe {
-            self.gl
-                .uniform_matrix_3_f32_slice(Some(&native(location)), false, &m.to_cols_array())
+        let columns = m.to_cols_array();
+        if self.changes(location, &bits(columns)) {
+            // SAFETY: as above.
+            unsafe {
+                self.gl
+                    .uniform_matrix_3_f32_slice(Some(&native(location)), false, &columns)
+            }
         }
     }
     fn set_mat4(&mut self, location: Location, m: &Mat4) {
-        // SAFETY: as above.
-        unsafe {
-            self.gl
-                .uniform_matrix_4_f32_slice(Some(&native(location)), false, &m.to_cols_array())
+        let columns = m.to_cols_array();
+        if self.changes(location, &bits(columns)) {
+            // SAFETY: as above.
+            unsafe {
+                self.gl
+                    .uniform_matrix_4_f32_slice(Some(&native(location)), false, &columns)
+            }
         }
     }
 }

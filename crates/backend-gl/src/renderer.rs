@@ -29,6 +29,21 @@ pub struct GlRenderer {
     white: GlTexture,
     target_height: u32,
     reset: ResetWatch,
+    /// The GL state this renderer set during the current frame.
+    bound: Bound,
+}
+
+/// What the renderer last set, so that a draw sets only what differs from
+/// the draw before (`None`: unknown, set it). Forgotten at the start of each
+/// frame: between frames others may use the context.
+#[derive(Debug, Default, Clone, Copy)]
+struct Bound {
+    culling: Option<bool>,
+    depth_write: Option<bool>,
+    blend: Option<BlendMode>,
+    program: Option<glow::Program>,
+    texture: Option<Option<glow::Texture>>,
+    vao: Option<glow::VertexArray>,
 }
 
 impl std::fmt::Debug for GlRenderer {
@@ -57,6 +72,7 @@ impl GlRenderer {
             cache: GpuCache::default(),
             target_height: 1,
             reset: ResetWatch::NONE,
+            bound: Bound::default(),
         })
     }
 
@@ -105,15 +121,17 @@ impl GlRenderer {
     /// The texture to bind for a material: its image, white (no change to the
     /// colour) when its image failed to load (warned once), or none when it
     /// has no image and the shader does not sample.
-    fn texture_for(&mut self, material: &Material) -> Option<&GlTexture> {
+    fn texture_for(&mut self, material: &Material) -> Option<glow::Texture> {
         let path = material.image()?;
-        let gl = &self.gl;
+        let (gl, bound) = (&self.gl, &mut self.bound);
         let loaded = self.cache.texture(path, |path| {
+            // Loading binds (then unbinds) the new texture.
+            bound.texture = None;
             GlTexture::load(gl.clone(), path)
                 .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
                 .ok()
         });
-        Some(loaded.as_ref().unwrap_or(&self.white))
+        Some(loaded.as_ref().unwrap_or(&self.white).raw())
     }
 
     /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists, and
@@ -142,7 +160,11 @@ impl GlRenderer {
     pub fn render_bound(&mut self, world: &mut World, height: u32) -> Result<(), GlError> {
         self.reset.check()?;
         self.target_height = height;
+        self.bound = Bound::default();
         world.draw(self)?;
+        // SAFETY: unbinding on the current context.
+        unsafe { self.gl.bind_vertex_array(None) };
+        self.bound.vao = None;
         self.collect_garbage();
         // Hand the frame to the driver: without it llvmpipe keeps queueing
         // frames (and the storage of deleted buffers) until something waits.
@@ -194,7 +216,9 @@ impl Renderer for GlRenderer {
             gl.scissor(v.x as i32, y, v.width as i32, v.height as i32);
             gl.enable(glow::SCISSOR_TEST);
             gl.clear_color(c.x, c.y, c.z, 1.0);
+            // Depth writes back on before the camera clears (the course's rule).
             gl.depth_mask(true);
+            self.bound.depth_write = Some(true);
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
             gl.disable(glow::SCISSOR_TEST);
             gl.enable(glow::DEPTH_TEST);
@@ -207,31 +231,39 @@ impl Renderer for GlRenderer {
 
     fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), GlError> {
         let material = &part.material;
-        match self.texture_for(material) {
-            Some(texture) => texture.bind(COLOR_TEXTURE_UNIT as u32),
-            // Nothing bound for an untextured material: on llvmpipe a bound
-            // (if unsampled) texture costs ~3 % of the Practice-5 frame.
-            // SAFETY: unbinding on the current context.
-            None => unsafe {
-                self.gl
-                    .active_texture(glow::TEXTURE0 + COLOR_TEXTURE_UNIT as u32);
-                self.gl.bind_texture(glow::TEXTURE_2D, None);
-            },
-        }
+        // Nothing bound for an untextured material: on llvmpipe a bound (if
+        // unsampled) texture costs ~3 % of the Practice-5 frame.
+        let texture = self.texture_for(material);
         let gl = self.gl.clone();
-        // SAFETY: plain state changes on the current context.
+        let b = &mut self.bound;
+        // Only what differs from the previous draw is set.
+        // SAFETY: plain state changes on the current context, with objects of it.
         unsafe {
-            if material.culling() {
-                gl.enable(glow::CULL_FACE);
-            } else {
-                gl.disable(glow::CULL_FACE);
+            if b.texture != Some(texture) {
+                gl.active_texture(glow::TEXTURE0 + COLOR_TEXTURE_UNIT as u32);
+                gl.bind_texture(glow::TEXTURE_2D, texture);
+                b.texture = Some(texture);
             }
-            gl.depth_mask(material.depth_write());
-            gl.enable(glow::BLEND);
-            match material.blend() {
-                BlendMode::Alpha => gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA),
-                BlendMode::Add => gl.blend_func(glow::SRC_ALPHA, glow::ONE),
-                BlendMode::Mul => gl.blend_func(glow::ZERO, glow::SRC_COLOR),
+            if b.culling != Some(material.culling()) {
+                if material.culling() {
+                    gl.enable(glow::CULL_FACE);
+                } else {
+                    gl.disable(glow::CULL_FACE);
+                }
+                b.culling = Some(material.culling());
+            }
+            if b.depth_write != Some(material.depth_write()) {
+                gl.depth_mask(material.depth_write());
+                b.depth_write = Some(material.depth_write());
+            }
+            if b.blend != Some(material.blend()) {
+                gl.enable(glow::BLEND);
+                match material.blend() {
+                    BlendMode::Alpha => gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA),
+                    BlendMode::Add => gl.blend_func(glow::SRC_ALPHA, glow::ONE),
+                    BlendMode::Mul => gl.blend_func(glow::ZERO, glow::SRC_COLOR),
+                }
+                b.blend = Some(material.blend());
             }
         }
         let program = match material.shader_or_default(state) {
@@ -240,14 +272,22 @@ impl Renderer for GlRenderer {
                 GlError::Gl(format!("no program registered as shader handle {}", h.0))
             })?,
         };
-        program.bind();
-        material.prepare(state, program);
-        let gl = &self.gl;
-        self.cache
-            .buffer(&part.buffer, material.image(), |b| {
-                GpuBuffer::new(gl.clone(), b)
-            })?
-            .draw();
+        if self.bound.program != Some(program.raw()) {
+            program.bind();
+            self.bound.program = Some(program.raw());
+        }
+        program.prepare(material, state);
+        let bound = &mut self.bound;
+        let buffer = self.cache.buffer(&part.buffer, material.image(), |b| {
+            // Uploading binds (then unbinds) the new vertex array.
+            bound.vao = None;
+            GpuBuffer::new(gl.clone(), b)
+        })?;
+        if self.bound.vao != Some(buffer.vao()) {
+            buffer.bind();
+            self.bound.vao = Some(buffer.vao());
+        }
+        buffer.draw_bound();
         Ok(())
     }
 }

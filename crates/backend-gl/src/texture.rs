@@ -89,6 +89,11 @@ impl GlTexture {
         }
     }
 
+    /// The GL texture object.
+    pub fn raw(&self) -> glow::Texture {
+        self.texture
+    }
+
     /// Width and height in pixels.
     pub fn size(&self) -> (u32, u32) {
         self.size

@@ -39,7 +39,7 @@ pub use device::{BackendChoice, Gpu, LostFlag};
 pub use error::WgpuError;
 pub use layout::check_uniform_layout;
 pub use offscreen::OffscreenRenderer;
-pub use program::WgpuProgram;
+pub use program::{PipelineStates, WgpuProgram};
 pub use renderer::WgpuRenderer;
 pub use target::OffscreenTarget;
 pub use texture::load_image;

@@ -77,13 +77,50 @@ pub(crate) struct PipelineKey {
     pub format: wgpu::TextureFormat,
 }
 
+/// The fixed-function state of one pipeline, as given to wgpu: what a
+/// material's render states became (and what tests compare with a bare
+/// program's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineStates {
+    /// Topology, winding and culling.
+    pub primitive: wgpu::PrimitiveState,
+    /// Depth test, depth writes.
+    pub depth_stencil: wgpu::DepthStencilState,
+    /// The colour target's blending.
+    pub blend: wgpu::BlendState,
+    /// The colour target's format.
+    pub format: wgpu::TextureFormat,
+}
+
+impl PipelineStates {
+    fn of(key: PipelineKey) -> Self {
+        Self {
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: key.culling.then_some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(key.depth_write),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            },
+            blend: blend_state(key.blend),
+            format: key.format,
+        }
+    }
+}
+
 /// A WGSL program (entry points `vs_main`, `fs_main`) checked against core's
 /// uniform layout, with its pipelines per set of render states.
 #[derive(Debug)]
 pub struct WgpuProgram {
     file: String,
     module: wgpu::ShaderModule,
-    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
 }
 
 fn blend_state(blend: BlendMode) -> wgpu::BlendState {
@@ -136,9 +173,10 @@ impl WgpuProgram {
         layouts: &BindLayouts,
         key: PipelineKey,
     ) -> wgpu::RenderPipeline {
-        if let Some(p) = self.pipelines.get(&key) {
+        if let Some((p, _)) = self.pipelines.get(&key) {
             return p.clone();
         }
+        let states = PipelineStates::of(key);
         let offsets = [
             std::mem::offset_of!(Vertex, position),
             std::mem::offset_of!(Vertex, texcoord),
@@ -170,34 +208,28 @@ impl WgpuProgram {
                     attributes: &attributes,
                 })],
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                cull_mode: key.culling.then_some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(key.depth_write),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            primitive: states.primitive,
+            depth_stencil: Some(states.depth_stencil.clone()),
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &self.module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: key.format,
-                    blend: Some(blend_state(key.blend)),
+                    format: states.format,
+                    blend: Some(states.blend),
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
             }),
             multiview_mask: None,
             cache: None,
         });
-        self.pipelines.insert(key, pipeline.clone());
+        self.pipelines.insert(key, (pipeline.clone(), states));
         pipeline
+    }
+
+    /// The states of every pipeline made so far.
+    pub fn pipeline_states(&self) -> impl Iterator<Item = &PipelineStates> {
+        self.pipelines.values().map(|(_, s)| s)
     }
 }

@@ -14,7 +14,7 @@ use farol_core::{
 use crate::clear::ViewportClear;
 use crate::device::Gpu;
 use crate::error::WgpuError;
-use crate::program::{BindLayouts, PipelineKey, WgpuProgram};
+use crate::program::{BindLayouts, PipelineKey, PipelineStates, WgpuProgram};
 use crate::target::{COLOR_FORMAT, OffscreenTarget};
 use crate::texture::{load_image, upload};
 
@@ -56,6 +56,8 @@ pub struct WgpuRenderer {
     stride: usize,
     // The frame being recorded (capacities kept between frames).
     block: UniformBlock,
+    /// The `State::serial` whose frame uniforms `block` holds (0: none).
+    block_serial: u64,
     staging: Vec<u8>,
     passes: Vec<PassRecord>,
     draws: Vec<DrawRecord>,
@@ -121,16 +123,7 @@ impl WgpuRenderer {
         let device = gpu.device.clone();
         let layouts = BindLayouts::new(&device);
         let lighting = WgpuProgram::new(gpu, crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL)?;
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("farol linear repeat"),
-            address_mode_u: wgpu::AddressMode::Repeat,
-            address_mode_v: wgpu::AddressMode::Repeat,
-            address_mode_w: wgpu::AddressMode::Repeat,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        });
+        let sampler = device.create_sampler(&Self::sampler_descriptor());
         let white = upload(
             &device,
             &gpu.queue,
@@ -154,6 +147,7 @@ impl WgpuRenderer {
             uniform_group,
             stride,
             block: UniformBlock::new(),
+            block_serial: 0,
             staging: Vec::new(),
             passes: Vec::new(),
             draws: Vec::new(),
@@ -162,6 +156,31 @@ impl WgpuRenderer {
             lost: gpu.lost_flag(),
             device,
         })
+    }
+
+    /// The sampler of every 2D texture: the course's linear, mipmapped,
+    /// repeating filter.
+    pub fn sampler_descriptor() -> wgpu::SamplerDescriptor<'static> {
+        wgpu::SamplerDescriptor {
+            label: Some("farol linear repeat"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        }
+    }
+
+    /// The fixed-function states of every pipeline this renderer has made,
+    /// over all its programs.
+    pub fn pipeline_states(&self) -> Vec<PipelineStates> {
+        std::iter::once(&self.lighting)
+            .chain(&self.programs)
+            .flat_map(WgpuProgram::pipeline_states)
+            .cloned()
+            .collect()
     }
 
     fn uniform_buffer(device: &wgpu::Device, size: usize) -> wgpu::Buffer {
@@ -367,13 +386,25 @@ impl WgpuRenderer {
                     );
                 }
             }
+            // Each draw sets only what differs from the draw before it (a
+            // viewport clear sets its own pipeline, hence `None` at first).
+            let mut previous: Option<&DrawRecord> = None;
             for d in &self.draws[pass.draws.clone()] {
-                rp.set_pipeline(&d.pipeline);
+                if previous.is_none_or(|p| p.pipeline != d.pipeline) {
+                    rp.set_pipeline(&d.pipeline);
+                }
                 rp.set_bind_group(0, &self.uniform_group, &[d.uniform_offset]);
-                rp.set_bind_group(1, &d.texture, &[]);
-                rp.set_vertex_buffer(0, d.vertices.slice(..));
-                rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
+                if previous.is_none_or(|p| p.texture != d.texture) {
+                    rp.set_bind_group(1, &d.texture, &[]);
+                }
+                if previous.is_none_or(|p| p.vertices != d.vertices) {
+                    rp.set_vertex_buffer(0, d.vertices.slice(..));
+                }
+                if previous.is_none_or(|p| p.indices != d.indices) {
+                    rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
+                }
                 rp.draw_indexed(0..d.count, 0, 0..1);
+                previous = Some(d);
             }
         }
         self.queue.submit([encoder.finish()]);
@@ -401,7 +432,14 @@ impl Renderer for WgpuRenderer {
 
     fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), WgpuError> {
         let material = &part.material;
-        material.prepare(state, &mut self.block);
+        // The block keeps its values from draw to draw: the frame uniforms
+        // are written once per camera pass (see `State::serial`).
+        if state.serial == 0 || state.serial != self.block_serial {
+            state.prepare_frame(&mut self.block);
+            self.block_serial = state.serial;
+        }
+        material.prepare_material(&mut self.block);
+        Material::prepare_draw(state, &mut self.block);
         let uniform_offset = self.staging.len() as u32;
         self.staging.extend_from_slice(self.block.bytes());
         self.staging

@@ -1,13 +1,14 @@
 //! `cargo bench -p farol-bench`: criterion timings of the loader, the CPU cost
-//! of a frame, the Practice-5 frame through farol and through the bare
-//! programs, light scaling and time to first frame, per backend. The ratios
-//! (farol / bare, N lights / 1 light) are printed by `farol bench`, which
-//! interleaves both sides in one process.
+//! of a frame, the Practice-5 frame and the draw-bound scene through farol and
+//! through the bare programs (interleaved), light scaling and time to first
+//! frame, per backend. The ratios (farol / bare, N lights / 1 light) are
+//! printed by `farol bench`, which interleaves both sides frame by frame.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use std::hint::black_box;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use farol_bench::{FarolFrames, FrameBackend, FrameRunner, NullRenderer, bare, practice5};
@@ -37,25 +38,67 @@ fn cpu_frame(c: &mut Criterion) {
             world.add(farol_core::Entity::model(format!("{i}"), mesh.clone()));
         }
         let mut r = NullRenderer::default();
-        b.iter(|| world.draw(&mut r))
+        b.iter(|| world.draw(&mut r).expect("the null renderer never fails"))
     });
 }
 
-fn frames(c: &mut Criterion) {
-    let mut g = c.benchmark_group("frame 800x600 practice5");
-    g.sample_size(20);
+/// farol and the bare program on the same backend, interleaved: each timed
+/// frame of one side follows an untimed frame of the other, so both meet the
+/// same drift of clocks, caches and neighbours (criterion times one function
+/// at a time). A frame that fails stops the bench.
+fn overhead(c: &mut Criterion, group: &str, make: &dyn Fn() -> farol_core::World, samples: usize) {
+    let mut g = c.benchmark_group(group);
+    g.sample_size(samples);
     for backend in FrameBackend::ALL {
-        let mut world = practice5(800, 600).expect("the demo scene loads");
-        let mut farol = FarolFrames::new(backend, 800, 600).expect("the backend starts");
-        g.bench_function(format!("{}/farol", backend.name()), |b| {
-            b.iter(|| farol.frame(&mut world))
-        });
+        let mut world = make();
+        let mut other = make();
+        let cam = world
+            .get(world.cameras()[0])
+            .and_then(|e| e.as_camera())
+            .map(|c| (c.viewport.width, c.viewport.height))
+            .expect("the scene has a camera");
+        let mut farol = FarolFrames::new(backend, cam.0, cam.1).expect("the backend starts");
         let mut baseline = bare::for_backend(backend, &world).expect("the bare program starts");
-        g.bench_function(format!("{}/bare", backend.name()), |b| {
-            b.iter(|| baseline.frame(&mut world))
-        });
+        for side in ["farol", "bare"] {
+            g.bench_function(format!("{}/{side}", backend.name()), |b| {
+                b.iter_custom(|iters| {
+                    let mut timed = Duration::ZERO;
+                    for _ in 0..iters {
+                        let (this, that): (&mut dyn FrameRunner, &mut dyn FrameRunner) =
+                            if side == "farol" {
+                                (&mut farol, baseline.as_mut())
+                            } else {
+                                (baseline.as_mut(), &mut farol)
+                            };
+                        that.frame(&mut other).expect("the other side draws");
+                        let t = Instant::now();
+                        this.frame(&mut world).expect("the frame draws");
+                        timed += t.elapsed();
+                    }
+                    timed
+                })
+            });
+        }
     }
     g.finish();
+}
+
+fn frames(c: &mut Criterion) {
+    overhead(
+        c,
+        "frame 800x600 practice5",
+        &|| practice5(800, 600).expect("the demo scene loads"),
+        20,
+    );
+}
+
+fn draw_bound(c: &mut Criterion) {
+    overhead(
+        c,
+        "frame draw-bound 10000 models",
+        &|| farol_bench::draw_bound(10_000),
+        10,
+    );
 }
 
 fn light_scaling(c: &mut Criterion) {
@@ -66,7 +109,7 @@ fn light_scaling(c: &mut Criterion) {
         for n in [1, 2, 8, farol_core::MAX_LIGHTS, 64] {
             let mut world = farol_bench::with_point_lights(800, 600, n).expect("the scene builds");
             g.bench_function(format!("{}/{n}", backend.name()), |b| {
-                b.iter(|| farol.frame(&mut world))
+                b.iter(|| farol.frame(&mut world).expect("the frame draws"))
             });
         }
     }
@@ -78,7 +121,7 @@ fn first_frame(c: &mut Criterion) {
     g.sample_size(10);
     for backend in FrameBackend::ALL {
         g.bench_function(backend.name(), |b| {
-            b.iter(|| farol_bench::first_frame(backend, 800, 600))
+            b.iter(|| farol_bench::first_frame(backend, 800, 600).expect("the first frame draws"))
         });
     }
     g.finish();
@@ -89,6 +132,7 @@ criterion_group!(
     loader,
     cpu_frame,
     frames,
+    draw_bound,
     light_scaling,
     first_frame
 );

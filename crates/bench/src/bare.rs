@@ -1,17 +1,26 @@
-//! Bare programs: the Practice-5 frame drawn without farol's engine — the same
-//! mesh uploaded by hand, the same shader source, every uniform computed with
-//! glam and written by hand each frame. The baseline of the overhead ratio.
+//! Bare programs: a world's frame drawn without farol's engine — the mesh
+//! uploaded by hand, the same shader source, and every frame the camera, the
+//! lights and each model's matrices read from the world and computed with
+//! plain glam, the uniforms written by hand. The baseline of the overhead
+//! ratios.
+//!
+//! They draw every model entity of the world with the first model's mesh (its
+//! first buffer and material): the Practice-5 bunny, or the many small models
+//! of the draw-bound scene ([`crate::draw_bound`]). They do what an efficient
+//! hand-written program does and farol does not: uniforms that are the same
+//! for every draw (lights, ambient, material) are written once per frame on
+//! GL, and the render state is set once per frame.
 
 use std::rc::Rc;
 
 use anyhow::{Context, Result, anyhow};
 use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
-use farol_core::{LightKind, Vertex, World};
+use farol_core::{LightKind, MAX_LIGHTS, Vertex, World};
 use glow::HasContext;
 
 use crate::{FrameBackend, FrameRunner};
 
-/// The bare program for `backend`, drawing `world`'s first model.
+/// The bare program for `backend`, drawing `world`'s models.
 pub fn for_backend(backend: FrameBackend, world: &World) -> Result<Box<dyn FrameRunner>> {
     Ok(match backend {
         FrameBackend::Gl => Box::new(BareGl::new(world)?),
@@ -21,58 +30,134 @@ pub fn for_backend(backend: FrameBackend, world: &World) -> Result<Box<dyn Frame
     })
 }
 
-/// Everything the shader needs, computed once from the world by plain glam.
-struct HandUniforms {
-    mvp: Mat4,
-    model_view: Mat4,
-    normal: Mat3,
-    ambient: Vec3,
-    color: Vec4,
-    shininess: f32,
-    lights: Vec<(Vec4, Vec3, f32)>,
+/// The first model's mesh and material, copied once to be uploaded by hand.
+struct HandMesh {
     vertices: Vec<Vertex>,
     indices: Vec<u32>,
+    color: Vec4,
+    shininess: f32,
     size: (u32, u32),
 }
 
-fn hand_uniforms(world: &World) -> Result<HandUniforms> {
-    let cam_entity = world
+fn hand_mesh(world: &World) -> Result<HandMesh> {
+    let camera = world
         .get(*world.cameras().first().context("no camera")?)
+        .and_then(|e| e.as_camera())
         .context("no camera")?;
-    let cam = cam_entity.as_camera().context("no camera")?;
-    let view = cam_entity.transform.matrix().inverse();
-    let projection = cam.projection_matrix();
     let (_, model) = world
         .entities()
         .find(|(_, e)| e.as_model().is_some())
         .context("no model")?;
     let part = &model.as_model().context("no model")?.mesh.parts[0];
-    let model_view = view * model.transform.matrix();
-    let lights = world
-        .lights()
-        .iter()
-        .filter_map(|&id| world.get(id))
-        .filter_map(|e| e.as_light().map(|l| (l, e.transform.position)))
-        .map(|(l, p)| {
-            let v = match l.kind {
-                LightKind::Directional => (view * l.direction.extend(0.0)).truncate().extend(0.0),
-                LightKind::Point => (view * p.extend(1.0)).truncate().extend(1.0),
-            };
-            (v, l.color, l.linear_attenuation)
-        })
-        .collect();
-    Ok(HandUniforms {
-        mvp: projection * model_view,
-        model_view,
-        normal: Mat3::from_mat4(model_view).inverse().transpose(),
-        ambient: world.ambient(),
-        color: part.material.color(),
-        shininess: f32::from(part.material.shininess()),
-        lights,
+    Ok(HandMesh {
         vertices: part.buffer.vertices().to_vec(),
         indices: part.buffer.indices().to_vec(),
-        size: (cam.viewport.width, cam.viewport.height),
+        color: part.material.color(),
+        shininess: f32::from(part.material.shininess()),
+        size: (camera.viewport.width, camera.viewport.height),
     })
+}
+
+/// What one frame needs beyond the models: read from the world by hand.
+#[derive(Default)]
+struct HandFrame {
+    view: Mat4,
+    projection: Mat4,
+    ambient: Vec3,
+    lights: [(Vec4, Vec3, f32); MAX_LIGHTS],
+    light_count: usize,
+}
+
+impl HandFrame {
+    /// Reads the camera and the enabled lights; allocates nothing.
+    fn read(&mut self, world: &World) -> Result<()> {
+        let cam = world
+            .get(*world.cameras().first().context("no camera")?)
+            .context("no camera")?;
+        self.view = cam.transform.matrix().inverse();
+        self.projection = cam.as_camera().context("no camera")?.projection_matrix();
+        self.ambient = world.ambient();
+        self.light_count = 0;
+        for e in world.lights().iter().filter_map(|&id| world.get(id)) {
+            let Some(l) = e.as_light().filter(|l| l.enabled) else {
+                continue;
+            };
+            if self.light_count == MAX_LIGHTS {
+                break;
+            }
+            let v = match l.kind {
+                LightKind::Directional => {
+                    (self.view * l.direction.extend(0.0)).truncate().extend(0.0)
+                }
+                LightKind::Point => (self.view * e.transform.position.extend(1.0))
+                    .truncate()
+                    .extend(1.0),
+            };
+            self.lights[self.light_count] = (v, l.color, l.linear_attenuation);
+            self.light_count += 1;
+        }
+        Ok(())
+    }
+}
+
+/// The model matrices of every model entity, in the world's order.
+fn models(world: &World) -> impl Iterator<Item = Mat4> + '_ {
+    world
+        .entities()
+        .filter(|(_, e)| e.as_model().is_some())
+        .map(|(_, e)| e.transform.matrix())
+}
+
+/// A GL program's fixed-function state, as the driver reports it after a
+/// frame: what the same-work test compares between farol and a bare program
+/// (pixels alone cannot show blending or binding differences on an opaque,
+/// untextured model).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GlState {
+    /// `GL_BLEND` enabled.
+    pub blend: bool,
+    /// Source and destination factors, colour then alpha.
+    pub blend_func: [i32; 4],
+    /// `GL_CULL_FACE` enabled, the face culled, the front face.
+    pub cull: (bool, i32, i32),
+    /// `GL_DEPTH_TEST` enabled, the depth function, depth writes.
+    pub depth: (bool, i32, bool),
+    /// The 2D texture bound on unit 0 (0: none).
+    pub texture_unit_0: i32,
+    /// `GL_SCISSOR_TEST` enabled.
+    pub scissor: bool,
+}
+
+impl GlState {
+    /// Queries the current context.
+    pub fn query(gl: &glow::Context) -> Self {
+        // SAFETY: plain queries on the current context.
+        unsafe {
+            let int = |p| gl.get_parameter_i32(p);
+            gl.active_texture(glow::TEXTURE0);
+            Self {
+                blend: gl.is_enabled(glow::BLEND),
+                blend_func: [
+                    int(glow::BLEND_SRC_RGB),
+                    int(glow::BLEND_DST_RGB),
+                    int(glow::BLEND_SRC_ALPHA),
+                    int(glow::BLEND_DST_ALPHA),
+                ],
+                cull: (
+                    gl.is_enabled(glow::CULL_FACE),
+                    int(glow::CULL_FACE_MODE),
+                    int(glow::FRONT_FACE),
+                ),
+                depth: (
+                    gl.is_enabled(glow::DEPTH_TEST),
+                    int(glow::DEPTH_FUNC),
+                    int(glow::DEPTH_WRITEMASK) != 0,
+                ),
+                texture_unit_0: int(glow::TEXTURE_BINDING_2D),
+                scissor: gl.is_enabled(glow::SCISSOR_TEST),
+            }
+        }
+    }
 }
 
 /// The bare OpenGL program.
@@ -83,7 +168,10 @@ pub struct BareGl {
     vao: glow::VertexArray,
     count: i32,
     fbo: farol_gl::OffscreenTarget,
-    u: HandUniforms,
+    mesh: HandMesh,
+    frame: HandFrame,
+    /// mvp, modelView, normalMatrix, ambient, numLights, materialColor,
+    /// shininess, useTexture, texSampler, then per light vector, color, linearAtt.
     loc: Vec<Option<glow::UniformLocation>>,
 }
 
@@ -102,10 +190,10 @@ const GL_NAMES: [&str; 9] = [
 impl BareGl {
     /// Compiles the lighting shader and uploads the world's first mesh by hand.
     pub fn new(world: &World) -> Result<Self> {
-        let u = hand_uniforms(world)?;
+        let mesh = hand_mesh(world)?;
         let ctx = farol_gl::HeadlessGl::new()?;
         let gl = ctx.gl.clone();
-        let fbo = farol_gl::OffscreenTarget::new(gl.clone(), u.size.0, u.size.1)?;
+        let fbo = farol_gl::OffscreenTarget::new(gl.clone(), mesh.size.0, mesh.size.1)?;
         // SAFETY: a current context; plain object creation.
         unsafe {
             let compile = |stage, src: &str| -> Result<glow::Shader> {
@@ -134,7 +222,7 @@ impl BareGl {
                 return Err(anyhow!(gl.get_program_info_log(program)));
             }
             let mut names: Vec<String> = GL_NAMES.iter().map(|s| (*s).to_owned()).collect();
-            for i in 0..u.lights.len() {
+            for i in 0..MAX_LIGHTS {
                 for f in ["vector", "color", "linearAtt"] {
                     names.push(format!("lights[{i}].{f}"));
                 }
@@ -149,14 +237,14 @@ impl BareGl {
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
             gl.buffer_data_u8_slice(
                 glow::ARRAY_BUFFER,
-                bytemuck::cast_slice(&u.vertices),
+                bytemuck::cast_slice(&mesh.vertices),
                 glow::STATIC_DRAW,
             );
             let ibo = gl.create_buffer().map_err(|e| anyhow!(e))?;
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
             gl.buffer_data_u8_slice(
                 glow::ELEMENT_ARRAY_BUFFER,
-                bytemuck::cast_slice(&u.indices),
+                bytemuck::cast_slice(&mesh.indices),
                 glow::STATIC_DRAW,
             );
             for (i, (n, off)) in [(3, 0), (2, 12), (3, 20)].into_iter().enumerate() {
@@ -165,52 +253,74 @@ impl BareGl {
             }
             gl.bind_vertex_array(None);
             Ok(Self {
-                count: u.indices.len() as i32,
+                count: mesh.indices.len() as i32,
                 gl,
                 ctx,
                 program,
                 vao,
                 fbo,
-                u,
+                mesh,
+                frame: HandFrame::default(),
                 loc,
             })
         }
     }
+
+    /// The GL state after the last frame (see [`GlState`]).
+    pub fn state(&self) -> Result<GlState> {
+        self.ctx.make_current()?;
+        Ok(GlState::query(&self.gl))
+    }
 }
 
 impl FrameRunner for BareGl {
-    fn frame(&mut self, _world: &mut World) -> Result<()> {
+    fn frame(&mut self, world: &mut World) -> Result<()> {
         self.ctx.make_current()?;
-        let (gl, u, l) = (&self.gl, &self.u, &self.loc);
+        self.frame.read(world)?;
+        let (gl, m, f, l) = (&self.gl, &self.mesh, &self.frame, &self.loc);
         self.fbo.bind();
         // SAFETY: objects of this context; locations of this program.
         unsafe {
-            gl.viewport(0, 0, u.size.0 as i32, u.size.1 as i32);
+            gl.viewport(0, 0, m.size.0 as i32, m.size.1 as i32);
             gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.depth_mask(true);
             gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
             gl.enable(glow::DEPTH_TEST);
+            gl.depth_func(glow::LESS);
             gl.enable(glow::CULL_FACE);
+            gl.cull_face(glow::BACK);
+            gl.front_face(glow::CCW);
             // The material's alpha blending, as farol (and the course) set it.
             gl.enable(glow::BLEND);
             gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
+            gl.active_texture(glow::TEXTURE0);
+            gl.bind_texture(glow::TEXTURE_2D, None);
             gl.use_program(Some(self.program));
-            gl.uniform_matrix_4_f32_slice(l[0].as_ref(), false, &u.mvp.to_cols_array());
-            gl.uniform_matrix_4_f32_slice(l[1].as_ref(), false, &u.model_view.to_cols_array());
-            gl.uniform_matrix_3_f32_slice(l[2].as_ref(), false, &u.normal.to_cols_array());
-            gl.uniform_3_f32(l[3].as_ref(), u.ambient.x, u.ambient.y, u.ambient.z);
-            gl.uniform_1_i32(l[4].as_ref(), u.lights.len() as i32);
-            gl.uniform_4_f32(l[5].as_ref(), u.color.x, u.color.y, u.color.z, u.color.w);
-            gl.uniform_1_f32(l[6].as_ref(), u.shininess);
+            // What every draw shares, once per frame.
+            gl.uniform_3_f32(l[3].as_ref(), f.ambient.x, f.ambient.y, f.ambient.z);
+            gl.uniform_1_i32(l[4].as_ref(), f.light_count as i32);
+            gl.uniform_4_f32(l[5].as_ref(), m.color.x, m.color.y, m.color.z, m.color.w);
+            gl.uniform_1_f32(l[6].as_ref(), m.shininess);
             gl.uniform_1_i32(l[7].as_ref(), 0);
             gl.uniform_1_i32(l[8].as_ref(), 0);
-            for (i, (v, c, a)) in u.lights.iter().enumerate() {
+            for (i, (v, c, a)) in f.lights[..f.light_count].iter().enumerate() {
                 let base = 9 + 3 * i;
                 gl.uniform_4_f32(l[base].as_ref(), v.x, v.y, v.z, v.w);
                 gl.uniform_3_f32(l[base + 1].as_ref(), c.x, c.y, c.z);
                 gl.uniform_1_f32(l[base + 2].as_ref(), *a);
             }
             gl.bind_vertex_array(Some(self.vao));
-            gl.draw_elements(glow::TRIANGLES, self.count, glow::UNSIGNED_INT, 0);
+            // Each model: its three matrices, then the draw.
+            for model in models(world) {
+                let model_view = f.view * model;
+                let mvp = f.projection * model_view;
+                let normal = Mat3::from_mat4(model_view).inverse().transpose();
+                gl.uniform_matrix_4_f32_slice(l[0].as_ref(), false, &mvp.to_cols_array());
+                gl.uniform_matrix_4_f32_slice(l[1].as_ref(), false, &model_view.to_cols_array());
+                gl.uniform_matrix_3_f32_slice(l[2].as_ref(), false, &normal.to_cols_array());
+                gl.draw_elements(glow::TRIANGLES, self.count, glow::UNSIGNED_INT, 0);
+            }
+            gl.bind_vertex_array(None);
             gl.finish();
         }
         Ok(())
@@ -226,22 +336,62 @@ impl FrameRunner for BareGl {
 pub struct BareWgpu {
     gpu: farol_wgpu::Gpu,
     pipeline: wgpu::RenderPipeline,
+    states: farol_wgpu::PipelineStates,
+    sampler: wgpu::SamplerDescriptor<'static>,
+    uniform_layout: wgpu::BindGroupLayout,
     uniforms: wgpu::Buffer,
-    groups: [wgpu::BindGroup; 2],
+    uniform_group: wgpu::BindGroup,
+    texture_group: wgpu::BindGroup,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     count: u32,
     target: farol_wgpu::OffscreenTarget,
     depth: wgpu::TextureView,
+    /// Every draw's uniform block, at `stride` bytes apart.
     bytes: Vec<u8>,
-    u: HandUniforms,
+    stride: usize,
+    mesh: HandMesh,
+    frame: HandFrame,
+}
+
+/// The WGSL `Uniforms` struct's byte offsets, written here by hand.
+mod offsets {
+    pub const MVP: usize = 0;
+    pub const MODEL_VIEW: usize = 64;
+    pub const NORMAL_MATRIX: usize = 128;
+    pub const AMBIENT: usize = 176;
+    pub const NUM_LIGHTS: usize = 188;
+    pub const MATERIAL_COLOR: usize = 192;
+    pub const SHININESS: usize = 208;
+    pub const USE_TEXTURE: usize = 212;
+    pub const LIGHTS: usize = 224;
+    pub const LIGHT_STRIDE: usize = 32;
+}
+
+fn uniform_group(
+    d: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    buffer: &wgpu::Buffer,
+) -> wgpu::BindGroup {
+    d.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(farol_core::uniforms::block_layout().size as u64),
+            }),
+        }],
+    })
 }
 
 impl BareWgpu {
     /// Builds the pipeline from the lighting WGSL and uploads the mesh by hand.
     pub fn new(world: &World, choice: farol_wgpu::BackendChoice) -> Result<Self> {
         use wgpu::util::DeviceExt;
-        let u = hand_uniforms(world)?;
+        let mesh = hand_mesh(world)?;
         let gpu = farol_wgpu::Gpu::headless(choice)?;
         let d = &gpu.device;
         let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -250,15 +400,16 @@ impl BareWgpu {
                 farol_wgpu::with_defines(farol_wgpu::LIGHTING_WGSL).into(),
             ),
         });
-        let ubl = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        let block = farol_core::uniforms::block_layout().size;
+        let uniform_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: None,
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(block as u64),
                 },
                 count: None,
             }],
@@ -286,9 +437,34 @@ impl BareWgpu {
         });
         let layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: None,
-            bind_group_layouts: &[Some(&ubl), Some(&tbl)],
+            bind_group_layouts: &[Some(&uniform_layout), Some(&tbl)],
             immediate_size: 0,
         });
+        // The course's states, written out here: back faces culled, depth
+        // tested (less) and written, alpha blending on colour and alpha alike.
+        let alpha = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::SrcAlpha,
+            dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+            operation: wgpu::BlendOperation::Add,
+        };
+        let states = farol_wgpu::PipelineStates {
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: wgpu::DepthStencilState {
+                format: wgpu::TextureFormat::Depth32Float,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            },
+            blend: wgpu::BlendState {
+                color: alpha,
+                alpha,
+            },
+            format: wgpu::TextureFormat::Rgba8Unorm,
+        };
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2, 2 => Float32x3];
         let pipeline = d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("bare"),
@@ -303,35 +479,27 @@ impl BareWgpu {
                     attributes: &attributes,
                 })],
             },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: wgpu::TextureFormat::Depth32Float,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            primitive: states.primitive,
+            depth_stencil: Some(states.depth_stencil.clone()),
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: wgpu::TextureFormat::Rgba8Unorm,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    format: states.format,
+                    blend: Some(states.blend),
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
             }),
             multiview_mask: None,
             cache: None,
         });
-        let size = farol_core::uniforms::block_layout().size;
+        let align = d.limits().min_uniform_buffer_offset_alignment as usize;
+        let stride = block.div_ceil(align) * align;
         let uniforms = d.create_buffer(&wgpu::BufferDescriptor {
             label: None,
-            size: size as u64,
+            size: stride as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -355,7 +523,8 @@ impl BareWgpu {
             &[255; 4],
         );
         // The course's texture state, as farol sets it: linear, mipmapped, repeat.
-        let sampler = d.create_sampler(&wgpu::SamplerDescriptor {
+        let sampler_desc = wgpu::SamplerDescriptor {
+            label: Some("farol linear repeat"),
             address_mode_u: wgpu::AddressMode::Repeat,
             address_mode_v: wgpu::AddressMode::Repeat,
             address_mode_w: wgpu::AddressMode::Repeat,
@@ -363,49 +532,41 @@ impl BareWgpu {
             min_filter: wgpu::FilterMode::Linear,
             mipmap_filter: wgpu::MipmapFilterMode::Linear,
             ..Default::default()
-        });
+        };
+        let sampler = d.create_sampler(&sampler_desc);
         let view = white.create_view(&Default::default());
-        let groups = [
-            d.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: None,
-                layout: &ubl,
-                entries: &[wgpu::BindGroupEntry {
+        let uniform_group = uniform_group(d, &uniform_layout, &uniforms);
+        let texture_group = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &tbl,
+            entries: &[
+                wgpu::BindGroupEntry {
                     binding: 0,
-                    resource: uniforms.as_entire_binding(),
-                }],
-            }),
-            d.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: None,
-                layout: &tbl,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::Sampler(&sampler),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&view),
-                    },
-                ],
-            }),
-        ];
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+            ],
+        });
         let vertices = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: None,
-            contents: bytemuck::cast_slice(&u.vertices),
+            contents: bytemuck::cast_slice(&mesh.vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
         let indices = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: None,
-            contents: bytemuck::cast_slice(&u.indices),
+            contents: bytemuck::cast_slice(&mesh.indices),
             usage: wgpu::BufferUsages::INDEX,
         });
-        let target = farol_wgpu::OffscreenTarget::new(&gpu, u.size.0, u.size.1);
+        let target = farol_wgpu::OffscreenTarget::new(&gpu, mesh.size.0, mesh.size.1);
         let depth = d
             .create_texture(&wgpu::TextureDescriptor {
                 label: None,
                 size: wgpu::Extent3d {
-                    width: u.size.0,
-                    height: u.size.1,
+                    width: mesh.size.0,
+                    height: mesh.size.1,
                     depth_or_array_layers: 1,
                 },
                 mip_level_count: 1,
@@ -416,51 +577,104 @@ impl BareWgpu {
                 view_formats: &[],
             })
             .create_view(&Default::default());
+        let count = mesh.indices.len() as u32;
         Ok(Self {
-            count: u.indices.len() as u32,
-            bytes: vec![0; size],
+            count,
+            bytes: Vec::new(),
+            stride,
+            states,
+            sampler: sampler_desc,
+            uniform_layout,
+            uniform_group,
+            texture_group,
             gpu,
             pipeline,
             uniforms,
-            groups,
             vertices,
             indices,
             target,
             depth,
-            u,
+            mesh,
+            frame: HandFrame::default(),
         })
     }
 
-    /// The uniform block, written by hand at the WGSL struct's byte offsets.
-    fn write_uniforms(&mut self) {
-        let u = &self.u;
+    /// The fixed-function states its one pipeline was made with.
+    pub fn pipeline_states(&self) -> &farol_wgpu::PipelineStates {
+        &self.states
+    }
+
+    /// The descriptor of its sampler.
+    pub fn sampler_descriptor(&self) -> &wgpu::SamplerDescriptor<'static> {
+        &self.sampler
+    }
+
+    /// Every model's uniform block, written by hand at the WGSL struct's byte
+    /// offsets; returns how many draws there are. Allocates only when the
+    /// model count grows.
+    fn write_uniforms(&mut self, world: &World) -> usize {
+        let (m, f, stride) = (&self.mesh, &self.frame, self.stride);
+        let draws = models(world).count();
+        if self.bytes.len() < draws.max(1) * stride {
+            self.bytes.resize(draws.max(1) * stride, 0);
+        }
         let b = &mut self.bytes;
-        let mut put = |offset: usize, values: &[f32]| {
-            b[offset..offset + 4 * values.len()].copy_from_slice(bytemuck::cast_slice(values));
-        };
-        put(0, &u.mvp.to_cols_array());
-        put(64, &u.model_view.to_cols_array());
-        for c in 0..3 {
-            put(128 + 16 * c, &u.normal.col(c).to_array());
+        fn put(b: &mut [u8], at: usize, values: &[f32]) {
+            b[at..at + 4 * values.len()].copy_from_slice(bytemuck::cast_slice(values));
         }
-        put(176, &u.ambient.to_array());
-        put(192, &u.color.to_array());
-        put(208, &[u.shininess]);
-        for (i, (v, c, a)) in u.lights.iter().enumerate() {
-            put(224 + 32 * i, &v.to_array());
-            put(224 + 32 * i + 16, &c.to_array());
-            put(224 + 32 * i + 28, &[*a]);
+        // The part every draw shares, in the first block; the others copy it.
+        put(b, offsets::AMBIENT, &f.ambient.to_array());
+        put(b, offsets::MATERIAL_COLOR, &m.color.to_array());
+        put(b, offsets::SHININESS, &[m.shininess]);
+        for (i, (v, c, a)) in f.lights[..f.light_count].iter().enumerate() {
+            let at = offsets::LIGHTS + offsets::LIGHT_STRIDE * i;
+            put(b, at, &v.to_array());
+            put(b, at + 16, &c.to_array());
+            put(b, at + 28, &[*a]);
         }
-        b[188..192].copy_from_slice(&(u.lights.len() as i32).to_le_bytes());
-        b[212..216].copy_from_slice(&0i32.to_le_bytes());
+        b[offsets::NUM_LIGHTS..offsets::NUM_LIGHTS + 4]
+            .copy_from_slice(&(f.light_count as i32).to_le_bytes());
+        b[offsets::USE_TEXTURE..offsets::USE_TEXTURE + 4].copy_from_slice(&0i32.to_le_bytes());
+        for i in 1..draws {
+            b.copy_within(0..stride, i * stride);
+        }
+        for (i, model) in models(world).enumerate() {
+            let model_view = f.view * model;
+            let mvp = f.projection * model_view;
+            let normal = Mat3::from_mat4(model_view).inverse().transpose();
+            let at = i * stride;
+            put(b, at + offsets::MVP, &mvp.to_cols_array());
+            put(b, at + offsets::MODEL_VIEW, &model_view.to_cols_array());
+            for c in 0..3 {
+                put(
+                    b,
+                    at + offsets::NORMAL_MATRIX + 16 * c,
+                    &normal.col(c).to_array(),
+                );
+            }
+        }
+        draws
     }
 }
 
 impl FrameRunner for BareWgpu {
-    fn frame(&mut self, _world: &mut World) -> Result<()> {
-        self.write_uniforms();
+    fn frame(&mut self, world: &mut World) -> Result<()> {
+        self.frame.read(world)?;
+        let draws = self.write_uniforms(world);
         let gpu = &self.gpu;
-        gpu.queue.write_buffer(&self.uniforms, 0, &self.bytes);
+        let bytes = &self.bytes[..draws * self.stride];
+        if bytes.len() as u64 > self.uniforms.size() {
+            self.uniforms = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: None,
+                size: bytes.len().next_power_of_two() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            self.uniform_group = uniform_group(&gpu.device, &self.uniform_layout, &self.uniforms);
+        }
+        if !bytes.is_empty() {
+            gpu.queue.write_buffer(&self.uniforms, 0, bytes);
+        }
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         {
             let (color, _) = self.target.views();
@@ -487,12 +701,22 @@ impl FrameRunner for BareWgpu {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
+            rp.set_viewport(
+                0.0,
+                0.0,
+                self.mesh.size.0 as f32,
+                self.mesh.size.1 as f32,
+                0.0,
+                1.0,
+            );
             rp.set_pipeline(&self.pipeline);
-            rp.set_bind_group(0, &self.groups[0], &[]);
-            rp.set_bind_group(1, &self.groups[1], &[]);
+            rp.set_bind_group(1, &self.texture_group, &[]);
             rp.set_vertex_buffer(0, self.vertices.slice(..));
             rp.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-            rp.draw_indexed(0..self.count, 0, 0..1);
+            for i in 0..draws {
+                rp.set_bind_group(0, &self.uniform_group, &[(i * self.stride) as u32]);
+                rp.draw_indexed(0..self.count, 0, 0..1);
+            }
         }
         gpu.queue.submit([encoder.finish()]);
         gpu.device.poll(wgpu::PollType::wait_indefinitely())?;

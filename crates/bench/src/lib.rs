@@ -7,9 +7,11 @@
 //! a real GPU.
 //!
 //! - [`loader`]: `.msh.xml` throughput on course-shaped files.
-//! - [`bare`]: the Practice-5 frame drawn by farol and by a bare program that
-//!   uploads the same mesh and draws it with the same shader and uniforms
-//!   written by hand, per backend.
+//! - [`bare`]: a frame drawn by farol and by a bare program that uploads the
+//!   same mesh and draws it with the same shader and uniforms written by hand
+//!   every frame, per backend: the Practice-5 frame ([`practice5`], bound by
+//!   its fragments) and the draw-bound scene ([`draw_bound`], 10,000 small
+//!   models, bound by the engine's per-draw work).
 //! - [`with_point_lights`]: the scenes of the light-scaling table.
 //! - [`cpu_frame`]: `World::draw` of 1,000 models with 8 lights into a
 //!   [`NullRenderer`].
@@ -239,6 +241,71 @@ pub fn with_point_lights(width: u32, height: u32, n: usize) -> Result<World> {
         );
     }
     Ok(world)
+}
+
+/// Side of the draw-bound scene's image: small, so that the GPU's (here the
+/// CPU driver's) per-pixel work stays far below the engine's per-draw work.
+pub const DRAW_BOUND_SIZE: (u32, u32) = (160, 120);
+
+/// The draw-bound scene: `models` small models (a tetrahedron each, four
+/// triangles, one shared buffer) on a grid, each with its own transform, a
+/// directional and a point light, drawn at [`DRAW_BOUND_SIZE`]. The engine's
+/// per-draw work (matrices, uniforms, state, the draw call) dominates its frame.
+pub fn draw_bound(models: usize) -> World {
+    use farol_core::glam::{Quat, Vec2, Vec4};
+    use farol_core::{Buffer, Camera, Material, Mesh, Transform, Vertex, Viewport};
+    let corners = [
+        Vec3::new(1.0, 1.0, 1.0),
+        Vec3::new(-1.0, -1.0, 1.0),
+        Vec3::new(-1.0, 1.0, -1.0),
+        Vec3::new(1.0, -1.0, -1.0),
+    ];
+    let faces = [[0, 1, 3], [0, 2, 1], [0, 3, 2], [1, 2, 3]];
+    let mut vertices = Vec::new();
+    for f in faces {
+        let [a, b, c] = f.map(|i| corners[i]);
+        let n = (b - a).cross(c - a).normalize();
+        for p in [a, b, c] {
+            vertices.push(Vertex::new(p * 0.5, Vec2::ZERO, n));
+        }
+    }
+    let indices = (0..12).collect();
+    let buffer = Buffer::new(vertices, indices).expect("a tetrahedron");
+    let mut mesh = Mesh::new();
+    let mut material = Material::with_color(Vec4::new(1.0, 0.7, 0.4, 1.0));
+    material.set_shininess(32);
+    mesh.add_buffer(Arc::new(buffer), material);
+    let mesh = Arc::new(mesh);
+    let mut world = World::new();
+    world.set_ambient(Vec3::splat(0.2));
+    let side = (models as f32).sqrt().ceil().max(1.0) as usize;
+    let (w, h) = DRAW_BOUND_SIZE;
+    world.add(
+        Entity::camera(
+            "camera",
+            Camera::perspective(60.0, 0.1, 1000.0, Viewport::full(w, h)),
+        )
+        .with_position(Vec3::new(0.0, 0.0, side as f32 * 0.9)),
+    );
+    world.add(Entity::light(
+        "sun",
+        Light::directional(Vec3::ONE, Vec3::ONE),
+    ));
+    world.add(
+        Entity::light("red", Light::point(Vec3::X, 0.2)).with_position(Vec3::new(0.0, 0.0, 5.0)),
+    );
+    for i in 0..models {
+        let (x, y) = ((i % side) as f32, (i / side) as f32);
+        let half = 0.5 * (side as f32 - 1.0);
+        world.add(
+            Entity::model(format!("tetra {i}"), Arc::clone(&mesh)).with_transform(Transform {
+                position: Vec3::new(x - half, y - half, 0.0),
+                rotation: Quat::from_rotation_y(0.1 * i as f32) * Quat::from_rotation_x(0.3),
+                scale: Vec3::splat(0.4),
+            }),
+        );
+    }
+    world
 }
 
 /// `World::draw` of `models` bunnies with `lights` point lights into a

@@ -29,18 +29,41 @@ struct CachedBuffer<B> {
     textures: Vec<PathBuf>,
 }
 
+/// Hashes a [`BufferId`] (a number no other buffer has) with one multiply:
+/// the lookup every draw makes costs a few nanoseconds instead of SipHash's
+/// tens. (Ids are not chosen by anyone hostile, so no flooding to fear.)
+#[derive(Debug, Default, Clone, Copy)]
+struct IdHasher(u64);
+
+impl std::hash::Hasher for IdHasher {
+    fn finish(&self) -> u64 {
+        // Fibonacci hashing: spreads consecutive ids over the high bits too.
+        self.0.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = self.0.rotate_left(8) ^ u64::from(b);
+        }
+    }
+    fn write_u64(&mut self, id: u64) {
+        self.0 = id;
+    }
+}
+
+type IdMap<V> = HashMap<BufferId, V, std::hash::BuildHasherDefault<IdHasher>>;
+
 /// A backend's GPU copies: buffers of type `B` by [`BufferId`], textures of
 /// type `T` by path.
 #[derive(Debug)]
 pub struct GpuCache<B, T> {
-    buffers: HashMap<BufferId, CachedBuffer<B>>,
+    buffers: IdMap<CachedBuffer<B>>,
     textures: HashMap<PathBuf, T>,
 }
 
 impl<B, T> Default for GpuCache<B, T> {
     fn default() -> Self {
         Self {
-            buffers: HashMap::new(),
+            buffers: IdMap::default(),
             textures: HashMap::new(),
         }
     }

@@ -185,26 +185,34 @@ impl Material {
         self.shader.or(state.default_shader)
     }
 
-    /// Writes every uniform of the lighting contract for one draw: `mvp`,
-    /// `modelView`, `normalMatrix` (transpose of the inverse of modelView),
-    /// `numLights`, `materialColor`, `shininess`, `ambient`, `useTexture` (1 for a
-    /// 2D image texture), the
-    /// sampler unit, then each active light through [`crate::Light::prepare`].
+    /// Writes every uniform of the lighting contract for one draw: the
+    /// state's frame uniforms ([`State::prepare_frame`]: `ambient`,
+    /// `numLights`, each light), this material's ([`Material::prepare_material`])
+    /// and the draw's matrices ([`Material::prepare_draw`]).
     pub fn prepare(&self, state: &State, shader: &mut dyn Shader) {
+        state.prepare_frame(shader);
+        self.prepare_material(shader);
+        Self::prepare_draw(state, shader);
+    }
+
+    /// Writes the uniforms this material decides: `materialColor`,
+    /// `shininess`, `useTexture` (1 for a 2D image texture) and the sampler
+    /// unit.
+    pub fn prepare_material(&self, shader: &mut dyn Shader) {
+        shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
+        shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
+        shader.write_int(UniformId::USE_TEXTURE, i32::from(self.image().is_some()));
+        shader.write_int(UniformId::TEX_SAMPLER, COLOR_TEXTURE_UNIT);
+    }
+
+    /// Writes the uniforms that change with every draw: `mvp`, `modelView`
+    /// and `normalMatrix` (transpose of the inverse of modelView).
+    pub fn prepare_draw(state: &State, shader: &mut dyn Shader) {
         let model_view = state.view * state.model;
         let mvp = state.projection * model_view;
         shader.write_mat4(UniformId::MVP, &mvp);
         shader.write_mat4(UniformId::MODEL_VIEW, &model_view);
         shader.write_mat3(UniformId::NORMAL_MATRIX, &normal_matrix(&model_view));
-        shader.write_int(UniformId::NUM_LIGHTS, state.lights.len() as i32);
-        shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
-        shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
-        shader.write_vec3(UniformId::AMBIENT, state.ambient);
-        shader.write_int(UniformId::USE_TEXTURE, i32::from(self.image().is_some()));
-        shader.write_int(UniformId::TEX_SAMPLER, COLOR_TEXTURE_UNIT);
-        for (index, active) in state.lights.iter().enumerate() {
-            active.light.prepare(index, active.position, state, shader);
-        }
     }
 }
 

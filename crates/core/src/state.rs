@@ -33,6 +33,31 @@ pub struct State {
     pub ambient: Vec3,
     /// Shader for materials without one of their own; `None`: the backend's built-in one.
     pub default_shader: Option<ShaderHandle>,
+    /// Names the frame uniforms (view, lights, ambient) this state holds:
+    /// [`crate::World::draw`] gives each camera's pass a serial no other pass
+    /// has had, so that a backend may write them to a program once per pass
+    /// instead of once per draw. 0 (a state made by hand): unknown, write
+    /// them every time.
+    pub serial: u64,
+}
+
+impl State {
+    /// A serial no state has had yet (never 0); see [`State::serial`].
+    pub fn next_serial() -> u64 {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Writes the uniforms that are the same for every draw of a camera's
+    /// pass: `ambient`, `numLights`, and each active light in eye space
+    /// through [`crate::Light::prepare`].
+    pub fn prepare_frame(&self, shader: &mut dyn crate::Shader) {
+        shader.write_vec3(crate::UniformId::AMBIENT, self.ambient);
+        shader.write_int(crate::UniformId::NUM_LIGHTS, self.lights.len() as i32);
+        for (index, active) in self.lights.iter().enumerate() {
+            active.light.prepare(index, active.position, self, shader);
+        }
+    }
 }
 
 impl Default for State {
@@ -44,6 +69,7 @@ impl Default for State {
             lights: Vec::with_capacity(crate::MAX_LIGHTS),
             ambient: Vec3::ZERO,
             default_shader: None,
+            serial: 0,
         }
     }
 }

@@ -180,6 +180,7 @@ impl World {
             };
             self.state.projection = camera.projection_matrix();
             self.state.view = entity.transform.matrix().inverse();
+            self.state.serial = State::next_serial();
             renderer.begin_camera(camera, &self.state)?;
             for (_, e) in &self.entities {
                 if let Some(model) = e.as_model() {
