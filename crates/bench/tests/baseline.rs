@@ -35,7 +35,10 @@ fn same_pixels(what: &str, ours: &image::RgbaImage, theirs: &image::RgbaImage) {
     );
 }
 
-fn worlds() -> Vec<(&'static str, fn() -> World)> {
+/// A scene by name, and how to make its world.
+type Scene = (&'static str, fn() -> World);
+
+fn worlds() -> Vec<Scene> {
     vec![
         ("practice5", || {
             practice5(SIZE.0, SIZE.1).expect("the Practice-5 scene loads")
