@@ -32,6 +32,10 @@ fn rect(lo: [f32; 2], hi: [f32; 2], z: f32, material: MaterialElement) -> Buffer
     }
 }
 
+/// The two texel colours of `fine-checker.png`; their mean (120, 120, 100)
+/// is exact, so every mip level but the first holds only it.
+pub const FINE_CHECKER: [[u8; 4]; 2] = [[200, 40, 120, 255], [40, 200, 80, 255]];
+
 /// The colours of `blend-quads.msh.xml`: the opaque background, then the
 /// quads drawn over it with alpha, add and mul blending (alpha 0.5).
 pub const BLEND_BACKGROUND: [f32; 4] = [0.2, 0.6, 0.8, 1.0];
@@ -145,7 +149,35 @@ pub fn files() -> Vec<(&'static str, Vec<u8>)> {
         ],
         ..Default::default()
     };
+    // Minification: a 256 × 256 checker of single texels, whose 2 × 2 means
+    // are exact (so every mip level past 0 is its one mean colour on every
+    // backend), on a quad the scene shows at about 54 pixels across.
+    let mut fine = Vec::new();
+    image::RgbaImage::from_fn(256, 256, |x, y| {
+        image::Rgba(FINE_CHECKER[((x + y) % 2) as usize])
+    })
+    .write_to(
+        &mut std::io::Cursor::new(&mut fine),
+        image::ImageFormat::Png,
+    )
+    .expect("a PNG can be encoded in memory");
+    let minified = MeshDocument {
+        buffers: vec![quad(
+            -1.0,
+            1.0,
+            MaterialElement {
+                texture: Some(vec!["fine-checker.png".into()]),
+                ..Default::default()
+            },
+        )],
+        ..Default::default()
+    };
     vec![
+        ("meshes/fine-checker.png", fine),
+        (
+            "meshes/fine-checker-quad.msh.xml",
+            write_document(&minified, NumberStyle::Fixed6).into_bytes(),
+        ),
         (
             "meshes/blend-quads.msh.xml",
             write_document(&blend, NumberStyle::Fixed6).into_bytes(),

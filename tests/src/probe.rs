@@ -153,7 +153,23 @@ impl Oracle {
             + d.texcoords[tri[1] as usize] * u
             + d.texcoords[tri[2] as usize] * v;
         let base = match &d.texture {
-            Some(tex) => d.base * tex.sample(uv),
+            Some(tex) => {
+                // The level of detail from the texture coordinates where the
+                // rays one pixel right and one pixel down meet this
+                // triangle's plane (a GPU's derivatives across its quads).
+                let corners = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
+                let uvs = [0, 1, 2].map(|k| d.texcoords[tri[k] as usize]);
+                let uv_at = |px: f32, py: f32| {
+                    let (o, dir) = self.ray(px, py);
+                    plane_weights(o, dir, corners)
+                        .map(|(u, v)| uvs[0] * (1.0 - u - v) + uvs[1] * u + uvs[2] * v)
+                };
+                let lod = match (uv_at(px + 1.0, py), uv_at(px, py + 1.0)) {
+                    (Some(right), Some(down)) => tex.lod(right - uv, down - uv),
+                    _ => 0.0,
+                };
+                d.base * tex.sample_lod(uv, lod)
+            }
             None => d.base,
         };
         let fragment = Fragment {
@@ -191,6 +207,20 @@ impl Oracle {
         }
         Some(to_rgba8(centre.color))
     }
+}
+
+/// Where a ray meets the plane of triangle `[a, b, c]`, as `(u, v)` with the
+/// point at `a + u (b − a) + v (c − a)` (inside the triangle or not).
+fn plane_weights(origin: Vec3, dir: Vec3, [a, b, c]: [Vec3; 3]) -> Option<(f32, f32)> {
+    let (e1, e2) = (b - a, c - a);
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let s = origin - a;
+    let q = s.cross(e1);
+    Some((s.dot(p) / det, dir.dot(q) / det))
 }
 
 /// Möller–Trumbore: `(t, u, v)` with the hit at `a + u (b − a) + v (c − a)`.

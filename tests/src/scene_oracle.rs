@@ -318,10 +318,16 @@ impl SceneOracle {
 
     /// `(draw, eye-space depth, colour)` of the nearest surface along the ray
     /// through `(px, py)` (pixel units, top-left origin).
-    fn trace(&self, px: f64, py: f64) -> Option<(usize, f64, V4)> {
+    /// The eye-space direction through `(px, py)`, scaled so that its depth
+    /// along −Z is 1 (the ray parameter is then the depth).
+    fn direction(&self, px: f64, py: f64) -> V3 {
         let x = (2.0 * px / f64::from(self.width) - 1.0) * self.half_extent.0;
         let y = (1.0 - 2.0 * py / f64::from(self.height)) * self.half_extent.1;
-        let dir = [x, y, -1.0]; // depth along −Z is the ray parameter
+        [x, y, -1.0]
+    }
+
+    fn trace(&self, px: f64, py: f64) -> Option<(usize, f64, V4)> {
+        let dir = self.direction(px, py);
         let mut best: Option<(f64, &Triangle, f64, f64)> = None;
         for t in &self.triangles {
             let [a, b, c] = t.eye;
@@ -356,10 +362,28 @@ impl SceneOracle {
         let lerp =
             |a: [V3; 3]| -> V3 { std::array::from_fn(|k| a[0][k] * w + a[1][k] * u + a[2][k] * v) };
         let draw = &self.draws[t.draw];
-        let uv = t.uv[0] * w as f32 + t.uv[1] * u as f32 + t.uv[2] * v as f32;
+        let uv_of = |u: f64, v: f64| {
+            t.uv[0] * (1.0 - u - v) as f32 + t.uv[1] * u as f32 + t.uv[2] * v as f32
+        };
+        let uv = uv_of(u, v);
         let mut base = draw.color;
         if let Some(tex) = &draw.texture {
-            let texel = tex.sample(uv).to_array();
+            // The level of detail: where the rays one pixel right and one
+            // pixel down meet this triangle's plane.
+            let on_plane = |px: f64, py: f64| {
+                let dir = self.direction(px, py);
+                let (e1, e2) = (sub(t.eye[1], t.eye[0]), sub(t.eye[2], t.eye[0]));
+                let p = cross(dir, e2);
+                let det = dot(e1, p);
+                let s = t.eye[0].map(|x| -x);
+                let q = cross(s, e1);
+                (det.abs() > 1e-15).then(|| uv_of(dot(s, p) / det, dot(dir, q) / det))
+            };
+            let lod = match (on_plane(px + 1.0, py), on_plane(px, py + 1.0)) {
+                (Some(r), Some(d)) => tex.lod(r - uv, d - uv),
+                _ => 0.0,
+            };
+            let texel = tex.sample_lod(uv, lod).to_array();
             for k in 0..4 {
                 base[k] *= f64::from(texel[k]);
             }

@@ -77,9 +77,9 @@ struct Row {
     max_off_edges: Option<u8>,
 }
 
-/// The scenes of the issue that asked for them (16 with blending, culling,
-/// depth writes and the bunny).
-const SCENE_COUNT: usize = 16;
+/// The twelve Practice-5 scenes, and those for blending, culling off, depth
+/// writes off, texture minification and the real bunny.
+const SCENE_COUNT: usize = 17;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -298,5 +298,65 @@ fn the_file_oracle_sees_a_wrong_transform() {
         let (wrong, _) = against_expected(&render(edit), &expected, 2);
         println!("{scene}, {what}: {wrong}");
         assert!(wrong.beyond * 20 > wrong.compared, "{what}: only {wrong}");
+    }
+}
+
+/// The minified checker shows as its texels' mean, flat, on every renderer:
+/// the mip chain is sampled. (Level 0 alone, four texels to a pixel, would
+/// alias into a pattern of the two texel colours.)
+#[test]
+fn minification_samples_the_mip_chain_on_every_renderer() {
+    let file = fixtures::scenes_dir().join("minified-texture.toml");
+    let load = || farol_scene::load(&file, 0.0).unwrap();
+    let s = load();
+    let (w, h) = (s.width, s.height);
+    let renders = [
+        (
+            "gl",
+            farol_gl::OffscreenRenderer::new(w, h)
+                .unwrap()
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+        (
+            "wgpu-vulkan",
+            farol_wgpu::OffscreenRenderer::new(BackendChoice::Vulkan, w, h)
+                .unwrap()
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+        (
+            "wgpu-gl",
+            farol_wgpu::OffscreenRenderer::new(BackendChoice::Gl, w, h)
+                .unwrap()
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+        (
+            "reference",
+            ReferenceRenderer::new(w, h)
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+    ];
+    for (name, img) in &renders {
+        // The middle 24 × 24 pixels of the quad (about 54 pixels across).
+        let (cx, cy) = (w / 2, h / 2);
+        let pixels: Vec<[u8; 4]> = (cy - 12..cy + 12)
+            .flat_map(|y| (cx - 12..cx + 12).map(move |x| (x, y)))
+            .map(|(x, y)| img.get_pixel(x, y).0)
+            .collect();
+        let centre = img.get_pixel(cx, cy).0;
+        let spread = pixels
+            .iter()
+            .map(|p| (0..3).map(|c| p[c].abs_diff(centre[c])).max().unwrap_or(0))
+            .max()
+            .unwrap_or(0);
+        // Green over red: the mean (120, 120, 100) lit by white light keeps
+        // red and green equal; a level-0 texel would not.
+        assert!(
+            spread <= 1 && centre[0].abs_diff(centre[1]) <= 1,
+            "{name}: centre {centre:?}, spread {spread}/255 over the quad's middle"
+        );
     }
 }

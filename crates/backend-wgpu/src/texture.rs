@@ -14,25 +14,6 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, WgpuError> {
     })
 }
 
-/// The next mip level: each texel the mean of (up to) 2 × 2 texels, rounded.
-fn half(img: &image::RgbaImage) -> image::RgbaImage {
-    let (w, h) = img.dimensions();
-    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
-    image::RgbaImage::from_fn(nw, nh, |x, y| {
-        let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
-        let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
-        let mut sum = [0u32; 4];
-        for &sy in &ys {
-            for &sx in &xs {
-                for (s, c) in sum.iter_mut().zip(img.get_pixel(sx, sy).0) {
-                    *s += u32::from(c);
-                }
-            }
-        }
-        image::Rgba(sum.map(|s| ((s + 2) / 4) as u8))
-    })
-}
-
 /// Uploads RGBA8 pixels (bottom row first) with a full mip chain.
 pub(crate) fn upload(
     device: &wgpu::Device,
@@ -79,21 +60,8 @@ pub(crate) fn upload(
             },
         );
         if mip + 1 < levels {
-            level = half(&level);
+            level = farol_core::texture::next_mip_level(&level);
         }
     }
     texture
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn mip_levels_average_and_handle_odd_sizes() {
-        let img = image::RgbaImage::from_fn(3, 2, |x, _| image::Rgba([(x * 100) as u8, 0, 0, 255]));
-        let m = half(&img);
-        assert_eq!(m.dimensions(), (1, 1));
-        assert_eq!(m.get_pixel(0, 0).0, [50, 0, 0, 255]);
-    }
 }

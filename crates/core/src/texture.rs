@@ -46,3 +46,51 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, TextureError> {
     }
     Ok(image::imageops::flip_vertical(&img.to_rgba8()))
 }
+
+/// The next mip level of an RGBA8 image: half the size (at least 1 a side),
+/// each texel the rounded mean of the (up to) 2 × 2 texels above it. The box
+/// filter of GL's `glGenerateMipmap`, done on the CPU for wgpu (which has no
+/// such call) and for the reference renderer.
+pub fn next_mip_level(img: &image::RgbaImage) -> image::RgbaImage {
+    let (w, h) = img.dimensions();
+    let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+    image::RgbaImage::from_fn(nw, nh, |x, y| {
+        let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
+        let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
+        let mut sum = [0u32; 4];
+        for &sy in &ys {
+            for &sx in &xs {
+                for (s, c) in sum.iter_mut().zip(img.get_pixel(sx, sy).0) {
+                    *s += u32::from(c);
+                }
+            }
+        }
+        image::Rgba(sum.map(|s| ((s + 2) / 4) as u8))
+    })
+}
+
+/// Every mip level of `level0`, from itself down to 1 × 1.
+pub fn mip_chain(level0: image::RgbaImage) -> Vec<image::RgbaImage> {
+    let mut levels = vec![level0];
+    while let Some(last) = levels.last().filter(|l| l.width() > 1 || l.height() > 1) {
+        let next = next_mip_level(last);
+        levels.push(next);
+    }
+    levels
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mip_levels_average_and_handle_odd_sizes() {
+        let img = image::RgbaImage::from_fn(3, 2, |x, _| image::Rgba([(x * 100) as u8, 0, 0, 255]));
+        let m = next_mip_level(&img);
+        assert_eq!(m.dimensions(), (1, 1));
+        assert_eq!(m.get_pixel(0, 0).0, [50, 0, 0, 255]);
+        let chain = mip_chain(image::RgbaImage::new(8, 2));
+        let sizes: Vec<_> = chain.iter().map(|l| l.dimensions()).collect();
+        assert_eq!(sizes, [(8, 2), (4, 1), (2, 1), (1, 1)]);
+    }
+}

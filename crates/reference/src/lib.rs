@@ -10,10 +10,12 @@
 //! from `mvp`, eye-space position from `modelView`, the normal through
 //! `normalMatrix`, normalized), clipping against the near plane, back-face
 //! culling (counter-clockwise is front), the viewport transform, pixel-centre
-//! sampling with the top-left fill rule, a `LESS` depth test, perspective-correct
-//! interpolation of position, normal and texcoords, bilinear texture sampling
-//! of level 0 with repeat wrap, blending as the material says, and quantization
-//! to RGBA8 UNORM.
+//! sampling with the top-left fill rule (watertight on shared edges), a `LESS`
+//! depth test, perspective-correct interpolation of position, normal and
+//! texcoords, texture sampling as the GPUs' sampler does (bilinear when
+//! magnified, trilinear over the mip chain when minified, the level of detail
+//! from the texture coordinates one pixel right and one pixel down; repeat
+//! wrap), blending by the course's factors, and quantization to RGBA8 UNORM.
 
 mod raster;
 mod texture;

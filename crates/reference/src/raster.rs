@@ -250,7 +250,20 @@ impl Framebuffer {
                 let normal = a.v.normal * q[0] + b.v.normal * q[1] + c.v.normal * q[2];
                 let uv = a.v.uv * q[0] + b.v.uv * q[1] + c.v.uv * q[2];
                 let base = match (ctx.use_texture, ctx.texture) {
-                    (true, Some(t)) => ctx.base * t.sample(uv),
+                    (true, Some(t)) => {
+                        // The texture coordinates one pixel to the right and
+                        // one below, on the triangle's plane: the derivatives
+                        // a GPU takes across its 2 × 2 quads, for the level of
+                        // detail.
+                        let uv_at = |p: Vec2| {
+                            let w = edges.map(|(e0, e1)| edge(e0, e1, p));
+                            let q = [w[0] * a.inv_w, w[1] * b.inv_w, w[2] * c.inv_w];
+                            let s = q[0] + q[1] + q[2];
+                            (a.v.uv * q[0] + b.v.uv * q[1] + c.v.uv * q[2]) / s
+                        };
+                        let lod = t.lod(uv_at(p + Vec2::X) - uv, uv_at(p + Vec2::Y) - uv);
+                        ctx.base * t.sample_lod(uv, lod)
+                    }
                     _ => ctx.base,
                 };
                 let fragment = Fragment {

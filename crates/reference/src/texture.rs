@@ -4,45 +4,93 @@ use std::path::Path;
 
 use farol_core::glam::{Vec2, Vec4};
 
-/// An RGBA8 image stored bottom row first (flipped on load, as the course does),
-/// sampled bilinearly at level 0 with repeat wrap — what GL's and wgpu's
-/// `LINEAR` magnification do.
+/// An RGBA8 image stored bottom row first (flipped on load, as the course does)
+/// with its mip chain, sampled as the GPU backends' sampler does: `LINEAR`
+/// magnification (bilinear on level 0) and `LINEAR_MIPMAP_LINEAR`
+/// minification (bilinear on the two levels around the level of detail,
+/// blended), repeat wrap.
 #[derive(Debug, Clone)]
 pub struct Texture2D {
-    image: image::RgbaImage,
+    /// Level 0 first, then [`farol_core::texture::mip_chain`]'s levels: the
+    /// chain farol-wgpu uploads (GL's `glGenerateMipmap` is the same box
+    /// filter).
+    levels: Vec<image::RgbaImage>,
 }
 
 impl Texture2D {
     /// Loads an image file as the backends do ([`farol_core::texture::load_image`]).
     pub fn load(path: &Path) -> Result<Self, farol_core::texture::TextureError> {
-        Ok(Self {
-            image: farol_core::texture::load_image(path)?,
-        })
+        Ok(Self::from_stored(farol_core::texture::load_image(path)?))
     }
 
     /// From an image stored top row first.
     pub fn from_image(img: &image::RgbaImage) -> Self {
+        Self::from_stored(image::imageops::flip_vertical(img))
+    }
+
+    fn from_stored(level0: image::RgbaImage) -> Self {
         Self {
-            image: image::imageops::flip_vertical(img),
+            levels: farol_core::texture::mip_chain(level0),
         }
     }
 
-    /// Bilinear sample of level 0, repeat wrap; texel centres at half-integers.
-    pub fn sample(&self, uv: Vec2) -> Vec4 {
-        let (w, h) = self.image.dimensions();
-        let s = uv.x * w as f32 - 0.5;
-        let t = uv.y * h as f32 - 0.5;
-        let (s0, t0) = (s.floor(), t.floor());
-        let (fs, ft) = (s - s0, t - t0);
-        let texel = |x: f32, y: f32| {
-            let xi = (x as i64).rem_euclid(i64::from(w)) as u32;
-            let yi = (y as i64).rem_euclid(i64::from(h)) as u32;
-            Vec4::from_array(self.image.get_pixel(xi, yi).0.map(|c| f32::from(c) / 255.0))
-        };
-        let near = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
-        let far = texel(s0, t0 + 1.0).lerp(texel(s0 + 1.0, t0 + 1.0), fs);
-        near.lerp(far, ft)
+    /// Width and height of level 0.
+    pub fn size(&self) -> (u32, u32) {
+        self.levels[0].dimensions()
     }
+
+    /// Bilinear sample of level 0, repeat wrap; texel centres at half-integers
+    /// (what `LINEAR` magnification does).
+    pub fn sample(&self, uv: Vec2) -> Vec4 {
+        bilinear(&self.levels[0], uv)
+    }
+
+    /// A sample at level of detail `lod` (log2 of texels per pixel, see
+    /// [`Texture2D::lod`]): level 0 bilinear where `lod ≤ 0` (magnification),
+    /// else the two levels around `lod` bilinear, blended by its fraction
+    /// (`LINEAR_MIPMAP_LINEAR`), `lod` clamped to the last level.
+    pub fn sample_lod(&self, uv: Vec2, lod: f32) -> Vec4 {
+        if !(lod > 0.0) {
+            return self.sample(uv);
+        }
+        let last = (self.levels.len() - 1) as f32;
+        let lod = lod.min(last);
+        let (lo, frac) = (lod.floor(), lod - lod.floor());
+        let a = bilinear(&self.levels[lo as usize], uv);
+        if frac == 0.0 {
+            return a;
+        }
+        let b = bilinear(&self.levels[(lo as usize + 1).min(last as usize)], uv);
+        a.lerp(b, frac)
+    }
+
+    /// The level of detail of a pixel whose texture coordinates change by
+    /// `du_dx` from one pixel to the next along x and by `du_dy` along y: the
+    /// GL specification's `λ = log2 ρ`, `ρ` the longer of the two steps in
+    /// level-0 texels.
+    pub fn lod(&self, du_dx: Vec2, du_dy: Vec2) -> f32 {
+        let (w, h) = self.size();
+        let texels = Vec2::new(w as f32, h as f32);
+        let rho = (du_dx * texels).length().max((du_dy * texels).length());
+        rho.log2()
+    }
+}
+
+/// Bilinear sample of one level, repeat wrap; texel centres at half-integers.
+fn bilinear(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
+    let (w, h) = image.dimensions();
+    let s = uv.x * w as f32 - 0.5;
+    let t = uv.y * h as f32 - 0.5;
+    let (s0, t0) = (s.floor(), t.floor());
+    let (fs, ft) = (s - s0, t - t0);
+    let texel = |x: f32, y: f32| {
+        let xi = (x as i64).rem_euclid(i64::from(w)) as u32;
+        let yi = (y as i64).rem_euclid(i64::from(h)) as u32;
+        Vec4::from_array(image.get_pixel(xi, yi).0.map(|c| f32::from(c) / 255.0))
+    };
+    let near = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
+    let far = texel(s0, t0 + 1.0).lerp(texel(s0 + 1.0, t0 + 1.0), fs);
+    near.lerp(far, ft)
 }
 
 #[cfg(test)]
@@ -78,6 +126,42 @@ mod tests {
         assert_eq!(
             t.sample(Vec2::new(0.25, 1.0)),
             Vec4::new(0.5, 0.0, 0.5, 1.0)
+        );
+    }
+
+    #[test]
+    fn minification_reads_the_mip_chain() {
+        // A 1-texel checker of two colours whose means are exact.
+        let img = image::RgbaImage::from_fn(16, 16, |x, y| {
+            if (x + y) % 2 == 0 {
+                image::Rgba([200, 40, 120, 255])
+            } else {
+                image::Rgba([40, 200, 80, 255])
+            }
+        });
+        let t = Texture2D::from_image(&img);
+        assert_eq!(t.levels.len(), 5, "16, 8, 4, 2, 1");
+        let mean = Vec4::new(120.0, 120.0, 100.0, 255.0) / 255.0;
+        // Four texels per pixel: level 2, the flat mean (level 0 would alias).
+        let step = Vec2::new(4.0 / 16.0, 0.0);
+        let lod = t.lod(step, Vec2::new(0.0, 4.0 / 16.0));
+        assert!((lod - 2.0).abs() < 1e-6, "{lod}");
+        for uv in [Vec2::new(0.1, 0.3), Vec2::new(0.77, 0.5)] {
+            assert!((t.sample_lod(uv, lod) - mean).abs().max_element() < 1e-6);
+            assert!((t.sample_lod(uv, 1.5) - mean).abs().max_element() < 1e-6);
+        }
+        // Magnified: level 0, bilinear (the centre of the bottom-left texel,
+        // the file's last row after the flip).
+        assert_eq!(
+            t.sample_lod(Vec2::new(0.5 / 16.0, 0.5 / 16.0), -1.0),
+            Vec4::new(40.0, 200.0, 80.0, 255.0) / 255.0
+        );
+        // Past the last level: clamped to it.
+        assert!(
+            (t.sample_lod(Vec2::new(0.2, 0.2), 30.0) - mean)
+                .abs()
+                .max_element()
+                < 1e-6
         );
     }
 }
