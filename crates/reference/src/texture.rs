@@ -50,7 +50,8 @@ impl Texture2D {
     /// else the two levels around `lod` bilinear, blended by its fraction
     /// (`LINEAR_MIPMAP_LINEAR`), `lod` clamped to the last level.
     pub fn sample_lod(&self, uv: Vec2, lod: f32) -> Vec4 {
-        if !(lod > 0.0) {
+        // Magnified, or no level of detail (NaN from a degenerate step).
+        if lod.is_nan() || lod <= 0.0 {
             return self.sample(uv);
         }
         let last = (self.levels.len() - 1) as f32;
