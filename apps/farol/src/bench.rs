@@ -93,6 +93,7 @@ pub enum Table {
 
 /// Runs the scenarios (`only` those, if any) and prints Markdown tables.
 pub fn run(quick: bool, only: &[Table]) -> Result<()> {
+    farol_bench::steady_allocator();
     let wanted = |t: Table| only.is_empty() || only.contains(&t);
     let frames = if quick { 40 } else { 300 };
     let (w, h) = (800, 600);

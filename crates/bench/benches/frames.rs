@@ -14,6 +14,8 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use farol_bench::{FarolFrames, FrameBackend, FrameRunner, NullRenderer, bare, practice5};
 
 fn loader(c: &mut Criterion) {
+    // Before anything allocates: see farol_bench::steady_allocator.
+    farol_bench::steady_allocator();
     let text = farol_mesh_xml::synthetic::course_bunny_sized();
     let mut g = c.benchmark_group("loader");
     g.throughput(Throughput::Bytes(text.len() as u64));

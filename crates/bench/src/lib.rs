@@ -30,6 +30,27 @@ use farol_core::{Entity, Light, World};
 
 pub use null::{NullRenderer, NullShader};
 
+/// Makes glibc's allocator keep large blocks on its heap instead of mapping
+/// and unmapping them (`M_MMAP_THRESHOLD` 1 GiB, `M_TOP_PAD` 512 MiB); a
+/// no-op elsewhere. Call it first thing in a benchmark process.
+///
+/// Why: every wgpu frame of the draw-bound scene allocates and frees several
+/// megabytes of staging memory (in wgpu and in lavapipe). Under glibc's
+/// dynamic mmap threshold those blocks were mapped fresh on some frames and
+/// reused on others, and on lavapipe one side of a comparison ran 1.0× or
+/// 1.7× the other's time from run to run, in either creation order. With the
+/// threshold fixed, both sides ran at the same speed, 1.000 and 1.024 in two
+/// runs (BENCHMARKS.md).
+pub fn steady_allocator() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only changes allocator tuning; called before the
+    // benchmark starts its threads.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 30);
+        libc::mallopt(libc::M_TOP_PAD, 1 << 29);
+    }
+}
+
 /// The Practice-5 scene file.
 pub fn practice5_scene() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/practice5.toml")
