@@ -32,6 +32,18 @@ fn rect(lo: [f32; 2], hi: [f32; 2], z: f32, material: MaterialElement) -> Buffer
     }
 }
 
+/// One quad of [`ORDER_QUADS`]: lower-left, upper-right, z, colour.
+pub type OrderQuad = ([f32; 2], [f32; 2], f32, [f32; 4]);
+
+/// The buffers of `transparent-order.msh.xml`, in file order: (lower-left,
+/// upper-right, z, colour). A near red quad and a far blue one, both of alpha
+/// 0.5, overlapping in x −0.3..0.3, then the opaque grey background behind.
+pub const ORDER_QUADS: [OrderQuad; 3] = [
+    ([-1.0, -0.5], [0.3, 0.5], 0.3, [1.0, 0.1, 0.1, 0.5]),
+    ([-0.3, -0.6], [1.0, 0.6], -0.3, [0.1, 0.2, 1.0, 0.5]),
+    ([-1.4, -1.0], [1.4, 1.0], -0.8, [0.5, 0.5, 0.5, 1.0]),
+];
+
 /// The two texel colours of `fine-checker.png`; their mean (120, 120, 100)
 /// is exact, so every mip level but the first holds only it.
 pub const FINE_CHECKER: [[u8; 4]; 2] = [[200, 40, 120, 255], [40, 200, 80, 255]];
@@ -123,8 +135,8 @@ pub fn files() -> Vec<(&'static str, Vec<u8>)> {
         ],
         ..Default::default()
     };
-    // Depth writes: a near quad that writes no depth, drawn first, then a
-    // far quad drawn over it where they overlap (the course's order).
+    // Depth writes: a near quad that writes no depth, listed first, then a
+    // far opaque quad; the frame draws the opaque one first.
     let depth = MeshDocument {
         buffers: vec![
             rect(
@@ -172,7 +184,30 @@ pub fn files() -> Vec<(&'static str, Vec<u8>)> {
         )],
         ..Default::default()
     };
+    // Transparent order: a near red and a far blue quad of alpha 0.5, in
+    // that order, overlapping, then the opaque background they are over.
+    let order = MeshDocument {
+        buffers: ORDER_QUADS
+            .iter()
+            .map(|&(lo, hi, z, color)| {
+                rect(
+                    lo,
+                    hi,
+                    z,
+                    MaterialElement {
+                        color: Some(color),
+                        ..Default::default()
+                    },
+                )
+            })
+            .collect(),
+        ..Default::default()
+    };
     vec![
+        (
+            "meshes/transparent-order.msh.xml",
+            write_document(&order, NumberStyle::Fixed6).into_bytes(),
+        ),
         ("meshes/fine-checker.png", fine),
         (
             "meshes/fine-checker-quad.msh.xml",

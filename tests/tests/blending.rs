@@ -109,3 +109,89 @@ fn every_renderer_blends_by_the_courses_equations() {
         );
     }
 }
+
+/// The frame draws the opaque parts first and the transparent ones back to
+/// front, whatever the file's order (`tests/scenes/transparent-order.toml`
+/// lists the near red quad first, the far blue one next and the opaque
+/// background last). Where the two quads overlap every renderer must show
+/// red over (blue over the background); in the file's order it would be blue
+/// over red.
+#[test]
+fn every_renderer_draws_transparent_parts_back_to_front() {
+    use farol_conformance::fixtures::ORDER_QUADS;
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/transparent-order.toml");
+    let load = || farol_scene::load(&file, 0.0).unwrap();
+    let s = load();
+    let (w, h) = (s.width, s.height);
+    let recorded = farol_conformance::record(&mut load().world);
+    // Core's order: background, blue, red.
+    let colors: Vec<[f32; 4]> = recorded
+        .draws
+        .iter()
+        .map(|d| d.part.material.color().to_array())
+        .collect();
+    assert_eq!(
+        colors,
+        [ORDER_QUADS[2].3, ORDER_QUADS[1].3, ORDER_QUADS[0].3]
+    );
+    let mvp = recorded.draws[0].uniforms.mat4(UniformId::MVP);
+    let at = |x: f32, y: f32, z: f32| {
+        let ndc = mvp.project_point3(Vec3::new(x, y, z));
+        (
+            ((ndc.x + 1.0) * 0.5 * w as f32) as u32,
+            ((1.0 - ndc.y) * 0.5 * h as f32) as u32,
+        )
+    };
+    let q = |c: [u8; 4]| Vec4::from_array(c.map(|v| f32::from(v) / 255.0));
+    let alpha = |src: [f32; 4], dst: Vec4| {
+        q(to_rgba8(blend(
+            BlendMode::Alpha,
+            Vec4::from_array(src),
+            dst,
+        )))
+    };
+    let background = q(to_rgba8(Vec4::from_array(ORDER_QUADS[2].3)));
+    // Each blend lands in the 8-bit target before the next reads it.
+    let sorted = to_rgba8(alpha(ORDER_QUADS[0].3, alpha(ORDER_QUADS[1].3, background)));
+    let in_file_order = to_rgba8(alpha(ORDER_QUADS[1].3, alpha(ORDER_QUADS[0].3, background)));
+    let (x, y) = at(0.0, 0.0, 0.0);
+    let renders = [
+        (
+            "gl",
+            farol_gl::OffscreenRenderer::new(w, h)
+                .unwrap()
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+        (
+            "wgpu-vulkan",
+            farol_wgpu::OffscreenRenderer::new(BackendChoice::Vulkan, w, h)
+                .unwrap()
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+        (
+            "wgpu-gl",
+            farol_wgpu::OffscreenRenderer::new(BackendChoice::Gl, w, h)
+                .unwrap()
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+        (
+            "reference",
+            farol_reference::ReferenceRenderer::new(w, h)
+                .render(&mut load().world)
+                .unwrap(),
+        ),
+    ];
+    for (renderer, img) in &renders {
+        let got = img.get_pixel(x, y).0;
+        println!(
+            "{renderer}: overlap at ({x}, {y}) is {got:?}; sorted {sorted:?}, file order {in_file_order:?}"
+        );
+        assert!(
+            got.iter().zip(sorted).all(|(g, s)| g.abs_diff(s) <= 1),
+            "{renderer}: the overlap is {got:?}, back to front gives {sorted:?} (the file's order {in_file_order:?})"
+        );
+    }
+}

@@ -77,9 +77,9 @@ struct Row {
     max_off_edges: Option<u8>,
 }
 
-/// The twelve Practice-5 scenes, and those for blending, culling off, depth
-/// writes off, texture minification and the real bunny.
-const SCENE_COUNT: usize = 17;
+/// The twelve Practice-5 scenes, and those for blending, transparent order,
+/// culling off, depth writes off, texture minification and the real bunny.
+const SCENE_COUNT: usize = 18;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -255,8 +255,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_oracle + 2 >= files.len(),
-        "the oracle applies to all but the blending and depth-write scenes"
+        with_oracle + 3 >= files.len(),
+        "the oracle applies to all but the blending, transparent-order and depth-write scenes"
     );
     assert!(
         failures.is_empty(),

@@ -41,6 +41,9 @@ pub struct Material {
     color: Vec4,
     shininess: u8,
     texture: Option<TextureSource>,
+    /// Whether the colour texture's file has an alpha channel (read from its
+    /// header when the texture is set).
+    texture_alpha: bool,
     normal_texture: Option<PathBuf>,
     reflect_texture: Option<TextureSource>,
     refract_texture: Option<TextureSource>,
@@ -57,6 +60,7 @@ impl Default for Material {
             color: Vec4::ONE,
             shininess: 0,
             texture: None,
+            texture_alpha: false,
             normal_texture: None,
             reflect_texture: None,
             refract_texture: None,
@@ -111,9 +115,23 @@ impl Material {
             _ => None,
         }
     }
-    /// Sets or clears the colour texture.
+    /// Sets or clears the colour texture. A 2D image's header is read to
+    /// learn whether it has an alpha channel ([`Material::is_transparent`]).
     pub fn set_texture(&mut self, texture: Option<TextureSource>) {
+        self.texture_alpha = match &texture {
+            Some(TextureSource::Image(path)) => crate::texture::has_alpha_channel(path),
+            _ => false,
+        };
         self.texture = texture;
+    }
+
+    /// Whether parts with this material are drawn after the opaque ones,
+    /// back to front: because of what they draw — a colour with alpha below
+    /// 1, a texture with an alpha channel, or no depth writes — and not
+    /// because of the blend mode alone (every material blends, alpha by
+    /// default, as in the course).
+    pub fn is_transparent(&self) -> bool {
+        self.color.w < 1.0 || self.texture_alpha || !self.depth_write
     }
     /// The normal map (kept for the normal-mapping practice; not yet sampled).
     pub fn normal_texture(&self) -> Option<&PathBuf> {

@@ -94,6 +94,9 @@ fn next_buffer_id() -> BufferId {
 #[derive(Debug)]
 pub struct Buffer {
     id: BufferId,
+    /// Object-space bounds, computed once (the frame sorts transparent
+    /// parts by their centre).
+    bounds: Option<(Vec3, Vec3)>,
     vertices: Vec<Vertex>,
     indices: Vec<u32>,
     tangents: Option<Vec<Vec3>>,
@@ -104,6 +107,7 @@ impl Clone for Buffer {
     fn clone(&self) -> Self {
         Self {
             id: next_buffer_id(),
+            bounds: self.bounds,
             vertices: self.vertices.clone(),
             indices: self.indices.clone(),
             tangents: self.tangents.clone(),
@@ -134,6 +138,7 @@ impl Buffer {
         }
         Ok(Self {
             id: next_buffer_id(),
+            bounds: bounds(vertices.iter().map(|v| v.position)),
             vertices,
             indices,
             tangents: None,
@@ -194,7 +199,12 @@ impl Buffer {
 
     /// Object-space bounds `(min, max)`; `None` without vertices.
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
-        bounds(self.vertices.iter().map(|v| v.position))
+        self.bounds
+    }
+
+    /// The centre of the object-space bounds (the origin without vertices).
+    pub fn centre(&self) -> Vec3 {
+        self.bounds.map_or(Vec3::ZERO, |(lo, hi)| 0.5 * (lo + hi))
     }
 }
 

@@ -47,6 +47,22 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, TextureError> {
     Ok(image::imageops::flip_vertical(&img.to_rgba8()))
 }
 
+/// Whether the image file at `path` has an alpha channel, from its header
+/// alone (no pixel is decoded); `false` for anything but a regular file that
+/// can be read (a missing texture is drawn with a white stand-in, opaque; a
+/// device or a pipe is never read from).
+pub fn has_alpha_channel(path: &Path) -> bool {
+    use image::ImageDecoder;
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return false;
+    }
+    image::ImageReader::open(path)
+        .and_then(|r| r.with_guessed_format())
+        .ok()
+        .and_then(|r| r.into_decoder().ok())
+        .is_some_and(|d| d.color_type().has_alpha())
+}
+
 /// The next mip level of an RGBA8 image: half the size (at least 1 a side),
 /// each texel the rounded mean of the (up to) 2 × 2 texels above it. The box
 /// filter of GL's `glGenerateMipmap`, done on the CPU for wgpu (which has no
@@ -82,6 +98,24 @@ pub fn mip_chain(level0: image::RgbaImage) -> Vec<image::RgbaImage> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn alpha_channels_are_read_from_the_header() {
+        let dir = std::env::temp_dir().join(format!("farol-alpha-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (rgba, rgb) = (dir.join("a.png"), dir.join("b.png"));
+        image::RgbaImage::new(2, 2).save(&rgba).unwrap();
+        image::RgbImage::new(2, 2).save(&rgb).unwrap();
+        assert!(has_alpha_channel(&rgba));
+        assert!(!has_alpha_channel(&rgb));
+        assert!(!has_alpha_channel(&dir.join("missing.png")));
+        assert!(!has_alpha_channel(&dir), "a folder");
+        assert!(
+            !has_alpha_channel(Path::new("/dev/zero")),
+            "a device is not read"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn mip_levels_average_and_handle_odd_sizes() {

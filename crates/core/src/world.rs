@@ -39,6 +39,10 @@ pub struct World {
     ambient: Vec3,
     state: State,
     warned_too_many_lights: bool,
+    /// This camera pass's transparent parts: (eye-space depth, entity
+    /// index, part index); kept between frames so a steady frame allocates
+    /// nothing.
+    transparent: Vec<(f32, u32, u32)>,
 }
 
 impl Default for World {
@@ -58,6 +62,7 @@ impl World {
             ambient: Vec3::ZERO,
             state: State::default(),
             warned_too_many_lights: false,
+            transparent: Vec::new(),
         }
     }
 
@@ -162,7 +167,11 @@ impl World {
 
     /// Draws the world: fills the state's lights (the first [`MAX_LIGHTS`] enabled
     /// ones, in insertion order) and ambient, then for each camera sets projection
-    /// and view and draws every model's buffers through `renderer`.
+    /// and view and draws every model's buffers through `renderer`: the opaque
+    /// parts first, in the world's order, then the transparent ones
+    /// ([`crate::Material::is_transparent`]) sorted back to front by the
+    /// eye-space depth of their bounds' centre. (The course draws in the
+    /// world's order and does not sort.)
     pub fn draw<R: Renderer>(&mut self, renderer: &mut R) -> Result<(), R::Error> {
         self.collect_lights();
         self.state.ambient = self.ambient;
@@ -182,12 +191,33 @@ impl World {
             self.state.view = entity.transform.matrix().inverse();
             self.state.serial = State::next_serial();
             renderer.begin_camera(camera, &self.state)?;
-            for (_, e) in &self.entities {
-                if let Some(model) = e.as_model() {
-                    self.state.model = e.transform.matrix();
-                    for part in &model.mesh.parts {
+            // The opaque parts in the world's order, then the transparent
+            // ones (Material::is_transparent) from the farthest to the
+            // nearest, by the eye-space depth of their bounds' centre; equal
+            // depths keep the world's order.
+            self.transparent.clear();
+            for (index, (_, e)) in self.entities.iter().enumerate() {
+                let Some(model) = e.as_model() else { continue };
+                self.state.model = e.transform.matrix();
+                for (p, part) in model.mesh.parts.iter().enumerate() {
+                    if part.material.is_transparent() {
+                        let centre = (self.state.view * self.state.model)
+                            .transform_point3(part.buffer.centre());
+                        self.transparent.push((centre.z, index as u32, p as u32));
+                    } else {
                         renderer.draw(part, &self.state)?;
                     }
+                }
+            }
+            // Far first: eye space looks down −Z, so the most negative z.
+            // Unstable (allocation-free), made stable by the index tiebreak.
+            self.transparent
+                .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+            for &(_, index, p) in &self.transparent {
+                let e = &self.entities[index as usize].1;
+                if let Some(model) = e.as_model() {
+                    self.state.model = e.transform.matrix();
+                    renderer.draw(&model.mesh.parts[p as usize], &self.state)?;
                 }
             }
             renderer.end_camera(camera, &self.state)?;
@@ -354,6 +384,59 @@ mod tests {
         let mut r = Recorder::default();
         w.draw(&mut r).unwrap();
         assert_eq!((r.cameras, r.draws.len()), (0, 0));
+    }
+
+    #[test]
+    fn opaque_parts_first_then_transparent_back_to_front() {
+        let mut w = World::new();
+        w.add(camera().with_position(Vec3::new(0.0, 0.0, 4.0)));
+        let glass = |a: f32| Vec4::new(1.0, 1.0, 1.0, a);
+        // In the world's order: near glass, opaque, far glass, a part that
+        // writes no depth in between, and a second far glass at the same depth.
+        w.add(
+            Entity::model("near", triangle_mesh(glass(0.5)))
+                .with_position(Vec3::new(0.0, 0.0, 1.0)),
+        );
+        w.add(
+            Entity::model("opaque", triangle_mesh(glass(1.0)))
+                .with_position(Vec3::new(0.0, 0.0, -9.0)),
+        );
+        w.add(
+            Entity::model("far", triangle_mesh(glass(0.25)))
+                .with_position(Vec3::new(0.0, 0.0, -3.0)),
+        );
+        let mut no_depth = Material::with_color(Vec4::new(0.0, 1.0, 0.0, 1.0));
+        no_depth.set_depth_write(false);
+        let mut mesh = Mesh::new();
+        mesh.add_buffer(triangle_mesh(Vec4::ONE).parts[0].buffer.clone(), no_depth);
+        w.add(Entity::model("mid", Arc::new(mesh)));
+        w.add(
+            Entity::model("far too", triangle_mesh(glass(0.75)))
+                .with_position(Vec3::new(0.0, 0.0, -3.0)),
+        );
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        let order: Vec<Vec4> = r
+            .draws
+            .iter()
+            .map(|d| d.vec4(UniformId::MATERIAL_COLOR))
+            .collect();
+        assert_eq!(
+            order,
+            [
+                glass(1.0),
+                glass(0.25),
+                glass(0.75),
+                Vec4::new(0.0, 1.0, 0.0, 1.0),
+                glass(0.5)
+            ],
+            "opaque; then far, far too (same depth: the world's order), mid, near"
+        );
+        assert!(glass(0.5).w < 1.0 && Material::with_color(glass(0.5)).is_transparent());
+        assert!(
+            !Material::new().is_transparent(),
+            "blending alone does not make a part transparent"
+        );
     }
 
     #[test]
