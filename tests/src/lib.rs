@@ -60,6 +60,37 @@ impl Renderer for RecordingRenderer {
     }
 }
 
+/// The four renderers' images of the world `make` builds (a fresh world for
+/// each), `width × height`, in the order GL, wgpu-Vulkan, wgpu-GL, reference,
+/// each with its name. Panics when a renderer cannot start or draw.
+pub fn render_everywhere(
+    make: impl Fn() -> farol_core::World,
+    width: u32,
+    height: u32,
+) -> [(&'static str, image::RgbaImage); 4] {
+    let wgpu = |backend| {
+        farol_wgpu::OffscreenRenderer::new(backend, width, height)
+            .and_then(|mut r| r.render(&mut make()))
+            .unwrap_or_else(|e| panic!("wgpu ({backend:?}): {e}"))
+    };
+    [
+        (
+            "gl",
+            farol_gl::OffscreenRenderer::new(width, height)
+                .and_then(|mut r| r.render(&mut make()))
+                .unwrap_or_else(|e| panic!("gl: {e}")),
+        ),
+        ("wgpu-vulkan", wgpu(farol_wgpu::BackendChoice::Vulkan)),
+        ("wgpu-gl", wgpu(farol_wgpu::BackendChoice::Gl)),
+        (
+            "reference",
+            farol_reference::ReferenceRenderer::new(width, height)
+                .render(&mut make())
+                .unwrap_or_else(|e| panic!("reference: {e}")),
+        ),
+    ]
+}
+
 /// Whether this run rewrites the goldens and fixtures: `FAROL_BLESS=1`.
 ///
 /// Refused (a panic) when `CI` is set too: a CI run that blessed would make

@@ -19,7 +19,6 @@ use farol_core::BlendMode;
 use farol_core::glam::{Vec3, Vec4};
 use farol_core::lighting::to_rgba8;
 use farol_core::uniforms::UniformId;
-use farol_wgpu::BackendChoice;
 
 fn scene() -> farol_scene::Scene {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/blend-modes.toml");
@@ -54,35 +53,7 @@ fn every_renderer_blends_by_the_courses_equations() {
             )
         })
         .collect();
-    let renders = [
-        (
-            "gl",
-            farol_gl::OffscreenRenderer::new(w, h)
-                .unwrap()
-                .render(&mut scene().world)
-                .unwrap(),
-        ),
-        (
-            "wgpu-vulkan",
-            farol_wgpu::OffscreenRenderer::new(BackendChoice::Vulkan, w, h)
-                .unwrap()
-                .render(&mut scene().world)
-                .unwrap(),
-        ),
-        (
-            "wgpu-gl",
-            farol_wgpu::OffscreenRenderer::new(BackendChoice::Gl, w, h)
-                .unwrap()
-                .render(&mut scene().world)
-                .unwrap(),
-        ),
-        (
-            "reference",
-            farol_reference::ReferenceRenderer::new(w, h)
-                .render(&mut scene().world)
-                .unwrap(),
-        ),
-    ];
+    let renders = farol_conformance::render_everywhere(|| scene().world, w, h);
     // The background as the target holds it: quantized to RGBA8.
     let dst = Vec4::from_array(
         to_rgba8(Vec4::from_array(BLEND_BACKGROUND)).map(|c| f32::from(c) / 255.0),
@@ -155,35 +126,7 @@ fn every_renderer_draws_transparent_parts_back_to_front() {
     let sorted = to_rgba8(alpha(ORDER_QUADS[0].3, alpha(ORDER_QUADS[1].3, background)));
     let in_file_order = to_rgba8(alpha(ORDER_QUADS[1].3, alpha(ORDER_QUADS[0].3, background)));
     let (x, y) = at(0.0, 0.0, 0.0);
-    let renders = [
-        (
-            "gl",
-            farol_gl::OffscreenRenderer::new(w, h)
-                .unwrap()
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-        (
-            "wgpu-vulkan",
-            farol_wgpu::OffscreenRenderer::new(BackendChoice::Vulkan, w, h)
-                .unwrap()
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-        (
-            "wgpu-gl",
-            farol_wgpu::OffscreenRenderer::new(BackendChoice::Gl, w, h)
-                .unwrap()
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-        (
-            "reference",
-            farol_reference::ReferenceRenderer::new(w, h)
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-    ];
+    let renders = farol_conformance::render_everywhere(|| load().world, w, h);
     for (renderer, img) in &renders {
         let got = img.get_pixel(x, y).0;
         println!(

@@ -310,35 +310,7 @@ fn minification_samples_the_mip_chain_on_every_renderer() {
     let load = || farol_scene::load(&file, 0.0).unwrap();
     let s = load();
     let (w, h) = (s.width, s.height);
-    let renders = [
-        (
-            "gl",
-            farol_gl::OffscreenRenderer::new(w, h)
-                .unwrap()
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-        (
-            "wgpu-vulkan",
-            farol_wgpu::OffscreenRenderer::new(BackendChoice::Vulkan, w, h)
-                .unwrap()
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-        (
-            "wgpu-gl",
-            farol_wgpu::OffscreenRenderer::new(BackendChoice::Gl, w, h)
-                .unwrap()
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-        (
-            "reference",
-            ReferenceRenderer::new(w, h)
-                .render(&mut load().world)
-                .unwrap(),
-        ),
-    ];
+    let renders = farol_conformance::render_everywhere(|| load().world, w, h);
     for (name, img) in &renders {
         // The middle 24 × 24 pixels of the quad (about 54 pixels across).
         let (cx, cy) = (w / 2, h / 2);
