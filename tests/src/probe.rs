@@ -1,32 +1,42 @@
-//! The per-pixel oracle: cast a ray through a pixel centre, find the nearest
-//! front-facing triangle among the recorded draws, interpolate what the vertex
-//! shader outputs (eye-space position, normalized eye-space normal, texcoord)
-//! at the hit, and evaluate `farol_core::lighting::shade` there.
+//! The per-pixel oracle: cast a ray through a pixel centre against the
+//! recorded draws, in the order the frame drew them, and do at each hit what
+//! the pipeline does with a fragment there: cull back faces (where the
+//! material culls), test depth (`LESS`, against the depths the earlier
+//! fragments wrote, where their materials write depth), interpolate what the
+//! vertex shader outputs (eye-space position, normalized eye-space normal,
+//! texcoord), evaluate `farol_core::lighting::shade`, and blend the clamped
+//! result into the RGBA8 target by the material's factors.
 //!
 //! Perspective-correct interpolation on the GPU equals barycentric
 //! interpolation at the 3D hit point, so for interior pixels this is what the
-//! fragment shader sees, up to float rounding.
+//! fragment shader sees, up to float rounding. For opaque scenes it is the
+//! nearest surface, shaded; with blending and depth writes off it is the
+//! composite the frame's order makes.
 
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use farol_core::TextureSource;
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use farol_core::lighting::{Fragment, LightUniform, shade, to_rgba8};
 use farol_core::uniforms::UniformId;
+use farol_core::{BlendMode, TextureSource};
 use farol_reference::Texture2D;
 
 use crate::RecordedDraw;
 
 /// What the ray through one pixel centre found.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Hit {
-    /// Index of the draw hit.
+    /// Index of the last draw that wrote the pixel.
     pub draw: usize,
-    /// Eye-space depth along the ray (for interior tests).
+    /// Eye-space distance of that draw's fragment along the ray.
     pub distance: f32,
-    /// The formula's colour at the hit.
-    pub color: Vec4,
+    /// The pixel as the target holds it at the end: the formula's colour,
+    /// blended over what was there, quantized to RGBA8 after each write.
+    pub color: [u8; 4],
+    /// Every draw that wrote the pixel, in order (a pixel is interior when
+    /// its neighbours were written by the same draws).
+    pub writers: Vec<usize>,
 }
 
 /// The scene as the oracle sees it: every draw's triangles in eye space.
@@ -34,6 +44,7 @@ pub struct Hit {
 pub struct Oracle {
     draws: Vec<OracleDraw>,
     projection_inverse: Mat4,
+    clear: [u8; 4],
     width: u32,
     height: u32,
 }
@@ -45,6 +56,8 @@ struct OracleDraw {
     texcoords: Vec<Vec2>,
     indices: Vec<u32>,
     culling: bool,
+    depth_write: bool,
+    blend: BlendMode,
     base: Vec4,
     texture: Option<Texture2D>,
     shininess: f32,
@@ -54,8 +67,13 @@ struct OracleDraw {
 
 impl Oracle {
     /// Builds the oracle for draws recorded from one camera whose viewport is
-    /// the whole `width × height` target.
+    /// the whole `width × height` target, cleared to black.
     pub fn new(draws: &[RecordedDraw], width: u32, height: u32) -> Self {
+        Self::with_clear(draws, width, height, Vec3::ZERO)
+    }
+
+    /// [`Oracle::new`] for a camera that clears to `clear`.
+    pub fn with_clear(draws: &[RecordedDraw], width: u32, height: u32, clear: Vec3) -> Self {
         let mut textures: HashMap<PathBuf, Texture2D> = HashMap::new();
         let mut projection_inverse = Mat4::IDENTITY;
         let draws = draws
@@ -92,6 +110,8 @@ impl Oracle {
                     texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
                     indices: b.indices().to_vec(),
                     culling: m.culling(),
+                    depth_write: m.depth_write(),
+                    blend: m.blend(),
                     base: m.color(),
                     texture,
                     shininess: f32::from(m.shininess()),
@@ -103,6 +123,7 @@ impl Oracle {
         Self {
             draws,
             projection_inverse,
+            clear: to_rgba8(clear.extend(1.0)),
             width,
             height,
         }
@@ -126,25 +147,56 @@ impl Oracle {
 
     fn trace(&self, px: f32, py: f32) -> Option<Hit> {
         let (origin, dir) = self.ray(px, py);
-        let mut best: Option<(usize, f32, usize, f32, f32)> = None;
+        let mut depth = f32::INFINITY;
+        let mut color = self.clear;
+        let mut last: Option<(usize, f32)> = None;
+        let mut writers = Vec::new();
         for (di, d) in self.draws.iter().enumerate() {
-            for (ti, tri) in d.indices.chunks_exact(3).enumerate() {
+            for tri in d.indices.chunks_exact(3) {
                 let [a, b, c] = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
                 let n = (b - a).cross(c - a);
                 // Counter-clockwise seen from the eye is front-facing.
                 if d.culling && n.dot(a) >= 0.0 {
                     continue;
                 }
-                if let Some((t, u, v)) = intersect(origin, dir, a, b, c)
-                    && best.is_none_or(|(_, bt, ..)| t < bt)
-                {
-                    best = Some((di, t, ti, u, v));
+                let Some((t, u, v)) = intersect(origin, dir, a, b, c) else {
+                    continue;
+                };
+                if t >= depth {
+                    continue; // the depth test (LESS) fails
+                }
+                let src = self
+                    .shade(d, tri, px, py, u, v)
+                    .clamp(Vec4::ZERO, Vec4::ONE);
+                let dst = Vec4::from_array(color.map(|c| f32::from(c) / 255.0));
+                // glBlendFunc's factors, the same for colour and alpha.
+                let out = match d.blend {
+                    BlendMode::Alpha => src * src.w + dst * (1.0 - src.w),
+                    BlendMode::Add => src * src.w + dst,
+                    BlendMode::Mul => dst * src,
+                };
+                color = to_rgba8(out);
+                if d.depth_write {
+                    depth = t;
+                }
+                last = Some((di, t));
+                if writers.last() != Some(&di) {
+                    writers.push(di);
                 }
             }
         }
-        let (di, t, ti, u, v) = best?;
-        let d = &self.draws[di];
-        let tri = &d.indices[ti * 3..ti * 3 + 3];
+        let (draw, distance) = last?;
+        Some(Hit {
+            draw,
+            distance,
+            color,
+            writers,
+        })
+    }
+
+    /// The formula's colour of draw `d`'s triangle `tri` at barycentric
+    /// `(u, v)`, seen through pixel point `(px, py)`.
+    fn shade(&self, d: &OracleDraw, tri: &[u32], px: f32, py: f32, u: f32, v: f32) -> Vec4 {
         let w = 1.0 - u - v;
         let lerp3 = |attr: &[Vec3]| {
             attr[tri[0] as usize] * w + attr[tri[1] as usize] * u + attr[tri[2] as usize] * v
@@ -177,16 +229,13 @@ impl Oracle {
             normal: lerp3(&d.normals),
             base_color: base,
         };
-        Some(Hit {
-            draw: di,
-            distance: t,
-            color: shade(&fragment, d.shininess, d.ambient, &d.lights),
-        })
+        shade(&fragment, d.shininess, d.ambient, &d.lights)
     }
 
-    /// `Some(rgba8)` when pixel `(x, y)` and its eight neighbours one pixel away
-    /// all hit the same draw: away from silhouettes, where rasterization
-    /// coverage and the oracle agree.
+    /// `Some(rgba8)` when pixel `(x, y)` and its eight neighbours one pixel
+    /// away were written by the same draws, the last at a similar distance:
+    /// away from silhouettes, where rasterization coverage and the oracle
+    /// agree.
     pub fn interior_pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
         let centre = self.pixel(x, y)?;
         for (dx, dy) in [
@@ -200,12 +249,13 @@ impl Oracle {
             (1.0, 1.0),
         ] {
             let n = self.trace(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy)?;
-            if n.draw != centre.draw || (n.distance - centre.distance).abs() > 0.1 * centre.distance
+            if n.writers != centre.writers
+                || (n.distance - centre.distance).abs() > 0.1 * centre.distance
             {
                 return None;
             }
         }
-        Some(to_rgba8(centre.color))
+        Some(centre.color)
     }
 }
 

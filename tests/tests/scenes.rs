@@ -2,13 +2,14 @@
 //! rendered by the GL backend, by wgpu on Vulkan and on GL, and by the CPU
 //! reference rasterizer, and compared:
 //!
-//! - with the formula, pixel by pixel, wherever the per-pixel oracle applies
-//!   (every part opaque and writing depth): every interior pixel of every
+//! - with the formula, pixel by pixel: every interior pixel of every
 //!   renderer, the reference included, within 2/255 of
-//!   `farol_core::lighting::shade` evaluated for the fragment under it from
-//!   the uniforms core wrote (`probe::Oracle`), and within 2/255 of the
-//!   independent f64 formula evaluated from the scene file's own numbers,
-//!   every matrix and light built in f64 by the test (`scene_oracle`);
+//!   `farol_core::lighting::shade` evaluated for the fragments under it from
+//!   the uniforms core wrote, in the frame's order with its depth test,
+//!   depth writes and blending (`probe::Oracle`), on every scene; and on the
+//!   opaque ones within 2/255 of the independent f64 formula evaluated from
+//!   the scene file's own numbers, every matrix and light built in f64 by the
+//!   test (`scene_oracle`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
 //!   more than 2/255 apart, no pixel more than 8/255 apart anywhere, and none
 //!   more than 2/255 apart off the edge mask;
@@ -33,7 +34,7 @@ use farol_conformance::compare::{
 };
 use farol_conformance::probe::Oracle;
 use farol_conformance::scene_oracle::SceneOracle;
-use farol_conformance::{bless, fixtures, oracle_applies, record};
+use farol_conformance::{all_opaque, bless, fixtures, record};
 use farol_gl::{GlRenderer, HeadlessGl};
 use farol_reference::ReferenceRenderer;
 use farol_wgpu::{BackendChoice, Gpu, WgpuRenderer};
@@ -97,7 +98,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     let mut wgl_renderer = WgpuRenderer::new(&wgl).unwrap();
     let mut rows = Vec::new();
     let mut failures = Vec::new();
-    let mut with_oracle = 0;
+    let mut with_file_oracle = 0;
     for file in &files {
         let name = file.file_stem().unwrap().to_string_lossy().into_owned();
         let load = || farol_scene::load(file, 0.0).unwrap_or_else(|e| panic!("{e}"));
@@ -127,26 +128,29 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             ("wgpu-gl", &wgl_img),
         ];
 
-        // The formula, per pixel, on every renderer.
+        // The formula, per pixel, on every renderer, in the frame's order
+        // with its blending and depth writes.
         let recorded = record(&mut load().world);
-        if oracle_applies(&recorded.draws) {
-            with_oracle += 1;
-            let oracle = Oracle::new(&recorded.draws, w, h);
-            for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
-                let (d, expected) = against_oracle(img, &oracle, 2);
-                if d.beyond > 0 || d.compared < 500 {
-                    save_evidence(&format!("{name}-{renderer}-vs-formula"), img, &expected);
-                    failures.push(format!("{name}: {renderer} vs formula: {d}"));
-                }
-                rows.push(Row {
-                    scene: name.clone(),
-                    pair: format!("{renderer} vs formula"),
-                    diff: d,
-                    max_off_edges: None,
-                });
+        let clear = recorded.cameras[0].clear_color;
+        let oracle = Oracle::with_clear(&recorded.draws, w, h, clear);
+        for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
+            let (d, expected) = against_oracle(img, &oracle, 2);
+            if d.beyond > 0 || d.compared < 500 {
+                save_evidence(&format!("{name}-{renderer}-vs-formula"), img, &expected);
+                failures.push(format!("{name}: {renderer} vs formula: {d}"));
             }
-            // End to end: the expected image from the file's own numbers,
-            // in f64, independent of core's matrices and uniforms.
+            rows.push(Row {
+                scene: name.clone(),
+                pair: format!("{renderer} vs formula"),
+                diff: d,
+                max_off_edges: None,
+            });
+        }
+        // End to end: the expected image from the file's own numbers, in
+        // f64, independent of core's matrices and uniforms (it shades the
+        // nearest surface: opaque scenes).
+        if all_opaque(&recorded.draws) {
+            with_file_oracle += 1;
             let expected = SceneOracle::new(file).unwrap().expected();
             for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
                 let (d, image) = against_expected(img, &expected, 2);
@@ -246,7 +250,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         );
     }
     println!(
-        "the oracle ran on {with_oracle} of {} scenes (the others blend or draw without depth writes)",
+        "the per-pixel oracle ran on all {} scenes, the end-to-end oracle on the {with_file_oracle} opaque ones",
         files.len()
     );
     assert!(
@@ -255,8 +259,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_oracle + 3 >= files.len(),
-        "the oracle applies to all but the blending, transparent-order and depth-write scenes"
+        with_file_oracle + 3 >= files.len(),
+        "the end-to-end oracle applies to all but the blending, transparent-order and depth-write scenes"
     );
     assert!(
         failures.is_empty(),
