@@ -313,12 +313,11 @@ fn fuzz_smoke() -> Result<Vec<String>> {
         .output()
         .is_ok_and(|o| o.status.success());
     if !nightly {
-        let why = format!(
+        // Said once, loudly, at the end of the run (see `test`).
+        return Ok(vec![format!(
             "fuzz smokes of {} (no nightly toolchain: rustup toolchain install nightly)",
             FUZZ_TARGETS.join(", ")
-        );
-        eprintln!("xtask: SKIPPED: {why}");
-        return Ok(vec![why]);
+        )]);
     }
     let has_cargo_fuzz = Command::new(cargo())
         .args(["fuzz", "--version"])
