@@ -19,7 +19,7 @@ fuzz_target!(|data: &[u8]| {
     let written = farol_mesh_xml::write_document(&doc, farol_mesh_xml::NumberStyle::Exact);
     let back = farol_mesh_xml::parse_document(&written, Path::new("fuzz.msh.xml"))
         .expect("the writer's output loads");
-    let mut expected = doc.clone();
-    expected.layout = Default::default();
+    // The writer writes the current layout, named materials resolved.
+    let expected = doc.as_current_layout();
     assert_eq!(format!("{back:?}"), format!("{expected:?}"));
 });

@@ -49,6 +49,13 @@ fn describe(file: &Path, doc: &MeshDocument, out: &mut impl Write) -> Result<()>
         writeln!(out, "    attributes {}", attributes(element))?;
         material(element, &part.material, out)?;
     }
+    for i in &doc.ignored {
+        writeln!(
+            out,
+            "  ignored    <{}> at line {}, column {}: farol does not read it",
+            i.path, i.line, i.column
+        )?;
+    }
     if let Some(skeleton) = &mesh.skeleton {
         writeln!(
             out,
@@ -96,7 +103,10 @@ fn material(e: &BufferElement, m: &Material, out: &mut impl Write) -> Result<()>
     let given = &e.material;
     let mark = |present: bool| if present { "" } else { " (default)" };
     let c = m.color();
-    writeln!(out, "    material")?;
+    match &e.material_name {
+        Some(name) => writeln!(out, "    material   {name:?} (from <materials>, resolved)")?,
+        None => writeln!(out, "    material")?,
+    }
     writeln!(
         out,
         "      color          {}, {}, {}, {}{}",

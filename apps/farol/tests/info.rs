@@ -106,3 +106,35 @@ fn bad_input_exits_1_with_the_loader_message() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("nope.msh.xml: cannot read the file"));
 }
+
+#[test]
+fn shows_named_materials_resolved_and_the_elements_it_ignores() {
+    let quad = "<indices>0,1,2</indices><coords>0,0,0,1,0,0,0,1,0</coords><normals>0,0,1,0,0,1,0,0,1</normals>";
+    let file = fixture(
+        "named.msh.xml",
+        &format!(
+            "<mesh>\n<submeshes><submesh><material>sky</material>{quad}</submesh></submeshes>\n\
+             <materials><material><name>sky</name><depthwrite>false</depthwrite><diffuse>1,0.5,0.25,1</diffuse></material></materials>\n\
+             <sparkles>3</sparkles>\n</mesh>\n"
+        ),
+    );
+    let out = farol_info(&[&file]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("material   \"sky\" (from <materials>, resolved)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("color          1, 0.5, 0.25, 1\n"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("depthwrite     false\n"), "{stdout}");
+    assert!(
+        stdout.contains("ignored    <mesh/sparkles> at line 4, column 1"),
+        "{stdout}"
+    );
+    // The loader warns about it too, once.
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(stderr.matches("<mesh/sparkles>").count(), 1, "{stderr}");
+}

@@ -202,6 +202,7 @@ impl MeshDocument {
                 let m = &part.material;
                 let v = b.vertices();
                 BufferElement {
+                    material_name: None,
                     material: MaterialElement {
                         texture: names(m.texture()),
                         color: Some(m.color().to_array()),
@@ -258,10 +259,10 @@ impl MeshDocument {
             ),
         };
         Self {
-            layout: Default::default(),
             buffers,
             last_frame,
             bones,
+            ..Default::default()
         }
     }
 }

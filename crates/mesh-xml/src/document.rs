@@ -24,14 +24,63 @@ pub struct MeshDocument {
     pub last_frame: Option<u32>,
     /// `bones/bone*`.
     pub bones: Vec<BoneElement>,
+    /// `materials/material*`: the named materials of the older layout's
+    /// Practice-7 files, as written. The buffers that name one already hold
+    /// it, resolved ([`BufferElement::material`]).
+    pub materials: Vec<NamedMaterialElement>,
+    /// The elements the loader does not read, each named with where it first
+    /// appears (they are skipped with their contents, and warned about once).
+    pub ignored: Vec<IgnoredElement>,
+}
+
+impl MeshDocument {
+    /// The document as the writer writes it, the current layout: the named
+    /// materials and the buffers' references to them dropped (each buffer
+    /// holds its resolved material), nothing ignored. Loading a file of either
+    /// layout and then this gives the same mesh as the file.
+    pub fn as_current_layout(&self) -> Self {
+        let mut doc = self.clone();
+        doc.layout = Layout::Buffers;
+        doc.materials.clear();
+        doc.ignored.clear();
+        for b in &mut doc.buffers {
+            b.material_name = None;
+        }
+        doc
+    }
+}
+
+/// One named material of the older layout's `<materials>` block:
+/// `<material><name>default</name><diffuse>…</diffuse>…</material>`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NamedMaterialElement {
+    /// `name`: what a submesh's `<material>` refers to.
+    pub name: String,
+    /// The fields (`diffuse` is that layout's word for `color`).
+    pub material: MaterialElement,
+}
+
+/// An element the loader does not read, first seen at `line`:`column`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct IgnoredElement {
+    /// Its path from the root, e.g. `mesh/buffers/buffer/colours`.
+    pub path: String,
+    /// Line (from 1).
+    pub line: usize,
+    /// Column (from 1).
+    pub column: usize,
 }
 
 /// One `buffer` (or `submesh`): its material and its vertex data as flat lists.
 /// The loader guarantees the counts agree (see [`crate::load`]).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct BufferElement {
-    /// The `material` block (or the submesh's `texture`).
+    /// The `material` block (or the submesh's `texture`); for a submesh that
+    /// names a material, that material with the submesh's own fields (its
+    /// `<texture>`) over it.
     pub material: MaterialElement,
+    /// The name a submesh's `<material>` gives (older layout), if any.
+    pub material_name: Option<String>,
     /// Three per triangle, each below the vertex count.
     pub indices: Vec<u32>,
     /// xyz per vertex.

@@ -129,6 +129,14 @@ pub enum ErrorKind {
         /// Values expected.
         expected: &'static str,
     },
+    /// A submesh names a material the file's `<materials>` does not define.
+    #[error("names the material {name:?}, but the file defines {defined}")]
+    UnknownMaterial {
+        /// The name the submesh gives.
+        name: String,
+        /// What the file defines: "only \"a\", \"b\"", or "no named material".
+        defined: String,
+    },
     /// A bone's keyframe number is not a non-negative integer.
     #[error("frame {0} is not a non-negative whole number")]
     BadFrame(f32),

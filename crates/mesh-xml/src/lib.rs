@@ -1,9 +1,13 @@
 //! # farol-mesh-xml
 //!
 //! The course's mesh format, `.msh.xml`, as real files write it: both layouts
-//! (`mesh/buffers/buffer/material` and the older `mesh/submeshes/submesh`), one
-//! comma-separated list per element, `%f`-style numbers, CRLF or LF, texture
-//! paths relative to the file (backslashes allowed).
+//! (`mesh/buffers/buffer/material` and the older `mesh/submeshes/submesh`,
+//! with its Practice-7 files' `<materials>` block of named materials that
+//! submeshes refer to, `<diffuse>` for the colour), one comma-separated list
+//! per element, `%f`-style numbers, CRLF or LF, texture paths relative to the
+//! file (backslashes allowed). An element the loader does not read is never
+//! dropped in silence: it is listed in [`MeshDocument::ignored`] and warned
+//! about once, with its line.
 //!
 //! - [`load`] reads a file into a [`farol_core::Mesh`] (smooth normals where the
 //!   file has none, with a warning).
@@ -30,7 +34,10 @@ mod write;
 use std::path::Path;
 
 pub use convert::resolve_texture_path;
-pub use document::{BoneElement, BufferElement, Layout, MaterialElement, MeshDocument};
+pub use document::{
+    BoneElement, BufferElement, IgnoredElement, Layout, MaterialElement, MeshDocument,
+    NamedMaterialElement,
+};
 pub use error::{ErrorKind, LineColumn, LoadError, LoadErrorDetails};
 pub use write::{NumberStyle, write_document};
 

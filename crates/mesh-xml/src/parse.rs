@@ -7,7 +7,10 @@ use farol_core::BlendMode;
 use quick_xml::Reader;
 use quick_xml::events::Event;
 
-use crate::document::{BoneElement, BufferElement, Layout, MaterialElement, MeshDocument};
+use crate::document::{
+    BoneElement, BufferElement, IgnoredElement, Layout, MaterialElement, MeshDocument,
+    NamedMaterialElement,
+};
 use crate::error::{ErrorKind, LineColumn, LoadError, LoadErrorDetails};
 use crate::numbers::{NumberError, NumberProblem, parse_f32, parse_list, parse_u32};
 
@@ -61,6 +64,8 @@ impl List {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum TextField {
     Texture,
+    /// A named material's `name` (older layout).
+    MaterialName,
     Color,
     Shininess,
     NormalTexture,
@@ -83,7 +88,8 @@ impl TextField {
     fn material(name: &str) -> Option<Self> {
         Some(match name {
             "texture" => Self::Texture,
-            "color" => Self::Color,
+            // The older layout's named materials say `diffuse` for `color`.
+            "color" | "diffuse" => Self::Color,
             "shininess" => Self::Shininess,
             "normal_texture" => Self::NormalTexture,
             "reflect_texture" => Self::ReflectTexture,
@@ -118,8 +124,37 @@ enum Tag {
     Text(TextField),
     Bones,
     Bone,
+    /// `mesh/materials` (older layout).
+    Materials,
+    /// `mesh/materials/material`.
+    NamedMaterial,
     /// An element farol does not know: skipped with its subtree.
     Unknown,
+}
+
+impl Tag {
+    /// The element's name, for the paths of ignored elements.
+    fn name(self) -> &'static str {
+        match self {
+            Tag::Mesh => "mesh",
+            Tag::Buffers => "buffers",
+            Tag::Buffer => "buffer",
+            Tag::Material | Tag::NamedMaterial => "material",
+            Tag::List(l) => l.name(),
+            Tag::Text(_) => "value",
+            Tag::Bones => "bones",
+            Tag::Bone => "bone",
+            Tag::Materials => "materials",
+            Tag::Unknown => "?",
+        }
+    }
+}
+
+/// A named material being read, where it starts, and the fields seen.
+struct OpenNamed {
+    element: NamedMaterialElement,
+    start: usize,
+    seen: u32,
 }
 
 /// A buffer being read: its data and where each element started.
@@ -127,7 +162,9 @@ struct OpenBuffer {
     element: BufferElement,
     start: usize,
     list_starts: [Option<usize>; List::ALL.len()],
-    material_seen: u16,
+    material_seen: u32,
+    /// Where a `<material>name</material>` reference starts, and its text.
+    reference: Option<(usize, String)>,
 }
 
 struct OpenText {
@@ -146,6 +183,9 @@ struct Parser<'a> {
     open_text: Option<OpenText>,
     /// The list being filled and where its text starts.
     open_list: Option<List>,
+    named: Option<OpenNamed>,
+    /// Submeshes that name a material: (buffer index, where, the name).
+    references: Vec<(usize, usize, String)>,
 }
 
 /// Parses the text of a .msh.xml file; `file` names it in errors.
@@ -160,6 +200,8 @@ pub(crate) fn parse(text: &str, file: &Path) -> Result<MeshDocument, LoadError> 
         bone: None,
         open_text: None,
         open_list: None,
+        named: None,
+        references: Vec::new(),
     };
     if text.trim().is_empty() {
         return Err(p.error(None, None, None, ErrorKind::Empty));
@@ -212,6 +254,8 @@ pub(crate) fn parse(text: &str, file: &Path) -> Result<MeshDocument, LoadError> 
     if !seen_root {
         return Err(p.error(None, None, None, ErrorKind::Xml("no root element".into())));
     }
+    let references = std::mem::take(&mut p.references);
+    p.resolve_named_materials(references)?;
     Ok(p.doc)
 }
 
@@ -262,6 +306,34 @@ impl<'a> Parser<'a> {
                 }
                 "last_frame" => Tag::Text(TextField::LastFrame),
                 "bones" => Tag::Bones,
+                "materials" => Tag::Materials,
+                _ => Tag::Unknown,
+            },
+            Some(Tag::Materials) if name == "material" => {
+                self.named = Some(OpenNamed {
+                    element: NamedMaterialElement::default(),
+                    start: at,
+                    seen: 0,
+                });
+                Tag::NamedMaterial
+            }
+            Some(Tag::NamedMaterial) => match (name, TextField::material(name)) {
+                ("name", _) => Tag::Text(TextField::MaterialName),
+                (_, Some(field)) => {
+                    let n = self.named.as_mut().expect("inside a named material");
+                    let bit = 1 << field as u32;
+                    if n.seen & bit != 0 {
+                        let element = format!("materials/material/{name}");
+                        return Err(self.error(
+                            Some(at),
+                            None,
+                            Some(element),
+                            ErrorKind::Duplicate,
+                        ));
+                    }
+                    n.seen |= bit;
+                    Tag::Text(field)
+                }
                 _ => Tag::Unknown,
             },
             Some(Tag::Buffers) if name == "buffer" || name == "submesh" => {
@@ -270,6 +342,7 @@ impl<'a> Parser<'a> {
                     start: at,
                     list_starts: [None; List::ALL.len()],
                     material_seen: 0,
+                    reference: None,
                 });
                 Tag::Buffer
             }
@@ -298,7 +371,7 @@ impl<'a> Parser<'a> {
             Some(Tag::Material) => match TextField::material(name) {
                 Some(field) => {
                     let b = self.buffer.as_mut().expect("inside a buffer");
-                    let bit = 1 << field as u16;
+                    let bit = 1 << field as u32;
                     if b.material_seen & bit != 0 {
                         return Err(self.element_error(
                             at,
@@ -319,7 +392,21 @@ impl<'a> Parser<'a> {
             _ => Tag::Unknown,
         };
         if tag == Tag::Unknown && parent != Some(Tag::Unknown) {
-            log::debug!("{}: ignoring unknown element <{name}>", self.file.display());
+            let path = format!("{}/{name}", parent.map_or("", Tag::name));
+            if !self.doc.ignored.iter().any(|i| i.path == path) {
+                let p = LineColumn::of(self.text, at);
+                log::warn!(
+                    "{}:{}:{}: <{path}> is not an element farol reads: it is ignored, with what it holds",
+                    self.file.display(),
+                    p.line,
+                    p.column
+                );
+                self.doc.ignored.push(IgnoredElement {
+                    path,
+                    line: p.line,
+                    column: p.column,
+                });
+            }
         }
         if let Tag::Text(field) = tag {
             self.open_text = Some(OpenText {
@@ -346,6 +433,17 @@ impl<'a> Parser<'a> {
             return Ok(());
         }
         let Some(list) = self.open_list else {
+            // `<material>default</material>` in a submesh: a reference to a
+            // named material (the current layout's `<material>` holds
+            // elements, and only whitespace between them).
+            if self.stack.last() == Some(&Tag::Material) && !content.trim().is_empty() {
+                let b = self.buffer.as_mut().expect("materials are inside buffers");
+                b.reference
+                    .get_or_insert_with(|| (start, String::new()))
+                    .1
+                    .push_str(content);
+                return Ok(());
+            }
             if self.stack.is_empty() && !content.trim().is_empty() {
                 let msg = "text outside the root element".to_owned();
                 return Err(self.error(Some(start), None, None, ErrorKind::Xml(msg)));
@@ -404,8 +502,11 @@ impl<'a> Parser<'a> {
                 self.finish_text(open)?;
             }
             Some(Tag::Buffer) => {
-                let b = self.buffer.take().expect("a buffer is open");
+                let mut b = self.buffer.take().expect("a buffer is open");
                 let index = self.doc.buffers.len();
+                if let Some((at, name)) = b.reference.take() {
+                    self.references.push((index, at, name.trim().to_owned()));
+                }
                 let element = self.finish_buffer(b, index)?;
                 self.doc.buffers.push(element);
             }
@@ -413,6 +514,10 @@ impl<'a> Parser<'a> {
                 let (bone, start) = self.bone.take().expect("a bone is open");
                 self.finish_bone(&bone, start)?;
                 self.doc.bones.push(bone);
+            }
+            Some(Tag::NamedMaterial) => {
+                let named = self.named.take().expect("a named material is open");
+                self.finish_named(named)?;
             }
             Some(_) => {}
             None => {
@@ -430,6 +535,11 @@ impl<'a> Parser<'a> {
         // have come in pieces around entity references).
         let at = open.start;
         match open.field {
+            TextField::MaterialName => {
+                if let Some(n) = self.named.as_mut() {
+                    n.element.name = value.to_owned();
+                }
+            }
             TextField::Texture | TextField::ReflectTexture | TextField::RefractTexture => {
                 let names: Vec<String> = value
                     .split(',')
@@ -606,8 +716,69 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
+    /// The material the fields being read belong to: a named one (older
+    /// layout), else the open buffer's.
     fn material(&mut self) -> Option<&mut MaterialElement> {
+        if let Some(n) = self.named.as_mut() {
+            return Some(&mut n.element.material);
+        }
         self.buffer.as_mut().map(|b| &mut b.element.material)
+    }
+
+    /// Closes a named material: its name must be given, and given once.
+    fn finish_named(&mut self, named: OpenNamed) -> Result<(), LoadError> {
+        let name = &named.element.name;
+        let element = Some("materials/material/name".to_owned());
+        if name.is_empty() {
+            return Err(self.error(Some(named.start), None, element, ErrorKind::Missing));
+        }
+        if self.doc.materials.iter().any(|m| &m.name == name) {
+            return Err(self.error(Some(named.start), None, element, ErrorKind::Duplicate));
+        }
+        self.doc.materials.push(named.element);
+        Ok(())
+    }
+
+    /// Gives every submesh that names a material that material, its own
+    /// fields (a `<texture>`) over it. Materials may come after the submeshes
+    /// that name them, so this runs once the whole file is read.
+    fn resolve_named_materials(
+        &mut self,
+        references: Vec<(usize, usize, String)>,
+    ) -> Result<(), LoadError> {
+        for (index, at, name) in references {
+            let Some(named) = self.doc.materials.iter().find(|m| m.name == name) else {
+                let defined: Vec<&str> =
+                    self.doc.materials.iter().map(|m| m.name.as_str()).collect();
+                let kind = ErrorKind::UnknownMaterial {
+                    name,
+                    defined: if defined.is_empty() {
+                        "no named material".to_owned()
+                    } else {
+                        let quoted: Vec<String> =
+                            defined.iter().map(|d| format!("{d:?}")).collect();
+                        format!("only {}", quoted.join(", "))
+                    },
+                };
+                return Err(self.error(Some(at), Some(index), Some("material".into()), kind));
+            };
+            let base = named.material.clone();
+            let own = &mut self.doc.buffers[index].material;
+            *own = MaterialElement {
+                texture: own.texture.take().or(base.texture),
+                color: own.color.or(base.color),
+                shininess: own.shininess.or(base.shininess),
+                normal_texture: own.normal_texture.take().or(base.normal_texture),
+                reflect_texture: own.reflect_texture.take().or(base.reflect_texture),
+                refract_texture: own.refract_texture.take().or(base.refract_texture),
+                refract_coef: own.refract_coef.or(base.refract_coef),
+                blend: own.blend.or(base.blend),
+                culling: own.culling.or(base.culling),
+                depth_write: own.depth_write.or(base.depth_write),
+            };
+            self.doc.buffers[index].material_name = Some(name);
+        }
+        Ok(())
     }
 
     fn finish_buffer(&self, b: OpenBuffer, index: usize) -> Result<BufferElement, LoadError> {

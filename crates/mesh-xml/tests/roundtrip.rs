@@ -102,6 +102,7 @@ fn buffer() -> impl Strategy<Value = BufferElement> {
                     };
                     BufferElement {
                         material,
+                        material_name: None,
                         indices,
                         coords,
                         texcoords,
