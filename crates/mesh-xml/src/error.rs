@@ -129,6 +129,13 @@ pub enum ErrorKind {
         /// Values expected.
         expected: &'static str,
     },
+    /// A value that must be greater than zero (a refraction coefficient).
+    #[error("{0:?} must be greater than 0")]
+    NotPositive(String),
+    /// A buffer's material has a normal map, but the buffer no texture
+    /// coordinates to sample it at.
+    #[error("a normal map needs texture coordinates, and this buffer has no <texcoords>")]
+    NormalMapWithoutTexcoords,
     /// A submesh names a material the file's `<materials>` does not define.
     #[error("names the material {name:?}, but the file defines {defined}")]
     UnknownMaterial {

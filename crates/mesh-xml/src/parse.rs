@@ -256,6 +256,21 @@ pub(crate) fn parse(text: &str, file: &Path) -> Result<MeshDocument, LoadError> 
     }
     let references = std::mem::take(&mut p.references);
     p.resolve_named_materials(references)?;
+    // A normal map is sampled at the texture coordinates: it needs them.
+    if let Some(index) = p
+        .doc
+        .buffers
+        .iter()
+        .position(|b| b.material.normal_texture.is_some() && b.texcoords.is_none())
+    {
+        let element = Some("material/normal_texture".to_owned());
+        return Err(p.error(
+            None,
+            Some(index),
+            element,
+            ErrorKind::NormalMapWithoutTexcoords,
+        ));
+    }
     Ok(p.doc)
 }
 
@@ -621,6 +636,10 @@ impl<'a> Parser<'a> {
                     };
                     self.number_error(at, &name("refract_coef"), err, "number")
                 })?;
+                if v <= 0.0 {
+                    let kind = ErrorKind::NotPositive(value.to_owned());
+                    return Err(self.element_error(at, name("refract_coef"), kind));
+                }
                 if let Some(m) = self.material() {
                     m.refract_coef = Some(v);
                 }

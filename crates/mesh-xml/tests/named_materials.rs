@@ -207,3 +207,39 @@ fn elements_farol_does_not_read_are_named_with_their_line() {
     );
     assert!(parse(&current()).ignored.is_empty());
 }
+
+#[test]
+fn a_refraction_coefficient_must_be_positive_and_a_normal_map_needs_texcoords() {
+    for coef in ["0", "-0.5", "nan", "inf", "x"] {
+        let text = format!(
+            "<mesh><buffers><buffer><material><refract_coef>{coef}</refract_coef></material>{QUAD}</buffer></buffers></mesh>"
+        );
+        let e = parse_document(&text, Path::new("p7.msh.xml")).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("p7.msh.xml:") && msg.contains("<material/refract_coef>"),
+            "{coef}: {msg}"
+        );
+    }
+    let untextured = "<indices>0,1,2</indices><coords>0,0,0,1,0,0,0,1,0</coords>";
+    let text = format!(
+        "<mesh><buffers><buffer>{QUAD}</buffer><buffer><material><normal_texture>n.png</normal_texture></material>{untextured}</buffer></buffers></mesh>"
+    );
+    let e = parse_document(&text, Path::new("p7.msh.xml")).unwrap_err();
+    assert_eq!(e.buffer, Some(1));
+    assert!(
+        matches!(e.kind, ErrorKind::NormalMapWithoutTexcoords),
+        "{e}"
+    );
+    assert!(e.to_string().contains("<material/normal_texture>"), "{e}");
+    // Through a named material too.
+    let text = format!(
+        "<mesh><submeshes><submesh><material>bricks</material>{untextured}</submesh></submeshes>\
+         <materials><material><name>bricks</name><normal_texture>n.png</normal_texture></material></materials></mesh>"
+    );
+    let e = parse_document(&text, Path::new("p7.msh.xml")).unwrap_err();
+    assert!(
+        matches!(e.kind, ErrorKind::NormalMapWithoutTexcoords),
+        "{e}"
+    );
+}

@@ -62,7 +62,8 @@ fn material() -> impl Strategy<Value = MaterialElement> {
                 blend,
                 culling,
                 depth_write,
-                refract_coef,
+                // The loader takes only positive coefficients.
+                refract_coef: refract_coef.map(|c: f32| c.abs().max(1e-3)),
                 ..Default::default()
             },
         )
@@ -100,6 +101,11 @@ fn buffer() -> impl Strategy<Value = BufferElement> {
                     } else {
                         indices
                     };
+                    // A normal map needs texture coordinates.
+                    let mut material = material;
+                    if texcoords.is_none() {
+                        material.normal_texture = None;
+                    }
                     BufferElement {
                         material,
                         material_name: None,
