@@ -145,6 +145,7 @@ struct Triangle {
 
 struct Draw {
     culling: bool,
+    lighting: bool,
     color: V4,
     shininess: f64,
     texture: Option<farol_reference::Texture2D>,
@@ -184,6 +185,17 @@ impl SceneOracle {
                 &translation(d3(m.position)),
                 &mul(&euler(m.euler), &scale(d3(m.scale))),
             );
+            let mut mesh = mesh;
+            for part in &mut mesh.parts {
+                // The file's material states (colour and shininess are read
+                // from the model's own keys below).
+                if let Some(c) = m.culling {
+                    part.material.set_culling(c);
+                }
+                if let Some(l) = m.lighting {
+                    part.material.set_lighting(l);
+                }
+            }
             models.push((mesh, model, m.color, m.shininess));
         }
 
@@ -263,6 +275,7 @@ impl SceneOracle {
                 };
                 draws.push(Draw {
                     culling: m.culling(),
+                    lighting: m.lighting(),
                     color: color
                         .map_or_else(|| m.color().to_array(), |c| c)
                         .map(f64::from),
@@ -388,13 +401,15 @@ impl SceneOracle {
                 base[k] *= f64::from(texel[k]);
             }
         }
+        // Unlit: the formula without lights, the base colour.
+        let lights = if draw.lighting { &self.lights[..] } else { &[] };
         let color = shade64(
             lerp(t.eye),
             lerp(t.normals),
             base,
             draw.shininess,
             self.ambient,
-            &self.lights,
+            lights,
         );
         Some((t.draw, depth, color))
     }

@@ -79,8 +79,9 @@ struct Row {
 }
 
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
+/// lighting off,
 /// culling off, depth writes off, texture minification and the real bunny.
-const SCENE_COUNT: usize = 18;
+const SCENE_COUNT: usize = 19;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -333,6 +334,36 @@ fn minification_samples_the_mip_chain_on_every_renderer() {
         assert!(
             spread <= 1 && centre[0].abs_diff(centre[1]) <= 1,
             "{name}: centre {centre:?}, spread {spread}/255 over the quad's middle"
+        );
+    }
+}
+
+/// An unlit model (`lighting = false`) shows its colour alone on every
+/// renderer: the right sphere of `unlit.toml` is flat, while the lit one
+/// beside it is shaded.
+#[test]
+fn unlit_models_show_their_colour_on_every_renderer() {
+    let file = fixtures::scenes_dir().join("unlit.toml");
+    let load = || farol_scene::load(&file, 0.0).unwrap();
+    let s = load();
+    let (w, h) = (s.width, s.height);
+    let want = farol_core::lighting::to_rgba8(farol_core::glam::Vec4::new(0.9, 0.6, 0.3, 1.0));
+    for (name, img) in farol_conformance::render_everywhere(|| load().world, w, h) {
+        // Around the right sphere's centre (x ≈ 0.78 w), and the left one's.
+        let flat = (84..96).flat_map(|x| (42..54).map(move |y| (x, y)));
+        // Within 1/255: 0.9 × 255 is 229.5 in f32 arithmetic, a rounding
+        // boundary GPUs may round up.
+        for (x, y) in flat {
+            let got = img.get_pixel(x, y).0;
+            assert!(
+                got.iter().zip(want).all(|(g, w)| g.abs_diff(w) <= 1),
+                "{name}: unlit pixel ({x}, {y}) is {got:?}, its colour {want:?}"
+            );
+        }
+        let lit: Vec<[u8; 4]> = (26..38).map(|x| img.get_pixel(x, 48).0).collect();
+        assert!(
+            lit.iter().any(|p| *p != want) && lit.windows(2).any(|p| p[0] != p[1]),
+            "{name}: the lit sphere is shaded: {lit:?}"
         );
     }
 }

@@ -144,6 +144,12 @@ fn material(e: &BufferElement, m: &Material, out: &mut impl Write) -> Result<()>
         m.depth_write(),
         mark(given.depth_write.is_some())
     )?;
+    writeln!(
+        out,
+        "      lighting       {}{}",
+        m.lighting(),
+        mark(given.lighting.is_some())
+    )?;
     texture(out, "texture", m.texture())?;
     if let Some(p) = m.normal_texture() {
         writeln!(out, "      normal_texture {}", shown(p))?;

@@ -167,7 +167,7 @@ impl GlProgram {
         }
         let key = (state.serial, std::ptr::from_ref(material) as usize);
         if state.serial == 0 || key != self.material_key {
-            material.prepare_material(self);
+            material.prepare_material(state, self);
             self.material_key = key;
         }
         farol_core::Material::prepare_draw(state, self);

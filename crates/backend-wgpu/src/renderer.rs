@@ -438,7 +438,7 @@ impl Renderer for WgpuRenderer {
             state.prepare_frame(&mut self.block);
             self.block_serial = state.serial;
         }
-        material.prepare_material(&mut self.block);
+        material.prepare_material(state, &mut self.block);
         Material::prepare_draw(state, &mut self.block);
         let uniform_offset = self.staging.len() as u32;
         self.staging.extend_from_slice(self.block.bytes());

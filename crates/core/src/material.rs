@@ -51,6 +51,7 @@ pub struct Material {
     blend: BlendMode,
     culling: bool,
     depth_write: bool,
+    lighting: bool,
     shader: Option<ShaderHandle>,
 }
 
@@ -68,13 +69,15 @@ impl Default for Material {
             blend: BlendMode::Alpha,
             culling: true,
             depth_write: true,
+            lighting: true,
             shader: None,
         }
     }
 }
 
 impl Material {
-    /// White, shininess 0, untextured, alpha blending, culling and depth writes on.
+    /// White, shininess 0, untextured, alpha blending, culling, depth writes
+    /// and lighting on.
     pub fn new() -> Self {
         Self::default()
     }
@@ -189,6 +192,15 @@ impl Material {
     pub fn set_depth_write(&mut self, depth_write: bool) {
         self.depth_write = depth_write;
     }
+    /// Whether the material is lit (the default). Unlit, it shows its colour
+    /// times its texture, as the formula without lights gives.
+    pub fn lighting(&self) -> bool {
+        self.lighting
+    }
+    /// Turns lighting on or off.
+    pub fn set_lighting(&mut self, lighting: bool) {
+        self.lighting = lighting;
+    }
     /// The material's own shader, if any.
     pub fn shader(&self) -> Option<ShaderHandle> {
         self.shader
@@ -204,19 +216,22 @@ impl Material {
     }
 
     /// Writes every uniform of the lighting contract for one draw: the
-    /// state's frame uniforms ([`State::prepare_frame`]: `ambient`,
-    /// `numLights`, each light), this material's ([`Material::prepare_material`])
-    /// and the draw's matrices ([`Material::prepare_draw`]).
+    /// state's frame uniforms ([`State::prepare_frame`]: `ambient`, each
+    /// light), this material's ([`Material::prepare_material`], `numLights`
+    /// among them) and the draw's matrices ([`Material::prepare_draw`]).
     pub fn prepare(&self, state: &State, shader: &mut dyn Shader) {
         state.prepare_frame(shader);
-        self.prepare_material(shader);
+        self.prepare_material(state, shader);
         Self::prepare_draw(state, shader);
     }
 
-    /// Writes the uniforms this material decides: `materialColor`,
-    /// `shininess`, `useTexture` (1 for a 2D image texture) and the sampler
-    /// unit.
-    pub fn prepare_material(&self, shader: &mut dyn Shader) {
+    /// Writes the uniforms this material decides: `numLights` (the state's
+    /// light count, 0 for an unlit material: the formula then gives the base
+    /// colour), `materialColor`, `shininess`, `useTexture` (1 for a 2D image
+    /// texture) and the sampler unit.
+    pub fn prepare_material(&self, state: &State, shader: &mut dyn Shader) {
+        let lights = if self.lighting { state.lights.len() } else { 0 };
+        shader.write_int(UniformId::NUM_LIGHTS, lights as i32);
         shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
         shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
         shader.write_int(UniformId::USE_TEXTURE, i32::from(self.image().is_some()));

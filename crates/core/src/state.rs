@@ -49,11 +49,11 @@ impl State {
     }
 
     /// Writes the uniforms that are the same for every draw of a camera's
-    /// pass: `ambient`, `numLights`, and each active light in eye space
-    /// through [`crate::Light::prepare`].
+    /// pass: `ambient`, and each active light in eye space through
+    /// [`crate::Light::prepare`]. (`numLights` is the material's to write: an
+    /// unlit material draws with none.)
     pub fn prepare_frame(&self, shader: &mut dyn crate::Shader) {
         shader.write_vec3(crate::UniformId::AMBIENT, self.ambient);
-        shader.write_int(crate::UniformId::NUM_LIGHTS, self.lights.len() as i32);
         for (index, active) in self.lights.iter().enumerate() {
             active.light.prepare(index, active.position, self, shader);
         }

@@ -73,6 +73,9 @@ impl MaterialElement {
         if let Some(c) = self.culling {
             m.set_culling(c);
         }
+        if let Some(l) = self.lighting {
+            m.set_lighting(l);
+        }
         if let Some(d) = self.depth_write {
             m.set_depth_write(d);
         }
@@ -214,6 +217,7 @@ impl MeshDocument {
                         blend: Some(m.blend()),
                         culling: Some(m.culling()),
                         depth_write: Some(m.depth_write()),
+                        lighting: Some(m.lighting()),
                     },
                     indices: b.indices().to_vec(),
                     coords: v.iter().flat_map(|v| v.position.to_array()).collect(),

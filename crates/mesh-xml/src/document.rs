@@ -127,6 +127,9 @@ pub struct MaterialElement {
     pub culling: Option<bool>,
     /// `depthwrite`.
     pub depth_write: Option<bool>,
+    /// `lighting` (no course file has it; the course's materials have the
+    /// state).
+    pub lighting: Option<bool>,
 }
 
 /// One `bone`: flat lists as the file writes them.

@@ -75,6 +75,7 @@ enum TextField {
     Blend,
     Culling,
     DepthWrite,
+    Lighting,
     LastFrame,
     BoneName,
     BoneParent,
@@ -98,6 +99,7 @@ impl TextField {
             "blend" => Self::Blend,
             "culling" => Self::Culling,
             "depthwrite" => Self::DepthWrite,
+            "lighting" => Self::Lighting,
             _ => return None,
         })
     }
@@ -661,11 +663,11 @@ impl<'a> Parser<'a> {
                     m.blend = Some(blend);
                 }
             }
-            TextField::Culling | TextField::DepthWrite => {
-                let element = if open.field == TextField::Culling {
-                    name("culling")
-                } else {
-                    name("depthwrite")
+            TextField::Culling | TextField::DepthWrite | TextField::Lighting => {
+                let element = match open.field {
+                    TextField::Culling => name("culling"),
+                    TextField::DepthWrite => name("depthwrite"),
+                    _ => name("lighting"),
                 };
                 let flag = match value.to_ascii_lowercase().as_str() {
                     "true" | "1" => true,
@@ -678,11 +680,12 @@ impl<'a> Parser<'a> {
                         return Err(self.element_error(at, element, kind));
                     }
                 };
+                let field = open.field;
                 if let Some(m) = self.material() {
-                    if open.field == TextField::Culling {
-                        m.culling = Some(flag);
-                    } else {
-                        m.depth_write = Some(flag);
+                    match field {
+                        TextField::Culling => m.culling = Some(flag),
+                        TextField::DepthWrite => m.depth_write = Some(flag),
+                        _ => m.lighting = Some(flag),
                     }
                 }
             }
@@ -794,6 +797,7 @@ impl<'a> Parser<'a> {
                 blend: own.blend.or(base.blend),
                 culling: own.culling.or(base.culling),
                 depth_write: own.depth_write.or(base.depth_write),
+                lighting: own.lighting.or(base.lighting),
             };
             self.doc.buffers[index].material_name = Some(name);
         }

@@ -107,6 +107,9 @@ impl Writer {
         if let Some(d) = m.depth_write {
             self.text(i, "depthwrite", if d { "true" } else { "false" })?;
         }
+        if let Some(l) = m.lighting {
+            self.text(i, "lighting", if l { "true" } else { "false" })?;
+        }
         writeln!(self.out, "\t\t\t</material>")
     }
 

@@ -64,6 +64,8 @@ fn material() -> impl Strategy<Value = MaterialElement> {
                 depth_write,
                 // The loader takes only positive coefficients.
                 refract_coef: refract_coef.map(|c: f32| c.abs().max(1e-3)),
+                // Lighting follows culling here: the strategy tuple is full.
+                lighting: culling.map(|c| !c),
                 ..Default::default()
             },
         )

@@ -31,7 +31,11 @@
 //! [[model]]
 //! mesh = "../data/bunny.msh.xml"
 //! color = [1.0, 0.7, 0.4, 1.0]    # optional: overrides every buffer's colour
-//! shininess = 255                 # optional override
+//! shininess = 255                 # optional overrides, likewise:
+//! blend = "alpha"                 #   alpha, add or mul
+//! culling = true
+//! depth_write = true
+//! lighting = true                 #   false: colour × texture, unlit
 //!
 //! [[light]]
 //! kind = "point"
@@ -47,7 +51,7 @@ use std::sync::Arc;
 
 use farol_core::entity::orbit;
 use farol_core::glam::{Vec3, Vec4};
-use farol_core::{Camera, Entity, Light, Mesh, Transform, Viewport, World};
+use farol_core::{BlendMode, Camera, Entity, Light, Mesh, Transform, Viewport, World};
 use serde::Deserialize;
 
 /// Why a scene could not be loaded.
@@ -205,6 +209,70 @@ pub struct ModelSection {
     pub color: Option<[f32; 4]>,
     /// Overrides every buffer's shininess (0..255).
     pub shininess: Option<u16>,
+    /// Overrides every buffer's blend mode.
+    pub blend: Option<BlendSection>,
+    /// Overrides every buffer's back-face culling.
+    pub culling: Option<bool>,
+    /// Overrides every buffer's depth writes.
+    pub depth_write: Option<bool>,
+    /// Overrides every buffer's lighting (false: colour × texture, unlit).
+    pub lighting: Option<bool>,
+}
+
+/// A `blend` key: the course's blend modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BlendSection {
+    /// `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`.
+    Alpha,
+    /// `(SRC_ALPHA, ONE)`.
+    Add,
+    /// `(ZERO, SRC_COLOR)`.
+    Mul,
+}
+
+impl From<BlendSection> for BlendMode {
+    fn from(b: BlendSection) -> Self {
+        match b {
+            BlendSection::Alpha => BlendMode::Alpha,
+            BlendSection::Add => BlendMode::Add,
+            BlendSection::Mul => BlendMode::Mul,
+        }
+    }
+}
+
+impl ModelSection {
+    /// Whether the model changes its mesh's materials.
+    fn overrides(&self) -> bool {
+        self.color.is_some()
+            || self.shininess.is_some()
+            || self.blend.is_some()
+            || self.culling.is_some()
+            || self.depth_write.is_some()
+            || self.lighting.is_some()
+    }
+
+    /// Applies the overrides to `material`.
+    pub fn apply(&self, material: &mut farol_core::Material) {
+        if let Some(color) = self.color {
+            material.set_color(Vec4::from_array(color));
+        }
+        if let Some(s) = self.shininess {
+            material.set_shininess(s as u8);
+        }
+        if let Some(b) = self.blend {
+            material.set_blend(b.into());
+        }
+        if let Some(c) = self.culling {
+            material.set_culling(c);
+        }
+        if let Some(d) = self.depth_write {
+            material.set_depth_write(d);
+        }
+        if let Some(l) = self.lighting {
+            material.set_lighting(l);
+        }
+    }
 }
 
 /// The kind of a `[[light]]`.
@@ -430,8 +498,15 @@ impl SceneFile {
         // (and every model of a file shares its buffers, so the GPU uploads
         // them once too).
         let mut loaded: HashMap<PathBuf, Arc<Mesh>> = HashMap::new();
-        // (file, colour override as bits, shininess override) → the mesh.
-        type Variant = (PathBuf, Option<[u32; 4]>, Option<u16>);
+        // (file, colour override as bits, shininess, blend, culling, depth
+        // writes, lighting overrides) → the mesh.
+        type Variant = (
+            PathBuf,
+            Option<[u32; 4]>,
+            Option<u16>,
+            Option<BlendSection>,
+            [Option<bool>; 3],
+        );
         let mut variants: HashMap<Variant, Arc<Mesh>> = HashMap::new();
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
@@ -449,21 +524,22 @@ impl SceneFile {
                     mesh
                 }
             };
-            let variant = (key, m.color.map(|c| c.map(f32::to_bits)), m.shininess);
+            let variant = (
+                key,
+                m.color.map(|c| c.map(f32::to_bits)),
+                m.shininess,
+                m.blend,
+                [m.culling, m.depth_write, m.lighting],
+            );
             let mesh = variants
                 .entry(variant)
                 .or_insert_with(|| {
-                    if m.color.is_none() && m.shininess.is_none() {
+                    if !m.overrides() {
                         return base;
                     }
                     let mut mesh = Mesh::clone(&base);
                     for part in &mut mesh.parts {
-                        if let Some(color) = m.color {
-                            part.material.set_color(Vec4::from_array(color));
-                        }
-                        if let Some(s) = m.shininess {
-                            part.material.set_shininess(s as u8);
-                        }
+                        m.apply(&mut part.material);
                     }
                     Arc::new(mesh)
                 })
