@@ -36,8 +36,9 @@ pub struct State {
     /// Names the frame uniforms (view, lights, ambient) this state holds:
     /// [`crate::World::draw`] gives each camera's pass a serial no other pass
     /// has had, so that a backend may write them to a program once per pass
-    /// instead of once per draw. 0 (a state made by hand): unknown, write
-    /// them every time.
+    /// instead of once per draw, and a material's once per pass (nothing in
+    /// the world changes during a pass). 0 (a state made by hand): unknown,
+    /// write everything every time.
     pub serial: u64,
 }
 
