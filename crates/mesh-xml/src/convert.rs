@@ -38,32 +38,32 @@ impl MaterialElement {
     /// texture names are resolved against `base_dir`.
     pub fn to_material(&self, base_dir: &Path) -> Material {
         let mut m = Material::new();
+        self.apply_to(&mut m, base_dir);
+        m
+    }
+
+    /// Sets on `m` the fields this element gives, leaving the others as they
+    /// are (a scene's per-model overrides use it too); texture names are
+    /// resolved against `base_dir`.
+    pub fn apply_to(&self, m: &mut Material, base_dir: &Path) {
         if let Some(c) = self.color {
             m.set_color(Vec4::from_array(c));
         }
         if let Some(s) = self.shininess {
             m.set_shininess(s);
         }
-        m.set_texture(
-            self.texture
-                .as_deref()
-                .and_then(|t| texture_source(base_dir, t)),
-        );
-        m.set_normal_texture(
-            self.normal_texture
-                .as_deref()
-                .map(|n| resolve_texture_path(base_dir, n)),
-        );
-        m.set_reflect_texture(
-            self.reflect_texture
-                .as_deref()
-                .and_then(|t| texture_source(base_dir, t)),
-        );
-        m.set_refract_texture(
-            self.refract_texture
-                .as_deref()
-                .and_then(|t| texture_source(base_dir, t)),
-        );
+        if let Some(t) = self.texture.as_deref() {
+            m.set_texture(texture_source(base_dir, t));
+        }
+        if let Some(n) = self.normal_texture.as_deref() {
+            m.set_normal_texture(Some(resolve_texture_path(base_dir, n)));
+        }
+        if let Some(t) = self.reflect_texture.as_deref() {
+            m.set_reflect_texture(texture_source(base_dir, t));
+        }
+        if let Some(t) = self.refract_texture.as_deref() {
+            m.set_refract_texture(texture_source(base_dir, t));
+        }
         if let Some(c) = self.refract_coef {
             m.set_refract_coef(c);
         }
@@ -79,7 +79,6 @@ impl MaterialElement {
         if let Some(d) = self.depth_write {
             m.set_depth_write(d);
         }
-        m
     }
 }
 

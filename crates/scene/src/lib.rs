@@ -50,7 +50,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use farol_core::entity::orbit;
-use farol_core::glam::{Vec3, Vec4};
+use farol_core::glam::Vec3;
 use farol_core::{BlendMode, Camera, Entity, Light, Mesh, Transform, Viewport, World};
 use serde::Deserialize;
 
@@ -242,35 +242,18 @@ impl From<BlendSection> for BlendMode {
 }
 
 impl ModelSection {
-    /// Whether the model changes its mesh's materials.
-    fn overrides(&self) -> bool {
-        self.color.is_some()
-            || self.shininess.is_some()
-            || self.blend.is_some()
-            || self.culling.is_some()
-            || self.depth_write.is_some()
-            || self.lighting.is_some()
-    }
-
-    /// Applies the overrides to `material`.
-    pub fn apply(&self, material: &mut farol_core::Material) {
-        if let Some(color) = self.color {
-            material.set_color(Vec4::from_array(color));
-        }
-        if let Some(s) = self.shininess {
-            material.set_shininess(s as u8);
-        }
-        if let Some(b) = self.blend {
-            material.set_blend(b.into());
-        }
-        if let Some(c) = self.culling {
-            material.set_culling(c);
-        }
-        if let Some(d) = self.depth_write {
-            material.set_depth_write(d);
-        }
-        if let Some(l) = self.lighting {
-            material.set_lighting(l);
+    /// The material fields the model overrides, as the mesh file would give
+    /// them: applied with [`farol_mesh_xml::MaterialElement::apply_to`].
+    pub fn overrides(&self) -> farol_mesh_xml::MaterialElement {
+        farol_mesh_xml::MaterialElement {
+            color: self.color,
+            // Validated to 0..=255 when the file is parsed.
+            shininess: self.shininess.map(|s| s as u8),
+            blend: self.blend.map(BlendMode::from),
+            culling: self.culling,
+            depth_write: self.depth_write,
+            lighting: self.lighting,
+            ..Default::default()
         }
     }
 }
@@ -534,12 +517,13 @@ impl SceneFile {
             let mesh = variants
                 .entry(variant)
                 .or_insert_with(|| {
-                    if !m.overrides() {
+                    let overrides = m.overrides();
+                    if overrides == farol_mesh_xml::MaterialElement::default() {
                         return base;
                     }
                     let mut mesh = Mesh::clone(&base);
                     for part in &mut mesh.parts {
-                        m.apply(&mut part.material);
+                        overrides.apply_to(&mut part.material, base_dir);
                     }
                     Arc::new(mesh)
                 })
@@ -637,6 +621,8 @@ pub fn load(file: &Path, time: f32) -> Result<Scene, SceneError> {
 
 #[cfg(test)]
 mod tests {
+    use farol_core::glam::Vec4;
+
     use super::*;
 
     const MINIMAL: &str = "[camera]\nposition = [0.0, 0.0, 3.0]\n";
