@@ -1,9 +1,9 @@
 // farol's lighting shader in WGSL: per-fragment Blinn-Phong in eye space,
 // exactly farol_core::lighting::shade (crates/core/src/lighting.rs).
 //
-// The members of `Uniforms` are farol-core's uniform layout, in its order and
-// with its names (crates/core/src/uniforms.rs); the backend checks them against
-// naga's reflection of this file when it creates the shader. MAX_LIGHTS is not
+// The members of `Uniforms` are those of farol_core::program::LIGHTING, in its
+// order and with its names (crates/core/src/program.rs); the backend checks
+// them against naga's reflection of this file when it creates the shader. MAX_LIGHTS is not
 // written here: the backend prepends `const MAX_LIGHTS: u32 = …;` from farol-core.
 
 struct Light {
@@ -25,6 +25,10 @@ struct Uniforms {
 }
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
+// -1 when drawing into a render target: wgpu's texture rows run top-down,
+// GL's bottom-up; flipped, a target is stored as GL stores it, so that
+// `v = 0` samples its bottom row on every device. Set by the backend.
+override flip_y: f32 = 1.0;
 @group(1) @binding(0) var texSampler: sampler;
 @group(1) @binding(1) var texImage: texture_2d<f32>;
 
@@ -43,7 +47,7 @@ fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location
     out.ftex = vtex;
     let clip = u.mvp * vec4<f32>(vpos, 1.0);
     // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
-    out.clip = vec4<f32>(clip.xy, 0.5 * (clip.z + clip.w), clip.w);
+    out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
     return out;
 }
 

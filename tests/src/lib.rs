@@ -21,39 +21,50 @@ pub mod scenes;
 use std::convert::Infallible;
 
 use farol_core::uniforms::UniformBlock;
-use farol_core::{Camera, MeshPart, Renderer, State};
+use farol_core::{Device, Draw, DrawParameters, MeshPart, Pass, ProgramRef, State};
 
-/// One recorded draw: the part drawn and the uniform block its material wrote.
+/// One recorded draw: the part drawn, its states and program, and the
+/// uniform block its material wrote.
 #[derive(Debug, Clone)]
 pub struct RecordedDraw {
     /// What was drawn.
     pub part: MeshPart,
-    /// The uniforms of the draw, as [`farol_core::Material::prepare`] wrote them.
+    /// Its fixed-function states.
+    pub parameters: DrawParameters,
+    /// Its program.
+    pub program: ProgramRef,
+    /// The uniforms of the draw, as [`farol_core::Material::prepare`] wrote
+    /// them (the lighting program's whole block, whatever the program).
     pub uniforms: UniformBlock,
 }
 
-/// A renderer that draws nothing and records every draw.
+/// A device that draws nothing and records every pass and draw.
 #[derive(Debug, Default)]
 pub struct RecordingRenderer {
-    /// Cameras begun, in order.
-    pub cameras: Vec<Camera>,
+    /// Passes begun, in order.
+    pub passes: Vec<Pass>,
     /// Draws, in order.
     pub draws: Vec<RecordedDraw>,
 }
 
-impl Renderer for RecordingRenderer {
+impl Device for RecordingRenderer {
     type Error = Infallible;
 
-    fn begin_camera(&mut self, camera: &Camera, _state: &State) -> Result<(), Infallible> {
-        self.cameras.push(*camera);
+    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), Infallible> {
+        self.passes.push(*pass);
         Ok(())
     }
 
-    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), Infallible> {
+    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Infallible> {
         let mut uniforms = UniformBlock::new();
-        part.material.prepare(state, &mut uniforms);
+        draw.material.prepare(draw.state, &mut uniforms);
         self.draws.push(RecordedDraw {
-            part: part.clone(),
+            part: MeshPart {
+                buffer: draw.geometry.clone(),
+                material: draw.material.clone(),
+            },
+            parameters: draw.parameters,
+            program: draw.program,
             uniforms,
         });
         Ok(())

@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use farol_core::lighting::{Fragment, LightUniform, shade, to_rgba8};
 use farol_core::uniforms::UniformId;
-use farol_core::{BlendMode, TextureSource};
+use farol_core::{Blend, Cull, TextureSource};
 use farol_reference::Texture2D;
 
 use crate::RecordedDraw;
@@ -55,9 +55,10 @@ struct OracleDraw {
     normals: Vec<Vec3>,
     texcoords: Vec<Vec2>,
     indices: Vec<u32>,
-    culling: bool,
+    cull: Cull,
     depth_write: bool,
-    blend: BlendMode,
+    blend: Blend,
+    color_write: bool,
     base: Vec4,
     texture: Option<Texture2D>,
     shininess: f32,
@@ -109,9 +110,10 @@ impl Oracle {
                         .collect(),
                     texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
                     indices: b.indices().to_vec(),
-                    culling: m.culling(),
-                    depth_write: m.depth_write(),
-                    blend: m.blend(),
+                    cull: d.parameters.cull,
+                    depth_write: d.parameters.depth_write,
+                    blend: d.parameters.blend,
+                    color_write: d.parameters.color_write,
                     base: m.color(),
                     texture,
                     shininess: f32::from(m.shininess()),
@@ -156,8 +158,11 @@ impl Oracle {
                 let [a, b, c] = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
                 let n = (b - a).cross(c - a);
                 // Counter-clockwise seen from the eye is front-facing.
-                if d.culling && n.dot(a) >= 0.0 {
-                    continue;
+                let front = n.dot(a) < 0.0;
+                match d.cull {
+                    Cull::Back if !front => continue,
+                    Cull::Front if front => continue,
+                    _ => {}
                 }
                 let Some((t, u, v)) = intersect(origin, dir, a, b, c) else {
                     continue;
@@ -165,15 +170,22 @@ impl Oracle {
                 if t >= depth {
                     continue; // the depth test (LESS) fails
                 }
+                if !d.color_write {
+                    if d.depth_write {
+                        depth = t;
+                    }
+                    continue;
+                }
                 let src = self
                     .shade(d, tri, px, py, u, v)
                     .clamp(Vec4::ZERO, Vec4::ONE);
                 let dst = Vec4::from_array(color.map(|c| f32::from(c) / 255.0));
                 // glBlendFunc's factors, the same for colour and alpha.
                 let out = match d.blend {
-                    BlendMode::Alpha => src * src.w + dst * (1.0 - src.w),
-                    BlendMode::Add => src * src.w + dst,
-                    BlendMode::Mul => dst * src,
+                    Blend::Opaque => src,
+                    Blend::Alpha => src * src.w + dst * (1.0 - src.w),
+                    Blend::Add => src * src.w + dst,
+                    Blend::Multiply => dst * src,
                 };
                 color = to_rgba8(out);
                 if d.depth_write {

@@ -132,7 +132,10 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         // The formula, per pixel, on every renderer, in the frame's order
         // with its blending and depth writes.
         let recorded = record(&mut load().world);
-        let clear = recorded.cameras[0].clear_color;
+        let clear = recorded.passes[0]
+            .clear_color
+            .unwrap_or_default()
+            .truncate();
         let oracle = Oracle::with_clear(&recorded.draws, w, h, clear);
         for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
             let (d, expected) = against_oracle(img, &oracle, 2);

@@ -1,12 +1,15 @@
-//! Both shader languages against core's uniform layout, by naga's front ends:
-//! the GLSL (glsl-in) and the WGSL (wgsl-in) declare exactly core's uniforms —
-//! the same names, the same types, the same MAX_LIGHTS.
+//! Every shipped program, in both shader languages, against its interface
+//! (`farol_core::program`), by naga's front ends: the GLSL (glsl-in) and the
+//! WGSL (wgsl-in) of each built-in program declare exactly its uniforms and
+//! samplers — the same names, the same types, the same MAX_LIGHTS — and read
+//! exactly its vertex attributes.
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
 use std::collections::BTreeMap;
 
-use farol_core::uniforms::{GLOBAL_UNIFORMS, LIGHT_ARRAY, LIGHT_FIELDS, MAX_LIGHTS, UniformType};
+use farol_core::uniforms::{LIGHT_ARRAY, LIGHT_FIELDS, MAX_LIGHTS};
+use farol_core::{Builtin, ProgramInterface};
 use naga::{ArraySize, ScalarKind, TypeInner, VectorSize};
 
 /// A type as a short, comparable name: "mat4", "vec3", "int", "sampler2D", "Light[16]".
@@ -14,6 +17,10 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
     match &module.types[ty].inner {
         TypeInner::Scalar(s) if s.kind == ScalarKind::Sint => "int".into(),
         TypeInner::Scalar(s) if s.kind == ScalarKind::Float => "float".into(),
+        TypeInner::Vector {
+            size: VectorSize::Bi,
+            ..
+        } => "vec2".into(),
         TypeInner::Vector {
             size: VectorSize::Tri,
             ..
@@ -53,122 +60,241 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
     }
 }
 
-/// What core's layout says, in the same words.
-fn expected() -> BTreeMap<String, String> {
-    let mut m: BTreeMap<String, String> = GLOBAL_UNIFORMS
+/// What the interface says, in the same words: uniforms and samplers.
+fn expected(interface: &ProgramInterface) -> BTreeMap<String, String> {
+    let mut m: BTreeMap<String, String> = interface
+        .uniforms
         .iter()
-        .map(|d| (d.name.to_owned(), d.ty.glsl().to_owned()))
+        .map(|id| (id.decl().name.to_owned(), id.ty().glsl().to_owned()))
+        .chain(
+            interface
+                .samplers
+                .iter()
+                .map(|s| (s.name.to_owned(), s.kind.glsl().to_owned())),
+        )
         .collect();
-    let light: Vec<String> = LIGHT_FIELDS
-        .iter()
-        .map(|d| format!("{} {}", d.ty.glsl(), d.name))
-        .collect();
-    m.insert(
-        LIGHT_ARRAY.into(),
-        format!("{{{}}}[{MAX_LIGHTS}]", light.join("; ")),
-    );
+    if interface.lights {
+        let light: Vec<String> = LIGHT_FIELDS
+            .iter()
+            .map(|d| format!("{} {}", d.ty.glsl(), d.name))
+            .collect();
+        m.insert(
+            LIGHT_ARRAY.into(),
+            format!("{{{}}}[{MAX_LIGHTS}]", light.join("; ")),
+        );
+    }
     m
 }
 
-#[test]
-fn glsl_declares_exactly_cores_layout() {
-    let mut found = BTreeMap::new();
-    for (stage, source) in [
-        (naga::ShaderStage::Vertex, farol_gl::LIGHTING_VERT.text),
-        (naga::ShaderStage::Fragment, farol_gl::LIGHTING_FRAG.text),
-    ] {
-        // naga's GLSL front end reads Vulkan-flavoured GLSL: give it the version it
-        // knows, a binding for each plain uniform (it wants one), core's
-        // MAX_LIGHTS (as the GL backend does), and — since it does not implement
-        // combined samplers — `sampler2D x` as a `texture2D x` plus a separate
-        // sampler. Nothing else of the source changes.
-        let mut binding = 0;
-        let text: String = source
-            .replacen(
-                "#version 330 core",
-                &format!("#version 450 core\n#define MAX_LIGHTS {MAX_LIGHTS}"),
-                1,
-            )
-            .replace(
-                "uniform sampler2D texSampler;",
-                "uniform texture2D texSampler;\nuniform sampler naga_separate_sampler;",
-            )
-            .replace(
-                "texture(texSampler,",
-                "texture(sampler2D(texSampler, naga_separate_sampler),",
-            )
-            .lines()
-            .map(|line| match line.strip_prefix("uniform ") {
-                Some(rest) => {
-                    binding += 1;
-                    format!("layout(set = 0, binding = {binding}) uniform {rest}\n")
+/// The interface's vertex attributes as `(location, name, type)`.
+fn expected_attributes(interface: &ProgramInterface) -> Vec<(u32, String)> {
+    let mut v: Vec<_> = interface
+        .attributes
+        .iter()
+        .map(|a| (a.location(), format!("vec{}", a.components())))
+        .collect();
+    v.sort();
+    v
+}
+
+/// naga's GLSL front end reads Vulkan-flavoured GLSL: give it the version it
+/// knows, a binding for each plain uniform (it wants one), core's MAX_LIGHTS
+/// (as the GL backend does), and — since it does not implement combined
+/// samplers — `sampler2D x` as a `texture2D x` plus a separate sampler.
+/// Nothing else of the source changes.
+fn parse_glsl(stage: naga::ShaderStage, source: &str) -> naga::Module {
+    let mut binding = 0;
+    let mut text = source.replacen(
+        "#version 330 core",
+        &format!("#version 450 core\n#define MAX_LIGHTS {MAX_LIGHTS}"),
+        1,
+    );
+    for line in source.lines() {
+        if let Some(name) = line
+            .strip_prefix("uniform sampler2D ")
+            .and_then(|r| r.strip_suffix(';'))
+        {
+            text = text
+                .replace(
+                    line,
+                    &format!("uniform texture2D {name};\nuniform sampler naga_separate_sampler;"),
+                )
+                .replace(
+                    &format!("texture({name},"),
+                    &format!("texture(sampler2D({name}, naga_separate_sampler),"),
+                );
+        }
+    }
+    let text: String = text
+        .lines()
+        .map(|line| match line.strip_prefix("uniform ") {
+            Some(rest) => {
+                binding += 1;
+                format!("layout(set = 0, binding = {binding}) uniform {rest}\n")
+            }
+            None => format!("{line}\n"),
+        })
+        .collect();
+    let mut frontend = naga::front::glsl::Frontend::default();
+    frontend
+        .parse(&naga::front::glsl::Options::from(stage), &text)
+        .unwrap_or_else(|e| panic!("{stage:?}: {}", e.emit_to_string(&text)))
+}
+
+/// The uniforms and samplers a GLSL module declares.
+fn glsl_declarations(module: &naga::Module, found: &mut BTreeMap<String, String>) {
+    for (_, var) in module.global_variables.iter() {
+        if matches!(
+            var.space,
+            naga::AddressSpace::Uniform | naga::AddressSpace::Handle
+        ) {
+            // Plain uniforms come wrapped in naga's default uniform block.
+            match &module.types[var.ty].inner {
+                TypeInner::Struct { members, .. }
+                    if var.name.is_none() || var.name.as_deref() == Some("") =>
+                {
+                    for m in members {
+                        found.insert(m.name.clone().unwrap_or_default(), type_name(module, m.ty));
+                    }
                 }
-                None => format!("{line}\n"),
-            })
-            .collect();
-        let mut frontend = naga::front::glsl::Frontend::default();
-        let module = frontend
-            .parse(&naga::front::glsl::Options::from(stage), &text)
-            .unwrap_or_else(|e| panic!("{stage:?}: {}", e.emit_to_string(&text)));
-        for (_, var) in module.global_variables.iter() {
-            if matches!(
-                var.space,
-                naga::AddressSpace::Uniform | naga::AddressSpace::Handle
-            ) {
-                // Plain uniforms come wrapped in naga's default uniform block.
-                match &module.types[var.ty].inner {
-                    TypeInner::Struct { members, .. }
-                        if var.name.is_none() || var.name.as_deref() == Some("") =>
-                    {
-                        for m in members {
-                            found.insert(
-                                m.name.clone().unwrap_or_default(),
-                                type_name(&module, m.ty),
-                            );
-                        }
-                    }
-                    _ if var.name.as_deref() == Some("naga_separate_sampler") => {}
-                    _ => {
-                        found.insert(
-                            var.name.clone().unwrap_or_default(),
-                            type_name(&module, var.ty),
-                        );
-                    }
+                _ if var.name.as_deref() == Some("naga_separate_sampler") => {}
+                _ => {
+                    found.insert(
+                        var.name.clone().unwrap_or_default(),
+                        type_name(module, var.ty),
+                    );
                 }
             }
         }
     }
-    assert_eq!(found, expected());
+}
+
+/// The vertex entry point's `(location, type)` inputs.
+fn vertex_inputs(module: &naga::Module, entry: &str) -> Vec<(u32, String)> {
+    let mut v = Vec::new();
+    if let Some(e) = module.entry_points.iter().find(|e| e.name == entry) {
+        for arg in &e.function.arguments {
+            if let Some(naga::Binding::Location { location, .. }) = arg.binding {
+                v.push((location, type_name(module, arg.ty)));
+            }
+        }
+    }
+    // naga's GLSL front end gives inputs as globals in the Private space
+    // with their bindings on the entry point's struct argument.
+    v.sort();
+    v
 }
 
 #[test]
-fn wgsl_declares_exactly_cores_layout() {
-    let text = farol_wgpu::with_defines(farol_wgpu::LIGHTING_WGSL);
-    let module = naga::front::wgsl::parse_str(&text).unwrap();
-    let mut found = BTreeMap::new();
-    for (_, var) in module.global_variables.iter() {
-        match var.space {
-            naga::AddressSpace::Uniform => {
-                let TypeInner::Struct { members, .. } = &module.types[var.ty].inner else {
-                    panic!("the uniform is not a struct")
-                };
-                for m in members {
-                    found.insert(m.name.clone().unwrap_or_default(), type_name(&module, m.ty));
-                }
+fn glsl_declares_exactly_each_interface() {
+    for program in Builtin::ALL {
+        let interface = program.interface();
+        let (vertex, fragment) = farol_gl::builtin_sources(program);
+        let mut found = BTreeMap::new();
+        let vs = parse_glsl(naga::ShaderStage::Vertex, vertex.text);
+        glsl_declarations(&vs, &mut found);
+        glsl_declarations(
+            &parse_glsl(naga::ShaderStage::Fragment, fragment.text),
+            &mut found,
+        );
+        assert_eq!(found, expected(interface), "{}", vertex.file);
+        let mut inputs = Vec::new();
+        for (_, var) in vs.global_variables.iter() {
+            let Some(name) = var.name.as_deref() else {
+                continue;
+            };
+            if let Some(a) = farol_core::Attribute::ALL.iter().find(|a| a.name() == name) {
+                inputs.push((a.location(), type_name(&vs, var.ty)));
+            } else if name.starts_with('v') && var.space == naga::AddressSpace::Private {
+                panic!(
+                    "{}: `{name}` is not an attribute of {}",
+                    vertex.file, interface.name
+                );
             }
-            naga::AddressSpace::Handle if var.name.as_deref() == Some("texSampler") => {
-                found.insert("texSampler".into(), "sampler2D".into());
-            }
-            _ => {}
         }
+        inputs.sort();
+        assert_eq!(inputs, expected_attributes(interface), "{}", vertex.file);
     }
-    assert_eq!(found, expected());
-    // The sampler is the one declaration outside the block.
+}
+
+#[test]
+fn wgsl_declares_exactly_each_interface() {
+    for program in Builtin::ALL {
+        let interface = program.interface();
+        let (file, source) = farol_wgpu::builtin_source(program);
+        let text = farol_wgpu::with_defines(source);
+        let module = naga::front::wgsl::parse_str(&text).unwrap();
+        let mut found = BTreeMap::new();
+        for (_, var) in module.global_variables.iter() {
+            match var.space {
+                naga::AddressSpace::Uniform => {
+                    let TypeInner::Struct { members, .. } = &module.types[var.ty].inner else {
+                        panic!("{file}: the uniform is not a struct")
+                    };
+                    for m in members {
+                        found.insert(m.name.clone().unwrap_or_default(), type_name(&module, m.ty));
+                    }
+                }
+                naga::AddressSpace::Handle => {
+                    if let TypeInner::Sampler { .. } = module.types[var.ty].inner {
+                        let name = var.name.clone().unwrap_or_default();
+                        let kind = interface
+                            .samplers
+                            .iter()
+                            .find(|s| s.name == name)
+                            .map_or("unknown sampler", |s| s.kind.glsl());
+                        found.insert(name, kind.into());
+                    }
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(found, expected(interface), "{file}");
+        assert_eq!(
+            vertex_inputs(&module, "vs_main"),
+            expected_attributes(interface),
+            "{file}"
+        );
+        // And the backend's own check, the one run when a program is made.
+        farol_wgpu::check_interface(interface, file, source).unwrap();
+    }
+}
+
+#[test]
+fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
+    // The unlit source is not a lighting program: its block lacks modelView.
+    let err = farol_wgpu::check_interface(
+        &farol_core::program::LIGHTING,
+        farol_wgpu::UNLIT_WGSL_FILE,
+        farol_wgpu::UNLIT_WGSL,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(
-        GLOBAL_UNIFORMS
-            .iter()
-            .filter(|d| d.ty == UniformType::Sampler2D)
-            .count()
-            == 1
+        err.contains("unlit.wgsl") && err.contains("Uniforms"),
+        "{err}"
     );
+    // The lighting source reads a normal the unlit interface does not have.
+    let err = farol_wgpu::check_interface(
+        &farol_core::program::UNLIT,
+        farol_wgpu::LIGHTING_WGSL_FILE,
+        farol_wgpu::LIGHTING_WGSL,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("lighting.wgsl"), "{err}");
+    // Depth-only has no sampler: the unlit source's texture is refused by name.
+    let no_block = farol_wgpu::UNLIT_WGSL
+        .replace("    materialColor: vec4<f32>,\n    useTexture: i32,\n", "")
+        .replace("var base = u.materialColor;", "var base = vec4<f32>(1.0);")
+        .replace("if (u.useTexture == 1)", "if (true)")
+        .replace(
+            "fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>)",
+            "fn vs_main(@location(0) vpos: vec3<f32>)",
+        )
+        .replace("out.ftex = vtex;", "out.ftex = vec2<f32>(0.0);");
+    let err = farol_wgpu::check_interface(&farol_core::program::DEPTH_ONLY, "x.wgsl", &no_block)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("texSampler"), "{err}");
 }

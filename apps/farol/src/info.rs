@@ -167,6 +167,11 @@ fn texture(out: &mut impl Write, label: &str, t: Option<&TextureSource>) -> Resu
         None if label == "texture" => writeln!(out, "      texture        none")?,
         None => {}
         Some(TextureSource::Image(p)) => writeln!(out, "      {label:<14} {}", shown(p))?,
+        Some(TextureSource::Target(t)) => writeln!(
+            out,
+            "      {label:<14} render target {}×{}",
+            t.width, t.height
+        )?,
         Some(TextureSource::CubeMap(faces)) => {
             writeln!(out, "      {label:<14} cube map")?;
             for (face, p) in ["left", "right", "front", "back", "top", "bottom"]

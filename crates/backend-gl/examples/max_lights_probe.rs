@@ -52,6 +52,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let frag: &'static str = Box::leak(frag.into_boxed_str());
         let program = GlProgram::new(
             ctx.gl.clone(),
+            &farol_core::program::LIGHTING,
             &farol_gl::LIGHTING_VERT,
             &ShaderSource::new("probe.frag", frag),
         )?;

@@ -2,7 +2,7 @@
 
 use std::rc::Rc;
 
-use farol_core::uniforms::ATTRIBUTES;
+use farol_core::Attribute;
 use farol_core::{Buffer, Vertex};
 use glow::HasContext;
 
@@ -70,22 +70,17 @@ impl GpuBuffer {
     /// A VAO and the VBO of [`Vertex`] data must be bound.
     unsafe fn setup_attribs(gl: &glow::Context) {
         let stride = size_of::<Vertex>() as i32;
-        let offsets = [
-            std::mem::offset_of!(Vertex, position),
-            std::mem::offset_of!(Vertex, texcoord),
-            std::mem::offset_of!(Vertex, normal),
-        ];
-        for (a, offset) in ATTRIBUTES.iter().zip(offsets) {
+        for a in Attribute::ALL {
             // SAFETY: the caller bound the VAO and VBO.
             unsafe {
-                gl.enable_vertex_attrib_array(a.location);
+                gl.enable_vertex_attrib_array(a.location());
                 gl.vertex_attrib_pointer_f32(
-                    a.location,
-                    a.components as i32,
+                    a.location(),
+                    a.components() as i32,
                     glow::FLOAT,
                     false,
                     stride,
-                    offset as i32,
+                    a.offset() as i32,
                 );
             }
         }
@@ -109,6 +104,29 @@ impl GpuBuffer {
     pub fn bind(&self) {
         // SAFETY: the VAO is alive and complete.
         unsafe { self.gl.bind_vertex_array(Some(self.vao)) };
+    }
+
+    /// Draws the triangles of `indices` (a range of the index buffer),
+    /// `instances` times, with the current program and the vertex array
+    /// [`GpuBuffer::bind`] bound. The range is clamped to the buffer's.
+    pub fn draw_range(&self, indices: std::ops::Range<u32>, instances: u32) {
+        let end = (indices.end as i32).min(self.index_count);
+        let start = (indices.start as i32).min(end);
+        // SAFETY: the caller bound this VAO; the range lies in its element buffer.
+        unsafe {
+            if instances == 1 {
+                self.gl
+                    .draw_elements(glow::TRIANGLES, end - start, glow::UNSIGNED_INT, start * 4);
+            } else {
+                self.gl.draw_elements_instanced(
+                    glow::TRIANGLES,
+                    end - start,
+                    glow::UNSIGNED_INT,
+                    start * 4,
+                    instances as i32,
+                );
+            }
+        }
     }
 
     /// Draws the triangles with the current program and the vertex array

@@ -26,6 +26,18 @@ pub enum GlError {
         /// The driver's info log.
         log: String,
     },
+    /// A program does not match the interface it was made for.
+    #[error("{files}: {member} {problem} (program `{program}`)")]
+    Interface {
+        /// The shaders' file names.
+        files: String,
+        /// The interface's name.
+        program: &'static str,
+        /// The uniform, sampler or attribute at fault.
+        member: String,
+        /// What is wrong with it.
+        problem: String,
+    },
     /// A texture could not be loaded.
     #[error("texture {}: {reason}", path.display())]
     Texture {

@@ -19,8 +19,9 @@
 //! - [`OffscreenRenderer`]: the three above put together, a world in and an
 //!   image out: `OffscreenRenderer::new(w, h)?.render(&mut world)?`.
 //!
-//! The lighting shader is `shaders/glsl/lighting.{vert,frag}` at the workspace
-//! root; `MAX_LIGHTS` is defined into it from farol-core when it is compiled.
+//! The shipped programs are `shaders/glsl/{lighting,unlit,depth}.{vert,frag}`
+//! at the workspace root, one per [`farol_core::Builtin`]; `MAX_LIGHTS` is
+//! defined into them from farol-core when they are compiled.
 
 mod buffer;
 mod context;
@@ -42,7 +43,7 @@ pub use offscreen::OffscreenRenderer;
 pub use program::{GlProgram, ShaderSource, with_defines};
 pub use renderer::GlRenderer;
 pub use reset::{ResetCause, ResetStatusFn, ResetWatch};
-pub use target::OffscreenTarget;
+pub use target::{OffscreenTarget, TextureTarget};
 pub use texture::{GlTexture, load_image};
 
 /// The lighting shader's vertex stage, as shipped.
@@ -55,3 +56,32 @@ pub const LIGHTING_FRAG: ShaderSource = ShaderSource::new(
     "shaders/glsl/lighting.frag",
     include_str!("../../../shaders/glsl/lighting.frag"),
 );
+/// The unlit program's vertex stage, as shipped.
+pub const UNLIT_VERT: ShaderSource = ShaderSource::new(
+    "shaders/glsl/unlit.vert",
+    include_str!("../../../shaders/glsl/unlit.vert"),
+);
+/// The unlit program's fragment stage, as shipped.
+pub const UNLIT_FRAG: ShaderSource = ShaderSource::new(
+    "shaders/glsl/unlit.frag",
+    include_str!("../../../shaders/glsl/unlit.frag"),
+);
+/// The depth-only program's vertex stage, as shipped.
+pub const DEPTH_VERT: ShaderSource = ShaderSource::new(
+    "shaders/glsl/depth.vert",
+    include_str!("../../../shaders/glsl/depth.vert"),
+);
+/// The depth-only program's fragment stage, as shipped.
+pub const DEPTH_FRAG: ShaderSource = ShaderSource::new(
+    "shaders/glsl/depth.frag",
+    include_str!("../../../shaders/glsl/depth.frag"),
+);
+
+/// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
+pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSource) {
+    match program {
+        farol_core::Builtin::Lighting => (LIGHTING_VERT, LIGHTING_FRAG),
+        farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
+        farol_core::Builtin::DepthOnly => (DEPTH_VERT, DEPTH_FRAG),
+    }
+}

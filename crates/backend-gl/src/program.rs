@@ -3,8 +3,8 @@
 use std::rc::Rc;
 
 use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
-use farol_core::uniforms::{ATTRIBUTES, MAX_LIGHTS, UniformId};
-use farol_core::{Location, Shader};
+use farol_core::uniforms::{MAX_LIGHTS, UniformId, UniformType};
+use farol_core::{Attribute, Draw, Location, ProgramInterface, SamplerKind, Shader};
 use glow::HasContext;
 
 use crate::error::GlError;
@@ -25,8 +25,10 @@ impl ShaderSource {
     }
 }
 
-/// A linked GL program. Attribute locations are bound before linking to core's
-/// [`ATTRIBUTES`]; every uniform of core's layout is looked up once.
+/// A linked GL program of a [`ProgramInterface`]. Attribute locations are
+/// bound before linking to the interface's; every uniform it declares is
+/// looked up once, its samplers set to their units once, and what the driver
+/// reports active is checked against it.
 ///
 /// A uniform keeps its value in the program object between draws, so the
 /// program remembers the last value it wrote at each location of core's
@@ -36,6 +38,7 @@ impl ShaderSource {
 pub struct GlProgram {
     gl: Rc<glow::Context>,
     program: glow::Program,
+    interface: &'static ProgramInterface,
     locations: Vec<Option<glow::UniformLocation>>,
     /// The last bits written at each location below `shadow.len()`, and
     /// whether anything was written there yet.
@@ -94,9 +97,12 @@ fn compile(gl: &glow::Context, stage: u32, source: &ShaderSource) -> Result<glow
 }
 
 impl GlProgram {
-    /// Compiles and links a program; errors carry the driver's log and the file names.
+    /// Compiles and links a program of `interface` and checks it against the
+    /// interface; errors carry the driver's log and the file names, and for
+    /// the interface, the member.
     pub fn new(
         gl: Rc<glow::Context>,
+        interface: &'static ProgramInterface,
         vertex: &ShaderSource,
         fragment: &ShaderSource,
     ) -> Result<Self, GlError> {
@@ -114,8 +120,8 @@ impl GlProgram {
             let program = gl.create_program().map_err(GlError::Gl)?;
             gl.attach_shader(program, vs);
             gl.attach_shader(program, fs);
-            for a in ATTRIBUTES {
-                gl.bind_attrib_location(program, a.location, a.name);
+            for a in Attribute::ALL {
+                gl.bind_attrib_location(program, a.location(), a.name());
             }
             gl.link_program(program);
             gl.detach_shader(program, vs);
@@ -132,10 +138,33 @@ impl GlProgram {
             }
             program
         };
+        let files = format!("{} + {}", vertex.file, fragment.file);
+        let checked = check_interface(&gl, program, interface, &files);
+        if let Err(e) = checked {
+            // SAFETY: the program was created above.
+            unsafe { gl.delete_program(program) };
+            return Err(e);
+        }
         // SAFETY: the program is linked.
         let locations: Vec<Option<glow::UniformLocation>> = UniformId::all()
-            .map(|id| unsafe { gl.get_uniform_location(program, id.name()) })
+            .map(|id| {
+                interface
+                    .uses(id)
+                    .then(|| unsafe { gl.get_uniform_location(program, id.name()) })
+                    .flatten()
+            })
             .collect();
+        // Each sampler reads its unit; set once, here.
+        // SAFETY: the program is linked; it is made current, then none is.
+        unsafe {
+            gl.use_program(Some(program));
+            for sampler in interface.samplers {
+                if let Some(l) = gl.get_uniform_location(program, sampler.name) {
+                    gl.uniform_1_i32(Some(&l), sampler.unit as i32);
+                }
+            }
+            gl.use_program(None);
+        }
         // Drivers number locations densely from 0; the shadow covers core's
         // (a location beyond it, or a user's own uniform by name, is written
         // through every time).
@@ -149,6 +178,7 @@ impl GlProgram {
         Ok(Self {
             gl,
             program,
+            interface,
             locations,
             shadow: vec![None; slots],
             frame_serial: 0,
@@ -156,11 +186,12 @@ impl GlProgram {
         })
     }
 
-    /// Writes every uniform of core's contract for a draw in `state`: the
-    /// frame uniforms only when this program does not hold `state`'s yet
+    /// Writes the uniforms of `draw` this program declares: the frame
+    /// uniforms only when this program does not hold the draw's pass's yet
     /// (see [`farol_core::State::serial`]), the material's only when it
     /// holds another material's, then the draw's. The program must be bound.
-    pub fn prepare(&mut self, material: &farol_core::Material, state: &farol_core::State) {
+    pub fn write_uniforms(&mut self, draw: &Draw<'_>) {
+        let (material, state) = (draw.material, draw.state);
         if state.serial == 0 || state.serial != self.frame_serial {
             state.prepare_frame(self);
             self.frame_serial = state.serial;
@@ -190,7 +221,18 @@ impl GlProgram {
 
     /// The lighting program shipped with farol.
     pub fn lighting(gl: Rc<glow::Context>) -> Result<Self, GlError> {
-        Self::new(gl, &crate::LIGHTING_VERT, &crate::LIGHTING_FRAG)
+        Self::builtin(gl, farol_core::Builtin::Lighting)
+    }
+
+    /// A program farol ships, from its sources in `shaders/glsl/`.
+    pub fn builtin(gl: Rc<glow::Context>, program: farol_core::Builtin) -> Result<Self, GlError> {
+        let (vertex, fragment) = crate::builtin_sources(program);
+        Self::new(gl, program.interface(), &vertex, &fragment)
+    }
+
+    /// The interface it implements.
+    pub fn interface(&self) -> &'static ProgramInterface {
+        self.interface
     }
 
     /// Makes this the current program (`glUseProgram`).
@@ -223,11 +265,107 @@ impl Drop for GlProgram {
     }
 }
 
+/// The GL type of a uniform of core's vocabulary.
+fn gl_type(ty: UniformType) -> u32 {
+    match ty {
+        UniformType::Int => glow::INT,
+        UniformType::Float => glow::FLOAT,
+        UniformType::Vec2 => glow::FLOAT_VEC2,
+        UniformType::Vec3 => glow::FLOAT_VEC3,
+        UniformType::Vec4 => glow::FLOAT_VEC4,
+        UniformType::Mat3 => glow::FLOAT_MAT3,
+        UniformType::Mat4 => glow::FLOAT_MAT4,
+    }
+}
+
+/// The GL type of a sampler kind.
+fn gl_sampler_type(kind: SamplerKind) -> u32 {
+    match kind {
+        SamplerKind::Texture2D | SamplerKind::Depth => glow::SAMPLER_2D,
+        SamplerKind::Cube => glow::SAMPLER_CUBE,
+    }
+}
+
+/// Checks what the linked program reports active against `interface`: every
+/// active uniform is one it declares, of the declared type (a sampler of the
+/// declared kind), and every active attribute is one it reads. (A declared
+/// uniform the program does not use is not reported by GL, and is fine.)
+fn check_interface(
+    gl: &glow::Context,
+    program: glow::Program,
+    interface: &ProgramInterface,
+    files: &str,
+) -> Result<(), GlError> {
+    let err = |member: &str, problem: String| GlError::Interface {
+        files: files.to_owned(),
+        program: interface.name,
+        member: member.to_owned(),
+        problem,
+    };
+    // SAFETY: plain queries on a linked program.
+    unsafe {
+        for i in 0..gl.get_active_uniforms(program) {
+            let Some(u) = gl.get_active_uniform(program, i) else {
+                continue;
+            };
+            let name = u.name.strip_suffix("[0]").unwrap_or(&u.name);
+            if let Some(s) = interface.samplers.iter().find(|s| s.name == name) {
+                if u.utype != gl_sampler_type(s.kind) {
+                    return Err(err(
+                        name,
+                        format!(
+                            "is GL type {:#x}, the interface says {}",
+                            u.utype,
+                            s.kind.glsl()
+                        ),
+                    ));
+                }
+                continue;
+            }
+            let Some(id) = UniformId::from_name(name).filter(|id| interface.uses(*id)) else {
+                return Err(err(
+                    name,
+                    format!("is not a uniform of the `{}` interface", interface.name),
+                ));
+            };
+            if u.utype != gl_type(id.ty()) || u.size != 1 {
+                return Err(err(
+                    name,
+                    format!(
+                        "is GL type {:#x} × {}, the interface says {}",
+                        u.utype,
+                        u.size,
+                        id.ty().glsl()
+                    ),
+                ));
+            }
+        }
+        for i in 0..gl.get_active_attributes(program) {
+            let Some(a) = gl.get_active_attribute(program, i) else {
+                continue;
+            };
+            if a.name.starts_with("gl_") {
+                continue;
+            }
+            if !interface.attributes.iter().any(|x| x.name() == a.name) {
+                return Err(err(
+                    &a.name,
+                    format!(
+                        "is not a vertex attribute of the `{}` interface",
+                        interface.name
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn native(location: Location) -> glow::UniformLocation {
     glow::NativeUniformLocation(location.0)
 }
 
-/// The most uniform locations a program shadows (core's layout has 57).
+/// The most uniform locations a program shadows (the lighting program has 56).
 const MAX_SHADOWED_LOCATIONS: usize = 1024;
 
 fn bits<const N: usize>(values: [f32; N]) -> [u32; N] {

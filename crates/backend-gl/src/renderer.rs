@@ -1,10 +1,11 @@
-//! Core's [`Renderer`] over OpenGL.
+//! Core's [`Device`] over OpenGL.
 
+use std::collections::HashMap;
 use std::rc::Rc;
 
-use farol_core::material::COLOR_TEXTURE_UNIT;
 use farol_core::{
-    BlendMode, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, World,
+    Blend, Builtin, Cull, DepthTest, Device, Draw, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramRef,
+    ShaderHandle, State, Target, TargetId, TextureBinding, Viewport, World,
 };
 use glow::HasContext;
 
@@ -12,21 +13,28 @@ use crate::buffer::GpuBuffer;
 use crate::error::GlError;
 use crate::program::GlProgram;
 use crate::reset::{ResetCause, ResetWatch};
-use crate::target::OffscreenTarget;
+use crate::target::{OffscreenTarget, TextureTarget};
 use crate::texture::GlTexture;
 
-/// Draws [`World`]s with OpenGL: the lighting program, custom programs by
+/// Draws [`World`]s with OpenGL: the built-in programs and custom ones by
 /// [`ShaderHandle`], buffers uploaded once per [`farol_core::mesh::BufferId`],
 /// textures loaded once per path, each freed once nothing alive uses it
-/// ([`GpuCache`]).
+/// ([`GpuCache`]), render targets made once per [`TargetId`].
 pub struct GlRenderer {
     gl: Rc<glow::Context>,
-    lighting: GlProgram,
+    /// One per [`Builtin`], in [`Builtin::ALL`] order.
+    builtins: Vec<GlProgram>,
     programs: Vec<GlProgram>,
     /// Uploaded buffers, and loaded textures (`None` for one that failed:
     /// drawn untextured, warned once).
     cache: GpuCache<GpuBuffer, Option<GlTexture>>,
+    targets: HashMap<TargetId, TextureTarget>,
     white: GlTexture,
+    /// The framebuffer screen passes draw into (`None`: the default one) and its height.
+    screen: Option<glow::Framebuffer>,
+    screen_height: u32,
+    /// The height of the current pass's target (GL's viewport origin is its
+    /// bottom-left corner).
     target_height: u32,
     reset: ResetWatch,
     /// The GL state this renderer set during the current frame.
@@ -38,11 +46,15 @@ pub struct GlRenderer {
 /// frame: between frames others may use the context.
 #[derive(Debug, Default, Clone, Copy)]
 struct Bound {
-    culling: Option<bool>,
+    depth_test: Option<DepthTest>,
     depth_write: Option<bool>,
-    blend: Option<BlendMode>,
+    cull: Option<Cull>,
+    blend: Option<Blend>,
+    color_write: Option<bool>,
+    viewport: Option<Viewport>,
+    scissor: Option<Option<Viewport>>,
     program: Option<glow::Program>,
-    texture: Option<Option<glow::Texture>>,
+    textures: [Option<Option<glow::Texture>>; MAX_TEXTURES],
     vao: Option<glow::VertexArray>,
 }
 
@@ -52,14 +64,18 @@ impl std::fmt::Debug for GlRenderer {
             .field("programs", &self.programs.len())
             .field("buffers", &self.cache.buffer_count())
             .field("textures", &self.cache.texture_count())
+            .field("targets", &self.targets.len())
             .finish()
     }
 }
 
 impl GlRenderer {
-    /// A renderer on a current context, with farol's lighting program compiled.
+    /// A renderer on a current context, with farol's programs compiled.
     pub fn new(gl: Rc<glow::Context>) -> Result<Self, GlError> {
-        let lighting = GlProgram::lighting(gl.clone())?;
+        let builtins = Builtin::ALL
+            .iter()
+            .map(|&b| GlProgram::builtin(gl.clone(), b))
+            .collect::<Result<Vec<_>, _>>()?;
         let white = GlTexture::from_rgba(
             gl.clone(),
             &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
@@ -67,9 +83,12 @@ impl GlRenderer {
         Ok(Self {
             white,
             gl,
-            lighting,
+            builtins,
             programs: Vec::new(),
             cache: GpuCache::default(),
+            targets: HashMap::new(),
+            screen: None,
+            screen_height: 1,
             target_height: 1,
             reset: ResetWatch::NONE,
             bound: Bound::default(),
@@ -89,10 +108,16 @@ impl GlRenderer {
 
     /// The built-in lighting program.
     pub fn lighting_program(&self) -> &GlProgram {
-        &self.lighting
+        &self.builtins[Builtin::Lighting.index()]
     }
 
-    /// Registers a program for materials to name with [`Material::set_shader`].
+    /// A built-in program.
+    pub fn builtin_program(&self, program: Builtin) -> &GlProgram {
+        &self.builtins[program.index()]
+    }
+
+    /// Registers a program (checked against its interface when it was made)
+    /// for materials to name with [`farol_core::Material::set_shader`].
     pub fn add_program(&mut self, program: GlProgram) -> ShaderHandle {
         self.programs.push(program);
         ShaderHandle((self.programs.len() - 1) as u32)
@@ -118,20 +143,30 @@ impl GlRenderer {
         Ok(())
     }
 
-    /// The texture to bind for a material: its image, white (no change to the
-    /// colour) when its image failed to load (warned once), or none when it
-    /// has no image and the shader does not sample.
-    fn texture_for(&mut self, material: &Material) -> Option<glow::Texture> {
-        let path = material.image()?;
-        let (gl, bound) = (&self.gl, &mut self.bound);
-        let loaded = self.cache.texture(path, |path| {
-            // Loading binds (then unbinds) the new texture.
-            bound.texture = None;
-            GlTexture::load(gl.clone(), path)
-                .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
-                .ok()
-        });
-        Some(loaded.as_ref().unwrap_or(&self.white).raw())
+    /// The texture a slot binds: an image (white when it failed to load,
+    /// warned once), a render target's colour (white before its first pass),
+    /// or none when the slot is empty (the shaders then do not sample it).
+    fn texture_for(&mut self, binding: &TextureBinding<'_>) -> Option<glow::Texture> {
+        match binding {
+            TextureBinding::None => None,
+            TextureBinding::Image(path) => {
+                let (gl, bound) = (&self.gl, &mut self.bound);
+                let loaded = self.cache.texture(path, |path| {
+                    // Loading binds (then unbinds) the new texture.
+                    bound.textures = [None; MAX_TEXTURES];
+                    GlTexture::load(gl.clone(), path)
+                        .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
+                        .ok()
+                });
+                Some(loaded.as_ref().unwrap_or(&self.white).raw())
+            }
+            TextureBinding::Target(t) => Some(
+                self.targets
+                    .get(&t.id())
+                    .and_then(TextureTarget::color)
+                    .unwrap_or(self.white.raw()),
+            ),
+        }
     }
 
     /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists, and
@@ -152,13 +187,23 @@ impl GlRenderer {
 
     /// Draws `world` into `target`.
     pub fn render(&mut self, world: &mut World, target: &OffscreenTarget) -> Result<(), GlError> {
-        target.bind();
-        self.render_bound(world, target.size().1)
+        self.render_into(world, Some(target.fbo()), target.size().1)
     }
 
-    /// Draws `world` into the bound framebuffer of height `height` (a window's).
+    /// Draws `world` into the default framebuffer, of height `height` (a window's).
     pub fn render_bound(&mut self, world: &mut World, height: u32) -> Result<(), GlError> {
+        self.render_into(world, None, height)
+    }
+
+    fn render_into(
+        &mut self,
+        world: &mut World,
+        screen: Option<glow::Framebuffer>,
+        height: u32,
+    ) -> Result<(), GlError> {
         self.reset.check()?;
+        self.screen = screen;
+        self.screen_height = height;
         self.target_height = height;
         self.bound = Bound::default();
         world.draw(self)?;
@@ -200,75 +245,171 @@ impl GlRenderer {
     }
 }
 
-impl Renderer for GlRenderer {
+/// GL's depth function for a depth test.
+fn depth_func(test: DepthTest) -> u32 {
+    match test {
+        DepthTest::Always => glow::ALWAYS,
+        DepthTest::Less => glow::LESS,
+        DepthTest::LessEqual => glow::LEQUAL,
+        DepthTest::Equal => glow::EQUAL,
+        DepthTest::Greater => glow::GREATER,
+    }
+}
+
+impl GlRenderer {
+    /// A viewport (top-left origin) as GL's `(x, y, w, h)`, bottom-left origin.
+    fn gl_rect(&self, v: Viewport) -> (i32, i32, i32, i32) {
+        let y = self.target_height as i32 - (v.y + v.height) as i32;
+        (v.x as i32, y, v.width as i32, v.height as i32)
+    }
+}
+
+impl Device for GlRenderer {
     type Error = GlError;
 
-    fn begin_camera(&mut self, camera: &Camera, _state: &State) -> Result<(), GlError> {
-        let v = camera.viewport;
-        // Viewports are top-left based; GL's origin is the bottom-left corner.
-        let y = self.target_height as i32 - (v.y + v.height) as i32;
-        let c = camera.clear_color;
+    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), GlError> {
+        let fbo = match pass.target {
+            Target::Screen => {
+                self.target_height = self.screen_height;
+                self.screen
+            }
+            Target::Texture(t) => {
+                self.target_height = t.height;
+                let made = match self.targets.entry(t.id()) {
+                    std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+                    std::collections::hash_map::Entry::Vacant(e) => {
+                        e.insert(TextureTarget::new(self.gl.clone(), &t)?)
+                    }
+                };
+                Some(made.fbo())
+            }
+        };
+        let (x, y, w, h) = self.gl_rect(pass.viewport);
+        let b = &mut self.bound;
         // SAFETY: plain state changes on the current context.
         unsafe {
             let gl = &self.gl;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, fbo);
             gl.disable(glow::FRAMEBUFFER_SRGB);
-            gl.viewport(v.x as i32, y, v.width as i32, v.height as i32);
-            gl.scissor(v.x as i32, y, v.width as i32, v.height as i32);
+            gl.viewport(x, y, w, h);
+            b.viewport = Some(pass.viewport);
+            // The clear touches the viewport only, as the reference's does.
+            gl.scissor(x, y, w, h);
             gl.enable(glow::SCISSOR_TEST);
-            gl.clear_color(c.x, c.y, c.z, 1.0);
-            // Depth writes back on before the camera clears (the course's rule).
-            gl.depth_mask(true);
-            self.bound.depth_write = Some(true);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            let mut mask = 0;
+            if let Some(c) = pass.clear_color {
+                gl.clear_color(c.x, c.y, c.z, c.w);
+                gl.color_mask(true, true, true, true);
+                b.color_write = Some(true);
+                mask |= glow::COLOR_BUFFER_BIT;
+            }
+            if let Some(d) = pass.clear_depth {
+                gl.clear_depth_f32(d);
+                // Depth writes back on before the camera clears (the course's rule).
+                gl.depth_mask(true);
+                b.depth_write = Some(true);
+                mask |= glow::DEPTH_BUFFER_BIT;
+            }
+            if mask != 0 {
+                gl.clear(mask);
+            }
             gl.disable(glow::SCISSOR_TEST);
+            b.scissor = Some(None);
+            // The depth test stays enabled: `Always` is its function (a
+            // disabled test would also stop depth writes).
             gl.enable(glow::DEPTH_TEST);
-            gl.depth_func(glow::LESS);
             gl.front_face(glow::CCW);
-            gl.cull_face(glow::BACK);
         }
         Ok(())
     }
 
-    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), GlError> {
-        let material = &part.material;
-        // Nothing bound for an untextured material: on llvmpipe a bound (if
+    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
+        // Nothing bound for an empty slot: on llvmpipe a bound (if
         // unsampled) texture costs ~3 % of the Practice-5 frame.
-        let texture = self.texture_for(material);
+        let mut textures = [None; MAX_TEXTURES];
+        for (t, binding) in textures.iter_mut().zip(&draw.textures) {
+            *t = self.texture_for(binding);
+        }
+        let p = draw.parameters;
+        let rect = (p.viewport != self.bound.viewport.unwrap_or_default()
+            || self.bound.viewport.is_none())
+        .then(|| self.gl_rect(p.viewport));
+        let scissor = p.scissor.map(|s| self.gl_rect(s));
         let gl = self.gl.clone();
         let b = &mut self.bound;
         // Only what differs from the previous draw is set.
         // SAFETY: plain state changes on the current context, with objects of it.
         unsafe {
-            if b.texture != Some(texture) {
-                gl.active_texture(glow::TEXTURE0 + COLOR_TEXTURE_UNIT as u32);
-                gl.bind_texture(glow::TEXTURE_2D, texture);
-                b.texture = Some(texture);
-            }
-            if b.culling != Some(material.culling()) {
-                if material.culling() {
-                    gl.enable(glow::CULL_FACE);
-                } else {
-                    gl.disable(glow::CULL_FACE);
+            for (unit, &texture) in textures.iter().enumerate() {
+                if b.textures[unit] != Some(texture) {
+                    gl.active_texture(glow::TEXTURE0 + unit as u32);
+                    gl.bind_texture(glow::TEXTURE_2D, texture);
+                    b.textures[unit] = Some(texture);
                 }
-                b.culling = Some(material.culling());
             }
-            if b.depth_write != Some(material.depth_write()) {
-                gl.depth_mask(material.depth_write());
-                b.depth_write = Some(material.depth_write());
-            }
-            if b.blend != Some(material.blend()) {
-                gl.enable(glow::BLEND);
-                match material.blend() {
-                    BlendMode::Alpha => gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA),
-                    BlendMode::Add => gl.blend_func(glow::SRC_ALPHA, glow::ONE),
-                    BlendMode::Mul => gl.blend_func(glow::ZERO, glow::SRC_COLOR),
+            if b.cull != Some(p.cull) {
+                match p.cull {
+                    Cull::None => gl.disable(glow::CULL_FACE),
+                    Cull::Back | Cull::Front => {
+                        gl.enable(glow::CULL_FACE);
+                        gl.cull_face(if p.cull == Cull::Back {
+                            glow::BACK
+                        } else {
+                            glow::FRONT
+                        });
+                    }
                 }
-                b.blend = Some(material.blend());
+                b.cull = Some(p.cull);
+            }
+            if b.depth_test != Some(p.depth_test) {
+                gl.depth_func(depth_func(p.depth_test));
+                b.depth_test = Some(p.depth_test);
+            }
+            if b.depth_write != Some(p.depth_write) {
+                gl.depth_mask(p.depth_write);
+                b.depth_write = Some(p.depth_write);
+            }
+            if b.color_write != Some(p.color_write) {
+                let c = p.color_write;
+                gl.color_mask(c, c, c, c);
+                b.color_write = Some(c);
+            }
+            if b.blend != Some(p.blend) {
+                match p.blend {
+                    Blend::Opaque => gl.disable(glow::BLEND),
+                    Blend::Alpha => {
+                        gl.enable(glow::BLEND);
+                        gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
+                    }
+                    Blend::Add => {
+                        gl.enable(glow::BLEND);
+                        gl.blend_func(glow::SRC_ALPHA, glow::ONE);
+                    }
+                    Blend::Multiply => {
+                        gl.enable(glow::BLEND);
+                        gl.blend_func(glow::ZERO, glow::SRC_COLOR);
+                    }
+                }
+                b.blend = Some(p.blend);
+            }
+            if let Some((x, y, w, h)) = rect {
+                gl.viewport(x, y, w, h);
+                b.viewport = Some(p.viewport);
+            }
+            if b.scissor != Some(p.scissor) {
+                match scissor {
+                    None => gl.disable(glow::SCISSOR_TEST),
+                    Some((x, y, w, h)) => {
+                        gl.enable(glow::SCISSOR_TEST);
+                        gl.scissor(x, y, w, h);
+                    }
+                }
+                b.scissor = Some(p.scissor);
             }
         }
-        let program = match material.shader_or_default(state) {
-            None => &mut self.lighting,
-            Some(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
+        let program = match draw.program {
+            ProgramRef::Builtin(b) => &mut self.builtins[b.index()],
+            ProgramRef::Custom(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
                 GlError::Gl(format!("no program registered as shader handle {}", h.0))
             })?,
         };
@@ -276,9 +417,13 @@ impl Renderer for GlRenderer {
             program.bind();
             self.bound.program = Some(program.raw());
         }
-        program.prepare(material, state);
+        program.write_uniforms(draw);
         let bound = &mut self.bound;
-        let buffer = self.cache.buffer(&part.buffer, material.image(), |b| {
+        let image = match draw.textures[0] {
+            TextureBinding::Image(path) => Some(path),
+            _ => None,
+        };
+        let buffer = self.cache.buffer(draw.geometry, image, |b| {
             // Uploading binds (then unbinds) the new vertex array.
             bound.vao = None;
             GpuBuffer::new(gl.clone(), b)
@@ -287,7 +432,7 @@ impl Renderer for GlRenderer {
             buffer.bind();
             self.bound.vao = Some(buffer.vao());
         }
-        buffer.draw_bound();
+        buffer.draw_range(draw.indices.clone(), draw.instances);
         Ok(())
     }
 }

@@ -81,6 +81,11 @@ impl OffscreenTarget {
         (self.width, self.height)
     }
 
+    /// The framebuffer object.
+    pub fn fbo(&self) -> glow::Framebuffer {
+        self.fbo
+    }
+
     /// Binds for drawing.
     pub fn bind(&self) {
         // SAFETY: the FBO is alive.
@@ -131,6 +136,134 @@ impl Drop for OffscreenTarget {
             self.gl.delete_framebuffer(self.fbo);
             self.gl.delete_renderbuffer(self.color);
             self.gl.delete_renderbuffer(self.depth);
+        }
+    }
+}
+
+/// A [`farol_core::RenderTarget`] on the GPU: an FBO whose attachments are
+/// textures: RGBA8 UNORM colour (linear filtering, one level, repeat wrap, as
+/// drawn: row 0 at the bottom, so `v = 0` samples the bottom as for an image)
+/// and 32-bit float depth.
+pub struct TextureTarget {
+    gl: Rc<glow::Context>,
+    fbo: glow::Framebuffer,
+    color: Option<glow::Texture>,
+    depth: Option<glow::Texture>,
+}
+
+impl std::fmt::Debug for TextureTarget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TextureTarget").finish_non_exhaustive()
+    }
+}
+
+impl TextureTarget {
+    /// Makes the target `target` describes.
+    pub fn new(gl: Rc<glow::Context>, target: &farol_core::RenderTarget) -> Result<Self, GlError> {
+        let (w, h) = (target.width.max(1) as i32, target.height.max(1) as i32);
+        // SAFETY: a current context; objects are created and attached here.
+        unsafe {
+            let texture = |internal: u32, format: u32, ty: u32| -> Result<glow::Texture, GlError> {
+                let t = gl.create_texture().map_err(GlError::Gl)?;
+                gl.bind_texture(glow::TEXTURE_2D, Some(t));
+                gl.tex_image_2d(
+                    glow::TEXTURE_2D,
+                    0,
+                    internal as i32,
+                    w,
+                    h,
+                    0,
+                    format,
+                    ty,
+                    glow::PixelUnpackData::Slice(None),
+                );
+                for (param, value) in [
+                    (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
+                    (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+                    (glow::TEXTURE_WRAP_S, glow::REPEAT),
+                    (glow::TEXTURE_WRAP_T, glow::REPEAT),
+                ] {
+                    gl.tex_parameter_i32(glow::TEXTURE_2D, param, value as i32);
+                }
+                gl.tex_parameter_i32(glow::TEXTURE_2D, glow::TEXTURE_MAX_LEVEL, 0);
+                Ok(t)
+            };
+            let color = if target.color {
+                Some(texture(glow::RGBA8, glow::RGBA, glow::UNSIGNED_BYTE)?)
+            } else {
+                None
+            };
+            let depth = if target.depth {
+                Some(texture(
+                    glow::DEPTH_COMPONENT32F,
+                    glow::DEPTH_COMPONENT,
+                    glow::FLOAT,
+                )?)
+            } else {
+                None
+            };
+            gl.bind_texture(glow::TEXTURE_2D, None);
+            let fbo = gl.create_framebuffer().map_err(GlError::Gl)?;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
+            gl.framebuffer_texture_2d(
+                glow::FRAMEBUFFER,
+                glow::COLOR_ATTACHMENT0,
+                glow::TEXTURE_2D,
+                color,
+                0,
+            );
+            gl.framebuffer_texture_2d(
+                glow::FRAMEBUFFER,
+                glow::DEPTH_ATTACHMENT,
+                glow::TEXTURE_2D,
+                depth,
+                0,
+            );
+            if color.is_none() {
+                gl.draw_buffer(glow::NONE);
+                gl.read_buffer(glow::NONE);
+            }
+            let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
+            gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            let made = Self {
+                gl,
+                fbo,
+                color,
+                depth,
+            };
+            if status != glow::FRAMEBUFFER_COMPLETE {
+                return Err(GlError::Gl(format!(
+                    "render target framebuffer incomplete (status {status:#x})"
+                )));
+            }
+            Ok(made)
+        }
+    }
+
+    /// The framebuffer object.
+    pub fn fbo(&self) -> glow::Framebuffer {
+        self.fbo
+    }
+
+    /// The colour texture, if it has one.
+    pub fn color(&self) -> Option<glow::Texture> {
+        self.color
+    }
+
+    /// The depth texture, if it has one.
+    pub fn depth(&self) -> Option<glow::Texture> {
+        self.depth
+    }
+}
+
+impl Drop for TextureTarget {
+    fn drop(&mut self) {
+        // SAFETY: these objects belong to this context.
+        unsafe {
+            self.gl.delete_framebuffer(self.fbo);
+            for t in self.color.into_iter().chain(self.depth) {
+                self.gl.delete_texture(t);
+            }
         }
     }
 }

@@ -4,52 +4,114 @@
 
 use std::collections::BTreeSet;
 
-use farol_core::uniforms::{GLOBAL_UNIFORMS, LIGHT_FIELDS, MAX_LIGHTS, UniformId, UniformType};
+use farol_core::uniforms::{UniformId, UniformType};
+use farol_core::{Builtin, SamplerKind};
 use farol_gl::{GlError, GlProgram, GlRenderer, GlTexture, HeadlessGl, ShaderSource};
 
 fn gl_type(t: UniformType) -> u32 {
     match t {
         UniformType::Int => glow::INT,
         UniformType::Float => glow::FLOAT,
+        UniformType::Vec2 => glow::FLOAT_VEC2,
         UniformType::Vec3 => glow::FLOAT_VEC3,
         UniformType::Vec4 => glow::FLOAT_VEC4,
         UniformType::Mat3 => glow::FLOAT_MAT3,
         UniformType::Mat4 => glow::FLOAT_MAT4,
-        UniformType::Sampler2D => glow::SAMPLER_2D,
     }
 }
 
 #[test]
-fn lighting_program_declares_exactly_cores_layout() {
+fn each_builtin_program_declares_exactly_its_interface() {
     let ctx = HeadlessGl::new().unwrap();
-    let program = GlProgram::lighting(ctx.gl.clone()).unwrap();
-    // GL reports struct-array members one by one: lights[0].vector, ...
-    let active: BTreeSet<(String, u32)> = program
-        .active_uniforms()
-        .into_iter()
-        .map(|(name, ty, size)| {
-            assert_eq!(size, 1, "{name}");
-            (name, ty)
-        })
-        .collect();
-    let expected: BTreeSet<(String, u32)> = UniformId::all()
-        .map(|id| (id.name().to_owned(), gl_type(id.ty())))
-        .collect();
-    assert_eq!(active, expected);
-    assert_eq!(
-        expected.len(),
-        GLOBAL_UNIFORMS.len() + MAX_LIGHTS * LIGHT_FIELDS.len()
-    );
-    use farol_core::Shader;
-    for id in UniformId::all() {
-        assert!(program.uniform_location(id).is_some(), "{id:?}");
+    for builtin in Builtin::ALL {
+        let interface = builtin.interface();
+        let program = GlProgram::builtin(ctx.gl.clone(), builtin).unwrap();
+        // GL reports struct-array members one by one: lights[0].vector, ...
+        let active: BTreeSet<(String, u32)> = program
+            .active_uniforms()
+            .into_iter()
+            .map(|(name, ty, size)| {
+                assert_eq!(size, 1, "{name}");
+                (name, ty)
+            })
+            .collect();
+        let expected: BTreeSet<(String, u32)> = interface
+            .uniform_ids()
+            .map(|id| (id.name().to_owned(), gl_type(id.ty())))
+            .chain(interface.samplers.iter().map(|s| {
+                assert_eq!(s.kind, SamplerKind::Texture2D);
+                (s.name.to_owned(), glow::SAMPLER_2D)
+            }))
+            .collect();
+        assert_eq!(active, expected, "{}", interface.name);
+        use farol_core::Shader;
+        for id in UniformId::all() {
+            assert_eq!(
+                program.uniform_location(id).is_some(),
+                interface.uses(id),
+                "{}: {id:?}",
+                interface.name
+            );
+        }
+        assert!(program.location("noSuchUniform").is_none());
     }
-    assert!(program.location("noSuchUniform").is_none());
     assert!(
         ctx.debug.problems().is_empty(),
         "{:?}",
         ctx.debug.problems()
     );
+}
+
+#[test]
+fn a_program_that_does_not_match_its_interface_is_refused_naming_the_member() {
+    let ctx = HeadlessGl::new().unwrap();
+    // The lighting sources are not an unlit program: normalMatrix (and the
+    // rest of the lighting block) is not the unlit interface's.
+    let err = GlProgram::new(
+        ctx.gl.clone(),
+        &farol_core::program::UNLIT,
+        &farol_gl::LIGHTING_VERT,
+        &farol_gl::LIGHTING_FRAG,
+    )
+    .unwrap_err();
+    match &err {
+        GlError::Interface {
+            program, member, ..
+        } => {
+            assert_eq!(*program, "unlit");
+            assert!(UniformId::from_name(member).is_some(), "{member}");
+            assert!(!farol_core::program::UNLIT.uses(UniformId::from_name(member).unwrap()));
+        }
+        other => panic!("expected an interface error, got {other}"),
+    }
+    assert!(err.to_string().contains("lighting.vert"), "{err}");
+    // A uniform of the right name and the wrong type.
+    let wrong = ShaderSource::new(
+        "wrong.frag",
+        "#version 330 core\nuniform vec3 materialColor;\nout vec4 c;\nvoid main() { c = vec4(materialColor, 1.0); }\n",
+    );
+    let err = GlProgram::new(
+        ctx.gl.clone(),
+        &farol_core::program::UNLIT,
+        &farol_gl::UNLIT_VERT,
+        &wrong,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("materialColor") && err.contains("vec4"),
+        "{err}"
+    );
+    // The depth-only sources are a program of every interface that has mvp
+    // and a position: GL cannot tell an unused declared uniform from an
+    // absent one.
+    GlProgram::new(
+        ctx.gl.clone(),
+        &farol_core::program::UNLIT,
+        &farol_gl::DEPTH_VERT,
+        &farol_gl::DEPTH_FRAG,
+    )
+    .unwrap();
 }
 
 #[test]
@@ -59,7 +121,13 @@ fn syntax_error_is_a_typed_error_with_the_log_and_the_file() {
         "broken.frag",
         "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0) }\n",
     );
-    let err = GlProgram::new(ctx.gl.clone(), &farol_gl::LIGHTING_VERT, &broken).unwrap_err();
+    let err = GlProgram::new(
+        ctx.gl.clone(),
+        &farol_core::program::LIGHTING,
+        &farol_gl::LIGHTING_VERT,
+        &broken,
+    )
+    .unwrap_err();
     match &err {
         GlError::Compile { file, stage, log } => {
             assert_eq!(file, "broken.frag");
@@ -79,7 +147,13 @@ fn syntax_error_is_a_typed_error_with_the_log_and_the_file() {
         "lonely.frag",
         "#version 330 core\nvec4 elsewhere();\nout vec4 c;\nvoid main() { c = elsewhere(); }\n",
     );
-    let err = GlProgram::new(ctx.gl.clone(), &farol_gl::LIGHTING_VERT, &lonely).unwrap_err();
+    let err = GlProgram::new(
+        ctx.gl.clone(),
+        &farol_core::program::LIGHTING,
+        &farol_gl::LIGHTING_VERT,
+        &lonely,
+    )
+    .unwrap_err();
     assert!(matches!(err, GlError::Link { .. }), "{err}");
 }
 

@@ -1,10 +1,12 @@
-//! The WGSL `Uniforms` struct against core's uniform layout, by naga's reflection.
+//! A WGSL source against its program's interface, by naga's reflection: the
+//! `Uniforms` struct member by member, the samplers and textures, the vertex
+//! attributes.
 
 use farol_core::uniforms::{
-    GLOBAL_UNIFORMS, LIGHT_ARRAY, LIGHT_FIELDS, LightField, MAX_LIGHTS, UniformId, UniformType,
-    block_layout,
+    LIGHT_ARRAY, LIGHT_FIELDS, LightField, MAX_LIGHTS, UniformId, UniformType,
 };
-use naga::{ArraySize, ScalarKind, TypeInner, VectorSize};
+use farol_core::{ProgramInterface, SamplerKind};
+use naga::{ArraySize, ImageClass, ImageDimension, ScalarKind, TypeInner, VectorSize};
 
 use crate::error::WgpuError;
 
@@ -14,6 +16,13 @@ fn type_matches(module: &naga::Module, ty: naga::Handle<naga::Type>, want: Unifo
         (TypeInner::Scalar(s), UniformType::Int) => *s == scalar(ScalarKind::Sint),
         (TypeInner::Scalar(s), UniformType::Float) => *s == scalar(ScalarKind::Float),
         (
+            TypeInner::Vector {
+                size: VectorSize::Bi,
+                scalar: s,
+            },
+            UniformType::Vec2,
+        )
+        | (
             TypeInner::Vector {
                 size: VectorSize::Tri,
                 scalar: s,
@@ -47,11 +56,32 @@ fn type_matches(module: &naga::Module, ty: naga::Handle<naga::Type>, want: Unifo
     }
 }
 
-/// Parses `source` (with core's `MAX_LIGHTS` prepended) and checks that its one
-/// `var<uniform>` struct declares exactly core's layout: the globals in order
-/// with their names, types and byte offsets, then `lights: array<Light,
-/// MAX_LIGHTS>` whose fields match too. A mismatch is an error naming the member.
+/// Parses `source` (with core's `MAX_LIGHTS` prepended) and checks it
+/// against the lighting program's interface ([`check_interface`]).
 pub fn check_uniform_layout(file: &str, source: &str) -> Result<naga::Module, WgpuError> {
+    check_interface(&farol_core::program::LIGHTING, file, source)
+}
+
+/// Parses `source` (with core's `MAX_LIGHTS` prepended) and checks it against
+/// `interface`:
+///
+/// - its one `var<uniform>` (group 0, binding 0) is a struct declaring exactly
+///   the interface's uniforms, in order, with their names, types and byte
+///   offsets, then `lights: array<Light, MAX_LIGHTS>` if the interface has
+///   lights, whose fields match too (no `var<uniform>` for an interface
+///   without uniforms);
+/// - each sampler of the interface is a `sampler` of its name at group 1,
+///   binding `2·unit`, with a texture of its kind at `2·unit + 1`, and group
+///   1 holds nothing else;
+/// - `vs_main` reads only the interface's attributes, at their locations,
+///   with their component counts.
+///
+/// A mismatch is an error naming the member.
+pub fn check_interface(
+    interface: &ProgramInterface,
+    file: &str,
+    source: &str,
+) -> Result<naga::Module, WgpuError> {
     let module = naga::front::wgsl::parse_str(&crate::with_defines(source)).map_err(|e| {
         WgpuError::Shader {
             file: file.into(),
@@ -63,22 +93,36 @@ pub fn check_uniform_layout(file: &str, source: &str) -> Result<naga::Module, Wg
         member: member.into(),
         problem,
     };
+    check_handles(&module, interface, &err)?;
+    check_attributes(&module, interface, &err)?;
     let uniform = module
         .global_variables
         .iter()
         .map(|(_, v)| v)
-        .find(|v| v.space == naga::AddressSpace::Uniform)
-        .ok_or_else(|| err("Uniforms", "no var<uniform> in the shader".into()))?;
+        .find(|v| v.space == naga::AddressSpace::Uniform);
+    let Some(uniform) = uniform else {
+        if interface.uniforms.is_empty() && !interface.lights {
+            return Ok(module);
+        }
+        return Err(err("Uniforms", "no var<uniform> in the shader".into()));
+    };
+    if uniform.binding
+        != Some(naga::ResourceBinding {
+            group: 0,
+            binding: 0,
+        })
+    {
+        return Err(err(
+            "Uniforms",
+            "the var<uniform> must be @group(0) @binding(0)".into(),
+        ));
+    }
     let TypeInner::Struct { members, .. } = &module.types[uniform.ty].inner else {
         return Err(err("Uniforms", "the uniform is not a struct".into()));
     };
-    let layout = block_layout();
-    let in_block: Vec<_> = GLOBAL_UNIFORMS
-        .iter()
-        .enumerate()
-        .filter(|(_, d)| d.ty != UniformType::Sampler2D)
-        .collect();
-    if members.len() != in_block.len() + 1 {
+    let layout = interface.block_layout();
+    let expected = interface.uniforms.len() + usize::from(interface.lights);
+    if members.len() != expected {
         let names: Vec<_> = members
             .iter()
             .map(|m| m.name.clone().unwrap_or_default())
@@ -86,14 +130,15 @@ pub fn check_uniform_layout(file: &str, source: &str) -> Result<naga::Module, Wg
         return Err(err(
             "Uniforms",
             format!(
-                "has {} members ({}), core's layout has {}",
+                "has {} members ({}), the `{}` interface has {expected}",
                 members.len(),
                 names.join(", "),
-                in_block.len() + 1
+                interface.name
             ),
         ));
     }
-    for ((index, decl), member) in in_block.iter().zip(members) {
+    for (id, member) in interface.uniforms.iter().zip(members) {
+        let decl = id.decl();
         let name = member.name.as_deref().unwrap_or("");
         if name != decl.name {
             return Err(err(name, format!("expected `{}` here", decl.name)));
@@ -107,7 +152,7 @@ pub fn check_uniform_layout(file: &str, source: &str) -> Result<naga::Module, Wg
                 ),
             ));
         }
-        let want = layout.offsets[*index].unwrap_or(usize::MAX);
+        let want = layout.offsets[id.index()].unwrap_or(usize::MAX);
         if member.offset as usize != want {
             return Err(err(
                 name,
@@ -117,6 +162,9 @@ pub fn check_uniform_layout(file: &str, source: &str) -> Result<naga::Module, Wg
                 ),
             ));
         }
+    }
+    if !interface.lights {
+        return Ok(module);
     }
     let lights = members
         .last()
@@ -193,4 +241,126 @@ pub fn check_uniform_layout(file: &str, source: &str) -> Result<naga::Module, Wg
         ));
     }
     Ok(module)
+}
+
+/// The WGSL image a sampler kind reads.
+fn image_matches(kind: SamplerKind, dim: ImageDimension, class: ImageClass) -> bool {
+    match (kind, class) {
+        (SamplerKind::Texture2D, ImageClass::Sampled { kind, multi: false }) => {
+            dim == ImageDimension::D2 && kind == ScalarKind::Float
+        }
+        (SamplerKind::Cube, ImageClass::Sampled { kind, multi: false }) => {
+            dim == ImageDimension::Cube && kind == ScalarKind::Float
+        }
+        (SamplerKind::Depth, ImageClass::Depth { multi: false }) => dim == ImageDimension::D2,
+        _ => false,
+    }
+}
+
+/// Group 1: each sampler of the interface and its texture, nothing else.
+fn check_handles(
+    module: &naga::Module,
+    interface: &ProgramInterface,
+    err: &dyn Fn(&str, String) -> WgpuError,
+) -> Result<(), WgpuError> {
+    for (_, var) in module.global_variables.iter() {
+        if var.space != naga::AddressSpace::Handle {
+            continue;
+        }
+        let name = var.name.as_deref().unwrap_or("");
+        let Some(binding) = var.binding else {
+            return Err(err(name, "has no binding".into()));
+        };
+        let unit = binding.binding / 2;
+        let decl = interface
+            .sampler(unit)
+            .filter(|_| binding.group == 1)
+            .ok_or_else(|| {
+                err(
+                    name,
+                    format!(
+                        "is at @group({}) @binding({}), where the `{}` interface has no sampler",
+                        binding.group, binding.binding, interface.name
+                    ),
+                )
+            })?;
+        match (&module.types[var.ty].inner, binding.binding % 2) {
+            (TypeInner::Sampler { .. }, 0) => {
+                if name != decl.name {
+                    return Err(err(name, format!("expected the sampler `{}`", decl.name)));
+                }
+            }
+            (TypeInner::Image { dim, class, .. }, 1) => {
+                if !image_matches(decl.kind, *dim, *class) {
+                    return Err(err(
+                        name,
+                        format!(
+                            "is {dim:?} {class:?}, the sampler `{}` reads {:?}",
+                            decl.name, decl.kind
+                        ),
+                    ));
+                }
+            }
+            _ => {
+                return Err(err(
+                    name,
+                    format!(
+                        "binding {}: a sampler goes at 2·unit, its texture at 2·unit + 1",
+                        binding.binding
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `vs_main`'s inputs against the interface's attributes.
+fn check_attributes(
+    module: &naga::Module,
+    interface: &ProgramInterface,
+    err: &dyn Fn(&str, String) -> WgpuError,
+) -> Result<(), WgpuError> {
+    let Some(entry) = module
+        .entry_points
+        .iter()
+        .find(|e| e.name == "vs_main" && e.stage == naga::ShaderStage::Vertex)
+    else {
+        return Err(err("vs_main", "no vertex entry point `vs_main`".into()));
+    };
+    for arg in &entry.function.arguments {
+        let name = arg.name.as_deref().unwrap_or("");
+        let Some(naga::Binding::Location { location, .. }) = arg.binding else {
+            continue;
+        };
+        let Some(a) = interface
+            .attributes
+            .iter()
+            .find(|a| a.location() == location)
+        else {
+            return Err(err(
+                name,
+                format!(
+                    "reads @location({location}), not an attribute of the `{}` interface",
+                    interface.name
+                ),
+            ));
+        };
+        let components = match module.types[arg.ty].inner {
+            TypeInner::Vector { size, .. } => size as u32,
+            TypeInner::Scalar(_) => 1,
+            _ => 0,
+        };
+        if components != a.components() {
+            return Err(err(
+                name,
+                format!(
+                    "has {components} components, `{}` has {}",
+                    a.name(),
+                    a.components()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -5,14 +5,14 @@
 //! - [`Gpu`]: instance, adapter, device and queue, headless, on the backend of
 //!   your choice ([`BackendChoice`]: Vulkan — lavapipe on a CPU-only machine —,
 //!   GL over EGL, or `WGPU_BACKEND`); validation errors are collected.
-//! - [`check_uniform_layout`]: naga's reflection of a WGSL source checked against
-//!   core's uniform layout, member by member.
-//! - [`WgpuProgram`]: a shader module whose `Uniforms` struct is core's layout.
-//!   Core writes it through core's CPU-side `UniformBlock` (a `farol_core::Shader`);
-//!   every draw's block goes into one dynamic-offset uniform buffer, uploaded
-//!   with one `write_buffer` per frame.
-//! - [`WgpuRenderer`]: core's `farol_core::Renderer`: records the frame's draws,
-//!   then encodes one render pass per camera.
+//! - [`check_interface`]: naga's reflection of a WGSL source checked against
+//!   its program's interface (`farol_core::ProgramInterface`), member by member.
+//! - [`WgpuProgram`]: a shader module whose `Uniforms` struct is its
+//!   interface's block. Core writes it through core's CPU-side `UniformBlock` (a
+//!   `farol_core::Shader`); every draw's block goes into one dynamic-offset
+//!   uniform buffer, uploaded with one `write_buffer` per frame.
+//! - [`WgpuRenderer`]: core's `farol_core::Device`: records the frame's passes
+//!   and draws, then encodes one render pass per pass, render targets included.
 //! - [`OffscreenTarget`]: `Rgba8Unorm` colour + `Depth32Float`, read back into an
 //!   [`image::RgbaImage`] (rows padded to 256 bytes on the GPU, stripped here).
 //! - [`OffscreenRenderer`]: a headless `Gpu`, a renderer and a target put
@@ -37,10 +37,10 @@ pub mod window;
 
 pub use device::{BackendChoice, Gpu, LostFlag};
 pub use error::WgpuError;
-pub use layout::check_uniform_layout;
+pub use layout::{check_interface, check_uniform_layout};
 pub use offscreen::OffscreenRenderer;
 pub use program::{PipelineStates, WgpuProgram};
-pub use renderer::WgpuRenderer;
+pub use renderer::{WgpuRenderer, builtin_source};
 pub use target::OffscreenTarget;
 pub use texture::load_image;
 
@@ -49,6 +49,14 @@ pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/wgsl/lighting.wgs
 
 /// Its file name, for errors.
 pub const LIGHTING_WGSL_FILE: &str = "shaders/wgsl/lighting.wgsl";
+/// The unlit program as shipped: `shaders/wgsl/unlit.wgsl`.
+pub const UNLIT_WGSL: &str = include_str!("../../../shaders/wgsl/unlit.wgsl");
+/// Its file name, for errors.
+pub const UNLIT_WGSL_FILE: &str = "shaders/wgsl/unlit.wgsl";
+/// The depth-only program as shipped: `shaders/wgsl/depth.wgsl`.
+pub const DEPTH_WGSL: &str = include_str!("../../../shaders/wgsl/depth.wgsl");
+/// Its file name, for errors.
+pub const DEPTH_WGSL_FILE: &str = "shaders/wgsl/depth.wgsl";
 
 /// `source` with `const MAX_LIGHTS: u32 = …;` from farol-core prepended.
 pub fn with_defines(source: &str) -> String {

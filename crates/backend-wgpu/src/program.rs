@@ -1,22 +1,25 @@
-//! A WGSL program whose `Uniforms` struct is core's layout, and its pipelines.
+//! A WGSL program checked against its interface, and its pipelines.
 
 use std::collections::HashMap;
 
-use farol_core::uniforms::{ATTRIBUTES, block_layout};
-use farol_core::{BlendMode, Vertex};
+use farol_core::{Blend, Cull, DepthTest, DrawParameters, ProgramInterface, Vertex};
 
 use crate::device::Gpu;
 use crate::error::WgpuError;
-use crate::layout::check_uniform_layout;
+use crate::layout::check_interface;
 use crate::target::DEPTH_FORMAT;
 
 /// The bind group layouts every program shares: group 0 the uniform block
-/// (dynamic offset), group 1 the colour texture and its sampler.
+/// (dynamic offset), group 1 the colour texture and its sampler (for the
+/// programs that sample one).
 #[derive(Debug)]
 pub(crate) struct BindLayouts {
     pub uniforms: wgpu::BindGroupLayout,
     pub texture: wgpu::BindGroupLayout,
-    pub pipeline: wgpu::PipelineLayout,
+    /// Groups 0 and 1.
+    pub textured: wgpu::PipelineLayout,
+    /// Group 0 only.
+    pub untextured: wgpu::PipelineLayout,
 }
 
 impl BindLayouts {
@@ -29,7 +32,9 @@ impl BindLayouts {
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(block_layout().size as u64),
+                    // Each program's block is its own size; the binding is
+                    // as large as the largest.
+                    min_binding_size: None,
                 },
                 count: None,
             }],
@@ -55,26 +60,51 @@ impl BindLayouts {
                 },
             ],
         });
-        let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("farol"),
+        let textured = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("farol textured"),
             bind_group_layouts: &[Some(&uniforms), Some(&texture)],
+            immediate_size: 0,
+        });
+        let untextured = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("farol untextured"),
+            bind_group_layouts: &[Some(&uniforms)],
             immediate_size: 0,
         });
         Self {
             uniforms,
             texture,
-            pipeline,
+            textured,
+            untextured,
         }
     }
 }
 
-/// The render states a material selects.
+/// What a pipeline fixes: a draw's fixed-function states (its viewport and
+/// scissor are set per draw), the target's colour format, and whether the
+/// target is a texture (drawn flipped: see `flip_y` in the shaders).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub(crate) struct PipelineKey {
-    pub culling: bool,
+    pub depth_test: DepthTest,
     pub depth_write: bool,
-    pub blend: BlendMode,
+    pub cull: Cull,
+    pub blend: Blend,
+    pub color_write: bool,
     pub format: wgpu::TextureFormat,
+    pub flip_y: bool,
+}
+
+impl PipelineKey {
+    pub fn new(p: &DrawParameters, format: wgpu::TextureFormat, flip_y: bool) -> Self {
+        Self {
+            depth_test: p.depth_test,
+            depth_write: p.depth_write,
+            cull: p.cull,
+            blend: p.blend,
+            color_write: p.color_write,
+            format,
+            flip_y,
+        }
+    }
 }
 
 /// The fixed-function state of one pipeline, as given to wgpu: what a
@@ -86,44 +116,71 @@ pub struct PipelineStates {
     pub primitive: wgpu::PrimitiveState,
     /// Depth test, depth writes.
     pub depth_stencil: wgpu::DepthStencilState,
-    /// The colour target's blending.
-    pub blend: wgpu::BlendState,
+    /// The colour target's blending (`None`: opaque).
+    pub blend: Option<wgpu::BlendState>,
+    /// Which channels are written.
+    pub write_mask: wgpu::ColorWrites,
     /// The colour target's format.
     pub format: wgpu::TextureFormat,
 }
 
 impl PipelineStates {
     fn of(key: PipelineKey) -> Self {
+        // Drawn flipped into a texture, counter-clockwise faces turn clockwise.
+        let front_face = if key.flip_y {
+            wgpu::FrontFace::Cw
+        } else {
+            wgpu::FrontFace::Ccw
+        };
         Self {
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                cull_mode: key.culling.then_some(wgpu::Face::Back),
+                front_face,
+                cull_mode: match key.cull {
+                    Cull::None => None,
+                    Cull::Back => Some(wgpu::Face::Back),
+                    Cull::Front => Some(wgpu::Face::Front),
+                },
                 ..Default::default()
             },
             depth_stencil: wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(key.depth_write),
-                depth_compare: Some(wgpu::CompareFunction::Less),
+                depth_compare: Some(match key.depth_test {
+                    DepthTest::Always => wgpu::CompareFunction::Always,
+                    DepthTest::Less => wgpu::CompareFunction::Less,
+                    DepthTest::LessEqual => wgpu::CompareFunction::LessEqual,
+                    DepthTest::Equal => wgpu::CompareFunction::Equal,
+                    DepthTest::Greater => wgpu::CompareFunction::Greater,
+                }),
                 stencil: Default::default(),
                 bias: Default::default(),
             },
             blend: blend_state(key.blend),
+            write_mask: if key.color_write {
+                wgpu::ColorWrites::ALL
+            } else {
+                wgpu::ColorWrites::empty()
+            },
             format: key.format,
         }
     }
 }
 
-/// A WGSL program (entry points `vs_main`, `fs_main`) checked against core's
-/// uniform layout, with its pipelines per set of render states.
+/// A WGSL program (entry points `vs_main`, `fs_main`) checked against its
+/// [`ProgramInterface`], with its pipelines per set of render states.
 #[derive(Debug)]
 pub struct WgpuProgram {
     file: String,
+    interface: &'static ProgramInterface,
     module: wgpu::ShaderModule,
+    /// Whether it declares `override flip_y` (then it draws right way up
+    /// into render targets).
+    flips: bool,
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
 }
 
-fn blend_state(blend: BlendMode) -> wgpu::BlendState {
+fn blend_state(blend: Blend) -> Option<wgpu::BlendState> {
     // The same factors for colour and alpha, as the GL backend's glBlendFunc.
     let component = |src, dst| wgpu::BlendComponent {
         src_factor: src,
@@ -131,21 +188,45 @@ fn blend_state(blend: BlendMode) -> wgpu::BlendState {
         operation: wgpu::BlendOperation::Add,
     };
     let c = match blend {
-        BlendMode::Alpha => component(
+        Blend::Opaque => return None,
+        Blend::Alpha => component(
             wgpu::BlendFactor::SrcAlpha,
             wgpu::BlendFactor::OneMinusSrcAlpha,
         ),
-        BlendMode::Add => component(wgpu::BlendFactor::SrcAlpha, wgpu::BlendFactor::One),
-        BlendMode::Mul => component(wgpu::BlendFactor::Zero, wgpu::BlendFactor::Src),
+        Blend::Add => component(wgpu::BlendFactor::SrcAlpha, wgpu::BlendFactor::One),
+        Blend::Multiply => component(wgpu::BlendFactor::Zero, wgpu::BlendFactor::Src),
     };
-    wgpu::BlendState { color: c, alpha: c }
+    Some(wgpu::BlendState { color: c, alpha: c })
 }
 
 impl WgpuProgram {
-    /// Checks `source` against core's layout (naga), then compiles it; errors
-    /// name `file` and, for the layout, the member.
-    pub fn new(gpu: &Gpu, file: &str, source: &str) -> Result<Self, WgpuError> {
-        check_uniform_layout(file, source)?;
+    /// Checks `source` against `interface` (naga), then compiles it; errors
+    /// name `file` and, for the interface, the member. farol-wgpu binds one
+    /// texture group: an interface's samplers are none, or one 2D sampler on
+    /// unit 0.
+    pub fn new(
+        gpu: &Gpu,
+        interface: &'static ProgramInterface,
+        file: &str,
+        source: &str,
+    ) -> Result<Self, WgpuError> {
+        let checked = check_interface(interface, file, source)?;
+        let supported = match interface.samplers {
+            [] => true,
+            [s] => s.unit == 0 && s.kind == farol_core::SamplerKind::Texture2D,
+            _ => false,
+        };
+        if !supported {
+            return Err(WgpuError::Layout {
+                file: file.into(),
+                member: interface.name.into(),
+                problem: "farol-wgpu binds no sampler or one 2D sampler on unit 0".into(),
+            });
+        }
+        let flips = checked
+            .overrides
+            .iter()
+            .any(|(_, o)| o.name.as_deref() == Some("flip_y"));
         let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let module = gpu
             .device
@@ -161,9 +242,21 @@ impl WgpuProgram {
         }
         Ok(Self {
             file: file.into(),
+            interface,
             module,
+            flips,
             pipelines: HashMap::new(),
         })
+    }
+
+    /// The interface it implements.
+    pub fn interface(&self) -> &'static ProgramInterface {
+        self.interface
+    }
+
+    /// Whether it samples a texture (binds group 1).
+    pub(crate) fn textured(&self) -> bool {
+        !self.interface.samplers.is_empty()
     }
 
     /// The pipeline for a set of render states, made on first use.
@@ -177,31 +270,37 @@ impl WgpuProgram {
             return p.clone();
         }
         let states = PipelineStates::of(key);
-        let offsets = [
-            std::mem::offset_of!(Vertex, position),
-            std::mem::offset_of!(Vertex, texcoord),
-            std::mem::offset_of!(Vertex, normal),
-        ];
-        let attributes: Vec<wgpu::VertexAttribute> = ATTRIBUTES
+        let attributes: Vec<wgpu::VertexAttribute> = self
+            .interface
+            .attributes
             .iter()
-            .zip(offsets)
-            .map(|(a, offset)| wgpu::VertexAttribute {
-                format: if a.components == 2 {
+            .map(|a| wgpu::VertexAttribute {
+                format: if a.components() == 2 {
                     wgpu::VertexFormat::Float32x2
                 } else {
                     wgpu::VertexFormat::Float32x3
                 },
-                offset: offset as u64,
-                shader_location: a.location,
+                offset: a.offset() as u64,
+                shader_location: a.location(),
             })
             .collect();
+        let flip = [("flip_y", if key.flip_y { -1.0 } else { 1.0 })];
+        let constants: &[(&str, f64)] = if self.flips { &flip } else { &[] };
+        let layout = if self.textured() {
+            &layouts.textured
+        } else {
+            &layouts.untextured
+        };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&self.file),
-            layout: Some(&layouts.pipeline),
+            layout: Some(layout),
             vertex: wgpu::VertexState {
                 module: &self.module,
                 entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants,
+                    ..Default::default()
+                },
                 buffers: &[Some(wgpu::VertexBufferLayout {
                     array_stride: size_of::<Vertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
@@ -214,11 +313,14 @@ impl WgpuProgram {
             fragment: Some(wgpu::FragmentState {
                 module: &self.module,
                 entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants,
+                    ..Default::default()
+                },
                 targets: &[Some(wgpu::ColorTargetState {
                     format: states.format,
-                    blend: Some(states.blend),
-                    write_mask: wgpu::ColorWrites::ALL,
+                    blend: states.blend,
+                    write_mask: states.write_mask,
                 })],
             }),
             multiview_mask: None,

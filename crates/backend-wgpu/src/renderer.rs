@@ -1,21 +1,22 @@
-//! Core's [`Renderer`] over wgpu: a frame's draws are recorded, their uniform
+//! Core's [`Device`] over wgpu: a frame's draws are recorded, their uniform
 //! blocks packed into one dynamic-offset buffer (one `write_buffer`), then one
-//! render pass per camera is encoded and submitted.
+//! render pass per [`Pass`] is encoded and submitted.
 
+use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
 
-use farol_core::uniforms::{UniformBlock, block_layout};
+use farol_core::uniforms::UniformBlock;
 use farol_core::{
-    Buffer, Camera, GpuCache, Material, Mesh, MeshPart, Renderer, ShaderHandle, State, Viewport,
-    World,
+    Buffer, Builtin, Device, Draw, GpuCache, Mesh, Pass, ProgramInterface, ProgramRef,
+    RenderTarget, ShaderHandle, State, Target, TargetId, TextureBinding, Viewport, World,
 };
 
 use crate::clear::ViewportClear;
 use crate::device::Gpu;
 use crate::error::WgpuError;
 use crate::program::{BindLayouts, PipelineKey, PipelineStates, WgpuProgram};
-use crate::target::{COLOR_FORMAT, OffscreenTarget};
+use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
 use crate::texture::{load_image, upload};
 
 struct GpuMesh {
@@ -26,17 +27,50 @@ struct GpuMesh {
 
 struct DrawRecord {
     pipeline: wgpu::RenderPipeline,
-    texture: wgpu::BindGroup,
+    texture: Option<wgpu::BindGroup>,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
-    count: u32,
+    range: std::ops::Range<u32>,
+    instances: u32,
     uniform_offset: u32,
+    viewport: Viewport,
+    scissor: Option<Viewport>,
 }
 
 struct PassRecord {
+    /// `None`: the screen.
+    target: Option<TargetId>,
     viewport: Viewport,
-    clear: wgpu::Color,
+    clear_color: Option<wgpu::Color>,
+    clear_depth: Option<f32>,
     draws: std::ops::Range<usize>,
+}
+
+/// A [`RenderTarget`] on the GPU: its colour (sampleable) and depth
+/// textures, and the bind group that samples its colour.
+struct GpuTarget {
+    color: Option<wgpu::TextureView>,
+    depth: Option<wgpu::TextureView>,
+    sampled: Option<wgpu::BindGroup>,
+    size: (u32, u32),
+}
+
+/// One program and its uniform block.
+struct Slot {
+    program: WgpuProgram,
+    block: UniformBlock,
+    /// The `State::serial` whose frame uniforms `block` holds (0: none).
+    serial: u64,
+}
+
+impl Slot {
+    fn new(program: WgpuProgram) -> Self {
+        Self {
+            block: UniformBlock::of(program.interface()),
+            program,
+            serial: 0,
+        }
+    }
 }
 
 /// Draws [`World`]s with wgpu.
@@ -44,20 +78,21 @@ pub struct WgpuRenderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     layouts: BindLayouts,
-    lighting: WgpuProgram,
-    programs: Vec<WgpuProgram>,
+    /// One per [`Builtin`], in [`Builtin::ALL`] order, then the custom ones.
+    slots: Vec<Slot>,
     sampler: wgpu::Sampler,
     untextured: wgpu::BindGroup,
     /// Uploaded buffers and texture bind groups (a failed image: the
     /// untextured group, warned once).
     cache: GpuCache<GpuMesh, wgpu::BindGroup>,
+    targets: HashMap<TargetId, GpuTarget>,
     uniform_buffer: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
-    stride: usize,
+    /// The uniform binding's size: the largest program's block.
+    binding_size: usize,
+    /// The device's dynamic-offset alignment.
+    align: usize,
     // The frame being recorded (capacities kept between frames).
-    block: UniformBlock,
-    /// The `State::serial` whose frame uniforms `block` holds (0: none).
-    block_serial: u64,
     staging: Vec<u8>,
     passes: Vec<PassRecord>,
     draws: Vec<DrawRecord>,
@@ -71,6 +106,7 @@ impl std::fmt::Debug for WgpuRenderer {
         f.debug_struct("WgpuRenderer")
             .field("meshes", &self.cache.buffer_count())
             .field("textures", &self.cache.texture_count())
+            .field("targets", &self.targets.len())
             .finish()
     }
 }
@@ -79,6 +115,7 @@ fn uniform_group(
     device: &wgpu::Device,
     layouts: &BindLayouts,
     buffer: &wgpu::Buffer,
+    size: usize,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("farol uniforms"),
@@ -88,7 +125,7 @@ fn uniform_group(
             resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer,
                 offset: 0,
-                size: wgpu::BufferSize::new(block_layout().size as u64),
+                size: wgpu::BufferSize::new(size as u64),
             }),
         }],
     })
@@ -98,9 +135,8 @@ fn texture_group(
     device: &wgpu::Device,
     layouts: &BindLayouts,
     sampler: &wgpu::Sampler,
-    texture: &wgpu::Texture,
+    view: &wgpu::TextureView,
 ) -> wgpu::BindGroup {
-    let view = texture.create_view(&Default::default());
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("farol texture"),
         layout: &layouts.texture,
@@ -111,18 +147,33 @@ fn texture_group(
             },
             wgpu::BindGroupEntry {
                 binding: 1,
-                resource: wgpu::BindingResource::TextureView(&view),
+                resource: wgpu::BindingResource::TextureView(view),
             },
         ],
     })
 }
 
+/// The WGSL source and file name of a built-in program.
+pub fn builtin_source(program: Builtin) -> (&'static str, &'static str) {
+    match program {
+        Builtin::Lighting => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
+        Builtin::Unlit => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
+        Builtin::DepthOnly => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
+    }
+}
+
 impl WgpuRenderer {
-    /// A renderer on `gpu`, with farol's lighting program.
+    /// A renderer on `gpu`, with farol's programs.
     pub fn new(gpu: &Gpu) -> Result<Self, WgpuError> {
         let device = gpu.device.clone();
         let layouts = BindLayouts::new(&device);
-        let lighting = WgpuProgram::new(gpu, crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL)?;
+        let slots = Builtin::ALL
+            .iter()
+            .map(|&b| {
+                let (file, source) = builtin_source(b);
+                WgpuProgram::new(gpu, b.interface(), file, source).map(Slot::new)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let sampler = device.create_sampler(&Self::sampler_descriptor());
         let white = upload(
             &device,
@@ -130,24 +181,29 @@ impl WgpuRenderer {
             &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
             "farol white",
         );
-        let untextured = texture_group(&device, &layouts, &sampler, &white);
+        let untextured = texture_group(
+            &device,
+            &layouts,
+            &sampler,
+            &white.create_view(&Default::default()),
+        );
         let align = device.limits().min_uniform_buffer_offset_alignment as usize;
-        let stride = block_layout().size.div_ceil(align) * align;
-        let uniform_buffer = Self::uniform_buffer(&device, stride * 16);
-        let uniform_group = uniform_group(&device, &layouts, &uniform_buffer);
+        let binding_size = Self::largest_block(&slots);
+        let uniform_buffer =
+            Self::uniform_buffer(&device, (binding_size.div_ceil(align) * align) * 16);
+        let uniform_group = uniform_group(&device, &layouts, &uniform_buffer, binding_size);
         Ok(Self {
             queue: gpu.queue.clone(),
             layouts,
-            lighting,
-            programs: Vec::new(),
+            slots,
             sampler,
             untextured,
             cache: GpuCache::default(),
+            targets: HashMap::new(),
             uniform_buffer,
             uniform_group,
-            stride,
-            block: UniformBlock::new(),
-            block_serial: 0,
+            binding_size,
+            align,
             staging: Vec::new(),
             passes: Vec::new(),
             draws: Vec::new(),
@@ -156,6 +212,14 @@ impl WgpuRenderer {
             lost: gpu.lost_flag(),
             device,
         })
+    }
+
+    fn largest_block(slots: &[Slot]) -> usize {
+        slots
+            .iter()
+            .map(|s| s.program.interface().block_layout().size)
+            .max()
+            .unwrap_or(16)
     }
 
     /// The sampler of every 2D texture: the course's linear, mipmapped,
@@ -176,9 +240,9 @@ impl WgpuRenderer {
     /// The fixed-function states of every pipeline this renderer has made,
     /// over all its programs.
     pub fn pipeline_states(&self) -> Vec<PipelineStates> {
-        std::iter::once(&self.lighting)
-            .chain(&self.programs)
-            .flat_map(WgpuProgram::pipeline_states)
+        self.slots
+            .iter()
+            .flat_map(|s| s.program.pipeline_states())
             .cloned()
             .collect()
     }
@@ -192,16 +256,46 @@ impl WgpuRenderer {
         })
     }
 
-    /// Compiles a WGSL program (checked against core's layout) for materials to
-    /// name with [`Material::set_shader`].
+    /// Compiles a WGSL program of the lighting interface (checked against
+    /// it) for materials to name with [`farol_core::Material::set_shader`].
     pub fn add_program(
         &mut self,
         gpu: &Gpu,
         file: &str,
         source: &str,
     ) -> Result<ShaderHandle, WgpuError> {
-        self.programs.push(WgpuProgram::new(gpu, file, source)?);
-        Ok(ShaderHandle((self.programs.len() - 1) as u32))
+        self.add_program_of(gpu, &farol_core::program::LIGHTING, file, source)
+    }
+
+    /// Compiles a WGSL program of `interface`, checked against it when it is
+    /// made (a mismatch is an error naming the member), for materials to
+    /// name with [`farol_core::Material::set_shader`].
+    pub fn add_program_of(
+        &mut self,
+        gpu: &Gpu,
+        interface: &'static ProgramInterface,
+        file: &str,
+        source: &str,
+    ) -> Result<ShaderHandle, WgpuError> {
+        self.slots
+            .push(Slot::new(WgpuProgram::new(gpu, interface, file, source)?));
+        let largest = Self::largest_block(&self.slots);
+        if largest > self.binding_size {
+            self.binding_size = largest;
+            self.uniform_buffer = Self::uniform_buffer(
+                &self.device,
+                (largest.div_ceil(self.align) * self.align * 16).next_power_of_two(),
+            );
+            self.uniform_group = uniform_group(
+                &self.device,
+                &self.layouts,
+                &self.uniform_buffer,
+                self.binding_size,
+            );
+        }
+        Ok(ShaderHandle(
+            (self.slots.len() - Builtin::ALL.len() - 1) as u32,
+        ))
     }
 
     /// Uploads a mesh's buffers and loads its textures now, so that a missing
@@ -229,7 +323,7 @@ impl WgpuRenderer {
             &self.device,
             &self.layouts,
             &self.sampler,
-            &texture,
+            &texture.create_view(&Default::default()),
         ))
     }
 
@@ -244,11 +338,20 @@ impl WgpuRenderer {
             .buffer(buffer, image, |b| upload_mesh(device, queue, b))
     }
 
-    /// The texture bind group for a material: its image, or white (no change
-    /// to the colour) when it has none or its image failed to load (warned once).
-    fn texture_for(&mut self, material: &Material) -> wgpu::BindGroup {
-        let Some(path) = material.image() else {
-            return self.untextured.clone();
+    /// The texture bind group for unit 0: its image, a render target's
+    /// colour, or white (no change to the colour) when it has none, its image
+    /// failed to load (warned once) or the target has not been drawn yet.
+    fn texture_for(&mut self, binding: &TextureBinding<'_>) -> wgpu::BindGroup {
+        let path = match binding {
+            TextureBinding::None => return self.untextured.clone(),
+            TextureBinding::Target(t) => {
+                return self
+                    .targets
+                    .get(&t.id())
+                    .and_then(|t| t.sampled.clone())
+                    .unwrap_or_else(|| self.untextured.clone());
+            }
+            TextureBinding::Image(path) => *path,
         };
         if let Some(group) = self.cache.get_texture(path) {
             return group.clone();
@@ -309,22 +412,40 @@ impl WgpuRenderer {
     }
 
     /// Uploads the recorded frame's uniforms (one `write_buffer`), encodes one
-    /// render pass per camera into `color` and `depth`, and submits.
+    /// render pass per recorded [`Pass`] — into `color` and `depth` for the
+    /// screen, into its textures for a render target — and submits.
     ///
-    /// Each camera's viewport is cleared to its own colour and depth 1, as GL's
-    /// scissored clear does: by the pass's load operation where the viewport is
-    /// the whole target, else by a triangle over the viewport.
+    /// Each pass's viewport is cleared as GL's scissored clear does: by the
+    /// pass's load operation where the viewport is the whole target, else by
+    /// a triangle over the viewport.
     pub fn submit(&mut self, color: &wgpu::TextureView, depth: &wgpu::TextureView) {
         let size = color.texture().size();
-        let target = (size.width, size.height);
-        let whole = Viewport::full(target.0, target.1);
-        if self.passes.iter().any(|p| p.viewport != whole) {
+        let screen = (size.width, size.height);
+        if self.passes.iter().any(|p| {
+            let whole = Viewport::full(screen.0, screen.1);
+            p.target.is_none() && p.viewport != whole
+        }) {
             self.viewport_clear.prepare(&self.device, self.format);
+        }
+        if self.passes.iter().any(|p| p.target.is_some()) {
+            self.viewport_clear.prepare(&self.device, COLOR_FORMAT);
+        }
+        // The last draw's binding reaches `binding_size` past its offset.
+        if let Some(last) = self.draws.last() {
+            let end = last.uniform_offset as usize + self.binding_size;
+            if self.staging.len() < end {
+                self.staging.resize(end, 0);
+            }
         }
         if self.staging.len() as u64 > self.uniform_buffer.size() {
             self.uniform_buffer =
                 Self::uniform_buffer(&self.device, self.staging.len().next_power_of_two());
-            self.uniform_group = uniform_group(&self.device, &self.layouts, &self.uniform_buffer);
+            self.uniform_group = uniform_group(
+                &self.device,
+                &self.layouts,
+                &self.uniform_buffer,
+                self.binding_size,
+            );
         }
         if !self.staging.is_empty() {
             self.queue
@@ -332,70 +453,118 @@ impl WgpuRenderer {
         }
         let mut encoder = self.device.create_command_encoder(&Default::default());
         for pass in &self.passes {
-            let load = if pass.viewport == whole {
-                wgpu::LoadOp::Clear(pass.clear)
-            } else {
-                wgpu::LoadOp::Load
+            let (color_view, depth_view, target, format, flipped) = match pass.target {
+                None => (Some(color), Some(depth), screen, self.format, false),
+                Some(id) => match self.targets.get(&id) {
+                    Some(t) => (
+                        t.color.as_ref(),
+                        t.depth.as_ref(),
+                        t.size,
+                        COLOR_FORMAT,
+                        true,
+                    ),
+                    None => continue,
+                },
             };
+            let whole = pass.viewport == Viewport::full(target.0, target.1);
+            let load = |clear: Option<wgpu::Color>| match clear {
+                Some(c) if whole => wgpu::LoadOp::Clear(c),
+                _ => wgpu::LoadOp::Load,
+            };
+            let depth_load = match pass.clear_depth {
+                Some(d) if whole || color_view.is_some() => wgpu::LoadOp::Clear(d),
+                _ => wgpu::LoadOp::Load,
+            };
+            let color_attachment = color_view.map(|view| wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: load(pass.clear_color),
+                    store: wgpu::StoreOp::Store,
+                },
+            });
             let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("farol camera"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: color,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
+                label: Some("farol pass"),
+                color_attachments: &[color_attachment],
+                depth_stencil_attachment: depth_view.map(|view| {
+                    wgpu::RenderPassDepthStencilAttachment {
+                        view,
+                        // A partial viewport's depth is cleared by the
+                        // viewport triangle, which also writes depth 1.
+                        depth_ops: Some(wgpu::Operations {
+                            load: if whole {
+                                depth_load
+                            } else {
+                                wgpu::LoadOp::Load
+                            },
+                            store: wgpu::StoreOp::Store,
+                        }),
+                        stencil_ops: None,
+                    }
                 }),
                 timestamp_writes: None,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            let v = pass.viewport;
+            // A texture target is drawn flipped (rows bottom-up, as GL's):
+            // its rectangles mirror about the horizontal midline.
+            let place = |v: Viewport| -> Viewport {
+                if flipped {
+                    Viewport {
+                        y: target.1.saturating_sub(v.y + v.height),
+                        ..v
+                    }
+                } else {
+                    v
+                }
+            };
+            let v = place(pass.viewport);
             if v.width == 0 || v.height == 0 {
                 continue;
             }
-            rp.set_viewport(
-                v.x as f32,
-                v.y as f32,
-                v.width as f32,
-                v.height as f32,
-                0.0,
-                1.0,
-            );
-            if pass.viewport != whole {
+            if !whole && let Some(clear) = pass.clear_color {
                 // The part of the viewport inside the target.
                 let (x, y) = (v.x.min(target.0), v.y.min(target.1));
                 let (w, h) = (v.width.min(target.0 - x), v.height.min(target.1 - y));
-                if w > 0 && h > 0 {
-                    self.viewport_clear.clear(
-                        &mut rp,
-                        self.format,
-                        [x, y, w, h],
-                        target,
-                        pass.clear,
-                    );
+                if w > 0 && h > 0 && color_view.is_some() {
+                    self.viewport_clear
+                        .clear(&mut rp, format, [x, y, w, h], target, clear);
                 }
             }
             // Each draw sets only what differs from the draw before it (a
             // viewport clear sets its own pipeline, hence `None` at first).
             let mut previous: Option<&DrawRecord> = None;
             for d in &self.draws[pass.draws.clone()] {
+                if previous.is_none_or(|p| p.viewport != d.viewport) {
+                    let v = place(d.viewport);
+                    rp.set_viewport(
+                        v.x as f32,
+                        v.y as f32,
+                        v.width as f32,
+                        v.height as f32,
+                        0.0,
+                        1.0,
+                    );
+                }
+                if previous.is_none_or(|p| p.scissor != d.scissor) {
+                    let s = d.scissor.map_or(Viewport::full(target.0, target.1), place);
+                    let (x, y) = (s.x.min(target.0), s.y.min(target.1));
+                    rp.set_scissor_rect(
+                        x,
+                        y,
+                        s.width.min(target.0 - x),
+                        s.height.min(target.1 - y),
+                    );
+                }
                 if previous.is_none_or(|p| p.pipeline != d.pipeline) {
                     rp.set_pipeline(&d.pipeline);
                 }
                 rp.set_bind_group(0, &self.uniform_group, &[d.uniform_offset]);
-                if previous.is_none_or(|p| p.texture != d.texture) {
-                    rp.set_bind_group(1, &d.texture, &[]);
+                if let Some(texture) = &d.texture
+                    && previous.is_none_or(|p| p.texture.as_ref() != Some(texture))
+                {
+                    rp.set_bind_group(1, texture, &[]);
                 }
                 if previous.is_none_or(|p| p.vertices != d.vertices) {
                     rp.set_vertex_buffer(0, d.vertices.slice(..));
@@ -403,69 +572,133 @@ impl WgpuRenderer {
                 if previous.is_none_or(|p| p.indices != d.indices) {
                     rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
                 }
-                rp.draw_indexed(0..d.count, 0, 0..1);
+                rp.draw_indexed(d.range.clone(), 0, 0..d.instances);
                 previous = Some(d);
             }
         }
         self.queue.submit([encoder.finish()]);
         self.cache.collect_garbage();
     }
+
+    /// Makes the GPU copy of a render target.
+    fn make_target(&self, t: &RenderTarget) -> GpuTarget {
+        let texture = |format, usage, label| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width: t.width.max(1),
+                    height: t.height.max(1),
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let color = t.color.then(|| {
+            texture(COLOR_FORMAT, usage, "farol target colour").create_view(&Default::default())
+        });
+        let depth = t.depth.then(|| {
+            texture(DEPTH_FORMAT, usage, "farol target depth").create_view(&Default::default())
+        });
+        let sampled = color
+            .as_ref()
+            .map(|view| texture_group(&self.device, &self.layouts, &self.sampler, view));
+        GpuTarget {
+            color,
+            depth,
+            sampled,
+            size: (t.width.max(1), t.height.max(1)),
+        }
+    }
 }
 
-impl Renderer for WgpuRenderer {
+impl Device for WgpuRenderer {
     type Error = WgpuError;
 
-    fn begin_camera(&mut self, camera: &Camera, _state: &State) -> Result<(), WgpuError> {
-        let c = camera.clear_color;
+    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), WgpuError> {
+        let target = match pass.target {
+            Target::Screen => None,
+            Target::Texture(t) => {
+                if !self.targets.contains_key(&t.id()) {
+                    let made = self.make_target(&t);
+                    self.targets.insert(t.id(), made);
+                }
+                Some(t.id())
+            }
+        };
+        let color = |c: farol_core::glam::Vec4| wgpu::Color {
+            r: f64::from(c.x),
+            g: f64::from(c.y),
+            b: f64::from(c.z),
+            a: f64::from(c.w),
+        };
         self.passes.push(PassRecord {
-            viewport: camera.viewport,
-            clear: wgpu::Color {
-                r: f64::from(c.x),
-                g: f64::from(c.y),
-                b: f64::from(c.z),
-                a: 1.0,
-            },
+            target,
+            viewport: pass.viewport,
+            clear_color: pass.clear_color.map(color),
+            clear_depth: pass.clear_depth,
             draws: self.draws.len()..self.draws.len(),
         });
         Ok(())
     }
 
-    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), WgpuError> {
-        let material = &part.material;
+    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), WgpuError> {
+        let index = match draw.program {
+            ProgramRef::Builtin(b) => b.index(),
+            ProgramRef::Custom(h) => {
+                let i = Builtin::ALL.len() + h.0 as usize;
+                if i >= self.slots.len() {
+                    return Err(WgpuError::Validation(format!(
+                        "no program registered as shader handle {}",
+                        h.0
+                    )));
+                }
+                i
+            }
+        };
+        let (target, flip_y) = match self.passes.last().and_then(|p| p.target) {
+            None => (self.format, false),
+            Some(_) => (COLOR_FORMAT, true),
+        };
+        let key = PipelineKey::new(&draw.parameters, target, flip_y);
+        let slot = &mut self.slots[index];
         // The block keeps its values from draw to draw: the frame uniforms
-        // are written once per camera pass (see `State::serial`).
-        if state.serial == 0 || state.serial != self.block_serial {
-            state.prepare_frame(&mut self.block);
-            self.block_serial = state.serial;
+        // are written once per pass (see `State::serial`).
+        let state = draw.state;
+        if state.serial == 0 || state.serial != slot.serial {
+            state.prepare_frame(&mut slot.block);
+            slot.serial = state.serial;
         }
-        material.prepare_material(state, &mut self.block);
-        Material::prepare_draw(state, &mut self.block);
+        draw.material.prepare_material(state, &mut slot.block);
+        farol_core::Material::prepare_draw(state, &mut slot.block);
         let uniform_offset = self.staging.len() as u32;
-        self.staging.extend_from_slice(self.block.bytes());
-        self.staging
-            .resize(uniform_offset as usize + self.stride, 0);
-        let key = PipelineKey {
-            culling: material.culling(),
-            depth_write: material.depth_write(),
-            blend: material.blend(),
-            format: self.format,
+        self.staging.extend_from_slice(slot.block.bytes());
+        let used = slot.block.bytes().len().div_ceil(self.align) * self.align;
+        self.staging.resize(uniform_offset as usize + used, 0);
+        let textured = slot.program.textured();
+        let pipeline = slot.program.pipeline(&self.device, &self.layouts, key);
+        let texture = textured.then(|| self.texture_for(&draw.textures[0]));
+        let image = match draw.textures[0] {
+            TextureBinding::Image(path) => Some(path),
+            _ => None,
         };
-        let program = match material.shader_or_default(state) {
-            None => &mut self.lighting,
-            Some(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
-                WgpuError::Validation(format!("no program registered as shader handle {}", h.0))
-            })?,
-        };
-        let pipeline = program.pipeline(&self.device, &self.layouts, key);
-        let texture = self.texture_for(material);
-        let mesh = self.mesh_for(&part.buffer, material.image())?;
+        let mesh = self.mesh_for(draw.geometry, image)?;
+        let count = mesh.count;
         let record = DrawRecord {
             pipeline,
             texture,
             vertices: mesh.vertices.clone(),
             indices: mesh.indices.clone(),
-            count: mesh.count,
+            range: draw.indices.start.min(count)..draw.indices.end.min(count),
+            instances: draw.instances,
             uniform_offset,
+            viewport: draw.parameters.viewport,
+            scissor: draw.parameters.scissor,
         };
         self.draws.push(record);
         if let Some(pass) = self.passes.last_mut() {

@@ -459,10 +459,11 @@ impl BareWgpu {
                 stencil: Default::default(),
                 bias: Default::default(),
             },
-            blend: wgpu::BlendState {
+            blend: Some(wgpu::BlendState {
                 color: alpha,
                 alpha,
-            },
+            }),
+            write_mask: wgpu::ColorWrites::ALL,
             format: wgpu::TextureFormat::Rgba8Unorm,
         };
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2, 2 => Float32x3];
@@ -488,8 +489,8 @@ impl BareWgpu {
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: states.format,
-                    blend: Some(states.blend),
-                    write_mask: wgpu::ColorWrites::ALL,
+                    blend: states.blend,
+                    write_mask: states.write_mask,
                 })],
             }),
             multiview_mask: None,

@@ -3,7 +3,7 @@
 
 use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
 use farol_core::uniforms::UniformId;
-use farol_core::{Camera, Location, MeshPart, Renderer, Shader, State};
+use farol_core::{Device, Draw, Location, Pass, Shader, State};
 
 /// A shader that takes every uniform of core's layout and drops it.
 #[derive(Debug, Default)]
@@ -36,7 +36,7 @@ impl Shader for NullShader {
     }
 }
 
-/// Runs `Material::prepare` for every draw into a [`NullShader`].
+/// A device that runs `Material::prepare` for every draw into a [`NullShader`].
 #[derive(Debug, Default)]
 pub struct NullRenderer {
     shader: NullShader,
@@ -44,13 +44,13 @@ pub struct NullRenderer {
     pub draws: usize,
 }
 
-impl Renderer for NullRenderer {
+impl Device for NullRenderer {
     type Error = std::convert::Infallible;
-    fn begin_camera(&mut self, _: &Camera, _: &State) -> Result<(), Self::Error> {
+    fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
         Ok(())
     }
-    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), Self::Error> {
-        part.material.prepare(state, &mut self.shader);
+    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
+        draw.material.prepare(draw.state, &mut self.shader);
         self.draws += 1;
         Ok(())
     }

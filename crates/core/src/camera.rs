@@ -63,6 +63,10 @@ pub struct Camera {
     pub viewport: Viewport,
     /// Colour the viewport is cleared to before drawing.
     pub clear_color: Vec3,
+    /// Where it draws: `None` the screen (the window, the offscreen image);
+    /// a [`crate::RenderTarget`] makes its pass run before every screen pass,
+    /// so that screen passes may sample what it drew.
+    pub target: Option<crate::device::RenderTarget>,
 }
 
 impl Camera {
@@ -76,6 +80,7 @@ impl Camera {
             },
             viewport,
             clear_color: Vec3::ZERO,
+            target: None,
         }
     }
 

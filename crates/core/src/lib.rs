@@ -6,22 +6,27 @@
 //! lighting formula evaluated on the CPU ([`lighting::shade`]), which is the oracle of
 //! every conformance test.
 //!
-//! Nothing here talks to a GPU. A backend implements [`Shader`] (a sink for uniform
-//! values) and [`Renderer`] (draws one buffer with one material); [`World::draw`]
-//! drives both through the same [`Material::prepare`] / [`Light::prepare`] code
-//! whatever the backend.
+//! Nothing here talks to a GPU. A backend implements the [`Device`] contract
+//! (begin a pass on a target; one draw with explicit [`DrawParameters`]) and
+//! [`Shader`] (a sink for uniform values); [`World::draw`] is the frame, written
+//! once: its passes, their clears, the order of the draws, each draw's program,
+//! states and textures. Every program's interface is declared once in
+//! [`program`], and uniforms are written by the same [`Material::prepare`] /
+//! [`Light::prepare`] code whatever the device.
 //!
 //! Conventions (as in the course and in OpenGL): right-handed, Y up, cameras look
 //! down −Z, matrices are column-major and multiply column vectors (`P · V · M · v`),
 //! projections map depth to the OpenGL clip range `[-w, w]`.
 
 pub mod camera;
+pub mod device;
 pub mod entity;
 pub mod gpu_cache;
 pub mod light;
 pub mod lighting;
 pub mod material;
 pub mod mesh;
+pub mod program;
 pub mod shader;
 pub mod state;
 pub mod texture;
@@ -30,6 +35,10 @@ pub mod uniforms;
 pub mod world;
 
 pub use camera::{Camera, Projection, Viewport};
+pub use device::{
+    Blend, Cull, DepthTest, Device, Draw, DrawParameters, MAX_TEXTURES, Pass, ProgramRef,
+    RenderTarget, Target, TargetId, TextureBinding,
+};
 pub use entity::{Entity, EntityId, EntityKind, Model};
 pub use glam;
 pub use gpu_cache::GpuCache;
@@ -37,8 +46,9 @@ pub use light::{Light, LightKind};
 pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};
 pub use mesh::{Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, Vertex, VertexSkin};
+pub use program::{Attribute, Builtin, ProgramInterface, SamplerDecl, SamplerKind};
 pub use shader::{Location, Shader, ShaderHandle};
 pub use state::{ActiveLight, State};
 pub use transform::Transform;
-pub use uniforms::{MAX_LIGHTS, UniformId, UniformType};
-pub use world::{Renderer, World};
+pub use uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};
+pub use world::World;

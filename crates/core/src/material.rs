@@ -4,12 +4,15 @@ use std::path::{Path, PathBuf};
 
 use glam::{Mat3, Vec4};
 
+use crate::camera::Viewport;
+use crate::device::{Cull, DrawParameters, MAX_TEXTURES, ProgramRef, RenderTarget, TextureBinding};
+use crate::program::{Builtin, COLOR_SAMPLER};
 use crate::shader::{Shader, ShaderHandle};
 use crate::state::State;
 use crate::uniforms::UniformId;
 
-/// The texture unit the lighting shaders sample the colour texture from.
-pub const COLOR_TEXTURE_UNIT: i32 = 0;
+/// The texture unit the shipped programs sample the colour texture from.
+pub const COLOR_TEXTURE_UNIT: i32 = COLOR_SAMPLER.unit as i32;
 
 /// An image a material samples, named by path (backends load and cache it).
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -18,6 +21,9 @@ pub enum TextureSource {
     Image(PathBuf),
     /// A cube map: left, right, front, back, top, bottom (the course's order).
     CubeMap(Box<[PathBuf; 6]>),
+    /// The colour a pass rendered into a [`RenderTarget`] (the course's
+    /// Framebuffer's texture).
+    Target(RenderTarget),
 }
 
 /// How a material's colour is combined with what is already drawn: the
@@ -52,6 +58,7 @@ pub struct Material {
     culling: bool,
     depth_write: bool,
     lighting: bool,
+    program: Option<Builtin>,
     shader: Option<ShaderHandle>,
 }
 
@@ -70,6 +77,7 @@ impl Default for Material {
             culling: true,
             depth_write: true,
             lighting: true,
+            program: None,
             shader: None,
         }
     }
@@ -201,6 +209,51 @@ impl Material {
     pub fn set_lighting(&mut self, lighting: bool) {
         self.lighting = lighting;
     }
+    /// The built-in program chosen for this material, if one was
+    /// ([`Material::program`]).
+    pub fn builtin_program(&self) -> Option<Builtin> {
+        self.program
+    }
+    /// Chooses a built-in program (`None`: lighting or unlit, by
+    /// [`Material::lighting`]).
+    pub fn set_builtin_program(&mut self, program: Option<Builtin>) {
+        self.program = program;
+    }
+    /// The program this material draws with, decided here for every device:
+    /// its own shader, else the state's default shader, else the built-in
+    /// program it chose, else [`Builtin::Lighting`] when lit and
+    /// [`Builtin::Unlit`] when not.
+    pub fn program(&self, state: &State) -> ProgramRef {
+        match (self.shader_or_default(state), self.program) {
+            (Some(handle), _) => ProgramRef::Custom(handle),
+            (None, Some(builtin)) => ProgramRef::Builtin(builtin),
+            (None, None) if self.lighting => ProgramRef::Builtin(Builtin::Lighting),
+            (None, None) => ProgramRef::Builtin(Builtin::Unlit),
+        }
+    }
+    /// The states this material draws with over `viewport`: `LESS` depth
+    /// test, its depth writes, its culling (back faces), its blend mode, and
+    /// colour writes unless its program is depth only.
+    pub fn draw_parameters(&self, viewport: Viewport, program: ProgramRef) -> DrawParameters {
+        DrawParameters {
+            depth_write: self.depth_write,
+            cull: if self.culling { Cull::Back } else { Cull::None },
+            blend: self.blend.into(),
+            color_write: program != ProgramRef::Builtin(Builtin::DepthOnly),
+            ..DrawParameters::new(viewport)
+        }
+    }
+    /// What each texture unit reads: unit 0 the colour texture (a 2D image
+    /// or a render target's colour).
+    pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
+        let mut slots = [TextureBinding::None; MAX_TEXTURES];
+        slots[COLOR_SAMPLER.unit as usize] = match &self.texture {
+            Some(TextureSource::Image(path)) => TextureBinding::Image(path),
+            Some(TextureSource::Target(target)) => TextureBinding::Target(*target),
+            Some(TextureSource::CubeMap(_)) | None => TextureBinding::None,
+        };
+        slots
+    }
     /// The material's own shader, if any.
     pub fn shader(&self) -> Option<ShaderHandle> {
         self.shader
@@ -227,15 +280,19 @@ impl Material {
 
     /// Writes the uniforms this material decides: `numLights` (the state's
     /// light count, 0 for an unlit material: the formula then gives the base
-    /// colour), `materialColor`, `shininess`, `useTexture` (1 for a 2D image
-    /// texture) and the sampler unit.
+    /// colour), `materialColor`, `shininess` and `useTexture` (1 for a 2D
+    /// image or a render target's colour). (Sampler units are the program
+    /// interface's, set by the device when it makes the program.)
     pub fn prepare_material(&self, state: &State, shader: &mut dyn Shader) {
         let lights = if self.lighting { state.lights.len() } else { 0 };
+        let textured = matches!(
+            self.texture,
+            Some(TextureSource::Image(_) | TextureSource::Target(_))
+        );
         shader.write_int(UniformId::NUM_LIGHTS, lights as i32);
         shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
         shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
-        shader.write_int(UniformId::USE_TEXTURE, i32::from(self.image().is_some()));
-        shader.write_int(UniformId::TEX_SAMPLER, COLOR_TEXTURE_UNIT);
+        shader.write_int(UniformId::USE_TEXTURE, i32::from(textured));
     }
 
     /// Writes the uniforms that change with every draw: `mvp`, `modelView`

@@ -86,14 +86,14 @@ impl dyn Shader + '_ {
     }
 }
 
-/// The CPU-side uniform block is itself a [`Shader`]: every uniform of the
-/// layout but the sampler has a location, its byte offset.
+/// The CPU-side uniform block is itself a [`Shader`]: every uniform its
+/// program declares has a location, its byte offset.
 impl Shader for UniformBlock {
     fn location(&self, name: &str) -> Option<Location> {
         UniformId::from_name(name).and_then(|id| self.uniform_location(id))
     }
     fn uniform_location(&self, id: UniformId) -> Option<Location> {
-        UniformBlock::offset(id).map(|o| Location(o as u32))
+        self.offset(id).map(|o| Location(o as u32))
     }
     fn set_int(&mut self, location: Location, value: i32) {
         self.put(location.0 as usize, &[value.cast_unsigned()]);

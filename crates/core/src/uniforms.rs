@@ -1,14 +1,15 @@
-//! The uniform layout: the one definition of every uniform the lighting shaders
-//! read, its name, its type, and `MAX_LIGHTS`.
+//! The uniform vocabulary: the one definition of every uniform a shipped
+//! program may declare — its name, its type, how often it changes — and
+//! `MAX_LIGHTS`.
 //!
-//! Backends check their shader sources against this table (GLSL uniforms, WGSL
-//! struct members) and resolve every entry to a location once, when a shader is
-//! created; the per-draw path then addresses uniforms by [`UniformId`], never by
-//! string.
+//! A program's interface ([`crate::program::ProgramInterface`]) names the
+//! uniforms it declares from this table; backends check their sources against
+//! it and resolve every entry to a location once, when a program is created,
+//! so the per-draw path addresses uniforms by [`UniformId`], never by string.
 //!
-//! The uniforms other than the sampler also form a uniform *block* whose byte
-//! layout follows the WGSL uniform address space (identical to GLSL std140 for
-//! these types): see [`block_layout`].
+//! A program's uniforms also form a uniform *block* whose byte layout follows
+//! the WGSL uniform address space (identical to GLSL std140 for these types):
+//! see [`block_layout_of`].
 
 use std::fmt;
 use std::sync::LazyLock;
@@ -30,6 +31,8 @@ pub enum UniformType {
     Int,
     /// `float` / `f32`.
     Float,
+    /// `vec2` / `vec2<f32>`.
+    Vec2,
     /// `vec3` / `vec3<f32>`.
     Vec3,
     /// `vec4` / `vec4<f32>`.
@@ -38,8 +41,23 @@ pub enum UniformType {
     Mat3,
     /// `mat4` / `mat4x4<f32>`.
     Mat4,
-    /// `sampler2D` in GLSL; a texture + sampler binding in WGSL (not in the block).
-    Sampler2D,
+}
+
+/// How often a uniform changes: the groups a program's uniforms fall in, so
+/// that a device may write each group once per frame, per pass, per material
+/// or per draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Frequency {
+    /// Once per frame: the lights (in eye space of the pass's camera, so in
+    /// fact once per camera pass) and the ambient colour.
+    Frame,
+    /// Once per camera pass: projection and view (none of the shipped
+    /// programs declares a camera-only uniform yet).
+    Camera,
+    /// Once per material: colour, shininess, texture use, the light count.
+    Material,
+    /// Every draw: the model's matrices.
+    Draw,
 }
 
 impl UniformType {
@@ -48,82 +66,58 @@ impl UniformType {
         match self {
             Self::Int => "int",
             Self::Float => "float",
+            Self::Vec2 => "vec2",
             Self::Vec3 => "vec3",
             Self::Vec4 => "vec4",
             Self::Mat3 => "mat3",
             Self::Mat4 => "mat4",
-            Self::Sampler2D => "sampler2D",
         }
     }
 
-    /// `(size, alignment)` in bytes in the WGSL uniform address space / std140;
-    /// `None` for the sampler, which lives outside the block.
-    pub fn block_size_align(self) -> Option<(usize, usize)> {
+    /// `(size, alignment)` in bytes in the WGSL uniform address space / std140.
+    pub fn block_size_align(self) -> (usize, usize) {
         match self {
-            Self::Int | Self::Float => Some((4, 4)),
-            Self::Vec3 => Some((12, 16)),
-            Self::Vec4 => Some((16, 16)),
-            Self::Mat3 => Some((48, 16)),
-            Self::Mat4 => Some((64, 16)),
-            Self::Sampler2D => None,
+            Self::Int | Self::Float => (4, 4),
+            Self::Vec2 => (8, 8),
+            Self::Vec3 => (12, 16),
+            Self::Vec4 => (16, 16),
+            Self::Mat3 => (48, 16),
+            Self::Mat4 => (64, 16),
         }
     }
 }
 
-/// One uniform of the layout: its name in the shaders and its type.
+/// One uniform of the vocabulary: its name in the shaders, its type and how
+/// often it changes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct UniformDecl {
     /// The name as written in GLSL and as a WGSL struct member.
     pub name: &'static str,
     /// Its type.
     pub ty: UniformType,
+    /// How often it changes.
+    pub frequency: Frequency,
 }
 
-const fn decl(name: &'static str, ty: UniformType) -> UniformDecl {
-    UniformDecl { name, ty }
+const fn decl(name: &'static str, ty: UniformType, frequency: Frequency) -> UniformDecl {
+    UniformDecl {
+        name,
+        ty,
+        frequency,
+    }
 }
 
-/// The uniforms that are not per light, in block order.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 9] = [
-    decl("mvp", UniformType::Mat4),
-    decl("modelView", UniformType::Mat4),
-    decl("normalMatrix", UniformType::Mat3),
-    decl("ambient", UniformType::Vec3),
-    decl("numLights", UniformType::Int),
-    decl("materialColor", UniformType::Vec4),
-    decl("shininess", UniformType::Float),
-    decl("useTexture", UniformType::Int),
-    decl("texSampler", UniformType::Sampler2D),
-];
-
-/// A vertex attribute of the lighting shaders: its name and its fixed location.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct AttributeDecl {
-    /// Name in the shaders.
-    pub name: &'static str,
-    /// Location (GL attribute index, WGSL `@location`).
-    pub location: u32,
-    /// Number of `f32` components.
-    pub components: u32,
-}
-
-/// The vertex attributes, in [`crate::Vertex`] order: position, texcoord, normal.
-pub const ATTRIBUTES: [AttributeDecl; 3] = [
-    AttributeDecl {
-        name: "vpos",
-        location: 0,
-        components: 3,
-    },
-    AttributeDecl {
-        name: "vtex",
-        location: 1,
-        components: 2,
-    },
-    AttributeDecl {
-        name: "vnormal",
-        location: 2,
-        components: 3,
-    },
+/// The uniforms that are not per light, in [`UniformId`] order (the
+/// lighting program's block order).
+pub const GLOBAL_UNIFORMS: [UniformDecl; 8] = [
+    decl("mvp", UniformType::Mat4, Frequency::Draw),
+    decl("modelView", UniformType::Mat4, Frequency::Draw),
+    decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
+    decl("ambient", UniformType::Vec3, Frequency::Frame),
+    decl("numLights", UniformType::Int, Frequency::Material),
+    decl("materialColor", UniformType::Vec4, Frequency::Material),
+    decl("shininess", UniformType::Float, Frequency::Material),
+    decl("useTexture", UniformType::Int, Frequency::Material),
 ];
 
 /// The name of the light array (`uniform Light lights[MAX_LIGHTS]`).
@@ -133,9 +127,9 @@ pub const LIGHT_STRUCT: &str = "Light";
 
 /// The fields of `struct Light`, in order.
 pub const LIGHT_FIELDS: [UniformDecl; 3] = [
-    decl("vector", UniformType::Vec4),
-    decl("color", UniformType::Vec3),
-    decl("linearAtt", UniformType::Float),
+    decl("vector", UniformType::Vec4, Frequency::Frame),
+    decl("color", UniformType::Vec3, Frequency::Frame),
+    decl("linearAtt", UniformType::Float, Frequency::Frame),
 ];
 
 /// A field of `struct Light`.
@@ -178,8 +172,6 @@ impl UniformId {
     pub const SHININESS: Self = Self(6);
     /// `int useTexture`: 1 when the material has a texture.
     pub const USE_TEXTURE: Self = Self(7);
-    /// `sampler2D texSampler`: the texture unit.
-    pub const TEX_SAMPLER: Self = Self(8);
 
     /// Number of ids: every global plus every field of every light.
     pub const COUNT: usize = GLOBAL_UNIFORMS.len() + MAX_LIGHTS * LIGHT_FIELDS.len();
@@ -222,6 +214,11 @@ impl UniformId {
         self.decl().ty
     }
 
+    /// How often it changes.
+    pub fn frequency(self) -> Frequency {
+        self.decl().frequency
+    }
+
     /// Its full name as GL reflection spells it: `"mvp"`, `"lights[3].color"`.
     /// Built once per id (and cached), so calling it is cheap and allocation-free.
     pub fn name(self) -> &'static str {
@@ -262,13 +259,13 @@ impl fmt::Debug for UniformId {
     }
 }
 
-/// Byte layout of the uniform block (WGSL uniform address space / std140).
+/// Byte layout of a program's uniform block (WGSL uniform address space / std140).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct BlockLayout {
-    /// Byte offset of each uniform, indexed by [`UniformId::index`]; `None` for the
-    /// sampler.
+    /// Byte offset of each uniform, indexed by [`UniformId::index`]; `None`
+    /// for one the program does not declare.
     pub offsets: Vec<Option<usize>>,
-    /// Offset of `lights[0]`.
+    /// Offset of `lights[0]` (the block's end when it has no lights).
     pub lights_offset: usize,
     /// Bytes from `lights[i]` to `lights[i + 1]`.
     pub light_stride: usize,
@@ -276,62 +273,53 @@ pub struct BlockLayout {
     pub size: usize,
 }
 
-/// The uniform block's layout, computed once from [`GLOBAL_UNIFORMS`] and
-/// [`LIGHT_FIELDS`] by the WGSL/std140 rules (vec3 aligned to 16, mat3 as three
-/// 16-byte columns, struct and array stride rounded to 16).
-pub fn block_layout() -> &'static BlockLayout {
-    static LAYOUT: LazyLock<BlockLayout> = LazyLock::new(|| {
-        let align = |x: usize, a: usize| x.div_ceil(a) * a;
-        let mut offsets = vec![None; UniformId::COUNT];
-        let mut cursor = 0;
-        for (i, d) in GLOBAL_UNIFORMS.iter().enumerate() {
-            if let Some((size, a)) = d.ty.block_size_align() {
-                cursor = align(cursor, a);
-                offsets[i] = Some(cursor);
-                cursor += size;
-            }
+/// The layout of a block declaring `uniforms` in that order, then the light
+/// array if `lights`, by the WGSL/std140 rules (vec3 aligned to 16, mat3 as
+/// three 16-byte columns, struct and array stride rounded to 16).
+pub fn block_layout_of(uniforms: &[UniformId], lights: bool) -> BlockLayout {
+    let align = |x: usize, a: usize| x.div_ceil(a) * a;
+    let mut offsets = vec![None; UniformId::COUNT];
+    let mut cursor = 0;
+    for id in uniforms {
+        let (size, a) = id.ty().block_size_align();
+        cursor = align(cursor, a);
+        offsets[id.index()] = Some(cursor);
+        cursor += size;
+    }
+    let mut field_offsets = [0; LIGHT_FIELDS.len()];
+    let mut light_size = 0;
+    for (f, d) in LIGHT_FIELDS.iter().enumerate() {
+        let (size, a) = d.ty.block_size_align();
+        light_size = align(light_size, a);
+        field_offsets[f] = light_size;
+        light_size += size;
+    }
+    let light_stride = align(light_size, 16);
+    let lights_offset = align(cursor, 16);
+    let count = if lights { MAX_LIGHTS } else { 0 };
+    for l in 0..count {
+        for (f, off) in field_offsets.iter().enumerate() {
+            offsets[GLOBAL_UNIFORMS.len() + l * LIGHT_FIELDS.len() + f] =
+                Some(lights_offset + l * light_stride + off);
         }
-        let mut field_offsets = [0; LIGHT_FIELDS.len()];
-        let mut light_size = 0;
-        for (f, d) in LIGHT_FIELDS.iter().enumerate() {
-            let (size, a) =
-                d.ty.block_size_align()
-                    .expect("light fields are in the block");
-            light_size = align(light_size, a);
-            field_offsets[f] = light_size;
-            light_size += size;
-        }
-        let light_stride = align(light_size, 16);
-        let lights_offset = align(cursor, 16);
-        for l in 0..MAX_LIGHTS {
-            for (f, off) in field_offsets.iter().enumerate() {
-                offsets[GLOBAL_UNIFORMS.len() + l * LIGHT_FIELDS.len() + f] =
-                    Some(lights_offset + l * light_stride + off);
-            }
-        }
-        BlockLayout {
-            offsets,
-            lights_offset,
-            light_stride,
-            size: align(lights_offset + MAX_LIGHTS * light_stride, 16),
-        }
-    });
-    &LAYOUT
+    }
+    BlockLayout {
+        offsets,
+        lights_offset,
+        light_stride,
+        size: align(lights_offset + count * light_stride, 16).max(16),
+    }
 }
 
-/// The GLSL declarations of the layout, as the GL backend's shaders must contain
-/// them (used by tests to check shader sources, and handy for custom shaders).
+/// The lighting program's block layout ([`crate::program::LIGHTING`]).
+pub fn block_layout() -> &'static BlockLayout {
+    crate::program::LIGHTING.block_layout()
+}
+
+/// The GLSL declarations of the lighting program's uniforms
+/// ([`crate::program::ProgramInterface::glsl_declarations`]).
 pub fn glsl_declarations() -> String {
-    let mut s = format!("#define MAX_LIGHTS {MAX_LIGHTS}\nstruct {LIGHT_STRUCT} {{\n");
-    for d in LIGHT_FIELDS {
-        s += &format!("    {} {};\n", d.ty.glsl(), d.name);
-    }
-    s += "};\n";
-    for d in GLOBAL_UNIFORMS {
-        s += &format!("uniform {} {};\n", d.ty.glsl(), d.name);
-    }
-    s += &format!("uniform {LIGHT_STRUCT} {LIGHT_ARRAY}[MAX_LIGHTS];\n");
-    s
+    crate::program::LIGHTING.glsl_declarations()
 }
 
 #[cfg(test)]
@@ -343,7 +331,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 9 + MAX_LIGHTS * 3);
+        assert_eq!(UniformId::COUNT, 8 + MAX_LIGHTS * 3);
         assert_eq!(
             UniformId::light(3, LightField::Color).name(),
             "lights[3].color"
@@ -373,7 +361,6 @@ mod tests {
         assert_eq!(at(UniformId::MATERIAL_COLOR), Some(192));
         assert_eq!(at(UniformId::SHININESS), Some(208));
         assert_eq!(at(UniformId::USE_TEXTURE), Some(212));
-        assert_eq!(at(UniformId::TEX_SAMPLER), None);
         assert_eq!(l.lights_offset, 224);
         assert_eq!(l.light_stride, 32);
         assert_eq!(
@@ -394,14 +381,30 @@ mod tests {
             assert!(g.contains(&format!("{} {};", d.ty.glsl(), d.name)), "{g}");
         }
     }
+
+    #[test]
+    fn a_block_without_lights_packs_only_its_members() {
+        let l = block_layout_of(&[UniformId::MVP, UniformId::MATERIAL_COLOR], false);
+        assert_eq!(l.offsets[UniformId::MATERIAL_COLOR.index()], Some(64));
+        assert_eq!(l.offsets[UniformId::MODEL_VIEW.index()], None);
+        assert_eq!(l.size, 80);
+        assert!(
+            UniformId::all()
+                .filter(|id| id.as_light().is_some())
+                .all(|id| l.offsets[id.index()].is_none())
+        );
+    }
 }
 
-/// The uniform block as bytes on the CPU, laid out by [`block_layout`]: what a
-/// uniform-buffer backend uploads once per draw, and what a CPU renderer reads.
-/// It implements [`crate::Shader`], so [`crate::Material::prepare`] fills it directly.
+/// A program's uniform block as bytes on the CPU, laid out by its
+/// interface's [`BlockLayout`]: what a uniform-buffer backend uploads, and
+/// what a CPU program reads. It implements [`crate::Shader`], so
+/// [`crate::Material::prepare`] fills it directly; uniforms the program does
+/// not declare are dropped, as GL drops them.
 #[derive(Clone, PartialEq, Eq)]
 pub struct UniformBlock {
     words: Vec<u32>,
+    layout: &'static BlockLayout,
 }
 
 impl Default for UniformBlock {
@@ -419,16 +422,24 @@ impl fmt::Debug for UniformBlock {
 }
 
 impl UniformBlock {
-    /// A zeroed block.
+    /// A zeroed block of the lighting program.
     pub fn new() -> Self {
+        Self::of(&crate::program::LIGHTING)
+    }
+
+    /// A zeroed block of `program`.
+    pub fn of(program: &'static crate::program::ProgramInterface) -> Self {
+        let layout = program.block_layout();
         Self {
-            words: vec![0; block_layout().size / 4],
+            words: vec![0; layout.size / 4],
+            layout,
         }
     }
 
-    /// Byte offset of a uniform in the block; `None` for the sampler.
-    pub fn offset(id: UniformId) -> Option<usize> {
-        block_layout().offsets[id.index()]
+    /// Byte offset of a uniform in the block; `None` if the program does not
+    /// declare it.
+    pub fn offset(&self, id: UniformId) -> Option<usize> {
+        self.layout.offsets[id.index()]
     }
 
     /// The block's bytes, ready to upload.
@@ -445,13 +456,14 @@ impl UniformBlock {
     }
 
     fn words_at(&self, id: UniformId, n: usize) -> &[u32] {
-        match Self::offset(id) {
+        match self.offset(id) {
             Some(o) => &self.words[o / 4..o / 4 + n],
-            None => &[],
+            None => &[0; 16][..n],
         }
     }
 
-    /// Reads an `int` back (0 for the sampler, which is not stored).
+    /// Reads an `int` back (0 for one the program does not declare, as for
+    /// every reader below).
     pub fn int(&self, id: UniformId) -> i32 {
         self.words_at(id, 1).first().map_or(0, |w| w.cast_signed())
     }

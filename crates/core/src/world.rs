@@ -2,31 +2,12 @@
 
 use glam::Vec3;
 
-use crate::camera::Camera;
+use crate::device::{Device, Draw, Pass, Target};
 use crate::entity::{Entity, EntityId, EntityKind};
 use crate::mesh::MeshPart;
 use crate::shader::ShaderHandle;
 use crate::state::{ActiveLight, State};
 use crate::uniforms::MAX_LIGHTS;
-
-/// What a backend does for [`World::draw`]. It owns the GPU objects; core hands it
-/// the camera and each (buffer, material) with the [`State`] of the draw.
-///
-/// A backend's `draw` selects the shader ([`crate::Material::shader_or_default`]),
-/// calls [`crate::Material::prepare`] on it, binds the buffer (uploading it the first
-/// time it sees its [`crate::mesh::BufferId`]) and issues the draw.
-pub trait Renderer {
-    /// What can go wrong while drawing.
-    type Error;
-    /// Starts drawing from `camera`: sets its viewport and clears it.
-    fn begin_camera(&mut self, camera: &Camera, state: &State) -> Result<(), Self::Error>;
-    /// Draws one buffer of a mesh with its material.
-    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), Self::Error>;
-    /// Finishes drawing from `camera`.
-    fn end_camera(&mut self, _camera: &Camera, _state: &State) -> Result<(), Self::Error> {
-        Ok(())
-    }
-}
 
 /// Owns every entity, keeps cameras and lights in their own lists, and draws.
 #[derive(Debug)]
@@ -165,64 +146,86 @@ impl World {
         }
     }
 
-    /// Draws the world: fills the state's lights (the first [`MAX_LIGHTS`] enabled
-    /// ones, in insertion order) and ambient, then for each camera sets projection
-    /// and view and draws every model's buffers through `renderer`: the opaque
-    /// parts first, in the world's order, then the transparent ones
-    /// ([`crate::Material::is_transparent`]) sorted back to front by the
-    /// eye-space depth of their bounds' centre. (The course draws in the
-    /// world's order and does not sort.)
-    pub fn draw<R: Renderer>(&mut self, renderer: &mut R) -> Result<(), R::Error> {
+    /// Draws the world on `device`: the frame, written once for every device.
+    ///
+    /// 1. The state's lights (the first [`MAX_LIGHTS`] enabled ones, in
+    ///    insertion order) and ambient.
+    /// 2. One pass per camera: first the cameras that draw into a
+    ///    [`crate::RenderTarget`], then those that draw to the screen, each
+    ///    group in insertion order, so a screen pass may sample a texture an
+    ///    earlier pass drew.
+    /// 3. Each pass clears its viewport (the camera's colour, depth 1), then
+    ///    draws the opaque parts in the world's order, then the transparent
+    ///    ones ([`crate::Material::is_transparent`]) sorted back to front by
+    ///    the eye-space depth of their bounds' centre. (The course draws in
+    ///    the world's order and does not sort.)
+    /// 4. Each draw's program, states and textures are the material's
+    ///    ([`crate::Material::program`], [`crate::Material::draw_parameters`],
+    ///    [`crate::Material::textures`]).
+    pub fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         self.collect_lights();
         self.state.ambient = self.ambient;
-        for &camera_id in &self.cameras {
-            let Some(at) = self
-                .entities
-                .binary_search_by_key(&camera_id, |(i, _)| *i)
-                .ok()
-            else {
-                continue;
-            };
-            let entity = &self.entities[at].1;
-            let Some(camera) = entity.as_camera() else {
-                continue;
-            };
-            self.state.projection = camera.projection_matrix();
-            self.state.view = entity.transform.matrix().inverse();
-            self.state.serial = State::next_serial();
-            renderer.begin_camera(camera, &self.state)?;
-            // The opaque parts in the world's order, then the transparent
-            // ones (Material::is_transparent) from the farthest to the
-            // nearest, by the eye-space depth of their bounds' centre; equal
-            // depths keep the world's order.
-            self.transparent.clear();
-            for (index, (_, e)) in self.entities.iter().enumerate() {
-                let Some(model) = e.as_model() else { continue };
-                self.state.model = e.transform.matrix();
-                for (p, part) in model.mesh.parts.iter().enumerate() {
-                    if part.material.is_transparent() {
-                        let centre = (self.state.view * self.state.model)
-                            .transform_point3(part.buffer.centre());
-                        self.transparent.push((centre.z, index as u32, p as u32));
-                    } else {
-                        renderer.draw(part, &self.state)?;
-                    }
+        for to_texture in [true, false] {
+            for c in 0..self.cameras.len() {
+                let Ok(at) = self
+                    .entities
+                    .binary_search_by_key(&self.cameras[c], |(i, _)| *i)
+                else {
+                    continue;
+                };
+                let entity = &self.entities[at].1;
+                let Some(camera) = entity.as_camera() else {
+                    continue;
+                };
+                if camera.target.is_some() != to_texture {
+                    continue;
                 }
+                let pass = Pass {
+                    target: camera.target.map_or(Target::Screen, Target::Texture),
+                    viewport: camera.viewport,
+                    clear_color: Some(camera.clear_color.extend(1.0)),
+                    clear_depth: Some(1.0),
+                };
+                self.state.projection = camera.projection_matrix();
+                self.state.view = entity.transform.matrix().inverse();
+                self.state.serial = State::next_serial();
+                self.draw_pass(&pass, device)?;
             }
-            // Far first: eye space looks down −Z, so the most negative z.
-            // Unstable (allocation-free), made stable by the index tiebreak.
-            self.transparent
-                .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
-            for &(_, index, p) in &self.transparent {
-                let e = &self.entities[index as usize].1;
-                if let Some(model) = e.as_model() {
-                    self.state.model = e.transform.matrix();
-                    renderer.draw(&model.mesh.parts[p as usize], &self.state)?;
-                }
-            }
-            renderer.end_camera(camera, &self.state)?;
         }
         Ok(())
+    }
+
+    /// One camera's pass: the opaque parts in the world's order, then the
+    /// transparent ones from the farthest to the nearest, by the eye-space
+    /// depth of their bounds' centre; equal depths keep the world's order.
+    fn draw_pass<D: Device>(&mut self, pass: &Pass, device: &mut D) -> Result<(), D::Error> {
+        device.begin_pass(pass, &self.state)?;
+        self.transparent.clear();
+        for (index, (_, e)) in self.entities.iter().enumerate() {
+            let Some(model) = e.as_model() else { continue };
+            self.state.model = e.transform.matrix();
+            for (p, part) in model.mesh.parts.iter().enumerate() {
+                if part.material.is_transparent() {
+                    let centre =
+                        (self.state.view * self.state.model).transform_point3(part.buffer.centre());
+                    self.transparent.push((centre.z, index as u32, p as u32));
+                } else {
+                    device.draw(&part_draw(part, &self.state, pass))?;
+                }
+            }
+        }
+        // Far first: eye space looks down −Z, so the most negative z.
+        // Unstable (allocation-free), made stable by the index tiebreak.
+        self.transparent
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+        for &(_, index, p) in &self.transparent {
+            let e = &self.entities[index as usize].1;
+            if let Some(model) = e.as_model() {
+                self.state.model = e.transform.matrix();
+                device.draw(&part_draw(&model.mesh.parts[p as usize], &self.state, pass))?;
+            }
+        }
+        device.end_pass(pass, &self.state)
     }
 
     fn collect_lights(&mut self) {
@@ -253,6 +256,21 @@ impl World {
     }
 }
 
+/// The draw of one mesh part in a pass: everything the material decides.
+fn part_draw<'a>(part: &'a MeshPart, state: &'a State, pass: &Pass) -> Draw<'a> {
+    let program = part.material.program(state);
+    Draw {
+        parameters: part.material.draw_parameters(pass.viewport, program),
+        program,
+        state,
+        material: &part.material,
+        textures: part.material.textures(),
+        geometry: &part.buffer,
+        indices: 0..part.buffer.indices().len() as u32,
+        instances: 1,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::sync::Arc;
@@ -260,7 +278,7 @@ mod tests {
     use glam::{Mat4, Vec4};
 
     use super::*;
-    use crate::camera::Viewport;
+    use crate::camera::{Camera, Viewport};
     use crate::light::Light;
     use crate::material::Material;
     use crate::mesh::{Buffer, Mesh, Vertex};
@@ -311,15 +329,15 @@ mod tests {
         draws: Vec<UniformBlock>,
     }
 
-    impl Renderer for Recorder {
+    impl Device for Recorder {
         type Error = std::convert::Infallible;
-        fn begin_camera(&mut self, _: &Camera, _: &State) -> Result<(), Self::Error> {
+        fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
             self.cameras += 1;
             Ok(())
         }
-        fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), Self::Error> {
+        fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
             let mut block = UniformBlock::new();
-            part.material.prepare(state, &mut block);
+            draw.material.prepare(draw.state, &mut block);
             self.draws.push(block);
             Ok(())
         }

@@ -191,8 +191,9 @@ impl MeshDocument {
                 .to_string_lossy()
                 .into_owned()
         };
+        // A render target is made at run time and has no file to name.
         let names = |t: Option<&TextureSource>| match t {
-            None => None,
+            None | Some(TextureSource::Target(_)) => None,
             Some(TextureSource::Image(p)) => Some(vec![rel(p)]),
             Some(TextureSource::CubeMap(faces)) => Some(faces.iter().map(rel).collect()),
         };

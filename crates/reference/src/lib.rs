@@ -1,22 +1,26 @@
 //! # farol-reference
 //!
-//! A plain-Rust rasterizer that implements core's contract like the GPU
-//! backends — [`farol_core::Material::prepare`] writes its uniforms into core's
-//! [`UniformBlock`], which is a [`farol_core::Shader`] — and shades every covered
-//! pixel with [`farol_core::lighting::shade`]. It exists to be the oracle; it is
-//! written to be read, not to be fast.
+//! A plain-Rust rasterizer that is a [`farol_core::Device`] like the GPU
+//! backends: [`farol_core::Material::prepare`] writes each program's uniforms
+//! into core's [`UniformBlock`] (a [`farol_core::Shader`]), and its programs
+//! ([`programs`]) are Rust implementations of the same interfaces the GLSL and
+//! WGSL sources implement, the lighting one shading with
+//! [`farol_core::lighting::shade`]. It exists to be the oracle; it is written
+//! to be read, not to be fast.
 //!
-//! Per draw: the vertex stage of the lighting shader on the CPU (clip position
-//! from `mvp`, eye-space position from `modelView`, the normal through
-//! `normalMatrix`, normalized), clipping against the near plane, back-face
-//! culling (counter-clockwise is front), the viewport transform, pixel-centre
-//! sampling with the top-left fill rule (watertight on shared edges), a `LESS`
-//! depth test, perspective-correct interpolation of position, normal and
-//! texcoords, texture sampling as the GPUs' sampler does (bilinear when
-//! magnified, trilinear over the mip chain when minified, the level of detail
-//! from the texture coordinates one pixel right and one pixel down; repeat
-//! wrap), blending by the course's factors, and quantization to RGBA8 UNORM.
+//! Per draw: the program's vertex stage, clipping against the near plane,
+//! face culling (counter-clockwise is front), the viewport transform and
+//! scissor, pixel-centre sampling with the top-left fill rule (watertight on
+//! shared edges), the draw's depth test and depth writes,
+//! perspective-correct interpolation of position, normal and texcoords, the
+//! program's fragment stage with texture sampling as the GPUs' sampler does
+//! (bilinear when magnified, trilinear over the mip chain when minified, the
+//! level of detail from the texture coordinates one pixel right and one pixel
+//! down; repeat wrap), colour writes, blending by the course's factors, and
+//! quantization to RGBA8 UNORM. Render targets are framebuffers of their own,
+//! sampled (one level, bilinear) once their pass has ended.
 
+pub mod programs;
 mod raster;
 mod texture;
 
@@ -24,8 +28,12 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use farol_core::uniforms::UniformBlock;
-use farol_core::{Camera, MeshPart, Renderer, State, Viewport, World};
+use farol_core::{
+    Builtin, Device, Draw, MAX_TEXTURES, Pass, ProgramRef, ShaderHandle, State, Target, TargetId,
+    TextureBinding, World,
+};
 
+use crate::programs::{CpuProgram, Resources};
 pub use raster::Framebuffer;
 pub use texture::Texture2D;
 
@@ -40,16 +48,27 @@ pub enum ReferenceError {
         /// Why.
         reason: String,
     },
+    /// A draw named a custom program this renderer has not been given.
+    #[error("no CPU program registered as shader handle {0}")]
+    UnknownProgram(u32),
 }
 
-/// Renders worlds on the CPU into a [`Framebuffer`].
+/// Renders worlds on the CPU into a [`Framebuffer`]: a [`Device`] like the
+/// GPU backends, its programs the [`programs`] module's.
 #[derive(Debug)]
 pub struct ReferenceRenderer {
     framebuffer: Framebuffer,
-    block: UniformBlock,
+    /// One uniform block per built-in program, then per custom one.
+    blocks: Vec<UniformBlock>,
+    custom: Vec<Box<dyn CpuProgram>>,
     /// Loaded textures; `None` for one that failed (drawn untextured, warned once).
     textures: HashMap<PathBuf, Option<Texture2D>>,
-    viewport: Viewport,
+    /// Render targets' colour and depth.
+    targets: HashMap<TargetId, Framebuffer>,
+    /// Their colour as a texture, once a pass has drawn into them.
+    target_textures: HashMap<TargetId, Texture2D>,
+    /// The pass's target (`None`: the screen framebuffer).
+    current: Option<TargetId>,
 }
 
 impl ReferenceRenderer {
@@ -57,10 +76,25 @@ impl ReferenceRenderer {
     pub fn new(width: u32, height: u32) -> Self {
         Self {
             framebuffer: Framebuffer::new(width, height),
-            block: UniformBlock::new(),
+            blocks: Builtin::ALL
+                .iter()
+                .map(|b| UniformBlock::of(b.interface()))
+                .collect(),
+            custom: Vec::new(),
             textures: HashMap::new(),
-            viewport: Viewport::full(width, height),
+            targets: HashMap::new(),
+            target_textures: HashMap::new(),
+            current: None,
         }
+    }
+
+    /// Registers a CPU program for materials to name with
+    /// [`farol_core::Material::set_shader`] (the same handle the GPU
+    /// backends give its GLSL and WGSL versions, when registered in the same order).
+    pub fn add_program(&mut self, program: Box<dyn CpuProgram>) -> ShaderHandle {
+        self.blocks.push(UniformBlock::of(program.interface()));
+        self.custom.push(program);
+        ShaderHandle((self.custom.len() - 1) as u32)
     }
 
     /// Draws `world` and returns the image, top row first.
@@ -78,36 +112,87 @@ impl ReferenceRenderer {
     pub fn draw_ids(&self) -> &[u32] {
         self.framebuffer.draw_ids()
     }
+
+    fn load(&mut self, path: &std::path::Path) {
+        if !self.textures.contains_key(path) {
+            let t = Texture2D::load(path)
+                .inspect_err(|e| eprintln!("farol-reference: {e}; drawing the material untextured"))
+                .ok();
+            self.textures.insert(path.to_path_buf(), t);
+        }
+    }
 }
 
-impl Renderer for ReferenceRenderer {
+impl Device for ReferenceRenderer {
     type Error = ReferenceError;
 
-    fn begin_camera(&mut self, camera: &Camera, _state: &State) -> Result<(), ReferenceError> {
-        self.viewport = camera.viewport;
-        self.framebuffer.clear(camera.viewport, camera.clear_color);
+    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), ReferenceError> {
+        let fb = match pass.target {
+            Target::Screen => {
+                self.current = None;
+                &mut self.framebuffer
+            }
+            Target::Texture(t) => {
+                self.current = Some(t.id());
+                self.targets
+                    .entry(t.id())
+                    .or_insert_with(|| Framebuffer::new(t.width, t.height))
+            }
+        };
+        fb.clear(pass.viewport, pass.clear_color, pass.clear_depth);
         Ok(())
     }
 
-    fn draw(&mut self, part: &MeshPart, state: &State) -> Result<(), ReferenceError> {
-        let material = &part.material;
-        material.prepare(state, &mut self.block);
-        let texture = match material.image() {
-            Some(path) => {
-                if !self.textures.contains_key(path) {
-                    let t = Texture2D::load(path)
-                        .inspect_err(|e| {
-                            eprintln!("farol-reference: {e}; drawing the material untextured")
-                        })
-                        .ok();
-                    self.textures.insert(path.to_path_buf(), t);
-                }
-                self.textures.get(path).and_then(Option::as_ref)
+    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), ReferenceError> {
+        for binding in &draw.textures {
+            if let TextureBinding::Image(path) = binding {
+                self.load(path);
             }
-            None => None,
+        }
+        let (index, program): (usize, &dyn CpuProgram) = match draw.program {
+            ProgramRef::Builtin(b) => (b.index(), programs::builtin(b)),
+            ProgramRef::Custom(h) => {
+                let p = self
+                    .custom
+                    .get(h.0 as usize)
+                    .ok_or(ReferenceError::UnknownProgram(h.0))?;
+                (Builtin::ALL.len() + h.0 as usize, p.as_ref())
+            }
         };
-        self.framebuffer
-            .draw(&part.buffer, material, &self.block, texture, self.viewport);
+        draw.material.prepare(draw.state, &mut self.blocks[index]);
+        let block = &self.blocks[index];
+        let lights: Vec<_> = block.lights().collect();
+        let mut textures = [None; MAX_TEXTURES];
+        for (slot, binding) in textures.iter_mut().zip(&draw.textures) {
+            *slot = match binding {
+                TextureBinding::None => None,
+                TextureBinding::Image(path) => self.textures.get(*path).and_then(Option::as_ref),
+                TextureBinding::Target(t) => self.target_textures.get(&t.id()),
+            };
+        }
+        let resources = Resources {
+            uniforms: block,
+            lights: &lights,
+            textures,
+        };
+        let fb = match self.current {
+            None => &mut self.framebuffer,
+            Some(id) => match self.targets.get_mut(&id) {
+                Some(fb) => fb,
+                None => &mut self.framebuffer,
+            },
+        };
+        fb.draw(draw.geometry, program, &draw.parameters, &resources);
+        Ok(())
+    }
+
+    fn end_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), ReferenceError> {
+        if let Target::Texture(t) = pass.target
+            && let Some(fb) = self.targets.get(&t.id())
+        {
+            self.target_textures
+                .insert(t.id(), Texture2D::from_target(&fb.to_image()));
+        }
         Ok(())
     }
 }

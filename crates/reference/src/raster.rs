@@ -1,32 +1,12 @@
-//! The rasterizer: the lighting shader's stages and the fixed-function parts
-//! of a GPU, on the CPU.
+//! The rasterizer: a program's stages (a [`CpuProgram`]) between the
+//! fixed-function parts of a GPU, on the CPU, as a draw's
+//! [`DrawParameters`] set them.
 
-use farol_core::glam::{Vec2, Vec3, Vec4};
-use farol_core::lighting::{Fragment, LightUniform, shade, to_rgba8};
-use farol_core::uniforms::{UniformBlock, UniformId};
-use farol_core::{BlendMode, Buffer, Material, Viewport};
+use farol_core::glam::{Vec2, Vec4};
+use farol_core::lighting::to_rgba8;
+use farol_core::{Blend, Buffer, Cull, DepthTest, DrawParameters, Viewport};
 
-use crate::texture::Texture2D;
-
-/// What the vertex stage outputs for one vertex.
-#[derive(Debug, Clone, Copy)]
-struct Varying {
-    clip: Vec4,
-    eye: Vec3,
-    normal: Vec3,
-    uv: Vec2,
-}
-
-impl Varying {
-    fn lerp(a: &Self, b: &Self, t: f32) -> Self {
-        Self {
-            clip: a.clip.lerp(b.clip, t),
-            eye: a.eye.lerp(b.eye, t),
-            normal: a.normal.lerp(b.normal, t),
-            uv: a.uv.lerp(b.uv, t),
-        }
-    }
-}
+use crate::programs::{CpuProgram, FragmentInput, Resources, Varying};
 
 /// A vertex after the viewport transform.
 #[derive(Debug, Clone, Copy)]
@@ -80,14 +60,9 @@ fn is_top_left(a: Vec2, b: Vec2) -> bool {
 }
 
 struct DrawContext<'a> {
-    material: &'a Material,
-    texture: Option<&'a Texture2D>,
-    base: Vec4,
-    use_texture: bool,
-    shininess: f32,
-    ambient: Vec3,
-    lights: &'a [LightUniform],
-    viewport: Viewport,
+    program: &'a dyn CpuProgram,
+    parameters: &'a DrawParameters,
+    resources: &'a Resources<'a>,
 }
 
 impl Framebuffer {
@@ -105,16 +80,25 @@ impl Framebuffer {
         }
     }
 
-    /// Clears a viewport to a colour (alpha 1), depth 1, uncovered.
-    pub fn clear(&mut self, viewport: Viewport, color: Vec3) {
-        let c = to_rgba8(color.extend(1.0));
+    /// Width and height.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Clears a viewport's colour (then uncovered) and depth, each if given.
+    pub fn clear(&mut self, viewport: Viewport, color: Option<Vec4>, depth: Option<f32>) {
+        let c = color.map(to_rgba8);
         for y in viewport.y..(viewport.y + viewport.height).min(self.height) {
             for x in viewport.x..(viewport.x + viewport.width).min(self.width) {
                 let i = (y * self.width + x) as usize;
-                self.color[i] = c;
-                self.depth[i] = 1.0;
-                self.covered[i] = false;
-                self.draw_ids[i] = u32::MAX;
+                if let Some(c) = c {
+                    self.color[i] = c;
+                    self.covered[i] = false;
+                    self.draw_ids[i] = u32::MAX;
+                }
+                if let Some(d) = depth {
+                    self.depth[i] = d;
+                }
             }
         }
     }
@@ -137,39 +121,25 @@ impl Framebuffer {
         &self.covered
     }
 
-    /// Draws one buffer with the uniforms `Material::prepare` wrote.
+    /// Draws one buffer with `program`, whose uniforms (in `resources`)
+    /// core's code wrote, in the states `parameters` gives.
     pub fn draw(
         &mut self,
         buffer: &Buffer,
-        material: &Material,
-        u: &UniformBlock,
-        texture: Option<&Texture2D>,
-        viewport: Viewport,
+        program: &dyn CpuProgram,
+        parameters: &DrawParameters,
+        resources: &Resources<'_>,
     ) {
-        let mvp = u.mat4(UniformId::MVP);
-        let model_view = u.mat4(UniformId::MODEL_VIEW);
-        let normal_matrix = u.mat3(UniformId::NORMAL_MATRIX);
-        let lights: Vec<LightUniform> = u.lights().collect();
         let ctx = DrawContext {
-            material,
-            texture,
-            base: u.vec4(UniformId::MATERIAL_COLOR),
-            use_texture: u.int(UniformId::USE_TEXTURE) == 1,
-            shininess: u.float(UniformId::SHININESS),
-            ambient: u.vec3(UniformId::AMBIENT),
-            lights: &lights,
-            viewport,
+            program,
+            parameters,
+            resources,
         };
         // The vertex stage.
         let varyings: Vec<Varying> = buffer
             .vertices()
             .iter()
-            .map(|v| Varying {
-                clip: mvp * v.position.extend(1.0),
-                eye: model_view.transform_point3(v.position),
-                normal: (normal_matrix * v.normal).normalize(),
-                uv: v.texcoord,
-            })
+            .map(|v| program.vertex(resources.uniforms, v))
             .collect();
         self.draws += 1;
         for tri in buffer.indices().chunks_exact(3) {
@@ -196,21 +166,39 @@ impl Framebuffer {
     }
 
     fn triangle(&mut self, ctx: &DrawContext<'_>, tri: [Varying; 3]) {
-        let [a, mut b, mut c] = tri.map(|v| self.to_screen(v, ctx.viewport));
+        let params = ctx.parameters;
+        let [a, mut b, mut c] = tri.map(|v| self.to_screen(v, params.viewport));
         let area = edge(a.p, b.p, c.p);
         if area == 0.0 || !area.is_finite() {
             return;
         }
         // Counter-clockwise in GL's y-up window space is negative here (y down).
         let front = area < 0.0;
-        if ctx.material.culling() && !front {
-            return;
+        match params.cull {
+            Cull::Back if !front => return,
+            Cull::Front if front => return,
+            _ => {}
         }
         if area < 0.0 {
             std::mem::swap(&mut b, &mut c);
         }
         let area = edge(a.p, b.p, c.p);
-        let vp = ctx.viewport;
+        // The viewport, within the scissor rectangle if there is one.
+        let vp = match params.scissor {
+            None => params.viewport,
+            Some(s) => {
+                let v = params.viewport;
+                let (x0, y0) = (v.x.max(s.x), v.y.max(s.y));
+                let x1 = (v.x + v.width).min(s.x + s.width).max(x0);
+                let y1 = (v.y + v.height).min(s.y + s.height).max(y0);
+                Viewport {
+                    x: x0,
+                    y: y0,
+                    width: x1 - x0,
+                    height: y1 - y0,
+                }
+            }
+        };
         let x_lo =
             vp.x.max(a.p.x.min(b.p.x).min(c.p.x).floor().max(0.0) as u32);
         let y_lo =
@@ -239,53 +227,59 @@ impl Framebuffer {
                     continue; // beyond the far (or near) plane
                 }
                 let i = (y * self.width + x) as usize;
-                if z >= self.depth[i] {
+                let stored = self.depth[i];
+                let passes = match params.depth_test {
+                    DepthTest::Always => true,
+                    DepthTest::Less => z < stored,
+                    DepthTest::LessEqual => z <= stored,
+                    DepthTest::Equal => z == stored,
+                    DepthTest::Greater => z > stored,
+                };
+                if !passes {
+                    continue;
+                }
+                if params.depth_write {
+                    self.depth[i] = z;
+                }
+                if !params.color_write {
                     continue;
                 }
                 // Perspective-correct weights.
                 let q = [l[0] * a.inv_w, l[1] * b.inv_w, l[2] * c.inv_w];
                 let s = q[0] + q[1] + q[2];
                 let q = q.map(|v| v / s);
-                let eye = a.v.eye * q[0] + b.v.eye * q[1] + c.v.eye * q[2];
-                let normal = a.v.normal * q[0] + b.v.normal * q[1] + c.v.normal * q[2];
                 let uv = a.v.uv * q[0] + b.v.uv * q[1] + c.v.uv * q[2];
-                let base = match (ctx.use_texture, ctx.texture) {
-                    (true, Some(t)) => {
-                        // The texture coordinates one pixel to the right and
-                        // one below, on the triangle's plane: the derivatives
-                        // a GPU takes across its 2 × 2 quads, for the level of
-                        // detail.
-                        let uv_at = |p: Vec2| {
-                            let w = edges.map(|(e0, e1)| edge(e0, e1, p));
-                            let q = [w[0] * a.inv_w, w[1] * b.inv_w, w[2] * c.inv_w];
-                            let s = q[0] + q[1] + q[2];
-                            (a.v.uv * q[0] + b.v.uv * q[1] + c.v.uv * q[2]) / s
-                        };
-                        let lod = t.lod(uv_at(p + Vec2::X) - uv, uv_at(p + Vec2::Y) - uv);
-                        ctx.base * t.sample_lod(uv, lod)
-                    }
-                    _ => ctx.base,
+                // The texture coordinates one pixel to the right and one
+                // below, on the triangle's plane: the derivatives a GPU takes
+                // across its 2 × 2 quads, for the level of detail.
+                let uv_at = |p: Vec2| {
+                    let w = edges.map(|(e0, e1)| edge(e0, e1, p));
+                    let q = [w[0] * a.inv_w, w[1] * b.inv_w, w[2] * c.inv_w];
+                    let s = q[0] + q[1] + q[2];
+                    (a.v.uv * q[0] + b.v.uv * q[1] + c.v.uv * q[2]) / s
                 };
-                let fragment = Fragment {
-                    position: eye,
-                    normal,
-                    base_color: base,
+                let input = FragmentInput {
+                    eye: a.v.eye * q[0] + b.v.eye * q[1] + c.v.eye * q[2],
+                    normal: a.v.normal * q[0] + b.v.normal * q[1] + c.v.normal * q[2],
+                    uv,
+                    uv_dx: uv_at(p + Vec2::X) - uv,
+                    uv_dy: uv_at(p + Vec2::Y) - uv,
                 };
-                let src = shade(&fragment, ctx.shininess, ctx.ambient, ctx.lights)
+                let src = ctx
+                    .program
+                    .fragment(ctx.resources, &input)
                     .clamp(Vec4::ZERO, Vec4::ONE);
                 let dst = Vec4::from_array(self.color[i].map(|c| f32::from(c) / 255.0));
                 // glBlendFunc's factors, the same for colour and alpha.
-                let out = match ctx.material.blend() {
-                    BlendMode::Alpha => src * src.w + dst * (1.0 - src.w),
-                    BlendMode::Add => src * src.w + dst,
-                    BlendMode::Mul => dst * src,
+                let out = match params.blend {
+                    Blend::Opaque => src,
+                    Blend::Alpha => src * src.w + dst * (1.0 - src.w),
+                    Blend::Add => src * src.w + dst,
+                    Blend::Multiply => dst * src,
                 };
                 self.color[i] = to_rgba8(out);
                 self.covered[i] = true;
                 self.draw_ids[i] = self.draws;
-                if ctx.material.depth_write() {
-                    self.depth[i] = z;
-                }
             }
         }
     }
@@ -313,10 +307,32 @@ fn clip_near(tri: &[Varying; 3]) -> Vec<Varying> {
 mod tests {
     use std::sync::Arc;
 
-    use farol_core::glam::Mat4;
-    use farol_core::{Mesh, State, Vertex};
+    use farol_core::glam::{Mat4, Vec3};
+    use farol_core::uniforms::UniformBlock;
+    use farol_core::{BlendMode, Material, Mesh, State, Vertex};
 
     use super::*;
+    use crate::programs::Lighting;
+
+    /// Draws `buffer` with the lighting program as `World::draw` would.
+    fn draw_with(
+        fb: &mut Framebuffer,
+        buffer: &Buffer,
+        material: &Material,
+        state: &State,
+        viewport: Viewport,
+    ) {
+        let mut block = UniformBlock::new();
+        material.prepare(state, &mut block);
+        let lights: Vec<_> = block.lights().collect();
+        let resources = Resources {
+            uniforms: &block,
+            lights: &lights,
+            textures: [None; farol_core::MAX_TEXTURES],
+        };
+        let parameters = material.draw_parameters(viewport, material.program(state));
+        fb.draw(buffer, &Lighting, &parameters, &resources);
+    }
 
     fn quad_buffer() -> Buffer {
         let v = |x, y| Vertex::new(Vec3::new(x, y, 0.0), Vec2::ZERO, Vec3::Z);
@@ -329,13 +345,17 @@ mod tests {
 
     fn draw(model: Mat4, material: &Material) -> Framebuffer {
         let mut fb = Framebuffer::new(8, 8);
-        let mut block = UniformBlock::new();
         let state = State {
             model,
             ..State::default()
         };
-        material.prepare(&state, &mut block);
-        fb.draw(&quad_buffer(), material, &block, None, Viewport::full(8, 8));
+        draw_with(
+            &mut fb,
+            &quad_buffer(),
+            material,
+            &state,
+            Viewport::full(8, 8),
+        );
         fb
     }
 
@@ -382,9 +402,13 @@ mod tests {
             )
             .unwrap();
             let mut fb = Framebuffer::new(size, size);
-            let mut block = UniformBlock::new();
-            add.prepare(&State::default(), &mut block);
-            fb.draw(&buffer, &add, &block, None, Viewport::full(size, size));
+            draw_with(
+                &mut fb,
+                &buffer,
+                &add,
+                &State::default(),
+                Viewport::full(size, size),
+            );
             for px in 0..size {
                 let k = px as f32;
                 let (x, y) = at(k);
@@ -417,7 +441,6 @@ mod tests {
         // Perspective camera looking down −Z; the quad tilted so its top passes
         // behind the eye.
         let mut fb = Framebuffer::new(16, 16);
-        let mut block = UniformBlock::new();
         let state = State {
             projection: farol_core::glam::camera::rh::proj::opengl::perspective(
                 1.2, 1.0, 0.5, 10.0,
@@ -428,14 +451,13 @@ mod tests {
             ..State::default()
         };
         let m = Material::new();
-        m.prepare(&state, &mut block);
         let mut mesh = Mesh::new();
         mesh.add_buffer(Arc::new(quad_buffer()), m.clone());
-        fb.draw(
+        draw_with(
+            &mut fb,
             &mesh.parts[0].buffer,
             &m,
-            &block,
-            None,
+            &state,
             Viewport::full(16, 16),
         );
         let covered = fb.coverage().iter().filter(|&&c| c).count();

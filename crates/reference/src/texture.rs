@@ -28,6 +28,14 @@ impl Texture2D {
         Self::from_stored(image::imageops::flip_vertical(img))
     }
 
+    /// A render target's colour, stored top row first, with no mip chain
+    /// (as the GPU backends keep a target: one level, `LINEAR` filtering).
+    pub fn from_target(img: &image::RgbaImage) -> Self {
+        Self {
+            levels: vec![image::imageops::flip_vertical(img)],
+        }
+    }
+
     fn from_stored(level0: image::RgbaImage) -> Self {
         Self {
             levels: farol_core::texture::mip_chain(level0),

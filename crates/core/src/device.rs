@@ -1,0 +1,256 @@
+//! The device contract: what OpenGL, wgpu and the CPU reference implement,
+//! and nothing more.
+//!
+//! A device makes resources — geometry from a [`Buffer`], textures from a
+//! [`TextureBinding`], render targets from a [`RenderTarget`], programs from
+//! a [`ProgramRef`] — on first sight and keeps them, and it runs two calls:
+//! [`Device::begin_pass`] (bind a target, clear it) and [`Device::draw`] (one
+//! draw with explicit [`DrawParameters`], as Fyrox's `DrawParameters` and
+//! three-d's `RenderStates`). Everything else — which passes a frame has,
+//! what they clear, the order of the draws, which program and which states a
+//! material selects — is decided once, in core ([`crate::World::draw`]).
+
+use std::ops::Range;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use glam::Vec4;
+
+use crate::camera::Viewport;
+use crate::material::Material;
+use crate::mesh::Buffer;
+use crate::program::{Builtin, ProgramInterface};
+use crate::shader::ShaderHandle;
+use crate::state::State;
+
+/// The depth comparison a fragment must pass (GL's `glDepthFunc`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum DepthTest {
+    /// Always passes: no depth test.
+    Always,
+    /// Passes when nearer than what is stored (the course's default).
+    #[default]
+    Less,
+    /// Passes when nearer or equal (a skybox drawn at the far plane).
+    LessEqual,
+    /// Passes when equal (a second pass over the same geometry).
+    Equal,
+    /// Passes when farther.
+    Greater,
+}
+
+/// Which faces are culled; front faces wind counter-clockwise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Cull {
+    /// Both faces are drawn.
+    None,
+    /// Back faces are culled (the course's default).
+    #[default]
+    Back,
+    /// Front faces are culled (shadow maps, a skybox seen from inside).
+    Front,
+}
+
+/// How a fragment's colour combines with the target's: the course's
+/// `glBlendFunc` factors, the same for colour and alpha.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Blend {
+    /// No blending: the fragment replaces the target.
+    Opaque,
+    /// `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)` (the course's default).
+    #[default]
+    Alpha,
+    /// `(SRC_ALPHA, ONE)`.
+    Add,
+    /// `(ZERO, SRC_COLOR)`.
+    Multiply,
+}
+
+impl From<crate::BlendMode> for Blend {
+    fn from(mode: crate::BlendMode) -> Self {
+        match mode {
+            crate::BlendMode::Alpha => Self::Alpha,
+            crate::BlendMode::Add => Self::Add,
+            crate::BlendMode::Mul => Self::Multiply,
+        }
+    }
+}
+
+/// Every fixed-function state of one draw, given explicitly: a device sets
+/// exactly these and assumes nothing from the draw before.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct DrawParameters {
+    /// The depth test.
+    pub depth_test: DepthTest,
+    /// Whether passing fragments write depth.
+    pub depth_write: bool,
+    /// Face culling.
+    pub cull: Cull,
+    /// Blending.
+    pub blend: Blend,
+    /// Whether colour is written at all (`false`: depth only).
+    pub color_write: bool,
+    /// The viewport, top-left origin, pixels.
+    pub viewport: Viewport,
+    /// Fragments outside this rectangle are discarded (`None`: no scissor).
+    pub scissor: Option<Viewport>,
+}
+
+impl DrawParameters {
+    /// The course's states over `viewport`: `LESS` depth test with writes,
+    /// back faces culled, alpha blending, colour written, no scissor.
+    pub fn new(viewport: Viewport) -> Self {
+        Self {
+            depth_test: DepthTest::Less,
+            depth_write: true,
+            cull: Cull::Back,
+            blend: Blend::Alpha,
+            color_write: true,
+            viewport,
+            scissor: None,
+        }
+    }
+}
+
+/// Names a [`RenderTarget`]; devices key their copies by it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TargetId(u64);
+
+/// A texture a pass renders into and later draws sample: its size and
+/// attachments (RGBA8 UNORM colour, sampleable; 32-bit float depth). A
+/// device makes it the first time it sees its id and keeps it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct RenderTarget {
+    id: TargetId,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Whether it has a colour attachment.
+    pub color: bool,
+    /// Whether it has a depth attachment.
+    pub depth: bool,
+}
+
+impl RenderTarget {
+    /// A new target (an id no other target has) with colour and depth.
+    pub fn new(width: u32, height: u32) -> Self {
+        Self::with_attachments(width, height, true, true)
+    }
+
+    /// A new target with the attachments asked for (a shadow map: depth only).
+    pub fn with_attachments(width: u32, height: u32, color: bool, depth: bool) -> Self {
+        static NEXT: AtomicU64 = AtomicU64::new(1);
+        Self {
+            id: TargetId(NEXT.fetch_add(1, Ordering::Relaxed)),
+            width,
+            height,
+            color,
+            depth,
+        }
+    }
+
+    /// Its id.
+    pub fn id(&self) -> TargetId {
+        self.id
+    }
+}
+
+/// Where a pass draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Target {
+    /// What the device presents or reads back: a window's surface, an
+    /// offscreen image.
+    Screen,
+    /// A texture.
+    Texture(RenderTarget),
+}
+
+/// One pass: a target, the rectangle drawn, and what is cleared first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pass {
+    /// Where it draws.
+    pub target: Target,
+    /// The rectangle it covers (and clears), top-left origin.
+    pub viewport: Viewport,
+    /// Colour the viewport is cleared to (`None`: kept).
+    pub clear_color: Option<Vec4>,
+    /// Depth the viewport is cleared to (`None`: kept).
+    pub clear_depth: Option<f32>,
+}
+
+/// Which program a draw runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ProgramRef {
+    /// One farol ships; every device has it.
+    Builtin(Builtin),
+    /// One the user registered with the device (its interface was checked then).
+    Custom(ShaderHandle),
+}
+
+/// The most textures one draw binds.
+pub const MAX_TEXTURES: usize = 4;
+
+/// What a draw's texture slot (a sampler's unit) reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TextureBinding<'a> {
+    /// Nothing: the slot reads white (also what an image that failed to
+    /// load reads, warned once).
+    #[default]
+    None,
+    /// A 2D image file, loaded (and mipmapped) once per path.
+    Image(&'a Path),
+    /// A render target's colour, once a pass has drawn into it.
+    Target(RenderTarget),
+}
+
+/// One draw: explicit states, a program, the values its uniforms are written
+/// from, its textures by unit, and the geometry.
+#[derive(Debug, Clone)]
+pub struct Draw<'a> {
+    /// Fixed-function states.
+    pub parameters: DrawParameters,
+    /// The program.
+    pub program: ProgramRef,
+    /// Frame, camera and draw values (lights, matrices).
+    pub state: &'a State,
+    /// Material values.
+    pub material: &'a Material,
+    /// Textures by unit.
+    pub textures: [TextureBinding<'a>; MAX_TEXTURES],
+    /// The geometry: its vertices and indices.
+    pub geometry: &'a Arc<Buffer>,
+    /// The indices drawn.
+    pub indices: Range<u32>,
+    /// Instances drawn (1: not instanced).
+    pub instances: u32,
+}
+
+impl Draw<'_> {
+    /// The interface of a built-in program (`None` for a custom one: the
+    /// device knows its interface).
+    pub fn builtin_interface(&self) -> Option<&'static ProgramInterface> {
+        match self.program {
+            ProgramRef::Builtin(b) => Some(b.interface()),
+            ProgramRef::Custom(_) => None,
+        }
+    }
+}
+
+/// What OpenGL, wgpu and the reference implement. [`crate::World::draw`]
+/// calls it: for each pass `begin_pass`, its draws, `end_pass`.
+pub trait Device {
+    /// What can go wrong.
+    type Error;
+    /// Binds `pass.target`, sets the viewport and clears what the pass
+    /// clears, within the viewport. `state` holds the pass's frame and
+    /// camera values.
+    fn begin_pass(&mut self, pass: &Pass, state: &State) -> Result<(), Self::Error>;
+    /// Draws.
+    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error>;
+    /// Ends the pass (a device that records may encode it here).
+    fn end_pass(&mut self, _pass: &Pass, _state: &State) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}

@@ -1,0 +1,348 @@
+//! Programs declared once: each program's interface — its uniforms grouped by
+//! how often they change, its samplers by kind, its vertex attributes — as one
+//! Rust value, [`ProgramInterface`].
+//!
+//! From that one definition the GL backend resolves its default-block
+//! locations (`lights[i].field` included), farol-wgpu lays out its uniform
+//! block and bind groups, the reference reads the same values, and the tests
+//! check every shipped GLSL and WGSL source. A user's program is checked
+//! against the interface it names when it is created.
+//!
+//! farol ships three programs ([`Builtin`]): the Practice-5 [`LIGHTING`]
+//! program, [`UNLIT`] (texture × colour) and [`DEPTH_ONLY`].
+
+use std::sync::OnceLock;
+
+use crate::uniforms::{
+    BlockLayout, Frequency, LIGHT_FIELDS, MAX_LIGHTS, UniformId, block_layout_of,
+};
+
+/// The kind of texture a sampler reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SamplerKind {
+    /// A 2D RGBA8 texture (`sampler2D`, `texture_2d<f32>`).
+    Texture2D,
+    /// A cube map (`samplerCube`, `texture_cube<f32>`).
+    Cube,
+    /// A depth texture (`sampler2D` read as depth, `texture_depth_2d`).
+    Depth,
+}
+
+impl SamplerKind {
+    /// The GLSL type of the sampler.
+    pub fn glsl(self) -> &'static str {
+        match self {
+            Self::Texture2D | Self::Depth => "sampler2D",
+            Self::Cube => "samplerCube",
+        }
+    }
+}
+
+/// One sampler of a program: its name, kind and texture unit.
+///
+/// GL: `uniform sampler2D name;` on unit `unit`. WGSL: in group 1, a
+/// `sampler` named `name` at binding `2·unit` and its texture at `2·unit + 1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SamplerDecl {
+    /// Name of the sampler in the sources.
+    pub name: &'static str,
+    /// What it samples.
+    pub kind: SamplerKind,
+    /// Texture unit (GL) and binding pair (WGSL); the draw's texture slot.
+    pub unit: u32,
+}
+
+/// A vertex attribute a program may read, with its fixed location.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Attribute {
+    /// `vec3 vpos`, location 0.
+    Position,
+    /// `vec2 vtex`, location 1.
+    Texcoord,
+    /// `vec3 vnormal`, location 2.
+    Normal,
+}
+
+impl Attribute {
+    /// Every attribute, in [`crate::Vertex`] order.
+    pub const ALL: [Attribute; 3] = [Self::Position, Self::Texcoord, Self::Normal];
+
+    /// Name in the shaders.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Position => "vpos",
+            Self::Texcoord => "vtex",
+            Self::Normal => "vnormal",
+        }
+    }
+    /// GL attribute index and WGSL `@location`.
+    pub fn location(self) -> u32 {
+        self as u32
+    }
+    /// Number of `f32` components.
+    pub fn components(self) -> u32 {
+        match self {
+            Self::Texcoord => 2,
+            Self::Position | Self::Normal => 3,
+        }
+    }
+    /// Byte offset in [`crate::Vertex`].
+    pub fn offset(self) -> usize {
+        match self {
+            Self::Position => std::mem::offset_of!(crate::Vertex, position),
+            Self::Texcoord => std::mem::offset_of!(crate::Vertex, texcoord),
+            Self::Normal => std::mem::offset_of!(crate::Vertex, normal),
+        }
+    }
+}
+
+/// The interface of one program: everything a device, the frame and the
+/// tests need to know about it, declared once.
+#[derive(Debug)]
+pub struct ProgramInterface {
+    /// A short name for errors and logs (`"lighting"`).
+    pub name: &'static str,
+    /// The uniforms of core's vocabulary ([`GLOBAL_UNIFORMS`]) the program
+    /// declares, in the order its uniform block lays them out.
+    pub uniforms: &'static [UniformId],
+    /// Whether it declares `uniform Light lights[MAX_LIGHTS]` (last in the block).
+    pub lights: bool,
+    /// Its samplers, by unit.
+    pub samplers: &'static [SamplerDecl],
+    /// The vertex attributes it reads.
+    pub attributes: &'static [Attribute],
+    /// Whether it writes colour (`false`: depth only; the frame then masks
+    /// colour writes).
+    pub writes_color: bool,
+    layout: OnceLock<BlockLayout>,
+}
+
+impl ProgramInterface {
+    /// An interface; see the fields.
+    pub const fn new(
+        name: &'static str,
+        uniforms: &'static [UniformId],
+        lights: bool,
+        samplers: &'static [SamplerDecl],
+        attributes: &'static [Attribute],
+        writes_color: bool,
+    ) -> Self {
+        Self {
+            name,
+            uniforms,
+            lights,
+            samplers,
+            attributes,
+            writes_color,
+            layout: OnceLock::new(),
+        }
+    }
+
+    /// The byte layout of its uniform block (WGSL uniform address space /
+    /// std140), computed once.
+    pub fn block_layout(&self) -> &BlockLayout {
+        self.layout
+            .get_or_init(|| block_layout_of(self.uniforms, self.lights))
+    }
+
+    /// Whether the program declares this uniform (a light field counts when
+    /// it declares the light array).
+    pub fn uses(&self, id: UniformId) -> bool {
+        match id.as_light() {
+            Some(_) => self.lights,
+            None => self.uniforms.contains(&id),
+        }
+    }
+
+    /// Every uniform id it declares, light fields included, in block order.
+    pub fn uniform_ids(&self) -> impl Iterator<Item = UniformId> + '_ {
+        let lights = UniformId::all()
+            .filter(|id| id.as_light().is_some())
+            .take(if self.lights {
+                MAX_LIGHTS * LIGHT_FIELDS.len()
+            } else {
+                0
+            });
+        self.uniforms.iter().copied().chain(lights)
+    }
+
+    /// The uniforms it declares that change at `frequency`.
+    pub fn group(&self, frequency: Frequency) -> impl Iterator<Item = UniformId> + '_ {
+        self.uniform_ids()
+            .filter(move |id| id.frequency() == frequency)
+    }
+
+    /// The sampler on `unit`, if any.
+    pub fn sampler(&self, unit: u32) -> Option<&SamplerDecl> {
+        self.samplers.iter().find(|s| s.unit == unit)
+    }
+
+    /// The GLSL declarations of its uniforms and samplers, as a GL program
+    /// of this interface contains them (handy for writing one).
+    pub fn glsl_declarations(&self) -> String {
+        let mut s = String::new();
+        if self.lights {
+            s += &format!(
+                "#define MAX_LIGHTS {MAX_LIGHTS}\nstruct {} {{\n",
+                crate::uniforms::LIGHT_STRUCT
+            );
+            for d in LIGHT_FIELDS {
+                s += &format!("    {} {};\n", d.ty.glsl(), d.name);
+            }
+            s += "};\n";
+        }
+        for id in self.uniforms {
+            let d = id.decl();
+            s += &format!("uniform {} {};\n", d.ty.glsl(), d.name);
+        }
+        for sampler in self.samplers {
+            s += &format!("uniform {} {};\n", sampler.kind.glsl(), sampler.name);
+        }
+        if self.lights {
+            s += &format!(
+                "uniform {} {}[MAX_LIGHTS];\n",
+                crate::uniforms::LIGHT_STRUCT,
+                crate::uniforms::LIGHT_ARRAY
+            );
+        }
+        s
+    }
+}
+
+/// The colour texture's sampler: unit 0, 2D.
+pub const COLOR_SAMPLER: SamplerDecl = SamplerDecl {
+    name: "texSampler",
+    kind: SamplerKind::Texture2D,
+    unit: 0,
+};
+
+/// Practice 5's program: per-fragment Blinn-Phong in eye space,
+/// [`crate::lighting::shade`]. Shipped as `shaders/{glsl,wgsl}/lighting.*`.
+pub static LIGHTING: ProgramInterface = ProgramInterface::new(
+    "lighting",
+    &[
+        UniformId::MVP,
+        UniformId::MODEL_VIEW,
+        UniformId::NORMAL_MATRIX,
+        UniformId::AMBIENT,
+        UniformId::NUM_LIGHTS,
+        UniformId::MATERIAL_COLOR,
+        UniformId::SHININESS,
+        UniformId::USE_TEXTURE,
+    ],
+    true,
+    &[COLOR_SAMPLER],
+    &[Attribute::Position, Attribute::Texcoord, Attribute::Normal],
+    true,
+);
+
+/// The course's material with `lighting = false`: `materialColor`, times the
+/// colour texture when `useTexture` is 1. Shipped as `shaders/{glsl,wgsl}/unlit.*`.
+pub static UNLIT: ProgramInterface = ProgramInterface::new(
+    "unlit",
+    &[
+        UniformId::MVP,
+        UniformId::MATERIAL_COLOR,
+        UniformId::USE_TEXTURE,
+    ],
+    false,
+    &[COLOR_SAMPLER],
+    &[Attribute::Position, Attribute::Texcoord],
+    true,
+);
+
+/// Depth only: positions through `mvp`, no colour (a shadow map's pass, a
+/// depth pre-pass, an invisible occluder). Shipped as `shaders/{glsl,wgsl}/depth.*`.
+pub static DEPTH_ONLY: ProgramInterface = ProgramInterface::new(
+    "depth-only",
+    &[UniformId::MVP],
+    false,
+    &[],
+    &[Attribute::Position],
+    false,
+);
+
+/// The programs farol ships, which every device implements.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Builtin {
+    /// [`LIGHTING`].
+    Lighting,
+    /// [`UNLIT`].
+    Unlit,
+    /// [`DEPTH_ONLY`].
+    DepthOnly,
+}
+
+impl Builtin {
+    /// Every built-in program.
+    pub const ALL: [Builtin; 3] = [Self::Lighting, Self::Unlit, Self::DepthOnly];
+
+    /// Its interface.
+    pub fn interface(self) -> &'static ProgramInterface {
+        match self {
+            Self::Lighting => &LIGHTING,
+            Self::Unlit => &UNLIT,
+            Self::DepthOnly => &DEPTH_ONLY,
+        }
+    }
+
+    /// Its index in [`Builtin::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The name scene files use: `lighting`, `unlit`, `depth-only`.
+    pub fn name(self) -> &'static str {
+        self.interface().name
+    }
+
+    /// The program named `name` ([`Builtin::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|b| b.name() == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uniforms::GLOBAL_UNIFORMS;
+
+    #[test]
+    fn the_shipped_programs_cover_the_vocabulary_and_group_it() {
+        for (i, d) in GLOBAL_UNIFORMS.iter().enumerate() {
+            let id = UniformId::all().nth(i).unwrap_or(UniformId::MVP);
+            assert!(
+                Builtin::ALL.iter().any(|b| b.interface().uses(id)),
+                "{} unused",
+                d.name
+            );
+        }
+        let frame: Vec<_> = LIGHTING.group(Frequency::Frame).collect();
+        assert_eq!(frame.len(), 1 + MAX_LIGHTS * LIGHT_FIELDS.len());
+        assert_eq!(
+            LIGHTING.group(Frequency::Draw).collect::<Vec<_>>(),
+            [
+                UniformId::MVP,
+                UniformId::MODEL_VIEW,
+                UniformId::NORMAL_MATRIX
+            ]
+        );
+        assert_eq!(UNLIT.block_layout().size, 96);
+        assert_eq!(DEPTH_ONLY.block_layout().size, 64);
+        assert!(!DEPTH_ONLY.uses(UniformId::light(0, crate::uniforms::LightField::Color)));
+        for b in Builtin::ALL {
+            assert_eq!(Builtin::from_name(b.name()), Some(b));
+        }
+    }
+
+    #[test]
+    fn glsl_declarations_name_every_member() {
+        let g = LIGHTING.glsl_declarations();
+        for id in LIGHTING.uniforms {
+            assert!(g.contains(&format!("{} {};", id.ty().glsl(), id.decl().name)));
+        }
+        assert!(g.contains("uniform sampler2D texSampler;"));
+        assert!(g.contains("uniform Light lights[MAX_LIGHTS];"));
+        assert!(!DEPTH_ONLY.glsl_declarations().contains("Light"));
+    }
+}

@@ -1,0 +1,178 @@
+//! The shipped programs on the CPU: Rust implementations of the same
+//! interfaces ([`farol_core::program`]) the GLSL and WGSL sources implement.
+//! They read their uniforms from the [`UniformBlock`] core's code wrote, as
+//! the GPU programs read theirs; [`farol_core::lighting::shade`] stays the one
+//! lighting formula.
+
+use farol_core::glam::{Vec2, Vec3, Vec4};
+use farol_core::lighting::{Fragment, LightUniform, shade};
+use farol_core::program::{DEPTH_ONLY, LIGHTING, ProgramInterface, UNLIT};
+use farol_core::uniforms::{UniformBlock, UniformId};
+use farol_core::{Builtin, MAX_TEXTURES, Vertex};
+
+use crate::texture::Texture2D;
+
+/// What a vertex stage outputs for one vertex: the clip position and the
+/// varyings every shipped program passes on.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Varying {
+    /// Clip-space position (OpenGL depth range).
+    pub clip: Vec4,
+    /// Eye-space position.
+    pub eye: Vec3,
+    /// Eye-space normal.
+    pub normal: Vec3,
+    /// Texture coordinates.
+    pub uv: Vec2,
+}
+
+impl Varying {
+    pub(crate) fn lerp(a: &Self, b: &Self, t: f32) -> Self {
+        Self {
+            clip: a.clip.lerp(b.clip, t),
+            eye: a.eye.lerp(b.eye, t),
+            normal: a.normal.lerp(b.normal, t),
+            uv: a.uv.lerp(b.uv, t),
+        }
+    }
+}
+
+/// One fragment's interpolated varyings, and the texture coordinates one
+/// pixel right and one pixel down (a GPU's derivatives, for the level of detail).
+#[derive(Debug, Clone, Copy)]
+pub struct FragmentInput {
+    /// Interpolated eye-space position.
+    pub eye: Vec3,
+    /// Interpolated (not renormalised) eye-space normal.
+    pub normal: Vec3,
+    /// Interpolated texture coordinates.
+    pub uv: Vec2,
+    /// Their change one pixel to the right.
+    pub uv_dx: Vec2,
+    /// Their change one pixel down.
+    pub uv_dy: Vec2,
+}
+
+/// What a fragment stage reads besides its input: the block, the block's
+/// lights (collected once per draw) and the textures by unit.
+#[derive(Debug, Clone, Copy)]
+pub struct Resources<'a> {
+    /// The program's uniforms.
+    pub uniforms: &'a UniformBlock,
+    /// `lights[0..numLights]`, when the program declares them.
+    pub lights: &'a [LightUniform],
+    /// Textures by unit (`None`: white).
+    pub textures: [Option<&'a Texture2D>; MAX_TEXTURES],
+}
+
+impl Resources<'_> {
+    /// Samples unit `unit` at the fragment's coordinates as a GPU's
+    /// mipmapped sampler does; white for an empty unit.
+    pub fn sample(&self, unit: usize, input: &FragmentInput) -> Vec4 {
+        match self.textures[unit] {
+            Some(t) => t.sample_lod(input.uv, t.lod(input.uv_dx, input.uv_dy)),
+            None => Vec4::ONE,
+        }
+    }
+}
+
+/// A program on the CPU: its interface, its vertex stage and its fragment stage.
+pub trait CpuProgram: std::fmt::Debug {
+    /// The interface it implements (the one its GPU versions are checked against).
+    fn interface(&self) -> &'static ProgramInterface;
+    /// The vertex stage.
+    fn vertex(&self, uniforms: &UniformBlock, vertex: &Vertex) -> Varying;
+    /// The fragment stage: the colour, before blending.
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4;
+}
+
+/// `shaders/*/lighting.*`: per-fragment Blinn-Phong in eye space.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Lighting;
+
+/// `base = materialColor`, times texture unit 0 when `useTexture` is 1.
+fn base_color(resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+    let u = resources.uniforms;
+    let base = u.vec4(UniformId::MATERIAL_COLOR);
+    if u.int(UniformId::USE_TEXTURE) == 1 {
+        base * resources.sample(0, input)
+    } else {
+        base
+    }
+}
+
+impl CpuProgram for Lighting {
+    fn interface(&self) -> &'static ProgramInterface {
+        &LIGHTING
+    }
+    fn vertex(&self, u: &UniformBlock, v: &Vertex) -> Varying {
+        Varying {
+            clip: u.mat4(UniformId::MVP) * v.position.extend(1.0),
+            eye: u.mat4(UniformId::MODEL_VIEW).transform_point3(v.position),
+            normal: (u.mat3(UniformId::NORMAL_MATRIX) * v.normal).normalize(),
+            uv: v.texcoord,
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        let u = resources.uniforms;
+        let fragment = Fragment {
+            position: input.eye,
+            normal: input.normal,
+            base_color: base_color(resources, input),
+        };
+        shade(
+            &fragment,
+            u.float(UniformId::SHININESS),
+            u.vec3(UniformId::AMBIENT),
+            resources.lights,
+        )
+    }
+}
+
+/// `shaders/*/unlit.*`: texture × colour.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Unlit;
+
+impl CpuProgram for Unlit {
+    fn interface(&self) -> &'static ProgramInterface {
+        &UNLIT
+    }
+    fn vertex(&self, u: &UniformBlock, v: &Vertex) -> Varying {
+        Varying {
+            clip: u.mat4(UniformId::MVP) * v.position.extend(1.0),
+            uv: v.texcoord,
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        base_color(resources, input)
+    }
+}
+
+/// `shaders/*/depth.*`: positions only; the colour it returns is never written.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct DepthOnly;
+
+impl CpuProgram for DepthOnly {
+    fn interface(&self) -> &'static ProgramInterface {
+        &DEPTH_ONLY
+    }
+    fn vertex(&self, u: &UniformBlock, v: &Vertex) -> Varying {
+        Varying {
+            clip: u.mat4(UniformId::MVP) * v.position.extend(1.0),
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, _: &Resources<'_>, _: &FragmentInput) -> Vec4 {
+        Vec4::ZERO
+    }
+}
+
+/// The CPU version of a built-in program.
+pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
+    match program {
+        Builtin::Lighting => &Lighting,
+        Builtin::Unlit => &Unlit,
+        Builtin::DepthOnly => &DepthOnly,
+    }
+}

@@ -1,0 +1,41 @@
+// farol's unlit program in WGSL: the course's material with lighting off,
+// the material's colour times its texture (farol_core::program::UNLIT; the
+// backend checks this file against it).
+
+struct Uniforms {
+    mvp: mat4x4<f32>,
+    materialColor: vec4<f32>,
+    useTexture: i32,
+}
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+@group(1) @binding(0) var texSampler: sampler;
+@group(1) @binding(1) var texImage: texture_2d<f32>;
+// -1 when drawing into a render target (see lighting.wgsl).
+override flip_y: f32 = 1.0;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) ftex: vec2<f32>,
+}
+
+@vertex
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>) -> VertexOut {
+    var out: VertexOut;
+    out.ftex = vtex;
+    let clip = u.mvp * vec4<f32>(vpos, 1.0);
+    // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
+    out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    var base = u.materialColor;
+    // Sampled unconditionally (uniform control flow); used only with a texture.
+    let texel = textureSample(texImage, texSampler, in.ftex);
+    if (u.useTexture == 1) {
+        base = base * texel;
+    }
+    return base;
+}
