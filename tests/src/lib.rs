@@ -139,14 +139,17 @@ pub fn record(world: &mut farol_core::World) -> RecordingRenderer {
 }
 
 /// Whether every part of these draws is opaque (alpha blending of an
-/// alpha-1 colour, and the fixtures' textures are opaque) and writes depth,
-/// so that the nearest surface under a pixel is what it shows, whatever the
-/// order of the draws: where the end-to-end oracle
+/// alpha-1 colour, and the fixtures' textures are opaque), writes depth and
+/// colour, so that the nearest surface under a pixel is what it shows,
+/// whatever the order of the draws: where the end-to-end oracle
 /// ([`scene_oracle::SceneOracle`], which shades the nearest surface) applies.
 pub fn all_opaque(draws: &[RecordedDraw]) -> bool {
     draws.iter().all(|d| {
         let m = &d.part.material;
-        m.blend() == farol_core::BlendMode::Alpha && m.color().w == 1.0 && m.depth_write()
+        m.blend() == farol_core::BlendMode::Alpha
+            && m.color().w == 1.0
+            && m.depth_write()
+            && d.parameters.color_write
     })
 }
 

@@ -81,7 +81,7 @@ struct Row {
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
 /// lighting off,
 /// culling off, depth writes off, texture minification and the real bunny.
-const SCENE_COUNT: usize = 19;
+const SCENE_COUNT: usize = 20;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -263,8 +263,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 3 >= files.len(),
-        "the end-to-end oracle applies to all but the blending, transparent-order and depth-write scenes"
+        with_file_oracle + 4 >= files.len(),
+        "the end-to-end oracle applies to all but the blending, transparent-order, depth-write \
+         and depth-only scenes (whose pictures depend on the order of the draws)"
     );
     assert!(
         failures.is_empty(),

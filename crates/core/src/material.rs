@@ -141,8 +141,10 @@ impl Material {
     /// 1, a texture with an alpha channel, or no depth writes — and not
     /// because of the blend mode alone (every material blends, alpha by
     /// default, as in the course).
+    /// A depth-only material draws no colour, so it is never transparent.
     pub fn is_transparent(&self) -> bool {
-        self.color.w < 1.0 || self.texture_alpha || !self.depth_write
+        self.program != Some(Builtin::DepthOnly)
+            && (self.color.w < 1.0 || self.texture_alpha || !self.depth_write)
     }
     /// The normal map (kept for the normal-mapping practice; not yet sampled).
     pub fn normal_texture(&self) -> Option<&PathBuf> {
@@ -316,6 +318,32 @@ mod tests {
     use glam::{Mat4, Quat, Vec3};
 
     use super::*;
+
+    #[test]
+    fn the_program_and_states_are_the_materials_to_decide() {
+        let state = State::default();
+        let mut m = Material::with_color(Vec4::new(1.0, 1.0, 1.0, 0.5));
+        assert_eq!(m.program(&state), ProgramRef::Builtin(Builtin::Lighting));
+        m.set_lighting(false);
+        assert_eq!(m.program(&state), ProgramRef::Builtin(Builtin::Unlit));
+        assert!(m.is_transparent());
+        m.set_builtin_program(Some(Builtin::DepthOnly));
+        assert_eq!(m.program(&state), ProgramRef::Builtin(Builtin::DepthOnly));
+        // Depth only draws no colour: never among the transparent parts.
+        assert!(!m.is_transparent());
+        let p = m.draw_parameters(Viewport::full(4, 4), m.program(&state));
+        assert!(!p.color_write && p.depth_write);
+        m.set_shader(Some(ShaderHandle(3)));
+        assert_eq!(m.program(&state), ProgramRef::Custom(ShaderHandle(3)));
+        m.set_culling(false);
+        m.set_blend(crate::BlendMode::Add);
+        let p = m.draw_parameters(Viewport::full(4, 4), m.program(&state));
+        assert_eq!(
+            (p.cull, p.blend, p.color_write),
+            (Cull::None, crate::Blend::Add, true)
+        );
+        assert_eq!(p.depth_test, crate::DepthTest::Less);
+    }
 
     #[test]
     fn normal_matrix_keeps_normals_perpendicular_under_non_uniform_scale() {

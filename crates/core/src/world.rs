@@ -198,6 +198,8 @@ impl World {
     /// One camera's pass: the opaque parts in the world's order, then the
     /// transparent ones from the farthest to the nearest, by the eye-space
     /// depth of their bounds' centre; equal depths keep the world's order.
+    /// A part that samples the pass's own target is left out of it (reading
+    /// a texture while drawing into it is undefined in GL and refused by wgpu).
     fn draw_pass<D: Device>(&mut self, pass: &Pass, device: &mut D) -> Result<(), D::Error> {
         device.begin_pass(pass, &self.state)?;
         self.transparent.clear();
@@ -205,6 +207,9 @@ impl World {
             let Some(model) = e.as_model() else { continue };
             self.state.model = e.transform.matrix();
             for (p, part) in model.mesh.parts.iter().enumerate() {
+                if samples_own_target(&part.material, pass) {
+                    continue;
+                }
                 if part.material.is_transparent() {
                     let centre =
                         (self.state.view * self.state.model).transform_point3(part.buffer.centre());
@@ -253,6 +258,16 @@ impl World {
                 "{enabled} lights are enabled but shaders take {MAX_LIGHTS}: using the first {MAX_LIGHTS}"
             );
         }
+    }
+}
+
+/// Whether `material` samples the render target `pass` draws into.
+fn samples_own_target(material: &crate::Material, pass: &Pass) -> bool {
+    match pass.target {
+        Target::Screen => false,
+        Target::Texture(t) => material
+            .textures()
+            .contains(&crate::TextureBinding::Target(t)),
     }
 }
 

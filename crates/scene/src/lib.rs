@@ -36,6 +36,7 @@
 //! culling = true
 //! depth_write = true
 //! lighting = true                 #   false: colour × texture, unlit
+//! program = "lighting"            # optional: lighting, unlit or depth-only
 //!
 //! [[light]]
 //! kind = "point"
@@ -217,6 +218,31 @@ pub struct ModelSection {
     pub depth_write: Option<bool>,
     /// Overrides every buffer's lighting (false: colour × texture, unlit).
     pub lighting: Option<bool>,
+    /// Draws every buffer with this built-in program (default: lighting, or
+    /// unlit where lighting is off).
+    pub program: Option<ProgramSection>,
+}
+
+/// A `program` key: the programs farol ships.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProgramSection {
+    /// Practice 5's lighting.
+    Lighting,
+    /// Colour × texture.
+    Unlit,
+    /// Depth only: writes depth, no colour (an invisible occluder).
+    DepthOnly,
+}
+
+impl From<ProgramSection> for farol_core::Builtin {
+    fn from(p: ProgramSection) -> Self {
+        match p {
+            ProgramSection::Lighting => Self::Lighting,
+            ProgramSection::Unlit => Self::Unlit,
+            ProgramSection::DepthOnly => Self::DepthOnly,
+        }
+    }
 }
 
 /// A `blend` key: the course's blend modes.
@@ -482,13 +508,14 @@ impl SceneFile {
         // them once too).
         let mut loaded: HashMap<PathBuf, Arc<Mesh>> = HashMap::new();
         // (file, colour override as bits, shininess, blend, culling, depth
-        // writes, lighting overrides) → the mesh.
+        // writes, lighting overrides, program) → the mesh.
         type Variant = (
             PathBuf,
             Option<[u32; 4]>,
             Option<u16>,
             Option<BlendSection>,
             [Option<bool>; 3],
+            Option<ProgramSection>,
         );
         let mut variants: HashMap<Variant, Arc<Mesh>> = HashMap::new();
         for (index, m) in self.model.iter().enumerate() {
@@ -513,17 +540,23 @@ impl SceneFile {
                 m.shininess,
                 m.blend,
                 [m.culling, m.depth_write, m.lighting],
+                m.program,
             );
             let mesh = variants
                 .entry(variant)
                 .or_insert_with(|| {
                     let overrides = m.overrides();
-                    if overrides == farol_mesh_xml::MaterialElement::default() {
+                    if overrides == farol_mesh_xml::MaterialElement::default()
+                        && m.program.is_none()
+                    {
                         return base;
                     }
                     let mut mesh = Mesh::clone(&base);
                     for part in &mut mesh.parts {
                         overrides.apply_to(&mut part.material, base_dir);
+                        if let Some(p) = m.program {
+                            part.material.set_builtin_program(Some(p.into()));
+                        }
                     }
                     Arc::new(mesh)
                 })
@@ -661,6 +694,21 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("model[0].shininess"), "{e}");
+        let e = SceneFile::parse(
+            &format!("{MINIMAL}[[model]]\nmesh = \"a.msh.xml\"\nprogram = \"toon\"\n"),
+            Path::new("g.toml"),
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().starts_with("g.toml:5:") && e.to_string().contains("toon"),
+            "{e}"
+        );
+        let s = SceneFile::parse(
+            &format!("{MINIMAL}[[model]]\nmesh = \"a.msh.xml\"\nprogram = \"depth-only\"\n"),
+            Path::new("g.toml"),
+        )
+        .unwrap();
+        assert_eq!(s.model[0].program, Some(ProgramSection::DepthOnly));
     }
 
     #[test]
