@@ -2,7 +2,10 @@
 //! core (`World::update` + `World::draw` + `Material::prepare`) and in each
 //! backend's draw path: the GL renderer's whole frame, and the wgpu renderer's
 //! recording of the frame (its submission, inside wgpu, is measured and
-//! printed, not asserted: those allocations are wgpu-core's own).
+//! printed, not asserted: those allocations are wgpu-core's own). Core and
+//! the wgpu recording are measured with a streamed buffer rewritten every
+//! frame too (a particle system's); on GL the stream's `glBufferSubData`
+//! allocates inside Mesa, so it is measured apart and bounded.
 //!
 //! Counted by a global allocator that counts only on the measuring thread.
 
@@ -62,13 +65,51 @@ fn demo_world() -> World {
     file.build(&scene, 0.0).unwrap().world
 }
 
+/// The demo scene and a streamed quad.
+fn demo_world_with_stream() -> World {
+    let mut world = demo_world();
+    world.add(streamed_quad());
+    world
+}
+
+/// A quad whose update hook rewrites its buffer in place every frame,
+/// moving it: streamed geometry.
+fn streamed_quad() -> farol_core::Entity {
+    use farol_core::glam::{Vec2, Vec3};
+    use farol_core::{Buffer, Entity, Material, Mesh, Vertex};
+    let quad = |x: f32| {
+        [(x, 0.0), (x + 0.3, 0.0), (x + 0.3, 0.3), (x, 0.3)]
+            .map(|(x, y)| Vertex::new(Vec3::new(x, y, 0.5), Vec2::ZERO, Vec3::Z))
+    };
+    let mut mesh = Mesh::new();
+    mesh.add_buffer(
+        std::sync::Arc::new(Buffer::new(quad(0.0).to_vec(), vec![0, 1, 2, 0, 2, 3]).unwrap()),
+        Material::new(),
+    );
+    let mut phase = 0.0_f32;
+    Entity::model("stream", std::sync::Arc::new(mesh)).with_update(move |e, dt| {
+        phase = (phase + dt) % 1.0;
+        let Some(model) = e.as_model_mut() else {
+            return;
+        };
+        let Some(mesh) = std::sync::Arc::get_mut(&mut model.mesh) else {
+            return;
+        };
+        if let Some(buffer) = std::sync::Arc::get_mut(&mut mesh.parts[0].buffer) {
+            buffer
+                .rewrite(&quad(phase - 0.5), &[0, 1, 2, 0, 2, 3])
+                .unwrap();
+        }
+    })
+}
+
 const WARM_UP: usize = 3;
 const MEASURED: usize = 20;
 
 #[test]
 fn steady_state_frames_do_not_allocate() {
     // Core: update + draw + prepare into a shader that keeps nothing.
-    let mut world = demo_world();
+    let mut world = demo_world_with_stream();
     let mut null = farol_bench::NullRenderer::default();
     for _ in 0..WARM_UP {
         world.update(1.0 / 30.0);
@@ -101,13 +142,28 @@ fn steady_state_frames_do_not_allocate() {
             gl.render(&mut world, &target).unwrap();
         }
     });
+    // With the stream: each frame rewrites its two GL buffers with
+    // glBufferSubData, in which llvmpipe maps a transfer (a malloc of its
+    // own, measured at about one per call): farol's path allocates nothing
+    // (the frame above), the driver's is bounded here.
+    let mut streaming = demo_world_with_stream();
+    for _ in 0..WARM_UP {
+        streaming.update(1.0 / 30.0);
+        gl.render(&mut streaming, &target).unwrap();
+    }
+    let gl_stream = allocations(|| {
+        for _ in 0..MEASURED {
+            streaming.update(1.0 / 30.0);
+            gl.render(&mut streaming, &target).unwrap();
+        }
+    });
 
     // wgpu: recording the frame (World::draw into the renderer); then, measured
     // apart, wgpu's own encoding and submission.
     let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
     let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
     let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
-    let mut world = demo_world();
+    let mut world = demo_world_with_stream();
     for _ in 0..WARM_UP {
         world.update(1.0 / 30.0);
         wgpu.render(&mut world, &target).unwrap();
@@ -124,9 +180,26 @@ fn steady_state_frames_do_not_allocate() {
         wgpu_submit += allocations(|| wgpu.submit(color, depth));
     }
     println!(
-        "allocations over {MEASURED} steady-state frames: core {core}, gl {gl_frame}, wgpu recording {wgpu_record}, wgpu submission (inside wgpu) {wgpu_submit}"
+        "allocations over {MEASURED} steady-state frames: core {core}, gl {gl_frame} \
+         (with the stream: {gl_stream}, the driver's), wgpu recording {wgpu_record}, \
+         wgpu submission (inside wgpu) {wgpu_submit}"
+    );
+    let generation = |w: &World| {
+        w.entities()
+            .filter_map(|(_, e)| e.as_model())
+            .map(|m| m.mesh.parts[0].buffer.generation())
+            .max()
+    };
+    assert_eq!(
+        generation(&world),
+        Some((WARM_UP + MEASURED) as u64),
+        "the stream was rewritten every frame"
     );
     assert_eq!(core, 0, "core allocates per frame");
     assert_eq!(gl_frame, 0, "the GL draw path allocates per frame");
+    assert!(
+        gl_stream <= 3 * MEASURED,
+        "rewriting a stream's two GL buffers allocates more than the driver's transfers: {gl_stream}"
+    );
     assert_eq!(wgpu_record, 0, "the wgpu draw path allocates per frame");
 }

@@ -15,6 +15,8 @@ pub struct GpuBuffer {
     vbo: glow::Buffer,
     ibo: glow::Buffer,
     index_count: i32,
+    /// Bytes the vertex and index buffers hold (a rewrite that fits reuses them).
+    capacity: (usize, usize),
 }
 
 impl std::fmt::Debug for GpuBuffer {
@@ -60,8 +62,53 @@ impl GpuBuffer {
                 vbo,
                 ibo,
                 index_count,
+                capacity: (
+                    size_of_val(buffer.vertices()),
+                    size_of_val(buffer.indices()),
+                ),
             })
         }
+    }
+
+    /// Brings the copy up to date with a rewritten (streamed) buffer: the
+    /// same GL buffers, written with `glBufferSubData` while the contents
+    /// fit, else given new storage (`DYNAMIC_DRAW`: it streams). Unbinds the
+    /// vertex array.
+    pub fn rewrite(&mut self, buffer: &Buffer) -> Result<(), GlError> {
+        self.index_count = i32::try_from(buffer.indices().len()).map_err(|_| {
+            GlError::Gl(format!(
+                "{} indices exceed what one GL draw takes",
+                buffer.indices().len()
+            ))
+        })?;
+        let vertices: &[u8] = bytemuck::cast_slice(buffer.vertices());
+        let indices: &[u8] = bytemuck::cast_slice(buffer.indices());
+        // SAFETY: a current context; the element buffer is bound through
+        // this buffer's own VAO, which is unbound after.
+        unsafe {
+            let gl = &self.gl;
+            gl.bind_vertex_array(Some(self.vao));
+            for (target, object, bytes, capacity) in [
+                (glow::ARRAY_BUFFER, self.vbo, vertices, &mut self.capacity.0),
+                (
+                    glow::ELEMENT_ARRAY_BUFFER,
+                    self.ibo,
+                    indices,
+                    &mut self.capacity.1,
+                ),
+            ] {
+                gl.bind_buffer(target, Some(object));
+                if bytes.len() <= *capacity {
+                    gl.buffer_sub_data_u8_slice(target, 0, bytes);
+                } else {
+                    gl.buffer_data_u8_slice(target, bytes, glow::DYNAMIC_DRAW);
+                    *capacity = bytes.len();
+                }
+            }
+            gl.bind_vertex_array(None);
+            gl.bind_buffer(glow::ARRAY_BUFFER, None);
+        }
+        Ok(())
     }
 
     /// Enables and lays out `vpos`, `vtex`, `vnormal` over the bound VBO.

@@ -418,16 +418,27 @@ impl Device for GlRenderer {
             self.bound.program = Some(program.raw());
         }
         program.write_uniforms(draw);
-        let bound = &mut self.bound;
         let image = match draw.textures[0] {
             TextureBinding::Image(path) => Some(path),
             _ => None,
         };
-        let buffer = self.cache.buffer(draw.geometry, image, |b| {
-            // Uploading binds (then unbinds) the new vertex array.
-            bound.vao = None;
-            GpuBuffer::new(gl.clone(), b)
-        })?;
+        // Uploading or rewriting binds (then unbinds) a vertex array.
+        let touched = std::cell::Cell::new(false);
+        let buffer = self.cache.streamed(
+            draw.geometry,
+            image,
+            |b| {
+                touched.set(true);
+                GpuBuffer::new(gl.clone(), b)
+            },
+            |gpu, b| {
+                touched.set(true);
+                gpu.rewrite(b)
+            },
+        )?;
+        if touched.get() {
+            self.bound.vao = None;
+        }
         if self.bound.vao != Some(buffer.vao()) {
             buffer.bind();
             self.bound.vao = Some(buffer.vao());

@@ -94,6 +94,11 @@ pub struct WgpuRenderer {
     align: usize,
     // The frame being recorded (capacities kept between frames).
     staging: Vec<u8>,
+    /// Streamed buffers' new contents, written at submission (so that
+    /// recording stays free of wgpu's own allocations): the bytes, and
+    /// where each run of them goes.
+    streamed: Vec<u8>,
+    stream_writes: Vec<(wgpu::Buffer, std::ops::Range<usize>)>,
     passes: Vec<PassRecord>,
     draws: Vec<DrawRecord>,
     format: wgpu::TextureFormat,
@@ -205,6 +210,8 @@ impl WgpuRenderer {
             binding_size,
             align,
             staging: Vec::new(),
+            streamed: Vec::new(),
+            stream_writes: Vec::new(),
             passes: Vec::new(),
             draws: Vec::new(),
             format: COLOR_FORMAT,
@@ -334,8 +341,16 @@ impl WgpuRenderer {
         image: Option<&Path>,
     ) -> Result<&GpuMesh, WgpuError> {
         let (device, queue) = (&self.device, &self.queue);
-        self.cache
-            .buffer(buffer, image, |b| upload_mesh(device, queue, b))
+        let pending = Pending {
+            bytes: &mut self.streamed,
+            writes: &mut self.stream_writes,
+        };
+        self.cache.streamed(
+            buffer,
+            image,
+            |b| upload_mesh(device, queue, b),
+            |gpu, b| rewrite_mesh(device, queue, gpu, b, pending),
+        )
     }
 
     /// The texture bind group for unit 0: its image, a render target's
@@ -406,6 +421,8 @@ impl WgpuRenderer {
         }
         self.format = format;
         self.staging.clear();
+        self.streamed.clear();
+        self.stream_writes.clear();
         self.passes.clear();
         self.draws.clear();
         world.draw(self)
@@ -450,6 +467,9 @@ impl WgpuRenderer {
         if !self.staging.is_empty() {
             self.queue
                 .write_buffer(&self.uniform_buffer, 0, &self.staging);
+        }
+        for (buffer, range) in &self.stream_writes {
+            write(&self.queue, buffer, &self.streamed[range.clone()]);
         }
         let mut encoder = self.device.create_command_encoder(&Default::default());
         for pass in &self.passes {
@@ -708,14 +728,8 @@ impl Device for WgpuRenderer {
     }
 }
 
-/// Uploads a buffer's vertices and indices, refusing one larger than the
-/// device's buffer limit. Created unmapped and filled through the queue: a
-/// lost device then yields an error, where mapped-at-creation would panic.
-fn upload_mesh(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    buffer: &Buffer,
-) -> Result<GpuMesh, WgpuError> {
+/// Refuses a buffer larger than the device's buffer limit.
+fn check_size(device: &wgpu::Device, buffer: &Buffer) -> Result<(), WgpuError> {
     let bytes = std::mem::size_of_val(buffer.vertices())
         .max(std::mem::size_of_val(buffer.indices())) as u64;
     let limit = device.limits().max_buffer_size;
@@ -724,37 +738,109 @@ fn upload_mesh(
             "a mesh buffer of {bytes} bytes exceeds this device's limit of {limit} bytes"
         )));
     }
-    let make = |label, bytes: &[u8], usage| {
-        let b = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size: (bytes.len() as u64)
-                .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
-                .max(4),
-            usage: usage | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let whole = bytes.len() - bytes.len() % 4;
-        queue.write_buffer(&b, 0, &bytes[..whole]);
-        if whole < bytes.len() {
-            let mut tail = [0u8; 4];
-            tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
-            queue.write_buffer(&b, whole as u64, &tail);
-        }
-        b
-    };
-    let vertices = make(
-        "farol vertices",
-        bytemuck::cast_slice(buffer.vertices()),
-        wgpu::BufferUsages::VERTEX,
-    );
-    let indices = make(
-        "farol indices",
-        bytemuck::cast_slice(buffer.indices()),
-        wgpu::BufferUsages::INDEX,
-    );
+    Ok(())
+}
+
+/// Writes `bytes` at the start of `b` (a trailing partial word padded).
+fn write(queue: &wgpu::Queue, b: &wgpu::Buffer, bytes: &[u8]) {
+    let whole = bytes.len() - bytes.len() % 4;
+    queue.write_buffer(b, 0, &bytes[..whole]);
+    if whole < bytes.len() {
+        let mut tail = [0u8; 4];
+        tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
+        queue.write_buffer(b, whole as u64, &tail);
+    }
+}
+
+/// A GPU buffer holding `bytes`. Created unmapped and filled through the
+/// queue: a lost device then yields an error, where mapped-at-creation would
+/// panic.
+fn make(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    let b = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: (bytes.len() as u64)
+            .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
+            .max(4),
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    write(queue, &b, bytes);
+    b
+}
+
+/// Uploads a buffer's vertices and indices, refusing one larger than the
+/// device's buffer limit.
+fn upload_mesh(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &Buffer,
+) -> Result<GpuMesh, WgpuError> {
+    check_size(device, buffer)?;
     Ok(GpuMesh {
-        vertices,
-        indices,
+        vertices: make(
+            device,
+            queue,
+            "farol vertices",
+            bytemuck::cast_slice(buffer.vertices()),
+            wgpu::BufferUsages::VERTEX,
+        ),
+        indices: make(
+            device,
+            queue,
+            "farol indices",
+            bytemuck::cast_slice(buffer.indices()),
+            wgpu::BufferUsages::INDEX,
+        ),
         count: buffer.indices().len() as u32,
     })
+}
+
+/// Writes kept for submission: bytes, and where each run of them goes.
+struct Pending<'a> {
+    bytes: &'a mut Vec<u8>,
+    writes: &'a mut Vec<(wgpu::Buffer, std::ops::Range<usize>)>,
+}
+
+/// Brings a copy up to date with a rewritten (streamed) buffer: written in
+/// place at submission while the contents fit, else in new GPU buffers.
+fn rewrite_mesh(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    gpu: &mut GpuMesh,
+    buffer: &Buffer,
+    pending: Pending<'_>,
+) -> Result<(), WgpuError> {
+    check_size(device, buffer)?;
+    for (target, bytes, label, usage) in [
+        (
+            &mut gpu.vertices,
+            bytemuck::cast_slice::<_, u8>(buffer.vertices()),
+            "farol vertices",
+            wgpu::BufferUsages::VERTEX,
+        ),
+        (
+            &mut gpu.indices,
+            bytemuck::cast_slice::<_, u8>(buffer.indices()),
+            "farol indices",
+            wgpu::BufferUsages::INDEX,
+        ),
+    ] {
+        if bytes.len() as u64 <= target.size() {
+            let start = pending.bytes.len();
+            pending.bytes.extend_from_slice(bytes);
+            pending
+                .writes
+                .push((target.clone(), start..pending.bytes.len()));
+        } else {
+            *target = make(device, queue, label, bytes, usage);
+        }
+    }
+    gpu.count = buffer.indices().len() as u32;
+    Ok(())
 }

@@ -5,7 +5,11 @@
 //! copies and frees them when nothing alive uses them any more:
 //!
 //! - a buffer's copy goes on the first [`GpuCache::collect_garbage`] after the
-//!   last `Arc<Buffer>` is dropped (the cache holds only a `Weak`);
+//!   buffer is dropped (the cache holds only a `Weak` of its
+//!   [`Buffer::liveness`], so a streamed buffer's owner can still reach it
+//!   with `Arc::get_mut`);
+//! - a streamed buffer's copy is rewritten when its [`Buffer::generation`]
+//!   moves on;
 //! - a texture goes in the same collection once no buffer still held has been
 //!   drawn with it. (A buffer shared by meshes under different materials keeps
 //!   each texture it was drawn with.)
@@ -23,7 +27,9 @@ use crate::mesh::{Buffer, BufferId};
 /// One uploaded buffer.
 #[derive(Debug)]
 struct CachedBuffer<B> {
-    source: Weak<Buffer>,
+    source: Weak<()>,
+    /// The buffer's generation the copy holds.
+    generation: u64,
     gpu: B,
     /// The textures it has been drawn with (one, nearly always).
     textures: Vec<PathBuf>,
@@ -73,16 +79,37 @@ impl<B, T> GpuCache<B, T> {
     /// The copy of `buffer`, made by `upload` on first sight, drawn with
     /// `texture`: the texture is kept while the buffer lives. Allocates only
     /// on an upload or the first time the buffer is drawn with a texture.
+    /// (A streamed buffer's copy is rewritten with [`GpuCache::streamed`].)
     pub fn buffer<E>(
         &mut self,
         buffer: &Arc<Buffer>,
         texture: Option<&Path>,
         upload: impl FnOnce(&Buffer) -> Result<B, E>,
     ) -> Result<&B, E> {
+        self.streamed(buffer, texture, upload, |_, _| Ok(()))
+    }
+
+    /// [`GpuCache::buffer`], and when the buffer has been rewritten since its
+    /// copy was made, `rewrite` brings the copy up to date.
+    pub fn streamed<E>(
+        &mut self,
+        buffer: &Buffer,
+        texture: Option<&Path>,
+        upload: impl FnOnce(&Buffer) -> Result<B, E>,
+        rewrite: impl FnOnce(&mut B, &Buffer) -> Result<(), E>,
+    ) -> Result<&B, E> {
         let cached = match self.buffers.entry(buffer.id()) {
-            Entry::Occupied(e) => e.into_mut(),
+            Entry::Occupied(e) => {
+                let cached = e.into_mut();
+                if cached.generation != buffer.generation() {
+                    rewrite(&mut cached.gpu, buffer)?;
+                    cached.generation = buffer.generation();
+                }
+                cached
+            }
             Entry::Vacant(e) => e.insert(CachedBuffer {
-                source: Arc::downgrade(buffer),
+                source: buffer.liveness(),
+                generation: buffer.generation(),
                 gpu: upload(buffer)?,
                 textures: Vec::new(),
             }),
@@ -190,6 +217,37 @@ mod tests {
         assert!(cache.get_texture(brick).is_some() && cache.get_texture(wood).is_some());
         drop(shared);
         assert_eq!(cache.collect_garbage(), (1, 2));
+    }
+
+    #[test]
+    fn a_rewritten_buffer_is_rewritten_in_its_copy_not_uploaded_again() {
+        let mut cache: GpuCache<Vec<u32>, ()> = GpuCache::default();
+        let mut a = buffer();
+        let copy = |b: &Buffer| b.indices().to_vec();
+        let rewrite = |gpu: &mut Vec<u32>, b: &Buffer| {
+            gpu.clear();
+            gpu.extend_from_slice(b.indices());
+            Ok::<_, ()>(())
+        };
+        cache.streamed(&a, None, |b| Ok(copy(b)), rewrite).unwrap();
+        // The owner reaches its buffer though the cache watches it.
+        let b = Arc::get_mut(&mut a).expect("the cache holds no Arc of the buffer");
+        b.rewrite(&[Vertex::default(); 4], &[0, 1, 2, 1, 2, 3])
+            .unwrap();
+        assert_eq!(b.generation(), 1);
+        assert!(b.rewrite(&[Vertex::default(); 2], &[0, 1, 2]).is_err());
+        assert_eq!(a.indices().len(), 6, "a refused rewrite changes nothing");
+        let gpu = cache
+            .streamed(&a, None, |_| Err(()), rewrite)
+            .expect("rewritten, not uploaded");
+        assert_eq!(gpu, &[0, 1, 2, 1, 2, 3]);
+        // Same generation: nothing to do.
+        cache
+            .streamed(&a, None, |_| Err(()), |_, _| Err(()))
+            .unwrap();
+        assert_eq!(cache.buffer_count(), 1);
+        drop(a);
+        assert_eq!(cache.collect_garbage(), (1, 0));
     }
 
     #[test]

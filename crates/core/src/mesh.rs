@@ -88,12 +88,22 @@ fn next_buffer_id() -> BufferId {
 /// An indexed triangle list: vertices, `u32` indices (3 per triangle), and the
 /// optional per-vertex tangents and bone influences.
 ///
-/// Immutable once built and validated (every index is in range), so a backend can
-/// upload it once and key the upload by [`Buffer::id`]. A clone is new contents
-/// as far as backends know: it gets a fresh id.
+/// Validated when built (every index is in range). A backend uploads it once
+/// and keys the upload by [`Buffer::id`]; a clone is new contents as far as
+/// backends know: it gets a fresh id.
+///
+/// A *streamed* buffer (a particle system's) is rewritten in place with
+/// [`Buffer::rewrite`]: the id stays, the [`Buffer::generation`] moves on, and
+/// devices rewrite their copy without reallocating while the new contents fit
+/// in it. (Reach it through `Arc::get_mut`: devices hold no `Arc` of a buffer.)
 #[derive(Debug)]
 pub struct Buffer {
     id: BufferId,
+    /// Bumped by every rewrite.
+    generation: u64,
+    /// Held only by this buffer: devices watch it (a `Weak`) to free their
+    /// copy once the buffer is gone, without holding the buffer itself.
+    alive: Arc<()>,
     /// Object-space bounds, computed once (the frame sorts transparent
     /// parts by their centre).
     bounds: Option<(Vec3, Vec3)>,
@@ -107,6 +117,8 @@ impl Clone for Buffer {
     fn clone(&self) -> Self {
         Self {
             id: next_buffer_id(),
+            generation: 0,
+            alive: Arc::new(()),
             bounds: self.bounds,
             vertices: self.vertices.clone(),
             indices: self.indices.clone(),
@@ -120,24 +132,11 @@ impl Buffer {
     /// Builds a buffer, checking that the indices form whole triangles and stay
     /// in range.
     pub fn new(vertices: Vec<Vertex>, indices: Vec<u32>) -> Result<Self, BufferError> {
-        if !indices.len().is_multiple_of(3) {
-            return Err(BufferError::NotTriangles {
-                count: indices.len(),
-            });
-        }
-        if let Some((position, &value)) = indices
-            .iter()
-            .enumerate()
-            .find(|&(_, &i)| i as usize >= vertices.len())
-        {
-            return Err(BufferError::IndexOutOfRange {
-                position,
-                value,
-                vertex_count: vertices.len(),
-            });
-        }
+        check_indices(&indices, vertices.len())?;
         Ok(Self {
             id: next_buffer_id(),
+            generation: 0,
+            alive: Arc::new(()),
             bounds: bounds(vertices.iter().map(|v| v.position)),
             vertices,
             indices,
@@ -172,9 +171,35 @@ impl Buffer {
         }
     }
 
+    /// Replaces the vertices and indices in place (the vectors keep their
+    /// capacity: a steady stream allocates nothing), checked as
+    /// [`Buffer::new`] checks them; the id stays and the generation moves
+    /// on. Tangents and bone influences, which would no longer match, are
+    /// dropped. On an error the buffer is unchanged.
+    pub fn rewrite(&mut self, vertices: &[Vertex], indices: &[u32]) -> Result<(), BufferError> {
+        check_indices(indices, vertices.len())?;
+        self.vertices.clear();
+        self.vertices.extend_from_slice(vertices);
+        self.indices.clear();
+        self.indices.extend_from_slice(indices);
+        self.tangents = None;
+        self.skin = None;
+        self.bounds = bounds(vertices.iter().map(|v| v.position));
+        self.generation += 1;
+        Ok(())
+    }
+
     /// Identity of these contents, for backends' upload caches.
     pub fn id(&self) -> BufferId {
         self.id
+    }
+    /// How many times the buffer has been rewritten ([`Buffer::rewrite`]).
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+    /// Lives exactly as long as the buffer: what devices watch to free their copy.
+    pub fn liveness(&self) -> std::sync::Weak<()> {
+        Arc::downgrade(&self.alive)
     }
     /// The vertices.
     pub fn vertices(&self) -> &[Vertex] {
@@ -206,6 +231,27 @@ impl Buffer {
     pub fn centre(&self) -> Vec3 {
         self.bounds.map_or(Vec3::ZERO, |(lo, hi)| 0.5 * (lo + hi))
     }
+}
+
+/// Whole triangles, every index below `vertex_count`.
+fn check_indices(indices: &[u32], vertex_count: usize) -> Result<(), BufferError> {
+    if !indices.len().is_multiple_of(3) {
+        return Err(BufferError::NotTriangles {
+            count: indices.len(),
+        });
+    }
+    if let Some((position, &value)) = indices
+        .iter()
+        .enumerate()
+        .find(|&(_, &i)| i as usize >= vertex_count)
+    {
+        return Err(BufferError::IndexOutOfRange {
+            position,
+            value,
+            vertex_count,
+        });
+    }
+    Ok(())
 }
 
 /// The axis-aligned box `(min, max)` around some points; `None` for none.

@@ -182,7 +182,20 @@ impl Device for ReferenceRenderer {
                 None => &mut self.framebuffer,
             },
         };
-        fb.draw(draw.geometry, program, &draw.parameters, &resources);
+        // The index range, once per instance (the shipped programs read no
+        // instance index, so each instance draws the same triangles again).
+        let indices = draw.geometry.indices();
+        let end = (draw.indices.end as usize).min(indices.len());
+        let start = (draw.indices.start as usize).min(end);
+        for _ in 0..draw.instances {
+            fb.draw(
+                draw.geometry.vertices(),
+                &indices[start..end],
+                program,
+                &draw.parameters,
+                &resources,
+            );
+        }
         Ok(())
     }
 

@@ -4,7 +4,7 @@
 
 use farol_core::glam::{Vec2, Vec4};
 use farol_core::lighting::to_rgba8;
-use farol_core::{Blend, Buffer, Cull, DepthTest, DrawParameters, Viewport};
+use farol_core::{Blend, Cull, DepthTest, DrawParameters, Vertex, Viewport};
 
 use crate::programs::{CpuProgram, FragmentInput, Resources, Varying};
 
@@ -121,11 +121,12 @@ impl Framebuffer {
         &self.covered
     }
 
-    /// Draws one buffer with `program`, whose uniforms (in `resources`)
+    /// Draws indexed triangles with `program`, whose uniforms (in `resources`)
     /// core's code wrote, in the states `parameters` gives.
     pub fn draw(
         &mut self,
-        buffer: &Buffer,
+        vertices: &[Vertex],
+        indices: &[u32],
         program: &dyn CpuProgram,
         parameters: &DrawParameters,
         resources: &Resources<'_>,
@@ -136,13 +137,12 @@ impl Framebuffer {
             resources,
         };
         // The vertex stage.
-        let varyings: Vec<Varying> = buffer
-            .vertices()
+        let varyings: Vec<Varying> = vertices
             .iter()
             .map(|v| program.vertex(resources.uniforms, v))
             .collect();
         self.draws += 1;
-        for tri in buffer.indices().chunks_exact(3) {
+        for tri in indices.chunks_exact(3) {
             let vs = [0, 1, 2].map(|k| varyings[tri[k] as usize]);
             let poly = clip_near(&vs);
             for i in 1..poly.len().saturating_sub(1) {
@@ -309,7 +309,7 @@ mod tests {
 
     use farol_core::glam::{Mat4, Vec3};
     use farol_core::uniforms::UniformBlock;
-    use farol_core::{BlendMode, Material, Mesh, State, Vertex};
+    use farol_core::{BlendMode, Buffer, Material, Mesh, State};
 
     use super::*;
     use crate::programs::Lighting;
@@ -331,7 +331,13 @@ mod tests {
             textures: [None; farol_core::MAX_TEXTURES],
         };
         let parameters = material.draw_parameters(viewport, material.program(state));
-        fb.draw(buffer, &Lighting, &parameters, &resources);
+        fb.draw(
+            buffer.vertices(),
+            buffer.indices(),
+            &Lighting,
+            &parameters,
+            &resources,
+        );
     }
 
     fn quad_buffer() -> Buffer {
