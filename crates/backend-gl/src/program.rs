@@ -50,6 +50,9 @@ pub struct GlProgram {
     /// holds: within one pass the world is not changed, so the same material
     /// (the same mesh part, drawn for many models) is written once.
     material_key: (u64, usize),
+    /// Set while the per-draw uniforms are written: they go through without
+    /// a comparison.
+    unshadowed: bool,
 }
 
 impl std::fmt::Debug for GlProgram {
@@ -183,6 +186,7 @@ impl GlProgram {
             shadow: vec![None; slots],
             frame_serial: 0,
             material_key: (0, 0),
+            unshadowed: false,
         })
     }
 
@@ -201,7 +205,11 @@ impl GlProgram {
             material.prepare_material(state, self);
             self.material_key = key;
         }
+        // The draw's matrices differ from draw to draw (one model each):
+        // comparing them with the last ones would only cost.
+        self.unshadowed = true;
         farol_core::Material::prepare_draw(state, self);
+        self.unshadowed = false;
     }
 
     /// Whether `bits` differ from the last write at `location` (recording
@@ -210,6 +218,11 @@ impl GlProgram {
         let Some(slot) = self.shadow.get_mut(location.0 as usize) else {
             return true;
         };
+        if self.unshadowed {
+            // Written without looking: what the shadow held is stale now.
+            *slot = None;
+            return true;
+        }
         let mut value = [0u32; 16];
         value[..bits.len()].copy_from_slice(bits);
         if *slot == Some(value) {

@@ -41,6 +41,10 @@ pub struct GlRenderer {
     bound: Bound,
 }
 
+/// A geometry as drawn: its buffer's id and generation, and the address of
+/// the image it was drawn with.
+type GeometryKey = (farol_core::mesh::BufferId, u64, Option<usize>);
+
 /// What the renderer last set, so that a draw sets only what differs from
 /// the draw before (`None`: unknown, set it). Forgotten at the start of each
 /// frame: between frames others may use the context.
@@ -56,6 +60,9 @@ struct Bound {
     program: Option<glow::Program>,
     textures: [Option<Option<glow::Texture>>; MAX_TEXTURES],
     vao: Option<glow::VertexArray>,
+    /// The geometry (id, generation, image address) whose vertex array is
+    /// bound, and its index count.
+    geometry: Option<(GeometryKey, i32)>,
 }
 
 impl std::fmt::Debug for GlRenderer {
@@ -324,24 +331,38 @@ impl Device for GlRenderer {
     }
 
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
-        // Nothing bound for an empty slot: on llvmpipe a bound (if
-        // unsampled) texture costs ~3 % of the Practice-5 frame.
+        let interface = match draw.program {
+            ProgramRef::Builtin(b) => b.interface(),
+            ProgramRef::Custom(h) => self
+                .programs
+                .get(h.0 as usize)
+                .ok_or_else(|| {
+                    GlError::Gl(format!("no program registered as shader handle {}", h.0))
+                })?
+                .interface(),
+        };
+        // Only the units the program samples are bound (`Some`), and
+        // nothing for an empty slot: on llvmpipe a bound (if unsampled)
+        // texture costs ~3 % of the Practice-5 frame.
         let mut textures = [None; MAX_TEXTURES];
-        for (t, binding) in textures.iter_mut().zip(&draw.textures) {
-            *t = self.texture_for(binding);
+        for sampler in interface.samplers {
+            let unit = sampler.unit as usize;
+            if let Some(binding) = draw.textures.get(unit) {
+                textures[unit] = Some(self.texture_for(binding));
+            }
         }
         let p = draw.parameters;
-        let rect = (p.viewport != self.bound.viewport.unwrap_or_default()
-            || self.bound.viewport.is_none())
-        .then(|| self.gl_rect(p.viewport));
+        let rect = (self.bound.viewport != Some(p.viewport)).then(|| self.gl_rect(p.viewport));
         let scissor = p.scissor.map(|s| self.gl_rect(s));
-        let gl = self.gl.clone();
+        let gl: &glow::Context = &self.gl;
         let b = &mut self.bound;
         // Only what differs from the previous draw is set.
         // SAFETY: plain state changes on the current context, with objects of it.
         unsafe {
             for (unit, &texture) in textures.iter().enumerate() {
-                if b.textures[unit] != Some(texture) {
+                if let Some(texture) = texture
+                    && b.textures[unit] != Some(texture)
+                {
                     gl.active_texture(glow::TEXTURE0 + unit as u32);
                     gl.bind_texture(glow::TEXTURE_2D, texture);
                     b.textures[unit] = Some(texture);
@@ -418,10 +439,27 @@ impl Device for GlRenderer {
             self.bound.program = Some(program.raw());
         }
         program.write_uniforms(draw);
+        // The same geometry as the draw before, unchanged: its vertex array
+        // is bound, and no lookup is needed (the cache frees nothing until
+        // the frame ends).
         let image = match draw.textures[0] {
             TextureBinding::Image(path) => Some(path),
             _ => None,
         };
+        // (With the same image, by address: the cache has recorded it with
+        // this buffer already.)
+        let geometry = (
+            draw.geometry.id(),
+            draw.geometry.generation(),
+            image.map(|p| std::ptr::from_ref(p).cast::<u8>() as usize),
+        );
+        if let Some((last, index_count)) = self.bound.geometry
+            && last == geometry
+            && self.bound.vao.is_some()
+        {
+            buffer_draw(&self.gl, draw, index_count);
+            return Ok(());
+        }
         // Uploading or rewriting binds (then unbinds) a vertex array.
         let touched = std::cell::Cell::new(false);
         let buffer = self.cache.streamed(
@@ -429,7 +467,7 @@ impl Device for GlRenderer {
             image,
             |b| {
                 touched.set(true);
-                GpuBuffer::new(gl.clone(), b)
+                GpuBuffer::new(Rc::clone(&self.gl), b)
             },
             |gpu, b| {
                 touched.set(true);
@@ -443,7 +481,14 @@ impl Device for GlRenderer {
             buffer.bind();
             self.bound.vao = Some(buffer.vao());
         }
+        self.bound.geometry = Some((geometry, buffer.index_count()));
         buffer.draw_range(draw.indices.clone(), draw.instances);
         Ok(())
     }
+}
+
+/// Draws `draw`'s index range of the bound vertex array, which holds
+/// `index_count` indices ([`GpuBuffer::draw_range`] without the buffer).
+fn buffer_draw(gl: &glow::Context, draw: &Draw<'_>, index_count: i32) {
+    GpuBuffer::draw_range_on(gl, index_count, draw.indices.clone(), draw.instances);
 }

@@ -346,11 +346,22 @@ fn check_attributes(
                 ),
             ));
         };
-        let components = match module.types[arg.ty].inner {
-            TypeInner::Vector { size, .. } => size as u32,
-            TypeInner::Scalar(_) => 1,
-            _ => 0,
+        let (components, kind) = match module.types[arg.ty].inner {
+            TypeInner::Vector { size, scalar } => (size as u32, Some(scalar.kind)),
+            TypeInner::Scalar(scalar) => (1, Some(scalar.kind)),
+            _ => (0, None),
         };
+        let want = if a.is_integer() {
+            ScalarKind::Sint
+        } else {
+            ScalarKind::Float
+        };
+        if kind != Some(want) {
+            return Err(err(
+                name,
+                format!("has {kind:?} components, `{}` has {want:?}", a.name()),
+            ));
+        }
         if components != a.components() {
             return Err(err(
                 name,

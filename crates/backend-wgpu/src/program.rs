@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use farol_core::{Blend, Cull, DepthTest, DrawParameters, ProgramInterface, Vertex};
+use farol_core::{Blend, Cull, DepthTest, DrawParameters, ProgramInterface, VertexStream};
 
 use crate::device::Gpu;
 use crate::error::WgpuError;
@@ -178,6 +178,10 @@ pub struct WgpuProgram {
     /// into render targets).
     flips: bool,
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
+    /// The pipeline last asked for.
+    last: Option<(PipelineKey, wgpu::RenderPipeline)>,
+    /// Whether it reads the tangent and the skin streams.
+    streams: [bool; 2],
 }
 
 fn blend_state(blend: Blend) -> Option<wgpu::BlendState> {
@@ -246,12 +250,19 @@ impl WgpuProgram {
             module,
             flips,
             pipelines: HashMap::new(),
+            last: None,
+            streams: [VertexStream::Tangent, VertexStream::Skin].map(|s| interface.reads(s)),
         })
     }
 
     /// The interface it implements.
     pub fn interface(&self) -> &'static ProgramInterface {
         self.interface
+    }
+
+    /// Whether it reads the tangent stream (`[0]`) and the skin stream (`[1]`).
+    pub(crate) fn extra_streams(&self) -> [bool; 2] {
+        self.streams
     }
 
     /// Whether it samples a texture (binds group 1).
@@ -266,22 +277,50 @@ impl WgpuProgram {
         layouts: &BindLayouts,
         key: PipelineKey,
     ) -> wgpu::RenderPipeline {
+        // Nearly every draw uses the states of the draw before: no hashing then.
+        if let Some((last, p)) = &self.last
+            && *last == key
+        {
+            return p.clone();
+        }
         if let Some((p, _)) = self.pipelines.get(&key) {
+            self.last = Some((key, p.clone()));
             return p.clone();
         }
         let states = PipelineStates::of(key);
-        let attributes: Vec<wgpu::VertexAttribute> = self
-            .interface
-            .attributes
+        // One vertex buffer per stream the program reads (slot = stream).
+        let attributes: Vec<Vec<wgpu::VertexAttribute>> = VertexStream::ALL
             .iter()
-            .map(|a| wgpu::VertexAttribute {
-                format: if a.components() == 2 {
-                    wgpu::VertexFormat::Float32x2
-                } else {
-                    wgpu::VertexFormat::Float32x3
-                },
-                offset: a.offset() as u64,
-                shader_location: a.location(),
+            .map(|&stream| {
+                self.interface
+                    .attributes
+                    .iter()
+                    .filter(|a| a.stream() == stream)
+                    .map(|a| wgpu::VertexAttribute {
+                        format: match (a.is_integer(), a.components()) {
+                            (true, _) => wgpu::VertexFormat::Sint32x4,
+                            (false, 2) => wgpu::VertexFormat::Float32x2,
+                            (false, 3) => wgpu::VertexFormat::Float32x3,
+                            (false, _) => wgpu::VertexFormat::Float32x4,
+                        },
+                        offset: a.offset() as u64,
+                        shader_location: a.location(),
+                    })
+                    .collect()
+            })
+            .collect();
+        let buffers: Vec<Option<wgpu::VertexBufferLayout>> = VertexStream::ALL
+            .iter()
+            .zip(&attributes)
+            .map(|(stream, attributes)| {
+                // The vertex stream is always bound (it gives the vertex count).
+                (*stream == VertexStream::Vertex || !attributes.is_empty()).then(|| {
+                    wgpu::VertexBufferLayout {
+                        array_stride: stream.stride() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes,
+                    }
+                })
             })
             .collect();
         let flip = [("flip_y", if key.flip_y { -1.0 } else { 1.0 })];
@@ -301,11 +340,7 @@ impl WgpuProgram {
                     constants,
                     ..Default::default()
                 },
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
+                buffers: &buffers,
             },
             primitive: states.primitive,
             depth_stencil: Some(states.depth_stencil.clone()),

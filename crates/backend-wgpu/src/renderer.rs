@@ -9,7 +9,8 @@ use std::sync::Arc;
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
     Buffer, Builtin, Device, Draw, GpuCache, Mesh, Pass, ProgramInterface, ProgramRef,
-    RenderTarget, ShaderHandle, State, Target, TargetId, TextureBinding, Viewport, World,
+    RenderTarget, ShaderHandle, State, Target, TargetId, TextureBinding, VertexStream, Viewport,
+    World,
 };
 
 use crate::clear::ViewportClear;
@@ -21,6 +22,9 @@ use crate::texture::{load_image, upload};
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
+    /// Tangents and bone influences, when the buffer has them.
+    extra: [Option<wgpu::Buffer>; 2],
+    vertex_count: usize,
     indices: wgpu::Buffer,
     count: u32,
 }
@@ -29,6 +33,9 @@ struct DrawRecord {
     pipeline: wgpu::RenderPipeline,
     texture: Option<wgpu::BindGroup>,
     vertices: wgpu::Buffer,
+    /// Vertex-buffer slots 1 and 2 (tangents, bone influences), for the
+    /// programs that read them.
+    extra: [Option<wgpu::Buffer>; 2],
     indices: wgpu::Buffer,
     range: std::ops::Range<u32>,
     instances: u32,
@@ -94,6 +101,8 @@ pub struct WgpuRenderer {
     align: usize,
     // The frame being recorded (capacities kept between frames).
     staging: Vec<u8>,
+    /// Zeros, for a program that reads a vertex stream the geometry lacks.
+    zeros: wgpu::Buffer,
     /// Streamed buffers' new contents, written at submission (so that
     /// recording stays free of wgpu's own allocations): the bytes, and
     /// where each run of them goes.
@@ -210,6 +219,7 @@ impl WgpuRenderer {
             binding_size,
             align,
             staging: Vec::new(),
+            zeros: zeros(&device, 256),
             streamed: Vec::new(),
             stream_writes: Vec::new(),
             passes: Vec::new(),
@@ -589,6 +599,13 @@ impl WgpuRenderer {
                 if previous.is_none_or(|p| p.vertices != d.vertices) {
                     rp.set_vertex_buffer(0, d.vertices.slice(..));
                 }
+                for (slot, extra) in d.extra.iter().enumerate() {
+                    if let Some(b) = extra
+                        && previous.is_none_or(|p| p.extra[slot].as_ref() != Some(b))
+                    {
+                        rp.set_vertex_buffer(slot as u32 + 1, b.slice(..));
+                    }
+                }
                 if previous.is_none_or(|p| p.indices != d.indices) {
                     rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
                 }
@@ -707,13 +724,24 @@ impl Device for WgpuRenderer {
             TextureBinding::Image(path) => Some(path),
             _ => None,
         };
+        let reads = self.slots[index].program.extra_streams();
         let mesh = self.mesh_for(draw.geometry, image)?;
-        let count = mesh.count;
+        let (vertices, indices, count) = (mesh.vertices.clone(), mesh.indices.clone(), mesh.count);
+        let (mesh_extra, vertex_count) = (mesh.extra.clone(), mesh.vertex_count);
+        // A program that reads a stream the geometry lacks reads zeros.
+        let lacking = (0..2).any(|i| reads[i] && mesh_extra[i].is_none());
+        let zeros_size = (vertex_count * VertexStream::Skin.stride()) as u64;
+        if lacking && self.zeros.size() < zeros_size {
+            self.zeros = zeros(&self.device, zeros_size);
+        }
+        let extra = [0, 1]
+            .map(|i| reads[i].then(|| mesh_extra[i].clone().unwrap_or_else(|| self.zeros.clone())));
         let record = DrawRecord {
             pipeline,
             texture,
-            vertices: mesh.vertices.clone(),
-            indices: mesh.indices.clone(),
+            vertices,
+            extra,
+            indices,
             range: draw.indices.start.min(count)..draw.indices.end.min(count),
             instances: draw.instances,
             uniform_offset,
@@ -726,6 +754,17 @@ impl Device for WgpuRenderer {
         }
         Ok(())
     }
+}
+
+/// A vertex buffer of `size` zero bytes (wgpu zeroes new buffers), what a
+/// program reads for a stream the geometry lacks.
+fn zeros(device: &wgpu::Device, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("farol zero stream"),
+        size: size.next_power_of_two().max(256),
+        usage: wgpu::BufferUsages::VERTEX,
+        mapped_at_creation: false,
+    })
 }
 
 /// Refuses a buffer larger than the device's buffer limit.
@@ -782,6 +821,9 @@ fn upload_mesh(
     buffer: &Buffer,
 ) -> Result<GpuMesh, WgpuError> {
     check_size(device, buffer)?;
+    let stream = |bytes: Option<&[u8]>, label| {
+        bytes.map(|b| make(device, queue, label, b, wgpu::BufferUsages::VERTEX))
+    };
     Ok(GpuMesh {
         vertices: make(
             device,
@@ -790,6 +832,14 @@ fn upload_mesh(
             bytemuck::cast_slice(buffer.vertices()),
             wgpu::BufferUsages::VERTEX,
         ),
+        extra: [
+            stream(
+                buffer.tangents().map(bytemuck::cast_slice),
+                "farol tangents",
+            ),
+            stream(buffer.skin().map(bytemuck::cast_slice), "farol skin"),
+        ],
+        vertex_count: buffer.vertices().len(),
         indices: make(
             device,
             queue,
@@ -842,5 +892,8 @@ fn rewrite_mesh(
         }
     }
     gpu.count = buffer.indices().len() as u32;
+    gpu.vertex_count = buffer.vertices().len();
+    // A rewrite drops tangents and bone influences.
+    gpu.extra = [None, None];
     Ok(())
 }

@@ -46,7 +46,7 @@ pub use light::{Light, LightKind};
 pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};
 pub use mesh::{Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, Vertex, VertexSkin};
-pub use program::{Attribute, Builtin, ProgramInterface, SamplerDecl, SamplerKind};
+pub use program::{Attribute, Builtin, ProgramInterface, SamplerDecl, SamplerKind, VertexStream};
 pub use shader::{Location, Shader, ShaderHandle};
 pub use state::{ActiveLight, State};
 pub use transform::Transform;

@@ -36,8 +36,11 @@ impl Vertex {
     }
 }
 
-/// Up to four bone influences of one vertex (`bone_indices` / `bone_weights`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// Up to four bone influences of one vertex (`bone_indices` / `bone_weights`),
+/// as the GPU receives them (`#[repr(C)]`, 32 bytes: `vboneIndices`, then
+/// `vboneWeights`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Pod, Zeroable)]
 pub struct VertexSkin {
     /// Bone indices; −1 marks an unused slot.
     pub indices: [i32; 4],

@@ -52,6 +52,38 @@ pub struct SamplerDecl {
     pub unit: u32,
 }
 
+/// Where a vertex attribute comes from: [`crate::Buffer`] keeps its
+/// vertices, tangents and bone influences apart, and devices upload each as
+/// a stream of its own.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum VertexStream {
+    /// [`crate::Vertex`]: position, texcoord, normal (32 bytes a vertex).
+    Vertex,
+    /// [`crate::Buffer::tangents`]: one `vec3` a vertex (12 bytes).
+    Tangent,
+    /// [`crate::Buffer::skin`]: [`crate::VertexSkin`] (32 bytes a vertex).
+    Skin,
+}
+
+impl VertexStream {
+    /// Every stream, in vertex-buffer slot order.
+    pub const ALL: [VertexStream; 3] = [Self::Vertex, Self::Tangent, Self::Skin];
+
+    /// Bytes from one vertex to the next.
+    pub fn stride(self) -> usize {
+        match self {
+            Self::Vertex => size_of::<crate::Vertex>(),
+            Self::Tangent => size_of::<glam::Vec3>(),
+            Self::Skin => size_of::<crate::VertexSkin>(),
+        }
+    }
+
+    /// Its vertex-buffer slot on wgpu.
+    pub fn slot(self) -> u32 {
+        self as u32
+    }
+}
+
 /// A vertex attribute a program may read, with its fixed location.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Attribute {
@@ -61,11 +93,24 @@ pub enum Attribute {
     Texcoord,
     /// `vec3 vnormal`, location 2.
     Normal,
+    /// `vec3 vtangent`, location 3 (normal maps).
+    Tangent,
+    /// `ivec4 vboneIndices`, location 4 (skinning; −1 marks an unused slot).
+    BoneIndices,
+    /// `vec4 vboneWeights`, location 5 (skinning).
+    BoneWeights,
 }
 
 impl Attribute {
-    /// Every attribute, in [`crate::Vertex`] order.
-    pub const ALL: [Attribute; 3] = [Self::Position, Self::Texcoord, Self::Normal];
+    /// Every attribute, in location order.
+    pub const ALL: [Attribute; 6] = [
+        Self::Position,
+        Self::Texcoord,
+        Self::Normal,
+        Self::Tangent,
+        Self::BoneIndices,
+        Self::BoneWeights,
+    ];
 
     /// Name in the shaders.
     pub fn name(self) -> &'static str {
@@ -73,25 +118,44 @@ impl Attribute {
             Self::Position => "vpos",
             Self::Texcoord => "vtex",
             Self::Normal => "vnormal",
+            Self::Tangent => "vtangent",
+            Self::BoneIndices => "vboneIndices",
+            Self::BoneWeights => "vboneWeights",
         }
     }
     /// GL attribute index and WGSL `@location`.
     pub fn location(self) -> u32 {
         self as u32
     }
-    /// Number of `f32` components.
+    /// Number of components.
     pub fn components(self) -> u32 {
         match self {
             Self::Texcoord => 2,
-            Self::Position | Self::Normal => 3,
+            Self::Position | Self::Normal | Self::Tangent => 3,
+            Self::BoneIndices | Self::BoneWeights => 4,
         }
     }
-    /// Byte offset in [`crate::Vertex`].
+    /// Whether its components are `i32` (else `f32`).
+    pub fn is_integer(self) -> bool {
+        self == Self::BoneIndices
+    }
+    /// The stream it is read from.
+    pub fn stream(self) -> VertexStream {
+        match self {
+            Self::Position | Self::Texcoord | Self::Normal => VertexStream::Vertex,
+            Self::Tangent => VertexStream::Tangent,
+            Self::BoneIndices | Self::BoneWeights => VertexStream::Skin,
+        }
+    }
+    /// Byte offset in its stream's vertex.
     pub fn offset(self) -> usize {
         match self {
             Self::Position => std::mem::offset_of!(crate::Vertex, position),
             Self::Texcoord => std::mem::offset_of!(crate::Vertex, texcoord),
             Self::Normal => std::mem::offset_of!(crate::Vertex, normal),
+            Self::Tangent => 0,
+            Self::BoneIndices => std::mem::offset_of!(crate::VertexSkin, indices),
+            Self::BoneWeights => std::mem::offset_of!(crate::VertexSkin, weights),
         }
     }
 }
@@ -170,6 +234,11 @@ impl ProgramInterface {
     pub fn group(&self, frequency: Frequency) -> impl Iterator<Item = UniformId> + '_ {
         self.uniform_ids()
             .filter(move |id| id.frequency() == frequency)
+    }
+
+    /// Whether it reads any attribute of `stream`.
+    pub fn reads(&self, stream: VertexStream) -> bool {
+        self.attributes.iter().any(|a| a.stream() == stream)
     }
 
     /// The sampler on `unit`, if any.

@@ -189,7 +189,7 @@ impl Device for ReferenceRenderer {
         let start = (draw.indices.start as usize).min(end);
         for _ in 0..draw.instances {
             fb.draw(
-                draw.geometry.vertices(),
+                draw.geometry,
                 &indices[start..end],
                 program,
                 &draw.parameters,

@@ -8,7 +8,7 @@ use farol_core::glam::{Vec2, Vec3, Vec4};
 use farol_core::lighting::{Fragment, LightUniform, shade};
 use farol_core::program::{DEPTH_ONLY, LIGHTING, ProgramInterface, UNLIT};
 use farol_core::uniforms::{UniformBlock, UniformId};
-use farol_core::{Builtin, MAX_TEXTURES, Vertex};
+use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
 
 use crate::texture::Texture2D;
 
@@ -24,6 +24,9 @@ pub struct Varying {
     pub normal: Vec3,
     /// Texture coordinates.
     pub uv: Vec2,
+    /// Any other value a program passes to its fragment stage (a
+    /// tangent, a skinning weight…), interpolated as the others.
+    pub extra: Vec4,
 }
 
 impl Varying {
@@ -33,8 +36,21 @@ impl Varying {
             eye: a.eye.lerp(b.eye, t),
             normal: a.normal.lerp(b.normal, t),
             uv: a.uv.lerp(b.uv, t),
+            extra: a.extra.lerp(b.extra, t),
         }
     }
+}
+
+/// One vertex as a vertex stage reads it: its [`Vertex`], and its tangent
+/// and bone influences (zeros where the buffer has none, as on the GPUs).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct VertexInput {
+    /// Position, texcoord, normal.
+    pub vertex: Vertex,
+    /// `vtangent`.
+    pub tangent: Vec3,
+    /// `vboneIndices`, `vboneWeights`.
+    pub skin: VertexSkin,
 }
 
 /// One fragment's interpolated varyings, and the texture coordinates one
@@ -51,6 +67,8 @@ pub struct FragmentInput {
     pub uv_dx: Vec2,
     /// Their change one pixel down.
     pub uv_dy: Vec2,
+    /// The interpolated [`Varying::extra`].
+    pub extra: Vec4,
 }
 
 /// What a fragment stage reads besides its input: the block, the block's
@@ -81,7 +99,7 @@ pub trait CpuProgram: std::fmt::Debug {
     /// The interface it implements (the one its GPU versions are checked against).
     fn interface(&self) -> &'static ProgramInterface;
     /// The vertex stage.
-    fn vertex(&self, uniforms: &UniformBlock, vertex: &Vertex) -> Varying;
+    fn vertex(&self, uniforms: &UniformBlock, input: &VertexInput) -> Varying;
     /// The fragment stage: the colour, before blending.
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4;
 }
@@ -105,12 +123,14 @@ impl CpuProgram for Lighting {
     fn interface(&self) -> &'static ProgramInterface {
         &LIGHTING
     }
-    fn vertex(&self, u: &UniformBlock, v: &Vertex) -> Varying {
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let v = &input.vertex;
         Varying {
             clip: u.mat4(UniformId::MVP) * v.position.extend(1.0),
             eye: u.mat4(UniformId::MODEL_VIEW).transform_point3(v.position),
             normal: (u.mat3(UniformId::NORMAL_MATRIX) * v.normal).normalize(),
             uv: v.texcoord,
+            extra: Vec4::ZERO,
         }
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
@@ -137,7 +157,8 @@ impl CpuProgram for Unlit {
     fn interface(&self) -> &'static ProgramInterface {
         &UNLIT
     }
-    fn vertex(&self, u: &UniformBlock, v: &Vertex) -> Varying {
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let v = &input.vertex;
         Varying {
             clip: u.mat4(UniformId::MVP) * v.position.extend(1.0),
             uv: v.texcoord,
@@ -157,7 +178,8 @@ impl CpuProgram for DepthOnly {
     fn interface(&self) -> &'static ProgramInterface {
         &DEPTH_ONLY
     }
-    fn vertex(&self, u: &UniformBlock, v: &Vertex) -> Varying {
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let v = &input.vertex;
         Varying {
             clip: u.mat4(UniformId::MVP) * v.position.extend(1.0),
             ..Varying::default()

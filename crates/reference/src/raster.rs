@@ -2,11 +2,12 @@
 //! fixed-function parts of a GPU, on the CPU, as a draw's
 //! [`DrawParameters`] set them.
 
+use farol_core::glam::Vec3;
 use farol_core::glam::{Vec2, Vec4};
 use farol_core::lighting::to_rgba8;
-use farol_core::{Blend, Cull, DepthTest, DrawParameters, Vertex, Viewport};
+use farol_core::{Blend, Buffer, Cull, DepthTest, DrawParameters, VertexSkin, Viewport};
 
-use crate::programs::{CpuProgram, FragmentInput, Resources, Varying};
+use crate::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 /// A vertex after the viewport transform.
 #[derive(Debug, Clone, Copy)]
@@ -125,7 +126,7 @@ impl Framebuffer {
     /// core's code wrote, in the states `parameters` gives.
     pub fn draw(
         &mut self,
-        vertices: &[Vertex],
+        buffer: &Buffer,
         indices: &[u32],
         program: &dyn CpuProgram,
         parameters: &DrawParameters,
@@ -137,9 +138,19 @@ impl Framebuffer {
             resources,
         };
         // The vertex stage.
-        let varyings: Vec<Varying> = vertices
+        let (tangents, skin) = (buffer.tangents(), buffer.skin());
+        let varyings: Vec<Varying> = buffer
+            .vertices()
             .iter()
-            .map(|v| program.vertex(resources.uniforms, v))
+            .enumerate()
+            .map(|(i, v)| {
+                let input = VertexInput {
+                    vertex: *v,
+                    tangent: tangents.map_or(Vec3::ZERO, |t| t[i]),
+                    skin: skin.map_or(VertexSkin::default(), |s| s[i]),
+                };
+                program.vertex(resources.uniforms, &input)
+            })
             .collect();
         self.draws += 1;
         for tri in indices.chunks_exact(3) {
@@ -264,6 +275,7 @@ impl Framebuffer {
                     uv,
                     uv_dx: uv_at(p + Vec2::X) - uv,
                     uv_dy: uv_at(p + Vec2::Y) - uv,
+                    extra: a.v.extra * q[0] + b.v.extra * q[1] + c.v.extra * q[2],
                 };
                 let src = ctx
                     .program
@@ -307,9 +319,9 @@ fn clip_near(tri: &[Varying; 3]) -> Vec<Varying> {
 mod tests {
     use std::sync::Arc;
 
-    use farol_core::glam::{Mat4, Vec3};
+    use farol_core::glam::Mat4;
     use farol_core::uniforms::UniformBlock;
-    use farol_core::{BlendMode, Buffer, Material, Mesh, State};
+    use farol_core::{BlendMode, Material, Mesh, State, Vertex};
 
     use super::*;
     use crate::programs::Lighting;
@@ -331,13 +343,7 @@ mod tests {
             textures: [None; farol_core::MAX_TEXTURES],
         };
         let parameters = material.draw_parameters(viewport, material.program(state));
-        fb.draw(
-            buffer.vertices(),
-            buffer.indices(),
-            &Lighting,
-            &parameters,
-            &resources,
-        );
+        fb.draw(buffer, buffer.indices(), &Lighting, &parameters, &resources);
     }
 
     fn quad_buffer() -> Buffer {
