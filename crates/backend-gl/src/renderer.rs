@@ -5,7 +5,7 @@ use std::rc::Rc;
 
 use farol_core::{
     Blend, Builtin, Cull, DepthTest, Device, Draw, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramRef,
-    ShaderHandle, State, Target, TargetId, TextureBinding, Viewport, World,
+    SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding, Viewport, World,
 };
 use glow::HasContext;
 
@@ -29,7 +29,11 @@ pub struct GlRenderer {
     /// drawn untextured, warned once).
     cache: GpuCache<GpuBuffer, Option<GlTexture>>,
     targets: HashMap<TargetId, TextureTarget>,
+    /// Loaded cube maps by their faces (`None`: failed, white, warned once),
+    /// kept for the renderer's life.
+    cubes: HashMap<[std::path::PathBuf; 6], Option<GlTexture>>,
     white: GlTexture,
+    white_cube: GlTexture,
     /// The framebuffer screen passes draw into (`None`: the default one) and its height.
     screen: Option<glow::Framebuffer>,
     screen_height: u32,
@@ -58,7 +62,8 @@ struct Bound {
     viewport: Option<Viewport>,
     scissor: Option<Option<Viewport>>,
     program: Option<glow::Program>,
-    textures: [Option<Option<glow::Texture>>; MAX_TEXTURES],
+    /// Per unit, the texture bound and the target it is bound to.
+    textures: [Option<(u32, Option<glow::Texture>)>; MAX_TEXTURES],
     vao: Option<glow::VertexArray>,
     /// The geometry (id, generation, image address) whose vertex array is
     /// bound, and its index count.
@@ -83,12 +88,14 @@ impl GlRenderer {
             .iter()
             .map(|&b| GlProgram::builtin(gl.clone(), b))
             .collect::<Result<Vec<_>, _>>()?;
-        let white = GlTexture::from_rgba(
-            gl.clone(),
-            &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
-        )?;
+        let pixel = image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4]));
+        let white = GlTexture::from_rgba(gl.clone(), &pixel)?;
+        let white_cube =
+            GlTexture::cube_from_layers(gl.clone(), &std::array::from_fn(|_| pixel.clone()))?;
         Ok(Self {
             white,
+            white_cube,
+            cubes: HashMap::new(),
             gl,
             builtins,
             programs: Vec::new(),
@@ -153,9 +160,33 @@ impl GlRenderer {
     /// The texture a slot binds: an image (white when it failed to load,
     /// warned once), a render target's colour (white before its first pass),
     /// or none when the slot is empty (the shaders then do not sample it).
-    fn texture_for(&mut self, binding: &TextureBinding<'_>) -> Option<glow::Texture> {
+    /// A cube map is read only by a cube sampler and a 2D texture only by
+    /// a 2D one: the other reads white.
+    fn texture_for(
+        &mut self,
+        binding: &TextureBinding<'_>,
+        kind: SamplerKind,
+    ) -> Option<glow::Texture> {
+        if kind == SamplerKind::Cube {
+            return match binding {
+                TextureBinding::None => None,
+                TextureBinding::Cube(faces) => {
+                    if !self.cubes.contains_key(*faces) {
+                        let loaded = GlTexture::load_cube(self.gl.clone(), faces)
+                            .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
+                            .ok();
+                        self.cubes.insert((*faces).clone(), loaded);
+                        self.bound.textures = [None; MAX_TEXTURES];
+                    }
+                    let cube = self.cubes.get(*faces).and_then(Option::as_ref);
+                    Some(cube.unwrap_or(&self.white_cube).raw())
+                }
+                _ => Some(self.white_cube.raw()),
+            };
+        }
         match binding {
             TextureBinding::None => None,
+            TextureBinding::Cube(_) => Some(self.white.raw()),
             TextureBinding::Image(path) => {
                 let (gl, bound) = (&self.gl, &mut self.bound);
                 let loaded = self.cache.texture(path, |path| {
@@ -298,6 +329,7 @@ impl Device for GlRenderer {
             let gl = &self.gl;
             gl.bind_framebuffer(glow::FRAMEBUFFER, fbo);
             gl.disable(glow::FRAMEBUFFER_SRGB);
+            gl.enable(glow::TEXTURE_CUBE_MAP_SEAMLESS);
             gl.viewport(x, y, w, h);
             b.viewport = Some(pass.viewport);
             // The clear touches the viewport only, as the reference's does.
@@ -348,7 +380,12 @@ impl Device for GlRenderer {
         for sampler in interface.samplers {
             let unit = sampler.unit as usize;
             if let Some(binding) = draw.textures.get(unit) {
-                textures[unit] = Some(self.texture_for(binding));
+                let target = if sampler.kind == SamplerKind::Cube {
+                    glow::TEXTURE_CUBE_MAP
+                } else {
+                    glow::TEXTURE_2D
+                };
+                textures[unit] = Some((target, self.texture_for(binding, sampler.kind)));
             }
         }
         let p = draw.parameters;
@@ -360,12 +397,12 @@ impl Device for GlRenderer {
         // SAFETY: plain state changes on the current context, with objects of it.
         unsafe {
             for (unit, &texture) in textures.iter().enumerate() {
-                if let Some(texture) = texture
-                    && b.textures[unit] != Some(texture)
+                if let Some((target, t)) = texture
+                    && b.textures[unit] != texture
                 {
                     gl.active_texture(glow::TEXTURE0 + unit as u32);
-                    gl.bind_texture(glow::TEXTURE_2D, texture);
-                    b.textures[unit] = Some(texture);
+                    gl.bind_texture(target, t);
+                    b.textures[unit] = texture;
                 }
             }
             if b.cull != Some(p.cull) {

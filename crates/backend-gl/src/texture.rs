@@ -80,6 +80,66 @@ impl GlTexture {
         }
     }
 
+    /// A cube map from its six faces in the course's order (left, right,
+    /// front, back, top, bottom), each going to its GL face (right → +X,
+    /// left → −X, top → +Y, bottom → −Y, front → +Z, back → −Z), not
+    /// flipped: linear filtering, no mipmaps, clamped to the edge. The
+    /// renderer enables seamless filtering across faces.
+    pub fn load_cube(
+        gl: Rc<glow::Context>,
+        faces: &[std::path::PathBuf; 6],
+    ) -> Result<Self, GlError> {
+        let layers = farol_core::texture::load_cube(faces).map_err(|e| GlError::Texture {
+            path: e.path,
+            reason: e.reason,
+        })?;
+        Self::cube_from_layers(gl, &layers)
+    }
+
+    /// A cube map from six square images of one size in layer order (+X,
+    /// −X, +Y, −Y, +Z, −Z), row 0 at the top of each face.
+    pub fn cube_from_layers(
+        gl: Rc<glow::Context>,
+        layers: &[image::RgbaImage; 6],
+    ) -> Result<Self, GlError> {
+        let side = layers[0].width();
+        // SAFETY: a current context; each face holds side × side × 4 bytes.
+        unsafe {
+            let texture = gl.create_texture().map_err(GlError::Gl)?;
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(texture));
+            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
+            for (i, face) in layers.iter().enumerate() {
+                gl.tex_image_2d(
+                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32,
+                    0,
+                    glow::RGBA8 as i32,
+                    face.width() as i32,
+                    face.height() as i32,
+                    0,
+                    glow::RGBA,
+                    glow::UNSIGNED_BYTE,
+                    glow::PixelUnpackData::Slice(Some(face.as_raw())),
+                );
+            }
+            for (param, value) in [
+                (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
+                (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+                (glow::TEXTURE_WRAP_S, glow::CLAMP_TO_EDGE),
+                (glow::TEXTURE_WRAP_T, glow::CLAMP_TO_EDGE),
+                (glow::TEXTURE_WRAP_R, glow::CLAMP_TO_EDGE),
+            ] {
+                gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, param, value as i32);
+            }
+            gl.tex_parameter_i32(glow::TEXTURE_CUBE_MAP, glow::TEXTURE_MAX_LEVEL, 0);
+            gl.bind_texture(glow::TEXTURE_CUBE_MAP, None);
+            Ok(Self {
+                gl,
+                texture,
+                size: (side, side),
+            })
+        }
+    }
+
     /// Binds to a texture unit.
     pub fn bind(&self, unit: u32) {
         // SAFETY: the texture is alive.

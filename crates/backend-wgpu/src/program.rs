@@ -18,6 +18,10 @@ pub(crate) struct BindLayouts {
     pub texture: wgpu::BindGroupLayout,
     /// Groups 0 and 1.
     pub textured: wgpu::PipelineLayout,
+    /// Group 1 as a cube map and its sampler.
+    pub cube: wgpu::BindGroupLayout,
+    /// Groups 0 and 1 (a cube map).
+    pub cubed: wgpu::PipelineLayout,
     /// Group 0 only.
     pub untextured: wgpu::PipelineLayout,
 }
@@ -39,26 +43,35 @@ impl BindLayouts {
                 count: None,
             }],
         });
-        let texture = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("farol texture"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
+        let sampled = |label, view_dimension| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries: &[
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 0,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
                     },
-                    count: None,
-                },
-            ],
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 1,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension,
+                            multisampled: false,
+                        },
+                        count: None,
+                    },
+                ],
+            })
+        };
+        let texture = sampled("farol texture", wgpu::TextureViewDimension::D2);
+        let cube = sampled("farol cube map", wgpu::TextureViewDimension::Cube);
+        let cubed = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("farol cube-mapped"),
+            bind_group_layouts: &[Some(&uniforms), Some(&cube)],
+            immediate_size: 0,
         });
         let textured = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("farol textured"),
@@ -74,6 +87,8 @@ impl BindLayouts {
             uniforms,
             texture,
             textured,
+            cube,
+            cubed,
             untextured,
         }
     }
@@ -206,8 +221,8 @@ fn blend_state(blend: Blend) -> Option<wgpu::BlendState> {
 impl WgpuProgram {
     /// Checks `source` against `interface` (naga), then compiles it; errors
     /// name `file` and, for the interface, the member. farol-wgpu binds one
-    /// texture group: an interface's samplers are none, or one 2D sampler on
-    /// unit 0.
+    /// texture group: an interface's samplers are none, or one 2D or cube
+    /// sampler on unit 0.
     pub fn new(
         gpu: &Gpu,
         interface: &'static ProgramInterface,
@@ -217,14 +232,20 @@ impl WgpuProgram {
         let checked = check_interface(interface, file, source)?;
         let supported = match interface.samplers {
             [] => true,
-            [s] => s.unit == 0 && s.kind == farol_core::SamplerKind::Texture2D,
+            [s] => {
+                s.unit == 0
+                    && matches!(
+                        s.kind,
+                        farol_core::SamplerKind::Texture2D | farol_core::SamplerKind::Cube
+                    )
+            }
             _ => false,
         };
         if !supported {
             return Err(WgpuError::Layout {
                 file: file.into(),
                 member: interface.name.into(),
-                problem: "farol-wgpu binds no sampler or one 2D sampler on unit 0".into(),
+                problem: "farol-wgpu binds no sampler or one 2D or cube sampler on unit 0".into(),
             });
         }
         let flips = checked
@@ -265,9 +286,9 @@ impl WgpuProgram {
         self.streams
     }
 
-    /// Whether it samples a texture (binds group 1).
-    pub(crate) fn textured(&self) -> bool {
-        !self.interface.samplers.is_empty()
+    /// The kind of its one sampler, if it has one.
+    pub(crate) fn sampler_kind(&self) -> Option<farol_core::SamplerKind> {
+        self.interface.samplers.first().map(|s| s.kind)
     }
 
     /// The pipeline for a set of render states, made on first use.
@@ -325,10 +346,10 @@ impl WgpuProgram {
             .collect();
         let flip = [("flip_y", if key.flip_y { -1.0 } else { 1.0 })];
         let constants: &[(&str, f64)] = if self.flips { &flip } else { &[] };
-        let layout = if self.textured() {
-            &layouts.textured
-        } else {
-            &layouts.untextured
+        let layout = match self.sampler_kind() {
+            Some(farol_core::SamplerKind::Cube) => &layouts.cubed,
+            Some(_) => &layouts.textured,
+            None => &layouts.untextured,
         };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&self.file),

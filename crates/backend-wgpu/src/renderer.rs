@@ -9,8 +9,8 @@ use std::sync::Arc;
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
     Buffer, Builtin, Device, Draw, GpuCache, Mesh, Pass, ProgramInterface, ProgramRef,
-    RenderTarget, ShaderHandle, State, Target, TargetId, TextureBinding, VertexStream, Viewport,
-    World,
+    RenderTarget, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding, VertexStream,
+    Viewport, World,
 };
 
 use crate::clear::ViewportClear;
@@ -18,7 +18,7 @@ use crate::device::Gpu;
 use crate::error::WgpuError;
 use crate::program::{BindLayouts, PipelineKey, PipelineStates, WgpuProgram};
 use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
-use crate::texture::{load_image, upload};
+use crate::texture::{load_image, upload, upload_cube};
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
@@ -89,6 +89,12 @@ pub struct WgpuRenderer {
     slots: Vec<Slot>,
     sampler: wgpu::Sampler,
     untextured: wgpu::BindGroup,
+    /// The cube maps' sampler (linear, no mipmaps, clamped to the edge).
+    cube_sampler: wgpu::Sampler,
+    /// A white cube map's group, and the loaded cube maps' by their faces
+    /// (a failed one: white, warned once), kept for the renderer's life.
+    white_cube: wgpu::BindGroup,
+    cubes: HashMap<[std::path::PathBuf; 6], wgpu::BindGroup>,
     /// Uploaded buffers and texture bind groups (a failed image: the
     /// untextured group, warned once).
     cache: GpuCache<GpuMesh, wgpu::BindGroup>,
@@ -167,6 +173,28 @@ fn texture_group(
     })
 }
 
+fn cube_group(
+    device: &wgpu::Device,
+    layouts: &BindLayouts,
+    sampler: &wgpu::Sampler,
+    view: &wgpu::TextureView,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("farol cube map"),
+        layout: &layouts.cube,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(view),
+            },
+        ],
+    })
+}
+
 /// The WGSL source and file name of a built-in program.
 pub fn builtin_source(program: Builtin) -> (&'static str, &'static str) {
     match program {
@@ -201,6 +229,15 @@ impl WgpuRenderer {
             &sampler,
             &white.create_view(&Default::default()),
         );
+        let cube_sampler = device.create_sampler(&Self::cube_sampler_descriptor());
+        let white_layers: [image::RgbaImage; 6] =
+            std::array::from_fn(|_| image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])));
+        let white_cube = cube_group(
+            &device,
+            &layouts,
+            &cube_sampler,
+            &upload_cube(&device, &gpu.queue, &white_layers, "farol white cube"),
+        );
         let align = device.limits().min_uniform_buffer_offset_alignment as usize;
         let binding_size = Self::largest_block(&slots);
         let uniform_buffer =
@@ -212,6 +249,9 @@ impl WgpuRenderer {
             slots,
             sampler,
             untextured,
+            cube_sampler,
+            white_cube,
+            cubes: HashMap::new(),
             cache: GpuCache::default(),
             targets: HashMap::new(),
             uniform_buffer,
@@ -250,6 +290,21 @@ impl WgpuRenderer {
             mag_filter: wgpu::FilterMode::Linear,
             min_filter: wgpu::FilterMode::Linear,
             mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        }
+    }
+
+    /// The sampler of every cube map: linear, no mipmaps, clamped to the
+    /// edge (Vulkan and wgpu filter across faces).
+    pub fn cube_sampler_descriptor() -> wgpu::SamplerDescriptor<'static> {
+        wgpu::SamplerDescriptor {
+            label: Some("farol cube map"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            address_mode_w: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Nearest,
             ..Default::default()
         }
     }
@@ -366,9 +421,32 @@ impl WgpuRenderer {
     /// The texture bind group for unit 0: its image, a render target's
     /// colour, or white (no change to the colour) when it has none, its image
     /// failed to load (warned once) or the target has not been drawn yet.
-    fn texture_for(&mut self, binding: &TextureBinding<'_>) -> wgpu::BindGroup {
+    /// A cube sampler reads only a cube map, a 2D one only a 2D texture:
+    /// the other reads white.
+    fn texture_for(&mut self, binding: &TextureBinding<'_>, kind: SamplerKind) -> wgpu::BindGroup {
+        if kind == SamplerKind::Cube {
+            let TextureBinding::Cube(faces) = binding else {
+                return self.white_cube.clone();
+            };
+            if let Some(group) = self.cubes.get(*faces) {
+                return group.clone();
+            }
+            let group = match farol_core::texture::load_cube(faces) {
+                Ok(layers) => {
+                    let label = faces[0].to_string_lossy();
+                    let view = upload_cube(&self.device, &self.queue, &layers, &label);
+                    cube_group(&self.device, &self.layouts, &self.cube_sampler, &view)
+                }
+                Err(e) => {
+                    log::warn!("{e}; drawing the material untextured");
+                    self.white_cube.clone()
+                }
+            };
+            self.cubes.insert((*faces).clone(), group.clone());
+            return group;
+        }
         let path = match binding {
-            TextureBinding::None => return self.untextured.clone(),
+            TextureBinding::None | TextureBinding::Cube(_) => return self.untextured.clone(),
             TextureBinding::Target(t) => {
                 return self
                     .targets
@@ -717,9 +795,9 @@ impl Device for WgpuRenderer {
         self.staging.extend_from_slice(slot.block.bytes());
         let used = slot.block.bytes().len().div_ceil(self.align) * self.align;
         self.staging.resize(uniform_offset as usize + used, 0);
-        let textured = slot.program.textured();
+        let kind = slot.program.sampler_kind();
         let pipeline = slot.program.pipeline(&self.device, &self.layouts, key);
-        let texture = textured.then(|| self.texture_for(&draw.textures[0]));
+        let texture = kind.map(|kind| self.texture_for(&draw.textures[0], kind));
         let image = match draw.textures[0] {
             TextureBinding::Image(path) => Some(path),
             _ => None,

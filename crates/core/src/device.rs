@@ -203,6 +203,9 @@ pub enum TextureBinding<'a> {
     Image(&'a Path),
     /// A render target's colour, once a pass has drawn into it.
     Target(RenderTarget),
+    /// A cube map's six faces, in the course's order (left, right, front,
+    /// back, top, bottom; see [`crate::texture::load_cube`]).
+    Cube(&'a [std::path::PathBuf; 6]),
 }
 
 /// One draw: explicit states, a program, the values its uniforms are written

@@ -245,14 +245,16 @@ impl Material {
             ..DrawParameters::new(viewport)
         }
     }
-    /// What each texture unit reads: unit 0 the colour texture (a 2D image
-    /// or a render target's colour).
+    /// What each texture unit reads: unit 0 the colour texture (a 2D image,
+    /// a render target's colour, or a cube map for the programs whose unit-0
+    /// sampler is a cube).
     pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
         let mut slots = [TextureBinding::None; MAX_TEXTURES];
         slots[COLOR_SAMPLER.unit as usize] = match &self.texture {
             Some(TextureSource::Image(path)) => TextureBinding::Image(path),
             Some(TextureSource::Target(target)) => TextureBinding::Target(*target),
-            Some(TextureSource::CubeMap(_)) | None => TextureBinding::None,
+            Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
+            None => TextureBinding::None,
         };
         slots
     }

@@ -25,6 +25,58 @@ pub struct TextureError {
 /// `Limits`, checked against the header before any pixel is decoded), a
 /// truncated or non-image file, or an empty (0-pixel) image.
 pub fn load_image(path: &Path) -> Result<image::RgbaImage, TextureError> {
+    Ok(image::imageops::flip_vertical(&decode(path)?))
+}
+
+/// The course's cube-map face order (its files' order): left, right, front,
+/// back, top, bottom.
+pub const CUBE_FACE_NAMES: [&str; 6] = ["left", "right", "front", "back", "top", "bottom"];
+
+/// Where each face in the course's order goes, as GL's cube-map layer index
+/// (+X, −X, +Y, −Y, +Z, −Z = 0..6, wgpu's layer order too): right → +X,
+/// left → −X, top → +Y, bottom → −Y, front → +Z, back → −Z.
+pub const CUBE_FACE_LAYERS: [usize; 6] = [1, 0, 4, 5, 2, 3];
+
+/// Decodes a cube map's six faces, in the course's order (left, right,
+/// front, back, top, bottom), returned in layer order (+X, −X, +Y, −Y, +Z,
+/// −Z). Faces are *not* flipped (2D textures are). Every face must be
+/// square and the size of the first; an error names the face's file.
+pub fn load_cube(faces: &[PathBuf; 6]) -> Result<[image::RgbaImage; 6], TextureError> {
+    let mut layers: [image::RgbaImage; 6] = Default::default();
+    let mut side = None;
+    for (i, path) in faces.iter().enumerate() {
+        let img = decode(path)?.to_rgba8();
+        let err = |reason: String| TextureError {
+            path: path.clone(),
+            reason,
+        };
+        if img.width() != img.height() {
+            return Err(err(format!(
+                "the {} face of a cube map must be square, not {}×{}",
+                CUBE_FACE_NAMES[i],
+                img.width(),
+                img.height()
+            )));
+        }
+        match side {
+            None => side = Some(img.width()),
+            Some(s) if s != img.width() => {
+                return Err(err(format!(
+                    "the {} face is {}×{}, the first face {s}×{s}: a cube map's faces are one size",
+                    CUBE_FACE_NAMES[i],
+                    img.width(),
+                    img.height()
+                )));
+            }
+            Some(_) => {}
+        }
+        layers[CUBE_FACE_LAYERS[i]] = img;
+    }
+    Ok(layers)
+}
+
+/// Decodes an image file with the limits of [`load_image`], not flipped.
+fn decode(path: &Path) -> Result<image::DynamicImage, TextureError> {
     let err = |reason: String| TextureError {
         path: path.to_path_buf(),
         reason,
@@ -44,7 +96,7 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, TextureError> {
     if img.width() == 0 || img.height() == 0 {
         return Err(err("the image is empty (0 pixels)".into()));
     }
-    Ok(image::imageops::flip_vertical(&img.to_rgba8()))
+    Ok(img)
 }
 
 /// Whether the image file at `path` has an alpha channel, from its header

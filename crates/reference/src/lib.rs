@@ -33,9 +33,9 @@ use farol_core::{
     TextureBinding, World,
 };
 
-use crate::programs::{CpuProgram, Resources};
+use crate::programs::{CpuProgram, Resources, Sampled};
 pub use raster::Framebuffer;
-pub use texture::Texture2D;
+pub use texture::{CubeTexture, Texture2D};
 
 /// Why the reference renderer could not draw.
 #[derive(Debug, thiserror::Error)]
@@ -63,6 +63,8 @@ pub struct ReferenceRenderer {
     custom: Vec<Box<dyn CpuProgram>>,
     /// Loaded textures; `None` for one that failed (drawn untextured, warned once).
     textures: HashMap<PathBuf, Option<Texture2D>>,
+    /// Loaded cube maps by their faces; `None` for one that failed.
+    cubes: HashMap<[PathBuf; 6], Option<CubeTexture>>,
     /// Render targets' colour and depth.
     targets: HashMap<TargetId, Framebuffer>,
     /// Their colour as a texture, once a pass has drawn into them.
@@ -82,6 +84,7 @@ impl ReferenceRenderer {
                 .collect(),
             custom: Vec::new(),
             textures: HashMap::new(),
+            cubes: HashMap::new(),
             targets: HashMap::new(),
             target_textures: HashMap::new(),
             current: None,
@@ -145,8 +148,17 @@ impl Device for ReferenceRenderer {
 
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), ReferenceError> {
         for binding in &draw.textures {
-            if let TextureBinding::Image(path) = binding {
-                self.load(path);
+            match binding {
+                TextureBinding::Image(path) => self.load(path),
+                TextureBinding::Cube(faces) if !self.cubes.contains_key(*faces) => {
+                    let c = CubeTexture::load(faces)
+                        .inspect_err(|e| {
+                            eprintln!("farol-reference: {e}; drawing the material untextured")
+                        })
+                        .ok();
+                    self.cubes.insert((*faces).clone(), c);
+                }
+                _ => {}
             }
         }
         let (index, program): (usize, &dyn CpuProgram) = match draw.program {
@@ -162,12 +174,30 @@ impl Device for ReferenceRenderer {
         draw.material.prepare(draw.state, &mut self.blocks[index]);
         let block = &self.blocks[index];
         let lights: Vec<_> = block.lights().collect();
+        // Each unit as its program's sampler reads it: a cube sampler only a
+        // cube map, a 2D one only a 2D texture (the other reads white).
         let mut textures = [None; MAX_TEXTURES];
-        for (slot, binding) in textures.iter_mut().zip(&draw.textures) {
-            *slot = match binding {
-                TextureBinding::None => None,
-                TextureBinding::Image(path) => self.textures.get(*path).and_then(Option::as_ref),
-                TextureBinding::Target(t) => self.target_textures.get(&t.id()),
+        for sampler in program.interface().samplers {
+            let unit = sampler.unit as usize;
+            let Some(binding) = draw.textures.get(unit) else {
+                continue;
+            };
+            let cube = sampler.kind == farol_core::SamplerKind::Cube;
+            textures[unit] = match binding {
+                TextureBinding::Image(path) if !cube => self
+                    .textures
+                    .get(*path)
+                    .and_then(Option::as_ref)
+                    .map(Sampled::Flat),
+                TextureBinding::Target(t) if !cube => {
+                    self.target_textures.get(&t.id()).map(Sampled::Flat)
+                }
+                TextureBinding::Cube(faces) if cube => self
+                    .cubes
+                    .get(*faces)
+                    .and_then(Option::as_ref)
+                    .map(Sampled::Cube),
+                _ => None,
             };
         }
         let resources = Resources {

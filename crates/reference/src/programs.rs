@@ -10,7 +10,7 @@ use farol_core::program::{DEPTH_ONLY, LIGHTING, ProgramInterface, UNLIT};
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
 
-use crate::texture::Texture2D;
+use crate::texture::{CubeTexture, Texture2D};
 
 /// What a vertex stage outputs for one vertex: the clip position and the
 /// varyings every shipped program passes on.
@@ -80,7 +80,16 @@ pub struct Resources<'a> {
     /// `lights[0..numLights]`, when the program declares them.
     pub lights: &'a [LightUniform],
     /// Textures by unit (`None`: white).
-    pub textures: [Option<&'a Texture2D>; MAX_TEXTURES],
+    pub textures: [Option<Sampled<'a>>; MAX_TEXTURES],
+}
+
+/// What a texture unit holds.
+#[derive(Debug, Clone, Copy)]
+pub enum Sampled<'a> {
+    /// A 2D texture.
+    Flat(&'a Texture2D),
+    /// A cube map.
+    Cube(&'a CubeTexture),
 }
 
 impl Resources<'_> {
@@ -88,8 +97,17 @@ impl Resources<'_> {
     /// mipmapped sampler does; white for an empty unit.
     pub fn sample(&self, unit: usize, input: &FragmentInput) -> Vec4 {
         match self.textures[unit] {
-            Some(t) => t.sample_lod(input.uv, t.lod(input.uv_dx, input.uv_dy)),
-            None => Vec4::ONE,
+            Some(Sampled::Flat(t)) => t.sample_lod(input.uv, t.lod(input.uv_dx, input.uv_dy)),
+            _ => Vec4::ONE,
+        }
+    }
+
+    /// Samples the cube map on unit `unit` in direction `r`; white for an
+    /// empty unit.
+    pub fn sample_cube(&self, unit: usize, r: Vec3) -> Vec4 {
+        match self.textures[unit] {
+            Some(Sampled::Cube(c)) => c.sample(r),
+            _ => Vec4::ONE,
         }
     }
 }

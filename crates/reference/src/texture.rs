@@ -85,6 +85,88 @@ impl Texture2D {
     }
 }
 
+/// A cube map as the GPUs sample it: six square faces in layer order (+X,
+/// −X, +Y, −Y, +Z, −Z), not flipped, bilinear within a face, clamped to its
+/// edge, no mipmaps.
+///
+/// The face and its `(s, t)` come from the direction `r` by the GL
+/// specification's table (OpenGL 4.6, §8.13, table 8.19), with `ma` the
+/// largest-magnitude component:
+///
+/// | major axis | face | sc | tc |
+/// | --- | --- | --- | --- |
+/// | +rx | +X | −rz | −ry |
+/// | −rx | −X | +rz | −ry |
+/// | +ry | +Y | +rx | +rz |
+/// | −ry | −Y | +rx | −rz |
+/// | +rz | +Z | +rx | −ry |
+/// | −rz | −Z | −rx | −ry |
+///
+/// `s = (sc/|ma| + 1)/2`, `t = (tc/|ma| + 1)/2`, `t = 0` the face's first
+/// row as stored. (GL with seamless filtering, and Vulkan, blend across a
+/// face's edge where this clamps: the two differ within half a texel of an
+/// edge.)
+#[derive(Debug, Clone)]
+pub struct CubeTexture {
+    faces: [image::RgbaImage; 6],
+}
+
+impl CubeTexture {
+    /// Loads the six faces in the course's order (left, right, front, back,
+    /// top, bottom), as the backends do ([`farol_core::texture::load_cube`]).
+    pub fn load(
+        faces: &[std::path::PathBuf; 6],
+    ) -> Result<Self, farol_core::texture::TextureError> {
+        Ok(Self {
+            faces: farol_core::texture::load_cube(faces)?,
+        })
+    }
+
+    /// Samples in direction `r` (need not be unit length).
+    pub fn sample(&self, r: farol_core::glam::Vec3) -> Vec4 {
+        let a = r.abs();
+        let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
+            if r.x >= 0.0 {
+                (0, -r.z, -r.y, a.x)
+            } else {
+                (1, r.z, -r.y, a.x)
+            }
+        } else if a.y >= a.z {
+            if r.y >= 0.0 {
+                (2, r.x, r.z, a.y)
+            } else {
+                (3, r.x, -r.z, a.y)
+            }
+        } else if r.z >= 0.0 {
+            (4, r.x, -r.y, a.z)
+        } else {
+            (5, -r.x, -r.y, a.z)
+        };
+        if ma == 0.0 {
+            return Vec4::ZERO;
+        }
+        let st = Vec2::new((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5);
+        bilinear_clamped(&self.faces[face], st)
+    }
+}
+
+/// Bilinear sample, clamped to the edge; texel centres at half-integers.
+fn bilinear_clamped(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
+    let (w, h) = image.dimensions();
+    let s = uv.x * w as f32 - 0.5;
+    let t = uv.y * h as f32 - 0.5;
+    let (s0, t0) = (s.floor(), t.floor());
+    let (fs, ft) = (s - s0, t - t0);
+    let texel = |x: f32, y: f32| {
+        let xi = (x as i64).clamp(0, i64::from(w) - 1) as u32;
+        let yi = (y as i64).clamp(0, i64::from(h) - 1) as u32;
+        Vec4::from_array(image.get_pixel(xi, yi).0.map(|c| f32::from(c) / 255.0))
+    };
+    let near = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
+    let far = texel(s0, t0 + 1.0).lerp(texel(s0 + 1.0, t0 + 1.0), fs);
+    near.lerp(far, ft)
+}
+
 /// Bilinear sample of one level, repeat wrap; texel centres at half-integers.
 fn bilinear(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
     let (w, h) = image.dimensions();
