@@ -172,6 +172,11 @@ fn texture(out: &mut impl Write, label: &str, t: Option<&TextureSource>) -> Resu
             "      {label:<14} render target {}×{}",
             t.width, t.height
         )?,
+        Some(TextureSource::TargetDepth(t)) => writeln!(
+            out,
+            "      {label:<14} render target depth {}×{}",
+            t.width, t.height
+        )?,
         Some(TextureSource::CubeMap(faces)) => {
             writeln!(out, "      {label:<14} cube map")?;
             for (face, p) in ["left", "right", "front", "back", "top", "bottom"]

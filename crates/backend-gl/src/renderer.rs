@@ -160,8 +160,9 @@ impl GlRenderer {
     /// The texture a slot binds: an image (white when it failed to load,
     /// warned once), a render target's colour (white before its first pass),
     /// or none when the slot is empty (the shaders then do not sample it).
-    /// A cube map is read only by a cube sampler and a 2D texture only by
-    /// a 2D one: the other reads white.
+    /// A cube map is read only by a cube sampler, a target's depth only by
+    /// a depth sampler, and a 2D texture only by a 2D one: the others read
+    /// white.
     fn texture_for(
         &mut self,
         binding: &TextureBinding<'_>,
@@ -184,9 +185,22 @@ impl GlRenderer {
                 _ => Some(self.white_cube.raw()),
             };
         }
+        if kind == SamplerKind::Depth {
+            // A render target's depth; anything else reads white: depth 1.
+            return match binding {
+                TextureBinding::None => None,
+                TextureBinding::TargetDepth(t) => Some(
+                    self.targets
+                        .get(&t.id())
+                        .and_then(TextureTarget::depth)
+                        .unwrap_or(self.white.raw()),
+                ),
+                _ => Some(self.white.raw()),
+            };
+        }
         match binding {
             TextureBinding::None => None,
-            TextureBinding::Cube(_) => Some(self.white.raw()),
+            TextureBinding::Cube(_) | TextureBinding::TargetDepth(_) => Some(self.white.raw()),
             TextureBinding::Image(path) => {
                 let (gl, bound) = (&self.gl, &mut self.bound);
                 let loaded = self.cache.texture(path, |path| {

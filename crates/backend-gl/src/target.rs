@@ -143,7 +143,7 @@ impl Drop for OffscreenTarget {
 /// A [`farol_core::RenderTarget`] on the GPU: an FBO whose attachments are
 /// textures: RGBA8 UNORM colour (linear filtering, one level, repeat wrap, as
 /// drawn: row 0 at the bottom, so `v = 0` samples the bottom as for an image)
-/// and 32-bit float depth.
+/// and 32-bit float depth (nearest, no comparison).
 pub struct TextureTarget {
     gl: Rc<glow::Context>,
     fbo: glow::Framebuffer,
@@ -163,7 +163,11 @@ impl TextureTarget {
         let (w, h) = (target.width.max(1) as i32, target.height.max(1) as i32);
         // SAFETY: a current context; objects are created and attached here.
         unsafe {
-            let texture = |internal: u32, format: u32, ty: u32| -> Result<glow::Texture, GlError> {
+            let texture = |internal: u32,
+                           format: u32,
+                           ty: u32,
+                           filter: u32|
+             -> Result<glow::Texture, GlError> {
                 let t = gl.create_texture().map_err(GlError::Gl)?;
                 gl.bind_texture(glow::TEXTURE_2D, Some(t));
                 gl.tex_image_2d(
@@ -178,8 +182,8 @@ impl TextureTarget {
                     glow::PixelUnpackData::Slice(None),
                 );
                 for (param, value) in [
-                    (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
-                    (glow::TEXTURE_MAG_FILTER, glow::LINEAR),
+                    (glow::TEXTURE_MIN_FILTER, filter),
+                    (glow::TEXTURE_MAG_FILTER, filter),
                     (glow::TEXTURE_WRAP_S, glow::REPEAT),
                     (glow::TEXTURE_WRAP_T, glow::REPEAT),
                 ] {
@@ -189,15 +193,23 @@ impl TextureTarget {
                 Ok(t)
             };
             let color = if target.color {
-                Some(texture(glow::RGBA8, glow::RGBA, glow::UNSIGNED_BYTE)?)
+                Some(texture(
+                    glow::RGBA8,
+                    glow::RGBA,
+                    glow::UNSIGNED_BYTE,
+                    glow::LINEAR,
+                )?)
             } else {
                 None
             };
             let depth = if target.depth {
+                // Sampled nearest, its values as stored (no comparison), as
+                // wgpu's depth textures are.
                 Some(texture(
                     glow::DEPTH_COMPONENT32F,
                     glow::DEPTH_COMPONENT,
                     glow::FLOAT,
+                    glow::NEAREST,
                 )?)
             } else {
                 None

@@ -252,7 +252,11 @@ fn image_matches(kind: SamplerKind, dim: ImageDimension, class: ImageClass) -> b
         (SamplerKind::Cube, ImageClass::Sampled { kind, multi: false }) => {
             dim == ImageDimension::Cube && kind == ScalarKind::Float
         }
-        (SamplerKind::Depth, ImageClass::Depth { multi: false }) => dim == ImageDimension::D2,
+        // A depth texture is read as floats (`.r`): wgpu's GL backend cannot
+        // sample a `texture_depth_2d` without a comparison.
+        (SamplerKind::Depth, ImageClass::Sampled { kind, multi: false }) => {
+            dim == ImageDimension::D2 && kind == ScalarKind::Float
+        }
         _ => false,
     }
 }

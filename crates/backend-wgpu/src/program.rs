@@ -22,6 +22,10 @@ pub(crate) struct BindLayouts {
     pub cube: wgpu::BindGroupLayout,
     /// Groups 0 and 1 (a cube map).
     pub cubed: wgpu::PipelineLayout,
+    /// Group 1 as a depth texture and its (non-filtering) sampler.
+    pub depth: wgpu::BindGroupLayout,
+    /// Groups 0 and 1 (a depth texture).
+    pub depthed: wgpu::PipelineLayout,
     /// Group 0 only.
     pub untextured: wgpu::PipelineLayout,
 }
@@ -67,6 +71,35 @@ impl BindLayouts {
             })
         };
         let texture = sampled("farol texture", wgpu::TextureViewDimension::D2);
+        let depth = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("farol depth texture"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::NonFiltering),
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    // Read as unfilterable floats (`texture_2d<f32>`, `.r`
+                    // the depth): wgpu's GL backend cannot sample a
+                    // `texture_depth_2d` without a comparison.
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let depthed = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("farol depth-sampling"),
+            bind_group_layouts: &[Some(&uniforms), Some(&depth)],
+            immediate_size: 0,
+        });
         let cube = sampled("farol cube map", wgpu::TextureViewDimension::Cube);
         let cubed = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("farol cube-mapped"),
@@ -89,6 +122,8 @@ impl BindLayouts {
             textured,
             cube,
             cubed,
+            depth,
+            depthed,
             untextured,
         }
     }
@@ -106,11 +141,15 @@ pub(crate) struct PipelineKey {
     pub color_write: bool,
     pub format: wgpu::TextureFormat,
     pub flip_y: bool,
+    /// Whether the target has a colour attachment (a depth-only target:
+    /// the pipeline has no fragment stage).
+    pub color: bool,
 }
 
 impl PipelineKey {
-    pub fn new(p: &DrawParameters, format: wgpu::TextureFormat, flip_y: bool) -> Self {
+    pub fn new(p: &DrawParameters, format: wgpu::TextureFormat, flip_y: bool, color: bool) -> Self {
         Self {
+            color,
             depth_test: p.depth_test,
             depth_write: p.depth_write,
             cull: p.cull,
@@ -221,8 +260,8 @@ fn blend_state(blend: Blend) -> Option<wgpu::BlendState> {
 impl WgpuProgram {
     /// Checks `source` against `interface` (naga), then compiles it; errors
     /// name `file` and, for the interface, the member. farol-wgpu binds one
-    /// texture group: an interface's samplers are none, or one 2D or cube
-    /// sampler on unit 0.
+    /// texture group: an interface's samplers are none, or one sampler (2D,
+    /// cube or depth) on unit 0.
     pub fn new(
         gpu: &Gpu,
         interface: &'static ProgramInterface,
@@ -232,20 +271,14 @@ impl WgpuProgram {
         let checked = check_interface(interface, file, source)?;
         let supported = match interface.samplers {
             [] => true,
-            [s] => {
-                s.unit == 0
-                    && matches!(
-                        s.kind,
-                        farol_core::SamplerKind::Texture2D | farol_core::SamplerKind::Cube
-                    )
-            }
+            [s] => s.unit == 0,
             _ => false,
         };
         if !supported {
             return Err(WgpuError::Layout {
                 file: file.into(),
                 member: interface.name.into(),
-                problem: "farol-wgpu binds no sampler or one 2D or cube sampler on unit 0".into(),
+                problem: "farol-wgpu binds no sampler or one sampler on unit 0".into(),
             });
         }
         let flips = checked
@@ -348,9 +381,15 @@ impl WgpuProgram {
         let constants: &[(&str, f64)] = if self.flips { &flip } else { &[] };
         let layout = match self.sampler_kind() {
             Some(farol_core::SamplerKind::Cube) => &layouts.cubed,
-            Some(_) => &layouts.textured,
+            Some(farol_core::SamplerKind::Depth) => &layouts.depthed,
+            Some(farol_core::SamplerKind::Texture2D) => &layouts.textured,
             None => &layouts.untextured,
         };
+        let targets = [Some(wgpu::ColorTargetState {
+            format: states.format,
+            blend: states.blend,
+            write_mask: states.write_mask,
+        })];
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&self.file),
             layout: Some(layout),
@@ -366,18 +405,14 @@ impl WgpuProgram {
             primitive: states.primitive,
             depth_stencil: Some(states.depth_stencil.clone()),
             multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
+            fragment: key.color.then(|| wgpu::FragmentState {
                 module: &self.module,
                 entry_point: Some("fs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
                     constants,
                     ..Default::default()
                 },
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: states.format,
-                    blend: states.blend,
-                    write_mask: states.write_mask,
-                })],
+                targets: &targets,
             }),
             multiview_mask: None,
             cache: None,

@@ -59,6 +59,8 @@ struct GpuTarget {
     color: Option<wgpu::TextureView>,
     depth: Option<wgpu::TextureView>,
     sampled: Option<wgpu::BindGroup>,
+    /// The group that samples its depth.
+    depth_sampled: Option<wgpu::BindGroup>,
     size: (u32, u32),
 }
 
@@ -91,6 +93,10 @@ pub struct WgpuRenderer {
     untextured: wgpu::BindGroup,
     /// The cube maps' sampler (linear, no mipmaps, clamped to the edge).
     cube_sampler: wgpu::Sampler,
+    /// The depth textures' sampler (nearest, repeat), and a 1×1 depth
+    /// texture at 1 for a depth sampler with nothing to read.
+    depth_sampler: wgpu::Sampler,
+    white_depth: wgpu::BindGroup,
     /// A white cube map's group, and the loaded cube maps' by their faces
     /// (a failed one: white, warned once), kept for the renderer's life.
     white_cube: wgpu::BindGroup,
@@ -173,6 +179,69 @@ fn texture_group(
     })
 }
 
+/// A group of a sampler (binding 0) and a texture view (binding 1) for `layout`.
+fn sampler_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    sampler: &wgpu::Sampler,
+    view: &wgpu::TextureView,
+    label: &str,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(view),
+            },
+        ],
+    })
+}
+
+/// A 1×1 depth texture cleared to 1 (the far plane), by a pass: depth
+/// formats take no writes from the queue.
+fn far_depth(device: &wgpu::Device, queue: &wgpu::Queue) -> wgpu::TextureView {
+    let view = device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("farol far depth"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default());
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("farol far depth"),
+        color_attachments: &[],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: &view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    queue.submit([encoder.finish()]);
+    view
+}
+
 fn cube_group(
     device: &wgpu::Device,
     layouts: &BindLayouts,
@@ -230,6 +299,19 @@ impl WgpuRenderer {
             &white.create_view(&Default::default()),
         );
         let cube_sampler = device.create_sampler(&Self::cube_sampler_descriptor());
+        let depth_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("farol depth"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            ..Default::default()
+        });
+        let white_depth = sampler_group(
+            &device,
+            &layouts.depth,
+            &depth_sampler,
+            &far_depth(&device, &gpu.queue),
+            "farol far depth",
+        );
         let white_layers: [image::RgbaImage; 6] =
             std::array::from_fn(|_| image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])));
         let white_cube = cube_group(
@@ -250,6 +332,8 @@ impl WgpuRenderer {
             sampler,
             untextured,
             cube_sampler,
+            depth_sampler,
+            white_depth,
             white_cube,
             cubes: HashMap::new(),
             cache: GpuCache::default(),
@@ -424,6 +508,16 @@ impl WgpuRenderer {
     /// A cube sampler reads only a cube map, a 2D one only a 2D texture:
     /// the other reads white.
     fn texture_for(&mut self, binding: &TextureBinding<'_>, kind: SamplerKind) -> wgpu::BindGroup {
+        if kind == SamplerKind::Depth {
+            return match binding {
+                TextureBinding::TargetDepth(t) => self
+                    .targets
+                    .get(&t.id())
+                    .and_then(|t| t.depth_sampled.clone())
+                    .unwrap_or_else(|| self.white_depth.clone()),
+                _ => self.white_depth.clone(),
+            };
+        }
         if kind == SamplerKind::Cube {
             let TextureBinding::Cube(faces) = binding else {
                 return self.white_cube.clone();
@@ -446,7 +540,9 @@ impl WgpuRenderer {
             return group;
         }
         let path = match binding {
-            TextureBinding::None | TextureBinding::Cube(_) => return self.untextured.clone(),
+            TextureBinding::None | TextureBinding::Cube(_) | TextureBinding::TargetDepth(_) => {
+                return self.untextured.clone();
+            }
             TextureBinding::Target(t) => {
                 return self
                     .targets
@@ -592,9 +688,16 @@ impl WgpuRenderer {
                     store: wgpu::StoreOp::Store,
                 },
             });
+            let attachments = [color_attachment];
+            let colors: &[Option<wgpu::RenderPassColorAttachment<'_>>] = if attachments[0].is_some()
+            {
+                &attachments
+            } else {
+                &[]
+            };
             let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("farol pass"),
-                color_attachments: &[color_attachment],
+                color_attachments: colors,
                 depth_stencil_attachment: depth_view.map(|view| {
                     wgpu::RenderPassDepthStencilAttachment {
                         view,
@@ -717,16 +820,35 @@ impl WgpuRenderer {
         let color = t.color.then(|| {
             texture(COLOR_FORMAT, usage, "farol target colour").create_view(&Default::default())
         });
-        let depth = t.depth.then(|| {
-            texture(DEPTH_FORMAT, usage, "farol target depth").create_view(&Default::default())
+        let depth_texture = t
+            .depth
+            .then(|| texture(DEPTH_FORMAT, usage, "farol target depth"));
+        let depth = depth_texture
+            .as_ref()
+            .map(|d| d.create_view(&Default::default()));
+        let depth_only = depth_texture.as_ref().map(|d| {
+            d.create_view(&wgpu::TextureViewDescriptor {
+                aspect: wgpu::TextureAspect::DepthOnly,
+                ..Default::default()
+            })
         });
         let sampled = color
             .as_ref()
             .map(|view| texture_group(&self.device, &self.layouts, &self.sampler, view));
+        let depth_sampled = depth_only.as_ref().map(|view| {
+            sampler_group(
+                &self.device,
+                &self.layouts.depth,
+                &self.depth_sampler,
+                view,
+                "farol target depth",
+            )
+        });
         GpuTarget {
             color,
             depth,
             sampled,
+            depth_sampled,
             size: (t.width.max(1), t.height.max(1)),
         }
     }
@@ -776,11 +898,15 @@ impl Device for WgpuRenderer {
                 i
             }
         };
-        let (target, flip_y) = match self.passes.last().and_then(|p| p.target) {
-            None => (self.format, false),
-            Some(_) => (COLOR_FORMAT, true),
+        let (target, flip_y, color) = match self.passes.last().and_then(|p| p.target) {
+            None => (self.format, false, true),
+            Some(id) => (
+                COLOR_FORMAT,
+                true,
+                self.targets.get(&id).is_some_and(|t| t.color.is_some()),
+            ),
         };
-        let key = PipelineKey::new(&draw.parameters, target, flip_y);
+        let key = PipelineKey::new(&draw.parameters, target, flip_y, color);
         let slot = &mut self.slots[index];
         // The block keeps its values from draw to draw: the frame uniforms
         // are written once per pass (see `State::serial`).

@@ -203,6 +203,10 @@ pub enum TextureBinding<'a> {
     Image(&'a Path),
     /// A render target's colour, once a pass has drawn into it.
     Target(RenderTarget),
+    /// A render target's depth (read by a depth sampler: nearest, one
+    /// level, `v = 0` its bottom row as for its colour), once a pass has
+    /// drawn into it.
+    TargetDepth(RenderTarget),
     /// A cube map's six faces, in the course's order (left, right, front,
     /// back, top, bottom; see [`crate::texture::load_cube`]).
     Cube(&'a [std::path::PathBuf; 6]),

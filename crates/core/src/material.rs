@@ -24,6 +24,8 @@ pub enum TextureSource {
     /// The colour a pass rendered into a [`RenderTarget`] (the course's
     /// Framebuffer's texture).
     Target(RenderTarget),
+    /// The depth a pass rendered into a [`RenderTarget`] (a shadow map).
+    TargetDepth(RenderTarget),
 }
 
 /// How a material's colour is combined with what is already drawn: the
@@ -253,6 +255,7 @@ impl Material {
         slots[COLOR_SAMPLER.unit as usize] = match &self.texture {
             Some(TextureSource::Image(path)) => TextureBinding::Image(path),
             Some(TextureSource::Target(target)) => TextureBinding::Target(*target),
+            Some(TextureSource::TargetDepth(target)) => TextureBinding::TargetDepth(*target),
             Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
             None => TextureBinding::None,
         };

@@ -265,9 +265,11 @@ impl World {
 fn samples_own_target(material: &crate::Material, pass: &Pass) -> bool {
     match pass.target {
         Target::Screen => false,
-        Target::Texture(t) => material
-            .textures()
-            .contains(&crate::TextureBinding::Target(t)),
+        Target::Texture(t) => {
+            let slots = material.textures();
+            slots.contains(&crate::TextureBinding::Target(t))
+                || slots.contains(&crate::TextureBinding::TargetDepth(t))
+        }
     }
 }
 

@@ -193,7 +193,7 @@ impl MeshDocument {
         };
         // A render target is made at run time and has no file to name.
         let names = |t: Option<&TextureSource>| match t {
-            None | Some(TextureSource::Target(_)) => None,
+            None | Some(TextureSource::Target(_) | TextureSource::TargetDepth(_)) => None,
             Some(TextureSource::Image(p)) => Some(vec![rel(p)]),
             Some(TextureSource::CubeMap(faces)) => Some(faces.iter().map(rel).collect()),
         };

@@ -35,7 +35,7 @@ use farol_core::{
 
 use crate::programs::{CpuProgram, Resources, Sampled};
 pub use raster::Framebuffer;
-pub use texture::{CubeTexture, Texture2D};
+pub use texture::{CubeTexture, DepthTexture, Texture2D};
 
 /// Why the reference renderer could not draw.
 #[derive(Debug, thiserror::Error)]
@@ -67,8 +67,8 @@ pub struct ReferenceRenderer {
     cubes: HashMap<[PathBuf; 6], Option<CubeTexture>>,
     /// Render targets' colour and depth.
     targets: HashMap<TargetId, Framebuffer>,
-    /// Their colour as a texture, once a pass has drawn into them.
-    target_textures: HashMap<TargetId, Texture2D>,
+    /// Their colour and depth as textures, once a pass has drawn into them.
+    target_textures: HashMap<TargetId, (Texture2D, DepthTexture)>,
     /// The pass's target (`None`: the screen framebuffer).
     current: Option<TargetId>,
 }
@@ -184,13 +184,25 @@ impl Device for ReferenceRenderer {
             };
             let cube = sampler.kind == farol_core::SamplerKind::Cube;
             textures[unit] = match binding {
-                TextureBinding::Image(path) if !cube => self
-                    .textures
-                    .get(*path)
-                    .and_then(Option::as_ref)
-                    .map(Sampled::Flat),
-                TextureBinding::Target(t) if !cube => {
-                    self.target_textures.get(&t.id()).map(Sampled::Flat)
+                TextureBinding::Image(path)
+                    if sampler.kind == farol_core::SamplerKind::Texture2D =>
+                {
+                    self.textures
+                        .get(*path)
+                        .and_then(Option::as_ref)
+                        .map(Sampled::Flat)
+                }
+                TextureBinding::Target(t) if sampler.kind == farol_core::SamplerKind::Texture2D => {
+                    self.target_textures
+                        .get(&t.id())
+                        .map(|(c, _)| Sampled::Flat(c))
+                }
+                TextureBinding::TargetDepth(t)
+                    if sampler.kind == farol_core::SamplerKind::Depth =>
+                {
+                    self.target_textures
+                        .get(&t.id())
+                        .map(|(_, d)| Sampled::Depth(d))
                 }
                 TextureBinding::Cube(faces) if cube => self
                     .cubes
@@ -233,8 +245,14 @@ impl Device for ReferenceRenderer {
         if let Target::Texture(t) = pass.target
             && let Some(fb) = self.targets.get(&t.id())
         {
-            self.target_textures
-                .insert(t.id(), Texture2D::from_target(&fb.to_image()));
+            let (w, h) = fb.size();
+            self.target_textures.insert(
+                t.id(),
+                (
+                    Texture2D::from_target(&fb.to_image()),
+                    DepthTexture::from_top_down(w, h, fb.depth()),
+                ),
+            );
         }
         Ok(())
     }

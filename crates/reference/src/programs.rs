@@ -10,7 +10,7 @@ use farol_core::program::{DEPTH_ONLY, LIGHTING, ProgramInterface, UNLIT};
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
 
-use crate::texture::{CubeTexture, Texture2D};
+use crate::texture::{CubeTexture, DepthTexture, Texture2D};
 
 /// What a vertex stage outputs for one vertex: the clip position and the
 /// varyings every shipped program passes on.
@@ -90,6 +90,8 @@ pub enum Sampled<'a> {
     Flat(&'a Texture2D),
     /// A cube map.
     Cube(&'a CubeTexture),
+    /// A render target's depth.
+    Depth(&'a DepthTexture),
 }
 
 impl Resources<'_> {
@@ -99,6 +101,15 @@ impl Resources<'_> {
         match self.textures[unit] {
             Some(Sampled::Flat(t)) => t.sample_lod(input.uv, t.lod(input.uv_dx, input.uv_dy)),
             _ => Vec4::ONE,
+        }
+    }
+
+    /// The depth on unit `unit` at `uv` (nearest); 1, the far plane, for
+    /// an empty unit.
+    pub fn sample_depth(&self, unit: usize, uv: Vec2) -> f32 {
+        match self.textures[unit] {
+            Some(Sampled::Depth(d)) => d.sample(uv),
+            _ => 1.0,
         }
     }
 

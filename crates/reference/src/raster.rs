@@ -81,6 +81,11 @@ impl Framebuffer {
         }
     }
 
+    /// The depth buffer, top row first.
+    pub fn depth(&self) -> &[f32] {
+        &self.depth
+    }
+
     /// Width and height.
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)

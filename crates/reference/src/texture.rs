@@ -85,6 +85,38 @@ impl Texture2D {
     }
 }
 
+/// A render target's depth as the GPUs' depth samplers read it: one level,
+/// nearest, repeat, row 0 at the bottom (as the target's colour).
+#[derive(Debug, Clone)]
+pub struct DepthTexture {
+    width: u32,
+    height: u32,
+    /// Bottom row first.
+    values: Vec<f32>,
+}
+
+impl DepthTexture {
+    /// From depth values stored top row first.
+    pub fn from_top_down(width: u32, height: u32, top_down: &[f32]) -> Self {
+        let mut values = Vec::with_capacity(top_down.len());
+        for row in top_down.chunks(width as usize).rev() {
+            values.extend_from_slice(row);
+        }
+        Self {
+            width,
+            height,
+            values,
+        }
+    }
+
+    /// The nearest texel's depth at `uv`, repeat wrap.
+    pub fn sample(&self, uv: Vec2) -> f32 {
+        let x = ((uv.x * self.width as f32).floor() as i64).rem_euclid(i64::from(self.width));
+        let y = ((uv.y * self.height as f32).floor() as i64).rem_euclid(i64::from(self.height));
+        self.values[(y as u32 * self.width + x as u32) as usize]
+    }
+}
+
 /// A cube map as the GPUs sample it: six square faces in layer order (+X,
 /// −X, +Y, −Y, +Z, −Z), not flipped, bilinear within a face, clamped to its
 /// edge, no mipmaps.
