@@ -2,7 +2,10 @@
 
 use std::collections::HashMap;
 
-use farol_core::{Blend, Cull, DepthTest, DrawParameters, ProgramInterface, VertexStream};
+use farol_core::{
+    Blend, Cull, DepthTest, DrawParameters, MAX_TEXTURES, ProgramInterface, SamplerDecl,
+    SamplerKind, VertexStream,
+};
 
 use crate::device::Gpu;
 use crate::error::WgpuError;
@@ -31,8 +34,11 @@ pub(crate) struct BindLayouts {
 }
 
 impl BindLayouts {
-    pub fn new(device: &wgpu::Device) -> Self {
-        let uniforms = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+    /// Group 0: the uniform block at a dynamic offset. (Equal descriptors
+    /// make compatible layouts, so every program's pipeline takes the
+    /// renderer's group 0.)
+    pub fn uniforms_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("farol uniforms"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
@@ -46,7 +52,11 @@ impl BindLayouts {
                 },
                 count: None,
             }],
-        });
+        })
+    }
+
+    pub fn new(device: &wgpu::Device) -> Self {
+        let uniforms = Self::uniforms_layout(device);
         let sampled = |label, view_dimension| {
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some(label),
@@ -227,6 +237,9 @@ impl PipelineStates {
 pub struct WgpuProgram {
     file: String,
     interface: &'static ProgramInterface,
+    /// The group-1 layout of its samplers and its pipeline layout, when it
+    /// has several (or one not on unit 0).
+    composite: Option<(wgpu::BindGroupLayout, wgpu::PipelineLayout)>,
     module: wgpu::ShaderModule,
     /// Whether it declares `override flip_y` (then it draws right way up
     /// into render targets).
@@ -260,8 +273,9 @@ fn blend_state(blend: Blend) -> Option<wgpu::BlendState> {
 impl WgpuProgram {
     /// Checks `source` against `interface` (naga), then compiles it; errors
     /// name `file` and, for the interface, the member. farol-wgpu binds one
-    /// texture group: an interface's samplers are none, or one sampler (2D,
-    /// cube or depth) on unit 0.
+    /// texture group: shared by every program whose one sampler is on unit
+    /// 0, of the program's own for any other set of samplers (units 0 to
+    /// `MAX_TEXTURES − 1`).
     pub fn new(
         gpu: &Gpu,
         interface: &'static ProgramInterface,
@@ -269,18 +283,26 @@ impl WgpuProgram {
         source: &str,
     ) -> Result<Self, WgpuError> {
         let checked = check_interface(interface, file, source)?;
-        let supported = match interface.samplers {
-            [] => true,
-            [s] => s.unit == 0,
-            _ => false,
+        // One sampler on unit 0 binds a group shared by every such program;
+        // any other set of samplers, a group layout of the program's own.
+        let composite = match interface.samplers {
+            [] => None,
+            [s] if s.unit == 0 => None,
+            samplers => {
+                if let Some(s) = samplers.iter().find(|s| s.unit as usize >= MAX_TEXTURES) {
+                    return Err(WgpuError::Layout {
+                        file: file.into(),
+                        member: s.name.into(),
+                        problem: format!(
+                            "is on unit {}: a draw binds units 0 to {}",
+                            s.unit,
+                            MAX_TEXTURES - 1
+                        ),
+                    });
+                }
+                Some(composite_layout(&gpu.device, file, samplers))
+            }
         };
-        if !supported {
-            return Err(WgpuError::Layout {
-                file: file.into(),
-                member: interface.name.into(),
-                problem: "farol-wgpu binds no sampler or one sampler on unit 0".into(),
-            });
-        }
         let flips = checked
             .overrides
             .iter()
@@ -301,6 +323,7 @@ impl WgpuProgram {
         Ok(Self {
             file: file.into(),
             interface,
+            composite,
             module,
             flips,
             pipelines: HashMap::new(),
@@ -317,6 +340,11 @@ impl WgpuProgram {
     /// Whether it reads the tangent stream (`[0]`) and the skin stream (`[1]`).
     pub(crate) fn extra_streams(&self) -> [bool; 2] {
         self.streams
+    }
+
+    /// Its own group-1 layout, when it has several samplers.
+    pub(crate) fn composite_layout(&self) -> Option<&wgpu::BindGroupLayout> {
+        self.composite.as_ref().map(|(l, _)| l)
     }
 
     /// The kind of its one sampler, if it has one.
@@ -379,11 +407,12 @@ impl WgpuProgram {
             .collect();
         let flip = [("flip_y", if key.flip_y { -1.0 } else { 1.0 })];
         let constants: &[(&str, f64)] = if self.flips { &flip } else { &[] };
-        let layout = match self.sampler_kind() {
-            Some(farol_core::SamplerKind::Cube) => &layouts.cubed,
-            Some(farol_core::SamplerKind::Depth) => &layouts.depthed,
-            Some(farol_core::SamplerKind::Texture2D) => &layouts.textured,
-            None => &layouts.untextured,
+        let layout = match (&self.composite, self.sampler_kind()) {
+            (Some((_, layout)), _) => layout,
+            (None, Some(farol_core::SamplerKind::Cube)) => &layouts.cubed,
+            (None, Some(farol_core::SamplerKind::Depth)) => &layouts.depthed,
+            (None, Some(farol_core::SamplerKind::Texture2D)) => &layouts.textured,
+            (None, None) => &layouts.untextured,
         };
         let targets = [Some(wgpu::ColorTargetState {
             format: states.format,
@@ -425,4 +454,61 @@ impl WgpuProgram {
     pub fn pipeline_states(&self) -> impl Iterator<Item = &PipelineStates> {
         self.pipelines.values().map(|(_, s)| s)
     }
+}
+
+/// The group-1 layout of a set of samplers (each a sampler at `2·unit` and
+/// its texture at `2·unit + 1`, as `check_interface` requires) and the
+/// pipeline layout with it.
+fn composite_layout(
+    device: &wgpu::Device,
+    file: &str,
+    samplers: &[SamplerDecl],
+) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout) {
+    let mut entries = Vec::new();
+    for s in samplers {
+        let (sampler, sample_type, view_dimension) = match s.kind {
+            SamplerKind::Texture2D => (
+                wgpu::SamplerBindingType::Filtering,
+                wgpu::TextureSampleType::Float { filterable: true },
+                wgpu::TextureViewDimension::D2,
+            ),
+            SamplerKind::Cube => (
+                wgpu::SamplerBindingType::Filtering,
+                wgpu::TextureSampleType::Float { filterable: true },
+                wgpu::TextureViewDimension::Cube,
+            ),
+            SamplerKind::Depth => (
+                wgpu::SamplerBindingType::NonFiltering,
+                wgpu::TextureSampleType::Float { filterable: false },
+                wgpu::TextureViewDimension::D2,
+            ),
+        };
+        entries.push(wgpu::BindGroupLayoutEntry {
+            binding: 2 * s.unit,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Sampler(sampler),
+            count: None,
+        });
+        entries.push(wgpu::BindGroupLayoutEntry {
+            binding: 2 * s.unit + 1,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type,
+                view_dimension,
+                multisampled: false,
+            },
+            count: None,
+        });
+    }
+    let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(file),
+        entries: &entries,
+    });
+    let uniforms = BindLayouts::uniforms_layout(device);
+    let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(file),
+        bind_group_layouts: &[Some(&uniforms), Some(&group)],
+        immediate_size: 0,
+    });
+    (group, pipeline)
 }

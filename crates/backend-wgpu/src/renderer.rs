@@ -8,9 +8,9 @@ use std::sync::Arc;
 
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
-    Buffer, Builtin, Device, Draw, GpuCache, Mesh, Pass, ProgramInterface, ProgramRef,
-    RenderTarget, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding, VertexStream,
-    Viewport, World,
+    Buffer, Builtin, Device, Draw, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramInterface,
+    ProgramRef, RenderTarget, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding,
+    VertexStream, Viewport, World,
 };
 
 use crate::clear::ViewportClear;
@@ -19,6 +19,14 @@ use crate::error::WgpuError;
 use crate::program::{BindLayouts, PipelineKey, PipelineStates, WgpuProgram};
 use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
 use crate::texture::{load_image, upload, upload_cube};
+
+/// A texture as the programs read it: its own bind group (for a program
+/// with one sampler) and its view (for a group of several).
+#[derive(Clone)]
+struct Sampled {
+    group: wgpu::BindGroup,
+    view: wgpu::TextureView,
+}
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
@@ -58,9 +66,9 @@ struct PassRecord {
 struct GpuTarget {
     color: Option<wgpu::TextureView>,
     depth: Option<wgpu::TextureView>,
-    sampled: Option<wgpu::BindGroup>,
-    /// The group that samples its depth.
-    depth_sampled: Option<wgpu::BindGroup>,
+    sampled: Option<Sampled>,
+    /// Its depth as a depth sampler reads it.
+    depth_sampled: Option<Sampled>,
     size: (u32, u32),
 }
 
@@ -90,20 +98,23 @@ pub struct WgpuRenderer {
     /// One per [`Builtin`], in [`Builtin::ALL`] order, then the custom ones.
     slots: Vec<Slot>,
     sampler: wgpu::Sampler,
-    untextured: wgpu::BindGroup,
+    untextured: Sampled,
     /// The cube maps' sampler (linear, no mipmaps, clamped to the edge).
     cube_sampler: wgpu::Sampler,
     /// The depth textures' sampler (nearest, repeat), and a 1×1 depth
     /// texture at 1 for a depth sampler with nothing to read.
     depth_sampler: wgpu::Sampler,
-    white_depth: wgpu::BindGroup,
+    white_depth: Sampled,
     /// A white cube map's group, and the loaded cube maps' by their faces
     /// (a failed one: white, warned once), kept for the renderer's life.
-    white_cube: wgpu::BindGroup,
-    cubes: HashMap<[std::path::PathBuf; 6], wgpu::BindGroup>,
+    white_cube: Sampled,
+    cubes: HashMap<[std::path::PathBuf; 6], Sampled>,
     /// Uploaded buffers and texture bind groups (a failed image: the
     /// untextured group, warned once).
-    cache: GpuCache<GpuMesh, wgpu::BindGroup>,
+    cache: GpuCache<GpuMesh, Sampled>,
+    /// Bind groups of the programs with several samplers, by program and
+    /// views (emptied when textures are freed).
+    composite: HashMap<(usize, [Option<wgpu::TextureView>; MAX_TEXTURES]), wgpu::BindGroup>,
     targets: HashMap<TargetId, GpuTarget>,
     uniform_buffer: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
@@ -292,12 +303,11 @@ impl WgpuRenderer {
             &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
             "farol white",
         );
-        let untextured = texture_group(
-            &device,
-            &layouts,
-            &sampler,
-            &white.create_view(&Default::default()),
-        );
+        let white_view = white.create_view(&Default::default());
+        let untextured = Sampled {
+            group: texture_group(&device, &layouts, &sampler, &white_view),
+            view: white_view,
+        };
         let cube_sampler = device.create_sampler(&Self::cube_sampler_descriptor());
         let depth_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("farol depth"),
@@ -305,21 +315,24 @@ impl WgpuRenderer {
             address_mode_v: wgpu::AddressMode::Repeat,
             ..Default::default()
         });
-        let white_depth = sampler_group(
-            &device,
-            &layouts.depth,
-            &depth_sampler,
-            &far_depth(&device, &gpu.queue),
-            "farol far depth",
-        );
+        let far = far_depth(&device, &gpu.queue);
+        let white_depth = Sampled {
+            group: sampler_group(
+                &device,
+                &layouts.depth,
+                &depth_sampler,
+                &far,
+                "farol far depth",
+            ),
+            view: far,
+        };
         let white_layers: [image::RgbaImage; 6] =
             std::array::from_fn(|_| image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])));
-        let white_cube = cube_group(
-            &device,
-            &layouts,
-            &cube_sampler,
-            &upload_cube(&device, &gpu.queue, &white_layers, "farol white cube"),
-        );
+        let white_cube_view = upload_cube(&device, &gpu.queue, &white_layers, "farol white cube");
+        let white_cube = Sampled {
+            group: cube_group(&device, &layouts, &cube_sampler, &white_cube_view),
+            view: white_cube_view,
+        };
         let align = device.limits().min_uniform_buffer_offset_alignment as usize;
         let binding_size = Self::largest_block(&slots);
         let uniform_buffer =
@@ -336,6 +349,7 @@ impl WgpuRenderer {
             white_depth,
             white_cube,
             cubes: HashMap::new(),
+            composite: HashMap::new(),
             cache: GpuCache::default(),
             targets: HashMap::new(),
             uniform_buffer,
@@ -472,15 +486,14 @@ impl WgpuRenderer {
         Ok(())
     }
 
-    fn load_texture(&self, path: &std::path::Path) -> Result<wgpu::BindGroup, WgpuError> {
+    fn load_texture(&self, path: &std::path::Path) -> Result<Sampled, WgpuError> {
         let img = load_image(path)?;
         let texture = upload(&self.device, &self.queue, &img, &path.to_string_lossy());
-        Ok(texture_group(
-            &self.device,
-            &self.layouts,
-            &self.sampler,
-            &texture.create_view(&Default::default()),
-        ))
+        let view = texture.create_view(&Default::default());
+        Ok(Sampled {
+            group: texture_group(&self.device, &self.layouts, &self.sampler, &view),
+            view,
+        })
     }
 
     /// The GPU copy of `buffer`, drawn with the texture at `image`.
@@ -502,12 +515,14 @@ impl WgpuRenderer {
         )
     }
 
-    /// The texture bind group for unit 0: its image, a render target's
-    /// colour, or white (no change to the colour) when it has none, its image
+    /// What a sampler of `kind` reads for `binding`, as a bind group of its
+    /// own (for a program with one sampler, on unit 0) and as a view (for
+    /// a program's group of several): an image, a render target's colour,
+    /// or white (no change to the colour) when the slot is empty, its image
     /// failed to load (warned once) or the target has not been drawn yet.
-    /// A cube sampler reads only a cube map, a 2D one only a 2D texture:
-    /// the other reads white.
-    fn texture_for(&mut self, binding: &TextureBinding<'_>, kind: SamplerKind) -> wgpu::BindGroup {
+    /// A cube sampler reads only a cube map, a depth sampler only a target's
+    /// depth (else depth 1), a 2D one only a 2D texture: the others read white.
+    fn sampled_for(&mut self, binding: &TextureBinding<'_>, kind: SamplerKind) -> Sampled {
         if kind == SamplerKind::Depth {
             return match binding {
                 TextureBinding::TargetDepth(t) => self
@@ -522,22 +537,25 @@ impl WgpuRenderer {
             let TextureBinding::Cube(faces) = binding else {
                 return self.white_cube.clone();
             };
-            if let Some(group) = self.cubes.get(*faces) {
-                return group.clone();
+            if let Some(sampled) = self.cubes.get(*faces) {
+                return sampled.clone();
             }
-            let group = match farol_core::texture::load_cube(faces) {
+            let sampled = match farol_core::texture::load_cube(faces) {
                 Ok(layers) => {
                     let label = faces[0].to_string_lossy();
                     let view = upload_cube(&self.device, &self.queue, &layers, &label);
-                    cube_group(&self.device, &self.layouts, &self.cube_sampler, &view)
+                    Sampled {
+                        group: cube_group(&self.device, &self.layouts, &self.cube_sampler, &view),
+                        view,
+                    }
                 }
                 Err(e) => {
                     log::warn!("{e}; drawing the material untextured");
                     self.white_cube.clone()
                 }
             };
-            self.cubes.insert((*faces).clone(), group.clone());
-            return group;
+            self.cubes.insert((*faces).clone(), sampled.clone());
+            return sampled;
         }
         let path = match binding {
             TextureBinding::None | TextureBinding::Cube(_) | TextureBinding::TargetDepth(_) => {
@@ -552,14 +570,62 @@ impl WgpuRenderer {
             }
             TextureBinding::Image(path) => *path,
         };
-        if let Some(group) = self.cache.get_texture(path) {
-            return group.clone();
+        if let Some(sampled) = self.cache.get_texture(path) {
+            return sampled.clone();
         }
-        let group = self.load_texture(path).unwrap_or_else(|e| {
+        let sampled = self.load_texture(path).unwrap_or_else(|e| {
             log::warn!("{e}; drawing the material untextured");
             self.untextured.clone()
         });
-        self.cache.texture(path, |_| group).clone()
+        self.cache.texture(path, |_| sampled).clone()
+    }
+
+    /// The bind group of group 1 for a draw of the program in `slot`: the
+    /// one sampler's own group, or a group of all the program's samplers,
+    /// made once per set of textures.
+    fn textures_for(&mut self, slot: usize, draw: &Draw<'_>) -> Option<wgpu::BindGroup> {
+        let interface = self.slots[slot].program.interface();
+        if self.slots[slot].program.composite_layout().is_none() {
+            let sampler = interface.samplers.first()?;
+            return Some(self.sampled_for(&draw.textures[0], sampler.kind).group);
+        }
+        let mut views: [Option<wgpu::TextureView>; MAX_TEXTURES] = Default::default();
+        for sampler in interface.samplers {
+            let unit = sampler.unit as usize;
+            if let Some(binding) = draw.textures.get(unit) {
+                views[unit] = Some(self.sampled_for(binding, sampler.kind).view);
+            }
+        }
+        let key = (slot, views);
+        if let Some(group) = self.composite.get(&key) {
+            return Some(group.clone());
+        }
+        let layout = self.slots[slot].program.composite_layout()?;
+        let mut entries = Vec::new();
+        for sampler in interface.samplers {
+            let unit = sampler.unit as usize;
+            let sampler_object = match sampler.kind {
+                SamplerKind::Texture2D => &self.sampler,
+                SamplerKind::Cube => &self.cube_sampler,
+                SamplerKind::Depth => &self.depth_sampler,
+            };
+            let view = key.1[unit].as_ref()?;
+            entries.push(wgpu::BindGroupEntry {
+                binding: 2 * sampler.unit,
+                resource: wgpu::BindingResource::Sampler(sampler_object),
+            });
+            entries.push(wgpu::BindGroupEntry {
+                binding: 2 * sampler.unit + 1,
+                resource: wgpu::BindingResource::TextureView(view),
+            });
+        }
+        let group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("farol textures"),
+            layout,
+            entries: &entries,
+        });
+        self.composite.insert(key, group.clone());
+        Some(group)
     }
 
     /// Number of buffers held on the GPU.
@@ -795,7 +861,10 @@ impl WgpuRenderer {
             }
         }
         self.queue.submit([encoder.finish()]);
-        self.cache.collect_garbage();
+        if self.cache.collect_garbage().1 > 0 {
+            // Groups of several textures hold freed ones' views.
+            self.composite.clear();
+        }
     }
 
     /// Makes the GPU copy of a render target.
@@ -832,17 +901,19 @@ impl WgpuRenderer {
                 ..Default::default()
             })
         });
-        let sampled = color
-            .as_ref()
-            .map(|view| texture_group(&self.device, &self.layouts, &self.sampler, view));
-        let depth_sampled = depth_only.as_ref().map(|view| {
-            sampler_group(
+        let sampled = color.as_ref().map(|view| Sampled {
+            group: texture_group(&self.device, &self.layouts, &self.sampler, view),
+            view: view.clone(),
+        });
+        let depth_sampled = depth_only.map(|view| Sampled {
+            group: sampler_group(
                 &self.device,
                 &self.layouts.depth,
                 &self.depth_sampler,
-                view,
+                &view,
                 "farol target depth",
-            )
+            ),
+            view,
         });
         GpuTarget {
             color,
@@ -921,9 +992,8 @@ impl Device for WgpuRenderer {
         self.staging.extend_from_slice(slot.block.bytes());
         let used = slot.block.bytes().len().div_ceil(self.align) * self.align;
         self.staging.resize(uniform_offset as usize + used, 0);
-        let kind = slot.program.sampler_kind();
         let pipeline = slot.program.pipeline(&self.device, &self.layouts, key);
-        let texture = kind.map(|kind| self.texture_for(&draw.textures[0], kind));
+        let texture = self.textures_for(index, draw);
         let image = match draw.textures[0] {
             TextureBinding::Image(path) => Some(path),
             _ => None,

@@ -247,19 +247,28 @@ impl Material {
             ..DrawParameters::new(viewport)
         }
     }
-    /// What each texture unit reads: unit 0 the colour texture (a 2D image,
-    /// a render target's colour, or a cube map for the programs whose unit-0
-    /// sampler is a cube).
+    /// What each texture unit reads, the course's material slots: unit 0
+    /// the colour texture (a 2D image, a render target's colour or depth, or
+    /// a cube map), 1 the normal map, 2 the reflection texture, 3 the
+    /// refraction texture. A program reads the units it has samplers on.
     pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
-        let mut slots = [TextureBinding::None; MAX_TEXTURES];
-        slots[COLOR_SAMPLER.unit as usize] = match &self.texture {
-            Some(TextureSource::Image(path)) => TextureBinding::Image(path),
-            Some(TextureSource::Target(target)) => TextureBinding::Target(*target),
-            Some(TextureSource::TargetDepth(target)) => TextureBinding::TargetDepth(*target),
-            Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
-            None => TextureBinding::None,
-        };
-        slots
+        fn binding(t: Option<&TextureSource>) -> TextureBinding<'_> {
+            match t {
+                Some(TextureSource::Image(path)) => TextureBinding::Image(path),
+                Some(TextureSource::Target(target)) => TextureBinding::Target(*target),
+                Some(TextureSource::TargetDepth(target)) => TextureBinding::TargetDepth(*target),
+                Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
+                None => TextureBinding::None,
+            }
+        }
+        [
+            binding(self.texture.as_ref()),
+            self.normal_texture
+                .as_deref()
+                .map_or(TextureBinding::None, TextureBinding::Image),
+            binding(self.reflect_texture.as_ref()),
+            binding(self.refract_texture.as_ref()),
+        ]
     }
     /// The material's own shader, if any.
     pub fn shader(&self) -> Option<ShaderHandle> {

@@ -1,0 +1,212 @@
+//! A program with samplers of two kinds on two units, on every device: the
+//! colour texture on unit 0 (2D) and the reflection texture on unit 2 (a
+//! cube map), the course's material slots (`Material::textures`). A user's
+//! program mixes the two half and half over a full-screen quad; every
+//! device must show the mix of the image and the cube's back face.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use farol_core::glam::{Vec2, Vec3, Vec4};
+use farol_core::program::{ProgramInterface, SamplerDecl};
+use farol_core::uniforms::{UniformBlock, UniformId};
+use farol_core::{
+    Attribute, Buffer, Camera, Entity, Material, Mesh, Projection, SamplerKind, ShaderHandle,
+    TextureSource, Vertex, Viewport, World,
+};
+use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
+
+static MIX: ProgramInterface = ProgramInterface::new(
+    "mix",
+    &[UniformId::MVP],
+    false,
+    &[
+        SamplerDecl {
+            name: "colorSampler",
+            kind: SamplerKind::Texture2D,
+            unit: 0,
+        },
+        SamplerDecl {
+            name: "reflectSampler",
+            kind: SamplerKind::Cube,
+            unit: 2,
+        },
+    ],
+    &[Attribute::Position, Attribute::Texcoord],
+    true,
+);
+
+const VERT: &str = "#version 330 core
+uniform mat4 mvp;
+in vec3 vpos;
+in vec2 vtex;
+out vec2 uv;
+void main() {
+    uv = vtex;
+    gl_Position = mvp * vec4(vpos, 1.0);
+}
+";
+
+const FRAG: &str = "#version 330 core
+uniform sampler2D colorSampler;
+uniform samplerCube reflectSampler;
+in vec2 uv;
+out vec4 fragColor;
+void main() {
+    fragColor = 0.5 * texture(colorSampler, uv) + 0.5 * texture(reflectSampler, vec3(0.0, 0.0, -1.0));
+}
+";
+
+const WGSL: &str = "
+struct Uniforms {
+    mvp: mat4x4<f32>,
+}
+@group(0) @binding(0) var<uniform> u: Uniforms;
+@group(1) @binding(0) var colorSampler: sampler;
+@group(1) @binding(1) var colorImage: texture_2d<f32>;
+@group(1) @binding(4) var reflectSampler: sampler;
+@group(1) @binding(5) var reflectImage: texture_cube<f32>;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+}
+
+@vertex
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>) -> VertexOut {
+    var out: VertexOut;
+    out.uv = vtex;
+    let clip = u.mvp * vec4<f32>(vpos, 1.0);
+    out.clip = vec4<f32>(clip.xy, 0.5 * (clip.z + clip.w), clip.w);
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    return 0.5 * textureSample(colorImage, colorSampler, in.uv)
+        + 0.5 * textureSample(reflectImage, reflectSampler, vec3<f32>(0.0, 0.0, -1.0));
+}
+";
+
+#[derive(Debug)]
+struct Mix;
+
+impl CpuProgram for Mix {
+    fn interface(&self) -> &'static ProgramInterface {
+        &MIX
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        Varying {
+            clip: u.mat4(UniformId::MVP) * input.vertex.position.extend(1.0),
+            uv: input.vertex.texcoord,
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        0.5 * resources.sample(0, input) + 0.5 * resources.sample_cube(2, Vec3::NEG_Z)
+    }
+}
+
+const SIZE: u32 = 16;
+const IMAGE: [u8; 4] = [200, 0, 0, 255];
+/// The cube's faces: left, right, front, back, top, bottom; the back (−Z)
+/// one is the one looked at.
+const FACES: [[u8; 4]; 6] = [
+    [0, 0, 0, 255],
+    [0, 0, 0, 255],
+    [0, 0, 0, 255],
+    [0, 100, 250, 255],
+    [0, 0, 0, 255],
+    [0, 0, 0, 255],
+];
+
+fn files() -> (PathBuf, [PathBuf; 6]) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("samplers");
+    std::fs::create_dir_all(&dir).unwrap();
+    let image = dir.join("color.png");
+    image::RgbaImage::from_pixel(8, 8, image::Rgba(IMAGE))
+        .save(&image)
+        .unwrap();
+    let faces = std::array::from_fn(|i| {
+        let p = dir.join(format!("{}.png", farol_core::texture::CUBE_FACE_NAMES[i]));
+        image::RgbaImage::from_pixel(4, 4, image::Rgba(FACES[i]))
+            .save(&p)
+            .unwrap();
+        p
+    });
+    (image, faces)
+}
+
+fn world() -> World {
+    let (image, faces) = files();
+    let mut w = World::new();
+    let mut camera = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(SIZE, SIZE));
+    camera.projection = Projection::Matrix(
+        farol_core::glam::camera::rh::proj::opengl::orthographic(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0),
+    );
+    w.add(Entity::camera("cam", camera).with_position(Vec3::new(0.0, 0.0, 5.0)));
+    let mut m = Material::new();
+    m.set_shader(Some(ShaderHandle(0)));
+    m.set_texture(Some(TextureSource::Image(image)));
+    m.set_reflect_texture(Some(TextureSource::CubeMap(Box::new(faces))));
+    let v = |x: f32, y: f32, s: f32, t: f32| {
+        Vertex::new(Vec3::new(x, y, 0.0), Vec2::new(s, t), Vec3::Z)
+    };
+    let quad = Buffer::new(
+        vec![
+            v(-1.0, -1.0, 0.0, 0.0),
+            v(1.0, -1.0, 1.0, 0.0),
+            v(1.0, 1.0, 1.0, 1.0),
+            v(-1.0, 1.0, 0.0, 1.0),
+        ],
+        vec![0, 1, 2, 0, 2, 3],
+    )
+    .unwrap();
+    let mut mesh = Mesh::new();
+    mesh.add_buffer(Arc::new(quad), m);
+    w.add(Entity::model("quad", Arc::new(mesh)));
+    w
+}
+
+#[test]
+fn a_2d_and_a_cube_sampler_on_two_units_are_read_on_every_device() {
+    let mut gl = farol_gl::OffscreenRenderer::new(SIZE, SIZE).unwrap();
+    let program = farol_gl::GlProgram::new(
+        gl.context.gl.clone(),
+        &MIX,
+        &farol_gl::ShaderSource::new("mix.vert", VERT),
+        &farol_gl::ShaderSource::new("mix.frag", FRAG),
+    )
+    .unwrap();
+    gl.renderer.add_program(program);
+    let mut images = vec![("gl", gl.render(&mut world()).unwrap())];
+    for (choice, name) in [
+        (farol_wgpu::BackendChoice::Vulkan, "wgpu-vulkan"),
+        (farol_wgpu::BackendChoice::Gl, "wgpu-gl"),
+    ] {
+        let mut r = farol_wgpu::OffscreenRenderer::new(choice, SIZE, SIZE).unwrap();
+        r.renderer
+            .add_program_of(&r.gpu, &MIX, "mix.wgsl", WGSL)
+            .unwrap();
+        images.push((name, r.render(&mut world()).unwrap()));
+        assert!(r.gpu.take_errors().is_empty(), "{name}");
+    }
+    let mut reference = farol_reference::ReferenceRenderer::new(SIZE, SIZE);
+    reference.add_program(Box::new(Mix));
+    images.push(("reference", reference.render(&mut world()).unwrap()));
+    let mix = |a: u8, b: u8| (0.5 * f32::from(a) + 0.5 * f32::from(b)).round() as i32;
+    let want: Vec<i32> = (0..3).map(|c| mix(IMAGE[c], FACES[3][c])).collect();
+    for (name, img) in &images {
+        for (x, y) in [(2, 2), (SIZE / 2, SIZE / 2), (SIZE - 3, SIZE - 3)] {
+            let got = img.get_pixel(x, y).0;
+            for c in 0..3 {
+                assert!(
+                    (i32::from(got[c]) - want[c]).abs() <= 1,
+                    "{name}: pixel ({x}, {y}) is {got:?}, the mix is {want:?}"
+                );
+            }
+        }
+    }
+}
