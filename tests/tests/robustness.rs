@@ -110,7 +110,7 @@ fn a_model_with_a_broken_texture_draws_untextured_everywhere() {
             .unwrap();
         assert!(
             gl.renderer
-                .prepare(&mesh)
+                .upload(&mesh)
                 .unwrap_err()
                 .to_string()
                 .contains("no-such-texture.png")
@@ -154,7 +154,7 @@ fn a_mesh_larger_than_the_device_allows_is_an_error() {
     let mut mesh = farol_core::Mesh::new();
     mesh.add_buffer(Arc::new(buffer), farol_core::Material::new());
     let mut r = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-    let e = r.prepare(&mesh).unwrap_err();
+    let e = r.upload(&mesh).unwrap_err();
     assert!(e.to_string().contains("exceeds this device's limit"), "{e}");
     assert!(gpu.take_errors().is_empty());
 }

@@ -120,7 +120,7 @@ fn missing_texture_is_a_typed_error_naming_the_path() {
     let mut renderer = WgpuRenderer::new(&gpu).unwrap();
     let missing = texture_dir().join("no-such-texture.png");
     let mesh = scenes::quad_mesh(Some(missing.clone()), farol_core::glam::Vec4::ONE);
-    match renderer.prepare(&mesh) {
+    match renderer.upload(&mesh) {
         Err(e @ WgpuError::Texture { .. }) => {
             assert!(e.to_string().contains("no-such-texture.png"))
         }

@@ -141,7 +141,7 @@ impl GlRenderer {
     /// or unreadable texture is reported, as an error naming the file, when the
     /// model is loaded. (Drawing a model whose texture fails does not fail: it
     /// is drawn untextured, with one warning.)
-    pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), GlError> {
+    pub fn upload(&mut self, mesh: &Mesh) -> Result<(), GlError> {
         for part in &mesh.parts {
             let gl = &self.gl;
             let image = part.material.image();
@@ -253,12 +253,32 @@ impl GlRenderer {
         screen: Option<glow::Framebuffer>,
         height: u32,
     ) -> Result<(), GlError> {
+        self.frame_into(screen, height, |r| world.draw(r))
+    }
+
+    /// Runs `frame` — passes and draws issued through [`Device`] by hand,
+    /// not from a world — as one frame into `target`: what a tool or a test
+    /// of the device contract does.
+    pub fn render_with(
+        &mut self,
+        target: &OffscreenTarget,
+        frame: impl FnOnce(&mut Self) -> Result<(), GlError>,
+    ) -> Result<(), GlError> {
+        self.frame_into(Some(target.fbo()), target.size().1, frame)
+    }
+
+    fn frame_into(
+        &mut self,
+        screen: Option<glow::Framebuffer>,
+        height: u32,
+        frame: impl FnOnce(&mut Self) -> Result<(), GlError>,
+    ) -> Result<(), GlError> {
         self.reset.check()?;
         self.screen = screen;
         self.screen_height = height;
         self.target_height = height;
         self.bound = Bound::default();
-        world.draw(self)?;
+        frame(self)?;
         // SAFETY: unbinding on the current context.
         unsafe { self.gl.bind_vertex_array(None) };
         self.bound.vao = None;

@@ -186,7 +186,7 @@ fn missing_or_unreadable_texture_is_a_typed_error_naming_the_path() {
         material,
     );
     assert!(matches!(
-        renderer.prepare(&mesh),
+        renderer.upload(&mesh),
         Err(GlError::Texture { .. })
     ));
 }

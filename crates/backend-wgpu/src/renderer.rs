@@ -472,7 +472,7 @@ impl WgpuRenderer {
     /// or unreadable texture is reported, as an error naming the file, when the
     /// model is loaded. (Drawing a model whose texture fails does not fail: it
     /// is drawn untextured, with one warning.)
-    pub fn prepare(&mut self, mesh: &Mesh) -> Result<(), WgpuError> {
+    pub fn upload(&mut self, mesh: &Mesh) -> Result<(), WgpuError> {
         for part in &mesh.parts {
             let image = part.material.image();
             self.mesh_for(&part.buffer, image)?;
@@ -642,6 +642,29 @@ impl WgpuRenderer {
     pub fn render(&mut self, world: &mut World, target: &OffscreenTarget) -> Result<(), WgpuError> {
         let (color, depth) = target.views();
         self.render_to_view(world, color, depth, COLOR_FORMAT)
+    }
+
+    /// Runs `frame` — passes and draws issued through [`Device`] by hand,
+    /// not from a world — as one frame into `target`, and submits: what a
+    /// tool or a test of the device contract does.
+    pub fn render_with(
+        &mut self,
+        target: &OffscreenTarget,
+        frame: impl FnOnce(&mut Self) -> Result<(), WgpuError>,
+    ) -> Result<(), WgpuError> {
+        if let Some(reason) = self.lost.reason() {
+            return Err(WgpuError::DeviceLost(reason));
+        }
+        self.format = COLOR_FORMAT;
+        self.staging.clear();
+        self.streamed.clear();
+        self.stream_writes.clear();
+        self.passes.clear();
+        self.draws.clear();
+        frame(self)?;
+        let (color, depth) = target.views();
+        self.submit(color, depth);
+        Ok(())
     }
 
     /// Draws `world` into a colour view of `format` (a window's surface texture)

@@ -106,6 +106,12 @@ impl ReferenceRenderer {
         Ok(self.framebuffer.to_image())
     }
 
+    /// The screen framebuffer's colour, top row first (after passes and
+    /// draws issued through [`Device`] by hand).
+    pub fn image(&self) -> image::RgbaImage {
+        self.framebuffer.to_image()
+    }
+
     /// Which pixels the last render covered (any draw wrote them).
     pub fn coverage(&self) -> &[bool] {
         self.framebuffer.coverage()
