@@ -109,8 +109,11 @@ const COLOURS: [[u8; 4]; 6] = [
     [255, 0, 255, 255],
 ];
 
-fn faces() -> [PathBuf; 6] {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cube-map");
+/// The faces, written into a folder of `test`'s own (tests run in parallel).
+fn faces(test: &str) -> [PathBuf; 6] {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("cube-map")
+        .join(test);
     std::fs::create_dir_all(&dir).unwrap();
     std::array::from_fn(|i| {
         let path = dir.join(format!("{}.png", farol_core::texture::CUBE_FACE_NAMES[i]));
@@ -168,7 +171,7 @@ fn world(forward: Vec3) -> World {
     let mut material = Material::new();
     material.set_shader(Some(ShaderHandle(0)));
     material.set_culling(false);
-    material.set_texture(Some(TextureSource::CubeMap(Box::new(faces()))));
+    material.set_texture(Some(TextureSource::CubeMap(Box::new(faces("axes")))));
     let mut mesh = Mesh::new();
     mesh.add_buffer(Arc::new(cube()), material);
     w.add(Entity::model("sky", Arc::new(mesh)));
@@ -227,8 +230,8 @@ fn looking_along_each_axis_shows_that_axis_face_on_every_device() {
 
 #[test]
 fn a_cube_map_whose_faces_differ_in_size_is_refused_naming_the_face() {
-    let mut faces = faces();
-    let odd = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cube-map/odd-top.png");
+    let mut faces = self::faces("sizes");
+    let odd = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cube-map/sizes/odd-top.png");
     image::RgbaImage::from_pixel(8, 4, image::Rgba([0; 4]))
         .save(&odd)
         .unwrap();
@@ -239,11 +242,11 @@ fn a_cube_map_whose_faces_differ_in_size_is_refused_naming_the_face() {
         err.reason.contains("top") && err.reason.contains("square"),
         "{err}"
     );
-    let big = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cube-map/big-back.png");
+    let big = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cube-map/sizes/big-back.png");
     image::RgbaImage::from_pixel(16, 16, image::Rgba([0; 4]))
         .save(&big)
         .unwrap();
-    let mut faces = self::faces();
+    let mut faces = self::faces("sizes");
     faces[3] = big.clone();
     let err = farol_core::texture::load_cube(&faces).unwrap_err();
     assert_eq!(err.path, big);

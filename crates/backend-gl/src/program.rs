@@ -341,11 +341,12 @@ fn check_interface(
                     format!("is not a uniform of the `{}` interface", interface.name),
                 ));
             };
-            if u.utype != gl_type(id.ty()) || u.size != 1 {
+            let len = id.decl().len;
+            if u.utype != gl_type(id.ty()) || u.size as usize != len {
                 return Err(err(
                     name,
                     format!(
-                        "is GL type {:#x} × {}, the interface says {}",
+                        "is GL type {:#x} × {}, the interface says {} × {len}",
                         u.utype,
                         u.size,
                         id.ty().glsl()

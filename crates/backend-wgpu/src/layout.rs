@@ -143,12 +143,31 @@ pub fn check_interface(
         if name != decl.name {
             return Err(err(name, format!("expected `{}` here", decl.name)));
         }
-        if !type_matches(&module, member.ty, decl.ty) {
+        let matches = if decl.len > 1 {
+            // An array: of the element type, of the length, at a stride
+            // rounded up to 16.
+            match module.types[member.ty].inner {
+                TypeInner::Array {
+                    base,
+                    size: ArraySize::Constant(n),
+                    stride,
+                } => {
+                    let size = decl.ty.block_size_align().0;
+                    n.get() as usize == decl.len
+                        && stride as usize == size.div_ceil(16) * 16
+                        && type_matches(&module, base, decl.ty)
+                }
+                _ => false,
+            }
+        } else {
+            type_matches(&module, member.ty, decl.ty)
+        };
+        if !matches {
             return Err(err(
                 name,
                 format!(
-                    "has type {:?}, core says {:?}",
-                    module.types[member.ty].inner, decl.ty
+                    "has type {:?}, core says {:?} × {}",
+                    module.types[member.ty].inner, decl.ty, decl.len
                 ),
             ));
         }

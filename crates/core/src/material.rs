@@ -311,14 +311,23 @@ impl Material {
         shader.write_int(UniformId::USE_TEXTURE, i32::from(textured));
     }
 
-    /// Writes the uniforms that change with every draw: `mvp`, `modelView`
-    /// and `normalMatrix` (transpose of the inverse of modelView).
+    /// Writes the uniforms that change with every draw: `mvp`, `modelView`,
+    /// `normalMatrix` (transpose of the inverse of modelView), and
+    /// `animMatrices[i]` for each of the state's bone matrices.
     pub fn prepare_draw(state: &State, shader: &mut dyn Shader) {
         let model_view = state.view * state.model;
         let mvp = state.projection * model_view;
         shader.write_mat4(UniformId::MVP, &mvp);
         shader.write_mat4(UniformId::MODEL_VIEW, &model_view);
         shader.write_mat3(UniformId::NORMAL_MATRIX, &normal_matrix(&model_view));
+        for (bone, m) in state
+            .bone_matrices
+            .iter()
+            .take(crate::uniforms::MAX_BONES)
+            .enumerate()
+        {
+            shader.write_mat4(UniformId::anim_matrix(bone), m);
+        }
     }
 }
 

@@ -214,11 +214,12 @@ impl ProgramInterface {
     pub fn uses(&self, id: UniformId) -> bool {
         match id.as_light() {
             Some(_) => self.lights,
-            None => self.uniforms.contains(&id),
+            None => self.uniforms.contains(&id.array_element().0),
         }
     }
 
-    /// Every uniform id it declares, light fields included, in block order.
+    /// Every uniform id it declares, every element of an array and light
+    /// fields included, in block order.
     pub fn uniform_ids(&self) -> impl Iterator<Item = UniformId> + '_ {
         let lights = UniformId::all()
             .filter(|id| id.as_light().is_some())
@@ -227,7 +228,11 @@ impl ProgramInterface {
             } else {
                 0
             });
-        self.uniforms.iter().copied().chain(lights)
+        let elements = self
+            .uniforms
+            .iter()
+            .flat_map(|&id| UniformId::all().skip(id.index()).take(id.decl().len));
+        elements.chain(lights)
     }
 
     /// The uniforms it declares that change at `frequency`.
@@ -262,7 +267,11 @@ impl ProgramInterface {
         }
         for id in self.uniforms {
             let d = id.decl();
-            s += &format!("uniform {} {};\n", d.ty.glsl(), d.name);
+            if d.len > 1 {
+                s += &format!("uniform {} {}[{}];\n", d.ty.glsl(), d.name, d.len);
+            } else {
+                s += &format!("uniform {} {};\n", d.ty.glsl(), d.name);
+            }
         }
         for sampler in self.samplers {
             s += &format!("uniform {} {};\n", sampler.kind.glsl(), sampler.name);
@@ -378,8 +387,11 @@ mod tests {
 
     #[test]
     fn the_shipped_programs_cover_the_vocabulary_and_group_it() {
-        for (i, d) in GLOBAL_UNIFORMS.iter().enumerate() {
-            let id = UniformId::all().nth(i).unwrap_or(UniformId::MVP);
+        // Every uniform of the vocabulary but `animMatrices` (Practice 9's
+        // skinning program declares it; `tests/tests/uniform_arrays.rs`
+        // draws with it) is declared by a shipped program.
+        for d in GLOBAL_UNIFORMS.iter().filter(|d| d.name != "animMatrices") {
+            let id = UniformId::from_name(d.name).unwrap_or(UniformId::MVP);
             assert!(
                 Builtin::ALL.iter().any(|b| b.interface().uses(id)),
                 "{} unused",

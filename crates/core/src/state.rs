@@ -33,6 +33,10 @@ pub struct State {
     pub ambient: Vec3,
     /// Shader for materials without one of their own; `None`: the backend's built-in one.
     pub default_shader: Option<ShaderHandle>,
+    /// The skinning matrices of the model being drawn, one per bone (at
+    /// most [`crate::uniforms::MAX_BONES`] are written, to `animMatrices`);
+    /// empty for a model without a skeleton.
+    pub bone_matrices: Vec<Mat4>,
     /// Names the frame uniforms (view, lights, ambient) this state holds:
     /// [`crate::World::draw`] gives each camera's pass a serial no other pass
     /// has had, so that a backend may write them to a program once per pass
@@ -70,6 +74,7 @@ impl Default for State {
             lights: Vec::with_capacity(crate::MAX_LIGHTS),
             ambient: Vec3::ZERO,
             default_shader: None,
+            bone_matrices: Vec::new(),
             serial: 0,
         }
     }

@@ -87,16 +87,18 @@ impl UniformType {
     }
 }
 
-/// One uniform of the vocabulary: its name in the shaders, its type and how
-/// often it changes.
+/// One uniform of the vocabulary: its name in the shaders, its type, how
+/// often it changes, and its length if it is an array.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct UniformDecl {
     /// The name as written in GLSL and as a WGSL struct member.
     pub name: &'static str,
-    /// Its type.
+    /// Its type (an array's element type).
     pub ty: UniformType,
     /// How often it changes.
     pub frequency: Frequency,
+    /// 1, or an array's length (`uniform mat4 animMatrices[64]`).
+    pub len: usize,
 }
 
 const fn decl(name: &'static str, ty: UniformType, frequency: Frequency) -> UniformDecl {
@@ -104,12 +106,16 @@ const fn decl(name: &'static str, ty: UniformType, frequency: Frequency) -> Unif
         name,
         ty,
         frequency,
+        len: 1,
     }
 }
 
+/// The most bones a skinned draw takes: the length of `animMatrices`.
+pub const MAX_BONES: usize = 64;
+
 /// The uniforms that are not per light, in [`UniformId`] order (the
-/// lighting program's block order).
-pub const GLOBAL_UNIFORMS: [UniformDecl; 8] = [
+/// lighting program's block order), arrays last.
+pub const GLOBAL_UNIFORMS: [UniformDecl; 9] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -118,7 +124,34 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 8] = [
     decl("materialColor", UniformType::Vec4, Frequency::Material),
     decl("shininess", UniformType::Float, Frequency::Material),
     decl("useTexture", UniformType::Int, Frequency::Material),
+    UniformDecl {
+        len: MAX_BONES,
+        ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
+    },
 ];
+
+/// How many ids the globals take: one each, `len` for an array.
+const GLOBAL_IDS: usize = {
+    let mut n = 0;
+    let mut i = 0;
+    while i < GLOBAL_UNIFORMS.len() {
+        n += GLOBAL_UNIFORMS[i].len;
+        i += 1;
+    }
+    n
+};
+
+/// The global a global id belongs to, and its element.
+fn global_of(index: usize) -> Option<(usize, usize)> {
+    let mut first = 0;
+    for (g, d) in GLOBAL_UNIFORMS.iter().enumerate() {
+        if index < first + d.len {
+            return Some((g, index - first));
+        }
+        first += d.len;
+    }
+    None
+}
 
 /// The name of the light array (`uniform Light lights[MAX_LIGHTS]`).
 pub const LIGHT_ARRAY: &str = "lights";
@@ -172,14 +205,35 @@ impl UniformId {
     pub const SHININESS: Self = Self(6);
     /// `int useTexture`: 1 when the material has a texture.
     pub const USE_TEXTURE: Self = Self(7);
+    /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
+    /// first element; a program lists this id to declare the whole array).
+    pub const ANIM_MATRICES: Self = Self(8);
 
-    /// Number of ids: every global plus every field of every light.
-    pub const COUNT: usize = GLOBAL_UNIFORMS.len() + MAX_LIGHTS * LIGHT_FIELDS.len();
+    /// Number of ids: every global (every element of an array) plus every
+    /// field of every light.
+    pub const COUNT: usize = GLOBAL_IDS + MAX_LIGHTS * LIGHT_FIELDS.len();
 
     /// The id of `lights[index].field`. Panics if `index >= MAX_LIGHTS`.
     pub const fn light(index: usize, field: LightField) -> Self {
         assert!(index < MAX_LIGHTS, "light index out of range");
-        Self((GLOBAL_UNIFORMS.len() + index * LIGHT_FIELDS.len() + field as usize) as u16)
+        Self((GLOBAL_IDS + index * LIGHT_FIELDS.len() + field as usize) as u16)
+    }
+
+    /// The id of `animMatrices[bone]`. Panics if `bone >= MAX_BONES`.
+    pub const fn anim_matrix(bone: usize) -> Self {
+        assert!(bone < MAX_BONES, "bone index out of range");
+        Self(Self::ANIM_MATRICES.0 + bone as u16)
+    }
+
+    /// For an element of an array global, the array's first id and the
+    /// element's index; for any other id, itself and 0.
+    pub fn array_element(self) -> (Self, usize) {
+        match global_of(self.index()) {
+            Some((g, element)) if GLOBAL_UNIFORMS[g].len > 1 => {
+                (Self((self.index() - element) as u16), element)
+            }
+            _ => (self, 0),
+        }
     }
 
     /// Position in `0..COUNT`.
@@ -194,7 +248,7 @@ impl UniformId {
 
     /// `Some((light index, field))` for a light field, `None` for a global.
     pub fn as_light(self) -> Option<(usize, LightField)> {
-        let i = self.index().checked_sub(GLOBAL_UNIFORMS.len())?;
+        let i = self.index().checked_sub(GLOBAL_IDS)?;
         Some((
             i / LIGHT_FIELDS.len(),
             LightField::ALL[i % LIGHT_FIELDS.len()],
@@ -204,7 +258,7 @@ impl UniformId {
     /// Its declaration (for a light field, the field's).
     pub fn decl(self) -> UniformDecl {
         match self.as_light() {
-            None => GLOBAL_UNIFORMS[self.index()],
+            None => global_of(self.index()).map_or(GLOBAL_UNIFORMS[0], |(g, _)| GLOBAL_UNIFORMS[g]),
             Some((_, field)) => LIGHT_FIELDS[field as usize],
         }
     }
@@ -225,6 +279,9 @@ impl UniformId {
         static NAMES: LazyLock<Vec<String>> = LazyLock::new(|| {
             UniformId::all()
                 .map(|id| match id.as_light() {
+                    None if id.decl().len > 1 => {
+                        format!("{}[{}]", id.decl().name, id.array_element().1)
+                    }
                     None => id.decl().name.to_owned(),
                     Some((i, field)) => {
                         format!("{LIGHT_ARRAY}[{i}].{}", LIGHT_FIELDS[field as usize].name)
@@ -235,11 +292,30 @@ impl UniformId {
         &NAMES[self.index()]
     }
 
-    /// Parses a full name (`"numLights"`, `"lights[2].vector"`); `None` if the
-    /// layout has no such uniform.
+    /// Parses a full name (`"numLights"`, `"lights[2].vector"`,
+    /// `"animMatrices[3]"`; an array's bare name is its first element);
+    /// `None` if the layout has no such uniform.
     pub fn from_name(name: &str) -> Option<Self> {
-        if let Some(i) = GLOBAL_UNIFORMS.iter().position(|d| d.name == name) {
-            return Some(Self(i as u16));
+        let (base, element) = match name.split_once('[') {
+            Some((base, rest)) if !name.contains('.') => {
+                let index = rest.strip_suffix(']')?;
+                if index.is_empty() || !index.bytes().all(|b| b.is_ascii_digit()) {
+                    return None;
+                }
+                (base, Some(index.parse::<usize>().ok()?))
+            }
+            _ => (name, None),
+        };
+        let mut first = 0;
+        for d in &GLOBAL_UNIFORMS {
+            if d.name == base {
+                return match element {
+                    None => Some(Self(first as u16)),
+                    Some(e) if d.len > 1 && e < d.len => Some(Self((first + e) as u16)),
+                    Some(_) => None,
+                };
+            }
+            first += d.len;
         }
         let rest = name.strip_prefix(LIGHT_ARRAY)?.strip_prefix('[')?;
         let (index, rest) = rest.split_once(']')?;
@@ -282,6 +358,17 @@ pub fn block_layout_of(uniforms: &[UniformId], lights: bool) -> BlockLayout {
     let mut cursor = 0;
     for id in uniforms {
         let (size, a) = id.ty().block_size_align();
+        let len = id.decl().len;
+        if len > 1 {
+            // An array: each element at a stride rounded up to 16.
+            let stride = align(size, 16);
+            cursor = align(cursor, 16);
+            for e in 0..len {
+                offsets[id.index() + e] = Some(cursor + e * stride);
+            }
+            cursor += len * stride;
+            continue;
+        }
         cursor = align(cursor, a);
         offsets[id.index()] = Some(cursor);
         cursor += size;
@@ -299,7 +386,7 @@ pub fn block_layout_of(uniforms: &[UniformId], lights: bool) -> BlockLayout {
     let count = if lights { MAX_LIGHTS } else { 0 };
     for l in 0..count {
         for (f, off) in field_offsets.iter().enumerate() {
-            offsets[GLOBAL_UNIFORMS.len() + l * LIGHT_FIELDS.len() + f] =
+            offsets[GLOBAL_IDS + l * LIGHT_FIELDS.len() + f] =
                 Some(lights_offset + l * light_stride + off);
         }
     }
@@ -331,7 +418,19 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 8 + MAX_LIGHTS * 3);
+        assert_eq!(UniformId::COUNT, 8 + MAX_BONES + MAX_LIGHTS * 3);
+        assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
+        assert_eq!(
+            UniformId::from_name("animMatrices"),
+            Some(UniformId::ANIM_MATRICES)
+        );
+        assert_eq!(
+            UniformId::anim_matrix(5).array_element(),
+            (UniformId::ANIM_MATRICES, 5)
+        );
+        for bad in ["animMatrices[64]", "mvp[0]", "animMatrices[x]"] {
+            assert_eq!(UniformId::from_name(bad), None, "{bad}");
+        }
         assert_eq!(
             UniformId::light(3, LightField::Color).name(),
             "lights[3].color"
@@ -377,7 +476,8 @@ mod tests {
     #[test]
     fn glsl_declarations_name_every_uniform() {
         let g = glsl_declarations();
-        for d in GLOBAL_UNIFORMS.iter().chain(LIGHT_FIELDS.iter()) {
+        let lighting = crate::program::LIGHTING.uniforms.iter().map(|id| id.decl());
+        for d in lighting.chain(LIGHT_FIELDS) {
             assert!(g.contains(&format!("{} {};", d.ty.glsl(), d.name)), "{g}");
         }
     }
