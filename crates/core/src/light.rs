@@ -81,7 +81,13 @@ impl Light {
 
     /// Writes `lights[index]` (eye-space vector, colour, linear attenuation) for the
     /// state's view. `position` is the light entity's world position.
-    pub fn prepare(&self, index: usize, position: Vec3, state: &State, shader: &mut dyn Shader) {
+    pub fn prepare<S: Shader + ?Sized>(
+        &self,
+        index: usize,
+        position: Vec3,
+        state: &State,
+        shader: &mut S,
+    ) {
         let u = self.eye_space(position, &state.view);
         shader.write_vec4(UniformId::light(index, LightField::Vector), u.vector);
         shader.write_vec3(UniformId::light(index, LightField::Color), u.color);

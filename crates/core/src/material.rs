@@ -288,7 +288,7 @@ impl Material {
     /// state's frame uniforms ([`State::prepare_frame`]: `ambient`, each
     /// light), this material's ([`Material::prepare_material`], `numLights`
     /// among them) and the draw's matrices ([`Material::prepare_draw`]).
-    pub fn prepare(&self, state: &State, shader: &mut dyn Shader) {
+    pub fn prepare<S: Shader + ?Sized>(&self, state: &State, shader: &mut S) {
         state.prepare_frame(shader);
         self.prepare_material(state, shader);
         Self::prepare_draw(state, shader);
@@ -299,7 +299,7 @@ impl Material {
     /// colour), `materialColor`, `shininess` and `useTexture` (1 for a 2D
     /// image or a render target's colour). (Sampler units are the program
     /// interface's, set by the device when it makes the program.)
-    pub fn prepare_material(&self, state: &State, shader: &mut dyn Shader) {
+    pub fn prepare_material<S: Shader + ?Sized>(&self, state: &State, shader: &mut S) {
         let lights = if self.lighting { state.lights.len() } else { 0 };
         let textured = matches!(
             self.texture,
@@ -314,7 +314,7 @@ impl Material {
     /// Writes the uniforms that change with every draw: `mvp`, `modelView`,
     /// `normalMatrix` (transpose of the inverse of modelView), and
     /// `animMatrices[i]` for each of the state's bone matrices.
-    pub fn prepare_draw(state: &State, shader: &mut dyn Shader) {
+    pub fn prepare_draw<S: Shader + ?Sized>(state: &State, shader: &mut S) {
         let model_view = state.view * state.model;
         let mvp = state.projection * model_view;
         shader.write_mat4(UniformId::MVP, &mvp);

@@ -18,8 +18,9 @@ pub struct ShaderHandle(pub u32);
 /// A sink for uniform values, implemented by every backend's shader program.
 ///
 /// Like OpenGL, a name the program does not use has no location and writes to it
-/// are dropped: [`Shader::location`] returns `None` and the `write_*` helpers on
-/// `dyn Shader` do nothing.
+/// are dropped: [`Shader::location`] returns `None` and the `write_*` methods
+/// do nothing. The code that writes uniforms is generic over the sink, so a
+/// device's writes are dispatched statically (and inlined).
 ///
 /// Backends resolve every [`UniformId`] of core's layout once, when the program
 /// is created, so [`Shader::uniform_location`] is an array lookup: the per-draw
@@ -45,41 +46,39 @@ pub trait Shader {
     fn set_mat3(&mut self, location: Location, value: &Mat3);
     /// Sets a `mat4` (column-major).
     fn set_mat4(&mut self, location: Location, value: &Mat4);
-}
 
-impl dyn Shader + '_ {
     /// Sets an `int` of core's layout, if the program uses it.
-    pub fn write_int(&mut self, id: UniformId, value: i32) {
+    fn write_int(&mut self, id: UniformId, value: i32) {
         if let Some(l) = self.uniform_location(id) {
             self.set_int(l, value);
         }
     }
     /// Sets a `float` of core's layout, if the program uses it.
-    pub fn write_float(&mut self, id: UniformId, value: f32) {
+    fn write_float(&mut self, id: UniformId, value: f32) {
         if let Some(l) = self.uniform_location(id) {
             self.set_float(l, value);
         }
     }
     /// Sets a `vec3` of core's layout, if the program uses it.
-    pub fn write_vec3(&mut self, id: UniformId, value: Vec3) {
+    fn write_vec3(&mut self, id: UniformId, value: Vec3) {
         if let Some(l) = self.uniform_location(id) {
             self.set_vec3(l, value);
         }
     }
     /// Sets a `vec4` of core's layout, if the program uses it.
-    pub fn write_vec4(&mut self, id: UniformId, value: Vec4) {
+    fn write_vec4(&mut self, id: UniformId, value: Vec4) {
         if let Some(l) = self.uniform_location(id) {
             self.set_vec4(l, value);
         }
     }
     /// Sets a `mat3` of core's layout, if the program uses it.
-    pub fn write_mat3(&mut self, id: UniformId, value: &Mat3) {
+    fn write_mat3(&mut self, id: UniformId, value: &Mat3) {
         if let Some(l) = self.uniform_location(id) {
             self.set_mat3(l, value);
         }
     }
     /// Sets a `mat4` of core's layout, if the program uses it.
-    pub fn write_mat4(&mut self, id: UniformId, value: &Mat4) {
+    fn write_mat4(&mut self, id: UniformId, value: &Mat4) {
         if let Some(l) = self.uniform_location(id) {
             self.set_mat4(l, value);
         }

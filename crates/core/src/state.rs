@@ -57,7 +57,7 @@ impl State {
     /// pass: `ambient`, and each active light in eye space through
     /// [`crate::Light::prepare`]. (`numLights` is the material's to write: an
     /// unlit material draws with none.)
-    pub fn prepare_frame(&self, shader: &mut dyn crate::Shader) {
+    pub fn prepare_frame<S: crate::Shader + ?Sized>(&self, shader: &mut S) {
         shader.write_vec3(crate::UniformId::AMBIENT, self.ambient);
         for (index, active) in self.lights.iter().enumerate() {
             active.light.prepare(index, active.position, self, shader);
