@@ -7,11 +7,16 @@
 //!   platform, a surfaceless current context, rendering into an FBO. On a
 //!   machine without a GPU this is Mesa's llvmpipe.
 //! - [`window`]: a winit window with a glutin context, vsync, resizes.
-//! - [`GlProgram`]: core's [`farol_core::Shader`] over a GL program; every uniform of
-//!   core's layout resolved once at link time.
-//! - [`GlRenderer`]: core's [`farol_core::Renderer`]: buffers (VAO + VBO + IBO)
-//!   uploaded once per [`farol_core::mesh::BufferId`], textures loaded once per path,
-//!   each freed once nothing alive uses it ([`farol_core::GpuCache`]).
+//! - [`GlProgram`]: core's [`farol_core::Shader`] over a GL program of a
+//!   [`farol_core::ProgramInterface`]: the uniforms it declares resolved once
+//!   at link time, its sampler units set once, and what the driver reports
+//!   active checked against it.
+//! - [`GlRenderer`]: core's [`farol_core::Device`]: the three shipped programs
+//!   and custom ones, buffers (a VAO over a VBO per vertex stream, and an IBO)
+//!   uploaded once per [`farol_core::mesh::BufferId`] and rewritten in place
+//!   when streamed, textures (2D, cube) loaded once, render targets
+//!   ([`TextureTarget`]) made once per id, each freed once nothing alive uses
+//!   it ([`farol_core::GpuCache`]).
 //! - [`ResetWatch`]: context loss on robust contexts (`glGetGraphicsResetStatus`),
 //!   checked by the renderer every frame.
 //! - [`OffscreenTarget`]: an RGBA8 UNORM colour + 24-bit depth FBO, read back

@@ -24,7 +24,7 @@ pub enum WgpuError {
         /// naga's or wgpu's message.
         message: String,
     },
-    /// A WGSL `Uniforms` struct does not match core's layout.
+    /// A WGSL source does not match its program's interface (the member named).
     #[error("{file}: uniform `{member}`: {problem}")]
     Layout {
         /// The shader's file name.
