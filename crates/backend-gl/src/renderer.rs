@@ -221,7 +221,7 @@ impl GlRenderer {
         }
     }
 
-    /// Frees the GPU copies of buffers whose [`Buffer`] no longer exists, and
+    /// Frees the GPU copies of buffers whose [`farol_core::Buffer`] no longer exists, and
     /// the textures no remaining buffer is drawn with (see [`GpuCache`]).
     pub fn collect_garbage(&mut self) {
         self.cache.collect_garbage();

@@ -166,7 +166,7 @@ impl Attribute {
 pub struct ProgramInterface {
     /// A short name for errors and logs (`"lighting"`).
     pub name: &'static str,
-    /// The uniforms of core's vocabulary ([`GLOBAL_UNIFORMS`]) the program
+    /// The uniforms of core's vocabulary ([`crate::uniforms::GLOBAL_UNIFORMS`]) the program
     /// declares, in the order its uniform block lays them out.
     pub uniforms: &'static [UniformId],
     /// Whether it declares `uniform Light lights[MAX_LIGHTS]` (last in the block).

@@ -17,7 +17,7 @@ pub struct ActiveLight {
 /// What a draw needs to know beyond the material: the matrices, the active
 /// lights and the ambient colour. [`crate::World::draw`] fills it (lights and ambient
 /// once per frame, projection and view per camera, model per model) and hands it
-/// to the [`crate::Renderer`]; the `Vec` keeps its capacity, so steady-state frames do
+/// to the [`crate::Device`]; the `Vec`s keep their capacity, so steady-state frames do
 /// not allocate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct State {
