@@ -168,26 +168,14 @@ fn uniform_group(
     })
 }
 
+/// A 2D texture's group (the shared single-sampler layout).
 fn texture_group(
     device: &wgpu::Device,
     layouts: &BindLayouts,
     sampler: &wgpu::Sampler,
     view: &wgpu::TextureView,
 ) -> wgpu::BindGroup {
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("farol texture"),
-        layout: &layouts.texture,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Sampler(sampler),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(view),
-            },
-        ],
-    })
+    sampler_group(device, &layouts.texture, sampler, view, "farol texture")
 }
 
 /// A group of a sampler (binding 0) and a texture view (binding 1) for `layout`.
@@ -253,26 +241,14 @@ fn far_depth(device: &wgpu::Device, queue: &wgpu::Queue) -> wgpu::TextureView {
     view
 }
 
+/// A cube map's group (the shared single-sampler cube layout).
 fn cube_group(
     device: &wgpu::Device,
     layouts: &BindLayouts,
     sampler: &wgpu::Sampler,
     view: &wgpu::TextureView,
 ) -> wgpu::BindGroup {
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("farol cube map"),
-        layout: &layouts.cube,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Sampler(sampler),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(view),
-            },
-        ],
-    })
+    sampler_group(device, &layouts.cube, sampler, view, "farol cube map")
 }
 
 /// The WGSL source and file name of a built-in program.
@@ -764,8 +740,10 @@ impl WgpuRenderer {
                 Some(c) if whole => wgpu::LoadOp::Clear(c),
                 _ => wgpu::LoadOp::Load,
             };
+            // A partial viewport's depth is cleared by the viewport
+            // triangle, which also writes depth 1.
             let depth_load = match pass.clear_depth {
-                Some(d) if whole || color_view.is_some() => wgpu::LoadOp::Clear(d),
+                Some(d) if whole => wgpu::LoadOp::Clear(d),
                 _ => wgpu::LoadOp::Load,
             };
             let color_attachment = color_view.map(|view| wgpu::RenderPassColorAttachment {
@@ -790,14 +768,8 @@ impl WgpuRenderer {
                 depth_stencil_attachment: depth_view.map(|view| {
                     wgpu::RenderPassDepthStencilAttachment {
                         view,
-                        // A partial viewport's depth is cleared by the
-                        // viewport triangle, which also writes depth 1.
                         depth_ops: Some(wgpu::Operations {
-                            load: if whole {
-                                depth_load
-                            } else {
-                                wgpu::LoadOp::Load
-                            },
+                            load: depth_load,
                             store: wgpu::StoreOp::Store,
                         }),
                         stencil_ops: None,
