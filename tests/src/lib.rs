@@ -8,9 +8,11 @@
 //! - [`scenes`] builds the test scenes every backend renders;
 //! - [`formula64`] is the formula again, in f64, independent of core's;
 //! - [`compare`] measures two images against each other and saves evidence;
+//! - [`devices`] puts the four devices side by side, with a user's program;
 //! - [`display`] gives the window tests a display (Xvfb where there is none).
 
 pub mod compare;
+pub mod devices;
 pub mod display;
 pub mod fixtures;
 pub mod formula64;

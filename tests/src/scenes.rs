@@ -42,21 +42,36 @@ pub fn sphere_mesh(rings: u32, segments: u32, shininess: u8) -> Mesh {
     mesh
 }
 
-/// A 2 × 2 quad in the XY plane facing +Z, uv (0,0) at its bottom-left corner.
-pub fn quad_mesh(texture: Option<PathBuf>, color: Vec4) -> Mesh {
-    let v = |x: f32, y: f32, u: f32, t: f32| {
-        Vertex::new(Vec3::new(x, y, 0.0), Vec2::new(u, t), Vec3::Z)
-    };
-    let buffer = Buffer::new(
+/// A quad in the z = `z` plane from `lo` to `hi`, facing +Z (counter-clockwise
+/// seen from +Z), uv (0,0) at its `lo` corner and (1,1) at its `hi` one.
+pub fn quad(lo: Vec2, hi: Vec2, z: f32) -> Buffer {
+    let v =
+        |x: f32, y: f32, u: f32, t: f32| Vertex::new(Vec3::new(x, y, z), Vec2::new(u, t), Vec3::Z);
+    Buffer::new(
         vec![
-            v(-1.0, -1.0, 0.0, 0.0),
-            v(1.0, -1.0, 1.0, 0.0),
-            v(1.0, 1.0, 1.0, 1.0),
-            v(-1.0, 1.0, 0.0, 1.0),
+            v(lo.x, lo.y, 0.0, 0.0),
+            v(hi.x, lo.y, 1.0, 0.0),
+            v(hi.x, hi.y, 1.0, 1.0),
+            v(lo.x, hi.y, 0.0, 1.0),
         ],
         vec![0, 1, 2, 0, 2, 3],
     )
-    .expect("a valid quad");
+    .expect("a valid quad")
+}
+
+/// An orthographic camera over `[-1, 1]²` (GL depth from 0.1 to 10), its
+/// viewport the whole `width × height` target.
+pub fn ortho_camera(width: u32, height: u32) -> Camera {
+    let mut c = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(width, height));
+    c.projection = farol_core::Projection::Matrix(
+        farol_core::glam::camera::rh::proj::opengl::orthographic(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0),
+    );
+    c
+}
+
+/// A 2 × 2 quad in the XY plane facing +Z, uv (0,0) at its bottom-left corner.
+pub fn quad_mesh(texture: Option<PathBuf>, color: Vec4) -> Mesh {
+    let buffer = quad(Vec2::splat(-1.0), Vec2::splat(1.0), 0.0);
     let mut material = Material::with_color(color);
     material.set_texture(texture.map(TextureSource::Image));
     let mut mesh = Mesh::new();

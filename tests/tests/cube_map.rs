@@ -10,6 +10,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use farol_conformance::devices::{Devices, UserProgram};
 use farol_core::glam::{Quat, Vec2, Vec3, Vec4};
 use farol_core::program::{ProgramInterface, SamplerDecl};
 use farol_core::uniforms::{UniformBlock, UniformId};
@@ -17,6 +18,7 @@ use farol_core::{
     Attribute, Buffer, Camera, Entity, Material, Mesh, SamplerKind, ShaderHandle, TextureSource,
     Vertex, Viewport, World,
 };
+use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static SKY: ProgramInterface = ProgramInterface::new(
@@ -78,6 +80,15 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     return textureSample(cubeImage, cubeSampler, in.dir);
 }
 ";
+
+/// The program in its three forms.
+const PROGRAM: UserProgram = UserProgram {
+    interface: &SKY,
+    vert: ShaderSource::new("sky.vert", VERT),
+    frag: ShaderSource::new("sky.frag", FRAG),
+    wgsl: ("sky.wgsl", WGSL),
+    cpu: || -> Box<dyn CpuProgram> { Box::new(Sky) },
+};
 
 #[derive(Debug)]
 struct Sky;
@@ -180,37 +191,9 @@ fn world(forward: Vec3) -> World {
 
 #[test]
 fn looking_along_each_axis_shows_that_axis_face_on_every_device() {
-    let mut gl = farol_gl::OffscreenRenderer::new(SIZE, SIZE).unwrap();
-    let program = farol_gl::GlProgram::new(
-        gl.context.gl.clone(),
-        &SKY,
-        &farol_gl::ShaderSource::new("sky.vert", VERT),
-        &farol_gl::ShaderSource::new("sky.frag", FRAG),
-    )
-    .unwrap();
-    gl.renderer.add_program(program);
-    let mut wgpus: Vec<_> = [
-        farol_wgpu::BackendChoice::Vulkan,
-        farol_wgpu::BackendChoice::Gl,
-    ]
-    .into_iter()
-    .map(|choice| {
-        let mut r = farol_wgpu::OffscreenRenderer::new(choice, SIZE, SIZE).unwrap();
-        r.renderer
-            .add_program_of(&r.gpu, &SKY, "sky.wgsl", WGSL)
-            .unwrap();
-        r
-    })
-    .collect();
-    let mut reference = farol_reference::ReferenceRenderer::new(SIZE, SIZE);
-    reference.add_program(Box::new(Sky));
-
+    let mut devices = Devices::with_program(SIZE, SIZE, &PROGRAM);
     for (forward, face) in VIEWS {
-        let mut images = vec![("gl", gl.render(&mut world(forward)).unwrap())];
-        for (r, name) in wgpus.iter_mut().zip(["wgpu-vulkan", "wgpu-gl"]) {
-            images.push((name, r.render(&mut world(forward)).unwrap()));
-        }
-        images.push(("reference", reference.render(&mut world(forward)).unwrap()));
+        let images = devices.render(|| world(forward));
         for (name, img) in &images {
             // Inside the face, away from its edges (where GPUs filter across
             // faces and the reference clamps), every pixel is the face's colour.

@@ -10,13 +10,16 @@
 
 use std::sync::Arc;
 
+use farol_conformance::devices::{Devices, UserProgram};
+use farol_conformance::scenes::{ortho_camera, quad as scene_quad};
 use farol_core::glam::{Quat, Vec2, Vec3, Vec4};
 use farol_core::program::{ProgramInterface, SamplerDecl};
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{
-    Attribute, Buffer, Builtin, Camera, Entity, Material, Mesh, Projection, RenderTarget,
-    SamplerKind, ShaderHandle, TextureSource, Vertex, Viewport, World,
+    Attribute, Buffer, Builtin, Entity, Material, Mesh, RenderTarget, SamplerKind, ShaderHandle,
+    TextureSource, World,
 };
+use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static SHOW_DEPTH: ProgramInterface = ProgramInterface::new(
@@ -82,6 +85,15 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 }
 ";
 
+/// The program in its three forms.
+const PROGRAM: UserProgram = UserProgram {
+    interface: &SHOW_DEPTH,
+    vert: ShaderSource::new("show-depth.vert", VERT),
+    frag: ShaderSource::new("show-depth.frag", FRAG),
+    wgsl: ("show-depth.wgsl", WGSL),
+    cpu: || -> Box<dyn CpuProgram> { Box::new(ShowDepth) },
+};
+
 #[derive(Debug)]
 struct ShowDepth;
 
@@ -105,29 +117,11 @@ impl CpuProgram for ShowDepth {
 const SIZE: u32 = 64;
 
 fn quad(lo: Vec2, hi: Vec2) -> Arc<Buffer> {
-    let v = |x: f32, y: f32, s: f32, t: f32| {
-        Vertex::new(Vec3::new(x, y, 0.0), Vec2::new(s, t), Vec3::Z)
-    };
-    Arc::new(
-        Buffer::new(
-            vec![
-                v(lo.x, lo.y, 0.0, 0.0),
-                v(hi.x, lo.y, 1.0, 0.0),
-                v(hi.x, hi.y, 1.0, 1.0),
-                v(lo.x, hi.y, 0.0, 1.0),
-            ],
-            vec![0, 1, 2, 0, 2, 3],
-        )
-        .unwrap(),
-    )
+    Arc::new(scene_quad(lo, hi, 0.0))
 }
 
-fn ortho(size: u32) -> Camera {
-    let mut c = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(size, size));
-    c.projection = Projection::Matrix(farol_core::glam::camera::rh::proj::opengl::orthographic(
-        -1.0, 1.0, -1.0, 1.0, 0.1, 10.0,
-    ));
-    c
+fn ortho(size: u32) -> farol_core::Camera {
+    ortho_camera(size, size)
 }
 
 fn world() -> World {
@@ -163,30 +157,7 @@ fn world() -> World {
 
 #[test]
 fn a_depth_only_pass_is_sampled_as_depth_in_the_next_on_every_device() {
-    let mut gl = farol_gl::OffscreenRenderer::new(SIZE, SIZE).unwrap();
-    let program = farol_gl::GlProgram::new(
-        gl.context.gl.clone(),
-        &SHOW_DEPTH,
-        &farol_gl::ShaderSource::new("show-depth.vert", VERT),
-        &farol_gl::ShaderSource::new("show-depth.frag", FRAG),
-    )
-    .unwrap();
-    gl.renderer.add_program(program);
-    let mut images = vec![("gl", gl.render(&mut world()).unwrap())];
-    for (choice, name) in [
-        (farol_wgpu::BackendChoice::Vulkan, "wgpu-vulkan"),
-        (farol_wgpu::BackendChoice::Gl, "wgpu-gl"),
-    ] {
-        let mut r = farol_wgpu::OffscreenRenderer::new(choice, SIZE, SIZE).unwrap();
-        r.renderer
-            .add_program_of(&r.gpu, &SHOW_DEPTH, "show-depth.wgsl", WGSL)
-            .unwrap();
-        images.push((name, r.render(&mut world()).unwrap()));
-        assert!(r.gpu.take_errors().is_empty(), "{name}");
-    }
-    let mut reference = farol_reference::ReferenceRenderer::new(SIZE, SIZE);
-    reference.add_program(Box::new(ShowDepth));
-    images.push(("reference", reference.render(&mut world()).unwrap()));
+    let images = Devices::with_program(SIZE, SIZE, &PROGRAM).render(world);
 
     let grey = |img: &image::RgbaImage, x: u32, y: u32| img.get_pixel(x, y).0[0];
     for (name, img) in &images {

@@ -10,10 +10,12 @@
 
 use std::sync::Arc;
 
+use farol_conformance::devices::{Devices, HandFrame};
+use farol_conformance::scenes;
 use farol_core::glam::{Mat4, Vec2, Vec3, Vec4};
 use farol_core::{
     Blend, Buffer, Builtin, Cull, DepthTest, Device, Draw, DrawParameters, MAX_TEXTURES, Material,
-    Pass, ProgramRef, State, Target, TextureBinding, Vertex, Viewport,
+    Pass, ProgramRef, ShaderHandle, State, Target, TextureBinding, Viewport,
 };
 
 const W: u32 = 64;
@@ -21,14 +23,7 @@ const H: u32 = 32;
 
 /// A quad in NDC from (x0, y0) to (x1, y1), counter-clockwise (front-facing).
 fn quad(x0: f32, y0: f32, x1: f32, y1: f32) -> Arc<Buffer> {
-    let v = |x: f32, y: f32| Vertex::new(Vec3::new(x, y, 0.0), Vec2::ZERO, Vec3::Z);
-    Arc::new(
-        Buffer::new(
-            vec![v(x0, y0), v(x1, y0), v(x1, y1), v(x0, y1)],
-            vec![0, 1, 2, 0, 2, 3],
-        )
-        .unwrap(),
-    )
+    Arc::new(scenes::quad(Vec2::new(x0, y0), Vec2::new(x1, y1), 0.0))
 }
 
 /// One draw of the frame: geometry, colour, NDC depth, states, indices, instances.
@@ -129,6 +124,15 @@ fn steps() -> Vec<Step> {
     ]
 }
 
+/// The frame of [`steps`], issued by hand.
+struct Steps;
+
+impl HandFrame for Steps {
+    fn run<D: Device>(&self, device: &mut D, _: ShaderHandle) -> Result<(), D::Error> {
+        frame(device)
+    }
+}
+
 /// The frame, on any device.
 fn frame<D: Device>(device: &mut D) -> Result<(), D::Error> {
     let mut state = State::default();
@@ -159,20 +163,7 @@ fn frame<D: Device>(device: &mut D) -> Result<(), D::Error> {
 
 #[test]
 fn every_draw_state_does_what_it_says_on_every_device() {
-    let mut gl = farol_gl::OffscreenRenderer::new(W, H).unwrap();
-    gl.renderer.render_with(&gl.target, frame).unwrap();
-    let mut images = vec![("gl", gl.read().unwrap())];
-    for (choice, name) in [
-        (farol_wgpu::BackendChoice::Vulkan, "wgpu-vulkan"),
-        (farol_wgpu::BackendChoice::Gl, "wgpu-gl"),
-    ] {
-        let mut r = farol_wgpu::OffscreenRenderer::new(choice, W, H).unwrap();
-        r.renderer.render_with(&r.target, frame).unwrap();
-        images.push((name, r.read().unwrap()));
-    }
-    let mut reference = farol_reference::ReferenceRenderer::new(W, H);
-    frame(&mut reference).unwrap();
-    images.push(("reference", reference.image()));
+    let images = Devices::new(W, H).run(&Steps);
 
     // (x, y, colour): what the states give, away from every edge. Added
     // twice, 0.25 of 255 is 127.5: within one either way.

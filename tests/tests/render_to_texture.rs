@@ -14,11 +14,9 @@
 
 use std::sync::Arc;
 
+use farol_conformance::scenes;
 use farol_core::glam::{Vec2, Vec3, Vec4};
-use farol_core::{
-    Buffer, Camera, Entity, Material, Mesh, Projection, RenderTarget, TextureSource, Vertex,
-    Viewport, World,
-};
+use farol_core::{Buffer, Camera, Entity, Material, Mesh, RenderTarget, TextureSource, World};
 
 const SCREEN: u32 = 96;
 const TARGET: u32 = 64;
@@ -26,20 +24,7 @@ const TARGET: u32 = 64;
 /// A quad in the z = `z` plane from `lo` to `hi`, facing +Z, texcoords 0..1
 /// with v = 0 at the bottom (as the course's meshes have them).
 fn quad(lo: Vec2, hi: Vec2, z: f32) -> Arc<Buffer> {
-    let v =
-        |x: f32, y: f32, u: f32, t: f32| Vertex::new(Vec3::new(x, y, z), Vec2::new(u, t), Vec3::Z);
-    Arc::new(
-        Buffer::new(
-            vec![
-                v(lo.x, lo.y, 0.0, 0.0),
-                v(hi.x, lo.y, 1.0, 0.0),
-                v(hi.x, hi.y, 1.0, 1.0),
-                v(lo.x, hi.y, 0.0, 1.0),
-            ],
-            vec![0, 1, 2, 0, 2, 3],
-        )
-        .unwrap(),
-    )
+    Arc::new(scenes::quad(lo, hi, z))
 }
 
 fn unlit(color: Vec4) -> Material {
@@ -48,13 +33,9 @@ fn unlit(color: Vec4) -> Material {
     m
 }
 
-/// An orthographic camera over `[-1, 1]²` looking down −Z from z = 5.
+/// An orthographic camera over `[-1, 1]²`.
 fn ortho(size: u32) -> Camera {
-    let mut c = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(size, size));
-    c.projection = Projection::Matrix(farol_core::glam::camera::rh::proj::opengl::orthographic(
-        -1.0, 1.0, -1.0, 1.0, 0.1, 10.0,
-    ));
-    c
+    scenes::ortho_camera(size, size)
 }
 
 const RED: Vec4 = Vec4::new(1.0, 0.0, 0.0, 1.0);

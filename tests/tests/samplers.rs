@@ -9,13 +9,15 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use farol_conformance::devices::{Devices, UserProgram};
+use farol_conformance::scenes::{ortho_camera, quad};
 use farol_core::glam::{Vec2, Vec3, Vec4};
 use farol_core::program::{ProgramInterface, SamplerDecl};
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{
-    Attribute, Buffer, Camera, Entity, Material, Mesh, Projection, SamplerKind, ShaderHandle,
-    TextureSource, Vertex, Viewport, World,
+    Attribute, Entity, Material, Mesh, SamplerKind, ShaderHandle, TextureSource, World,
 };
+use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static MIX: ProgramInterface = ProgramInterface::new(
@@ -90,6 +92,15 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 }
 ";
 
+/// The program in its three forms.
+const PROGRAM: UserProgram = UserProgram {
+    interface: &MIX,
+    vert: ShaderSource::new("mix.vert", VERT),
+    frag: ShaderSource::new("mix.frag", FRAG),
+    wgsl: ("mix.wgsl", WGSL),
+    cpu: || -> Box<dyn CpuProgram> { Box::new(Mix) },
+};
+
 #[derive(Debug)]
 struct Mix;
 
@@ -142,60 +153,20 @@ fn files() -> (PathBuf, [PathBuf; 6]) {
 fn world() -> World {
     let (image, faces) = files();
     let mut w = World::new();
-    let mut camera = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(SIZE, SIZE));
-    camera.projection = Projection::Matrix(
-        farol_core::glam::camera::rh::proj::opengl::orthographic(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0),
-    );
-    w.add(Entity::camera("cam", camera).with_position(Vec3::new(0.0, 0.0, 5.0)));
+    w.add(Entity::camera("cam", ortho_camera(SIZE, SIZE)).with_position(Vec3::new(0.0, 0.0, 5.0)));
     let mut m = Material::new();
     m.set_shader(Some(ShaderHandle(0)));
     m.set_texture(Some(TextureSource::Image(image)));
     m.set_reflect_texture(Some(TextureSource::CubeMap(Box::new(faces))));
-    let v = |x: f32, y: f32, s: f32, t: f32| {
-        Vertex::new(Vec3::new(x, y, 0.0), Vec2::new(s, t), Vec3::Z)
-    };
-    let quad = Buffer::new(
-        vec![
-            v(-1.0, -1.0, 0.0, 0.0),
-            v(1.0, -1.0, 1.0, 0.0),
-            v(1.0, 1.0, 1.0, 1.0),
-            v(-1.0, 1.0, 0.0, 1.0),
-        ],
-        vec![0, 1, 2, 0, 2, 3],
-    )
-    .unwrap();
     let mut mesh = Mesh::new();
-    mesh.add_buffer(Arc::new(quad), m);
+    mesh.add_buffer(Arc::new(quad(Vec2::splat(-1.0), Vec2::splat(1.0), 0.0)), m);
     w.add(Entity::model("quad", Arc::new(mesh)));
     w
 }
 
 #[test]
 fn a_2d_and_a_cube_sampler_on_two_units_are_read_on_every_device() {
-    let mut gl = farol_gl::OffscreenRenderer::new(SIZE, SIZE).unwrap();
-    let program = farol_gl::GlProgram::new(
-        gl.context.gl.clone(),
-        &MIX,
-        &farol_gl::ShaderSource::new("mix.vert", VERT),
-        &farol_gl::ShaderSource::new("mix.frag", FRAG),
-    )
-    .unwrap();
-    gl.renderer.add_program(program);
-    let mut images = vec![("gl", gl.render(&mut world()).unwrap())];
-    for (choice, name) in [
-        (farol_wgpu::BackendChoice::Vulkan, "wgpu-vulkan"),
-        (farol_wgpu::BackendChoice::Gl, "wgpu-gl"),
-    ] {
-        let mut r = farol_wgpu::OffscreenRenderer::new(choice, SIZE, SIZE).unwrap();
-        r.renderer
-            .add_program_of(&r.gpu, &MIX, "mix.wgsl", WGSL)
-            .unwrap();
-        images.push((name, r.render(&mut world()).unwrap()));
-        assert!(r.gpu.take_errors().is_empty(), "{name}");
-    }
-    let mut reference = farol_reference::ReferenceRenderer::new(SIZE, SIZE);
-    reference.add_program(Box::new(Mix));
-    images.push(("reference", reference.render(&mut world()).unwrap()));
+    let images = Devices::with_program(SIZE, SIZE, &PROGRAM).render(world);
     let mix = |a: u8, b: u8| (0.5 * f32::from(a) + 0.5 * f32::from(b)).round() as i32;
     let want: Vec<i32> = (0..3).map(|c| mix(IMAGE[c], FACES[3][c])).collect();
     for (name, img) in &images {

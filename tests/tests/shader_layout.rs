@@ -179,8 +179,6 @@ fn vertex_inputs(module: &naga::Module, entry: &str) -> Vec<(u32, String)> {
             }
         }
     }
-    // naga's GLSL front end gives inputs as globals in the Private space
-    // with their bindings on the entry point's struct argument.
     v.sort();
     v
 }

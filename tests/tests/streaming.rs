@@ -8,7 +8,7 @@
 use std::sync::Arc;
 
 use farol_core::glam::{Vec2, Vec3, Vec4};
-use farol_core::{Buffer, Camera, Entity, EntityId, Material, Mesh, Vertex, Viewport, World};
+use farol_core::{Buffer, Entity, EntityId, Material, Mesh, Vertex, World};
 
 const W: u32 = 64;
 const H: u32 = 32;
@@ -37,10 +37,7 @@ const FRAMES: [&[(f32, f32)]; 3] = [
 
 fn world() -> (World, EntityId) {
     let mut w = World::new();
-    let mut camera = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(W, H));
-    camera.projection = farol_core::Projection::Matrix(
-        farol_core::glam::camera::rh::proj::opengl::orthographic(-1.0, 1.0, -1.0, 1.0, 0.1, 10.0),
-    );
+    let camera = farol_conformance::scenes::ortho_camera(W, H);
     w.add(Entity::camera("cam", camera).with_position(Vec3::new(0.0, 0.0, 5.0)));
     let (v, i) = quads(FRAMES[0]);
     let mut mesh = Mesh::new();

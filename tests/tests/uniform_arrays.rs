@@ -9,6 +9,7 @@
 
 use std::sync::Arc;
 
+use farol_conformance::devices::{Devices, HandFrame, UserProgram};
 use farol_core::glam::{Mat4, Vec2, Vec3, Vec4};
 use farol_core::program::ProgramInterface;
 use farol_core::uniforms::{MAX_BONES, UniformBlock, UniformId};
@@ -16,6 +17,7 @@ use farol_core::{
     Attribute, Blend, Buffer, Device, Draw, DrawParameters, MAX_TEXTURES, Material, Pass,
     ProgramRef, ShaderHandle, State, Target, TextureBinding, Vertex, VertexSkin, Viewport,
 };
+use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static SKIN: ProgramInterface = ProgramInterface::new(
@@ -62,6 +64,15 @@ fn fs_main() -> @location(0) vec4<f32> {
     return vec4<f32>(1.0);
 }
 ";
+
+/// The program in its three forms.
+const PROGRAM: UserProgram = UserProgram {
+    interface: &SKIN,
+    vert: ShaderSource::new("skin.vert", VERT),
+    frag: ShaderSource::new("skin.frag", FRAG),
+    wgsl: ("skin.wgsl", WGSL),
+    cpu: || -> Box<dyn CpuProgram> { Box::new(Skin) },
+};
 
 #[derive(Debug)]
 struct Skin;
@@ -110,6 +121,15 @@ fn quads() -> Arc<Buffer> {
     )
 }
 
+/// The frame: the three quads drawn once with the program, by hand.
+struct Skinned;
+
+impl HandFrame for Skinned {
+    fn run<D: Device>(&self, device: &mut D, program: ShaderHandle) -> Result<(), D::Error> {
+        frame(device, program)
+    }
+}
+
 fn frame<D: Device>(device: &mut D, handle: ShaderHandle) -> Result<(), D::Error> {
     let mut state = State {
         bone_matrices: vec![Mat4::IDENTITY; MAX_BONES],
@@ -151,38 +171,7 @@ fn at(img: &image::RgbaImage, x: f32, y: f32) -> u8 {
 
 #[test]
 fn each_vertex_moves_by_its_bones_matrix_on_every_device() {
-    let mut gl = farol_gl::OffscreenRenderer::new(W, H).unwrap();
-    let program = farol_gl::GlProgram::new(
-        gl.context.gl.clone(),
-        &SKIN,
-        &farol_gl::ShaderSource::new("skin.vert", VERT),
-        &farol_gl::ShaderSource::new("skin.frag", FRAG),
-    )
-    .unwrap();
-    let handle = gl.renderer.add_program(program);
-    gl.renderer
-        .render_with(&gl.target, |r| frame(r, handle))
-        .unwrap();
-    let mut images = vec![("gl", gl.read().unwrap())];
-    for (choice, name) in [
-        (farol_wgpu::BackendChoice::Vulkan, "wgpu-vulkan"),
-        (farol_wgpu::BackendChoice::Gl, "wgpu-gl"),
-    ] {
-        let mut r = farol_wgpu::OffscreenRenderer::new(choice, W, H).unwrap();
-        let handle = r
-            .renderer
-            .add_program_of(&r.gpu, &SKIN, "skin.wgsl", WGSL)
-            .unwrap();
-        r.renderer
-            .render_with(&r.target, |d| frame(d, handle))
-            .unwrap();
-        images.push((name, r.read().unwrap()));
-        assert!(r.gpu.take_errors().is_empty(), "{name}");
-    }
-    let mut reference = farol_reference::ReferenceRenderer::new(W, H);
-    let handle = reference.add_program(Box::new(Skin));
-    frame(&mut reference, handle).unwrap();
-    images.push(("reference", reference.image()));
+    let images = Devices::with_program(W, H, &PROGRAM).run(&Skinned);
     for (name, img) in &images {
         assert_eq!(at(img, -0.5, 0.0), 255, "{name}: bone 0's quad");
         assert_eq!(at(img, 0.5, 0.0), 255, "{name}: bone 1's quad");

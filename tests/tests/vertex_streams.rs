@@ -10,13 +10,15 @@
 
 use std::sync::Arc;
 
+use farol_conformance::devices::{Devices, UserProgram};
+use farol_conformance::scenes;
 use farol_core::glam::{Vec2, Vec3, Vec4};
 use farol_core::program::ProgramInterface;
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{
-    Attribute, Buffer, Camera, Entity, Material, Mesh, ShaderHandle, Vertex, VertexSkin, Viewport,
-    World,
+    Attribute, Buffer, Camera, Entity, Material, Mesh, ShaderHandle, VertexSkin, Viewport, World,
 };
+use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 /// The test program's interface.
@@ -86,6 +88,15 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 }
 ";
 
+/// The program in its three forms.
+const PROGRAM: UserProgram = UserProgram {
+    interface: &STREAMS,
+    vert: ShaderSource::new("streams.vert", VERT),
+    frag: ShaderSource::new("streams.frag", FRAG),
+    wgsl: ("streams.wgsl", WGSL),
+    cpu: || -> Box<dyn CpuProgram> { Box::new(Streams) },
+};
+
 /// The same program on the CPU.
 #[derive(Debug)]
 struct Streams;
@@ -118,12 +129,7 @@ const H: u32 = 32;
 
 /// A quad from `x0` to `x1` across the height.
 fn quad(x0: f32, x1: f32) -> Buffer {
-    let v = |x: f32, y: f32| Vertex::new(Vec3::new(x, y, 0.0), Vec2::ZERO, Vec3::Z);
-    Buffer::new(
-        vec![v(x0, -1.0), v(x1, -1.0), v(x1, 1.0), v(x0, 1.0)],
-        vec![0, 1, 2, 0, 2, 3],
-    )
-    .unwrap()
+    scenes::quad(Vec2::new(x0, -1.0), Vec2::new(x1, 1.0), 0.0)
 }
 
 fn skin(indices: [i32; 4], weights: [f32; 4]) -> Vec<VertexSkin> {
@@ -161,31 +167,7 @@ fn world() -> World {
 
 #[test]
 fn tangents_and_bone_influences_reach_a_users_program_on_every_device() {
-    let mut gl = farol_gl::OffscreenRenderer::new(W, H).unwrap();
-    let program = farol_gl::GlProgram::new(
-        gl.context.gl.clone(),
-        &STREAMS,
-        &farol_gl::ShaderSource::new("streams.vert", VERT),
-        &farol_gl::ShaderSource::new("streams.frag", FRAG),
-    )
-    .unwrap();
-    assert_eq!(gl.renderer.add_program(program), ShaderHandle(0));
-    let mut images = vec![("gl", gl.render(&mut world()).unwrap())];
-    for (choice, name) in [
-        (farol_wgpu::BackendChoice::Vulkan, "wgpu-vulkan"),
-        (farol_wgpu::BackendChoice::Gl, "wgpu-gl"),
-    ] {
-        let mut r = farol_wgpu::OffscreenRenderer::new(choice, W, H).unwrap();
-        let handle = r
-            .renderer
-            .add_program_of(&r.gpu, &STREAMS, "streams.wgsl", WGSL)
-            .unwrap();
-        assert_eq!(handle, ShaderHandle(0));
-        images.push((name, r.render(&mut world()).unwrap()));
-    }
-    let mut reference = farol_reference::ReferenceRenderer::new(W, H);
-    assert_eq!(reference.add_program(Box::new(Streams)), ShaderHandle(0));
-    images.push(("reference", reference.render(&mut world()).unwrap()));
+    let images = Devices::with_program(W, H, &PROGRAM).render(world);
 
     let rgba = |c: [f32; 3]| farol_core::lighting::to_rgba8(Vec3::from_array(c).extend(1.0));
     let expected = [
