@@ -20,11 +20,12 @@ uniform Light lights[MAX_LIGHTS];
 in vec3 fpos;
 in vec3 fnormal;
 in vec2 ftex;
+flat in vec4 fcolor;
 
 out vec4 fragColor;
 
 void main() {
-    vec4 base = materialColor;
+    vec4 base = materialColor * fcolor;
     if (useTexture == 1) {
         base *= texture(texSampler, ftex);
     }

@@ -6,10 +6,13 @@ uniform mat4 mvp;
 
 in vec3 vpos;
 in vec2 vtex;
+in vec4 vcolor;   // white where the buffer has no colours
 
 out vec2 ftex;
+flat out vec4 fcolor; // one colour a triangle: farol writes the same to all three
 
 void main() {
     ftex = vtex;
+    fcolor = vcolor;
     gl_Position = mvp * vec4(vpos, 1.0);
 }

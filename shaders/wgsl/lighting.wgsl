@@ -37,14 +37,18 @@ struct VertexOut {
     @location(0) fpos: vec3<f32>,    // eye-space position P
     @location(1) fnormal: vec3<f32>, // eye-space normal, normalized here and again per fragment
     @location(2) ftex: vec2<f32>,
+    // Flat: one colour a triangle (which vertex is the device's to choose;
+    // farol writes the same colour to all three).
+    @location(3) @interpolate(flat, either) fcolor: vec4<f32>,
 }
 
 @vertex
-fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>) -> VertexOut {
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
     var out: VertexOut;
     out.fpos = (u.modelView * vec4<f32>(vpos, 1.0)).xyz;
     out.fnormal = normalize(u.normalMatrix * vnormal);
     out.ftex = vtex;
+    out.fcolor = vcolor;
     let clip = u.mvp * vec4<f32>(vpos, 1.0);
     // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
     out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
@@ -53,7 +57,7 @@ fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    var base = u.materialColor;
+    var base = u.materialColor * in.fcolor;
     // Sampled unconditionally (uniform control flow); used only with a texture.
     let texel = textureSample(texImage, texSampler, in.ftex);
     if (u.useTexture == 1) {

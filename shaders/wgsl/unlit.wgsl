@@ -1,5 +1,5 @@
 // farol's unlit program in WGSL: the course's material with lighting off,
-// the material's colour times its texture (farol_core::program::UNLIT; the
+// the material's colour times the vertex colour, times its texture (farol_core::program::UNLIT; the
 // backend checks this file against it).
 
 struct Uniforms {
@@ -17,12 +17,15 @@ override flip_y: f32 = 1.0;
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) ftex: vec2<f32>,
+    // Flat: one colour a triangle (farol writes the same to all three).
+    @location(1) @interpolate(flat, either) fcolor: vec4<f32>,
 }
 
 @vertex
-fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>) -> VertexOut {
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
     var out: VertexOut;
     out.ftex = vtex;
+    out.fcolor = vcolor;
     let clip = u.mvp * vec4<f32>(vpos, 1.0);
     // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
     out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
@@ -31,7 +34,7 @@ fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>) -> Vertex
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    var base = u.materialColor;
+    var base = u.materialColor * in.fcolor;
     // Sampled unconditionally (uniform control flow); used only with a texture.
     let texel = textureSample(texImage, texSampler, in.ftex);
     if (u.useTexture == 1) {

@@ -63,6 +63,43 @@ pub fn against_oracle(
     (d, expected)
 }
 
+/// [`against_oracle`] where `per_layer` more is allowed for each fragment
+/// blended into a pixel after the first. Under many layers of textured
+/// smoke the three GPU paths agree with one another but drift from the
+/// `f32` formula by a rounding a layer (measured: up to 5/255 under a
+/// dozen layers, none beyond 1/255 a layer). The CPU drivers filter and
+/// blend in fixed point; rounding the source colour to 8 bits before the
+/// blend alone does not remove the drift, so no single cause is claimed.
+pub fn against_oracle_layered(
+    actual: &image::RgbaImage,
+    oracle: &Oracle,
+    tolerance: u8,
+    per_layer: u8,
+) -> (Difference, image::RgbaImage) {
+    let (w, h) = actual.dimensions();
+    let mut expected = image::RgbaImage::new(w, h);
+    let mut d = Difference::default();
+    let mut sum = 0;
+    for y in 0..h {
+        for x in 0..w {
+            if let Some(hit) = oracle.interior_hit(x, y) {
+                expected.put_pixel(x, y, image::Rgba(hit.color));
+                let extra = hit.layers.saturating_sub(1).min(255) as u8;
+                let allowed = tolerance.saturating_add(per_layer.saturating_mul(extra));
+                accumulate(
+                    &mut d,
+                    &mut sum,
+                    actual.get_pixel(x, y).0,
+                    hit.color,
+                    allowed,
+                );
+            }
+        }
+    }
+    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
+    (d, expected)
+}
+
 /// Compares `actual` with an expected image that says `None` where it makes
 /// no claim (see [`crate::scene_oracle::SceneOracle::expected`]). Returns the
 /// difference and the expected image (the pixels without a claim transparent

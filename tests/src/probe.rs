@@ -4,7 +4,7 @@
 //! material culls), test depth (`LESS`, against the depths the earlier
 //! fragments wrote, where their materials write depth), interpolate what the
 //! vertex shader outputs (eye-space position, normalized eye-space normal,
-//! texcoord), evaluate `farol_core::lighting::shade`, and blend the clamped
+//! texcoord; the vertex colour, flat), evaluate `farol_core::lighting::shade`, and blend the clamped
 //! result into the RGBA8 target by the material's factors.
 //!
 //! Perspective-correct interpolation on the GPU equals barycentric
@@ -37,6 +37,9 @@ pub struct Hit {
     /// Every draw that wrote the pixel, in order (a pixel is interior when
     /// its neighbours were written by the same draws).
     pub writers: Vec<usize>,
+    /// Fragments blended into the pixel, each a write to the 8-bit target
+    /// (several a draw where a draw's triangles overlap: particles).
+    pub layers: u32,
 }
 
 /// The scene as the oracle sees it: every draw's triangles in eye space.
@@ -54,6 +57,9 @@ struct OracleDraw {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
     texcoords: Vec<Vec2>,
+    /// Per-vertex colours (white without), taken flat from a triangle's
+    /// first vertex.
+    colors: Vec<Vec4>,
     indices: Vec<u32>,
     cull: Cull,
     depth_write: bool,
@@ -109,6 +115,9 @@ impl Oracle {
                         .map(|v| (normal_matrix * v.normal).normalize())
                         .collect(),
                     texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
+                    colors: b
+                        .colors()
+                        .map_or_else(|| vec![Vec4::ONE; b.vertices().len()], <[Vec4]>::to_vec),
                     indices: b.indices().to_vec(),
                     cull: d.parameters.cull,
                     depth_write: d.parameters.depth_write,
@@ -153,6 +162,7 @@ impl Oracle {
         let mut color = self.clear;
         let mut last: Option<(usize, f32)> = None;
         let mut writers = Vec::new();
+        let mut layers = 0;
         for (di, d) in self.draws.iter().enumerate() {
             for tri in d.indices.chunks_exact(3) {
                 let [a, b, c] = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
@@ -192,6 +202,7 @@ impl Oracle {
                     depth = t;
                 }
                 last = Some((di, t));
+                layers += 1;
                 if writers.last() != Some(&di) {
                     writers.push(di);
                 }
@@ -203,6 +214,7 @@ impl Oracle {
             distance,
             color,
             writers,
+            layers,
         })
     }
 
@@ -232,9 +244,9 @@ impl Oracle {
                     (Some(right), Some(down)) => tex.lod(right - uv, down - uv),
                     _ => 0.0,
                 };
-                d.base * tex.sample_lod(uv, lod)
+                d.base * d.colors[tri[0] as usize] * tex.sample_lod(uv, lod)
             }
-            None => d.base,
+            None => d.base * d.colors[tri[0] as usize],
         };
         let fragment = Fragment {
             position: lerp3(&d.positions),
@@ -249,6 +261,11 @@ impl Oracle {
     /// away from silhouettes, where rasterization coverage and the oracle
     /// agree.
     pub fn interior_pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
+        self.interior_hit(x, y).map(|h| h.color)
+    }
+
+    /// [`Oracle::interior_pixel`]'s hit, with its layers.
+    pub fn interior_hit(&self, x: u32, y: u32) -> Option<Hit> {
         let centre = self.pixel(x, y)?;
         for (dx, dy) in [
             (-1.0, -1.0),
@@ -267,7 +284,7 @@ impl Oracle {
                 return None;
             }
         }
-        Some(centre.color)
+        Some(centre)
     }
 }
 

@@ -2,10 +2,9 @@
 //! core (`World::update` + `World::draw` + `Material::prepare`) and in each
 //! backend's draw path: the GL renderer's whole frame, and the wgpu renderer's
 //! recording of the frame (its submission, inside wgpu, is measured and
-//! printed, not asserted: those allocations are wgpu-core's own). Core and
-//! the wgpu recording are measured with a streamed buffer rewritten every
-//! frame too (a particle system's); on GL the stream's `glBufferSubData`
-//! allocates inside Mesa, so it is measured apart and bounded.
+//! printed, not asserted: those allocations are wgpu-core's own). Every
+//! path is measured with a streamed buffer rewritten every frame too, and
+//! on Practice 6's scene, whose two emitters stream their particles.
 //!
 //! Counted by a global allocator that counts only on the measuring thread.
 
@@ -143,9 +142,9 @@ fn steady_state_frames_do_not_allocate() {
         }
     });
     // With the stream: each frame rewrites its two GL buffers with
-    // glBufferSubData, in which llvmpipe maps a transfer (a malloc of its
-    // own, measured at about one per call): farol's path allocates nothing
-    // (the frame above), the driver's is bounded here.
+    // glBufferSubData, in storage made for streaming (DYNAMIC_DRAW, sized
+    // for the buffer's reserve). (When the first upload made STATIC_DRAW
+    // storage of the exact size, this counted 43 over 20 frames.)
     let mut streaming = demo_world_with_stream();
     for _ in 0..WARM_UP {
         streaming.update(1.0 / 30.0);
@@ -181,7 +180,7 @@ fn steady_state_frames_do_not_allocate() {
     }
     println!(
         "allocations over {MEASURED} steady-state frames: core {core}, gl {gl_frame} \
-         (with the stream: {gl_stream}, the driver's), wgpu recording {wgpu_record}, \
+         (with the stream: {gl_stream}), wgpu recording {wgpu_record}, \
          wgpu submission (inside wgpu) {wgpu_submit}"
     );
     let generation = |w: &World| {
@@ -197,9 +196,87 @@ fn steady_state_frames_do_not_allocate() {
     );
     assert_eq!(core, 0, "core allocates per frame");
     assert_eq!(gl_frame, 0, "the GL draw path allocates per frame");
-    assert!(
-        gl_stream <= 3 * MEASURED,
-        "rewriting a stream's two GL buffers allocates more than the driver's transfers: {gl_stream}"
+    assert_eq!(
+        gl_stream, 0,
+        "rewriting a stream's GL buffers allocates per frame"
     );
     assert_eq!(wgpu_record, 0, "the wgpu draw path allocates per frame");
+}
+
+/// Practice 6's scene: the column and its two emitters, their particles
+/// pooled and streamed into one buffer each.
+fn particle_world() -> World {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p6/p6.toml");
+    let mut file = farol_scene::SceneFile::load(&scene).unwrap();
+    file.render.size = [160, 120];
+    // Two seconds in: smoke and flame going, particles dying and being made.
+    file.build(&scene, 2.0).unwrap().world
+}
+
+#[test]
+fn steady_particle_frames_do_not_allocate() {
+    let live = |w: &World| -> usize {
+        w.entities()
+            .filter_map(|(_, e)| e.as_emitter())
+            .map(|e| e.particles().len())
+            .sum()
+    };
+    let mut world = particle_world();
+    let mut null = farol_bench::NullRenderer::default();
+    for _ in 0..WARM_UP {
+        world.update(1.0 / 30.0);
+        world.draw(&mut null).unwrap();
+    }
+    let core = allocations(|| {
+        for _ in 0..MEASURED {
+            world.update(1.0 / 30.0);
+            world.draw(&mut null).unwrap();
+        }
+    });
+    assert!(live(&world) > 10, "{} particles", live(&world));
+
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
+    let mut world = particle_world();
+    for _ in 0..WARM_UP {
+        world.update(1.0 / 30.0);
+        wgpu.render(&mut world, &target).unwrap();
+    }
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let mut wgpu_record = 0;
+    for _ in 0..MEASURED {
+        wgpu_record += allocations(|| {
+            world.update(1.0 / 30.0);
+            wgpu.record(&mut world, format).unwrap();
+        });
+        let (color, depth) = target.views();
+        wgpu.submit(color, depth);
+    }
+
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
+    let mut world = particle_world();
+    for _ in 0..WARM_UP {
+        world.update(1.0 / 30.0);
+        gl.render(&mut world, &target).unwrap();
+    }
+    let gl_frame = allocations(|| {
+        for _ in 0..MEASURED {
+            world.update(1.0 / 30.0);
+            gl.render(&mut world, &target).unwrap();
+        }
+    });
+    println!(
+        "allocations over {MEASURED} frames of p6 ({} live particles at the end): core {core}, \
+         wgpu recording {wgpu_record}, gl {gl_frame}",
+        live(&world)
+    );
+    assert_eq!(core, 0, "core allocates per particle frame");
+    assert_eq!(
+        wgpu_record, 0,
+        "the wgpu draw path allocates per particle frame"
+    );
+    assert_eq!(gl_frame, 0, "the GL draw path allocates per particle frame");
 }

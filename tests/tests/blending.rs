@@ -1,7 +1,7 @@
 //! The course's blend modes on every renderer, against the blend equation
 //! computed here on the CPU: `tests/scenes/blend-modes.toml` draws three
 //! quads of alpha 0.5 over an opaque background, with no lights (each
-//! fragment's colour is its material's), and each quad's centre must be
+//! fragment's colour is its material's), and every pixel inside each quad must be
 //!
 //! - alpha, `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`: `src·α + dst·(1 − α)`;
 //! - add, `(SRC_ALPHA, ONE)`: `src·α + dst` (farol once used `(ONE, ONE)`,
@@ -38,41 +38,61 @@ fn blend(mode: BlendMode, src: Vec4, dst: Vec4) -> Vec4 {
 fn every_renderer_blends_by_the_courses_equations() {
     let s = scene();
     let (w, h) = (s.width, s.height);
-    // Where each quad's centre lands: its draw's mvp, from what core records.
+    // Where each quad lands: its corners through its draw's mvp, from what
+    // core records; pixels whose centres lie a pixel inside it are checked.
     let recorded = farol_conformance::record(&mut scene().world);
     assert_eq!(recorded.draws.len(), 1 + BLEND_QUADS.len());
-    let centres: Vec<(u32, u32)> = BLEND_QUAD_X
+    let to_pixel = |mvp: farol_core::glam::Mat4, p: Vec3| {
+        let ndc = mvp.project_point3(p);
+        (
+            (ndc.x + 1.0) * 0.5 * w as f32,
+            (1.0 - ndc.y) * 0.5 * h as f32,
+        )
+    };
+    let rects: Vec<[f32; 4]> = BLEND_QUAD_X
         .iter()
         .enumerate()
         .map(|(i, [x0, x1])| {
             let mvp = recorded.draws[i + 1].uniforms.mat4(UniformId::MVP);
-            let ndc = mvp.project_point3(Vec3::new(0.5 * (x0 + x1), 0.0, 0.0));
-            (
-                ((ndc.x + 1.0) * 0.5 * w as f32) as u32,
-                ((1.0 - ndc.y) * 0.5 * h as f32) as u32,
-            )
+            let (ax, ay) = to_pixel(mvp, Vec3::new(*x0, 0.5, 0.0));
+            let (bx, by) = to_pixel(mvp, Vec3::new(*x1, -0.5, 0.0));
+            [ax + 1.0, ay + 1.0, bx - 1.0, by - 1.0]
         })
         .collect();
+    let inside = |r: &[f32; 4], x: u32, y: u32| {
+        let (cx, cy) = (x as f32 + 0.5, y as f32 + 0.5);
+        cx > r[0] && cx < r[2] && cy > r[1] && cy < r[3]
+    };
     let renders = farol_conformance::render_everywhere(|| scene().world, w, h);
     // The background as the target holds it: quantized to RGBA8.
-    let dst = Vec4::from_array(
-        to_rgba8(Vec4::from_array(BLEND_BACKGROUND)).map(|c| f32::from(c) / 255.0),
-    );
+    let background = to_rgba8(Vec4::from_array(BLEND_BACKGROUND));
+    let dst = Vec4::from_array(background.map(|c| f32::from(c) / 255.0));
     for (renderer, img) in &renders {
-        for ((mode, color), &(x, y)) in BLEND_QUADS.iter().zip(&centres) {
-            let src = Vec4::from_array(*color);
-            let want = to_rgba8(blend(*mode, src, dst));
-            let got = img.get_pixel(x, y).0;
-            println!("{renderer} {mode:?} at ({x}, {y}): {got:?}, the equation gives {want:?}");
+        for ((mode, color), rect) in BLEND_QUADS.iter().zip(&rects) {
+            let want = to_rgba8(blend(*mode, Vec4::from_array(*color), dst));
+            let mut checked = 0;
+            for (x, y, p) in img.enumerate_pixels() {
+                if !inside(rect, x, y) {
+                    continue;
+                }
+                checked += 1;
+                assert!(
+                    p.0.iter().zip(want).all(|(g, w)| g.abs_diff(w) <= 1),
+                    "{renderer}: {mode:?} at ({x}, {y}) is {:?}, the equation gives {want:?}",
+                    p.0
+                );
+            }
+            println!("{renderer} {mode:?}: {checked} pixels, each {want:?} within 1/255");
             assert!(
-                got.iter().zip(want).all(|(g, w)| g.abs_diff(w) <= 1),
-                "{renderer}: {mode:?} at ({x}, {y}) is {got:?}, the equation gives {want:?}"
+                checked > 300,
+                "{renderer}: {mode:?} covers {checked} pixels"
             );
         }
         // The add quad is not `(ONE, ONE)`: that would have been brighter by
         // half the source in every channel.
         let one_one = to_rgba8(Vec4::from_array(BLEND_QUADS[1].1) + dst);
-        let (x, y) = centres[1];
+        let r = &rects[1];
+        let (x, y) = (((r[0] + r[2]) * 0.5) as u32, ((r[1] + r[3]) * 0.5) as u32);
         assert_ne!(
             img.get_pixel(x, y).0,
             one_one,

@@ -3,7 +3,8 @@
 //! reference rasterizer, and compared:
 //!
 //! - with the formula, pixel by pixel: every interior pixel of every
-//!   renderer, the reference included, within 2/255 of
+//!   renderer, the reference included, within 2/255 (plus 1/255 a blended
+//!   layer after the first, in the particle scenes) of
 //!   `farol_core::lighting::shade` evaluated for the fragments under it from
 //!   the uniforms core wrote, in the frame's order with its depth test,
 //!   depth writes and blending (`probe::Oracle`), on every scene; and on the
@@ -12,7 +13,9 @@
 //!   test (`scene_oracle`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
 //!   more than 2/255 apart, no pixel more than 8/255 apart anywhere, and none
-//!   more than 2/255 apart off the edge mask;
+//!   more than 2/255 apart off the edge mask (in the particle scenes, where a
+//!   dozen blended layers stack and silhouettes lie under smoke: 12/255 on
+//!   edges, 4/255 off them);
 //! - each GPU backend with the reference, and with the scene's committed golden
 //!   (a reference render): at most 0.5 % beyond 2/255, and no pixel more than
 //!   8/255 away except on edges. The edge mask comes from the reference: a
@@ -30,7 +33,8 @@
 use std::path::{Path, PathBuf};
 
 use farol_conformance::compare::{
-    Difference, against_expected, against_oracle, edge_mask, images, max_off_edges, save_evidence,
+    Difference, against_expected, against_oracle, against_oracle_layered, edge_mask, images,
+    max_off_edges, save_evidence,
 };
 use farol_conformance::probe::Oracle;
 use farol_conformance::scene_oracle::SceneOracle;
@@ -57,18 +61,69 @@ fn fixtures_are_up_to_date() {
     }
 }
 
-fn scene_files() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(fixtures::scenes_dir())
+/// One scene to check: a file drawn at a time, at its own size or another,
+/// against its golden.
+struct Case {
+    name: String,
+    file: PathBuf,
+    time: f32,
+    size: Option<[u32; 2]>,
+    golden: PathBuf,
+    /// Compared with the formula allowing 1/255 a blended layer.
+    layered: bool,
+}
+
+impl Case {
+    fn load(&self) -> farol_scene::Scene {
+        let mut f = farol_scene::SceneFile::load(&self.file).unwrap_or_else(|e| panic!("{e}"));
+        if let Some(size) = self.size {
+            f.render.size = size;
+        }
+        f.build(&self.file, self.time)
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+}
+
+/// Every scene of `tests/scenes/` at time 0 (goldens in `tests/golden/`),
+/// then the practices' scenes at the times their folders name (goldens
+/// beside them).
+fn cases() -> Vec<Case> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(fixtures::scenes_dir())
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
-    v.sort();
-    v
-}
-
-fn golden_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
+    files.sort();
+    let golden_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
+    let mut cases: Vec<Case> = files
+        .into_iter()
+        .map(|file| {
+            let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+            Case {
+                golden: golden_dir.join(format!("{name}.png")),
+                name,
+                file,
+                time: 0.0,
+                size: None,
+                layered: false,
+            }
+        })
+        .collect();
+    let practices = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices");
+    // Practice 6: smoke and flame early (few, young particles) and late
+    // (the smoke's column grown, particles fading), at 320 × 240.
+    for time in [1.0f32, 4.0] {
+        let name = format!("p6-t{time}");
+        cases.push(Case {
+            golden: practices.join(format!("p6/golden/{name}.png")),
+            name,
+            file: practices.join("p6/p6.toml"),
+            time,
+            size: Some([320, 240]),
+            layered: true,
+        });
+    }
+    cases
 }
 
 struct Row {
@@ -79,13 +134,13 @@ struct Row {
 }
 
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
-/// lighting off,
-/// culling off, depth writes off, texture minification and the real bunny.
-const SCENE_COUNT: usize = 20;
+/// lighting off, culling off, depth writes off, depth only, texture
+/// minification and the real bunny; then Practice 6 at two times.
+const SCENE_COUNT: usize = 22;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
-    let files = scene_files();
+    let files = cases();
     assert!(
         files.len() >= SCENE_COUNT,
         "expected {SCENE_COUNT} scenes, found {}",
@@ -100,9 +155,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     let mut rows = Vec::new();
     let mut failures = Vec::new();
     let mut with_file_oracle = 0;
-    for file in &files {
-        let name = file.file_stem().unwrap().to_string_lossy().into_owned();
-        let load = || farol_scene::load(file, 0.0).unwrap_or_else(|e| panic!("{e}"));
+    for case in &files {
+        let (name, file) = (case.name.clone(), &case.file);
+        let load = || case.load();
         let mut s = load();
         let (w, h) = (s.width, s.height);
         // wgpu's GL backend makes its own EGL context current on this thread.
@@ -137,8 +192,27 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             .unwrap_or_default()
             .truncate();
         let oracle = Oracle::with_clear(&recorded.draws, w, h, clear);
+        // Where blended layers stack, an edge may lie under the last draw
+        // (the column's silhouette behind smoke): every pixel that is not
+        // interior for the oracle (its neighbours written by other draws)
+        // counts as an edge too.
+        let edges: Vec<bool> = if case.layered {
+            edges
+                .iter()
+                .enumerate()
+                .map(|(i, &e)| e || oracle.interior_hit(i as u32 % w, i as u32 / w).is_none())
+                .collect()
+        } else {
+            edges
+        };
         for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
-            let (d, expected) = against_oracle(img, &oracle, 2);
+            // Particles blend many layers into each pixel: each may round
+            // apart on a GPU ([`against_oracle_layered`]).
+            let (d, expected) = if case.layered {
+                against_oracle_layered(img, &oracle, 2, 1)
+            } else {
+                against_oracle(img, &oracle, 2)
+            };
             if d.beyond > 0 || d.compared < 500 {
                 save_evidence(&format!("{name}-{renderer}-vs-formula"), img, &expected);
                 failures.push(format!("{name}: {renderer} vs formula: {d}"));
@@ -171,15 +245,15 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             }
         }
 
-        let golden_path = golden_dir().join(format!("{name}.png"));
-        let golden_pixels = image::open(&golden_path).ok().map(|g| g.to_rgba8());
+        let golden_path = &case.golden;
+        let golden_pixels = image::open(golden_path).ok().map(|g| g.to_rgba8());
         if bless() && golden_pixels.as_ref() != Some(&ref_img) {
             // Only what changed is written: a golden whose pixels hold stays
             // byte for byte as committed.
-            std::fs::create_dir_all(golden_dir()).unwrap();
+            std::fs::create_dir_all(golden_path.parent().unwrap()).unwrap();
             ref_img.save(&golden_path).unwrap();
         }
-        let golden = match image::open(&golden_path) {
+        let golden = match image::open(golden_path) {
             Ok(g) => g.to_rgba8(),
             Err(e) => {
                 failures.push(format!(
@@ -193,7 +267,15 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             for j in i + 1..gpus.len() {
                 let d = images(gpus[i].1, gpus[j].1, 2);
                 let off = max_off_edges(gpus[i].1, gpus[j].1, &edges);
-                if d.beyond * 1000 > d.compared || d.max > 8 || off > 2 {
+                // Under stacked layers GL (its own GLSL) and wgpu (naga's
+                // translation) round apart by up to 4/255 off edges
+                // (measured on p6: 14 pixels of 76,800).
+                // Anywhere, 8/255; in the particle scenes 12/255, on edge
+                // pixels only: a silhouette under smoke, covered by one
+                // rasterizer and not the other (measured: one pixel, 9/255).
+                let off_limit = if case.layered { 4 } else { 2 };
+                let max_limit = if case.layered { 12 } else { 8 };
+                if d.beyond * 1000 > d.compared || d.max > max_limit || off > off_limit {
                     save_evidence(
                         &format!("{name}-{}-vs-{}", gpus[i].0, gpus[j].0),
                         gpus[i].1,
@@ -263,9 +345,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 4 >= files.len(),
-        "the end-to-end oracle applies to all but the blending, transparent-order, depth-write \
-         and depth-only scenes (whose pictures depend on the order of the draws)"
+        with_file_oracle + 6 >= files.len(),
+        "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
+         depth-only and particle scenes (whose pictures depend on the order of the draws)"
     );
     assert!(
         failures.is_empty(),

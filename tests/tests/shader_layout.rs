@@ -284,13 +284,14 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     // Depth-only has no sampler: the unlit source's texture is refused by name.
     let no_block = farol_wgpu::UNLIT_WGSL
         .replace("    materialColor: vec4<f32>,\n    useTexture: i32,\n", "")
-        .replace("var base = u.materialColor;", "var base = vec4<f32>(1.0);")
+        .replace("var base = u.materialColor * in.fcolor;", "var base = vec4<f32>(1.0);")
         .replace("if (u.useTexture == 1)", "if (true)")
         .replace(
-            "fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>)",
+            "fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(6) vcolor: vec4<f32>)",
             "fn vs_main(@location(0) vpos: vec3<f32>)",
         )
-        .replace("out.ftex = vtex;", "out.ftex = vec2<f32>(0.0);");
+        .replace("out.ftex = vtex;", "out.ftex = vec2<f32>(0.0);")
+        .replace("out.fcolor = vcolor;", "out.fcolor = vec4<f32>(1.0);");
     let err = farol_wgpu::check_interface(&farol_core::program::DEPTH_ONLY, "x.wgsl", &no_block)
         .unwrap_err()
         .to_string();

@@ -1,5 +1,6 @@
-//! `farol demo` and `farol view`: the course's Practice-5 program, and any mesh
-//! under a default light rig.
+//! `farol demo` and `farol view`: the course's practices (Practice 5's lit
+//! bunny, Practice 6's column with smoke and flame), and any mesh under a
+//! default light rig.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -8,25 +9,116 @@ use anyhow::{Context, Result, bail};
 use farol_core::glam::Vec3;
 use farol_core::{Camera, Entity, Light, Mesh, Transform, Viewport, World};
 
-/// The Practice-5 scene file shipped with farol (the demo draws exactly it).
-pub fn practice5_scene() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/practice5.toml")
+/// A practice `farol demo` shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Practice {
+    /// Practice 5, lighting: the bunny, a white sun and an orbiting red light.
+    P5,
+    /// Practice 6, blending, billboards and particles: a column with smoke
+    /// (alpha blending) and a flame (additive) on top, the camera orbiting.
+    P6,
 }
 
-/// The demo's world: `scenes/practice5.toml` at `size`, with `mesh` in place of
-/// the bunny if given.
-pub fn demo_world(mesh: Option<&Path>, size: (u32, u32)) -> Result<World> {
-    let scene = practice5_scene();
+impl Practice {
+    /// Its scene file, shipped with farol (the demo draws exactly it).
+    pub fn scene(self) -> PathBuf {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        match self {
+            Self::P5 => root.join("scenes/practice5.toml"),
+            Self::P6 => root.join("practices/p6/p6.toml"),
+        }
+    }
+    /// The window's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::P5 => "farol — Practice 5",
+            Self::P6 => "farol — Practice 6",
+        }
+    }
+    /// Where the animation goes without a display.
+    pub fn default_out(self) -> &'static str {
+        match self {
+            Self::P5 => "farol-demo.gif",
+            Self::P6 => "farol-demo-p6.gif",
+        }
+    }
+}
+
+/// What `farol demo` changes in a practice's scene.
+#[derive(Debug, Clone, Default)]
+pub struct DemoOptions<'a> {
+    /// Show this mesh in place of the first model.
+    pub mesh: Option<&'a Path>,
+    /// Take every mesh and texture the scene names from this folder, by
+    /// file name (a course `data/` folder).
+    pub course_data: Option<&'a Path>,
+    /// The emitters' seed.
+    pub seed: Option<u64>,
+}
+
+/// The demo's world: `practice`'s scene at `size`, changed as `options` say.
+pub fn demo_world(
+    practice: Practice,
+    options: &DemoOptions<'_>,
+    size: (u32, u32),
+) -> Result<World> {
+    let scene = practice.scene();
     let mut file = farol_scene::SceneFile::load(&scene)
         .context("the demo's scene file (run farol from its repository)")?;
     file.render.size = [size.0, size.1];
-    if let Some(m) = mesh {
+    if let Some(dir) = options.course_data {
+        use_course_data(&mut file, &scene, dir)?;
+    }
+    if let Some(m) = options.mesh {
         let Some(first) = file.model.first_mut() else {
             bail!("{}: no model to replace", scene.display());
         };
         first.mesh = std::path::absolute(m).with_context(|| format!("{}", m.display()))?;
     }
+    if let Some(seed) = options.seed {
+        file.world.seed = seed;
+    }
     Ok(file.build(&scene, 0.0)?.world)
+}
+
+/// Points every mesh and texture of `file` at the file of the same name in
+/// `dir` (the course's names are the stand-ins' names); a missing one is an
+/// error that names it.
+pub fn use_course_data(file: &mut farol_scene::SceneFile, scene: &Path, dir: &Path) -> Result<()> {
+    if !dir.is_dir() {
+        bail!("--course-data {}: not a folder", dir.display());
+    }
+    let dir = std::path::absolute(dir).with_context(|| dir.display().to_string())?;
+    let swap = |path: &mut PathBuf| -> Result<()> {
+        let name = path
+            .file_name()
+            .with_context(|| format!("{}: {} names no file", scene.display(), path.display()))?;
+        let course = dir.join(name);
+        if !course.is_file() {
+            bail!(
+                "--course-data {}: {} is missing (the course's file for {})",
+                dir.display(),
+                name.to_string_lossy(),
+                path.display()
+            );
+        }
+        *path = course;
+        Ok(())
+    };
+    for m in &mut file.model {
+        swap(&mut m.mesh)?;
+    }
+    let materials = file
+        .billboard
+        .iter_mut()
+        .map(|b| &mut b.material)
+        .chain(file.emitter.iter_mut().map(|e| &mut e.material));
+    for m in materials {
+        if let Some(t) = &mut m.texture {
+            swap(t)?;
+        }
+    }
+    Ok(())
 }
 
 /// Loads a `.msh.xml` or an `.obj` file as a mesh.

@@ -7,6 +7,7 @@ mod convert;
 mod demo;
 mod info;
 mod render;
+mod standins;
 mod viewer;
 
 use std::path::PathBuf;
@@ -83,15 +84,26 @@ impl ShowArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// The course's Practice 5: the lit bunny with an orbiting red light
-    /// (mouse: left-drag orbit, right-drag pan, wheel zoom; keys: 1/2 toggle
-    /// the lights, space pauses the orbit, Esc quits).
+    /// A course practice: p5, the lit bunny with an orbiting red light (the
+    /// default); p6, a column with smoke and a flame (mouse: left-drag orbit,
+    /// right-drag pan, wheel zoom; keys: 1/2 toggle the lights, space pauses,
+    /// Esc quits).
     Demo {
+        /// The practice.
+        #[arg(value_enum, default_value_t = demo::Practice::P5)]
+        practice: demo::Practice,
         #[command(flatten)]
         show: ShowArgs,
-        /// Show this .msh.xml instead of the bunny.
+        /// Show this .msh.xml instead of the practice's first model.
         #[arg(long)]
         mesh: Option<PathBuf>,
+        /// Use the course's own files from this folder (a course `data/`
+        /// folder, the course's file names) instead of farol's stand-ins.
+        #[arg(long, value_name = "DIR")]
+        course_data: Option<PathBuf>,
+        /// Seed of the particle emitters.
+        #[arg(long)]
+        seed: Option<u64>,
     },
     /// Show any .msh.xml or .obj file under a headlight and ambient 0.2.
     View {
@@ -137,6 +149,15 @@ enum Command {
         /// Advance the scene's animations to this time, in seconds.
         #[arg(long, default_value_t = 0.0)]
         time: f32,
+        /// Seed of the particle emitters (replaces the scene's `world.seed`).
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Write farol's stand-ins for the course's files (Practice 6's column,
+    /// smoke and flame) into DIR; `data/` holds these.
+    Standins {
+        /// Where to write them.
+        dir: PathBuf,
     },
 }
 
@@ -166,14 +187,30 @@ fn main() -> ExitCode {
         Command::Convert { input, output } => convert::run(&input, &output),
         #[cfg(feature = "bench")]
         Command::Bench { quick, only } => bench::run(quick, &only),
-        Command::Demo { show, mesh } => {
-            demo::demo_world(mesh.as_deref(), show.size).and_then(|w| {
+        Command::Demo {
+            practice,
+            show,
+            mesh,
+            course_data,
+            seed,
+        } => {
+            let options = demo::DemoOptions {
+                mesh: mesh.as_deref(),
+                course_data: course_data.as_deref(),
+                seed,
+            };
+            demo::demo_world(practice, &options, show.size).and_then(|w| {
                 viewer::run(
                     w,
-                    show.options("farol — Practice 5", "farol-demo.gif", false, false),
+                    show.options(practice.title(), practice.default_out(), false, false),
                 )
             })
         }
+        Command::Standins { dir } => standins::write_all(&dir).map(|files| {
+            for f in files {
+                println!("{}", f.display());
+            }
+        }),
         Command::View { file, show } => demo::view_world(&file, show.size).and_then(|w| {
             viewer::run(
                 w,
@@ -190,7 +227,8 @@ fn main() -> ExitCode {
             backend,
             out,
             time,
-        } => render::run(&scene, backend, &out, time),
+            seed,
+        } => render::run(&scene, backend, &out, time, seed),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

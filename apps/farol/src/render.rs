@@ -6,9 +6,14 @@ use anyhow::{Context, Result};
 
 use crate::backend::{self, Backend};
 
-/// Renders `scene` at `time` seconds with `backend` and writes `out`.
-pub fn run(scene: &Path, backend: Backend, out: &Path, time: f32) -> Result<()> {
-    let mut s = farol_scene::load(scene, time)?;
+/// Renders `scene` at `time` seconds with `backend` and writes `out`; `seed`
+/// replaces the scene's emitter seed.
+pub fn run(scene: &Path, backend: Backend, out: &Path, time: f32, seed: Option<u64>) -> Result<()> {
+    let mut file = farol_scene::SceneFile::load(scene)?;
+    if let Some(seed) = seed {
+        file.world.seed = seed;
+    }
+    let mut s = file.build(scene, time)?;
     let img = backend::render(backend, &mut s.world, s.width, s.height)?;
     img.save(out)
         .with_context(|| format!("cannot write {}", out.display()))?;

@@ -313,16 +313,24 @@ impl ViewerApp {
             }
             other => anyhow::bail!("the {} backend has no window; use --headless", other.name()),
         };
-        let cam = camera_id(&self.world)?;
-        let transform = self.world.get(cam).map(|e| e.transform).unwrap_or_default();
-        self.control = Some(OrbitControl::from_camera(
-            &transform,
-            models_centre(&self.world),
-        ));
         backend.window().request_redraw();
         self.backend = Some(backend);
         self.last = Instant::now();
         Ok(())
+    }
+
+    /// The mouse's orbit control, made from the camera where it is on the
+    /// first drag or wheel turn; the camera's own animation (p6's orbit)
+    /// stops then, so the two do not fight.
+    fn take_control(&mut self) -> Option<&mut OrbitControl> {
+        if self.control.is_none() {
+            let cam = camera_id(&self.world).ok()?;
+            let centre = models_centre(&self.world);
+            let e = self.world.get_mut(cam)?;
+            e.set_update(None);
+            self.control = Some(OrbitControl::from_camera(&e.transform, centre));
+        }
+        self.control.as_mut()
     }
 
     fn frame(&mut self) -> Result<bool> {
@@ -433,7 +441,9 @@ impl ApplicationHandler for ViewerApp {
             }
             WindowEvent::CursorMoved { position, .. } => {
                 let (x, y) = (position.x, position.y);
-                if let (Some((button, (px, py))), Some(c)) = (self.drag, self.control.as_mut()) {
+                if let Some((button, (px, py))) = self.drag
+                    && let Some(c) = self.take_control()
+                {
                     let (dx, dy) = ((x - px) as f32, (y - py) as f32);
                     match button {
                         MouseButton::Left => {
@@ -455,7 +465,7 @@ impl ApplicationHandler for ViewerApp {
                     MouseScrollDelta::LineDelta(_, y) => y,
                     MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
                 };
-                if let Some(c) = self.control.as_mut() {
+                if let Some(c) = self.take_control() {
                     c.distance = (c.distance * 0.9f32.powf(steps)).max(1e-4);
                 }
             }

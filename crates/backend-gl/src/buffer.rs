@@ -1,5 +1,5 @@
 //! A mesh buffer on the GPU: a VAO over a VBO per vertex stream (vertices;
-//! tangents and bone influences where the buffer has them) and an IBO.
+//! tangents, bone influences and colours where the buffer has them) and an IBO.
 
 use std::rc::Rc;
 
@@ -10,17 +10,21 @@ use crate::error::GlError;
 
 /// One [`Buffer`] uploaded: a vertex array with its vertex and index buffers.
 /// An attribute whose stream the buffer lacks is left disabled (GL then
-/// reads its generic value, `(0, 0, 0, 1)`).
+/// reads its generic value: `(0, 0, 0, 1)`, white for `vcolor`).
 pub struct GpuBuffer {
     gl: Rc<glow::Context>,
     vao: glow::VertexArray,
     vbo: glow::Buffer,
-    /// Tangents and bone influences, when the buffer has them.
-    extra: [Option<glow::Buffer>; 2],
+    /// Tangents, bone influences and colours, when the buffer has them.
+    extra: [Option<glow::Buffer>; 3],
     ibo: glow::Buffer,
     index_count: i32,
     /// Bytes the vertex and index buffers hold (a rewrite that fits reuses them).
     capacity: (usize, usize),
+    /// Bytes the colour buffer holds.
+    color_capacity: usize,
+    /// Whether `vcolor` reads the colour buffer (else its generic white).
+    colors_enabled: bool,
 }
 
 impl std::fmt::Debug for GpuBuffer {
@@ -46,30 +50,48 @@ impl GpuBuffer {
             let vbo = gl.create_buffer().map_err(GlError::Gl)?;
             let ibo = gl.create_buffer().map_err(GlError::Gl)?;
             gl.bind_vertex_array(Some(vao));
-            let mut extra = [None; 2];
-            for (slot, stream) in [VertexStream::Tangent, VertexStream::Skin]
-                .into_iter()
-                .enumerate()
-            {
+            // A stream (rewritten at least once) gets room for what its
+            // buffer has reserved, so growing within it keeps the storage.
+            let streamed = buffer.generation() > 0;
+            let upload = |target, bytes: &[u8], room: usize, capacity: &mut usize| {
+                if streamed {
+                    write_growing(&gl, target, bytes, capacity, room)
+                } else {
+                    gl.buffer_data_u8_slice(target, bytes, glow::STATIC_DRAW);
+                    *capacity = bytes.len();
+                    Ok(())
+                }
+            };
+            let mut extra = [None; 3];
+            let mut color_capacity = 0;
+            for (slot, stream) in EXTRA.into_iter().enumerate() {
                 if let Some(bytes) = stream_bytes(buffer, stream) {
                     let b = gl.create_buffer().map_err(GlError::Gl)?;
                     gl.bind_buffer(glow::ARRAY_BUFFER, Some(b));
-                    gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, bytes, glow::STATIC_DRAW);
+                    let mut capacity = 0;
+                    let room = buffer.color_capacity() * size_of::<farol_core::glam::Vec4>();
+                    upload(glow::ARRAY_BUFFER, bytes, room, &mut capacity)?;
+                    if stream == VertexStream::Color {
+                        color_capacity = capacity;
+                    }
                     extra[slot] = Some(b);
                 }
             }
+            let mut capacity = (0, 0);
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-            gl.buffer_data_u8_slice(
+            upload(
                 glow::ARRAY_BUFFER,
                 bytemuck::cast_slice(buffer.vertices()),
-                glow::STATIC_DRAW,
-            );
+                buffer.vertex_capacity() * size_of::<farol_core::Vertex>(),
+                &mut capacity.0,
+            )?;
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
-            gl.buffer_data_u8_slice(
+            upload(
                 glow::ELEMENT_ARRAY_BUFFER,
                 bytemuck::cast_slice(buffer.indices()),
-                glow::STATIC_DRAW,
-            );
+                buffer.index_capacity() * size_of::<u32>(),
+                &mut capacity.1,
+            )?;
             let made = Self {
                 gl,
                 vao,
@@ -77,10 +99,9 @@ impl GpuBuffer {
                 extra,
                 ibo,
                 index_count,
-                capacity: (
-                    size_of_val(buffer.vertices()),
-                    size_of_val(buffer.indices()),
-                ),
+                capacity,
+                color_capacity,
+                colors_enabled: buffer.colors().is_some(),
             };
             made.setup_attribs();
             made.gl.bind_vertex_array(None);
@@ -102,38 +123,76 @@ impl GpuBuffer {
         })?;
         let vertices: &[u8] = bytemuck::cast_slice(buffer.vertices());
         let indices: &[u8] = bytemuck::cast_slice(buffer.indices());
+        // New storage is sized for what the buffer has room for, so a
+        // stream that grows within its reserve reuses it.
+        let room = (
+            buffer.vertex_capacity() * size_of::<farol_core::Vertex>(),
+            buffer.index_capacity() * size_of::<u32>(),
+        );
         // SAFETY: a current context; the element buffer is bound through
         // this buffer's own VAO, which is unbound after.
         unsafe {
             let gl = &self.gl;
             gl.bind_vertex_array(Some(self.vao));
-            for (target, object, bytes, capacity) in [
-                (glow::ARRAY_BUFFER, self.vbo, vertices, &mut self.capacity.0),
+            for (target, object, bytes, capacity, room) in [
+                (
+                    glow::ARRAY_BUFFER,
+                    self.vbo,
+                    vertices,
+                    &mut self.capacity.0,
+                    room.0,
+                ),
                 (
                     glow::ELEMENT_ARRAY_BUFFER,
                     self.ibo,
                     indices,
                     &mut self.capacity.1,
+                    room.1,
                 ),
             ] {
                 gl.bind_buffer(target, Some(object));
-                if bytes.len() <= *capacity {
-                    gl.buffer_sub_data_u8_slice(target, 0, bytes);
-                } else {
-                    gl.buffer_data_u8_slice(target, bytes, glow::DYNAMIC_DRAW);
-                    *capacity = bytes.len();
-                }
+                write_growing(gl, target, bytes, capacity, room)?;
             }
             // A rewrite drops tangents and bone influences.
-            for (slot, b) in self.extra.iter_mut().enumerate() {
+            for (slot, b) in self.extra.iter_mut().enumerate().take(2) {
                 if let Some(b) = b.take() {
                     gl.delete_buffer(b);
-                    for a in Attribute::ALL {
-                        if a.stream() != VertexStream::Vertex && a.stream() as usize == slot + 1 {
-                            gl.disable_vertex_attrib_array(a.location());
+                    disable_stream(gl, EXTRA[slot]);
+                }
+            }
+            // Colours stream as the vertices do; the buffer stays while
+            // a rewrite has none (the attribute is then disabled: white).
+            match (buffer.colors(), self.extra[2]) {
+                (Some(colors), existing) => {
+                    let bytes: &[u8] = bytemuck::cast_slice(colors);
+                    let b = match existing {
+                        Some(b) => b,
+                        None => {
+                            let b = gl.create_buffer().map_err(GlError::Gl)?;
+                            self.extra[2] = Some(b);
+                            self.color_capacity = 0;
+                            b
                         }
+                    };
+                    gl.bind_buffer(glow::ARRAY_BUFFER, Some(b));
+                    let room = buffer.color_capacity() * size_of::<farol_core::glam::Vec4>();
+                    write_growing(
+                        gl,
+                        glow::ARRAY_BUFFER,
+                        bytes,
+                        &mut self.color_capacity,
+                        room,
+                    )?;
+                    if existing.is_none() || !self.colors_enabled {
+                        enable_attribute(gl, Attribute::Color, b);
+                        self.colors_enabled = true;
                     }
                 }
+                (None, _) if self.colors_enabled => {
+                    disable_stream(gl, VertexStream::Color);
+                    self.colors_enabled = false;
+                }
+                (None, _) => {}
             }
             gl.bind_vertex_array(None);
             gl.bind_buffer(glow::ARRAY_BUFFER, None);
@@ -147,37 +206,16 @@ impl GpuBuffer {
     /// # Safety
     /// This buffer's VAO must be bound.
     unsafe fn setup_attribs(&self) {
-        let gl = &self.gl;
         for a in Attribute::ALL {
             let vbo = match a.stream() {
                 VertexStream::Vertex => Some(self.vbo),
                 VertexStream::Tangent => self.extra[0],
                 VertexStream::Skin => self.extra[1],
+                VertexStream::Color => self.extra[2],
             };
-            let Some(vbo) = vbo else { continue };
-            let stride = a.stream().stride() as i32;
-            // SAFETY: the caller bound the VAO; the VBO holds the stream.
-            unsafe {
-                gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-                gl.enable_vertex_attrib_array(a.location());
-                if a.is_integer() {
-                    gl.vertex_attrib_pointer_i32(
-                        a.location(),
-                        a.components() as i32,
-                        glow::INT,
-                        stride,
-                        a.offset() as i32,
-                    );
-                } else {
-                    gl.vertex_attrib_pointer_f32(
-                        a.location(),
-                        a.components() as i32,
-                        glow::FLOAT,
-                        false,
-                        stride,
-                        a.offset() as i32,
-                    );
-                }
+            if let Some(vbo) = vbo {
+                // SAFETY: the caller bound the VAO; the VBO holds the stream.
+                unsafe { enable_attribute(&self.gl, a, vbo) };
             }
         }
     }
@@ -251,12 +289,91 @@ impl GpuBuffer {
     }
 }
 
+/// Writes `bytes` at the start of the buffer bound to `target`, which holds
+/// `capacity` bytes: in place when they fit, else into new storage of
+/// `room` bytes (at least `bytes`; `DYNAMIC_DRAW`: it streams).
+///
+/// # Safety
+/// A current context with the buffer to write bound to `target`.
+unsafe fn write_growing(
+    gl: &glow::Context,
+    target: u32,
+    bytes: &[u8],
+    capacity: &mut usize,
+    room: usize,
+) -> Result<(), GlError> {
+    // SAFETY: the caller's contract.
+    unsafe {
+        if bytes.len() > *capacity {
+            let size = room.max(bytes.len());
+            let size_i32 = i32::try_from(size)
+                .map_err(|_| GlError::Gl(format!("a {size}-byte stream exceeds GL's sizes")))?;
+            gl.buffer_data_size(target, size_i32, glow::DYNAMIC_DRAW);
+            *capacity = size;
+        }
+        if !bytes.is_empty() {
+            gl.buffer_sub_data_u8_slice(target, 0, bytes);
+        }
+    }
+    Ok(())
+}
+
+/// The streams besides the vertices, in `GpuBuffer::extra` order.
+const EXTRA: [VertexStream; 3] = [
+    VertexStream::Tangent,
+    VertexStream::Skin,
+    VertexStream::Color,
+];
+
+/// Enables attribute `a` and lays it out over `vbo`, its stream's buffer.
+///
+/// # Safety
+/// A current context with the VAO to change bound.
+unsafe fn enable_attribute(gl: &glow::Context, a: Attribute, vbo: glow::Buffer) {
+    let stride = a.stream().stride() as i32;
+    // SAFETY: the caller's contract; `vbo` holds the stream.
+    unsafe {
+        gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
+        gl.enable_vertex_attrib_array(a.location());
+        if a.is_integer() {
+            gl.vertex_attrib_pointer_i32(
+                a.location(),
+                a.components() as i32,
+                glow::INT,
+                stride,
+                a.offset() as i32,
+            );
+        } else {
+            gl.vertex_attrib_pointer_f32(
+                a.location(),
+                a.components() as i32,
+                glow::FLOAT,
+                false,
+                stride,
+                a.offset() as i32,
+            );
+        }
+    }
+}
+
+/// Disables every attribute of `stream` in the bound VAO.
+///
+/// # Safety
+/// A current context with the VAO to change bound.
+unsafe fn disable_stream(gl: &glow::Context, stream: VertexStream) {
+    for a in Attribute::ALL.into_iter().filter(|a| a.stream() == stream) {
+        // SAFETY: the caller's contract.
+        unsafe { gl.disable_vertex_attrib_array(a.location()) };
+    }
+}
+
 /// A buffer's bytes for a stream other than its vertices, if it has them.
 fn stream_bytes(buffer: &Buffer, stream: VertexStream) -> Option<&[u8]> {
     match stream {
         VertexStream::Vertex => Some(bytemuck::cast_slice(buffer.vertices())),
         VertexStream::Tangent => buffer.tangents().map(bytemuck::cast_slice),
         VertexStream::Skin => buffer.skin().map(bytemuck::cast_slice),
+        VertexStream::Color => buffer.colors().map(bytemuck::cast_slice),
     }
 }
 

@@ -164,6 +164,8 @@ impl HeadlessGl {
             })
         };
         let (debug, _) = DebugLog::install(&mut gl);
+        // SAFETY: the context is current.
+        unsafe { set_defaults(&gl) };
         // SAFETY: plain queries on the current context.
         let renderer = unsafe { gl.get_parameter_string(glow::RENDERER) };
         log::info!("headless OpenGL on {renderer}");
@@ -231,4 +233,16 @@ pub(crate) unsafe fn create_context<D: GlDisplay>(
 /// `NonZeroU32` from a size, at least 1.
 pub(crate) fn non_zero(v: u32) -> NonZeroU32 {
     NonZeroU32::new(v.max(1)).unwrap_or(NonZeroU32::MIN)
+}
+
+/// Sets the context state farol's programs rely on, once, when a context is
+/// made: `vcolor` reads white where a buffer has no colours (a disabled
+/// attribute reads the context's generic value, which nothing else changes).
+///
+/// # Safety
+/// The context must be current.
+pub(crate) unsafe fn set_defaults(gl: &glow::Context) {
+    let c = farol_core::Attribute::Color.location();
+    // SAFETY: the current context; location 6 is below GL's minimum of 16 attributes.
+    unsafe { gl.vertex_attrib_4_f32(c, 1.0, 1.0, 1.0, 1.0) };
 }

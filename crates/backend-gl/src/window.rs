@@ -92,6 +92,8 @@ impl GlWindowContext {
             })
         };
         let (debug, _) = DebugLog::install(&mut gl);
+        // SAFETY: the context is current.
+        unsafe { crate::context::set_defaults(&gl) };
         Ok(Self {
             gl: Rc::new(gl),
             debug,

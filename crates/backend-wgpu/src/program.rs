@@ -248,7 +248,7 @@ pub struct WgpuProgram {
     /// The pipeline last asked for.
     last: Option<(PipelineKey, wgpu::RenderPipeline)>,
     /// Whether it reads the tangent and the skin streams.
-    streams: [bool; 2],
+    streams: [bool; 3],
 }
 
 fn blend_state(blend: Blend) -> Option<wgpu::BlendState> {
@@ -328,7 +328,12 @@ impl WgpuProgram {
             flips,
             pipelines: HashMap::new(),
             last: None,
-            streams: [VertexStream::Tangent, VertexStream::Skin].map(|s| interface.reads(s)),
+            streams: [
+                VertexStream::Tangent,
+                VertexStream::Skin,
+                VertexStream::Color,
+            ]
+            .map(|s| interface.reads(s)),
         })
     }
 
@@ -337,8 +342,9 @@ impl WgpuProgram {
         self.interface
     }
 
-    /// Whether it reads the tangent stream (`[0]`) and the skin stream (`[1]`).
-    pub(crate) fn extra_streams(&self) -> [bool; 2] {
+    /// Whether it reads the tangent stream (`[0]`), the skin stream (`[1]`)
+    /// and the colour stream (`[2]`).
+    pub(crate) fn extra_streams(&self) -> [bool; 3] {
         self.streams
     }
 

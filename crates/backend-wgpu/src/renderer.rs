@@ -30,8 +30,10 @@ struct Sampled {
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
-    /// Tangents and bone influences, when the buffer has them.
-    extra: [Option<wgpu::Buffer>; 2],
+    /// Tangents, bone influences and colours, when the buffer has them.
+    extra: [Option<wgpu::Buffer>; 3],
+    /// The colour stream's GPU buffer, kept across rewrites without colours.
+    color_store: Option<wgpu::Buffer>,
     vertex_count: usize,
     indices: wgpu::Buffer,
     count: u32,
@@ -41,9 +43,9 @@ struct DrawRecord {
     pipeline: wgpu::RenderPipeline,
     texture: Option<wgpu::BindGroup>,
     vertices: wgpu::Buffer,
-    /// Vertex-buffer slots 1 and 2 (tangents, bone influences), for the
-    /// programs that read them.
-    extra: [Option<wgpu::Buffer>; 2],
+    /// Vertex-buffer slots 1 to 3 (tangents, bone influences, colours),
+    /// for the programs that read them.
+    extra: [Option<wgpu::Buffer>; 3],
     indices: wgpu::Buffer,
     range: std::ops::Range<u32>,
     instances: u32,
@@ -126,6 +128,9 @@ pub struct WgpuRenderer {
     staging: Vec<u8>,
     /// Zeros, for a program that reads a vertex stream the geometry lacks.
     zeros: wgpu::Buffer,
+    /// White colours (`vec4` ones), what `vcolor` reads where a buffer
+    /// has no colours; grown as `zeros` is.
+    ones: wgpu::Buffer,
     /// Streamed buffers' new contents, written at submission (so that
     /// recording stays free of wgpu's own allocations): the bytes, and
     /// where each run of them goes.
@@ -334,6 +339,7 @@ impl WgpuRenderer {
             align,
             staging: Vec::new(),
             zeros: zeros(&device, 256),
+            ones: ones(&device, &gpu.queue, 256),
             streamed: Vec::new(),
             stream_writes: Vec::new(),
             passes: Vec::new(),
@@ -487,7 +493,7 @@ impl WgpuRenderer {
             buffer,
             image,
             |b| upload_mesh(device, queue, b),
-            |gpu, b| rewrite_mesh(device, queue, gpu, b, pending),
+            |gpu, b| rewrite_mesh(device, gpu, b, pending),
         )
     }
 
@@ -997,14 +1003,28 @@ impl Device for WgpuRenderer {
         let mesh = self.mesh_for(draw.geometry, image)?;
         let (vertices, indices, count) = (mesh.vertices.clone(), mesh.indices.clone(), mesh.count);
         let (mesh_extra, vertex_count) = (mesh.extra.clone(), mesh.vertex_count);
-        // A program that reads a stream the geometry lacks reads zeros.
+        // A program that reads a stream the geometry lacks reads zeros
+        // (white for colours).
         let lacking = (0..2).any(|i| reads[i] && mesh_extra[i].is_none());
         let zeros_size = (vertex_count * VertexStream::Skin.stride()) as u64;
         if lacking && self.zeros.size() < zeros_size {
             self.zeros = zeros(&self.device, zeros_size);
         }
-        let extra = [0, 1]
-            .map(|i| reads[i].then(|| mesh_extra[i].clone().unwrap_or_else(|| self.zeros.clone())));
+        let ones_size = (vertex_count * VertexStream::Color.stride()) as u64;
+        if reads[2] && mesh_extra[2].is_none() && self.ones.size() < ones_size {
+            self.ones = ones(&self.device, &self.queue, ones_size);
+        }
+        let extra = [0, 1, 2].map(|i| {
+            reads[i].then(|| {
+                mesh_extra[i].clone().unwrap_or_else(|| {
+                    if i == 2 {
+                        self.ones.clone()
+                    } else {
+                        self.zeros.clone()
+                    }
+                })
+            })
+        });
         let record = DrawRecord {
             pipeline,
             texture,
@@ -1034,6 +1054,19 @@ fn zeros(device: &wgpu::Device, size: u64) -> wgpu::Buffer {
         usage: wgpu::BufferUsages::VERTEX,
         mapped_at_creation: false,
     })
+}
+
+/// A vertex buffer of at least `size` bytes of `f32` ones: white colours.
+fn ones(device: &wgpu::Device, queue: &wgpu::Queue, size: u64) -> wgpu::Buffer {
+    let size = size.next_power_of_two().max(256);
+    let words = vec![1.0f32; size as usize / 4];
+    make(
+        device,
+        queue,
+        "farol white colours",
+        bytemuck::cast_slice(&words),
+        wgpu::BufferUsages::VERTEX,
+    )
 }
 
 /// Refuses a buffer larger than the device's buffer limit.
@@ -1082,6 +1115,17 @@ fn make(
     b
 }
 
+/// An empty GPU buffer of at least `size` bytes (a multiple of the copy
+/// alignment) that can be written to.
+fn sized(device: &wgpu::Device, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT).max(4),
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 /// Uploads a buffer's vertices and indices, refusing one larger than the
 /// device's buffer limit.
 fn upload_mesh(
@@ -1093,12 +1137,31 @@ fn upload_mesh(
     let stream = |bytes: Option<&[u8]>, label| {
         bytes.map(|b| make(device, queue, label, b, wgpu::BufferUsages::VERTEX))
     };
+    // A stream (rewritten at least once) gets room for what its buffer
+    // has reserved, so growing within it needs no new GPU buffer.
+    let streamed = buffer.generation() > 0;
+    let with_room = |bytes: &[u8], room: usize, label, usage| {
+        let b = sized(device, label, (bytes.len().max(room)) as u64, usage);
+        if !bytes.is_empty() {
+            write(queue, &b, bytes);
+        }
+        b
+    };
+    let room = |capacity: usize, size: usize| if streamed { capacity * size } else { 0 };
+    let colors = buffer.colors().map(|c| {
+        with_room(
+            bytemuck::cast_slice(c),
+            room(buffer.color_capacity(), size_of::<farol_core::glam::Vec4>()),
+            "farol colours",
+            wgpu::BufferUsages::VERTEX,
+        )
+    });
     Ok(GpuMesh {
-        vertices: make(
-            device,
-            queue,
-            "farol vertices",
+        color_store: colors.clone(),
+        vertices: with_room(
             bytemuck::cast_slice(buffer.vertices()),
+            room(buffer.vertex_capacity(), size_of::<farol_core::Vertex>()),
+            "farol vertices",
             wgpu::BufferUsages::VERTEX,
         ),
         extra: [
@@ -1107,13 +1170,13 @@ fn upload_mesh(
                 "farol tangents",
             ),
             stream(buffer.skin().map(bytemuck::cast_slice), "farol skin"),
+            colors,
         ],
         vertex_count: buffer.vertices().len(),
-        indices: make(
-            device,
-            queue,
-            "farol indices",
+        indices: with_room(
             bytemuck::cast_slice(buffer.indices()),
+            room(buffer.index_capacity(), size_of::<u32>()),
+            "farol indices",
             wgpu::BufferUsages::INDEX,
         ),
         count: buffer.indices().len() as u32,
@@ -1130,39 +1193,63 @@ struct Pending<'a> {
 /// place at submission while the contents fit, else in new GPU buffers.
 fn rewrite_mesh(
     device: &wgpu::Device,
-    queue: &wgpu::Queue,
     gpu: &mut GpuMesh,
     buffer: &Buffer,
     pending: Pending<'_>,
 ) -> Result<(), WgpuError> {
     check_size(device, buffer)?;
-    for (target, bytes, label, usage) in [
-        (
-            &mut gpu.vertices,
-            bytemuck::cast_slice::<_, u8>(buffer.vertices()),
-            "farol vertices",
-            wgpu::BufferUsages::VERTEX,
-        ),
-        (
-            &mut gpu.indices,
-            bytemuck::cast_slice::<_, u8>(buffer.indices()),
-            "farol indices",
-            wgpu::BufferUsages::INDEX,
-        ),
-    ] {
-        if bytes.len() as u64 <= target.size() {
+    // New GPU buffers are sized for what the buffer has room for, so a
+    // stream that grows within its reserve reuses them.
+    let limit = device.limits().max_buffer_size;
+    let room = |bytes: usize| (bytes as u64).min(limit);
+    let mut write = |target: &mut wgpu::Buffer, bytes: &[u8], room: u64, label, usage| {
+        if bytes.len() as u64 > target.size() {
+            *target = sized(device, label, room.max(bytes.len() as u64), usage);
+        }
+        if !bytes.is_empty() {
             let start = pending.bytes.len();
             pending.bytes.extend_from_slice(bytes);
             pending
                 .writes
                 .push((target.clone(), start..pending.bytes.len()));
-        } else {
-            *target = make(device, queue, label, bytes, usage);
         }
-    }
+    };
+    write(
+        &mut gpu.vertices,
+        bytemuck::cast_slice(buffer.vertices()),
+        room(buffer.vertex_capacity() * size_of::<farol_core::Vertex>()),
+        "farol vertices",
+        wgpu::BufferUsages::VERTEX,
+    );
+    write(
+        &mut gpu.indices,
+        bytemuck::cast_slice(buffer.indices()),
+        room(buffer.index_capacity() * size_of::<u32>()),
+        "farol indices",
+        wgpu::BufferUsages::INDEX,
+    );
+    // Colours stream as the vertices do; their GPU buffer is kept while a
+    // rewrite has none (draws then read white).
+    gpu.extra[2] = match buffer.colors().map(bytemuck::cast_slice::<_, u8>) {
+        Some(bytes) => {
+            let store = gpu.color_store.get_or_insert_with(|| {
+                sized(device, "farol colours", 4, wgpu::BufferUsages::VERTEX)
+            });
+            write(
+                store,
+                bytes,
+                room(buffer.color_capacity() * size_of::<farol_core::glam::Vec4>()),
+                "farol colours",
+                wgpu::BufferUsages::VERTEX,
+            );
+            Some(store.clone())
+        }
+        None => None,
+    };
     gpu.count = buffer.indices().len() as u32;
     gpu.vertex_count = buffer.vertices().len();
     // A rewrite drops tangents and bone influences.
-    gpu.extra = [None, None];
+    gpu.extra[0] = None;
+    gpu.extra[1] = None;
     Ok(())
 }

@@ -217,6 +217,8 @@ impl BareGl {
             for (i, name) in ["vpos", "vtex", "vnormal"].iter().enumerate() {
                 gl.bind_attrib_location(program, i as u32, name);
             }
+            // No colours: `vcolor` reads the context's generic white.
+            gl.bind_attrib_location(program, 6, "vcolor");
             gl.link_program(program);
             if !gl.get_program_link_status(program) {
                 return Err(anyhow!(gl.get_program_info_log(program)));
@@ -343,6 +345,8 @@ pub struct BareWgpu {
     uniform_group: wgpu::BindGroup,
     texture_group: wgpu::BindGroup,
     vertices: wgpu::Buffer,
+    /// White colours for `vcolor`.
+    colors: wgpu::Buffer,
     indices: wgpu::Buffer,
     count: u32,
     target: farol_wgpu::OffscreenTarget,
@@ -467,6 +471,8 @@ impl BareWgpu {
             format: wgpu::TextureFormat::Rgba8Unorm,
         };
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2, 2 => Float32x3];
+        // No colours: white ones, as farol binds for a buffer without.
+        let color_attribute = wgpu::vertex_attr_array![6 => Float32x4];
         let pipeline = d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("bare"),
             layout: Some(&layout),
@@ -474,11 +480,18 @@ impl BareWgpu {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: 32,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: 32,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &attributes,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: 16,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &color_attribute,
+                    }),
+                ],
             },
             primitive: states.primitive,
             depth_stencil: Some(states.depth_stencil.clone()),
@@ -556,6 +569,12 @@ impl BareWgpu {
             contents: bytemuck::cast_slice(&mesh.vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
+        let white = vec![[1.0f32; 4]; mesh.vertices.len()];
+        let colors = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: None,
+            contents: bytemuck::cast_slice(&white),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
         let indices = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: None,
             contents: bytemuck::cast_slice(&mesh.indices),
@@ -592,6 +611,7 @@ impl BareWgpu {
             pipeline,
             uniforms,
             vertices,
+            colors,
             indices,
             target,
             depth,
@@ -713,6 +733,7 @@ impl FrameRunner for BareWgpu {
             rp.set_pipeline(&self.pipeline);
             rp.set_bind_group(1, &self.texture_group, &[]);
             rp.set_vertex_buffer(0, self.vertices.slice(..));
+            rp.set_vertex_buffer(1, self.colors.slice(..));
             rp.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
             for i in 0..draws {
                 rp.set_bind_group(0, &self.uniform_group, &[(i * self.stride) as u32]);

@@ -1,4 +1,5 @@
-//! Entities: things in the world with a transform — models, cameras, lights.
+//! Entities: things in the world with a transform — models, cameras, lights,
+//! billboards and particle emitters.
 
 use std::fmt;
 use std::sync::Arc;
@@ -8,6 +9,7 @@ use glam::{Quat, Vec3};
 use crate::camera::Camera;
 use crate::light::Light;
 use crate::mesh::Mesh;
+use crate::particles::{Billboard, Emitter};
 use crate::transform::Transform;
 
 /// Identifies an entity in its [`crate::World`]. Ids are never reused.
@@ -40,6 +42,10 @@ pub enum EntityKind {
     Camera(Camera),
     /// A light source.
     Light(Light),
+    /// A quad that faces the camera (Practice 6).
+    Billboard(Billboard),
+    /// A source of particles (Practice 6).
+    Emitter(Emitter),
 }
 
 /// Called once per frame with the entity and the frame's delta time in seconds.
@@ -88,6 +94,15 @@ impl Entity {
     /// A light entity.
     pub fn light(name: impl Into<String>, light: Light) -> Self {
         Self::new(name, EntityKind::Light(light))
+    }
+
+    /// A billboard entity.
+    pub fn billboard(name: impl Into<String>, billboard: Billboard) -> Self {
+        Self::new(name, EntityKind::Billboard(billboard))
+    }
+    /// A particle-emitter entity.
+    pub fn emitter(name: impl Into<String>, emitter: Emitter) -> Self {
+        Self::new(name, EntityKind::Emitter(emitter))
     }
 
     /// Places the entity.
@@ -157,6 +172,35 @@ impl Entity {
         }
     }
 
+    /// The billboard, if this is a billboard.
+    pub fn as_billboard(&self) -> Option<&Billboard> {
+        match &self.kind {
+            EntityKind::Billboard(b) => Some(b),
+            _ => None,
+        }
+    }
+    /// The billboard, mutably.
+    pub fn as_billboard_mut(&mut self) -> Option<&mut Billboard> {
+        match &mut self.kind {
+            EntityKind::Billboard(b) => Some(b),
+            _ => None,
+        }
+    }
+    /// The emitter, if this is an emitter.
+    pub fn as_emitter(&self) -> Option<&Emitter> {
+        match &self.kind {
+            EntityKind::Emitter(e) => Some(e),
+            _ => None,
+        }
+    }
+    /// The emitter, mutably.
+    pub fn as_emitter_mut(&mut self) -> Option<&mut Emitter> {
+        match &mut self.kind {
+            EntityKind::Emitter(e) => Some(e),
+            _ => None,
+        }
+    }
+
     /// Runs the update hook, if any, with the frame's delta time in seconds.
     pub fn update(&mut self, dt: f32) {
         if let Some(mut f) = self.update.take() {
@@ -180,6 +224,22 @@ pub fn orbit(center: Vec3, axis: Vec3, degrees_per_second: f32) -> impl FnMut(&m
     }
 }
 
+/// Like [`orbit`], and the entity turns with it, so that a camera keeps
+/// looking at the same point of the axis (the course's orbiting camera).
+pub fn orbit_turning(
+    center: Vec3,
+    axis: Vec3,
+    degrees_per_second: f32,
+) -> impl FnMut(&mut Entity, f32) {
+    let axis = axis.try_normalize().unwrap_or(Vec3::Y);
+    move |entity, dt| {
+        let turn = Quat::from_axis_angle(axis, (degrees_per_second * dt).to_radians());
+        let t = &mut entity.transform;
+        t.position = center + turn * (t.position - center);
+        t.rotation = (turn * t.rotation).normalize();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -194,5 +254,21 @@ mod tests {
         }
         // 90° about +Y takes +Z to +X.
         assert!((e.transform.position - Vec3::new(5.0, 0.0, 0.0)).length() < 1e-4);
+    }
+
+    #[test]
+    fn a_turning_orbit_keeps_looking_at_the_centre() {
+        let centre = Vec3::new(0.0, 5.0, 0.0);
+        // Looking down −Z from +Z, at the centre.
+        let mut e = Entity::new("cam", EntityKind::Empty)
+            .with_position(Vec3::new(0.0, 5.0, 25.0))
+            .with_update(orbit_turning(centre, Vec3::Y, 25.0));
+        for _ in 0..7 {
+            e.update(0.5);
+            let forward = e.transform.rotation * Vec3::NEG_Z;
+            let to_centre = (centre - e.transform.position).normalize();
+            assert!(forward.dot(to_centre) > 1.0 - 1e-5);
+            assert!(((e.transform.position - centre).length() - 25.0).abs() < 1e-3);
+        }
     }
 }

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Quat, Vec2, Vec3};
+use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 
 use crate::material::Material;
 
@@ -114,6 +114,9 @@ pub struct Buffer {
     indices: Vec<u32>,
     tangents: Option<Vec<Vec3>>,
     skin: Option<Vec<VertexSkin>>,
+    /// Per-vertex RGBA colours; empty: none (kept as a `Vec`, not an
+    /// `Option`, so a stream keeps its capacity).
+    colors: Vec<Vec4>,
 }
 
 impl Clone for Buffer {
@@ -127,6 +130,24 @@ impl Clone for Buffer {
             indices: self.indices.clone(),
             tangents: self.tangents.clone(),
             skin: self.skin.clone(),
+            colors: self.colors.clone(),
+        }
+    }
+}
+
+impl Default for Buffer {
+    /// An empty buffer (a stream before its first write).
+    fn default() -> Self {
+        Self {
+            id: next_buffer_id(),
+            generation: 0,
+            alive: Arc::new(()),
+            bounds: None,
+            vertices: Vec::new(),
+            indices: Vec::new(),
+            tangents: None,
+            skin: None,
+            colors: Vec::new(),
         }
     }
 }
@@ -145,6 +166,7 @@ impl Buffer {
             indices,
             tangents: None,
             skin: None,
+            colors: Vec::new(),
         })
     }
 
@@ -159,6 +181,15 @@ impl Buffer {
     pub fn with_skin(mut self, skin: Vec<VertexSkin>) -> Result<Self, BufferError> {
         self.check_count("bone influences", skin.len())?;
         self.skin = Some(skin);
+        Ok(self)
+    }
+
+    /// Adds per-vertex colours ([`crate::Attribute::Color`]), one a
+    /// triangle: programs take them flat, and devices differ in which of
+    /// a triangle's vertices they read.
+    pub fn with_colors(mut self, colors: Vec<Vec4>) -> Result<Self, BufferError> {
+        self.check_count("colours", colors.len())?;
+        self.colors = colors;
         Ok(self)
     }
 
@@ -187,9 +218,60 @@ impl Buffer {
         self.indices.extend_from_slice(indices);
         self.tangents = None;
         self.skin = None;
+        self.colors.clear();
         self.bounds = bounds(vertices.iter().map(|v| v.position));
         self.generation += 1;
         Ok(())
+    }
+
+    /// Rewrites the buffer in place through `fill`, which gets the vertex,
+    /// colour and index vectors emptied (their capacity kept: a steady
+    /// stream allocates nothing) and fills them; no colours means none.
+    /// Checked as [`Buffer::new`] and [`Buffer::with_colors`] check; on an
+    /// error the buffer is left empty. Tangents and bone influences are
+    /// dropped; the id stays and the generation moves on.
+    pub fn rewrite_with(
+        &mut self,
+        fill: impl FnOnce(&mut Vec<Vertex>, &mut Vec<Vec4>, &mut Vec<u32>),
+    ) -> Result<(), BufferError> {
+        self.vertices.clear();
+        self.colors.clear();
+        self.indices.clear();
+        self.tangents = None;
+        self.skin = None;
+        self.generation += 1;
+        fill(&mut self.vertices, &mut self.colors, &mut self.indices);
+        let checked = check_indices(&self.indices, self.vertices.len()).and_then(|()| {
+            if self.colors.is_empty() {
+                Ok(())
+            } else {
+                self.check_count("colours", self.colors.len())
+            }
+        });
+        if let Err(e) = checked {
+            self.vertices.clear();
+            self.colors.clear();
+            self.indices.clear();
+            self.bounds = None;
+            return Err(e);
+        }
+        self.bounds = bounds(self.vertices.iter().map(|v| v.position));
+        Ok(())
+    }
+
+    /// Vertices the buffer holds room for (a stream reserves ahead; devices
+    /// size their copy by it, so a stream that grows within it reallocates
+    /// nothing on the GPU either).
+    pub fn vertex_capacity(&self) -> usize {
+        self.vertices.capacity()
+    }
+    /// Indices the buffer holds room for.
+    pub fn index_capacity(&self) -> usize {
+        self.indices.capacity()
+    }
+    /// Colours the buffer holds room for.
+    pub fn color_capacity(&self) -> usize {
+        self.colors.capacity()
     }
 
     /// Identity of these contents, for backends' upload caches.
@@ -223,6 +305,10 @@ impl Buffer {
     /// Per-vertex bone influences, if the buffer has them.
     pub fn skin(&self) -> Option<&[VertexSkin]> {
         self.skin.as_deref()
+    }
+    /// Per-vertex colours, if the buffer has them.
+    pub fn colors(&self) -> Option<&[Vec4]> {
+        (!self.colors.is_empty()).then_some(self.colors.as_slice())
     }
 
     /// Object-space bounds `(min, max)`; `None` without vertices.

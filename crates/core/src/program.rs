@@ -53,8 +53,8 @@ pub struct SamplerDecl {
 }
 
 /// Where a vertex attribute comes from: [`crate::Buffer`] keeps its
-/// vertices, tangents and bone influences apart, and devices upload each as
-/// a stream of its own.
+/// vertices, tangents, bone influences and colours apart, and devices upload
+/// each as a stream of its own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum VertexStream {
     /// [`crate::Vertex`]: position, texcoord, normal (32 bytes a vertex).
@@ -63,11 +63,14 @@ pub enum VertexStream {
     Tangent,
     /// [`crate::Buffer::skin`]: [`crate::VertexSkin`] (32 bytes a vertex).
     Skin,
+    /// [`crate::Buffer::colors`]: one RGBA `vec4` a vertex (16 bytes; a
+    /// particle's colour and fade).
+    Color,
 }
 
 impl VertexStream {
     /// Every stream, in vertex-buffer slot order.
-    pub const ALL: [VertexStream; 3] = [Self::Vertex, Self::Tangent, Self::Skin];
+    pub const ALL: [VertexStream; 4] = [Self::Vertex, Self::Tangent, Self::Skin, Self::Color];
 
     /// Bytes from one vertex to the next.
     pub fn stride(self) -> usize {
@@ -75,6 +78,7 @@ impl VertexStream {
             Self::Vertex => size_of::<crate::Vertex>(),
             Self::Tangent => size_of::<glam::Vec3>(),
             Self::Skin => size_of::<crate::VertexSkin>(),
+            Self::Color => size_of::<glam::Vec4>(),
         }
     }
 
@@ -99,17 +103,24 @@ pub enum Attribute {
     BoneIndices,
     /// `vec4 vboneWeights`, location 5 (skinning).
     BoneWeights,
+    /// `vec4 vcolor`, location 6: multiplied into the material's colour,
+    /// white where the buffer has no colours. Passed on *flat*, one colour a
+    /// triangle: a buffer's colours must be the same on a triangle's three
+    /// vertices (devices differ in the vertex they take; farol writes one
+    /// colour a particle).
+    Color,
 }
 
 impl Attribute {
     /// Every attribute, in location order.
-    pub const ALL: [Attribute; 6] = [
+    pub const ALL: [Attribute; 7] = [
         Self::Position,
         Self::Texcoord,
         Self::Normal,
         Self::Tangent,
         Self::BoneIndices,
         Self::BoneWeights,
+        Self::Color,
     ];
 
     /// Name in the shaders.
@@ -121,6 +132,7 @@ impl Attribute {
             Self::Tangent => "vtangent",
             Self::BoneIndices => "vboneIndices",
             Self::BoneWeights => "vboneWeights",
+            Self::Color => "vcolor",
         }
     }
     /// GL attribute index and WGSL `@location`.
@@ -132,7 +144,7 @@ impl Attribute {
         match self {
             Self::Texcoord => 2,
             Self::Position | Self::Normal | Self::Tangent => 3,
-            Self::BoneIndices | Self::BoneWeights => 4,
+            Self::BoneIndices | Self::BoneWeights | Self::Color => 4,
         }
     }
     /// Whether its components are `i32` (else `f32`).
@@ -145,6 +157,7 @@ impl Attribute {
             Self::Position | Self::Texcoord | Self::Normal => VertexStream::Vertex,
             Self::Tangent => VertexStream::Tangent,
             Self::BoneIndices | Self::BoneWeights => VertexStream::Skin,
+            Self::Color => VertexStream::Color,
         }
     }
     /// Byte offset in its stream's vertex.
@@ -153,7 +166,7 @@ impl Attribute {
             Self::Position => std::mem::offset_of!(crate::Vertex, position),
             Self::Texcoord => std::mem::offset_of!(crate::Vertex, texcoord),
             Self::Normal => std::mem::offset_of!(crate::Vertex, normal),
-            Self::Tangent => 0,
+            Self::Tangent | Self::Color => 0,
             Self::BoneIndices => std::mem::offset_of!(crate::VertexSkin, indices),
             Self::BoneWeights => std::mem::offset_of!(crate::VertexSkin, weights),
         }
@@ -295,7 +308,8 @@ pub const COLOR_SAMPLER: SamplerDecl = SamplerDecl {
 };
 
 /// Practice 5's program: per-fragment Blinn-Phong in eye space,
-/// [`crate::lighting::shade`]. Shipped as `shaders/{glsl,wgsl}/lighting.*`.
+/// [`crate::lighting::shade`], over the base colour `materialColor · vcolor
+/// (· texture)`. Shipped as `shaders/{glsl,wgsl}/lighting.*`.
 pub static LIGHTING: ProgramInterface = ProgramInterface::new(
     "lighting",
     &[
@@ -310,12 +324,18 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
     ],
     true,
     &[COLOR_SAMPLER],
-    &[Attribute::Position, Attribute::Texcoord, Attribute::Normal],
+    &[
+        Attribute::Position,
+        Attribute::Texcoord,
+        Attribute::Normal,
+        Attribute::Color,
+    ],
     true,
 );
 
-/// The course's material with `lighting = false`: `materialColor`, times the
-/// colour texture when `useTexture` is 1. Shipped as `shaders/{glsl,wgsl}/unlit.*`.
+/// The course's material with `lighting = false`: `materialColor` times the
+/// vertex colour (`vcolor`, white without one), times the colour texture
+/// when `useTexture` is 1. Shipped as `shaders/{glsl,wgsl}/unlit.*`.
 pub static UNLIT: ProgramInterface = ProgramInterface::new(
     "unlit",
     &[
@@ -325,7 +345,7 @@ pub static UNLIT: ProgramInterface = ProgramInterface::new(
     ],
     false,
     &[COLOR_SAMPLER],
-    &[Attribute::Position, Attribute::Texcoord],
+    &[Attribute::Position, Attribute::Texcoord, Attribute::Color],
     true,
 );
 

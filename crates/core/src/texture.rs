@@ -115,6 +115,15 @@ pub fn has_alpha_channel(path: &Path) -> bool {
         .is_some_and(|d| d.color_type().has_alpha())
 }
 
+/// The size in pixels of the image file at `path`, from its header alone;
+/// `None` for anything but a regular, readable image file.
+pub fn image_size(path: &Path) -> Option<(u32, u32)> {
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return None;
+    }
+    image::image_dimensions(path).ok()
+}
+
 /// The next mip level of an RGBA8 image: half the size (at least 1 a side),
 /// each texel the rounded mean of the (up to) 2 × 2 texels above it. The box
 /// filter of GL's `glGenerateMipmap`, done on the CPU for wgpu (which has no

@@ -1,10 +1,11 @@
 //! The world: owns the entities, updates them, and draws them through a backend.
 
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 
 use crate::device::{Device, Draw, Pass, Target};
 use crate::entity::{Entity, EntityId, EntityKind};
-use crate::mesh::MeshPart;
+use crate::material::Material;
+use crate::mesh::Buffer;
 use crate::shader::ShaderHandle;
 use crate::state::{ActiveLight, State};
 use crate::uniforms::MAX_LIGHTS;
@@ -24,7 +25,16 @@ pub struct World {
     /// index, part index); kept between frames so a steady frame allocates
     /// nothing.
     transparent: Vec<(f32, u32, u32)>,
+    /// Fixed simulation steps a second ([`World::update`]).
+    step_rate: u32,
+    /// Seconds of [`World::update`] so far, and the steps they made.
+    time: f64,
+    steps: u64,
 }
+
+/// The simulation's steps a second by default: particles advance 1/60 s at
+/// a time whatever the frame rate.
+pub const DEFAULT_STEP_RATE: u32 = 60;
 
 impl Default for World {
     fn default() -> Self {
@@ -44,6 +54,9 @@ impl World {
             state: State::default(),
             warned_too_many_lights: false,
             transparent: Vec::new(),
+            step_rate: DEFAULT_STEP_RATE,
+            time: 0.0,
+            steps: 0,
         }
     }
 
@@ -54,7 +67,10 @@ impl World {
         match entity.kind() {
             EntityKind::Camera(_) => self.cameras.push(id),
             EntityKind::Light(_) => self.lights.push(id),
-            EntityKind::Model(_) | EntityKind::Empty => {}
+            EntityKind::Model(_)
+            | EntityKind::Empty
+            | EntityKind::Billboard(_)
+            | EntityKind::Emitter(_) => {}
         }
         self.entities.push((id, entity));
         id
@@ -139,11 +155,48 @@ impl World {
         }))
     }
 
-    /// Runs every entity's update hook with the frame's delta time in seconds.
+    /// Advances the world by a frame of `dt` seconds: every entity's update
+    /// hook runs once with `dt`; then the simulation (every emitter, in the
+    /// world's order) runs the whole fixed steps of
+    /// 1/[`World::step_rate`] s that the total time now holds. Steps are
+    /// counted from the total, so `update(2.0)` makes the same 120 steps as
+    /// 120 updates of 1/60 s, and a scene at time `T` has the same particles
+    /// on every device and every run.
     pub fn update(&mut self, dt: f32) {
         for (_, e) in &mut self.entities {
             e.update(dt);
         }
+        if !(dt.is_finite() && dt > 0.0) {
+            return;
+        }
+        self.time += f64::from(dt);
+        let rate = f64::from(self.step_rate);
+        // A hair of slack so that 2.0 s at 60 Hz is 120 steps, not 119.
+        let due = (self.time * rate + 1e-6).floor() as u64;
+        let step = 1.0 / self.step_rate as f32;
+        while self.steps < due {
+            self.steps += 1;
+            for (_, e) in &mut self.entities {
+                let origin = e.transform.position;
+                if let Some(emitter) = e.as_emitter_mut() {
+                    emitter.update(step, origin);
+                }
+            }
+        }
+    }
+
+    /// Fixed simulation steps a second (default [`DEFAULT_STEP_RATE`]).
+    pub fn step_rate(&self) -> u32 {
+        self.step_rate
+    }
+    /// Sets the simulation's steps a second (at least 1).
+    pub fn set_step_rate(&mut self, rate: u32) {
+        self.step_rate = rate.max(1);
+        self.steps = (self.time * f64::from(self.step_rate) + 1e-6).floor() as u64;
+    }
+    /// Seconds the world has been updated by.
+    pub fn time(&self) -> f64 {
+        self.time
     }
 
     /// Draws the world on `device`: the frame, written once for every device.
@@ -165,6 +218,7 @@ impl World {
     pub fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         self.collect_lights();
         self.state.ambient = self.ambient;
+        let mut pass_index = 0;
         for to_texture in [true, false] {
             for c in 0..self.cameras.len() {
                 let Ok(at) = self
@@ -189,10 +243,23 @@ impl World {
                 self.state.projection = camera.projection_matrix();
                 self.state.view = entity.transform.matrix().inverse();
                 self.state.serial = State::next_serial();
-                self.draw_pass(&pass, device)?;
+                self.write_streams(pass_index);
+                self.draw_pass(&pass, pass_index, device)?;
+                pass_index += 1;
             }
         }
         Ok(())
+    }
+
+    /// Writes each emitter's particles, facing this pass's camera, into its
+    /// stream for the pass.
+    fn write_streams(&mut self, pass: usize) {
+        let view = self.state.view;
+        for (_, e) in &mut self.entities {
+            if let Some(emitter) = e.as_emitter_mut() {
+                emitter.write_stream(pass, &view);
+            }
+        }
     }
 
     /// One camera's pass: the opaque parts in the world's order, then the
@@ -200,22 +267,29 @@ impl World {
     /// depth of their bounds' centre; equal depths keep the world's order.
     /// A part that samples the pass's own target is left out of it (reading
     /// a texture while drawing into it is undefined in GL and refused by wgpu).
-    fn draw_pass<D: Device>(&mut self, pass: &Pass, device: &mut D) -> Result<(), D::Error> {
+    fn draw_pass<D: Device>(
+        &mut self,
+        pass: &Pass,
+        pass_index: usize,
+        device: &mut D,
+    ) -> Result<(), D::Error> {
         device.begin_pass(pass, &self.state)?;
         self.transparent.clear();
         for (index, (_, e)) in self.entities.iter().enumerate() {
-            let Some(model) = e.as_model() else { continue };
-            self.state.model = e.transform.matrix();
-            for (p, part) in model.mesh.parts.iter().enumerate() {
-                if samples_own_target(&part.material, pass) {
+            let mut p = 0;
+            while let Some((buffer, material, model)) = drawable(e, p, pass_index, &self.state.view)
+            {
+                let part = p;
+                p += 1;
+                if samples_own_target(material, pass) {
                     continue;
                 }
-                if part.material.is_transparent() {
-                    let centre =
-                        (self.state.view * self.state.model).transform_point3(part.buffer.centre());
-                    self.transparent.push((centre.z, index as u32, p as u32));
+                self.state.model = model;
+                if material.is_transparent() {
+                    let centre = (self.state.view * model).transform_point3(buffer.centre());
+                    self.transparent.push((centre.z, index as u32, part));
                 } else {
-                    device.draw(&part_draw(part, &self.state, pass))?;
+                    device.draw(&draw_of(buffer, material, &self.state, pass))?;
                 }
             }
         }
@@ -225,9 +299,9 @@ impl World {
             .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
         for &(_, index, p) in &self.transparent {
             let e = &self.entities[index as usize].1;
-            if let Some(model) = e.as_model() {
-                self.state.model = e.transform.matrix();
-                device.draw(&part_draw(&model.mesh.parts[p as usize], &self.state, pass))?;
+            if let Some((buffer, material, model)) = drawable(e, p, pass_index, &self.state.view) {
+                self.state.model = model;
+                device.draw(&draw_of(buffer, material, &self.state, pass))?;
             }
         }
         device.end_pass(pass, &self.state)
@@ -262,7 +336,7 @@ impl World {
 }
 
 /// Whether `material` samples the render target `pass` draws into.
-fn samples_own_target(material: &crate::Material, pass: &Pass) -> bool {
+fn samples_own_target(material: &Material, pass: &Pass) -> bool {
     match pass.target {
         Target::Screen => false,
         Target::Texture(t) => {
@@ -273,17 +347,52 @@ fn samples_own_target(material: &crate::Material, pass: &Pass) -> bool {
     }
 }
 
-/// The draw of one mesh part in a pass: everything the material decides.
-fn part_draw<'a>(part: &'a MeshPart, state: &'a State, pass: &Pass) -> Draw<'a> {
-    let program = part.material.program(state);
+/// Draw `part` of entity `e` in camera pass `pass` seen through `view`: its
+/// geometry, its material and its model matrix. A model has one per mesh
+/// part; a billboard one, the shared quad turned to the camera; an emitter
+/// one, the stream it wrote for this pass (in world space), while it has
+/// particles. `None` past the last.
+fn drawable<'a>(
+    e: &'a crate::Entity,
+    part: u32,
+    pass: usize,
+    view: &Mat4,
+) -> Option<(&'a std::sync::Arc<Buffer>, &'a Material, Mat4)> {
+    match e.kind() {
+        EntityKind::Model(model) => model
+            .mesh
+            .parts
+            .get(part as usize)
+            .map(|p| (&p.buffer, &p.material, e.transform.matrix())),
+        EntityKind::Billboard(b) if part == 0 => Some((
+            crate::particles::unit_quad(),
+            &b.material,
+            b.model_matrix(view, &e.transform),
+        )),
+        EntityKind::Emitter(em) if part == 0 && !em.particles().is_empty() => em
+            .stream(pass)
+            .map(|stream| (stream, &em.material, Mat4::IDENTITY)),
+        _ => None,
+    }
+}
+
+/// The draw of one buffer with its material in a pass: everything the
+/// material decides.
+fn draw_of<'a>(
+    geometry: &'a std::sync::Arc<Buffer>,
+    material: &'a Material,
+    state: &'a State,
+    pass: &Pass,
+) -> Draw<'a> {
+    let program = material.program(state);
     Draw {
-        parameters: part.material.draw_parameters(pass.viewport, program),
+        parameters: material.draw_parameters(pass.viewport, program),
         program,
         state,
-        material: &part.material,
-        textures: part.material.textures(),
-        geometry: &part.buffer,
-        indices: 0..part.buffer.indices().len() as u32,
+        material,
+        textures: material.textures(),
+        geometry,
+        indices: 0..geometry.indices().len() as u32,
         instances: 1,
     }
 }
@@ -552,5 +661,41 @@ mod tests {
             w.get(id).unwrap().transform.position,
             Vec3::new(0.75, 0.0, 0.0)
         );
+    }
+
+    #[test]
+    fn emitters_advance_in_fixed_steps_whatever_the_frames() {
+        let make = || {
+            let mut w = World::new();
+            let mut e = crate::Emitter::new(Material::new(), true);
+            e.set_rate(20.0, 40.0).unwrap();
+            e.set_velocity(Vec3::splat(-1.0), Vec3::splat(1.0)).unwrap();
+            e.set_seed(5);
+            let id = w.add(Entity::emitter("e", e));
+            (w, id)
+        };
+        let particles = |w: &World, id| {
+            w.get(id)
+                .unwrap()
+                .as_emitter()
+                .unwrap()
+                .particles()
+                .to_vec()
+        };
+        // One update of 2 s, 120 of 1/60 s, and uneven frames summing to 2 s.
+        let (mut a, ia) = make();
+        a.update(2.0);
+        let (mut b, ib) = make();
+        for _ in 0..120 {
+            b.update(1.0 / 60.0);
+        }
+        let (mut c, ic) = make();
+        for dt in [0.013, 0.4, 0.087, 1.0, 0.5] {
+            c.update(dt);
+        }
+        assert!(!particles(&a, ia).is_empty());
+        assert_eq!(particles(&a, ia), particles(&b, ib));
+        assert_eq!(particles(&a, ia), particles(&c, ic));
+        assert_eq!(a.time(), 2.0);
     }
 }

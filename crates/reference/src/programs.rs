@@ -27,6 +27,10 @@ pub struct Varying {
     /// Any other value a program passes to its fragment stage (a
     /// tangent, a skinning weight…), interpolated as the others.
     pub extra: Vec4,
+    /// The vertex colour, passed on *flat*: every fragment of a triangle
+    /// gets its first vertex's (the GPUs take one vertex's; farol's buffers
+    /// give a triangle's three the same).
+    pub color: Vec4,
 }
 
 impl Varying {
@@ -37,12 +41,14 @@ impl Varying {
             normal: a.normal.lerp(b.normal, t),
             uv: a.uv.lerp(b.uv, t),
             extra: a.extra.lerp(b.extra, t),
+            color: a.color,
         }
     }
 }
 
 /// One vertex as a vertex stage reads it: its [`Vertex`], and its tangent
-/// and bone influences (zeros where the buffer has none, as on the GPUs).
+/// and bone influences (zeros where the buffer has none, as on the GPUs) and
+/// colour (white where it has none).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct VertexInput {
     /// Position, texcoord, normal.
@@ -51,6 +57,8 @@ pub struct VertexInput {
     pub tangent: Vec3,
     /// `vboneIndices`, `vboneWeights`.
     pub skin: VertexSkin,
+    /// `vcolor`.
+    pub color: Vec4,
 }
 
 /// One fragment's interpolated varyings, and the texture coordinates one
@@ -69,6 +77,8 @@ pub struct FragmentInput {
     pub uv_dy: Vec2,
     /// The interpolated [`Varying::extra`].
     pub extra: Vec4,
+    /// The triangle's flat [`Varying::color`].
+    pub color: Vec4,
 }
 
 /// What a fragment stage reads besides its input: the block, the block's
@@ -137,10 +147,10 @@ pub trait CpuProgram: std::fmt::Debug {
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Lighting;
 
-/// `base = materialColor`, times texture unit 0 when `useTexture` is 1.
+/// `base = materialColor · vcolor`, times texture unit 0 when `useTexture` is 1.
 fn base_color(resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
     let u = resources.uniforms;
-    let base = u.vec4(UniformId::MATERIAL_COLOR);
+    let base = u.vec4(UniformId::MATERIAL_COLOR) * input.color;
     if u.int(UniformId::USE_TEXTURE) == 1 {
         base * resources.sample(0, input)
     } else {
@@ -160,6 +170,7 @@ impl CpuProgram for Lighting {
             normal: (u.mat3(UniformId::NORMAL_MATRIX) * v.normal).normalize(),
             uv: v.texcoord,
             extra: Vec4::ZERO,
+            color: input.color,
         }
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
@@ -191,6 +202,7 @@ impl CpuProgram for Unlit {
         Varying {
             clip: u.mat4(UniformId::MVP) * v.position.extend(1.0),
             uv: v.texcoord,
+            color: input.color,
             ..Varying::default()
         }
     }

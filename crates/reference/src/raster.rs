@@ -143,7 +143,7 @@ impl Framebuffer {
             resources,
         };
         // The vertex stage.
-        let (tangents, skin) = (buffer.tangents(), buffer.skin());
+        let (tangents, skin, colors) = (buffer.tangents(), buffer.skin(), buffer.colors());
         let varyings: Vec<Varying> = buffer
             .vertices()
             .iter()
@@ -153,6 +153,7 @@ impl Framebuffer {
                     vertex: *v,
                     tangent: tangents.map_or(Vec3::ZERO, |t| t[i]),
                     skin: skin.map_or(VertexSkin::default(), |s| s[i]),
+                    color: colors.map_or(Vec4::ONE, |c| c[i]),
                 };
                 program.vertex(resources.uniforms, &input)
             })
@@ -160,7 +161,11 @@ impl Framebuffer {
         self.draws += 1;
         for tri in indices.chunks_exact(3) {
             let vs = [0, 1, 2].map(|k| varyings[tri[k] as usize]);
-            let poly = clip_near(&vs);
+            let mut poly = clip_near(&vs);
+            // Flat: the first vertex's colour, wherever clipping cut.
+            for v in &mut poly {
+                v.color = vs[0].color;
+            }
             for i in 1..poly.len().saturating_sub(1) {
                 self.triangle(&ctx, [poly[0], poly[i], poly[i + 1]]);
             }
@@ -281,6 +286,7 @@ impl Framebuffer {
                     uv_dx: uv_at(p + Vec2::X) - uv,
                     uv_dy: uv_at(p + Vec2::Y) - uv,
                     extra: a.v.extra * q[0] + b.v.extra * q[1] + c.v.extra * q[2],
+                    color: a.v.color,
                 };
                 let src = ctx
                     .program

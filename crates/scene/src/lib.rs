@@ -24,6 +24,7 @@
 //! fov_y = 60.0
 //! near = 0.01
 //! far = 100.0
+//! orbit = { center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], degrees_per_second = 25.0 } # optional: turns with it
 //!
 //! [world]
 //! ambient = [0.2, 0.2, 0.2]
@@ -44,7 +45,31 @@
 //! color = [1.0, 0.0, 0.0]
 //! linear_attenuation = 0.2
 //! orbit = { center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], degrees_per_second = 30.0 }
+//!
+//! [[billboard]]                   # Practice 6: a quad facing the camera
+//! position = [0.0, 1.0, 0.0]
+//! size = [1.0, 1.0]               # optional: default the texture's size in pixels (1 × 1 without)
+//! spin = 0.0                      # degrees about the view axis
+//! scale = [1.0, 1.0, 1.0]
+//! material = { texture = "smoke.png", color = [1.0, 1.0, 1.0, 1.0], blend = "alpha", lighting = false }
+//!
+//! [[emitter]]                     # Practice 6: particles
+//! position = [0.0, 7.0, 0.0]
+//! material = { texture = "smoke.png", culling = false, depth_write = false, lighting = false }
+//! autofade = true
+//! emitting = true
+//! rate = [5.0, 10.0]              # particles a second
+//! velocity = [[-0.1, 1.0, -0.1], [0.1, 4.0, 0.1]]
+//! spin_velocity = [30.0, 60.0]    # degrees a second
+//! scale = [0.05, 0.1]             # times the texture's size in pixels
+//! lifetime = [1.0, 5.0]           # seconds
+//! color = [[1.0, 1.0, 1.0, 1.0], [1.0, 1.0, 1.0, 1.0]]
+//! seed = 3                        # optional: this emitter's own seed
 //! ```
+//!
+//! `[world]` also takes `seed` (default 0: emitter `i` is seeded with
+//! `seed + i`, unless it gives its own) and `step_rate` (simulation steps a
+//! second, default 60: particles advance 1/60 s at a time).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -164,6 +189,9 @@ pub struct CameraSection {
     /// Far plane.
     #[serde(default = "default_far")]
     pub far: f32,
+    /// An orbit the camera makes, turning with it (it keeps looking at the
+    /// same point of the axis).
+    pub orbit: Option<OrbitSection>,
 }
 
 /// A scene without `[camera]` gets this one: looking down −Z from wherever
@@ -178,17 +206,184 @@ impl Default for CameraSection {
             fov_y: default_fov(),
             near: default_near(),
             far: default_far(),
+            orbit: None,
         }
     }
 }
 
 /// `[world]`.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorldSection {
     /// Ambient colour.
     #[serde(default)]
     pub ambient: [f32; 3],
+    /// The emitters' seed: emitter `i` draws from `seed + i` unless it
+    /// gives its own (`farol render --seed` replaces it).
+    #[serde(default)]
+    pub seed: u64,
+    /// Fixed simulation steps a second.
+    #[serde(default = "default_step_rate")]
+    pub step_rate: u32,
+}
+
+impl Default for WorldSection {
+    fn default() -> Self {
+        Self {
+            ambient: [0.0; 3],
+            seed: 0,
+            step_rate: default_step_rate(),
+        }
+    }
+}
+
+fn default_step_rate() -> u32 {
+    farol_core::world::DEFAULT_STEP_RATE
+}
+
+/// The `material` of a `[[billboard]]` or an `[[emitter]]`: the course's
+/// material and its states, every key optional (the defaults are
+/// [`farol_core::Material::new`]'s).
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSection {
+    /// The colour image, relative to the scene file.
+    pub texture: Option<PathBuf>,
+    /// Colour (RGBA).
+    pub color: Option<[f32; 4]>,
+    /// Shininess, 0..255.
+    pub shininess: Option<u16>,
+    /// Blend mode.
+    pub blend: Option<BlendSection>,
+    /// Back-face culling.
+    pub culling: Option<bool>,
+    /// Depth writes.
+    pub depth_write: Option<bool>,
+    /// Lighting (false: colour × texture).
+    pub lighting: Option<bool>,
+}
+
+impl MaterialSection {
+    /// The material, its texture resolved against `base_dir`.
+    pub fn material(&self, base_dir: &Path) -> farol_core::Material {
+        let mut m = farol_core::Material::new();
+        if let Some(t) = &self.texture {
+            m.set_texture(Some(farol_core::TextureSource::Image(base_dir.join(t))));
+        }
+        if let Some(c) = self.color {
+            m.set_color(farol_core::glam::Vec4::from_array(c));
+        }
+        if let Some(s) = self.shininess {
+            m.set_shininess(s.min(255) as u8);
+        }
+        if let Some(b) = self.blend {
+            m.set_blend(b.into());
+        }
+        if let Some(c) = self.culling {
+            m.set_culling(c);
+        }
+        if let Some(d) = self.depth_write {
+            m.set_depth_write(d);
+        }
+        if let Some(l) = self.lighting {
+            m.set_lighting(l);
+        }
+        m
+    }
+}
+
+/// One `[[billboard]]`: the course's Billboard.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BillboardSection {
+    /// Position.
+    #[serde(default)]
+    pub position: [f32; 3],
+    /// Size in world units (default: the texture's size in pixels, or 1 × 1).
+    pub size: Option<[f32; 2]>,
+    /// Degrees about the view axis.
+    #[serde(default)]
+    pub spin: f32,
+    /// Scale (x and y times the size).
+    #[serde(default = "one3")]
+    pub scale: [f32; 3],
+    /// Its material.
+    #[serde(default)]
+    pub material: MaterialSection,
+}
+
+/// One `[[emitter]]`: the course's Emitter. Each range is `[min, max]`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmitterSection {
+    /// Where particles start.
+    #[serde(default)]
+    pub position: [f32; 3],
+    /// The particles' material.
+    #[serde(default)]
+    pub material: MaterialSection,
+    /// Particles fade with the life they have left.
+    #[serde(default = "yes")]
+    pub autofade: bool,
+    /// Emitting from the start.
+    #[serde(default = "yes")]
+    pub emitting: bool,
+    /// Particles a second.
+    pub rate: Option<[f32; 2]>,
+    /// Initial velocity, per component.
+    pub velocity: Option<[[f32; 3]; 2]>,
+    /// Degrees a second.
+    pub spin_velocity: Option<[f32; 2]>,
+    /// Times the texture's size in pixels.
+    pub scale: Option<[f32; 2]>,
+    /// Seconds.
+    pub lifetime: Option<[f32; 2]>,
+    /// Colour (RGBA), per component.
+    pub color: Option<[[f32; 4]; 2]>,
+    /// This emitter's own seed (default: the world's seed + its index).
+    pub seed: Option<u64>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl EmitterSection {
+    /// The emitter its keys describe (seeded by the caller).
+    pub fn emitter(
+        &self,
+        base_dir: &Path,
+    ) -> Result<farol_core::Emitter, (String, farol_core::EmitterError)> {
+        use farol_core::glam::{Vec3, Vec4};
+        let mut e = farol_core::Emitter::new(self.material.material(base_dir), self.autofade);
+        e.emit(self.emitting);
+        fn key(
+            k: &'static str,
+        ) -> impl Fn(farol_core::EmitterError) -> (String, farol_core::EmitterError) {
+            move |err| (k.to_owned(), err)
+        }
+        if let Some([lo, hi]) = self.rate {
+            e.set_rate(lo, hi).map_err(key("rate"))?;
+        }
+        if let Some([lo, hi]) = self.velocity {
+            e.set_velocity(Vec3::from_array(lo), Vec3::from_array(hi))
+                .map_err(key("velocity"))?;
+        }
+        if let Some([lo, hi]) = self.spin_velocity {
+            e.set_spin_velocity(lo, hi).map_err(key("spin_velocity"))?;
+        }
+        if let Some([lo, hi]) = self.scale {
+            e.set_scale(lo, hi).map_err(key("scale"))?;
+        }
+        if let Some([lo, hi]) = self.lifetime {
+            e.set_lifetime(lo, hi).map_err(key("lifetime"))?;
+        }
+        if let Some([lo, hi]) = self.color {
+            e.set_color(Vec4::from_array(lo), Vec4::from_array(hi))
+                .map_err(key("color"))?;
+        }
+        Ok(e)
+    }
 }
 
 /// One `[[model]]`.
@@ -346,6 +541,12 @@ pub struct SceneFile {
     /// `[[light]]`s.
     #[serde(default)]
     pub light: Vec<LightSection>,
+    /// `[[billboard]]`s.
+    #[serde(default)]
+    pub billboard: Vec<BillboardSection>,
+    /// `[[emitter]]`s.
+    #[serde(default)]
+    pub emitter: Vec<EmitterSection>,
 }
 
 /// A scene ready to draw.
@@ -421,6 +622,36 @@ impl SceneFile {
                 return bad(&format!("model[{i}].shininess"), "must be 0..255");
             }
         }
+        if self.world.step_rate == 0 || self.world.step_rate > 10_000 {
+            return bad("world.step_rate", "must be 1..=10000 steps a second");
+        }
+        let materials = self
+            .billboard
+            .iter()
+            .enumerate()
+            .map(|(i, b)| (format!("billboard[{i}]"), &b.material))
+            .chain(
+                self.emitter
+                    .iter()
+                    .enumerate()
+                    .map(|(i, e)| (format!("emitter[{i}]"), &e.material)),
+            );
+        for (at, m) in materials {
+            if m.shininess.is_some_and(|s| s > 255) {
+                return bad(&format!("{at}.material.shininess"), "must be 0..255");
+            }
+        }
+        for (i, b) in self.billboard.iter().enumerate() {
+            if b.size.is_some_and(|s| s.iter().any(|&v| v < 0.0)) {
+                return bad(&format!("billboard[{i}].size"), "must not be negative");
+            }
+        }
+        for (i, e) in self.emitter.iter().enumerate() {
+            // The ranges' checks are the emitter's own.
+            if let Err((key, problem)) = e.emitter(Path::new("")) {
+                return bad(&format!("emitter[{i}].{key}"), &problem.to_string());
+            }
+        }
         for (i, l) in self.light.iter().enumerate() {
             match l.kind {
                 LightKindSection::Directional if l.direction.is_none() => {
@@ -455,6 +686,14 @@ impl SceneFile {
         v.push(("camera.fov_y".into(), std::slice::from_ref(&c.fov_y)));
         v.push(("camera.near".into(), std::slice::from_ref(&c.near)));
         v.push(("camera.far".into(), std::slice::from_ref(&c.far)));
+        if let Some(o) = &c.orbit {
+            v.push(("camera.orbit.center".into(), &o.center));
+            v.push(("camera.orbit.axis".into(), &o.axis));
+            v.push((
+                "camera.orbit.degrees_per_second".into(),
+                std::slice::from_ref(&o.degrees_per_second),
+            ));
+        }
         v.push(("world.ambient".into(), &self.world.ambient));
         for (i, m) in self.model.iter().enumerate() {
             v.push((format!("model[{i}].position"), &m.position));
@@ -462,6 +701,26 @@ impl SceneFile {
             v.push((format!("model[{i}].scale"), &m.scale));
             if let Some(color) = &m.color {
                 v.push((format!("model[{i}].color"), color));
+            }
+        }
+        for (i, b) in self.billboard.iter().enumerate() {
+            v.push((format!("billboard[{i}].position"), &b.position));
+            if let Some(size) = &b.size {
+                v.push((format!("billboard[{i}].size"), size));
+            }
+            v.push((
+                format!("billboard[{i}].spin"),
+                std::slice::from_ref(&b.spin),
+            ));
+            v.push((format!("billboard[{i}].scale"), &b.scale));
+            if let Some(c) = &b.material.color {
+                v.push((format!("billboard[{i}].material.color"), c));
+            }
+        }
+        for (i, e) in self.emitter.iter().enumerate() {
+            v.push((format!("emitter[{i}].position"), &e.position));
+            if let Some(c) = &e.material.color {
+                v.push((format!("emitter[{i}].material.color"), c));
             }
         }
         for (i, l) in self.light.iter().enumerate() {
@@ -502,6 +761,7 @@ impl SceneFile {
         let [width, height] = self.render.size;
         let mut world = World::new();
         world.set_ambient(Vec3::from_array(self.world.ambient));
+        world.set_step_rate(self.world.step_rate);
         // Each distinct file is loaded once, and each distinct set of
         // overrides of it is made once: models that agree share one `Mesh`
         // (and every model of a file shares its buffers, so the GPU uploads
@@ -591,11 +851,19 @@ impl SceneFile {
         {
             position = camera.framing_position(rotation, b);
         }
-        world.add(Entity::camera("camera", camera).with_transform(Transform {
+        let mut camera = Entity::camera("camera", camera).with_transform(Transform {
             position,
             rotation,
             scale: Vec3::ONE,
-        }));
+        });
+        if let Some(o) = &c.orbit {
+            camera = camera.with_update(farol_core::entity::orbit_turning(
+                Vec3::from_array(o.center),
+                Vec3::from_array(o.axis),
+                o.degrees_per_second,
+            ));
+        }
+        world.add(camera);
         for (i, l) in self.light.iter().enumerate() {
             let color = Vec3::from_array(l.color);
             let (light, at) = match l.kind {
@@ -621,8 +889,38 @@ impl SceneFile {
             }
             world.add(entity);
         }
+        for (i, b) in self.billboard.iter().enumerate() {
+            let mut billboard = farol_core::Billboard::new(b.material.material(base_dir));
+            if let Some(size) = b.size {
+                billboard.size = farol_core::glam::Vec2::from_array(size);
+            }
+            billboard.spin = b.spin;
+            let transform = Transform {
+                position: Vec3::from_array(b.position),
+                scale: Vec3::from_array(b.scale),
+                ..Transform::IDENTITY
+            };
+            world.add(
+                Entity::billboard(format!("billboard {i}"), billboard).with_transform(transform),
+            );
+        }
+        for (i, e) in self.emitter.iter().enumerate() {
+            let mut emitter =
+                e.emitter(base_dir)
+                    .map_err(|(key, problem)| SceneError::Invalid {
+                        file: file.to_path_buf(),
+                        key: format!("emitter[{i}].{key}"),
+                        problem: problem.to_string(),
+                    })?;
+            emitter.set_seed(e.seed.unwrap_or(self.world.seed.wrapping_add(i as u64)));
+            world.add(
+                Entity::emitter(format!("emitter {i}"), emitter)
+                    .with_position(Vec3::from_array(e.position)),
+            );
+        }
         if time != 0.0 {
-            // Orbits turn at a constant rate: one step of `time` is exact.
+            // Orbits turn at a constant rate: one step of `time` is exact;
+            // emitters advance in the world's fixed steps.
             world.update(time);
         }
         Ok(Scene {
@@ -849,5 +1147,64 @@ mod tests {
             &meshes[0].parts[0].buffer
         ));
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn billboards_and_emitters_take_every_key_and_refuse_bad_ranges() {
+        let text = format!(
+            "{MINIMAL}[world]\nseed = 9\nstep_rate = 30\n\
+             [[billboard]]\nposition = [1.0, 2.0, 3.0]\nsize = [2.0, 1.0]\nspin = 45.0\n\
+             material = {{ color = [1.0, 0.0, 0.0, 0.5], blend = \"add\", lighting = false }}\n\
+             [[emitter]]\nposition = [0.0, 7.0, 0.0]\nrate = [5.0, 10.0]\n\
+             velocity = [[-0.1, 1.0, -0.1], [0.1, 4.0, 0.1]]\nspin_velocity = [30.0, 60.0]\n\
+             scale = [0.05, 0.1]\nlifetime = [1.0, 5.0]\n\
+             color = [[1.0, 1.0, 1.0, 1.0], [1.0, 1.0, 1.0, 1.0]]\nautofade = false\n\
+             material = {{ culling = false, depth_write = false }}\n"
+        );
+        let f = SceneFile::parse(&text, Path::new("p6.toml")).unwrap();
+        let scene = f.build(Path::new("p6.toml"), 0.5).unwrap();
+        let w = &scene.world;
+        assert_eq!(w.step_rate(), 30);
+        let b = w.entities().find_map(|(_, e)| e.as_billboard()).unwrap();
+        assert_eq!(
+            (b.size, b.spin),
+            (farol_core::glam::Vec2::new(2.0, 1.0), 45.0)
+        );
+        assert_eq!(b.material.blend(), BlendMode::Add);
+        assert!(!b.material.lighting());
+        let e = w.entities().find_map(|(_, e)| e.as_emitter()).unwrap();
+        assert_eq!(e.rate(), farol_core::Span::new(5.0, 10.0));
+        assert!(!e.autofade() && !e.material.culling() && !e.material.depth_write());
+        // Half a second at 30 steps a second: 15 steps of 5–10 a second.
+        assert!(
+            (2..=5).contains(&e.particles().len()),
+            "{}",
+            e.particles().len()
+        );
+
+        for (bad, key) in [
+            ("rate = [10.0, 5.0]", "emitter[0].rate"),
+            ("rate = [-1.0, 5.0]", "emitter[0].rate"),
+            ("lifetime = [-1.0, 1.0]", "emitter[0].lifetime"),
+            ("rate = [0.0, 1e9]", "emitter[0].rate"),
+            (
+                "velocity = [[0.0, 2.0, 0.0], [1.0, 1.0, 1.0]]",
+                "velocity.y",
+            ),
+            ("spin = 3.0", "spin"),
+        ] {
+            let e = SceneFile::parse(
+                &format!("{MINIMAL}[[emitter]]\n{bad}\n"),
+                Path::new("e.toml"),
+            )
+            .unwrap_err();
+            assert!(e.to_string().contains(key), "{bad}: {e}");
+        }
+        let e = SceneFile::parse(
+            &format!("{MINIMAL}[[billboard]]\nsize = [-1.0, 1.0]\n"),
+            Path::new("b.toml"),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("billboard[0].size"), "{e}");
     }
 }

@@ -1,0 +1,825 @@
+//! Practice 6: billboards, particles and their emitters.
+//!
+//! A [`Billboard`] is a unit quad that always faces the camera. A
+//! [`Particle`] is a billboard that moves, turns and fades; an [`Emitter`]
+//! makes them at a random rate with random values drawn from its ranges,
+//! updates them and drops the dead ones. Everything random comes from the
+//! emitter's own seeded [`Rng`], and the world advances emitters in fixed
+//! steps ([`crate::World::update`]), so a scene at a given time has the same
+//! particles on every device and on every run.
+//!
+//! Drawing: a billboard is one draw of a shared quad. An emitter is **one
+//! draw for all its particles**: each camera pass writes every live
+//! particle's quad, already facing that camera, into a streamed
+//! [`Buffer`] (world space, one colour a particle in the colour stream),
+//! sorted back to front. The course draws each particle on its own, in
+//! creation order, unsorted.
+
+use std::sync::{Arc, OnceLock};
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+
+use crate::material::Material;
+use crate::mesh::{Buffer, Vertex};
+use crate::random::Rng;
+use crate::transform::Transform;
+
+/// Live particles one emitter may hold; emission stops at it (with one
+/// warning) until some die.
+pub const MAX_PARTICLES: usize = 100_000;
+/// The highest emission rate an emitter takes, in particles a second:
+/// 10,000 in each step of 1/60 s.
+pub const MAX_RATE: f32 = 600_000.0;
+
+/// The unit quad every billboard draws: −0.5..0.5 in x and y at z = 0,
+/// facing +Z, texture coordinates (0, 0)–(1, 1), counter-clockwise.
+pub fn unit_quad() -> &'static Arc<Buffer> {
+    static QUAD: OnceLock<Arc<Buffer>> = OnceLock::new();
+    QUAD.get_or_init(|| {
+        let mut vertices = Vec::with_capacity(4);
+        let mut indices = Vec::with_capacity(6);
+        push_quad(&mut vertices, &mut indices, &Mat4::IDENTITY);
+        #[allow(clippy::expect_used)] // six indices below four vertices
+        let quad = Buffer::new(vertices, indices).expect("the unit quad is valid");
+        Arc::new(quad)
+    })
+}
+
+/// The corners of the unit quad and their texture coordinates.
+const CORNERS: [(Vec2, Vec2); 4] = [
+    (Vec2::new(-0.5, -0.5), Vec2::new(0.0, 0.0)),
+    (Vec2::new(0.5, -0.5), Vec2::new(1.0, 0.0)),
+    (Vec2::new(0.5, 0.5), Vec2::new(1.0, 1.0)),
+    (Vec2::new(-0.5, 0.5), Vec2::new(0.0, 1.0)),
+];
+
+/// Appends the unit quad through `model`: four vertices, two triangles.
+fn push_quad(vertices: &mut Vec<Vertex>, indices: &mut Vec<u32>, model: &Mat4) {
+    let first = vertices.len() as u32;
+    let normal = model.transform_vector3(Vec3::Z).normalize_or(Vec3::Z);
+    for (corner, uv) in CORNERS {
+        let p = model.transform_point3(corner.extend(0.0));
+        vertices.push(Vertex::new(p, uv, normal));
+    }
+    indices.extend_from_slice(&[first, first + 1, first + 2, first, first + 2, first + 3]);
+}
+
+/// The model matrix of a billboard, the course's:
+/// `T(position) · R_view⁻¹ · Rz(spin) · S(size.x, size.y, 1) · S(scale)`.
+/// `R_view⁻¹` is the transpose of the view's rotation (the camera's own
+/// rotation), so the quad's +Z points back at the camera and its x and y
+/// are the screen's; `spin` is in degrees, counter-clockwise on screen.
+pub fn billboard_matrix(view: &Mat4, position: Vec3, spin: f32, size: Vec2, scale: Vec3) -> Mat4 {
+    let facing = Mat3::from_mat4(*view).transpose();
+    Mat4::from_translation(position)
+        * Mat4::from_mat3(facing)
+        * Mat4::from_rotation_z(spin.to_radians())
+        * Mat4::from_scale(Vec3::new(size.x * scale.x, size.y * scale.y, scale.z))
+}
+
+/// The size in pixels of a material's colour image, or 1 × 1 without one
+/// (the course's default billboard size).
+pub fn texture_size(material: &Material) -> Vec2 {
+    material
+        .image()
+        .and_then(crate::texture::image_size)
+        .map_or(Vec2::ONE, |(w, h)| Vec2::new(w as f32, h as f32))
+}
+
+/// The course's Billboard: a material on a unit quad that faces the camera.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Billboard {
+    /// What it looks like.
+    pub material: Material,
+    /// Its size in world units (default: the texture's size in pixels, or 1 × 1).
+    pub size: Vec2,
+    /// Its turn about the view axis, in degrees, counter-clockwise.
+    pub spin: f32,
+}
+
+impl Billboard {
+    /// A billboard of `material`, sized as its texture in pixels (1 × 1
+    /// without one), not turned.
+    pub fn new(material: Material) -> Self {
+        Self {
+            size: texture_size(&material),
+            material,
+            spin: 0.0,
+        }
+    }
+
+    /// Its model matrix seen through `view`, at `transform`'s position and
+    /// scale ([`billboard_matrix`]; the entity's rotation is not used: a
+    /// billboard faces the camera).
+    pub fn model_matrix(&self, view: &Mat4, transform: &Transform) -> Mat4 {
+        billboard_matrix(
+            view,
+            transform.position,
+            self.spin,
+            self.size,
+            transform.scale,
+        )
+    }
+}
+
+/// One particle: a billboard that moves, turns and fades.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Particle {
+    /// World-space position.
+    pub position: Vec3,
+    /// World units a second.
+    pub velocity: Vec3,
+    /// Turn about the view axis, degrees.
+    pub spin: f32,
+    /// Degrees a second.
+    pub spin_velocity: f32,
+    /// Size in world units.
+    pub size: Vec2,
+    /// Colour (RGBA) multiplied into the emitter's material; with autofade
+    /// its alpha is the life left.
+    pub color: Vec4,
+    /// Seconds it lives.
+    pub lifetime: f32,
+    /// Seconds it has left.
+    pub remaining: f32,
+    /// Whether its alpha follows `remaining / lifetime`.
+    pub autofade: bool,
+}
+
+impl Particle {
+    /// A particle at `position`, not turned, with all its life left.
+    pub fn new(position: Vec3, size: Vec2, color: Vec4, lifetime: f32, autofade: bool) -> Self {
+        let mut p = Self {
+            position,
+            velocity: Vec3::ZERO,
+            spin: 0.0,
+            spin_velocity: 0.0,
+            size,
+            color,
+            lifetime,
+            remaining: lifetime,
+            autofade,
+        };
+        p.fade();
+        p
+    }
+
+    /// One update of `dt` seconds, the course's:
+    /// `remaining = max(remaining − dt, 0)`, `position += velocity·dt`,
+    /// `spin += spin_velocity·dt`, and with autofade
+    /// `alpha = remaining / lifetime`.
+    pub fn update(&mut self, dt: f32) {
+        self.remaining = (self.remaining - dt).max(0.0);
+        self.position += self.velocity * dt;
+        self.spin += self.spin_velocity * dt;
+        self.fade();
+    }
+
+    fn fade(&mut self) {
+        if self.autofade {
+            self.color.w = if self.lifetime > 0.0 {
+                self.remaining / self.lifetime
+            } else {
+                0.0
+            };
+        }
+    }
+
+    /// Whether it has life left.
+    pub fn is_alive(&self) -> bool {
+        self.remaining > 0.0
+    }
+}
+
+/// A range `min..=max` an emitter draws a value from, uniformly (per
+/// component for vectors).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Span<T> {
+    /// The smallest value.
+    pub min: T,
+    /// The largest value.
+    pub max: T,
+}
+
+impl<T: Copy> Span<T> {
+    /// The range `min..=max`.
+    pub const fn new(min: T, max: T) -> Self {
+        Self { min, max }
+    }
+    /// The range holding `value` alone.
+    pub const fn just(value: T) -> Self {
+        Self {
+            min: value,
+            max: value,
+        }
+    }
+}
+
+/// What an emitter refuses.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EmitterError {
+    /// A range whose minimum exceeds its maximum.
+    #[error("{name}: min {min} is greater than max {max}")]
+    Inverted {
+        /// The range (`"rate"`, `"velocity.y"`…).
+        name: String,
+        /// Its minimum.
+        min: f32,
+        /// Its maximum.
+        max: f32,
+    },
+    /// A negative rate, lifetime or scale.
+    #[error("{name}: {value} is negative")]
+    Negative {
+        /// The range.
+        name: String,
+        /// The value.
+        value: f32,
+    },
+    /// A NaN or an infinity.
+    #[error("{name}: {value} is not a finite number")]
+    NotFinite {
+        /// The range.
+        name: String,
+        /// The value.
+        value: f32,
+    },
+    /// A rate above [`MAX_RATE`].
+    #[error("rate: {value} particles a second is above farol's cap of {MAX_RATE}")]
+    RateTooHigh {
+        /// The rate asked for.
+        value: f32,
+    },
+}
+
+/// Checks one component range.
+fn check(name: &str, min: f32, max: f32, non_negative: bool) -> Result<(), EmitterError> {
+    for value in [min, max] {
+        if !value.is_finite() {
+            return Err(EmitterError::NotFinite {
+                name: name.into(),
+                value,
+            });
+        }
+        if non_negative && value < 0.0 {
+            return Err(EmitterError::Negative {
+                name: name.into(),
+                value,
+            });
+        }
+    }
+    if min > max {
+        return Err(EmitterError::Inverted {
+            name: name.into(),
+            min,
+            max,
+        });
+    }
+    Ok(())
+}
+
+/// Checks a vector range per component (`name.x`, `name.y`…).
+fn check_components(name: &str, min: &[f32], max: &[f32]) -> Result<(), EmitterError> {
+    const AXES: [&str; 4] = ["x", "y", "z", "w"];
+    for (i, (lo, hi)) in min.iter().zip(max).enumerate() {
+        check(&format!("{name}.{}", AXES[i]), *lo, *hi, false)?;
+    }
+    Ok(())
+}
+
+/// The course's Emitter: makes particles of one material at a random rate,
+/// each with values drawn from its ranges, and updates them.
+///
+/// Each [`Emitter::update`] of `dt` seconds:
+/// 1. while emitting, `n = uniform(rate)·dt + carry`: ⌊n⌋ new particles,
+///    and the fraction carried to the next update;
+/// 2. each starts at the emitter's position with, drawn in this order,
+///    velocity x, y, z, spin velocity, scale, lifetime and colour r, g, b,
+///    a; its size is the texture's pixel size × scale;
+/// 3. every particle is updated ([`Particle::update`]) and the dead are
+///    removed, emitting or not.
+#[derive(Debug)]
+pub struct Emitter {
+    /// The particles' material (its colour multiplies each particle's).
+    pub material: Material,
+    autofade: bool,
+    rate: Span<f32>,
+    velocity: Span<Vec3>,
+    spin_velocity: Span<f32>,
+    scale: Span<f32>,
+    lifetime: Span<f32>,
+    color: Span<Vec4>,
+    emitting: bool,
+    carry: f32,
+    rng: Rng,
+    /// The texture's size in pixels (1 × 1 without one).
+    sprite: Vec2,
+    /// Live particles in creation order; the pool keeps its capacity.
+    particles: Vec<Particle>,
+    warned_full: bool,
+    /// One streamed buffer per camera pass of a frame (each faces its camera).
+    streams: Vec<Arc<Buffer>>,
+    /// Scratch for sorting: (eye-space depth, particle index).
+    order: Vec<(f32, u32)>,
+}
+
+impl Clone for Emitter {
+    /// A copy with the same particles and generator state; its streams are
+    /// its own (made on its first draw).
+    fn clone(&self) -> Self {
+        Self {
+            material: self.material.clone(),
+            autofade: self.autofade,
+            rate: self.rate,
+            velocity: self.velocity,
+            spin_velocity: self.spin_velocity,
+            scale: self.scale,
+            lifetime: self.lifetime,
+            color: self.color,
+            emitting: self.emitting,
+            carry: self.carry,
+            rng: self.rng.clone(),
+            sprite: self.sprite,
+            particles: self.particles.clone(),
+            warned_full: self.warned_full,
+            streams: Vec::new(),
+            order: Vec::new(),
+        }
+    }
+}
+
+impl Emitter {
+    /// An emitter of `material`, emitting, seeded with 0: rate 10 a
+    /// second, no velocity or spin, scale 1, lifetime 1 s, white.
+    pub fn new(material: Material, autofade: bool) -> Self {
+        Self {
+            sprite: texture_size(&material),
+            material,
+            autofade,
+            rate: Span::just(10.0),
+            velocity: Span::just(Vec3::ZERO),
+            spin_velocity: Span::just(0.0),
+            scale: Span::just(1.0),
+            lifetime: Span::just(1.0),
+            color: Span::just(Vec4::ONE),
+            emitting: true,
+            carry: 0.0,
+            rng: Rng::new(0),
+            particles: Vec::new(),
+            warned_full: false,
+            streams: Vec::new(),
+            order: Vec::new(),
+        }
+    }
+
+    /// Restarts its generator from `seed`.
+    pub fn set_seed(&mut self, seed: u64) {
+        self.rng = Rng::new(seed);
+    }
+    /// Whether new particles fade with the life they have left.
+    pub fn autofade(&self) -> bool {
+        self.autofade
+    }
+    /// Sets autofade for the particles made from now on.
+    pub fn set_autofade(&mut self, autofade: bool) {
+        self.autofade = autofade;
+    }
+    /// Particles a second.
+    pub fn rate(&self) -> Span<f32> {
+        self.rate
+    }
+    /// Sets the rate range: finite, not negative, min ≤ max, at most [`MAX_RATE`].
+    pub fn set_rate(&mut self, min: f32, max: f32) -> Result<(), EmitterError> {
+        check("rate", min, max, true)?;
+        if max > MAX_RATE {
+            return Err(EmitterError::RateTooHigh { value: max });
+        }
+        self.rate = Span::new(min, max);
+        Ok(())
+    }
+    /// Initial velocity, world units a second, drawn per component.
+    pub fn velocity(&self) -> Span<Vec3> {
+        self.velocity
+    }
+    /// Sets the velocity range (each component min ≤ max).
+    pub fn set_velocity(&mut self, min: Vec3, max: Vec3) -> Result<(), EmitterError> {
+        check_components("velocity", &min.to_array(), &max.to_array())?;
+        self.velocity = Span::new(min, max);
+        Ok(())
+    }
+    /// Spin velocity, degrees a second.
+    pub fn spin_velocity(&self) -> Span<f32> {
+        self.spin_velocity
+    }
+    /// Sets the spin velocity range.
+    pub fn set_spin_velocity(&mut self, min: f32, max: f32) -> Result<(), EmitterError> {
+        check("spin_velocity", min, max, false)?;
+        self.spin_velocity = Span::new(min, max);
+        Ok(())
+    }
+    /// Scale, times the texture's pixel size.
+    pub fn scale(&self) -> Span<f32> {
+        self.scale
+    }
+    /// Sets the scale range (not negative).
+    pub fn set_scale(&mut self, min: f32, max: f32) -> Result<(), EmitterError> {
+        check("scale", min, max, true)?;
+        self.scale = Span::new(min, max);
+        Ok(())
+    }
+    /// Lifetime, seconds.
+    pub fn lifetime(&self) -> Span<f32> {
+        self.lifetime
+    }
+    /// Sets the lifetime range (not negative).
+    pub fn set_lifetime(&mut self, min: f32, max: f32) -> Result<(), EmitterError> {
+        check("lifetime", min, max, true)?;
+        self.lifetime = Span::new(min, max);
+        Ok(())
+    }
+    /// Colour (RGBA), drawn per component.
+    pub fn color(&self) -> Span<Vec4> {
+        self.color
+    }
+    /// Sets the colour range (each component min ≤ max).
+    pub fn set_color(&mut self, min: Vec4, max: Vec4) -> Result<(), EmitterError> {
+        check_components("color", &min.to_array(), &max.to_array())?;
+        self.color = Span::new(min, max);
+        Ok(())
+    }
+    /// Starts or stops emission (live particles go on until they die).
+    pub fn emit(&mut self, emitting: bool) {
+        self.emitting = emitting;
+    }
+    /// Whether it is emitting.
+    pub fn is_emitting(&self) -> bool {
+        self.emitting
+    }
+    /// The live particles, in creation order.
+    pub fn particles(&self) -> &[Particle] {
+        &self.particles
+    }
+    /// The fraction of a particle carried to the next update.
+    pub fn carry(&self) -> f32 {
+        self.carry
+    }
+    /// The texture's size in pixels that scales every particle.
+    pub fn sprite_size(&self) -> Vec2 {
+        self.sprite
+    }
+
+    /// The most particles it can hold at once with updates of `dt`: each
+    /// lives at most `lifetime.max` (rounded up to a whole update) and at
+    /// most `rate.max · dt` are made an update, plus one carried; never more
+    /// than [`MAX_PARTICLES`].
+    pub fn live_bound(&self, dt: f32) -> usize {
+        let bound = f64::from(self.rate.max) * f64::from(self.lifetime.max + dt.max(0.0));
+        (bound.ceil() as usize + 1).min(MAX_PARTICLES)
+    }
+
+    /// One update of `dt` seconds with the emitter at `origin` (see the type).
+    /// The pool is reserved for [`Emitter::live_bound`] particles, so updates
+    /// at a steady rate allocate nothing.
+    pub fn update(&mut self, dt: f32, origin: Vec3) {
+        let bound = self.live_bound(dt);
+        if self.particles.capacity() < bound {
+            self.particles.reserve(bound - self.particles.len());
+        }
+        if self.emitting {
+            let n = self.rng.range(self.rate.min, self.rate.max) * dt + self.carry;
+            let whole = n.floor();
+            self.carry = n - whole;
+            let room = MAX_PARTICLES - self.particles.len();
+            let mut count = whole as usize;
+            if count > room {
+                if !self.warned_full {
+                    self.warned_full = true;
+                    log::warn!(
+                        "an emitter holds {MAX_PARTICLES} particles, farol's cap: \
+                         no more until some die"
+                    );
+                }
+                count = room;
+            }
+            for _ in 0..count {
+                let p = self.spawn(origin);
+                self.particles.push(p);
+            }
+        }
+        for p in &mut self.particles {
+            p.update(dt);
+        }
+        self.particles.retain(Particle::is_alive);
+    }
+
+    fn spawn(&mut self, origin: Vec3) -> Particle {
+        let r = &mut self.rng;
+        let (v, c) = (self.velocity, self.color);
+        let velocity = Vec3::new(
+            r.range(v.min.x, v.max.x),
+            r.range(v.min.y, v.max.y),
+            r.range(v.min.z, v.max.z),
+        );
+        let spin_velocity = r.range(self.spin_velocity.min, self.spin_velocity.max);
+        let scale = r.range(self.scale.min, self.scale.max);
+        let lifetime = r.range(self.lifetime.min, self.lifetime.max);
+        let color = Vec4::new(
+            r.range(c.min.x, c.max.x),
+            r.range(c.min.y, c.max.y),
+            r.range(c.min.z, c.max.z),
+            r.range(c.min.w, c.max.w),
+        );
+        let mut p = Particle::new(origin, self.sprite * scale, color, lifetime, self.autofade);
+        p.velocity = velocity;
+        p.spin_velocity = spin_velocity;
+        p
+    }
+
+    /// Writes every live particle, facing the camera of `view`, into the
+    /// stream of camera pass `pass`, farthest first (equal depths in
+    /// creation order), and returns it; `None` with no live particles.
+    /// The quads are in world space (draw them with the identity model
+    /// matrix); each particle's colour goes to its four vertices.
+    pub fn write_stream(&mut self, pass: usize, view: &Mat4) -> Option<&Arc<Buffer>> {
+        if self.particles.is_empty() {
+            return None;
+        }
+        while self.streams.len() <= pass {
+            self.streams.push(Arc::new(Buffer::default()));
+        }
+        self.order.clear();
+        // Sized for the pool, so the scratch and the stream never grow again.
+        let capacity = self.particles.capacity();
+        self.order.reserve(capacity);
+        for (i, p) in self.particles.iter().enumerate() {
+            self.order
+                .push((view.transform_point3(p.position).z, i as u32));
+        }
+        // Far first: eye space looks down −Z. Unstable (allocation-free),
+        // made stable by the index.
+        self.order
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if Arc::get_mut(&mut self.streams[pass]).is_none() {
+            // Someone kept the last frame's stream: write a new one.
+            self.streams[pass] = Arc::new(Buffer::default());
+        }
+        let stream = Arc::get_mut(&mut self.streams[pass])?;
+        let (particles, order) = (&self.particles, &self.order);
+        let written = stream.rewrite_with(|vertices, colors, indices| {
+            vertices.reserve(4 * capacity);
+            colors.reserve(4 * capacity);
+            indices.reserve(6 * capacity);
+            for &(_, i) in order {
+                let p = &particles[i as usize];
+                let model = billboard_matrix(view, p.position, p.spin, p.size, Vec3::ONE);
+                push_quad(vertices, indices, &model);
+                colors.extend_from_slice(&[p.color; 4]);
+            }
+        });
+        // Quads of whole triangles with one colour a vertex: always valid.
+        written.ok()?;
+        self.streams.get(pass)
+    }
+
+    /// The stream camera pass `pass` wrote last.
+    pub fn stream(&self, pass: usize) -> Option<&Arc<Buffer>> {
+        self.streams.get(pass)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    const STEP: f32 = 1.0 / 60.0;
+
+    fn smoke() -> Emitter {
+        let mut e = Emitter::new(Material::new(), true);
+        e.set_rate(5.0, 10.0).unwrap();
+        e.set_lifetime(1.0, 5.0).unwrap();
+        e.set_velocity(Vec3::new(-0.1, 1.0, -0.1), Vec3::new(0.1, 4.0, 0.1))
+            .unwrap();
+        e.set_spin_velocity(30.0, 60.0).unwrap();
+        e.set_scale(0.05, 0.1).unwrap();
+        e.set_color(Vec4::new(0.2, 0.3, 0.4, 0.5), Vec4::new(0.6, 0.7, 0.8, 0.9))
+            .unwrap();
+        e.set_seed(11);
+        e
+    }
+
+    #[test]
+    fn a_particle_moves_turns_and_fades_as_the_course_says() {
+        let mut p = Particle::new(Vec3::ZERO, Vec2::ONE, Vec4::ONE, 2.0, true);
+        p.velocity = Vec3::new(1.0, 2.0, 0.0);
+        p.spin_velocity = 90.0;
+        p.update(0.5);
+        assert_eq!(p.remaining, 1.5);
+        assert_eq!(p.position, Vec3::new(0.5, 1.0, 0.0));
+        // The spin drawing reads (students turn a quaternion it never reads).
+        assert_eq!(p.spin, 45.0);
+        assert_eq!(p.color.w, 0.75);
+        p.update(5.0);
+        assert_eq!((p.remaining, p.color.w, p.is_alive()), (0.0, 0.0, false));
+        // Without autofade the colour's alpha stays.
+        let mut q = Particle::new(Vec3::ZERO, Vec2::ONE, Vec4::splat(0.5), 1.0, false);
+        q.update(0.5);
+        assert_eq!(q.color.w, 0.5);
+    }
+
+    #[test]
+    fn drawn_values_stay_in_their_ranges() {
+        let mut e = smoke();
+        let origin = Vec3::new(0.0, 7.0, 0.0);
+        let mut seen = 0;
+        for _ in 0..600 {
+            let before: Vec<Particle> = e.particles().to_vec();
+            e.update(STEP, origin);
+            // The newest particles were made this step: one update old.
+            for p in &e.particles()[before.len().min(e.particles().len())..] {
+                seen += 1;
+                let v = p.velocity;
+                assert!((-0.1..=0.1).contains(&v.x) && (1.0..=4.0).contains(&v.y));
+                assert!((-0.1..=0.1).contains(&v.z));
+                assert!((30.0..=60.0).contains(&p.spin_velocity));
+                assert!((1.0..=5.0).contains(&p.lifetime));
+                assert!((0.05..=0.1).contains(&p.size.x) && p.size.x == p.size.y);
+                assert!((0.2..=0.6).contains(&p.color.x) && (0.4..=0.8).contains(&p.color.z));
+                // One step old: moved by one step of its velocity, spun by one.
+                assert!((p.position - (origin + v * STEP)).length() < 1e-5);
+                assert!((p.spin - p.spin_velocity * STEP).abs() < 1e-4);
+                // Autofade: alpha is the life left.
+                assert!((p.color.w - p.remaining / p.lifetime).abs() < 1e-6);
+            }
+        }
+        assert!(seen > 30, "only {seen} particles in 10 s");
+    }
+
+    #[test]
+    fn the_count_follows_the_rate_with_its_carry() {
+        let mut e = Emitter::new(Material::new(), false);
+        e.set_rate(7.0, 7.0).unwrap();
+        e.set_lifetime(100.0, 100.0).unwrap();
+        let mut total = 0.0f64;
+        for step in 1..=600 {
+            e.update(STEP, Vec3::ZERO);
+            total += 7.0 * f64::from(STEP);
+            // Emitted so far: the whole part of rate·time; the rest is carried.
+            assert_eq!(
+                e.particles().len(),
+                (total + 1e-4).floor() as usize,
+                "step {step}"
+            );
+            assert!((0.0..1.0).contains(&e.carry()));
+        }
+        assert_eq!(e.particles().len(), 70);
+        // A random rate: 10 s at 5–10 a second gives 50–100.
+        let mut s = smoke();
+        s.set_lifetime(100.0, 100.0).unwrap();
+        for _ in 0..600 {
+            s.update(STEP, Vec3::ZERO);
+        }
+        assert!(
+            (50..=100).contains(&s.particles().len()),
+            "{}",
+            s.particles().len()
+        );
+    }
+
+    #[test]
+    fn a_stopped_emitter_empties_and_the_dead_go() {
+        let mut e = smoke();
+        for _ in 0..120 {
+            e.update(STEP, Vec3::ZERO);
+        }
+        assert!(!e.particles().is_empty());
+        e.emit(false);
+        assert!(!e.is_emitting());
+        let mut last = e.particles().len();
+        // Every particle dies within its 5 s at most.
+        for _ in 0..(5 * 60 + 1) {
+            e.update(STEP, Vec3::ZERO);
+            assert!(e.particles().len() <= last, "none is made while stopped");
+            last = e.particles().len();
+            assert!(e.particles().iter().all(Particle::is_alive));
+        }
+        assert!(e.particles().is_empty());
+    }
+
+    #[test]
+    fn the_same_seed_makes_the_same_particles() {
+        let run = |seed| {
+            let mut e = smoke();
+            e.set_seed(seed);
+            for _ in 0..200 {
+                e.update(STEP, Vec3::ONE);
+            }
+            e.particles().to_vec()
+        };
+        assert_eq!(run(3), run(3));
+        assert_ne!(run(3), run(4));
+    }
+
+    #[test]
+    fn bad_ranges_are_errors_naming_them() {
+        let mut e = Emitter::new(Material::new(), true);
+        let err = e.set_rate(10.0, 5.0).unwrap_err();
+        assert_eq!(err.to_string(), "rate: min 10 is greater than max 5");
+        assert!(matches!(
+            e.set_rate(-1.0, 5.0),
+            Err(EmitterError::Negative { .. })
+        ));
+        assert!(matches!(
+            e.set_lifetime(-1.0, 1.0),
+            Err(EmitterError::Negative { .. })
+        ));
+        assert!(matches!(
+            e.set_rate(0.0, 1e9),
+            Err(EmitterError::RateTooHigh { .. })
+        ));
+        assert!(matches!(
+            e.set_scale(0.0, f32::NAN),
+            Err(EmitterError::NotFinite { .. })
+        ));
+        let err = e
+            .set_velocity(Vec3::new(0.0, 2.0, 0.0), Vec3::new(1.0, 1.0, 1.0))
+            .unwrap_err();
+        assert!(err.to_string().starts_with("velocity.y:"), "{err}");
+        // Refused values leave the emitter as it was.
+        assert_eq!(e.rate(), Span::just(10.0));
+    }
+
+    #[test]
+    fn emission_stops_at_the_cap_without_growing() {
+        let mut e = Emitter::new(Material::new(), false);
+        e.set_rate(MAX_RATE, MAX_RATE).unwrap();
+        e.set_lifetime(100.0, 100.0).unwrap();
+        for _ in 0..20 {
+            e.update(STEP, Vec3::ZERO);
+        }
+        assert_eq!(e.particles().len(), MAX_PARTICLES);
+    }
+
+    #[test]
+    fn a_billboard_faces_the_camera_at_its_size() {
+        // A camera turned every which way: the quad's axes are the screen's.
+        for rotation in [
+            glam::Quat::IDENTITY,
+            glam::Quat::from_euler(glam::EulerRot::YXZ, 0.7, -0.4, 0.2),
+            glam::Quat::from_rotation_x(1.2),
+        ] {
+            let camera = Mat4::from_rotation_translation(rotation, Vec3::new(1.0, 2.0, 3.0));
+            let view = camera.inverse();
+            let m = billboard_matrix(
+                &view,
+                Vec3::new(0.5, 0.0, -2.0),
+                0.0,
+                Vec2::new(3.0, 2.0),
+                Vec3::ONE,
+            );
+            let mv = view * m;
+            let x = mv.transform_vector3(Vec3::X);
+            let y = mv.transform_vector3(Vec3::Y);
+            assert!((x - Vec3::new(3.0, 0.0, 0.0)).length() < 1e-5, "{x}");
+            assert!((y - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5, "{y}");
+            assert!((m.transform_point3(Vec3::ZERO) - Vec3::new(0.5, 0.0, -2.0)).length() < 1e-5);
+        }
+        // Spin turns it counter-clockwise on screen.
+        let m = billboard_matrix(&Mat4::IDENTITY, Vec3::ZERO, 90.0, Vec2::ONE, Vec3::ONE);
+        assert!((m.transform_vector3(Vec3::X) - Vec3::Y).length() < 1e-6);
+        // Sized by the texture, 1 × 1 without one.
+        assert_eq!(Billboard::new(Material::new()).size, Vec2::ONE);
+    }
+
+    #[test]
+    fn a_stream_holds_every_particle_far_first() {
+        let mut e = smoke();
+        for _ in 0..240 {
+            e.update(STEP, Vec3::ZERO);
+        }
+        let n = e.particles().len();
+        let view =
+            glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 2.0, 10.0), Vec3::ZERO, Vec3::Y);
+        let stream = e.write_stream(0, &view).unwrap().clone();
+        assert_eq!(stream.vertices().len(), 4 * n);
+        assert_eq!(stream.indices().len(), 6 * n);
+        let colors = stream.colors().unwrap();
+        let depths: Vec<f32> = stream
+            .vertices()
+            .chunks_exact(4)
+            .zip(colors.chunks_exact(4))
+            .map(|(quad, c)| {
+                // One colour a particle.
+                assert!(c.iter().all(|x| *x == c[0]));
+                let centre = quad.iter().map(|v| v.position).sum::<Vec3>() / 4.0;
+                view.transform_point3(centre).z
+            })
+            .collect();
+        assert!(depths.windows(2).all(|w| w[0] <= w[1] + 1e-4), "far first");
+        // A second pass has its own stream.
+        let other =
+            glam::camera::rh::view::look_at_mat4(Vec3::new(10.0, 0.0, 0.0), Vec3::ZERO, Vec3::Y);
+        let second = e.write_stream(1, &other).unwrap();
+        assert_ne!(second.id(), stream.id());
+    }
+}
