@@ -89,6 +89,8 @@ pub enum Table {
     Cpu,
     /// Context to first frame read back.
     FirstFrame,
+    /// The CPU's share of a frame of 10,000 particles.
+    Particles,
 }
 
 /// Runs the scenarios (`only` those, if any) and prints Markdown tables.
@@ -236,6 +238,37 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             many.as_secs_f64() * 1e6,
             many.as_secs_f64() * 1e9 / 1000.0
         );
+    }
+    if wanted(Table::Particles) {
+        let n = if quick { 60 } else { 600 };
+        let c = farol_bench::particles::particle_costs(n)?;
+        println!(
+            "\n## Particles: the CPU's share of a frame, one emitter, {} live particles\n",
+            c.live
+        );
+        println!(
+            "Per-frame medians over {n} frames, the parts interleaved frame by frame; the\n\
+         baseline copies as many bytes as the stream holds ({:.2} MB: four vertices,\n\
+         four colours and six indices a particle).\n",
+            c.stream_bytes as f64 / 1e6
+        );
+        println!("| part | µs per frame | × the copy |\n| --- | ---: | ---: |");
+        let us = |d: Duration| d.as_secs_f64() * 1e6;
+        for (what, t) in [
+            ("simulate one 1/60 s step (Emitter::update)", c.simulate),
+            (
+                "write the stream: sort, face the camera (Emitter::write_stream)",
+                c.write,
+            ),
+            (
+                "upload it on GL (glBufferSubData ×3, glFinish)",
+                c.gl_upload,
+            ),
+            ("**update + upload**", c.total()),
+            ("baseline: copy the stream's bytes", c.copy),
+        ] {
+            println!("| {what} | {:.0} | {:.2} |", us(t), ratio_of(t, c.copy));
+        }
     }
     if wanted(Table::FirstFrame) {
         println!(

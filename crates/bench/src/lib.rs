@@ -16,9 +16,13 @@
 //! - [`cpu_frame`]: `World::draw` of 1,000 models with 8 lights into a
 //!   [`NullRenderer`].
 //! - [`first_frame`]: context + compile + upload + first readback.
+//! - [`particles`]: the CPU's share of a frame of 10,000 particles
+//!   (simulate, write the stream, upload it) against a plain copy of the
+//!   stream's bytes.
 
 pub mod bare;
 mod null;
+pub mod particles;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

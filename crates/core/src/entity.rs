@@ -44,8 +44,9 @@ pub enum EntityKind {
     Light(Light),
     /// A quad that faces the camera (Practice 6).
     Billboard(Billboard),
-    /// A source of particles (Practice 6).
-    Emitter(Emitter),
+    /// A source of particles (Practice 6; boxed: it is far larger than the
+    /// other kinds).
+    Emitter(Box<Emitter>),
 }
 
 /// Called once per frame with the entity and the frame's delta time in seconds.
@@ -102,7 +103,7 @@ impl Entity {
     }
     /// A particle-emitter entity.
     pub fn emitter(name: impl Into<String>, emitter: Emitter) -> Self {
-        Self::new(name, EntityKind::Emitter(emitter))
+        Self::new(name, EntityKind::Emitter(Box::new(emitter)))
     }
 
     /// Places the entity.

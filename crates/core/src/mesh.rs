@@ -224,19 +224,20 @@ impl Buffer {
         Ok(())
     }
 
-    /// Rewrites the buffer in place through `fill`, which gets the vertex,
-    /// colour and index vectors emptied (their capacity kept: a steady
-    /// stream allocates nothing) and fills them; no colours means none.
-    /// Checked as [`Buffer::new`] and [`Buffer::with_colors`] check; on an
-    /// error the buffer is left empty. Tangents and bone influences are
-    /// dropped; the id stays and the generation moves on.
+    /// Rewrites the buffer in place through `fill`, which gets the vertex
+    /// and colour vectors emptied and the index vector as it was (a stream
+    /// whose triangles keep their pattern need not rewrite it), their
+    /// capacity kept (a steady stream allocates nothing), and fills them;
+    /// no colours means none. Checked as [`Buffer::new`] and
+    /// [`Buffer::with_colors`] check; on an error the buffer is left empty.
+    /// Tangents and bone influences are dropped; the id stays and the
+    /// generation moves on.
     pub fn rewrite_with(
         &mut self,
         fill: impl FnOnce(&mut Vec<Vertex>, &mut Vec<Vec4>, &mut Vec<u32>),
     ) -> Result<(), BufferError> {
         self.vertices.clear();
         self.colors.clear();
-        self.indices.clear();
         self.tangents = None;
         self.skin = None;
         self.generation += 1;
@@ -344,11 +345,19 @@ fn check_indices(indices: &[u32], vertex_count: usize) -> Result<(), BufferError
 }
 
 /// The axis-aligned box `(min, max)` around some points; `None` for none.
-pub(crate) fn bounds(points: impl Iterator<Item = Vec3>) -> Option<(Vec3, Vec3)> {
-    points.fold(None, |acc, p| match acc {
-        None => Some((p, p)),
-        Some((lo, hi)) => Some((lo.min(p), hi.max(p))),
-    })
+pub(crate) fn bounds(mut points: impl Iterator<Item = Vec3>) -> Option<(Vec3, Vec3)> {
+    let first = points.next()?;
+    // Comparisons the compiler can turn into vector min/max (`Vec3::min`
+    // keeps NaN rules that stop it); a NaN position never widens the box.
+    let (mut lo, mut hi) = (first.to_array(), first.to_array());
+    for p in points {
+        let p = p.to_array();
+        for k in 0..3 {
+            lo[k] = if p[k] < lo[k] { p[k] } else { lo[k] };
+            hi[k] = if p[k] > hi[k] { p[k] } else { hi[k] };
+        }
+    }
+    Some((Vec3::from_array(lo), Vec3::from_array(hi)))
 }
 
 /// Smooth per-vertex normals of a triangle list: each vertex gets the normalized

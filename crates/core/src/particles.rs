@@ -64,6 +64,48 @@ fn push_quad(vertices: &mut Vec<Vertex>, indices: &mut Vec<u32>, model: &Mat4) {
     indices.extend_from_slice(&[first, first + 1, first + 2, first, first + 2, first + 3]);
 }
 
+/// A float's bits as an integer that sorts as the floats do (negative
+/// below positive; NaN past infinity).
+fn ordered_bits(x: f32) -> u32 {
+    let b = x.to_bits();
+    if b & 0x8000_0000 != 0 {
+        !b
+    } else {
+        b | 0x8000_0000
+    }
+}
+
+/// Sorts `keys` by their upper 32 bits, keeping the order of equal ones (an
+/// LSD radix sort, a byte a pass; a pass whose byte is the same in every key
+/// is skipped). `scratch` is its second buffer, kept by the caller so a
+/// steady sort allocates nothing.
+fn radix_sort_by_high_half(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
+    scratch.clear();
+    scratch.resize(keys.len(), 0);
+    for pass in 0..4 {
+        let shift = 32 + 8 * pass;
+        let mut counts = [0usize; 256];
+        for &k in keys.iter() {
+            counts[((k >> shift) & 0xff) as usize] += 1;
+        }
+        if counts.contains(&keys.len()) {
+            continue;
+        }
+        let mut at = 0;
+        for c in &mut counts {
+            let n = *c;
+            *c = at;
+            at += n;
+        }
+        for &k in keys.iter() {
+            let b = ((k >> shift) & 0xff) as usize;
+            scratch[counts[b]] = k;
+            counts[b] += 1;
+        }
+        std::mem::swap(keys, scratch);
+    }
+}
+
 /// The model matrix of a billboard, the course's:
 /// `T(position) · R_view⁻¹ · Rz(spin) · S(size.x, size.y, 1) · S(scale)`.
 /// `R_view⁻¹` is the transpose of the view's rotation (the camera's own
@@ -319,8 +361,10 @@ pub struct Emitter {
     warned_full: bool,
     /// One streamed buffer per camera pass of a frame (each faces its camera).
     streams: Vec<Arc<Buffer>>,
-    /// Scratch for sorting: (eye-space depth, particle index).
-    order: Vec<(f32, u32)>,
+    /// Scratch for sorting: a key a particle, its eye-space depth's
+    /// [`ordered_bits`] then its index; and the radix sort's second buffer.
+    order: Vec<u64>,
+    scratch: Vec<u64>,
 }
 
 impl Clone for Emitter {
@@ -344,6 +388,7 @@ impl Clone for Emitter {
             warned_full: self.warned_full,
             streams: Vec::new(),
             order: Vec::new(),
+            scratch: Vec::new(),
         }
     }
 }
@@ -369,6 +414,7 @@ impl Emitter {
             warned_full: false,
             streams: Vec::new(),
             order: Vec::new(),
+            scratch: Vec::new(),
         }
     }
 
@@ -551,29 +597,55 @@ impl Emitter {
         // Sized for the pool, so the scratch and the stream never grow again.
         let capacity = self.particles.capacity();
         self.order.reserve(capacity);
+        // Far first: eye space looks down −Z, so ascending z; equal depths
+        // in creation order. One integer key a particle (the depth's bits,
+        // ordered as the floats are, then the index): an unstable integer
+        // sort, allocation-free, is stable by the index.
+        let depth = view.row(2);
         for (i, p) in self.particles.iter().enumerate() {
+            let z = depth.dot(p.position.extend(1.0));
             self.order
-                .push((view.transform_point3(p.position).z, i as u32));
+                .push((u64::from(ordered_bits(z)) << 32) | i as u64);
         }
-        // Far first: eye space looks down −Z. Unstable (allocation-free),
-        // made stable by the index.
-        self.order
-            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        radix_sort_by_high_half(&mut self.order, &mut self.scratch);
         if Arc::get_mut(&mut self.streams[pass]).is_none() {
             // Someone kept the last frame's stream: write a new one.
             self.streams[pass] = Arc::new(Buffer::default());
         }
         let stream = Arc::get_mut(&mut self.streams[pass])?;
         let (particles, order) = (&self.particles, &self.order);
+        // The camera's axes: [`billboard_matrix`] applied to the unit quad's
+        // corners, without building a matrix a particle.
+        let facing = Mat3::from_mat4(*view).transpose();
+        let (right, up) = (facing.x_axis, facing.y_axis);
+        let normal = facing.z_axis.normalize_or(Vec3::Z);
+        let n = order.len();
         let written = stream.rewrite_with(|vertices, colors, indices| {
             vertices.reserve(4 * capacity);
             colors.reserve(4 * capacity);
             indices.reserve(6 * capacity);
-            for &(_, i) in order {
-                let p = &particles[i as usize];
-                let model = billboard_matrix(view, p.position, p.spin, p.size, Vec3::ONE);
-                push_quad(vertices, indices, &model);
-                colors.extend_from_slice(&[p.color; 4]);
+            // Written through whole-quad slices: no capacity check a vertex.
+            vertices.resize(4 * n, Vertex::default());
+            colors.resize(4 * n, Vec4::ZERO);
+            let quads = vertices.chunks_exact_mut(4).zip(colors.chunks_exact_mut(4));
+            for ((quad, color), &key) in quads.zip(order) {
+                let p = &particles[(key & 0xffff_ffff) as usize];
+                let (s, c) = p.spin.to_radians().sin_cos();
+                let x = (right * c + up * s) * p.size.x;
+                let y = (up * c - right * s) * p.size.y;
+                for (v, (corner, uv)) in quad.iter_mut().zip(CORNERS) {
+                    *v = Vertex::new(p.position + x * corner.x + y * corner.y, uv, normal);
+                }
+                color.fill(p.color);
+            }
+            // Two triangles a quad, the same pattern every frame: rewritten
+            // only when the count changes.
+            if indices.len() != 6 * n {
+                indices.clear();
+                for q in 0..n as u32 {
+                    let f = 4 * q;
+                    indices.extend_from_slice(&[f, f + 1, f + 2, f, f + 2, f + 3]);
+                }
             }
         });
         // Quads of whole triangles with one colour a vertex: always valid.
