@@ -169,3 +169,52 @@ pub fn view_world(path: &Path, size: (u32, u32)) -> Result<World> {
     world.add(Entity::model(name, Arc::new(mesh)));
     Ok(world)
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn course_data_takes_the_courses_files_by_name_and_names_a_missing_one() {
+        let dir = std::env::temp_dir().join(format!("farol-course-data-{}", std::process::id()));
+        // The course's names: farol's stand-ins carry them.
+        let written = crate::standins::write_all(&dir).unwrap();
+        let options = DemoOptions {
+            course_data: Some(&dir),
+            ..DemoOptions::default()
+        };
+        let world = demo_world(Practice::P6, &options, (64, 48)).unwrap();
+        let emitters = world.entities().filter_map(|(_, e)| e.as_emitter()).count();
+        assert_eq!(emitters, 2);
+        // Every texture the emitters read is in the folder.
+        for (_, e) in world.entities() {
+            if let Some(em) = e.as_emitter() {
+                assert!(em.material.image().unwrap().starts_with(&dir));
+            }
+        }
+        // Without smoke.png the error names it.
+        std::fs::remove_file(dir.join("smoke.png")).unwrap();
+        let err = demo_world(Practice::P6, &options, (64, 48))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("smoke.png is missing"), "{err}");
+        for f in written {
+            let _ = std::fs::remove_file(f);
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+        // Not a folder at all.
+        let err = demo_world(Practice::P6, &options, (64, 48))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("not a folder"), "{err}");
+    }
+
+    #[test]
+    fn every_practice_scene_loads() {
+        for p in [Practice::P5, Practice::P6] {
+            let w = demo_world(p, &DemoOptions::default(), (64, 48)).unwrap();
+            assert_eq!(w.cameras().len(), 1);
+        }
+    }
+}

@@ -302,3 +302,53 @@ fn demo_window_runs_30_frames_on_both_backends_under_xvfb() {
         );
     }
 }
+
+/// `farol render --time T --seed S` gives the same particles on every run,
+/// and other particles with another seed; `farol demo p6` draws them too.
+#[test]
+fn practice6_renders_the_same_particles_every_run() {
+    let scene = repo().join("practices/p6/p6.toml");
+    let render = |name: &str, seed: &str| {
+        let png = out(name);
+        farol(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--time",
+            "2.5",
+            "--seed",
+            seed,
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        image::open(&png).unwrap().to_rgba8()
+    };
+    let a = render("p6-a.png", "7");
+    let b = render("p6-b.png", "7");
+    let c = render("p6-c.png", "8");
+    assert!(a == b, "two runs with one seed differ");
+    assert!(a != c, "another seed gives the same particles");
+    // Smoke: grey-white pixels above the column's top, in the upper half.
+    let smoky = a
+        .enumerate_pixels()
+        .filter(|(_, y, p)| *y < a.height() / 2 && p[0] > 100 && p[0].abs_diff(p[2]) < 12)
+        .count();
+    assert!(smoky > 2000, "only {smoky} smoke pixels");
+
+    let png = out("p6-demo.png");
+    farol(&[
+        "demo",
+        "p6",
+        "--headless",
+        "--frames",
+        "31",
+        "--size",
+        "320x240",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    let img = image::open(&png).unwrap().to_rgba8();
+    assert!(
+        img.pixels().filter(|p| p[0] > 100).count() > 300,
+        "p6 demo: no particles"
+    );
+}

@@ -1,7 +1,8 @@
 //! `cargo bench -p farol-bench`: criterion timings of the loader, the CPU cost
 //! of a frame, the Practice-5 frame and the draw-bound scene through farol and
 //! through the bare programs (interleaved), light scaling and time to first
-//! frame, per backend. The ratios (farol / bare, N lights / 1 light) are
+//! frame, per backend; and 10,000 particles simulated and streamed against
+//! a copy of the stream's bytes. The ratios (farol / bare, N lights / 1 light) are
 //! printed by `farol bench`, which interleaves both sides frame by frame.
 
 #![allow(missing_docs)] // criterion_group! generates undocumented items
@@ -129,9 +130,37 @@ fn first_frame(c: &mut Criterion) {
     g.finish();
 }
 
+/// 10,000 particles: one step of simulation and the stream written for a
+/// camera, against the baseline of copying as many bytes as the stream
+/// holds (the ratio is `farol bench --only particles`'s).
+fn particles(c: &mut Criterion) {
+    use farol_bench::particles::{STEP, steady_emitter, view};
+    let mut g = c.benchmark_group("particles");
+    let mut emitter = steady_emitter().expect("the scenario's ranges are valid");
+    let view = view();
+    let bytes = {
+        let s = emitter.write_stream(0, &view).expect("particles");
+        size_of_val(s.vertices()) + s.colors().map_or(0, size_of_val) + size_of_val(s.indices())
+    };
+    g.throughput(Throughput::Bytes(bytes as u64));
+    g.bench_function("10000/simulate+write", |b| {
+        b.iter(|| {
+            emitter.update(STEP, farol_core::glam::Vec3::ZERO);
+            emitter.write_stream(0, &view).map(|s| s.vertices().len())
+        })
+    });
+    let source = vec![1u8; bytes];
+    let mut sink = vec![0u8; bytes];
+    g.bench_function("10000/baseline copy", |b| {
+        b.iter(|| sink.copy_from_slice(black_box(&source)))
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     loader,
+    particles,
     cpu_frame,
     frames,
     draw_bound,

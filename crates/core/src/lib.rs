@@ -14,6 +14,10 @@
 //! [`program`], and uniforms are written by the same [`Material::prepare`] /
 //! [`Light::prepare`] code whatever the device.
 //!
+//! Practice 6's billboards, particles and emitters are in [`particles`]: an
+//! emitter is simulated in fixed steps by [`World::update`] from its own
+//! seeded [`Rng`], and drawn as one streamed buffer per camera pass.
+//!
 //! Conventions (as in the course and in OpenGL): right-handed, Y up, cameras look
 //! down −Z, matrices are column-major and multiply column vectors (`P · V · M · v`),
 //! projections map depth to the OpenGL clip range `[-w, w]`.
