@@ -228,20 +228,23 @@ impl Buffer {
     /// and colour vectors emptied and the index vector as it was (a stream
     /// whose triangles keep their pattern need not rewrite it), their
     /// capacity kept (a steady stream allocates nothing), and fills them;
-    /// no colours means none. Checked as [`Buffer::new`] and
+    /// no colours means none. `fill` returns the box around the vertices it
+    /// wrote when it knows it (a writer that makes the corners knows their
+    /// box for less than a pass over them), or `None` to have it computed.
+    /// Checked as [`Buffer::new`] and
     /// [`Buffer::with_colors`] check; on an error the buffer is left empty.
     /// Tangents and bone influences are dropped; the id stays and the
     /// generation moves on.
     pub fn rewrite_with(
         &mut self,
-        fill: impl FnOnce(&mut Vec<Vertex>, &mut Vec<Vec4>, &mut Vec<u32>),
+        fill: impl FnOnce(&mut Vec<Vertex>, &mut Vec<Vec4>, &mut Vec<u32>) -> Option<(Vec3, Vec3)>,
     ) -> Result<(), BufferError> {
         self.vertices.clear();
         self.colors.clear();
         self.tangents = None;
         self.skin = None;
         self.generation += 1;
-        fill(&mut self.vertices, &mut self.colors, &mut self.indices);
+        let known = fill(&mut self.vertices, &mut self.colors, &mut self.indices);
         let checked = check_indices(&self.indices, self.vertices.len()).and_then(|()| {
             if self.colors.is_empty() {
                 Ok(())
@@ -256,7 +259,13 @@ impl Buffer {
             self.bounds = None;
             return Err(e);
         }
-        self.bounds = bounds(self.vertices.iter().map(|v| v.position));
+        self.bounds = match known {
+            Some(b) if !self.vertices.is_empty() => {
+                debug_assert_eq!(Some(b), bounds(self.vertices.iter().map(|v| v.position)));
+                Some(b)
+            }
+            _ => bounds(self.vertices.iter().map(|v| v.position)),
+        };
         Ok(())
     }
 

@@ -628,6 +628,9 @@ impl Emitter {
             vertices.resize(4 * n, Vertex::default());
             colors.resize(4 * n, Vec4::ZERO);
             let quads = vertices.chunks_exact_mut(4).zip(colors.chunks_exact_mut(4));
+            // The box around the corners, gathered as they are written (no
+            // second pass over the stream).
+            let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
             for ((quad, color), &key) in quads.zip(order) {
                 let p = &particles[(key & 0xffff_ffff) as usize];
                 let (s, c) = p.spin.to_radians().sin_cos();
@@ -637,6 +640,10 @@ impl Emitter {
                     *v = Vertex::new(p.position + x * corner.x + y * corner.y, uv, normal);
                 }
                 color.fill(p.color);
+                for v in quad.iter() {
+                    lo = lo.min(v.position);
+                    hi = hi.max(v.position);
+                }
             }
             // Two triangles a quad, the same pattern every frame: rewritten
             // only when the count changes.
@@ -647,6 +654,7 @@ impl Emitter {
                     indices.extend_from_slice(&[f, f + 1, f + 2, f, f + 2, f + 3]);
                 }
             }
+            Some((lo, hi))
         });
         // Quads of whole triangles with one colour a vertex: always valid.
         written.ok()?;
