@@ -44,6 +44,15 @@ struct ShowArgs {
     out: Option<PathBuf>,
 }
 
+fn parse_time(s: &str) -> Result<f32, String> {
+    let t: f32 = s.trim().parse().map_err(|e| format!("{s:?}: {e}"))?;
+    if (0.0..=86_400.0).contains(&t) {
+        Ok(t)
+    } else {
+        Err(format!("{s:?}: a time from 0 to 86400 seconds"))
+    }
+}
+
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
@@ -146,8 +155,9 @@ enum Command {
         /// The PNG to write.
         #[arg(long, default_value = "render.png")]
         out: PathBuf,
-        /// Advance the scene's animations to this time, in seconds.
-        #[arg(long, default_value_t = 0.0)]
+        /// Advance the scene's animations to this time, in seconds (0 to
+        /// 86400: particles advance in fixed steps, so a day is 5,184,000).
+        #[arg(long, default_value_t = 0.0, value_parser = parse_time)]
         time: f32,
         /// Seed of the particle emitters (replaces the scene's `world.seed`).
         #[arg(long)]

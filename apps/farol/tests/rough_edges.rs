@@ -259,3 +259,17 @@ fn a_still_view_draws_one_frame_for_a_png() {
         text(&out.stdout)
     );
 }
+
+/// A time that would run the particle simulation for ages, or is not a
+/// number, is refused before anything is loaded.
+#[test]
+fn render_refuses_a_time_it_cannot_reach() {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../practices/p6/p6.toml");
+    for bad in ["1e9", "-1", "nan", "soon"] {
+        let time = format!("--time={bad}");
+        let out = farol(&["render", scene.to_str().unwrap(), &time]);
+        assert!(!out.status.success(), "--time {bad} was taken");
+        let err = text(&out.stderr);
+        assert!(err.contains("--time"), "--time {bad}: {err}");
+    }
+}

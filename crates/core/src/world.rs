@@ -162,6 +162,8 @@ impl World {
     /// counted from the total, so `update(2.0)` makes the same 120 steps as
     /// 120 updates of 1/60 s, and a scene at time `T` has the same particles
     /// on every device and every run.
+    /// A long `dt` makes as many steps as it holds (`step_rate · dt`): the
+    /// command line refuses times over a day.
     pub fn update(&mut self, dt: f32) {
         for (_, e) in &mut self.entities {
             e.update(dt);
