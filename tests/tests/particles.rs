@@ -137,3 +137,54 @@ fn an_emitter_is_one_draw_of_all_its_particles() {
     assert_eq!(stream.indices().len(), 6 * live);
     assert_eq!(stream.colors().map(<[Vec4]>::len), Some(4 * live));
 }
+
+/// The course's rule: depth writes are switched back on before a camera
+/// clears. Camera 1's pass ends with a draw that writes no depth; camera 2
+/// (drawn after it, over the same target, from farther away) must still
+/// find its depth cleared, or its farther fragments would fail the depth
+/// test against camera 1's and the quad would vanish from the picture.
+#[test]
+fn depth_writes_are_back_on_before_each_camera_clears() {
+    let make = || {
+        let mut w = World::new();
+        for (z, clear) in [
+            (3.0, Vec3::new(0.0, 0.0, 1.0)),
+            (6.0, Vec3::new(1.0, 0.0, 0.0)),
+        ] {
+            let mut camera = Camera::perspective(FOV, 0.1, 100.0, Viewport::full(W, H));
+            camera.clear_color = clear;
+            w.add(Entity::camera("camera", camera).with_position(Vec3::new(0.0, 0.0, z)));
+        }
+        let mut green = Material::with_color(Vec4::new(0.0, 1.0, 0.0, 1.0));
+        green.set_lighting(false);
+        let quad = farol_conformance::scenes::quad(Vec2::splat(-0.5), Vec2::splat(0.5), 0.0);
+        let mut mesh = farol_core::Mesh::new();
+        mesh.add_buffer(std::sync::Arc::new(quad), green);
+        w.add(Entity::model("opaque", std::sync::Arc::new(mesh)));
+        // The last draw of each pass: no depth writes.
+        let mut glass = Material::with_color(Vec4::new(1.0, 1.0, 1.0, 0.2));
+        glass.set_lighting(false);
+        glass.set_depth_write(false);
+        let mut b = Billboard::new(glass);
+        b.size = Vec2::splat(0.2);
+        w.add(Entity::billboard("glass", b).with_position(Vec3::new(0.0, 0.0, 1.0)));
+        w
+    };
+    for (renderer, img) in &farol_conformance::render_everywhere(make, W, H) {
+        // Camera 2's picture: its red clear around a green quad at the
+        // centre (under the faint glass).
+        let corner = img.get_pixel(1, 1).0;
+        assert_eq!(corner, [255, 0, 0, 255], "{renderer}: camera 2's clear");
+        let ((x0, _, x1, _), n) = green_box(img);
+        assert!(
+            n > 100,
+            "{renderer}: camera 2 lost the quad ({n} green pixels)"
+        );
+        // At distance 6 the unit quad spans H / (12 tan 30°) ≈ 13.9 px.
+        assert!(
+            ((x1 + 1 - x0) as f32 - 13.9).abs() <= 1.5,
+            "{renderer}: {}",
+            x1 + 1 - x0
+        );
+    }
+}
