@@ -198,3 +198,54 @@ fn a_depth_only_pass_is_sampled_as_depth_in_the_next_on_every_device() {
         assert_eq!(d.beyond, 0, "{name} against the reference: {d:?}");
     }
 }
+
+/// The same depth pass over the left half of its target only (a camera's
+/// own viewport): every device clears that half to the far plane before
+/// drawing (wgpu once cleared a target without colour only when the
+/// viewport was the whole of it, so its half stayed at wgpu's zeroed depth
+/// and nothing drew). Only the viewport is compared: the rest of the target
+/// is never written.
+#[test]
+fn a_depth_only_pass_over_part_of_its_target_clears_that_part() {
+    let half = || {
+        let mut w = world();
+        let cams = w.cameras().to_vec();
+        for id in cams {
+            if let Some(c) = w.get_mut(id).and_then(|e| e.as_camera_mut())
+                && c.target.is_some()
+            {
+                c.viewport = farol_core::Viewport {
+                    x: 0,
+                    y: 0,
+                    width: SIZE / 2,
+                    height: SIZE,
+                };
+            }
+        }
+        w
+    };
+    let images = Devices::with_program(SIZE, SIZE, &PROGRAM).render(half);
+    let grey = |img: &image::RgbaImage, x: u32, y: u32| img.get_pixel(x, y).0[0];
+    for (name, img) in &images {
+        // The quad (x −0.9..−0.1 of the half viewport) sits in the target's
+        // first quarter; the rest of the half is cleared to the far plane.
+        assert!(
+            grey(img, SIZE / 8, SIZE / 2) < 255,
+            "{name}: the quad's depth"
+        );
+        assert_eq!(
+            grey(img, 3 * SIZE / 8, SIZE / 2),
+            255,
+            "{name}: the cleared half"
+        );
+        for y in 0..SIZE {
+            for x in 0..SIZE / 2 {
+                let (a, b) = (img.get_pixel(x, y).0, images[3].1.get_pixel(x, y).0);
+                assert!(
+                    a.iter().zip(b).all(|(p, q)| p.abs_diff(q) <= 1),
+                    "{name} at ({x}, {y}): {a:?}, the reference {b:?}"
+                );
+            }
+        }
+    }
+}

@@ -2,7 +2,8 @@
 //! reference do. wgpu's load operations clear whole attachments, so a camera
 //! whose viewport is not the whole target is cleared by one triangle over its
 //! viewport, scissored to it: the colour comes from the blend constant, the
-//! depth is the far plane.
+//! depth is the far plane. A target without colour (a shadow map) gets the
+//! same triangle without a fragment stage: depth only.
 
 /// One triangle over the viewport at depth 1; the fragment writes 1, which the
 /// blend state turns into the blend constant (the camera's clear colour).
@@ -19,10 +20,10 @@ fn fs_main() -> @location(0) vec4<f32> {
 }
 ";
 
-/// The viewport-clear pipelines, one per colour format.
+/// The viewport-clear pipelines, one per colour format (`None`: depth only).
 pub(crate) struct ViewportClear {
     module: wgpu::ShaderModule,
-    pipelines: Vec<(wgpu::TextureFormat, wgpu::RenderPipeline)>,
+    pipelines: Vec<(Option<wgpu::TextureFormat>, wgpu::RenderPipeline)>,
 }
 
 impl ViewportClear {
@@ -37,8 +38,9 @@ impl ViewportClear {
         }
     }
 
-    /// Makes the pipeline for `format` if there is none yet (once per format).
-    pub(crate) fn prepare(&mut self, device: &wgpu::Device, format: wgpu::TextureFormat) {
+    /// Makes the pipeline for `format` if there is none yet (once per
+    /// format; `None`: a pass with depth and no colour).
+    pub(crate) fn prepare(&mut self, device: &wgpu::Device, format: Option<wgpu::TextureFormat>) {
         if self.pipelines.iter().any(|(f, _)| *f == format) {
             return;
         }
@@ -48,6 +50,16 @@ impl ViewportClear {
             dst_factor: wgpu::BlendFactor::Zero,
             operation: wgpu::BlendOperation::Add,
         };
+        let targets = format.map(|format| {
+            [Some(wgpu::ColorTargetState {
+                format,
+                blend: Some(wgpu::BlendState {
+                    color: constant,
+                    alpha: constant,
+                }),
+                write_mask: wgpu::ColorWrites::ALL,
+            })]
+        });
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("farol viewport clear"),
             layout: None,
@@ -66,18 +78,11 @@ impl ViewportClear {
                 bias: Default::default(),
             }),
             multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
+            fragment: targets.as_ref().map(|targets| wgpu::FragmentState {
                 module: &self.module,
                 entry_point: Some("fs_main"),
                 compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: Some(wgpu::BlendState {
-                        color: constant,
-                        alpha: constant,
-                    }),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
+                targets,
             }),
             multiview_mask: None,
             cache: None,
@@ -86,12 +91,13 @@ impl ViewportClear {
     }
 
     /// Clears `rect` (x, y, width, height; inside the target) of the pass to
-    /// `color` and depth 1, then gives the pass its whole `target` back as
-    /// scissor. Needs [`ViewportClear::prepare`] for the pass's format first.
+    /// `color` (with a colour format) and depth 1, then gives the pass its
+    /// whole `target` back as scissor. Needs [`ViewportClear::prepare`] for
+    /// the pass's format first.
     pub(crate) fn clear(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
-        format: wgpu::TextureFormat,
+        format: Option<wgpu::TextureFormat>,
         rect: [u32; 4],
         target: (u32, u32),
         color: wgpu::Color,

@@ -697,10 +697,12 @@ impl WgpuRenderer {
             let whole = Viewport::full(screen.0, screen.1);
             p.target.is_none() && p.viewport != whole
         }) {
-            self.viewport_clear.prepare(&self.device, self.format);
+            self.viewport_clear.prepare(&self.device, Some(self.format));
         }
         if self.passes.iter().any(|p| p.target.is_some()) {
-            self.viewport_clear.prepare(&self.device, COLOR_FORMAT);
+            self.viewport_clear
+                .prepare(&self.device, Some(COLOR_FORMAT));
+            self.viewport_clear.prepare(&self.device, None);
         }
         // The last draw's binding reaches `binding_size` past its offset.
         if let Some(last) = self.draws.last() {
@@ -801,13 +803,35 @@ impl WgpuRenderer {
             if v.width == 0 || v.height == 0 {
                 continue;
             }
-            if !whole && let Some(clear) = pass.clear_color {
+            // A partial viewport: its colour (where the target has colour)
+            // and its depth cleared by one triangle; depth alone on a target
+            // without colour.
+            let colour_clear = pass.clear_color.filter(|_| color_view.is_some());
+            if !whole && (colour_clear.is_some() || pass.clear_depth.is_some()) {
                 // The part of the viewport inside the target.
                 let (x, y) = (v.x.min(target.0), v.y.min(target.1));
                 let (w, h) = (v.width.min(target.0 - x), v.height.min(target.1 - y));
-                if w > 0 && h > 0 && color_view.is_some() {
-                    self.viewport_clear
-                        .clear(&mut rp, format, [x, y, w, h], target, clear);
+                if w > 0 && h > 0 {
+                    let rect = [x, y, w, h];
+                    match colour_clear {
+                        Some(c) => {
+                            self.viewport_clear
+                                .clear(&mut rp, Some(format), rect, target, c)
+                        }
+                        // (A pass with colour that clears only its depth
+                        // over a partial viewport is not cleared: the frame
+                        // never asks for one.)
+                        None if color_view.is_none() && depth_view.is_some() => {
+                            self.viewport_clear.clear(
+                                &mut rp,
+                                None,
+                                rect,
+                                target,
+                                wgpu::Color::BLACK,
+                            );
+                        }
+                        None => {}
+                    }
                 }
             }
             // Each draw sets only what differs from the draw before it (a
