@@ -104,21 +104,55 @@ fn streamed_quad() -> farol_core::Entity {
 
 const WARM_UP: usize = 3;
 const MEASURED: usize = 20;
+/// The frames' time step.
+const DT: f32 = 1.0 / 30.0;
+
+/// Allocations over `MEASURED` frames (each `world.update`, then `frame`),
+/// after `WARM_UP` frames that are not counted.
+fn steady(world: &mut World, mut frame: impl FnMut(&mut World)) -> usize {
+    for _ in 0..WARM_UP {
+        world.update(DT);
+        frame(world);
+    }
+    allocations(|| {
+        for _ in 0..MEASURED {
+            world.update(DT);
+            frame(world);
+        }
+    })
+}
+
+/// wgpu's share, as [`steady`] counts it: `WARM_UP` whole frames, then per
+/// frame the recording (the update and `World::draw` into the renderer) and,
+/// apart, wgpu's own encoding and submission. Returns (recording, submission).
+fn wgpu_steady(
+    wgpu: &mut farol_wgpu::WgpuRenderer,
+    target: &farol_wgpu::OffscreenTarget,
+    world: &mut World,
+) -> (usize, usize) {
+    for _ in 0..WARM_UP {
+        world.update(DT);
+        wgpu.render(world, target).unwrap();
+    }
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let (mut record, mut submit) = (0, 0);
+    for _ in 0..MEASURED {
+        record += allocations(|| {
+            world.update(DT);
+            wgpu.record(world, format).unwrap();
+        });
+        let (color, depth) = target.views();
+        submit += allocations(|| wgpu.submit(color, depth));
+    }
+    (record, submit)
+}
 
 #[test]
 fn steady_state_frames_do_not_allocate() {
     // Core: update + draw + prepare into a shader that keeps nothing.
-    let mut world = demo_world_with_stream();
     let mut null = farol_bench::NullRenderer::default();
-    for _ in 0..WARM_UP {
-        world.update(1.0 / 30.0);
-        world.draw(&mut null).unwrap();
-    }
-    let core = allocations(|| {
-        for _ in 0..MEASURED {
-            world.update(1.0 / 30.0);
-            world.draw(&mut null).unwrap();
-        }
+    let core = steady(&mut demo_world_with_stream(), |w| {
+        w.draw(&mut null).unwrap();
     });
 
     // GL: the renderer's whole frame (uniforms, state, draw calls, error check).
@@ -130,31 +164,13 @@ fn steady_state_frames_do_not_allocate() {
         "llvmpipe gives a robust context"
     );
     let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
-    let mut world = demo_world();
-    for _ in 0..WARM_UP {
-        world.update(1.0 / 30.0);
-        gl.render(&mut world, &target).unwrap();
-    }
-    let gl_frame = allocations(|| {
-        for _ in 0..MEASURED {
-            world.update(1.0 / 30.0);
-            gl.render(&mut world, &target).unwrap();
-        }
-    });
+    let gl_frame = steady(&mut demo_world(), |w| gl.render(w, &target).unwrap());
     // With the stream: each frame rewrites its two GL buffers with
     // glBufferSubData, in storage made for streaming (DYNAMIC_DRAW, sized
     // for the buffer's reserve). (When the first upload made STATIC_DRAW
     // storage of the exact size, this counted 43 over 20 frames.)
-    let mut streaming = demo_world_with_stream();
-    for _ in 0..WARM_UP {
-        streaming.update(1.0 / 30.0);
-        gl.render(&mut streaming, &target).unwrap();
-    }
-    let gl_stream = allocations(|| {
-        for _ in 0..MEASURED {
-            streaming.update(1.0 / 30.0);
-            gl.render(&mut streaming, &target).unwrap();
-        }
+    let gl_stream = steady(&mut demo_world_with_stream(), |w| {
+        gl.render(w, &target).unwrap();
     });
 
     // wgpu: recording the frame (World::draw into the renderer); then, measured
@@ -163,21 +179,7 @@ fn steady_state_frames_do_not_allocate() {
     let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
     let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
     let mut world = demo_world_with_stream();
-    for _ in 0..WARM_UP {
-        world.update(1.0 / 30.0);
-        wgpu.render(&mut world, &target).unwrap();
-    }
-    let format = wgpu::TextureFormat::Rgba8Unorm;
-    let mut wgpu_record = 0;
-    let mut wgpu_submit = 0;
-    for _ in 0..MEASURED {
-        wgpu_record += allocations(|| {
-            world.update(1.0 / 30.0);
-            wgpu.record(&mut world, format).unwrap();
-        });
-        let (color, depth) = target.views();
-        wgpu_submit += allocations(|| wgpu.submit(color, depth));
-    }
+    let (wgpu_record, wgpu_submit) = wgpu_steady(&mut wgpu, &target, &mut world);
     println!(
         "allocations over {MEASURED} steady-state frames: core {core}, gl {gl_frame} \
          (with the stream: {gl_stream}), wgpu recording {wgpu_record}, \
@@ -223,51 +225,19 @@ fn steady_particle_frames_do_not_allocate() {
     };
     let mut world = particle_world();
     let mut null = farol_bench::NullRenderer::default();
-    for _ in 0..WARM_UP {
-        world.update(1.0 / 30.0);
-        world.draw(&mut null).unwrap();
-    }
-    let core = allocations(|| {
-        for _ in 0..MEASURED {
-            world.update(1.0 / 30.0);
-            world.draw(&mut null).unwrap();
-        }
-    });
+    let core = steady(&mut world, |w| w.draw(&mut null).unwrap());
     assert!(live(&world) > 10, "{} particles", live(&world));
 
     let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
     let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
     let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
-    let mut world = particle_world();
-    for _ in 0..WARM_UP {
-        world.update(1.0 / 30.0);
-        wgpu.render(&mut world, &target).unwrap();
-    }
-    let format = wgpu::TextureFormat::Rgba8Unorm;
-    let mut wgpu_record = 0;
-    for _ in 0..MEASURED {
-        wgpu_record += allocations(|| {
-            world.update(1.0 / 30.0);
-            wgpu.record(&mut world, format).unwrap();
-        });
-        let (color, depth) = target.views();
-        wgpu.submit(color, depth);
-    }
+    let (wgpu_record, _) = wgpu_steady(&mut wgpu, &target, &mut particle_world());
 
     let ctx = farol_gl::HeadlessGl::new().unwrap();
     let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
     let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
     let mut world = particle_world();
-    for _ in 0..WARM_UP {
-        world.update(1.0 / 30.0);
-        gl.render(&mut world, &target).unwrap();
-    }
-    let gl_frame = allocations(|| {
-        for _ in 0..MEASURED {
-            world.update(1.0 / 30.0);
-            gl.render(&mut world, &target).unwrap();
-        }
-    });
+    let gl_frame = steady(&mut world, |w| gl.render(w, &target).unwrap());
     println!(
         "allocations over {MEASURED} frames of p6 ({} live particles at the end): core {core}, \
          wgpu recording {wgpu_record}, gl {gl_frame}",
