@@ -47,20 +47,7 @@ pub fn against_oracle(
     oracle: &Oracle,
     tolerance: u8,
 ) -> (Difference, image::RgbaImage) {
-    let (w, h) = actual.dimensions();
-    let mut expected = image::RgbaImage::new(w, h);
-    let mut d = Difference::default();
-    let mut sum = 0;
-    for y in 0..h {
-        for x in 0..w {
-            if let Some(want) = oracle.interior_pixel(x, y) {
-                expected.put_pixel(x, y, image::Rgba(want));
-                accumulate(&mut d, &mut sum, actual.get_pixel(x, y).0, want, tolerance);
-            }
-        }
-    }
-    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
-    (d, expected)
+    against_oracle_layered(actual, oracle, tolerance, 0)
 }
 
 /// [`against_oracle`] where `per_layer` more is allowed for each fragment

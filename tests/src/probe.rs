@@ -256,15 +256,10 @@ impl Oracle {
         shade(&fragment, d.shininess, d.ambient, &d.lights)
     }
 
-    /// `Some(rgba8)` when pixel `(x, y)` and its eight neighbours one pixel
+    /// The hit at pixel `(x, y)` when it and its eight neighbours one pixel
     /// away were written by the same draws, the last at a similar distance:
     /// away from silhouettes, where rasterization coverage and the oracle
-    /// agree.
-    pub fn interior_pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
-        self.interior_hit(x, y).map(|h| h.color)
-    }
-
-    /// [`Oracle::interior_pixel`]'s hit, with its layers.
+    /// agree. `None` elsewhere.
     pub fn interior_hit(&self, x: u32, y: u32) -> Option<Hit> {
         let centre = self.pixel(x, y)?;
         for (dx, dy) in [
