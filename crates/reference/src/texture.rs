@@ -184,31 +184,25 @@ impl CubeTexture {
 
 /// Bilinear sample, clamped to the edge; texel centres at half-integers.
 fn bilinear_clamped(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
-    let (w, h) = image.dimensions();
-    let s = uv.x * w as f32 - 0.5;
-    let t = uv.y * h as f32 - 0.5;
-    let (s0, t0) = (s.floor(), t.floor());
-    let (fs, ft) = (s - s0, t - t0);
-    let texel = |x: f32, y: f32| {
-        let xi = (x as i64).clamp(0, i64::from(w) - 1) as u32;
-        let yi = (y as i64).clamp(0, i64::from(h) - 1) as u32;
-        Vec4::from_array(image.get_pixel(xi, yi).0.map(|c| f32::from(c) / 255.0))
-    };
-    let near = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
-    let far = texel(s0, t0 + 1.0).lerp(texel(s0 + 1.0, t0 + 1.0), fs);
-    near.lerp(far, ft)
+    bilinear_wrapped(image, uv, |i, n| i.clamp(0, n - 1))
 }
 
 /// Bilinear sample of one level, repeat wrap; texel centres at half-integers.
 fn bilinear(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
+    bilinear_wrapped(image, uv, i64::rem_euclid)
+}
+
+/// Bilinear sample with texel centres at half-integers, the texel index
+/// brought into `0..n` by `wrap(index, n)`.
+fn bilinear_wrapped(image: &image::RgbaImage, uv: Vec2, wrap: impl Fn(i64, i64) -> i64) -> Vec4 {
     let (w, h) = image.dimensions();
     let s = uv.x * w as f32 - 0.5;
     let t = uv.y * h as f32 - 0.5;
     let (s0, t0) = (s.floor(), t.floor());
     let (fs, ft) = (s - s0, t - t0);
     let texel = |x: f32, y: f32| {
-        let xi = (x as i64).rem_euclid(i64::from(w)) as u32;
-        let yi = (y as i64).rem_euclid(i64::from(h)) as u32;
+        let xi = wrap(x as i64, i64::from(w)) as u32;
+        let yi = wrap(y as i64, i64::from(h)) as u32;
         Vec4::from_array(image.get_pixel(xi, yi).0.map(|c| f32::from(c) / 255.0))
     };
     let near = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
