@@ -264,29 +264,23 @@ pub struct MaterialSection {
 }
 
 impl MaterialSection {
-    /// The material, its texture resolved against `base_dir`.
+    /// The material, its texture resolved against `base_dir`: the fields
+    /// set as a mesh file's `<material>` sets them
+    /// ([`farol_mesh_xml::MaterialElement::apply_to`]).
     pub fn material(&self, base_dir: &Path) -> farol_core::Material {
-        let mut m = farol_core::Material::new();
+        let mut m = farol_mesh_xml::MaterialElement {
+            color: self.color,
+            // Validated to 0..=255 when the file is parsed.
+            shininess: self.shininess.map(|s| s as u8),
+            blend: self.blend.map(BlendMode::from),
+            culling: self.culling,
+            depth_write: self.depth_write,
+            lighting: self.lighting,
+            ..Default::default()
+        }
+        .to_material(base_dir);
         if let Some(t) = &self.texture {
             m.set_texture(Some(farol_core::TextureSource::Image(base_dir.join(t))));
-        }
-        if let Some(c) = self.color {
-            m.set_color(farol_core::glam::Vec4::from_array(c));
-        }
-        if let Some(s) = self.shininess {
-            m.set_shininess(s.min(255) as u8);
-        }
-        if let Some(b) = self.blend {
-            m.set_blend(b.into());
-        }
-        if let Some(c) = self.culling {
-            m.set_culling(c);
-        }
-        if let Some(d) = self.depth_write {
-            m.set_depth_write(d);
-        }
-        if let Some(l) = self.lighting {
-            m.set_lighting(l);
         }
         m
     }
