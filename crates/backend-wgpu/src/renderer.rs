@@ -1127,15 +1127,22 @@ fn make(
     bytes: &[u8],
     usage: wgpu::BufferUsages,
 ) -> wgpu::Buffer {
-    let b = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(label),
-        size: (bytes.len() as u64)
-            .next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
-            .max(4),
-        usage: usage | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    write(queue, &b, bytes);
+    make_with_room(device, queue, label, bytes, 0, usage)
+}
+
+/// [`make`] with room for at least `room` bytes (a stream's reserve).
+fn make_with_room(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    bytes: &[u8],
+    room: u64,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    let b = sized(device, label, (bytes.len() as u64).max(room), usage);
+    if !bytes.is_empty() {
+        write(queue, &b, bytes);
+    }
     b
 }
 
@@ -1165,11 +1172,7 @@ fn upload_mesh(
     // has reserved, so growing within it needs no new GPU buffer.
     let streamed = buffer.generation() > 0;
     let with_room = |bytes: &[u8], room: usize, label, usage| {
-        let b = sized(device, label, (bytes.len().max(room)) as u64, usage);
-        if !bytes.is_empty() {
-            write(queue, &b, bytes);
-        }
-        b
+        make_with_room(device, queue, label, bytes, room as u64, usage)
     };
     let room = |capacity: usize, size: usize| if streamed { capacity * size } else { 0 };
     let colors = buffer.colors().map(|c| {
