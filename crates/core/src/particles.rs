@@ -36,11 +36,10 @@ pub const MAX_RATE: f32 = 600_000.0;
 pub fn unit_quad() -> &'static Arc<Buffer> {
     static QUAD: OnceLock<Arc<Buffer>> = OnceLock::new();
     QUAD.get_or_init(|| {
-        let mut vertices = Vec::with_capacity(4);
-        let mut indices = Vec::with_capacity(6);
-        push_quad(&mut vertices, &mut indices, &Mat4::IDENTITY);
+        let vertices = CORNERS.map(|(corner, uv)| Vertex::new(corner.extend(0.0), uv, Vec3::Z));
         #[allow(clippy::expect_used)] // six indices below four vertices
-        let quad = Buffer::new(vertices, indices).expect("the unit quad is valid");
+        let quad =
+            Buffer::new(vertices.to_vec(), QUAD_INDICES.to_vec()).expect("the unit quad is valid");
         Arc::new(quad)
     })
 }
@@ -53,16 +52,8 @@ const CORNERS: [(Vec2, Vec2); 4] = [
     (Vec2::new(-0.5, 0.5), Vec2::new(0.0, 1.0)),
 ];
 
-/// Appends the unit quad through `model`: four vertices, two triangles.
-fn push_quad(vertices: &mut Vec<Vertex>, indices: &mut Vec<u32>, model: &Mat4) {
-    let first = vertices.len() as u32;
-    let normal = model.transform_vector3(Vec3::Z).normalize_or(Vec3::Z);
-    for (corner, uv) in CORNERS {
-        let p = model.transform_point3(corner.extend(0.0));
-        vertices.push(Vertex::new(p, uv, normal));
-    }
-    indices.extend_from_slice(&[first, first + 1, first + 2, first, first + 2, first + 3]);
-}
+/// The quad's two counter-clockwise triangles over [`CORNERS`].
+const QUAD_INDICES: [u32; 6] = [0, 1, 2, 0, 2, 3];
 
 /// A float's bits as an integer that sorts as the floats do (negative
 /// below positive; NaN past infinity).
@@ -340,7 +331,10 @@ fn check_components(name: &str, min: &[f32], max: &[f32]) -> Result<(), EmitterE
 ///    a; its size is the texture's pixel size × scale;
 /// 3. every particle is updated ([`Particle::update`]) and the dead are
 ///    removed, emitting or not.
-#[derive(Debug)]
+///
+/// A clone shares its original's streams until either writes one: the
+/// writer then makes its own.
+#[derive(Debug, Clone)]
 pub struct Emitter {
     /// The particles' material (its colour multiplies each particle's).
     pub material: Material,
@@ -365,32 +359,6 @@ pub struct Emitter {
     /// [`ordered_bits`] then its index; and the radix sort's second buffer.
     order: Vec<u64>,
     scratch: Vec<u64>,
-}
-
-impl Clone for Emitter {
-    /// A copy with the same particles and generator state; its streams are
-    /// its own (made on its first draw).
-    fn clone(&self) -> Self {
-        Self {
-            material: self.material.clone(),
-            autofade: self.autofade,
-            rate: self.rate,
-            velocity: self.velocity,
-            spin_velocity: self.spin_velocity,
-            scale: self.scale,
-            lifetime: self.lifetime,
-            color: self.color,
-            emitting: self.emitting,
-            carry: self.carry,
-            rng: self.rng.clone(),
-            sprite: self.sprite,
-            particles: self.particles.clone(),
-            warned_full: self.warned_full,
-            streams: Vec::new(),
-            order: Vec::new(),
-            scratch: Vec::new(),
-        }
-    }
 }
 
 impl Emitter {
@@ -609,7 +577,8 @@ impl Emitter {
         }
         radix_sort_by_high_half(&mut self.order, &mut self.scratch);
         if Arc::get_mut(&mut self.streams[pass]).is_none() {
-            // Someone kept the last frame's stream: write a new one.
+            // Someone holds the last frame's stream (a clone of this
+            // emitter, a recorder): write a new one.
             self.streams[pass] = Arc::new(Buffer::default());
         }
         let stream = Arc::get_mut(&mut self.streams[pass])?;
@@ -651,7 +620,7 @@ impl Emitter {
                 indices.clear();
                 for q in 0..n as u32 {
                     let f = 4 * q;
-                    indices.extend_from_slice(&[f, f + 1, f + 2, f, f + 2, f + 3]);
+                    indices.extend_from_slice(&QUAD_INDICES.map(|i| f + i));
                 }
             }
             Some((lo, hi))
