@@ -278,15 +278,17 @@ impl World {
         device.begin_pass(pass, &self.state)?;
         self.transparent.clear();
         for (index, (_, e)) in self.entities.iter().enumerate() {
+            let Some(model) = model_matrix(e, &self.state.view) else {
+                continue;
+            };
+            self.state.model = model;
             let mut p = 0;
-            while let Some((buffer, material, model)) = drawable(e, p, pass_index, &self.state.view)
-            {
+            while let Some((buffer, material)) = drawn_part(e, p, pass_index) {
                 let part = p;
                 p += 1;
                 if samples_own_target(material, pass) {
                     continue;
                 }
-                self.state.model = model;
                 if material.is_transparent() {
                     let centre = (self.state.view * model).transform_point3(buffer.centre());
                     self.transparent.push((centre.z, index as u32, part));
@@ -301,7 +303,10 @@ impl World {
             .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
         for &(_, index, p) in &self.transparent {
             let e = &self.entities[index as usize].1;
-            if let Some((buffer, material, model)) = drawable(e, p, pass_index, &self.state.view) {
+            if let (Some(model), Some((buffer, material))) = (
+                model_matrix(e, &self.state.view),
+                drawn_part(e, p, pass_index),
+            ) {
                 self.state.model = model;
                 device.draw(&draw_of(buffer, material, &self.state, pass))?;
             }
@@ -349,31 +354,38 @@ fn samples_own_target(material: &Material, pass: &Pass) -> bool {
     }
 }
 
-/// Draw `part` of entity `e` in camera pass `pass` seen through `view`: its
-/// geometry, its material and its model matrix. A model has one per mesh
-/// part; a billboard one, the shared quad turned to the camera; an emitter
-/// one, the stream it wrote for this pass (in world space), while it has
+/// The model matrix entity `e` draws with, seen through `view`, once for
+/// all its parts: a model's transform; a billboard's, turned to the camera;
+/// the identity for an emitter (its stream is in world space). `None` for
+/// what does not draw.
+fn model_matrix(e: &crate::Entity, view: &Mat4) -> Option<Mat4> {
+    match e.kind() {
+        EntityKind::Model(_) => Some(e.transform.matrix()),
+        EntityKind::Billboard(b) => Some(b.model_matrix(view, &e.transform)),
+        EntityKind::Emitter(_) => Some(Mat4::IDENTITY),
+        EntityKind::Empty | EntityKind::Camera(_) | EntityKind::Light(_) => None,
+    }
+}
+
+/// Draw `part` of entity `e` in camera pass `pass`: its geometry and its
+/// material. A model has one per mesh part; a billboard one, the shared
+/// quad; an emitter one, the stream it wrote for this pass, while it has
 /// particles. `None` past the last.
-fn drawable<'a>(
-    e: &'a crate::Entity,
+fn drawn_part(
+    e: &crate::Entity,
     part: u32,
     pass: usize,
-    view: &Mat4,
-) -> Option<(&'a std::sync::Arc<Buffer>, &'a Material, Mat4)> {
+) -> Option<(&std::sync::Arc<Buffer>, &Material)> {
     match e.kind() {
         EntityKind::Model(model) => model
             .mesh
             .parts
             .get(part as usize)
-            .map(|p| (&p.buffer, &p.material, e.transform.matrix())),
-        EntityKind::Billboard(b) if part == 0 => Some((
-            crate::particles::unit_quad(),
-            &b.material,
-            b.model_matrix(view, &e.transform),
-        )),
-        EntityKind::Emitter(em) if part == 0 && !em.particles().is_empty() => em
-            .stream(pass)
-            .map(|stream| (stream, &em.material, Mat4::IDENTITY)),
+            .map(|p| (&p.buffer, &p.material)),
+        EntityKind::Billboard(b) if part == 0 => Some((crate::particles::unit_quad(), &b.material)),
+        EntityKind::Emitter(em) if part == 0 && !em.particles().is_empty() => {
+            em.stream(pass).map(|stream| (stream, &em.material))
+        }
         _ => None,
     }
 }
