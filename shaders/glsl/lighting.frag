@@ -1,6 +1,8 @@
 #version 330 core
 // farol's lighting shader, fragment stage: per-fragment Blinn-Phong in eye space,
-// exactly farol_core::lighting::shade (crates/core/src/lighting.rs).
+// exactly farol_core::lighting::shade (crates/core/src/lighting.rs), with
+// Practice 7's normal map (lighting::normal_mapped) and reflection and
+// refraction (lighting::environment).
 // MAX_LIGHTS is not written here: the backend defines it from farol-core.
 
 struct Light {
@@ -13,12 +15,23 @@ uniform vec3 ambient;
 uniform int numLights;
 uniform vec4 materialColor;
 uniform float shininess;
-uniform int useTexture;
+uniform int useTexture;        // 0 none, 1 2D (texSampler), 2 cube map (cubeSampler)
+uniform int useNormalTexture;
+uniform int useReflectTexture;
+uniform int useRefractTexture;
+uniform float refractCoef;     // eta
+uniform mat3 eyeToWorld;       // eye-space directions to world space
 uniform sampler2D texSampler;
+uniform sampler2D normalSampler;
+uniform samplerCube reflectSampler;
+uniform samplerCube refractSampler;
+uniform samplerCube cubeSampler;
 uniform Light lights[MAX_LIGHTS];
 
 in vec3 fpos;
 in vec3 fnormal;
+in vec3 ftangent;
+in vec3 fobject;
 in vec2 ftex;
 flat in vec4 fcolor;
 
@@ -28,29 +41,48 @@ void main() {
     vec4 base = materialColor * fcolor;
     if (useTexture == 1) {
         base *= texture(texSampler, ftex);
-    }
-    if (numLights <= 0) {
-        fragColor = base;
-        return;
+    } else if (useTexture == 2) {
+        base *= textureLod(cubeSampler, fobject, 0.0);
     }
     vec3 N = normalize(fnormal);
+    if (useNormalTexture == 1) {
+        vec3 T = normalize(ftangent);
+        vec3 B = cross(N, T);
+        vec3 n = 2.0 * texture(normalSampler, ftex).rgb - 1.0;
+        N = normalize(n.x * T + n.y * B + n.z * N);
+    }
     vec3 V = normalize(fpos); // from the eye toward the fragment
-    vec3 diffuse = ambient;
-    float specular = 0.0;
-    for (int i = 0; i < numLights; ++i) {
-        vec3 L = lights[i].vector.xyz;
-        float att = 1.0;
-        if (lights[i].vector.w == 1.0) {
-            L -= fpos;
-            att = 1.0 / (1.0 + lights[i].linearAtt * length(L));
+    vec4 color = base;
+    if (numLights > 0) {
+        vec3 diffuse = ambient;
+        float specular = 0.0;
+        for (int i = 0; i < numLights; ++i) {
+            vec3 L = lights[i].vector.xyz;
+            float att = 1.0;
+            if (lights[i].vector.w == 1.0) {
+                L -= fpos;
+                att = 1.0 / (1.0 + lights[i].linearAtt * length(L));
+            }
+            L = normalize(L);
+            float NdotL = max(dot(N, L), 0.0);
+            diffuse += NdotL * lights[i].color * att;
+            if (shininess > 0.0 && NdotL > 0.0) {
+                vec3 H = normalize(L - V);
+                specular += pow(max(dot(N, H), 0.0), shininess) * att;
+            }
         }
-        L = normalize(L);
-        float NdotL = max(dot(N, L), 0.0);
-        diffuse += NdotL * lights[i].color * att;
-        if (shininess > 0.0 && NdotL > 0.0) {
-            vec3 H = normalize(L - V);
-            specular += pow(max(dot(N, H), 0.0), shininess) * att;
+        color = base * vec4(diffuse, 1.0) + vec4(vec3(specular), 0.0);
+    }
+    if (useReflectTexture == 1) {
+        vec4 r = textureLod(reflectSampler, eyeToWorld * reflect(V, N), 0.0);
+        color.rgb = mix(color.rgb, r.rgb, r.a);
+    }
+    if (useRefractTexture == 1) {
+        vec3 d = refract(V, N, refractCoef);
+        if (d != vec3(0.0)) { // total internal reflection: nothing refracts
+            vec4 r = textureLod(refractSampler, eyeToWorld * d, 0.0);
+            color.rgb = mix(color.rgb, r.rgb, r.a);
         }
     }
-    fragColor = base * vec4(diffuse, 1.0) + vec4(vec3(specular), 0.0);
+    fragColor = color;
 }

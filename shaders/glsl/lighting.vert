@@ -10,16 +10,21 @@ uniform mat3 normalMatrix;
 in vec3 vpos;
 in vec2 vtex;
 in vec3 vnormal;
+in vec3 vtangent; // zero where the buffer has no tangents (then unused)
 in vec4 vcolor;   // white where the buffer has no colours
 
-out vec3 fpos;    // eye-space position P
-out vec3 fnormal; // eye-space normal, normalized here and again per fragment
+out vec3 fpos;     // eye-space position P
+out vec3 fnormal;  // eye-space normal, normalized here and again per fragment
+out vec3 ftangent; // eye-space tangent (normal matrix), normalized per fragment
+out vec3 fobject;  // object-space position: a cube-map colour texture's lookup
 out vec2 ftex;
 flat out vec4 fcolor; // one colour a triangle: farol writes the same to all three
 
 void main() {
     fpos = (modelView * vec4(vpos, 1.0)).xyz;
     fnormal = normalize(normalMatrix * vnormal);
+    ftangent = normalMatrix * vtangent;
+    fobject = vpos;
     ftex = vtex;
     fcolor = vcolor;
     gl_Position = mvp * vec4(vpos, 1.0);

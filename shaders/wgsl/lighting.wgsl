@@ -1,5 +1,7 @@
 // farol's lighting shader in WGSL: per-fragment Blinn-Phong in eye space,
-// exactly farol_core::lighting::shade (crates/core/src/lighting.rs).
+// exactly farol_core::lighting::shade (crates/core/src/lighting.rs), with
+// Practice 7's normal map (lighting::normal_mapped) and reflection and
+// refraction (lighting::environment).
 //
 // The members of `Uniforms` are those of farol_core::program::LIGHTING, in its
 // order and with its names (crates/core/src/program.rs); the backend checks
@@ -20,7 +22,12 @@ struct Uniforms {
     numLights: i32,
     materialColor: vec4<f32>,
     shininess: f32,
-    useTexture: i32,
+    useTexture: i32,        // 0 none, 1 2D (texSampler), 2 cube map (cubeSampler)
+    useNormalTexture: i32,
+    useReflectTexture: i32,
+    useRefractTexture: i32,
+    refractCoef: f32,       // eta
+    eyeToWorld: mat3x3<f32>, // eye-space directions to world space
     lights: array<Light, MAX_LIGHTS>,
 }
 
@@ -31,22 +38,34 @@ struct Uniforms {
 override flip_y: f32 = 1.0;
 @group(1) @binding(0) var texSampler: sampler;
 @group(1) @binding(1) var texImage: texture_2d<f32>;
+@group(1) @binding(2) var normalSampler: sampler;
+@group(1) @binding(3) var normalImage: texture_2d<f32>;
+@group(1) @binding(4) var reflectSampler: sampler;
+@group(1) @binding(5) var reflectImage: texture_cube<f32>;
+@group(1) @binding(6) var refractSampler: sampler;
+@group(1) @binding(7) var refractImage: texture_cube<f32>;
+@group(1) @binding(8) var cubeSampler: sampler;
+@group(1) @binding(9) var cubeImage: texture_cube<f32>;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) fpos: vec3<f32>,    // eye-space position P
-    @location(1) fnormal: vec3<f32>, // eye-space normal, normalized here and again per fragment
+    @location(0) fpos: vec3<f32>,     // eye-space position P
+    @location(1) fnormal: vec3<f32>,  // eye-space normal, normalized here and again per fragment
     @location(2) ftex: vec2<f32>,
     // Flat: one colour a triangle (which vertex is the device's to choose;
     // farol writes the same colour to all three).
     @location(3) @interpolate(flat, either) fcolor: vec4<f32>,
+    @location(4) ftangent: vec3<f32>, // eye-space tangent (normal matrix), normalized per fragment
+    @location(5) fobject: vec3<f32>,  // object-space position: a cube-map colour texture's lookup
 }
 
 @vertex
-fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>, @location(3) vtangent: vec3<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
     var out: VertexOut;
     out.fpos = (u.modelView * vec4<f32>(vpos, 1.0)).xyz;
     out.fnormal = normalize(u.normalMatrix * vnormal);
+    out.ftangent = u.normalMatrix * vtangent;
+    out.fobject = vpos;
     out.ftex = vtex;
     out.fcolor = vcolor;
     let clip = u.mvp * vec4<f32>(vpos, 1.0);
@@ -58,33 +77,52 @@ fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     var base = u.materialColor * in.fcolor;
-    // Sampled unconditionally (uniform control flow); used only with a texture.
-    let texel = textureSample(texImage, texSampler, in.ftex);
+    // Branches on uniforms are uniform control flow: samples may sit in them.
     if (u.useTexture == 1) {
-        base = base * texel;
+        base = base * textureSample(texImage, texSampler, in.ftex);
+    } else if (u.useTexture == 2) {
+        base = base * textureSampleLevel(cubeImage, cubeSampler, in.fobject, 0.0);
     }
-    if (u.numLights <= 0) {
-        return base;
+    var N = normalize(in.fnormal);
+    if (u.useNormalTexture == 1) {
+        let T = normalize(in.ftangent);
+        let B = cross(N, T);
+        let n = 2.0 * textureSample(normalImage, normalSampler, in.ftex).rgb - 1.0;
+        N = normalize(n.x * T + n.y * B + n.z * N);
     }
-    let N = normalize(in.fnormal);
     let V = normalize(in.fpos); // from the eye toward the fragment
-    var diffuse = u.ambient;
-    var specular = 0.0;
-    for (var i = 0; i < u.numLights; i++) {
-        let light = u.lights[i];
-        var L = light.vector.xyz;
-        var att = 1.0;
-        if (light.vector.w == 1.0) {
-            L = L - in.fpos;
-            att = 1.0 / (1.0 + light.linearAtt * length(L));
+    var color = base;
+    if (u.numLights > 0) {
+        var diffuse = u.ambient;
+        var specular = 0.0;
+        for (var i = 0; i < u.numLights; i++) {
+            let light = u.lights[i];
+            var L = light.vector.xyz;
+            var att = 1.0;
+            if (light.vector.w == 1.0) {
+                L = L - in.fpos;
+                att = 1.0 / (1.0 + light.linearAtt * length(L));
+            }
+            L = normalize(L);
+            let NdotL = max(dot(N, L), 0.0);
+            diffuse += NdotL * light.color * att;
+            if (u.shininess > 0.0 && NdotL > 0.0) {
+                let H = normalize(L - V);
+                specular += pow(max(dot(N, H), 0.0), u.shininess) * att;
+            }
         }
-        L = normalize(L);
-        let NdotL = max(dot(N, L), 0.0);
-        diffuse += NdotL * light.color * att;
-        if (u.shininess > 0.0 && NdotL > 0.0) {
-            let H = normalize(L - V);
-            specular += pow(max(dot(N, H), 0.0), u.shininess) * att;
+        color = base * vec4<f32>(diffuse, 1.0) + vec4<f32>(vec3<f32>(specular), 0.0);
+    }
+    if (u.useReflectTexture == 1) {
+        let r = textureSampleLevel(reflectImage, reflectSampler, u.eyeToWorld * reflect(V, N), 0.0);
+        color = vec4<f32>(mix(color.rgb, r.rgb, r.a), color.a);
+    }
+    if (u.useRefractTexture == 1) {
+        let d = refract(V, N, u.refractCoef);
+        if (any(d != vec3<f32>(0.0))) { // total internal reflection: nothing refracts
+            let r = textureSampleLevel(refractImage, refractSampler, u.eyeToWorld * d, 0.0);
+            color = vec4<f32>(mix(color.rgb, r.rgb, r.a), color.a);
         }
     }
-    return base * vec4<f32>(diffuse, 1.0) + vec4<f32>(vec3<f32>(specular), 0.0);
+    return color;
 }

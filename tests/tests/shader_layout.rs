@@ -37,6 +37,10 @@ fn type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
             columns: VectorSize::Quad,
             ..
         } => "mat4".into(),
+        TypeInner::Image {
+            dim: naga::ImageDimension::Cube,
+            ..
+        } => "samplerCube".into(),
         TypeInner::Image { .. } | TypeInner::Sampler { .. } => "sampler2D".into(),
         TypeInner::Array {
             base,
@@ -100,7 +104,8 @@ fn expected_attributes(interface: &ProgramInterface) -> Vec<(u32, String)> {
 /// naga's GLSL front end reads Vulkan-flavoured GLSL: give it the version it
 /// knows, a binding for each plain uniform (it wants one), core's MAX_LIGHTS
 /// (as the GL backend does), and — since it does not implement combined
-/// samplers — `sampler2D x` as a `texture2D x` plus a separate sampler.
+/// samplers — `sampler2D x` as a `texture2D x` plus a separate sampler (and
+/// `samplerCube x` as a `textureCube x`).
 /// Nothing else of the source changes.
 fn parse_glsl(stage: naga::ShaderStage, source: &str) -> naga::Module {
     let mut binding = 0;
@@ -110,19 +115,22 @@ fn parse_glsl(stage: naga::ShaderStage, source: &str) -> naga::Module {
         1,
     );
     for line in source.lines() {
-        if let Some(name) = line
-            .strip_prefix("uniform sampler2D ")
-            .and_then(|r| r.strip_suffix(';'))
-        {
-            text = text
-                .replace(
+        for (sampler, texture) in [("sampler2D", "texture2D"), ("samplerCube", "textureCube")] {
+            if let Some(name) = line
+                .strip_prefix(&format!("uniform {sampler} "))
+                .and_then(|r| r.strip_suffix(';'))
+            {
+                text = text.replace(
                     line,
-                    &format!("uniform texture2D {name};\nuniform sampler naga_separate_sampler;"),
-                )
-                .replace(
-                    &format!("texture({name},"),
-                    &format!("texture(sampler2D({name}, naga_separate_sampler),"),
+                    &format!("uniform {texture} {name};\nuniform sampler naga_separate_sampler;"),
                 );
+                for call in ["texture", "textureLod"] {
+                    text = text.replace(
+                        &format!("{call}({name},"),
+                        &format!("{call}({sampler}({name}, naga_separate_sampler),"),
+                    );
+                }
+            }
         }
     }
     let text: String = text

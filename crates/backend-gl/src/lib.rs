@@ -81,6 +81,16 @@ pub const DEPTH_FRAG: ShaderSource = ShaderSource::new(
     "shaders/glsl/depth.frag",
     include_str!("../../../shaders/glsl/depth.frag"),
 );
+/// The skybox's vertex stage, as shipped.
+pub const SKYBOX_VERT: ShaderSource = ShaderSource::new(
+    "shaders/glsl/skybox.vert",
+    include_str!("../../../shaders/glsl/skybox.vert"),
+);
+/// The skybox's fragment stage, as shipped.
+pub const SKYBOX_FRAG: ShaderSource = ShaderSource::new(
+    "shaders/glsl/skybox.frag",
+    include_str!("../../../shaders/glsl/skybox.frag"),
+);
 
 /// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
 pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSource) {
@@ -88,5 +98,6 @@ pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSou
         farol_core::Builtin::Lighting => (LIGHTING_VERT, LIGHTING_FRAG),
         farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
         farol_core::Builtin::DepthOnly => (DEPTH_VERT, DEPTH_FRAG),
+        farol_core::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
     }
 }

@@ -58,6 +58,11 @@ pub const DEPTH_WGSL: &str = include_str!("../../../shaders/wgsl/depth.wgsl");
 /// Its file name, for errors.
 pub const DEPTH_WGSL_FILE: &str = "shaders/wgsl/depth.wgsl";
 
+/// The skybox as shipped: `shaders/wgsl/skybox.wgsl`.
+pub const SKYBOX_WGSL: &str = include_str!("../../../shaders/wgsl/skybox.wgsl");
+/// Its file name, for errors.
+pub const SKYBOX_WGSL_FILE: &str = "shaders/wgsl/skybox.wgsl";
+
 /// `source` with `const MAX_LIGHTS: u32 = …;` from farol-core prepended.
 pub fn with_defines(source: &str) -> String {
     format!(

@@ -47,6 +47,12 @@ pub enum EntityKind {
     /// A source of particles (Practice 6; boxed: it is far larger than the
     /// other kinds).
     Emitter(Box<Emitter>),
+    /// A sky (Practice 7): a mesh, usually a cube of side ±1 wound inward,
+    /// drawn first in every camera pass, centred on the camera (its own
+    /// rotation and scale kept), with [`crate::Builtin::Skybox`] (unless its
+    /// material has a shader of its own): unlit, without depth writes, at
+    /// the far plane, so it never hides or clips the scene.
+    Skybox(Model),
 }
 
 /// Called once per frame with the entity and the frame's delta time in seconds.
@@ -106,6 +112,11 @@ impl Entity {
         Self::new(name, EntityKind::Emitter(Box::new(emitter)))
     }
 
+    /// A skybox entity ([`EntityKind::Skybox`]).
+    pub fn skybox(name: impl Into<String>, mesh: Arc<Mesh>) -> Self {
+        Self::new(name, EntityKind::Skybox(Model::new(mesh)))
+    }
+
     /// Places the entity.
     pub fn with_position(mut self, position: Vec3) -> Self {
         self.transform.position = position;
@@ -124,6 +135,14 @@ impl Entity {
     /// Replaces or removes the per-frame update hook.
     pub fn set_update(&mut self, update: Option<UpdateFn>) {
         self.update = update;
+    }
+
+    /// The sky's mesh, if this is a skybox entity.
+    pub fn as_skybox(&self) -> Option<&Model> {
+        match &self.kind {
+            EntityKind::Skybox(m) => Some(m),
+            _ => None,
+        }
     }
 
     /// What the entity is.

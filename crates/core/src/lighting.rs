@@ -15,6 +15,23 @@
 //!         H = normalize(L − normalize(P));  specular += max(N·H, 0)^shininess · att
 //! color = base · vec4(diffuse, 1) + vec4(specular, 0)     (base without lights)
 //! ```
+//!
+//! Practice 7 adds, in the same program:
+//!
+//! ```text
+//! normal map:  T = normalize(normalMatrix · tangent), B = cross(N, T),
+//!              n = 2 · rgb − 1,  N = normalize(n.x·T + n.y·B + n.z·N)
+//! base:        materialColor · vcolor · (texture(uv) or cube(object position))
+//! environment: I = normalize(P) (eye space: the eye is the origin)
+//!              c = mix(color, reflection.rgb, reflection.a)   reflection = cube(eyeToWorld · reflect(I, N))
+//!              c = mix(c, refraction.rgb, refraction.a)       refraction = cube(eyeToWorld · refract(I, N, η))
+//! ```
+//!
+//! The course computes `I = normalize(world position − eye)` and `n_w =
+//! mat3(model) · n`; farol uses the proper normal matrix and normalises, and
+//! looks up the same directions by turning the eye-space ones to world space
+//! (a rotation commutes with `reflect` and `refract`; the tests compare it
+//! with the world-space computation).
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
@@ -70,6 +87,45 @@ pub fn shade(fragment: &Fragment, shininess: f32, ambient: Vec3, lights: &[Light
         }
     }
     fragment.base_color * diffuse.extend(1.0) + Vec4::new(specular, specular, specular, 0.0)
+}
+
+/// The normal a normal map gives: `normalize(n.x·T + n.y·B + n.z·N)` with
+/// `n = 2·texel − 1`, `N` the normalized `normal`, `T` the normalized
+/// `tangent` and `B = cross(N, T)`. (Some of the course's students multiply
+/// by the transpose of `(T, B, N)`, which turns the map the wrong way.)
+pub fn normal_mapped(normal: Vec3, tangent: Vec3, texel: Vec3) -> Vec3 {
+    let n = normal.normalize();
+    let t = tangent.normalize();
+    let b = n.cross(t);
+    let m = 2.0 * texel - Vec3::ONE;
+    (m.x * t + m.y * b + m.z * n).normalize()
+}
+
+/// GLSL's `reflect(i, n)`: `i − 2·dot(n, i)·n` (`n` normalized).
+pub fn reflect(i: Vec3, n: Vec3) -> Vec3 {
+    i - 2.0 * n.dot(i) * n
+}
+
+/// GLSL's `refract(i, n, eta)`: the refracted direction for incident `i`
+/// and normal `n` (both normalized), or zero on total internal reflection.
+pub fn refract(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
+    let d = n.dot(i);
+    let k = 1.0 - eta * eta * (1.0 - d * d);
+    if k < 0.0 {
+        Vec3::ZERO
+    } else {
+        eta * i - (eta * d + k.sqrt()) * n
+    }
+}
+
+/// Practice 7's mix: `c = mix(lit, reflection.rgb, reflection.a)`, then
+/// `c = mix(c, refraction.rgb, refraction.a)`; alpha stays the lit colour's.
+pub fn environment(lit: Vec4, reflection: Option<Vec4>, refraction: Option<Vec4>) -> Vec4 {
+    let mut rgb = lit.truncate();
+    for sample in [reflection, refraction].into_iter().flatten() {
+        rgb = rgb.lerp(sample.truncate(), sample.w);
+    }
+    rgb.extend(lit.w)
 }
 
 /// Converts a colour to RGBA8 as a UNORM render target stores it: clamped to
@@ -176,6 +232,38 @@ mod tests {
             shade(&f, 8.0, Vec3::ZERO, &[oblique]),
             BASE * Vec4::new(0.5, 0.5, 0.5, 1.0) + Vec4::new(spec, spec, spec, 0.0),
         );
+    }
+
+    #[test]
+    fn a_flat_normal_map_keeps_the_normal_and_a_tilted_one_turns_toward_the_tangent() {
+        let (n, t) = (Vec3::new(0.0, 0.0, 2.0), Vec3::new(3.0, 0.0, 0.0));
+        assert!(normal_mapped(n, t, Vec3::new(0.5, 0.5, 1.0)).abs_diff_eq(Vec3::Z, 1e-6));
+        // (1, 0.5, 0.5) is +T; (0.5, 1, 0.5) is +B = cross(N, T) = +Y.
+        assert!(normal_mapped(n, t, Vec3::new(1.0, 0.5, 0.5)).abs_diff_eq(Vec3::X, 1e-6));
+        assert!(normal_mapped(n, t, Vec3::new(0.5, 1.0, 0.5)).abs_diff_eq(Vec3::Y, 1e-6));
+    }
+
+    #[test]
+    fn reflect_and_refract_follow_glsl() {
+        let i = Vec3::new(1.0, -1.0, 0.0).normalize();
+        assert!(reflect(i, Vec3::Y).abs_diff_eq(Vec3::new(1.0, 1.0, 0.0).normalize(), 1e-6));
+        // η = 1 goes straight on; Snell's law for η = 0.5: sin θt = η sin θi.
+        assert!(refract(i, Vec3::Y, 1.0).abs_diff_eq(i, 1e-6));
+        let r = refract(i, Vec3::Y, 0.5);
+        assert!((r.length() - 1.0).abs() < 1e-6);
+        assert!((r.x - 0.5 * i.x).abs() < 1e-6);
+        // Total internal reflection: zero.
+        assert_eq!(refract(i, Vec3::Y, 2.0), Vec3::ZERO);
+    }
+
+    #[test]
+    fn environment_mixes_reflection_then_refraction_by_their_alpha() {
+        let lit = Vec4::new(1.0, 0.0, 0.0, 0.5);
+        assert_eq!(environment(lit, None, None), lit);
+        let half_green = Vec4::new(0.0, 1.0, 0.0, 0.5);
+        let blue = Vec4::new(0.0, 0.0, 1.0, 1.0);
+        close(environment(lit, Some(half_green), None), Vec4::new(0.5, 0.5, 0.0, 0.5));
+        close(environment(lit, Some(half_green), Some(blue)), Vec4::new(0.0, 0.0, 1.0, 0.5));
     }
 
     #[test]

@@ -120,8 +120,8 @@ impl Material {
     pub fn texture(&self) -> Option<&TextureSource> {
         self.texture.as_ref()
     }
-    /// The 2D image the lighting shaders sample, if any: the colour texture
-    /// when it is an image (cube maps belong to later practices).
+    /// The 2D image the colour texture is, if it is one (not a cube map or
+    /// a render target).
     pub fn image(&self) -> Option<&Path> {
         match &self.texture {
             Some(TextureSource::Image(path)) => Some(path),
@@ -148,7 +148,8 @@ impl Material {
         self.program != Some(Builtin::DepthOnly)
             && (self.color.w < 1.0 || self.texture_alpha || !self.depth_write)
     }
-    /// The normal map (kept for the normal-mapping practice; not yet sampled).
+    /// The normal map: a 2D image whose texels `rgb` are tangent-space
+    /// normals `2·rgb − 1` (Practice 7; see [`crate::lighting::normal_mapped`]).
     pub fn normal_texture(&self) -> Option<&PathBuf> {
         self.normal_texture.as_ref()
     }
@@ -156,7 +157,8 @@ impl Material {
     pub fn set_normal_texture(&mut self, path: Option<PathBuf>) {
         self.normal_texture = path;
     }
-    /// The reflection cube map (kept for a later practice).
+    /// The reflection cube map (Practice 7), looked up by the reflected
+    /// view direction in world space.
     pub fn reflect_texture(&self) -> Option<&TextureSource> {
         self.reflect_texture.as_ref()
     }
@@ -164,7 +166,8 @@ impl Material {
     pub fn set_reflect_texture(&mut self, texture: Option<TextureSource>) {
         self.reflect_texture = texture;
     }
-    /// The refraction cube map (kept for a later practice).
+    /// The refraction cube map (Practice 7), looked up by the refracted
+    /// view direction in world space.
     pub fn refract_texture(&self) -> Option<&TextureSource> {
         self.refract_texture.as_ref()
     }
@@ -250,7 +253,10 @@ impl Material {
     /// What each texture unit reads, the course's material slots: unit 0
     /// the colour texture (a 2D image, a render target's colour or depth, or
     /// a cube map), 1 the normal map, 2 the reflection texture, 3 the
-    /// refraction texture. A program reads the units it has samplers on.
+    /// refraction texture, and 4 the colour texture again when it is a cube
+    /// map (the shipped programs sample a cube-map colour there, as a unit
+    /// has one sampler type; a user's program may read it on unit 0). A
+    /// program reads the units it has samplers on.
     pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
         fn binding(t: Option<&TextureSource>) -> TextureBinding<'_> {
             match t {
@@ -268,6 +274,10 @@ impl Material {
                 .map_or(TextureBinding::None, TextureBinding::Image),
             binding(self.reflect_texture.as_ref()),
             binding(self.refract_texture.as_ref()),
+            match &self.texture {
+                Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
+                _ => TextureBinding::None,
+            },
         ]
     }
     /// The material's own shader, if any.
@@ -296,19 +306,31 @@ impl Material {
 
     /// Writes the uniforms this material decides: `numLights` (the state's
     /// light count, 0 for an unlit material: the formula then gives the base
-    /// colour), `materialColor`, `shininess` and `useTexture` (1 for a 2D
-    /// image or a render target's colour). (Sampler units are the program
-    /// interface's, set by the device when it makes the program.)
+    /// colour), `materialColor`, `shininess`, `useTexture` (1 for a 2D
+    /// image or a render target's colour, 2 for a cube map),
+    /// `useNormalTexture`, `useReflectTexture`, `useRefractTexture` (1 for
+    /// a normal map, a reflection or a refraction cube map) and
+    /// `refractCoef`. (Sampler units are the program interface's, set by the
+    /// device when it makes the program.)
     pub fn prepare_material<S: Shader + ?Sized>(&self, state: &State, shader: &mut S) {
         let lights = if self.lighting { state.lights.len() } else { 0 };
-        let textured = matches!(
-            self.texture,
-            Some(TextureSource::Image(_) | TextureSource::Target(_))
-        );
+        let textured = match self.texture {
+            Some(TextureSource::Image(_) | TextureSource::Target(_)) => 1,
+            Some(TextureSource::CubeMap(_)) => 2,
+            _ => 0,
+        };
+        let cube = |t: &Option<TextureSource>| i32::from(matches!(t, Some(TextureSource::CubeMap(_))));
         shader.write_int(UniformId::NUM_LIGHTS, lights as i32);
         shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
         shader.write_float(UniformId::SHININESS, f32::from(self.shininess));
-        shader.write_int(UniformId::USE_TEXTURE, i32::from(textured));
+        shader.write_int(UniformId::USE_TEXTURE, textured);
+        shader.write_int(
+            UniformId::USE_NORMAL_TEXTURE,
+            i32::from(self.normal_texture.is_some()),
+        );
+        shader.write_int(UniformId::USE_REFLECT_TEXTURE, cube(&self.reflect_texture));
+        shader.write_int(UniformId::USE_REFRACT_TEXTURE, cube(&self.refract_texture));
+        shader.write_float(UniformId::REFRACT_COEF, self.refract_coef);
     }
 
     /// Writes the uniforms that change with every draw: `mvp`, `modelView`,

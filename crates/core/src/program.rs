@@ -307,9 +307,41 @@ pub const COLOR_SAMPLER: SamplerDecl = SamplerDecl {
     unit: 0,
 };
 
-/// Practice 5's program: per-fragment Blinn-Phong in eye space,
+/// The normal map's sampler: unit 1, 2D.
+pub const NORMAL_SAMPLER: SamplerDecl = SamplerDecl {
+    name: "normalSampler",
+    kind: SamplerKind::Texture2D,
+    unit: 1,
+};
+
+/// The reflection cube map's sampler: unit 2.
+pub const REFLECT_SAMPLER: SamplerDecl = SamplerDecl {
+    name: "reflectSampler",
+    kind: SamplerKind::Cube,
+    unit: 2,
+};
+
+/// The refraction cube map's sampler: unit 3.
+pub const REFRACT_SAMPLER: SamplerDecl = SamplerDecl {
+    name: "refractSampler",
+    kind: SamplerKind::Cube,
+    unit: 3,
+};
+
+/// The colour texture's sampler when that texture is a cube map: unit 4
+/// ([`crate::Material::textures`] puts a cube-map colour texture there).
+pub const CUBE_SAMPLER: SamplerDecl = SamplerDecl {
+    name: "cubeSampler",
+    kind: SamplerKind::Cube,
+    unit: 4,
+};
+
+/// The lighting program: per-fragment Blinn-Phong in eye space,
 /// [`crate::lighting::shade`], over the base colour `materialColor · vcolor
-/// (· texture)`. Shipped as `shaders/{glsl,wgsl}/lighting.*`.
+/// (· texture)` (Practice 5), with the normal from a normal map
+/// ([`crate::lighting::normal_mapped`]) and the colour mixed with a
+/// reflection and a refraction ([`crate::lighting::environment`];
+/// Practice 7). Shipped as `shaders/{glsl,wgsl}/lighting.*`.
 pub static LIGHTING: ProgramInterface = ProgramInterface::new(
     "lighting",
     &[
@@ -321,15 +353,46 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
         UniformId::MATERIAL_COLOR,
         UniformId::SHININESS,
         UniformId::USE_TEXTURE,
+        UniformId::USE_NORMAL_TEXTURE,
+        UniformId::USE_REFLECT_TEXTURE,
+        UniformId::USE_REFRACT_TEXTURE,
+        UniformId::REFRACT_COEF,
+        UniformId::EYE_TO_WORLD,
     ],
     true,
-    &[COLOR_SAMPLER],
+    &[
+        COLOR_SAMPLER,
+        NORMAL_SAMPLER,
+        REFLECT_SAMPLER,
+        REFRACT_SAMPLER,
+        CUBE_SAMPLER,
+    ],
     &[
         Attribute::Position,
         Attribute::Texcoord,
         Attribute::Normal,
+        Attribute::Tangent,
         Attribute::Color,
     ],
+    true,
+);
+
+/// The skybox's clip depth as a fraction of `w`: just inside the far plane
+/// (`z = w` exactly can land a rounding past it and be clipped). Written as
+/// `0.999999` in `shaders/{glsl,wgsl}/skybox.*` (the tests check).
+pub const SKY_DEPTH: f32 = 0.999_999;
+
+/// The skybox (Practice 7): `materialColor` times the colour cube map
+/// (unit 4) looked up by the fragment's object-space position, drawn at the
+/// far plane (`gl_Position = (mvp · p).xyww`) so that it never hides or
+/// clips the scene, whatever the camera's far plane. Shipped as
+/// `shaders/{glsl,wgsl}/skybox.*`.
+pub static SKYBOX: ProgramInterface = ProgramInterface::new(
+    "skybox",
+    &[UniformId::MVP, UniformId::MATERIAL_COLOR],
+    false,
+    &[CUBE_SAMPLER],
+    &[Attribute::Position],
     true,
 );
 
@@ -369,11 +432,13 @@ pub enum Builtin {
     Unlit,
     /// [`DEPTH_ONLY`].
     DepthOnly,
+    /// [`SKYBOX`].
+    Skybox,
 }
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 3] = [Self::Lighting, Self::Unlit, Self::DepthOnly];
+    pub const ALL: [Builtin; 4] = [Self::Lighting, Self::Unlit, Self::DepthOnly, Self::Skybox];
 
     /// Its interface.
     pub fn interface(self) -> &'static ProgramInterface {
@@ -381,6 +446,7 @@ impl Builtin {
             Self::Lighting => &LIGHTING,
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
+            Self::Skybox => &SKYBOX,
         }
     }
 
@@ -389,7 +455,7 @@ impl Builtin {
         self as usize
     }
 
-    /// The name scene files use: `lighting`, `unlit`, `depth-only`.
+    /// The name scene files use: `lighting`, `unlit`, `depth-only`, `skybox`.
     pub fn name(self) -> &'static str {
         self.interface().name
     }

@@ -54,14 +54,31 @@ impl State {
     }
 
     /// Writes the uniforms that are the same for every draw of a camera's
-    /// pass: `ambient`, and each active light in eye space through
-    /// [`crate::Light::prepare`]. (`numLights` is the material's to write: an
-    /// unlit material draws with none.)
+    /// pass: `ambient`, `eyeToWorld` ([`State::eye_to_world`]) and each
+    /// active light in eye space through [`crate::Light::prepare`].
+    /// (`numLights` is the material's to write: an unlit material draws
+    /// with none.)
     pub fn prepare_frame<S: crate::Shader + ?Sized>(&self, shader: &mut S) {
         shader.write_vec3(crate::UniformId::AMBIENT, self.ambient);
+        shader.write_mat3(crate::UniformId::EYE_TO_WORLD, &self.eye_to_world());
         for (index, active) in self.lights.iter().enumerate() {
             active.light.prepare(index, active.position, self, shader);
         }
+    }
+}
+
+impl State {
+    /// The matrix that turns eye-space directions into world space: the
+    /// upper 3 × 3 of the inverse of [`State::view`] (for a camera without
+    /// scale, its rotation). Cube maps are looked up in world space.
+    pub fn eye_to_world(&self) -> glam::Mat3 {
+        glam::Mat3::from_mat4(self.view).inverse()
+    }
+
+    /// The camera's world position: where the inverse of [`State::view`]
+    /// takes the eye-space origin.
+    pub fn eye_position(&self) -> Vec3 {
+        self.view.inverse().w_axis.truncate()
     }
 }
 

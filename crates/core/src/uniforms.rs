@@ -17,7 +17,7 @@ use std::sync::LazyLock;
 /// How many lights a shader can take at once.
 ///
 /// 16 covers every course exercise (the demo uses 2) with room for light-scaling
-/// experiments, and keeps the whole block under 1 KiB (736 bytes: 224 bytes of
+/// experiments, and keeps the whole block under 1 KiB (800 bytes: 288 bytes of
 /// globals and 32 per light). A probe on llvmpipe found a GLSL `lights[8]` array about
 /// 40 % slower than 2, 16 or 66 entries, so 8 — the first candidate — was not taken.
 /// The loop in the shaders is bounded by `numLights`, so unused entries cost
@@ -115,7 +115,7 @@ pub const MAX_BONES: usize = 64;
 
 /// The uniforms that are not per light, in [`UniformId`] order (the
 /// lighting program's block order), arrays last.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 9] = [
+pub const GLOBAL_UNIFORMS: [UniformDecl; 14] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -124,6 +124,11 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 9] = [
     decl("materialColor", UniformType::Vec4, Frequency::Material),
     decl("shininess", UniformType::Float, Frequency::Material),
     decl("useTexture", UniformType::Int, Frequency::Material),
+    decl("useNormalTexture", UniformType::Int, Frequency::Material),
+    decl("useReflectTexture", UniformType::Int, Frequency::Material),
+    decl("useRefractTexture", UniformType::Int, Frequency::Material),
+    decl("refractCoef", UniformType::Float, Frequency::Material),
+    decl("eyeToWorld", UniformType::Mat3, Frequency::Camera),
     UniformDecl {
         len: MAX_BONES,
         ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
@@ -203,11 +208,25 @@ impl UniformId {
     pub const MATERIAL_COLOR: Self = Self(5);
     /// `float shininess`: 0..255, 0 disables specular.
     pub const SHININESS: Self = Self(6);
-    /// `int useTexture`: 1 when the material has a texture.
+    /// `int useTexture`: 0 untextured, 1 a 2D colour texture (unit 0), 2 a
+    /// cube-map colour texture (unit 4).
     pub const USE_TEXTURE: Self = Self(7);
+    /// `int useNormalTexture`: 1 when the material has a normal map (unit 1).
+    pub const USE_NORMAL_TEXTURE: Self = Self(8);
+    /// `int useReflectTexture`: 1 when the material has a reflection cube
+    /// map (unit 2).
+    pub const USE_REFLECT_TEXTURE: Self = Self(9);
+    /// `int useRefractTexture`: 1 when the material has a refraction cube
+    /// map (unit 3).
+    pub const USE_REFRACT_TEXTURE: Self = Self(10);
+    /// `float refractCoef`: η, the ratio of indices of refraction.
+    pub const REFRACT_COEF: Self = Self(11);
+    /// `mat3 eyeToWorld`: turns eye-space directions into world space
+    /// (`mat3(inverse(view))`, the camera's rotation), for cube-map lookups.
+    pub const EYE_TO_WORLD: Self = Self(12);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
     /// first element; a program lists this id to declare the whole array).
-    pub const ANIM_MATRICES: Self = Self(8);
+    pub const ANIM_MATRICES: Self = Self(13);
 
     /// Number of ids: every global (every element of an array) plus every
     /// field of every light.
@@ -418,7 +437,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 8 + MAX_BONES + MAX_LIGHTS * 3);
+        assert_eq!(UniformId::COUNT, 13 + MAX_BONES + MAX_LIGHTS * 3);
         assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
         assert_eq!(
             UniformId::from_name("animMatrices"),
@@ -460,17 +479,22 @@ mod tests {
         assert_eq!(at(UniformId::MATERIAL_COLOR), Some(192));
         assert_eq!(at(UniformId::SHININESS), Some(208));
         assert_eq!(at(UniformId::USE_TEXTURE), Some(212));
-        assert_eq!(l.lights_offset, 224);
+        assert_eq!(at(UniformId::USE_NORMAL_TEXTURE), Some(216));
+        assert_eq!(at(UniformId::USE_REFLECT_TEXTURE), Some(220));
+        assert_eq!(at(UniformId::USE_REFRACT_TEXTURE), Some(224));
+        assert_eq!(at(UniformId::REFRACT_COEF), Some(228));
+        assert_eq!(at(UniformId::EYE_TO_WORLD), Some(240)); // mat3: 3 × vec4
+        assert_eq!(l.lights_offset, 288);
         assert_eq!(l.light_stride, 32);
         assert_eq!(
             at(UniformId::light(1, LightField::Color)),
-            Some(224 + 32 + 16)
+            Some(288 + 32 + 16)
         );
         assert_eq!(
             at(UniformId::light(1, LightField::LinearAtt)),
-            Some(224 + 32 + 28)
+            Some(288 + 32 + 28)
         );
-        assert_eq!(l.size, 224 + 32 * MAX_LIGHTS);
+        assert_eq!(l.size, 288 + 32 * MAX_LIGHTS);
     }
 
     #[test]

@@ -70,7 +70,8 @@ impl World {
             EntityKind::Model(_)
             | EntityKind::Empty
             | EntityKind::Billboard(_)
-            | EntityKind::Emitter(_) => {}
+            | EntityKind::Emitter(_)
+            | EntityKind::Skybox(_) => {}
         }
         self.entities.push((id, entity));
         id
@@ -210,7 +211,8 @@ impl World {
     ///    group in insertion order, so a screen pass may sample a texture an
     ///    earlier pass drew.
     /// 3. Each pass clears its viewport (the camera's colour, depth 1), then
-    ///    draws the opaque parts in the world's order, then the transparent
+    ///    draws the skyboxes ([`crate::EntityKind::Skybox`]), then
+    ///    the opaque parts in the world's order, then the transparent
     ///    ones ([`crate::Material::is_transparent`]) sorted back to front by
     ///    the eye-space depth of their bounds' centre. (The course draws in
     ///    the world's order and does not sort.)
@@ -276,6 +278,18 @@ impl World {
         device: &mut D,
     ) -> Result<(), D::Error> {
         device.begin_pass(pass, &self.state)?;
+        // Skies first, centred on the camera, at the far plane.
+        let eye = self.state.eye_position();
+        for (_, e) in &self.entities {
+            let Some(sky) = e.as_skybox() else {
+                continue;
+            };
+            let t = &e.transform;
+            self.state.model = Mat4::from_scale_rotation_translation(t.scale, t.rotation, eye);
+            for part in &sky.mesh.parts {
+                device.draw(&sky_draw(&part.buffer, &part.material, &self.state, pass))?;
+            }
+        }
         self.transparent.clear();
         for (index, (_, e)) in self.entities.iter().enumerate() {
             let Some(model) = model_matrix(e, &self.state.view) else {
@@ -363,7 +377,10 @@ fn model_matrix(e: &crate::Entity, view: &Mat4) -> Option<Mat4> {
         EntityKind::Model(_) => Some(e.transform.matrix()),
         EntityKind::Billboard(b) => Some(b.model_matrix(view, &e.transform)),
         EntityKind::Emitter(_) => Some(Mat4::IDENTITY),
-        EntityKind::Empty | EntityKind::Camera(_) | EntityKind::Light(_) => None,
+        EntityKind::Empty
+        | EntityKind::Camera(_)
+        | EntityKind::Light(_)
+        | EntityKind::Skybox(_) => None,
     }
 }
 
@@ -409,6 +426,26 @@ fn draw_of<'a>(
         indices: 0..geometry.indices().len() as u32,
         instances: 1,
     }
+}
+
+/// The draw of one part of a sky: [`Builtin::Skybox`] unless the material
+/// has a shader of its own, no depth writes, and no depth test (it is drawn
+/// first, at the far plane), whatever the material says.
+fn sky_draw<'a>(
+    geometry: &'a std::sync::Arc<Buffer>,
+    material: &'a Material,
+    state: &'a State,
+    pass: &Pass,
+) -> Draw<'a> {
+    let mut draw = draw_of(geometry, material, state, pass);
+    draw.program = match material.shader() {
+        Some(own) => crate::ProgramRef::Custom(own),
+        None => crate::ProgramRef::Builtin(crate::Builtin::Skybox),
+    };
+    draw.parameters.depth_write = false;
+    draw.parameters.depth_test = crate::DepthTest::Always;
+    draw.parameters.color_write = true;
+    draw
 }
 
 #[cfg(test)]

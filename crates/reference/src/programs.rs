@@ -5,8 +5,13 @@
 //! lighting formula.
 
 use farol_core::glam::{Vec2, Vec3, Vec4};
-use farol_core::lighting::{Fragment, LightUniform, shade};
-use farol_core::program::{DEPTH_ONLY, LIGHTING, ProgramInterface, UNLIT};
+use farol_core::lighting::{
+    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade,
+};
+use farol_core::program::{
+    CUBE_SAMPLER, DEPTH_ONLY, LIGHTING, NORMAL_SAMPLER, ProgramInterface, REFLECT_SAMPLER,
+    REFRACT_SAMPLER, SKY_DEPTH, SKYBOX, UNLIT,
+};
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
 
@@ -24,8 +29,12 @@ pub struct Varying {
     pub normal: Vec3,
     /// Texture coordinates.
     pub uv: Vec2,
+    /// Eye-space tangent (the lighting program's normal map).
+    pub tangent: Vec3,
+    /// Object-space position (a cube-map colour texture's lookup).
+    pub object: Vec3,
     /// Any other value a program passes to its fragment stage (a
-    /// tangent, a skinning weight…), interpolated as the others.
+    /// skinning weight…), interpolated as the others.
     pub extra: Vec4,
     /// The vertex colour, passed on *flat*: every fragment of a triangle
     /// gets its first vertex's (the GPUs take one vertex's; farol's buffers
@@ -40,6 +49,8 @@ impl Varying {
             eye: a.eye.lerp(b.eye, t),
             normal: a.normal.lerp(b.normal, t),
             uv: a.uv.lerp(b.uv, t),
+            tangent: a.tangent.lerp(b.tangent, t),
+            object: a.object.lerp(b.object, t),
             extra: a.extra.lerp(b.extra, t),
             color: a.color,
         }
@@ -75,6 +86,10 @@ pub struct FragmentInput {
     pub uv_dx: Vec2,
     /// Their change one pixel down.
     pub uv_dy: Vec2,
+    /// Interpolated (not normalised) eye-space tangent.
+    pub tangent: Vec3,
+    /// Interpolated object-space position.
+    pub object: Vec3,
     /// The interpolated [`Varying::extra`].
     pub extra: Vec4,
     /// The triangle's flat [`Varying::color`].
@@ -147,14 +162,16 @@ pub trait CpuProgram: std::fmt::Debug {
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Lighting;
 
-/// `base = materialColor · vcolor`, times texture unit 0 when `useTexture` is 1.
-fn base_color(resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+/// `base = materialColor · vcolor`, times texture unit 0 when `useTexture` is
+/// 1, and (`cube`: the lighting program) times the cube map on unit 4 at the
+/// object-space position when it is 2.
+fn base_color(resources: &Resources<'_>, input: &FragmentInput, cube: bool) -> Vec4 {
     let u = resources.uniforms;
     let base = u.vec4(UniformId::MATERIAL_COLOR) * input.color;
-    if u.int(UniformId::USE_TEXTURE) == 1 {
-        base * resources.sample(0, input)
-    } else {
-        base
+    match u.int(UniformId::USE_TEXTURE) {
+        1 => base * resources.sample(0, input),
+        2 if cube => base * resources.sample_cube(CUBE_SAMPLER.unit as usize, input.object),
+        _ => base,
     }
 }
 
@@ -169,23 +186,41 @@ impl CpuProgram for Lighting {
             eye: u.mat4(UniformId::MODEL_VIEW).transform_point3(v.position),
             normal: (u.mat3(UniformId::NORMAL_MATRIX) * v.normal).normalize(),
             uv: v.texcoord,
+            tangent: u.mat3(UniformId::NORMAL_MATRIX) * input.tangent,
+            object: v.position,
             extra: Vec4::ZERO,
             color: input.color,
         }
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
         let u = resources.uniforms;
+        // Normalised by `shade` (and by `normal_mapped`), as the shaders do once.
+        let mut normal = input.normal;
+        if u.int(UniformId::USE_NORMAL_TEXTURE) == 1 {
+            let texel = resources.sample(NORMAL_SAMPLER.unit as usize, input);
+            normal = normal_mapped(normal, input.tangent, texel.truncate());
+        }
         let fragment = Fragment {
             position: input.eye,
-            normal: input.normal,
-            base_color: base_color(resources, input),
+            normal,
+            base_color: base_color(resources, input, true),
         };
-        shade(
+        let lit = shade(
             &fragment,
             u.float(UniformId::SHININESS),
             u.vec3(UniformId::AMBIENT),
             resources.lights,
-        )
+        );
+        let (v, normal) = (input.eye.normalize(), normal.normalize());
+        let to_world = u.mat3(UniformId::EYE_TO_WORLD);
+        let reflection = (u.int(UniformId::USE_REFLECT_TEXTURE) == 1).then(|| {
+            resources.sample_cube(REFLECT_SAMPLER.unit as usize, to_world * reflect(v, normal))
+        });
+        let refraction = (u.int(UniformId::USE_REFRACT_TEXTURE) == 1)
+            .then(|| refract(v, normal, u.float(UniformId::REFRACT_COEF)))
+            .filter(|d| *d != Vec3::ZERO) // total internal reflection: nothing refracts
+            .map(|d| resources.sample_cube(REFRACT_SAMPLER.unit as usize, to_world * d));
+        environment(lit, reflection, refraction)
     }
 }
 
@@ -207,7 +242,7 @@ impl CpuProgram for Unlit {
         }
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
-        base_color(resources, input)
+        base_color(resources, input, false)
     }
 }
 
@@ -231,11 +266,36 @@ impl CpuProgram for DepthOnly {
     }
 }
 
+/// `shaders/*/skybox.*`: the colour times the cube map on unit 4 at the
+/// object-space position, at the far plane.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Skybox;
+
+impl CpuProgram for Skybox {
+    fn interface(&self) -> &'static ProgramInterface {
+        &SKYBOX
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let p = input.vertex.position;
+        let clip = u.mat4(UniformId::MVP) * p.extend(1.0);
+        Varying {
+            clip: Vec4::new(clip.x, clip.y, clip.w * SKY_DEPTH, clip.w),
+            object: p,
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        let u = resources.uniforms;
+        u.vec4(UniformId::MATERIAL_COLOR) * resources.sample_cube(CUBE_SAMPLER.unit as usize, input.object)
+    }
+}
+
 /// The CPU version of a built-in program.
 pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
     match program {
         Builtin::Lighting => &Lighting,
         Builtin::Unlit => &Unlit,
         Builtin::DepthOnly => &DepthOnly,
+        Builtin::Skybox => &Skybox,
     }
 }

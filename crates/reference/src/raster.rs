@@ -285,6 +285,8 @@ impl Framebuffer {
                     uv,
                     uv_dx: uv_at(p + Vec2::X) - uv,
                     uv_dy: uv_at(p + Vec2::Y) - uv,
+                    tangent: a.v.tangent * q[0] + b.v.tangent * q[1] + c.v.tangent * q[2],
+                    object: a.v.object * q[0] + b.v.object * q[1] + c.v.object * q[2],
                     extra: a.v.extra * q[0] + b.v.extra * q[1] + c.v.extra * q[2],
                     color: a.v.color,
                 };

@@ -1,0 +1,14 @@
+#version 330 core
+// farol's skybox, fragment stage: the material's colour times the sky cube
+// map, looked up by the object-space position.
+
+uniform vec4 materialColor;
+uniform samplerCube cubeSampler;
+
+in vec3 fobject;
+
+out vec4 fragColor;
+
+void main() {
+    fragColor = materialColor * textureLod(cubeSampler, fobject, 0.0);
+}
