@@ -1,6 +1,7 @@
 //! `farol demo` and `farol view`: the course's practices (Practice 5's lit
-//! bunny, Practice 6's column with smoke and flame), and any mesh under a
-//! default light rig.
+//! bunny, Practice 6's column with smoke and flame, Practice 7's sky,
+//! reflection, refraction and normal map), and any mesh under a default
+//! light rig.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -17,6 +18,9 @@ pub enum Practice {
     /// Practice 6, blending, billboards and particles: a column with smoke
     /// (alpha blending) and a flame (additive) on top, the camera orbiting.
     P6,
+    /// Practice 7, cube maps: a skybox, a reflective and a refractive model
+    /// and a normal-mapped brick cube, the camera orbiting with a light.
+    P7,
 }
 
 impl Practice {
@@ -26,6 +30,7 @@ impl Practice {
         match self {
             Self::P5 => root.join("scenes/practice5.toml"),
             Self::P6 => root.join("practices/p6/p6.toml"),
+            Self::P7 => root.join("practices/p7/p7.toml"),
         }
     }
     /// The window's title.
@@ -33,6 +38,7 @@ impl Practice {
         match self {
             Self::P5 => "farol — Practice 5",
             Self::P6 => "farol — Practice 6",
+            Self::P7 => "farol — Practice 7",
         }
     }
     /// Where the animation goes without a display.
@@ -40,6 +46,7 @@ impl Practice {
         match self {
             Self::P5 => "farol-demo.gif",
             Self::P6 => "farol-demo-p6.gif",
+            Self::P7 => "farol-demo-p7.gif",
         }
     }
 }
@@ -184,6 +191,17 @@ mod tests {
             course_data: Some(&dir),
             ..DemoOptions::default()
         };
+        // Practice 7's four meshes by the course's names, their images
+        // named inside them.
+        let p7 = demo_world(Practice::P7, &options, (64, 48)).unwrap();
+        let skies = p7.entities().filter(|(_, e)| e.as_skybox().is_some()).count();
+        assert_eq!(skies, 1);
+        for (_, e) in p7.entities() {
+            if let Some(m) = e.as_model().or(e.as_skybox()) {
+                let t = m.mesh.parts[0].material.textures();
+                assert!(t.iter().any(|b| *b != farol_core::TextureBinding::None));
+            }
+        }
         let world = demo_world(Practice::P6, &options, (64, 48)).unwrap();
         let emitters = world.entities().filter_map(|(_, e)| e.as_emitter()).count();
         assert_eq!(emitters, 2);
@@ -212,7 +230,7 @@ mod tests {
 
     #[test]
     fn every_practice_scene_loads() {
-        for p in [Practice::P5, Practice::P6] {
+        for p in [Practice::P5, Practice::P6, Practice::P7] {
             let w = demo_world(p, &DemoOptions::default(), (64, 48)).unwrap();
             assert_eq!(w.cameras().len(), 1);
         }

@@ -92,6 +92,8 @@ fn attributes(b: &BufferElement) -> String {
     });
     if b.tangents.is_some() {
         list.push("tangents".to_owned());
+    } else if b.computes_tangents() {
+        list.push("tangents (computed: MikkTSpace, for the normal map)".to_owned());
     }
     if b.bone_indices.is_some() || b.bone_weights.is_some() {
         list.push("bone_indices/bone_weights".to_owned());

@@ -1,6 +1,10 @@
 //! The stand-ins farol makes for the course's files it may not ship:
 //! Practice 6's column (`column.msh.xml`) and its smoke and flame sprites
-//! (`smoke.png`, `flame.png`). Each is computed here, deterministically;
+//! (`smoke.png`, `flame.png`); Practice 7's sky (`skybox.msh.xml` and
+//! `sky_left.png` … `sky_bottom.png`), a mirror sphere in place of the
+//! teapot (`teapot_reflect.msh.xml`), a glass torus in place of Suzanne
+//! (`suzanne_refract.msh.xml`) and a brick cube (`cube.msh.xml`, `bricks.png`,
+//! `bricks_normal.png`). Each is computed here, deterministically;
 //! `farol standins DIR` writes them, and `data/` holds the copies the demos
 //! and tests read (a test checks they are what this code makes).
 
@@ -23,7 +27,28 @@ pub fn write_all(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
     farol_mesh_xml::save(&column_mesh(), &column, farol_mesh_xml::NumberStyle::Exact)
         .with_context(|| format!("cannot write {}", column.display()))?;
     let mut written = vec![column];
-    for (name, image) in [("smoke.png", smoke()), ("flame.png", flame())] {
+    for (name, mesh) in [
+        ("skybox.msh.xml", skybox_mesh()),
+        ("teapot_reflect.msh.xml", mirror_sphere()),
+        ("suzanne_refract.msh.xml", glass_torus()),
+        ("cube.msh.xml", brick_cube()),
+    ] {
+        let path = dir.join(name);
+        farol_mesh_xml::save(&mesh, &path, farol_mesh_xml::NumberStyle::Exact)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        written.push(path);
+    }
+    let sky = sky_faces();
+    let mut images = vec![
+        ("smoke.png", smoke()),
+        ("flame.png", flame()),
+        ("bricks.png", bricks()),
+        ("bricks_normal.png", bricks_normal()),
+    ];
+    for (i, face) in sky.into_iter().enumerate() {
+        images.push((SKY_FACES[i], face));
+    }
+    for (name, image) in images {
         let path = dir.join(name);
         image
             .save(&path)
@@ -121,6 +146,231 @@ fn shaft(
     }
 }
 
+/// The sky's six files, in the course's order (left, right, front, back,
+/// top, bottom), with the course's names.
+pub const SKY_FACES: [&str; 6] = [
+    "sky_left.png",
+    "sky_right.png",
+    "sky_front.png",
+    "sky_back.png",
+    "sky_top.png",
+    "sky_bottom.png",
+];
+
+/// The side of each sky face, in pixels.
+pub const SKY_SIZE: u32 = 128;
+
+/// The six sky faces in the course's order: a blue sky fading to a pale
+/// horizon, a sun, and a brown ground with a grid (so that reflections and
+/// refractions show where they look), each texel coloured by the direction
+/// its centre looks along ([`farol_core::texture::cube_direction`]), so the
+/// faces meet without seams.
+pub fn sky_faces() -> [RgbaImage; 6] {
+    std::array::from_fn(|i| {
+        let layer = farol_core::texture::CUBE_FACE_LAYERS[i];
+        RgbaImage::from_fn(SKY_SIZE, SKY_SIZE, |x, y| {
+            let (s, t) = (
+                (x as f32 + 0.5) / SKY_SIZE as f32,
+                (y as f32 + 0.5) / SKY_SIZE as f32,
+            );
+            let c = sky(farol_core::texture::cube_direction(layer, s, t).normalize());
+            image::Rgba(c.extend(1.0).to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+        })
+    })
+}
+
+/// The sky's colour along the unit direction `d`.
+fn sky(d: Vec3) -> Vec3 {
+    let horizon = Vec3::new(0.85, 0.9, 0.95);
+    let sun = Vec3::new(0.6, 0.45, -0.66).normalize();
+    if d.y >= 0.0 {
+        let zenith = Vec3::new(0.15, 0.35, 0.8);
+        let c = horizon.lerp(zenith, d.y.sqrt());
+        let glow = d.dot(sun).max(0.0).powf(64.0);
+        c.lerp(Vec3::new(1.0, 0.95, 0.8), if d.dot(sun) > 0.995 { 1.0 } else { glow })
+    } else {
+        // The ground: a grid on the plane one unit below the eye.
+        let p = Vec2::new(d.x, d.z) / -d.y;
+        let line = (p * 2.0).fract().abs().min_element() < 0.06;
+        let ground = if line { Vec3::new(0.75, 0.7, 0.6) } else { Vec3::new(0.45, 0.35, 0.25) };
+        horizon.lerp(ground, (-d.y * 4.0).min(1.0))
+    }
+}
+
+/// The course's sky: a cube of side ±1 wound inward, with normals (pointing
+/// in) and the six sky faces as its texture; blend alpha, no depth writes,
+/// white, shininess 0.
+pub fn skybox_mesh() -> Mesh {
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    cuboid(&mut vertices, &mut indices, Vec3::splat(-1.0), Vec3::splat(1.0));
+    for v in &mut vertices {
+        v.normal = -v.normal;
+        v.texcoord = Vec2::ZERO;
+    }
+    for tri in indices.chunks_exact_mut(3) {
+        tri.swap(1, 2);
+    }
+    let mut material = Material::new();
+    material.set_depth_write(false);
+    material.set_texture(Some(farol_core::TextureSource::CubeMap(Box::new(
+        SKY_FACES.map(std::path::PathBuf::from),
+    ))));
+    one_buffer(vertices, indices, material)
+}
+
+/// The teapot's stand-in: a sphere of radius 1 (32 × 16) mirroring the sky
+/// (its `reflect_texture`), white, shininess 64.
+pub fn mirror_sphere() -> Mesh {
+    let (vertices, indices) = sphere(1.0, 32, 16);
+    let mut material = Material::new();
+    material.set_shininess(64);
+    material.set_reflect_texture(Some(sky_cube()));
+    one_buffer(vertices, indices, material)
+}
+
+/// Suzanne's stand-in: a torus (radii 0.75 and 0.35) refracting the sky
+/// (its `refract_texture`, η 0.98), white, shininess 64.
+pub fn glass_torus() -> Mesh {
+    let (vertices, indices) = torus(0.75, 0.35, 48, 24);
+    let mut material = Material::new();
+    material.set_shininess(64);
+    material.set_refract_texture(Some(sky_cube()));
+    material.set_refract_coef(0.98);
+    one_buffer(vertices, indices, material)
+}
+
+/// The brick cube: side 2, one brick texture a face, with its normal map
+/// and no tangents in the file (farol computes them); shininess 16, as the
+/// course's `cube.msh.xml`.
+pub fn brick_cube() -> Mesh {
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    cuboid(&mut vertices, &mut indices, Vec3::splat(-1.0), Vec3::splat(1.0));
+    let mut material = Material::new();
+    material.set_shininess(16);
+    material.set_texture(Some(farol_core::TextureSource::Image("bricks.png".into())));
+    material.set_normal_texture(Some("bricks_normal.png".into()));
+    one_buffer(vertices, indices, material)
+}
+
+fn sky_cube() -> farol_core::TextureSource {
+    farol_core::TextureSource::CubeMap(Box::new(SKY_FACES.map(std::path::PathBuf::from)))
+}
+
+fn one_buffer(vertices: Vec<Vertex>, indices: Vec<u32>, material: Material) -> Mesh {
+    let mut mesh = Mesh::new();
+    #[allow(clippy::expect_used)] // the indices are made with their vertices
+    let buffer = Buffer::new(vertices, indices).expect("a stand-in's indices are valid");
+    mesh.add_buffer(Arc::new(buffer), material);
+    mesh
+}
+
+/// A UV sphere about the origin, counter-clockwise outward.
+fn sphere(radius: f32, slices: u32, stacks: u32) -> (Vec<Vertex>, Vec<u32>) {
+    let mut vertices = Vec::new();
+    for j in 0..=stacks {
+        let v = j as f32 / stacks as f32;
+        let (sp, cp) = (std::f32::consts::PI * v).sin_cos();
+        for i in 0..=slices {
+            let u = i as f32 / slices as f32;
+            let (st, ct) = (TAU * u).sin_cos();
+            let n = Vec3::new(sp * st, -cp, sp * ct);
+            vertices.push(Vertex::new(radius * n, Vec2::new(u, v), n));
+        }
+    }
+    (vertices, grid_indices(slices, stacks))
+}
+
+/// A torus about +Y, counter-clockwise outward.
+fn torus(major: f32, minor: f32, slices: u32, rings: u32) -> (Vec<Vertex>, Vec<u32>) {
+    let mut vertices = Vec::new();
+    for j in 0..=rings {
+        let v = j as f32 / rings as f32;
+        let (sb, cb) = (TAU * v).sin_cos();
+        for i in 0..=slices {
+            let u = i as f32 / slices as f32;
+            let (sa, ca) = (TAU * u).sin_cos();
+            let n = Vec3::new(cb * sa, sb, cb * ca);
+            let centre = Vec3::new(major * sa, 0.0, major * ca);
+            vertices.push(Vertex::new(centre + minor * n, Vec2::new(u, v), n));
+        }
+    }
+    (vertices, grid_indices(slices, rings))
+}
+
+/// Two counter-clockwise triangles per cell of a `(cols + 1) × (rows + 1)`
+/// vertex grid whose `u` runs around and `v` upward (seen from outside).
+fn grid_indices(cols: u32, rows: u32) -> Vec<u32> {
+    let mut indices = Vec::new();
+    let w = cols + 1;
+    for j in 0..rows {
+        for i in 0..cols {
+            let a = j * w + i;
+            let (b, c, d) = (a + 1, a + w + 1, a + w);
+            indices.extend_from_slice(&[a, b, c, a, c, d]);
+        }
+    }
+    indices
+}
+
+/// The side of the brick texture and its normal map, in pixels.
+pub const BRICK_SIZE: u32 = 256;
+
+/// The bricks' height at texture coordinates `(u, v)` (`v` up): 1 on a
+/// brick, 0 in the mortar, with bevelled edges.
+fn brick_height(u: f32, v: f32) -> f32 {
+    let rows = 8.0;
+    let (bu, bv) = (u * 4.0, v * rows);
+    let row = bv.floor();
+    let bu = bu + if row as i32 % 2 == 1 { 0.5 } else { 0.0 };
+    let (fu, fv) = (bu.fract(), bv.fract());
+    let d = (fu.min(1.0 - fu) * 2.0).min(fv.min(1.0 - fv)); // distance to the mortar, in rows
+    ((d - 0.06) / 0.08).clamp(0.0, 1.0)
+}
+
+/// A brick's colour: red-brown with a little variation from brick to brick.
+fn brick_color(u: f32, v: f32) -> Vec3 {
+    let row = (v * 8.0).floor();
+    let col = (u * 4.0 + if row as i32 % 2 == 1 { 0.5 } else { 0.0 }).floor();
+    let hash = ((row * 7.0 + col * 13.0).sin() * 43758.547).fract().abs();
+    let brick = Vec3::new(0.62, 0.26, 0.18) * (0.85 + 0.3 * hash);
+    let mortar = Vec3::new(0.75, 0.73, 0.7);
+    mortar.lerp(brick, brick_height(u, v))
+}
+
+/// The texel centre's `(u, v)` of a texture image's pixel `(x, y)`: images
+/// are flipped when loaded, so the file's last row is `v` near 0.
+fn texel_uv(x: u32, y: u32, size: u32) -> (f32, f32) {
+    (
+        (x as f32 + 0.5) / size as f32,
+        1.0 - (y as f32 + 0.5) / size as f32,
+    )
+}
+
+/// The brick texture.
+pub fn bricks() -> RgbaImage {
+    RgbaImage::from_fn(BRICK_SIZE, BRICK_SIZE, |x, y| {
+        let (u, v) = texel_uv(x, y, BRICK_SIZE);
+        let c = brick_color(u, v);
+        image::Rgba(c.extend(1.0).to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+    })
+}
+
+/// The bricks' normal map: tangent-space normals `(−∂h/∂u, −∂h/∂v, 1)`
+/// (scaled), as `rgb = (n + 1)/2`, `+y` toward increasing `v`.
+pub fn bricks_normal() -> RgbaImage {
+    let e = 1.0 / BRICK_SIZE as f32;
+    RgbaImage::from_fn(BRICK_SIZE, BRICK_SIZE, |x, y| {
+        let (u, v) = texel_uv(x, y, BRICK_SIZE);
+        let du = brick_height(u + e, v) - brick_height(u - e, v);
+        let dv = brick_height(u, v + e) - brick_height(u, v - e);
+        let n = Vec3::new(-du, -dv, 0.4).normalize();
+        let c = 0.5 * (n + Vec3::ONE);
+        image::Rgba(c.extend(1.0).to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+    })
+}
+
 /// A soft round puff: light grey, alpha falling smoothly from the centre
 /// to 0 at the edge, with a few overlapping lobes so it is not a disc.
 pub fn smoke() -> RgbaImage {
@@ -209,6 +459,29 @@ mod tests {
         for v in mesh.parts[0].buffer.vertices() {
             assert!((v.normal.length() - 1.0).abs() < 1e-5);
         }
+    }
+
+    #[test]
+    fn the_sky_is_blue_above_brown_below_and_the_faces_are_the_courses_order() {
+        let faces = sky_faces();
+        let centre = |i: usize| Vec3::from_array(faces[i].get_pixel(SKY_SIZE / 2, SKY_SIZE / 2).0.map(f32::from)[..3].try_into().unwrap());
+        // top (index 4) is sky blue, bottom (5) ground brown.
+        let (top, bottom) = (centre(4), centre(5));
+        assert!(top.z > top.x && top.z > 150.0, "{top}");
+        assert!(bottom.x > bottom.z, "{bottom}");
+        // The skybox is wound inward: its normals point at the centre.
+        let sky = skybox_mesh();
+        for v in sky.parts[0].buffer.vertices() {
+            assert!(v.normal.dot(v.position) < 0.0);
+        }
+    }
+
+    #[test]
+    fn a_flat_stretch_of_brick_maps_to_the_unperturbed_normal() {
+        let n = bricks_normal();
+        // The middle of a brick (u = 0.125, v = 0.0625: row 0, column 0) is flat.
+        let (x, y) = ((0.125 * BRICK_SIZE as f32) as u32, ((1.0 - 0.0625) * BRICK_SIZE as f32) as u32);
+        assert_eq!(n.get_pixel(x, y).0, [128, 128, 255, 255]);
     }
 
     #[test]

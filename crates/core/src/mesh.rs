@@ -177,6 +177,74 @@ impl Buffer {
         Ok(self)
     }
 
+    /// Adds per-vertex tangents computed by MikkTSpace (the
+    /// `bevy_mikktspace` crate, a port checked against the reference C
+    /// implementation) from the positions, normals and texture coordinates.
+    /// MikkTSpace gives a tangent per triangle corner; a vertex the index
+    /// list shares between corners takes their normalized sum (the same
+    /// tangent where MikkTSpace welds them), and a vertex it leaves without
+    /// one (a degenerate triangle) takes a tangent perpendicular to its
+    /// normal. The bitangent sign is dropped: the course's shaders take
+    /// `B = cross(N, T)`.
+    pub fn with_computed_tangents(mut self) -> Self {
+        struct Corners<'a> {
+            vertices: &'a [Vertex],
+            indices: &'a [u32],
+            sums: Vec<Vec3>,
+        }
+        impl Corners<'_> {
+            fn vertex(&self, face: usize, vert: usize) -> &Vertex {
+                &self.vertices[self.indices[3 * face + vert] as usize]
+            }
+        }
+        impl bevy_mikktspace::Geometry for Corners<'_> {
+            fn num_faces(&self) -> usize {
+                self.indices.len() / 3
+            }
+            fn num_vertices_of_face(&self, _: usize) -> usize {
+                3
+            }
+            fn position(&self, face: usize, vert: usize) -> [f32; 3] {
+                self.vertex(face, vert).position.to_array()
+            }
+            fn normal(&self, face: usize, vert: usize) -> [f32; 3] {
+                self.vertex(face, vert).normal.to_array()
+            }
+            fn tex_coord(&self, face: usize, vert: usize) -> [f32; 2] {
+                self.vertex(face, vert).texcoord.to_array()
+            }
+            fn set_tangent(
+                &mut self,
+                space: Option<bevy_mikktspace::TangentSpace>,
+                face: usize,
+                vert: usize,
+            ) {
+                if let Some(space) = space {
+                    let i = self.indices[3 * face + vert] as usize;
+                    self.sums[i] += Vec3::from_array(space.tangent());
+                }
+            }
+        }
+        let mut corners = Corners {
+            vertices: &self.vertices,
+            indices: &self.indices,
+            sums: vec![Vec3::ZERO; self.vertices.len()],
+        };
+        // An error leaves the sums it wrote (none): the fallback below.
+        let _ = bevy_mikktspace::generate_tangents(&mut corners);
+        let tangents = corners
+            .sums
+            .iter()
+            .zip(&self.vertices)
+            .map(|(sum, v)| {
+                sum.try_normalize()
+                    .unwrap_or_else(|| v.normal.try_normalize().unwrap_or(Vec3::Z).any_orthonormal_vector())
+            })
+            .collect();
+        self.tangents = Some(tangents);
+        self
+    }
+
     /// Adds per-vertex bone influences.
     pub fn with_skin(mut self, skin: Vec<VertexSkin>) -> Result<Self, BufferError> {
         self.check_count("bone influences", skin.len())?;
@@ -503,6 +571,22 @@ mod tests {
         );
         let b = Buffer::new(verts, vec![0, 1, 2]).unwrap();
         assert!(b.clone().with_tangents(vec![Vec3::X; 2]).is_err());
+        // A quad in the XY plane, u along +X and v along +Y: MikkTSpace's
+        // tangent is +X at every vertex.
+        let quad = Buffer::new(
+            vec![
+                Vertex::new(Vec3::new(0.0, 0.0, 0.0), Vec2::new(0.0, 0.0), Vec3::Z),
+                Vertex::new(Vec3::new(2.0, 0.0, 0.0), Vec2::new(1.0, 0.0), Vec3::Z),
+                Vertex::new(Vec3::new(2.0, 2.0, 0.0), Vec2::new(1.0, 1.0), Vec3::Z),
+                Vertex::new(Vec3::new(0.0, 2.0, 0.0), Vec2::new(0.0, 1.0), Vec3::Z),
+            ],
+            vec![0, 1, 2, 0, 2, 3],
+        )
+        .unwrap()
+        .with_computed_tangents();
+        for t in quad.tangents().unwrap() {
+            assert!(t.abs_diff_eq(Vec3::X, 1e-6), "{t}");
+        }
         assert_ne!(b.clone().id(), b.id());
     }
 

@@ -37,6 +37,25 @@ pub const CUBE_FACE_NAMES: [&str; 6] = ["left", "right", "front", "back", "top",
 /// left → −X, top → +Y, bottom → −Y, front → +Z, back → −Z.
 pub const CUBE_FACE_LAYERS: [usize; 6] = [1, 0, 4, 5, 2, 3];
 
+/// The direction a cube map's texel centre at `(s, t)` (each in 0..1; `t =
+/// 0` the face image's first row) of layer `layer` (+X, −X, +Y, −Y, +Z,
+/// −Z = 0..6) looks along: the inverse of the GL spec's face selection
+/// (OpenGL 4.6, table 8.19: for +X `sc = −rz`, `tc = −ry`; −X `sc = rz`,
+/// `tc = −ry`; +Y `sc = rx`, `tc = rz`; −Y `sc = rx`, `tc = −rz`; +Z `sc =
+/// rx`, `tc = −ry`; −Z `sc = −rx`, `tc = −ry`; `s = (sc/|ma| + 1)/2`). Not
+/// normalized: the major axis is ±1. Stand-in skies are made with it.
+pub fn cube_direction(layer: usize, s: f32, t: f32) -> glam::Vec3 {
+    let (sc, tc) = (2.0 * s - 1.0, 2.0 * t - 1.0);
+    match layer {
+        0 => glam::Vec3::new(1.0, -tc, -sc),
+        1 => glam::Vec3::new(-1.0, -tc, sc),
+        2 => glam::Vec3::new(sc, 1.0, tc),
+        3 => glam::Vec3::new(sc, -1.0, -tc),
+        4 => glam::Vec3::new(sc, -tc, 1.0),
+        _ => glam::Vec3::new(-sc, -tc, -1.0),
+    }
+}
+
 /// Decodes a cube map's six faces, in the course's order (left, right,
 /// front, back, top, bottom), returned in layer order (+X, −X, +Y, −Y, +Z,
 /// −Z). Faces are *not* flipped (2D textures are). Every face must be

@@ -83,8 +83,17 @@ impl MaterialElement {
 }
 
 impl BufferElement {
+    /// Whether [`BufferElement::to_buffer`] computes the tangents: the
+    /// material has a normal map and the file gives no `<tangents>` (the
+    /// course reads them only from the file; farol computes MikkTSpace's,
+    /// [`farol_core::Buffer::with_computed_tangents`]).
+    pub fn computes_tangents(&self) -> bool {
+        self.tangents.is_none() && self.material.normal_texture.is_some()
+    }
+
     /// The core buffer: vertices from the flat lists, texcoords zero where the
-    /// file has none, smooth normals computed where it has none.
+    /// file has none, smooth normals computed where it has none, tangents
+    /// computed where a normal map needs them and the file has none.
     pub fn to_buffer(&self) -> Buffer {
         let n = self.vertex_count();
         let positions: Vec<Vec3> = self.coords.chunks_exact(3).map(Vec3::from_slice).collect();
@@ -105,6 +114,8 @@ impl BufferElement {
             buffer = buffer
                 .with_tangents(t.chunks_exact(3).map(Vec3::from_slice).collect())
                 .expect("the loader checked the counts");
+        } else if self.computes_tangents() {
+            buffer = buffer.with_computed_tangents();
         }
         if self.bone_indices.is_some() || self.bone_weights.is_some() {
             let skin = (0..n)

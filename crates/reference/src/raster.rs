@@ -226,10 +226,10 @@ impl Framebuffer {
             vp.y.max(a.p.y.min(b.p.y).min(c.p.y).floor().max(0.0) as u32);
         let x_hi = (vp.x + vp.width)
             .min(self.width)
-            .min(a.p.x.max(b.p.x).max(c.p.x).ceil().max(0.0) as u32 + 1);
+            .min((a.p.x.max(b.p.x).max(c.p.x).ceil().max(0.0) as u32).saturating_add(1));
         let y_hi = (vp.y + vp.height)
             .min(self.height)
-            .min(a.p.y.max(b.p.y).max(c.p.y).ceil().max(0.0) as u32 + 1);
+            .min((a.p.y.max(b.p.y).max(c.p.y).ceil().max(0.0) as u32).saturating_add(1));
         let edges = [(b.p, c.p), (c.p, a.p), (a.p, b.p)];
         let top_left = edges.map(|(p, q)| is_top_left(p, q));
         for y in y_lo..y_hi {
@@ -310,22 +310,52 @@ impl Framebuffer {
     }
 }
 
-/// Clips a triangle against the near plane (`z ≥ −w` in GL clip space);
-/// returns the polygon (0, 3 or 4 vertices).
+/// How far outside the viewport, in viewport sizes, the side planes clip
+/// (a guard band): triangles within it are drawn whole; a triangle that
+/// reaches past it (one that passes by the eye, as a skybox's do) is cut
+/// there, so that its screen coordinates stay small enough for exact edge
+/// functions. Cutting outside the viewport changes no pixel's coverage.
+const GUARD_BAND: f32 = 16.0;
+
+/// Clips a triangle against the near plane (`z ≥ −w` in GL clip space) and
+/// the guard band's four side planes (`|x|, |y| ≤ GUARD_BAND · w`); returns
+/// the polygon (0 or 3 and more vertices).
 fn clip_near(tri: &[Varying; 3]) -> Vec<Varying> {
-    let d = |v: &Varying| v.clip.z + v.clip.w;
-    let mut out = Vec::with_capacity(4);
-    for i in 0..3 {
-        let (cur, next) = (&tri[i], &tri[(i + 1) % 3]);
-        let (dc, dn) = (d(cur), d(next));
-        if dc >= 0.0 {
-            out.push(*cur);
+    let planes: [fn(&Varying) -> f32; 5] = [
+        |v| v.clip.z + v.clip.w,
+        |v| GUARD_BAND * v.clip.w - v.clip.x,
+        |v| GUARD_BAND * v.clip.w + v.clip.x,
+        |v| GUARD_BAND * v.clip.w - v.clip.y,
+        |v| GUARD_BAND * v.clip.w + v.clip.y,
+    ];
+    let mut poly = tri.to_vec();
+    for d in planes {
+        if poly.iter().all(|v| d(v) >= 0.0) {
+            continue;
         }
-        if (dc >= 0.0) != (dn >= 0.0) {
-            out.push(Varying::lerp(cur, next, dc / (dc - dn)));
+        let mut out = Vec::with_capacity(poly.len() + 1);
+        for i in 0..poly.len() {
+            let (cur, next) = (&poly[i], &poly[(i + 1) % poly.len()]);
+            let (dc, dn) = (d(cur), d(next));
+            if dc >= 0.0 {
+                out.push(*cur);
+            }
+            if (dc >= 0.0) != (dn >= 0.0) {
+                // From the same end whichever way round the edge is walked,
+                // so that the two triangles sharing it cut it at the same
+                // point (no crack between them).
+                let key = |v: &Varying| v.clip.to_array().map(f32::to_bits);
+                let (p, q, dp, dq) = if key(cur) <= key(next) {
+                    (cur, next, dc, dn)
+                } else {
+                    (next, cur, dn, dc)
+                };
+                out.push(Varying::lerp(p, q, dp / (dp - dq)));
+            }
         }
+        poly = out;
     }
-    out
+    poly
 }
 
 #[cfg(test)]

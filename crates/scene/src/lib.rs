@@ -38,6 +38,12 @@
 //! depth_write = true
 //! lighting = true                 #   false: colour × texture, unlit
 //! program = "lighting"            # optional: lighting, unlit or depth-only
+//! texture = "brick.png"           # Practice 7: one image, or six for a cube map
+//! normal_texture = "brick_normal.png" # tangents computed (MikkTSpace) where the mesh has none
+//! reflect_texture = ["left.png", "right.png", "front.png", "back.png", "top.png", "bottom.png"]
+//! refract_texture = ["left.png", "right.png", "front.png", "back.png", "top.png", "bottom.png"]
+//! refract_coef = 0.98
+//! skybox = false                  # true: drawn as the sky, first, around the camera
 //!
 //! [[light]]
 //! kind = "point"
@@ -77,7 +83,7 @@ use std::sync::Arc;
 
 use farol_core::entity::orbit;
 use farol_core::glam::Vec3;
-use farol_core::{BlendMode, Camera, Entity, Light, Mesh, Transform, Viewport, World};
+use farol_core::{BlendMode, Buffer, Camera, Entity, Light, Mesh, Transform, Viewport, World};
 use serde::Deserialize;
 
 /// Why a scene could not be loaded.
@@ -410,6 +416,50 @@ pub struct ModelSection {
     /// Draws every buffer with this built-in program (default: lighting, or
     /// unlit where lighting is off).
     pub program: Option<ProgramSection>,
+    /// Overrides every buffer's colour texture: one image, or six for a
+    /// cube map (left, right, front, back, top, bottom), relative to the
+    /// scene file.
+    pub texture: Option<TextureKey>,
+    /// Overrides every buffer's normal map (Practice 7); tangents are
+    /// computed (MikkTSpace) where the mesh has none.
+    pub normal_texture: Option<PathBuf>,
+    /// Overrides every buffer's reflection cube map: six images.
+    pub reflect_texture: Option<TextureKey>,
+    /// Overrides every buffer's refraction cube map: six images.
+    pub refract_texture: Option<TextureKey>,
+    /// Overrides every buffer's refraction coefficient η (> 0).
+    pub refract_coef: Option<f32>,
+    /// Draws the model as the sky ([`farol_core::EntityKind::Skybox`]):
+    /// first, centred on the camera, unlit, at the far plane.
+    #[serde(default)]
+    pub skybox: bool,
+}
+
+/// A texture key: one image, or a list (six for a cube map).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Deserialize)]
+#[serde(untagged)]
+pub enum TextureKey {
+    /// One 2D image.
+    One(PathBuf),
+    /// Several images: six make a cube map.
+    List(Vec<PathBuf>),
+}
+
+impl TextureKey {
+    /// The names as a mesh file's element would list them.
+    fn names(&self) -> Vec<String> {
+        match self {
+            Self::One(p) => vec![p.display().to_string()],
+            Self::List(l) => l.iter().map(|p| p.display().to_string()).collect(),
+        }
+    }
+    /// How many images it names.
+    fn len(&self) -> usize {
+        match self {
+            Self::One(_) => 1,
+            Self::List(l) => l.len(),
+        }
+    }
 }
 
 /// A `program` key: the programs farol ships.
@@ -468,7 +518,14 @@ impl ModelSection {
             culling: self.culling,
             depth_write: self.depth_write,
             lighting: self.lighting,
-            ..Default::default()
+            texture: self.texture.as_ref().map(TextureKey::names),
+            normal_texture: self
+                .normal_texture
+                .as_ref()
+                .map(|p| p.display().to_string()),
+            reflect_texture: self.reflect_texture.as_ref().map(TextureKey::names),
+            refract_texture: self.refract_texture.as_ref().map(TextureKey::names),
+            refract_coef: self.refract_coef,
         }
     }
 }
@@ -615,6 +672,24 @@ impl SceneFile {
             if m.shininess.is_some_and(|s| s > 255) {
                 return bad(&format!("model[{i}].shininess"), "must be 0..255");
             }
+            let lists = [
+                ("texture", &m.texture, "1 image, or 6 for a cube map"),
+                ("reflect_texture", &m.reflect_texture, "6 images (a cube map)"),
+                ("refract_texture", &m.refract_texture, "6 images (a cube map)"),
+            ];
+            for (key, list, wanted) in lists {
+                let Some(list) = list else { continue };
+                let n = list.len();
+                if !(n == 6 || (n == 1 && key == "texture")) {
+                    return bad(
+                        &format!("model[{i}].{key}"),
+                        &format!("names {n} images; give {wanted}"),
+                    );
+                }
+            }
+            if m.refract_coef.is_some_and(|c| c <= 0.0) {
+                return bad(&format!("model[{i}].refract_coef"), "must be greater than 0");
+            }
         }
         if self.world.step_rate == 0 || self.world.step_rate > 10_000 {
             return bad("world.step_rate", "must be 1..=10000 steps a second");
@@ -696,6 +771,9 @@ impl SceneFile {
             if let Some(color) = &m.color {
                 v.push((format!("model[{i}].color"), color));
             }
+            if let Some(c) = &m.refract_coef {
+                v.push((format!("model[{i}].refract_coef"), std::slice::from_ref(c)));
+            }
         }
         for (i, b) in self.billboard.iter().enumerate() {
             v.push((format!("billboard[{i}].position"), &b.position));
@@ -761,17 +839,8 @@ impl SceneFile {
         // (and every model of a file shares its buffers, so the GPU uploads
         // them once too).
         let mut loaded: HashMap<PathBuf, Arc<Mesh>> = HashMap::new();
-        // (file, colour override as bits, shininess, blend, culling, depth
-        // writes, lighting overrides, program) → the mesh.
-        type Variant = (
-            PathBuf,
-            Option<[u32; 4]>,
-            Option<u16>,
-            Option<BlendSection>,
-            [Option<bool>; 3],
-            Option<ProgramSection>,
-        );
-        let mut variants: HashMap<Variant, Arc<Mesh>> = HashMap::new();
+        // (file, the overrides and program as text) → the mesh.
+        let mut variants: HashMap<(PathBuf, String), Arc<Mesh>> = HashMap::new();
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
             let key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
@@ -788,14 +857,7 @@ impl SceneFile {
                     mesh
                 }
             };
-            let variant = (
-                key,
-                m.color.map(|c| c.map(f32::to_bits)),
-                m.shininess,
-                m.blend,
-                [m.culling, m.depth_write, m.lighting],
-                m.program,
-            );
+            let variant = (key, format!("{:?} {:?}", m.overrides(), m.program));
             let mesh = variants
                 .entry(variant)
                 .or_insert_with(|| {
@@ -811,6 +873,13 @@ impl SceneFile {
                         if let Some(p) = m.program {
                             part.material.set_builtin_program(Some(p.into()));
                         }
+                        // A normal map given here needs tangents the file may lack.
+                        if part.material.normal_texture().is_some()
+                            && part.buffer.tangents().is_none()
+                        {
+                            let with = Buffer::clone(&part.buffer).with_computed_tangents();
+                            part.buffer = Arc::new(with);
+                        }
                     }
                     Arc::new(mesh)
                 })
@@ -821,7 +890,12 @@ impl SceneFile {
                 scale: Vec3::from_array(m.scale),
             };
             let name = m.mesh.display().to_string();
-            world.add(Entity::model(name, mesh).with_transform(transform));
+            let entity = if m.skybox {
+                Entity::skybox(name, mesh)
+            } else {
+                Entity::model(name, mesh)
+            };
+            world.add(entity.with_transform(transform));
         }
         let c = &self.camera;
         let mut camera = Camera::perspective(c.fov_y, c.near, c.far, Viewport::full(width, height));
