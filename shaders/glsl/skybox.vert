@@ -12,5 +12,5 @@ out vec3 fobject; // object-space position: the cube map's lookup direction
 void main() {
     fobject = vpos;
     vec4 clip = mvp * vec4(vpos, 1.0);
-    gl_Position = vec4(clip.xy, clip.w * 0.999999, clip.w); // farol_core::program::SKY_DEPTH
+    gl_Position = vec4(clip.xy, clip.w * 0.9999, clip.w); // farol_core::program::SKY_DEPTH
 }

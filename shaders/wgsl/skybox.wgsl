@@ -24,8 +24,8 @@ fn vs_main(@location(0) vpos: vec3<f32>) -> VertexOut {
     var out: VertexOut;
     out.fobject = vpos;
     let clip = u.mvp * vec4<f32>(vpos, 1.0);
-    // OpenGL's clip depth z = 0.999999 w, in wgpu's [0, w]: 0.5 (z + w).
-    out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.w * 0.999999 + clip.w), clip.w);
+    // OpenGL's clip depth z = 0.9999 w, in wgpu's [0, w]: 0.5 (z + w).
+    out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.w * 0.9999 + clip.w), clip.w);
     return out;
 }
 

@@ -17,10 +17,12 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-use farol_core::lighting::{Fragment, LightUniform, shade, to_rgba8};
+use farol_core::lighting::{
+    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade, to_rgba8,
+};
 use farol_core::uniforms::UniformId;
-use farol_core::{Blend, Cull, TextureSource};
-use farol_reference::Texture2D;
+use farol_core::{Blend, Builtin, Cull, ProgramRef, TextureSource};
+use farol_reference::{CubeTexture, Texture2D};
 
 use crate::RecordedDraw;
 
@@ -70,6 +72,23 @@ struct OracleDraw {
     shininess: f32,
     ambient: Vec3,
     lights: Vec<LightUniform>,
+    /// Practice 7: object-space positions and eye-space tangents (zero
+    /// without), the colour cube map, the normal map, the reflection and
+    /// refraction cube maps, η, and the eye-to-world rotation.
+    object: Vec<Vec3>,
+    tangents: Vec<Vec3>,
+    cube: Option<CubeTexture>,
+    normal_map: Option<Texture2D>,
+    reflection: Option<CubeTexture>,
+    refraction: Option<CubeTexture>,
+    eta: f32,
+    eye_to_world: Mat3,
+    /// Drawn with the skybox program: colour × cube, unlit.
+    sky: bool,
+    /// The eye-space bounding sphere of its positions (rays that miss it
+    /// skip the draw's triangles).
+    centre: Vec3,
+    radius: f32,
 }
 
 impl Oracle {
@@ -82,6 +101,16 @@ impl Oracle {
     /// [`Oracle::new`] for a camera that clears to `clear`.
     pub fn with_clear(draws: &[RecordedDraw], width: u32, height: u32, clear: Vec3) -> Self {
         let mut textures: HashMap<PathBuf, Texture2D> = HashMap::new();
+        let mut cubes: HashMap<[PathBuf; 6], CubeTexture> = HashMap::new();
+        let mut cube = |t: Option<&TextureSource>| match t {
+            Some(TextureSource::CubeMap(faces)) => Some(
+                cubes
+                    .entry((**faces).clone())
+                    .or_insert_with(|| CubeTexture::load(faces).expect("test cube maps load"))
+                    .clone(),
+            ),
+            _ => None,
+        };
         let mut projection_inverse = Mat4::IDENTITY;
         let draws = draws
             .iter()
@@ -103,12 +132,40 @@ impl Oracle {
                     ),
                     _ => None,
                 };
+                let normal_map = m.normal_texture().map(|p| {
+                    textures
+                        .entry(p.clone())
+                        .or_insert_with(|| Texture2D::load(p).expect("test textures load"))
+                        .clone()
+                });
+                let positions: Vec<Vec3> = b
+                    .vertices()
+                    .iter()
+                    .map(|v| model_view.transform_point3(v.position))
+                    .collect();
+                let centre = positions.iter().copied().sum::<Vec3>() / positions.len().max(1) as f32;
+                let radius = positions
+                    .iter()
+                    .map(|p| p.distance(centre))
+                    .fold(0.0f32, f32::max)
+                    * 1.001
+                    + 1e-6;
                 OracleDraw {
-                    positions: b
-                        .vertices()
-                        .iter()
-                        .map(|v| model_view.transform_point3(v.position))
-                        .collect(),
+                    centre,
+                    radius,
+                    object: b.vertices().iter().map(|v| v.position).collect(),
+                    tangents: b.tangents().map_or_else(
+                        || vec![Vec3::ZERO; b.vertices().len()],
+                        |t| t.iter().map(|t| normal_matrix * *t).collect(),
+                    ),
+                    cube: cube(m.texture()),
+                    normal_map,
+                    reflection: cube(m.reflect_texture()),
+                    refraction: cube(m.refract_texture()),
+                    eta: m.refract_coef(),
+                    eye_to_world: u.mat3(UniformId::EYE_TO_WORLD),
+                    sky: d.program == ProgramRef::Builtin(Builtin::Skybox),
+                    positions,
                     normals: b
                         .vertices()
                         .iter()
@@ -164,6 +221,12 @@ impl Oracle {
         let mut writers = Vec::new();
         let mut layers = 0;
         for (di, d) in self.draws.iter().enumerate() {
+            // The ray's closest approach to the draw's bounding sphere.
+            let to_centre = d.centre - origin;
+            let along = to_centre.dot(dir).max(0.0);
+            if (to_centre - along * dir).length() > d.radius && to_centre.length() > d.radius {
+                continue;
+            }
             for tri in d.indices.chunks_exact(3) {
                 let [a, b, c] = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
                 let n = (b - a).cross(c - a);
@@ -228,32 +291,54 @@ impl Oracle {
         let uv = d.texcoords[tri[0] as usize] * w
             + d.texcoords[tri[1] as usize] * u
             + d.texcoords[tri[2] as usize] * v;
-        let base = match &d.texture {
-            Some(tex) => {
-                // The level of detail from the texture coordinates where the
-                // rays one pixel right and one pixel down meet this
-                // triangle's plane (a GPU's derivatives across its quads).
-                let corners = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
-                let uvs = [0, 1, 2].map(|k| d.texcoords[tri[k] as usize]);
-                let uv_at = |px: f32, py: f32| {
-                    let (o, dir) = self.ray(px, py);
-                    plane_weights(o, dir, corners)
-                        .map(|(u, v)| uvs[0] * (1.0 - u - v) + uvs[1] * u + uvs[2] * v)
-                };
-                let lod = match (uv_at(px + 1.0, py), uv_at(px, py + 1.0)) {
-                    (Some(right), Some(down)) => tex.lod(right - uv, down - uv),
-                    _ => 0.0,
-                };
-                d.base * d.colors[tri[0] as usize] * tex.sample_lod(uv, lod)
-            }
-            None => d.base * d.colors[tri[0] as usize],
+        // A 2D texture's sample, its level of detail from the texture
+        // coordinates where the rays one pixel right and one pixel down meet
+        // this triangle's plane (a GPU's derivatives across its quads).
+        let sample = |tex: &Texture2D| {
+            let corners = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
+            let uvs = [0, 1, 2].map(|k| d.texcoords[tri[k] as usize]);
+            let uv_at = |px: f32, py: f32| {
+                let (o, dir) = self.ray(px, py);
+                plane_weights(o, dir, corners)
+                    .map(|(u, v)| uvs[0] * (1.0 - u - v) + uvs[1] * u + uvs[2] * v)
+            };
+            let lod = match (uv_at(px + 1.0, py), uv_at(px, py + 1.0)) {
+                (Some(right), Some(down)) => tex.lod(right - uv, down - uv),
+                _ => 0.0,
+            };
+            tex.sample_lod(uv, lod)
         };
+        let object = lerp3(&d.object);
+        let mut base = d.base * d.colors[tri[0] as usize];
+        if let Some(tex) = &d.texture {
+            base *= sample(tex);
+        } else if let Some(cube) = &d.cube {
+            base *= cube.sample(object);
+        }
+        if d.sky {
+            return d.base * d.cube.as_ref().map_or(Vec4::ONE, |c| c.sample(object));
+        }
+        let mut normal = lerp3(&d.normals);
+        if let Some(map) = &d.normal_map {
+            normal = normal_mapped(normal, lerp3(&d.tangents), sample(map).truncate());
+        }
+        let position = lerp3(&d.positions);
         let fragment = Fragment {
-            position: lerp3(&d.positions),
-            normal: lerp3(&d.normals),
+            position,
+            normal,
             base_color: base,
         };
-        shade(&fragment, d.shininess, d.ambient, &d.lights)
+        let lit = shade(&fragment, d.shininess, d.ambient, &d.lights);
+        let (i, n) = (position.normalize(), normal.normalize());
+        let reflection = d
+            .reflection
+            .as_ref()
+            .map(|c| c.sample(d.eye_to_world * reflect(i, n)));
+        let refraction = d.refraction.as_ref().and_then(|c| {
+            let r = refract(i, n, d.eta);
+            (r != Vec3::ZERO).then(|| c.sample(d.eye_to_world * r))
+        });
+        environment(lit, reflection, refraction)
     }
 
     /// The hit at pixel `(x, y)` when it and its eight neighbours one pixel

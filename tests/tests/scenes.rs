@@ -71,6 +71,10 @@ struct Case {
     golden: PathBuf,
     /// Compared with the formula allowing 1/255 a blended layer.
     layered: bool,
+    /// Interior pixels may differ from the formula, the reference and the
+    /// golden by this much (/255), and GPUs from each other by half of it
+    /// off edges: 2, but for a minified normal-mapped texture (see `cases`).
+    tolerance: u8,
 }
 
 impl Case {
@@ -106,6 +110,7 @@ fn cases() -> Vec<Case> {
                 time: 0.0,
                 size: None,
                 layered: false,
+                tolerance: 2,
             }
         })
         .collect();
@@ -121,6 +126,27 @@ fn cases() -> Vec<Case> {
             time,
             size: Some([320, 240]),
             layered: true,
+            tolerance: 2,
+        });
+    }
+    // Practice 7: the orbit a quarter turn apart (the sky, reflection,
+    // refraction and normal map from two sides), at 320 × 240. The brick
+    // cube is minified about 5× with its sharp-bevelled normal map: each
+    // GPU picks the two textures' mip levels per 2 × 2 quad with its own
+    // approximations, and the lit bricks differ from the exact level by up
+    // to 12/255 there (measured: 0.07–0.36 % of pixels beyond 2/255). The
+    // normal-map formula itself is checked within 1/255 on every device by
+    // tests/tests/practice7.rs, unminified.
+    for time in [1.0f32, 4.6] {
+        let name = format!("p7-t{time}");
+        cases.push(Case {
+            golden: practices.join(format!("p7/golden/{name}.png")),
+            name,
+            file: practices.join("p7/p7.toml"),
+            time,
+            size: Some([320, 240]),
+            layered: false,
+            tolerance: 12,
         });
     }
     cases
@@ -135,8 +161,8 @@ struct Row {
 
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
 /// lighting off, culling off, depth writes off, depth only, texture
-/// minification and the real bunny; then Practice 6 at two times.
-const SCENE_COUNT: usize = 22;
+/// minification and the real bunny; then Practices 6 and 7 at two times each.
+const SCENE_COUNT: usize = 24;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -211,7 +237,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             let (d, expected) = if case.layered {
                 against_oracle_layered(img, &oracle, 2, 1)
             } else {
-                against_oracle(img, &oracle, 2)
+                against_oracle(img, &oracle, case.tolerance)
             };
             if d.beyond > 0 || d.compared < 500 {
                 save_evidence(&format!("{name}-{renderer}-vs-formula"), img, &expected);
@@ -273,8 +299,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                 // Anywhere, 8/255; in the particle scenes 12/255, on edge
                 // pixels only: a silhouette under smoke, covered by one
                 // rasterizer and not the other (measured: one pixel, 9/255).
-                let off_limit = if case.layered { 4 } else { 2 };
-                let max_limit = if case.layered { 12 } else { 8 };
+                let off_limit = if case.layered { 4 } else { case.tolerance / 2 };
+                let max_limit = if case.layered { 12 } else { 8.max(case.tolerance) };
                 if d.beyond * 1000 > d.compared || d.max > max_limit || off > off_limit {
                     save_evidence(
                         &format!("{name}-{}-vs-{}", gpus[i].0, gpus[j].0),
@@ -298,7 +324,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             for (what, expected) in [("reference", &ref_img), ("golden", &golden)] {
                 let d = images(img, expected, 2);
                 let off = max_off_edges(img, expected, &edges);
-                if d.beyond * 200 > d.compared || off > 8 {
+                if d.beyond * 200 > d.compared || off > 8.max(case.tolerance) {
                     save_evidence(&format!("{name}-{gpu}-vs-{what}"), img, expected);
                     failures.push(format!(
                         "{name}: {gpu} vs {what}: {d}, max off edges {off}/255"
@@ -345,9 +371,10 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 6 >= files.len(),
+        with_file_oracle + 8 >= files.len(),
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
-         depth-only and particle scenes (whose pictures depend on the order of the draws)"
+         depth-only, particle and Practice-7 scenes (whose pictures depend on the order of the \
+         draws, or on cube maps the f64 oracle does not sample)"
     );
     assert!(
         failures.is_empty(),

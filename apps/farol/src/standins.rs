@@ -179,20 +179,26 @@ pub fn sky_faces() -> [RgbaImage; 6] {
     })
 }
 
-/// The sky's colour along the unit direction `d`.
+/// The sky's colour along the unit direction `d`: smooth everywhere but the
+/// sun's rim, which lies well inside the back face (the devices filter a
+/// cube map's face edges differently: GL and Vulkan seamlessly, wgpu's GL
+/// backend and the reference clamped to each face; smooth content there
+/// makes the difference a rounding).
 fn sky(d: Vec3) -> Vec3 {
     let horizon = Vec3::new(0.85, 0.9, 0.95);
-    let sun = Vec3::new(0.6, 0.45, -0.66).normalize();
+    let sun = Vec3::new(0.3, 0.45, -0.84).normalize();
     if d.y >= 0.0 {
         let zenith = Vec3::new(0.15, 0.35, 0.8);
-        let c = horizon.lerp(zenith, d.y.sqrt());
-        let glow = d.dot(sun).max(0.0).powf(64.0);
+        let c = horizon.lerp(zenith, d.y.powf(0.7));
+        let glow = d.dot(sun).max(0.0).powf(32.0);
         c.lerp(Vec3::new(1.0, 0.95, 0.8), if d.dot(sun) > 0.995 { 1.0 } else { glow })
     } else {
-        // The ground: a grid on the plane one unit below the eye.
-        let p = Vec2::new(d.x, d.z) / -d.y;
-        let line = (p * 2.0).fract().abs().min_element() < 0.06;
-        let ground = if line { Vec3::new(0.75, 0.7, 0.6) } else { Vec3::new(0.45, 0.35, 0.25) };
+        // The ground: soft rings about the point below the eye, so that
+        // reflections and refractions show where they look.
+        let r = Vec2::new(d.x, d.z).length() / -d.y;
+        // (Faded toward the horizon, where they would crowd into texels.)
+        let rings = (0.5 + 0.5 * (r * 3.0).cos()) * (-d.y).powf(1.5);
+        let ground = Vec3::new(0.45, 0.35, 0.25).lerp(Vec3::new(0.3, 0.5, 0.3), rings);
         horizon.lerp(ground, (-d.y * 4.0).min(1.0))
     }
 }

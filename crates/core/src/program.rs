@@ -379,8 +379,8 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
 
 /// The skybox's clip depth as a fraction of `w`: just inside the far plane
 /// (`z = w` exactly can land a rounding past it and be clipped). Written as
-/// `0.999999` in `shaders/{glsl,wgsl}/skybox.*` (the tests check).
-pub const SKY_DEPTH: f32 = 0.999_999;
+/// `0.9999` in `shaders/{glsl,wgsl}/skybox.*` (the tests check).
+pub const SKY_DEPTH: f32 = 0.999_9;
 
 /// The skybox (Practice 7): `materialColor` times the colour cube map
 /// (unit 4) looked up by the fragment's object-space position, drawn at the
