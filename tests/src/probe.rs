@@ -143,7 +143,8 @@ impl Oracle {
                     .iter()
                     .map(|v| model_view.transform_point3(v.position))
                     .collect();
-                let centre = positions.iter().copied().sum::<Vec3>() / positions.len().max(1) as f32;
+                let centre =
+                    positions.iter().copied().sum::<Vec3>() / positions.len().max(1) as f32;
                 let radius = positions
                     .iter()
                     .map(|p| p.distance(centre))

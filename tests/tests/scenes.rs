@@ -300,7 +300,11 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                 // pixels only: a silhouette under smoke, covered by one
                 // rasterizer and not the other (measured: one pixel, 9/255).
                 let off_limit = if case.layered { 4 } else { case.tolerance / 2 };
-                let max_limit = if case.layered { 12 } else { 8.max(case.tolerance) };
+                let max_limit = if case.layered {
+                    12
+                } else {
+                    8.max(case.tolerance)
+                };
                 if d.beyond * 1000 > d.compared || d.max > max_limit || off > off_limit {
                     save_evidence(
                         &format!("{name}-{}-vs-{}", gpus[i].0, gpus[j].0),

@@ -194,7 +194,10 @@ mod tests {
         // Practice 7's four meshes by the course's names, their images
         // named inside them.
         let p7 = demo_world(Practice::P7, &options, (64, 48)).unwrap();
-        let skies = p7.entities().filter(|(_, e)| e.as_skybox().is_some()).count();
+        let skies = p7
+            .entities()
+            .filter(|(_, e)| e.as_skybox().is_some())
+            .count();
         assert_eq!(skies, 1);
         for (_, e) in p7.entities() {
             if let Some(m) = e.as_model().or(e.as_skybox()) {

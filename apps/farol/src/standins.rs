@@ -174,7 +174,11 @@ pub fn sky_faces() -> [RgbaImage; 6] {
                 (y as f32 + 0.5) / SKY_SIZE as f32,
             );
             let c = sky(farol_core::texture::cube_direction(layer, s, t).normalize());
-            image::Rgba(c.extend(1.0).to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+            image::Rgba(
+                c.extend(1.0)
+                    .to_array()
+                    .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
+            )
         })
     })
 }
@@ -191,7 +195,10 @@ fn sky(d: Vec3) -> Vec3 {
         let zenith = Vec3::new(0.15, 0.35, 0.8);
         let c = horizon.lerp(zenith, d.y.powf(0.7));
         let glow = d.dot(sun).max(0.0).powf(32.0);
-        c.lerp(Vec3::new(1.0, 0.95, 0.8), if d.dot(sun) > 0.995 { 1.0 } else { glow })
+        c.lerp(
+            Vec3::new(1.0, 0.95, 0.8),
+            if d.dot(sun) > 0.995 { 1.0 } else { glow },
+        )
     } else {
         // The ground: soft rings about the point below the eye, so that
         // reflections and refractions show where they look.
@@ -209,7 +216,12 @@ fn sky(d: Vec3) -> Vec3 {
 pub fn skybox_mesh() -> Mesh {
     let mut vertices = Vec::new();
     let mut indices = Vec::new();
-    cuboid(&mut vertices, &mut indices, Vec3::splat(-1.0), Vec3::splat(1.0));
+    cuboid(
+        &mut vertices,
+        &mut indices,
+        Vec3::splat(-1.0),
+        Vec3::splat(1.0),
+    );
     for v in &mut vertices {
         v.normal = -v.normal;
         v.texcoord = Vec2::ZERO;
@@ -252,7 +264,12 @@ pub fn glass_torus() -> Mesh {
 pub fn brick_cube() -> Mesh {
     let mut vertices = Vec::new();
     let mut indices = Vec::new();
-    cuboid(&mut vertices, &mut indices, Vec3::splat(-1.0), Vec3::splat(1.0));
+    cuboid(
+        &mut vertices,
+        &mut indices,
+        Vec3::splat(-1.0),
+        Vec3::splat(1.0),
+    );
     let mut material = Material::new();
     material.set_shininess(16);
     material.set_texture(Some(farol_core::TextureSource::Image("bricks.png".into())));
@@ -359,7 +376,11 @@ pub fn bricks() -> RgbaImage {
     RgbaImage::from_fn(BRICK_SIZE, BRICK_SIZE, |x, y| {
         let (u, v) = texel_uv(x, y, BRICK_SIZE);
         let c = brick_color(u, v);
-        image::Rgba(c.extend(1.0).to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+        image::Rgba(
+            c.extend(1.0)
+                .to_array()
+                .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
+        )
     })
 }
 
@@ -373,7 +394,11 @@ pub fn bricks_normal() -> RgbaImage {
         let dv = brick_height(u, v + e) - brick_height(u, v - e);
         let n = Vec3::new(-du, -dv, 0.4).normalize();
         let c = 0.5 * (n + Vec3::ONE);
-        image::Rgba(c.extend(1.0).to_array().map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8))
+        image::Rgba(
+            c.extend(1.0)
+                .to_array()
+                .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
+        )
     })
 }
 
@@ -470,7 +495,16 @@ mod tests {
     #[test]
     fn the_sky_is_blue_above_brown_below_and_the_faces_are_the_courses_order() {
         let faces = sky_faces();
-        let centre = |i: usize| Vec3::from_array(faces[i].get_pixel(SKY_SIZE / 2, SKY_SIZE / 2).0.map(f32::from)[..3].try_into().unwrap());
+        let centre = |i: usize| {
+            Vec3::from_array(
+                faces[i]
+                    .get_pixel(SKY_SIZE / 2, SKY_SIZE / 2)
+                    .0
+                    .map(f32::from)[..3]
+                    .try_into()
+                    .unwrap(),
+            )
+        };
         // top (index 4) is sky blue, bottom (5) ground brown.
         let (top, bottom) = (centre(4), centre(5));
         assert!(top.z > top.x && top.z > 150.0, "{top}");
@@ -486,7 +520,10 @@ mod tests {
     fn a_flat_stretch_of_brick_maps_to_the_unperturbed_normal() {
         let n = bricks_normal();
         // The middle of a brick (u = 0.125, v = 0.0625: row 0, column 0) is flat.
-        let (x, y) = ((0.125 * BRICK_SIZE as f32) as u32, ((1.0 - 0.0625) * BRICK_SIZE as f32) as u32);
+        let (x, y) = (
+            (0.125 * BRICK_SIZE as f32) as u32,
+            ((1.0 - 0.0625) * BRICK_SIZE as f32) as u32,
+        );
         assert_eq!(n.get_pixel(x, y).0, [128, 128, 255, 255]);
     }
 

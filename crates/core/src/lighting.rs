@@ -262,8 +262,14 @@ mod tests {
         assert_eq!(environment(lit, None, None), lit);
         let half_green = Vec4::new(0.0, 1.0, 0.0, 0.5);
         let blue = Vec4::new(0.0, 0.0, 1.0, 1.0);
-        close(environment(lit, Some(half_green), None), Vec4::new(0.5, 0.5, 0.0, 0.5));
-        close(environment(lit, Some(half_green), Some(blue)), Vec4::new(0.0, 0.0, 1.0, 0.5));
+        close(
+            environment(lit, Some(half_green), None),
+            Vec4::new(0.5, 0.5, 0.0, 0.5),
+        );
+        close(
+            environment(lit, Some(half_green), Some(blue)),
+            Vec4::new(0.0, 0.0, 1.0, 0.5),
+        );
     }
 
     #[test]

@@ -319,7 +319,8 @@ impl Material {
             Some(TextureSource::CubeMap(_)) => 2,
             _ => 0,
         };
-        let cube = |t: &Option<TextureSource>| i32::from(matches!(t, Some(TextureSource::CubeMap(_))));
+        let cube =
+            |t: &Option<TextureSource>| i32::from(matches!(t, Some(TextureSource::CubeMap(_))));
         shader.write_int(UniformId::NUM_LIGHTS, lights as i32);
         shader.write_vec4(UniformId::MATERIAL_COLOR, self.color);
         shader.write_float(UniformId::SHININESS, f32::from(self.shininess));

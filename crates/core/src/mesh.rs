@@ -237,8 +237,12 @@ impl Buffer {
             .iter()
             .zip(&self.vertices)
             .map(|(sum, v)| {
-                sum.try_normalize()
-                    .unwrap_or_else(|| v.normal.try_normalize().unwrap_or(Vec3::Z).any_orthonormal_vector())
+                sum.try_normalize().unwrap_or_else(|| {
+                    v.normal
+                        .try_normalize()
+                        .unwrap_or(Vec3::Z)
+                        .any_orthonormal_vector()
+                })
             })
             .collect();
         self.tangents = Some(tangents);

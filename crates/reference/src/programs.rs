@@ -286,7 +286,8 @@ impl CpuProgram for Skybox {
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
         let u = resources.uniforms;
-        u.vec4(UniformId::MATERIAL_COLOR) * resources.sample_cube(CUBE_SAMPLER.unit as usize, input.object)
+        u.vec4(UniformId::MATERIAL_COLOR)
+            * resources.sample_cube(CUBE_SAMPLER.unit as usize, input.object)
     }
 }
 

@@ -674,8 +674,16 @@ impl SceneFile {
             }
             let lists = [
                 ("texture", &m.texture, "1 image, or 6 for a cube map"),
-                ("reflect_texture", &m.reflect_texture, "6 images (a cube map)"),
-                ("refract_texture", &m.refract_texture, "6 images (a cube map)"),
+                (
+                    "reflect_texture",
+                    &m.reflect_texture,
+                    "6 images (a cube map)",
+                ),
+                (
+                    "refract_texture",
+                    &m.refract_texture,
+                    "6 images (a cube map)",
+                ),
             ];
             for (key, list, wanted) in lists {
                 let Some(list) = list else { continue };
@@ -688,7 +696,10 @@ impl SceneFile {
                 }
             }
             if m.refract_coef.is_some_and(|c| c <= 0.0) {
-                return bad(&format!("model[{i}].refract_coef"), "must be greater than 0");
+                return bad(
+                    &format!("model[{i}].refract_coef"),
+                    "must be greater than 0",
+                );
             }
         }
         if self.world.step_rate == 0 || self.world.step_rate > 10_000 {
