@@ -223,6 +223,14 @@ impl BareGl {
             if !gl.get_program_link_status(program) {
                 return Err(anyhow!(gl.get_program_info_log(program)));
             }
+            // Each sampler on its unit, once (the cube samplers must not
+            // share unit 0 with the 2D one, or nothing draws).
+            gl.use_program(Some(program));
+            for s in farol_core::program::LIGHTING.samplers {
+                let at = gl.get_uniform_location(program, s.name);
+                gl.uniform_1_i32(at.as_ref(), s.unit as i32);
+            }
+            gl.use_program(None);
             let mut names: Vec<String> = GL_NAMES.iter().map(|s| (*s).to_owned()).collect();
             for i in 0..MAX_LIGHTS {
                 for f in ["vector", "color", "linearAtt"] {
@@ -347,6 +355,8 @@ pub struct BareWgpu {
     vertices: wgpu::Buffer,
     /// White colours for `vcolor`.
     colors: wgpu::Buffer,
+    /// Zero tangents for `vtangent`.
+    tangents: wgpu::Buffer,
     indices: wgpu::Buffer,
     count: u32,
     target: farol_wgpu::OffscreenTarget,
@@ -368,7 +378,9 @@ mod offsets {
     pub const MATERIAL_COLOR: usize = 192;
     pub const SHININESS: usize = 208;
     pub const USE_TEXTURE: usize = 212;
-    pub const LIGHTS: usize = 224;
+    // useNormalTexture, useReflectTexture, useRefractTexture, refractCoef
+    // (216..232) and eyeToWorld (240..288) stay zero: Practice 5 reads none.
+    pub const LIGHTS: usize = 288;
     pub const LIGHT_STRIDE: usize = 32;
 }
 
@@ -418,26 +430,39 @@ impl BareWgpu {
                 count: None,
             }],
         });
+        // Group 1: a sampler and a texture for each of the program's
+        // samplers (2D or cube), at bindings 2·unit and 2·unit + 1.
+        let samplers = farol_core::program::LIGHTING.samplers;
+        let dimension = |kind| match kind {
+            farol_core::SamplerKind::Cube => wgpu::TextureViewDimension::Cube,
+            _ => wgpu::TextureViewDimension::D2,
+        };
+        let entries: Vec<_> = samplers
+            .iter()
+            .flat_map(|s| {
+                [
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 2 * s.unit,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                        count: None,
+                    },
+                    wgpu::BindGroupLayoutEntry {
+                        binding: 2 * s.unit + 1,
+                        visibility: wgpu::ShaderStages::FRAGMENT,
+                        ty: wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: dimension(s.kind),
+                            multisampled: false,
+                        },
+                        count: None,
+                    },
+                ]
+            })
+            .collect();
         let tbl = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: None,
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-            ],
+            entries: &entries,
         });
         let layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: None,
@@ -473,6 +498,8 @@ impl BareWgpu {
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2, 2 => Float32x3];
         // No colours: white ones, as farol binds for a buffer without.
         let color_attribute = wgpu::vertex_attr_array![6 => Float32x4];
+        // No tangents: zeros (unread without a normal map).
+        let tangent_attribute = wgpu::vertex_attr_array![3 => Float32x3];
         let pipeline = d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("bare"),
             layout: Some(&layout),
@@ -490,6 +517,11 @@ impl BareWgpu {
                         array_stride: 16,
                         step_mode: wgpu::VertexStepMode::Vertex,
                         attributes: &color_attribute,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: 12,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &tangent_attribute,
                     }),
                 ],
             },
@@ -549,20 +581,55 @@ impl BareWgpu {
         };
         let sampler = d.create_sampler(&sampler_desc);
         let view = white.create_view(&Default::default());
+        let white_cube = d
+            .create_texture_with_data(
+                &gpu.queue,
+                &wgpu::TextureDescriptor {
+                    label: None,
+                    size: wgpu::Extent3d {
+                        width: 1,
+                        height: 1,
+                        depth_or_array_layers: 6,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba8Unorm,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                Default::default(),
+                &[255; 24],
+            )
+            .create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::Cube),
+                ..Default::default()
+            });
         let uniform_group = uniform_group(d, &uniform_layout, &uniforms);
+        let bound: Vec<_> = samplers
+            .iter()
+            .flat_map(|s| {
+                let view = if s.kind == farol_core::SamplerKind::Cube {
+                    &white_cube
+                } else {
+                    &view
+                };
+                [
+                    wgpu::BindGroupEntry {
+                        binding: 2 * s.unit,
+                        resource: wgpu::BindingResource::Sampler(&sampler),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2 * s.unit + 1,
+                        resource: wgpu::BindingResource::TextureView(view),
+                    },
+                ]
+            })
+            .collect();
         let texture_group = d.create_bind_group(&wgpu::BindGroupDescriptor {
             label: None,
             layout: &tbl,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::Sampler(&sampler),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&view),
-                },
-            ],
+            entries: &bound,
         });
         let vertices = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: None,
@@ -573,6 +640,11 @@ impl BareWgpu {
         let colors = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: None,
             contents: bytemuck::cast_slice(&white),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let tangents = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: None,
+            contents: bytemuck::cast_slice(&vec![[0.0f32; 3]; mesh.vertices.len()]),
             usage: wgpu::BufferUsages::VERTEX,
         });
         let indices = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -612,6 +684,7 @@ impl BareWgpu {
             uniforms,
             vertices,
             colors,
+            tangents,
             indices,
             target,
             depth,
@@ -734,6 +807,7 @@ impl FrameRunner for BareWgpu {
             rp.set_bind_group(1, &self.texture_group, &[]);
             rp.set_vertex_buffer(0, self.vertices.slice(..));
             rp.set_vertex_buffer(1, self.colors.slice(..));
+            rp.set_vertex_buffer(2, self.tangents.slice(..));
             rp.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
             for i in 0..draws {
                 rp.set_bind_group(0, &self.uniform_group, &[(i * self.stride) as u32]);
