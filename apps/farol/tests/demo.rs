@@ -352,3 +352,39 @@ fn practice6_renders_the_same_particles_every_run() {
         "p6 demo: no particles"
     );
 }
+
+/// `farol demo p7 --headless` draws the sky over the whole frame (no pixel is
+/// left at the clear colour), the mirror and the bricks; the orbit turns it.
+#[test]
+fn practice7_demo_draws_the_sky_everywhere_and_turns() {
+    let frame = |name: &str, frames: &str| {
+        let png = out(name);
+        farol(&[
+            "demo",
+            "p7",
+            "--headless",
+            "--frames",
+            frames,
+            "--size",
+            "160x120",
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        image::open(&png).unwrap().to_rgba8()
+    };
+    let first = frame("p7-demo-1.png", "1");
+    // The clear colour (0.2, 0.4, 0.8) shows nowhere: the sky covers it.
+    let clear = [51u8, 102, 204];
+    assert!(
+        first.pixels().all(|p| p.0[..3] != clear),
+        "the sky leaves the clear colour showing"
+    );
+    // Brick red: the normal-mapped cube is in view.
+    let bricks = first
+        .pixels()
+        .filter(|p| p[0] > 100 && p[0] > p[2].saturating_add(40))
+        .count();
+    assert!(bricks > 30, "only {bricks} brick pixels");
+    let later = frame("p7-demo-60.png", "60");
+    assert!(first != later, "the camera does not orbit");
+}

@@ -138,3 +138,28 @@ fn shows_named_materials_resolved_and_the_elements_it_ignores() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(stderr.matches("<mesh/sparkles>").count(), 1, "{stderr}");
 }
+
+#[test]
+fn marks_tangents_computed_for_a_normal_map_and_shows_a_cube_map() {
+    let cube = fixture(
+        "bricks.msh.xml",
+        "<mesh><buffers><buffer><material>\
+         <texture>l.png,r.png,f.png,b.png,t.png,d.png</texture>\
+         <normal_texture>n.png</normal_texture></material>\
+         <indices>0,1,2,0,2,3</indices>\
+         <coords>0,0,0,1,0,0,1,1,0,0,1,0</coords>\
+         <normals>0,0,1,0,0,1,0,0,1,0,0,1</normals>\
+         <texcoords>0,0,1,0,1,1,0,1</texcoords></buffer></buffers></mesh>",
+    );
+    let out = farol_info(&[&cube]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("tangents (computed: MikkTSpace, for the normal map)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("l.png") && stdout.contains("d.png"),
+        "{stdout}"
+    );
+}

@@ -895,6 +895,25 @@ impl SceneFile {
                     Arc::new(mesh)
                 })
                 .clone();
+            // A normal map needs texture coordinates (the loader refuses a
+            // file's own without them; this is a scene's).
+            if m.normal_texture.is_some()
+                && mesh.parts.iter().any(|p| {
+                    p.buffer
+                        .vertices()
+                        .iter()
+                        .all(|v| v.texcoord == farol_core::glam::Vec2::ZERO)
+                })
+            {
+                return Err(SceneError::Invalid {
+                    file: file.to_path_buf(),
+                    key: format!("model[{index}].normal_texture"),
+                    problem: format!(
+                        "{} has no texture coordinates to read a normal map with",
+                        m.mesh.display()
+                    ),
+                });
+            }
             let transform = Transform {
                 position: Vec3::from_array(m.position),
                 rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
@@ -1225,6 +1244,92 @@ mod tests {
             &red.parts[0].buffer,
             &meshes[0].parts[0].buffer
         ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn practice_7_keys_make_skies_cube_maps_and_normal_maps_and_refuse_bad_lists() {
+        let dir = std::env::temp_dir().join(format!("farol-scene-p7-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let sphere = farol_mesh_xml::synthetic::uv_sphere(4, 6);
+        std::fs::write(
+            dir.join("s.msh.xml"),
+            farol_mesh_xml::write_document(&sphere, farol_mesh_xml::NumberStyle::Fixed6),
+        )
+        .unwrap();
+        let six = r#"["l.png", "r.png", "f.png", "b.png", "t.png", "d.png"]"#;
+        let text = format!(
+            "{MINIMAL}[[model]]\nmesh = \"s.msh.xml\"\nskybox = true\ntexture = {six}\n\
+             [[model]]\nmesh = \"s.msh.xml\"\nreflect_texture = {six}\n\
+             [[model]]\nmesh = \"s.msh.xml\"\nrefract_texture = {six}\nrefract_coef = 0.98\n\
+             [[model]]\nmesh = \"s.msh.xml\"\ntexture = \"b.png\"\nnormal_texture = \"n.png\"\n\
+             [[model]]\nmesh = \"s.msh.xml\"\n"
+        );
+        let file = dir.join("p7.toml");
+        std::fs::write(&file, &text).unwrap();
+        let scene = load(&file, 0.0).unwrap();
+        let w = &scene.world;
+        let sky = w.entities().find_map(|(_, e)| e.as_skybox()).unwrap();
+        let cube = |t: Option<&farol_core::TextureSource>| match t {
+            Some(farol_core::TextureSource::CubeMap(f)) => f[0].clone(),
+            _ => PathBuf::new(),
+        };
+        assert_eq!(
+            cube(sky.mesh.parts[0].material.texture()),
+            dir.join("l.png")
+        );
+        let models: Vec<_> = w.entities().filter_map(|(_, e)| e.as_model()).collect();
+        assert_eq!(models.len(), 4, "the sky is not a model");
+        let m = |i: usize| &models[i].mesh.parts[0];
+        assert_eq!(cube(m(0).material.reflect_texture()), dir.join("l.png"));
+        assert_eq!(cube(m(1).material.refract_texture()), dir.join("l.png"));
+        assert_eq!(m(1).material.refract_coef(), 0.98);
+        assert_eq!(m(2).material.normal_texture(), Some(&dir.join("n.png")));
+        // Tangents computed for the normal-mapped one only.
+        assert!(m(2).buffer.tangents().is_some());
+        assert!(m(3).buffer.tangents().is_none());
+
+        for (bad, key) in [
+            (
+                r#"texture = ["a.png", "b.png", "c.png"]"#,
+                "model[0].texture",
+            ),
+            (r#"reflect_texture = "a.png""#, "model[0].reflect_texture"),
+            (
+                r#"refract_texture = ["1", "2", "3", "4", "5", "6", "7"]"#,
+                "model[0].refract_texture",
+            ),
+            ("refract_coef = 0.0", "model[0].refract_coef"),
+            ("refract_coef = -1.0", "model[0].refract_coef"),
+            ("refract_coef = nan", "model[0].refract_coef"),
+        ] {
+            let e = SceneFile::parse(
+                &format!("{MINIMAL}[[model]]\nmesh = \"s.msh.xml\"\n{bad}\n"),
+                Path::new("bad.toml"),
+            )
+            .unwrap_err();
+            assert!(e.to_string().contains(key), "{bad}: {e}");
+        }
+        // A normal map on a mesh without texture coordinates.
+        let mut bare = sphere.clone();
+        for b in &mut bare.buffers {
+            b.texcoords = None;
+        }
+        std::fs::write(
+            dir.join("bare.msh.xml"),
+            farol_mesh_xml::write_document(&bare, farol_mesh_xml::NumberStyle::Fixed6),
+        )
+        .unwrap();
+        std::fs::write(
+            &file,
+            format!("{MINIMAL}[[model]]\nmesh = \"bare.msh.xml\"\nnormal_texture = \"n.png\"\n"),
+        )
+        .unwrap();
+        let e = load(&file, 0.0).unwrap_err().to_string();
+        assert!(
+            e.contains("model[0].normal_texture") && e.contains("no texture coordinates"),
+            "{e}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 
