@@ -4,7 +4,8 @@
 //! the face behind the camera; per pixel, the direction the CPU computes in
 //! world space with `reflect` / `refract` (the course's formula, with the
 //! proper normal) picks the face whose colour the device shows; a flat
-//! normal map renders as no normal map, and a tilted one as the CPU formula.
+//! normal map renders as no normal map, and a tilted one as the CPU formula;
+//! a face edge blends its two faces (seamless filtering, everywhere).
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
@@ -106,6 +107,7 @@ fn sphere(material: Material) -> Arc<Mesh> {
 }
 
 fn camera(size: u32, far: f32, position: Vec3, forward: Vec3) -> Entity {
+    let forward = forward.normalize();
     let up = if forward.normalize().y.abs() > 0.9 {
         Vec3::Z
     } else {
@@ -409,4 +411,27 @@ fn the_sky_depth_is_written_once_in_core_and_read_by_both_shaders() {
             .contains(&format!("clip.w * {depth}"))
     );
     assert!(farol_wgpu::SKYBOX_WGSL.contains(&format!("clip.w * {depth}")));
+}
+
+#[test]
+fn a_face_edge_blends_the_two_faces_seamlessly() {
+    const SIZE: u32 = 33;
+    let mut devices = Devices::new(SIZE, SIZE);
+    // Looking along (1, 0, 1): the centre column lies on the edge between
+    // +X (right, index 1) and +Z (front, index 2).
+    let images = devices.render(|| {
+        let mut w = World::new();
+        w.add(camera(SIZE, 100.0, Vec3::ZERO, Vec3::new(1.0, 0.0, 1.0)));
+        w.add(Entity::skybox("sky", skybox()));
+        w
+    });
+    let mean: [u8; 4] = std::array::from_fn(|k| {
+        ((u16::from(COLOURS[1][k]) + u16::from(COLOURS[2][k]) + 1) / 2) as u8
+    });
+    // Clamped to each face, a device would show one face's colour here
+    // (wgpu's GL backend did, until farol-wgpu turned seamless filtering on).
+    for (name, img) in &images {
+        let c = img.get_pixel(SIZE / 2, SIZE / 2).0;
+        assert!(close(c, mean, 1), "{name}: {c:?} on the edge, not the faces' mean {mean:?}");
+    }
 }

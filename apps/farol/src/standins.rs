@@ -183,11 +183,8 @@ pub fn sky_faces() -> [RgbaImage; 6] {
     })
 }
 
-/// The sky's colour along the unit direction `d`: smooth everywhere but the
-/// sun's rim, which lies well inside the back face (the devices filter a
-/// cube map's face edges differently: GL and Vulkan seamlessly, wgpu's GL
-/// backend and the reference clamped to each face; smooth content there
-/// makes the difference a rounding).
+/// The sky's colour along the unit direction `d`: a smooth gradient, soft
+/// rings on the ground, and a sun inside the back face.
 fn sky(d: Vec3) -> Vec3 {
     let horizon = Vec3::new(0.85, 0.9, 0.95);
     let sun = Vec3::new(0.3, 0.45, -0.84).normalize();

@@ -39,8 +39,11 @@ fn each_builtin_program_declares_exactly_its_interface() {
             .uniform_ids()
             .map(|id| (id.name().to_owned(), gl_type(id.ty())))
             .chain(interface.samplers.iter().map(|s| {
-                assert_eq!(s.kind, SamplerKind::Texture2D);
-                (s.name.to_owned(), glow::SAMPLER_2D)
+                let ty = match s.kind {
+                    SamplerKind::Cube => glow::SAMPLER_CUBE,
+                    SamplerKind::Texture2D | SamplerKind::Depth => glow::SAMPLER_2D,
+                };
+                (s.name.to_owned(), ty)
             }))
             .collect();
         assert_eq!(active, expected, "{}", interface.name);

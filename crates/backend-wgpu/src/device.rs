@@ -103,6 +103,7 @@ impl Gpu {
             ..Default::default()
         }))
         .map_err(|e| WgpuError::Device(e.to_string()))?;
+        seamless_cube_maps(&device);
         let errors = Arc::new(Mutex::new(Vec::new()));
         let sink = errors.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
@@ -157,6 +158,27 @@ impl Gpu {
         match self.take_errors().into_iter().next() {
             None => Ok(()),
             Some(e) => Err(WgpuError::Validation(e)),
+        }
+    }
+}
+
+/// Turns on seamless cube-map filtering on wgpu's GL backend, as farol's GL
+/// backend does and Vulkan always filters (wgpu does not; llvmpipe's GLES
+/// context then clamps each face). Nothing on another backend, or where the
+/// context refuses (the error is cleared).
+fn seamless_cube_maps(device: &wgpu::Device) {
+    use glow017::HasContext;
+    const TEXTURE_CUBE_MAP_SEAMLESS: u32 = 0x884F;
+    // SAFETY: wgpu's own GL context, locked (made current) for the call;
+    // one enable, which no state wgpu tracks depends on.
+    unsafe {
+        if let Some(hal) = device.as_hal::<wgpu::hal::api::Gles>() {
+            let gl = hal.context().lock();
+            gl.enable(TEXTURE_CUBE_MAP_SEAMLESS);
+            let error = gl.get_error();
+            if error != 0 {
+                log::debug!("wgpu-gl: no seamless cube maps (GL error {error:#x})");
+            }
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use farol_core::glam::{Vec2, Vec4};
+use farol_core::glam::{Vec2, Vec3, Vec4};
 
 /// An RGBA8 image stored bottom row first (flipped on load, as the course does)
 /// with its mip chain, sampled as the GPU backends' sampler does: `LINEAR`
@@ -135,9 +135,14 @@ impl DepthTexture {
 /// | −rz | −Z | −rx | −ry |
 ///
 /// `s = (sc/|ma| + 1)/2`, `t = (tc/|ma| + 1)/2`, `t = 0` the face's first
-/// row as stored. (GL with seamless filtering, and Vulkan, blend across a
-/// face's edge where this clamps: the two differ within half a texel of an
-/// edge.)
+/// row as stored.
+///
+/// Filtering is seamless, as GL's with `GL_TEXTURE_CUBE_MAP_SEAMLESS` and
+/// Vulkan's (OpenGL 4.6 §8.13.1): a bilinear tap past a face's edge reads
+/// the neighbouring face's texel there (found by the direction of the tap's
+/// centre on the face's plane), and a tap past a corner the mean of the
+/// three texels that meet at it. (wgpu's GL backend on llvmpipe clamps to
+/// each face: it differs within half a texel of an edge.)
 #[derive(Debug, Clone)]
 pub struct CubeTexture {
     faces: [image::RgbaImage; 6],
@@ -154,8 +159,66 @@ impl CubeTexture {
         })
     }
 
-    /// Samples in direction `r` (need not be unit length).
+    /// Samples in direction `r` (need not be unit length; zero reads zero).
     pub fn sample(&self, r: farol_core::glam::Vec3) -> Vec4 {
+        if r == Vec3::ZERO {
+            return Vec4::ZERO;
+        }
+        let (face, st) = Self::face_of(r);
+        let n = self.faces[face].width() as f32;
+        let s = st.x * n - 0.5;
+        let t = st.y * n - 0.5;
+        let (s0, t0) = (s.floor(), t.floor());
+        let (fs, ft) = (s - s0, t - t0);
+        let (i, j) = (s0 as i64, t0 as i64);
+        let tap = |di, dj| self.texel(face, i + di, j + dj);
+        let near = tap(0, 0).lerp(tap(1, 0), fs);
+        let far = tap(0, 1).lerp(tap(1, 1), fs);
+        near.lerp(far, ft)
+    }
+
+    /// Texel `(i, j)` of `face`, where `i` or `j` may lie one past an edge:
+    /// the neighbouring face's texel there, or past a corner the mean of the
+    /// three texels that meet at it.
+    fn texel(&self, face: usize, i: i64, j: i64) -> Vec4 {
+        let n = i64::from(self.faces[face].width());
+        let inside = |k: i64| (0..n).contains(&k);
+        let read = |f: usize, i: i64, j: i64| {
+            let img = &self.faces[f];
+            let p = img.get_pixel(i.clamp(0, n - 1) as u32, j.clamp(0, n - 1) as u32);
+            Vec4::from_array(p.0.map(|c| f32::from(c) / 255.0))
+        };
+        match (inside(i), inside(j)) {
+            (true, true) => read(face, i, j),
+            (false, false) => {
+                let (ci, cj) = (i.clamp(0, n - 1), j.clamp(0, n - 1));
+                (read(face, ci, cj) + self.across(face, i, cj) + self.across(face, ci, j)) / 3.0
+            }
+            _ => self.across(face, i, j),
+        }
+    }
+
+    /// The texel nearest the centre of texel `(i, j)` of `face` extended past
+    /// its edge: on the face that direction points into.
+    fn across(&self, face: usize, i: i64, j: i64) -> Vec4 {
+        let n = self.faces[face].width();
+        let (s, t) = (
+            (i as f32 + 0.5) / n as f32,
+            (j as f32 + 0.5) / n as f32,
+        );
+        let r = farol_core::texture::cube_direction(face, s, t);
+        let (other, st) = Self::face_of(r);
+        let m = i64::from(self.faces[other].width());
+        let (oi, oj) = (
+            ((st.x * m as f32).floor() as i64).clamp(0, m - 1),
+            ((st.y * m as f32).floor() as i64).clamp(0, m - 1),
+        );
+        let p = self.faces[other].get_pixel(oi as u32, oj as u32);
+        Vec4::from_array(p.0.map(|c| f32::from(c) / 255.0))
+    }
+
+    /// The face direction `r` selects and its `(s, t)` (the table above).
+    fn face_of(r: Vec3) -> (usize, Vec2) {
         let a = r.abs();
         let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
             if r.x >= 0.0 {
@@ -174,17 +237,8 @@ impl CubeTexture {
         } else {
             (5, -r.x, -r.y, a.z)
         };
-        if ma == 0.0 {
-            return Vec4::ZERO;
-        }
-        let st = Vec2::new((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5);
-        bilinear_clamped(&self.faces[face], st)
+        (face, Vec2::new((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5))
     }
-}
-
-/// Bilinear sample, clamped to the edge; texel centres at half-integers.
-fn bilinear_clamped(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
-    bilinear_wrapped(image, uv, |i, n| i.clamp(0, n - 1))
 }
 
 /// Bilinear sample of one level, repeat wrap; texel centres at half-integers.
@@ -244,6 +298,32 @@ mod tests {
             t.sample(Vec2::new(0.25, 1.0)),
             Vec4::new(0.5, 0.0, 0.5, 1.0)
         );
+    }
+
+    #[test]
+    fn cube_filtering_is_seamless_across_edges_and_corners() {
+        // Faces in layer order (+X, −X, +Y, −Y, +Z, −Z), each one colour.
+        let colours = [
+            [255, 0, 0, 255],
+            [0, 255, 0, 255],
+            [0, 0, 255, 255],
+            [255, 255, 0, 255],
+            [255, 0, 255, 255],
+            [0, 255, 255, 255],
+        ];
+        let cube = CubeTexture {
+            faces: colours.map(|c| image::RgbaImage::from_pixel(4, 4, image::Rgba(c))),
+        };
+        let c = |i: usize| Vec4::from_array(colours[i].map(|v| f32::from(v) / 255.0));
+        let close = |a: Vec4, b: Vec4| (a - b).abs().max_element() < 1e-6;
+        // Inside a face: its colour.
+        assert!(close(cube.sample(Vec3::X), c(0)));
+        // On the +X / +Z edge: half of each (clamping would give +X alone).
+        assert!(close(cube.sample(Vec3::new(1.0, 0.0, 1.0)), (c(0) + c(4)) / 2.0));
+        // At the +X / +Y / +Z corner: the three faces' mean.
+        let corner = cube.sample(Vec3::ONE);
+        assert!(close(corner, (c(0) + c(2) + c(4)) / 3.0), "{corner}");
+        assert_eq!(cube.sample(Vec3::ZERO), Vec4::ZERO);
     }
 
     #[test]
