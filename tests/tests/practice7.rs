@@ -432,6 +432,9 @@ fn a_face_edge_blends_the_two_faces_seamlessly() {
     // (wgpu's GL backend did, until farol-wgpu turned seamless filtering on).
     for (name, img) in &images {
         let c = img.get_pixel(SIZE / 2, SIZE / 2).0;
-        assert!(close(c, mean, 1), "{name}: {c:?} on the edge, not the faces' mean {mean:?}");
+        assert!(
+            close(c, mean, 1),
+            "{name}: {c:?} on the edge, not the faces' mean {mean:?}"
+        );
     }
 }

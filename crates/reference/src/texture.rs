@@ -202,10 +202,7 @@ impl CubeTexture {
     /// its edge: on the face that direction points into.
     fn across(&self, face: usize, i: i64, j: i64) -> Vec4 {
         let n = self.faces[face].width();
-        let (s, t) = (
-            (i as f32 + 0.5) / n as f32,
-            (j as f32 + 0.5) / n as f32,
-        );
+        let (s, t) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
         let r = farol_core::texture::cube_direction(face, s, t);
         let (other, st) = Self::face_of(r);
         let m = i64::from(self.faces[other].width());
@@ -237,7 +234,10 @@ impl CubeTexture {
         } else {
             (5, -r.x, -r.y, a.z)
         };
-        (face, Vec2::new((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5))
+        (
+            face,
+            Vec2::new((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5),
+        )
     }
 }
 
@@ -319,7 +319,10 @@ mod tests {
         // Inside a face: its colour.
         assert!(close(cube.sample(Vec3::X), c(0)));
         // On the +X / +Z edge: half of each (clamping would give +X alone).
-        assert!(close(cube.sample(Vec3::new(1.0, 0.0, 1.0)), (c(0) + c(4)) / 2.0));
+        assert!(close(
+            cube.sample(Vec3::new(1.0, 0.0, 1.0)),
+            (c(0) + c(4)) / 2.0
+        ));
         // At the +X / +Y / +Z corner: the three faces' mean.
         let corner = cube.sample(Vec3::ONE);
         assert!(close(corner, (c(0) + c(2) + c(4)) / 3.0), "{corner}");
