@@ -426,7 +426,7 @@ fn a_face_edge_blends_the_two_faces_seamlessly() {
         w
     });
     let mean: [u8; 4] = std::array::from_fn(|k| {
-        ((u16::from(COLOURS[1][k]) + u16::from(COLOURS[2][k]) + 1) / 2) as u8
+        (u16::from(COLOURS[1][k]) + u16::from(COLOURS[2][k])).div_ceil(2) as u8
     });
     // Clamped to each face, a device would show one face's colour here
     // (wgpu's GL backend did, until farol-wgpu turned seamless filtering on).
