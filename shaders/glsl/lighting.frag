@@ -4,6 +4,11 @@
 // Practice 7's normal map (lighting::normal_mapped) and reflection and
 // refraction (lighting::environment).
 // MAX_LIGHTS is not written here: the backend defines it from farol-core.
+// FAROL_MAPS (1 unless the backend says 0): Practice 7's maps compiled in;
+// farol compiles both variants (farol_core::Builtin::{Lighting, LightingMaps}).
+#ifndef FAROL_MAPS
+#define FAROL_MAPS 1
+#endif
 
 struct Light {
     vec4 vector;     // eye space: (direction toward the light, 0) or (position, 1)
@@ -30,8 +35,10 @@ uniform Light lights[MAX_LIGHTS];
 
 in vec3 fpos;
 in vec3 fnormal;
+#if FAROL_MAPS
 in vec3 ftangent;
 in vec3 fobject;
+#endif
 in vec2 ftex;
 flat in vec4 fcolor;
 
@@ -41,16 +48,19 @@ void main() {
     vec4 base = materialColor * fcolor;
     if (useTexture == 1) {
         base *= texture(texSampler, ftex);
-    } else if (useTexture == 2) {
-        base *= textureLod(cubeSampler, fobject, 0.0);
     }
     vec3 N = normalize(fnormal);
+#if FAROL_MAPS
+    if (useTexture == 2) {
+        base *= textureLod(cubeSampler, fobject, 0.0);
+    }
     if (useNormalTexture == 1) {
         vec3 T = normalize(ftangent);
         vec3 B = cross(N, T);
         vec3 n = 2.0 * texture(normalSampler, ftex).rgb - 1.0;
         N = normalize(n.x * T + n.y * B + n.z * N);
     }
+#endif
     vec3 V = normalize(fpos); // from the eye toward the fragment
     vec4 color = base;
     if (numLights > 0) {
@@ -73,6 +83,7 @@ void main() {
         }
         color = base * vec4(diffuse, 1.0) + vec4(vec3(specular), 0.0);
     }
+#if FAROL_MAPS
     if (useReflectTexture == 1) {
         vec4 r = textureLod(reflectSampler, eyeToWorld * reflect(V, N), 0.0);
         color.rgb = mix(color.rgb, r.rgb, r.a);
@@ -84,5 +95,6 @@ void main() {
             color.rgb = mix(color.rgb, r.rgb, r.a);
         }
     }
+#endif
     fragColor = color;
 }

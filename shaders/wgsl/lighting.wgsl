@@ -36,6 +36,10 @@ struct Uniforms {
 // GL's bottom-up; flipped, a target is stored as GL stores it, so that
 // `v = 0` samples its bottom row on every device. Set by the backend.
 override flip_y: f32 = 1.0;
+// Practice 7's normal map and cube maps compiled in (true unless the backend
+// says false): farol makes both variants (farol_core::Builtin::{Lighting,
+// LightingMaps}); the driver drops the branches of the one without.
+override FAROL_MAPS: bool = true;
 @group(1) @binding(0) var texSampler: sampler;
 @group(1) @binding(1) var texImage: texture_2d<f32>;
 @group(1) @binding(2) var normalSampler: sampler;
@@ -80,11 +84,11 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Branches on uniforms are uniform control flow: samples may sit in them.
     if (u.useTexture == 1) {
         base = base * textureSample(texImage, texSampler, in.ftex);
-    } else if (u.useTexture == 2) {
+    } else if (FAROL_MAPS && u.useTexture == 2) {
         base = base * textureSampleLevel(cubeImage, cubeSampler, in.fobject, 0.0);
     }
     var N = normalize(in.fnormal);
-    if (u.useNormalTexture == 1) {
+    if (FAROL_MAPS && u.useNormalTexture == 1) {
         let T = normalize(in.ftangent);
         let B = cross(N, T);
         let n = 2.0 * textureSample(normalImage, normalSampler, in.ftex).rgb - 1.0;
@@ -113,11 +117,11 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         }
         color = base * vec4<f32>(diffuse, 1.0) + vec4<f32>(vec3<f32>(specular), 0.0);
     }
-    if (u.useReflectTexture == 1) {
+    if (FAROL_MAPS && u.useReflectTexture == 1) {
         let r = textureSampleLevel(reflectImage, reflectSampler, u.eyeToWorld * reflect(V, N), 0.0);
         color = vec4<f32>(mix(color.rgb, r.rgb, r.a), color.a);
     }
-    if (u.useRefractTexture == 1) {
+    if (FAROL_MAPS && u.useRefractTexture == 1) {
         let d = refract(V, N, u.refractCoef);
         if (any(d != vec3<f32>(0.0))) { // total internal reflection: nothing refracts
             let r = textureSampleLevel(refractImage, refractSampler, u.eyeToWorld * d, 0.0);

@@ -95,7 +95,9 @@ pub const SKYBOX_FRAG: ShaderSource = ShaderSource::new(
 /// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
 pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSource) {
     match program {
-        farol_core::Builtin::Lighting => (LIGHTING_VERT, LIGHTING_FRAG),
+        farol_core::Builtin::Lighting | farol_core::Builtin::LightingMaps => {
+            (LIGHTING_VERT, LIGHTING_FRAG)
+        }
         farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
         farol_core::Builtin::DepthOnly => (DEPTH_VERT, DEPTH_FRAG),
         farol_core::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),

@@ -65,7 +65,12 @@ impl std::fmt::Debug for GlProgram {
 
 /// Inserts `#define MAX_LIGHTS n` (from farol-core) after the `#version` line.
 pub fn with_defines(text: &str) -> String {
-    let define = format!("#define MAX_LIGHTS {MAX_LIGHTS}\n");
+    with_defines_and(text, "")
+}
+
+/// [`with_defines`], and `extra` (whole `#define` lines) after it.
+fn with_defines_and(text: &str, extra: &str) -> String {
+    let define = format!("#define MAX_LIGHTS {MAX_LIGHTS}\n{extra}");
     match text.split_once('\n') {
         Some((version, rest)) if version.trim_start().starts_with("#version") => {
             format!("{version}\n{define}#line 2\n{rest}")
@@ -74,7 +79,12 @@ pub fn with_defines(text: &str) -> String {
     }
 }
 
-fn compile(gl: &glow::Context, stage: u32, source: &ShaderSource) -> Result<glow::Shader, GlError> {
+fn compile(
+    gl: &glow::Context,
+    stage: u32,
+    source: &ShaderSource,
+    extra: &str,
+) -> Result<glow::Shader, GlError> {
     let name = if stage == glow::VERTEX_SHADER {
         "vertex"
     } else {
@@ -83,7 +93,7 @@ fn compile(gl: &glow::Context, stage: u32, source: &ShaderSource) -> Result<glow
     // SAFETY: a current context; the shader is deleted on failure.
     unsafe {
         let shader = gl.create_shader(stage).map_err(GlError::Gl)?;
-        gl.shader_source(shader, &with_defines(source.text));
+        gl.shader_source(shader, &with_defines_and(source.text, extra));
         gl.compile_shader(shader);
         if gl.get_shader_compile_status(shader) {
             Ok(shader)
@@ -109,8 +119,19 @@ impl GlProgram {
         vertex: &ShaderSource,
         fragment: &ShaderSource,
     ) -> Result<Self, GlError> {
-        let vs = compile(&gl, glow::VERTEX_SHADER, vertex)?;
-        let fs = match compile(&gl, glow::FRAGMENT_SHADER, fragment) {
+        Self::with_extra_defines(gl, interface, vertex, fragment, "")
+    }
+
+    /// [`GlProgram::new`] with `extra` `#define` lines after core's.
+    fn with_extra_defines(
+        gl: Rc<glow::Context>,
+        interface: &'static ProgramInterface,
+        vertex: &ShaderSource,
+        fragment: &ShaderSource,
+        extra: &str,
+    ) -> Result<Self, GlError> {
+        let vs = compile(&gl, glow::VERTEX_SHADER, vertex, extra)?;
+        let fs = match compile(&gl, glow::FRAGMENT_SHADER, fragment, extra) {
             Ok(fs) => fs,
             Err(e) => {
                 // SAFETY: vs was created above.
@@ -237,10 +258,15 @@ impl GlProgram {
         Self::builtin(gl, farol_core::Builtin::Lighting)
     }
 
-    /// A program farol ships, from its sources in `shaders/glsl/`.
+    /// A program farol ships, from its sources in `shaders/glsl/`; the
+    /// lighting program's variants with `#define FAROL_MAPS 0` or `1`
+    /// ([`farol_core::Builtin::maps`]).
     pub fn builtin(gl: Rc<glow::Context>, program: farol_core::Builtin) -> Result<Self, GlError> {
         let (vertex, fragment) = crate::builtin_sources(program);
-        Self::new(gl, program.interface(), &vertex, &fragment)
+        let extra = program.maps().map_or_else(String::new, |m| {
+            format!("#define FAROL_MAPS {}\n", u8::from(m))
+        });
+        Self::with_extra_defines(gl, program.interface(), &vertex, &fragment, &extra)
     }
 
     /// The interface it implements.

@@ -20,6 +20,19 @@ fn gl_type(t: UniformType) -> u32 {
     }
 }
 
+/// The lighting program's members only its maps variant reads.
+const PRACTICE7_ONLY: [&str; 9] = [
+    "useNormalTexture",
+    "useReflectTexture",
+    "useRefractTexture",
+    "refractCoef",
+    "eyeToWorld",
+    "normalSampler",
+    "reflectSampler",
+    "refractSampler",
+    "cubeSampler",
+];
+
 #[test]
 fn each_builtin_program_declares_exactly_its_interface() {
     let ctx = HeadlessGl::new().unwrap();
@@ -45,13 +58,19 @@ fn each_builtin_program_declares_exactly_its_interface() {
                 };
                 (s.name.to_owned(), ty)
             }))
+            // The lighting program without maps does not use Practice 7's
+            // members: GL reports them inactive.
+            .filter(|(name, _)| {
+                builtin.maps() != Some(false) || !PRACTICE7_ONLY.contains(&name.as_str())
+            })
             .collect();
-        assert_eq!(active, expected, "{}", interface.name);
+        assert_eq!(active, expected, "{}", builtin.name());
         use farol_core::Shader;
         for id in UniformId::all() {
+            let unused = builtin.maps() == Some(false) && PRACTICE7_ONLY.contains(&id.name());
             assert_eq!(
                 program.uniform_location(id).is_some(),
-                interface.uses(id),
+                interface.uses(id) && !unused,
                 "{}: {id:?}",
                 interface.name
             );

@@ -244,6 +244,9 @@ pub struct WgpuProgram {
     /// Whether it declares `override flip_y` (then it draws right way up
     /// into render targets).
     flips: bool,
+    /// `override FAROL_MAPS`, set when the program is a variant of the
+    /// lighting program ([`farol_core::Builtin::maps`]).
+    maps: Option<bool>,
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
     /// The pipeline last asked for.
     last: Option<(PipelineKey, wgpu::RenderPipeline)>,
@@ -326,6 +329,7 @@ impl WgpuProgram {
             composite,
             module,
             flips,
+            maps: None,
             pipelines: HashMap::new(),
             last: None,
             streams: [
@@ -335,6 +339,13 @@ impl WgpuProgram {
             ]
             .map(|s| interface.reads(s)),
         })
+    }
+
+    /// The program with its `override FAROL_MAPS` set to `maps` in every
+    /// pipeline (the lighting program's variants); `None` leaves it unset.
+    pub fn specialized(mut self, maps: Option<bool>) -> Self {
+        self.maps = maps;
+        self
     }
 
     /// The interface it implements.
@@ -411,8 +422,10 @@ impl WgpuProgram {
                 })
             })
             .collect();
-        let flip = [("flip_y", if key.flip_y { -1.0 } else { 1.0 })];
-        let constants: &[(&str, f64)] = if self.flips { &flip } else { &[] };
+        let flip = ("flip_y", if key.flip_y { -1.0 } else { 1.0 });
+        let maps = self.maps.map(|m| ("FAROL_MAPS", f64::from(u8::from(m))));
+        let set: Vec<(&str, f64)> = self.flips.then_some(flip).into_iter().chain(maps).collect();
+        let constants: &[(&str, f64)] = &set;
         let layout = match (&self.composite, self.sampler_kind()) {
             (Some((_, layout)), _) => layout,
             (None, Some(farol_core::SamplerKind::Cube)) => &layouts.cubed,

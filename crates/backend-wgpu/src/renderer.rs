@@ -259,7 +259,9 @@ fn cube_group(
 /// The WGSL source and file name of a built-in program.
 pub fn builtin_source(program: Builtin) -> (&'static str, &'static str) {
     match program {
-        Builtin::Lighting => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
+        Builtin::Lighting | Builtin::LightingMaps => {
+            (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL)
+        }
         Builtin::Unlit => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
         Builtin::DepthOnly => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
@@ -275,7 +277,8 @@ impl WgpuRenderer {
             .iter()
             .map(|&b| {
                 let (file, source) = builtin_source(b);
-                WgpuProgram::new(gpu, b.interface(), file, source).map(Slot::new)
+                WgpuProgram::new(gpu, b.interface(), file, source)
+                    .map(|p| Slot::new(p.specialized(b.maps())))
             })
             .collect::<Result<Vec<_>, _>>()?;
         let sampler = device.create_sampler(&Self::sampler_descriptor());

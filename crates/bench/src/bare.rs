@@ -190,6 +190,16 @@ const GL_NAMES: [&str; 9] = [
 impl BareGl {
     /// Compiles the lighting shader and uploads the world's first mesh by hand.
     pub fn new(world: &World) -> Result<Self> {
+        Self::with_sources(
+            world,
+            farol_gl::LIGHTING_VERT.text,
+            farol_gl::LIGHTING_FRAG.text,
+        )
+    }
+
+    /// [`BareGl::new`] with other GLSL sources of the lighting program's
+    /// uniforms (a probe's variant of it).
+    pub fn with_sources(world: &World, vert: &str, frag: &str) -> Result<Self> {
         let mesh = hand_mesh(world)?;
         let ctx = farol_gl::HeadlessGl::new()?;
         let gl = ctx.gl.clone();
@@ -198,7 +208,14 @@ impl BareGl {
         unsafe {
             let compile = |stage, src: &str| -> Result<glow::Shader> {
                 let s = gl.create_shader(stage).map_err(|e| anyhow!(e))?;
-                gl.shader_source(s, &farol_gl::with_defines(src));
+                // Practice 5's variant of the shipped program, as farol draws
+                // an untextured material (farol_core::Builtin::Lighting).
+                let src = farol_gl::with_defines(src).replacen(
+                    "#define MAX_LIGHTS",
+                    "#define FAROL_MAPS 0\n#define MAX_LIGHTS",
+                    1,
+                );
+                gl.shader_source(s, &src);
                 gl.compile_shader(s);
                 if !gl.get_shader_compile_status(s) {
                     return Err(anyhow!(gl.get_shader_info_log(s)));
@@ -206,14 +223,8 @@ impl BareGl {
                 Ok(s)
             };
             let program = gl.create_program().map_err(|e| anyhow!(e))?;
-            gl.attach_shader(
-                program,
-                compile(glow::VERTEX_SHADER, farol_gl::LIGHTING_VERT.text)?,
-            );
-            gl.attach_shader(
-                program,
-                compile(glow::FRAGMENT_SHADER, farol_gl::LIGHTING_FRAG.text)?,
-            );
+            gl.attach_shader(program, compile(glow::VERTEX_SHADER, vert)?);
+            gl.attach_shader(program, compile(glow::FRAGMENT_SHADER, frag)?);
             for (i, name) in ["vpos", "vtex", "vnormal"].iter().enumerate() {
                 gl.bind_attrib_location(program, i as u32, name);
             }
@@ -506,7 +517,10 @@ impl BareWgpu {
             vertex: wgpu::VertexState {
                 module: &module,
                 entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &[("FAROL_MAPS", 0.0)],
+                    ..Default::default()
+                },
                 buffers: &[
                     Some(wgpu::VertexBufferLayout {
                         array_stride: 32,
@@ -531,7 +545,10 @@ impl BareWgpu {
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &[("FAROL_MAPS", 0.0)],
+                    ..Default::default()
+                },
                 targets: &[Some(wgpu::ColorTargetState {
                     format: states.format,
                     blend: states.blend,

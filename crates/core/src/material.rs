@@ -230,13 +230,34 @@ impl Material {
     /// its own shader, else the state's default shader, else the built-in
     /// program it chose, else [`Builtin::Lighting`] when lit and
     /// [`Builtin::Unlit`] when not.
+    ///
+    /// The lighting program is [`Builtin::LightingMaps`] for a material with
+    /// a normal map, a reflection or refraction cube map or a cube-map colour
+    /// texture ([`Material::uses_maps`]), [`Builtin::Lighting`] otherwise.
     pub fn program(&self, state: &State) -> ProgramRef {
+        let lighting = if self.uses_maps() {
+            Builtin::LightingMaps
+        } else {
+            Builtin::Lighting
+        };
         match (self.shader_or_default(state), self.program) {
             (Some(handle), _) => ProgramRef::Custom(handle),
+            (None, Some(Builtin::Lighting | Builtin::LightingMaps)) => {
+                ProgramRef::Builtin(lighting)
+            }
             (None, Some(builtin)) => ProgramRef::Builtin(builtin),
-            (None, None) if self.lighting => ProgramRef::Builtin(Builtin::Lighting),
+            (None, None) if self.lighting => ProgramRef::Builtin(lighting),
             (None, None) => ProgramRef::Builtin(Builtin::Unlit),
         }
+    }
+
+    /// Whether the material uses Practice 7's maps: a normal map, a
+    /// reflection or refraction cube map, or a cube-map colour texture.
+    pub fn uses_maps(&self) -> bool {
+        self.normal_texture.is_some()
+            || self.reflect_texture.is_some()
+            || self.refract_texture.is_some()
+            || matches!(self.texture, Some(TextureSource::CubeMap(_)))
     }
     /// The states this material draws with over `viewport`: `LESS` depth
     /// test, its depth writes, its culling (back faces), its blend mode, and
@@ -370,6 +391,12 @@ mod tests {
         let state = State::default();
         let mut m = Material::with_color(Vec4::new(1.0, 1.0, 1.0, 0.5));
         assert_eq!(m.program(&state), ProgramRef::Builtin(Builtin::Lighting));
+        m.set_normal_texture(Some("n.png".into()));
+        assert_eq!(
+            m.program(&state),
+            ProgramRef::Builtin(Builtin::LightingMaps)
+        );
+        m.set_normal_texture(None);
         m.set_lighting(false);
         assert_eq!(m.program(&state), ProgramRef::Builtin(Builtin::Unlit));
         assert!(m.is_transparent());

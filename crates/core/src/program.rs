@@ -426,8 +426,15 @@ pub static DEPTH_ONLY: ProgramInterface = ProgramInterface::new(
 /// The programs farol ships, which every device implements.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Builtin {
-    /// [`LIGHTING`].
+    /// [`LIGHTING`] without Practice 7's maps: the shipped lighting sources
+    /// compiled with `FAROL_MAPS` off, so that a material without a normal
+    /// map, a reflection, a refraction or a cube-map colour does not pay for
+    /// their branches (on llvmpipe a branch not taken still costs: measured
+    /// 30 % of the Practice-5 frame).
     Lighting,
+    /// [`LIGHTING`] with them: the same sources, `FAROL_MAPS` on.
+    /// [`crate::Material::program`] picks it for a material that uses them.
+    LightingMaps,
     /// [`UNLIT`].
     Unlit,
     /// [`DEPTH_ONLY`].
@@ -438,12 +445,18 @@ pub enum Builtin {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 4] = [Self::Lighting, Self::Unlit, Self::DepthOnly, Self::Skybox];
+    pub const ALL: [Builtin; 5] = [
+        Self::Lighting,
+        Self::LightingMaps,
+        Self::Unlit,
+        Self::DepthOnly,
+        Self::Skybox,
+    ];
 
     /// Its interface.
     pub fn interface(self) -> &'static ProgramInterface {
         match self {
-            Self::Lighting => &LIGHTING,
+            Self::Lighting | Self::LightingMaps => &LIGHTING,
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::Skybox => &SKYBOX,
@@ -455,9 +468,23 @@ impl Builtin {
         self as usize
     }
 
-    /// The name scene files use: `lighting`, `unlit`, `depth-only`, `skybox`.
+    /// Its name: `lighting`, `lighting-maps`, `unlit`, `depth-only`, `skybox`.
     pub fn name(self) -> &'static str {
-        self.interface().name
+        match self {
+            Self::LightingMaps => "lighting-maps",
+            _ => self.interface().name,
+        }
+    }
+
+    /// For the lighting program, whether this variant compiles Practice 7's
+    /// maps in (`FAROL_MAPS`: a GLSL `#define`, a WGSL `override`); `None`
+    /// for the others.
+    pub fn maps(self) -> Option<bool> {
+        match self {
+            Self::Lighting => Some(false),
+            Self::LightingMaps => Some(true),
+            _ => None,
+        }
     }
 
     /// The program named `name` ([`Builtin::name`]).

@@ -294,7 +294,7 @@ impl CpuProgram for Skybox {
 /// The CPU version of a built-in program.
 pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
     match program {
-        Builtin::Lighting => &Lighting,
+        Builtin::Lighting | Builtin::LightingMaps => &Lighting,
         Builtin::Unlit => &Unlit,
         Builtin::DepthOnly => &DepthOnly,
         Builtin::Skybox => &Skybox,
