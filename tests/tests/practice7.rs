@@ -37,8 +37,10 @@ fn dir(name: &str) -> PathBuf {
     d
 }
 
-fn faces() -> TextureSource {
-    let d = dir("faces");
+/// The six faces, written into a folder of `test`'s own (tests run at once:
+/// one rewriting a file another reads would race).
+fn faces(test: &str) -> TextureSource {
+    let d = dir(&format!("faces-{test}"));
     TextureSource::CubeMap(Box::new(std::array::from_fn(|i| {
         let path = d.join(format!("{}.png", farol_core::texture::CUBE_FACE_NAMES[i]));
         image::RgbaImage::from_pixel(8, 8, image::Rgba(COLOURS[i]))
@@ -50,7 +52,7 @@ fn faces() -> TextureSource {
 
 /// The course's skybox: a ±1 cube wound inward, the six faces its texture,
 /// no depth writes.
-fn skybox() -> Arc<Mesh> {
+fn skybox(test: &str) -> Arc<Mesh> {
     let mut vertices = Vec::new();
     let mut indices = Vec::new();
     for axis in 0..3 {
@@ -75,7 +77,7 @@ fn skybox() -> Arc<Mesh> {
     }
     let mut material = Material::new();
     material.set_depth_write(false);
-    material.set_texture(Some(faces()));
+    material.set_texture(Some(faces(test)));
     let mut mesh = Mesh::new();
     mesh.add_buffer(Arc::new(Buffer::new(vertices, indices).unwrap()), material);
     Arc::new(mesh)
@@ -144,7 +146,7 @@ fn the_skybox_shows_each_axis_face_whatever_the_far_plane_and_follows_the_camera
         let images = devices.render(|| {
             let mut w = World::new();
             w.add(camera(SIZE, 0.5, Vec3::new(30.0, -4.0, 7.0), forward));
-            w.add(Entity::skybox("sky", skybox()));
+            w.add(Entity::skybox("sky", skybox("axes")));
             w
         });
         for (name, img) in &images {
@@ -164,7 +166,7 @@ fn the_skybox_shows_each_axis_face_whatever_the_far_plane_and_follows_the_camera
 
 fn mirror() -> Material {
     let mut m = Material::new();
-    m.set_reflect_texture(Some(faces()));
+    m.set_reflect_texture(Some(faces("mirror")));
     m
 }
 
@@ -252,9 +254,9 @@ fn reflection_and_refraction_pick_the_face_the_cpu_direction_points_at() {
         let images = devices.render(|| {
             let mut m = Material::new();
             match eta {
-                None => m.set_reflect_texture(Some(faces())),
+                None => m.set_reflect_texture(Some(faces("reflection"))),
                 Some(eta) => {
-                    m.set_refract_texture(Some(faces()));
+                    m.set_refract_texture(Some(faces("refraction")));
                     m.set_refract_coef(eta);
                 }
             }
@@ -422,7 +424,7 @@ fn a_face_edge_blends_the_two_faces_seamlessly() {
     let images = devices.render(|| {
         let mut w = World::new();
         w.add(camera(SIZE, 100.0, Vec3::ZERO, Vec3::new(1.0, 0.0, 1.0)));
-        w.add(Entity::skybox("sky", skybox()));
+        w.add(Entity::skybox("sky", skybox("edge")));
         w
     });
     let mean: [u8; 4] = std::array::from_fn(|k| {
