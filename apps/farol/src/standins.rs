@@ -211,14 +211,7 @@ fn sky(d: Vec3) -> Vec3 {
 /// in) and the six sky faces as its texture; blend alpha, no depth writes,
 /// white, shininess 0.
 pub fn skybox_mesh() -> Mesh {
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
-    cuboid(
-        &mut vertices,
-        &mut indices,
-        Vec3::splat(-1.0),
-        Vec3::splat(1.0),
-    );
+    let (mut vertices, mut indices) = cube_of_side_two();
     for v in &mut vertices {
         v.normal = -v.normal;
         v.texcoord = Vec2::ZERO;
@@ -259,19 +252,24 @@ pub fn glass_torus() -> Mesh {
 /// and no tangents in the file (farol computes them); shininess 16, as the
 /// course's `cube.msh.xml`.
 pub fn brick_cube() -> Mesh {
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
+    let (vertices, indices) = cube_of_side_two();
+    let mut material = Material::new();
+    material.set_shininess(16);
+    material.set_texture(Some(farol_core::TextureSource::Image("bricks.png".into())));
+    material.set_normal_texture(Some("bricks_normal.png".into()));
+    one_buffer(vertices, indices, material)
+}
+
+/// The ±1 cube, counter-clockwise outward, a texture's 0..1 on each face.
+fn cube_of_side_two() -> (Vec<Vertex>, Vec<u32>) {
+    let (mut vertices, mut indices) = (Vec::new(), Vec::new());
     cuboid(
         &mut vertices,
         &mut indices,
         Vec3::splat(-1.0),
         Vec3::splat(1.0),
     );
-    let mut material = Material::new();
-    material.set_shininess(16);
-    material.set_texture(Some(farol_core::TextureSource::Image("bricks.png".into())));
-    material.set_normal_texture(Some("bricks_normal.png".into()));
-    one_buffer(vertices, indices, material)
+    (vertices, indices)
 }
 
 fn sky_cube() -> farol_core::TextureSource {

@@ -566,25 +566,28 @@ impl BareWgpu {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let white = d.create_texture_with_data(
-            &gpu.queue,
-            &wgpu::TextureDescriptor {
-                label: None,
-                size: wgpu::Extent3d {
-                    width: 1,
-                    height: 1,
-                    depth_or_array_layers: 1,
+        // White, one texel a layer: a 2D texture (1 layer) and a cube (6).
+        let white = |layers: u32| {
+            d.create_texture_with_data(
+                &gpu.queue,
+                &wgpu::TextureDescriptor {
+                    label: None,
+                    size: wgpu::Extent3d {
+                        width: 1,
+                        height: 1,
+                        depth_or_array_layers: layers,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba8Unorm,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
                 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: wgpu::TextureFormat::Rgba8Unorm,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            },
-            Default::default(),
-            &[255; 4],
-        );
+                Default::default(),
+                &vec![255; 4 * layers as usize],
+            )
+        };
         // The course's texture state, as farol sets it: linear, mipmapped, repeat.
         let sampler_desc = wgpu::SamplerDescriptor {
             label: Some("farol linear repeat"),
@@ -597,31 +600,11 @@ impl BareWgpu {
             ..Default::default()
         };
         let sampler = d.create_sampler(&sampler_desc);
-        let view = white.create_view(&Default::default());
-        let white_cube = d
-            .create_texture_with_data(
-                &gpu.queue,
-                &wgpu::TextureDescriptor {
-                    label: None,
-                    size: wgpu::Extent3d {
-                        width: 1,
-                        height: 1,
-                        depth_or_array_layers: 6,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba8Unorm,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                },
-                Default::default(),
-                &[255; 24],
-            )
-            .create_view(&wgpu::TextureViewDescriptor {
-                dimension: Some(wgpu::TextureViewDimension::Cube),
-                ..Default::default()
-            });
+        let view = white(1).create_view(&Default::default());
+        let white_cube = white(6).create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::Cube),
+            ..Default::default()
+        });
         let uniform_group = uniform_group(d, &uniform_layout, &uniforms);
         let bound: Vec<_> = samplers
             .iter()

@@ -428,7 +428,7 @@ fn draw_of<'a>(
     }
 }
 
-/// The draw of one part of a sky: [`Builtin::Skybox`] unless the material
+/// The draw of one part of a sky: [`crate::Builtin::Skybox`] unless the material
 /// has a shader of its own, no depth writes, and no depth test (it is drawn
 /// first, at the far plane), whatever the material says.
 fn sky_draw<'a>(
