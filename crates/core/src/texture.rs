@@ -65,33 +65,56 @@ pub fn load_cube(faces: &[PathBuf; 6]) -> Result<[image::RgbaImage; 6], TextureE
     let mut side = None;
     for (i, path) in faces.iter().enumerate() {
         let img = decode(path)?.to_rgba8();
-        let err = |reason: String| TextureError {
-            path: path.clone(),
-            reason,
-        };
-        if img.width() != img.height() {
-            return Err(err(format!(
-                "the {} face of a cube map must be square, not {}×{}",
-                CUBE_FACE_NAMES[i],
-                img.width(),
-                img.height()
-            )));
-        }
-        match side {
-            None => side = Some(img.width()),
-            Some(s) if s != img.width() => {
-                return Err(err(format!(
-                    "the {} face is {}×{}, the first face {s}×{s}: a cube map's faces are one size",
-                    CUBE_FACE_NAMES[i],
-                    img.width(),
-                    img.height()
-                )));
-            }
-            Some(_) => {}
-        }
+        check_face(i, path, img.dimensions(), &mut side)?;
         layers[CUBE_FACE_LAYERS[i]] = img;
     }
     Ok(layers)
+}
+
+/// Checks a cube map's faces from their headers alone, as [`load_cube`]
+/// would (square, one size), without decoding a pixel; a face that cannot
+/// be read is left to the loader (drawn white with a warning, as a missing
+/// 2D texture is). Scenes call it when they load, so that a cube map of
+/// mismatched faces is an error naming the face's file before any frame.
+pub fn check_cube(faces: &[PathBuf; 6]) -> Result<(), TextureError> {
+    let mut side = None;
+    for (i, path) in faces.iter().enumerate() {
+        if let Some(size) = image_size(path) {
+            check_face(i, path, size, &mut side)?;
+        }
+    }
+    Ok(())
+}
+
+/// Face `i` (the course's order) of `size` is square and the size of the
+/// faces before it (`side`, set by the first).
+fn check_face(
+    i: usize,
+    path: &Path,
+    (w, h): (u32, u32),
+    side: &mut Option<u32>,
+) -> Result<(), TextureError> {
+    let err = |reason: String| TextureError {
+        path: path.to_path_buf(),
+        reason,
+    };
+    if w != h {
+        return Err(err(format!(
+            "the {} face of a cube map must be square, not {w}×{h}",
+            CUBE_FACE_NAMES[i]
+        )));
+    }
+    match *side {
+        None => *side = Some(w),
+        Some(s) if s != w => {
+            return Err(err(format!(
+                "the {} face is {w}×{h}, the first face {s}×{s}: a cube map's faces are one size",
+                CUBE_FACE_NAMES[i]
+            )));
+        }
+        Some(_) => {}
+    }
+    Ok(())
 }
 
 /// Decodes an image file with the limits of [`load_image`], not flipped.

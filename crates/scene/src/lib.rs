@@ -895,6 +895,27 @@ impl SceneFile {
                     Arc::new(mesh)
                 })
                 .clone();
+            // A cube map's faces must be square and one size: checked from
+            // their headers now, naming the model, the element and the face.
+            for part in &mesh.parts {
+                let material = &part.material;
+                let cubes = [
+                    ("texture", material.texture()),
+                    ("reflect_texture", material.reflect_texture()),
+                    ("refract_texture", material.refract_texture()),
+                ];
+                for (element, t) in cubes {
+                    if let Some(farol_core::TextureSource::CubeMap(faces)) = t
+                        && let Err(e) = farol_core::texture::check_cube(faces)
+                    {
+                        return Err(SceneError::Invalid {
+                            file: file.to_path_buf(),
+                            key: format!("model[{index}] ({}) <{element}>", path.display()),
+                            problem: e.to_string(),
+                        });
+                    }
+                }
+            }
             // A normal map needs texture coordinates (the loader refuses a
             // file's own without them; this is a scene's).
             if m.normal_texture.is_some()
@@ -1310,6 +1331,18 @@ mod tests {
             .unwrap_err();
             assert!(e.to_string().contains(key), "{bad}: {e}");
         }
+        // Faces of two sizes: an error naming the model, the element and the face.
+        for (name, side) in [("l", 4), ("r", 4), ("f", 4), ("b", 4), ("t", 8), ("d", 4)] {
+            image::RgbaImage::new(side, side)
+                .save(dir.join(format!("{name}.png")))
+                .unwrap();
+        }
+        let e = load(&file, 0.0).unwrap_err().to_string();
+        assert!(
+            e.contains("model[0]") && e.contains("<texture>") && e.contains("t.png"),
+            "{e}"
+        );
+        assert!(e.contains("the top face is 8×8, the first face 4×4"), "{e}");
         // A normal map on a mesh without texture coordinates.
         let mut bare = sphere.clone();
         for b in &mut bare.buffers {
