@@ -165,34 +165,24 @@ impl CubeTexture {
             return Vec4::ZERO;
         }
         let (face, st) = Self::face_of(r);
-        let n = self.faces[face].width() as f32;
-        let s = st.x * n - 0.5;
-        let t = st.y * n - 0.5;
-        let (s0, t0) = (s.floor(), t.floor());
-        let (fs, ft) = (s - s0, t - t0);
-        let (i, j) = (s0 as i64, t0 as i64);
-        let tap = |di, dj| self.texel(face, i + di, j + dj);
-        let near = tap(0, 0).lerp(tap(1, 0), fs);
-        let far = tap(0, 1).lerp(tap(1, 1), fs);
-        near.lerp(far, ft)
+        bilinear_taps(self.faces[face].dimensions(), st, |i, j| {
+            self.texel(face, i, j)
+        })
     }
 
     /// Texel `(i, j)` of `face`, where `i` or `j` may lie one past an edge:
     /// the neighbouring face's texel there, or past a corner the mean of the
-    /// three texels that meet at it.
+    /// three texels that meet at it. (The faces are one size: checked when
+    /// they load.)
     fn texel(&self, face: usize, i: i64, j: i64) -> Vec4 {
         let n = i64::from(self.faces[face].width());
         let inside = |k: i64| (0..n).contains(&k);
-        let read = |f: usize, i: i64, j: i64| {
-            let img = &self.faces[f];
-            let p = img.get_pixel(i.clamp(0, n - 1) as u32, j.clamp(0, n - 1) as u32);
-            Vec4::from_array(p.0.map(|c| f32::from(c) / 255.0))
-        };
         match (inside(i), inside(j)) {
-            (true, true) => read(face, i, j),
+            (true, true) => unorm(&self.faces[face], i as u32, j as u32),
             (false, false) => {
                 let (ci, cj) = (i.clamp(0, n - 1), j.clamp(0, n - 1));
-                (read(face, ci, cj) + self.across(face, i, cj) + self.across(face, ci, j)) / 3.0
+                let own = unorm(&self.faces[face], ci as u32, cj as u32);
+                (own + self.across(face, i, cj) + self.across(face, ci, j)) / 3.0
             }
             _ => self.across(face, i, j),
         }
@@ -203,15 +193,9 @@ impl CubeTexture {
     fn across(&self, face: usize, i: i64, j: i64) -> Vec4 {
         let n = self.faces[face].width();
         let (s, t) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
-        let r = farol_core::texture::cube_direction(face, s, t);
-        let (other, st) = Self::face_of(r);
-        let m = i64::from(self.faces[other].width());
-        let (oi, oj) = (
-            ((st.x * m as f32).floor() as i64).clamp(0, m - 1),
-            ((st.y * m as f32).floor() as i64).clamp(0, m - 1),
-        );
-        let p = self.faces[other].get_pixel(oi as u32, oj as u32);
-        Vec4::from_array(p.0.map(|c| f32::from(c) / 255.0))
+        let (other, st) = Self::face_of(farol_core::texture::cube_direction(face, s, t));
+        let texel = |c: f32| ((c * n as f32).floor() as i64).clamp(0, i64::from(n) - 1) as u32;
+        unorm(&self.faces[other], texel(st.x), texel(st.y))
     }
 
     /// The face direction `r` selects and its `(s, t)` (the table above).
@@ -243,25 +227,31 @@ impl CubeTexture {
 
 /// Bilinear sample of one level, repeat wrap; texel centres at half-integers.
 fn bilinear(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
-    bilinear_wrapped(image, uv, i64::rem_euclid)
+    let (w, h) = image.dimensions();
+    bilinear_taps((w, h), uv, |i, j| {
+        let x = i.rem_euclid(i64::from(w)) as u32;
+        unorm(image, x, j.rem_euclid(i64::from(h)) as u32)
+    })
 }
 
-/// Bilinear sample with texel centres at half-integers, the texel index
-/// brought into `0..n` by `wrap(index, n)`.
-fn bilinear_wrapped(image: &image::RgbaImage, uv: Vec2, wrap: impl Fn(i64, i64) -> i64) -> Vec4 {
-    let (w, h) = image.dimensions();
-    let s = uv.x * w as f32 - 0.5;
-    let t = uv.y * h as f32 - 0.5;
+/// The bilinear blend at `uv` (0..1 across a `size` image, texel centres at
+/// half-integers) of the four texels around it, each read by `texel(i, j)`:
+/// `i` and `j` may lie one past an edge, for `texel` to wrap (a 2D
+/// texture) or to cross to the next face (a cube map).
+fn bilinear_taps(size: (u32, u32), uv: Vec2, texel: impl Fn(i64, i64) -> Vec4) -> Vec4 {
+    let s = uv.x * size.0 as f32 - 0.5;
+    let t = uv.y * size.1 as f32 - 0.5;
     let (s0, t0) = (s.floor(), t.floor());
     let (fs, ft) = (s - s0, t - t0);
-    let texel = |x: f32, y: f32| {
-        let xi = wrap(x as i64, i64::from(w)) as u32;
-        let yi = wrap(y as i64, i64::from(h)) as u32;
-        Vec4::from_array(image.get_pixel(xi, yi).0.map(|c| f32::from(c) / 255.0))
-    };
-    let near = texel(s0, t0).lerp(texel(s0 + 1.0, t0), fs);
-    let far = texel(s0, t0 + 1.0).lerp(texel(s0 + 1.0, t0 + 1.0), fs);
+    let (i, j) = (s0 as i64, t0 as i64);
+    let near = texel(i, j).lerp(texel(i + 1, j), fs);
+    let far = texel(i, j + 1).lerp(texel(i + 1, j + 1), fs);
     near.lerp(far, ft)
+}
+
+/// Texel `(x, y)` of `image`, its 8-bit channels as 0..1.
+fn unorm(image: &image::RgbaImage, x: u32, y: u32) -> Vec4 {
+    Vec4::from_array(image.get_pixel(x, y).0.map(|c| f32::from(c) / 255.0))
 }
 
 #[cfg(test)]
