@@ -101,6 +101,12 @@ impl Oracle {
     /// [`Oracle::new`] for a camera that clears to `clear`.
     pub fn with_clear(draws: &[RecordedDraw], width: u32, height: u32, clear: Vec3) -> Self {
         let mut textures: HashMap<PathBuf, Texture2D> = HashMap::new();
+        let mut flat = |p: &PathBuf| {
+            textures
+                .entry(p.clone())
+                .or_insert_with(|| Texture2D::load(p).expect("test textures load"))
+                .clone()
+        };
         let mut cubes: HashMap<[PathBuf; 6], CubeTexture> = HashMap::new();
         let mut cube = |t: Option<&TextureSource>| match t {
             Some(TextureSource::CubeMap(faces)) => Some(
@@ -124,20 +130,10 @@ impl Oracle {
                 let b = &d.part.buffer;
                 let m = &d.part.material;
                 let texture = match m.texture() {
-                    Some(TextureSource::Image(p)) => Some(
-                        textures
-                            .entry(p.clone())
-                            .or_insert_with(|| Texture2D::load(p).expect("test textures load"))
-                            .clone(),
-                    ),
+                    Some(TextureSource::Image(p)) => Some(flat(p)),
                     _ => None,
                 };
-                let normal_map = m.normal_texture().map(|p| {
-                    textures
-                        .entry(p.clone())
-                        .or_insert_with(|| Texture2D::load(p).expect("test textures load"))
-                        .clone()
-                });
+                let normal_map = m.normal_texture().map(&mut flat);
                 let positions: Vec<Vec3> = b
                     .vertices()
                     .iter()
@@ -292,10 +288,14 @@ impl Oracle {
         let uv = d.texcoords[tri[0] as usize] * w
             + d.texcoords[tri[1] as usize] * u
             + d.texcoords[tri[2] as usize] * v;
-        // A 2D texture's sample, its level of detail from the texture
-        // coordinates where the rays one pixel right and one pixel down meet
-        // this triangle's plane (a GPU's derivatives across its quads).
-        let sample = |tex: &Texture2D| {
+        let object = lerp3(&d.object);
+        if d.sky {
+            return d.base * d.cube.as_ref().map_or(Vec4::ONE, |c| c.sample(object));
+        }
+        // The texture coordinates where the rays one pixel right and one
+        // pixel down meet this triangle's plane (a GPU's derivatives across
+        // its quads), for the 2D textures' level of detail; found once.
+        let steps = (d.texture.is_some() || d.normal_map.is_some()).then(|| {
             let corners = [0, 1, 2].map(|k| d.positions[tri[k] as usize]);
             let uvs = [0, 1, 2].map(|k| d.texcoords[tri[k] as usize]);
             let uv_at = |px: f32, py: f32| {
@@ -303,21 +303,20 @@ impl Oracle {
                 plane_weights(o, dir, corners)
                     .map(|(u, v)| uvs[0] * (1.0 - u - v) + uvs[1] * u + uvs[2] * v)
             };
-            let lod = match (uv_at(px + 1.0, py), uv_at(px, py + 1.0)) {
-                (Some(right), Some(down)) => tex.lod(right - uv, down - uv),
+            (uv_at(px + 1.0, py), uv_at(px, py + 1.0))
+        });
+        let sample = |tex: &Texture2D| {
+            let lod = match steps {
+                Some((Some(right), Some(down))) => tex.lod(right - uv, down - uv),
                 _ => 0.0,
             };
             tex.sample_lod(uv, lod)
         };
-        let object = lerp3(&d.object);
         let mut base = d.base * d.colors[tri[0] as usize];
         if let Some(tex) = &d.texture {
             base *= sample(tex);
         } else if let Some(cube) = &d.cube {
             base *= cube.sample(object);
-        }
-        if d.sky {
-            return d.base * d.cube.as_ref().map_or(Vec4::ONE, |c| c.sample(object));
         }
         let mut normal = lerp3(&d.normals);
         if let Some(map) = &d.normal_map {
