@@ -868,73 +868,38 @@ impl SceneFile {
                     mesh
                 }
             };
-            let variant = (key, format!("{:?} {:?}", m.overrides(), m.program));
-            let mesh = variants
-                .entry(variant)
-                .or_insert_with(|| {
-                    let overrides = m.overrides();
-                    if overrides == farol_mesh_xml::MaterialElement::default()
+            let overrides = m.overrides();
+            let variant = (key, format!("{overrides:?} {:?}", m.program));
+            // Made and checked once per distinct variant.
+            let mesh = match variants.get(&variant) {
+                Some(mesh) => Arc::clone(mesh),
+                None => {
+                    let mesh = if overrides == farol_mesh_xml::MaterialElement::default()
                         && m.program.is_none()
                     {
-                        return base;
-                    }
-                    let mut mesh = Mesh::clone(&base);
-                    for part in &mut mesh.parts {
-                        overrides.apply_to(&mut part.material, base_dir);
-                        if let Some(p) = m.program {
-                            part.material.set_builtin_program(Some(p.into()));
+                        base
+                    } else {
+                        let mut mesh = Mesh::clone(&base);
+                        for part in &mut mesh.parts {
+                            overrides.apply_to(&mut part.material, base_dir);
+                            if let Some(p) = m.program {
+                                part.material.set_builtin_program(Some(p.into()));
+                            }
+                            // A normal map given here needs tangents the file may lack.
+                            if part.material.normal_texture().is_some()
+                                && part.buffer.tangents().is_none()
+                            {
+                                let with = Buffer::clone(&part.buffer).with_computed_tangents();
+                                part.buffer = Arc::new(with);
+                            }
                         }
-                        // A normal map given here needs tangents the file may lack.
-                        if part.material.normal_texture().is_some()
-                            && part.buffer.tangents().is_none()
-                        {
-                            let with = Buffer::clone(&part.buffer).with_computed_tangents();
-                            part.buffer = Arc::new(with);
-                        }
-                    }
-                    Arc::new(mesh)
-                })
-                .clone();
-            // A cube map's faces must be square and one size: checked from
-            // their headers now, naming the model, the element and the face.
-            for part in &mesh.parts {
-                let material = &part.material;
-                let cubes = [
-                    ("texture", material.texture()),
-                    ("reflect_texture", material.reflect_texture()),
-                    ("refract_texture", material.refract_texture()),
-                ];
-                for (element, t) in cubes {
-                    if let Some(farol_core::TextureSource::CubeMap(faces)) = t
-                        && let Err(e) = farol_core::texture::check_cube(faces)
-                    {
-                        return Err(SceneError::Invalid {
-                            file: file.to_path_buf(),
-                            key: format!("model[{index}] ({}) <{element}>", path.display()),
-                            problem: e.to_string(),
-                        });
-                    }
+                        Arc::new(mesh)
+                    };
+                    check_variant(&mesh, m, index, &path, file)?;
+                    variants.insert(variant, Arc::clone(&mesh));
+                    mesh
                 }
-            }
-            // A normal map needs texture coordinates (the loader refuses a
-            // file's own without them; this is a scene's).
-            if m.normal_texture.is_some()
-                && mesh.parts.iter().any(|p| {
-                    p.buffer
-                        .vertices()
-                        .iter()
-                        .all(|v| v.texcoord == farol_core::glam::Vec2::ZERO)
-                })
-            {
-                return Err(SceneError::Invalid {
-                    file: file.to_path_buf(),
-                    key: format!("model[{index}].normal_texture"),
-                    problem: format!(
-                        "{} has no texture coordinates to read a normal map with",
-                        m.mesh.display()
-                    ),
-                });
-            }
+            };
             let transform = Transform {
                 position: Vec3::from_array(m.position),
                 rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
@@ -1050,6 +1015,58 @@ impl SceneFile {
     }
 }
 
+/// What a model's mesh must satisfy beyond what its loader checked: a cube
+/// map's faces square and one size (from their headers, naming the model,
+/// its mesh, the element and the face), and a normal map the scene gives
+/// read through texture coordinates the mesh has.
+fn check_variant(
+    mesh: &Mesh,
+    m: &ModelSection,
+    index: usize,
+    path: &Path,
+    file: &Path,
+) -> Result<(), SceneError> {
+    let invalid = |key: String, problem: String| SceneError::Invalid {
+        file: file.to_path_buf(),
+        key,
+        problem,
+    };
+    for part in &mesh.parts {
+        let material = &part.material;
+        let cubes = [
+            ("texture", material.texture()),
+            ("reflect_texture", material.reflect_texture()),
+            ("refract_texture", material.refract_texture()),
+        ];
+        for (element, t) in cubes {
+            if let Some(farol_core::TextureSource::CubeMap(faces)) = t
+                && let Err(e) = farol_core::texture::check_cube(faces)
+            {
+                let key = format!("model[{index}] ({}) <{element}>", path.display());
+                return Err(invalid(key, e.to_string()));
+            }
+        }
+    }
+    // The loader refuses a file's own normal map without texture coordinates.
+    if m.normal_texture.is_some()
+        && mesh.parts.iter().any(|p| {
+            p.buffer
+                .vertices()
+                .iter()
+                .all(|v| v.texcoord == farol_core::glam::Vec2::ZERO)
+        })
+    {
+        return Err(invalid(
+            format!("model[{index}].normal_texture"),
+            format!(
+                "{} has no texture coordinates to read a normal map with",
+                m.mesh.display()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Line and column (from 1, columns in characters) of a byte offset in `text`.
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let mut end = offset.min(text.len());
@@ -1076,6 +1093,12 @@ mod tests {
     use super::*;
 
     const MINIMAL: &str = "[camera]\nposition = [0.0, 0.0, 3.0]\n";
+
+    /// Writes `mesh` into `dir` as `name`.
+    fn write_mesh(dir: &Path, name: &str, mesh: &farol_mesh_xml::MeshDocument) {
+        let text = farol_mesh_xml::write_document(mesh, farol_mesh_xml::NumberStyle::Fixed6);
+        std::fs::write(dir.join(name), text).unwrap();
+    }
 
     #[test]
     fn defaults_and_unknown_keys() {
@@ -1226,12 +1249,11 @@ mod tests {
     fn models_of_one_file_share_one_mesh() {
         let dir = std::env::temp_dir().join(format!("farol-scene-share-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let mesh = farol_mesh_xml::synthetic::uv_sphere(4, 6);
-        std::fs::write(
-            dir.join("s.msh.xml"),
-            farol_mesh_xml::write_document(&mesh, farol_mesh_xml::NumberStyle::Fixed6),
-        )
-        .unwrap();
+        write_mesh(
+            &dir,
+            "s.msh.xml",
+            &farol_mesh_xml::synthetic::uv_sphere(4, 6),
+        );
         let mut text = String::new();
         for i in 0..300 {
             text += &format!("[[model]]\nmesh = \"s.msh.xml\"\nposition = [{i}.0, 0.0, 0.0]\n");
@@ -1273,11 +1295,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("farol-scene-p7-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let sphere = farol_mesh_xml::synthetic::uv_sphere(4, 6);
-        std::fs::write(
-            dir.join("s.msh.xml"),
-            farol_mesh_xml::write_document(&sphere, farol_mesh_xml::NumberStyle::Fixed6),
-        )
-        .unwrap();
+        write_mesh(&dir, "s.msh.xml", &sphere);
         let six = r#"["l.png", "r.png", "f.png", "b.png", "t.png", "d.png"]"#;
         let text = format!(
             "{MINIMAL}[[model]]\nmesh = \"s.msh.xml\"\nskybox = true\ntexture = {six}\n\
@@ -1348,11 +1366,7 @@ mod tests {
         for b in &mut bare.buffers {
             b.texcoords = None;
         }
-        std::fs::write(
-            dir.join("bare.msh.xml"),
-            farol_mesh_xml::write_document(&bare, farol_mesh_xml::NumberStyle::Fixed6),
-        )
-        .unwrap();
+        write_mesh(&dir, "bare.msh.xml", &bare);
         std::fs::write(
             &file,
             format!("{MINIMAL}[[model]]\nmesh = \"bare.msh.xml\"\nnormal_texture = \"n.png\"\n"),
