@@ -237,3 +237,21 @@ pub fn files() -> Vec<(&'static str, Vec<u8>)> {
         ),
     ]
 }
+
+/// Writes a cube map of six solid 8 × 8 faces into `dir` (made if need be),
+/// `colours` in the course's order (left, right, front, back, top, bottom),
+/// each face named for its place; returns their paths in that order. A test
+/// gives a folder of its own: tests run at once, and one rewriting a face
+/// another reads would race.
+pub fn solid_cube_faces(dir: &Path, colours: &[[u8; 4]; 6]) -> [PathBuf; 6] {
+    #[allow(clippy::unwrap_used)] // a fixture that cannot be written fails its test
+    std::fs::create_dir_all(dir).unwrap();
+    std::array::from_fn(|i| {
+        let path = dir.join(format!("{}.png", farol_core::texture::CUBE_FACE_NAMES[i]));
+        #[allow(clippy::unwrap_used)]
+        image::RgbaImage::from_pixel(8, 8, image::Rgba(colours[i]))
+            .save(&path)
+            .unwrap();
+        path
+    })
+}

@@ -125,14 +125,7 @@ fn faces(test: &str) -> [PathBuf; 6] {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join("cube-map")
         .join(test);
-    std::fs::create_dir_all(&dir).unwrap();
-    std::array::from_fn(|i| {
-        let path = dir.join(format!("{}.png", farol_core::texture::CUBE_FACE_NAMES[i]));
-        image::RgbaImage::from_pixel(8, 8, image::Rgba(COLOURS[i]))
-            .save(&path)
-            .unwrap();
-        path
-    })
+    farol_conformance::fixtures::solid_cube_faces(&dir, &COLOURS)
 }
 
 /// The cube of side ±1 around the origin, both faces drawn.

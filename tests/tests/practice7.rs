@@ -40,14 +40,9 @@ fn dir(name: &str) -> PathBuf {
 /// The six faces, written into a folder of `test`'s own (tests run at once:
 /// one rewriting a file another reads would race).
 fn faces(test: &str) -> TextureSource {
-    let d = dir(&format!("faces-{test}"));
-    TextureSource::CubeMap(Box::new(std::array::from_fn(|i| {
-        let path = d.join(format!("{}.png", farol_core::texture::CUBE_FACE_NAMES[i]));
-        image::RgbaImage::from_pixel(8, 8, image::Rgba(COLOURS[i]))
-            .save(&path)
-            .unwrap();
-        path
-    })))
+    let faces =
+        farol_conformance::fixtures::solid_cube_faces(&dir(&format!("faces-{test}")), &COLOURS);
+    TextureSource::CubeMap(Box::new(faces))
 }
 
 /// The course's skybox: a ±1 cube wound inward, the six faces its texture,

@@ -140,13 +140,7 @@ fn files() -> (PathBuf, [PathBuf; 6]) {
     image::RgbaImage::from_pixel(8, 8, image::Rgba(IMAGE))
         .save(&image)
         .unwrap();
-    let faces = std::array::from_fn(|i| {
-        let p = dir.join(format!("{}.png", farol_core::texture::CUBE_FACE_NAMES[i]));
-        image::RgbaImage::from_pixel(4, 4, image::Rgba(FACES[i]))
-            .save(&p)
-            .unwrap();
-        p
-    });
+    let faces = farol_conformance::fixtures::solid_cube_faces(&dir, &FACES);
     (image, faces)
 }
 
