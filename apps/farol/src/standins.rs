@@ -174,11 +174,7 @@ pub fn sky_faces() -> [RgbaImage; 6] {
                 (y as f32 + 0.5) / SKY_SIZE as f32,
             );
             let c = sky(farol_core::texture::cube_direction(layer, s, t).normalize());
-            image::Rgba(
-                c.extend(1.0)
-                    .to_array()
-                    .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
-            )
+            pixel(c.extend(1.0))
         })
     })
 }
@@ -371,11 +367,7 @@ pub fn bricks() -> RgbaImage {
     RgbaImage::from_fn(BRICK_SIZE, BRICK_SIZE, |x, y| {
         let (u, v) = texel_uv(x, y, BRICK_SIZE);
         let c = brick_color(u, v);
-        image::Rgba(
-            c.extend(1.0)
-                .to_array()
-                .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
-        )
+        pixel(c.extend(1.0))
     })
 }
 
@@ -389,11 +381,7 @@ pub fn bricks_normal() -> RgbaImage {
         let dv = brick_height(u, v + e) - brick_height(u, v - e);
         let n = Vec3::new(-du, -dv, 0.4).normalize();
         let c = 0.5 * (n + Vec3::ONE);
-        image::Rgba(
-            c.extend(1.0)
-                .to_array()
-                .map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8),
-        )
+        pixel(c.extend(1.0))
     })
 }
 
@@ -445,9 +433,15 @@ fn sprite(f: impl Fn(Vec2) -> Vec4) -> RgbaImage {
             (x as f32 + 0.5) / n as f32 * 2.0 - 1.0,
             (y as f32 + 0.5) / n as f32 * 2.0 - 1.0,
         );
-        let c = f(p).clamp(Vec4::ZERO, Vec4::ONE);
-        image::Rgba(c.to_array().map(|v| (v * 255.0).round() as u8))
+        pixel(f(p))
     })
+}
+
+/// A colour as the stand-ins' 8-bit texels: clamped to 0..1, scaled by 255
+/// and rounded (in f32: the committed files were made so).
+fn pixel(c: Vec4) -> image::Rgba<u8> {
+    let c = c.clamp(Vec4::ZERO, Vec4::ONE);
+    image::Rgba(c.to_array().map(|v| (v * 255.0).round() as u8))
 }
 
 #[cfg(test)]
