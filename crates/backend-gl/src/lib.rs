@@ -45,7 +45,7 @@ pub use buffer::GpuBuffer;
 pub use context::{DebugLog, GlMessage, HeadlessGl};
 pub use error::GlError;
 pub use offscreen::OffscreenRenderer;
-pub use program::{GlProgram, ShaderSource, with_defines};
+pub use program::{GlProgram, ShaderSource, builtin_defines, with_defines, with_defines_and};
 pub use renderer::GlRenderer;
 pub use reset::{ResetCause, ResetStatusFn, ResetWatch};
 pub use target::{OffscreenTarget, TextureTarget};

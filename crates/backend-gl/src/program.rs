@@ -68,8 +68,9 @@ pub fn with_defines(text: &str) -> String {
     with_defines_and(text, "")
 }
 
-/// [`with_defines`], and `extra` (whole `#define` lines) after it.
-fn with_defines_and(text: &str, extra: &str) -> String {
+/// [`with_defines`], and `extra` (whole `#define` lines, as
+/// [`builtin_defines`] gives) after it.
+pub fn with_defines_and(text: &str, extra: &str) -> String {
     let define = format!("#define MAX_LIGHTS {MAX_LIGHTS}\n{extra}");
     match text.split_once('\n') {
         Some((version, rest)) if version.trim_start().starts_with("#version") => {
@@ -77,6 +78,15 @@ fn with_defines_and(text: &str, extra: &str) -> String {
         }
         _ => format!("{define}#line 1\n{text}"),
     }
+}
+
+/// The `#define` lines a built-in program is compiled with besides core's:
+/// `FAROL_MAPS 0` or `1` for the lighting program's variants
+/// ([`farol_core::Builtin::maps`]), none for the others.
+pub fn builtin_defines(program: farol_core::Builtin) -> String {
+    program.maps().map_or_else(String::new, |m| {
+        format!("#define FAROL_MAPS {}\n", u8::from(m))
+    })
 }
 
 fn compile(
@@ -263,9 +273,7 @@ impl GlProgram {
     /// ([`farol_core::Builtin::maps`]).
     pub fn builtin(gl: Rc<glow::Context>, program: farol_core::Builtin) -> Result<Self, GlError> {
         let (vertex, fragment) = crate::builtin_sources(program);
-        let extra = program.maps().map_or_else(String::new, |m| {
-            format!("#define FAROL_MAPS {}\n", u8::from(m))
-        });
+        let extra = builtin_defines(program);
         Self::with_extra_defines(gl, program.interface(), &vertex, &fragment, &extra)
     }
 

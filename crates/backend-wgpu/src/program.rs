@@ -424,8 +424,8 @@ impl WgpuProgram {
             .collect();
         let flip = ("flip_y", if key.flip_y { -1.0 } else { 1.0 });
         let maps = self.maps.map(|m| ("FAROL_MAPS", f64::from(u8::from(m))));
-        let set: Vec<(&str, f64)> = self.flips.then_some(flip).into_iter().chain(maps).collect();
-        let constants: &[(&str, f64)] = &set;
+        let constants: Vec<(&str, f64)> =
+            self.flips.then_some(flip).into_iter().chain(maps).collect();
         let layout = match (&self.composite, self.sampler_kind()) {
             (Some((_, layout)), _) => layout,
             (None, Some(farol_core::SamplerKind::Cube)) => &layouts.cubed,
@@ -445,7 +445,7 @@ impl WgpuProgram {
                 module: &self.module,
                 entry_point: Some("vs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
-                    constants,
+                    constants: &constants,
                     ..Default::default()
                 },
                 buffers: &buffers,
@@ -457,7 +457,7 @@ impl WgpuProgram {
                 module: &self.module,
                 entry_point: Some("fs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
-                    constants,
+                    constants: &constants,
                     ..Default::default()
                 },
                 targets: &targets,

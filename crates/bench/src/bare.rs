@@ -210,11 +210,8 @@ impl BareGl {
                 let s = gl.create_shader(stage).map_err(|e| anyhow!(e))?;
                 // Practice 5's variant of the shipped program, as farol draws
                 // an untextured material (farol_core::Builtin::Lighting).
-                let src = farol_gl::with_defines(src).replacen(
-                    "#define MAX_LIGHTS",
-                    "#define FAROL_MAPS 0\n#define MAX_LIGHTS",
-                    1,
-                );
+                let defines = farol_gl::builtin_defines(farol_core::Builtin::Lighting);
+                let src = farol_gl::with_defines_and(src, &defines);
                 gl.shader_source(s, &src);
                 gl.compile_shader(s);
                 if !gl.get_shader_compile_status(s) {

@@ -65,9 +65,7 @@ impl State {
             active.light.prepare(index, active.position, self, shader);
         }
     }
-}
 
-impl State {
     /// The matrix that turns eye-space directions into world space: the
     /// upper 3 × 3 of the inverse of [`State::view`] (for a camera without
     /// scale, its rotation). Cube maps are looked up in world space.
