@@ -2,12 +2,18 @@
 // farol's lighting shader, fragment stage: per-fragment Blinn-Phong in eye space,
 // exactly farol_core::lighting::shade (crates/core/src/lighting.rs), with
 // Practice 7's normal map (lighting::normal_mapped) and reflection and
-// refraction (lighting::environment).
+// refraction (lighting::environment), and Practice 8's shadow map
+// (lighting::shadow_visibility, lighting::shade_shadowed).
 // MAX_LIGHTS is not written here: the backend defines it from farol-core.
 // FAROL_MAPS (1 unless the backend says 0): Practice 7's maps compiled in;
 // farol compiles both variants (farol_core::Builtin::{Lighting, LightingMaps}).
 #ifndef FAROL_MAPS
 #define FAROL_MAPS 1
+#endif
+// FAROL_SHADOWS (1 unless the backend says 0): the shadow map compiled in
+// (farol_core::Builtin::{LightingShadows, LightingMapsShadows}).
+#ifndef FAROL_SHADOWS
+#define FAROL_SHADOWS 1
 #endif
 
 struct Light {
@@ -26,11 +32,18 @@ uniform int useReflectTexture;
 uniform int useRefractTexture;
 uniform float refractCoef;     // eta
 uniform mat3 eyeToWorld;       // eye-space directions to world space
+uniform mat4 shadowMatrix;     // eye space to the shadow map's (u, v, depth)
+uniform int shadowLight;       // the light the map is drawn from; -1: none
+uniform float shadowBias;      // constant depth bias (the course's 0.0009)
+uniform float shadowSlopeBias; // bias per unit of tan(angle to the light)
+uniform int shadowPcf;         // PCF radius in texels: (2r + 1)^2 taps
 uniform sampler2D texSampler;
 uniform sampler2D normalSampler;
 uniform samplerCube reflectSampler;
 uniform samplerCube refractSampler;
 uniform samplerCube cubeSampler;
+// The shadow map: depth, read texel by texel (texelFetch).
+uniform sampler2D shadowSampler;
 uniform Light lights[MAX_LIGHTS];
 
 in vec3 fpos;
@@ -43,6 +56,33 @@ in vec2 ftex;
 flat in vec4 fcolor;
 
 out vec4 fragColor;
+
+#if FAROL_SHADOWS
+// lighting::shadow_visibility: the share of the map's taps that see the light.
+float shadowVisibility(vec3 N) {
+    vec4 m = shadowMatrix * vec4(fpos, 1.0);
+    vec3 c = m.xyz / m.w;
+    if (!(c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0 && c.z <= 1.0)) {
+        return 1.0; // outside the map: lit
+    }
+    float NdotL = max(dot(N, normalize(lights[shadowLight].vector.xyz)), 0.0);
+    float b = shadowBias + shadowSlopeBias * (sqrt(max(1.0 - NdotL * NdotL, 0.0)) / max(NdotL, 0.1));
+    ivec2 size = textureSize(shadowSampler, 0);
+    ivec2 t = ivec2(floor(c.xy * vec2(size)));
+    int r = max(shadowPcf, 0);
+    float lit = 0.0;
+    for (int j = -r; j <= r; ++j) {
+        for (int i = -r; i <= r; ++i) {
+            ivec2 tap = clamp(t + ivec2(i, j), ivec2(0), size - 1);
+            if (texelFetch(shadowSampler, tap, 0).r >= c.z - b) {
+                lit += 1.0;
+            }
+        }
+    }
+    float n = float(2 * r + 1);
+    return lit / (n * n);
+}
+#endif
 
 void main() {
     vec4 base = materialColor * fcolor;
@@ -66,6 +106,9 @@ void main() {
     if (numLights > 0) {
         vec3 diffuse = ambient;
         float specular = 0.0;
+#if FAROL_SHADOWS
+        float visibility = shadowLight >= 0 ? shadowVisibility(N) : 1.0;
+#endif
         for (int i = 0; i < numLights; ++i) {
             vec3 L = lights[i].vector.xyz;
             float att = 1.0;
@@ -73,6 +116,11 @@ void main() {
                 L -= fpos;
                 att = 1.0 / (1.0 + lights[i].linearAtt * length(L));
             }
+#if FAROL_SHADOWS
+            if (i == shadowLight) {
+                att *= visibility; // in shadow: this light's diffuse and specular dropped
+            }
+#endif
             L = normalize(L);
             float NdotL = max(dot(N, L), 0.0);
             diffuse += NdotL * lights[i].color * att;

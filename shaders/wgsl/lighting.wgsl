@@ -1,7 +1,8 @@
 // farol's lighting shader in WGSL: per-fragment Blinn-Phong in eye space,
 // exactly farol_core::lighting::shade (crates/core/src/lighting.rs), with
 // Practice 7's normal map (lighting::normal_mapped) and reflection and
-// refraction (lighting::environment).
+// refraction (lighting::environment), and Practice 8's shadow map
+// (lighting::shadow_visibility, lighting::shade_shadowed).
 //
 // The members of `Uniforms` are those of farol_core::program::LIGHTING, in its
 // order and with its names (crates/core/src/program.rs); the backend checks
@@ -28,6 +29,11 @@ struct Uniforms {
     useRefractTexture: i32,
     refractCoef: f32,       // eta
     eyeToWorld: mat3x3<f32>, // eye-space directions to world space
+    shadowMatrix: mat4x4<f32>, // eye space to the shadow map's (u, v, depth)
+    shadowLight: i32,       // the light the map is drawn from; -1: none
+    shadowBias: f32,        // constant depth bias (the course's 0.0009)
+    shadowSlopeBias: f32,   // bias per unit of tan(angle to the light)
+    shadowPcf: i32,         // PCF radius in texels: (2r + 1)^2 taps
     lights: array<Light, MAX_LIGHTS>,
 }
 
@@ -40,6 +46,9 @@ override flip_y: f32 = 1.0;
 // says false): farol makes both variants (farol_core::Builtin::{Lighting,
 // LightingMaps}); the driver drops the branches of the one without.
 override FAROL_MAPS: bool = true;
+// Practice 8's shadow map compiled in (true unless the backend says false;
+// farol_core::Builtin::{LightingShadows, LightingMapsShadows}).
+override FAROL_SHADOWS: bool = true;
 @group(1) @binding(0) var texSampler: sampler;
 @group(1) @binding(1) var texImage: texture_2d<f32>;
 @group(1) @binding(2) var normalSampler: sampler;
@@ -50,6 +59,8 @@ override FAROL_MAPS: bool = true;
 @group(1) @binding(7) var refractImage: texture_cube<f32>;
 @group(1) @binding(8) var cubeSampler: sampler;
 @group(1) @binding(9) var cubeImage: texture_cube<f32>;
+@group(1) @binding(10) var shadowSampler: sampler;
+@group(1) @binding(11) var shadowImage: texture_2d<f32>; // depth, read texel by texel
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -78,6 +89,31 @@ fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location
     return out;
 }
 
+// lighting::shadow_visibility: the share of the map's taps that see the light.
+fn shadow_visibility(P: vec3<f32>, N: vec3<f32>) -> f32 {
+    let m = u.shadowMatrix * vec4<f32>(P, 1.0);
+    let c = m.xyz / m.w;
+    if (!(c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0 && c.z <= 1.0)) {
+        return 1.0; // outside the map: lit
+    }
+    let NdotL = max(dot(N, normalize(u.lights[u.shadowLight].vector.xyz)), 0.0);
+    let b = u.shadowBias + u.shadowSlopeBias * (sqrt(max(1.0 - NdotL * NdotL, 0.0)) / max(NdotL, 0.1));
+    let size = vec2<i32>(textureDimensions(shadowImage, 0));
+    let t = vec2<i32>(floor(c.xy * vec2<f32>(size)));
+    let r = max(u.shadowPcf, 0);
+    var lit = 0.0;
+    for (var j = -r; j <= r; j++) {
+        for (var i = -r; i <= r; i++) {
+            let tap = clamp(t + vec2<i32>(i, j), vec2<i32>(0), size - 1);
+            if (textureLoad(shadowImage, tap, 0).r >= c.z - b) {
+                lit += 1.0;
+            }
+        }
+    }
+    let n = f32(2 * r + 1);
+    return lit / (n * n);
+}
+
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     var base = u.materialColor * in.fcolor;
@@ -99,6 +135,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     if (u.numLights > 0) {
         var diffuse = u.ambient;
         var specular = 0.0;
+        var visibility = 1.0;
+        if (FAROL_SHADOWS && u.shadowLight >= 0) {
+            visibility = shadow_visibility(in.fpos, N);
+        }
         for (var i = 0; i < u.numLights; i++) {
             let light = u.lights[i];
             var L = light.vector.xyz;
@@ -106,6 +146,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             if (light.vector.w == 1.0) {
                 L = L - in.fpos;
                 att = 1.0 / (1.0 + light.linearAtt * length(L));
+            }
+            if (FAROL_SHADOWS && i == u.shadowLight) {
+                att *= visibility; // in shadow: this light's diffuse and specular dropped
             }
             L = normalize(L);
             let NdotL = max(dot(N, L), 0.0);

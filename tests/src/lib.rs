@@ -38,6 +38,10 @@ pub struct RecordedDraw {
     /// The uniforms of the draw, as [`farol_core::Material::prepare`] wrote
     /// them (the lighting program's whole block, whatever the program).
     pub uniforms: UniformBlock,
+    /// Where its pass drew.
+    pub target: farol_core::Target,
+    /// The shadow map it reads (its unit 5 holds a target's depth).
+    pub shadow_map: Option<farol_core::RenderTarget>,
 }
 
 /// A device that draws nothing and records every pass and draw.
@@ -47,6 +51,22 @@ pub struct RecordingRenderer {
     pub passes: Vec<Pass>,
     /// Draws, in order.
     pub draws: Vec<RecordedDraw>,
+}
+
+impl RecordingRenderer {
+    /// The draws of the passes into the screen (the camera's image).
+    pub fn screen_draws(&self) -> Vec<RecordedDraw> {
+        self.draws
+            .iter()
+            .filter(|d| d.target == farol_core::Target::Screen)
+            .cloned()
+            .collect()
+    }
+
+    /// Whether the frame drew a shadow map that a screen draw reads.
+    pub fn has_shadows(&self) -> bool {
+        self.draws.iter().any(|d| d.shadow_map.is_some())
+    }
 }
 
 impl Device for RecordingRenderer {
@@ -68,6 +88,14 @@ impl Device for RecordingRenderer {
             parameters: draw.parameters,
             program: draw.program,
             uniforms,
+            target: self
+                .passes
+                .last()
+                .map_or(farol_core::Target::Screen, |p| p.target),
+            shadow_map: match draw.textures[farol_core::program::SHADOW_SAMPLER.unit as usize] {
+                farol_core::TextureBinding::TargetDepth(t) => Some(t),
+                _ => None,
+            },
         });
         Ok(())
     }

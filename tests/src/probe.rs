@@ -18,7 +18,8 @@ use std::path::PathBuf;
 
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use farol_core::lighting::{
-    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade, to_rgba8,
+    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade_shadowed,
+    shadow_visibility, to_rgba8,
 };
 use farol_core::uniforms::UniformId;
 use farol_core::{Blend, Builtin, Cull, ProgramRef, TextureSource};
@@ -42,6 +43,18 @@ pub struct Hit {
     /// Fragments blended into the pixel, each a write to the 8-bit target
     /// (several a draw where a draw's triangles overlap: particles).
     pub layers: u32,
+    /// Whether a fragment's shadow test is ill-conditioned: its map
+    /// coordinates 0.6 texel away (the neighbouring texels), or 2·10⁻⁶ away
+    /// in depth, or the map with its triangles' edges 1/64 texel out or in,
+    /// give another answer. A shadow's edge in the map is where a GPU's
+    /// rasterizer (vertices snapped to 1/256 texel) and this oracle's may
+    /// cover a texel differently, and where float rounding picks the texel;
+    /// such pixels are not interior ([`Oracle::interior_hit`]).
+    pub ambiguous: bool,
+    /// The geometric (face) normal of the last written fragment's
+    /// triangle, eye space: a crease within one draw (a box's edge) is an
+    /// edge too.
+    pub face: Vec3,
 }
 
 /// The scene as the oracle sees it: every draw's triangles in eye space.
@@ -52,6 +65,123 @@ pub struct Oracle {
     clear: [u8; 4],
     width: u32,
     height: u32,
+    /// The shadow map the frame's shadow pass drew, rasterized here from
+    /// its recorded draws: exactly, and with the edges 1/64 texel out and
+    /// in (a GPU snaps vertices to 1/256 texel and may cover the texels an
+    /// edge grazes otherwise).
+    shadow_map: Option<[ShadowMap; 3]>,
+}
+
+/// How far the loose and tight shadow maps move each edge, in texels.
+const COVERAGE_SLACK: f32 = 1.0 / 64.0;
+
+/// A depth map as the shadow pass leaves it: each texel the least window
+/// depth `(z/w + 1)/2` of the triangles covering its centre (front faces
+/// where the draw culls), 1 where none; row 0 the bottom.
+#[derive(Debug)]
+pub struct ShadowMap {
+    width: u32,
+    height: u32,
+    depth: Vec<f32>,
+}
+
+impl ShadowMap {
+    /// Rasterizes `draws` (each's `mvp` from its uniforms) into a
+    /// `width × height` map; `grow` moves every triangle's edges outward by
+    /// that many texels (negative: inward), to bound how another
+    /// rasterizer may cover the texels an edge passes near.
+    pub fn rasterize(draws: &[&RecordedDraw], width: u32, height: u32, grow: f32) -> Self {
+        let mut depth = vec![1.0f32; (width * height) as usize];
+        for d in draws {
+            let mvp = d.uniforms.mat4(UniformId::MVP);
+            let window: Vec<Vec3> = d
+                .part
+                .buffer
+                .vertices()
+                .iter()
+                .map(|v| {
+                    let c = mvp * v.position.extend(1.0);
+                    let n = c.truncate() / c.w;
+                    Vec3::new(
+                        (n.x + 1.0) * 0.5 * width as f32,
+                        (n.y + 1.0) * 0.5 * height as f32,
+                        (n.z + 1.0) * 0.5,
+                    )
+                })
+                .collect();
+            for tri in d.part.buffer.indices().chunks_exact(3) {
+                let [a, b, c] = [0, 1, 2].map(|k| window[tri[k] as usize]);
+                let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+                // Counter-clockwise (y up) is front-facing.
+                let culled = match d.parameters.cull {
+                    Cull::Back => area <= 0.0,
+                    Cull::Front => area >= 0.0,
+                    Cull::None => area == 0.0,
+                };
+                if culled {
+                    continue;
+                }
+                let lo = a.min(b).min(c);
+                let hi = a.max(b).max(c);
+                let g = grow.max(0.0) * 4.0;
+                let x0 = (lo.x - g - 0.5).ceil().max(0.0) as u32;
+                let y0 = (lo.y - g - 0.5).ceil().max(0.0) as u32;
+                let x1 = ((hi.x + g - 0.5).floor() as i64).min(i64::from(width) - 1);
+                let y1 = ((hi.y + g - 0.5).floor() as i64).min(i64::from(height) - 1);
+                for y in i64::from(y0)..=y1 {
+                    for x in i64::from(x0)..=x1 {
+                        let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+                        let edge =
+                            |p: Vec3, q: Vec3| (q.x - p.x) * (py - p.y) - (q.y - p.y) * (px - p.x);
+                        let (w0, w1, w2) = (edge(b, c), edge(c, a), edge(a, b));
+                        // Each edge function over its edge's length is the
+                        // distance to it, in texels.
+                        let sign = area.signum();
+                        let inside = [(w0, b, c), (w1, c, a), (w2, a, b)]
+                            .iter()
+                            .all(|&(w, p, q)| sign * w >= -grow * (q - p).truncate().length());
+                        if !inside {
+                            continue;
+                        }
+                        // Window depth is affine in window x, y under an ortho box.
+                        let z = (w0 * a.z + w1 * b.z + w2 * c.z) / area;
+                        if !(0.0..=1.0).contains(&z) {
+                            continue; // clipped by the near or far plane
+                        }
+                        let at = (y as u32 * width + x as u32) as usize;
+                        if z < depth[at] {
+                            depth[at] = z;
+                        }
+                    }
+                }
+            }
+        }
+        Self {
+            width,
+            height,
+            depth,
+        }
+    }
+
+    /// The depth at texel `(x, y)`.
+    pub fn texel(&self, x: u32, y: u32) -> f32 {
+        self.depth[(y.min(self.height - 1) * self.width + x.min(self.width - 1)) as usize]
+    }
+
+    /// Width and height in texels.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+}
+
+/// A draw's view of the shadow map: `shadowMatrix` and the rest of its uniforms.
+#[derive(Debug, Clone, Copy)]
+struct DrawShadow {
+    matrix: Mat4,
+    light: usize,
+    bias: f32,
+    slope_bias: f32,
+    pcf: i32,
 }
 
 #[derive(Debug)]
@@ -89,6 +219,8 @@ struct OracleDraw {
     /// skip the draw's triangles).
     centre: Vec3,
     radius: f32,
+    /// Practice 8: drawn with a shadow variant that reads the map.
+    shadow: Option<DrawShadow>,
 }
 
 impl Oracle {
@@ -118,79 +250,100 @@ impl Oracle {
             _ => None,
         };
         let mut projection_inverse = Mat4::IDENTITY;
-        let draws = draws
-            .iter()
-            .map(|d| {
-                let u = &d.uniforms;
-                let model_view = u.mat4(UniformId::MODEL_VIEW);
-                // The projection, recovered from what the GPU gets: mvp · modelView⁻¹.
-                projection_inverse = (u.mat4(UniformId::MVP) * model_view.inverse()).inverse();
-                // Computed here, not read from the uniforms, to check core's normalMatrix too.
-                let normal_matrix = Mat3::from_mat4(model_view).inverse().transpose();
-                let b = &d.part.buffer;
-                let m = &d.part.material;
-                let texture = match m.texture() {
-                    Some(TextureSource::Image(p)) => Some(flat(p)),
-                    _ => None,
-                };
-                let normal_map = m.normal_texture().map(&mut flat);
-                let positions: Vec<Vec3> = b
-                    .vertices()
-                    .iter()
-                    .map(|v| model_view.transform_point3(v.position))
-                    .collect();
-                let centre =
-                    positions.iter().copied().sum::<Vec3>() / positions.len().max(1) as f32;
-                let radius = positions
-                    .iter()
-                    .map(|p| p.distance(centre))
-                    .fold(0.0f32, f32::max)
-                    * 1.001
-                    + 1e-6;
-                OracleDraw {
-                    centre,
-                    radius,
-                    object: b.vertices().iter().map(|v| v.position).collect(),
-                    tangents: b.tangents().map_or_else(
-                        || vec![Vec3::ZERO; b.vertices().len()],
-                        |t| t.iter().map(|t| normal_matrix * *t).collect(),
-                    ),
-                    cube: cube(m.texture()),
-                    normal_map,
-                    reflection: cube(m.reflect_texture()),
-                    refraction: cube(m.refract_texture()),
-                    eta: m.refract_coef(),
-                    eye_to_world: u.mat3(UniformId::EYE_TO_WORLD),
-                    sky: d.program == ProgramRef::Builtin(Builtin::Skybox),
-                    positions,
-                    normals: b
+        // The shadow map the screen's draws read, from the draws into it.
+        let shadow_map = draws.iter().find_map(|d| d.shadow_map).map(|map| {
+            let into: Vec<&RecordedDraw> = draws
+                .iter()
+                .filter(|d| d.target == farol_core::Target::Texture(map))
+                .collect();
+            [0.0, COVERAGE_SLACK, -COVERAGE_SLACK]
+                .map(|grow| ShadowMap::rasterize(&into, map.width, map.height, grow))
+        });
+        let draws =
+            draws
+                .iter()
+                .filter(|d| d.target == farol_core::Target::Screen)
+                .map(|d| {
+                    let u = &d.uniforms;
+                    let model_view = u.mat4(UniformId::MODEL_VIEW);
+                    // The projection, recovered from what the GPU gets: mvp · modelView⁻¹.
+                    projection_inverse = (u.mat4(UniformId::MVP) * model_view.inverse()).inverse();
+                    // Computed here, not read from the uniforms, to check core's normalMatrix too.
+                    let normal_matrix = Mat3::from_mat4(model_view).inverse().transpose();
+                    let b = &d.part.buffer;
+                    let m = &d.part.material;
+                    let texture = match m.texture() {
+                        Some(TextureSource::Image(p)) => Some(flat(p)),
+                        _ => None,
+                    };
+                    let normal_map = m.normal_texture().map(&mut flat);
+                    let positions: Vec<Vec3> = b
                         .vertices()
                         .iter()
-                        .map(|v| (normal_matrix * v.normal).normalize())
-                        .collect(),
-                    texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
-                    colors: b
-                        .colors()
-                        .map_or_else(|| vec![Vec4::ONE; b.vertices().len()], <[Vec4]>::to_vec),
-                    indices: b.indices().to_vec(),
-                    cull: d.parameters.cull,
-                    depth_write: d.parameters.depth_write,
-                    blend: d.parameters.blend,
-                    color_write: d.parameters.color_write,
-                    base: m.color(),
-                    texture,
-                    shininess: f32::from(m.shininess()),
-                    ambient: u.vec3(UniformId::AMBIENT),
-                    lights: u.lights().collect(),
-                }
-            })
-            .collect();
+                        .map(|v| model_view.transform_point3(v.position))
+                        .collect();
+                    let centre =
+                        positions.iter().copied().sum::<Vec3>() / positions.len().max(1) as f32;
+                    let radius = positions
+                        .iter()
+                        .map(|p| p.distance(centre))
+                        .fold(0.0f32, f32::max)
+                        * 1.001
+                        + 1e-6;
+                    let shadow = (d.shadow_map.is_some() && u.int(UniformId::SHADOW_LIGHT) >= 0)
+                        .then(|| DrawShadow {
+                            matrix: u.mat4(UniformId::SHADOW_MATRIX),
+                            light: u.int(UniformId::SHADOW_LIGHT) as usize,
+                            bias: u.float(UniformId::SHADOW_BIAS),
+                            slope_bias: u.float(UniformId::SHADOW_SLOPE_BIAS),
+                            pcf: u.int(UniformId::SHADOW_PCF),
+                        });
+                    OracleDraw {
+                        shadow,
+                        centre,
+                        radius,
+                        object: b.vertices().iter().map(|v| v.position).collect(),
+                        tangents: b.tangents().map_or_else(
+                            || vec![Vec3::ZERO; b.vertices().len()],
+                            |t| t.iter().map(|t| normal_matrix * *t).collect(),
+                        ),
+                        cube: cube(m.texture()),
+                        normal_map,
+                        reflection: cube(m.reflect_texture()),
+                        refraction: cube(m.refract_texture()),
+                        eta: m.refract_coef(),
+                        eye_to_world: u.mat3(UniformId::EYE_TO_WORLD),
+                        sky: d.program == ProgramRef::Builtin(Builtin::Skybox),
+                        positions,
+                        normals: b
+                            .vertices()
+                            .iter()
+                            .map(|v| (normal_matrix * v.normal).normalize())
+                            .collect(),
+                        texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
+                        colors: b
+                            .colors()
+                            .map_or_else(|| vec![Vec4::ONE; b.vertices().len()], <[Vec4]>::to_vec),
+                        indices: b.indices().to_vec(),
+                        cull: d.parameters.cull,
+                        depth_write: d.parameters.depth_write,
+                        blend: d.parameters.blend,
+                        color_write: d.parameters.color_write,
+                        base: m.color(),
+                        texture,
+                        shininess: f32::from(m.shininess()),
+                        ambient: u.vec3(UniformId::AMBIENT),
+                        lights: u.lights().collect(),
+                    }
+                })
+                .collect();
         Self {
             draws,
             projection_inverse,
             clear: to_rgba8(clear.extend(1.0)),
             width,
             height,
+            shadow_map,
         }
     }
 
@@ -217,6 +370,8 @@ impl Oracle {
         let mut last: Option<(usize, f32)> = None;
         let mut writers = Vec::new();
         let mut layers = 0;
+        let mut ambiguous = false;
+        let mut face = Vec3::ZERO;
         for (di, d) in self.draws.iter().enumerate() {
             // The ray's closest approach to the draw's bounding sphere.
             let to_centre = d.centre - origin;
@@ -246,9 +401,8 @@ impl Oracle {
                     }
                     continue;
                 }
-                let src = self
-                    .shade(d, tri, px, py, u, v)
-                    .clamp(Vec4::ZERO, Vec4::ONE);
+                let (src, unsure) = self.shade(d, tri, px, py, u, v);
+                let src = src.clamp(Vec4::ZERO, Vec4::ONE);
                 let dst = Vec4::from_array(color.map(|c| f32::from(c) / 255.0));
                 // glBlendFunc's factors, the same for colour and alpha.
                 let out = match d.blend {
@@ -262,6 +416,8 @@ impl Oracle {
                     depth = t;
                 }
                 last = Some((di, t));
+                ambiguous = unsure;
+                face = n.normalize_or_zero();
                 layers += 1;
                 if writers.last() != Some(&di) {
                     writers.push(di);
@@ -275,12 +431,15 @@ impl Oracle {
             color,
             writers,
             layers,
+            ambiguous,
+            face,
         })
     }
 
     /// The formula's colour of draw `d`'s triangle `tri` at barycentric
-    /// `(u, v)`, seen through pixel point `(px, py)`.
-    fn shade(&self, d: &OracleDraw, tri: &[u32], px: f32, py: f32, u: f32, v: f32) -> Vec4 {
+    /// `(u, v)`, seen through pixel point `(px, py)`, and whether its shadow
+    /// test is ambiguous ([`Hit::ambiguous`]).
+    fn shade(&self, d: &OracleDraw, tri: &[u32], px: f32, py: f32, u: f32, v: f32) -> (Vec4, bool) {
         let w = 1.0 - u - v;
         let lerp3 = |attr: &[Vec3]| {
             attr[tri[0] as usize] * w + attr[tri[1] as usize] * u + attr[tri[2] as usize] * v
@@ -290,7 +449,10 @@ impl Oracle {
             + d.texcoords[tri[2] as usize] * v;
         let object = lerp3(&d.object);
         if d.sky {
-            return d.base * d.cube.as_ref().map_or(Vec4::ONE, |c| c.sample(object));
+            return (
+                d.base * d.cube.as_ref().map_or(Vec4::ONE, |c| c.sample(object)),
+                false,
+            );
         }
         // The texture coordinates where the rays one pixel right and one
         // pixel down meet this triangle's plane (a GPU's derivatives across
@@ -328,7 +490,48 @@ impl Oracle {
             normal,
             base_color: base,
         };
-        let lit = shade(&fragment, d.shininess, d.ambient, &d.lights);
+        let mut ambiguous = false;
+        let shadow = match (d.shadow, &self.shadow_map) {
+            (Some(s), Some(maps)) if !d.lights.is_empty() && s.light < d.lights.len() => {
+                let l = d.lights[s.light].vector.truncate().normalize();
+                let n_dot_l = normal.normalize().dot(l).max(0.0);
+                let at = s.matrix * position.extend(1.0);
+                let visibility_in = |map: &ShadowMap, m: Vec4| {
+                    shadow_visibility(
+                        m,
+                        n_dot_l,
+                        s.bias,
+                        s.slope_bias,
+                        s.pcf,
+                        map.size(),
+                        |x, y| map.texel(x, y),
+                    )
+                };
+                let map = &maps[0];
+                let visibility = |m: Vec4| visibility_in(map, m);
+                let seen = visibility(at);
+                let coverage = maps[1..]
+                    .iter()
+                    .any(|other| visibility_in(other, at) != seen);
+                let (w, h) = map.size();
+                let (ex, ey) = (0.6 * at.w / w as f32, 0.6 * at.w / h as f32);
+                let ez = 2e-6 * at.w;
+                ambiguous = [
+                    Vec4::new(ex, 0.0, 0.0, 0.0),
+                    Vec4::new(-ex, 0.0, 0.0, 0.0),
+                    Vec4::new(0.0, ey, 0.0, 0.0),
+                    Vec4::new(0.0, -ey, 0.0, 0.0),
+                    Vec4::new(0.0, 0.0, ez, 0.0),
+                    Vec4::new(0.0, 0.0, -ez, 0.0),
+                ]
+                .iter()
+                .any(|e| visibility(at + *e) != seen)
+                    || coverage;
+                Some((s.light, seen))
+            }
+            _ => None,
+        };
+        let lit = shade_shadowed(&fragment, d.shininess, d.ambient, &d.lights, shadow);
         let (i, n) = (position.normalize(), normal.normalize());
         let reflection = d
             .reflection
@@ -338,15 +541,16 @@ impl Oracle {
             let r = refract(i, n, d.eta);
             (r != Vec3::ZERO).then(|| c.sample(d.eye_to_world * r))
         });
-        environment(lit, reflection, refraction)
+        (environment(lit, reflection, refraction), ambiguous)
     }
 
     /// The hit at pixel `(x, y)` when it and its eight neighbours one pixel
-    /// away were written by the same draws, the last at a similar distance:
-    /// away from silhouettes, where rasterization coverage and the oracle
-    /// agree. `None` elsewhere.
+    /// away were written by the same draws, the last at a similar distance
+    /// and on faces within 30° of its own: away from silhouettes and
+    /// creases, where rasterization coverage and the oracle agree, and its
+    /// shadow test is not ambiguous. `None` elsewhere.
     pub fn interior_hit(&self, x: u32, y: u32) -> Option<Hit> {
-        let centre = self.pixel(x, y)?;
+        let centre = self.pixel(x, y).filter(|h| !h.ambiguous)?;
         for (dx, dy) in [
             (-1.0, -1.0),
             (0.0, -1.0),
@@ -358,8 +562,10 @@ impl Oracle {
             (1.0, 1.0),
         ] {
             let n = self.trace(x as f32 + 0.5 + dx, y as f32 + 0.5 + dy)?;
+            // A crease of more than 30° within a draw is an edge.
             if n.writers != centre.writers
                 || (n.distance - centre.distance).abs() > 0.1 * centre.distance
+                || n.face.dot(centre.face) < 0.866
             {
                 return None;
             }

@@ -149,6 +149,21 @@ fn cases() -> Vec<Case> {
             tolerance: 12,
         });
     }
+    // Practice 8: the sun at two angles (θ = 32°·t: 64° and 160°), the
+    // shadow map from each, at 320 × 240. The tiled ground seen at a
+    // grazing angle is minified: GPUs differ by 2/255 off edges there.
+    for time in [2.0f32, 5.0] {
+        let name = format!("p8-t{time}");
+        cases.push(Case {
+            golden: practices.join(format!("p8/golden/{name}.png")),
+            name,
+            file: practices.join("p8/p8.toml"),
+            time,
+            size: Some([320, 240]),
+            layered: false,
+            tolerance: 4,
+        });
+    }
     cases
 }
 
@@ -161,8 +176,8 @@ struct Row {
 
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
 /// lighting off, culling off, depth writes off, depth only, texture
-/// minification and the real bunny; then Practices 6 and 7 at two times each.
-const SCENE_COUNT: usize = 24;
+/// minification and the real bunny; then Practices 6, 7 and 8 at two times each.
+const SCENE_COUNT: usize = 26;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -213,8 +228,11 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         // The formula, per pixel, on every renderer, in the frame's order
         // with its blending and depth writes.
         let recorded = record(&mut load().world);
-        let clear = recorded.passes[0]
-            .clear_color
+        let clear = recorded
+            .passes
+            .iter()
+            .find(|p| p.target == farol_core::Target::Screen)
+            .and_then(|p| p.clear_color)
             .unwrap_or_default()
             .truncate();
         let oracle = Oracle::with_clear(&recorded.draws, w, h, clear);
@@ -222,7 +240,10 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         // (the column's silhouette behind smoke): every pixel that is not
         // interior for the oracle (its neighbours written by other draws)
         // counts as an edge too.
-        let edges: Vec<bool> = if case.layered {
+        // So too in the shadow scenes, where one draw holds the whole scene
+        // (its creases are edges) and a shadow's edge in the map is
+        // rasterizer-dependent ([`farol_conformance::probe::Hit::ambiguous`]).
+        let edges: Vec<bool> = if case.layered || recorded.has_shadows() {
             edges
                 .iter()
                 .enumerate()
@@ -252,8 +273,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         }
         // End to end: the expected image from the file's own numbers, in
         // f64, independent of core's matrices and uniforms (it shades the
-        // nearest surface: opaque scenes).
-        if all_opaque(&recorded.draws) {
+        // nearest surface: opaque scenes; without shadows, whose end-to-end
+        // check is tests/tests/practice8.rs's ray-cast shadow oracle).
+        if all_opaque(&recorded.draws) && !recorded.has_shadows() {
             with_file_oracle += 1;
             let expected = SceneOracle::new(file).unwrap().expected();
             for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
@@ -375,10 +397,11 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 8 >= files.len(),
+        with_file_oracle + 10 >= files.len(),
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
-         depth-only, particle and Practice-7 scenes (whose pictures depend on the order of the \
-         draws, or on cube maps the f64 oracle does not sample)"
+         depth-only, particle, Practice-7 and Practice-8 scenes (whose pictures depend on the \
+         order of the draws, on cube maps the f64 oracle does not sample, or on a shadow map: \
+         tests/tests/practice8.rs ray-casts those)"
     );
     assert!(
         failures.is_empty(),

@@ -124,7 +124,7 @@ fn parse_glsl(stage: naga::ShaderStage, source: &str) -> naga::Module {
                     line,
                     &format!("uniform {texture} {name};\nuniform sampler naga_separate_sampler;"),
                 );
-                for call in ["texture", "textureLod"] {
+                for call in ["texture", "textureLod", "texelFetch", "textureSize"] {
                     text = text.replace(
                         &format!("{call}({name},"),
                         &format!("{call}({sampler}({name}, naga_separate_sampler),"),

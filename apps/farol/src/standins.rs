@@ -4,7 +4,9 @@
 //! `sky_left.png` … `sky_bottom.png`), a mirror sphere in place of the
 //! teapot (`teapot_reflect.msh.xml`), a glass torus in place of Suzanne
 //! (`suzanne_refract.msh.xml`) and a brick cube (`cube.msh.xml`, `bricks.png`,
-//! `bricks_normal.png`). Each is computed here, deterministically;
+//! `bricks_normal.png`); Practice 8's scene (`scene.msh.xml`: a tiled ground
+//! with boxes and columns, and its `texture.png`). Each is computed here,
+//! deterministically;
 //! `farol standins DIR` writes them, and `data/` holds the copies the demos
 //! and tests read (a test checks they are what this code makes).
 
@@ -32,6 +34,7 @@ pub fn write_all(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
         ("teapot_reflect.msh.xml", mirror_sphere()),
         ("suzanne_refract.msh.xml", glass_torus()),
         ("cube.msh.xml", brick_cube()),
+        ("scene.msh.xml", shadow_scene()),
     ] {
         let path = dir.join(name);
         farol_mesh_xml::save(&mesh, &path, farol_mesh_xml::NumberStyle::Exact)
@@ -44,6 +47,7 @@ pub fn write_all(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
         ("flame.png", flame()),
         ("bricks.png", bricks()),
         ("bricks_normal.png", bricks_normal()),
+        ("texture.png", tiles()),
     ];
     for (i, face) in sky.into_iter().enumerate() {
         images.push((SKY_FACES[i], face));
@@ -254,6 +258,75 @@ pub fn brick_cube() -> Mesh {
     material.set_texture(Some(farol_core::TextureSource::Image("bricks.png".into())));
     material.set_normal_texture(Some("bricks_normal.png".into()));
     one_buffer(vertices, indices, material)
+}
+
+/// Practice 8's scene in place of the course's `scene.msh.xml`: a 10 × 10
+/// ground at y = 0 (the origin at its centre) with three boxes and two
+/// columns standing on it, one buffer textured with `texture.png` (the
+/// ground's 0..1 over the whole ground, each box face and each shaft its
+/// own 0..1), white, shininess 16. Everything counter-clockwise outward.
+pub fn shadow_scene() -> Mesh {
+    let (mut vertices, mut indices) = (Vec::new(), Vec::new());
+    let ground = [(-5.0, -5.0), (-5.0, 5.0), (5.0, 5.0), (5.0, -5.0)];
+    for (x, z) in ground {
+        let uv = Vec2::new((x + 5.0) / 10.0, (5.0 - z) / 10.0);
+        vertices.push(Vertex::new(Vec3::new(x, 0.0, z), uv, Vec3::Y));
+    }
+    indices.extend_from_slice(&[0, 1, 2, 0, 2, 3]);
+    let boxes = [
+        (Vec3::new(-3.25, 0.0, 0.75), Vec3::new(-1.75, 1.5, 2.25)),
+        (Vec3::new(1.0, 0.0, -2.5), Vec3::new(3.0, 1.0, -1.5)),
+        (Vec3::new(0.0, 0.0, 2.0), Vec3::new(1.0, 2.0, 3.0)),
+    ];
+    for (lo, hi) in boxes {
+        cuboid(&mut vertices, &mut indices, lo, hi);
+    }
+    for (at, height) in [
+        (Vec3::new(-2.0, 0.0, -2.5), 3.0),
+        (Vec3::new(3.0, 0.0, 2.0), 2.5),
+    ] {
+        let first = vertices.len();
+        shaft(&mut vertices, &mut indices, 0.0, height, 0.35, 0.3, 16);
+        for v in &mut vertices[first..] {
+            v.position += at;
+        }
+        let cap = Vec3::new(0.45, 0.0, 0.45);
+        let top = at + Vec3::Y * height;
+        cuboid(
+            &mut vertices,
+            &mut indices,
+            top - cap,
+            top + cap + Vec3::Y * 0.2,
+        );
+    }
+    let mut material = Material::with_color(Vec4::ONE);
+    material.set_shininess(16);
+    material.set_texture(Some(farol_core::TextureSource::Image("texture.png".into())));
+    one_buffer(vertices, indices, material)
+}
+
+/// The side of `texture.png`, in pixels.
+pub const TILES_SIZE: u32 = 256;
+
+/// Practice 8's ground texture: 8 × 8 stone tiles of slightly different
+/// warm greys, with darker grout.
+pub fn tiles() -> RgbaImage {
+    RgbaImage::from_fn(TILES_SIZE, TILES_SIZE, |x, y| {
+        let (u, v) = texel_uv(x, y, TILES_SIZE);
+        let (tu, tv) = (u * 8.0, v * 8.0);
+        let (fu, fv) = (tu.fract(), tv.fract());
+        let d = fu.min(1.0 - fu).min(fv.min(1.0 - fv)); // distance to the grout, in tiles
+        let hash = ((tu.floor() * 12.9898 + tv.floor() * 78.233).sin() * 43758.547)
+            .fract()
+            .abs();
+        let stone = Vec3::new(0.78, 0.74, 0.66) * (0.85 + 0.2 * hash);
+        let grout = Vec3::new(0.42, 0.4, 0.37);
+        pixel(
+            grout
+                .lerp(stone, ((d - 0.03) / 0.03).clamp(0.0, 1.0))
+                .extend(1.0),
+        )
+    })
 }
 
 /// The ±1 cube, counter-clockwise outward, a texture's 0..1 on each face.

@@ -92,14 +92,27 @@ pub const SKYBOX_FRAG: ShaderSource = ShaderSource::new(
     include_str!("../../../shaders/glsl/skybox.frag"),
 );
 
+/// The shadow-map viewer's vertex stage, as shipped.
+pub const DEPTH_VIEW_VERT: ShaderSource = ShaderSource::new(
+    "shaders/glsl/depth_view.vert",
+    include_str!("../../../shaders/glsl/depth_view.vert"),
+);
+/// The shadow-map viewer's fragment stage, as shipped.
+pub const DEPTH_VIEW_FRAG: ShaderSource = ShaderSource::new(
+    "shaders/glsl/depth_view.frag",
+    include_str!("../../../shaders/glsl/depth_view.frag"),
+);
+
 /// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
 pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSource) {
     match program {
-        farol_core::Builtin::Lighting | farol_core::Builtin::LightingMaps => {
-            (LIGHTING_VERT, LIGHTING_FRAG)
-        }
+        farol_core::Builtin::Lighting
+        | farol_core::Builtin::LightingMaps
+        | farol_core::Builtin::LightingShadows
+        | farol_core::Builtin::LightingMapsShadows => (LIGHTING_VERT, LIGHTING_FRAG),
         farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
         farol_core::Builtin::DepthOnly => (DEPTH_VERT, DEPTH_FRAG),
         farol_core::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
+        farol_core::Builtin::DepthView => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }
 }

@@ -81,12 +81,14 @@ pub fn with_defines_and(text: &str, extra: &str) -> String {
 }
 
 /// The `#define` lines a built-in program is compiled with besides core's:
-/// `FAROL_MAPS 0` or `1` for the lighting program's variants
-/// ([`farol_core::Builtin::maps`]), none for the others.
+/// `FAROL_MAPS` and `FAROL_SHADOWS`, 0 or 1, for the lighting program's
+/// variants ([`farol_core::Builtin::constants`]), none for the others.
 pub fn builtin_defines(program: farol_core::Builtin) -> String {
-    program.maps().map_or_else(String::new, |m| {
-        format!("#define FAROL_MAPS {}\n", u8::from(m))
-    })
+    program
+        .constants()
+        .iter()
+        .map(|(name, on)| format!("#define {name} {}\n", u8::from(*on)))
+        .collect()
 }
 
 fn compile(

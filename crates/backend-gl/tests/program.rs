@@ -33,6 +33,22 @@ const PRACTICE7_ONLY: [&str; 9] = [
     "cubeSampler",
 ];
 
+/// The lighting program's members only its shadow variants read.
+const PRACTICE8_ONLY: [&str; 6] = [
+    "shadowMatrix",
+    "shadowLight",
+    "shadowBias",
+    "shadowSlopeBias",
+    "shadowPcf",
+    "shadowSampler",
+];
+
+/// Whether `builtin` leaves `name` unused: a member of a part it does not compile in.
+fn compiled_out(builtin: Builtin, name: &str) -> bool {
+    (builtin.maps() == Some(false) && PRACTICE7_ONLY.contains(&name))
+        || (builtin.shadows() == Some(false) && PRACTICE8_ONLY.contains(&name))
+}
+
 #[test]
 fn each_builtin_program_declares_exactly_its_interface() {
     let ctx = HeadlessGl::new().unwrap();
@@ -59,15 +75,14 @@ fn each_builtin_program_declares_exactly_its_interface() {
                 (s.name.to_owned(), ty)
             }))
             // The lighting program without maps does not use Practice 7's
-            // members: GL reports them inactive.
-            .filter(|(name, _)| {
-                builtin.maps() != Some(false) || !PRACTICE7_ONLY.contains(&name.as_str())
-            })
+            // members, without the shadow map Practice 8's: GL reports them
+            // inactive.
+            .filter(|(name, _)| !compiled_out(builtin, name))
             .collect();
         assert_eq!(active, expected, "{}", builtin.name());
         use farol_core::Shader;
         for id in UniformId::all() {
-            let unused = builtin.maps() == Some(false) && PRACTICE7_ONLY.contains(&id.name());
+            let unused = compiled_out(builtin, id.name());
             assert_eq!(
                 program.uniform_location(id).is_some(),
                 interface.uses(id) && !unused,

@@ -62,6 +62,10 @@ pub const DEPTH_WGSL_FILE: &str = "shaders/wgsl/depth.wgsl";
 pub const SKYBOX_WGSL: &str = include_str!("../../../shaders/wgsl/skybox.wgsl");
 /// Its file name, for errors.
 pub const SKYBOX_WGSL_FILE: &str = "shaders/wgsl/skybox.wgsl";
+/// The shadow-map viewer (`shaders/wgsl/depth_view.wgsl`).
+pub const DEPTH_VIEW_WGSL: &str = include_str!("../../../shaders/wgsl/depth_view.wgsl");
+/// Its file name, for errors.
+pub const DEPTH_VIEW_WGSL_FILE: &str = "shaders/wgsl/depth_view.wgsl";
 
 /// `source` with `const MAX_LIGHTS: u32 = …;` from farol-core prepended.
 pub fn with_defines(source: &str) -> String {

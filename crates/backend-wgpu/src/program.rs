@@ -244,9 +244,10 @@ pub struct WgpuProgram {
     /// Whether it declares `override flip_y` (then it draws right way up
     /// into render targets).
     flips: bool,
-    /// `override FAROL_MAPS`, set when the program is a variant of the
-    /// lighting program ([`farol_core::Builtin::maps`]).
-    maps: Option<bool>,
+    /// The `override`s set in every pipeline: `FAROL_MAPS` and
+    /// `FAROL_SHADOWS` for the lighting program's variants
+    /// ([`farol_core::Builtin::constants`]).
+    constants: &'static [(&'static str, bool)],
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
     /// The pipeline last asked for.
     last: Option<(PipelineKey, wgpu::RenderPipeline)>,
@@ -329,7 +330,7 @@ impl WgpuProgram {
             composite,
             module,
             flips,
-            maps: None,
+            constants: &[],
             pipelines: HashMap::new(),
             last: None,
             streams: [
@@ -341,10 +342,10 @@ impl WgpuProgram {
         })
     }
 
-    /// The program with its `override FAROL_MAPS` set to `maps` in every
-    /// pipeline (the lighting program's variants); `None` leaves it unset.
-    pub fn specialized(mut self, maps: Option<bool>) -> Self {
-        self.maps = maps;
+    /// The program with these `override`s set in every pipeline (the
+    /// lighting program's variants: [`farol_core::Builtin::constants`]).
+    pub fn specialized(mut self, constants: &'static [(&'static str, bool)]) -> Self {
+        self.constants = constants;
         self
     }
 
@@ -423,9 +424,16 @@ impl WgpuProgram {
             })
             .collect();
         let flip = ("flip_y", if key.flip_y { -1.0 } else { 1.0 });
-        let maps = self.maps.map(|m| ("FAROL_MAPS", f64::from(u8::from(m))));
-        let constants: Vec<(&str, f64)> =
-            self.flips.then_some(flip).into_iter().chain(maps).collect();
+        let switches = self
+            .constants
+            .iter()
+            .map(|(name, on)| (*name, f64::from(u8::from(*on))));
+        let constants: Vec<(&str, f64)> = self
+            .flips
+            .then_some(flip)
+            .into_iter()
+            .chain(switches)
+            .collect();
         let layout = match (&self.composite, self.sampler_kind()) {
             (Some((_, layout)), _) => layout,
             (None, Some(farol_core::SamplerKind::Cube)) => &layouts.cubed,

@@ -259,12 +259,14 @@ fn cube_group(
 /// The WGSL source and file name of a built-in program.
 pub fn builtin_source(program: Builtin) -> (&'static str, &'static str) {
     match program {
-        Builtin::Lighting | Builtin::LightingMaps => {
-            (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL)
-        }
+        Builtin::Lighting
+        | Builtin::LightingMaps
+        | Builtin::LightingShadows
+        | Builtin::LightingMapsShadows => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
         Builtin::Unlit => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
         Builtin::DepthOnly => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
+        Builtin::DepthView => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }
 }
 
@@ -278,7 +280,7 @@ impl WgpuRenderer {
             .map(|&b| {
                 let (file, source) = builtin_source(b);
                 WgpuProgram::new(gpu, b.interface(), file, source)
-                    .map(|p| Slot::new(p.specialized(b.maps())))
+                    .map(|p| Slot::new(p.specialized(b.constants())))
             })
             .collect::<Result<Vec<_>, _>>()?;
         let sampler = device.create_sampler(&Self::sampler_descriptor());

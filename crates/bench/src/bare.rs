@@ -387,8 +387,10 @@ mod offsets {
     pub const SHININESS: usize = 208;
     pub const USE_TEXTURE: usize = 212;
     // useNormalTexture, useReflectTexture, useRefractTexture, refractCoef
-    // (216..232) and eyeToWorld (240..288) stay zero: Practice 5 reads none.
-    pub const LIGHTS: usize = 288;
+    // (216..232), eyeToWorld (240..288) and the shadow map's shadowMatrix,
+    // shadowLight, shadowBias, shadowSlopeBias, shadowPcf (288..368) stay
+    // zero: Practice 5 reads none.
+    pub const LIGHTS: usize = 368;
     pub const LIGHT_STRIDE: usize = 32;
 }
 
@@ -515,7 +517,7 @@ impl BareWgpu {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[("FAROL_MAPS", 0.0)],
+                    constants: &[("FAROL_MAPS", 0.0), ("FAROL_SHADOWS", 0.0)],
                     ..Default::default()
                 },
                 buffers: &[
@@ -543,7 +545,7 @@ impl BareWgpu {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[("FAROL_MAPS", 0.0)],
+                    constants: &[("FAROL_MAPS", 0.0), ("FAROL_SHADOWS", 0.0)],
                     ..Default::default()
                 },
                 targets: &[Some(wgpu::ColorTargetState {

@@ -21,12 +21,17 @@ pub struct EntityId(pub(crate) u64);
 pub struct Model {
     /// The mesh (shared: many models may draw one mesh).
     pub mesh: Arc<Mesh>,
+    /// Whether it draws into the shadow map (Practice 8; on by default).
+    pub cast_shadows: bool,
 }
 
 impl Model {
-    /// A model drawing `mesh`.
+    /// A model drawing `mesh`, casting shadows.
     pub fn new(mesh: Arc<Mesh>) -> Self {
-        Self { mesh }
+        Self {
+            mesh,
+            cast_shadows: true,
+        }
     }
 }
 
@@ -234,13 +239,20 @@ impl Entity {
 }
 
 /// An update hook that orbits the entity about `axis` through `center` at
-/// `degrees_per_second` (right-hand rule), keeping its distance to the axis.
+/// `degrees_per_second` (right-hand rule), keeping its distance to the axis;
+/// a directional light's direction turns with it (Practice 8's turning sun).
 pub fn orbit(center: Vec3, axis: Vec3, degrees_per_second: f32) -> impl FnMut(&mut Entity, f32) {
     let axis = axis.try_normalize().unwrap_or(Vec3::Y);
     move |entity, dt| {
         let turn = Quat::from_axis_angle(axis, (degrees_per_second * dt).to_radians());
         let t = &mut entity.transform;
         t.position = center + turn * (t.position - center);
+        // A directional light has no position that shows: its direction turns.
+        if let Some(light) = entity.as_light_mut()
+            && light.kind == crate::LightKind::Directional
+        {
+            light.direction = turn * light.direction;
+        }
     }
 }
 

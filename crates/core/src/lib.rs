@@ -18,6 +18,10 @@
 //! emitter is simulated in fixed steps by [`World::update`] from its own
 //! seeded [`Rng`], and drawn as one streamed buffer per camera pass.
 //!
+//! Practice 8's shadow map is in [`shadow`]: with shadows on
+//! ([`World::set_shadows`]) the frame begins with a depth pass from the first
+//! directional light, which the lighting program's shadow variants read.
+//!
 //! Conventions (as in the course and in OpenGL): right-handed, Y up, cameras look
 //! down −Z, matrices are column-major and multiply column vectors (`P · V · M · v`),
 //! projections map depth to the OpenGL clip range `[-w, w]`.
@@ -34,6 +38,7 @@ pub mod particles;
 pub mod program;
 pub mod random;
 pub mod shader;
+pub mod shadow;
 pub mod state;
 pub mod texture;
 pub mod transform;
@@ -56,6 +61,7 @@ pub use particles::{Billboard, Emitter, EmitterError, Particle, Span};
 pub use program::{Attribute, Builtin, ProgramInterface, SamplerDecl, SamplerKind, VertexStream};
 pub use random::Rng;
 pub use shader::{Location, Shader, ShaderHandle};
+pub use shadow::{DepthOrtho, ShadowError, ShadowFrame, ShadowSettings};
 pub use state::{ActiveLight, State};
 pub use transform::Transform;
 pub use uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};

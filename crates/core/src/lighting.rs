@@ -64,6 +64,22 @@ pub struct Fragment {
 /// an empty slice gives the base colour unlit. The result is not clamped: the
 /// UNORM target clamps it (see [`to_rgba8`]).
 pub fn shade(fragment: &Fragment, shininess: f32, ambient: Vec3, lights: &[LightUniform]) -> Vec4 {
+    shade_shadowed(fragment, shininess, ambient, lights, None)
+}
+
+/// [`shade`] with Practice 8's shadow: `shadow = Some((i, visibility))`
+/// multiplies light `i`'s attenuation by `visibility` ([`shadow_visibility`]:
+/// 0 in shadow, 1 lit, a fraction under PCF), which drops its diffuse and
+/// specular in shadow and keeps the ambient and every other light.
+/// (One of the course's students multiplies the whole colour by the ambient
+/// instead; farol follows the others.)
+pub fn shade_shadowed(
+    fragment: &Fragment,
+    shininess: f32,
+    ambient: Vec3,
+    lights: &[LightUniform],
+    shadow: Option<(usize, f32)>,
+) -> Vec4 {
     if lights.is_empty() {
         return fragment.base_color;
     }
@@ -71,12 +87,17 @@ pub fn shade(fragment: &Fragment, shininess: f32, ambient: Vec3, lights: &[Light
     let n = fragment.normal.normalize();
     let mut diffuse = ambient;
     let mut specular = 0.0f32;
-    for light in lights {
+    for (i, light) in lights.iter().enumerate() {
         let mut l = light.vector.truncate();
         let mut att = 1.0;
         if light.vector.w == 1.0 {
             l -= p;
             att = 1.0 / (1.0 + light.linear_attenuation * l.length());
+        }
+        if let Some((shadowed, visibility)) = shadow
+            && shadowed == i
+        {
+            att *= visibility;
         }
         let l = l.normalize();
         let n_dot_l = n.dot(l).max(0.0);
@@ -87,6 +108,57 @@ pub fn shade(fragment: &Fragment, shininess: f32, ambient: Vec3, lights: &[Light
         }
     }
     fragment.base_color * diffuse.extend(1.0) + Vec4::new(specular, specular, specular, 0.0)
+}
+
+/// Practice 8: how much of the shadowed light reaches a fragment, from the
+/// shadow map. `map` is `shadowMatrix · (P, 1)` (the map's `(u, v, depth,
+/// w)`), `n_dot_l` the fragment's `max(N · normalize(L), 0)` for that light,
+/// `size` the map's texels and `depth(x, y)` its stored depth at texel
+/// `(x, y)` (row 0 the bottom, as `v = 0`).
+///
+/// ```text
+/// c = map.xyz / map.w
+/// outside the map (u or v outside [0, 1], or depth past 1): 1, lit
+/// b = bias + slopeBias · sqrt(1 − NdotL²) / max(NdotL, 0.1)    (tan θ, at most 10)
+/// (x, y) = floor(c.xy · size)
+/// for each tap (x + i, y + j), |i|, |j| ≤ pcf, clamped to the map:
+///     lit += depth(tap) < c.z − b ? 0 : 1
+/// visibility = lit / (2·pcf + 1)²
+/// ```
+///
+/// With the course's values (`pcf` 0, no slope bias) that is its one test:
+/// in shadow when the map's depth is less than `c.z − 0.0009`.
+pub fn shadow_visibility(
+    map: Vec4,
+    n_dot_l: f32,
+    bias: f32,
+    slope_bias: f32,
+    pcf: i32,
+    size: (u32, u32),
+    depth: impl Fn(u32, u32) -> f32,
+) -> f32 {
+    let c = map.truncate() / map.w;
+    if !(c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0 && c.z <= 1.0) {
+        return 1.0;
+    }
+    let tan = (1.0 - n_dot_l * n_dot_l).max(0.0).sqrt() / n_dot_l.max(0.1);
+    let b = bias + slope_bias * tan;
+    let (w, h) = (size.0.max(1) as i32, size.1.max(1) as i32);
+    let x = (c.x * w as f32).floor() as i32;
+    let y = (c.y * h as f32).floor() as i32;
+    let r = pcf.max(0);
+    let mut lit = 0.0f32;
+    for j in -r..=r {
+        for i in -r..=r {
+            let tx = (x + i).clamp(0, w - 1) as u32;
+            let ty = (y + j).clamp(0, h - 1) as u32;
+            if depth(tx, ty) >= c.z - b {
+                lit += 1.0;
+            }
+        }
+    }
+    let n = (2 * r + 1) as f32;
+    lit / (n * n)
 }
 
 /// The normal a normal map gives: `normalize(n.x·T + n.y·B + n.z·N)` with

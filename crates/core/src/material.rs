@@ -233,18 +233,14 @@ impl Material {
     ///
     /// The lighting program is [`Builtin::LightingMaps`] for a material with
     /// a normal map, a reflection or refraction cube map or a cube-map colour
-    /// texture ([`Material::uses_maps`]), [`Builtin::Lighting`] otherwise.
+    /// texture ([`Material::uses_maps`]), [`Builtin::Lighting`] otherwise;
+    /// in a frame with a shadow map ([`State::shadow`]) the variant with it
+    /// ([`Builtin::LightingShadows`], [`Builtin::LightingMapsShadows`]).
     pub fn program(&self, state: &State) -> ProgramRef {
-        let lighting = if self.uses_maps() {
-            Builtin::LightingMaps
-        } else {
-            Builtin::Lighting
-        };
+        let lighting = Builtin::lighting(self.uses_maps(), state.shadow.is_some());
         match (self.shader_or_default(state), self.program) {
             (Some(handle), _) => ProgramRef::Custom(handle),
-            (None, Some(Builtin::Lighting | Builtin::LightingMaps)) => {
-                ProgramRef::Builtin(lighting)
-            }
+            (None, Some(b)) if b.maps().is_some() => ProgramRef::Builtin(lighting),
             (None, Some(builtin)) => ProgramRef::Builtin(builtin),
             (None, None) if self.lighting => ProgramRef::Builtin(lighting),
             (None, None) => ProgramRef::Builtin(Builtin::Unlit),
@@ -276,8 +272,9 @@ impl Material {
     /// a cube map), 1 the normal map, 2 the reflection texture, 3 the
     /// refraction texture, and 4 the colour texture again when it is a cube
     /// map (the shipped programs sample a cube-map colour there, as a unit
-    /// has one sampler type; a user's program may read it on unit 0). A
-    /// program reads the units it has samplers on.
+    /// has one sampler type; a user's program may read it on unit 0); unit 5
+    /// is the frame's shadow map, left empty here. A program reads the units
+    /// it has samplers on.
     pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
         fn binding(t: Option<&TextureSource>) -> TextureBinding<'_> {
             match t {
@@ -299,6 +296,9 @@ impl Material {
                 Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
                 _ => TextureBinding::None,
             },
+            // The shadow map's unit: the frame's, not the material's
+            // (`World::draw` binds it for the lighting program's shadow variants).
+            TextureBinding::None,
         ]
     }
     /// The material's own shader, if any.
@@ -396,8 +396,26 @@ mod tests {
             m.program(&state),
             ProgramRef::Builtin(Builtin::LightingMaps)
         );
+        let shadowed = State {
+            shadow: Some(crate::shadow::ShadowFrame {
+                map: crate::RenderTarget::with_attachments(8, 8, false, true),
+                world_to_map: Mat4::IDENTITY,
+                light: 0,
+                settings: crate::shadow::ShadowSettings::default(),
+            }),
+            ..State::default()
+        };
+        assert_eq!(
+            m.program(&shadowed),
+            ProgramRef::Builtin(Builtin::LightingMapsShadows)
+        );
         m.set_normal_texture(None);
+        assert_eq!(
+            m.program(&shadowed),
+            ProgramRef::Builtin(Builtin::LightingShadows)
+        );
         m.set_lighting(false);
+        assert_eq!(m.program(&shadowed), ProgramRef::Builtin(Builtin::Unlit));
         assert_eq!(m.program(&state), ProgramRef::Builtin(Builtin::Unlit));
         assert!(m.is_transparent());
         m.set_builtin_program(Some(Builtin::DepthOnly));

@@ -8,8 +8,9 @@
 //! check every shipped GLSL and WGSL source. A user's program is checked
 //! against the interface it names when it is created.
 //!
-//! farol ships three programs ([`Builtin`]): the Practice-5 [`LIGHTING`]
-//! program, [`UNLIT`] (texture × colour) and [`DEPTH_ONLY`].
+//! farol ships these programs ([`Builtin`]): the [`LIGHTING`] program
+//! (Practice 5, with Practice 7's maps and Practice 8's shadow map), [`UNLIT`]
+//! (texture × colour), [`DEPTH_ONLY`], [`SKYBOX`] and [`DEPTH_VIEW`].
 
 use std::sync::OnceLock;
 
@@ -336,12 +337,22 @@ pub const CUBE_SAMPLER: SamplerDecl = SamplerDecl {
     unit: 4,
 };
 
+/// The shadow map's sampler: unit 5, depth (Practice 8; read texel by
+/// texel, `texelFetch` / `textureLoad`).
+pub const SHADOW_SAMPLER: SamplerDecl = SamplerDecl {
+    name: "shadowSampler",
+    kind: SamplerKind::Depth,
+    unit: 5,
+};
+
 /// The lighting program: per-fragment Blinn-Phong in eye space,
 /// [`crate::lighting::shade`], over the base colour `materialColor · vcolor
 /// (· texture)` (Practice 5), with the normal from a normal map
 /// ([`crate::lighting::normal_mapped`]) and the colour mixed with a
 /// reflection and a refraction ([`crate::lighting::environment`];
-/// Practice 7). Shipped as `shaders/{glsl,wgsl}/lighting.*`.
+/// Practice 7), and one light's share dropped where the shadow map says the
+/// fragment is in its shadow ([`crate::lighting::shadow_visibility`];
+/// Practice 8). Shipped as `shaders/{glsl,wgsl}/lighting.*`.
 pub static LIGHTING: ProgramInterface = ProgramInterface::new(
     "lighting",
     &[
@@ -358,6 +369,11 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
         UniformId::USE_REFRACT_TEXTURE,
         UniformId::REFRACT_COEF,
         UniformId::EYE_TO_WORLD,
+        UniformId::SHADOW_MATRIX,
+        UniformId::SHADOW_LIGHT,
+        UniformId::SHADOW_BIAS,
+        UniformId::SHADOW_SLOPE_BIAS,
+        UniformId::SHADOW_PCF,
     ],
     true,
     &[
@@ -366,6 +382,7 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
         REFLECT_SAMPLER,
         REFRACT_SAMPLER,
         CUBE_SAMPLER,
+        SHADOW_SAMPLER,
     ],
     &[
         Attribute::Position,
@@ -423,43 +440,86 @@ pub static DEPTH_ONLY: ProgramInterface = ProgramInterface::new(
     false,
 );
 
+/// The shadow map's viewer: the depth on unit 0 (a depth sampler, nearest)
+/// as grey, `(d, d, d, 1)`, over a quad (the demo's depth-map key, `farol
+/// render --depth-map`). Shipped as `shaders/{glsl,wgsl}/depth_view.*`.
+pub static DEPTH_VIEW: ProgramInterface = ProgramInterface::new(
+    "depth-view",
+    &[UniformId::MVP],
+    false,
+    &[SamplerDecl {
+        name: "depthSampler",
+        kind: SamplerKind::Depth,
+        unit: 0,
+    }],
+    &[Attribute::Position, Attribute::Texcoord],
+    true,
+);
+
 /// The programs farol ships, which every device implements.
+///
+/// The lighting program comes in four variants of one source, by which
+/// parts are compiled in: Practice 7's maps (`FAROL_MAPS`) and Practice 8's
+/// shadow map (`FAROL_SHADOWS`), each a GLSL `#define` and a WGSL
+/// `override` ([`Builtin::constants`]). A draw pays only for what it uses:
+/// on llvmpipe a branch not taken still costs (measured: 30 % of the
+/// Practice-5 frame for the maps).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Builtin {
-    /// [`LIGHTING`] without Practice 7's maps: the shipped lighting sources
-    /// compiled with `FAROL_MAPS` off, so that a material without a normal
-    /// map, a reflection, a refraction or a cube-map colour does not pay for
-    /// their branches (on llvmpipe a branch not taken still costs: measured
-    /// 30 % of the Practice-5 frame).
+    /// [`LIGHTING`] with neither the maps nor the shadow map.
     Lighting,
-    /// [`LIGHTING`] with them: the same sources, `FAROL_MAPS` on.
-    /// [`crate::Material::program`] picks it for a material that uses them.
+    /// [`LIGHTING`] with the maps. [`crate::Material::program`] picks it
+    /// for a material that uses them.
     LightingMaps,
+    /// [`LIGHTING`] with the shadow map: what a lit material draws with in a
+    /// frame with shadows ([`crate::World::set_shadows`]).
+    LightingShadows,
+    /// [`LIGHTING`] with both.
+    LightingMapsShadows,
     /// [`UNLIT`].
     Unlit,
     /// [`DEPTH_ONLY`].
     DepthOnly,
     /// [`SKYBOX`].
     Skybox,
+    /// [`DEPTH_VIEW`].
+    DepthView,
 }
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 5] = [
+    pub const ALL: [Builtin; 8] = [
         Self::Lighting,
         Self::LightingMaps,
+        Self::LightingShadows,
+        Self::LightingMapsShadows,
         Self::Unlit,
         Self::DepthOnly,
         Self::Skybox,
+        Self::DepthView,
     ];
+
+    /// The lighting variant with the maps and the shadow map compiled in or not.
+    pub fn lighting(maps: bool, shadows: bool) -> Self {
+        match (maps, shadows) {
+            (false, false) => Self::Lighting,
+            (true, false) => Self::LightingMaps,
+            (false, true) => Self::LightingShadows,
+            (true, true) => Self::LightingMapsShadows,
+        }
+    }
 
     /// Its interface.
     pub fn interface(self) -> &'static ProgramInterface {
         match self {
-            Self::Lighting | Self::LightingMaps => &LIGHTING,
+            Self::Lighting
+            | Self::LightingMaps
+            | Self::LightingShadows
+            | Self::LightingMapsShadows => &LIGHTING,
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::Skybox => &SKYBOX,
+            Self::DepthView => &DEPTH_VIEW,
         }
     }
 
@@ -468,22 +528,47 @@ impl Builtin {
         self as usize
     }
 
-    /// Its name: `lighting`, `lighting-maps`, `unlit`, `depth-only`, `skybox`.
+    /// Its name: `lighting`, `lighting-maps`, `lighting-shadows`,
+    /// `lighting-maps-shadows`, `unlit`, `depth-only`, `skybox`, `depth-view`.
     pub fn name(self) -> &'static str {
         match self {
             Self::LightingMaps => "lighting-maps",
+            Self::LightingShadows => "lighting-shadows",
+            Self::LightingMapsShadows => "lighting-maps-shadows",
             _ => self.interface().name,
         }
     }
 
     /// For the lighting program, whether this variant compiles Practice 7's
-    /// maps in (`FAROL_MAPS`: a GLSL `#define`, a WGSL `override`); `None`
-    /// for the others.
+    /// maps in (`FAROL_MAPS`); `None` for the others.
     pub fn maps(self) -> Option<bool> {
         match self {
-            Self::Lighting => Some(false),
-            Self::LightingMaps => Some(true),
+            Self::Lighting | Self::LightingShadows => Some(false),
+            Self::LightingMaps | Self::LightingMapsShadows => Some(true),
             _ => None,
+        }
+    }
+
+    /// For the lighting program, whether this variant compiles Practice 8's
+    /// shadow map in (`FAROL_SHADOWS`); `None` for the others.
+    pub fn shadows(self) -> Option<bool> {
+        match self {
+            Self::Lighting | Self::LightingMaps => Some(false),
+            Self::LightingShadows | Self::LightingMapsShadows => Some(true),
+            _ => None,
+        }
+    }
+
+    /// The compile-time switches this variant is built with, `(name, on)`:
+    /// `#define NAME 0|1` in GLSL, `override NAME: bool` in WGSL. Empty for
+    /// the programs without variants.
+    pub fn constants(self) -> &'static [(&'static str, bool)] {
+        match self {
+            Self::Lighting => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", false)],
+            Self::LightingMaps => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
+            Self::LightingShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
+            Self::LightingMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
+            Self::Unlit | Self::DepthOnly | Self::Skybox | Self::DepthView => &[],
         }
     }
 
@@ -512,7 +597,8 @@ mod tests {
             );
         }
         let frame: Vec<_> = LIGHTING.group(Frequency::Frame).collect();
-        assert_eq!(frame.len(), 1 + MAX_LIGHTS * LIGHT_FIELDS.len());
+        // ambient, the four shadow values, the lights.
+        assert_eq!(frame.len(), 5 + MAX_LIGHTS * LIGHT_FIELDS.len());
         assert_eq!(
             LIGHTING.group(Frequency::Draw).collect::<Vec<_>>(),
             [

@@ -44,6 +44,10 @@ pub struct State {
     /// the world changes during a pass). 0 (a state made by hand): unknown,
     /// write everything every time.
     pub serial: u64,
+    /// The shadow map this frame's camera passes read (Practice 8): set by
+    /// [`crate::World::draw`] after its shadow pass when shadows are on and
+    /// a directional light casts them; `None` otherwise.
+    pub shadow: Option<crate::shadow::ShadowFrame>,
 }
 
 impl State {
@@ -54,13 +58,28 @@ impl State {
     }
 
     /// Writes the uniforms that are the same for every draw of a camera's
-    /// pass: `ambient`, `eyeToWorld` ([`State::eye_to_world`]) and each
+    /// pass: `ambient`, `eyeToWorld` ([`State::eye_to_world`]), the shadow
+    /// map's uniforms (`shadowMatrix`, `shadowLight` — −1 without shadows —,
+    /// `shadowBias`, `shadowSlopeBias`, `shadowPcf`; [`State::shadow`]) and each
     /// active light in eye space through [`crate::Light::prepare`].
     /// (`numLights` is the material's to write: an unlit material draws
     /// with none.)
     pub fn prepare_frame<S: crate::Shader + ?Sized>(&self, shader: &mut S) {
         shader.write_vec3(crate::UniformId::AMBIENT, self.ambient);
         shader.write_mat3(crate::UniformId::EYE_TO_WORLD, &self.eye_to_world());
+        match &self.shadow {
+            Some(s) => {
+                shader.write_mat4(
+                    crate::UniformId::SHADOW_MATRIX,
+                    &(s.world_to_map * self.view.inverse()),
+                );
+                shader.write_int(crate::UniformId::SHADOW_LIGHT, s.light as i32);
+                shader.write_float(crate::UniformId::SHADOW_BIAS, s.settings.bias);
+                shader.write_float(crate::UniformId::SHADOW_SLOPE_BIAS, s.settings.slope_bias);
+                shader.write_int(crate::UniformId::SHADOW_PCF, s.settings.pcf as i32);
+            }
+            None => shader.write_int(crate::UniformId::SHADOW_LIGHT, -1),
+        }
         for (index, active) in self.lights.iter().enumerate() {
             active.light.prepare(index, active.position, self, shader);
         }
@@ -91,6 +110,7 @@ impl Default for State {
             default_shader: None,
             bone_matrices: Vec::new(),
             serial: 0,
+            shadow: None,
         }
     }
 }

@@ -17,7 +17,7 @@ use std::sync::LazyLock;
 /// How many lights a shader can take at once.
 ///
 /// 16 covers every course exercise (the demo uses 2) with room for light-scaling
-/// experiments, and keeps the whole block under 1 KiB (800 bytes: 288 bytes of
+/// experiments, and keeps the whole block under 1 KiB (880 bytes: 368 bytes of
 /// globals and 32 per light). A probe on llvmpipe found a GLSL `lights[8]` array about
 /// 40 % slower than 2, 16 or 66 entries, so 8 — the first candidate — was not taken.
 /// The loop in the shaders is bounded by `numLights`, so unused entries cost
@@ -115,7 +115,7 @@ pub const MAX_BONES: usize = 64;
 
 /// The uniforms that are not per light, in [`UniformId`] order (the
 /// lighting program's block order), arrays last.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 14] = [
+pub const GLOBAL_UNIFORMS: [UniformDecl; 19] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -129,6 +129,11 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 14] = [
     decl("useRefractTexture", UniformType::Int, Frequency::Material),
     decl("refractCoef", UniformType::Float, Frequency::Material),
     decl("eyeToWorld", UniformType::Mat3, Frequency::Camera),
+    decl("shadowMatrix", UniformType::Mat4, Frequency::Camera),
+    decl("shadowLight", UniformType::Int, Frequency::Frame),
+    decl("shadowBias", UniformType::Float, Frequency::Frame),
+    decl("shadowSlopeBias", UniformType::Float, Frequency::Frame),
+    decl("shadowPcf", UniformType::Int, Frequency::Frame),
     UniformDecl {
         len: MAX_BONES,
         ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
@@ -224,9 +229,24 @@ impl UniformId {
     /// `mat3 eyeToWorld`: turns eye-space directions into world space
     /// (`mat3(inverse(view))`, the camera's rotation), for cube-map lookups.
     pub const EYE_TO_WORLD: Self = Self(12);
+    /// `mat4 shadowMatrix`: eye space to the shadow map's `(u, v, depth)`
+    /// (`B · P_light · V_light · inverse(view)`, [`crate::shadow`];
+    /// Practice 8).
+    pub const SHADOW_MATRIX: Self = Self(13);
+    /// `int shadowLight`: the index in `lights` of the light the shadow map
+    /// is drawn from, −1 without shadows.
+    pub const SHADOW_LIGHT: Self = Self(14);
+    /// `float shadowBias`: the constant depth bias (the course's 0.0009).
+    pub const SHADOW_BIAS: Self = Self(15);
+    /// `float shadowSlopeBias`: the bias added per unit of `tan θ`, θ the
+    /// angle between the normal and the light (0: the course's constant bias).
+    pub const SHADOW_SLOPE_BIAS: Self = Self(16);
+    /// `int shadowPcf`: the percentage-closer filter's radius in texels (0:
+    /// the course's one tap; 1: 3 × 3 taps).
+    pub const SHADOW_PCF: Self = Self(17);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
     /// first element; a program lists this id to declare the whole array).
-    pub const ANIM_MATRICES: Self = Self(13);
+    pub const ANIM_MATRICES: Self = Self(18);
 
     /// Number of ids: every global (every element of an array) plus every
     /// field of every light.
@@ -437,7 +457,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 13 + MAX_BONES + MAX_LIGHTS * 3);
+        assert_eq!(UniformId::COUNT, 18 + MAX_BONES + MAX_LIGHTS * 3);
         assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
         assert_eq!(
             UniformId::from_name("animMatrices"),
@@ -484,17 +504,20 @@ mod tests {
         assert_eq!(at(UniformId::USE_REFRACT_TEXTURE), Some(224));
         assert_eq!(at(UniformId::REFRACT_COEF), Some(228));
         assert_eq!(at(UniformId::EYE_TO_WORLD), Some(240)); // mat3: 3 × vec4
-        assert_eq!(l.lights_offset, 288);
+        assert_eq!(at(UniformId::SHADOW_MATRIX), Some(288));
+        assert_eq!(at(UniformId::SHADOW_LIGHT), Some(352));
+        assert_eq!(at(UniformId::SHADOW_PCF), Some(364));
+        assert_eq!(l.lights_offset, 368);
         assert_eq!(l.light_stride, 32);
         assert_eq!(
             at(UniformId::light(1, LightField::Color)),
-            Some(288 + 32 + 16)
+            Some(368 + 32 + 16)
         );
         assert_eq!(
             at(UniformId::light(1, LightField::LinearAtt)),
-            Some(288 + 32 + 28)
+            Some(368 + 32 + 28)
         );
-        assert_eq!(l.size, 288 + 32 * MAX_LIGHTS);
+        assert_eq!(l.size, 368 + 32 * MAX_LIGHTS);
     }
 
     #[test]

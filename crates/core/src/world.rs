@@ -2,11 +2,13 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::device::{Device, Draw, Pass, Target};
+use crate::camera::Viewport;
+use crate::device::{Device, Draw, DrawParameters, Pass, RenderTarget, Target};
 use crate::entity::{Entity, EntityId, EntityKind};
 use crate::material::Material;
 use crate::mesh::Buffer;
 use crate::shader::ShaderHandle;
+use crate::shadow::{DepthOrtho, ShadowError, ShadowFrame, ShadowSettings};
 use crate::state::{ActiveLight, State};
 use crate::uniforms::MAX_LIGHTS;
 
@@ -30,6 +32,17 @@ pub struct World {
     /// Seconds of [`World::update`] so far, and the steps they made.
     time: f64,
     steps: u64,
+    /// Practice 8: whether the frame draws a shadow map first, its box and
+    /// settings, the map (made on first use, remade when resized), whether
+    /// a frame without a directional light has been warned about, and
+    /// whether the frame ends by showing the map.
+    shadows: bool,
+    depth_ortho: DepthOrtho,
+    shadow_settings: ShadowSettings,
+    shadow_map: Option<RenderTarget>,
+    warned_no_shadow_light: bool,
+    show_depth_map: bool,
+    overlay: Material,
 }
 
 /// The simulation's steps a second by default: particles advance 1/60 s at
@@ -57,6 +70,13 @@ impl World {
             step_rate: DEFAULT_STEP_RATE,
             time: 0.0,
             steps: 0,
+            shadows: false,
+            depth_ortho: DepthOrtho::default(),
+            shadow_settings: ShadowSettings::default(),
+            shadow_map: None,
+            warned_no_shadow_light: false,
+            show_depth_map: false,
+            overlay: Material::new(),
         }
     }
 
@@ -202,26 +222,99 @@ impl World {
         self.time
     }
 
+    /// Turns Practice 8's shadow map on or off (the course's `setShadows`).
+    /// On, each frame first draws every shadow-casting model's depth as the
+    /// first enabled directional light sees it ([`crate::shadow`]), and lit
+    /// materials drop that light where the map says they are in its shadow.
+    /// With no directional light there is no shadow, and one warning.
+    pub fn set_shadows(&mut self, on: bool) {
+        self.shadows = on;
+    }
+    /// Whether shadows are on.
+    pub fn shadows(&self) -> bool {
+        self.shadows
+    }
+    /// Sets the depth camera's ortho box (the course's `setDepthOrtho`);
+    /// refused, and the box kept, when degenerate.
+    pub fn set_depth_ortho(
+        &mut self,
+        left: f32,
+        right: f32,
+        bottom: f32,
+        top: f32,
+        near: f32,
+        far: f32,
+    ) -> Result<(), ShadowError> {
+        self.depth_ortho = DepthOrtho::new(left, right, bottom, top, near, far)?;
+        Ok(())
+    }
+    /// The depth camera's ortho box (the course's demo box by default).
+    pub fn depth_ortho(&self) -> DepthOrtho {
+        self.depth_ortho
+    }
+    /// Sets the bias, slope bias, PCF radius and map size; refused, and the
+    /// settings kept, when out of range ([`ShadowSettings::check`]).
+    pub fn set_shadow_settings(&mut self, settings: ShadowSettings) -> Result<(), ShadowError> {
+        settings.check()?;
+        if settings.size != self.shadow_settings.size {
+            self.shadow_map = None;
+        }
+        self.shadow_settings = settings;
+        Ok(())
+    }
+    /// The shadow settings (the course's by default).
+    pub fn shadow_settings(&self) -> ShadowSettings {
+        self.shadow_settings
+    }
+    /// The depth-only target the shadow pass draws into, once a frame with
+    /// shadows has made it (a material may sample it as
+    /// [`crate::TextureSource::TargetDepth`]).
+    pub fn shadow_map(&self) -> Option<RenderTarget> {
+        self.shadow_map
+    }
+    /// Whether the frame ends by showing the shadow map over the first
+    /// screen camera's viewport, its depth as grey ([`crate::Builtin::DepthView`]):
+    /// the demo's depth-map key, `farol render --depth-map`.
+    pub fn set_show_depth_map(&mut self, show: bool) {
+        self.show_depth_map = show;
+    }
+    /// Whether the frame shows the shadow map.
+    pub fn show_depth_map(&self) -> bool {
+        self.show_depth_map
+    }
+
     /// Draws the world on `device`: the frame, written once for every device.
     ///
     /// 1. The state's lights (the first [`MAX_LIGHTS`] enabled ones, in
     ///    insertion order) and ambient.
-    /// 2. One pass per camera: first the cameras that draw into a
+    /// 2. With shadows on and a directional light, the shadow pass
+    ///    ([`crate::shadow`]): every shadow-casting model's parts, depth only,
+    ///    from the light, into the shadow map; then [`State::shadow`] tells the
+    ///    camera passes where it is.
+    /// 3. One pass per camera: first the cameras that draw into a
     ///    [`crate::RenderTarget`], then those that draw to the screen, each
     ///    group in insertion order, so a screen pass may sample a texture an
     ///    earlier pass drew.
-    /// 3. Each pass clears its viewport (the camera's colour, depth 1), then
+    /// 4. Each pass clears its viewport (the camera's colour, depth 1), then
     ///    draws the skyboxes ([`crate::EntityKind::Skybox`]), then
     ///    the opaque parts in the world's order, then the transparent
     ///    ones ([`crate::Material::is_transparent`]) sorted back to front by
     ///    the eye-space depth of their bounds' centre. (The course draws in
     ///    the world's order and does not sort.)
-    /// 4. Each draw's program, states and textures are the material's
+    /// 5. Each draw's program, states and textures are the material's
     ///    ([`crate::Material::program`], [`crate::Material::draw_parameters`],
-    ///    [`crate::Material::textures`]).
+    ///    [`crate::Material::textures`]); the lighting program's shadow
+    ///    variants read the shadow map on unit 5.
+    /// 6. With [`World::set_show_depth_map`], the shadow map over the first
+    ///    screen camera's viewport.
     pub fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         self.collect_lights();
         self.state.ambient = self.ambient;
+        self.state.shadow = None;
+        if self.shadows {
+            self.shadow_pass(device)?;
+        }
+        let mut overlay_viewport = None;
         let mut pass_index = 0;
         for to_texture in [true, false] {
             for c in 0..self.cameras.len() {
@@ -244,6 +337,9 @@ impl World {
                     clear_color: Some(camera.clear_color.extend(1.0)),
                     clear_depth: Some(1.0),
                 };
+                if pass.target == Target::Screen && overlay_viewport.is_none() {
+                    overlay_viewport = Some(camera.viewport);
+                }
                 self.state.projection = camera.projection_matrix();
                 self.state.view = entity.transform.matrix().inverse();
                 self.state.serial = State::next_serial();
@@ -252,7 +348,121 @@ impl World {
                 pass_index += 1;
             }
         }
+        if let (true, Some(viewport), Some(shadow)) =
+            (self.show_depth_map, overlay_viewport, self.state.shadow)
+        {
+            self.draw_depth_map(device, viewport, shadow.map)?;
+        }
         Ok(())
+    }
+
+    /// The shadow pass: from the first enabled directional light, every
+    /// shadow-casting model's parts with [`crate::Builtin::DepthOnly`] into
+    /// the shadow map (cleared to depth 1), the material's culling, no
+    /// colour; then [`State::shadow`] for the camera passes.
+    fn shadow_pass<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
+        let light = self.state.lights.iter().enumerate().find_map(|(i, a)| {
+            (a.light.kind == crate::LightKind::Directional).then_some((i, a.light.direction))
+        });
+        let view = light.and_then(|(i, d)| {
+            crate::shadow::light_view(d, self.depth_ortho.far()).map(|v| (i, v))
+        });
+        let Some((light, view)) = view else {
+            if !self.warned_no_shadow_light {
+                self.warned_no_shadow_light = true;
+                log::warn!(
+                    "shadows are on but no enabled directional light (with a non-zero direction) casts them: drawing without shadows"
+                );
+            }
+            return Ok(());
+        };
+        let size = self.shadow_settings.size;
+        let map = *self
+            .shadow_map
+            .get_or_insert_with(|| RenderTarget::with_attachments(size, size, false, true));
+        let viewport = Viewport::full(size, size);
+        let pass = Pass {
+            target: Target::Texture(map),
+            viewport,
+            clear_color: None,
+            clear_depth: Some(1.0),
+        };
+        let projection = self.depth_ortho.matrix();
+        self.state.projection = projection;
+        self.state.view = view;
+        self.state.serial = State::next_serial();
+        device.begin_pass(&pass, &self.state)?;
+        for (_, e) in &self.entities {
+            let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
+                continue;
+            };
+            self.state.model = e.transform.matrix();
+            for part in &model.mesh.parts {
+                let program = crate::ProgramRef::Builtin(crate::Builtin::DepthOnly);
+                let mut parameters = part.material.draw_parameters(viewport, program);
+                parameters.depth_write = true;
+                parameters.blend = crate::Blend::Opaque;
+                device.draw(&Draw {
+                    parameters,
+                    program,
+                    state: &self.state,
+                    material: &part.material,
+                    textures: Default::default(),
+                    geometry: &part.buffer,
+                    indices: 0..part.buffer.indices().len() as u32,
+                    instances: 1,
+                })?;
+            }
+        }
+        device.end_pass(&pass, &self.state)?;
+        self.state.shadow = Some(ShadowFrame {
+            map,
+            world_to_map: crate::shadow::bias_matrix() * projection * view,
+            light,
+            settings: self.shadow_settings,
+        });
+        Ok(())
+    }
+
+    /// Shows the shadow map over `viewport` on the screen, its depth as grey.
+    fn draw_depth_map<D: Device>(
+        &mut self,
+        device: &mut D,
+        viewport: Viewport,
+        map: RenderTarget,
+    ) -> Result<(), D::Error> {
+        let pass = Pass {
+            target: Target::Screen,
+            viewport,
+            clear_color: None,
+            clear_depth: None,
+        };
+        // The unit quad (±0.5) scaled to clip space's ±1.
+        self.state.projection = Mat4::IDENTITY;
+        self.state.view = Mat4::IDENTITY;
+        self.state.model = Mat4::from_scale(Vec3::new(2.0, 2.0, 1.0));
+        self.state.serial = State::next_serial();
+        device.begin_pass(&pass, &self.state)?;
+        let quad = crate::particles::unit_quad();
+        let mut textures: [crate::TextureBinding<'_>; crate::MAX_TEXTURES] = Default::default();
+        textures[0] = crate::TextureBinding::TargetDepth(map);
+        device.draw(&Draw {
+            parameters: DrawParameters {
+                depth_test: crate::DepthTest::Always,
+                depth_write: false,
+                cull: crate::Cull::None,
+                blend: crate::Blend::Opaque,
+                ..DrawParameters::new(viewport)
+            },
+            program: crate::ProgramRef::Builtin(crate::Builtin::DepthView),
+            state: &self.state,
+            material: &self.overlay,
+            textures,
+            geometry: quad,
+            indices: 0..quad.indices().len() as u32,
+            instances: 1,
+        })?;
+        device.end_pass(&pass, &self.state)
     }
 
     /// Writes each emitter's particles, facing this pass's camera, into its
@@ -416,12 +626,19 @@ fn draw_of<'a>(
     pass: &Pass,
 ) -> Draw<'a> {
     let program = material.program(state);
+    let mut textures = material.textures();
+    if let (Some(shadow), crate::ProgramRef::Builtin(b)) = (&state.shadow, program)
+        && b.shadows() == Some(true)
+    {
+        textures[crate::program::SHADOW_SAMPLER.unit as usize] =
+            crate::TextureBinding::TargetDepth(shadow.map);
+    }
     Draw {
         parameters: material.draw_parameters(pass.viewport, program),
         program,
         state,
         material,
-        textures: material.textures(),
+        textures,
         geometry,
         indices: 0..geometry.indices().len() as u32,
         instances: 1,

@@ -6,11 +6,12 @@
 
 use farol_core::glam::{Vec2, Vec3, Vec4};
 use farol_core::lighting::{
-    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade,
+    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade_shadowed,
+    shadow_visibility,
 };
 use farol_core::program::{
-    CUBE_SAMPLER, DEPTH_ONLY, LIGHTING, NORMAL_SAMPLER, ProgramInterface, REFLECT_SAMPLER,
-    REFRACT_SAMPLER, SKY_DEPTH, SKYBOX, UNLIT,
+    CUBE_SAMPLER, DEPTH_ONLY, DEPTH_VIEW, LIGHTING, NORMAL_SAMPLER, ProgramInterface,
+    REFLECT_SAMPLER, REFRACT_SAMPLER, SHADOW_SAMPLER, SKY_DEPTH, SKYBOX, UNLIT,
 };
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
@@ -138,6 +139,15 @@ impl Resources<'_> {
         }
     }
 
+    /// The depth texture on unit `unit`: its size and its texel `(x, y)`
+    /// (row 0 the bottom); `None` for a unit without one.
+    pub fn depth_texture(&self, unit: usize) -> Option<&DepthTexture> {
+        match self.textures[unit] {
+            Some(Sampled::Depth(d)) => Some(d),
+            _ => None,
+        }
+    }
+
     /// Samples the cube map on unit `unit` in direction `r`; white for an
     /// empty unit.
     pub fn sample_cube(&self, unit: usize, r: Vec3) -> Vec4 {
@@ -158,9 +168,17 @@ pub trait CpuProgram: std::fmt::Debug {
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4;
 }
 
-/// `shaders/*/lighting.*`: per-fragment Blinn-Phong in eye space.
+/// `shaders/*/lighting.*`: per-fragment Blinn-Phong in eye space, its
+/// variants without the shadow map ([`farol_core::Builtin::Lighting`],
+/// [`farol_core::Builtin::LightingMaps`]).
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Lighting;
+
+/// The lighting program's variants with the shadow map
+/// ([`farol_core::Builtin::LightingShadows`],
+/// [`farol_core::Builtin::LightingMapsShadows`]).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct LightingShadows;
 
 /// `base = materialColor · vcolor`, times texture unit 0 when `useTexture` is
 /// 1, and (`cube`: the lighting program) times the cube map on unit 4 at the
@@ -173,6 +191,45 @@ fn base_color(resources: &Resources<'_>, input: &FragmentInput, cube: bool) -> V
         2 if cube => base * resources.sample_cube(CUBE_SAMPLER.unit as usize, input.object),
         _ => base,
     }
+}
+
+impl CpuProgram for LightingShadows {
+    fn interface(&self) -> &'static ProgramInterface {
+        &LIGHTING
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        Lighting.vertex(u, input)
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        lighting_fragment(resources, input, true)
+    }
+}
+
+/// `shadowLight` and its visibility ([`shadow_visibility`]) at this
+/// fragment with shading normal `normal`, when the map is on unit 5.
+fn shadow_of(
+    resources: &Resources<'_>,
+    input: &FragmentInput,
+    normal: Vec3,
+) -> Option<(usize, f32)> {
+    let u = resources.uniforms;
+    let light = usize::try_from(u.int(UniformId::SHADOW_LIGHT)).ok()?;
+    let l = resources.lights.get(light)?;
+    let map = resources.depth_texture(SHADOW_SAMPLER.unit as usize)?;
+    let n_dot_l = normal
+        .normalize()
+        .dot(l.vector.truncate().normalize())
+        .max(0.0);
+    let visibility = shadow_visibility(
+        u.mat4(UniformId::SHADOW_MATRIX) * input.eye.extend(1.0),
+        n_dot_l,
+        u.float(UniformId::SHADOW_BIAS),
+        u.float(UniformId::SHADOW_SLOPE_BIAS),
+        u.int(UniformId::SHADOW_PCF),
+        map.size(),
+        |x, y| map.texel(x, y),
+    );
+    Some((light, visibility))
 }
 
 impl CpuProgram for Lighting {
@@ -193,35 +250,47 @@ impl CpuProgram for Lighting {
         }
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
-        let u = resources.uniforms;
-        // Normalised by `shade` (and by `normal_mapped`), as the shaders do once.
-        let mut normal = input.normal;
-        if u.int(UniformId::USE_NORMAL_TEXTURE) == 1 {
-            let texel = resources.sample(NORMAL_SAMPLER.unit as usize, input);
-            normal = normal_mapped(normal, input.tangent, texel.truncate());
-        }
-        let fragment = Fragment {
-            position: input.eye,
-            normal,
-            base_color: base_color(resources, input, true),
-        };
-        let lit = shade(
-            &fragment,
-            u.float(UniformId::SHININESS),
-            u.vec3(UniformId::AMBIENT),
-            resources.lights,
-        );
-        let (v, normal) = (input.eye.normalize(), normal.normalize());
-        let to_world = u.mat3(UniformId::EYE_TO_WORLD);
-        let reflection = (u.int(UniformId::USE_REFLECT_TEXTURE) == 1).then(|| {
-            resources.sample_cube(REFLECT_SAMPLER.unit as usize, to_world * reflect(v, normal))
-        });
-        let refraction = (u.int(UniformId::USE_REFRACT_TEXTURE) == 1)
-            .then(|| refract(v, normal, u.float(UniformId::REFRACT_COEF)))
-            .filter(|d| *d != Vec3::ZERO) // total internal reflection: nothing refracts
-            .map(|d| resources.sample_cube(REFRACT_SAMPLER.unit as usize, to_world * d));
-        environment(lit, reflection, refraction)
+        lighting_fragment(resources, input, false)
     }
+}
+
+/// The lighting program's fragment stage; `shadows`: the variant with the
+/// shadow map.
+fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: bool) -> Vec4 {
+    let u = resources.uniforms;
+    // Normalised by `shade` (and by `normal_mapped`), as the shaders do once.
+    let mut normal = input.normal;
+    if u.int(UniformId::USE_NORMAL_TEXTURE) == 1 {
+        let texel = resources.sample(NORMAL_SAMPLER.unit as usize, input);
+        normal = normal_mapped(normal, input.tangent, texel.truncate());
+    }
+    let fragment = Fragment {
+        position: input.eye,
+        normal,
+        base_color: base_color(resources, input, true),
+    };
+    let shadow = if shadows && !resources.lights.is_empty() {
+        shadow_of(resources, input, normal)
+    } else {
+        None
+    };
+    let lit = shade_shadowed(
+        &fragment,
+        u.float(UniformId::SHININESS),
+        u.vec3(UniformId::AMBIENT),
+        resources.lights,
+        shadow,
+    );
+    let (v, normal) = (input.eye.normalize(), normal.normalize());
+    let to_world = u.mat3(UniformId::EYE_TO_WORLD);
+    let reflection = (u.int(UniformId::USE_REFLECT_TEXTURE) == 1).then(|| {
+        resources.sample_cube(REFLECT_SAMPLER.unit as usize, to_world * reflect(v, normal))
+    });
+    let refraction = (u.int(UniformId::USE_REFRACT_TEXTURE) == 1)
+        .then(|| refract(v, normal, u.float(UniformId::REFRACT_COEF)))
+        .filter(|d| *d != Vec3::ZERO) // total internal reflection: nothing refracts
+        .map(|d| resources.sample_cube(REFRACT_SAMPLER.unit as usize, to_world * d));
+    environment(lit, reflection, refraction)
 }
 
 /// `shaders/*/unlit.*`: texture × colour.
@@ -291,10 +360,33 @@ impl CpuProgram for Skybox {
     }
 }
 
+/// `shaders/*/depth_view.*`: the depth on unit 0 as grey.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct DepthView;
+
+impl CpuProgram for DepthView {
+    fn interface(&self) -> &'static ProgramInterface {
+        &DEPTH_VIEW
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        Varying {
+            clip: u.mat4(UniformId::MVP) * input.vertex.position.extend(1.0),
+            uv: input.vertex.texcoord,
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        let d = resources.sample_depth(0, input.uv);
+        Vec4::new(d, d, d, 1.0)
+    }
+}
+
 /// The CPU version of a built-in program.
 pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
     match program {
         Builtin::Lighting | Builtin::LightingMaps => &Lighting,
+        Builtin::LightingShadows | Builtin::LightingMapsShadows => &LightingShadows,
+        Builtin::DepthView => &DepthView,
         Builtin::Unlit => &Unlit,
         Builtin::DepthOnly => &DepthOnly,
         Builtin::Skybox => &Skybox,

@@ -109,6 +109,22 @@ impl DepthTexture {
         }
     }
 
+    /// Width and height in texels.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// The depth at texel `(x, y)`, row 0 the bottom (`texelFetch`), clamped
+    /// to the edge.
+    pub fn texel(&self, x: u32, y: u32) -> f32 {
+        let x = x.min(self.width.saturating_sub(1));
+        let y = y.min(self.height.saturating_sub(1));
+        self.values
+            .get((y * self.width + x) as usize)
+            .copied()
+            .unwrap_or(1.0)
+    }
+
     /// The nearest texel's depth at `uv`, repeat wrap.
     pub fn sample(&self, uv: Vec2) -> f32 {
         let x = ((uv.x * self.width as f32).floor() as i64).rem_euclid(i64::from(self.width));

@@ -44,6 +44,7 @@
 //! refract_texture = ["left.png", "right.png", "front.png", "back.png", "top.png", "bottom.png"]
 //! refract_coef = 0.98
 //! skybox = false                  # true: drawn as the sky, first, around the camera
+//! cast_shadows = true             # Practice 8: drawn into the shadow map
 //!
 //! [[light]]
 //! kind = "point"
@@ -72,6 +73,20 @@
 //! color = [[1.0, 1.0, 1.0, 1.0], [1.0, 1.0, 1.0, 1.0]]
 //! seed = 3                        # optional: this emitter's own seed
 //! ```
+//!
+//! Practice 8's shadow map, in `[world]` (the course's values by default):
+//!
+//! ```toml
+//! [world]
+//! shadows = true                  # from the first directional light
+//! depth_ortho = [-10.0, 10.0, -10.0, 10.0, 1.0, 100.0]
+//! shadow_bias = 0.0009
+//! shadow_slope_bias = 0.0         # farol's: bias per unit of tan θ
+//! shadow_pcf = 0                  # farol's: PCF radius (1: 3 × 3 taps)
+//! shadow_map_size = 1024
+//! ```
+//!
+//! A directional light's `orbit` turns its direction about the axis.
 //!
 //! `[world]` also takes `seed` (default 0: emitter `i` is seeded with
 //! `seed + i`, unless it gives its own) and `step_rate` (simulation steps a
@@ -231,6 +246,20 @@ pub struct WorldSection {
     /// Fixed simulation steps a second.
     #[serde(default = "default_step_rate")]
     pub step_rate: u32,
+    /// Practice 8: the shadow map from the first directional light.
+    #[serde(default)]
+    pub shadows: bool,
+    /// The depth camera's box: `[left, right, bottom, top, near, far]`
+    /// (default the course's `[-10, 10, -10, 10, 1, 100]`).
+    pub depth_ortho: Option<[f32; 6]>,
+    /// The constant depth bias (default the course's 0.0009).
+    pub shadow_bias: Option<f32>,
+    /// The slope-scaled bias, per unit of `tan θ` (default 0).
+    pub shadow_slope_bias: Option<f32>,
+    /// The PCF radius in texels (default 0: one tap; 1: 3 × 3).
+    pub shadow_pcf: Option<u32>,
+    /// The shadow map's side (default 1024).
+    pub shadow_map_size: Option<u32>,
 }
 
 impl Default for WorldSection {
@@ -239,6 +268,33 @@ impl Default for WorldSection {
             ambient: [0.0; 3],
             seed: 0,
             step_rate: default_step_rate(),
+            shadows: false,
+            depth_ortho: None,
+            shadow_bias: None,
+            shadow_slope_bias: None,
+            shadow_pcf: None,
+            shadow_map_size: None,
+        }
+    }
+}
+
+impl WorldSection {
+    /// The shadow settings it gives, the course's where it is silent.
+    pub fn shadow_settings(&self) -> farol_core::ShadowSettings {
+        let d = farol_core::ShadowSettings::default();
+        farol_core::ShadowSettings {
+            bias: self.shadow_bias.unwrap_or(d.bias),
+            slope_bias: self.shadow_slope_bias.unwrap_or(d.slope_bias),
+            pcf: self.shadow_pcf.unwrap_or(d.pcf),
+            size: self.shadow_map_size.unwrap_or(d.size),
+        }
+    }
+
+    /// Its depth box, checked ([`farol_core::DepthOrtho::new`]).
+    pub fn depth_ortho(&self) -> Result<farol_core::DepthOrtho, farol_core::ShadowError> {
+        match self.depth_ortho {
+            Some([l, r, b, t, n, f]) => farol_core::DepthOrtho::new(l, r, b, t, n, f),
+            None => Ok(farol_core::DepthOrtho::default()),
         }
     }
 }
@@ -433,6 +489,9 @@ pub struct ModelSection {
     /// first, centred on the camera, unlit, at the far plane.
     #[serde(default)]
     pub skybox: bool,
+    /// Whether it draws into the shadow map (Practice 8; default true).
+    #[serde(default = "yes")]
+    pub cast_shadows: bool,
 }
 
 /// A texture key: one image, or a list (six for a cube map).
@@ -705,6 +764,18 @@ impl SceneFile {
         if self.world.step_rate == 0 || self.world.step_rate > 10_000 {
             return bad("world.step_rate", "must be 1..=10000 steps a second");
         }
+        if let Err(e) = self.world.depth_ortho() {
+            return bad("world.depth_ortho", &e.to_string());
+        }
+        if let Err(e) = self.world.shadow_settings().check() {
+            let key = match e {
+                farol_core::ShadowError::Bias { what: "bias", .. } => "world.shadow_bias",
+                farol_core::ShadowError::Bias { .. } => "world.shadow_slope_bias",
+                farol_core::ShadowError::Pcf(_) => "world.shadow_pcf",
+                _ => "world.shadow_map_size",
+            };
+            return bad(key, &e.to_string());
+        }
         let materials = self
             .billboard
             .iter()
@@ -775,6 +846,15 @@ impl SceneFile {
             ));
         }
         v.push(("world.ambient".into(), &self.world.ambient));
+        if let Some(o) = &self.world.depth_ortho {
+            v.push(("world.depth_ortho".into(), o));
+        }
+        if let Some(b) = &self.world.shadow_bias {
+            v.push(("world.shadow_bias".into(), std::slice::from_ref(b)));
+        }
+        if let Some(b) = &self.world.shadow_slope_bias {
+            v.push(("world.shadow_slope_bias".into(), std::slice::from_ref(b)));
+        }
         for (i, m) in self.model.iter().enumerate() {
             v.push((format!("model[{i}].position"), &m.position));
             v.push((format!("model[{i}].euler"), &m.euler));
@@ -845,6 +925,23 @@ impl SceneFile {
         let mut world = World::new();
         world.set_ambient(Vec3::from_array(self.world.ambient));
         world.set_step_rate(self.world.step_rate);
+        world.set_shadows(self.world.shadows);
+        let invalid = |key: &str, e: farol_core::ShadowError| SceneError::Invalid {
+            file: file.to_path_buf(),
+            key: key.into(),
+            problem: e.to_string(),
+        };
+        let [l, r, b, t, n, f] = self
+            .world
+            .depth_ortho()
+            .map_err(|e| invalid("world.depth_ortho", e))?
+            .planes();
+        world
+            .set_depth_ortho(l, r, b, t, n, f)
+            .map_err(|e| invalid("world.depth_ortho", e))?;
+        world
+            .set_shadow_settings(self.world.shadow_settings())
+            .map_err(|e| invalid("world", e))?;
         // Each distinct file is loaded once, and each distinct set of
         // overrides of it is made once: models that agree share one `Mesh`
         // (and every model of a file shares its buffers, so the GPU uploads
@@ -906,11 +1003,14 @@ impl SceneFile {
                 scale: Vec3::from_array(m.scale),
             };
             let name = m.mesh.display().to_string();
-            let entity = if m.skybox {
+            let mut entity = if m.skybox {
                 Entity::skybox(name, mesh)
             } else {
                 Entity::model(name, mesh)
             };
+            if let Some(model) = entity.as_model_mut() {
+                model.cast_shadows = m.cast_shadows;
+            }
             world.add(entity.with_transform(transform));
         }
         let c = &self.camera;
