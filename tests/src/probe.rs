@@ -44,9 +44,8 @@ pub struct Hit {
     /// (several a draw where a draw's triangles overlap: particles).
     pub layers: u32,
     /// Whether a fragment's shadow test is ill-conditioned: its map
-    /// coordinates 0.6 texel away (the neighbouring texels), or 2·10⁻⁶ away
-    /// in depth, or the map with its triangles' edges 1/64 texel out or in,
-    /// give another answer. A shadow's edge in the map is where a GPU's
+    /// coordinates 1/20 texel away, or 2·10⁻⁶ away in depth, or the map
+    /// with its triangles' edges 1/64 texel out or in, give another answer. A shadow's edge in the map is where a GPU's
     /// rasterizer (vertices snapped to 1/256 texel) and this oracle's may
     /// cover a texel differently, and where float rounding picks the texel;
     /// such pixels are not interior ([`Oracle::interior_hit`]).
@@ -514,7 +513,7 @@ impl Oracle {
                     .iter()
                     .any(|other| visibility_in(other, at) != seen);
                 let (w, h) = map.size();
-                let (ex, ey) = (0.6 * at.w / w as f32, 0.6 * at.w / h as f32);
+                let (ex, ey) = (0.05 * at.w / w as f32, 0.05 * at.w / h as f32);
                 let ez = 2e-6 * at.w;
                 ambiguous = [
                     Vec4::new(ex, 0.0, 0.0, 0.0),

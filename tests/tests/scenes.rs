@@ -103,6 +103,7 @@ fn cases() -> Vec<Case> {
         .into_iter()
         .map(|file| {
             let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+            let shadows = name.starts_with("shadow-");
             Case {
                 golden: golden_dir.join(format!("{name}.png")),
                 name,
@@ -110,7 +111,9 @@ fn cases() -> Vec<Case> {
                 time: 0.0,
                 size: None,
                 layered: false,
-                tolerance: 2,
+                // The shadow scenes' tiled ground is minified at a grazing
+                // angle, as p8's (see below).
+                tolerance: if shadows { 4 } else { 2 },
             }
         })
         .collect();
@@ -176,8 +179,9 @@ struct Row {
 
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
 /// lighting off, culling off, depth writes off, depth only, texture
-/// minification and the real bunny; then Practices 6, 7 and 8 at two times each.
-const SCENE_COUNT: usize = 26;
+/// minification, the real bunny, and the shadow map's PCF and slope-scaled
+/// bias; then Practices 6, 7 and 8 at two times each.
+const SCENE_COUNT: usize = 28;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -322,7 +326,12 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                 // pixels only: a silhouette under smoke, covered by one
                 // rasterizer and not the other (measured: one pixel, 9/255).
                 let off_limit = if case.layered { 4 } else { case.tolerance / 2 };
-                let max_limit = if case.layered {
+                // With a shadow map, a texel an edge grazes may be covered by
+                // one rasterizer and not another, and that flips a light
+                // (a PCF tap: measured one pixel, 23/255): on edge pixels only.
+                let max_limit = if recorded.has_shadows() {
+                    u8::MAX
+                } else if case.layered {
                     12
                 } else {
                     8.max(case.tolerance)
@@ -397,7 +406,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 10 >= files.len(),
+        with_file_oracle + 12 >= files.len(),
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
          depth-only, particle, Practice-7 and Practice-8 scenes (whose pictures depend on the \
          order of the draws, on cube maps the f64 oracle does not sample, or on a shadow map: \
