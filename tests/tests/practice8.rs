@@ -422,6 +422,21 @@ fn bad_shadow_settings_are_refused_and_keep_the_last_good_ones() {
     assert!(e.contains("world.shadow_pcf"), "{e}");
     let e = bad("[world]\nshadow_slope_bias = nan\n");
     assert!(e.contains("world.shadow_slope_bias"), "{e}");
+    // The course's Framebuffer: an attachment, a size in range.
+    use farol_core::RenderTarget;
+    let e = RenderTarget::framebuffer(64, 64, false, false).unwrap_err();
+    assert!(e.to_string().contains("neither"), "{e}");
+    assert!(RenderTarget::framebuffer(0, 64, true, true).is_err());
+    let e = RenderTarget::framebuffer(64, 9000, true, false).unwrap_err();
+    assert!(e.to_string().contains("64 × 9000"), "{e}");
+    let depth = RenderTarget::framebuffer(64, 32, false, true).unwrap();
+    assert!(!depth.color && depth.depth);
+    let mut camera = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(800, 600));
+    camera.set_framebuffer(Some(depth));
+    assert_eq!(
+        (camera.target, camera.viewport),
+        (Some(depth), Viewport::full(64, 32))
+    );
     // The depth camera's matrix: the course's depthBias = B · P · V.
     let m = farol_core::shadow::bias_matrix() * Mat4::IDENTITY;
     assert_eq!(m.transform_point3(Vec3::splat(-1.0)), Vec3::ZERO);

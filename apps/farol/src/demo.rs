@@ -1,6 +1,6 @@
 //! `farol demo` and `farol view`: the course's practices (Practice 5's lit
 //! bunny, Practice 6's column with smoke and flame, Practice 7's sky,
-//! reflection, refraction and normal map), and any mesh under a default
+//! reflection, refraction and normal map, Practice 8's shadows), and any mesh under a default
 //! light rig.
 
 use std::path::{Path, PathBuf};
@@ -21,6 +21,9 @@ pub enum Practice {
     /// Practice 7, cube maps: a skybox, a reflective and a refractive model
     /// and a normal-mapped brick cube, the camera orbiting with a light.
     P7,
+    /// Practice 8, shadow maps: a textured ground with boxes and columns
+    /// under a turning sun, the shadow map on (`m` shows it).
+    P8,
 }
 
 impl Practice {
@@ -31,6 +34,7 @@ impl Practice {
             Self::P5 => root.join("scenes/practice5.toml"),
             Self::P6 => root.join("practices/p6/p6.toml"),
             Self::P7 => root.join("practices/p7/p7.toml"),
+            Self::P8 => root.join("practices/p8/p8.toml"),
         }
     }
     /// The window's title.
@@ -39,6 +43,7 @@ impl Practice {
             Self::P5 => "farol — Practice 5",
             Self::P6 => "farol — Practice 6",
             Self::P7 => "farol — Practice 7",
+            Self::P8 => "farol — Practice 8",
         }
     }
     /// Where the animation goes without a display.
@@ -47,6 +52,7 @@ impl Practice {
             Self::P5 => "farol-demo.gif",
             Self::P6 => "farol-demo-p6.gif",
             Self::P7 => "farol-demo-p7.gif",
+            Self::P8 => "farol-demo-p8.gif",
         }
     }
 }
@@ -233,7 +239,7 @@ mod tests {
 
     #[test]
     fn every_practice_scene_loads() {
-        for p in [Practice::P5, Practice::P6, Practice::P7] {
+        for p in [Practice::P5, Practice::P6, Practice::P7, Practice::P8] {
             let w = demo_world(p, &DemoOptions::default(), (64, 48)).unwrap();
             assert_eq!(w.cameras().len(), 1);
         }

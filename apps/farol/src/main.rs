@@ -94,9 +94,10 @@ impl ShowArgs {
 #[derive(Subcommand)]
 enum Command {
     /// A course practice: p5, the lit bunny with an orbiting red light (the
-    /// default); p6, a column with smoke and a flame (mouse: left-drag orbit,
-    /// right-drag pan, wheel zoom; keys: 1/2 toggle the lights, space pauses,
-    /// Esc quits).
+    /// default); p6, a column with smoke and a flame; p7, a sky, reflection,
+    /// refraction and a normal map; p8, shadows under a turning sun (mouse:
+    /// left-drag orbit, right-drag pan, wheel zoom; keys: 1/2 toggle the
+    /// lights, m shows the shadow map, space pauses, Esc quits).
     Demo {
         /// The practice.
         #[arg(value_enum, default_value_t = demo::Practice::P5)]
@@ -162,9 +163,14 @@ enum Command {
         /// Seed of the particle emitters (replaces the scene's `world.seed`).
         #[arg(long)]
         seed: Option<u64>,
+        /// Also write the frame's shadow map (Practice 8) to this PNG, its
+        /// depth as grey, one pixel a texel.
+        #[arg(long)]
+        depth_map: Option<PathBuf>,
     },
     /// Write farol's stand-ins for the course's files (Practice 6's column,
-    /// smoke and flame) into DIR; `data/` holds these.
+    /// smoke and flame, Practice 7's sky and models, Practice 8's scene and
+    /// texture) into DIR; `data/` holds these.
     Standins {
         /// Where to write them.
         dir: PathBuf,
@@ -238,7 +244,8 @@ fn main() -> ExitCode {
             out,
             time,
             seed,
-        } => render::run(&scene, backend, &out, time, seed),
+            depth_map,
+        } => render::run(&scene, backend, &out, time, seed, depth_map.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -389,6 +389,10 @@ impl ViewerApp {
         match key {
             Key::Named(NamedKey::Escape) => event_loop.exit(),
             Key::Named(NamedKey::Space) => self.paused = !self.paused,
+            Key::Character(c) if c.as_str() == "m" => {
+                let show = !self.world.show_depth_map();
+                self.world.set_show_depth_map(show);
+            }
             Key::Character(c) => {
                 if let Some(d) = c
                     .chars()

@@ -388,3 +388,72 @@ fn practice7_demo_draws_the_sky_everywhere_and_turns() {
     let later = frame("p7-demo-60.png", "60");
     assert!(first != later, "the camera does not orbit");
 }
+
+/// `farol demo p8 --headless` casts shadows (ground pixels far darker than
+/// the lit ground beside them) that move as the sun turns, and `farol render
+/// --depth-map` writes the shadow map, one pixel a texel; a scene without
+/// shadows is refused, naming the key.
+#[test]
+fn practice8_demo_casts_shadows_that_turn_and_render_writes_the_depth_map() {
+    let frame = |name: &str, frames: &str| {
+        let png = out(name);
+        farol(&[
+            "demo",
+            "p8",
+            "--headless",
+            "--frames",
+            frames,
+            "--size",
+            "160x120",
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        image::open(&png).unwrap().to_rgba8()
+    };
+    let first = frame("p8-demo-1.png", "1");
+    // The ground's tiles are warm greys: in shadow, ambient 0.2 of them.
+    let grey = |p: &image::Rgba<u8>| p[0] >= p[2] && p[0] < p[2].saturating_add(30);
+    let dark = first.pixels().filter(|p| grey(p) && p[0] < 50).count();
+    let bright = first.pixels().filter(|p| grey(p) && p[0] > 120).count();
+    assert!(
+        dark > 100 && bright > 300,
+        "{dark} shadowed, {bright} lit pixels"
+    );
+    let later = frame("p8-demo-90.png", "90");
+    assert!(first != later, "the sun does not turn");
+
+    let scene = repo().join("practices/p8/p8.toml");
+    let map = out("p8-depth.png");
+    farol(&[
+        "render",
+        scene.to_str().unwrap(),
+        "--time",
+        "2",
+        "--out",
+        out("p8-render.png").to_str().unwrap(),
+        "--depth-map",
+        map.to_str().unwrap(),
+    ]);
+    let map = image::open(&map).unwrap().to_rgba8();
+    assert_eq!(map.dimensions(), (1024, 1024));
+    // Cleared to 1 where nothing stands; the ground and objects nearer.
+    assert_eq!(map.get_pixel(0, 0).0, [255, 255, 255, 255]);
+    let centre = map.get_pixel(512, 512).0;
+    assert!(centre[0] < 200 && centre[0] == centre[2], "{centre:?}");
+
+    let o = Command::new(env!("CARGO_BIN_EXE_farol"))
+        .args(["render"])
+        .arg(repo().join("practices/p7/p7.toml"))
+        .args([
+            "--out",
+            out("p7-no-map.png").to_str().unwrap(),
+            "--depth-map",
+        ])
+        .arg(out("p7-map.png"))
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("world.shadows"), "{err}");
+}

@@ -103,6 +103,17 @@ impl Camera {
         centre + rotation * Vec3::new(0.0, 0.0, distance)
     }
 
+    /// Draws into `framebuffer` instead of the screen (the course's
+    /// `setFramebuffer`; `None`: the screen again). Its pass runs before
+    /// every screen pass and clears its own viewport, so set the viewport
+    /// to the framebuffer's size too.
+    pub fn set_framebuffer(&mut self, framebuffer: Option<crate::device::RenderTarget>) {
+        self.target = framebuffer;
+        if let Some(f) = framebuffer {
+            self.viewport = Viewport::full(f.width, f.height);
+        }
+    }
+
     /// The projection matrix for the current viewport.
     pub fn projection_matrix(&self) -> Mat4 {
         match self.projection {

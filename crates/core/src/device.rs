@@ -151,11 +151,32 @@ impl RenderTarget {
         }
     }
 
+    /// The course's `Framebuffer(color, depth)`, checked: a new target
+    /// with the attachments asked for, refused with no attachment or a side
+    /// of 0 or over [`crate::shadow::MAX_TARGET_SIZE`].
+    pub fn framebuffer(
+        width: u32,
+        height: u32,
+        color: bool,
+        depth: bool,
+    ) -> Result<Self, crate::ShadowError> {
+        if !color && !depth {
+            return Err(crate::ShadowError::NoAttachment);
+        }
+        crate::shadow::check_size("framebuffer", width, height)?;
+        Ok(Self::with_attachments(width, height, color, depth))
+    }
+
     /// Its id.
     pub fn id(&self) -> TargetId {
         self.id
     }
 }
+
+/// The course's name for a render target: colour and depth attachments a
+/// camera draws into ([`crate::Camera::set_framebuffer`]) and later draws
+/// sample ([`crate::TextureSource::Target`], [`crate::TextureSource::TargetDepth`]).
+pub type Framebuffer = RenderTarget;
 
 /// Where a pass draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -47,8 +47,8 @@ pub mod world;
 
 pub use camera::{Camera, Projection, Viewport};
 pub use device::{
-    Blend, Cull, DepthTest, Device, Draw, DrawParameters, MAX_TEXTURES, Pass, ProgramRef,
-    RenderTarget, Target, TargetId, TextureBinding,
+    Blend, Cull, DepthTest, Device, Draw, DrawParameters, Framebuffer, MAX_TEXTURES, Pass,
+    ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
 };
 pub use entity::{Entity, EntityId, EntityKind, Model};
 pub use glam;
