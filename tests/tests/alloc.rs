@@ -4,7 +4,8 @@
 //! recording of the frame (its submission, inside wgpu, is measured and
 //! printed, not asserted: those allocations are wgpu-core's own). Every
 //! path is measured with a streamed buffer rewritten every frame too, and
-//! on Practice 6's scene, whose two emitters stream their particles.
+//! on Practice 6's scene, whose two emitters stream their particles, and on
+//! Practice 8's, whose frames begin with a shadow pass.
 //!
 //! Counted by a global allocator that counts only on the measuring thread.
 
@@ -249,4 +250,42 @@ fn steady_particle_frames_do_not_allocate() {
         "the wgpu draw path allocates per particle frame"
     );
     assert_eq!(gl_frame, 0, "the GL draw path allocates per particle frame");
+}
+
+/// Practice 8's scene: a shadow pass into the depth map, then the camera
+/// pass reading it, the sun turning every frame.
+fn shadow_world() -> World {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p8/p8.toml");
+    let mut file = farol_scene::SceneFile::load(&scene).unwrap();
+    file.render.size = [160, 120];
+    file.world.shadow_map_size = Some(256);
+    file.build(&scene, 2.0).unwrap().world
+}
+
+#[test]
+fn steady_shadow_frames_do_not_allocate() {
+    let mut world = shadow_world();
+    let mut null = farol_bench::NullRenderer::default();
+    let core = steady(&mut world, |w| w.draw(&mut null).unwrap());
+    assert!(world.shadow_map().is_some(), "the shadow pass ran");
+
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
+    let (wgpu_record, _) = wgpu_steady(&mut wgpu, &target, &mut shadow_world());
+
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
+    let gl_frame = steady(&mut shadow_world(), |w| gl.render(w, &target).unwrap());
+    println!(
+        "allocations over {MEASURED} frames of p8 (a shadow pass each): core {core}, \
+         wgpu recording {wgpu_record}, gl {gl_frame}"
+    );
+    assert_eq!(core, 0, "core allocates per shadow frame");
+    assert_eq!(
+        wgpu_record, 0,
+        "the wgpu draw path allocates per shadow frame"
+    );
+    assert_eq!(gl_frame, 0, "the GL draw path allocates per shadow frame");
 }

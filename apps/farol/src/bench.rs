@@ -91,6 +91,18 @@ pub enum Table {
     FirstFrame,
     /// The CPU's share of a frame of 10,000 particles.
     Particles,
+    /// Practice 8: the shadow pass's cost, and PCF's.
+    Shadows,
+}
+
+/// The p8 scene at `w × h`, time 2 s, its shadows as `shadows` and `pcf` say.
+fn p8_world(w: u32, h: u32, shadows: bool, pcf: u32) -> Result<World> {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../practices/p8/p8.toml");
+    let mut f = farol_scene::SceneFile::load(&file)?;
+    f.render.size = [w, h];
+    f.world.shadows = shadows;
+    f.world.shadow_pcf = Some(pcf);
+    Ok(f.build(&file, 2.0)?.world)
 }
 
 /// Runs the scenarios (`only` those, if any) and prints Markdown tables.
@@ -189,6 +201,36 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
                 per_draw(o.medians[0]),
                 per_draw(o.medians[1]),
             );
+        }
+    }
+    if wanted(Table::Shadows) {
+        println!(
+            "\n## Shadows: the Practice-8 frame at {w}×{h}, with and without the shadow map\n"
+        );
+        println!(
+            "The p8 scene (a ground, three boxes, two columns: one buffer) under its sun; the\n\
+         shadow map 1024 × 1024. Per-frame medians, the variants interleaved frame by frame\n\
+         on one renderer; ratios against the frame without shadows.\n"
+        );
+        println!("| backend | no shadows | shadows (the course's) | shadows, PCF 3 × 3 |");
+        println!("| --- | ---: | ---: | ---: |");
+        for backend in FrameBackend::ALL {
+            let mut farol = FarolFrames::new(backend, w, h)?;
+            let mut worlds = vec![
+                p8_world(w, h, false, 0)?,
+                p8_world(w, h, true, 0)?,
+                p8_world(w, h, true, 1)?,
+            ];
+            let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
+            print!("| {} |", backend.name());
+            for t in &times {
+                print!(
+                    " {:.2} ms ({:.2}×) |",
+                    ms(t.median()),
+                    ratio_of(t.median(), times[0].median())
+                );
+            }
+            println!();
         }
     }
     if wanted(Table::Lights) {
