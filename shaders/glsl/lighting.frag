@@ -37,6 +37,10 @@ uniform int shadowLight;       // the light the map is drawn from; -1: none
 uniform float shadowBias;      // constant depth bias (the course's 0.0009)
 uniform float shadowSlopeBias; // bias per unit of tan(angle to the light)
 uniform int shadowPcf;         // PCF radius in texels: (2r + 1)^2 taps
+uniform int pointShadowLight;  // the point light the cube map is drawn from; -1: none
+uniform float pointShadowNear; // the cube faces' near and far planes
+uniform float pointShadowFar;
+uniform float pointShadowBias; // world units of distance
 uniform sampler2D texSampler;
 uniform sampler2D normalSampler;
 uniform samplerCube reflectSampler;
@@ -44,6 +48,8 @@ uniform samplerCube refractSampler;
 uniform samplerCube cubeSampler;
 // The shadow map: depth, read texel by texel (texelFetch).
 uniform sampler2D shadowSampler;
+// The point light's cube: six depth faces side by side (+X, -X, +Y, -Y, +Z, -Z).
+uniform sampler2D pointShadowSampler;
 uniform Light lights[MAX_LIGHTS];
 
 in vec3 fpos;
@@ -82,6 +88,49 @@ float shadowVisibility(vec3 N) {
     float n = float(2 * r + 1);
     return lit / (n * n);
 }
+
+// lighting::point_shadow_visibility: the cube face of the direction from the
+// light (lighting::cube_face, OpenGL's table), its depth back to a distance.
+float pointShadowVisibility() {
+    vec3 d = eyeToWorld * (fpos - lights[pointShadowLight].vector.xyz);
+    vec3 a = abs(d);
+    int face;
+    float sc;
+    float tc;
+    float ma;
+    if (a.x >= a.y && a.x >= a.z) {
+        if (d.x >= 0.0) { face = 0; sc = -d.z; tc = -d.y; } else { face = 1; sc = d.z; tc = -d.y; }
+        ma = a.x;
+    } else if (a.y >= a.z) {
+        if (d.y >= 0.0) { face = 2; sc = d.x; tc = d.z; } else { face = 3; sc = d.x; tc = -d.z; }
+        ma = a.y;
+    } else {
+        if (d.z >= 0.0) { face = 4; sc = d.x; tc = -d.y; } else { face = 5; sc = -d.x; tc = -d.y; }
+        ma = a.z;
+    }
+    if (!(ma > pointShadowNear && ma < pointShadowFar)) {
+        return 1.0; // outside the cube's range: lit
+    }
+    float near = pointShadowNear;
+    float far = pointShadowFar;
+    int n = textureSize(pointShadowSampler, 0).y;
+    int x = int(floor(((sc / ma + 1.0) * 0.5) * float(n)));
+    int y = int(floor(((tc / ma + 1.0) * 0.5) * float(n)));
+    int r = max(shadowPcf, 0);
+    float lit = 0.0;
+    for (int j = -r; j <= r; ++j) {
+        for (int i = -r; i <= r; ++i) {
+            ivec2 tap = ivec2(clamp(x + i, 0, n - 1) + face * n, clamp(y + j, 0, n - 1));
+            float z = 2.0 * texelFetch(pointShadowSampler, tap, 0).r - 1.0;
+            float stored = 2.0 * far * near / (far + near - z * (far - near));
+            if (stored >= ma - pointShadowBias) {
+                lit += 1.0;
+            }
+        }
+    }
+    float k = float(2 * r + 1);
+    return lit / (k * k);
+}
 #endif
 
 void main() {
@@ -108,6 +157,7 @@ void main() {
         float specular = 0.0;
 #if FAROL_SHADOWS
         float visibility = shadowLight >= 0 ? shadowVisibility(N) : 1.0;
+        float pointVisibility = pointShadowLight >= 0 ? pointShadowVisibility() : 1.0;
 #endif
         for (int i = 0; i < numLights; ++i) {
             vec3 L = lights[i].vector.xyz;
@@ -119,6 +169,9 @@ void main() {
 #if FAROL_SHADOWS
             if (i == shadowLight) {
                 att *= visibility; // in shadow: this light's diffuse and specular dropped
+            }
+            if (i == pointShadowLight) {
+                att *= pointVisibility;
             }
 #endif
             L = normalize(L);

@@ -34,6 +34,10 @@ struct Uniforms {
     shadowBias: f32,        // constant depth bias (the course's 0.0009)
     shadowSlopeBias: f32,   // bias per unit of tan(angle to the light)
     shadowPcf: i32,         // PCF radius in texels: (2r + 1)^2 taps
+    pointShadowLight: i32,  // the point light the cube map is drawn from; -1: none
+    pointShadowNear: f32,   // the cube faces' near and far planes
+    pointShadowFar: f32,
+    pointShadowBias: f32,   // world units of distance
     lights: array<Light, MAX_LIGHTS>,
 }
 
@@ -61,6 +65,9 @@ override FAROL_SHADOWS: bool = true;
 @group(1) @binding(9) var cubeImage: texture_cube<f32>;
 @group(1) @binding(10) var shadowSampler: sampler;
 @group(1) @binding(11) var shadowImage: texture_2d<f32>; // depth, read texel by texel
+// The point light's cube: six depth faces side by side (+X, -X, +Y, -Y, +Z, -Z).
+@group(1) @binding(12) var pointShadowSampler: sampler;
+@group(1) @binding(13) var pointShadowImage: texture_2d<f32>;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -114,6 +121,49 @@ fn shadow_visibility(P: vec3<f32>, N: vec3<f32>) -> f32 {
     return lit / (n * n);
 }
 
+// lighting::point_shadow_visibility: the cube face of the direction from the
+// light (lighting::cube_face, OpenGL's table), its depth back to a distance.
+fn point_shadow_visibility(P: vec3<f32>) -> f32 {
+    let d = u.eyeToWorld * (P - u.lights[u.pointShadowLight].vector.xyz);
+    let a = abs(d);
+    var face: i32;
+    var sc: f32;
+    var tc: f32;
+    var ma: f32;
+    if (a.x >= a.y && a.x >= a.z) {
+        if (d.x >= 0.0) { face = 0; sc = -d.z; tc = -d.y; } else { face = 1; sc = d.z; tc = -d.y; }
+        ma = a.x;
+    } else if (a.y >= a.z) {
+        if (d.y >= 0.0) { face = 2; sc = d.x; tc = d.z; } else { face = 3; sc = d.x; tc = -d.z; }
+        ma = a.y;
+    } else {
+        if (d.z >= 0.0) { face = 4; sc = d.x; tc = -d.y; } else { face = 5; sc = -d.x; tc = -d.y; }
+        ma = a.z;
+    }
+    if (!(ma > u.pointShadowNear && ma < u.pointShadowFar)) {
+        return 1.0; // outside the cube's range: lit
+    }
+    let near = u.pointShadowNear;
+    let far = u.pointShadowFar;
+    let n = i32(textureDimensions(pointShadowImage, 0).y);
+    let x = i32(floor(((sc / ma + 1.0) * 0.5) * f32(n)));
+    let y = i32(floor(((tc / ma + 1.0) * 0.5) * f32(n)));
+    let r = max(u.shadowPcf, 0);
+    var lit = 0.0;
+    for (var j = -r; j <= r; j++) {
+        for (var i = -r; i <= r; i++) {
+            let tap = vec2<i32>(clamp(x + i, 0, n - 1) + face * n, clamp(y + j, 0, n - 1));
+            let z = 2.0 * textureLoad(pointShadowImage, tap, 0).r - 1.0;
+            let stored = 2.0 * far * near / (far + near - z * (far - near));
+            if (stored >= ma - u.pointShadowBias) {
+                lit += 1.0;
+            }
+        }
+    }
+    let k = f32(2 * r + 1);
+    return lit / (k * k);
+}
+
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     var base = u.materialColor * in.fcolor;
@@ -139,6 +189,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         if (FAROL_SHADOWS && u.shadowLight >= 0) {
             visibility = shadow_visibility(in.fpos, N);
         }
+        var point_visibility = 1.0;
+        if (FAROL_SHADOWS && u.pointShadowLight >= 0) {
+            point_visibility = point_shadow_visibility(in.fpos);
+        }
         for (var i = 0; i < u.numLights; i++) {
             let light = u.lights[i];
             var L = light.vector.xyz;
@@ -149,6 +203,9 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             }
             if (FAROL_SHADOWS && i == u.shadowLight) {
                 att *= visibility; // in shadow: this light's diffuse and specular dropped
+            }
+            if (FAROL_SHADOWS && i == u.pointShadowLight) {
+                att *= point_visibility;
             }
             L = normalize(L);
             let NdotL = max(dot(N, L), 0.0);

@@ -42,6 +42,8 @@ pub struct RecordedDraw {
     pub target: farol_core::Target,
     /// The shadow map it reads (its unit 5 holds a target's depth).
     pub shadow_map: Option<farol_core::RenderTarget>,
+    /// The point light's cube shadow map it reads (unit 6).
+    pub point_shadow_map: Option<farol_core::RenderTarget>,
 }
 
 /// A device that draws nothing and records every pass and draw.
@@ -65,7 +67,9 @@ impl RecordingRenderer {
 
     /// Whether the frame drew a shadow map that a screen draw reads.
     pub fn has_shadows(&self) -> bool {
-        self.draws.iter().any(|d| d.shadow_map.is_some())
+        self.draws
+            .iter()
+            .any(|d| d.shadow_map.is_some() || d.point_shadow_map.is_some())
     }
 }
 
@@ -93,6 +97,12 @@ impl Device for RecordingRenderer {
                 .last()
                 .map_or(farol_core::Target::Screen, |p| p.target),
             shadow_map: match draw.textures[farol_core::program::SHADOW_SAMPLER.unit as usize] {
+                farol_core::TextureBinding::TargetDepth(t) => Some(t),
+                _ => None,
+            },
+            point_shadow_map: match draw.textures
+                [farol_core::program::POINT_SHADOW_SAMPLER.unit as usize]
+            {
                 farol_core::TextureBinding::TargetDepth(t) => Some(t),
                 _ => None,
             },

@@ -18,8 +18,8 @@ use std::path::PathBuf;
 
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use farol_core::lighting::{
-    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade_shadowed,
-    shadow_visibility, to_rgba8,
+    Fragment, LightUniform, environment, normal_mapped, point_shadow_visibility, reflect, refract,
+    shade_shadowed, shadow_visibility, to_rgba8,
 };
 use farol_core::uniforms::UniformId;
 use farol_core::{Blend, Builtin, Cull, ProgramRef, TextureSource};
@@ -69,6 +69,8 @@ pub struct Oracle {
     /// in (a GPU snaps vertices to 1/256 texel and may cover the texels an
     /// edge grazes otherwise).
     shadow_map: Option<[ShadowMap; 3]>,
+    /// The point light's cube, likewise (its six faces side by side).
+    point_map: Option<[ShadowMap; 3]>,
 }
 
 /// How far the loose and tight shadow maps move each edge, in texels.
@@ -93,65 +95,44 @@ impl ShadowMap {
         let mut depth = vec![1.0f32; (width * height) as usize];
         for d in draws {
             let mvp = d.uniforms.mat4(UniformId::MVP);
-            let window: Vec<Vec3> = d
+            // The draw's viewport, y from the bottom (rows as stored).
+            let vp = d.parameters.viewport;
+            let (vx, vy) = (vp.x as f32, (height - vp.y - vp.height) as f32);
+            let (vw, vh) = (vp.width as f32, vp.height as f32);
+            let rect = (
+                vp.x,
+                height - vp.y - vp.height,
+                vp.x + vp.width,
+                height - vp.y,
+            );
+            let clip: Vec<Vec4> = d
                 .part
                 .buffer
                 .vertices()
                 .iter()
-                .map(|v| {
-                    let c = mvp * v.position.extend(1.0);
-                    let n = c.truncate() / c.w;
-                    Vec3::new(
-                        (n.x + 1.0) * 0.5 * width as f32,
-                        (n.y + 1.0) * 0.5 * height as f32,
-                        (n.z + 1.0) * 0.5,
-                    )
-                })
+                .map(|v| mvp * v.position.extend(1.0))
                 .collect();
+            let window = |c: Vec4| {
+                let n = c.truncate() / c.w;
+                Vec3::new(
+                    vx + (n.x + 1.0) * 0.5 * vw,
+                    vy + (n.y + 1.0) * 0.5 * vh,
+                    (n.z + 1.0) * 0.5,
+                )
+            };
             for tri in d.part.buffer.indices().chunks_exact(3) {
-                let [a, b, c] = [0, 1, 2].map(|k| window[tri[k] as usize]);
-                let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-                // Counter-clockwise (y up) is front-facing.
-                let culled = match d.parameters.cull {
-                    Cull::Back => area <= 0.0,
-                    Cull::Front => area >= 0.0,
-                    Cull::None => area == 0.0,
-                };
-                if culled {
-                    continue;
-                }
-                let lo = a.min(b).min(c);
-                let hi = a.max(b).max(c);
-                let g = grow.max(0.0) * 4.0;
-                let x0 = (lo.x - g - 0.5).ceil().max(0.0) as u32;
-                let y0 = (lo.y - g - 0.5).ceil().max(0.0) as u32;
-                let x1 = ((hi.x + g - 0.5).floor() as i64).min(i64::from(width) - 1);
-                let y1 = ((hi.y + g - 0.5).floor() as i64).min(i64::from(height) - 1);
-                for y in i64::from(y0)..=y1 {
-                    for x in i64::from(x0)..=x1 {
-                        let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-                        let edge =
-                            |p: Vec3, q: Vec3| (q.x - p.x) * (py - p.y) - (q.y - p.y) * (px - p.x);
-                        let (w0, w1, w2) = (edge(b, c), edge(c, a), edge(a, b));
-                        // Each edge function over its edge's length is the
-                        // distance to it, in texels.
-                        let sign = area.signum();
-                        let inside = [(w0, b, c), (w1, c, a), (w2, a, b)]
-                            .iter()
-                            .all(|&(w, p, q)| sign * w >= -grow * (q - p).truncate().length());
-                        if !inside {
-                            continue;
-                        }
-                        // Window depth is affine in window x, y under an ortho box.
-                        let z = (w0 * a.z + w1 * b.z + w2 * c.z) / area;
-                        if !(0.0..=1.0).contains(&z) {
-                            continue; // clipped by the near or far plane
-                        }
-                        let at = (y as u32 * width + x as u32) as usize;
-                        if z < depth[at] {
-                            depth[at] = z;
-                        }
-                    }
+                // Clipped by the near plane (z ≥ −w) in clip space, then a fan.
+                let polygon = clip_near([0, 1, 2].map(|k| clip[tri[k] as usize]));
+                for k in 1..polygon.len().saturating_sub(1) {
+                    let [a, b, c] = [polygon[0], polygon[k], polygon[k + 1]].map(window);
+                    raster_triangle(
+                        &mut depth,
+                        (width, height),
+                        rect,
+                        [a, b, c],
+                        d.parameters.cull,
+                        grow,
+                    );
                 }
             }
         }
@@ -173,6 +154,80 @@ impl ShadowMap {
     }
 }
 
+/// A clip-space triangle clipped by the near plane (`z ≥ −w`): a polygon
+/// of 0, 3 or 4 vertices, in order.
+fn clip_near(tri: [Vec4; 3]) -> Vec<Vec4> {
+    let inside = |v: Vec4| v.z + v.w;
+    let mut out = Vec::with_capacity(4);
+    for i in 0..3 {
+        let (a, b) = (tri[i], tri[(i + 1) % 3]);
+        let (da, db) = (inside(a), inside(b));
+        if da >= 0.0 {
+            out.push(a);
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            out.push(a + (b - a) * (da / (da - db)));
+        }
+    }
+    out
+}
+
+/// Rasterizes one window-space triangle (x, y in texels from the bottom
+/// left, z the window depth) into `depth`, within `rect` (x0, y0, x1, y1,
+/// exclusive ends), keeping the least depth; `grow` as
+/// [`ShadowMap::rasterize`] says.
+fn raster_triangle(
+    depth: &mut [f32],
+    (width, _height): (u32, u32),
+    rect: (u32, u32, u32, u32),
+    [a, b, c]: [Vec3; 3],
+    cull: Cull,
+    grow: f32,
+) {
+    let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    // Counter-clockwise (y up) is front-facing.
+    let culled = match cull {
+        Cull::Back => area <= 0.0,
+        Cull::Front => area >= 0.0,
+        Cull::None => area == 0.0,
+    };
+    if culled || !area.is_finite() {
+        return;
+    }
+    let lo = a.min(b).min(c);
+    let hi = a.max(b).max(c);
+    let g = grow.max(0.0) * 4.0;
+    let x0 = ((lo.x - g - 0.5).ceil() as i64).max(i64::from(rect.0));
+    let y0 = ((lo.y - g - 0.5).ceil() as i64).max(i64::from(rect.1));
+    let x1 = ((hi.x + g - 0.5).floor() as i64).min(i64::from(rect.2) - 1);
+    let y1 = ((hi.y + g - 0.5).floor() as i64).min(i64::from(rect.3) - 1);
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+            let edge = |p: Vec3, q: Vec3| (q.x - p.x) * (py - p.y) - (q.y - p.y) * (px - p.x);
+            let (w0, w1, w2) = (edge(b, c), edge(c, a), edge(a, b));
+            // Each edge function over its edge's length is the distance to
+            // it, in texels.
+            let sign = area.signum();
+            let inside = [(w0, b, c), (w1, c, a), (w2, a, b)]
+                .iter()
+                .all(|&(w, p, q)| sign * w >= -grow * (q - p).truncate().length());
+            if !inside {
+                continue;
+            }
+            // Window depth (z / w) is affine in window x, y.
+            let z = (w0 * a.z + w1 * b.z + w2 * c.z) / area;
+            if !(0.0..=1.0).contains(&z) {
+                continue; // beyond the far plane (the near one clipped above)
+            }
+            let at = (y as u32 * width + x as u32) as usize;
+            if z < depth[at] {
+                depth[at] = z;
+            }
+        }
+    }
+}
+
 /// A draw's view of the shadow map: `shadowMatrix` and the rest of its uniforms.
 #[derive(Debug, Clone, Copy)]
 struct DrawShadow {
@@ -181,6 +236,17 @@ struct DrawShadow {
     bias: f32,
     slope_bias: f32,
     pcf: i32,
+}
+
+/// A draw's view of the point light's cube.
+#[derive(Debug, Clone, Copy)]
+struct DrawPointShadow {
+    light: usize,
+    near: f32,
+    far: f32,
+    bias: f32,
+    pcf: i32,
+    eye_to_world: Mat3,
 }
 
 #[derive(Debug)]
@@ -218,8 +284,10 @@ struct OracleDraw {
     /// skip the draw's triangles).
     centre: Vec3,
     radius: f32,
-    /// Practice 8: drawn with a shadow variant that reads the map.
+    /// Practice 8: drawn with a shadow variant that reads the map, and the
+    /// point light's cube.
     shadow: Option<DrawShadow>,
+    point_shadow: Option<DrawPointShadow>,
 }
 
 impl Oracle {
@@ -250,6 +318,15 @@ impl Oracle {
         };
         let mut projection_inverse = Mat4::IDENTITY;
         // The shadow map the screen's draws read, from the draws into it.
+        let maps_of = |map: farol_core::RenderTarget| {
+            let into: Vec<&RecordedDraw> = draws
+                .iter()
+                .filter(|d| d.target == farol_core::Target::Texture(map))
+                .collect();
+            [0.0, COVERAGE_SLACK, -COVERAGE_SLACK]
+                .map(|grow| ShadowMap::rasterize(&into, map.width, map.height, grow))
+        };
+        let point_map = draws.iter().find_map(|d| d.point_shadow_map).map(maps_of);
         let shadow_map = draws.iter().find_map(|d| d.shadow_map).map(|map| {
             let into: Vec<&RecordedDraw> = draws
                 .iter()
@@ -297,8 +374,19 @@ impl Oracle {
                             slope_bias: u.float(UniformId::SHADOW_SLOPE_BIAS),
                             pcf: u.int(UniformId::SHADOW_PCF),
                         });
+                    let point_shadow = (d.point_shadow_map.is_some()
+                        && u.int(UniformId::POINT_SHADOW_LIGHT) >= 0)
+                        .then(|| DrawPointShadow {
+                            light: u.int(UniformId::POINT_SHADOW_LIGHT) as usize,
+                            near: u.float(UniformId::POINT_SHADOW_NEAR),
+                            far: u.float(UniformId::POINT_SHADOW_FAR),
+                            bias: u.float(UniformId::POINT_SHADOW_BIAS),
+                            pcf: u.int(UniformId::SHADOW_PCF),
+                            eye_to_world: u.mat3(UniformId::EYE_TO_WORLD),
+                        });
                     OracleDraw {
                         shadow,
+                        point_shadow,
                         centre,
                         radius,
                         object: b.vertices().iter().map(|v| v.position).collect(),
@@ -343,6 +431,7 @@ impl Oracle {
             width,
             height,
             shadow_map,
+            point_map,
         }
     }
 
@@ -530,7 +619,35 @@ impl Oracle {
             }
             _ => None,
         };
-        let lit = shade_shadowed(&fragment, d.shininess, d.ambient, &d.lights, shadow);
+        let point = match (d.point_shadow, &self.point_map) {
+            (Some(s), Some(maps)) if s.light < d.lights.len() => {
+                let to = s.eye_to_world * (position - d.lights[s.light].vector.truncate());
+                let visibility_in = |map: &ShadowMap, d: Vec3| {
+                    point_shadow_visibility(
+                        d,
+                        s.near,
+                        s.far,
+                        s.bias,
+                        s.pcf,
+                        map.size().1,
+                        |x, y| map.texel(x, y),
+                    )
+                };
+                let seen = visibility_in(&maps[0], to);
+                // 1/20 texel across the face, and 2·10⁻⁶ of the distance.
+                let e = 0.1 * to.abs().max_element() / maps[0].size().1 as f32;
+                let moved = [Vec3::X, Vec3::Y, Vec3::Z]
+                    .iter()
+                    .flat_map(|axis| [*axis * e, -*axis * e])
+                    .chain([to * 2e-6, -to * 2e-6])
+                    .any(|step| visibility_in(&maps[0], to + step) != seen);
+                ambiguous |= moved || maps[1..].iter().any(|m| visibility_in(m, to) != seen);
+                Some((s.light, seen))
+            }
+            _ => None,
+        };
+        let shadows: Vec<(usize, f32)> = shadow.into_iter().chain(point).collect();
+        let lit = shade_shadowed(&fragment, d.shininess, d.ambient, &d.lights, &shadows);
         let (i, n) = (position.normalize(), normal.normalize());
         let reflection = d
             .reflection

@@ -1,9 +1,9 @@
 //! Practice 8's shadow map on every device (GL, wgpu-Vulkan, wgpu-GL and
 //! the CPU reference):
 //!
-//! - **the shadow oracle**: for every pixel of the p8 scene, the CPU casts
-//!   a ray from the surface point toward the light against the scene's
-//!   triangles; each device's shadowed/lit classification (its image with
+//! - **the shadow oracle**: for every pixel of the p8 scene (the sun at two
+//!   angles) and of the point light's scene, the CPU casts a ray from the
+//!   surface point toward the light against the scene's triangles; each device's shadowed/lit classification (its image with
 //!   shadows against the same frame without) agrees on at least 99 % of the
 //!   pixels that face the light, a 2-pixel band at shadow edges excluded;
 //! - **no acne**: a ground plane alone, lit at the course's elevation (30°)
@@ -93,7 +93,8 @@ enum Ray {
 }
 
 /// For every pixel centre: the camera's ray to the nearest surface, then a
-/// ray from there toward the directional light.
+/// ray from there toward the world's first light (a directional light's
+/// direction, or a point light's position: then only what lies between).
 fn cast(world: &World, width: u32, height: u32) -> Vec<Ray> {
     let tris = triangles(world);
     let camera_entity = world
@@ -104,11 +105,11 @@ fn cast(world: &World, width: u32, height: u32) -> Vec<Ray> {
     let camera = camera_entity.as_camera().unwrap();
     let inverse =
         (camera.projection_matrix() * camera_entity.transform.matrix().inverse()).inverse();
-    let light = world
+    let (light, at) = world
         .entities()
-        .find_map(|(_, e)| e.as_light().copied())
+        .find_map(|(_, e)| e.as_light().map(|l| (*l, e.transform.position)))
         .unwrap();
-    let to_light = light.direction.normalize();
+    let point = light.kind == farol_core::LightKind::Point;
     let mut out = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
         for x in 0..width {
@@ -131,12 +132,21 @@ fn cast(world: &World, width: u32, height: u32) -> Vec<Ray> {
             if n.dot(dir) > 0.0 {
                 n = -n;
             }
+            let surface = near + dir * d;
+            let (to_light, reach) = if point {
+                let v = at - surface;
+                (v.normalize(), v.length())
+            } else {
+                (light.direction.normalize(), f32::INFINITY)
+            };
             if n.dot(to_light) < 0.2 {
                 out.push(Ray::Unlit);
                 continue;
             }
-            let p = near + dir * d + n * 1e-3;
-            let blocked = tris.iter().any(|t| hit(p, to_light, *t).is_some());
+            let p = surface + n * 1e-3;
+            let blocked = tris
+                .iter()
+                .any(|t| hit(p, to_light, *t).is_some_and(|t| t < reach));
             out.push(if blocked { Ray::Shadowed } else { Ray::Lit });
         }
     }
@@ -152,10 +162,25 @@ fn lit(with: &image::RgbaImage, without: &image::RgbaImage, x: u32, y: u32) -> b
     sum(b) - sum(a) <= 12
 }
 
+/// The point light's scene of `tests/scenes/`, its shadows on or off.
+fn point_scene(shadows: bool) -> World {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/shadow-point.toml");
+    let mut f = farol_scene::SceneFile::load(&file).unwrap();
+    f.render.size = [W, H];
+    f.world.shadows = shadows;
+    f.build(&file, 0.0).unwrap().world
+}
+
 #[test]
 fn the_shadow_map_agrees_with_rays_cast_toward_the_light_on_every_device() {
-    for time in [2.0f32, 5.0] {
-        let rays = cast(&p8(time, W, H, true), W, H);
+    type Make = Box<dyn Fn(bool) -> World>;
+    let cases: [(&str, Make); 3] = [
+        ("the sun at t = 2", Box::new(|s| p8(2.0, W, H, s))),
+        ("the sun at t = 5", Box::new(|s| p8(5.0, W, H, s))),
+        ("the point light's cube", Box::new(point_scene)),
+    ];
+    for (time, make) in cases {
+        let rays = cast(&make(true), W, H);
         // A 2-pixel band at shadow edges: pixels within 2 of a pixel the
         // rays classify otherwise.
         let at = |x: i64, y: i64| rays[(y * i64::from(W) + x) as usize];
@@ -171,10 +196,10 @@ fn the_shadow_map_agrees_with_rays_cast_toward_the_light_on_every_device() {
         let shadowed = rays.iter().filter(|r| **r == Ray::Shadowed).count();
         assert!(
             shadowed > 300,
-            "t = {time}: only {shadowed} shadowed pixels: the scene shows no shadow"
+            "{time}: only {shadowed} shadowed pixels: the scene shows no shadow"
         );
-        let with = render_everywhere(|| p8(time, W, H, true), W, H);
-        let without = render_everywhere(|| p8(time, W, H, false), W, H);
+        let with = render_everywhere(|| make(true), W, H);
+        let without = render_everywhere(|| make(false), W, H);
         for ((name, a), (_, b)) in with.iter().zip(&without) {
             let (mut agree, mut counted) = (0usize, 0usize);
             for y in 0..H {
@@ -191,7 +216,7 @@ fn the_shadow_map_agrees_with_rays_cast_toward_the_light_on_every_device() {
             }
             let share = agree as f64 / counted as f64;
             println!(
-                "t = {time}: {name}: {agree} of {counted} pixels facing the light agree with the rays ({:.2} %)",
+                "{time}: {name}: {agree} of {counted} pixels facing the light agree with the rays ({:.2} %)",
                 100.0 * share
             );
             assert!(
@@ -200,7 +225,7 @@ fn the_shadow_map_agrees_with_rays_cast_toward_the_light_on_every_device() {
             );
             assert!(
                 share >= 0.99,
-                "{name} at t = {time}: {:.3} % agree",
+                "{name}, {time}: {:.3} % agree",
                 100.0 * share
             );
         }

@@ -179,9 +179,9 @@ struct Row {
 
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
 /// lighting off, culling off, depth writes off, depth only, texture
-/// minification, the real bunny, and the shadow map's PCF and slope-scaled
-/// bias; then Practices 6, 7 and 8 at two times each.
-const SCENE_COUNT: usize = 28;
+/// minification, the real bunny, and the shadow map's PCF, slope-scaled
+/// bias and point light; then Practices 6, 7 and 8 at two times each.
+const SCENE_COUNT: usize = 29;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -406,7 +406,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 12 >= files.len(),
+        with_file_oracle + 13 >= files.len(),
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
          depth-only, particle, Practice-7 and Practice-8 scenes (whose pictures depend on the \
          order of the draws, on cube maps the f64 oracle does not sample, or on a shadow map: \

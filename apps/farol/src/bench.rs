@@ -95,14 +95,25 @@ pub enum Table {
     Shadows,
 }
 
-/// The p8 scene at `w × h`, time 2 s, its shadows as `shadows` and `pcf` say.
-fn p8_world(w: u32, h: u32, shadows: bool, pcf: u32) -> Result<World> {
+/// The p8 scene at `w × h`, time 2 s, its shadows as `shadows` and `pcf`
+/// say; with `bulb`, a point light too, casting shadows through its cube
+/// when `shadows` is on.
+fn p8_world(w: u32, h: u32, shadows: bool, pcf: u32, bulb: bool) -> Result<World> {
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../practices/p8/p8.toml");
     let mut f = farol_scene::SceneFile::load(&file)?;
     f.render.size = [w, h];
     f.world.shadows = shadows;
     f.world.shadow_pcf = Some(pcf);
-    Ok(f.build(&file, 2.0)?.world)
+    f.world.point_shadows = bulb;
+    let mut world = f.build(&file, 2.0)?.world;
+    if bulb {
+        let light = farol_core::Light::point(farol_core::glam::Vec3::ONE, 0.05);
+        world.add(
+            farol_core::Entity::light("bulb", light)
+                .with_position(farol_core::glam::Vec3::new(0.3, 4.0, -0.4)),
+        );
+    }
+    Ok(world)
 }
 
 /// Runs the scenarios (`only` those, if any) and prints Markdown tables.
@@ -209,25 +220,32 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
         );
         println!(
             "The p8 scene (a ground, three boxes, two columns: one buffer) under its sun; the\n\
-         shadow map 1024 × 1024. Per-frame medians, the variants interleaved frame by frame\n\
-         on one renderer; ratios against the frame without shadows.\n"
+         shadow map 1024 × 1024 (the bulb's cube: six 1024 × 1024 faces). Per-frame medians,\n\
+         the variants interleaved frame by frame on one renderer; ratios against the frame\n\
+         without shadows (the bulb's two columns: against the bulb unshadowed).\n"
         );
-        println!("| backend | no shadows | shadows (the course's) | shadows, PCF 3 × 3 |");
-        println!("| --- | ---: | ---: | ---: |");
+        println!(
+            "| backend | no shadows | shadows (the course's) | shadows, PCF 3 × 3 | no shadows, a bulb too | both shadowed (the bulb's cube: 6 passes) |"
+        );
+        println!("| --- | ---: | ---: | ---: | ---: | ---: |");
         for backend in FrameBackend::ALL {
             let mut farol = FarolFrames::new(backend, w, h)?;
-            let mut worlds = vec![
-                p8_world(w, h, false, 0)?,
-                p8_world(w, h, true, 0)?,
-                p8_world(w, h, true, 1)?,
+            let mut worlds = [
+                p8_world(w, h, false, 0, false)?,
+                p8_world(w, h, true, 0, false)?,
+                p8_world(w, h, true, 1, false)?,
+                p8_world(w, h, false, 0, true)?,
+                p8_world(w, h, true, 0, true)?,
             ];
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
             print!("| {} |", backend.name());
-            for t in &times {
+            for (i, t) in times.iter().enumerate() {
+                // The bulb's columns against the frame with the bulb unshadowed.
+                let base = if i < 3 { &times[0] } else { &times[3] };
                 print!(
                     " {:.2} ms ({:.2}×) |",
                     ms(t.median()),
-                    ratio_of(t.median(), times[0].median())
+                    ratio_of(t.median(), base.median())
                 );
             }
             println!();

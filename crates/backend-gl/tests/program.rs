@@ -34,18 +34,25 @@ const PRACTICE7_ONLY: [&str; 9] = [
 ];
 
 /// The lighting program's members only its shadow variants read.
-const PRACTICE8_ONLY: [&str; 6] = [
+const PRACTICE8_ONLY: [&str; 11] = [
     "shadowMatrix",
     "shadowLight",
     "shadowBias",
     "shadowSlopeBias",
     "shadowPcf",
     "shadowSampler",
+    "pointShadowLight",
+    "pointShadowNear",
+    "pointShadowFar",
+    "pointShadowBias",
+    "pointShadowSampler",
 ];
 
 /// Whether `builtin` leaves `name` unused: a member of a part it does not compile in.
 fn compiled_out(builtin: Builtin, name: &str) -> bool {
-    (builtin.maps() == Some(false) && PRACTICE7_ONLY.contains(&name))
+    // The point light's cube looks up by world direction: eyeToWorld.
+    let shared = name == "eyeToWorld" && builtin.shadows() == Some(true);
+    (builtin.maps() == Some(false) && PRACTICE7_ONLY.contains(&name) && !shared)
         || (builtin.shadows() == Some(false) && PRACTICE8_ONLY.contains(&name))
 }
 

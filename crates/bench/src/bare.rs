@@ -388,9 +388,10 @@ mod offsets {
     pub const USE_TEXTURE: usize = 212;
     // useNormalTexture, useReflectTexture, useRefractTexture, refractCoef
     // (216..232), eyeToWorld (240..288) and the shadow map's shadowMatrix,
-    // shadowLight, shadowBias, shadowSlopeBias, shadowPcf (288..368) stay
-    // zero: Practice 5 reads none.
-    pub const LIGHTS: usize = 368;
+    // shadowLight, shadowBias, shadowSlopeBias, shadowPcf (288..368) and
+    // the point light's pointShadowLight, pointShadowNear, pointShadowFar,
+    // pointShadowBias (368..384) stay zero: Practice 5 reads none.
+    pub const LIGHTS: usize = 384;
     pub const LIGHT_STRIDE: usize = 32;
 }
 

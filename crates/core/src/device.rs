@@ -211,7 +211,7 @@ pub enum ProgramRef {
 }
 
 /// The most textures one draw binds.
-pub const MAX_TEXTURES: usize = 6;
+pub const MAX_TEXTURES: usize = 7;
 
 /// What a draw's texture slot (a sampler's unit) reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -64,21 +64,21 @@ pub struct Fragment {
 /// an empty slice gives the base colour unlit. The result is not clamped: the
 /// UNORM target clamps it (see [`to_rgba8`]).
 pub fn shade(fragment: &Fragment, shininess: f32, ambient: Vec3, lights: &[LightUniform]) -> Vec4 {
-    shade_shadowed(fragment, shininess, ambient, lights, None)
+    shade_shadowed(fragment, shininess, ambient, lights, &[])
 }
 
-/// [`shade`] with Practice 8's shadow: `shadow = Some((i, visibility))`
-/// multiplies light `i`'s attenuation by `visibility` ([`shadow_visibility`]:
-/// 0 in shadow, 1 lit, a fraction under PCF), which drops its diffuse and
-/// specular in shadow and keeps the ambient and every other light.
-/// (One of the course's students multiplies the whole colour by the ambient
-/// instead; farol follows the others.)
+/// [`shade`] with Practice 8's shadows: each `(i, visibility)` of `shadows`
+/// multiplies light `i`'s attenuation by `visibility` ([`shadow_visibility`],
+/// [`point_shadow_visibility`]: 0 in shadow, 1 lit, a fraction under PCF),
+/// which drops its diffuse and specular in shadow and keeps the ambient and
+/// every other light. (One of the course's students multiplies the whole
+/// colour by the ambient instead; farol follows the others.)
 pub fn shade_shadowed(
     fragment: &Fragment,
     shininess: f32,
     ambient: Vec3,
     lights: &[LightUniform],
-    shadow: Option<(usize, f32)>,
+    shadows: &[(usize, f32)],
 ) -> Vec4 {
     if lights.is_empty() {
         return fragment.base_color;
@@ -94,10 +94,10 @@ pub fn shade_shadowed(
             l -= p;
             att = 1.0 / (1.0 + light.linear_attenuation * l.length());
         }
-        if let Some((shadowed, visibility)) = shadow
-            && shadowed == i
-        {
-            att *= visibility;
+        for &(shadowed, visibility) in shadows {
+            if shadowed == i {
+                att *= visibility;
+            }
         }
         let l = l.normalize();
         let n_dot_l = n.dot(l).max(0.0);
@@ -159,6 +159,84 @@ pub fn shadow_visibility(
     }
     let n = (2 * r + 1) as f32;
     lit / (n * n)
+}
+
+/// The cube-map face a direction `d` looks at, and its `(sc, tc, ma)`, by
+/// the OpenGL specification's table (§8.13): the face of the largest
+/// component (ties: X over Y over Z), `ma` its magnitude. Faces in layer
+/// order: +X, −X, +Y, −Y, +Z, −Z.
+pub fn cube_face(d: Vec3) -> (usize, f32, f32, f32) {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        if d.x >= 0.0 {
+            (0, -d.z, -d.y, a.x)
+        } else {
+            (1, d.z, -d.y, a.x)
+        }
+    } else if a.y >= a.z {
+        if d.y >= 0.0 {
+            (2, d.x, d.z, a.y)
+        } else {
+            (3, d.x, -d.z, a.y)
+        }
+    } else if d.z >= 0.0 {
+        (4, d.x, -d.y, a.z)
+    } else {
+        (5, -d.x, -d.y, a.z)
+    }
+}
+
+/// Beyond the course: how much of a point light reaches a fragment, from
+/// its cube shadow map. `d` is the world-space vector from the light to the
+/// fragment, `size` a face's side in texels, `depth(x, y)` the map's stored
+/// depth at texel `(x, y)` of the six faces side by side (+X, −X, +Y, −Y,
+/// +Z, −Z; row 0 the bottom).
+///
+/// ```text
+/// (face, sc, tc, ma) = cube_face(d)          ma: the distance along the face's axis
+/// outside (near, far): 1, lit
+/// (x, y) = floor(((sc, tc)/ma + 1)/2 · size)
+/// for each tap (x + i, y + j), |i|, |j| ≤ pcf, clamped to the face:
+///     stored = the face's window depth there, back to a distance along the axis:
+///              2·far·near / (far + near − (2·depth − 1)·(far − near))
+///     lit += stored < ma − bias ? 0 : 1
+/// visibility = lit / (2·pcf + 1)²
+/// ```
+///
+/// The bias is in world units: a cube face's depth is not linear in
+/// distance, so a constant depth bias would mean centimetres near the light
+/// and metres far from it.
+pub fn point_shadow_visibility(
+    d: Vec3,
+    near: f32,
+    far: f32,
+    bias: f32,
+    pcf: i32,
+    size: u32,
+    depth: impl Fn(u32, u32) -> f32,
+) -> f32 {
+    let (face, sc, tc, ma) = cube_face(d);
+    if !(ma > near && ma < far) {
+        return 1.0;
+    }
+    let n = size.max(1) as i32;
+    let x = (((sc / ma + 1.0) * 0.5) * n as f32).floor() as i32;
+    let y = (((tc / ma + 1.0) * 0.5) * n as f32).floor() as i32;
+    let r = pcf.max(0);
+    let mut lit = 0.0f32;
+    for j in -r..=r {
+        for i in -r..=r {
+            let tx = (x + i).clamp(0, n - 1) + face as i32 * n;
+            let ty = (y + j).clamp(0, n - 1);
+            let z = 2.0 * depth(tx as u32, ty as u32) - 1.0;
+            let stored = 2.0 * far * near / (far + near - z * (far - near));
+            if stored >= ma - bias {
+                lit += 1.0;
+            }
+        }
+    }
+    let k = (2 * r + 1) as f32;
+    lit / (k * k)
 }
 
 /// The normal a normal map gives: `normalize(n.x·T + n.y·B + n.z·N)` with

@@ -234,10 +234,11 @@ impl Material {
     /// The lighting program is [`Builtin::LightingMaps`] for a material with
     /// a normal map, a reflection or refraction cube map or a cube-map colour
     /// texture ([`Material::uses_maps`]), [`Builtin::Lighting`] otherwise;
-    /// in a frame with a shadow map ([`State::shadow`]) the variant with it
+    /// in a frame with a shadow map ([`State::shadow`], [`State::point_shadow`]) the variant with it
     /// ([`Builtin::LightingShadows`], [`Builtin::LightingMapsShadows`]).
     pub fn program(&self, state: &State) -> ProgramRef {
-        let lighting = Builtin::lighting(self.uses_maps(), state.shadow.is_some());
+        let shadows = state.shadow.is_some() || state.point_shadow.is_some();
+        let lighting = Builtin::lighting(self.uses_maps(), shadows);
         match (self.shader_or_default(state), self.program) {
             (Some(handle), _) => ProgramRef::Custom(handle),
             (None, Some(b)) if b.maps().is_some() => ProgramRef::Builtin(lighting),
@@ -272,8 +273,8 @@ impl Material {
     /// a cube map), 1 the normal map, 2 the reflection texture, 3 the
     /// refraction texture, and 4 the colour texture again when it is a cube
     /// map (the shipped programs sample a cube-map colour there, as a unit
-    /// has one sampler type; a user's program may read it on unit 0); unit 5
-    /// is the frame's shadow map, left empty here. A program reads the units
+    /// has one sampler type; a user's program may read it on unit 0); units
+    /// 5 and 6 are the frame's shadow maps, left empty here. A program reads the units
     /// it has samplers on.
     pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
         fn binding(t: Option<&TextureSource>) -> TextureBinding<'_> {
@@ -296,8 +297,9 @@ impl Material {
                 Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
                 _ => TextureBinding::None,
             },
-            // The shadow map's unit: the frame's, not the material's
-            // (`World::draw` binds it for the lighting program's shadow variants).
+            // The shadow maps' units: the frame's, not the material's
+            // (`World::draw` binds them for the lighting program's shadow variants).
+            TextureBinding::None,
             TextureBinding::None,
         ]
     }

@@ -345,6 +345,14 @@ pub const SHADOW_SAMPLER: SamplerDecl = SamplerDecl {
     unit: 5,
 };
 
+/// The point light's cube shadow map: unit 6, depth, its six faces side by
+/// side (Practice 8, beyond the course; [`crate::shadow`]).
+pub const POINT_SHADOW_SAMPLER: SamplerDecl = SamplerDecl {
+    name: "pointShadowSampler",
+    kind: SamplerKind::Depth,
+    unit: 6,
+};
+
 /// The lighting program: per-fragment Blinn-Phong in eye space,
 /// [`crate::lighting::shade`], over the base colour `materialColor · vcolor
 /// (· texture)` (Practice 5), with the normal from a normal map
@@ -374,6 +382,10 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
         UniformId::SHADOW_BIAS,
         UniformId::SHADOW_SLOPE_BIAS,
         UniformId::SHADOW_PCF,
+        UniformId::POINT_SHADOW_LIGHT,
+        UniformId::POINT_SHADOW_NEAR,
+        UniformId::POINT_SHADOW_FAR,
+        UniformId::POINT_SHADOW_BIAS,
     ],
     true,
     &[
@@ -383,6 +395,7 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
         REFRACT_SAMPLER,
         CUBE_SAMPLER,
         SHADOW_SAMPLER,
+        POINT_SHADOW_SAMPLER,
     ],
     &[
         Attribute::Position,
@@ -471,8 +484,9 @@ pub enum Builtin {
     /// [`LIGHTING`] with the maps. [`crate::Material::program`] picks it
     /// for a material that uses them.
     LightingMaps,
-    /// [`LIGHTING`] with the shadow map: what a lit material draws with in a
-    /// frame with shadows ([`crate::World::set_shadows`]).
+    /// [`LIGHTING`] with the shadow maps (the directional light's, the point
+    /// light's cube): what a lit material draws with in a frame with shadows
+    /// ([`crate::World::set_shadows`]).
     LightingShadows,
     /// [`LIGHTING`] with both.
     LightingMapsShadows,
@@ -597,8 +611,8 @@ mod tests {
             );
         }
         let frame: Vec<_> = LIGHTING.group(Frequency::Frame).collect();
-        // ambient, the four shadow values, the lights.
-        assert_eq!(frame.len(), 5 + MAX_LIGHTS * LIGHT_FIELDS.len());
+        // ambient, the four shadow values, the four point-shadow ones, the lights.
+        assert_eq!(frame.len(), 9 + MAX_LIGHTS * LIGHT_FIELDS.len());
         assert_eq!(
             LIGHTING.group(Frequency::Draw).collect::<Vec<_>>(),
             [

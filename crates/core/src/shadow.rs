@@ -19,6 +19,14 @@
 //! farol takes the map's matrix to eye space once a pass (`shadowMatrix =
 //! depthBias · inverse(view)`, [`ShadowFrame`]) instead of the course's
 //! `depthBias · M` per model: the same point, one matrix less per draw.
+//!
+//! Beyond the course, [`ShadowSettings::point_shadows`] gives the first
+//! enabled point light a cube shadow map: six passes, one a face, each a 90°
+//! perspective from the light along ±X, ±Y, ±Z with OpenGL's cube-map
+//! orientations ([`CUBE_FACES`]), into the six squares of one depth target
+//! laid side by side (+X, −X, +Y, −Y, +Z, −Z). A fragment looks up the face
+//! of its direction from the light as a cube map does
+//! ([`crate::lighting::point_shadow_visibility`]).
 
 use glam::{Mat4, Vec3};
 
@@ -73,10 +81,18 @@ pub enum ShadowError {
     /// A bias that is negative or not finite.
     #[error("shadow {what} {value} must be a finite number ≥ 0")]
     Bias {
-        /// `"bias"` or `"slope bias"`.
+        /// `"bias"`, `"slope bias"` or `"point bias"`.
         what: &'static str,
         /// The value.
         value: f32,
+    },
+    /// A point light's near and far planes that are not `0 < near < far`.
+    #[error("point shadow range near {near}, far {far}: it needs 0 < near < far, both finite")]
+    PointRange {
+        /// Near plane.
+        near: f32,
+        /// Far plane.
+        far: f32,
     },
     /// A PCF radius over [`MAX_PCF_RADIUS`].
     #[error("shadow PCF radius {0} is over {MAX_PCF_RADIUS} (a radius r takes (2r + 1)² taps)")]
@@ -188,8 +204,18 @@ pub struct ShadowSettings {
     /// Percentage-closer filtering: the radius of a square of `(2r + 1)²`
     /// texel taps averaged (1: 3 × 3). 0 (the course): one tap, hard edges.
     pub pcf: u32,
-    /// The map's side in texels ([`SHADOW_MAP_SIZE`]).
+    /// The map's side in texels ([`SHADOW_MAP_SIZE`]); each face of the
+    /// point light's cube too.
     pub size: u32,
+    /// Beyond the course: the first enabled point light casts shadows too,
+    /// through a cube of six depth faces (off by default).
+    pub point_shadows: bool,
+    /// The cube's near plane (0.1).
+    pub point_near: f32,
+    /// The cube's far plane (50): farther fragments are lit.
+    pub point_far: f32,
+    /// The point light's bias, in world units of distance (0.05).
+    pub point_bias: f32,
 }
 
 impl Default for ShadowSettings {
@@ -199,6 +225,10 @@ impl Default for ShadowSettings {
             slope_bias: 0.0,
             pcf: 0,
             size: SHADOW_MAP_SIZE,
+            point_shadows: false,
+            point_near: 0.1,
+            point_far: 50.0,
+            point_bias: 0.05,
         }
     }
 }
@@ -215,7 +245,25 @@ impl ShadowSettings {
         if self.pcf > MAX_PCF_RADIUS {
             return Err(ShadowError::Pcf(self.pcf));
         }
-        check_size("shadow map", self.size, self.size)
+        if !(self.point_bias.is_finite() && self.point_bias >= 0.0) {
+            return Err(ShadowError::Bias {
+                what: "point bias",
+                value: self.point_bias,
+            });
+        }
+        let (n, f) = (self.point_near, self.point_far);
+        if !(n.is_finite() && f.is_finite() && n > 0.0 && f > n) {
+            return Err(ShadowError::PointRange { near: n, far: f });
+        }
+        check_size("shadow map", self.size, self.size)?;
+        if self.point_shadows {
+            check_size(
+                "point shadow cube (six faces side by side)",
+                6 * self.size,
+                self.size,
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -248,6 +296,41 @@ pub fn light_view(direction: Vec3, far: f32) -> Option<Mat4> {
     Some(glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, up))
 }
 
+/// The six faces of a point light's cube, in layer order (+X, −X, +Y, −Y,
+/// +Z, −Z): each face camera's forward and up, OpenGL's cube-map
+/// orientations, so that a face's window `(x, y)` is the cube lookup's
+/// `(sc, tc)` ([`crate::lighting::cube_face`]).
+pub const CUBE_FACES: [(Vec3, Vec3); 6] = [
+    (Vec3::X, Vec3::NEG_Y),
+    (Vec3::NEG_X, Vec3::NEG_Y),
+    (Vec3::Y, Vec3::Z),
+    (Vec3::NEG_Y, Vec3::NEG_Z),
+    (Vec3::Z, Vec3::NEG_Y),
+    (Vec3::NEG_Z, Vec3::NEG_Y),
+];
+
+/// Face `face`'s view from a point light at `position`.
+pub fn cube_face_view(position: Vec3, face: usize) -> Mat4 {
+    let (forward, up) = CUBE_FACES[face % 6];
+    glam::camera::rh::view::look_at_mat4(position, position + forward, up)
+}
+
+/// Every face's projection: 90°, square, OpenGL clip depth.
+pub fn cube_face_projection(near: f32, far: f32) -> Mat4 {
+    glam::camera::rh::proj::opengl::perspective(std::f32::consts::FRAC_PI_2, 1.0, near, far)
+}
+
+/// One frame's point-light cube shadow map, as the camera passes read it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointShadowFrame {
+    /// The depth-only target, `6 · size × size`: the faces side by side.
+    pub map: RenderTarget,
+    /// The shadowed point light's index in [`crate::State::lights`].
+    pub light: usize,
+    /// The settings it was drawn and is read with.
+    pub settings: ShadowSettings,
+}
+
 /// One frame's shadow map, as the camera passes read it (in [`crate::State`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowFrame {
@@ -278,6 +361,17 @@ mod tests {
         let m = bias_matrix() * ortho.matrix() * view;
         let o = m * Vec4::W;
         assert!((o.truncate() - Vec3::new(0.5, 0.5, (50.0 - 1.0) / 99.0)).length() < 1e-5);
+        // Each cube face looks down its axis: a point one unit along it is
+        // at the face's centre.
+        let p = Vec3::new(1.0, 2.0, 3.0);
+        let proj = cube_face_projection(0.1, 10.0);
+        for (face, (forward, _)) in CUBE_FACES.iter().enumerate() {
+            let c = proj * cube_face_view(p, face) * (p + *forward).extend(1.0);
+            assert!(
+                (c.truncate() / c.w).truncate().length() < 1e-5,
+                "face {face}"
+            );
+        }
         // Straight above: still a view.
         assert!(light_view(Vec3::Y, 100.0).unwrap().is_finite());
         assert!(light_view(Vec3::ZERO, 100.0).is_none());
@@ -304,6 +398,15 @@ mod tests {
         assert!(bad(|s| s.bias = -1.0).contains("bias -1"));
         assert!(bad(|s| s.slope_bias = f32::INFINITY).contains("slope bias"));
         assert!(bad(|s| s.pcf = 9).contains("radius 9"));
+        assert!(bad(|s| s.point_near = 0.0).contains("near 0"));
+        assert!(bad(|s| s.point_bias = -1.0).contains("point bias"));
+        assert!(
+            bad(|s| {
+                s.point_shadows = true;
+                s.size = 2048;
+            })
+            .contains("six faces")
+        );
         assert!(ShadowSettings::default().check().is_ok());
     }
 }

@@ -48,6 +48,9 @@ pub struct State {
     /// [`crate::World::draw`] after its shadow pass when shadows are on and
     /// a directional light casts them; `None` otherwise.
     pub shadow: Option<crate::shadow::ShadowFrame>,
+    /// The point light's cube shadow map this frame's camera passes read
+    /// ([`crate::ShadowSettings::point_shadows`]); `None` otherwise.
+    pub point_shadow: Option<crate::shadow::PointShadowFrame>,
 }
 
 impl State {
@@ -60,7 +63,10 @@ impl State {
     /// Writes the uniforms that are the same for every draw of a camera's
     /// pass: `ambient`, `eyeToWorld` ([`State::eye_to_world`]), the shadow
     /// map's uniforms (`shadowMatrix`, `shadowLight` — −1 without shadows —,
-    /// `shadowBias`, `shadowSlopeBias`, `shadowPcf`; [`State::shadow`]) and each
+    /// `shadowBias`, `shadowSlopeBias`, `shadowPcf`; [`State::shadow`]), the
+    /// point light's cube (`pointShadowLight` — −1 without —,
+    /// `pointShadowNear`, `pointShadowFar`, `pointShadowBias`;
+    /// [`State::point_shadow`]) and each
     /// active light in eye space through [`crate::Light::prepare`].
     /// (`numLights` is the material's to write: an unlit material draws
     /// with none.)
@@ -79,6 +85,20 @@ impl State {
                 shader.write_int(crate::UniformId::SHADOW_PCF, s.settings.pcf as i32);
             }
             None => shader.write_int(crate::UniformId::SHADOW_LIGHT, -1),
+        }
+        match &self.point_shadow {
+            Some(p) => {
+                shader.write_int(crate::UniformId::POINT_SHADOW_LIGHT, p.light as i32);
+                shader.write_float(crate::UniformId::POINT_SHADOW_NEAR, p.settings.point_near);
+                shader.write_float(crate::UniformId::POINT_SHADOW_FAR, p.settings.point_far);
+                shader.write_float(crate::UniformId::POINT_SHADOW_BIAS, p.settings.point_bias);
+                // PCF's radius is the directional map's, written above when
+                // it is on; without it, here.
+                if self.shadow.is_none() {
+                    shader.write_int(crate::UniformId::SHADOW_PCF, p.settings.pcf as i32);
+                }
+            }
+            None => shader.write_int(crate::UniformId::POINT_SHADOW_LIGHT, -1),
         }
         for (index, active) in self.lights.iter().enumerate() {
             active.light.prepare(index, active.position, self, shader);
@@ -111,6 +131,7 @@ impl Default for State {
             bone_matrices: Vec::new(),
             serial: 0,
             shadow: None,
+            point_shadow: None,
         }
     }
 }

@@ -17,7 +17,7 @@ use std::sync::LazyLock;
 /// How many lights a shader can take at once.
 ///
 /// 16 covers every course exercise (the demo uses 2) with room for light-scaling
-/// experiments, and keeps the whole block under 1 KiB (880 bytes: 368 bytes of
+/// experiments, and keeps the whole block under 1 KiB (896 bytes: 384 bytes of
 /// globals and 32 per light). A probe on llvmpipe found a GLSL `lights[8]` array about
 /// 40 % slower than 2, 16 or 66 entries, so 8 — the first candidate — was not taken.
 /// The loop in the shaders is bounded by `numLights`, so unused entries cost
@@ -115,7 +115,7 @@ pub const MAX_BONES: usize = 64;
 
 /// The uniforms that are not per light, in [`UniformId`] order (the
 /// lighting program's block order), arrays last.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 19] = [
+pub const GLOBAL_UNIFORMS: [UniformDecl; 23] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -134,6 +134,10 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 19] = [
     decl("shadowBias", UniformType::Float, Frequency::Frame),
     decl("shadowSlopeBias", UniformType::Float, Frequency::Frame),
     decl("shadowPcf", UniformType::Int, Frequency::Frame),
+    decl("pointShadowLight", UniformType::Int, Frequency::Frame),
+    decl("pointShadowNear", UniformType::Float, Frequency::Frame),
+    decl("pointShadowFar", UniformType::Float, Frequency::Frame),
+    decl("pointShadowBias", UniformType::Float, Frequency::Frame),
     UniformDecl {
         len: MAX_BONES,
         ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
@@ -244,9 +248,19 @@ impl UniformId {
     /// `int shadowPcf`: the percentage-closer filter's radius in texels (0:
     /// the course's one tap; 1: 3 × 3 taps).
     pub const SHADOW_PCF: Self = Self(17);
+    /// `int pointShadowLight`: the index in `lights` of the point light
+    /// whose cube shadow map the frame drew, −1 without one.
+    pub const POINT_SHADOW_LIGHT: Self = Self(18);
+    /// `float pointShadowNear`: the cube map's near plane.
+    pub const POINT_SHADOW_NEAR: Self = Self(19);
+    /// `float pointShadowFar`: the cube map's far plane.
+    pub const POINT_SHADOW_FAR: Self = Self(20);
+    /// `float pointShadowBias`: the point light's bias, in world units of
+    /// distance from the light.
+    pub const POINT_SHADOW_BIAS: Self = Self(21);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
     /// first element; a program lists this id to declare the whole array).
-    pub const ANIM_MATRICES: Self = Self(18);
+    pub const ANIM_MATRICES: Self = Self(22);
 
     /// Number of ids: every global (every element of an array) plus every
     /// field of every light.
@@ -457,7 +471,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 18 + MAX_BONES + MAX_LIGHTS * 3);
+        assert_eq!(UniformId::COUNT, 22 + MAX_BONES + MAX_LIGHTS * 3);
         assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
         assert_eq!(
             UniformId::from_name("animMatrices"),
@@ -507,17 +521,19 @@ mod tests {
         assert_eq!(at(UniformId::SHADOW_MATRIX), Some(288));
         assert_eq!(at(UniformId::SHADOW_LIGHT), Some(352));
         assert_eq!(at(UniformId::SHADOW_PCF), Some(364));
-        assert_eq!(l.lights_offset, 368);
+        assert_eq!(at(UniformId::POINT_SHADOW_LIGHT), Some(368));
+        assert_eq!(at(UniformId::POINT_SHADOW_BIAS), Some(380));
+        assert_eq!(l.lights_offset, 384);
         assert_eq!(l.light_stride, 32);
         assert_eq!(
             at(UniformId::light(1, LightField::Color)),
-            Some(368 + 32 + 16)
+            Some(384 + 32 + 16)
         );
         assert_eq!(
             at(UniformId::light(1, LightField::LinearAtt)),
-            Some(368 + 32 + 28)
+            Some(384 + 32 + 28)
         );
-        assert_eq!(l.size, 368 + 32 * MAX_LIGHTS);
+        assert_eq!(l.size, 384 + 32 * MAX_LIGHTS);
     }
 
     #[test]

@@ -40,6 +40,7 @@ pub struct World {
     depth_ortho: DepthOrtho,
     shadow_settings: ShadowSettings,
     shadow_map: Option<RenderTarget>,
+    point_map: Option<RenderTarget>,
     warned_no_shadow_light: bool,
     show_depth_map: bool,
     overlay: Material,
@@ -74,6 +75,7 @@ impl World {
             depth_ortho: DepthOrtho::default(),
             shadow_settings: ShadowSettings::default(),
             shadow_map: None,
+            point_map: None,
             warned_no_shadow_light: false,
             show_depth_map: false,
             overlay: Material::new(),
@@ -258,6 +260,7 @@ impl World {
         settings.check()?;
         if settings.size != self.shadow_settings.size {
             self.shadow_map = None;
+            self.point_map = None;
         }
         self.shadow_settings = settings;
         Ok(())
@@ -271,6 +274,12 @@ impl World {
     /// [`crate::TextureSource::TargetDepth`]).
     pub fn shadow_map(&self) -> Option<RenderTarget> {
         self.shadow_map
+    }
+    /// The depth-only target the point light's six shadow passes draw into
+    /// (its faces side by side, [`crate::shadow`]), once a frame with point
+    /// shadows has made it.
+    pub fn point_shadow_map(&self) -> Option<RenderTarget> {
+        self.point_map
     }
     /// Whether the frame ends by showing the shadow map over the first
     /// screen camera's viewport, its depth as grey ([`crate::Builtin::DepthView`]):
@@ -311,8 +320,21 @@ impl World {
         self.collect_lights();
         self.state.ambient = self.ambient;
         self.state.shadow = None;
+        self.state.point_shadow = None;
         if self.shadows {
             self.shadow_pass(device)?;
+            if self.shadow_settings.point_shadows {
+                self.point_shadow_passes(device)?;
+            }
+            if self.state.shadow.is_none()
+                && self.state.point_shadow.is_none()
+                && !self.warned_no_shadow_light
+            {
+                self.warned_no_shadow_light = true;
+                log::warn!(
+                    "shadows are on but no light casts them (an enabled directional light with a non-zero direction, or a point light with point shadows on): drawing without shadows"
+                );
+            }
         }
         let mut overlay_viewport = None;
         let mut pass_index = 0;
@@ -356,10 +378,10 @@ impl World {
         Ok(())
     }
 
-    /// The shadow pass: from the first enabled directional light, every
-    /// shadow-casting model's parts with [`crate::Builtin::DepthOnly`] into
-    /// the shadow map (cleared to depth 1), the material's culling, no
-    /// colour; then [`State::shadow`] for the camera passes.
+    /// The shadow pass: from the first enabled directional light, the
+    /// casters ([`World::caster_pass`]) into the shadow map (cleared to depth
+    /// 1); then [`State::shadow`] for the camera passes. Nothing without a
+    /// directional light.
     fn shadow_pass<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         let light = self.state.lights.iter().enumerate().find_map(|(i, a)| {
             (a.light.kind == crate::LightKind::Directional).then_some((i, a.light.direction))
@@ -368,12 +390,6 @@ impl World {
             crate::shadow::light_view(d, self.depth_ortho.far()).map(|v| (i, v))
         });
         let Some((light, view)) = view else {
-            if !self.warned_no_shadow_light {
-                self.warned_no_shadow_light = true;
-                log::warn!(
-                    "shadows are on but no enabled directional light (with a non-zero direction) casts them: drawing without shadows"
-                );
-            }
             return Ok(());
         };
         let size = self.shadow_settings.size;
@@ -390,8 +406,23 @@ impl World {
         let projection = self.depth_ortho.matrix();
         self.state.projection = projection;
         self.state.view = view;
+        self.caster_pass(device, &pass)?;
+        self.state.shadow = Some(ShadowFrame {
+            map,
+            world_to_map: crate::shadow::bias_matrix() * projection * view,
+            light,
+            settings: self.shadow_settings,
+        });
+        Ok(())
+    }
+
+    /// One pass of shadow casters into `pass`'s target and viewport, as the
+    /// state's projection and view see them: every shadow-casting model's
+    /// parts with [`crate::Builtin::DepthOnly`], depth written, the
+    /// material's culling, no colour.
+    fn caster_pass<D: Device>(&mut self, device: &mut D, pass: &Pass) -> Result<(), D::Error> {
         self.state.serial = State::next_serial();
-        device.begin_pass(&pass, &self.state)?;
+        device.begin_pass(pass, &self.state)?;
         for (_, e) in &self.entities {
             let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
                 continue;
@@ -399,7 +430,7 @@ impl World {
             self.state.model = e.transform.matrix();
             for part in &model.mesh.parts {
                 let program = crate::ProgramRef::Builtin(crate::Builtin::DepthOnly);
-                let mut parameters = part.material.draw_parameters(viewport, program);
+                let mut parameters = part.material.draw_parameters(pass.viewport, program);
                 parameters.depth_write = true;
                 parameters.blend = crate::Blend::Opaque;
                 device.draw(&Draw {
@@ -414,12 +445,44 @@ impl World {
                 })?;
             }
         }
-        device.end_pass(&pass, &self.state)?;
-        self.state.shadow = Some(ShadowFrame {
+        device.end_pass(pass, &self.state)
+    }
+
+    /// Beyond the course: the first enabled point light's cube shadow map,
+    /// six passes (one a face, [`crate::shadow::CUBE_FACES`]) into the six
+    /// squares of one depth target; then [`State::point_shadow`].
+    fn point_shadow_passes<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
+        let Some((light, position)) = self.state.lights.iter().enumerate().find_map(|(i, a)| {
+            (a.light.kind == crate::LightKind::Point).then_some((i, a.position))
+        }) else {
+            return Ok(());
+        };
+        let settings = self.shadow_settings;
+        let n = settings.size;
+        let map = *self
+            .point_map
+            .get_or_insert_with(|| RenderTarget::with_attachments(6 * n, n, false, true));
+        self.state.projection =
+            crate::shadow::cube_face_projection(settings.point_near, settings.point_far);
+        for face in 0..6 {
+            let pass = Pass {
+                target: Target::Texture(map),
+                viewport: Viewport {
+                    x: face * n,
+                    y: 0,
+                    width: n,
+                    height: n,
+                },
+                clear_color: None,
+                clear_depth: Some(1.0),
+            };
+            self.state.view = crate::shadow::cube_face_view(position, face as usize);
+            self.caster_pass(device, &pass)?;
+        }
+        self.state.point_shadow = Some(crate::shadow::PointShadowFrame {
             map,
-            world_to_map: crate::shadow::bias_matrix() * projection * view,
             light,
-            settings: self.shadow_settings,
+            settings,
         });
         Ok(())
     }
@@ -627,11 +690,17 @@ fn draw_of<'a>(
 ) -> Draw<'a> {
     let program = material.program(state);
     let mut textures = material.textures();
-    if let (Some(shadow), crate::ProgramRef::Builtin(b)) = (&state.shadow, program)
+    if let crate::ProgramRef::Builtin(b) = program
         && b.shadows() == Some(true)
     {
-        textures[crate::program::SHADOW_SAMPLER.unit as usize] =
-            crate::TextureBinding::TargetDepth(shadow.map);
+        if let Some(shadow) = &state.shadow {
+            textures[crate::program::SHADOW_SAMPLER.unit as usize] =
+                crate::TextureBinding::TargetDepth(shadow.map);
+        }
+        if let Some(point) = &state.point_shadow {
+            textures[crate::program::POINT_SHADOW_SAMPLER.unit as usize] =
+                crate::TextureBinding::TargetDepth(point.map);
+        }
     }
     Draw {
         parameters: material.draw_parameters(pass.viewport, program),

@@ -6,12 +6,12 @@
 
 use farol_core::glam::{Vec2, Vec3, Vec4};
 use farol_core::lighting::{
-    Fragment, LightUniform, environment, normal_mapped, reflect, refract, shade_shadowed,
-    shadow_visibility,
+    Fragment, LightUniform, environment, normal_mapped, point_shadow_visibility, reflect, refract,
+    shade_shadowed, shadow_visibility,
 };
 use farol_core::program::{
-    CUBE_SAMPLER, DEPTH_ONLY, DEPTH_VIEW, LIGHTING, NORMAL_SAMPLER, ProgramInterface,
-    REFLECT_SAMPLER, REFRACT_SAMPLER, SHADOW_SAMPLER, SKY_DEPTH, SKYBOX, UNLIT,
+    CUBE_SAMPLER, DEPTH_ONLY, DEPTH_VIEW, LIGHTING, NORMAL_SAMPLER, POINT_SHADOW_SAMPLER,
+    ProgramInterface, REFLECT_SAMPLER, REFRACT_SAMPLER, SHADOW_SAMPLER, SKY_DEPTH, SKYBOX, UNLIT,
 };
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
@@ -232,6 +232,26 @@ fn shadow_of(
     Some((light, visibility))
 }
 
+/// `pointShadowLight` and its visibility ([`point_shadow_visibility`]) at
+/// this fragment, when the cube is on unit 6.
+fn point_shadow_of(resources: &Resources<'_>, input: &FragmentInput) -> Option<(usize, f32)> {
+    let u = resources.uniforms;
+    let light = usize::try_from(u.int(UniformId::POINT_SHADOW_LIGHT)).ok()?;
+    let l = resources.lights.get(light)?;
+    let map = resources.depth_texture(POINT_SHADOW_SAMPLER.unit as usize)?;
+    let d = u.mat3(UniformId::EYE_TO_WORLD) * (input.eye - l.vector.truncate());
+    let visibility = point_shadow_visibility(
+        d,
+        u.float(UniformId::POINT_SHADOW_NEAR),
+        u.float(UniformId::POINT_SHADOW_FAR),
+        u.float(UniformId::POINT_SHADOW_BIAS),
+        u.int(UniformId::SHADOW_PCF),
+        map.size().1,
+        |x, y| map.texel(x, y),
+    );
+    Some((light, visibility))
+}
+
 impl CpuProgram for Lighting {
     fn interface(&self) -> &'static ProgramInterface {
         &LIGHTING
@@ -269,17 +289,20 @@ fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: 
         normal,
         base_color: base_color(resources, input, true),
     };
-    let shadow = if shadows && !resources.lights.is_empty() {
-        shadow_of(resources, input, normal)
-    } else {
-        None
-    };
+    let none = (usize::MAX, 1.0);
+    let mut shadowed = [none; 2];
+    if shadows && !resources.lights.is_empty() {
+        shadowed = [
+            shadow_of(resources, input, normal).unwrap_or(none),
+            point_shadow_of(resources, input).unwrap_or(none),
+        ];
+    }
     let lit = shade_shadowed(
         &fragment,
         u.float(UniformId::SHININESS),
         u.vec3(UniformId::AMBIENT),
         resources.lights,
-        shadow,
+        &shadowed,
     );
     let (v, normal) = (input.eye.normalize(), normal.normalize());
     let to_world = u.mat3(UniformId::EYE_TO_WORLD);

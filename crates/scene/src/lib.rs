@@ -84,6 +84,9 @@
 //! shadow_slope_bias = 0.0         # farol's: bias per unit of tan θ
 //! shadow_pcf = 0                  # farol's: PCF radius (1: 3 × 3 taps)
 //! shadow_map_size = 1024
+//! point_shadows = false           # farol's: the first point light's cube of six faces
+//! point_shadow_range = [0.1, 50.0]
+//! point_shadow_bias = 0.05        # world units
 //! ```
 //!
 //! A directional light's `orbit` turns its direction about the axis.
@@ -258,8 +261,16 @@ pub struct WorldSection {
     pub shadow_slope_bias: Option<f32>,
     /// The PCF radius in texels (default 0: one tap; 1: 3 × 3).
     pub shadow_pcf: Option<u32>,
-    /// The shadow map's side (default 1024).
+    /// The shadow map's side (default 1024), and each cube face's.
     pub shadow_map_size: Option<u32>,
+    /// Beyond the course: the first point light casts shadows too, through
+    /// a cube of six depth faces.
+    #[serde(default)]
+    pub point_shadows: bool,
+    /// The cube's `[near, far]` (default `[0.1, 50]`).
+    pub point_shadow_range: Option<[f32; 2]>,
+    /// The point light's bias, world units (default 0.05).
+    pub point_shadow_bias: Option<f32>,
 }
 
 impl Default for WorldSection {
@@ -274,6 +285,9 @@ impl Default for WorldSection {
             shadow_slope_bias: None,
             shadow_pcf: None,
             shadow_map_size: None,
+            point_shadows: false,
+            point_shadow_range: None,
+            point_shadow_bias: None,
         }
     }
 }
@@ -282,11 +296,18 @@ impl WorldSection {
     /// The shadow settings it gives, the course's where it is silent.
     pub fn shadow_settings(&self) -> farol_core::ShadowSettings {
         let d = farol_core::ShadowSettings::default();
+        let [point_near, point_far] = self
+            .point_shadow_range
+            .unwrap_or([d.point_near, d.point_far]);
         farol_core::ShadowSettings {
             bias: self.shadow_bias.unwrap_or(d.bias),
             slope_bias: self.shadow_slope_bias.unwrap_or(d.slope_bias),
             pcf: self.shadow_pcf.unwrap_or(d.pcf),
             size: self.shadow_map_size.unwrap_or(d.size),
+            point_shadows: self.point_shadows,
+            point_near,
+            point_far,
+            point_bias: self.point_shadow_bias.unwrap_or(d.point_bias),
         }
     }
 
@@ -770,8 +791,12 @@ impl SceneFile {
         if let Err(e) = self.world.shadow_settings().check() {
             let key = match e {
                 farol_core::ShadowError::Bias { what: "bias", .. } => "world.shadow_bias",
+                farol_core::ShadowError::Bias {
+                    what: "point bias", ..
+                } => "world.point_shadow_bias",
                 farol_core::ShadowError::Bias { .. } => "world.shadow_slope_bias",
                 farol_core::ShadowError::Pcf(_) => "world.shadow_pcf",
+                farol_core::ShadowError::PointRange { .. } => "world.point_shadow_range",
                 _ => "world.shadow_map_size",
             };
             return bad(key, &e.to_string());
@@ -854,6 +879,12 @@ impl SceneFile {
         }
         if let Some(b) = &self.world.shadow_slope_bias {
             v.push(("world.shadow_slope_bias".into(), std::slice::from_ref(b)));
+        }
+        if let Some(r) = &self.world.point_shadow_range {
+            v.push(("world.point_shadow_range".into(), r));
+        }
+        if let Some(b) = &self.world.point_shadow_bias {
+            v.push(("world.point_shadow_bias".into(), std::slice::from_ref(b)));
         }
         for (i, m) in self.model.iter().enumerate() {
             v.push((format!("model[{i}].position"), &m.position));
