@@ -466,3 +466,40 @@ fn bad_shadow_settings_are_refused_and_keep_the_last_good_ones() {
     let m = farol_core::shadow::bias_matrix() * Mat4::IDENTITY;
     assert_eq!(m.transform_point3(Vec3::splat(-1.0)), Vec3::ZERO);
 }
+
+/// A camera drawing into a framebuffer made without the checks (no
+/// attachment, a zero side, one over the limit) is skipped with a warning,
+/// the same on every renderer: no panic, no error, the screen camera's
+/// image as without it.
+#[test]
+fn unchecked_framebuffers_are_skipped_on_every_device() {
+    use farol_core::RenderTarget;
+    let plain = render_everywhere(|| ground(30.0, 0.0, 0.0), 64, 48);
+    for (what, target) in [
+        (
+            "no attachment",
+            RenderTarget::with_attachments(32, 32, false, false),
+        ),
+        (
+            "a zero side",
+            RenderTarget::with_attachments(0, 32, true, true),
+        ),
+        (
+            "over the limit",
+            RenderTarget::with_attachments(9000, 16, true, true),
+        ),
+    ] {
+        assert!(target.check().is_err(), "{what}");
+        let make = move || {
+            let mut w = ground(30.0, 0.0, 0.0);
+            let mut camera = Camera::perspective(60.0, 0.1, 100.0, Viewport::full(32, 32));
+            camera.target = Some(target);
+            w.add(Entity::camera("into the framebuffer", camera));
+            w
+        };
+        let renders = render_everywhere(make, 64, 48);
+        for ((name, img), (_, expected)) in renders.iter().zip(&plain) {
+            assert_eq!(img, expected, "{name}: {what}");
+        }
+    }
+}

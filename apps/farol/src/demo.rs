@@ -211,6 +211,21 @@ mod tests {
                 assert!(t.iter().any(|b| *b != farol_core::TextureBinding::None));
             }
         }
+        // Practice 8's scene.msh.xml, its texture.png named inside it,
+        // shadows on.
+        let p8 = demo_world(Practice::P8, &options, (64, 48)).unwrap();
+        assert!(p8.shadows());
+        let model = p8.entities().find_map(|(_, e)| e.as_model()).unwrap();
+        match model.mesh.parts[0].material.texture() {
+            Some(farol_core::TextureSource::Image(p)) => {
+                assert!(
+                    p.starts_with(&dir) && p.ends_with("texture.png"),
+                    "{}",
+                    p.display()
+                );
+            }
+            other => panic!("{other:?}"),
+        }
         let world = demo_world(Practice::P6, &options, (64, 48)).unwrap();
         let emitters = world.entities().filter_map(|(_, e)| e.as_emitter()).count();
         assert_eq!(emitters, 2);

@@ -160,11 +160,19 @@ impl RenderTarget {
         color: bool,
         depth: bool,
     ) -> Result<Self, crate::ShadowError> {
-        if !color && !depth {
+        let target = Self::with_attachments(width, height, color, depth);
+        target.check()?;
+        Ok(target)
+    }
+
+    /// Whether the target can be made: an attachment, each side 1 to
+    /// [`crate::shadow::MAX_TARGET_SIZE`]. [`crate::World::draw`] skips a
+    /// camera whose target fails, with one warning.
+    pub fn check(&self) -> Result<(), crate::ShadowError> {
+        if !self.color && !self.depth {
             return Err(crate::ShadowError::NoAttachment);
         }
-        crate::shadow::check_size("framebuffer", width, height)?;
-        Ok(Self::with_attachments(width, height, color, depth))
+        crate::shadow::check_size("framebuffer", self.width, self.height)
     }
 
     /// Its id.

@@ -42,6 +42,7 @@ pub struct World {
     shadow_map: Option<RenderTarget>,
     point_map: Option<RenderTarget>,
     warned_no_shadow_light: bool,
+    warned_bad_target: bool,
     show_depth_map: bool,
     overlay: Material,
 }
@@ -77,6 +78,7 @@ impl World {
             shadow_map: None,
             point_map: None,
             warned_no_shadow_light: false,
+            warned_bad_target: false,
             show_depth_map: false,
             overlay: Material::new(),
         }
@@ -351,6 +353,17 @@ impl World {
                     continue;
                 };
                 if camera.target.is_some() != to_texture {
+                    continue;
+                }
+                // A target made without `RenderTarget::framebuffer`'s checks:
+                // no pass, one warning, the same on every device.
+                if let Some(t) = camera.target
+                    && let Err(e) = t.check()
+                {
+                    if !self.warned_bad_target {
+                        self.warned_bad_target = true;
+                        log::warn!("{e}: the camera drawing into it is skipped");
+                    }
                     continue;
                 }
                 let pass = Pass {
