@@ -117,6 +117,10 @@ pub struct WgpuRenderer {
     /// Bind groups of the programs with several samplers, by program and
     /// views (emptied when textures are freed).
     composite: HashMap<(usize, [Option<wgpu::TextureView>; MAX_TEXTURES]), wgpu::BindGroup>,
+    /// Each such program's group when every unit it samples is empty (the
+    /// white stand-ins), by slot: an untextured draw's, found without
+    /// building and hashing its views.
+    untextured_composite: HashMap<usize, wgpu::BindGroup>,
     targets: HashMap<TargetId, GpuTarget>,
     uniform_buffer: wgpu::Buffer,
     uniform_group: wgpu::BindGroup,
@@ -337,6 +341,7 @@ impl WgpuRenderer {
             white_cube,
             cubes: HashMap::new(),
             composite: HashMap::new(),
+            untextured_composite: HashMap::new(),
             cache: GpuCache::default(),
             targets: HashMap::new(),
             uniform_buffer,
@@ -577,6 +582,14 @@ impl WgpuRenderer {
             let sampler = interface.samplers.first()?;
             return Some(self.sampled_for(&draw.textures[0], sampler.kind).group);
         }
+        let untextured = interface.samplers.iter().all(|s| {
+            draw.textures
+                .get(s.unit as usize)
+                .is_none_or(|b| *b == TextureBinding::None)
+        });
+        if untextured && let Some(group) = self.untextured_composite.get(&slot) {
+            return Some(group.clone());
+        }
         let mut views: [Option<wgpu::TextureView>; MAX_TEXTURES] = Default::default();
         for sampler in interface.samplers {
             let unit = sampler.unit as usize;
@@ -586,6 +599,9 @@ impl WgpuRenderer {
         }
         let key = (slot, views);
         if let Some(group) = self.composite.get(&key) {
+            if untextured {
+                self.untextured_composite.insert(slot, group.clone());
+            }
             return Some(group.clone());
         }
         let layout = self.slots[slot].program.composite_layout()?;
@@ -895,6 +911,7 @@ impl WgpuRenderer {
         if self.cache.collect_garbage().1 > 0 {
             // Groups of several textures hold freed ones' views.
             self.composite.clear();
+            self.untextured_composite.clear();
         }
     }
 
