@@ -305,7 +305,8 @@ impl World {
     /// 3. One pass per camera: first the cameras that draw into a
     ///    [`crate::RenderTarget`], then those that draw to the screen, each
     ///    group in insertion order, so a screen pass may sample a texture an
-    ///    earlier pass drew.
+    ///    earlier pass drew. A camera whose target fails
+    ///    [`crate::RenderTarget::check`] is skipped, with one warning.
     /// 4. Each pass clears its viewport (the camera's colour, depth 1), then
     ///    draws the skyboxes ([`crate::EntityKind::Skybox`]), then
     ///    the opaque parts in the world's order, then the transparent
