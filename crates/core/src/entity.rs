@@ -23,14 +23,57 @@ pub struct Model {
     pub mesh: Arc<Mesh>,
     /// Whether it draws into the shadow map (Practice 8; on by default).
     pub cast_shadows: bool,
+    /// Whether [`crate::World::update`] plays its skeleton's animation (the
+    /// course's `animate`; off by default).
+    pub animate: bool,
+    /// Frames a second while it plays (the course's 16).
+    pub fps: f32,
+    /// The animation frame it is drawn at (the course's `currentFrame`),
+    /// `0..last_frame`.
+    pub frame: f32,
+    /// Each bone's parent index, resolved once from the mesh's skeleton.
+    parents: Vec<Option<usize>>,
 }
 
+/// The course's animation speed: 16 frames a second.
+pub const DEFAULT_FPS: f32 = 16.0;
+
 impl Model {
-    /// A model drawing `mesh`, casting shadows.
+    /// A model drawing `mesh`, casting shadows, its animation (if its mesh
+    /// has a skeleton) at frame 0, not playing, at 16 fps.
     pub fn new(mesh: Arc<Mesh>) -> Self {
+        let parents = mesh
+            .skeleton
+            .as_ref()
+            .map(crate::mesh::Skeleton::parent_indices)
+            .unwrap_or_default();
         Self {
             mesh,
             cast_shadows: true,
+            animate: false,
+            fps: DEFAULT_FPS,
+            frame: 0.0,
+            parents,
+        }
+    }
+
+    /// Advances its animation by `dt` seconds when it plays
+    /// ([`crate::animation::advance`]: wrapped past the last frame).
+    pub fn update_animation(&mut self, dt: f32) {
+        if let (true, Some(s)) = (self.animate, &self.mesh.skeleton) {
+            self.frame = crate::animation::advance(self.frame, self.fps, dt, s.last_frame);
+        }
+    }
+
+    /// Writes its bones' final matrices at [`Model::frame`] into `out`
+    /// (cleared; empty without a skeleton). No allocation once `out` has room.
+    pub fn pose_into(&self, out: &mut Vec<glam::Mat4>) {
+        match &self.mesh.skeleton {
+            Some(s) if self.parents.len() == s.bones.len() => {
+                s.pose_into(self.frame, &self.parents, out);
+            }
+            Some(s) => s.pose_into(self.frame, &s.parent_indices(), out),
+            None => out.clear(),
         }
     }
 }

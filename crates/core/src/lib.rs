@@ -18,6 +18,9 @@
 //! emitter is simulated in fixed steps by [`World::update`] from its own
 //! seeded [`Rng`], and drawn as one streamed buffer per camera pass.
 //!
+//! Practice 9's skeletal animation is evaluated in [`animation`]: keys,
+//! bone matrices, the checks, and linear blend skinning on the CPU.
+//!
 //! Practice 8's shadow map is in [`shadow`]: with shadows on
 //! ([`World::set_shadows`]) the frame begins with a depth pass from the first
 //! directional light, which the lighting program's shadow variants read.
@@ -26,6 +29,7 @@
 //! down −Z, matrices are column-major and multiply column vectors (`P · V · M · v`),
 //! projections map depth to the OpenGL clip range `[-w, w]`.
 
+pub mod animation;
 pub mod camera;
 pub mod device;
 pub mod entity;
@@ -45,12 +49,13 @@ pub mod transform;
 pub mod uniforms;
 pub mod world;
 
+pub use animation::SkeletonError;
 pub use camera::{Camera, Projection, Viewport};
 pub use device::{
     Blend, Cull, DepthTest, Device, Draw, DrawParameters, Framebuffer, MAX_TEXTURES, Pass,
     ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
 };
-pub use entity::{Entity, EntityId, EntityKind, Model};
+pub use entity::{DEFAULT_FPS, Entity, EntityId, EntityKind, Model};
 pub use glam;
 pub use gpu_cache::GpuCache;
 pub use light::{Light, LightKind};

@@ -181,7 +181,8 @@ impl World {
     }
 
     /// Advances the world by a frame of `dt` seconds: every entity's update
-    /// hook runs once with `dt`; then the simulation (every emitter, in the
+    /// hook runs once with `dt`; every playing model's animation advances
+    /// (Practice 9, [`crate::Model::update_animation`]); then the simulation (every emitter, in the
     /// world's order) runs the whole fixed steps of
     /// 1/[`World::step_rate`] s that the total time now holds. Steps are
     /// counted from the total, so `update(2.0)` makes the same 120 steps as
@@ -195,6 +196,11 @@ impl World {
         }
         if !(dt.is_finite() && dt > 0.0) {
             return;
+        }
+        for (_, e) in &mut self.entities {
+            if let Some(model) = e.as_model_mut() {
+                model.update_animation(dt);
+            }
         }
         self.time += f64::from(dt);
         let rate = f64::from(self.step_rate);
@@ -442,6 +448,7 @@ impl World {
                 continue;
             };
             self.state.model = e.transform.matrix();
+            model.pose_into(&mut self.state.bone_matrices);
             for part in &model.mesh.parts {
                 let program = crate::ProgramRef::Builtin(crate::Builtin::DepthOnly);
                 let mut parameters = part.material.draw_parameters(pass.viewport, program);
@@ -518,6 +525,7 @@ impl World {
         self.state.projection = Mat4::IDENTITY;
         self.state.view = Mat4::IDENTITY;
         self.state.model = Mat4::from_scale(Vec3::new(2.0, 2.0, 1.0));
+        self.state.bone_matrices.clear();
         self.state.serial = State::next_serial();
         device.begin_pass(&pass, &self.state)?;
         let quad = crate::particles::unit_quad();
@@ -573,6 +581,7 @@ impl World {
             };
             let t = &e.transform;
             self.state.model = Mat4::from_scale_rotation_translation(t.scale, t.rotation, eye);
+            self.state.bone_matrices.clear();
             for part in &sky.mesh.parts {
                 device.draw(&sky_draw(&part.buffer, &part.material, &self.state, pass))?;
             }
@@ -583,6 +592,7 @@ impl World {
                 continue;
             };
             self.state.model = model;
+            pose(e, &mut self.state.bone_matrices);
             let mut p = 0;
             while let Some((buffer, material)) = drawn_part(e, p, pass_index) {
                 let part = p;
@@ -609,6 +619,7 @@ impl World {
                 drawn_part(e, p, pass_index),
             ) {
                 self.state.model = model;
+                pose(e, &mut self.state.bone_matrices);
                 device.draw(&draw_of(buffer, material, &self.state, pass))?;
             }
         }
@@ -640,6 +651,15 @@ impl World {
                 "{enabled} lights are enabled but shaders take {MAX_LIGHTS}: using the first {MAX_LIGHTS}"
             );
         }
+    }
+}
+
+/// Entity `e`'s bone matrices at its frame into `out` (Practice 9; empty
+/// for what has no skeleton).
+fn pose(e: &crate::Entity, out: &mut Vec<Mat4>) {
+    match e.as_model() {
+        Some(model) => model.pose_into(out),
+        None => out.clear(),
     }
 }
 
@@ -997,6 +1017,65 @@ mod tests {
         let (lo, hi) = w.model_bounds().unwrap();
         assert!((lo - Vec3::new(-1.0, 0.0, 2.0)).length() < 1e-6, "{lo}");
         assert!((hi - Vec3::new(0.0, 1.0, 2.0)).length() < 1e-6, "{hi}");
+    }
+
+    #[test]
+    fn a_playing_model_advances_at_its_fps_and_draws_with_its_pose() {
+        use crate::mesh::{Bone, Keyframe, Skeleton};
+        let mut mesh = Mesh::clone(&triangle_mesh(Vec4::ONE));
+        let turn = |frame, angle: f32| Keyframe {
+            frame,
+            value: glam::Quat::from_rotation_z(angle),
+        };
+        mesh.skeleton = Some(Skeleton {
+            last_frame: 10,
+            bones: vec![Bone {
+                name: "root".into(),
+                parent: None,
+                inverse_pose: Mat4::IDENTITY,
+                positions: Vec::new(),
+                rotations: vec![turn(0, 0.0), turn(10, 1.0)],
+                scales: Vec::new(),
+            }],
+        });
+        let mesh = Arc::new(mesh);
+        let mut w = World::new();
+        w.add(camera());
+        let id = w.add(Entity::model("dancer", Arc::clone(&mesh)));
+        w.add(Entity::model("still", triangle_mesh(Vec4::ONE)));
+        w.update(0.5);
+        assert_eq!(
+            w.get(id).unwrap().as_model().unwrap().frame,
+            0.0,
+            "not playing"
+        );
+        w.get_mut(id).unwrap().as_model_mut().unwrap().animate = true;
+        w.update(0.5); // 16 fps: frame 8
+        assert_eq!(w.get(id).unwrap().as_model().unwrap().frame, 8.0);
+        w.update(0.25); // 12: wrapped past 10 to 2
+        assert_eq!(w.get(id).unwrap().as_model().unwrap().frame, 2.0);
+
+        /// Records each draw's bone matrices.
+        #[derive(Default)]
+        struct Bones(Vec<Vec<Mat4>>);
+        impl Device for Bones {
+            type Error = std::convert::Infallible;
+            fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
+                Ok(())
+            }
+            fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
+                self.0.push(draw.state.bone_matrices.clone());
+                Ok(())
+            }
+        }
+        let mut r = Bones::default();
+        w.draw(&mut r).unwrap();
+        let expected = mesh.skeleton.as_ref().unwrap().pose(2.0);
+        assert_eq!(
+            r.0,
+            vec![expected, Vec::new()],
+            "the dancer posed, the still one not"
+        );
     }
 
     #[test]

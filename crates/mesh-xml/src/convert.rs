@@ -171,6 +171,43 @@ impl BoneElement {
 }
 
 impl MeshDocument {
+    /// Core's checks of the skeleton ([`farol_core::mesh::Skeleton::check`]:
+    /// parents, cycles, frame order, at most 64 bones) and, when the file
+    /// has bones, of each buffer's influences on them
+    /// ([`farol_core::animation::check_skin`]); the error with the element
+    /// at fault (`bones`, `bone_indices`, `bone_weights`).
+    pub fn check_skeleton(&self) -> Result<(), (&'static str, farol_core::SkeletonError)> {
+        if self.bones.is_empty() {
+            return Ok(());
+        }
+        let skeleton = Skeleton {
+            last_frame: self.last_frame.unwrap_or(0),
+            bones: self.bones.iter().map(BoneElement::to_bone).collect(),
+        };
+        skeleton.check().map_err(|e| ("bones", e))?;
+        for (i, b) in self.buffers.iter().enumerate() {
+            let (Some(indices), Some(weights)) = (&b.bone_indices, &b.bone_weights) else {
+                continue;
+            };
+            let skin: Vec<VertexSkin> = indices
+                .chunks_exact(4)
+                .zip(weights.chunks_exact(4))
+                .map(|(ix, w)| VertexSkin {
+                    indices: [ix[0], ix[1], ix[2], ix[3]],
+                    weights: [w[0], w[1], w[2], w[3]],
+                })
+                .collect();
+            farol_core::animation::check_skin(&skin, skeleton.bones.len(), i).map_err(|e| {
+                let element = match e {
+                    farol_core::SkeletonError::BoneIndex { .. } => "bone_indices",
+                    _ => "bone_weights",
+                };
+                (element, e)
+            })?;
+        }
+        Ok(())
+    }
+
     /// The core mesh, with texture paths resolved against `base_dir` (the mesh
     /// file's folder). Buffers without normals get smooth ones, with a warning.
     pub fn to_mesh(&self, base_dir: &Path) -> Mesh {

@@ -147,6 +147,10 @@ pub enum ErrorKind {
     /// A bone's keyframe number is not a non-negative integer.
     #[error("frame {0} is not a non-negative whole number")]
     BadFrame(f32),
+    /// The skeleton, or a buffer's influences on it, fail core's checks
+    /// (the message names the bone or the buffer and vertex, and the value).
+    #[error("{0}")]
+    Skeleton(farol_core::SkeletonError),
 }
 
 /// A .msh.xml file could not be loaded.

@@ -43,7 +43,17 @@ pub use write::{NumberStyle, write_document};
 
 /// Parses .msh.xml text; `file` names the source in errors.
 pub fn parse_document(text: &str, file: &Path) -> Result<MeshDocument, LoadError> {
-    parse::parse(text, file)
+    let doc = parse::parse(text, file)?;
+    doc.check_skeleton().map_err(|(element, e)| {
+        LoadError::from(LoadErrorDetails {
+            file: file.to_path_buf(),
+            position: None,
+            buffer: None,
+            element: Some(element.to_owned()),
+            kind: ErrorKind::Skeleton(e),
+        })
+    })?;
+    Ok(doc)
 }
 
 /// The largest .msh.xml file read: 1 GiB, some 30 million vertices with

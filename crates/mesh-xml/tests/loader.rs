@@ -518,3 +518,83 @@ fn mesh_save_and_load_round_trip() {
     assert_eq!(a.material, b.material);
     assert_eq!(mesh.skeleton, back.skeleton);
 }
+
+/// A skeleton core refuses, and influences past it, name the file, the
+/// element, the bone (or the buffer and vertex) and the value.
+#[test]
+fn bad_skeletons_and_influences_name_the_bone_and_the_value() {
+    const I: &str = "<inv_pose>1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1</inv_pose>";
+    let doc = |skin: &str, bones: &str| {
+        format!(
+            "<mesh><buffers><buffer>{TRI}{skin}</buffer></buffers><last_frame>10</last_frame><bones>{bones}</bones></mesh>"
+        )
+    };
+    let bone = |name: &str, parent: Option<&str>, extra: &str| {
+        let parent = parent.map_or(String::new(), |p| format!("<parent>{p}</parent>"));
+        format!("<bone><name>{name}</name>{parent}{I}{extra}</bone>")
+    };
+    let cases = [
+        (
+            doc("", &bone("arm", Some("nobody"), "")),
+            "bones",
+            "bone \"arm\": parent \"nobody\" names no bone",
+        ),
+        (
+            doc(
+                "",
+                &(bone("arm", Some("root"), "") + &bone("root", None, "")),
+            ),
+            "bones",
+            "parent \"root\" is listed after it",
+        ),
+        (
+            doc("", &(bone("a", Some("b"), "") + &bone("b", Some("a"), ""))),
+            "bones",
+            "a → b → a",
+        ),
+        (
+            doc(
+                "",
+                &bone("root", None, "<positions>5,0,0,0,3,0,0,0</positions>"),
+            ),
+            "bones",
+            "<positions>: frame 3 follows frame 5",
+        ),
+        (
+            doc(
+                "<bone_indices>0,-1,-1,-1,1,-1,-1,-1,0,-1,-1,-1</bone_indices><bone_weights>1,0,0,0,1,0,0,0,1,0,0,0</bone_weights>",
+                &bone("root", None, ""),
+            ),
+            "bone_indices",
+            "vertex 1: bone index 1, but the skeleton has 1 bones",
+        ),
+        (
+            doc(
+                "<bone_indices>0,-1,-1,-1,0,-1,-1,-1,0,-1,-1,-1</bone_indices><bone_weights>1,0,0,0,-1,0,0,0,1,0,0,0</bone_weights>",
+                &bone("root", None, ""),
+            ),
+            "bone_weights",
+            "vertex 1: bone weights [-1.0, 0.0, 0.0, 0.0] must each be finite and ≥ 0",
+        ),
+        (
+            doc(
+                "<bone_indices>0,-1,-1,-1,0,-1,-1,-1,0,-1,-1,-1</bone_indices><bone_weights>1,0,0,0,1,0,0,0,0,1,0,0</bone_weights>",
+                &bone("root", None, ""),
+            ),
+            "bone_weights",
+            "vertex 2: bone weights [0.0, 1.0, 0.0, 0.0] sum to 0",
+        ),
+    ];
+    for (text, element, says) in cases {
+        let e = parse_err(&text);
+        let message = e.to_string();
+        assert!(matches!(e.kind, ErrorKind::Skeleton(_)), "{message}");
+        assert_eq!(e.element.as_deref(), Some(element), "{message}");
+        assert!(
+            message.starts_with("fixture.msh.xml: <") && message.contains(says),
+            "{message} should say {says}"
+        );
+    }
+    // The full fixture's skeleton passes.
+    parse(FULL).unwrap().check_skeleton().unwrap();
+}

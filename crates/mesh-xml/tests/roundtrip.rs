@@ -156,11 +156,56 @@ fn document() -> impl Strategy<Value = MeshDocument> {
         proptest::option::of(0u32..1000),
         proptest::collection::vec(bone(), 0..3),
     )
-        .prop_map(|(buffers, last_frame, bones)| MeshDocument {
-            buffers,
-            last_frame,
-            bones,
-            ..Default::default()
+        .prop_map(|(mut buffers, last_frame, mut bones)| {
+            // A skeleton the loader takes (core's checks): unique names,
+            // parents among the bones before, frames that increase; and
+            // influences on it: indices below the bone count, weights ≥ 0
+            // that do not sum to 0 where a bone is named.
+            let names: Vec<String> = (0..bones.len())
+                .map(|i| format!("{}{i}", bones[i].name))
+                .collect();
+            for (i, b) in bones.iter_mut().enumerate() {
+                b.name = names[i].clone();
+                b.parent = b.parent.take().filter(|_| i > 0).map(|p| {
+                    let pick = p.len() % i;
+                    names[pick].clone()
+                });
+                for (per, list) in [(4, &mut b.positions), (5, &mut b.rotations)] {
+                    let mut keys: Vec<Vec<f32>> = list.chunks(per).map(<[f32]>::to_vec).collect();
+                    keys.sort_by(|a, b| a[0].total_cmp(&b[0]));
+                    keys.dedup_by(|a, b| a[0] == b[0]);
+                    *list = keys.concat();
+                }
+            }
+            if !bones.is_empty() {
+                let n = bones.len() as i32;
+                for buffer in &mut buffers {
+                    if let (Some(ix), Some(w)) =
+                        (&mut buffer.bone_indices, &mut buffer.bone_weights)
+                    {
+                        for (ix, w) in ix.chunks_mut(4).zip(w.chunks_mut(4)) {
+                            for k in 0..4 {
+                                if ix[k] >= n {
+                                    ix[k] = -1;
+                                }
+                                w[k] = w[k].abs();
+                            }
+                            let named: f32 = (0..4).filter(|&k| ix[k] >= 0).map(|k| w[k]).sum();
+                            if let Some(k) = (0..4).find(|&k| ix[k] >= 0)
+                                && named <= 0.0
+                            {
+                                w[k] = 1.0;
+                            }
+                        }
+                    }
+                }
+            }
+            MeshDocument {
+                buffers,
+                last_frame,
+                bones,
+                ..Default::default()
+            }
         })
 }
 
