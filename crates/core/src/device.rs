@@ -159,7 +159,7 @@ impl RenderTarget {
         height: u32,
         color: bool,
         depth: bool,
-    ) -> Result<Self, crate::ShadowError> {
+    ) -> Result<Self, FramebufferError> {
         let target = Self::with_attachments(width, height, color, depth);
         target.check()?;
         Ok(target)
@@ -168,17 +168,45 @@ impl RenderTarget {
     /// Whether the target can be made: an attachment, each side 1 to
     /// [`crate::shadow::MAX_TARGET_SIZE`]. [`crate::World::draw`] skips a
     /// camera whose target fails, with one warning.
-    pub fn check(&self) -> Result<(), crate::ShadowError> {
+    pub fn check(&self) -> Result<(), FramebufferError> {
         if !self.color && !self.depth {
-            return Err(crate::ShadowError::NoAttachment);
+            return Err(FramebufferError::NoAttachment);
         }
-        crate::shadow::check_size("framebuffer", self.width, self.height)
+        let max = crate::shadow::MAX_TARGET_SIZE;
+        if (1..=max).contains(&self.width) && (1..=max).contains(&self.height) {
+            Ok(())
+        } else {
+            Err(FramebufferError::Size {
+                width: self.width,
+                height: self.height,
+            })
+        }
     }
 
     /// Its id.
     pub fn id(&self) -> TargetId {
         self.id
     }
+}
+
+/// Why a framebuffer cannot be made ([`RenderTarget::framebuffer`],
+/// [`RenderTarget::check`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FramebufferError {
+    /// Neither a colour nor a depth attachment.
+    #[error("a framebuffer needs a colour or a depth attachment; this one has neither")]
+    NoAttachment,
+    /// A side of 0 or over [`crate::shadow::MAX_TARGET_SIZE`].
+    #[error(
+        "framebuffer size {width} × {height} is out of range: each side must be 1 to {}",
+        crate::shadow::MAX_TARGET_SIZE
+    )]
+    Size {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+    },
 }
 
 /// The course's name for a render target: colour and depth attachments a

@@ -52,8 +52,8 @@ pub mod world;
 pub use animation::SkeletonError;
 pub use camera::{Camera, Projection, Viewport};
 pub use device::{
-    Blend, Cull, DepthTest, Device, Draw, DrawParameters, Framebuffer, MAX_TEXTURES, Pass,
-    ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
+    Blend, Cull, DepthTest, Device, Draw, DrawParameters, Framebuffer, FramebufferError,
+    MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
 };
 pub use entity::{DEFAULT_FPS, Entity, EntityId, EntityKind, Model};
 pub use glam;

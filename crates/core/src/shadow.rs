@@ -42,7 +42,7 @@ pub const COURSE_SHADOW_BIAS: f32 = 0.0009;
 /// wgpu runs on takes 8192.
 pub const MAX_TARGET_SIZE: u32 = 8192;
 
-/// What a shadow or framebuffer setting refuses.
+/// What a shadow setting refuses.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ShadowError {
     /// `left = right`, `bottom = top`, `near ≥ far`, or a value not finite.
@@ -63,21 +63,19 @@ pub enum ShadowError {
         /// Far plane.
         far: f32,
     },
-    /// A shadow map or framebuffer side of 0 or over [`MAX_TARGET_SIZE`].
+    /// A shadow map side of 0 or over [`MAX_TARGET_SIZE`] (a point light's
+    /// six faces side by side included).
     #[error(
         "{what} size {width} × {height} is out of range: each side must be 1 to {MAX_TARGET_SIZE}"
     )]
     Size {
-        /// What was sized (`"shadow map"`, `"framebuffer"`).
+        /// What was sized (`"shadow map"`, or the point light's cube).
         what: &'static str,
         /// Width asked for.
         width: u32,
         /// Height asked for.
         height: u32,
     },
-    /// A framebuffer with neither a colour nor a depth attachment.
-    #[error("a framebuffer needs a colour or a depth attachment; this one has neither")]
-    NoAttachment,
     /// A bias that is negative or not finite.
     #[error("shadow {what} {value} must be a finite number ≥ 0")]
     Bias {
@@ -267,8 +265,9 @@ impl ShadowSettings {
     }
 }
 
-/// Refuses a side of 0 or over [`MAX_TARGET_SIZE`].
-pub fn check_size(what: &'static str, width: u32, height: u32) -> Result<(), ShadowError> {
+/// Refuses a shadow map side of 0 or over [`MAX_TARGET_SIZE`]; `what`
+/// names it.
+fn check_size(what: &'static str, width: u32, height: u32) -> Result<(), ShadowError> {
     if (1..=MAX_TARGET_SIZE).contains(&width) && (1..=MAX_TARGET_SIZE).contains(&height) {
         Ok(())
     } else {
