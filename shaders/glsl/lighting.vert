@@ -7,16 +7,29 @@
 #ifndef FAROL_MAPS
 #define FAROL_MAPS 1
 #endif
+// FAROL_SKINNING (0 unless the backend says 1): Practice 9's skinning, the
+// position and normal blended from zero by the bones' matrices
+// (farol_core::animation::skin; the course starts from the identity).
+#ifndef FAROL_SKINNING
+#define FAROL_SKINNING 0
+#endif
 
 uniform mat4 mvp;
 uniform mat4 modelView;
 uniform mat3 normalMatrix;
+#if FAROL_SKINNING
+uniform mat4 animMatrices[MAX_BONES];
+#endif
 
 in vec3 vpos;
 in vec2 vtex;
 in vec3 vnormal;
 in vec3 vtangent; // zero where the buffer has no tangents (then unused)
 in vec4 vcolor;   // white where the buffer has no colours
+#if FAROL_SKINNING
+in ivec4 vboneIndices; // -1: an unused slot
+in vec4 vboneWeights;
+#endif
 
 out vec3 fpos;     // eye-space position P
 out vec3 fnormal;  // eye-space normal, normalized here and again per fragment
@@ -28,13 +41,34 @@ out vec2 ftex;
 flat out vec4 fcolor; // one colour a triangle: farol writes the same to all three
 
 void main() {
-    fpos = (modelView * vec4(vpos, 1.0)).xyz;
-    fnormal = normalize(normalMatrix * vnormal);
+#if FAROL_SKINNING
+    // Linear blend skinning from zero (a vertex naming no bone: identity).
+    mat4 skin = mat4(0.0);
+    bool bound = false;
+    for (int k = 0; k < 4; ++k) {
+        if (vboneIndices[k] >= 0) {
+            skin += vboneWeights[k] * animMatrices[vboneIndices[k]];
+            bound = true;
+        }
+    }
+    if (!bound) {
+        skin = mat4(1.0);
+    }
+    vec3 p = (skin * vec4(vpos, 1.0)).xyz;
+    vec3 n = normalize(transpose(inverse(mat3(skin))) * vnormal);
+    vec3 t = mat3(skin) * vtangent;
+#else
+    vec3 p = vpos;
+    vec3 n = vnormal;
+    vec3 t = vtangent;
+#endif
+    fpos = (modelView * vec4(p, 1.0)).xyz;
+    fnormal = normalize(normalMatrix * n);
 #if FAROL_MAPS
-    ftangent = normalMatrix * vtangent;
-    fobject = vpos;
+    ftangent = normalMatrix * t;
+    fobject = p;
 #endif
     ftex = vtex;
     fcolor = vcolor;
-    gl_Position = mvp * vec4(vpos, 1.0);
+    gl_Position = mvp * vec4(p, 1.0);
 }

@@ -6,8 +6,11 @@
 //
 // The members of `Uniforms` are those of farol_core::program::LIGHTING, in its
 // order and with its names (crates/core/src/program.rs); the backend checks
-// them against naga's reflection of this file when it creates the shader. MAX_LIGHTS is not
-// written here: the backend prepends `const MAX_LIGHTS: u32 = …;` from farol-core.
+// them against naga's reflection of this file when it creates the shader. MAX_LIGHTS and
+// MAX_BONES are not written here: the backend prepends them from farol-core.
+// `#if FAROL_SKINNING` lines are resolved by farol-wgpu (farol_wgpu::preprocess)
+// for the skinned variants (farol_core::program::SKINNED_LIGHTING): what an
+// override cannot change, the block's members and vs_main's inputs.
 
 struct Light {
     vector: vec4<f32>,   // eye space: (direction toward the light, 0) or (position, 1)
@@ -38,6 +41,9 @@ struct Uniforms {
     pointShadowNear: f32,   // the cube faces' near and far planes
     pointShadowFar: f32,
     pointShadowBias: f32,   // world units of distance
+#if FAROL_SKINNING
+    animMatrices: array<mat4x4<f32>, MAX_BONES>, // each bone's final matrix (Practice 9)
+#endif
     lights: array<Light, MAX_LIGHTS>,
 }
 
@@ -82,18 +88,55 @@ struct VertexOut {
 }
 
 @vertex
+#if FAROL_SKINNING
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>, @location(3) vtangent: vec3<f32>, @location(4) vboneIndices: vec4<i32>, @location(5) vboneWeights: vec4<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
+    // Linear blend skinning from zero (a vertex naming no bone: identity),
+    // farol_core::animation::skin; the course starts from the identity.
+    var skin = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    var bound = false;
+    for (var k = 0; k < 4; k++) {
+        if (vboneIndices[k] >= 0) {
+            skin += u.animMatrices[vboneIndices[k]] * vboneWeights[k];
+            bound = true;
+        }
+    }
+    if (!bound) {
+        skin = mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
+    }
+    let s3 = mat3x3<f32>(skin[0].xyz, skin[1].xyz, skin[2].xyz);
+    let p = (skin * vec4<f32>(vpos, 1.0)).xyz;
+    let n = normalize(transpose(inverse3(s3)) * vnormal);
+    let t = s3 * vtangent;
+#else
 fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>, @location(3) vtangent: vec3<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
+    let p = vpos;
+    let n = vnormal;
+    let t = vtangent;
+#endif
     var out: VertexOut;
-    out.fpos = (u.modelView * vec4<f32>(vpos, 1.0)).xyz;
-    out.fnormal = normalize(u.normalMatrix * vnormal);
-    out.ftangent = u.normalMatrix * vtangent;
-    out.fobject = vpos;
+    out.fpos = (u.modelView * vec4<f32>(p, 1.0)).xyz;
+    out.fnormal = normalize(u.normalMatrix * n);
+    out.ftangent = u.normalMatrix * t;
+    out.fobject = p;
     out.ftex = vtex;
     out.fcolor = vcolor;
-    let clip = u.mvp * vec4<f32>(vpos, 1.0);
+    let clip = u.mvp * vec4<f32>(p, 1.0);
     // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
     out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
     return out;
+}
+
+// The inverse of a 3 × 3 matrix (WGSL has none): the adjugate over the
+// determinant, as glam's Mat3::inverse.
+fn inverse3(m: mat3x3<f32>) -> mat3x3<f32> {
+    let a = m[0];
+    let b = m[1];
+    let c = m[2];
+    let r0 = cross(b, c);
+    let r1 = cross(c, a);
+    let r2 = cross(a, b);
+    let inv_det = 1.0 / dot(r2, c);
+    return transpose(mat3x3<f32>(r0 * inv_det, r1 * inv_det, r2 * inv_det));
 }
 
 // lighting::shadow_visibility: the share of the map's taps that see the light.

@@ -69,7 +69,15 @@ fn expected(interface: &ProgramInterface) -> BTreeMap<String, String> {
     let mut m: BTreeMap<String, String> = interface
         .uniforms
         .iter()
-        .map(|id| (id.decl().name.to_owned(), id.ty().glsl().to_owned()))
+        .map(|id| {
+            let d = id.decl();
+            let ty = if d.len > 1 {
+                format!("{}[{}]", d.ty.glsl(), d.len)
+            } else {
+                d.ty.glsl().to_owned()
+            };
+            (d.name.to_owned(), ty)
+        })
         .chain(
             interface
                 .samplers
@@ -103,15 +111,18 @@ fn expected_attributes(interface: &ProgramInterface) -> Vec<(u32, String)> {
 
 /// naga's GLSL front end reads Vulkan-flavoured GLSL: give it the version it
 /// knows, a binding for each plain uniform (it wants one), core's MAX_LIGHTS
-/// (as the GL backend does), and — since it does not implement combined
+/// and MAX_BONES and the program's own `#define`s (as the GL backend does), and — since it does not implement combined
 /// samplers — `sampler2D x` as a `texture2D x` plus a separate sampler (and
 /// `samplerCube x` as a `textureCube x`).
 /// Nothing else of the source changes.
-fn parse_glsl(stage: naga::ShaderStage, source: &str) -> naga::Module {
+fn parse_glsl(stage: naga::ShaderStage, source: &str, defines: &str) -> naga::Module {
     let mut binding = 0;
     let mut text = source.replacen(
         "#version 330 core",
-        &format!("#version 450 core\n#define MAX_LIGHTS {MAX_LIGHTS}"),
+        &format!(
+            "#version 450 core\n#define MAX_LIGHTS {MAX_LIGHTS}\n#define MAX_BONES {}\n{defines}",
+            farol_core::uniforms::MAX_BONES
+        ),
         1,
     );
     for line in source.lines() {
@@ -197,10 +208,11 @@ fn glsl_declares_exactly_each_interface() {
         let interface = program.interface();
         let (vertex, fragment) = farol_gl::builtin_sources(program);
         let mut found = BTreeMap::new();
-        let vs = parse_glsl(naga::ShaderStage::Vertex, vertex.text);
+        let defines = farol_gl::builtin_defines(program);
+        let vs = parse_glsl(naga::ShaderStage::Vertex, vertex.text, &defines);
         glsl_declarations(&vs, &mut found);
         glsl_declarations(
-            &parse_glsl(naga::ShaderStage::Fragment, fragment.text),
+            &parse_glsl(naga::ShaderStage::Fragment, fragment.text, &defines),
             &mut found,
         );
         assert_eq!(found, expected(interface), "{}", vertex.file);
@@ -228,7 +240,7 @@ fn wgsl_declares_exactly_each_interface() {
     for program in Builtin::ALL {
         let interface = program.interface();
         let (file, source) = farol_wgpu::builtin_source(program);
-        let text = farol_wgpu::with_defines(source);
+        let text = farol_wgpu::with_defines(&source);
         let module = naga::front::wgsl::parse_str(&text).unwrap();
         let mut found = BTreeMap::new();
         for (_, var) in module.global_variables.iter() {
@@ -262,7 +274,7 @@ fn wgsl_declares_exactly_each_interface() {
             "{file}"
         );
         // And the backend's own check, the one run when a program is made.
-        farol_wgpu::check_interface(interface, file, source).unwrap();
+        farol_wgpu::check_interface(interface, file, &source).unwrap();
     }
 }
 

@@ -109,7 +109,11 @@ pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSou
         farol_core::Builtin::Lighting
         | farol_core::Builtin::LightingMaps
         | farol_core::Builtin::LightingShadows
-        | farol_core::Builtin::LightingMapsShadows => (LIGHTING_VERT, LIGHTING_FRAG),
+        | farol_core::Builtin::LightingMapsShadows
+        | farol_core::Builtin::Skinned
+        | farol_core::Builtin::SkinnedMaps
+        | farol_core::Builtin::SkinnedShadows
+        | farol_core::Builtin::SkinnedMapsShadows => (LIGHTING_VERT, LIGHTING_FRAG),
         farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
         farol_core::Builtin::DepthOnly => (DEPTH_VERT, DEPTH_FRAG),
         farol_core::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),

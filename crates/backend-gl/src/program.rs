@@ -71,7 +71,10 @@ pub fn with_defines(text: &str) -> String {
 /// [`with_defines`], and `extra` (whole `#define` lines, as
 /// [`builtin_defines`] gives) after it.
 pub fn with_defines_and(text: &str, extra: &str) -> String {
-    let define = format!("#define MAX_LIGHTS {MAX_LIGHTS}\n{extra}");
+    let define = format!(
+        "#define MAX_LIGHTS {MAX_LIGHTS}\n#define MAX_BONES {}\n{extra}",
+        farol_core::uniforms::MAX_BONES
+    );
     match text.split_once('\n') {
         Some((version, rest)) if version.trim_start().starts_with("#version") => {
             format!("{version}\n{define}#line 2\n{rest}")
@@ -81,13 +84,17 @@ pub fn with_defines_and(text: &str, extra: &str) -> String {
 }
 
 /// The `#define` lines a built-in program is compiled with besides core's:
-/// `FAROL_MAPS` and `FAROL_SHADOWS`, 0 or 1, for the lighting program's
-/// variants ([`farol_core::Builtin::constants`]), none for the others.
+/// `FAROL_MAPS`, `FAROL_SHADOWS` ([`farol_core::Builtin::constants`]) and
+/// `FAROL_SKINNING` ([`farol_core::Builtin::skinned`]), 0 or 1, for the
+/// lighting program's variants, none for the others.
 pub fn builtin_defines(program: farol_core::Builtin) -> String {
+    let skinning = program.skinned().map(|on| ("FAROL_SKINNING", on));
     program
         .constants()
         .iter()
-        .map(|(name, on)| format!("#define {name} {}\n", u8::from(*on)))
+        .copied()
+        .chain(skinning)
+        .map(|(name, on)| format!("#define {name} {}\n", u8::from(on)))
         .collect()
 }
 

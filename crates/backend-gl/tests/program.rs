@@ -63,12 +63,22 @@ fn each_builtin_program_declares_exactly_its_interface() {
         let interface = builtin.interface();
         let program = GlProgram::builtin(ctx.gl.clone(), builtin).unwrap();
         // GL reports struct-array members one by one: lights[0].vector, ...
+        // An array is reported once, as `name[0]` with its size: each
+        // element counts (the skinned variants' animMatrices[64]).
         let active: BTreeSet<(String, u32)> = program
             .active_uniforms()
             .into_iter()
-            .map(|(name, ty, size)| {
-                assert_eq!(size, 1, "{name}");
-                (name, ty)
+            .flat_map(|(name, ty, size)| {
+                let base = name.strip_suffix("[0]").filter(|_| size > 1);
+                match base {
+                    Some(base) => (0..size)
+                        .map(|i| (format!("{base}[{i}]"), ty))
+                        .collect::<Vec<_>>(),
+                    None => {
+                        assert_eq!(size, 1, "{name}");
+                        vec![(name, ty)]
+                    }
+                }
             })
             .collect();
         let expected: BTreeSet<(String, u32)> = interface

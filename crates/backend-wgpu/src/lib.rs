@@ -40,7 +40,7 @@ pub use error::WgpuError;
 pub use layout::{check_interface, check_uniform_layout};
 pub use offscreen::OffscreenRenderer;
 pub use program::{PipelineStates, WgpuProgram};
-pub use renderer::{WgpuRenderer, builtin_source};
+pub use renderer::{WgpuRenderer, builtin_file, builtin_source};
 pub use target::OffscreenTarget;
 pub use texture::load_image;
 
@@ -67,10 +67,49 @@ pub const DEPTH_VIEW_WGSL: &str = include_str!("../../../shaders/wgsl/depth_view
 /// Its file name, for errors.
 pub const DEPTH_VIEW_WGSL_FILE: &str = "shaders/wgsl/depth_view.wgsl";
 
-/// `source` with `const MAX_LIGHTS: u32 = …;` from farol-core prepended.
+/// `source` with `const MAX_LIGHTS: u32 = …;` and `const MAX_BONES: u32 =
+/// …;` from farol-core prepended.
 pub fn with_defines(source: &str) -> String {
     format!(
-        "const MAX_LIGHTS: u32 = {}u;\n{source}",
-        farol_core::MAX_LIGHTS
+        "const MAX_LIGHTS: u32 = {}u;\nconst MAX_BONES: u32 = {}u;\n{source}",
+        farol_core::MAX_LIGHTS,
+        farol_core::uniforms::MAX_BONES
     )
+}
+
+/// Resolves a WGSL source's `#if NAME`, `#else` and `#endif` lines (each
+/// alone on its line, nestable) for the `switches` given, keeping the lines
+/// of the branches that hold and blank lines in place of the others (so
+/// that naga's line numbers stay the file's). A name not given is off. WGSL
+/// has `override`s for values; these lines are for what an override cannot
+/// change, a struct's members or an entry point's inputs (the skinned
+/// lighting program's `animMatrices` and bone attributes).
+pub fn preprocess(source: &str, switches: &[(&str, bool)]) -> String {
+    let mut out = String::with_capacity(source.len());
+    // Per open #if: (this branch holds, some enclosing branch is off).
+    let mut stack: Vec<(bool, bool)> = Vec::new();
+    let live = |stack: &[(bool, bool)]| stack.last().is_none_or(|&(on, off)| on && !off);
+    for line in source.lines() {
+        let t = line.trim();
+        if let Some(name) = t.strip_prefix("#if ") {
+            let parent_off = !live(&stack);
+            let on = switches.iter().any(|(n, v)| *n == name.trim() && *v);
+            stack.push((on, parent_off));
+            out.push('\n');
+        } else if t == "#else" {
+            if let Some(top) = stack.last_mut() {
+                top.0 = !top.0;
+            }
+            out.push('\n');
+        } else if t == "#endif" {
+            stack.pop();
+            out.push('\n');
+        } else {
+            if live(&stack) {
+                out.push_str(line);
+            }
+            out.push('\n');
+        }
+    }
+    out
 }

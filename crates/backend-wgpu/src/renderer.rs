@@ -260,18 +260,34 @@ fn cube_group(
     sampler_group(device, &layouts.cube, sampler, view, "farol cube map")
 }
 
-/// The WGSL source and file name of a built-in program.
-pub fn builtin_source(program: Builtin) -> (&'static str, &'static str) {
+/// The WGSL source and file name of a built-in program, as shipped (its
+/// `#if` lines unresolved: [`builtin_source`] resolves them).
+pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
     match program {
         Builtin::Lighting
         | Builtin::LightingMaps
         | Builtin::LightingShadows
-        | Builtin::LightingMapsShadows => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
+        | Builtin::LightingMapsShadows
+        | Builtin::Skinned
+        | Builtin::SkinnedMaps
+        | Builtin::SkinnedShadows
+        | Builtin::SkinnedMapsShadows => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
         Builtin::Unlit => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
         Builtin::DepthOnly => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
         Builtin::DepthView => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }
+}
+
+/// The WGSL file name and source of a built-in program, its `#if
+/// FAROL_SKINNING` lines resolved for the variant ([`crate::preprocess`]).
+pub fn builtin_source(program: Builtin) -> (&'static str, String) {
+    let (file, source) = builtin_file(program);
+    let skinning = program.skinned() == Some(true);
+    (
+        file,
+        crate::preprocess(source, &[("FAROL_SKINNING", skinning)]),
+    )
 }
 
 impl WgpuRenderer {
@@ -283,7 +299,7 @@ impl WgpuRenderer {
             .iter()
             .map(|&b| {
                 let (file, source) = builtin_source(b);
-                WgpuProgram::new(gpu, b.interface(), file, source)
+                WgpuProgram::new(gpu, b.interface(), file, &source)
                     .map(|p| Slot::new(p.specialized(b.constants())))
             })
             .collect::<Result<Vec<_>, _>>()?;

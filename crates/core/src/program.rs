@@ -363,45 +363,85 @@ pub const POINT_SHADOW_SAMPLER: SamplerDecl = SamplerDecl {
 /// Practice 8). Shipped as `shaders/{glsl,wgsl}/lighting.*`.
 pub static LIGHTING: ProgramInterface = ProgramInterface::new(
     "lighting",
-    &[
-        UniformId::MVP,
-        UniformId::MODEL_VIEW,
-        UniformId::NORMAL_MATRIX,
-        UniformId::AMBIENT,
-        UniformId::NUM_LIGHTS,
-        UniformId::MATERIAL_COLOR,
-        UniformId::SHININESS,
-        UniformId::USE_TEXTURE,
-        UniformId::USE_NORMAL_TEXTURE,
-        UniformId::USE_REFLECT_TEXTURE,
-        UniformId::USE_REFRACT_TEXTURE,
-        UniformId::REFRACT_COEF,
-        UniformId::EYE_TO_WORLD,
-        UniformId::SHADOW_MATRIX,
-        UniformId::SHADOW_LIGHT,
-        UniformId::SHADOW_BIAS,
-        UniformId::SHADOW_SLOPE_BIAS,
-        UniformId::SHADOW_PCF,
-        UniformId::POINT_SHADOW_LIGHT,
-        UniformId::POINT_SHADOW_NEAR,
-        UniformId::POINT_SHADOW_FAR,
-        UniformId::POINT_SHADOW_BIAS,
-    ],
+    &LIGHTING_UNIFORMS,
     true,
-    &[
-        COLOR_SAMPLER,
-        NORMAL_SAMPLER,
-        REFLECT_SAMPLER,
-        REFRACT_SAMPLER,
-        CUBE_SAMPLER,
-        SHADOW_SAMPLER,
-        POINT_SHADOW_SAMPLER,
-    ],
+    &LIGHTING_SAMPLERS,
     &[
         Attribute::Position,
         Attribute::Texcoord,
         Attribute::Normal,
         Attribute::Tangent,
+        Attribute::Color,
+    ],
+    true,
+);
+
+/// The lighting program's uniforms, in its block's order.
+const LIGHTING_UNIFORMS: [UniformId; 22] = [
+    UniformId::MVP,
+    UniformId::MODEL_VIEW,
+    UniformId::NORMAL_MATRIX,
+    UniformId::AMBIENT,
+    UniformId::NUM_LIGHTS,
+    UniformId::MATERIAL_COLOR,
+    UniformId::SHININESS,
+    UniformId::USE_TEXTURE,
+    UniformId::USE_NORMAL_TEXTURE,
+    UniformId::USE_REFLECT_TEXTURE,
+    UniformId::USE_REFRACT_TEXTURE,
+    UniformId::REFRACT_COEF,
+    UniformId::EYE_TO_WORLD,
+    UniformId::SHADOW_MATRIX,
+    UniformId::SHADOW_LIGHT,
+    UniformId::SHADOW_BIAS,
+    UniformId::SHADOW_SLOPE_BIAS,
+    UniformId::SHADOW_PCF,
+    UniformId::POINT_SHADOW_LIGHT,
+    UniformId::POINT_SHADOW_NEAR,
+    UniformId::POINT_SHADOW_FAR,
+    UniformId::POINT_SHADOW_BIAS,
+];
+
+/// The lighting program's samplers.
+const LIGHTING_SAMPLERS: [SamplerDecl; 7] = [
+    COLOR_SAMPLER,
+    NORMAL_SAMPLER,
+    REFLECT_SAMPLER,
+    REFRACT_SAMPLER,
+    CUBE_SAMPLER,
+    SHADOW_SAMPLER,
+    POINT_SHADOW_SAMPLER,
+];
+
+/// The lighting program's uniforms and, last, `animMatrices` (Practice 9).
+const SKINNED_UNIFORMS: [UniformId; 23] = {
+    let mut u = [UniformId::MVP; 23];
+    let mut i = 0;
+    while i < LIGHTING_UNIFORMS.len() {
+        u[i] = LIGHTING_UNIFORMS[i];
+        i += 1;
+    }
+    u[22] = UniformId::ANIM_MATRICES;
+    u
+};
+
+/// The lighting program skinned (Practice 9): [`LIGHTING`] with
+/// `animMatrices[MAX_BONES]` and the bone influences, each vertex's
+/// position and normal blended from zero by its bones' matrices
+/// ([`crate::animation::skin`]). The same sources as [`LIGHTING`], with
+/// `FAROL_SKINNING` on.
+pub static SKINNED_LIGHTING: ProgramInterface = ProgramInterface::new(
+    "lighting-skinned",
+    &SKINNED_UNIFORMS,
+    true,
+    &LIGHTING_SAMPLERS,
+    &[
+        Attribute::Position,
+        Attribute::Texcoord,
+        Attribute::Normal,
+        Attribute::Tangent,
+        Attribute::BoneIndices,
+        Attribute::BoneWeights,
         Attribute::Color,
     ],
     true,
@@ -490,6 +530,15 @@ pub enum Builtin {
     LightingShadows,
     /// [`LIGHTING`] with both.
     LightingMapsShadows,
+    /// [`SKINNED_LIGHTING`]: a skinned buffer of a model with a skeleton,
+    /// neither the maps nor the shadow maps.
+    Skinned,
+    /// [`SKINNED_LIGHTING`] with the maps.
+    SkinnedMaps,
+    /// [`SKINNED_LIGHTING`] with the shadow maps.
+    SkinnedShadows,
+    /// [`SKINNED_LIGHTING`] with both.
+    SkinnedMapsShadows,
     /// [`UNLIT`].
     Unlit,
     /// [`DEPTH_ONLY`].
@@ -502,11 +551,15 @@ pub enum Builtin {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 8] = [
+    pub const ALL: [Builtin; 12] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
         Self::LightingMapsShadows,
+        Self::Skinned,
+        Self::SkinnedMaps,
+        Self::SkinnedShadows,
+        Self::SkinnedMapsShadows,
         Self::Unlit,
         Self::DepthOnly,
         Self::Skybox,
@@ -523,6 +576,32 @@ impl Builtin {
         }
     }
 
+    /// This lighting variant skinned (Practice 9); the others as they are.
+    pub fn skinned_variant(self) -> Self {
+        match self {
+            Self::Lighting => Self::Skinned,
+            Self::LightingMaps => Self::SkinnedMaps,
+            Self::LightingShadows => Self::SkinnedShadows,
+            Self::LightingMapsShadows => Self::SkinnedMapsShadows,
+            other => other,
+        }
+    }
+
+    /// For the lighting program, whether this variant skins
+    /// (`FAROL_SKINNING`); `None` for the others.
+    pub fn skinned(self) -> Option<bool> {
+        match self {
+            Self::Lighting
+            | Self::LightingMaps
+            | Self::LightingShadows
+            | Self::LightingMapsShadows => Some(false),
+            Self::Skinned | Self::SkinnedMaps | Self::SkinnedShadows | Self::SkinnedMapsShadows => {
+                Some(true)
+            }
+            _ => None,
+        }
+    }
+
     /// Its interface.
     pub fn interface(self) -> &'static ProgramInterface {
         match self {
@@ -530,6 +609,9 @@ impl Builtin {
             | Self::LightingMaps
             | Self::LightingShadows
             | Self::LightingMapsShadows => &LIGHTING,
+            Self::Skinned | Self::SkinnedMaps | Self::SkinnedShadows | Self::SkinnedMapsShadows => {
+                &SKINNED_LIGHTING
+            }
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::Skybox => &SKYBOX,
@@ -549,6 +631,9 @@ impl Builtin {
             Self::LightingMaps => "lighting-maps",
             Self::LightingShadows => "lighting-shadows",
             Self::LightingMapsShadows => "lighting-maps-shadows",
+            Self::SkinnedMaps => "lighting-skinned-maps",
+            Self::SkinnedShadows => "lighting-skinned-shadows",
+            Self::SkinnedMapsShadows => "lighting-skinned-maps-shadows",
             _ => self.interface().name,
         }
     }
@@ -557,8 +642,13 @@ impl Builtin {
     /// maps in (`FAROL_MAPS`); `None` for the others.
     pub fn maps(self) -> Option<bool> {
         match self {
-            Self::Lighting | Self::LightingShadows => Some(false),
-            Self::LightingMaps | Self::LightingMapsShadows => Some(true),
+            Self::Lighting | Self::LightingShadows | Self::Skinned | Self::SkinnedShadows => {
+                Some(false)
+            }
+            Self::LightingMaps
+            | Self::LightingMapsShadows
+            | Self::SkinnedMaps
+            | Self::SkinnedMapsShadows => Some(true),
             _ => None,
         }
     }
@@ -567,21 +657,30 @@ impl Builtin {
     /// shadow map in (`FAROL_SHADOWS`); `None` for the others.
     pub fn shadows(self) -> Option<bool> {
         match self {
-            Self::Lighting | Self::LightingMaps => Some(false),
-            Self::LightingShadows | Self::LightingMapsShadows => Some(true),
+            Self::Lighting | Self::LightingMaps | Self::Skinned | Self::SkinnedMaps => Some(false),
+            Self::LightingShadows
+            | Self::LightingMapsShadows
+            | Self::SkinnedShadows
+            | Self::SkinnedMapsShadows => Some(true),
             _ => None,
         }
     }
 
     /// The compile-time switches this variant is built with, `(name, on)`:
     /// `#define NAME 0|1` in GLSL, `override NAME: bool` in WGSL. Empty for
-    /// the programs without variants.
+    /// the programs without variants. (Skinning changes the uniform block,
+    /// which a WGSL `override` cannot: it is [`Builtin::skinned`], a
+    /// `#define FAROL_SKINNING` in GLSL and a `#if` farol-wgpu resolves.)
     pub fn constants(self) -> &'static [(&'static str, bool)] {
         match self {
             Self::Lighting => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", false)],
             Self::LightingMaps => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
             Self::LightingShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
             Self::LightingMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
+            Self::Skinned => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", false)],
+            Self::SkinnedMaps => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
+            Self::SkinnedShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
+            Self::SkinnedMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
             Self::Unlit | Self::DepthOnly | Self::Skybox | Self::DepthView => &[],
         }
     }

@@ -722,7 +722,14 @@ fn draw_of<'a>(
     state: &'a State,
     pass: &Pass,
 ) -> Draw<'a> {
-    let program = material.program(state);
+    let mut program = material.program(state);
+    // A skinned buffer of a posed model: the lighting program's skinned variant.
+    if let crate::ProgramRef::Builtin(b) = program
+        && !state.bone_matrices.is_empty()
+        && geometry.skin().is_some()
+    {
+        program = crate::ProgramRef::Builtin(b.skinned_variant());
+    }
     let mut textures = material.textures();
     if let crate::ProgramRef::Builtin(b) = program
         && b.shadows() == Some(true)

@@ -11,7 +11,8 @@ use farol_core::lighting::{
 };
 use farol_core::program::{
     CUBE_SAMPLER, DEPTH_ONLY, DEPTH_VIEW, LIGHTING, NORMAL_SAMPLER, POINT_SHADOW_SAMPLER,
-    ProgramInterface, REFLECT_SAMPLER, REFRACT_SAMPLER, SHADOW_SAMPLER, SKY_DEPTH, SKYBOX, UNLIT,
+    ProgramInterface, REFLECT_SAMPLER, REFRACT_SAMPLER, SHADOW_SAMPLER, SKINNED_LIGHTING,
+    SKY_DEPTH, SKYBOX, UNLIT,
 };
 use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
@@ -232,6 +233,46 @@ fn shadow_of(
     Some((light, visibility))
 }
 
+/// The lighting program's skinned variants (Practice 9): the vertex's
+/// position, normal and tangent through its bones' matrices
+/// ([`farol_core::animation::skin`], from zero), then [`Lighting`]'s
+/// vertex stage; `shadows`: the variants with the shadow maps.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Skinned {
+    /// With the shadow maps.
+    pub shadows: bool,
+}
+
+impl CpuProgram for Skinned {
+    fn interface(&self) -> &'static ProgramInterface {
+        &SKINNED_LIGHTING
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let bones: [farol_core::glam::Mat4; farol_core::uniforms::MAX_BONES] =
+            std::array::from_fn(|i| u.mat4(UniformId::anim_matrix(i)));
+        let m = farol_core::animation::skin_matrix(&input.skin, &bones);
+        let (position, normal) = farol_core::animation::skin(
+            &input.skin,
+            &bones,
+            input.vertex.position,
+            input.vertex.normal,
+        );
+        let skinned = VertexInput {
+            vertex: Vertex {
+                position,
+                normal,
+                ..input.vertex
+            },
+            tangent: farol_core::glam::Mat3::from_mat4(m) * input.tangent,
+            ..*input
+        };
+        Lighting.vertex(u, &skinned)
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        lighting_fragment(resources, input, self.shadows)
+    }
+}
+
 /// `pointShadowLight` and its visibility ([`point_shadow_visibility`]) at
 /// this fragment, when the cube is on unit 6.
 fn point_shadow_of(resources: &Resources<'_>, input: &FragmentInput) -> Option<(usize, f32)> {
@@ -409,6 +450,8 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
     match program {
         Builtin::Lighting | Builtin::LightingMaps => &Lighting,
         Builtin::LightingShadows | Builtin::LightingMapsShadows => &LightingShadows,
+        Builtin::Skinned | Builtin::SkinnedMaps => &Skinned { shadows: false },
+        Builtin::SkinnedShadows | Builtin::SkinnedMapsShadows => &Skinned { shadows: true },
         Builtin::DepthView => &DepthView,
         Builtin::Unlit => &Unlit,
         Builtin::DepthOnly => &DepthOnly,
