@@ -44,6 +44,8 @@ pub struct RecordedDraw {
     pub shadow_map: Option<farol_core::RenderTarget>,
     /// The point light's cube shadow map it reads (unit 6).
     pub point_shadow_map: Option<farol_core::RenderTarget>,
+    /// Its model's bone matrices (Practice 9; empty without a skeleton).
+    pub bones: Vec<farol_core::glam::Mat4>,
 }
 
 /// A device that draws nothing and records every pass and draw.
@@ -92,6 +94,7 @@ impl Device for RecordingRenderer {
             parameters: draw.parameters,
             program: draw.program,
             uniforms,
+            bones: draw.state.bone_matrices.clone(),
             target: self
                 .passes
                 .last()

@@ -5,7 +5,8 @@
 //! printed, not asserted: those allocations are wgpu-core's own). Every
 //! path is measured with a streamed buffer rewritten every frame too, and
 //! on Practice 6's scene, whose two emitters stream their particles, and on
-//! Practice 8's, whose frames begin with a shadow pass.
+//! Practice 8's, whose frames begin with a shadow pass, and Practice 9's,
+//! whose model is posed every frame.
 //!
 //! Counted by a global allocator that counts only on the measuring thread.
 
@@ -288,4 +289,39 @@ fn steady_shadow_frames_do_not_allocate() {
         "the wgpu draw path allocates per shadow frame"
     );
     assert_eq!(gl_frame, 0, "the GL draw path allocates per shadow frame");
+}
+
+/// Practice 9's scene: the tentacle playing, its bones posed every frame.
+fn skinned_world() -> World {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p9/p9.toml");
+    let mut file = farol_scene::SceneFile::load(&scene).unwrap();
+    file.render.size = [160, 120];
+    file.build(&scene, 1.0).unwrap().world
+}
+
+#[test]
+fn steady_skinned_frames_do_not_allocate() {
+    let mut world = skinned_world();
+    let mut null = farol_bench::NullRenderer::default();
+    let core = steady(&mut world, |w| w.draw(&mut null).unwrap());
+
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
+    let (wgpu_record, _) = wgpu_steady(&mut wgpu, &target, &mut skinned_world());
+
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
+    let gl_frame = steady(&mut skinned_world(), |w| gl.render(w, &target).unwrap());
+    println!(
+        "allocations over {MEASURED} frames of p9 (five bones posed each): core {core}, \
+         wgpu recording {wgpu_record}, gl {gl_frame}"
+    );
+    assert_eq!(core, 0, "core allocates per skinned frame");
+    assert_eq!(
+        wgpu_record, 0,
+        "the wgpu draw path allocates per skinned frame"
+    );
+    assert_eq!(gl_frame, 0, "the GL draw path allocates per skinned frame");
 }

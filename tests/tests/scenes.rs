@@ -167,6 +167,20 @@ fn cases() -> Vec<Case> {
             tolerance: 4,
         });
     }
+    // Practice 9: the tentacle at frames 10 and 27.5 (16 fps), its bones'
+    // matrices from core and the mesh skinned on the CPU by the oracle.
+    for frame in [10.0f32, 27.5] {
+        let name = format!("p9-f{frame}");
+        cases.push(Case {
+            golden: practices.join(format!("p9/golden/{name}.png")),
+            name,
+            file: practices.join("p9/p9.toml"),
+            time: frame / 16.0,
+            size: Some([320, 240]),
+            layered: false,
+            tolerance: 2,
+        });
+    }
     cases
 }
 
@@ -180,8 +194,8 @@ struct Row {
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
 /// lighting off, culling off, depth writes off, depth only, texture
 /// minification, the real bunny, and the shadow map's PCF, slope-scaled
-/// bias and point light; then Practices 6, 7 and 8 at two times each.
-const SCENE_COUNT: usize = 29;
+/// bias and point light; then Practices 6, 7, 8 and 9 at two times each.
+const SCENE_COUNT: usize = 31;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -278,8 +292,10 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         // End to end: the expected image from the file's own numbers, in
         // f64, independent of core's matrices and uniforms (it shades the
         // nearest surface: opaque scenes; without shadows, whose end-to-end
-        // check is tests/tests/practice8.rs's ray-cast shadow oracle).
-        if all_opaque(&recorded.draws) && !recorded.has_shadows() {
+        // check is tests/tests/practice8.rs's ray-cast shadow oracle, and
+        // without skinning, which the per-pixel oracle does on the CPU).
+        let skinned = recorded.draws.iter().any(|d| !d.bones.is_empty());
+        if all_opaque(&recorded.draws) && !recorded.has_shadows() && !skinned {
             with_file_oracle += 1;
             let expected = SceneOracle::new(file).unwrap().expected();
             for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
@@ -406,11 +422,12 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 13 >= files.len(),
+        with_file_oracle + 15 >= files.len(),
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
-         depth-only, particle, Practice-7 and Practice-8 scenes (whose pictures depend on the \
-         order of the draws, on cube maps the f64 oracle does not sample, or on a shadow map: \
-         tests/tests/practice8.rs ray-casts those)"
+         depth-only, particle, Practice-7, 8 and 9 scenes (whose pictures depend on the \
+         order of the draws, on cube maps the f64 oracle does not sample, on a shadow map: \
+         tests/tests/practice8.rs ray-casts those, or on skinning, which the per-pixel oracle \
+         does)"
     );
     assert!(
         failures.is_empty(),

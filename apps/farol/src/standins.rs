@@ -5,7 +5,8 @@
 //! teapot (`teapot_reflect.msh.xml`), a glass torus in place of Suzanne
 //! (`suzanne_refract.msh.xml`) and a brick cube (`cube.msh.xml`, `bricks.png`,
 //! `bricks_normal.png`); Practice 8's scene (`scene.msh.xml`: a tiled ground
-//! with boxes and columns, and its `texture.png`). Each is computed here,
+//! with boxes and columns, and its `texture.png`); Practice 9's skinned
+//! tentacle in place of the dwarf (`dwarf.msh.xml`). Each is computed here,
 //! deterministically;
 //! `farol standins DIR` writes them, and `data/` holds the copies the demos
 //! and tests read (a test checks they are what this code makes).
@@ -35,6 +36,7 @@ pub fn write_all(dir: &Path) -> Result<Vec<std::path::PathBuf>> {
         ("suzanne_refract.msh.xml", glass_torus()),
         ("cube.msh.xml", brick_cube()),
         ("scene.msh.xml", shadow_scene()),
+        ("dwarf.msh.xml", tentacle()),
     ] {
         let path = dir.join(name);
         farol_mesh_xml::save(&mesh, &path, farol_mesh_xml::NumberStyle::Exact)
@@ -303,6 +305,130 @@ pub fn shadow_scene() -> Mesh {
     material.set_shininess(16);
     material.set_texture(Some(farol_core::TextureSource::Image("texture.png".into())));
     one_buffer(vertices, indices, material)
+}
+
+/// The tentacle's bones, root first, each this far above its parent (in
+/// the course dwarf's units: the scene scales it by 0.1).
+const TENTACLE_BONES: usize = 5;
+/// Each bone's length.
+const TENTACLE_BONE: f32 = 16.0;
+
+/// Practice 9's stand-in for the course's dwarf: a tapering tube 80 tall
+/// (radius 9 to 3) about +Y, in five bones chained root first, each vertex
+/// weighted between the two bones nearest its height; one buffer, coloured,
+/// shininess 32, `last_frame` 55. Its keys use every path of the course's
+/// rule: the root has none (identity), bone 1 bends about Z by slerp
+/// between keys at 0, 20 and 40 and holds its last key from 40 to 55, bone
+/// 2 bends about X, bone 3 swells by a lerped scale, bone 4 moves by a
+/// lerped position. The inverse poses undo the bind pose (frame 0 is the
+/// model as built).
+pub fn tentacle() -> Mesh {
+    use farol_core::glam::{Mat4, Quat};
+    use farol_core::{Bone, Keyframe, Skeleton, VertexSkin};
+    let (rings, sides) = (30u32, 16u32);
+    let height = TENTACLE_BONE * TENTACLE_BONES as f32;
+    let mut vertices = Vec::new();
+    let mut skin = Vec::new();
+    for j in 0..=rings {
+        let v = j as f32 / rings as f32;
+        let y = v * height;
+        let radius = 9.0 - 6.0 * v;
+        // Weights between the bone this height is in and the next, smooth
+        // across each joint.
+        let along = (y / TENTACLE_BONE - 0.5).clamp(0.0, (TENTACLE_BONES - 1) as f32);
+        let lower = (along.floor() as i32).min(TENTACLE_BONES as i32 - 1);
+        let t = along - lower as f32;
+        let upper = (lower + 1).min(TENTACLE_BONES as i32 - 1);
+        for i in 0..=sides {
+            let u = i as f32 / sides as f32;
+            let (s, c) = (TAU * u).sin_cos();
+            let slope = 6.0 / height;
+            let normal = Vec3::new(s, slope, c).normalize();
+            vertices.push(Vertex::new(
+                Vec3::new(radius * s, y, radius * c),
+                Vec2::new(u, v),
+                normal,
+            ));
+            skin.push(if upper == lower {
+                VertexSkin {
+                    indices: [lower, -1, -1, -1],
+                    weights: [1.0, 0.0, 0.0, 0.0],
+                }
+            } else {
+                VertexSkin {
+                    indices: [lower, upper, -1, -1],
+                    weights: [1.0 - t, t, 0.0, 0.0],
+                }
+            });
+        }
+    }
+    let indices = grid_indices(sides, rings);
+    #[allow(clippy::expect_used)] // the indices and influences are made with the vertices
+    let buffer = Buffer::new(vertices, indices)
+        .and_then(|b| b.with_skin(skin))
+        .expect("the tentacle's indices and influences are valid");
+    let mut material = Material::with_color(Vec4::new(0.55, 0.75, 0.45, 1.0));
+    material.set_shininess(32);
+    fn key<T>(frame: u32, value: T) -> Keyframe<T> {
+        Keyframe { frame, value }
+    }
+    let bones: Vec<Bone> = (0..TENTACLE_BONES)
+        .map(|i| {
+            let bind = Vec3::new(0.0, if i == 0 { 0.0 } else { TENTACLE_BONE }, 0.0);
+            let global = Mat4::from_translation(Vec3::new(0.0, TENTACLE_BONE * i as f32, 0.0));
+            let mut bone = Bone {
+                name: format!("bone{i}"),
+                parent: (i > 0).then(|| format!("bone{}", i - 1)),
+                inverse_pose: global.inverse(),
+                positions: if i == 0 {
+                    Vec::new()
+                } else {
+                    vec![key(0, bind)]
+                },
+                rotations: Vec::new(),
+                scales: Vec::new(),
+            };
+            match i {
+                1 => {
+                    bone.rotations = vec![
+                        key(0, Quat::IDENTITY),
+                        key(20, Quat::from_rotation_z(0.6)),
+                        key(40, Quat::from_rotation_z(-0.4)),
+                    ];
+                }
+                2 => {
+                    bone.rotations = vec![
+                        key(0, Quat::IDENTITY),
+                        key(30, Quat::from_rotation_x(0.7)),
+                        key(55, Quat::IDENTITY),
+                    ];
+                }
+                3 => {
+                    bone.scales = vec![
+                        key(0, Vec3::ONE),
+                        key(27, Vec3::new(1.5, 1.0, 1.5)),
+                        key(55, Vec3::ONE),
+                    ];
+                }
+                4 => {
+                    bone.positions = vec![
+                        key(0, bind),
+                        key(30, bind + Vec3::new(5.0, 0.0, 0.0)),
+                        key(55, bind),
+                    ];
+                }
+                _ => {}
+            }
+            bone
+        })
+        .collect();
+    let mut mesh = Mesh::new();
+    mesh.add_buffer(Arc::new(buffer), material);
+    mesh.skeleton = Some(Skeleton {
+        last_frame: 55,
+        bones,
+    });
+    mesh
 }
 
 /// The side of `texture.png`, in pixels.

@@ -20,7 +20,8 @@
 //! identity, `mat4(1) + Σ wᵢ·final[idxᵢ]`, which with weights summing to 1
 //! gives `w = 2` and shows the midpoint of the bind pose and the animated
 //! pose. farol starts from zero (`Σ wᵢ·final[idxᵢ]`, linear blend skinning,
-//! [`skin`]) and skins normals too, which the course does not.
+//! [`skin`]) and skins normals too, which the course does not; the course's
+//! formula is kept in this module's tests to show the midpoint.
 
 use glam::{Mat4, Quat, Vec3, Vec4};
 
@@ -331,27 +332,27 @@ pub fn skin(skin: &VertexSkin, matrices: &[Mat4], position: Vec3, normal: Vec3) 
     (p.truncate(), n.normalize_or_zero())
 }
 
-/// The course's skinning as its students write it, kept to show what farol
-/// corrects: `mat4(1) + Σ wᵢ·matrices[idxᵢ]`, applied to `position` (the
-/// homogeneous result, not divided: the shader writes it to `gl_Position`
-/// through `mvp`, so the division comes later, by `w = 2` for weights that
-/// sum to 1).
-pub fn course_skinned_position(skin: &VertexSkin, matrices: &[Mat4], position: Vec3) -> Vec4 {
-    let mut m = Mat4::IDENTITY;
-    for k in 0..4 {
-        if let Some(bone) = usize::try_from(skin.indices[k])
-            .ok()
-            .and_then(|i| matrices.get(i))
-        {
-            m += *bone * skin.weights[k];
-        }
-    }
-    m * position.extend(1.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The course's skinning as its students write it, kept to show what farol
+    /// corrects: `mat4(1) + Σ wᵢ·matrices[idxᵢ]`, applied to `position` (the
+    /// homogeneous result, not divided: the shader writes it to `gl_Position`
+    /// through `mvp`, so the division comes later, by `w = 2` for weights that
+    /// sum to 1).
+    fn course_skinned_position(skin: &VertexSkin, matrices: &[Mat4], position: Vec3) -> Vec4 {
+        let mut m = Mat4::IDENTITY;
+        for k in 0..4 {
+            if let Some(bone) = usize::try_from(skin.indices[k])
+                .ok()
+                .and_then(|i| matrices.get(i))
+            {
+                m += *bone * skin.weights[k];
+            }
+        }
+        m * position.extend(1.0)
+    }
 
     fn keys3(k: &[(u32, Vec3)]) -> Vec<Keyframe<Vec3>> {
         k.iter()
@@ -514,6 +515,10 @@ mod tests {
         assert!(e.to_string().contains("sum to 0"), "{e}");
     }
 
+    /// The course's students start the blend from the identity; with
+    /// weights summing to 1 that gives `w = 2`, and the screen shows the
+    /// midpoint of the bind pose and the animated pose (farol starts from
+    /// zero: [`skin`]).
     #[test]
     fn farol_blends_from_zero_and_the_courses_identity_start_shows_the_midpoint() {
         // One bone moving everything by (2, 0, 0); a vertex fully bound to it.

@@ -45,6 +45,8 @@
 //! refract_coef = 0.98
 //! skybox = false                  # true: drawn as the sky, first, around the camera
 //! cast_shadows = true             # Practice 8: drawn into the shadow map
+//! animate = false                 # Practice 9: play the mesh's skeleton
+//! fps = 16.0                      #   at this many frames a second
 //!
 //! [[light]]
 //! kind = "point"
@@ -513,6 +515,11 @@ pub struct ModelSection {
     /// Whether it draws into the shadow map (Practice 8; default true).
     #[serde(default = "yes")]
     pub cast_shadows: bool,
+    /// Practice 9: whether its skeleton's animation plays (default false).
+    #[serde(default)]
+    pub animate: bool,
+    /// Frames a second while it plays (default the course's 16).
+    pub fps: Option<f32>,
 }
 
 /// A texture key: one image, or a list (six for a cube map).
@@ -775,6 +782,12 @@ impl SceneFile {
                     );
                 }
             }
+            if m.fps.is_some_and(|f| !(0.0..=1000.0).contains(&f)) {
+                return bad(
+                    &format!("model[{i}].fps"),
+                    "must be 0 to 1000 frames a second",
+                );
+            }
             if m.refract_coef.is_some_and(|c| c <= 0.0) {
                 return bad(
                     &format!("model[{i}].refract_coef"),
@@ -895,6 +908,9 @@ impl SceneFile {
             }
             if let Some(c) = &m.refract_coef {
                 v.push((format!("model[{i}].refract_coef"), std::slice::from_ref(c)));
+            }
+            if let Some(f) = &m.fps {
+                v.push((format!("model[{i}].fps"), std::slice::from_ref(f)));
             }
         }
         for (i, b) in self.billboard.iter().enumerate() {
@@ -1041,6 +1057,8 @@ impl SceneFile {
             };
             if let Some(model) = entity.as_model_mut() {
                 model.cast_shadows = m.cast_shadows;
+                model.animate = m.animate;
+                model.fps = m.fps.unwrap_or(farol_core::DEFAULT_FPS);
             }
             world.add(entity.with_transform(transform));
         }

@@ -1,0 +1,82 @@
+//! Practice 9's skinning on every device (GL, wgpu-Vulkan, wgpu-GL and the
+//! CPU reference):
+//!
+//! - **frame 0**: with inverse poses that undo the bind pose, the skinned
+//!   tentacle at frame 0 matches the same mesh drawn unskinned within 1/255;
+//! - **it moves**: at frame 27.5 it does not, and every device agrees with
+//!   the reference;
+//! - the CPU oracle (the mesh skinned by `farol_core::animation`, ray-cast
+//!   per pixel) holds every device to the formula at frames 10 and 27.5 in
+//!   `scenes.rs` (`practices/p9/`); the course's identity-start blend, and
+//!   what it shows, is `farol_core::animation`'s test.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::path::Path;
+use std::sync::Arc;
+
+use farol_conformance::{compare, render_everywhere};
+use farol_core::World;
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+/// The p9 scene at `frame`, its tentacle skinned, or (`skinned` false) its
+/// mesh without the skeleton: the bind pose, drawn by the plain program.
+fn p9(frame: f32, skinned: bool) -> World {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p9/p9.toml");
+    let mut f = farol_scene::SceneFile::load(&file).unwrap();
+    f.render.size = [W, H];
+    f.model[0].animate = false;
+    let mut world = f.build(&file, 0.0).unwrap().world;
+    let id = world
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .unwrap()
+        .0;
+    let model = world.get_mut(id).unwrap().as_model_mut().unwrap();
+    model.frame = frame;
+    if !skinned {
+        let mut mesh = farol_core::Mesh::clone(&model.mesh);
+        mesh.skeleton = None;
+        model.mesh = Arc::new(mesh);
+    }
+    world
+}
+
+#[test]
+fn frame_0_is_the_unskinned_mesh_and_later_frames_move_on_every_device() {
+    let bind = render_everywhere(|| p9(0.0, false), W, H);
+    let frame0 = render_everywhere(|| p9(0.0, true), W, H);
+    let moved = render_everywhere(|| p9(27.5, true), W, H);
+    let covered = |img: &image::RgbaImage| {
+        let clear = img.get_pixel(0, 0).0;
+        img.pixels().filter(|p| p.0 != clear).count()
+    };
+    for i in 0..4 {
+        let name = bind[i].0;
+        assert!(
+            covered(&bind[i].1) > 200,
+            "{name}: the tentacle is not in view"
+        );
+        let d = compare::images(&frame0[i].1, &bind[i].1, 1);
+        if d.beyond > 0 {
+            compare::save_evidence(&format!("p9-frame0-{name}"), &frame0[i].1, &bind[i].1);
+        }
+        println!("{name}: frame 0 skinned against unskinned: {d}");
+        assert_eq!(
+            d.beyond, 0,
+            "{name}: frame 0 differs from the bind pose: {d}"
+        );
+        let d = compare::images(&moved[i].1, &bind[i].1, 1);
+        assert!(
+            d.beyond > 100,
+            "{name}: frame 27.5 looks like the bind pose: {d}"
+        );
+        let d = compare::images(&moved[i].1, &moved[3].1, 2);
+        assert!(
+            d.beyond * 200 <= d.compared,
+            "{name} against the reference at 27.5: {d}"
+        );
+    }
+}
