@@ -23,7 +23,7 @@
 //! [`skin`]) and skins normals too, which the course does not; the course's
 //! formula is kept in this module's tests to show the midpoint.
 
-use glam::{Mat4, Quat, Vec3, Vec4};
+use glam::{Mat4, Quat, Vec3};
 
 use crate::mesh::{Bone, Keyframe, Skeleton, VertexSkin};
 use crate::uniforms::MAX_BONES;
@@ -334,6 +334,8 @@ pub fn skin(skin: &VertexSkin, matrices: &[Mat4], position: Vec3, normal: Vec3) 
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec4;
+
     use super::*;
 
     /// The course's skinning as its students write it, kept to show what farol
