@@ -93,6 +93,53 @@ pub enum Table {
     Particles,
     /// Practice 8: the shadow pass's cost, and PCF's.
     Shadows,
+    /// Practice 9: posing 64 bones, and skinning's share of a frame.
+    Skinning,
+}
+
+/// The p9 scene at `w × h`, frame 27.5, skinned or (`skinned` false) the
+/// same mesh without its skeleton.
+fn p9_world(w: u32, h: u32, skinned: bool) -> Result<World> {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../practices/p9/p9.toml");
+    let mut f = farol_scene::SceneFile::load(&file)?;
+    f.render.size = [w, h];
+    f.model[0].animate = false;
+    let mut world = f.build(&file, 0.0)?.world;
+    let ids: Vec<_> = world.entities().map(|(id, _)| id).collect();
+    for id in ids {
+        if let Some(model) = world.get_mut(id).and_then(|e| e.as_model_mut()) {
+            model.frame = 27.5;
+            if !skinned {
+                let mut mesh = farol_core::Mesh::clone(&model.mesh);
+                mesh.skeleton = None;
+                model.mesh = std::sync::Arc::new(mesh);
+            }
+        }
+    }
+    Ok(world)
+}
+
+/// A chain of `n` bones, each with a position, a rotation and a scale key at
+/// frames 0 and 10: every bone interpolates, slerps and composes.
+fn bone_chain(n: usize) -> farol_core::Skeleton {
+    use farol_core::glam::{Mat4, Quat, Vec3};
+    use farol_core::{Bone, Keyframe};
+    fn key<T>(frame: u32, value: T) -> Keyframe<T> {
+        Keyframe { frame, value }
+    }
+    farol_core::Skeleton {
+        last_frame: 10,
+        bones: (0..n)
+            .map(|i| Bone {
+                name: format!("b{i}"),
+                parent: (i > 0).then(|| format!("b{}", i - 1)),
+                inverse_pose: Mat4::from_translation(Vec3::new(0.0, -(i as f32), 0.0)),
+                positions: vec![key(0, Vec3::Y), key(10, Vec3::new(0.1, 1.0, 0.0))],
+                rotations: vec![key(0, Quat::IDENTITY), key(10, Quat::from_rotation_z(0.3))],
+                scales: vec![key(0, Vec3::ONE), key(10, Vec3::splat(1.1))],
+            })
+            .collect(),
+    }
 }
 
 /// The p8 scene at `w × h`, time 2 s, its shadows as `shadows` and `pcf`
@@ -249,6 +296,43 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
                 );
             }
             println!();
+        }
+    }
+    if wanted(Table::Skinning) {
+        println!("\n## Skinning (Practice 9)\n");
+        let chain = bone_chain(farol_core::uniforms::MAX_BONES);
+        let parents = chain.parent_indices();
+        let mut out = Vec::with_capacity(chain.bones.len());
+        let runs = if quick { 2_000 } else { 20_000 };
+        let start = std::time::Instant::now();
+        for i in 0..runs {
+            chain.pose_into(std::hint::black_box(i as f32 % 10.0), &parents, &mut out);
+            std::hint::black_box(&out);
+        }
+        let per = start.elapsed() / runs;
+        println!(
+            "Posing {} bones (each a lerped position, a slerped rotation and a lerped scale, \
+             composed parents first, times its inverse pose), the mean of {runs} poses: \
+             **{:.2} µs**.\n",
+            chain.bones.len(),
+            per.as_secs_f64() * 1e6
+        );
+        println!(
+            "The p9 scene at {w}×{h}, the tentacle at frame 27.5, skinned against the same mesh\n\
+             without its skeleton (the plain lighting program), interleaved frame by frame.\n"
+        );
+        println!("| backend | unskinned | skinned |\n| --- | ---: | ---: |");
+        for backend in FrameBackend::ALL {
+            let mut farol = FarolFrames::new(backend, w, h)?;
+            let mut worlds = [p9_world(w, h, false)?, p9_world(w, h, true)?];
+            let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
+            println!(
+                "| {} | {:.2} ms | {:.2} ms ({:.2}×) |",
+                backend.name(),
+                ms(times[0].median()),
+                ms(times[1].median()),
+                ratio_of(times[1].median(), times[0].median())
+            );
         }
     }
     if wanted(Table::Lights) {

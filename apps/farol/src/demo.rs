@@ -1,6 +1,7 @@
 //! `farol demo` and `farol view`: the course's practices (Practice 5's lit
 //! bunny, Practice 6's column with smoke and flame, Practice 7's sky,
-//! reflection, refraction and normal map, Practice 8's shadows), and any mesh under a default
+//! reflection, refraction and normal map, Practice 8's shadows, Practice 9's
+//! skinned tentacle), and any mesh under a default
 //! light rig.
 
 use std::path::{Path, PathBuf};
@@ -24,6 +25,9 @@ pub enum Practice {
     /// Practice 8, shadow maps: a textured ground with boxes and columns
     /// under a turning sun, the shadow map on (`m` shows it).
     P8,
+    /// Practice 9, skeletal animation: a skinned tentacle in place of the
+    /// course's dwarf, playing at 16 fps (`p` pauses it, `.` steps a frame).
+    P9,
 }
 
 impl Practice {
@@ -35,6 +39,7 @@ impl Practice {
             Self::P6 => root.join("practices/p6/p6.toml"),
             Self::P7 => root.join("practices/p7/p7.toml"),
             Self::P8 => root.join("practices/p8/p8.toml"),
+            Self::P9 => root.join("practices/p9/p9.toml"),
         }
     }
     /// The window's title.
@@ -44,6 +49,7 @@ impl Practice {
             Self::P6 => "farol — Practice 6",
             Self::P7 => "farol — Practice 7",
             Self::P8 => "farol — Practice 8",
+            Self::P9 => "farol — Practice 9",
         }
     }
     /// Where the animation goes without a display.
@@ -53,6 +59,7 @@ impl Practice {
             Self::P6 => "farol-demo-p6.gif",
             Self::P7 => "farol-demo-p7.gif",
             Self::P8 => "farol-demo-p8.gif",
+            Self::P9 => "farol-demo-p9.gif",
         }
     }
 }
@@ -254,7 +261,13 @@ mod tests {
 
     #[test]
     fn every_practice_scene_loads() {
-        for p in [Practice::P5, Practice::P6, Practice::P7, Practice::P8] {
+        for p in [
+            Practice::P5,
+            Practice::P6,
+            Practice::P7,
+            Practice::P8,
+            Practice::P9,
+        ] {
             let w = demo_world(p, &DemoOptions::default(), (64, 48)).unwrap();
             assert_eq!(w.cameras().len(), 1);
         }

@@ -95,9 +95,10 @@ impl ShowArgs {
 enum Command {
     /// A course practice: p5, the lit bunny with an orbiting red light (the
     /// default); p6, a column with smoke and a flame; p7, a sky, reflection,
-    /// refraction and a normal map; p8, shadows under a turning sun (mouse:
-    /// left-drag orbit, right-drag pan, wheel zoom; keys: 1/2 toggle the
-    /// lights, m shows the shadow map, space pauses, Esc quits).
+    /// refraction and a normal map; p8, shadows under a turning sun; p9, a
+    /// skinned tentacle (mouse: left-drag orbit, right-drag pan, wheel zoom;
+    /// keys: 1/2 toggle the lights, m shows the shadow map, p pauses the
+    /// skeletons and . steps one frame, space pauses, Esc quits).
     Demo {
         /// The practice.
         #[arg(value_enum, default_value_t = demo::Practice::P5)]

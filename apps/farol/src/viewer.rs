@@ -393,6 +393,24 @@ impl ViewerApp {
                 let show = !self.world.show_depth_map();
                 self.world.set_show_depth_map(show);
             }
+            // Practice 9: pause the skeletons' animation, or step one frame.
+            Key::Character(c) if c.as_str() == "p" || c.as_str() == "." => {
+                let step = c.as_str() == ".";
+                let ids: Vec<_> = self.world.entities().map(|(id, _)| id).collect();
+                for id in ids {
+                    if let Some(model) = self.world.get_mut(id).and_then(|e| e.as_model_mut())
+                        && let Some(last) = model.mesh.skeleton.as_ref().map(|s| s.last_frame)
+                    {
+                        if step {
+                            model.animate = false;
+                            model.frame =
+                                farol_core::animation::advance(model.frame, 1.0, 1.0, last);
+                        } else {
+                            model.animate = !model.animate;
+                        }
+                    }
+                }
+            }
             Key::Character(c) => {
                 if let Some(d) = c
                     .chars()

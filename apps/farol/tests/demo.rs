@@ -457,3 +457,38 @@ fn practice8_demo_casts_shadows_that_turn_and_render_writes_the_depth_map() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("world.shadows"), "{err}");
 }
+
+/// `farol demo p9 --headless` draws the tentacle and plays it: frames 1
+/// and 31 (at 16 fps, about 16 animation frames apart) differ.
+#[test]
+fn practice9_demo_plays_the_skeleton() {
+    let frame = |name: &str, frames: &str| {
+        let png = out(name);
+        farol(&[
+            "demo",
+            "p9",
+            "--headless",
+            "--frames",
+            frames,
+            "--size",
+            "160x120",
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        image::open(&png).unwrap().to_rgba8()
+    };
+    let first = frame("p9-demo-1.png", "1");
+    let green = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| p[1] > p[0].saturating_add(20) && p[1] > p[2])
+            .count()
+    };
+    assert!(
+        green(&first) > 200,
+        "only {} tentacle pixels",
+        green(&first)
+    );
+    let later = frame("p9-demo-31.png", "31");
+    assert!(green(&later) > 200);
+    assert!(first != later, "the tentacle does not move");
+}
