@@ -1,9 +1,14 @@
 // farol's depth-only program in WGSL: positions through mvp, no colour
 // (farol_core::program::DEPTH_ONLY; the backend checks this file against it).
 // Its pipelines mask colour writes; the depth test and writes do the work.
+// `#if FAROL_SKINNING` (resolved by farol-wgpu): the skinned variant
+// (farol_core::program::DEPTH_ONLY_SKINNED), a posed model's shadow posed.
 
 struct Uniforms {
     mvp: mat4x4<f32>,
+#if FAROL_SKINNING
+    animMatrices: array<mat4x4<f32>, MAX_BONES>,
+#endif
 }
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -11,8 +16,24 @@ struct Uniforms {
 override flip_y: f32 = 1.0;
 
 @vertex
+#if FAROL_SKINNING
+fn vs_main(@location(0) vpos: vec3<f32>, @location(4) vboneIndices: vec4<i32>, @location(5) vboneWeights: vec4<f32>) -> @builtin(position) vec4<f32> {
+    var skin = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    var bound = false;
+    for (var k = 0; k < 4; k++) {
+        if (vboneIndices[k] >= 0) {
+            skin += u.animMatrices[vboneIndices[k]] * vboneWeights[k];
+            bound = true;
+        }
+    }
+    if (!bound) {
+        skin = mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
+    }
+    let clip = u.mvp * (skin * vec4<f32>(vpos, 1.0));
+#else
 fn vs_main(@location(0) vpos: vec3<f32>) -> @builtin(position) vec4<f32> {
     let clip = u.mvp * vec4<f32>(vpos, 1.0);
+#endif
     // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
     return vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
 }

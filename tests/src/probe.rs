@@ -106,12 +106,21 @@ impl ShadowMap {
                 vp.x + vp.width,
                 height - vp.y,
             );
+            // A skinned caster's vertices through its bones first.
+            let skinned = matches!(d.program, ProgramRef::Builtin(p) if p.skinned() == Some(true));
+            let skin = d.part.buffer.skin().filter(|_| skinned);
             let clip: Vec<Vec4> = d
                 .part
                 .buffer
                 .vertices()
                 .iter()
-                .map(|v| mvp * v.position.extend(1.0))
+                .enumerate()
+                .map(|(i, v)| {
+                    let p = skin.map_or(v.position, |s| {
+                        skin_matrix(&s[i], &d.bones).transform_point3(v.position)
+                    });
+                    mvp * p.extend(1.0)
+                })
                 .collect();
             let window = |c: Vec4| {
                 let n = c.truncate() / c.w;

@@ -193,9 +193,10 @@ struct Row {
 
 /// The twelve Practice-5 scenes, and those for blending, transparent order,
 /// lighting off, culling off, depth writes off, depth only, texture
-/// minification, the real bunny, and the shadow map's PCF, slope-scaled
-/// bias and point light; then Practices 6, 7, 8 and 9 at two times each.
-const SCENE_COUNT: usize = 31;
+/// minification, the real bunny, the shadow map's PCF, slope-scaled bias and
+/// point light, and a skinned model's shadow; then Practices 6, 7, 8 and 9
+/// at two times each.
+const SCENE_COUNT: usize = 32;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
@@ -422,7 +423,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         gl.debug.problems()
     );
     assert!(
-        with_file_oracle + 15 >= files.len(),
+        with_file_oracle + 16 >= files.len(),
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
          depth-only, particle, Practice-7, 8 and 9 scenes (whose pictures depend on the \
          order of the draws, on cube maps the f64 oracle does not sample, on a shadow map: \

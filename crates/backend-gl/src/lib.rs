@@ -115,7 +115,9 @@ pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSou
         | farol_core::Builtin::SkinnedShadows
         | farol_core::Builtin::SkinnedMapsShadows => (LIGHTING_VERT, LIGHTING_FRAG),
         farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
-        farol_core::Builtin::DepthOnly => (DEPTH_VERT, DEPTH_FRAG),
+        farol_core::Builtin::DepthOnly | farol_core::Builtin::DepthOnlySkinned => {
+            (DEPTH_VERT, DEPTH_FRAG)
+        }
         farol_core::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
         farol_core::Builtin::DepthView => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }

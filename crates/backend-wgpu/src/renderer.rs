@@ -273,7 +273,9 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
         | Builtin::SkinnedShadows
         | Builtin::SkinnedMapsShadows => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
         Builtin::Unlit => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
-        Builtin::DepthOnly => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
+        Builtin::DepthOnly | Builtin::DepthOnlySkinned => {
+            (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL)
+        }
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
         Builtin::DepthView => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }

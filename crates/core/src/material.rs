@@ -264,7 +264,10 @@ impl Material {
             depth_write: self.depth_write,
             cull: if self.culling { Cull::Back } else { Cull::None },
             blend: self.blend.into(),
-            color_write: program != ProgramRef::Builtin(Builtin::DepthOnly),
+            color_write: !matches!(
+                program,
+                ProgramRef::Builtin(Builtin::DepthOnly | Builtin::DepthOnlySkinned)
+            ),
             ..DrawParameters::new(viewport)
         }
     }

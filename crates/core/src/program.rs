@@ -509,6 +509,22 @@ pub static DEPTH_VIEW: ProgramInterface = ProgramInterface::new(
     true,
 );
 
+/// [`DEPTH_ONLY`] skinned (Practice 9): a posed model's skinned buffer in a
+/// shadow pass, its position blended from zero by its bones' matrices. The
+/// same sources as [`DEPTH_ONLY`], with `FAROL_SKINNING` on.
+pub static DEPTH_ONLY_SKINNED: ProgramInterface = ProgramInterface::new(
+    "depth-only-skinned",
+    &[UniformId::MVP, UniformId::ANIM_MATRICES],
+    false,
+    &[],
+    &[
+        Attribute::Position,
+        Attribute::BoneIndices,
+        Attribute::BoneWeights,
+    ],
+    false,
+);
+
 /// The programs farol ships, which every device implements.
 ///
 /// The lighting program comes in four variants of one source, by which
@@ -543,6 +559,8 @@ pub enum Builtin {
     Unlit,
     /// [`DEPTH_ONLY`].
     DepthOnly,
+    /// [`DEPTH_ONLY_SKINNED`].
+    DepthOnlySkinned,
     /// [`SKYBOX`].
     Skybox,
     /// [`DEPTH_VIEW`].
@@ -551,7 +569,7 @@ pub enum Builtin {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 12] = [
+    pub const ALL: [Builtin; 13] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -562,6 +580,7 @@ impl Builtin {
         Self::SkinnedMapsShadows,
         Self::Unlit,
         Self::DepthOnly,
+        Self::DepthOnlySkinned,
         Self::Skybox,
         Self::DepthView,
     ];
@@ -576,28 +595,33 @@ impl Builtin {
         }
     }
 
-    /// This lighting variant skinned (Practice 9); the others as they are.
+    /// This lighting or depth-only variant skinned (Practice 9); the others
+    /// as they are.
     pub fn skinned_variant(self) -> Self {
         match self {
             Self::Lighting => Self::Skinned,
             Self::LightingMaps => Self::SkinnedMaps,
             Self::LightingShadows => Self::SkinnedShadows,
             Self::LightingMapsShadows => Self::SkinnedMapsShadows,
+            Self::DepthOnly => Self::DepthOnlySkinned,
             other => other,
         }
     }
 
-    /// For the lighting program, whether this variant skins
+    /// For the lighting and depth-only programs, whether this variant skins
     /// (`FAROL_SKINNING`); `None` for the others.
     pub fn skinned(self) -> Option<bool> {
         match self {
             Self::Lighting
             | Self::LightingMaps
             | Self::LightingShadows
-            | Self::LightingMapsShadows => Some(false),
-            Self::Skinned | Self::SkinnedMaps | Self::SkinnedShadows | Self::SkinnedMapsShadows => {
-                Some(true)
-            }
+            | Self::LightingMapsShadows
+            | Self::DepthOnly => Some(false),
+            Self::Skinned
+            | Self::SkinnedMaps
+            | Self::SkinnedShadows
+            | Self::SkinnedMapsShadows
+            | Self::DepthOnlySkinned => Some(true),
             _ => None,
         }
     }
@@ -614,6 +638,7 @@ impl Builtin {
             }
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
+            Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
             Self::Skybox => &SKYBOX,
             Self::DepthView => &DEPTH_VIEW,
         }
@@ -681,7 +706,11 @@ impl Builtin {
             Self::SkinnedMaps => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
             Self::SkinnedShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
             Self::SkinnedMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
-            Self::Unlit | Self::DepthOnly | Self::Skybox | Self::DepthView => &[],
+            Self::Unlit
+            | Self::DepthOnly
+            | Self::DepthOnlySkinned
+            | Self::Skybox
+            | Self::DepthView => &[],
         }
     }
 

@@ -450,7 +450,13 @@ impl World {
             self.state.model = e.transform.matrix();
             model.pose_into(&mut self.state.bone_matrices);
             for part in &model.mesh.parts {
-                let program = crate::ProgramRef::Builtin(crate::Builtin::DepthOnly);
+                // A posed model's skinned buffer casts its shadow posed.
+                let skinned = !self.state.bone_matrices.is_empty() && part.buffer.skin().is_some();
+                let program = crate::ProgramRef::Builtin(if skinned {
+                    crate::Builtin::DepthOnlySkinned
+                } else {
+                    crate::Builtin::DepthOnly
+                });
                 let mut parameters = part.material.draw_parameters(pass.viewport, program);
                 parameters.depth_write = true;
                 parameters.blend = crate::Blend::Opaque;

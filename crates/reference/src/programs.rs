@@ -399,6 +399,29 @@ impl CpuProgram for DepthOnly {
     }
 }
 
+/// `shaders/*/depth.*` skinned: the position through the vertex's bones'
+/// matrices ([`farol_core::animation::skin`], from zero), then [`DepthOnly`].
+#[derive(Debug, Default, Clone, Copy)]
+pub struct DepthOnlySkinned;
+
+impl CpuProgram for DepthOnlySkinned {
+    fn interface(&self) -> &'static ProgramInterface {
+        &farol_core::program::DEPTH_ONLY_SKINNED
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let bones: [farol_core::glam::Mat4; farol_core::uniforms::MAX_BONES] =
+            std::array::from_fn(|i| u.mat4(UniformId::anim_matrix(i)));
+        let m = farol_core::animation::skin_matrix(&input.skin, &bones);
+        Varying {
+            clip: u.mat4(UniformId::MVP) * (m * input.vertex.position.extend(1.0)),
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, _: &Resources<'_>, _: &FragmentInput) -> Vec4 {
+        Vec4::ZERO
+    }
+}
+
 /// `shaders/*/skybox.*`: the colour times the cube map on unit 4 at the
 /// object-space position, at the far plane.
 #[derive(Debug, Default, Clone, Copy)]
@@ -455,6 +478,7 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
         Builtin::DepthView => &DepthView,
         Builtin::Unlit => &Unlit,
         Builtin::DepthOnly => &DepthOnly,
+        Builtin::DepthOnlySkinned => &DepthOnlySkinned,
         Builtin::Skybox => &Skybox,
     }
 }

@@ -47,6 +47,7 @@
 //! cast_shadows = true             # Practice 8: drawn into the shadow map
 //! animate = false                 # Practice 9: play the mesh's skeleton
 //! fps = 16.0                      #   at this many frames a second
+//! frame = 0.0                     #   from this frame
 //!
 //! [[light]]
 //! kind = "point"
@@ -520,6 +521,8 @@ pub struct ModelSection {
     pub animate: bool,
     /// Frames a second while it plays (default the course's 16).
     pub fps: Option<f32>,
+    /// The animation frame it starts at (default 0).
+    pub frame: Option<f32>,
 }
 
 /// A texture key: one image, or a list (six for a cube map).
@@ -782,6 +785,9 @@ impl SceneFile {
                     );
                 }
             }
+            if m.frame.is_some_and(|f| f < 0.0) {
+                return bad(&format!("model[{i}].frame"), "must not be negative");
+            }
             if m.fps.is_some_and(|f| !(0.0..=1000.0).contains(&f)) {
                 return bad(
                     &format!("model[{i}].fps"),
@@ -911,6 +917,9 @@ impl SceneFile {
             }
             if let Some(f) = &m.fps {
                 v.push((format!("model[{i}].fps"), std::slice::from_ref(f)));
+            }
+            if let Some(f) = &m.frame {
+                v.push((format!("model[{i}].frame"), std::slice::from_ref(f)));
             }
         }
         for (i, b) in self.billboard.iter().enumerate() {
@@ -1059,6 +1068,7 @@ impl SceneFile {
                 model.cast_shadows = m.cast_shadows;
                 model.animate = m.animate;
                 model.fps = m.fps.unwrap_or(farol_core::DEFAULT_FPS);
+                model.frame = m.frame.unwrap_or(0.0);
             }
             world.add(entity.with_transform(transform));
         }
