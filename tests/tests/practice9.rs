@@ -5,6 +5,7 @@
 //!   tentacle at frame 0 matches the same mesh drawn unskinned within 1/255;
 //! - **it moves**: at frame 27.5 it does not, and every device agrees with
 //!   the reference;
+//! - **the bones** drawn as lines (the demo's `b`) show on every device;
 //! - the CPU oracle (the mesh skinned by `farol_core::animation`, ray-cast
 //!   per pixel) holds every device to the formula at frames 10 and 27.5 in
 //!   `scenes.rs` (`practices/p9/`); the course's identity-start blend, and
@@ -24,9 +25,14 @@ const H: u32 = 120;
 /// The p9 scene at `frame`, its tentacle skinned, or (`skinned` false) its
 /// mesh without the skeleton: the bind pose, drawn by the plain program.
 fn p9(frame: f32, skinned: bool) -> World {
+    p9_at(frame, skinned, W, H)
+}
+
+/// [`p9`] at `width × height`.
+fn p9_at(frame: f32, skinned: bool, width: u32, height: u32) -> World {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p9/p9.toml");
     let mut f = farol_scene::SceneFile::load(&file).unwrap();
-    f.render.size = [W, H];
+    f.render.size = [width, height];
     f.model[0].animate = false;
     let mut world = f.build(&file, 0.0).unwrap().world;
     let id = world
@@ -77,6 +83,37 @@ fn frame_0_is_the_unskinned_mesh_and_later_frames_move_on_every_device() {
         assert!(
             d.beyond * 200 <= d.compared,
             "{name} against the reference at 27.5: {d}"
+        );
+    }
+}
+
+/// The bones key: every device draws the skeleton's lines over the model,
+/// yellow, where the reference does.
+#[test]
+fn the_bones_show_as_lines_on_every_device() {
+    let renders = render_everywhere(
+        || {
+            let mut w = p9_at(27.5, true, 2 * W, 2 * H);
+            w.set_show_bones(true);
+            w
+        },
+        2 * W,
+        2 * H,
+    );
+    let yellow = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| p[0] > 200 && p[1] > 170 && p[2] < 80)
+            .count()
+    };
+    let reference = &renders[3].1;
+    assert!(yellow(reference) > 20, "{} bone pixels", yellow(reference));
+    for (name, img) in &renders {
+        assert!(yellow(img) > 20, "{name}: {} bone pixels", yellow(img));
+        let d = compare::images(img, reference, 2);
+        // Lines a pixel or two wide: coverage may differ along them.
+        assert!(
+            d.beyond * 50 <= d.compared,
+            "{name} against the reference: {d}"
         );
     }
 }

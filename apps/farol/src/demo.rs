@@ -26,7 +26,8 @@ pub enum Practice {
     /// under a turning sun, the shadow map on (`m` shows it).
     P8,
     /// Practice 9, skeletal animation: a skinned tentacle in place of the
-    /// course's dwarf, playing at 16 fps (`p` pauses it, `.` steps a frame).
+    /// course's dwarf, playing at 16 fps (`p` pauses it, `.` steps a frame,
+    /// `b` shows the bones).
     P9,
 }
 

@@ -98,7 +98,8 @@ enum Command {
     /// refraction and a normal map; p8, shadows under a turning sun; p9, a
     /// skinned tentacle (mouse: left-drag orbit, right-drag pan, wheel zoom;
     /// keys: 1/2 toggle the lights, m shows the shadow map, p pauses the
-    /// skeletons and . steps one frame, space pauses, Esc quits).
+    /// skeletons, . steps one frame and b shows the bones, space pauses, Esc
+    /// quits).
     Demo {
         /// The practice.
         #[arg(value_enum, default_value_t = demo::Practice::P5)]

@@ -393,6 +393,11 @@ impl ViewerApp {
                 let show = !self.world.show_depth_map();
                 self.world.set_show_depth_map(show);
             }
+            // Practice 9: the bones as lines.
+            Key::Character(c) if c.as_str() == "b" => {
+                let show = !self.world.show_bones();
+                self.world.set_show_bones(show);
+            }
             // Practice 9: pause the skeletons' animation, or step one frame.
             Key::Character(c) if c.as_str() == "p" || c.as_str() == "." => {
                 let step = c.as_str() == ".";

@@ -232,6 +232,16 @@ impl Skeleton {
     /// A parent listed after its child (refused by [`Skeleton::check`]) is
     /// taken as the identity.
     pub fn pose_into(&self, frame: f32, parents: &[Option<usize>], out: &mut Vec<Mat4>) {
+        self.globals_into(frame, parents, out);
+        for (m, bone) in out.iter_mut().zip(&self.bones) {
+            *m *= bone.inverse_pose;
+        }
+    }
+
+    /// Every bone's global matrix at `frame` into `out` (cleared first):
+    /// `global_i = global_parent · local_i`, the bone's frame in the model's
+    /// space (its origin is the joint). See [`Skeleton::pose_into`].
+    pub fn globals_into(&self, frame: f32, parents: &[Option<usize>], out: &mut Vec<Mat4>) {
         out.clear();
         for (i, bone) in self.bones.iter().enumerate() {
             let local = local_matrix(bone, frame);
@@ -240,9 +250,6 @@ impl Skeleton {
                 _ => local,
             };
             out.push(global);
-        }
-        for (m, bone) in out.iter_mut().zip(&self.bones) {
-            *m *= bone.inverse_pose;
         }
     }
 

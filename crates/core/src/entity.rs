@@ -65,6 +65,12 @@ impl Model {
         }
     }
 
+    /// Each bone's parent index, resolved from the mesh's skeleton when the
+    /// model was made.
+    pub fn parents(&self) -> &[Option<usize>] {
+        &self.parents
+    }
+
     /// Writes its bones' final matrices at [`Model::frame`] into `out`
     /// (cleared; empty without a skeleton). No allocation once `out` has room.
     pub fn pose_into(&self, out: &mut Vec<glam::Mat4>) {

@@ -45,6 +45,15 @@ pub struct World {
     warned_bad_target: bool,
     show_depth_map: bool,
     overlay: Material,
+    /// Practice 9: whether each camera pass ends by drawing the skeletons'
+    /// bones as lines, and what it draws them with (kept between frames so
+    /// that a steady frame allocates nothing).
+    show_bones: bool,
+    bone_lines: Option<std::sync::Arc<Buffer>>,
+    bone_vertices: Vec<crate::Vertex>,
+    bone_indices: Vec<u32>,
+    bone_globals: Vec<Mat4>,
+    bone_material: Material,
 }
 
 /// The simulation's steps a second by default: particles advance 1/60 s at
@@ -81,6 +90,18 @@ impl World {
             warned_bad_target: false,
             show_depth_map: false,
             overlay: Material::new(),
+            show_bones: false,
+            bone_lines: None,
+            bone_vertices: Vec::new(),
+            bone_indices: Vec::new(),
+            bone_globals: Vec::new(),
+            bone_material: {
+                let mut m = Material::with_color(glam::Vec4::new(1.0, 0.85, 0.1, 1.0));
+                m.set_lighting(false);
+                m.set_culling(false);
+                m.set_depth_write(false);
+                m
+            },
         }
     }
 
@@ -298,6 +319,16 @@ impl World {
     /// Whether the frame shows the shadow map.
     pub fn show_depth_map(&self) -> bool {
         self.show_depth_map
+    }
+    /// Whether each camera pass ends by drawing every skeleton's bones as
+    /// lines, from each joint to its parent's, over the scene (Practice 9:
+    /// the demo's bones key). Unlit yellow, no depth test.
+    pub fn set_show_bones(&mut self, show: bool) {
+        self.show_bones = show;
+    }
+    /// Whether the bones are drawn.
+    pub fn show_bones(&self) -> bool {
+        self.show_bones
     }
 
     /// Draws the world on `device`: the frame, written once for every device.
@@ -629,7 +660,81 @@ impl World {
                 device.draw(&draw_of(buffer, material, &self.state, pass))?;
             }
         }
+        if self.show_bones {
+            self.draw_bones(pass, device)?;
+        }
         device.end_pass(pass, &self.state)
+    }
+
+    /// Every skeleton's bones as camera-facing lines (thin quads), from each
+    /// joint to its parent's, in eye space, streamed into one buffer and
+    /// drawn unlit over the pass.
+    fn draw_bones<D: Device>(&mut self, pass: &Pass, device: &mut D) -> Result<(), D::Error> {
+        self.bone_vertices.clear();
+        self.bone_indices.clear();
+        let view = self.state.view;
+        for (_, e) in &self.entities {
+            let Some(model) = e.as_model() else { continue };
+            let Some(skeleton) = &model.mesh.skeleton else {
+                continue;
+            };
+            skeleton.globals_into(model.frame, model.parents(), &mut self.bone_globals);
+            let to_eye = view * e.transform.matrix();
+            for (i, parent) in model.parents().iter().enumerate() {
+                let (Some(p), Some(child)) = (parent, self.bone_globals.get(i)) else {
+                    continue;
+                };
+                let Some(from) = self.bone_globals.get(*p) else {
+                    continue;
+                };
+                let a = to_eye.transform_point3(from.w_axis.truncate());
+                let b = to_eye.transform_point3(child.w_axis.truncate());
+                let mid = 0.5 * (a + b);
+                // Across the segment and the line of sight: 1/125 of the
+                // distance wide (about 1/150 of the view's height at 60°).
+                let Some(across) = (b - a).cross(mid).try_normalize() else {
+                    continue;
+                };
+                let side = across * 0.004 * mid.length();
+                let first = self.bone_vertices.len() as u32;
+                for corner in [a - side, a + side, b + side, b - side] {
+                    self.bone_vertices
+                        .push(crate::Vertex::new(corner, glam::Vec2::ZERO, Vec3::Z));
+                }
+                self.bone_indices.extend_from_slice(&[
+                    first,
+                    first + 1,
+                    first + 2,
+                    first,
+                    first + 2,
+                    first + 3,
+                ]);
+            }
+        }
+        if self.bone_indices.is_empty() {
+            return Ok(());
+        }
+        let rewritten = self
+            .bone_lines
+            .as_mut()
+            .and_then(std::sync::Arc::get_mut)
+            .is_some_and(|b| b.rewrite(&self.bone_vertices, &self.bone_indices).is_ok());
+        if !rewritten {
+            match Buffer::new(self.bone_vertices.clone(), self.bone_indices.clone()) {
+                Ok(b) => self.bone_lines = Some(std::sync::Arc::new(b)),
+                Err(_) => return Ok(()),
+            }
+        }
+        let Some(lines) = &self.bone_lines else {
+            return Ok(());
+        };
+        // The quads are in eye space: the model matrix undoes the view.
+        self.state.model = view.inverse();
+        self.state.bone_matrices.clear();
+        let mut draw = draw_of(lines, &self.bone_material, &self.state, pass);
+        draw.parameters.depth_test = crate::DepthTest::Always;
+        draw.parameters.blend = crate::Blend::Opaque;
+        device.draw(&draw)
     }
 
     fn collect_lights(&mut self) {
@@ -1088,6 +1193,55 @@ mod tests {
             r.0,
             vec![expected, Vec::new()],
             "the dancer posed, the still one not"
+        );
+    }
+
+    #[test]
+    fn the_bones_key_draws_one_line_a_bone_with_a_parent() {
+        use crate::mesh::{Bone, Skeleton};
+        let bone = |name: &str, parent: Option<&str>, y: f32| Bone {
+            name: name.into(),
+            parent: parent.map(Into::into),
+            inverse_pose: Mat4::IDENTITY,
+            positions: vec![crate::mesh::Keyframe {
+                frame: 0,
+                value: Vec3::new(0.0, y, 0.0),
+            }],
+            rotations: Vec::new(),
+            scales: Vec::new(),
+        };
+        let mut mesh = Mesh::clone(&triangle_mesh(Vec4::ONE));
+        mesh.skeleton = Some(Skeleton {
+            last_frame: 1,
+            bones: vec![
+                bone("a", None, 0.0),
+                bone("b", Some("a"), 1.0),
+                bone("c", Some("b"), 1.0),
+            ],
+        });
+        let mut w = World::new();
+        w.add(camera().with_position(Vec3::new(0.0, 1.0, 6.0)));
+        w.add(Entity::model("m", Arc::new(mesh)));
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        assert_eq!(r.draws.len(), 1, "the model alone");
+        w.set_show_bones(true);
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        assert_eq!(r.draws.len(), 2, "the model, then its bones");
+        let lines = w.bone_lines.as_ref().unwrap();
+        assert_eq!(
+            lines.indices().len(),
+            12,
+            "two bones with a parent, a quad each"
+        );
+        // The second line runs from the joint at y = 1 to y = 2 (eye space,
+        // the camera 6 back and 1 up): its vertices lie there.
+        let ys: Vec<f32> = lines.vertices()[4..].iter().map(|v| v.position.y).collect();
+        assert!(
+            ys.iter()
+                .all(|y| (y.abs() - 0.0).abs() < 0.05 || (y - 1.0).abs() < 0.05),
+            "{ys:?}"
         );
     }
 
