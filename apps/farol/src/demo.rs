@@ -234,6 +234,11 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+        // Practice 9's dwarf.msh.xml, its skeleton playing.
+        let p9 = demo_world(Practice::P9, &options, (64, 48)).unwrap();
+        let model = p9.entities().find_map(|(_, e)| e.as_model()).unwrap();
+        assert!(model.animate);
+        assert_eq!(model.mesh.skeleton.as_ref().map(|s| s.bones.len()), Some(5));
         let world = demo_world(Practice::P6, &options, (64, 48)).unwrap();
         let emitters = world.entities().filter_map(|(_, e)| e.as_emitter()).count();
         assert_eq!(emitters, 2);

@@ -38,6 +38,15 @@ fn describe(file: &Path, doc: &MeshDocument, out: &mut impl Write) -> Result<()>
     if let Some((lo, hi)) = mesh.bounds() {
         writeln!(out, "  bounds     {lo} .. {hi} (size {})", hi - lo)?;
     }
+    if let Some(s) = &mesh.skeleton {
+        let roots = s.bones.iter().filter(|b| b.parent.is_none()).count();
+        writeln!(
+            out,
+            "  skeleton   {} bone(s) ({roots} root(s)), last frame {}",
+            s.bones.len(),
+            s.last_frame
+        )?;
+    }
     for (i, (element, part)) in doc.buffers.iter().zip(&mesh.parts).enumerate() {
         writeln!(out, "  buffer {i}")?;
         writeln!(

@@ -163,3 +163,17 @@ fn marks_tangents_computed_for_a_normal_map_and_shows_a_cube_map() {
         "{stdout}"
     );
 }
+
+/// A skinned file's skeleton: its bones, roots and last frame.
+#[test]
+fn names_the_skeleton() {
+    let dwarf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/dwarf.msh.xml");
+    let o = farol_info(&[&dwarf]);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("skeleton   5 bone(s) (1 root(s)), last frame 55"),
+        "{text}"
+    );
+    assert!(text.contains("bone_indices/bone_weights"), "{text}");
+}
