@@ -296,7 +296,7 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     let err = farol_wgpu::check_interface(
         &farol_core::program::UNLIT,
         farol_wgpu::LIGHTING_WGSL_FILE,
-        farol_wgpu::LIGHTING_WGSL,
+        &farol_wgpu::builtin_source(Builtin::Lighting).1,
     )
     .unwrap_err()
     .to_string();

@@ -85,13 +85,15 @@ fn two_renders_are_bit_identical() {
 
 #[test]
 fn the_wgsl_declares_exactly_cores_uniform_layout() {
-    check_uniform_layout(farol_wgpu::LIGHTING_WGSL_FILE, farol_wgpu::LIGHTING_WGSL).unwrap();
+    // The shipped source as the plain lighting program compiles it.
+    let (_, lighting) = farol_wgpu::builtin_source(farol_core::Builtin::Lighting);
+    check_uniform_layout(farol_wgpu::LIGHTING_WGSL_FILE, &lighting).unwrap();
     // A shader that swaps two members is refused, naming the member.
-    let swapped = farol_wgpu::LIGHTING_WGSL.replace(
+    let swapped = lighting.replace(
         "    shininess: f32,\n    useTexture: i32,",
         "    useTexture: i32,\n    shininess: f32,",
     );
-    assert_ne!(swapped, farol_wgpu::LIGHTING_WGSL);
+    assert_ne!(swapped, lighting);
     match check_uniform_layout("swapped.wgsl", &swapped) {
         Err(WgpuError::Layout { file, member, .. }) => {
             assert_eq!(file, "swapped.wgsl");
@@ -100,7 +102,7 @@ fn the_wgsl_declares_exactly_cores_uniform_layout() {
         other => panic!("expected a layout error, got {other:?}"),
     }
     // A light field of the wrong type.
-    let wrong = farol_wgpu::LIGHTING_WGSL.replace(
+    let wrong = lighting.replace(
         "    color: vec3<f32>,\n    linearAtt: f32,",
         "    color: vec4<f32>,\n    linearAtt: f32,",
     );
@@ -108,7 +110,7 @@ fn the_wgsl_declares_exactly_cores_uniform_layout() {
         matches!(check_uniform_layout("wrong.wgsl", &wrong), Err(WgpuError::Layout { member, .. }) if member == "lights[].color")
     );
     // A WGSL syntax error is a shader error naming the file.
-    let broken = farol_wgpu::LIGHTING_WGSL.replace("fn fs_main", "fn fs_main(");
+    let broken = lighting.replace("fn fs_main", "fn fs_main(");
     assert!(
         matches!(check_uniform_layout("broken.wgsl", &broken), Err(WgpuError::Shader { file, .. }) if file == "broken.wgsl")
     );

@@ -44,7 +44,9 @@ pub use renderer::{WgpuRenderer, builtin_file, builtin_source};
 pub use target::OffscreenTarget;
 pub use texture::load_image;
 
-/// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`.
+/// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`, its `#if
+/// FAROL_SKINNING` lines unresolved ([`builtin_source`] gives a variant's
+/// text, [`preprocess`] resolves them).
 pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/wgsl/lighting.wgsl");
 
 /// Its file name, for errors.

@@ -16,7 +16,8 @@ const WHEN_TEXTURED: &str = "    if (u.useTexture == 1) {
     }";
 
 fn main() -> anyhow::Result<()> {
-    let shipped = farol_wgpu::LIGHTING_WGSL;
+    let (_, shipped) = farol_wgpu::builtin_source(farol_core::Builtin::Lighting);
+    let shipped = shipped.as_str();
     let (always, when) = if shipped.contains(ALWAYS) {
         (shipped.to_string(), shipped.replace(ALWAYS, WHEN_TEXTURED))
     } else if shipped.contains(WHEN_TEXTURED) {

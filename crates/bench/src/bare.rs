@@ -424,7 +424,10 @@ impl BareWgpu {
         let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("bare"),
             source: wgpu::ShaderSource::Wgsl(
-                farol_wgpu::with_defines(farol_wgpu::LIGHTING_WGSL).into(),
+                farol_wgpu::with_defines(
+                    &farol_wgpu::builtin_source(farol_core::Builtin::Lighting).1,
+                )
+                .into(),
             ),
         });
         let block = farol_core::uniforms::block_layout().size;
