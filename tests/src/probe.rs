@@ -16,7 +16,7 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use farol_core::animation::{skin as skin_vertex, skin_matrix};
+use farol_core::animation::{skin_by, skin_matrix};
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use farol_core::lighting::{
     Fragment, LightUniform, environment, normal_mapped, point_shadow_visibility, reflect, refract,
@@ -345,111 +345,110 @@ impl Oracle {
             [0.0, COVERAGE_SLACK, -COVERAGE_SLACK]
                 .map(|grow| ShadowMap::rasterize(&into, map.width, map.height, grow))
         });
-        let draws = draws
-            .iter()
-            .filter(|d| d.target == farol_core::Target::Screen)
-            .map(|d| {
-                let u = &d.uniforms;
-                let model_view = u.mat4(UniformId::MODEL_VIEW);
-                // The projection, recovered from what the GPU gets: mvp · modelView⁻¹.
-                projection_inverse = (u.mat4(UniformId::MVP) * model_view.inverse()).inverse();
-                // Computed here, not read from the uniforms, to check core's normalMatrix too.
-                let normal_matrix = Mat3::from_mat4(model_view).inverse().transpose();
-                let b = &d.part.buffer;
-                let m = &d.part.material;
-                let texture = match m.texture() {
-                    Some(TextureSource::Image(p)) => Some(flat(p)),
-                    _ => None,
-                };
-                let normal_map = m.normal_texture().map(&mut flat);
-                // Practice 9: a skinned draw's vertices through its
-                // bones first (core's skinning, from zero).
-                let skinned =
-                    matches!(d.program, ProgramRef::Builtin(p) if p.skinned() == Some(true));
-                let vertices: Vec<(Vec3, Vec3, Vec3)> = b
-                    .vertices()
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| {
-                        let tangent = b.tangents().map_or(Vec3::ZERO, |t| t[i]);
-                        match b.skin().filter(|_| skinned) {
-                            Some(skin) => {
-                                let (p, n) = skin_vertex(&skin[i], &d.bones, v.position, v.normal);
-                                let m = skin_matrix(&skin[i], &d.bones);
-                                (p, n, Mat3::from_mat4(m) * tangent)
+        let draws =
+            draws
+                .iter()
+                .filter(|d| d.target == farol_core::Target::Screen)
+                .map(|d| {
+                    let u = &d.uniforms;
+                    let model_view = u.mat4(UniformId::MODEL_VIEW);
+                    // The projection, recovered from what the GPU gets: mvp · modelView⁻¹.
+                    projection_inverse = (u.mat4(UniformId::MVP) * model_view.inverse()).inverse();
+                    // Computed here, not read from the uniforms, to check core's normalMatrix too.
+                    let normal_matrix = Mat3::from_mat4(model_view).inverse().transpose();
+                    let b = &d.part.buffer;
+                    let m = &d.part.material;
+                    let texture = match m.texture() {
+                        Some(TextureSource::Image(p)) => Some(flat(p)),
+                        _ => None,
+                    };
+                    let normal_map = m.normal_texture().map(&mut flat);
+                    // Practice 9: a skinned draw's vertices through its
+                    // bones first (core's skinning, from zero).
+                    let skinned =
+                        matches!(d.program, ProgramRef::Builtin(p) if p.skinned() == Some(true));
+                    let vertices: Vec<(Vec3, Vec3, Vec3)> = b
+                        .vertices()
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| {
+                            let tangent = b.tangents().map_or(Vec3::ZERO, |t| t[i]);
+                            match b.skin().filter(|_| skinned) {
+                                Some(skin) => {
+                                    let m = skin_matrix(&skin[i], &d.bones);
+                                    let (p, n) = skin_by(&m, v.position, v.normal);
+                                    (p, n, Mat3::from_mat4(m) * tangent)
+                                }
+                                None => (v.position, v.normal, tangent),
                             }
-                            None => (v.position, v.normal, tangent),
-                        }
-                    })
-                    .collect();
-                let positions: Vec<Vec3> = vertices
-                    .iter()
-                    .map(|v| model_view.transform_point3(v.0))
-                    .collect();
-                let centre =
-                    positions.iter().copied().sum::<Vec3>() / positions.len().max(1) as f32;
-                let radius = positions
-                    .iter()
-                    .map(|p| p.distance(centre))
-                    .fold(0.0f32, f32::max)
-                    * 1.001
-                    + 1e-6;
-                let shadow =
-                    (d.shadow_map.is_some() && u.int(UniformId::SHADOW_LIGHT) >= 0).then(|| {
-                        DrawShadow {
+                        })
+                        .collect();
+                    let positions: Vec<Vec3> = vertices
+                        .iter()
+                        .map(|v| model_view.transform_point3(v.0))
+                        .collect();
+                    let centre =
+                        positions.iter().copied().sum::<Vec3>() / positions.len().max(1) as f32;
+                    let radius = positions
+                        .iter()
+                        .map(|p| p.distance(centre))
+                        .fold(0.0f32, f32::max)
+                        * 1.001
+                        + 1e-6;
+                    let shadow = (d.shadow_map.is_some() && u.int(UniformId::SHADOW_LIGHT) >= 0)
+                        .then(|| DrawShadow {
                             matrix: u.mat4(UniformId::SHADOW_MATRIX),
                             light: u.int(UniformId::SHADOW_LIGHT) as usize,
                             bias: u.float(UniformId::SHADOW_BIAS),
                             slope_bias: u.float(UniformId::SHADOW_SLOPE_BIAS),
                             pcf: u.int(UniformId::SHADOW_PCF),
-                        }
-                    });
-                let point_shadow = (d.point_shadow_map.is_some()
-                    && u.int(UniformId::POINT_SHADOW_LIGHT) >= 0)
-                    .then(|| DrawPointShadow {
-                        light: u.int(UniformId::POINT_SHADOW_LIGHT) as usize,
-                        near: u.float(UniformId::POINT_SHADOW_NEAR),
-                        far: u.float(UniformId::POINT_SHADOW_FAR),
-                        bias: u.float(UniformId::POINT_SHADOW_BIAS),
-                        pcf: u.int(UniformId::SHADOW_PCF),
+                        });
+                    let point_shadow = (d.point_shadow_map.is_some()
+                        && u.int(UniformId::POINT_SHADOW_LIGHT) >= 0)
+                        .then(|| DrawPointShadow {
+                            light: u.int(UniformId::POINT_SHADOW_LIGHT) as usize,
+                            near: u.float(UniformId::POINT_SHADOW_NEAR),
+                            far: u.float(UniformId::POINT_SHADOW_FAR),
+                            bias: u.float(UniformId::POINT_SHADOW_BIAS),
+                            pcf: u.int(UniformId::SHADOW_PCF),
+                            eye_to_world: u.mat3(UniformId::EYE_TO_WORLD),
+                        });
+                    OracleDraw {
+                        shadow,
+                        point_shadow,
+                        centre,
+                        radius,
+                        object: vertices.iter().map(|v| v.0).collect(),
+                        tangents: vertices.iter().map(|v| normal_matrix * v.2).collect(),
+                        cube: cube(m.texture()),
+                        normal_map,
+                        reflection: cube(m.reflect_texture()),
+                        refraction: cube(m.refract_texture()),
+                        eta: m.refract_coef(),
                         eye_to_world: u.mat3(UniformId::EYE_TO_WORLD),
-                    });
-                OracleDraw {
-                    shadow,
-                    point_shadow,
-                    centre,
-                    radius,
-                    object: vertices.iter().map(|v| v.0).collect(),
-                    tangents: vertices.iter().map(|v| normal_matrix * v.2).collect(),
-                    cube: cube(m.texture()),
-                    normal_map,
-                    reflection: cube(m.reflect_texture()),
-                    refraction: cube(m.refract_texture()),
-                    eta: m.refract_coef(),
-                    eye_to_world: u.mat3(UniformId::EYE_TO_WORLD),
-                    sky: d.program == ProgramRef::Builtin(Builtin::Skybox),
-                    positions,
-                    normals: vertices
-                        .iter()
-                        .map(|v| (normal_matrix * v.1).normalize())
-                        .collect(),
-                    texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
-                    colors: b
-                        .colors()
-                        .map_or_else(|| vec![Vec4::ONE; b.vertices().len()], <[Vec4]>::to_vec),
-                    indices: b.indices().to_vec(),
-                    cull: d.parameters.cull,
-                    depth_write: d.parameters.depth_write,
-                    blend: d.parameters.blend,
-                    color_write: d.parameters.color_write,
-                    base: m.color(),
-                    texture,
-                    shininess: f32::from(m.shininess()),
-                    ambient: u.vec3(UniformId::AMBIENT),
-                    lights: u.lights().collect(),
-                }
-            })
-            .collect();
+                        sky: d.program == ProgramRef::Builtin(Builtin::Skybox),
+                        positions,
+                        normals: vertices
+                            .iter()
+                            .map(|v| (normal_matrix * v.1).normalize())
+                            .collect(),
+                        texcoords: b.vertices().iter().map(|v| v.texcoord).collect(),
+                        colors: b
+                            .colors()
+                            .map_or_else(|| vec![Vec4::ONE; b.vertices().len()], <[Vec4]>::to_vec),
+                        indices: b.indices().to_vec(),
+                        cull: d.parameters.cull,
+                        depth_write: d.parameters.depth_write,
+                        blend: d.parameters.blend,
+                        color_write: d.parameters.color_write,
+                        base: m.color(),
+                        texture,
+                        shininess: f32::from(m.shininess()),
+                        ambient: u.vec3(UniformId::AMBIENT),
+                        lights: u.lights().collect(),
+                    }
+                })
+                .collect();
         Self {
             draws,
             projection_inverse,

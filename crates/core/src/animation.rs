@@ -317,12 +317,18 @@ pub fn check_skin(skin: &[VertexSkin], bones: usize, buffer: usize) -> Result<()
 /// −1, **from zero** (the course's students start from the identity: see
 /// the module's docs). A vertex naming no bone keeps the identity.
 pub fn skin_matrix(skin: &VertexSkin, matrices: &[Mat4]) -> Mat4 {
+    skin_matrix_by(skin, |i| matrices.get(i).copied())
+}
+
+/// [`skin_matrix`] with each bone's matrix from `bone` (`None`: no such
+/// bone), for a caller that reads only the four a vertex names (the
+/// reference, from a uniform block).
+pub fn skin_matrix_by(skin: &VertexSkin, bone: impl Fn(usize) -> Option<Mat4>) -> Mat4 {
     let mut m = Mat4::ZERO;
     let mut any = false;
     for k in 0..4 {
-        let i = skin.indices[k];
-        if let Some(bone) = usize::try_from(i).ok().and_then(|i| matrices.get(i)) {
-            m += *bone * skin.weights[k];
+        if let Some(matrix) = usize::try_from(skin.indices[k]).ok().and_then(&bone) {
+            m += matrix * skin.weights[k];
             any = true;
         }
     }
@@ -333,9 +339,13 @@ pub fn skin_matrix(skin: &VertexSkin, matrices: &[Mat4]) -> Mat4 {
 /// position through [`skin_matrix`], the normal through its inverse
 /// transpose, normalized (the course leaves normals unskinned).
 pub fn skin(skin: &VertexSkin, matrices: &[Mat4], position: Vec3, normal: Vec3) -> (Vec3, Vec3) {
-    let m = skin_matrix(skin, matrices);
-    let p = m * position.extend(1.0);
-    let n = glam::Mat3::from_mat4(m).inverse().transpose() * normal;
+    skin_by(&skin_matrix(skin, matrices), position, normal)
+}
+
+/// [`skin`] by a vertex's skinning matrix `m`, already blended.
+pub fn skin_by(m: &Mat4, position: Vec3, normal: Vec3) -> (Vec3, Vec3) {
+    let p = *m * position.extend(1.0);
+    let n = glam::Mat3::from_mat4(*m).inverse().transpose() * normal;
     (p.truncate(), n.normalize_or_zero())
 }
 

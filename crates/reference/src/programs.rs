@@ -233,6 +233,14 @@ fn shadow_of(
     Some((light, visibility))
 }
 
+/// A vertex's skinning matrix from the block's `animMatrices`, reading only
+/// the bones it names ([`farol_core::animation::skin_matrix_by`]).
+fn skin_matrix(u: &UniformBlock, input: &VertexInput) -> farol_core::glam::Mat4 {
+    farol_core::animation::skin_matrix_by(&input.skin, |i| {
+        (i < farol_core::uniforms::MAX_BONES).then(|| u.mat4(UniformId::anim_matrix(i)))
+    })
+}
+
 /// The lighting program's skinned variants (Practice 9): the vertex's
 /// position, normal and tangent through its bones' matrices
 /// ([`farol_core::animation::skin`], from zero), then [`Lighting`]'s
@@ -248,15 +256,9 @@ impl CpuProgram for Skinned {
         &SKINNED_LIGHTING
     }
     fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
-        let bones: [farol_core::glam::Mat4; farol_core::uniforms::MAX_BONES] =
-            std::array::from_fn(|i| u.mat4(UniformId::anim_matrix(i)));
-        let m = farol_core::animation::skin_matrix(&input.skin, &bones);
-        let (position, normal) = farol_core::animation::skin(
-            &input.skin,
-            &bones,
-            input.vertex.position,
-            input.vertex.normal,
-        );
+        let m = skin_matrix(u, input);
+        let (position, normal) =
+            farol_core::animation::skin_by(&m, input.vertex.position, input.vertex.normal);
         let skinned = VertexInput {
             vertex: Vertex {
                 position,
@@ -409,9 +411,7 @@ impl CpuProgram for DepthOnlySkinned {
         &farol_core::program::DEPTH_ONLY_SKINNED
     }
     fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
-        let bones: [farol_core::glam::Mat4; farol_core::uniforms::MAX_BONES] =
-            std::array::from_fn(|i| u.mat4(UniformId::anim_matrix(i)));
-        let m = farol_core::animation::skin_matrix(&input.skin, &bones);
+        let m = skin_matrix(u, input);
         Varying {
             clip: u.mat4(UniformId::MVP) * (m * input.vertex.position.extend(1.0)),
             ..Varying::default()
