@@ -33,6 +33,9 @@ pub struct Model {
     pub frame: f32,
     /// Each bone's parent index, resolved once from the mesh's skeleton.
     parents: Vec<Option<usize>>,
+    /// Its bones' final matrices at `frame`, as [`Model::refresh_pose`] last
+    /// computed them.
+    pose: Vec<glam::Mat4>,
 }
 
 /// The course's animation speed: 16 frames a second.
@@ -54,6 +57,7 @@ impl Model {
             fps: DEFAULT_FPS,
             frame: 0.0,
             parents,
+            pose: Vec::new(),
         }
     }
 
@@ -65,22 +69,30 @@ impl Model {
         }
     }
 
-    /// Each bone's parent index, resolved from the mesh's skeleton when the
-    /// model was made.
+    /// Each bone's parent index, resolved from the mesh's skeleton (again by
+    /// [`Model::refresh_pose`] if the mesh's bone count changed).
     pub fn parents(&self) -> &[Option<usize>] {
         &self.parents
     }
 
-    /// Writes its bones' final matrices at [`Model::frame`] into `out`
-    /// (cleared; empty without a skeleton). No allocation once `out` has room.
-    pub fn pose_into(&self, out: &mut Vec<glam::Mat4>) {
+    /// Computes its bones' final matrices at [`Model::frame`] ([`Model::pose`];
+    /// empty without a skeleton). [`crate::World::draw`] does it once a frame,
+    /// for every pass to read. No allocation once the pose has room.
+    pub fn refresh_pose(&mut self) {
         match &self.mesh.skeleton {
-            Some(s) if self.parents.len() == s.bones.len() => {
-                s.pose_into(self.frame, &self.parents, out);
+            Some(s) => {
+                if self.parents.len() != s.bones.len() {
+                    self.parents = s.parent_indices();
+                }
+                s.pose_into(self.frame, &self.parents, &mut self.pose);
             }
-            Some(s) => s.pose_into(self.frame, &s.parent_indices(), out),
-            None => out.clear(),
+            None => self.pose.clear(),
         }
+    }
+
+    /// Its bones' final matrices as [`Model::refresh_pose`] last computed them.
+    pub fn pose(&self) -> &[glam::Mat4] {
+        &self.pose
     }
 }
 

@@ -334,7 +334,8 @@ impl World {
     /// Draws the world on `device`: the frame, written once for every device.
     ///
     /// 1. The state's lights (the first [`MAX_LIGHTS`] enabled ones, in
-    ///    insertion order) and ambient.
+    ///    insertion order) and ambient; each model's pose
+    ///    ([`crate::Model::refresh_pose`]).
     /// 2. With shadows on and a directional light, the shadow pass
     ///    ([`crate::shadow`]): every shadow-casting model's parts, depth only,
     ///    from the light, into the shadow map; then [`State::shadow`] tells the
@@ -359,6 +360,12 @@ impl World {
     pub fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         self.collect_lights();
         self.state.ambient = self.ambient;
+        // Each model's pose once a frame, for every pass.
+        for (_, e) in &mut self.entities {
+            if let Some(model) = e.as_model_mut() {
+                model.refresh_pose();
+            }
+        }
         self.state.shadow = None;
         self.state.point_shadow = None;
         if self.shadows {
@@ -479,7 +486,7 @@ impl World {
                 continue;
             };
             self.state.model = e.transform.matrix();
-            model.pose_into(&mut self.state.bone_matrices);
+            pose(e, &mut self.state.bone_matrices);
             for part in &model.mesh.parts {
                 // A posed model's skinned buffer casts its shadow posed.
                 let skinned = !self.state.bone_matrices.is_empty() && part.buffer.skin().is_some();
@@ -765,12 +772,12 @@ impl World {
     }
 }
 
-/// Entity `e`'s bone matrices at its frame into `out` (Practice 9; empty
-/// for what has no skeleton).
+/// Entity `e`'s bone matrices, as this frame posed it, into `out` (Practice
+/// 9; empty for what has no skeleton).
 fn pose(e: &crate::Entity, out: &mut Vec<Mat4>) {
-    match e.as_model() {
-        Some(model) => model.pose_into(out),
-        None => out.clear(),
+    out.clear();
+    if let Some(model) = e.as_model() {
+        out.extend_from_slice(model.pose());
     }
 }
 
