@@ -172,8 +172,7 @@ impl RenderTarget {
         if !self.color && !self.depth {
             return Err(FramebufferError::NoAttachment);
         }
-        let max = crate::shadow::MAX_TARGET_SIZE;
-        if (1..=max).contains(&self.width) && (1..=max).contains(&self.height) {
+        if crate::shadow::target_size_ok(self.width, self.height) {
             Ok(())
         } else {
             Err(FramebufferError::Size {

@@ -265,10 +265,16 @@ impl ShadowSettings {
     }
 }
 
+/// Whether a target of `width × height` can be made: each side 1 to
+/// [`MAX_TARGET_SIZE`] (a shadow map, a framebuffer).
+pub fn target_size_ok(width: u32, height: u32) -> bool {
+    (1..=MAX_TARGET_SIZE).contains(&width) && (1..=MAX_TARGET_SIZE).contains(&height)
+}
+
 /// Refuses a shadow map side of 0 or over [`MAX_TARGET_SIZE`]; `what`
 /// names it.
 fn check_size(what: &'static str, width: u32, height: u32) -> Result<(), ShadowError> {
-    if (1..=MAX_TARGET_SIZE).contains(&width) && (1..=MAX_TARGET_SIZE).contains(&height) {
+    if target_size_ok(width, height) {
         Ok(())
     } else {
         Err(ShadowError::Size {
