@@ -207,16 +207,55 @@ fn steady_state_frames_do_not_allocate() {
     assert_eq!(wgpu_record, 0, "the wgpu draw path allocates per frame");
 }
 
-/// Practice 6's scene: the column and its two emitters, their particles
-/// pooled and streamed into one buffer each.
-fn particle_world() -> World {
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p6/p6.toml");
+/// A practice's scene at 160 × 120 and `time` seconds, `edit`ed first.
+fn practice_world(scene: &str, time: f32, edit: impl FnOnce(&mut farol_scene::SceneFile)) -> World {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../practices")
+        .join(scene);
     let mut file = farol_scene::SceneFile::load(&scene).unwrap();
     file.render.size = [160, 120];
-    // Two seconds in: smoke and flame going, particles dying and being made.
-    file.build(&scene, 2.0).unwrap().world
+    edit(&mut file);
+    file.build(&scene, time).unwrap().world
 }
 
+/// Allocations over [`MEASURED`] steady frames of worlds `make` builds, one
+/// a renderer: in core (`World::draw` into a null renderer), in the wgpu
+/// recording and in GL's whole frame; with the core and GL worlds after.
+struct Steady {
+    core: usize,
+    wgpu_record: usize,
+    gl: usize,
+    core_world: World,
+    gl_world: World,
+}
+
+fn steady_everywhere(make: impl Fn() -> World) -> Steady {
+    let mut core_world = make();
+    let mut null = farol_bench::NullRenderer::default();
+    let core = steady(&mut core_world, |w| w.draw(&mut null).unwrap());
+
+    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
+    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
+    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
+    let (wgpu_record, _) = wgpu_steady(&mut wgpu, &target, &mut make());
+
+    let ctx = farol_gl::HeadlessGl::new().unwrap();
+    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
+    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
+    let mut gl_world = make();
+    let gl_frame = steady(&mut gl_world, |w| gl.render(w, &target).unwrap());
+    Steady {
+        core,
+        wgpu_record,
+        gl: gl_frame,
+        core_world,
+        gl_world,
+    }
+}
+
+/// Practice 6's scene: the column and its two emitters, their particles
+/// pooled and streamed into one buffer each; two seconds in, smoke and
+/// flame going, particles dying and being made.
 #[test]
 fn steady_particle_frames_do_not_allocate() {
     let live = |w: &World| -> usize {
@@ -225,103 +264,62 @@ fn steady_particle_frames_do_not_allocate() {
             .map(|e| e.particles().len())
             .sum()
     };
-    let mut world = particle_world();
-    let mut null = farol_bench::NullRenderer::default();
-    let core = steady(&mut world, |w| w.draw(&mut null).unwrap());
-    assert!(live(&world) > 10, "{} particles", live(&world));
-
-    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
-    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
-    let (wgpu_record, _) = wgpu_steady(&mut wgpu, &target, &mut particle_world());
-
-    let ctx = farol_gl::HeadlessGl::new().unwrap();
-    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
-    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
-    let mut world = particle_world();
-    let gl_frame = steady(&mut world, |w| gl.render(w, &target).unwrap());
-    println!(
-        "allocations over {MEASURED} frames of p6 ({} live particles at the end): core {core}, \
-         wgpu recording {wgpu_record}, gl {gl_frame}",
-        live(&world)
+    let s = steady_everywhere(|| practice_world("p6/p6.toml", 2.0, |_| {}));
+    assert!(
+        live(&s.core_world) > 10,
+        "{} particles",
+        live(&s.core_world)
     );
-    assert_eq!(core, 0, "core allocates per particle frame");
+    println!(
+        "allocations over {MEASURED} frames of p6 ({} live particles at the end): core {}, \
+         wgpu recording {}, gl {}",
+        live(&s.gl_world),
+        s.core,
+        s.wgpu_record,
+        s.gl
+    );
+    assert_eq!(s.core, 0, "core allocates per particle frame");
     assert_eq!(
-        wgpu_record, 0,
+        s.wgpu_record, 0,
         "the wgpu draw path allocates per particle frame"
     );
-    assert_eq!(gl_frame, 0, "the GL draw path allocates per particle frame");
+    assert_eq!(s.gl, 0, "the GL draw path allocates per particle frame");
 }
 
 /// Practice 8's scene: a shadow pass into the depth map, then the camera
 /// pass reading it, the sun turning every frame.
-fn shadow_world() -> World {
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p8/p8.toml");
-    let mut file = farol_scene::SceneFile::load(&scene).unwrap();
-    file.render.size = [160, 120];
-    file.world.shadow_map_size = Some(256);
-    file.build(&scene, 2.0).unwrap().world
-}
-
 #[test]
 fn steady_shadow_frames_do_not_allocate() {
-    let mut world = shadow_world();
-    let mut null = farol_bench::NullRenderer::default();
-    let core = steady(&mut world, |w| w.draw(&mut null).unwrap());
-    assert!(world.shadow_map().is_some(), "the shadow pass ran");
-
-    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
-    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
-    let (wgpu_record, _) = wgpu_steady(&mut wgpu, &target, &mut shadow_world());
-
-    let ctx = farol_gl::HeadlessGl::new().unwrap();
-    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
-    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
-    let gl_frame = steady(&mut shadow_world(), |w| gl.render(w, &target).unwrap());
+    let s = steady_everywhere(|| {
+        practice_world("p8/p8.toml", 2.0, |f| f.world.shadow_map_size = Some(256))
+    });
+    assert!(s.core_world.shadow_map().is_some(), "the shadow pass ran");
     println!(
-        "allocations over {MEASURED} frames of p8 (a shadow pass each): core {core}, \
-         wgpu recording {wgpu_record}, gl {gl_frame}"
+        "allocations over {MEASURED} frames of p8 (a shadow pass each): core {}, \
+         wgpu recording {}, gl {}",
+        s.core, s.wgpu_record, s.gl
     );
-    assert_eq!(core, 0, "core allocates per shadow frame");
+    assert_eq!(s.core, 0, "core allocates per shadow frame");
     assert_eq!(
-        wgpu_record, 0,
+        s.wgpu_record, 0,
         "the wgpu draw path allocates per shadow frame"
     );
-    assert_eq!(gl_frame, 0, "the GL draw path allocates per shadow frame");
+    assert_eq!(s.gl, 0, "the GL draw path allocates per shadow frame");
 }
 
 /// Practice 9's scene: the tentacle playing, its bones posed every frame.
-fn skinned_world() -> World {
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p9/p9.toml");
-    let mut file = farol_scene::SceneFile::load(&scene).unwrap();
-    file.render.size = [160, 120];
-    file.build(&scene, 1.0).unwrap().world
-}
-
 #[test]
 fn steady_skinned_frames_do_not_allocate() {
-    let mut world = skinned_world();
-    let mut null = farol_bench::NullRenderer::default();
-    let core = steady(&mut world, |w| w.draw(&mut null).unwrap());
-
-    let gpu = farol_wgpu::Gpu::headless(farol_wgpu::BackendChoice::Vulkan).unwrap();
-    let mut wgpu = farol_wgpu::WgpuRenderer::new(&gpu).unwrap();
-    let target = farol_wgpu::OffscreenTarget::new(&gpu, 160, 120);
-    let (wgpu_record, _) = wgpu_steady(&mut wgpu, &target, &mut skinned_world());
-
-    let ctx = farol_gl::HeadlessGl::new().unwrap();
-    let mut gl = farol_gl::GlRenderer::new(ctx.gl.clone()).unwrap();
-    let target = farol_gl::OffscreenTarget::new(ctx.gl.clone(), 160, 120).unwrap();
-    let gl_frame = steady(&mut skinned_world(), |w| gl.render(w, &target).unwrap());
+    let s = steady_everywhere(|| practice_world("p9/p9.toml", 1.0, |_| {}));
     println!(
-        "allocations over {MEASURED} frames of p9 (five bones posed each): core {core}, \
-         wgpu recording {wgpu_record}, gl {gl_frame}"
+        "allocations over {MEASURED} frames of p9 (five bones posed each): core {}, \
+         wgpu recording {}, gl {}",
+        s.core, s.wgpu_record, s.gl
     );
-    assert_eq!(core, 0, "core allocates per skinned frame");
+    assert_eq!(s.core, 0, "core allocates per skinned frame");
     assert_eq!(
-        wgpu_record, 0,
+        s.wgpu_record, 0,
         "the wgpu draw path allocates per skinned frame"
     );
-    assert_eq!(gl_frame, 0, "the GL draw path allocates per skinned frame");
+    assert_eq!(s.gl, 0, "the GL draw path allocates per skinned frame");
 }
