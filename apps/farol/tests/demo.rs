@@ -34,6 +34,24 @@ fn farol(args: &[&str]) -> Output {
     o
 }
 
+/// `farol demo PRACTICE --headless --frames FRAMES --size 160x120`'s last
+/// frame, written to `name`.
+fn headless_frame(practice: &str, frames: &str, name: &str) -> image::RgbaImage {
+    let png = out(name);
+    farol(&[
+        "demo",
+        practice,
+        "--headless",
+        "--frames",
+        frames,
+        "--size",
+        "160x120",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    image::open(&png).unwrap().to_rgba8()
+}
+
 /// The lit bunny is there, and lit red: some pixel's red exceeds 1.6 × its green,
 /// which the white light alone cannot do on the (1, 0.7, 0.4) material.
 fn assert_lit_bunny(img: &image::RgbaImage, what: &str) {
@@ -357,21 +375,7 @@ fn practice6_renders_the_same_particles_every_run() {
 /// left at the clear colour), the mirror and the bricks; the orbit turns it.
 #[test]
 fn practice7_demo_draws_the_sky_everywhere_and_turns() {
-    let frame = |name: &str, frames: &str| {
-        let png = out(name);
-        farol(&[
-            "demo",
-            "p7",
-            "--headless",
-            "--frames",
-            frames,
-            "--size",
-            "160x120",
-            "--out",
-            png.to_str().unwrap(),
-        ]);
-        image::open(&png).unwrap().to_rgba8()
-    };
+    let frame = |name: &str, frames: &str| headless_frame("p7", frames, name);
     let first = frame("p7-demo-1.png", "1");
     // The clear colour (0.2, 0.4, 0.8) shows nowhere: the sky covers it.
     let clear = [51u8, 102, 204];
@@ -395,21 +399,7 @@ fn practice7_demo_draws_the_sky_everywhere_and_turns() {
 /// shadows is refused, naming the key.
 #[test]
 fn practice8_demo_casts_shadows_that_turn_and_render_writes_the_depth_map() {
-    let frame = |name: &str, frames: &str| {
-        let png = out(name);
-        farol(&[
-            "demo",
-            "p8",
-            "--headless",
-            "--frames",
-            frames,
-            "--size",
-            "160x120",
-            "--out",
-            png.to_str().unwrap(),
-        ]);
-        image::open(&png).unwrap().to_rgba8()
-    };
+    let frame = |name: &str, frames: &str| headless_frame("p8", frames, name);
     let first = frame("p8-demo-1.png", "1");
     // The ground's tiles are warm greys: in shadow, ambient 0.2 of them.
     let grey = |p: &image::Rgba<u8>| p[0] >= p[2] && p[0] < p[2].saturating_add(30);
@@ -462,21 +452,7 @@ fn practice8_demo_casts_shadows_that_turn_and_render_writes_the_depth_map() {
 /// and 31 (at 16 fps, about 16 animation frames apart) differ.
 #[test]
 fn practice9_demo_plays_the_skeleton() {
-    let frame = |name: &str, frames: &str| {
-        let png = out(name);
-        farol(&[
-            "demo",
-            "p9",
-            "--headless",
-            "--frames",
-            frames,
-            "--size",
-            "160x120",
-            "--out",
-            png.to_str().unwrap(),
-        ]);
-        image::open(&png).unwrap().to_rgba8()
-    };
+    let frame = |name: &str, frames: &str| headless_frame("p9", frames, name);
     let first = frame("p9-demo-1.png", "1");
     let green = |img: &image::RgbaImage| {
         img.pixels()
