@@ -146,19 +146,28 @@ pub fn shadow_visibility(
     let (w, h) = (size.0.max(1) as i32, size.1.max(1) as i32);
     let x = (c.x * w as f32).floor() as i32;
     let y = (c.y * h as f32).floor() as i32;
+    percentage_closer(pcf, |i, j| {
+        let tx = (x + i).clamp(0, w - 1) as u32;
+        let ty = (y + j).clamp(0, h - 1) as u32;
+        depth(tx, ty) >= c.z - b
+    })
+}
+
+/// The share of the `(2r + 1)²` taps `(i, j)`, `|i|, |j| ≤ r` (`r = pcf`,
+/// at least 0), that see the light, `lit(i, j)`: the shadow maps' PCF, in
+/// the shaders' order.
+fn percentage_closer(pcf: i32, lit: impl Fn(i32, i32) -> bool) -> f32 {
     let r = pcf.max(0);
-    let mut lit = 0.0f32;
+    let mut seen = 0.0f32;
     for j in -r..=r {
         for i in -r..=r {
-            let tx = (x + i).clamp(0, w - 1) as u32;
-            let ty = (y + j).clamp(0, h - 1) as u32;
-            if depth(tx, ty) >= c.z - b {
-                lit += 1.0;
+            if lit(i, j) {
+                seen += 1.0;
             }
         }
     }
     let n = (2 * r + 1) as f32;
-    lit / (n * n)
+    seen / (n * n)
 }
 
 /// The cube-map face a direction `d` looks at, and its `(sc, tc, ma)`, by
@@ -222,21 +231,13 @@ pub fn point_shadow_visibility(
     let n = size.max(1) as i32;
     let x = (((sc / ma + 1.0) * 0.5) * n as f32).floor() as i32;
     let y = (((tc / ma + 1.0) * 0.5) * n as f32).floor() as i32;
-    let r = pcf.max(0);
-    let mut lit = 0.0f32;
-    for j in -r..=r {
-        for i in -r..=r {
-            let tx = (x + i).clamp(0, n - 1) + face as i32 * n;
-            let ty = (y + j).clamp(0, n - 1);
-            let z = 2.0 * depth(tx as u32, ty as u32) - 1.0;
-            let stored = 2.0 * far * near / (far + near - z * (far - near));
-            if stored >= ma - bias {
-                lit += 1.0;
-            }
-        }
-    }
-    let k = (2 * r + 1) as f32;
-    lit / (k * k)
+    percentage_closer(pcf, |i, j| {
+        let tx = (x + i).clamp(0, n - 1) + face as i32 * n;
+        let ty = (y + j).clamp(0, n - 1);
+        let z = 2.0 * depth(tx as u32, ty as u32) - 1.0;
+        let stored = 2.0 * far * near / (far + near - z * (far - near));
+        stored >= ma - bias
+    })
 }
 
 /// The normal a normal map gives: `normalize(n.x·T + n.y·B + n.z·N)` with
