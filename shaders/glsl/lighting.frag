@@ -15,11 +15,21 @@
 #ifndef FAROL_SHADOWS
 #define FAROL_SHADOWS 1
 #endif
+// FAROL_CLUSTERED (0 unless the backend says 1): the lights come from the
+// light buffer, each fragment looping over its cluster's list
+// (farol_core::clusters; farol_core::Builtin::LightingClustered).
+#ifndef FAROL_CLUSTERED
+#define FAROL_CLUSTERED 0
+#endif
 
 struct Light {
-    vec4 vector;     // eye space: (direction toward the light, 0) or (position, 1)
+    vec4 vector;        // eye space: (direction toward the light, 0) or (position, 1)
     vec3 color;
-    float linearAtt; // attenuation 1 / (1 + linearAtt * distance)
+    float linearAtt;    // attenuation 1 / (1 + linearAtt * distance)
+    vec3 spotDirection; // a spot's axis, eye space
+    float range;        // 0: none (lighting::range_window)
+    float cosOuter;     // -2 (lighting::NO_CONE): not a spot
+    float cosInner;
 };
 
 uniform vec3 ambient;
@@ -41,6 +51,12 @@ uniform int pointShadowLight;  // the point light the cube map is drawn from; -1
 uniform float pointShadowNear; // the cube faces' near and far planes
 uniform float pointShadowFar;
 uniform float pointShadowBias; // world units of distance
+uniform mat4 clusterProjection; // places a fragment in its tile
+uniform vec4 clusterGrid;       // tiles across, tiles up, slices
+uniform vec4 clusterDepth;      // ln(near), slices / ln(far / near)
+uniform int clusterLights;      // lights in the buffer (0: lights[] instead)
+uniform int clusterLightBase;   // the pass's first light record
+uniform int clusterCellBase;    // the pass's first cluster word
 uniform sampler2D texSampler;
 uniform sampler2D normalSampler;
 uniform samplerCube reflectSampler;
@@ -51,6 +67,24 @@ uniform sampler2D shadowSampler;
 // The point light's cube: six depth faces side by side (+X, -X, +Y, -Y, +Z, -Z).
 uniform sampler2D pointShadowSampler;
 uniform Light lights[MAX_LIGHTS];
+#if FAROL_CLUSTERED
+// Four texels per light: (vector), (color, linearAtt), (spotDirection,
+// range), (cosOuter, cosInner, 0, 0).
+uniform samplerBuffer lightBuffer;
+// Per cluster (first, count), then the lists of light indices.
+uniform usamplerBuffer clusterBuffer;
+
+Light lightAt(int i) {
+    int t = 4 * (clusterLightBase + i);
+    vec4 b = texelFetch(lightBuffer, t + 1);
+    vec4 c = texelFetch(lightBuffer, t + 2);
+    vec4 d = texelFetch(lightBuffer, t + 3);
+    return Light(texelFetch(lightBuffer, t), b.xyz, b.w, c.xyz, c.w, d.x, d.y);
+}
+#define LIGHT(i) lightAt(i)
+#else
+#define LIGHT(i) lights[i]
+#endif
 
 in vec3 fpos;
 in vec3 fnormal;
@@ -71,7 +105,7 @@ float shadowVisibility(vec3 N) {
     if (!(c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0 && c.z <= 1.0)) {
         return 1.0; // outside the map: lit
     }
-    float NdotL = max(dot(N, normalize(lights[shadowLight].vector.xyz)), 0.0);
+    float NdotL = max(dot(N, normalize(LIGHT(shadowLight).vector.xyz)), 0.0);
     float b = shadowBias + shadowSlopeBias * (sqrt(max(1.0 - NdotL * NdotL, 0.0)) / max(NdotL, 0.1));
     ivec2 size = textureSize(shadowSampler, 0);
     ivec2 t = ivec2(floor(c.xy * vec2(size)));
@@ -92,7 +126,7 @@ float shadowVisibility(vec3 N) {
 // lighting::point_shadow_visibility: the cube face of the direction from the
 // light (lighting::cube_face, OpenGL's table), its depth back to a distance.
 float pointShadowVisibility() {
-    vec3 d = eyeToWorld * (fpos - lights[pointShadowLight].vector.xyz);
+    vec3 d = eyeToWorld * (fpos - LIGHT(pointShadowLight).vector.xyz);
     vec3 a = abs(d);
     int face;
     float sc;
@@ -133,6 +167,54 @@ float pointShadowVisibility() {
 }
 #endif
 
+// One light's share, lighting::shade_some's loop body: the course's
+// formula, then farol's range window and spot cone when the light has them.
+void addLight(Light light, float visibility, vec3 N, vec3 V, inout vec3 diffuse, inout float specular) {
+    vec3 L = light.vector.xyz;
+    float att = 1.0;
+    if (light.vector.w == 1.0) {
+        L -= fpos;
+        float distance = length(L);
+        att = 1.0 / (1.0 + light.linearAtt * distance);
+        if (light.range > 0.0) {
+            // lighting::range_window: clamp(1 - (d/r)^4, 0, 1)^2
+            float q = distance / light.range;
+            float q2 = q * q;
+            float w = clamp(1.0 - q2 * q2, 0.0, 1.0);
+            att *= w * w;
+        }
+        if (light.cosOuter > -2.0) {
+            // lighting::spot_factor
+            float cosTheta = dot(-normalize(L), light.spotDirection);
+            float t = clamp((cosTheta - light.cosOuter) / max(light.cosInner - light.cosOuter, 1e-4), 0.0, 1.0);
+            att *= t * t * (3.0 - 2.0 * t);
+        }
+    }
+    att *= visibility; // in shadow: this light's diffuse and specular dropped
+    L = normalize(L);
+    float NdotL = max(dot(N, L), 0.0);
+    diffuse += NdotL * light.color * att;
+    if (shininess > 0.0 && NdotL > 0.0) {
+        vec3 H = normalize(L - V);
+        specular += pow(max(dot(N, H), 0.0), shininess) * att;
+    }
+}
+
+#if FAROL_CLUSTERED
+// clusters::LightGrid::cluster_of: the fragment's tile and depth slice.
+int clusterOf(vec3 P) {
+    vec4 c = clusterProjection * vec4(P, 1.0);
+    vec2 ndc = c.xy / c.w;
+    ivec2 n = ivec2(clusterGrid.xy);
+    ivec2 t = clamp(ivec2(floor((ndc * 0.5 + 0.5) * clusterGrid.xy)), ivec2(0), n - 1);
+    int s = 0;
+    if (-P.z > 0.0) {
+        s = clamp(int(floor((log(-P.z) - clusterDepth.x) * clusterDepth.y)), 0, int(clusterGrid.z) - 1);
+    }
+    return (s * n.y + t.y) * n.x + t.x;
+}
+#endif
+
 void main() {
     vec4 base = materialColor * fcolor;
     if (useTexture == 1) {
@@ -152,35 +234,39 @@ void main() {
 #endif
     vec3 V = normalize(fpos); // from the eye toward the fragment
     vec4 color = base;
-    if (numLights > 0) {
+#if FAROL_CLUSTERED
+    bool lit = clusterLights > 0 || numLights > 0;
+#else
+    bool lit = numLights > 0;
+#endif
+    if (lit) {
         vec3 diffuse = ambient;
         float specular = 0.0;
 #if FAROL_SHADOWS
         float visibility = shadowLight >= 0 ? shadowVisibility(N) : 1.0;
         float pointVisibility = pointShadowLight >= 0 ? pointShadowVisibility() : 1.0;
 #endif
-        for (int i = 0; i < numLights; ++i) {
-            vec3 L = lights[i].vector.xyz;
-            float att = 1.0;
-            if (lights[i].vector.w == 1.0) {
-                L -= fpos;
-                att = 1.0 / (1.0 + lights[i].linearAtt * length(L));
+#if FAROL_CLUSTERED
+        if (clusterLights > 0) {
+            int cell = clusterCellBase + 2 * clusterOf(fpos);
+            int first = clusterCellBase + int(texelFetch(clusterBuffer, cell).r);
+            int count = int(texelFetch(clusterBuffer, cell + 1).r);
+            for (int k = 0; k < count; ++k) {
+                int i = int(texelFetch(clusterBuffer, first + k).r);
+                float v = 1.0;
+                if (i == shadowLight) { v *= visibility; }
+                if (i == pointShadowLight) { v *= pointVisibility; }
+                addLight(lightAt(i), v, N, V, diffuse, specular);
             }
-#if FAROL_SHADOWS
-            if (i == shadowLight) {
-                att *= visibility; // in shadow: this light's diffuse and specular dropped
-            }
-            if (i == pointShadowLight) {
-                att *= pointVisibility;
-            }
+        } else
 #endif
-            L = normalize(L);
-            float NdotL = max(dot(N, L), 0.0);
-            diffuse += NdotL * lights[i].color * att;
-            if (shininess > 0.0 && NdotL > 0.0) {
-                vec3 H = normalize(L - V);
-                specular += pow(max(dot(N, H), 0.0), shininess) * att;
-            }
+        for (int i = 0; i < numLights; ++i) {
+            float v = 1.0;
+#if FAROL_SHADOWS
+            if (i == shadowLight) { v *= visibility; }
+            if (i == pointShadowLight) { v *= pointVisibility; }
+#endif
+            addLight(lights[i], v, N, V, diffuse, specular);
         }
         color = base * vec4(diffuse, 1.0) + vec4(vec3(specular), 0.0);
     }

@@ -11,11 +11,18 @@
 // `#if FAROL_SKINNING` lines are resolved by farol-wgpu (farol_wgpu::preprocess)
 // for the skinned variants (farol_core::program::SKINNED_LIGHTING): what an
 // override cannot change, the block's members and vs_main's inputs.
+// `#if FAROL_CLUSTERED` lines likewise, for the variants that read the light
+// buffer (farol_core::clusters; farol_core::Builtin::LightingClustered): they
+// add group 2's storage buffers.
 
 struct Light {
     vector: vec4<f32>,   // eye space: (direction toward the light, 0) or (position, 1)
     color: vec3<f32>,
     linearAtt: f32,      // attenuation 1 / (1 + linearAtt * distance)
+    spotDirection: vec3<f32>, // a spot's axis, eye space
+    range: f32,          // 0: none (lighting::range_window)
+    cosOuter: f32,       // -2 (lighting::NO_CONE): not a spot
+    cosInner: f32,
 }
 
 struct Uniforms {
@@ -41,6 +48,12 @@ struct Uniforms {
     pointShadowNear: f32,   // the cube faces' near and far planes
     pointShadowFar: f32,
     pointShadowBias: f32,   // world units of distance
+    clusterProjection: mat4x4<f32>, // places a fragment in its tile
+    clusterGrid: vec4<f32>, // tiles across, tiles up, slices
+    clusterDepth: vec4<f32>, // ln(near), slices / ln(far / near)
+    clusterLights: i32,     // lights in the buffer (0: lights[] instead)
+    clusterLightBase: i32,  // the pass's first light record
+    clusterCellBase: i32,   // the pass's first cluster word
 #if FAROL_SKINNING
     animMatrices: array<mat4x4<f32>, MAX_BONES>, // each bone's final matrix (Practice 9)
 #endif
@@ -74,6 +87,71 @@ override FAROL_SHADOWS: bool = true;
 // The point light's cube: six depth faces side by side (+X, -X, +Y, -Y, +Z, -Z).
 @group(1) @binding(12) var pointShadowSampler: sampler;
 @group(1) @binding(13) var pointShadowImage: texture_2d<f32>;
+#if FAROL_CLUSTERED
+// The pass's lights, the lights[] struct each.
+@group(2) @binding(0) var<storage, read> lightBuffer: array<Light>;
+// Per cluster (first, count), then the lists of light indices.
+@group(2) @binding(1) var<storage, read> clusterBuffer: array<u32>;
+#endif
+
+// Light i of the frame: the light buffer's in the clustered variants, else
+// the lights[] array's.
+fn light_at(i: i32) -> Light {
+#if FAROL_CLUSTERED
+    if (u.clusterLights > 0) {
+        return lightBuffer[u.clusterLightBase + i];
+    }
+#endif
+    return u.lights[i];
+}
+
+// One light's share, lighting::shade_some's loop body: the course's
+// formula, then farol's range window and spot cone when the light has them.
+fn add_light(light: Light, visibility: f32, P: vec3<f32>, N: vec3<f32>, V: vec3<f32>, diffuse: ptr<function, vec3<f32>>, specular: ptr<function, f32>) {
+    var L = light.vector.xyz;
+    var att = 1.0;
+    if (light.vector.w == 1.0) {
+        L = L - P;
+        let distance = length(L);
+        att = 1.0 / (1.0 + light.linearAtt * distance);
+        if (light.range > 0.0) {
+            // lighting::range_window: clamp(1 - (d/r)^4, 0, 1)^2
+            let q = distance / light.range;
+            let q2 = q * q;
+            let w = clamp(1.0 - q2 * q2, 0.0, 1.0);
+            att *= w * w;
+        }
+        if (light.cosOuter > -2.0) {
+            // lighting::spot_factor
+            let cosTheta = dot(-normalize(L), light.spotDirection);
+            let t = clamp((cosTheta - light.cosOuter) / max(light.cosInner - light.cosOuter, 1e-4), 0.0, 1.0);
+            att *= t * t * (3.0 - 2.0 * t);
+        }
+    }
+    att *= visibility; // in shadow: this light's diffuse and specular dropped
+    L = normalize(L);
+    let NdotL = max(dot(N, L), 0.0);
+    *diffuse += NdotL * light.color * att;
+    if (u.shininess > 0.0 && NdotL > 0.0) {
+        let H = normalize(L - V);
+        *specular += pow(max(dot(N, H), 0.0), u.shininess) * att;
+    }
+}
+
+#if FAROL_CLUSTERED
+// clusters::LightGrid::cluster_of: the fragment's tile and depth slice.
+fn cluster_of(P: vec3<f32>) -> i32 {
+    let c = u.clusterProjection * vec4<f32>(P, 1.0);
+    let ndc = c.xy / c.w;
+    let n = vec2<i32>(u.clusterGrid.xy);
+    let t = clamp(vec2<i32>(floor((ndc * 0.5 + 0.5) * u.clusterGrid.xy)), vec2<i32>(0), n - 1);
+    var s = 0;
+    if (-P.z > 0.0) {
+        s = clamp(i32(floor((log(-P.z) - u.clusterDepth.x) * u.clusterDepth.y)), 0, i32(u.clusterGrid.z) - 1);
+    }
+    return (s * n.y + t.y) * n.x + t.x;
+}
+#endif
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -146,7 +224,7 @@ fn shadow_visibility(P: vec3<f32>, N: vec3<f32>) -> f32 {
     if (!(c.x >= 0.0 && c.x <= 1.0 && c.y >= 0.0 && c.y <= 1.0 && c.z <= 1.0)) {
         return 1.0; // outside the map: lit
     }
-    let NdotL = max(dot(N, normalize(u.lights[u.shadowLight].vector.xyz)), 0.0);
+    let NdotL = max(dot(N, normalize(light_at(u.shadowLight).vector.xyz)), 0.0);
     let b = u.shadowBias + u.shadowSlopeBias * (sqrt(max(1.0 - NdotL * NdotL, 0.0)) / max(NdotL, 0.1));
     let size = vec2<i32>(textureDimensions(shadowImage, 0));
     let t = vec2<i32>(floor(c.xy * vec2<f32>(size)));
@@ -167,7 +245,7 @@ fn shadow_visibility(P: vec3<f32>, N: vec3<f32>) -> f32 {
 // lighting::point_shadow_visibility: the cube face of the direction from the
 // light (lighting::cube_face, OpenGL's table), its depth back to a distance.
 fn point_shadow_visibility(P: vec3<f32>) -> f32 {
-    let d = u.eyeToWorld * (P - u.lights[u.pointShadowLight].vector.xyz);
+    let d = u.eyeToWorld * (P - light_at(u.pointShadowLight).vector.xyz);
     let a = abs(d);
     var face: i32;
     var sc: f32;
@@ -225,7 +303,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     }
     let V = normalize(in.fpos); // from the eye toward the fragment
     var color = base;
-    if (u.numLights > 0) {
+    if (u.numLights > 0 || u.clusterLights > 0) {
         var diffuse = u.ambient;
         var specular = 0.0;
         var visibility = 1.0;
@@ -236,28 +314,29 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         if (FAROL_SHADOWS && u.pointShadowLight >= 0) {
             point_visibility = point_shadow_visibility(in.fpos);
         }
+#if FAROL_CLUSTERED
+        if (u.clusterLights > 0) {
+            let cell = u.clusterCellBase + 2 * cluster_of(in.fpos);
+            let first = u.clusterCellBase + i32(clusterBuffer[cell]);
+            let count = i32(clusterBuffer[cell + 1]);
+            for (var k = 0; k < count; k++) {
+                let i = i32(clusterBuffer[first + k]);
+                var v = 1.0;
+                if (i == u.shadowLight) { v *= visibility; }
+                if (i == u.pointShadowLight) { v *= point_visibility; }
+                add_light(lightBuffer[u.clusterLightBase + i], v, in.fpos, N, V, &diffuse, &specular);
+            }
+        } else {
+#endif
         for (var i = 0; i < u.numLights; i++) {
-            let light = u.lights[i];
-            var L = light.vector.xyz;
-            var att = 1.0;
-            if (light.vector.w == 1.0) {
-                L = L - in.fpos;
-                att = 1.0 / (1.0 + light.linearAtt * length(L));
-            }
-            if (FAROL_SHADOWS && i == u.shadowLight) {
-                att *= visibility; // in shadow: this light's diffuse and specular dropped
-            }
-            if (FAROL_SHADOWS && i == u.pointShadowLight) {
-                att *= point_visibility;
-            }
-            L = normalize(L);
-            let NdotL = max(dot(N, L), 0.0);
-            diffuse += NdotL * light.color * att;
-            if (u.shininess > 0.0 && NdotL > 0.0) {
-                let H = normalize(L - V);
-                specular += pow(max(dot(N, H), 0.0), u.shininess) * att;
-            }
+            var v = 1.0;
+            if (FAROL_SHADOWS && i == u.shadowLight) { v *= visibility; }
+            if (FAROL_SHADOWS && i == u.pointShadowLight) { v *= point_visibility; }
+            add_light(u.lights[i], v, in.fpos, N, V, &diffuse, &specular);
         }
+#if FAROL_CLUSTERED
+        }
+#endif
         color = base * vec4<f32>(diffuse, 1.0) + vec4<f32>(vec3<f32>(specular), 0.0);
     }
     if (FAROL_MAPS && u.useReflectTexture == 1) {

@@ -28,6 +28,24 @@ pub struct Light64 {
     pub color: V3,
     /// Linear attenuation.
     pub linear_attenuation: f64,
+    /// farol's range (`None`: the course's unbounded light).
+    pub range: Option<f64>,
+    /// farol's spot cone: the eye-space axis (unit) and the cosines of the
+    /// outer and inner half-angles.
+    pub spot: Option<(V3, f64, f64)>,
+}
+
+impl Light64 {
+    /// The course's light: no range, no cone.
+    pub fn new(vector: V4, color: V3, linear_attenuation: f64) -> Self {
+        Self {
+            vector,
+            color,
+            linear_attenuation,
+            range: None,
+            spot: None,
+        }
+    }
 }
 
 fn sub(a: V3, b: V3) -> V3 {
@@ -61,7 +79,19 @@ pub fn shade64(p: V3, n: V3, base: V4, shininess: f64, ambient: V3, lights: &[Li
         let mut att = 1.0;
         if light.vector[3] == 1.0 {
             l = sub(l, p);
-            att = 1.0 / (1.0 + light.linear_attenuation * length(l));
+            let d = length(l);
+            att = 1.0 / (1.0 + light.linear_attenuation * d);
+            // Karis 2013's window, written out again here in f64.
+            if let Some(r) = light.range {
+                let w = (1.0 - (d / r).powi(4)).clamp(0.0, 1.0);
+                att *= w * w;
+            }
+            if let Some((axis, cos_outer, cos_inner)) = light.spot {
+                let to_fragment = normalize([-l[0], -l[1], -l[2]]);
+                let t = ((dot(to_fragment, axis) - cos_outer) / (cos_inner - cos_outer).max(1e-4))
+                    .clamp(0.0, 1.0);
+                att *= t * t * (3.0 - 2.0 * t);
+            }
         }
         let l = normalize(l);
         let n_dot_l = dot(n, l).max(0.0);

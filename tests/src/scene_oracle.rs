@@ -303,18 +303,28 @@ impl SceneOracle {
         }
         let mut lights = Vec::new();
         for l in &scene.light {
+            let direction = d3(l.direction.unwrap_or([0.0, 0.0, 1.0]));
             let (v, w) = match l.kind {
-                LightKindSection::Directional => (
-                    vector(&view, d3(l.direction.unwrap_or([0.0, 0.0, 1.0]))),
-                    0.0,
-                ),
-                LightKindSection::Point => (point(&view, d3(l.position.unwrap_or_default())), 1.0),
+                LightKindSection::Directional => (vector(&view, direction), 0.0),
+                LightKindSection::Point | LightKindSection::Spot => {
+                    (point(&view, d3(l.position.unwrap_or_default())), 1.0)
+                }
             };
-            lights.push(Light64 {
-                vector: [v[0], v[1], v[2], w],
-                color: d3(l.color),
-                linear_attenuation: f64::from(l.linear_attenuation),
-            });
+            let mut light = Light64::new([v[0], v[1], v[2], w], d3(l.color), f64::from(l.linear_attenuation));
+            if l.kind != LightKindSection::Directional {
+                light.range = l.range.map(f64::from);
+            }
+            if l.kind == LightKindSection::Spot {
+                let a = vector(&view, direction);
+                let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                let cos = |deg: f32| f64::from(deg).to_radians().cos().max(0.0);
+                light.spot = Some((
+                    [a[0] / len, a[1] / len, a[2] / len],
+                    cos(l.outer_angle.unwrap_or(30.0)),
+                    cos(l.inner_angle.unwrap_or(15.0)),
+                ));
+            }
+            lights.push(light);
         }
         Ok(Self {
             triangles,

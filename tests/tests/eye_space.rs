@@ -101,11 +101,13 @@ fn shade_in_world(camera_position: Vec3, shininess: u8) -> Vec<Vec4> {
             vector: Vec4::new(1.0, 1.0, 1.0, 0.0),
             color: Vec3::ONE,
             linear_attenuation: 0.0,
+            ..LightUniform::default()
         },
         LightUniform {
             vector: (point_light_position() - camera_position).extend(1.0),
             color: Vec3::X,
             linear_attenuation: 0.2,
+            ..LightUniform::default()
         },
     ];
     part.buffer

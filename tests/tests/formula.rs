@@ -1,7 +1,8 @@
 //! `farol_core::lighting::shade` (f32, the function every backend and the
 //! reference are checked against) against an independent f64 implementation
 //! of the same formula (`farol_conformance::formula64`), over a seeded random
-//! sweep: 1 to MAX_LIGHTS lights of both kinds, linear attenuation 0 to 1,
+//! sweep: 1 to MAX_LIGHTS lights of both kinds (a third of the point lights
+//! with a range, a third spots), linear attenuation 0 to 1,
 //! shininess 0, 1 and 255 (and values between), lights behind the surface,
 //! textured and untextured bases.
 //!
@@ -52,6 +53,7 @@ fn shade_agrees_with_an_independent_f64_formula() {
     let mut rng = Rng(0x5EED_F0A0_2026_1215);
     let cases = 40_000;
     let (mut worst, mut worst_rgba, mut behind, mut textured) = (0.0f64, 0u8, 0, 0);
+    let (mut ranged, mut spots) = (0usize, 0usize);
     let mut kinds = [0usize; 2];
     let mut by_shininess = [0usize; 4];
     for case in 0..cases {
@@ -114,11 +116,30 @@ fn shade_agrees_with_an_independent_f64_formula() {
                     }
                     behind += 1;
                 }
-                LightUniform {
+                let mut light = LightUniform {
                     vector,
                     color: rng.v3(0.0, 1.0),
                     linear_attenuation: rng.f(0.0, 1.0),
+                    ..LightUniform::default()
+                };
+                // farol's: a third of the point lights ranged, a third spots
+                // (some both), aimed near the fragment so the cone's edge is hit.
+                if point && rng.below(3) == 0 {
+                    light.range = rng.f(1.0, 9.0);
+                    ranged += 1;
                 }
+                if point && rng.below(3) == 0 {
+                    let to_fragment = position - vector.truncate();
+                    let axis = (to_fragment.normalize() + rng.v3(-0.5, 0.5)).normalize();
+                    let outer = rng.f(5.0, 90.0);
+                    let inner = rng.f(0.0, outer);
+                    let cos = |deg: f32| (f64::from(deg).to_radians().cos().max(0.0)) as f32;
+                    light.spot_direction = axis;
+                    light.cos_outer = cos(outer);
+                    light.cos_inner = cos(inner);
+                    spots += 1;
+                }
+                light
             })
             .collect();
         let ours = shade(
@@ -137,6 +158,14 @@ fn shade_agrees_with_an_independent_f64_formula() {
                 vector: d4(l.vector),
                 color: d3(l.color),
                 linear_attenuation: f64::from(l.linear_attenuation),
+                range: (l.range > 0.0).then_some(f64::from(l.range)),
+                spot: (l.cos_outer > farol_core::lighting::NO_CONE).then(|| {
+                    (
+                        d3(l.spot_direction),
+                        f64::from(l.cos_outer),
+                        f64::from(l.cos_inner),
+                    )
+                }),
             })
             .collect();
         let theirs = shade64(
@@ -169,6 +198,8 @@ fn shade_agrees_with_an_independent_f64_formula() {
         kinds[0], kinds[1]
     );
     assert!(behind > cases / 4 && kinds.iter().all(|&k| k > cases));
+    println!("{ranged} ranged lights, {spots} spot lights");
+    assert!(ranged > cases / 2 && spots > cases / 2);
     assert!(by_shininess.iter().all(|&n| n > cases / 8));
 }
 
@@ -176,11 +207,7 @@ fn shade_agrees_with_an_independent_f64_formula() {
 fn the_f64_formula_is_the_formula_on_known_values() {
     // A point light 4 units in front: N·L = 1, att = 1/(1 + 0.25·4) = 0.5,
     // H = N so the highlight is att whatever the exponent.
-    let light = Light64 {
-        vector: [0.0, 0.0, -2.0, 1.0],
-        color: [1.0, 1.0, 1.0],
-        linear_attenuation: 0.25,
-    };
+    let light = Light64::new([0.0, 0.0, -2.0, 1.0], [1.0, 1.0, 1.0], 0.25);
     let base = [1.0, 0.7, 0.4, 1.0];
     let c = shade64(
         [0.0, 0.0, -6.0],

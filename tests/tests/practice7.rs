@@ -369,6 +369,7 @@ fn a_flat_normal_map_renders_as_none_and_a_tilted_one_as_the_formula() {
         vector: Vec3::new(0.3, 0.5, 1.0).extend(0.0),
         color: Vec3::ONE,
         linear_attenuation: 0.0,
+        ..LightUniform::default()
     };
     let lit = |normal: Vec3| {
         farol_core::lighting::to_rgba8(shade(

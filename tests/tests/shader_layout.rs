@@ -125,6 +125,21 @@ fn parse_glsl(stage: naga::ShaderStage, source: &str, defines: &str) -> naga::Mo
         ),
         1,
     );
+    // Nor buffer textures: the clustered variants' light buffers become
+    // storage blocks read through a function of the same shape.
+    for (ty, name, element, read) in [
+        ("samplerBuffer", farol_core::program::LIGHT_BUFFER, "vec4", "vec4"),
+        ("usamplerBuffer", farol_core::program::CLUSTER_BUFFER, "uint", "uvec4"),
+    ] {
+        text = text.replace(
+            &format!("uniform {ty} {name};"),
+            &format!(
+                "layout(std430, set = 1, binding = {}) readonly buffer {name}Block {{ {element} {name}Data[]; }};\n{read} {name}Fetch(int i) {{ return {read}({name}Data[i]); }}",
+                if element == "vec4" { 0 } else { 1 }
+            ),
+        );
+        text = text.replace(&format!("texelFetch({name}, "), &format!("{name}Fetch("));
+    }
     for line in source.lines() {
         for (sampler, texture) in [("sampler2D", "texture2D"), ("samplerCube", "textureCube")] {
             if let Some(name) = line

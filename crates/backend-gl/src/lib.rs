@@ -106,19 +106,12 @@ pub const DEPTH_VIEW_FRAG: ShaderSource = ShaderSource::new(
 /// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
 pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSource) {
     match program {
-        farol_core::Builtin::Lighting
-        | farol_core::Builtin::LightingMaps
-        | farol_core::Builtin::LightingShadows
-        | farol_core::Builtin::LightingMapsShadows
-        | farol_core::Builtin::Skinned
-        | farol_core::Builtin::SkinnedMaps
-        | farol_core::Builtin::SkinnedShadows
-        | farol_core::Builtin::SkinnedMapsShadows => (LIGHTING_VERT, LIGHTING_FRAG),
+        b if b.is_lighting() => (LIGHTING_VERT, LIGHTING_FRAG),
         farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
         farol_core::Builtin::DepthOnly | farol_core::Builtin::DepthOnlySkinned => {
             (DEPTH_VERT, DEPTH_FRAG)
         }
         farol_core::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
-        farol_core::Builtin::DepthView => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
+        _ => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }
 }

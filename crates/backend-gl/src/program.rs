@@ -53,6 +53,8 @@ pub struct GlProgram {
     /// Set while the per-draw uniforms are written: they go through without
     /// a comparison.
     unshadowed: bool,
+    /// Whether it declares the light buffers (a clustered variant).
+    reads_light_buffers: bool,
 }
 
 impl std::fmt::Debug for GlProgram {
@@ -85,15 +87,18 @@ pub fn with_defines_and(text: &str, extra: &str) -> String {
 
 /// The `#define` lines a built-in program is compiled with besides core's:
 /// `FAROL_MAPS`, `FAROL_SHADOWS` ([`farol_core::Builtin::constants`]) and
-/// `FAROL_SKINNING` ([`farol_core::Builtin::skinned`]), 0 or 1, for the
+/// `FAROL_SKINNING` ([`farol_core::Builtin::skinned`]) and `FAROL_CLUSTERED`
+/// ([`farol_core::Builtin::clustered`]), 0 or 1, for the
 /// lighting program's variants, none for the others.
 pub fn builtin_defines(program: farol_core::Builtin) -> String {
     let skinning = program.skinned().map(|on| ("FAROL_SKINNING", on));
+    let clustered = program.clustered().map(|on| ("FAROL_CLUSTERED", on));
     program
         .constants()
         .iter()
         .copied()
         .chain(skinning)
+        .chain(clustered)
         .map(|(name, on)| format!("#define {name} {}\n", u8::from(on)))
         .collect()
 }
@@ -206,8 +211,21 @@ impl GlProgram {
                     gl.uniform_1_i32(Some(&l), sampler.unit as i32);
                 }
             }
+            for (name, unit) in [
+                (farol_core::program::LIGHT_BUFFER, farol_core::program::LIGHT_BUFFER_UNIT),
+                (farol_core::program::CLUSTER_BUFFER, farol_core::program::CLUSTER_BUFFER_UNIT),
+            ] {
+                if let Some(l) = gl.get_uniform_location(program, name) {
+                    gl.uniform_1_i32(Some(&l), unit as i32);
+                }
+            }
             gl.use_program(None);
         }
+        // SAFETY: the program is linked.
+        let reads_light_buffers = unsafe {
+            gl.get_uniform_location(program, farol_core::program::LIGHT_BUFFER)
+                .is_some()
+        };
         // Drivers number locations densely from 0; the shadow covers core's
         // (a location beyond it, or a user's own uniform by name, is written
         // through every time).
@@ -227,6 +245,7 @@ impl GlProgram {
             frame_serial: 0,
             material_key: (0, 0),
             unshadowed: false,
+            reads_light_buffers,
         })
     }
 
@@ -289,6 +308,11 @@ impl GlProgram {
     /// The interface it implements.
     pub fn interface(&self) -> &'static ProgramInterface {
         self.interface
+    }
+
+    /// Whether it reads the light buffers (a clustered variant).
+    pub fn reads_light_buffers(&self) -> bool {
+        self.reads_light_buffers
     }
 
     /// Makes this the current program (`glUseProgram`).
@@ -365,6 +389,21 @@ fn check_interface(
                 continue;
             };
             let name = u.name.strip_suffix("[0]").unwrap_or(&u.name);
+            // The clustered variants' buffers (farol_core::clusters).
+            let buffer = match name {
+                farol_core::program::LIGHT_BUFFER => Some(glow::SAMPLER_BUFFER),
+                farol_core::program::CLUSTER_BUFFER => Some(glow::UNSIGNED_INT_SAMPLER_BUFFER),
+                _ => None,
+            };
+            if let Some(ty) = buffer.filter(|_| interface.lights) {
+                if u.utype != ty {
+                    return Err(err(
+                        name,
+                        format!("is GL type {:#x}, farol's light buffers are {ty:#x}", u.utype),
+                    ));
+                }
+                continue;
+            }
             if let Some(s) = interface.samplers.iter().find(|s| s.name == name) {
                 if u.utype != gl_sampler_type(s.kind) {
                     return Err(err(

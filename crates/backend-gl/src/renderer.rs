@@ -43,6 +43,17 @@ pub struct GlRenderer {
     reset: ResetWatch,
     /// The GL state this renderer set during the current frame.
     bound: Bound,
+    /// The clustered variants' light and cluster buffers, made on first use.
+    light_buffers: Option<LightBuffers>,
+}
+
+/// The light buffer and the cluster buffer as GL 3.3 reads them: two buffer
+/// objects, each behind a buffer texture (RGBA32F, R32UI), and the pass whose
+/// grid they hold.
+struct LightBuffers {
+    lights: (glow::Buffer, glow::Texture),
+    cells: (glow::Buffer, glow::Texture),
+    serial: u64,
 }
 
 /// A geometry as drawn: its buffer's id and generation, and the address of
@@ -68,6 +79,8 @@ struct Bound {
     /// The geometry (id, generation, image address) whose vertex array is
     /// bound, and its index count.
     geometry: Option<(GeometryKey, i32)>,
+    /// Whether the light buffers are bound to their units.
+    light_buffers: bool,
 }
 
 impl std::fmt::Debug for GlRenderer {
@@ -106,7 +119,73 @@ impl GlRenderer {
             target_height: 1,
             reset: ResetWatch::NONE,
             bound: Bound::default(),
+            light_buffers: None,
         })
+    }
+
+    /// Uploads the pass's light grid ([`farol_core::State::grid`]) when the
+    /// buffers hold another pass's, and binds them to their units
+    /// ([`farol_core::program::LIGHT_BUFFER_UNIT`], `CLUSTER_BUFFER_UNIT`).
+    fn bind_light_buffers(&mut self, state: &farol_core::State) -> Result<(), GlError> {
+        let gl: &glow::Context = &self.gl;
+        if self.light_buffers.is_none() {
+            // SAFETY: plain object creation on the current context.
+            let made = unsafe {
+                let pair = || -> Result<(glow::Buffer, glow::Texture), GlError> {
+                    Ok((
+                        gl.create_buffer().map_err(GlError::Gl)?,
+                        gl.create_texture().map_err(GlError::Gl)?,
+                    ))
+                };
+                LightBuffers {
+                    lights: pair()?,
+                    cells: pair()?,
+                    serial: 0,
+                }
+            };
+            self.light_buffers = Some(made);
+        }
+        let Some(buffers) = self.light_buffers.as_mut() else {
+            return Ok(());
+        };
+        let upload = state.serial == 0 || state.serial != buffers.serial;
+        if !upload && self.bound.light_buffers {
+            return Ok(());
+        }
+        let units = [
+            (
+                farol_core::program::LIGHT_BUFFER_UNIT,
+                buffers.lights,
+                glow::RGBA32F,
+                state.grid.light_bytes(),
+            ),
+            (
+                farol_core::program::CLUSTER_BUFFER_UNIT,
+                buffers.cells,
+                glow::R32UI,
+                state.grid.cell_bytes(),
+            ),
+        ];
+        // SAFETY: the objects belong to this context; the bytes outlive the calls.
+        unsafe {
+            for (unit, (buffer, texture), format, bytes) in units {
+                if upload {
+                    gl.bind_buffer(glow::TEXTURE_BUFFER, Some(buffer));
+                    // Orphaned and refilled: a draw still reading the old
+                    // contents keeps them.
+                    gl.buffer_data_u8_slice(glow::TEXTURE_BUFFER, bytes, glow::STREAM_DRAW);
+                    gl.bind_buffer(glow::TEXTURE_BUFFER, None);
+                }
+                gl.active_texture(glow::TEXTURE0 + unit);
+                gl.bind_texture(glow::TEXTURE_BUFFER, Some(texture));
+                if upload {
+                    gl.tex_buffer(glow::TEXTURE_BUFFER, format, Some(buffer));
+                }
+            }
+        }
+        buffers.serial = state.serial;
+        self.bound.light_buffers = true;
+        Ok(())
     }
 
     /// Checks `watch` before every frame: once the context is lost, rendering
@@ -510,6 +589,9 @@ impl Device for GlRenderer {
             self.bound.program = Some(program.raw());
         }
         program.write_uniforms(draw);
+        if program.reads_light_buffers() && draw.state.grid.active() {
+            self.bind_light_buffers(draw.state)?;
+        }
         // The same geometry as the draw before, unchanged: its vertex array
         // is bound, and no lookup is needed (the cache frees nothing until
         // the frame ends).

@@ -95,11 +95,24 @@ impl Gpu {
             backend: backend.name().into(),
             reason: e.to_string(),
         })?;
+        // WebGL 2's limits, and the adapter's storage buffers (two, for the
+        // clustered variants' light and cluster buffers) where it has them.
+        let mut limits =
+            wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
+        let offered = adapter.limits();
+        if adapter
+            .get_downlevel_capabilities()
+            .flags
+            .contains(wgpu::DownlevelFlags::FRAGMENT_STORAGE)
+            && offered.max_storage_buffers_per_shader_stage >= 2
+        {
+            limits.max_storage_buffers_per_shader_stage = 2;
+            limits.max_storage_buffer_binding_size = offered.max_storage_buffer_binding_size;
+        }
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("farol"),
             required_features: wgpu::Features::empty(),
-            required_limits:
-                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+            required_limits: limits,
             ..Default::default()
         }))
         .map_err(|e| WgpuError::Device(e.to_string()))?;

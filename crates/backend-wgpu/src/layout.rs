@@ -280,13 +280,41 @@ fn image_matches(kind: SamplerKind, dim: ImageDimension, class: ImageClass) -> b
     }
 }
 
-/// Group 1: each sampler of the interface and its texture, nothing else.
+/// Group 1: each sampler of the interface and its texture, nothing else;
+/// group 2, for an interface with lights, the light buffers.
 fn check_handles(
     module: &naga::Module,
     interface: &ProgramInterface,
     err: &dyn Fn(&str, String) -> WgpuError,
 ) -> Result<(), WgpuError> {
     for (_, var) in module.global_variables.iter() {
+        if let naga::AddressSpace::Storage { .. } = var.space {
+            // The clustered variants' light buffers (farol_core::clusters).
+            let name = var.name.as_deref().unwrap_or("");
+            let want = match name {
+                farol_core::program::LIGHT_BUFFER => 0,
+                farol_core::program::CLUSTER_BUFFER => 1,
+                _ => u32::MAX,
+            };
+            if !interface.lights
+                || var.binding
+                    != Some(naga::ResourceBinding {
+                        group: 2,
+                        binding: want,
+                    })
+            {
+                return Err(err(
+                    name,
+                    format!(
+                        "a storage buffer of the `{}` interface must be `{}` at @group(2) @binding(0) or `{}` at @group(2) @binding(1)",
+                        interface.name,
+                        farol_core::program::LIGHT_BUFFER,
+                        farol_core::program::CLUSTER_BUFFER
+                    ),
+                ));
+            }
+            continue;
+        }
         if var.space != naga::AddressSpace::Handle {
             continue;
         }

@@ -55,6 +55,31 @@ impl BindLayouts {
         })
     }
 
+    /// Group 2 of the clustered variants: the light buffer and the cluster
+    /// buffer, read-only storage (`farol_core::clusters`).
+    pub fn light_buffers_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+        let entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("farol light buffers"),
+            entries: &[entry(0), entry(1)],
+        })
+    }
+
+    /// Whether `device` can bind the light buffers (two storage buffers in
+    /// the fragment stage).
+    pub fn has_light_buffers(device: &wgpu::Device) -> bool {
+        device.limits().max_storage_buffers_per_shader_stage >= 2
+    }
+
     pub fn new(device: &wgpu::Device) -> Self {
         let uniforms = Self::uniforms_layout(device);
         let sampled = |label, view_dimension| {
@@ -253,6 +278,8 @@ pub struct WgpuProgram {
     last: Option<(PipelineKey, wgpu::RenderPipeline)>,
     /// Whether it reads the tangent and the skin streams.
     streams: [bool; 3],
+    /// Whether it reads the light buffers at group 2 (a clustered variant).
+    light_buffers: bool,
 }
 
 fn blend_state(blend: Blend) -> Option<wgpu::BlendState> {
@@ -287,11 +314,23 @@ impl WgpuProgram {
         source: &str,
     ) -> Result<Self, WgpuError> {
         let checked = check_interface(interface, file, source)?;
+        let light_buffers = checked
+            .global_variables
+            .iter()
+            .any(|(_, v)| matches!(v.space, naga::AddressSpace::Storage { .. }));
+        if light_buffers && !BindLayouts::has_light_buffers(&gpu.device) {
+            return Err(WgpuError::Layout {
+                file: file.into(),
+                member: farol_core::program::LIGHT_BUFFER.into(),
+                problem: "needs two storage buffers in the fragment stage, which this device lacks"
+                    .into(),
+            });
+        }
         // One sampler on unit 0 binds a group shared by every such program;
         // any other set of samplers, a group layout of the program's own.
         let composite = match interface.samplers {
-            [] => None,
-            [s] if s.unit == 0 => None,
+            [] if !light_buffers => None,
+            [s] if s.unit == 0 && !light_buffers => None,
             samplers => {
                 if let Some(s) = samplers.iter().find(|s| s.unit as usize >= MAX_TEXTURES) {
                     return Err(WgpuError::Layout {
@@ -304,7 +343,7 @@ impl WgpuProgram {
                         ),
                     });
                 }
-                Some(composite_layout(&gpu.device, file, samplers))
+                Some(composite_layout(&gpu.device, file, samplers, light_buffers))
             }
         };
         let flips = checked
@@ -339,7 +378,13 @@ impl WgpuProgram {
                 VertexStream::Color,
             ]
             .map(|s| interface.reads(s)),
+            light_buffers,
         })
+    }
+
+    /// Whether it reads the light buffers (group 2).
+    pub(crate) fn reads_light_buffers(&self) -> bool {
+        self.light_buffers
     }
 
     /// The program with these `override`s set in every pipeline (the
@@ -485,11 +530,13 @@ impl WgpuProgram {
 
 /// The group-1 layout of a set of samplers (each a sampler at `2·unit` and
 /// its texture at `2·unit + 1`, as `check_interface` requires) and the
-/// pipeline layout with it.
+/// pipeline layout with it (and with group 2, the light buffers, when
+/// `light_buffers`).
 fn composite_layout(
     device: &wgpu::Device,
     file: &str,
     samplers: &[SamplerDecl],
+    light_buffers: bool,
 ) -> (wgpu::BindGroupLayout, wgpu::PipelineLayout) {
     let mut entries = Vec::new();
     for s in samplers {
@@ -532,9 +579,10 @@ fn composite_layout(
         entries: &entries,
     });
     let uniforms = BindLayouts::uniforms_layout(device);
+    let lights = light_buffers.then(|| BindLayouts::light_buffers_layout(device));
     let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(file),
-        bind_group_layouts: &[Some(&uniforms), Some(&group)],
+        bind_group_layouts: &[Some(&uniforms), Some(&group), lights.as_ref()],
         immediate_size: 0,
     });
     (group, pipeline)

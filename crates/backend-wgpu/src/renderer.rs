@@ -10,7 +10,7 @@ use farol_core::uniforms::UniformBlock;
 use farol_core::{
     Buffer, Builtin, Device, Draw, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramInterface,
     ProgramRef, RenderTarget, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding,
-    VertexStream, Viewport, World,
+    Shader as _, UniformId, VertexStream, Viewport, World,
 };
 
 use crate::clear::ViewportClear;
@@ -52,6 +52,8 @@ struct DrawRecord {
     uniform_offset: u32,
     viewport: Viewport,
     scissor: Option<Viewport>,
+    /// Whether it binds the light buffers (group 2).
+    light_buffers: bool,
 }
 
 struct PassRecord {
@@ -145,6 +147,74 @@ pub struct WgpuRenderer {
     format: wgpu::TextureFormat,
     viewport_clear: ViewportClear,
     lost: crate::device::LostFlag,
+    /// The clustered variants' storage buffers (`None`: the device has none).
+    lights: Option<LightStore>,
+    /// This frame's light records and cluster words, every clustered pass's
+    /// one after the other (written at submission), and the serial and the
+    /// bases of the pass last appended.
+    light_staging: Vec<u8>,
+    cell_staging: Vec<u8>,
+    light_pass: Option<(u64, i32, i32)>,
+}
+
+/// The light buffer and the cluster buffer on the GPU, and their group.
+struct LightStore {
+    layout: wgpu::BindGroupLayout,
+    lights: wgpu::Buffer,
+    cells: wgpu::Buffer,
+    group: wgpu::BindGroup,
+}
+
+impl LightStore {
+    fn new(device: &wgpu::Device, layout: wgpu::BindGroupLayout) -> Self {
+        Self::sized(device, layout, 64 * 1024, 64 * 1024)
+    }
+
+    fn sized(device: &wgpu::Device, layout: wgpu::BindGroupLayout, lights: u64, cells: u64) -> Self {
+        let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        let lights = sized(device, "farol light buffer", lights, usage);
+        let cells = sized(device, "farol cluster buffer", cells, usage);
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("farol light buffers"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: lights.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: cells.as_entire_binding(),
+                },
+            ],
+        });
+        Self {
+            layout,
+            lights,
+            cells,
+            group,
+        }
+    }
+
+    /// Writes the frame's bytes, growing the buffers (and remaking the
+    /// group) when they do not fit.
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lights: &[u8], cells: &[u8]) {
+        if lights.len() as u64 > self.lights.size() || cells.len() as u64 > self.cells.size() {
+            let grow = |need: usize, have: u64| (need as u64).next_power_of_two().max(have);
+            *self = Self::sized(
+                device,
+                self.layout.clone(),
+                grow(lights.len(), self.lights.size()),
+                grow(cells.len(), self.cells.size()),
+            );
+        }
+        if !lights.is_empty() {
+            queue.write_buffer(&self.lights, 0, lights);
+        }
+        if !cells.is_empty() {
+            queue.write_buffer(&self.cells, 0, cells);
+        }
+    }
 }
 
 impl std::fmt::Debug for WgpuRenderer {
@@ -264,20 +334,13 @@ fn cube_group(
 /// `#if` lines unresolved: [`builtin_source`] resolves them).
 pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
     match program {
-        Builtin::Lighting
-        | Builtin::LightingMaps
-        | Builtin::LightingShadows
-        | Builtin::LightingMapsShadows
-        | Builtin::Skinned
-        | Builtin::SkinnedMaps
-        | Builtin::SkinnedShadows
-        | Builtin::SkinnedMapsShadows => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
+        b if b.is_lighting() => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
         Builtin::Unlit => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
         Builtin::DepthOnly | Builtin::DepthOnlySkinned => {
             (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL)
         }
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
-        Builtin::DepthView => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
+        _ => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }
 }
 
@@ -286,9 +349,13 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
 pub fn builtin_source(program: Builtin) -> (&'static str, String) {
     let (file, source) = builtin_file(program);
     let skinning = program.skinned() == Some(true);
+    let clustered = program.clustered() == Some(true);
     (
         file,
-        crate::preprocess(source, &[("FAROL_SKINNING", skinning)]),
+        crate::preprocess(
+            source,
+            &[("FAROL_SKINNING", skinning), ("FAROL_CLUSTERED", clustered)],
+        ),
     )
 }
 
@@ -297,14 +364,33 @@ impl WgpuRenderer {
     pub fn new(gpu: &Gpu) -> Result<Self, WgpuError> {
         let device = gpu.device.clone();
         let layouts = BindLayouts::new(&device);
+        let light_buffers = BindLayouts::has_light_buffers(&device);
+        if !light_buffers {
+            log::warn!(
+                "this wgpu device has no storage buffers in the fragment stage: a frame with more than {} lights draws the first {} and drops the rest",
+                farol_core::MAX_LIGHTS,
+                farol_core::MAX_LIGHTS
+            );
+        }
         let slots = Builtin::ALL
             .iter()
             .map(|&b| {
-                let (file, source) = builtin_source(b);
+                // Without storage buffers, a clustered variant's slot holds
+                // the variant with the maps and the shadows: lights[] only.
+                let source_of = match b {
+                    Builtin::LightingClustered if !light_buffers => Builtin::LightingMapsShadows,
+                    Builtin::SkinnedClustered if !light_buffers => Builtin::SkinnedMapsShadows,
+                    other => other,
+                };
+                let (file, source) = builtin_source(source_of);
                 WgpuProgram::new(gpu, b.interface(), file, &source)
                     .map(|p| Slot::new(p.specialized(b.constants())))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let lights = light_buffers.then(|| {
+            let layout = BindLayouts::light_buffers_layout(&device);
+            LightStore::new(&device, layout)
+        });
         let sampler = device.create_sampler(&Self::sampler_descriptor());
         let white = upload(
             &device,
@@ -376,6 +462,10 @@ impl WgpuRenderer {
             format: COLOR_FORMAT,
             viewport_clear: ViewportClear::new(&device),
             lost: gpu.lost_flag(),
+            lights,
+            light_staging: Vec::new(),
+            cell_staging: Vec::new(),
+            light_pass: None,
             device,
         })
     }
@@ -720,6 +810,9 @@ impl WgpuRenderer {
         self.stream_writes.clear();
         self.passes.clear();
         self.draws.clear();
+        self.light_staging.clear();
+        self.cell_staging.clear();
+        self.light_pass = None;
         world.draw(self)
     }
 
@@ -767,6 +860,11 @@ impl WgpuRenderer {
         }
         for (buffer, range) in &self.stream_writes {
             write(&self.queue, buffer, &self.streamed[range.clone()]);
+        }
+        if let Some(store) = &mut self.lights
+            && !self.light_staging.is_empty()
+        {
+            store.write(&self.device, &self.queue, &self.light_staging, &self.cell_staging);
         }
         let mut encoder = self.device.create_command_encoder(&Default::default());
         for pass in &self.passes {
@@ -903,6 +1001,11 @@ impl WgpuRenderer {
                     rp.set_pipeline(&d.pipeline);
                 }
                 rp.set_bind_group(0, &self.uniform_group, &[d.uniform_offset]);
+                if d.light_buffers
+                    && let Some(store) = &self.lights
+                {
+                    rp.set_bind_group(2, &store.group, &[]);
+                }
                 if let Some(texture) = &d.texture
                     && previous.is_none_or(|p| p.texture.as_ref() != Some(texture))
                 {
@@ -1048,9 +1151,27 @@ impl Device for WgpuRenderer {
         // The block keeps its values from draw to draw: the frame uniforms
         // are written once per pass (see `State::serial`).
         let state = draw.state;
+        let light_buffers = slot.program.reads_light_buffers() && state.grid.active();
         if state.serial == 0 || state.serial != slot.serial {
             state.prepare_frame(&mut slot.block);
             slot.serial = state.serial;
+            if light_buffers {
+                // The pass's grid, appended once to the frame's buffers; the
+                // block says where it starts.
+                let (light_base, cell_base) = match self.light_pass {
+                    Some((serial, l, c)) if serial == state.serial && serial != 0 => (l, c),
+                    _ => {
+                        let l = (self.light_staging.len() / 64) as i32;
+                        let c = (self.cell_staging.len() / 4) as i32;
+                        self.light_staging.extend_from_slice(state.grid.light_bytes());
+                        self.cell_staging.extend_from_slice(state.grid.cell_bytes());
+                        self.light_pass = Some((state.serial, l, c));
+                        (l, c)
+                    }
+                };
+                slot.block.write_int(UniformId::CLUSTER_LIGHT_BASE, light_base);
+                slot.block.write_int(UniformId::CLUSTER_CELL_BASE, cell_base);
+            }
         }
         draw.material.prepare_material(state, &mut slot.block);
         farol_core::Material::prepare_draw(state, &mut slot.block);
@@ -1101,6 +1222,7 @@ impl Device for WgpuRenderer {
             uniform_offset,
             viewport: draw.parameters.viewport,
             scissor: draw.parameters.scissor,
+            light_buffers,
         };
         self.draws.push(record);
         if let Some(pass) = self.passes.last_mut() {

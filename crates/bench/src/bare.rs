@@ -89,7 +89,8 @@ impl HandFrame {
                 LightKind::Directional => {
                     (self.view * l.direction.extend(0.0)).truncate().extend(0.0)
                 }
-                LightKind::Point => (self.view * e.transform.position.extend(1.0))
+                // (The bare baseline draws the course's lights: a spot as a point.)
+                LightKind::Point | LightKind::Spot => (self.view * e.transform.position.extend(1.0))
                     .truncate()
                     .extend(1.0),
             };

@@ -31,6 +31,7 @@
 
 pub mod animation;
 pub mod camera;
+pub mod clusters;
 pub mod device;
 pub mod entity;
 pub mod gpu_cache;
@@ -51,6 +52,7 @@ pub mod world;
 
 pub use animation::SkeletonError;
 pub use camera::{Camera, Projection, Viewport};
+pub use clusters::{ClusterSettings, Clustering, LightGrid};
 pub use device::{
     Blend, Cull, DepthTest, Device, Draw, DrawParameters, Framebuffer, FramebufferError,
     MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
@@ -58,7 +60,7 @@ pub use device::{
 pub use entity::{DEFAULT_FPS, Entity, EntityId, EntityKind, Model};
 pub use glam;
 pub use gpu_cache::GpuCache;
-pub use light::{Light, LightKind};
+pub use light::{Light, LightError, LightKind};
 pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};
 pub use mesh::{Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, Vertex, VertexSkin};

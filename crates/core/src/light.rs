@@ -1,4 +1,5 @@
-//! Lights: directional and point, with linear attenuation.
+//! Lights: the course's directional and point lights with linear
+//! attenuation, and farol's spot lights and light ranges.
 
 use glam::{Mat4, Vec3, Vec4};
 
@@ -14,6 +15,33 @@ pub enum LightKind {
     Directional,
     /// At its entity's position, attenuated with distance (a bulb).
     Point,
+    /// At its entity's position, shining along [`Light::direction`] inside
+    /// a cone (farol's, beyond the course): attenuated as a point light and
+    /// by [`crate::lighting::spot_factor`] across the cone's edge.
+    Spot,
+}
+
+/// A light's parameter out of range ([`Light::check`], [`Light::spot`],
+/// [`Light::with_range`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum LightError {
+    /// A range that is negative, zero, infinite or NaN.
+    #[error("light range {0} is not a positive finite number")]
+    Range(f32),
+    /// A cone angle outside 0–90°.
+    #[error("spot cone angle {0}° is outside 0–90°")]
+    Angle(f32),
+    /// An outer cone angle smaller than the inner one.
+    #[error("spot outer angle {outer}° is smaller than its inner angle {inner}°")]
+    Cone {
+        /// The inner angle, degrees.
+        inner: f32,
+        /// The outer angle, degrees.
+        outer: f32,
+    },
+    /// A direction of length 0 (or not finite).
+    #[error("light direction {0} has no length")]
+    Direction(Vec3),
 }
 
 /// A light source. As an entity ([`crate::EntityKind::Light`]) its position is the
@@ -29,10 +57,20 @@ pub struct Light {
     pub color: Vec3,
     /// Linear attenuation factor (point lights only).
     pub linear_attenuation: f32,
-    /// World-space vector *toward* the light (directional lights only), e.g. (1, 1, 1).
+    /// World-space vector *toward* the light for a directional light, e.g.
+    /// (1, 1, 1); the axis the cone shines along for a spot light. Point
+    /// lights ignore it.
     pub direction: Vec3,
     /// Disabled lights are left out of the frame's active lights.
     pub enabled: bool,
+    /// A spot light's inner cone half-angle, degrees: full light inside it.
+    pub inner_angle: f32,
+    /// A spot light's outer cone half-angle, degrees: no light outside it.
+    pub outer_angle: f32,
+    /// Point and spot lights: the distance at which the light reaches 0
+    /// ([`crate::lighting::range_window`]); `None`, the course's unbounded
+    /// light, exactly as before. Directional lights ignore it.
+    pub range: Option<f32>,
 }
 
 impl Light {
@@ -44,7 +82,74 @@ impl Light {
             linear_attenuation: 0.0,
             direction,
             enabled: true,
+            inner_angle: 0.0,
+            outer_angle: 0.0,
+            range: None,
         }
+    }
+
+    /// A spot light shining along `direction` (world space), full inside
+    /// `inner_angle` and dark outside `outer_angle` (half-angles, degrees,
+    /// `0 ≤ inner ≤ outer ≤ 90`), attenuated as a point light.
+    pub fn spot(
+        direction: Vec3,
+        color: Vec3,
+        linear_attenuation: f32,
+        inner_angle: f32,
+        outer_angle: f32,
+    ) -> Result<Self, LightError> {
+        let light = Self {
+            kind: LightKind::Spot,
+            direction,
+            inner_angle,
+            outer_angle,
+            ..Self::point(color, linear_attenuation)
+        };
+        light.check()?;
+        Ok(light)
+    }
+
+    /// This light with a range ([`Light::range`]), checked.
+    pub fn with_range(self, range: f32) -> Result<Self, LightError> {
+        let light = Self {
+            range: Some(range),
+            ..self
+        };
+        light.check()?;
+        Ok(light)
+    }
+
+    /// Whether the light's parameters make sense: a positive finite range;
+    /// for a spot, angles within 0–90° with the outer one not smaller than
+    /// the inner one; for a spot or a directional light, a direction with
+    /// a length. (The fields are public: a light set by hand is checked
+    /// where a scene or the panel hands it over.)
+    pub fn check(&self) -> Result<(), LightError> {
+        if let Some(r) = self.range
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(LightError::Range(r));
+        }
+        if self.kind != LightKind::Point {
+            let length = self.direction.length();
+            if !(length.is_finite() && length > 0.0) {
+                return Err(LightError::Direction(self.direction));
+            }
+        }
+        if self.kind == LightKind::Spot {
+            for a in [self.inner_angle, self.outer_angle] {
+                if !(0.0..=90.0).contains(&a) {
+                    return Err(LightError::Angle(a));
+                }
+            }
+            if self.outer_angle < self.inner_angle {
+                return Err(LightError::Cone {
+                    inner: self.inner_angle,
+                    outer: self.outer_angle,
+                });
+            }
+        }
+        Ok(())
     }
 
     /// A point light with linear attenuation `linear_attenuation`.
@@ -55,27 +160,49 @@ impl Light {
             linear_attenuation,
             direction: Vec3::Z,
             enabled: true,
+            inner_angle: 0.0,
+            outer_angle: 0.0,
+            range: None,
         }
     }
 
     /// The light as the shader sees it: `(view · (direction, 0))` for a directional
-    /// light, `(view · (position, 1))` for a point light, with colour and attenuation.
-    /// `position` is the light entity's world position.
+    /// light, `(view · (position, 1))` for a point or spot light, with colour and
+    /// attenuation; a spot's axis in eye space with its cone's cosines, and the
+    /// range (0: none). `position` is the light entity's world position.
     pub fn eye_space(&self, position: Vec3, view: &Mat4) -> LightUniform {
         let vector = match self.kind {
             LightKind::Directional => *view * self.direction.extend(0.0),
-            LightKind::Point => *view * position.extend(1.0),
+            LightKind::Point | LightKind::Spot => *view * position.extend(1.0),
         };
         // w comes out exactly 0 or 1 from an affine view matrix; pin it so the
         // shader's `w == 1` test never sees rounding noise.
         let w = match self.kind {
             LightKind::Directional => 0.0,
-            LightKind::Point => 1.0,
+            LightKind::Point | LightKind::Spot => 1.0,
+        };
+        let (spot_direction, cos_outer, cos_inner) = match self.kind {
+            LightKind::Spot => (
+                (*view * self.direction.extend(0.0))
+                    .truncate()
+                    .normalize_or_zero(),
+                cone_cos(self.outer_angle),
+                cone_cos(self.inner_angle),
+            ),
+            _ => (Vec3::ZERO, crate::lighting::NO_CONE, crate::lighting::NO_CONE),
         };
         LightUniform {
             vector: Vec4::new(vector.x, vector.y, vector.z, w),
             color: self.color,
             linear_attenuation: self.linear_attenuation,
+            spot_direction,
+            range: match self.kind {
+                LightKind::Directional => 0.0,
+                _ => self.range.unwrap_or(0.0),
+            },
+            cos_outer,
+            cos_inner,
+            pad: [0.0; 2],
         }
     }
 
@@ -95,7 +222,20 @@ impl Light {
             UniformId::light(index, LightField::LinearAtt),
             u.linear_attenuation,
         );
+        shader.write_vec3(
+            UniformId::light(index, LightField::SpotDirection),
+            u.spot_direction,
+        );
+        shader.write_float(UniformId::light(index, LightField::Range), u.range);
+        shader.write_float(UniformId::light(index, LightField::CosOuter), u.cos_outer);
+        shader.write_float(UniformId::light(index, LightField::CosInner), u.cos_inner);
     }
+}
+
+/// The cosine of a cone half-angle in degrees, computed in f64 and kept
+/// at least 0 (`cos 90°` is 0, not f32's −4·10⁻⁸).
+fn cone_cos(degrees: f32) -> f32 {
+    (f64::from(degrees).to_radians().cos().max(0.0)) as f32
 }
 
 #[cfg(test)]

@@ -9,6 +9,9 @@
 //! for each light:
 //!     L = light.vector.xyz, att = 1
 //!     if light.vector.w == 1:  L -= P;  att = 1 / (1 + linearAtt · |L|)
+//!         (farol's, beyond the course; neither changes a light without them:)
+//!         with a range r > 0:     att ·= range_window(|L|, r)
+//!         a spot (cosOuter ≠ NO_CONE): att ·= spot_factor(dot(−normalize(L), axis), cosOuter, cosInner)
 //!     L = normalize(L);  NdotL = max(N·L, 0)
 //!     diffuse += NdotL · light.color · att
 //!     if shininess > 0 and NdotL > 0:
@@ -38,7 +41,7 @@ use glam::{Vec3, Vec4};
 
 /// One light as the shader receives it: already in eye space.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Default, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct LightUniform {
     /// `(direction toward the light, 0)` for directional lights, `(position, 1)`
     /// for point lights; both in eye space.
@@ -47,6 +50,82 @@ pub struct LightUniform {
     pub color: Vec3,
     /// Linear attenuation `k` in `1 / (1 + k · d)`.
     pub linear_attenuation: f32,
+    /// A spot light's axis (the way it shines), eye space, unit length;
+    /// zero for the others.
+    pub spot_direction: Vec3,
+    /// The range, 0 for none ([`range_window`]).
+    pub range: f32,
+    /// `cos` of a spot's outer half-angle; [`NO_CONE`] for a light without
+    /// a cone.
+    pub cos_outer: f32,
+    /// `cos` of a spot's inner half-angle.
+    pub cos_inner: f32,
+    /// Padding to the GPU struct's 64 bytes (the light buffer's record).
+    pub pad: [f32; 2],
+}
+
+impl Default for LightUniform {
+    /// A black directional light along +Z, without a cone or a range.
+    fn default() -> Self {
+        Self::new(Vec4::Z, Vec3::ZERO, 0.0)
+    }
+}
+
+impl LightUniform {
+    /// The course's light: `vector`, colour and linear attenuation, without
+    /// a cone or a range.
+    pub const fn new(vector: Vec4, color: Vec3, linear_attenuation: f32) -> Self {
+        Self {
+            vector,
+            color,
+            linear_attenuation,
+            spot_direction: Vec3::ZERO,
+            range: 0.0,
+            cos_outer: NO_CONE,
+            cos_inner: NO_CONE,
+            pad: [0.0; 2],
+        }
+    }
+}
+
+/// [`LightUniform::cos_outer`] of a light without a cone (point,
+/// directional): below every cosine, so no shader mistakes it for a spot.
+pub const NO_CONE: f32 = -2.0;
+
+/// The smooth window a ranged light's attenuation is multiplied by: 1 at
+/// the light, 0 from `range` on, with zero slope there:
+///
+/// ```text
+/// window(d, r) = clamp(1 − (d / r)⁴, 0, 1)²
+/// ```
+///
+/// It is the windowing function of Karis, *Real Shading in Unreal Engine
+/// 4* (SIGGRAPH 2013), also Lagarde and de Rousiers, *Moving Frostbite to
+/// Physically Based Rendering* (2014), eq. 26 (`smoothDistanceAtt`); farol
+/// applies it to the course's `1 / (1 + k·d)` rather than to an inverse
+/// square, which it leaves alone. The shaders write it the same way.
+pub fn range_window(distance: f32, range: f32) -> f32 {
+    let q = distance / range;
+    let q2 = q * q;
+    let w = (1.0 - q2 * q2).clamp(0.0, 1.0);
+    w * w
+}
+
+/// A spot light's falloff across its cone's edge: 0 outside the outer
+/// cone, 1 inside the inner one, a smoothstep between their cosines:
+///
+/// ```text
+/// t = clamp((cosθ − cosOuter) / max(cosInner − cosOuter, 1e-4), 0, 1)
+/// spot = t² · (3 − 2t)
+/// ```
+///
+/// `cos_theta` is `dot(−normalize(L), axis)`, the cosine of the angle
+/// between the axis and the way to the fragment. (GLSL's `smoothstep` is
+/// undefined for equal edges, so the shaders write it out, as here: equal
+/// angles give a hard edge.)
+pub fn spot_factor(cos_theta: f32, cos_outer: f32, cos_inner: f32) -> f32 {
+    let t = ((cos_theta - cos_outer) / (cos_inner - cos_outer).max(1e-4)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 /// What a fragment shader knows about one fragment.
@@ -83,16 +162,47 @@ pub fn shade_shadowed(
     if lights.is_empty() {
         return fragment.base_color;
     }
+    shade_some(
+        fragment,
+        shininess,
+        ambient,
+        lights.iter().enumerate(),
+        shadows,
+    )
+}
+
+/// [`shade_shadowed`] over some of a light set: `(index, light)` pairs in
+/// ascending index order (what a cluster of [`crate::clusters::LightGrid`]
+/// lists), the shadows naming indices of the whole set. With every light
+/// of the set it is [`shade_shadowed`]; a light left out must be one that
+/// adds nothing (a ranged light farther than its range), so the sum is
+/// the same, term for term. At least one light is assumed: the base colour
+/// is lit by the ambient even if the iterator is empty.
+pub fn shade_some<'a>(
+    fragment: &Fragment,
+    shininess: f32,
+    ambient: Vec3,
+    lights: impl Iterator<Item = (usize, &'a LightUniform)>,
+    shadows: &[(usize, f32)],
+) -> Vec4 {
     let p = fragment.position;
     let n = fragment.normal.normalize();
     let mut diffuse = ambient;
     let mut specular = 0.0f32;
-    for (i, light) in lights.iter().enumerate() {
+    for (i, light) in lights {
         let mut l = light.vector.truncate();
         let mut att = 1.0;
         if light.vector.w == 1.0 {
             l -= p;
-            att = 1.0 / (1.0 + light.linear_attenuation * l.length());
+            let distance = l.length();
+            att = 1.0 / (1.0 + light.linear_attenuation * distance);
+            if light.range > 0.0 {
+                att *= range_window(distance, light.range);
+            }
+            if light.cos_outer > NO_CONE {
+                let cos_theta = (-l.normalize()).dot(light.spot_direction);
+                att *= spot_factor(cos_theta, light.cos_outer, light.cos_inner);
+            }
         }
         for &(shadowed, visibility) in shadows {
             if shadowed == i {
@@ -322,6 +432,7 @@ mod tests {
             vector: Vec4::new(0.0, 1.0, 1.0, 0.0),
             color: Vec3::new(1.0, 0.5, 0.0),
             linear_attenuation: 7.0, // ignored for directional lights
+            ..LightUniform::default()
         };
         let c = 1.0 / 2f32.sqrt();
         let diffuse = Vec3::splat(0.2) + c * light.color;
@@ -339,6 +450,7 @@ mod tests {
             vector: Vec4::new(0.0, 0.0, -2.0, 1.0),
             color: Vec3::ONE,
             linear_attenuation: 0.25,
+            ..LightUniform::default()
         };
         let expected = BASE * (Vec3::splat(0.1) + Vec3::splat(0.5)).extend(1.0);
         close(shade(&f, 0.0, Vec3::splat(0.1), &[light]), expected);
@@ -356,6 +468,7 @@ mod tests {
             vector: Vec4::new(0.0, 0.0, 1.0, 0.0),
             color: Vec3::ONE,
             linear_attenuation: 0.0,
+            ..LightUniform::default()
         };
         // Shininess 0: no specular even facing the light.
         close(shade(&f, 0.0, Vec3::ZERO, &[front]), BASE);

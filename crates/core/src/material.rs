@@ -235,10 +235,15 @@ impl Material {
     /// a normal map, a reflection or refraction cube map or a cube-map colour
     /// texture ([`Material::uses_maps`]), [`Builtin::Lighting`] otherwise;
     /// in a frame with a shadow map ([`State::shadow`], [`State::point_shadow`]) the variant with it
-    /// ([`Builtin::LightingShadows`], [`Builtin::LightingMapsShadows`]).
+    /// ([`Builtin::LightingShadows`], [`Builtin::LightingMapsShadows`]); in a
+    /// pass with the light buffer ([`State::grid`]),
+    /// [`Builtin::LightingClustered`].
     pub fn program(&self, state: &State) -> ProgramRef {
         let shadows = state.shadow.is_some() || state.point_shadow.is_some();
-        let lighting = Builtin::lighting(self.uses_maps(), shadows);
+        let mut lighting = Builtin::lighting(self.uses_maps(), shadows);
+        if state.grid.active() {
+            lighting = lighting.clustered_variant();
+        }
         match (self.shader_or_default(state), self.program) {
             (Some(handle), _) => ProgramRef::Custom(handle),
             (None, Some(b)) if b.maps().is_some() => ProgramRef::Builtin(lighting),
@@ -339,7 +344,11 @@ impl Material {
     /// `refractCoef`. (Sampler units are the program interface's, set by the
     /// device when it makes the program.)
     pub fn prepare_material<S: Shader + ?Sized>(&self, state: &State, shader: &mut S) {
-        let lights = if self.lighting { state.lights.len() } else { 0 };
+        let lights = if self.lighting {
+            state.lights.len().min(crate::MAX_LIGHTS)
+        } else {
+            0
+        };
         let textured = match self.texture {
             Some(TextureSource::Image(_) | TextureSource::Target(_)) => 1,
             Some(TextureSource::CubeMap(_)) => 2,

@@ -377,7 +377,7 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
 );
 
 /// The lighting program's uniforms, in its block's order.
-const LIGHTING_UNIFORMS: [UniformId; 22] = [
+const LIGHTING_UNIFORMS: [UniformId; 28] = [
     UniformId::MVP,
     UniformId::MODEL_VIEW,
     UniformId::NORMAL_MATRIX,
@@ -400,6 +400,12 @@ const LIGHTING_UNIFORMS: [UniformId; 22] = [
     UniformId::POINT_SHADOW_NEAR,
     UniformId::POINT_SHADOW_FAR,
     UniformId::POINT_SHADOW_BIAS,
+    UniformId::CLUSTER_PROJECTION,
+    UniformId::CLUSTER_GRID,
+    UniformId::CLUSTER_DEPTH,
+    UniformId::CLUSTER_LIGHTS,
+    UniformId::CLUSTER_LIGHT_BASE,
+    UniformId::CLUSTER_CELL_BASE,
 ];
 
 /// The lighting program's samplers.
@@ -414,14 +420,14 @@ const LIGHTING_SAMPLERS: [SamplerDecl; 7] = [
 ];
 
 /// The lighting program's uniforms and, last, `animMatrices` (Practice 9).
-const SKINNED_UNIFORMS: [UniformId; 23] = {
-    let mut u = [UniformId::MVP; 23];
+const SKINNED_UNIFORMS: [UniformId; 29] = {
+    let mut u = [UniformId::MVP; 29];
     let mut i = 0;
     while i < LIGHTING_UNIFORMS.len() {
         u[i] = LIGHTING_UNIFORMS[i];
         i += 1;
     }
-    u[22] = UniformId::ANIM_MATRICES;
+    u[28] = UniformId::ANIM_MATRICES;
     u
 };
 
@@ -446,6 +452,22 @@ pub static SKINNED_LIGHTING: ProgramInterface = ProgramInterface::new(
     ],
     true,
 );
+
+/// The light buffer of the lighting program's clustered variants
+/// ([`crate::clusters`]): GLSL `uniform samplerBuffer lightBuffer` (four
+/// RGBA32F texels a light) on texture unit [`LIGHT_BUFFER_UNIT`]; WGSL
+/// `var<storage, read> lightBuffer: array<Light>` at `@group(2) @binding(0)`.
+pub const LIGHT_BUFFER: &str = "lightBuffer";
+/// The cluster buffer of the clustered variants: GLSL `uniform
+/// usamplerBuffer clusterBuffer` (R32UI) on texture unit
+/// [`CLUSTER_BUFFER_UNIT`]; WGSL `var<storage, read> clusterBuffer:
+/// array<u32>` at `@group(2) @binding(1)`.
+pub const CLUSTER_BUFFER: &str = "clusterBuffer";
+/// The GL texture unit of [`LIGHT_BUFFER`]: the first after a draw's
+/// [`crate::device::MAX_TEXTURES`].
+pub const LIGHT_BUFFER_UNIT: u32 = crate::device::MAX_TEXTURES as u32;
+/// The GL texture unit of [`CLUSTER_BUFFER`].
+pub const CLUSTER_BUFFER_UNIT: u32 = LIGHT_BUFFER_UNIT + 1;
 
 /// The skybox's clip depth as a fraction of `w`: just inside the far plane
 /// (`z = w` exactly can land a rounding past it and be clipped). Written as
@@ -555,6 +577,13 @@ pub enum Builtin {
     SkinnedShadows,
     /// [`SKINNED_LIGHTING`] with both.
     SkinnedMapsShadows,
+    /// [`LIGHTING`] with the maps, the shadow maps and the light buffer
+    /// (`FAROL_CLUSTERED`): what a lit material draws with in a frame with
+    /// more than [`MAX_LIGHTS`] lights ([`crate::clusters`]).
+    LightingClustered,
+    /// [`SKINNED_LIGHTING`] with the maps, the shadow maps and the light
+    /// buffer.
+    SkinnedClustered,
     /// [`UNLIT`].
     Unlit,
     /// [`DEPTH_ONLY`].
@@ -569,7 +598,7 @@ pub enum Builtin {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 13] = [
+    pub const ALL: [Builtin; 15] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -578,6 +607,8 @@ impl Builtin {
         Self::SkinnedMaps,
         Self::SkinnedShadows,
         Self::SkinnedMapsShadows,
+        Self::LightingClustered,
+        Self::SkinnedClustered,
         Self::Unlit,
         Self::DepthOnly,
         Self::DepthOnlySkinned,
@@ -603,6 +634,7 @@ impl Builtin {
             Self::LightingMaps => Self::SkinnedMaps,
             Self::LightingShadows => Self::SkinnedShadows,
             Self::LightingMapsShadows => Self::SkinnedMapsShadows,
+            Self::LightingClustered => Self::SkinnedClustered,
             Self::DepthOnly => Self::DepthOnlySkinned,
             other => other,
         }
@@ -616,13 +648,43 @@ impl Builtin {
             | Self::LightingMaps
             | Self::LightingShadows
             | Self::LightingMapsShadows
+            | Self::LightingClustered
             | Self::DepthOnly => Some(false),
             Self::Skinned
             | Self::SkinnedMaps
             | Self::SkinnedShadows
             | Self::SkinnedMapsShadows
+            | Self::SkinnedClustered
             | Self::DepthOnlySkinned => Some(true),
             _ => None,
+        }
+    }
+
+    /// This lighting variant with the light buffer (`FAROL_CLUSTERED`):
+    /// [`Builtin::LightingClustered`] or [`Builtin::SkinnedClustered`]; the
+    /// others as they are.
+    pub fn clustered_variant(self) -> Self {
+        match self.skinned() {
+            _ if !self.is_lighting() => self,
+            Some(true) => Self::SkinnedClustered,
+            _ => Self::LightingClustered,
+        }
+    }
+
+    /// Whether this is one of the lighting program's variants ([`LIGHTING`]
+    /// or [`SKINNED_LIGHTING`]): the shipped `lighting` sources.
+    pub fn is_lighting(self) -> bool {
+        self.maps().is_some()
+    }
+
+    /// For the lighting program, whether this variant reads its lights from
+    /// the light buffer and the cluster grid (`FAROL_CLUSTERED`, a `#define`
+    /// in GLSL, a `#if` farol-wgpu resolves: it adds bindings); `None` for
+    /// the others.
+    pub fn clustered(self) -> Option<bool> {
+        match self {
+            Self::LightingClustered | Self::SkinnedClustered => Some(true),
+            _ => self.maps().map(|_| false),
         }
     }
 
@@ -632,10 +694,13 @@ impl Builtin {
             Self::Lighting
             | Self::LightingMaps
             | Self::LightingShadows
-            | Self::LightingMapsShadows => &LIGHTING,
-            Self::Skinned | Self::SkinnedMaps | Self::SkinnedShadows | Self::SkinnedMapsShadows => {
-                &SKINNED_LIGHTING
-            }
+            | Self::LightingMapsShadows
+            | Self::LightingClustered => &LIGHTING,
+            Self::Skinned
+            | Self::SkinnedMaps
+            | Self::SkinnedShadows
+            | Self::SkinnedMapsShadows
+            | Self::SkinnedClustered => &SKINNED_LIGHTING,
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
@@ -659,6 +724,8 @@ impl Builtin {
             Self::SkinnedMaps => "lighting-skinned-maps",
             Self::SkinnedShadows => "lighting-skinned-shadows",
             Self::SkinnedMapsShadows => "lighting-skinned-maps-shadows",
+            Self::LightingClustered => "lighting-clustered",
+            Self::SkinnedClustered => "lighting-skinned-clustered",
             _ => self.interface().name,
         }
     }
@@ -673,7 +740,9 @@ impl Builtin {
             Self::LightingMaps
             | Self::LightingMapsShadows
             | Self::SkinnedMaps
-            | Self::SkinnedMapsShadows => Some(true),
+            | Self::SkinnedMapsShadows
+            | Self::LightingClustered
+            | Self::SkinnedClustered => Some(true),
             _ => None,
         }
     }
@@ -686,7 +755,9 @@ impl Builtin {
             Self::LightingShadows
             | Self::LightingMapsShadows
             | Self::SkinnedShadows
-            | Self::SkinnedMapsShadows => Some(true),
+            | Self::SkinnedMapsShadows
+            | Self::LightingClustered
+            | Self::SkinnedClustered => Some(true),
             _ => None,
         }
     }
@@ -706,6 +777,9 @@ impl Builtin {
             Self::SkinnedMaps => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
             Self::SkinnedShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
             Self::SkinnedMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
+            Self::LightingClustered | Self::SkinnedClustered => {
+                &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)]
+            }
             Self::Unlit
             | Self::DepthOnly
             | Self::DepthOnlySkinned
@@ -739,8 +813,9 @@ mod tests {
             );
         }
         let frame: Vec<_> = LIGHTING.group(Frequency::Frame).collect();
-        // ambient, the four shadow values, the four point-shadow ones, the lights.
-        assert_eq!(frame.len(), 9 + MAX_LIGHTS * LIGHT_FIELDS.len());
+        // ambient, the four shadow values, the four point-shadow ones, the
+        // three light-buffer ones, the lights.
+        assert_eq!(frame.len(), 12 + MAX_LIGHTS * LIGHT_FIELDS.len());
         assert_eq!(
             LIGHTING.group(Frequency::Draw).collect::<Vec<_>>(),
             [

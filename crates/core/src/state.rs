@@ -27,7 +27,10 @@ pub struct State {
     pub view: Mat4,
     /// Model matrix of the model being drawn.
     pub model: Mat4,
-    /// This frame's lights, at most [`crate::MAX_LIGHTS`], in the world's order.
+    /// This frame's lights, in the world's order: at most
+    /// [`crate::MAX_LIGHTS`] on the course's path, at most
+    /// [`crate::clusters::MAX_CLUSTER_LIGHTS`] with the light buffer
+    /// ([`State::grid`]).
     pub lights: Vec<ActiveLight>,
     /// World ambient colour.
     pub ambient: Vec3,
@@ -51,6 +54,9 @@ pub struct State {
     /// The point light's cube shadow map this frame's camera passes read
     /// ([`crate::ShadowSettings::point_shadows`]); `None` otherwise.
     pub point_shadow: Option<crate::shadow::PointShadowFrame>,
+    /// The camera pass's light buffer and cluster grid, when it draws with
+    /// them ([`crate::clusters`]; [`crate::clusters::LightGrid::active`]).
+    pub grid: crate::clusters::LightGrid,
 }
 
 impl State {
@@ -66,8 +72,9 @@ impl State {
     /// `shadowBias`, `shadowSlopeBias`, `shadowPcf`; [`State::shadow`]), the
     /// point light's cube (`pointShadowLight` — −1 without —,
     /// `pointShadowNear`, `pointShadowFar`, `pointShadowBias`;
-    /// [`State::point_shadow`]) and each
-    /// active light in eye space through [`crate::Light::prepare`].
+    /// [`State::point_shadow`]), each of the first [`crate::MAX_LIGHTS`]
+    /// active lights in eye space through [`crate::Light::prepare`], and the
+    /// light buffer's uniforms (`clusterLights` 0 without it; [`State::grid`]).
     /// (`numLights` is the material's to write: an unlit material draws
     /// with none.)
     pub fn prepare_frame<S: crate::Shader + ?Sized>(&self, shader: &mut S) {
@@ -100,9 +107,21 @@ impl State {
             }
             None => shader.write_int(crate::UniformId::POINT_SHADOW_LIGHT, -1),
         }
-        for (index, active) in self.lights.iter().enumerate() {
+        for (index, active) in self.lights.iter().take(crate::MAX_LIGHTS).enumerate() {
             active.light.prepare(index, active.position, self, shader);
         }
+        if self.grid.active() {
+            shader.write_mat4(crate::UniformId::CLUSTER_PROJECTION, &self.grid.projection());
+            shader.write_vec4(crate::UniformId::CLUSTER_GRID, self.grid.grid_uniform());
+            shader.write_vec4(crate::UniformId::CLUSTER_DEPTH, self.grid.depth_uniform());
+            shader.write_int(crate::UniformId::CLUSTER_LIGHTS, self.grid.lights().len() as i32);
+        } else {
+            shader.write_int(crate::UniformId::CLUSTER_LIGHTS, 0);
+        }
+        // The buffers' first record and word for this pass: 0, unless the
+        // device packs several passes into one buffer and says otherwise.
+        shader.write_int(crate::UniformId::CLUSTER_LIGHT_BASE, 0);
+        shader.write_int(crate::UniformId::CLUSTER_CELL_BASE, 0);
     }
 
     /// The matrix that turns eye-space directions into world space: the
@@ -132,6 +151,7 @@ impl Default for State {
             serial: 0,
             shadow: None,
             point_shadow: None,
+            grid: crate::clusters::LightGrid::default(),
         }
     }
 }

@@ -17,11 +17,12 @@ use std::sync::LazyLock;
 /// How many lights a shader can take at once.
 ///
 /// 16 covers every course exercise (the demo uses 2) with room for light-scaling
-/// experiments, and keeps the whole block under 1 KiB (896 bytes: 384 bytes of
-/// globals and 32 per light). A probe on llvmpipe found a GLSL `lights[8]` array about
+/// experiments, and keeps the whole block at 1.5 KiB (1,520 bytes: 496 bytes of
+/// globals and 64 per light). A probe on llvmpipe found a GLSL `lights[8]` array about
 /// 40 % slower than 2, 16 or 66 entries, so 8 — the first candidate — was not taken.
 /// The loop in the shaders is bounded by `numLights`, so unused entries cost
-/// nothing per fragment.
+/// nothing per fragment. More lights than this go through the light buffer
+/// ([`crate::clusters`]), with no program built per count.
 pub const MAX_LIGHTS: usize = 16;
 
 /// The GLSL/WGSL type of a uniform.
@@ -115,7 +116,7 @@ pub const MAX_BONES: usize = 64;
 
 /// The uniforms that are not per light, in [`UniformId`] order (the
 /// lighting program's block order), arrays last.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 23] = [
+pub const GLOBAL_UNIFORMS: [UniformDecl; 29] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -138,6 +139,12 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 23] = [
     decl("pointShadowNear", UniformType::Float, Frequency::Frame),
     decl("pointShadowFar", UniformType::Float, Frequency::Frame),
     decl("pointShadowBias", UniformType::Float, Frequency::Frame),
+    decl("clusterProjection", UniformType::Mat4, Frequency::Camera),
+    decl("clusterGrid", UniformType::Vec4, Frequency::Camera),
+    decl("clusterDepth", UniformType::Vec4, Frequency::Camera),
+    decl("clusterLights", UniformType::Int, Frequency::Frame),
+    decl("clusterLightBase", UniformType::Int, Frequency::Frame),
+    decl("clusterCellBase", UniformType::Int, Frequency::Frame),
     UniformDecl {
         len: MAX_BONES,
         ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
@@ -173,10 +180,14 @@ pub const LIGHT_ARRAY: &str = "lights";
 pub const LIGHT_STRUCT: &str = "Light";
 
 /// The fields of `struct Light`, in order.
-pub const LIGHT_FIELDS: [UniformDecl; 3] = [
+pub const LIGHT_FIELDS: [UniformDecl; 7] = [
     decl("vector", UniformType::Vec4, Frequency::Frame),
     decl("color", UniformType::Vec3, Frequency::Frame),
     decl("linearAtt", UniformType::Float, Frequency::Frame),
+    decl("spotDirection", UniformType::Vec3, Frequency::Frame),
+    decl("range", UniformType::Float, Frequency::Frame),
+    decl("cosOuter", UniformType::Float, Frequency::Frame),
+    decl("cosInner", UniformType::Float, Frequency::Frame),
 ];
 
 /// A field of `struct Light`.
@@ -188,11 +199,28 @@ pub enum LightField {
     Color = 1,
     /// Linear attenuation factor (constant is 1, quadratic 0).
     LinearAtt = 2,
+    /// A spot light's axis, eye space (zero for the others).
+    SpotDirection = 3,
+    /// The light's range, 0 for none ([`crate::lighting::range_window`]).
+    Range = 4,
+    /// `cos` of a spot's outer half-angle ([`crate::lighting::NO_CONE`]
+    /// without a cone).
+    CosOuter = 5,
+    /// `cos` of a spot's inner half-angle.
+    CosInner = 6,
 }
 
 impl LightField {
     /// Every field, in [`LIGHT_FIELDS`] order.
-    pub const ALL: [LightField; 3] = [LightField::Vector, LightField::Color, LightField::LinearAtt];
+    pub const ALL: [LightField; 7] = [
+        LightField::Vector,
+        LightField::Color,
+        LightField::LinearAtt,
+        LightField::SpotDirection,
+        LightField::Range,
+        LightField::CosOuter,
+        LightField::CosInner,
+    ];
 }
 
 /// Identifies one uniform of the layout: a global or a field of `lights[i]`.
@@ -258,9 +286,25 @@ impl UniformId {
     /// `float pointShadowBias`: the point light's bias, in world units of
     /// distance from the light.
     pub const POINT_SHADOW_BIAS: Self = Self(21);
+    /// `mat4 clusterProjection`: the camera's projection, which places a
+    /// fragment in its tile of the light grid ([`crate::clusters`]).
+    pub const CLUSTER_PROJECTION: Self = Self(22);
+    /// `vec4 clusterGrid`: the grid's tiles across, tiles up and depth
+    /// slices (as floats), and 0.
+    pub const CLUSTER_GRID: Self = Self(23);
+    /// `vec4 clusterDepth`: `ln(near)` and `slices / ln(far / near)`, which
+    /// give a fragment's slice from its depth; then 0, 0.
+    pub const CLUSTER_DEPTH: Self = Self(24);
+    /// `int clusterLights`: how many lights the pass's light buffer holds
+    /// (0: the course's `lights[]` array is used instead).
+    pub const CLUSTER_LIGHTS: Self = Self(25);
+    /// `int clusterLightBase`: the pass's first record in the light buffer.
+    pub const CLUSTER_LIGHT_BASE: Self = Self(26);
+    /// `int clusterCellBase`: the pass's first word in the cluster buffer.
+    pub const CLUSTER_CELL_BASE: Self = Self(27);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
     /// first element; a program lists this id to declare the whole array).
-    pub const ANIM_MATRICES: Self = Self(22);
+    pub const ANIM_MATRICES: Self = Self(28);
 
     /// Number of ids: every global (every element of an array) plus every
     /// field of every light.
@@ -471,7 +515,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 22 + MAX_BONES + MAX_LIGHTS * 3);
+        assert_eq!(UniformId::COUNT, 28 + MAX_BONES + MAX_LIGHTS * 7);
         assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
         assert_eq!(
             UniformId::from_name("animMatrices"),
@@ -523,17 +567,23 @@ mod tests {
         assert_eq!(at(UniformId::SHADOW_PCF), Some(364));
         assert_eq!(at(UniformId::POINT_SHADOW_LIGHT), Some(368));
         assert_eq!(at(UniformId::POINT_SHADOW_BIAS), Some(380));
-        assert_eq!(l.lights_offset, 384);
-        assert_eq!(l.light_stride, 32);
-        assert_eq!(
-            at(UniformId::light(1, LightField::Color)),
-            Some(384 + 32 + 16)
-        );
-        assert_eq!(
-            at(UniformId::light(1, LightField::LinearAtt)),
-            Some(384 + 32 + 28)
-        );
-        assert_eq!(l.size, 384 + 32 * MAX_LIGHTS);
+        assert_eq!(at(UniformId::CLUSTER_PROJECTION), Some(384));
+        assert_eq!(at(UniformId::CLUSTER_GRID), Some(448));
+        assert_eq!(at(UniformId::CLUSTER_DEPTH), Some(464));
+        assert_eq!(at(UniformId::CLUSTER_LIGHTS), Some(480));
+        assert_eq!(at(UniformId::CLUSTER_CELL_BASE), Some(488));
+        assert_eq!(l.lights_offset, 496);
+        // The light buffer's record: LightUniform, 64 bytes.
+        assert_eq!(l.light_stride, 64);
+        assert_eq!(l.light_stride, std::mem::size_of::<crate::LightUniform>());
+        let light1 = |field| at(UniformId::light(1, field)).map(|o| o - 496 - 64);
+        assert_eq!(light1(LightField::Color), Some(16));
+        assert_eq!(light1(LightField::LinearAtt), Some(28));
+        assert_eq!(light1(LightField::SpotDirection), Some(32));
+        assert_eq!(light1(LightField::Range), Some(44));
+        assert_eq!(light1(LightField::CosOuter), Some(48));
+        assert_eq!(light1(LightField::CosInner), Some(52));
+        assert_eq!(l.size, 496 + 64 * MAX_LIGHTS);
     }
 
     #[test]
@@ -666,6 +716,11 @@ impl UniformBlock {
             vector: self.vec4(UniformId::light(i, LightField::Vector)),
             color: self.vec3(UniformId::light(i, LightField::Color)),
             linear_attenuation: self.float(UniformId::light(i, LightField::LinearAtt)),
+            spot_direction: self.vec3(UniformId::light(i, LightField::SpotDirection)),
+            range: self.float(UniformId::light(i, LightField::Range)),
+            cos_outer: self.float(UniformId::light(i, LightField::CosOuter)),
+            cos_inner: self.float(UniformId::light(i, LightField::CosInner)),
+            pad: [0.0; 2],
         })
     }
 }

@@ -23,6 +23,12 @@ pub struct World {
     ambient: Vec3,
     state: State,
     warned_too_many_lights: bool,
+    /// When the frame uses the light buffer, and its grid's size
+    /// ([`crate::clusters`]); whether a light that fails
+    /// [`crate::Light::check`] has been warned about.
+    clustering: crate::Clustering,
+    cluster_settings: crate::ClusterSettings,
+    warned_bad_light: bool,
     /// This camera pass's transparent parts: (eye-space depth, entity
     /// index, part index); kept between frames so a steady frame allocates
     /// nothing.
@@ -77,6 +83,9 @@ impl World {
             ambient: Vec3::ZERO,
             state: State::default(),
             warned_too_many_lights: false,
+            clustering: crate::Clustering::Auto,
+            cluster_settings: crate::ClusterSettings::default(),
+            warned_bad_light: false,
             transparent: Vec::new(),
             step_rate: DEFAULT_STEP_RATE,
             time: 0.0,
@@ -331,10 +340,42 @@ impl World {
         self.show_bones
     }
 
+    /// When the frame reads its lights from the light buffer and the cluster
+    /// grid ([`crate::clusters`]): by default ([`crate::Clustering::Auto`])
+    /// when more than [`MAX_LIGHTS`] lights are enabled.
+    pub fn set_clustering(&mut self, clustering: crate::Clustering) {
+        self.clustering = clustering;
+    }
+    /// When the frame uses the light buffer.
+    pub fn clustering(&self) -> crate::Clustering {
+        self.clustering
+    }
+    /// The cluster grid's size (each side clamped to 1–64;
+    /// [`crate::ClusterSettings::BRUTE_FORCE`]: one cluster, every light).
+    pub fn set_cluster_settings(&mut self, settings: crate::ClusterSettings) {
+        self.cluster_settings = settings.clamped();
+    }
+    /// The cluster grid's size.
+    pub fn cluster_settings(&self) -> crate::ClusterSettings {
+        self.cluster_settings
+    }
+    /// Whether this frame's lights go through the light buffer: the
+    /// clustering mode for the enabled lights' count.
+    fn clustered(&self) -> bool {
+        match self.clustering {
+            crate::Clustering::Auto => self.state.lights.len() > MAX_LIGHTS,
+            crate::Clustering::Always => !self.state.lights.is_empty(),
+            crate::Clustering::Never => false,
+        }
+    }
+
     /// Draws the world on `device`: the frame, written once for every device.
     ///
-    /// 1. The state's lights (the first [`MAX_LIGHTS`] enabled ones, in
-    ///    insertion order) and ambient; each model's pose
+    /// 1. The state's lights (the enabled ones that pass
+    ///    [`crate::Light::check`], in insertion order: the first
+    ///    [`MAX_LIGHTS`] on the course's path, up to
+    ///    [`crate::clusters::MAX_CLUSTER_LIGHTS`] with the light buffer,
+    ///    whose grid each camera pass rebuilds) and ambient; each model's pose
     ///    ([`crate::Model::refresh_pose`]).
     /// 2. With shadows on and a directional light, the shadow pass
     ///    ([`crate::shadow`]): every shadow-casting model's parts, depth only,
@@ -368,6 +409,7 @@ impl World {
         }
         self.state.shadow = None;
         self.state.point_shadow = None;
+        self.state.grid.clear();
         if self.shadows {
             self.shadow_pass(device)?;
             if self.shadow_settings.point_shadows {
@@ -423,6 +465,14 @@ impl World {
                 self.state.projection = camera.projection_matrix();
                 self.state.view = entity.transform.matrix().inverse();
                 self.state.serial = State::next_serial();
+                if self.clustered() {
+                    let view = self.state.view;
+                    let projection = self.state.projection;
+                    let State { grid, lights, .. } = &mut self.state;
+                    grid.build(lights, &view, &projection, self.cluster_settings);
+                } else {
+                    self.state.grid.clear();
+                }
                 self.write_streams(pass_index);
                 self.draw_pass(&pass, pass_index, device)?;
                 pass_index += 1;
@@ -755,18 +805,35 @@ impl World {
             let Some(light) = entity.as_light().filter(|l| l.enabled) else {
                 continue;
             };
+            if let Err(e) = light.check() {
+                if !self.warned_bad_light {
+                    self.warned_bad_light = true;
+                    log::warn!("light {:?} is left out: {e}", entity.name);
+                }
+                continue;
+            }
             enabled += 1;
-            if self.state.lights.len() < MAX_LIGHTS {
+            let room = match self.clustering {
+                crate::Clustering::Never => MAX_LIGHTS,
+                _ => crate::clusters::MAX_CLUSTER_LIGHTS,
+            };
+            if self.state.lights.len() < room {
                 self.state.lights.push(ActiveLight {
                     light: *light,
                     position: entity.transform.position,
                 });
             }
         }
-        if enabled > MAX_LIGHTS && !self.warned_too_many_lights {
+        let room = self.state.lights.len();
+        if enabled > room && !self.warned_too_many_lights {
             self.warned_too_many_lights = true;
+            let path = match self.clustering {
+                crate::Clustering::Never => "shaders take (clustering is off)",
+                _ => "the light buffer takes",
+            };
             log::warn!(
-                "{enabled} lights are enabled but shaders take {MAX_LIGHTS}: using the first {MAX_LIGHTS}"
+                "{enabled} lights are enabled but {path} {room}: the last {} are dropped",
+                enabled - room
             );
         }
     }
@@ -1080,8 +1147,9 @@ mod tests {
     }
 
     #[test]
-    fn lights_beyond_max_are_dropped() {
+    fn lights_beyond_max_are_dropped_without_clustering() {
         let mut w = World::new();
+        w.set_clustering(crate::Clustering::Never);
         w.add(camera());
         for i in 0..MAX_LIGHTS + 3 {
             w.add(Entity::light(

@@ -179,7 +179,13 @@ impl Device for ReferenceRenderer {
         };
         draw.material.prepare(draw.state, &mut self.blocks[index]);
         let block = &self.blocks[index];
-        let lights: Vec<_> = block.lights().collect();
+        let clustered = matches!(draw.program, ProgramRef::Builtin(b) if b.clustered() == Some(true))
+            && draw.state.grid.active();
+        let grid = clustered.then_some(&draw.state.grid);
+        let lights: Vec<_> = match grid {
+            Some(g) => g.lights().to_vec(),
+            None => block.lights().collect(),
+        };
         // Each unit as its program's sampler reads it: a cube sampler only a
         // cube map, a 2D one only a 2D texture (the other reads white).
         let mut textures = [None; MAX_TEXTURES];
@@ -221,6 +227,7 @@ impl Device for ReferenceRenderer {
         let resources = Resources {
             uniforms: block,
             lights: &lights,
+            grid,
             textures,
         };
         let fb = match self.current {

@@ -7,7 +7,7 @@
 use farol_core::glam::{Vec2, Vec3, Vec4};
 use farol_core::lighting::{
     Fragment, LightUniform, environment, normal_mapped, point_shadow_visibility, reflect, refract,
-    shade_shadowed, shadow_visibility,
+    shade_shadowed, shade_some, shadow_visibility,
 };
 use farol_core::program::{
     CUBE_SAMPLER, DEPTH_ONLY, DEPTH_VIEW, LIGHTING, NORMAL_SAMPLER, POINT_SHADOW_SAMPLER,
@@ -104,8 +104,13 @@ pub struct FragmentInput {
 pub struct Resources<'a> {
     /// The program's uniforms.
     pub uniforms: &'a UniformBlock,
-    /// `lights[0..numLights]`, when the program declares them.
+    /// `lights[0..numLights]`, when the program declares them; the whole
+    /// light buffer for a clustered draw.
     pub lights: &'a [LightUniform],
+    /// The light buffer and the cluster grid, for a draw of a clustered
+    /// variant ([`farol_core::Builtin::LightingClustered`]) in a pass with
+    /// them; `None` otherwise.
+    pub grid: Option<&'a farol_core::LightGrid>,
     /// Textures by unit (`None`: white).
     pub textures: [Option<Sampled<'a>>; MAX_TEXTURES],
 }
@@ -340,13 +345,18 @@ fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: 
             point_shadow_of(resources, input).unwrap_or(none),
         ];
     }
-    let lit = shade_shadowed(
-        &fragment,
-        u.float(UniformId::SHININESS),
-        u.vec3(UniformId::AMBIENT),
-        resources.lights,
-        &shadowed,
-    );
+    let (shininess, ambient) = (u.float(UniformId::SHININESS), u.vec3(UniformId::AMBIENT));
+    let lit = match resources.grid {
+        // The fragment's cluster's lights only (farol_core::clusters).
+        Some(grid) => shade_some(
+            &fragment,
+            shininess,
+            ambient,
+            grid.lights_at(input.eye),
+            &shadowed,
+        ),
+        None => shade_shadowed(&fragment, shininess, ambient, resources.lights, &shadowed),
+    };
     let (v, normal) = (input.eye.normalize(), normal.normalize());
     let to_world = u.mat3(UniformId::EYE_TO_WORLD);
     let reflection = (u.int(UniformId::USE_REFLECT_TEXTURE) == 1).then(|| {
@@ -472,9 +482,15 @@ impl CpuProgram for DepthView {
 pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
     match program {
         Builtin::Lighting | Builtin::LightingMaps => &Lighting,
-        Builtin::LightingShadows | Builtin::LightingMapsShadows => &LightingShadows,
+        // The clustered variants: the shadow variants, reading the grid
+        // when the draw hands it over (Resources::grid).
+        Builtin::LightingShadows | Builtin::LightingMapsShadows | Builtin::LightingClustered => {
+            &LightingShadows
+        }
         Builtin::Skinned | Builtin::SkinnedMaps => &Skinned { shadows: false },
-        Builtin::SkinnedShadows | Builtin::SkinnedMapsShadows => &Skinned { shadows: true },
+        Builtin::SkinnedShadows | Builtin::SkinnedMapsShadows | Builtin::SkinnedClustered => {
+            &Skinned { shadows: true }
+        }
         Builtin::DepthView => &DepthView,
         Builtin::Unlit => &Unlit,
         Builtin::DepthOnly => &DepthOnly,

@@ -383,6 +383,7 @@ mod tests {
         let resources = Resources {
             uniforms: &block,
             lights: &lights,
+            grid: None,
             textures: [None; farol_core::MAX_TEXTURES],
         };
         let parameters = material.draw_parameters(viewport, material.program(state));

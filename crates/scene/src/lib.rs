@@ -94,6 +94,23 @@
 //!
 //! A directional light's `orbit` turns its direction about the axis.
 //!
+//! Beyond the course, spot lights, light ranges and many lights:
+//!
+//! ```toml
+//! [[light]]
+//! kind = "spot"
+//! position = [0.0, 4.0, 0.0]
+//! direction = [0.0, -1.0, 0.0]    # the way it shines
+//! inner_angle = 15.0              # degrees: full light inside
+//! outer_angle = 30.0              # degrees: dark outside (0 ≤ inner ≤ outer ≤ 90)
+//! linear_attenuation = 0.1
+//! range = 6.0                     # point and spot: 0 from here on (default: none)
+//!
+//! [world]
+//! clustering = "auto"             # the light buffer past 16 lights; "always", "never"
+//! cluster_grid = [16, 9, 24]      # tiles across, tiles up, depth slices
+//! ```
+//!
 //! `[world]` also takes `seed` (default 0: emitter `i` is seeded with
 //! `seed + i`, unless it gives its own) and `step_rate` (simulation steps a
 //! second, default 60: particles advance 1/60 s at a time).
@@ -274,6 +291,24 @@ pub struct WorldSection {
     pub point_shadow_range: Option<[f32; 2]>,
     /// The point light's bias, world units (default 0.05).
     pub point_shadow_bias: Option<f32>,
+    /// Beyond the course: when the light buffer is used ("auto", the
+    /// default: past `MAX_LIGHTS` lights; "always"; "never").
+    pub clustering: Option<ClusteringSection>,
+    /// The cluster grid's `[tiles across, tiles up, slices]` (default
+    /// `[16, 9, 24]`; each 1 to 64).
+    pub cluster_grid: Option<[u32; 3]>,
+}
+
+/// `[world] clustering`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ClusteringSection {
+    /// Past `MAX_LIGHTS` lights.
+    Auto,
+    /// Always.
+    Always,
+    /// Never: the course's lights[] only.
+    Never,
 }
 
 impl Default for WorldSection {
@@ -291,6 +326,8 @@ impl Default for WorldSection {
             point_shadows: false,
             point_shadow_range: None,
             point_shadow_bias: None,
+            clustering: None,
+            cluster_grid: None,
         }
     }
 }
@@ -628,6 +665,9 @@ pub enum LightKindSection {
     Directional,
     /// A point light (`position`, `linear_attenuation`).
     Point,
+    /// Beyond the course: a spot light (`position`, `direction` it shines
+    /// along, `inner_angle`, `outer_angle`, `linear_attenuation`).
+    Spot,
 }
 
 /// An orbit animation: about `axis` through `center`.
@@ -647,20 +687,61 @@ pub struct OrbitSection {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightSection {
-    /// Directional or point.
+    /// Directional, point or spot.
     pub kind: LightKindSection,
-    /// Toward the light (directional).
+    /// Toward the light (directional); the way it shines (spot).
     pub direction: Option<[f32; 3]>,
-    /// Position (point).
+    /// Position (point, spot).
     pub position: Option<[f32; 3]>,
     /// Colour.
     #[serde(default = "one3")]
     pub color: [f32; 3],
-    /// Linear attenuation (point).
+    /// Linear attenuation (point, spot).
     #[serde(default)]
     pub linear_attenuation: f32,
+    /// Beyond the course: the distance where a point or spot light reaches
+    /// 0 (`farol_core::lighting::range_window`; default none).
+    pub range: Option<f32>,
+    /// A spot's inner half-angle, degrees (default 15).
+    pub inner_angle: Option<f32>,
+    /// A spot's outer half-angle, degrees (default 30).
+    pub outer_angle: Option<f32>,
     /// Optional orbit.
     pub orbit: Option<OrbitSection>,
+}
+
+impl LightSection {
+    /// The light it describes and where it stands, checked
+    /// ([`Light::check`]): the key and the problem when it fails.
+    pub fn light(&self) -> Result<(Light, Vec3), (&'static str, String)> {
+        let color = Vec3::from_array(self.color);
+        let direction = Vec3::from_array(self.direction.unwrap_or([0.0, 0.0, 1.0]));
+        let at = Vec3::from_array(self.position.unwrap_or_default());
+        let mut light = match self.kind {
+            LightKindSection::Directional => Light::directional(direction, color),
+            LightKindSection::Point => Light::point(color, self.linear_attenuation),
+            LightKindSection::Spot => Light {
+                kind: farol_core::LightKind::Spot,
+                direction,
+                inner_angle: self.inner_angle.unwrap_or(15.0),
+                outer_angle: self.outer_angle.unwrap_or(30.0),
+                ..Light::point(color, self.linear_attenuation)
+            },
+        };
+        light.range = self.range;
+        light.check().map_err(|e| {
+            let key = match e {
+                farol_core::LightError::Range(_) => "range",
+                farol_core::LightError::Angle(a) if Some(a) == self.inner_angle => "inner_angle",
+                farol_core::LightError::Angle(_) | farol_core::LightError::Cone { .. } => {
+                    "outer_angle"
+                }
+                farol_core::LightError::Direction(_) => "direction",
+            };
+            (key, e.to_string())
+        })?;
+        Ok((light, if self.kind == LightKindSection::Directional { Vec3::ZERO } else { at }))
+    }
 }
 
 /// A whole scene file.
@@ -861,8 +942,25 @@ impl SceneFile {
                         "a point light needs a position",
                     );
                 }
+                LightKindSection::Spot if l.position.is_none() => {
+                    return bad(&format!("light[{i}].position"), "a spot light needs a position");
+                }
+                LightKindSection::Spot if l.direction.is_none() => {
+                    return bad(
+                        &format!("light[{i}].direction"),
+                        "a spot light needs the direction it shines along",
+                    );
+                }
                 _ => {}
             }
+            if let Err((key, problem)) = l.light() {
+                return bad(&format!("light[{i}].{key}"), &problem);
+            }
+        }
+        if let Some(g) = &self.world.cluster_grid
+            && g.iter().any(|&n| !(1..=64).contains(&n))
+        {
+            return bad("world.cluster_grid", "each of the three must be 1 to 64");
         }
         Ok(())
     }
@@ -954,6 +1052,15 @@ impl SceneFile {
                 format!("light[{i}].linear_attenuation"),
                 std::slice::from_ref(&l.linear_attenuation),
             ));
+            for (key, value) in [
+                ("range", &l.range),
+                ("inner_angle", &l.inner_angle),
+                ("outer_angle", &l.outer_angle),
+            ] {
+                if let Some(x) = value {
+                    v.push((format!("light[{i}].{key}"), std::slice::from_ref(x)));
+                }
+            }
             if let Some(o) = &l.orbit {
                 v.push((format!("light[{i}].orbit.center"), &o.center));
                 v.push((format!("light[{i}].orbit.axis"), &o.axis));
@@ -982,6 +1089,18 @@ impl SceneFile {
         world.set_ambient(Vec3::from_array(self.world.ambient));
         world.set_step_rate(self.world.step_rate);
         world.set_shadows(self.world.shadows);
+        world.set_clustering(match self.world.clustering {
+            None | Some(ClusteringSection::Auto) => farol_core::Clustering::Auto,
+            Some(ClusteringSection::Always) => farol_core::Clustering::Always,
+            Some(ClusteringSection::Never) => farol_core::Clustering::Never,
+        });
+        if let Some([tiles_x, tiles_y, slices]) = self.world.cluster_grid {
+            world.set_cluster_settings(farol_core::ClusterSettings {
+                tiles_x,
+                tiles_y,
+                slices,
+            });
+        }
         let invalid = |key: &str, e: farol_core::ShadowError| SceneError::Invalid {
             file: file.to_path_buf(),
             key: key.into(),
@@ -1108,19 +1227,9 @@ impl SceneFile {
         }
         world.add(camera);
         for (i, l) in self.light.iter().enumerate() {
-            let color = Vec3::from_array(l.color);
-            let (light, at) = match l.kind {
-                LightKindSection::Directional => (
-                    Light::directional(
-                        Vec3::from_array(l.direction.unwrap_or([0.0, 0.0, 1.0])),
-                        color,
-                    ),
-                    Vec3::ZERO,
-                ),
-                LightKindSection::Point => (
-                    Light::point(color, l.linear_attenuation),
-                    Vec3::from_array(l.position.unwrap_or_default()),
-                ),
+            // Checked by `validate` before.
+            let Ok((light, at)) = l.light() else {
+                continue;
             };
             let mut entity = Entity::light(format!("light {i}"), light).with_position(at);
             if let Some(o) = &l.orbit {

@@ -1,0 +1,523 @@
+//! Many lights in one pass: the light buffer and the clustered (froxel) grid.
+//!
+//! The course's path stays as it is: up to [`crate::MAX_LIGHTS`] lights,
+//! written with [`crate::Light::prepare`] into the `lights[i]` uniforms. A
+//! frame with more (or a world set to [`Clustering::Always`]) draws its lit
+//! materials with [`crate::Builtin::LightingClustered`] instead, which reads
+//! its lights from two buffers the frame fills once per camera pass:
+//!
+//! - the **light buffer**: every active light's [`LightUniform`] (64 bytes:
+//!   the `lights[i]` struct, in eye space), in the world's order;
+//! - the **cluster buffer**: the camera's view volume cut into
+//!   `tiles_x × tiles_y` screen tiles and `slices` depth slices, spaced
+//!   exponentially between the near and far planes; for each cluster
+//!   `(first, count)`, then the list of the light indices that can reach it.
+//!
+//! A fragment finds its cluster from its eye-space position `P`:
+//!
+//! ```text
+//! c = projection · (P, 1);  ndc = c.xy / c.w
+//! x = clamp(floor((ndc.x · 0.5 + 0.5) · tiles_x), 0, tiles_x − 1)    (y alike)
+//! s = clamp(floor((ln(−P.z) − ln(near)) · slices / ln(far / near)), 0, slices − 1)
+//! cluster = (s · tiles_y + y) · tiles_x + x
+//! ```
+//!
+//! and loops over its list only. A light with a range `r`
+//! ([`crate::Light::range`]) is listed in the clusters its sphere can touch;
+//! a light without (directional, or the course's unbounded point light) in
+//! every cluster. Lists keep ascending light order, and a light left out
+//! adds exactly 0 where it is left out ([`crate::lighting::range_window`] is
+//! 0 past the range), so the clustered sum is the brute-force sum term for
+//! term: [`crate::lighting::shade_some`] over [`LightGrid::lights_at`].
+//!
+//! The grid is built on the CPU each pass ([`LightGrid::build`]): per
+//! light, the screen rectangle of its sphere's bounding box and its depth
+//! range give a block of clusters (conservative, with a margin of a hundredth
+//! of a cluster, so that a fragment on a boundary rounds into a cluster that
+//! lists it); then a counting sort. Its vectors keep their capacity: a
+//! steady frame allocates nothing.
+
+use glam::{Mat4, Vec3, Vec4};
+
+use crate::lighting::LightUniform;
+use crate::state::ActiveLight;
+
+/// The most lights a frame takes in the light buffer; more are dropped with
+/// one warning.
+pub const MAX_CLUSTER_LIGHTS: usize = 4096;
+
+/// When the frame uses the light buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Clustering {
+    /// When more than [`crate::MAX_LIGHTS`] lights are enabled (the default).
+    #[default]
+    Auto,
+    /// Always (the same picture as the course's path, through the buffer).
+    Always,
+    /// Never: the course's path, the lights past [`crate::MAX_LIGHTS`]
+    /// dropped with one warning.
+    Never,
+}
+
+/// The grid's size.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ClusterSettings {
+    /// Screen tiles across.
+    pub tiles_x: u32,
+    /// Screen tiles up.
+    pub tiles_y: u32,
+    /// Depth slices.
+    pub slices: u32,
+}
+
+impl Default for ClusterSettings {
+    /// 16 × 9 tiles (about 50 pixels square at 800 × 450), 24 slices.
+    fn default() -> Self {
+        Self {
+            tiles_x: 16,
+            tiles_y: 9,
+            slices: 24,
+        }
+    }
+}
+
+impl ClusterSettings {
+    /// One cluster: every light in one list, none culled (not even one out
+    /// of sight), the brute-force loop.
+    pub const BRUTE_FORCE: Self = Self {
+        tiles_x: 1,
+        tiles_y: 1,
+        slices: 1,
+    };
+
+    /// How many clusters: `tiles_x · tiles_y · slices`.
+    pub fn clusters(&self) -> usize {
+        self.tiles_x as usize * self.tiles_y as usize * self.slices as usize
+    }
+
+    /// Each side at least 1, and at most 64 tiles and 64 slices.
+    pub fn clamped(self) -> Self {
+        Self {
+            tiles_x: self.tiles_x.clamp(1, 64),
+            tiles_y: self.tiles_y.clamp(1, 64),
+            slices: self.slices.clamp(1, 64),
+        }
+    }
+}
+
+/// One pass's light buffer and cluster grid (see the module's text).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LightGrid {
+    settings: ClusterSettings,
+    projection: Mat4,
+    /// `ln(near)` and `slices / ln(far / near)`.
+    depth: [f32; 2],
+    near: f32,
+    far: f32,
+    lights: Vec<LightUniform>,
+    /// `(first, count)` per cluster, `first` counted from the start of
+    /// `cells`; then the lists.
+    cells: Vec<u32>,
+    /// Each light's block of clusters: `[x0, x1, y0, y1, s0, s1]`, inclusive;
+    /// `x0 > x1` for none.
+    spans: Vec<[u32; 6]>,
+    active: bool,
+    /// Whether `near` and `far` are the projection's own (not the stand-ins
+    /// of a degenerate one): only then are lights beyond them left out.
+    planes: bool,
+}
+
+impl LightGrid {
+    /// Whether this pass uses the buffers ([`LightGrid::build`] made it so;
+    /// [`LightGrid::clear`] unmakes it).
+    pub fn active(&self) -> bool {
+        self.active
+    }
+
+    /// Not used this pass (the course's `lights[i]` path).
+    pub fn clear(&mut self) {
+        self.active = false;
+        self.lights.clear();
+        self.cells.clear();
+    }
+
+    /// The grid's size.
+    pub fn settings(&self) -> ClusterSettings {
+        self.settings
+    }
+
+    /// The pass's lights, in eye space, in the world's order.
+    pub fn lights(&self) -> &[LightUniform] {
+        &self.lights
+    }
+
+    /// The cluster buffer: `(first, count)` per cluster, then the lists.
+    pub fn cells(&self) -> &[u32] {
+        &self.cells
+    }
+
+    /// The light buffer as the GPU reads it: 64 bytes per light.
+    pub fn light_bytes(&self) -> &[u8] {
+        bytemuck::cast_slice(&self.lights)
+    }
+
+    /// The cluster buffer as the GPU reads it.
+    pub fn cell_bytes(&self) -> &[u8] {
+        bytemuck::cast_slice(&self.cells)
+    }
+
+    /// The `clusterGrid` uniform: tiles across, tiles up, slices, 0.
+    pub fn grid_uniform(&self) -> Vec4 {
+        Vec4::new(
+            self.settings.tiles_x as f32,
+            self.settings.tiles_y as f32,
+            self.settings.slices as f32,
+            0.0,
+        )
+    }
+
+    /// The `clusterDepth` uniform: `ln(near)`, `slices / ln(far / near)`, 0, 0.
+    pub fn depth_uniform(&self) -> Vec4 {
+        Vec4::new(self.depth[0], self.depth[1], 0.0, 0.0)
+    }
+
+    /// The projection the grid was built for (`clusterProjection`).
+    pub fn projection(&self) -> Mat4 {
+        self.projection
+    }
+
+    /// Rebuilds the grid for a camera pass: `lights` in eye space of
+    /// `view`, clusters of the view volume of `projection` (perspective or
+    /// orthographic; its near and far planes are read off it).
+    pub fn build(
+        &mut self,
+        lights: &[ActiveLight],
+        view: &Mat4,
+        projection: &Mat4,
+        settings: ClusterSettings,
+    ) {
+        let settings = settings.clamped();
+        self.settings = settings;
+        self.projection = *projection;
+        self.active = true;
+        let ((near, far), planes) = match near_far(projection) {
+            Some(planes) => (planes, true),
+            None => ((0.01, 1000.0), false),
+        };
+        self.planes = planes;
+        self.near = near;
+        self.far = far;
+        self.depth = [
+            near.ln(),
+            settings.slices as f32 / (far / near).ln().max(f32::MIN_POSITIVE),
+        ];
+        self.lights.clear();
+        self.lights
+            .extend(lights.iter().map(|a| a.light.eye_space(a.position, view)));
+        self.spans.clear();
+        for i in 0..self.lights.len() {
+            let span = self.span(&self.lights[i]);
+            self.spans.push(span);
+        }
+        // Counting sort: the counts, their running sums, then the lists in
+        // ascending light order.
+        let clusters = settings.clusters();
+        self.cells.clear();
+        self.cells.resize(2 * clusters, 0);
+        let (tx, ty) = (settings.tiles_x as usize, settings.tiles_y as usize);
+        let each = |span: &[u32; 6], f: &mut dyn FnMut(usize)| {
+            if span[0] > span[1] || span[2] > span[3] || span[4] > span[5] {
+                return;
+            }
+            for s in span[4]..=span[5] {
+                for y in span[2]..=span[3] {
+                    let row = (s as usize * ty + y as usize) * tx;
+                    for x in span[0]..=span[1] {
+                        f(row + x as usize);
+                    }
+                }
+            }
+        };
+        for span in &self.spans {
+            let cells = &mut self.cells;
+            each(span, &mut |c| cells[2 * c + 1] += 1);
+        }
+        let mut first = 2 * clusters as u32;
+        for c in 0..clusters {
+            self.cells[2 * c] = first;
+            first += self.cells[2 * c + 1];
+            // Counted again as the lists fill.
+            self.cells[2 * c + 1] = 0;
+        }
+        self.cells.resize(first as usize, 0);
+        for (i, span) in self.spans.iter().enumerate() {
+            let cells = &mut self.cells;
+            each(span, &mut |c| {
+                let at = cells[2 * c] + cells[2 * c + 1];
+                cells[at as usize] = i as u32;
+                cells[2 * c + 1] += 1;
+            });
+        }
+    }
+
+    /// The cluster a fragment at eye-space `p` reads: the shaders' formula
+    /// (see the module's text).
+    pub fn cluster_of(&self, p: Vec3) -> usize {
+        let s = self.settings;
+        let c = self.projection * p.extend(1.0);
+        let tile = |ndc: f32, n: u32| {
+            ((((ndc * 0.5 + 0.5) * n as f32).floor()) as i64).clamp(0, i64::from(n) - 1) as usize
+        };
+        let x = tile(c.x / c.w, s.tiles_x);
+        let y = tile(c.y / c.w, s.tiles_y);
+        let d = -p.z;
+        let slice = if d > 0.0 {
+            (((d.ln() - self.depth[0]) * self.depth[1]).floor() as i64)
+                .clamp(0, i64::from(s.slices) - 1) as usize
+        } else {
+            0
+        };
+        (slice * s.tiles_y as usize + y) * s.tiles_x as usize + x
+    }
+
+    /// The lights cluster `cluster` lists, `(index, light)` in ascending
+    /// order.
+    pub fn cluster_lights(
+        &self,
+        cluster: usize,
+    ) -> impl Iterator<Item = (usize, &LightUniform)> + '_ {
+        let (first, count) = match self.cells.get(2 * cluster..2 * cluster + 2) {
+            Some(&[first, count]) => (first as usize, count as usize),
+            _ => (0, 0),
+        };
+        self.cells[first..first + count]
+            .iter()
+            .map(|&i| (i as usize, &self.lights[i as usize]))
+    }
+
+    /// The lights a fragment at eye-space `p` loops over.
+    pub fn lights_at(&self, p: Vec3) -> impl Iterator<Item = (usize, &LightUniform)> + '_ {
+        self.cluster_lights(self.cluster_of(p))
+    }
+
+    /// The block of clusters light `l` can reach (everything without a
+    /// range).
+    fn span(&self, l: &LightUniform) -> [u32; 6] {
+        let s = self.settings;
+        let all = [0, s.tiles_x - 1, 0, s.tiles_y - 1, 0, s.slices - 1];
+        const NONE: [u32; 6] = [1, 0, 1, 0, 1, 0];
+        // One cluster is the brute-force loop: every light, none culled.
+        if l.vector.w != 1.0 || l.range <= 0.0 || s.clusters() == 1 {
+            return all;
+        }
+        let centre = l.vector.truncate();
+        let r = l.range;
+        // Depth: the sphere's nearest and farthest eye distances.
+        let (d0, d1) = (-centre.z - r, -centre.z + r);
+        if self.planes && (d1 < self.near * 0.999 || d0 > self.far * 1.001) {
+            return NONE;
+        }
+        let slice = |d: f32, margin: f32| -> i64 {
+            if d <= 0.0 {
+                return i64::MIN / 2;
+            }
+            ((d.ln() - self.depth[0]) * self.depth[1] + margin).floor() as i64
+        };
+        let clamp = |v: i64, n: u32| v.clamp(0, i64::from(n) - 1) as u32;
+        let (s0, s1) = (slice(d0, -0.01), slice(d1, 0.01));
+        // The screen: the bounding box's corners, projected; a corner at or
+        // behind the eye plane of a perspective camera: the whole screen.
+        let mut lo = glam::Vec2::splat(f32::INFINITY);
+        let mut hi = glam::Vec2::splat(f32::NEG_INFINITY);
+        let mut whole = false;
+        for corner in 0..8 {
+            let offset = Vec3::new(
+                if corner & 1 == 0 { -r } else { r },
+                if corner & 2 == 0 { -r } else { r },
+                if corner & 4 == 0 { -r } else { r },
+            );
+            let c = self.projection * (centre + offset).extend(1.0);
+            if c.w <= 1e-6 {
+                whole = true;
+                break;
+            }
+            let ndc = c.truncate().truncate() / c.w;
+            lo = lo.min(ndc);
+            hi = hi.max(ndc);
+        }
+        let tile = |ndc: f32, n: u32, margin: f32| -> i64 {
+            ((ndc * 0.5 + 0.5) * n as f32 + margin).floor() as i64
+        };
+        let (x0, x1, y0, y1) = if whole {
+            (0, i64::from(s.tiles_x) - 1, 0, i64::from(s.tiles_y) - 1)
+        } else {
+            (
+                tile(lo.x, s.tiles_x, -0.01),
+                tile(hi.x, s.tiles_x, 0.01),
+                tile(lo.y, s.tiles_y, -0.01),
+                tile(hi.y, s.tiles_y, 0.01),
+            )
+        };
+        if x1 < 0 || y1 < 0 || x0 >= i64::from(s.tiles_x) || y0 >= i64::from(s.tiles_y) {
+            return NONE;
+        }
+        [
+            clamp(x0, s.tiles_x),
+            clamp(x1, s.tiles_x),
+            clamp(y0, s.tiles_y),
+            clamp(y1, s.tiles_y),
+            clamp(s0, s.slices),
+            clamp(s1, s.slices),
+        ]
+    }
+}
+
+/// The near and far distances of a projection (GL clip depth −1 and 1 at
+/// the centre of the view, unprojected); `None` unless `0 < near < far`.
+pub fn near_far(projection: &Mat4) -> Option<(f32, f32)> {
+    let inverse = projection.inverse();
+    let at = |z: f32| {
+        let p = inverse * Vec4::new(0.0, 0.0, z, 1.0);
+        -p.z / p.w
+    };
+    let (near, far) = (at(-1.0), at(1.0));
+    (near.is_finite() && far.is_finite() && near > 0.0 && far > near).then_some((near, far))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lighting::{Fragment, shade, shade_some};
+    use crate::{Light, Rng};
+
+    fn camera() -> (Mat4, Mat4) {
+        let view = glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 3.0, 8.0), Vec3::ZERO, Vec3::Y);
+        let projection =
+            glam::camera::rh::proj::opengl::perspective(60f32.to_radians(), 4.0 / 3.0, 0.5, 40.0);
+        (view, projection)
+    }
+
+    /// `n` point lights over a floor, ranged (2 to 5) unless `unranged`.
+    fn lights(n: usize, rng: &mut Rng, unranged: usize) -> Vec<ActiveLight> {
+        (0..n)
+            .map(|i| {
+                let mut light = Light::point(Vec3::new(rng.range(0.0, 1.0), 1.0, 0.5), 0.1);
+                if i >= unranged {
+                    light.range = Some(rng.range(2.0, 5.0));
+                }
+                ActiveLight {
+                    light,
+                    position: Vec3::new(rng.range(-12.0, 12.0), rng.range(0.2, 3.0), rng.range(-30.0, 6.0)),
+                }
+            })
+            .collect()
+    }
+
+    /// A point the camera sees: a random pixel's ray at a random depth.
+    fn visible_point(rng: &mut Rng, projection: &Mat4) -> Vec3 {
+        let ndc = Vec4::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 1.0);
+        let p = projection.inverse() * ndc;
+        p.truncate() / p.w
+    }
+
+    #[test]
+    fn every_light_that_reaches_a_point_is_in_its_cluster() {
+        let mut rng = Rng::new(7);
+        let (view, projection) = camera();
+        let lights = lights(300, &mut rng, 3);
+        let mut grid = LightGrid::default();
+        grid.build(&lights, &view, &projection, ClusterSettings::default());
+        assert_eq!(grid.lights().len(), 300);
+        let mut listed = 0;
+        for _ in 0..20_000 {
+            let p = visible_point(&mut rng, &projection);
+            let cluster: Vec<usize> = grid.lights_at(p).map(|(i, _)| i).collect();
+            assert!(cluster.windows(2).all(|w| w[0] < w[1]), "ascending");
+            for (i, l) in grid.lights().iter().enumerate() {
+                let reaches = l.range <= 0.0 || (l.vector.truncate() - p).length() < l.range;
+                if reaches {
+                    assert!(cluster.contains(&i), "light {i} reaches {p} but is not listed");
+                }
+            }
+            listed += cluster.len();
+        }
+        // The grid culls: a cluster lists a small part of the 300.
+        assert!(listed < 20_000 * 60, "{} lights a cluster", listed / 20_000);
+        // The three unranged lights are everywhere.
+        for c in 0..ClusterSettings::default().clusters() {
+            let list: Vec<usize> = grid.cluster_lights(c).map(|(i, _)| i).collect();
+            assert_eq!(&list[..3], &[0, 1, 2]);
+        }
+    }
+
+    #[test]
+    fn the_clustered_sum_is_the_brute_force_sum() {
+        let mut rng = Rng::new(11);
+        let (view, projection) = camera();
+        let lights = lights(200, &mut rng, 2);
+        let mut grid = LightGrid::default();
+        grid.build(&lights, &view, &projection, ClusterSettings::default());
+        for _ in 0..5_000 {
+            let fragment = Fragment {
+                position: visible_point(&mut rng, &projection),
+                normal: Vec3::new(rng.range(-1.0, 1.0), 1.0, rng.range(-1.0, 1.0)),
+                base_color: Vec4::new(0.8, 0.7, 0.6, 1.0),
+            };
+            let brute = shade(&fragment, 32.0, Vec3::splat(0.1), grid.lights());
+            let clustered = shade_some(
+                &fragment,
+                32.0,
+                Vec3::splat(0.1),
+                grid.lights_at(fragment.position),
+                &[],
+            );
+            assert_eq!(brute, clustered, "at {}", fragment.position);
+        }
+    }
+
+    #[test]
+    fn one_cluster_lists_every_light_and_an_orthographic_camera_works() {
+        let mut rng = Rng::new(3);
+        let view = glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 10.0, 0.1), Vec3::ZERO, Vec3::Y);
+        let ortho = glam::camera::rh::proj::opengl::orthographic(-15.0, 15.0, -15.0, 15.0, 1.0, 30.0);
+        let lights = lights(50, &mut rng, 0);
+        let mut grid = LightGrid::default();
+        grid.build(&lights, &view, &ortho, ClusterSettings::BRUTE_FORCE);
+        assert_eq!(grid.cluster_lights(0).count(), 50);
+        grid.build(&lights, &view, &ortho, ClusterSettings::default());
+        for _ in 0..5_000 {
+            let p = visible_point(&mut rng, &ortho);
+            let cluster: Vec<usize> = grid.lights_at(p).map(|(i, _)| i).collect();
+            for (i, l) in grid.lights().iter().enumerate() {
+                if (l.vector.truncate() - p).length() < l.range {
+                    assert!(cluster.contains(&i), "light {i} reaches {p}");
+                }
+            }
+        }
+        assert_eq!(near_far(&ortho).map(|(n, f)| (n.round(), f.round())), Some((1.0, 30.0)));
+    }
+
+    #[test]
+    fn a_light_behind_the_camera_or_off_screen_is_in_no_cluster() {
+        let (view, projection) = camera();
+        let at = |position: Vec3| ActiveLight {
+            light: Light::point(Vec3::ONE, 0.0).with_range(1.0).unwrap(),
+            position,
+        };
+        let mut grid = LightGrid::default();
+        grid.build(
+            &[at(Vec3::new(0.0, 3.0, 20.0)), at(Vec3::new(200.0, 0.0, 0.0)), at(Vec3::ZERO)],
+            &view,
+            &projection,
+            ClusterSettings::default(),
+        );
+        let listed = |i: usize| {
+            (0..ClusterSettings::default().clusters())
+                .filter(|&c| grid.cluster_lights(c).any(|(j, _)| j == i))
+                .count()
+        };
+        assert_eq!(listed(0), 0, "behind the camera");
+        assert_eq!(listed(1), 0, "far off to the side");
+        assert!(listed(2) > 0 && listed(2) < 200, "{}", listed(2));
+    }
+}
