@@ -46,6 +46,9 @@ pub struct RecordedDraw {
     pub point_shadow_map: Option<farol_core::RenderTarget>,
     /// Its model's bone matrices (Practice 9; empty without a skeleton).
     pub bones: Vec<farol_core::glam::Mat4>,
+    /// The pass's whole light buffer, for a draw of a clustered variant
+    /// (`farol_core::clusters`); empty otherwise.
+    pub light_buffer: Vec<farol_core::LightUniform>,
 }
 
 /// A device that draws nothing and records every pass and draw.
@@ -95,6 +98,12 @@ impl Device for RecordingRenderer {
             program: draw.program,
             uniforms,
             bones: draw.state.bone_matrices.clone(),
+            light_buffer: match draw.program {
+                ProgramRef::Builtin(b) if b.clustered() == Some(true) && draw.state.grid.active() => {
+                    draw.state.grid.lights().to_vec()
+                }
+                _ => Vec::new(),
+            },
             target: self
                 .passes
                 .last()

@@ -445,7 +445,13 @@ impl Oracle {
                         texture,
                         shininess: f32::from(m.shininess()),
                         ambient: u.vec3(UniformId::AMBIENT),
-                        lights: u.lights().collect(),
+                        // A clustered draw's whole light buffer: the
+                        // oracle sums every light, brute force.
+                        lights: if d.light_buffer.is_empty() {
+                            u.lights().collect()
+                        } else {
+                            d.light_buffer.clone()
+                        },
                     }
                 })
                 .collect();

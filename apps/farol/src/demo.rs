@@ -29,6 +29,10 @@ pub enum Practice {
     /// course's dwarf, playing at 16 fps (`p` pauses it, `.` steps a frame,
     /// `b` shows the bones).
     P9,
+    /// Beyond the course, lights at scale: `--count` coloured point lights
+    /// with ranges (256 by default) wandering over a floor of bunnies, drawn
+    /// in one pass through the light buffer and its cluster grid.
+    Lights,
 }
 
 impl Practice {
@@ -41,6 +45,9 @@ impl Practice {
             Self::P7 => root.join("practices/p7/p7.toml"),
             Self::P8 => root.join("practices/p8/p8.toml"),
             Self::P9 => root.join("practices/p9/p9.toml"),
+            // Made by farol_scene::many_lights_text; named here so that its
+            // meshes resolve from `scenes/`.
+            Self::Lights => root.join("scenes/lights.toml"),
         }
     }
     /// The window's title.
@@ -51,6 +58,7 @@ impl Practice {
             Self::P7 => "farol — Practice 7",
             Self::P8 => "farol — Practice 8",
             Self::P9 => "farol — Practice 9",
+            Self::Lights => "farol — many lights",
         }
     }
     /// Where the animation goes without a display.
@@ -61,6 +69,7 @@ impl Practice {
             Self::P7 => "farol-demo-p7.gif",
             Self::P8 => "farol-demo-p8.gif",
             Self::P9 => "farol-demo-p9.gif",
+            Self::Lights => "farol-demo-lights.gif",
         }
     }
 }
@@ -75,7 +84,12 @@ pub struct DemoOptions<'a> {
     pub course_data: Option<&'a Path>,
     /// The emitters' seed.
     pub seed: Option<u64>,
+    /// How many lights the `lights` demo has (0: its default, 256).
+    pub count: usize,
 }
+
+/// The `lights` demo's light count without `--count`.
+pub const DEFAULT_LIGHT_COUNT: usize = 256;
 
 /// The demo's world: `practice`'s scene at `size`, changed as `options` say.
 pub fn demo_world(
@@ -84,8 +98,18 @@ pub fn demo_world(
     size: (u32, u32),
 ) -> Result<World> {
     let scene = practice.scene();
-    let mut file = farol_scene::SceneFile::load(&scene)
-        .context("the demo's scene file (run farol from its repository)")?;
+    let mut file = if practice == Practice::Lights {
+        let count = if options.count == 0 {
+            DEFAULT_LIGHT_COUNT
+        } else {
+            options.count
+        };
+        let text = farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
+        farol_scene::SceneFile::parse(&text, &scene)?
+    } else {
+        farol_scene::SceneFile::load(&scene)
+            .context("the demo's scene file (run farol from its repository)")?
+    };
     file.render.size = [size.0, size.1];
     if let Some(dir) = options.course_data {
         use_course_data(&mut file, &scene, dir)?;
@@ -273,9 +297,33 @@ mod tests {
             Practice::P7,
             Practice::P8,
             Practice::P9,
+            Practice::Lights,
         ] {
             let w = demo_world(p, &DemoOptions::default(), (64, 48)).unwrap();
             assert_eq!(w.cameras().len(), 1);
         }
+    }
+
+    #[test]
+    fn the_lights_demo_has_the_count_asked_for_all_ranged() {
+        for count in [1, 17, 300] {
+            let options = DemoOptions {
+                count,
+                ..DemoOptions::default()
+            };
+            let w = demo_world(Practice::Lights, &options, (64, 48)).unwrap();
+            let ranged = w
+                .lights()
+                .iter()
+                .filter_map(|&id| w.get(id)?.as_light())
+                .filter(|l| l.range.is_some())
+                .count();
+            // And the sun, unranged.
+            assert_eq!((ranged, w.lights().len()), (count, count + 1));
+            let bunnies = w.entities().filter(|(_, e)| e.as_model().is_some()).count();
+            assert_eq!(bunnies, 26, "the floor and 25 bunnies");
+        }
+        let default = demo_world(Practice::Lights, &DemoOptions::default(), (64, 48)).unwrap();
+        assert_eq!(default.lights().len(), DEFAULT_LIGHT_COUNT + 1);
     }
 }

@@ -96,7 +96,8 @@ enum Command {
     /// A course practice: p5, the lit bunny with an orbiting red light (the
     /// default); p6, a column with smoke and a flame; p7, a sky, reflection,
     /// refraction and a normal map; p8, shadows under a turning sun; p9, a
-    /// skinned tentacle (mouse: left-drag orbit, right-drag pan, wheel zoom;
+    /// skinned tentacle; lights, `--count` ranged lights over a floor of
+    /// bunnies (mouse: left-drag orbit, right-drag pan, wheel zoom;
     /// keys: 1/2 toggle the lights, m shows the shadow map, p pauses the
     /// skeletons, . steps one frame and b shows the bones, space pauses, Esc
     /// quits).
@@ -116,6 +117,9 @@ enum Command {
         /// Seed of the particle emitters.
         #[arg(long)]
         seed: Option<u64>,
+        /// The `lights` demo's light count (1 to 4096; default 256).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
+        count: Option<u32>,
     },
     /// Show any .msh.xml or .obj file under a headlight and ambient 0.2.
     View {
@@ -211,11 +215,13 @@ fn main() -> ExitCode {
             mesh,
             course_data,
             seed,
+            count,
         } => {
             let options = demo::DemoOptions {
                 mesh: mesh.as_deref(),
                 course_data: course_data.as_deref(),
                 seed,
+                count: count.map_or(0, |c| c as usize),
             };
             demo::demo_world(practice, &options, show.size).and_then(|w| {
                 viewer::run(

@@ -771,6 +771,60 @@ pub struct SceneFile {
     pub emitter: Vec<EmitterSection>,
 }
 
+/// The many-lights scene (`farol demo lights`, `farol bench --only
+/// lights`) as scene-file text: a floor (the unit cube `cube`, flattened to
+/// 8 × 8) with a 5 × 5 grid of bunnies (`bunny`; both paths as the file
+/// would name them), `count` coloured point lights with ranges wandering
+/// over it (each circling a centre of its own), a dim sun and ambient 0.05.
+/// The ranges shrink as the count grows (`r = 6 / √count`, 0.6 to 2.5), so
+/// that a point of the floor is reached by about the same number of lights
+/// whatever the count; the colours dim as the overlap grows.
+pub fn many_lights_text(count: usize, bunny: &str, cube: &str) -> String {
+    use std::fmt::Write as _;
+    let mut t = String::new();
+    let _ = write!(
+        t,
+        "# {count} ranged lights over a floor of bunnies (farol_scene::many_lights_text).\n\
+         [render]\nsize = [800, 600]\nclear = [0.02, 0.02, 0.04]\n\
+         [camera]\nposition = [0.0, 5.5, 7.5]\nlook_at = [0.0, 0.0, 0.3]\nfov_y = 55.0\nnear = 0.1\nfar = 60.0\n\
+         [world]\nambient = [0.05, 0.05, 0.05]\n\
+         [[model]]\nmesh = \"{cube}\"\nposition = [0.0, -0.05, 0.0]\nscale = [4.0, 0.05, 4.0]\ncolor = [0.8, 0.8, 0.8, 1.0]\nshininess = 16\n"
+    );
+    for i in 0..25 {
+        let (x, z) = ((i % 5) as f32 * 1.6 - 3.2, (i / 5) as f32 * 1.6 - 3.2);
+        let _ = write!(
+            t,
+            "[[model]]\nmesh = \"{bunny}\"\nposition = [{x:.3}, 0.43, {z:.3}]\neuler = [0.0, {:.1}, 0.0]\nscale = [6.0, 6.0, 6.0]\n",
+            (i * 47 % 360) as f32
+        );
+    }
+    let range = (6.0 / (count.max(1) as f32).sqrt()).clamp(0.6, 2.5);
+    let overlap = count as f32 * std::f32::consts::PI * range * range / 64.0;
+    let brightness = (2.5 / overlap.max(1.0)).min(0.9);
+    for i in 0..count {
+        // A golden-angle spiral over the floor, at heights 0.2 to 1.2.
+        let f = (i as f32 + 0.5) / count.max(1) as f32;
+        let a = i as f32 * 2.399_963;
+        let (x, z) = (3.9 * f.sqrt() * a.cos(), 3.9 * f.sqrt() * a.sin());
+        let y = 0.2 + (i * 37 % 11) as f32 / 10.0;
+        let hue = i as f32 * 0.618_034 * std::f32::consts::TAU;
+        let c = [0.0f32, 2.1, 4.2].map(|o| brightness * (0.5 + 0.5 * (hue + o).cos()));
+        let speed = 20.0 + (i * 13 % 40) as f32;
+        let _ = write!(
+            t,
+            "[[light]]\nkind = \"point\"\nposition = [{x:.3}, {y:.3}, {z:.3}]\ncolor = [{:.3}, {:.3}, {:.3}]\nlinear_attenuation = 0.3\nrange = {range:.3}\n\
+             orbit = {{ center = [{:.3}, {y:.3}, {:.3}], axis = [0.0, 1.0, 0.0], degrees_per_second = {speed:.1} }}\n",
+            c[0],
+            c[1],
+            c[2],
+            x + 0.4 * a.sin(),
+            z - 0.4 * a.cos(),
+        );
+    }
+    t += "[[light]]\nkind = \"directional\"\ndirection = [0.3, 1.0, 0.5]\ncolor = [0.12, 0.12, 0.14]\n";
+    t
+}
+
 /// A scene ready to draw.
 #[derive(Debug)]
 pub struct Scene {
