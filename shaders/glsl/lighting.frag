@@ -53,7 +53,7 @@ uniform float pointShadowFar;
 uniform float pointShadowBias; // world units of distance
 uniform mat4 clusterProjection; // places a fragment in its tile
 uniform vec4 clusterGrid;       // tiles across, tiles up, slices
-uniform vec4 clusterDepth;      // ln(near), slices / ln(far / near)
+uniform vec4 clusterDepth;      // ln(d0), slices / ln(d1 / d0): the slices span d0 to d1
 uniform int clusterLights;      // lights in the buffer (0: lights[] instead)
 uniform int clusterLightBase;   // the pass's first light record
 uniform int clusterCellBase;    // the pass's first cluster word
@@ -68,18 +68,20 @@ uniform sampler2D shadowSampler;
 uniform sampler2D pointShadowSampler;
 uniform Light lights[MAX_LIGHTS];
 #if FAROL_CLUSTERED
-// Four texels per light: (vector), (color, linearAtt), (spotDirection,
-// range), (cosOuter, cosInner, 0, 0).
+// Four texels per light (clusters::LightGrid::light_bytes): (vector.xyz,
+// range), (color, linearAtt), (spotDirection, vector.w), (cosOuter,
+// cosInner, 0, 0); range 0 without one.
 uniform samplerBuffer lightBuffer;
 // Per cluster (first, count), then the lists of light indices.
 uniform usamplerBuffer clusterBuffer;
 
 Light lightAt(int i) {
     int t = 4 * (clusterLightBase + i);
+    vec4 a = texelFetch(lightBuffer, t);
     vec4 b = texelFetch(lightBuffer, t + 1);
     vec4 c = texelFetch(lightBuffer, t + 2);
     vec4 d = texelFetch(lightBuffer, t + 3);
-    return Light(texelFetch(lightBuffer, t), b.xyz, b.w, c.xyz, c.w, d.x, d.y);
+    return Light(vec4(a.xyz, c.w), b.xyz, b.w, c.xyz, a.w, d.x, d.y);
 }
 #define LIGHT(i) lightAt(i)
 #else
@@ -253,6 +255,13 @@ void main() {
             int count = int(texelFetch(clusterBuffer, cell + 1).r);
             for (int k = 0; k < count; ++k) {
                 int i = int(texelFetch(clusterBuffer, first + k).r);
+                // Past its range a light adds exactly 0 (range_window): skip
+                // it before the rest of its record is read.
+                vec4 at = texelFetch(lightBuffer, 4 * (clusterLightBase + i)); // (position, range)
+                vec3 toLight = at.xyz - fpos;
+                if (at.w > 0.0 && dot(toLight, toLight) >= at.w * at.w) {
+                    continue;
+                }
                 float v = 1.0;
                 if (i == shadowLight) { v *= visibility; }
                 if (i == pointShadowLight) { v *= pointVisibility; }

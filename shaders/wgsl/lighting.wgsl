@@ -50,7 +50,7 @@ struct Uniforms {
     pointShadowBias: f32,   // world units of distance
     clusterProjection: mat4x4<f32>, // places a fragment in its tile
     clusterGrid: vec4<f32>, // tiles across, tiles up, slices
-    clusterDepth: vec4<f32>, // ln(near), slices / ln(far / near)
+    clusterDepth: vec4<f32>, // ln(d0), slices / ln(d1 / d0): the slices span d0 to d1
     clusterLights: i32,     // lights in the buffer (0: lights[] instead)
     clusterLightBase: i32,  // the pass's first light record
     clusterCellBase: i32,   // the pass's first cluster word
@@ -88,8 +88,10 @@ override FAROL_SHADOWS: bool = true;
 @group(1) @binding(12) var pointShadowSampler: sampler;
 @group(1) @binding(13) var pointShadowImage: texture_2d<f32>;
 #if FAROL_CLUSTERED
-// The pass's lights, the lights[] struct each.
-@group(2) @binding(0) var<storage, read> lightBuffer: array<Light>;
+// The pass's lights, four vec4s each (clusters::LightGrid::light_bytes):
+// (vector.xyz, range), (color, linearAtt), (spotDirection, vector.w),
+// (cosOuter, cosInner, 0, 0); range 0 without one.
+@group(2) @binding(0) var<storage, read> lightBuffer: array<vec4<f32>>;
 // Per cluster (first, count), then the lists of light indices.
 @group(2) @binding(1) var<storage, read> clusterBuffer: array<u32>;
 #endif
@@ -99,11 +101,22 @@ override FAROL_SHADOWS: bool = true;
 fn light_at(i: i32) -> Light {
 #if FAROL_CLUSTERED
     if (u.clusterLights > 0) {
-        return lightBuffer[u.clusterLightBase + i];
+        return buffered_light(u.clusterLightBase + i);
     }
 #endif
     return u.lights[i];
 }
+
+#if FAROL_CLUSTERED
+// Record j of the light buffer.
+fn buffered_light(j: i32) -> Light {
+    let a = lightBuffer[4 * j];
+    let b = lightBuffer[4 * j + 1];
+    let c = lightBuffer[4 * j + 2];
+    let d = lightBuffer[4 * j + 3];
+    return Light(vec4<f32>(a.xyz, c.w), b.xyz, b.w, c.xyz, a.w, d.x, d.y);
+}
+#endif
 
 // One light's share, lighting::shade_some's loop body: the course's
 // formula, then farol's range window and spot cone when the light has them.
@@ -321,10 +334,18 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             let count = i32(clusterBuffer[cell + 1]);
             for (var k = 0; k < count; k++) {
                 let i = i32(clusterBuffer[first + k]);
+                // Past its range a light adds exactly 0 (range_window): skip
+                // it before the rest of its record is read.
+                let j = u.clusterLightBase + i;
+                let at = lightBuffer[4 * j]; // (position, range)
+                let toLight = at.xyz - in.fpos;
+                if (at.w > 0.0 && dot(toLight, toLight) >= at.w * at.w) {
+                    continue;
+                }
                 var v = 1.0;
                 if (i == u.shadowLight) { v *= visibility; }
                 if (i == u.pointShadowLight) { v *= point_visibility; }
-                add_light(lightBuffer[u.clusterLightBase + i], v, in.fpos, N, V, &diffuse, &specular);
+                add_light(buffered_light(j), v, in.fpos, N, V, &diffuse, &specular);
             }
         } else {
 #endif

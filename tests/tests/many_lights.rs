@@ -89,7 +89,11 @@ fn past_max_lights_every_light_reaches_the_device_through_the_clustered_variant(
         assert_eq!(lit.len(), 26, "the floor and the bunnies");
         for d in &lit {
             if lights > MAX_LIGHTS {
-                assert_eq!(d.program, ProgramRef::Builtin(Builtin::LightingClustered));
+                assert!(
+                    matches!(d.program, ProgramRef::Builtin(b) if b.clustered() == Some(true)),
+                    "{:?}",
+                    d.program
+                );
                 assert_eq!(d.light_buffer.len(), lights);
             } else {
                 assert!(

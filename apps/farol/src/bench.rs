@@ -6,7 +6,8 @@ use std::time::Duration;
 use anyhow::Result;
 use farol_bench::{
     DRAW_BOUND_SIZE, FarolFrames, FrameBackend, FrameRunner, bare, compare, cpu_frame, draw_bound,
-    first_frame, interleave, loader, practice5, with_point_lights,
+    first_frame, grid_build_time, interleave, loader, practice5, with_point_lights,
+    with_ranged_lights,
 };
 use farol_core::World;
 
@@ -95,6 +96,9 @@ pub enum Table {
     Shadows,
     /// Practice 9: posing 64 bones, and skinning's share of a frame.
     Skinning,
+    /// 16 to 1,024 ranged point lights in one pass: frames, the grid's
+    /// build, the first frame at a new count.
+    ManyLights,
 }
 
 /// The p9 scene at `w × h`, frame 27.5, skinned or (`skinned` false) the
@@ -338,7 +342,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
     if wanted(Table::Lights) {
         let counts = [1usize, 2, 8, farol_core::MAX_LIGHTS, 64];
         println!(
-            "\n## Light scaling: point lights around the bunny at {w}×{h} (at most MAX_LIGHTS = {} are used)\n",
+            "\n## Light scaling: point lights around the bunny at {w}×{h} (past MAX_LIGHTS = {}, the light buffer; these have no range, so every cluster lists them all)\n",
             farol_core::MAX_LIGHTS
         );
         println!("Per-frame medians, the light counts interleaved frame by frame.\n");
@@ -364,6 +368,59 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             }
             println!();
         }
+    }
+    if wanted(Table::ManyLights) {
+        let counts = [16usize, 64, 256, 1024];
+        println!("\n## Many lights: ranged point lights around the bunny at {w}×{h}\n");
+        println!(
+            "The Practice-5 bunny lit by N coloured point lights with ranges on a shell around\n\
+             it (`farol_bench::with_ranged_lights`: the ranges shrink as N grows, so a fragment\n\
+             is reached by about the same handful of lights). 16 lights take the course's\n\
+             `lights[]` path, and also the light buffer (`clustering = always`); more take the\n\
+             light buffer and the 24 × 14 × 32 cluster grid, built on the CPU every frame.\n\
+             Per-frame medians, the counts interleaved frame by frame on one renderer; ratios\n\
+             against 16 lights on the course's path. Then, on that warm renderer, the first\n\
+             frame of a new world at 16 and at 1,024 lights (its meshes uploaded, no program\n\
+             built).\n"
+        );
+        println!(
+            "| backend | 16, lights[] | 16, buffer | 64 | 256 | 1,024 | first frame: 16 | first frame: 1,024 |"
+        );
+        println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+        for backend in FrameBackend::ALL {
+            let mut farol = FarolFrames::new(backend, w, h)?;
+            let mut worlds = vec![with_ranged_lights(w, h, 16)?];
+            let mut always = with_ranged_lights(w, h, 16)?;
+            always.set_clustering(farol_core::Clustering::Always);
+            worlds.push(always);
+            for &n in &counts[1..] {
+                worlds.push(with_ranged_lights(w, h, n)?);
+            }
+            let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
+            print!("| {} |", backend.name());
+            for t in &times {
+                print!(
+                    " {:.2} ms ({:.2}×) |",
+                    ms(t.median()),
+                    ratio_of(t.median(), times[0].median())
+                );
+            }
+            for n in [16, 1024] {
+                let mut fresh = with_ranged_lights(w, h, n)?;
+                let start = std::time::Instant::now();
+                farol.frame(&mut fresh)?;
+                print!(" {:.1} ms |", ms(start.elapsed()));
+            }
+            println!();
+        }
+        println!("\nThe grid's build alone (`LightGrid::build`, the median of 200 builds):\n");
+        println!("| lights | 16 | 64 | 256 | 1,024 |\n| --- | ---: | ---: | ---: | ---: |");
+        print!("| µs |");
+        for &n in &counts {
+            let t = grid_build_time(&with_ranged_lights(w, h, n)?, 200)?;
+            print!(" {:.1} |", t.as_secs_f64() * 1e6);
+        }
+        println!();
     }
     if wanted(Table::Cpu) {
         println!("\n## CPU cost of a frame (no GPU): World::draw into a null renderer\n");

@@ -376,10 +376,12 @@ impl WgpuRenderer {
             .iter()
             .map(|&b| {
                 // Without storage buffers, a clustered variant's slot holds
-                // the variant with the maps and the shadows: lights[] only.
+                // the same variant without the buffer: lights[] only.
                 let source_of = match b {
-                    Builtin::LightingClustered if !light_buffers => Builtin::LightingMapsShadows,
-                    Builtin::SkinnedClustered if !light_buffers => Builtin::SkinnedMapsShadows,
+                    b if b.clustered() == Some(true) && !light_buffers => {
+                        Builtin::lighting(b.maps() == Some(true), true)
+                            .skinned_variant_if(b.skinned() == Some(true))
+                    }
                     other => other,
                 };
                 let (file, source) = builtin_source(source_of);

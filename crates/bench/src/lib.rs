@@ -268,6 +268,77 @@ pub fn with_point_lights(width: u32, height: u32, n: usize) -> Result<World> {
     Ok(world)
 }
 
+/// The Practice-5 bunny with `n` coloured point lights with ranges on a
+/// shell around it instead of its own lights (the many-lights benchmark),
+/// its ambient kept. The shell's radius is 1.3 bounding radii `R` of the
+/// bunny and each range `0.6 R + 1.5 R · √(8 / n)`, so that a point of the
+/// bunny is reached by about the same number of lights at every count (a
+/// vertex by 12.7 of 16, 14.8 of 64 and of 256, 15.9 of 1,024, as
+/// measured): the grid's work, not the lighting's, is what grows.
+pub fn with_ranged_lights(width: u32, height: u32, n: usize) -> Result<World> {
+    let mut world = practice5(width, height)?;
+    for id in world.lights().to_vec() {
+        world.remove(id);
+    }
+    let (lo, hi) = world
+        .model_bounds()
+        .ok_or_else(|| anyhow::anyhow!("the Practice-5 scene has no model"))?;
+    let (centre, radius) = ((lo + hi) * 0.5, (hi - lo).length() * 0.5);
+    let range = radius * (0.6 + 1.5 * (8.0 / n.max(1) as f32).sqrt());
+    for i in 0..n {
+        // A Fibonacci sphere: even cover whatever the count.
+        let y = 1.0 - 2.0 * (i as f32 + 0.5) / n.max(1) as f32;
+        let a = i as f32 * 2.399_963;
+        let r = (1.0 - y * y).max(0.0).sqrt();
+        let position = centre + Vec3::new(r * a.cos(), y, r * a.sin()) * (1.3 * radius);
+        let hue = i as f32 * 0.618_034 * std::f32::consts::TAU;
+        let color = Vec3::new(
+            0.5 + 0.5 * hue.cos(),
+            0.5 + 0.5 * (hue + 2.1).cos(),
+            0.5 + 0.5 * (hue + 4.2).cos(),
+        ) * 0.5;
+        let light = Light::point(color, 0.2).with_range(range)?;
+        world.add(Entity::light(format!("light {i}"), light).with_position(position));
+    }
+    Ok(world)
+}
+
+/// The median time of [`farol_core::LightGrid::build`] for the lights of
+/// `world` seen by its first camera, over `runs` builds after one.
+pub fn grid_build_time(world: &World, runs: u32) -> Result<Duration> {
+    let camera = world
+        .get(*world.cameras().first().ok_or_else(|| anyhow::anyhow!("no camera"))?)
+        .ok_or_else(|| anyhow::anyhow!("no camera"))?;
+    let view = camera.transform.matrix().inverse();
+    let projection = camera
+        .as_camera()
+        .ok_or_else(|| anyhow::anyhow!("no camera"))?
+        .projection_matrix();
+    let lights: Vec<farol_core::ActiveLight> = world
+        .lights()
+        .iter()
+        .filter_map(|&id| world.get(id))
+        .filter_map(|e| {
+            Some(farol_core::ActiveLight {
+                light: *e.as_light()?,
+                position: e.transform.position,
+            })
+        })
+        .collect();
+    let mut grid = farol_core::LightGrid::default();
+    let settings = world.cluster_settings();
+    grid.build(&lights, &view, &projection, settings);
+    let mut times = Vec::with_capacity(runs as usize);
+    for _ in 0..runs {
+        let t = Instant::now();
+        grid.build(std::hint::black_box(&lights), &view, &projection, settings);
+        times.push(t.elapsed());
+        std::hint::black_box(grid.cells());
+    }
+    times.sort_unstable();
+    Ok(times[times.len() / 2])
+}
+
 /// Side of the draw-bound scene's image: small, so that the GPU's (here the
 /// CPU driver's) per-pixel work stays far below the engine's per-draw work.
 pub const DRAW_BOUND_SIZE: (u32, u32) = (160, 120);

@@ -10,15 +10,17 @@
 //!   the `lights[i]` struct, in eye space), in the world's order;
 //! - the **cluster buffer**: the camera's view volume cut into
 //!   `tiles_x × tiles_y` screen tiles and `slices` depth slices, spaced
-//!   exponentially between the near and far planes; for each cluster
-//!   `(first, count)`, then the list of the light indices that can reach it.
+//!   exponentially over the depths the ranged lights reach (within the near
+//!   and far planes; the first slice takes everything nearer, the last
+//!   everything farther); for each cluster `(first, count)`, then the list
+//!   of the light indices that can reach it.
 //!
 //! A fragment finds its cluster from its eye-space position `P`:
 //!
 //! ```text
 //! c = projection · (P, 1);  ndc = c.xy / c.w
 //! x = clamp(floor((ndc.x · 0.5 + 0.5) · tiles_x), 0, tiles_x − 1)    (y alike)
-//! s = clamp(floor((ln(−P.z) − ln(near)) · slices / ln(far / near)), 0, slices − 1)
+//! s = clamp(floor((ln(−P.z) − ln(d₀)) · slices / ln(d₁ / d₀)), 0, slices − 1)   (d₀, d₁: the slices' span)
 //! cluster = (s · tiles_y + y) · tiles_x + x
 //! ```
 //!
@@ -34,7 +36,8 @@
 //! light, the screen rectangle of its sphere's bounding box and its depth
 //! range give a block of clusters (conservative, with a margin of a hundredth
 //! of a cluster, so that a fragment on a boundary rounds into a cluster that
-//! lists it); then a counting sort. Its vectors keep their capacity: a
+//! lists it), and within the block the clusters whose eye-space box (1 %
+//! larger) its sphere touches; then a counting sort. Its vectors keep their capacity: a
 //! steady frame allocates nothing.
 
 use glam::{Mat4, Vec3, Vec4};
@@ -71,12 +74,15 @@ pub struct ClusterSettings {
 }
 
 impl Default for ClusterSettings {
-    /// 16 × 9 tiles (about 50 pixels square at 800 × 450), 24 slices.
+    /// 24 × 14 tiles (33 × 43 pixels at 800 × 600), 32 slices: on this
+    /// project's CPU drivers, 1,024 ranged lights drew 1.2–1.25× faster
+    /// than with 16 × 9 × 24, the grid's build taking 2.6× longer (see
+    /// BENCHMARKS.md).
     fn default() -> Self {
         Self {
-            tiles_x: 16,
-            tiles_y: 9,
-            slices: 24,
+            tiles_x: 24,
+            tiles_y: 14,
+            slices: 32,
         }
     }
 }
@@ -110,11 +116,15 @@ impl ClusterSettings {
 pub struct LightGrid {
     settings: ClusterSettings,
     projection: Mat4,
-    /// `ln(near)` and `slices / ln(far / near)`.
+    /// `ln(d₀)` and `slices / ln(d₁ / d₀)`, d₀ and d₁ the slices' span.
     depth: [f32; 2],
     near: f32,
     far: f32,
     lights: Vec<LightUniform>,
+    /// [`LightGrid::light_bytes`]'s records.
+    packed: Vec<[Vec4; 4]>,
+    /// This pass's (cluster, light) pairs, in light order.
+    pairs: Vec<(u32, u32)>,
     /// `(first, count)` per cluster, `first` counted from the start of
     /// `cells`; then the lists.
     cells: Vec<u32>,
@@ -125,6 +135,19 @@ pub struct LightGrid {
     /// Whether `near` and `far` are the projection's own (not the stand-ins
     /// of a degenerate one): only then are lights beyond them left out.
     planes: bool,
+    /// Each cluster's eye-space bounding box (min, max), a little enlarged,
+    /// for the projection and size they were made for.
+    boxes: Vec<[Vec3; 2]>,
+    boxes_for: Option<(Mat4, ClusterSettings, [f32; 2])>,
+    /// The planes between tile columns (`tiles_x + 1`, normals toward the
+    /// next column) and rows (`tiles_y + 1`), and the slices' edges (`slices
+    /// + 1` eye depths), made with the boxes.
+    columns: Vec<Vec4>,
+    rows: Vec<Vec4>,
+    edges: Vec<f32>,
+    /// The depths the slices span: the ranged lights' reach within the
+    /// planes (the planes without ranged lights).
+    slices: [f32; 2],
 }
 
 impl LightGrid {
@@ -156,9 +179,17 @@ impl LightGrid {
         &self.cells
     }
 
-    /// The light buffer as the GPU reads it: 64 bytes per light.
+    /// The light buffer as the GPU reads it: 64 bytes, four `vec4`s, per
+    /// light, packed so that one read tells whether a fragment is past the
+    /// light's range:
+    ///
+    /// ```text
+    /// (vector.xyz, range)  (color, linearAtt)  (spotDirection, vector.w)  (cosOuter, cosInner, 0, 0)
+    /// ```
+    ///
+    /// (`range` is 0 for a directional light and one without a range.)
     pub fn light_bytes(&self) -> &[u8] {
-        bytemuck::cast_slice(&self.lights)
+        bytemuck::cast_slice(&self.packed)
     }
 
     /// The cluster buffer as the GPU reads it.
@@ -176,7 +207,7 @@ impl LightGrid {
         )
     }
 
-    /// The `clusterDepth` uniform: `ln(near)`, `slices / ln(far / near)`, 0, 0.
+    /// The `clusterDepth` uniform: `ln(d₀)`, `slices / ln(d₁ / d₀)`, 0, 0.
     pub fn depth_uniform(&self) -> Vec4 {
         Vec4::new(self.depth[0], self.depth[1], 0.0, 0.0)
     }
@@ -207,40 +238,77 @@ impl LightGrid {
         self.planes = planes;
         self.near = near;
         self.far = far;
-        self.depth = [
-            near.ln(),
-            settings.slices as f32 / (far / near).ln().max(f32::MIN_POSITIVE),
-        ];
         self.lights.clear();
         self.lights
             .extend(lights.iter().map(|a| a.light.eye_space(a.position, view)));
+        self.packed.clear();
+        self.packed.extend(self.lights.iter().map(|l| {
+            [
+                l.vector.truncate().extend(if l.vector.w == 1.0 { l.range } else { 0.0 }),
+                l.color.extend(l.linear_attenuation),
+                l.spot_direction.extend(l.vector.w),
+                Vec4::new(l.cos_outer, l.cos_inner, 0.0, 0.0),
+            ]
+        }));
+        // The slices span the depths the ranged lights reach, within the
+        // planes: a camera's planes are far apart (the course's 0.01 to 100),
+        // its lights near each other.
+        let (mut reach_lo, mut reach_hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        for l in &self.lights {
+            if l.vector.w == 1.0 && l.range > 0.0 {
+                reach_lo = reach_lo.min(-l.vector.z - l.range);
+                reach_hi = reach_hi.max(-l.vector.z + l.range);
+            }
+        }
+        let (lo, hi) = (reach_lo.max(near), reach_hi.min(far));
+        self.slices = if planes && hi > lo * 1.001 { [lo, hi] } else { [near, far] };
+        self.depth = [
+            self.slices[0].ln(),
+            settings.slices as f32 / (self.slices[1] / self.slices[0]).ln().max(f32::MIN_POSITIVE),
+        ];
+        let key = (*projection, settings, self.slices);
+        if self.planes && self.boxes_for != Some(key) {
+            self.make_boxes();
+            self.boxes_for = Some(key);
+        }
         self.spans.clear();
         for i in 0..self.lights.len() {
             let span = self.span(&self.lights[i]);
             self.spans.push(span);
         }
-        // Counting sort: the counts, their running sums, then the lists in
-        // ascending light order.
+        // The (cluster, light) pairs in light order, counted per cluster;
+        // then the running sums and the lists, a counting sort that keeps
+        // each list in ascending light order.
         let clusters = settings.clusters();
         self.cells.clear();
         self.cells.resize(2 * clusters, 0);
+        self.pairs.clear();
         let (tx, ty) = (settings.tiles_x as usize, settings.tiles_y as usize);
-        let each = |span: &[u32; 6], f: &mut dyn FnMut(usize)| {
+        // Within a ranged light's block, the clusters whose box its sphere
+        // touches (without the projection's own planes: the whole block).
+        let boxes: &[[Vec3; 2]] = if self.planes && clusters > 1 { &self.boxes } else { &[] };
+        for (i, (span, light)) in self.spans.iter().zip(&self.lights).enumerate() {
             if span[0] > span[1] || span[2] > span[3] || span[4] > span[5] {
-                return;
+                continue;
             }
+            let sphere = (light.vector.w == 1.0 && light.range > 0.0 && !boxes.is_empty())
+                .then(|| (light.vector.truncate(), light.range * light.range));
             for s in span[4]..=span[5] {
                 for y in span[2]..=span[3] {
                     let row = (s as usize * ty + y as usize) * tx;
                     for x in span[0]..=span[1] {
-                        f(row + x as usize);
+                        let c = row + x as usize;
+                        if let Some((centre, r2)) = sphere {
+                            let [lo, hi] = boxes[c];
+                            if centre.clamp(lo, hi).distance_squared(centre) > r2 {
+                                continue;
+                            }
+                        }
+                        self.cells[2 * c + 1] += 1;
+                        self.pairs.push((c as u32, i as u32));
                     }
                 }
             }
-        };
-        for span in &self.spans {
-            let cells = &mut self.cells;
-            each(span, &mut |c| cells[2 * c + 1] += 1);
         }
         let mut first = 2 * clusters as u32;
         for c in 0..clusters {
@@ -250,13 +318,98 @@ impl LightGrid {
             self.cells[2 * c + 1] = 0;
         }
         self.cells.resize(first as usize, 0);
-        for (i, span) in self.spans.iter().enumerate() {
-            let cells = &mut self.cells;
-            each(span, &mut |c| {
-                let at = cells[2 * c] + cells[2 * c + 1];
-                cells[at as usize] = i as u32;
-                cells[2 * c + 1] += 1;
-            });
+        for &(c, i) in &self.pairs {
+            let c = c as usize;
+            let at = self.cells[2 * c] + self.cells[2 * c + 1];
+            self.cells[at as usize] = i;
+            self.cells[2 * c + 1] += 1;
+        }
+    }
+
+    /// Each cluster's eye-space box: the corners of its piece of the view
+    /// volume (its tile's rectangle at its slice's two depths, the outer
+    /// tiles and slices a little beyond the screen and the planes, where a
+    /// fragment rounds into them), enlarged by 1 % of its size.
+    fn make_boxes(&mut self) {
+        let s = self.settings;
+        let inverse = self.projection.inverse();
+        let unproject = |x: f32, y: f32, z: f32| {
+            let p = inverse * Vec4::new(x, y, z, 1.0);
+            p.truncate() / p.w
+        };
+        let edge = |i: u32, n: u32| {
+            let v = -1.0 + 2.0 * i as f32 / n as f32;
+            if i == 0 {
+                v - 0.01
+            } else if i == n {
+                v + 0.01
+            } else {
+                v
+            }
+        };
+        // The first slice takes every fragment nearer, the last every one
+        // farther (the shaders clamp the slice).
+        let [lo, hi] = self.slices;
+        let depth = |k: u32| {
+            if k == 0 {
+                self.near * 0.99
+            } else if k == s.slices {
+                self.far * 1.01
+            } else {
+                lo * (hi / lo).powf(k as f32 / s.slices as f32)
+            }
+        };
+        // A plane through three points, its normal toward `toward`.
+        let plane = |a: Vec3, b: Vec3, c: Vec3, toward: Vec3| {
+            let mut n = (b - a).cross(c - a).normalize_or_zero();
+            if n.dot(toward - a) < 0.0 {
+                n = -n;
+            }
+            n.extend(-n.dot(a))
+        };
+        self.columns.clear();
+        for i in 0..=s.tiles_x {
+            let x = edge(i, s.tiles_x);
+            self.columns.push(plane(
+                unproject(x, -1.0, -1.0),
+                unproject(x, 1.0, -1.0),
+                unproject(x, -1.0, 1.0),
+                unproject(x + 1.0, 0.0, 0.0),
+            ));
+        }
+        self.rows.clear();
+        for j in 0..=s.tiles_y {
+            let y = edge(j, s.tiles_y);
+            self.rows.push(plane(
+                unproject(-1.0, y, -1.0),
+                unproject(1.0, y, -1.0),
+                unproject(-1.0, y, 1.0),
+                unproject(0.0, y + 1.0, 0.0),
+            ));
+        }
+        self.edges.clear();
+        self.edges.extend((0..=s.slices).map(depth));
+        self.boxes.clear();
+        for slice in 0..s.slices {
+            let (d0, d1) = (depth(slice), depth(slice + 1));
+            for ty in 0..s.tiles_y {
+                for tx in 0..s.tiles_x {
+                    let mut lo = Vec3::splat(f32::INFINITY);
+                    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+                    for (x, y) in [(tx, ty), (tx + 1, ty), (tx, ty + 1), (tx + 1, ty + 1)] {
+                        let (nx, ny) = (edge(x, s.tiles_x), edge(y, s.tiles_y));
+                        let (a, b) = (unproject(nx, ny, -1.0), unproject(nx, ny, 1.0));
+                        for d in [d0, d1] {
+                            let t = (-d - a.z) / (b.z - a.z);
+                            let p = a + (b - a) * t;
+                            lo = lo.min(p);
+                            hi = hi.max(p);
+                        }
+                    }
+                    let margin = (hi - lo) * 0.01;
+                    self.boxes.push([lo - margin, hi + margin]);
+                }
+            }
         }
     }
 
@@ -300,9 +453,67 @@ impl LightGrid {
         self.cluster_lights(self.cluster_of(p))
     }
 
+    /// The columns, rows and slices a sphere touches, each slab on its own
+    /// (planes between tiles, edges between slices), the radius 0.1 %
+    /// larger for rounding: `[x0, x1, y0, y1, s0, s1]`, `x0 > x1` for none.
+    fn slabs(&self, centre: Vec3, r: f32) -> [u32; 6] {
+        let r = r * 1.001 + 1e-5 * centre.length();
+        let range = |planes: &[Vec4]| -> (u32, u32) {
+            let d = |i: usize| planes[i].truncate().dot(centre) + planes[i].w;
+            let n = planes.len() - 1;
+            let mut lo = u32::MAX;
+            let mut hi = 0;
+            for i in 0..n {
+                if d(i) >= -r && d(i + 1) <= r {
+                    lo = lo.min(i as u32);
+                    hi = i as u32;
+                }
+            }
+            if lo == u32::MAX { (1, 0) } else { (lo, hi) }
+        };
+        let (x0, x1) = range(&self.columns);
+        let (y0, y1) = range(&self.rows);
+        let depth = -centre.z;
+        let (mut s0, mut s1) = (u32::MAX, 0);
+        for k in 0..self.edges.len() - 1 {
+            if depth + r >= self.edges[k] && depth - r <= self.edges[k + 1] {
+                s0 = s0.min(k as u32);
+                s1 = k as u32;
+            }
+        }
+        if s0 == u32::MAX {
+            return [1, 0, 1, 0, 1, 0];
+        }
+        [x0, x1, y0, y1, s0, s1]
+    }
+
     /// The block of clusters light `l` can reach (everything without a
-    /// range).
+    /// range): the block of its bounding box's projection, cut to the slabs
+    /// its sphere touches when the projection's planes are known.
     fn span(&self, l: &LightUniform) -> [u32; 6] {
+        let block = self.projected_span(l);
+        if !self.planes
+            || self.columns.is_empty()
+            || l.vector.w != 1.0
+            || l.range <= 0.0
+            || self.settings.clusters() == 1
+        {
+            return block;
+        }
+        let slabs = self.slabs(l.vector.truncate(), l.range);
+        [
+            block[0].max(slabs[0]),
+            block[1].min(slabs[1]),
+            block[2].max(slabs[2]),
+            block[3].min(slabs[3]),
+            block[4].max(slabs[4]),
+            block[5].min(slabs[5]),
+        ]
+    }
+
+    /// The block of clusters light `l`'s bounding box projects to
+    /// (everything without a range).
+    fn projected_span(&self, l: &LightUniform) -> [u32; 6] {
         let s = self.settings;
         let all = [0, s.tiles_x - 1, 0, s.tiles_y - 1, 0, s.slices - 1];
         const NONE: [u32; 6] = [1, 0, 1, 0, 1, 0];

@@ -577,13 +577,17 @@ pub enum Builtin {
     SkinnedShadows,
     /// [`SKINNED_LIGHTING`] with both.
     SkinnedMapsShadows,
-    /// [`LIGHTING`] with the maps, the shadow maps and the light buffer
-    /// (`FAROL_CLUSTERED`): what a lit material draws with in a frame with
-    /// more than [`MAX_LIGHTS`] lights ([`crate::clusters`]).
+    /// [`LIGHTING`] with the light buffer (`FAROL_CLUSTERED`) and the
+    /// shadow maps, without the maps: what a lit material draws with in a
+    /// frame with more than [`MAX_LIGHTS`] lights ([`crate::clusters`]).
     LightingClustered,
-    /// [`SKINNED_LIGHTING`] with the maps, the shadow maps and the light
-    /// buffer.
+    /// [`LIGHTING`] with the light buffer, the shadow maps and the maps.
+    LightingMapsClustered,
+    /// [`SKINNED_LIGHTING`] with the light buffer and the shadow maps.
     SkinnedClustered,
+    /// [`SKINNED_LIGHTING`] with the light buffer, the shadow maps and the
+    /// maps.
+    SkinnedMapsClustered,
     /// [`UNLIT`].
     Unlit,
     /// [`DEPTH_ONLY`].
@@ -598,7 +602,7 @@ pub enum Builtin {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 15] = [
+    pub const ALL: [Builtin; 17] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -608,7 +612,9 @@ impl Builtin {
         Self::SkinnedShadows,
         Self::SkinnedMapsShadows,
         Self::LightingClustered,
+        Self::LightingMapsClustered,
         Self::SkinnedClustered,
+        Self::SkinnedMapsClustered,
         Self::Unlit,
         Self::DepthOnly,
         Self::DepthOnlySkinned,
@@ -635,9 +641,15 @@ impl Builtin {
             Self::LightingShadows => Self::SkinnedShadows,
             Self::LightingMapsShadows => Self::SkinnedMapsShadows,
             Self::LightingClustered => Self::SkinnedClustered,
+            Self::LightingMapsClustered => Self::SkinnedMapsClustered,
             Self::DepthOnly => Self::DepthOnlySkinned,
             other => other,
         }
+    }
+
+    /// [`Builtin::skinned_variant`] when `skinned`, else itself.
+    pub fn skinned_variant_if(self, skinned: bool) -> Self {
+        if skinned { self.skinned_variant() } else { self }
     }
 
     /// For the lighting and depth-only programs, whether this variant skins
@@ -649,24 +661,29 @@ impl Builtin {
             | Self::LightingShadows
             | Self::LightingMapsShadows
             | Self::LightingClustered
+            | Self::LightingMapsClustered
             | Self::DepthOnly => Some(false),
             Self::Skinned
             | Self::SkinnedMaps
             | Self::SkinnedShadows
             | Self::SkinnedMapsShadows
             | Self::SkinnedClustered
+            | Self::SkinnedMapsClustered
             | Self::DepthOnlySkinned => Some(true),
             _ => None,
         }
     }
 
-    /// This lighting variant with the light buffer (`FAROL_CLUSTERED`):
-    /// [`Builtin::LightingClustered`] or [`Builtin::SkinnedClustered`]; the
+    /// This lighting variant with the light buffer (`FAROL_CLUSTERED`), its
+    /// maps and skinning kept (and the shadow maps, compiled into every
+    /// clustered variant): [`Builtin::LightingClustered`] and its kin; the
     /// others as they are.
     pub fn clustered_variant(self) -> Self {
-        match self.skinned() {
+        match (self.skinned(), self.maps()) {
             _ if !self.is_lighting() => self,
-            Some(true) => Self::SkinnedClustered,
+            (Some(true), Some(true)) => Self::SkinnedMapsClustered,
+            (Some(true), _) => Self::SkinnedClustered,
+            (_, Some(true)) => Self::LightingMapsClustered,
             _ => Self::LightingClustered,
         }
     }
@@ -683,7 +700,10 @@ impl Builtin {
     /// the others.
     pub fn clustered(self) -> Option<bool> {
         match self {
-            Self::LightingClustered | Self::SkinnedClustered => Some(true),
+            Self::LightingClustered
+            | Self::LightingMapsClustered
+            | Self::SkinnedClustered
+            | Self::SkinnedMapsClustered => Some(true),
             _ => self.maps().map(|_| false),
         }
     }
@@ -695,12 +715,14 @@ impl Builtin {
             | Self::LightingMaps
             | Self::LightingShadows
             | Self::LightingMapsShadows
-            | Self::LightingClustered => &LIGHTING,
+            | Self::LightingClustered
+            | Self::LightingMapsClustered => &LIGHTING,
             Self::Skinned
             | Self::SkinnedMaps
             | Self::SkinnedShadows
             | Self::SkinnedMapsShadows
-            | Self::SkinnedClustered => &SKINNED_LIGHTING,
+            | Self::SkinnedClustered
+            | Self::SkinnedMapsClustered => &SKINNED_LIGHTING,
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
@@ -725,7 +747,9 @@ impl Builtin {
             Self::SkinnedShadows => "lighting-skinned-shadows",
             Self::SkinnedMapsShadows => "lighting-skinned-maps-shadows",
             Self::LightingClustered => "lighting-clustered",
+            Self::LightingMapsClustered => "lighting-maps-clustered",
             Self::SkinnedClustered => "lighting-skinned-clustered",
+            Self::SkinnedMapsClustered => "lighting-skinned-maps-clustered",
             _ => self.interface().name,
         }
     }
@@ -734,15 +758,18 @@ impl Builtin {
     /// maps in (`FAROL_MAPS`); `None` for the others.
     pub fn maps(self) -> Option<bool> {
         match self {
-            Self::Lighting | Self::LightingShadows | Self::Skinned | Self::SkinnedShadows => {
-                Some(false)
-            }
+            Self::Lighting
+            | Self::LightingShadows
+            | Self::Skinned
+            | Self::SkinnedShadows
+            | Self::LightingClustered
+            | Self::SkinnedClustered => Some(false),
             Self::LightingMaps
             | Self::LightingMapsShadows
             | Self::SkinnedMaps
             | Self::SkinnedMapsShadows
-            | Self::LightingClustered
-            | Self::SkinnedClustered => Some(true),
+            | Self::LightingMapsClustered
+            | Self::SkinnedMapsClustered => Some(true),
             _ => None,
         }
     }
@@ -757,7 +784,9 @@ impl Builtin {
             | Self::SkinnedShadows
             | Self::SkinnedMapsShadows
             | Self::LightingClustered
-            | Self::SkinnedClustered => Some(true),
+            | Self::LightingMapsClustered
+            | Self::SkinnedClustered
+            | Self::SkinnedMapsClustered => Some(true),
             _ => None,
         }
     }
@@ -778,6 +807,9 @@ impl Builtin {
             Self::SkinnedShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
             Self::SkinnedMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
             Self::LightingClustered | Self::SkinnedClustered => {
+                &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)]
+            }
+            Self::LightingMapsClustered | Self::SkinnedMapsClustered => {
                 &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)]
             }
             Self::Unlit

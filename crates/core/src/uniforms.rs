@@ -292,7 +292,7 @@ impl UniformId {
     /// `vec4 clusterGrid`: the grid's tiles across, tiles up and depth
     /// slices (as floats), and 0.
     pub const CLUSTER_GRID: Self = Self(23);
-    /// `vec4 clusterDepth`: `ln(near)` and `slices / ln(far / near)`, which
+    /// `vec4 clusterDepth`: `ln(d₀)` and `slices / ln(d₁ / d₀)` (d₀, d₁: the depths the slices span, [`crate::clusters`]), which
     /// give a fragment's slice from its depth; then 0, 0.
     pub const CLUSTER_DEPTH: Self = Self(24);
     /// `int clusterLights`: how many lights the pass's light buffer holds

@@ -484,13 +484,15 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
         Builtin::Lighting | Builtin::LightingMaps => &Lighting,
         // The clustered variants: the shadow variants, reading the grid
         // when the draw hands it over (Resources::grid).
-        Builtin::LightingShadows | Builtin::LightingMapsShadows | Builtin::LightingClustered => {
-            &LightingShadows
-        }
+        Builtin::LightingShadows
+        | Builtin::LightingMapsShadows
+        | Builtin::LightingClustered
+        | Builtin::LightingMapsClustered => &LightingShadows,
         Builtin::Skinned | Builtin::SkinnedMaps => &Skinned { shadows: false },
-        Builtin::SkinnedShadows | Builtin::SkinnedMapsShadows | Builtin::SkinnedClustered => {
-            &Skinned { shadows: true }
-        }
+        Builtin::SkinnedShadows
+        | Builtin::SkinnedMapsShadows
+        | Builtin::SkinnedClustered
+        | Builtin::SkinnedMapsClustered => &Skinned { shadows: true },
         Builtin::DepthView => &DepthView,
         Builtin::Unlit => &Unlit,
         Builtin::DepthOnly => &DepthOnly,
