@@ -232,8 +232,8 @@ impl Light {
     }
 }
 
-/// The cosine of a cone half-angle in degrees, computed in f64 and kept
-/// at least 0 (`cos 90°` is 0, not f32's −4·10⁻⁸).
+/// The cosine of a cone half-angle in degrees, computed in f64 and never
+/// below 0 (f32's `cos 90°` is −4·10⁻⁸).
 fn cone_cos(degrees: f32) -> f32 {
     (f64::from(degrees).to_radians().cos().max(0.0)) as f32
 }
@@ -285,6 +285,68 @@ mod tests {
         let mut l2 = l;
         l2.direction = Vec3::X;
         assert_eq!(l2.eye_space(Vec3::ZERO, &view()), u);
+    }
+
+    #[test]
+    fn a_spot_light_is_its_position_with_its_axis_and_cone_in_eye_space() {
+        let l = Light::spot(Vec3::new(-1.0, 0.0, 0.0), Vec3::ONE, 0.1, 20.0, 30.0)
+            .unwrap()
+            .with_range(6.0)
+            .unwrap();
+        let u = l.eye_space(Vec3::ZERO, &view());
+        close(u.vector, Vec4::new(0.0, -2.0, -3.0, 1.0));
+        // World −X is the camera's −Z: the axis turned, not moved.
+        assert!((u.spot_direction - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6);
+        assert!((u.cos_outer - 30f32.to_radians().cos()).abs() < 1e-7);
+        assert!((u.cos_inner - 20f32.to_radians().cos()).abs() < 1e-7);
+        assert_eq!(u.range, 6.0);
+        // A right angle's cosine is not below 0 (f32's is −4·10⁻⁸).
+        let wide = Light::spot(Vec3::Y, Vec3::ONE, 0.0, 90.0, 90.0).unwrap();
+        let c = wide.eye_space(Vec3::ZERO, &view()).cos_outer;
+        assert!((0.0..1e-16).contains(&c), "{c}");
+        // The course's lights: no cone, no range, bit for bit as before.
+        let p = Light::point(Vec3::ONE, 0.2).eye_space(Vec3::ZERO, &view());
+        assert_eq!((p.cos_outer, p.range), (crate::lighting::NO_CONE, 0.0));
+        // A directional light ignores a range.
+        let mut d = Light::directional(Vec3::Y, Vec3::ONE);
+        d.range = Some(3.0);
+        assert_eq!(d.eye_space(Vec3::ZERO, &view()).range, 0.0);
+    }
+
+    #[test]
+    fn bad_light_parameters_are_errors_that_name_the_value() {
+        let spot = |inner, outer| Light::spot(Vec3::Y, Vec3::ONE, 0.0, inner, outer);
+        assert_eq!(spot(-1.0, 20.0), Err(LightError::Angle(-1.0)));
+        assert_eq!(spot(10.0, 91.0), Err(LightError::Angle(91.0)));
+        assert!(matches!(spot(f32::NAN, 20.0), Err(LightError::Angle(a)) if a.is_nan()));
+        assert_eq!(
+            spot(30.0, 20.0),
+            Err(LightError::Cone {
+                inner: 30.0,
+                outer: 20.0
+            })
+        );
+        assert!(spot(20.0, 20.0).is_ok(), "equal angles: a hard edge");
+        assert_eq!(
+            Light::spot(Vec3::ZERO, Vec3::ONE, 0.0, 10.0, 20.0),
+            Err(LightError::Direction(Vec3::ZERO))
+        );
+        let point = Light::point(Vec3::ONE, 0.0);
+        assert_eq!(point.with_range(-2.0), Err(LightError::Range(-2.0)));
+        assert_eq!(point.with_range(0.0), Err(LightError::Range(0.0)));
+        assert!(matches!(point.with_range(f32::NAN), Err(LightError::Range(r)) if r.is_nan()));
+        assert!(point.with_range(f32::INFINITY).is_err());
+        let message = spot(30.0, 20.0).unwrap_err().to_string();
+        assert!(message.contains("20") && message.contains("30"), "{message}");
+        assert!(
+            LightError::Range(-2.0).to_string().contains("-2"),
+            "{}",
+            LightError::Range(-2.0)
+        );
+        // A point light's direction is not looked at.
+        let mut p = point;
+        p.direction = Vec3::ZERO;
+        assert!(p.check().is_ok());
     }
 
     #[test]

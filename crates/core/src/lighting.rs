@@ -402,6 +402,55 @@ pub fn to_rgba8(color: Vec4) -> [u8; 4] {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_range_window_and_the_spot_factor_at_known_points() {
+        assert_eq!(range_window(0.0, 2.0), 1.0);
+        // d = r/2: (1 − 1/16)² = (15/16)².
+        assert!((range_window(1.0, 2.0) - (15.0f32 / 16.0).powi(2)).abs() < 1e-7);
+        assert_eq!(range_window(2.0, 2.0), 0.0);
+        assert_eq!(range_window(5.0, 2.0), 0.0);
+        let (outer, inner) = (30f32.to_radians().cos(), 20f32.to_radians().cos());
+        assert_eq!(spot_factor(1.0, outer, inner), 1.0);
+        assert_eq!(spot_factor(inner, outer, inner), 1.0);
+        assert_eq!(spot_factor(outer, outer, inner), 0.0);
+        assert_eq!(spot_factor(0.0, outer, inner), 0.0);
+        // Halfway between the cosines: smoothstep's 1/2.
+        assert!((spot_factor(0.5 * (outer + inner), outer, inner) - 0.5).abs() < 1e-5);
+        // Equal angles: a hard edge, no division by zero.
+        assert_eq!(spot_factor(inner + 1e-3, inner, inner), 1.0);
+        assert_eq!(spot_factor(inner - 1e-3, inner, inner), 0.0);
+    }
+
+    #[test]
+    fn a_light_without_a_cone_or_a_range_shades_as_the_course_formula() {
+        // The course's formula written out again, against shade, bit for bit.
+        let light = LightUniform::new(Vec4::new(0.5, 1.0, -1.0, 1.0), Vec3::new(1.0, 0.8, 0.6), 0.3);
+        let f = Fragment {
+            position: Vec3::new(0.2, -0.1, -3.0),
+            normal: Vec3::new(0.1, 0.9, 0.4),
+            base_color: Vec4::new(0.9, 0.7, 0.5, 1.0),
+        };
+        let n = f.normal.normalize();
+        let mut l = light.vector.truncate() - f.position;
+        let att = 1.0 / (1.0 + light.linear_attenuation * l.length());
+        l = l.normalize();
+        let n_dot_l = n.dot(l).max(0.0);
+        let diffuse = Vec3::splat(0.1) + n_dot_l * light.color * att;
+        let h = (l - f.position.normalize()).normalize();
+        let specular = n.dot(h).max(0.0).powf(16.0) * att;
+        let want = f.base_color * diffuse.extend(1.0) + Vec4::new(specular, specular, specular, 0.0);
+        assert_eq!(shade(&f, 16.0, Vec3::splat(0.1), &[light]), want);
+        // A range it never reaches changes nothing visible; past it, the light is gone.
+        let far = LightUniform { range: 1000.0, ..light };
+        assert!((shade(&f, 16.0, Vec3::splat(0.1), &[far]) - want).abs().max_element() < 1e-6);
+        let near = LightUniform { range: 0.5, ..light };
+        assert_eq!(
+            shade(&f, 16.0, Vec3::splat(0.1), &[near]),
+            f.base_color * Vec4::new(0.1, 0.1, 0.1, 1.0)
+        );
+    }
+
     use super::*;
 
     const BASE: Vec4 = Vec4::new(1.0, 0.7, 0.4, 1.0);

@@ -1193,6 +1193,38 @@ mod tests {
     }
 
     #[test]
+    fn past_the_light_buffer_lights_are_dropped_and_bad_lights_are_left_out() {
+        let mut w = World::new();
+        w.add(camera());
+        let mut bad = Light::point(Vec3::ONE, 0.0);
+        bad.range = Some(-1.0);
+        w.add(Entity::light("bad", bad));
+        let n = crate::clusters::MAX_CLUSTER_LIGHTS + 5;
+        for i in 0..n {
+            w.add(Entity::light(format!("l{i}"), Light::point(Vec3::ONE, i as f32)));
+        }
+        w.add(Entity::model("m", triangle_mesh(Vec4::ONE)));
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        let kept = crate::clusters::MAX_CLUSTER_LIGHTS;
+        assert_eq!(w.state.lights.len(), kept);
+        assert!(w.state.grid.active());
+        assert_eq!(w.state.grid.lights().len(), kept);
+        // The bad one left out, the first `kept` good ones kept in order.
+        assert_eq!(w.state.grid.lights()[0].linear_attenuation, 0.0);
+        assert_eq!(w.state.grid.lights()[kept - 1].linear_attenuation, (kept - 1) as f32);
+        assert!(w.warned_too_many_lights && w.warned_bad_light);
+        // The course's path for the material: lights[] holds the first 16.
+        assert_eq!(r.draws[0].int(UniformId::NUM_LIGHTS), MAX_LIGHTS as i32);
+        assert_eq!(r.draws[0].int(UniformId::CLUSTER_LIGHTS), kept as i32);
+        // Never clustering: the course's 16, and the grid unused.
+        w.set_clustering(crate::Clustering::Never);
+        w.draw(&mut r).unwrap();
+        assert_eq!(w.state.lights.len(), MAX_LIGHTS);
+        assert!(!w.state.grid.active());
+    }
+
+    #[test]
     fn model_bounds_follow_the_model_transforms() {
         let mut w = World::new();
         assert_eq!(w.model_bounds(), None);

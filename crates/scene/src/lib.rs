@@ -1416,6 +1416,68 @@ mod tests {
 
     const MINIMAL: &str = "[camera]\nposition = [0.0, 0.0, 3.0]\n";
 
+    #[test]
+    fn spot_lights_and_ranges_load_and_bad_ones_are_named() {
+        let spot = "[[light]]\nkind = \"spot\"\nposition = [0.0, 2.0, 0.0]\ndirection = [0.0, -1.0, 0.0]\n";
+        let ok = SceneFile::parse(
+            &format!("{MINIMAL}{spot}inner_angle = 10.0\nouter_angle = 20.0\nrange = 4.0\n"),
+            Path::new("s.toml"),
+        )
+        .unwrap();
+        let (light, at) = ok.light[0].light().unwrap();
+        assert_eq!(light.kind, farol_core::LightKind::Spot);
+        assert_eq!((light.inner_angle, light.outer_angle, light.range), (10.0, 20.0, Some(4.0)));
+        assert_eq!(at, Vec3::new(0.0, 2.0, 0.0));
+        let world = ok.build(Path::new("s.toml"), 0.0).unwrap().world;
+        assert_eq!(world.lights().len(), 1);
+        for (extra, key, value) in [
+            ("range = -1.0\n", "light[0].range", "-1"),
+            ("range = 0.0\n", "light[0].range", "0"),
+            ("range = nan\n", "light[0].range", "NaN"),
+            ("inner_angle = -5.0\n", "light[0].inner_angle", "-5"),
+            ("outer_angle = 95.0\n", "light[0].outer_angle", "95"),
+            ("inner_angle = 30.0\nouter_angle = 20.0\n", "light[0].outer_angle", "20"),
+        ] {
+            let e = SceneFile::parse(&format!("{MINIMAL}{spot}{extra}"), Path::new("b.toml"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(key) && e.contains(value), "{extra}: {e}");
+        }
+        let e = SceneFile::parse(
+            &format!(
+                "{MINIMAL}[[light]]\nkind = \"spot\"\nposition = [0.0, 2.0, 0.0]\ndirection = [0.0, 0.0, 0.0]\n"
+            ),
+            Path::new("z.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("light[0].direction") && e.contains("no length"), "{e}");
+        let e = SceneFile::parse(
+            &format!("{MINIMAL}[[light]]\nkind = \"spot\"\nposition = [0.0, 2.0, 0.0]\n"),
+            Path::new("d.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("light[0].direction"), "{e}");
+        let e = SceneFile::parse(
+            &format!("{MINIMAL}[world]\ncluster_grid = [0, 9, 24]\n"),
+            Path::new("g.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("world.cluster_grid"), "{e}");
+        let grid = SceneFile::parse(
+            &format!("{MINIMAL}[world]\nclustering = \"always\"\ncluster_grid = [8, 4, 16]\n"),
+            Path::new("g.toml"),
+        )
+        .unwrap()
+        .build(Path::new("g.toml"), 0.0)
+        .unwrap()
+        .world;
+        assert_eq!(grid.clustering(), farol_core::Clustering::Always);
+        assert_eq!(grid.cluster_settings().clusters(), 8 * 4 * 16);
+    }
+
     /// Writes `mesh` into `dir` as `name`.
     fn write_mesh(dir: &Path, name: &str, mesh: &farol_mesh_xml::MeshDocument) {
         let text = farol_mesh_xml::write_document(mesh, farol_mesh_xml::NumberStyle::Fixed6);
