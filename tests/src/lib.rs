@@ -99,7 +99,9 @@ impl Device for RecordingRenderer {
             uniforms,
             bones: draw.state.bone_matrices.clone(),
             light_buffer: match draw.program {
-                ProgramRef::Builtin(b) if b.clustered() == Some(true) && draw.state.grid.active() => {
+                ProgramRef::Builtin(b)
+                    if b.clustered() == Some(true) && draw.state.grid.active() =>
+                {
                     draw.state.grid.lights().to_vec()
                 }
                 _ => Vec::new(),

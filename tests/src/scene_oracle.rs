@@ -310,7 +310,11 @@ impl SceneOracle {
                     (point(&view, d3(l.position.unwrap_or_default())), 1.0)
                 }
             };
-            let mut light = Light64::new([v[0], v[1], v[2], w], d3(l.color), f64::from(l.linear_attenuation));
+            let mut light = Light64::new(
+                [v[0], v[1], v[2], w],
+                d3(l.color),
+                f64::from(l.linear_attenuation),
+            );
             if l.kind != LightKindSection::Directional {
                 light.range = l.range.map(f64::from);
             }

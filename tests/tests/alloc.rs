@@ -327,7 +327,8 @@ fn steady_skinned_frames_do_not_allocate() {
 /// The many-lights scene at `count` lights (`farol demo lights`), 160 × 120.
 fn many_lights_world(count: usize) -> World {
     let scene = farol_bench::practice5_scene().with_file_name("lights.toml");
-    let text = farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
+    let text =
+        farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
     let mut file = farol_scene::SceneFile::parse(&text, &scene).unwrap();
     file.render.size = [160, 120];
     file.build(&scene, 1.0).unwrap().world
@@ -342,6 +343,9 @@ fn steady_frames_at_1024_lights_do_not_allocate() {
         s.core, s.wgpu_record, s.gl
     );
     assert_eq!(s.core, 0, "core allocates per many-lights frame");
-    assert_eq!(s.wgpu_record, 0, "the wgpu recording allocates per many-lights frame");
+    assert_eq!(
+        s.wgpu_record, 0,
+        "the wgpu recording allocates per many-lights frame"
+    );
     assert_eq!(s.gl, 0, "GL allocates per many-lights frame");
 }

@@ -143,7 +143,10 @@ fn changing_the_light_count_builds_no_program() {
     }
     assert_eq!(live_gl_programs(&gl.context.gl), before, "GL programs");
     println!("GL: {before} program objects before and after {counts:?} lights");
-    for backend in [farol_wgpu::BackendChoice::Vulkan, farol_wgpu::BackendChoice::Gl] {
+    for backend in [
+        farol_wgpu::BackendChoice::Vulkan,
+        farol_wgpu::BackendChoice::Gl,
+    ] {
         let mut r = farol_wgpu::OffscreenRenderer::new(backend, w, h).unwrap();
         for n in warm {
             r.render(&mut world(n, [w, h], "")).unwrap();

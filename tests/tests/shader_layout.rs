@@ -128,8 +128,18 @@ fn parse_glsl(stage: naga::ShaderStage, source: &str, defines: &str) -> naga::Mo
     // Nor buffer textures: the clustered variants' light buffers become
     // storage blocks read through a function of the same shape.
     for (ty, name, element, read) in [
-        ("samplerBuffer", farol_core::program::LIGHT_BUFFER, "vec4", "vec4"),
-        ("usamplerBuffer", farol_core::program::CLUSTER_BUFFER, "uint", "uvec4"),
+        (
+            "samplerBuffer",
+            farol_core::program::LIGHT_BUFFER,
+            "vec4",
+            "vec4",
+        ),
+        (
+            "usamplerBuffer",
+            farol_core::program::CLUSTER_BUFFER,
+            "uint",
+            "uvec4",
+        ),
     ] {
         text = text.replace(
             &format!("uniform {ty} {name};"),

@@ -32,6 +32,7 @@ fn main() -> ExitCode {
         Some("demo") => demo(&args[1..]),
         Some("packages") => system_packages(),
         Some("bunny") => bunny(),
+        Some("bench-three-d") => bench_three_d(&args[1..]),
         _ => {
             eprintln!(
                 "usage: cargo xtask <command>\n\n\
@@ -39,7 +40,10 @@ fn main() -> ExitCode {
                  test      install what the tests need, then fmt --check, clippy -D warnings, all tests\n  \
                  demo      install what the demo needs, then run `farol demo` (extra arguments pass through)\n  \
                  packages  install (or print the command for) the system packages only\n  \
-                 bunny     re-make data/bunny.msh.xml from the npm package `bunny` (needs npm and the network)"
+                 bunny     re-make data/bunny.msh.xml from the npm package `bunny` (needs npm and the network)\n  \
+                 bench-three-d [N ...]\n            \
+                 build crates/bench/three-d (three-d 0.19, a separate program) and time it on the\n            \
+                 many-lights scene at each count (default 16 64 256 1024; a window, under xvfb-run -a)"
             );
             Err("no command given".into())
         }
@@ -54,6 +58,46 @@ fn main() -> ExitCode {
 }
 
 type Result<T = ()> = std::result::Result<T, String>;
+
+/// `cargo xtask bench-three-d [N ...]`: three-d 0.19 on farol's many-lights
+/// scene (BENCHMARKS.md, "Many lights"), a program of its own in
+/// `crates/bench/three-d` (its own lock file; three-d is no dependency of
+/// farol), each count in its own process with 20 minutes to finish.
+fn bench_three_d(counts: &[String]) -> Result {
+    let root = env::var("CARGO_MANIFEST_DIR").map_or_else(|_| ".".into(), |d| format!("{d}/.."));
+    let dir = format!("{root}/crates/bench/three-d");
+    let target = format!("{root}/target/three-d");
+    run(
+        "cargo",
+        &[
+            "build",
+            "--release",
+            "--manifest-path",
+            &format!("{dir}/Cargo.toml"),
+            "--target-dir",
+            &target,
+        ],
+    )?;
+    let program = format!("{target}/release/farol-three-d-lights");
+    let bunny = format!("{root}/data/bunny.msh.xml");
+    let defaults = ["16", "64", "256", "1024"].map(String::from);
+    let counts = if counts.is_empty() {
+        &defaults[..]
+    } else {
+        counts
+    };
+    for n in counts {
+        let status = Command::new("timeout")
+            .args(["1200", "xvfb-run", "-a", &program, n, &bunny])
+            .env("NODEVICE_SELECT", "1")
+            .status()
+            .map_err(|e| format!("timeout xvfb-run: {e}"))?;
+        if !status.success() {
+            println!("three-d 0.19, {n} lights: no frame ({status})");
+        }
+    }
+    Ok(())
+}
 
 fn run(program: &str, args: &[&str]) -> Result {
     eprintln!("xtask: running {program} {}", args.join(" "));

@@ -7,7 +7,7 @@ use anyhow::Result;
 use farol_bench::{
     DRAW_BOUND_SIZE, FarolFrames, FrameBackend, FrameRunner, bare, compare, cpu_frame, draw_bound,
     first_frame, grid_build_time, interleave, loader, practice5, with_point_lights,
-    with_ranged_lights,
+    with_ranged_lights, with_shell_lights,
 };
 use farol_core::World;
 
@@ -410,6 +410,25 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
                 let start = std::time::Instant::now();
                 farol.frame(&mut fresh)?;
                 print!(" {:.1} ms |", ms(start.elapsed()));
+            }
+            println!();
+        }
+        println!(
+            "\nThe same lights without their ranges (`with_shell_lights`), as three-d 0.19's\n\
+             point lights (which have none) draw them: every light in every cluster, every\n\
+             fragment looping over all. Per-frame medians, interleaved as above.\n"
+        );
+        println!("| backend | 16 | 64 | 256 | 1,024 |\n| --- | ---: | ---: | ---: | ---: |");
+        for backend in FrameBackend::ALL {
+            let mut farol = FarolFrames::new(backend, w, h)?;
+            let mut worlds = counts
+                .iter()
+                .map(|&n| with_shell_lights(w, h, n, false))
+                .collect::<Result<Vec<_>>>()?;
+            let times = interleave(worlds.len(), 2, frames / 4, |i| farol.frame(&mut worlds[i]))?;
+            print!("| {} |", backend.name());
+            for t in &times {
+                print!(" {:.2} ms |", ms(t.median()));
             }
             println!();
         }

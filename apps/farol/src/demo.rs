@@ -104,7 +104,8 @@ pub fn demo_world(
         } else {
             options.count
         };
-        let text = farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
+        let text =
+            farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
         farol_scene::SceneFile::parse(&text, &scene)?
     } else {
         farol_scene::SceneFile::load(&scene)

@@ -212,8 +212,14 @@ impl GlProgram {
                 }
             }
             for (name, unit) in [
-                (farol_core::program::LIGHT_BUFFER, farol_core::program::LIGHT_BUFFER_UNIT),
-                (farol_core::program::CLUSTER_BUFFER, farol_core::program::CLUSTER_BUFFER_UNIT),
+                (
+                    farol_core::program::LIGHT_BUFFER,
+                    farol_core::program::LIGHT_BUFFER_UNIT,
+                ),
+                (
+                    farol_core::program::CLUSTER_BUFFER,
+                    farol_core::program::CLUSTER_BUFFER_UNIT,
+                ),
             ] {
                 if let Some(l) = gl.get_uniform_location(program, name) {
                     gl.uniform_1_i32(Some(&l), unit as i32);
@@ -399,7 +405,10 @@ fn check_interface(
                 if u.utype != ty {
                     return Err(err(
                         name,
-                        format!("is GL type {:#x}, farol's light buffers are {ty:#x}", u.utype),
+                        format!(
+                            "is GL type {:#x}, farol's light buffers are {ty:#x}",
+                            u.utype
+                        ),
                     ));
                 }
                 continue;

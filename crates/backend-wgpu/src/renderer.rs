@@ -9,8 +9,8 @@ use std::sync::Arc;
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
     Buffer, Builtin, Device, Draw, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramInterface,
-    ProgramRef, RenderTarget, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding,
-    Shader as _, UniformId, VertexStream, Viewport, World,
+    ProgramRef, RenderTarget, SamplerKind, Shader as _, ShaderHandle, State, Target, TargetId,
+    TextureBinding, UniformId, VertexStream, Viewport, World,
 };
 
 use crate::clear::ViewportClear;
@@ -170,7 +170,12 @@ impl LightStore {
         Self::sized(device, layout, 64 * 1024, 64 * 1024)
     }
 
-    fn sized(device: &wgpu::Device, layout: wgpu::BindGroupLayout, lights: u64, cells: u64) -> Self {
+    fn sized(
+        device: &wgpu::Device,
+        layout: wgpu::BindGroupLayout,
+        lights: u64,
+        cells: u64,
+    ) -> Self {
         let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
         let lights = sized(device, "farol light buffer", lights, usage);
         let cells = sized(device, "farol cluster buffer", cells, usage);
@@ -866,7 +871,12 @@ impl WgpuRenderer {
         if let Some(store) = &mut self.lights
             && !self.light_staging.is_empty()
         {
-            store.write(&self.device, &self.queue, &self.light_staging, &self.cell_staging);
+            store.write(
+                &self.device,
+                &self.queue,
+                &self.light_staging,
+                &self.cell_staging,
+            );
         }
         let mut encoder = self.device.create_command_encoder(&Default::default());
         for pass in &self.passes {
@@ -1165,21 +1175,39 @@ impl Device for WgpuRenderer {
                     _ => {
                         let l = (self.light_staging.len() / 64) as i32;
                         let c = (self.cell_staging.len() / 4) as i32;
-                        self.light_staging.extend_from_slice(state.grid.light_bytes());
+                        self.light_staging
+                            .extend_from_slice(state.grid.light_bytes());
                         self.cell_staging.extend_from_slice(state.grid.cell_bytes());
                         self.light_pass = Some((state.serial, l, c));
                         (l, c)
                     }
                 };
-                slot.block.write_int(UniformId::CLUSTER_LIGHT_BASE, light_base);
-                slot.block.write_int(UniformId::CLUSTER_CELL_BASE, cell_base);
+                slot.block
+                    .write_int(UniformId::CLUSTER_LIGHT_BASE, light_base);
+                slot.block
+                    .write_int(UniformId::CLUSTER_CELL_BASE, cell_base);
             }
         }
         draw.material.prepare_material(state, &mut slot.block);
         farol_core::Material::prepare_draw(state, &mut slot.block);
         let uniform_offset = self.staging.len() as u32;
-        self.staging.extend_from_slice(slot.block.bytes());
-        let used = slot.block.bytes().len().div_ceil(self.align) * self.align;
+        // Up to the last light the draw uses: every program loops over
+        // `lights[0..numLights]` only, and the binding's tail reads the next
+        // draw's bytes unread (a 2-light draw copies 624 bytes, not 1,520).
+        let bytes = slot.block.bytes();
+        let interface = slot.program.interface();
+        let len = if interface.lights {
+            let layout = interface.block_layout();
+            let lights = slot
+                .block
+                .int(UniformId::NUM_LIGHTS)
+                .clamp(0, farol_core::MAX_LIGHTS as i32) as usize;
+            (layout.lights_offset + lights * layout.light_stride).min(bytes.len())
+        } else {
+            bytes.len()
+        };
+        self.staging.extend_from_slice(&bytes[..len]);
+        let used = len.max(1).div_ceil(self.align) * self.align;
         self.staging.resize(uniform_offset as usize + used, 0);
         let pipeline = slot.program.pipeline(&self.device, &self.layouts, key);
         let texture = self.textures_for(index, draw);

@@ -90,9 +90,10 @@ impl HandFrame {
                     (self.view * l.direction.extend(0.0)).truncate().extend(0.0)
                 }
                 // (The bare baseline draws the course's lights: a spot as a point.)
-                LightKind::Point | LightKind::Spot => (self.view * e.transform.position.extend(1.0))
-                    .truncate()
-                    .extend(1.0),
+                LightKind::Point | LightKind::Spot => (self.view
+                    * e.transform.position.extend(1.0))
+                .truncate()
+                .extend(1.0),
             };
             self.lights[self.light_count] = (v, l.color, l.linear_attenuation);
             self.light_count += 1;

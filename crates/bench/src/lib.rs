@@ -276,6 +276,13 @@ pub fn with_point_lights(width: u32, height: u32, n: usize) -> Result<World> {
 /// vertex by 12.7 of 16, 14.8 of 64 and of 256, 15.9 of 1,024, as
 /// measured): the grid's work, not the lighting's, is what grows.
 pub fn with_ranged_lights(width: u32, height: u32, n: usize) -> Result<World> {
+    with_shell_lights(width, height, n, true)
+}
+
+/// [`with_ranged_lights`]'s lights, with their ranges or (`ranged` false)
+/// without: every light reaching every fragment, as three-d's point lights
+/// (which have no range) draw the scene.
+pub fn with_shell_lights(width: u32, height: u32, n: usize, ranged: bool) -> Result<World> {
     let mut world = practice5(width, height)?;
     for id in world.lights().to_vec() {
         world.remove(id);
@@ -297,7 +304,10 @@ pub fn with_ranged_lights(width: u32, height: u32, n: usize) -> Result<World> {
             0.5 + 0.5 * (hue + 2.1).cos(),
             0.5 + 0.5 * (hue + 4.2).cos(),
         ) * 0.5;
-        let light = Light::point(color, 0.2).with_range(range)?;
+        let mut light = Light::point(color, 0.2);
+        if ranged {
+            light = light.with_range(range)?;
+        }
         world.add(Entity::light(format!("light {i}"), light).with_position(position));
     }
     Ok(world)
@@ -307,7 +317,12 @@ pub fn with_ranged_lights(width: u32, height: u32, n: usize) -> Result<World> {
 /// `world` seen by its first camera, over `runs` builds after one.
 pub fn grid_build_time(world: &World, runs: u32) -> Result<Duration> {
     let camera = world
-        .get(*world.cameras().first().ok_or_else(|| anyhow::anyhow!("no camera"))?)
+        .get(
+            *world
+                .cameras()
+                .first()
+                .ok_or_else(|| anyhow::anyhow!("no camera"))?,
+        )
         .ok_or_else(|| anyhow::anyhow!("no camera"))?;
     let view = camera.transform.matrix().inverse();
     let projection = camera

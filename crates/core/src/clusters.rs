@@ -244,7 +244,9 @@ impl LightGrid {
         self.packed.clear();
         self.packed.extend(self.lights.iter().map(|l| {
             [
-                l.vector.truncate().extend(if l.vector.w == 1.0 { l.range } else { 0.0 }),
+                l.vector
+                    .truncate()
+                    .extend(if l.vector.w == 1.0 { l.range } else { 0.0 }),
                 l.color.extend(l.linear_attenuation),
                 l.spot_direction.extend(l.vector.w),
                 Vec4::new(l.cos_outer, l.cos_inner, 0.0, 0.0),
@@ -261,10 +263,17 @@ impl LightGrid {
             }
         }
         let (lo, hi) = (reach_lo.max(near), reach_hi.min(far));
-        self.slices = if planes && hi > lo * 1.001 { [lo, hi] } else { [near, far] };
+        self.slices = if planes && hi > lo * 1.001 {
+            [lo, hi]
+        } else {
+            [near, far]
+        };
         self.depth = [
             self.slices[0].ln(),
-            settings.slices as f32 / (self.slices[1] / self.slices[0]).ln().max(f32::MIN_POSITIVE),
+            settings.slices as f32
+                / (self.slices[1] / self.slices[0])
+                    .ln()
+                    .max(f32::MIN_POSITIVE),
         ];
         let key = (*projection, settings, self.slices);
         if self.planes && self.boxes_for != Some(key) {
@@ -286,7 +295,11 @@ impl LightGrid {
         let (tx, ty) = (settings.tiles_x as usize, settings.tiles_y as usize);
         // Within a ranged light's block, the clusters whose box its sphere
         // touches (without the projection's own planes: the whole block).
-        let boxes: &[[Vec3; 2]] = if self.planes && clusters > 1 { &self.boxes } else { &[] };
+        let boxes: &[[Vec3; 2]] = if self.planes && clusters > 1 {
+            &self.boxes
+        } else {
+            &[]
+        };
         for (i, (span, light)) in self.spans.iter().zip(&self.lights).enumerate() {
             if span[0] > span[1] || span[2] > span[3] || span[4] > span[5] {
                 continue;
@@ -602,7 +615,8 @@ mod tests {
     use crate::{Light, Rng};
 
     fn camera() -> (Mat4, Mat4) {
-        let view = glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 3.0, 8.0), Vec3::ZERO, Vec3::Y);
+        let view =
+            glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 3.0, 8.0), Vec3::ZERO, Vec3::Y);
         let projection =
             glam::camera::rh::proj::opengl::perspective(60f32.to_radians(), 4.0 / 3.0, 0.5, 40.0);
         (view, projection)
@@ -618,7 +632,11 @@ mod tests {
                 }
                 ActiveLight {
                     light,
-                    position: Vec3::new(rng.range(-12.0, 12.0), rng.range(0.2, 3.0), rng.range(-30.0, 6.0)),
+                    position: Vec3::new(
+                        rng.range(-12.0, 12.0),
+                        rng.range(0.2, 3.0),
+                        rng.range(-30.0, 6.0),
+                    ),
                 }
             })
             .collect()
@@ -626,7 +644,12 @@ mod tests {
 
     /// A point the camera sees: a random pixel's ray at a random depth.
     fn visible_point(rng: &mut Rng, projection: &Mat4) -> Vec3 {
-        let ndc = Vec4::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 1.0);
+        let ndc = Vec4::new(
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            rng.range(-1.0, 1.0),
+            1.0,
+        );
         let p = projection.inverse() * ndc;
         p.truncate() / p.w
     }
@@ -647,7 +670,10 @@ mod tests {
             for (i, l) in grid.lights().iter().enumerate() {
                 let reaches = l.range <= 0.0 || (l.vector.truncate() - p).length() < l.range;
                 if reaches {
-                    assert!(cluster.contains(&i), "light {i} reaches {p} but is not listed");
+                    assert!(
+                        cluster.contains(&i),
+                        "light {i} reaches {p} but is not listed"
+                    );
                 }
             }
             listed += cluster.len();
@@ -689,8 +715,10 @@ mod tests {
     #[test]
     fn one_cluster_lists_every_light_and_an_orthographic_camera_works() {
         let mut rng = Rng::new(3);
-        let view = glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 10.0, 0.1), Vec3::ZERO, Vec3::Y);
-        let ortho = glam::camera::rh::proj::opengl::orthographic(-15.0, 15.0, -15.0, 15.0, 1.0, 30.0);
+        let view =
+            glam::camera::rh::view::look_at_mat4(Vec3::new(0.0, 10.0, 0.1), Vec3::ZERO, Vec3::Y);
+        let ortho =
+            glam::camera::rh::proj::opengl::orthographic(-15.0, 15.0, -15.0, 15.0, 1.0, 30.0);
         let lights = lights(50, &mut rng, 0);
         let mut grid = LightGrid::default();
         grid.build(&lights, &view, &ortho, ClusterSettings::BRUTE_FORCE);
@@ -705,7 +733,10 @@ mod tests {
                 }
             }
         }
-        assert_eq!(near_far(&ortho).map(|(n, f)| (n.round(), f.round())), Some((1.0, 30.0)));
+        assert_eq!(
+            near_far(&ortho).map(|(n, f)| (n.round(), f.round())),
+            Some((1.0, 30.0))
+        );
     }
 
     #[test]
@@ -717,7 +748,11 @@ mod tests {
         };
         let mut grid = LightGrid::default();
         grid.build(
-            &[at(Vec3::new(0.0, 3.0, 20.0)), at(Vec3::new(200.0, 0.0, 0.0)), at(Vec3::ZERO)],
+            &[
+                at(Vec3::new(0.0, 3.0, 20.0)),
+                at(Vec3::new(200.0, 0.0, 0.0)),
+                at(Vec3::ZERO),
+            ],
             &view,
             &projection,
             ClusterSettings::default(),

@@ -189,7 +189,11 @@ impl Light {
                 cone_cos(self.outer_angle),
                 cone_cos(self.inner_angle),
             ),
-            _ => (Vec3::ZERO, crate::lighting::NO_CONE, crate::lighting::NO_CONE),
+            _ => (
+                Vec3::ZERO,
+                crate::lighting::NO_CONE,
+                crate::lighting::NO_CONE,
+            ),
         };
         LightUniform {
             vector: Vec4::new(vector.x, vector.y, vector.z, w),
@@ -337,7 +341,10 @@ mod tests {
         assert!(matches!(point.with_range(f32::NAN), Err(LightError::Range(r)) if r.is_nan()));
         assert!(point.with_range(f32::INFINITY).is_err());
         let message = spot(30.0, 20.0).unwrap_err().to_string();
-        assert!(message.contains("20") && message.contains("30"), "{message}");
+        assert!(
+            message.contains("20") && message.contains("30"),
+            "{message}"
+        );
         assert!(
             LightError::Range(-2.0).to_string().contains("-2"),
             "{}",

@@ -425,7 +425,11 @@ mod tests {
     #[test]
     fn a_light_without_a_cone_or_a_range_shades_as_the_course_formula() {
         // The course's formula written out again, against shade, bit for bit.
-        let light = LightUniform::new(Vec4::new(0.5, 1.0, -1.0, 1.0), Vec3::new(1.0, 0.8, 0.6), 0.3);
+        let light = LightUniform::new(
+            Vec4::new(0.5, 1.0, -1.0, 1.0),
+            Vec3::new(1.0, 0.8, 0.6),
+            0.3,
+        );
         let f = Fragment {
             position: Vec3::new(0.2, -0.1, -3.0),
             normal: Vec3::new(0.1, 0.9, 0.4),
@@ -439,12 +443,24 @@ mod tests {
         let diffuse = Vec3::splat(0.1) + n_dot_l * light.color * att;
         let h = (l - f.position.normalize()).normalize();
         let specular = n.dot(h).max(0.0).powf(16.0) * att;
-        let want = f.base_color * diffuse.extend(1.0) + Vec4::new(specular, specular, specular, 0.0);
+        let want =
+            f.base_color * diffuse.extend(1.0) + Vec4::new(specular, specular, specular, 0.0);
         assert_eq!(shade(&f, 16.0, Vec3::splat(0.1), &[light]), want);
         // A range it never reaches changes nothing visible; past it, the light is gone.
-        let far = LightUniform { range: 1000.0, ..light };
-        assert!((shade(&f, 16.0, Vec3::splat(0.1), &[far]) - want).abs().max_element() < 1e-6);
-        let near = LightUniform { range: 0.5, ..light };
+        let far = LightUniform {
+            range: 1000.0,
+            ..light
+        };
+        assert!(
+            (shade(&f, 16.0, Vec3::splat(0.1), &[far]) - want)
+                .abs()
+                .max_element()
+                < 1e-6
+        );
+        let near = LightUniform {
+            range: 0.5,
+            ..light
+        };
         assert_eq!(
             shade(&f, 16.0, Vec3::splat(0.1), &[near]),
             f.base_color * Vec4::new(0.1, 0.1, 0.1, 1.0)

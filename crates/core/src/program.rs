@@ -649,7 +649,11 @@ impl Builtin {
 
     /// [`Builtin::skinned_variant`] when `skinned`, else itself.
     pub fn skinned_variant_if(self, skinned: bool) -> Self {
-        if skinned { self.skinned_variant() } else { self }
+        if skinned {
+            self.skinned_variant()
+        } else {
+            self
+        }
     }
 
     /// For the lighting and depth-only programs, whether this variant skins

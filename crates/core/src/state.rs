@@ -111,10 +111,16 @@ impl State {
             active.light.prepare(index, active.position, self, shader);
         }
         if self.grid.active() {
-            shader.write_mat4(crate::UniformId::CLUSTER_PROJECTION, &self.grid.projection());
+            shader.write_mat4(
+                crate::UniformId::CLUSTER_PROJECTION,
+                &self.grid.projection(),
+            );
             shader.write_vec4(crate::UniformId::CLUSTER_GRID, self.grid.grid_uniform());
             shader.write_vec4(crate::UniformId::CLUSTER_DEPTH, self.grid.depth_uniform());
-            shader.write_int(crate::UniformId::CLUSTER_LIGHTS, self.grid.lights().len() as i32);
+            shader.write_int(
+                crate::UniformId::CLUSTER_LIGHTS,
+                self.grid.lights().len() as i32,
+            );
         } else {
             shader.write_int(crate::UniformId::CLUSTER_LIGHTS, 0);
         }

@@ -1201,7 +1201,10 @@ mod tests {
         w.add(Entity::light("bad", bad));
         let n = crate::clusters::MAX_CLUSTER_LIGHTS + 5;
         for i in 0..n {
-            w.add(Entity::light(format!("l{i}"), Light::point(Vec3::ONE, i as f32)));
+            w.add(Entity::light(
+                format!("l{i}"),
+                Light::point(Vec3::ONE, i as f32),
+            ));
         }
         w.add(Entity::model("m", triangle_mesh(Vec4::ONE)));
         let mut r = Recorder::default();
@@ -1212,7 +1215,10 @@ mod tests {
         assert_eq!(w.state.grid.lights().len(), kept);
         // The bad one left out, the first `kept` good ones kept in order.
         assert_eq!(w.state.grid.lights()[0].linear_attenuation, 0.0);
-        assert_eq!(w.state.grid.lights()[kept - 1].linear_attenuation, (kept - 1) as f32);
+        assert_eq!(
+            w.state.grid.lights()[kept - 1].linear_attenuation,
+            (kept - 1) as f32
+        );
         assert!(w.warned_too_many_lights && w.warned_bad_light);
         // The course's path for the material: lights[] holds the first 16.
         assert_eq!(r.draws[0].int(UniformId::NUM_LIGHTS), MAX_LIGHTS as i32);

@@ -740,7 +740,14 @@ impl LightSection {
             };
             (key, e.to_string())
         })?;
-        Ok((light, if self.kind == LightKindSection::Directional { Vec3::ZERO } else { at }))
+        Ok((
+            light,
+            if self.kind == LightKindSection::Directional {
+                Vec3::ZERO
+            } else {
+                at
+            },
+        ))
     }
 }
 
@@ -997,7 +1004,10 @@ impl SceneFile {
                     );
                 }
                 LightKindSection::Spot if l.position.is_none() => {
-                    return bad(&format!("light[{i}].position"), "a spot light needs a position");
+                    return bad(
+                        &format!("light[{i}].position"),
+                        "a spot light needs a position",
+                    );
                 }
                 LightKindSection::Spot if l.direction.is_none() => {
                     return bad(
@@ -1426,7 +1436,10 @@ mod tests {
         .unwrap();
         let (light, at) = ok.light[0].light().unwrap();
         assert_eq!(light.kind, farol_core::LightKind::Spot);
-        assert_eq!((light.inner_angle, light.outer_angle, light.range), (10.0, 20.0, Some(4.0)));
+        assert_eq!(
+            (light.inner_angle, light.outer_angle, light.range),
+            (10.0, 20.0, Some(4.0))
+        );
         assert_eq!(at, Vec3::new(0.0, 2.0, 0.0));
         let world = ok.build(Path::new("s.toml"), 0.0).unwrap().world;
         assert_eq!(world.lights().len(), 1);
@@ -1436,7 +1449,11 @@ mod tests {
             ("range = nan\n", "light[0].range", "NaN"),
             ("inner_angle = -5.0\n", "light[0].inner_angle", "-5"),
             ("outer_angle = 95.0\n", "light[0].outer_angle", "95"),
-            ("inner_angle = 30.0\nouter_angle = 20.0\n", "light[0].outer_angle", "20"),
+            (
+                "inner_angle = 30.0\nouter_angle = 20.0\n",
+                "light[0].outer_angle",
+                "20",
+            ),
         ] {
             let e = SceneFile::parse(&format!("{MINIMAL}{spot}{extra}"), Path::new("b.toml"))
                 .unwrap_err()
@@ -1451,7 +1468,10 @@ mod tests {
         )
         .unwrap_err()
         .to_string();
-        assert!(e.contains("light[0].direction") && e.contains("no length"), "{e}");
+        assert!(
+            e.contains("light[0].direction") && e.contains("no length"),
+            "{e}"
+        );
         let e = SceneFile::parse(
             &format!("{MINIMAL}[[light]]\nkind = \"spot\"\nposition = [0.0, 2.0, 0.0]\n"),
             Path::new("d.toml"),
