@@ -173,7 +173,8 @@ pub struct BareGl {
     mesh: HandMesh,
     frame: HandFrame,
     /// mvp, modelView, normalMatrix, ambient, numLights, materialColor,
-    /// shininess, useTexture, texSampler, then per light vector, color, linearAtt.
+    /// shininess, useTexture, texSampler, then per light vector, color,
+    /// linearAtt, cosOuter, cosInner.
     loc: Vec<Option<glow::UniformLocation>>,
 }
 
@@ -243,7 +244,7 @@ impl BareGl {
             gl.use_program(None);
             let mut names: Vec<String> = GL_NAMES.iter().map(|s| (*s).to_owned()).collect();
             for i in 0..MAX_LIGHTS {
-                for f in ["vector", "color", "linearAtt"] {
+                for f in ["vector", "color", "linearAtt", "cosOuter", "cosInner"] {
                     names.push(format!("lights[{i}].{f}"));
                 }
             }
@@ -324,10 +325,14 @@ impl FrameRunner for BareGl {
             gl.uniform_1_i32(l[7].as_ref(), 0);
             gl.uniform_1_i32(l[8].as_ref(), 0);
             for (i, (v, c, a)) in f.lights[..f.light_count].iter().enumerate() {
-                let base = 9 + 3 * i;
+                let base = 9 + 5 * i;
                 gl.uniform_4_f32(l[base].as_ref(), v.x, v.y, v.z, v.w);
                 gl.uniform_3_f32(l[base + 1].as_ref(), c.x, c.y, c.z);
                 gl.uniform_1_f32(l[base + 2].as_ref(), *a);
+                // The course's light: no cone (spotDirection and range stay 0).
+                let none = farol_core::lighting::NO_CONE;
+                gl.uniform_1_f32(l[base + 3].as_ref(), none);
+                gl.uniform_1_f32(l[base + 4].as_ref(), none);
             }
             gl.bind_vertex_array(Some(self.vao));
             // Each model: its three matrices, then the draw.
@@ -371,6 +376,10 @@ pub struct BareWgpu {
     count: u32,
     target: farol_wgpu::OffscreenTarget,
     depth: wgpu::TextureView,
+    /// The uniform binding's size (the whole block), and the device's
+    /// dynamic-offset alignment.
+    block: usize,
+    align: usize,
     /// Every draw's uniform block, at `stride` bytes apart.
     bytes: Vec<u8>,
     stride: usize,
@@ -392,9 +401,15 @@ mod offsets {
     // (216..232), eyeToWorld (240..288) and the shadow map's shadowMatrix,
     // shadowLight, shadowBias, shadowSlopeBias, shadowPcf (288..368) and
     // the point light's pointShadowLight, pointShadowNear, pointShadowFar,
-    // pointShadowBias (368..384) stay zero: Practice 5 reads none.
-    pub const LIGHTS: usize = 384;
-    pub const LIGHT_STRIDE: usize = 32;
+    // pointShadowBias (368..384) and the light buffer's uniforms (384..496;
+    // clusterLights 0) stay zero: Practice 5 reads none.
+    pub const LIGHTS: usize = 496;
+    pub const LIGHT_STRIDE: usize = 64;
+    /// In a light: `cosOuter` and `cosInner` (a light without a cone has
+    /// both at `farol_core::lighting::NO_CONE`); `spotDirection` and `range`
+    /// stay zero.
+    pub const COS_OUTER: usize = 48;
+    pub const COS_INNER: usize = 52;
 }
 
 fn uniform_group(
@@ -679,6 +694,8 @@ impl BareWgpu {
             count,
             bytes: Vec::new(),
             stride,
+            block,
+            align,
             states,
             sampler: sampler_desc,
             uniform_layout,
@@ -712,10 +729,16 @@ impl BareWgpu {
     /// offsets; returns how many draws there are. Allocates only when the
     /// model count grows.
     fn write_uniforms(&mut self, world: &World) -> usize {
+        // As farol-wgpu does: each draw's block up to its last light, the
+        // binding's tail reading the next draw's bytes unread.
+        self.stride = (offsets::LIGHTS + offsets::LIGHT_STRIDE * self.frame.light_count)
+            .div_ceil(self.align)
+            * self.align;
         let (m, f, stride) = (&self.mesh, &self.frame, self.stride);
         let draws = models(world).count();
-        if self.bytes.len() < draws.max(1) * stride {
-            self.bytes.resize(draws.max(1) * stride, 0);
+        let need = (draws.max(1) - 1) * stride + self.block.max(stride);
+        if self.bytes.len() < need {
+            self.bytes.resize(need, 0);
         }
         let b = &mut self.bytes;
         fn put(b: &mut [u8], at: usize, values: &[f32]) {
@@ -730,6 +753,8 @@ impl BareWgpu {
             put(b, at, &v.to_array());
             put(b, at + 16, &c.to_array());
             put(b, at + 28, &[*a]);
+            put(b, at + offsets::COS_OUTER, &[farol_core::lighting::NO_CONE]);
+            put(b, at + offsets::COS_INNER, &[farol_core::lighting::NO_CONE]);
         }
         b[offsets::NUM_LIGHTS..offsets::NUM_LIGHTS + 4]
             .copy_from_slice(&(f.light_count as i32).to_le_bytes());
@@ -761,7 +786,7 @@ impl FrameRunner for BareWgpu {
         self.frame.read(world)?;
         let draws = self.write_uniforms(world);
         let gpu = &self.gpu;
-        let bytes = &self.bytes[..draws * self.stride];
+        let bytes = &self.bytes[..(draws.max(1) - 1) * self.stride + self.block.max(self.stride)];
         if bytes.len() as u64 > self.uniforms.size() {
             self.uniforms = gpu.device.create_buffer(&wgpu::BufferDescriptor {
                 label: None,
