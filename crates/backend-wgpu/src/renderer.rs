@@ -1178,6 +1178,9 @@ impl Device for WgpuRenderer {
                         self.light_staging
                             .extend_from_slice(state.grid.light_bytes());
                         self.cell_staging.extend_from_slice(state.grid.cell_bytes());
+                        // Wandering lights move the grid's size: room kept.
+                        farol_core::clusters::keep_headroom(&mut self.light_staging);
+                        farol_core::clusters::keep_headroom(&mut self.cell_staging);
                         self.light_pass = Some((state.serial, l, c));
                         (l, c)
                     }

@@ -337,6 +337,8 @@ impl LightGrid {
             self.cells[at as usize] = i;
             self.cells[2 * c + 1] += 1;
         }
+        keep_headroom(&mut self.pairs);
+        keep_headroom(&mut self.cells);
     }
 
     /// Each cluster's eye-space box: the corners of its piece of the view
@@ -593,6 +595,18 @@ impl LightGrid {
             clamp(s0, s.slices),
             clamp(s1, s.slices),
         ]
+    }
+}
+
+/// Keeps `v`'s capacity at least half again its length, growing it to three
+/// times its length when it is not: a grid whose size moves from frame to
+/// frame (its lights wander) then settles in a capacity it stays within,
+/// where growing only when full would reallocate at every new largest frame
+/// (a steady frame allocates nothing; `tests/tests/alloc.rs`).
+pub fn keep_headroom<T>(v: &mut Vec<T>) {
+    let len = v.len();
+    if v.capacity() < len + len / 2 {
+        v.reserve_exact(3 * len - len);
     }
 }
 
