@@ -48,12 +48,23 @@ const PRACTICE8_ONLY: [&str; 11] = [
     "pointShadowSampler",
 ];
 
+/// The light buffer's uniforms, which only the clustered variants read.
+const CLUSTERED_ONLY: [&str; 6] = [
+    "clusterProjection",
+    "clusterGrid",
+    "clusterDepth",
+    "clusterLights",
+    "clusterLightBase",
+    "clusterCellBase",
+];
+
 /// Whether `builtin` leaves `name` unused: a member of a part it does not compile in.
 fn compiled_out(builtin: Builtin, name: &str) -> bool {
     // The point light's cube looks up by world direction: eyeToWorld.
     let shared = name == "eyeToWorld" && builtin.shadows() == Some(true);
     (builtin.maps() == Some(false) && PRACTICE7_ONLY.contains(&name) && !shared)
         || (builtin.shadows() == Some(false) && PRACTICE8_ONLY.contains(&name))
+        || (builtin.clustered() == Some(false) && CLUSTERED_ONLY.contains(&name))
 }
 
 #[test]
@@ -91,9 +102,27 @@ fn each_builtin_program_declares_exactly_its_interface() {
                 };
                 (s.name.to_owned(), ty)
             }))
+            // The clustered variants' two buffer textures.
+            .chain(
+                (builtin.clustered() == Some(true))
+                    .then(|| {
+                        [
+                            (
+                                farol_core::program::LIGHT_BUFFER.to_owned(),
+                                glow::SAMPLER_BUFFER,
+                            ),
+                            (
+                                farol_core::program::CLUSTER_BUFFER.to_owned(),
+                                glow::UNSIGNED_INT_SAMPLER_BUFFER,
+                            ),
+                        ]
+                    })
+                    .into_iter()
+                    .flatten(),
+            )
             // The lighting program without maps does not use Practice 7's
-            // members, without the shadow map Practice 8's: GL reports them
-            // inactive.
+            // members, without the shadow map Practice 8's, without the
+            // light buffer its uniforms: GL reports them inactive.
             .filter(|(name, _)| !compiled_out(builtin, name))
             .collect();
         assert_eq!(active, expected, "{}", builtin.name());
