@@ -122,8 +122,9 @@ impl Light {
     /// Whether the light's parameters make sense: a positive finite range;
     /// for a spot, angles within 0–90° with the outer one not smaller than
     /// the inner one; for a spot or a directional light, a direction with
-    /// a length. (The fields are public: a light set by hand is checked
-    /// where a scene or the panel hands it over.)
+    /// a length. (The fields are public: [`crate::World::draw`] leaves a
+    /// light that fails out of the frame, with one warning; a scene file's
+    /// is refused with its key.)
     pub fn check(&self) -> Result<(), LightError> {
         if let Some(r) = self.range
             && !(r.is_finite() && r > 0.0)
