@@ -337,14 +337,7 @@ impl Oracle {
                 .map(|grow| ShadowMap::rasterize(&into, map.width, map.height, grow))
         };
         let point_map = draws.iter().find_map(|d| d.point_shadow_map).map(maps_of);
-        let shadow_map = draws.iter().find_map(|d| d.shadow_map).map(|map| {
-            let into: Vec<&RecordedDraw> = draws
-                .iter()
-                .filter(|d| d.target == farol_core::Target::Texture(map))
-                .collect();
-            [0.0, COVERAGE_SLACK, -COVERAGE_SLACK]
-                .map(|grow| ShadowMap::rasterize(&into, map.width, map.height, grow))
-        });
+        let shadow_map = draws.iter().find_map(|d| d.shadow_map).map(maps_of);
         let draws =
             draws
                 .iter()

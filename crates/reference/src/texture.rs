@@ -214,26 +214,10 @@ impl CubeTexture {
         unorm(&self.faces[other], texel(st.x), texel(st.y))
     }
 
-    /// The face direction `r` selects and its `(s, t)` (the table above).
+    /// The face direction `r` selects and its `(s, t)` (the table above,
+    /// `farol_core::lighting::cube_face`'s).
     fn face_of(r: Vec3) -> (usize, Vec2) {
-        let a = r.abs();
-        let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
-            if r.x >= 0.0 {
-                (0, -r.z, -r.y, a.x)
-            } else {
-                (1, r.z, -r.y, a.x)
-            }
-        } else if a.y >= a.z {
-            if r.y >= 0.0 {
-                (2, r.x, r.z, a.y)
-            } else {
-                (3, r.x, -r.z, a.y)
-            }
-        } else if r.z >= 0.0 {
-            (4, r.x, -r.y, a.z)
-        } else {
-            (5, -r.x, -r.y, a.z)
-        };
+        let (face, sc, tc, ma) = farol_core::lighting::cube_face(r);
         (
             face,
             Vec2::new((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5),
