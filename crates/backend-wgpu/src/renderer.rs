@@ -382,12 +382,14 @@ impl WgpuRenderer {
             .map(|&b| {
                 // Without storage buffers, a clustered variant's slot holds
                 // the same variant without the buffer: lights[] only.
-                let source_of = match b {
-                    b if b.clustered() == Some(true) && !light_buffers => {
-                        Builtin::lighting(b.maps() == Some(true), true)
-                            .skinned_variant_if(b.skinned() == Some(true))
+                let source_of = match b.variant() {
+                    Some(v) if v.clustered && !light_buffers => {
+                        Builtin::of_variant(farol_core::LightingVariant {
+                            clustered: false,
+                            ..v
+                        })
                     }
-                    other => other,
+                    _ => b,
                 };
                 let (file, source) = builtin_source(source_of);
                 WgpuProgram::new(gpu, b.interface(), file, &source)

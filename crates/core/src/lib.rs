@@ -65,7 +65,9 @@ pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};
 pub use mesh::{Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, Vertex, VertexSkin};
 pub use particles::{Billboard, Emitter, EmitterError, Particle, Span};
-pub use program::{Attribute, Builtin, ProgramInterface, SamplerDecl, SamplerKind, VertexStream};
+pub use program::{
+    Attribute, Builtin, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind, VertexStream,
+};
 pub use random::Rng;
 pub use shader::{Location, Shader, ShaderHandle};
 pub use shadow::{DepthOrtho, ShadowError, ShadowFrame, ShadowSettings};

@@ -600,6 +600,92 @@ pub enum Builtin {
     DepthView,
 }
 
+/// The switches a lighting variant is compiled with (each a `FAROL_…`
+/// define of the shipped `lighting` sources).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct LightingVariant {
+    /// Practice 9's skinning (`FAROL_SKINNING`, [`SKINNED_LIGHTING`]).
+    pub skinned: bool,
+    /// Practice 7's maps (`FAROL_MAPS`).
+    pub maps: bool,
+    /// Practice 8's shadow maps (`FAROL_SHADOWS`).
+    pub shadows: bool,
+    /// The light buffer and cluster grid (`FAROL_CLUSTERED`).
+    pub clustered: bool,
+}
+
+/// Every lighting variant, its switches and its name, in [`Builtin::ALL`]
+/// order (the first twelve builtins): the one table the variants' queries
+/// read ([`Builtin::variant`], [`Builtin::of_variant`], [`Builtin::name`]).
+pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 12] = {
+    const fn v(skinned: bool, maps: bool, shadows: bool, clustered: bool) -> LightingVariant {
+        LightingVariant {
+            skinned,
+            maps,
+            shadows,
+            clustered,
+        }
+    }
+    [
+        (Builtin::Lighting, v(false, false, false, false), "lighting"),
+        (
+            Builtin::LightingMaps,
+            v(false, true, false, false),
+            "lighting-maps",
+        ),
+        (
+            Builtin::LightingShadows,
+            v(false, false, true, false),
+            "lighting-shadows",
+        ),
+        (
+            Builtin::LightingMapsShadows,
+            v(false, true, true, false),
+            "lighting-maps-shadows",
+        ),
+        (
+            Builtin::Skinned,
+            v(true, false, false, false),
+            "lighting-skinned",
+        ),
+        (
+            Builtin::SkinnedMaps,
+            v(true, true, false, false),
+            "lighting-skinned-maps",
+        ),
+        (
+            Builtin::SkinnedShadows,
+            v(true, false, true, false),
+            "lighting-skinned-shadows",
+        ),
+        (
+            Builtin::SkinnedMapsShadows,
+            v(true, true, true, false),
+            "lighting-skinned-maps-shadows",
+        ),
+        (
+            Builtin::LightingClustered,
+            v(false, false, true, true),
+            "lighting-clustered",
+        ),
+        (
+            Builtin::LightingMapsClustered,
+            v(false, true, true, true),
+            "lighting-maps-clustered",
+        ),
+        (
+            Builtin::SkinnedClustered,
+            v(true, false, true, true),
+            "lighting-skinned-clustered",
+        ),
+        (
+            Builtin::SkinnedMapsClustered,
+            v(true, true, true, true),
+            "lighting-skinned-maps-clustered",
+        ),
+    ]
+};
+
 impl Builtin {
     /// Every built-in program.
     pub const ALL: [Builtin; 17] = [
@@ -624,35 +710,39 @@ impl Builtin {
 
     /// The lighting variant with the maps and the shadow map compiled in or not.
     pub fn lighting(maps: bool, shadows: bool) -> Self {
-        match (maps, shadows) {
-            (false, false) => Self::Lighting,
-            (true, false) => Self::LightingMaps,
-            (false, true) => Self::LightingShadows,
-            (true, true) => Self::LightingMapsShadows,
-        }
+        Self::of_variant(LightingVariant {
+            maps,
+            shadows,
+            ..LightingVariant::default()
+        })
+    }
+
+    /// The switches of a lighting variant ([`LIGHTING_VARIANTS`]); `None`
+    /// for the other programs.
+    pub fn variant(self) -> Option<LightingVariant> {
+        LIGHTING_VARIANTS.get(self.index()).map(|&(_, v, _)| v)
+    }
+
+    /// The lighting variant with these switches (a clustered variant always
+    /// has the shadow maps: they are compiled into each).
+    pub fn of_variant(v: LightingVariant) -> Self {
+        let v = LightingVariant {
+            shadows: v.shadows || v.clustered,
+            ..v
+        };
+        LIGHTING_VARIANTS
+            .iter()
+            .find(|&&(_, row, _)| row == v)
+            .map_or(Self::Lighting, |&(b, _, _)| b)
     }
 
     /// This lighting or depth-only variant skinned (Practice 9); the others
     /// as they are.
     pub fn skinned_variant(self) -> Self {
-        match self {
-            Self::Lighting => Self::Skinned,
-            Self::LightingMaps => Self::SkinnedMaps,
-            Self::LightingShadows => Self::SkinnedShadows,
-            Self::LightingMapsShadows => Self::SkinnedMapsShadows,
-            Self::LightingClustered => Self::SkinnedClustered,
-            Self::LightingMapsClustered => Self::SkinnedMapsClustered,
-            Self::DepthOnly => Self::DepthOnlySkinned,
-            other => other,
-        }
-    }
-
-    /// [`Builtin::skinned_variant`] when `skinned`, else itself.
-    pub fn skinned_variant_if(self, skinned: bool) -> Self {
-        if skinned {
-            self.skinned_variant()
-        } else {
-            self
+        match self.variant() {
+            Some(v) => Self::of_variant(LightingVariant { skinned: true, ..v }),
+            None if self == Self::DepthOnly => Self::DepthOnlySkinned,
+            None => self,
         }
     }
 
@@ -660,21 +750,9 @@ impl Builtin {
     /// (`FAROL_SKINNING`); `None` for the others.
     pub fn skinned(self) -> Option<bool> {
         match self {
-            Self::Lighting
-            | Self::LightingMaps
-            | Self::LightingShadows
-            | Self::LightingMapsShadows
-            | Self::LightingClustered
-            | Self::LightingMapsClustered
-            | Self::DepthOnly => Some(false),
-            Self::Skinned
-            | Self::SkinnedMaps
-            | Self::SkinnedShadows
-            | Self::SkinnedMapsShadows
-            | Self::SkinnedClustered
-            | Self::SkinnedMapsClustered
-            | Self::DepthOnlySkinned => Some(true),
-            _ => None,
+            Self::DepthOnly => Some(false),
+            Self::DepthOnlySkinned => Some(true),
+            _ => self.variant().map(|v| v.skinned),
         }
     }
 
@@ -683,19 +761,19 @@ impl Builtin {
     /// clustered variant): [`Builtin::LightingClustered`] and its kin; the
     /// others as they are.
     pub fn clustered_variant(self) -> Self {
-        match (self.skinned(), self.maps()) {
-            _ if !self.is_lighting() => self,
-            (Some(true), Some(true)) => Self::SkinnedMapsClustered,
-            (Some(true), _) => Self::SkinnedClustered,
-            (_, Some(true)) => Self::LightingMapsClustered,
-            _ => Self::LightingClustered,
+        match self.variant() {
+            Some(v) => Self::of_variant(LightingVariant {
+                clustered: true,
+                ..v
+            }),
+            None => self,
         }
     }
 
     /// Whether this is one of the lighting program's variants ([`LIGHTING`]
     /// or [`SKINNED_LIGHTING`]): the shipped `lighting` sources.
     pub fn is_lighting(self) -> bool {
-        self.maps().is_some()
+        self.variant().is_some()
     }
 
     /// For the lighting program, whether this variant reads its lights from
@@ -703,35 +781,19 @@ impl Builtin {
     /// in GLSL, a `#if` farol-wgpu resolves: it adds bindings); `None` for
     /// the others.
     pub fn clustered(self) -> Option<bool> {
-        match self {
-            Self::LightingClustered
-            | Self::LightingMapsClustered
-            | Self::SkinnedClustered
-            | Self::SkinnedMapsClustered => Some(true),
-            _ => self.maps().map(|_| false),
-        }
+        self.variant().map(|v| v.clustered)
     }
 
     /// Its interface.
     pub fn interface(self) -> &'static ProgramInterface {
         match self {
-            Self::Lighting
-            | Self::LightingMaps
-            | Self::LightingShadows
-            | Self::LightingMapsShadows
-            | Self::LightingClustered
-            | Self::LightingMapsClustered => &LIGHTING,
-            Self::Skinned
-            | Self::SkinnedMaps
-            | Self::SkinnedShadows
-            | Self::SkinnedMapsShadows
-            | Self::SkinnedClustered
-            | Self::SkinnedMapsClustered => &SKINNED_LIGHTING,
             Self::Unlit => &UNLIT,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
             Self::Skybox => &SKYBOX,
             Self::DepthView => &DEPTH_VIEW,
+            _ if self.skinned() == Some(true) => &SKINNED_LIGHTING,
+            _ => &LIGHTING,
         }
     }
 
@@ -740,87 +802,40 @@ impl Builtin {
         self as usize
     }
 
-    /// Its name: `lighting`, `lighting-maps`, `lighting-shadows`,
-    /// `lighting-maps-shadows`, `unlit`, `depth-only`, `skybox`, `depth-view`.
+    /// Its name: a lighting variant's from [`LIGHTING_VARIANTS`]
+    /// (`lighting`, `lighting-maps`, …), the others' their interface's
+    /// (`unlit`, `depth-only`, `skybox`, `depth-view`, …).
     pub fn name(self) -> &'static str {
-        match self {
-            Self::LightingMaps => "lighting-maps",
-            Self::LightingShadows => "lighting-shadows",
-            Self::LightingMapsShadows => "lighting-maps-shadows",
-            Self::SkinnedMaps => "lighting-skinned-maps",
-            Self::SkinnedShadows => "lighting-skinned-shadows",
-            Self::SkinnedMapsShadows => "lighting-skinned-maps-shadows",
-            Self::LightingClustered => "lighting-clustered",
-            Self::LightingMapsClustered => "lighting-maps-clustered",
-            Self::SkinnedClustered => "lighting-skinned-clustered",
-            Self::SkinnedMapsClustered => "lighting-skinned-maps-clustered",
-            _ => self.interface().name,
-        }
+        LIGHTING_VARIANTS
+            .get(self.index())
+            .map_or(self.interface().name, |&(_, _, name)| name)
     }
 
     /// For the lighting program, whether this variant compiles Practice 7's
     /// maps in (`FAROL_MAPS`); `None` for the others.
     pub fn maps(self) -> Option<bool> {
-        match self {
-            Self::Lighting
-            | Self::LightingShadows
-            | Self::Skinned
-            | Self::SkinnedShadows
-            | Self::LightingClustered
-            | Self::SkinnedClustered => Some(false),
-            Self::LightingMaps
-            | Self::LightingMapsShadows
-            | Self::SkinnedMaps
-            | Self::SkinnedMapsShadows
-            | Self::LightingMapsClustered
-            | Self::SkinnedMapsClustered => Some(true),
-            _ => None,
-        }
+        self.variant().map(|v| v.maps)
     }
 
     /// For the lighting program, whether this variant compiles Practice 8's
     /// shadow map in (`FAROL_SHADOWS`); `None` for the others.
     pub fn shadows(self) -> Option<bool> {
-        match self {
-            Self::Lighting | Self::LightingMaps | Self::Skinned | Self::SkinnedMaps => Some(false),
-            Self::LightingShadows
-            | Self::LightingMapsShadows
-            | Self::SkinnedShadows
-            | Self::SkinnedMapsShadows
-            | Self::LightingClustered
-            | Self::LightingMapsClustered
-            | Self::SkinnedClustered
-            | Self::SkinnedMapsClustered => Some(true),
-            _ => None,
-        }
+        self.variant().map(|v| v.shadows)
     }
 
     /// The compile-time switches this variant is built with, `(name, on)`:
     /// `#define NAME 0|1` in GLSL, `override NAME: bool` in WGSL. Empty for
     /// the programs without variants. (Skinning changes the uniform block,
     /// which a WGSL `override` cannot: it is [`Builtin::skinned`], a
-    /// `#define FAROL_SKINNING` in GLSL and a `#if` farol-wgpu resolves.)
+    /// `#define FAROL_SKINNING` in GLSL and a `#if` farol-wgpu resolves;
+    /// likewise [`Builtin::clustered`].)
     pub fn constants(self) -> &'static [(&'static str, bool)] {
-        match self {
-            Self::Lighting => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", false)],
-            Self::LightingMaps => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
-            Self::LightingShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
-            Self::LightingMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
-            Self::Skinned => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", false)],
-            Self::SkinnedMaps => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
-            Self::SkinnedShadows => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
-            Self::SkinnedMapsShadows => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
-            Self::LightingClustered | Self::SkinnedClustered => {
-                &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)]
-            }
-            Self::LightingMapsClustered | Self::SkinnedMapsClustered => {
-                &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)]
-            }
-            Self::Unlit
-            | Self::DepthOnly
-            | Self::DepthOnlySkinned
-            | Self::Skybox
-            | Self::DepthView => &[],
+        match self.variant().map(|v| (v.maps, v.shadows)) {
+            None => &[],
+            Some((false, false)) => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", false)],
+            Some((true, false)) => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
+            Some((false, true)) => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
+            Some((true, true)) => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
         }
     }
 
@@ -866,6 +881,40 @@ mod tests {
         for b in Builtin::ALL {
             assert_eq!(Builtin::from_name(b.name()), Some(b));
         }
+    }
+
+    #[test]
+    fn the_variant_table_is_in_builtin_order_and_round_trips() {
+        for (i, &(b, v, _)) in LIGHTING_VARIANTS.iter().enumerate() {
+            assert_eq!(b.index(), i, "{b:?}");
+            assert_eq!(b.variant(), Some(v));
+            assert_eq!(Builtin::of_variant(v), b);
+            assert!(
+                !v.clustered || v.shadows,
+                "{b:?}: clustered without shadows"
+            );
+        }
+        for b in &Builtin::ALL[LIGHTING_VARIANTS.len()..] {
+            assert_eq!(b.variant(), None, "{b:?}");
+        }
+        assert_eq!(Builtin::Lighting.skinned_variant(), Builtin::Skinned);
+        assert_eq!(
+            Builtin::DepthOnly.skinned_variant(),
+            Builtin::DepthOnlySkinned
+        );
+        assert_eq!(Builtin::Unlit.skinned_variant(), Builtin::Unlit);
+        assert_eq!(
+            Builtin::LightingMaps.clustered_variant(),
+            Builtin::LightingMapsClustered
+        );
+        assert_eq!(
+            Builtin::SkinnedShadows.clustered_variant(),
+            Builtin::SkinnedClustered
+        );
+        assert_eq!(Builtin::lighting(true, true), Builtin::LightingMapsShadows);
+        assert_eq!(Builtin::Skinned.interface().name, "lighting-skinned");
+        assert_eq!(Builtin::DepthOnlySkinned.skinned(), Some(true));
+        assert_eq!(Builtin::Skybox.constants(), &[]);
     }
 
     #[test]

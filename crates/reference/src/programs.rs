@@ -481,22 +481,23 @@ impl CpuProgram for DepthView {
 /// The CPU version of a built-in program.
 pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
     match program {
-        Builtin::Lighting | Builtin::LightingMaps => &Lighting,
-        // The clustered variants: the shadow variants, reading the grid
-        // when the draw hands it over (Resources::grid).
-        Builtin::LightingShadows
-        | Builtin::LightingMapsShadows
-        | Builtin::LightingClustered
-        | Builtin::LightingMapsClustered => &LightingShadows,
-        Builtin::Skinned | Builtin::SkinnedMaps => &Skinned { shadows: false },
-        Builtin::SkinnedShadows
-        | Builtin::SkinnedMapsShadows
-        | Builtin::SkinnedClustered
-        | Builtin::SkinnedMapsClustered => &Skinned { shadows: true },
-        Builtin::DepthView => &DepthView,
         Builtin::Unlit => &Unlit,
+        Builtin::DepthView => &DepthView,
         Builtin::DepthOnly => &DepthOnly,
         Builtin::DepthOnlySkinned => &DepthOnlySkinned,
         Builtin::Skybox => &Skybox,
+        // The lighting variants by their switches (the maps are branches on
+        // uniforms here; the clustered ones have the shadow maps, and read
+        // the grid when the draw hands it over: Resources::grid).
+        _ => {
+            let v = program.variant().unwrap_or_default();
+            debug_assert!(program.is_lighting(), "{program:?}");
+            match (v.skinned, v.shadows) {
+                (false, false) => &Lighting,
+                (false, true) => &LightingShadows,
+                (true, false) => &Skinned { shadows: false },
+                (true, true) => &Skinned { shadows: true },
+            }
+        }
     }
 }
