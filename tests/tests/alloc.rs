@@ -229,6 +229,23 @@ struct Steady {
     gl_world: World,
 }
 
+impl Steady {
+    /// Prints the counts for `scene` and asserts each is 0 (`what`: the
+    /// frame's kind, for the messages).
+    fn assert_none(&self, scene: &str, what: &str) {
+        println!(
+            "allocations over {MEASURED} frames of {scene}: core {}, wgpu recording {}, gl {}",
+            self.core, self.wgpu_record, self.gl
+        );
+        assert_eq!(self.core, 0, "core allocates per {what} frame");
+        assert_eq!(
+            self.wgpu_record, 0,
+            "the wgpu draw path allocates per {what} frame"
+        );
+        assert_eq!(self.gl, 0, "the GL draw path allocates per {what} frame");
+    }
+}
+
 fn steady_everywhere(make: impl Fn() -> World) -> Steady {
     let mut core_world = make();
     let mut null = farol_bench::NullRenderer::default();
@@ -270,20 +287,10 @@ fn steady_particle_frames_do_not_allocate() {
         "{} particles",
         live(&s.core_world)
     );
-    println!(
-        "allocations over {MEASURED} frames of p6 ({} live particles at the end): core {}, \
-         wgpu recording {}, gl {}",
-        live(&s.gl_world),
-        s.core,
-        s.wgpu_record,
-        s.gl
+    s.assert_none(
+        &format!("p6 ({} live particles at the end)", live(&s.gl_world)),
+        "particle",
     );
-    assert_eq!(s.core, 0, "core allocates per particle frame");
-    assert_eq!(
-        s.wgpu_record, 0,
-        "the wgpu draw path allocates per particle frame"
-    );
-    assert_eq!(s.gl, 0, "the GL draw path allocates per particle frame");
 }
 
 /// Practice 8's scene: a shadow pass into the depth map, then the camera
@@ -294,58 +301,21 @@ fn steady_shadow_frames_do_not_allocate() {
         practice_world("p8/p8.toml", 2.0, |f| f.world.shadow_map_size = Some(256))
     });
     assert!(s.core_world.shadow_map().is_some(), "the shadow pass ran");
-    println!(
-        "allocations over {MEASURED} frames of p8 (a shadow pass each): core {}, \
-         wgpu recording {}, gl {}",
-        s.core, s.wgpu_record, s.gl
-    );
-    assert_eq!(s.core, 0, "core allocates per shadow frame");
-    assert_eq!(
-        s.wgpu_record, 0,
-        "the wgpu draw path allocates per shadow frame"
-    );
-    assert_eq!(s.gl, 0, "the GL draw path allocates per shadow frame");
+    s.assert_none("p8 (a shadow pass each)", "shadow");
 }
 
 /// Practice 9's scene: the tentacle playing, its bones posed every frame.
 #[test]
 fn steady_skinned_frames_do_not_allocate() {
     let s = steady_everywhere(|| practice_world("p9/p9.toml", 1.0, |_| {}));
-    println!(
-        "allocations over {MEASURED} frames of p9 (five bones posed each): core {}, \
-         wgpu recording {}, gl {}",
-        s.core, s.wgpu_record, s.gl
-    );
-    assert_eq!(s.core, 0, "core allocates per skinned frame");
-    assert_eq!(
-        s.wgpu_record, 0,
-        "the wgpu draw path allocates per skinned frame"
-    );
-    assert_eq!(s.gl, 0, "the GL draw path allocates per skinned frame");
-}
-
-/// The many-lights scene at `count` lights (`farol demo lights`), 160 × 120.
-fn many_lights_world(count: usize) -> World {
-    let scene = farol_bench::practice5_scene().with_file_name("lights.toml");
-    let text =
-        farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
-    let mut file = farol_scene::SceneFile::parse(&text, &scene).unwrap();
-    file.render.size = [160, 120];
-    file.build(&scene, 1.0).unwrap().world
+    s.assert_none("p9 (five bones posed each)", "skinned");
 }
 
 #[test]
 fn steady_frames_at_1024_lights_do_not_allocate() {
-    let s = steady_everywhere(|| many_lights_world(1024));
-    println!(
-        "allocations over {MEASURED} frames of 1,024 ranged lights (a cluster grid \
-         built each): core {}, wgpu recording {}, gl {}",
-        s.core, s.wgpu_record, s.gl
+    let s = steady_everywhere(|| farol_bench::many_lights(1024, 160, 120, 1.0, "").unwrap());
+    s.assert_none(
+        "1,024 ranged lights (a cluster grid built each)",
+        "many-lights",
     );
-    assert_eq!(s.core, 0, "core allocates per many-lights frame");
-    assert_eq!(
-        s.wgpu_record, 0,
-        "the wgpu recording allocates per many-lights frame"
-    );
-    assert_eq!(s.gl, 0, "GL allocates per many-lights frame");
 }

@@ -24,13 +24,7 @@ use farol_core::{Builtin, ClusterSettings, MAX_LIGHTS, ProgramRef, World};
 /// The many-lights scene (`farol demo lights`) with `count` lights, `size`,
 /// and `extra` scene-file text appended (more lights).
 fn world(count: usize, size: [u32; 2], extra: &str) -> World {
-    let scene = farol_bench::practice5_scene().with_file_name("lights.toml");
-    let mut text =
-        farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
-    text += extra;
-    let mut file = farol_scene::SceneFile::parse(&text, &scene).unwrap();
-    file.render.size = size;
-    file.build(&scene, 0.7).unwrap().world
+    farol_bench::many_lights(count, size[0], size[1], 0.7, extra).unwrap()
 }
 
 const SPOTS: &str = "[[light]]\nkind = \"spot\"\nposition = [-1.5, 2.5, 1.0]\ndirection = [0.4, -1.0, -0.3]\n\

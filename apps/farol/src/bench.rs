@@ -19,6 +19,15 @@ fn ratio_of(a: Duration, b: Duration) -> f64 {
     a.as_secs_f64() / b.as_secs_f64()
 }
 
+/// A table cell: `t`'s median frame and its ratio to `base`'s.
+fn median_cell(t: &farol_bench::FrameTimes, base: &farol_bench::FrameTimes) -> String {
+    format!(
+        " {:.2} ms ({:.2}×) |",
+        ms(t.median()),
+        ratio_of(t.median(), base.median())
+    )
+}
+
 /// farol against the bare program on one backend: per-frame medians of each
 /// side (the mean over both creation orders), the ratio of medians in each
 /// order, and the mean ratio of 10th percentiles.
@@ -293,11 +302,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             for (i, t) in times.iter().enumerate() {
                 // The bulb's columns against the frame with the bulb unshadowed.
                 let base = if i < 3 { &times[0] } else { &times[3] };
-                print!(
-                    " {:.2} ms ({:.2}×) |",
-                    ms(t.median()),
-                    ratio_of(t.median(), base.median())
-                );
+                print!("{}", median_cell(t, base));
             }
             println!();
         }
@@ -360,11 +365,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
             print!("| {} |", backend.name());
             for t in &times {
-                print!(
-                    " {:.2} ms ({:.2}×) |",
-                    ms(t.median()),
-                    ratio_of(t.median(), times[0].median())
-                );
+                print!("{}", median_cell(t, &times[0]));
             }
             println!();
         }
@@ -399,11 +400,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
             print!("| {} |", backend.name());
             for t in &times {
-                print!(
-                    " {:.2} ms ({:.2}×) |",
-                    ms(t.median()),
-                    ratio_of(t.median(), times[0].median())
-                );
+                print!("{}", median_cell(t, &times[0]));
             }
             for n in [16, 1024] {
                 let mut fresh = with_ranged_lights(w, h, n)?;

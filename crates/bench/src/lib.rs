@@ -313,6 +313,20 @@ pub fn with_shell_lights(width: u32, height: u32, n: usize, ranged: bool) -> Res
     Ok(world)
 }
 
+/// The many-lights scene of `farol demo lights`
+/// ([`farol_scene::many_lights_text`]) with `count` lights and `extra`
+/// scene-file text appended, at `width × height`, advanced to `time`
+/// seconds.
+pub fn many_lights(count: usize, width: u32, height: u32, time: f32, extra: &str) -> Result<World> {
+    let scene = practice5_scene().with_file_name("lights.toml");
+    let mut text =
+        farol_scene::many_lights_text(count, "../data/bunny.msh.xml", "../data/cube.msh.xml");
+    text += extra;
+    let mut file = farol_scene::SceneFile::parse(&text, &scene)?;
+    file.render.size = [width, height];
+    Ok(file.build(&scene, time)?.world)
+}
+
 /// The median time of [`farol_core::LightGrid::build`] for the lights of
 /// `world` seen by its first camera, over `runs` builds after one.
 pub fn grid_build_time(world: &World, runs: u32) -> Result<Duration> {
