@@ -172,42 +172,32 @@ impl Light {
     /// attenuation; a spot's axis in eye space with its cone's cosines, and the
     /// range (0: none). `position` is the light entity's world position.
     pub fn eye_space(&self, position: Vec3, view: &Mat4) -> LightUniform {
-        let vector = match self.kind {
-            LightKind::Directional => *view * self.direction.extend(0.0),
-            LightKind::Point | LightKind::Spot => *view * position.extend(1.0),
-        };
-        // w comes out exactly 0 or 1 from an affine view matrix; pin it so the
-        // shader's `w == 1` test never sees rounding noise.
-        let w = match self.kind {
-            LightKind::Directional => 0.0,
-            LightKind::Point | LightKind::Spot => 1.0,
-        };
-        let (spot_direction, cos_outer, cos_inner) = match self.kind {
-            LightKind::Spot => (
-                (*view * self.direction.extend(0.0))
+        // w comes out exactly 0 or 1 from an affine view matrix; it is
+        // pinned so the shader's `w == 1` test never sees rounding noise.
+        let at = |v: Vec4, w: f32| (*view * v).truncate().extend(w);
+        let course = LightUniform::new(
+            match self.kind {
+                LightKind::Directional => at(self.direction.extend(0.0), 0.0),
+                LightKind::Point | LightKind::Spot => at(position.extend(1.0), 1.0),
+            },
+            self.color,
+            self.linear_attenuation,
+        );
+        match self.kind {
+            LightKind::Directional => course,
+            LightKind::Point => LightUniform {
+                range: self.range.unwrap_or(0.0),
+                ..course
+            },
+            LightKind::Spot => LightUniform {
+                range: self.range.unwrap_or(0.0),
+                spot_direction: at(self.direction.extend(0.0), 0.0)
                     .truncate()
                     .normalize_or_zero(),
-                cone_cos(self.outer_angle),
-                cone_cos(self.inner_angle),
-            ),
-            _ => (
-                Vec3::ZERO,
-                crate::lighting::NO_CONE,
-                crate::lighting::NO_CONE,
-            ),
-        };
-        LightUniform {
-            vector: Vec4::new(vector.x, vector.y, vector.z, w),
-            color: self.color,
-            linear_attenuation: self.linear_attenuation,
-            spot_direction,
-            range: match self.kind {
-                LightKind::Directional => 0.0,
-                _ => self.range.unwrap_or(0.0),
+                cos_outer: cone_cos(self.outer_angle),
+                cos_inner: cone_cos(self.inner_angle),
+                ..course
             },
-            cos_outer,
-            cos_inner,
-            pad: [0.0; 2],
         }
     }
 
