@@ -25,6 +25,8 @@ pub struct GpuBuffer {
     color_capacity: usize,
     /// Whether `vcolor` reads the colour buffer (else its generic white).
     colors_enabled: bool,
+    /// The [`Buffer::index_generation`] the index buffer holds.
+    index_generation: u64,
 }
 
 impl std::fmt::Debug for GpuBuffer {
@@ -102,6 +104,7 @@ impl GpuBuffer {
                 capacity,
                 color_capacity,
                 colors_enabled: buffer.colors().is_some(),
+                index_generation: buffer.index_generation(),
             };
             made.setup_attribs();
             made.gl.bind_vertex_array(None);
@@ -134,24 +137,25 @@ impl GpuBuffer {
         unsafe {
             let gl = &self.gl;
             gl.bind_vertex_array(Some(self.vao));
-            for (target, object, bytes, capacity, room) in [
-                (
-                    glow::ARRAY_BUFFER,
-                    self.vbo,
-                    vertices,
-                    &mut self.capacity.0,
-                    room.0,
-                ),
-                (
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.vbo));
+            write_growing(
+                gl,
+                glow::ARRAY_BUFFER,
+                vertices,
+                &mut self.capacity.0,
+                room.0,
+            )?;
+            // Indices a stream kept (its quads' pattern) are not sent again.
+            if self.index_generation != buffer.index_generation() {
+                gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(self.ibo));
+                write_growing(
+                    gl,
                     glow::ELEMENT_ARRAY_BUFFER,
-                    self.ibo,
                     indices,
                     &mut self.capacity.1,
                     room.1,
-                ),
-            ] {
-                gl.bind_buffer(target, Some(object));
-                write_growing(gl, target, bytes, capacity, room)?;
+                )?;
+                self.index_generation = buffer.index_generation();
             }
             // A rewrite drops tangents and bone influences.
             for (slot, b) in self.extra.iter_mut().enumerate().take(2) {

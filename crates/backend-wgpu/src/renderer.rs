@@ -37,6 +37,8 @@ struct GpuMesh {
     vertex_count: usize,
     indices: wgpu::Buffer,
     count: u32,
+    /// The [`Buffer::index_generation`] `indices` holds.
+    index_generation: u64,
 }
 
 struct DrawRecord {
@@ -1405,6 +1407,7 @@ fn upload_mesh(
             wgpu::BufferUsages::INDEX,
         ),
         count: buffer.indices().len() as u32,
+        index_generation: buffer.index_generation(),
     })
 }
 
@@ -1446,13 +1449,17 @@ fn rewrite_mesh(
         "farol vertices",
         wgpu::BufferUsages::VERTEX,
     );
-    write(
-        &mut gpu.indices,
-        bytemuck::cast_slice(buffer.indices()),
-        room(buffer.index_capacity() * size_of::<u32>()),
-        "farol indices",
-        wgpu::BufferUsages::INDEX,
-    );
+    // Indices a stream kept (its quads' pattern) are not sent again.
+    if gpu.index_generation != buffer.index_generation() {
+        write(
+            &mut gpu.indices,
+            bytemuck::cast_slice(buffer.indices()),
+            room(buffer.index_capacity() * size_of::<u32>()),
+            "farol indices",
+            wgpu::BufferUsages::INDEX,
+        );
+        gpu.index_generation = buffer.index_generation();
+    }
     // Colours stream as the vertices do; their GPU buffer is kept while a
     // rewrite has none (draws then read white).
     gpu.extra[2] = match buffer.colors().map(bytemuck::cast_slice::<_, u8>) {

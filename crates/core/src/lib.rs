@@ -63,7 +63,10 @@ pub use gpu_cache::GpuCache;
 pub use light::{Light, LightError, LightKind};
 pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};
-pub use mesh::{Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, Vertex, VertexSkin};
+pub use mesh::{
+    Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, StreamIndices, Vertex,
+    VertexSkin,
+};
 pub use particles::{Billboard, Emitter, EmitterError, Particle, Span};
 pub use program::{
     Attribute, Builtin, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind, VertexStream,

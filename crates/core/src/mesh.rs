@@ -104,6 +104,9 @@ pub struct Buffer {
     id: BufferId,
     /// Bumped by every rewrite.
     generation: u64,
+    /// The generation at which the indices last changed (a stream that
+    /// keeps its triangles' pattern keeps them: devices skip their upload).
+    index_generation: u64,
     /// Held only by this buffer: devices watch it (a `Weak`) to free their
     /// copy once the buffer is gone, without holding the buffer itself.
     alive: Arc<()>,
@@ -124,6 +127,7 @@ impl Clone for Buffer {
         Self {
             id: next_buffer_id(),
             generation: 0,
+            index_generation: 0,
             alive: Arc::new(()),
             bounds: self.bounds,
             vertices: self.vertices.clone(),
@@ -141,6 +145,7 @@ impl Default for Buffer {
         Self {
             id: next_buffer_id(),
             generation: 0,
+            index_generation: 0,
             alive: Arc::new(()),
             bounds: None,
             vertices: Vec::new(),
@@ -160,6 +165,7 @@ impl Buffer {
         Ok(Self {
             id: next_buffer_id(),
             generation: 0,
+            index_generation: 0,
             alive: Arc::new(()),
             bounds: bounds(vertices.iter().map(|v| v.position)),
             vertices,
@@ -293,31 +299,50 @@ impl Buffer {
         self.colors.clear();
         self.bounds = bounds(vertices.iter().map(|v| v.position));
         self.generation += 1;
+        self.index_generation = self.generation;
         Ok(())
     }
 
-    /// Rewrites the buffer in place through `fill`, which gets the vertex
-    /// and colour vectors emptied and the index vector as it was (a stream
-    /// whose triangles keep their pattern need not rewrite it), their
-    /// capacity kept (a steady stream allocates nothing), and fills them;
-    /// no colours means none. `fill` returns the box around the vertices it
-    /// wrote when it knows it (a writer that makes the corners knows their
-    /// box for less than a pass over them), or `None` to have it computed.
+    /// Rewrites the buffer in place through `fill`, which gets the vertex,
+    /// colour and index vectors as they were, their capacity kept (a steady
+    /// stream allocates nothing, and a writer that overwrites them in place
+    /// pays no clearing), and leaves them holding the new contents; no
+    /// colours means none. `fill` returns a box that holds every vertex it
+    /// wrote when it knows one (a writer that makes the corners knows their
+    /// box for less than a pass over them; it may be larger than the tight
+    /// box by rounding), or `None` to have it computed.
     /// Checked as [`Buffer::new`] and
     /// [`Buffer::with_colors`] check; on an error the buffer is left empty.
     /// Tangents and bone influences are dropped; the id stays and the
     /// generation moves on.
     pub fn rewrite_with(
         &mut self,
-        fill: impl FnOnce(&mut Vec<Vertex>, &mut Vec<Vec4>, &mut Vec<u32>) -> Option<(Vec3, Vec3)>,
+        fill: impl FnOnce(
+            &mut Vec<Vertex>,
+            &mut Vec<Vec4>,
+            &mut StreamIndices<'_>,
+        ) -> Option<(Vec3, Vec3)>,
     ) -> Result<(), BufferError> {
-        self.vertices.clear();
-        self.colors.clear();
         self.tangents = None;
         self.skin = None;
         self.generation += 1;
-        let known = fill(&mut self.vertices, &mut self.colors, &mut self.indices);
-        let checked = check_indices(&self.indices, self.vertices.len()).and_then(|()| {
+        let vertex_count = self.vertices.len();
+        let mut indices = StreamIndices {
+            indices: &mut self.indices,
+            changed: false,
+        };
+        let known = fill(&mut self.vertices, &mut self.colors, &mut indices);
+        let changed = indices.changed;
+        if changed {
+            self.index_generation = self.generation;
+        }
+        // Indices kept over as many vertices were checked when written.
+        let checked = if changed || self.vertices.len() != vertex_count {
+            check_indices(&self.indices, self.vertices.len())
+        } else {
+            Ok(())
+        };
+        let checked = checked.and_then(|()| {
             if self.colors.is_empty() {
                 Ok(())
             } else {
@@ -328,12 +353,18 @@ impl Buffer {
             self.vertices.clear();
             self.colors.clear();
             self.indices.clear();
+            self.index_generation = self.generation;
             self.bounds = None;
             return Err(e);
         }
         self.bounds = match known {
             Some(b) if !self.vertices.is_empty() => {
-                debug_assert_eq!(Some(b), bounds(self.vertices.iter().map(|v| v.position)));
+                debug_assert!(
+                    self.vertices
+                        .iter()
+                        .all(|v| v.position.cmpge(b.0).all() && v.position.cmple(b.1).all()),
+                    "the box given holds every vertex"
+                );
                 Some(b)
             }
             _ => bounds(self.vertices.iter().map(|v| v.position)),
@@ -363,6 +394,12 @@ impl Buffer {
     /// How many times the buffer has been rewritten ([`Buffer::rewrite`]).
     pub fn generation(&self) -> u64 {
         self.generation
+    }
+    /// The [`Buffer::generation`] at which the indices last changed: a
+    /// device whose copy of the indices is of this generation or later
+    /// need not upload them again.
+    pub fn index_generation(&self) -> u64 {
+        self.index_generation
     }
     /// Lives exactly as long as the buffer: what devices watch to free their copy.
     pub fn liveness(&self) -> std::sync::Weak<()> {
@@ -404,12 +441,39 @@ impl Buffer {
     }
 }
 
+/// The index vector [`Buffer::rewrite_with`] hands its writer: reading it
+/// costs nothing, and changing it ([`StreamIndices::get_mut`]) marks the
+/// indices rewritten, so they are checked again and devices upload them.
+#[derive(Debug)]
+pub struct StreamIndices<'a> {
+    indices: &'a mut Vec<u32>,
+    changed: bool,
+}
+
+impl StreamIndices<'_> {
+    /// The indices as they are (the last write's, until changed).
+    pub fn get(&self) -> &[u32] {
+        self.indices
+    }
+    /// The indices to change (with their capacity): marks them rewritten.
+    pub fn get_mut(&mut self) -> &mut Vec<u32> {
+        self.changed = true;
+        self.indices
+    }
+}
+
 /// Whole triangles, every index below `vertex_count`.
 fn check_indices(indices: &[u32], vertex_count: usize) -> Result<(), BufferError> {
     if !indices.len().is_multiple_of(3) {
         return Err(BufferError::NotTriangles {
             count: indices.len(),
         });
+    }
+    // The largest index first (a reduction that vectorizes): a stream of
+    // 60,000 indices is checked every frame.
+    let largest = indices.iter().copied().max().map_or(0, |i| i as usize);
+    if largest < vertex_count || indices.is_empty() {
+        return Ok(());
     }
     if let Some((position, &value)) = indices
         .iter()
@@ -555,6 +619,51 @@ mod tests {
 
     fn v(x: f32, y: f32, z: f32) -> Vertex {
         Vertex::new(Vec3::new(x, y, z), Vec2::ZERO, Vec3::Z)
+    }
+
+    #[test]
+    fn a_stream_that_keeps_its_indices_keeps_their_generation_and_is_still_checked() {
+        let mut b = Buffer::default();
+        let tri = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)];
+        b.rewrite_with(|vertices, _, indices| {
+            vertices.extend_from_slice(&tri);
+            indices.get_mut().extend_from_slice(&[0, 1, 2]);
+            None
+        })
+        .unwrap();
+        assert_eq!((b.generation(), b.index_generation()), (1, 1));
+        // The vectors come back as they were: overwrite in place, keep the indices.
+        b.rewrite_with(|vertices, _, indices| {
+            assert_eq!((vertices.len(), indices.get()), (3, &[0, 1, 2][..]));
+            vertices[1].position.x = 2.0;
+            None
+        })
+        .unwrap();
+        assert_eq!((b.generation(), b.index_generation()), (2, 1));
+        assert_eq!(b.bounds().unwrap().1.x, 2.0);
+        // Kept indices over fewer vertices are checked again: an error empties it.
+        let err = b.rewrite_with(|vertices, _, _| {
+            vertices.truncate(2);
+            None
+        });
+        assert_eq!(
+            err.unwrap_err(),
+            BufferError::IndexOutOfRange {
+                position: 2,
+                value: 2,
+                vertex_count: 2
+            }
+        );
+        assert!(b.indices().is_empty() && b.vertices().is_empty());
+        assert_eq!(b.index_generation(), 3);
+        // A box given by the writer stands (it may be wider than the tight one).
+        b.rewrite_with(|vertices, _, indices| {
+            vertices.extend_from_slice(&tri);
+            indices.get_mut().extend_from_slice(&[0, 1, 2]);
+            Some((Vec3::splat(-1.0), Vec3::splat(1.0)))
+        })
+        .unwrap();
+        assert_eq!(b.bounds(), Some((Vec3::splat(-1.0), Vec3::splat(1.0))));
     }
 
     #[test]

@@ -17,7 +17,7 @@
 
 use std::sync::{Arc, OnceLock};
 
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec3A, Vec4};
 
 use crate::material::Material;
 use crate::mesh::{Buffer, Vertex};
@@ -67,31 +67,36 @@ fn ordered_bits(x: f32) -> u32 {
 }
 
 /// Sorts `keys` by their upper 32 bits, keeping the order of equal ones (an
-/// LSD radix sort, a byte a pass; a pass whose byte is the same in every key
-/// is skipped). `scratch` is its second buffer, kept by the caller so a
-/// steady sort allocates nothing.
+/// LSD radix sort in three passes of 11, 11 and 10 bits, their counts taken
+/// in one read; a pass whose digit is the same in every key is skipped).
+/// `scratch` is its second buffer, kept by the caller so a steady sort
+/// allocates nothing.
 fn radix_sort_by_high_half(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
+    const BITS: u32 = 11;
+    const DIGITS: usize = 1 << BITS;
+    let digit = |k: u64, pass: u32| ((k >> (32 + BITS * pass)) as usize) & (DIGITS - 1);
+    let mut counts = [[0u32; DIGITS]; 3];
+    for &k in keys.iter() {
+        for (pass, c) in (0..).zip(counts.iter_mut()) {
+            c[digit(k, pass)] += 1;
+        }
+    }
     scratch.clear();
     scratch.resize(keys.len(), 0);
-    for pass in 0..4 {
-        let shift = 32 + 8 * pass;
-        let mut counts = [0usize; 256];
-        for &k in keys.iter() {
-            counts[((k >> shift) & 0xff) as usize] += 1;
-        }
-        if counts.contains(&keys.len()) {
+    for (pass, c) in (0..).zip(counts.iter_mut()) {
+        if c.iter().any(|&n| n as usize == keys.len()) {
             continue;
         }
         let mut at = 0;
-        for c in &mut counts {
-            let n = *c;
-            *c = at;
-            at += n;
+        for n in c.iter_mut() {
+            let here = *n;
+            *n = at;
+            at += here;
         }
         for &k in keys.iter() {
-            let b = ((k >> shift) & 0xff) as usize;
-            scratch[counts[b]] = k;
-            counts[b] += 1;
+            let d = digit(k, pass);
+            scratch[c[d] as usize] = k;
+            c[d] += 1;
         }
         std::mem::swap(keys, scratch);
     }
@@ -562,9 +567,12 @@ impl Emitter {
             self.streams.push(Arc::new(Buffer::default()));
         }
         self.order.clear();
-        // Sized for the pool, so the scratch and the stream never grow again.
+        self.scratch.clear();
+        // Both sized for the pool (the sort swaps them), so the keys, their
+        // scratch and the stream never grow again.
         let capacity = self.particles.capacity();
         self.order.reserve(capacity);
+        self.scratch.reserve(capacity);
         // Far first: eye space looks down −Z, so ascending z; equal depths
         // in creation order. One integer key a particle (the depth's bits,
         // ordered as the floats are, then the index): an unstable integer
@@ -590,16 +598,19 @@ impl Emitter {
         let normal = facing.z_axis.normalize_or(Vec3::Z);
         let n = order.len();
         let written = stream.rewrite_with(|vertices, colors, indices| {
-            vertices.reserve(4 * capacity);
-            colors.reserve(4 * capacity);
-            indices.reserve(6 * capacity);
-            // Written through whole-quad slices: no capacity check a vertex.
+            vertices.reserve((4 * capacity).saturating_sub(vertices.len()));
+            colors.reserve((4 * capacity).saturating_sub(colors.len()));
+            // Last frame's vectors, overwritten in place: only a grown part
+            // is filled first, and whole-quad slices spare a capacity check
+            // a vertex.
             vertices.resize(4 * n, Vertex::default());
             colors.resize(4 * n, Vec4::ZERO);
             let quads = vertices.chunks_exact_mut(4).zip(colors.chunks_exact_mut(4));
             // The box around the corners, gathered as they are written (no
-            // second pass over the stream).
-            let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+            // second pass over the stream): a quad's corners lie within its
+            // centre ± half the sum of its axes' magnitudes, a few ulps
+            // wider than the corners' own box at most.
+            let (mut lo, mut hi) = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
             for ((quad, color), &key) in quads.zip(order) {
                 let p = &particles[(key & 0xffff_ffff) as usize];
                 let (s, c) = p.spin.to_radians().sin_cos();
@@ -609,21 +620,25 @@ impl Emitter {
                     *v = Vertex::new(p.position + x * corner.x + y * corner.y, uv, normal);
                 }
                 color.fill(p.color);
-                for v in quad.iter() {
-                    lo = lo.min(v.position);
-                    hi = hi.max(v.position);
-                }
+                let centre = Vec3A::from(p.position);
+                let reach = (Vec3A::from(x).abs() + Vec3A::from(y).abs()) * 0.5;
+                lo = lo.min(centre - reach);
+                hi = hi.max(centre + reach);
             }
             // Two triangles a quad, the same pattern every frame: rewritten
             // only when the count changes.
-            if indices.len() != 6 * n {
+            if indices.get().len() != 6 * n {
+                let indices = indices.get_mut();
+                indices.reserve((6 * capacity).saturating_sub(indices.len()));
                 indices.clear();
                 for q in 0..n as u32 {
                     let f = 4 * q;
                     indices.extend_from_slice(&QUAD_INDICES.map(|i| f + i));
                 }
             }
-            Some((lo, hi))
+            // Widened by the sums' rounding: the box must hold every corner.
+            let slack = (hi - lo).abs().max(lo.abs()).max(hi.abs()) * (4.0 * f32::EPSILON);
+            Some(((lo - slack).into(), (hi + slack).into()))
         });
         // Quads of whole triangles with one colour a vertex: always valid.
         written.ok()?;
