@@ -66,6 +66,47 @@ fn ordered_bits(x: f32) -> u32 {
     }
 }
 
+/// `(sin, cos)` of an angle in degrees, written out so that a stream is
+/// the same bits whatever the platform's `libm`, and exact at every
+/// multiple of 90° (where `to_radians().sin_cos()` gives 1e-8 for 0): the
+/// angle is reduced to its nearest multiple of 90° in degrees, and Cephes's
+/// minimax polynomials (`sinf`, `cosf`) take the rest, within ±45°, to
+/// about 1 ulp. Cheaper than the library's call, and the stream makes one a
+/// particle a frame.
+pub fn sin_cos_degrees(degrees: f32) -> (f32, f32) {
+    let turns = degrees * (1.0 / 90.0);
+    if !(turns.abs() < 4_194_304.0) {
+        // Past 2²² quarter turns (or NaN) the float holds no fraction of one.
+        return degrees.to_radians().sin_cos();
+    }
+    // Rounded to the nearest quarter turn by adding 1.5·2²³, whose float
+    // keeps no fraction (baseline x86-64 has no rounding instruction; a
+    // `round` call costs more than the polynomials), the quarter's count
+    // left in the low bits.
+    const SHIFT: f32 = 12_582_912.0;
+    let shifted = turns + SHIFT;
+    let quarter = shifted - SHIFT;
+    let k = shifted.to_bits() & 3;
+    let x = (degrees - quarter * 90.0) * (std::f32::consts::PI / 180.0);
+    let z = x * x;
+    let sin = x + x * z * (-1.666_665_5e-1 + z * (8.332_161e-3 + z * -1.951_529_6e-4));
+    let cos = 1.0 - 0.5 * z + z * z * (4.166_664_6e-2 + z * (-1.388_731_6e-3 + z * 2.443_315_7e-5));
+    // The quarter turns, without a branch (random spins would mispredict
+    // one): odd ones swap sine and cosine, and the sign bits follow.
+    let (a, b) = if k & 1 == 0 { (sin, cos) } else { (cos, sin) };
+    (
+        f32::from_bits(a.to_bits() ^ ((k & 2) << 30)),
+        f32::from_bits(b.to_bits() ^ (((k + 1) & 2) << 30)),
+    )
+}
+
+/// A turn of `degrees` about Z, through [`sin_cos_degrees`] (a billboard
+/// and a particle at the same spin turn by the same bits).
+fn rotation_z_degrees(degrees: f32) -> Mat3 {
+    let (s, c) = sin_cos_degrees(degrees);
+    Mat3::from_cols(Vec3::new(c, s, 0.0), Vec3::new(-s, c, 0.0), Vec3::Z)
+}
+
 /// Sorts `keys` by their upper 32 bits, keeping the order of equal ones (an
 /// LSD radix sort in three passes of 11, 11 and 10 bits, their counts taken
 /// in one read; a pass whose digit is the same in every key is skipped).
@@ -111,7 +152,7 @@ pub fn billboard_matrix(view: &Mat4, position: Vec3, spin: f32, size: Vec2, scal
     let facing = Mat3::from_mat4(*view).transpose();
     Mat4::from_translation(position)
         * Mat4::from_mat3(facing)
-        * Mat4::from_rotation_z(spin.to_radians())
+        * Mat4::from_mat3(rotation_z_degrees(spin))
         * Mat4::from_scale(Vec3::new(size.x * scale.x, size.y * scale.y, scale.z))
 }
 
@@ -613,7 +654,7 @@ impl Emitter {
             let (mut lo, mut hi) = (Vec3A::INFINITY, Vec3A::NEG_INFINITY);
             for ((quad, color), &key) in quads.zip(order) {
                 let p = &particles[(key & 0xffff_ffff) as usize];
-                let (s, c) = p.spin.to_radians().sin_cos();
+                let (s, c) = sin_cos_degrees(p.spin);
                 let x = (right * c + up * s) * p.size.x;
                 let y = (up * c - right * s) * p.size.y;
                 for (v, (corner, uv)) in quad.iter_mut().zip(CORNERS) {
@@ -670,6 +711,28 @@ mod tests {
             .unwrap();
         e.set_seed(11);
         e
+    }
+
+    #[test]
+    fn sines_and_cosines_of_degrees_are_within_two_ulps_and_exact_on_the_axes() {
+        let ulp = |x: f32| (x.abs().max(f32::MIN_POSITIVE)).to_bits();
+        let mut worst = 0.0f64;
+        for i in -200_000..=200_000 {
+            let d = i as f32 * 0.0137;
+            let (s, c) = sin_cos_degrees(d);
+            let r = f64::from(d).to_radians();
+            for (got, want) in [(s, r.sin()), (c, r.cos())] {
+                // Against the f64 value, in units of the f32 result's ulp
+                // (absolute near zero, where the angle's own rounding rules).
+                let unit = f64::from(f32::from_bits(ulp(want as f32) + 1) - want.abs() as f32);
+                worst = worst.max((f64::from(got) - want).abs() / unit.max(1e-9));
+            }
+        }
+        assert!(worst <= 2.0, "worst {worst} ulps");
+        for q in -8i32..=8 {
+            let want = [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0)][q.rem_euclid(4) as usize];
+            assert_eq!(sin_cos_degrees(90.0 * q as f32), want, "{q} quarter turns");
+        }
     }
 
     #[test]
