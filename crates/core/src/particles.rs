@@ -75,7 +75,7 @@ fn ordered_bits(x: f32) -> u32 {
 /// particle a frame.
 pub fn sin_cos_degrees(degrees: f32) -> (f32, f32) {
     let turns = degrees * (1.0 / 90.0);
-    if !(turns.abs() < 4_194_304.0) {
+    if turns.is_nan() || turns.abs() >= 4_194_304.0 {
         // Past 2²² quarter turns (or NaN) the float holds no fraction of one.
         return degrees.to_radians().sin_cos();
     }
