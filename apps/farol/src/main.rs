@@ -42,6 +42,13 @@ struct ShowArgs {
     /// Headless output: a .png (the last frame) or a .gif (every frame).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Where F12 writes a window's screenshots (PNG, the frame without the
+    /// lab's panel).
+    #[arg(long, default_value = ".")]
+    screenshot_dir: PathBuf,
+    /// Open the window with the lab's panel shown (Tab or F1 toggles it).
+    #[arg(long)]
+    lab: bool,
 }
 
 fn parse_time(s: &str) -> Result<f32, String> {
@@ -87,6 +94,8 @@ impl ShowArgs {
             default_out: PathBuf::from(default_out),
             headlight,
             still,
+            screenshot_dir: self.screenshot_dir.clone(),
+            lab: self.lab,
         }
     }
 }
@@ -98,7 +107,8 @@ enum Command {
     /// refraction and a normal map; p8, shadows under a turning sun; p9, a
     /// skinned tentacle; lights, `--count` ranged lights over a floor of
     /// bunnies (mouse: left-drag orbit, right-drag pan, wheel zoom;
-    /// keys: 1/2 toggle the lights, m shows the shadow map, p pauses the
+    /// keys: Tab or F1 shows the lab's panel, F12 writes a screenshot, 1/2 toggle
+    /// the lights, m shows the shadow map, p pauses the
     /// skeletons, . steps one frame and b shows the bones, space pauses, Esc
     /// quits).
     Demo {

@@ -51,6 +51,10 @@ pub struct ViewOptions {
     /// Nothing in the world moves by itself (`farol view`): a headless PNG
     /// then takes one frame, not the GIF's default count.
     pub still: bool,
+    /// Where F12 writes its screenshots.
+    pub screenshot_dir: PathBuf,
+    /// Open with the lab's panel shown.
+    pub lab: bool,
 }
 
 /// An orbit/zoom/pan camera around a target.
@@ -269,6 +273,12 @@ struct ViewerApp {
     drawn: u32,
     title_clock: (Instant, u32),
     outcome: Option<Result<()>>,
+    /// The lab's panel (Tab or F1), where the window could make one.
+    overlay: Option<farol_lab::window::Overlay>,
+    /// F12 was pressed: the next frame is written to a PNG, without the panel.
+    screenshot: bool,
+    /// The last frame's time, milliseconds (the panel's plot).
+    frame_ms: f32,
 }
 
 #[cfg(any(feature = "gl", feature = "wgpu"))]
@@ -287,6 +297,9 @@ impl ViewerApp {
             drawn: 0,
             title_clock: (Instant::now(), 0),
             outcome: None,
+            overlay: None,
+            screenshot: false,
+            frame_ms: 0.0,
         }
     }
 
@@ -301,6 +314,9 @@ impl ViewerApp {
                 let ctx = farol_gl::GlWindowContext::new(event_loop, attributes)?;
                 let mut renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
                 renderer.watch_resets(ctx.reset_watch());
+                self.overlay = farol_lab::window::Overlay::gl(&ctx)
+                    .map_err(|e| log::warn!("{e}; the window has no lab panel"))
+                    .ok();
                 WindowBackend::Gl(ctx, renderer)
             }
             #[cfg(feature = "wgpu")]
@@ -309,10 +325,14 @@ impl ViewerApp {
                 let window = Arc::new(event_loop.create_window(attributes)?);
                 let surface = farol_wgpu::window::WgpuWindow::new(window, choice)?;
                 let renderer = farol_wgpu::WgpuRenderer::new(&surface.gpu)?;
+                self.overlay = Some(farol_lab::window::Overlay::wgpu(&surface));
                 WindowBackend::Wgpu(surface, renderer)
             }
             other => anyhow::bail!("the {} backend has no window; use --headless", other.name()),
         };
+        if let Some(o) = self.overlay.as_mut() {
+            o.lab.set_visible(self.options.lab);
+        }
         backend.window().request_redraw();
         self.backend = Some(backend);
         self.last = Instant::now();
@@ -352,23 +372,51 @@ impl ViewerApp {
         if self.options.headlight {
             follow_headlight(&mut self.world);
         }
+        if let Some(overlay) = self.overlay.as_mut() {
+            overlay.run(backend.window(), &mut self.world, self.frame_ms);
+        }
+        let capture = std::mem::take(&mut self.screenshot);
+        let mut shot = None;
         match backend {
             #[cfg(feature = "gl")]
             WindowBackend::Gl(ctx, renderer) => {
                 if size.width > 0 && size.height > 0 {
                     ctx.bind();
                     renderer.render_bound(&mut self.world, size.height)?;
+                    if capture {
+                        shot = Some(ctx.screenshot());
+                    }
+                    if let Some(overlay) = self.overlay.as_mut() {
+                        overlay.paint_gl([size.width, size.height]);
+                    }
                     ctx.swap_buffers()?;
                     self.drawn += 1;
                 }
             }
             #[cfg(feature = "wgpu")]
             WindowBackend::Wgpu(surface, renderer) => {
-                if surface.render(renderer, &mut self.world)? {
+                let overlay = &mut self.overlay;
+                let drawn = surface.render_overlaid(
+                    renderer,
+                    &mut self.world,
+                    if capture {
+                        farol_wgpu::window::Capture::Frame
+                    } else {
+                        farol_wgpu::window::Capture::No
+                    },
+                    &mut |gpu, view, size| {
+                        if let Some(o) = overlay.as_mut() {
+                            o.paint_wgpu(gpu, view, size);
+                        }
+                    },
+                )?;
+                if let Some(image) = drawn {
                     self.drawn += 1;
+                    shot = capture.then_some(image);
                 }
             }
         }
+        self.frame_ms = now.elapsed().as_secs_f32() * 1000.0;
         self.frames += 1;
         let (since, count) = self.title_clock;
         if now.duration_since(since).as_secs_f32() > 0.5 {
@@ -382,12 +430,42 @@ impl ViewerApp {
             ));
             self.title_clock = (now, self.frames);
         }
+        if let Some(image) = shot {
+            self.save_screenshot(&image);
+        }
         Ok(self.options.frames.is_some_and(|n| self.frames >= n))
+    }
+
+    /// Writes a frame (without the panel) to a new PNG in the working
+    /// directory; its path, or why it could not be written, goes to the
+    /// console and the panel's message line.
+    fn save_screenshot(&mut self, image: &image::RgbaImage) {
+        let stamp = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        let path = self
+            .options
+            .screenshot_dir
+            .join(format!("farol-{stamp}-{}.png", self.frames));
+        let message = match image.save(&path) {
+            Ok(()) => format!("screenshot: {}", path.display()),
+            Err(e) => format!("cannot write the screenshot {}: {e}", path.display()),
+        };
+        println!("farol: {message}");
+        if let Some(o) = self.overlay.as_mut() {
+            o.lab.set_message(Some(message));
+        }
     }
 
     fn key(&mut self, event_loop: &ActiveEventLoop, key: &Key) {
         match key {
             Key::Named(NamedKey::Escape) => event_loop.exit(),
+            Key::Named(NamedKey::Tab | NamedKey::F1) => {
+                if let Some(o) = self.overlay.as_mut() {
+                    o.lab.toggle();
+                }
+            }
+            Key::Named(NamedKey::F12) => self.screenshot = true,
             Key::Named(NamedKey::Space) => self.paused = !self.paused,
             Key::Character(c) if c.as_str() == "m" => {
                 let show = !self.world.show_depth_map();
@@ -451,6 +529,23 @@ impl ApplicationHandler for ViewerApp {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        // The panel, while it shows, takes the input over it (F1, F12 and
+        // the window's own events still reach the viewer).
+        let panel_took = match (&mut self.overlay, &self.backend) {
+            (Some(o), Some(b)) => o.on_event(b.window(), &event),
+            _ => false,
+        };
+        let always = matches!(
+            &event,
+            WindowEvent::CloseRequested | WindowEvent::Resized(_) | WindowEvent::RedrawRequested
+        ) || matches!(
+            &event,
+            WindowEvent::KeyboardInput { event, .. }
+                if matches!(event.logical_key, Key::Named(NamedKey::F1 | NamedKey::F12))
+        );
+        if panel_took && !always {
+            return;
+        }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => match &mut self.backend {

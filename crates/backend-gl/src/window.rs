@@ -110,6 +110,13 @@ impl GlWindowContext {
         self.reset
     }
 
+    /// The address of GL function `name` in this context's display: the
+    /// loader for a second function table on the same context (the lab's
+    /// panel paints through `egui_glow`, which is on another glow version).
+    pub fn get_proc_address(&self, name: &std::ffi::CStr) -> *const std::ffi::c_void {
+        self.context.display().get_proc_address(name)
+    }
+
     /// Follows a window resize; a 0 × 0 (minimized) size is ignored.
     pub fn resize(&self, width: u32, height: u32) {
         if width > 0 && height > 0 {

@@ -43,6 +43,9 @@ pub use program::{PipelineStates, WgpuProgram};
 pub use renderer::{WgpuRenderer, builtin_file, builtin_source};
 pub use target::OffscreenTarget;
 pub use texture::load_image;
+/// The wgpu this backend is built on (for code that draws beside it, such as
+/// the lab's panel).
+pub use wgpu;
 
 /// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`, its `#if
 /// FAROL_SKINNING` lines unresolved ([`builtin_source`] gives a variant's

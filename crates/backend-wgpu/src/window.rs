@@ -9,6 +9,21 @@ use crate::error::WgpuError;
 use crate::renderer::WgpuRenderer;
 use crate::target::depth_view;
 
+/// What draws over a frame before it is presented: it gets the device,
+/// the frame's view and its size in pixels, and submits its own commands.
+pub type OverlayFn<'a> = dyn FnMut(&Gpu, &wgpu::TextureView, [u32; 2]) + 'a;
+
+/// What a frame drawn with an overlay reads back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Capture {
+    /// Nothing.
+    No,
+    /// The frame as farol drew it, without the overlay (a screenshot).
+    Frame,
+    /// What the window shows: the frame with the overlay over it.
+    Shown,
+}
+
 /// A window, its surface and the device that presents to it.
 ///
 /// The surface format is a non-sRGB one where the adapter offers it (then the
@@ -110,7 +125,34 @@ impl WgpuWindow {
         renderer: &mut WgpuRenderer,
         world: &mut farol_core::World,
     ) -> Result<bool, WgpuError> {
-        Ok(self.render_frame(renderer, world, false)?.is_some())
+        Ok(self
+            .render_frame(renderer, world, Capture::No, None)?
+            .is_some())
+    }
+
+    /// Renders one frame of `world`, then lets `overlay` draw over it (the
+    /// lab's panel: it gets the device, the frame's view and its size in
+    /// pixels, and submits its own commands), and presents it; `capture`
+    /// says what comes back (an empty image for [`Capture::No`]). `Ok(None)`
+    /// when nothing was drawn (as [`WgpuWindow::render`]).
+    pub fn render_overlaid(
+        &mut self,
+        renderer: &mut WgpuRenderer,
+        world: &mut farol_core::World,
+        capture: Capture,
+        overlay: &mut OverlayFn<'_>,
+    ) -> Result<Option<image::RgbaImage>, WgpuError> {
+        if capture != Capture::No && !self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
+            let shot = if capture == Capture::Shown {
+                self.capture_offscreen(renderer, world, Some(&mut *overlay))?
+            } else {
+                self.capture_offscreen(renderer, world, None)?
+            };
+            return Ok(self
+                .render_frame(renderer, world, Capture::No, Some(overlay))?
+                .map(|_| shot));
+        }
+        self.render_frame(renderer, world, capture, Some(overlay))
     }
 
     /// Renders one frame like [`WgpuWindow::render`] and returns what it
@@ -127,8 +169,23 @@ impl WgpuWindow {
         world: &mut farol_core::World,
     ) -> Result<Option<image::RgbaImage>, WgpuError> {
         if self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
-            return self.render_frame(renderer, world, true);
+            return self.render_frame(renderer, world, Capture::Frame, None);
         }
+        let shot = self.capture_offscreen(renderer, world, None)?;
+        Ok(self
+            .render_frame(renderer, world, Capture::No, None)?
+            .map(|_| shot))
+    }
+
+    /// The frame drawn into a texture of the surface's format and size, the
+    /// overlay over it if given, and read back (for surfaces that cannot be
+    /// copied from).
+    fn capture_offscreen(
+        &mut self,
+        renderer: &mut WgpuRenderer,
+        world: &mut farol_core::World,
+        overlay: Option<&mut OverlayFn<'_>>,
+    ) -> Result<image::RgbaImage, WgpuError> {
         let (w, h) = (self.config.width, self.config.height);
         let texture = self.gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("farol window capture"),
@@ -146,8 +203,10 @@ impl WgpuWindow {
         });
         let view = texture.create_view(&Default::default());
         renderer.render_to_view(world, &view, &self.depth, self.config.format)?;
-        let shot = self.read(&texture)?;
-        Ok(self.render_frame(renderer, world, false)?.map(|_| shot))
+        if let Some(overlay) = overlay {
+            overlay(&self.gpu, &view, [w, h]);
+        }
+        self.read(&texture)
     }
 
     /// A colour texture of the surface's format, as RGBA.
@@ -165,13 +224,15 @@ impl WgpuWindow {
         Ok(img)
     }
 
-    /// Renders and presents one frame: `None` when none could be drawn, else
-    /// the frame's pixels if `capture` (an empty image otherwise).
+    /// Renders and presents one frame, `overlay` drawn over it before it is
+    /// presented: `None` when none could be drawn, else what `capture` asks
+    /// for (an empty image for [`Capture::No`]).
     fn render_frame(
         &mut self,
         renderer: &mut WgpuRenderer,
         world: &mut farol_core::World,
-        capture: bool,
+        capture: Capture,
+        overlay: Option<&mut OverlayFn<'_>>,
     ) -> Result<Option<image::RgbaImage>, WgpuError> {
         let size = self.window.inner_size();
         if size.width == 0 || size.height == 0 {
@@ -188,11 +249,17 @@ impl WgpuWindow {
         };
         let view = frame.texture.create_view(&Default::default());
         renderer.render_to_view(world, &view, &self.depth, self.config.format)?;
-        let shot = if capture {
+        let mut shot = if capture == Capture::Frame {
             self.read(&frame.texture)?
         } else {
             image::RgbaImage::new(0, 0)
         };
+        if let Some(overlay) = overlay {
+            overlay(&self.gpu, &view, [self.config.width, self.config.height]);
+        }
+        if capture == Capture::Shown {
+            shot = self.read(&frame.texture)?;
+        }
         self.window.pre_present_notify();
         self.gpu.queue.present(frame);
         self.gpu.check()?;

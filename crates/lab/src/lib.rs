@@ -1,0 +1,820 @@
+//! farol lab: an egui panel that edits a [`World`] while it draws.
+//!
+//! The panel is backend-agnostic: [`Lab::ui`] builds it with egui and
+//! writes the edits straight into the world, and the window (GL or wgpu)
+//! paints egui's output over its frame. Every edit goes through one
+//! [`Edit`] and [`Lab::apply`], so a script (or a test) changes the world
+//! exactly as the widgets do.
+//!
+//! What it shows: the world's ambient; each light (kind, on/off, colour,
+//! linear attenuation, direction or position, range and cone); each model
+//! part's material (colour, shininess, blend mode, lighting, culling, depth
+//! write, texture on/off); the camera's field of view and planes; the later
+//! practices' knobs (emission, shadows with their bias and filtering,
+//! animation play/pause and frame); and a plot of the last
+//! [`FRAME_HISTORY`] frame times.
+
+use std::collections::HashMap;
+
+#[cfg(any(feature = "gl", feature = "wgpu"))]
+pub mod window;
+
+use egui::{Color32, DragValue, Pos2, Stroke, Ui};
+use farol_core::glam::{Vec3, Vec4};
+use farol_core::{BlendMode, EntityId, LightKind, Projection, TextureSource, World};
+
+/// Frames the frame-time plot keeps.
+pub const FRAME_HISTORY: usize = 300;
+
+/// The last [`FRAME_HISTORY`] frame times, in milliseconds: a ring, so a
+/// frame's record allocates nothing.
+#[derive(Debug, Clone)]
+pub struct FrameTimes {
+    ms: [f32; FRAME_HISTORY],
+    next: usize,
+    len: usize,
+}
+
+impl Default for FrameTimes {
+    fn default() -> Self {
+        Self {
+            ms: [0.0; FRAME_HISTORY],
+            next: 0,
+            len: 0,
+        }
+    }
+}
+
+impl FrameTimes {
+    /// Records one frame's time.
+    pub fn push(&mut self, ms: f32) {
+        self.ms[self.next] = ms;
+        self.next = (self.next + 1) % FRAME_HISTORY;
+        self.len = (self.len + 1).min(FRAME_HISTORY);
+    }
+    /// The recorded times, oldest first.
+    pub fn iter(&self) -> impl Iterator<Item = f32> + '_ {
+        let start = (self.next + FRAME_HISTORY - self.len) % FRAME_HISTORY;
+        (0..self.len).map(move |i| self.ms[(start + i) % FRAME_HISTORY])
+    }
+    /// How many are recorded.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+    /// Whether none is.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    /// The mean of the recorded times (0 with none).
+    pub fn mean(&self) -> f32 {
+        if self.len == 0 {
+            0.0
+        } else {
+            self.iter().sum::<f32>() / self.len as f32
+        }
+    }
+}
+
+/// One change the panel makes to a world.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Edit {
+    /// The world's ambient colour.
+    Ambient(Vec3),
+    /// A light on or off.
+    LightEnabled(EntityId, bool),
+    /// A light's colour.
+    LightColor(EntityId, Vec3),
+    /// A light's linear attenuation (not negative).
+    LightAttenuation(EntityId, f32),
+    /// A directional or spot light's direction (not zero).
+    LightDirection(EntityId, Vec3),
+    /// A point or spot light's position (its entity's).
+    LightPosition(EntityId, Vec3),
+    /// A model part's colour (RGBA).
+    MaterialColor(EntityId, usize, Vec4),
+    /// A model part's shininess.
+    MaterialShininess(EntityId, usize, u8),
+    /// A model part's blend mode.
+    MaterialBlend(EntityId, usize, BlendMode),
+    /// A model part lit or unlit.
+    MaterialLighting(EntityId, usize, bool),
+    /// A model part's back-face culling.
+    MaterialCulling(EntityId, usize, bool),
+    /// A model part's depth writes.
+    MaterialDepthWrite(EntityId, usize, bool),
+    /// A model part's colour texture shown or left out (kept to show again).
+    MaterialTexture(EntityId, usize, bool),
+    /// The first camera's vertical field of view, degrees (1 to 179).
+    CameraFov(f32),
+    /// The first camera's near and far planes (0 < near < far).
+    CameraPlanes(f32, f32),
+    /// An emitter emitting or not.
+    Emitting(EntityId, bool),
+    /// Shadows on or off.
+    Shadows(bool),
+    /// The shadow map's constant and slope biases.
+    ShadowBias(f32, f32),
+    /// The shadow map's percentage-closer filter radius, texels.
+    ShadowFilter(u32),
+    /// A skinned model's animation playing or paused.
+    Animate(EntityId, bool),
+    /// A skinned model's frame (paused).
+    AnimationFrame(EntityId, f32),
+}
+
+/// The panel: whether it shows, the frame times it plots, the textures it
+/// took off materials (to give back), and a message line (a shader error,
+/// a screenshot's path).
+#[derive(Debug, Default)]
+pub struct Lab {
+    visible: bool,
+    times: FrameTimes,
+    hidden_textures: HashMap<(EntityId, usize), TextureSource>,
+    message: Option<String>,
+}
+
+impl Lab {
+    /// A hidden panel.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Whether the panel shows.
+    pub fn visible(&self) -> bool {
+        self.visible
+    }
+    /// Shows or hides it.
+    pub fn set_visible(&mut self, visible: bool) {
+        self.visible = visible;
+    }
+    /// Shows it if hidden, hides it if shown.
+    pub fn toggle(&mut self) {
+        self.visible = !self.visible;
+    }
+    /// Records a frame's time for the plot.
+    pub fn record_frame(&mut self, ms: f32) {
+        self.times.push(ms);
+    }
+    /// The recorded frame times.
+    pub fn frame_times(&self) -> &FrameTimes {
+        &self.times
+    }
+    /// Sets the message line (`None` clears it).
+    pub fn set_message(&mut self, message: Option<String>) {
+        self.message = message;
+    }
+    /// The message line.
+    pub fn message(&self) -> Option<&str> {
+        self.message.as_deref()
+    }
+
+    /// Applies one edit to `world`; an edit naming an entity that is not
+    /// there (or not of that kind), or a value out of its range, changes
+    /// nothing and returns `false`.
+    pub fn apply(&mut self, world: &mut World, edit: &Edit) -> bool {
+        match *edit {
+            Edit::Ambient(a) => {
+                world.set_ambient(a.max(Vec3::ZERO));
+                true
+            }
+            Edit::LightEnabled(id, on) => light(world, id, |l| l.enabled = on),
+            Edit::LightColor(id, c) => light(world, id, |l| l.color = c.max(Vec3::ZERO)),
+            Edit::LightAttenuation(id, a) if a >= 0.0 && a.is_finite() => {
+                light(world, id, |l| l.linear_attenuation = a)
+            }
+            Edit::LightDirection(id, d) if d.length_squared() > 0.0 && d.is_finite() => {
+                light(world, id, |l| l.direction = d)
+            }
+            Edit::LightPosition(id, p) if p.is_finite() => {
+                match world.get_mut(id).filter(|e| e.as_light().is_some()) {
+                    Some(e) => {
+                        e.transform.position = p;
+                        true
+                    }
+                    None => false,
+                }
+            }
+            Edit::MaterialColor(id, part, c) => material(world, id, part, |m| m.set_color(c)),
+            Edit::MaterialShininess(id, part, s) => {
+                material(world, id, part, |m| m.set_shininess(s))
+            }
+            Edit::MaterialBlend(id, part, b) => material(world, id, part, |m| m.set_blend(b)),
+            Edit::MaterialLighting(id, part, on) => {
+                material(world, id, part, |m| m.set_lighting(on))
+            }
+            Edit::MaterialCulling(id, part, on) => material(world, id, part, |m| m.set_culling(on)),
+            Edit::MaterialDepthWrite(id, part, on) => {
+                material(world, id, part, |m| m.set_depth_write(on))
+            }
+            Edit::MaterialTexture(id, part, on) => {
+                let hidden = &mut self.hidden_textures;
+                material(world, id, part, |m| {
+                    if on {
+                        if let Some(t) = hidden.remove(&(id, part)) {
+                            m.set_texture(Some(t));
+                        }
+                    } else if let Some(t) = m.texture().cloned() {
+                        hidden.insert((id, part), t);
+                        m.set_texture(None);
+                    }
+                })
+            }
+            Edit::CameraFov(fov) if (1.0..=179.0).contains(&fov) => camera(world, |p| {
+                if let Projection::Perspective { fov_y_degrees, .. } = p {
+                    *fov_y_degrees = fov;
+                }
+            }),
+            Edit::CameraPlanes(n, f) if n > 0.0 && f > n && f.is_finite() => camera(world, |p| {
+                if let Projection::Perspective { near, far, .. } = p {
+                    (*near, *far) = (n, f);
+                }
+            }),
+            Edit::Emitting(id, on) => match world.get_mut(id).and_then(|e| e.as_emitter_mut()) {
+                Some(e) => {
+                    e.emit(on);
+                    true
+                }
+                None => false,
+            },
+            Edit::Shadows(on) => {
+                world.set_shadows(on);
+                true
+            }
+            Edit::ShadowBias(bias, slope) => {
+                let mut s = world.shadow_settings();
+                (s.bias, s.slope_bias) = (bias, slope);
+                world.set_shadow_settings(s).is_ok()
+            }
+            Edit::ShadowFilter(pcf) => {
+                let mut s = world.shadow_settings();
+                s.pcf = pcf;
+                world.set_shadow_settings(s).is_ok()
+            }
+            Edit::Animate(id, on) => match world.get_mut(id).and_then(|e| e.as_model_mut()) {
+                Some(m) if m.mesh.skeleton.is_some() => {
+                    m.animate = on;
+                    true
+                }
+                _ => false,
+            },
+            Edit::AnimationFrame(id, frame) => {
+                match world.get_mut(id).and_then(|e| e.as_model_mut()) {
+                    Some(m) => match m.mesh.skeleton.as_ref().map(|s| s.last_frame) {
+                        Some(last) if (0.0..=last as f32).contains(&frame) => {
+                            m.animate = false;
+                            m.frame = frame;
+                            true
+                        }
+                        _ => false,
+                    },
+                    None => false,
+                }
+            }
+            _ => false,
+        }
+    }
+
+    /// Builds the panel (when it shows) in `ui`'s left edge, applying every
+    /// edit its widgets make to `world`. Returns the edits made, in order.
+    pub fn ui(&mut self, ui: &mut Ui, world: &mut World) -> Vec<Edit> {
+        let mut edits = Vec::new();
+        if !self.visible {
+            return edits;
+        }
+        egui::Panel::left("farol lab")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.heading("farol lab");
+                    ui.label("Tab or F1: hide · F12: screenshot");
+                    if let Some(m) = &self.message {
+                        ui.colored_label(Color32::from_rgb(255, 120, 100), m);
+                    }
+                    self.frame_plot(ui);
+                    world_section(ui, world, &mut edits);
+                    lights_section(ui, world, &mut edits);
+                    materials_section(ui, world, &mut edits);
+                    camera_section(ui, world, &mut edits);
+                    practices_section(ui, world, &mut edits);
+                });
+            });
+        for e in &edits {
+            self.apply(world, e);
+        }
+        edits
+    }
+
+    fn frame_plot(&self, ui: &mut Ui) {
+        let t = &self.times;
+        let worst = t.iter().fold(1.0f32, f32::max);
+        ui.label(format!(
+            "frame: {:.2} ms mean over {} frames, {:.2} ms worst",
+            t.mean(),
+            t.len(),
+            worst
+        ));
+        let (rect, _) =
+            ui.allocate_exact_size(egui::vec2(ui.available_width(), 60.0), egui::Sense::hover());
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(rect, 2.0, Color32::from_gray(30));
+        if t.len() < 2 {
+            return;
+        }
+        let scale = worst.max(1e-3);
+        let step = rect.width() / (FRAME_HISTORY - 1) as f32;
+        let points: Vec<Pos2> = t
+            .iter()
+            .enumerate()
+            .map(|(i, ms)| {
+                Pos2::new(
+                    rect.left() + i as f32 * step,
+                    rect.bottom() - (ms / scale) * rect.height(),
+                )
+            })
+            .collect();
+        painter.add(egui::Shape::line(
+            points,
+            Stroke::new(1.0, Color32::LIGHT_GREEN),
+        ));
+    }
+}
+
+/// Runs `f` on light `id`; `false` when there is none.
+fn light(world: &mut World, id: EntityId, f: impl FnOnce(&mut farol_core::Light)) -> bool {
+    match world.get_mut(id).and_then(|e| e.as_light_mut()) {
+        Some(l) => {
+            f(l);
+            true
+        }
+        None => false,
+    }
+}
+
+/// Runs `f` on part `part` of model `id`'s material (its mesh copied first
+/// if other models share it, so the edit is this model's alone).
+fn material(
+    world: &mut World,
+    id: EntityId,
+    part: usize,
+    f: impl FnOnce(&mut farol_core::Material),
+) -> bool {
+    let Some(model) = world.get_mut(id).and_then(|e| e.as_model_mut()) else {
+        return false;
+    };
+    if part >= model.mesh.parts.len() {
+        return false;
+    }
+    f(&mut std::sync::Arc::make_mut(&mut model.mesh).parts[part].material);
+    true
+}
+
+/// Runs `f` on the first camera's projection; `false` without a camera.
+fn camera(world: &mut World, f: impl FnOnce(&mut Projection)) -> bool {
+    let Some(&id) = world.cameras().first() else {
+        return false;
+    };
+    match world.get_mut(id).and_then(|e| e.as_camera_mut()) {
+        Some(c) => {
+            f(&mut c.projection);
+            true
+        }
+        None => false,
+    }
+}
+
+fn rgb(v: Vec3) -> [f32; 3] {
+    v.to_array()
+}
+
+fn drag_vec3(ui: &mut Ui, v: Vec3, speed: f32) -> Option<Vec3> {
+    let mut a = v.to_array();
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        for c in &mut a {
+            changed |= ui.add(DragValue::new(c).speed(speed)).changed();
+        }
+    });
+    changed.then(|| Vec3::from_array(a))
+}
+
+fn world_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+    egui::CollapsingHeader::new("World")
+        .default_open(true)
+        .show(ui, |ui| {
+            let mut a = rgb(world.ambient());
+            ui.horizontal(|ui| {
+                ui.label("ambient");
+                if ui.color_edit_button_rgb(&mut a).changed() {
+                    edits.push(Edit::Ambient(Vec3::from_array(a)));
+                }
+            });
+        });
+}
+
+fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+    let title = format!("Lights ({})", world.lights().len());
+    egui::CollapsingHeader::new(title)
+        .default_open(true)
+        .show(ui, |ui| {
+            for &id in world.lights() {
+                let Some(entity) = world.get(id) else {
+                    continue;
+                };
+                let Some(l) = entity.as_light() else {
+                    continue;
+                };
+                let kind = match l.kind {
+                    LightKind::Directional => "directional",
+                    LightKind::Point => "point",
+                    LightKind::Spot => "spot",
+                };
+                ui.push_id(id, |ui| {
+                    ui.separator();
+                    ui.horizontal(|ui| {
+                        let mut on = l.enabled;
+                        if ui
+                            .checkbox(&mut on, format!("{} ({kind})", entity.name))
+                            .changed()
+                        {
+                            edits.push(Edit::LightEnabled(id, on));
+                        }
+                        let mut c = rgb(l.color);
+                        if ui.color_edit_button_rgb(&mut c).changed() {
+                            edits.push(Edit::LightColor(id, Vec3::from_array(c)));
+                        }
+                    });
+                    ui.horizontal(|ui| {
+                        ui.label("linear attenuation");
+                        let mut a = l.linear_attenuation;
+                        if ui
+                            .add(DragValue::new(&mut a).speed(0.01).range(0.0..=100.0))
+                            .changed()
+                        {
+                            edits.push(Edit::LightAttenuation(id, a));
+                        }
+                    });
+                    if l.kind != LightKind::Point {
+                        ui.label("direction");
+                        if let Some(d) = drag_vec3(ui, l.direction, 0.01) {
+                            edits.push(Edit::LightDirection(id, d));
+                        }
+                    }
+                    if l.kind != LightKind::Directional {
+                        ui.label("position");
+                        if let Some(p) = drag_vec3(ui, entity.transform.position, 0.05) {
+                            edits.push(Edit::LightPosition(id, p));
+                        }
+                    }
+                });
+            }
+        });
+}
+
+fn materials_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+    ui.collapsing("Materials", |ui| {
+        for (id, entity) in world.entities() {
+            let Some(model) = entity.as_model() else {
+                continue;
+            };
+            for (part, p) in model.mesh.parts.iter().enumerate() {
+                let m = &p.material;
+                ui.push_id((id, part), |ui| {
+                    ui.separator();
+                    ui.label(format!("{} · part {part}", entity.name));
+                    ui.horizontal(|ui| {
+                        let mut c = m.color().to_array();
+                        if ui.color_edit_button_rgba_unmultiplied(&mut c).changed() {
+                            edits.push(Edit::MaterialColor(id, part, Vec4::from_array(c)));
+                        }
+                        ui.label("shininess");
+                        let mut s = m.shininess();
+                        if ui.add(DragValue::new(&mut s)).changed() {
+                            edits.push(Edit::MaterialShininess(id, part, s));
+                        }
+                    });
+                    ui.horizontal(|ui| {
+                        let mut b = m.blend();
+                        egui::ComboBox::from_id_salt("blend")
+                            .selected_text(format!("{b:?}"))
+                            .show_ui(ui, |ui| {
+                                for mode in [BlendMode::Alpha, BlendMode::Add, BlendMode::Mul] {
+                                    ui.selectable_value(&mut b, mode, format!("{mode:?}"));
+                                }
+                            });
+                        if b != m.blend() {
+                            edits.push(Edit::MaterialBlend(id, part, b));
+                        }
+                        let mut lit = m.lighting();
+                        if ui.checkbox(&mut lit, "lighting").changed() {
+                            edits.push(Edit::MaterialLighting(id, part, lit));
+                        }
+                    });
+                    ui.horizontal(|ui| {
+                        let mut cull = m.culling();
+                        if ui.checkbox(&mut cull, "culling").changed() {
+                            edits.push(Edit::MaterialCulling(id, part, cull));
+                        }
+                        let mut dw = m.depth_write();
+                        if ui.checkbox(&mut dw, "depth write").changed() {
+                            edits.push(Edit::MaterialDepthWrite(id, part, dw));
+                        }
+                        let mut tex = m.texture().is_some();
+                        if ui.checkbox(&mut tex, "texture").changed() {
+                            edits.push(Edit::MaterialTexture(id, part, tex));
+                        }
+                    });
+                });
+            }
+        }
+    });
+}
+
+fn camera_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+    let Some(camera) = world
+        .cameras()
+        .first()
+        .and_then(|&id| world.get(id))
+        .and_then(|e| e.as_camera())
+    else {
+        return;
+    };
+    ui.collapsing("Camera", |ui| match camera.projection {
+        Projection::Perspective {
+            mut fov_y_degrees,
+            mut near,
+            mut far,
+        } => {
+            ui.horizontal(|ui| {
+                ui.label("fov");
+                if ui
+                    .add(
+                        DragValue::new(&mut fov_y_degrees)
+                            .range(1.0..=179.0)
+                            .suffix("°"),
+                    )
+                    .changed()
+                {
+                    edits.push(Edit::CameraFov(fov_y_degrees));
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.label("near");
+                let n = ui.add(DragValue::new(&mut near).speed(0.01).range(0.001..=far));
+                ui.label("far");
+                let f = ui.add(DragValue::new(&mut far).speed(0.5).range(near..=1.0e6));
+                if n.changed() || f.changed() {
+                    edits.push(Edit::CameraPlanes(near, far));
+                }
+            });
+        }
+        Projection::Matrix(_) => {
+            ui.label("a projection matrix given as is");
+        }
+    });
+}
+
+fn practices_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+    let emitters: Vec<_> = world
+        .entities()
+        .filter_map(|(id, e)| {
+            e.as_emitter()
+                .map(|em| (id, e.name.clone(), em.is_emitting()))
+        })
+        .collect();
+    if !emitters.is_empty() {
+        ui.collapsing("Emitters (P6)", |ui| {
+            for (id, name, emitting) in emitters {
+                let mut on = emitting;
+                if ui.checkbox(&mut on, format!("{name} emits")).changed() {
+                    edits.push(Edit::Emitting(id, on));
+                }
+            }
+        });
+    }
+    ui.collapsing("Shadows (P8)", |ui| {
+        let mut on = world.shadows();
+        if ui.checkbox(&mut on, "shadows").changed() {
+            edits.push(Edit::Shadows(on));
+        }
+        let s = world.shadow_settings();
+        let (mut bias, mut slope, mut pcf) = (s.bias, s.slope_bias, s.pcf);
+        ui.horizontal(|ui| {
+            ui.label("bias");
+            let b = ui.add(DragValue::new(&mut bias).speed(0.0001).range(0.0..=0.1));
+            ui.label("slope");
+            let sl = ui.add(DragValue::new(&mut slope).speed(0.0001).range(0.0..=0.1));
+            if b.changed() || sl.changed() {
+                edits.push(Edit::ShadowBias(bias, slope));
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label("filter radius");
+            if ui.add(DragValue::new(&mut pcf).range(0..=4)).changed() {
+                edits.push(Edit::ShadowFilter(pcf));
+            }
+        });
+    });
+    let skinned: Vec<_> = world
+        .entities()
+        .filter_map(|(id, e)| {
+            let m = e.as_model()?;
+            let last = m.mesh.skeleton.as_ref()?.last_frame;
+            Some((id, e.name.clone(), m.animate, m.frame, last))
+        })
+        .collect();
+    if !skinned.is_empty() {
+        ui.collapsing("Animation (P9)", |ui| {
+            for (id, name, animate, frame, last) in skinned {
+                ui.horizontal(|ui| {
+                    let mut play = animate;
+                    if ui.checkbox(&mut play, format!("{name} plays")).changed() {
+                        edits.push(Edit::Animate(id, play));
+                    }
+                    let mut f = frame;
+                    if ui
+                        .add(DragValue::new(&mut f).speed(0.1).range(0.0..=last as f32))
+                        .changed()
+                    {
+                        edits.push(Edit::AnimationFrame(id, f));
+                    }
+                });
+            }
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use std::sync::Arc;
+
+    use farol_core::{
+        Buffer, Camera, Entity, Light, Material, Mesh, MeshPart, TextureSource, Vertex, Viewport,
+    };
+
+    use super::*;
+
+    /// A camera, a sun, a bulb, two models sharing one mesh (one part with
+    /// a texture) and an emitter.
+    fn world() -> (World, [EntityId; 3]) {
+        let mut w = World::new();
+        w.add(Entity::camera(
+            "camera",
+            Camera::perspective(60.0, 0.1, 100.0, Viewport::full(64, 48)),
+        ));
+        let sun = w.add(Entity::light(
+            "sun",
+            Light::directional(Vec3::ONE, Vec3::ONE),
+        ));
+        let bulb = w.add(Entity::light("bulb", Light::point(Vec3::X, 0.2)));
+        let buffer = Buffer::new(
+            vec![Vertex::new(Vec3::ZERO, farol_core::glam::Vec2::ZERO, Vec3::Z); 3],
+            vec![0, 1, 2],
+        )
+        .unwrap();
+        let mut material = Material::new();
+        material.set_texture(Some(TextureSource::Image("tex.png".into())));
+        let mesh = Arc::new(Mesh {
+            parts: vec![MeshPart {
+                buffer: Arc::new(buffer),
+                material,
+            }],
+            skeleton: None,
+        });
+        let a = w.add(Entity::model("a", mesh.clone()));
+        w.add(Entity::model("b", mesh));
+        (w, [sun, bulb, a])
+    }
+
+    #[test]
+    fn the_frame_times_are_a_ring_of_the_last_frames() {
+        let mut t = FrameTimes::default();
+        assert!(t.is_empty() && t.mean() == 0.0);
+        for i in 0..FRAME_HISTORY + 10 {
+            t.push(i as f32);
+        }
+        assert_eq!(t.len(), FRAME_HISTORY);
+        let kept: Vec<f32> = t.iter().collect();
+        assert_eq!(kept.first(), Some(&10.0));
+        assert_eq!(kept.last(), Some(&(FRAME_HISTORY as f32 + 9.0)));
+        assert_eq!(t.mean(), (10.0 + FRAME_HISTORY as f32 + 9.0) / 2.0);
+    }
+
+    #[test]
+    fn edits_change_the_world_and_bad_ones_change_nothing() {
+        let (mut w, [sun, bulb, a]) = world();
+        let mut lab = Lab::new();
+        assert!(lab.apply(&mut w, &Edit::Ambient(Vec3::splat(0.3))));
+        assert_eq!(w.ambient(), Vec3::splat(0.3));
+        assert!(lab.apply(&mut w, &Edit::LightColor(bulb, Vec3::new(1.0, 0.0, 0.0))));
+        assert!(lab.apply(&mut w, &Edit::LightEnabled(sun, false)));
+        assert!(lab.apply(&mut w, &Edit::LightAttenuation(bulb, 0.5)));
+        assert!(lab.apply(&mut w, &Edit::LightPosition(bulb, Vec3::new(1.0, 2.0, 3.0))));
+        let l = w.get(bulb).unwrap();
+        assert_eq!(l.transform.position, Vec3::new(1.0, 2.0, 3.0));
+        let l = l.as_light().unwrap();
+        assert_eq!((l.color, l.linear_attenuation), (Vec3::X, 0.5));
+        assert!(!w.get(sun).unwrap().as_light().unwrap().enabled);
+        // Out of range, or the wrong entity: refused, nothing changes.
+        assert!(!lab.apply(&mut w, &Edit::LightAttenuation(bulb, -1.0)));
+        assert!(!lab.apply(&mut w, &Edit::LightDirection(sun, Vec3::ZERO)));
+        assert!(!lab.apply(&mut w, &Edit::LightColor(a, Vec3::ONE)));
+        assert!(!lab.apply(&mut w, &Edit::CameraFov(0.0)));
+        assert!(!lab.apply(&mut w, &Edit::CameraPlanes(1.0, 0.5)));
+        assert!(!lab.apply(&mut w, &Edit::MaterialShininess(a, 7, 3)));
+        assert_eq!(
+            w.get(bulb).unwrap().as_light().unwrap().linear_attenuation,
+            0.5
+        );
+        // The camera.
+        assert!(lab.apply(&mut w, &Edit::CameraFov(45.0)));
+        assert!(lab.apply(&mut w, &Edit::CameraPlanes(0.5, 50.0)));
+        let c = w.get(w.cameras()[0]).unwrap().as_camera().unwrap();
+        assert_eq!(
+            c.projection,
+            Projection::Perspective {
+                fov_y_degrees: 45.0,
+                near: 0.5,
+                far: 50.0
+            }
+        );
+    }
+
+    #[test]
+    fn a_material_edit_is_the_models_own_and_a_texture_comes_back() {
+        let (mut w, [.., a]) = world();
+        let b = w
+            .entities()
+            .find(|(_, e)| e.name == "b")
+            .map(|(id, _)| id)
+            .unwrap();
+        let mut lab = Lab::new();
+        let part = |w: &World, id| {
+            w.get(id).unwrap().as_model().unwrap().mesh.parts[0]
+                .material
+                .clone()
+        };
+        assert!(lab.apply(&mut w, &Edit::MaterialShininess(a, 0, 64)));
+        assert!(lab.apply(&mut w, &Edit::MaterialBlend(a, 0, BlendMode::Add)));
+        assert!(lab.apply(&mut w, &Edit::MaterialCulling(a, 0, false)));
+        assert!(lab.apply(&mut w, &Edit::MaterialDepthWrite(a, 0, false)));
+        assert!(lab.apply(&mut w, &Edit::MaterialLighting(a, 0, false)));
+        assert!(lab.apply(
+            &mut w,
+            &Edit::MaterialColor(a, 0, Vec4::new(1.0, 0.5, 0.0, 1.0))
+        ));
+        let m = part(&w, a);
+        assert_eq!(
+            (m.shininess(), m.blend(), m.culling()),
+            (64, BlendMode::Add, false)
+        );
+        assert_eq!((m.depth_write(), m.lighting()), (false, false));
+        assert_eq!(m.color(), Vec4::new(1.0, 0.5, 0.0, 1.0));
+        // The other model shared the mesh: it keeps its material.
+        assert_eq!(part(&w, b).shininess(), Material::new().shininess());
+        // Texture off, then on: the same texture is back.
+        let texture = part(&w, a).texture().cloned();
+        assert!(texture.is_some());
+        assert!(lab.apply(&mut w, &Edit::MaterialTexture(a, 0, false)));
+        assert!(part(&w, a).texture().is_none());
+        assert!(lab.apply(&mut w, &Edit::MaterialTexture(a, 0, true)));
+        assert_eq!(part(&w, a).texture().cloned(), texture);
+    }
+
+    #[test]
+    fn the_panel_draws_only_when_shown_and_edits_nothing_by_itself() {
+        let (mut w, _) = world();
+        let mut lab = Lab::new();
+        let ctx = egui::Context::default();
+        let input = || egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                Pos2::ZERO,
+                egui::vec2(800.0, 600.0),
+            )),
+            ..Default::default()
+        };
+        let mut hidden = ctx.run_ui(input(), |ui| {
+            assert!(lab.ui(ui, &mut w).is_empty());
+        });
+        assert!(hidden.shapes.is_empty(), "a hidden panel draws nothing");
+        hidden.textures_delta.clear();
+        lab.toggle();
+        lab.set_message(Some("a message".into()));
+        for ms in [10.0, 12.0, 11.0] {
+            lab.record_frame(ms);
+        }
+        // Two passes: the first lays out, the second draws what it laid out.
+        let mut shapes = 0;
+        for _ in 0..2 {
+            let mut shown = ctx.run_ui(input(), |ui| {
+                // Nothing clicked: no edit.
+                assert!(lab.ui(ui, &mut w).is_empty());
+            });
+            shapes = shown.shapes.len();
+            shown.textures_delta.clear();
+        }
+        assert!(shapes > 20, "the shown panel drew {shapes} shapes");
+        // The world is as it was: showing the panel edits nothing.
+        assert_eq!(w.ambient(), World::new().ambient());
+    }
+}

@@ -1,0 +1,337 @@
+//! The lab's panel in a window, on GL, wgpu-Vulkan and wgpu-GL: showing it
+//! changes the window's pixels, hiding it gives back the frame exactly, an
+//! edit made through the panel's model (a light's colour) changes the frame
+//! as the reference renders the edited world, and a hidden panel's frame is
+//! the frame without a panel at all.
+//!
+//! Without a display it re-runs itself under `xvfb-run -a`. It has its own
+//! `main` (no test harness) because winit wants its event loop on the main
+//! thread. `FAROL_LAB_SHOT=path.png` writes the frame with the panel (the
+//! README's picture).
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use std::process::ExitCode;
+use std::sync::Arc;
+
+use farol_conformance::compare;
+use farol_conformance::display::{exit_with, rerun_without_display};
+use farol_conformance::scenes;
+use farol_core::glam::Vec3;
+use farol_core::{Viewport, World};
+use farol_lab::Edit;
+use farol_lab::window::Overlay;
+use farol_wgpu::window::{Capture, WgpuWindow};
+use farol_wgpu::{BackendChoice, WgpuRenderer};
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::window::{Window, WindowId};
+
+/// The window's size (`FAROL_LAB_TIMING`: 800 × 600, as BENCHMARKS.md's
+/// figure is).
+fn size() -> (u32, u32) {
+    if std::env::var_os("FAROL_LAB_TIMING").is_some() {
+        (800, 600)
+    } else {
+        (480, 320)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Gl,
+    Wgpu(BackendChoice),
+}
+
+// wgpu's GL backend first: its EGL context cannot be made once glutin's
+// has been current on this thread (EGL_BAD_ACCESS).
+const KINDS: [Kind; 3] = [
+    Kind::Wgpu(BackendChoice::Gl),
+    Kind::Wgpu(BackendChoice::Vulkan),
+    Kind::Gl,
+];
+
+#[allow(clippy::large_enum_variant)]
+enum Open {
+    Gl(farol_gl::GlWindowContext, farol_gl::GlRenderer),
+    Wgpu(WgpuWindow, WgpuRenderer),
+}
+
+impl Open {
+    fn window(&self) -> &Window {
+        match self {
+            Self::Gl(c, _) => &c.window,
+            Self::Wgpu(w, _) => &w.window,
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    if let Some(exit) = rerun_without_display("window_lab") {
+        return exit;
+    }
+    let event_loop = EventLoop::new().unwrap();
+    let mut app = App::default();
+    event_loop.run_app(&mut app).unwrap();
+    exit_with(
+        "window_lab",
+        app.outcome,
+        &format!(
+            "the lab's panel on each of {KINDS:?}: shown changes the window, hidden gives the frame back exactly, an edit renders as the reference's"
+        ),
+        KINDS.len(),
+    )
+}
+
+#[derive(Default)]
+struct App {
+    current: Option<(Open, Overlay, World)>,
+    kind: usize,
+    frames: u32,
+    /// The frame before the panel was shown.
+    before: Option<image::RgbaImage>,
+    outcome: Option<Result<(), String>>,
+}
+
+/// One frame: the panel run (if shown), the world drawn, the panel painted,
+/// and what the window shows read back.
+fn frame(
+    open: &mut Open,
+    overlay: &mut Overlay,
+    world: &mut World,
+) -> Result<image::RgbaImage, String> {
+    let size = open.window().inner_size();
+    let camera = world.cameras()[0];
+    if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
+        c.viewport = Viewport::full(size.width, size.height);
+    }
+    overlay.run(open.window(), world, 1.0);
+    match open {
+        Open::Gl(ctx, renderer) => {
+            ctx.bind();
+            renderer
+                .render_bound(world, size.height)
+                .map_err(|e| e.to_string())?;
+            overlay.paint_gl([size.width, size.height]);
+            let shot = ctx.screenshot();
+            ctx.swap_buffers().map_err(|e| e.to_string())?;
+            Ok(shot)
+        }
+        Open::Wgpu(surface, renderer) => surface
+            .render_overlaid(renderer, world, Capture::Shown, &mut |gpu, view, size| {
+                overlay.paint_wgpu(gpu, view, size);
+            })
+            .map_err(|e| e.to_string())?
+            .ok_or_else(|| "no frame could be drawn".to_string()),
+    }
+}
+
+/// `FAROL_LAB_TIMING=1`: frames with the panel shown and hidden, 60 each,
+/// interleaved, every one read back (so the readback is in both); prints
+/// the medians (BENCHMARKS.md, "The lab's panel"). A measurement, not a
+/// check: it asserts nothing.
+fn time_panel(
+    name: &str,
+    open: &mut Open,
+    overlay: &mut Overlay,
+    world: &mut World,
+) -> Result<(), String> {
+    let (mut shown, mut hidden) = (Vec::new(), Vec::new());
+    for i in 0..120 {
+        overlay.lab.set_visible(i % 2 == 0);
+        let t = std::time::Instant::now();
+        frame(open, overlay, world)?;
+        let ms = t.elapsed().as_secs_f64() * 1000.0;
+        if i >= 2 {
+            if i % 2 == 0 {
+                shown.push(ms)
+            } else {
+                hidden.push(ms)
+            }
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (s, h) = (median(&mut shown), median(&mut hidden));
+    let size = open.window().inner_size();
+    println!(
+        "window_lab: {name}: {}x{}: frame with the panel {s:.2} ms, without {h:.2} ms: the panel {:.2} ms",
+        size.width,
+        size.height,
+        s - h
+    );
+    Ok(())
+}
+
+impl App {
+    fn name(&self) -> String {
+        format!("{:?}", KINDS[self.kind])
+    }
+
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<(), String> {
+        let attributes = Window::default_attributes()
+            .with_title(format!("farol lab test ({})", self.name()))
+            .with_inner_size(PhysicalSize::new(size().0, size().1))
+            .with_resizable(false);
+        let (open, overlay) = match KINDS[self.kind] {
+            Kind::Gl => {
+                let ctx = farol_gl::GlWindowContext::new(event_loop, attributes)
+                    .map_err(|e| e.to_string())?;
+                let renderer =
+                    farol_gl::GlRenderer::new(ctx.gl.clone()).map_err(|e| e.to_string())?;
+                let overlay = Overlay::gl(&ctx).map_err(|e| e.to_string())?;
+                (Open::Gl(ctx, renderer), overlay)
+            }
+            Kind::Wgpu(choice) => {
+                let window = Arc::new(
+                    event_loop
+                        .create_window(attributes)
+                        .map_err(|e| e.to_string())?,
+                );
+                let surface = WgpuWindow::new(window, choice).map_err(|e| e.to_string())?;
+                let renderer = WgpuRenderer::new(&surface.gpu).map_err(|e| e.to_string())?;
+                let overlay = Overlay::wgpu(&surface);
+                (Open::Wgpu(surface, renderer), overlay)
+            }
+        };
+        open.window().request_redraw();
+        self.current = Some((open, overlay, scenes::lit_sphere().world));
+        self.frames = 0;
+        self.before = None;
+        Ok(())
+    }
+
+    /// One step of the check; `Ok(true)` when this kind is done.
+    fn step(&mut self) -> Result<bool, String> {
+        let name = self.name();
+        let (open, overlay, world) = self.current.as_mut().ok_or("no window")?;
+        self.frames += 1;
+        let shot = frame(open, overlay, world)?;
+        if shot.dimensions() != size() {
+            // The window manager has not given the size yet: draw on.
+            return Ok(false);
+        }
+        match self.frames {
+            // Warm-up frames, the panel hidden.
+            1..=2 => {}
+            3 => {
+                self.before = Some(shot);
+                overlay.lab.set_visible(true);
+            }
+            // The panel shows (its first frame lays it out; the second is read).
+            4 => {}
+            5 => {
+                let before = self.before.as_ref().ok_or("no frame before")?;
+                let d = compare::images(before, &shot, 0);
+                println!(
+                    "window_lab: {name}: the panel changed {} of {} pixels",
+                    d.beyond, d.compared
+                );
+                if d.beyond < d.compared / 20 {
+                    return Err(format!(
+                        "showing the panel changed only {} pixels",
+                        d.beyond
+                    ));
+                }
+                if let Ok(path) = std::env::var("FAROL_LAB_SHOT")
+                    && KINDS[self.kind] == Kind::Wgpu(BackendChoice::Vulkan)
+                {
+                    shot.save(&path).map_err(|e| e.to_string())?;
+                    println!("window_lab: wrote {path}");
+                }
+                overlay.lab.set_visible(false);
+            }
+            6 => {
+                let before = self.before.as_ref().ok_or("no frame before")?;
+                let d = compare::images(before, &shot, 0);
+                if d.beyond != 0 {
+                    return Err(format!("hiding the panel left {d} changed"));
+                }
+                // A scripted edit, through the panel's model: the first
+                // light turns red.
+                let light = world.lights()[0];
+                let lab = &mut overlay.lab;
+                if !lab.apply(world, &Edit::LightColor(light, Vec3::new(1.0, 0.0, 0.0))) {
+                    return Err("the edit found no light".into());
+                }
+            }
+            7 => {
+                let before = self.before.as_ref().ok_or("no frame before")?;
+                let changed = compare::images(before, &shot, 2).beyond;
+                let mut reference = farol_reference::ReferenceRenderer::new(size().0, size().1);
+                let expected = reference.render(world).map_err(|e| e.to_string())?;
+                let d = compare::images(&expected, &shot, 2);
+                println!(
+                    "window_lab: {name}: the edit changed {changed} pixels; against the reference: {d}"
+                );
+                if changed < 100 {
+                    return Err(format!("the edit changed only {changed} pixels"));
+                }
+                if d.beyond * 100 > d.compared * 2 || d.mean > 0.2 {
+                    return Err(format!("the edited frame is not the reference's: {d}"));
+                }
+                if std::env::var_os("FAROL_LAB_TIMING").is_some() {
+                    time_panel(&name, open, overlay, world)?;
+                }
+                return Ok(true);
+            }
+            _ => {}
+        }
+        Ok(false)
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, message: String) {
+        self.outcome = Some(Err(format!("{}: {message}", self.name())));
+        event_loop.exit();
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.current.is_none()
+            && self.outcome.is_none()
+            && let Err(e) = self.open(event_loop)
+        {
+            self.fail(event_loop, e);
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if let Some((open, overlay, _)) = &mut self.current {
+            overlay.on_event(open.window(), &event);
+        }
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => match &mut self.current {
+                Some((Open::Gl(ctx, _), ..)) => ctx.resize(size.width, size.height),
+                Some((Open::Wgpu(surface, _), ..)) => surface.resize(size.width, size.height),
+                None => {}
+            },
+            WindowEvent::RedrawRequested => match self.step() {
+                Ok(true) => {
+                    self.current = None;
+                    self.kind += 1;
+                    if self.kind == KINDS.len() {
+                        self.outcome = Some(Ok(()));
+                        event_loop.exit();
+                    } else if let Err(e) = self.open(event_loop) {
+                        self.fail(event_loop, e);
+                    }
+                }
+                Ok(false) => {
+                    if self.frames > 200 {
+                        self.fail(event_loop, "the window never reached its size".into());
+                    } else if let Some((open, ..)) = &self.current {
+                        open.window().request_redraw();
+                    }
+                }
+                Err(e) => self.fail(event_loop, e),
+            },
+            _ => {}
+        }
+    }
+}
