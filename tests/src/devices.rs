@@ -8,7 +8,7 @@ use farol_gl::ShaderSource;
 use farol_reference::programs::CpuProgram;
 
 /// A user's program in the three forms the devices take, of one interface.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct UserProgram {
     /// What it declares.
     pub interface: &'static ProgramInterface,

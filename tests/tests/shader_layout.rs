@@ -234,10 +234,10 @@ fn glsl_declares_exactly_each_interface() {
         let (vertex, fragment) = farol_gl::builtin_sources(program);
         let mut found = BTreeMap::new();
         let defines = farol_gl::builtin_defines(program);
-        let vs = parse_glsl(naga::ShaderStage::Vertex, vertex.text, &defines);
+        let vs = parse_glsl(naga::ShaderStage::Vertex, &vertex.text, &defines);
         glsl_declarations(&vs, &mut found);
         glsl_declarations(
-            &parse_glsl(naga::ShaderStage::Fragment, fragment.text, &defines),
+            &parse_glsl(naga::ShaderStage::Fragment, &fragment.text, &defines),
             &mut found,
         );
         assert_eq!(found, expected(interface), "{}", vertex.file);
@@ -314,7 +314,7 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     .unwrap_err()
     .to_string();
     assert!(
-        err.contains("unlit.wgsl") && err.contains("Uniforms"),
+        err.contains("unlit.wgsl") && err.contains("`modelView`"),
         "{err}"
     );
     // The lighting source reads a normal the unlit interface does not have.

@@ -9,19 +9,30 @@ use glow::HasContext;
 
 use crate::error::GlError;
 
-/// A shader stage's source and the file name errors report.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A shader stage's source and the file name errors report: shipped ones
+/// borrowed from the binary, ones read at run time (hot reload) owned.
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ShaderSource {
     /// File name, for errors.
-    pub file: &'static str,
+    pub file: std::borrow::Cow<'static, str>,
     /// GLSL text, starting with its `#version` line.
-    pub text: &'static str,
+    pub text: std::borrow::Cow<'static, str>,
 }
 
 impl ShaderSource {
     /// A source with its file name.
     pub const fn new(file: &'static str, text: &'static str) -> Self {
-        Self { file, text }
+        Self {
+            file: std::borrow::Cow::Borrowed(file),
+            text: std::borrow::Cow::Borrowed(text),
+        }
+    }
+    /// A source read at run time.
+    pub fn owned(file: impl Into<String>, text: impl Into<String>) -> Self {
+        Self {
+            file: std::borrow::Cow::Owned(file.into()),
+            text: std::borrow::Cow::Owned(text.into()),
+        }
     }
 }
 
@@ -117,7 +128,7 @@ fn compile(
     // SAFETY: a current context; the shader is deleted on failure.
     unsafe {
         let shader = gl.create_shader(stage).map_err(GlError::Gl)?;
-        gl.shader_source(shader, &with_defines_and(source.text, extra));
+        gl.shader_source(shader, &with_defines_and(&source.text, extra));
         gl.compile_shader(shader);
         if gl.get_shader_compile_status(shader) {
             Ok(shader)
@@ -125,7 +136,7 @@ fn compile(
             let log = gl.get_shader_info_log(shader);
             gl.delete_shader(shader);
             Err(GlError::Compile {
-                file: source.file.to_owned(),
+                file: source.file.to_string(),
                 stage: name,
                 log,
             })
@@ -307,8 +318,20 @@ impl GlProgram {
     /// ([`farol_core::Builtin::maps`]).
     pub fn builtin(gl: Rc<glow::Context>, program: farol_core::Builtin) -> Result<Self, GlError> {
         let (vertex, fragment) = crate::builtin_sources(program);
+        Self::builtin_from(gl, program, &vertex, &fragment)
+    }
+
+    /// Built-in program `program` from other sources of its stages (a
+    /// shader being edited: hot reload), with the defines of its variant,
+    /// checked against its interface.
+    pub fn builtin_from(
+        gl: Rc<glow::Context>,
+        program: farol_core::Builtin,
+        vertex: &ShaderSource,
+        fragment: &ShaderSource,
+    ) -> Result<Self, GlError> {
         let extra = builtin_defines(program);
-        Self::with_extra_defines(gl, program.interface(), &vertex, &fragment, &extra)
+        Self::with_extra_defines(gl, program.interface(), vertex, fragment, &extra)
     }
 
     /// The interface it implements.

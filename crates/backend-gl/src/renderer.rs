@@ -300,6 +300,32 @@ impl GlRenderer {
         }
     }
 
+    /// Rebuilds every built-in program from the sources `load` gives for
+    /// each shipped stage (shader hot reload: `load` reads the file being
+    /// edited), each checked against its interface as at start. All or
+    /// nothing: on the first error nothing changes, the last good programs
+    /// keep drawing, and the error (the file, and the driver's log with its
+    /// line) comes back. Returns how many programs were rebuilt.
+    pub fn reload_builtins(
+        &mut self,
+        load: &mut dyn FnMut(&crate::ShaderSource) -> Result<crate::ShaderSource, GlError>,
+    ) -> Result<usize, GlError> {
+        let mut rebuilt = Vec::with_capacity(Builtin::ALL.len());
+        for &b in Builtin::ALL.iter() {
+            let (vertex, fragment) = crate::builtin_sources(b);
+            let (vertex, fragment) = (load(&vertex)?, load(&fragment)?);
+            rebuilt.push(GlProgram::builtin_from(
+                self.gl.clone(),
+                b,
+                &vertex,
+                &fragment,
+            )?);
+        }
+        self.builtins = rebuilt;
+        self.bound.program = None;
+        Ok(self.builtins.len())
+    }
+
     /// Frees the GPU copies of buffers whose [`farol_core::Buffer`] no longer exists, and
     /// the textures no remaining buffer is drawn with (see [`GpuCache`]).
     pub fn collect_garbage(&mut self) {

@@ -82,11 +82,11 @@ pub fn check_interface(
     file: &str,
     source: &str,
 ) -> Result<naga::Module, WgpuError> {
-    let module = naga::front::wgsl::parse_str(&crate::with_defines(source)).map_err(|e| {
-        WgpuError::Shader {
-            file: file.into(),
-            message: e.emit_to_string(source),
-        }
+    let full = crate::with_defines(source);
+    let module = naga::front::wgsl::parse_str(&full).map_err(|e| WgpuError::Shader {
+        file: file.into(),
+        // `file:line:column` and the line, the source's own numbering.
+        message: e.emit_to_string_with_path(&full, file),
     })?;
     let err = |member: &str, problem: String| WgpuError::Layout {
         file: file.into(),
@@ -127,6 +127,29 @@ pub fn check_interface(
             .iter()
             .map(|m| m.name.clone().unwrap_or_default())
             .collect();
+        // Name the first member the interface declares and the block lacks
+        // (or the first the block has that the interface does not).
+        let declared: Vec<&str> = interface
+            .uniforms
+            .iter()
+            .map(|id| id.decl().name)
+            .chain(interface.lights.then_some("lights"))
+            .collect();
+        if let Some(missing) = declared.iter().find(|d| !names.iter().any(|n| n == *d)) {
+            return Err(err(
+                missing,
+                format!(
+                    "is a member of the `{}` interface that the block does not declare",
+                    interface.name
+                ),
+            ));
+        }
+        if let Some(extra) = names.iter().find(|n| !declared.contains(&n.as_str())) {
+            return Err(err(
+                extra,
+                format!("is not a member of the `{}` interface", interface.name),
+            ));
+        }
         return Err(err(
             "Uniforms",
             format!(

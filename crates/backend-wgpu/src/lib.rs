@@ -40,7 +40,7 @@ pub use error::WgpuError;
 pub use layout::{check_interface, check_uniform_layout};
 pub use offscreen::OffscreenRenderer;
 pub use program::{PipelineStates, WgpuProgram};
-pub use renderer::{WgpuRenderer, builtin_file, builtin_source};
+pub use renderer::{WgpuRenderer, builtin_file, builtin_file_text, builtin_source};
 pub use target::OffscreenTarget;
 pub use texture::load_image;
 /// The wgpu this backend is built on (for code that draws beside it, such as
@@ -73,10 +73,11 @@ pub const DEPTH_VIEW_WGSL: &str = include_str!("../../../shaders/wgsl/depth_view
 pub const DEPTH_VIEW_WGSL_FILE: &str = "shaders/wgsl/depth_view.wgsl";
 
 /// `source` with `const MAX_LIGHTS: u32 = …;` and `const MAX_BONES: u32 =
-/// …;` from farol-core prepended.
+/// …;` from farol-core appended (WGSL declarations may come in any order).
 pub fn with_defines(source: &str) -> String {
+    // After the source, so that naga's line numbers are the file's.
     format!(
-        "const MAX_LIGHTS: u32 = {}u;\nconst MAX_BONES: u32 = {}u;\n{source}",
+        "{source}\nconst MAX_LIGHTS: u32 = {}u;\nconst MAX_BONES: u32 = {}u;\n",
         farol_core::MAX_LIGHTS,
         farol_core::uniforms::MAX_BONES
     )

@@ -366,7 +366,77 @@ pub fn builtin_source(program: Builtin) -> (&'static str, String) {
     )
 }
 
+/// The shipped WGSL text of file `file` (a [`builtin_file`] name, such as
+/// `shaders/wgsl/lighting.wgsl`).
+pub fn builtin_file_text(file: &str) -> Option<&'static str> {
+    Builtin::ALL
+        .iter()
+        .map(|&b| builtin_file(b))
+        .find(|(f, _)| *f == file)
+        .map(|(_, text)| text)
+}
+
+/// One slot per [`Builtin`], each compiled from the text `load` gives for
+/// its file, its `#if` lines resolved for its variant. Without storage
+/// buffers (`light_buffers` false), a clustered variant's slot holds the
+/// same variant without the buffer: lights[] only.
+fn builtin_slots(
+    gpu: &Gpu,
+    light_buffers: bool,
+    load: &mut dyn FnMut(&'static str) -> Result<String, WgpuError>,
+) -> Result<Vec<Slot>, WgpuError> {
+    Builtin::ALL
+        .iter()
+        .map(|&b| {
+            let source_of = match b.variant() {
+                Some(v) if v.clustered && !light_buffers => {
+                    Builtin::of_variant(farol_core::LightingVariant {
+                        clustered: false,
+                        ..v
+                    })
+                }
+                _ => b,
+            };
+            let (file, _) = builtin_file(source_of);
+            let text = load(file)?;
+            let source = crate::preprocess(
+                &text,
+                &[
+                    ("FAROL_SKINNING", source_of.skinned() == Some(true)),
+                    ("FAROL_CLUSTERED", source_of.clustered() == Some(true)),
+                ],
+            );
+            WgpuProgram::new(gpu, b.interface(), file, &source)
+                .map(|p| Slot::new(p.specialized(b.constants())))
+        })
+        .collect()
+}
+
 impl WgpuRenderer {
+    /// Rebuilds every built-in program from the WGSL text `load` gives for
+    /// each shipped file (`shaders/wgsl/lighting.wgsl`, …; shader hot
+    /// reload: `load` reads the file being edited), each checked against its
+    /// interface as at start. All or nothing: on the first error nothing
+    /// changes, the last good programs keep drawing, and the error (naga's,
+    /// with the file and line, or the member that does not match) comes
+    /// back. Returns how many programs were rebuilt.
+    pub fn reload_builtins(
+        &mut self,
+        gpu: &Gpu,
+        load: &mut dyn FnMut(&'static str) -> Result<String, WgpuError>,
+    ) -> Result<usize, WgpuError> {
+        let light_buffers = BindLayouts::has_light_buffers(&gpu.device);
+        let rebuilt = builtin_slots(gpu, light_buffers, load)?;
+        let n = rebuilt.len();
+        self.slots.splice(..n, rebuilt);
+        // Bind groups made for the old programs' layouts.
+        self.composite.clear();
+        self.untextured_composite.clear();
+        // The blocks are the interfaces', which a reload keeps: the uniform
+        // buffer's binding still fits.
+        Ok(n)
+    }
+
     /// A renderer on `gpu`, with farol's programs.
     pub fn new(gpu: &Gpu) -> Result<Self, WgpuError> {
         let device = gpu.device.clone();
@@ -379,25 +449,9 @@ impl WgpuRenderer {
                 farol_core::MAX_LIGHTS
             );
         }
-        let slots = Builtin::ALL
-            .iter()
-            .map(|&b| {
-                // Without storage buffers, a clustered variant's slot holds
-                // the same variant without the buffer: lights[] only.
-                let source_of = match b.variant() {
-                    Some(v) if v.clustered && !light_buffers => {
-                        Builtin::of_variant(farol_core::LightingVariant {
-                            clustered: false,
-                            ..v
-                        })
-                    }
-                    _ => b,
-                };
-                let (file, source) = builtin_source(source_of);
-                WgpuProgram::new(gpu, b.interface(), file, &source)
-                    .map(|p| Slot::new(p.specialized(b.constants())))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let slots = builtin_slots(gpu, light_buffers, &mut |file| {
+            Ok(builtin_file_text(file).unwrap_or_default().to_owned())
+        })?;
         let lights = light_buffers.then(|| {
             let layout = BindLayouts::light_buffers_layout(&device);
             LightStore::new(&device, layout)

@@ -195,8 +195,8 @@ impl BareGl {
     pub fn new(world: &World) -> Result<Self> {
         Self::with_sources(
             world,
-            farol_gl::LIGHTING_VERT.text,
-            farol_gl::LIGHTING_FRAG.text,
+            &farol_gl::LIGHTING_VERT.text,
+            &farol_gl::LIGHTING_FRAG.text,
         )
     }
 

@@ -1,0 +1,157 @@
+//! Shader hot reload, on GL and on wgpu (Vulkan and GL): a broken shader is
+//! refused with its file and line and the last good programs keep drawing
+//! the same pixels; a fixed one is used on the next frame (a colour change
+//! shows, exactly the change made); one that compiles but does not match
+//! its interface is refused with the member named.
+
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
+use farol_conformance::scenes;
+use farol_gl::{GlError, GlRenderer, HeadlessGl, OffscreenTarget, ShaderSource};
+use farol_wgpu::{BackendChoice, OffscreenRenderer, WgpuError};
+
+/// `before` with red and blue swapped: what a shader that writes
+/// `color.bgra` draws.
+fn swapped(before: &image::RgbaImage) -> image::RgbaImage {
+    let mut out = before.clone();
+    for p in out.pixels_mut() {
+        p.0.swap(0, 2);
+    }
+    out
+}
+
+/// The 1-based line of `needle` in `text`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+#[test]
+fn gl_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
+    let ctx = HeadlessGl::new().unwrap();
+    let mut scene = scenes::lit_sphere();
+    let mut renderer = GlRenderer::new(ctx.gl.clone()).unwrap();
+    let target = OffscreenTarget::new(ctx.gl.clone(), scene.width, scene.height).unwrap();
+    let mut frame = |r: &mut GlRenderer| {
+        r.render(&mut scene.world, &target).unwrap();
+        target.read()
+    };
+    let before = frame(&mut renderer);
+    let frag = farol_gl::LIGHTING_FRAG.text.to_string();
+    let edit = |from: &'static str, to: &'static str| {
+        move |s: &ShaderSource| -> Result<ShaderSource, GlError> {
+            Ok(if s.file.ends_with("lighting.frag") {
+                assert!(s.text.contains(from), "{from:?} is in lighting.frag");
+                ShaderSource::owned(s.file.to_string(), s.text.replace(from, to))
+            } else {
+                s.clone()
+            })
+        }
+    };
+
+    // Broken: refused with the file and the line; the frame is unchanged.
+    let err = renderer
+        .reload_builtins(&mut edit("fragColor = color;", "fragColor = color +;"))
+        .unwrap_err()
+        .to_string();
+    let line = line_of(&frag, "fragColor = color;");
+    assert!(err.contains("shaders/glsl/lighting.frag"), "{err}");
+    assert!(err.contains(&format!("0:{line}(")), "line {line} in: {err}");
+    assert_eq!(
+        frame(&mut renderer),
+        before,
+        "the last good program draws on"
+    );
+
+    // Fixed: the next frame draws with it, red and blue swapped exactly.
+    let n = renderer
+        .reload_builtins(&mut edit("fragColor = color;", "fragColor = color.bgra;"))
+        .unwrap();
+    assert_eq!(n, farol_core::Builtin::ALL.len());
+    let after = frame(&mut renderer);
+    assert_ne!(after, before);
+    assert_eq!(after, swapped(&before));
+
+    // Compiles, but a uniform that is no member of the interface: refused,
+    // the member named, and the last good (swapped) program draws on.
+    let err = renderer
+        .reload_builtins(&mut |s: &ShaderSource| {
+            Ok(if s.file.ends_with("lighting.frag") {
+                let text = s
+                    .text
+                    .replace(
+                        "out vec4 fragColor;",
+                        "out vec4 fragColor;\nuniform float farolTint;",
+                    )
+                    .replace("fragColor = color;", "fragColor = color * farolTint;");
+                ShaderSource::owned(s.file.to_string(), text)
+            } else {
+                s.clone()
+            })
+        })
+        .unwrap_err();
+    match &err {
+        GlError::Interface { member, .. } => assert_eq!(member, "farolTint", "{err}"),
+        other => panic!("not an interface error: {other}"),
+    }
+    assert_eq!(frame(&mut renderer), swapped(&before));
+}
+
+#[test]
+fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
+    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+        let mut scene = scenes::lit_sphere();
+        let mut r = OffscreenRenderer::new(backend, scene.width, scene.height).unwrap();
+        let before = r.render(&mut scene.world).unwrap();
+        let wgsl = farol_wgpu::LIGHTING_WGSL.to_string();
+        let target = "    return color;\n}";
+        assert!(wgsl.contains(target));
+        let edit = |to: &'static str| {
+            move |file: &'static str| -> Result<String, WgpuError> {
+                let text = farol_wgpu::builtin_file_text(file).unwrap().to_string();
+                Ok(if file.ends_with("lighting.wgsl") {
+                    text.replace(target, to)
+                } else {
+                    text
+                })
+            }
+        };
+
+        // Broken: refused with file:line; the frame is unchanged.
+        let err = r
+            .renderer
+            .reload_builtins(&r.gpu, &mut edit("    return color +;\n}"))
+            .unwrap_err()
+            .to_string();
+        let line = line_of(&wgsl, "    return color;");
+        assert!(
+            err.contains(&format!("shaders/wgsl/lighting.wgsl:{line}:")),
+            "{backend:?}: line {line} in: {err}"
+        );
+        assert_eq!(r.render(&mut scene.world).unwrap(), before, "{backend:?}");
+
+        // Fixed: used on the next frame.
+        r.renderer
+            .reload_builtins(&r.gpu, &mut edit("    return color.bgra;\n}"))
+            .unwrap();
+        let after = r.render(&mut scene.world).unwrap();
+        assert_eq!(after, swapped(&before), "{backend:?}");
+
+        // Compiles, but the block misses a member of the interface: refused,
+        // the member named.
+        let err = r
+            .renderer
+            .reload_builtins(&r.gpu, &mut |file| {
+                let text = farol_wgpu::builtin_file_text(file).unwrap().to_string();
+                Ok(if file.ends_with("lighting.wgsl") {
+                    text.replacen("    ambient: vec3<f32>,\n", "", 1)
+                        .replace("var diffuse = u.ambient;", "var diffuse = vec3<f32>(0.0);")
+                } else {
+                    text
+                })
+            })
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("ambient"), "{backend:?}: {err}");
+        assert_eq!(r.render(&mut scene.world).unwrap(), swapped(&before));
+    }
+}
