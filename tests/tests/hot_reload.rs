@@ -55,7 +55,10 @@ fn gl_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         .to_string();
     let line = line_of(&frag, "fragColor = color;");
     assert!(err.contains("shaders/glsl/lighting.frag"), "{err}");
-    assert!(err.contains(&format!("0:{line}(")), "line {line} in: {err}");
+    assert!(
+        err.contains(&format!("shaders/glsl/lighting.frag:{line}:")),
+        "line {line} in: {err}"
+    );
     assert_eq!(
         frame(&mut renderer),
         before,
@@ -106,12 +109,12 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         let target = "    return color;\n}";
         assert!(wgsl.contains(target));
         let edit = |to: &'static str| {
-            move |file: &'static str| -> Result<String, WgpuError> {
+            move |file: &'static str| -> Result<(String, String), WgpuError> {
                 let text = farol_wgpu::builtin_file_text(file).unwrap().to_string();
                 Ok(if file.ends_with("lighting.wgsl") {
-                    text.replace(target, to)
+                    (file.into(), text.replace(target, to))
                 } else {
-                    text
+                    (file.into(), text)
                 })
             }
         };
@@ -142,12 +145,13 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
             .renderer
             .reload_builtins(&r.gpu, &mut |file| {
                 let text = farol_wgpu::builtin_file_text(file).unwrap().to_string();
-                Ok(if file.ends_with("lighting.wgsl") {
+                let text = if file.ends_with("lighting.wgsl") {
                     text.replacen("    ambient: vec3<f32>,\n", "", 1)
                         .replace("var diffuse = u.ambient;", "var diffuse = vec3<f32>(0.0);")
                 } else {
                     text
-                })
+                };
+                Ok((file.into(), text))
             })
             .unwrap_err()
             .to_string();

@@ -49,6 +49,11 @@ struct ShowArgs {
     /// Open the window with the lab's panel shown (Tab or F1 toggles it).
     #[arg(long)]
     lab: bool,
+    /// Draw with the shaders of DIR (laid out as farol's shaders/: glsl/,
+    /// wgsl/) and reload them whenever one is saved (a broken one is
+    /// reported, and the last good ones keep drawing).
+    #[arg(long, value_name = "DIR")]
+    shaders: Option<PathBuf>,
 }
 
 fn parse_time(s: &str) -> Result<f32, String> {
@@ -96,6 +101,7 @@ impl ShowArgs {
             still,
             screenshot_dir: self.screenshot_dir.clone(),
             lab: self.lab,
+            shaders: self.shaders.clone(),
         }
     }
 }

@@ -55,6 +55,8 @@ pub struct ViewOptions {
     pub screenshot_dir: PathBuf,
     /// Open with the lab's panel shown.
     pub lab: bool,
+    /// Shaders to draw with and watch (hot reload).
+    pub shaders: Option<PathBuf>,
 }
 
 /// An orbit/zoom/pan camera around a target.
@@ -279,6 +281,10 @@ struct ViewerApp {
     screenshot: bool,
     /// The last frame's time, milliseconds (the panel's plot).
     frame_ms: f32,
+    /// `--shaders`: the watched folder.
+    shaders: Option<farol_lab::shaders::ShaderDir>,
+    /// The last reload error printed (each is printed once).
+    shader_error: Option<String>,
 }
 
 #[cfg(any(feature = "gl", feature = "wgpu"))]
@@ -300,6 +306,8 @@ impl ViewerApp {
             overlay: None,
             screenshot: false,
             frame_ms: 0.0,
+            shaders: None,
+            shader_error: None,
         }
     }
 
@@ -335,6 +343,10 @@ impl ViewerApp {
         }
         backend.window().request_redraw();
         self.backend = Some(backend);
+        if let Some(dir) = &self.options.shaders {
+            self.shaders = Some(farol_lab::shaders::ShaderDir::watch(dir)?);
+            self.reload_shaders();
+        }
         self.last = Instant::now();
         Ok(())
     }
@@ -354,6 +366,9 @@ impl ViewerApp {
     }
 
     fn frame(&mut self) -> Result<bool> {
+        if self.shaders.as_ref().is_some_and(|d| d.changed()) {
+            self.reload_shaders();
+        }
         let now = Instant::now();
         let dt = (now - self.last).as_secs_f32();
         self.last = now;
@@ -434,6 +449,55 @@ impl ViewerApp {
             self.save_screenshot(&image);
         }
         Ok(self.options.frames.is_some_and(|n| self.frames >= n))
+    }
+
+    /// Rebuilds the built-in programs from the watched folder: on success
+    /// the next frame uses them; on failure the last good ones draw on, and
+    /// the error (file and line) goes to the panel and, once, the console.
+    fn reload_shaders(&mut self) {
+        let (Some(dir), Some(backend)) = (&self.shaders, &mut self.backend) else {
+            return;
+        };
+        let result = match backend {
+            #[cfg(feature = "gl")]
+            WindowBackend::Gl(_, renderer) => renderer
+                .reload_builtins(&mut |s| match dir.read(&s.file) {
+                    Ok((path, text)) => Ok(farol_gl::ShaderSource::owned(
+                        path.display().to_string(),
+                        text,
+                    )),
+                    Err(e) => Err(farol_gl::GlError::Gl(e.to_string())),
+                })
+                .map_err(|e| e.to_string()),
+            #[cfg(feature = "wgpu")]
+            WindowBackend::Wgpu(surface, renderer) => renderer
+                .reload_builtins(&surface.gpu, &mut |file| {
+                    dir.read(file)
+                        .map(|(path, text)| (path.display().to_string(), text))
+                        .map_err(|e| farol_wgpu::WgpuError::Shader {
+                            file: file.into(),
+                            message: e.to_string(),
+                        })
+                })
+                .map_err(|e| e.to_string()),
+        };
+        let message = match result {
+            Ok(n) => {
+                println!("farol: {n} programs rebuilt from {}", dir.dir().display());
+                self.shader_error = None;
+                None
+            }
+            Err(e) => {
+                if self.shader_error.as_ref() != Some(&e) {
+                    eprintln!("farol: {e}\nfarol: the last good shaders draw on");
+                    self.shader_error = Some(e.clone());
+                }
+                Some(e)
+            }
+        };
+        if let Some(o) = self.overlay.as_mut() {
+            o.lab.set_message(message);
+        }
     }
 
     /// Writes a frame (without the panel) to a new PNG in the working

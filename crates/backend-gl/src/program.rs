@@ -133,7 +133,7 @@ fn compile(
         if gl.get_shader_compile_status(shader) {
             Ok(shader)
         } else {
-            let log = gl.get_shader_info_log(shader);
+            let log = file_lines(&gl.get_shader_info_log(shader), &source.file);
             gl.delete_shader(shader);
             Err(GlError::Compile {
                 file: source.file.to_string(),
@@ -142,6 +142,32 @@ fn compile(
             })
         }
     }
+}
+
+/// A driver's compile log with Mesa's `0:LINE(COLUMN):` (and NVIDIA's
+/// `0(LINE) :`) prefixes written as `FILE:LINE:COLUMN:`, as compilers and
+/// editors say it; other lines as they are.
+fn file_lines(log: &str, file: &str) -> String {
+    let mut out = String::with_capacity(log.len());
+    for line in log.lines() {
+        let rewritten = line.strip_prefix("0:").and_then(|rest| {
+            // Mesa: `0:12(3): error: …`
+            let (num, rest) = rest.split_once('(')?;
+            let (col, rest) = rest.split_once("):")?;
+            let (l, c) = (num.parse::<u32>().ok()?, col.parse::<u32>().ok()?);
+            Some(format!("{file}:{l}:{c}:{rest}"))
+        });
+        let rewritten = rewritten.or_else(|| {
+            // NVIDIA: `0(12) : error C…`
+            let rest = line.strip_prefix("0(")?;
+            let (num, rest) = rest.split_once(')')?;
+            let l = num.parse::<u32>().ok()?;
+            Some(format!("{file}:{l}:{}", rest.trim_start_matches(' ')))
+        });
+        out.push_str(rewritten.as_deref().unwrap_or(line));
+        out.push('\n');
+    }
+    out
 }
 
 impl GlProgram {

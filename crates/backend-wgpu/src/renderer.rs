@@ -383,7 +383,7 @@ pub fn builtin_file_text(file: &str) -> Option<&'static str> {
 fn builtin_slots(
     gpu: &Gpu,
     light_buffers: bool,
-    load: &mut dyn FnMut(&'static str) -> Result<String, WgpuError>,
+    load: &mut dyn FnMut(&'static str) -> Result<(String, String), WgpuError>,
 ) -> Result<Vec<Slot>, WgpuError> {
     Builtin::ALL
         .iter()
@@ -397,8 +397,8 @@ fn builtin_slots(
                 }
                 _ => b,
             };
-            let (file, _) = builtin_file(source_of);
-            let text = load(file)?;
+            let (shipped, _) = builtin_file(source_of);
+            let (file, text) = load(shipped)?;
             let source = crate::preprocess(
                 &text,
                 &[
@@ -406,16 +406,17 @@ fn builtin_slots(
                     ("FAROL_CLUSTERED", source_of.clustered() == Some(true)),
                 ],
             );
-            WgpuProgram::new(gpu, b.interface(), file, &source)
+            WgpuProgram::new(gpu, b.interface(), &file, &source)
                 .map(|p| Slot::new(p.specialized(b.constants())))
         })
         .collect()
 }
 
 impl WgpuRenderer {
-    /// Rebuilds every built-in program from the WGSL text `load` gives for
-    /// each shipped file (`shaders/wgsl/lighting.wgsl`, …; shader hot
-    /// reload: `load` reads the file being edited), each checked against its
+    /// Rebuilds every built-in program from the WGSL `load` gives for each
+    /// shipped file (`shaders/wgsl/lighting.wgsl`, …): the name errors give
+    /// and the text (shader hot reload: `load` reads the file being
+    /// edited), each checked against its
     /// interface as at start. All or nothing: on the first error nothing
     /// changes, the last good programs keep drawing, and the error (naga's,
     /// with the file and line, or the member that does not match) comes
@@ -423,7 +424,7 @@ impl WgpuRenderer {
     pub fn reload_builtins(
         &mut self,
         gpu: &Gpu,
-        load: &mut dyn FnMut(&'static str) -> Result<String, WgpuError>,
+        load: &mut dyn FnMut(&'static str) -> Result<(String, String), WgpuError>,
     ) -> Result<usize, WgpuError> {
         let light_buffers = BindLayouts::has_light_buffers(&gpu.device);
         let rebuilt = builtin_slots(gpu, light_buffers, load)?;
@@ -450,7 +451,10 @@ impl WgpuRenderer {
             );
         }
         let slots = builtin_slots(gpu, light_buffers, &mut |file| {
-            Ok(builtin_file_text(file).unwrap_or_default().to_owned())
+            Ok((
+                file.to_owned(),
+                builtin_file_text(file).unwrap_or_default().to_owned(),
+            ))
         })?;
         let lights = light_buffers.then(|| {
             let layout = BindLayouts::light_buffers_layout(&device);

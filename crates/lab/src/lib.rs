@@ -16,6 +16,7 @@
 
 use std::collections::HashMap;
 
+pub mod shaders;
 #[cfg(any(feature = "gl", feature = "wgpu"))]
 pub mod window;
 
