@@ -92,11 +92,23 @@ pub struct DemoOptions<'a> {
 pub const DEFAULT_LIGHT_COUNT: usize = 256;
 
 /// The demo's world: `practice`'s scene at `size`, changed as `options` say.
+#[cfg(test)]
 pub fn demo_world(
     practice: Practice,
     options: &DemoOptions<'_>,
     size: (u32, u32),
 ) -> Result<World> {
+    let (scene, file) = demo_scene(practice, options, size)?;
+    Ok(file.build(&scene, 0.0)?.world)
+}
+
+/// The practice's scene file and its text as the options change it (what
+/// [`demo_world`] builds, and what the lab's "save scene" writes back).
+pub fn demo_scene(
+    practice: Practice,
+    options: &DemoOptions<'_>,
+    size: (u32, u32),
+) -> Result<(std::path::PathBuf, farol_scene::SceneFile)> {
     let scene = practice.scene();
     let mut file = if practice == Practice::Lights {
         let count = if options.count == 0 {
@@ -124,7 +136,7 @@ pub fn demo_world(
     if let Some(seed) = options.seed {
         file.world.seed = seed;
     }
-    Ok(file.build(&scene, 0.0)?.world)
+    Ok((scene, file))
 }
 
 /// Points every mesh and texture of `file` at the file of the same name in

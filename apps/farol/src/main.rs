@@ -102,6 +102,7 @@ impl ShowArgs {
             screenshot_dir: self.screenshot_dir.clone(),
             lab: self.lab,
             shaders: self.shaders.clone(),
+            scene: None,
         }
     }
 }
@@ -239,11 +240,11 @@ fn main() -> ExitCode {
                 seed,
                 count: count.map_or(0, |c| c as usize),
             };
-            demo::demo_world(practice, &options, show.size).and_then(|w| {
-                viewer::run(
-                    w,
-                    show.options(practice.title(), practice.default_out(), false, false),
-                )
+            demo::demo_scene(practice, &options, show.size).and_then(|(path, file)| {
+                let world = file.build(&path, 0.0)?.world;
+                let mut view = show.options(practice.title(), practice.default_out(), false, false);
+                view.scene = Some((path, file));
+                viewer::run(world, view)
             })
         }
         Command::Standins { dir } => standins::write_all(&dir).map(|files| {

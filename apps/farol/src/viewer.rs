@@ -57,6 +57,9 @@ pub struct ViewOptions {
     pub lab: bool,
     /// Shaders to draw with and watch (hot reload).
     pub shaders: Option<PathBuf>,
+    /// The scene file the world was built from, and its text: the lab's
+    /// "save scene" writes the edited world back beside it.
+    pub scene: Option<(PathBuf, farol_scene::SceneFile)>,
 }
 
 /// An orbit/zoom/pan camera around a target.
@@ -129,6 +132,30 @@ fn set_viewport(world: &mut World, width: u32, height: u32) -> Result<()> {
         c.viewport = Viewport::full(width, height);
     }
     Ok(())
+}
+
+/// Writes `world`, as edited in the lab, back as a scene beside `path`
+/// (`NAME-lab.toml`, so the original stays), and says where or why not.
+fn save_scene(path: &Path, file: &farol_scene::SceneFile, world: &World) -> String {
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "scene".to_owned(), |s| s.to_string_lossy().into_owned());
+    let out = path.with_file_name(format!("{stem}-lab.toml"));
+    let written = file
+        .with_world(world)
+        .to_toml(&out)
+        .map_err(|e| e.to_string())
+        .and_then(|text| {
+            std::fs::write(&out, text).map_err(|e| format!("cannot write {}: {e}", out.display()))
+        });
+    match written {
+        Ok(()) => format!(
+            "scene saved: {} (farol render {} draws it)",
+            out.display(),
+            out.display()
+        ),
+        Err(e) => format!("the scene was not saved: {e}"),
+    }
 }
 
 /// Whether a window can be opened here.
@@ -340,6 +367,7 @@ impl ViewerApp {
         };
         if let Some(o) = self.overlay.as_mut() {
             o.lab.set_visible(self.options.lab);
+            o.lab.set_can_save(self.options.scene.is_some());
         }
         backend.window().request_redraw();
         self.backend = Some(backend);
@@ -389,6 +417,13 @@ impl ViewerApp {
         }
         if let Some(overlay) = self.overlay.as_mut() {
             overlay.run(backend.window(), &mut self.world, self.frame_ms);
+            if overlay.lab.take_save_request()
+                && let Some((path, file)) = &self.options.scene
+            {
+                let message = save_scene(path, file, &self.world);
+                println!("farol: {message}");
+                overlay.lab.set_message(Some(message));
+            }
         }
         let capture = std::mem::take(&mut self.screenshot);
         let mut shot = None;
@@ -672,5 +707,38 @@ impl ApplicationHandler for ViewerApp {
             },
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn the_lab_saves_an_edited_scene_beside_its_file_or_says_why_not() {
+        let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+        let original = scenes.join("practice5.toml");
+        let mut file = farol_scene::SceneFile::load(&original).unwrap();
+        // Its meshes found from anywhere, so the copy may live elsewhere.
+        for m in &mut file.model {
+            m.mesh = std::path::absolute(scenes.join(&m.mesh)).unwrap();
+        }
+        let dir = std::env::temp_dir().join(format!("farol-save-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("p5.toml");
+        let mut world = file.build(&path, 0.0).unwrap().world;
+        world.set_ambient(Vec3::new(0.3, 0.2, 0.1));
+        let message = save_scene(&path, &file, &world);
+        let saved = dir.join("p5-lab.toml");
+        assert!(message.contains("p5-lab.toml"), "{message}");
+        let again = farol_scene::SceneFile::load(&saved).unwrap();
+        assert_eq!(again.world.ambient, [0.3, 0.2, 0.1]);
+        assert_eq!(again, file.with_world(&world));
+        // An unwritable place: a message, and nothing else happens.
+        let nowhere = dir.join("missing-folder").join("p5.toml");
+        let message = save_scene(&nowhere, &file, &world);
+        assert!(message.starts_with("the scene was not saved"), "{message}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

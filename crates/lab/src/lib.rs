@@ -132,6 +132,8 @@ pub struct Lab {
     times: FrameTimes,
     hidden_textures: HashMap<(EntityId, usize), TextureSource>,
     message: Option<String>,
+    can_save: bool,
+    save_requested: bool,
 }
 
 impl Lab {
@@ -166,6 +168,14 @@ impl Lab {
     /// The message line.
     pub fn message(&self) -> Option<&str> {
         self.message.as_deref()
+    }
+    /// Offers a "save scene" button (the window knows the scene file).
+    pub fn set_can_save(&mut self, can: bool) {
+        self.can_save = can;
+    }
+    /// Whether "save scene" was pressed since the last call.
+    pub fn take_save_request(&mut self) -> bool {
+        std::mem::take(&mut self.save_requested)
     }
 
     /// Applies one edit to `world`; an edit naming an entity that is not
@@ -290,6 +300,9 @@ impl Lab {
                     ui.label("Tab or F1: hide · F12: screenshot");
                     if let Some(m) = &self.message {
                         ui.colored_label(Color32::from_rgb(255, 120, 100), m);
+                    }
+                    if self.can_save && ui.button("Save scene").clicked() {
+                        self.save_requested = true;
                     }
                     self.frame_plot(ui);
                     world_section(ui, world, &mut edits);
@@ -444,16 +457,19 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                             edits.push(Edit::LightColor(id, Vec3::from_array(c)));
                         }
                     });
-                    ui.horizontal(|ui| {
-                        ui.label("linear attenuation");
-                        let mut a = l.linear_attenuation;
-                        if ui
-                            .add(DragValue::new(&mut a).speed(0.01).range(0.0..=100.0))
-                            .changed()
-                        {
-                            edits.push(Edit::LightAttenuation(id, a));
-                        }
-                    });
+                    // The course attenuates point lights only (w = 1).
+                    if l.kind != LightKind::Directional {
+                        ui.horizontal(|ui| {
+                            ui.label("linear attenuation");
+                            let mut a = l.linear_attenuation;
+                            if ui
+                                .add(DragValue::new(&mut a).speed(0.01).range(0.0..=100.0))
+                                .changed()
+                            {
+                                edits.push(Edit::LightAttenuation(id, a));
+                            }
+                        });
+                    }
                     if l.kind != LightKind::Point {
                         ui.label("direction");
                         if let Some(d) = drag_vec3(ui, l.direction, 0.01) {

@@ -122,7 +122,7 @@ use std::sync::Arc;
 use farol_core::entity::orbit;
 use farol_core::glam::Vec3;
 use farol_core::{BlendMode, Buffer, Camera, Entity, Light, Mesh, Transform, Viewport, World};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// Why a scene could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -158,6 +158,14 @@ pub enum SceneError {
         /// What is wrong.
         problem: String,
     },
+    /// The scene could not be written as TOML.
+    #[error("{}: cannot write the scene: {message}", file.display())]
+    Write {
+        /// The scene file.
+        file: PathBuf,
+        /// Why.
+        message: String,
+    },
     /// A mesh did not load. (The loader's error is part of the message, not
     /// a `source()`: see [`SceneError::Io`].)
     #[error("{}: model {index}: {cause}", file.display())]
@@ -188,7 +196,7 @@ fn one3() -> [f32; 3] {
 }
 
 /// `[render]`: image size and clear colour.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RenderSection {
     /// Width and height in pixels.
@@ -209,7 +217,7 @@ impl Default for RenderSection {
 }
 
 /// `[camera]`: where it is and how it looks.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraSection {
     /// Position.
@@ -256,7 +264,7 @@ impl Default for CameraSection {
 }
 
 /// `[world]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorldSection {
     /// Ambient colour.
@@ -300,7 +308,7 @@ pub struct WorldSection {
 }
 
 /// `[world] clustering`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ClusteringSection {
     /// Past `MAX_LIGHTS` lights.
@@ -367,7 +375,7 @@ fn default_step_rate() -> u32 {
 /// The `material` of a `[[billboard]]` or an `[[emitter]]`: the course's
 /// material and its states, every key optional (the defaults are
 /// [`farol_core::Material::new`]'s).
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSection {
     /// The colour image, relative to the scene file.
@@ -410,7 +418,7 @@ impl MaterialSection {
 }
 
 /// One `[[billboard]]`: the course's Billboard.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BillboardSection {
     /// Position.
@@ -430,7 +438,7 @@ pub struct BillboardSection {
 }
 
 /// One `[[emitter]]`: the course's Emitter. Each range is `[min, max]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct EmitterSection {
     /// Where particles start.
@@ -504,7 +512,7 @@ impl EmitterSection {
 }
 
 /// One `[[model]]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSection {
     /// The .msh.xml file, relative to the scene file.
@@ -563,7 +571,7 @@ pub struct ModelSection {
 }
 
 /// A texture key: one image, or a list (six for a cube map).
-#[derive(Debug, Clone, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(untagged)]
 pub enum TextureKey {
     /// One 2D image.
@@ -590,7 +598,7 @@ impl TextureKey {
 }
 
 /// A `program` key: the programs farol ships.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ProgramSection {
     /// Practice 5's lighting.
@@ -612,7 +620,7 @@ impl From<ProgramSection> for farol_core::Builtin {
 }
 
 /// A `blend` key: the course's blend modes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BlendSection {
     /// `(SRC_ALPHA, ONE_MINUS_SRC_ALPHA)`.
@@ -658,7 +666,7 @@ impl ModelSection {
 }
 
 /// The kind of a `[[light]]`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LightKindSection {
     /// A directional light (`direction` toward the light).
@@ -671,7 +679,7 @@ pub enum LightKindSection {
 }
 
 /// An orbit animation: about `axis` through `center`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OrbitSection {
     /// A point on the axis.
@@ -684,7 +692,7 @@ pub struct OrbitSection {
 }
 
 /// One `[[light]]`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightSection {
     /// Directional, point or spot.
@@ -752,7 +760,7 @@ impl LightSection {
 }
 
 /// A whole scene file.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     /// `[render]`.
@@ -853,6 +861,93 @@ impl SceneFile {
         })?;
         scene.validate(file)?;
         Ok(scene)
+    }
+
+    /// This scene with what a running `world` built from it now holds,
+    /// where the panel edits it: the ambient, the shadows' switch, biases
+    /// and filter, the camera's field of view and planes, each light's
+    /// colour, attenuation, range, position or direction, and each model's
+    /// material (its first part's colour, shininess, blend mode, culling,
+    /// depth writes and lighting) and animation. Entities are matched to
+    /// sections in the order [`SceneFile::build`] adds them.
+    pub fn with_world(&self, world: &World) -> SceneFile {
+        let mut out = self.clone();
+        out.world.ambient = world.ambient().to_array();
+        out.world.shadows = world.shadows();
+        let s = world.shadow_settings();
+        out.world.shadow_bias = Some(s.bias);
+        out.world.shadow_slope_bias = Some(s.slope_bias);
+        out.world.shadow_pcf = Some(s.pcf);
+        let models = world
+            .entities()
+            .filter_map(|(_, e)| e.as_model().or_else(|| e.as_skybox()));
+        for (section, model) in out.model.iter_mut().zip(models) {
+            if let Some(part) = model.mesh.parts.first() {
+                let m = &part.material;
+                section.color = Some(m.color().to_array());
+                section.shininess = Some(u16::from(m.shininess()));
+                section.blend = Some(match m.blend() {
+                    BlendMode::Alpha => BlendSection::Alpha,
+                    BlendMode::Add => BlendSection::Add,
+                    BlendMode::Mul => BlendSection::Mul,
+                });
+                section.culling = Some(m.culling());
+                section.depth_write = Some(m.depth_write());
+                section.lighting = Some(m.lighting());
+            }
+            if model.mesh.skeleton.is_some() {
+                section.animate = model.animate;
+                section.frame = Some(model.frame);
+            }
+        }
+        if let Some(camera) = world
+            .cameras()
+            .first()
+            .and_then(|&id| world.get(id))
+            .and_then(|e| e.as_camera())
+            && let farol_core::Projection::Perspective {
+                fov_y_degrees,
+                near,
+                far,
+            } = camera.projection
+        {
+            (out.camera.fov_y, out.camera.near, out.camera.far) = (fov_y_degrees, near, far);
+        }
+        let lights = world.lights().iter().filter_map(|&id| world.get(id));
+        for (section, entity) in out.light.iter_mut().zip(lights) {
+            let Some(l) = entity.as_light() else {
+                continue;
+            };
+            section.color = l.color.to_array();
+            // The course's attenuation is a point light's (a directional
+            // light's is not read, and a scene file gives it none).
+            if l.kind != farol_core::LightKind::Directional {
+                section.linear_attenuation = l.linear_attenuation;
+            }
+            section.range = l.range;
+            match l.kind {
+                farol_core::LightKind::Directional => {
+                    section.direction = Some(l.direction.to_array());
+                }
+                farol_core::LightKind::Point => {
+                    section.position = Some(entity.transform.position.to_array());
+                }
+                farol_core::LightKind::Spot => {
+                    section.direction = Some(l.direction.to_array());
+                    section.position = Some(entity.transform.position.to_array());
+                }
+            }
+        }
+        out
+    }
+
+    /// The scene as TOML, read back by [`SceneFile::parse`] to the same
+    /// scene; `file` names it in the error.
+    pub fn to_toml(&self, file: &Path) -> Result<String, SceneError> {
+        toml::to_string(self).map_err(|e| SceneError::Write {
+            file: file.to_path_buf(),
+            message: e.to_string(),
+        })
     }
 
     /// Reads and parses a scene file.
