@@ -319,3 +319,29 @@ fn steady_frames_at_1024_lights_do_not_allocate() {
         "many-lights",
     );
 }
+
+/// The lab's panel, hidden: a frame records its time and builds nothing,
+/// so a steady frame with the panel hidden still allocates nothing.
+#[test]
+fn a_hidden_lab_panel_allocates_nothing() {
+    let mut world = demo_world();
+    let mut lab = farol_lab::Lab::new();
+    let ctx = egui::Context::default();
+    let mut counted = None;
+    let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
+        // Warm: the first call may size what it keeps.
+        lab.record_frame(1.0);
+        assert!(lab.ui(ui, &mut world).is_empty());
+        counted = Some(allocations(|| {
+            for i in 0..(2 * farol_lab::FRAME_HISTORY) {
+                lab.record_frame(i as f32);
+                assert!(lab.ui(ui, &mut world).is_empty());
+            }
+        }));
+    });
+    out.textures_delta.clear();
+    let n = counted.unwrap();
+    println!("allocations over {} hidden panel frames: {n}", 2 * farol_lab::FRAME_HISTORY);
+    assert_eq!(n, 0, "a hidden panel allocates");
+    assert_eq!(lab.frame_times().len(), farol_lab::FRAME_HISTORY);
+}

@@ -1,8 +1,9 @@
 //! The lab's panel in a window, on GL, wgpu-Vulkan and wgpu-GL: showing it
 //! changes the window's pixels, hiding it gives back the frame exactly, an
 //! edit made through the panel's model (a light's colour) changes the frame
-//! as the reference renders the edited world, and a hidden panel's frame is
-//! the frame without a panel at all.
+//! as the reference renders the edited world, a hidden panel's frame is
+//! the frame without a panel at all, and a shader reloaded in the window
+//! (hot reload) draws the next frame, a broken one refused.
 //!
 //! Without a display it re-runs itself under `xvfb-run -a`. It has its own
 //! `main` (no test harness) because winit wants its event loop on the main
@@ -79,7 +80,7 @@ fn main() -> ExitCode {
         "window_lab",
         app.outcome,
         &format!(
-            "the lab's panel on each of {KINDS:?}: shown changes the window, hidden gives the frame back exactly, an edit renders as the reference's"
+            "the lab's panel on each of {KINDS:?}: shown changes the window, hidden gives the frame back exactly, an edit renders as the reference's, a reloaded shader draws the next frame"
         ),
         KINDS.len(),
     )
@@ -165,6 +166,37 @@ fn time_panel(
         s - h
     );
     Ok(())
+}
+
+/// Reloads the window's built-in programs with the lighting shader's last
+/// colour statement ending in `ending` instead of `color;`: `Ok(Err(..))`
+/// when the reload is refused (its message).
+fn reload(open: &mut Open, ending: &str) -> Result<Result<usize, String>, String> {
+    Ok(match open {
+        Open::Gl(_, renderer) => renderer
+            .reload_builtins(&mut |s: &farol_gl::ShaderSource| {
+                Ok(if s.file.ends_with("lighting.frag") {
+                    let text = s
+                        .text
+                        .replace("fragColor = color;", &format!("fragColor = {ending}"));
+                    farol_gl::ShaderSource::owned(s.file.to_string(), text)
+                } else {
+                    s.clone()
+                })
+            })
+            .map_err(|e| e.to_string()),
+        Open::Wgpu(surface, renderer) => renderer
+            .reload_builtins(&surface.gpu, &mut |file| {
+                let text = farol_wgpu::builtin_file_text(file).unwrap_or_default();
+                let text = if file.ends_with("lighting.wgsl") {
+                    text.replace("    return color;\n}", &format!("    return {ending}\n}}"))
+                } else {
+                    text.to_owned()
+                };
+                Ok((file.to_owned(), text))
+            })
+            .map_err(|e| e.to_string()),
+    })
 }
 
 impl App {
@@ -273,6 +305,30 @@ impl App {
                 }
                 if d.beyond * 100 > d.compared * 2 || d.mean > 0.2 {
                     return Err(format!("the edited frame is not the reference's: {d}"));
+                }
+                self.before = Some(shot);
+                // Hot reload in the window: a broken shader is refused and
+                // a fixed one (red and blue swapped) is drawn next frame.
+                let broken = reload(open, "color +;")?;
+                if !broken.as_ref().is_err_and(|e| e.contains("lighting.")) {
+                    return Err(format!(
+                        "a broken shader was not refused by file: {broken:?}"
+                    ));
+                }
+                reload(open, "color.bgra;")?
+                    .map_err(|e| format!("the fixed shader was refused: {e}"))?;
+            }
+            8 => {
+                let mut swapped = self.before.clone().ok_or("no edited frame")?;
+                for p in swapped.pixels_mut() {
+                    p.0.swap(0, 2);
+                }
+                let d = compare::images(&swapped, &shot, 0);
+                println!("window_lab: {name}: after the reload: {d}");
+                if d.beyond != 0 {
+                    return Err(format!(
+                        "the reloaded shader's frame is not the swapped one: {d}"
+                    ));
                 }
                 if std::env::var_os("FAROL_LAB_TIMING").is_some() {
                     time_panel(&name, open, overlay, world)?;

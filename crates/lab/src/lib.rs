@@ -121,6 +121,8 @@ pub enum Edit {
     Animate(EntityId, bool),
     /// A skinned model's frame (paused).
     AnimationFrame(EntityId, f32),
+    /// A skinned model's frames a second (0 to 240).
+    AnimationFps(EntityId, f32),
 }
 
 /// The panel: whether it shows, the frame times it plots, the textures it
@@ -278,6 +280,15 @@ impl Lab {
                         _ => false,
                     },
                     None => false,
+                }
+            }
+            Edit::AnimationFps(id, fps) if (0.0..=240.0).contains(&fps) => {
+                match world.get_mut(id).and_then(|e| e.as_model_mut()) {
+                    Some(m) if m.mesh.skeleton.is_some() => {
+                        m.fps = fps;
+                        true
+                    }
+                    _ => false,
                 }
             }
             _ => false,
@@ -636,12 +647,12 @@ fn practices_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
         .filter_map(|(id, e)| {
             let m = e.as_model()?;
             let last = m.mesh.skeleton.as_ref()?.last_frame;
-            Some((id, e.name.clone(), m.animate, m.frame, last))
+            Some((id, e.name.clone(), m.animate, m.frame, last, m.fps))
         })
         .collect();
     if !skinned.is_empty() {
         ui.collapsing("Animation (P9)", |ui| {
-            for (id, name, animate, frame, last) in skinned {
+            for (id, name, animate, frame, last, fps) in skinned {
                 ui.horizontal(|ui| {
                     let mut play = animate;
                     if ui.checkbox(&mut play, format!("{name} plays")).changed() {
@@ -649,10 +660,27 @@ fn practices_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                     }
                     let mut f = frame;
                     if ui
-                        .add(DragValue::new(&mut f).speed(0.1).range(0.0..=last as f32))
+                        .add(
+                            DragValue::new(&mut f)
+                                .speed(0.1)
+                                .range(0.0..=last as f32)
+                                .prefix("frame "),
+                        )
                         .changed()
                     {
                         edits.push(Edit::AnimationFrame(id, f));
+                    }
+                    let mut rate = fps;
+                    if ui
+                        .add(
+                            DragValue::new(&mut rate)
+                                .speed(0.5)
+                                .range(0.0..=240.0)
+                                .suffix(" fps"),
+                        )
+                        .changed()
+                    {
+                        edits.push(Edit::AnimationFps(id, rate));
                     }
                 });
             }
