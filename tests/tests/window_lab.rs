@@ -157,10 +157,21 @@ fn time_panel(
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
+    // The panel's CPU side alone: egui's layout and tessellation.
+    overlay.lab.set_visible(true);
+    let mut cpu = Vec::new();
+    for _ in 0..30 {
+        let t = std::time::Instant::now();
+        overlay.run(open.window(), world, 1.0);
+        cpu.push(t.elapsed().as_secs_f64() * 1000.0);
+    }
+    frame(open, overlay, world)?;
+    overlay.lab.set_visible(false);
+    let cpu = median(&mut cpu);
     let (s, h) = (median(&mut shown), median(&mut hidden));
     let size = open.window().inner_size();
     println!(
-        "window_lab: {name}: {}x{}: frame with the panel {s:.2} ms, without {h:.2} ms: the panel {:.2} ms",
+        "window_lab: {name}: {}x{}: frame with the panel {s:.2} ms, without {h:.2} ms: the panel {:.2} ms, of which egui's CPU side {cpu:.2} ms",
         size.width,
         size.height,
         s - h
