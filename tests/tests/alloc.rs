@@ -341,7 +341,10 @@ fn a_hidden_lab_panel_allocates_nothing() {
     });
     out.textures_delta.clear();
     let n = counted.unwrap();
-    println!("allocations over {} hidden panel frames: {n}", 2 * farol_lab::FRAME_HISTORY);
+    println!(
+        "allocations over {} hidden panel frames: {n}",
+        2 * farol_lab::FRAME_HISTORY
+    );
     assert_eq!(n, 0, "a hidden panel allocates");
     assert_eq!(lab.frame_times().len(), farol_lab::FRAME_HISTORY);
 }
