@@ -195,6 +195,7 @@ impl Drop for Overlay {
         // Texture changes a frame never painted (a 0 × 0 window) die with it.
         self.textures.clear();
         #[cfg(feature = "gl")]
+        #[allow(irrefutable_let_patterns)] // GL alone: the only painter
         if let Painter::Gl(p) = &mut self.painter {
             p.destroy();
         }
