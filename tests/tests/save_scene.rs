@@ -48,6 +48,16 @@ fn an_edited_world_saved_and_loaded_draws_the_same_frame() {
         ] {
             assert!(lab.apply(&mut world, &edit), "{scene}: {edit:?}");
         }
+        // Orbits at half speed (p5's red light orbits).
+        let orbiting: Vec<_> = world
+            .lights()
+            .iter()
+            .copied()
+            .filter(|&id| world.get(id).unwrap().has_update())
+            .collect();
+        for &id in &orbiting {
+            assert!(lab.apply(&mut world, &Edit::Speed(id, 0.5)), "{scene}");
+        }
         let edited = frame(&mut world, size);
         assert_ne!(edited, before, "{scene}: the edits show");
 
@@ -62,5 +72,16 @@ fn an_edited_world_saved_and_loaded_draws_the_same_frame() {
         );
         // And saving the rebuilt world changes nothing more.
         assert_eq!(again.with_world(&rebuilt), again, "{scene}");
+        // A second later the orbits have turned alike: the speed was saved.
+        world.update(1.0);
+        rebuilt.update(1.0);
+        assert_eq!(
+            frame(&mut rebuilt, size),
+            frame(&mut world, size),
+            "{scene}: one second on"
+        );
+        if scene == "practice5.toml" {
+            assert_eq!(orbiting.len(), 1, "p5's red light orbits");
+        }
     }
 }

@@ -133,6 +133,8 @@ pub struct Entity {
     pub transform: Transform,
     kind: EntityKind,
     update: Option<UpdateFn>,
+    /// How fast the update hook's time runs (1: as given).
+    speed: f32,
 }
 
 impl fmt::Debug for Entity {
@@ -142,6 +144,7 @@ impl fmt::Debug for Entity {
             .field("transform", &self.transform)
             .field("kind", &self.kind)
             .field("has_update", &self.update.is_some())
+            .field("speed", &self.speed)
             .finish()
     }
 }
@@ -154,6 +157,7 @@ impl Entity {
             transform: Transform::IDENTITY,
             kind,
             update: None,
+            speed: 1.0,
         }
     }
     /// A model entity.
@@ -287,9 +291,31 @@ impl Entity {
         }
     }
 
-    /// Runs the update hook, if any, with the frame's delta time in seconds.
+    /// Whether it has an update hook (an orbit, a script).
+    pub fn has_update(&self) -> bool {
+        self.update.is_some()
+    }
+    /// How fast its update hook's time runs: 1 as given, 0 stopped, 2 twice
+    /// as fast (an orbit's speed, in the lab's panel).
+    pub fn speed(&self) -> f32 {
+        self.speed
+    }
+    /// Sets [`Entity::speed`] (not negative; NaN is refused: 1 stays).
+    pub fn set_speed(&mut self, speed: f32) {
+        if speed >= 0.0 && speed.is_finite() {
+            self.speed = speed;
+        }
+    }
+
+    /// Runs the update hook, if any, with the frame's delta time in seconds
+    /// times [`Entity::speed`].
     pub fn update(&mut self, dt: f32) {
         if let Some(mut f) = self.update.take() {
+            let dt = if self.speed == 1.0 {
+                dt
+            } else {
+                dt * self.speed
+            };
             f(self, dt);
             // The hook may have installed a successor; keep it if so.
             if self.update.is_none() {

@@ -55,6 +55,8 @@ pub struct World {
     /// bones as lines, and what it draws them with (kept between frames so
     /// that a steady frame allocates nothing).
     show_bones: bool,
+    /// Whether skyboxes are drawn (the lab's switch; on by default).
+    show_skybox: bool,
     bone_lines: Option<std::sync::Arc<Buffer>>,
     bone_vertices: Vec<crate::Vertex>,
     bone_indices: Vec<u32>,
@@ -100,6 +102,7 @@ impl World {
             show_depth_map: false,
             overlay: Material::new(),
             show_bones: false,
+            show_skybox: true,
             bone_lines: None,
             bone_vertices: Vec::new(),
             bone_indices: Vec::new(),
@@ -338,6 +341,15 @@ impl World {
     /// Whether the bones are drawn.
     pub fn show_bones(&self) -> bool {
         self.show_bones
+    }
+    /// Whether skyboxes are drawn (Practice 7; on unless switched off, as
+    /// the lab's panel does: the camera's clear colour then shows).
+    pub fn set_show_skybox(&mut self, show: bool) {
+        self.show_skybox = show;
+    }
+    /// Whether skyboxes are drawn.
+    pub fn show_skybox(&self) -> bool {
+        self.show_skybox
     }
 
     /// When the frame reads its lights from the light buffer and the cluster
@@ -670,7 +682,7 @@ impl World {
         // Skies first, centred on the camera, at the far plane.
         let eye = self.state.eye_position();
         for (_, e) in &self.entities {
-            let Some(sky) = e.as_skybox() else {
+            let Some(sky) = e.as_skybox().filter(|_| self.show_skybox) else {
                 continue;
             };
             let t = &e.transform;
@@ -1356,6 +1368,46 @@ mod tests {
                 .all(|y| (y.abs() - 0.0).abs() < 0.05 || (y - 1.0).abs() < 0.05),
             "{ys:?}"
         );
+    }
+
+    #[test]
+    fn an_entitys_speed_scales_its_hooks_time_and_the_sky_can_be_switched_off() {
+        let mut w = World::new();
+        let id = w.add(
+            Entity::new("mover", EntityKind::Empty)
+                .with_update(|e, dt| e.transform.move_by(Vec3::X * dt)),
+        );
+        let e = w.get_mut(id).unwrap();
+        assert!(e.has_update());
+        e.set_speed(2.0);
+        e.set_speed(f32::NAN);
+        e.set_speed(-1.0);
+        assert_eq!(e.speed(), 2.0, "NaN and negative speeds are refused");
+        w.update(0.25);
+        assert_eq!(
+            w.get(id).unwrap().transform.position,
+            Vec3::new(0.5, 0.0, 0.0)
+        );
+        w.get_mut(id).unwrap().set_speed(0.0);
+        w.update(1.0);
+        assert_eq!(
+            w.get(id).unwrap().transform.position,
+            Vec3::new(0.5, 0.0, 0.0)
+        );
+
+        let mut w = World::new();
+        w.add(camera().with_position(Vec3::new(0.0, 0.0, 4.0)));
+        w.add(Entity::skybox("sky", triangle_mesh(Vec4::ONE)));
+        w.add(Entity::model("m", triangle_mesh(Vec4::ONE)));
+        let draws = |w: &mut World| {
+            let mut r = Recorder::default();
+            w.draw(&mut r).unwrap();
+            r.draws.len()
+        };
+        assert!(w.show_skybox());
+        assert_eq!(draws(&mut w), 2);
+        w.set_show_skybox(false);
+        assert_eq!(draws(&mut w), 1, "the sky is left out");
     }
 
     #[test]

@@ -7,10 +7,10 @@
 //! exactly as the widgets do.
 //!
 //! What it shows: the world's ambient; each light (kind, on/off, colour,
-//! linear attenuation, direction or position, range and cone); each model
+//! linear attenuation, direction or position, orbit speed); each model
 //! part's material (colour, shininess, blend mode, lighting, culling, depth
 //! write, texture on/off); the camera's field of view and planes; the later
-//! practices' knobs (emission, shadows with their bias and filtering,
+//! practices' knobs (emission, the skybox, shadows with their bias and filtering,
 //! animation play/pause and frame); and a plot of the last
 //! [`FRAME_HISTORY`] frame times.
 
@@ -91,6 +91,11 @@ pub enum Edit {
     LightDirection(EntityId, Vec3),
     /// A point or spot light's position (its entity's).
     LightPosition(EntityId, Vec3),
+    /// How fast an entity's update hook runs (a light's orbit): 1 as the
+    /// scene says, 0 stopped.
+    Speed(EntityId, f32),
+    /// Skyboxes drawn or not (P7).
+    Skybox(bool),
     /// A model part's colour (RGBA).
     MaterialColor(EntityId, usize, Vec4),
     /// A model part's shininess.
@@ -205,6 +210,19 @@ impl Lab {
                     }
                     None => false,
                 }
+            }
+            Edit::Speed(id, speed) if (0.0..=100.0).contains(&speed) => {
+                match world.get_mut(id).filter(|e| e.has_update()) {
+                    Some(e) => {
+                        e.set_speed(speed);
+                        true
+                    }
+                    None => false,
+                }
+            }
+            Edit::Skybox(on) => {
+                world.set_show_skybox(on);
+                true
             }
             Edit::MaterialColor(id, part, c) => material(world, id, part, |m| m.set_color(c)),
             Edit::MaterialShininess(id, part, s) => {
@@ -487,6 +505,18 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                             edits.push(Edit::LightDirection(id, d));
                         }
                     }
+                    if entity.has_update() {
+                        ui.horizontal(|ui| {
+                            ui.label("orbit speed ×");
+                            let mut speed = entity.speed();
+                            if ui
+                                .add(DragValue::new(&mut speed).speed(0.05).range(0.0..=100.0))
+                                .changed()
+                            {
+                                edits.push(Edit::Speed(id, speed));
+                            }
+                        });
+                    }
                     if l.kind != LightKind::Directional {
                         ui.label("position");
                         if let Some(p) = drag_vec3(ui, entity.transform.position, 0.05) {
@@ -616,6 +646,14 @@ fn practices_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                 if ui.checkbox(&mut on, format!("{name} emits")).changed() {
                     edits.push(Edit::Emitting(id, on));
                 }
+            }
+        });
+    }
+    if world.entities().any(|(_, e)| e.as_skybox().is_some()) {
+        ui.collapsing("Sky (P7)", |ui| {
+            let mut on = world.show_skybox();
+            if ui.checkbox(&mut on, "skybox").changed() {
+                edits.push(Edit::Skybox(on));
             }
         });
     }
@@ -771,6 +809,13 @@ mod tests {
             w.get(bulb).unwrap().as_light().unwrap().linear_attenuation,
             0.5
         );
+        // Speed only for an entity with an update hook; the sky switch.
+        assert!(
+            !lab.apply(&mut w, &Edit::Speed(bulb, 2.0)),
+            "no orbit to speed up"
+        );
+        assert!(lab.apply(&mut w, &Edit::Skybox(false)));
+        assert!(!w.show_skybox());
         // The camera.
         assert!(lab.apply(&mut w, &Edit::CameraFov(45.0)));
         assert!(lab.apply(&mut w, &Edit::CameraPlanes(0.5, 50.0)));

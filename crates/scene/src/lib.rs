@@ -918,6 +918,9 @@ impl SceneFile {
             let Some(l) = entity.as_light() else {
                 continue;
             };
+            if let Some(o) = &mut section.orbit {
+                o.degrees_per_second *= entity.speed();
+            }
             section.color = l.color.to_array();
             // The course's attenuation is a point light's (a directional
             // light's is not read, and a scene file gives it none).
