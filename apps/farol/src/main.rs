@@ -51,8 +51,9 @@ struct ShowArgs {
     lab: bool,
     /// Draw with the shaders of DIR (laid out as farol's shaders/: glsl/,
     /// wgsl/) and reload them whenever one is saved (a broken one is
-    /// reported, and the last good ones keep drawing).
-    #[arg(long, value_name = "DIR")]
+    /// reported, and the last good ones keep drawing); `--shaders` alone
+    /// watches ./shaders, the shipped ones of a checkout.
+    #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "shaders")]
     shaders: Option<PathBuf>,
 }
 
