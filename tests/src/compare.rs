@@ -116,6 +116,16 @@ pub fn against_expected(
     (d, image)
 }
 
+/// `image` with its red and blue channels swapped: what a shader edited to
+/// write `color.bgra` draws (the hot-reload tests' visible change).
+pub fn swap_red_blue(image: &image::RgbaImage) -> image::RgbaImage {
+    let mut out = image.clone();
+    for p in out.pixels_mut() {
+        p.0.swap(0, 2);
+    }
+    out
+}
+
 /// Compares two images of the same size, pixel by pixel.
 pub fn images(a: &image::RgbaImage, b: &image::RgbaImage, tolerance: u8) -> Difference {
     assert_eq!(a.dimensions(), b.dimensions(), "images of different sizes");

@@ -6,19 +6,10 @@
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
+use farol_conformance::compare::swap_red_blue;
 use farol_conformance::scenes;
 use farol_gl::{GlError, GlRenderer, HeadlessGl, OffscreenTarget, ShaderSource};
 use farol_wgpu::{BackendChoice, OffscreenRenderer, WgpuError};
-
-/// `before` with red and blue swapped: what a shader that writes
-/// `color.bgra` draws.
-fn swapped(before: &image::RgbaImage) -> image::RgbaImage {
-    let mut out = before.clone();
-    for p in out.pixels_mut() {
-        p.0.swap(0, 2);
-    }
-    out
-}
 
 /// The 1-based line of `needle` in `text`.
 fn line_of(text: &str, needle: &str) -> usize {
@@ -72,7 +63,7 @@ fn gl_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
     assert_eq!(n, farol_core::Builtin::ALL.len());
     let after = frame(&mut renderer);
     assert_ne!(after, before);
-    assert_eq!(after, swapped(&before));
+    assert_eq!(after, swap_red_blue(&before));
 
     // Compiles, but a uniform that is no member of the interface: refused,
     // the member named, and the last good (swapped) program draws on.
@@ -96,7 +87,7 @@ fn gl_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         GlError::Interface { member, .. } => assert_eq!(member, "farolTint", "{err}"),
         other => panic!("not an interface error: {other}"),
     }
-    assert_eq!(frame(&mut renderer), swapped(&before));
+    assert_eq!(frame(&mut renderer), swap_red_blue(&before));
 }
 
 #[test]
@@ -109,12 +100,11 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         let target = "    return color;\n}";
         assert!(wgsl.contains(target));
         let edit = |to: &'static str| {
-            move |file: &'static str| -> Result<(String, String), WgpuError> {
-                let text = farol_wgpu::builtin_file_text(file).unwrap().to_string();
+            move |file: &'static str, text: &'static str| -> Result<(String, String), WgpuError> {
                 Ok(if file.ends_with("lighting.wgsl") {
                     (file.into(), text.replace(target, to))
                 } else {
-                    (file.into(), text)
+                    (file.into(), text.into())
                 })
             }
         };
@@ -137,25 +127,24 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
             .reload_builtins(&r.gpu, &mut edit("    return color.bgra;\n}"))
             .unwrap();
         let after = r.render(&mut scene.world).unwrap();
-        assert_eq!(after, swapped(&before), "{backend:?}");
+        assert_eq!(after, swap_red_blue(&before), "{backend:?}");
 
         // Compiles, but the block misses a member of the interface: refused,
         // the member named.
         let err = r
             .renderer
-            .reload_builtins(&r.gpu, &mut |file| {
-                let text = farol_wgpu::builtin_file_text(file).unwrap().to_string();
+            .reload_builtins(&r.gpu, &mut |file, text| {
                 let text = if file.ends_with("lighting.wgsl") {
                     text.replacen("    ambient: vec3<f32>,\n", "", 1)
                         .replace("var diffuse = u.ambient;", "var diffuse = vec3<f32>(0.0);")
                 } else {
-                    text
+                    text.into()
                 };
                 Ok((file.into(), text))
             })
             .unwrap_err()
             .to_string();
         assert!(err.contains("ambient"), "{backend:?}: {err}");
-        assert_eq!(r.render(&mut scene.world).unwrap(), swapped(&before));
+        assert_eq!(r.render(&mut scene.world).unwrap(), swap_red_blue(&before));
     }
 }

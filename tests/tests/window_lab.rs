@@ -197,8 +197,7 @@ fn reload(open: &mut Open, ending: &str) -> Result<Result<usize, String>, String
             })
             .map_err(|e| e.to_string()),
         Open::Wgpu(surface, renderer) => renderer
-            .reload_builtins(&surface.gpu, &mut |file| {
-                let text = farol_wgpu::builtin_file_text(file).unwrap_or_default();
+            .reload_builtins(&surface.gpu, &mut |file, text| {
                 let text = if file.ends_with("lighting.wgsl") {
                     text.replace("    return color;\n}", &format!("    return {ending}\n}}"))
                 } else {
@@ -330,11 +329,8 @@ impl App {
                     .map_err(|e| format!("the fixed shader was refused: {e}"))?;
             }
             8 => {
-                let mut swapped = self.before.clone().ok_or("no edited frame")?;
-                for p in swapped.pixels_mut() {
-                    p.0.swap(0, 2);
-                }
-                let d = compare::images(&swapped, &shot, 0);
+                let edited = self.before.as_ref().ok_or("no edited frame")?;
+                let d = compare::images(&compare::swap_red_blue(edited), &shot, 0);
                 println!("window_lab: {name}: after the reload: {d}");
                 if d.beyond != 0 {
                     return Err(format!(

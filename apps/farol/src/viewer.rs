@@ -506,7 +506,7 @@ impl ViewerApp {
                 .map_err(|e| e.to_string()),
             #[cfg(feature = "wgpu")]
             WindowBackend::Wgpu(surface, renderer) => renderer
-                .reload_builtins(&surface.gpu, &mut |file| {
+                .reload_builtins(&surface.gpu, &mut |file, _| {
                     dir.read(file)
                         .map(|(path, text)| (path.display().to_string(), text))
                         .map_err(|e| farol_wgpu::WgpuError::Shader {

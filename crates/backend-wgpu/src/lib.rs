@@ -40,7 +40,7 @@ pub use error::WgpuError;
 pub use layout::{check_interface, check_uniform_layout};
 pub use offscreen::OffscreenRenderer;
 pub use program::{PipelineStates, WgpuProgram};
-pub use renderer::{WgpuRenderer, builtin_file, builtin_file_text, builtin_source};
+pub use renderer::{ShippedLoader, WgpuRenderer, builtin_file, builtin_source};
 pub use target::OffscreenTarget;
 pub use texture::load_image;
 /// The wgpu this backend is built on (for code that draws beside it, such as

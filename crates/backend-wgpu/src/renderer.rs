@@ -355,35 +355,30 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
 /// FAROL_SKINNING` lines resolved for the variant ([`crate::preprocess`]).
 pub fn builtin_source(program: Builtin) -> (&'static str, String) {
     let (file, source) = builtin_file(program);
-    let skinning = program.skinned() == Some(true);
-    let clustered = program.clustered() == Some(true);
-    (
-        file,
-        crate::preprocess(
-            source,
-            &[("FAROL_SKINNING", skinning), ("FAROL_CLUSTERED", clustered)],
-        ),
+    (file, variant_text(program, source))
+}
+
+/// `text`, a built-in program's WGSL, its `#if FAROL_SKINNING` and `#if
+/// FAROL_CLUSTERED` lines resolved for `program`'s variant.
+fn variant_text(program: Builtin, text: &str) -> String {
+    crate::preprocess(
+        text,
+        &[
+            ("FAROL_SKINNING", program.skinned() == Some(true)),
+            ("FAROL_CLUSTERED", program.clustered() == Some(true)),
+        ],
     )
 }
 
-/// The shipped WGSL text of file `file` (a [`builtin_file`] name, such as
-/// `shaders/wgsl/lighting.wgsl`).
-pub fn builtin_file_text(file: &str) -> Option<&'static str> {
-    Builtin::ALL
-        .iter()
-        .map(|&b| builtin_file(b))
-        .find(|(f, _)| *f == file)
-        .map(|(_, text)| text)
-}
-
-/// One slot per [`Builtin`], each compiled from the text `load` gives for
-/// its file, its `#if` lines resolved for its variant. Without storage
-/// buffers (`light_buffers` false), a clustered variant's slot holds the
-/// same variant without the buffer: lights[] only.
+/// One slot per [`Builtin`], each compiled from what `load` gives for its
+/// shipped file and text (the name errors give, and the text), its `#if`
+/// lines resolved for its variant. Without storage buffers (`light_buffers`
+/// false), a clustered variant's slot holds the same variant without the
+/// buffer: lights[] only.
 fn builtin_slots(
     gpu: &Gpu,
     light_buffers: bool,
-    load: &mut dyn FnMut(&'static str) -> Result<(String, String), WgpuError>,
+    load: &mut ShippedLoader<'_>,
 ) -> Result<Vec<Slot>, WgpuError> {
     Builtin::ALL
         .iter()
@@ -397,34 +392,32 @@ fn builtin_slots(
                 }
                 _ => b,
             };
-            let (shipped, _) = builtin_file(source_of);
-            let (file, text) = load(shipped)?;
-            let source = crate::preprocess(
-                &text,
-                &[
-                    ("FAROL_SKINNING", source_of.skinned() == Some(true)),
-                    ("FAROL_CLUSTERED", source_of.clustered() == Some(true)),
-                ],
-            );
+            let (shipped, text) = builtin_file(source_of);
+            let (file, text) = load(shipped, text)?;
+            let source = variant_text(source_of, &text);
             WgpuProgram::new(gpu, b.interface(), &file, &source)
                 .map(|p| Slot::new(p.specialized(b.constants())))
         })
         .collect()
 }
 
+/// What gives a built-in program's WGSL: called with a shipped file's name
+/// and text (`shaders/wgsl/lighting.wgsl`, …), it returns the name errors
+/// give and the text to compile (the shipped ones, or a file being edited).
+pub type ShippedLoader<'a> =
+    dyn FnMut(&'static str, &'static str) -> Result<(String, String), WgpuError> + 'a;
+
 impl WgpuRenderer {
     /// Rebuilds every built-in program from the WGSL `load` gives for each
-    /// shipped file (`shaders/wgsl/lighting.wgsl`, …): the name errors give
-    /// and the text (shader hot reload: `load` reads the file being
-    /// edited), each checked against its
-    /// interface as at start. All or nothing: on the first error nothing
+    /// shipped file (shader hot reload: `load` reads the file being edited),
+    /// each checked against its interface as at start. All or nothing: on the first error nothing
     /// changes, the last good programs keep drawing, and the error (naga's,
     /// with the file and line, or the member that does not match) comes
     /// back. Returns how many programs were rebuilt.
     pub fn reload_builtins(
         &mut self,
         gpu: &Gpu,
-        load: &mut dyn FnMut(&'static str) -> Result<(String, String), WgpuError>,
+        load: &mut ShippedLoader<'_>,
     ) -> Result<usize, WgpuError> {
         let light_buffers = BindLayouts::has_light_buffers(&gpu.device);
         let rebuilt = builtin_slots(gpu, light_buffers, load)?;
@@ -450,11 +443,8 @@ impl WgpuRenderer {
                 farol_core::MAX_LIGHTS
             );
         }
-        let slots = builtin_slots(gpu, light_buffers, &mut |file| {
-            Ok((
-                file.to_owned(),
-                builtin_file_text(file).unwrap_or_default().to_owned(),
-            ))
+        let slots = builtin_slots(gpu, light_buffers, &mut |file, text| {
+            Ok((file.to_owned(), text.to_owned()))
         })?;
         let lights = light_buffers.then(|| {
             let layout = BindLayouts::light_buffers_layout(&device);
