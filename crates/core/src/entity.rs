@@ -311,12 +311,8 @@ impl Entity {
     /// times [`Entity::speed`].
     pub fn update(&mut self, dt: f32) {
         if let Some(mut f) = self.update.take() {
-            let dt = if self.speed == 1.0 {
-                dt
-            } else {
-                dt * self.speed
-            };
-            f(self, dt);
+            // × 1 is exact: at the default speed the hook sees `dt` itself.
+            f(self, dt * self.speed);
             // The hook may have installed a successor; keep it if so.
             if self.update.is_none() {
                 self.update = Some(f);

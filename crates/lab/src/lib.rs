@@ -425,8 +425,23 @@ fn camera(world: &mut World, f: impl FnOnce(&mut Projection)) -> bool {
     }
 }
 
-fn rgb(v: Vec3) -> [f32; 3] {
-    v.to_array()
+/// A labelled number on one line: its new value when it was dragged.
+fn drag_f32(
+    ui: &mut Ui,
+    label: &str,
+    value: f32,
+    speed: f64,
+    range: std::ops::RangeInclusive<f32>,
+) -> Option<f32> {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        let mut v = value;
+        let changed = ui
+            .add(DragValue::new(&mut v).speed(speed).range(range))
+            .changed();
+        changed.then_some(v)
+    })
+    .inner
 }
 
 fn drag_vec3(ui: &mut Ui, v: Vec3, speed: f32) -> Option<Vec3> {
@@ -444,7 +459,7 @@ fn world_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
     egui::CollapsingHeader::new("World")
         .default_open(true)
         .show(ui, |ui| {
-            let mut a = rgb(world.ambient());
+            let mut a = world.ambient().to_array();
             ui.horizontal(|ui| {
                 ui.label("ambient");
                 if ui.color_edit_button_rgb(&mut a).changed() {
@@ -481,23 +496,22 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                         {
                             edits.push(Edit::LightEnabled(id, on));
                         }
-                        let mut c = rgb(l.color);
+                        let mut c = l.color.to_array();
                         if ui.color_edit_button_rgb(&mut c).changed() {
                             edits.push(Edit::LightColor(id, Vec3::from_array(c)));
                         }
                     });
                     // The course attenuates point lights only (w = 1).
-                    if l.kind != LightKind::Directional {
-                        ui.horizontal(|ui| {
-                            ui.label("linear attenuation");
-                            let mut a = l.linear_attenuation;
-                            if ui
-                                .add(DragValue::new(&mut a).speed(0.01).range(0.0..=100.0))
-                                .changed()
-                            {
-                                edits.push(Edit::LightAttenuation(id, a));
-                            }
-                        });
+                    if l.kind != LightKind::Directional
+                        && let Some(a) = drag_f32(
+                            ui,
+                            "linear attenuation",
+                            l.linear_attenuation,
+                            0.01,
+                            0.0..=100.0,
+                        )
+                    {
+                        edits.push(Edit::LightAttenuation(id, a));
                     }
                     if l.kind != LightKind::Point {
                         ui.label("direction");
@@ -505,17 +519,11 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                             edits.push(Edit::LightDirection(id, d));
                         }
                     }
-                    if entity.has_update() {
-                        ui.horizontal(|ui| {
-                            ui.label("orbit speed ×");
-                            let mut speed = entity.speed();
-                            if ui
-                                .add(DragValue::new(&mut speed).speed(0.05).range(0.0..=100.0))
-                                .changed()
-                            {
-                                edits.push(Edit::Speed(id, speed));
-                            }
-                        });
+                    if entity.has_update()
+                        && let Some(speed) =
+                            drag_f32(ui, "orbit speed ×", entity.speed(), 0.05, 0.0..=100.0)
+                    {
+                        edits.push(Edit::Speed(id, speed));
                     }
                     if l.kind != LightKind::Directional {
                         ui.label("position");

@@ -641,6 +641,16 @@ impl From<BlendSection> for BlendMode {
     }
 }
 
+impl From<BlendMode> for BlendSection {
+    fn from(b: BlendMode) -> Self {
+        match b {
+            BlendMode::Alpha => BlendSection::Alpha,
+            BlendMode::Add => BlendSection::Add,
+            BlendMode::Mul => BlendSection::Mul,
+        }
+    }
+}
+
 impl ModelSection {
     /// The material fields the model overrides, as the mesh file would give
     /// them: applied with [`farol_mesh_xml::MaterialElement::apply_to`].
@@ -886,11 +896,7 @@ impl SceneFile {
                 let m = &part.material;
                 section.color = Some(m.color().to_array());
                 section.shininess = Some(u16::from(m.shininess()));
-                section.blend = Some(match m.blend() {
-                    BlendMode::Alpha => BlendSection::Alpha,
-                    BlendMode::Add => BlendSection::Add,
-                    BlendMode::Mul => BlendSection::Mul,
-                });
+                section.blend = Some(m.blend().into());
                 section.culling = Some(m.culling());
                 section.depth_write = Some(m.depth_write());
                 section.lighting = Some(m.lighting());
@@ -922,23 +928,16 @@ impl SceneFile {
                 o.degrees_per_second *= entity.speed();
             }
             section.color = l.color.to_array();
-            // The course's attenuation is a point light's (a directional
-            // light's is not read, and a scene file gives it none).
+            section.range = l.range;
+            // A directional light has a direction and no attenuation (the
+            // course attenuates point lights only, and a scene file gives a
+            // sun none); a point light a position; a spot light both.
+            if l.kind != farol_core::LightKind::Point {
+                section.direction = Some(l.direction.to_array());
+            }
             if l.kind != farol_core::LightKind::Directional {
                 section.linear_attenuation = l.linear_attenuation;
-            }
-            section.range = l.range;
-            match l.kind {
-                farol_core::LightKind::Directional => {
-                    section.direction = Some(l.direction.to_array());
-                }
-                farol_core::LightKind::Point => {
-                    section.position = Some(entity.transform.position.to_array());
-                }
-                farol_core::LightKind::Spot => {
-                    section.direction = Some(l.direction.to_array());
-                    section.position = Some(entity.transform.position.to_array());
-                }
+                section.position = Some(entity.transform.position.to_array());
             }
         }
         out
