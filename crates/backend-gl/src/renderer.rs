@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use farol_core::{
-    Blend, Builtin, Cull, DepthTest, Device, Draw, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramRef,
+    Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramRef,
     SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding, Viewport, World,
 };
 use glow::HasContext;
@@ -81,6 +81,9 @@ struct Bound {
     geometry: Option<(GeometryKey, i32)>,
     /// Whether the light buffers are bound to their units.
     light_buffers: bool,
+    /// The draw whose states, program and textures these are (`None`
+    /// after anything else set one of them).
+    draw: Option<DrawKey>,
 }
 
 impl std::fmt::Debug for GlRenderer {
@@ -257,6 +260,7 @@ impl GlRenderer {
                             .ok();
                         self.cubes.insert((*faces).clone(), loaded);
                         self.bound.textures = [None; MAX_TEXTURES];
+                        self.bound.draw = None;
                     }
                     let cube = self.cubes.get(*faces).and_then(Option::as_ref);
                     Some(cube.unwrap_or(&self.white_cube).raw())
@@ -285,6 +289,7 @@ impl GlRenderer {
                 let loaded = self.cache.texture(path, |path| {
                     // Loading binds (then unbinds) the new texture.
                     bound.textures = [None; MAX_TEXTURES];
+                    bound.draw = None;
                     GlTexture::load(gl.clone(), path)
                         .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
                         .ok()
@@ -323,6 +328,7 @@ impl GlRenderer {
         }
         self.builtins = rebuilt;
         self.bound.program = None;
+        self.bound.draw = None;
         Ok(self.builtins.len())
     }
 
@@ -463,6 +469,7 @@ impl Device for GlRenderer {
         };
         let (x, y, w, h) = self.gl_rect(pass.viewport);
         let b = &mut self.bound;
+        b.draw = None;
         // SAFETY: plain state changes on the current context.
         unsafe {
             let gl = &self.gl;
@@ -502,6 +509,31 @@ impl Device for GlRenderer {
     }
 
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
+        // A run of draws of one material (the same states, program and
+        // textures) sets them once: then only its uniforms and geometry.
+        let key = draw.key();
+        if key.is_none() || self.bound.draw != key {
+            self.set_states(draw)?;
+            self.bound.draw = key;
+        }
+        let program = match draw.program {
+            ProgramRef::Builtin(b) => &mut self.builtins[b.index()],
+            ProgramRef::Custom(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
+                GlError::Gl(format!("no program registered as shader handle {}", h.0))
+            })?,
+        };
+        program.write_uniforms(draw);
+        if program.reads_light_buffers() && draw.state.grid.active() {
+            self.bind_light_buffers(draw.state)?;
+        }
+        self.draw_geometry(draw)
+    }
+}
+
+impl GlRenderer {
+    /// Binds `draw`'s textures and program and sets its fixed-function
+    /// states: only what differs from the previous draw's.
+    fn set_states(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
         let interface = match draw.program {
             ProgramRef::Builtin(b) => b.interface(),
             ProgramRef::Custom(h) => self
@@ -614,10 +646,12 @@ impl Device for GlRenderer {
             program.bind();
             self.bound.program = Some(program.raw());
         }
-        program.write_uniforms(draw);
-        if program.reads_light_buffers() && draw.state.grid.active() {
-            self.bind_light_buffers(draw.state)?;
-        }
+        Ok(())
+    }
+
+    /// Binds `draw`'s geometry (uploading or rewriting it first where
+    /// needed) and draws its index range.
+    fn draw_geometry(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
         // The same geometry as the draw before, unchanged: its vertex array
         // is bound, and no lookup is needed (the cache frees nothing until
         // the frame ends).

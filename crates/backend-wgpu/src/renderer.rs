@@ -41,7 +41,9 @@ struct GpuMesh {
     index_generation: u64,
 }
 
-struct DrawRecord {
+/// What a draw binds: its pipeline, textures and buffers. A run of draws
+/// of one material and geometry shares one (and clones none of them).
+struct Bindings {
     pipeline: wgpu::RenderPipeline,
     texture: Option<wgpu::BindGroup>,
     vertices: wgpu::Buffer,
@@ -49,9 +51,17 @@ struct DrawRecord {
     /// for the programs that read them.
     extra: [Option<wgpu::Buffer>; 3],
     indices: wgpu::Buffer,
+}
+
+struct DrawRecord {
+    /// Its [`Bindings`], in `WgpuRenderer::bindings`.
+    bindings: usize,
     range: std::ops::Range<u32>,
     instances: u32,
     uniform_offset: u32,
+    /// Which of [`WgpuRenderer::uniform_groups`] it binds: the one as large
+    /// as its program's block.
+    uniform_group: usize,
     viewport: Viewport,
     scissor: Option<Viewport>,
     /// Whether it binds the light buffers (group 2).
@@ -84,6 +94,9 @@ struct Slot {
     block: UniformBlock,
     /// The `State::serial` whose frame uniforms `block` holds (0: none).
     serial: u64,
+    /// The material (by address) whose uniforms `block` holds for that
+    /// serial (0: none).
+    material: usize,
 }
 
 impl Slot {
@@ -92,6 +105,7 @@ impl Slot {
             block: UniformBlock::of(program.interface()),
             program,
             serial: 0,
+            material: 0,
         }
     }
 }
@@ -127,8 +141,11 @@ pub struct WgpuRenderer {
     untextured_composite: HashMap<usize, wgpu::BindGroup>,
     targets: HashMap<TargetId, GpuTarget>,
     uniform_buffer: wgpu::Buffer,
-    uniform_group: wgpu::BindGroup,
-    /// The uniform binding's size: the largest program's block.
+    /// The uniform buffer bound at each programs' block size, `(size,
+    /// group)`: a draw binds only its own program's block (CPU drivers copy
+    /// the whole bound range into every draw).
+    uniform_groups: Vec<(usize, wgpu::BindGroup)>,
+    /// The largest program's block.
     binding_size: usize,
     /// The device's dynamic-offset alignment.
     align: usize,
@@ -146,6 +163,8 @@ pub struct WgpuRenderer {
     stream_writes: Vec<(wgpu::Buffer, std::ops::Range<usize>)>,
     passes: Vec<PassRecord>,
     draws: Vec<DrawRecord>,
+    /// The frame's draws' bindings.
+    bindings: Vec<Bindings>,
     format: wgpu::TextureFormat,
     viewport_clear: ViewportClear,
     lost: crate::device::LostFlag,
@@ -157,6 +176,10 @@ pub struct WgpuRenderer {
     light_staging: Vec<u8>,
     cell_staging: Vec<u8>,
     light_pass: Option<(u64, i32, i32)>,
+    /// The last draw recorded in this pass: its key, its geometry (id,
+    /// generation, image address) and index count. A draw with both the same
+    /// records the same bindings again, without looking them up.
+    last_draw: Option<(farol_core::DrawKey, (farol_core::mesh::BufferId, u64, usize), u32)>,
 }
 
 /// The light buffer and the cluster buffer on the GPU, and their group.
@@ -491,7 +514,16 @@ impl WgpuRenderer {
         let binding_size = Self::largest_block(&slots);
         let uniform_buffer =
             Self::uniform_buffer(&device, (binding_size.div_ceil(align) * align) * 16);
-        let uniform_group = uniform_group(&device, &layouts, &uniform_buffer, binding_size);
+        let mut sizes: Vec<usize> = slots
+            .iter()
+            .map(|s| s.program.interface().block_layout().size)
+            .collect();
+        sizes.sort_unstable();
+        sizes.dedup();
+        let uniform_groups = sizes
+            .into_iter()
+            .map(|size| (size, uniform_group(&device, &layouts, &uniform_buffer, size)))
+            .collect();
         Ok(Self {
             queue: gpu.queue.clone(),
             layouts,
@@ -508,7 +540,7 @@ impl WgpuRenderer {
             cache: GpuCache::default(),
             targets: HashMap::new(),
             uniform_buffer,
-            uniform_group,
+            uniform_groups,
             binding_size,
             align,
             staging: Vec::new(),
@@ -518,6 +550,7 @@ impl WgpuRenderer {
             stream_writes: Vec::new(),
             passes: Vec::new(),
             draws: Vec::new(),
+            bindings: Vec::new(),
             format: COLOR_FORMAT,
             viewport_clear: ViewportClear::new(&device),
             lost: gpu.lost_flag(),
@@ -525,8 +558,27 @@ impl WgpuRenderer {
             light_staging: Vec::new(),
             cell_staging: Vec::new(),
             light_pass: None,
+            last_draw: None,
             device,
         })
+    }
+
+    /// The index in `uniform_groups` of the group binding `size` bytes of
+    /// the uniform buffer (made the first time a program of that size is).
+    fn uniform_group_of(&mut self, size: usize) -> usize {
+        if let Some(at) = self.uniform_groups.iter().position(|g| g.0 == size) {
+            return at;
+        }
+        let group = uniform_group(&self.device, &self.layouts, &self.uniform_buffer, size);
+        self.uniform_groups.push((size, group));
+        self.uniform_groups.len() - 1
+    }
+
+    /// Every uniform group again, over a new uniform buffer.
+    fn rebind_uniforms(&mut self) {
+        for (size, group) in &mut self.uniform_groups {
+            *group = uniform_group(&self.device, &self.layouts, &self.uniform_buffer, *size);
+        }
     }
 
     fn largest_block(slots: &[Slot]) -> usize {
@@ -616,13 +668,14 @@ impl WgpuRenderer {
                 &self.device,
                 (largest.div_ceil(self.align) * self.align * 16).next_power_of_two(),
             );
-            self.uniform_group = uniform_group(
-                &self.device,
-                &self.layouts,
-                &self.uniform_buffer,
-                self.binding_size,
-            );
+            self.rebind_uniforms();
         }
+        let size = self.slots[self.slots.len() - 1]
+            .program
+            .interface()
+            .block_layout()
+            .size;
+        self.uniform_group_of(size);
         Ok(ShaderHandle(
             (self.slots.len() - Builtin::ALL.len() - 1) as u32,
         ))
@@ -832,6 +885,8 @@ impl WgpuRenderer {
         self.stream_writes.clear();
         self.passes.clear();
         self.draws.clear();
+        self.bindings.clear();
+        self.last_draw = None;
         frame(self)?;
         let (color, depth) = target.views();
         self.submit(color, depth);
@@ -869,6 +924,8 @@ impl WgpuRenderer {
         self.stream_writes.clear();
         self.passes.clear();
         self.draws.clear();
+        self.bindings.clear();
+        self.last_draw = None;
         self.light_staging.clear();
         self.cell_staging.clear();
         self.light_pass = None;
@@ -906,12 +963,7 @@ impl WgpuRenderer {
         if self.staging.len() as u64 > self.uniform_buffer.size() {
             self.uniform_buffer =
                 Self::uniform_buffer(&self.device, self.staging.len().next_power_of_two());
-            self.uniform_group = uniform_group(
-                &self.device,
-                &self.layouts,
-                &self.uniform_buffer,
-                self.binding_size,
-            );
+            self.rebind_uniforms();
         }
         if !self.staging.is_empty() {
             self.queue
@@ -1061,32 +1113,41 @@ impl WgpuRenderer {
                         s.height.min(target.1 - y),
                     );
                 }
-                if previous.is_none_or(|p| p.pipeline != d.pipeline) {
-                    rp.set_pipeline(&d.pipeline);
-                }
-                rp.set_bind_group(0, &self.uniform_group, &[d.uniform_offset]);
+                rp.set_bind_group(0, &self.uniform_groups[d.uniform_group].1, &[d.uniform_offset]);
                 if d.light_buffers
+                    && previous.is_none_or(|p| !p.light_buffers || p.bindings != d.bindings)
                     && let Some(store) = &self.lights
                 {
                     rp.set_bind_group(2, &store.group, &[]);
                 }
-                if let Some(texture) = &d.texture
-                    && previous.is_none_or(|p| p.texture.as_ref() != Some(texture))
-                {
-                    rp.set_bind_group(1, texture, &[]);
-                }
-                if previous.is_none_or(|p| p.vertices != d.vertices) {
-                    rp.set_vertex_buffer(0, d.vertices.slice(..));
-                }
-                for (slot, extra) in d.extra.iter().enumerate() {
-                    if let Some(b) = extra
-                        && previous.is_none_or(|p| p.extra[slot].as_ref() != Some(b))
-                    {
-                        rp.set_vertex_buffer(slot as u32 + 1, b.slice(..));
+                // A run of draws of one material and geometry binds once.
+                let b = &self.bindings[d.bindings];
+                let last = previous
+                    .filter(|p| p.bindings != d.bindings)
+                    .map(|p| &self.bindings[p.bindings]);
+                let changed = previous.is_none() || last.is_some();
+                if changed {
+                    if last.is_none_or(|p| p.pipeline != b.pipeline) {
+                        rp.set_pipeline(&b.pipeline);
                     }
-                }
-                if previous.is_none_or(|p| p.indices != d.indices) {
-                    rp.set_index_buffer(d.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    if let Some(texture) = &b.texture
+                        && last.is_none_or(|p| p.texture.as_ref() != Some(texture))
+                    {
+                        rp.set_bind_group(1, texture, &[]);
+                    }
+                    if last.is_none_or(|p| p.vertices != b.vertices) {
+                        rp.set_vertex_buffer(0, b.vertices.slice(..));
+                    }
+                    for (slot, extra) in b.extra.iter().enumerate() {
+                        if let Some(buffer) = extra
+                            && last.is_none_or(|p| p.extra[slot].as_ref() != Some(buffer))
+                        {
+                            rp.set_vertex_buffer(slot as u32 + 1, buffer.slice(..));
+                        }
+                    }
+                    if last.is_none_or(|p| p.indices != b.indices) {
+                        rp.set_index_buffer(b.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    }
                 }
                 rp.draw_indexed(d.range.clone(), 0, 0..d.instances);
                 previous = Some(d);
@@ -1162,6 +1223,7 @@ impl Device for WgpuRenderer {
     type Error = WgpuError;
 
     fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), WgpuError> {
+        self.last_draw = None;
         let target = match pass.target {
             Target::Screen => None,
             Target::Texture(t) => {
@@ -1219,6 +1281,7 @@ impl Device for WgpuRenderer {
         if state.serial == 0 || state.serial != slot.serial {
             state.prepare_frame(&mut slot.block);
             slot.serial = state.serial;
+            slot.material = 0;
             if light_buffers {
                 // The pass's grid, appended once to the frame's buffers; the
                 // block says where it starts.
@@ -1243,7 +1306,11 @@ impl Device for WgpuRenderer {
                     .write_int(UniformId::CLUSTER_CELL_BASE, cell_base);
             }
         }
-        draw.material.prepare_material(state, &mut slot.block);
+        let material = std::ptr::from_ref(draw.material) as usize;
+        if state.serial == 0 || slot.material != material {
+            draw.material.prepare_material(state, &mut slot.block);
+            slot.material = material;
+        }
         farol_core::Material::prepare_draw(state, &mut slot.block);
         let uniform_offset = self.staging.len() as u32;
         // Up to the last light the draw uses: every program loops over
@@ -1251,6 +1318,7 @@ impl Device for WgpuRenderer {
         // draw's bytes unread (a 2-light draw copies 624 bytes, not 1,520).
         let bytes = slot.block.bytes();
         let interface = slot.program.interface();
+        let block_size = interface.block_layout().size;
         let len = if interface.lights {
             let layout = interface.block_layout();
             let lights = slot
@@ -1264,14 +1332,38 @@ impl Device for WgpuRenderer {
         self.staging.extend_from_slice(&bytes[..len]);
         let used = len.max(1).div_ceil(self.align) * self.align;
         self.staging.resize(uniform_offset as usize + used, 0);
+        // The previous draw's key and geometry: its bindings again.
+        let image = match draw.textures[0] {
+            TextureBinding::Image(path) => std::ptr::from_ref(path).cast::<u8>() as usize,
+            _ => 0,
+        };
+        let geometry = (draw.geometry.id(), draw.geometry.generation(), image);
+        let draw_key = draw.key();
+        if let (Some(k), Some((last_key, last_geometry, count)), Some(last)) =
+            (draw_key, self.last_draw, self.draws.last())
+            && k == last_key
+            && geometry == last_geometry
+        {
+            let record = DrawRecord {
+                range: draw.indices.start.min(count)..draw.indices.end.min(count),
+                instances: draw.instances,
+                uniform_offset,
+                ..*last
+            };
+            self.draws.push(record);
+            if let Some(pass) = self.passes.last_mut() {
+                pass.draws.end = self.draws.len();
+            }
+            return Ok(());
+        }
         let pipeline = slot.program.pipeline(&self.device, &self.layouts, key);
         let texture = self.textures_for(index, draw);
-        let image = match draw.textures[0] {
+        let image_path = match draw.textures[0] {
             TextureBinding::Image(path) => Some(path),
             _ => None,
         };
         let reads = self.slots[index].program.extra_streams();
-        let mesh = self.mesh_for(draw.geometry, image)?;
+        let mesh = self.mesh_for(draw.geometry, image_path)?;
         let (vertices, indices, count) = (mesh.vertices.clone(), mesh.indices.clone(), mesh.count);
         let (mesh_extra, vertex_count) = (mesh.extra.clone(), mesh.vertex_count);
         // A program that reads a stream the geometry lacks reads zeros
@@ -1296,20 +1388,25 @@ impl Device for WgpuRenderer {
                 })
             })
         });
-        let record = DrawRecord {
+        self.bindings.push(Bindings {
             pipeline,
             texture,
             vertices,
             extra,
             indices,
+        });
+        let record = DrawRecord {
+            bindings: self.bindings.len() - 1,
             range: draw.indices.start.min(count)..draw.indices.end.min(count),
             instances: draw.instances,
             uniform_offset,
+            uniform_group: self.uniform_group_of(block_size),
             viewport: draw.parameters.viewport,
             scissor: draw.parameters.scissor,
             light_buffers,
         };
         self.draws.push(record);
+        self.last_draw = draw_key.map(|k| (k, geometry, count));
         if let Some(pass) = self.passes.last_mut() {
             pass.draws.end = self.draws.len();
         }

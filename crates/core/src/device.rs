@@ -268,6 +268,21 @@ pub enum TextureBinding<'a> {
     Cube(&'a [std::path::PathBuf; 6]),
 }
 
+impl TextureBinding<'_> {
+    /// The binding by address: a kind and the image's, faces' or target's
+    /// identity. Equal for the same binding while what it borrows lives (a
+    /// pass); unlike `==`, it never compares paths' text.
+    pub fn identity(&self) -> (u8, u64) {
+        match *self {
+            Self::None => (0, 0),
+            Self::Image(path) => (1, path.as_os_str().as_encoded_bytes().as_ptr() as u64),
+            Self::Target(t) => (2, t.id().0),
+            Self::TargetDepth(t) => (3, t.id().0),
+            Self::Cube(faces) => (4, std::ptr::from_ref(faces) as u64),
+        }
+    }
+}
+
 /// One draw: explicit states, a program, the values its uniforms are written
 /// from, its textures by unit, and the geometry.
 #[derive(Debug, Clone)]
@@ -290,7 +305,32 @@ pub struct Draw<'a> {
     pub instances: u32,
 }
 
+/// What decides a draw's fixed-function states, program and textures: its
+/// pass (the state's serial), material, program, states and textures (by
+/// address, [`TextureBinding::identity`]). A device that sees the previous
+/// draw's key again need set none of them again ([`Draw::key`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DrawKey {
+    serial: u64,
+    material: usize,
+    program: ProgramRef,
+    parameters: DrawParameters,
+    textures: [(u8, u64); MAX_TEXTURES],
+}
+
 impl Draw<'_> {
+    /// Its [`DrawKey`]; `None` for a state of no pass (serial 0), whose
+    /// values may change unseen.
+    pub fn key(&self) -> Option<DrawKey> {
+        (self.state.serial != 0).then(|| DrawKey {
+            serial: self.state.serial,
+            material: std::ptr::from_ref(self.material) as usize,
+            program: self.program,
+            parameters: self.parameters,
+            textures: self.textures.map(|t| t.identity()),
+        })
+    }
+
     /// The interface of a built-in program (`None` for a custom one: the
     /// device knows its interface).
     pub fn builtin_interface(&self) -> Option<&'static ProgramInterface> {

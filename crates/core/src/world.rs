@@ -20,6 +20,13 @@ pub struct World {
     next_id: u64,
     cameras: Vec<EntityId>,
     lights: Vec<EntityId>,
+    /// The emitters, whose streams each camera pass rewrites, and the
+    /// skyboxes, which each draws first (kinds never change: exact lists).
+    emitters: Vec<EntityId>,
+    skyboxes: Vec<EntityId>,
+    /// Whether this frame's poses are computed (by its first pass, a slice of
+    /// entities at a time: [`World::refresh_poses`]).
+    poses_fresh: bool,
     ambient: Vec3,
     state: State,
     warned_too_many_lights: bool,
@@ -64,6 +71,10 @@ pub struct World {
     bone_material: Material,
 }
 
+/// Entities a pass walks at a time while the frame's first pass computes
+/// their poses ([`World::refresh_poses`]).
+const POSE_CHUNK: usize = 64;
+
 /// The simulation's steps a second by default: particles advance 1/60 s at
 /// a time whatever the frame rate.
 pub const DEFAULT_STEP_RATE: u32 = 60;
@@ -82,6 +93,9 @@ impl World {
             next_id: 1,
             cameras: Vec::new(),
             lights: Vec::new(),
+            emitters: Vec::new(),
+            skyboxes: Vec::new(),
+            poses_fresh: false,
             ambient: Vec3::ZERO,
             state: State::default(),
             warned_too_many_lights: false,
@@ -124,11 +138,9 @@ impl World {
         match entity.kind() {
             EntityKind::Camera(_) => self.cameras.push(id),
             EntityKind::Light(_) => self.lights.push(id),
-            EntityKind::Model(_)
-            | EntityKind::Empty
-            | EntityKind::Billboard(_)
-            | EntityKind::Emitter(_)
-            | EntityKind::Skybox(_) => {}
+            EntityKind::Emitter(_) => self.emitters.push(id),
+            EntityKind::Skybox(_) => self.skyboxes.push(id),
+            EntityKind::Model(_) | EntityKind::Empty | EntityKind::Billboard(_) => {}
         }
         self.entities.push((id, entity));
         id
@@ -140,6 +152,8 @@ impl World {
         let (_, entity) = self.entities.remove(at);
         self.cameras.retain(|&c| c != id);
         self.lights.retain(|&l| l != id);
+        self.emitters.retain(|&e| e != id);
+        self.skyboxes.retain(|&e| e != id);
         Some(entity)
     }
 
@@ -413,12 +427,9 @@ impl World {
     pub fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         self.collect_lights();
         self.state.ambient = self.ambient;
-        // Each model's pose once a frame, for every pass.
-        for (_, e) in &mut self.entities {
-            if let Some(model) = e.as_model_mut() {
-                model.refresh_pose();
-            }
-        }
+        // Each model's pose once a frame, for every pass: the first pass
+        // computes them as it walks the entities.
+        self.poses_fresh = false;
         self.state.shadow = None;
         self.state.point_shadow = None;
         self.state.grid.clear();
@@ -543,36 +554,57 @@ impl World {
     fn caster_pass<D: Device>(&mut self, device: &mut D, pass: &Pass) -> Result<(), D::Error> {
         self.state.serial = State::next_serial();
         device.begin_pass(pass, &self.state)?;
-        for (_, e) in &self.entities {
-            let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
-                continue;
-            };
-            self.state.model = e.transform.matrix();
-            pose(e, &mut self.state.bone_matrices);
-            for part in &model.mesh.parts {
-                // A posed model's skinned buffer casts its shadow posed.
-                let skinned = !self.state.bone_matrices.is_empty() && part.buffer.skin().is_some();
-                let program = crate::ProgramRef::Builtin(if skinned {
-                    crate::Builtin::DepthOnlySkinned
-                } else {
-                    crate::Builtin::DepthOnly
-                });
-                let mut parameters = part.material.draw_parameters(pass.viewport, program);
-                parameters.depth_write = true;
-                parameters.blend = crate::Blend::Opaque;
-                device.draw(&Draw {
-                    parameters,
-                    program,
-                    state: &self.state,
-                    material: &part.material,
-                    textures: Default::default(),
-                    geometry: &part.buffer,
-                    indices: 0..part.buffer.indices().len() as u32,
-                    instances: 1,
-                })?;
+        for chunk in 0..self.entities.len().div_ceil(POSE_CHUNK) {
+            let range = self.refresh_poses(chunk);
+            for (_, e) in &self.entities[range] {
+                let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
+                    continue;
+                };
+                self.state.model = e.transform.matrix();
+                pose(e, &mut self.state.bone_matrices);
+                for part in &model.mesh.parts {
+                    // A posed model's skinned buffer casts its shadow posed.
+                    let skinned =
+                        !self.state.bone_matrices.is_empty() && part.buffer.skin().is_some();
+                    let program = crate::ProgramRef::Builtin(if skinned {
+                        crate::Builtin::DepthOnlySkinned
+                    } else {
+                        crate::Builtin::DepthOnly
+                    });
+                    let mut parameters = part.material.draw_parameters(pass.viewport, program);
+                    parameters.depth_write = true;
+                    parameters.blend = crate::Blend::Opaque;
+                    device.draw(&Draw {
+                        parameters,
+                        program,
+                        state: &self.state,
+                        material: &part.material,
+                        textures: Default::default(),
+                        geometry: &part.buffer,
+                        indices: 0..part.buffer.indices().len() as u32,
+                        instances: 1,
+                    })?;
+                }
             }
         }
+        self.poses_fresh = true;
         device.end_pass(pass, &self.state)
+    }
+
+    /// The entities of slice `chunk` (of [`POSE_CHUNK`]), their models' poses
+    /// computed first if this frame's first pass is walking them: one
+    /// walk over the entities a pass, each entity read while hot.
+    fn refresh_poses(&mut self, chunk: usize) -> std::ops::Range<usize> {
+        let start = chunk * POSE_CHUNK;
+        let range = start..(start + POSE_CHUNK).min(self.entities.len());
+        if !self.poses_fresh {
+            for (_, e) in &mut self.entities[range.clone()] {
+                if let Some(model) = e.as_model_mut() {
+                    model.refresh_pose();
+                }
+            }
+        }
+        range
     }
 
     /// Beyond the course: the first enabled point light's cube shadow map,
@@ -660,8 +692,11 @@ impl World {
     /// stream for the pass.
     fn write_streams(&mut self, pass: usize) {
         let view = self.state.view;
-        for (_, e) in &mut self.entities {
-            if let Some(emitter) = e.as_emitter_mut() {
+        // By the emitters' list: a world of many models walks none of them.
+        for i in 0..self.emitters.len() {
+            if let Some(at) = self.position(self.emitters[i])
+                && let Some(emitter) = self.entities[at].1.as_emitter_mut()
+            {
                 emitter.write_stream(pass, &view);
             }
         }
@@ -681,8 +716,11 @@ impl World {
         device.begin_pass(pass, &self.state)?;
         // Skies first, centred on the camera, at the far plane.
         let eye = self.state.eye_position();
-        for (_, e) in &self.entities {
-            let Some(sky) = e.as_skybox().filter(|_| self.show_skybox) else {
+        for &id in self.skyboxes.iter().filter(|_| self.show_skybox) {
+            let Some(e) = self.position(id).map(|at| &self.entities[at].1) else {
+                continue;
+            };
+            let Some(sky) = e.as_skybox() else {
                 continue;
             };
             let t = &e.transform;
@@ -693,27 +731,41 @@ impl World {
             }
         }
         self.transparent.clear();
-        for (index, (_, e)) in self.entities.iter().enumerate() {
-            let Some(model) = model_matrix(e, &self.state.view) else {
-                continue;
-            };
-            self.state.model = model;
-            pose(e, &mut self.state.bone_matrices);
-            let mut p = 0;
-            while let Some((buffer, material)) = drawn_part(e, p, pass_index) {
-                let part = p;
-                p += 1;
-                if samples_own_target(material, pass) {
+        for chunk in 0..self.entities.len().div_ceil(POSE_CHUNK) {
+            let range = self.refresh_poses(chunk);
+            let first = range.start;
+            let mut decided: Option<Decision<'_>> = None;
+            for (i, (_, e)) in self.entities[range].iter().enumerate() {
+                let index = first + i;
+                let Some(model) = model_matrix(e, &self.state.view) else {
                     continue;
-                }
-                if material.is_transparent() {
-                    let centre = (self.state.view * model).transform_point3(buffer.centre());
-                    self.transparent.push((centre.z, index as u32, part));
-                } else {
-                    device.draw(&draw_of(buffer, material, &self.state, pass))?;
+                };
+                self.state.model = model;
+                pose(e, &mut self.state.bone_matrices);
+                let mut p = 0;
+                while let Some((buffer, material)) = drawn_part(e, p, pass_index) {
+                    let part = p;
+                    p += 1;
+                    if samples_own_target(material, pass) {
+                        continue;
+                    }
+                    if material.is_transparent() {
+                        let centre = (self.state.view * model).transform_point3(buffer.centre());
+                        self.transparent.push((centre.z, index as u32, part));
+                    } else {
+                        let skinned = skins(buffer, &self.state);
+                        let decision = match decided {
+                            Some(d) if d.is_for(material, skinned) => d,
+                            _ => {
+                                *decided.insert(Decision::of(material, skinned, &self.state, pass))
+                            }
+                        };
+                        device.draw(&decision.draw(buffer, material, &self.state))?;
+                    }
                 }
             }
         }
+        self.poses_fresh = true;
         // Far first: eye space looks down −Z, so the most negative z.
         // Unstable (allocation-free), made stable by the index tiebreak.
         self.transparent
@@ -919,36 +971,82 @@ fn draw_of<'a>(
     state: &'a State,
     pass: &Pass,
 ) -> Draw<'a> {
-    let mut program = material.program(state);
-    // A skinned buffer of a posed model: the lighting program's skinned variant.
-    if let crate::ProgramRef::Builtin(b) = program
-        && !state.bone_matrices.is_empty()
-        && geometry.skin().is_some()
-    {
-        program = crate::ProgramRef::Builtin(b.skinned_variant());
-    }
-    let mut textures = material.textures();
-    if let crate::ProgramRef::Builtin(b) = program
-        && b.shadows() == Some(true)
-    {
-        if let Some(shadow) = &state.shadow {
-            textures[crate::program::SHADOW_SAMPLER.unit as usize] =
-                crate::TextureBinding::TargetDepth(shadow.map);
+    Decision::of(material, skins(geometry, state), state, pass).draw(geometry, material, state)
+}
+
+/// Whether `geometry` is drawn skinned: it has bone influences and the
+/// model drawing it a pose.
+fn skins(geometry: &Buffer, state: &State) -> bool {
+    !state.bone_matrices.is_empty() && geometry.skin().is_some()
+}
+
+/// What a material decides for its draws in a pass (skinned or not): the
+/// program, the textures by unit and the states. The same for each of
+/// them, so a run of draws of one material decides once.
+#[derive(Clone, Copy)]
+struct Decision<'a> {
+    material: *const Material,
+    skinned: bool,
+    program: crate::ProgramRef,
+    textures: [crate::TextureBinding<'a>; crate::MAX_TEXTURES],
+    parameters: crate::DrawParameters,
+}
+
+impl<'a> Decision<'a> {
+    /// What `material` decides in `pass`, drawing skinned geometry or not.
+    fn of(material: &'a Material, skinned: bool, state: &State, pass: &Pass) -> Self {
+        let mut program = material.program(state);
+        // A skinned buffer of a posed model: the lighting program's skinned variant.
+        if let crate::ProgramRef::Builtin(b) = program
+            && skinned
+        {
+            program = crate::ProgramRef::Builtin(b.skinned_variant());
         }
-        if let Some(point) = &state.point_shadow {
-            textures[crate::program::POINT_SHADOW_SAMPLER.unit as usize] =
-                crate::TextureBinding::TargetDepth(point.map);
+        let mut textures = material.textures();
+        if let crate::ProgramRef::Builtin(b) = program
+            && b.shadows() == Some(true)
+        {
+            if let Some(shadow) = &state.shadow {
+                textures[crate::program::SHADOW_SAMPLER.unit as usize] =
+                    crate::TextureBinding::TargetDepth(shadow.map);
+            }
+            if let Some(point) = &state.point_shadow {
+                textures[crate::program::POINT_SHADOW_SAMPLER.unit as usize] =
+                    crate::TextureBinding::TargetDepth(point.map);
+            }
+        }
+        Self {
+            material,
+            skinned,
+            program,
+            textures,
+            parameters: material.draw_parameters(pass.viewport, program),
         }
     }
-    Draw {
-        parameters: material.draw_parameters(pass.viewport, program),
-        program,
-        state,
-        material,
-        textures,
-        geometry,
-        indices: 0..geometry.indices().len() as u32,
-        instances: 1,
+
+    /// Whether it is what `material` decides for `skinned` geometry (in
+    /// the pass it was made for).
+    fn is_for(&self, material: &Material, skinned: bool) -> bool {
+        std::ptr::eq(self.material, material) && self.skinned == skinned
+    }
+
+    /// The draw of `geometry`, whole, once.
+    fn draw(
+        &self,
+        geometry: &'a std::sync::Arc<Buffer>,
+        material: &'a Material,
+        state: &'a State,
+    ) -> Draw<'a> {
+        Draw {
+            parameters: self.parameters,
+            program: self.program,
+            state,
+            material,
+            textures: self.textures,
+            geometry,
+            indices: 0..geometry.indices().len() as u32,
+            instances: 1,
+        }
     }
 }
 
