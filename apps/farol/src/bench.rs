@@ -378,7 +378,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
              it (`farol_bench::with_ranged_lights`: the ranges shrink as N grows, so a fragment\n\
              is reached by about the same handful of lights). 16 lights take the course's\n\
              `lights[]` path, and also the light buffer (`clustering = always`); more take the\n\
-             light buffer and the 24 × 14 × 32 cluster grid, built on the CPU every frame.\n\
+             light buffer and the 48 × 28 × 64 cluster grid, built on the CPU every frame.\n\
              Per-frame medians, the counts interleaved frame by frame on one renderer; ratios\n\
              against 16 lights on the course's path. Then, on that warm renderer, the first\n\
              frame of a new world at 16 and at 1,024 lights (its meshes uploaded, no program\n\

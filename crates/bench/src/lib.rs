@@ -327,8 +327,9 @@ pub fn many_lights(count: usize, width: u32, height: u32, time: f32, extra: &str
     Ok(file.build(&scene, time)?.world)
 }
 
-/// The median time of [`farol_core::LightGrid::build`] for the lights of
-/// `world` seen by its first camera, over `runs` builds after one.
+/// The median time of [`farol_core::LightGrid::build_within`] for the
+/// lights of `world` seen by its first camera, with the boxes of what it
+/// draws lit ([`World::lit_boxes`], timed too), over `runs` builds after one.
 pub fn grid_build_time(world: &World, runs: u32) -> Result<Duration> {
     let camera = world
         .get(
@@ -356,11 +357,22 @@ pub fn grid_build_time(world: &World, runs: u32) -> Result<Duration> {
         .collect();
     let mut grid = farol_core::LightGrid::default();
     let settings = world.cluster_settings();
-    grid.build(&lights, &view, &projection, settings);
+    let mut boxes = Vec::new();
+    let mut build = |grid: &mut farol_core::LightGrid| {
+        let bounded = world.lit_boxes(&view, &mut boxes);
+        grid.build_within(
+            std::hint::black_box(&lights),
+            &view,
+            &projection,
+            settings,
+            bounded.then_some(&boxes[..]),
+        );
+    };
+    build(&mut grid);
     let mut times = Vec::with_capacity(runs as usize);
     for _ in 0..runs {
         let t = Instant::now();
-        grid.build(std::hint::black_box(&lights), &view, &projection, settings);
+        build(&mut grid);
         times.push(t.elapsed());
         std::hint::black_box(grid.cells());
     }

@@ -27,7 +27,9 @@
 //! and loops over its list only. A light with a range `r`
 //! ([`crate::Light::range`]) is listed in the clusters its sphere can touch;
 //! a light without (directional, or the course's unbounded point light) in
-//! every cluster. Lists keep ascending light order, and a light left out
+//! every cluster. Only the clusters something lit is drawn in get lists
+//! ([`LightGrid::build_within`], given the eye-space boxes of the pass's lit
+//! parts): no fragment reads the others. Lists keep ascending light order, and a light left out
 //! adds exactly 0 where it is left out ([`crate::lighting::range_window`] is
 //! 0 past the range), so the clustered sum is the brute-force sum term for
 //! term: [`crate::lighting::shade_some`] over [`LightGrid::lights_at`].
@@ -74,15 +76,16 @@ pub struct ClusterSettings {
 }
 
 impl Default for ClusterSettings {
-    /// 24 × 14 tiles (33 × 43 pixels at 800 × 600), 32 slices: on this
-    /// project's CPU drivers, 1,024 ranged lights drew 1.2–1.25× faster
-    /// than with 16 × 9 × 24, the grid's build taking 2.6× longer (see
+    /// 48 × 28 tiles (17 × 21 pixels at 800 × 600), 64 slices: with lists
+    /// only where something lit is drawn ([`LightGrid::build_within`]), a
+    /// fragment of the bunny among 1,024 ranged lights loops over 38 of
+    /// them (69 with 24 × 14 × 32) for a build of about 3 ms (see
     /// BENCHMARKS.md).
     fn default() -> Self {
         Self {
-            tiles_x: 24,
-            tiles_y: 14,
-            slices: 32,
+            tiles_x: 48,
+            tiles_y: 28,
+            slices: 64,
         }
     }
 }
@@ -145,9 +148,14 @@ pub struct LightGrid {
     columns: Vec<Vec4>,
     rows: Vec<Vec4>,
     edges: Vec<f32>,
+    /// Each tile corner's ray (its points on the near and far planes).
+    rays: Vec<[Vec3; 2]>,
     /// The depths the slices span: the ranged lights' reach within the
     /// planes (the planes without ranged lights).
     slices: [f32; 2],
+    /// Per cluster, whether something lit is drawn in it (see
+    /// [`LightGrid::build_within`]); empty: every cluster.
+    occupied: Vec<bool>,
 }
 
 impl LightGrid {
@@ -227,6 +235,22 @@ impl LightGrid {
         projection: &Mat4,
         settings: ClusterSettings,
     ) {
+        self.build_within(lights, view, projection, settings, None);
+    }
+
+    /// [`LightGrid::build`], listing lights only in the clusters that
+    /// `drawn` (eye-space boxes `[min, max]` holding every lit fragment of
+    /// the pass) can reach: no fragment reads the others, so leaving them
+    /// empty changes no picture. `None`: every cluster (something of
+    /// unknown extent is drawn: a posed skin, a program of the user's).
+    pub fn build_within(
+        &mut self,
+        lights: &[ActiveLight],
+        view: &Mat4,
+        projection: &Mat4,
+        settings: ClusterSettings,
+        drawn: Option<&[[Vec3; 2]]>,
+    ) {
         let settings = settings.clamped();
         self.settings = settings;
         self.projection = *projection;
@@ -280,9 +304,47 @@ impl LightGrid {
             self.make_boxes();
             self.boxes_for = Some(key);
         }
+        // The clusters a drawn box's block covers (the same conservative
+        // block as a light's, so a fragment on a boundary is covered).
+        self.occupied.clear();
+        // The block around every drawn box: each light's is cut to it.
+        let mut around = [
+            0,
+            settings.tiles_x - 1,
+            0,
+            settings.tiles_y - 1,
+            0,
+            settings.slices - 1,
+        ];
+        if let (Some(drawn), true) = (drawn, self.planes && settings.clusters() > 1) {
+            let clusters = settings.clusters();
+            self.occupied.resize(clusters, false);
+            around = [u32::MAX, 0, u32::MAX, 0, u32::MAX, 0];
+            let (tx, ty) = (settings.tiles_x as usize, settings.tiles_y as usize);
+            for &[lo, hi] in drawn {
+                let span = self.box_span(0.5 * (lo + hi), 0.5 * (hi - lo));
+                if span[0] > span[1] || span[2] > span[3] || span[4] > span[5] {
+                    continue;
+                }
+                for k in 0..3 {
+                    around[2 * k] = around[2 * k].min(span[2 * k]);
+                    around[2 * k + 1] = around[2 * k + 1].max(span[2 * k + 1]);
+                }
+                for s in span[4]..=span[5] {
+                    for y in span[2]..=span[3] {
+                        let row = (s as usize * ty + y as usize) * tx;
+                        self.occupied[row + span[0] as usize..=row + span[1] as usize].fill(true);
+                    }
+                }
+            }
+        }
         self.spans.clear();
         for i in 0..self.lights.len() {
-            let span = self.span(&self.lights[i]);
+            let mut span = self.span(&self.lights[i]);
+            for k in 0..3 {
+                span[2 * k] = span[2 * k].max(around[2 * k]);
+                span[2 * k + 1] = span[2 * k + 1].min(around[2 * k + 1]);
+            }
             self.spans.push(span);
         }
         // The (cluster, light) pairs in light order, counted per cluster;
@@ -311,6 +373,9 @@ impl LightGrid {
                     let row = (s as usize * ty + y as usize) * tx;
                     for x in span[0]..=span[1] {
                         let c = row + x as usize;
+                        if self.occupied.get(c) == Some(&false) {
+                            continue;
+                        }
                         if let Some((centre, r2)) = sphere {
                             let [lo, hi] = boxes[c];
                             if centre.clamp(lo, hi).distance_squared(centre) > r2 {
@@ -404,6 +469,15 @@ impl LightGrid {
         }
         self.edges.clear();
         self.edges.extend((0..=s.slices).map(depth));
+        // Each tile corner's ray, from the near plane to the far, once.
+        self.rays.clear();
+        for y in 0..=s.tiles_y {
+            for x in 0..=s.tiles_x {
+                let (nx, ny) = (edge(x, s.tiles_x), edge(y, s.tiles_y));
+                self.rays
+                    .push([unproject(nx, ny, -1.0), unproject(nx, ny, 1.0)]);
+            }
+        }
         self.boxes.clear();
         for slice in 0..s.slices {
             let (d0, d1) = (depth(slice), depth(slice + 1));
@@ -412,8 +486,7 @@ impl LightGrid {
                     let mut lo = Vec3::splat(f32::INFINITY);
                     let mut hi = Vec3::splat(f32::NEG_INFINITY);
                     for (x, y) in [(tx, ty), (tx + 1, ty), (tx, ty + 1), (tx + 1, ty + 1)] {
-                        let (nx, ny) = (edge(x, s.tiles_x), edge(y, s.tiles_y));
-                        let (a, b) = (unproject(nx, ny, -1.0), unproject(nx, ny, 1.0));
+                        let [a, b] = self.rays[(y * (s.tiles_x + 1) + x) as usize];
                         for d in [d0, d1] {
                             let t = (-d - a.z) / (b.z - a.z);
                             let p = a + (b - a) * t;
@@ -531,15 +604,21 @@ impl LightGrid {
     fn projected_span(&self, l: &LightUniform) -> [u32; 6] {
         let s = self.settings;
         let all = [0, s.tiles_x - 1, 0, s.tiles_y - 1, 0, s.slices - 1];
-        const NONE: [u32; 6] = [1, 0, 1, 0, 1, 0];
         // One cluster is the brute-force loop: every light, none culled.
         if l.vector.w != 1.0 || l.range <= 0.0 || s.clusters() == 1 {
             return all;
         }
-        let centre = l.vector.truncate();
-        let r = l.range;
-        // Depth: the sphere's nearest and farthest eye distances.
-        let (d0, d1) = (-centre.z - r, -centre.z + r);
+        self.box_span(l.vector.truncate(), Vec3::splat(l.range))
+    }
+
+    /// The block of clusters an eye-space box (its centre and half sizes)
+    /// projects to, with a margin of a hundredth of a cluster: every point
+    /// in the box finds its cluster ([`LightGrid::cluster_of`]) in it.
+    fn box_span(&self, centre: Vec3, half: Vec3) -> [u32; 6] {
+        let s = self.settings;
+        const NONE: [u32; 6] = [1, 0, 1, 0, 1, 0];
+        // Depth: the box's nearest and farthest eye distances.
+        let (d0, d1) = (-centre.z - half.z, -centre.z + half.z);
         if self.planes && (d1 < self.near * 0.999 || d0 > self.far * 1.001) {
             return NONE;
         }
@@ -558,9 +637,9 @@ impl LightGrid {
         let mut whole = false;
         for corner in 0..8 {
             let offset = Vec3::new(
-                if corner & 1 == 0 { -r } else { r },
-                if corner & 2 == 0 { -r } else { r },
-                if corner & 4 == 0 { -r } else { r },
+                if corner & 1 == 0 { -half.x } else { half.x },
+                if corner & 2 == 0 { -half.y } else { half.y },
+                if corner & 4 == 0 { -half.z } else { half.z },
             );
             let c = self.projection * (centre + offset).extend(1.0);
             if c.w <= 1e-6 {
@@ -702,6 +781,53 @@ mod tests {
     }
 
     #[test]
+    fn within_drawn_boxes_every_reaching_light_is_listed_and_outside_none() {
+        let mut rng = Rng::new(5);
+        let (view, projection) = camera();
+        let lights = lights(300, &mut rng, 3);
+        // Three eye-space boxes, one reaching behind the eye plane.
+        let boxes = [
+            [Vec3::new(-2.0, -1.0, -9.0), Vec3::new(1.0, 0.5, -6.0)],
+            [Vec3::new(3.0, 0.0, -25.0), Vec3::new(6.0, 4.0, -18.0)],
+            [Vec3::new(-1.0, -1.0, -2.0), Vec3::new(1.0, 1.0, 3.0)],
+        ];
+        let mut all = LightGrid::default();
+        all.build(&lights, &view, &projection, ClusterSettings::default());
+        let mut grid = LightGrid::default();
+        let settings = ClusterSettings::default();
+        grid.build_within(&lights, &view, &projection, settings, Some(&boxes));
+        for _ in 0..20_000 {
+            let [lo, hi] = boxes[rng.next_u32() as usize % 3];
+            let p = lo
+                + (hi - lo)
+                    * Vec3::new(
+                        rng.range(0.0, 1.0),
+                        rng.range(0.0, 1.0),
+                        rng.range(0.0, 1.0),
+                    );
+            if -p.z < 0.5 {
+                continue; // before the near plane: never a fragment
+            }
+            let listed: Vec<usize> = grid.lights_at(p).map(|(i, _)| i).collect();
+            let everything: Vec<usize> = all.lights_at(p).map(|(i, _)| i).collect();
+            assert_eq!(listed, everything, "at {p}: the same list as without boxes");
+        }
+        // Far from every box, nothing is listed; the lists are shorter.
+        let away = Vec3::new(-10.0, 5.0, -35.0);
+        assert_eq!(grid.lights_at(away).count(), 0);
+        assert!(all.lights_at(away).count() >= 3);
+        assert!(
+            grid.cells().len() < all.cells().len() / 2,
+            "{} against {}",
+            grid.cells().len(),
+            all.cells().len()
+        );
+        // No boxes at all: nothing lit is drawn, nothing listed.
+        grid.build_within(&lights, &view, &projection, settings, Some(&[]));
+        assert_eq!(grid.cells().len(), 2 * settings.clusters());
+    }
+
+    #[test]
     fn the_clustered_sum_is_the_brute_force_sum() {
         let mut rng = Rng::new(11);
         let (view, projection) = camera();
@@ -778,6 +904,12 @@ mod tests {
         };
         assert_eq!(listed(0), 0, "behind the camera");
         assert_eq!(listed(1), 0, "far off to the side");
-        assert!(listed(2) > 0 && listed(2) < 200, "{}", listed(2));
+        // A small share of the grid: the clusters its sphere can touch.
+        let all = ClusterSettings::default().clusters();
+        assert!(
+            listed(2) > 0 && listed(2) < all / 50,
+            "{} of {all}",
+            listed(2)
+        );
     }
 }

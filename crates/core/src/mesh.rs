@@ -113,6 +113,8 @@ pub struct Buffer {
     /// Object-space bounds, computed once (the frame sorts transparent
     /// parts by their centre).
     bounds: Option<(Vec3, Vec3)>,
+    /// [`Buffer::cover`]'s boxes, made on first use.
+    cover: std::sync::OnceLock<Vec<[Vec3; 2]>>,
     vertices: Vec<Vertex>,
     indices: Vec<u32>,
     tangents: Option<Vec<Vec3>>,
@@ -130,6 +132,7 @@ impl Clone for Buffer {
             index_generation: 0,
             alive: Arc::new(()),
             bounds: self.bounds,
+            cover: self.cover.clone(),
             vertices: self.vertices.clone(),
             indices: self.indices.clone(),
             tangents: self.tangents.clone(),
@@ -148,6 +151,7 @@ impl Default for Buffer {
             index_generation: 0,
             alive: Arc::new(()),
             bounds: None,
+            cover: std::sync::OnceLock::new(),
             vertices: Vec::new(),
             indices: Vec::new(),
             tangents: None,
@@ -168,6 +172,7 @@ impl Buffer {
             index_generation: 0,
             alive: Arc::new(()),
             bounds: bounds(vertices.iter().map(|v| v.position)),
+            cover: std::sync::OnceLock::new(),
             vertices,
             indices,
             tangents: None,
@@ -439,6 +444,66 @@ impl Buffer {
     pub fn centre(&self) -> Vec3 {
         self.bounds.map_or(Vec3::ZERO, |(lo, hi)| 0.5 * (lo + hi))
     }
+
+    /// Object-space boxes (`[min, max]`) that together hold every
+    /// triangle, tighter than [`Buffer::bounds`] for a surface: the bounds
+    /// cut into 8 × 8 × 8 cells, the cells each triangle's box touches kept,
+    /// runs of them along x merged. Made once, on first use; `None` for a
+    /// stream (rewritten: its bounds serve) and for a buffer of few
+    /// triangles (its bounds are as good). What the frame's light grid
+    /// lists lights for ([`crate::LightGrid::build_within`]).
+    pub fn cover(&self) -> Option<&[[Vec3; 2]]> {
+        const CELLS: usize = 8;
+        if self.generation > 0 || self.indices.len() < 3 * 64 {
+            return None;
+        }
+        let (lo, hi) = self.bounds?;
+        let boxes = self.cover.get_or_init(|| {
+            let size = ((hi - lo) / CELLS as f32).max(Vec3::splat(f32::MIN_POSITIVE));
+            let cell = |p: Vec3| {
+                ((p - lo) / size)
+                    .floor()
+                    .clamp(Vec3::ZERO, Vec3::splat((CELLS - 1) as f32))
+                    .as_uvec3()
+            };
+            let mut marked = [false; CELLS * CELLS * CELLS];
+            for t in self.indices.chunks_exact(3) {
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| self.vertices[i as usize].position);
+                let (c0, c1) = (cell(a.min(b).min(c)), cell(a.max(b).max(c)));
+                for z in c0.z..=c1.z {
+                    for y in c0.y..=c1.y {
+                        let row = (z as usize * CELLS + y as usize) * CELLS;
+                        marked[row + c0.x as usize..=row + c1.x as usize].fill(true);
+                    }
+                }
+            }
+            // Each run a box, a thousandth of the bounds larger for rounding.
+            let margin = (hi - lo) * 1e-3;
+            let mut boxes = Vec::new();
+            for z in 0..CELLS {
+                for y in 0..CELLS {
+                    let row = (z * CELLS + y) * CELLS;
+                    let mut x = 0;
+                    while x < CELLS {
+                        if !marked[row + x] {
+                            x += 1;
+                            continue;
+                        }
+                        let start = x;
+                        while x < CELLS && marked[row + x] {
+                            x += 1;
+                        }
+                        let at = |x: usize, y: usize, z: usize| {
+                            lo + Vec3::new(x as f32, y as f32, z as f32) * (hi - lo) / CELLS as f32
+                        };
+                        boxes.push([at(start, y, z) - margin, at(x, y + 1, z + 1) + margin]);
+                    }
+                }
+            }
+            boxes
+        });
+        Some(boxes)
+    }
 }
 
 /// The index vector [`Buffer::rewrite_with`] hands its writer: reading it
@@ -619,6 +684,60 @@ mod tests {
 
     fn v(x: f32, y: f32, z: f32) -> Vertex {
         Vertex::new(Vec3::new(x, y, z), Vec2::ZERO, Vec3::Z)
+    }
+
+    #[test]
+    fn the_cover_holds_every_triangle_in_fewer_boxes_than_the_bounds() {
+        // A sphere of 40 × 20 quads: a surface, its box mostly empty.
+        let (mut vertices, mut indices) = (Vec::new(), Vec::new());
+        for j in 0..=20 {
+            for i in 0..=40 {
+                let (a, b) = (
+                    i as f32 / 40.0 * std::f32::consts::TAU,
+                    j as f32 / 20.0 * std::f32::consts::PI,
+                );
+                let p = Vec3::new(b.sin() * a.cos(), b.cos(), b.sin() * a.sin()) * 2.0 + Vec3::X;
+                vertices.push(Vertex::new(p, Vec2::ZERO, p.normalize()));
+            }
+        }
+        for j in 0..20 {
+            for i in 0..40 {
+                let v = j * 41 + i;
+                indices.extend([v, v + 41, v + 1, v + 1, v + 41, v + 42]);
+            }
+        }
+        let buffer = Buffer::new(vertices, indices).unwrap();
+        let boxes = buffer.cover().expect("a cover for 1,600 triangles");
+        let inside = |p: Vec3| {
+            boxes
+                .iter()
+                .any(|&[lo, hi]| p.cmpge(lo).all() && p.cmple(hi).all())
+        };
+        for t in buffer.indices().chunks_exact(3) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| buffer.vertices()[i as usize].position);
+            for p in [
+                a,
+                b,
+                c,
+                (a + b + c) / 3.0,
+                (a + b) / 2.0,
+                0.1 * a + 0.1 * b + 0.8 * c,
+            ] {
+                assert!(inside(p), "{p} outside the cover");
+            }
+        }
+        // The centre of the sphere is in none: the cover is tighter than the box.
+        assert!(!inside(Vec3::X));
+        let volume: f32 = boxes
+            .iter()
+            .map(|[lo, hi]| (*hi - *lo).x * (*hi - *lo).y * (*hi - *lo).z)
+            .sum();
+        assert!(volume < 0.8 * 64.0, "{volume}");
+        // A stream's cover is its bounds.
+        let mut stream = buffer.clone();
+        let (v, i) = (stream.vertices().to_vec(), stream.indices().to_vec());
+        stream.rewrite(&v, &i).unwrap();
+        assert!(stream.cover().is_none());
     }
 
     #[test]

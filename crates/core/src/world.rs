@@ -24,6 +24,8 @@ pub struct World {
     /// skyboxes, which each draws first (kinds never change: exact lists).
     emitters: Vec<EntityId>,
     skyboxes: Vec<EntityId>,
+    /// The eye-space boxes of a camera pass's lit parts ([`lit_boxes`]).
+    lit_boxes: Vec<[Vec3; 2]>,
     /// Whether this frame's poses are computed (by its first pass, a slice of
     /// entities at a time: [`World::refresh_poses`]).
     poses_fresh: bool,
@@ -95,6 +97,7 @@ impl World {
             lights: Vec::new(),
             emitters: Vec::new(),
             skyboxes: Vec::new(),
+            lit_boxes: Vec::new(),
             poses_fresh: false,
             ambient: Vec3::ZERO,
             state: State::default(),
@@ -366,6 +369,14 @@ impl World {
         self.show_skybox
     }
 
+    /// The eye-space boxes (`[min, max]`, through `view`) of what the first
+    /// camera pass draws with the lighting program, into `out`, as the
+    /// frame hands them to [`crate::LightGrid::build_within`]; `false` where
+    /// they cannot bound it (a posed skin, a program of the user's).
+    pub fn lit_boxes(&self, view: &Mat4, out: &mut Vec<[Vec3; 2]>) -> bool {
+        lit_boxes(&self.entities, &self.state, view, 0, self.show_skybox, out)
+    }
+
     /// When the frame reads its lights from the light buffer and the cluster
     /// grid ([`crate::clusters`]): by default ([`crate::Clustering::Auto`])
     /// when more than [`MAX_LIGHTS`] lights are enabled.
@@ -488,15 +499,29 @@ impl World {
                 self.state.projection = camera.projection_matrix();
                 self.state.view = entity.transform.matrix().inverse();
                 self.state.serial = State::next_serial();
+                self.write_streams(pass_index);
                 if self.clustered() {
                     let view = self.state.view;
                     let projection = self.state.projection;
+                    let bounded = lit_boxes(
+                        &self.entities,
+                        &self.state,
+                        &view,
+                        pass_index,
+                        self.show_skybox,
+                        &mut self.lit_boxes,
+                    );
                     let State { grid, lights, .. } = &mut self.state;
-                    grid.build(lights, &view, &projection, self.cluster_settings);
+                    grid.build_within(
+                        lights,
+                        &view,
+                        &projection,
+                        self.cluster_settings,
+                        bounded.then_some(&self.lit_boxes[..]),
+                    );
                 } else {
                     self.state.grid.clear();
                 }
-                self.write_streams(pass_index);
                 self.draw_pass(&pass, pass_index, device)?;
                 pass_index += 1;
             }
@@ -910,6 +935,63 @@ fn pose(e: &crate::Entity, out: &mut Vec<Mat4>) {
     if let Some(model) = e.as_model() {
         out.extend_from_slice(model.pose());
     }
+}
+
+/// The eye-space boxes (`[min, max]`) of what camera pass `pass` draws
+/// with the lighting program (through `state.view`), into `out`: every lit
+/// fragment lies in one. `false` where that cannot be known: a posed skin
+/// (its vertices leave the mesh's box), a program of the user's.
+fn lit_boxes(
+    entities: &[(EntityId, crate::Entity)],
+    state: &State,
+    view: &Mat4,
+    pass: usize,
+    show_skybox: bool,
+    out: &mut Vec<[Vec3; 2]>,
+) -> bool {
+    out.clear();
+    for (_, e) in entities {
+        if let Some(sky) = e.as_skybox() {
+            // The shipped sky is unlit; a sky of the user's program, unknown.
+            if show_skybox && sky.mesh.parts.iter().any(|p| p.material.shader().is_some()) {
+                return false;
+            }
+            continue;
+        }
+        let Some(model) = model_matrix(e, view) else {
+            continue;
+        };
+        let posed = e.as_model().is_some_and(|m| !m.pose().is_empty());
+        let model_view = *view * model;
+        let mut p = 0;
+        while let Some((buffer, material)) = drawn_part(e, p, pass) {
+            p += 1;
+            match material.program(state) {
+                crate::ProgramRef::Custom(_) => return false,
+                crate::ProgramRef::Builtin(b) if !b.is_lighting() => continue,
+                crate::ProgramRef::Builtin(_) => {}
+            }
+            if posed && buffer.skin().is_some() {
+                return false;
+            }
+            let Some(bounds) = buffer.bounds() else {
+                continue;
+            };
+            let m = glam::Mat3::from_mat4(model_view);
+            let mut push = |[lo, hi]: [Vec3; 2]| {
+                let centre = model_view.transform_point3(0.5 * (lo + hi));
+                let half = 0.5 * (hi - lo);
+                let reach =
+                    m.x_axis.abs() * half.x + m.y_axis.abs() * half.y + m.z_axis.abs() * half.z;
+                out.push([centre - reach, centre + reach]);
+            };
+            match buffer.cover() {
+                Some(boxes) => boxes.iter().copied().for_each(&mut push),
+                None => push([bounds.0, bounds.1]),
+            }
+        }
+    }
+    true
 }
 
 /// Whether `material` samples the render target `pass` draws into.

@@ -108,7 +108,7 @@
 //!
 //! [world]
 //! clustering = "auto"             # the light buffer past 16 lights; "always", "never"
-//! cluster_grid = [24, 14, 32]     # tiles across, tiles up, depth slices
+//! cluster_grid = [48, 28, 64]     # tiles across, tiles up, depth slices
 //! ```
 //!
 //! `[world]` also takes `seed` (default 0: emitter `i` is seeded with
@@ -303,7 +303,7 @@ pub struct WorldSection {
     /// default: past `MAX_LIGHTS` lights; "always"; "never").
     pub clustering: Option<ClusteringSection>,
     /// The cluster grid's `[tiles across, tiles up, slices]` (default
-    /// `[24, 14, 32]`; each 1 to 64).
+    /// `[48, 28, 64]`; each 1 to 64).
     pub cluster_grid: Option<[u32; 3]>,
 }
 
