@@ -86,7 +86,10 @@ impl Model {
                 }
                 s.pose_into(self.frame, &self.parents, &mut self.pose);
             }
-            None => self.pose.clear(),
+            // (Read before written: a model without a skeleton keeps its
+            // entity's memory clean, a frame of many models cheaper.)
+            None if !self.pose.is_empty() => self.pose.clear(),
+            None => {}
         }
     }
 
