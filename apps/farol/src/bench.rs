@@ -429,7 +429,9 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             }
             println!();
         }
-        println!("\nThe grid's build alone (`World::lit_boxes` and `LightGrid::build_within`, the median of 200 builds):\n");
+        println!(
+            "\nThe grid's build alone (`World::lit_boxes` and `LightGrid::build_within`, the median of 200 builds):\n"
+        );
         println!("| lights | 16 | 64 | 256 | 1,024 |\n| --- | ---: | ---: | ---: | ---: |");
         print!("| µs |");
         for &n in &counts {

@@ -4,8 +4,9 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use farol_core::{
-    Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramRef,
-    SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding, Viewport, World,
+    Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GpuCache, MAX_TEXTURES, Mesh, Pass,
+    ProgramRef, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding, Viewport,
+    World,
 };
 use glow::HasContext;
 

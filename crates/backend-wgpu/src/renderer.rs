@@ -179,7 +179,11 @@ pub struct WgpuRenderer {
     /// The last draw recorded in this pass: its key, its geometry (id,
     /// generation, image address) and index count. A draw with both the same
     /// records the same bindings again, without looking them up.
-    last_draw: Option<(farol_core::DrawKey, (farol_core::mesh::BufferId, u64, usize), u32)>,
+    last_draw: Option<(
+        farol_core::DrawKey,
+        (farol_core::mesh::BufferId, u64, usize),
+        u32,
+    )>,
 }
 
 /// The light buffer and the cluster buffer on the GPU, and their group.
@@ -522,7 +526,12 @@ impl WgpuRenderer {
         sizes.dedup();
         let uniform_groups = sizes
             .into_iter()
-            .map(|size| (size, uniform_group(&device, &layouts, &uniform_buffer, size)))
+            .map(|size| {
+                (
+                    size,
+                    uniform_group(&device, &layouts, &uniform_buffer, size),
+                )
+            })
             .collect();
         Ok(Self {
             queue: gpu.queue.clone(),
@@ -1113,7 +1122,11 @@ impl WgpuRenderer {
                         s.height.min(target.1 - y),
                     );
                 }
-                rp.set_bind_group(0, &self.uniform_groups[d.uniform_group].1, &[d.uniform_offset]);
+                rp.set_bind_group(
+                    0,
+                    &self.uniform_groups[d.uniform_group].1,
+                    &[d.uniform_offset],
+                );
                 if d.light_buffers
                     && previous.is_none_or(|p| !p.light_buffers || p.bindings != d.bindings)
                     && let Some(store) = &self.lights

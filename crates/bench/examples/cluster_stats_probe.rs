@@ -9,7 +9,11 @@ fn main() -> anyhow::Result<()> {
         if let Ok(v) = std::env::var("FAROL_CLUSTERS") {
             let n: Vec<u32> = v.split(',').filter_map(|x| x.parse().ok()).collect();
             if let [x, y, s] = n[..] {
-                world.set_cluster_settings(farol_core::ClusterSettings { tiles_x: x, tiles_y: y, slices: s });
+                world.set_cluster_settings(farol_core::ClusterSettings {
+                    tiles_x: x,
+                    tiles_y: y,
+                    slices: s,
+                });
             }
         }
         let build = farol_bench::grid_build_time(&world, 50)?;
@@ -67,6 +71,9 @@ fn demo_frames() -> anyhow::Result<()> {
         }
     }
     times.sort_unstable();
-    println!("demo lights 1024, World::draw into a null device: median {:?}", times[times.len() / 2]);
+    println!(
+        "demo lights 1024, World::draw into a null device: median {:?}",
+        times[times.len() / 2]
+    );
     Ok(())
 }
