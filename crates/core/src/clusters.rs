@@ -51,6 +51,10 @@ use crate::state::ActiveLight;
 /// one warning.
 pub const MAX_CLUSTER_LIGHTS: usize = 4096;
 
+/// The ratio between the depths the slices may start or end at
+/// ([`LightGrid::build`]).
+const SLICE_STEP: f32 = 1.02;
+
 /// When the frame uses the light buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Clustering {
@@ -287,6 +291,14 @@ impl LightGrid {
             }
         }
         let (lo, hi) = (reach_lo.max(near), reach_hi.min(far));
+        // Widened outward to steps of 2 % of depth, so that wandering
+        // lights keep the slices (and the clusters' boxes) for several frames.
+        let step = |d: f32, up: bool| {
+            let k = (d / near).ln() / SLICE_STEP.ln();
+            let k = if up { k.ceil() } else { k.floor() };
+            (near * SLICE_STEP.powf(k)).clamp(near, far)
+        };
+        let (lo, hi) = if hi > lo { (step(lo, false), step(hi, true)) } else { (lo, hi) };
         self.slices = if planes && hi > lo * 1.001 {
             [lo, hi]
         } else {
@@ -825,6 +837,27 @@ mod tests {
         // No boxes at all: nothing lit is drawn, nothing listed.
         grid.build_within(&lights, &view, &projection, settings, Some(&[]));
         assert_eq!(grid.cells().len(), 2 * settings.clusters());
+    }
+
+    #[test]
+    fn lights_that_move_a_little_keep_the_slices() {
+        let mut rng = Rng::new(9);
+        let (view, projection) = camera();
+        let mut lights = lights(100, &mut rng, 0);
+        let mut grid = LightGrid::default();
+        grid.build(&lights, &view, &projection, ClusterSettings::default());
+        let before = grid.depth_uniform();
+        for l in &mut lights {
+            l.position.z += 0.001;
+        }
+        grid.build(&lights, &view, &projection, ClusterSettings::default());
+        assert_eq!(grid.depth_uniform(), before);
+        // Far enough, they move them.
+        for l in &mut lights {
+            l.position.z -= 3.0;
+        }
+        grid.build(&lights, &view, &projection, ClusterSettings::default());
+        assert_ne!(grid.depth_uniform(), before);
     }
 
     #[test]
