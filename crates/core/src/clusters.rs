@@ -298,7 +298,11 @@ impl LightGrid {
             let k = if up { k.ceil() } else { k.floor() };
             (near * SLICE_STEP.powf(k)).clamp(near, far)
         };
-        let (lo, hi) = if hi > lo { (step(lo, false), step(hi, true)) } else { (lo, hi) };
+        let (lo, hi) = if hi > lo {
+            (step(lo, false), step(hi, true))
+        } else {
+            (lo, hi)
+        };
         self.slices = if planes && hi > lo * 1.001 {
             [lo, hi]
         } else {
