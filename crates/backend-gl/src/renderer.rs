@@ -57,10 +57,6 @@ struct LightBuffers {
     serial: u64,
 }
 
-/// A geometry as drawn: its buffer's id and generation, and the address of
-/// the image it was drawn with.
-type GeometryKey = (farol_core::mesh::BufferId, u64, Option<usize>);
-
 /// What the renderer last set, so that a draw sets only what differs from
 /// the draw before (`None`: unknown, set it). Forgotten at the start of each
 /// frame: between frames others may use the context.
@@ -79,7 +75,7 @@ struct Bound {
     vao: Option<glow::VertexArray>,
     /// The geometry (id, generation, image address) whose vertex array is
     /// bound, and its index count.
-    geometry: Option<(GeometryKey, i32)>,
+    geometry: Option<(farol_core::GeometryKey, i32)>,
     /// Whether the light buffers are bound to their units.
     light_buffers: bool,
     /// The draw whose states, program and textures these are (`None`
@@ -517,12 +513,7 @@ impl Device for GlRenderer {
             self.set_states(draw)?;
             self.bound.draw = key;
         }
-        let program = match draw.program {
-            ProgramRef::Builtin(b) => &mut self.builtins[b.index()],
-            ProgramRef::Custom(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
-                GlError::Gl(format!("no program registered as shader handle {}", h.0))
-            })?,
-        };
+        let program = self.program_mut(draw.program)?;
         program.write_uniforms(draw);
         if program.reads_light_buffers() && draw.state.grid.active() {
             self.bind_light_buffers(draw.state)?;
@@ -532,19 +523,21 @@ impl Device for GlRenderer {
 }
 
 impl GlRenderer {
+    /// The program `program` names: a built-in, or one registered with
+    /// [`GlRenderer::add_program`] (an error naming the handle otherwise).
+    fn program_mut(&mut self, program: ProgramRef) -> Result<&mut GlProgram, GlError> {
+        match program {
+            ProgramRef::Builtin(b) => Ok(&mut self.builtins[b.index()]),
+            ProgramRef::Custom(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
+                GlError::Gl(format!("no program registered as shader handle {}", h.0))
+            }),
+        }
+    }
+
     /// Binds `draw`'s textures and program and sets its fixed-function
     /// states: only what differs from the previous draw's.
     fn set_states(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
-        let interface = match draw.program {
-            ProgramRef::Builtin(b) => b.interface(),
-            ProgramRef::Custom(h) => self
-                .programs
-                .get(h.0 as usize)
-                .ok_or_else(|| {
-                    GlError::Gl(format!("no program registered as shader handle {}", h.0))
-                })?
-                .interface(),
-        };
+        let interface = self.program_mut(draw.program)?.interface();
         // Only the units the program samples are bound (`Some`), and
         // nothing for an empty slot: on llvmpipe a bound (if unsampled)
         // texture costs ~3 % of the Practice-5 frame.
@@ -637,15 +630,12 @@ impl GlRenderer {
                 b.scissor = Some(p.scissor);
             }
         }
-        let program = match draw.program {
-            ProgramRef::Builtin(b) => &mut self.builtins[b.index()],
-            ProgramRef::Custom(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
-                GlError::Gl(format!("no program registered as shader handle {}", h.0))
-            })?,
-        };
-        if self.bound.program != Some(program.raw()) {
+        let bound = self.bound.program;
+        let program = self.program_mut(draw.program)?;
+        let raw = program.raw();
+        if bound != Some(raw) {
             program.bind();
-            self.bound.program = Some(program.raw());
+            self.bound.program = Some(raw);
         }
         Ok(())
     }
@@ -656,17 +646,9 @@ impl GlRenderer {
         // The same geometry as the draw before, unchanged: its vertex array
         // is bound, and no lookup is needed (the cache frees nothing until
         // the frame ends).
-        let image = match draw.textures[0] {
-            TextureBinding::Image(path) => Some(path),
-            _ => None,
-        };
         // (With the same image, by address: the cache has recorded it with
         // this buffer already.)
-        let geometry = (
-            draw.geometry.id(),
-            draw.geometry.generation(),
-            image.map(|p| std::ptr::from_ref(p).cast::<u8>() as usize),
-        );
+        let geometry = draw.geometry_key();
         if let Some((last, index_count)) = self.bound.geometry
             && last == geometry
             && self.bound.vao.is_some()
@@ -678,7 +660,7 @@ impl GlRenderer {
         let touched = std::cell::Cell::new(false);
         let buffer = self.cache.streamed(
             draw.geometry,
-            image,
+            draw.image(),
             |b| {
                 touched.set(true);
                 GpuBuffer::new(Rc::clone(&self.gl), b)

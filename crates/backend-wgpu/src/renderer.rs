@@ -179,11 +179,7 @@ pub struct WgpuRenderer {
     /// The last draw recorded in this pass: its key, its geometry (id,
     /// generation, image address) and index count. A draw with both the same
     /// records the same bindings again, without looking them up.
-    last_draw: Option<(
-        farol_core::DrawKey,
-        (farol_core::mesh::BufferId, u64, usize),
-        u32,
-    )>,
+    last_draw: Option<(farol_core::DrawKey, farol_core::GeometryKey, u32)>,
 }
 
 /// The light buffer and the cluster buffer on the GPU, and their group.
@@ -518,21 +514,6 @@ impl WgpuRenderer {
         let binding_size = Self::largest_block(&slots);
         let uniform_buffer =
             Self::uniform_buffer(&device, (binding_size.div_ceil(align) * align) * 16);
-        let mut sizes: Vec<usize> = slots
-            .iter()
-            .map(|s| s.program.interface().block_layout().size)
-            .collect();
-        sizes.sort_unstable();
-        sizes.dedup();
-        let uniform_groups = sizes
-            .into_iter()
-            .map(|size| {
-                (
-                    size,
-                    uniform_group(&device, &layouts, &uniform_buffer, size),
-                )
-            })
-            .collect();
         Ok(Self {
             queue: gpu.queue.clone(),
             layouts,
@@ -549,7 +530,7 @@ impl WgpuRenderer {
             cache: GpuCache::default(),
             targets: HashMap::new(),
             uniform_buffer,
-            uniform_groups,
+            uniform_groups: Vec::new(),
             binding_size,
             align,
             staging: Vec::new(),
@@ -572,8 +553,16 @@ impl WgpuRenderer {
         })
     }
 
+    /// Records `record` in the pass being recorded.
+    fn push_draw(&mut self, record: DrawRecord) {
+        self.draws.push(record);
+        if let Some(pass) = self.passes.last_mut() {
+            pass.draws.end = self.draws.len();
+        }
+    }
+
     /// The index in `uniform_groups` of the group binding `size` bytes of
-    /// the uniform buffer (made the first time a program of that size is).
+    /// the uniform buffer (made the first time a program of that size draws).
     fn uniform_group_of(&mut self, size: usize) -> usize {
         if let Some(at) = self.uniform_groups.iter().position(|g| g.0 == size) {
             return at;
@@ -679,12 +668,6 @@ impl WgpuRenderer {
             );
             self.rebind_uniforms();
         }
-        let size = self.slots[self.slots.len() - 1]
-            .program
-            .interface()
-            .block_layout()
-            .size;
-        self.uniform_group_of(size);
         Ok(ShaderHandle(
             (self.slots.len() - Builtin::ALL.len() - 1) as u32,
         ))
@@ -1346,11 +1329,7 @@ impl Device for WgpuRenderer {
         let used = len.max(1).div_ceil(self.align) * self.align;
         self.staging.resize(uniform_offset as usize + used, 0);
         // The previous draw's key and geometry: its bindings again.
-        let image = match draw.textures[0] {
-            TextureBinding::Image(path) => std::ptr::from_ref(path).cast::<u8>() as usize,
-            _ => 0,
-        };
-        let geometry = (draw.geometry.id(), draw.geometry.generation(), image);
+        let geometry = draw.geometry_key();
         let draw_key = draw.key();
         if let (Some(k), Some((last_key, last_geometry, count)), Some(last)) =
             (draw_key, self.last_draw, self.draws.last())
@@ -1363,20 +1342,13 @@ impl Device for WgpuRenderer {
                 uniform_offset,
                 ..*last
             };
-            self.draws.push(record);
-            if let Some(pass) = self.passes.last_mut() {
-                pass.draws.end = self.draws.len();
-            }
+            self.push_draw(record);
             return Ok(());
         }
         let pipeline = slot.program.pipeline(&self.device, &self.layouts, key);
         let texture = self.textures_for(index, draw);
-        let image_path = match draw.textures[0] {
-            TextureBinding::Image(path) => Some(path),
-            _ => None,
-        };
         let reads = self.slots[index].program.extra_streams();
-        let mesh = self.mesh_for(draw.geometry, image_path)?;
+        let mesh = self.mesh_for(draw.geometry, draw.image())?;
         let (vertices, indices, count) = (mesh.vertices.clone(), mesh.indices.clone(), mesh.count);
         let (mesh_extra, vertex_count) = (mesh.extra.clone(), mesh.vertex_count);
         // A program that reads a stream the geometry lacks reads zeros
@@ -1418,11 +1390,8 @@ impl Device for WgpuRenderer {
             scissor: draw.parameters.scissor,
             light_buffers,
         };
-        self.draws.push(record);
+        self.push_draw(record);
         self.last_draw = draw_key.map(|k| (k, geometry, count));
-        if let Some(pass) = self.passes.last_mut() {
-            pass.draws.end = self.draws.len();
-        }
         Ok(())
     }
 }

@@ -324,28 +324,18 @@ impl LightGrid {
         // block as a light's, so a fragment on a boundary is covered).
         self.occupied.clear();
         // The block around every drawn box: each light's is cut to it.
-        let mut around = [
-            0,
-            settings.tiles_x - 1,
-            0,
-            settings.tiles_y - 1,
-            0,
-            settings.slices - 1,
-        ];
+        let mut around = whole(settings);
         if let (Some(drawn), true) = (drawn, self.planes && settings.clusters() > 1) {
             let clusters = settings.clusters();
             self.occupied.resize(clusters, false);
-            around = [u32::MAX, 0, u32::MAX, 0, u32::MAX, 0];
+            around = NONE;
             let (tx, ty) = (settings.tiles_x as usize, settings.tiles_y as usize);
             for &[lo, hi] in drawn {
                 let span = self.box_span(0.5 * (lo + hi), 0.5 * (hi - lo));
-                if span[0] > span[1] || span[2] > span[3] || span[4] > span[5] {
+                if is_empty(span) {
                     continue;
                 }
-                for k in 0..3 {
-                    around[2 * k] = around[2 * k].min(span[2 * k]);
-                    around[2 * k + 1] = around[2 * k + 1].max(span[2 * k + 1]);
-                }
+                around = union(around, span);
                 for s in span[4]..=span[5] {
                     for y in span[2]..=span[3] {
                         let row = (s as usize * ty + y as usize) * tx;
@@ -356,11 +346,7 @@ impl LightGrid {
         }
         self.spans.clear();
         for i in 0..self.lights.len() {
-            let mut span = self.span(&self.lights[i]);
-            for k in 0..3 {
-                span[2 * k] = span[2 * k].max(around[2 * k]);
-                span[2 * k + 1] = span[2 * k + 1].min(around[2 * k + 1]);
-            }
+            let span = intersection(self.span(&self.lights[i]), around);
             self.spans.push(span);
         }
         // The (cluster, light) pairs in light order, counted per cluster;
@@ -379,7 +365,7 @@ impl LightGrid {
             &[]
         };
         for (i, (span, light)) in self.spans.iter().zip(&self.lights).enumerate() {
-            if span[0] > span[1] || span[2] > span[3] || span[4] > span[5] {
+            if is_empty(*span) {
                 continue;
             }
             let sphere = (light.vector.w == 1.0 && light.range > 0.0 && !boxes.is_empty())
@@ -586,7 +572,7 @@ impl LightGrid {
             }
         }
         if s0 == u32::MAX {
-            return [1, 0, 1, 0, 1, 0];
+            return NONE;
         }
         [x0, x1, y0, y1, s0, s1]
     }
@@ -604,22 +590,14 @@ impl LightGrid {
         {
             return block;
         }
-        let slabs = self.slabs(l.vector.truncate(), l.range);
-        [
-            block[0].max(slabs[0]),
-            block[1].min(slabs[1]),
-            block[2].max(slabs[2]),
-            block[3].min(slabs[3]),
-            block[4].max(slabs[4]),
-            block[5].min(slabs[5]),
-        ]
+        intersection(block, self.slabs(l.vector.truncate(), l.range))
     }
 
     /// The block of clusters light `l`'s bounding box projects to
     /// (everything without a range).
     fn projected_span(&self, l: &LightUniform) -> [u32; 6] {
         let s = self.settings;
-        let all = [0, s.tiles_x - 1, 0, s.tiles_y - 1, 0, s.slices - 1];
+        let all = whole(s);
         // One cluster is the brute-force loop: every light, none culled.
         if l.vector.w != 1.0 || l.range <= 0.0 || s.clusters() == 1 {
             return all;
@@ -632,7 +610,6 @@ impl LightGrid {
     /// in the box finds its cluster ([`LightGrid::cluster_of`]) in it.
     fn box_span(&self, centre: Vec3, half: Vec3) -> [u32; 6] {
         let s = self.settings;
-        const NONE: [u32; 6] = [1, 0, 1, 0, 1, 0];
         // Depth: the box's nearest and farthest eye distances.
         let (d0, d1) = (-centre.z - half.z, -centre.z + half.z);
         if self.planes && (d1 < self.near * 0.999 || d0 > self.far * 1.001) {
@@ -691,6 +668,50 @@ impl LightGrid {
             clamp(s1, s.slices),
         ]
     }
+}
+
+/// A block of clusters, `[x0, x1, y0, y1, s0, s1]` inclusive, holding none.
+const NONE: [u32; 6] = [u32::MAX, 0, u32::MAX, 0, u32::MAX, 0];
+
+/// Every cluster of a grid of `settings`.
+fn whole(settings: ClusterSettings) -> [u32; 6] {
+    [
+        0,
+        settings.tiles_x - 1,
+        0,
+        settings.tiles_y - 1,
+        0,
+        settings.slices - 1,
+    ]
+}
+
+/// Whether a block holds no cluster (a range of it is reversed).
+fn is_empty(b: [u32; 6]) -> bool {
+    b[0] > b[1] || b[2] > b[3] || b[4] > b[5]
+}
+
+/// The clusters in both blocks.
+fn intersection(a: [u32; 6], b: [u32; 6]) -> [u32; 6] {
+    [
+        a[0].max(b[0]),
+        a[1].min(b[1]),
+        a[2].max(b[2]),
+        a[3].min(b[3]),
+        a[4].max(b[4]),
+        a[5].min(b[5]),
+    ]
+}
+
+/// The smallest block holding both.
+fn union(a: [u32; 6], b: [u32; 6]) -> [u32; 6] {
+    [
+        a[0].min(b[0]),
+        a[1].max(b[1]),
+        a[2].min(b[2]),
+        a[3].max(b[3]),
+        a[4].min(b[4]),
+        a[5].max(b[5]),
+    ]
 }
 
 /// Keeps `v`'s capacity at least half again its length, growing it to three

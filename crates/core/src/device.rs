@@ -318,7 +318,30 @@ pub struct DrawKey {
     textures: [(u8, u64); MAX_TEXTURES],
 }
 
-impl Draw<'_> {
+/// A draw's geometry as a device keys its copy of it: the buffer's id and
+/// generation, and the address of [`Draw::image`] (0 without one), which
+/// the device's cache records with the buffer.
+pub type GeometryKey = (crate::mesh::BufferId, u64, usize);
+
+impl<'a> Draw<'a> {
+    /// The 2D image on unit 0, if any: the colour texture.
+    pub fn image(&self) -> Option<&'a Path> {
+        match self.textures[0] {
+            TextureBinding::Image(path) => Some(path),
+            _ => None,
+        }
+    }
+
+    /// Its [`GeometryKey`].
+    pub fn geometry_key(&self) -> GeometryKey {
+        (
+            self.geometry.id(),
+            self.geometry.generation(),
+            self.image()
+                .map_or(0, |path| TextureBinding::Image(path).identity().1 as usize),
+        )
+    }
+
     /// Its [`DrawKey`]; `None` for a state of no pass (serial 0), whose
     /// values may change unseen.
     pub fn key(&self) -> Option<DrawKey> {

@@ -55,7 +55,7 @@ pub use camera::{Camera, Projection, Viewport};
 pub use clusters::{ClusterSettings, Clustering, LightGrid};
 pub use device::{
     Blend, Cull, DepthTest, Device, Draw, DrawKey, DrawParameters, Framebuffer, FramebufferError,
-    MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
+    GeometryKey, MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
 };
 pub use entity::{DEFAULT_FPS, Entity, EntityId, EntityKind, Model};
 pub use glam;

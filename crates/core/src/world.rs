@@ -589,8 +589,7 @@ impl World {
                 pose(e, &mut self.state.bone_matrices);
                 for part in &model.mesh.parts {
                     // A posed model's skinned buffer casts its shadow posed.
-                    let skinned =
-                        !self.state.bone_matrices.is_empty() && part.buffer.skin().is_some();
+                    let skinned = skins(&part.buffer, &self.state);
                     let program = crate::ProgramRef::Builtin(if skinned {
                         crate::Builtin::DepthOnlySkinned
                     } else {
@@ -963,6 +962,7 @@ fn lit_boxes(
         };
         let posed = e.as_model().is_some_and(|m| !m.pose().is_empty());
         let model_view = *view * model;
+        let linear = glam::Mat3::from_mat4(model_view);
         let mut p = 0;
         while let Some((buffer, material)) = drawn_part(e, p, pass) {
             p += 1;
@@ -977,12 +977,12 @@ fn lit_boxes(
             let Some(bounds) = buffer.bounds() else {
                 continue;
             };
-            let m = glam::Mat3::from_mat4(model_view);
             let mut push = |[lo, hi]: [Vec3; 2]| {
                 let centre = model_view.transform_point3(0.5 * (lo + hi));
                 let half = 0.5 * (hi - lo);
-                let reach =
-                    m.x_axis.abs() * half.x + m.y_axis.abs() * half.y + m.z_axis.abs() * half.z;
+                let reach = linear.x_axis.abs() * half.x
+                    + linear.y_axis.abs() * half.y
+                    + linear.z_axis.abs() * half.z;
                 out.push([centre - reach, centre + reach]);
             };
             match buffer.cover() {
