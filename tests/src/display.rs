@@ -45,6 +45,29 @@ pub fn rerun_without_display(test: &str) -> Option<ExitCode> {
     )
 }
 
+/// A window test's whole `main`: under a display (or Xvfb, through
+/// [`rerun_without_display`]), `A`'s event loop run to its end, then the
+/// exit of what `outcome` reads off the app ([`exit_with`]).
+pub fn run_window_test<A: winit::application::ApplicationHandler + Default>(
+    test: &str,
+    outcome: impl FnOnce(A) -> Option<Result<(), String>>,
+    summary: &str,
+    passed: usize,
+) -> ExitCode {
+    if let Some(exit) = rerun_without_display(test) {
+        return exit;
+    }
+    let mut app = A::default();
+    let ran = winit::event_loop::EventLoop::new()
+        .map_err(|e| e.to_string())
+        .and_then(|event_loop| event_loop.run_app(&mut app).map_err(|e| e.to_string()));
+    if let Err(e) = ran {
+        eprintln!("{test}: the event loop failed ({e})");
+        return ExitCode::FAILURE;
+    }
+    exit_with(test, outcome(app), summary, passed)
+}
+
 /// The exit of a window test whose event loop left `outcome`: `summary` and
 /// "`passed` passed, 0 failed" on success, the reason otherwise.
 pub fn exit_with(

@@ -8,28 +8,22 @@
 
 use std::process::ExitCode;
 
-use farol_conformance::display::{exit_with, rerun_without_display};
+use farol_conformance::display::run_window_test;
 use farol_conformance::scenes;
 use farol_core::{Viewport, World};
 use farol_gl::{GlRenderer, GlWindowContext};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::event_loop::ActiveEventLoop;
 use winit::window::{Window, WindowId};
 
 const FRAMES: u32 = 6;
 
 fn main() -> ExitCode {
-    if let Some(exit) = rerun_without_display("window_gl") {
-        return exit;
-    }
-    let event_loop = EventLoop::new().unwrap();
-    let mut app = App::default();
-    event_loop.run_app(&mut app).unwrap();
-    exit_with(
+    run_window_test(
         "window_gl",
-        app.outcome,
+        |app: App| app.outcome,
         &format!("{FRAMES} frames rendered in a window, 0x0 resize survived"),
         1,
     )

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 
 use farol_conformance::compare;
-use farol_conformance::display::{exit_with, rerun_without_display};
+use farol_conformance::display::run_window_test;
 use farol_conformance::scenes;
 use farol_core::glam::Vec3;
 use farol_core::{Viewport, World};
@@ -27,7 +27,7 @@ use farol_wgpu::{BackendChoice, WgpuRenderer};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::event_loop::ActiveEventLoop;
 use winit::window::{Window, WindowId};
 
 /// The window's size (`FAROL_LAB_TIMING`: 800 × 600, as BENCHMARKS.md's
@@ -70,15 +70,9 @@ impl Open {
 }
 
 fn main() -> ExitCode {
-    if let Some(exit) = rerun_without_display("window_lab") {
-        return exit;
-    }
-    let event_loop = EventLoop::new().unwrap();
-    let mut app = App::default();
-    event_loop.run_app(&mut app).unwrap();
-    exit_with(
+    run_window_test(
         "window_lab",
-        app.outcome,
+        |app: App| app.outcome,
         &format!(
             "the lab's panel on each of {KINDS:?}: shown changes the window, hidden gives the frame back exactly, an edit renders as the reference's, a reloaded shader draws the next frame"
         ),

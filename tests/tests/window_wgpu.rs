@@ -11,7 +11,7 @@
 use std::process::ExitCode;
 use std::sync::Arc;
 
-use farol_conformance::display::{exit_with, rerun_without_display};
+use farol_conformance::display::run_window_test;
 use farol_conformance::scenes;
 use farol_core::{Viewport, World};
 use farol_wgpu::window::WgpuWindow;
@@ -19,22 +19,16 @@ use farol_wgpu::{BackendChoice, WgpuRenderer};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::event_loop::ActiveEventLoop;
 use winit::window::{Window, WindowId};
 
 const FRAMES: u32 = 5;
 const BACKENDS: [BackendChoice; 2] = [BackendChoice::Vulkan, BackendChoice::Gl];
 
 fn main() -> ExitCode {
-    if let Some(exit) = rerun_without_display("window_wgpu") {
-        return exit;
-    }
-    let event_loop = EventLoop::new().unwrap();
-    let mut app = App::default();
-    event_loop.run_app(&mut app).unwrap();
-    exit_with(
+    run_window_test(
         "window_wgpu",
-        app.outcome,
+        |app: App| app.outcome,
         &format!(
             "{FRAMES} frames in a wgpu window on each of {BACKENDS:?}, the last read back and lit, 0x0 survived"
         ),
