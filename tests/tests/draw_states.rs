@@ -156,6 +156,7 @@ fn frame<D: Device>(device: &mut D) -> Result<(), D::Error> {
             geometry: &s.geometry,
             indices: s.indices,
             instances: s.instances,
+            run: 0,
         })?;
     }
     device.end_pass(&pass, &state)

@@ -158,6 +158,7 @@ fn frame<D: Device>(device: &mut D, handle: ShaderHandle) -> Result<(), D::Error
         geometry: &geometry,
         indices: 0..18,
         instances: 1,
+        run: 0,
     })?;
     device.end_pass(&pass, &state)
 }

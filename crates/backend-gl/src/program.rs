@@ -66,6 +66,10 @@ pub struct GlProgram {
     unshadowed: bool,
     /// Whether it declares the light buffers (a clustered variant).
     reads_light_buffers: bool,
+    /// The locations of `mvp`, `modelView` and `normalMatrix` (`u32::MAX`
+    /// where unused): written every draw without a look, never shadowed
+    /// ([`Shader::write_draw_matrices`]).
+    per_draw: [u32; 3],
 }
 
 impl std::fmt::Debug for GlProgram {
@@ -279,6 +283,12 @@ impl GlProgram {
             .max()
             .unwrap_or(0)
             .min(MAX_SHADOWED_LOCATIONS);
+        let per_draw = [
+            UniformId::MVP,
+            UniformId::MODEL_VIEW,
+            UniformId::NORMAL_MATRIX,
+        ]
+        .map(|id| locations[id.index()].as_ref().map_or(u32::MAX, |l| l.0));
         Ok(Self {
             gl,
             program,
@@ -289,6 +299,7 @@ impl GlProgram {
             material_key: (0, 0),
             unshadowed: false,
             reads_light_buffers,
+            per_draw,
         })
     }
 
@@ -316,13 +327,17 @@ impl GlProgram {
 
     /// Whether `bits` differ from the last write at `location` (recording
     /// them); `true` for a location without a shadow.
+    #[inline]
     fn changes(&mut self, location: Location, bits: &[u32]) -> bool {
         let Some(slot) = self.shadow.get_mut(location.0 as usize) else {
             return true;
         };
-        if self.unshadowed {
-            // Written without looking: what the shadow held is stale now.
-            *slot = None;
+        if self.unshadowed || self.per_draw.contains(&location.0) {
+            // Written without looking: what the shadow held is stale now
+            // (read first: a per-draw location's is already `None`).
+            if slot.is_some() {
+                *slot = None;
+            }
             return true;
         }
         let mut value = [0u32; 16];
@@ -537,6 +552,7 @@ impl Shader for GlProgram {
             }
         }
     }
+    #[inline]
     fn uniform_location(&self, id: UniformId) -> Option<Location> {
         self.locations[id.index()].as_ref().map(|l| Location(l.0))
     }
@@ -570,6 +586,7 @@ impl Shader for GlProgram {
             }
         }
     }
+    #[inline]
     fn set_mat3(&mut self, location: Location, m: &Mat3) {
         let columns = m.to_cols_array();
         if self.changes(location, &bits(columns)) {
@@ -580,6 +597,7 @@ impl Shader for GlProgram {
             }
         }
     }
+    #[inline]
     fn set_mat4(&mut self, location: Location, m: &Mat4) {
         let columns = m.to_cols_array();
         if self.changes(location, &bits(columns)) {
@@ -587,6 +605,27 @@ impl Shader for GlProgram {
             unsafe {
                 self.gl
                     .uniform_matrix_4_f32_slice(Some(&native(location)), false, &columns)
+            }
+        }
+    }
+    #[inline]
+    fn write_draw_matrices(&mut self, mvp: &Mat4, model_view: &Mat4, normal: &Mat3) {
+        // Straight to their locations: they differ from draw to draw, so
+        // comparing would only cost, and they are never shadowed.
+        let at = |id: UniformId| self.locations[id.index()].as_ref();
+        // SAFETY: locations of this program; the program is current.
+        unsafe {
+            if let Some(l) = at(UniformId::MVP) {
+                self.gl
+                    .uniform_matrix_4_f32_slice(Some(l), false, &mvp.to_cols_array());
+            }
+            if let Some(l) = at(UniformId::MODEL_VIEW) {
+                self.gl
+                    .uniform_matrix_4_f32_slice(Some(l), false, &model_view.to_cols_array());
+            }
+            if let Some(l) = at(UniformId::NORMAL_MATRIX) {
+                self.gl
+                    .uniform_matrix_3_f32_slice(Some(l), false, &normal.to_cols_array());
             }
         }
     }

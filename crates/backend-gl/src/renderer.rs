@@ -4,9 +4,9 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 use farol_core::{
-    Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GpuCache, MAX_TEXTURES, Mesh, Pass,
-    ProgramRef, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding, Viewport,
-    World,
+    Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GeometryKey, GpuCache, MAX_TEXTURES,
+    Mesh, Pass, ProgramRef, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding,
+    Viewport, World,
 };
 use glow::HasContext;
 
@@ -126,6 +126,7 @@ impl GlRenderer {
     /// Uploads the pass's light grid ([`farol_core::State::grid`]) when the
     /// buffers hold another pass's, and binds them to their units
     /// ([`farol_core::program::LIGHT_BUFFER_UNIT`], `CLUSTER_BUFFER_UNIT`).
+    #[inline(never)]
     fn bind_light_buffers(&mut self, state: &farol_core::State) -> Result<(), GlError> {
         let gl: &glow::Context = &self.gl;
         if self.light_buffers.is_none() {
@@ -535,7 +536,9 @@ impl GlRenderer {
     }
 
     /// Binds `draw`'s textures and program and sets its fixed-function
-    /// states: only what differs from the previous draw's.
+    /// states: only what differs from the previous draw's. (Once a run of
+    /// draws: kept out of line, so the per-draw path stays small.)
+    #[inline(never)]
     fn set_states(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
         let interface = self.program_mut(draw.program)?.interface();
         // Only the units the program samples are bound (`Some`), and
@@ -656,6 +659,14 @@ impl GlRenderer {
             buffer_draw(&self.gl, draw, index_count);
             return Ok(());
         }
+        self.bind_geometry(draw, geometry)
+    }
+
+    /// [`GlRenderer::draw_geometry`] for geometry other than the last
+    /// draw's: looked up (uploaded or rewritten first where needed), bound
+    /// and drawn.
+    #[inline(never)]
+    fn bind_geometry(&mut self, draw: &Draw<'_>, geometry: GeometryKey) -> Result<(), GlError> {
         // Uploading or rewriting binds (then unbinds) a vertex array.
         let touched = std::cell::Cell::new(false);
         let buffer = self.cache.streamed(

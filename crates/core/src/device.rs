@@ -272,6 +272,7 @@ impl TextureBinding<'_> {
     /// The binding by address: a kind and the image's, faces' or target's
     /// identity. Equal for the same binding while what it borrows lives (a
     /// pass); unlike `==`, it never compares paths' text.
+    #[inline]
     pub fn identity(&self) -> (u8, u64) {
         match *self {
             Self::None => (0, 0),
@@ -303,6 +304,13 @@ pub struct Draw<'a> {
     pub indices: Range<u32>,
     /// Instances drawn (1: not instanced).
     pub instances: u32,
+    /// The run of draws it belongs to ([`Draw::next_run`]; 0: none). Draws
+    /// of one run differ only in their geometry and the state's per-draw
+    /// values (`model`, `bone_matrices`): their pass, material, program,
+    /// states and textures are the same, so the run is their [`DrawKey`]
+    /// and a device compares one number instead of those values.
+    /// [`crate::World::draw`] makes one run of each material's run of draws.
+    pub run: u64,
 }
 
 /// What decides a draw's fixed-function states, program and textures: its
@@ -310,12 +318,22 @@ pub struct Draw<'a> {
 /// address, [`TextureBinding::identity`]). A device that sees the previous
 /// draw's key again need set none of them again ([`Draw::key`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct DrawKey {
-    serial: u64,
-    material: usize,
-    program: ProgramRef,
-    parameters: DrawParameters,
-    textures: [(u8, u64); MAX_TEXTURES],
+pub enum DrawKey {
+    /// A run of draws ([`Draw::run`]): what its first draw decided.
+    Run(u64),
+    /// A draw of no run, by its values.
+    Values {
+        /// The state's serial: its pass.
+        serial: u64,
+        /// The material, by address.
+        material: usize,
+        /// The program.
+        program: ProgramRef,
+        /// The fixed-function states.
+        parameters: DrawParameters,
+        /// The textures ([`TextureBinding::identity`]).
+        textures: [(u8, u64); MAX_TEXTURES],
+    },
 }
 
 /// A draw's geometry as a device keys its copy of it: the buffer's id and
@@ -325,6 +343,7 @@ pub type GeometryKey = (crate::mesh::BufferId, u64, usize);
 
 impl<'a> Draw<'a> {
     /// The 2D image on unit 0, if any: the colour texture.
+    #[inline]
     pub fn image(&self) -> Option<&'a Path> {
         match self.textures[0] {
             TextureBinding::Image(path) => Some(path),
@@ -333,6 +352,7 @@ impl<'a> Draw<'a> {
     }
 
     /// Its [`GeometryKey`].
+    #[inline]
     pub fn geometry_key(&self) -> GeometryKey {
         (
             self.geometry.id(),
@@ -342,10 +362,20 @@ impl<'a> Draw<'a> {
         )
     }
 
-    /// Its [`DrawKey`]; `None` for a state of no pass (serial 0), whose
-    /// values may change unseen.
+    /// A run number no run has had yet (never 0), for [`Draw::run`].
+    pub fn next_run() -> u64 {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// Its [`DrawKey`]: its run's, or its values' (`None` for a state of no
+    /// pass, serial 0, whose values may change unseen).
+    #[inline]
     pub fn key(&self) -> Option<DrawKey> {
-        (self.state.serial != 0).then(|| DrawKey {
+        if self.run != 0 {
+            return Some(DrawKey::Run(self.run));
+        }
+        (self.state.serial != 0).then(|| DrawKey::Values {
             serial: self.state.serial,
             material: std::ptr::from_ref(self.material) as usize,
             program: self.program,

@@ -78,7 +78,17 @@ impl Model {
     /// Computes its bones' final matrices at [`Model::frame`] ([`Model::pose`];
     /// empty without a skeleton). [`crate::World::draw`] does it once a frame,
     /// for every pass to read. No allocation once the pose has room.
+    #[inline]
     pub fn refresh_pose(&mut self) {
+        // (Read before written: a model without a skeleton keeps its
+        // entity's memory clean, a frame of many models cheaper.)
+        if self.mesh.skeleton.is_some() || !self.pose.is_empty() {
+            self.pose_again();
+        }
+    }
+
+    /// [`Model::refresh_pose`]'s work, for a model with a skeleton or a pose.
+    fn pose_again(&mut self) {
         match &self.mesh.skeleton {
             Some(s) => {
                 if self.parents.len() != s.bones.len() {
@@ -86,10 +96,7 @@ impl Model {
                 }
                 s.pose_into(self.frame, &self.parents, &mut self.pose);
             }
-            // (Read before written: a model without a skeleton keeps its
-            // entity's memory clean, a frame of many models cheaper.)
-            None if !self.pose.is_empty() => self.pose.clear(),
-            None => {}
+            None => self.pose.clear(),
         }
     }
 

@@ -144,6 +144,7 @@ impl Material {
     /// because of the blend mode alone (every material blends, alpha by
     /// default, as in the course).
     /// A depth-only material draws no colour, so it is never transparent.
+    #[inline]
     pub fn is_transparent(&self) -> bool {
         self.program != Some(Builtin::DepthOnly)
             && (self.color.w < 1.0 || self.texture_alpha || !self.depth_write)
@@ -372,12 +373,11 @@ impl Material {
     /// Writes the uniforms that change with every draw: `mvp`, `modelView`,
     /// `normalMatrix` (transpose of the inverse of modelView), and
     /// `animMatrices[i]` for each of the state's bone matrices.
+    #[inline]
     pub fn prepare_draw<S: Shader + ?Sized>(state: &State, shader: &mut S) {
         let model_view = state.view * state.model;
         let mvp = state.projection * model_view;
-        shader.write_mat4(UniformId::MVP, &mvp);
-        shader.write_mat4(UniformId::MODEL_VIEW, &model_view);
-        shader.write_mat3(UniformId::NORMAL_MATRIX, &normal_matrix(&model_view));
+        shader.write_draw_matrices(&mvp, &model_view, &normal_matrix(&model_view));
         for (bone, m) in state
             .bone_matrices
             .iter()
@@ -390,6 +390,7 @@ impl Material {
 }
 
 /// `transpose(inverse(modelView))`, as the 3×3 that transforms normals.
+#[inline]
 pub fn normal_matrix(model_view: &glam::Mat4) -> Mat3 {
     Mat3::from_mat4(*model_view).inverse().transpose()
 }

@@ -83,6 +83,16 @@ pub trait Shader {
             self.set_mat4(l, value);
         }
     }
+    /// Sets a draw's own matrices, `mvp`, `modelView` and `normalMatrix`, as
+    /// [`crate::Material::prepare_draw`] computed them: three `write_*` by
+    /// default. They differ from draw to draw, so a device may write them
+    /// its shortest way (GL: straight to their locations, never compared
+    /// with the last ones).
+    fn write_draw_matrices(&mut self, mvp: &Mat4, model_view: &Mat4, normal: &Mat3) {
+        self.write_mat4(UniformId::MVP, mvp);
+        self.write_mat4(UniformId::MODEL_VIEW, model_view);
+        self.write_mat3(UniformId::NORMAL_MATRIX, normal);
+    }
 }
 
 /// The CPU-side uniform block is itself a [`Shader`]: every uniform its

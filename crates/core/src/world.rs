@@ -26,8 +26,8 @@ pub struct World {
     skyboxes: Vec<EntityId>,
     /// The eye-space boxes of a camera pass's lit parts ([`lit_boxes`]).
     lit_boxes: Vec<[Vec3; 2]>,
-    /// Whether this frame's poses are computed (by its first pass, a slice of
-    /// entities at a time: [`World::refresh_poses`]).
+    /// Whether this frame's poses are computed (by its first pass, as it
+    /// walks the entities: [`crate::Model::refresh_pose`]).
     poses_fresh: bool,
     ambient: Vec3,
     state: State,
@@ -72,10 +72,6 @@ pub struct World {
     bone_globals: Vec<Mat4>,
     bone_material: Material,
 }
-
-/// Entities a pass walks at a time while the frame's first pass computes
-/// their poses ([`World::refresh_poses`]).
-const POSE_CHUNK: usize = 64;
 
 /// The simulation's steps a second by default: particles advance 1/60 s at
 /// a time whatever the frame rate.
@@ -579,9 +575,14 @@ impl World {
     fn caster_pass<D: Device>(&mut self, device: &mut D, pass: &Pass) -> Result<(), D::Error> {
         self.state.serial = State::next_serial();
         device.begin_pass(pass, &self.state)?;
-        for chunk in 0..self.entities.len().div_ceil(POSE_CHUNK) {
-            let range = self.refresh_poses(chunk);
-            for (_, e) in &self.entities[range] {
+        let fresh = self.poses_fresh;
+        for (_, e) in &mut self.entities {
+            // The frame's first pass poses each model as it walks them.
+            if !fresh && let Some(model) = e.as_model_mut() {
+                model.refresh_pose();
+            }
+            let e: &crate::Entity = e;
+            {
                 let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
                     continue;
                 };
@@ -607,28 +608,13 @@ impl World {
                         geometry: &part.buffer,
                         indices: 0..part.buffer.indices().len() as u32,
                         instances: 1,
+                        run: 0,
                     })?;
                 }
             }
         }
         self.poses_fresh = true;
         device.end_pass(pass, &self.state)
-    }
-
-    /// The entities of slice `chunk` (of [`POSE_CHUNK`]), their models' poses
-    /// computed first if this frame's first pass is walking them: one
-    /// walk over the entities a pass, each entity read while hot.
-    fn refresh_poses(&mut self, chunk: usize) -> std::ops::Range<usize> {
-        let start = chunk * POSE_CHUNK;
-        let range = start..(start + POSE_CHUNK).min(self.entities.len());
-        if !self.poses_fresh {
-            for (_, e) in &mut self.entities[range.clone()] {
-                if let Some(model) = e.as_model_mut() {
-                    model.refresh_pose();
-                }
-            }
-        }
-        range
     }
 
     /// Beyond the course: the first enabled point light's cube shadow map,
@@ -708,6 +694,7 @@ impl World {
             geometry: quad,
             indices: 0..quad.indices().len() as u32,
             instances: 1,
+            run: 0,
         })?;
         device.end_pass(&pass, &self.state)
     }
@@ -755,38 +742,31 @@ impl World {
             }
         }
         self.transparent.clear();
-        for chunk in 0..self.entities.len().div_ceil(POSE_CHUNK) {
-            let range = self.refresh_poses(chunk);
-            let first = range.start;
-            let mut decided: Option<Decision<'_>> = None;
-            for (i, (_, e)) in self.entities[range].iter().enumerate() {
-                let index = first + i;
-                let Some(model) = model_matrix(e, &self.state.view) else {
+        let fresh = self.poses_fresh;
+        // One decision a run of draws of one material (skinned or not).
+        let mut decided: Option<Decision<'_>> = None;
+        for (index, (_, e)) in self.entities.iter_mut().enumerate() {
+            // The frame's first pass poses each model as it walks them.
+            if !fresh && let Some(model) = e.as_model_mut() {
+                model.refresh_pose();
+            }
+            let e: &crate::Entity = e;
+            let Some(model) = model_matrix(e, &self.state.view) else {
+                continue;
+            };
+            self.state.model = model;
+            pose(e, &mut self.state.bone_matrices);
+            for (part, (buffer, material)) in drawn_parts(e, pass_index).enumerate() {
+                if samples_own_target(material, pass) {
                     continue;
-                };
-                self.state.model = model;
-                pose(e, &mut self.state.bone_matrices);
-                let mut p = 0;
-                while let Some((buffer, material)) = drawn_part(e, p, pass_index) {
-                    let part = p;
-                    p += 1;
-                    if samples_own_target(material, pass) {
-                        continue;
-                    }
-                    if material.is_transparent() {
-                        let centre = (self.state.view * model).transform_point3(buffer.centre());
-                        self.transparent.push((centre.z, index as u32, part));
-                    } else {
-                        let skinned = skins(buffer, &self.state);
-                        let decision = match decided {
-                            Some(d) if d.is_for(material, skinned) => d,
-                            _ => {
-                                *decided.insert(Decision::of(material, skinned, &self.state, pass))
-                            }
-                        };
-                        device.draw(&decision.draw(buffer, material, &self.state))?;
-                    }
                 }
+                if material.is_transparent() {
+                    let centre = (self.state.view * model).transform_point3(buffer.centre());
+                    self.transparent.push((centre.z, index as u32, part as u32));
+                    continue;
+                }
+                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass);
+                device.draw(&decision.draw(buffer, material, &self.state))?;
             }
         }
         self.poses_fresh = true;
@@ -794,15 +774,17 @@ impl World {
         // Unstable (allocation-free), made stable by the index tiebreak.
         self.transparent
             .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+        let mut decided: Option<Decision<'_>> = None;
         for &(_, index, p) in &self.transparent {
             let e = &self.entities[index as usize].1;
             if let (Some(model), Some((buffer, material))) = (
                 model_matrix(e, &self.state.view),
-                drawn_part(e, p, pass_index),
+                drawn_parts(e, pass_index).nth(p as usize),
             ) {
                 self.state.model = model;
                 pose(e, &mut self.state.bone_matrices);
-                device.draw(&draw_of(buffer, material, &self.state, pass))?;
+                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass);
+                device.draw(&decision.draw(buffer, material, &self.state))?;
             }
         }
         if self.show_bones {
@@ -929,6 +911,7 @@ impl World {
 
 /// Entity `e`'s bone matrices, as this frame posed it, into `out` (Practice
 /// 9; empty for what has no skeleton).
+#[inline]
 fn pose(e: &crate::Entity, out: &mut Vec<Mat4>) {
     out.clear();
     if let Some(model) = e.as_model() {
@@ -963,9 +946,7 @@ fn lit_boxes(
         let posed = e.as_model().is_some_and(|m| !m.pose().is_empty());
         let model_view = *view * model;
         let linear = glam::Mat3::from_mat4(model_view);
-        let mut p = 0;
-        while let Some((buffer, material)) = drawn_part(e, p, pass) {
-            p += 1;
+        for (buffer, material) in drawn_parts(e, pass) {
             match material.program(state) {
                 crate::ProgramRef::Custom(_) => return false,
                 crate::ProgramRef::Builtin(b) if !b.is_lighting() => continue,
@@ -995,6 +976,7 @@ fn lit_boxes(
 }
 
 /// Whether `material` samples the render target `pass` draws into.
+#[inline]
 fn samples_own_target(material: &Material, pass: &Pass) -> bool {
     match pass.target {
         Target::Screen => false,
@@ -1010,6 +992,7 @@ fn samples_own_target(material: &Material, pass: &Pass) -> bool {
 /// all its parts: a model's transform; a billboard's, turned to the camera;
 /// the identity for an emitter (its stream is in world space). `None` for
 /// what does not draw.
+#[inline]
 fn model_matrix(e: &crate::Entity, view: &Mat4) -> Option<Mat4> {
     match e.kind() {
         EntityKind::Model(_) => Some(e.transform.matrix()),
@@ -1022,27 +1005,22 @@ fn model_matrix(e: &crate::Entity, view: &Mat4) -> Option<Mat4> {
     }
 }
 
-/// Draw `part` of entity `e` in camera pass `pass`: its geometry and its
-/// material. A model has one per mesh part; a billboard one, the shared
-/// quad; an emitter one, the stream it wrote for this pass, while it has
-/// particles. `None` past the last.
-fn drawn_part(
+/// The parts entity `e` draws in camera pass `pass`, each its geometry and
+/// its material: a model's mesh parts; a billboard's quad, shared; an
+/// emitter's stream for this pass, while it has particles.
+fn drawn_parts(
     e: &crate::Entity,
-    part: u32,
     pass: usize,
-) -> Option<(&std::sync::Arc<Buffer>, &Material)> {
-    match e.kind() {
-        EntityKind::Model(model) => model
-            .mesh
-            .parts
-            .get(part as usize)
-            .map(|p| (&p.buffer, &p.material)),
-        EntityKind::Billboard(b) if part == 0 => Some((crate::particles::unit_quad(), &b.material)),
-        EntityKind::Emitter(em) if part == 0 && !em.particles().is_empty() => {
-            em.stream(pass).map(|stream| (stream, &em.material))
+) -> impl Iterator<Item = (&std::sync::Arc<Buffer>, &Material)> {
+    let (parts, one): (&[crate::MeshPart], _) = match e.kind() {
+        EntityKind::Model(model) => (&model.mesh.parts, None),
+        EntityKind::Billboard(b) => (&[], Some((crate::particles::unit_quad(), &b.material))),
+        EntityKind::Emitter(em) if !em.particles().is_empty() => {
+            (&[], em.stream(pass).map(|stream| (stream, &em.material)))
         }
-        _ => None,
-    }
+        _ => (&[], None),
+    };
+    parts.iter().map(|p| (&p.buffer, &p.material)).chain(one)
 }
 
 /// The draw of one buffer with its material in a pass: everything the
@@ -1058,6 +1036,7 @@ fn draw_of<'a>(
 
 /// Whether `geometry` is drawn skinned: it has bone influences and the
 /// model drawing it a pose.
+#[inline]
 fn skins(geometry: &Buffer, state: &State) -> bool {
     !state.bone_matrices.is_empty() && geometry.skin().is_some()
 }
@@ -1072,9 +1051,31 @@ struct Decision<'a> {
     program: crate::ProgramRef,
     textures: [crate::TextureBinding<'a>; crate::MAX_TEXTURES],
     parameters: crate::DrawParameters,
+    /// Its draws' [`Draw::run`].
+    run: u64,
 }
 
 impl<'a> Decision<'a> {
+    /// The decision for `material` drawing `geometry` in `pass`: `decided`'s
+    /// if it is `material`'s (the draw before was of the same run), else a
+    /// new one, kept in `decided`.
+    fn memo<'d>(
+        decided: &'d mut Option<Self>,
+        material: &'a Material,
+        geometry: &Buffer,
+        state: &State,
+        pass: &Pass,
+    ) -> &'d Self {
+        let skinned = skins(geometry, state);
+        if !decided
+            .as_ref()
+            .is_some_and(|d| d.is_for(material, skinned))
+        {
+            *decided = None;
+        }
+        decided.get_or_insert_with(|| Self::of(material, skinned, state, pass))
+    }
+
     /// What `material` decides in `pass`, drawing skinned geometry or not.
     fn of(material: &'a Material, skinned: bool, state: &State, pass: &Pass) -> Self {
         let mut program = material.program(state);
@@ -1103,6 +1104,7 @@ impl<'a> Decision<'a> {
             program,
             textures,
             parameters: material.draw_parameters(pass.viewport, program),
+            run: Draw::next_run(),
         }
     }
 
@@ -1128,6 +1130,7 @@ impl<'a> Decision<'a> {
             geometry,
             indices: 0..geometry.indices().len() as u32,
             instances: 1,
+            run: self.run,
         }
     }
 }
