@@ -2,8 +2,10 @@
 //! changes the window's pixels, hiding it gives back the frame exactly, an
 //! edit made through the panel's model (a light's colour) changes the frame
 //! as the reference renders the edited world, a hidden panel's frame is
-//! the frame without a panel at all, and a shader reloaded in the window
-//! (hot reload) draws the next frame, a broken one refused.
+//! the frame without a panel at all, an unchanged panel is painted from its
+//! cached image (the same pixels, not drawn again) and a changed one drawn
+//! again once, and a shader reloaded in the window (hot reload) draws the
+//! next frame, a broken one refused.
 //!
 //! Without a display it re-runs itself under `xvfb-run -a`. It has its own
 //! `main` (no test harness) because winit wants its event loop on the main
@@ -87,6 +89,11 @@ struct App {
     frames: u32,
     /// The frame before the panel was shown.
     before: Option<image::RgbaImage>,
+    /// The last frame read with the panel, and the panel's redraws then.
+    shown: Option<(image::RgbaImage, u64)>,
+    /// Frames the panel was still drawn again while unchanged (egui's
+    /// animations), before the cache check.
+    settling: u32,
     outcome: Option<Result<(), String>>,
 }
 
@@ -123,8 +130,42 @@ fn frame(
     }
 }
 
+/// One frame as [`frame`] draws it, waited for but not read back (on
+/// wgpu's GL backend a read back would draw the frame twice).
+fn timed_frame(open: &mut Open, overlay: &mut Overlay, world: &mut World) -> Result<(), String> {
+    use glow::HasContext as _;
+    let size = open.window().inner_size();
+    overlay.run(open.window(), world, 1.0);
+    match open {
+        Open::Gl(ctx, renderer) => {
+            ctx.bind();
+            renderer
+                .render_bound(world, size.height)
+                .map_err(|e| e.to_string())?;
+            overlay.paint_gl([size.width, size.height]);
+            // SAFETY: the window's context is current.
+            unsafe { renderer.gl().finish() };
+            ctx.swap_buffers().map_err(|e| e.to_string())
+        }
+        Open::Wgpu(surface, renderer) => {
+            surface
+                .render_overlaid(renderer, world, Capture::No, &mut |gpu, view, size| {
+                    overlay.paint_wgpu(gpu, view, size);
+                })
+                .map_err(|e| e.to_string())?;
+            surface
+                .gpu
+                .device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        }
+    }
+}
+
 /// `FAROL_LAB_TIMING=1`: frames with the panel shown and hidden, 60 each,
-/// interleaved, every one read back (so the readback is in both); prints
+/// interleaved, each waited for ([`timed_frame`]); then 40 with the panel
+/// changing every frame (its cached image drawn again each time); prints
 /// the medians (BENCHMARKS.md, "The lab's panel"). A measurement, not a
 /// check: it asserts nothing.
 fn time_panel(
@@ -134,10 +175,11 @@ fn time_panel(
     world: &mut World,
 ) -> Result<(), String> {
     let (mut shown, mut hidden) = (Vec::new(), Vec::new());
+    let redraws = overlay.redraws();
     for i in 0..120 {
         overlay.lab.set_visible(i % 2 == 0);
         let t = std::time::Instant::now();
-        frame(open, overlay, world)?;
+        timed_frame(open, overlay, world)?;
         let ms = t.elapsed().as_secs_f64() * 1000.0;
         if i >= 2 {
             if i % 2 == 0 {
@@ -159,16 +201,33 @@ fn time_panel(
         overlay.run(open.window(), world, 1.0);
         cpu.push(t.elapsed().as_secs_f64() * 1000.0);
     }
-    frame(open, overlay, world)?;
+    timed_frame(open, overlay, world)?;
     overlay.lab.set_visible(false);
+    let redraws = overlay.redraws() - redraws;
+    // The panel changing every frame (a new line in it each time): its
+    // image drawn again every frame.
+    let mut changing = Vec::new();
+    overlay.lab.set_visible(true);
+    for i in 0..42 {
+        overlay.lab.set_message(Some(format!("frame {i}")));
+        let t = std::time::Instant::now();
+        timed_frame(open, overlay, world)?;
+        if i >= 2 {
+            changing.push(t.elapsed().as_secs_f64() * 1000.0);
+        }
+    }
+    overlay.lab.set_message(None);
+    overlay.lab.set_visible(false);
+    let changing = median(&mut changing);
     let cpu = median(&mut cpu);
     let (s, h) = (median(&mut shown), median(&mut hidden));
     let size = open.window().inner_size();
     println!(
-        "window_lab: {name}: {}x{}: frame with the panel {s:.2} ms, without {h:.2} ms: the panel {:.2} ms, of which egui's CPU side {cpu:.2} ms",
+        "window_lab: {name}: {}x{}: frame with the panel {s:.2} ms, without {h:.2} ms: the panel {:.2} ms, of which egui's CPU side {cpu:.2} ms; its image drawn again {redraws} times; changing every frame, the panel {:.2} ms",
         size.width,
         size.height,
-        s - h
+        s - h,
+        changing - h
     );
     Ok(())
 }
@@ -238,6 +297,8 @@ impl App {
         self.current = Some((open, overlay, scenes::lit_sphere().world));
         self.frames = 0;
         self.before = None;
+        self.shown = None;
+        self.settling = 0;
         Ok(())
     }
 
@@ -279,9 +340,54 @@ impl App {
                     shot.save(&path).map_err(|e| e.to_string())?;
                     println!("window_lab: wrote {path}");
                 }
+                self.shown = Some((shot, overlay.redraws()));
+            }
+            // The panel unchanged: painted from its cached image, the same
+            // pixels, not drawn again; then a changed line in it. (While
+            // egui still animates, a scroll bar fading in, it is drawn
+            // again: this step waits for a frame without.)
+            6 => {
+                let (first, redraws) = self.shown.take().ok_or("no frame with the panel")?;
+                if overlay.redraws() != redraws {
+                    self.settling += 1;
+                    if self.settling > 60 {
+                        return Err("the panel was drawn again on each of 60 frames".into());
+                    }
+                    self.shown = Some((shot, overlay.redraws()));
+                    self.frames -= 1;
+                    return Ok(false);
+                }
+                let d = compare::images(&first, &shot, 0);
+                if d.beyond != 0 {
+                    return Err(format!("the unchanged panel was painted differently: {d}"));
+                }
+                println!(
+                    "window_lab: {name}: the unchanged panel painted from its image ({} frame(s) of egui settling first)",
+                    self.settling
+                );
+                self.shown = Some((shot, redraws));
+                overlay
+                    .lab
+                    .set_message(Some("the cache is drawn again".into()));
+            }
+            7 => {
+                let (first, redraws) = self.shown.take().ok_or("no frame with the panel")?;
+                let d = compare::images(&first, &shot, 0);
+                println!(
+                    "window_lab: {name}: a changed panel: its image drawn again {} time(s), {} pixels changed",
+                    overlay.redraws() - redraws,
+                    d.beyond
+                );
+                if overlay.redraws() != redraws + 1 || d.beyond == 0 {
+                    return Err(format!(
+                        "the changed panel was drawn again {} times, {d}",
+                        overlay.redraws() - redraws
+                    ));
+                }
+                overlay.lab.set_message(None);
                 overlay.lab.set_visible(false);
             }
-            6 => {
+            8 => {
                 let before = self.before.as_ref().ok_or("no frame before")?;
                 let d = compare::images(before, &shot, 0);
                 if d.beyond != 0 {
@@ -295,7 +401,7 @@ impl App {
                     return Err("the edit found no light".into());
                 }
             }
-            7 => {
+            9 => {
                 let before = self.before.as_ref().ok_or("no frame before")?;
                 let changed = compare::images(before, &shot, 2).beyond;
                 let mut reference = farol_reference::ReferenceRenderer::new(size().0, size().1);
@@ -322,7 +428,7 @@ impl App {
                 reload(open, "color.bgra;")?
                     .map_err(|e| format!("the fixed shader was refused: {e}"))?;
             }
-            8 => {
+            10 => {
                 let edited = self.before.as_ref().ok_or("no edited frame")?;
                 let d = compare::images(&compare::swap_red_blue(edited), &shot, 0);
                 println!("window_lab: {name}: after the reload: {d}");

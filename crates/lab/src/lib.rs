@@ -27,6 +27,12 @@ use farol_core::{BlendMode, EntityId, LightKind, Projection, TextureSource, Worl
 /// Frames the frame-time plot keeps.
 pub const FRAME_HISTORY: usize = 300;
 
+/// How often the frame-time plot and its line are drawn again, in
+/// milliseconds of recorded frames: between two, the panel's image stays
+/// the same, so the window keeps painting it from its cache
+/// ([`window::Overlay`]) instead of egui's every triangle.
+pub const PLOT_REFRESH_MS: f32 = 250.0;
+
 /// The last [`FRAME_HISTORY`] frame times, in milliseconds: a ring, so a
 /// frame's record allocates nothing.
 #[derive(Debug, Clone)]
@@ -137,6 +143,12 @@ pub enum Edit {
 pub struct Lab {
     visible: bool,
     times: FrameTimes,
+    /// The times the plot shows: `times` as it was at its last refresh.
+    plotted: FrameTimes,
+    /// Milliseconds recorded since then.
+    since_plot: f32,
+    /// Where the last [`Lab::ui`] put the panel, in points.
+    panel_rect: Option<egui::Rect>,
     hidden_textures: HashMap<(EntityId, usize), TextureSource>,
     message: Option<String>,
     can_save: bool,
@@ -160,9 +172,19 @@ impl Lab {
     pub fn toggle(&mut self) {
         self.visible = !self.visible;
     }
-    /// Records a frame's time for the plot.
+    /// Records a frame's time for the plot, which shows the times as they
+    /// were at most [`PLOT_REFRESH_MS`] of frames ago.
     pub fn record_frame(&mut self, ms: f32) {
         self.times.push(ms);
+        self.since_plot += ms;
+        if self.since_plot >= PLOT_REFRESH_MS || self.plotted.len() < 2 {
+            self.plotted = self.times.clone();
+            self.since_plot = 0.0;
+        }
+    }
+    /// Where the panel was last shown, in points (`None` before).
+    pub fn panel_rect(&self) -> Option<egui::Rect> {
+        self.panel_rect
     }
     /// The recorded frame times.
     pub fn frame_times(&self) -> &FrameTimes {
@@ -320,7 +342,7 @@ impl Lab {
         if !self.visible {
             return edits;
         }
-        egui::Panel::left("farol lab")
+        let panel = egui::Panel::left("farol lab")
             .resizable(true)
             .default_size(300.0)
             .show(ui, |ui| {
@@ -341,6 +363,7 @@ impl Lab {
                     practices_section(ui, world, &mut edits);
                 });
             });
+        self.panel_rect = Some(panel.response.rect);
         for e in &edits {
             self.apply(world, e);
         }
@@ -348,7 +371,7 @@ impl Lab {
     }
 
     fn frame_plot(&self, ui: &mut Ui) {
-        let t = &self.times;
+        let t = &self.plotted;
         let worst = t.iter().fold(1.0f32, f32::max);
         ui.label(format!(
             "frame: {:.2} ms mean over {} frames, {:.2} ms worst",
@@ -775,6 +798,22 @@ mod tests {
         let a = w.add(Entity::model("a", mesh.clone()));
         w.add(Entity::model("b", mesh));
         (w, [sun, bulb, a])
+    }
+
+    #[test]
+    fn the_plot_is_drawn_again_every_refresh_not_every_frame() {
+        let mut lab = Lab::new();
+        lab.record_frame(10.0);
+        lab.record_frame(10.0);
+        assert_eq!(lab.plotted.len(), 2, "the first two frames show at once");
+        for _ in 0..24 {
+            lab.record_frame(10.0);
+        }
+        assert_eq!(lab.plotted.len(), 2, "240 ms later, still the same plot");
+        assert_eq!(lab.frame_times().len(), 26, "every frame is recorded");
+        lab.record_frame(10.0);
+        assert_eq!(lab.plotted.len(), 27, "at 250 ms the plot shows them all");
+        assert_eq!(lab.plotted.iter().sum::<f32>(), 270.0);
     }
 
     #[test]
