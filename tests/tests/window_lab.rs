@@ -98,12 +98,16 @@ struct App {
 }
 
 /// One frame: the panel run (if shown), the world drawn, the panel painted,
-/// and what the window shows read back.
+/// and what the window shows read back; or, not `read`, waited for only
+/// (`glFinish`, the device's poll: the timing's frames, since on wgpu's GL
+/// backend a read back draws the frame twice).
 fn frame(
     open: &mut Open,
     overlay: &mut Overlay,
     world: &mut World,
-) -> Result<image::RgbaImage, String> {
+    read: bool,
+) -> Result<Option<image::RgbaImage>, String> {
+    use glow::HasContext as _;
     let size = open.window().inner_size();
     let camera = world.cameras()[0];
     if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
@@ -117,54 +121,40 @@ fn frame(
                 .render_bound(world, size.height)
                 .map_err(|e| e.to_string())?;
             overlay.paint_gl([size.width, size.height]);
-            let shot = ctx.screenshot();
+            let shot = if read {
+                Some(ctx.screenshot())
+            } else {
+                // SAFETY: the window's context is current.
+                unsafe { renderer.gl().finish() };
+                None
+            };
             ctx.swap_buffers().map_err(|e| e.to_string())?;
             Ok(shot)
         }
-        Open::Wgpu(surface, renderer) => surface
-            .render_overlaid(renderer, world, Capture::Shown, &mut |gpu, view, size| {
-                overlay.paint_wgpu(gpu, view, size);
-            })
-            .map_err(|e| e.to_string())?
-            .ok_or_else(|| "no frame could be drawn".to_string()),
-    }
-}
-
-/// One frame as [`frame`] draws it, waited for but not read back (on
-/// wgpu's GL backend a read back would draw the frame twice).
-fn timed_frame(open: &mut Open, overlay: &mut Overlay, world: &mut World) -> Result<(), String> {
-    use glow::HasContext as _;
-    let size = open.window().inner_size();
-    overlay.run(open.window(), world, 1.0);
-    match open {
-        Open::Gl(ctx, renderer) => {
-            ctx.bind();
-            renderer
-                .render_bound(world, size.height)
-                .map_err(|e| e.to_string())?;
-            overlay.paint_gl([size.width, size.height]);
-            // SAFETY: the window's context is current.
-            unsafe { renderer.gl().finish() };
-            ctx.swap_buffers().map_err(|e| e.to_string())
-        }
         Open::Wgpu(surface, renderer) => {
-            surface
-                .render_overlaid(renderer, world, Capture::No, &mut |gpu, view, size| {
+            let capture = if read { Capture::Shown } else { Capture::No };
+            let shot = surface
+                .render_overlaid(renderer, world, capture, &mut |gpu, view, size| {
                     overlay.paint_wgpu(gpu, view, size);
                 })
                 .map_err(|e| e.to_string())?;
+            if read {
+                return shot
+                    .map(Some)
+                    .ok_or_else(|| "no frame could be drawn".to_string());
+            }
             surface
                 .gpu
                 .device
                 .poll(wgpu::PollType::wait_indefinitely())
-                .map(|_| ())
-                .map_err(|e| e.to_string())
+                .map_err(|e| e.to_string())?;
+            Ok(None)
         }
     }
 }
 
 /// `FAROL_LAB_TIMING=1`: frames with the panel shown and hidden, 60 each,
-/// interleaved, each waited for ([`timed_frame`]); then 40 with the panel
+/// interleaved, each waited for, not read back ([`frame`]); then 40 with the panel
 /// changing every frame (its cached image drawn again each time); prints
 /// the medians (BENCHMARKS.md, "The lab's panel"). A measurement, not a
 /// check: it asserts nothing.
@@ -179,7 +169,7 @@ fn time_panel(
     for i in 0..120 {
         overlay.lab.set_visible(i % 2 == 0);
         let t = std::time::Instant::now();
-        timed_frame(open, overlay, world)?;
+        frame(open, overlay, world, false)?;
         let ms = t.elapsed().as_secs_f64() * 1000.0;
         if i >= 2 {
             if i % 2 == 0 {
@@ -201,7 +191,7 @@ fn time_panel(
         overlay.run(open.window(), world, 1.0);
         cpu.push(t.elapsed().as_secs_f64() * 1000.0);
     }
-    timed_frame(open, overlay, world)?;
+    frame(open, overlay, world, false)?;
     overlay.lab.set_visible(false);
     let redraws = overlay.redraws() - redraws;
     // The panel changing every frame (a new line in it each time): its
@@ -211,7 +201,7 @@ fn time_panel(
     for i in 0..42 {
         overlay.lab.set_message(Some(format!("frame {i}")));
         let t = std::time::Instant::now();
-        timed_frame(open, overlay, world)?;
+        frame(open, overlay, world, false)?;
         if i >= 2 {
             changing.push(t.elapsed().as_secs_f64() * 1000.0);
         }
@@ -307,7 +297,7 @@ impl App {
         let name = self.name();
         let (open, overlay, world) = self.current.as_mut().ok_or("no window")?;
         self.frames += 1;
-        let shot = frame(open, overlay, world)?;
+        let shot = frame(open, overlay, world, true)?.ok_or("no frame read")?;
         if shot.dimensions() != size() {
             // The window manager has not given the size yet: draw on.
             return Ok(false);
