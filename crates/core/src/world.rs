@@ -577,40 +577,34 @@ impl World {
         device.begin_pass(pass, &self.state)?;
         let fresh = self.poses_fresh;
         for (_, e) in &mut self.entities {
-            // The frame's first pass poses each model as it walks them.
-            if !fresh && let Some(model) = e.as_model_mut() {
-                model.refresh_pose();
-            }
-            let e: &crate::Entity = e;
-            {
-                let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
-                    continue;
-                };
-                self.state.model = e.transform.matrix();
-                pose(e, &mut self.state.bone_matrices);
-                for part in &model.mesh.parts {
-                    // A posed model's skinned buffer casts its shadow posed.
-                    let skinned = skins(&part.buffer, &self.state);
-                    let program = crate::ProgramRef::Builtin(if skinned {
-                        crate::Builtin::DepthOnlySkinned
-                    } else {
-                        crate::Builtin::DepthOnly
-                    });
-                    let mut parameters = part.material.draw_parameters(pass.viewport, program);
-                    parameters.depth_write = true;
-                    parameters.blend = crate::Blend::Opaque;
-                    device.draw(&Draw {
-                        parameters,
-                        program,
-                        state: &self.state,
-                        material: &part.material,
-                        textures: Default::default(),
-                        geometry: &part.buffer,
-                        indices: 0..part.buffer.indices().len() as u32,
-                        instances: 1,
-                        run: 0,
-                    })?;
-                }
+            let e = posed(e, fresh);
+            let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
+                continue;
+            };
+            self.state.model = e.transform.matrix();
+            pose(e, &mut self.state.bone_matrices);
+            for part in &model.mesh.parts {
+                // A posed model's skinned buffer casts its shadow posed.
+                let skinned = skins(&part.buffer, &self.state);
+                let program = crate::ProgramRef::Builtin(if skinned {
+                    crate::Builtin::DepthOnlySkinned
+                } else {
+                    crate::Builtin::DepthOnly
+                });
+                let mut parameters = part.material.draw_parameters(pass.viewport, program);
+                parameters.depth_write = true;
+                parameters.blend = crate::Blend::Opaque;
+                device.draw(&Draw {
+                    parameters,
+                    program,
+                    state: &self.state,
+                    material: &part.material,
+                    textures: Default::default(),
+                    geometry: &part.buffer,
+                    indices: 0..part.buffer.indices().len() as u32,
+                    instances: 1,
+                    run: 0,
+                })?;
             }
         }
         self.poses_fresh = true;
@@ -746,11 +740,7 @@ impl World {
         // One decision a run of draws of one material (skinned or not).
         let mut decided: Option<Decision<'_>> = None;
         for (index, (_, e)) in self.entities.iter_mut().enumerate() {
-            // The frame's first pass poses each model as it walks them.
-            if !fresh && let Some(model) = e.as_model_mut() {
-                model.refresh_pose();
-            }
-            let e: &crate::Entity = e;
+            let e = posed(e, fresh);
             let Some(model) = model_matrix(e, &self.state.view) else {
                 continue;
             };
@@ -907,6 +897,17 @@ impl World {
             );
         }
     }
+}
+
+/// Entity `e`, its model posed for this frame first unless the frame's
+/// poses are `fresh` (the frame's first pass poses each model as it walks
+/// them).
+#[inline]
+fn posed(e: &mut crate::Entity, fresh: bool) -> &crate::Entity {
+    if !fresh && let Some(model) = e.as_model_mut() {
+        model.refresh_pose();
+    }
+    e
 }
 
 /// Entity `e`'s bone matrices, as this frame posed it, into `out` (Practice

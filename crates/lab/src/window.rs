@@ -148,6 +148,19 @@ fn opaque_inside(rect: Option<egui::Rect>, fill_opaque: bool, pixels_per_point: 
     [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
 }
 
+/// What the image of `primitives` in a `size` window covers: the panel's
+/// opaque inside (`panel`: its rectangle and whether egui fills it
+/// opaque), copied, and the strips around it, blended ([`split`]).
+fn cover(
+    primitives: &[egui::ClippedPrimitive],
+    panel: (Option<egui::Rect>, bool),
+    size: [u32; 2],
+    pixels_per_point: f32,
+) -> (PixelRect, Vec<PixelRect>) {
+    let inside = opaque_inside(panel.0, panel.1, pixels_per_point);
+    split(bounds(primitives, size, pixels_per_point), inside)
+}
+
 /// The quads that paint the cached image `id` over `rects` (pixels) of a
 /// `size` window, texel for pixel.
 #[cfg(feature = "gl")]
@@ -381,9 +394,8 @@ impl Overlay {
             }
             self.redraw = false;
             self.redraws += 1;
-            let ppp = self.pixels_per_point;
-            let inside = opaque_inside(self.panel.0, self.panel.1, ppp);
-            (self.opaque, self.strips) = split(bounds(&self.primitives, size, ppp), inside);
+            (self.opaque, self.strips) =
+                cover(&self.primitives, self.panel, size, self.pixels_per_point);
             self.quads = quads(id, &self.strips, size, self.pixels_per_point);
         }
         let [x, y, w, h] = self.opaque.map(|v| v as i32);
@@ -487,12 +499,8 @@ impl Overlay {
             wgpu_pass(renderer, gpu, &c.view, &screen, &self.primitives);
             self.redraw = false;
             self.redraws += 1;
-            let (opaque, strips) = {
-                let ppp = self.pixels_per_point;
-                let inside = opaque_inside(self.panel.0, self.panel.1, ppp);
-                split(bounds(&self.primitives, size, ppp), inside)
-            };
-            (self.opaque, self.strips) = (opaque, strips);
+            (self.opaque, self.strips) =
+                cover(&self.primitives, self.panel, size, self.pixels_per_point);
         }
         let target = view.texture();
         let copies = target.usage().contains(wgpu::TextureUsages::COPY_DST);
