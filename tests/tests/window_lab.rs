@@ -94,6 +94,8 @@ struct App {
     /// Frames the panel was still drawn again while unchanged (egui's
     /// animations), before the cache check.
     settling: u32,
+    /// egui's style while the panel is made see-through.
+    style: Option<Arc<egui::Style>>,
     outcome: Option<Result<(), String>>,
 }
 
@@ -153,37 +155,79 @@ fn frame(
     }
 }
 
-/// `FAROL_LAB_TIMING=1`: frames with the panel shown and hidden, 60 each,
-/// interleaved, each waited for, not read back ([`frame`]); then 40 with the panel
-/// changing every frame (its cached image drawn again each time); prints
-/// the medians (BENCHMARKS.md, "The lab's panel"). A measurement, not a
-/// check: it asserts nothing.
+/// The timing's pairs of blocks, and frames a block (its first two not
+/// kept).
+const PAIRS: usize = 32;
+const BLOCK: usize = 12;
+
+/// The median of `v`.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The panel's cost a frame, timed in [`PAIRS`] pairs of blocks of
+/// [`BLOCK`] frames: in each pair, a block with the panel shown (`change`
+/// run before each of its frames) and one hidden, each frame waited for,
+/// not read back ([`frame`]). A pair's difference is the difference of its
+/// blocks' medians, so that each side is timed as it runs (shown frame
+/// after shown frame) and both on the same machine moment; returns the
+/// median, first and third quartile of the pairs' differences, and the
+/// median frame with the panel.
+fn paired(
+    open: &mut Open,
+    overlay: &mut Overlay,
+    world: &mut World,
+    change: &mut dyn FnMut(&mut Overlay, usize),
+) -> Result<([f64; 3], f64), String> {
+    let (mut differences, mut shown) = (Vec::new(), Vec::new());
+    for pair in 0..PAIRS {
+        let mut medians = [0.0; 2];
+        for (side, median_ms) in medians.iter_mut().enumerate() {
+            overlay.lab.set_visible(side == 0);
+            let mut block = Vec::new();
+            for i in 0..BLOCK {
+                if side == 0 {
+                    change(overlay, pair * BLOCK + i);
+                }
+                let t = std::time::Instant::now();
+                frame(open, overlay, world, false)?;
+                if i >= 2 {
+                    block.push(t.elapsed().as_secs_f64() * 1000.0);
+                }
+            }
+            if side == 0 {
+                shown.extend_from_slice(&block);
+            }
+            *median_ms = median(&mut block);
+        }
+        differences.push(medians[0] - medians[1]);
+    }
+    overlay.lab.set_visible(false);
+    differences.sort_by(f64::total_cmp);
+    let n = differences.len();
+    let quartiles = [
+        differences[n / 2],
+        differences[n / 4],
+        differences[3 * n / 4],
+    ];
+    Ok((quartiles, median(&mut shown)))
+}
+
+/// `FAROL_LAB_TIMING=1`: what the panel costs a frame, unchanged and with
+/// a line of it changing every frame ([`paired`]), and egui's CPU side
+/// alone; prints them (BENCHMARKS.md, "The lab's panel"). A measurement,
+/// not a check: it asserts nothing.
 fn time_panel(
     name: &str,
     open: &mut Open,
     overlay: &mut Overlay,
     world: &mut World,
 ) -> Result<(), String> {
-    let (mut shown, mut hidden) = (Vec::new(), Vec::new());
     let redraws = overlay.redraws();
-    for i in 0..120 {
-        overlay.lab.set_visible(i % 2 == 0);
-        let t = std::time::Instant::now();
-        frame(open, overlay, world, false)?;
-        let ms = t.elapsed().as_secs_f64() * 1000.0;
-        if i >= 2 {
-            if i % 2 == 0 {
-                shown.push(ms)
-            } else {
-                hidden.push(ms)
-            }
-        }
-    }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    // The panel's CPU side alone: egui's layout and tessellation.
+    let (still, with) = paired(open, overlay, world, &mut |_, _| {})?;
+    let redraws = overlay.redraws() - redraws;
+    // The panel's CPU side alone: egui's layout, the shapes compared.
     overlay.lab.set_visible(true);
     let mut cpu = Vec::new();
     for _ in 0..30 {
@@ -192,32 +236,21 @@ fn time_panel(
         cpu.push(t.elapsed().as_secs_f64() * 1000.0);
     }
     frame(open, overlay, world, false)?;
-    overlay.lab.set_visible(false);
-    let redraws = overlay.redraws() - redraws;
-    // The panel changing every frame (a new line in it each time): its
-    // image drawn again every frame.
-    let mut changing = Vec::new();
-    overlay.lab.set_visible(true);
-    for i in 0..42 {
-        overlay.lab.set_message(Some(format!("frame {i}")));
-        let t = std::time::Instant::now();
-        frame(open, overlay, world, false)?;
-        if i >= 2 {
-            changing.push(t.elapsed().as_secs_f64() * 1000.0);
-        }
-    }
+    let cpu = median(&mut cpu);
+    let (changing, _) = paired(open, overlay, world, &mut |o, i| {
+        o.lab.set_message(Some(format!("frame {i}")))
+    })?;
+    let [_, _, w, h] = overlay.redrawn();
     overlay.lab.set_message(None);
     overlay.lab.set_visible(false);
-    let changing = median(&mut changing);
-    let cpu = median(&mut cpu);
-    let (s, h) = (median(&mut shown), median(&mut hidden));
     let size = open.window().inner_size();
+    let ms = |q: [f64; 3]| format!("{:.2} ms (quartiles {:.2}, {:.2})", q[0], q[1], q[2]);
     println!(
-        "window_lab: {name}: {}x{}: frame with the panel {s:.2} ms, without {h:.2} ms: the panel {:.2} ms, of which egui's CPU side {cpu:.2} ms; its image drawn again {redraws} times; changing every frame, the panel {:.2} ms",
+        "window_lab: {name}: {}x{}: the panel {} a frame (frames with it {with:.2} ms), egui's CPU side {cpu:.2} ms, its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
         size.width,
         size.height,
-        s - h,
-        changing - h
+        ms(still),
+        ms(changing),
     );
     Ok(())
 }
@@ -374,10 +407,68 @@ impl App {
                         overlay.redraws() - redraws
                     ));
                 }
-                overlay.lab.set_message(None);
-                overlay.lab.set_visible(false);
+                // The same line, other words: drawn again in part.
+                self.shown = Some((shot, overlay.redraws()));
+                overlay
+                    .lab
+                    .set_message(Some("the cache is drawn in part".into()));
             }
             8 => {
+                let (first, redraws) = self.shown.take().ok_or("no frame with the panel")?;
+                let [x, y, w, h] = overlay.redrawn();
+                let changed = compare::images(&first, &shot, 0).beyond;
+                println!(
+                    "window_lab: {name}: a changed line: {} pixels drawn again ({w}×{h} at {x}, {y}), {changed} changed",
+                    w * h
+                );
+                if overlay.redraws() != redraws + 1 || changed == 0 {
+                    return Err(format!(
+                        "the changed line was drawn again {} times, {changed} pixels changed",
+                        overlay.redraws() - redraws
+                    ));
+                }
+                let panel = shot.width() * shot.height() * 3 / 8;
+                if w * h * 10 > panel {
+                    return Err(format!(
+                        "a changed line drew {w}×{h} pixels again, over a tenth of the panel's"
+                    ));
+                }
+                // Painted straight (egui's triangles over the frame) next.
+                self.shown = Some((shot, 0));
+                overlay.set_cached(false);
+            }
+            // The cached image, drawn in part, against the panel painted
+            // straight; then the same for a see-through panel, every pixel
+            // of it blended (a flipped or shifted image shows there).
+            9 | 11 => {
+                let (cached, _) = self.shown.take().ok_or("no cached frame")?;
+                let d = compare::images(&cached, &shot, 2);
+                println!(
+                    "window_lab: {name}: the cached panel against the panel painted straight: {d}"
+                );
+                if d.beyond != 0 {
+                    return Err(format!(
+                        "the cached panel is not the panel painted straight: {d}"
+                    ));
+                }
+                overlay.set_cached(true);
+                let ctx = overlay.context();
+                if self.frames == 9 {
+                    self.style = Some(ctx.global_style());
+                    ctx.global_style_mut(|s| {
+                        s.visuals.panel_fill = s.visuals.panel_fill.gamma_multiply(0.6)
+                    });
+                } else {
+                    ctx.set_global_style(self.style.take().ok_or("no style kept")?);
+                    overlay.lab.set_message(None);
+                    overlay.lab.set_visible(false);
+                }
+            }
+            10 => {
+                self.shown = Some((shot, 0));
+                overlay.set_cached(false);
+            }
+            12 => {
                 let before = self.before.as_ref().ok_or("no frame before")?;
                 let d = compare::images(before, &shot, 0);
                 if d.beyond != 0 {
@@ -391,7 +482,7 @@ impl App {
                     return Err("the edit found no light".into());
                 }
             }
-            9 => {
+            13 => {
                 let before = self.before.as_ref().ok_or("no frame before")?;
                 let changed = compare::images(before, &shot, 2).beyond;
                 let mut reference = farol_reference::ReferenceRenderer::new(size().0, size().1);
@@ -418,7 +509,7 @@ impl App {
                 reload(open, "color.bgra;")?
                     .map_err(|e| format!("the fixed shader was refused: {e}"))?;
             }
-            10 => {
+            14 => {
                 let edited = self.before.as_ref().ok_or("no edited frame")?;
                 let d = compare::images(&compare::swap_red_blue(edited), &shot, 0);
                 println!("window_lab: {name}: after the reload: {d}");

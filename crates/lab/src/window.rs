@@ -13,7 +13,11 @@
 //! triangles (on llvmpipe and lavapipe the triangles cost 2–12 ms a frame
 //! at 800 × 600; BENCHMARKS.md). Drawn again: a changed shape (an edit, the
 //! pointer over a widget, the frame-time plot every
-//! [`crate::PLOT_REFRESH_MS`]), a new glyph, a new window size.
+//! [`crate::PLOT_REFRESH_MS`]), a new glyph, a new window size. Only the
+//! pixels of the shapes that changed are drawn again (their rectangle is
+//! cleared, and the shapes that touch it are tessellated and drawn within
+//! it), so a number that changes every frame costs its own few hundred
+//! pixels, not the panel's.
 
 use farol_core::World;
 #[cfg(feature = "wgpu")]
@@ -30,14 +34,55 @@ enum Painter {
     Wgpu(Box<egui_wgpu::Renderer>, Option<WgpuCache>),
 }
 
-/// The panel's image on GL: a texture of the window's size (handed to
-/// egui, which deletes it, as `id`) and the framebuffer that draws into it.
+/// The panel's image on GL: a texture of the window's size, the
+/// framebuffer that draws into it, and the composite's program (as
+/// [`COMPOSITE_WGSL`]: one `texelFetch` a pixel) with the empty vertex
+/// array GL's core profile draws with.
 #[cfg(feature = "gl")]
 struct GlCache {
     size: [u32; 2],
+    texture: glow017::Texture,
     framebuffer: glow017::Framebuffer,
-    id: egui::TextureId,
+    program: glow017::Program,
+    vertices: glow017::VertexArray,
 }
+
+#[cfg(feature = "gl")]
+impl GlCache {
+    /// Deletes its objects.
+    ///
+    /// # Safety
+    /// `gl`'s context, whose objects they are, must be current.
+    unsafe fn delete(self, gl: &glow017::Context) {
+        use glow017::HasContext as _;
+        // SAFETY: the caller made the objects' context current.
+        unsafe {
+            gl.delete_framebuffer(self.framebuffer);
+            gl.delete_texture(self.texture);
+            gl.delete_program(self.program);
+            gl.delete_vertex_array(self.vertices);
+        }
+    }
+}
+
+/// The composite's GLSL, as [`COMPOSITE_WGSL`]: a triangle over the whole
+/// window (the scissor keeps it to a rectangle), each pixel the image's.
+#[cfg(feature = "gl")]
+const COMPOSITE_GLSL: [&str; 2] = [
+    "#version 330 core
+void main() {
+    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+",
+    "#version 330 core
+uniform sampler2D image;
+out vec4 color;
+void main() {
+    color = texelFetch(image, ivec2(gl_FragCoord.xy), 0);
+}
+",
+];
 
 /// The panel's image on wgpu: a texture of the window's size and format,
 /// known to egui as `id`.
@@ -46,31 +91,87 @@ struct WgpuCache {
     size: [u32; 2],
     format: wgpu::TextureFormat,
     view: wgpu::TextureView,
-    /// Copies the image over the frame, blended as egui blends (its
-    /// premultiplied alpha): one `textureLoad` a pixel, no filtering and
-    /// none of egui-wgpu's per-pixel branches, which llvmpipe runs on every
-    /// pixel.
-    pipeline: wgpu::RenderPipeline,
+    /// The composite ([`COMPOSITE_WGSL`]): copies the image's opaque
+    /// inside over the frame, and blends its strips as egui blends (its
+    /// premultiplied alpha): one texel a pixel, no filtering and none of
+    /// egui-wgpu's per-pixel branches, which llvmpipe runs on every pixel.
+    copy: wgpu::RenderPipeline,
+    over: wgpu::RenderPipeline,
+    /// Clears the scissored pixels of the image to transparent (a redraw
+    /// in part: a render pass clears only all of its target).
+    clear: wgpu::RenderPipeline,
     group: wgpu::BindGroup,
+    /// The quads' corners ([`corners`]), written when the image is drawn
+    /// again.
+    quads: wgpu::Buffer,
 }
 
-/// The composite's shader: a triangle over the whole target (the scissor
-/// keeps it to the panel's bounds), each pixel the image's.
+/// The composite's shader: the image's rectangles drawn as quads, each
+/// pixel the image's texel at its centre (`vs`, `fs`), which llvmpipe and
+/// lavapipe run as their textured-quad fast path (a pass without depth, a
+/// window-aligned quad, a colour that is a texture sample); and a
+/// triangle over the whole target, the scissor keeping it to a rectangle,
+/// that clears it to transparent (`cover`, `clear`).
 #[cfg(feature = "wgpu")]
 const COMPOSITE_WGSL: &str = "
 @group(0) @binding(0) var image: texture_2d<f32>;
+@group(0) @binding(1) var texel: sampler;
+
+struct Corner {
+    @builtin(position) at: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+}
 
 @vertex
-fn vs(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+fn vs(@location(0) at: vec2<f32>, @location(1) uv: vec2<f32>) -> Corner {
+    return Corner(vec4<f32>(at, 0.0, 1.0), uv);
+}
+
+@fragment
+fn fs(c: Corner) -> @location(0) vec4<f32> {
+    return textureSample(image, texel, c.uv);
+}
+
+@vertex
+fn cover(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
     return vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);
 }
 
 @fragment
-fn fs(@builtin(position) at: vec4<f32>) -> @location(0) vec4<f32> {
-    return textureLoad(image, vec2<i32>(at.xy), 0);
+fn clear() -> @location(0) vec4<f32> {
+    return vec4<f32>(0.0);
 }
 ";
+
+/// The composite's quads: the inside first, then up to four strips, six
+/// corners each (two triangles).
+#[cfg(feature = "wgpu")]
+const QUADS: usize = 5;
+
+/// The corners that draw `rects` of a `size` image over the same pixels of
+/// the target: clip-space position and texture coordinate, two triangles a
+/// rectangle.
+#[cfg(feature = "wgpu")]
+fn corners(rects: &[PixelRect], size: [u32; 2]) -> Vec<[f32; 4]> {
+    let (w, h) = (size[0] as f32, size[1] as f32);
+    rects
+        .iter()
+        .flat_map(|r| {
+            let [x0, y0] = [r[0] as f32, r[1] as f32];
+            let [x1, y1] = [x0 + r[2] as f32, y0 + r[3] as f32];
+            let at = |x: f32, y: f32| [2.0 * x / w - 1.0, 1.0 - 2.0 * y / h, x / w, y / h];
+            [
+                at(x0, y0),
+                at(x0, y1),
+                at(x1, y1),
+                at(x0, y0),
+                at(x1, y1),
+                at(x1, y0),
+            ]
+        })
+        .collect()
+}
 
 /// The pixels the panel's triangles may touch (`x, y, width, height`, top
 /// row 0): the union of their meshes' bounds, each within its clip
@@ -91,17 +192,123 @@ fn bounds(
         })
         .filter(|r| r.is_positive())
         .fold(egui::Rect::NOTHING, |r, b| r.union(b));
-    if !all.is_positive() {
+    pixels(all, 0.0, size, pixels_per_point)
+}
+
+/// The pixels `rect` (points) touches, grown by `margin` pixels each side,
+/// within `size`; empty for an empty `rect`.
+fn pixels(rect: egui::Rect, margin: f32, size: [u32; 2], pixels_per_point: f32) -> PixelRect {
+    if !rect.is_positive() {
         return [0; 4];
     }
-    let px = |v: f32, max: u32| (v * pixels_per_point).clamp(0.0, max as f32);
+    let px = |v: f32, grow: f32, max: u32| (v * pixels_per_point + grow).clamp(0.0, max as f32);
     let (x0, y0) = (
-        px(all.min.x, size[0]).floor(),
-        px(all.min.y, size[1]).floor(),
+        px(rect.min.x, -margin, size[0]).floor(),
+        px(rect.min.y, -margin, size[1]).floor(),
     );
-    let (x1, y1) = (px(all.max.x, size[0]).ceil(), px(all.max.y, size[1]).ceil());
+    let (x1, y1) = (
+        px(rect.max.x, margin, size[0]).ceil(),
+        px(rect.max.y, margin, size[1]).ceil(),
+    );
     [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
 }
+
+/// The smallest rectangle holding `a` and `b` (an empty one holds nothing).
+fn union(a: PixelRect, b: PixelRect) -> PixelRect {
+    let empty = |r: &PixelRect| r[2] == 0 || r[3] == 0;
+    if empty(&a) {
+        return b;
+    }
+    if empty(&b) {
+        return a;
+    }
+    let (x0, y0) = (a[0].min(b[0]), a[1].min(b[1]));
+    let (x1, y1) = (
+        (a[0] + a[2]).max(b[0] + b[2]),
+        (a[1] + a[3]).max(b[1] + b[3]),
+    );
+    [x0, y0, x1 - x0, y1 - y0]
+}
+
+/// `r` (top row 0) as GL counts a `size` target's rows, from the bottom.
+#[cfg(feature = "gl")]
+fn from_bottom(r: PixelRect, size: [u32; 2]) -> [i32; 4] {
+    let [x, y, w, h] = r.map(|v| v as i32);
+    [x, size[1] as i32 - y - h, w, h]
+}
+
+/// How many pixels `r` holds.
+fn area(r: PixelRect) -> u64 {
+    u64::from(r[2]) * u64::from(r[3])
+}
+
+/// The pixels around a shape that egui's anti-aliasing may touch beyond
+/// its visual bounds (its feathering is one pixel wide, half outside).
+const FEATHER_MARGIN: f32 = 2.0;
+
+/// Where `new` paints differently from `old` (the panel's shapes in paint
+/// order, one frame apart), within `size`; `None` when they are equal.
+/// Lists of one length are compared shape by shape (a number that changed,
+/// a scroll bar's fading); otherwise what lies between their common start
+/// and common end (a line put in or taken out) is changed. A changed
+/// shape's pixels, before and after, are its visual bounds within its clip
+/// rectangle, grown by [`FEATHER_MARGIN`].
+fn damage(
+    old: &[egui::epaint::ClippedShape],
+    new: &[egui::epaint::ClippedShape],
+    size: [u32; 2],
+    pixels_per_point: f32,
+) -> Option<PixelRect> {
+    let at = |s: &egui::epaint::ClippedShape| {
+        let r = s.shape.visual_bounding_rect().intersect(s.clip_rect);
+        pixels(r, FEATHER_MARGIN, size, pixels_per_point)
+    };
+    if old.len() == new.len() {
+        let changed = old.iter().zip(new).filter(|(a, b)| a != b);
+        return changed.fold(None, |r, (a, b)| {
+            Some(union(union(r.unwrap_or([0; 4]), at(a)), at(b)))
+        });
+    }
+    let start = old.iter().zip(new).take_while(|(a, b)| a == b).count();
+    let (old, new) = (&old[start..], &new[start..]);
+    let end = old
+        .iter()
+        .rev()
+        .zip(new.iter().rev())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let changed = old[..old.len() - end].iter().chain(&new[..new.len() - end]);
+    Some(changed.fold([0; 4], |r, s| union(r, at(s))))
+}
+
+/// What the panel's cached image needs before it is painted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Redraw {
+    /// Nothing: it holds the panel's shapes.
+    No,
+    /// All of it, from all the shapes' triangles.
+    All,
+    /// The pixels of this rectangle, from the triangles of the shapes that
+    /// touch it.
+    Part(PixelRect),
+}
+
+impl Redraw {
+    /// Both redraws: what one redraw must do when `self` was not painted
+    /// before `then` came.
+    fn and(self, then: Redraw) -> Redraw {
+        match (self, then) {
+            (Redraw::No, r) | (r, Redraw::No) => r,
+            (Redraw::Part(a), Redraw::Part(b)) => Redraw::Part(union(a, b)),
+            _ => Redraw::All,
+        }
+    }
+}
+
+/// A redraw in part over more than one `PART_SHARE`-th of the panel's
+/// pixels draws all of it (one clear and all the triangles, none sorted
+/// out).
+const PART_SHARE: u64 = 3;
 
 /// A rectangle of pixels, `x, y, width, height` (top row 0).
 type PixelRect = [u32; 4];
@@ -148,48 +355,6 @@ fn opaque_inside(rect: Option<egui::Rect>, fill_opaque: bool, pixels_per_point: 
     [x0 as u32, y0 as u32, (x1 - x0) as u32, (y1 - y0) as u32]
 }
 
-/// What the image of `primitives` in a `size` window covers: the panel's
-/// opaque inside (`panel`: its rectangle and whether egui fills it
-/// opaque), copied, and the strips around it, blended ([`split`]).
-fn cover(
-    primitives: &[egui::ClippedPrimitive],
-    panel: (Option<egui::Rect>, bool),
-    size: [u32; 2],
-    pixels_per_point: f32,
-) -> (PixelRect, Vec<PixelRect>) {
-    let inside = opaque_inside(panel.0, panel.1, pixels_per_point);
-    split(bounds(primitives, size, pixels_per_point), inside)
-}
-
-/// The quads that paint the cached image `id` over `rects` (pixels) of a
-/// `size` window, texel for pixel.
-#[cfg(feature = "gl")]
-fn quads(
-    id: egui::TextureId,
-    rects: &[PixelRect],
-    size: [u32; 2],
-    pixels_per_point: f32,
-) -> Vec<egui::ClippedPrimitive> {
-    rects
-        .iter()
-        .map(|r| {
-            let [x, y, w, h] = r.map(|v| v as f32);
-            let uv = egui::Rect::from_min_max(
-                egui::pos2(x / size[0] as f32, y / size[1] as f32),
-                egui::pos2((x + w) / size[0] as f32, (y + h) / size[1] as f32),
-            );
-            let points =
-                egui::Rect::from_min_size(egui::pos2(x, y), egui::vec2(w, h)) / pixels_per_point;
-            let mut mesh = egui::Mesh::with_texture(id);
-            mesh.add_rect_with_uv(points, uv, egui::Color32::WHITE);
-            egui::ClippedPrimitive {
-                clip_rect: points,
-                primitive: egui::epaint::Primitive::Mesh(mesh),
-            }
-        })
-        .collect()
-}
-
 /// The panel of one window: the lab, egui's context and input state, the
 /// painter, and the last run's output waiting to be painted.
 pub struct Overlay {
@@ -200,23 +365,30 @@ pub struct Overlay {
     painter: Painter,
     /// The shapes of the last run that showed the panel.
     shapes: Vec<egui::epaint::ClippedShape>,
-    /// Their triangles, tessellated when they changed.
+    /// The triangles the next redraw draws: all the shapes', or those of
+    /// the shapes that touch its rectangle, clipped to it.
     primitives: Vec<egui::ClippedPrimitive>,
-    /// Whether the cached image must be drawn again from `primitives`.
-    redraw: bool,
-    /// How many times it was.
+    /// What the cached image must have drawn again.
+    redraw: Redraw,
+    /// How many times it was, and the pixels drawn the last time.
     redraws: u64,
+    redrawn: PixelRect,
+    /// `false`: no cached image, egui's triangles painted over the frame
+    /// every frame ([`Overlay::set_cached`]).
+    cached: bool,
     /// Whether this frame shows the panel (the last run found it visible).
     shown: bool,
     /// Where the panel showed, in points, and whether egui fills it opaque.
     panel: (Option<egui::Rect>, bool),
-    /// The pixels of the cached image that are copied (opaque), and the
-    /// strips around them that are blended: all the panel may cover.
+    /// The pixels the cached image may cover: its triangles' bounds
+    /// (grown by each redraw in part).
+    bounds: PixelRect,
+    /// Of those, the pixels that are copied (opaque), and the strips
+    /// around them that are blended.
     opaque: PixelRect,
     strips: Vec<PixelRect>,
-    /// The quads that blend the strips on GL.
-    #[cfg(feature = "gl")]
-    quads: Vec<egui::ClippedPrimitive>,
+    /// The window's size at the last run, in pixels.
+    size: [u32; 2],
     textures: egui::TexturesDelta,
     pixels_per_point: f32,
 }
@@ -239,14 +411,16 @@ impl Overlay {
             painter,
             shapes: Vec::new(),
             primitives: Vec::new(),
-            redraw: true,
+            redraw: Redraw::All,
             redraws: 0,
+            redrawn: [0; 4],
+            cached: true,
             shown: false,
             panel: (None, false),
+            bounds: [0; 4],
             opaque: [0; 4],
             strips: Vec::new(),
-            #[cfg(feature = "gl")]
-            quads: Vec::new(),
+            size: [window.inner_size().width, window.inner_size().height],
             textures: egui::TexturesDelta::default(),
             pixels_per_point: window.scale_factor() as f32,
         }
@@ -279,9 +453,34 @@ impl Overlay {
     }
 
     /// How many times the panel's cached image was drawn again from egui's
-    /// triangles (the other frames that showed it painted the image).
+    /// triangles, all of it or in part (the other frames that showed it
+    /// painted the image).
     pub fn redraws(&self) -> u64 {
         self.redraws
+    }
+
+    /// The pixels (`x, y, width, height`, top row 0) the last redraw drew
+    /// again: a rectangle around the shapes that changed, or all the
+    /// panel's.
+    pub fn redrawn(&self) -> [u32; 4] {
+        self.redrawn
+    }
+
+    /// `false` paints egui's triangles over every frame, as egui's own
+    /// painters do, with no cached image (a check of the cache, and a way
+    /// round it); `true`, the default, paints the cached image.
+    pub fn set_cached(&mut self, cached: bool) {
+        if cached != self.cached {
+            self.cached = cached;
+            self.redraw = Redraw::All;
+            self.tessellate();
+        }
+    }
+
+    /// egui's context: its style and fonts, for the panel's looks. A change
+    /// shows when it changes the panel's shapes.
+    pub fn context(&self) -> &egui::Context {
+        &self.ctx
     }
 
     /// Feeds a window event to the panel while it shows; `true` when the
@@ -295,8 +494,8 @@ impl Overlay {
 
     /// Runs the panel for this frame, applying its edits to `world`, and
     /// keeps what it draws for [`Overlay::paint_gl`] or
-    /// [`Overlay::paint_wgpu`]: its triangles only when its shapes changed.
-    /// Hidden, it does nothing at all.
+    /// [`Overlay::paint_wgpu`]: the triangles of what changed, only when
+    /// its shapes did. Hidden, it does nothing at all.
     pub fn run(&mut self, window: &Window, world: &mut World, frame_ms: f32) {
         self.lab.record_frame(frame_ms);
         self.shown = self.lab.visible();
@@ -311,36 +510,90 @@ impl Overlay {
         self.state
             .handle_platform_output(window, output.platform_output);
         let ppp = output.pixels_per_point;
-        if output.shapes != self.shapes
-            || ppp != self.pixels_per_point
-            || self.primitives.is_empty()
-        {
-            self.primitives = self.ctx.tessellate(output.shapes.clone(), ppp);
-            self.shapes = output.shapes;
-            self.redraw = true;
-        }
-        self.pixels_per_point = ppp;
-        self.panel = (
+        let size = [window.inner_size().width, window.inner_size().height];
+        let panel = (
             self.lab.panel_rect(),
             self.ctx.global_style().visuals.panel_fill.is_opaque(),
         );
-        if !output.textures_delta.is_empty() {
-            self.redraw = true;
-        }
+        // All of it again: a first run, another scale, size or panel
+        // rectangle, new glyphs (or a new atlas), no cache to keep.
+        let all = self.shapes.is_empty()
+            || ppp != self.pixels_per_point
+            || size != self.size
+            || panel != self.panel
+            || !output.textures_delta.is_empty()
+            || !self.cached;
+        let redraw = match damage(&self.shapes, &output.shapes, size, ppp) {
+            _ if all => Redraw::All,
+            // (Shapes that changed where they show nothing.)
+            None | Some([_, _, 0, _] | [_, _, _, 0]) => Redraw::No,
+            Some(r) if area(r) * PART_SHARE > area(self.bounds) => Redraw::All,
+            Some(r) => Redraw::Part(r),
+        };
+        self.shapes = output.shapes;
+        (self.pixels_per_point, self.size, self.panel) = (ppp, size, panel);
         self.textures.append(output.textures_delta);
+        if redraw != Redraw::No || !self.cached && self.primitives.is_empty() {
+            self.redraw = self.redraw.and(redraw);
+            self.tessellate();
+        }
     }
 
-    /// Paints the panel into the bound (window) framebuffer of `size`
-    /// pixels: its cached image, drawn again first if it changed.
+    /// Tessellates the shapes the pending redraw draws.
+    fn tessellate(&mut self) {
+        let ppp = self.pixels_per_point;
+        self.primitives = match self.redraw {
+            Redraw::Part(r) => {
+                let [x, y, w, h] = r.map(|v| v as f32 / ppp);
+                let within = egui::Rect::from_min_size(egui::pos2(x, y), egui::vec2(w, h));
+                let touching = self
+                    .shapes
+                    .iter()
+                    .filter_map(|s| {
+                        let clip = s.clip_rect.intersect(within);
+                        let at = s.shape.visual_bounding_rect().expand(FEATHER_MARGIN / ppp);
+                        (clip.is_positive() && at.intersects(clip)).then(|| {
+                            let mut s = s.clone();
+                            s.clip_rect = clip;
+                            s
+                        })
+                    })
+                    .collect();
+                self.ctx.tessellate(touching, ppp)
+            }
+            _ => self.ctx.tessellate(self.shapes.clone(), ppp),
+        };
+    }
+
+    /// The cached image's redraw done: what it covers, and the counters.
+    fn redrawn_now(&mut self, size: [u32; 2]) {
+        let drawn = match self.redraw {
+            Redraw::Part(r) => r,
+            _ => {
+                self.bounds = bounds(&self.primitives, size, self.pixels_per_point);
+                self.bounds
+            }
+        };
+        self.bounds = union(self.bounds, drawn);
+        let inside = opaque_inside(self.panel.0, self.panel.1, self.pixels_per_point);
+        (self.opaque, self.strips) = split(self.bounds, inside);
+        self.redraw = Redraw::No;
+        self.redraws += 1;
+        self.redrawn = drawn;
+    }
+
+    /// Draws again what changed of the panel's cached image, for a window
+    /// of `size` pixels, making the cache first; `false` when the panel
+    /// paints nothing this frame.
     #[cfg(feature = "gl")]
-    pub fn paint_gl(&mut self, size: [u32; 2]) {
+    fn redraw_gl(&mut self, size: [u32; 2]) -> bool {
         use glow017::HasContext as _;
         #[allow(irrefutable_let_patterns)]
         let Painter::Gl(painter, cache) = &mut self.painter else {
-            return;
+            return false;
         };
         if !self.shown || size[0] == 0 || size[1] == 0 {
-            return;
+            return false;
         }
         for (id, deltas) in &self.textures.set {
             for delta in deltas {
@@ -348,84 +601,114 @@ impl Overlay {
             }
         }
         let gl = std::sync::Arc::clone(painter.gl());
-        if cache.as_ref().is_some_and(|c| c.size != size)
+        if cache
+            .as_ref()
+            .is_some_and(|c| c.size != size || !self.cached)
             && let Some(old) = cache.take()
         {
-            // SAFETY: an object of this context, no longer used.
-            unsafe { gl.delete_framebuffer(old.framebuffer) };
-            // (egui deletes the texture it was given.)
-            painter.free_texture(old.id);
+            // SAFETY: objects of this context, no longer used.
+            unsafe { old.delete(&gl) };
         }
-        if cache.is_none() {
+        if cache.is_none() && self.cached {
             // SAFETY: plain object creation on the current context.
             match unsafe { gl_cache(&gl, size) } {
-                Ok((texture, framebuffer)) => {
-                    let id = painter.register_native_texture(texture);
-                    *cache = Some(GlCache {
-                        size,
-                        framebuffer,
-                        id,
-                    });
-                    self.redraw = true;
+                Ok(c) => {
+                    *cache = Some(c);
+                    if self.redraw != Redraw::All {
+                        self.redraw = Redraw::All;
+                        self.tessellate();
+                    }
                 }
                 Err(e) => {
                     // No cache: paint the triangles straight, every frame.
                     log::warn!("the lab's panel paints uncached: {e}");
-                    painter.paint_primitives(size, self.pixels_per_point, &self.primitives);
-                    return self.free_textures_gl();
+                    self.set_cached(false);
+                    return true;
                 }
             }
         }
-        let Some(c) = cache.as_ref() else { return };
-        let id = c.id;
-        if self.redraw {
+        #[allow(irrefutable_let_patterns)]
+        let Painter::Gl(painter, Some(c)) = &mut self.painter else {
+            return true;
+        };
+        if self.redraw != Redraw::No {
             // SAFETY: objects of this context; the window's framebuffer is
             // bound again after.
             unsafe {
                 let window = gl.get_parameter_framebuffer(glow017::FRAMEBUFFER_BINDING);
                 gl.bind_framebuffer(glow017::FRAMEBUFFER, Some(c.framebuffer));
-                gl.disable(glow017::SCISSOR_TEST);
                 gl.viewport(0, 0, size[0] as i32, size[1] as i32);
                 gl.clear_color(0.0, 0.0, 0.0, 0.0);
                 gl.color_mask(true, true, true, true);
+                if let Redraw::Part(r) = self.redraw {
+                    gl.enable(glow017::SCISSOR_TEST);
+                    let [x, y, w, h] = from_bottom(r, size);
+                    gl.scissor(x, y, w, h);
+                } else {
+                    gl.disable(glow017::SCISSOR_TEST);
+                }
                 gl.clear(glow017::COLOR_BUFFER_BIT);
                 painter.paint_primitives(size, self.pixels_per_point, &self.primitives);
                 gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
             }
-            self.redraw = false;
-            self.redraws += 1;
-            (self.opaque, self.strips) =
-                cover(&self.primitives, self.panel, size, self.pixels_per_point);
-            self.quads = quads(id, &self.strips, size, self.pixels_per_point);
+            self.redrawn_now(size);
         }
-        let [x, y, w, h] = self.opaque.map(|v| v as i32);
-        if w > 0 && h > 0 {
-            // The inside, copied (GL counts rows from the bottom).
-            let bottom = size[1] as i32 - y - h;
-            // SAFETY: objects of this context; the window's framebuffer is
-            // bound again after.
-            unsafe {
-                let window = gl.get_parameter_framebuffer(glow017::FRAMEBUFFER_BINDING);
-                gl.disable(glow017::SCISSOR_TEST);
-                gl.bind_framebuffer(glow017::READ_FRAMEBUFFER, Some(c.framebuffer));
-                gl.bind_framebuffer(glow017::DRAW_FRAMEBUFFER, window);
-                gl.blit_framebuffer(
-                    x,
-                    bottom,
-                    x + w,
-                    bottom + h,
-                    x,
-                    bottom,
-                    x + w,
-                    bottom + h,
-                    glow017::COLOR_BUFFER_BIT,
-                    glow017::NEAREST,
-                );
-                gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
+        true
+    }
+
+    /// Paints the panel into the bound (window) framebuffer of `size`
+    /// pixels: its cached image, what changed drawn again first.
+    #[cfg(feature = "gl")]
+    pub fn paint_gl(&mut self, size: [u32; 2]) {
+        use glow017::HasContext as _;
+        if !self.redraw_gl(size) {
+            return;
+        }
+        #[allow(irrefutable_let_patterns)]
+        let Painter::Gl(painter, cache) = &mut self.painter else {
+            return;
+        };
+        let Some(c) = cache.as_ref() else {
+            painter.paint_primitives(size, self.pixels_per_point, &self.primitives);
+            return self.free_textures_gl();
+        };
+        let gl = painter.gl();
+        // SAFETY: objects of this context; what farol draws next sets the
+        // state it needs again.
+        unsafe {
+            gl.use_program(Some(c.program));
+            gl.bind_vertex_array(Some(c.vertices));
+            gl.active_texture(glow017::TEXTURE0);
+            gl.bind_texture(glow017::TEXTURE_2D, Some(c.texture));
+            gl.viewport(0, 0, size[0] as i32, size[1] as i32);
+            gl.disable(glow017::DEPTH_TEST);
+            gl.disable(glow017::CULL_FACE);
+            gl.disable(glow017::FRAMEBUFFER_SRGB);
+            gl.color_mask(true, true, true, true);
+            gl.enable(glow017::SCISSOR_TEST);
+            // The inside, opaque: copied. The strips: blended as egui
+            // blends (premultiplied colour; alpha as it composes).
+            gl.disable(glow017::BLEND);
+            let inside = Some(self.opaque).filter(|r| area(*r) > 0);
+            for (i, r) in inside.iter().chain(&self.strips).enumerate() {
+                if i == usize::from(inside.is_some()) {
+                    gl.enable(glow017::BLEND);
+                    gl.blend_equation(glow017::FUNC_ADD);
+                    gl.blend_func_separate(
+                        glow017::ONE,
+                        glow017::ONE_MINUS_SRC_ALPHA,
+                        glow017::ONE_MINUS_DST_ALPHA,
+                        glow017::ONE,
+                    );
+                }
+                let [x, y, w, h] = from_bottom(*r, size);
+                gl.scissor(x, y, w, h);
+                gl.draw_arrays(glow017::TRIANGLES, 0, 3);
             }
-        }
-        if !self.quads.is_empty() {
-            painter.paint_primitives(size, self.pixels_per_point, &self.quads);
+            gl.disable(glow017::SCISSOR_TEST);
+            gl.disable(glow017::BLEND);
+            gl.bind_vertex_array(None);
+            gl.use_program(None);
         }
         self.free_textures_gl();
     }
@@ -443,7 +726,7 @@ impl Overlay {
     }
 
     /// Paints the panel over `view`, `size` pixels, submitting its commands:
-    /// its cached image, drawn again first if it changed.
+    /// its cached image, what changed drawn again first.
     #[cfg(feature = "wgpu")]
     pub fn paint_wgpu(&mut self, gpu: &farol_wgpu::Gpu, view: &wgpu::TextureView, size: [u32; 2]) {
         #[allow(irrefutable_let_patterns)]
@@ -457,6 +740,19 @@ impl Overlay {
             for delta in deltas {
                 renderer.update_texture(&gpu.device, &gpu.queue, *id, delta);
             }
+        }
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: size,
+            pixels_per_point: self.pixels_per_point,
+        };
+        if !self.cached {
+            *cache = None;
+            wgpu_pass(renderer, gpu, view, &screen, &self.primitives, Clear::No);
+            for id in &self.textures.free {
+                renderer.free_texture(id);
+            }
+            self.textures.clear();
+            return;
         }
         let format = view.texture().format();
         if cache
@@ -480,33 +776,42 @@ impl Overlay {
                 view_formats: &[],
             });
             let view = texture.create_view(&Default::default());
-            let (pipeline, group) = composite(gpu, format, &view);
-            *cache = Some(WgpuCache {
-                size,
-                format,
-                view,
-                pipeline,
-                group,
-            });
-            self.redraw = true;
+            *cache = Some(composite(gpu, size, format, view));
+            if self.redraw != Redraw::All {
+                self.redraw = Redraw::All;
+                self.tessellate();
+            }
         }
-        let Some(c) = cache.as_ref() else { return };
-        if self.redraw {
-            let screen = egui_wgpu::ScreenDescriptor {
-                size_in_pixels: size,
-                pixels_per_point: self.pixels_per_point,
+        #[allow(irrefutable_let_patterns)]
+        let Painter::Wgpu(renderer, Some(c)) = &mut self.painter else {
+            return;
+        };
+        let mut redrawn = false;
+        if self.redraw != Redraw::No {
+            let clear = match self.redraw {
+                Redraw::Part(r) => Clear::Rect(r, &c.clear),
+                _ => Clear::All,
             };
-            wgpu_pass(renderer, gpu, &c.view, &screen, &self.primitives);
-            self.redraw = false;
-            self.redraws += 1;
-            (self.opaque, self.strips) =
-                cover(&self.primitives, self.panel, size, self.pixels_per_point);
+            wgpu_pass(renderer, gpu, &c.view, &screen, &self.primitives, clear);
+            self.redrawn_now(size);
+            redrawn = true;
+        }
+        #[allow(irrefutable_let_patterns)]
+        let Painter::Wgpu(renderer, Some(c)) = &mut self.painter else {
+            return;
+        };
+        if redrawn {
+            let inside = Some(self.opaque).filter(|r| area(*r) > 0);
+            let rects: Vec<PixelRect> = inside.iter().chain(&self.strips).copied().collect();
+            let corners = corners(&rects, size);
+            gpu.queue
+                .write_buffer(&c.quads, 0, bytemuck::cast_slice(&corners));
         }
         let target = view.texture();
         let copies = target.usage().contains(wgpu::TextureUsages::COPY_DST);
         let [x, y, w, h] = self.opaque;
-        let inside = (w > 0 && h > 0).then_some(self.opaque);
-        if inside.is_some() || !self.strips.is_empty() {
+        let inside = w > 0 && h > 0;
+        if inside || !self.strips.is_empty() {
             let mut encoder = gpu
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -529,16 +834,21 @@ impl Overlay {
                     occlusion_query_set: None,
                     multiview_mask: None,
                 });
-                pass.set_pipeline(&c.pipeline);
                 pass.set_bind_group(0, &c.group, &[]);
-                // The strips blended; the inside too where it cannot be copied.
-                let drawn = inside.filter(|_| !copies);
-                for &[x, y, w, h] in self.strips.iter().chain(drawn.iter()) {
-                    pass.set_scissor_rect(x, y, w, h);
-                    pass.draw(0..3, 0..1);
+                pass.set_vertex_buffer(0, c.quads.slice(..));
+                // The inside copied by a quad where the target takes no
+                // copies; the strips blended.
+                let first = u32::from(inside) * 6;
+                if inside && !copies {
+                    pass.set_pipeline(&c.copy);
+                    pass.draw(0..6, 0..1);
+                }
+                if !self.strips.is_empty() {
+                    pass.set_pipeline(&c.over);
+                    pass.draw(first..first + 6 * self.strips.len() as u32, 0..1);
                 }
             }
-            if copies && inside.is_some() {
+            if copies && inside {
                 // The inside, opaque: copied.
                 encoder.copy_texture_to_texture(
                     wgpu::TexelCopyTextureInfo {
@@ -569,8 +879,19 @@ impl Overlay {
     }
 }
 
-/// One pass of egui's triangles into `view`, cleared to transparent
-/// first, submitted.
+/// What [`wgpu_pass`] clears to transparent before it draws.
+#[cfg(feature = "wgpu")]
+enum Clear<'a> {
+    /// Nothing: the triangles are drawn over what the target holds.
+    No,
+    /// The whole target.
+    All,
+    /// The pixels of a rectangle, by the composite's clearing pipeline.
+    Rect(PixelRect, &'a wgpu::RenderPipeline),
+}
+
+/// One pass of egui's triangles into `view`, submitted: over what it
+/// holds, or cleared to transparent first (all of it, or a rectangle).
 #[cfg(feature = "wgpu")]
 fn wgpu_pass(
     renderer: &mut egui_wgpu::Renderer,
@@ -578,6 +899,7 @@ fn wgpu_pass(
     view: &wgpu::TextureView,
     screen: &egui_wgpu::ScreenDescriptor,
     primitives: &[egui::ClippedPrimitive],
+    clear: Clear<'_>,
 ) {
     let mut encoder = gpu
         .device
@@ -586,14 +908,18 @@ fn wgpu_pass(
         });
     let extra = renderer.update_buffers(&gpu.device, &gpu.queue, &mut encoder, primitives, screen);
     {
-        let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        let load = match clear {
+            Clear::All => wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+            _ => wgpu::LoadOp::Load,
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("farol lab panel"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    load,
                     store: wgpu::StoreOp::Store,
                 },
             })],
@@ -602,19 +928,26 @@ fn wgpu_pass(
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        if let Clear::Rect([x, y, w, h], pipeline) = clear {
+            pass.set_pipeline(pipeline);
+            pass.set_scissor_rect(x, y, w, h);
+            pass.draw(0..3, 0..1);
+        }
         renderer.render(&mut pass.forget_lifetime(), primitives, screen);
     }
     gpu.queue
         .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
 }
 
-/// The composite's pipeline into `format` and its binding of `image`.
+/// The panel's image of `size` and `format` (`image` its view) on wgpu,
+/// with the composite's pipelines into `format` and their binding.
 #[cfg(feature = "wgpu")]
 fn composite(
     gpu: &farol_wgpu::Gpu,
+    size: [u32; 2],
     format: wgpu::TextureFormat,
-    image: &wgpu::TextureView,
-) -> (wgpu::RenderPipeline, wgpu::BindGroup) {
+    image: wgpu::TextureView,
+) -> WgpuCache {
     let d = &gpu.device;
     let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("farol lab panel image"),
@@ -622,80 +955,123 @@ fn composite(
     });
     let layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("farol lab panel image"),
-        entries: &[wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
             },
-            count: None,
-        }],
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ],
+    });
+    // Nearest: each pixel's centre samples its own texel.
+    let texel = d.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("farol lab panel image"),
+        ..Default::default()
     });
     let group = d.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("farol lab panel image"),
         layout: &layout,
-        entries: &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: wgpu::BindingResource::TextureView(image),
-        }],
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&image),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::Sampler(&texel),
+            },
+        ],
     });
-    let pipeline_layout = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+    let sampled = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("farol lab panel image"),
         bind_group_layouts: &[Some(&layout)],
         immediate_size: 0,
     });
-    let pipeline = d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("farol lab panel image"),
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs"),
-            compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                // egui's own blending: premultiplied colour, and alpha
-                // as it composes.
-                blend: Some(wgpu::BlendState {
-                    color: wgpu::BlendComponent {
-                        src_factor: wgpu::BlendFactor::One,
-                        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
-                        operation: wgpu::BlendOperation::Add,
-                    },
-                    alpha: wgpu::BlendComponent {
-                        src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
-                        dst_factor: wgpu::BlendFactor::One,
-                        operation: wgpu::BlendOperation::Add,
-                    },
-                }),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: None,
-        multisample: wgpu::MultisampleState::default(),
-        multiview_mask: None,
-        cache: None,
+    let empty = d.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("farol lab panel image clear"),
+        bind_group_layouts: &[],
+        immediate_size: 0,
     });
-    (pipeline, group)
+    // egui's own blending: premultiplied colour, and alpha as it composes.
+    let over = wgpu::BlendState {
+        color: wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::One,
+            dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+            operation: wgpu::BlendOperation::Add,
+        },
+        alpha: wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::OneMinusDstAlpha,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        },
+    };
+    let corner = [Some(wgpu::VertexBufferLayout {
+        array_stride: 16,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2],
+    })];
+    let pipeline = |layout, (vs, fs): (&str, &str), buffers, blend| {
+        d.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("farol lab panel image"),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(vs),
+                compilation_options: Default::default(),
+                buffers,
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(fs),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    WgpuCache {
+        size,
+        format,
+        copy: pipeline(&sampled, ("vs", "fs"), &corner[..], None),
+        over: pipeline(&sampled, ("vs", "fs"), &corner[..], Some(over)),
+        clear: pipeline(&empty, ("cover", "clear"), &[], None),
+        group,
+        quads: d.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("farol lab panel image quads"),
+            size: (QUADS * 6 * 16) as u64,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        }),
+        view: image,
+    }
 }
 
-/// A texture of `size` (RGBA8, nearest) and a framebuffer drawing into it.
+/// The panel's image of `size` on GL (RGBA8, nearest), the framebuffer
+/// drawing into it, and the composite's program.
 ///
 /// # Safety
 /// `gl`'s context must be current.
 #[cfg(feature = "gl")]
-unsafe fn gl_cache(
-    gl: &glow017::Context,
-    size: [u32; 2],
-) -> Result<(glow017::Texture, glow017::Framebuffer), String> {
+unsafe fn gl_cache(gl: &glow017::Context, size: [u32; 2]) -> Result<GlCache, String> {
     use glow017::HasContext as _;
     // SAFETY: the caller made the context current.
     unsafe {
@@ -733,15 +1109,82 @@ unsafe fn gl_cache(
         );
         let status = gl.check_framebuffer_status(glow017::FRAMEBUFFER);
         gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
-        if status != glow017::FRAMEBUFFER_COMPLETE {
-            gl.delete_framebuffer(framebuffer);
-            gl.delete_texture(texture);
-            return Err(format!(
-                "its {}×{} framebuffer is incomplete (0x{status:x})",
-                size[0], size[1]
-            ));
+        let program = composite_gl(gl);
+        let vertices = gl.create_vertex_array();
+        let objects = || {
+            (status == glow017::FRAMEBUFFER_COMPLETE)
+                .then_some(())
+                .ok_or_else(|| {
+                    format!(
+                        "its {}×{} framebuffer is incomplete (0x{status:x})",
+                        size[0], size[1]
+                    )
+                })
+        };
+        match (objects(), program, vertices) {
+            (Ok(()), Ok(program), Ok(vertices)) => Ok(GlCache {
+                size,
+                texture,
+                framebuffer,
+                program,
+                vertices,
+            }),
+            (done, program, vertices) => {
+                gl.delete_framebuffer(framebuffer);
+                gl.delete_texture(texture);
+                let mut why = done.err();
+                match program {
+                    Ok(p) => gl.delete_program(p),
+                    Err(e) => why = why.or(Some(e)),
+                }
+                match vertices {
+                    Ok(v) => gl.delete_vertex_array(v),
+                    Err(e) => why = why.or(Some(e)),
+                }
+                Err(why.unwrap_or_default())
+            }
         }
-        Ok((texture, framebuffer))
+    }
+}
+
+/// The composite's GL program, its image on texture unit 0.
+///
+/// # Safety
+/// `gl`'s context must be current.
+#[cfg(feature = "gl")]
+unsafe fn composite_gl(gl: &glow017::Context) -> Result<glow017::Program, String> {
+    use glow017::HasContext as _;
+    // SAFETY: the caller made the context current.
+    unsafe {
+        let program = gl.create_program()?;
+        let mut shaders = Vec::new();
+        for (kind, source) in [glow017::VERTEX_SHADER, glow017::FRAGMENT_SHADER]
+            .into_iter()
+            .zip(COMPOSITE_GLSL)
+        {
+            let shader = gl.create_shader(kind)?;
+            gl.shader_source(shader, source);
+            gl.compile_shader(shader);
+            gl.attach_shader(program, shader);
+            shaders.push(shader);
+        }
+        gl.link_program(program);
+        let linked = gl.get_program_link_status(program);
+        let log = gl.get_program_info_log(program);
+        for shader in shaders {
+            gl.detach_shader(program, shader);
+            gl.delete_shader(shader);
+        }
+        if !linked {
+            gl.delete_program(program);
+            return Err(format!("its composite program does not link: {log}"));
+        }
+        gl.use_program(Some(program));
+        if let Some(at) = gl.get_uniform_location(program, "image") {
+            gl.uniform_1_i32(Some(&at), 0);
+        }
+        gl.use_program(None);
+        Ok(program)
     }
 }
 
@@ -752,11 +1195,9 @@ impl Drop for Overlay {
         #[cfg(feature = "gl")]
         #[allow(irrefutable_let_patterns)] // GL alone: the only painter
         if let Painter::Gl(p, cache) = &mut self.painter {
-            use glow017::HasContext as _;
             if let Some(c) = cache.take() {
-                // SAFETY: an object of the painter's context, used no more
-                // (its texture is egui's, deleted by `destroy`).
-                unsafe { p.gl().delete_framebuffer(c.framebuffer) };
+                // SAFETY: objects of the painter's context, used no more.
+                unsafe { c.delete(p.gl()) };
             }
             p.destroy();
         }
@@ -824,5 +1265,86 @@ mod tests {
         // At 2 pixels a point, clamped to the window.
         assert_eq!(bounds(&primitives, [150, 100], 2.0), [20, 40, 130, 60]);
         assert_eq!(bounds(&[], [800, 600], 1.0), [0; 4]);
+    }
+
+    fn shape(rect: [f32; 4], color: egui::Color32) -> egui::epaint::ClippedShape {
+        let r =
+            egui::Rect::from_min_max(egui::pos2(rect[0], rect[1]), egui::pos2(rect[2], rect[3]));
+        egui::epaint::ClippedShape {
+            clip_rect: egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(800.0, 600.0)),
+            shape: egui::Shape::rect_filled(r, 0.0, color),
+            transform_after_tessellation: Default::default(),
+        }
+    }
+
+    #[test]
+    fn only_what_changed_is_drawn_again() {
+        let white = egui::Color32::WHITE;
+        let old = vec![
+            shape([0.0, 0.0, 300.0, 600.0], egui::Color32::DARK_GRAY),
+            shape([10.0, 40.0, 110.0, 56.0], white),
+            shape([10.0, 80.0, 110.0, 96.0], white),
+        ];
+        assert_eq!(damage(&old, &old, [800, 600], 1.0), None);
+        // A number's new width: its shape before and after, grown by the
+        // anti-aliasing's margin; the shapes after it are not drawn again.
+        let mut new = old.clone();
+        new[1] = shape([10.0, 40.0, 130.0, 56.0], white);
+        assert_eq!(damage(&old, &new, [800, 600], 1.0), Some([8, 38, 124, 20]));
+        // At 2 pixels a point, in pixels.
+        assert_eq!(
+            damage(&old, &new, [1600, 1200], 2.0),
+            Some([18, 78, 244, 36])
+        );
+        // A line put in: what lies between the common start and end.
+        let mut longer = old.clone();
+        longer.insert(2, shape([10.0, 60.0, 50.0, 76.0], white));
+        assert_eq!(
+            damage(&old, &longer, [800, 600], 1.0),
+            Some([8, 58, 44, 20])
+        );
+        // A shape that shows nothing changed: no pixels.
+        let mut hidden = old.clone();
+        hidden.push(shape([0.0, 0.0, 10.0, 10.0], egui::Color32::TRANSPARENT));
+        let mut faded = old.clone();
+        faded.push(shape([0.0, 0.0, 12.0, 10.0], egui::Color32::TRANSPARENT));
+        assert_eq!(damage(&hidden, &faded, [800, 600], 1.0), Some([0; 4]));
+    }
+
+    #[test]
+    fn redraws_not_yet_painted_add_up() {
+        let (a, b) = ([10, 10, 20, 20], [40, 5, 10, 10]);
+        assert_eq!(Redraw::No.and(Redraw::Part(a)), Redraw::Part(a));
+        assert_eq!(Redraw::Part(a).and(Redraw::No), Redraw::Part(a));
+        assert_eq!(
+            Redraw::Part(a).and(Redraw::Part(b)),
+            Redraw::Part([10, 5, 40, 25])
+        );
+        assert_eq!(Redraw::Part(a).and(Redraw::All), Redraw::All);
+        assert_eq!(Redraw::All.and(Redraw::No), Redraw::All);
+        assert_eq!(union([0; 4], b), b);
+        assert_eq!(area(a), 400);
+    }
+
+    #[cfg(feature = "gl")]
+    #[test]
+    fn gl_counts_rows_from_the_bottom() {
+        assert_eq!(from_bottom([10, 0, 20, 30], [800, 600]), [10, 570, 20, 30]);
+        assert_eq!(from_bottom([0, 570, 5, 30], [800, 600]), [0, 0, 5, 30]);
+    }
+
+    #[cfg(feature = "wgpu")]
+    #[test]
+    fn a_quad_covers_its_rectangle_texel_for_pixel() {
+        let c = corners(&[[200, 150, 400, 300]], [800, 600]);
+        assert_eq!(c.len(), 6);
+        // Its corners in clip space (y up) and the image's (row 0 at the top).
+        assert_eq!(c[0], [-0.5, 0.5, 0.25, 0.25]);
+        assert_eq!(c[2], [0.5, -0.5, 0.75, 0.75]);
+        // Two triangles over the same four corners.
+        let mut seen: Vec<[f32; 4]> = c.clone();
+        seen.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+        seen.dedup();
+        assert_eq!(seen.len(), 4);
     }
 }
