@@ -745,9 +745,24 @@ impl Overlay {
             size_in_pixels: size,
             pixels_per_point: self.pixels_per_point,
         };
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("farol lab panel"),
+            });
         if !self.cached {
             *cache = None;
-            wgpu_pass(renderer, gpu, view, &screen, &self.primitives, Clear::No);
+            let target = (view, &screen);
+            let extra = wgpu_pass(
+                renderer,
+                gpu,
+                &mut encoder,
+                target,
+                &self.primitives,
+                Clear::No,
+            );
+            gpu.queue
+                .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
             for id in &self.textures.free {
                 renderer.free_texture(id);
             }
@@ -786,13 +801,15 @@ impl Overlay {
         let Painter::Wgpu(renderer, Some(c)) = &mut self.painter else {
             return;
         };
-        let mut redrawn = false;
+        // The redraw and the composite: one submission.
+        let (mut redrawn, mut extra) = (false, Vec::new());
         if self.redraw != Redraw::No {
             let clear = match self.redraw {
                 Redraw::Part(r) => Clear::Rect(r, &c.clear),
                 _ => Clear::All,
             };
-            wgpu_pass(renderer, gpu, &c.view, &screen, &self.primitives, clear);
+            let target = (&c.view, &screen);
+            extra = wgpu_pass(renderer, gpu, &mut encoder, target, &self.primitives, clear);
             self.redrawn_now(size);
             redrawn = true;
         }
@@ -812,11 +829,6 @@ impl Overlay {
         let [x, y, w, h] = self.opaque;
         let inside = w > 0 && h > 0;
         if inside || !self.strips.is_empty() {
-            let mut encoder = gpu
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("farol lab panel image"),
-                });
             {
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some("farol lab panel image"),
@@ -870,8 +882,9 @@ impl Overlay {
                     },
                 );
             }
-            gpu.queue.submit(std::iter::once(encoder.finish()));
         }
+        gpu.queue
+            .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
         for id in &self.textures.free {
             renderer.free_texture(id);
         }
@@ -890,23 +903,19 @@ enum Clear<'a> {
     Rect(PixelRect, &'a wgpu::RenderPipeline),
 }
 
-/// One pass of egui's triangles into `view`, submitted: over what it
-/// holds, or cleared to transparent first (all of it, or a rectangle).
+/// One pass of egui's triangles into `view`, encoded: over what it holds,
+/// or cleared to transparent first (all of it, or a rectangle). Returns
+/// the command buffers egui's own callbacks made, to be submitted first.
 #[cfg(feature = "wgpu")]
 fn wgpu_pass(
     renderer: &mut egui_wgpu::Renderer,
     gpu: &farol_wgpu::Gpu,
-    view: &wgpu::TextureView,
-    screen: &egui_wgpu::ScreenDescriptor,
+    encoder: &mut wgpu::CommandEncoder,
+    (view, screen): (&wgpu::TextureView, &egui_wgpu::ScreenDescriptor),
     primitives: &[egui::ClippedPrimitive],
     clear: Clear<'_>,
-) {
-    let mut encoder = gpu
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("farol lab panel"),
-        });
-    let extra = renderer.update_buffers(&gpu.device, &gpu.queue, &mut encoder, primitives, screen);
+) -> Vec<wgpu::CommandBuffer> {
+    let extra = renderer.update_buffers(&gpu.device, &gpu.queue, encoder, primitives, screen);
     {
         let load = match clear {
             Clear::All => wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
@@ -935,8 +944,7 @@ fn wgpu_pass(
         }
         renderer.render(&mut pass.forget_lifetime(), primitives, screen);
     }
-    gpu.queue
-        .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
+    extra
 }
 
 /// The panel's image of `size` and `format` (`image` its view) on wgpu,
