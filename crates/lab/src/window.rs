@@ -35,16 +35,18 @@ enum Painter {
 }
 
 /// The panel's image on GL: a texture of the window's size, the
-/// framebuffer that draws into it, and the composite's program (as
-/// [`COMPOSITE_WGSL`]: one `texelFetch` a pixel) with the empty vertex
-/// array GL's core profile draws with.
+/// framebuffer that draws into it, and the composite's programs (as
+/// [`COMPOSITE_WGSL`]: one `texelFetch` a pixel where the image is copied,
+/// one a quad where it is filled) with the quads' vertex array and buffer.
 #[cfg(feature = "gl")]
 struct GlCache {
     size: [u32; 2],
     texture: glow017::Texture,
     framebuffer: glow017::Framebuffer,
-    program: glow017::Program,
+    copy: glow017::Program,
+    fill: glow017::Program,
     vertices: glow017::VertexArray,
+    quads: glow017::Buffer,
 }
 
 #[cfg(feature = "gl")]
@@ -59,29 +61,57 @@ impl GlCache {
         unsafe {
             gl.delete_framebuffer(self.framebuffer);
             gl.delete_texture(self.texture);
-            gl.delete_program(self.program);
+            gl.delete_program(self.copy);
+            gl.delete_program(self.fill);
             gl.delete_vertex_array(self.vertices);
+            gl.delete_buffer(self.quads);
         }
     }
 }
 
-/// The composite's GLSL, as [`COMPOSITE_WGSL`]: a triangle over the whole
-/// window (the scissor keeps it to a rectangle), each pixel the image's.
+/// The composite's GLSL, as [`COMPOSITE_WGSL`]: the quads' vertex shader
+/// and the copy's fragment shader (each pixel the image's texel, GL's rows
+/// being the image's); the fill's vertex and fragment shaders (each quad
+/// the colour of the texel its corners name, their coordinates counting
+/// rows from the top).
 #[cfg(feature = "gl")]
-const COMPOSITE_GLSL: [&str; 2] = [
-    "#version 330 core
+const COMPOSITE_GLSL: [[&str; 2]; 2] = [
+    [
+        "#version 330 core
+layout(location = 0) in vec2 at;
 void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+    gl_Position = vec4(at, 0.0, 1.0);
 }
 ",
-    "#version 330 core
+        "#version 330 core
 uniform sampler2D image;
 out vec4 color;
 void main() {
     color = texelFetch(image, ivec2(gl_FragCoord.xy), 0);
 }
 ",
+    ],
+    [
+        "#version 330 core
+layout(location = 0) in vec2 at;
+layout(location = 1) in vec2 uv;
+uniform sampler2D image;
+flat out vec4 fill;
+void main() {
+    ivec2 size = textureSize(image, 0);
+    ivec2 t = ivec2(uv * vec2(size));
+    fill = texelFetch(image, ivec2(t.x, size.y - 1 - t.y), 0);
+    gl_Position = vec4(at, 0.0, 1.0);
+}
+",
+        "#version 330 core
+flat in vec4 fill;
+out vec4 color;
+void main() {
+    color = fill;
+}
+",
+    ],
 ];
 
 /// The panel's image on wgpu: a texture of the window's size and format,
@@ -92,10 +122,12 @@ struct WgpuCache {
     format: wgpu::TextureFormat,
     view: wgpu::TextureView,
     /// The composite ([`COMPOSITE_WGSL`]): copies the image's opaque
-    /// inside over the frame, and blends its strips as egui blends (its
-    /// premultiplied alpha): one texel a pixel, no filtering and none of
-    /// egui-wgpu's per-pixel branches, which llvmpipe runs on every pixel.
+    /// inside over the frame (or fills its plain background), and blends
+    /// its strips as egui blends (its premultiplied alpha): one texel a
+    /// pixel, no filtering and none of egui-wgpu's per-pixel branches,
+    /// which llvmpipe runs on every pixel.
     copy: wgpu::RenderPipeline,
+    fill: wgpu::RenderPipeline,
     over: wgpu::RenderPipeline,
     /// Clears the scissored pixels of the image to transparent (a redraw
     /// in part: a render pass clears only all of its target).
@@ -107,11 +139,11 @@ struct WgpuCache {
 }
 
 /// The composite's shader: the image's rectangles drawn as quads, each
-/// pixel the image's texel at its centre (`vs`, `fs`), which llvmpipe and
-/// lavapipe run as their textured-quad fast path (a pass without depth, a
-/// window-aligned quad, a colour that is a texture sample); and a
-/// triangle over the whole target, the scissor keeping it to a rectangle,
-/// that clears it to transparent (`cover`, `clear`).
+/// pixel the image's texel at its centre (`vs`, `fs`), or each quad the
+/// colour of the one texel its corners name (`fill_vs`, `fill_fs`: the
+/// panel's plain background, [`tiles`]); and a triangle over the whole
+/// target, the scissor keeping it to a rectangle, that clears it to
+/// transparent (`cover`, `clear`).
 #[cfg(feature = "wgpu")]
 const COMPOSITE_WGSL: &str = "
 @group(0) @binding(0) var image: texture_2d<f32>;
@@ -132,6 +164,22 @@ fn fs(c: Corner) -> @location(0) vec4<f32> {
     return textureSample(image, texel, c.uv);
 }
 
+struct Filled {
+    @builtin(position) at: vec4<f32>,
+    @location(0) @interpolate(flat) color: vec4<f32>,
+}
+
+@vertex
+fn fill_vs(@location(0) at: vec2<f32>, @location(1) uv: vec2<f32>) -> Filled {
+    let t = vec2<i32>(uv * vec2<f32>(textureDimensions(image)));
+    return Filled(vec4<f32>(at, 0.0, 1.0), textureLoad(image, t, 0));
+}
+
+@fragment
+fn fill_fs(f: Filled) -> @location(0) vec4<f32> {
+    return f.color;
+}
+
 @vertex
 fn cover(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
     let p = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
@@ -144,23 +192,25 @@ fn clear() -> @location(0) vec4<f32> {
 }
 ";
 
-/// The composite's quads: the inside first, then up to four strips, six
-/// corners each (two triangles).
-#[cfg(feature = "wgpu")]
-const QUADS: usize = 5;
-
 /// The corners that draw `rects` of a `size` image over the same pixels of
-/// the target: clip-space position and texture coordinate, two triangles a
-/// rectangle.
-#[cfg(feature = "wgpu")]
-fn corners(rects: &[PixelRect], size: [u32; 2]) -> Vec<[f32; 4]> {
+/// the target: clip-space position and texture coordinate (top row 0), two
+/// triangles a rectangle; or, `texel` given, every corner's texture
+/// coordinate that texel's centre (a quad filled with its colour).
+#[cfg(any(feature = "gl", feature = "wgpu"))]
+fn corners(rects: &[PixelRect], size: [u32; 2], texel: Option<[u32; 2]>) -> Vec<[f32; 4]> {
     let (w, h) = (size[0] as f32, size[1] as f32);
     rects
         .iter()
         .flat_map(|r| {
             let [x0, y0] = [r[0] as f32, r[1] as f32];
             let [x1, y1] = [x0 + r[2] as f32, y0 + r[3] as f32];
-            let at = |x: f32, y: f32| [2.0 * x / w - 1.0, 1.0 - 2.0 * y / h, x / w, y / h];
+            let at = |x: f32, y: f32| {
+                let [u, v] = match texel {
+                    Some([tx, ty]) => [(tx as f32 + 0.5) / w, (ty as f32 + 0.5) / h],
+                    None => [x / w, y / h],
+                };
+                [2.0 * x / w - 1.0, 1.0 - 2.0 * y / h, u, v]
+            };
             [
                 at(x0, y0),
                 at(x0, y1),
@@ -171,6 +221,98 @@ fn corners(rects: &[PixelRect], size: [u32; 2]) -> Vec<[f32; 4]> {
             ]
         })
         .collect()
+}
+
+/// The side of the tiles the panel's inside is cut into ([`tiles`]).
+const TILE: u32 = 16;
+
+/// The panel's inside cut into tiles of [`TILE`] pixels: those that a
+/// shape in `content` touches, copied from the image, and the others, the
+/// panel's plain background, filled with its colour (one texel read a
+/// quad instead of one a pixel; on the lab's panel about half its tiles).
+/// Runs of tiles of one kind are merged along rows, and rows of the same
+/// runs down the inside. Returns `(copied, filled)`.
+fn tiles(inside: PixelRect, content: &[PixelRect]) -> (Vec<PixelRect>, Vec<PixelRect>) {
+    let [x0, y0, w, h] = inside;
+    if w == 0 || h == 0 {
+        return (Vec::new(), Vec::new());
+    }
+    let (cols, rows) = (w.div_ceil(TILE), h.div_ceil(TILE));
+    let mut touched = vec![false; (cols * rows) as usize];
+    for r in content {
+        let (rx0, ry0) = (r[0].max(x0), r[1].max(y0));
+        let (rx1, ry1) = ((r[0] + r[2]).min(x0 + w), (r[1] + r[3]).min(y0 + h));
+        if rx1 <= rx0 || ry1 <= ry0 {
+            continue;
+        }
+        for row in (ry0 - y0) / TILE..=(ry1 - 1 - y0) / TILE {
+            for col in (rx0 - x0) / TILE..=(rx1 - 1 - x0) / TILE {
+                touched[(row * cols + col) as usize] = true;
+            }
+        }
+    }
+    let (mut copied, mut filled): (Vec<PixelRect>, Vec<PixelRect>) = (Vec::new(), Vec::new());
+    for row in 0..rows {
+        let (y, th) = (y0 + row * TILE, TILE.min(h - row * TILE));
+        let mut col = 0;
+        while col < cols {
+            let kind = touched[(row * cols + col) as usize];
+            let start = col;
+            while col < cols && touched[(row * cols + col) as usize] == kind {
+                col += 1;
+            }
+            let x = x0 + start * TILE;
+            let run = [x, y, (x0 + col * TILE).min(x0 + w) - x, th];
+            let list = if kind { &mut copied } else { &mut filled };
+            // The same run in the row above: one taller rectangle.
+            match list
+                .iter_mut()
+                .find(|r| r[0] == run[0] && r[2] == run[2] && r[1] + r[3] == y)
+            {
+                Some(above) => above[3] += th,
+                None => list.push(run),
+            }
+        }
+    }
+    (copied, filled)
+}
+
+/// The pixels of the shapes that paint over the panel's background in
+/// `shapes` (a `size` window), and one pixel of that background: `None`
+/// when no shape is it (a rectangle of `fill`, unstroked, holding
+/// `inside`), and then all of the inside is copied.
+fn background(
+    shapes: &[egui::epaint::ClippedShape],
+    fill: egui::Color32,
+    inside: PixelRect,
+    size: [u32; 2],
+    pixels_per_point: f32,
+) -> Option<Vec<PixelRect>> {
+    let [x, y, w, h] = inside.map(|v| v as f32 / pixels_per_point);
+    let within = egui::Rect::from_min_size(egui::pos2(x, y), egui::vec2(w, h));
+    let behind = shapes.iter().position(|s| match &s.shape {
+        egui::Shape::Rect(r) => {
+            r.fill == fill
+                && r.stroke.is_empty()
+                && r.blur_width == 0.0
+                && r.angle == 0.0
+                && r.brush.is_none()
+                && r.rect.contains_rect(within)
+                && s.clip_rect.contains_rect(within)
+        }
+        _ => false,
+    })?;
+    // What lies under an opaque background does not show.
+    Some(
+        shapes[behind + 1..]
+            .iter()
+            .map(|s| {
+                let at = s.shape.visual_bounding_rect().intersect(s.clip_rect);
+                pixels(at, FEATHER_MARGIN, size, pixels_per_point)
+            })
+            .filter(|r| area(*r) > 0)
+            .collect(),
+    )
 }
 
 /// The pixels the panel's triangles may touch (`x, y, width, height`, top
@@ -387,6 +529,13 @@ pub struct Overlay {
     /// around them that are blended.
     opaque: PixelRect,
     strips: Vec<PixelRect>,
+    /// The panel's background colour.
+    fill: egui::Color32,
+    /// The composite's quads ([`corners`]): the inside's copied tiles,
+    /// its filled tiles ([`tiles`]), then the strips; how many corners each
+    /// kind has.
+    quads: Vec<[f32; 4]>,
+    runs: [u32; 3],
     /// The window's size at the last run, in pixels.
     size: [u32; 2],
     textures: egui::TexturesDelta,
@@ -419,6 +568,9 @@ impl Overlay {
             panel: (None, false),
             bounds: [0; 4],
             opaque: [0; 4],
+            fill: egui::Color32::TRANSPARENT,
+            quads: Vec::new(),
+            runs: [0; 3],
             strips: Vec::new(),
             size: [window.inner_size().width, window.inner_size().height],
             textures: egui::TexturesDelta::default(),
@@ -466,6 +618,13 @@ impl Overlay {
         self.redrawn
     }
 
+    /// How many rectangles of the panel's inside the composite copies from
+    /// its image and how many it fills with the background's colour
+    /// ([`tiles`]; on wgpu's Vulkan the whole inside is one copy).
+    pub fn tiles(&self) -> [u32; 2] {
+        [self.runs[0] / 6, self.runs[1] / 6]
+    }
+
     /// `false` paints egui's triangles over every frame, as egui's own
     /// painters do, with no cached image (a check of the cache, and a way
     /// round it); `true`, the default, paints the cached image.
@@ -511,10 +670,9 @@ impl Overlay {
             .handle_platform_output(window, output.platform_output);
         let ppp = output.pixels_per_point;
         let size = [window.inner_size().width, window.inner_size().height];
-        let panel = (
-            self.lab.panel_rect(),
-            self.ctx.global_style().visuals.panel_fill.is_opaque(),
-        );
+        let fill = self.ctx.global_style().visuals.panel_fill;
+        self.fill = fill;
+        let panel = (self.lab.panel_rect(), fill.is_opaque());
         // All of it again: a first run, another scale, size or panel
         // rectangle, new glyphs (or a new atlas), no cache to keep.
         let all = self.shapes.is_empty()
@@ -575,8 +733,24 @@ impl Overlay {
             }
         };
         self.bounds = union(self.bounds, drawn);
-        let inside = opaque_inside(self.panel.0, self.panel.1, self.pixels_per_point);
+        let ppp = self.pixels_per_point;
+        let inside = opaque_inside(self.panel.0, self.panel.1, ppp);
         (self.opaque, self.strips) = split(self.bounds, inside);
+        let (copied, filled) = match background(&self.shapes, self.fill, self.opaque, size, ppp) {
+            Some(content) => tiles(self.opaque, &content),
+            None => (
+                vec![self.opaque]
+                    .into_iter()
+                    .filter(|r| area(*r) > 0)
+                    .collect(),
+                Vec::new(),
+            ),
+        };
+        let texel = filled.first().map(|r| [r[0] + r[2] / 2, r[1] + r[3] / 2]);
+        self.quads = corners(&copied, size, None);
+        self.quads.extend(corners(&filled, size, texel));
+        self.quads.extend(corners(&self.strips, size, None));
+        self.runs = [copied.len(), filled.len(), self.strips.len()].map(|n| 6 * n as u32);
         self.redraw = Redraw::No;
         self.redraws += 1;
         self.redrawn = drawn;
@@ -651,7 +825,15 @@ impl Overlay {
                 painter.paint_primitives(size, self.pixels_per_point, &self.primitives);
                 gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
             }
+            let quads = c.quads;
             self.redrawn_now(size);
+            // SAFETY: an object of this context.
+            unsafe {
+                gl.bind_buffer(glow017::ARRAY_BUFFER, Some(quads));
+                let bytes: &[u8] = bytemuck::cast_slice(&self.quads);
+                gl.buffer_data_u8_slice(glow017::ARRAY_BUFFER, bytes, glow017::STATIC_DRAW);
+                gl.bind_buffer(glow017::ARRAY_BUFFER, None);
+            }
         }
         true
     }
@@ -676,22 +858,29 @@ impl Overlay {
         // SAFETY: objects of this context; what farol draws next sets the
         // state it needs again.
         unsafe {
-            gl.use_program(Some(c.program));
             gl.bind_vertex_array(Some(c.vertices));
             gl.active_texture(glow017::TEXTURE0);
             gl.bind_texture(glow017::TEXTURE_2D, Some(c.texture));
             gl.viewport(0, 0, size[0] as i32, size[1] as i32);
             gl.disable(glow017::DEPTH_TEST);
             gl.disable(glow017::CULL_FACE);
+            gl.disable(glow017::SCISSOR_TEST);
             gl.disable(glow017::FRAMEBUFFER_SRGB);
             gl.color_mask(true, true, true, true);
-            gl.enable(glow017::SCISSOR_TEST);
-            // The inside, opaque: copied. The strips: blended as egui
-            // blends (premultiplied colour; alpha as it composes).
+            // The inside, opaque: its tiles copied, or filled with the
+            // background's colour. The strips: blended as egui blends
+            // (premultiplied colour; alpha as it composes).
             gl.disable(glow017::BLEND);
-            let inside = Some(self.opaque).filter(|r| area(*r) > 0);
-            for (i, r) in inside.iter().chain(&self.strips).enumerate() {
-                if i == usize::from(inside.is_some()) {
+            let [copied, filled, strips] = self.runs.map(|n| n as i32);
+            for (program, first, count, blend) in [
+                (c.copy, 0, copied, false),
+                (c.fill, copied, filled, false),
+                (c.copy, copied + filled, strips, true),
+            ] {
+                if count == 0 {
+                    continue;
+                }
+                if blend {
                     gl.enable(glow017::BLEND);
                     gl.blend_equation(glow017::FUNC_ADD);
                     gl.blend_func_separate(
@@ -701,11 +890,9 @@ impl Overlay {
                         glow017::ONE,
                     );
                 }
-                let [x, y, w, h] = from_bottom(*r, size);
-                gl.scissor(x, y, w, h);
-                gl.draw_arrays(glow017::TRIANGLES, 0, 3);
+                gl.use_program(Some(program));
+                gl.draw_arrays(glow017::TRIANGLES, first, count);
             }
-            gl.disable(glow017::SCISSOR_TEST);
             gl.disable(glow017::BLEND);
             gl.bind_vertex_array(None);
             gl.use_program(None);
@@ -818,11 +1005,11 @@ impl Overlay {
             return;
         };
         if redrawn {
-            let inside = Some(self.opaque).filter(|r| area(*r) > 0);
-            let rects: Vec<PixelRect> = inside.iter().chain(&self.strips).copied().collect();
-            let corners = corners(&rects, size);
-            gpu.queue
-                .write_buffer(&c.quads, 0, bytemuck::cast_slice(&corners));
+            let bytes: &[u8] = bytemuck::cast_slice(&self.quads);
+            if c.quads.size() < bytes.len() as u64 {
+                c.quads = quads_buffer(gpu, self.quads.len());
+            }
+            gpu.queue.write_buffer(&c.quads, 0, bytes);
         }
         let target = view.texture();
         let copies = target.usage().contains(wgpu::TextureUsages::COPY_DST);
@@ -848,16 +1035,16 @@ impl Overlay {
                 });
                 pass.set_bind_group(0, &c.group, &[]);
                 pass.set_vertex_buffer(0, c.quads.slice(..));
-                // The inside copied by a quad where the target takes no
-                // copies; the strips blended.
-                let first = u32::from(inside) * 6;
-                if inside && !copies {
-                    pass.set_pipeline(&c.copy);
-                    pass.draw(0..6, 0..1);
-                }
-                if !self.strips.is_empty() {
-                    pass.set_pipeline(&c.over);
-                    pass.draw(first..first + 6 * self.strips.len() as u32, 0..1);
+                // The inside's tiles copied and filled where the target
+                // takes no copies; the strips blended.
+                let [copied, filled, strips] = self.runs;
+                let tiles = [(&c.copy, 0, copied), (&c.fill, copied, filled)];
+                let runs = tiles.into_iter().filter(|_| !copies);
+                for (pipeline, first, count) in runs.chain([(&c.over, copied + filled, strips)]) {
+                    if count > 0 {
+                        pass.set_pipeline(pipeline);
+                        pass.draw(first..first + count, 0..1);
+                    }
                 }
             }
             if copies && inside {
@@ -947,6 +1134,17 @@ fn wgpu_pass(
     extra
 }
 
+/// A vertex buffer for `corners` corners (one quad at least).
+#[cfg(feature = "wgpu")]
+fn quads_buffer(gpu: &farol_wgpu::Gpu, corners: usize) -> wgpu::Buffer {
+    gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("farol lab panel image quads"),
+        size: (corners.max(6) * 16) as u64,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
 /// The panel's image of `size` and `format` (`image` its view) on wgpu,
 /// with the composite's pipelines into `format` and their binding.
 #[cfg(feature = "wgpu")]
@@ -966,7 +1164,7 @@ fn composite(
         entries: &[
             wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Float { filterable: true },
                     view_dimension: wgpu::TextureViewDimension::D2,
@@ -1060,21 +1258,17 @@ fn composite(
         size,
         format,
         copy: pipeline(&sampled, ("vs", "fs"), &corner[..], None),
+        fill: pipeline(&sampled, ("fill_vs", "fill_fs"), &corner[..], None),
         over: pipeline(&sampled, ("vs", "fs"), &corner[..], Some(over)),
         clear: pipeline(&empty, ("cover", "clear"), &[], None),
         group,
-        quads: d.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("farol lab panel image quads"),
-            size: (QUADS * 6 * 16) as u64,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        }),
+        quads: quads_buffer(gpu, 0),
         view: image,
     }
 }
 
 /// The panel's image of `size` on GL (RGBA8, nearest), the framebuffer
-/// drawing into it, and the composite's program.
+/// drawing into it, and the composite's programs, vertex array and quads.
 ///
 /// # Safety
 /// `gl`'s context must be current.
@@ -1117,36 +1311,57 @@ unsafe fn gl_cache(gl: &glow017::Context, size: [u32; 2]) -> Result<GlCache, Str
         );
         let status = gl.check_framebuffer_status(glow017::FRAMEBUFFER);
         gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
-        let program = composite_gl(gl);
-        let vertices = gl.create_vertex_array();
-        let objects = || {
-            (status == glow017::FRAMEBUFFER_COMPLETE)
-                .then_some(())
-                .ok_or_else(|| {
-                    format!(
-                        "its {}×{} framebuffer is incomplete (0x{status:x})",
-                        size[0], size[1]
-                    )
-                })
+        let made = (
+            composite_gl(gl, COMPOSITE_GLSL[0]),
+            composite_gl(gl, COMPOSITE_GLSL[1]),
+            gl.create_vertex_array(),
+            gl.create_buffer(),
+        );
+        let complete = if status == glow017::FRAMEBUFFER_COMPLETE {
+            Ok(())
+        } else {
+            Err(format!(
+                "its {}×{} framebuffer is incomplete (0x{status:x})",
+                size[0], size[1]
+            ))
         };
-        match (objects(), program, vertices) {
-            (Ok(()), Ok(program), Ok(vertices)) => Ok(GlCache {
-                size,
-                texture,
-                framebuffer,
-                program,
-                vertices,
-            }),
-            (done, program, vertices) => {
+        match (complete, made) {
+            (Ok(()), (Ok(copy), Ok(fill), Ok(vertices), Ok(quads))) => {
+                // The quads' corners: position, then texture coordinate.
+                gl.bind_vertex_array(Some(vertices));
+                gl.bind_buffer(glow017::ARRAY_BUFFER, Some(quads));
+                for (at, offset) in [(0, 0), (1, 8)] {
+                    gl.enable_vertex_attrib_array(at);
+                    gl.vertex_attrib_pointer_f32(at, 2, glow017::FLOAT, false, 16, offset);
+                }
+                gl.bind_vertex_array(None);
+                gl.bind_buffer(glow017::ARRAY_BUFFER, None);
+                Ok(GlCache {
+                    size,
+                    texture,
+                    framebuffer,
+                    copy,
+                    fill,
+                    vertices,
+                    quads,
+                })
+            }
+            (complete, (copy, fill, vertices, quads)) => {
                 gl.delete_framebuffer(framebuffer);
                 gl.delete_texture(texture);
-                let mut why = done.err();
-                match program {
-                    Ok(p) => gl.delete_program(p),
-                    Err(e) => why = why.or(Some(e)),
+                let mut why = complete.err();
+                for program in [copy, fill] {
+                    match program {
+                        Ok(p) => gl.delete_program(p),
+                        Err(e) => why = why.or(Some(e)),
+                    }
                 }
                 match vertices {
                     Ok(v) => gl.delete_vertex_array(v),
+                    Err(e) => why = why.or(Some(e)),
+                }
+                match quads {
+                    Ok(b) => gl.delete_buffer(b),
                     Err(e) => why = why.or(Some(e)),
                 }
                 Err(why.unwrap_or_default())
@@ -1155,12 +1370,16 @@ unsafe fn gl_cache(gl: &glow017::Context, size: [u32; 2]) -> Result<GlCache, Str
     }
 }
 
-/// The composite's GL program, its image on texture unit 0.
+/// One of the composite's GL programs, from its vertex and fragment
+/// shaders, its image on texture unit 0.
 ///
 /// # Safety
 /// `gl`'s context must be current.
 #[cfg(feature = "gl")]
-unsafe fn composite_gl(gl: &glow017::Context) -> Result<glow017::Program, String> {
+unsafe fn composite_gl(
+    gl: &glow017::Context,
+    sources: [&str; 2],
+) -> Result<glow017::Program, String> {
     use glow017::HasContext as _;
     // SAFETY: the caller made the context current.
     unsafe {
@@ -1168,7 +1387,7 @@ unsafe fn composite_gl(gl: &glow017::Context) -> Result<glow017::Program, String
         let mut shaders = Vec::new();
         for (kind, source) in [glow017::VERTEX_SHADER, glow017::FRAGMENT_SHADER]
             .into_iter()
-            .zip(COMPOSITE_GLSL)
+            .zip(sources)
         {
             let shader = gl.create_shader(kind)?;
             gl.shader_source(shader, source);
@@ -1341,10 +1560,9 @@ mod tests {
         assert_eq!(from_bottom([0, 570, 5, 30], [800, 600]), [0, 0, 5, 30]);
     }
 
-    #[cfg(feature = "wgpu")]
     #[test]
     fn a_quad_covers_its_rectangle_texel_for_pixel() {
-        let c = corners(&[[200, 150, 400, 300]], [800, 600]);
+        let c = corners(&[[200, 150, 400, 300]], [800, 600], None);
         assert_eq!(c.len(), 6);
         // Its corners in clip space (y up) and the image's (row 0 at the top).
         assert_eq!(c[0], [-0.5, 0.5, 0.25, 0.25]);
@@ -1354,5 +1572,57 @@ mod tests {
         seen.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
         seen.dedup();
         assert_eq!(seen.len(), 4);
+        // A filled quad: every corner names the one texel's centre.
+        let f = corners(&[[0, 0, 8, 8]], [800, 600], Some([399, 299]));
+        assert!(
+            f.iter()
+                .all(|c| c[2] == 399.5 / 800.0 && c[3] == 299.5 / 600.0)
+        );
+    }
+
+    #[test]
+    fn the_plain_background_is_filled_and_the_rest_copied() {
+        // A 64 × 48 inside at (10, 20), a widget over its top-left tile and
+        // a line across its bottom row of tiles.
+        let inside = [10, 20, 64, 48];
+        let content = [[12, 22, 5, 5], [10, 60, 64, 2]];
+        let (copied, filled) = tiles(inside, &content);
+        assert_eq!(copied, vec![[10, 20, 16, 16], [10, 52, 64, 16]]);
+        // The rest of the top row, and the middle row joined below it
+        // where the runs match.
+        assert_eq!(filled, vec![[26, 20, 48, 16], [10, 36, 64, 16]]);
+        let area = |v: &[PixelRect]| v.iter().map(|r| area(*r)).sum::<u64>();
+        assert_eq!(area(&copied) + area(&filled), 64 * 48);
+        // A ragged edge: the last tiles are cut to the inside (and joined).
+        let (copied, filled) = tiles([0, 0, 20, 18], &[[0, 17, 1, 1]]);
+        assert_eq!(copied, vec![[0, 16, 16, 2]]);
+        assert_eq!(filled, vec![[0, 0, 20, 16], [16, 16, 4, 2]]);
+        assert_eq!(tiles([0, 0, 0, 5], &[]), (vec![], vec![]));
+    }
+
+    #[test]
+    fn the_background_is_the_unstroked_rectangle_of_the_panels_fill() {
+        let fill = egui::Color32::from_gray(27);
+        let panel = shape([0.0, 0.0, 300.0, 600.0], fill);
+        let label = shape([10.0, 40.0, 110.0, 56.0], egui::Color32::WHITE);
+        let under = shape([0.0, 0.0, 50.0, 50.0], egui::Color32::RED);
+        let inside = [1, 1, 298, 598];
+        let shapes = [under.clone(), panel.clone(), label];
+        // What is under the background does not count; what is over it
+        // does, grown by the anti-aliasing's margin.
+        assert_eq!(
+            background(&shapes, fill, inside, [800, 600], 1.0),
+            Some(vec![[8, 38, 104, 20]])
+        );
+        // Another colour, or a stroke: no background, all copied.
+        assert_eq!(
+            background(&shapes, egui::Color32::BLACK, inside, [800, 600], 1.0),
+            None
+        );
+        let mut stroked = panel;
+        if let egui::Shape::Rect(r) = &mut stroked.shape {
+            r.stroke = egui::Stroke::new(1.0, egui::Color32::WHITE);
+        }
+        assert_eq!(background(&[stroked], fill, inside, [800, 600], 1.0), None);
     }
 }
