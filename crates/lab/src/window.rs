@@ -8,16 +8,18 @@
 //! so the state egui leaves behind is set again before farol draws.
 //!
 //! The panel's image is kept in a texture of the window's size while egui
-//! draws the same shapes: a frame whose panel did not change paints that
-//! texture, one quad, instead of the panel's thousands of small blended
-//! triangles (on llvmpipe and lavapipe the triangles cost 2–12 ms a frame
-//! at 800 × 600; BENCHMARKS.md). Drawn again: a changed shape (an edit, the
-//! pointer over a widget, the frame-time plot every
-//! [`crate::PLOT_REFRESH_MS`]), a new glyph, a new window size. Only the
-//! pixels of the shapes that changed are drawn again (their rectangle is
-//! cleared, and the shapes that touch it are tessellated and drawn within
-//! it), so a number that changes every frame costs its own few hundred
-//! pixels, not the panel's.
+//! draws the same shapes: a frame whose panel did not change composites
+//! that texture (a few quads, with the lab's own programs) instead of the
+//! panel's thousands of small blended triangles (on llvmpipe and lavapipe
+//! the triangles cost 2–12 ms a frame at 800 × 600; BENCHMARKS.md). Drawn
+//! again: a changed shape (an edit, the pointer over a widget, the
+//! frame-time plot every [`crate::PLOT_REFRESH_MS`]), a new glyph, a new
+//! window size. Only the pixels of the shapes that changed are drawn again
+//! (their rectangle is cleared, and the shapes that touch it are
+//! tessellated and drawn within it), so a number that changes every frame
+//! costs its own few hundred pixels, not the panel's. The composite copies
+//! the panel's inside, fills its plain background with one colour
+//! (`tiles`), and blends the strips around it.
 
 use farol_core::World;
 #[cfg(feature = "wgpu")]
@@ -618,9 +620,9 @@ impl Overlay {
         self.redrawn
     }
 
-    /// How many rectangles of the panel's inside the composite copies from
-    /// its image and how many it fills with the background's colour
-    /// ([`tiles`]; on wgpu's Vulkan the whole inside is one copy).
+    /// How many rectangles of the panel's inside (runs of 16-pixel tiles)
+    /// the composite copies from its image, and how many it fills with the
+    /// background's colour (on wgpu's Vulkan the whole inside is one copy).
     pub fn tiles(&self) -> [u32; 2] {
         [self.runs[0] / 6, self.runs[1] / 6]
     }
