@@ -440,18 +440,18 @@ impl App {
                 println!(
                     "window_lab: {name}: the panel's inside: {copied} rectangle(s) copied, {filled} filled"
                 );
-                self.shown = Some((shot, u64::from(filled)));
+                // The opaque panel's plain background is filled, not copied.
+                if filled == 0 {
+                    return Err("the opaque panel's inside has no filled tile".into());
+                }
+                self.shown = Some((shot, overlay.redraws()));
                 overlay.set_cached(false);
             }
             // The cached image, drawn in part, against the panel painted
             // straight; then the same for a see-through panel, every pixel
             // of it blended (a flipped or shifted image shows there).
             9 | 11 => {
-                let (cached, tiles) = self.shown.take().ok_or("no cached frame")?;
-                // The opaque panel's plain background is filled, not copied.
-                if self.frames == 9 && tiles == 0 {
-                    return Err("the opaque panel's inside has no filled tile".into());
-                }
+                let (cached, _) = self.shown.take().ok_or("no cached frame")?;
                 let d = compare::images(&cached, &shot, 2);
                 println!(
                     "window_lab: {name}: the cached panel against the panel painted straight: {d}"

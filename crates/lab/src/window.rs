@@ -117,7 +117,7 @@ void main() {
 ];
 
 /// The panel's image on wgpu: a texture of the window's size and format,
-/// known to egui as `id`.
+/// its view, and the composite's pipelines, binding and quads.
 #[cfg(feature = "wgpu")]
 struct WgpuCache {
     size: [u32; 2],
@@ -280,9 +280,9 @@ fn tiles(inside: PixelRect, content: &[PixelRect]) -> (Vec<PixelRect>, Vec<Pixel
 }
 
 /// The pixels of the shapes that paint over the panel's background in
-/// `shapes` (a `size` window), and one pixel of that background: `None`
-/// when no shape is it (a rectangle of `fill`, unstroked, holding
-/// `inside`), and then all of the inside is copied.
+/// `shapes` (a `size` window): `None` when no shape is that background (a
+/// rectangle of `fill`, unstroked, holding `inside`), and then all of the
+/// inside is copied.
 fn background(
     shapes: &[egui::epaint::ClippedShape],
     fill: egui::Color32,
@@ -308,13 +308,21 @@ fn background(
     Some(
         shapes[behind + 1..]
             .iter()
-            .map(|s| {
-                let at = s.shape.visual_bounding_rect().intersect(s.clip_rect);
-                pixels(at, FEATHER_MARGIN, size, pixels_per_point)
-            })
+            .map(|s| shown_pixels(s, size, pixels_per_point))
             .filter(|r| area(*r) > 0)
             .collect(),
     )
+}
+
+/// The pixels shape `s` may paint in a `size` window: its visual bounds
+/// within its clip rectangle, grown by [`FEATHER_MARGIN`].
+fn shown_pixels(
+    s: &egui::epaint::ClippedShape,
+    size: [u32; 2],
+    pixels_per_point: f32,
+) -> PixelRect {
+    let at = s.shape.visual_bounding_rect().intersect(s.clip_rect);
+    pixels(at, FEATHER_MARGIN, size, pixels_per_point)
 }
 
 /// The pixels the panel's triangles may touch (`x, y, width, height`, top
@@ -395,18 +403,14 @@ const FEATHER_MARGIN: f32 = 2.0;
 /// Lists of one length are compared shape by shape (a number that changed,
 /// a scroll bar's fading); otherwise what lies between their common start
 /// and common end (a line put in or taken out) is changed. A changed
-/// shape's pixels, before and after, are its visual bounds within its clip
-/// rectangle, grown by [`FEATHER_MARGIN`].
+/// shape's pixels, before and after, are its [`shown_pixels`].
 fn damage(
     old: &[egui::epaint::ClippedShape],
     new: &[egui::epaint::ClippedShape],
     size: [u32; 2],
     pixels_per_point: f32,
 ) -> Option<PixelRect> {
-    let at = |s: &egui::epaint::ClippedShape| {
-        let r = s.shape.visual_bounding_rect().intersect(s.clip_rect);
-        pixels(r, FEATHER_MARGIN, size, pixels_per_point)
-    };
+    let at = |s| shown_pixels(s, size, pixels_per_point);
     if old.len() == new.len() {
         let changed = old.iter().zip(new).filter(|(a, b)| a != b);
         return changed.fold(None, |r, (a, b)| {
@@ -522,8 +526,8 @@ pub struct Overlay {
     cached: bool,
     /// Whether this frame shows the panel (the last run found it visible).
     shown: bool,
-    /// Where the panel showed, in points, and whether egui fills it opaque.
-    panel: (Option<egui::Rect>, bool),
+    /// Where the panel showed, in points.
+    panel: Option<egui::Rect>,
     /// The pixels the cached image may cover: its triangles' bounds
     /// (grown by each redraw in part).
     bounds: PixelRect,
@@ -531,7 +535,8 @@ pub struct Overlay {
     /// around them that are blended.
     opaque: PixelRect,
     strips: Vec<PixelRect>,
-    /// The panel's background colour.
+    /// The panel's background colour (opaque: its inside is copied or
+    /// filled, not blended).
     fill: egui::Color32,
     /// The composite's quads ([`corners`]): the inside's copied tiles,
     /// its filled tiles ([`tiles`]), then the strips; how many corners each
@@ -567,7 +572,7 @@ impl Overlay {
             redrawn: [0; 4],
             cached: true,
             shown: false,
-            panel: (None, false),
+            panel: None,
             bounds: [0; 4],
             opaque: [0; 4],
             fill: egui::Color32::TRANSPARENT,
@@ -672,28 +677,34 @@ impl Overlay {
             .handle_platform_output(window, output.platform_output);
         let ppp = output.pixels_per_point;
         let size = [window.inner_size().width, window.inner_size().height];
-        let fill = self.ctx.global_style().visuals.panel_fill;
-        self.fill = fill;
-        let panel = (self.lab.panel_rect(), fill.is_opaque());
-        // All of it again: a first run, another scale, size or panel
-        // rectangle, new glyphs (or a new atlas), no cache to keep.
+        let (panel, fill) = (
+            self.lab.panel_rect(),
+            self.ctx.global_style().visuals.panel_fill,
+        );
+        // All of it again: a first run, another scale, size, panel
+        // rectangle or background, new glyphs (or a new atlas), no cache to
+        // keep.
         let all = self.shapes.is_empty()
             || ppp != self.pixels_per_point
             || size != self.size
-            || panel != self.panel
+            || (panel, fill) != (self.panel, self.fill)
             || !output.textures_delta.is_empty()
             || !self.cached;
-        let redraw = match damage(&self.shapes, &output.shapes, size, ppp) {
-            _ if all => Redraw::All,
-            // (Shapes that changed where they show nothing.)
-            None | Some([_, _, 0, _] | [_, _, _, 0]) => Redraw::No,
-            Some(r) if area(r) * PART_SHARE > area(self.bounds) => Redraw::All,
-            Some(r) => Redraw::Part(r),
+        let redraw = if all {
+            Redraw::All
+        } else {
+            match damage(&self.shapes, &output.shapes, size, ppp) {
+                // (Shapes that changed where they show nothing.)
+                None | Some([_, _, 0, _] | [_, _, _, 0]) => Redraw::No,
+                Some(r) if area(r) * PART_SHARE > area(self.bounds) => Redraw::All,
+                Some(r) => Redraw::Part(r),
+            }
         };
         self.shapes = output.shapes;
-        (self.pixels_per_point, self.size, self.panel) = (ppp, size, panel);
+        (self.pixels_per_point, self.size) = (ppp, size);
+        (self.panel, self.fill) = (panel, fill);
         self.textures.append(output.textures_delta);
-        if redraw != Redraw::No || !self.cached && self.primitives.is_empty() {
+        if redraw != Redraw::No {
             self.redraw = self.redraw.and(redraw);
             self.tessellate();
         }
@@ -736,14 +747,14 @@ impl Overlay {
         };
         self.bounds = union(self.bounds, drawn);
         let ppp = self.pixels_per_point;
-        let inside = opaque_inside(self.panel.0, self.panel.1, ppp);
+        let inside = opaque_inside(self.panel, self.fill.is_opaque(), ppp);
         (self.opaque, self.strips) = split(self.bounds, inside);
         let (copied, filled) = match background(&self.shapes, self.fill, self.opaque, size, ppp) {
             Some(content) => tiles(self.opaque, &content),
             None => (
-                vec![self.opaque]
-                    .into_iter()
+                Some(self.opaque)
                     .filter(|r| area(*r) > 0)
+                    .into_iter()
                     .collect(),
                 Vec::new(),
             ),
@@ -950,13 +961,7 @@ impl Overlay {
                 &self.primitives,
                 Clear::No,
             );
-            gpu.queue
-                .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
-            for id in &self.textures.free {
-                renderer.free_texture(id);
-            }
-            self.textures.clear();
-            return;
+            return self.submit_wgpu(gpu, encoder, extra);
         }
         let format = view.texture().format();
         if cache
@@ -1003,7 +1008,7 @@ impl Overlay {
             redrawn = true;
         }
         #[allow(irrefutable_let_patterns)]
-        let Painter::Wgpu(renderer, Some(c)) = &mut self.painter else {
+        let Painter::Wgpu(_, Some(c)) = &mut self.painter else {
             return;
         };
         if redrawn {
@@ -1019,22 +1024,8 @@ impl Overlay {
         let inside = w > 0 && h > 0;
         if inside || !self.strips.is_empty() {
             {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("farol lab panel image"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Load,
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
+                let label = "farol lab panel image";
+                let mut pass = color_pass(&mut encoder, view, wgpu::LoadOp::Load, label);
                 pass.set_bind_group(0, &c.group, &[]);
                 pass.set_vertex_buffer(0, c.quads.slice(..));
                 // The inside's tiles copied and filled where the target
@@ -1072,13 +1063,55 @@ impl Overlay {
                 );
             }
         }
+        self.submit_wgpu(gpu, encoder, extra);
+    }
+
+    /// Submits the panel's commands (after `extra`, egui's callbacks'), and
+    /// frees the textures egui let go of.
+    #[cfg(feature = "wgpu")]
+    fn submit_wgpu(
+        &mut self,
+        gpu: &farol_wgpu::Gpu,
+        encoder: wgpu::CommandEncoder,
+        extra: Vec<wgpu::CommandBuffer>,
+    ) {
         gpu.queue
             .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
-        for id in &self.textures.free {
-            renderer.free_texture(id);
+        #[allow(irrefutable_let_patterns)]
+        if let Painter::Wgpu(renderer, _) = &mut self.painter {
+            for id in &self.textures.free {
+                renderer.free_texture(id);
+            }
         }
         self.textures.clear();
     }
+}
+
+/// A render pass into `view` alone (no depth), `load` saying what it
+/// starts from.
+#[cfg(feature = "wgpu")]
+fn color_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+    label: &str,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 /// What [`wgpu_pass`] clears to transparent before it draws.
@@ -1110,22 +1143,7 @@ fn wgpu_pass(
             Clear::All => wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
             _ => wgpu::LoadOp::Load,
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("farol lab panel"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load,
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = color_pass(encoder, view, load, "farol lab panel");
         if let Clear::Rect([x, y, w, h], pipeline) = clear {
             pass.set_pipeline(pipeline);
             pass.set_scissor_rect(x, y, w, h);
