@@ -52,6 +52,20 @@ pub enum GlError {
          (restart, or make a new context and renderer)"
     )]
     ContextLost(crate::reset::ResetCause),
+    /// A buffer texture needs more texels than the driver reads.
+    #[error(
+        "the {what} needs {texels} texels, past this driver's GL_MAX_TEXTURE_BUFFER_SIZE of \
+         {limit} (fewer lights, or a smaller grid: the scene's `cluster_grid`, \
+         World::set_cluster_settings)"
+    )]
+    Limit {
+        /// "light buffer" or "cluster buffer".
+        what: &'static str,
+        /// The texels it needs.
+        texels: u64,
+        /// The driver's limit.
+        limit: u64,
+    },
     /// A GL object could not be created, or a framebuffer is incomplete.
     #[error("OpenGL: {0}")]
     Gl(String),

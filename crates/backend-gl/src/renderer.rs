@@ -46,6 +46,10 @@ pub struct GlRenderer {
     bound: Bound,
     /// The clustered variants' light and cluster buffers, made on first use.
     light_buffers: Option<LightBuffers>,
+    /// `GL_MAX_TEXTURE_BUFFER_SIZE`: the most texels a buffer texture reads
+    /// (GL 3.3 guarantees 65,536; the cluster buffer of the default grid
+    /// needs 172,032 and more).
+    max_buffer_texels: u64,
 }
 
 /// The light buffer and the cluster buffer as GL 3.3 reads them: two buffer
@@ -105,6 +109,9 @@ impl GlRenderer {
         let white = GlTexture::from_rgba(gl.clone(), &pixel)?;
         let white_cube =
             GlTexture::cube_from_layers(gl.clone(), &std::array::from_fn(|_| pixel.clone()))?;
+        // SAFETY: a plain query on the current context.
+        let max_buffer_texels =
+            unsafe { gl.get_parameter_i32(glow::MAX_TEXTURE_BUFFER_SIZE) }.max(0) as u64;
         Ok(Self {
             white,
             white_cube,
@@ -120,6 +127,7 @@ impl GlRenderer {
             reset: ResetWatch::NONE,
             bound: Bound::default(),
             light_buffers: None,
+            max_buffer_texels,
         })
     }
 
@@ -152,6 +160,20 @@ impl GlRenderer {
         let upload = state.serial == 0 || state.serial != buffers.serial;
         if !upload && self.bound.light_buffers {
             return Ok(());
+        }
+        if upload {
+            // Past the limit, texelFetch reads 0: lights would go missing
+            // without a word.
+            within_buffer_limit(
+                "light buffer",
+                state.grid.light_bytes().len() / 16,
+                self.max_buffer_texels,
+            )?;
+            within_buffer_limit(
+                "cluster buffer",
+                state.grid.cell_bytes().len() / 4,
+                self.max_buffer_texels,
+            )?;
         }
         let units = [
             (
@@ -427,6 +449,19 @@ impl GlRenderer {
 }
 
 /// GL's depth function for a depth test.
+/// Whether a buffer texture of `texels` texels reads them all: past
+/// `GL_MAX_TEXTURE_BUFFER_SIZE` its tail reads as 0.
+fn within_buffer_limit(buffer: &'static str, texels: usize, limit: u64) -> Result<(), GlError> {
+    if texels as u64 > limit {
+        return Err(GlError::Limit {
+            what: buffer,
+            texels: texels as u64,
+            limit,
+        });
+    }
+    Ok(())
+}
+
 fn depth_func(test: DepthTest) -> u32 {
     match test {
         DepthTest::Always => glow::ALWAYS,
@@ -698,4 +733,68 @@ impl GlRenderer {
 /// `index_count` indices ([`GpuBuffer::draw_range`] without the buffer).
 fn buffer_draw(gl: &glow::Context, draw: &Draw<'_>, index_count: i32) {
     GpuBuffer::draw_range_on(gl, index_count, draw.indices.clone(), draw.instances);
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use farol_core::glam::{Vec2, Vec3};
+    use farol_core::{Buffer, Camera, Clustering, Entity, Light, Material, Mesh, Vertex, Viewport};
+
+    use super::*;
+
+    #[test]
+    fn a_grid_the_driver_cannot_read_is_refused_not_drawn_without_its_lights() {
+        let mut r = crate::OffscreenRenderer::new(16, 16).unwrap();
+        let mut world = World::new();
+        world.set_clustering(Clustering::Always);
+        world.add(
+            Entity::camera(
+                "camera",
+                Camera::perspective(60.0, 0.1, 10.0, Viewport::full(16, 16)),
+            )
+            .with_position(Vec3::new(0.0, 0.0, 2.0)),
+        );
+        world.add(Entity::light(
+            "sun",
+            Light::directional(Vec3::ONE, Vec3::ONE),
+        ));
+        let v = |x: f32, y: f32| Vertex::new(Vec3::new(x, y, 0.0), Vec2::ZERO, Vec3::Z);
+        let mut mesh = Mesh::new();
+        mesh.add_buffer(
+            Arc::new(
+                Buffer::new(
+                    vec![v(-1.0, -1.0), v(1.0, -1.0), v(0.0, 1.0)],
+                    vec![0, 1, 2],
+                )
+                .unwrap(),
+            ),
+            Material::new(),
+        );
+        world.add(Entity::model("triangle", Arc::new(mesh)));
+        let header = 2 * world.cluster_settings().clusters() as u64;
+        println!(
+            "GL_MAX_TEXTURE_BUFFER_SIZE: {} texels",
+            r.renderer.max_buffer_texels
+        );
+        assert!(
+            r.renderer.max_buffer_texels >= header,
+            "this driver reads the default grid: {} texels, {header} needed",
+            r.renderer.max_buffer_texels
+        );
+        r.render(&mut world).unwrap();
+        // A driver at GL 3.3's minimum, 65,536 texels.
+        r.renderer.max_buffer_texels = 65_536;
+        let e = r.render(&mut world).unwrap_err();
+        assert!(
+            matches!(e, GlError::Limit { what: "cluster buffer", texels, limit: 65_536 } if texels >= header),
+            "{e}"
+        );
+        let text = e.to_string();
+        assert!(
+            text.contains("65536") && text.contains("GL_MAX_TEXTURE_BUFFER_SIZE"),
+            "{text}"
+        );
+    }
 }
