@@ -161,37 +161,36 @@ impl GlRenderer {
         if !upload && self.bound.light_buffers {
             return Ok(());
         }
-        if upload {
-            // Past the limit, texelFetch reads 0: lights would go missing
-            // without a word.
-            within_buffer_limit(
-                "light buffer",
-                state.grid.light_bytes().len() / 16,
-                self.max_buffer_texels,
-            )?;
-            within_buffer_limit(
-                "cluster buffer",
-                state.grid.cell_bytes().len() / 4,
-                self.max_buffer_texels,
-            )?;
-        }
+        // Each buffer's unit, objects, texel format and bytes, its name and
+        // bytes a texel.
         let units = [
             (
                 farol_core::program::LIGHT_BUFFER_UNIT,
                 buffers.lights,
                 glow::RGBA32F,
                 state.grid.light_bytes(),
+                "light buffer",
+                16,
             ),
             (
                 farol_core::program::CLUSTER_BUFFER_UNIT,
                 buffers.cells,
                 glow::R32UI,
                 state.grid.cell_bytes(),
+                "cluster buffer",
+                4,
             ),
         ];
+        if upload {
+            // Past the limit, texelFetch reads 0: lights would go missing
+            // without a word.
+            for (_, _, _, bytes, what, texel) in units {
+                within_buffer_limit(what, bytes.len() / texel, self.max_buffer_texels)?;
+            }
+        }
         // SAFETY: the objects belong to this context; the bytes outlive the calls.
         unsafe {
-            for (unit, (buffer, texture), format, bytes) in units {
+            for (unit, (buffer, texture), format, bytes, _, _) in units {
                 if upload {
                     gl.bind_buffer(glow::TEXTURE_BUFFER, Some(buffer));
                     // Orphaned and refilled: a draw still reading the old
@@ -448,7 +447,6 @@ impl GlRenderer {
     }
 }
 
-/// GL's depth function for a depth test.
 /// Whether a buffer texture of `texels` texels reads them all: past
 /// `GL_MAX_TEXTURE_BUFFER_SIZE` its tail reads as 0.
 fn within_buffer_limit(buffer: &'static str, texels: usize, limit: u64) -> Result<(), GlError> {
@@ -462,6 +460,7 @@ fn within_buffer_limit(buffer: &'static str, texels: usize, limit: u64) -> Resul
     Ok(())
 }
 
+/// GL's depth function for a depth test.
 fn depth_func(test: DepthTest) -> u32 {
     match test {
         DepthTest::Always => glow::ALWAYS,
