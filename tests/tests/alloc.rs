@@ -348,3 +348,40 @@ fn a_hidden_lab_panel_allocates_nothing() {
     assert_eq!(n, 0, "a hidden panel allocates");
     assert_eq!(lab.frame_times().len(), farol_lab::FRAME_HISTORY);
 }
+
+/// The lab's panel, shown: a frame with nothing new for it reads the
+/// world's shown values and compares them with the last panel's
+/// ([`farol_lab::Lab::stale`]), allocating nothing, and so does one whose
+/// shown values changed (the demo's light orbiting), once the panel's
+/// vectors have their lengths.
+#[test]
+fn a_shown_lab_panels_stale_check_allocates_nothing() {
+    let mut world = demo_world();
+    let mut lab = farol_lab::Lab::new();
+    lab.set_visible(true);
+    let ctx = egui::Context::default();
+    let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
+        lab.ui(ui, &mut world);
+    });
+    out.textures_delta.clear();
+    assert!(!lab.stale(&world), "the panel just built is stale");
+    let still = allocations(|| {
+        for _ in 0..100 {
+            assert!(!lab.stale(&world));
+        }
+    });
+    let mut moved = 0;
+    let moving = allocations(|| {
+        for _ in 0..100 {
+            world.update(0.02);
+            moved += usize::from(lab.stale(&world));
+        }
+    });
+    println!("allocations over 100 still and 100 moving stale checks: {still}, {moving}");
+    assert_eq!(still, 0, "a still panel's check allocates");
+    assert_eq!(moving, 0, "a moving world's check allocates");
+    assert_eq!(
+        moved, 100,
+        "the orbiting light did not make the panel stale"
+    );
+}

@@ -93,9 +93,11 @@ struct App {
     before: Option<image::RgbaImage>,
     /// The last frame read with the panel, and the panel's redraws then.
     shown: Option<(image::RgbaImage, u64)>,
-    /// Frames the panel was still drawn again while unchanged (egui's
-    /// animations), before the cache check.
+    /// Frames the panel was still drawn again, or egui run, while unchanged
+    /// (egui's animations), before the cache check.
     settling: u32,
+    /// egui's runs at the last frame read with the panel.
+    runs: u64,
     /// egui's style while the panel is made see-through.
     style: Option<Arc<egui::Style>>,
     outcome: Option<Result<(), String>>,
@@ -226,19 +228,36 @@ fn time_panel(
     overlay: &mut Overlay,
     world: &mut World,
 ) -> Result<(), String> {
-    let redraws = overlay.redraws();
+    let (redraws, egui) = (overlay.redraws(), overlay.egui_runs());
     let (still, with) = paired(open, overlay, world, &mut |_, _| {})?;
-    let redraws = overlay.redraws() - redraws;
-    // The panel's CPU side alone: egui's layout, the shapes compared.
+    let (redraws, egui) = (overlay.redraws() - redraws, overlay.egui_runs() - egui);
+    // The panel's CPU side alone: egui's layout and the shapes compared
+    // (egui made to run: its context handed out), and a run with nothing
+    // new (the world's shown values read and compared).
     overlay.lab.set_visible(true);
-    let mut cpu = Vec::new();
-    for _ in 0..30 {
+    let [mut cpu, mut idle] = [Vec::new(), Vec::new()];
+    for i in 0..60 {
+        let forced = i % 2 == 0;
+        if forced {
+            overlay.context();
+        }
+        let runs = overlay.egui_runs();
         let t = std::time::Instant::now();
         overlay.run(open.window(), world, 1.0);
-        cpu.push(t.elapsed().as_secs_f64() * 1000.0);
+        let ms = t.elapsed().as_secs_f64() * 1000.0;
+        match overlay.egui_runs() - runs {
+            1 if forced => cpu.push(ms),
+            0 => idle.push(ms),
+            _ => {}
+        }
     }
     frame(open, overlay, world, false)?;
     let cpu = median(&mut cpu);
+    let idle = if idle.is_empty() {
+        "none without egui".to_string()
+    } else {
+        format!("{:.3} ms without", median(&mut idle))
+    };
     let (changing, _) = paired(open, overlay, world, &mut |o, i| {
         o.lab.set_message(Some(format!("frame {i}")))
     })?;
@@ -248,7 +267,7 @@ fn time_panel(
     let size = open.window().inner_size();
     let ms = |q: [f64; 3]| format!("{:.2} ms (quartiles {:.2}, {:.2})", q[0], q[1], q[2]);
     println!(
-        "window_lab: {name}: {}x{}: the panel {} a frame (frames with it {with:.2} ms), egui's CPU side {cpu:.2} ms, its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
+        "window_lab: {name}: {}x{}: the panel {} a frame (frames with it {with:.2} ms, egui run {egui} times), egui's CPU side {cpu:.2} ms when it runs ({idle}), its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
         size.width,
         size.height,
         ms(still),
@@ -366,19 +385,26 @@ impl App {
                     println!("window_lab: wrote {path}");
                 }
                 self.shown = Some((shot, overlay.redraws()));
+                self.runs = overlay.egui_runs();
             }
             // The panel unchanged: painted from its cached image, the same
-            // pixels, not drawn again; then a changed line in it. (While
-            // egui still animates, a scroll bar fading in, it is drawn
-            // again: this step waits for a frame without.)
+            // pixels, not drawn again, and egui not run; then a changed
+            // line in it. (While egui still animates, a scroll bar fading
+            // in, it runs and the image is drawn again: this step waits
+            // for a frame without.)
             6 => {
                 let (first, redraws) = self.shown.take().ok_or("no frame with the panel")?;
-                if overlay.redraws() != redraws {
+                if overlay.redraws() != redraws || overlay.egui_runs() != self.runs {
                     self.settling += 1;
                     if self.settling > 60 {
-                        return Err("the panel was drawn again on each of 60 frames".into());
+                        return Err(format!(
+                            "on each of 60 unchanged frames the panel was drawn again ({}) or egui run ({})",
+                            overlay.redraws() - redraws,
+                            overlay.egui_runs() - self.runs
+                        ));
                     }
                     self.shown = Some((shot, overlay.redraws()));
+                    self.runs = overlay.egui_runs();
                     self.frames -= 1;
                     return Ok(false);
                 }
@@ -387,8 +413,9 @@ impl App {
                     return Err(format!("the unchanged panel was painted differently: {d}"));
                 }
                 println!(
-                    "window_lab: {name}: the unchanged panel painted from its image ({} frame(s) of egui settling first)",
-                    self.settling
+                    "window_lab: {name}: the unchanged panel painted from its image, egui not run ({} frame(s) of egui settling first, {} run(s) in all)",
+                    self.settling,
+                    overlay.egui_runs()
                 );
                 self.shown = Some((shot, redraws));
                 overlay
@@ -408,6 +435,10 @@ impl App {
                         "the changed panel was drawn again {} times, {d}",
                         overlay.redraws() - redraws
                     ));
+                }
+                // A new message makes the panel stale: egui ran for it.
+                if overlay.egui_runs() == self.runs {
+                    return Err("egui did not run for the panel's new message".into());
                 }
                 // The same line, other words: drawn again in part.
                 self.shown = Some((shot, overlay.redraws()));

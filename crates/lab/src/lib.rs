@@ -17,12 +17,14 @@
 use std::collections::HashMap;
 
 pub mod shaders;
+mod view;
 #[cfg(any(feature = "gl", feature = "wgpu"))]
 pub mod window;
 
 use egui::{Color32, DragValue, Pos2, Stroke, Ui};
 use farol_core::glam::{Vec3, Vec4};
 use farol_core::{BlendMode, EntityId, LightKind, Projection, TextureSource, World};
+use view::View;
 
 /// Frames the frame-time plot keeps.
 pub const FRAME_HISTORY: usize = 300;
@@ -153,6 +155,15 @@ pub struct Lab {
     message: Option<String>,
     can_save: bool,
     save_requested: bool,
+    /// The world as the panel shows it: read by [`Lab::stale`] and
+    /// [`Lab::ui`], and as the last `ui` showed it.
+    view: View,
+    shown: View,
+    /// Counts the changes to what the panel shows of the lab itself (its
+    /// visibility, message, save button, plot); and its count at the last
+    /// `ui`.
+    revision: u64,
+    shown_revision: u64,
 }
 
 impl Lab {
@@ -166,11 +177,14 @@ impl Lab {
     }
     /// Shows or hides it.
     pub fn set_visible(&mut self, visible: bool) {
-        self.visible = visible;
+        if visible != self.visible {
+            self.visible = visible;
+            self.revision += 1;
+        }
     }
     /// Shows it if hidden, hides it if shown.
     pub fn toggle(&mut self) {
-        self.visible = !self.visible;
+        self.set_visible(!self.visible);
     }
     /// Records a frame's time for the plot, which shows the times as they
     /// were at most [`PLOT_REFRESH_MS`] of frames ago.
@@ -180,6 +194,7 @@ impl Lab {
         if self.since_plot >= PLOT_REFRESH_MS || self.plotted.len() < 2 {
             self.plotted = self.times.clone();
             self.since_plot = 0.0;
+            self.revision += 1;
         }
     }
     /// Where the panel was last shown, in points (`None` before).
@@ -192,7 +207,10 @@ impl Lab {
     }
     /// Sets the message line (`None` clears it).
     pub fn set_message(&mut self, message: Option<String>) {
-        self.message = message;
+        if message != self.message {
+            self.message = message;
+            self.revision += 1;
+        }
     }
     /// The message line.
     pub fn message(&self) -> Option<&str> {
@@ -200,7 +218,10 @@ impl Lab {
     }
     /// Offers a "save scene" button (the window knows the scene file).
     pub fn set_can_save(&mut self, can: bool) {
-        self.can_save = can;
+        if can != self.can_save {
+            self.can_save = can;
+            self.revision += 1;
+        }
     }
     /// Whether "save scene" was pressed since the last call.
     pub fn take_save_request(&mut self) -> bool {
@@ -335,13 +356,30 @@ impl Lab {
         }
     }
 
+    /// Whether the panel would show something else than at the last
+    /// [`Lab::ui`]: a value of `world` that a widget shows, or the lab's
+    /// own lines (its message, save button, plot) changed since. egui's
+    /// input and animations aside, a panel that is not stale shows the
+    /// same shapes, so a window need not run egui for it
+    /// ([`window::Overlay::run`]). Reads `world`'s values into vectors
+    /// kept from the last frame: no allocation in a steady frame.
+    pub fn stale(&mut self, world: &World) -> bool {
+        self.view.read(world);
+        self.revision != self.shown_revision || self.view != self.shown
+    }
+
     /// Builds the panel (when it shows) in `ui`'s left edge, applying every
     /// edit its widgets make to `world`. Returns the edits made, in order.
+    /// The panel is built from `world`'s values as [`Lab::stale`] reads
+    /// them, and from nothing else of it.
     pub fn ui(&mut self, ui: &mut Ui, world: &mut World) -> Vec<Edit> {
         let mut edits = Vec::new();
         if !self.visible {
             return edits;
         }
+        // (Taken out while the closures below borrow the rest of the lab.)
+        let mut view = std::mem::take(&mut self.view);
+        view.read(world);
         let panel = egui::Panel::left("farol lab")
             .resizable(true)
             .default_size(300.0)
@@ -356,14 +394,17 @@ impl Lab {
                         self.save_requested = true;
                     }
                     self.frame_plot(ui);
-                    world_section(ui, world, &mut edits);
-                    lights_section(ui, world, &mut edits);
-                    materials_section(ui, world, &mut edits);
-                    camera_section(ui, world, &mut edits);
-                    practices_section(ui, world, &mut edits);
+                    world_section(ui, &view, &mut edits);
+                    lights_section(ui, &view, &mut edits);
+                    materials_section(ui, &view, &mut edits);
+                    camera_section(ui, &view, &mut edits);
+                    practices_section(ui, &view, &mut edits);
                 });
             });
         self.panel_rect = Some(panel.response.rect);
+        self.shown.clone_from(&view);
+        self.view = view;
+        self.shown_revision = self.revision;
         for e in &edits {
             self.apply(world, e);
         }
@@ -478,11 +519,11 @@ fn drag_vec3(ui: &mut Ui, v: Vec3, speed: f32) -> Option<Vec3> {
     changed.then(|| Vec3::from_array(a))
 }
 
-fn world_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+fn world_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
     egui::CollapsingHeader::new("World")
         .default_open(true)
         .show(ui, |ui| {
-            let mut a = world.ambient().to_array();
+            let mut a = view.ambient.to_array();
             ui.horizontal(|ui| {
                 ui.label("ambient");
                 if ui.color_edit_button_rgb(&mut a).changed() {
@@ -492,18 +533,13 @@ fn world_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
         });
 }
 
-fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
-    let title = format!("Lights ({})", world.lights().len());
+fn lights_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
+    let title = format!("Lights ({})", view.lights.len());
     egui::CollapsingHeader::new(title)
         .default_open(true)
         .show(ui, |ui| {
-            for &id in world.lights() {
-                let Some(entity) = world.get(id) else {
-                    continue;
-                };
-                let Some(l) = entity.as_light() else {
-                    continue;
-                };
+            for l in &view.lights {
+                let id = l.id;
                 let kind = match l.kind {
                     LightKind::Directional => "directional",
                     LightKind::Point => "point",
@@ -514,7 +550,7 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                     ui.horizontal(|ui| {
                         let mut on = l.enabled;
                         if ui
-                            .checkbox(&mut on, format!("{} ({kind})", entity.name))
+                            .checkbox(&mut on, format!("{} ({kind})", l.name))
                             .changed()
                         {
                             edits.push(Edit::LightEnabled(id, on));
@@ -526,13 +562,8 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                     });
                     // The course attenuates point lights only (w = 1).
                     if l.kind != LightKind::Directional
-                        && let Some(a) = drag_f32(
-                            ui,
-                            "linear attenuation",
-                            l.linear_attenuation,
-                            0.01,
-                            0.0..=100.0,
-                        )
+                        && let Some(a) =
+                            drag_f32(ui, "linear attenuation", l.attenuation, 0.01, 0.0..=100.0)
                     {
                         edits.push(Edit::LightAttenuation(id, a));
                     }
@@ -542,15 +573,14 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
                             edits.push(Edit::LightDirection(id, d));
                         }
                     }
-                    if entity.has_update()
-                        && let Some(speed) =
-                            drag_f32(ui, "orbit speed ×", entity.speed(), 0.05, 0.0..=100.0)
+                    if let Some(speed) = l.speed
+                        && let Some(speed) = drag_f32(ui, "orbit speed ×", speed, 0.05, 0.0..=100.0)
                     {
                         edits.push(Edit::Speed(id, speed));
                     }
                     if l.kind != LightKind::Directional {
                         ui.label("position");
-                        if let Some(p) = drag_vec3(ui, entity.transform.position, 0.05) {
+                        if let Some(p) = drag_vec3(ui, l.position, 0.05) {
                             edits.push(Edit::LightPosition(id, p));
                         }
                     }
@@ -559,75 +589,65 @@ fn lights_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
         });
 }
 
-fn materials_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+fn materials_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
     ui.collapsing("Materials", |ui| {
-        for (id, entity) in world.entities() {
-            let Some(model) = entity.as_model() else {
-                continue;
-            };
-            for (part, p) in model.mesh.parts.iter().enumerate() {
-                let m = &p.material;
-                ui.push_id((id, part), |ui| {
-                    ui.separator();
-                    ui.label(format!("{} · part {part}", entity.name));
-                    ui.horizontal(|ui| {
-                        let mut c = m.color().to_array();
-                        if ui.color_edit_button_rgba_unmultiplied(&mut c).changed() {
-                            edits.push(Edit::MaterialColor(id, part, Vec4::from_array(c)));
-                        }
-                        ui.label("shininess");
-                        let mut s = m.shininess();
-                        if ui.add(DragValue::new(&mut s)).changed() {
-                            edits.push(Edit::MaterialShininess(id, part, s));
-                        }
-                    });
-                    ui.horizontal(|ui| {
-                        let mut b = m.blend();
-                        egui::ComboBox::from_id_salt("blend")
-                            .selected_text(format!("{b:?}"))
-                            .show_ui(ui, |ui| {
-                                for mode in [BlendMode::Alpha, BlendMode::Add, BlendMode::Mul] {
-                                    ui.selectable_value(&mut b, mode, format!("{mode:?}"));
-                                }
-                            });
-                        if b != m.blend() {
-                            edits.push(Edit::MaterialBlend(id, part, b));
-                        }
-                        let mut lit = m.lighting();
-                        if ui.checkbox(&mut lit, "lighting").changed() {
-                            edits.push(Edit::MaterialLighting(id, part, lit));
-                        }
-                    });
-                    ui.horizontal(|ui| {
-                        let mut cull = m.culling();
-                        if ui.checkbox(&mut cull, "culling").changed() {
-                            edits.push(Edit::MaterialCulling(id, part, cull));
-                        }
-                        let mut dw = m.depth_write();
-                        if ui.checkbox(&mut dw, "depth write").changed() {
-                            edits.push(Edit::MaterialDepthWrite(id, part, dw));
-                        }
-                        let mut tex = m.texture().is_some();
-                        if ui.checkbox(&mut tex, "texture").changed() {
-                            edits.push(Edit::MaterialTexture(id, part, tex));
-                        }
-                    });
+        for m in &view.materials {
+            let (id, part) = (m.id, m.part);
+            ui.push_id((id, part), |ui| {
+                ui.separator();
+                ui.label(format!("{} · part {part}", m.name));
+                ui.horizontal(|ui| {
+                    let mut c = m.color.to_array();
+                    if ui.color_edit_button_rgba_unmultiplied(&mut c).changed() {
+                        edits.push(Edit::MaterialColor(id, part, Vec4::from_array(c)));
+                    }
+                    ui.label("shininess");
+                    let mut s = m.shininess;
+                    if ui.add(DragValue::new(&mut s)).changed() {
+                        edits.push(Edit::MaterialShininess(id, part, s));
+                    }
                 });
-            }
+                ui.horizontal(|ui| {
+                    let mut b = m.blend;
+                    egui::ComboBox::from_id_salt("blend")
+                        .selected_text(format!("{b:?}"))
+                        .show_ui(ui, |ui| {
+                            for mode in [BlendMode::Alpha, BlendMode::Add, BlendMode::Mul] {
+                                ui.selectable_value(&mut b, mode, format!("{mode:?}"));
+                            }
+                        });
+                    if b != m.blend {
+                        edits.push(Edit::MaterialBlend(id, part, b));
+                    }
+                    let mut lit = m.lighting;
+                    if ui.checkbox(&mut lit, "lighting").changed() {
+                        edits.push(Edit::MaterialLighting(id, part, lit));
+                    }
+                });
+                ui.horizontal(|ui| {
+                    let mut cull = m.culling;
+                    if ui.checkbox(&mut cull, "culling").changed() {
+                        edits.push(Edit::MaterialCulling(id, part, cull));
+                    }
+                    let mut dw = m.depth_write;
+                    if ui.checkbox(&mut dw, "depth write").changed() {
+                        edits.push(Edit::MaterialDepthWrite(id, part, dw));
+                    }
+                    let mut tex = m.texture;
+                    if ui.checkbox(&mut tex, "texture").changed() {
+                        edits.push(Edit::MaterialTexture(id, part, tex));
+                    }
+                });
+            });
         }
     });
 }
 
-fn camera_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
-    let Some(camera) = world
-        .cameras()
-        .first()
-        .and_then(|&id| world.get(id))
-        .and_then(|e| e.as_camera())
-    else {
+fn camera_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
+    let Some(projection) = view.camera else {
         return;
     };
-    ui.collapsing("Camera", |ui| match camera.projection {
+    ui.collapsing("Camera", |ui| match projection {
         Projection::Perspective {
             mut fov_y_degrees,
             mut near,
@@ -662,38 +682,31 @@ fn camera_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
     });
 }
 
-fn practices_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
-    let emitters: Vec<_> = world
-        .entities()
-        .filter_map(|(id, e)| {
-            e.as_emitter()
-                .map(|em| (id, e.name.clone(), em.is_emitting()))
-        })
-        .collect();
-    if !emitters.is_empty() {
+fn practices_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
+    if !view.emitters.is_empty() {
         ui.collapsing("Emitters (P6)", |ui| {
-            for (id, name, emitting) in emitters {
-                let mut on = emitting;
-                if ui.checkbox(&mut on, format!("{name} emits")).changed() {
-                    edits.push(Edit::Emitting(id, on));
+            for e in &view.emitters {
+                let mut on = e.emitting;
+                if ui.checkbox(&mut on, format!("{} emits", e.name)).changed() {
+                    edits.push(Edit::Emitting(e.id, on));
                 }
             }
         });
     }
-    if world.entities().any(|(_, e)| e.as_skybox().is_some()) {
+    if let Some(shown) = view.skybox {
         ui.collapsing("Sky (P7)", |ui| {
-            let mut on = world.show_skybox();
+            let mut on = shown;
             if ui.checkbox(&mut on, "skybox").changed() {
                 edits.push(Edit::Skybox(on));
             }
         });
     }
     ui.collapsing("Shadows (P8)", |ui| {
-        let mut on = world.shadows();
+        let mut on = view.shadows;
         if ui.checkbox(&mut on, "shadows").changed() {
             edits.push(Edit::Shadows(on));
         }
-        let s = world.shadow_settings();
+        let s = view.shadow;
         let (mut bias, mut slope, mut pcf) = (s.bias, s.slope_bias, s.pcf);
         ui.horizontal(|ui| {
             ui.label("bias");
@@ -711,35 +724,31 @@ fn practices_section(ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
             }
         });
     });
-    let skinned: Vec<_> = world
-        .entities()
-        .filter_map(|(id, e)| {
-            let m = e.as_model()?;
-            let last = m.mesh.skeleton.as_ref()?.last_frame;
-            Some((id, e.name.clone(), m.animate, m.frame, last, m.fps))
-        })
-        .collect();
-    if !skinned.is_empty() {
+    if !view.skinned.is_empty() {
         ui.collapsing("Animation (P9)", |ui| {
-            for (id, name, animate, frame, last, fps) in skinned {
+            for m in &view.skinned {
+                let id = m.id;
                 ui.horizontal(|ui| {
-                    let mut play = animate;
-                    if ui.checkbox(&mut play, format!("{name} plays")).changed() {
+                    let mut play = m.animate;
+                    if ui
+                        .checkbox(&mut play, format!("{} plays", m.name))
+                        .changed()
+                    {
                         edits.push(Edit::Animate(id, play));
                     }
-                    let mut f = frame;
+                    let mut f = m.frame;
                     if ui
                         .add(
                             DragValue::new(&mut f)
                                 .speed(0.1)
-                                .range(0.0..=last as f32)
+                                .range(0.0..=m.last_frame as f32)
                                 .prefix("frame "),
                         )
                         .changed()
                     {
                         edits.push(Edit::AnimationFrame(id, f));
                     }
-                    let mut rate = fps;
+                    let mut rate = m.fps;
                     if ui
                         .add(
                             DragValue::new(&mut rate)
@@ -953,5 +962,67 @@ mod tests {
         assert!(shapes > 20, "the shown panel drew {shapes} shapes");
         // The world is as it was: showing the panel edits nothing.
         assert_eq!(w.ambient(), World::new().ambient());
+    }
+
+    /// The panel is stale when a value it shows changes (through an edit
+    /// or not) or a line of the lab's own does, and not when the world
+    /// changes where the panel shows nothing of it; the panel built again
+    /// is not stale.
+    #[test]
+    fn the_panel_is_stale_when_what_it_shows_changes_and_only_then() {
+        let (mut w, [sun, bulb, a]) = world();
+        let mut lab = Lab::new();
+        lab.set_visible(true);
+        // (The plot refreshes at every frame until it has two.)
+        lab.record_frame(1.0);
+        lab.record_frame(1.0);
+        let ctx = egui::Context::default();
+        let build = |lab: &mut Lab, w: &mut World| {
+            let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
+                lab.ui(ui, w);
+            });
+            out.textures_delta.clear();
+        };
+        assert!(lab.stale(&w), "a panel never built is stale");
+        build(&mut lab, &mut w);
+        assert!(!lab.stale(&w), "a panel just built is not");
+        // The world moves where the panel shows nothing: a model's place.
+        w.get_mut(a).unwrap().transform.position = Vec3::new(1.0, 2.0, 3.0);
+        assert!(!lab.stale(&w), "a model moved is not shown");
+        type Change = fn(&mut Lab, &mut World, [EntityId; 3]);
+        let changes: [(&str, Change); 7] = [
+            ("an edit's colour", |lab, w, [sun, ..]| {
+                assert!(lab.apply(w, &Edit::LightColor(sun, Vec3::X)));
+            }),
+            ("a light moved", |_, w, [_, bulb, _]| {
+                w.get_mut(bulb).unwrap().transform.position = Vec3::Y;
+            }),
+            ("a material's shininess", |lab, w, [.., a]| {
+                assert!(lab.apply(w, &Edit::MaterialShininess(a, 0, 7)));
+            }),
+            ("the camera's fov", |lab, w, _| {
+                assert!(lab.apply(w, &Edit::CameraFov(30.0)));
+            }),
+            ("the shadows", |_, w, _| w.set_shadows(!w.shadows())),
+            ("a message", |lab, _, _| {
+                lab.set_message(Some("saved".into()));
+            }),
+            ("the plot's refresh", |lab, _, _| {
+                lab.record_frame(PLOT_REFRESH_MS);
+            }),
+        ];
+        for (what, change) in changes {
+            change(&mut lab, &mut w, [sun, bulb, a]);
+            assert!(lab.stale(&w), "{what} leaves the panel as it was");
+            build(&mut lab, &mut w);
+            assert!(!lab.stale(&w), "{what}: the panel built again stays stale");
+        }
+        // The same message again, and a frame short of a refresh: nothing.
+        lab.set_message(Some("saved".into()));
+        lab.record_frame(1.0);
+        assert!(
+            !lab.stale(&w),
+            "an unchanged message or plot makes it stale"
+        );
     }
 }

@@ -20,6 +20,11 @@
 //! costs its own few hundred pixels, not the panel's. The composite copies
 //! the panel's inside, fills its plain background with one colour
 //! (`tiles`), and blends the strips around it.
+//!
+//! egui itself runs only on a frame that may change the panel: an input
+//! event, an animation egui asked for, a [`crate::Lab::stale`] panel (a
+//! value it shows changed), a new window size or scale. A still panel's
+//! frame costs the view's read and the composite.
 
 use farol_core::World;
 #[cfg(feature = "wgpu")]
@@ -547,6 +552,20 @@ pub struct Overlay {
     size: [u32; 2],
     textures: egui::TexturesDelta,
     pixels_per_point: f32,
+    /// The window's scale factor at the last run.
+    scale: f64,
+    /// The window's size and scale factor as its events told them (asking
+    /// the window is a round trip to the X server, 0.05–0.1 ms here).
+    window: ([u32; 2], f64),
+    /// When egui asked to run again by (an animation, a tooltip's delay);
+    /// `None`: not until something changes.
+    due: Option<std::time::Instant>,
+    /// Whether the next run must run egui, whatever its input: egui's
+    /// context was handed out (its style or fonts may have changed), or a
+    /// paint was at a size the last run did not lay out for.
+    rerun: std::cell::Cell<bool>,
+    /// How many runs ran egui.
+    egui_runs: u64,
 }
 
 impl Overlay {
@@ -582,6 +601,14 @@ impl Overlay {
             size: [window.inner_size().width, window.inner_size().height],
             textures: egui::TexturesDelta::default(),
             pixels_per_point: window.scale_factor() as f32,
+            scale: window.scale_factor(),
+            window: (
+                [window.inner_size().width, window.inner_size().height],
+                window.scale_factor(),
+            ),
+            due: None,
+            rerun: std::cell::Cell::new(false),
+            egui_runs: 0,
         }
     }
 
@@ -643,15 +670,30 @@ impl Overlay {
         }
     }
 
-    /// egui's context: its style and fonts, for the panel's looks. A change
-    /// shows when it changes the panel's shapes.
+    /// How many of the runs that showed the panel ran egui; the others
+    /// found nothing new (no input, no animation due, the panel not
+    /// [`crate::Lab::stale`]) and kept the last run's shapes.
+    pub fn egui_runs(&self) -> u64 {
+        self.egui_runs
+    }
+
+    /// egui's context: its style and fonts, for the panel's looks. The next
+    /// run runs egui, and a change shows when it changes the panel's shapes.
     pub fn context(&self) -> &egui::Context {
+        self.rerun.set(true);
         &self.ctx
     }
 
     /// Feeds a window event to the panel while it shows; `true` when the
-    /// panel took it (the camera controls then leave it alone).
+    /// panel took it (the camera controls then leave it alone). The window's
+    /// every event should come here, shown or hidden: its size and scale
+    /// are read from them.
     pub fn on_event(&mut self, window: &Window, event: &WindowEvent) -> bool {
+        match event {
+            WindowEvent::Resized(size) => self.window.0 = [size.width, size.height],
+            WindowEvent::ScaleFactorChanged { scale_factor, .. } => self.window.1 = *scale_factor,
+            _ => {}
+        }
         if !self.lab.visible() {
             return false;
         }
@@ -661,22 +703,50 @@ impl Overlay {
     /// Runs the panel for this frame, applying its edits to `world`, and
     /// keeps what it draws for [`Overlay::paint_gl`] or
     /// [`Overlay::paint_wgpu`]: the triangles of what changed, only when
-    /// its shapes did. Hidden, it does nothing at all.
+    /// its shapes did. Hidden, it does nothing at all. Shown, it runs
+    /// egui only when something may have changed the panel: an input event,
+    /// an animation or delay egui asked for, a panel
+    /// [`crate::Lab::stale`], the window's size or scale, egui's context
+    /// handed out; otherwise the last run's shapes stand (as eframe does
+    /// not run an application that has nothing new to show).
     pub fn run(&mut self, window: &Window, world: &mut World, frame_ms: f32) {
         self.lab.record_frame(frame_ms);
         self.shown = self.lab.visible();
         if !self.shown {
             return;
         }
+        let now = std::time::Instant::now();
+        let input = self.state.egui_input();
+        let quiet = input.events.is_empty()
+            && input.hovered_files.is_empty()
+            && input.dropped_files.is_empty();
+        let idle = quiet
+            && !self.lab.stale(world)
+            && !self.rerun.get()
+            && self.cached
+            && !self.shapes.is_empty()
+            && self.window == (self.size, self.scale)
+            && self.due.is_none_or(|t| now < t);
+        if idle {
+            return;
+        }
         let input = self.state.take_egui_input(window);
+        let size = [window.inner_size().width, window.inner_size().height];
+        self.window = (size, window.scale_factor());
         let lab = &mut self.lab;
         let output = self.ctx.run_ui(input, |ui| {
             lab.ui(ui, world);
         });
+        self.egui_runs += 1;
+        self.rerun.set(false);
+        self.scale = self.window.1;
+        self.due = output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .and_then(|v| now.checked_add(v.repaint_delay));
         self.state
             .handle_platform_output(window, output.platform_output);
         let ppp = output.pixels_per_point;
-        let size = [window.inner_size().width, window.inner_size().height];
         let (panel, fill) = (
             self.lab.panel_rect(),
             self.ctx.global_style().visuals.panel_fill,
@@ -856,6 +926,7 @@ impl Overlay {
     #[cfg(feature = "gl")]
     pub fn paint_gl(&mut self, size: [u32; 2]) {
         use glow017::HasContext as _;
+        self.rerun.set(self.rerun.get() || size != self.size);
         if !self.redraw_gl(size) {
             return;
         }
@@ -929,6 +1000,7 @@ impl Overlay {
     /// its cached image, what changed drawn again first.
     #[cfg(feature = "wgpu")]
     pub fn paint_wgpu(&mut self, gpu: &farol_wgpu::Gpu, view: &wgpu::TextureView, size: [u32; 2]) {
+        self.rerun.set(self.rerun.get() || size != self.size);
         #[allow(irrefutable_let_patterns)]
         let Painter::Wgpu(renderer, cache) = &mut self.painter else {
             return;
