@@ -3,8 +3,8 @@
 //! edit made through the panel's model (a light's colour) changes the frame
 //! as the reference renders the edited world, a hidden panel's frame is
 //! the frame without a panel at all, an unchanged panel is painted from its
-//! cached image (the same pixels, not drawn again) and a changed one drawn
-//! again once, a changed line drawn again in part (its own pixels), the
+//! cached image (the same pixels, not drawn again, egui not run) and a
+//! changed one drawn again once (egui run for it), a changed line drawn again in part (its own pixels), the
 //! cached panel the same as egui's triangles painted straight (opaque, and
 //! see-through: every pixel blended), and a shader reloaded in the window
 //! (hot reload) draws the next frame, a broken one refused.
@@ -218,9 +218,9 @@ fn paired(
     Ok((quartiles, median(&mut shown)))
 }
 
-/// `FAROL_LAB_TIMING=1`: what the panel costs a frame, unchanged and with
-/// a line of it changing every frame ([`paired`]), and egui's CPU side
-/// alone; prints them (BENCHMARKS.md, "The lab's panel"). A measurement,
+/// `FAROL_LAB_TIMING=1`: what the panel costs a frame, unchanged (egui not
+/// run), unchanged with egui run every frame, and with a line of it
+/// changing every frame ([`paired`]), and egui's CPU side alone; prints them (BENCHMARKS.md, "The lab's panel"). A measurement,
 /// not a check: it asserts nothing.
 fn time_panel(
     name: &str,
@@ -231,6 +231,11 @@ fn time_panel(
     let (redraws, egui) = (overlay.redraws(), overlay.egui_runs());
     let (still, with) = paired(open, overlay, world, &mut |_, _| {})?;
     let (redraws, egui) = (overlay.redraws() - redraws, overlay.egui_runs() - egui);
+    // The same, egui made to run on every frame (its context handed out),
+    // as before the panel ran it only when stale: what skipping it saves.
+    let (forced, _) = paired(open, overlay, world, &mut |o, _| {
+        o.context();
+    })?;
     // The panel's CPU side alone: egui's layout and the shapes compared
     // (egui made to run: its context handed out), and a run with nothing
     // new (the world's shown values read and compared).
@@ -267,10 +272,11 @@ fn time_panel(
     let size = open.window().inner_size();
     let ms = |q: [f64; 3]| format!("{:.2} ms (quartiles {:.2}, {:.2})", q[0], q[1], q[2]);
     println!(
-        "window_lab: {name}: {}x{}: the panel {} a frame (frames with it {with:.2} ms, egui run {egui} times), egui's CPU side {cpu:.2} ms when it runs ({idle}), its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
+        "window_lab: {name}: {}x{}: the panel {} a frame (frames with it {with:.2} ms, egui run {egui} times; with egui run every frame {}), egui's CPU side {cpu:.2} ms when it runs ({idle}), its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
         size.width,
         size.height,
         ms(still),
+        ms(forced),
         ms(changing),
     );
     Ok(())
