@@ -4,10 +4,11 @@
 //! as the reference renders the edited world, a hidden panel's frame is
 //! the frame without a panel at all, an unchanged panel is painted from its
 //! cached image (the same pixels, not drawn again, egui not run) and a
-//! changed one drawn again once (egui run for it), a changed line drawn again in part (its own pixels), the
-//! cached panel the same as egui's triangles painted straight (opaque, and
-//! see-through: every pixel blended), and a shader reloaded in the window
-//! (hot reload) draws the next frame, a broken one refused.
+//! changed one drawn again once (egui run for it), a changed line drawn
+//! again in part (its own pixels), the cached panel the same as egui's
+//! triangles painted straight (opaque, and see-through: every pixel
+//! blended), and a shader reloaded in the window (hot reload) draws the
+//! next frame, a broken one refused.
 //!
 //! Without a display it re-runs itself under `xvfb-run -a`. It has its own
 //! `main` (no test harness) because winit wants its event loop on the main
