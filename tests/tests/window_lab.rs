@@ -221,8 +221,9 @@ fn paired(
 
 /// `FAROL_LAB_TIMING=1`: what the panel costs a frame, unchanged (egui not
 /// run), unchanged with egui run every frame, and with a line of it
-/// changing every frame ([`paired`]), and egui's CPU side alone; prints them (BENCHMARKS.md, "The lab's panel"). A measurement,
-/// not a check: it asserts nothing.
+/// changing every frame ([`paired`]), and egui's CPU side alone; prints
+/// them (BENCHMARKS.md, "The lab's panel"). A measurement, not a check: it
+/// asserts nothing.
 fn time_panel(
     name: &str,
     open: &mut Open,

@@ -155,8 +155,8 @@ pub struct Lab {
     message: Option<String>,
     can_save: bool,
     save_requested: bool,
-    /// The world as the panel shows it: read by [`Lab::stale`] and
-    /// [`Lab::ui`], and as the last `ui` showed it.
+    /// The world as [`Lab::stale`] last read it, and as the last
+    /// [`Lab::ui`] read and showed it.
     view: View,
     shown: View,
     /// Counts the changes to what the panel shows of the lab itself (its
@@ -378,7 +378,7 @@ impl Lab {
             return edits;
         }
         // (Taken out while the closures below borrow the rest of the lab.)
-        let mut view = std::mem::take(&mut self.view);
+        let mut view = std::mem::take(&mut self.shown);
         view.read(world);
         let panel = egui::Panel::left("farol lab")
             .resizable(true)
@@ -402,8 +402,7 @@ impl Lab {
                 });
             });
         self.panel_rect = Some(panel.response.rect);
-        self.shown.clone_from(&view);
-        self.view = view;
+        self.shown = view;
         self.shown_revision = self.revision;
         for e in &edits {
             self.apply(world, e);

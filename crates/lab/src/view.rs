@@ -111,11 +111,13 @@ macro_rules! named {
 }
 named!(LightView, MaterialView, EmitterView, SkinnedView);
 
-/// Writes `item` (its name empty) with `name` at `v[i]`, keeping the
-/// name's buffer of what was there, or pushes it: no allocation once the
-/// buffers are long enough.
-fn put<T: Named>(v: &mut Vec<T>, i: usize, mut item: T, name: &str) {
-    if let Some(slot) = v.get_mut(i) {
+/// Writes `item` (its name empty) with `name` at `v[*i]`, keeping the
+/// name's buffer of what was there, or pushes it, and counts it in `i`: no
+/// allocation once the buffers are long enough.
+fn put<T: Named>(v: &mut Vec<T>, i: &mut usize, mut item: T, name: &str) {
+    let slot = v.get_mut(*i);
+    *i += 1;
+    if let Some(slot) = slot {
         std::mem::swap(item.name_mut(), slot.name_mut());
         item.name_mut().clear();
         item.name_mut().push_str(name);
@@ -149,13 +151,29 @@ impl View {
                 speed: entity.has_update().then(|| entity.speed()),
                 position: entity.transform.position,
             };
-            put(&mut self.lights, n, light, &entity.name);
-            n += 1;
+            put(&mut self.lights, &mut n, light, &entity.name);
         }
         self.lights.truncate(n);
 
-        let mut n = 0;
+        self.camera = world
+            .cameras()
+            .first()
+            .and_then(|&id| world.get(id))
+            .and_then(|e| e.as_camera())
+            .map(|c| c.projection);
+
+        // The models' parts, emitters and skinned models, in one walk.
+        let (mut materials, mut emitters, mut skinned, mut skybox) = (0, 0, 0, false);
         for (id, entity) in world.entities() {
+            skybox |= entity.as_skybox().is_some();
+            if let Some(e) = entity.as_emitter() {
+                let emitter = EmitterView {
+                    id,
+                    name: String::new(),
+                    emitting: e.is_emitting(),
+                };
+                put(&mut self.emitters, &mut emitters, emitter, &entity.name);
+            }
             let Some(model) = entity.as_model() else {
                 continue;
             };
@@ -173,46 +191,21 @@ impl View {
                     depth_write: m.depth_write(),
                     texture: m.texture().is_some(),
                 };
-                put(&mut self.materials, n, material, &entity.name);
-                n += 1;
+                put(&mut self.materials, &mut materials, material, &entity.name);
             }
-        }
-        self.materials.truncate(n);
-
-        self.camera = world
-            .cameras()
-            .first()
-            .and_then(|&id| world.get(id))
-            .and_then(|e| e.as_camera())
-            .map(|c| c.projection);
-
-        let (mut emitters, mut skinned, mut skybox) = (0, 0, false);
-        for (id, entity) in world.entities() {
-            skybox |= entity.as_skybox().is_some();
-            if let Some(e) = entity.as_emitter() {
-                let emitter = EmitterView {
+            if let Some(skeleton) = &model.mesh.skeleton {
+                let animated = SkinnedView {
                     id,
                     name: String::new(),
-                    emitting: e.is_emitting(),
-                };
-                put(&mut self.emitters, emitters, emitter, &entity.name);
-                emitters += 1;
-            }
-            if let Some(m) = entity.as_model()
-                && let Some(skeleton) = &m.mesh.skeleton
-            {
-                let model = SkinnedView {
-                    id,
-                    name: String::new(),
-                    animate: m.animate,
-                    frame: m.frame,
+                    animate: model.animate,
+                    frame: model.frame,
                     last_frame: skeleton.last_frame,
-                    fps: m.fps,
+                    fps: model.fps,
                 };
-                put(&mut self.skinned, skinned, model, &entity.name);
-                skinned += 1;
+                put(&mut self.skinned, &mut skinned, animated, &entity.name);
             }
         }
+        self.materials.truncate(materials);
         self.emitters.truncate(emitters);
         self.skinned.truncate(skinned);
         self.skybox = skybox.then(|| world.show_skybox());
