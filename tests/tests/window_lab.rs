@@ -269,12 +269,18 @@ fn time_panel(
         o.lab.set_message(Some(format!("frame {i}")))
     })?;
     let [_, _, w, h] = overlay.redrawn();
+    let ([_, _, iw, ih], strips) = overlay.inside();
+    let side = if overlay.side_buffer() {
+        ", from a side buffer"
+    } else {
+        ""
+    };
     overlay.lab.set_message(None);
     overlay.lab.set_visible(false);
     let size = open.window().inner_size();
     let ms = |q: [f64; 3]| format!("{:.2} ms (quartiles {:.2}, {:.2})", q[0], q[1], q[2]);
     println!(
-        "window_lab: {name}: {}x{}: the panel {} a frame (frames with it {with:.2} ms, egui run {egui} times; with egui run every frame {}), egui's CPU side {cpu:.2} ms when it runs ({idle}), its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
+        "window_lab: {name}: {}x{}: the panel ({iw}×{ih} inside{side}, {strips} strip(s)) {} a frame (frames with it {with:.2} ms, egui run {egui} times; with egui run every frame {}), egui's CPU side {cpu:.2} ms when it runs ({idle}), its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
         size.width,
         size.height,
         ms(still),
@@ -483,6 +489,23 @@ impl App {
                 if filled == 0 {
                     return Err("the opaque panel's inside has no filled tile".into());
                 }
+                // Its background (a frame on whole pixels) holds all it
+                // paints: copied, and nothing blended.
+                let (inside, strips) = overlay.inside();
+                println!(
+                    "window_lab: {name}: the opaque panel's inside {inside:?}, {strips} strip(s) blended"
+                );
+                if strips != 0 {
+                    return Err(format!(
+                        "the opaque panel blends {strips} strip(s) around its inside {inside:?}"
+                    ));
+                }
+                // On GL (Mesa's EGL makes pbuffers of the window's config)
+                // the inside is one blit from a side buffer; the check of
+                // the cached panel against egui's triangles comes next.
+                if KINDS[self.kind] == Kind::Gl && !overlay.side_buffer() {
+                    return Err("the GL window's panel has no side buffer".into());
+                }
                 self.shown = Some((shot, overlay.redraws()));
                 overlay.set_cached(false);
             }
@@ -514,6 +537,13 @@ impl App {
                 }
             }
             10 => {
+                // See-through: no inside to copy, the panel one blended strip.
+                let (inside, strips) = overlay.inside();
+                if inside[2] * inside[3] != 0 || strips != 1 {
+                    return Err(format!(
+                        "the see-through panel copies {inside:?} and blends {strips} strip(s)"
+                    ));
+                }
                 self.shown = Some((shot, 0));
                 overlay.set_cached(false);
             }

@@ -149,7 +149,8 @@ pub struct Lab {
     plotted: FrameTimes,
     /// Milliseconds recorded since then.
     since_plot: f32,
-    /// Where the last [`Lab::ui`] put the panel, in points.
+    /// Where the last [`Lab::ui`] put the panel's background (a frame as
+    /// tall as what it shows, at most the window's height), in points.
     panel_rect: Option<egui::Rect>,
     hidden_textures: HashMap<(EntityId, usize), TextureSource>,
     message: Option<String>,
@@ -197,7 +198,9 @@ impl Lab {
             self.revision += 1;
         }
     }
-    /// Where the panel was last shown, in points (`None` before).
+    /// Where the panel's background was last shown, in points (`None`
+    /// before): a frame down the window's left edge, as tall as what the
+    /// panel shows.
     pub fn panel_rect(&self) -> Option<egui::Rect> {
         self.panel_rect
     }
@@ -380,28 +383,41 @@ impl Lab {
         // (Taken out while the closures below borrow the rest of the lab.)
         let mut view = std::mem::take(&mut self.shown);
         view.read(world);
+        // A panel down the left edge, resizable, with no frame of its own:
+        // its background is a frame as tall as what it shows (at most the
+        // window, then it scrolls), so the world shows below it, and with
+        // no separator line its edges are the frame's, opaque.
         let panel = egui::Panel::left("farol lab")
             .resizable(true)
             .default_size(300.0)
+            .show_separator_line(false)
+            .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    ui.heading("farol lab");
-                    ui.label("Tab or F1: hide · F12: screenshot");
-                    if let Some(m) = &self.message {
-                        ui.colored_label(Color32::from_rgb(255, 120, 100), m);
-                    }
-                    if self.can_save && ui.button("Save scene").clicked() {
-                        self.save_requested = true;
-                    }
-                    self.frame_plot(ui);
-                    world_section(ui, &view, &mut edits);
-                    lights_section(ui, &view, &mut edits);
-                    materials_section(ui, &view, &mut edits);
-                    camera_section(ui, &view, &mut edits);
-                    practices_section(ui, &view, &mut edits);
-                });
+                egui::Frame::side_top_panel(ui.style())
+                    .show(ui, |ui| {
+                        ui.set_min_width(ui.available_width());
+                        let scroll = egui::ScrollArea::vertical().auto_shrink([false, true]);
+                        scroll.show(ui, |ui| {
+                            ui.heading("farol lab");
+                            ui.label("Tab or F1: hide · F12: screenshot");
+                            if let Some(m) = &self.message {
+                                ui.colored_label(Color32::from_rgb(255, 120, 100), m);
+                            }
+                            if self.can_save && ui.button("Save scene").clicked() {
+                                self.save_requested = true;
+                            }
+                            self.frame_plot(ui);
+                            world_section(ui, &view, &mut edits);
+                            lights_section(ui, &view, &mut edits);
+                            materials_section(ui, &view, &mut edits);
+                            camera_section(ui, &view, &mut edits);
+                            practices_section(ui, &view, &mut edits);
+                        });
+                    })
+                    .response
+                    .rect
             });
-        self.panel_rect = Some(panel.response.rect);
+        self.panel_rect = Some(panel.inner);
         self.shown = view;
         self.shown_revision = self.revision;
         for e in &edits {
@@ -959,6 +975,30 @@ mod tests {
             shown.textures_delta.clear();
         }
         assert!(shapes > 20, "the shown panel drew {shapes} shapes");
+        // Its background is as tall as what it shows, down the left edge;
+        // in a window too short for it, the window's height (it scrolls).
+        let rect = lab.panel_rect().expect("the panel was shown");
+        assert_eq!((rect.min, rect.width()), (Pos2::ZERO, 300.0));
+        assert!(
+            100.0 < rect.height() && rect.height() < 600.0,
+            "the panel's background is {rect:?}"
+        );
+        let short = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                Pos2::ZERO,
+                egui::vec2(800.0, 80.0),
+            )),
+            ..Default::default()
+        };
+        for _ in 0..2 {
+            ctx.run_ui(short.clone(), |ui| {
+                lab.ui(ui, &mut w);
+            })
+            .textures_delta
+            .clear();
+        }
+        let rect = lab.panel_rect().expect("the panel was shown");
+        assert_eq!((rect.min, rect.max.y), (Pos2::ZERO, 80.0));
         // The world is as it was: showing the panel edits nothing.
         assert_eq!(w.ambient(), World::new().ambient());
     }

@@ -18,8 +18,12 @@
 //! (their rectangle is cleared, and the shapes that touch it are
 //! tessellated and drawn within it), so a number that changes every frame
 //! costs its own few hundred pixels, not the panel's. The composite copies
-//! the panel's inside, fills its plain background with one colour
-//! (`tiles`), and blends the strips around it.
+//! the panel's inside (on GL from a side buffer of the window's own
+//! format, one blit that llvmpipe does as a `memcpy`; on wgpu's Vulkan
+//! with one texture copy; on wgpu's GL as quads, its plain background
+//! filled with one colour: `tiles`) and blends the strips around it: none
+//! for the lab's panel, whose background is a frame on whole pixels
+//! holding all it paints (`exact_background`).
 //!
 //! egui itself runs only on a frame that may change the panel: an input
 //! event, an animation egui asked for, a [`crate::Lab::stale`] panel (a
@@ -27,6 +31,8 @@
 //! frame costs the view's read and the composite.
 
 use farol_core::World;
+#[cfg(feature = "gl")]
+use farol_gl::Buffer;
 #[cfg(feature = "wgpu")]
 use farol_wgpu::wgpu;
 use winit::event::WindowEvent;
@@ -36,7 +42,11 @@ use winit::window::Window;
 /// image (`None` until the first paint, or after a resize).
 enum Painter {
     #[cfg(feature = "gl")]
-    Gl(egui_glow::Painter, Option<GlCache>),
+    Gl(
+        egui_glow::Painter,
+        Option<GlCache>,
+        Option<farol_gl::SideBuffers>,
+    ),
     #[cfg(feature = "wgpu")]
     Wgpu(Box<egui_wgpu::Renderer>, Option<WgpuCache>),
 }
@@ -44,10 +54,14 @@ enum Painter {
 /// The panel's image on GL: a texture of the window's size, the
 /// framebuffer that draws into it, and the composite's programs (as
 /// [`COMPOSITE_WGSL`]: one `texelFetch` a pixel where the image is copied,
-/// one a quad where it is filled) with the quads' vertex array and buffer.
+/// one a quad where it is filled) with the quads' vertex array and buffer;
+/// and where the window has one, its inside again in a side buffer of the
+/// window's own format ([`farol_gl::SideBuffer`]), which one blit copies
+/// into the window (on llvmpipe a `memcpy`, where the quads are drawn).
 #[cfg(feature = "gl")]
 struct GlCache {
     size: [u32; 2],
+    side: Option<farol_gl::SideBuffer>,
     texture: glow017::Texture,
     framebuffer: glow017::Framebuffer,
     copy: glow017::Program,
@@ -319,6 +333,56 @@ fn background(
     )
 }
 
+/// The panel's pixels, when its background is exactly where it paints: a
+/// rectangle of opaque `fill` (unstroked, square-cornered, on whole
+/// pixels at `pixels_per_point`, unclipped), the first of `shapes`, holding
+/// the [`shown_pixels`] of all the others. egui feathers its edges by
+/// `feathering` pixels (at most one), half in and half out, so every pixel
+/// centre within it reads the fill and every centre outside it nothing:
+/// the image is opaque there and see-through everywhere else, and the
+/// composite copies that rectangle and blends no strips. `None` otherwise.
+fn exact_background(
+    shapes: &[egui::epaint::ClippedShape],
+    fill: egui::Color32,
+    feathering: f32,
+    size: [u32; 2],
+    pixels_per_point: f32,
+) -> Option<PixelRect> {
+    // (Shapes that paint nothing first: egui's placeholders.)
+    let blank = |s: &egui::epaint::ClippedShape| area(shown_pixels(s, size, pixels_per_point)) == 0;
+    let (first, rest) = shapes[shapes.iter().take_while(|s| blank(s)).count()..].split_first()?;
+    let egui::Shape::Rect(r) = &first.shape else {
+        return None;
+    };
+    let whole = |v: f32| (v * pixels_per_point - (v * pixels_per_point).round()).abs() < 1e-3;
+    let plain = feathering <= 1.0
+        && fill.is_opaque()
+        && r.fill == fill
+        && r.stroke.is_empty()
+        && r.blur_width == 0.0
+        && r.angle == 0.0
+        && r.brush.is_none()
+        && r.corner_radius == egui::CornerRadius::ZERO
+        && first.clip_rect.contains_rect(r.rect)
+        && [r.rect.min.x, r.rect.min.y, r.rect.max.x, r.rect.max.y]
+            .into_iter()
+            .all(whole);
+    if !plain {
+        return None;
+    }
+    let inside = pixels(r.rect, 0.0, size, pixels_per_point);
+    let holds = |p: PixelRect| {
+        area(p) == 0
+            || (p[0] >= inside[0]
+                && p[1] >= inside[1]
+                && p[0] + p[2] <= inside[0] + inside[2]
+                && p[1] + p[3] <= inside[1] + inside[3])
+    };
+    rest.iter()
+        .all(|s| holds(shown_pixels(s, size, pixels_per_point)))
+        .then_some(inside)
+}
+
 /// The pixels shape `s` may paint in a `size` window: its visual bounds
 /// within its clip rectangle, grown by [`FEATHER_MARGIN`].
 fn shown_pixels(
@@ -392,6 +456,56 @@ fn union(a: PixelRect, b: PixelRect) -> PixelRect {
 fn from_bottom(r: PixelRect, size: [u32; 2]) -> [i32; 4] {
     let [x, y, w, h] = r.map(|v| v as i32);
     [x, size[1] as i32 - y - h, w, h]
+}
+
+/// The pixels `a` and `b` both hold (an empty rectangle where none).
+#[cfg(feature = "gl")]
+fn intersection(a: PixelRect, b: PixelRect) -> PixelRect {
+    let (x0, y0) = (a[0].max(b[0]), a[1].max(b[1]));
+    let (x1, y1) = (
+        (a[0] + a[2]).min(b[0] + b[2]),
+        (a[1] + a[3]).min(b[1] + b[3]),
+    );
+    if x1 <= x0 || y1 <= y0 {
+        return [0; 4];
+    }
+    [x0, y0, x1 - x0, y1 - y0]
+}
+
+/// Copies `rect` (GL's rows, from the bottom) of framebuffer `from`'s
+/// colour into the same pixels of `to` (`None`: the default framebuffer's
+/// read or draw buffer), as they are: no scissor, no sRGB conversion.
+///
+/// # Safety
+/// `gl`'s context must be current and hold both framebuffers.
+#[cfg(feature = "gl")]
+unsafe fn blit(
+    gl: &glow017::Context,
+    from: Option<glow017::Framebuffer>,
+    to: Option<glow017::Framebuffer>,
+    rect: [i32; 4],
+) {
+    use glow017::HasContext as _;
+    let [x, y, w, h] = rect;
+    // SAFETY: the caller made the context current.
+    unsafe {
+        gl.bind_framebuffer(glow017::READ_FRAMEBUFFER, from);
+        gl.bind_framebuffer(glow017::DRAW_FRAMEBUFFER, to);
+        gl.disable(glow017::SCISSOR_TEST);
+        gl.disable(glow017::FRAMEBUFFER_SRGB);
+        gl.blit_framebuffer(
+            x,
+            y,
+            x + w,
+            y + h,
+            x,
+            y,
+            x + w,
+            y + h,
+            glow017::COLOR_BUFFER_BIT,
+            glow017::NEAREST,
+        );
+    }
 }
 
 /// How many pixels `r` holds.
@@ -623,7 +737,14 @@ impl Overlay {
         };
         let painter = egui_glow::Painter::new(std::sync::Arc::new(gl), "", None, false)
             .map_err(|e| anyhow::anyhow!("the lab's panel cannot paint on this GL: {e}"))?;
-        Ok(Self::with_painter(&ctx.window, Painter::Gl(painter, None)))
+        let sides = ctx
+            .side_buffers()
+            .map_err(|e| log::info!("the lab's panel composites with quads: {e}"))
+            .ok();
+        Ok(Self::with_painter(
+            &ctx.window,
+            Painter::Gl(painter, None, sides),
+        ))
     }
 
     /// The panel of a wgpu window, painting into its surface's format.
@@ -654,9 +775,29 @@ impl Overlay {
 
     /// How many rectangles of the panel's inside (runs of 16-pixel tiles)
     /// the composite copies from its image, and how many it fills with the
-    /// background's colour (on wgpu's Vulkan the whole inside is one copy).
+    /// background's colour (where the whole inside is one copy, on wgpu's
+    /// Vulkan and on GL with a side buffer, these are not drawn).
     pub fn tiles(&self) -> [u32; 2] {
         [self.runs[0] / 6, self.runs[1] / 6]
+    }
+
+    /// Whether the GL composite copies the panel's inside from a side
+    /// buffer of the window's format ([`farol_gl::SideBuffer`], one blit)
+    /// rather than drawing its quads.
+    pub fn side_buffer(&self) -> bool {
+        match &self.painter {
+            #[cfg(feature = "gl")]
+            Painter::Gl(_, Some(c), _) => c.side.is_some(),
+            _ => false,
+        }
+    }
+
+    /// The panel's inside that the composite copies or fills (`x, y,
+    /// width, height` in pixels, top row 0), and how many strips around it
+    /// it blends: none when the panel's background is exactly where it
+    /// paints, as the lab's opaque panel's is.
+    pub fn inside(&self) -> ([u32; 4], usize) {
+        (self.opaque, self.strips.len())
     }
 
     /// `false` paints egui's triangles over every frame, as egui's own
@@ -817,8 +958,21 @@ impl Overlay {
         };
         self.bounds = union(self.bounds, drawn);
         let ppp = self.pixels_per_point;
-        let inside = opaque_inside(self.panel, self.fill.is_opaque(), ppp);
-        (self.opaque, self.strips) = split(self.bounds, inside);
+        let feathering = self.ctx.tessellation_options(|o| {
+            if o.feathering {
+                o.feathering_size_in_pixels
+            } else {
+                0.0
+            }
+        });
+        (self.opaque, self.strips) =
+            match exact_background(&self.shapes, self.fill, feathering, size, ppp) {
+                Some(inside) => (inside, Vec::new()),
+                None => {
+                    let inside = opaque_inside(self.panel, self.fill.is_opaque(), ppp);
+                    split(self.bounds, inside)
+                }
+            };
         let (copied, filled) = match background(&self.shapes, self.fill, self.opaque, size, ppp) {
             Some(content) => tiles(self.opaque, &content),
             None => (
@@ -846,7 +1000,7 @@ impl Overlay {
     fn redraw_gl(&mut self, size: [u32; 2]) -> bool {
         use glow017::HasContext as _;
         #[allow(irrefutable_let_patterns)]
-        let Painter::Gl(painter, cache) = &mut self.painter else {
+        let Painter::Gl(painter, cache, sides) = &mut self.painter else {
             return false;
         };
         if !self.shown || size[0] == 0 || size[1] == 0 {
@@ -869,7 +1023,12 @@ impl Overlay {
         if cache.is_none() && self.cached {
             // SAFETY: plain object creation on the current context.
             match unsafe { gl_cache(&gl, size) } {
-                Ok(c) => {
+                Ok(mut c) => {
+                    c.side = sides.as_ref().and_then(|s| {
+                        s.make(size[0], size[1])
+                            .map_err(|e| log::warn!("the lab's panel composites with quads: {e}"))
+                            .ok()
+                    });
                     *cache = Some(c);
                     if self.redraw != Redraw::All {
                         self.redraw = Redraw::All;
@@ -885,7 +1044,7 @@ impl Overlay {
             }
         }
         #[allow(irrefutable_let_patterns)]
-        let Painter::Gl(painter, Some(c)) = &mut self.painter else {
+        let Painter::Gl(painter, Some(c), _) = &mut self.painter else {
             return true;
         };
         if self.redraw != Redraw::No {
@@ -908,8 +1067,36 @@ impl Overlay {
                 painter.paint_primitives(size, self.pixels_per_point, &self.primitives);
                 gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
             }
-            let quads = c.quads;
+            let (quads, framebuffer) = (c.quads, c.framebuffer);
+            let part = match self.redraw {
+                Redraw::Part(r) => Some(r),
+                _ => None,
+            };
             self.redrawn_now(size);
+            // What changed of the inside, into the side buffer.
+            let inside = self.opaque;
+            let copied = part.map_or(inside, |r| intersection(r, inside));
+            #[allow(irrefutable_let_patterns)]
+            if let Painter::Gl(_, Some(c), _) = &mut self.painter
+                && let Some(side) = &c.side
+                && area(copied) > 0
+            {
+                // SAFETY: the window's context is current, its window alive
+                // (it paints); the window's framebuffer is bound again after.
+                let done = unsafe {
+                    let window = gl.get_parameter_framebuffer(glow017::FRAMEBUFFER_BINDING);
+                    let done = side.bind(Buffer::Side, Buffer::Window).and_then(|()| {
+                        blit(&gl, Some(framebuffer), None, from_bottom(copied, size));
+                        side.bind(Buffer::Window, Buffer::Window)
+                    });
+                    gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
+                    done
+                };
+                if let Err(e) = done {
+                    log::warn!("the lab's panel composites with quads: {e}");
+                    c.side = None;
+                }
+            }
             // SAFETY: an object of this context.
             unsafe {
                 gl.bind_buffer(glow017::ARRAY_BUFFER, Some(quads));
@@ -931,14 +1118,37 @@ impl Overlay {
             return;
         }
         #[allow(irrefutable_let_patterns)]
-        let Painter::Gl(painter, cache) = &mut self.painter else {
+        let Painter::Gl(painter, cache, _) = &mut self.painter else {
             return;
         };
-        let Some(c) = cache.as_ref() else {
+        let Some(c) = cache.as_mut() else {
             painter.paint_primitives(size, self.pixels_per_point, &self.primitives);
             return self.free_textures_gl();
         };
         let gl = painter.gl();
+        // The inside from the side buffer, one blit.
+        let mut sided = false;
+        if let Some(side) = &c.side
+            && area(self.opaque) > 0
+        {
+            // SAFETY: the window's context is current and its window alive
+            // (it paints); the window's framebuffer is bound again after.
+            let done = unsafe {
+                side.bind(Buffer::Window, Buffer::Side).and_then(|()| {
+                    blit(gl, None, None, from_bottom(self.opaque, size));
+                    side.bind(Buffer::Window, Buffer::Window)
+                })
+            };
+            // SAFETY: the window's framebuffer.
+            unsafe { gl.bind_framebuffer(glow017::FRAMEBUFFER, None) };
+            match done {
+                Ok(()) => sided = true,
+                Err(e) => {
+                    log::warn!("the lab's panel composites with quads: {e}");
+                    c.side = None;
+                }
+            }
+        }
         // SAFETY: objects of this context; what farol draws next sets the
         // state it needs again.
         unsafe {
@@ -956,9 +1166,10 @@ impl Overlay {
             // (premultiplied colour; alpha as it composes).
             gl.disable(glow017::BLEND);
             let [copied, filled, strips] = self.runs.map(|n| n as i32);
+            let drawn = |n: i32| if sided { 0 } else { n };
             for (program, first, count, blend) in [
-                (c.copy, 0, copied, false),
-                (c.fill, copied, filled, false),
+                (c.copy, 0, drawn(copied), false),
+                (c.fill, copied, drawn(filled), false),
                 (c.copy, copied + filled, strips, true),
             ] {
                 if count == 0 {
@@ -988,7 +1199,7 @@ impl Overlay {
     #[cfg(feature = "gl")]
     fn free_textures_gl(&mut self) {
         #[allow(irrefutable_let_patterns)]
-        if let Painter::Gl(painter, _) = &mut self.painter {
+        if let Painter::Gl(painter, _, _) = &mut self.painter {
             for id in &self.textures.free {
                 painter.free_texture(*id);
             }
@@ -1094,18 +1305,22 @@ impl Overlay {
         let copies = target.usage().contains(wgpu::TextureUsages::COPY_DST);
         let [x, y, w, h] = self.opaque;
         let inside = w > 0 && h > 0;
-        if inside || !self.strips.is_empty() {
-            {
+        {
+            // The inside's tiles copied and filled where the target takes
+            // no copies; the strips blended. No pass without a draw.
+            let [copied, filled, strips] = self.runs;
+            let drawn = |n: u32| if copies { 0 } else { n };
+            let runs = [
+                (&c.copy, 0, drawn(copied)),
+                (&c.fill, copied, drawn(filled)),
+                (&c.over, copied + filled, strips),
+            ];
+            if runs.iter().any(|r| r.2 > 0) {
                 let label = "farol lab panel image";
                 let mut pass = color_pass(&mut encoder, view, wgpu::LoadOp::Load, label);
                 pass.set_bind_group(0, &c.group, &[]);
                 pass.set_vertex_buffer(0, c.quads.slice(..));
-                // The inside's tiles copied and filled where the target
-                // takes no copies; the strips blended.
-                let [copied, filled, strips] = self.runs;
-                let tiles = [(&c.copy, 0, copied), (&c.fill, copied, filled)];
-                let runs = tiles.into_iter().filter(|_| !copies);
-                for (pipeline, first, count) in runs.chain([(&c.over, copied + filled, strips)]) {
+                for (pipeline, first, count) in runs {
                     if count > 0 {
                         pass.set_pipeline(pipeline);
                         pass.draw(first..first + count, 0..1);
@@ -1430,6 +1645,7 @@ unsafe fn gl_cache(gl: &glow017::Context, size: [u32; 2]) -> Result<GlCache, Str
                 gl.bind_buffer(glow017::ARRAY_BUFFER, None);
                 Ok(GlCache {
                     size,
+                    side: None,
                     texture,
                     framebuffer,
                     copy,
@@ -1513,7 +1729,7 @@ impl Drop for Overlay {
         self.textures.clear();
         #[cfg(feature = "gl")]
         #[allow(irrefutable_let_patterns)] // GL alone: the only painter
-        if let Painter::Gl(p, cache) = &mut self.painter {
+        if let Painter::Gl(p, cache, _) = &mut self.painter {
             if let Some(c) = cache.take() {
                 // SAFETY: objects of the painter's context, used no more.
                 unsafe { c.delete(p.gl()) };
@@ -1594,6 +1810,47 @@ mod tests {
             shape: egui::Shape::rect_filled(r, 0.0, color),
             transform_after_tessellation: Default::default(),
         }
+    }
+
+    #[test]
+    fn a_background_on_whole_pixels_holding_all_it_paints_is_copied_with_no_strips() {
+        let (fill, white) = (egui::Color32::from_gray(27), egui::Color32::WHITE);
+        let shapes = vec![
+            shape([0.0, 0.0, 300.0, 445.0], fill),
+            shape([10.0, 40.0, 110.0, 56.0], white),
+        ];
+        let exact = |shapes: &[egui::epaint::ClippedShape], feathering, size, ppp| {
+            exact_background(shapes, fill, feathering, size, ppp)
+        };
+        assert_eq!(exact(&shapes, 1.0, [800, 600], 1.0), Some([0, 0, 300, 445]));
+        assert_eq!(exact(&shapes, 0.0, [800, 600], 1.0), Some([0, 0, 300, 445]));
+        assert_eq!(
+            exact(&shapes, 1.0, [1600, 1200], 2.0),
+            Some([0, 0, 600, 890])
+        );
+        // Its bottom edge between pixels (445 points at 1.25 pixels a point).
+        assert_eq!(exact(&shapes, 1.0, [1000, 750], 1.25), None);
+        // Feathered across two pixels: its edges' pixels are blended.
+        assert_eq!(exact(&shapes, 2.0, [800, 600], 1.0), None);
+        // A shape whose anti-aliasing may reach past it.
+        let mut past = shapes.clone();
+        past.push(shape([10.0, 430.0, 110.0, 444.0], white));
+        assert_eq!(exact(&past, 1.0, [800, 600], 1.0), None);
+        // Rounded corners, a see-through background, a background that is
+        // not the first shape: see-through pixels inside.
+        let mut rounded = shapes.clone();
+        if let egui::Shape::Rect(r) = &mut rounded[0].shape {
+            r.corner_radius = egui::CornerRadius::same(4);
+        }
+        assert_eq!(exact(&rounded, 1.0, [800, 600], 1.0), None);
+        let see_through = fill.gamma_multiply(0.6);
+        let faded = vec![shape([0.0, 0.0, 300.0, 445.0], see_through)];
+        assert_eq!(
+            exact_background(&faded, see_through, 1.0, [800, 600], 1.0),
+            None
+        );
+        let under = vec![shapes[1].clone(), shapes[0].clone()];
+        assert_eq!(exact(&under, 1.0, [800, 600], 1.0), None);
     }
 
     #[test]
