@@ -13,7 +13,7 @@ use farol_core::{BlendMode, EntityId, LightKind, Projection, ShadowSettings, Wor
 
 /// The panel's view of a world: the values its widgets show, in the order
 /// they show them.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub(crate) struct View {
     pub ambient: Vec3,
     pub lights: Vec<LightView>,
@@ -77,22 +77,6 @@ pub(crate) struct SkinnedView {
     pub frame: f32,
     pub last_frame: u32,
     pub fps: f32,
-}
-
-impl Default for View {
-    fn default() -> Self {
-        Self {
-            ambient: Vec3::ZERO,
-            lights: Vec::new(),
-            materials: Vec::new(),
-            camera: None,
-            emitters: Vec::new(),
-            skybox: None,
-            shadows: false,
-            shadow: ShadowSettings::default(),
-            skinned: Vec::new(),
-        }
-    }
 }
 
 /// An element that carries an entity's name.

@@ -313,13 +313,7 @@ fn background(
     let within = egui::Rect::from_min_size(egui::pos2(x, y), egui::vec2(w, h));
     let behind = shapes.iter().position(|s| match &s.shape {
         egui::Shape::Rect(r) => {
-            r.fill == fill
-                && r.stroke.is_empty()
-                && r.blur_width == 0.0
-                && r.angle == 0.0
-                && r.brush.is_none()
-                && r.rect.contains_rect(within)
-                && s.clip_rect.contains_rect(within)
+            plain(r, fill) && r.rect.contains_rect(within) && s.clip_rect.contains_rect(within)
         }
         _ => false,
     })?;
@@ -331,6 +325,16 @@ fn background(
             .filter(|r| area(*r) > 0)
             .collect(),
     )
+}
+
+/// Whether `r` paints `fill` alone over its rectangle: unstroked, unblurred,
+/// unrotated, one colour.
+fn plain(r: &egui::epaint::RectShape, fill: egui::Color32) -> bool {
+    r.fill == fill
+        && r.stroke.is_empty()
+        && r.blur_width == 0.0
+        && r.angle == 0.0
+        && r.brush.is_none()
 }
 
 /// The panel's pixels, when its background is exactly where it paints: a
@@ -355,29 +359,20 @@ fn exact_background(
         return None;
     };
     let whole = |v: f32| (v * pixels_per_point - (v * pixels_per_point).round()).abs() < 1e-3;
-    let plain = feathering <= 1.0
+    let exact = feathering <= 1.0
         && fill.is_opaque()
-        && r.fill == fill
-        && r.stroke.is_empty()
-        && r.blur_width == 0.0
-        && r.angle == 0.0
-        && r.brush.is_none()
+        && plain(r, fill)
         && r.corner_radius == egui::CornerRadius::ZERO
         && first.clip_rect.contains_rect(r.rect)
         && [r.rect.min.x, r.rect.min.y, r.rect.max.x, r.rect.max.y]
             .into_iter()
             .all(whole);
-    if !plain {
+    if !exact {
         return None;
     }
     let inside = pixels(r.rect, 0.0, size, pixels_per_point);
-    let holds = |p: PixelRect| {
-        area(p) == 0
-            || (p[0] >= inside[0]
-                && p[1] >= inside[1]
-                && p[0] + p[2] <= inside[0] + inside[2]
-                && p[1] + p[3] <= inside[1] + inside[3])
-    };
+    // (A rectangle that adds nothing to `inside` lies within it.)
+    let holds = |p: PixelRect| area(p) == 0 || union(inside, p) == inside;
     rest.iter()
         .all(|s| holds(shown_pixels(s, size, pixels_per_point)))
         .then_some(inside)
@@ -470,6 +465,34 @@ fn intersection(a: PixelRect, b: PixelRect) -> PixelRect {
         return [0; 4];
     }
     [x0, y0, x1 - x0, y1 - y0]
+}
+
+/// [`blit`] with the window's context drawing `draw` and reading `read`
+/// as its default framebuffer (`from`: the framebuffer read, `None` the
+/// default one), then made current as the window made it, with the
+/// framebuffer bound before bound again.
+///
+/// # Safety
+/// The window's context must be current and its window alive.
+#[cfg(feature = "gl")]
+unsafe fn side_blit(
+    gl: &glow017::Context,
+    side: &farol_gl::SideBuffer,
+    [draw, read]: [Buffer; 2],
+    from: Option<glow017::Framebuffer>,
+    rect: [i32; 4],
+) -> Result<(), farol_gl::GlError> {
+    use glow017::HasContext as _;
+    // SAFETY: as the caller promised.
+    unsafe {
+        let bound = gl.get_parameter_framebuffer(glow017::FRAMEBUFFER_BINDING);
+        let done = side.bind(draw, read).and_then(|()| {
+            blit(gl, from, None, rect);
+            side.bind(Buffer::Window, Buffer::Window)
+        });
+        gl.bind_framebuffer(glow017::FRAMEBUFFER, bound);
+        done
+    }
 }
 
 /// Copies `rect` (GL's rows, from the bottom) of framebuffer `from`'s
@@ -1081,17 +1104,11 @@ impl Overlay {
                 && let Some(side) = &c.side
                 && area(copied) > 0
             {
+                let to_side = [Buffer::Side, Buffer::Window];
+                let rect = from_bottom(copied, size);
                 // SAFETY: the window's context is current, its window alive
-                // (it paints); the window's framebuffer is bound again after.
-                let done = unsafe {
-                    let window = gl.get_parameter_framebuffer(glow017::FRAMEBUFFER_BINDING);
-                    let done = side.bind(Buffer::Side, Buffer::Window).and_then(|()| {
-                        blit(&gl, Some(framebuffer), None, from_bottom(copied, size));
-                        side.bind(Buffer::Window, Buffer::Window)
-                    });
-                    gl.bind_framebuffer(glow017::FRAMEBUFFER, window);
-                    done
-                };
+                // (it paints).
+                let done = unsafe { side_blit(&gl, side, to_side, Some(framebuffer), rect) };
                 if let Err(e) = done {
                     log::warn!("the lab's panel composites with quads: {e}");
                     c.side = None;
@@ -1131,16 +1148,10 @@ impl Overlay {
         if let Some(side) = &c.side
             && area(self.opaque) > 0
         {
+            let rect = from_bottom(self.opaque, size);
             // SAFETY: the window's context is current and its window alive
-            // (it paints); the window's framebuffer is bound again after.
-            let done = unsafe {
-                side.bind(Buffer::Window, Buffer::Side).and_then(|()| {
-                    blit(gl, None, None, from_bottom(self.opaque, size));
-                    side.bind(Buffer::Window, Buffer::Window)
-                })
-            };
-            // SAFETY: the window's framebuffer.
-            unsafe { gl.bind_framebuffer(glow017::FRAMEBUFFER, None) };
+            // (it paints).
+            let done = unsafe { side_blit(gl, side, [Buffer::Window, Buffer::Side], None, rect) };
             match done {
                 Ok(()) => sided = true,
                 Err(e) => {
