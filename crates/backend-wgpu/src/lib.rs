@@ -19,6 +19,10 @@
 //!   together, a world in and an image out:
 //!   `OffscreenRenderer::new(BackendChoice::Vulkan, w, h)?.render(&mut world)?`.
 //! - [`window`]: a winit window surface, preferring a non-sRGB format.
+//! - [`GlBlit`]: on wgpu's GL backend, one `glBlitFramebuffer` between two
+//!   textures of one format (into a surface too, which wgpu cannot copy into)
+//!   and GL's read of a surface (which wgpu cannot copy out of), through
+//!   wgpu-hal's raw objects.
 //!
 //! farol's projections use OpenGL's clip depth (`[-w, w]`); the WGSL vertex
 //! stage maps it to wgpu's `[0, w]` (`z' = (z + w) / 2`), which changes nothing
@@ -27,6 +31,7 @@
 mod clear;
 mod device;
 mod error;
+mod gl_blit;
 mod layout;
 mod offscreen;
 mod program;
@@ -37,11 +42,12 @@ pub mod window;
 
 pub use device::{BackendChoice, Gpu, LostFlag};
 pub use error::WgpuError;
+pub use gl_blit::GlBlit;
 pub use layout::{check_interface, check_uniform_layout};
 pub use offscreen::OffscreenRenderer;
 pub use program::{PipelineStates, WgpuProgram};
 pub use renderer::{ShippedLoader, WgpuRenderer, builtin_file, builtin_source};
-pub use target::OffscreenTarget;
+pub use target::{OffscreenTarget, read_texture};
 pub use texture::load_image;
 /// The wgpu this backend is built on (for code that draws beside it, such as
 /// the lab's panel).

@@ -81,9 +81,10 @@ impl OffscreenTarget {
     }
 }
 
-/// Copies an RGBA8 texture into a buffer with rows padded to 256 bytes, maps
-/// it, and strips the padding.
-pub(crate) fn read_texture(
+/// The `width × height` top-left pixels of an 8-bit, four-channel texture
+/// (one with `COPY_SRC`), as its bytes, top row first: copied into a buffer
+/// with rows padded to 256 bytes, mapped, and the padding stripped.
+pub fn read_texture(
     gpu: &Gpu,
     texture: &wgpu::Texture,
     width: u32,
