@@ -270,10 +270,10 @@ fn time_panel(
     })?;
     let [_, _, w, h] = overlay.redrawn();
     let ([_, _, iw, ih], strips) = overlay.inside();
-    let side = if overlay.side_buffer() {
-        ", from a side buffer"
-    } else {
-        ""
+    let side = match (&*open, overlay.blits()) {
+        (Open::Gl(..), true) => ", from a side buffer",
+        (_, true) => ", one blit",
+        _ => "",
     };
     overlay.lab.set_message(None);
     overlay.lab.set_visible(false);
@@ -500,11 +500,13 @@ impl App {
                         "the opaque panel blends {strips} strip(s) around its inside {inside:?}"
                     ));
                 }
-                // On GL (Mesa's EGL makes pbuffers of the window's config)
-                // the inside is one blit from a side buffer; the check of
-                // the cached panel against egui's triangles comes next.
-                if KINDS[self.kind] == Kind::Gl && !overlay.side_buffer() {
-                    return Err("the GL window's panel has no side buffer".into());
+                // On GL (Mesa makes pbuffers of the window's config) the
+                // inside is one blit from a side buffer, on wgpu's GL one
+                // blit from the image; the check of the cached panel
+                // against egui's triangles comes next.
+                let kind = KINDS[self.kind];
+                if kind != Kind::Wgpu(BackendChoice::Vulkan) && !overlay.blits() {
+                    return Err(format!("the {kind:?} window's panel is not blitted"));
                 }
                 self.shown = Some((shot, overlay.redraws()));
                 overlay.set_cached(false);

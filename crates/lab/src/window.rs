@@ -157,6 +157,10 @@ struct WgpuCache {
     /// The quads' corners ([`corners`]), written when the image is drawn
     /// again.
     quads: wgpu::Buffer,
+    /// On wgpu's GL backend, what copies the inside with one blit
+    /// ([`farol_wgpu::GlBlit`]: Mesa's copy path, where the quads are
+    /// rasterized), into the surface too, which wgpu cannot copy into.
+    blit: Option<farol_wgpu::GlBlit>,
 }
 
 /// The composite's shader: the image's rectangles drawn as quads, each
@@ -804,13 +808,17 @@ impl Overlay {
         [self.runs[0] / 6, self.runs[1] / 6]
     }
 
-    /// Whether the GL composite copies the panel's inside from a side
-    /// buffer of the window's format ([`farol_gl::SideBuffer`], one blit)
-    /// rather than drawing its quads.
-    pub fn side_buffer(&self) -> bool {
+    /// Whether the composite copies the panel's inside with one blit,
+    /// where the quads would be rasterized: on GL from a side buffer of
+    /// the window's format ([`farol_gl::SideBuffer`]), on wgpu's GL
+    /// backend from the panel's image ([`farol_wgpu::GlBlit`]). wgpu's
+    /// Vulkan copies it with a copy command, and tells `false`.
+    pub fn blits(&self) -> bool {
         match &self.painter {
             #[cfg(feature = "gl")]
             Painter::Gl(_, Some(c), _) => c.side.is_some(),
+            #[cfg(feature = "wgpu")]
+            Painter::Wgpu(_, Some(c)) => c.blit.is_some(),
             _ => false,
         }
     }
@@ -1255,7 +1263,7 @@ impl Overlay {
                 &self.primitives,
                 Clear::No,
             );
-            return self.submit_wgpu(gpu, encoder, extra);
+            return self.submit_wgpu(gpu, Some(encoder), extra);
         }
         let format = view.texture().format();
         if cache
@@ -1291,6 +1299,7 @@ impl Overlay {
         };
         // The redraw and the composite: one submission.
         let (mut redrawn, mut extra) = (false, Vec::new());
+        let mut encoded = false;
         if self.redraw != Redraw::No {
             let clear = match self.redraw {
                 Redraw::Part(r) => Clear::Rect(r, &c.clear),
@@ -1299,7 +1308,7 @@ impl Overlay {
             let target = (&c.view, &screen);
             extra = wgpu_pass(renderer, gpu, &mut encoder, target, &self.primitives, clear);
             self.redrawn_now(size);
-            redrawn = true;
+            (redrawn, encoded) = (true, true);
         }
         #[allow(irrefutable_let_patterns)]
         let Painter::Wgpu(_, Some(c)) = &mut self.painter else {
@@ -1313,32 +1322,17 @@ impl Overlay {
             gpu.queue.write_buffer(&c.quads, 0, bytes);
         }
         let target = view.texture();
-        let copies = target.usage().contains(wgpu::TextureUsages::COPY_DST);
+        let blits = c.blit.is_some();
+        let copies = blits || target.usage().contains(wgpu::TextureUsages::COPY_DST);
         let [x, y, w, h] = self.opaque;
         let inside = w > 0 && h > 0;
         {
             // The inside's tiles copied and filled where the target takes
             // no copies; the strips blended. No pass without a draw.
-            let [copied, filled, strips] = self.runs;
-            let drawn = |n: u32| if copies { 0 } else { n };
-            let runs = [
-                (&c.copy, 0, drawn(copied)),
-                (&c.fill, copied, drawn(filled)),
-                (&c.over, copied + filled, strips),
-            ];
-            if runs.iter().any(|r| r.2 > 0) {
-                let label = "farol lab panel image";
-                let mut pass = color_pass(&mut encoder, view, wgpu::LoadOp::Load, label);
-                pass.set_bind_group(0, &c.group, &[]);
-                pass.set_vertex_buffer(0, c.quads.slice(..));
-                for (pipeline, first, count) in runs {
-                    if count > 0 {
-                        pass.set_pipeline(pipeline);
-                        pass.draw(first..first + count, 0..1);
-                    }
-                }
-            }
-            if copies && inside {
+            let tiles = !copies;
+            let drew = composite_pass(c, &mut encoder, view, self.runs, [tiles, tiles, true]);
+            encoded |= drew || (copies && inside && !blits);
+            if copies && inside && !blits {
                 // The inside, opaque: copied.
                 encoder.copy_texture_to_texture(
                     wgpu::TexelCopyTextureInfo {
@@ -1361,20 +1355,40 @@ impl Overlay {
                 );
             }
         }
-        self.submit_wgpu(gpu, encoder, extra);
+        // Nothing encoded (a still panel blitted): no submission, which
+        // costs wgpu's GL backend 0.2–0.7 ms (BENCHMARKS.md).
+        let encoded = encoded || !self.textures.is_empty();
+        self.submit_wgpu(gpu, encoded.then_some(encoder), extra);
+        #[allow(irrefutable_let_patterns)]
+        let Painter::Wgpu(_, Some(c)) = &mut self.painter else {
+            return;
+        };
+        if let Some(blit) = c.blit.as_ref().filter(|_| inside) {
+            // The inside, opaque: one blit, after what drew the image and
+            // the frame, before the frame is presented.
+            if let Err(e) = blit.copy(c.view.texture(), target, self.opaque) {
+                log::warn!("the lab's panel composites with quads (no blit: {e})");
+                c.blit = None;
+                let mut encoder = gpu.device.create_command_encoder(&Default::default());
+                let _ = composite_pass(c, &mut encoder, view, self.runs, [true, true, false]);
+                gpu.queue.submit(std::iter::once(encoder.finish()));
+            }
+        }
     }
 
-    /// Submits the panel's commands (after `extra`, egui's callbacks'), and
-    /// frees the textures egui let go of.
+    /// Submits the panel's commands (after `extra`, egui's callbacks'), if
+    /// there are any, and frees the textures egui let go of.
     #[cfg(feature = "wgpu")]
     fn submit_wgpu(
         &mut self,
         gpu: &farol_wgpu::Gpu,
-        encoder: wgpu::CommandEncoder,
+        encoder: Option<wgpu::CommandEncoder>,
         extra: Vec<wgpu::CommandBuffer>,
     ) {
-        gpu.queue
-            .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
+        if encoder.is_some() || !extra.is_empty() {
+            let last = encoder.map(wgpu::CommandEncoder::finish);
+            gpu.queue.submit(extra.into_iter().chain(last));
+        }
         #[allow(irrefutable_let_patterns)]
         if let Painter::Wgpu(renderer, _) = &mut self.painter {
             for id in &self.textures.free {
@@ -1383,6 +1397,36 @@ impl Overlay {
         }
         self.textures.clear();
     }
+}
+
+/// The composite's pass into `view`, if it draws: the runs of quads
+/// `drawn` says of the inside's copied tiles, its filled tiles and the
+/// strips, `runs` counting each one's corners ([`Overlay::quads`]' order).
+/// Whether it drew.
+#[cfg(feature = "wgpu")]
+fn composite_pass(
+    c: &WgpuCache,
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    runs: [u32; 3],
+    drawn: [bool; 3],
+) -> bool {
+    if !runs.iter().zip(drawn).any(|(&n, d)| d && n > 0) {
+        return false;
+    }
+    let label = "farol lab panel image";
+    let mut pass = color_pass(encoder, view, wgpu::LoadOp::Load, label);
+    pass.set_bind_group(0, &c.group, &[]);
+    pass.set_vertex_buffer(0, c.quads.slice(..));
+    let mut first = 0;
+    for ((pipeline, count), d) in [&c.copy, &c.fill, &c.over].into_iter().zip(runs).zip(drawn) {
+        if d && count > 0 {
+            pass.set_pipeline(pipeline);
+            pass.draw(first..first + count, 0..1);
+        }
+        first += count;
+    }
+    true
 }
 
 /// A render pass into `view` alone (no depth), `load` saying what it
@@ -1582,6 +1626,7 @@ fn composite(
         group,
         quads: quads_buffer(gpu, 0),
         view: image,
+        blit: farol_wgpu::GlBlit::new(d),
     }
 }
 
