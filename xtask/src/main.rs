@@ -2,7 +2,8 @@
 //!
 //! - `cargo xtask test`: system packages, then `cargo fmt --check`, clippy with
 //!   `-D warnings` (also on `farol` built with one backend or none, and on the
-//!   fuzz targets, which are also built on stable), the whole test suite, and
+//!   fuzz targets, which are also built on stable), the API docs with no
+//!   warning (`cargo doc`, `RUSTDOCFLAGS=-D warnings`), the whole test suite, and
 //!   60-s fuzz smokes where a nightly toolchain exists (else a `SKIPPED` line,
 //!   counted in the closing summary).
 //! - `cargo xtask demo`: system packages, then the demo.
@@ -37,7 +38,7 @@ fn main() -> ExitCode {
             eprintln!(
                 "usage: cargo xtask <command>\n\n\
                  commands:\n  \
-                 test      install what the tests need, then fmt --check, clippy -D warnings, all tests\n  \
+                 test      install what the tests need, then fmt --check, clippy -D warnings, docs, all tests\n  \
                  demo      install what the demo needs, then run `farol demo` (extra arguments pass through)\n  \
                  packages  install (or print the command for) the system packages only\n  \
                  bunny     re-make data/bunny.msh.xml from the npm package `bunny` (needs npm and the network)\n  \
@@ -100,10 +101,17 @@ fn bench_three_d(counts: &[String]) -> Result {
 }
 
 fn run(program: &str, args: &[&str]) -> Result {
-    eprintln!("xtask: running {program} {}", args.join(" "));
+    run_with(program, args, &[])
+}
+
+/// [`run`], with `vars` set in the program's environment too.
+fn run_with(program: &str, args: &[&str], vars: &[(&str, &str)]) -> Result {
+    let shown: String = vars.iter().map(|(k, v)| format!("{k}={v:?} ")).collect();
+    eprintln!("xtask: running {shown}{program} {}", args.join(" "));
     let status = Command::new(program)
         .args(args)
         .env("NODEVICE_SELECT", "1")
+        .envs(vars.iter().copied())
         .status()
         .map_err(|e| format!("cannot start {program}: {e}"))?;
     if status.success() {
@@ -209,6 +217,7 @@ fn test(extra: &[String]) -> Result {
         ],
     )?;
     backend_features()?;
+    docs()?;
     fuzz_compiles()?;
     let mut args = vec!["test", "--workspace"];
     args.extend(extra.iter().map(String::as_str));
@@ -219,7 +228,8 @@ fn test(extra: &[String]) -> Result {
     }
     eprintln!(
         "xtask: every check passed: fmt, clippy (workspace, farol with gl / wgpu / neither, fuzz \
-         targets), the fuzz targets built on stable, the test suite, fuzz smokes; {} skipped{}",
+         targets), the docs with no warning, the fuzz targets built on stable, the test suite, \
+         fuzz smokes; {} skipped{}",
         skipped.len(),
         if skipped.is_empty() {
             String::new()
@@ -228,6 +238,16 @@ fn test(extra: &[String]) -> Result {
         }
     );
     Ok(())
+}
+
+/// The API docs as `cargo doc` builds them, every warning an error (a
+/// broken intra-doc link fails): the workspace's, and the lab's without its
+/// window features, whose links must not name the windows' items then.
+fn docs() -> Result {
+    let cargo = cargo();
+    let deny = [("RUSTDOCFLAGS", "-D warnings")];
+    run_with(&cargo, &["doc", "--workspace", "--no-deps"], &deny)?;
+    run_with(&cargo, &["doc", "-p", "farol-lab", "--no-deps"], &deny)
 }
 
 /// The fuzz targets (`fuzz/`, a workspace of its own) on the stable

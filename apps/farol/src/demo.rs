@@ -103,7 +103,8 @@ pub fn demo_world(
 }
 
 /// The practice's scene file and its text as the options change it (what
-/// [`demo_world`] builds, and what the lab's "save scene" writes back).
+/// the demo's world is built from, and what the lab's "save scene" writes
+/// back).
 pub fn demo_scene(
     practice: Practice,
     options: &DemoOptions<'_>,

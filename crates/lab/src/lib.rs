@@ -32,7 +32,8 @@ pub const FRAME_HISTORY: usize = 300;
 /// How often the frame-time plot and its line are drawn again, in
 /// milliseconds of recorded frames: between two, the panel's image stays
 /// the same, so the window keeps painting it from its cache
-/// ([`window::Overlay`]) instead of egui's every triangle.
+#[cfg_attr(any(feature = "gl", feature = "wgpu"), doc = "([`window::Overlay`])")]
+/// instead of egui's every triangle.
 pub const PLOT_REFRESH_MS: f32 = 250.0;
 
 /// The last [`FRAME_HISTORY`] frame times, in milliseconds: a ring, so a
@@ -364,8 +365,12 @@ impl Lab {
     /// own lines (its message, save button, plot) changed since. egui's
     /// input and animations aside, a panel that is not stale shows the
     /// same shapes, so a window need not run egui for it
-    /// ([`window::Overlay::run`]). Reads `world`'s values into vectors
-    /// kept from the last frame: no allocation in a steady frame.
+    #[cfg_attr(
+        any(feature = "gl", feature = "wgpu"),
+        doc = "([`window::Overlay::run`])."
+    )]
+    /// Reads `world`'s values into vectors kept from the last frame: no
+    /// allocation in a steady frame.
     pub fn stale(&mut self, world: &World) -> bool {
         self.view.read(world);
         self.revision != self.shown_revision || self.view != self.shown
