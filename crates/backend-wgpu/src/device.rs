@@ -182,16 +182,13 @@ impl Gpu {
 fn seamless_cube_maps(device: &wgpu::Device) {
     use glow017::HasContext;
     const TEXTURE_CUBE_MAP_SEAMLESS: u32 = 0x884F;
-    // SAFETY: wgpu's own GL context, locked (made current) for the call;
-    // one enable, which no state wgpu tracks depends on.
-    unsafe {
-        if let Some(hal) = device.as_hal::<wgpu::hal::api::Gles>() {
-            let gl = hal.context().lock();
-            gl.enable(TEXTURE_CUBE_MAP_SEAMLESS);
-            let error = gl.get_error();
-            if error != 0 {
-                log::debug!("wgpu-gl: no seamless cube maps (GL error {error:#x})");
-            }
+    // SAFETY: wgpu's own GL context, current for the call; one enable,
+    // which no state wgpu tracks depends on.
+    crate::gl_blit::on_context(device, |gl| unsafe {
+        gl.enable(TEXTURE_CUBE_MAP_SEAMLESS);
+        let error = gl.get_error();
+        if error != 0 {
+            log::debug!("wgpu-gl: no seamless cube maps (GL error {error:#x})");
         }
-    }
+    });
 }

@@ -120,11 +120,10 @@ impl GlBlit {
         // texture stays held.
         self.on_context(|gl| unsafe {
             let (read, draw) = (glow017::READ_FRAMEBUFFER, glow017::DRAW_FRAMEBUFFER);
-            gl.bind_framebuffer(read, Some(self.read));
-            attach(gl, read, Some(source));
-            gl.bind_framebuffer(draw, Some(self.draw));
-            attach(gl, draw, Some(target));
-            let complete = [read, draw].map(|b| gl.check_framebuffer_status(b));
+            let complete = [
+                bind(gl, read, self.read, source),
+                bind(gl, draw, self.draw, target),
+            ];
             let result = if complete.iter().all(|&s| s == glow017::FRAMEBUFFER_COMPLETE) {
                 clear_errors(gl);
                 gl.disable(glow017::SCISSOR_TEST);
@@ -173,9 +172,7 @@ impl GlBlit {
         // (alignment 1), into a buffer of that size.
         self.on_context(|gl| unsafe {
             let read = glow017::READ_FRAMEBUFFER;
-            gl.bind_framebuffer(read, Some(self.read));
-            attach(gl, read, Some(source));
-            let result = match gl.check_framebuffer_status(read) {
+            let result = match bind(gl, read, self.read, source) {
                 glow017::FRAMEBUFFER_COMPLETE => {
                     clear_errors(gl);
                     // Packed rows into memory; wgpu's own packing (it sets
@@ -223,12 +220,34 @@ impl GlBlit {
 
 /// Runs `f` on `device`'s GL context, locked (made current) for it: `None`
 /// where the device is not on wgpu's GL backend.
-fn on_context<R>(device: &wgpu::Device, f: impl FnOnce(&glow017::Context) -> R) -> Option<R> {
+pub(crate) fn on_context<R>(
+    device: &wgpu::Device,
+    f: impl FnOnce(&glow017::Context) -> R,
+) -> Option<R> {
     // SAFETY: the raw device is only used for its context, which the lock
     // makes current on this thread for `f` alone.
     let hal = unsafe { device.as_hal::<wgpu::hal::api::Gles>() }?;
     let gl = hal.context().lock();
     Some(f(&gl))
+}
+
+/// Binds `framebuffer` to `binding` with `a` as its colour: its status
+/// (`FRAMEBUFFER_COMPLETE` when it can be used).
+///
+/// # Safety
+/// `gl`'s context must be current, `framebuffer` and `a` its objects.
+unsafe fn bind(
+    gl: &glow017::Context,
+    binding: u32,
+    framebuffer: glow017::Framebuffer,
+    a: Attachment,
+) -> u32 {
+    // SAFETY: as the caller promised.
+    unsafe {
+        gl.bind_framebuffer(binding, Some(framebuffer));
+        attach(gl, binding, Some(a));
+        gl.check_framebuffer_status(binding)
+    }
 }
 
 /// Attaches `a` (or nothing: what was attached let go) as the colour of the

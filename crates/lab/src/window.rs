@@ -1322,17 +1322,19 @@ impl Overlay {
             gpu.queue.write_buffer(&c.quads, 0, bytes);
         }
         let target = view.texture();
+        // The inside: blitted after the submission (wgpu's GL), copied by
+        // a command where the target takes copies, else drawn as tiles.
         let blits = c.blit.is_some();
-        let copies = blits || target.usage().contains(wgpu::TextureUsages::COPY_DST);
+        let commands = !blits && target.usage().contains(wgpu::TextureUsages::COPY_DST);
         let [x, y, w, h] = self.opaque;
         let inside = w > 0 && h > 0;
         {
-            // The inside's tiles copied and filled where the target takes
-            // no copies; the strips blended. No pass without a draw.
-            let tiles = !copies;
+            // The strips blended. No pass without a draw.
+            let tiles = !blits && !commands;
             let drew = composite_pass(c, &mut encoder, view, self.runs, [tiles, tiles, true]);
-            encoded |= drew || (copies && inside && !blits);
-            if copies && inside && !blits {
+            let copied = commands && inside;
+            encoded |= drew || copied;
+            if copied {
                 // The inside, opaque: copied.
                 encoder.copy_texture_to_texture(
                     wgpu::TexelCopyTextureInfo {
