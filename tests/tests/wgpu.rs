@@ -10,8 +10,7 @@ use std::path::{Path, PathBuf};
 use farol_conformance::compare::assert_matches_formula;
 use farol_conformance::scenes::{self, Scene};
 use farol_wgpu::{
-    BackendChoice, GlBlit, Gpu, OffscreenTarget, WgpuError, WgpuRenderer, check_uniform_layout,
-    read_texture, wgpu,
+    BackendChoice, Gpu, OffscreenTarget, WgpuError, WgpuRenderer, check_uniform_layout,
 };
 
 const BACKENDS: [(BackendChoice, &str); 2] = [
@@ -129,91 +128,4 @@ fn missing_texture_is_a_typed_error_naming_the_path() {
         }
         other => panic!("expected a texture error, got {other:?}"),
     }
-}
-
-/// A `w × h` texture of `format` that draws, copies and takes writes,
-/// holding `pixel(x, y)` (RGBA bytes) everywhere.
-fn filled(
-    gpu: &Gpu,
-    format: wgpu::TextureFormat,
-    (w, h): (u32, u32),
-    pixel: impl Fn(u32, u32) -> [u8; 4],
-) -> wgpu::Texture {
-    let size = wgpu::Extent3d {
-        width: w,
-        height: h,
-        depth_or_array_layers: 1,
-    };
-    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("blit test"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    });
-    let bytes: Vec<u8> = (0..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .flat_map(|(x, y)| pixel(x, y))
-        .collect();
-    gpu.queue.write_texture(
-        texture.as_image_copy(),
-        &bytes,
-        wgpu::TexelCopyBufferLayout {
-            offset: 0,
-            bytes_per_row: Some(4 * w),
-            rows_per_image: Some(h),
-        },
-        size,
-    );
-    texture
-}
-
-/// wgpu-GL's blit (`GlBlit`: how the lab's panel is copied into a GL
-/// surface, which wgpu cannot copy into): a rectangle of one texture
-/// copied to the same pixels of another exactly, not flipped, nothing
-/// else touched; GL's read the same bytes as wgpu's copy out, top row
-/// first; refused: two formats, a rectangle past the edge. No blit on
-/// Vulkan.
-#[test]
-fn the_gl_blit_copies_a_rectangle_exactly_and_reads_as_wgpu_copies() {
-    let vulkan = Gpu::headless(BackendChoice::Vulkan).unwrap();
-    assert!(GlBlit::new(&vulkan.device).is_none());
-    let gpu = Gpu::headless(BackendChoice::Gl).unwrap();
-    let blit = GlBlit::new(&gpu.device).expect("a blit on wgpu's GL backend");
-    let (w, h) = (37, 23);
-    // Every pixel different, and no symmetry a flip would keep.
-    let pattern = |x: u32, y: u32| [(x * 7) as u8, (y * 11) as u8, (x ^ y) as u8 + 1, 200];
-    let rgba = wgpu::TextureFormat::Rgba8Unorm;
-    let from = filled(&gpu, rgba, (w, h), pattern);
-    let to = filled(&gpu, rgba, (w, h), |_, _| [9, 8, 7, 6]);
-    gpu.queue.submit([]); // the writes, before GL's own calls
-    let rect = [5, 3, 20, 12];
-    blit.copy(&from, &to, rect).unwrap();
-    let got = read_texture(&gpu, &to, w, h).unwrap();
-    let [x0, y0, rw, rh] = rect;
-    for (x, y, p) in got.enumerate_pixels() {
-        let inside = (x0..x0 + rw).contains(&x) && (y0..y0 + rh).contains(&y);
-        let want = if inside { pattern(x, y) } else { [9, 8, 7, 6] };
-        assert_eq!(p.0, want, "pixel ({x}, {y}), inside the blit: {inside}");
-    }
-    // GL's read of a texture: wgpu's copy out, byte for byte.
-    let read = blit.read(&from).unwrap();
-    assert!(read == read_texture(&gpu, &from, w, h).unwrap().into_raw());
-    // Refused, each saying why.
-    let bgra = filled(&gpu, wgpu::TextureFormat::Bgra8Unorm, (w, h), pattern);
-    let e = blit.copy(&from, &bgra, rect).unwrap_err();
-    assert!(e.contains("Bgra8Unorm"), "{e}");
-    let e = blit.copy(&from, &to, [30, 0, 8, 1]).unwrap_err();
-    assert!(e.contains("[30, 0, 8, 1]"), "{e}");
-    let e = blit.copy(&from, &to, [1, 0, u32::MAX, 1]).unwrap_err();
-    assert!(e.contains("4294967295"), "{e}");
-    let r8 = filled(&gpu, wgpu::TextureFormat::R8Unorm, (4, 1), |_, _| [0; 4]);
-    assert!(blit.read(&r8).unwrap_err().contains("R8Unorm"));
-    assert_eq!(gpu.take_errors(), Vec::<String>::new());
 }

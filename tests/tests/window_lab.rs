@@ -1,14 +1,11 @@
-//! The lab's panel in a window, on GL, wgpu-Vulkan and wgpu-GL: showing it
-//! changes the window's pixels, hiding it gives back the frame exactly, an
-//! edit made through the panel's model (a light's colour) changes the frame
-//! as the reference renders the edited world, a hidden panel's frame is
-//! the frame without a panel at all, an unchanged panel is painted from its
-//! cached image (the same pixels, not drawn again, egui not run) and a
-//! changed one drawn again once (egui run for it), a changed line drawn
-//! again in part (its own pixels), the cached panel the same as egui's
-//! triangles painted straight (opaque, and see-through: every pixel
-//! blended), and a shader reloaded in the window (hot reload) draws the
-//! next frame, a broken one refused.
+//! The lab's panel in a window, on GL, wgpu-Vulkan and wgpu-GL, painted by
+//! egui_glow and egui-wgpu: showing it changes the window's pixels, an
+//! unchanged panel runs no egui and paints the same pixels, a changed one
+//! runs egui and paints others, the panel's pixels agree across the three
+//! backends, hiding it gives back the frame exactly, an edit made through
+//! the panel's model (a light's colour) changes the frame as the reference
+//! renders the edited world, and a shader reloaded in the window (hot
+//! reload) draws the next frame, a broken one refused.
 //!
 //! Without a display it re-runs itself under `xvfb-run -a`. It has its own
 //! `main` (no test harness) because winit wants its event loop on the main
@@ -92,15 +89,15 @@ struct App {
     frames: u32,
     /// The frame before the panel was shown.
     before: Option<image::RgbaImage>,
-    /// The last frame read with the panel, and the panel's redraws then.
-    shown: Option<(image::RgbaImage, u64)>,
-    /// Frames the panel was still drawn again, or egui run, while unchanged
-    /// (egui's animations), before the cache check.
+    /// The last frame read with the panel.
+    shown: Option<image::RgbaImage>,
+    /// Frames egui still ran while the panel was unchanged (egui's
+    /// animations), before the unchanged check.
     settling: u32,
+    /// The first backend's frame with the panel, and its name.
+    panel: Option<(String, image::RgbaImage)>,
     /// egui's runs at the last frame read with the panel.
     runs: u64,
-    /// egui's style while the panel is made see-through.
-    style: Option<Arc<egui::Style>>,
     outcome: Option<Result<(), String>>,
 }
 
@@ -159,6 +156,13 @@ fn frame(
         }
     }
 }
+
+/// How far, per channel, any pixel of a backend's frame with the panel may
+/// be from the first backend's: egui_glow and egui-wgpu blend egui's
+/// triangles in their own shaders, and the world under the panel is drawn
+/// within the conformance tests' 2/255 of the formula on each (measured:
+/// max 1/255 between wgpu-Vulkan and wgpu-GL, 0 between GL and wgpu-GL).
+const PANEL_ACROSS_BACKENDS: u8 = 2;
 
 /// The timing's pairs of blocks, and frames a block (its first two not
 /// kept).
@@ -220,27 +224,27 @@ fn paired(
 }
 
 /// `FAROL_LAB_TIMING=1`: what the panel costs a frame, unchanged (egui not
-/// run), unchanged with egui run every frame, and with a line of it
-/// changing every frame ([`paired`]), and egui's CPU side alone; prints
-/// them (BENCHMARKS.md, "The lab's panel"). A measurement, not a check: it
-/// asserts nothing.
+/// run, its last triangles painted), unchanged with egui run every frame,
+/// and with a line of it changing every frame ([`paired`]), and egui's CPU
+/// side alone; prints them (BENCHMARKS.md, "The lab's panel"). A
+/// measurement, not a check: it asserts nothing.
 fn time_panel(
     name: &str,
     open: &mut Open,
     overlay: &mut Overlay,
     world: &mut World,
 ) -> Result<(), String> {
-    let (redraws, egui) = (overlay.redraws(), overlay.egui_runs());
+    let egui = overlay.egui_runs();
     let (still, with) = paired(open, overlay, world, &mut |_, _| {})?;
-    let (redraws, egui) = (overlay.redraws() - redraws, overlay.egui_runs() - egui);
+    let egui = overlay.egui_runs() - egui;
     // The same, egui made to run on every frame (its context handed out),
-    // as before the panel ran it only when stale: what skipping it saves.
+    // as if the panel did not skip it when nothing changed.
     let (forced, _) = paired(open, overlay, world, &mut |o, _| {
         o.context();
     })?;
-    // The panel's CPU side alone: egui's layout and the shapes compared
-    // (egui made to run: its context handed out), and a run with nothing
-    // new (the world's shown values read and compared).
+    // The panel's CPU side alone: egui's layout and tessellation (egui made
+    // to run: its context handed out), and a run with nothing new (the
+    // world's shown values read and compared).
     overlay.lab.set_visible(true);
     let [mut cpu, mut idle] = [Vec::new(), Vec::new()];
     for i in 0..60 {
@@ -268,19 +272,12 @@ fn time_panel(
     let (changing, _) = paired(open, overlay, world, &mut |o, i| {
         o.lab.set_message(Some(format!("frame {i}")))
     })?;
-    let [_, _, w, h] = overlay.redrawn();
-    let ([_, _, iw, ih], strips) = overlay.inside();
-    let side = match (&*open, overlay.blits()) {
-        (Open::Gl(..), true) => ", from a side buffer",
-        (_, true) => ", one blit",
-        _ => "",
-    };
     overlay.lab.set_message(None);
     overlay.lab.set_visible(false);
     let size = open.window().inner_size();
     let ms = |q: [f64; 3]| format!("{:.2} ms (quartiles {:.2}, {:.2})", q[0], q[1], q[2]);
     println!(
-        "window_lab: {name}: {}x{}: the panel ({iw}×{ih} inside{side}, {strips} strip(s)) {} a frame (frames with it {with:.2} ms, egui run {egui} times; with egui run every frame {}), egui's CPU side {cpu:.2} ms when it runs ({idle}), its image drawn again {redraws} times; changing every frame ({w}×{h} pixels drawn again): {}",
+        "window_lab: {name}: {}x{}: the still panel {} a frame (frames with it {with:.2} ms, egui run {egui} times); with egui run every frame {}; egui's CPU side {cpu:.2} ms when it runs ({idle}); a line changing every frame: {}",
         size.width,
         size.height,
         ms(still),
@@ -398,26 +395,24 @@ impl App {
                     shot.save(&path).map_err(|e| e.to_string())?;
                     println!("window_lab: wrote {path}");
                 }
-                self.shown = Some((shot, overlay.redraws()));
+                self.shown = Some(shot);
                 self.runs = overlay.egui_runs();
             }
-            // The panel unchanged: painted from its cached image, the same
-            // pixels, not drawn again, and egui not run; then a changed
-            // line in it. (While egui still animates, a scroll bar fading
-            // in, it runs and the image is drawn again: this step waits
-            // for a frame without.)
+            // The panel unchanged: egui not run, the same pixels painted;
+            // then a changed line in it. (While egui still animates, a
+            // scroll bar fading in, it runs: this step waits for a frame
+            // without.)
             6 => {
-                let (first, redraws) = self.shown.take().ok_or("no frame with the panel")?;
-                if overlay.redraws() != redraws || overlay.egui_runs() != self.runs {
+                let first = self.shown.take().ok_or("no frame with the panel")?;
+                if overlay.egui_runs() != self.runs {
                     self.settling += 1;
                     if self.settling > 60 {
                         return Err(format!(
-                            "on each of 60 unchanged frames the panel was drawn again ({}) or egui run ({})",
-                            overlay.redraws() - redraws,
+                            "on each of 60 unchanged frames egui ran ({} runs)",
                             overlay.egui_runs() - self.runs
                         ));
                     }
-                    self.shown = Some((shot, overlay.redraws()));
+                    self.shown = Some(shot);
                     self.runs = overlay.egui_runs();
                     self.frames -= 1;
                     return Ok(false);
@@ -427,129 +422,45 @@ impl App {
                     return Err(format!("the unchanged panel was painted differently: {d}"));
                 }
                 println!(
-                    "window_lab: {name}: the unchanged panel painted from its image, egui not run ({} frame(s) of egui settling first, {} run(s) in all)",
+                    "window_lab: {name}: the unchanged panel painted again, egui not run ({} frame(s) of egui settling first, {} run(s) in all)",
                     self.settling,
                     overlay.egui_runs()
                 );
-                self.shown = Some((shot, redraws));
-                overlay
-                    .lab
-                    .set_message(Some("the cache is drawn again".into()));
+                // The panel as this backend paints it, against the others'.
+                if let Some((first_name, first)) = &self.panel {
+                    let d = compare::images(first, &shot, PANEL_ACROSS_BACKENDS);
+                    println!(
+                        "window_lab: {name}: the frame with the panel against {first_name}'s: {d}"
+                    );
+                    if d.beyond != 0 {
+                        return Err(format!(
+                            "the frame with the panel is not {first_name}'s within {PANEL_ACROSS_BACKENDS}/255: {d}"
+                        ));
+                    }
+                } else {
+                    self.panel = Some((name.clone(), shot.clone()));
+                }
+                self.shown = Some(shot);
+                overlay.lab.set_message(Some("a new line".into()));
             }
             7 => {
-                let (first, redraws) = self.shown.take().ok_or("no frame with the panel")?;
+                let first = self.shown.take().ok_or("no frame with the panel")?;
                 let d = compare::images(&first, &shot, 0);
                 println!(
-                    "window_lab: {name}: a changed panel: its image drawn again {} time(s), {} pixels changed",
-                    overlay.redraws() - redraws,
+                    "window_lab: {name}: a changed panel: {} pixels changed",
                     d.beyond
                 );
-                if overlay.redraws() != redraws + 1 || d.beyond == 0 {
-                    return Err(format!(
-                        "the changed panel was drawn again {} times, {d}",
-                        overlay.redraws() - redraws
-                    ));
+                if d.beyond == 0 {
+                    return Err(format!("the changed panel painted the same pixels: {d}"));
                 }
                 // A new message makes the panel stale: egui ran for it.
                 if overlay.egui_runs() == self.runs {
                     return Err("egui did not run for the panel's new message".into());
                 }
-                // The same line, other words: drawn again in part.
-                self.shown = Some((shot, overlay.redraws()));
-                overlay
-                    .lab
-                    .set_message(Some("the cache is drawn in part".into()));
+                overlay.lab.set_message(None);
+                overlay.lab.set_visible(false);
             }
             8 => {
-                let (first, redraws) = self.shown.take().ok_or("no frame with the panel")?;
-                let [x, y, w, h] = overlay.redrawn();
-                let changed = compare::images(&first, &shot, 0).beyond;
-                println!(
-                    "window_lab: {name}: a changed line: {} pixels drawn again ({w}×{h} at {x}, {y}), {changed} changed",
-                    w * h
-                );
-                if overlay.redraws() != redraws + 1 || changed == 0 {
-                    return Err(format!(
-                        "the changed line was drawn again {} times, {changed} pixels changed",
-                        overlay.redraws() - redraws
-                    ));
-                }
-                let panel = shot.width() * shot.height() * 3 / 8;
-                if w * h * 10 > panel {
-                    return Err(format!(
-                        "a changed line drew {w}×{h} pixels again, over a tenth of the panel's"
-                    ));
-                }
-                // Painted straight (egui's triangles over the frame) next.
-                let [copied, filled] = overlay.tiles();
-                println!(
-                    "window_lab: {name}: the panel's inside: {copied} rectangle(s) copied, {filled} filled"
-                );
-                // The opaque panel's plain background is filled, not copied.
-                if filled == 0 {
-                    return Err("the opaque panel's inside has no filled tile".into());
-                }
-                // Its background (a frame on whole pixels) holds all it
-                // paints: copied, and nothing blended.
-                let (inside, strips) = overlay.inside();
-                println!(
-                    "window_lab: {name}: the opaque panel's inside {inside:?}, {strips} strip(s) blended"
-                );
-                if strips != 0 {
-                    return Err(format!(
-                        "the opaque panel blends {strips} strip(s) around its inside {inside:?}"
-                    ));
-                }
-                // On GL (Mesa makes pbuffers of the window's config) the
-                // inside is one blit from a side buffer, on wgpu's GL one
-                // blit from the image; the check of the cached panel
-                // against egui's triangles comes next.
-                let kind = KINDS[self.kind];
-                if kind != Kind::Wgpu(BackendChoice::Vulkan) && !overlay.blits() {
-                    return Err(format!("the {kind:?} window's panel is not blitted"));
-                }
-                self.shown = Some((shot, overlay.redraws()));
-                overlay.set_cached(false);
-            }
-            // The cached image, drawn in part, against the panel painted
-            // straight; then the same for a see-through panel, every pixel
-            // of it blended (a flipped or shifted image shows there).
-            9 | 11 => {
-                let (cached, _) = self.shown.take().ok_or("no cached frame")?;
-                let d = compare::images(&cached, &shot, 2);
-                println!(
-                    "window_lab: {name}: the cached panel against the panel painted straight: {d}"
-                );
-                if d.beyond != 0 {
-                    return Err(format!(
-                        "the cached panel is not the panel painted straight: {d}"
-                    ));
-                }
-                overlay.set_cached(true);
-                let ctx = overlay.context();
-                if self.frames == 9 {
-                    self.style = Some(ctx.global_style());
-                    ctx.global_style_mut(|s| {
-                        s.visuals.panel_fill = s.visuals.panel_fill.gamma_multiply(0.6)
-                    });
-                } else {
-                    ctx.set_global_style(self.style.take().ok_or("no style kept")?);
-                    overlay.lab.set_message(None);
-                    overlay.lab.set_visible(false);
-                }
-            }
-            10 => {
-                // See-through: no inside to copy, the panel one blended strip.
-                let (inside, strips) = overlay.inside();
-                if inside[2] * inside[3] != 0 || strips != 1 {
-                    return Err(format!(
-                        "the see-through panel copies {inside:?} and blends {strips} strip(s)"
-                    ));
-                }
-                self.shown = Some((shot, 0));
-                overlay.set_cached(false);
-            }
-            12 => {
                 let before = self.before.as_ref().ok_or("no frame before")?;
                 let d = compare::images(before, &shot, 0);
                 if d.beyond != 0 {
@@ -563,7 +474,7 @@ impl App {
                     return Err("the edit found no light".into());
                 }
             }
-            13 => {
+            9 => {
                 let before = self.before.as_ref().ok_or("no frame before")?;
                 let changed = compare::images(before, &shot, 2).beyond;
                 let mut reference = farol_reference::ReferenceRenderer::new(size().0, size().1);
@@ -590,7 +501,7 @@ impl App {
                 reload(open, "color.bgra;")?
                     .map_err(|e| format!("the fixed shader was refused: {e}"))?;
             }
-            14 => {
+            10 => {
                 let edited = self.before.as_ref().ok_or("no edited frame")?;
                 let d = compare::images(&compare::swap_red_blue(edited), &shot, 0);
                 println!("window_lab: {name}: after the reload: {d}");

@@ -1,7 +1,7 @@
 //! A mesh buffer on the GPU: a VAO over a VBO per vertex stream (vertices;
 //! tangents, bone influences and colours where the buffer has them) and an IBO.
 
-use std::rc::Rc;
+use std::sync::Arc;
 
 use farol_core::{Attribute, Buffer, VertexStream};
 use glow::HasContext;
@@ -12,7 +12,7 @@ use crate::error::GlError;
 /// An attribute whose stream the buffer lacks is left disabled (GL then
 /// reads its generic value: `(0, 0, 0, 1)`, white for `vcolor`).
 pub struct GpuBuffer {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     vao: glow::VertexArray,
     vbo: glow::Buffer,
     /// Tangents, bone influences and colours, when the buffer has them.
@@ -39,7 +39,7 @@ impl std::fmt::Debug for GpuBuffer {
 
 impl GpuBuffer {
     /// Uploads a buffer and lays out its attributes.
-    pub fn new(gl: Rc<glow::Context>, buffer: &Buffer) -> Result<Self, GlError> {
+    pub fn new(gl: Arc<glow::Context>, buffer: &Buffer) -> Result<Self, GlError> {
         let index_count = i32::try_from(buffer.indices().len()).map_err(|_| {
             GlError::Gl(format!(
                 "{} indices exceed what one GL draw takes",

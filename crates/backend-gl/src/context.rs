@@ -2,7 +2,6 @@
 
 use std::ffi::CString;
 use std::num::NonZeroU32;
-use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 
 use glow::HasContext;
@@ -89,7 +88,7 @@ impl DebugLog {
 /// (`EGL_EXT_platform_device`), no surface, rendering into FBOs.
 pub struct HeadlessGl {
     /// The GL function table.
-    pub gl: Rc<glow::Context>,
+    pub gl: Arc<glow::Context>,
     /// The driver's debug messages.
     pub debug: DebugLog,
     renderer: String,
@@ -170,7 +169,7 @@ impl HeadlessGl {
         let renderer = unsafe { gl.get_parameter_string(glow::RENDERER) };
         log::info!("headless OpenGL on {renderer}");
         Ok(Self {
-            gl: Rc::new(gl),
+            gl: Arc::new(gl),
             debug,
             renderer,
             reset,

@@ -39,7 +39,7 @@ mod target;
 mod texture;
 pub mod window;
 
-pub use window::{Buffer, GlWindowContext, SideBuffer, SideBuffers};
+pub use window::GlWindowContext;
 
 pub use buffer::GpuBuffer;
 pub use context::{DebugLog, GlMessage, HeadlessGl};

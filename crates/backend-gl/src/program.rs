@@ -1,6 +1,6 @@
 //! A GL program as core's [`Shader`]: locations resolved once at link time.
 
-use std::rc::Rc;
+use std::sync::Arc;
 
 use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
 use farol_core::uniforms::{MAX_LIGHTS, UniformId, UniformType};
@@ -47,7 +47,7 @@ impl ShaderSource {
 /// repeats (lights, ambient, the material of a mesh drawn many times) reach
 /// the driver once.
 pub struct GlProgram {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     program: glow::Program,
     interface: &'static ProgramInterface,
     locations: Vec<Option<glow::UniformLocation>>,
@@ -179,7 +179,7 @@ impl GlProgram {
     /// interface; errors carry the driver's log and the file names, and for
     /// the interface, the member.
     pub fn new(
-        gl: Rc<glow::Context>,
+        gl: Arc<glow::Context>,
         interface: &'static ProgramInterface,
         vertex: &ShaderSource,
         fragment: &ShaderSource,
@@ -189,7 +189,7 @@ impl GlProgram {
 
     /// [`GlProgram::new`] with `extra` `#define` lines after core's.
     fn with_extra_defines(
-        gl: Rc<glow::Context>,
+        gl: Arc<glow::Context>,
         interface: &'static ProgramInterface,
         vertex: &ShaderSource,
         fragment: &ShaderSource,
@@ -350,14 +350,14 @@ impl GlProgram {
     }
 
     /// The lighting program shipped with farol.
-    pub fn lighting(gl: Rc<glow::Context>) -> Result<Self, GlError> {
+    pub fn lighting(gl: Arc<glow::Context>) -> Result<Self, GlError> {
         Self::builtin(gl, farol_core::Builtin::Lighting)
     }
 
     /// A program farol ships, from its sources in `shaders/glsl/`; the
     /// lighting program's variants with `#define FAROL_MAPS 0` or `1`
     /// ([`farol_core::Builtin::maps`]).
-    pub fn builtin(gl: Rc<glow::Context>, program: farol_core::Builtin) -> Result<Self, GlError> {
+    pub fn builtin(gl: Arc<glow::Context>, program: farol_core::Builtin) -> Result<Self, GlError> {
         let (vertex, fragment) = crate::builtin_sources(program);
         Self::builtin_from(gl, program, &vertex, &fragment)
     }
@@ -366,7 +366,7 @@ impl GlProgram {
     /// shader being edited: hot reload), with the defines of its variant,
     /// checked against its interface.
     pub fn builtin_from(
-        gl: Rc<glow::Context>,
+        gl: Arc<glow::Context>,
         program: farol_core::Builtin,
         vertex: &ShaderSource,
         fragment: &ShaderSource,

@@ -1,7 +1,7 @@
 //! Core's [`Device`] over OpenGL.
 
 use std::collections::HashMap;
-use std::rc::Rc;
+use std::sync::Arc;
 
 use farol_core::{
     Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GeometryKey, GpuCache, MAX_TEXTURES,
@@ -22,7 +22,7 @@ use crate::texture::GlTexture;
 /// textures loaded once per path, each freed once nothing alive uses it
 /// ([`GpuCache`]), render targets made once per [`TargetId`].
 pub struct GlRenderer {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     /// One per [`Builtin`], in [`Builtin::ALL`] order.
     builtins: Vec<GlProgram>,
     programs: Vec<GlProgram>,
@@ -100,7 +100,7 @@ impl std::fmt::Debug for GlRenderer {
 
 impl GlRenderer {
     /// A renderer on a current context, with farol's programs compiled.
-    pub fn new(gl: Rc<glow::Context>) -> Result<Self, GlError> {
+    pub fn new(gl: Arc<glow::Context>) -> Result<Self, GlError> {
         let builtins = Builtin::ALL
             .iter()
             .map(|&b| GlProgram::builtin(gl.clone(), b))
@@ -217,7 +217,7 @@ impl GlRenderer {
     }
 
     /// The GL function table.
-    pub fn gl(&self) -> &Rc<glow::Context> {
+    pub fn gl(&self) -> &Arc<glow::Context> {
         &self.gl
     }
 
@@ -708,7 +708,7 @@ impl GlRenderer {
             draw.image(),
             |b| {
                 touched.set(true);
-                GpuBuffer::new(Rc::clone(&self.gl), b)
+                GpuBuffer::new(Arc::clone(&self.gl), b)
             },
             |gpu, b| {
                 touched.set(true);

@@ -1,6 +1,6 @@
 //! Offscreen render targets and readback.
 
-use std::rc::Rc;
+use std::sync::Arc;
 
 use glow::HasContext;
 
@@ -8,7 +8,7 @@ use crate::error::GlError;
 
 /// An FBO with an RGBA8 UNORM colour renderbuffer and a 24-bit depth one.
 pub struct OffscreenTarget {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     fbo: glow::Framebuffer,
     color: glow::Renderbuffer,
     depth: glow::Renderbuffer,
@@ -27,7 +27,7 @@ impl std::fmt::Debug for OffscreenTarget {
 
 impl OffscreenTarget {
     /// A `width × height` target (each at least 1).
-    pub fn new(gl: Rc<glow::Context>, width: u32, height: u32) -> Result<Self, GlError> {
+    pub fn new(gl: Arc<glow::Context>, width: u32, height: u32) -> Result<Self, GlError> {
         let (width, height) = (width.max(1), height.max(1));
         // SAFETY: a current context; objects are created and attached here.
         unsafe {
@@ -145,7 +145,7 @@ impl Drop for OffscreenTarget {
 /// drawn: row 0 at the bottom, so `v = 0` samples the bottom as for an image)
 /// and 32-bit float depth (nearest, no comparison).
 pub struct TextureTarget {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     fbo: glow::Framebuffer,
     color: Option<glow::Texture>,
     depth: Option<glow::Texture>,
@@ -159,7 +159,7 @@ impl std::fmt::Debug for TextureTarget {
 
 impl TextureTarget {
     /// Makes the target `target` describes.
-    pub fn new(gl: Rc<glow::Context>, target: &farol_core::RenderTarget) -> Result<Self, GlError> {
+    pub fn new(gl: Arc<glow::Context>, target: &farol_core::RenderTarget) -> Result<Self, GlError> {
         let (w, h) = (target.width.max(1) as i32, target.height.max(1) as i32);
         // SAFETY: a current context; objects are created and attached here.
         unsafe {

@@ -1,7 +1,7 @@
 //! 2D textures from image files (PNG, JPEG, TGA).
 
 use std::path::Path;
-use std::rc::Rc;
+use std::sync::Arc;
 
 use glow::HasContext;
 
@@ -10,7 +10,7 @@ use crate::error::GlError;
 /// A 2D texture: RGBA8, mipmapped, linear filtering, repeat wrap, the image
 /// flipped vertically on load as the course does (so `v = 0` is the bottom row).
 pub struct GlTexture {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     texture: glow::Texture,
     size: (u32, u32),
 }
@@ -34,13 +34,13 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, GlError> {
 
 impl GlTexture {
     /// Loads an image file; a missing or unreadable file is an error naming it.
-    pub fn load(gl: Rc<glow::Context>, path: &Path) -> Result<Self, GlError> {
+    pub fn load(gl: Arc<glow::Context>, path: &Path) -> Result<Self, GlError> {
         let img = load_image(path)?;
         Self::from_rgba(gl, &img)
     }
 
     /// Uploads RGBA8 pixels, bottom row first.
-    pub fn from_rgba(gl: Rc<glow::Context>, img: &image::RgbaImage) -> Result<Self, GlError> {
+    pub fn from_rgba(gl: Arc<glow::Context>, img: &image::RgbaImage) -> Result<Self, GlError> {
         let (w, h) = img.dimensions();
         // SAFETY: a current context; the data is w × h × 4 bytes.
         unsafe {
@@ -86,7 +86,7 @@ impl GlTexture {
     /// flipped: linear filtering, no mipmaps, clamped to the edge. The
     /// renderer enables seamless filtering across faces.
     pub fn load_cube(
-        gl: Rc<glow::Context>,
+        gl: Arc<glow::Context>,
         faces: &[std::path::PathBuf; 6],
     ) -> Result<Self, GlError> {
         let layers = farol_core::texture::load_cube(faces).map_err(|e| GlError::Texture {
@@ -99,7 +99,7 @@ impl GlTexture {
     /// A cube map from six square images of one size in layer order (+X,
     /// −X, +Y, −Y, +Z, −Z), row 0 at the top of each face.
     pub fn cube_from_layers(
-        gl: Rc<glow::Context>,
+        gl: Arc<glow::Context>,
         layers: &[image::RgbaImage; 6],
     ) -> Result<Self, GlError> {
         let side = layers[0].width();

@@ -2,7 +2,7 @@
 
 use std::ffi::CString;
 use std::num::NonZeroU32;
-use std::rc::Rc;
+use std::sync::Arc;
 
 use glutin::config::{ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
@@ -23,7 +23,7 @@ use crate::reset::ResetWatch;
 /// A window with a current GL 3.3 core context and its surface.
 pub struct GlWindowContext {
     /// The GL function table.
-    pub gl: Rc<glow::Context>,
+    pub gl: Arc<glow::Context>,
     /// The driver's debug messages.
     pub debug: DebugLog,
     surface: Surface<WindowSurface>,
@@ -95,7 +95,7 @@ impl GlWindowContext {
         // SAFETY: the context is current.
         unsafe { crate::context::set_defaults(&gl) };
         Ok(Self {
-            gl: Rc::new(gl),
+            gl: Arc::new(gl),
             debug,
             surface,
             reset,
@@ -108,13 +108,6 @@ impl GlWindowContext {
     /// ([`ResetWatch::NONE`] where the driver gave no robust context).
     pub fn reset_watch(&self) -> ResetWatch {
         self.reset
-    }
-
-    /// The address of GL function `name` in this context's display: the
-    /// loader for a second function table on the same context (the lab's
-    /// panel paints through `egui_glow`, which is on another glow version).
-    pub fn get_proc_address(&self, name: &std::ffi::CStr) -> *const std::ffi::c_void {
-        self.context.display().get_proc_address(name)
     }
 
     /// Follows a window resize; a 0 × 0 (minimized) size is ignored.
@@ -146,180 +139,5 @@ impl GlWindowContext {
         self.surface
             .swap_buffers(&self.context)
             .map_err(|e| GlError::Context(format!("cannot present: {e}")))
-    }
-}
-
-/// `eglMakeCurrent` (display, draw surface, read surface, context) or
-/// `glXMakeContextCurrent` (display, draw drawable, read drawable,
-/// context), with the window's display, context and surface.
-#[derive(Clone, Copy)]
-enum MakeCurrent {
-    Egl(EglMakeCurrent, [Ptr; 3]),
-    Glx(GlxMakeContextCurrent, [Ptr; 2], u64),
-}
-
-type EglMakeCurrent = unsafe extern "system" fn(Ptr, Ptr, Ptr, Ptr) -> u32;
-type GlxMakeContextCurrent = unsafe extern "C" fn(Ptr, u64, u64, Ptr) -> i32;
-type Ptr = *const std::ffi::c_void;
-
-/// What makes [`SideBuffer`]s for one window: its display, config,
-/// context and surface, and the platform's call that makes a context
-/// current with one surface drawn and another read (glutin binds a context
-/// to one kind of surface at a time, a window's or a pbuffer's).
-pub struct SideBuffers {
-    display: glutin::display::Display,
-    config: glutin::config::Config,
-    make_current: MakeCurrent,
-}
-
-/// Which colour buffer of a window and its [`SideBuffer`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Buffer {
-    /// The window's back buffer.
-    Window,
-    /// The side buffer.
-    Side,
-}
-
-/// A colour buffer of a window's own format beside it: a pbuffer of the
-/// window's config. A blit from it into the window (both the default
-/// framebuffer, one read and one drawn: [`SideBuffer::bind`]) copies pixels
-/// as they are, which llvmpipe does as a `memcpy`; a blit or a draw from a
-/// texture into the window is a draw through its rasterizer there (the
-/// window's buffer is a BGRA one Mesa types sRGB, which no texture
-/// matches, and its rows run the other way).
-pub struct SideBuffer {
-    surface: Surface<glutin::surface::PbufferSurface>,
-    size: [u32; 2],
-    make_current: MakeCurrent,
-}
-
-impl GlWindowContext {
-    /// What makes side buffers of this window ([`SideBuffer`]): an error
-    /// where its config makes no pbuffers or its platform is neither EGL
-    /// nor GLX.
-    pub fn side_buffers(&self) -> Result<SideBuffers, GlError> {
-        use glutin::config::{ConfigSurfaceTypes, GetGlConfig};
-        use glutin::context::{AsRawContext, RawContext};
-        use glutin::display::{AsRawDisplay, RawDisplay};
-        use glutin::surface::{AsRawSurface, RawSurface};
-        let no = |why: &str| GlError::Context(format!("no side buffer: {why}"));
-        let config = self.context.config();
-        if !config
-            .config_surface_types()
-            .contains(ConfigSurfaceTypes::PBUFFER)
-        {
-            return Err(no("the window's config makes no pbuffers"));
-        }
-        let display = self.context.display();
-        let address = |name: &std::ffi::CStr| {
-            let f = self.get_proc_address(name);
-            if f.is_null() {
-                Err(no(&format!(
-                    "the platform has no {}",
-                    name.to_string_lossy()
-                )))
-            } else {
-                Ok(f)
-            }
-        };
-        let make_current = match (
-            display.raw_display(),
-            self.context.raw_context(),
-            self.surface.raw_surface(),
-        ) {
-            (RawDisplay::Egl(d), RawContext::Egl(c), RawSurface::Egl(s)) => {
-                let f = address(c"eglMakeCurrent")?;
-                // SAFETY: eglMakeCurrent's address, of its signature.
-                MakeCurrent::Egl(
-                    unsafe { std::mem::transmute::<Ptr, EglMakeCurrent>(f) },
-                    [d, c, s],
-                )
-            }
-            (RawDisplay::Glx(d), RawContext::Glx(c), RawSurface::Glx(s)) => {
-                let f = address(c"glXMakeContextCurrent")?;
-                // SAFETY: glXMakeContextCurrent's address, of its signature.
-                MakeCurrent::Glx(
-                    unsafe { std::mem::transmute::<Ptr, GlxMakeContextCurrent>(f) },
-                    [d, c],
-                    s,
-                )
-            }
-            #[allow(unreachable_patterns)]
-            _ => return Err(no("the window's platform is neither EGL nor GLX")),
-        };
-        Ok(SideBuffers {
-            display,
-            config,
-            make_current,
-        })
-    }
-}
-
-impl SideBuffers {
-    /// A side buffer of `width` × `height` pixels.
-    pub fn make(&self, width: u32, height: u32) -> Result<SideBuffer, GlError> {
-        let attributes =
-            glutin::surface::SurfaceAttributesBuilder::<glutin::surface::PbufferSurface>::new()
-                .build(non_zero(width), non_zero(height));
-        // SAFETY: the config is of this display.
-        let surface = unsafe {
-            self.display
-                .create_pbuffer_surface(&self.config, &attributes)
-        }
-        .map_err(|e| {
-            GlError::Context(format!("no {width}×{height} side buffer (a pbuffer): {e}"))
-        })?;
-        Ok(SideBuffer {
-            surface,
-            size: [width, height],
-            make_current: self.make_current,
-        })
-    }
-}
-
-impl SideBuffer {
-    /// Its size in pixels.
-    pub fn size(&self) -> [u32; 2] {
-        self.size
-    }
-
-    /// Makes the window's context current with `draw` as its default
-    /// framebuffer's draw buffer and `read` as its read buffer;
-    /// `bind(Window, Window)` makes it as the window made it.
-    ///
-    /// # Safety
-    /// The window's context must be current on this thread, and the
-    /// [`GlWindowContext`] this came from alive.
-    pub unsafe fn bind(&self, draw: Buffer, read: Buffer) -> Result<(), GlError> {
-        use glutin::surface::{AsRawSurface, RawSurface};
-        let made = match (self.make_current, self.surface.raw_surface()) {
-            (MakeCurrent::Egl(f, [display, context, window]), RawSurface::Egl(side)) => {
-                let surface = |b| match b {
-                    Buffer::Window => window,
-                    Buffer::Side => side,
-                };
-                // SAFETY: handles of one live display; the caller keeps
-                // the window.
-                unsafe { f(display, surface(draw), surface(read), context) != 0 }
-            }
-            (MakeCurrent::Glx(f, [display, context], window), RawSurface::Glx(side)) => {
-                let drawable = |b| match b {
-                    Buffer::Window => window,
-                    Buffer::Side => side,
-                };
-                // SAFETY: as above.
-                unsafe { f(display, drawable(draw), drawable(read), context) != 0 }
-            }
-            #[allow(unreachable_patterns)]
-            _ => false,
-        };
-        if made {
-            Ok(())
-        } else {
-            Err(GlError::Context(format!(
-                "the side buffer could not be bound (drawing the {draw:?}, reading the {read:?})"
-            )))
-        }
     }
 }

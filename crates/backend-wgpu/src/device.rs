@@ -180,15 +180,25 @@ impl Gpu {
 /// context then clamps each face). Nothing on another backend, or where the
 /// context refuses (the error is cleared).
 fn seamless_cube_maps(device: &wgpu::Device) {
-    use glow017::HasContext;
+    use glow::HasContext;
     const TEXTURE_CUBE_MAP_SEAMLESS: u32 = 0x884F;
     // SAFETY: wgpu's own GL context, current for the call; one enable,
     // which no state wgpu tracks depends on.
-    crate::gl_blit::on_context(device, |gl| unsafe {
+    on_context(device, |gl| unsafe {
         gl.enable(TEXTURE_CUBE_MAP_SEAMLESS);
         let error = gl.get_error();
         if error != 0 {
             log::debug!("wgpu-gl: no seamless cube maps (GL error {error:#x})");
         }
     });
+}
+
+/// Runs `f` on `device`'s GL context, locked (made current) for it: `None`
+/// where the device is not on wgpu's GL backend.
+fn on_context<R>(device: &wgpu::Device, f: impl FnOnce(&glow::Context) -> R) -> Option<R> {
+    // SAFETY: the raw device is only used for its context, which the lock
+    // makes current on this thread for `f` alone.
+    let hal = unsafe { device.as_hal::<wgpu::hal::api::Gles>() }?;
+    let gl = hal.context().lock();
+    Some(f(&gl))
 }

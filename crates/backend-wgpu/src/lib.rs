@@ -19,10 +19,6 @@
 //!   together, a world in and an image out:
 //!   `OffscreenRenderer::new(BackendChoice::Vulkan, w, h)?.render(&mut world)?`.
 //! - [`window`]: a winit window surface, preferring a non-sRGB format.
-//! - [`GlBlit`]: on wgpu's GL backend, one `glBlitFramebuffer` between two
-//!   textures of one format (into a surface too, which wgpu cannot copy into)
-//!   and GL's read of a surface (which wgpu cannot copy out of), through
-//!   wgpu-hal's raw objects.
 //!
 //! farol's projections use OpenGL's clip depth (`[-w, w]`); the WGSL vertex
 //! stage maps it to wgpu's `[0, w]` (`z' = (z + w) / 2`), which changes nothing
@@ -31,7 +27,6 @@
 mod clear;
 mod device;
 mod error;
-mod gl_blit;
 mod layout;
 mod offscreen;
 mod program;
@@ -42,7 +37,6 @@ pub mod window;
 
 pub use device::{BackendChoice, Gpu, LostFlag};
 pub use error::WgpuError;
-pub use gl_blit::GlBlit;
 pub use layout::{check_interface, check_uniform_layout};
 pub use offscreen::OffscreenRenderer;
 pub use program::{PipelineStates, WgpuProgram};

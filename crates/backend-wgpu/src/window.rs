@@ -36,9 +36,6 @@ pub struct WgpuWindow {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     depth: wgpu::TextureView,
-    /// On wgpu's GL backend, what reads the surface (which wgpu cannot
-    /// copy out of) with GL's own read.
-    gl: Option<crate::GlBlit>,
     /// The window.
     pub window: Arc<Window>,
 }
@@ -76,10 +73,9 @@ impl WgpuWindow {
             );
         }
         let size = window.inner_size();
-        // Copying out of the surface (screenshots) and into it (the lab's
-        // cached panel) where the surface allows it.
-        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT
-            | (caps.usages & (wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST));
+        // Copying out of the surface (screenshots) where it allows it.
+        let usage =
+            wgpu::TextureUsages::RENDER_ATTACHMENT | (caps.usages & wgpu::TextureUsages::COPY_SRC);
         let config = wgpu::SurfaceConfiguration {
             usage,
             format,
@@ -97,17 +93,11 @@ impl WgpuWindow {
         };
         surface.configure(&gpu.device, &config);
         let depth = depth_view(&gpu.device, config.width, config.height);
-        let gl = if usage.contains(wgpu::TextureUsages::COPY_SRC) {
-            None
-        } else {
-            crate::GlBlit::new(&gpu.device)
-        };
         Ok(Self {
             gpu,
             surface,
             config,
             depth,
-            gl,
             window,
         })
     }
@@ -152,7 +142,7 @@ impl WgpuWindow {
         capture: Capture,
         overlay: &mut OverlayFn<'_>,
     ) -> Result<Option<image::RgbaImage>, WgpuError> {
-        if capture != Capture::No && !self.reads_surface() {
+        if capture != Capture::No && !self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
             let shot = if capture == Capture::Shown {
                 self.capture_offscreen(renderer, world, Some(&mut *overlay))?
             } else {
@@ -167,19 +157,18 @@ impl WgpuWindow {
 
     /// Renders one frame like [`WgpuWindow::render`] and returns what it
     /// shows (RGBA, top row first; `None` when no frame could be drawn): read
-    /// back from the surface texture before it is presented, by a copy where
-    /// the surface can be copied from (Vulkan), by GL's own read on wgpu's GL
-    /// backend (which offers no `COPY_SRC` on surfaces: [`crate::GlBlit`]).
-    /// Where neither can, the same frame is first drawn into a texture of the
-    /// surface's format and size, with the same renderer, and that texture
-    /// is read: renders are deterministic, so it holds the pixels the window
-    /// then presents.
+    /// back from the surface texture before it is presented where the surface
+    /// can be copied from (Vulkan). Where it cannot (wgpu's GL backend offers
+    /// no `COPY_SRC` on surfaces), the same frame is first drawn into a
+    /// texture of the surface's format and size, with the same renderer, and
+    /// that texture is read: renders are deterministic, so it holds the
+    /// pixels the window then presents.
     pub fn render_and_capture(
         &mut self,
         renderer: &mut WgpuRenderer,
         world: &mut farol_core::World,
     ) -> Result<Option<image::RgbaImage>, WgpuError> {
-        if self.reads_surface() {
+        if self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
             return self.render_frame(renderer, world, Capture::Frame, None);
         }
         let shot = self.capture_offscreen(renderer, world, None)?;
@@ -222,23 +211,8 @@ impl WgpuWindow {
         self.read(&texture)
     }
 
-    /// Whether the surface's own pixels can be read back: copied, or read
-    /// by GL.
-    fn reads_surface(&self) -> bool {
-        self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) || self.gl.is_some()
-    }
-
-    /// A colour texture of the surface's format (the surface's own, or
-    /// one made as it is), as RGBA.
+    /// A colour texture of the surface's format, as RGBA.
     fn read(&self, texture: &wgpu::Texture) -> Result<image::RgbaImage, WgpuError> {
-        if let Some(gl) = self.gl.as_ref() {
-            let (w, h) = (texture.width(), texture.height());
-            let pixels = gl
-                .read(texture)
-                .map_err(|e| WgpuError::Readback(format!("GL's read of the surface: {e}")))?;
-            return image::RgbaImage::from_raw(w, h, pixels)
-                .ok_or_else(|| WgpuError::Readback(format!("not {w}×{h} RGBA pixels")));
-        }
         let mut img =
             crate::target::read_texture(&self.gpu, texture, texture.width(), texture.height())?;
         if matches!(

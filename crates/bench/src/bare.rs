@@ -11,7 +11,7 @@
 //! for every draw (lights, ambient, material) are written once per frame on
 //! GL, and the render state is set once per frame.
 
-use std::rc::Rc;
+use std::sync::Arc;
 
 use anyhow::{Context, Result, anyhow};
 use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
@@ -164,7 +164,7 @@ impl GlState {
 
 /// The bare OpenGL program.
 pub struct BareGl {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     ctx: farol_gl::HeadlessGl,
     program: glow::Program,
     vao: glow::VertexArray,

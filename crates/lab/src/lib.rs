@@ -30,10 +30,9 @@ use view::View;
 pub const FRAME_HISTORY: usize = 300;
 
 /// How often the frame-time plot and its line are drawn again, in
-/// milliseconds of recorded frames: between two, the panel's image stays
-/// the same, so the window keeps painting it from its cache
-#[cfg_attr(any(feature = "gl", feature = "wgpu"), doc = "([`window::Overlay`])")]
-/// instead of egui's every triangle.
+/// milliseconds of recorded frames: between two, the panel shows the same,
+/// so the window need not run egui for it
+#[cfg_attr(any(feature = "gl", feature = "wgpu"), doc = "([`window::Overlay`]).")]
 pub const PLOT_REFRESH_MS: f32 = 250.0;
 
 /// The last [`FRAME_HISTORY`] frame times, in milliseconds: a ring, so a
