@@ -200,32 +200,41 @@ fn rust_components() -> Result {
 }
 
 fn test(extra: &[String]) -> Result {
-    system_packages()?;
+    let mut steps = Steps::default();
+    steps.time("system packages", system_packages)?;
     rust_components()?;
     disk_space();
     let cargo = cargo();
-    run(&cargo, &["fmt", "--all", "--", "--check"])?;
-    run(
-        &cargo,
-        &[
-            "clippy",
-            "--workspace",
-            "--all-targets",
-            "--",
-            "-D",
-            "warnings",
-        ],
+    steps.time("fmt --check", || {
+        run(&cargo, &["fmt", "--all", "--", "--check"])
+    })?;
+    steps.time("clippy (workspace)", || {
+        run(
+            &cargo,
+            &[
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ],
+        )
+    })?;
+    steps.time(
+        "clippy and tree (farol with gl / wgpu / neither)",
+        backend_features,
     )?;
-    backend_features()?;
-    docs()?;
-    fuzz_compiles()?;
+    steps.time("docs", docs)?;
+    steps.time("fuzz targets built on stable", fuzz_compiles)?;
     let mut args = vec!["test", "--workspace"];
     args.extend(extra.iter().map(String::as_str));
-    run(&cargo, &args)?;
-    let skipped = fuzz_smoke()?;
+    steps.time("test suite (build and run)", || run(&cargo, &args))?;
+    let skipped = steps.time("fuzz smokes", fuzz_smoke)?;
     for s in &skipped {
         eprintln!("xtask: SKIPPED: {s}");
     }
+    steps.print();
     eprintln!(
         "xtask: every check passed: fmt, clippy (workspace, farol with gl / wgpu / neither, fuzz \
          targets), the docs with no warning, the fuzz targets built on stable, the test suite, \
@@ -238,6 +247,32 @@ fn test(extra: &[String]) -> Result {
         }
     );
     Ok(())
+}
+
+/// The wall-clock time of each step of `cargo xtask test`, in order.
+#[derive(Default)]
+struct Steps(Vec<(&'static str, std::time::Duration)>);
+
+impl Steps {
+    /// Runs `step`, recording how long it took (failed or not).
+    fn time<T>(&mut self, name: &'static str, step: impl FnOnce() -> Result<T>) -> Result<T> {
+        let start = std::time::Instant::now();
+        let result = step();
+        self.0.push((name, start.elapsed()));
+        if result.is_err() {
+            self.print();
+        }
+        result
+    }
+
+    /// Prints each step's time and the total.
+    fn print(&self) {
+        let total: std::time::Duration = self.0.iter().map(|(_, d)| *d).sum();
+        for (name, d) in &self.0 {
+            eprintln!("xtask: step {:>7.1} s  {name}", d.as_secs_f64());
+        }
+        eprintln!("xtask: step {:>7.1} s  in all", total.as_secs_f64());
+    }
 }
 
 /// The API docs as `cargo doc` builds them, every warning an error (a
