@@ -1,5 +1,5 @@
 //! The small meshes and the texture the scene files in `tests/scenes/` use,
-//! made by code so they can be re-made and checked: `tests/tests/scenes.rs`
+//! made by code so they can be re-made and checked: `tests/tests/conformance/scenes.rs`
 //! fails if the committed files differ from what this writes (`FAROL_BLESS=1`
 //! writes them).
 

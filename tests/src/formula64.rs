@@ -1,7 +1,7 @@
 //! The Practice-5 formula a second time, in plain f64 arithmetic on arrays,
 //! written straight from its statement and sharing no code with
 //! `farol_core::lighting::shade`: the independent check of that function
-//! (`tests/tests/formula.rs`) and the shading of the end-to-end oracle
+//! (`tests/tests/conformance/formula.rs`) and the shading of the end-to-end oracle
 //! (`crate::scene_oracle`).
 //!
 //! ```text

@@ -853,7 +853,7 @@ mod tests {
     #[test]
     fn the_shipped_programs_cover_the_vocabulary_and_group_it() {
         // Every uniform of the vocabulary but `animMatrices` (Practice 9's
-        // skinning program declares it; `tests/tests/uniform_arrays.rs`
+        // skinning program declares it; `tests/tests/conformance/uniform_arrays.rs`
         // draws with it) is declared by a shipped program.
         for d in GLOBAL_UNIFORMS.iter().filter(|d| d.name != "animMatrices") {
             let id = UniformId::from_name(d.name).unwrap_or(UniformId::MVP);

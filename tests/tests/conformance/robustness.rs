@@ -419,8 +419,13 @@ const ALONE: &str = "FAROL_TEST_ALONE";
 /// Runs the ignored test `name` of this file in a child process of its own,
 /// with `env` added, and fails if it fails or did not run.
 fn run_alone(name: &str, env: &[(&str, &str)]) {
+    // The test's path in the binary: this module's, less the crate's name.
+    let path = match module_path!().split_once("::") {
+        Some((_, module)) => format!("{module}::{name}"),
+        None => name.to_owned(),
+    };
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", name, "--ignored", "--nocapture"])
+        .args(["--exact", &path, "--ignored", "--nocapture"])
         .env(ALONE, "1")
         .envs(env.iter().copied())
         .output()

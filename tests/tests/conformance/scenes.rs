@@ -139,7 +139,7 @@ fn cases() -> Vec<Case> {
     // approximations, and the lit bricks differ from the exact level by up
     // to 12/255 there (measured: 0.07–0.36 % of pixels beyond 2/255). The
     // normal-map formula itself is checked within 1/255 on every device by
-    // tests/tests/practice7.rs, unminified.
+    // tests/tests/conformance/practice7.rs, unminified.
     for time in [1.0f32, 4.6] {
         let name = format!("p7-t{time}");
         cases.push(Case {
@@ -293,7 +293,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         // End to end: the expected image from the file's own numbers, in
         // f64, independent of core's matrices and uniforms (it shades the
         // nearest surface: opaque scenes; without shadows, whose end-to-end
-        // check is tests/tests/practice8.rs's ray-cast shadow oracle, and
+        // check is tests/tests/conformance/practice8.rs's ray-cast shadow oracle, and
         // without skinning, which the per-pixel oracle does on the CPU).
         let skinned = recorded.draws.iter().any(|d| !d.bones.is_empty());
         if all_opaque(&recorded.draws) && !recorded.has_shadows() && !skinned {
@@ -427,7 +427,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
          depth-only, particle, Practice-7, 8 and 9 scenes (whose pictures depend on the \
          order of the draws, on cube maps the f64 oracle does not sample, on a shadow map: \
-         tests/tests/practice8.rs ray-casts those, or on skinning, which the per-pixel oracle \
+         tests/tests/conformance/practice8.rs ray-casts those, or on skinning, which the per-pixel oracle \
          does)"
     );
     assert!(
