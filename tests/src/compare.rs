@@ -64,27 +64,75 @@ pub fn against_oracle_layered(
     per_layer: u8,
 ) -> (Difference, image::RgbaImage) {
     let (w, h) = actual.dimensions();
-    let mut expected = image::RgbaImage::new(w, h);
-    let mut d = Difference::default();
-    let mut sum = 0;
-    for y in 0..h {
-        for x in 0..w {
-            if let Some(hit) = oracle.interior_hit(x, y) {
-                expected.put_pixel(x, y, image::Rgba(hit.color));
-                let extra = hit.layers.saturating_sub(1).min(255) as u8;
+    OracleImage::new(oracle, w, h).against(actual, tolerance, per_layer)
+}
+
+/// The oracle's claim on every pixel of a `width × height` frame, traced
+/// once ([`Oracle::interior_hit`]: nine rays a pixel), so that each
+/// renderer's image is compared with it without tracing it again: the
+/// colour and the fragments blended into it where the pixel is interior,
+/// `None` where the oracle makes no claim.
+pub struct OracleImage {
+    width: u32,
+    hits: Vec<Option<([u8; 4], u32)>>,
+}
+
+impl OracleImage {
+    /// Traces every pixel, its rows shared between two threads.
+    pub fn new(oracle: &Oracle, width: u32, height: u32) -> Self {
+        let row = |y: u32| {
+            (0..width)
+                .map(move |x| oracle.interior_hit(x, y).map(|h| (h.color, h.layers)))
+                .collect::<Vec<_>>()
+        };
+        let half = height / 2;
+        let (top, bottom) = std::thread::scope(|scope| {
+            let top = scope.spawn(|| (0..half).flat_map(row).collect::<Vec<_>>());
+            let bottom: Vec<_> = (half..height).flat_map(row).collect();
+            (top.join().expect("the oracle's thread"), bottom)
+        });
+        let mut hits = top;
+        hits.extend(bottom);
+        Self { width, hits }
+    }
+
+    /// Whether the oracle makes a claim on pixel `(x, y)` (it is interior).
+    pub fn is_interior(&self, x: u32, y: u32) -> bool {
+        self.hits[(y * self.width + x) as usize].is_some()
+    }
+
+    /// Compares every interior pixel of `actual` with the oracle's colour
+    /// there, `per_layer` more allowed for each fragment blended into it
+    /// after the first ([`against_oracle_layered`]). Returns the difference
+    /// and the expected image (interior pixels only, the rest transparent
+    /// black).
+    pub fn against(
+        &self,
+        actual: &image::RgbaImage,
+        tolerance: u8,
+        per_layer: u8,
+    ) -> (Difference, image::RgbaImage) {
+        let (w, h) = actual.dimensions();
+        assert_eq!(
+            self.hits.len(),
+            (w * h) as usize,
+            "images of different sizes"
+        );
+        let mut expected = image::RgbaImage::new(w, h);
+        let mut d = Difference::default();
+        let mut sum = 0;
+        for (i, hit) in self.hits.iter().enumerate() {
+            if let Some((color, layers)) = *hit {
+                let (x, y) = (i as u32 % w, i as u32 / w);
+                expected.put_pixel(x, y, image::Rgba(color));
+                let extra = layers.saturating_sub(1).min(255) as u8;
                 let allowed = tolerance.saturating_add(per_layer.saturating_mul(extra));
-                accumulate(
-                    &mut d,
-                    &mut sum,
-                    actual.get_pixel(x, y).0,
-                    hit.color,
-                    allowed,
-                );
+                accumulate(&mut d, &mut sum, actual.get_pixel(x, y).0, color, allowed);
             }
         }
+        d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
+        (d, expected)
     }
-    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
-    (d, expected)
 }
 
 /// Compares `actual` with an expected image that says `None` where it makes

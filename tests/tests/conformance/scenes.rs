@@ -33,8 +33,7 @@
 use std::path::{Path, PathBuf};
 
 use farol_conformance::compare::{
-    Difference, against_expected, against_oracle, against_oracle_layered, edge_mask, images,
-    max_off_edges, save_evidence,
+    Difference, OracleImage, against_expected, edge_mask, images, max_off_edges, save_evidence,
 };
 use farol_conformance::probe::Oracle;
 use farol_conformance::scene_oracle::SceneOracle;
@@ -255,6 +254,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             .unwrap_or_default()
             .truncate();
         let oracle = Oracle::with_clear(&recorded.draws, w, h, clear);
+        // Traced once, compared with each renderer's image.
+        let claims = OracleImage::new(&oracle, w, h);
         // Where blended layers stack, an edge may lie under the last draw
         // (the column's silhouette behind smoke): every pixel that is not
         // interior for the oracle (its neighbours written by other draws)
@@ -266,18 +267,18 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             edges
                 .iter()
                 .enumerate()
-                .map(|(i, &e)| e || oracle.interior_hit(i as u32 % w, i as u32 / w).is_none())
+                .map(|(i, &e)| e || !claims.is_interior(i as u32 % w, i as u32 / w))
                 .collect()
         } else {
             edges
         };
         for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
             // Particles blend many layers into each pixel: each may round
-            // apart on a GPU ([`against_oracle_layered`]).
+            // apart on a GPU ([`farol_conformance::compare::against_oracle_layered`]).
             let (d, expected) = if case.layered {
-                against_oracle_layered(img, &oracle, 2, 1)
+                claims.against(img, 2, 1)
             } else {
-                against_oracle(img, &oracle, case.tolerance)
+                claims.against(img, case.tolerance, 0)
             };
             if d.beyond > 0 || d.compared < 500 {
                 save_evidence(&format!("{name}-{renderer}-vs-formula"), img, &expected);
