@@ -1,11 +1,16 @@
 // farol's unlit program in WGSL: the course's material with lighting off,
 // the material's colour times the vertex colour, times its texture (farol_core::program::UNLIT; the
-// backend checks this file against it).
+// backend checks this file against it). `#if FAROL_SKINNING` (resolved by
+// farol-wgpu): the skinned variant (farol_core::program::UNLIT_SKINNED), a
+// posed model drawn unlit, posed.
 
 struct Uniforms {
     mvp: mat4x4<f32>,
     materialColor: vec4<f32>,
     useTexture: i32,
+#if FAROL_SKINNING
+    animMatrices: array<mat4x4<f32>, MAX_BONES>,
+#endif
 }
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -22,11 +27,27 @@ struct VertexOut {
 }
 
 @vertex
+#if FAROL_SKINNING
+fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(4) vboneIndices: vec4<i32>, @location(5) vboneWeights: vec4<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
+    var skin = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    var bound = false;
+    for (var k = 0; k < 4; k++) {
+        if (vboneIndices[k] >= 0) {
+            skin += u.animMatrices[vboneIndices[k]] * vboneWeights[k];
+            bound = true;
+        }
+    }
+    if (!bound) {
+        skin = mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
+    }
+    let clip = u.mvp * (skin * vec4<f32>(vpos, 1.0));
+#else
 fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
+    let clip = u.mvp * vec4<f32>(vpos, 1.0);
+#endif
     var out: VertexOut;
     out.ftex = vtex;
     out.fcolor = vcolor;
-    let clip = u.mvp * vec4<f32>(vpos, 1.0);
     // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
     out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
     return out;

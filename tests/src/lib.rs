@@ -20,10 +20,8 @@ pub mod probe;
 pub mod scene_oracle;
 pub mod scenes;
 
-use std::convert::Infallible;
-
 use farol_core::uniforms::UniformBlock;
-use farol_core::{Device, Draw, DrawParameters, MeshPart, Pass, ProgramRef, State};
+use farol_core::{Device, Draw, DrawParameters, FrameError, MeshPart, Pass, ProgramRef, State};
 
 /// One recorded draw: the part drawn, its states and program, and the
 /// uniform block its material wrote.
@@ -79,14 +77,14 @@ impl RecordingRenderer {
 }
 
 impl Device for RecordingRenderer {
-    type Error = Infallible;
+    type Error = FrameError;
 
-    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), Infallible> {
+    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), FrameError> {
         self.passes.push(*pass);
         Ok(())
     }
 
-    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Infallible> {
+    fn draw(&mut self, draw: &Draw<'_>) -> Result<(), FrameError> {
         let mut uniforms = UniformBlock::new();
         draw.material.prepare(draw.state, &mut uniforms);
         self.draws.push(RecordedDraw {
@@ -183,13 +181,14 @@ pub fn bless_requested(
     }
 }
 
-/// Records one `World::draw`.
+/// Records one `World::draw`. Panics where the frame refuses a draw
+/// ([`FrameError`]): the tests' worlds are drawable.
 pub fn record(world: &mut farol_core::World) -> RecordingRenderer {
     let mut r = RecordingRenderer::default();
-    match world.draw(&mut r) {
-        Ok(()) => r,
-        Err(never) => match never {},
+    if let Err(e) = world.draw(&mut r) {
+        panic!("the frame refused a draw: {e}");
     }
+    r
 }
 
 /// Whether every part of these draws is opaque (alpha blending of an

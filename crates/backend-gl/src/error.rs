@@ -5,6 +5,9 @@ use std::path::PathBuf;
 /// An error of the GL backend.
 #[derive(Debug, thiserror::Error)]
 pub enum GlError {
+    /// A draw the frame refuses ([`farol_core::FrameError`]).
+    #[error(transparent)]
+    Frame(#[from] farol_core::FrameError),
     /// No OpenGL 3.3 context could be made.
     #[error("no OpenGL 3.3 core context could be made: {0}")]
     Context(String),

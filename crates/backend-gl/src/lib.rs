@@ -107,7 +107,7 @@ pub const DEPTH_VIEW_FRAG: ShaderSource = ShaderSource::new(
 pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSource) {
     match program {
         b if b.is_lighting() => (LIGHTING_VERT, LIGHTING_FRAG),
-        farol_core::Builtin::Unlit => (UNLIT_VERT, UNLIT_FRAG),
+        farol_core::Builtin::Unlit | farol_core::Builtin::UnlitSkinned => (UNLIT_VERT, UNLIT_FRAG),
         farol_core::Builtin::DepthOnly | farol_core::Builtin::DepthOnlySkinned => {
             (DEPTH_VERT, DEPTH_FRAG)
         }

@@ -5,6 +5,9 @@ use std::path::PathBuf;
 /// An error of the wgpu backend.
 #[derive(Debug, thiserror::Error)]
 pub enum WgpuError {
+    /// A draw the frame refuses ([`farol_core::FrameError`]).
+    #[error(transparent)]
+    Frame(#[from] farol_core::FrameError),
     /// No adapter of the requested backend.
     #[error("no wgpu adapter for {backend}: {reason}")]
     NoAdapter {

@@ -54,7 +54,8 @@ pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/wgsl/lighting.wgs
 
 /// Its file name, for errors.
 pub const LIGHTING_WGSL_FILE: &str = "shaders/wgsl/lighting.wgsl";
-/// The unlit program as shipped: `shaders/wgsl/unlit.wgsl`.
+/// The unlit program as shipped: `shaders/wgsl/unlit.wgsl`, its `#if
+/// FAROL_SKINNING` lines unresolved ([`builtin_source`]).
 pub const UNLIT_WGSL: &str = include_str!("../../../shaders/wgsl/unlit.wgsl");
 /// Its file name, for errors.
 pub const UNLIT_WGSL_FILE: &str = "shaders/wgsl/unlit.wgsl";

@@ -365,7 +365,7 @@ fn cube_group(
 pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
     match program {
         b if b.is_lighting() => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
-        Builtin::Unlit => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
+        Builtin::Unlit | Builtin::UnlitSkinned => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
         Builtin::DepthOnly | Builtin::DepthOnlySkinned => {
             (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL)
         }

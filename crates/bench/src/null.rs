@@ -45,7 +45,7 @@ pub struct NullRenderer {
 }
 
 impl Device for NullRenderer {
-    type Error = std::convert::Infallible;
+    type Error = farol_core::FrameError;
     fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
         Ok(())
     }

@@ -208,6 +208,25 @@ pub enum FramebufferError {
     },
 }
 
+/// A draw the frame refuses rather than draw wrong in silence
+/// ([`crate::World::draw`]); every device's error holds it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FrameError {
+    /// A posed model's skinned mesh given a built-in program that has no
+    /// skinned variant: it would be drawn in its bind pose.
+    #[error(
+        "model `{model}`: its mesh is skinned and posed, but program `{program}` cannot skin \
+         (the model would be drawn in its bind pose); draw it with the lighting, unlit or \
+         depth-only program, or a shader of its own"
+    )]
+    CannotSkin {
+        /// The model's name.
+        model: String,
+        /// The program's name ([`Builtin::name`]).
+        program: &'static str,
+    },
+}
+
 /// The course's name for a render target: colour and depth attachments a
 /// camera draws into ([`crate::Camera::set_framebuffer`]) and later draws
 /// sample ([`crate::TextureSource::Target`], [`crate::TextureSource::TargetDepth`]).
@@ -397,8 +416,8 @@ impl<'a> Draw<'a> {
 /// What OpenGL, wgpu and the reference implement. [`crate::World::draw`]
 /// calls it: for each pass `begin_pass`, its draws, `end_pass`.
 pub trait Device {
-    /// What can go wrong.
-    type Error;
+    /// What can go wrong: the device's own errors and the frame's refusals.
+    type Error: From<FrameError>;
     /// Binds `pass.target`, sets the viewport and clears what the pass
     /// clears, within the viewport. `state` holds the pass's frame and
     /// camera values.

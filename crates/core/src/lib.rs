@@ -54,8 +54,9 @@ pub use animation::SkeletonError;
 pub use camera::{Camera, Projection, Viewport};
 pub use clusters::{ClusterSettings, Clustering, LightGrid};
 pub use device::{
-    Blend, Cull, DepthTest, Device, Draw, DrawKey, DrawParameters, Framebuffer, FramebufferError,
-    GeometryKey, MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId, TextureBinding,
+    Blend, Cull, DepthTest, Device, Draw, DrawKey, DrawParameters, FrameError, Framebuffer,
+    FramebufferError, GeometryKey, MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId,
+    TextureBinding,
 };
 pub use entity::{DEFAULT_FPS, Entity, EntityId, EntityKind, Model};
 pub use glam;

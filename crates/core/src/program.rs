@@ -504,6 +504,30 @@ pub static UNLIT: ProgramInterface = ProgramInterface::new(
     true,
 );
 
+/// [`UNLIT`] skinned (Practice 9): a posed model's skinned buffer with
+/// `lighting = false`, its position blended from zero by its bones'
+/// matrices, as the lighting program's skinned variant does. The same
+/// sources as [`UNLIT`], with `FAROL_SKINNING` on.
+pub static UNLIT_SKINNED: ProgramInterface = ProgramInterface::new(
+    "unlit-skinned",
+    &[
+        UniformId::MVP,
+        UniformId::MATERIAL_COLOR,
+        UniformId::USE_TEXTURE,
+        UniformId::ANIM_MATRICES,
+    ],
+    false,
+    &[COLOR_SAMPLER],
+    &[
+        Attribute::Position,
+        Attribute::Texcoord,
+        Attribute::BoneIndices,
+        Attribute::BoneWeights,
+        Attribute::Color,
+    ],
+    true,
+);
+
 /// Depth only: positions through `mvp`, no colour (a shadow map's pass, a
 /// depth pre-pass, an invisible occluder). Shipped as `shaders/{glsl,wgsl}/depth.*`.
 pub static DEPTH_ONLY: ProgramInterface = ProgramInterface::new(
@@ -590,6 +614,8 @@ pub enum Builtin {
     SkinnedMapsClustered,
     /// [`UNLIT`].
     Unlit,
+    /// [`UNLIT_SKINNED`].
+    UnlitSkinned,
     /// [`DEPTH_ONLY`].
     DepthOnly,
     /// [`DEPTH_ONLY_SKINNED`].
@@ -688,7 +714,7 @@ pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 12] = {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 17] = [
+    pub const ALL: [Builtin; 18] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -702,6 +728,7 @@ impl Builtin {
         Self::SkinnedClustered,
         Self::SkinnedMapsClustered,
         Self::Unlit,
+        Self::UnlitSkinned,
         Self::DepthOnly,
         Self::DepthOnlySkinned,
         Self::Skybox,
@@ -736,22 +763,26 @@ impl Builtin {
             .map_or(Self::Lighting, |&(b, _, _)| b)
     }
 
-    /// This lighting or depth-only variant skinned (Practice 9); the others
-    /// as they are.
-    pub fn skinned_variant(self) -> Self {
+    /// This lighting, unlit or depth-only variant skinned (Practice 9);
+    /// `None` for a program that cannot skin (the skybox, the depth viewer),
+    /// which a skinned buffer of a posed model must not be drawn with.
+    pub fn skinned_variant(self) -> Option<Self> {
         match self.variant() {
-            Some(v) => Self::of_variant(LightingVariant { skinned: true, ..v }),
-            None if self == Self::DepthOnly => Self::DepthOnlySkinned,
-            None => self,
+            Some(v) => Some(Self::of_variant(LightingVariant { skinned: true, ..v })),
+            None => match self {
+                Self::Unlit | Self::UnlitSkinned => Some(Self::UnlitSkinned),
+                Self::DepthOnly | Self::DepthOnlySkinned => Some(Self::DepthOnlySkinned),
+                _ => None,
+            },
         }
     }
 
-    /// For the lighting and depth-only programs, whether this variant skins
-    /// (`FAROL_SKINNING`); `None` for the others.
+    /// For the lighting, unlit and depth-only programs, whether this variant
+    /// skins (`FAROL_SKINNING`); `None` for the others.
     pub fn skinned(self) -> Option<bool> {
         match self {
-            Self::DepthOnly => Some(false),
-            Self::DepthOnlySkinned => Some(true),
+            Self::Unlit | Self::DepthOnly => Some(false),
+            Self::UnlitSkinned | Self::DepthOnlySkinned => Some(true),
             _ => self.variant().map(|v| v.skinned),
         }
     }
@@ -788,6 +819,7 @@ impl Builtin {
     pub fn interface(self) -> &'static ProgramInterface {
         match self {
             Self::Unlit => &UNLIT,
+            Self::UnlitSkinned => &UNLIT_SKINNED,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
             Self::Skybox => &SKYBOX,
@@ -897,12 +929,26 @@ mod tests {
         for b in &Builtin::ALL[LIGHTING_VARIANTS.len()..] {
             assert_eq!(b.variant(), None, "{b:?}");
         }
-        assert_eq!(Builtin::Lighting.skinned_variant(), Builtin::Skinned);
+        assert_eq!(Builtin::Lighting.skinned_variant(), Some(Builtin::Skinned));
         assert_eq!(
             Builtin::DepthOnly.skinned_variant(),
-            Builtin::DepthOnlySkinned
+            Some(Builtin::DepthOnlySkinned)
         );
-        assert_eq!(Builtin::Unlit.skinned_variant(), Builtin::Unlit);
+        assert_eq!(
+            Builtin::Unlit.skinned_variant(),
+            Some(Builtin::UnlitSkinned)
+        );
+        assert_eq!(Builtin::Skybox.skinned_variant(), None);
+        assert_eq!(Builtin::DepthView.skinned_variant(), None);
+        // Every variant that skins declares the bones it is posed by.
+        for b in Builtin::ALL {
+            assert_eq!(
+                b.skinned() == Some(true),
+                b.interface().uses(UniformId::ANIM_MATRICES)
+                    && b.interface().attributes.contains(&Attribute::BoneWeights),
+                "{b:?}"
+            );
+        }
         assert_eq!(
             Builtin::LightingMaps.clustered_variant(),
             Builtin::LightingMapsClustered

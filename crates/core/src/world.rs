@@ -755,7 +755,8 @@ impl World {
                     self.transparent.push((centre.z, index as u32, part as u32));
                     continue;
                 }
-                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass);
+                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass)
+                    .map_err(|program| refused(&e.name, program))?;
                 device.draw(&decision.draw(buffer, material, &self.state))?;
             }
         }
@@ -773,7 +774,8 @@ impl World {
             ) {
                 self.state.model = model;
                 pose(e, &mut self.state.bone_matrices);
-                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass);
+                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass)
+                    .map_err(|program| refused(&e.name, program))?;
                 device.draw(&decision.draw(buffer, material, &self.state))?;
             }
         }
@@ -1024,15 +1026,29 @@ fn drawn_parts(
     parts.iter().map(|p| (&p.buffer, &p.material)).chain(one)
 }
 
-/// The draw of one buffer with its material in a pass: everything the
-/// material decides.
+/// The draw of one unposed buffer with its material in a pass (a sky,
+/// the bones' lines): everything the material decides.
 fn draw_of<'a>(
     geometry: &'a std::sync::Arc<Buffer>,
     material: &'a Material,
     state: &'a State,
     pass: &Pass,
 ) -> Draw<'a> {
-    Decision::of(material, skins(geometry, state), state, pass).draw(geometry, material, state)
+    let decision = match Decision::of(material, false, state, pass) {
+        Ok(d) => d,
+        Err(_) => unreachable!("only skinned geometry is refused"),
+    };
+    decision.draw(geometry, material, state)
+}
+
+/// The frame's refusal of model `model`'s skinned mesh under `program`.
+#[cold]
+fn refused<E: From<crate::FrameError>>(model: &str, program: &'static str) -> E {
+    crate::FrameError::CannotSkin {
+        model: model.to_owned(),
+        program,
+    }
+    .into()
 }
 
 /// Whether `geometry` is drawn skinned: it has bone influences and the
@@ -1059,32 +1075,39 @@ struct Decision<'a> {
 impl<'a> Decision<'a> {
     /// The decision for `material` drawing `geometry` in `pass`: `decided`'s
     /// if it is `material`'s (the draw before was of the same run), else a
-    /// new one, kept in `decided`.
+    /// new one, kept in `decided`. Refused as [`Decision::of`] refuses.
     fn memo<'d>(
         decided: &'d mut Option<Self>,
         material: &'a Material,
         geometry: &Buffer,
         state: &State,
         pass: &Pass,
-    ) -> &'d Self {
+    ) -> Result<&'d Self, &'static str> {
         let skinned = skins(geometry, state);
         if !decided
             .as_ref()
             .is_some_and(|d| d.is_for(material, skinned))
         {
-            *decided = None;
+            *decided = Some(Self::of(material, skinned, state, pass)?);
         }
-        decided.get_or_insert_with(|| Self::of(material, skinned, state, pass))
+        Ok(decided.as_ref().expect("decided above"))
     }
 
-    /// What `material` decides in `pass`, drawing skinned geometry or not.
-    fn of(material: &'a Material, skinned: bool, state: &State, pass: &Pass) -> Self {
+    /// What `material` decides in `pass`, drawing skinned geometry or not;
+    /// `Err` with the program's name where skinned geometry meets a
+    /// built-in program that cannot skin (it would be drawn unposed).
+    fn of(
+        material: &'a Material,
+        skinned: bool,
+        state: &State,
+        pass: &Pass,
+    ) -> Result<Self, &'static str> {
         let mut program = material.program(state);
-        // A skinned buffer of a posed model: the lighting program's skinned variant.
+        // A skinned buffer of a posed model: its program's skinned variant.
         if let crate::ProgramRef::Builtin(b) = program
             && skinned
         {
-            program = crate::ProgramRef::Builtin(b.skinned_variant());
+            program = crate::ProgramRef::Builtin(b.skinned_variant().ok_or(b.name())?);
         }
         let mut textures = material.textures();
         if let crate::ProgramRef::Builtin(b) = program
@@ -1099,14 +1122,14 @@ impl<'a> Decision<'a> {
                     crate::TextureBinding::TargetDepth(point.map);
             }
         }
-        Self {
+        Ok(Self {
             material,
             skinned,
             program,
             textures,
             parameters: material.draw_parameters(pass.viewport, program),
             run: Draw::next_run(),
-        }
+        })
     }
 
     /// Whether it is what `material` decides for `skinned` geometry (in
@@ -1215,7 +1238,7 @@ mod tests {
     }
 
     impl Device for Recorder {
-        type Error = std::convert::Infallible;
+        type Error = crate::FrameError;
         fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
             self.cameras += 1;
             Ok(())
@@ -1486,7 +1509,7 @@ mod tests {
         #[derive(Default)]
         struct Bones(Vec<Vec<Mat4>>);
         impl Device for Bones {
-            type Error = std::convert::Infallible;
+            type Error = crate::FrameError;
             fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
                 Ok(())
             }

@@ -40,6 +40,9 @@ pub use texture::{CubeTexture, DepthTexture, Texture2D};
 /// Why the reference renderer could not draw.
 #[derive(Debug, thiserror::Error)]
 pub enum ReferenceError {
+    /// A draw the frame refuses ([`farol_core::FrameError`]).
+    #[error(transparent)]
+    Frame(#[from] farol_core::FrameError),
     /// A texture could not be loaded.
     #[error("texture {}: {reason}", path.display())]
     Texture {

@@ -391,6 +391,27 @@ impl CpuProgram for Unlit {
     }
 }
 
+/// `shaders/*/unlit.*` skinned: the position through the vertex's bones'
+/// matrices ([`farol_core::animation::skin`], from zero), then [`Unlit`].
+#[derive(Debug, Default, Clone, Copy)]
+pub struct UnlitSkinned;
+
+impl CpuProgram for UnlitSkinned {
+    fn interface(&self) -> &'static ProgramInterface {
+        &farol_core::program::UNLIT_SKINNED
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let m = skin_matrix(u, input);
+        Varying {
+            clip: u.mat4(UniformId::MVP) * (m * input.vertex.position.extend(1.0)),
+            ..Unlit.vertex(u, input)
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        Unlit.fragment(resources, input)
+    }
+}
+
 /// `shaders/*/depth.*`: positions only; the colour it returns is never written.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct DepthOnly;
@@ -482,6 +503,7 @@ impl CpuProgram for DepthView {
 pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
     match program {
         Builtin::Unlit => &Unlit,
+        Builtin::UnlitSkinned => &UnlitSkinned,
         Builtin::DepthView => &DepthView,
         Builtin::DepthOnly => &DepthOnly,
         Builtin::DepthOnlySkinned => &DepthOnlySkinned,

@@ -6,6 +6,10 @@
 //! - **it moves**: at frame 27.5 it does not, and every device agrees with
 //!   the reference;
 //! - **the bones** drawn as lines (the demo's `b`) show on every device;
+//! - **unlit, posed**: with `lighting = false` the tentacle is drawn by the
+//!   unlit program's skinned variant, covering at frame 27.5 the pixels the
+//!   lit one covers (not the bind pose's), in the material's colour; a
+//!   program that cannot skin is refused with an error naming the model;
 //! - the CPU oracle (the mesh skinned by `farol_core::animation`, ray-cast
 //!   per pixel) holds every device to the formula at frames 10 and 27.5 in
 //!   `scenes.rs` (`practices/p9/`); the course's identity-start blend, and
@@ -26,6 +30,25 @@ const H: u32 = 120;
 /// mesh without the skeleton: the bind pose, drawn by the plain program.
 fn p9(frame: f32, skinned: bool) -> World {
     p9_at(frame, skinned, W, H)
+}
+
+/// [`p9`] with every part of the tentacle unlit (`lighting = false`) or
+/// drawn by the built-in `program`.
+fn p9_with(frame: f32, skinned: bool, program: Option<farol_core::Builtin>) -> World {
+    let mut world = p9(frame, skinned);
+    let id = world
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .unwrap()
+        .0;
+    let model = world.get_mut(id).unwrap().as_model_mut().unwrap();
+    let mut mesh = farol_core::Mesh::clone(&model.mesh);
+    for part in &mut mesh.parts {
+        part.material.set_lighting(false);
+        part.material.set_builtin_program(program);
+    }
+    model.mesh = Arc::new(mesh);
+    world
 }
 
 /// [`p9`] at `width × height`.
@@ -116,4 +139,81 @@ fn the_bones_show_as_lines_on_every_device() {
             "{name} against the reference: {d}"
         );
     }
+}
+
+/// The unlit tentacle is posed: its pixels at frame 27.5 are those the lit
+/// tentacle covers there, not the bind pose's, on every device; each is
+/// the material's colour, unshaded (the first cell of the combination
+/// matrix: the unlit program had no skinned variant and drew the bind pose).
+#[test]
+fn an_unlit_skinned_model_is_posed_on_every_device() {
+    let lit = render_everywhere(|| p9(27.5, true), W, H);
+    let unlit = render_everywhere(|| p9_with(27.5, true, None), W, H);
+    let unlit_bind = render_everywhere(|| p9_with(27.5, false, None), W, H);
+    let coverage = |img: &image::RgbaImage| -> Vec<bool> {
+        let clear = img.get_pixel(0, 0).0;
+        img.pixels().map(|p| p.0 != clear).collect()
+    };
+    let apart = |a: &[bool], b: &[bool]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+    for i in 0..4 {
+        let name = unlit[i].0;
+        let (posed, shaded, bind) = (
+            coverage(&unlit[i].1),
+            coverage(&lit[i].1),
+            coverage(&unlit_bind[i].1),
+        );
+        let covered = posed.iter().filter(|&&c| c).count();
+        assert!(covered > 200, "{name}: the tentacle is not in view");
+        // Rasterized from the same skinned triangles: the same pixels,
+        // bar a rounding on a silhouette.
+        let off = apart(&posed, &shaded);
+        println!(
+            "{name}: unlit posed against lit posed: {off} of {covered} pixels apart; against the bind pose: {}",
+            apart(&posed, &bind)
+        );
+        assert!(
+            off * 100 <= covered,
+            "{name}: the unlit tentacle covers other pixels than the lit one ({off} of {covered})"
+        );
+        assert!(
+            apart(&posed, &bind) > 100,
+            "{name}: the unlit tentacle is in its bind pose"
+        );
+        // Unlit: one colour where the lit one is shaded.
+        let colors: std::collections::HashSet<[u8; 4]> = unlit[i]
+            .1
+            .pixels()
+            .zip(&posed)
+            .filter(|&(_, &c)| c)
+            .map(|(p, _)| p.0)
+            .collect();
+        assert!(
+            colors.len() <= 4,
+            "{name}: {} colours on an unlit tentacle",
+            colors.len()
+        );
+    }
+}
+
+/// A posed skinned model given a program with no skinned variant is
+/// refused, the error naming the model and the program, on the reference
+/// and the recorder alike (the frame refuses it, not a device).
+#[test]
+fn a_skinned_model_under_a_program_that_cannot_skin_is_refused() {
+    let mut world = p9_with(27.5, true, Some(farol_core::Builtin::DepthView));
+    let name = world
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .unwrap()
+        .1
+        .name
+        .clone();
+    let mut reference = farol_reference::ReferenceRenderer::new(W, H);
+    let e = world.draw(&mut reference).unwrap_err().to_string();
+    println!("{e}");
+    assert!(e.contains(&format!("model `{name}`")), "{e}");
+    assert!(e.contains("program `depth-view` cannot skin"), "{e}");
+    // Unposed (frame kept, skeleton gone) it draws.
+    let mut world = p9_with(27.5, false, Some(farol_core::Builtin::DepthView));
+    world.draw(&mut reference).unwrap();
 }

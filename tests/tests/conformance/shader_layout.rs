@@ -309,7 +309,7 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     let err = farol_wgpu::check_interface(
         &farol_core::program::LIGHTING,
         farol_wgpu::UNLIT_WGSL_FILE,
-        farol_wgpu::UNLIT_WGSL,
+        &farol_wgpu::builtin_source(Builtin::Unlit).1,
     )
     .unwrap_err()
     .to_string();
@@ -327,7 +327,8 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     .to_string();
     assert!(err.contains("lighting.wgsl"), "{err}");
     // Depth-only has no sampler: the unlit source's texture is refused by name.
-    let no_block = farol_wgpu::UNLIT_WGSL
+    let no_block = farol_wgpu::builtin_source(Builtin::Unlit)
+        .1
         .replace("    materialColor: vec4<f32>,\n    useTexture: i32,\n", "")
         .replace("var base = u.materialColor * in.fcolor;", "var base = vec4<f32>(1.0);")
         .replace("if (u.useTexture == 1)", "if (true)")
