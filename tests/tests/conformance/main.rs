@@ -16,6 +16,7 @@ mod eye_space;
 mod formula;
 mod hot_reload;
 mod many_lights;
+mod mutations;
 mod particles;
 mod practice7;
 mod practice8;
