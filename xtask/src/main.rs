@@ -405,7 +405,8 @@ const FUZZ_TARGETS: [&str; 2] = ["msh_xml", "scene_toml"];
 /// Seconds each fuzz target runs in `cargo xtask test`.
 const FUZZ_SMOKE_SECONDS: u32 = 60;
 
-/// Runs the fuzz smokes; returns what was skipped, and why.
+/// Runs the fuzz smokes, every target at once; returns what was skipped,
+/// and why.
 fn fuzz_smoke() -> Result<Vec<String>> {
     let nightly = Command::new("rustup")
         .args(["run", "nightly", "rustc", "--version"])
@@ -426,25 +427,48 @@ fn fuzz_smoke() -> Result<Vec<String>> {
         run(&cargo(), &["install", "cargo-fuzz", "--locked"])?;
     }
     let root = env::current_dir().map_err(|e| e.to_string())?;
+    let fuzz = |args: &[&str]| {
+        let mut c = Command::new("rustup");
+        c.args(["run", "nightly", "cargo", "fuzz"])
+            .args(args)
+            .current_dir(root.join("fuzz"));
+        c
+    };
+    // Built once, then every target fuzzed at the same time, a core each
+    // (libFuzzer runs on one thread).
+    let built = fuzz(&["build", "-O"])
+        .status()
+        .map_err(|e| format!("cannot run cargo fuzz: {e}"))?;
+    if !built.success() {
+        return Err("cargo fuzz build -O failed".into());
+    }
+    let time = format!("-max_total_time={FUZZ_SMOKE_SECONDS}");
+    let mut running = Vec::new();
     for target in FUZZ_TARGETS {
         let corpus = root.join("target/fuzz-corpus").join(target);
         std::fs::create_dir_all(&corpus).map_err(|e| e.to_string())?;
         let seeds = root.join("fuzz/seeds").join(target);
-        let time = format!("-max_total_time={FUZZ_SMOKE_SECONDS}");
-        let status = Command::new("rustup")
-            .args(["run", "nightly", "cargo", "fuzz", "run", "-O", target])
+        let child = fuzz(&["run", "-O", target])
             .arg(&corpus)
             .arg(&seeds)
             .args(["--", &time, "-rss_limit_mb=2048", "-timeout=10"])
-            .current_dir(root.join("fuzz"))
-            .status()
+            .spawn()
             .map_err(|e| format!("cannot run cargo fuzz: {e}"))?;
-        if !status.success() {
-            return Err(format!(
+        running.push((target, child));
+    }
+    let mut failed = Vec::new();
+    for (target, mut child) in running {
+        match child.wait() {
+            Ok(status) if status.success() => {
+                eprintln!("xtask: fuzz smoke {target}: {FUZZ_SMOKE_SECONDS} s, no crash");
+            }
+            _ => failed.push(format!(
                 "fuzz target {target} failed (its input is under fuzz/artifacts/{target}/)"
-            ));
+            )),
         }
-        eprintln!("xtask: fuzz smoke {target}: {FUZZ_SMOKE_SECONDS} s, no crash");
+    }
+    if !failed.is_empty() {
+        return Err(failed.join("; "));
     }
     Ok(Vec::new())
 }
