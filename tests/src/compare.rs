@@ -74,7 +74,9 @@ pub fn against_oracle_layered(
 /// `None` where the oracle makes no claim.
 pub struct OracleImage {
     width: u32,
-    hits: Vec<Option<([u8; 4], u32)>>,
+    /// Per pixel: the colour, the fragments blended into it, and the last
+    /// draw that wrote it.
+    hits: Vec<Option<([u8; 4], u32, usize)>>,
 }
 
 impl OracleImage {
@@ -82,7 +84,11 @@ impl OracleImage {
     pub fn new(oracle: &Oracle, width: u32, height: u32) -> Self {
         let row = |y: u32| {
             (0..width)
-                .map(move |x| oracle.interior_hit(x, y).map(|h| (h.color, h.layers)))
+                .map(move |x| {
+                    oracle
+                        .interior_hit(x, y)
+                        .map(|h| (h.color, h.layers, h.draw))
+                })
                 .collect::<Vec<_>>()
         };
         let half = height / 2;
@@ -112,6 +118,17 @@ impl OracleImage {
         tolerance: u8,
         per_layer: u8,
     ) -> (Difference, image::RgbaImage) {
+        self.against_by(actual, |_| tolerance, per_layer)
+    }
+
+    /// [`OracleImage::against`], each pixel allowed `tolerance(draw)` for
+    /// the last draw that wrote it (its index in the recorded draws).
+    pub fn against_by(
+        &self,
+        actual: &image::RgbaImage,
+        tolerance: impl Fn(usize) -> u8,
+        per_layer: u8,
+    ) -> (Difference, image::RgbaImage) {
         let (w, h) = actual.dimensions();
         assert_eq!(
             self.hits.len(),
@@ -122,11 +139,11 @@ impl OracleImage {
         let mut d = Difference::default();
         let mut sum = 0;
         for (i, hit) in self.hits.iter().enumerate() {
-            if let Some((color, layers)) = *hit {
+            if let Some((color, layers, draw)) = *hit {
                 let (x, y) = (i as u32 % w, i as u32 / w);
                 expected.put_pixel(x, y, image::Rgba(color));
                 let extra = layers.saturating_sub(1).min(255) as u8;
-                let allowed = tolerance.saturating_add(per_layer.saturating_mul(extra));
+                let allowed = tolerance(draw).saturating_add(per_layer.saturating_mul(extra));
                 accumulate(&mut d, &mut sum, actual.get_pixel(x, y).0, color, allowed);
             }
         }

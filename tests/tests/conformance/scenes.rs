@@ -1,28 +1,34 @@
-//! Cross-backend conformance on the scene files of `tests/scenes/`: each is
-//! rendered by the GL backend, by wgpu on Vulkan and on GL, and by the CPU
-//! reference rasterizer, and compared:
+//! Cross-backend conformance on the scene files of `tests/scenes/` and the
+//! practices' scenes ([`SCENE_COUNT`] in all): each is rendered by the GL
+//! backend, by wgpu on Vulkan and on GL, and by the CPU reference
+//! rasterizer, and compared (the bars are [`cases`]' and the constants'):
 //!
 //! - with the formula, pixel by pixel: every interior pixel of every
-//!   renderer, the reference included, within 2/255 (plus 1/255 a blended
-//!   layer after the first, in the particle scenes) of
-//!   `farol_core::lighting::shade` evaluated for the fragments under it from
-//!   the uniforms core wrote, in the frame's order with its depth test,
-//!   depth writes and blending (`probe::Oracle`), on every scene; and on the
-//!   opaque ones within 2/255 of the independent f64 formula evaluated from
-//!   the scene file's own numbers, every matrix and light built in f64 by the
-//!   test (`scene_oracle`);
+//!   renderer, the reference included, against `probe::Oracle` (the
+//!   fragments under it from the uniforms core wrote, in the frame's order
+//!   with its depth test, depth writes and blending), within 2/255; 4/255
+//!   in the shadow scenes and p8; in p7, 12/255 on pixels a normal-mapped
+//!   draw wrote last (the minified bricks) and 2/255 on the rest; in the
+//!   particle scenes 2/255 plus 1/255 a blended layer after the first;
+//! - on the [`FILE_ORACLE_SCENES`] opaque ones without shadows or skinning,
+//!   within 2/255 of the independent f64 formula evaluated from the scene
+//!   file's own numbers, every matrix and light built in f64 by the test
+//!   (`scene_oracle`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
-//!   more than 2/255 apart, no pixel more than 8/255 apart anywhere, and none
-//!   more than 2/255 apart off the edge mask (in the particle scenes, where a
-//!   dozen blended layers stack and silhouettes lie under smoke: 12/255 on
-//!   edges, 4/255 off them);
-//! - each GPU backend with the reference, and with the scene's committed golden
-//!   (a reference render): at most 0.5 % beyond 2/255, and no pixel more than
-//!   8/255 away except on edges. The edge mask comes from the reference: a
-//!   pixel is an edge pixel when its 3 × 3 neighbourhood holds more than one
-//!   draw id (a silhouette against the background, or one draw against another),
-//!   where rasterizers legitimately disagree on coverage;
-//! - the reference with its golden: identical.
+//!   more than 2/255 apart; off the edge mask none more than half the
+//!   scene's widest bar apart (1/255; 2/255 in the shadow scenes, 6/255 in
+//!   p7, 4/255 in the particle scenes); anywhere none more than the larger
+//!   of 8/255 and that bar (12/255 in the particle scenes), but in the
+//!   shadow scenes at most one pixel in [`SHADOW_PAIR_OUTLIERS`];
+//! - each GPU backend with the reference: at most 0.5 % beyond 2/255, and no
+//!   pixel more than the larger of 8/255 and the scene's widest bar away off
+//!   edges. The edge mask comes from the reference: a pixel is an edge pixel
+//!   when its 3 × 3 neighbourhood holds more than one draw id (a silhouette
+//!   against the background, or one draw against another), where
+//!   rasterizers legitimately disagree on coverage;
+//! - the reference with its committed golden: identical. The golden pins
+//!   the reference from one commit to the next; the GPUs are compared with
+//!   the reference, which equals it, and not again with the golden.
 //!
 //! A missing golden is an error; `FAROL_BLESS=1` writes it (and the fixtures),
 //! and is refused when `CI` is set. Failures leave actual/expected/diff PNGs in
@@ -70,10 +76,13 @@ struct Case {
     golden: PathBuf,
     /// Compared with the formula allowing 1/255 a blended layer.
     layered: bool,
-    /// Interior pixels may differ from the formula, the reference and the
-    /// golden by this much (/255), and GPUs from each other by half of it
-    /// off edges: 2, but for a minified normal-mapped texture (see `cases`).
+    /// Interior pixels may differ from the formula and the reference by
+    /// this much (/255), and GPUs from each other by half of it off edges:
+    /// 2, 4 in the shadow scenes (see `cases`).
     tolerance: u8,
+    /// The bar for pixels last written by a normal-mapped draw: p7's
+    /// minified bricks (see `cases`); `tolerance` elsewhere.
+    normal_mapped: u8,
 }
 
 impl Case {
@@ -113,6 +122,7 @@ fn cases() -> Vec<Case> {
                 // The shadow scenes' tiled ground is minified at a grazing
                 // angle, as p8's (see below).
                 tolerance: if shadows { 4 } else { 2 },
+                normal_mapped: if shadows { 4 } else { 2 },
             }
         })
         .collect();
@@ -129,6 +139,7 @@ fn cases() -> Vec<Case> {
             size: Some([320, 240]),
             layered: true,
             tolerance: 2,
+            normal_mapped: 2,
         });
     }
     // Practice 7: the orbit a quarter turn apart (the sky, reflection,
@@ -138,7 +149,9 @@ fn cases() -> Vec<Case> {
     // approximations, and the lit bricks differ from the exact level by up
     // to 12/255 there (measured: 0.07–0.36 % of pixels beyond 2/255). The
     // normal-map formula itself is checked within 1/255 on every device by
-    // tests/tests/conformance/practice7.rs, unminified.
+    // tests/tests/conformance/practice7.rs, unminified. Those pixels (the
+    // last draw that wrote them normal-mapped) get that bar; the rest of
+    // p7 is held at 2/255.
     for time in [1.0f32, 4.6] {
         let name = format!("p7-t{time}");
         cases.push(Case {
@@ -148,7 +161,8 @@ fn cases() -> Vec<Case> {
             time,
             size: Some([320, 240]),
             layered: false,
-            tolerance: 12,
+            tolerance: 2,
+            normal_mapped: 12,
         });
     }
     // Practice 8: the sun at two angles (θ = 32°·t: 64° and 160°), the
@@ -164,6 +178,7 @@ fn cases() -> Vec<Case> {
             size: Some([320, 240]),
             layered: false,
             tolerance: 4,
+            normal_mapped: 4,
         });
     }
     // Practice 9: the tentacle at frames 10 and 27.5 (16 fps), its bones'
@@ -178,6 +193,7 @@ fn cases() -> Vec<Case> {
             size: Some([320, 240]),
             layered: false,
             tolerance: 2,
+            normal_mapped: 2,
         });
     }
     cases
@@ -195,13 +211,22 @@ struct Row {
 /// minification, the real bunny, the shadow map's PCF, slope-scaled bias and
 /// point light, and a skinned model's shadow; then Practices 6, 7, 8 and 9
 /// at two times each.
-const SCENE_COUNT: usize = 32;
+const SCENE_COUNT: usize = 35;
+
+/// How many of them the end-to-end oracle (the file's own numbers) applies
+/// to: the opaque ones without shadows or skinning.
+const FILE_ORACLE_SCENES: usize = 19;
+
+/// In the shadow scenes, at most one pixel in this many may differ by more
+/// than 8/255 between two GPUs (measured: one pixel of 76,800).
+const SHADOW_PAIR_OUTLIERS: usize = 25_000;
 
 #[test]
 fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     let files = cases();
-    assert!(
-        files.len() >= SCENE_COUNT,
+    assert_eq!(
+        files.len(),
+        SCENE_COUNT,
         "expected {SCENE_COUNT} scenes, found {}",
         files.len()
     );
@@ -272,13 +297,26 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         } else {
             edges
         };
+        // Each pixel's bar by the last draw that wrote it.
+        let bar = |draw: usize| {
+            let mapped = recorded.draws[draw]
+                .part
+                .material
+                .normal_texture()
+                .is_some();
+            if mapped {
+                case.normal_mapped
+            } else {
+                case.tolerance
+            }
+        };
         for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
             // Particles blend many layers into each pixel: each may round
             // apart on a GPU ([`farol_conformance::compare::against_oracle_layered`]).
             let (d, expected) = if case.layered {
                 claims.against(img, 2, 1)
             } else {
-                claims.against(img, case.tolerance, 0)
+                claims.against_by(img, bar, 0)
             };
             if d.beyond > 0 || d.compared < 500 {
                 save_evidence(&format!("{name}-{renderer}-vs-formula"), img, &expected);
@@ -333,6 +371,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                 continue;
             }
         };
+        // The scene's widest bar (p7's: its bricks').
+        let whole = case.tolerance.max(case.normal_mapped);
         for i in 0..gpus.len() {
             for j in i + 1..gpus.len() {
                 let d = images(gpus[i].1, gpus[j].1, 2);
@@ -343,18 +383,30 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                 // Anywhere, 8/255; in the particle scenes 12/255, on edge
                 // pixels only: a silhouette under smoke, covered by one
                 // rasterizer and not the other (measured: one pixel, 9/255).
-                let off_limit = if case.layered { 4 } else { case.tolerance / 2 };
+                let off_limit = if case.layered { 4 } else { whole / 2 };
                 // With a shadow map, a texel an edge grazes may be covered by
                 // one rasterizer and not another, and that flips a light
-                // (a PCF tap: measured one pixel, 23/255): on edge pixels only.
+                // (a PCF tap: measured one pixel of 76,800, up to 71/255,
+                // on wgpu-GL against the others): in the shadow scenes at
+                // most one pixel in SHADOW_PAIR_OUTLIERS may pass 8/255
+                // (edges only: off them the bar above holds).
+                let max_limit = if case.layered { 12 } else { 8.max(whole) };
+                let outliers = if recorded.has_shadows() {
+                    images(gpus[i].1, gpus[j].1, max_limit).beyond
+                } else {
+                    0
+                };
+                let shadow_cap = outliers * SHADOW_PAIR_OUTLIERS > d.compared;
                 let max_limit = if recorded.has_shadows() {
                     u8::MAX
-                } else if case.layered {
-                    12
                 } else {
-                    8.max(case.tolerance)
+                    max_limit
                 };
-                if d.beyond * 1000 > d.compared || d.max > max_limit || off > off_limit {
+                if d.beyond * 1000 > d.compared
+                    || d.max > max_limit
+                    || shadow_cap
+                    || off > off_limit
+                {
                     save_evidence(
                         &format!("{name}-{}-vs-{}", gpus[i].0, gpus[j].0),
                         gpus[i].1,
@@ -374,22 +426,20 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             }
         }
         for (gpu, img) in gpus {
-            for (what, expected) in [("reference", &ref_img), ("golden", &golden)] {
-                let d = images(img, expected, 2);
-                let off = max_off_edges(img, expected, &edges);
-                if d.beyond * 200 > d.compared || off > 8.max(case.tolerance) {
-                    save_evidence(&format!("{name}-{gpu}-vs-{what}"), img, expected);
-                    failures.push(format!(
-                        "{name}: {gpu} vs {what}: {d}, max off edges {off}/255"
-                    ));
-                }
-                rows.push(Row {
-                    scene: name.clone(),
-                    pair: format!("{gpu} vs {what}"),
-                    diff: d,
-                    max_off_edges: Some(off),
-                });
+            let d = images(img, &ref_img, 2);
+            let off = max_off_edges(img, &ref_img, &edges);
+            if d.beyond * 200 > d.compared || off > 8.max(whole) {
+                save_evidence(&format!("{name}-{gpu}-vs-reference"), img, &ref_img);
+                failures.push(format!(
+                    "{name}: {gpu} vs reference: {d}, max off edges {off}/255"
+                ));
             }
+            rows.push(Row {
+                scene: name.clone(),
+                pair: format!("{gpu} vs reference"),
+                diff: d,
+                max_off_edges: Some(off),
+            });
         }
         let d = images(&ref_img, &golden, 0);
         if d.beyond > 0 {
@@ -423,8 +473,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         "GL reported {:?}",
         gl.debug.problems()
     );
-    assert!(
-        with_file_oracle + 16 >= files.len(),
+    assert_eq!(
+        with_file_oracle, FILE_ORACLE_SCENES,
         "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
          depth-only, particle, Practice-7, 8 and 9 scenes (whose pictures depend on the \
          order of the draws, on cube maps the f64 oracle does not sample, on a shadow map: \
