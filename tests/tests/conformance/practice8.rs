@@ -11,8 +11,9 @@
 //!   grazing sun (4°) the constant bias leaves acne and the slope-scaled
 //!   bias removes it;
 //! - **the depth map**: `World::set_show_depth_map` shows the map the shadow
-//!   pass drew, texel for texel what the oracle rasterizes, on every device,
-//!   and against its golden;
+//!   pass drew, at its size: on every device every texel is within 1/255 of
+//!   the map the oracle rasterizes but at most one in [`MAP_OUTLIERS`], each
+//!   on an edge of the oracle's map; the reference's equals its golden;
 //! - **bad input**: shadows with no directional light draw without shadows
 //!   (one warning), degenerate boxes and out-of-range settings are refused.
 //!
@@ -321,9 +322,23 @@ fn a_lone_ground_shows_no_acne_at_the_courses_bias_and_slope_bias_cures_a_grazin
     }
 }
 
-/// The map's side in the depth-map test: a quarter of the map's, so that
-/// each pixel centre falls on a texel's centre line (texel 4i + 2).
-const VIEW: u32 = 256;
+/// The map's side in the depth-map test: the map's, a pixel a texel.
+const VIEW: u32 = 1024;
+
+/// In the depth-map test, at most one texel in this many may differ from
+/// the oracle's map by more than 1/255 (measured: at most 3 of 1,048,576,
+/// on the GPUs; none on the reference).
+const MAP_OUTLIERS: usize = 100_000;
+
+/// Whether texel `(x, y)` of a depth map's image lies on an edge: a
+/// neighbour more than 1/255 deeper or shallower.
+fn on_an_edge(map: &image::RgbaImage, x: u32, y: u32) -> bool {
+    let c = map.get_pixel(x, y).0[0];
+    (x.saturating_sub(1)..=(x + 1).min(map.width() - 1)).any(|i| {
+        (y.saturating_sub(1)..=(y + 1).min(map.height() - 1))
+            .any(|j| map.get_pixel(i, j).0[0].abs_diff(c) > 1)
+    })
+}
 
 #[test]
 fn the_depth_map_shows_what_the_shadow_pass_drew_on_every_device() {
@@ -352,26 +367,43 @@ fn the_depth_map_shows_what_the_shadow_pass_drew_on_every_device() {
             image::Rgba(farol_core::lighting::to_rgba8(Vec4::new(d, d, d, 1.0)))
         });
         let renders = render_everywhere(make, VIEW, VIEW);
+        let reference = &renders[3].1;
+        // The golden pins the reference's map from one commit to the next.
         let golden_path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join(format!("../practices/p8/golden/p8-depth-t{time}.png"));
-        let reference = &renders[3].1;
         if bless() {
             reference.save(&golden_path).unwrap();
         }
         let golden = image::open(&golden_path)
             .unwrap_or_else(|e| panic!("{}: {e} (FAROL_BLESS=1 writes it)", golden_path.display()))
             .to_rgba8();
+        let d = compare::images(reference, &golden, 0);
+        assert_eq!(
+            d.beyond, 0,
+            "the reference's map at t = {time} against its golden: {d}"
+        );
         for (name, img) in &renders {
-            for (what, against) in [("the oracle's map", &expected), ("the golden", &golden)] {
-                let d = compare::images(img, against, 1);
-                if d.beyond * 200 > d.compared {
-                    compare::save_evidence(&format!("p8-depth-t{time}-{name}"), img, against);
+            let d = compare::images(img, &expected, 1);
+            println!("{name} at t = {time}, every texel against the oracle's map: {d}");
+            if d.beyond > 0 {
+                compare::save_evidence(&format!("p8-depth-t{time}-{name}"), img, &expected);
+            }
+            // A texel an edge grazes may be covered by one rasterizer and
+            // not the other: at most one in MAP_OUTLIERS, each on an edge
+            // of the oracle's map.
+            assert!(
+                d.beyond * MAP_OUTLIERS <= d.compared,
+                "{name} at t = {time} against the oracle's map: {d}"
+            );
+            for (x, y, p) in img.enumerate_pixels() {
+                let e = expected.get_pixel(x, y).0[0];
+                if p.0[0].abs_diff(e) > 1 {
+                    assert!(
+                        on_an_edge(&expected, x, y),
+                        "{name} at t = {time}: texel ({x}, {y}) is {} where the oracle's map, away from any edge, is {e}",
+                        p.0[0]
+                    );
                 }
-                // Texels an edge grazes may be covered otherwise (at most 0.5 %).
-                assert!(
-                    d.beyond * 200 <= d.compared,
-                    "{name} at t = {time} against {what}: {d}"
-                );
             }
         }
         // The map is not blank: the scene's objects stand out of the ground.
