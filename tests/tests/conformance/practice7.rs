@@ -5,7 +5,9 @@
 //! world space with `reflect` / `refract` (the course's formula, with the
 //! proper normal) picks the face whose colour the device shows; a flat
 //! normal map renders as no normal map, and a tilted one as the CPU formula;
-//! a face edge blends its two faces (seamless filtering, everywhere).
+//! each of the sky's four vertical edges blends its two faces along its
+//! length (seamless filtering: 14 pixels down each, the faces' mean within
+//! 1/255).
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
@@ -415,24 +417,43 @@ fn the_sky_depth_is_written_once_in_core_and_read_by_both_shaders() {
 fn a_face_edge_blends_the_two_faces_seamlessly() {
     const SIZE: u32 = 33;
     let mut devices = Devices::new(SIZE, SIZE);
-    // Looking along (1, 0, 1): the centre column lies on the edge between
-    // +X (right, index 1) and +Z (front, index 2).
-    let images = devices.render(|| {
-        let mut w = World::new();
-        w.add(camera(SIZE, 100.0, Vec3::ZERO, Vec3::new(1.0, 0.0, 1.0)));
-        w.add(Entity::skybox("sky", skybox("edge")));
-        w
-    });
-    let mean: [u8; 4] = std::array::from_fn(|k| {
-        (u16::from(COLOURS[1][k]) + u16::from(COLOURS[2][k])).div_ceil(2) as u8
-    });
-    // Clamped to each face, a device would show one face's colour here
-    // (wgpu's GL backend did, until farol-wgpu turned seamless filtering on).
-    for (name, img) in &images {
-        let c = img.get_pixel(SIZE / 2, SIZE / 2).0;
-        assert!(
-            close(c, mean, 1),
-            "{name}: {c:?} on the edge, not the faces' mean {mean:?}"
-        );
+    // Looking along a horizontal diagonal, the centre column lies on the
+    // edge between two side faces wherever the ray's |y| is below its |x|
+    // (= |z|): rows whose y/|x| is under 0.6 of the 90° view's half-height
+    // (tan 45° · √2 = 1.41). The four vertical edges, the faces in the
+    // course's order (left −X, right +X, front +Z, back −Z).
+    for (forward, a, b) in [
+        (Vec3::new(1.0, 0.0, 1.0), 1, 2),
+        (Vec3::new(-1.0, 0.0, 1.0), 2, 0),
+        (Vec3::new(-1.0, 0.0, -1.0), 0, 3),
+        (Vec3::new(1.0, 0.0, -1.0), 3, 1),
+    ] {
+        let images = devices.render(|| {
+            let mut w = World::new();
+            w.add(camera(SIZE, 100.0, Vec3::ZERO, forward));
+            w.add(Entity::skybox("sky", skybox("edge")));
+            w
+        });
+        let mean: [u8; 4] = std::array::from_fn(|k| {
+            (u16::from(COLOURS[a][k]) + u16::from(COLOURS[b][k])).div_ceil(2) as u8
+        });
+        let on_edge = (0..SIZE).filter(|&y| {
+            let v = 1.0 - 2.0 * (y as f32 + 0.5) / SIZE as f32;
+            v.abs() * std::f32::consts::SQRT_2 < 0.6
+        });
+        // Clamped to each face, a device would show one face's colour here
+        // (wgpu's GL backend did, until farol-wgpu turned seamless filtering on).
+        for (name, img) in &images {
+            let mut rows = 0;
+            for y in on_edge.clone() {
+                let c = img.get_pixel(SIZE / 2, y).0;
+                assert!(
+                    close(c, mean, 1),
+                    "{name}: looking along {forward}, row {y}: {c:?} on the edge, not the faces' mean {mean:?}"
+                );
+                rows += 1;
+            }
+            assert!(rows >= 10, "{rows} rows on the edge");
+        }
     }
 }

@@ -2,7 +2,8 @@
 //! CPU reference):
 //!
 //! - **frame 0**: with inverse poses that undo the bind pose, the skinned
-//!   tentacle at frame 0 matches the same mesh drawn unskinned within 1/255;
+//!   tentacle at frame 0 is the same mesh drawn unskinned, exactly (every
+//!   channel of every pixel);
 //! - **it moves**: at frame 27.5 it does not, and every device agrees with
 //!   the reference;
 //! - **the bones** drawn as lines (the demo's `b`) show on every device;
@@ -88,7 +89,7 @@ fn frame_0_is_the_unskinned_mesh_and_later_frames_move_on_every_device() {
             covered(&bind[i].1) > 200,
             "{name}: the tentacle is not in view"
         );
-        let d = compare::images(&frame0[i].1, &bind[i].1, 1);
+        let d = compare::images(&frame0[i].1, &bind[i].1, 0);
         if d.beyond > 0 {
             compare::save_evidence(&format!("p9-frame0-{name}"), &frame0[i].1, &bind[i].1);
         }
