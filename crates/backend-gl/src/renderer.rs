@@ -26,6 +26,8 @@ pub struct GlRenderer {
     /// One per [`Builtin`], in [`Builtin::ALL`] order.
     builtins: Vec<GlProgram>,
     programs: Vec<GlProgram>,
+    /// GL program objects this renderer has created ([`GlRenderer::programs_created`]).
+    programs_created: u64,
     /// Uploaded buffers, and loaded textures (`None` for one that failed:
     /// drawn untextured, warned once).
     cache: GpuCache<GpuBuffer, Option<GlTexture>>,
@@ -117,6 +119,7 @@ impl GlRenderer {
             white_cube,
             cubes: HashMap::new(),
             gl,
+            programs_created: builtins.len() as u64,
             builtins,
             programs: Vec::new(),
             cache: GpuCache::default(),
@@ -338,12 +341,9 @@ impl GlRenderer {
         for &b in Builtin::ALL.iter() {
             let (vertex, fragment) = crate::builtin_sources(b);
             let (vertex, fragment) = (load(&vertex)?, load(&fragment)?);
-            rebuilt.push(GlProgram::builtin_from(
-                self.gl.clone(),
-                b,
-                &vertex,
-                &fragment,
-            )?);
+            let program = GlProgram::builtin_from(self.gl.clone(), b, &vertex, &fragment);
+            self.programs_created += 1;
+            rebuilt.push(program?);
         }
         self.builtins = rebuilt;
         self.bound.program = None;
@@ -355,6 +355,14 @@ impl GlRenderer {
     /// the textures no remaining buffer is drawn with (see [`GpuCache`]).
     pub fn collect_garbage(&mut self) {
         self.cache.collect_garbage();
+    }
+
+    /// How many GL program objects this renderer has created, ever: its
+    /// built-in programs at start and at each reload (a failed one too). A
+    /// frame builds none: tests count creations, so a program deleted and
+    /// built again shows.
+    pub fn programs_created(&self) -> u64 {
+        self.programs_created
     }
 
     /// Number of buffers held on the GPU.

@@ -38,6 +38,11 @@ impl ViewportClear {
         }
     }
 
+    /// How many pipelines it has made (it keeps each).
+    pub(crate) fn pipelines_created(&self) -> u64 {
+        self.pipelines.len() as u64
+    }
+
     /// Makes the pipeline for `format` if there is none yet (once per
     /// format; `None`: a pass with depth and no colour).
     pub(crate) fn prepare(&mut self, device: &wgpu::Device, format: Option<wgpu::TextureFormat>) {

@@ -274,6 +274,8 @@ pub struct WgpuProgram {
     /// ([`farol_core::Builtin::constants`]).
     constants: &'static [(&'static str, bool)],
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
+    /// How many pipelines it has created.
+    created: u64,
     /// The pipeline last asked for.
     last: Option<(PipelineKey, wgpu::RenderPipeline)>,
     /// Whether it reads the tangent and the skin streams.
@@ -371,6 +373,7 @@ impl WgpuProgram {
             flips,
             constants: &[],
             pipelines: HashMap::new(),
+            created: 0,
             last: None,
             streams: [
                 VertexStream::Tangent,
@@ -519,7 +522,13 @@ impl WgpuProgram {
             cache: None,
         });
         self.pipelines.insert(key, (pipeline.clone(), states));
+        self.created += 1;
         pipeline
+    }
+
+    /// How many pipelines it has created.
+    pub fn pipelines_created(&self) -> u64 {
+        self.created
     }
 
     /// The states of every pipeline made so far.

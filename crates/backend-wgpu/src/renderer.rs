@@ -117,6 +117,8 @@ pub struct WgpuRenderer {
     layouts: BindLayouts,
     /// One per [`Builtin`], in [`Builtin::ALL`] order, then the custom ones.
     slots: Vec<Slot>,
+    /// Pipelines the programs a reload replaced had created.
+    retired_pipelines: u64,
     sampler: wgpu::Sampler,
     untextured: Sampled,
     /// The cube maps' sampler (linear, no mipmaps, clamped to the edge).
@@ -445,6 +447,10 @@ impl WgpuRenderer {
         let light_buffers = BindLayouts::has_light_buffers(&gpu.device);
         let rebuilt = builtin_slots(gpu, light_buffers, load)?;
         let n = rebuilt.len();
+        self.retired_pipelines += self.slots[..n]
+            .iter()
+            .map(|s| s.program.pipelines_created())
+            .sum::<u64>();
         self.slots.splice(..n, rebuilt);
         // Bind groups made for the old programs' layouts.
         self.composite.clear();
@@ -518,6 +524,7 @@ impl WgpuRenderer {
             queue: gpu.queue.clone(),
             layouts,
             slots,
+            retired_pipelines: 0,
             sampler,
             untextured,
             cube_sampler,
@@ -615,6 +622,20 @@ impl WgpuRenderer {
             mipmap_filter: wgpu::MipmapFilterMode::Nearest,
             ..Default::default()
         }
+    }
+
+    /// How many render pipelines this renderer has created, ever: its
+    /// programs' (those a reload replaced included) and its viewport
+    /// clears'. A steady frame creates none: tests count creations, so a
+    /// pipeline dropped and made again shows.
+    pub fn pipelines_created(&self) -> u64 {
+        self.retired_pipelines
+            + self
+                .slots
+                .iter()
+                .map(|s| s.program.pipelines_created())
+                .sum::<u64>()
+            + self.viewport_clear.pipelines_created()
     }
 
     /// The fixed-function states of every pipeline this renderer has made,

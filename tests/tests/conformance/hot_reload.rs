@@ -57,10 +57,13 @@ fn gl_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
     );
 
     // Fixed: the next frame draws with it, red and blue swapped exactly.
+    let created = renderer.programs_created();
     let n = renderer
         .reload_builtins(&mut edit("fragColor = color;", "fragColor = color.bgra;"))
         .unwrap();
     assert_eq!(n, farol_core::Builtin::ALL.len());
+    // The count of creations sees every program built again.
+    assert_eq!(renderer.programs_created(), created + n as u64);
     let after = frame(&mut renderer);
     assert_ne!(after, before);
     assert_eq!(after, swap_red_blue(&before));
@@ -122,11 +125,14 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         );
         assert_eq!(r.render(&mut scene.world).unwrap(), before, "{backend:?}");
 
-        // Fixed: used on the next frame.
+        // Fixed: used on the next frame, its pipelines made again (the
+        // count of creations sees them).
+        let created = r.renderer.pipelines_created();
         r.renderer
             .reload_builtins(&r.gpu, &mut edit("    return color.bgra;\n}"))
             .unwrap();
         let after = r.render(&mut scene.world).unwrap();
+        assert!(r.renderer.pipelines_created() > created, "{backend:?}");
         assert_eq!(after, swap_red_blue(&before), "{backend:?}");
 
         // Compiles, but the block misses a member of the interface: refused,

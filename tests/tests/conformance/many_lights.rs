@@ -102,18 +102,6 @@ fn past_max_lights_every_light_reaches_the_device_through_the_clustered_variant(
     }
 }
 
-/// GL program objects alive in the current context (ids 1 to 4,096).
-fn live_gl_programs(gl: &glow::Context) -> usize {
-    use glow::HasContext;
-    (1..=4096u32)
-        .filter(|&id| {
-            let program = glow::NativeProgram(std::num::NonZeroU32::new(id).unwrap());
-            // SAFETY: a query on the current context.
-            unsafe { gl.is_program(program) }
-        })
-        .count()
-}
-
 #[test]
 fn changing_the_light_count_builds_no_program() {
     let (w, h) = (96, 72);
@@ -126,17 +114,19 @@ fn changing_the_light_count_builds_no_program() {
     for n in warm {
         gl.render(&mut world(n, [w, h], "")).unwrap();
     }
-    let before = live_gl_programs(&gl.context.gl);
-    assert!(
-        before >= Builtin::ALL.len(),
-        "{before} programs for {} built-in ones",
+    // Creations, not live objects: a program deleted and built again shows.
+    let before = gl.renderer.programs_created();
+    assert_eq!(
+        before,
+        Builtin::ALL.len() as u64,
+        "program objects for {} built-in ones",
         Builtin::ALL.len()
     );
     for n in counts {
         gl.render(&mut world(n, [w, h], "")).unwrap();
     }
-    assert_eq!(live_gl_programs(&gl.context.gl), before, "GL programs");
-    println!("GL: {before} program objects before and after {counts:?} lights");
+    assert_eq!(gl.renderer.programs_created(), before, "GL programs");
+    println!("GL: {before} program objects created before and after {counts:?} lights");
     for backend in [
         farol_wgpu::BackendChoice::Vulkan,
         farol_wgpu::BackendChoice::Gl,
@@ -145,15 +135,16 @@ fn changing_the_light_count_builds_no_program() {
         for n in warm {
             r.render(&mut world(n, [w, h], "")).unwrap();
         }
-        let before = r.renderer.pipeline_states().len();
+        let before = r.renderer.pipelines_created();
+        assert!(before > 0, "{backend:?}: the warm frames made no pipeline");
         for n in counts {
             r.render(&mut world(n, [w, h], "")).unwrap();
         }
         assert_eq!(
-            r.renderer.pipeline_states().len(),
+            r.renderer.pipelines_created(),
             before,
-            "{backend:?}: pipelines"
+            "{backend:?}: pipelines created"
         );
-        println!("wgpu ({backend:?}): {before} pipelines before and after");
+        println!("wgpu ({backend:?}): {before} pipelines created before and after");
     }
 }
