@@ -6,7 +6,7 @@ use std::time::Duration;
 use anyhow::Result;
 use farol_bench::{
     DRAW_BOUND_SIZE, FarolFrames, FrameBackend, FrameRunner, bare, compare, cpu_frame, draw_bound,
-    first_frame, grid_build_time, interleave, loader, practice5, with_point_lights,
+    first_frame, grid_build_time, interleave, loader, practice5, variant_hitch, with_point_lights,
     with_ranged_lights, with_shell_lights,
 };
 use farol_core::World;
@@ -497,6 +497,22 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
         for backend in FrameBackend::ALL {
             let t = first_frame(backend, w, h)?;
             println!("| {} | {:.0} |", backend.name(), ms(t));
+        }
+        println!(
+            "\n## A new variant's first frame ({w}×{h}): Practice 7 after two Practice-5 frames, on one renderer\n"
+        );
+        println!(
+            "| backend | first Practice-7 frame, ms | its steady frame, ms | hitch, ms |\n| --- | ---: | ---: | ---: |"
+        );
+        for backend in FrameBackend::ALL {
+            let (first, steady) = variant_hitch(backend, w, h)?;
+            println!(
+                "| {} | {:.0} | {:.1} | {:.0} |",
+                backend.name(),
+                ms(first),
+                ms(steady),
+                ms(first.saturating_sub(steady))
+            );
         }
     }
     Ok(())

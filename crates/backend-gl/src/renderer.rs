@@ -23,8 +23,9 @@ use crate::texture::GlTexture;
 /// ([`GpuCache`]), render targets made once per [`TargetId`].
 pub struct GlRenderer {
     gl: Arc<glow::Context>,
-    /// One per [`Builtin`], in [`Builtin::ALL`] order.
-    builtins: Vec<GlProgram>,
+    /// One per [`Builtin`], in [`Builtin::ALL`] order, each compiled on
+    /// its first draw (`None` until then; all at once by a reload).
+    builtins: Vec<Option<GlProgram>>,
     programs: Vec<GlProgram>,
     /// GL program objects this renderer has created ([`GlRenderer::programs_created`]).
     programs_created: u64,
@@ -101,12 +102,11 @@ impl std::fmt::Debug for GlRenderer {
 }
 
 impl GlRenderer {
-    /// A renderer on a current context, with farol's programs compiled.
+    /// A renderer on a current context; farol's programs are compiled on
+    /// their first draw ([`GlRenderer::programs_created`]).
     pub fn new(gl: Arc<glow::Context>) -> Result<Self, GlError> {
-        let builtins = Builtin::ALL
-            .iter()
-            .map(|&b| GlProgram::builtin(gl.clone(), b))
-            .collect::<Result<Vec<_>, _>>()?;
+        // Compiled on first use: a frame waits only for what it draws.
+        let builtins = Builtin::ALL.iter().map(|_| None).collect();
         let pixel = image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4]));
         let white = GlTexture::from_rgba(gl.clone(), &pixel)?;
         let white_cube =
@@ -119,7 +119,7 @@ impl GlRenderer {
             white_cube,
             cubes: HashMap::new(),
             gl,
-            programs_created: builtins.len() as u64,
+            programs_created: 0,
             builtins,
             programs: Vec::new(),
             cache: GpuCache::default(),
@@ -224,14 +224,20 @@ impl GlRenderer {
         &self.gl
     }
 
-    /// The built-in lighting program.
-    pub fn lighting_program(&self) -> &GlProgram {
-        &self.builtins[Builtin::Lighting.index()]
+    /// A built-in program, compiled now if no draw has used it yet.
+    pub fn builtin_program(&mut self, program: Builtin) -> Result<&GlProgram, GlError> {
+        self.builtin_mut(program).map(|p| &*p)
     }
 
-    /// A built-in program.
-    pub fn builtin_program(&self, program: Builtin) -> &GlProgram {
-        &self.builtins[program.index()]
+    /// Built-in `program`, compiled from its shipped sources on its first
+    /// use (a reload compiles every one at once).
+    fn builtin_mut(&mut self, program: Builtin) -> Result<&mut GlProgram, GlError> {
+        let slot = &mut self.builtins[program.index()];
+        if slot.is_none() {
+            self.programs_created += 1;
+            *slot = Some(GlProgram::builtin(self.gl.clone(), program)?);
+        }
+        Ok(slot.as_mut().expect("compiled above"))
     }
 
     /// Registers a program (checked against its interface when it was made)
@@ -343,7 +349,7 @@ impl GlRenderer {
             let (vertex, fragment) = (load(&vertex)?, load(&fragment)?);
             let program = GlProgram::builtin_from(self.gl.clone(), b, &vertex, &fragment);
             self.programs_created += 1;
-            rebuilt.push(program?);
+            rebuilt.push(Some(program?));
         }
         self.builtins = rebuilt;
         self.bound.program = None;
@@ -357,10 +363,10 @@ impl GlRenderer {
         self.cache.collect_garbage();
     }
 
-    /// How many GL program objects this renderer has created, ever: its
-    /// built-in programs at start and at each reload (a failed one too). A
-    /// frame builds none: tests count creations, so a program deleted and
-    /// built again shows.
+    /// How many GL program objects this renderer has created, ever: each
+    /// built-in program on its first draw, and all of them at each reload
+    /// (a failed one too). A steady frame builds none: tests count
+    /// creations, so a program deleted and built again shows.
     pub fn programs_created(&self) -> u64 {
         self.programs_created
     }
@@ -570,7 +576,7 @@ impl GlRenderer {
     /// [`GlRenderer::add_program`] (an error naming the handle otherwise).
     fn program_mut(&mut self, program: ProgramRef) -> Result<&mut GlProgram, GlError> {
         match program {
-            ProgramRef::Builtin(b) => Ok(&mut self.builtins[b.index()]),
+            ProgramRef::Builtin(b) => self.builtin_mut(b),
             ProgramRef::Custom(h) => self.programs.get_mut(h.0 as usize).ok_or_else(|| {
                 GlError::Gl(format!("no program registered as shader handle {}", h.0))
             }),

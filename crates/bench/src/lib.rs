@@ -477,6 +477,39 @@ pub fn cpu_frame(models: usize, lights: usize, frames: u32) -> Result<Duration> 
     Ok(t.elapsed() / frames)
 }
 
+/// The first use of a program variant on a warm renderer: the Practice-5
+/// frame drawn twice, then the Practice-7 scene (a skybox, the maps
+/// variant, cube maps, a normal map), whose first frame makes the programs
+/// and pipelines Practice 5 did not use and uploads its meshes and images.
+/// Returns the Practice-7 scene's first frame and the median of its next
+/// five, each read back.
+pub fn variant_hitch(
+    backend: FrameBackend,
+    width: u32,
+    height: u32,
+) -> Result<(Duration, Duration)> {
+    let mut p5 = practice5(width, height)?;
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../practices/p7/p7.toml");
+    let mut scene = farol_scene::SceneFile::load(&file)?;
+    scene.render.size = [width, height];
+    let mut p7 = scene.build(&file, 0.0)?.world;
+    let mut frames = FarolFrames::new(backend, width, height)?;
+    for _ in 0..2 {
+        frames.frame(&mut p5)?;
+        std::hint::black_box(frames.read()?);
+    }
+    let mut timed = || -> Result<Duration> {
+        let t = Instant::now();
+        frames.frame(&mut p7)?;
+        std::hint::black_box(frames.read()?);
+        Ok(t.elapsed())
+    };
+    let first = timed()?;
+    let mut next = (0..5).map(|_| timed()).collect::<Result<Vec<_>>>()?;
+    next.sort();
+    Ok((first, next[2]))
+}
+
 /// From nothing to the first frame read back: context or device, program
 /// compile, mesh upload, draw, readback.
 pub fn first_frame(backend: FrameBackend, width: u32, height: u32) -> Result<Duration> {

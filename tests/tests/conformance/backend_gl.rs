@@ -144,3 +144,55 @@ fn textures_load_from_png_jpeg_and_tga_flipped() {
     }
     assert!(ctx.debug.problems().is_empty());
 }
+
+/// The built-in programs a frame of `world` draws with.
+fn builtins_drawn(world: &mut farol_core::World) -> std::collections::HashSet<farol_core::Builtin> {
+    farol_conformance::record(world)
+        .draws
+        .iter()
+        .filter_map(|d| match d.program {
+            farol_core::ProgramRef::Builtin(b) => Some(b),
+            farol_core::ProgramRef::Custom(_) => None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_frame_compiles_only_the_programs_it_draws_each_once() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    // Practice 5 draws with one or two of the 18 built-in programs, Practice
+    // 7 with others besides (the skybox, the maps variant).
+    let mut p5 = farol_scene::SceneFile::load(&root.join("scenes/practice5.toml")).unwrap();
+    p5.render.size = [64, 48];
+    let p5_file = root.join("scenes/practice5.toml");
+    let mut p5 = p5.build(&p5_file, 0.0).unwrap().world;
+    let p7_file = root.join("practices/p7/p7.toml");
+    let mut p7 = farol_scene::SceneFile::load(&p7_file).unwrap();
+    p7.render.size = [64, 48];
+    let mut p7 = p7.build(&p7_file, 0.0).unwrap().world;
+    let first = builtins_drawn(&mut p5);
+    let mut both = builtins_drawn(&mut p7);
+    both.extend(first.iter().copied());
+    assert!(first.len() < both.len(), "{first:?} against {both:?}");
+    assert!(both.len() < farol_core::Builtin::ALL.len(), "{both:?}");
+
+    let mut gl = farol_gl::OffscreenRenderer::new(64, 48).unwrap();
+    assert_eq!(gl.renderer.programs_created(), 0, "none before a frame");
+    for _ in 0..2 {
+        gl.render(&mut p5).unwrap();
+        assert_eq!(
+            gl.renderer.programs_created(),
+            first.len() as u64,
+            "{first:?}"
+        );
+    }
+    for _ in 0..2 {
+        gl.render(&mut p7).unwrap();
+        gl.render(&mut p5).unwrap();
+        assert_eq!(
+            gl.renderer.programs_created(),
+            both.len() as u64,
+            "{both:?}"
+        );
+    }
+}

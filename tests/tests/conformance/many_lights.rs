@@ -106,8 +106,7 @@ fn past_max_lights_every_light_reaches_the_device_through_the_clustered_variant(
 fn changing_the_light_count_builds_no_program() {
     let (w, h) = (96, 72);
     // The first frames at 16 lights and past them make each path's
-    // pipelines (wgpu makes a pipeline on a variant's first draw; GL
-    // compiled every program with the renderer).
+    // pipelines and programs (each made on a variant's first draw).
     let warm = [MAX_LIGHTS - 1, MAX_LIGHTS + 1];
     let counts = [64, 256, 1024, 5, 300, 17, 700];
     let mut gl = farol_gl::OffscreenRenderer::new(w, h).unwrap();
@@ -115,11 +114,12 @@ fn changing_the_light_count_builds_no_program() {
         gl.render(&mut world(n, [w, h], "")).unwrap();
     }
     // Creations, not live objects: a program deleted and built again shows.
+    // (GL compiles each program on its first draw: the warm frames made
+    // those of both paths.)
     let before = gl.renderer.programs_created();
-    assert_eq!(
-        before,
-        Builtin::ALL.len() as u64,
-        "program objects for {} built-in ones",
+    assert!(
+        before > 0 && before <= Builtin::ALL.len() as u64,
+        "{before} program objects for {} built-in ones",
         Builtin::ALL.len()
     );
     for n in counts {
