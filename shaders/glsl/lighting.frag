@@ -15,6 +15,12 @@
 #ifndef FAROL_SHADOWS
 #define FAROL_SHADOWS 1
 #endif
+// FAROL_SHAPED (1 unless the backend says 0): farol's range window and spot
+// cone compiled in; 0, the course's loop, for a frame whose lights have
+// neither (farol_core::LightUniform::shaped; Builtin::LightingCourse, …).
+#ifndef FAROL_SHAPED
+#define FAROL_SHAPED 1
+#endif
 // FAROL_CLUSTERED (0 unless the backend says 1): the lights come from the
 // light buffer, each fragment looping over its cluster's list
 // (farol_core::clusters; farol_core::Builtin::LightingClustered).
@@ -178,6 +184,7 @@ void addLight(Light light, float visibility, vec3 N, vec3 V, inout vec3 diffuse,
         L -= fpos;
         float distance = length(L);
         att = 1.0 / (1.0 + light.linearAtt * distance);
+#if FAROL_SHAPED
         if (light.range > 0.0) {
             // lighting::range_window: clamp(1 - (d/r)^4, 0, 1)^2
             float q = distance / light.range;
@@ -191,6 +198,7 @@ void addLight(Light light, float visibility, vec3 N, vec3 V, inout vec3 diffuse,
             float t = clamp((cosTheta - light.cosOuter) / max(light.cosInner - light.cosOuter, 1e-4), 0.0, 1.0);
             att *= t * t * (3.0 - 2.0 * t);
         }
+#endif
     }
     att *= visibility; // in shadow: this light's diffuse and specular dropped
     L = normalize(L);

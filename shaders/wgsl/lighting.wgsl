@@ -72,6 +72,9 @@ override FAROL_MAPS: bool = true;
 // Practice 8's shadow map compiled in (true unless the backend says false;
 // farol_core::Builtin::{LightingShadows, LightingMapsShadows}).
 override FAROL_SHADOWS: bool = true;
+// farol's range window and spot cone; false, the course's loop, for a frame
+// whose lights have neither (farol_core::LightUniform::shaped).
+override FAROL_SHAPED: bool = true;
 @group(1) @binding(0) var texSampler: sampler;
 @group(1) @binding(1) var texImage: texture_2d<f32>;
 @group(1) @binding(2) var normalSampler: sampler;
@@ -127,14 +130,14 @@ fn add_light(light: Light, visibility: f32, P: vec3<f32>, N: vec3<f32>, V: vec3<
         L = L - P;
         let distance = length(L);
         att = 1.0 / (1.0 + light.linearAtt * distance);
-        if (light.range > 0.0) {
+        if (FAROL_SHAPED && light.range > 0.0) {
             // lighting::range_window: clamp(1 - (d/r)^4, 0, 1)^2
             let q = distance / light.range;
             let q2 = q * q;
             let w = clamp(1.0 - q2 * q2, 0.0, 1.0);
             att *= w * w;
         }
-        if (light.cosOuter > -2.0) {
+        if (FAROL_SHAPED && light.cosOuter > -2.0) {
             // lighting::spot_factor
             let cosTheta = dot(-normalize(L), light.spotDirection);
             let t = clamp((cosTheta - light.cosOuter) / max(light.cosInner - light.cosOuter, 1e-4), 0.0, 1.0);

@@ -269,8 +269,8 @@ pub struct WgpuProgram {
     /// Whether it declares `override flip_y` (then it draws right way up
     /// into render targets).
     flips: bool,
-    /// The `override`s set in every pipeline: `FAROL_MAPS` and
-    /// `FAROL_SHADOWS` for the lighting program's variants
+    /// The `override`s set in every pipeline: `FAROL_MAPS`,
+    /// `FAROL_SHADOWS` and `FAROL_SHAPED` for the lighting program's variants
     /// ([`farol_core::Builtin::constants`]).
     constants: &'static [(&'static str, bool)],
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
@@ -395,6 +395,25 @@ impl WgpuProgram {
     pub fn specialized(mut self, constants: &'static [(&'static str, bool)]) -> Self {
         self.constants = constants;
         self
+    }
+
+    /// Another program on the same checked and compiled module, with these
+    /// `override`s and no pipelines yet: the variants that differ only in
+    /// their `override`s share one module.
+    pub fn respecialized(&self, constants: &'static [(&'static str, bool)]) -> Self {
+        Self {
+            file: self.file.clone(),
+            interface: self.interface,
+            composite: self.composite.clone(),
+            module: self.module.clone(),
+            flips: self.flips,
+            constants,
+            pipelines: HashMap::new(),
+            created: 0,
+            last: None,
+            streams: self.streams,
+            light_buffers: self.light_buffers,
+        }
     }
 
     /// The interface it implements.

@@ -405,6 +405,11 @@ fn builtin_slots(
     light_buffers: bool,
     load: &mut ShippedLoader<'_>,
 ) -> Result<Vec<Slot>, WgpuError> {
+    // Each file is loaded once, and each text a variant resolves to (its
+    // `#if`s: skinning, the light buffer) checked and compiled once; the
+    // variants of one text differ in their `override`s alone.
+    let mut files: HashMap<&'static str, (String, String)> = HashMap::new();
+    let mut modules: Vec<(String, &'static ProgramInterface, WgpuProgram)> = Vec::new();
     Builtin::ALL
         .iter()
         .map(|&b| {
@@ -418,10 +423,25 @@ fn builtin_slots(
                 _ => b,
             };
             let (shipped, text) = builtin_file(source_of);
-            let (file, text) = load(shipped, text)?;
-            let source = variant_text(source_of, &text);
-            WgpuProgram::new(gpu, b.interface(), &file, &source)
-                .map(|p| Slot::new(p.specialized(b.constants())))
+            let (file, text) = match files.entry(shipped) {
+                std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+                std::collections::hash_map::Entry::Vacant(e) => e.insert(load(shipped, text)?),
+            };
+            let source = variant_text(source_of, text);
+            let interface = b.interface();
+            let program = match modules
+                .iter()
+                .find(|(s, i, _)| *s == source && std::ptr::eq(*i, interface))
+            {
+                Some((_, _, p)) => p.respecialized(b.constants()),
+                None => {
+                    let p = WgpuProgram::new(gpu, interface, file, &source)?;
+                    let variant = p.respecialized(b.constants());
+                    modules.push((source, interface, p));
+                    variant
+                }
+            };
+            Ok(Slot::new(program))
         })
         .collect()
 }

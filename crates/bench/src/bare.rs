@@ -212,8 +212,9 @@ impl BareGl {
             let compile = |stage, src: &str| -> Result<glow::Shader> {
                 let s = gl.create_shader(stage).map_err(|e| anyhow!(e))?;
                 // Practice 5's variant of the shipped program, as farol draws
-                // an untextured material (farol_core::Builtin::Lighting).
-                let defines = farol_gl::builtin_defines(farol_core::Builtin::Lighting);
+                // an untextured material under the course's lights
+                // (farol_core::Builtin::LightingCourse).
+                let defines = farol_gl::builtin_defines(farol_core::Builtin::LightingCourse);
                 let src = farol_gl::with_defines_and(src, &defines);
                 gl.shader_source(s, &src);
                 gl.compile_shader(s);
@@ -442,7 +443,7 @@ impl BareWgpu {
             label: Some("bare"),
             source: wgpu::ShaderSource::Wgsl(
                 farol_wgpu::with_defines(
-                    &farol_wgpu::builtin_source(farol_core::Builtin::Lighting).1,
+                    &farol_wgpu::builtin_source(farol_core::Builtin::LightingCourse).1,
                 )
                 .into(),
             ),
@@ -538,7 +539,11 @@ impl BareWgpu {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[("FAROL_MAPS", 0.0), ("FAROL_SHADOWS", 0.0)],
+                    constants: &[
+                        ("FAROL_MAPS", 0.0),
+                        ("FAROL_SHADOWS", 0.0),
+                        ("FAROL_SHAPED", 0.0),
+                    ],
                     ..Default::default()
                 },
                 buffers: &[
@@ -566,7 +571,11 @@ impl BareWgpu {
                 module: &module,
                 entry_point: Some("fs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[("FAROL_MAPS", 0.0), ("FAROL_SHADOWS", 0.0)],
+                    constants: &[
+                        ("FAROL_MAPS", 0.0),
+                        ("FAROL_SHADOWS", 0.0),
+                        ("FAROL_SHAPED", 0.0),
+                    ],
                     ..Default::default()
                 },
                 targets: &[Some(wgpu::ColorTargetState {

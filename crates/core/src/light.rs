@@ -201,6 +201,18 @@ impl Light {
         }
     }
 
+    /// Whether it has a range or a cone: [`LightUniform::shaped`] of its
+    /// [`Light::eye_space`] in any view (a spot's cone cosine is never below
+    /// 0; a directional light's range is dropped), asked without building
+    /// one, since every lit draw asks.
+    pub fn shaped(&self) -> bool {
+        match self.kind {
+            LightKind::Directional => false,
+            LightKind::Point => self.range.is_some_and(|r| r > 0.0),
+            LightKind::Spot => true,
+        }
+    }
+
     /// Writes `lights[index]` (eye-space vector, colour, linear attenuation) for the
     /// state's view. `position` is the light entity's world position.
     pub fn prepare<S: Shader + ?Sized>(
@@ -306,6 +318,38 @@ mod tests {
         let mut d = Light::directional(Vec3::Y, Vec3::ONE);
         d.range = Some(3.0);
         assert_eq!(d.eye_space(Vec3::ZERO, &view()).range, 0.0);
+    }
+
+    #[test]
+    fn a_light_is_shaped_by_a_range_or_a_cone_only() {
+        let point = Light::point(Vec3::ONE, 0.2);
+        let spot = Light::spot(Vec3::Y, Vec3::ONE, 0.0, 20.0, 30.0).unwrap();
+        let mut directional = Light::directional(Vec3::Y, Vec3::ONE);
+        assert!(!point.shaped());
+        assert!(!directional.shaped());
+        assert!(point.with_range(4.0).unwrap().shaped());
+        assert!(spot.shaped());
+        // A range a directional light ignores shapes nothing.
+        directional.range = Some(3.0);
+        assert!(!directional.shaped());
+        // The rule is the uniform's: the shaders' two tests.
+        let wide = Light::spot(Vec3::Y, Vec3::ONE, 0.0, 90.0, 90.0).unwrap();
+        let mut zero = point;
+        zero.range = Some(0.0);
+        for light in [
+            point,
+            spot,
+            directional,
+            point.with_range(1.0).unwrap(),
+            wide,
+            zero,
+        ] {
+            let u = light.eye_space(Vec3::new(1.0, 2.0, 3.0), &view());
+            assert_eq!(
+                light.shaped(),
+                u.vector.w == 1.0 && (u.range > 0.0 || u.cos_outer > crate::lighting::NO_CONE)
+            );
+        }
     }
 
     #[test]

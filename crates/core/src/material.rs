@@ -234,14 +234,19 @@ impl Material {
     ///
     /// The lighting program is [`Builtin::LightingMaps`] for a material with
     /// a normal map, a reflection or refraction cube map or a cube-map colour
-    /// texture ([`Material::uses_maps`]), [`Builtin::Lighting`] otherwise;
+    /// texture ([`Material::uses_maps`]), [`Builtin::Lighting`] otherwise,
+    /// each with the course's loop ([`Builtin::LightingCourse`], …) when no
+    /// light of the frame has a range or a cone ([`State::shaped_lights`]);
     /// in a frame with a shadow map ([`State::shadow`], [`State::point_shadow`]) the variant with it
     /// ([`Builtin::LightingShadows`], [`Builtin::LightingMapsShadows`]); in a
     /// pass with the light buffer ([`State::grid`]),
     /// [`Builtin::LightingClustered`].
     pub fn program(&self, state: &State) -> ProgramRef {
         let shadows = state.shadow.is_some() || state.point_shadow.is_some();
-        let mut lighting = Builtin::lighting(self.uses_maps(), shadows);
+        // The range window and the cone only where a light needs them (the
+        // light buffer's variants always have them).
+        let shaped = state.grid.active() || state.shaped_lights();
+        let mut lighting = Builtin::lighting(self.uses_maps(), shadows, shaped);
         if state.grid.active() {
             lighting = lighting.clustered_variant();
         }
@@ -405,11 +410,39 @@ mod tests {
     fn the_program_and_states_are_the_materials_to_decide() {
         let state = State::default();
         let mut m = Material::with_color(Vec4::new(1.0, 1.0, 1.0, 0.5));
-        assert_eq!(m.program(&state), ProgramRef::Builtin(Builtin::Lighting));
-        m.set_normal_texture(Some("n.png".into()));
+        // The course's lights (none here): the course's loop.
         assert_eq!(
             m.program(&state),
+            ProgramRef::Builtin(Builtin::LightingCourse)
+        );
+        // A spot light, or a ranged one, among them: the shaped variant.
+        let spot = crate::state::ActiveLight {
+            light: crate::Light::spot(Vec3::Y, Vec3::ONE, 0.0, 10.0, 20.0).unwrap(),
+            position: Vec3::ZERO,
+        };
+        let point = crate::state::ActiveLight {
+            light: crate::Light::point(Vec3::ONE, 0.1),
+            position: Vec3::ONE,
+        };
+        let mut shaped = State {
+            lights: vec![point, spot],
+            ..State::default()
+        };
+        assert_eq!(m.program(&shaped), ProgramRef::Builtin(Builtin::Lighting));
+        shaped.lights.truncate(1);
+        assert_eq!(
+            m.program(&shaped),
+            ProgramRef::Builtin(Builtin::LightingCourse)
+        );
+        shaped.lights[0].light = point.light.with_range(3.0).unwrap();
+        m.set_normal_texture(Some("n.png".into()));
+        assert_eq!(
+            m.program(&shaped),
             ProgramRef::Builtin(Builtin::LightingMaps)
+        );
+        assert_eq!(
+            m.program(&state),
+            ProgramRef::Builtin(Builtin::LightingMapsCourse)
         );
         let shadowed = State {
             shadow: Some(crate::shadow::ShadowFrame {
@@ -422,12 +455,12 @@ mod tests {
         };
         assert_eq!(
             m.program(&shadowed),
-            ProgramRef::Builtin(Builtin::LightingMapsShadows)
+            ProgramRef::Builtin(Builtin::LightingMapsShadowsCourse)
         );
         m.set_normal_texture(None);
         assert_eq!(
             m.program(&shadowed),
-            ProgramRef::Builtin(Builtin::LightingShadows)
+            ProgramRef::Builtin(Builtin::LightingShadowsCourse)
         );
         m.set_lighting(false);
         assert_eq!(m.program(&shadowed), ProgramRef::Builtin(Builtin::Unlit));

@@ -573,12 +573,14 @@ pub static DEPTH_ONLY_SKINNED: ProgramInterface = ProgramInterface::new(
 
 /// The programs farol ships, which every device implements.
 ///
-/// The lighting program comes in four variants of one source, by which
-/// parts are compiled in: Practice 7's maps (`FAROL_MAPS`) and Practice 8's
-/// shadow map (`FAROL_SHADOWS`), each a GLSL `#define` and a WGSL
-/// `override` ([`Builtin::constants`]). A draw pays only for what it uses:
-/// on llvmpipe a branch not taken still costs (measured: 30 % of the
-/// Practice-5 frame for the maps).
+/// The lighting program comes in variants of one source, by which parts
+/// are compiled in ([`LIGHTING_VARIANTS`]): Practice 7's maps
+/// (`FAROL_MAPS`), Practice 8's shadow map (`FAROL_SHADOWS`) and farol's
+/// range window and spot cone (`FAROL_SHAPED`), each a GLSL `#define` and a
+/// WGSL `override` ([`Builtin::constants`]), and skinning and the light
+/// buffer. A draw pays only for what it uses: on llvmpipe a branch not
+/// taken still costs (measured: 30 % of the Practice-5 frame for the maps,
+/// about 14 % for the range and cone).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Builtin {
     /// [`LIGHTING`] with neither the maps nor the shadow map.
@@ -612,6 +614,24 @@ pub enum Builtin {
     /// [`SKINNED_LIGHTING`] with the light buffer, the shadow maps and the
     /// maps.
     SkinnedMapsClustered,
+    /// [`Builtin::Lighting`] with the course's loop: no range window, no
+    /// spot cone (`FAROL_SHAPED` 0), for a frame none of whose lights has
+    /// either ([`crate::LightUniform::shaped`]). The variants above have them.
+    LightingCourse,
+    /// [`Builtin::LightingMaps`] with the course's loop.
+    LightingMapsCourse,
+    /// [`Builtin::LightingShadows`] with the course's loop.
+    LightingShadowsCourse,
+    /// [`Builtin::LightingMapsShadows`] with the course's loop.
+    LightingMapsShadowsCourse,
+    /// [`Builtin::Skinned`] with the course's loop.
+    SkinnedCourse,
+    /// [`Builtin::SkinnedMaps`] with the course's loop.
+    SkinnedMapsCourse,
+    /// [`Builtin::SkinnedShadows`] with the course's loop.
+    SkinnedShadowsCourse,
+    /// [`Builtin::SkinnedMapsShadows`] with the course's loop.
+    SkinnedMapsShadowsCourse,
     /// [`UNLIT`].
     Unlit,
     /// [`UNLIT_SKINNED`].
@@ -638,83 +658,139 @@ pub struct LightingVariant {
     pub shadows: bool,
     /// The light buffer and cluster grid (`FAROL_CLUSTERED`).
     pub clustered: bool,
+    /// farol's range window and spot cone (`FAROL_SHAPED`); off, the
+    /// course's loop, which a frame whose lights have neither draws with
+    /// (on llvmpipe the two tests cost even when they fail). Every clustered
+    /// variant has them.
+    pub shaped: bool,
 }
 
 /// Every lighting variant, its switches and its name, in [`Builtin::ALL`]
-/// order (the first twelve builtins): the one table the variants' queries
+/// order (the first twenty builtins): the one table the variants' queries
 /// read ([`Builtin::variant`], [`Builtin::of_variant`], [`Builtin::name`]).
-pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 12] = {
-    const fn v(skinned: bool, maps: bool, shadows: bool, clustered: bool) -> LightingVariant {
+pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 20] = {
+    const fn v(
+        skinned: bool,
+        maps: bool,
+        shadows: bool,
+        clustered: bool,
+        shaped: bool,
+    ) -> LightingVariant {
         LightingVariant {
             skinned,
             maps,
             shadows,
             clustered,
+            shaped,
         }
     }
     [
-        (Builtin::Lighting, v(false, false, false, false), "lighting"),
+        (
+            Builtin::Lighting,
+            v(false, false, false, false, true),
+            "lighting",
+        ),
         (
             Builtin::LightingMaps,
-            v(false, true, false, false),
+            v(false, true, false, false, true),
             "lighting-maps",
         ),
         (
             Builtin::LightingShadows,
-            v(false, false, true, false),
+            v(false, false, true, false, true),
             "lighting-shadows",
         ),
         (
             Builtin::LightingMapsShadows,
-            v(false, true, true, false),
+            v(false, true, true, false, true),
             "lighting-maps-shadows",
         ),
         (
             Builtin::Skinned,
-            v(true, false, false, false),
+            v(true, false, false, false, true),
             "lighting-skinned",
         ),
         (
             Builtin::SkinnedMaps,
-            v(true, true, false, false),
+            v(true, true, false, false, true),
             "lighting-skinned-maps",
         ),
         (
             Builtin::SkinnedShadows,
-            v(true, false, true, false),
+            v(true, false, true, false, true),
             "lighting-skinned-shadows",
         ),
         (
             Builtin::SkinnedMapsShadows,
-            v(true, true, true, false),
+            v(true, true, true, false, true),
             "lighting-skinned-maps-shadows",
         ),
         (
             Builtin::LightingClustered,
-            v(false, false, true, true),
+            v(false, false, true, true, true),
             "lighting-clustered",
         ),
         (
             Builtin::LightingMapsClustered,
-            v(false, true, true, true),
+            v(false, true, true, true, true),
             "lighting-maps-clustered",
         ),
         (
             Builtin::SkinnedClustered,
-            v(true, false, true, true),
+            v(true, false, true, true, true),
             "lighting-skinned-clustered",
         ),
         (
             Builtin::SkinnedMapsClustered,
-            v(true, true, true, true),
+            v(true, true, true, true, true),
             "lighting-skinned-maps-clustered",
+        ),
+        (
+            Builtin::LightingCourse,
+            v(false, false, false, false, false),
+            "lighting-course",
+        ),
+        (
+            Builtin::LightingMapsCourse,
+            v(false, true, false, false, false),
+            "lighting-maps-course",
+        ),
+        (
+            Builtin::LightingShadowsCourse,
+            v(false, false, true, false, false),
+            "lighting-shadows-course",
+        ),
+        (
+            Builtin::LightingMapsShadowsCourse,
+            v(false, true, true, false, false),
+            "lighting-maps-shadows-course",
+        ),
+        (
+            Builtin::SkinnedCourse,
+            v(true, false, false, false, false),
+            "lighting-skinned-course",
+        ),
+        (
+            Builtin::SkinnedMapsCourse,
+            v(true, true, false, false, false),
+            "lighting-skinned-maps-course",
+        ),
+        (
+            Builtin::SkinnedShadowsCourse,
+            v(true, false, true, false, false),
+            "lighting-skinned-shadows-course",
+        ),
+        (
+            Builtin::SkinnedMapsShadowsCourse,
+            v(true, true, true, false, false),
+            "lighting-skinned-maps-shadows-course",
         ),
     ]
 };
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 18] = [
+    pub const ALL: [Builtin; 26] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -727,6 +803,14 @@ impl Builtin {
         Self::LightingMapsClustered,
         Self::SkinnedClustered,
         Self::SkinnedMapsClustered,
+        Self::LightingCourse,
+        Self::LightingMapsCourse,
+        Self::LightingShadowsCourse,
+        Self::LightingMapsShadowsCourse,
+        Self::SkinnedCourse,
+        Self::SkinnedMapsCourse,
+        Self::SkinnedShadowsCourse,
+        Self::SkinnedMapsShadowsCourse,
         Self::Unlit,
         Self::UnlitSkinned,
         Self::DepthOnly,
@@ -735,11 +819,13 @@ impl Builtin {
         Self::DepthView,
     ];
 
-    /// The lighting variant with the maps and the shadow map compiled in or not.
-    pub fn lighting(maps: bool, shadows: bool) -> Self {
+    /// The lighting variant with the maps and the shadow map compiled in or
+    /// not, and the range window and spot cone (`shaped`) or the course's loop.
+    pub fn lighting(maps: bool, shadows: bool, shaped: bool) -> Self {
         Self::of_variant(LightingVariant {
             maps,
             shadows,
+            shaped,
             ..LightingVariant::default()
         })
     }
@@ -751,10 +837,12 @@ impl Builtin {
     }
 
     /// The lighting variant with these switches (a clustered variant always
-    /// has the shadow maps: they are compiled into each).
+    /// has the shadow maps and the range window and cone: they are compiled
+    /// into each).
     pub fn of_variant(v: LightingVariant) -> Self {
         let v = LightingVariant {
             shadows: v.shadows || v.clustered,
+            shaped: v.shaped || v.clustered,
             ..v
         };
         LIGHTING_VARIANTS
@@ -855,6 +943,21 @@ impl Builtin {
         self.variant().map(|v| v.shadows)
     }
 
+    /// For the lighting program, whether this variant compiles the range
+    /// window and the spot cone in (`FAROL_SHAPED`); `None` for the others.
+    pub fn shaped(self) -> Option<bool> {
+        self.variant().map(|v| v.shaped)
+    }
+
+    /// This lighting variant with or without the range window and the spot
+    /// cone (a clustered one keeps them); the others as they are.
+    pub fn shaped_variant(self, shaped: bool) -> Self {
+        match self.variant() {
+            Some(v) => Self::of_variant(LightingVariant { shaped, ..v }),
+            None => self,
+        }
+    }
+
     /// The compile-time switches this variant is built with, `(name, on)`:
     /// `#define NAME 0|1` in GLSL, `override NAME: bool` in WGSL. Empty for
     /// the programs without variants. (Skinning changes the uniform block,
@@ -862,12 +965,28 @@ impl Builtin {
     /// `#define FAROL_SKINNING` in GLSL and a `#if` farol-wgpu resolves;
     /// likewise [`Builtin::clustered`].)
     pub fn constants(self) -> &'static [(&'static str, bool)] {
-        match self.variant().map(|v| (v.maps, v.shadows)) {
+        const fn c(maps: bool, shadows: bool, shaped: bool) -> [(&'static str, bool); 3] {
+            [
+                ("FAROL_MAPS", maps),
+                ("FAROL_SHADOWS", shadows),
+                ("FAROL_SHAPED", shaped),
+            ]
+        }
+        const TABLE: [[(&str, bool); 3]; 8] = [
+            c(false, false, false),
+            c(false, false, true),
+            c(false, true, false),
+            c(false, true, true),
+            c(true, false, false),
+            c(true, false, true),
+            c(true, true, false),
+            c(true, true, true),
+        ];
+        match self.variant() {
             None => &[],
-            Some((false, false)) => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", false)],
-            Some((true, false)) => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", false)],
-            Some((false, true)) => &[("FAROL_MAPS", false), ("FAROL_SHADOWS", true)],
-            Some((true, true)) => &[("FAROL_MAPS", true), ("FAROL_SHADOWS", true)],
+            Some(v) => {
+                &TABLE[usize::from(v.maps) * 4 + usize::from(v.shadows) * 2 + usize::from(v.shaped)]
+            }
         }
     }
 
@@ -957,7 +1076,31 @@ mod tests {
             Builtin::SkinnedShadows.clustered_variant(),
             Builtin::SkinnedClustered
         );
-        assert_eq!(Builtin::lighting(true, true), Builtin::LightingMapsShadows);
+        assert_eq!(
+            Builtin::lighting(true, true, true),
+            Builtin::LightingMapsShadows
+        );
+        assert_eq!(
+            Builtin::lighting(true, true, false),
+            Builtin::LightingMapsShadowsCourse
+        );
+        // The course's loop and its shaped kin differ in that switch alone;
+        // a clustered variant is always shaped.
+        for &(b, v, _) in &LIGHTING_VARIANTS {
+            let course = b.shaped_variant(false);
+            assert_eq!(course.shaped(), Some(v.clustered));
+            assert_eq!(course.shaped_variant(true), b.shaped_variant(true));
+            assert_eq!(
+                course
+                    .variant()
+                    .map(|c| (c.skinned, c.maps, c.shadows, c.clustered)),
+                Some((v.skinned, v.maps, v.shadows, v.clustered))
+            );
+            let on: Vec<_> = b.constants().iter().filter(|c| c.1).map(|c| c.0).collect();
+            assert_eq!(on.contains(&"FAROL_SHAPED"), v.shaped, "{b:?}");
+            assert_eq!(on.contains(&"FAROL_MAPS"), v.maps, "{b:?}");
+            assert_eq!(on.contains(&"FAROL_SHADOWS"), v.shadows, "{b:?}");
+        }
         assert_eq!(Builtin::Skinned.interface().name, "lighting-skinned");
         assert_eq!(Builtin::DepthOnlySkinned.skinned(), Some(true));
         assert_eq!(Builtin::Skybox.constants(), &[]);

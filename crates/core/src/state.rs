@@ -66,6 +66,16 @@ impl State {
         NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     }
 
+    /// Whether a light the course's path writes (the first
+    /// [`crate::MAX_LIGHTS`]) has a range or a cone ([`crate::Light::shaped`]):
+    /// without one, lit materials draw with the course's loop.
+    pub fn shaped_lights(&self) -> bool {
+        self.lights
+            .iter()
+            .take(crate::MAX_LIGHTS)
+            .any(|a| a.light.shaped())
+    }
+
     /// Writes the uniforms that are the same for every draw of a camera's
     /// pass: `ambient`, `eyeToWorld` ([`State::eye_to_world`]), the shadow
     /// map's uniforms (`shadowMatrix`, `shadowLight` — −1 without shadows —,
