@@ -34,6 +34,7 @@ fn main() -> ExitCode {
         Some("packages") => system_packages(),
         Some("bunny") => bunny(),
         Some("bench-three-d") => bench_three_d(&args[1..]),
+        Some("bench-peers") => bench_peers(&args[1..]),
         _ => {
             eprintln!(
                 "usage: cargo xtask <command>\n\n\
@@ -44,7 +45,11 @@ fn main() -> ExitCode {
                  bunny     re-make data/bunny.msh.xml from the npm package `bunny` (needs npm and the network)\n  \
                  bench-three-d [N ...]\n            \
                  build crates/bench/three-d (three-d 0.19, a separate program) and time it on the\n            \
-                 many-lights scene at each count (default 16 64 256 1024; a window, under xvfb-run -a)"
+                 many-lights scene at each count (default 16 64 256 1024; a window, under xvfb-run -a)\n  \
+                 bench-peers [N ...]\n            \
+                 farol-gl, the seed's program and three-d 0.19 on the bunny under N point lights\n            \
+                 (default 2 10 66 256), each run in a process of its own, interleaved, three times:\n            \
+                 a table of frame and first-frame medians and their ratios (cold shader cache)"
             );
             Err("no command given".into())
         }
@@ -66,20 +71,7 @@ type Result<T = ()> = std::result::Result<T, String>;
 /// farol), each count in its own process with 20 minutes to finish.
 fn bench_three_d(counts: &[String]) -> Result {
     let root = env::var("CARGO_MANIFEST_DIR").map_or_else(|_| ".".into(), |d| format!("{d}/.."));
-    let dir = format!("{root}/crates/bench/three-d");
-    let target = format!("{root}/target/three-d");
-    run(
-        "cargo",
-        &[
-            "build",
-            "--release",
-            "--manifest-path",
-            &format!("{dir}/Cargo.toml"),
-            "--target-dir",
-            &target,
-        ],
-    )?;
-    let program = format!("{target}/release/farol-three-d-lights");
+    let program = build_three_d(&root)?;
     let bunny = format!("{root}/data/bunny.msh.xml");
     let defaults = ["16", "64", "256", "1024"].map(String::from);
     let counts = if counts.is_empty() {
@@ -96,6 +88,147 @@ fn bench_three_d(counts: &[String]) -> Result {
         if !status.success() {
             println!("three-d 0.19, {n} lights: no frame ({status})");
         }
+    }
+    Ok(())
+}
+
+/// Builds three-d's program (`crates/bench/three-d`, its own lock file and
+/// target directory) and returns its path.
+fn build_three_d(root: &str) -> Result<String> {
+    let dir = format!("{root}/crates/bench/three-d");
+    let target = format!("{root}/target/three-d");
+    run(
+        "cargo",
+        &[
+            "build",
+            "--release",
+            "--manifest-path",
+            &format!("{dir}/Cargo.toml"),
+            "--target-dir",
+            &target,
+        ],
+    )?;
+    Ok(format!("{target}/release/farol-three-d-lights"))
+}
+
+/// `cargo xtask bench-peers [N ...]`: farol-gl, the seed's program
+/// (`farol_bench::seed`) and three-d 0.19 on the peers' scene
+/// (`farol_bench::peers_scene`) at each light count, each side a process of
+/// its own (a cold first frame; `MESA_SHADER_CACHE_DISABLE=true`), the sides
+/// interleaved and their order rotated from one count and one repetition to
+/// the next, three repetitions. Prints a table of the medians of each side
+/// and the ratios; asserts nothing (BENCHMARKS.md keeps the table).
+fn bench_peers(counts: &[String]) -> Result {
+    let root = env::var("CARGO_MANIFEST_DIR").map_or_else(|_| ".".into(), |d| format!("{d}/.."));
+    run(
+        &cargo(),
+        &[
+            "build",
+            "--release",
+            "-p",
+            "farol-bench",
+            "--example",
+            "peer",
+        ],
+    )?;
+    let peer = format!("{root}/target/release/examples/peer");
+    let three_d = build_three_d(&root)?;
+    let bunny = format!("{root}/data/bunny.msh.xml");
+    let defaults = ["2", "10", "66", "256"].map(String::from);
+    let counts = if counts.is_empty() {
+        &defaults[..]
+    } else {
+        counts
+    };
+    // (frame, first frame) in ms, per count and side: farol, the seed,
+    // three-d, and the seed with farol's lights[16] (at 16 lights or fewer).
+    const SIDES: [&str; 4] = ["farol", "seed", "three-d", "seed-16"];
+    let mut results: Vec<[Vec<(f64, f64)>; 4]> =
+        counts.iter().map(|_| Default::default()).collect();
+    const REPETITIONS: usize = 3;
+    for rep in 0..REPETITIONS {
+        for (c, n) in counts.iter().enumerate() {
+            let sides = if n.parse::<usize>().is_ok_and(|n| n <= 16) {
+                4
+            } else {
+                3
+            };
+            for k in 0..sides {
+                let side = (k + c + rep) % sides;
+                let (program, args): (&str, Vec<&str>) = match side {
+                    2 => ("xvfb-run", vec!["-a", &three_d, n, &bunny]),
+                    _ => (&peer, vec![SIDES[side], n]),
+                };
+                let out = Command::new("timeout")
+                    .arg("1200")
+                    .arg(program)
+                    .args(&args)
+                    .env("NODEVICE_SELECT", "1")
+                    .env("MESA_SHADER_CACHE_DISABLE", "true")
+                    .output()
+                    .map_err(|e| format!("cannot start {program}: {e}"))?;
+                let text = String::from_utf8_lossy(&out.stdout);
+                let numbers: Vec<f64> = text
+                    .split(|ch: char| !(ch.is_ascii_digit() || ch == '.'))
+                    .filter_map(|w| w.parse().ok())
+                    .collect();
+                // peer: "first F median M"; three-d: "three-d 0.19, N lights:
+                // first frame F ms, median M ms".
+                let (first, frame) = match numbers.as_slice() {
+                    [.., f, m] if out.status.success() => (*f, *m),
+                    _ => {
+                        return Err(format!(
+                            "{program} {}: no times ({}): {text}{}",
+                            args.join(" "),
+                            out.status,
+                            String::from_utf8_lossy(&out.stderr)
+                        ));
+                    }
+                };
+                eprintln!(
+                    "xtask: {} lights, {}: frame {frame:.2} ms, first {first:.0} ms",
+                    n, SIDES[side]
+                );
+                results[c][side].push((frame, first));
+            }
+        }
+    }
+    let median = |v: &[(f64, f64)], pick: fn(&(f64, f64)) -> f64| {
+        let mut x: Vec<f64> = v.iter().map(pick).collect();
+        x.sort_by(f64::total_cmp);
+        (x[(x.len() - 1) / 2] + x[x.len() / 2]) / 2.0
+    };
+    println!(
+        "\n## Peers: the bunny at 800×600 under N point lights, farol-gl, the seed's program, three-d 0.19\n"
+    );
+    println!(
+        "Each side a process of its own, cold shader cache, {REPETITIONS} runs interleaved; medians of the runs, in ms.\n"
+    );
+    println!(
+        "| lights | farol frame | seed frame | seed, lights[16] | three-d frame | farol / seed | three-d / farol | farol first | seed first | three-d first | farol first / seed first |"
+    );
+    println!("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    for (c, n) in counts.iter().enumerate() {
+        let [f, s, t, s16] = &results[c];
+        let frame = |v: &[(f64, f64)]| median(v, |x| x.0);
+        let first = |v: &[(f64, f64)]| median(v, |x| x.1);
+        let s16 = if s16.is_empty() {
+            "—".to_owned()
+        } else {
+            format!("{:.2}", frame(s16))
+        };
+        println!(
+            "| {n} | {:.2} | {:.2} | {s16} | {:.2} | {:.2} | {:.2} | {:.0} | {:.0} | {:.0} | {:.2} |",
+            frame(f),
+            frame(s),
+            frame(t),
+            frame(f) / frame(s),
+            frame(t) / frame(f),
+            first(f),
+            first(s),
+            first(t),
+            first(f) / first(s)
+        );
     }
     Ok(())
 }

@@ -31,15 +31,15 @@ pub fn for_backend(backend: FrameBackend, world: &World) -> Result<Box<dyn Frame
 }
 
 /// The first model's mesh and material, copied once to be uploaded by hand.
-struct HandMesh {
-    vertices: Vec<Vertex>,
-    indices: Vec<u32>,
-    color: Vec4,
-    shininess: f32,
-    size: (u32, u32),
+pub(crate) struct HandMesh {
+    pub(crate) vertices: Vec<Vertex>,
+    pub(crate) indices: Vec<u32>,
+    pub(crate) color: Vec4,
+    pub(crate) shininess: f32,
+    pub(crate) size: (u32, u32),
 }
 
-fn hand_mesh(world: &World) -> Result<HandMesh> {
+pub(crate) fn hand_mesh(world: &World) -> Result<HandMesh> {
     let camera = world
         .get(*world.cameras().first().context("no camera")?)
         .and_then(|e| e.as_camera())

@@ -23,6 +23,7 @@
 pub mod bare;
 mod null;
 pub mod particles;
+pub mod seed;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -311,6 +312,14 @@ pub fn with_shell_lights(width: u32, height: u32, n: usize, ranged: bool) -> Res
         world.add(Entity::light(format!("light {i}"), light).with_position(position));
     }
     Ok(world)
+}
+
+/// The peers' scene (`cargo xtask bench-peers`, and three-d's program in
+/// `crates/bench/three-d`): the Practice-5 bunny at `width × height` under
+/// `n` point lights without a range on a shell around it
+/// ([`with_shell_lights`]), which every light of every fragment reaches.
+pub fn peers_scene(width: u32, height: u32, n: usize) -> Result<World> {
+    with_shell_lights(width, height, n, false)
 }
 
 /// The many-lights scene of `farol demo lights`

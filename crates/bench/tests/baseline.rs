@@ -115,3 +115,21 @@ fn bare_wgpu_makes_farols_pipeline_and_sampler() {
         );
     }
 }
+
+#[test]
+fn the_seeds_program_draws_farols_frame_of_the_peers_scene() {
+    // The seed's loop is the course's: farol's frame of the same lights is
+    // the same image, on the course's path (8 lights) and past it (40, the
+    // light buffer).
+    for n in [8, 40] {
+        let (w, h) = SIZE;
+        let mut world = farol_bench::peers_scene(w, h, n).expect("the peers' scene");
+        let mut farol = FarolFrames::new(FrameBackend::Gl, w, h).expect("farol starts");
+        farol.frame(&mut world).expect("a farol frame");
+        let ours = farol.read().expect("farol's pixels");
+        let mut seed = farol_bench::seed::SeedGl::new(&world).expect("the seed's program");
+        seed.frame(&mut world).expect("a seed frame");
+        let theirs = seed.read().expect("the seed's pixels");
+        same_pixels(&format!("{n} lights"), &ours, &theirs);
+    }
+}

@@ -1,0 +1,213 @@
+//! The seed's program: farol's first lighting shader (commit `2aa5f8d`,
+//! `crates/bench/seed/`, kept as it was: the course's Practice-5 loop and
+//! nothing else), compiled with `lights[N]` sized to the world's lights as
+//! a student's program would be, the mesh uploaded by hand and its uniforms
+//! written by hand every frame. The peers' baseline (`cargo xtask
+//! bench-peers`, BENCHMARKS.md), separate from [`crate::bare`], which draws
+//! with farol's shader.
+
+use std::sync::Arc;
+
+use anyhow::{Context, Result, anyhow};
+use farol_core::glam::{Mat3, Vec3, Vec4};
+use farol_core::{LightKind, World};
+use glow::HasContext;
+
+use crate::FrameRunner;
+use crate::bare::{HandMesh, hand_mesh};
+
+/// The seed's vertex stage, verbatim.
+pub const SEED_VERT: &str = include_str!("../seed/lighting.vert");
+/// The seed's fragment stage, verbatim.
+pub const SEED_FRAG: &str = include_str!("../seed/lighting.frag");
+
+/// The seed's program on GL, drawing every model of a world with its first
+/// mesh under all of its enabled lights.
+pub struct SeedGl {
+    gl: Arc<glow::Context>,
+    ctx: farol_gl::HeadlessGl,
+    program: glow::Program,
+    vao: glow::VertexArray,
+    count: i32,
+    fbo: farol_gl::OffscreenTarget,
+    mesh: HandMesh,
+    /// mvp, modelView, normalMatrix, ambient, numLights, materialColor,
+    /// shininess, useTexture, texSampler, then per light vector, color,
+    /// linearAtt.
+    loc: Vec<Option<glow::UniformLocation>>,
+    /// This frame's lights in eye space (sized once: a frame allocates
+    /// nothing).
+    lights: Vec<(Vec4, Vec3, f32)>,
+}
+
+const NAMES: [&str; 9] = [
+    "mvp",
+    "modelView",
+    "normalMatrix",
+    "ambient",
+    "numLights",
+    "materialColor",
+    "shininess",
+    "useTexture",
+    "texSampler",
+];
+
+impl SeedGl {
+    /// Compiles the seed's shader with `MAX_LIGHTS` the world's light count
+    /// (at least 1) and uploads the world's first mesh.
+    pub fn new(world: &World) -> Result<Self> {
+        Self::with_array(world, world.lights().len().max(1))
+    }
+
+    /// [`SeedGl::new`] with `lights[size]` whatever the count (`MAX_LIGHTS`
+    /// `size`, at least 1; a frame draws the first `size` lights): with 16,
+    /// farol's array.
+    pub fn with_array(world: &World, size: usize) -> Result<Self> {
+        let mesh = hand_mesh(world)?;
+        let n = size.max(1);
+        let ctx = farol_gl::HeadlessGl::new()?;
+        let gl = ctx.gl.clone();
+        let fbo = farol_gl::OffscreenTarget::new(gl.clone(), mesh.size.0, mesh.size.1)?;
+        // SAFETY: a current context; plain object creation.
+        unsafe {
+            let compile = |stage, src: &str| -> Result<glow::Shader> {
+                let s = gl.create_shader(stage).map_err(|e| anyhow!(e))?;
+                // The seed's backend put MAX_LIGHTS after the #version line.
+                let (version, body) = src.split_once('\n').context("an empty shader")?;
+                let src = format!("{version}\n#define MAX_LIGHTS {n}\n{body}");
+                gl.shader_source(s, &src);
+                gl.compile_shader(s);
+                if !gl.get_shader_compile_status(s) {
+                    return Err(anyhow!(gl.get_shader_info_log(s)));
+                }
+                Ok(s)
+            };
+            let program = gl.create_program().map_err(|e| anyhow!(e))?;
+            gl.attach_shader(program, compile(glow::VERTEX_SHADER, SEED_VERT)?);
+            gl.attach_shader(program, compile(glow::FRAGMENT_SHADER, SEED_FRAG)?);
+            for (i, name) in ["vpos", "vtex", "vnormal"].iter().enumerate() {
+                gl.bind_attrib_location(program, i as u32, name);
+            }
+            gl.link_program(program);
+            if !gl.get_program_link_status(program) {
+                return Err(anyhow!(gl.get_program_info_log(program)));
+            }
+            let mut names: Vec<String> = NAMES.iter().map(|s| (*s).to_owned()).collect();
+            for i in 0..n {
+                for f in ["vector", "color", "linearAtt"] {
+                    names.push(format!("lights[{i}].{f}"));
+                }
+            }
+            let loc = names
+                .iter()
+                .map(|n| gl.get_uniform_location(program, n))
+                .collect();
+            let vao = gl.create_vertex_array().map_err(|e| anyhow!(e))?;
+            gl.bind_vertex_array(Some(vao));
+            let vbo = gl.create_buffer().map_err(|e| anyhow!(e))?;
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
+            gl.buffer_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                bytemuck::cast_slice(&mesh.vertices),
+                glow::STATIC_DRAW,
+            );
+            let ibo = gl.create_buffer().map_err(|e| anyhow!(e))?;
+            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
+            gl.buffer_data_u8_slice(
+                glow::ELEMENT_ARRAY_BUFFER,
+                bytemuck::cast_slice(&mesh.indices),
+                glow::STATIC_DRAW,
+            );
+            for (i, (k, off)) in [(3, 0), (2, 12), (3, 20)].into_iter().enumerate() {
+                gl.enable_vertex_attrib_array(i as u32);
+                gl.vertex_attrib_pointer_f32(i as u32, k, glow::FLOAT, false, 32, off);
+            }
+            gl.bind_vertex_array(None);
+            Ok(Self {
+                count: mesh.indices.len() as i32,
+                gl,
+                ctx,
+                program,
+                vao,
+                fbo,
+                mesh,
+                loc,
+                lights: Vec::with_capacity(n),
+            })
+        }
+    }
+}
+
+impl FrameRunner for SeedGl {
+    fn frame(&mut self, world: &mut World) -> Result<()> {
+        self.ctx.make_current()?;
+        let camera = world
+            .get(*world.cameras().first().context("no camera")?)
+            .context("no camera")?;
+        let view = camera.transform.matrix().inverse();
+        let projection = camera.as_camera().context("no camera")?.projection_matrix();
+        self.lights.clear();
+        for e in world.lights().iter().filter_map(|&id| world.get(id)) {
+            let Some(l) = e.as_light().filter(|l| l.enabled) else {
+                continue;
+            };
+            if self.lights.len() == self.lights.capacity() {
+                break;
+            }
+            let v = match l.kind {
+                LightKind::Directional => (view * l.direction.extend(0.0)).truncate().extend(0.0),
+                LightKind::Point | LightKind::Spot => (view * e.transform.position.extend(1.0))
+                    .truncate()
+                    .extend(1.0),
+            };
+            self.lights.push((v, l.color, l.linear_attenuation));
+        }
+        let (gl, m, l) = (&self.gl, &self.mesh, &self.loc);
+        self.fbo.bind();
+        // SAFETY: objects of this context; locations of this program.
+        unsafe {
+            gl.viewport(0, 0, m.size.0 as i32, m.size.1 as i32);
+            gl.clear_color(0.0, 0.0, 0.0, 1.0);
+            gl.depth_mask(true);
+            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+            gl.enable(glow::DEPTH_TEST);
+            gl.depth_func(glow::LESS);
+            // Back faces culled, as the course (and farol) do.
+            gl.enable(glow::CULL_FACE);
+            gl.cull_face(glow::BACK);
+            gl.front_face(glow::CCW);
+            gl.use_program(Some(self.program));
+            let ambient = world.ambient();
+            gl.uniform_3_f32(l[3].as_ref(), ambient.x, ambient.y, ambient.z);
+            gl.uniform_1_i32(l[4].as_ref(), self.lights.len() as i32);
+            gl.uniform_4_f32(l[5].as_ref(), m.color.x, m.color.y, m.color.z, m.color.w);
+            gl.uniform_1_f32(l[6].as_ref(), m.shininess);
+            gl.uniform_1_i32(l[7].as_ref(), 0);
+            gl.uniform_1_i32(l[8].as_ref(), 0);
+            for (i, (v, c, a)) in self.lights.iter().enumerate() {
+                let base = NAMES.len() + 3 * i;
+                gl.uniform_4_f32(l[base].as_ref(), v.x, v.y, v.z, v.w);
+                gl.uniform_3_f32(l[base + 1].as_ref(), c.x, c.y, c.z);
+                gl.uniform_1_f32(l[base + 2].as_ref(), *a);
+            }
+            gl.bind_vertex_array(Some(self.vao));
+            for (_, e) in world.entities().filter(|(_, e)| e.as_model().is_some()) {
+                let model_view = view * e.transform.matrix();
+                let mvp = projection * model_view;
+                let normal = Mat3::from_mat4(model_view).inverse().transpose();
+                gl.uniform_matrix_4_f32_slice(l[0].as_ref(), false, &mvp.to_cols_array());
+                gl.uniform_matrix_4_f32_slice(l[1].as_ref(), false, &model_view.to_cols_array());
+                gl.uniform_matrix_3_f32_slice(l[2].as_ref(), false, &normal.to_cols_array());
+                gl.draw_elements(glow::TRIANGLES, self.count, glow::UNSIGNED_INT, 0);
+            }
+            gl.bind_vertex_array(None);
+            gl.finish();
+        }
+        Ok(())
+    }
+
+    fn read(&mut self) -> Result<image::RgbaImage> {
+        self.ctx.make_current()?;
+        Ok(self.fbo.read())
+    }
+}
