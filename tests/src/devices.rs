@@ -112,6 +112,37 @@ impl Devices {
         images
     }
 
+    /// The handle the user's program is registered as on every device.
+    pub fn handle(&self) -> ShaderHandle {
+        self.handle
+    }
+
+    /// The world `make` builds (a fresh one for each) refused by every
+    /// device: `(name, error)` in the order of [`Devices::render`]. Panics
+    /// where a device draws it.
+    pub fn refusals(&mut self, make: impl Fn() -> World) -> Vec<(&'static str, String)> {
+        let refused = |name: &str, r: Result<image::RgbaImage, String>| match r {
+            Ok(_) => panic!("{name} drew what it should refuse"),
+            Err(e) => e,
+        };
+        let mut errors = vec![(
+            "gl",
+            refused("gl", self.gl.render(&mut make()).map_err(|e| e.to_string())),
+        )];
+        for (r, name) in &mut self.wgpu {
+            let e = refused(name, r.render(&mut make()).map_err(|e| e.to_string()));
+            errors.push((*name, e));
+        }
+        let e = refused(
+            "reference",
+            self.reference
+                .render(&mut make())
+                .map_err(|e| e.to_string()),
+        );
+        errors.push(("reference", e));
+        errors
+    }
+
     /// `frame` issued on every device, as [`Devices::render`] does a world.
     pub fn run(&mut self, frame: &impl HandFrame) -> Vec<(&'static str, image::RgbaImage)> {
         let handle = self.handle;

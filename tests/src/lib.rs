@@ -84,6 +84,13 @@ impl Device for RecordingRenderer {
         Ok(())
     }
 
+    fn program_interface(
+        &self,
+        _: farol_core::ShaderHandle,
+    ) -> Option<&'static farol_core::ProgramInterface> {
+        None
+    }
+
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), FrameError> {
         let mut uniforms = UniformBlock::new();
         draw.material.prepare(draw.state, &mut uniforms);

@@ -554,6 +554,15 @@ impl Device for GlRenderer {
         Ok(())
     }
 
+    fn program_interface(
+        &self,
+        program: ShaderHandle,
+    ) -> Option<&'static farol_core::ProgramInterface> {
+        self.programs
+            .get(program.0 as usize)
+            .map(GlProgram::interface)
+    }
+
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
         // A run of draws of one material (the same states, program and
         // textures) sets them once: then only its uniforms and geometry.

@@ -1287,6 +1287,12 @@ impl Device for WgpuRenderer {
         Ok(())
     }
 
+    fn program_interface(&self, program: ShaderHandle) -> Option<&'static ProgramInterface> {
+        self.slots
+            .get(Builtin::ALL.len() + program.0 as usize)
+            .map(|s| s.program.interface())
+    }
+
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), WgpuError> {
         let index = match draw.program {
             ProgramRef::Builtin(b) => b.index(),

@@ -49,6 +49,13 @@ impl Device for NullRenderer {
     fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
         Ok(())
     }
+    fn program_interface(
+        &self,
+        _: farol_core::ShaderHandle,
+    ) -> Option<&'static farol_core::ProgramInterface> {
+        None
+    }
+
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
         draw.material.prepare(draw.state, &mut self.shader);
         self.draws += 1;

@@ -212,17 +212,21 @@ pub enum FramebufferError {
 /// ([`crate::World::draw`]); every device's error holds it.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum FrameError {
-    /// A posed model's skinned mesh given a built-in program that has no
-    /// skinned variant: it would be drawn in its bind pose.
+    /// A posed model's skinned mesh given a program that cannot skin: a
+    /// built-in one with no skinned variant, or a shader of the user's whose
+    /// interface does not skin ([`ProgramInterface::skins`]). It would be
+    /// drawn in its bind pose.
     #[error(
         "model `{model}`: its mesh is skinned and posed, but program `{program}` cannot skin \
          (the model would be drawn in its bind pose); draw it with the lighting, unlit or \
-         depth-only program, or a shader of its own"
+         depth-only program, or a shader of its own that declares `animMatrices` and reads \
+         `vboneIndices`"
     )]
     CannotSkin {
         /// The model's name.
         model: String,
-        /// The program's name ([`Builtin::name`]).
+        /// The program's name ([`Builtin::name`], or a user program's
+        /// interface's [`ProgramInterface::name`]).
         program: &'static str,
     },
 }
@@ -424,6 +428,11 @@ pub trait Device {
     fn begin_pass(&mut self, pass: &Pass, state: &State) -> Result<(), Self::Error>;
     /// Draws.
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error>;
+    /// The interface of the program registered as `program` (`None`: none
+    /// is): what [`crate::World::draw`] checks a draw against before it is
+    /// made, as it checks the built-in programs' (a posed skinned mesh
+    /// under a program that does not skin is refused, not drawn unposed).
+    fn program_interface(&self, program: ShaderHandle) -> Option<&'static ProgramInterface>;
     /// Ends the pass (a device that records may encode it here).
     fn end_pass(&mut self, _pass: &Pass, _state: &State) -> Result<(), Self::Error> {
         Ok(())

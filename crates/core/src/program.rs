@@ -232,6 +232,14 @@ impl ProgramInterface {
         }
     }
 
+    /// Whether the program skins: it declares `animMatrices` and reads the
+    /// bone indices (Practice 9; the weights too, unless it moves each
+    /// vertex by one bone). A posed skinned mesh is drawn only by such a
+    /// program ([`crate::FrameError::CannotSkin`]).
+    pub fn skins(&self) -> bool {
+        self.uses(UniformId::ANIM_MATRICES) && self.attributes.contains(&Attribute::BoneIndices)
+    }
+
     /// Every uniform id it declares, every element of an array and light
     /// fields included, in block order.
     pub fn uniform_ids(&self) -> impl Iterator<Item = UniformId> + '_ {
@@ -1061,10 +1069,10 @@ mod tests {
         assert_eq!(Builtin::DepthView.skinned_variant(), None);
         // Every variant that skins declares the bones it is posed by.
         for b in Builtin::ALL {
+            assert_eq!(b.skinned() == Some(true), b.interface().skins(), "{b:?}");
             assert_eq!(
                 b.skinned() == Some(true),
-                b.interface().uses(UniformId::ANIM_MATRICES)
-                    && b.interface().attributes.contains(&Attribute::BoneWeights),
+                b.interface().attributes.contains(&Attribute::BoneWeights),
                 "{b:?}"
             );
         }

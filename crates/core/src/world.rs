@@ -755,8 +755,9 @@ impl World {
                     self.transparent.push((centre.z, index as u32, part as u32));
                     continue;
                 }
-                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass)
-                    .map_err(|program| refused(&e.name, program))?;
+                let decision =
+                    Decision::memo(&mut decided, material, buffer, &self.state, pass, &*device)
+                        .map_err(|program| refused(&e.name, program))?;
                 device.draw(&decision.draw(buffer, material, &self.state))?;
             }
         }
@@ -774,8 +775,9 @@ impl World {
             ) {
                 self.state.model = model;
                 pose(e, &mut self.state.bone_matrices);
-                let decision = Decision::memo(&mut decided, material, buffer, &self.state, pass)
-                    .map_err(|program| refused(&e.name, program))?;
+                let decision =
+                    Decision::memo(&mut decided, material, buffer, &self.state, pass, &*device)
+                        .map_err(|program| refused(&e.name, program))?;
                 device.draw(&decision.draw(buffer, material, &self.state))?;
             }
         }
@@ -1034,7 +1036,7 @@ fn draw_of<'a>(
     state: &'a State,
     pass: &Pass,
 ) -> Draw<'a> {
-    let decision = match Decision::of(material, false, state, pass) {
+    let decision = match Decision::of(material, false, state, pass, &|_| None) {
         Ok(d) => d,
         Err(_) => unreachable!("only skinned geometry is refused"),
     };
@@ -1076,38 +1078,55 @@ impl<'a> Decision<'a> {
     /// The decision for `material` drawing `geometry` in `pass`: `decided`'s
     /// if it is `material`'s (the draw before was of the same run), else a
     /// new one, kept in `decided`. Refused as [`Decision::of`] refuses.
-    fn memo<'d>(
+    fn memo<'d, D: Device + ?Sized>(
         decided: &'d mut Option<Self>,
         material: &'a Material,
         geometry: &Buffer,
         state: &State,
         pass: &Pass,
+        device: &D,
     ) -> Result<&'d Self, &'static str> {
         let skinned = skins(geometry, state);
         if !decided
             .as_ref()
             .is_some_and(|d| d.is_for(material, skinned))
         {
-            *decided = Some(Self::of(material, skinned, state, pass)?);
+            *decided = Some(Self::of(material, skinned, state, pass, &|h| {
+                device.program_interface(h)
+            })?);
         }
         Ok(decided.as_ref().expect("decided above"))
     }
 
     /// What `material` decides in `pass`, drawing skinned geometry or not;
     /// `Err` with the program's name where skinned geometry meets a
-    /// built-in program that cannot skin (it would be drawn unposed).
+    /// program that cannot skin (it would be drawn unposed): a built-in one
+    /// with no skinned variant, or a user's whose interface does not skin
+    /// ([`crate::ProgramInterface::skins`]; `interface` gives a user's
+    /// program's, [`Device::program_interface`]).
     fn of(
         material: &'a Material,
         skinned: bool,
         state: &State,
         pass: &Pass,
+        interface: &dyn Fn(crate::ShaderHandle) -> Option<&'static crate::ProgramInterface>,
     ) -> Result<Self, &'static str> {
         let mut program = material.program(state);
-        // A skinned buffer of a posed model: its program's skinned variant.
-        if let crate::ProgramRef::Builtin(b) = program
-            && skinned
-        {
-            program = crate::ProgramRef::Builtin(b.skinned_variant().ok_or(b.name())?);
+        // A skinned buffer of a posed model: its program's skinned variant,
+        // or a user's program that skins.
+        match program {
+            crate::ProgramRef::Builtin(b) if skinned => {
+                program = crate::ProgramRef::Builtin(b.skinned_variant().ok_or(b.name())?);
+            }
+            crate::ProgramRef::Custom(h) if skinned => {
+                // A handle no program is registered as: the device's error.
+                if let Some(interface) = interface(h)
+                    && !interface.skins()
+                {
+                    return Err(interface.name);
+                }
+            }
+            _ => {}
         }
         let mut textures = material.textures();
         if let crate::ProgramRef::Builtin(b) = program
@@ -1243,6 +1262,13 @@ mod tests {
             self.cameras += 1;
             Ok(())
         }
+        fn program_interface(
+            &self,
+            _: crate::ShaderHandle,
+        ) -> Option<&'static crate::ProgramInterface> {
+            None
+        }
+
         fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
             let mut block = UniformBlock::new();
             draw.material.prepare(draw.state, &mut block);
@@ -1513,6 +1539,13 @@ mod tests {
             fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
                 Ok(())
             }
+            fn program_interface(
+                &self,
+                _: crate::ShaderHandle,
+            ) -> Option<&'static crate::ProgramInterface> {
+                None
+            }
+
             fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
                 self.0.push(draw.state.bone_matrices.clone());
                 Ok(())

@@ -155,6 +155,13 @@ impl Device for ReferenceRenderer {
         Ok(())
     }
 
+    fn program_interface(
+        &self,
+        program: farol_core::ShaderHandle,
+    ) -> Option<&'static farol_core::ProgramInterface> {
+        self.custom.get(program.0 as usize).map(|p| p.interface())
+    }
+
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), ReferenceError> {
         for binding in &draw.textures {
             match binding {

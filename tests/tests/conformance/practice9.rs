@@ -10,7 +10,9 @@
 //! - **unlit, posed**: with `lighting = false` the tentacle is drawn by the
 //!   unlit program's skinned variant, covering at frame 27.5 the pixels the
 //!   lit one covers (not the bind pose's), in the material's colour; a
-//!   program that cannot skin is refused with an error naming the model;
+//!   program that cannot skin, built in or a user's, is refused with an
+//!   error naming the model and the program, and a user's that skins draws
+//!   the model posed;
 //! - the CPU oracle (the mesh skinned by `farol_core::animation`, ray-cast
 //!   per pixel) holds every device to the formula at frames 10 and 27.5 in
 //!   `scenes.rs` (`practices/p9/`); the course's identity-start blend, and
@@ -217,4 +219,125 @@ fn a_skinned_model_under_a_program_that_cannot_skin_is_refused() {
     // Unposed (frame kept, skeleton gone) it draws.
     let mut world = p9_with(27.5, false, Some(farol_core::Builtin::DepthView));
     world.draw(&mut reference).unwrap();
+}
+
+/// A user's program that does not skin: every vertex where its position
+/// puts it, white.
+static FLAT: farol_core::ProgramInterface = farol_core::ProgramInterface::new(
+    "flat",
+    &[farol_core::uniforms::UniformId::MVP],
+    false,
+    &[],
+    &[farol_core::Attribute::Position],
+    false,
+);
+
+#[derive(Debug)]
+struct Flat;
+
+impl farol_reference::programs::CpuProgram for Flat {
+    fn interface(&self) -> &'static farol_core::ProgramInterface {
+        &FLAT
+    }
+    fn vertex(
+        &self,
+        u: &farol_core::uniforms::UniformBlock,
+        input: &farol_reference::programs::VertexInput,
+    ) -> farol_reference::programs::Varying {
+        farol_reference::programs::Varying {
+            clip: u.mat4(farol_core::uniforms::UniformId::MVP) * input.vertex.position.extend(1.0),
+            ..Default::default()
+        }
+    }
+    fn fragment(
+        &self,
+        _: &farol_reference::programs::Resources<'_>,
+        _: &farol_reference::programs::FragmentInput,
+    ) -> farol_core::glam::Vec4 {
+        farol_core::glam::Vec4::ONE
+    }
+}
+
+const FLAT_PROGRAM: farol_conformance::devices::UserProgram =
+    farol_conformance::devices::UserProgram {
+        interface: &FLAT,
+        vert: farol_gl::ShaderSource::new(
+            "flat.vert",
+            "#version 330 core\nuniform mat4 mvp;\nin vec3 vpos;\nvoid main() {\n    gl_Position = mvp * vec4(vpos, 1.0);\n}\n",
+        ),
+        frag: farol_gl::ShaderSource::new(
+            "flat.frag",
+            "#version 330 core\nout vec4 fragColor;\nvoid main() {\n    fragColor = vec4(1.0);\n}\n",
+        ),
+        wgsl: (
+            "flat.wgsl",
+            "struct Uniforms {\n    mvp: mat4x4<f32>,\n}\n@group(0) @binding(0) var<uniform> u: Uniforms;\n\n@vertex\nfn vs_main(@location(0) vpos: vec3<f32>) -> @builtin(position) vec4<f32> {\n    let clip = u.mvp * vec4<f32>(vpos, 1.0);\n    return vec4<f32>(clip.xy, 0.5 * (clip.z + clip.w), clip.w);\n}\n\n@fragment\nfn fs_main() -> @location(0) vec4<f32> {\n    return vec4<f32>(1.0);\n}\n",
+        ),
+        cpu: || -> Box<dyn farol_reference::programs::CpuProgram> { Box::new(Flat) },
+    };
+
+/// [`p9`] with every part of the tentacle drawn by the user's program
+/// registered as `handle`.
+fn p9_shaded(frame: f32, skinned: bool, handle: farol_core::ShaderHandle) -> World {
+    let mut world = p9(frame, skinned);
+    let id = world
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .unwrap()
+        .0;
+    let model = world.get_mut(id).unwrap().as_model_mut().unwrap();
+    let mut mesh = farol_core::Mesh::clone(&model.mesh);
+    for part in &mut mesh.parts {
+        part.material.set_shader(Some(handle));
+    }
+    model.mesh = Arc::new(mesh);
+    world
+}
+
+/// A posed skinned model given a user's program that does not skin is
+/// refused on every device, the error naming the model and the program
+/// (the frame asks the device for the program's interface); unposed it
+/// draws, and a user's program that skins draws it posed.
+#[test]
+fn a_skinned_model_under_a_users_program_that_cannot_skin_is_refused_everywhere() {
+    let name = p9(0.0, true)
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .unwrap()
+        .1
+        .name
+        .clone();
+    let mut devices = farol_conformance::devices::Devices::with_program(W, H, &FLAT_PROGRAM);
+    let handle = devices.handle();
+    for (device, e) in devices.refusals(|| p9_shaded(27.5, true, handle)) {
+        assert!(e.contains(&format!("model `{name}`")), "{device}: {e}");
+        assert!(e.contains("program `flat` cannot skin"), "{device}: {e}");
+    }
+    // Unposed (the skeleton gone) it draws, white where the tentacle is.
+    for (device, img) in devices.render(|| p9_shaded(27.5, false, handle)) {
+        let white = img.pixels().filter(|p| p.0 == [255; 4]).count();
+        assert!(white > 100, "{device}: {white} white pixels");
+    }
+    // A user's program that skins (each vertex by its first bone's matrix)
+    // draws it posed: at frame 27.5 not where it is at frame 0, the bind
+    // pose.
+    let mut devices =
+        farol_conformance::devices::Devices::with_program(W, H, &crate::uniform_arrays::PROGRAM);
+    let handle = devices.handle();
+    let posed = devices.render(|| p9_shaded(27.5, true, handle));
+    let bind = devices.render(|| p9_shaded(0.0, true, handle));
+    let white = |i: &image::RgbaImage| i.pixels().filter(|p| p.0 == [255; 4]).count();
+    for ((device, a), (_, b)) in posed.iter().zip(&bind) {
+        assert!(
+            white(a) > 100 && white(b) > 100,
+            "{device}: {} and {} white",
+            white(a),
+            white(b)
+        );
+        let apart = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
+        assert!(
+            apart > 100,
+            "{device}: {apart} pixels apart from the bind pose"
+        );
+    }
 }

@@ -66,7 +66,7 @@ fn fs_main() -> @location(0) vec4<f32> {
 ";
 
 /// The program in its three forms.
-const PROGRAM: UserProgram = UserProgram {
+pub(crate) const PROGRAM: UserProgram = UserProgram {
     interface: &SKIN,
     vert: ShaderSource::new("skin.vert", VERT),
     frag: ShaderSource::new("skin.frag", FRAG),
