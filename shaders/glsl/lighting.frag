@@ -271,8 +271,10 @@ void main() {
                     continue;
                 }
                 float v = 1.0;
+#if FAROL_SHADOWS
                 if (i == shadowLight) { v *= visibility; }
                 if (i == pointShadowLight) { v *= pointVisibility; }
+#endif
                 addLight(lightAt(i), v, N, V, diffuse, specular);
             }
         } else

@@ -346,8 +346,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
                     continue;
                 }
                 var v = 1.0;
-                if (i == u.shadowLight) { v *= visibility; }
-                if (i == u.pointShadowLight) { v *= point_visibility; }
+                if (FAROL_SHADOWS && i == u.shadowLight) { v *= visibility; }
+                if (FAROL_SHADOWS && i == u.pointShadowLight) { v *= point_visibility; }
                 add_light(buffered_light(j), v, in.fpos, N, V, &diffuse, &specular);
             }
         } else {

@@ -239,8 +239,9 @@ impl Material {
     /// light of the frame has a range or a cone ([`State::shaped_lights`]);
     /// in a frame with a shadow map ([`State::shadow`], [`State::point_shadow`]) the variant with it
     /// ([`Builtin::LightingShadows`], [`Builtin::LightingMapsShadows`]); in a
-    /// pass with the light buffer ([`State::grid`]),
-    /// [`Builtin::LightingClustered`].
+    /// pass with the light buffer ([`State::grid`]), the clustered variant
+    /// ([`Builtin::LightingClustered`] with the shadow maps,
+    /// [`Builtin::LightingClusteredNoShadows`] without, …).
     pub fn program(&self, state: &State) -> ProgramRef {
         let shadows = state.shadow.is_some() || state.point_shadow.is_some();
         // The range window and the cone only where a light needs them (the

@@ -622,6 +622,15 @@ pub enum Builtin {
     /// [`SKINNED_LIGHTING`] with the light buffer, the shadow maps and the
     /// maps.
     SkinnedMapsClustered,
+    /// [`Builtin::LightingClustered`] without the shadow maps: a frame with
+    /// more than [`MAX_LIGHTS`] lights and no shadow map.
+    LightingClusteredNoShadows,
+    /// [`Builtin::LightingMapsClustered`] without the shadow maps.
+    LightingMapsClusteredNoShadows,
+    /// [`Builtin::SkinnedClustered`] without the shadow maps.
+    SkinnedClusteredNoShadows,
+    /// [`Builtin::SkinnedMapsClustered`] without the shadow maps.
+    SkinnedMapsClusteredNoShadows,
     /// [`Builtin::Lighting`] with the course's loop: no range window, no
     /// spot cone (`FAROL_SHAPED` 0), for a frame none of whose lights has
     /// either ([`crate::LightUniform::shaped`]). The variants above have them.
@@ -674,9 +683,9 @@ pub struct LightingVariant {
 }
 
 /// Every lighting variant, its switches and its name, in [`Builtin::ALL`]
-/// order (the first twenty builtins): the one table the variants' queries
+/// order (the first twenty-four builtins): the one table the variants' queries
 /// read ([`Builtin::variant`], [`Builtin::of_variant`], [`Builtin::name`]).
-pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 20] = {
+pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 24] = {
     const fn v(
         skinned: bool,
         maps: bool,
@@ -754,6 +763,26 @@ pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 20] = {
             "lighting-skinned-maps-clustered",
         ),
         (
+            Builtin::LightingClusteredNoShadows,
+            v(false, false, false, true, true),
+            "lighting-clustered-noshadows",
+        ),
+        (
+            Builtin::LightingMapsClusteredNoShadows,
+            v(false, true, false, true, true),
+            "lighting-maps-clustered-noshadows",
+        ),
+        (
+            Builtin::SkinnedClusteredNoShadows,
+            v(true, false, false, true, true),
+            "lighting-skinned-clustered-noshadows",
+        ),
+        (
+            Builtin::SkinnedMapsClusteredNoShadows,
+            v(true, true, false, true, true),
+            "lighting-skinned-maps-clustered-noshadows",
+        ),
+        (
             Builtin::LightingCourse,
             v(false, false, false, false, false),
             "lighting-course",
@@ -798,7 +827,7 @@ pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 20] = {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 26] = [
+    pub const ALL: [Builtin; 30] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -811,6 +840,10 @@ impl Builtin {
         Self::LightingMapsClustered,
         Self::SkinnedClustered,
         Self::SkinnedMapsClustered,
+        Self::LightingClusteredNoShadows,
+        Self::LightingMapsClusteredNoShadows,
+        Self::SkinnedClusteredNoShadows,
+        Self::SkinnedMapsClusteredNoShadows,
         Self::LightingCourse,
         Self::LightingMapsCourse,
         Self::LightingShadowsCourse,
@@ -845,11 +878,9 @@ impl Builtin {
     }
 
     /// The lighting variant with these switches (a clustered variant always
-    /// has the shadow maps and the range window and cone: they are compiled
-    /// into each).
+    /// has the range window and cone: they are compiled into each).
     pub fn of_variant(v: LightingVariant) -> Self {
         let v = LightingVariant {
-            shadows: v.shadows || v.clustered,
             shaped: v.shaped || v.clustered,
             ..v
         };
@@ -884,9 +915,9 @@ impl Builtin {
     }
 
     /// This lighting variant with the light buffer (`FAROL_CLUSTERED`), its
-    /// maps and skinning kept (and the shadow maps, compiled into every
-    /// clustered variant): [`Builtin::LightingClustered`] and its kin; the
-    /// others as they are.
+    /// maps, shadow maps and skinning kept (and the range window and cone,
+    /// compiled into every clustered variant): [`Builtin::LightingClustered`]
+    /// and its kin; the others as they are.
     pub fn clustered_variant(self) -> Self {
         match self.variant() {
             Some(v) => Self::of_variant(LightingVariant {
@@ -1048,10 +1079,7 @@ mod tests {
             assert_eq!(b.index(), i, "{b:?}");
             assert_eq!(b.variant(), Some(v));
             assert_eq!(Builtin::of_variant(v), b);
-            assert!(
-                !v.clustered || v.shadows,
-                "{b:?}: clustered without shadows"
-            );
+            assert!(!v.clustered || v.shaped, "{b:?}: clustered without shapes");
         }
         for b in &Builtin::ALL[LIGHTING_VARIANTS.len()..] {
             assert_eq!(b.variant(), None, "{b:?}");
@@ -1078,11 +1106,23 @@ mod tests {
         }
         assert_eq!(
             Builtin::LightingMaps.clustered_variant(),
+            Builtin::LightingMapsClusteredNoShadows
+        );
+        assert_eq!(
+            Builtin::LightingMapsShadows.clustered_variant(),
             Builtin::LightingMapsClustered
+        );
+        assert_eq!(
+            Builtin::LightingCourse.clustered_variant(),
+            Builtin::LightingClusteredNoShadows
         );
         assert_eq!(
             Builtin::SkinnedShadows.clustered_variant(),
             Builtin::SkinnedClustered
+        );
+        assert_eq!(
+            Builtin::Skinned.clustered_variant(),
+            Builtin::SkinnedClusteredNoShadows
         );
         assert_eq!(
             Builtin::lighting(true, true, true),

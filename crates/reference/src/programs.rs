@@ -509,7 +509,7 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
         Builtin::DepthOnlySkinned => &DepthOnlySkinned,
         Builtin::Skybox => &Skybox,
         // The lighting variants by their switches (the maps are branches on
-        // uniforms here; the clustered ones have the shadow maps, and read
+        // uniforms here; the clustered ones read
         // the grid when the draw hands it over: Resources::grid).
         _ => {
             let v = program.variant().unwrap_or_default();
