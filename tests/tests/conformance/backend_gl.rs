@@ -160,7 +160,7 @@ fn builtins_drawn(world: &mut farol_core::World) -> std::collections::HashSet<fa
 #[test]
 fn a_frame_compiles_only_the_programs_it_draws_each_once() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    // Practice 5 draws with one or two of the 26 built-in programs, Practice
+    // Practice 5 draws with one or two of the 30 built-in programs, Practice
     // 7 with others besides (the skybox, the maps variant).
     let mut p5 = farol_scene::SceneFile::load(&root.join("scenes/practice5.toml")).unwrap();
     p5.render.size = [64, 48];
