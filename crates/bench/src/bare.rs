@@ -59,30 +59,42 @@ pub(crate) fn hand_mesh(world: &World) -> Result<HandMesh> {
 }
 
 /// What one frame needs beyond the models: read from the world by hand.
-#[derive(Default)]
-struct HandFrame {
-    view: Mat4,
-    projection: Mat4,
-    ambient: Vec3,
-    lights: [(Vec4, Vec3, f32); MAX_LIGHTS],
-    light_count: usize,
+pub(crate) struct HandFrame {
+    pub(crate) view: Mat4,
+    pub(crate) projection: Mat4,
+    pub(crate) ambient: Vec3,
+    /// The enabled lights in eye space (vector, colour, linear attenuation),
+    /// at most as many as the capacity it was made with.
+    pub(crate) lights: Vec<(Vec4, Vec3, f32)>,
 }
 
 impl HandFrame {
-    /// Reads the camera and the enabled lights; allocates nothing.
-    fn read(&mut self, world: &World) -> Result<()> {
+    /// A frame of at most `lights` lights (sized once: reading allocates
+    /// nothing).
+    pub(crate) fn new(lights: usize) -> Self {
+        Self {
+            view: Mat4::IDENTITY,
+            projection: Mat4::IDENTITY,
+            ambient: Vec3::ZERO,
+            lights: Vec::with_capacity(lights),
+        }
+    }
+
+    /// Reads the camera and the enabled lights (the first as many as it
+    /// holds); allocates nothing.
+    pub(crate) fn read(&mut self, world: &World) -> Result<()> {
         let cam = world
             .get(*world.cameras().first().context("no camera")?)
             .context("no camera")?;
         self.view = cam.transform.matrix().inverse();
         self.projection = cam.as_camera().context("no camera")?.projection_matrix();
         self.ambient = world.ambient();
-        self.light_count = 0;
+        self.lights.clear();
         for e in world.lights().iter().filter_map(|&id| world.get(id)) {
             let Some(l) = e.as_light().filter(|l| l.enabled) else {
                 continue;
             };
-            if self.light_count == MAX_LIGHTS {
+            if self.lights.len() == self.lights.capacity() {
                 break;
             }
             let v = match l.kind {
@@ -95,10 +107,74 @@ impl HandFrame {
                 .truncate()
                 .extend(1.0),
             };
-            self.lights[self.light_count] = (v, l.color, l.linear_attenuation);
-            self.light_count += 1;
+            self.lights.push((v, l.color, l.linear_attenuation));
         }
         Ok(())
+    }
+}
+
+/// Uploads `mesh` by hand: its vertices (position, texture coordinates and
+/// normal on attributes 0 to 2) and indices in a new vertex array.
+///
+/// # Safety
+///
+/// `gl` is current.
+pub(crate) unsafe fn upload_mesh(gl: &glow::Context, mesh: &HandMesh) -> Result<glow::VertexArray> {
+    // SAFETY: the caller's current context; plain object creation.
+    unsafe {
+        let vao = gl.create_vertex_array().map_err(|e| anyhow!(e))?;
+        gl.bind_vertex_array(Some(vao));
+        let vbo = gl.create_buffer().map_err(|e| anyhow!(e))?;
+        gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
+        gl.buffer_data_u8_slice(
+            glow::ARRAY_BUFFER,
+            bytemuck::cast_slice(&mesh.vertices),
+            glow::STATIC_DRAW,
+        );
+        let ibo = gl.create_buffer().map_err(|e| anyhow!(e))?;
+        gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
+        gl.buffer_data_u8_slice(
+            glow::ELEMENT_ARRAY_BUFFER,
+            bytemuck::cast_slice(&mesh.indices),
+            glow::STATIC_DRAW,
+        );
+        for (i, (n, off)) in [(3, 0), (2, 12), (3, 20)].into_iter().enumerate() {
+            gl.enable_vertex_attrib_array(i as u32);
+            gl.vertex_attrib_pointer_f32(i as u32, n, glow::FLOAT, false, 32, off);
+        }
+        gl.bind_vertex_array(None);
+        Ok(vao)
+    }
+}
+
+/// Draws `count` indices of `vao` once for every model entity of `world`,
+/// writing its `mvp`, `modelView` and `normalMatrix` (`matrices`, those
+/// uniforms' locations) for `frame`'s camera first.
+///
+/// # Safety
+///
+/// `gl` is current, with the program of `matrices` in use.
+pub(crate) unsafe fn draw_models(
+    gl: &glow::Context,
+    matrices: &[Option<glow::UniformLocation>],
+    frame: &HandFrame,
+    world: &World,
+    vao: glow::VertexArray,
+    count: i32,
+) {
+    // SAFETY: the caller's current context and program.
+    unsafe {
+        gl.bind_vertex_array(Some(vao));
+        for model in models(world) {
+            let model_view = frame.view * model;
+            let mvp = frame.projection * model_view;
+            let normal = Mat3::from_mat4(model_view).inverse().transpose();
+            gl.uniform_matrix_4_f32_slice(matrices[0].as_ref(), false, &mvp.to_cols_array());
+            gl.uniform_matrix_4_f32_slice(matrices[1].as_ref(), false, &model_view.to_cols_array());
+            gl.uniform_matrix_3_f32_slice(matrices[2].as_ref(), false, &normal.to_cols_array());
+            gl.draw_elements(glow::TRIANGLES, count, glow::UNSIGNED_INT, 0);
+        }
+        gl.bind_vertex_array(None);
     }
 }
 
@@ -253,27 +329,7 @@ impl BareGl {
                 .iter()
                 .map(|n| gl.get_uniform_location(program, n))
                 .collect();
-            let vao = gl.create_vertex_array().map_err(|e| anyhow!(e))?;
-            gl.bind_vertex_array(Some(vao));
-            let vbo = gl.create_buffer().map_err(|e| anyhow!(e))?;
-            gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-            gl.buffer_data_u8_slice(
-                glow::ARRAY_BUFFER,
-                bytemuck::cast_slice(&mesh.vertices),
-                glow::STATIC_DRAW,
-            );
-            let ibo = gl.create_buffer().map_err(|e| anyhow!(e))?;
-            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
-            gl.buffer_data_u8_slice(
-                glow::ELEMENT_ARRAY_BUFFER,
-                bytemuck::cast_slice(&mesh.indices),
-                glow::STATIC_DRAW,
-            );
-            for (i, (n, off)) in [(3, 0), (2, 12), (3, 20)].into_iter().enumerate() {
-                gl.enable_vertex_attrib_array(i as u32);
-                gl.vertex_attrib_pointer_f32(i as u32, n, glow::FLOAT, false, 32, off);
-            }
-            gl.bind_vertex_array(None);
+            let vao = upload_mesh(&gl, &mesh)?;
             Ok(Self {
                 count: mesh.indices.len() as i32,
                 gl,
@@ -282,7 +338,7 @@ impl BareGl {
                 vao,
                 fbo,
                 mesh,
-                frame: HandFrame::default(),
+                frame: HandFrame::new(MAX_LIGHTS),
                 loc,
             })
         }
@@ -320,12 +376,12 @@ impl FrameRunner for BareGl {
             gl.use_program(Some(self.program));
             // What every draw shares, once per frame.
             gl.uniform_3_f32(l[3].as_ref(), f.ambient.x, f.ambient.y, f.ambient.z);
-            gl.uniform_1_i32(l[4].as_ref(), f.light_count as i32);
+            gl.uniform_1_i32(l[4].as_ref(), f.lights.len() as i32);
             gl.uniform_4_f32(l[5].as_ref(), m.color.x, m.color.y, m.color.z, m.color.w);
             gl.uniform_1_f32(l[6].as_ref(), m.shininess);
             gl.uniform_1_i32(l[7].as_ref(), 0);
             gl.uniform_1_i32(l[8].as_ref(), 0);
-            for (i, (v, c, a)) in f.lights[..f.light_count].iter().enumerate() {
+            for (i, (v, c, a)) in f.lights.iter().enumerate() {
                 let base = 9 + 5 * i;
                 gl.uniform_4_f32(l[base].as_ref(), v.x, v.y, v.z, v.w);
                 gl.uniform_3_f32(l[base + 1].as_ref(), c.x, c.y, c.z);
@@ -335,18 +391,8 @@ impl FrameRunner for BareGl {
                 gl.uniform_1_f32(l[base + 3].as_ref(), none);
                 gl.uniform_1_f32(l[base + 4].as_ref(), none);
             }
-            gl.bind_vertex_array(Some(self.vao));
             // Each model: its three matrices, then the draw.
-            for model in models(world) {
-                let model_view = f.view * model;
-                let mvp = f.projection * model_view;
-                let normal = Mat3::from_mat4(model_view).inverse().transpose();
-                gl.uniform_matrix_4_f32_slice(l[0].as_ref(), false, &mvp.to_cols_array());
-                gl.uniform_matrix_4_f32_slice(l[1].as_ref(), false, &model_view.to_cols_array());
-                gl.uniform_matrix_3_f32_slice(l[2].as_ref(), false, &normal.to_cols_array());
-                gl.draw_elements(glow::TRIANGLES, self.count, glow::UNSIGNED_INT, 0);
-            }
-            gl.bind_vertex_array(None);
+            draw_models(gl, &l[..3], f, world, self.vao, self.count);
             gl.finish();
         }
         Ok(())
@@ -720,7 +766,7 @@ impl BareWgpu {
             target,
             depth,
             mesh,
-            frame: HandFrame::default(),
+            frame: HandFrame::new(MAX_LIGHTS),
         })
     }
 
@@ -740,7 +786,7 @@ impl BareWgpu {
     fn write_uniforms(&mut self, world: &World) -> usize {
         // As farol-wgpu does: each draw's block up to its last light, the
         // binding's tail reading the next draw's bytes unread.
-        self.stride = (offsets::LIGHTS + offsets::LIGHT_STRIDE * self.frame.light_count)
+        self.stride = (offsets::LIGHTS + offsets::LIGHT_STRIDE * self.frame.lights.len())
             .div_ceil(self.align)
             * self.align;
         let (m, f, stride) = (&self.mesh, &self.frame, self.stride);
@@ -757,7 +803,7 @@ impl BareWgpu {
         put(b, offsets::AMBIENT, &f.ambient.to_array());
         put(b, offsets::MATERIAL_COLOR, &m.color.to_array());
         put(b, offsets::SHININESS, &[m.shininess]);
-        for (i, (v, c, a)) in f.lights[..f.light_count].iter().enumerate() {
+        for (i, (v, c, a)) in f.lights.iter().enumerate() {
             let at = offsets::LIGHTS + offsets::LIGHT_STRIDE * i;
             put(b, at, &v.to_array());
             put(b, at + 16, &c.to_array());
@@ -766,7 +812,7 @@ impl BareWgpu {
             put(b, at + offsets::COS_INNER, &[farol_core::lighting::NO_CONE]);
         }
         b[offsets::NUM_LIGHTS..offsets::NUM_LIGHTS + 4]
-            .copy_from_slice(&(f.light_count as i32).to_le_bytes());
+            .copy_from_slice(&(f.lights.len() as i32).to_le_bytes());
         b[offsets::USE_TEXTURE..offsets::USE_TEXTURE + 4].copy_from_slice(&0i32.to_le_bytes());
         for i in 1..draws {
             b.copy_within(0..stride, i * stride);

@@ -9,12 +9,11 @@
 use std::sync::Arc;
 
 use anyhow::{Context, Result, anyhow};
-use farol_core::glam::{Mat3, Vec3, Vec4};
-use farol_core::{LightKind, World};
+use farol_core::World;
 use glow::HasContext;
 
 use crate::FrameRunner;
-use crate::bare::{HandMesh, hand_mesh};
+use crate::bare::{HandFrame, HandMesh, draw_models, hand_mesh, upload_mesh};
 
 /// The seed's vertex stage, verbatim.
 pub const SEED_VERT: &str = include_str!("../seed/lighting.vert");
@@ -35,9 +34,8 @@ pub struct SeedGl {
     /// shininess, useTexture, texSampler, then per light vector, color,
     /// linearAtt.
     loc: Vec<Option<glow::UniformLocation>>,
-    /// This frame's lights in eye space (sized once: a frame allocates
-    /// nothing).
-    lights: Vec<(Vec4, Vec3, f32)>,
+    /// The camera and the lights, read from the world each frame.
+    frame: HandFrame,
 }
 
 const NAMES: [&str; 9] = [
@@ -102,27 +100,7 @@ impl SeedGl {
                 .iter()
                 .map(|n| gl.get_uniform_location(program, n))
                 .collect();
-            let vao = gl.create_vertex_array().map_err(|e| anyhow!(e))?;
-            gl.bind_vertex_array(Some(vao));
-            let vbo = gl.create_buffer().map_err(|e| anyhow!(e))?;
-            gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-            gl.buffer_data_u8_slice(
-                glow::ARRAY_BUFFER,
-                bytemuck::cast_slice(&mesh.vertices),
-                glow::STATIC_DRAW,
-            );
-            let ibo = gl.create_buffer().map_err(|e| anyhow!(e))?;
-            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
-            gl.buffer_data_u8_slice(
-                glow::ELEMENT_ARRAY_BUFFER,
-                bytemuck::cast_slice(&mesh.indices),
-                glow::STATIC_DRAW,
-            );
-            for (i, (k, off)) in [(3, 0), (2, 12), (3, 20)].into_iter().enumerate() {
-                gl.enable_vertex_attrib_array(i as u32);
-                gl.vertex_attrib_pointer_f32(i as u32, k, glow::FLOAT, false, 32, off);
-            }
-            gl.bind_vertex_array(None);
+            let vao = upload_mesh(&gl, &mesh)?;
             Ok(Self {
                 count: mesh.indices.len() as i32,
                 gl,
@@ -132,7 +110,7 @@ impl SeedGl {
                 fbo,
                 mesh,
                 loc,
-                lights: Vec::with_capacity(n),
+                frame: HandFrame::new(n),
             })
         }
     }
@@ -141,28 +119,8 @@ impl SeedGl {
 impl FrameRunner for SeedGl {
     fn frame(&mut self, world: &mut World) -> Result<()> {
         self.ctx.make_current()?;
-        let camera = world
-            .get(*world.cameras().first().context("no camera")?)
-            .context("no camera")?;
-        let view = camera.transform.matrix().inverse();
-        let projection = camera.as_camera().context("no camera")?.projection_matrix();
-        self.lights.clear();
-        for e in world.lights().iter().filter_map(|&id| world.get(id)) {
-            let Some(l) = e.as_light().filter(|l| l.enabled) else {
-                continue;
-            };
-            if self.lights.len() == self.lights.capacity() {
-                break;
-            }
-            let v = match l.kind {
-                LightKind::Directional => (view * l.direction.extend(0.0)).truncate().extend(0.0),
-                LightKind::Point | LightKind::Spot => (view * e.transform.position.extend(1.0))
-                    .truncate()
-                    .extend(1.0),
-            };
-            self.lights.push((v, l.color, l.linear_attenuation));
-        }
-        let (gl, m, l) = (&self.gl, &self.mesh, &self.loc);
+        self.frame.read(world)?;
+        let (gl, m, f, l) = (&self.gl, &self.mesh, &self.frame, &self.loc);
         self.fbo.bind();
         // SAFETY: objects of this context; locations of this program.
         unsafe {
@@ -177,30 +135,19 @@ impl FrameRunner for SeedGl {
             gl.cull_face(glow::BACK);
             gl.front_face(glow::CCW);
             gl.use_program(Some(self.program));
-            let ambient = world.ambient();
-            gl.uniform_3_f32(l[3].as_ref(), ambient.x, ambient.y, ambient.z);
-            gl.uniform_1_i32(l[4].as_ref(), self.lights.len() as i32);
+            gl.uniform_3_f32(l[3].as_ref(), f.ambient.x, f.ambient.y, f.ambient.z);
+            gl.uniform_1_i32(l[4].as_ref(), f.lights.len() as i32);
             gl.uniform_4_f32(l[5].as_ref(), m.color.x, m.color.y, m.color.z, m.color.w);
             gl.uniform_1_f32(l[6].as_ref(), m.shininess);
             gl.uniform_1_i32(l[7].as_ref(), 0);
             gl.uniform_1_i32(l[8].as_ref(), 0);
-            for (i, (v, c, a)) in self.lights.iter().enumerate() {
+            for (i, (v, c, a)) in f.lights.iter().enumerate() {
                 let base = NAMES.len() + 3 * i;
                 gl.uniform_4_f32(l[base].as_ref(), v.x, v.y, v.z, v.w);
                 gl.uniform_3_f32(l[base + 1].as_ref(), c.x, c.y, c.z);
                 gl.uniform_1_f32(l[base + 2].as_ref(), *a);
             }
-            gl.bind_vertex_array(Some(self.vao));
-            for (_, e) in world.entities().filter(|(_, e)| e.as_model().is_some()) {
-                let model_view = view * e.transform.matrix();
-                let mvp = projection * model_view;
-                let normal = Mat3::from_mat4(model_view).inverse().transpose();
-                gl.uniform_matrix_4_f32_slice(l[0].as_ref(), false, &mvp.to_cols_array());
-                gl.uniform_matrix_4_f32_slice(l[1].as_ref(), false, &model_view.to_cols_array());
-                gl.uniform_matrix_3_f32_slice(l[2].as_ref(), false, &normal.to_cols_array());
-                gl.draw_elements(glow::TRIANGLES, self.count, glow::UNSIGNED_INT, 0);
-            }
-            gl.bind_vertex_array(None);
+            draw_models(gl, &l[..3], f, world, self.vao, self.count);
             gl.finish();
         }
         Ok(())
