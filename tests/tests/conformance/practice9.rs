@@ -38,6 +38,14 @@ fn p9(frame: f32, skinned: bool) -> World {
 /// [`p9`] with every part of the tentacle unlit (`lighting = false`) or
 /// drawn by the built-in `program`.
 fn p9_with(frame: f32, skinned: bool, program: Option<farol_core::Builtin>) -> World {
+    p9_materials(frame, skinned, |m| {
+        m.set_lighting(false);
+        m.set_builtin_program(program);
+    })
+}
+
+/// [`p9`] with `edit` applied to every part's material of the tentacle.
+fn p9_materials(frame: f32, skinned: bool, edit: impl Fn(&mut farol_core::Material)) -> World {
     let mut world = p9(frame, skinned);
     let id = world
         .entities()
@@ -47,8 +55,7 @@ fn p9_with(frame: f32, skinned: bool, program: Option<farol_core::Builtin>) -> W
     let model = world.get_mut(id).unwrap().as_model_mut().unwrap();
     let mut mesh = farol_core::Mesh::clone(&model.mesh);
     for part in &mut mesh.parts {
-        part.material.set_lighting(false);
-        part.material.set_builtin_program(program);
+        edit(&mut part.material);
     }
     model.mesh = Arc::new(mesh);
     world
@@ -279,19 +286,7 @@ const FLAT_PROGRAM: farol_conformance::devices::UserProgram =
 /// [`p9`] with every part of the tentacle drawn by the user's program
 /// registered as `handle`.
 fn p9_shaded(frame: f32, skinned: bool, handle: farol_core::ShaderHandle) -> World {
-    let mut world = p9(frame, skinned);
-    let id = world
-        .entities()
-        .find(|(_, e)| e.as_model().is_some())
-        .unwrap()
-        .0;
-    let model = world.get_mut(id).unwrap().as_model_mut().unwrap();
-    let mut mesh = farol_core::Mesh::clone(&model.mesh);
-    for part in &mut mesh.parts {
-        part.material.set_shader(Some(handle));
-    }
-    model.mesh = Arc::new(mesh);
-    world
+    p9_materials(frame, skinned, |m| m.set_shader(Some(handle)))
 }
 
 /// A posed skinned model given a user's program that does not skin is
