@@ -245,9 +245,8 @@ impl Material {
     pub fn program(&self, state: &State) -> ProgramRef {
         let shadows = state.shadow.is_some() || state.point_shadow.is_some();
         // The range window and the cone only where a light needs them (the
-        // light buffer's variants always have them).
-        let shaped = state.grid.active() || state.shaped_lights();
-        let mut lighting = Builtin::lighting(self.uses_maps(), shadows, shaped);
+        // light buffer's variants always have them: Builtin::of_variant).
+        let mut lighting = Builtin::lighting(self.uses_maps(), shadows, state.shaped_lights());
         if state.grid.active() {
             lighting = lighting.clustered_variant();
         }
