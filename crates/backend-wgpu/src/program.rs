@@ -390,16 +390,10 @@ impl WgpuProgram {
         self.light_buffers
     }
 
-    /// The program with these `override`s set in every pipeline (the
-    /// lighting program's variants: [`farol_core::Builtin::constants`]).
-    pub fn specialized(mut self, constants: &'static [(&'static str, bool)]) -> Self {
-        self.constants = constants;
-        self
-    }
-
     /// Another program on the same checked and compiled module, with these
-    /// `override`s and no pipelines yet: the variants that differ only in
-    /// their `override`s share one module.
+    /// `override`s set in every pipeline and no pipelines yet: the lighting
+    /// program's variants that differ only in their `override`s
+    /// ([`farol_core::Builtin::constants`]) share one module.
     pub fn respecialized(&self, constants: &'static [(&'static str, bool)]) -> Self {
         Self {
             file: self.file.clone(),
