@@ -21,10 +21,16 @@ pub mod scene_oracle;
 pub mod scenes;
 
 use farol_core::uniforms::UniformBlock;
-use farol_core::{Device, Draw, DrawParameters, FrameError, MeshPart, Pass, ProgramRef, State};
+use farol_core::{
+    Device, Draw, DrawParameters, FrameError, Material, MeshPart, Pass, ProgramRef, TextureBinding,
+    TextureSource, UniformId,
+};
 
 /// One recorded draw: the part drawn, its states and program, and the
-/// uniform block its material wrote.
+/// uniform block its groups wrote. A draw carries data, not its scene's
+/// material: the part's material is rebuilt from what the draw carries
+/// ([`material_of`]), so whatever the oracle reads of it came through the
+/// draw.
 #[derive(Debug, Clone)]
 pub struct RecordedDraw {
     /// What was drawn.
@@ -33,8 +39,8 @@ pub struct RecordedDraw {
     pub parameters: DrawParameters,
     /// Its program.
     pub program: ProgramRef,
-    /// The uniforms of the draw, as [`farol_core::Material::prepare`] wrote
-    /// them (the lighting program's whole block, whatever the program).
+    /// The uniforms of the draw, its three groups written into the whole
+    /// vocabulary's block, whatever the program.
     pub uniforms: UniformBlock,
     /// Where its pass drew.
     pub target: farol_core::Target,
@@ -79,7 +85,7 @@ impl RecordingRenderer {
 impl Device for RecordingRenderer {
     type Error = FrameError;
 
-    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), FrameError> {
+    fn begin_pass(&mut self, pass: &Pass) -> Result<(), FrameError> {
         self.passes.push(*pass);
         Ok(())
     }
@@ -93,21 +99,19 @@ impl Device for RecordingRenderer {
 
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), FrameError> {
         let mut uniforms = UniformBlock::new();
-        draw.material.prepare(draw.state, &mut uniforms);
+        draw.uniforms.write_all(&mut uniforms);
         self.draws.push(RecordedDraw {
             part: MeshPart {
                 buffer: draw.geometry.clone(),
-                material: draw.material.clone(),
+                material: material_of(draw, &uniforms),
             },
             parameters: draw.parameters,
             program: draw.program,
+            bones: draw.uniforms.draw.bones().collect(),
             uniforms,
-            bones: draw.state.bone_matrices.clone(),
-            light_buffer: match draw.program {
-                ProgramRef::Builtin(b)
-                    if b.clustered() == Some(true) && draw.state.grid.active() =>
-                {
-                    draw.state.grid.lights().to_vec()
+            light_buffer: match (draw.program, &draw.lights) {
+                (ProgramRef::Builtin(b), Some(buffers)) if b.clustered() == Some(true) => {
+                    buffers.lights.to_vec()
                 }
                 _ => Vec::new(),
             },
@@ -128,6 +132,36 @@ impl Device for RecordingRenderer {
         });
         Ok(())
     }
+}
+
+/// The material a draw's data describes: its colour, shininess and
+/// refraction coefficient from the material group (`uniforms`), its
+/// textures from the draw's units (0 a 2D colour texture, 1 the normal map,
+/// 2 and 3 the reflection and refraction cube maps, 4 a cube-map colour
+/// texture).
+pub fn material_of(draw: &Draw<'_>, uniforms: &UniformBlock) -> Material {
+    let source = |b: &TextureBinding<'_>| match *b {
+        TextureBinding::None => None,
+        TextureBinding::Image(path) => Some(TextureSource::Image(path.to_path_buf())),
+        TextureBinding::Target(t) => Some(TextureSource::Target(t)),
+        TextureBinding::TargetDepth(t) => Some(TextureSource::TargetDepth(t)),
+        TextureBinding::Cube(faces) => Some(TextureSource::CubeMap(Box::new(faces.clone()))),
+    };
+    let t = &draw.textures;
+    let mut m = Material::with_color(uniforms.vec4(UniformId::MATERIAL_COLOR));
+    m.set_shininess(uniforms.float(UniformId::SHININESS) as u8);
+    m.set_texture(match t[4] {
+        TextureBinding::Cube(_) => source(&t[4]),
+        _ => source(&t[0]),
+    });
+    m.set_normal_texture(match t[1] {
+        TextureBinding::Image(path) => Some(path.to_path_buf()),
+        _ => None,
+    });
+    m.set_reflect_texture(source(&t[2]));
+    m.set_refract_texture(source(&t[3]));
+    m.set_refract_coef(uniforms.float(UniformId::REFRACT_COEF));
+    m
 }
 
 /// The four renderers' images of the world `make` builds (a fresh world for
@@ -205,11 +239,11 @@ pub fn record(world: &mut farol_core::World) -> RecordingRenderer {
 /// ([`scene_oracle::SceneOracle`], which shades the nearest surface) applies.
 pub fn all_opaque(draws: &[RecordedDraw]) -> bool {
     draws.iter().all(|d| {
-        let m = &d.part.material;
-        m.blend() == farol_core::BlendMode::Alpha
-            && m.color().w == 1.0
-            && m.depth_write()
-            && d.parameters.color_write
+        let p = &d.parameters;
+        p.blend == farol_core::Blend::Alpha
+            && d.part.material.color().w == 1.0
+            && p.depth_write
+            && p.color_write
     })
 }
 

@@ -3,8 +3,11 @@
 use std::sync::Arc;
 
 use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
+use farol_core::groups::Group;
 use farol_core::uniforms::{MAX_LIGHTS, UniformId, UniformType};
-use farol_core::{Attribute, Draw, Location, ProgramInterface, SamplerKind, Shader};
+use farol_core::{
+    Attribute, Draw, GroupKeys, LightBases, Location, ProgramInterface, SamplerKind, Shader,
+};
 use glow::HasContext;
 
 use crate::error::GlError;
@@ -54,15 +57,10 @@ pub struct GlProgram {
     /// The last bits written at each location below `shadow.len()`, and
     /// whether anything was written there yet.
     shadow: Vec<Option<[u32; 16]>>,
-    /// The [`farol_core::State::serial`] whose frame uniforms this program
-    /// holds (0: none).
-    frame_serial: u64,
-    /// The pass serial and the address of the material whose uniforms it
-    /// holds: within one pass the world is not changed, so the same material
-    /// (the same mesh part, drawn for many models) is written once.
-    material_key: (u64, usize),
-    /// Set while the per-draw uniforms are written: they go through without
-    /// a comparison.
+    /// The keys of the uniform groups it holds ([`GroupKeys::write`]).
+    keys: GroupKeys,
+    /// Set while the draw group is written: it goes through without a
+    /// comparison.
     unshadowed: bool,
     /// Whether it declares the light buffers (a clustered variant).
     reads_light_buffers: bool,
@@ -295,33 +293,22 @@ impl GlProgram {
             interface,
             locations,
             shadow: vec![None; slots],
-            frame_serial: 0,
-            material_key: (0, 0),
+            keys: GroupKeys::default(),
             unshadowed: false,
             reads_light_buffers,
             per_draw,
         })
     }
 
-    /// Writes the uniforms of `draw` this program declares: the frame
-    /// uniforms only when this program does not hold the draw's pass's yet
-    /// (see [`farol_core::State::serial`]), the material's only when it
-    /// holds another material's, then the draw's. The program must be bound.
+    /// Writes the uniform groups of `draw` that this program does not hold
+    /// ([`GroupKeys::write`]: the skip rule every device shares), with the
+    /// light buffers' bases at 0 (GL binds one pass's buffers at a time).
+    /// The program must be bound.
+    #[inline]
     pub fn write_uniforms(&mut self, draw: &Draw<'_>) {
-        let (material, state) = (draw.material, draw.state);
-        if state.serial == 0 || state.serial != self.frame_serial {
-            state.prepare_frame(self);
-            self.frame_serial = state.serial;
-        }
-        let key = (state.serial, std::ptr::from_ref(material) as usize);
-        if state.serial == 0 || key != self.material_key {
-            material.prepare_material(state, self);
-            self.material_key = key;
-        }
-        // The draw's matrices differ from draw to draw (one model each):
-        // comparing them with the last ones would only cost.
-        self.unshadowed = true;
-        farol_core::Material::prepare_draw(state, self);
+        let mut keys = self.keys;
+        keys.write(&draw.uniforms, LightBases::default(), self);
+        self.keys = keys;
         self.unshadowed = false;
     }
 
@@ -543,6 +530,12 @@ fn bits<const N: usize>(values: [f32; N]) -> [u32; N] {
 
 /// Uniform writes go to the current program: [`GlProgram::bind`] it first.
 impl Shader for GlProgram {
+    #[inline]
+    fn begin_group(&mut self, group: Group) {
+        // The draw's values differ from draw to draw (one model each):
+        // comparing them with the last ones would only cost.
+        self.unshadowed = group == Group::Draw;
+    }
     fn location(&self, name: &str) -> Option<Location> {
         match UniformId::from_name(name) {
             Some(id) => self.uniform_location(id),

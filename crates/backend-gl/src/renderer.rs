@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use farol_core::{
     Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GeometryKey, GpuCache, MAX_TEXTURES,
-    Mesh, Pass, ProgramRef, SamplerKind, ShaderHandle, State, Target, TargetId, TextureBinding,
-    Viewport, World,
+    Mesh, Pass, ProgramRef, SamplerKind, ShaderHandle, Target, TargetId, TextureBinding, Viewport,
+    World,
 };
 use glow::HasContext;
 
@@ -134,11 +134,11 @@ impl GlRenderer {
         })
     }
 
-    /// Uploads the pass's light grid ([`farol_core::State::grid`]) when the
-    /// buffers hold another pass's, and binds them to their units
+    /// Uploads the pass's light buffers ([`farol_core::LightBuffers`]) when
+    /// the buffers hold another pass's, and binds them to their units
     /// ([`farol_core::program::LIGHT_BUFFER_UNIT`], `CLUSTER_BUFFER_UNIT`).
     #[inline(never)]
-    fn bind_light_buffers(&mut self, state: &farol_core::State) -> Result<(), GlError> {
+    fn bind_light_buffers(&mut self, light: &farol_core::LightBuffers<'_>) -> Result<(), GlError> {
         let gl: &glow::Context = &self.gl;
         if self.light_buffers.is_none() {
             // SAFETY: plain object creation on the current context.
@@ -160,7 +160,7 @@ impl GlRenderer {
         let Some(buffers) = self.light_buffers.as_mut() else {
             return Ok(());
         };
-        let upload = state.serial == 0 || state.serial != buffers.serial;
+        let upload = light.key == 0 || light.key != buffers.serial;
         if !upload && self.bound.light_buffers {
             return Ok(());
         }
@@ -171,7 +171,7 @@ impl GlRenderer {
                 farol_core::program::LIGHT_BUFFER_UNIT,
                 buffers.lights,
                 glow::RGBA32F,
-                state.grid.light_bytes(),
+                light.light_bytes,
                 "light buffer",
                 16,
             ),
@@ -179,7 +179,7 @@ impl GlRenderer {
                 farol_core::program::CLUSTER_BUFFER_UNIT,
                 buffers.cells,
                 glow::R32UI,
-                state.grid.cell_bytes(),
+                light.cell_bytes(),
                 "cluster buffer",
                 4,
             ),
@@ -208,7 +208,7 @@ impl GlRenderer {
                 }
             }
         }
-        buffers.serial = state.serial;
+        buffers.serial = light.key;
         self.bound.light_buffers = true;
         Ok(())
     }
@@ -496,7 +496,7 @@ impl GlRenderer {
 impl Device for GlRenderer {
     type Error = GlError;
 
-    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), GlError> {
+    fn begin_pass(&mut self, pass: &Pass) -> Result<(), GlError> {
         let fbo = match pass.target {
             Target::Screen => {
                 self.target_height = self.screen_height;
@@ -573,8 +573,10 @@ impl Device for GlRenderer {
         }
         let program = self.program_mut(draw.program)?;
         program.write_uniforms(draw);
-        if program.reads_light_buffers() && draw.state.grid.active() {
-            self.bind_light_buffers(draw.state)?;
+        if program.reads_light_buffers()
+            && let Some(light) = &draw.lights
+        {
+            self.bind_light_buffers(light)?;
         }
         self.draw_geometry(draw)
     }

@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
-    Buffer, Builtin, Device, Draw, GpuCache, MAX_TEXTURES, Mesh, Pass, ProgramInterface,
-    ProgramRef, RenderTarget, SamplerKind, Shader as _, ShaderHandle, State, Target, TargetId,
+    Buffer, Builtin, Device, Draw, GpuCache, GroupKeys, LightBases, MAX_TEXTURES, Mesh, Pass,
+    ProgramInterface, ProgramRef, RenderTarget, SamplerKind, ShaderHandle, Target, TargetId,
     TextureBinding, UniformId, VertexStream, Viewport, World,
 };
 
@@ -92,11 +92,8 @@ struct GpuTarget {
 struct Slot {
     program: WgpuProgram,
     block: UniformBlock,
-    /// The `State::serial` whose frame uniforms `block` holds (0: none).
-    serial: u64,
-    /// The material (by address) whose uniforms `block` holds for that
-    /// serial (0: none).
-    material: usize,
+    /// The keys of the uniform groups `block` holds.
+    keys: GroupKeys,
 }
 
 impl Slot {
@@ -104,8 +101,7 @@ impl Slot {
         Self {
             block: UniformBlock::of(program.interface()),
             program,
-            serial: 0,
-            material: 0,
+            keys: GroupKeys::default(),
         }
     }
 }
@@ -912,14 +908,7 @@ impl WgpuRenderer {
         if let Some(reason) = self.lost.reason() {
             return Err(WgpuError::DeviceLost(reason));
         }
-        self.format = COLOR_FORMAT;
-        self.staging.clear();
-        self.streamed.clear();
-        self.stream_writes.clear();
-        self.passes.clear();
-        self.draws.clear();
-        self.bindings.clear();
-        self.last_draw = None;
+        self.begin_frame(COLOR_FORMAT);
         frame(self)?;
         let (color, depth) = target.views();
         self.submit(color, depth);
@@ -951,6 +940,15 @@ impl WgpuRenderer {
         if let Some(reason) = self.lost.reason() {
             return Err(WgpuError::DeviceLost(reason));
         }
+        self.begin_frame(format);
+        world.draw(self)
+    }
+
+    /// The frame reset, once for [`WgpuRenderer::record`] and
+    /// [`WgpuRenderer::render_with`]: the staging bytes, the streams, the
+    /// passes, the draws and the light buffers of the frame before are
+    /// dropped (their capacities kept).
+    fn begin_frame(&mut self, format: wgpu::TextureFormat) {
         self.format = format;
         self.staging.clear();
         self.streamed.clear();
@@ -962,7 +960,6 @@ impl WgpuRenderer {
         self.light_staging.clear();
         self.cell_staging.clear();
         self.light_pass = None;
-        world.draw(self)
     }
 
     /// Uploads the recorded frame's uniforms (one `write_buffer`), encodes one
@@ -1259,7 +1256,7 @@ impl WgpuRenderer {
 impl Device for WgpuRenderer {
     type Error = WgpuError;
 
-    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), WgpuError> {
+    fn begin_pass(&mut self, pass: &Pass) -> Result<(), WgpuError> {
         self.last_draw = None;
         let target = match pass.target {
             Target::Screen => None,
@@ -1317,44 +1314,33 @@ impl Device for WgpuRenderer {
         };
         let key = PipelineKey::new(&draw.parameters, target, flip_y, color);
         let slot = &mut self.slots[index];
-        // The block keeps its values from draw to draw: the frame uniforms
-        // are written once per pass (see `State::serial`).
-        let state = draw.state;
-        let light_buffers = slot.program.reads_light_buffers() && state.grid.active();
-        if state.serial == 0 || state.serial != slot.serial {
-            state.prepare_frame(&mut slot.block);
-            slot.serial = state.serial;
-            slot.material = 0;
-            if light_buffers {
-                // The pass's grid, appended once to the frame's buffers; the
-                // block says where it starts.
-                let (light_base, cell_base) = match self.light_pass {
-                    Some((serial, l, c)) if serial == state.serial && serial != 0 => (l, c),
+        // The block keeps its values from draw to draw: each group is
+        // written when its key says it changed (GroupKeys::write).
+        let light_buffers = slot.program.reads_light_buffers() && draw.lights.is_some();
+        let bases = match &draw.lights {
+            Some(light) if light_buffers => {
+                // The pass's buffers, appended once to the frame's; the
+                // block says where they start.
+                match self.light_pass {
+                    Some((key, l, c)) if key == light.key && key != 0 => {
+                        LightBases { light: l, cell: c }
+                    }
                     _ => {
                         let l = (self.light_staging.len() / 64) as i32;
                         let c = (self.cell_staging.len() / 4) as i32;
-                        self.light_staging
-                            .extend_from_slice(state.grid.light_bytes());
-                        self.cell_staging.extend_from_slice(state.grid.cell_bytes());
+                        self.light_staging.extend_from_slice(light.light_bytes);
+                        self.cell_staging.extend_from_slice(light.cell_bytes());
                         // Wandering lights move the grid's size: room kept.
                         farol_core::clusters::keep_headroom(&mut self.light_staging);
                         farol_core::clusters::keep_headroom(&mut self.cell_staging);
-                        self.light_pass = Some((state.serial, l, c));
-                        (l, c)
+                        self.light_pass = Some((light.key, l, c));
+                        LightBases { light: l, cell: c }
                     }
-                };
-                slot.block
-                    .write_int(UniformId::CLUSTER_LIGHT_BASE, light_base);
-                slot.block
-                    .write_int(UniformId::CLUSTER_CELL_BASE, cell_base);
+                }
             }
-        }
-        let material = std::ptr::from_ref(draw.material) as usize;
-        if state.serial == 0 || slot.material != material {
-            draw.material.prepare_material(state, &mut slot.block);
-            slot.material = material;
-        }
-        farol_core::Material::prepare_draw(state, &mut slot.block);
+            _ => LightBases::default(),
+        };
+        slot.keys.write(&draw.uniforms, bases, &mut slot.block);
         let uniform_offset = self.staging.len() as u32;
         // Up to the last light the draw uses: every program loops over
         // `lights[0..numLights]` only, and the binding's tail reads the next

@@ -3,7 +3,7 @@
 
 use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
 use farol_core::uniforms::UniformId;
-use farol_core::{Device, Draw, Location, Pass, Shader, State};
+use farol_core::{Device, Draw, Location, Pass, Shader};
 
 /// A shader that takes every uniform of core's layout and drops it.
 #[derive(Debug, Default)]
@@ -36,7 +36,8 @@ impl Shader for NullShader {
     }
 }
 
-/// A device that runs `Material::prepare` for every draw into a [`NullShader`].
+/// A device that writes every draw's uniform groups, all three, into a
+/// [`NullShader`].
 #[derive(Debug, Default)]
 pub struct NullRenderer {
     shader: NullShader,
@@ -46,7 +47,7 @@ pub struct NullRenderer {
 
 impl Device for NullRenderer {
     type Error = farol_core::FrameError;
-    fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
+    fn begin_pass(&mut self, _: &Pass) -> Result<(), Self::Error> {
         Ok(())
     }
     fn program_interface(
@@ -57,7 +58,7 @@ impl Device for NullRenderer {
     }
 
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
-        draw.material.prepare(draw.state, &mut self.shader);
+        draw.uniforms.write_all(&mut self.shader);
         self.draws += 1;
         Ok(())
     }

@@ -503,24 +503,15 @@ impl LightGrid {
         }
     }
 
-    /// The cluster a fragment at eye-space `p` reads: the shaders' formula
-    /// (see the module's text).
+    /// The cluster a fragment at eye-space `p` reads ([`cluster_at`] of
+    /// this grid's uniforms).
     pub fn cluster_of(&self, p: Vec3) -> usize {
-        let s = self.settings;
-        let c = self.projection * p.extend(1.0);
-        let tile = |ndc: f32, n: u32| {
-            ((((ndc * 0.5 + 0.5) * n as f32).floor()) as i64).clamp(0, i64::from(n) - 1) as usize
-        };
-        let x = tile(c.x / c.w, s.tiles_x);
-        let y = tile(c.y / c.w, s.tiles_y);
-        let d = -p.z;
-        let slice = if d > 0.0 {
-            (((d.ln() - self.depth[0]) * self.depth[1]).floor() as i64)
-                .clamp(0, i64::from(s.slices) - 1) as usize
-        } else {
-            0
-        };
-        (slice * s.tiles_y as usize + y) * s.tiles_x as usize + x
+        cluster_at(
+            &self.projection,
+            self.grid_uniform(),
+            self.depth_uniform(),
+            p,
+        )
     }
 
     /// The lights cluster `cluster` lists, `(index, light)` in ascending
@@ -529,13 +520,21 @@ impl LightGrid {
         &self,
         cluster: usize,
     ) -> impl Iterator<Item = (usize, &LightUniform)> + '_ {
-        let (first, count) = match self.cells.get(2 * cluster..2 * cluster + 2) {
-            Some(&[first, count]) => (first as usize, count as usize),
-            _ => (0, 0),
-        };
-        self.cells[first..first + count]
-            .iter()
-            .map(|&i| (i as usize, &self.lights[i as usize]))
+        self.buffers(0)
+            .into_iter()
+            .flat_map(move |b| b.cluster_lights(cluster))
+    }
+
+    /// The buffers as a draw carries them, for the pass `key` names; `None`
+    /// when the pass does not use them ([`LightGrid::active`]).
+    #[inline]
+    pub fn buffers(&self, key: u64) -> Option<crate::device::LightBuffers<'_>> {
+        self.active.then(|| crate::device::LightBuffers {
+            key,
+            lights: &self.lights,
+            light_bytes: self.light_bytes(),
+            cells: &self.cells,
+        })
     }
 
     /// The lights a fragment at eye-space `p` loops over.
@@ -712,6 +711,27 @@ fn union(a: [u32; 6], b: [u32; 6]) -> [u32; 6] {
         a[4].min(b[4]),
         a[5].max(b[5]),
     ]
+}
+
+/// The cluster a fragment at eye-space `p` reads, from the three uniforms
+/// the shaders read (`clusterProjection`, `clusterGrid`, `clusterDepth`):
+/// the shaders' formula (see the module's text), the one every CPU lookup
+/// uses.
+pub fn cluster_at(projection: &Mat4, grid: Vec4, depth: Vec4, p: Vec3) -> usize {
+    let (tiles_x, tiles_y, slices) = (grid.x as i64, grid.y as i64, grid.z as i64);
+    let c = *projection * p.extend(1.0);
+    let tile = |ndc: f32, n: i64| {
+        (((ndc * 0.5 + 0.5) * n as f32).floor() as i64).clamp(0, (n - 1).max(0)) as usize
+    };
+    let x = tile(c.x / c.w, tiles_x);
+    let y = tile(c.y / c.w, tiles_y);
+    let d = -p.z;
+    let slice = if d > 0.0 {
+        (((d.ln() - depth.x) * depth.y).floor() as i64).clamp(0, (slices - 1).max(0)) as usize
+    } else {
+        0
+    };
+    (slice * tiles_y.max(0) as usize + y) * tiles_x.max(0) as usize + x
 }
 
 /// Keeps `v`'s capacity at least half again its length, growing it to three

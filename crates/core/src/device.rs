@@ -18,11 +18,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use glam::Vec4;
 
 use crate::camera::Viewport;
-use crate::material::Material;
+use crate::groups::DrawUniforms;
+use crate::lighting::LightUniform;
 use crate::mesh::Buffer;
 use crate::program::{Builtin, ProgramInterface};
 use crate::shader::ShaderHandle;
-use crate::state::State;
 
 /// The depth comparison a fragment must pass (GL's `glDepthFunc`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -307,18 +307,61 @@ impl TextureBinding<'_> {
     }
 }
 
-/// One draw: explicit states, a program, the values its uniforms are written
-/// from, its textures by unit, and the geometry.
+/// A pass's light buffer and cluster buffer, for the draws of a clustered
+/// program ([`crate::clusters`]): what a device binds, as data.
+#[derive(Debug, Clone, Copy)]
+pub struct LightBuffers<'a> {
+    /// The pass they belong to (its frame group's key: equal keys, equal
+    /// buffers).
+    pub key: u64,
+    /// Every light of the pass, eye space, in the world's order.
+    pub lights: &'a [LightUniform],
+    /// The same records as the shaders read them (64 bytes each).
+    pub light_bytes: &'a [u8],
+    /// Per cluster `(first, count)`, then the lists of light indices.
+    pub cells: &'a [u32],
+}
+
+impl<'a> LightBuffers<'a> {
+    /// The cluster buffer's bytes.
+    pub fn cell_bytes(&self) -> &'a [u8] {
+        bytemuck::cast_slice(self.cells)
+    }
+
+    /// The lights cluster `cluster` lists, `(index, light)`, in ascending
+    /// order (none for a cluster past the buffer).
+    pub fn cluster_lights(
+        self,
+        cluster: usize,
+    ) -> impl Iterator<Item = (usize, &'a LightUniform)> + 'a {
+        let (cells, lights) = (self.cells, self.lights);
+        let (first, count) = match cells.get(2 * cluster..2 * cluster + 2) {
+            Some(&[first, count]) => (first as usize, count as usize),
+            _ => (0, 0),
+        };
+        cells
+            .get(first..first + count)
+            .unwrap_or(&[])
+            .iter()
+            .filter_map(move |&i| lights.get(i as usize).map(|l| (i as usize, l)))
+    }
+}
+
+/// One draw, as data: explicit states, a program, its uniform groups, the
+/// light buffers, its textures by unit, and the geometry. A device writes
+/// what it is given and never calls back into the scene.
 #[derive(Debug, Clone)]
 pub struct Draw<'a> {
     /// Fixed-function states.
     pub parameters: DrawParameters,
     /// The program.
     pub program: ProgramRef,
-    /// Frame, camera and draw values (lights, matrices).
-    pub state: &'a State,
-    /// Material values.
-    pub material: &'a Material,
+    /// The uniform values, in their three groups; a device writes them by
+    /// [`crate::groups::GroupKeys::write`].
+    pub uniforms: DrawUniforms<'a>,
+    /// The pass's light buffers, when it has them (a clustered program
+    /// reads them; the others ignore them).
+    pub lights: Option<LightBuffers<'a>>,
     /// Textures by unit.
     pub textures: [TextureBinding<'a>; MAX_TEXTURES],
     /// The geometry: its vertices and indices.
@@ -328,8 +371,8 @@ pub struct Draw<'a> {
     /// Instances drawn (1: not instanced).
     pub instances: u32,
     /// The run of draws it belongs to ([`Draw::next_run`]; 0: none). Draws
-    /// of one run differ only in their geometry and the state's per-draw
-    /// values (`model`, `bone_matrices`): their pass, material, program,
+    /// of one run differ only in their geometry and their draw group
+    /// (`model`, `bone_matrices`): their pass, material, program,
     /// states and textures are the same, so the run is their [`DrawKey`]
     /// and a device compares one number instead of those values.
     /// [`crate::World::draw`] makes one run of each material's run of draws.
@@ -337,7 +380,7 @@ pub struct Draw<'a> {
 }
 
 /// What decides a draw's fixed-function states, program and textures: its
-/// pass (the state's serial), material, program, states and textures (by
+/// pass and material (their groups' keys), program, states and textures (by
 /// address, [`TextureBinding::identity`]). A device that sees the previous
 /// draw's key again need set none of them again ([`Draw::key`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -346,10 +389,10 @@ pub enum DrawKey {
     Run(u64),
     /// A draw of no run, by its values.
     Values {
-        /// The state's serial: its pass.
-        serial: u64,
-        /// The material, by address.
-        material: usize,
+        /// The frame group's key: its pass.
+        frame: u64,
+        /// The material group's key.
+        material: u64,
         /// The program.
         program: ProgramRef,
         /// The fixed-function states.
@@ -391,16 +434,17 @@ impl<'a> Draw<'a> {
         NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     }
 
-    /// Its [`DrawKey`]: its run's, or its values' (`None` for a state of no
-    /// pass, serial 0, whose values may change unseen).
+    /// Its [`DrawKey`]: its run's, or its values' (`None` when a group's
+    /// key is 0: its values may change unseen).
     #[inline]
     pub fn key(&self) -> Option<DrawKey> {
         if self.run != 0 {
             return Some(DrawKey::Run(self.run));
         }
-        (self.state.serial != 0).then(|| DrawKey::Values {
-            serial: self.state.serial,
-            material: std::ptr::from_ref(self.material) as usize,
+        let (frame, material) = (self.uniforms.frame.key(), self.uniforms.material.key());
+        (frame != 0 && material != 0).then(|| DrawKey::Values {
+            frame,
+            material,
             program: self.program,
             parameters: self.parameters,
             textures: self.textures.map(|t| t.identity()),
@@ -423,9 +467,8 @@ pub trait Device {
     /// What can go wrong: the device's own errors and the frame's refusals.
     type Error: From<FrameError>;
     /// Binds `pass.target`, sets the viewport and clears what the pass
-    /// clears, within the viewport. `state` holds the pass's frame and
-    /// camera values.
-    fn begin_pass(&mut self, pass: &Pass, state: &State) -> Result<(), Self::Error>;
+    /// clears, within the viewport.
+    fn begin_pass(&mut self, pass: &Pass) -> Result<(), Self::Error>;
     /// Draws.
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error>;
     /// The interface of the program registered as `program` (`None`: none
@@ -434,7 +477,7 @@ pub trait Device {
     /// under a program that does not skin is refused, not drawn unposed).
     fn program_interface(&self, program: ShaderHandle) -> Option<&'static ProgramInterface>;
     /// Ends the pass (a device that records may encode it here).
-    fn end_pass(&mut self, _pass: &Pass, _state: &State) -> Result<(), Self::Error> {
+    fn end_pass(&mut self, _pass: &Pass) -> Result<(), Self::Error> {
         Ok(())
     }
 }

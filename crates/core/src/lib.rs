@@ -35,6 +35,7 @@ pub mod clusters;
 pub mod device;
 pub mod entity;
 pub mod gpu_cache;
+pub mod groups;
 pub mod light;
 pub mod lighting;
 pub mod material;
@@ -55,12 +56,13 @@ pub use camera::{Camera, Projection, Viewport};
 pub use clusters::{ClusterSettings, Clustering, LightGrid};
 pub use device::{
     Blend, Cull, DepthTest, Device, Draw, DrawKey, DrawParameters, FrameError, Framebuffer,
-    FramebufferError, GeometryKey, MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId,
-    TextureBinding,
+    FramebufferError, GeometryKey, LightBuffers, MAX_TEXTURES, Pass, ProgramRef, RenderTarget,
+    Target, TargetId, TextureBinding,
 };
 pub use entity::{DEFAULT_FPS, Entity, EntityId, EntityKind, Model};
 pub use glam;
 pub use gpu_cache::GpuCache;
+pub use groups::{DrawUniforms, GroupKeys, LightBases, UniformGroup};
 pub use light::{Light, LightError, LightKind};
 pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};
@@ -78,4 +80,4 @@ pub use shadow::{DepthOrtho, ShadowError, ShadowFrame, ShadowSettings};
 pub use state::{ActiveLight, State};
 pub use transform::Transform;
 pub use uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};
-pub use world::World;
+pub use world::{DrawGroups, World};

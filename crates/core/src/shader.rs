@@ -83,6 +83,14 @@ pub trait Shader {
             self.set_mat4(l, value);
         }
     }
+    /// Says which group the writes that follow belong to
+    /// ([`crate::groups::GroupKeys::write`]); nothing by default. A device
+    /// that remembers what it wrote (GL compares each location's value with
+    /// the last) can leave the draw group's values uncompared: they change
+    /// every draw.
+    #[inline]
+    fn begin_group(&mut self, _group: crate::groups::Group) {}
+
     /// Sets a draw's own matrices, `mvp`, `modelView` and `normalMatrix`, as
     /// [`crate::Material::prepare_draw`] computed them: three `write_*` by
     /// default. They differ from draw to draw, so a device may write them

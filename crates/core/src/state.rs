@@ -134,10 +134,9 @@ impl State {
         } else {
             shader.write_int(crate::UniformId::CLUSTER_LIGHTS, 0);
         }
-        // The buffers' first record and word for this pass: 0, unless the
-        // device packs several passes into one buffer and says otherwise.
-        shader.write_int(crate::UniformId::CLUSTER_LIGHT_BASE, 0);
-        shader.write_int(crate::UniformId::CLUSTER_CELL_BASE, 0);
+        // The buffers' first record and word for this pass
+        // (`clusterLightBase`, `clusterCellBase`) are the device's to say:
+        // crate::groups::GroupKeys::write writes them after this group.
     }
 
     /// The matrix that turns eye-space directions into world space: the

@@ -333,7 +333,14 @@ impl UniformId {
         }
     }
 
-    /// Position in `0..COUNT`.
+    /// The id at `index` (`0..COUNT`; panics past it: a location a
+    /// recorder gave out is always in range).
+    pub const fn from_index(index: usize) -> Self {
+        assert!(index < Self::COUNT, "a uniform id out of the vocabulary");
+        Self(index as u16)
+    }
+
+    /// Its index in `0..UniformId::COUNT`.
     pub const fn index(self) -> usize {
         self.0 as usize
     }

@@ -3,8 +3,9 @@
 use glam::{Mat4, Vec3};
 
 use crate::camera::Viewport;
-use crate::device::{Device, Draw, DrawParameters, Pass, RenderTarget, Target};
+use crate::device::{Device, Draw, DrawParameters, LightBuffers, Pass, RenderTarget, Target};
 use crate::entity::{Entity, EntityId, EntityKind};
+use crate::groups::{DrawUniforms, UniformGroup};
 use crate::material::Material;
 use crate::mesh::Buffer;
 use crate::shader::ShaderHandle;
@@ -71,6 +72,63 @@ pub struct World {
     bone_indices: Vec<u32>,
     bone_globals: Vec<Mat4>,
     bone_material: Material,
+    /// The uniform groups each draw carries, recorded from the state and
+    /// the materials.
+    groups: DrawGroups,
+}
+
+/// A frame's uniform groups ([`crate::groups`]), recorded from the
+/// [`State`] and each draw's [`Material`]: the frame group once per pass,
+/// the material's when the material changes, the draw's every draw.
+/// [`World::draw`] keeps one; a frame issued by hand (a test of the device
+/// contract) makes its own.
+#[derive(Debug, Default)]
+pub struct DrawGroups {
+    frame: UniformGroup,
+    material: UniformGroup,
+    draw: UniformGroup,
+    /// The pass (its serial) the frame group holds.
+    frame_of: u64,
+    /// The pass and the material (by address) the material group holds.
+    material_of: (u64, usize),
+}
+
+impl DrawGroups {
+    /// The groups of a draw of `material` in `state`'s pass, and the pass's
+    /// light buffers. A state of serial 0 (made by hand) records every
+    /// group again, with key 0.
+    #[inline]
+    pub fn record<'g>(
+        &'g mut self,
+        state: &'g State,
+        material: &Material,
+    ) -> (DrawUniforms<'g>, Option<LightBuffers<'g>>) {
+        let serial = state.serial;
+        if serial == 0 || serial != self.frame_of {
+            self.frame.begin(serial);
+            state.prepare_frame(&mut self.frame);
+            self.frame_of = serial;
+        }
+        let of = (serial, std::ptr::from_ref(material) as usize);
+        if serial == 0 || of != self.material_of {
+            let key = if serial == 0 {
+                0
+            } else {
+                crate::groups::next_key()
+            };
+            self.material.begin(key);
+            material.prepare_material(state, &mut self.material);
+            self.material_of = of;
+        }
+        self.draw.begin(0);
+        Material::prepare_draw(state, &mut self.draw);
+        let uniforms = DrawUniforms {
+            frame: &self.frame,
+            material: &self.material,
+            draw: &self.draw,
+        };
+        (uniforms, state.grid.buffers(serial))
+    }
 }
 
 /// The simulation's steps a second by default: particles advance 1/60 s at
@@ -127,6 +185,7 @@ impl World {
                 m.set_depth_write(false);
                 m
             },
+            groups: DrawGroups::default(),
         }
     }
 
@@ -574,7 +633,7 @@ impl World {
     /// material's culling, no colour.
     fn caster_pass<D: Device>(&mut self, device: &mut D, pass: &Pass) -> Result<(), D::Error> {
         self.state.serial = State::next_serial();
-        device.begin_pass(pass, &self.state)?;
+        device.begin_pass(pass)?;
         let fresh = self.poses_fresh;
         for (_, e) in &mut self.entities {
             let e = posed(e, fresh);
@@ -594,11 +653,12 @@ impl World {
                 let mut parameters = part.material.draw_parameters(pass.viewport, program);
                 parameters.depth_write = true;
                 parameters.blend = crate::Blend::Opaque;
+                let (uniforms, lights) = self.groups.record(&self.state, &part.material);
                 device.draw(&Draw {
                     parameters,
                     program,
-                    state: &self.state,
-                    material: &part.material,
+                    uniforms,
+                    lights,
                     textures: Default::default(),
                     geometry: &part.buffer,
                     indices: 0..part.buffer.indices().len() as u32,
@@ -608,7 +668,7 @@ impl World {
             }
         }
         self.poses_fresh = true;
-        device.end_pass(pass, &self.state)
+        device.end_pass(pass)
     }
 
     /// Beyond the course: the first enabled point light's cube shadow map,
@@ -669,10 +729,11 @@ impl World {
         self.state.model = Mat4::from_scale(Vec3::new(2.0, 2.0, 1.0));
         self.state.bone_matrices.clear();
         self.state.serial = State::next_serial();
-        device.begin_pass(&pass, &self.state)?;
+        device.begin_pass(&pass)?;
         let quad = crate::particles::unit_quad();
         let mut textures: [crate::TextureBinding<'_>; crate::MAX_TEXTURES] = Default::default();
         textures[0] = crate::TextureBinding::TargetDepth(map);
+        let (uniforms, lights) = self.groups.record(&self.state, &self.overlay);
         device.draw(&Draw {
             parameters: DrawParameters {
                 depth_test: crate::DepthTest::Always,
@@ -682,15 +743,15 @@ impl World {
                 ..DrawParameters::new(viewport)
             },
             program: crate::ProgramRef::Builtin(crate::Builtin::DepthView),
-            state: &self.state,
-            material: &self.overlay,
+            uniforms,
+            lights,
             textures,
             geometry: quad,
             indices: 0..quad.indices().len() as u32,
             instances: 1,
             run: 0,
         })?;
-        device.end_pass(&pass, &self.state)
+        device.end_pass(&pass)
     }
 
     /// Writes each emitter's particles, facing this pass's camera, into its
@@ -718,7 +779,7 @@ impl World {
         pass_index: usize,
         device: &mut D,
     ) -> Result<(), D::Error> {
-        device.begin_pass(pass, &self.state)?;
+        device.begin_pass(pass)?;
         // Skies first, centred on the camera, at the far plane.
         let eye = self.state.eye_position();
         for &id in self.skyboxes.iter().filter(|_| self.show_skybox) {
@@ -732,7 +793,14 @@ impl World {
             self.state.model = Mat4::from_scale_rotation_translation(t.scale, t.rotation, eye);
             self.state.bone_matrices.clear();
             for part in &sky.mesh.parts {
-                device.draw(&sky_draw(&part.buffer, &part.material, &self.state, pass))?;
+                let draw = sky_draw(
+                    &part.buffer,
+                    &part.material,
+                    &mut self.groups,
+                    &self.state,
+                    pass,
+                );
+                device.draw(&draw)?;
             }
         }
         self.transparent.clear();
@@ -758,7 +826,8 @@ impl World {
                 let decision =
                     Decision::memo(&mut decided, material, buffer, &self.state, pass, &*device)
                         .map_err(|program| refused(&e.name, program))?;
-                device.draw(&decision.draw(buffer, material, &self.state))?;
+                let (uniforms, lights) = self.groups.record(&self.state, material);
+                device.draw(&decision.draw(buffer, uniforms, lights))?;
             }
         }
         self.poses_fresh = true;
@@ -778,13 +847,14 @@ impl World {
                 let decision =
                     Decision::memo(&mut decided, material, buffer, &self.state, pass, &*device)
                         .map_err(|program| refused(&e.name, program))?;
-                device.draw(&decision.draw(buffer, material, &self.state))?;
+                let (uniforms, lights) = self.groups.record(&self.state, material);
+                device.draw(&decision.draw(buffer, uniforms, lights))?;
             }
         }
         if self.show_bones {
             self.draw_bones(pass, device)?;
         }
-        device.end_pass(pass, &self.state)
+        device.end_pass(pass)
     }
 
     /// Every skeleton's bones as camera-facing lines (thin quads), from each
@@ -852,7 +922,13 @@ impl World {
         // The quads are in eye space: the model matrix undoes the view.
         self.state.model = view.inverse();
         self.state.bone_matrices.clear();
-        let mut draw = draw_of(lines, &self.bone_material, &self.state, pass);
+        let mut draw = draw_of(
+            lines,
+            &self.bone_material,
+            &mut self.groups,
+            &self.state,
+            pass,
+        );
         draw.parameters.depth_test = crate::DepthTest::Always;
         draw.parameters.blend = crate::Blend::Opaque;
         device.draw(&draw)
@@ -1033,6 +1109,7 @@ fn drawn_parts(
 fn draw_of<'a>(
     geometry: &'a std::sync::Arc<Buffer>,
     material: &'a Material,
+    groups: &'a mut DrawGroups,
     state: &'a State,
     pass: &Pass,
 ) -> Draw<'a> {
@@ -1040,7 +1117,8 @@ fn draw_of<'a>(
         Ok(d) => d,
         Err(_) => unreachable!("only skinned geometry is refused"),
     };
-    decision.draw(geometry, material, state)
+    let (uniforms, lights) = groups.record(state, material);
+    decision.draw(geometry, uniforms, lights)
 }
 
 /// The frame's refusal of model `model`'s skinned mesh under `program`.
@@ -1157,18 +1235,22 @@ impl<'a> Decision<'a> {
         std::ptr::eq(self.material, material) && self.skinned == skinned
     }
 
-    /// The draw of `geometry`, whole, once.
-    fn draw(
+    /// The draw of `geometry`, whole, once, with its uniform groups and
+    /// the pass's light buffers.
+    fn draw<'d>(
         &self,
-        geometry: &'a std::sync::Arc<Buffer>,
-        material: &'a Material,
-        state: &'a State,
-    ) -> Draw<'a> {
+        geometry: &'d std::sync::Arc<Buffer>,
+        uniforms: DrawUniforms<'d>,
+        lights: Option<LightBuffers<'d>>,
+    ) -> Draw<'d>
+    where
+        'a: 'd,
+    {
         Draw {
             parameters: self.parameters,
             program: self.program,
-            state,
-            material,
+            uniforms,
+            lights,
             textures: self.textures,
             geometry,
             indices: 0..geometry.indices().len() as u32,
@@ -1184,10 +1266,11 @@ impl<'a> Decision<'a> {
 fn sky_draw<'a>(
     geometry: &'a std::sync::Arc<Buffer>,
     material: &'a Material,
+    groups: &'a mut DrawGroups,
     state: &'a State,
     pass: &Pass,
 ) -> Draw<'a> {
-    let mut draw = draw_of(geometry, material, state, pass);
+    let mut draw = draw_of(geometry, material, groups, state, pass);
     draw.program = match material.shader() {
         Some(own) => crate::ProgramRef::Custom(own),
         None => crate::ProgramRef::Builtin(crate::Builtin::Skybox),
@@ -1258,7 +1341,7 @@ mod tests {
 
     impl Device for Recorder {
         type Error = crate::FrameError;
-        fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
+        fn begin_pass(&mut self, _: &Pass) -> Result<(), Self::Error> {
             self.cameras += 1;
             Ok(())
         }
@@ -1271,7 +1354,7 @@ mod tests {
 
         fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
             let mut block = UniformBlock::new();
-            draw.material.prepare(draw.state, &mut block);
+            draw.uniforms.write_all(&mut block);
             self.draws.push(block);
             Ok(())
         }
@@ -1536,7 +1619,7 @@ mod tests {
         struct Bones(Vec<Vec<Mat4>>);
         impl Device for Bones {
             type Error = crate::FrameError;
-            fn begin_pass(&mut self, _: &Pass, _: &State) -> Result<(), Self::Error> {
+            fn begin_pass(&mut self, _: &Pass) -> Result<(), Self::Error> {
                 Ok(())
             }
             fn program_interface(
@@ -1547,7 +1630,7 @@ mod tests {
             }
 
             fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error> {
-                self.0.push(draw.state.bone_matrices.clone());
+                self.0.push(draw.uniforms.draw.bones().collect());
                 Ok(())
             }
         }

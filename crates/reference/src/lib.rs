@@ -29,9 +29,10 @@ use std::path::PathBuf;
 
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
-    Builtin, Device, Draw, MAX_TEXTURES, Pass, ProgramRef, ShaderHandle, State, Target, TargetId,
+    Builtin, Device, Draw, MAX_TEXTURES, Pass, ProgramRef, ShaderHandle, Target, TargetId,
     TextureBinding, World,
 };
+use farol_core::{GroupKeys, LightBases};
 
 use crate::programs::{CpuProgram, Resources, Sampled};
 pub use raster::Framebuffer;
@@ -61,8 +62,9 @@ pub enum ReferenceError {
 #[derive(Debug)]
 pub struct ReferenceRenderer {
     framebuffer: Framebuffer,
-    /// One uniform block per built-in program, then per custom one.
-    blocks: Vec<UniformBlock>,
+    /// One uniform block per built-in program, then per custom one, and
+    /// the keys of the groups each holds (the skip rule every device runs).
+    blocks: Vec<(UniformBlock, GroupKeys)>,
     custom: Vec<Box<dyn CpuProgram>>,
     /// Loaded textures; `None` for one that failed (drawn untextured, warned once).
     textures: HashMap<PathBuf, Option<Texture2D>>,
@@ -83,7 +85,7 @@ impl ReferenceRenderer {
             framebuffer: Framebuffer::new(width, height),
             blocks: Builtin::ALL
                 .iter()
-                .map(|b| UniformBlock::of(b.interface()))
+                .map(|b| (UniformBlock::of(b.interface()), GroupKeys::default()))
                 .collect(),
             custom: Vec::new(),
             textures: HashMap::new(),
@@ -98,7 +100,8 @@ impl ReferenceRenderer {
     /// [`farol_core::Material::set_shader`] (the same handle the GPU
     /// backends give its GLSL and WGSL versions, when registered in the same order).
     pub fn add_program(&mut self, program: Box<dyn CpuProgram>) -> ShaderHandle {
-        self.blocks.push(UniformBlock::of(program.interface()));
+        self.blocks
+            .push((UniformBlock::of(program.interface()), GroupKeys::default()));
         self.custom.push(program);
         ShaderHandle((self.custom.len() - 1) as u32)
     }
@@ -138,7 +141,7 @@ impl ReferenceRenderer {
 impl Device for ReferenceRenderer {
     type Error = ReferenceError;
 
-    fn begin_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), ReferenceError> {
+    fn begin_pass(&mut self, pass: &Pass) -> Result<(), ReferenceError> {
         let fb = match pass.target {
             Target::Screen => {
                 self.current = None;
@@ -187,13 +190,15 @@ impl Device for ReferenceRenderer {
                 (Builtin::ALL.len() + h.0 as usize, p.as_ref())
             }
         };
-        draw.material.prepare(draw.state, &mut self.blocks[index]);
-        let block = &self.blocks[index];
-        let clustered = matches!(draw.program, ProgramRef::Builtin(b) if b.clustered() == Some(true))
-            && draw.state.grid.active();
-        let grid = clustered.then_some(&draw.state.grid);
+        let (block, keys) = &mut self.blocks[index];
+        // One pass's buffers at a time: their bases are 0.
+        keys.write(&draw.uniforms, LightBases::default(), block);
+        let block = &*block;
+        let clustered =
+            matches!(draw.program, ProgramRef::Builtin(b) if b.clustered() == Some(true));
+        let grid = draw.lights.filter(|_| clustered);
         let lights: Vec<_> = match grid {
-            Some(g) => g.lights().to_vec(),
+            Some(g) => g.lights.to_vec(),
             None => block.lights().collect(),
         };
         // Each unit as its program's sampler reads it: a cube sampler only a
@@ -264,7 +269,7 @@ impl Device for ReferenceRenderer {
         Ok(())
     }
 
-    fn end_pass(&mut self, pass: &Pass, _state: &State) -> Result<(), ReferenceError> {
+    fn end_pass(&mut self, pass: &Pass) -> Result<(), ReferenceError> {
         if let Target::Texture(t) = pass.target
             && let Some(fb) = self.targets.get(&t.id())
         {

@@ -110,7 +110,7 @@ pub struct Resources<'a> {
     /// The light buffer and the cluster grid, for a draw of a clustered
     /// variant ([`farol_core::Builtin::LightingClustered`]) in a pass with
     /// them; `None` otherwise.
-    pub grid: Option<&'a farol_core::LightGrid>,
+    pub grid: Option<farol_core::LightBuffers<'a>>,
     /// Textures by unit (`None`: white).
     pub textures: [Option<Sampled<'a>>; MAX_TEXTURES],
 }
@@ -352,7 +352,12 @@ fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: 
             &fragment,
             shininess,
             ambient,
-            grid.lights_at(input.eye),
+            grid.cluster_lights(farol_core::clusters::cluster_at(
+                &u.mat4(UniformId::CLUSTER_PROJECTION),
+                u.vec4(UniformId::CLUSTER_GRID),
+                u.vec4(UniformId::CLUSTER_DEPTH),
+                input.eye,
+            )),
             &shadowed,
         ),
         None => shade_shadowed(&fragment, shininess, ambient, resources.lights, &shadowed),

@@ -14,8 +14,9 @@ use farol_conformance::devices::{Devices, HandFrame};
 use farol_conformance::scenes;
 use farol_core::glam::{Mat4, Vec2, Vec3, Vec4};
 use farol_core::{
-    Blend, Buffer, Builtin, Cull, DepthTest, Device, Draw, DrawParameters, MAX_TEXTURES, Material,
-    Pass, ProgramRef, ShaderHandle, State, Target, TextureBinding, Viewport,
+    Blend, Buffer, Builtin, Cull, DepthTest, Device, Draw, DrawGroups, DrawParameters,
+    MAX_TEXTURES, Material, Pass, ProgramRef, ShaderHandle, State, Target, TextureBinding,
+    Viewport,
 };
 
 const W: u32 = 64;
@@ -136,22 +137,24 @@ impl HandFrame for Steps {
 /// The frame, on any device.
 fn frame<D: Device>(device: &mut D) -> Result<(), D::Error> {
     let mut state = State::default();
+    let mut groups = DrawGroups::default();
     let pass = Pass {
         target: Target::Screen,
         viewport: Viewport::full(W, H),
         clear_color: Some(Vec4::new(0.0, 0.0, 0.0, 1.0)),
         clear_depth: Some(1.0),
     };
-    device.begin_pass(&pass, &state)?;
+    device.begin_pass(&pass)?;
     for s in steps() {
         let mut material = Material::with_color(s.color);
         material.set_lighting(false);
         state.model = Mat4::from_translation(Vec3::new(0.0, 0.0, s.z));
+        let (uniforms, lights) = groups.record(&state, &material);
         device.draw(&Draw {
             parameters: s.parameters,
             program: ProgramRef::Builtin(Builtin::Unlit),
-            state: &state,
-            material: &material,
+            uniforms,
+            lights,
             textures: [TextureBinding::None; MAX_TEXTURES],
             geometry: &s.geometry,
             indices: s.indices,
@@ -159,7 +162,7 @@ fn frame<D: Device>(device: &mut D) -> Result<(), D::Error> {
             run: 0,
         })?;
     }
-    device.end_pass(&pass, &state)
+    device.end_pass(&pass)
 }
 
 #[test]

@@ -14,8 +14,8 @@ use farol_core::glam::{Mat4, Vec2, Vec3, Vec4};
 use farol_core::program::ProgramInterface;
 use farol_core::uniforms::{MAX_BONES, UniformBlock, UniformId};
 use farol_core::{
-    Attribute, Blend, Buffer, Device, Draw, DrawParameters, MAX_TEXTURES, Material, Pass,
-    ProgramRef, ShaderHandle, State, Target, TextureBinding, Vertex, VertexSkin, Viewport,
+    Attribute, Blend, Buffer, Device, Draw, DrawGroups, DrawParameters, MAX_TEXTURES, Material,
+    Pass, ProgramRef, ShaderHandle, State, Target, TextureBinding, Vertex, VertexSkin, Viewport,
 };
 use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
@@ -144,23 +144,26 @@ fn frame<D: Device>(device: &mut D, handle: ShaderHandle) -> Result<(), D::Error
         clear_color: Some(Vec4::new(0.0, 0.0, 0.0, 1.0)),
         clear_depth: Some(1.0),
     };
-    device.begin_pass(&pass, &state)?;
+    device.begin_pass(&pass)?;
     let geometry = quads();
+    let mut groups = DrawGroups::default();
+    let material = Material::new();
+    let (uniforms, lights) = groups.record(&state, &material);
     device.draw(&Draw {
         parameters: DrawParameters {
             blend: Blend::Opaque,
             ..DrawParameters::new(Viewport::full(W, H))
         },
         program: ProgramRef::Custom(handle),
-        state: &state,
-        material: &Material::new(),
+        uniforms,
+        lights,
         textures: [TextureBinding::None; MAX_TEXTURES],
         geometry: &geometry,
         indices: 0..18,
         instances: 1,
         run: 0,
     })?;
-    device.end_pass(&pass, &state)
+    device.end_pass(&pass)
 }
 
 /// The pixel at NDC `(x, y)`.
