@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use farol_core::{Attribute, Buffer, VertexStream};
+use farol_gpu::{Attribute, Buffer, VertexStream};
 use glow::HasContext;
 
 use crate::error::GlError;
@@ -71,7 +71,7 @@ impl GpuBuffer {
                     let b = gl.create_buffer().map_err(GlError::Gl)?;
                     gl.bind_buffer(glow::ARRAY_BUFFER, Some(b));
                     let mut capacity = 0;
-                    let room = buffer.color_capacity() * size_of::<farol_core::glam::Vec4>();
+                    let room = buffer.color_capacity() * size_of::<farol_gpu::glam::Vec4>();
                     upload(glow::ARRAY_BUFFER, bytes, room, &mut capacity)?;
                     if stream == VertexStream::Color {
                         color_capacity = capacity;
@@ -84,7 +84,7 @@ impl GpuBuffer {
             upload(
                 glow::ARRAY_BUFFER,
                 bytemuck::cast_slice(buffer.vertices()),
-                buffer.vertex_capacity() * size_of::<farol_core::Vertex>(),
+                buffer.vertex_capacity() * size_of::<farol_gpu::Vertex>(),
                 &mut capacity.0,
             )?;
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ibo));
@@ -129,7 +129,7 @@ impl GpuBuffer {
         // New storage is sized for what the buffer has room for, so a
         // stream that grows within its reserve reuses it.
         let room = (
-            buffer.vertex_capacity() * size_of::<farol_core::Vertex>(),
+            buffer.vertex_capacity() * size_of::<farol_gpu::Vertex>(),
             buffer.index_capacity() * size_of::<u32>(),
         );
         // SAFETY: a current context; the element buffer is bound through
@@ -179,7 +179,7 @@ impl GpuBuffer {
                         }
                     };
                     gl.bind_buffer(glow::ARRAY_BUFFER, Some(b));
-                    let room = buffer.color_capacity() * size_of::<farol_core::glam::Vec4>();
+                    let room = buffer.color_capacity() * size_of::<farol_gpu::glam::Vec4>();
                     write_growing(
                         gl,
                         glow::ARRAY_BUFFER,

@@ -241,7 +241,7 @@ pub(crate) fn non_zero(v: u32) -> NonZeroU32 {
 /// # Safety
 /// The context must be current.
 pub(crate) unsafe fn set_defaults(gl: &glow::Context) {
-    let c = farol_core::Attribute::Color.location();
+    let c = farol_gpu::Attribute::Color.location();
     // SAFETY: the current context; location 6 is below GL's minimum of 16 attributes.
     unsafe { gl.vertex_attrib_4_f32(c, 1.0, 1.0, 1.0, 1.0) };
 }

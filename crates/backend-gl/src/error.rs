@@ -5,9 +5,9 @@ use std::path::PathBuf;
 /// An error of the GL backend.
 #[derive(Debug, thiserror::Error)]
 pub enum GlError {
-    /// A draw the frame refuses ([`farol_core::FrameError`]).
+    /// A draw the frame refuses ([`farol_gpu::FrameError`]).
     #[error(transparent)]
-    Frame(#[from] farol_core::FrameError),
+    Frame(#[from] farol_gpu::FrameError),
     /// No OpenGL 3.3 context could be made.
     #[error("no OpenGL 3.3 core context could be made: {0}")]
     Context(String),

@@ -7,16 +7,16 @@
 //!   platform, a surfaceless current context, rendering into an FBO. On a
 //!   machine without a GPU this is Mesa's llvmpipe.
 //! - [`window`]: a winit window with a glutin context, vsync, resizes.
-//! - [`GlProgram`]: core's [`farol_core::Shader`] over a GL program of a
-//!   [`farol_core::ProgramInterface`]: the uniforms it declares resolved once
+//! - [`GlProgram`]: core's [`farol_gpu::Shader`] over a GL program of a
+//!   [`farol_gpu::ProgramInterface`]: the uniforms it declares resolved once
 //!   at link time, its sampler units set once, and what the driver reports
 //!   active checked against it.
-//! - [`GlRenderer`]: core's [`farol_core::Device`]: the three shipped programs
+//! - [`GlRenderer`]: core's [`farol_gpu::Device`]: the three shipped programs
 //!   and custom ones, buffers (a VAO over a VBO per vertex stream, and an IBO)
-//!   uploaded once per [`farol_core::mesh::BufferId`] and rewritten in place
+//!   uploaded once per [`BufferId`](farol_gpu::geometry::BufferId) and rewritten in place
 //!   when streamed, textures (2D, cube) loaded once, render targets
 //!   ([`TextureTarget`]) made once per id, each freed once nothing alive uses
-//!   it ([`farol_core::GpuCache`]).
+//!   it ([`farol_gpu::GpuCache`]).
 //! - [`ResetWatch`]: context loss on robust contexts (`glGetGraphicsResetStatus`),
 //!   checked by the renderer every frame.
 //! - [`OffscreenTarget`]: an RGBA8 UNORM colour + 24-bit depth FBO, read back
@@ -25,7 +25,7 @@
 //!   image out: `OffscreenRenderer::new(w, h)?.render(&mut world)?`.
 //!
 //! The shipped programs are `shaders/glsl/{lighting,unlit,depth}.{vert,frag}`
-//! at the workspace root, one per [`farol_core::Builtin`]; `MAX_LIGHTS` is
+//! at the workspace root, one per [`farol_gpu::Builtin`]; `MAX_LIGHTS` is
 //! defined into them from farol-core when they are compiled.
 
 mod buffer;
@@ -104,14 +104,14 @@ pub const DEPTH_VIEW_FRAG: ShaderSource = ShaderSource::new(
 );
 
 /// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
-pub fn builtin_sources(program: farol_core::Builtin) -> (ShaderSource, ShaderSource) {
+pub fn builtin_sources(program: farol_gpu::Builtin) -> (ShaderSource, ShaderSource) {
     match program {
         b if b.is_lighting() => (LIGHTING_VERT, LIGHTING_FRAG),
-        farol_core::Builtin::Unlit | farol_core::Builtin::UnlitSkinned => (UNLIT_VERT, UNLIT_FRAG),
-        farol_core::Builtin::DepthOnly | farol_core::Builtin::DepthOnlySkinned => {
+        farol_gpu::Builtin::Unlit | farol_gpu::Builtin::UnlitSkinned => (UNLIT_VERT, UNLIT_FRAG),
+        farol_gpu::Builtin::DepthOnly | farol_gpu::Builtin::DepthOnlySkinned => {
             (DEPTH_VERT, DEPTH_FRAG)
         }
-        farol_core::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
+        farol_gpu::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
         _ => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }
 }

@@ -1,7 +1,7 @@
 //! A world in, an image out: the headless context, renderer and target that
 //! every offscreen use of the GL backend puts together.
 
-use farol_core::World;
+use farol_gpu::Frame;
 use glow::HasContext;
 
 use crate::{GlError, GlRenderer, HeadlessGl, OffscreenTarget};
@@ -37,7 +37,7 @@ impl OffscreenRenderer {
     /// Draws `world` into the target (making the context current first:
     /// another GL user on this thread, such as wgpu's GL backend, may have
     /// taken it).
-    pub fn draw(&mut self, world: &mut World) -> Result<(), GlError> {
+    pub fn draw(&mut self, world: &mut impl Frame) -> Result<(), GlError> {
         self.context.make_current()?;
         self.renderer.render(world, &self.target)
     }
@@ -57,7 +57,7 @@ impl OffscreenRenderer {
     }
 
     /// Draws `world` and reads the image back.
-    pub fn render(&mut self, world: &mut World) -> Result<image::RgbaImage, GlError> {
+    pub fn render(&mut self, world: &mut impl Frame) -> Result<image::RgbaImage, GlError> {
         self.draw(world)?;
         self.read()
     }

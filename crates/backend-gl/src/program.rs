@@ -2,10 +2,10 @@
 
 use std::sync::Arc;
 
-use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
-use farol_core::groups::Group;
-use farol_core::uniforms::{MAX_LIGHTS, UniformId, UniformType};
-use farol_core::{
+use farol_gpu::glam::{Mat3, Mat4, Vec3, Vec4};
+use farol_gpu::groups::Group;
+use farol_gpu::uniforms::{MAX_LIGHTS, UniformId, UniformType};
+use farol_gpu::{
     Attribute, Draw, GroupKeys, LightBases, Location, ProgramInterface, SamplerKind, Shader,
 };
 use glow::HasContext;
@@ -88,7 +88,7 @@ pub fn with_defines(text: &str) -> String {
 pub fn with_defines_and(text: &str, extra: &str) -> String {
     let define = format!(
         "#define MAX_LIGHTS {MAX_LIGHTS}\n#define MAX_BONES {}\n{extra}",
-        farol_core::uniforms::MAX_BONES
+        farol_gpu::uniforms::MAX_BONES
     );
     match text.split_once('\n') {
         Some((version, rest)) if version.trim_start().starts_with("#version") => {
@@ -99,11 +99,11 @@ pub fn with_defines_and(text: &str, extra: &str) -> String {
 }
 
 /// The `#define` lines a built-in program is compiled with besides core's:
-/// `FAROL_MAPS`, `FAROL_SHADOWS` ([`farol_core::Builtin::constants`]) and
-/// `FAROL_SKINNING` ([`farol_core::Builtin::skinned`]) and `FAROL_CLUSTERED`
-/// ([`farol_core::Builtin::clustered`]), 0 or 1, for the
+/// `FAROL_MAPS`, `FAROL_SHADOWS` ([`farol_gpu::Builtin::constants`]) and
+/// `FAROL_SKINNING` ([`farol_gpu::Builtin::skinned`]) and `FAROL_CLUSTERED`
+/// ([`farol_gpu::Builtin::clustered`]), 0 or 1, for the
 /// lighting program's variants, none for the others.
-pub fn builtin_defines(program: farol_core::Builtin) -> String {
+pub fn builtin_defines(program: farol_gpu::Builtin) -> String {
     let skinning = program.skinned().map(|on| ("FAROL_SKINNING", on));
     let clustered = program.clustered().map(|on| ("FAROL_CLUSTERED", on));
     program
@@ -252,12 +252,12 @@ impl GlProgram {
             }
             for (name, unit) in [
                 (
-                    farol_core::program::LIGHT_BUFFER,
-                    farol_core::program::LIGHT_BUFFER_UNIT,
+                    farol_gpu::program::LIGHT_BUFFER,
+                    farol_gpu::program::LIGHT_BUFFER_UNIT,
                 ),
                 (
-                    farol_core::program::CLUSTER_BUFFER,
-                    farol_core::program::CLUSTER_BUFFER_UNIT,
+                    farol_gpu::program::CLUSTER_BUFFER,
+                    farol_gpu::program::CLUSTER_BUFFER_UNIT,
                 ),
             ] {
                 if let Some(l) = gl.get_uniform_location(program, name) {
@@ -268,7 +268,7 @@ impl GlProgram {
         }
         // SAFETY: the program is linked.
         let reads_light_buffers = unsafe {
-            gl.get_uniform_location(program, farol_core::program::LIGHT_BUFFER)
+            gl.get_uniform_location(program, farol_gpu::program::LIGHT_BUFFER)
                 .is_some()
         };
         // Drivers number locations densely from 0; the shadow covers core's
@@ -338,13 +338,13 @@ impl GlProgram {
 
     /// The lighting program shipped with farol.
     pub fn lighting(gl: Arc<glow::Context>) -> Result<Self, GlError> {
-        Self::builtin(gl, farol_core::Builtin::Lighting)
+        Self::builtin(gl, farol_gpu::Builtin::Lighting)
     }
 
     /// A program farol ships, from its sources in `shaders/glsl/`; the
     /// lighting program's variants with `#define FAROL_MAPS 0` or `1`
-    /// ([`farol_core::Builtin::maps`]).
-    pub fn builtin(gl: Arc<glow::Context>, program: farol_core::Builtin) -> Result<Self, GlError> {
+    /// ([`farol_gpu::Builtin::maps`]).
+    pub fn builtin(gl: Arc<glow::Context>, program: farol_gpu::Builtin) -> Result<Self, GlError> {
         let (vertex, fragment) = crate::builtin_sources(program);
         Self::builtin_from(gl, program, &vertex, &fragment)
     }
@@ -354,7 +354,7 @@ impl GlProgram {
     /// checked against its interface.
     pub fn builtin_from(
         gl: Arc<glow::Context>,
-        program: farol_core::Builtin,
+        program: farol_gpu::Builtin,
         vertex: &ShaderSource,
         fragment: &ShaderSource,
     ) -> Result<Self, GlError> {
@@ -446,10 +446,10 @@ fn check_interface(
                 continue;
             };
             let name = u.name.strip_suffix("[0]").unwrap_or(&u.name);
-            // The clustered variants' buffers (farol_core::clusters).
+            // The clustered variants' buffers (farol_gpu::clusters).
             let buffer = match name {
-                farol_core::program::LIGHT_BUFFER => Some(glow::SAMPLER_BUFFER),
-                farol_core::program::CLUSTER_BUFFER => Some(glow::UNSIGNED_INT_SAMPLER_BUFFER),
+                farol_gpu::program::LIGHT_BUFFER => Some(glow::SAMPLER_BUFFER),
+                farol_gpu::program::CLUSTER_BUFFER => Some(glow::UNSIGNED_INT_SAMPLER_BUFFER),
                 _ => None,
             };
             if let Some(ty) = buffer.filter(|_| interface.lights) {

@@ -3,10 +3,10 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use farol_core::{
-    Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, GeometryKey, GpuCache, MAX_TEXTURES,
-    Mesh, Pass, ProgramRef, SamplerKind, ShaderHandle, Target, TargetId, TextureBinding, Viewport,
-    World,
+use farol_gpu::{
+    Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, Frame, GeometryKey, GpuCache,
+    MAX_TEXTURES, Pass, ProgramRef, SamplerKind, ShaderHandle, Target, TargetId, TextureBinding,
+    Upload, Viewport,
 };
 use glow::HasContext;
 
@@ -17,8 +17,8 @@ use crate::reset::{ResetCause, ResetWatch};
 use crate::target::{OffscreenTarget, TextureTarget};
 use crate::texture::GlTexture;
 
-/// Draws [`World`]s with OpenGL: the built-in programs and custom ones by
-/// [`ShaderHandle`], buffers uploaded once per [`farol_core::mesh::BufferId`],
+/// Draws `World`s with OpenGL: the built-in programs and custom ones by
+/// [`ShaderHandle`], buffers uploaded once per [`BufferId`](farol_gpu::geometry::BufferId),
 /// textures loaded once per path, each freed once nothing alive uses it
 /// ([`GpuCache`]), render targets made once per [`TargetId`].
 pub struct GlRenderer {
@@ -82,7 +82,7 @@ struct Bound {
     vao: Option<glow::VertexArray>,
     /// The geometry (id, generation, image address) whose vertex array is
     /// bound, and its index count.
-    geometry: Option<(farol_core::GeometryKey, i32)>,
+    geometry: Option<(farol_gpu::GeometryKey, i32)>,
     /// Whether the light buffers are bound to their units.
     light_buffers: bool,
     /// The draw whose states, program and textures these are (`None`
@@ -134,11 +134,11 @@ impl GlRenderer {
         })
     }
 
-    /// Uploads the pass's light buffers ([`farol_core::LightBuffers`]) when
+    /// Uploads the pass's light buffers ([`farol_gpu::LightBuffers`]) when
     /// the buffers hold another pass's, and binds them to their units
-    /// ([`farol_core::program::LIGHT_BUFFER_UNIT`], `CLUSTER_BUFFER_UNIT`).
+    /// ([`farol_gpu::program::LIGHT_BUFFER_UNIT`], `CLUSTER_BUFFER_UNIT`).
     #[inline(never)]
-    fn bind_light_buffers(&mut self, light: &farol_core::LightBuffers<'_>) -> Result<(), GlError> {
+    fn bind_light_buffers(&mut self, light: &farol_gpu::LightBuffers<'_>) -> Result<(), GlError> {
         let gl: &glow::Context = &self.gl;
         if self.light_buffers.is_none() {
             // SAFETY: plain object creation on the current context.
@@ -168,7 +168,7 @@ impl GlRenderer {
         // bytes a texel.
         let units = [
             (
-                farol_core::program::LIGHT_BUFFER_UNIT,
+                farol_gpu::program::LIGHT_BUFFER_UNIT,
                 buffers.lights,
                 glow::RGBA32F,
                 light.light_bytes,
@@ -176,7 +176,7 @@ impl GlRenderer {
                 16,
             ),
             (
-                farol_core::program::CLUSTER_BUFFER_UNIT,
+                farol_gpu::program::CLUSTER_BUFFER_UNIT,
                 buffers.cells,
                 glow::R32UI,
                 light.cell_bytes(),
@@ -241,7 +241,7 @@ impl GlRenderer {
     }
 
     /// Registers a program (checked against its interface when it was made)
-    /// for materials to name with [`farol_core::Material::set_shader`].
+    /// for materials to name with `Material::set_shader`.
     pub fn add_program(&mut self, program: GlProgram) -> ShaderHandle {
         self.programs.push(program);
         ShaderHandle((self.programs.len() - 1) as u32)
@@ -251,12 +251,11 @@ impl GlRenderer {
     /// or unreadable texture is reported, as an error naming the file, when the
     /// model is loaded. (Drawing a model whose texture fails does not fail: it
     /// is drawn untextured, with one warning.)
-    pub fn upload(&mut self, mesh: &Mesh) -> Result<(), GlError> {
-        for part in &mesh.parts {
+    pub fn upload(&mut self, mesh: &impl Upload) -> Result<(), GlError> {
+        for (buffer, image) in mesh.parts() {
             let gl = &self.gl;
-            let image = part.material.image();
             self.cache
-                .buffer(&part.buffer, image, |b| GpuBuffer::new(gl.clone(), b))?;
+                .buffer(buffer, image, |b| GpuBuffer::new(gl.clone(), b))?;
             if let Some(path) = image
                 && self.cache.get_texture(path).is_none()
             {
@@ -357,7 +356,7 @@ impl GlRenderer {
         Ok(self.builtins.len())
     }
 
-    /// Frees the GPU copies of buffers whose [`farol_core::Buffer`] no longer exists, and
+    /// Frees the GPU copies of buffers whose [`farol_gpu::Buffer`] no longer exists, and
     /// the textures no remaining buffer is drawn with (see [`GpuCache`]).
     pub fn collect_garbage(&mut self) {
         self.cache.collect_garbage();
@@ -382,18 +381,22 @@ impl GlRenderer {
     }
 
     /// Draws `world` into `target`.
-    pub fn render(&mut self, world: &mut World, target: &OffscreenTarget) -> Result<(), GlError> {
+    pub fn render(
+        &mut self,
+        world: &mut impl Frame,
+        target: &OffscreenTarget,
+    ) -> Result<(), GlError> {
         self.render_into(world, Some(target.fbo()), target.size().1)
     }
 
     /// Draws `world` into the default framebuffer, of height `height` (a window's).
-    pub fn render_bound(&mut self, world: &mut World, height: u32) -> Result<(), GlError> {
+    pub fn render_bound(&mut self, world: &mut impl Frame, height: u32) -> Result<(), GlError> {
         self.render_into(world, None, height)
     }
 
     fn render_into(
         &mut self,
-        world: &mut World,
+        world: &mut impl Frame,
         screen: Option<glow::Framebuffer>,
         height: u32,
     ) -> Result<(), GlError> {
@@ -557,7 +560,7 @@ impl Device for GlRenderer {
     fn program_interface(
         &self,
         program: ShaderHandle,
-    ) -> Option<&'static farol_core::ProgramInterface> {
+    ) -> Option<&'static farol_gpu::ProgramInterface> {
         self.programs
             .get(program.0 as usize)
             .map(GlProgram::interface)
@@ -764,7 +767,9 @@ mod tests {
     use std::sync::Arc;
 
     use farol_core::glam::{Vec2, Vec3};
-    use farol_core::{Buffer, Camera, Clustering, Entity, Light, Material, Mesh, Vertex, Viewport};
+    use farol_core::{
+        Buffer, Camera, Clustering, Entity, Light, Material, Mesh, Vertex, Viewport, World,
+    };
 
     use super::*;
 

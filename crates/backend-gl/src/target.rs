@@ -140,7 +140,7 @@ impl Drop for OffscreenTarget {
     }
 }
 
-/// A [`farol_core::RenderTarget`] on the GPU: an FBO whose attachments are
+/// A [`farol_gpu::RenderTarget`] on the GPU: an FBO whose attachments are
 /// textures: RGBA8 UNORM colour (linear filtering, one level, repeat wrap, as
 /// drawn: row 0 at the bottom, so `v = 0` samples the bottom as for an image)
 /// and 32-bit float depth (nearest, no comparison).
@@ -159,7 +159,7 @@ impl std::fmt::Debug for TextureTarget {
 
 impl TextureTarget {
     /// Makes the target `target` describes.
-    pub fn new(gl: Arc<glow::Context>, target: &farol_core::RenderTarget) -> Result<Self, GlError> {
+    pub fn new(gl: Arc<glow::Context>, target: &farol_gpu::RenderTarget) -> Result<Self, GlError> {
         let (w, h) = (target.width.max(1) as i32, target.height.max(1) as i32);
         // SAFETY: a current context; objects are created and attached here.
         unsafe {

@@ -24,9 +24,9 @@ impl std::fmt::Debug for GlTexture {
 }
 
 /// Decodes an image file as every backend uploads it (see
-/// [`farol_core::texture::load_image`]).
+/// [`farol_gpu::texture::load_image`]).
 pub fn load_image(path: &Path) -> Result<image::RgbaImage, GlError> {
-    farol_core::texture::load_image(path).map_err(|e| GlError::Texture {
+    farol_gpu::texture::load_image(path).map_err(|e| GlError::Texture {
         path: e.path,
         reason: e.reason,
     })
@@ -89,7 +89,7 @@ impl GlTexture {
         gl: Arc<glow::Context>,
         faces: &[std::path::PathBuf; 6],
     ) -> Result<Self, GlError> {
-        let layers = farol_core::texture::load_cube(faces).map_err(|e| GlError::Texture {
+        let layers = farol_gpu::texture::load_cube(faces).map_err(|e| GlError::Texture {
             path: e.path,
             reason: e.reason,
         })?;

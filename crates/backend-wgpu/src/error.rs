@@ -5,9 +5,9 @@ use std::path::PathBuf;
 /// An error of the wgpu backend.
 #[derive(Debug, thiserror::Error)]
 pub enum WgpuError {
-    /// A draw the frame refuses ([`farol_core::FrameError`]).
+    /// A draw the frame refuses ([`farol_gpu::FrameError`]).
     #[error(transparent)]
-    Frame(#[from] farol_core::FrameError),
+    Frame(#[from] farol_gpu::FrameError),
     /// No adapter of the requested backend.
     #[error("no wgpu adapter for {backend}: {reason}")]
     NoAdapter {

@@ -2,10 +2,10 @@
 //! `Uniforms` struct member by member, the samplers and textures, the vertex
 //! attributes.
 
-use farol_core::uniforms::{
+use farol_gpu::uniforms::{
     LIGHT_ARRAY, LIGHT_FIELDS, LightField, MAX_LIGHTS, UniformId, UniformType,
 };
-use farol_core::{ProgramInterface, SamplerKind};
+use farol_gpu::{ProgramInterface, SamplerKind};
 use naga::{ArraySize, ImageClass, ImageDimension, ScalarKind, TypeInner, VectorSize};
 
 use crate::error::WgpuError;
@@ -59,7 +59,7 @@ fn type_matches(module: &naga::Module, ty: naga::Handle<naga::Type>, want: Unifo
 /// Parses `source` (with core's `MAX_LIGHTS` prepended) and checks it
 /// against the lighting program's interface ([`check_interface`]).
 pub fn check_uniform_layout(file: &str, source: &str) -> Result<naga::Module, WgpuError> {
-    check_interface(&farol_core::program::LIGHTING, file, source)
+    check_interface(&farol_gpu::program::LIGHTING, file, source)
 }
 
 /// Parses `source` (with core's `MAX_LIGHTS` prepended) and checks it against
@@ -312,11 +312,11 @@ fn check_handles(
 ) -> Result<(), WgpuError> {
     for (_, var) in module.global_variables.iter() {
         if let naga::AddressSpace::Storage { .. } = var.space {
-            // The clustered variants' light buffers (farol_core::clusters).
+            // The clustered variants' light buffers (farol_gpu::clusters).
             let name = var.name.as_deref().unwrap_or("");
             let want = match name {
-                farol_core::program::LIGHT_BUFFER => 0,
-                farol_core::program::CLUSTER_BUFFER => 1,
+                farol_gpu::program::LIGHT_BUFFER => 0,
+                farol_gpu::program::CLUSTER_BUFFER => 1,
                 _ => u32::MAX,
             };
             if !interface.lights
@@ -331,8 +331,8 @@ fn check_handles(
                     format!(
                         "a storage buffer of the `{}` interface must be `{}` at @group(2) @binding(0) or `{}` at @group(2) @binding(1)",
                         interface.name,
-                        farol_core::program::LIGHT_BUFFER,
-                        farol_core::program::CLUSTER_BUFFER
+                        farol_gpu::program::LIGHT_BUFFER,
+                        farol_gpu::program::CLUSTER_BUFFER
                     ),
                 ));
             }

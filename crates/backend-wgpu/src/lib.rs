@@ -6,12 +6,12 @@
 //!   your choice ([`BackendChoice`]: Vulkan — lavapipe on a CPU-only machine —,
 //!   GL over EGL, or `WGPU_BACKEND`); validation errors are collected.
 //! - [`check_interface`]: naga's reflection of a WGSL source checked against
-//!   its program's interface (`farol_core::ProgramInterface`), member by member.
+//!   its program's interface (`farol_gpu::ProgramInterface`), member by member.
 //! - [`WgpuProgram`]: a shader module whose `Uniforms` struct is its
 //!   interface's block. Core writes it through core's CPU-side `UniformBlock` (a
-//!   `farol_core::Shader`); every draw's block goes into one dynamic-offset
+//!   `farol_gpu::Shader`); every draw's block goes into one dynamic-offset
 //!   uniform buffer, uploaded with one `write_buffer` per frame.
-//! - [`WgpuRenderer`]: core's `farol_core::Device`: records the frame's passes
+//! - [`WgpuRenderer`]: core's `farol_gpu::Device`: records the frame's passes
 //!   and draws, then encodes one render pass per pass, render targets included.
 //! - [`OffscreenTarget`]: `Rgba8Unorm` colour + `Depth32Float`, read back into an
 //!   [`image::RgbaImage`] (rows padded to 256 bytes on the GPU, stripped here).
@@ -79,8 +79,8 @@ pub fn with_defines(source: &str) -> String {
     // After the source, so that naga's line numbers are the file's.
     format!(
         "{source}\nconst MAX_LIGHTS: u32 = {}u;\nconst MAX_BONES: u32 = {}u;\n",
-        farol_core::MAX_LIGHTS,
-        farol_core::uniforms::MAX_BONES
+        farol_gpu::MAX_LIGHTS,
+        farol_gpu::uniforms::MAX_BONES
     )
 }
 

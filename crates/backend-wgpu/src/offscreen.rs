@@ -1,7 +1,7 @@
 //! A world in, an image out: the headless device, renderer and target that
 //! every offscreen use of the wgpu backend puts together.
 
-use farol_core::World;
+use farol_gpu::Frame;
 
 use crate::{BackendChoice, Gpu, OffscreenTarget, WgpuError, WgpuRenderer};
 
@@ -31,7 +31,7 @@ impl OffscreenRenderer {
     }
 
     /// Draws `world` into the target and submits the frame.
-    pub fn draw(&mut self, world: &mut World) -> Result<(), WgpuError> {
+    pub fn draw(&mut self, world: &mut impl Frame) -> Result<(), WgpuError> {
         self.renderer.render(world, &self.target)
     }
 
@@ -52,7 +52,7 @@ impl OffscreenRenderer {
     }
 
     /// Draws `world` and reads the image back.
-    pub fn render(&mut self, world: &mut World) -> Result<image::RgbaImage, WgpuError> {
+    pub fn render(&mut self, world: &mut impl Frame) -> Result<image::RgbaImage, WgpuError> {
         self.draw(world)?;
         self.read()
     }

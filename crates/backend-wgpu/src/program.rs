@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use farol_core::{
+use farol_gpu::{
     Blend, Cull, DepthTest, DrawParameters, MAX_TEXTURES, ProgramInterface, SamplerDecl,
     SamplerKind, VertexStream,
 };
@@ -56,7 +56,7 @@ impl BindLayouts {
     }
 
     /// Group 2 of the clustered variants: the light buffer and the cluster
-    /// buffer, read-only storage (`farol_core::clusters`).
+    /// buffer, read-only storage (`farol_gpu::clusters`).
     pub fn light_buffers_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
         let entry = |binding| wgpu::BindGroupLayoutEntry {
             binding,
@@ -271,7 +271,7 @@ pub struct WgpuProgram {
     flips: bool,
     /// The `override`s set in every pipeline: `FAROL_MAPS`,
     /// `FAROL_SHADOWS` and `FAROL_SHAPED` for the lighting program's variants
-    /// ([`farol_core::Builtin::constants`]).
+    /// ([`farol_gpu::Builtin::constants`]).
     constants: &'static [(&'static str, bool)],
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
     /// How many pipelines it has created.
@@ -323,7 +323,7 @@ impl WgpuProgram {
         if light_buffers && !BindLayouts::has_light_buffers(&gpu.device) {
             return Err(WgpuError::Layout {
                 file: file.into(),
-                member: farol_core::program::LIGHT_BUFFER.into(),
+                member: farol_gpu::program::LIGHT_BUFFER.into(),
                 problem: "needs two storage buffers in the fragment stage, which this device lacks"
                     .into(),
             });
@@ -393,7 +393,7 @@ impl WgpuProgram {
     /// Another program on the same checked and compiled module, with these
     /// `override`s set in every pipeline and no pipelines yet: the lighting
     /// program's variants that differ only in their `override`s
-    /// ([`farol_core::Builtin::constants`]) share one module.
+    /// ([`farol_gpu::Builtin::constants`]) share one module.
     pub fn respecialized(&self, constants: &'static [(&'static str, bool)]) -> Self {
         Self {
             file: self.file.clone(),
@@ -427,7 +427,7 @@ impl WgpuProgram {
     }
 
     /// The kind of its one sampler, if it has one.
-    pub(crate) fn sampler_kind(&self) -> Option<farol_core::SamplerKind> {
+    pub(crate) fn sampler_kind(&self) -> Option<farol_gpu::SamplerKind> {
         self.interface.samplers.first().map(|s| s.kind)
     }
 
@@ -497,9 +497,9 @@ impl WgpuProgram {
             .collect();
         let layout = match (&self.composite, self.sampler_kind()) {
             (Some((_, layout)), _) => layout,
-            (None, Some(farol_core::SamplerKind::Cube)) => &layouts.cubed,
-            (None, Some(farol_core::SamplerKind::Depth)) => &layouts.depthed,
-            (None, Some(farol_core::SamplerKind::Texture2D)) => &layouts.textured,
+            (None, Some(farol_gpu::SamplerKind::Cube)) => &layouts.cubed,
+            (None, Some(farol_gpu::SamplerKind::Depth)) => &layouts.depthed,
+            (None, Some(farol_gpu::SamplerKind::Texture2D)) => &layouts.textured,
             (None, None) => &layouts.untextured,
         };
         let targets = [Some(wgpu::ColorTargetState {

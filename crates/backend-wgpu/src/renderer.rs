@@ -6,11 +6,11 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
 
-use farol_core::uniforms::UniformBlock;
-use farol_core::{
-    Buffer, Builtin, Device, Draw, GpuCache, GroupKeys, LightBases, MAX_TEXTURES, Mesh, Pass,
+use farol_gpu::uniforms::UniformBlock;
+use farol_gpu::{
+    Buffer, Builtin, Device, Draw, Frame, GpuCache, GroupKeys, LightBases, MAX_TEXTURES, Pass,
     ProgramInterface, ProgramRef, RenderTarget, SamplerKind, ShaderHandle, Target, TargetId,
-    TextureBinding, UniformId, VertexStream, Viewport, World,
+    TextureBinding, UniformId, Upload, VertexStream, Viewport,
 };
 
 use crate::clear::ViewportClear;
@@ -106,7 +106,7 @@ impl Slot {
     }
 }
 
-/// Draws [`World`]s with wgpu.
+/// Draws `World`s with wgpu.
 pub struct WgpuRenderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -177,7 +177,7 @@ pub struct WgpuRenderer {
     /// The last draw recorded in this pass: its key, its geometry (id,
     /// generation, image address) and index count. A draw with both the same
     /// records the same bindings again, without looking them up.
-    last_draw: Option<(farol_core::DrawKey, farol_core::GeometryKey, u32)>,
+    last_draw: Option<(farol_gpu::DrawKey, farol_gpu::GeometryKey, u32)>,
 }
 
 /// The light buffer and the cluster buffer on the GPU, and their group.
@@ -411,7 +411,7 @@ fn builtin_slots(
         .map(|&b| {
             let source_of = match b.variant() {
                 Some(v) if v.clustered && !light_buffers => {
-                    Builtin::of_variant(farol_core::LightingVariant {
+                    Builtin::of_variant(farol_gpu::LightingVariant {
                         clustered: false,
                         ..v
                     })
@@ -484,8 +484,8 @@ impl WgpuRenderer {
         if !light_buffers {
             log::warn!(
                 "this wgpu device has no storage buffers in the fragment stage: a frame with more than {} lights draws the first {} and drops the rest",
-                farol_core::MAX_LIGHTS,
-                farol_core::MAX_LIGHTS
+                farol_gpu::MAX_LIGHTS,
+                farol_gpu::MAX_LIGHTS
             );
         }
         let slots = builtin_slots(gpu, light_buffers, &mut |file, text| {
@@ -674,19 +674,19 @@ impl WgpuRenderer {
     }
 
     /// Compiles a WGSL program of the lighting interface (checked against
-    /// it) for materials to name with [`farol_core::Material::set_shader`].
+    /// it) for materials to name with `Material::set_shader`.
     pub fn add_program(
         &mut self,
         gpu: &Gpu,
         file: &str,
         source: &str,
     ) -> Result<ShaderHandle, WgpuError> {
-        self.add_program_of(gpu, &farol_core::program::LIGHTING, file, source)
+        self.add_program_of(gpu, &farol_gpu::program::LIGHTING, file, source)
     }
 
     /// Compiles a WGSL program of `interface`, checked against it when it is
     /// made (a mismatch is an error naming the member), for materials to
-    /// name with [`farol_core::Material::set_shader`].
+    /// name with `Material::set_shader`.
     pub fn add_program_of(
         &mut self,
         gpu: &Gpu,
@@ -714,10 +714,9 @@ impl WgpuRenderer {
     /// or unreadable texture is reported, as an error naming the file, when the
     /// model is loaded. (Drawing a model whose texture fails does not fail: it
     /// is drawn untextured, with one warning.)
-    pub fn upload(&mut self, mesh: &Mesh) -> Result<(), WgpuError> {
-        for part in &mesh.parts {
-            let image = part.material.image();
-            self.mesh_for(&part.buffer, image)?;
+    pub fn upload(&mut self, mesh: &impl Upload) -> Result<(), WgpuError> {
+        for (buffer, image) in mesh.parts() {
+            self.mesh_for(buffer, image)?;
             if let Some(path) = image
                 && self.cache.get_texture(path).is_none()
             {
@@ -782,7 +781,7 @@ impl WgpuRenderer {
             if let Some(sampled) = self.cubes.get(*faces) {
                 return sampled.clone();
             }
-            let sampled = match farol_core::texture::load_cube(faces) {
+            let sampled = match farol_gpu::texture::load_cube(faces) {
                 Ok(layers) => {
                     let label = faces[0].to_string_lossy();
                     let view = upload_cube(&self.device, &self.queue, &layers, &label);
@@ -892,7 +891,11 @@ impl WgpuRenderer {
     }
 
     /// Draws `world` into `target` and submits.
-    pub fn render(&mut self, world: &mut World, target: &OffscreenTarget) -> Result<(), WgpuError> {
+    pub fn render(
+        &mut self,
+        world: &mut impl Frame,
+        target: &OffscreenTarget,
+    ) -> Result<(), WgpuError> {
         let (color, depth) = target.views();
         self.render_to_view(world, color, depth, COLOR_FORMAT)
     }
@@ -919,7 +922,7 @@ impl WgpuRenderer {
     /// with a `Depth32Float` view of the same size, and submits.
     pub fn render_to_view(
         &mut self,
-        world: &mut World,
+        world: &mut impl Frame,
         color: &wgpu::TextureView,
         depth: &wgpu::TextureView,
         format: wgpu::TextureFormat,
@@ -934,7 +937,7 @@ impl WgpuRenderer {
     /// work and, once capacities have grown, no allocation.
     pub fn record(
         &mut self,
-        world: &mut World,
+        world: &mut impl Frame,
         format: wgpu::TextureFormat,
     ) -> Result<(), WgpuError> {
         if let Some(reason) = self.lost.reason() {
@@ -1268,7 +1271,7 @@ impl Device for WgpuRenderer {
                 Some(t.id())
             }
         };
-        let color = |c: farol_core::glam::Vec4| wgpu::Color {
+        let color = |c: farol_gpu::glam::Vec4| wgpu::Color {
             r: f64::from(c.x),
             g: f64::from(c.y),
             b: f64::from(c.z),
@@ -1331,8 +1334,8 @@ impl Device for WgpuRenderer {
                         self.light_staging.extend_from_slice(light.light_bytes);
                         self.cell_staging.extend_from_slice(light.cell_bytes());
                         // Wandering lights move the grid's size: room kept.
-                        farol_core::clusters::keep_headroom(&mut self.light_staging);
-                        farol_core::clusters::keep_headroom(&mut self.cell_staging);
+                        farol_gpu::lights::keep_headroom(&mut self.light_staging);
+                        farol_gpu::lights::keep_headroom(&mut self.cell_staging);
                         self.light_pass = Some((light.key, l, c));
                         LightBases { light: l, cell: c }
                     }
@@ -1353,7 +1356,7 @@ impl Device for WgpuRenderer {
             let lights = slot
                 .block
                 .int(UniformId::NUM_LIGHTS)
-                .clamp(0, farol_core::MAX_LIGHTS as i32) as usize;
+                .clamp(0, farol_gpu::MAX_LIGHTS as i32) as usize;
             (layout.lights_offset + lights * layout.light_stride).min(bytes.len())
         } else {
             bytes.len()
@@ -1538,7 +1541,7 @@ fn upload_mesh(
     let colors = buffer.colors().map(|c| {
         with_room(
             bytemuck::cast_slice(c),
-            room(buffer.color_capacity(), size_of::<farol_core::glam::Vec4>()),
+            room(buffer.color_capacity(), size_of::<farol_gpu::glam::Vec4>()),
             "farol colours",
             wgpu::BufferUsages::VERTEX,
         )
@@ -1547,7 +1550,7 @@ fn upload_mesh(
         color_store: colors.clone(),
         vertices: with_room(
             bytemuck::cast_slice(buffer.vertices()),
-            room(buffer.vertex_capacity(), size_of::<farol_core::Vertex>()),
+            room(buffer.vertex_capacity(), size_of::<farol_gpu::Vertex>()),
             "farol vertices",
             wgpu::BufferUsages::VERTEX,
         ),
@@ -1605,7 +1608,7 @@ fn rewrite_mesh(
     write(
         &mut gpu.vertices,
         bytemuck::cast_slice(buffer.vertices()),
-        room(buffer.vertex_capacity() * size_of::<farol_core::Vertex>()),
+        room(buffer.vertex_capacity() * size_of::<farol_gpu::Vertex>()),
         "farol vertices",
         wgpu::BufferUsages::VERTEX,
     );
@@ -1630,7 +1633,7 @@ fn rewrite_mesh(
             write(
                 store,
                 bytes,
-                room(buffer.color_capacity() * size_of::<farol_core::glam::Vec4>()),
+                room(buffer.color_capacity() * size_of::<farol_gpu::glam::Vec4>()),
                 "farol colours",
                 wgpu::BufferUsages::VERTEX,
             );

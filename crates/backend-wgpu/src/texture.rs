@@ -6,9 +6,9 @@ use std::path::Path;
 use crate::error::WgpuError;
 
 /// Decodes an image file as every backend uploads it (see
-/// [`farol_core::texture::load_image`]).
+/// [`farol_gpu::texture::load_image`]).
 pub fn load_image(path: &Path) -> Result<image::RgbaImage, WgpuError> {
-    farol_core::texture::load_image(path).map_err(|e| WgpuError::Texture {
+    farol_gpu::texture::load_image(path).map_err(|e| WgpuError::Texture {
         path: e.path,
         reason: e.reason,
     })
@@ -60,14 +60,14 @@ pub(crate) fn upload(
             },
         );
         if mip + 1 < levels {
-            level = farol_core::texture::next_mip_level(&level);
+            level = farol_gpu::texture::next_mip_level(&level);
         }
     }
     texture
 }
 
 /// Uploads a cube map's six faces, in layer order (+X, −X, +Y, −Y, +Z, −Z,
-/// as [`farol_core::texture::load_cube`] returns them), one level, and
+/// as [`farol_gpu::texture::load_cube`] returns them), one level, and
 /// returns its cube view.
 pub(crate) fn upload_cube(
     device: &wgpu::Device,

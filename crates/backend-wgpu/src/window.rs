@@ -123,7 +123,7 @@ impl WgpuWindow {
     pub fn render(
         &mut self,
         renderer: &mut WgpuRenderer,
-        world: &mut farol_core::World,
+        world: &mut impl farol_gpu::Frame,
     ) -> Result<bool, WgpuError> {
         Ok(self
             .render_frame(renderer, world, Capture::No, None)?
@@ -138,7 +138,7 @@ impl WgpuWindow {
     pub fn render_overlaid(
         &mut self,
         renderer: &mut WgpuRenderer,
-        world: &mut farol_core::World,
+        world: &mut impl farol_gpu::Frame,
         capture: Capture,
         overlay: &mut OverlayFn<'_>,
     ) -> Result<Option<image::RgbaImage>, WgpuError> {
@@ -166,7 +166,7 @@ impl WgpuWindow {
     pub fn render_and_capture(
         &mut self,
         renderer: &mut WgpuRenderer,
-        world: &mut farol_core::World,
+        world: &mut impl farol_gpu::Frame,
     ) -> Result<Option<image::RgbaImage>, WgpuError> {
         if self.config.usage.contains(wgpu::TextureUsages::COPY_SRC) {
             return self.render_frame(renderer, world, Capture::Frame, None);
@@ -183,7 +183,7 @@ impl WgpuWindow {
     fn capture_offscreen(
         &mut self,
         renderer: &mut WgpuRenderer,
-        world: &mut farol_core::World,
+        world: &mut impl farol_gpu::Frame,
         overlay: Option<&mut OverlayFn<'_>>,
     ) -> Result<image::RgbaImage, WgpuError> {
         let (w, h) = (self.config.width, self.config.height);
@@ -232,7 +232,7 @@ impl WgpuWindow {
     fn render_frame(
         &mut self,
         renderer: &mut WgpuRenderer,
-        world: &mut farol_core::World,
+        world: &mut impl farol_gpu::Frame,
         capture: Capture,
         overlay: Option<&mut OverlayFn<'_>>,
     ) -> Result<Option<image::RgbaImage>, WgpuError> {

@@ -2,40 +2,7 @@
 
 use glam::{Mat4, Vec3};
 
-/// A rectangle of the render target, in pixels, origin at the top-left corner.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub struct Viewport {
-    /// Left edge.
-    pub x: u32,
-    /// Top edge.
-    pub y: u32,
-    /// Width.
-    pub width: u32,
-    /// Height.
-    pub height: u32,
-}
-
-impl Viewport {
-    /// A viewport covering a whole `width × height` target.
-    pub const fn full(width: u32, height: u32) -> Self {
-        Self {
-            x: 0,
-            y: 0,
-            width,
-            height,
-        }
-    }
-
-    /// Width over height (1 for an empty viewport, so a minimized window never
-    /// produces a NaN projection).
-    pub fn aspect(&self) -> f32 {
-        if self.width == 0 || self.height == 0 {
-            1.0
-        } else {
-            self.width as f32 / self.height as f32
-        }
-    }
-}
+pub use farol_gpu::Viewport;
 
 /// How a camera projects eye space to clip space (OpenGL clip depth `[-w, w]`).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -528,8 +528,8 @@ impl LightGrid {
     /// The buffers as a draw carries them, for the pass `key` names; `None`
     /// when the pass does not use them ([`LightGrid::active`]).
     #[inline]
-    pub fn buffers(&self, key: u64) -> Option<crate::device::LightBuffers<'_>> {
-        self.active.then(|| crate::device::LightBuffers {
+    pub fn buffers(&self, key: u64) -> Option<crate::LightBuffers<'_>> {
+        self.active.then(|| crate::LightBuffers {
             key,
             lights: &self.lights,
             light_bytes: self.light_bytes(),
@@ -713,38 +713,7 @@ fn union(a: [u32; 6], b: [u32; 6]) -> [u32; 6] {
     ]
 }
 
-/// The cluster a fragment at eye-space `p` reads, from the three uniforms
-/// the shaders read (`clusterProjection`, `clusterGrid`, `clusterDepth`):
-/// the shaders' formula (see the module's text), the one every CPU lookup
-/// uses.
-pub fn cluster_at(projection: &Mat4, grid: Vec4, depth: Vec4, p: Vec3) -> usize {
-    let (tiles_x, tiles_y, slices) = (grid.x as i64, grid.y as i64, grid.z as i64);
-    let c = *projection * p.extend(1.0);
-    let tile = |ndc: f32, n: i64| {
-        (((ndc * 0.5 + 0.5) * n as f32).floor() as i64).clamp(0, (n - 1).max(0)) as usize
-    };
-    let x = tile(c.x / c.w, tiles_x);
-    let y = tile(c.y / c.w, tiles_y);
-    let d = -p.z;
-    let slice = if d > 0.0 {
-        (((d.ln() - depth.x) * depth.y).floor() as i64).clamp(0, (slices - 1).max(0)) as usize
-    } else {
-        0
-    };
-    (slice * tiles_y.max(0) as usize + y) * tiles_x.max(0) as usize + x
-}
-
-/// Keeps `v`'s capacity at least half again its length, growing it to three
-/// times its length when it is not: a grid whose size moves from frame to
-/// frame (its lights wander) then settles in a capacity it stays within,
-/// where growing only when full would reallocate at every new largest frame
-/// (a steady frame allocates nothing; `tests/tests/alloc.rs`).
-pub fn keep_headroom<T>(v: &mut Vec<T>) {
-    let len = v.len();
-    if v.capacity() < len + len / 2 {
-        v.reserve_exact(3 * len - len);
-    }
-}
+pub use farol_gpu::lights::{cluster_at, keep_headroom};
 
 /// The near and far distances of a projection (GL clip depth −1 and 1 at
 /// the centre of the view, unprojected); `None` unless `0 < near < far`.

@@ -29,40 +29,43 @@
 //! down −Z, matrices are column-major and multiply column vectors (`P · V · M · v`),
 //! projections map depth to the OpenGL clip range `[-w, w]`.
 
+pub use farol_gpu::{
+    device, geometry, gpu_cache, groups, lights, program, shader, texture, uniforms,
+};
+
 pub mod animation;
 pub mod camera;
 pub mod clusters;
-pub mod device;
 pub mod entity;
-pub mod gpu_cache;
-pub mod groups;
 pub mod light;
 pub mod lighting;
 pub mod material;
 pub mod mesh;
 pub mod particles;
-pub mod program;
 pub mod random;
-pub mod shader;
 pub mod shadow;
 pub mod state;
-pub mod texture;
 pub mod transform;
-pub mod uniforms;
 pub mod world;
 
 pub use animation::SkeletonError;
 pub use camera::{Camera, Projection, Viewport};
 pub use clusters::{ClusterSettings, Clustering, LightGrid};
-pub use device::{
-    Blend, Cull, DepthTest, Device, Draw, DrawKey, DrawParameters, FrameError, Framebuffer,
-    FramebufferError, GeometryKey, LightBuffers, MAX_TEXTURES, Pass, ProgramRef, RenderTarget,
-    Target, TargetId, TextureBinding,
-};
 pub use entity::{DEFAULT_FPS, Entity, EntityId, EntityKind, Model};
-pub use glam;
-pub use gpu_cache::GpuCache;
-pub use groups::{DrawUniforms, GroupKeys, LightBases, UniformGroup};
+pub use farol_gpu::LightBuffers;
+pub use farol_gpu::device::{
+    Blend, Cull, DepthTest, Device, Draw, DrawKey, DrawParameters, Frame, FrameError, Framebuffer,
+    FramebufferError, GeometryKey, MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId,
+    TextureBinding, Upload,
+};
+pub use farol_gpu::glam;
+pub use farol_gpu::gpu_cache::GpuCache;
+pub use farol_gpu::groups::{DrawUniforms, GroupKeys, LightBases, UniformGroup};
+pub use farol_gpu::program::{
+    Attribute, Builtin, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind, VertexStream,
+};
+pub use farol_gpu::shader::{Location, Shader, ShaderHandle};
+pub use farol_gpu::uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};
 pub use light::{Light, LightError, LightKind};
 pub use lighting::{LightUniform, shade};
 pub use material::{BlendMode, Material, TextureSource};
@@ -71,13 +74,8 @@ pub use mesh::{
     VertexSkin,
 };
 pub use particles::{Billboard, Emitter, EmitterError, Particle, Span};
-pub use program::{
-    Attribute, Builtin, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind, VertexStream,
-};
 pub use random::Rng;
-pub use shader::{Location, Shader, ShaderHandle};
 pub use shadow::{DepthOrtho, ShadowError, ShadowFrame, ShadowSettings};
 pub use state::{ActiveLight, State};
 pub use transform::Transform;
-pub use uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};
 pub use world::{DrawGroups, World};

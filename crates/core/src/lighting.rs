@@ -36,70 +36,9 @@
 //! (a rotation commutes with `reflect` and `refract`; the tests compare it
 //! with the world-space computation).
 
-use bytemuck::{Pod, Zeroable};
 use glam::{Vec3, Vec4};
 
-/// One light as the shader receives it: already in eye space.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct LightUniform {
-    /// `(direction toward the light, 0)` for directional lights, `(position, 1)`
-    /// for point lights; both in eye space.
-    pub vector: Vec4,
-    /// RGB colour.
-    pub color: Vec3,
-    /// Linear attenuation `k` in `1 / (1 + k · d)`.
-    pub linear_attenuation: f32,
-    /// A spot light's axis (the way it shines), eye space, unit length;
-    /// zero for the others.
-    pub spot_direction: Vec3,
-    /// The range, 0 for none ([`range_window`]).
-    pub range: f32,
-    /// `cos` of a spot's outer half-angle; [`NO_CONE`] for a light without
-    /// a cone.
-    pub cos_outer: f32,
-    /// `cos` of a spot's inner half-angle.
-    pub cos_inner: f32,
-    /// Padding to the GPU struct's 64 bytes (the light buffer's record).
-    pub pad: [f32; 2],
-}
-
-impl Default for LightUniform {
-    /// A black directional light along +Z, without a cone or a range.
-    fn default() -> Self {
-        Self::new(Vec4::Z, Vec3::ZERO, 0.0)
-    }
-}
-
-impl LightUniform {
-    /// The course's light: `vector`, colour and linear attenuation, without
-    /// a cone or a range.
-    pub const fn new(vector: Vec4, color: Vec3, linear_attenuation: f32) -> Self {
-        Self {
-            vector,
-            color,
-            linear_attenuation,
-            spot_direction: Vec3::ZERO,
-            range: 0.0,
-            cos_outer: NO_CONE,
-            cos_inner: NO_CONE,
-            pad: [0.0; 2],
-        }
-    }
-
-    /// Whether the formula shapes this light beyond the course's: a point
-    /// or spot light (`w == 1`) with a range (`range > 0`) or a cone
-    /// (`cos_outer > NO_CONE`), the two tests [`shade_some`] and the shaders
-    /// make. A frame none of whose lights is shaped draws with the course's
-    /// loop ([`crate::LightingVariant::shaped`] off), which computes the same.
-    pub fn shaped(&self) -> bool {
-        self.vector.w == 1.0 && (self.range > 0.0 || self.cos_outer > NO_CONE)
-    }
-}
-
-/// [`LightUniform::cos_outer`] of a light without a cone (point,
-/// directional): below every cosine, so no shader mistakes it for a spot.
-pub const NO_CONE: f32 = -2.0;
+pub use farol_gpu::lights::{LightUniform, NO_CONE};
 
 /// The smooth window a ranged light's attenuation is multiplied by: 1 at
 /// the light, 0 from `range` on, with zero slope there:

@@ -42,6 +42,16 @@ pub enum BlendMode {
     Mul,
 }
 
+impl From<BlendMode> for crate::Blend {
+    fn from(mode: BlendMode) -> Self {
+        match mode {
+            BlendMode::Alpha => Self::Alpha,
+            BlendMode::Add => Self::Add,
+            BlendMode::Mul => Self::Multiply,
+        }
+    }
+}
+
 /// A material: colour, shininess, textures and render states, and optionally
 /// a shader of its own.
 #[derive(Debug, Clone, PartialEq)]

@@ -38,9 +38,7 @@ pub const SHADOW_MAP_SIZE: u32 = 1024;
 /// The course's constant depth bias.
 pub const COURSE_SHADOW_BIAS: f32 = 0.0009;
 
-/// The largest render target (and shadow map) side farol makes: every device
-/// wgpu runs on takes 8192.
-pub const MAX_TARGET_SIZE: u32 = 8192;
+pub use farol_gpu::device::{MAX_TARGET_SIZE, target_size_ok};
 
 /// What a shadow setting refuses.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -263,12 +261,6 @@ impl ShadowSettings {
         }
         Ok(())
     }
-}
-
-/// Whether a target of `width × height` can be made: each side 1 to
-/// [`MAX_TARGET_SIZE`] (a shadow map, a framebuffer).
-pub fn target_size_ok(width: u32, height: u32) -> bool {
-    (1..=MAX_TARGET_SIZE).contains(&width) && (1..=MAX_TARGET_SIZE).contains(&height)
 }
 
 /// Refuses a shadow map side of 0 or over [`MAX_TARGET_SIZE`]; `what`

@@ -2,8 +2,9 @@
 
 use glam::{Mat4, Vec3};
 
+use crate::LightBuffers;
 use crate::camera::Viewport;
-use crate::device::{Device, Draw, DrawParameters, LightBuffers, Pass, RenderTarget, Target};
+use crate::device::{Device, Draw, DrawParameters, Pass, RenderTarget, Target};
 use crate::entity::{Entity, EntityId, EntityKind};
 use crate::groups::{DrawUniforms, UniformGroup};
 use crate::material::Material;
@@ -128,6 +129,13 @@ impl DrawGroups {
             draw: &self.draw,
         };
         (uniforms, state.grid.buffers(serial))
+    }
+}
+
+/// A world is the frame every device draws ([`World::draw`]).
+impl crate::Frame for World {
+    fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
+        World::draw(self, device)
     }
 }
 

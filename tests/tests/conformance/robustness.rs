@@ -110,7 +110,7 @@ fn a_model_with_a_broken_texture_draws_untextured_everywhere() {
             .unwrap();
         assert!(
             gl.renderer
-                .upload(&mesh)
+                .upload(&*mesh)
                 .unwrap_err()
                 .to_string()
                 .contains("no-such-texture.png")

@@ -2,9 +2,9 @@
 //! with a key, and the one rule by which every device decides which of them
 //! to write ([`GroupKeys::write`]).
 //!
-//! [`crate::World::draw`] records the groups (through the [`Shader`] sink
-//! that [`crate::State::prepare_frame`], [`crate::Material::prepare_material`]
-//! and [`crate::Material::prepare_draw`] write to) and hands them to the
+//! `World::draw` records the groups (through the [`Shader`] sink
+//! that `State::prepare_frame`, `Material::prepare_material`
+//! and `Material::prepare_draw` write to) and hands them to the
 //! device inside the [`crate::Draw`]. A device never calls back into the
 //! scene: it replays the groups the rule says are stale into its program
 //! (GL's uniform locations, wgpu's block, the reference's block).

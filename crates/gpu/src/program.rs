@@ -338,7 +338,7 @@ pub const REFRACT_SAMPLER: SamplerDecl = SamplerDecl {
 };
 
 /// The colour texture's sampler when that texture is a cube map: unit 4
-/// ([`crate::Material::textures`] puts a cube-map colour texture there).
+/// (`Material::textures` puts a cube-map colour texture there).
 pub const CUBE_SAMPLER: SamplerDecl = SamplerDecl {
     name: "cubeSampler",
     kind: SamplerKind::Cube,
@@ -354,7 +354,7 @@ pub const SHADOW_SAMPLER: SamplerDecl = SamplerDecl {
 };
 
 /// The point light's cube shadow map: unit 6, depth, its six faces side by
-/// side (Practice 8, beyond the course; [`crate::shadow`]).
+/// side (Practice 8, beyond the course; `shadow`).
 pub const POINT_SHADOW_SAMPLER: SamplerDecl = SamplerDecl {
     name: "pointShadowSampler",
     kind: SamplerKind::Depth,
@@ -362,12 +362,12 @@ pub const POINT_SHADOW_SAMPLER: SamplerDecl = SamplerDecl {
 };
 
 /// The lighting program: per-fragment Blinn-Phong in eye space,
-/// [`crate::lighting::shade`], over the base colour `materialColor · vcolor
+/// `lighting::shade`, over the base colour `materialColor · vcolor
 /// (· texture)` (Practice 5), with the normal from a normal map
-/// ([`crate::lighting::normal_mapped`]) and the colour mixed with a
-/// reflection and a refraction ([`crate::lighting::environment`];
+/// (`lighting::normal_mapped`) and the colour mixed with a
+/// reflection and a refraction (`lighting::environment`;
 /// Practice 7), and one light's share dropped where the shadow map says the
-/// fragment is in its shadow ([`crate::lighting::shadow_visibility`];
+/// fragment is in its shadow (`lighting::shadow_visibility`;
 /// Practice 8). Shipped as `shaders/{glsl,wgsl}/lighting.*`.
 pub static LIGHTING: ProgramInterface = ProgramInterface::new(
     "lighting",
@@ -442,7 +442,7 @@ const SKINNED_UNIFORMS: [UniformId; 29] = {
 /// The lighting program skinned (Practice 9): [`LIGHTING`] with
 /// `animMatrices[MAX_BONES]` and the bone influences, each vertex's
 /// position and normal blended from zero by its bones' matrices
-/// ([`crate::animation::skin`]). The same sources as [`LIGHTING`], with
+/// (`animation::skin`). The same sources as [`LIGHTING`], with
 /// `FAROL_SKINNING` on.
 pub static SKINNED_LIGHTING: ProgramInterface = ProgramInterface::new(
     "lighting-skinned",
@@ -462,7 +462,7 @@ pub static SKINNED_LIGHTING: ProgramInterface = ProgramInterface::new(
 );
 
 /// The light buffer of the lighting program's clustered variants
-/// ([`crate::clusters`]): GLSL `uniform samplerBuffer lightBuffer` (four
+/// (`clusters`): GLSL `uniform samplerBuffer lightBuffer` (four
 /// RGBA32F texels a light) on texture unit [`LIGHT_BUFFER_UNIT`]; WGSL
 /// `var<storage, read> lightBuffer: array<Light>` at `@group(2) @binding(0)`.
 pub const LIGHT_BUFFER: &str = "lightBuffer";
@@ -593,12 +593,12 @@ pub static DEPTH_ONLY_SKINNED: ProgramInterface = ProgramInterface::new(
 pub enum Builtin {
     /// [`LIGHTING`] with neither the maps nor the shadow map.
     Lighting,
-    /// [`LIGHTING`] with the maps. [`crate::Material::program`] picks it
+    /// [`LIGHTING`] with the maps. `Material::program` picks it
     /// for a material that uses them.
     LightingMaps,
     /// [`LIGHTING`] with the shadow maps (the directional light's, the point
     /// light's cube): what a lit material draws with in a frame with shadows
-    /// ([`crate::World::set_shadows`]).
+    /// (`World::set_shadows`).
     LightingShadows,
     /// [`LIGHTING`] with both.
     LightingMapsShadows,
@@ -613,7 +613,7 @@ pub enum Builtin {
     SkinnedMapsShadows,
     /// [`LIGHTING`] with the light buffer (`FAROL_CLUSTERED`) and the
     /// shadow maps, without the maps: what a lit material draws with in a
-    /// frame with more than [`MAX_LIGHTS`] lights ([`crate::clusters`]).
+    /// frame with more than [`MAX_LIGHTS`] lights (`clusters`).
     LightingClustered,
     /// [`LIGHTING`] with the light buffer, the shadow maps and the maps.
     LightingMapsClustered,

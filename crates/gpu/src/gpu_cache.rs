@@ -22,7 +22,7 @@ use std::collections::hash_map::Entry;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Weak};
 
-use crate::mesh::{Buffer, BufferId};
+use crate::geometry::{Buffer, BufferId};
 
 /// One uploaded buffer.
 #[derive(Debug)]

@@ -8,7 +8,7 @@
 //! draw with explicit [`DrawParameters`], as Fyrox's `DrawParameters` and
 //! three-d's `RenderStates`). Everything else — which passes a frame has,
 //! what they clear, the order of the draws, which program and which states a
-//! material selects — is decided once, in core ([`crate::World::draw`]).
+//! material selects — is decided once, in core (`World::draw`).
 
 use std::ops::Range;
 use std::path::Path;
@@ -17,12 +17,56 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::Vec4;
 
-use crate::camera::Viewport;
+use crate::geometry::Buffer;
 use crate::groups::DrawUniforms;
-use crate::lighting::LightUniform;
-use crate::mesh::Buffer;
+use crate::lights::LightBuffers;
 use crate::program::{Builtin, ProgramInterface};
 use crate::shader::ShaderHandle;
+
+/// The largest render target (and shadow map) side farol makes: every device
+/// wgpu runs on takes 8192.
+pub const MAX_TARGET_SIZE: u32 = 8192;
+
+/// Whether a target of `width × height` can be made: each side 1 to
+/// [`MAX_TARGET_SIZE`] (a shadow map, a framebuffer).
+pub fn target_size_ok(width: u32, height: u32) -> bool {
+    (1..=MAX_TARGET_SIZE).contains(&width) && (1..=MAX_TARGET_SIZE).contains(&height)
+}
+
+/// A rectangle of the render target, in pixels, origin at the top-left corner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Viewport {
+    /// Left edge.
+    pub x: u32,
+    /// Top edge.
+    pub y: u32,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+}
+
+impl Viewport {
+    /// A viewport covering a whole `width × height` target.
+    pub const fn full(width: u32, height: u32) -> Self {
+        Self {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        }
+    }
+
+    /// Width over height (1 for an empty viewport, so a minimized window never
+    /// produces a NaN projection).
+    pub fn aspect(&self) -> f32 {
+        if self.width == 0 || self.height == 0 {
+            1.0
+        } else {
+            self.width as f32 / self.height as f32
+        }
+    }
+}
 
 /// The depth comparison a fragment must pass (GL's `glDepthFunc`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -65,16 +109,6 @@ pub enum Blend {
     Add,
     /// `(ZERO, SRC_COLOR)`.
     Multiply,
-}
-
-impl From<crate::BlendMode> for Blend {
-    fn from(mode: crate::BlendMode) -> Self {
-        match mode {
-            crate::BlendMode::Alpha => Self::Alpha,
-            crate::BlendMode::Add => Self::Add,
-            crate::BlendMode::Mul => Self::Multiply,
-        }
-    }
 }
 
 /// Every fixed-function state of one draw, given explicitly: a device sets
@@ -153,7 +187,7 @@ impl RenderTarget {
 
     /// The course's `Framebuffer(color, depth)`, checked: a new target
     /// with the attachments asked for, refused with no attachment or a side
-    /// of 0 or over [`crate::shadow::MAX_TARGET_SIZE`].
+    /// of 0 or over [`MAX_TARGET_SIZE`].
     pub fn framebuffer(
         width: u32,
         height: u32,
@@ -166,13 +200,13 @@ impl RenderTarget {
     }
 
     /// Whether the target can be made: an attachment, each side 1 to
-    /// [`crate::shadow::MAX_TARGET_SIZE`]. [`crate::World::draw`] skips a
+    /// [`MAX_TARGET_SIZE`]. `World::draw` skips a
     /// camera whose target fails, with one warning.
     pub fn check(&self) -> Result<(), FramebufferError> {
         if !self.color && !self.depth {
             return Err(FramebufferError::NoAttachment);
         }
-        if crate::shadow::target_size_ok(self.width, self.height) {
+        if target_size_ok(self.width, self.height) {
             Ok(())
         } else {
             Err(FramebufferError::Size {
@@ -195,10 +229,10 @@ pub enum FramebufferError {
     /// Neither a colour nor a depth attachment.
     #[error("a framebuffer needs a colour or a depth attachment; this one has neither")]
     NoAttachment,
-    /// A side of 0 or over [`crate::shadow::MAX_TARGET_SIZE`].
+    /// A side of 0 or over [`MAX_TARGET_SIZE`].
     #[error(
         "framebuffer size {width} × {height} is out of range: each side must be 1 to {}",
-        crate::shadow::MAX_TARGET_SIZE
+        MAX_TARGET_SIZE
     )]
     Size {
         /// Width asked for.
@@ -209,7 +243,7 @@ pub enum FramebufferError {
 }
 
 /// A draw the frame refuses rather than draw wrong in silence
-/// ([`crate::World::draw`]); every device's error holds it.
+/// (`World::draw`); every device's error holds it.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum FrameError {
     /// A posed model's skinned mesh given a program that cannot skin: a
@@ -232,8 +266,8 @@ pub enum FrameError {
 }
 
 /// The course's name for a render target: colour and depth attachments a
-/// camera draws into ([`crate::Camera::set_framebuffer`]) and later draws
-/// sample ([`crate::TextureSource::Target`], [`crate::TextureSource::TargetDepth`]).
+/// camera draws into (`Camera::set_framebuffer`) and later draws
+/// sample (`TextureSource::Target`, `TextureSource::TargetDepth`).
 pub type Framebuffer = RenderTarget;
 
 /// Where a pass draws.
@@ -307,46 +341,6 @@ impl TextureBinding<'_> {
     }
 }
 
-/// A pass's light buffer and cluster buffer, for the draws of a clustered
-/// program ([`crate::clusters`]): what a device binds, as data.
-#[derive(Debug, Clone, Copy)]
-pub struct LightBuffers<'a> {
-    /// The pass they belong to (its frame group's key: equal keys, equal
-    /// buffers).
-    pub key: u64,
-    /// Every light of the pass, eye space, in the world's order.
-    pub lights: &'a [LightUniform],
-    /// The same records as the shaders read them (64 bytes each).
-    pub light_bytes: &'a [u8],
-    /// Per cluster `(first, count)`, then the lists of light indices.
-    pub cells: &'a [u32],
-}
-
-impl<'a> LightBuffers<'a> {
-    /// The cluster buffer's bytes.
-    pub fn cell_bytes(&self) -> &'a [u8] {
-        bytemuck::cast_slice(self.cells)
-    }
-
-    /// The lights cluster `cluster` lists, `(index, light)`, in ascending
-    /// order (none for a cluster past the buffer).
-    pub fn cluster_lights(
-        self,
-        cluster: usize,
-    ) -> impl Iterator<Item = (usize, &'a LightUniform)> + 'a {
-        let (cells, lights) = (self.cells, self.lights);
-        let (first, count) = match cells.get(2 * cluster..2 * cluster + 2) {
-            Some(&[first, count]) => (first as usize, count as usize),
-            _ => (0, 0),
-        };
-        cells
-            .get(first..first + count)
-            .unwrap_or(&[])
-            .iter()
-            .filter_map(move |&i| lights.get(i as usize).map(|l| (i as usize, l)))
-    }
-}
-
 /// One draw, as data: explicit states, a program, its uniform groups, the
 /// light buffers, its textures by unit, and the geometry. A device writes
 /// what it is given and never calls back into the scene.
@@ -375,7 +369,7 @@ pub struct Draw<'a> {
     /// (`model`, `bone_matrices`): their pass, material, program,
     /// states and textures are the same, so the run is their [`DrawKey`]
     /// and a device compares one number instead of those values.
-    /// [`crate::World::draw`] makes one run of each material's run of draws.
+    /// `World::draw` makes one run of each material's run of draws.
     pub run: u64,
 }
 
@@ -405,7 +399,7 @@ pub enum DrawKey {
 /// A draw's geometry as a device keys its copy of it: the buffer's id and
 /// generation, and the address of [`Draw::image`] (0 without one), which
 /// the device's cache records with the buffer.
-pub type GeometryKey = (crate::mesh::BufferId, u64, usize);
+pub type GeometryKey = (crate::geometry::BufferId, u64, usize);
 
 impl<'a> Draw<'a> {
     /// The 2D image on unit 0, if any: the colour texture.
@@ -461,7 +455,7 @@ impl<'a> Draw<'a> {
     }
 }
 
-/// What OpenGL, wgpu and the reference implement. [`crate::World::draw`]
+/// What OpenGL, wgpu and the reference implement. `World::draw`
 /// calls it: for each pass `begin_pass`, its draws, `end_pass`.
 pub trait Device {
     /// What can go wrong: the device's own errors and the frame's refusals.
@@ -472,7 +466,7 @@ pub trait Device {
     /// Draws.
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), Self::Error>;
     /// The interface of the program registered as `program` (`None`: none
-    /// is): what [`crate::World::draw`] checks a draw against before it is
+    /// is): what `World::draw` checks a draw against before it is
     /// made, as it checks the built-in programs' (a posed skinned mesh
     /// under a program that does not skin is refused, not drawn unposed).
     fn program_interface(&self, program: ShaderHandle) -> Option<&'static ProgramInterface>;
@@ -480,4 +474,21 @@ pub trait Device {
     fn end_pass(&mut self, _pass: &Pass) -> Result<(), Self::Error> {
         Ok(())
     }
+}
+
+/// What a device draws: a frame that issues its passes and draws through a
+/// [`Device`] (the scene's `World` is one; a test's hand-made frame
+/// another). A device's `render` takes any, so that it needs no scene type.
+pub trait Frame {
+    /// Issues the frame's passes and draws to `device`.
+    fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error>;
+}
+
+/// Geometry a device may upload ahead of its first draw (a loaded mesh):
+/// each part's buffer and the 2D image it is drawn with, if any, so that a
+/// missing texture is an error when the model is loaded, not a warning at
+/// its first draw.
+pub trait Upload {
+    /// Each part's buffer and colour image.
+    fn parts(&self) -> impl Iterator<Item = (&Arc<Buffer>, Option<&Path>)>;
 }

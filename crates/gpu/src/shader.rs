@@ -11,7 +11,7 @@ pub struct Location(pub u32);
 
 /// A shader program created by a backend (e.g. a material's custom shader).
 /// Handles are issued by the backend that compiled the program; `None` in a
-/// [`crate::Material`] or [`crate::State`] means the backend's built-in lighting shader.
+/// `Material` or `State` means the backend's built-in lighting shader.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ShaderHandle(pub u32);
 
@@ -24,7 +24,7 @@ pub struct ShaderHandle(pub u32);
 ///
 /// Backends resolve every [`UniformId`] of core's layout once, when the program
 /// is created, so [`Shader::uniform_location`] is an array lookup: the per-draw
-/// path ([`crate::Material::prepare`], [`crate::Light::prepare`]) does no string
+/// path (`Material::prepare`, `Light::prepare`) does no string
 /// work and no allocation.
 pub trait Shader {
     /// The location of a uniform by its full name (`"mvp"`, `"lights[3].color"`),
@@ -92,7 +92,7 @@ pub trait Shader {
     fn begin_group(&mut self, _group: crate::groups::Group) {}
 
     /// Sets a draw's own matrices, `mvp`, `modelView` and `normalMatrix`, as
-    /// [`crate::Material::prepare_draw`] computed them: three `write_*` by
+    /// `Material::prepare_draw` computed them: three `write_*` by
     /// default. They differ from draw to draw, so a device may write them
     /// its shortest way (GL: straight to their locations, never compared
     /// with the last ones).

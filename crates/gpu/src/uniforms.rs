@@ -22,7 +22,7 @@ use std::sync::LazyLock;
 /// 40 % slower than 2, 16 or 66 entries, so 8 — the first candidate — was not taken.
 /// The loop in the shaders is bounded by `numLights`, so unused entries cost
 /// nothing per fragment. More lights than this go through the light buffer
-/// ([`crate::clusters`]), with no program built per count.
+/// (`clusters`), with no program built per count.
 pub const MAX_LIGHTS: usize = 16;
 
 /// The GLSL/WGSL type of a uniform.
@@ -201,9 +201,9 @@ pub enum LightField {
     LinearAtt = 2,
     /// A spot light's axis, eye space (zero for the others).
     SpotDirection = 3,
-    /// The light's range, 0 for none ([`crate::lighting::range_window`]).
+    /// The light's range, 0 for none (`lighting::range_window`).
     Range = 4,
-    /// `cos` of a spot's outer half-angle ([`crate::lighting::NO_CONE`]
+    /// `cos` of a spot's outer half-angle ([`NO_CONE`](crate::lights::NO_CONE)
     /// without a cone).
     CosOuter = 5,
     /// `cos` of a spot's inner half-angle.
@@ -262,7 +262,7 @@ impl UniformId {
     /// (`mat3(inverse(view))`, the camera's rotation), for cube-map lookups.
     pub const EYE_TO_WORLD: Self = Self(12);
     /// `mat4 shadowMatrix`: eye space to the shadow map's `(u, v, depth)`
-    /// (`B · P_light · V_light · inverse(view)`, [`crate::shadow`];
+    /// (`B · P_light · V_light · inverse(view)`, `shadow`;
     /// Practice 8).
     pub const SHADOW_MATRIX: Self = Self(13);
     /// `int shadowLight`: the index in `lights` of the light the shadow map
@@ -287,12 +287,12 @@ impl UniformId {
     /// distance from the light.
     pub const POINT_SHADOW_BIAS: Self = Self(21);
     /// `mat4 clusterProjection`: the camera's projection, which places a
-    /// fragment in its tile of the light grid ([`crate::clusters`]).
+    /// fragment in its tile of the light grid (`clusters`).
     pub const CLUSTER_PROJECTION: Self = Self(22);
     /// `vec4 clusterGrid`: the grid's tiles across, tiles up and depth
     /// slices (as floats), and 0.
     pub const CLUSTER_GRID: Self = Self(23);
-    /// `vec4 clusterDepth`: `ln(d₀)` and `slices / ln(d₁ / d₀)` (d₀, d₁: the depths the slices span, [`crate::clusters`]), which
+    /// `vec4 clusterDepth`: `ln(d₀)` and `slices / ln(d₁ / d₀)` (d₀, d₁: the depths the slices span, `clusters`), which
     /// give a fragment's slice from its depth; then 0, 0.
     pub const CLUSTER_DEPTH: Self = Self(24);
     /// `int clusterLights`: how many lights the pass's light buffer holds
@@ -619,7 +619,7 @@ mod tests {
 /// A program's uniform block as bytes on the CPU, laid out by its
 /// interface's [`BlockLayout`]: what a uniform-buffer backend uploads, and
 /// what a CPU program reads. It implements [`crate::Shader`], so
-/// [`crate::Material::prepare`] fills it directly; uniforms the program does
+/// `Material::prepare` fills it directly; uniforms the program does
 /// not declare are dropped, as GL drops them.
 #[derive(Clone, PartialEq, Eq)]
 pub struct UniformBlock {
