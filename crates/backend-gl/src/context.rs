@@ -186,7 +186,7 @@ impl HeadlessGl {
             .map_err(|e| GlError::Context(format!("cannot make the context current again: {e}")))
     }
 
-    /// The context's reset watch, for [`crate::GlRenderer::watch_resets`]
+    /// The context's reset watch, for [`crate::renderer::GlRenderer::watch_resets`]
     /// ([`ResetWatch::NONE`] where the driver gave no robust context).
     pub fn reset_watch(&self) -> ResetWatch {
         self.reset

@@ -54,7 +54,7 @@ pub enum GlError {
         "the OpenGL context was lost ({0}); its objects are gone, so farol stops drawing with it \
          (restart, or make a new context and renderer)"
     )]
-    ContextLost(crate::reset::ResetCause),
+    ContextLost(ResetCause),
     /// A buffer texture needs more texels than the driver reads.
     #[error(
         "the {what} needs {texels} texels, past this driver's GL_MAX_TEXTURE_BUFFER_SIZE of \
@@ -72,4 +72,25 @@ pub enum GlError {
     /// A GL object could not be created, or a framebuffer is incomplete.
     #[error("OpenGL: {0}")]
     Gl(String),
+}
+
+/// Who caused a context reset, as `glGetGraphicsResetStatus` reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResetCause {
+    /// `GL_GUILTY_CONTEXT_RESET`: this context's own work.
+    Guilty,
+    /// `GL_INNOCENT_CONTEXT_RESET`: another context's work.
+    Innocent,
+    /// `GL_UNKNOWN_CONTEXT_RESET`, or a status this code does not know.
+    Unknown,
+}
+
+impl std::fmt::Display for ResetCause {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Guilty => "a reset caused by this context's own work",
+            Self::Innocent => "a reset caused by another program's work",
+            Self::Unknown => "a reset of unknown cause",
+        })
+    }
 }

@@ -4,7 +4,7 @@
 use farol_gpu::Frame;
 use glow::HasContext;
 
-use crate::{GlError, GlRenderer, HeadlessGl, OffscreenTarget};
+use crate::{context::HeadlessGl, error::GlError, renderer::GlRenderer, target::OffscreenTarget};
 
 /// A headless GL context with a [`GlRenderer`] (watching for context resets)
 /// and a `width × height` RGBA8 [`OffscreenTarget`].

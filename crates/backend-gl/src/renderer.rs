@@ -340,7 +340,9 @@ impl GlRenderer {
     /// line) comes back. Returns how many programs were rebuilt.
     pub fn reload_builtins(
         &mut self,
-        load: &mut dyn FnMut(&crate::ShaderSource) -> Result<crate::ShaderSource, GlError>,
+        load: &mut dyn FnMut(
+            &crate::program::ShaderSource,
+        ) -> Result<crate::program::ShaderSource, GlError>,
     ) -> Result<usize, GlError> {
         let mut rebuilt = Vec::with_capacity(Builtin::ALL.len());
         for &b in Builtin::ALL.iter() {
@@ -775,7 +777,7 @@ mod tests {
 
     #[test]
     fn a_grid_the_driver_cannot_read_is_refused_not_drawn_without_its_lights() {
-        let mut r = crate::OffscreenRenderer::new(16, 16).unwrap();
+        let mut r = crate::offscreen::OffscreenRenderer::new(16, 16).unwrap();
         let mut world = World::new();
         world.set_clustering(Clustering::Always);
         world.add(

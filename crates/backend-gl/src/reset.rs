@@ -16,26 +16,7 @@ use crate::error::GlError;
 /// `glGetGraphicsResetStatus`'s signature.
 pub type ResetStatusFn = unsafe extern "system" fn() -> u32;
 
-/// Who caused a context reset, as `glGetGraphicsResetStatus` reports it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ResetCause {
-    /// `GL_GUILTY_CONTEXT_RESET`: this context's own work.
-    Guilty,
-    /// `GL_INNOCENT_CONTEXT_RESET`: another context's work.
-    Innocent,
-    /// `GL_UNKNOWN_CONTEXT_RESET`, or a status this code does not know.
-    Unknown,
-}
-
-impl std::fmt::Display for ResetCause {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            Self::Guilty => "a reset caused by this context's own work",
-            Self::Innocent => "a reset caused by another program's work",
-            Self::Unknown => "a reset of unknown cause",
-        })
-    }
-}
+pub use crate::error::ResetCause;
 
 /// Watches one context for resets. Cheap to copy; a watch without an entry
 /// point (a context that is not robust) never reports one.

@@ -104,7 +104,7 @@ impl GlWindowContext {
         })
     }
 
-    /// The context's reset watch, for [`crate::GlRenderer::watch_resets`]
+    /// The context's reset watch, for [`crate::renderer::GlRenderer::watch_resets`]
     /// ([`ResetWatch::NONE`] where the driver gave no robust context).
     pub fn reset_watch(&self) -> ResetWatch {
         self.reset

@@ -3,7 +3,10 @@
 
 use farol_gpu::Frame;
 
-use crate::{BackendChoice, Gpu, OffscreenTarget, WgpuError, WgpuRenderer};
+use crate::{
+    device::BackendChoice, device::Gpu, error::WgpuError, renderer::WgpuRenderer,
+    target::OffscreenTarget,
+};
 
 /// A headless [`Gpu`] with a [`WgpuRenderer`] and a `width × height` RGBA8
 /// [`OffscreenTarget`].

@@ -70,7 +70,7 @@ impl OffscreenTarget {
         (self.width, self.height)
     }
 
-    /// The colour and depth views, for [`crate::WgpuRenderer::submit`].
+    /// The colour and depth views, for [`crate::renderer::WgpuRenderer::submit`].
     pub fn views(&self) -> (&wgpu::TextureView, &wgpu::TextureView) {
         (&self.color_view, &self.depth_view)
     }

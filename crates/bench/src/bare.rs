@@ -472,7 +472,7 @@ fn uniform_group(
             resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer,
                 offset: 0,
-                size: wgpu::BufferSize::new(farol_core::uniforms::block_layout().size as u64),
+                size: wgpu::BufferSize::new(farol_core::program::block_layout().size as u64),
             }),
         }],
     })
@@ -494,7 +494,7 @@ impl BareWgpu {
                 .into(),
             ),
         });
-        let block = farol_core::uniforms::block_layout().size;
+        let block = farol_core::program::block_layout().size;
         let uniform_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: None,
             entries: &[wgpu::BindGroupLayoutEntry {

@@ -31,7 +31,7 @@ pub struct Camera {
     /// Colour the viewport is cleared to before drawing.
     pub clear_color: Vec3,
     /// Where it draws: `None` the screen (the window, the offscreen image);
-    /// a [`crate::RenderTarget`] makes its pass run before every screen pass,
+    /// a [`crate::device::RenderTarget`] makes its pass run before every screen pass,
     /// so that screen passes may sample what it drew.
     pub target: Option<crate::device::RenderTarget>,
 }

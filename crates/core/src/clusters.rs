@@ -1,9 +1,9 @@
 //! Many lights in one pass: the light buffer and the clustered (froxel) grid.
 //!
-//! The course's path stays as it is: up to [`crate::MAX_LIGHTS`] lights,
-//! written with [`crate::Light::prepare`] into the `lights[i]` uniforms. A
+//! The course's path stays as it is: up to [`crate::uniforms::MAX_LIGHTS`] lights,
+//! written with [`crate::light::Light::prepare`] into the `lights[i]` uniforms. A
 //! frame with more (or a world set to [`Clustering::Always`]) draws its lit
-//! materials with [`crate::Builtin::LightingClustered`] instead, which reads
+//! materials with [`crate::program::Builtin::LightingClustered`] instead, which reads
 //! its lights from two buffers the frame fills once per camera pass:
 //!
 //! - the **light buffer**: every active light's [`LightUniform`] (64 bytes:
@@ -25,7 +25,7 @@
 //! ```
 //!
 //! and loops over its list only. A light with a range `r`
-//! ([`crate::Light::range`]) is listed in the clusters its sphere can touch;
+//! ([`crate::light::Light::range`]) is listed in the clusters its sphere can touch;
 //! a light without (directional, or the course's unbounded point light) in
 //! every cluster. Only the clusters something lit is drawn in get lists
 //! ([`LightGrid::build_within`], given the eye-space boxes of the pass's lit
@@ -44,8 +44,8 @@
 
 use glam::{Mat4, Vec3, Vec4};
 
+use crate::light::ActiveLight;
 use crate::lighting::LightUniform;
-use crate::state::ActiveLight;
 
 /// The most lights a frame takes in the light buffer; more are dropped with
 /// one warning.
@@ -58,12 +58,12 @@ const SLICE_STEP: f32 = 1.02;
 /// When the frame uses the light buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Clustering {
-    /// When more than [`crate::MAX_LIGHTS`] lights are enabled (the default).
+    /// When more than [`crate::uniforms::MAX_LIGHTS`] lights are enabled (the default).
     #[default]
     Auto,
     /// Always (the same picture as the course's path, through the buffer).
     Always,
-    /// Never: the course's path, the lights past [`crate::MAX_LIGHTS`]
+    /// Never: the course's path, the lights past [`crate::uniforms::MAX_LIGHTS`]
     /// dropped with one warning.
     Never,
 }
@@ -528,8 +528,8 @@ impl LightGrid {
     /// The buffers as a draw carries them, for the pass `key` names; `None`
     /// when the pass does not use them ([`LightGrid::active`]).
     #[inline]
-    pub fn buffers(&self, key: u64) -> Option<crate::LightBuffers<'_>> {
-        self.active.then(|| crate::LightBuffers {
+    pub fn buffers(&self, key: u64) -> Option<crate::lights::LightBuffers<'_>> {
+        self.active.then(|| crate::lights::LightBuffers {
             key,
             lights: &self.lights,
             light_bytes: self.light_bytes(),
@@ -731,7 +731,7 @@ pub fn near_far(projection: &Mat4) -> Option<(f32, f32)> {
 mod tests {
     use super::*;
     use crate::lighting::{Fragment, shade, shade_some};
-    use crate::{Light, Rng};
+    use crate::{light::Light, random::Rng};
 
     fn camera() -> (Mat4, Mat4) {
         let view =

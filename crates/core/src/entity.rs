@@ -12,7 +12,7 @@ use crate::mesh::Mesh;
 use crate::particles::{Billboard, Emitter};
 use crate::transform::Transform;
 
-/// Identifies an entity in its [`crate::World`]. Ids are never reused.
+/// Identifies an entity in its [`crate::world::World`]. Ids are never reused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct EntityId(pub(crate) u64);
 
@@ -23,7 +23,7 @@ pub struct Model {
     pub mesh: Arc<Mesh>,
     /// Whether it draws into the shadow map (Practice 8; on by default).
     pub cast_shadows: bool,
-    /// Whether [`crate::World::update`] plays its skeleton's animation (the
+    /// Whether [`crate::world::World::update`] plays its skeleton's animation (the
     /// course's `animate`; off by default).
     pub animate: bool,
     /// Frames a second while it plays (the course's 16).
@@ -76,7 +76,7 @@ impl Model {
     }
 
     /// Computes its bones' final matrices at [`Model::frame`] ([`Model::pose`];
-    /// empty without a skeleton). [`crate::World::draw`] does it once a frame,
+    /// empty without a skeleton). [`crate::world::World::draw`] does it once a frame,
     /// for every pass to read. No allocation once the pose has room.
     #[inline]
     pub fn refresh_pose(&mut self) {
@@ -125,7 +125,7 @@ pub enum EntityKind {
     Emitter(Box<Emitter>),
     /// A sky (Practice 7): a mesh, usually a cube of side ±1 wound inward,
     /// drawn first in every camera pass, centred on the camera (its own
-    /// rotation and scale kept), with [`crate::Builtin::Skybox`] (unless its
+    /// rotation and scale kept), with [`crate::program::Builtin::Skybox`] (unless its
     /// material has a shader of its own): unlit, without depth writes, at
     /// the far plane, so it never hides or clips the scene.
     Skybox(Model),
@@ -342,7 +342,7 @@ pub fn orbit(center: Vec3, axis: Vec3, degrees_per_second: f32) -> impl FnMut(&m
         t.position = center + turn * (t.position - center);
         // A directional light has no position that shows: its direction turns.
         if let Some(light) = entity.as_light_mut()
-            && light.kind == crate::LightKind::Directional
+            && light.kind == crate::light::LightKind::Directional
         {
             light.direction = turn * light.direction;
         }

@@ -5,7 +5,6 @@ use glam::{Mat4, Vec3, Vec4};
 
 use crate::lighting::LightUniform;
 use crate::shader::Shader;
-use crate::state::State;
 use crate::uniforms::{LightField, UniformId};
 
 /// What kind of light this is.
@@ -44,7 +43,7 @@ pub enum LightError {
     Direction(Vec3),
 }
 
-/// A light source. As an entity ([`crate::EntityKind::Light`]) its position is the
+/// A light source. As an entity ([`crate::entity::EntityKind::Light`]) its position is the
 /// entity's; a directional light uses [`Light::direction`] instead.
 ///
 /// Attenuation is `1 / (constant + linear · d + quadratic · d²)` with constant fixed
@@ -122,7 +121,7 @@ impl Light {
     /// Whether the light's parameters make sense: a positive finite range;
     /// for a spot, angles within 0–90° with the outer one not smaller than
     /// the inner one; for a spot or a directional light, a direction with
-    /// a length. (The fields are public: [`crate::World::draw`] leaves a
+    /// a length. (The fields are public: [`crate::world::World::draw`] leaves a
     /// light that fails out of the frame, with one warning; a scene file's
     /// is refused with its key.)
     pub fn check(&self) -> Result<(), LightError> {
@@ -213,16 +212,16 @@ impl Light {
         }
     }
 
-    /// Writes `lights[index]` (eye-space vector, colour, linear attenuation) for the
-    /// state's view. `position` is the light entity's world position.
+    /// Writes `lights[index]` (eye-space vector, colour, linear attenuation) for
+    /// the camera's `view`. `position` is the light entity's world position.
     pub fn prepare<S: Shader + ?Sized>(
         &self,
         index: usize,
         position: Vec3,
-        state: &State,
+        view: &Mat4,
         shader: &mut S,
     ) {
-        let u = self.eye_space(position, &state.view);
+        let u = self.eye_space(position, view);
         shader.write_vec4(UniformId::light(index, LightField::Vector), u.vector);
         shader.write_vec3(UniformId::light(index, LightField::Color), u.color);
         shader.write_float(
@@ -239,6 +238,15 @@ impl Light {
     }
 }
 
+/// A light that takes part in this frame, with its entity's world position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveLight {
+    /// The light's parameters.
+    pub light: Light,
+    /// Its entity's world position (used by point lights).
+    pub position: Vec3,
+}
+
 /// The cosine of a cone half-angle in degrees, computed in f64 and never
 /// below 0 (f32's `cos 90°` is −4·10⁻⁸).
 fn cone_cos(degrees: f32) -> f32 {
@@ -250,6 +258,7 @@ mod tests {
     use glam::Quat;
 
     use super::*;
+    use crate::state::State;
     use crate::transform::Transform;
 
     fn close(a: Vec4, b: Vec4) {
@@ -399,7 +408,7 @@ mod tests {
             ..State::default()
         };
         let l = Light::point(Vec3::new(1.0, 0.0, 0.0), 0.2);
-        l.prepare(2, Vec3::new(3.0, 2.0, -5.0), &state, &mut block);
+        l.prepare(2, Vec3::new(3.0, 2.0, -5.0), &state.view, &mut block);
         close(
             block.vec4(UniformId::light(2, LightField::Vector)),
             Vec4::new(5.0, 0.0, 0.0, 1.0),

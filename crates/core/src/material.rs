@@ -42,7 +42,7 @@ pub enum BlendMode {
     Mul,
 }
 
-impl From<BlendMode> for crate::Blend {
+impl From<BlendMode> for crate::device::Blend {
     fn from(mode: BlendMode) -> Self {
         match mode {
             BlendMode::Alpha => Self::Alpha,
@@ -361,7 +361,7 @@ impl Material {
     /// device when it makes the program.)
     pub fn prepare_material<S: Shader + ?Sized>(&self, state: &State, shader: &mut S) {
         let lights = if self.lighting {
-            state.lights.len().min(crate::MAX_LIGHTS)
+            state.lights.len().min(crate::uniforms::MAX_LIGHTS)
         } else {
             0
         };
@@ -427,11 +427,11 @@ mod tests {
         );
         // A spot light, or a ranged one, among them: the shaped variant.
         let spot = crate::state::ActiveLight {
-            light: crate::Light::spot(Vec3::Y, Vec3::ONE, 0.0, 10.0, 20.0).unwrap(),
+            light: crate::light::Light::spot(Vec3::Y, Vec3::ONE, 0.0, 10.0, 20.0).unwrap(),
             position: Vec3::ZERO,
         };
         let point = crate::state::ActiveLight {
-            light: crate::Light::point(Vec3::ONE, 0.1),
+            light: crate::light::Light::point(Vec3::ONE, 0.1),
             position: Vec3::ONE,
         };
         let mut shaped = State {
@@ -456,7 +456,7 @@ mod tests {
         );
         let shadowed = State {
             shadow: Some(crate::shadow::ShadowFrame {
-                map: crate::RenderTarget::with_attachments(8, 8, false, true),
+                map: crate::device::RenderTarget::with_attachments(8, 8, false, true),
                 world_to_map: Mat4::IDENTITY,
                 light: 0,
                 settings: crate::shadow::ShadowSettings::default(),
@@ -485,13 +485,13 @@ mod tests {
         m.set_shader(Some(ShaderHandle(3)));
         assert_eq!(m.program(&state), ProgramRef::Custom(ShaderHandle(3)));
         m.set_culling(false);
-        m.set_blend(crate::BlendMode::Add);
+        m.set_blend(crate::material::BlendMode::Add);
         let p = m.draw_parameters(Viewport::full(4, 4), m.program(&state));
         assert_eq!(
             (p.cull, p.blend, p.color_write),
-            (Cull::None, crate::Blend::Add, true)
+            (Cull::None, crate::device::Blend::Add, true)
         );
-        assert_eq!(p.depth_test, crate::DepthTest::Less);
+        assert_eq!(p.depth_test, crate::device::DepthTest::Less);
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! makes them at a random rate with random values drawn from its ranges,
 //! updates them and drops the dead ones. Everything random comes from the
 //! emitter's own seeded [`Rng`], and the world advances emitters in fixed
-//! steps ([`crate::World::update`]), so a scene at a given time has the same
+//! steps ([`crate::world::World::update`]), so a scene at a given time has the same
 //! particles on every device and on every run.
 //!
 //! Drawing: a billboard is one draw of a shared quad. An emitter is **one

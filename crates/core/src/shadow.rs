@@ -1,14 +1,14 @@
 //! Practice 8's shadow map: where the depth camera stands, what it sees, and
 //! the matrix that takes a surface point to the map.
 //!
-//! The course's rule, which [`crate::World::draw`] follows when shadows are on
-//! ([`crate::World::set_shadows`]):
+//! The course's rule, which [`crate::world::World::draw`] follows when shadows are on
+//! ([`crate::world::World::set_shadows`]):
 //!
 //! 1. the first enabled directional light gives the direction `d`; the depth
 //!    camera stands at `normalize(d) · far · 0.5`, looks at the origin, and
 //!    projects with the ortho box ([`DepthOrtho`], `set_depth_ortho`);
 //! 2. every shadow-casting model draws into a depth-only
-//!    [`SHADOW_MAP_SIZE`]² target with [`crate::Builtin::DepthOnly`];
+//!    [`SHADOW_MAP_SIZE`]² target with [`crate::program::Builtin::DepthOnly`];
 //! 3. `depthBias = B · P_light · V_light` ([`bias_matrix`] is `B`, the 0.5
 //!    scale and offset from clip space to `[0, 1]`);
 //! 4. the camera passes look each fragment up in the map
@@ -322,20 +322,20 @@ pub fn cube_face_projection(near: f32, far: f32) -> Mat4 {
 pub struct PointShadowFrame {
     /// The depth-only target, `6 · size × size`: the faces side by side.
     pub map: RenderTarget,
-    /// The shadowed point light's index in [`crate::State::lights`].
+    /// The shadowed point light's index in [`crate::state::State::lights`].
     pub light: usize,
     /// The settings it was drawn and is read with.
     pub settings: ShadowSettings,
 }
 
-/// One frame's shadow map, as the camera passes read it (in [`crate::State`]).
+/// One frame's shadow map, as the camera passes read it (in [`crate::state::State`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShadowFrame {
     /// The depth-only target the shadow pass drew.
     pub map: RenderTarget,
     /// `depthBias = B · P_light · V_light`: world space to the map's `(u, v, depth)`.
     pub world_to_map: Mat4,
-    /// The shadowed light's index in [`crate::State::lights`].
+    /// The shadowed light's index in [`crate::state::State::lights`].
     pub light: usize,
     /// The settings it was drawn and is read with.
     pub settings: ShadowSettings,

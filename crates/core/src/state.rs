@@ -2,22 +2,14 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::light::Light;
 use crate::shader::ShaderHandle;
 
-/// A light that takes part in this frame, with its entity's world position.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ActiveLight {
-    /// The light's parameters.
-    pub light: Light,
-    /// Its entity's world position (used by point lights).
-    pub position: Vec3,
-}
+pub use crate::light::ActiveLight;
 
 /// What a draw needs to know beyond the material: the matrices, the active
-/// lights and the ambient colour. [`crate::World::draw`] fills it (lights and ambient
+/// lights and the ambient colour. [`crate::world::World::draw`] fills it (lights and ambient
 /// once per frame, projection and view per camera, model per model) and hands it
-/// to the [`crate::Device`]; the `Vec`s keep their capacity, so steady-state frames do
+/// to the [`crate::device::Device`]; the `Vec`s keep their capacity, so steady-state frames do
 /// not allocate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct State {
@@ -28,7 +20,7 @@ pub struct State {
     /// Model matrix of the model being drawn.
     pub model: Mat4,
     /// This frame's lights, in the world's order: at most
-    /// [`crate::MAX_LIGHTS`] on the course's path, at most
+    /// [`crate::uniforms::MAX_LIGHTS`] on the course's path, at most
     /// [`crate::clusters::MAX_CLUSTER_LIGHTS`] with the light buffer
     /// ([`State::grid`]).
     pub lights: Vec<ActiveLight>,
@@ -41,18 +33,18 @@ pub struct State {
     /// empty for a model without a skeleton.
     pub bone_matrices: Vec<Mat4>,
     /// Names the frame uniforms (view, lights, ambient) this state holds:
-    /// [`crate::World::draw`] gives each camera's pass a serial no other pass
+    /// [`crate::world::World::draw`] gives each camera's pass a serial no other pass
     /// has had, so that a backend may write them to a program once per pass
     /// instead of once per draw, and a material's once per pass (nothing in
     /// the world changes during a pass). 0 (a state made by hand): unknown,
     /// write everything every time.
     pub serial: u64,
     /// The shadow map this frame's camera passes read (Practice 8): set by
-    /// [`crate::World::draw`] after its shadow pass when shadows are on and
+    /// [`crate::world::World::draw`] after its shadow pass when shadows are on and
     /// a directional light casts them; `None` otherwise.
     pub shadow: Option<crate::shadow::ShadowFrame>,
     /// The point light's cube shadow map this frame's camera passes read
-    /// ([`crate::ShadowSettings::point_shadows`]); `None` otherwise.
+    /// ([`crate::shadow::ShadowSettings::point_shadows`]); `None` otherwise.
     pub point_shadow: Option<crate::shadow::PointShadowFrame>,
     /// The camera pass's light buffer and cluster grid, when it draws with
     /// them ([`crate::clusters`]; [`crate::clusters::LightGrid::active`]).
@@ -67,12 +59,12 @@ impl State {
     }
 
     /// Whether a light the course's path writes (the first
-    /// [`crate::MAX_LIGHTS`]) has a range or a cone ([`crate::Light::shaped`]):
+    /// [`crate::uniforms::MAX_LIGHTS`]) has a range or a cone ([`crate::light::Light::shaped`]):
     /// without one, lit materials draw with the course's loop.
     pub fn shaped_lights(&self) -> bool {
         self.lights
             .iter()
-            .take(crate::MAX_LIGHTS)
+            .take(crate::uniforms::MAX_LIGHTS)
             .any(|a| a.light.shaped())
     }
 
@@ -82,57 +74,94 @@ impl State {
     /// `shadowBias`, `shadowSlopeBias`, `shadowPcf`; [`State::shadow`]), the
     /// point light's cube (`pointShadowLight` — −1 without —,
     /// `pointShadowNear`, `pointShadowFar`, `pointShadowBias`;
-    /// [`State::point_shadow`]), each of the first [`crate::MAX_LIGHTS`]
-    /// active lights in eye space through [`crate::Light::prepare`], and the
+    /// [`State::point_shadow`]), each of the first [`crate::uniforms::MAX_LIGHTS`]
+    /// active lights in eye space through [`crate::light::Light::prepare`], and the
     /// light buffer's uniforms (`clusterLights` 0 without it; [`State::grid`]).
     /// (`numLights` is the material's to write: an unlit material draws
     /// with none.)
-    pub fn prepare_frame<S: crate::Shader + ?Sized>(&self, shader: &mut S) {
-        shader.write_vec3(crate::UniformId::AMBIENT, self.ambient);
-        shader.write_mat3(crate::UniformId::EYE_TO_WORLD, &self.eye_to_world());
+    pub fn prepare_frame<S: crate::shader::Shader + ?Sized>(&self, shader: &mut S) {
+        shader.write_vec3(crate::uniforms::UniformId::AMBIENT, self.ambient);
+        shader.write_mat3(
+            crate::uniforms::UniformId::EYE_TO_WORLD,
+            &self.eye_to_world(),
+        );
         match &self.shadow {
             Some(s) => {
                 shader.write_mat4(
-                    crate::UniformId::SHADOW_MATRIX,
+                    crate::uniforms::UniformId::SHADOW_MATRIX,
                     &(s.world_to_map * self.view.inverse()),
                 );
-                shader.write_int(crate::UniformId::SHADOW_LIGHT, s.light as i32);
-                shader.write_float(crate::UniformId::SHADOW_BIAS, s.settings.bias);
-                shader.write_float(crate::UniformId::SHADOW_SLOPE_BIAS, s.settings.slope_bias);
-                shader.write_int(crate::UniformId::SHADOW_PCF, s.settings.pcf as i32);
+                shader.write_int(crate::uniforms::UniformId::SHADOW_LIGHT, s.light as i32);
+                shader.write_float(crate::uniforms::UniformId::SHADOW_BIAS, s.settings.bias);
+                shader.write_float(
+                    crate::uniforms::UniformId::SHADOW_SLOPE_BIAS,
+                    s.settings.slope_bias,
+                );
+                shader.write_int(
+                    crate::uniforms::UniformId::SHADOW_PCF,
+                    s.settings.pcf as i32,
+                );
             }
-            None => shader.write_int(crate::UniformId::SHADOW_LIGHT, -1),
+            None => shader.write_int(crate::uniforms::UniformId::SHADOW_LIGHT, -1),
         }
         match &self.point_shadow {
             Some(p) => {
-                shader.write_int(crate::UniformId::POINT_SHADOW_LIGHT, p.light as i32);
-                shader.write_float(crate::UniformId::POINT_SHADOW_NEAR, p.settings.point_near);
-                shader.write_float(crate::UniformId::POINT_SHADOW_FAR, p.settings.point_far);
-                shader.write_float(crate::UniformId::POINT_SHADOW_BIAS, p.settings.point_bias);
+                shader.write_int(
+                    crate::uniforms::UniformId::POINT_SHADOW_LIGHT,
+                    p.light as i32,
+                );
+                shader.write_float(
+                    crate::uniforms::UniformId::POINT_SHADOW_NEAR,
+                    p.settings.point_near,
+                );
+                shader.write_float(
+                    crate::uniforms::UniformId::POINT_SHADOW_FAR,
+                    p.settings.point_far,
+                );
+                shader.write_float(
+                    crate::uniforms::UniformId::POINT_SHADOW_BIAS,
+                    p.settings.point_bias,
+                );
                 // PCF's radius is the directional map's, written above when
                 // it is on; without it, here.
                 if self.shadow.is_none() {
-                    shader.write_int(crate::UniformId::SHADOW_PCF, p.settings.pcf as i32);
+                    shader.write_int(
+                        crate::uniforms::UniformId::SHADOW_PCF,
+                        p.settings.pcf as i32,
+                    );
                 }
             }
-            None => shader.write_int(crate::UniformId::POINT_SHADOW_LIGHT, -1),
+            None => shader.write_int(crate::uniforms::UniformId::POINT_SHADOW_LIGHT, -1),
         }
-        for (index, active) in self.lights.iter().take(crate::MAX_LIGHTS).enumerate() {
-            active.light.prepare(index, active.position, self, shader);
+        for (index, active) in self
+            .lights
+            .iter()
+            .take(crate::uniforms::MAX_LIGHTS)
+            .enumerate()
+        {
+            active
+                .light
+                .prepare(index, active.position, &self.view, shader);
         }
         if self.grid.active() {
             shader.write_mat4(
-                crate::UniformId::CLUSTER_PROJECTION,
+                crate::uniforms::UniformId::CLUSTER_PROJECTION,
                 &self.grid.projection(),
             );
-            shader.write_vec4(crate::UniformId::CLUSTER_GRID, self.grid.grid_uniform());
-            shader.write_vec4(crate::UniformId::CLUSTER_DEPTH, self.grid.depth_uniform());
+            shader.write_vec4(
+                crate::uniforms::UniformId::CLUSTER_GRID,
+                self.grid.grid_uniform(),
+            );
+            shader.write_vec4(
+                crate::uniforms::UniformId::CLUSTER_DEPTH,
+                self.grid.depth_uniform(),
+            );
             shader.write_int(
-                crate::UniformId::CLUSTER_LIGHTS,
+                crate::uniforms::UniformId::CLUSTER_LIGHTS,
                 self.grid.lights().len() as i32,
             );
         } else {
-            shader.write_int(crate::UniformId::CLUSTER_LIGHTS, 0);
+            shader.write_int(crate::uniforms::UniformId::CLUSTER_LIGHTS, 0);
         }
         // The buffers' first record and word for this pass
         // (`clusterLightBase`, `clusterCellBase`) are the device's to say:
@@ -159,7 +188,7 @@ impl Default for State {
             projection: Mat4::IDENTITY,
             view: Mat4::IDENTITY,
             model: Mat4::IDENTITY,
-            lights: Vec::with_capacity(crate::MAX_LIGHTS),
+            lights: Vec::with_capacity(crate::uniforms::MAX_LIGHTS),
             ambient: Vec3::ZERO,
             default_shader: None,
             bone_matrices: Vec::new(),

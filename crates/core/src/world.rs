@@ -2,11 +2,11 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::LightBuffers;
 use crate::camera::Viewport;
 use crate::device::{Device, Draw, DrawParameters, Pass, RenderTarget, Target};
 use crate::entity::{Entity, EntityId, EntityKind};
 use crate::groups::{DrawUniforms, UniformGroup};
+use crate::lights::LightBuffers;
 use crate::material::Material;
 use crate::mesh::Buffer;
 use crate::shader::ShaderHandle;
@@ -29,16 +29,16 @@ pub struct World {
     /// The eye-space boxes of a camera pass's lit parts ([`lit_boxes`]).
     lit_boxes: Vec<[Vec3; 2]>,
     /// Whether this frame's poses are computed (by its first pass, as it
-    /// walks the entities: [`crate::Model::refresh_pose`]).
+    /// walks the entities: [`crate::entity::Model::refresh_pose`]).
     poses_fresh: bool,
     ambient: Vec3,
     state: State,
     warned_too_many_lights: bool,
     /// When the frame uses the light buffer, and its grid's size
     /// ([`crate::clusters`]); whether a light that fails
-    /// [`crate::Light::check`] has been warned about.
-    clustering: crate::Clustering,
-    cluster_settings: crate::ClusterSettings,
+    /// [`crate::light::Light::check`] has been warned about.
+    clustering: crate::clusters::Clustering,
+    cluster_settings: crate::clusters::ClusterSettings,
     warned_bad_light: bool,
     /// This camera pass's transparent parts: (eye-space depth, entity
     /// index, part index); kept between frames so a steady frame allocates
@@ -69,7 +69,7 @@ pub struct World {
     /// Whether skyboxes are drawn (the lab's switch; on by default).
     show_skybox: bool,
     bone_lines: Option<std::sync::Arc<Buffer>>,
-    bone_vertices: Vec<crate::Vertex>,
+    bone_vertices: Vec<crate::mesh::Vertex>,
     bone_indices: Vec<u32>,
     bone_globals: Vec<Mat4>,
     bone_material: Material,
@@ -133,7 +133,7 @@ impl DrawGroups {
 }
 
 /// A world is the frame every device draws ([`World::draw`]).
-impl crate::Frame for World {
+impl crate::device::Frame for World {
     fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         World::draw(self, device)
     }
@@ -164,8 +164,8 @@ impl World {
             ambient: Vec3::ZERO,
             state: State::default(),
             warned_too_many_lights: false,
-            clustering: crate::Clustering::Auto,
-            cluster_settings: crate::ClusterSettings::default(),
+            clustering: crate::clusters::Clustering::Auto,
+            cluster_settings: crate::clusters::ClusterSettings::default(),
             warned_bad_light: false,
             transparent: Vec::new(),
             step_rate: DEFAULT_STEP_RATE,
@@ -295,7 +295,7 @@ impl World {
 
     /// Advances the world by a frame of `dt` seconds: every entity's update
     /// hook runs once with `dt`; every playing model's animation advances
-    /// (Practice 9, [`crate::Model::update_animation`]); then the simulation (every emitter, in the
+    /// (Practice 9, [`crate::entity::Model::update_animation`]); then the simulation (every emitter, in the
     /// world's order) runs the whole fixed steps of
     /// 1/[`World::step_rate`] s that the total time now holds. Steps are
     /// counted from the total, so `update(2.0)` makes the same 120 steps as
@@ -392,7 +392,7 @@ impl World {
     }
     /// The depth-only target the shadow pass draws into, once a frame with
     /// shadows has made it (a material may sample it as
-    /// [`crate::TextureSource::TargetDepth`]).
+    /// [`crate::material::TextureSource::TargetDepth`]).
     pub fn shadow_map(&self) -> Option<RenderTarget> {
         self.shadow_map
     }
@@ -403,7 +403,7 @@ impl World {
         self.point_map
     }
     /// Whether the frame ends by showing the shadow map over the first
-    /// screen camera's viewport, its depth as grey ([`crate::Builtin::DepthView`]):
+    /// screen camera's viewport, its depth as grey ([`crate::program::Builtin::DepthView`]):
     /// the demo's depth-map key, `farol render --depth-map`.
     pub fn set_show_depth_map(&mut self, show: bool) {
         self.show_depth_map = show;
@@ -434,67 +434,67 @@ impl World {
 
     /// The eye-space boxes (`[min, max]`, through `view`) of what the first
     /// camera pass draws with the lighting program, into `out`, as the
-    /// frame hands them to [`crate::LightGrid::build_within`]; `false` where
+    /// frame hands them to [`crate::clusters::LightGrid::build_within`]; `false` where
     /// they cannot bound it (a posed skin, a program of the user's).
     pub fn lit_boxes(&self, view: &Mat4, out: &mut Vec<[Vec3; 2]>) -> bool {
         lit_boxes(&self.entities, &self.state, view, 0, self.show_skybox, out)
     }
 
     /// When the frame reads its lights from the light buffer and the cluster
-    /// grid ([`crate::clusters`]): by default ([`crate::Clustering::Auto`])
+    /// grid ([`crate::clusters`]): by default ([`crate::clusters::Clustering::Auto`])
     /// when more than [`MAX_LIGHTS`] lights are enabled.
-    pub fn set_clustering(&mut self, clustering: crate::Clustering) {
+    pub fn set_clustering(&mut self, clustering: crate::clusters::Clustering) {
         self.clustering = clustering;
     }
     /// When the frame uses the light buffer.
-    pub fn clustering(&self) -> crate::Clustering {
+    pub fn clustering(&self) -> crate::clusters::Clustering {
         self.clustering
     }
     /// The cluster grid's size (each side clamped to 1–64;
-    /// [`crate::ClusterSettings::BRUTE_FORCE`]: one cluster, every light).
-    pub fn set_cluster_settings(&mut self, settings: crate::ClusterSettings) {
+    /// [`crate::clusters::ClusterSettings::BRUTE_FORCE`]: one cluster, every light).
+    pub fn set_cluster_settings(&mut self, settings: crate::clusters::ClusterSettings) {
         self.cluster_settings = settings.clamped();
     }
     /// The cluster grid's size.
-    pub fn cluster_settings(&self) -> crate::ClusterSettings {
+    pub fn cluster_settings(&self) -> crate::clusters::ClusterSettings {
         self.cluster_settings
     }
     /// Whether this frame's lights go through the light buffer: the
     /// clustering mode for the enabled lights' count.
     fn clustered(&self) -> bool {
         match self.clustering {
-            crate::Clustering::Auto => self.state.lights.len() > MAX_LIGHTS,
-            crate::Clustering::Always => !self.state.lights.is_empty(),
-            crate::Clustering::Never => false,
+            crate::clusters::Clustering::Auto => self.state.lights.len() > MAX_LIGHTS,
+            crate::clusters::Clustering::Always => !self.state.lights.is_empty(),
+            crate::clusters::Clustering::Never => false,
         }
     }
 
     /// Draws the world on `device`: the frame, written once for every device.
     ///
     /// 1. The state's lights (the enabled ones that pass
-    ///    [`crate::Light::check`], in insertion order: the first
+    ///    [`crate::light::Light::check`], in insertion order: the first
     ///    [`MAX_LIGHTS`] on the course's path, up to
     ///    [`crate::clusters::MAX_CLUSTER_LIGHTS`] with the light buffer,
     ///    whose grid each camera pass rebuilds) and ambient; each model's pose
-    ///    ([`crate::Model::refresh_pose`]).
+    ///    ([`crate::entity::Model::refresh_pose`]).
     /// 2. With shadows on and a directional light, the shadow pass
     ///    ([`crate::shadow`]): every shadow-casting model's parts, depth only,
     ///    from the light, into the shadow map; then [`State::shadow`] tells the
     ///    camera passes where it is.
     /// 3. One pass per camera: first the cameras that draw into a
-    ///    [`crate::RenderTarget`], then those that draw to the screen, each
+    ///    [`crate::device::RenderTarget`], then those that draw to the screen, each
     ///    group in insertion order, so a screen pass may sample a texture an
     ///    earlier pass drew. A camera whose target fails
-    ///    [`crate::RenderTarget::check`] is skipped, with one warning.
+    ///    [`crate::device::RenderTarget::check`] is skipped, with one warning.
     /// 4. Each pass clears its viewport (the camera's colour, depth 1), then
-    ///    draws the skyboxes ([`crate::EntityKind::Skybox`]), then
+    ///    draws the skyboxes ([`crate::entity::EntityKind::Skybox`]), then
     ///    the opaque parts in the world's order, then the transparent
-    ///    ones ([`crate::Material::is_transparent`]) sorted back to front by
+    ///    ones ([`crate::material::Material::is_transparent`]) sorted back to front by
     ///    the eye-space depth of their bounds' centre. (The course draws in
     ///    the world's order and does not sort.)
     /// 5. Each draw's program, states and textures are the material's
-    ///    ([`crate::Material::program`], [`crate::Material::draw_parameters`],
-    ///    [`crate::Material::textures`]); the lighting program's shadow
+    ///    ([`crate::material::Material::program`], [`crate::material::Material::draw_parameters`],
+    ///    [`crate::material::Material::textures`]); the lighting program's shadow
     ///    variants read the shadow map on unit 5.
     /// 6. With [`World::set_show_depth_map`], the shadow map over the first
     ///    screen camera's viewport.
@@ -603,7 +603,7 @@ impl World {
     /// directional light.
     fn shadow_pass<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         let light = self.state.lights.iter().enumerate().find_map(|(i, a)| {
-            (a.light.kind == crate::LightKind::Directional).then_some((i, a.light.direction))
+            (a.light.kind == crate::light::LightKind::Directional).then_some((i, a.light.direction))
         });
         let view = light.and_then(|(i, d)| {
             crate::shadow::light_view(d, self.depth_ortho.far()).map(|v| (i, v))
@@ -637,7 +637,7 @@ impl World {
 
     /// One pass of shadow casters into `pass`'s target and viewport, as the
     /// state's projection and view see them: every shadow-casting model's
-    /// parts with [`crate::Builtin::DepthOnly`], depth written, the
+    /// parts with [`crate::program::Builtin::DepthOnly`], depth written, the
     /// material's culling, no colour.
     fn caster_pass<D: Device>(&mut self, device: &mut D, pass: &Pass) -> Result<(), D::Error> {
         self.state.serial = State::next_serial();
@@ -653,14 +653,14 @@ impl World {
             for part in &model.mesh.parts {
                 // A posed model's skinned buffer casts its shadow posed.
                 let skinned = skins(&part.buffer, &self.state);
-                let program = crate::ProgramRef::Builtin(if skinned {
-                    crate::Builtin::DepthOnlySkinned
+                let program = crate::device::ProgramRef::Builtin(if skinned {
+                    crate::program::Builtin::DepthOnlySkinned
                 } else {
-                    crate::Builtin::DepthOnly
+                    crate::program::Builtin::DepthOnly
                 });
                 let mut parameters = part.material.draw_parameters(pass.viewport, program);
                 parameters.depth_write = true;
-                parameters.blend = crate::Blend::Opaque;
+                parameters.blend = crate::device::Blend::Opaque;
                 let (uniforms, lights) = self.groups.record(&self.state, &part.material);
                 device.draw(&Draw {
                     parameters,
@@ -684,7 +684,7 @@ impl World {
     /// squares of one depth target; then [`State::point_shadow`].
     fn point_shadow_passes<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
         let Some((light, position)) = self.state.lights.iter().enumerate().find_map(|(i, a)| {
-            (a.light.kind == crate::LightKind::Point).then_some((i, a.position))
+            (a.light.kind == crate::light::LightKind::Point).then_some((i, a.position))
         }) else {
             return Ok(());
         };
@@ -739,18 +739,19 @@ impl World {
         self.state.serial = State::next_serial();
         device.begin_pass(&pass)?;
         let quad = crate::particles::unit_quad();
-        let mut textures: [crate::TextureBinding<'_>; crate::MAX_TEXTURES] = Default::default();
-        textures[0] = crate::TextureBinding::TargetDepth(map);
+        let mut textures: [crate::device::TextureBinding<'_>; crate::device::MAX_TEXTURES] =
+            Default::default();
+        textures[0] = crate::device::TextureBinding::TargetDepth(map);
         let (uniforms, lights) = self.groups.record(&self.state, &self.overlay);
         device.draw(&Draw {
             parameters: DrawParameters {
-                depth_test: crate::DepthTest::Always,
+                depth_test: crate::device::DepthTest::Always,
                 depth_write: false,
-                cull: crate::Cull::None,
-                blend: crate::Blend::Opaque,
+                cull: crate::device::Cull::None,
+                blend: crate::device::Blend::Opaque,
                 ..DrawParameters::new(viewport)
             },
-            program: crate::ProgramRef::Builtin(crate::Builtin::DepthView),
+            program: crate::device::ProgramRef::Builtin(crate::program::Builtin::DepthView),
             uniforms,
             lights,
             textures,
@@ -897,8 +898,11 @@ impl World {
                 let side = across * 0.004 * mid.length();
                 let first = self.bone_vertices.len() as u32;
                 for corner in [a - side, a + side, b + side, b - side] {
-                    self.bone_vertices
-                        .push(crate::Vertex::new(corner, glam::Vec2::ZERO, Vec3::Z));
+                    self.bone_vertices.push(crate::mesh::Vertex::new(
+                        corner,
+                        glam::Vec2::ZERO,
+                        Vec3::Z,
+                    ));
                 }
                 self.bone_indices.extend_from_slice(&[
                     first,
@@ -937,8 +941,8 @@ impl World {
             &self.state,
             pass,
         );
-        draw.parameters.depth_test = crate::DepthTest::Always;
-        draw.parameters.blend = crate::Blend::Opaque;
+        draw.parameters.depth_test = crate::device::DepthTest::Always;
+        draw.parameters.blend = crate::device::Blend::Opaque;
         device.draw(&draw)
     }
 
@@ -962,7 +966,7 @@ impl World {
             }
             enabled += 1;
             let room = match self.clustering {
-                crate::Clustering::Never => MAX_LIGHTS,
+                crate::clusters::Clustering::Never => MAX_LIGHTS,
                 _ => crate::clusters::MAX_CLUSTER_LIGHTS,
             };
             if self.state.lights.len() < room {
@@ -976,7 +980,7 @@ impl World {
         if enabled > room && !self.warned_too_many_lights {
             self.warned_too_many_lights = true;
             let path = match self.clustering {
-                crate::Clustering::Never => "shaders take (clustering is off)",
+                crate::clusters::Clustering::Never => "shaders take (clustering is off)",
                 _ => "the light buffer takes",
             };
             log::warn!(
@@ -991,7 +995,7 @@ impl World {
 /// poses are `fresh` (the frame's first pass poses each model as it walks
 /// them).
 #[inline]
-fn posed(e: &mut crate::Entity, fresh: bool) -> &crate::Entity {
+fn posed(e: &mut crate::entity::Entity, fresh: bool) -> &crate::entity::Entity {
     if !fresh && let Some(model) = e.as_model_mut() {
         model.refresh_pose();
     }
@@ -1001,7 +1005,7 @@ fn posed(e: &mut crate::Entity, fresh: bool) -> &crate::Entity {
 /// Entity `e`'s bone matrices, as this frame posed it, into `out` (Practice
 /// 9; empty for what has no skeleton).
 #[inline]
-fn pose(e: &crate::Entity, out: &mut Vec<Mat4>) {
+fn pose(e: &crate::entity::Entity, out: &mut Vec<Mat4>) {
     out.clear();
     if let Some(model) = e.as_model() {
         out.extend_from_slice(model.pose());
@@ -1013,7 +1017,7 @@ fn pose(e: &crate::Entity, out: &mut Vec<Mat4>) {
 /// fragment lies in one. `false` where that cannot be known: a posed skin
 /// (its vertices leave the mesh's box), a program of the user's.
 fn lit_boxes(
-    entities: &[(EntityId, crate::Entity)],
+    entities: &[(EntityId, crate::entity::Entity)],
     state: &State,
     view: &Mat4,
     pass: usize,
@@ -1037,9 +1041,9 @@ fn lit_boxes(
         let linear = glam::Mat3::from_mat4(model_view);
         for (buffer, material) in drawn_parts(e, pass) {
             match material.program(state) {
-                crate::ProgramRef::Custom(_) => return false,
-                crate::ProgramRef::Builtin(b) if !b.is_lighting() => continue,
-                crate::ProgramRef::Builtin(_) => {}
+                crate::device::ProgramRef::Custom(_) => return false,
+                crate::device::ProgramRef::Builtin(b) if !b.is_lighting() => continue,
+                crate::device::ProgramRef::Builtin(_) => {}
             }
             if posed && buffer.skin().is_some() {
                 return false;
@@ -1071,8 +1075,8 @@ fn samples_own_target(material: &Material, pass: &Pass) -> bool {
         Target::Screen => false,
         Target::Texture(t) => {
             let slots = material.textures();
-            slots.contains(&crate::TextureBinding::Target(t))
-                || slots.contains(&crate::TextureBinding::TargetDepth(t))
+            slots.contains(&crate::device::TextureBinding::Target(t))
+                || slots.contains(&crate::device::TextureBinding::TargetDepth(t))
         }
     }
 }
@@ -1082,7 +1086,7 @@ fn samples_own_target(material: &Material, pass: &Pass) -> bool {
 /// the identity for an emitter (its stream is in world space). `None` for
 /// what does not draw.
 #[inline]
-fn model_matrix(e: &crate::Entity, view: &Mat4) -> Option<Mat4> {
+fn model_matrix(e: &crate::entity::Entity, view: &Mat4) -> Option<Mat4> {
     match e.kind() {
         EntityKind::Model(_) => Some(e.transform.matrix()),
         EntityKind::Billboard(b) => Some(b.model_matrix(view, &e.transform)),
@@ -1098,10 +1102,10 @@ fn model_matrix(e: &crate::Entity, view: &Mat4) -> Option<Mat4> {
 /// its material: a model's mesh parts; a billboard's quad, shared; an
 /// emitter's stream for this pass, while it has particles.
 fn drawn_parts(
-    e: &crate::Entity,
+    e: &crate::entity::Entity,
     pass: usize,
 ) -> impl Iterator<Item = (&std::sync::Arc<Buffer>, &Material)> {
-    let (parts, one): (&[crate::MeshPart], _) = match e.kind() {
+    let (parts, one): (&[crate::mesh::MeshPart], _) = match e.kind() {
         EntityKind::Model(model) => (&model.mesh.parts, None),
         EntityKind::Billboard(b) => (&[], Some((crate::particles::unit_quad(), &b.material))),
         EntityKind::Emitter(em) if !em.particles().is_empty() => {
@@ -1131,8 +1135,8 @@ fn draw_of<'a>(
 
 /// The frame's refusal of model `model`'s skinned mesh under `program`.
 #[cold]
-fn refused<E: From<crate::FrameError>>(model: &str, program: &'static str) -> E {
-    crate::FrameError::CannotSkin {
+fn refused<E: From<crate::device::FrameError>>(model: &str, program: &'static str) -> E {
+    crate::device::FrameError::CannotSkin {
         model: model.to_owned(),
         program,
     }
@@ -1153,9 +1157,9 @@ fn skins(geometry: &Buffer, state: &State) -> bool {
 struct Decision<'a> {
     material: *const Material,
     skinned: bool,
-    program: crate::ProgramRef,
-    textures: [crate::TextureBinding<'a>; crate::MAX_TEXTURES],
-    parameters: crate::DrawParameters,
+    program: crate::device::ProgramRef,
+    textures: [crate::device::TextureBinding<'a>; crate::device::MAX_TEXTURES],
+    parameters: crate::device::DrawParameters,
     /// Its draws' [`Draw::run`].
     run: u64,
 }
@@ -1188,23 +1192,25 @@ impl<'a> Decision<'a> {
     /// `Err` with the program's name where skinned geometry meets a
     /// program that cannot skin (it would be drawn unposed): a built-in one
     /// with no skinned variant, or a user's whose interface does not skin
-    /// ([`crate::ProgramInterface::skins`]; `interface` gives a user's
+    /// ([`crate::program::ProgramInterface::skins`]; `interface` gives a user's
     /// program's, [`Device::program_interface`]).
     fn of(
         material: &'a Material,
         skinned: bool,
         state: &State,
         pass: &Pass,
-        interface: &dyn Fn(crate::ShaderHandle) -> Option<&'static crate::ProgramInterface>,
+        interface: &dyn Fn(
+            crate::shader::ShaderHandle,
+        ) -> Option<&'static crate::program::ProgramInterface>,
     ) -> Result<Self, &'static str> {
         let mut program = material.program(state);
         // A skinned buffer of a posed model: its program's skinned variant,
         // or a user's program that skins.
         match program {
-            crate::ProgramRef::Builtin(b) if skinned => {
-                program = crate::ProgramRef::Builtin(b.skinned_variant().ok_or(b.name())?);
+            crate::device::ProgramRef::Builtin(b) if skinned => {
+                program = crate::device::ProgramRef::Builtin(b.skinned_variant().ok_or(b.name())?);
             }
-            crate::ProgramRef::Custom(h) if skinned => {
+            crate::device::ProgramRef::Custom(h) if skinned => {
                 // A handle no program is registered as: the device's error.
                 if let Some(interface) = interface(h)
                     && !interface.skins()
@@ -1215,16 +1221,16 @@ impl<'a> Decision<'a> {
             _ => {}
         }
         let mut textures = material.textures();
-        if let crate::ProgramRef::Builtin(b) = program
+        if let crate::device::ProgramRef::Builtin(b) = program
             && b.shadows() == Some(true)
         {
             if let Some(shadow) = &state.shadow {
                 textures[crate::program::SHADOW_SAMPLER.unit as usize] =
-                    crate::TextureBinding::TargetDepth(shadow.map);
+                    crate::device::TextureBinding::TargetDepth(shadow.map);
             }
             if let Some(point) = &state.point_shadow {
                 textures[crate::program::POINT_SHADOW_SAMPLER.unit as usize] =
-                    crate::TextureBinding::TargetDepth(point.map);
+                    crate::device::TextureBinding::TargetDepth(point.map);
             }
         }
         Ok(Self {
@@ -1268,7 +1274,7 @@ impl<'a> Decision<'a> {
     }
 }
 
-/// The draw of one part of a sky: [`crate::Builtin::Skybox`] unless the material
+/// The draw of one part of a sky: [`crate::program::Builtin::Skybox`] unless the material
 /// has a shader of its own, no depth writes, and no depth test (it is drawn
 /// first, at the far plane), whatever the material says.
 fn sky_draw<'a>(
@@ -1280,11 +1286,11 @@ fn sky_draw<'a>(
 ) -> Draw<'a> {
     let mut draw = draw_of(geometry, material, groups, state, pass);
     draw.program = match material.shader() {
-        Some(own) => crate::ProgramRef::Custom(own),
-        None => crate::ProgramRef::Builtin(crate::Builtin::Skybox),
+        Some(own) => crate::device::ProgramRef::Custom(own),
+        None => crate::device::ProgramRef::Builtin(crate::program::Builtin::Skybox),
     };
     draw.parameters.depth_write = false;
-    draw.parameters.depth_test = crate::DepthTest::Always;
+    draw.parameters.depth_test = crate::device::DepthTest::Always;
     draw.parameters.color_write = true;
     draw
 }
@@ -1348,15 +1354,15 @@ mod tests {
     }
 
     impl Device for Recorder {
-        type Error = crate::FrameError;
+        type Error = crate::device::FrameError;
         fn begin_pass(&mut self, _: &Pass) -> Result<(), Self::Error> {
             self.cameras += 1;
             Ok(())
         }
         fn program_interface(
             &self,
-            _: crate::ShaderHandle,
-        ) -> Option<&'static crate::ProgramInterface> {
+            _: crate::shader::ShaderHandle,
+        ) -> Option<&'static crate::program::ProgramInterface> {
             None
         }
 
@@ -1485,7 +1491,7 @@ mod tests {
     #[test]
     fn lights_beyond_max_are_dropped_without_clustering() {
         let mut w = World::new();
-        w.set_clustering(crate::Clustering::Never);
+        w.set_clustering(crate::clusters::Clustering::Never);
         w.add(camera());
         for i in 0..MAX_LIGHTS + 3 {
             w.add(Entity::light(
@@ -1560,7 +1566,7 @@ mod tests {
         assert_eq!(r.draws[0].int(UniformId::NUM_LIGHTS), MAX_LIGHTS as i32);
         assert_eq!(r.draws[0].int(UniformId::CLUSTER_LIGHTS), kept as i32);
         // Never clustering: the course's 16, and the grid unused.
-        w.set_clustering(crate::Clustering::Never);
+        w.set_clustering(crate::clusters::Clustering::Never);
         w.draw(&mut r).unwrap();
         assert_eq!(w.state.lights.len(), MAX_LIGHTS);
         assert!(!w.state.grid.active());
@@ -1626,14 +1632,14 @@ mod tests {
         #[derive(Default)]
         struct Bones(Vec<Vec<Mat4>>);
         impl Device for Bones {
-            type Error = crate::FrameError;
+            type Error = crate::device::FrameError;
             fn begin_pass(&mut self, _: &Pass) -> Result<(), Self::Error> {
                 Ok(())
             }
             fn program_interface(
                 &self,
-                _: crate::ShaderHandle,
-            ) -> Option<&'static crate::ProgramInterface> {
+                _: crate::shader::ShaderHandle,
+            ) -> Option<&'static crate::program::ProgramInterface> {
                 None
             }
 
@@ -1760,7 +1766,7 @@ mod tests {
     fn emitters_advance_in_fixed_steps_whatever_the_frames() {
         let make = || {
             let mut w = World::new();
-            let mut e = crate::Emitter::new(Material::new(), true);
+            let mut e = crate::particles::Emitter::new(Material::new(), true);
             e.set_rate(20.0, 40.0).unwrap();
             e.set_velocity(Vec3::splat(-1.0), Vec3::splat(1.0)).unwrap();
             e.set_seed(5);

@@ -302,8 +302,7 @@ pub enum ProgramRef {
     Custom(ShaderHandle),
 }
 
-/// The most textures one draw binds.
-pub const MAX_TEXTURES: usize = 7;
+pub use crate::program::MAX_TEXTURES;
 
 /// What a draw's texture slot (a sampler's unit) reads.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -265,7 +265,7 @@ impl Buffer {
         Ok(self)
     }
 
-    /// Adds per-vertex colours ([`crate::Attribute::Color`]), one a
+    /// Adds per-vertex colours ([`crate::program::Attribute::Color`]), one a
     /// triangle: programs take them flat, and devices differ in which of
     /// a triangle's vertices they read.
     pub fn with_colors(mut self, colors: Vec<Vec4>) -> Result<Self, BufferError> {

@@ -168,7 +168,7 @@ impl<B, T> GpuCache<B, T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Vertex;
+    use crate::geometry::Vertex;
 
     fn buffer() -> Arc<Buffer> {
         Arc::new(Buffer::new(vec![Vertex::default(); 3], vec![0, 1, 2]).expect("a triangle"))

@@ -5,7 +5,7 @@
 //! `World::draw` records the groups (through the [`Shader`] sink
 //! that `State::prepare_frame`, `Material::prepare_material`
 //! and `Material::prepare_draw` write to) and hands them to the
-//! device inside the [`crate::Draw`]. A device never calls back into the
+//! device inside the [`crate::device::Draw`]. A device never calls back into the
 //! scene: it replays the groups the rule says are stale into its program
 //! (GL's uniform locations, wgpu's block, the reference's block).
 //!
@@ -37,16 +37,7 @@ pub enum Value {
     Mat4(Mat4),
 }
 
-/// Which group a device is writing ([`Shader::begin_group`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Group {
-    /// The pass's values.
-    Frame,
-    /// The material's.
-    Material,
-    /// The draw's own: different every draw.
-    Draw,
-}
+pub use crate::shader::Group;
 
 /// A draw's `mvp`, `modelView` and `normalMatrix`, kept apart so that a
 /// device writes them its shortest way ([`Shader::write_draw_matrices`]).

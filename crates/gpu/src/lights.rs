@@ -57,7 +57,7 @@ impl LightUniform {
     /// or spot light (`w == 1`) with a range (`range > 0`) or a cone
     /// (`cos_outer > NO_CONE`), the two tests `shade_some` and the shaders
     /// make. A frame none of whose lights is shaped draws with the course's
-    /// loop ([`crate::LightingVariant::shaped`] off), which computes the same.
+    /// loop ([`crate::program::LightingVariant::shaped`] off), which computes the same.
     pub fn shaped(&self) -> bool {
         self.vector.w == 1.0 && (self.range > 0.0 || self.cos_outer > NO_CONE)
     }

@@ -53,18 +53,18 @@ pub struct SamplerDecl {
     pub unit: u32,
 }
 
-/// Where a vertex attribute comes from: [`crate::Buffer`] keeps its
+/// Where a vertex attribute comes from: [`crate::geometry::Buffer`] keeps its
 /// vertices, tangents, bone influences and colours apart, and devices upload
 /// each as a stream of its own.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum VertexStream {
-    /// [`crate::Vertex`]: position, texcoord, normal (32 bytes a vertex).
+    /// [`crate::geometry::Vertex`]: position, texcoord, normal (32 bytes a vertex).
     Vertex,
-    /// [`crate::Buffer::tangents`]: one `vec3` a vertex (12 bytes).
+    /// [`crate::geometry::Buffer::tangents`]: one `vec3` a vertex (12 bytes).
     Tangent,
-    /// [`crate::Buffer::skin`]: [`crate::VertexSkin`] (32 bytes a vertex).
+    /// [`crate::geometry::Buffer::skin`]: [`crate::geometry::VertexSkin`] (32 bytes a vertex).
     Skin,
-    /// [`crate::Buffer::colors`]: one RGBA `vec4` a vertex (16 bytes; a
+    /// [`crate::geometry::Buffer::colors`]: one RGBA `vec4` a vertex (16 bytes; a
     /// particle's colour and fade).
     Color,
 }
@@ -76,9 +76,9 @@ impl VertexStream {
     /// Bytes from one vertex to the next.
     pub fn stride(self) -> usize {
         match self {
-            Self::Vertex => size_of::<crate::Vertex>(),
+            Self::Vertex => size_of::<crate::geometry::Vertex>(),
             Self::Tangent => size_of::<glam::Vec3>(),
-            Self::Skin => size_of::<crate::VertexSkin>(),
+            Self::Skin => size_of::<crate::geometry::VertexSkin>(),
             Self::Color => size_of::<glam::Vec4>(),
         }
     }
@@ -164,12 +164,12 @@ impl Attribute {
     /// Byte offset in its stream's vertex.
     pub fn offset(self) -> usize {
         match self {
-            Self::Position => std::mem::offset_of!(crate::Vertex, position),
-            Self::Texcoord => std::mem::offset_of!(crate::Vertex, texcoord),
-            Self::Normal => std::mem::offset_of!(crate::Vertex, normal),
+            Self::Position => std::mem::offset_of!(crate::geometry::Vertex, position),
+            Self::Texcoord => std::mem::offset_of!(crate::geometry::Vertex, texcoord),
+            Self::Normal => std::mem::offset_of!(crate::geometry::Vertex, normal),
             Self::Tangent | Self::Color => 0,
-            Self::BoneIndices => std::mem::offset_of!(crate::VertexSkin, indices),
-            Self::BoneWeights => std::mem::offset_of!(crate::VertexSkin, weights),
+            Self::BoneIndices => std::mem::offset_of!(crate::geometry::VertexSkin, indices),
+            Self::BoneWeights => std::mem::offset_of!(crate::geometry::VertexSkin, weights),
         }
     }
 }
@@ -235,7 +235,7 @@ impl ProgramInterface {
     /// Whether the program skins: it declares `animMatrices` and reads the
     /// bone indices (Practice 9; the weights too, unless it moves each
     /// vertex by one bone). A posed skinned mesh is drawn only by such a
-    /// program ([`crate::FrameError::CannotSkin`]).
+    /// program ([`crate::device::FrameError::CannotSkin`]).
     pub fn skins(&self) -> bool {
         self.uses(UniformId::ANIM_MATRICES) && self.attributes.contains(&Attribute::BoneIndices)
     }
@@ -471,9 +471,12 @@ pub const LIGHT_BUFFER: &str = "lightBuffer";
 /// [`CLUSTER_BUFFER_UNIT`]; WGSL `var<storage, read> clusterBuffer:
 /// array<u32>` at `@group(2) @binding(1)`.
 pub const CLUSTER_BUFFER: &str = "clusterBuffer";
+/// The most textures one draw binds.
+pub const MAX_TEXTURES: usize = 7;
+
 /// The GL texture unit of [`LIGHT_BUFFER`]: the first after a draw's
 /// [`crate::device::MAX_TEXTURES`].
-pub const LIGHT_BUFFER_UNIT: u32 = crate::device::MAX_TEXTURES as u32;
+pub const LIGHT_BUFFER_UNIT: u32 = MAX_TEXTURES as u32;
 /// The GL texture unit of [`CLUSTER_BUFFER`].
 pub const CLUSTER_BUFFER_UNIT: u32 = LIGHT_BUFFER_UNIT + 1;
 
@@ -633,7 +636,7 @@ pub enum Builtin {
     SkinnedMapsClusteredNoShadows,
     /// [`Builtin::Lighting`] with the course's loop: no range window, no
     /// spot cone (`FAROL_SHAPED` 0), for a frame none of whose lights has
-    /// either ([`crate::LightUniform::shaped`]). The variants above have them.
+    /// either ([`crate::lights::LightUniform::shaped`]). The variants above have them.
     LightingCourse,
     /// [`Builtin::LightingMaps`] with the course's loop.
     LightingMapsCourse,
@@ -1032,6 +1035,36 @@ impl Builtin {
     /// The program named `name` ([`Builtin::name`]).
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|b| b.name() == name)
+    }
+}
+
+/// The lighting program's block layout ([`LIGHTING`]).
+pub fn block_layout() -> &'static BlockLayout {
+    LIGHTING.block_layout()
+}
+
+/// The GLSL declarations of the lighting program's uniforms
+/// ([`ProgramInterface::glsl_declarations`]).
+pub fn glsl_declarations() -> String {
+    LIGHTING.glsl_declarations()
+}
+
+/// A program's uniform block is made from its interface.
+impl crate::uniforms::UniformBlock {
+    /// A zeroed block of the lighting program.
+    pub fn new() -> Self {
+        Self::of(&LIGHTING)
+    }
+
+    /// A zeroed block of `program`.
+    pub fn of(program: &'static ProgramInterface) -> Self {
+        Self::with_layout(program.block_layout())
+    }
+}
+
+impl Default for crate::uniforms::UniformBlock {
+    fn default() -> Self {
+        Self::new()
     }
 }
 

@@ -15,6 +15,17 @@ pub struct Location(pub u32);
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ShaderHandle(pub u32);
 
+/// Which group a device is writing ([`Shader::begin_group`]; see [`crate::groups`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Group {
+    /// The pass's values.
+    Frame,
+    /// The material's.
+    Material,
+    /// The draw's own: different every draw.
+    Draw,
+}
+
 /// A sink for uniform values, implemented by every backend's shader program.
 ///
 /// Like OpenGL, a name the program does not use has no location and writes to it
@@ -89,7 +100,7 @@ pub trait Shader {
     /// the last) can leave the draw group's values uncompared: they change
     /// every draw.
     #[inline]
-    fn begin_group(&mut self, _group: crate::groups::Group) {}
+    fn begin_group(&mut self, _group: Group) {}
 
     /// Sets a draw's own matrices, `mvp`, `modelView` and `normalMatrix`, as
     /// `Material::prepare_draw` computed them: three `write_*` by

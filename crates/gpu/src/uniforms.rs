@@ -502,20 +502,10 @@ pub fn block_layout_of(uniforms: &[UniformId], lights: bool) -> BlockLayout {
     }
 }
 
-/// The lighting program's block layout ([`crate::program::LIGHTING`]).
-pub fn block_layout() -> &'static BlockLayout {
-    crate::program::LIGHTING.block_layout()
-}
-
-/// The GLSL declarations of the lighting program's uniforms
-/// ([`crate::program::ProgramInterface::glsl_declarations`]).
-pub fn glsl_declarations() -> String {
-    crate::program::LIGHTING.glsl_declarations()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::program::{block_layout, glsl_declarations};
 
     #[test]
     fn names_round_trip() {
@@ -582,7 +572,10 @@ mod tests {
         assert_eq!(l.lights_offset, 496);
         // The light buffer's record: LightUniform, 64 bytes.
         assert_eq!(l.light_stride, 64);
-        assert_eq!(l.light_stride, std::mem::size_of::<crate::LightUniform>());
+        assert_eq!(
+            l.light_stride,
+            std::mem::size_of::<crate::lights::LightUniform>()
+        );
         let light1 = |field| at(UniformId::light(1, field)).map(|o| o - 496 - 64);
         assert_eq!(light1(LightField::Color), Some(16));
         assert_eq!(light1(LightField::LinearAtt), Some(28));
@@ -618,19 +611,13 @@ mod tests {
 
 /// A program's uniform block as bytes on the CPU, laid out by its
 /// interface's [`BlockLayout`]: what a uniform-buffer backend uploads, and
-/// what a CPU program reads. It implements [`crate::Shader`], so
+/// what a CPU program reads. It implements [`crate::shader::Shader`], so
 /// `Material::prepare` fills it directly; uniforms the program does
 /// not declare are dropped, as GL drops them.
 #[derive(Clone, PartialEq, Eq)]
 pub struct UniformBlock {
     words: Vec<u32>,
     layout: &'static BlockLayout,
-}
-
-impl Default for UniformBlock {
-    fn default() -> Self {
-        Self::new()
-    }
 }
 
 impl fmt::Debug for UniformBlock {
@@ -642,14 +629,8 @@ impl fmt::Debug for UniformBlock {
 }
 
 impl UniformBlock {
-    /// A zeroed block of the lighting program.
-    pub fn new() -> Self {
-        Self::of(&crate::program::LIGHTING)
-    }
-
-    /// A zeroed block of `program`.
-    pub fn of(program: &'static crate::program::ProgramInterface) -> Self {
-        let layout = program.block_layout();
+    /// A zeroed block of `layout` (a program's: `UniformBlock::of`).
+    pub fn with_layout(layout: &'static BlockLayout) -> Self {
         Self {
             words: vec![0; layout.size / 4],
             layout,
@@ -717,9 +698,9 @@ impl UniformBlock {
         glam::Mat4::from_cols_array(&std::array::from_fn(|i| f32::from_bits(w[i])))
     }
     /// The eye-space lights the block holds: `lights[0..numLights]`.
-    pub fn lights(&self) -> impl Iterator<Item = crate::LightUniform> + '_ {
+    pub fn lights(&self) -> impl Iterator<Item = crate::lights::LightUniform> + '_ {
         let n = self.int(UniformId::NUM_LIGHTS).clamp(0, MAX_LIGHTS as i32) as usize;
-        (0..n).map(|i| crate::LightUniform {
+        (0..n).map(|i| crate::lights::LightUniform {
             vector: self.vec4(UniformId::light(i, LightField::Vector)),
             color: self.vec3(UniformId::light(i, LightField::Color)),
             linear_attenuation: self.float(UniformId::light(i, LightField::LinearAtt)),

@@ -15,6 +15,7 @@ mod draw_states;
 mod eye_space;
 mod formula;
 mod hot_reload;
+mod layers;
 mod many_lights;
 mod mutations;
 mod particles;
