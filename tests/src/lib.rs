@@ -172,27 +172,12 @@ pub fn render_everywhere(
     width: u32,
     height: u32,
 ) -> [(&'static str, image::RgbaImage); 4] {
-    let wgpu = |backend| {
-        farol_wgpu::OffscreenRenderer::new(backend, width, height)
+    farol_backends::Backend::ALL.map(|backend| {
+        let image = farol_backends::Headless::new(backend, width, height)
             .and_then(|mut r| r.render(&mut make()))
-            .unwrap_or_else(|e| panic!("wgpu ({backend:?}): {e}"))
-    };
-    [
-        (
-            "gl",
-            farol_gl::OffscreenRenderer::new(width, height)
-                .and_then(|mut r| r.render(&mut make()))
-                .unwrap_or_else(|e| panic!("gl: {e}")),
-        ),
-        ("wgpu-vulkan", wgpu(farol_wgpu::BackendChoice::Vulkan)),
-        ("wgpu-gl", wgpu(farol_wgpu::BackendChoice::Gl)),
-        (
-            "reference",
-            farol_reference::ReferenceRenderer::new(width, height)
-                .render(&mut make())
-                .unwrap_or_else(|e| panic!("reference: {e}")),
-        ),
-    ]
+            .unwrap_or_else(|e| panic!("{}: {e}", backend.label()));
+        (backend.label(), image)
+    })
 }
 
 /// Whether this run rewrites the goldens and fixtures: `FAROL_BLESS=1`.

@@ -15,8 +15,8 @@
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
 use std::process::ExitCode;
-use std::sync::Arc;
 
+use farol_backends::{Backend, Capture, WindowRenderer};
 use farol_conformance::compare;
 use farol_conformance::display::run_window_test;
 use farol_conformance::scenes;
@@ -24,8 +24,6 @@ use farol_core::glam::Vec3;
 use farol_core::{Viewport, World};
 use farol_lab::Edit;
 use farol_lab::window::Overlay;
-use farol_wgpu::window::{Capture, WgpuWindow};
-use farol_wgpu::{BackendChoice, WgpuRenderer};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
 use winit::event::WindowEvent;
@@ -42,34 +40,9 @@ fn size() -> (u32, u32) {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Kind {
-    Gl,
-    Wgpu(BackendChoice),
-}
-
 // wgpu's GL backend first: its EGL context cannot be made once glutin's
 // has been current on this thread (EGL_BAD_ACCESS).
-const KINDS: [Kind; 3] = [
-    Kind::Wgpu(BackendChoice::Gl),
-    Kind::Wgpu(BackendChoice::Vulkan),
-    Kind::Gl,
-];
-
-#[allow(clippy::large_enum_variant)]
-enum Open {
-    Gl(farol_gl::GlWindowContext, farol_gl::GlRenderer),
-    Wgpu(WgpuWindow, WgpuRenderer),
-}
-
-impl Open {
-    fn window(&self) -> &Window {
-        match self {
-            Self::Gl(c, _) => &c.window,
-            Self::Wgpu(w, _) => &w.window,
-        }
-    }
-}
+const KINDS: [Backend; 3] = [Backend::WgpuGl, Backend::Wgpu, Backend::Gl];
 
 fn main() -> ExitCode {
     run_window_test(
@@ -84,7 +57,7 @@ fn main() -> ExitCode {
 
 #[derive(Default)]
 struct App {
-    current: Option<(Open, Overlay, World)>,
+    current: Option<(WindowRenderer, Overlay, World)>,
     kind: usize,
     frames: u32,
     /// The frame before the panel was shown.
@@ -106,55 +79,26 @@ struct App {
 /// (`glFinish`, the device's poll: the timing's frames, since on wgpu's GL
 /// backend a read back draws the frame twice).
 fn frame(
-    open: &mut Open,
+    open: &mut WindowRenderer,
     overlay: &mut Overlay,
     world: &mut World,
     read: bool,
 ) -> Result<Option<image::RgbaImage>, String> {
-    use glow::HasContext as _;
     let size = open.window().inner_size();
     let camera = world.cameras()[0];
     if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
         c.viewport = Viewport::full(size.width, size.height);
     }
     overlay.run(open.window(), world, 1.0);
-    match open {
-        Open::Gl(ctx, renderer) => {
-            ctx.bind();
-            renderer
-                .render_bound(world, size.height)
-                .map_err(|e| e.to_string())?;
-            overlay.paint_gl([size.width, size.height]);
-            let shot = if read {
-                Some(ctx.screenshot())
-            } else {
-                // SAFETY: the window's context is current.
-                unsafe { renderer.gl().finish() };
-                None
-            };
-            ctx.swap_buffers().map_err(|e| e.to_string())?;
-            Ok(shot)
-        }
-        Open::Wgpu(surface, renderer) => {
-            let capture = if read { Capture::Shown } else { Capture::No };
-            let shot = surface
-                .render_overlaid(renderer, world, capture, &mut |gpu, view, size| {
-                    overlay.paint_wgpu(gpu, view, size);
-                })
-                .map_err(|e| e.to_string())?;
-            if read {
-                return shot
-                    .map(Some)
-                    .ok_or_else(|| "no frame could be drawn".to_string());
-            }
-            surface
-                .gpu
-                .device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|e| e.to_string())?;
-            Ok(None)
-        }
+    let capture = if read { Capture::Shown } else { Capture::No };
+    let shot = open
+        .present(world, capture, &mut |target| overlay.paint(target))
+        .map_err(|e| e.to_string())?
+        .ok_or("no frame could be drawn")?;
+    if !read {
+        open.finish().map_err(|e| e.to_string())?;
     }
+    Ok(shot)
 }
 
 /// How far, per channel, any pixel of a backend's frame with the panel may
@@ -184,7 +128,7 @@ fn median(v: &mut [f64]) -> f64 {
 /// median, first and third quartile of the pairs' differences, and the
 /// median frame with the panel.
 fn paired(
-    open: &mut Open,
+    open: &mut WindowRenderer,
     overlay: &mut Overlay,
     world: &mut World,
     change: &mut dyn FnMut(&mut Overlay, usize),
@@ -230,7 +174,7 @@ fn paired(
 /// measurement, not a check: it asserts nothing.
 fn time_panel(
     name: &str,
-    open: &mut Open,
+    open: &mut WindowRenderer,
     overlay: &mut Overlay,
     world: &mut World,
 ) -> Result<(), String> {
@@ -290,31 +234,17 @@ fn time_panel(
 /// Reloads the window's built-in programs with the lighting shader's last
 /// colour statement ending in `ending` instead of `color;`: `Ok(Err(..))`
 /// when the reload is refused (its message).
-fn reload(open: &mut Open, ending: &str) -> Result<Result<usize, String>, String> {
-    Ok(match open {
-        Open::Gl(_, renderer) => renderer
-            .reload_builtins(&mut |s: &farol_gl::ShaderSource| {
-                Ok(if s.file.ends_with("lighting.frag") {
-                    let text = s
-                        .text
-                        .replace("fragColor = color;", &format!("fragColor = {ending}"));
-                    farol_gl::ShaderSource::owned(s.file.to_string(), text)
-                } else {
-                    s.clone()
-                })
-            })
-            .map_err(|e| e.to_string()),
-        Open::Wgpu(surface, renderer) => renderer
-            .reload_builtins(&surface.gpu, &mut |file, text| {
-                let text = if file.ends_with("lighting.wgsl") {
-                    text.replace("    return color;\n}", &format!("    return {ending}\n}}"))
-                } else {
-                    text.to_owned()
-                };
-                Ok((file.to_owned(), text))
-            })
-            .map_err(|e| e.to_string()),
-    })
+fn reload(open: &mut WindowRenderer, ending: &str) -> Result<Result<usize, String>, String> {
+    Ok(open.reload_builtins(&mut |file, text| {
+        let text = if file.ends_with("lighting.frag") {
+            text.replace("fragColor = color;", &format!("fragColor = {ending}"))
+        } else if file.ends_with("lighting.wgsl") {
+            text.replace("    return color;\n}", &format!("    return {ending}\n}}"))
+        } else {
+            text.to_owned()
+        };
+        Ok((file.to_owned(), text))
+    }))
 }
 
 impl App {
@@ -327,27 +257,9 @@ impl App {
             .with_title(format!("farol lab test ({})", self.name()))
             .with_inner_size(PhysicalSize::new(size().0, size().1))
             .with_resizable(false);
-        let (open, overlay) = match KINDS[self.kind] {
-            Kind::Gl => {
-                let ctx = farol_gl::GlWindowContext::new(event_loop, attributes)
-                    .map_err(|e| e.to_string())?;
-                let renderer =
-                    farol_gl::GlRenderer::new(ctx.gl.clone()).map_err(|e| e.to_string())?;
-                let overlay = Overlay::gl(&ctx).map_err(|e| e.to_string())?;
-                (Open::Gl(ctx, renderer), overlay)
-            }
-            Kind::Wgpu(choice) => {
-                let window = Arc::new(
-                    event_loop
-                        .create_window(attributes)
-                        .map_err(|e| e.to_string())?,
-                );
-                let surface = WgpuWindow::new(window, choice).map_err(|e| e.to_string())?;
-                let renderer = WgpuRenderer::new(&surface.gpu).map_err(|e| e.to_string())?;
-                let overlay = Overlay::wgpu(&surface);
-                (Open::Wgpu(surface, renderer), overlay)
-            }
-        };
+        let open = WindowRenderer::open(KINDS[self.kind], event_loop, attributes)
+            .map_err(|e| e.to_string())?;
+        let overlay = Overlay::for_window(&open).map_err(|e| e.to_string())?;
         open.window().request_redraw();
         self.current = Some((open, overlay, scenes::lit_sphere().world));
         self.frames = 0;
@@ -390,7 +302,7 @@ impl App {
                     ));
                 }
                 if let Ok(path) = std::env::var("FAROL_LAB_SHOT")
-                    && KINDS[self.kind] == Kind::Wgpu(BackendChoice::Vulkan)
+                    && KINDS[self.kind] == Backend::Wgpu
                 {
                     shot.save(&path).map_err(|e| e.to_string())?;
                     println!("window_lab: wrote {path}");
@@ -542,11 +454,11 @@ impl ApplicationHandler for App {
         }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::Resized(size) => match &mut self.current {
-                Some((Open::Gl(ctx, _), ..)) => ctx.resize(size.width, size.height),
-                Some((Open::Wgpu(surface, _), ..)) => surface.resize(size.width, size.height),
-                None => {}
-            },
+            WindowEvent::Resized(size) => {
+                if let Some((open, ..)) = &mut self.current {
+                    open.resize(size.width, size.height);
+                }
+            }
             WindowEvent::RedrawRequested => match self.step() {
                 Ok(true) => {
                     self.current = None;

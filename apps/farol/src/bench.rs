@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use anyhow::Result;
 use farol_bench::{
-    DRAW_BOUND_SIZE, FarolFrames, FrameBackend, FrameRunner, bare, compare, cpu_frame, draw_bound,
+    Backend, DRAW_BOUND_SIZE, FrameRunner, Headless, bare, compare, cpu_frame, draw_bound,
     first_frame, grid_build_time, interleave, loader, practice5, variant_hitch, with_point_lights,
     with_ranged_lights, with_shell_lights,
 };
@@ -48,7 +48,7 @@ impl Overhead {
 /// bare program first (on llvmpipe and lavapipe the order of creation has
 /// moved figures by up to ~20 %).
 fn overhead(
-    backend: FrameBackend,
+    backend: Backend,
     make: &dyn Fn() -> Result<World>,
     (w, h): (u32, u32),
     frames: u32,
@@ -62,11 +62,11 @@ fn overhead(
         let mut world_a = make()?;
         let mut world_b = make()?;
         let (mut farol, mut baseline) = if order == 0 {
-            let f = FarolFrames::new(backend, w, h)?;
+            let f = Headless::new(backend, w, h)?;
             (f, bare::for_backend(backend, &world_b)?)
         } else {
             let b = bare::for_backend(backend, &world_b)?;
-            (FarolFrames::new(backend, w, h)?, b)
+            (Headless::new(backend, w, h)?, b)
         };
         let t = compare(
             &mut [
@@ -221,11 +221,11 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | p10 ratio |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
-        for backend in FrameBackend::ALL {
+        for backend in Backend::GPUS {
             let o = overhead(backend, &|| practice5(w, h), (w, h), frames)?;
             println!(
                 "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} |",
-                backend.name(),
+                backend.label(),
                 ms(o.medians[0]),
                 ms(o.medians[1]),
                 o.ratio(),
@@ -253,7 +253,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | farol ns/draw | bare ns/draw |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-        for backend in FrameBackend::ALL {
+        for backend in Backend::GPUS {
             let o = overhead(
                 backend,
                 &|| Ok(draw_bound(models)),
@@ -263,7 +263,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             let per_draw = |d: Duration| d.as_secs_f64() * 1e9 / models as f64;
             println!(
                 "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.0} | {:.0} |",
-                backend.name(),
+                backend.label(),
                 ms(o.medians[0]),
                 ms(o.medians[1]),
                 o.ratio(),
@@ -288,8 +288,8 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | no shadows | shadows (the course's) | shadows, PCF 3 × 3 | no shadows, a bulb too | both shadowed (the bulb's cube: 6 passes) |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: |");
-        for backend in FrameBackend::ALL {
-            let mut farol = FarolFrames::new(backend, w, h)?;
+        for backend in Backend::GPUS {
+            let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = [
                 p8_world(w, h, false, 0, false)?,
                 p8_world(w, h, true, 0, false)?,
@@ -298,7 +298,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
                 p8_world(w, h, true, 0, true)?,
             ];
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
-            print!("| {} |", backend.name());
+            print!("| {} |", backend.label());
             for (i, t) in times.iter().enumerate() {
                 // The bulb's columns against the frame with the bulb unshadowed.
                 let base = if i < 3 { &times[0] } else { &times[3] };
@@ -331,13 +331,13 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
              without its skeleton (the plain lighting program), interleaved frame by frame.\n"
         );
         println!("| backend | unskinned | skinned |\n| --- | ---: | ---: |");
-        for backend in FrameBackend::ALL {
-            let mut farol = FarolFrames::new(backend, w, h)?;
+        for backend in Backend::GPUS {
+            let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = [p9_world(w, h, false)?, p9_world(w, h, true)?];
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
             println!(
                 "| {} | {:.2} ms | {:.2} ms ({:.2}×) |",
-                backend.name(),
+                backend.label(),
                 ms(times[0].median()),
                 ms(times[1].median()),
                 ratio_of(times[1].median(), times[0].median())
@@ -356,14 +356,14 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             print!(" {n} |");
         }
         println!("\n| --- |{}", " ---: |".repeat(counts.len()));
-        for backend in FrameBackend::ALL {
-            let mut farol = FarolFrames::new(backend, w, h)?;
+        for backend in Backend::GPUS {
+            let mut farol = Headless::new(backend, w, h)?;
             let mut worlds: Vec<_> = counts
                 .iter()
                 .map(|&n| with_point_lights(w, h, n))
                 .collect::<Result<_>>()?;
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
-            print!("| {} |", backend.name());
+            print!("| {} |", backend.label());
             for t in &times {
                 print!("{}", median_cell(t, &times[0]));
             }
@@ -388,8 +388,8 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | 16, lights[] | 16, buffer | 64 | 256 | 1,024 | first frame: 16 | first frame: 1,024 |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-        for backend in FrameBackend::ALL {
-            let mut farol = FarolFrames::new(backend, w, h)?;
+        for backend in Backend::GPUS {
+            let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = vec![with_ranged_lights(w, h, 16)?];
             let mut always = with_ranged_lights(w, h, 16)?;
             always.set_clustering(farol_core::Clustering::Always);
@@ -398,7 +398,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
                 worlds.push(with_ranged_lights(w, h, n)?);
             }
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
-            print!("| {} |", backend.name());
+            print!("| {} |", backend.label());
             for t in &times {
                 print!("{}", median_cell(t, &times[0]));
             }
@@ -416,14 +416,14 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
              fragment looping over all. Per-frame medians, interleaved as above.\n"
         );
         println!("| backend | 16 | 64 | 256 | 1,024 |\n| --- | ---: | ---: | ---: | ---: |");
-        for backend in FrameBackend::ALL {
-            let mut farol = FarolFrames::new(backend, w, h)?;
+        for backend in Backend::GPUS {
+            let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = counts
                 .iter()
                 .map(|&n| with_shell_lights(w, h, n, false))
                 .collect::<Result<Vec<_>>>()?;
             let times = interleave(worlds.len(), 2, frames / 4, |i| farol.frame(&mut worlds[i]))?;
-            print!("| {} |", backend.name());
+            print!("| {} |", backend.label());
             for t in &times {
                 print!(" {:.2} ms |", ms(t.median()));
             }
@@ -494,9 +494,9 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "\n## Time to first frame ({w}×{h}): context or device, compile, upload, draw, readback\n"
         );
         println!("| backend | ms |\n| --- | ---: |");
-        for backend in FrameBackend::ALL {
+        for backend in Backend::GPUS {
             let t = first_frame(backend, w, h)?;
-            println!("| {} | {:.0} |", backend.name(), ms(t));
+            println!("| {} | {:.0} |", backend.label(), ms(t));
         }
         println!(
             "\n## A new variant's first frame ({w}×{h}): Practice 7 after two Practice-5 frames, on one renderer\n"
@@ -504,11 +504,11 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
         println!(
             "| backend | first Practice-7 frame, ms | its steady frame, ms | hitch, ms |\n| --- | ---: | ---: | ---: |"
         );
-        for backend in FrameBackend::ALL {
+        for backend in Backend::GPUS {
             let (first, steady) = variant_hitch(backend, w, h)?;
             println!(
                 "| {} | {:.0} | {:.1} | {:.0} |",
-                backend.name(),
+                backend.label(),
                 ms(first),
                 ms(steady),
                 ms(first.saturating_sub(steady))

@@ -9,8 +9,6 @@
 )]
 
 use std::path::{Path, PathBuf};
-#[cfg(feature = "wgpu")]
-use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -24,6 +22,8 @@ use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
 use crate::backend::{Backend, Headless};
+#[cfg(any(feature = "gl", feature = "wgpu"))]
+use farol_backends::{Capture, WindowRenderer};
 
 /// Frames per second of animations and GIFs.
 pub const FPS: u32 = 30;
@@ -229,7 +229,7 @@ fn headless(mut world: World, options: &ViewOptions) -> Result<()> {
         if options.headlight {
             follow_headlight(&mut world);
         }
-        let img = renderer.frame(&mut world)?;
+        let img = renderer.render(&mut world)?;
         if gif || i + 1 == frames {
             images.push(img);
         }
@@ -267,31 +267,10 @@ fn write_gif(path: &Path, frames: Vec<image::RgbaImage>) -> Result<()> {
 }
 
 #[cfg(any(feature = "gl", feature = "wgpu"))]
-#[allow(clippy::large_enum_variant)] // one per process: boxing would buy nothing
-enum WindowBackend {
-    #[cfg(feature = "gl")]
-    Gl(farol_gl::GlWindowContext, farol_gl::GlRenderer),
-    #[cfg(feature = "wgpu")]
-    Wgpu(farol_wgpu::window::WgpuWindow, farol_wgpu::WgpuRenderer),
-}
-
-#[cfg(any(feature = "gl", feature = "wgpu"))]
-impl WindowBackend {
-    fn window(&self) -> &Window {
-        match self {
-            #[cfg(feature = "gl")]
-            Self::Gl(c, _) => &c.window,
-            #[cfg(feature = "wgpu")]
-            Self::Wgpu(w, _) => &w.window,
-        }
-    }
-}
-
-#[cfg(any(feature = "gl", feature = "wgpu"))]
 struct ViewerApp {
     world: World,
     options: ViewOptions,
-    backend: Option<WindowBackend>,
+    backend: Option<WindowRenderer>,
     control: Option<OrbitControl>,
     paused: bool,
     drag: Option<(MouseButton, (f64, f64))>,
@@ -343,28 +322,10 @@ impl ViewerApp {
         let attributes = Window::default_attributes()
             .with_title(self.options.title.clone())
             .with_inner_size(PhysicalSize::new(w, h));
-        let backend = match self.options.backend {
-            #[cfg(feature = "gl")]
-            Backend::Gl => {
-                let ctx = farol_gl::GlWindowContext::new(event_loop, attributes)?;
-                let mut renderer = farol_gl::GlRenderer::new(ctx.gl.clone())?;
-                renderer.watch_resets(ctx.reset_watch());
-                self.overlay = farol_lab::window::Overlay::gl(&ctx)
-                    .map_err(|e| log::warn!("{e}; the window has no lab panel"))
-                    .ok();
-                WindowBackend::Gl(ctx, renderer)
-            }
-            #[cfg(feature = "wgpu")]
-            Backend::Wgpu | Backend::WgpuGl => {
-                let choice = self.options.backend.wgpu_choice();
-                let window = Arc::new(event_loop.create_window(attributes)?);
-                let surface = farol_wgpu::window::WgpuWindow::new(window, choice)?;
-                let renderer = farol_wgpu::WgpuRenderer::new(&surface.gpu)?;
-                self.overlay = Some(farol_lab::window::Overlay::wgpu(&surface));
-                WindowBackend::Wgpu(surface, renderer)
-            }
-            other => anyhow::bail!("the {} backend has no window; use --headless", other.name()),
-        };
+        let backend = WindowRenderer::open(self.options.backend, event_loop, attributes)?;
+        self.overlay = farol_lab::window::Overlay::for_window(&backend)
+            .map_err(|e| log::warn!("{e}; the window has no lab panel"))
+            .ok();
         if let Some(o) = self.overlay.as_mut() {
             o.lab.set_visible(self.options.lab);
             o.lab.set_can_save(self.options.scene.is_some());
@@ -427,44 +388,19 @@ impl ViewerApp {
         }
         let capture = std::mem::take(&mut self.screenshot);
         let mut shot = None;
-        match backend {
-            #[cfg(feature = "gl")]
-            WindowBackend::Gl(ctx, renderer) => {
-                if size.width > 0 && size.height > 0 {
-                    ctx.bind();
-                    renderer.render_bound(&mut self.world, size.height)?;
-                    if capture {
-                        shot = Some(ctx.screenshot());
-                    }
-                    if let Some(overlay) = self.overlay.as_mut() {
-                        overlay.paint_gl([size.width, size.height]);
-                    }
-                    ctx.swap_buffers()?;
-                    self.drawn += 1;
+        let overlay = &mut self.overlay;
+        let drawn = backend.present(
+            &mut self.world,
+            if capture { Capture::Frame } else { Capture::No },
+            &mut |target| {
+                if let Some(o) = overlay.as_mut() {
+                    o.paint(target);
                 }
-            }
-            #[cfg(feature = "wgpu")]
-            WindowBackend::Wgpu(surface, renderer) => {
-                let overlay = &mut self.overlay;
-                let drawn = surface.render_overlaid(
-                    renderer,
-                    &mut self.world,
-                    if capture {
-                        farol_wgpu::window::Capture::Frame
-                    } else {
-                        farol_wgpu::window::Capture::No
-                    },
-                    &mut |gpu, view, size| {
-                        if let Some(o) = overlay.as_mut() {
-                            o.paint_wgpu(gpu, view, size);
-                        }
-                    },
-                )?;
-                if let Some(image) = drawn {
-                    self.drawn += 1;
-                    shot = capture.then_some(image);
-                }
-            }
+            },
+        )?;
+        if let Some(image) = drawn {
+            self.drawn += 1;
+            shot = image;
         }
         self.frame_ms = now.elapsed().as_secs_f32() * 1000.0;
         self.frames += 1;
@@ -493,29 +429,11 @@ impl ViewerApp {
         let (Some(dir), Some(backend)) = (&self.shaders, &mut self.backend) else {
             return;
         };
-        let result = match backend {
-            #[cfg(feature = "gl")]
-            WindowBackend::Gl(_, renderer) => renderer
-                .reload_builtins(&mut |s| match dir.read(&s.file) {
-                    Ok((path, text)) => Ok(farol_gl::ShaderSource::owned(
-                        path.display().to_string(),
-                        text,
-                    )),
-                    Err(e) => Err(farol_gl::GlError::Gl(e.to_string())),
-                })
-                .map_err(|e| e.to_string()),
-            #[cfg(feature = "wgpu")]
-            WindowBackend::Wgpu(surface, renderer) => renderer
-                .reload_builtins(&surface.gpu, &mut |file, _| {
-                    dir.read(file)
-                        .map(|(path, text)| (path.display().to_string(), text))
-                        .map_err(|e| farol_wgpu::WgpuError::Shader {
-                            file: file.into(),
-                            message: e.to_string(),
-                        })
-                })
-                .map_err(|e| e.to_string()),
-        };
+        let result = backend.reload_builtins(&mut |file, _| {
+            dir.read(file)
+                .map(|(path, text)| (path.display().to_string(), text))
+                .map_err(|e| e.to_string())
+        });
         let message = match result {
             Ok(n) => {
                 println!("farol: {n} programs rebuilt from {}", dir.dir().display());
@@ -647,13 +565,11 @@ impl ApplicationHandler for ViewerApp {
         }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
-            WindowEvent::Resized(size) => match &mut self.backend {
-                #[cfg(feature = "gl")]
-                Some(WindowBackend::Gl(ctx, _)) => ctx.resize(size.width, size.height),
-                #[cfg(feature = "wgpu")]
-                Some(WindowBackend::Wgpu(surface, _)) => surface.resize(size.width, size.height),
-                None => {}
-            },
+            WindowEvent::Resized(size) => {
+                if let Some(b) = &mut self.backend {
+                    b.resize(size.width, size.height);
+                }
+            }
             WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
                 self.key(event_loop, &event.logical_key);
             }

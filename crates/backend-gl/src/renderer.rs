@@ -219,6 +219,13 @@ impl GlRenderer {
         self.reset = watch;
     }
 
+    /// Waits until the GPU has finished every command issued so far
+    /// (`glFinish`; the renderer's context must be current).
+    pub fn finish(&self) {
+        // SAFETY: a plain call on the renderer's context.
+        unsafe { self.gl.finish() };
+    }
+
     /// The GL function table.
     pub fn gl(&self) -> &Arc<glow::Context> {
         &self.gl

@@ -71,6 +71,14 @@ impl std::fmt::Debug for Gpu {
 }
 
 impl Gpu {
+    /// Waits until the device has finished every submission so far.
+    pub fn finish(&self) -> Result<(), WgpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| WgpuError::Device(e.to_string()))?;
+        Ok(())
+    }
+
     /// A headless device on `backend`.
     pub fn headless(backend: BackendChoice) -> Result<Self, WgpuError> {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();

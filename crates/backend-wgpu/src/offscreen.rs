@@ -40,11 +40,7 @@ impl OffscreenRenderer {
 
     /// Waits until the GPU has finished every frame submitted so far.
     pub fn finish(&self) -> Result<(), WgpuError> {
-        self.gpu
-            .device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| WgpuError::Device(e.to_string()))?;
-        Ok(())
+        self.gpu.finish()
     }
 
     /// The target's pixels, top row first; fails with any error wgpu reported.

@@ -12,7 +12,7 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use farol_bench::{FarolFrames, FrameBackend, FrameRunner, NullRenderer, bare, practice5};
+use farol_bench::{Backend, FrameRunner, Headless, NullRenderer, bare, practice5};
 
 fn loader(c: &mut Criterion) {
     // Before anything allocates: see farol_bench::steady_allocator.
@@ -52,7 +52,7 @@ fn cpu_frame(c: &mut Criterion) {
 fn overhead(c: &mut Criterion, group: &str, make: &dyn Fn() -> farol_core::World, samples: usize) {
     let mut g = c.benchmark_group(group);
     g.sample_size(samples);
-    for backend in FrameBackend::ALL {
+    for backend in Backend::GPUS {
         let mut world = make();
         let mut other = make();
         let cam = world
@@ -60,10 +60,10 @@ fn overhead(c: &mut Criterion, group: &str, make: &dyn Fn() -> farol_core::World
             .and_then(|e| e.as_camera())
             .map(|c| (c.viewport.width, c.viewport.height))
             .expect("the scene has a camera");
-        let mut farol = FarolFrames::new(backend, cam.0, cam.1).expect("the backend starts");
+        let mut farol = Headless::new(backend, cam.0, cam.1).expect("the backend starts");
         let mut baseline = bare::for_backend(backend, &world).expect("the bare program starts");
         for side in ["farol", "bare"] {
-            g.bench_function(format!("{}/{side}", backend.name()), |b| {
+            g.bench_function(format!("{}/{side}", backend.label()), |b| {
                 b.iter_custom(|iters| {
                     let mut timed = Duration::ZERO;
                     for _ in 0..iters {
@@ -107,11 +107,11 @@ fn draw_bound(c: &mut Criterion) {
 fn light_scaling(c: &mut Criterion) {
     let mut g = c.benchmark_group("frame 800x600 point lights");
     g.sample_size(10);
-    for backend in FrameBackend::ALL {
-        let mut farol = FarolFrames::new(backend, 800, 600).expect("the backend starts");
+    for backend in Backend::GPUS {
+        let mut farol = Headless::new(backend, 800, 600).expect("the backend starts");
         for n in [1, 2, 8, farol_core::MAX_LIGHTS, 64] {
             let mut world = farol_bench::with_point_lights(800, 600, n).expect("the scene builds");
-            g.bench_function(format!("{}/{n}", backend.name()), |b| {
+            g.bench_function(format!("{}/{n}", backend.label()), |b| {
                 b.iter(|| farol.frame(&mut world).expect("the frame draws"))
             });
         }
@@ -122,8 +122,8 @@ fn light_scaling(c: &mut Criterion) {
 fn first_frame(c: &mut Criterion) {
     let mut g = c.benchmark_group("first frame 800x600");
     g.sample_size(10);
-    for backend in FrameBackend::ALL {
-        g.bench_function(backend.name(), |b| {
+    for backend in Backend::GPUS {
+        g.bench_function(backend.label(), |b| {
             b.iter(|| farol_bench::first_frame(backend, 800, 600).expect("the first frame draws"))
         });
     }

@@ -2,24 +2,23 @@
 //! `cargo run --release -p farol-bench --example draw_bound_probe -- farol|bare [gl|wgpu-vulkan|wgpu-gl] [frames]`.
 //! Prints the median frame; asserts nothing.
 
-use farol_bench::{DRAW_BOUND_SIZE, FarolFrames, FrameBackend, FrameRunner, bare, draw_bound};
+use farol_bench::{Backend, DRAW_BOUND_SIZE, FrameRunner, Headless, bare, draw_bound};
 
 fn main() -> anyhow::Result<()> {
     farol_bench::steady_allocator();
     let args: Vec<String> = std::env::args().skip(1).collect();
     let side = args.first().map_or("farol", String::as_str);
-    let backend = match args.get(1).map_or("gl", String::as_str) {
-        "wgpu-vulkan" => FrameBackend::WgpuVulkan,
-        "wgpu-gl" => FrameBackend::WgpuGl,
-        _ => FrameBackend::Gl,
-    };
+    let backend = args
+        .get(1)
+        .and_then(|name| Backend::from_name(name))
+        .unwrap_or(Backend::Gl);
     let frames: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(300);
     let mut world = draw_bound(10_000);
     let (w, h) = DRAW_BOUND_SIZE;
     let mut runner: Box<dyn FrameRunner> = if side == "bare" {
         bare::for_backend(backend, &world)?
     } else {
-        Box::new(FarolFrames::new(backend, w, h)?)
+        Box::new(Headless::new(backend, w, h)?)
     };
     for _ in 0..10 {
         runner.frame(&mut world)?;
@@ -33,7 +32,7 @@ fn main() -> anyhow::Result<()> {
     times.sort_by(f64::total_cmp);
     println!(
         "{side} {}: median {:.3} ms",
-        backend.name(),
+        backend.label(),
         times[times.len() / 2]
     );
     Ok(())

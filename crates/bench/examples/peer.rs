@@ -10,7 +10,7 @@
 
 use std::time::{Duration, Instant};
 
-use farol_bench::{FarolFrames, FrameBackend, FrameRunner, peers_scene, seed::SeedGl};
+use farol_bench::{Backend, FrameRunner, Headless, peers_scene, seed::SeedGl};
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -25,7 +25,7 @@ fn main() -> anyhow::Result<()> {
     let mut world = peers_scene(w, h, n)?;
     let t = Instant::now();
     let mut runner: Box<dyn FrameRunner> = match side {
-        "farol" => Box::new(FarolFrames::new(FrameBackend::Gl, w, h)?),
+        "farol" => Box::new(Headless::new(Backend::Gl, w, h)?),
         "seed" => Box::new(SeedGl::new(&world)?),
         // The seed compiled with farol's lights[16] (the first 16 drawn).
         "seed-16" => Box::new(SeedGl::with_array(&world, farol_core::MAX_LIGHTS)?),

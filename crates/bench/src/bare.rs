@@ -18,15 +18,14 @@ use farol_core::glam::{Mat3, Mat4, Vec3, Vec4};
 use farol_core::{LightKind, MAX_LIGHTS, Vertex, World};
 use glow::HasContext;
 
-use crate::{FrameBackend, FrameRunner};
+use crate::{Backend, FrameRunner};
 
 /// The bare program for `backend`, drawing `world`'s models.
-pub fn for_backend(backend: FrameBackend, world: &World) -> Result<Box<dyn FrameRunner>> {
-    Ok(match backend {
-        FrameBackend::Gl => Box::new(BareGl::new(world)?),
-        FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
-            Box::new(BareWgpu::new(world, backend.wgpu_choice())?)
-        }
+pub fn for_backend(backend: Backend, world: &World) -> Result<Box<dyn FrameRunner>> {
+    Ok(match (backend, backend.wgpu_choice()) {
+        (Backend::Gl, _) => Box::new(BareGl::new(world)?),
+        (_, Some(choice)) => Box::new(BareWgpu::new(world, choice)?),
+        (other, None) => anyhow::bail!("the bare program has no {} version", other.label()),
     })
 }
 

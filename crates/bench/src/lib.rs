@@ -69,38 +69,7 @@ pub fn practice5(width: u32, height: u32) -> Result<World> {
     Ok(file.build(&scene, 0.0)?.world)
 }
 
-/// A backend the frame benchmarks run on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FrameBackend {
-    /// farol-gl.
-    Gl,
-    /// farol-wgpu on Vulkan.
-    WgpuVulkan,
-    /// farol-wgpu on wgpu's GL backend.
-    WgpuGl,
-}
-
-impl FrameBackend {
-    /// All three.
-    pub const ALL: [FrameBackend; 3] = [Self::Gl, Self::WgpuVulkan, Self::WgpuGl];
-    /// The wgpu backend it runs on (GL for [`FrameBackend::Gl`] is farol-gl, not wgpu).
-    pub fn wgpu_choice(self) -> farol_wgpu::BackendChoice {
-        if self == Self::WgpuVulkan {
-            farol_wgpu::BackendChoice::Vulkan
-        } else {
-            farol_wgpu::BackendChoice::Gl
-        }
-    }
-
-    /// Its name in tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Gl => "gl",
-            Self::WgpuVulkan => "wgpu-vulkan",
-            Self::WgpuGl => "wgpu-gl",
-        }
-    }
-}
+pub use farol_backends::{Backend, Headless};
 
 /// Something that draws one frame and waits for it to finish.
 pub trait FrameRunner {
@@ -110,47 +79,17 @@ pub trait FrameRunner {
     fn read(&mut self) -> Result<image::RgbaImage>;
 }
 
-/// farol's own renderer on a backend, with an offscreen target.
-#[allow(clippy::large_enum_variant)] // a handful per benchmark run
-pub enum FarolFrames {
-    /// GL.
-    Gl(farol_gl::OffscreenRenderer),
-    /// wgpu.
-    Wgpu(farol_wgpu::OffscreenRenderer),
-}
-
-impl FarolFrames {
-    /// A renderer and target of `width × height` on `backend`.
-    pub fn new(backend: FrameBackend, width: u32, height: u32) -> Result<Self> {
-        Ok(match backend {
-            FrameBackend::Gl => Self::Gl(farol_gl::OffscreenRenderer::new(width, height)?),
-            FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => Self::Wgpu(
-                farol_wgpu::OffscreenRenderer::new(backend.wgpu_choice(), width, height)?,
-            ),
-        })
-    }
-}
-
-impl FrameRunner for FarolFrames {
+/// farol's own renderer on any backend ([`Headless`]), with its offscreen
+/// target.
+impl FrameRunner for Headless {
     fn frame(&mut self, world: &mut World) -> Result<()> {
-        match self {
-            Self::Gl(r) => {
-                r.draw(world)?;
-                r.finish()?;
-            }
-            Self::Wgpu(r) => {
-                r.draw(world)?;
-                r.finish()?;
-            }
-        }
+        self.draw(world)?;
+        self.finish()?;
         Ok(())
     }
 
     fn read(&mut self) -> Result<image::RgbaImage> {
-        Ok(match self {
-            Self::Gl(r) => r.read()?,
-            Self::Wgpu(r) => r.read()?,
-        })
+        Ok(Headless::read(self)?)
     }
 }
 
@@ -492,17 +431,13 @@ pub fn cpu_frame(models: usize, lights: usize, frames: u32) -> Result<Duration> 
 /// and pipelines Practice 5 did not use and uploads its meshes and images.
 /// Returns the Practice-7 scene's first frame and the median of its next
 /// five, each read back.
-pub fn variant_hitch(
-    backend: FrameBackend,
-    width: u32,
-    height: u32,
-) -> Result<(Duration, Duration)> {
+pub fn variant_hitch(backend: Backend, width: u32, height: u32) -> Result<(Duration, Duration)> {
     let mut p5 = practice5(width, height)?;
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../practices/p7/p7.toml");
     let mut scene = farol_scene::SceneFile::load(&file)?;
     scene.render.size = [width, height];
     let mut p7 = scene.build(&file, 0.0)?.world;
-    let mut frames = FarolFrames::new(backend, width, height)?;
+    let mut frames = Headless::new(backend, width, height)?;
     for _ in 0..2 {
         frames.frame(&mut p5)?;
         std::hint::black_box(frames.read()?);
@@ -521,16 +456,10 @@ pub fn variant_hitch(
 
 /// From nothing to the first frame read back: context or device, program
 /// compile, mesh upload, draw, readback.
-pub fn first_frame(backend: FrameBackend, width: u32, height: u32) -> Result<Duration> {
+pub fn first_frame(backend: Backend, width: u32, height: u32) -> Result<Duration> {
     let mut world = practice5(width, height)?;
     let t = Instant::now();
-    let image = match backend {
-        FrameBackend::Gl => farol_gl::OffscreenRenderer::new(width, height)?.render(&mut world)?,
-        FrameBackend::WgpuVulkan | FrameBackend::WgpuGl => {
-            farol_wgpu::OffscreenRenderer::new(backend.wgpu_choice(), width, height)?
-                .render(&mut world)?
-        }
-    };
+    let image = Headless::new(backend, width, height)?.render(&mut world)?;
     std::hint::black_box(image);
     Ok(t.elapsed())
 }

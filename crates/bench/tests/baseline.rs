@@ -6,7 +6,7 @@
 //! make their wgpu pipelines and samplers with the same descriptors.
 
 use farol_bench::bare::{BareGl, BareWgpu, GlState};
-use farol_bench::{FarolFrames, FrameBackend, FrameRunner, bare, draw_bound, practice5};
+use farol_bench::{Backend, FrameRunner, Headless, bare, draw_bound, practice5};
 use farol_core::World;
 
 const SIZE: (u32, u32) = (160, 120);
@@ -49,7 +49,7 @@ fn worlds() -> Vec<Scene> {
 
 #[test]
 fn bare_programs_draw_farols_frame() {
-    for backend in FrameBackend::ALL {
+    for backend in Backend::GPUS {
         for (name, make) in worlds() {
             let mut world = make();
             let cam = world
@@ -57,13 +57,13 @@ fn bare_programs_draw_farols_frame() {
                 .and_then(|e| e.as_camera())
                 .copied();
             let (w, h) = cam.map_or(SIZE, |c| (c.viewport.width, c.viewport.height));
-            let mut farol = FarolFrames::new(backend, w, h).expect("farol starts");
+            let mut farol = Headless::new(backend, w, h).expect("farol starts");
             farol.frame(&mut world).expect("farol draws");
             let ours = farol.read().expect("farol reads back");
             let mut baseline = bare::for_backend(backend, &world).expect("the bare program starts");
             baseline.frame(&mut world).expect("the bare program draws");
             let theirs = baseline.read().expect("the bare program reads back");
-            same_pixels(&format!("{} {name}", backend.name()), &ours, &theirs);
+            same_pixels(&format!("{} {name}", backend.label()), &ours, &theirs);
         }
     }
 }
@@ -124,7 +124,7 @@ fn the_seeds_program_draws_farols_frame_of_the_peers_scene() {
     for n in [8, 40] {
         let (w, h) = SIZE;
         let mut world = farol_bench::peers_scene(w, h, n).expect("the peers' scene");
-        let mut farol = FarolFrames::new(FrameBackend::Gl, w, h).expect("farol starts");
+        let mut farol = Headless::new(Backend::Gl, w, h).expect("farol starts");
         farol.frame(&mut world).expect("a farol frame");
         let ours = farol.read().expect("farol's pixels");
         let mut seed = farol_bench::seed::SeedGl::new(&world).expect("the seed's program");

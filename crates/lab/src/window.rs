@@ -111,6 +111,28 @@ impl Overlay {
         Self::with_painter(&surface.window, Painter::Wgpu(Box::new(renderer)))
     }
 
+    /// The panel of the window `window` draws into.
+    pub fn for_window(window: &farol_backends::WindowRenderer) -> anyhow::Result<Self> {
+        match window {
+            #[cfg(feature = "gl")]
+            farol_backends::WindowRenderer::Gl(ctx, _) => Self::gl(ctx),
+            #[cfg(feature = "wgpu")]
+            farol_backends::WindowRenderer::Wgpu(surface, ..) => Ok(Self::wgpu(surface)),
+        }
+    }
+
+    /// Paints the panel where `target` says ([`farol_backends::WindowRenderer::present`]
+    /// hands it over).
+    pub fn paint(&mut self, target: farol_backends::Paint<'_>) {
+        match target {
+            #[cfg(feature = "gl")]
+            farol_backends::Paint::Gl(size) => self.paint_gl(size),
+            #[cfg(feature = "wgpu")]
+            farol_backends::Paint::Wgpu(gpu, view, size) => self.paint_wgpu(gpu, view, size),
+            farol_backends::Paint::_Unused(_) => {}
+        }
+    }
+
     /// How many of the runs that showed the panel ran egui; the others
     /// found nothing new (no input, no animation due, the panel not
     /// [`crate::Lab::stale`]) and kept the last run's triangles.

@@ -30,7 +30,7 @@ use std::path::PathBuf;
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
     Builtin, Device, Draw, MAX_TEXTURES, Pass, ProgramRef, ShaderHandle, Target, TargetId,
-    TextureBinding, World,
+    TextureBinding,
 };
 use farol_core::{GroupKeys, LightBases};
 
@@ -107,8 +107,11 @@ impl ReferenceRenderer {
     }
 
     /// Draws `world` and returns the image, top row first.
-    pub fn render(&mut self, world: &mut World) -> Result<image::RgbaImage, ReferenceError> {
-        world.draw(self)?;
+    pub fn render(
+        &mut self,
+        frame: &mut impl farol_core::Frame,
+    ) -> Result<image::RgbaImage, ReferenceError> {
+        frame.draw(self)?;
         Ok(self.framebuffer.to_image())
     }
 

@@ -8,19 +8,12 @@
 
 use std::path::Path;
 
+use farol_backends::{Backend, Headless};
 use farol_conformance::compare::{edge_mask, images, max_off_edges, save_evidence};
 use farol_conformance::scenes::{self, Scene};
-use farol_wgpu::BackendChoice;
 
-fn gl(scene: &mut Scene) -> image::RgbaImage {
-    farol_gl::OffscreenRenderer::new(scene.width, scene.height)
-        .unwrap()
-        .render(&mut scene.world)
-        .unwrap()
-}
-
-fn wgpu(backend: BackendChoice, scene: &mut Scene) -> image::RgbaImage {
-    farol_wgpu::OffscreenRenderer::new(backend, scene.width, scene.height)
+fn render(backend: Backend, scene: &mut Scene) -> image::RgbaImage {
+    Headless::new(backend, scene.width, scene.height)
         .unwrap()
         .render(&mut scene.world)
         .unwrap()
@@ -44,11 +37,7 @@ fn gl_and_wgpu_render_matching_images() {
         let mut reference = farol_reference::ReferenceRenderer::new(probe.width, probe.height);
         reference.render(&mut make().world).unwrap();
         let edges = edge_mask(reference.draw_ids(), probe.width, probe.height);
-        let renders = [
-            ("gl", gl(&mut make())),
-            ("wgpu-vulkan", wgpu(BackendChoice::Vulkan, &mut make())),
-            ("wgpu-gl", wgpu(BackendChoice::Gl, &mut make())),
-        ];
+        let renders = Backend::GPUS.map(|b| (b.label(), render(b, &mut make())));
         for i in 0..renders.len() {
             for j in i + 1..renders.len() {
                 let ((a_name, a), (b_name, b)) = (&renders[i], &renders[j]);
@@ -75,11 +64,7 @@ fn each_camera_clears_its_own_viewport_on_every_backend() {
     let reference = farol_reference::ReferenceRenderer::new(s.width, s.height)
         .render(&mut make().world)
         .unwrap();
-    let renders = [
-        ("gl", gl(&mut make())),
-        ("wgpu-vulkan", wgpu(BackendChoice::Vulkan, &mut make())),
-        ("wgpu-gl", wgpu(BackendChoice::Gl, &mut make())),
-    ];
+    let renders = Backend::GPUS.map(|b| (b.label(), render(b, &mut make())));
     let rgba = |c: farol_core::glam::Vec3| {
         let q = |v: f32| (v * 255.0).round() as u8;
         [q(c.x), q(c.y), q(c.z), 255]

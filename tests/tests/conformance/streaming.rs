@@ -66,36 +66,15 @@ fn covered(x: u32, spans: &[(f32, f32)]) -> bool {
 
 #[test]
 fn a_rewritten_buffer_draws_as_rewritten_on_every_device() {
-    type Frame<'a> = Box<dyn FnMut(&mut World) -> (image::RgbaImage, usize) + 'a>;
-    let mut gl = farol_gl::OffscreenRenderer::new(W, H).unwrap();
-    let mut vk =
-        farol_wgpu::OffscreenRenderer::new(farol_wgpu::BackendChoice::Vulkan, W, H).unwrap();
-    let mut wgl = farol_wgpu::OffscreenRenderer::new(farol_wgpu::BackendChoice::Gl, W, H).unwrap();
-    let mut reference = farol_reference::ReferenceRenderer::new(W, H);
-    let devices: [(&str, Frame<'_>); 4] = [
-        (
-            "gl",
-            Box::new(|w| {
-                let img = gl.render(w).unwrap();
-                (img, gl.renderer.gpu_buffer_count())
-            }),
-        ),
-        (
-            "wgpu-vulkan",
-            Box::new(|w| {
-                let img = vk.render(w).unwrap();
-                (img, vk.renderer.gpu_buffer_count())
-            }),
-        ),
-        (
-            "wgpu-gl",
-            Box::new(|w| {
-                let img = wgl.render(w).unwrap();
-                (img, wgl.renderer.gpu_buffer_count())
-            }),
-        ),
-        ("reference", Box::new(|w| (reference.render(w).unwrap(), 1))),
-    ];
+    let devices = farol_backends::Backend::ALL.map(|backend| {
+        let mut r = farol_backends::Headless::new(backend, W, H).unwrap();
+        let frame = move |w: &mut World| {
+            let img = r.render(w).unwrap();
+            // The reference keeps no GPU copies: `None`.
+            (img, r.gpu_buffer_count())
+        };
+        (backend.label(), frame)
+    });
     for (name, mut frame) in devices {
         let (mut world, id) = world();
         for (f, spans) in FRAMES.iter().enumerate() {
@@ -103,7 +82,9 @@ fn a_rewritten_buffer_draws_as_rewritten_on_every_device() {
                 stream(&mut world, id, f);
             }
             let (img, copies) = frame(&mut world);
-            assert_eq!(copies, 1, "{name}, frame {f}: one GPU copy, rewritten");
+            if let Some(copies) = copies {
+                assert_eq!(copies, 1, "{name}, frame {f}: one GPU copy, rewritten");
+            }
             for x in 0..W {
                 let want = if covered(x, spans) {
                     [255, 0, 0, 255]
