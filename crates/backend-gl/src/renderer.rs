@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use farol_gpu::{
     Blend, Builtin, Cull, DepthTest, Device, Draw, DrawKey, Frame, GeometryKey, GpuCache,
-    MAX_TEXTURES, Pass, ProgramRef, SamplerKind, ShaderHandle, Target, TargetId, TextureBinding,
-    Upload, Viewport,
+    MAX_TEXTURES, Pass, ProgramRef, SamplerKind, SamplerRead, ShaderHandle, Target, TargetId,
+    TextureBinding, Upload, Viewport, sampler_reads,
 };
 use glow::HasContext;
 
@@ -273,52 +273,46 @@ impl GlRenderer {
         Ok(())
     }
 
-    /// The texture a slot binds: an image (white when it failed to load,
-    /// warned once), a render target's colour (white before its first pass),
-    /// or none when the slot is empty (the shaders then do not sample it).
-    /// A cube map is read only by a cube sampler, a target's depth only by
-    /// a depth sampler, and a 2D texture only by a 2D one: the others read
-    /// white.
+    /// The texture a sampler of `kind` binds for `binding`, by the
+    /// contract's table ([`farol_gpu::sampler_reads`]): an image (white
+    /// when it failed to load, warned once), a render target's colour or
+    /// depth (white before its first pass), a cube map, or white of the
+    /// sampler's kind. `None` (nothing bound) only for an empty slot of a
+    /// built-in program, which never samples it.
     fn texture_for(
         &mut self,
         binding: &TextureBinding<'_>,
         kind: SamplerKind,
+        builtin: bool,
     ) -> Option<glow::Texture> {
-        if kind == SamplerKind::Cube {
-            return match binding {
-                TextureBinding::None => None,
-                TextureBinding::Cube(faces) => {
-                    if !self.cubes.contains_key(*faces) {
-                        let loaded = GlTexture::load_cube(self.gl.clone(), faces)
-                            .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
-                            .ok();
-                        self.cubes.insert((*faces).clone(), loaded);
-                        self.bound.textures = [None; MAX_TEXTURES];
-                        self.bound.draw = None;
-                    }
-                    let cube = self.cubes.get(*faces).and_then(Option::as_ref);
-                    Some(cube.unwrap_or(&self.white_cube).raw())
+        if builtin && *binding == TextureBinding::None {
+            return None;
+        }
+        let white = if kind == SamplerKind::Cube {
+            self.white_cube.raw()
+        } else {
+            self.white.raw()
+        };
+        Some(match sampler_reads(kind, binding) {
+            SamplerRead::White => white,
+            SamplerRead::Cube(faces) => {
+                if !self.cubes.contains_key(faces) {
+                    let loaded = GlTexture::load_cube(self.gl.clone(), faces)
+                        .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
+                        .ok();
+                    self.cubes.insert(faces.clone(), loaded);
+                    self.bound.textures = [None; MAX_TEXTURES];
+                    self.bound.draw = None;
                 }
-                _ => Some(self.white_cube.raw()),
-            };
-        }
-        if kind == SamplerKind::Depth {
-            // A render target's depth; anything else reads white: depth 1.
-            return match binding {
-                TextureBinding::None => None,
-                TextureBinding::TargetDepth(t) => Some(
-                    self.targets
-                        .get(&t.id())
-                        .and_then(TextureTarget::depth)
-                        .unwrap_or(self.white.raw()),
-                ),
-                _ => Some(self.white.raw()),
-            };
-        }
-        match binding {
-            TextureBinding::None => None,
-            TextureBinding::Cube(_) | TextureBinding::TargetDepth(_) => Some(self.white.raw()),
-            TextureBinding::Image(path) => {
+                let cube = self.cubes.get(faces).and_then(Option::as_ref);
+                cube.map_or(white, GlTexture::raw)
+            }
+            SamplerRead::TargetDepth(t) => self
+                .targets
+                .get(&t.id())
+                .and_then(TextureTarget::depth)
+                .unwrap_or(white),
+            SamplerRead::Image(path) => {
                 let (gl, bound) = (&self.gl, &mut self.bound);
                 let loaded = self.cache.texture(path, |path| {
                     // Loading binds (then unbinds) the new texture.
@@ -328,15 +322,14 @@ impl GlRenderer {
                         .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
                         .ok()
                 });
-                Some(loaded.as_ref().unwrap_or(&self.white).raw())
+                loaded.as_ref().map_or(white, GlTexture::raw)
             }
-            TextureBinding::Target(t) => Some(
-                self.targets
-                    .get(&t.id())
-                    .and_then(TextureTarget::color)
-                    .unwrap_or(self.white.raw()),
-            ),
-        }
+            SamplerRead::Target(t) => self
+                .targets
+                .get(&t.id())
+                .and_then(TextureTarget::color)
+                .unwrap_or(white),
+        })
     }
 
     /// Rebuilds every built-in program from the sources `load` gives for
@@ -613,8 +606,9 @@ impl GlRenderer {
     fn set_states(&mut self, draw: &Draw<'_>) -> Result<(), GlError> {
         let interface = self.program_mut(draw.program)?.interface();
         // Only the units the program samples are bound (`Some`), and
-        // nothing for an empty slot: on llvmpipe a bound (if unsampled)
-        // texture costs ~3 % of the Practice-5 frame.
+        // nothing for a built-in's empty slot (see `texture_for`): on
+        // llvmpipe a bound (if unsampled) texture costs ~3 % of the
+        // Practice-5 frame.
         let mut textures = [None; MAX_TEXTURES];
         for sampler in interface.samplers {
             let unit = sampler.unit as usize;
@@ -624,7 +618,8 @@ impl GlRenderer {
                 } else {
                     glow::TEXTURE_2D
                 };
-                textures[unit] = Some((target, self.texture_for(binding, sampler.kind)));
+                let builtin = matches!(draw.program, ProgramRef::Builtin(_));
+                textures[unit] = Some((target, self.texture_for(binding, sampler.kind, builtin)));
             }
         }
         let p = draw.parameters;

@@ -9,8 +9,8 @@ use std::sync::Arc;
 use farol_gpu::uniforms::UniformBlock;
 use farol_gpu::{
     Buffer, Builtin, Device, Draw, Frame, GpuCache, GroupKeys, LightBases, MAX_TEXTURES, Pass,
-    ProgramInterface, ProgramRef, RenderTarget, SamplerKind, ShaderHandle, Target, TargetId,
-    TextureBinding, UniformId, Upload, VertexStream, Viewport,
+    ProgramInterface, ProgramRef, RenderTarget, SamplerKind, SamplerRead, ShaderHandle, Target,
+    TargetId, TextureBinding, UniformId, Upload, VertexStream, Viewport, sampler_reads,
 };
 
 use crate::clear::ViewportClear;
@@ -764,52 +764,29 @@ impl WgpuRenderer {
     /// A cube sampler reads only a cube map, a depth sampler only a target's
     /// depth (else depth 1), a 2D one only a 2D texture: the others read white.
     fn sampled_for(&mut self, binding: &TextureBinding<'_>, kind: SamplerKind) -> Sampled {
-        if kind == SamplerKind::Depth {
-            return match binding {
-                TextureBinding::TargetDepth(t) => self
+        let white = match kind {
+            SamplerKind::Texture2D => &self.untextured,
+            SamplerKind::Cube => &self.white_cube,
+            SamplerKind::Depth => &self.white_depth,
+        };
+        let path = match sampler_reads(kind, binding) {
+            SamplerRead::White => return white.clone(),
+            SamplerRead::TargetDepth(t) => {
+                return self
                     .targets
                     .get(&t.id())
                     .and_then(|t| t.depth_sampled.clone())
-                    .unwrap_or_else(|| self.white_depth.clone()),
-                _ => self.white_depth.clone(),
-            };
-        }
-        if kind == SamplerKind::Cube {
-            let TextureBinding::Cube(faces) = binding else {
-                return self.white_cube.clone();
-            };
-            if let Some(sampled) = self.cubes.get(*faces) {
-                return sampled.clone();
+                    .unwrap_or_else(|| white.clone());
             }
-            let sampled = match farol_gpu::texture::load_cube(faces) {
-                Ok(layers) => {
-                    let label = faces[0].to_string_lossy();
-                    let view = upload_cube(&self.device, &self.queue, &layers, &label);
-                    Sampled {
-                        group: cube_group(&self.device, &self.layouts, &self.cube_sampler, &view),
-                        view,
-                    }
-                }
-                Err(e) => {
-                    log::warn!("{e}; drawing the material untextured");
-                    self.white_cube.clone()
-                }
-            };
-            self.cubes.insert((*faces).clone(), sampled.clone());
-            return sampled;
-        }
-        let path = match binding {
-            TextureBinding::None | TextureBinding::Cube(_) | TextureBinding::TargetDepth(_) => {
-                return self.untextured.clone();
-            }
-            TextureBinding::Target(t) => {
+            SamplerRead::Target(t) => {
                 return self
                     .targets
                     .get(&t.id())
                     .and_then(|t| t.sampled.clone())
-                    .unwrap_or_else(|| self.untextured.clone());
+                    .unwrap_or_else(|| white.clone());
             }
-            TextureBinding::Image(path) => *path,
+            SamplerRead::Cube(faces) => return self.cube_for(faces),
+            SamplerRead::Image(path) => path,
         };
         if let Some(sampled) = self.cache.get_texture(path) {
             return sampled.clone();
@@ -819,6 +796,29 @@ impl WgpuRenderer {
             self.untextured.clone()
         });
         self.cache.texture(path, |_| sampled).clone()
+    }
+
+    /// A cube map's faces, loaded once (a white cube if they fail, warned).
+    fn cube_for(&mut self, faces: &[std::path::PathBuf; 6]) -> Sampled {
+        if let Some(sampled) = self.cubes.get(faces) {
+            return sampled.clone();
+        }
+        let sampled = match farol_gpu::texture::load_cube(faces) {
+            Ok(layers) => {
+                let label = faces[0].to_string_lossy();
+                let view = upload_cube(&self.device, &self.queue, &layers, &label);
+                Sampled {
+                    group: cube_group(&self.device, &self.layouts, &self.cube_sampler, &view),
+                    view,
+                }
+            }
+            Err(e) => {
+                log::warn!("{e}; drawing the material untextured");
+                self.white_cube.clone()
+            }
+        };
+        self.cubes.insert(faces.clone(), sampled.clone());
+        sampled
     }
 
     /// The bind group of group 1 for a draw of the program in `slot`: the
@@ -1087,7 +1087,9 @@ impl WgpuRenderer {
                 }
             };
             let v = place(pass.viewport);
-            if v.width == 0 || v.height == 0 {
+            // A pass over no pixel draws nothing (wgpu refuses an empty
+            // viewport; World::draw makes no such pass).
+            if v.is_empty() {
                 continue;
             }
             // A partial viewport: its colour (where the target has colour)

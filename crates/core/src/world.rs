@@ -485,7 +485,9 @@ impl World {
     ///    [`crate::device::RenderTarget`], then those that draw to the screen, each
     ///    group in insertion order, so a screen pass may sample a texture an
     ///    earlier pass drew. A camera whose target fails
-    ///    [`crate::device::RenderTarget::check`] is skipped, with one warning.
+    ///    [`crate::device::RenderTarget::check`] is skipped, with one warning;
+    ///    a camera whose viewport covers no pixel
+    ///    ([`crate::device::Viewport::is_empty`]) makes no pass.
     /// 4. Each pass clears its viewport (the camera's colour, depth 1), then
     ///    draws the skyboxes ([`crate::entity::EntityKind::Skybox`]), then
     ///    the opaque parts in the world's order, then the transparent
@@ -536,7 +538,9 @@ impl World {
                 let Some(camera) = entity.as_camera() else {
                     continue;
                 };
-                if camera.target.is_some() != to_texture {
+                // A camera over no pixel (a minimized window) makes no pass,
+                // on every device.
+                if camera.target.is_some() != to_texture || camera.viewport.is_empty() {
                     continue;
                 }
                 // A target made without `RenderTarget::framebuffer`'s checks:
@@ -1313,6 +1317,19 @@ mod tests {
             "cam",
             Camera::perspective(60.0, 0.1, 100.0, Viewport::full(64, 48)),
         )
+    }
+
+    #[test]
+    fn a_camera_over_no_pixel_makes_no_pass() {
+        let mut w = World::new();
+        w.add(camera());
+        w.add(Entity::camera(
+            "minimized",
+            Camera::perspective(60.0, 0.1, 100.0, Viewport::full(0, 48)),
+        ));
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        assert_eq!(r.cameras, 1, "the 0 × 48 camera made no pass");
     }
 
     #[test]

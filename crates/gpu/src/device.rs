@@ -20,7 +20,7 @@ use glam::Vec4;
 use crate::geometry::Buffer;
 use crate::groups::DrawUniforms;
 use crate::lights::LightBuffers;
-use crate::program::{Builtin, ProgramInterface};
+use crate::program::{Builtin, ProgramInterface, SamplerKind};
 use crate::shader::ShaderHandle;
 
 /// The largest render target (and shadow map) side farol makes: every device
@@ -55,6 +55,12 @@ impl Viewport {
             width,
             height,
         }
+    }
+
+    /// Whether it covers no pixel (a minimized window's): a pass over it
+    /// draws nothing, and `World::draw` makes none.
+    pub const fn is_empty(&self) -> bool {
+        self.width == 0 || self.height == 0
     }
 
     /// Width over height (1 for an empty viewport, so a minimized window never
@@ -337,6 +343,50 @@ impl TextureBinding<'_> {
             Self::TargetDepth(t) => (3, t.id().0),
             Self::Cube(faces) => (4, std::ptr::from_ref(faces) as u64),
         }
+    }
+}
+
+/// What a sampler reads: the sampler fallback table, the one rule every
+/// device follows ([`sampler_reads`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SamplerRead<'a> {
+    /// A 2D image file (white, for its kind, if it fails to load; warned once).
+    Image(&'a Path),
+    /// A render target's colour (white before its first pass).
+    Target(RenderTarget),
+    /// A render target's depth (depth 1 before its first pass).
+    TargetDepth(RenderTarget),
+    /// A cube map's faces (a white cube if they fail to load).
+    Cube(&'a [std::path::PathBuf; 6]),
+    /// White of the sampler's kind: a white 2D texture, a white cube, or
+    /// depth 1 (which every depth compare passes).
+    White,
+}
+
+/// What a sampler of `kind` reads for `binding`: a 2D sampler reads an
+/// image or a target's colour, a cube sampler a cube map, a depth sampler
+/// a target's depth; an empty slot, or a binding of another kind, reads
+/// white of the sampler's kind.
+///
+/// A device may leave an empty slot unbound for a built-in program (GL
+/// does: on llvmpipe a bound texture costs even unsampled): each built-in
+/// samples a slot only when its material group's `use*` uniform says the
+/// slot is filled, so none reads an empty one. A user's program may sample
+/// any slot it declares, so every device binds it what this table says.
+///
+/// | sampler \ binding | `None` | `Image` | `Target` | `TargetDepth` | `Cube` |
+/// |---|---|---|---|---|---|
+/// | `Texture2D` | white | the image | the colour | white | white |
+/// | `Cube` | white cube | white cube | white cube | white cube | the cube |
+/// | `Depth` | depth 1 | depth 1 | depth 1 | the depth | depth 1 |
+#[inline]
+pub fn sampler_reads<'a>(kind: SamplerKind, binding: &TextureBinding<'a>) -> SamplerRead<'a> {
+    match (kind, *binding) {
+        (SamplerKind::Texture2D, TextureBinding::Image(path)) => SamplerRead::Image(path),
+        (SamplerKind::Texture2D, TextureBinding::Target(t)) => SamplerRead::Target(t),
+        (SamplerKind::Cube, TextureBinding::Cube(faces)) => SamplerRead::Cube(faces),
+        (SamplerKind::Depth, TextureBinding::TargetDepth(t)) => SamplerRead::TargetDepth(t),
+        _ => SamplerRead::White,
     }
 }
 

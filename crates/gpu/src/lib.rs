@@ -50,8 +50,8 @@ pub mod uniforms;
 
 pub use device::{
     Blend, Cull, DepthTest, Device, Draw, DrawKey, DrawParameters, Frame, FrameError, Framebuffer,
-    FramebufferError, GeometryKey, MAX_TEXTURES, Pass, ProgramRef, RenderTarget, Target, TargetId,
-    TextureBinding, Upload, Viewport,
+    FramebufferError, GeometryKey, MAX_TEXTURES, Pass, ProgramRef, RenderTarget, SamplerRead,
+    Target, TargetId, TextureBinding, Upload, Viewport, sampler_reads,
 };
 pub use geometry::{Buffer, BufferError, BufferId, StreamIndices, Vertex, VertexSkin};
 pub use glam;

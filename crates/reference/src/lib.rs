@@ -27,6 +27,7 @@ mod texture;
 use std::collections::HashMap;
 use std::path::PathBuf;
 
+use farol_core::device::SamplerRead;
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
     Builtin, Device, Draw, MAX_TEXTURES, Pass, ProgramRef, ShaderHandle, Target, TargetId,
@@ -204,42 +205,34 @@ impl Device for ReferenceRenderer {
             Some(g) => g.lights.to_vec(),
             None => block.lights().collect(),
         };
-        // Each unit as its program's sampler reads it: a cube sampler only a
-        // cube map, a 2D one only a 2D texture (the other reads white).
+        // Each unit as its program's sampler reads it, by the contract's
+        // table (farol_gpu::sampler_reads); `None` reads white.
         let mut textures = [None; MAX_TEXTURES];
         for sampler in program.interface().samplers {
             let unit = sampler.unit as usize;
             let Some(binding) = draw.textures.get(unit) else {
                 continue;
             };
-            let cube = sampler.kind == farol_core::SamplerKind::Cube;
-            textures[unit] = match binding {
-                TextureBinding::Image(path)
-                    if sampler.kind == farol_core::SamplerKind::Texture2D =>
-                {
-                    self.textures
-                        .get(*path)
-                        .and_then(Option::as_ref)
-                        .map(Sampled::Flat)
-                }
-                TextureBinding::Target(t) if sampler.kind == farol_core::SamplerKind::Texture2D => {
-                    self.target_textures
-                        .get(&t.id())
-                        .map(|(c, _)| Sampled::Flat(c))
-                }
-                TextureBinding::TargetDepth(t)
-                    if sampler.kind == farol_core::SamplerKind::Depth =>
-                {
-                    self.target_textures
-                        .get(&t.id())
-                        .map(|(_, d)| Sampled::Depth(d))
-                }
-                TextureBinding::Cube(faces) if cube => self
+            textures[unit] = match farol_core::device::sampler_reads(sampler.kind, binding) {
+                SamplerRead::Image(path) => self
+                    .textures
+                    .get(path)
+                    .and_then(Option::as_ref)
+                    .map(Sampled::Flat),
+                SamplerRead::Target(t) => self
+                    .target_textures
+                    .get(&t.id())
+                    .map(|(c, _)| Sampled::Flat(c)),
+                SamplerRead::TargetDepth(t) => self
+                    .target_textures
+                    .get(&t.id())
+                    .map(|(_, d)| Sampled::Depth(d)),
+                SamplerRead::Cube(faces) => self
                     .cubes
-                    .get(*faces)
+                    .get(faces)
                     .and_then(Option::as_ref)
                     .map(Sampled::Cube),
-                _ => None,
+                SamplerRead::White => None,
             };
         }
         let resources = Resources {

@@ -145,13 +145,19 @@ fn files() -> (PathBuf, [PathBuf; 6]) {
 }
 
 fn world() -> World {
+    world_with(&|_, _| {})
+}
+
+/// [`world`], its quad's material then edited by `edit` (given the image).
+fn world_with(edit: &dyn Fn(&mut Material, PathBuf)) -> World {
     let (image, faces) = files();
     let mut w = World::new();
     w.add(Entity::camera("cam", ortho_camera(SIZE, SIZE)).with_position(Vec3::new(0.0, 0.0, 5.0)));
     let mut m = Material::new();
     m.set_shader(Some(ShaderHandle(0)));
-    m.set_texture(Some(TextureSource::Image(image)));
+    m.set_texture(Some(TextureSource::Image(image.clone())));
     m.set_reflect_texture(Some(TextureSource::CubeMap(Box::new(faces))));
+    edit(&mut m, image);
     let mut mesh = Mesh::new();
     mesh.add_buffer(Arc::new(quad(Vec2::splat(-1.0), Vec2::splat(1.0), 0.0)), m);
     w.add(Entity::model("quad", Arc::new(mesh)));
@@ -172,6 +178,30 @@ fn a_2d_and_a_cube_sampler_on_two_units_are_read_on_every_device() {
                     "{name}: pixel ({x}, {y}) is {got:?}, the mix is {want:?}"
                 );
             }
+        }
+    }
+}
+
+/// The contract's fallback table (`farol_gpu::sampler_reads`), on every
+/// device, for a user's program (which may sample any slot it declares): an
+/// empty 2D slot reads white, and a cube sampler given a 2D image reads a
+/// white cube. (GL once left an empty slot unbound, which reads black.)
+#[test]
+fn an_empty_slot_and_a_binding_of_another_kind_read_white_on_every_device() {
+    let images = Devices::with_program(SIZE, SIZE, &PROGRAM).render(|| {
+        world_with(&|m, image| {
+            m.set_texture(None);
+            m.set_reflect_texture(Some(TextureSource::Image(image)));
+        })
+    });
+    for (name, img) in &images {
+        for (x, y) in [(2, 2), (SIZE / 2, SIZE / 2), (SIZE - 3, SIZE - 3)] {
+            let got = img.get_pixel(x, y).0;
+            assert_eq!(
+                &got[..3],
+                &[255, 255, 255],
+                "{name}: pixel ({x}, {y}) is {got:?}: white (both samplers read white) was expected"
+            );
         }
     }
 }
