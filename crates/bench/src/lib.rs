@@ -309,8 +309,9 @@ pub fn grid_build_time(world: &World, runs: u32) -> Result<Duration> {
     let mut build = |grid: &mut farol_core::LightGrid| {
         let bounded = world.lit_boxes(&view, &mut boxes);
         grid.build_within(
-            std::hint::black_box(&lights),
-            &view,
+            std::hint::black_box(&lights)
+                .iter()
+                .map(|a: &farol_core::ActiveLight| a.light.eye_space(a.position, &view)),
             &projection,
             settings,
             bounded.then_some(&boxes[..]),

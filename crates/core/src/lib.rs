@@ -33,19 +33,18 @@ pub use farol_gpu::{
     device, geometry, gpu_cache, groups, lights, program, shader, texture, uniforms,
 };
 
+pub use farol_formulas::{lighting, random, transform};
+
 pub mod animation;
 pub mod camera;
 pub mod clusters;
 pub mod entity;
 pub mod light;
-pub mod lighting;
 pub mod material;
 pub mod mesh;
 pub mod particles;
-pub mod random;
 pub mod shadow;
 pub mod state;
-pub mod transform;
 pub mod world;
 
 pub use animation::SkeletonError;

@@ -9,14 +9,7 @@ use crate::material::Material;
 
 pub use farol_gpu::geometry::*;
 
-/// One keyframe of a bone track.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Keyframe<T> {
-    /// Frame number.
-    pub frame: u32,
-    /// The value at that frame.
-    pub value: T,
-}
+pub use farol_formulas::animation::Keyframe;
 
 /// One bone of a skeleton, with its animation tracks.
 #[derive(Debug, Clone, PartialEq)]

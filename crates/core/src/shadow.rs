@@ -28,7 +28,7 @@
 //! of its direction from the light as a cube map does
 //! ([`crate::lighting::point_shadow_visibility`]).
 
-use glam::{Mat4, Vec3};
+use glam::Mat4;
 
 use crate::device::RenderTarget;
 
@@ -277,45 +277,9 @@ fn check_size(what: &'static str, width: u32, height: u32) -> Result<(), ShadowE
     }
 }
 
-/// `B`: clip space's `[-1, 1]` to the map's `[0, 1]` (scale by 0.5, offset by 0.5).
-pub fn bias_matrix() -> Mat4 {
-    Mat4::from_translation(Vec3::splat(0.5)) * Mat4::from_scale(Vec3::splat(0.5))
-}
-
-/// The depth camera's view for a directional light toward `direction`: at
-/// `normalize(direction) · far · 0.5`, looking at the origin, Y up (Z up
-/// when the light is straight above or below). `None` for a zero or
-/// non-finite direction.
-pub fn light_view(direction: Vec3, far: f32) -> Option<Mat4> {
-    let d = direction.try_normalize()?;
-    let eye = d * far * 0.5;
-    let up = if d.y.abs() > 0.999 { Vec3::Z } else { Vec3::Y };
-    Some(glam::camera::rh::view::look_at_mat4(eye, Vec3::ZERO, up))
-}
-
-/// The six faces of a point light's cube, in layer order (+X, −X, +Y, −Y,
-/// +Z, −Z): each face camera's forward and up, OpenGL's cube-map
-/// orientations, so that a face's window `(x, y)` is the cube lookup's
-/// `(sc, tc)` ([`crate::lighting::cube_face`]).
-pub const CUBE_FACES: [(Vec3, Vec3); 6] = [
-    (Vec3::X, Vec3::NEG_Y),
-    (Vec3::NEG_X, Vec3::NEG_Y),
-    (Vec3::Y, Vec3::Z),
-    (Vec3::NEG_Y, Vec3::NEG_Z),
-    (Vec3::Z, Vec3::NEG_Y),
-    (Vec3::NEG_Z, Vec3::NEG_Y),
-];
-
-/// Face `face`'s view from a point light at `position`.
-pub fn cube_face_view(position: Vec3, face: usize) -> Mat4 {
-    let (forward, up) = CUBE_FACES[face % 6];
-    glam::camera::rh::view::look_at_mat4(position, position + forward, up)
-}
-
-/// Every face's projection: 90°, square, OpenGL clip depth.
-pub fn cube_face_projection(near: f32, far: f32) -> Mat4 {
-    glam::camera::rh::proj::opengl::perspective(std::f32::consts::FRAC_PI_2, 1.0, near, far)
-}
+pub use farol_formulas::shadow::{
+    CUBE_FACES, bias_matrix, cube_face_projection, cube_face_view, light_view,
+};
 
 /// One frame's point-light cube shadow map, as the camera passes read it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -343,7 +307,7 @@ pub struct ShadowFrame {
 
 #[cfg(test)]
 mod tests {
-    use glam::Vec4;
+    use glam::{Vec3, Vec4};
 
     use super::*;
 

@@ -579,9 +579,9 @@ impl World {
                         &mut self.lit_boxes,
                     );
                     let State { grid, lights, .. } = &mut self.state;
+                    // The grid over the pass's light records, in eye space.
                     grid.build_within(
-                        lights,
-                        &view,
+                        lights.iter().map(|a| a.light.eye_space(a.position, &view)),
                         &projection,
                         self.cluster_settings,
                         bounded.then_some(&self.lit_boxes[..]),

@@ -1,11 +1,12 @@
 //! # farol-reference
 //!
-//! A plain-Rust rasterizer that is a [`farol_core::Device`] like the GPU
-//! backends: [`farol_core::Material::prepare`] writes each program's uniforms
-//! into core's [`UniformBlock`] (a [`farol_core::Shader`]), and its programs
+//! A plain-Rust rasterizer that is a [`farol_gpu::Device`] like the GPU
+//! backends, on the GPU contract and the formulas alone: each draw's uniform
+//! groups go into its program's [`UniformBlock`] (a [`farol_gpu::Shader`])
+//! by the one skip rule ([`farol_gpu::GroupKeys::write`]), and its programs
 //! ([`programs`]) are Rust implementations of the same interfaces the GLSL and
 //! WGSL sources implement, the lighting one shading with
-//! [`farol_core::lighting::shade`]. It exists to be the oracle; it is written
+//! [`farol_formulas::lighting::shade`]. It exists to be the oracle; it is written
 //! to be read, not to be fast.
 //!
 //! Per draw: the program's vertex stage, clipping against the near plane,
@@ -27,13 +28,13 @@ mod texture;
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-use farol_core::device::SamplerRead;
-use farol_core::uniforms::UniformBlock;
-use farol_core::{
+use farol_gpu::device::SamplerRead;
+use farol_gpu::uniforms::UniformBlock;
+use farol_gpu::{
     Builtin, Device, Draw, MAX_TEXTURES, Pass, ProgramRef, ShaderHandle, Target, TargetId,
     TextureBinding,
 };
-use farol_core::{GroupKeys, LightBases};
+use farol_gpu::{GroupKeys, LightBases};
 
 use crate::programs::{CpuProgram, Resources, Sampled};
 pub use raster::Framebuffer;
@@ -42,9 +43,9 @@ pub use texture::{CubeTexture, DepthTexture, Texture2D};
 /// Why the reference renderer could not draw.
 #[derive(Debug, thiserror::Error)]
 pub enum ReferenceError {
-    /// A draw the frame refuses ([`farol_core::FrameError`]).
+    /// A draw the frame refuses ([`farol_gpu::FrameError`]).
     #[error(transparent)]
-    Frame(#[from] farol_core::FrameError),
+    Frame(#[from] farol_gpu::FrameError),
     /// A texture could not be loaded.
     #[error("texture {}: {reason}", path.display())]
     Texture {
@@ -98,7 +99,7 @@ impl ReferenceRenderer {
     }
 
     /// Registers a CPU program for materials to name with
-    /// [`farol_core::Material::set_shader`] (the same handle the GPU
+    /// `Material::set_shader` (the same handle the GPU
     /// backends give its GLSL and WGSL versions, when registered in the same order).
     pub fn add_program(&mut self, program: Box<dyn CpuProgram>) -> ShaderHandle {
         self.blocks
@@ -110,10 +111,16 @@ impl ReferenceRenderer {
     /// Draws `world` and returns the image, top row first.
     pub fn render(
         &mut self,
-        frame: &mut impl farol_core::Frame,
+        frame: &mut impl farol_gpu::Frame,
     ) -> Result<image::RgbaImage, ReferenceError> {
         frame.draw(self)?;
         Ok(self.framebuffer.to_image())
+    }
+
+    /// A new `width × height` screen framebuffer (the loaded textures and
+    /// the registered programs kept).
+    pub fn set_size(&mut self, width: u32, height: u32) {
+        self.framebuffer = Framebuffer::new(width, height);
     }
 
     /// The screen framebuffer's colour, top row first (after passes and
@@ -164,8 +171,8 @@ impl Device for ReferenceRenderer {
 
     fn program_interface(
         &self,
-        program: farol_core::ShaderHandle,
-    ) -> Option<&'static farol_core::ProgramInterface> {
+        program: farol_gpu::ShaderHandle,
+    ) -> Option<&'static farol_gpu::ProgramInterface> {
         self.custom.get(program.0 as usize).map(|p| p.interface())
     }
 
@@ -213,7 +220,7 @@ impl Device for ReferenceRenderer {
             let Some(binding) = draw.textures.get(unit) else {
                 continue;
             };
-            textures[unit] = match farol_core::device::sampler_reads(sampler.kind, binding) {
+            textures[unit] = match farol_gpu::device::sampler_reads(sampler.kind, binding) {
                 SamplerRead::Image(path) => self
                     .textures
                     .get(path)

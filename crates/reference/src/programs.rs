@@ -1,21 +1,21 @@
 //! The shipped programs on the CPU: Rust implementations of the same
-//! interfaces ([`farol_core::program`]) the GLSL and WGSL sources implement.
+//! interfaces ([`farol_gpu::program`]) the GLSL and WGSL sources implement.
 //! They read their uniforms from the [`UniformBlock`] core's code wrote, as
-//! the GPU programs read theirs; [`farol_core::lighting::shade`] stays the one
+//! the GPU programs read theirs; [`farol_formulas::lighting::shade`] stays the one
 //! lighting formula.
 
-use farol_core::glam::{Vec2, Vec3, Vec4};
-use farol_core::lighting::{
+use farol_formulas::lighting::{
     Fragment, LightUniform, environment, normal_mapped, point_shadow_visibility, reflect, refract,
     shade_shadowed, shade_some, shadow_visibility,
 };
-use farol_core::program::{
+use farol_gpu::glam::{Vec2, Vec3, Vec4};
+use farol_gpu::program::{
     CUBE_SAMPLER, DEPTH_ONLY, DEPTH_VIEW, LIGHTING, NORMAL_SAMPLER, POINT_SHADOW_SAMPLER,
     ProgramInterface, REFLECT_SAMPLER, REFRACT_SAMPLER, SHADOW_SAMPLER, SKINNED_LIGHTING,
     SKY_DEPTH, SKYBOX, UNLIT,
 };
-use farol_core::uniforms::{UniformBlock, UniformId};
-use farol_core::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
+use farol_gpu::uniforms::{UniformBlock, UniformId};
+use farol_gpu::{Builtin, MAX_TEXTURES, Vertex, VertexSkin};
 
 use crate::texture::{CubeTexture, DepthTexture, Texture2D};
 
@@ -108,9 +108,9 @@ pub struct Resources<'a> {
     /// light buffer for a clustered draw.
     pub lights: &'a [LightUniform],
     /// The light buffer and the cluster grid, for a draw of a clustered
-    /// variant ([`farol_core::Builtin::LightingClustered`]) in a pass with
+    /// variant ([`farol_gpu::Builtin::LightingClustered`]) in a pass with
     /// them; `None` otherwise.
-    pub grid: Option<farol_core::LightBuffers<'a>>,
+    pub grid: Option<farol_gpu::LightBuffers<'a>>,
     /// Textures by unit (`None`: white).
     pub textures: [Option<Sampled<'a>>; MAX_TEXTURES],
 }
@@ -175,14 +175,14 @@ pub trait CpuProgram: std::fmt::Debug {
 }
 
 /// `shaders/*/lighting.*`: per-fragment Blinn-Phong in eye space, its
-/// variants without the shadow map ([`farol_core::Builtin::Lighting`],
-/// [`farol_core::Builtin::LightingMaps`]).
+/// variants without the shadow map ([`farol_gpu::Builtin::Lighting`],
+/// [`farol_gpu::Builtin::LightingMaps`]).
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Lighting;
 
 /// The lighting program's variants with the shadow map
-/// ([`farol_core::Builtin::LightingShadows`],
-/// [`farol_core::Builtin::LightingMapsShadows`]).
+/// ([`farol_gpu::Builtin::LightingShadows`],
+/// [`farol_gpu::Builtin::LightingMapsShadows`]).
 #[derive(Debug, Default, Clone, Copy)]
 pub struct LightingShadows;
 
@@ -239,16 +239,16 @@ fn shadow_of(
 }
 
 /// A vertex's skinning matrix from the block's `animMatrices`, reading only
-/// the bones it names ([`farol_core::animation::skin_matrix_by`]).
-fn skin_matrix(u: &UniformBlock, input: &VertexInput) -> farol_core::glam::Mat4 {
-    farol_core::animation::skin_matrix_by(&input.skin, |i| {
-        (i < farol_core::uniforms::MAX_BONES).then(|| u.mat4(UniformId::anim_matrix(i)))
+/// the bones it names ([`farol_formulas::animation::skin_matrix_by`]).
+fn skin_matrix(u: &UniformBlock, input: &VertexInput) -> farol_gpu::glam::Mat4 {
+    farol_formulas::animation::skin_matrix_by(&input.skin, |i| {
+        (i < farol_gpu::uniforms::MAX_BONES).then(|| u.mat4(UniformId::anim_matrix(i)))
     })
 }
 
 /// The lighting program's skinned variants (Practice 9): the vertex's
 /// position, normal and tangent through its bones' matrices
-/// ([`farol_core::animation::skin`], from zero), then [`Lighting`]'s
+/// ([`farol_formulas::animation::skin`], from zero), then [`Lighting`]'s
 /// vertex stage; `shadows`: the variants with the shadow maps.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Skinned {
@@ -263,14 +263,14 @@ impl CpuProgram for Skinned {
     fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
         let m = skin_matrix(u, input);
         let (position, normal) =
-            farol_core::animation::skin_by(&m, input.vertex.position, input.vertex.normal);
+            farol_formulas::animation::skin_by(&m, input.vertex.position, input.vertex.normal);
         let skinned = VertexInput {
             vertex: Vertex {
                 position,
                 normal,
                 ..input.vertex
             },
-            tangent: farol_core::glam::Mat3::from_mat4(m) * input.tangent,
+            tangent: farol_gpu::glam::Mat3::from_mat4(m) * input.tangent,
             ..*input
         };
         Lighting.vertex(u, &skinned)
@@ -347,12 +347,12 @@ fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: 
     }
     let (shininess, ambient) = (u.float(UniformId::SHININESS), u.vec3(UniformId::AMBIENT));
     let lit = match resources.grid {
-        // The fragment's cluster's lights only (farol_core::clusters).
+        // The fragment's cluster's lights only (farol_gpu::clusters).
         Some(grid) => shade_some(
             &fragment,
             shininess,
             ambient,
-            grid.cluster_lights(farol_core::clusters::cluster_at(
+            grid.cluster_lights(farol_gpu::lights::cluster_at(
                 &u.mat4(UniformId::CLUSTER_PROJECTION),
                 u.vec4(UniformId::CLUSTER_GRID),
                 u.vec4(UniformId::CLUSTER_DEPTH),
@@ -397,13 +397,13 @@ impl CpuProgram for Unlit {
 }
 
 /// `shaders/*/unlit.*` skinned: the position through the vertex's bones'
-/// matrices ([`farol_core::animation::skin`], from zero), then [`Unlit`].
+/// matrices ([`farol_formulas::animation::skin`], from zero), then [`Unlit`].
 #[derive(Debug, Default, Clone, Copy)]
 pub struct UnlitSkinned;
 
 impl CpuProgram for UnlitSkinned {
     fn interface(&self) -> &'static ProgramInterface {
-        &farol_core::program::UNLIT_SKINNED
+        &farol_gpu::program::UNLIT_SKINNED
     }
     fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
         let m = skin_matrix(u, input);
@@ -438,13 +438,13 @@ impl CpuProgram for DepthOnly {
 }
 
 /// `shaders/*/depth.*` skinned: the position through the vertex's bones'
-/// matrices ([`farol_core::animation::skin`], from zero), then [`DepthOnly`].
+/// matrices ([`farol_formulas::animation::skin`], from zero), then [`DepthOnly`].
 #[derive(Debug, Default, Clone, Copy)]
 pub struct DepthOnlySkinned;
 
 impl CpuProgram for DepthOnlySkinned {
     fn interface(&self) -> &'static ProgramInterface {
-        &farol_core::program::DEPTH_ONLY_SKINNED
+        &farol_gpu::program::DEPTH_ONLY_SKINNED
     }
     fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
         let m = skin_matrix(u, input);

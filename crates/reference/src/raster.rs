@@ -2,10 +2,10 @@
 //! fixed-function parts of a GPU, on the CPU, as a draw's
 //! [`DrawParameters`] set them.
 
-use farol_core::glam::Vec3;
-use farol_core::glam::{Vec2, Vec4};
-use farol_core::lighting::to_rgba8;
-use farol_core::{Blend, Buffer, Cull, DepthTest, DrawParameters, VertexSkin, Viewport};
+use farol_formulas::lighting::to_rgba8;
+use farol_gpu::glam::Vec3;
+use farol_gpu::glam::{Vec2, Vec4};
+use farol_gpu::{Blend, Buffer, Cull, DepthTest, DrawParameters, VertexSkin, Viewport};
 
 use crate::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use farol_core::glam::{Vec2, Vec3, Vec4};
+use farol_gpu::glam::{Vec2, Vec3, Vec4};
 
 /// An RGBA8 image stored bottom row first (flipped on load, as the course does)
 /// with its mip chain, sampled as the GPU backends' sampler does: `LINEAR`
@@ -11,16 +11,16 @@ use farol_core::glam::{Vec2, Vec3, Vec4};
 /// blended), repeat wrap.
 #[derive(Debug, Clone)]
 pub struct Texture2D {
-    /// Level 0 first, then [`farol_core::texture::mip_chain`]'s levels: the
+    /// Level 0 first, then [`farol_gpu::texture::mip_chain`]'s levels: the
     /// chain farol-wgpu uploads (GL's `glGenerateMipmap` is the same box
     /// filter).
     levels: Vec<image::RgbaImage>,
 }
 
 impl Texture2D {
-    /// Loads an image file as the backends do ([`farol_core::texture::load_image`]).
-    pub fn load(path: &Path) -> Result<Self, farol_core::texture::TextureError> {
-        Ok(Self::from_stored(farol_core::texture::load_image(path)?))
+    /// Loads an image file as the backends do ([`farol_gpu::texture::load_image`]).
+    pub fn load(path: &Path) -> Result<Self, farol_gpu::texture::TextureError> {
+        Ok(Self::from_stored(farol_gpu::texture::load_image(path)?))
     }
 
     /// From an image stored top row first.
@@ -38,7 +38,7 @@ impl Texture2D {
 
     fn from_stored(level0: image::RgbaImage) -> Self {
         Self {
-            levels: farol_core::texture::mip_chain(level0),
+            levels: farol_gpu::texture::mip_chain(level0),
         }
     }
 
@@ -166,17 +166,15 @@ pub struct CubeTexture {
 
 impl CubeTexture {
     /// Loads the six faces in the course's order (left, right, front, back,
-    /// top, bottom), as the backends do ([`farol_core::texture::load_cube`]).
-    pub fn load(
-        faces: &[std::path::PathBuf; 6],
-    ) -> Result<Self, farol_core::texture::TextureError> {
+    /// top, bottom), as the backends do ([`farol_gpu::texture::load_cube`]).
+    pub fn load(faces: &[std::path::PathBuf; 6]) -> Result<Self, farol_gpu::texture::TextureError> {
         Ok(Self {
-            faces: farol_core::texture::load_cube(faces)?,
+            faces: farol_gpu::texture::load_cube(faces)?,
         })
     }
 
     /// Samples in direction `r` (need not be unit length; zero reads zero).
-    pub fn sample(&self, r: farol_core::glam::Vec3) -> Vec4 {
+    pub fn sample(&self, r: farol_gpu::glam::Vec3) -> Vec4 {
         if r == Vec3::ZERO {
             return Vec4::ZERO;
         }
@@ -209,15 +207,15 @@ impl CubeTexture {
     fn across(&self, face: usize, i: i64, j: i64) -> Vec4 {
         let n = self.faces[face].width();
         let (s, t) = ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32);
-        let (other, st) = Self::face_of(farol_core::texture::cube_direction(face, s, t));
+        let (other, st) = Self::face_of(farol_gpu::texture::cube_direction(face, s, t));
         let texel = |c: f32| ((c * n as f32).floor() as i64).clamp(0, i64::from(n) - 1) as u32;
         unorm(&self.faces[other], texel(st.x), texel(st.y))
     }
 
     /// The face direction `r` selects and its `(s, t)` (the table above,
-    /// `farol_core::lighting::cube_face`'s).
+    /// `farol_formulas::lighting::cube_face`'s).
     fn face_of(r: Vec3) -> (usize, Vec2) {
-        let (face, sc, tc, ma) = farol_core::lighting::cube_face(r);
+        let (face, sc, tc, ma) = farol_formulas::lighting::cube_face(r);
         (
             face,
             Vec2::new((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5),

@@ -1,5 +1,6 @@
 //! The layers hold: the GPU contract (`farol-gpu`) knows no scene, the
-//! devices depend on it alone, no crate's modules import each other in a
+//! devices depend on it alone, the reference on it and the formulas
+//! (`farol-formulas`), the formulas on the contract alone, no crate's modules import each other in a
 //! cycle, and no module names an item through its crate's root where the
 //! defining module exists.
 //!
@@ -247,7 +248,7 @@ fn dependencies(manifest: &str) -> BTreeSet<String> {
 }
 
 #[test]
-fn the_devices_depend_on_the_gpu_contract_alone_and_it_on_no_farol_crate() {
+fn each_layer_depends_only_on_the_layers_below_it() {
     for device in [
         "crates/backend-gl/Cargo.toml",
         "crates/backend-wgpu/Cargo.toml",
@@ -255,6 +256,19 @@ fn the_devices_depend_on_the_gpu_contract_alone_and_it_on_no_farol_crate() {
         let deps = dependencies(device);
         let farol: Vec<_> = deps.iter().filter(|d| d.starts_with("farol-")).collect();
         assert_eq!(farol, ["farol-gpu"], "{device}: {deps:?}");
+    }
+    // The reference: the contract and the formulas; the formulas: the
+    // contract alone (they know no scene).
+    for (krate, want) in [
+        (
+            "crates/reference/Cargo.toml",
+            &["farol-formulas", "farol-gpu"][..],
+        ),
+        ("crates/formulas/Cargo.toml", &["farol-gpu"][..]),
+    ] {
+        let deps = dependencies(krate);
+        let farol: Vec<_> = deps.iter().filter(|d| d.starts_with("farol-")).collect();
+        assert_eq!(farol, want, "{krate}: {deps:?}");
     }
     let contract = dependencies("crates/gpu/Cargo.toml");
     assert!(
