@@ -42,6 +42,14 @@ impl OffscreenRenderer {
         self.renderer.render(world, &self.target)
     }
 
+    /// A new `width × height` target in place of the old one (the renderer,
+    /// its programs and its uploads kept).
+    pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), GlError> {
+        self.context.make_current()?;
+        self.target = OffscreenTarget::new(self.context.gl.clone(), width, height)?;
+        Ok(())
+    }
+
     /// Waits until the GPU has finished every frame drawn so far.
     pub fn finish(&self) -> Result<(), GlError> {
         self.context.make_current()?;

@@ -50,6 +50,12 @@ impl OffscreenRenderer {
         Ok(img)
     }
 
+    /// A new `width × height` target in place of the old one (the renderer,
+    /// its programs and its uploads kept).
+    pub fn set_size(&mut self, width: u32, height: u32) {
+        self.target = OffscreenTarget::new(&self.gpu, width, height);
+    }
+
     /// Draws `world` and reads the image back.
     pub fn render(&mut self, world: &mut impl Frame) -> Result<image::RgbaImage, WgpuError> {
         self.draw(world)?;

@@ -230,6 +230,39 @@ impl Headless {
         })
     }
 
+    /// A new `width × height` target in place of the old one: the
+    /// renderer, its programs and its uploads kept (what a test of many
+    /// scenes of many sizes wants).
+    pub fn set_size(&mut self, width: u32, height: u32) -> Result<(), BackendError> {
+        match self {
+            #[cfg(feature = "gl")]
+            Self::Gl(r) => r.set_size(width, height)?,
+            #[cfg(feature = "wgpu")]
+            Self::Wgpu(r, _) => r.set_size(width, height),
+            Self::Reference(r) => r.set_size(width, height),
+        }
+        Ok(())
+    }
+
+    /// What the driver reported as a problem so far: GL's debug output's
+    /// errors and warnings (its log keeps them); none on wgpu, whose
+    /// errors fail the frame's read, and on the reference.
+    pub fn problems(&self) -> Vec<String> {
+        match self {
+            #[cfg(feature = "gl")]
+            Self::Gl(r) => r
+                .context
+                .debug
+                .problems()
+                .iter()
+                .map(|m| format!("{m:?}"))
+                .collect(),
+            #[cfg(feature = "wgpu")]
+            Self::Wgpu(..) => Vec::new(),
+            Self::Reference(_) => Vec::new(),
+        }
+    }
+
     /// The geometry buffers the backend holds on the GPU (`None` on the
     /// reference, which keeps no copies).
     pub fn gpu_buffer_count(&self) -> Option<usize> {

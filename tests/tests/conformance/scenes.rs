@@ -38,15 +38,14 @@
 
 use std::path::{Path, PathBuf};
 
+use farol_backends::{Backend, Headless};
 use farol_conformance::compare::{
     Difference, OracleImage, against_expected, edge_mask, images, max_off_edges, save_evidence,
 };
 use farol_conformance::probe::Oracle;
 use farol_conformance::scene_oracle::SceneOracle;
 use farol_conformance::{all_opaque, bless, fixtures, record};
-use farol_gl::{GlRenderer, HeadlessGl};
 use farol_reference::ReferenceRenderer;
-use farol_wgpu::{BackendChoice, Gpu, WgpuRenderer};
 
 #[test]
 fn fixtures_are_up_to_date() {
@@ -230,35 +229,24 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         "expected {SCENE_COUNT} scenes, found {}",
         files.len()
     );
-    let gl = HeadlessGl::new().unwrap();
-    let mut gl_renderer = GlRenderer::new(gl.gl.clone()).unwrap();
-    let vk = Gpu::headless(BackendChoice::Vulkan).unwrap();
-    let mut vk_renderer = WgpuRenderer::new(&vk).unwrap();
-    let wgl = Gpu::headless(BackendChoice::Gl).unwrap();
-    let mut wgl_renderer = WgpuRenderer::new(&wgl).unwrap();
+    // One renderer a GPU backend, kept across the cases (its target
+    // resized to each scene's).
+    let mut renderers = Backend::GPUS.map(|b| Headless::new(b, 1, 1).unwrap());
     let mut rows = Vec::new();
     let mut failures = Vec::new();
     let mut with_file_oracle = 0;
     for case in &files {
         let (name, file) = (case.name.clone(), &case.file);
         let load = || case.load();
-        let mut s = load();
+        let s = load();
         let (w, h) = (s.width, s.height);
-        // wgpu's GL backend makes its own EGL context current on this thread.
-        gl.make_current().unwrap();
-        let target = farol_gl::OffscreenTarget::new(gl.gl.clone(), w, h).unwrap();
-        gl_renderer.render(&mut s.world, &target).unwrap();
-        let gl_img = target.read();
-        let wgpu_render = |gpu: &Gpu, r: &mut WgpuRenderer| {
-            let mut s = load();
-            let t = farol_wgpu::OffscreenTarget::new(gpu, w, h);
-            r.render(&mut s.world, &t).unwrap();
-            let img = t.read(gpu).unwrap();
-            assert_eq!(gpu.take_errors(), Vec::<String>::new());
-            img
-        };
-        let vk_img = wgpu_render(&vk, &mut vk_renderer);
-        let wgl_img = wgpu_render(&wgl, &mut wgl_renderer);
+        // Each draws its own copy of the scene; a wgpu error, or GL's
+        // context lost, fails the read.
+        let [gl_img, vk_img, wgl_img] = renderers.each_mut().map(|r| {
+            r.set_size(w, h).unwrap();
+            r.render(&mut load().world)
+                .unwrap_or_else(|e| panic!("{name}: {}: {e}", r.backend().label()))
+        });
         let mut reference = ReferenceRenderer::new(w, h);
         let ref_img = reference.render(&mut load().world).unwrap();
         let edges = edge_mask(reference.draw_ids(), w, h);
@@ -469,9 +457,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         files.len()
     );
     assert!(
-        gl.debug.problems().is_empty(),
+        renderers[0].problems().is_empty(),
         "GL reported {:?}",
-        gl.debug.problems()
+        renderers[0].problems()
     );
     assert_eq!(
         with_file_oracle, FILE_ORACLE_SCENES,
