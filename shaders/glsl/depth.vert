@@ -4,34 +4,17 @@
 // occluder. With FAROL_SKINNING (farol_core::program::DEPTH_ONLY_SKINNED), a
 // posed model's skinned buffer casts its shadow posed: the position blended
 // from zero by its bones' matrices, as the lighting program does.
+// Declared by farol at load, from the program's interface (farol_gpu::program,
+// ProgramInterface::glsl_declarations): its uniforms and samplers, and the vertex attributes.
 #ifndef FAROL_SKINNING
 #define FAROL_SKINNING 0
 #endif
 
-uniform mat4 mvp;
-#if FAROL_SKINNING
-uniform mat4 animMatrices[MAX_BONES];
-#endif
-
-in vec3 vpos;
-#if FAROL_SKINNING
-in ivec4 vboneIndices; // -1: an unused slot
-in vec4 vboneWeights;
-#endif
+#include "skinning.glsl"
 
 void main() {
 #if FAROL_SKINNING
-    mat4 skin = mat4(0.0);
-    bool bound = false;
-    for (int k = 0; k < 4; ++k) {
-        if (vboneIndices[k] >= 0) {
-            skin += vboneWeights[k] * animMatrices[vboneIndices[k]];
-            bound = true;
-        }
-    }
-    if (!bound) {
-        skin = mat4(1.0);
-    }
+    mat4 skin = skinMatrix();
     gl_Position = mvp * (skin * vec4(vpos, 1.0));
 #else
     gl_Position = mvp * vec4(vpos, 1.0);

@@ -7,6 +7,8 @@
 // MAX_LIGHTS is not written here: the backend defines it from farol-core.
 // FAROL_MAPS (1 unless the backend says 0): Practice 7's maps compiled in;
 // farol compiles both variants (farol_core::Builtin::{Lighting, LightingMaps}).
+// Declared by farol at load, from the program's interface (farol_gpu::program,
+// ProgramInterface::glsl_declarations): its uniforms and samplers, the Light record and lights[MAX_LIGHTS].
 #ifndef FAROL_MAPS
 #define FAROL_MAPS 1
 #endif
@@ -28,51 +30,8 @@
 #define FAROL_CLUSTERED 0
 #endif
 
-struct Light {
-    vec4 vector;        // eye space: (direction toward the light, 0) or (position, 1)
-    vec3 color;
-    float linearAtt;    // attenuation 1 / (1 + linearAtt * distance)
-    vec3 spotDirection; // a spot's axis, eye space
-    float range;        // 0: none (lighting::range_window)
-    float cosOuter;     // -2 (lighting::NO_CONE): not a spot
-    float cosInner;
-};
-
-uniform vec3 ambient;
-uniform int numLights;
-uniform vec4 materialColor;
-uniform float shininess;
-uniform int useTexture;        // 0 none, 1 2D (texSampler), 2 cube map (cubeSampler)
-uniform int useNormalTexture;
-uniform int useReflectTexture;
-uniform int useRefractTexture;
-uniform float refractCoef;     // eta
-uniform mat3 eyeToWorld;       // eye-space directions to world space
-uniform mat4 shadowMatrix;     // eye space to the shadow map's (u, v, depth)
-uniform int shadowLight;       // the light the map is drawn from; -1: none
-uniform float shadowBias;      // constant depth bias (the course's 0.0009)
-uniform float shadowSlopeBias; // bias per unit of tan(angle to the light)
-uniform int shadowPcf;         // PCF radius in texels: (2r + 1)^2 taps
-uniform int pointShadowLight;  // the point light the cube map is drawn from; -1: none
-uniform float pointShadowNear; // the cube faces' near and far planes
-uniform float pointShadowFar;
-uniform float pointShadowBias; // world units of distance
-uniform mat4 clusterProjection; // places a fragment in its tile
-uniform vec4 clusterGrid;       // tiles across, tiles up, slices
-uniform vec4 clusterDepth;      // ln(d0), slices / ln(d1 / d0): the slices span d0 to d1
-uniform int clusterLights;      // lights in the buffer (0: lights[] instead)
-uniform int clusterLightBase;   // the pass's first light record
-uniform int clusterCellBase;    // the pass's first cluster word
-uniform sampler2D texSampler;
-uniform sampler2D normalSampler;
-uniform samplerCube reflectSampler;
-uniform samplerCube refractSampler;
-uniform samplerCube cubeSampler;
 // The shadow map: depth, read texel by texel (texelFetch).
-uniform sampler2D shadowSampler;
 // The point light's cube: six depth faces side by side (+X, -X, +Y, -Y, +Z, -Z).
-uniform sampler2D pointShadowSampler;
-uniform Light lights[MAX_LIGHTS];
 #if FAROL_CLUSTERED
 // Four texels per light (clusters::LightGrid::light_bytes): (vector.xyz,
 // range), (color, linearAtt), (spotDirection, vector.w), (cosOuter,

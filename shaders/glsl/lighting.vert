@@ -4,6 +4,8 @@
 // Eye space: the camera at the origin looking down -Z.
 // FAROL_MAPS (1 unless the backend says 0): Practice 7's normal map and cube
 // maps compiled in; farol compiles both variants (farol_core::Builtin).
+// Declared by farol at load, from the program's interface (farol_gpu::program,
+// ProgramInterface::glsl_declarations): its uniforms and samplers, the Light record and lights[MAX_LIGHTS], and the vertex attributes.
 #ifndef FAROL_MAPS
 #define FAROL_MAPS 1
 #endif
@@ -12,23 +14,6 @@
 // (farol_core::animation::skin; the course starts from the identity).
 #ifndef FAROL_SKINNING
 #define FAROL_SKINNING 0
-#endif
-
-uniform mat4 mvp;
-uniform mat4 modelView;
-uniform mat3 normalMatrix;
-#if FAROL_SKINNING
-uniform mat4 animMatrices[MAX_BONES];
-#endif
-
-in vec3 vpos;
-in vec2 vtex;
-in vec3 vnormal;
-in vec3 vtangent; // zero where the buffer has no tangents (then unused)
-in vec4 vcolor;   // white where the buffer has no colours
-#if FAROL_SKINNING
-in ivec4 vboneIndices; // -1: an unused slot
-in vec4 vboneWeights;
 #endif
 
 out vec3 fpos;     // eye-space position P
@@ -40,20 +25,11 @@ out vec3 fobject;  // object-space position: a cube-map colour texture's lookup
 out vec2 ftex;
 flat out vec4 fcolor; // one colour a triangle: farol writes the same to all three
 
+#include "skinning.glsl"
+
 void main() {
 #if FAROL_SKINNING
-    // Linear blend skinning from zero (a vertex naming no bone: identity).
-    mat4 skin = mat4(0.0);
-    bool bound = false;
-    for (int k = 0; k < 4; ++k) {
-        if (vboneIndices[k] >= 0) {
-            skin += vboneWeights[k] * animMatrices[vboneIndices[k]];
-            bound = true;
-        }
-    }
-    if (!bound) {
-        skin = mat4(1.0);
-    }
+    mat4 skin = skinMatrix();
     vec3 p = (skin * vec4(vpos, 1.0)).xyz;
     vec3 n = normalize(transpose(inverse(mat3(skin))) * vnormal);
     vec3 t = mat3(skin) * vtangent;

@@ -1,9 +1,8 @@
 #version 330 core
 // farol's skybox, fragment stage: the material's colour times the sky cube
 // map, looked up by the object-space position.
-
-uniform vec4 materialColor;
-uniform samplerCube cubeSampler;
+// Declared by farol at load, from the program's interface (farol_gpu::program,
+// ProgramInterface::glsl_declarations): its uniforms and samplers.
 
 in vec3 fobject;
 

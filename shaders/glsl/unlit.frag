@@ -1,10 +1,8 @@
 #version 330 core
 // farol's unlit program, fragment stage: the material's colour times the
 // vertex colour, times its texture when it has one (farol_core::program::UNLIT).
-
-uniform vec4 materialColor;
-uniform int useTexture;
-uniform sampler2D texSampler;
+// Declared by farol at load, from the program's interface (farol_gpu::program,
+// ProgramInterface::glsl_declarations): its uniforms and samplers.
 
 in vec2 ftex;
 flat in vec4 fcolor;

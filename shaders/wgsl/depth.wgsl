@@ -3,32 +3,20 @@
 // Its pipelines mask colour writes; the depth test and writes do the work.
 // `#if FAROL_SKINNING` (resolved by farol-wgpu): the skinned variant
 // (farol_core::program::DEPTH_ONLY_SKINNED), a posed model's shadow posed.
+// Its block `u` and its samplers are declared by farol at load, from its
+// interface (farol_gpu::program::DEPTH_ONLY, ProgramInterface::wgsl_declarations).
 
-struct Uniforms {
-    mvp: mat4x4<f32>,
-#if FAROL_SKINNING
-    animMatrices: array<mat4x4<f32>, MAX_BONES>,
-#endif
-}
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
 // -1 when drawing into a render target (see lighting.wgsl).
 override flip_y: f32 = 1.0;
+
+#if FAROL_SKINNING
+#include "skinning.wgsl"
+#endif
 
 @vertex
 #if FAROL_SKINNING
 fn vs_main(@location(0) vpos: vec3<f32>, @location(4) vboneIndices: vec4<i32>, @location(5) vboneWeights: vec4<f32>) -> @builtin(position) vec4<f32> {
-    var skin = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-    var bound = false;
-    for (var k = 0; k < 4; k++) {
-        if (vboneIndices[k] >= 0) {
-            skin += u.animMatrices[vboneIndices[k]] * vboneWeights[k];
-            bound = true;
-        }
-    }
-    if (!bound) {
-        skin = mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
-    }
+    let skin = skin_matrix(vboneIndices, vboneWeights);
     let clip = u.mvp * (skin * vec4<f32>(vpos, 1.0));
 #else
 fn vs_main(@location(0) vpos: vec3<f32>) -> @builtin(position) vec4<f32> {

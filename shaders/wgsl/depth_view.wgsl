@@ -2,16 +2,11 @@
 // over a quad (farol_core::program::DEPTH_VIEW; the backend checks this file
 // against it). A depth texture is read as texture_2d<f32> (`.r`): wgpu's GL
 // backend cannot sample a texture_depth_2d without a comparison.
+// Its block `u` and its samplers are declared by farol at load, from its
+// interface (farol_gpu::program::DEPTH_VIEW, ProgramInterface::wgsl_declarations).
 
-struct Uniforms {
-    mvp: mat4x4<f32>,
-}
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
 // -1 when drawing into a render target (see lighting.wgsl).
 override flip_y: f32 = 1.0;
-@group(1) @binding(0) var depthSampler: sampler;
-@group(1) @binding(1) var depthImage: texture_2d<f32>;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,

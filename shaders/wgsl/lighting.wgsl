@@ -4,63 +4,19 @@
 // refraction (lighting::environment), and Practice 8's shadow map
 // (lighting::shadow_visibility, lighting::shade_shadowed).
 //
-// The members of `Uniforms` are those of farol_core::program::LIGHTING, in its
-// order and with its names (crates/core/src/program.rs); the backend checks
-// them against naga's reflection of this file when it creates the shader. MAX_LIGHTS and
-// MAX_BONES are not written here: the backend prepends them from farol-core.
-// `#if FAROL_SKINNING` lines are resolved by farol-wgpu (farol_wgpu::preprocess)
-// for the skinned variants (farol_core::program::SKINNED_LIGHTING): what an
-// override cannot change, the block's members and vs_main's inputs.
+// Declared by farol at load, appended to this module (WGSL declares in any
+// order), from the program's interface (farol_gpu::program,
+// ProgramInterface::wgsl_declarations): the Light record, the `Uniforms`
+// block `u` (group 0) in the interface's order with its names, and each
+// sampler and its texture on group 1 (binding 2·unit and 2·unit + 1), with
+// MAX_LIGHTS and MAX_BONES. `#if FAROL_SKINNING` lines are resolved by
+// farol-wgpu (farol_wgpu::preprocess) for the skinned variants
+// (farol_core::program::SKINNED_LIGHTING): what an override cannot change,
+// vs_main's inputs and the shared skinning (`#include "skinning.wgsl"`).
 // `#if FAROL_CLUSTERED` lines likewise, for the variants that read the light
 // buffer (farol_core::clusters; farol_core::Builtin::LightingClustered): they
 // add group 2's storage buffers.
 
-struct Light {
-    vector: vec4<f32>,   // eye space: (direction toward the light, 0) or (position, 1)
-    color: vec3<f32>,
-    linearAtt: f32,      // attenuation 1 / (1 + linearAtt * distance)
-    spotDirection: vec3<f32>, // a spot's axis, eye space
-    range: f32,          // 0: none (lighting::range_window)
-    cosOuter: f32,       // -2 (lighting::NO_CONE): not a spot
-    cosInner: f32,
-}
-
-struct Uniforms {
-    mvp: mat4x4<f32>,
-    modelView: mat4x4<f32>,
-    normalMatrix: mat3x3<f32>,
-    ambient: vec3<f32>,
-    numLights: i32,
-    materialColor: vec4<f32>,
-    shininess: f32,
-    useTexture: i32,        // 0 none, 1 2D (texSampler), 2 cube map (cubeSampler)
-    useNormalTexture: i32,
-    useReflectTexture: i32,
-    useRefractTexture: i32,
-    refractCoef: f32,       // eta
-    eyeToWorld: mat3x3<f32>, // eye-space directions to world space
-    shadowMatrix: mat4x4<f32>, // eye space to the shadow map's (u, v, depth)
-    shadowLight: i32,       // the light the map is drawn from; -1: none
-    shadowBias: f32,        // constant depth bias (the course's 0.0009)
-    shadowSlopeBias: f32,   // bias per unit of tan(angle to the light)
-    shadowPcf: i32,         // PCF radius in texels: (2r + 1)^2 taps
-    pointShadowLight: i32,  // the point light the cube map is drawn from; -1: none
-    pointShadowNear: f32,   // the cube faces' near and far planes
-    pointShadowFar: f32,
-    pointShadowBias: f32,   // world units of distance
-    clusterProjection: mat4x4<f32>, // places a fragment in its tile
-    clusterGrid: vec4<f32>, // tiles across, tiles up, slices
-    clusterDepth: vec4<f32>, // ln(d0), slices / ln(d1 / d0): the slices span d0 to d1
-    clusterLights: i32,     // lights in the buffer (0: lights[] instead)
-    clusterLightBase: i32,  // the pass's first light record
-    clusterCellBase: i32,   // the pass's first cluster word
-#if FAROL_SKINNING
-    animMatrices: array<mat4x4<f32>, MAX_BONES>, // each bone's final matrix (Practice 9)
-#endif
-    lights: array<Light, MAX_LIGHTS>,
-}
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
 // -1 when drawing into a render target: wgpu's texture rows run top-down,
 // GL's bottom-up; flipped, a target is stored as GL stores it, so that
 // `v = 0` samples its bottom row on every device. Set by the backend.
@@ -75,21 +31,6 @@ override FAROL_SHADOWS: bool = true;
 // farol's range window and spot cone; false, the course's loop, for a frame
 // whose lights have neither (farol_core::LightUniform::shaped).
 override FAROL_SHAPED: bool = true;
-@group(1) @binding(0) var texSampler: sampler;
-@group(1) @binding(1) var texImage: texture_2d<f32>;
-@group(1) @binding(2) var normalSampler: sampler;
-@group(1) @binding(3) var normalImage: texture_2d<f32>;
-@group(1) @binding(4) var reflectSampler: sampler;
-@group(1) @binding(5) var reflectImage: texture_cube<f32>;
-@group(1) @binding(6) var refractSampler: sampler;
-@group(1) @binding(7) var refractImage: texture_cube<f32>;
-@group(1) @binding(8) var cubeSampler: sampler;
-@group(1) @binding(9) var cubeImage: texture_cube<f32>;
-@group(1) @binding(10) var shadowSampler: sampler;
-@group(1) @binding(11) var shadowImage: texture_2d<f32>; // depth, read texel by texel
-// The point light's cube: six depth faces side by side (+X, -X, +Y, -Y, +Z, -Z).
-@group(1) @binding(12) var pointShadowSampler: sampler;
-@group(1) @binding(13) var pointShadowImage: texture_2d<f32>;
 #if FAROL_CLUSTERED
 // The pass's lights, four vec4s each (clusters::LightGrid::light_bytes):
 // (vector.xyz, range), (color, linearAtt), (spotDirection, vector.w),
@@ -181,22 +122,14 @@ struct VertexOut {
     @location(5) fobject: vec3<f32>,  // object-space position: a cube-map colour texture's lookup
 }
 
+#if FAROL_SKINNING
+#include "skinning.wgsl"
+#endif
+
 @vertex
 #if FAROL_SKINNING
 fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(2) vnormal: vec3<f32>, @location(3) vtangent: vec3<f32>, @location(4) vboneIndices: vec4<i32>, @location(5) vboneWeights: vec4<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
-    // Linear blend skinning from zero (a vertex naming no bone: identity),
-    // farol_core::animation::skin; the course starts from the identity.
-    var skin = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-    var bound = false;
-    for (var k = 0; k < 4; k++) {
-        if (vboneIndices[k] >= 0) {
-            skin += u.animMatrices[vboneIndices[k]] * vboneWeights[k];
-            bound = true;
-        }
-    }
-    if (!bound) {
-        skin = mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
-    }
+    let skin = skin_matrix(vboneIndices, vboneWeights);
     let s3 = mat3x3<f32>(skin[0].xyz, skin[1].xyz, skin[2].xyz);
     let p = (skin * vec4<f32>(vpos, 1.0)).xyz;
     let n = normalize(transpose(inverse3(s3)) * vnormal);

@@ -2,15 +2,9 @@
 // times the sky cube map, looked up by the object-space position, drawn at
 // the far plane so it never hides or clips the scene whatever the camera's
 // far plane (z = w, less a hair: farol_core::program::SKY_DEPTH).
+// Its block `u` and its samplers are declared by farol at load, from its
+// interface (farol_gpu::program::SKYBOX, ProgramInterface::wgsl_declarations).
 
-struct Uniforms {
-    mvp: mat4x4<f32>,
-    materialColor: vec4<f32>,
-}
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
-@group(1) @binding(8) var cubeSampler: sampler;
-@group(1) @binding(9) var cubeImage: texture_cube<f32>;
 // -1 when drawing into a render target (see lighting.wgsl).
 override flip_y: f32 = 1.0;
 

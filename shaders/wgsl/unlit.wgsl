@@ -3,19 +3,9 @@
 // backend checks this file against it). `#if FAROL_SKINNING` (resolved by
 // farol-wgpu): the skinned variant (farol_core::program::UNLIT_SKINNED), a
 // posed model drawn unlit, posed.
+// Its block `u` and its samplers are declared by farol at load, from its
+// interface (farol_gpu::program::UNLIT, ProgramInterface::wgsl_declarations).
 
-struct Uniforms {
-    mvp: mat4x4<f32>,
-    materialColor: vec4<f32>,
-    useTexture: i32,
-#if FAROL_SKINNING
-    animMatrices: array<mat4x4<f32>, MAX_BONES>,
-#endif
-}
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
-@group(1) @binding(0) var texSampler: sampler;
-@group(1) @binding(1) var texImage: texture_2d<f32>;
 // -1 when drawing into a render target (see lighting.wgsl).
 override flip_y: f32 = 1.0;
 
@@ -26,20 +16,14 @@ struct VertexOut {
     @location(1) @interpolate(flat, either) fcolor: vec4<f32>,
 }
 
+#if FAROL_SKINNING
+#include "skinning.wgsl"
+#endif
+
 @vertex
 #if FAROL_SKINNING
 fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(4) vboneIndices: vec4<i32>, @location(5) vboneWeights: vec4<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {
-    var skin = mat4x4<f32>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-    var bound = false;
-    for (var k = 0; k < 4; k++) {
-        if (vboneIndices[k] >= 0) {
-            skin += u.animMatrices[vboneIndices[k]] * vboneWeights[k];
-            bound = true;
-        }
-    }
-    if (!bound) {
-        skin = mat4x4<f32>(vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0));
-    }
+    let skin = skin_matrix(vboneIndices, vboneWeights);
     let clip = u.mvp * (skin * vec4<f32>(vpos, 1.0));
 #else
 fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location(6) vcolor: vec4<f32>) -> VertexOut {

@@ -45,7 +45,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sizes = [2usize, 8, 16, 32, 66];
     let mut renderers = Vec::new();
     for &n in &sizes {
-        let frag = farol_gl::LIGHTING_FRAG.text.replace(
+        let frag = farol_gl::with_declarations(
+            farol_core::Builtin::Lighting,
+            false,
+            &farol_gl::LIGHTING_FRAG,
+        )?
+        .text
+        .replace(
             "uniform Light lights[MAX_LIGHTS];",
             &format!("uniform Light lights[{n}];"),
         );
@@ -53,7 +59,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let program = GlProgram::new(
             ctx.gl.clone(),
             &farol_core::program::LIGHTING,
-            &farol_gl::LIGHTING_VERT,
+            &farol_gl::with_declarations(
+                farol_core::Builtin::Lighting,
+                true,
+                &farol_gl::LIGHTING_VERT,
+            )?,
             &ShaderSource::new("probe.frag", frag),
         )?;
         let mut r = GlRenderer::new(ctx.gl.clone())?;

@@ -45,11 +45,24 @@ pub use buffer::GpuBuffer;
 pub use context::{DebugLog, GlMessage, HeadlessGl};
 pub use error::GlError;
 pub use offscreen::OffscreenRenderer;
-pub use program::{GlProgram, ShaderSource, builtin_defines, with_defines, with_defines_and};
+pub use program::{
+    GlProgram, ShaderSource, assemble, builtin_defines, builtin_stage_text, resolve_includes,
+    with_declarations, with_defines, with_defines_and,
+};
 pub use renderer::GlRenderer;
 pub use reset::{ResetCause, ResetStatusFn, ResetWatch};
 pub use target::{OffscreenTarget, TextureTarget};
 pub use texture::{GlTexture, load_image};
+
+/// The skinning snippet the skinned programs `#include "skinning.glsl"`:
+/// `shaders/glsl/skinning.glsl`.
+pub const SKINNING_GLSL: ShaderSource = ShaderSource::new(
+    "shaders/glsl/skinning.glsl",
+    include_str!("../../../shaders/glsl/skinning.glsl"),
+);
+
+/// Every file a shipped shader may `#include` ([`resolve_includes`]).
+pub static GLSL_INCLUDES: [ShaderSource; 1] = [SKINNING_GLSL];
 
 /// The lighting shader's vertex stage, as shipped.
 pub const LIGHTING_VERT: ShaderSource = ShaderSource::new(

@@ -86,8 +86,17 @@ pub fn with_defines(text: &str) -> String {
 /// [`with_defines`], and `extra` (whole `#define` lines, as
 /// [`builtin_defines`] gives) after it.
 pub fn with_defines_and(text: &str, extra: &str) -> String {
+    assemble(text, extra, "")
+}
+
+/// What farol-gl compiles for a stage: its `#version` line, core's
+/// `MAX_LIGHTS` and `MAX_BONES`, `extra` (the variant's `#define`s), the
+/// `declarations` (a built-in program's, from its interface:
+/// [`ProgramInterface::glsl_declarations`]), then `#line 2` and the rest of
+/// the file, so that the driver's line numbers are the file's.
+pub fn assemble(text: &str, extra: &str, declarations: &str) -> String {
     let define = format!(
-        "#define MAX_LIGHTS {MAX_LIGHTS}\n#define MAX_BONES {}\n{extra}",
+        "#define MAX_LIGHTS {MAX_LIGHTS}\n#define MAX_BONES {}\n{extra}{declarations}",
         farol_gpu::uniforms::MAX_BONES
     );
     match text.split_once('\n') {
@@ -104,14 +113,8 @@ pub fn with_defines_and(text: &str, extra: &str) -> String {
 /// ([`farol_gpu::Builtin::clustered`]), 0 or 1, for the
 /// lighting program's variants, none for the others.
 pub fn builtin_defines(program: farol_gpu::Builtin) -> String {
-    let skinning = program.skinned().map(|on| ("FAROL_SKINNING", on));
-    let clustered = program.clustered().map(|on| ("FAROL_CLUSTERED", on));
     program
-        .constants()
-        .iter()
-        .copied()
-        .chain(skinning)
-        .chain(clustered)
+        .switches()
         .map(|(name, on)| format!("#define {name} {}\n", u8::from(on)))
         .collect()
 }
@@ -121,6 +124,7 @@ fn compile(
     stage: u32,
     source: &ShaderSource,
     extra: &str,
+    declarations: &str,
 ) -> Result<glow::Shader, GlError> {
     let name = if stage == glow::VERTEX_SHADER {
         "vertex"
@@ -130,12 +134,13 @@ fn compile(
     // SAFETY: a current context; the shader is deleted on failure.
     unsafe {
         let shader = gl.create_shader(stage).map_err(GlError::Gl)?;
-        gl.shader_source(shader, &with_defines_and(&source.text, extra));
+        let text = assemble(&source.text, extra, declarations);
+        gl.shader_source(shader, &text);
         gl.compile_shader(shader);
         if gl.get_shader_compile_status(shader) {
             Ok(shader)
         } else {
-            let log = file_lines(&gl.get_shader_info_log(shader), &source.file);
+            let log = file_lines(&gl.get_shader_info_log(shader), &source.file, &text);
             gl.delete_shader(shader);
             Err(GlError::Compile {
                 file: source.file.to_string(),
@@ -146,22 +151,36 @@ fn compile(
     }
 }
 
-/// A driver's compile log with Mesa's `0:LINE(COLUMN):` (and NVIDIA's
-/// `0(LINE) :`) prefixes written as `FILE:LINE:COLUMN:`, as compilers and
-/// editors say it; other lines as they are.
-fn file_lines(log: &str, file: &str) -> String {
+/// A driver's compile log with Mesa's `K:LINE(COLUMN):` (and NVIDIA's
+/// `K(LINE) :`) prefixes written as `FILE:LINE:COLUMN:`, as compilers and
+/// editors say it; other lines as they are. Source string 0 is `file`; an
+/// included file's number is the one its `#line 1 K // farol: FILE` marker
+/// in `text` gave it ([`resolve_includes`]).
+fn file_lines(log: &str, file: &str, text: &str) -> String {
+    let mut files: Vec<&str> = vec![file];
+    for line in text.lines() {
+        if let Some((_, name)) = line
+            .strip_prefix("#line 1 ")
+            .and_then(|rest| rest.split_once(" // farol: "))
+        {
+            files.push(name);
+        }
+    }
+    let name_of = |k: &str| k.parse::<usize>().ok().and_then(|k| files.get(k).copied());
     let mut out = String::with_capacity(log.len());
     for line in log.lines() {
-        let rewritten = line.strip_prefix("0:").and_then(|rest| {
-            // Mesa: `0:12(3): error: …`
+        let rewritten = line.split_once(':').and_then(|(k, rest)| {
+            // Mesa: `K:12(3): error: …`
+            let file = name_of(k)?;
             let (num, rest) = rest.split_once('(')?;
             let (col, rest) = rest.split_once("):")?;
             let (l, c) = (num.parse::<u32>().ok()?, col.parse::<u32>().ok()?);
             Some(format!("{file}:{l}:{c}:{rest}"))
         });
         let rewritten = rewritten.or_else(|| {
-            // NVIDIA: `0(12) : error C…`
-            let rest = line.strip_prefix("0(")?;
+            // NVIDIA: `K(12) : error C…`
+            let (k, rest) = line.split_once('(')?;
+            let file = name_of(k)?;
             let (num, rest) = rest.split_once(')')?;
             let l = num.parse::<u32>().ok()?;
             Some(format!("{file}:{l}:{}", rest.trim_start_matches(' ')))
@@ -170,6 +189,104 @@ fn file_lines(log: &str, file: &str) -> String {
         out.push('\n');
     }
     out
+}
+
+/// The whole text farol-gl compiles for a stage of built-in `program`
+/// from `source` (its shipped file, or an edited one): its `#include`s the
+/// shipped files, the variant's defines and the interface's declarations
+/// ([`assemble`]). What a tool that compiles the shipped programs itself
+/// (the benchmarks' bare program) gives its driver.
+pub fn builtin_stage_text(
+    program: farol_gpu::Builtin,
+    vertex: bool,
+    source: &ShaderSource,
+) -> Result<String, GlError> {
+    let resolved = resolve_includes(source, &mut |s| Ok(s.clone()))?;
+    let interface = program.interface();
+    let mut declarations = interface.glsl_declarations();
+    if vertex {
+        declarations += &interface.glsl_attributes();
+    }
+    Ok(assemble(
+        &resolved.text,
+        &builtin_defines(program),
+        &declarations,
+    ))
+}
+
+/// `source`, a stage of built-in `program`, as a program of the user's
+/// would be written: its `#include`s resolved (the shipped files), and the
+/// variant's `#define`s and the interface's declarations written after its
+/// `#version` line, then `#line 2`. [`GlProgram::new`] compiles it like any
+/// user's program (what a test of the interface check, or a probe that
+/// edits a declaration, wants).
+pub fn with_declarations(
+    program: farol_gpu::Builtin,
+    vertex: bool,
+    source: &ShaderSource,
+) -> Result<ShaderSource, GlError> {
+    let resolved = resolve_includes(source, &mut |s| Ok(s.clone()))?;
+    let interface = program.interface();
+    let mut declarations = builtin_defines(program) + &interface.glsl_declarations();
+    if vertex {
+        declarations += &interface.glsl_attributes();
+    }
+    let text = match resolved.text.split_once('\n') {
+        Some((version, rest)) if version.trim_start().starts_with("#version") => {
+            format!("{version}\n{declarations}#line 2\n{rest}")
+        }
+        _ => format!("{declarations}#line 1\n{}", resolved.text),
+    };
+    Ok(ShaderSource::owned(source.file.to_string(), text))
+}
+
+/// `source` with each `#include "NAME"` line (alone on its line) replaced by
+/// the text `load` gives for the shipped include of that name (`file`
+/// ending in `/NAME`, from [`crate::GLSL_INCLUDES`]), between a `#line 1 K
+/// // farol: FILE` line and a `#line N` back to the including file (`K` the
+/// include's source-string number, 1, 2, …; `N` the line after the
+/// `#include`): the driver's errors then name the include's file and line
+/// (the compile error names them). Not recursive: an included file
+/// includes nothing.
+pub fn resolve_includes(
+    source: &ShaderSource,
+    load: &mut dyn FnMut(&ShaderSource) -> Result<ShaderSource, GlError>,
+) -> Result<ShaderSource, GlError> {
+    if !source.text.contains("#include") {
+        return Ok(source.clone());
+    }
+    let mut out = String::with_capacity(source.text.len() + 1024);
+    let mut k = 0;
+    for (n, line) in source.text.lines().enumerate() {
+        let Some(name) = line
+            .trim()
+            .strip_prefix("#include \"")
+            .and_then(|r| r.strip_suffix('"'))
+        else {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        };
+        let shipped = crate::GLSL_INCLUDES
+            .iter()
+            .find(|s| s.file.rsplit('/').next() == Some(name))
+            .ok_or_else(|| GlError::Compile {
+                file: source.file.to_string(),
+                stage: "include",
+                log: format!("{}:{}: no shipped include `{name}`", source.file, n + 1),
+            })?;
+        let included = load(shipped)?;
+        k += 1;
+        out.push_str(&format!("#line 1 {k} // farol: {}\n", included.file));
+        out.push_str(&included.text);
+        if !included.text.ends_with('\n') {
+            out.push('\n');
+        }
+        // Back to the including file, at the line after the `#include`
+        // (its `#line` counts from the file's line 1 on the `#version` side).
+        out.push_str(&format!("#line {} 0\n", n + 2));
+    }
+    Ok(ShaderSource::owned(source.file.to_string(), out))
 }
 
 impl GlProgram {
@@ -182,7 +299,7 @@ impl GlProgram {
         vertex: &ShaderSource,
         fragment: &ShaderSource,
     ) -> Result<Self, GlError> {
-        Self::with_extra_defines(gl, interface, vertex, fragment, "")
+        Self::with_extra_defines(gl, interface, vertex, fragment, "", false)
     }
 
     /// [`GlProgram::new`] with `extra` `#define` lines after core's.
@@ -192,9 +309,30 @@ impl GlProgram {
         vertex: &ShaderSource,
         fragment: &ShaderSource,
         extra: &str,
+        declare: bool,
     ) -> Result<Self, GlError> {
-        let vs = compile(&gl, glow::VERTEX_SHADER, vertex, extra)?;
-        let fs = match compile(&gl, glow::FRAGMENT_SHADER, fragment, extra) {
+        // A built-in program's declarations, from its interface: its one
+        // definition (the shipped files declare none of them).
+        let (vertex_declarations, fragment_declarations) = if declare {
+            let common = interface.glsl_declarations();
+            (common.clone() + &interface.glsl_attributes(), common)
+        } else {
+            (String::new(), String::new())
+        };
+        let vs = compile(
+            &gl,
+            glow::VERTEX_SHADER,
+            vertex,
+            extra,
+            &vertex_declarations,
+        )?;
+        let fs = match compile(
+            &gl,
+            glow::FRAGMENT_SHADER,
+            fragment,
+            extra,
+            &fragment_declarations,
+        ) {
             Ok(fs) => fs,
             Err(e) => {
                 // SAFETY: vs was created above.
@@ -350,16 +488,31 @@ impl GlProgram {
     }
 
     /// Built-in program `program` from other sources of its stages (a
-    /// shader being edited: hot reload), with the defines of its variant,
-    /// checked against its interface.
+    /// shader being edited: hot reload), with the defines of its variant
+    /// and the declarations of its interface, its `#include`s the shipped
+    /// ones, checked against its interface.
     pub fn builtin_from(
         gl: Arc<glow::Context>,
         program: farol_gpu::Builtin,
         vertex: &ShaderSource,
         fragment: &ShaderSource,
     ) -> Result<Self, GlError> {
+        Self::builtin_loaded(gl, program, vertex, fragment, &mut |s| Ok(s.clone()))
+    }
+
+    /// [`GlProgram::builtin_from`], its `#include`s read through `load`
+    /// (given each shipped include; hot reload reads the file edited).
+    pub fn builtin_loaded(
+        gl: Arc<glow::Context>,
+        program: farol_gpu::Builtin,
+        vertex: &ShaderSource,
+        fragment: &ShaderSource,
+        load: &mut dyn FnMut(&ShaderSource) -> Result<ShaderSource, GlError>,
+    ) -> Result<Self, GlError> {
         let extra = builtin_defines(program);
-        Self::with_extra_defines(gl, program.interface(), vertex, fragment, &extra)
+        let vertex = resolve_includes(vertex, load)?;
+        let fragment = resolve_includes(fragment, load)?;
+        Self::with_extra_defines(gl, program.interface(), &vertex, &fragment, &extra, true)
     }
 
     /// The interface it implements.

@@ -348,7 +348,7 @@ impl GlRenderer {
         for &b in Builtin::ALL.iter() {
             let (vertex, fragment) = crate::builtin_sources(b);
             let (vertex, fragment) = (load(&vertex)?, load(&fragment)?);
-            let program = GlProgram::builtin_from(self.gl.clone(), b, &vertex, &fragment);
+            let program = GlProgram::builtin_loaded(self.gl.clone(), b, &vertex, &fragment, load);
             self.programs_created += 1;
             rebuilt.push(Some(program?));
         }

@@ -145,6 +145,12 @@ fn each_builtin_program_declares_exactly_its_interface() {
     );
 }
 
+/// A shipped stage as a user's program is written: its declarations
+/// (generated from the interface for the built-ins) written out.
+fn declared(program: Builtin, vertex: bool, source: &ShaderSource) -> ShaderSource {
+    farol_gl::with_declarations(program, vertex, source).unwrap()
+}
+
 #[test]
 fn a_program_that_does_not_match_its_interface_is_refused_naming_the_member() {
     let ctx = HeadlessGl::new().unwrap();
@@ -153,8 +159,8 @@ fn a_program_that_does_not_match_its_interface_is_refused_naming_the_member() {
     let err = GlProgram::new(
         ctx.gl.clone(),
         &farol_core::program::UNLIT,
-        &farol_gl::LIGHTING_VERT,
-        &farol_gl::LIGHTING_FRAG,
+        &declared(Builtin::Lighting, true, &farol_gl::LIGHTING_VERT),
+        &declared(Builtin::Lighting, false, &farol_gl::LIGHTING_FRAG),
     )
     .unwrap_err();
     match &err {
@@ -176,7 +182,7 @@ fn a_program_that_does_not_match_its_interface_is_refused_naming_the_member() {
     let err = GlProgram::new(
         ctx.gl.clone(),
         &farol_core::program::UNLIT,
-        &farol_gl::UNLIT_VERT,
+        &declared(Builtin::Unlit, true, &farol_gl::UNLIT_VERT),
         &wrong,
     )
     .unwrap_err()
@@ -191,8 +197,8 @@ fn a_program_that_does_not_match_its_interface_is_refused_naming_the_member() {
     GlProgram::new(
         ctx.gl.clone(),
         &farol_core::program::UNLIT,
-        &farol_gl::DEPTH_VERT,
-        &farol_gl::DEPTH_FRAG,
+        &declared(Builtin::DepthOnly, true, &farol_gl::DEPTH_VERT),
+        &declared(Builtin::DepthOnly, false, &farol_gl::DEPTH_FRAG),
     )
     .unwrap();
 }
@@ -207,7 +213,7 @@ fn syntax_error_is_a_typed_error_with_the_log_and_the_file() {
     let err = GlProgram::new(
         ctx.gl.clone(),
         &farol_core::program::LIGHTING,
-        &farol_gl::LIGHTING_VERT,
+        &declared(Builtin::Lighting, true, &farol_gl::LIGHTING_VERT),
         &broken,
     )
     .unwrap_err();
@@ -233,7 +239,7 @@ fn syntax_error_is_a_typed_error_with_the_log_and_the_file() {
     let err = GlProgram::new(
         ctx.gl.clone(),
         &farol_core::program::LIGHTING,
-        &farol_gl::LIGHTING_VERT,
+        &declared(Builtin::Lighting, true, &farol_gl::LIGHTING_VERT),
         &lonely,
     )
     .unwrap_err();

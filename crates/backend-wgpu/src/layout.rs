@@ -85,8 +85,9 @@ pub fn check_interface(
     let full = crate::with_defines(source);
     let module = naga::front::wgsl::parse_str(&full).map_err(|e| WgpuError::Shader {
         file: file.into(),
-        // `file:line:column` and the line, the source's own numbering.
-        message: e.emit_to_string_with_path(&full, file),
+        // `file:line:column` and the line, the source's own numbering (an
+        // appended include's lines its own: relabel_includes).
+        message: crate::relabel_includes(&e.emit_to_string_with_path(&full, file), &full, file),
     })?;
     let err = |member: &str, problem: String| WgpuError::Layout {
         file: file.into(),
@@ -95,11 +96,26 @@ pub fn check_interface(
     };
     check_handles(&module, interface, &err)?;
     check_attributes(&module, interface, &err)?;
-    let uniform = module
+    let block = Some(naga::ResourceBinding {
+        group: 0,
+        binding: 0,
+    });
+    let uniforms: Vec<_> = module
         .global_variables
         .iter()
         .map(|(_, v)| v)
-        .find(|v| v.space == naga::AddressSpace::Uniform);
+        .filter(|v| v.space == naga::AddressSpace::Uniform)
+        .collect();
+    // One var<uniform>, the block: another is no member of the interface.
+    if uniforms.len() > 1
+        && let Some(stray) = uniforms.iter().find(|v| v.binding != block)
+    {
+        return Err(err(
+            stray.name.as_deref().unwrap_or("var<uniform>"),
+            "a var<uniform> the interface does not declare (its uniforms are the block's, at @group(0) @binding(0))".into(),
+        ));
+    }
+    let uniform = uniforms.first().copied();
     let Some(uniform) = uniform else {
         if interface.uniforms.is_empty() && !interface.lights {
             return Ok(module);

@@ -40,12 +40,19 @@ pub use error::WgpuError;
 pub use layout::{check_interface, check_uniform_layout};
 pub use offscreen::OffscreenRenderer;
 pub use program::{PipelineStates, WgpuProgram};
-pub use renderer::{ShippedLoader, WgpuRenderer, builtin_file, builtin_source};
+pub use renderer::{ShippedLoader, WgpuRenderer, builtin_file, builtin_source, builtin_text};
 pub use target::{OffscreenTarget, read_texture};
 pub use texture::load_image;
 /// The wgpu this backend is built on (for code that draws beside it, such as
 /// the lab's panel).
 pub use wgpu;
+
+/// Every file a shipped WGSL shader may `#include` ([`builtin_text`]):
+/// `(file, text)`.
+pub const WGSL_INCLUDES: [(&str, &str); 1] = [(
+    "shaders/wgsl/skinning.wgsl",
+    include_str!("../../../shaders/wgsl/skinning.wgsl"),
+)];
 
 /// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`, its `#if
 /// FAROL_SKINNING` lines unresolved ([`builtin_source`] gives a variant's
@@ -82,6 +89,49 @@ pub fn with_defines(source: &str) -> String {
         farol_gpu::MAX_LIGHTS,
         farol_gpu::uniforms::MAX_BONES
     )
+}
+
+/// naga's `message` about `text` (the module compiled for `file`, as
+/// [`builtin_text`] made it) with each `file:LINE:COLUMN` that falls in an
+/// appended include written as that include's own `INCLUDE:LINE:COLUMN`,
+/// and one in the generated declarations named as such.
+pub fn relabel_includes(message: &str, text: &str, file: &str) -> String {
+    // Where each appended part starts (its first line, 1-based) and its name.
+    let mut parts: Vec<(usize, String)> = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        if let Some(rest) = line.strip_prefix("// farol: ") {
+            let name = match rest.split_once(", included at ") {
+                Some((included, _)) => included.to_owned(),
+                None => "(the declarations farol generates from the interface)".to_owned(),
+            };
+            parts.push((n + 2, name));
+        }
+    }
+    if parts.is_empty() {
+        return message.to_owned();
+    }
+    let prefix = format!("{file}:");
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(at) = rest.find(&prefix) {
+        out.push_str(&rest[..at]);
+        let after = &rest[at + prefix.len()..];
+        let digits = after.bytes().take_while(u8::is_ascii_digit).count();
+        let part = after[..digits].parse::<usize>().ok().and_then(|line| {
+            parts
+                .iter()
+                .rev()
+                .find(|(start, _)| line >= *start)
+                .map(|(start, name)| (line + 1 - start, name))
+        });
+        match part {
+            Some((line, name)) => out.push_str(&format!("{name}:{line}")),
+            None => out.push_str(&rest[at..at + prefix.len() + digits]),
+        }
+        rest = &after[digits..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Resolves a WGSL source's `#if NAME`, `#else` and `#endif` lines (each

@@ -372,23 +372,70 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
     }
 }
 
-/// The WGSL file name and source of a built-in program, its `#if
-/// FAROL_SKINNING` lines resolved for the variant ([`crate::preprocess`]).
+/// The WGSL file name and the module farol compiles for a built-in
+/// program, from the shipped files ([`builtin_text`]).
 pub fn builtin_source(program: Builtin) -> (&'static str, String) {
     let (file, source) = builtin_file(program);
-    (file, variant_text(program, source))
+    let mut shipped = |f: &'static str, t: &'static str| Ok((f.to_owned(), t.to_owned()));
+    // The shipped files include only shipped includes: this cannot fail
+    // (a test holds it); were it to, the module would show the line.
+    let text = builtin_text(program, program.interface(), file, source, &mut shipped)
+        .unwrap_or_else(|_| crate::preprocess(source, &[]));
+    (file, text)
 }
 
-/// `text`, a built-in program's WGSL, its `#if FAROL_SKINNING` and `#if
-/// FAROL_CLUSTERED` lines resolved for `program`'s variant.
-fn variant_text(program: Builtin, text: &str) -> String {
-    crate::preprocess(
-        text,
-        &[
-            ("FAROL_SKINNING", program.skinned() == Some(true)),
-            ("FAROL_CLUSTERED", program.clustered() == Some(true)),
-        ],
-    )
+/// The module farol compiles for a built-in `program` of `interface` from
+/// `text` (its file `file`): the `#if FAROL_SKINNING` and `#if
+/// FAROL_CLUSTERED` lines resolved for the variant ([`crate::preprocess`]),
+/// each `#include "NAME"` line left blank and the included file (from
+/// [`crate::WGSL_INCLUDES`], through `load`) appended after a `// farol:
+/// FILE` line, then the declarations of the interface
+/// ([`farol_gpu::ProgramInterface::wgsl_declarations`]). What is appended
+/// comes after the file's last line: WGSL declares in any order, so the
+/// file's lines stay its own in naga's errors.
+pub fn builtin_text(
+    program: Builtin,
+    interface: &'static ProgramInterface,
+    file: &str,
+    text: &str,
+    load: &mut ShippedLoader<'_>,
+) -> Result<String, WgpuError> {
+    // The variant's `#if` lines from the one table (its overrides are
+    // set when the pipeline is made: WgpuProgram::respecialized).
+    let switches: Vec<_> = program.switches().collect();
+    let resolved = crate::preprocess(text, &switches);
+    let mut out = String::with_capacity(resolved.len() + 4096);
+    let mut appended = String::new();
+    for (n, line) in resolved.lines().enumerate() {
+        let Some(name) = line
+            .trim()
+            .strip_prefix("#include \"")
+            .and_then(|r| r.strip_suffix('"'))
+        else {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        };
+        let &(shipped, shipped_text) = crate::WGSL_INCLUDES
+            .iter()
+            .find(|(f, _)| f.rsplit('/').next() == Some(name))
+            .ok_or_else(|| WgpuError::Shader {
+                file: file.to_owned(),
+                message: format!("{file}:{}: no shipped include `{name}`", n + 1),
+            })?;
+        let (included, included_text) = load(shipped, shipped_text)?;
+        appended.push_str(&format!(
+            "// farol: {included}, included at {file}:{}\n",
+            n + 1
+        ));
+        appended.push_str(&included_text);
+        appended.push('\n');
+        out.push('\n');
+    }
+    out.push_str(&appended);
+    out.push_str("// farol: the declarations of the program's interface\n");
+    out.push_str(&interface.wgsl_declarations());
+    Ok(out)
 }
 
 /// One slot per [`Builtin`], each compiled from what `load` gives for its
@@ -423,8 +470,8 @@ fn builtin_slots(
                 std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
                 std::collections::hash_map::Entry::Vacant(e) => e.insert(load(shipped, text)?),
             };
-            let source = variant_text(source_of, text);
             let interface = b.interface();
+            let source = builtin_text(source_of, interface, file, text, load)?;
             let program = match modules
                 .iter()
                 .find(|(s, i, _)| *s == source && std::ptr::eq(*i, interface))

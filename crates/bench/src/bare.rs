@@ -288,9 +288,13 @@ impl BareGl {
                 let s = gl.create_shader(stage).map_err(|e| anyhow!(e))?;
                 // Practice 5's variant of the shipped program, as farol draws
                 // an untextured material under the course's lights
-                // (farol_core::Builtin::LightingCourse).
-                let defines = farol_gl::builtin_defines(farol_core::Builtin::LightingCourse);
-                let src = farol_gl::with_defines_and(src, &defines);
+                // (farol_core::Builtin::LightingCourse), with the
+                // declarations farol generates for it.
+                let src = farol_gl::builtin_stage_text(
+                    farol_core::Builtin::LightingCourse,
+                    stage == glow::VERTEX_SHADER,
+                    &farol_gl::ShaderSource::owned("bare", src),
+                )?;
                 gl.shader_source(s, &src);
                 gl.compile_shader(s);
                 if !gl.get_shader_compile_status(s) {

@@ -1,18 +1,23 @@
 //! # farol-core
 //!
-//! The backend-agnostic heart of farol: the scene model (entities, models, cameras,
-//! lights, the world), the per-draw [`State`], the [`Shader`] contract every backend
-//! implements, the single definition of the uniform layout ([`uniforms`]) and the
-//! lighting formula evaluated on the CPU ([`lighting::shade`]), which is the oracle of
-//! every conformance test.
+//! The scene and its frame: the course's [`World`], [`Entity`], [`Model`],
+//! [`Mesh`], [`Material`], [`Light`], [`Camera`], [`Billboard`], [`Emitter`],
+//! [`Bone`] and [`Framebuffer`], the per-draw [`State`], and
+//! [`World::draw`], which turns the scene into draws of plain data for any
+//! [`Device`].
 //!
-//! Nothing here talks to a GPU. A backend implements the [`Device`] contract
-//! (begin a pass on a target; one draw with explicit [`DrawParameters`]) and
-//! [`Shader`] (a sink for uniform values); [`World::draw`] is the frame, written
-//! once: its passes, their clears, the order of the draws, each draw's program,
-//! states and textures. Every program's interface is declared once in
-//! [`program`], and uniforms are written by the same [`Material::prepare`] /
-//! [`Light::prepare`] code whatever the device.
+//! It stands on two crates it re-exports, so that `farol_core::…` names
+//! everything a practice needs: `farol-gpu`, the GPU contract, which knows
+//! no scene ([`device`], [`program`], [`uniforms`], [`groups`], [`geometry`],
+//! [`texture`]), and `farol-formulas`, the formulas as pure functions
+//! ([`lighting::shade`], the oracle of every conformance test; [`clusters`],
+//! [`animation`], [`shadow`], [`transform`], [`random`]).
+//!
+//! Nothing here talks to a GPU. A device implements the [`Device`] contract
+//! (begin a pass on a target; one draw with explicit [`DrawParameters`] and
+//! its uniforms as keyed groups); [`World::draw`] is the frame, written
+//! once: its passes, their clears, the order of the draws, each draw's
+//! program, states, textures and uniform groups ([`DrawGroups`]).
 //!
 //! Practice 6's billboards, particles and emitters are in [`particles`]: an
 //! emitter is simulated in fixed steps by [`World::update`] from its own

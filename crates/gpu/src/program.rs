@@ -37,6 +37,15 @@ impl SamplerKind {
             Self::Cube => "samplerCube",
         }
     }
+
+    /// The WGSL type of its texture (a depth map is read as a float
+    /// texture, texel by texel).
+    pub fn wgsl(self) -> &'static str {
+        match self {
+            Self::Texture2D | Self::Depth => "texture_2d<f32>",
+            Self::Cube => "texture_cube<f32>",
+        }
+    }
 }
 
 /// One sampler of a program: its name, kind and texture unit.
@@ -51,6 +60,15 @@ pub struct SamplerDecl {
     pub kind: SamplerKind,
     /// Texture unit (GL) and binding pair (WGSL); the draw's texture slot.
     pub unit: u32,
+}
+
+impl SamplerDecl {
+    /// The name of its texture in WGSL: `NAMEImage` for `NAMESampler`
+    /// (`texSampler` → `texImage`), else the name and `Image`.
+    pub fn wgsl_image_name(&self) -> String {
+        let stem = self.name.strip_suffix("Sampler").unwrap_or(self.name);
+        format!("{stem}Image")
+    }
 }
 
 /// Where a vertex attribute comes from: [`crate::geometry::Buffer`] keeps its
@@ -148,6 +166,16 @@ impl Attribute {
             Self::BoneIndices | Self::BoneWeights | Self::Color => 4,
         }
     }
+    /// Its GLSL type (`vec3`, `ivec4`, …).
+    pub fn glsl(self) -> &'static str {
+        match (self.is_integer(), self.components()) {
+            (true, _) => "ivec4",
+            (false, 2) => "vec2",
+            (false, 3) => "vec3",
+            _ => "vec4",
+        }
+    }
+
     /// Whether its components are `i32` (else `f32`).
     pub fn is_integer(self) -> bool {
         self == Self::BoneIndices
@@ -273,15 +301,15 @@ impl ProgramInterface {
         self.samplers.iter().find(|s| s.unit == unit)
     }
 
-    /// The GLSL declarations of its uniforms and samplers, as a GL program
-    /// of this interface contains them (handy for writing one).
+    /// The GLSL declarations of its uniforms, samplers and light record
+    /// (`struct Light`, then `uniform Light lights[MAX_LIGHTS]` last): what
+    /// farol-gl puts into a built-in program's two stages at load, after
+    /// the `#version` line and the `MAX_LIGHTS` / `MAX_BONES` defines (the
+    /// shipped files do not declare them: this is their one definition).
     pub fn glsl_declarations(&self) -> String {
         let mut s = String::new();
         if self.lights {
-            s += &format!(
-                "#define MAX_LIGHTS {MAX_LIGHTS}\nstruct {} {{\n",
-                crate::uniforms::LIGHT_STRUCT
-            );
+            s += &format!("struct {} {{\n", crate::uniforms::LIGHT_STRUCT);
             for d in LIGHT_FIELDS {
                 s += &format!("    {} {};\n", d.ty.glsl(), d.name);
             }
@@ -303,6 +331,62 @@ impl ProgramInterface {
                 "uniform {} {}[MAX_LIGHTS];\n",
                 crate::uniforms::LIGHT_STRUCT,
                 crate::uniforms::LIGHT_ARRAY
+            );
+        }
+        s
+    }
+
+    /// The GLSL vertex stage's inputs: `in TYPE NAME;` for each attribute
+    /// it reads (farol-gl binds each to its [`Attribute::location`]).
+    pub fn glsl_attributes(&self) -> String {
+        self.attributes
+            .iter()
+            .map(|a| format!("in {} {};\n", a.glsl(), a.name()))
+            .collect()
+    }
+
+    /// The WGSL declarations of its uniform block, light record and
+    /// samplers: `struct Light`, `struct Uniforms` in the block's order
+    /// (the layout [`ProgramInterface::block_layout`] computes), `var<uniform>
+    /// u` on group 0, binding 0, and each sampler on group 1 as a
+    /// `sampler` at binding `2 · unit` and its texture (`NAMEImage` for
+    /// `NAMESampler`) at `2 · unit + 1`. farol-wgpu appends them to a
+    /// built-in program's module at load (WGSL declares in any order, so
+    /// the file's lines stay its own).
+    pub fn wgsl_declarations(&self) -> String {
+        let mut s = String::new();
+        if self.lights {
+            s += &format!("struct {} {{\n", crate::uniforms::LIGHT_STRUCT);
+            for d in LIGHT_FIELDS {
+                s += &format!("    {}: {},\n", d.name, d.ty.wgsl());
+            }
+            s += "}\n";
+        }
+        s += "struct Uniforms {\n";
+        for id in self.uniforms {
+            let d = id.decl();
+            if d.len > 1 {
+                s += &format!("    {}: array<{}, {}>,\n", d.name, d.ty.wgsl(), d.len);
+            } else {
+                s += &format!("    {}: {},\n", d.name, d.ty.wgsl());
+            }
+        }
+        if self.lights {
+            s += &format!(
+                "    {}: array<{}, MAX_LIGHTS>,\n",
+                crate::uniforms::LIGHT_ARRAY,
+                crate::uniforms::LIGHT_STRUCT
+            );
+        }
+        s += "}\n@group(0) @binding(0) var<uniform> u: Uniforms;\n";
+        for sampler in self.samplers {
+            let image = sampler.wgsl_image_name();
+            s += &format!(
+                "@group(1) @binding({}) var {}: sampler;\n@group(1) @binding({}) var {image}: {};\n",
+                2 * sampler.unit,
+                sampler.name,
+                2 * sampler.unit + 1,
+                sampler.kind.wgsl()
             );
         }
         s
@@ -1030,6 +1114,23 @@ impl Builtin {
                 &TABLE[usize::from(v.maps) * 4 + usize::from(v.shadows) * 2 + usize::from(v.shaped)]
             }
         }
+    }
+
+    /// Every switch this variant is built with, `(name, on)`: the one
+    /// variant table both languages read. GLSL takes each as `#define NAME
+    /// 0|1`; WGSL takes [`Builtin::constants`] as `override`s (one module
+    /// serves the variants that differ in them alone) and resolves its `#if
+    /// NAME` lines from the whole table (`FAROL_SKINNING` and
+    /// `FAROL_CLUSTERED` change what the module declares, which an
+    /// `override` cannot).
+    pub fn switches(self) -> impl Iterator<Item = (&'static str, bool)> {
+        let skinning = self.skinned().map(|on| ("FAROL_SKINNING", on));
+        let clustered = self.clustered().map(|on| ("FAROL_CLUSTERED", on));
+        self.constants()
+            .iter()
+            .copied()
+            .chain(skinning)
+            .chain(clustered)
     }
 
     /// The program named `name` ([`Builtin::name`]).

@@ -75,6 +75,19 @@ impl UniformType {
         }
     }
 
+    /// The WGSL spelling.
+    pub fn wgsl(self) -> &'static str {
+        match self {
+            Self::Int => "i32",
+            Self::Float => "f32",
+            Self::Vec2 => "vec2<f32>",
+            Self::Vec3 => "vec3<f32>",
+            Self::Vec4 => "vec4<f32>",
+            Self::Mat3 => "mat3x3<f32>",
+            Self::Mat4 => "mat4x4<f32>",
+        }
+    }
+
     /// `(size, alignment)` in bytes in the WGSL uniform address space / std140.
     pub fn block_size_align(self) -> (usize, usize) {
         match self {

@@ -56,6 +56,30 @@ fn gl_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         "the last good program draws on"
     );
 
+    // Broken in a file a shader includes (the skinning every skinned
+    // program shares): refused with the included file and its line.
+    let skinning = farol_gl::SKINNING_GLSL.text.to_string();
+    let err = renderer
+        .reload_builtins(&mut |s: &ShaderSource| {
+            Ok(if s.file.ends_with("skinning.glsl") {
+                ShaderSource::owned(
+                    s.file.to_string(),
+                    s.text.replace("bound = true;", "bound = true"),
+                )
+            } else {
+                s.clone()
+            })
+        })
+        .unwrap_err()
+        .to_string();
+    // The driver reports the statement after the missing `;`.
+    let line = line_of(&skinning, "bound = true;");
+    assert!(
+        (line..=line + 1).any(|l| err.contains(&format!("shaders/glsl/skinning.glsl:{l}:"))),
+        "line {line} of skinning.glsl in: {err}"
+    );
+    assert_eq!(frame(&mut renderer), before);
+
     // Fixed: the next frame draws with it, red and blue swapped exactly.
     let created = renderer.programs_created();
     let n = renderer
@@ -125,6 +149,30 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         );
         assert_eq!(r.render(&mut scene.world).unwrap(), before, "{backend:?}");
 
+        // Broken in a file a shader includes (appended to the module): the
+        // error names the included file and its own line.
+        let skinning = farol_wgpu::WGSL_INCLUDES[0].1;
+        let err = r
+            .renderer
+            .reload_builtins(&r.gpu, &mut |file, text| {
+                Ok(if file.ends_with("skinning.wgsl") {
+                    (
+                        file.into(),
+                        text.replace("bound = true;", "bound = true +;"),
+                    )
+                } else {
+                    (file.into(), text.into())
+                })
+            })
+            .unwrap_err()
+            .to_string();
+        let line = line_of(skinning, "bound = true;");
+        assert!(
+            err.contains(&format!("shaders/wgsl/skinning.wgsl:{line}:")),
+            "{backend:?}: line {line} of skinning.wgsl in: {err}"
+        );
+        assert_eq!(r.render(&mut scene.world).unwrap(), before, "{backend:?}");
+
         // Fixed: used on the next frame, its pipelines made again (the
         // count of creations sees them).
         let created = r.renderer.pipelines_created();
@@ -135,14 +183,18 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
         assert!(r.renderer.pipelines_created() > created, "{backend:?}");
         assert_eq!(after, swap_red_blue(&before), "{backend:?}");
 
-        // Compiles, but the block misses a member of the interface: refused,
-        // the member named.
+        // Compiles, but a uniform that is no member of the interface (the
+        // block is farol's, from the interface; this one is the file's):
+        // refused, the member named, the last good programs kept.
         let err = r
             .renderer
             .reload_builtins(&r.gpu, &mut |file, text| {
                 let text = if file.ends_with("lighting.wgsl") {
-                    text.replacen("    ambient: vec3<f32>,\n", "", 1)
-                        .replace("var diffuse = u.ambient;", "var diffuse = vec3<f32>(0.0);")
+                    text.replace(
+                        "override flip_y: f32 = 1.0;",
+                        "override flip_y: f32 = 1.0;\n@group(0) @binding(1) var<uniform> farolTint: vec4<f32>;",
+                    )
+                    .replace("    return color;\n}", "    return color * farolTint;\n}")
                 } else {
                     text.into()
                 };
@@ -150,7 +202,7 @@ fn wgpu_reloads_a_fixed_shader_and_keeps_the_last_good_one() {
             })
             .unwrap_err()
             .to_string();
-        assert!(err.contains("ambient"), "{backend:?}: {err}");
+        assert!(err.contains("farolTint"), "{backend:?}: {err}");
         assert_eq!(r.render(&mut scene.world).unwrap(), swap_red_blue(&before));
     }
 }

@@ -165,7 +165,7 @@ const MUTATIONS: &[Mutation] = &[
         tolerance: 2,
         tweak: nothing,
         glsl: (
-            "lighting.vert",
+            "skinning.glsl",
             "mat4 skin = mat4(0.0);",
             "mat4 skin = mat4(1.0);",
         ),
@@ -289,11 +289,11 @@ fn wgsl_loader(
     m: Option<&Mutation>,
 ) -> impl FnMut(&'static str, &'static str) -> Result<(String, String), WgpuError> {
     move |file: &'static str, text: &'static str| {
+        // The file that holds the line (lighting.wgsl, or the skinning it
+        // includes); a mistake written nowhere would pass the oracle, and
+        // the test would say so.
         Ok(match m {
-            Some(m) if file.ends_with("lighting.wgsl") => {
-                assert!(text.contains(m.wgsl.0), "{}: {:?}", m.name, m.wgsl.0);
-                (file.into(), text.replace(m.wgsl.0, m.wgsl.1))
-            }
+            Some(m) if text.contains(m.wgsl.0) => (file.into(), text.replace(m.wgsl.0, m.wgsl.1)),
             _ => (file.into(), text.into()),
         })
     }

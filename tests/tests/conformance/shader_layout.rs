@@ -150,7 +150,7 @@ fn parse_glsl(stage: naga::ShaderStage, source: &str, defines: &str) -> naga::Mo
         );
         text = text.replace(&format!("texelFetch({name}, "), &format!("{name}Fetch("));
     }
-    for line in source.lines() {
+    for line in text.clone().lines() {
         for (sampler, texture) in [("sampler2D", "texture2D"), ("samplerCube", "textureCube")] {
             if let Some(name) = line
                 .strip_prefix(&format!("uniform {sampler} "))
@@ -231,13 +231,29 @@ fn vertex_inputs(module: &naga::Module, entry: &str) -> Vec<(u32, String)> {
 fn glsl_declares_exactly_each_interface() {
     for program in Builtin::ALL {
         let interface = program.interface();
+        // What farol-gl compiles: the shipped stages, their `#include`s
+        // resolved, with the variant's defines and the declarations farol
+        // generates from the interface (the files declare none of their own
+        // but the light buffers).
         let (vertex, fragment) = farol_gl::builtin_sources(program);
+        let shipped = &mut |s: &farol_gl::ShaderSource| Ok(s.clone());
+        let vertex = farol_gl::resolve_includes(&vertex, shipped).unwrap();
+        let fragment = farol_gl::resolve_includes(&fragment, shipped).unwrap();
         let mut found = BTreeMap::new();
         let defines = farol_gl::builtin_defines(program);
-        let vs = parse_glsl(naga::ShaderStage::Vertex, &vertex.text, &defines);
+        let common = interface.glsl_declarations();
+        let vs = parse_glsl(
+            naga::ShaderStage::Vertex,
+            &vertex.text,
+            &format!("{defines}{common}{}", interface.glsl_attributes()),
+        );
         glsl_declarations(&vs, &mut found);
         glsl_declarations(
-            &parse_glsl(naga::ShaderStage::Fragment, &fragment.text, &defines),
+            &parse_glsl(
+                naga::ShaderStage::Fragment,
+                &fragment.text,
+                &format!("{defines}{common}"),
+            ),
             &mut found,
         );
         assert_eq!(found, expected(interface), "{}", vertex.file);
@@ -264,7 +280,15 @@ fn glsl_declares_exactly_each_interface() {
 fn wgsl_declares_exactly_each_interface() {
     for program in Builtin::ALL {
         let interface = program.interface();
-        let (file, source) = farol_wgpu::builtin_source(program);
+        // What farol-wgpu compiles: the shipped file, its `#include`s and
+        // the declarations farol generates from the interface (the file
+        // declares none of its own but the light buffers).
+        let (file, shipped) = farol_wgpu::builtin_file(program);
+        let source = farol_wgpu::builtin_text(program, interface, file, shipped, &mut |f, t| {
+            Ok((f.to_owned(), t.to_owned()))
+        })
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(farol_wgpu::builtin_source(program).1, source, "{file}");
         let text = farol_wgpu::with_defines(&source);
         let module = naga::front::wgsl::parse_str(&text).unwrap();
         let mut found = BTreeMap::new();
@@ -341,5 +365,8 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     let err = farol_wgpu::check_interface(&farol_core::program::DEPTH_ONLY, "x.wgsl", &no_block)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("texSampler"), "{err}");
+    assert!(
+        err.contains("texSampler") || err.contains("texImage"),
+        "{err}"
+    );
 }
