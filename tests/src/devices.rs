@@ -1,26 +1,14 @@
 //! The four devices side by side — GL, wgpu-Vulkan, wgpu-GL and the CPU
-//! reference — with a user's program registered on each, as the device
-//! contract's tests use them: a world drawn on all four, or a frame of
-//! passes and draws issued by hand.
+//! reference, farol-backends' `Headless` each — with a user's program
+//! registered on each, as the device contract's tests use them: a world
+//! drawn on all four, or a frame of passes and draws issued by hand.
 
-use farol_core::{Device, ProgramInterface, ShaderHandle, World};
-use farol_gl::ShaderSource;
-use farol_reference::programs::CpuProgram;
+use farol_backends::{Backend, Headless};
+use farol_core::{Device, Frame, ShaderHandle, World};
 
-/// A user's program in the three forms the devices take, of one interface.
-#[derive(Debug, Clone)]
-pub struct UserProgram {
-    /// What it declares.
-    pub interface: &'static ProgramInterface,
-    /// Its GLSL vertex stage.
-    pub vert: ShaderSource,
-    /// Its GLSL fragment stage.
-    pub frag: ShaderSource,
-    /// Its WGSL: `(file name, source)`.
-    pub wgsl: (&'static str, &'static str),
-    /// Its CPU version.
-    pub cpu: fn() -> Box<dyn CpuProgram>,
-}
+/// A user's program in the three forms the devices take, of one interface
+/// (farol-backends' `ProgramSources`).
+pub type UserProgram = farol_backends::ProgramSources;
 
 /// A frame issued by hand through [`Device`], on any device.
 pub trait HandFrame {
@@ -29,13 +17,21 @@ pub trait HandFrame {
     fn run<D: Device>(&self, device: &mut D, program: ShaderHandle) -> Result<(), D::Error>;
 }
 
+/// A [`HandFrame`] with its program's handle, as a [`Frame`] any renderer
+/// draws.
+struct Hand<'a, H>(&'a H, ShaderHandle);
+
+impl<H: HandFrame> Frame for Hand<'_, H> {
+    fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
+        self.0.run(device, self.1)
+    }
+}
+
 /// The four renderers of one size, the user's program (if any) registered
 /// on each as the same handle.
 #[derive(Debug)]
 pub struct Devices {
-    gl: farol_gl::OffscreenRenderer,
-    wgpu: [(farol_wgpu::OffscreenRenderer, &'static str); 2],
-    reference: farol_reference::ReferenceRenderer,
+    all: [Headless; 4],
     handle: ShaderHandle,
 }
 
@@ -43,18 +39,10 @@ impl Devices {
     /// The four renderers, `width × height`, with only the shipped programs.
     /// Panics when one cannot start.
     pub fn new(width: u32, height: u32) -> Self {
-        let wgpu = |choice| {
-            farol_wgpu::OffscreenRenderer::new(choice, width, height)
-                .unwrap_or_else(|e| panic!("wgpu ({choice:?}): {e}"))
-        };
         Self {
-            gl: farol_gl::OffscreenRenderer::new(width, height)
-                .unwrap_or_else(|e| panic!("gl: {e}")),
-            wgpu: [
-                (wgpu(farol_wgpu::BackendChoice::Vulkan), "wgpu-vulkan"),
-                (wgpu(farol_wgpu::BackendChoice::Gl), "wgpu-gl"),
-            ],
-            reference: farol_reference::ReferenceRenderer::new(width, height),
+            all: Backend::ALL.map(|b| {
+                Headless::new(b, width, height).unwrap_or_else(|e| panic!("{}: {e}", b.label()))
+            }),
             handle: ShaderHandle(0),
         }
     }
@@ -63,27 +51,13 @@ impl Devices {
     /// its interface there) under one handle. Panics when a device refuses it.
     pub fn with_program(width: u32, height: u32, program: &UserProgram) -> Self {
         let mut d = Self::new(width, height);
-        // wgpu's GL backend made its own context current on this thread.
-        d.gl.context
-            .make_current()
-            .unwrap_or_else(|e| panic!("gl: {e}"));
-        let gl = farol_gl::GlProgram::new(
-            d.gl.context.gl.clone(),
-            program.interface,
-            &program.vert,
-            &program.frag,
-        )
-        .unwrap_or_else(|e| panic!("gl: {e}"));
-        d.handle = d.gl.renderer.add_program(gl);
-        for (r, name) in &mut d.wgpu {
-            let (file, source) = program.wgsl;
-            let handle = r
-                .renderer
-                .add_program_of(&r.gpu, program.interface, file, source)
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert_eq!(handle, d.handle, "{name}");
-        }
-        assert_eq!(d.reference.add_program((program.cpu)()), d.handle);
+        let handles = d.all.each_mut().map(|r| {
+            let name = r.backend().label();
+            r.add_program(program)
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        });
+        assert!(handles.iter().all(|h| *h == handles[0]), "{handles:?}");
+        d.handle = handles[0];
         d
     }
 
@@ -91,25 +65,16 @@ impl Devices {
     /// `(name, image)` in the order GL, wgpu-Vulkan, wgpu-GL, reference.
     /// Panics on a device's error, wgpu's validation errors included.
     pub fn render(&mut self, make: impl Fn() -> World) -> Vec<(&'static str, image::RgbaImage)> {
-        let mut images = vec![(
-            "gl",
-            self.gl
-                .render(&mut make())
-                .unwrap_or_else(|e| panic!("gl: {e}")),
-        )];
-        for (r, name) in &mut self.wgpu {
-            let img = r
-                .render(&mut make())
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert!(r.gpu.take_errors().is_empty(), "{name}");
-            images.push((*name, img));
-        }
-        let img = self
-            .reference
-            .render(&mut make())
-            .unwrap_or_else(|e| panic!("reference: {e}"));
-        images.push(("reference", img));
-        images
+        self.all
+            .iter_mut()
+            .map(|r| {
+                let name = r.backend().label();
+                let img = r
+                    .render(&mut make())
+                    .unwrap_or_else(|e| panic!("{name}: {e}"));
+                (name, img)
+            })
+            .collect()
     }
 
     /// The handle the user's program is registered as on every device.
@@ -121,52 +86,30 @@ impl Devices {
     /// device: `(name, error)` in the order of [`Devices::render`]. Panics
     /// where a device draws it.
     pub fn refusals(&mut self, make: impl Fn() -> World) -> Vec<(&'static str, String)> {
-        let refused = |name: &str, r: Result<image::RgbaImage, String>| match r {
-            Ok(_) => panic!("{name} drew what it should refuse"),
-            Err(e) => e,
-        };
-        let mut errors = vec![(
-            "gl",
-            refused("gl", self.gl.render(&mut make()).map_err(|e| e.to_string())),
-        )];
-        for (r, name) in &mut self.wgpu {
-            let e = refused(name, r.render(&mut make()).map_err(|e| e.to_string()));
-            errors.push((*name, e));
-        }
-        let e = refused(
-            "reference",
-            self.reference
-                .render(&mut make())
-                .map_err(|e| e.to_string()),
-        );
-        errors.push(("reference", e));
-        errors
+        self.all
+            .iter_mut()
+            .map(|r| {
+                let name = r.backend().label();
+                match r.render(&mut make()) {
+                    Ok(_) => panic!("{name} drew what it should refuse"),
+                    Err(e) => (name, e.to_string()),
+                }
+            })
+            .collect()
     }
 
     /// `frame` issued on every device, as [`Devices::render`] does a world.
     pub fn run(&mut self, frame: &impl HandFrame) -> Vec<(&'static str, image::RgbaImage)> {
         let handle = self.handle;
-        let gl = &mut self.gl;
-        // wgpu's GL backend makes its own context current on this thread.
-        gl.context
-            .make_current()
-            .unwrap_or_else(|e| panic!("gl: {e}"));
-        gl.renderer
-            .render_with(&gl.target, |d| frame.run(d, handle))
-            .unwrap_or_else(|e| panic!("gl: {e}"));
-        let mut images = vec![("gl", gl.read().unwrap_or_else(|e| panic!("gl: {e}")))];
-        for (r, name) in &mut self.wgpu {
-            r.renderer
-                .render_with(&r.target, |d| frame.run(d, handle))
-                .unwrap_or_else(|e| panic!("{name}: {e}"));
-            let img = r.read().unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert!(r.gpu.take_errors().is_empty(), "{name}");
-            images.push((*name, img));
-        }
-        frame
-            .run(&mut self.reference, handle)
-            .unwrap_or_else(|e| panic!("reference: {e}"));
-        images.push(("reference", self.reference.image()));
-        images
+        self.all
+            .iter_mut()
+            .map(|r| {
+                let name = r.backend().label();
+                let img = r
+                    .render(&mut Hand(frame, handle))
+                    .unwrap_or_else(|e| panic!("{name}: {e}"));
+                (name, img)
+            })
+            .collect()
     }
 }

@@ -61,8 +61,15 @@ pub const SKINNING_GLSL: ShaderSource = ShaderSource::new(
     include_str!("../../../shaders/glsl/skinning.glsl"),
 );
 
+/// The shadow lookups the lighting program `#include "shadow.glsl"`s:
+/// `shaders/glsl/shadow.glsl`.
+pub const SHADOW_GLSL: ShaderSource = ShaderSource::new(
+    "shaders/glsl/shadow.glsl",
+    include_str!("../../../shaders/glsl/shadow.glsl"),
+);
+
 /// Every file a shipped shader may `#include` ([`resolve_includes`]).
-pub static GLSL_INCLUDES: [ShaderSource; 1] = [SKINNING_GLSL];
+pub static GLSL_INCLUDES: [ShaderSource; 2] = [SKINNING_GLSL, SHADOW_GLSL];
 
 /// The lighting shader's vertex stage, as shipped.
 pub const LIGHTING_VERT: ShaderSource = ShaderSource::new(

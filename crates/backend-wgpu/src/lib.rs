@@ -49,10 +49,16 @@ pub use wgpu;
 
 /// Every file a shipped WGSL shader may `#include` ([`builtin_text`]):
 /// `(file, text)`.
-pub const WGSL_INCLUDES: [(&str, &str); 1] = [(
-    "shaders/wgsl/skinning.wgsl",
-    include_str!("../../../shaders/wgsl/skinning.wgsl"),
-)];
+pub const WGSL_INCLUDES: [(&str, &str); 2] = [
+    (
+        "shaders/wgsl/skinning.wgsl",
+        include_str!("../../../shaders/wgsl/skinning.wgsl"),
+    ),
+    (
+        "shaders/wgsl/shadow.wgsl",
+        include_str!("../../../shaders/wgsl/shadow.wgsl"),
+    ),
+];
 
 /// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`, its `#if
 /// FAROL_SKINNING` lines unresolved ([`builtin_source`] gives a variant's

@@ -142,6 +142,23 @@ pub enum BackendError {
     Window(#[from] winit::error::OsError),
 }
 
+/// A program of the user's in the forms the backends take, of one
+/// interface: GLSL stages, WGSL, and the CPU version the reference runs.
+/// Each backend checks its form against the interface when it is added.
+#[derive(Debug, Clone, Copy)]
+pub struct ProgramSources {
+    /// What it declares.
+    pub interface: &'static farol_gpu::ProgramInterface,
+    /// Its GLSL vertex stage: `(file name, text)`.
+    pub vert: (&'static str, &'static str),
+    /// Its GLSL fragment stage: `(file name, text)`.
+    pub frag: (&'static str, &'static str),
+    /// Its WGSL: `(file name, text)`.
+    pub wgsl: (&'static str, &'static str),
+    /// Its CPU version.
+    pub cpu: fn() -> Box<dyn farol_reference::programs::CpuProgram>,
+}
+
 /// A headless renderer and its `width × height` RGBA8 target, on any
 /// backend.
 #[allow(clippy::large_enum_variant)] // a few per process: boxing would buy nothing
@@ -260,6 +277,89 @@ impl Headless {
             #[cfg(feature = "wgpu")]
             Self::Wgpu(..) => Vec::new(),
             Self::Reference(_) => Vec::new(),
+        }
+    }
+
+    /// Makes `program` on this backend (its GLSL, WGSL or CPU form,
+    /// checked against its interface): the handle a material names it by
+    /// (`Material::set_shader`). Backends that add the same programs in the
+    /// same order give the same handles.
+    pub fn add_program(
+        &mut self,
+        program: &ProgramSources,
+    ) -> Result<farol_gpu::ShaderHandle, BackendError> {
+        Ok(match self {
+            #[cfg(feature = "gl")]
+            Self::Gl(r) => {
+                // Another GL user on this thread (wgpu's GL backend) may
+                // hold the context.
+                r.context.make_current()?;
+                let p = farol_gl::GlProgram::new(
+                    r.context.gl.clone(),
+                    program.interface,
+                    &farol_gl::ShaderSource::new(program.vert.0, program.vert.1),
+                    &farol_gl::ShaderSource::new(program.frag.0, program.frag.1),
+                )?;
+                r.renderer.add_program(p)
+            }
+            #[cfg(feature = "wgpu")]
+            Self::Wgpu(r, _) => {
+                let (file, source) = program.wgsl;
+                r.renderer
+                    .add_program_of(&r.gpu, program.interface, file, source)?
+            }
+            Self::Reference(r) => r.add_program((program.cpu)()),
+        })
+    }
+
+    /// Uploads a mesh's buffers and loads its textures now, so that a
+    /// missing texture is an error naming the file when the model is
+    /// loaded (the reference loads at its first draw).
+    pub fn upload(&mut self, mesh: &impl farol_gpu::Upload) -> Result<(), BackendError> {
+        match self {
+            #[cfg(feature = "gl")]
+            Self::Gl(r) => {
+                r.context.make_current()?;
+                r.renderer.upload(mesh)?;
+            }
+            #[cfg(feature = "wgpu")]
+            Self::Wgpu(r, _) => r.renderer.upload(mesh)?,
+            Self::Reference(_) => {
+                let _ = mesh;
+            }
+        }
+        Ok(())
+    }
+
+    /// Rebuilds the built-in programs from the sources `read` gives
+    /// ([`WindowRenderer::reload_builtins`]' reader): their count, or the
+    /// error naming the file and line, the old programs kept. The
+    /// reference's programs are Rust: it rebuilds none (0).
+    #[cfg(any(feature = "gl", feature = "wgpu"))]
+    pub fn reload_builtins(&mut self, read: &mut ShaderReader<'_>) -> Result<usize, String> {
+        match self {
+            #[cfg(feature = "gl")]
+            Self::Gl(r) => {
+                r.context.make_current().map_err(|e| e.to_string())?;
+                r.renderer
+                    .reload_builtins(&mut |s: &farol_gl::ShaderSource| {
+                        read(&s.file, &s.text)
+                            .map(|(file, text)| farol_gl::ShaderSource::owned(file, text))
+                            .map_err(farol_gl::GlError::Gl)
+                    })
+                    .map_err(|e| e.to_string())
+            }
+            #[cfg(feature = "wgpu")]
+            Self::Wgpu(r, _) => r
+                .renderer
+                .reload_builtins(&r.gpu, &mut |file, text| {
+                    read(file, text).map_err(|message| farol_wgpu::WgpuError::Shader {
+                        file: file.into(),
+                        message,
+                    })
+                })
+                .map_err(|e| e.to_string()),
+            Self::Reference(_) => Ok(0),
         }
     }
 

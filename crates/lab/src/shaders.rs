@@ -1,5 +1,6 @@
 //! Shader hot reload's file side: a folder laid out as farol's `shaders/`
-//! (`glsl/*.vert`, `glsl/*.frag`, `wgsl/*.wgsl`), watched with `notify`,
+//! (`glsl/*.vert`, `glsl/*.frag`, the `glsl/*.glsl` they include,
+//! `wgsl/*.wgsl`), watched with `notify`,
 //! and read back for a renderer's `reload_builtins`.
 
 use std::path::{Path, PathBuf};
@@ -84,7 +85,7 @@ impl ShaderDir {
                 let shader = e.paths.iter().any(|p| {
                     p.extension()
                         .and_then(|x| x.to_str())
-                        .is_some_and(|x| matches!(x, "vert" | "frag" | "wgsl"))
+                        .is_some_and(|x| matches!(x, "vert" | "frag" | "glsl" | "wgsl"))
                 });
                 if shader && !matches!(e.kind, notify::EventKind::Access(_)) {
                     self.pending.set(Some(std::time::Instant::now()));

@@ -18,7 +18,6 @@ use farol_core::{
     Attribute, Buffer, Camera, Entity, Material, Mesh, SamplerKind, ShaderHandle, TextureSource,
     Vertex, Viewport, World,
 };
-use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static SKY: ProgramInterface = ProgramInterface::new(
@@ -84,8 +83,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 /// The program in its three forms.
 const PROGRAM: UserProgram = UserProgram {
     interface: &SKY,
-    vert: ShaderSource::new("sky.vert", VERT),
-    frag: ShaderSource::new("sky.frag", FRAG),
+    vert: ("sky.vert", VERT),
+    frag: ("sky.frag", FRAG),
     wgsl: ("sky.wgsl", WGSL),
     cpu: || -> Box<dyn CpuProgram> { Box::new(Sky) },
 };

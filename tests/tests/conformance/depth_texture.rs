@@ -19,7 +19,6 @@ use farol_core::{
     Attribute, Buffer, Builtin, Entity, Material, Mesh, RenderTarget, SamplerKind, ShaderHandle,
     TextureSource, World,
 };
-use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static SHOW_DEPTH: ProgramInterface = ProgramInterface::new(
@@ -88,8 +87,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 /// The program in its three forms.
 const PROGRAM: UserProgram = UserProgram {
     interface: &SHOW_DEPTH,
-    vert: ShaderSource::new("show-depth.vert", VERT),
-    frag: ShaderSource::new("show-depth.frag", FRAG),
+    vert: ("show-depth.vert", VERT),
+    frag: ("show-depth.frag", FRAG),
     wgsl: ("show-depth.wgsl", WGSL),
     cpu: || -> Box<dyn CpuProgram> { Box::new(ShowDepth) },
 };

@@ -199,7 +199,7 @@ const MUTATIONS: &[Mutation] = &[
         tolerance: 4,
         tweak: nothing,
         glsl: (
-            "lighting.frag",
+            "shadow.glsl",
             "{ face = 0; sc = -d.z; tc = -d.y; } else { face = 1; sc = d.z; tc = -d.y; }",
             "{ face = 1; sc = -d.z; tc = -d.y; } else { face = 0; sc = d.z; tc = -d.y; }",
         ),
@@ -216,7 +216,7 @@ const MUTATIONS: &[Mutation] = &[
         tolerance: 4,
         tweak: nothing,
         glsl: (
-            "lighting.frag",
+            "shadow.glsl",
             "texelFetch(shadowSampler, tap, 0).r >= c.z - b",
             "texelFetch(shadowSampler, tap, 0).r < c.z - b",
         ),
@@ -233,7 +233,7 @@ const MUTATIONS: &[Mutation] = &[
         tolerance: 4,
         tweak: nothing,
         glsl: (
-            "lighting.frag",
+            "shadow.glsl",
             "float b = shadowBias + shadowSlopeBias *",
             "float b = 0.0 * shadowBias + 0.0 * shadowSlopeBias *",
         ),

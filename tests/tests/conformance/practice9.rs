@@ -268,11 +268,11 @@ impl farol_reference::programs::CpuProgram for Flat {
 const FLAT_PROGRAM: farol_conformance::devices::UserProgram =
     farol_conformance::devices::UserProgram {
         interface: &FLAT,
-        vert: farol_gl::ShaderSource::new(
+        vert: (
             "flat.vert",
             "#version 330 core\nuniform mat4 mvp;\nin vec3 vpos;\nvoid main() {\n    gl_Position = mvp * vec4(vpos, 1.0);\n}\n",
         ),
-        frag: farol_gl::ShaderSource::new(
+        frag: (
             "flat.frag",
             "#version 330 core\nout vec4 fragColor;\nvoid main() {\n    fragColor = vec4(1.0);\n}\n",
         ),

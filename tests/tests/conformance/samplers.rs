@@ -17,7 +17,6 @@ use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{
     Attribute, Entity, Material, Mesh, SamplerKind, ShaderHandle, TextureSource, World,
 };
-use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static MIX: ProgramInterface = ProgramInterface::new(
@@ -95,8 +94,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 /// The program in its three forms.
 const PROGRAM: UserProgram = UserProgram {
     interface: &MIX,
-    vert: ShaderSource::new("mix.vert", VERT),
-    frag: ShaderSource::new("mix.frag", FRAG),
+    vert: ("mix.vert", VERT),
+    frag: ("mix.frag", FRAG),
     wgsl: ("mix.wgsl", WGSL),
     cpu: || -> Box<dyn CpuProgram> { Box::new(Mix) },
 };

@@ -17,7 +17,6 @@ use farol_core::{
     Attribute, Blend, Buffer, Device, Draw, DrawGroups, DrawParameters, MAX_TEXTURES, Material,
     Pass, ProgramRef, ShaderHandle, State, Target, TextureBinding, Vertex, VertexSkin, Viewport,
 };
-use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 static SKIN: ProgramInterface = ProgramInterface::new(
@@ -68,8 +67,8 @@ fn fs_main() -> @location(0) vec4<f32> {
 /// The program in its three forms.
 pub(crate) const PROGRAM: UserProgram = UserProgram {
     interface: &SKIN,
-    vert: ShaderSource::new("skin.vert", VERT),
-    frag: ShaderSource::new("skin.frag", FRAG),
+    vert: ("skin.vert", VERT),
+    frag: ("skin.frag", FRAG),
     wgsl: ("skin.wgsl", WGSL),
     cpu: || -> Box<dyn CpuProgram> { Box::new(Skin) },
 };

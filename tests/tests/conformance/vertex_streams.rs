@@ -18,7 +18,6 @@ use farol_core::uniforms::{UniformBlock, UniformId};
 use farol_core::{
     Attribute, Buffer, Camera, Entity, Material, Mesh, ShaderHandle, VertexSkin, Viewport, World,
 };
-use farol_gl::ShaderSource;
 use farol_reference::programs::{CpuProgram, FragmentInput, Resources, Varying, VertexInput};
 
 /// The test program's interface.
@@ -91,8 +90,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 /// The program in its three forms.
 const PROGRAM: UserProgram = UserProgram {
     interface: &STREAMS,
-    vert: ShaderSource::new("streams.vert", VERT),
-    frag: ShaderSource::new("streams.frag", FRAG),
+    vert: ("streams.vert", VERT),
+    frag: ("streams.frag", FRAG),
     wgsl: ("streams.wgsl", WGSL),
     cpu: || -> Box<dyn CpuProgram> { Box::new(Streams) },
 };
