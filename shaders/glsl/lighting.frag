@@ -30,24 +30,10 @@
 #define FAROL_CLUSTERED 0
 #endif
 
-// The shadow map: depth, read texel by texel (texelFetch).
-// The point light's cube: six depth faces side by side (+X, -X, +Y, -Y, +Z, -Z).
 #if FAROL_CLUSTERED
-// Four texels per light (clusters::LightGrid::light_bytes): (vector.xyz,
-// range), (color, linearAtt), (spotDirection, vector.w), (cosOuter,
-// cosInner, 0, 0); range 0 without one.
-uniform samplerBuffer lightBuffer;
-// Per cluster (first, count), then the lists of light indices.
-uniform usamplerBuffer clusterBuffer;
-
-Light lightAt(int i) {
-    int t = 4 * (clusterLightBase + i);
-    vec4 a = texelFetch(lightBuffer, t);
-    vec4 b = texelFetch(lightBuffer, t + 1);
-    vec4 c = texelFetch(lightBuffer, t + 2);
-    vec4 d = texelFetch(lightBuffer, t + 3);
-    return Light(vec4(a.xyz, c.w), b.xyz, b.w, c.xyz, a.w, d.x, d.y);
-}
+// The clustered variants read the pass's lights from the light buffer:
+// lightBuffer, clusterBuffer and lightAt(i) are declared by farol with the
+// rest (ProgramInterface's glsl_light_buffers), from the light record.
 #define LIGHT(i) lightAt(i)
 #else
 #define LIGHT(i) lights[i]

@@ -31,14 +31,9 @@ override FAROL_SHADOWS: bool = true;
 // farol's range window and spot cone; false, the course's loop, for a frame
 // whose lights have neither (farol_core::LightUniform::shaped).
 override FAROL_SHAPED: bool = true;
-#if FAROL_CLUSTERED
-// The pass's lights, four vec4s each (clusters::LightGrid::light_bytes):
-// (vector.xyz, range), (color, linearAtt), (spotDirection, vector.w),
-// (cosOuter, cosInner, 0, 0); range 0 without one.
-@group(2) @binding(0) var<storage, read> lightBuffer: array<vec4<f32>>;
-// Per cluster (first, count), then the lists of light indices.
-@group(2) @binding(1) var<storage, read> clusterBuffer: array<u32>;
-#endif
+// The clustered variants' light buffers (group 2) and buffered_light(j),
+// record j of the pass's lights, are declared by farol with the rest
+// (farol_gpu::program::wgsl_light_buffers), from the light record.
 
 // Light i of the frame: the light buffer's in the clustered variants, else
 // the lights[] array's.
@@ -50,17 +45,6 @@ fn light_at(i: i32) -> Light {
 #endif
     return u.lights[i];
 }
-
-#if FAROL_CLUSTERED
-// Record j of the light buffer.
-fn buffered_light(j: i32) -> Light {
-    let a = lightBuffer[4 * j];
-    let b = lightBuffer[4 * j + 1];
-    let c = lightBuffer[4 * j + 2];
-    let d = lightBuffer[4 * j + 3];
-    return Light(vec4<f32>(a.xyz, c.w), b.xyz, b.w, c.xyz, a.w, d.x, d.y);
-}
-#endif
 
 // One light's share, lighting::shade_some's loop body: the course's
 // formula, then farol's range window and spot cone when the light has them.

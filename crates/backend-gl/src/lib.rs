@@ -46,8 +46,8 @@ pub use context::{DebugLog, GlMessage, HeadlessGl};
 pub use error::GlError;
 pub use offscreen::OffscreenRenderer;
 pub use program::{
-    GlProgram, ShaderSource, assemble, builtin_defines, builtin_stage_text, resolve_includes,
-    with_declarations, with_defines, with_defines_and,
+    GlProgram, ShaderSource, assemble, builtin_declarations, builtin_defines, builtin_stage_text,
+    resolve_includes, with_declarations, with_defines, with_defines_and,
 };
 pub use renderer::GlRenderer;
 pub use reset::{ResetCause, ResetStatusFn, ResetWatch};

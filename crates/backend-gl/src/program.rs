@@ -191,6 +191,22 @@ fn file_lines(log: &str, file: &str, text: &str) -> String {
     out
 }
 
+/// The declarations farol-gl writes into a stage of built-in `program`,
+/// from its interface: [`ProgramInterface::glsl_declarations`], the vertex
+/// stage's inputs ([`ProgramInterface::glsl_attributes`]), and for the
+/// clustered variants' fragment stage the light buffers and their reader
+/// ([`farol_gpu::program::glsl_light_buffers`]).
+pub fn builtin_declarations(program: farol_gpu::Builtin, vertex: bool) -> String {
+    let interface = program.interface();
+    let mut declarations = interface.glsl_declarations();
+    if vertex {
+        declarations += &interface.glsl_attributes();
+    } else if program.clustered() == Some(true) {
+        declarations += &farol_gpu::program::glsl_light_buffers();
+    }
+    declarations
+}
+
 /// The whole text farol-gl compiles for a stage of built-in `program`
 /// from `source` (its shipped file, or an edited one): its `#include`s the
 /// shipped files, the variant's defines and the interface's declarations
@@ -202,15 +218,10 @@ pub fn builtin_stage_text(
     source: &ShaderSource,
 ) -> Result<String, GlError> {
     let resolved = resolve_includes(source, &mut |s| Ok(s.clone()))?;
-    let interface = program.interface();
-    let mut declarations = interface.glsl_declarations();
-    if vertex {
-        declarations += &interface.glsl_attributes();
-    }
     Ok(assemble(
         &resolved.text,
         &builtin_defines(program),
-        &declarations,
+        &builtin_declarations(program, vertex),
     ))
 }
 
@@ -226,11 +237,7 @@ pub fn with_declarations(
     source: &ShaderSource,
 ) -> Result<ShaderSource, GlError> {
     let resolved = resolve_includes(source, &mut |s| Ok(s.clone()))?;
-    let interface = program.interface();
-    let mut declarations = builtin_defines(program) + &interface.glsl_declarations();
-    if vertex {
-        declarations += &interface.glsl_attributes();
-    }
+    let declarations = builtin_defines(program) + &builtin_declarations(program, vertex);
     let text = match resolved.text.split_once('\n') {
         Some((version, rest)) if version.trim_start().starts_with("#version") => {
             format!("{version}\n{declarations}#line 2\n{rest}")
@@ -299,7 +306,7 @@ impl GlProgram {
         vertex: &ShaderSource,
         fragment: &ShaderSource,
     ) -> Result<Self, GlError> {
-        Self::with_extra_defines(gl, interface, vertex, fragment, "", false)
+        Self::with_extra_defines(gl, interface, vertex, fragment, "", None)
     }
 
     /// [`GlProgram::new`] with `extra` `#define` lines after core's.
@@ -309,15 +316,16 @@ impl GlProgram {
         vertex: &ShaderSource,
         fragment: &ShaderSource,
         extra: &str,
-        declare: bool,
+        builtin: Option<farol_gpu::Builtin>,
     ) -> Result<Self, GlError> {
         // A built-in program's declarations, from its interface: its one
         // definition (the shipped files declare none of them).
-        let (vertex_declarations, fragment_declarations) = if declare {
-            let common = interface.glsl_declarations();
-            (common.clone() + &interface.glsl_attributes(), common)
-        } else {
-            (String::new(), String::new())
+        let (vertex_declarations, fragment_declarations) = match builtin {
+            Some(b) => (
+                builtin_declarations(b, true),
+                builtin_declarations(b, false),
+            ),
+            None => (String::new(), String::new()),
         };
         let vs = compile(
             &gl,
@@ -512,7 +520,14 @@ impl GlProgram {
         let extra = builtin_defines(program);
         let vertex = resolve_includes(vertex, load)?;
         let fragment = resolve_includes(fragment, load)?;
-        Self::with_extra_defines(gl, program.interface(), &vertex, &fragment, &extra, true)
+        Self::with_extra_defines(
+            gl,
+            program.interface(),
+            &vertex,
+            &fragment,
+            &extra,
+            Some(program),
+        )
     }
 
     /// The interface it implements.

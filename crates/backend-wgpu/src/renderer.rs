@@ -435,6 +435,9 @@ pub fn builtin_text(
     out.push_str(&appended);
     out.push_str("// farol: the declarations of the program's interface\n");
     out.push_str(&interface.wgsl_declarations());
+    if program.clustered() == Some(true) {
+        out.push_str(&farol_gpu::program::wgsl_light_buffers());
+    }
     Ok(out)
 }
 

@@ -191,8 +191,8 @@ impl LightGrid {
     }
 
     /// The light buffer as the GPU reads it: 64 bytes, four `vec4`s, per
-    /// light, packed so that one read tells whether a fragment is past the
-    /// light's range:
+    /// light, packed by `farol_gpu::program::light_buffer_record` (the
+    /// shaders' readers are generated from the same table):
     ///
     /// ```text
     /// (vector.xyz, range)  (color, linearAtt)  (spotDirection, vector.w)  (cosOuter, cosInner, 0, 0)
@@ -267,16 +267,8 @@ impl LightGrid {
         self.lights.clear();
         self.lights.extend(lights);
         self.packed.clear();
-        self.packed.extend(self.lights.iter().map(|l| {
-            [
-                l.vector
-                    .truncate()
-                    .extend(if l.vector.w == 1.0 { l.range } else { 0.0 }),
-                l.color.extend(l.linear_attenuation),
-                l.spot_direction.extend(l.vector.w),
-                Vec4::new(l.cos_outer, l.cos_inner, 0.0, 0.0),
-            ]
-        }));
+        self.packed
+            .extend(self.lights.iter().map(farol_gpu::program::pack_light));
         // The slices span the depths the ranged lights reach, within the
         // planes: a camera's planes are far apart (the course's 0.01 to 100),
         // its lights near each other.

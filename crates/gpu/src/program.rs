@@ -15,7 +15,7 @@
 use std::sync::OnceLock;
 
 use crate::uniforms::{
-    BlockLayout, Frequency, LIGHT_FIELDS, MAX_LIGHTS, UniformId, block_layout_of,
+    BlockLayout, Frequency, LIGHT_FIELDS, LightField, MAX_LIGHTS, UniformId, block_layout_of,
 };
 
 /// The kind of texture a sampler reads.
@@ -557,6 +557,147 @@ pub const LIGHT_BUFFER: &str = "lightBuffer";
 pub const CLUSTER_BUFFER: &str = "clusterBuffer";
 /// The most textures one draw binds.
 pub const MAX_TEXTURES: usize = 7;
+
+/// Where each field of the light record ([`LIGHT_FIELDS`]) starts in
+/// [`crate::lights::LightUniform`], in `f32`s: the record laid out as the
+/// block lays out `struct Light` (std140: a `vec3` then a `float` share a
+/// texel).
+fn light_record_floats() -> Vec<usize> {
+    let layout = block_layout_of(&[], true);
+    LightField::ALL
+        .iter()
+        .map(|&f| {
+            (layout.offsets[UniformId::light(0, f).index()].unwrap_or(0) - layout.lights_offset) / 4
+        })
+        .collect()
+}
+
+/// The light buffer's record, four texels (`vec4`s) a light: for each
+/// component of each field, `(field, its component, texel, lane)`. It is
+/// the block's own layout of `struct Light` (std140, [`LIGHT_FIELDS`]) with
+/// one swap: the range takes `vector.w`'s lane, beside the position in
+/// texel 0, and `vector.w` the range's, so that the clustered shaders'
+/// first read of a record, `(position, range)`, tells whether a fragment is
+/// past the light's reach before the rest is read. A new field takes its
+/// block place here with no edit. The CPU's packing ([`pack_light`]) and
+/// the shaders' readers ([`glsl_light_buffers`], [`wgsl_light_buffers`])
+/// are generated from it.
+pub fn light_buffer_record() -> &'static [(LightField, usize, usize, usize)] {
+    static RECORD: OnceLock<Vec<(LightField, usize, usize, usize)>> = OnceLock::new();
+    RECORD.get_or_init(|| {
+        let starts = light_record_starts();
+        let place = |f: LightField, c: usize| {
+            let at = starts[f as usize] + c;
+            (at / 4, at % 4)
+        };
+        let (range, w) = (place(LightField::Range, 0), place(LightField::Vector, 3));
+        LightField::ALL
+            .iter()
+            .zip(LIGHT_FIELDS)
+            .flat_map(|(&f, d)| {
+                let n = d.ty.block_size_align().0 / 4;
+                (0..n).map(move |c| (f, c))
+            })
+            .map(|(f, c)| {
+                let (t, lane) = match place(f, c) {
+                    p if p == range => w,
+                    p if p == w => range,
+                    p => p,
+                };
+                (f, c, t, lane)
+            })
+            .collect()
+    })
+}
+
+/// One light's record in the light buffer ([`light_buffer_record`]);
+/// lanes no field takes are 0, and so is the range of a light without a
+/// position (`vector.w` 0).
+pub fn pack_light(light: &crate::lights::LightUniform) -> [glam::Vec4; 4] {
+    let from: [f32; 16] = bytemuck::cast(*light);
+    let starts = light_record_starts();
+    let mut texels = [[0.0f32; 4]; 4];
+    for &(field, component, texel, lane) in light_buffer_record() {
+        // The reach test goes from a position: a light without one (w 0,
+        // directional) has no range there.
+        let none = field == LightField::Range && light.vector.w != 1.0;
+        texels[texel][lane] = if none {
+            0.0
+        } else {
+            from[starts[field as usize] + component]
+        };
+    }
+    texels.map(glam::Vec4::from_array)
+}
+
+/// [`light_record_floats`], computed once.
+fn light_record_starts() -> &'static [usize] {
+    static STARTS: OnceLock<Vec<usize>> = OnceLock::new();
+    STARTS.get_or_init(light_record_floats)
+}
+
+/// Each field of the light record read from the buffer's texels `t0`…`t3`,
+/// as a GLSL (`wgsl` false) or WGSL expression of the field's type.
+fn light_field_reads(wgsl: bool) -> Vec<String> {
+    use crate::uniforms::UniformType;
+    const XYZW: [&str; 4] = ["x", "y", "z", "w"];
+    LightField::ALL
+        .iter()
+        .zip(LIGHT_FIELDS)
+        .map(|(&f, d)| {
+            let parts: Vec<String> = light_buffer_record()
+                .iter()
+                .filter(|e| e.0 == f)
+                .map(|&(_, _, t, lane)| format!("t{t}.{}", XYZW[lane]))
+                .collect();
+            match (d.ty, wgsl) {
+                (UniformType::Float | UniformType::Int, _) => parts.join(""),
+                (ty, false) => format!("{}({})", ty.glsl(), parts.join(", ")),
+                (ty, true) => format!("{}({})", ty.wgsl(), parts.join(", ")),
+            }
+        })
+        .collect()
+}
+
+/// The GLSL of the clustered variants' light buffers: `uniform samplerBuffer
+/// lightBuffer` (the pass's records, [`light_buffer_record`]), `uniform
+/// usamplerBuffer clusterBuffer` (per cluster `(first, count)`, then the
+/// lists) and `Light lightAt(int i)`, light `i` of the pass read from the
+/// buffer, each field from its lanes. Generated, as `struct Light` is.
+pub fn glsl_light_buffers() -> String {
+    let fields = light_field_reads(false);
+    format!(
+        "uniform samplerBuffer {LIGHT_BUFFER};\nuniform usamplerBuffer {CLUSTER_BUFFER};\n\
+         {light} lightAt(int i) {{\n    int t = 4 * (clusterLightBase + i);\n\
+         \x20   vec4 t0 = texelFetch({LIGHT_BUFFER}, t);\n\
+         \x20   vec4 t1 = texelFetch({LIGHT_BUFFER}, t + 1);\n\
+         \x20   vec4 t2 = texelFetch({LIGHT_BUFFER}, t + 2);\n\
+         \x20   vec4 t3 = texelFetch({LIGHT_BUFFER}, t + 3);\n\
+         \x20   return {light}({});\n}}\n",
+        fields.join(", "),
+        light = crate::uniforms::LIGHT_STRUCT,
+    )
+}
+
+/// The WGSL of the clustered variants' light buffers: `lightBuffer` and
+/// `clusterBuffer`, read-only storage on group 2 (bindings 0 and 1), and
+/// `fn buffered_light(j: i32) -> Light`, record `j` of the buffer (see
+/// [`glsl_light_buffers`]).
+pub fn wgsl_light_buffers() -> String {
+    let fields = light_field_reads(true);
+    format!(
+        "@group(2) @binding(0) var<storage, read> {LIGHT_BUFFER}: array<vec4<f32>>;\n\
+         @group(2) @binding(1) var<storage, read> {CLUSTER_BUFFER}: array<u32>;\n\
+         fn buffered_light(j: i32) -> {light} {{\n\
+         \x20   let t0 = {LIGHT_BUFFER}[4 * j];\n\
+         \x20   let t1 = {LIGHT_BUFFER}[4 * j + 1];\n\
+         \x20   let t2 = {LIGHT_BUFFER}[4 * j + 2];\n\
+         \x20   let t3 = {LIGHT_BUFFER}[4 * j + 3];\n\
+         \x20   return {light}({});\n}}\n",
+        fields.join(", "),
+        light = crate::uniforms::LIGHT_STRUCT,
+    )
+}
 
 /// The GL texture unit of [`LIGHT_BUFFER`]: the first after a draw's
 /// [`crate::device::MAX_TEXTURES`].
@@ -1286,6 +1427,55 @@ mod tests {
         assert_eq!(Builtin::Skinned.interface().name, "lighting-skinned");
         assert_eq!(Builtin::DepthOnlySkinned.skinned(), Some(true));
         assert_eq!(Builtin::Skybox.constants(), &[]);
+    }
+
+    #[test]
+    fn the_light_buffer_packs_and_reads_back_every_field() {
+        use std::mem::offset_of;
+        type R = crate::lights::LightUniform;
+        // The fields where the record struct keeps them, in f32s.
+        let floats = [
+            offset_of!(R, vector),
+            offset_of!(R, color),
+            offset_of!(R, linear_attenuation),
+            offset_of!(R, spot_direction),
+            offset_of!(R, range),
+            offset_of!(R, cos_outer),
+            offset_of!(R, cos_inner),
+        ]
+        .map(|b| b / 4);
+        assert_eq!(light_record_floats(), floats);
+        // Every component of every field has one lane, and no two share one.
+        let mut lanes = std::collections::BTreeSet::new();
+        for &(f, c, t, lane) in light_buffer_record() {
+            assert!(c < LIGHT_FIELDS[f as usize].ty.block_size_align().0 / 4);
+            assert!(lanes.insert((t, lane)), "{f:?}");
+        }
+        let components: usize = LIGHT_FIELDS
+            .iter()
+            .map(|d| d.ty.block_size_align().0 / 4)
+            .sum();
+        assert_eq!(lanes.len(), components);
+        // Texel 0 is what the clustered shaders read first: (position, range).
+        let l = R {
+            range: 7.0,
+            cos_outer: 0.5,
+            cos_inner: 0.75,
+            spot_direction: glam::Vec3::new(0.0, -1.0, 0.0),
+            ..R::new(
+                glam::Vec4::new(1.0, 2.0, 3.0, 1.0),
+                glam::Vec3::new(0.1, 0.2, 0.3),
+                0.4,
+            )
+        };
+        let p = pack_light(&l);
+        assert_eq!(p[0], glam::Vec4::new(1.0, 2.0, 3.0, 7.0));
+        assert_eq!(p[2].w, 1.0);
+        assert_eq!(
+            glsl_light_buffers().matches("return Light(vec4(t0.x, t0.y, t0.z, t2.w), vec3(t1.x, t1.y, t1.z), t1.w, vec3(t2.x, t2.y, t2.z), t0.w, t3.x, t3.y);").count(),
+            1
+        );
+        assert!(wgsl_light_buffers().contains("vec4<f32>(t0.x, t0.y, t0.z, t2.w)"));
     }
 
     #[test]

@@ -241,18 +241,20 @@ fn glsl_declares_exactly_each_interface() {
         let fragment = farol_gl::resolve_includes(&fragment, shipped).unwrap();
         let mut found = BTreeMap::new();
         let defines = farol_gl::builtin_defines(program);
-        let common = interface.glsl_declarations();
         let vs = parse_glsl(
             naga::ShaderStage::Vertex,
             &vertex.text,
-            &format!("{defines}{common}{}", interface.glsl_attributes()),
+            &format!("{defines}{}", farol_gl::builtin_declarations(program, true)),
         );
         glsl_declarations(&vs, &mut found);
         glsl_declarations(
             &parse_glsl(
                 naga::ShaderStage::Fragment,
                 &fragment.text,
-                &format!("{defines}{common}"),
+                &format!(
+                    "{defines}{}",
+                    farol_gl::builtin_declarations(program, false)
+                ),
             ),
             &mut found,
         );
