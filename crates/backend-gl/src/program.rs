@@ -265,11 +265,7 @@ pub fn resolve_includes(
     let mut out = String::with_capacity(source.text.len() + 1024);
     let mut k = 0;
     for (n, line) in source.text.lines().enumerate() {
-        let Some(name) = line
-            .trim()
-            .strip_prefix("#include \"")
-            .and_then(|r| r.strip_suffix('"'))
-        else {
+        let Some(name) = farol_gpu::program::include_name(line) else {
             out.push_str(line);
             out.push('\n');
             continue;

@@ -169,8 +169,8 @@ pub struct WgpuRenderer {
     /// The clustered variants' storage buffers (`None`: the device has none).
     lights: Option<LightStore>,
     /// This frame's light records and cluster words, every clustered pass's
-    /// one after the other (written at submission), and the serial and the
-    /// bases of the pass last appended.
+    /// one after the other (written at submission), and the key of the
+    /// pass last appended ([`farol_gpu::LightBuffers::key`]) with its bases.
     light_staging: Vec<u8>,
     cell_staging: Vec<u8>,
     light_pass: Option<(u64, i32, i32)>,
@@ -407,11 +407,7 @@ pub fn builtin_text(
     let mut out = String::with_capacity(resolved.len() + 4096);
     let mut appended = String::new();
     for (n, line) in resolved.lines().enumerate() {
-        let Some(name) = line
-            .trim()
-            .strip_prefix("#include \"")
-            .and_then(|r| r.strip_suffix('"'))
-        else {
+        let Some(name) = farol_gpu::program::include_name(line) else {
             out.push_str(line);
             out.push('\n');
             continue;

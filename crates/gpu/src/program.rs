@@ -558,6 +558,15 @@ pub const CLUSTER_BUFFER: &str = "clusterBuffer";
 /// The most textures one draw binds.
 pub const MAX_TEXTURES: usize = 7;
 
+/// The file an `#include "NAME"` line names (the line alone, spaces
+/// around it allowed): the one `#include` syntax farol-gl and farol-wgpu
+/// resolve in the shipped shaders.
+pub fn include_name(line: &str) -> Option<&str> {
+    line.trim()
+        .strip_prefix("#include \"")
+        .and_then(|r| r.strip_suffix('"'))
+}
+
 /// Where each field of the light record ([`LIGHT_FIELDS`]) starts in
 /// [`crate::lights::LightUniform`], in `f32`s: the record laid out as the
 /// block lays out `struct Light` (std140: a `vec3` then a `float` share a

@@ -35,8 +35,8 @@ pub enum Group {
 ///
 /// Backends resolve every [`UniformId`] of core's layout once, when the program
 /// is created, so [`Shader::uniform_location`] is an array lookup: the per-draw
-/// path (`Material::prepare`, `Light::prepare`) does no string
-/// work and no allocation.
+/// path (a draw's groups replayed by [`crate::groups::GroupKeys::write`])
+/// does no string work and no allocation.
 pub trait Shader {
     /// The location of a uniform by its full name (`"mvp"`, `"lights[3].color"`),
     /// or `None` if the program has no such uniform.

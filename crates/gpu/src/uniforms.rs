@@ -18,8 +18,9 @@ use std::sync::LazyLock;
 ///
 /// 16 covers every course exercise (the demo uses 2) with room for light-scaling
 /// experiments, and keeps the whole block at 1.5 KiB (1,520 bytes: 496 bytes of
-/// globals and 64 per light). A probe on llvmpipe found a GLSL `lights[8]` array about
-/// 40 % slower than 2, 16 or 66 entries, so 8 — the first candidate — was not taken.
+/// globals and 64 per light). A probe on llvmpipe found a GLSL `lights[8]` array
+/// slower than 16 entries (BENCHMARKS.md, "MAX_LIGHTS"), so 8, the first
+/// candidate, was not taken.
 /// The loop in the shaders is bounded by `numLights`, so unused entries cost
 /// nothing per fragment. More lights than this go through the light buffer
 /// (`clusters`), with no program built per count.
@@ -624,9 +625,9 @@ mod tests {
 
 /// A program's uniform block as bytes on the CPU, laid out by its
 /// interface's [`BlockLayout`]: what a uniform-buffer backend uploads, and
-/// what a CPU program reads. It implements [`crate::shader::Shader`], so
-/// `Material::prepare` fills it directly; uniforms the program does
-/// not declare are dropped, as GL drops them.
+/// what a CPU program reads. It implements [`crate::shader::Shader`], so a
+/// draw's uniform groups are written into it ([`crate::groups`]); uniforms
+/// the program does not declare are dropped, as GL drops them.
 #[derive(Clone, PartialEq, Eq)]
 pub struct UniformBlock {
     words: Vec<u32>,
