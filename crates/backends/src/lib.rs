@@ -341,24 +341,10 @@ impl Headless {
             #[cfg(feature = "gl")]
             Self::Gl(r) => {
                 r.context.make_current().map_err(|e| e.to_string())?;
-                r.renderer
-                    .reload_builtins(&mut |s: &farol_gl::ShaderSource| {
-                        read(&s.file, &s.text)
-                            .map(|(file, text)| farol_gl::ShaderSource::owned(file, text))
-                            .map_err(farol_gl::GlError::Gl)
-                    })
-                    .map_err(|e| e.to_string())
+                window::reload_gl(&mut r.renderer, read)
             }
             #[cfg(feature = "wgpu")]
-            Self::Wgpu(r, _) => r
-                .renderer
-                .reload_builtins(&r.gpu, &mut |file, text| {
-                    read(file, text).map_err(|message| farol_wgpu::WgpuError::Shader {
-                        file: file.into(),
-                        message,
-                    })
-                })
-                .map_err(|e| e.to_string()),
+            Self::Wgpu(r, _) => window::reload_wgpu(&mut r.renderer, &r.gpu, read),
             Self::Reference(_) => Ok(0),
         }
     }

@@ -190,22 +190,44 @@ impl WindowRenderer {
     pub fn reload_builtins(&mut self, read: &mut ShaderReader<'_>) -> Result<usize, String> {
         match self {
             #[cfg(feature = "gl")]
-            Self::Gl(_, renderer) => renderer
-                .reload_builtins(&mut |s: &farol_gl::ShaderSource| {
-                    read(&s.file, &s.text)
-                        .map(|(file, text)| farol_gl::ShaderSource::owned(file, text))
-                        .map_err(farol_gl::GlError::Gl)
-                })
-                .map_err(|e| e.to_string()),
+            Self::Gl(_, renderer) => reload_gl(renderer, read),
             #[cfg(feature = "wgpu")]
-            Self::Wgpu(surface, renderer, _) => renderer
-                .reload_builtins(&surface.gpu, &mut |file, text| {
-                    read(file, text).map_err(|message| farol_wgpu::WgpuError::Shader {
-                        file: file.into(),
-                        message,
-                    })
-                })
-                .map_err(|e| e.to_string()),
+            Self::Wgpu(surface, renderer, _) => reload_wgpu(renderer, &surface.gpu, read),
         }
     }
+}
+
+/// GL's built-in programs rebuilt from what `read` gives (the one adapter
+/// from a [`ShaderReader`] to farol-gl's loader, for windows and headless
+/// renderers alike).
+#[cfg(feature = "gl")]
+pub(crate) fn reload_gl(
+    renderer: &mut farol_gl::GlRenderer,
+    read: &mut ShaderReader<'_>,
+) -> Result<usize, String> {
+    renderer
+        .reload_builtins(&mut |s: &farol_gl::ShaderSource| {
+            read(&s.file, &s.text)
+                .map(|(file, text)| farol_gl::ShaderSource::owned(file, text))
+                .map_err(farol_gl::GlError::Gl)
+        })
+        .map_err(|e| e.to_string())
+}
+
+/// wgpu's built-in programs rebuilt from what `read` gives (see
+/// [`reload_gl`]).
+#[cfg(feature = "wgpu")]
+pub(crate) fn reload_wgpu(
+    renderer: &mut farol_wgpu::WgpuRenderer,
+    gpu: &farol_wgpu::Gpu,
+    read: &mut ShaderReader<'_>,
+) -> Result<usize, String> {
+    renderer
+        .reload_builtins(gpu, &mut |file, text| {
+            read(file, text).map_err(|message| farol_wgpu::WgpuError::Shader {
+                file: file.into(),
+                message,
+            })
+        })
+        .map_err(|e| e.to_string())
 }
