@@ -172,12 +172,11 @@ pub fn render_everywhere(
     width: u32,
     height: u32,
 ) -> [(&'static str, image::RgbaImage); 4] {
-    farol_backends::Backend::ALL.map(|backend| {
-        let image = farol_backends::Headless::new(backend, width, height)
-            .and_then(|mut r| r.render(&mut make()))
-            .unwrap_or_else(|e| panic!("{}: {e}", backend.label()));
-        (backend.label(), image)
-    })
+    let images = devices::Devices::new(width, height).render(make);
+    match images.try_into() {
+        Ok(four) => four,
+        Err(images) => panic!("{} renderers, not 4", images.len()),
+    }
 }
 
 /// Whether this run rewrites the goldens and fixtures: `FAROL_BLESS=1`.
