@@ -99,11 +99,19 @@ pub fn assemble(text: &str, extra: &str, declarations: &str) -> String {
         "#define MAX_LIGHTS {MAX_LIGHTS}\n#define MAX_BONES {}\n{extra}{declarations}",
         farol_gpu::uniforms::MAX_BONES
     );
+    after_version(text, &define)
+}
+
+/// `text` with `block` (whole lines) after its `#version` line, then a
+/// `#line` back to the file's second line (before everything, then `#line
+/// 1`, for a text without one), so that the driver's line numbers stay
+/// the file's.
+fn after_version(text: &str, block: &str) -> String {
     match text.split_once('\n') {
         Some((version, rest)) if version.trim_start().starts_with("#version") => {
-            format!("{version}\n{define}#line 2\n{rest}")
+            format!("{version}\n{block}#line 2\n{rest}")
         }
-        _ => format!("{define}#line 1\n{text}"),
+        _ => format!("{block}#line 1\n{text}"),
     }
 }
 
@@ -238,12 +246,7 @@ pub fn with_declarations(
 ) -> Result<ShaderSource, GlError> {
     let resolved = resolve_includes(source, &mut |s| Ok(s.clone()))?;
     let declarations = builtin_defines(program) + &builtin_declarations(program, vertex);
-    let text = match resolved.text.split_once('\n') {
-        Some((version, rest)) if version.trim_start().starts_with("#version") => {
-            format!("{version}\n{declarations}#line 2\n{rest}")
-        }
-        _ => format!("{declarations}#line 1\n{}", resolved.text),
-    };
+    let text = after_version(&resolved.text, &declarations);
     Ok(ShaderSource::owned(source.file.to_string(), text))
 }
 
