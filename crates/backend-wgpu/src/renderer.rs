@@ -373,15 +373,13 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
 }
 
 /// The WGSL file name and the module farol compiles for a built-in
-/// program, from the shipped files ([`builtin_text`]).
-pub fn builtin_source(program: Builtin) -> (&'static str, String) {
+/// program, from the shipped files ([`builtin_text`]); an error names a
+/// shipped file's `#include` of no shipped file.
+pub fn builtin_source(program: Builtin) -> Result<(&'static str, String), WgpuError> {
     let (file, source) = builtin_file(program);
     let mut shipped = |f: &'static str, t: &'static str| Ok((f.to_owned(), t.to_owned()));
-    // The shipped files include only shipped includes: this cannot fail
-    // (a test holds it); were it to, the module would show the line.
-    let text = builtin_text(program, program.interface(), file, source, &mut shipped)
-        .unwrap_or_else(|_| crate::preprocess(source, &[]));
-    (file, text)
+    let text = builtin_text(program, program.interface(), file, source, &mut shipped)?;
+    Ok((file, text))
 }
 
 /// The module farol compiles for a built-in `program` of `interface` from

@@ -146,6 +146,54 @@ pub(crate) unsafe fn upload_mesh(gl: &glow::Context, mesh: &HandMesh) -> Result<
     }
 }
 
+/// The frame's start as farol's GL frame makes it for the hand-drawn
+/// models: the whole `size` target cleared to black with depth 1, then the
+/// course's depth test (`LESS`, writes on) and back faces culled.
+///
+/// # Safety
+///
+/// `gl` is current, with the target bound.
+pub(crate) unsafe fn clear_for_models(gl: &glow::Context, size: (u32, u32)) {
+    // SAFETY: the caller's contract; plain state changes.
+    unsafe {
+        gl.viewport(0, 0, size.0 as i32, size.1 as i32);
+        gl.clear_color(0.0, 0.0, 0.0, 1.0);
+        gl.depth_mask(true);
+        gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        gl.enable(glow::DEPTH_TEST);
+        gl.depth_func(glow::LESS);
+        gl.enable(glow::CULL_FACE);
+        gl.cull_face(glow::BACK);
+        gl.front_face(glow::CCW);
+    }
+}
+
+/// What every draw of the hand-drawn models shares, once a frame: the
+/// ambient, the light count, the material's colour and shininess, no
+/// texture, and the colour sampler on unit 0 (`locations` in the order of
+/// [`GL_NAMES`]).
+///
+/// # Safety
+///
+/// `gl` is current, with the program of `locations` in use.
+pub(crate) unsafe fn material_uniforms(
+    gl: &glow::Context,
+    locations: &[Option<glow::UniformLocation>],
+    frame: &HandFrame,
+    mesh: &HandMesh,
+) {
+    let (l, f, m) = (locations, frame, mesh);
+    // SAFETY: the caller's contract.
+    unsafe {
+        gl.uniform_3_f32(l[3].as_ref(), f.ambient.x, f.ambient.y, f.ambient.z);
+        gl.uniform_1_i32(l[4].as_ref(), f.lights.len() as i32);
+        gl.uniform_4_f32(l[5].as_ref(), m.color.x, m.color.y, m.color.z, m.color.w);
+        gl.uniform_1_f32(l[6].as_ref(), m.shininess);
+        gl.uniform_1_i32(l[7].as_ref(), 0);
+        gl.uniform_1_i32(l[8].as_ref(), 0);
+    }
+}
+
 /// Draws `count` indices of `vao` once for every model entity of `world`,
 /// writing its `mvp`, `modelView` and `normalMatrix` (`matrices`, those
 /// uniforms' locations) for `frame`'s camera first.
@@ -253,7 +301,9 @@ pub struct BareGl {
     loc: Vec<Option<glow::UniformLocation>>,
 }
 
-const GL_NAMES: [&str; 9] = [
+/// The uniforms the bare GL programs look up, in their locations' order
+/// (the lights' follow).
+pub(crate) const GL_NAMES: [&str; 9] = [
     "mvp",
     "modelView",
     "normalMatrix",
@@ -362,15 +412,7 @@ impl FrameRunner for BareGl {
         self.fbo.bind();
         // SAFETY: objects of this context; locations of this program.
         unsafe {
-            gl.viewport(0, 0, m.size.0 as i32, m.size.1 as i32);
-            gl.clear_color(0.0, 0.0, 0.0, 1.0);
-            gl.depth_mask(true);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-            gl.enable(glow::DEPTH_TEST);
-            gl.depth_func(glow::LESS);
-            gl.enable(glow::CULL_FACE);
-            gl.cull_face(glow::BACK);
-            gl.front_face(glow::CCW);
+            clear_for_models(gl, m.size);
             // The material's alpha blending, as farol (and the course) set it.
             gl.enable(glow::BLEND);
             gl.blend_func(glow::SRC_ALPHA, glow::ONE_MINUS_SRC_ALPHA);
@@ -378,12 +420,7 @@ impl FrameRunner for BareGl {
             gl.bind_texture(glow::TEXTURE_2D, None);
             gl.use_program(Some(self.program));
             // What every draw shares, once per frame.
-            gl.uniform_3_f32(l[3].as_ref(), f.ambient.x, f.ambient.y, f.ambient.z);
-            gl.uniform_1_i32(l[4].as_ref(), f.lights.len() as i32);
-            gl.uniform_4_f32(l[5].as_ref(), m.color.x, m.color.y, m.color.z, m.color.w);
-            gl.uniform_1_f32(l[6].as_ref(), m.shininess);
-            gl.uniform_1_i32(l[7].as_ref(), 0);
-            gl.uniform_1_i32(l[8].as_ref(), 0);
+            material_uniforms(gl, l, f, m);
             for (i, (v, c, a)) in f.lights.iter().enumerate() {
                 let base = 9 + 5 * i;
                 gl.uniform_4_f32(l[base].as_ref(), v.x, v.y, v.z, v.w);
@@ -488,14 +525,10 @@ impl BareWgpu {
         let mesh = hand_mesh(world)?;
         let gpu = farol_wgpu::Gpu::headless(choice)?;
         let d = &gpu.device;
+        let (_, source) = farol_wgpu::builtin_source(farol_core::Builtin::LightingCourse)?;
         let module = d.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("bare"),
-            source: wgpu::ShaderSource::Wgsl(
-                farol_wgpu::with_defines(
-                    &farol_wgpu::builtin_source(farol_core::Builtin::LightingCourse).1,
-                )
-                .into(),
-            ),
+            source: wgpu::ShaderSource::Wgsl(farol_wgpu::with_defines(&source).into()),
         });
         let block = farol_core::program::block_layout().size;
         let uniform_layout = d.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

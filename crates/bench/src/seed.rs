@@ -13,7 +13,10 @@ use farol_core::World;
 use glow::HasContext;
 
 use crate::FrameRunner;
-use crate::bare::{HandFrame, HandMesh, draw_models, hand_mesh, upload_mesh};
+use crate::bare::{
+    GL_NAMES, HandFrame, HandMesh, clear_for_models, draw_models, hand_mesh, material_uniforms,
+    upload_mesh,
+};
 
 /// The seed's vertex stage, verbatim.
 pub const SEED_VERT: &str = include_str!("../seed/lighting.vert");
@@ -37,18 +40,6 @@ pub struct SeedGl {
     /// The camera and the lights, read from the world each frame.
     frame: HandFrame,
 }
-
-const NAMES: [&str; 9] = [
-    "mvp",
-    "modelView",
-    "normalMatrix",
-    "ambient",
-    "numLights",
-    "materialColor",
-    "shininess",
-    "useTexture",
-    "texSampler",
-];
 
 impl SeedGl {
     /// Compiles the seed's shader with `MAX_LIGHTS` the world's light count
@@ -90,7 +81,7 @@ impl SeedGl {
             if !gl.get_program_link_status(program) {
                 return Err(anyhow!(gl.get_program_info_log(program)));
             }
-            let mut names: Vec<String> = NAMES.iter().map(|s| (*s).to_owned()).collect();
+            let mut names: Vec<String> = GL_NAMES.iter().map(|s| (*s).to_owned()).collect();
             for i in 0..n {
                 for f in ["vector", "color", "linearAtt"] {
                     names.push(format!("lights[{i}].{f}"));
@@ -124,25 +115,12 @@ impl FrameRunner for SeedGl {
         self.fbo.bind();
         // SAFETY: objects of this context; locations of this program.
         unsafe {
-            gl.viewport(0, 0, m.size.0 as i32, m.size.1 as i32);
-            gl.clear_color(0.0, 0.0, 0.0, 1.0);
-            gl.depth_mask(true);
-            gl.clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-            gl.enable(glow::DEPTH_TEST);
-            gl.depth_func(glow::LESS);
-            // Back faces culled, as the course (and farol) do.
-            gl.enable(glow::CULL_FACE);
-            gl.cull_face(glow::BACK);
-            gl.front_face(glow::CCW);
+            // Back faces culled, as the course (and farol) do; no blending.
+            clear_for_models(gl, m.size);
             gl.use_program(Some(self.program));
-            gl.uniform_3_f32(l[3].as_ref(), f.ambient.x, f.ambient.y, f.ambient.z);
-            gl.uniform_1_i32(l[4].as_ref(), f.lights.len() as i32);
-            gl.uniform_4_f32(l[5].as_ref(), m.color.x, m.color.y, m.color.z, m.color.w);
-            gl.uniform_1_f32(l[6].as_ref(), m.shininess);
-            gl.uniform_1_i32(l[7].as_ref(), 0);
-            gl.uniform_1_i32(l[8].as_ref(), 0);
+            material_uniforms(gl, l, f, m);
             for (i, (v, c, a)) in f.lights.iter().enumerate() {
-                let base = NAMES.len() + 3 * i;
+                let base = GL_NAMES.len() + 3 * i;
                 gl.uniform_4_f32(l[base].as_ref(), v.x, v.y, v.z, v.w);
                 gl.uniform_3_f32(l[base + 1].as_ref(), c.x, c.y, c.z);
                 gl.uniform_1_f32(l[base + 2].as_ref(), *a);

@@ -86,7 +86,7 @@ fn two_renders_are_bit_identical() {
 #[test]
 fn the_wgsl_declares_exactly_cores_uniform_layout() {
     // The shipped source as the plain lighting program compiles it.
-    let (_, lighting) = farol_wgpu::builtin_source(farol_core::Builtin::Lighting);
+    let (_, lighting) = farol_wgpu::builtin_source(farol_core::Builtin::Lighting).unwrap();
     check_uniform_layout(farol_wgpu::LIGHTING_WGSL_FILE, &lighting).unwrap();
     // A shader that swaps two members is refused, naming the member.
     let swapped = lighting.replace(

@@ -290,7 +290,11 @@ fn wgsl_declares_exactly_each_interface() {
             Ok((f.to_owned(), t.to_owned()))
         })
         .unwrap_or_else(|e| panic!("{file}: {e}"));
-        assert_eq!(farol_wgpu::builtin_source(program).1, source, "{file}");
+        assert_eq!(
+            farol_wgpu::builtin_source(program).unwrap().1,
+            source,
+            "{file}"
+        );
         let text = farol_wgpu::with_defines(&source);
         let module = naga::front::wgsl::parse_str(&text).unwrap();
         let mut found = BTreeMap::new();
@@ -335,7 +339,7 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     let err = farol_wgpu::check_interface(
         &farol_core::program::LIGHTING,
         farol_wgpu::UNLIT_WGSL_FILE,
-        &farol_wgpu::builtin_source(Builtin::Unlit).1,
+        &farol_wgpu::builtin_source(Builtin::Unlit).unwrap().1,
     )
     .unwrap_err()
     .to_string();
@@ -347,13 +351,13 @@ fn a_program_checked_against_another_interface_is_refused_naming_the_member() {
     let err = farol_wgpu::check_interface(
         &farol_core::program::UNLIT,
         farol_wgpu::LIGHTING_WGSL_FILE,
-        &farol_wgpu::builtin_source(Builtin::Lighting).1,
+        &farol_wgpu::builtin_source(Builtin::Lighting).unwrap().1,
     )
     .unwrap_err()
     .to_string();
     assert!(err.contains("lighting.wgsl"), "{err}");
     // Depth-only has no sampler: the unlit source's texture is refused by name.
-    let no_block = farol_wgpu::builtin_source(Builtin::Unlit)
+    let no_block = farol_wgpu::builtin_source(Builtin::Unlit).unwrap()
         .1
         .replace("    materialColor: vec4<f32>,\n    useTexture: i32,\n", "")
         .replace("var base = u.materialColor * in.fcolor;", "var base = vec4<f32>(1.0);")
