@@ -9,28 +9,25 @@
 // ProgramInterface::wgsl_declarations): the Light record, the `Uniforms`
 // block `u` (group 0) in the interface's order with its names, and each
 // sampler and its texture on group 1 (binding 2·unit and 2·unit + 1), with
-// MAX_LIGHTS and MAX_BONES. `#if FAROL_SKINNING` lines are resolved by
-// farol-wgpu (farol_wgpu::preprocess) for the skinned variants
-// (farol_core::program::SKINNED_LIGHTING): what an override cannot change,
-// vs_main's inputs and the shared skinning (`#include "skinning.wgsl"`).
-// `#if FAROL_CLUSTERED` lines likewise, for the variants that read the light
-// buffer (farol_core::clusters; farol_core::Builtin::LightingClustered): they
-// add group 2's storage buffers.
+// MAX_LIGHTS and MAX_BONES. `#if FAROL_SKINNING` blocks hold the skinned
+// variants' parts (farol_core::program::SKINNED_LIGHTING): vs_main's inputs
+// and the shared skinning (`#include "skinning.wgsl"`); `#if
+// FAROL_CLUSTERED` blocks those of the variants that read the light buffer
+// (farol_core::clusters; farol_core::Builtin::LightingClustered), whose
+// storage buffers farol declares on group 2.
 
 // -1 when drawing into a render target: wgpu's texture rows run top-down,
 // GL's bottom-up; flipped, a target is stored as GL stores it, so that
 // `v = 0` samples its bottom row on every device. Set by the backend.
 override flip_y: f32 = 1.0;
-// Practice 7's normal map and cube maps compiled in (true unless the backend
-// says false): farol makes both variants (farol_core::Builtin::{Lighting,
-// LightingMaps}); the driver drops the branches of the one without.
-override FAROL_MAPS: bool = true;
-// Practice 8's shadow map compiled in (true unless the backend says false;
-// farol_core::Builtin::{LightingShadows, LightingMapsShadows}).
-override FAROL_SHADOWS: bool = true;
-// farol's range window and spot cone; false, the course's loop, for a frame
-// whose lights have neither (farol_core::LightUniform::shaped).
-override FAROL_SHAPED: bool = true;
+// The variant's parts are `#if NAME` blocks, resolved by farol-wgpu
+// (farol_wgpu::preprocess) from the one variant table that both languages
+// read (farol_gpu::Builtin::switches; GLSL takes the same names as
+// #defines): FAROL_MAPS, Practice 7's normal map and cube maps;
+// FAROL_SHADOWS, Practice 8's shadow maps; FAROL_SHAPED, farol's range
+// window and spot cone, off (the course's loop) for a frame whose lights
+// have neither (farol_core::LightUniform::shaped).
+
 // The clustered variants' light buffers (group 2) and buffered_light(j),
 // record j of the pass's lights, are declared by farol with the rest
 // (farol_gpu::program::wgsl_light_buffers), from the light record.
@@ -55,19 +52,21 @@ fn add_light(light: Light, visibility: f32, P: vec3<f32>, N: vec3<f32>, V: vec3<
         L = L - P;
         let distance = length(L);
         att = 1.0 / (1.0 + light.linearAtt * distance);
-        if (FAROL_SHAPED && light.range > 0.0) {
+#if FAROL_SHAPED
+        if (light.range > 0.0) {
             // lighting::range_window: clamp(1 - (d/r)^4, 0, 1)^2
             let q = distance / light.range;
             let q2 = q * q;
             let w = clamp(1.0 - q2 * q2, 0.0, 1.0);
             att *= w * w;
         }
-        if (FAROL_SHAPED && light.cosOuter > -2.0) {
+        if (light.cosOuter > -2.0) {
             // lighting::spot_factor
             let cosTheta = dot(-normalize(L), light.spotDirection);
             let t = clamp((cosTheta - light.cosOuter) / max(light.cosInner - light.cosOuter, 1e-4), 0.0, 1.0);
             att *= t * t * (3.0 - 2.0 * t);
         }
+#endif
     }
     att *= visibility; // in shadow: this light's diffuse and specular dropped
     L = normalize(L);
@@ -158,29 +157,36 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Branches on uniforms are uniform control flow: samples may sit in them.
     if (u.useTexture == 1) {
         base = base * textureSample(texImage, texSampler, in.ftex);
-    } else if (FAROL_MAPS && u.useTexture == 2) {
+    }
+#if FAROL_MAPS
+    else if (u.useTexture == 2) {
         base = base * textureSampleLevel(cubeImage, cubeSampler, in.fobject, 0.0);
     }
+#endif
     var N = normalize(in.fnormal);
-    if (FAROL_MAPS && u.useNormalTexture == 1) {
+#if FAROL_MAPS
+    if (u.useNormalTexture == 1) {
         let T = normalize(in.ftangent);
         let B = cross(N, T);
         let n = 2.0 * textureSample(normalImage, normalSampler, in.ftex).rgb - 1.0;
         N = normalize(n.x * T + n.y * B + n.z * N);
     }
+#endif
     let V = normalize(in.fpos); // from the eye toward the fragment
     var color = base;
     if (u.numLights > 0 || u.clusterLights > 0) {
         var diffuse = u.ambient;
         var specular = 0.0;
         var visibility = 1.0;
-        if (FAROL_SHADOWS && u.shadowLight >= 0) {
+        var point_visibility = 1.0;
+#if FAROL_SHADOWS
+        if (u.shadowLight >= 0) {
             visibility = shadow_visibility(in.fpos, N);
         }
-        var point_visibility = 1.0;
-        if (FAROL_SHADOWS && u.pointShadowLight >= 0) {
+        if (u.pointShadowLight >= 0) {
             point_visibility = point_shadow_visibility(in.fpos);
         }
+#endif
 #if FAROL_CLUSTERED
         if (u.clusterLights > 0) {
             let cell = u.clusterCellBase + 2 * cluster_of(in.fpos);
@@ -197,16 +203,20 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
                     continue;
                 }
                 var v = 1.0;
-                if (FAROL_SHADOWS && i == u.shadowLight) { v *= visibility; }
-                if (FAROL_SHADOWS && i == u.pointShadowLight) { v *= point_visibility; }
+#if FAROL_SHADOWS
+                if (i == u.shadowLight) { v *= visibility; }
+                if (i == u.pointShadowLight) { v *= point_visibility; }
+#endif
                 add_light(buffered_light(j), v, in.fpos, N, V, &diffuse, &specular);
             }
         } else {
 #endif
         for (var i = 0; i < u.numLights; i++) {
             var v = 1.0;
-            if (FAROL_SHADOWS && i == u.shadowLight) { v *= visibility; }
-            if (FAROL_SHADOWS && i == u.pointShadowLight) { v *= point_visibility; }
+#if FAROL_SHADOWS
+            if (i == u.shadowLight) { v *= visibility; }
+            if (i == u.pointShadowLight) { v *= point_visibility; }
+#endif
             add_light(u.lights[i], v, in.fpos, N, V, &diffuse, &specular);
         }
 #if FAROL_CLUSTERED
@@ -214,16 +224,18 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 #endif
         color = base * vec4<f32>(diffuse, 1.0) + vec4<f32>(vec3<f32>(specular), 0.0);
     }
-    if (FAROL_MAPS && u.useReflectTexture == 1) {
+#if FAROL_MAPS
+    if (u.useReflectTexture == 1) {
         let r = textureSampleLevel(reflectImage, reflectSampler, u.eyeToWorld * reflect(V, N), 0.0);
         color = vec4<f32>(mix(color.rgb, r.rgb, r.a), color.a);
     }
-    if (FAROL_MAPS && u.useRefractTexture == 1) {
+    if (u.useRefractTexture == 1) {
         let d = refract(V, N, u.refractCoef);
         if (any(d != vec3<f32>(0.0))) { // total internal reflection: nothing refracts
             let r = textureSampleLevel(refractImage, refractSampler, u.eyeToWorld * d, 0.0);
             color = vec4<f32>(mix(color.rgb, r.rgb, r.a), color.a);
         }
     }
+#endif
     return color;
 }

@@ -60,15 +60,15 @@ pub const WGSL_INCLUDES: [(&str, &str); 2] = [
     ),
 ];
 
-/// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`, its `#if
-/// FAROL_SKINNING` lines unresolved ([`builtin_source`] gives a variant's
+/// The lighting shader as shipped: `shaders/wgsl/lighting.wgsl`, its `#if`
+/// lines unresolved ([`builtin_source`] gives a variant's
 /// text, [`preprocess`] resolves them).
 pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/wgsl/lighting.wgsl");
 
 /// Its file name, for errors.
 pub const LIGHTING_WGSL_FILE: &str = "shaders/wgsl/lighting.wgsl";
-/// The unlit program as shipped: `shaders/wgsl/unlit.wgsl`, its `#if
-/// FAROL_SKINNING` lines unresolved ([`builtin_source`]).
+/// The unlit program as shipped: `shaders/wgsl/unlit.wgsl`, its `#if`
+/// lines unresolved ([`builtin_source`]).
 pub const UNLIT_WGSL: &str = include_str!("../../../shaders/wgsl/unlit.wgsl");
 /// Its file name, for errors.
 pub const UNLIT_WGSL_FILE: &str = "shaders/wgsl/unlit.wgsl";
@@ -143,10 +143,9 @@ pub fn relabel_includes(message: &str, text: &str, file: &str) -> String {
 /// Resolves a WGSL source's `#if NAME`, `#else` and `#endif` lines (each
 /// alone on its line, nestable) for the `switches` given, keeping the lines
 /// of the branches that hold and blank lines in place of the others (so
-/// that naga's line numbers stay the file's). A name not given is off. WGSL
-/// has `override`s for values; these lines are for what an override cannot
-/// change, a struct's members or an entry point's inputs (the skinned
-/// lighting program's `animMatrices` and bone attributes).
+/// that naga's line numbers stay the file's). A name not given is off.
+/// This is WGSL's half of farol's one variant mechanism: the same names,
+/// from [`farol_gpu::Builtin::switches`], are `#define`s in GLSL.
 pub fn preprocess(source: &str, switches: &[(&str, bool)]) -> String {
     let mut out = String::with_capacity(source.len());
     // Per open #if: (this branch holds, some enclosing branch is off).

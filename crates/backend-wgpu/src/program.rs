@@ -269,10 +269,6 @@ pub struct WgpuProgram {
     /// Whether it declares `override flip_y` (then it draws right way up
     /// into render targets).
     flips: bool,
-    /// The `override`s set in every pipeline: `FAROL_MAPS`,
-    /// `FAROL_SHADOWS` and `FAROL_SHAPED` for the lighting program's variants
-    /// ([`farol_gpu::Builtin::constants`]).
-    constants: &'static [(&'static str, bool)],
     pipelines: HashMap<PipelineKey, (wgpu::RenderPipeline, PipelineStates)>,
     /// How many pipelines it has created.
     created: u64,
@@ -315,12 +311,22 @@ impl WgpuProgram {
         file: &str,
         source: &str,
     ) -> Result<Self, WgpuError> {
+        Self::on_device(&gpu.device, interface, file, source)
+    }
+
+    /// [`WgpuProgram::new`] on `device`.
+    pub(crate) fn on_device(
+        device: &wgpu::Device,
+        interface: &'static ProgramInterface,
+        file: &str,
+        source: &str,
+    ) -> Result<Self, WgpuError> {
         let checked = check_interface(interface, file, source)?;
         let light_buffers = checked
             .global_variables
             .iter()
             .any(|(_, v)| matches!(v.space, naga::AddressSpace::Storage { .. }));
-        if light_buffers && !BindLayouts::has_light_buffers(&gpu.device) {
+        if light_buffers && !BindLayouts::has_light_buffers(device) {
             return Err(WgpuError::Layout {
                 file: file.into(),
                 member: farol_gpu::program::LIGHT_BUFFER.into(),
@@ -345,20 +351,18 @@ impl WgpuProgram {
                         ),
                     });
                 }
-                Some(composite_layout(&gpu.device, file, samplers, light_buffers))
+                Some(composite_layout(device, file, samplers, light_buffers))
             }
         };
         let flips = checked
             .overrides
             .iter()
             .any(|(_, o)| o.name.as_deref() == Some("flip_y"));
-        let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let module = gpu
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(file),
-                source: wgpu::ShaderSource::Wgsl(crate::with_defines(source).into()),
-            });
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(file),
+            source: wgpu::ShaderSource::Wgsl(crate::with_defines(source).into()),
+        });
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(WgpuError::Shader {
                 file: file.into(),
@@ -371,7 +375,6 @@ impl WgpuProgram {
             composite,
             module,
             flips,
-            constants: &[],
             pipelines: HashMap::new(),
             created: 0,
             last: None,
@@ -390,18 +393,17 @@ impl WgpuProgram {
         self.light_buffers
     }
 
-    /// Another program on the same checked and compiled module, with these
-    /// `override`s set in every pipeline and no pipelines yet: the lighting
-    /// program's variants that differ only in their `override`s
-    /// ([`farol_gpu::Builtin::constants`]) share one module.
-    pub fn respecialized(&self, constants: &'static [(&'static str, bool)]) -> Self {
+    /// Another program on the same checked and compiled module, with no
+    /// pipelines yet: a built-in whose variant resolves to the text of
+    /// another (a clustered one on a device without storage buffers) shares
+    /// its module.
+    pub(crate) fn sharing_module(&self) -> Self {
         Self {
             file: self.file.clone(),
             interface: self.interface,
             composite: self.composite.clone(),
             module: self.module.clone(),
             flips: self.flips,
-            constants,
             pipelines: HashMap::new(),
             created: 0,
             last: None,
@@ -485,16 +487,7 @@ impl WgpuProgram {
             })
             .collect();
         let flip = ("flip_y", if key.flip_y { -1.0 } else { 1.0 });
-        let switches = self
-            .constants
-            .iter()
-            .map(|(name, on)| (*name, f64::from(u8::from(*on))));
-        let constants: Vec<(&str, f64)> = self
-            .flips
-            .then_some(flip)
-            .into_iter()
-            .chain(switches)
-            .collect();
+        let constants: Vec<(&str, f64)> = self.flips.then_some(flip).into_iter().collect();
         let layout = match (&self.composite, self.sampler_kind()) {
             (Some((_, layout)), _) => layout,
             (None, Some(farol_gpu::SamplerKind::Cube)) => &layouts.cubed,

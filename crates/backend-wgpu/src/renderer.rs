@@ -90,19 +90,73 @@ struct GpuTarget {
 
 /// One program and its uniform block.
 struct Slot {
-    program: WgpuProgram,
+    program: Program,
+    interface: &'static ProgramInterface,
     block: UniformBlock,
     /// The keys of the uniform groups `block` holds.
     keys: GroupKeys,
 }
 
+/// A slot's program: a built-in is compiled on its first draw (as on GL),
+/// so that a renderer does not parse the variants a scene never draws; a
+/// reload compiles every one, all or nothing.
+enum Program {
+    Ready(WgpuProgram),
+    /// The file errors name, and the text resolved for its variant
+    /// ([`builtin_text`]).
+    Pending {
+        file: String,
+        source: String,
+    },
+}
+
+impl Program {
+    /// The program, compiled now if it was pending.
+    fn ready(
+        &mut self,
+        device: &wgpu::Device,
+        interface: &'static ProgramInterface,
+    ) -> Result<&mut WgpuProgram, WgpuError> {
+        if let Self::Pending { file, source } = self {
+            *self = Self::Ready(WgpuProgram::on_device(device, interface, file, source)?);
+        }
+        match self {
+            Self::Ready(p) => Ok(p),
+            Self::Pending { file, .. } => Err(WgpuError::Shader {
+                file: file.clone(),
+                message: "not compiled".into(),
+            }),
+        }
+    }
+
+    /// The program, if it has been compiled.
+    fn compiled(&self) -> Option<&WgpuProgram> {
+        match self {
+            Self::Ready(p) => Some(p),
+            Self::Pending { .. } => None,
+        }
+    }
+}
+
 impl Slot {
     fn new(program: WgpuProgram) -> Self {
+        Self::of(program.interface(), Program::Ready(program))
+    }
+
+    fn of(interface: &'static ProgramInterface, program: Program) -> Self {
         Self {
-            block: UniformBlock::of(program.interface()),
+            block: UniformBlock::of(interface),
+            interface,
             program,
             keys: GroupKeys::default(),
         }
+    }
+
+    /// Pipelines its program has created (none before it is compiled).
+    fn pipelines_created(&self) -> u64 {
+        self.program
+            .compiled()
+            .map_or(0, WgpuProgram::pipelines_created)
     }
 }
 
@@ -383,8 +437,8 @@ pub fn builtin_source(program: Builtin) -> Result<(&'static str, String), WgpuEr
 }
 
 /// The module farol compiles for a built-in `program` of `interface` from
-/// `text` (its file `file`): the `#if FAROL_SKINNING` and `#if
-/// FAROL_CLUSTERED` lines resolved for the variant ([`crate::preprocess`]),
+/// `text` (its file `file`): the `#if` lines resolved for the variant
+/// ([`crate::preprocess`], from [`Builtin::switches`]),
 /// each `#include "NAME"` line left blank and the included file (from
 /// [`crate::WGSL_INCLUDES`], through `load`) appended after a `// farol:
 /// FILE` line, then the declarations of the interface
@@ -398,8 +452,7 @@ pub fn builtin_text(
     text: &str,
     load: &mut ShippedLoader<'_>,
 ) -> Result<String, WgpuError> {
-    // The variant's `#if` lines from the one table (its overrides are
-    // set when the pipeline is made: WgpuProgram::respecialized).
+    // The variant's `#if` lines, from the one table.
     let switches: Vec<_> = program.switches().collect();
     let resolved = crate::preprocess(text, &switches);
     let mut out = String::with_capacity(resolved.len() + 4096);
@@ -435,19 +488,20 @@ pub fn builtin_text(
     Ok(out)
 }
 
-/// One slot per [`Builtin`], each compiled from what `load` gives for its
-/// shipped file and text (the name errors give, and the text), its `#if`
-/// lines resolved for its variant. Without storage buffers (`light_buffers`
-/// false), a clustered variant's slot holds the same variant without the
-/// buffer: lights[] only.
+/// One slot per [`Builtin`], from what `load` gives for its shipped file
+/// and text (the name errors give, and the text), its `#if` lines resolved
+/// for its variant: each compiled now (`eager`, a reload: all or nothing),
+/// or on its first draw. Without storage buffers (`light_buffers` false), a
+/// clustered variant's slot holds the same variant without the buffer:
+/// lights[] only.
 fn builtin_slots(
     gpu: &Gpu,
     light_buffers: bool,
+    eager: bool,
     load: &mut ShippedLoader<'_>,
 ) -> Result<Vec<Slot>, WgpuError> {
     // Each file is loaded once, and each text a variant resolves to (its
-    // `#if`s: skinning, the light buffer) checked and compiled once; the
-    // variants of one text differ in their `override`s alone.
+    // `#if`s) checked and compiled once.
     let mut files: HashMap<&'static str, (String, String)> = HashMap::new();
     let mut modules: Vec<(String, &'static ProgramInterface, WgpuProgram)> = Vec::new();
     Builtin::ALL
@@ -469,14 +523,18 @@ fn builtin_slots(
             };
             let interface = b.interface();
             let source = builtin_text(source_of, interface, file, text, load)?;
+            if !eager {
+                let file = file.clone();
+                return Ok(Slot::of(interface, Program::Pending { file, source }));
+            }
             let program = match modules
                 .iter()
                 .find(|(s, i, _)| *s == source && std::ptr::eq(*i, interface))
             {
-                Some((_, _, p)) => p.respecialized(b.constants()),
+                Some((_, _, p)) => p.sharing_module(),
                 None => {
                     let p = WgpuProgram::new(gpu, interface, file, &source)?;
-                    let variant = p.respecialized(b.constants());
+                    let variant = p.sharing_module();
                     modules.push((source, interface, p));
                     variant
                 }
@@ -505,11 +563,11 @@ impl WgpuRenderer {
         load: &mut ShippedLoader<'_>,
     ) -> Result<usize, WgpuError> {
         let light_buffers = BindLayouts::has_light_buffers(&gpu.device);
-        let rebuilt = builtin_slots(gpu, light_buffers, load)?;
+        let rebuilt = builtin_slots(gpu, light_buffers, true, load)?;
         let n = rebuilt.len();
         self.retired_pipelines += self.slots[..n]
             .iter()
-            .map(|s| s.program.pipelines_created())
+            .map(Slot::pipelines_created)
             .sum::<u64>();
         self.slots.splice(..n, rebuilt);
         // Bind groups made for the old programs' layouts.
@@ -532,7 +590,7 @@ impl WgpuRenderer {
                 farol_gpu::MAX_LIGHTS
             );
         }
-        let slots = builtin_slots(gpu, light_buffers, &mut |file, text| {
+        let slots = builtin_slots(gpu, light_buffers, false, &mut |file, text| {
             Ok((file.to_owned(), text.to_owned()))
         })?;
         let lights = light_buffers.then(|| {
@@ -649,7 +707,7 @@ impl WgpuRenderer {
     fn largest_block(slots: &[Slot]) -> usize {
         slots
             .iter()
-            .map(|s| s.program.interface().block_layout().size)
+            .map(|s| s.interface.block_layout().size)
             .max()
             .unwrap_or(16)
     }
@@ -690,11 +748,7 @@ impl WgpuRenderer {
     /// pipeline dropped and made again shows.
     pub fn pipelines_created(&self) -> u64 {
         self.retired_pipelines
-            + self
-                .slots
-                .iter()
-                .map(|s| s.program.pipelines_created())
-                .sum::<u64>()
+            + self.slots.iter().map(Slot::pipelines_created).sum::<u64>()
             + self.viewport_clear.pipelines_created()
     }
 
@@ -703,7 +757,8 @@ impl WgpuRenderer {
     pub fn pipeline_states(&self) -> Vec<PipelineStates> {
         self.slots
             .iter()
-            .flat_map(|s| s.program.pipeline_states())
+            .filter_map(|s| s.program.compiled())
+            .flat_map(WgpuProgram::pipeline_states)
             .cloned()
             .collect()
     }
@@ -865,12 +920,17 @@ impl WgpuRenderer {
         sampled
     }
 
+    /// The group-1 layout of the program in `slot`, when it has its own.
+    fn composite_layout(&self, slot: usize) -> Option<&wgpu::BindGroupLayout> {
+        self.slots[slot].program.compiled()?.composite_layout()
+    }
+
     /// The bind group of group 1 for a draw of the program in `slot`: the
     /// one sampler's own group, or a group of all the program's samplers,
     /// made once per set of textures.
     fn textures_for(&mut self, slot: usize, draw: &Draw<'_>) -> Option<wgpu::BindGroup> {
-        let interface = self.slots[slot].program.interface();
-        if self.slots[slot].program.composite_layout().is_none() {
+        let interface = self.slots[slot].interface;
+        if self.composite_layout(slot).is_none() {
             let sampler = interface.samplers.first()?;
             return Some(self.sampled_for(&draw.textures[0], sampler.kind).group);
         }
@@ -896,7 +956,7 @@ impl WgpuRenderer {
             }
             return Some(group.clone());
         }
-        let layout = self.slots[slot].program.composite_layout()?;
+        let layout = self.composite_layout(slot)?;
         let mut entries = Vec::new();
         for sampler in interface.samplers {
             let unit = sampler.unit as usize;
@@ -1336,7 +1396,7 @@ impl Device for WgpuRenderer {
     fn program_interface(&self, program: ShaderHandle) -> Option<&'static ProgramInterface> {
         self.slots
             .get(Builtin::ALL.len() + program.0 as usize)
-            .map(|s| s.program.interface())
+            .map(|s| s.interface)
     }
 
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), WgpuError> {
@@ -1363,9 +1423,13 @@ impl Device for WgpuRenderer {
         };
         let key = PipelineKey::new(&draw.parameters, target, flip_y, color);
         let slot = &mut self.slots[index];
+        let light_buffers = slot
+            .program
+            .ready(&self.device, slot.interface)?
+            .reads_light_buffers()
+            && draw.lights.is_some();
         // The block keeps its values from draw to draw: each group is
         // written when its key says it changed (GroupKeys::write).
-        let light_buffers = slot.program.reads_light_buffers() && draw.lights.is_some();
         let bases = match &draw.lights {
             Some(light) if light_buffers => {
                 // The pass's buffers, appended once to the frame's; the
@@ -1395,7 +1459,7 @@ impl Device for WgpuRenderer {
         // `lights[0..numLights]` only, and the binding's tail reads the next
         // draw's bytes unread (a 2-light draw copies 624 bytes, not 1,520).
         let bytes = slot.block.bytes();
-        let interface = slot.program.interface();
+        let interface = slot.interface;
         let block_size = interface.block_layout().size;
         let len = if interface.lights {
             let layout = interface.block_layout();
@@ -1427,9 +1491,10 @@ impl Device for WgpuRenderer {
             self.push_draw(record);
             return Ok(());
         }
-        let pipeline = slot.program.pipeline(&self.device, &self.layouts, key);
+        let program = slot.program.ready(&self.device, interface)?;
+        let pipeline = program.pipeline(&self.device, &self.layouts, key);
+        let reads = program.extra_streams();
         let texture = self.textures_for(index, draw);
-        let reads = self.slots[index].program.extra_streams();
         let mesh = self.mesh_for(draw.geometry, draw.image())?;
         let (vertices, indices, count) = (mesh.vertices.clone(), mesh.indices.clone(), mesh.count);
         let (mesh_extra, vertex_count) = (mesh.extra.clone(), mesh.vertex_count);

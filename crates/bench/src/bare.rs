@@ -620,14 +620,7 @@ impl BareWgpu {
             vertex: wgpu::VertexState {
                 module: &module,
                 entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[
-                        ("FAROL_MAPS", 0.0),
-                        ("FAROL_SHADOWS", 0.0),
-                        ("FAROL_SHAPED", 0.0),
-                    ],
-                    ..Default::default()
-                },
+                compilation_options: Default::default(),
                 buffers: &[
                     Some(wgpu::VertexBufferLayout {
                         array_stride: 32,
@@ -652,14 +645,7 @@ impl BareWgpu {
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &[
-                        ("FAROL_MAPS", 0.0),
-                        ("FAROL_SHADOWS", 0.0),
-                        ("FAROL_SHAPED", 0.0),
-                    ],
-                    ..Default::default()
-                },
+                compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: states.format,
                     blend: states.blend,

@@ -821,9 +821,10 @@ pub static DEPTH_ONLY_SKINNED: ProgramInterface = ProgramInterface::new(
 /// The lighting program comes in variants of one source, by which parts
 /// are compiled in ([`LIGHTING_VARIANTS`]): Practice 7's maps
 /// (`FAROL_MAPS`), Practice 8's shadow map (`FAROL_SHADOWS`) and farol's
-/// range window and spot cone (`FAROL_SHAPED`), each a GLSL `#define` and a
-/// WGSL `override` ([`Builtin::constants`]), and skinning and the light
-/// buffer. A draw pays only for what it uses: on llvmpipe a branch not
+/// range window and spot cone (`FAROL_SHAPED`), skinning
+/// (`FAROL_SKINNING`) and the light buffer (`FAROL_CLUSTERED`), each an
+/// `#if` block of the shipped sources in both languages
+/// ([`Builtin::switches`]). A draw pays only for what it uses: on llvmpipe a branch not
 /// taken still costs (measured: 30 % of the Practice-5 frame for the maps,
 /// about 14 % for the range and cone).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -1234,53 +1235,22 @@ impl Builtin {
         }
     }
 
-    /// The compile-time switches this variant is built with, `(name, on)`:
-    /// `#define NAME 0|1` in GLSL, `override NAME: bool` in WGSL. Empty for
-    /// the programs without variants. (Skinning changes the uniform block,
-    /// which a WGSL `override` cannot: it is [`Builtin::skinned`], a
-    /// `#define FAROL_SKINNING` in GLSL and a `#if` farol-wgpu resolves;
-    /// likewise [`Builtin::clustered`].)
-    pub fn constants(self) -> &'static [(&'static str, bool)] {
-        const fn c(maps: bool, shadows: bool, shaped: bool) -> [(&'static str, bool); 3] {
-            [
-                ("FAROL_MAPS", maps),
-                ("FAROL_SHADOWS", shadows),
-                ("FAROL_SHAPED", shaped),
-            ]
-        }
-        const TABLE: [[(&str, bool); 3]; 8] = [
-            c(false, false, false),
-            c(false, false, true),
-            c(false, true, false),
-            c(false, true, true),
-            c(true, false, false),
-            c(true, false, true),
-            c(true, true, false),
-            c(true, true, true),
-        ];
-        match self.variant() {
-            None => &[],
-            Some(v) => {
-                &TABLE[usize::from(v.maps) * 4 + usize::from(v.shadows) * 2 + usize::from(v.shaped)]
-            }
-        }
-    }
-
     /// Every switch this variant is built with, `(name, on)`: the one
-    /// variant table both languages read. GLSL takes each as `#define NAME
-    /// 0|1`; WGSL takes [`Builtin::constants`] as `override`s (one module
-    /// serves the variants that differ in them alone) and resolves its `#if
-    /// NAME` lines from the whole table (`FAROL_SKINNING` and
-    /// `FAROL_CLUSTERED` change what the module declares, which an
-    /// `override` cannot).
+    /// variant table both languages read, and one mechanism, `#if NAME`
+    /// blocks in the shipped source. GLSL takes each switch as `#define NAME
+    /// 0|1` and its driver resolves them; farol-wgpu resolves WGSL's
+    /// (`farol_wgpu::preprocess`). Empty for the programs without variants.
     pub fn switches(self) -> impl Iterator<Item = (&'static str, bool)> {
+        let lighting = self.variant().into_iter().flat_map(|v| {
+            [
+                ("FAROL_MAPS", v.maps),
+                ("FAROL_SHADOWS", v.shadows),
+                ("FAROL_SHAPED", v.shaped),
+            ]
+        });
         let skinning = self.skinned().map(|on| ("FAROL_SKINNING", on));
         let clustered = self.clustered().map(|on| ("FAROL_CLUSTERED", on));
-        self.constants()
-            .iter()
-            .copied()
-            .chain(skinning)
-            .chain(clustered)
+        lighting.chain(skinning).chain(clustered)
     }
 
     /// The program named `name` ([`Builtin::name`]).
@@ -1428,14 +1398,24 @@ mod tests {
                     .map(|c| (c.skinned, c.maps, c.shadows, c.clustered)),
                 Some((v.skinned, v.maps, v.shadows, v.clustered))
             );
-            let on: Vec<_> = b.constants().iter().filter(|c| c.1).map(|c| c.0).collect();
+            let on: Vec<_> = b.switches().filter(|c| c.1).map(|c| c.0).collect();
             assert_eq!(on.contains(&"FAROL_SHAPED"), v.shaped, "{b:?}");
             assert_eq!(on.contains(&"FAROL_MAPS"), v.maps, "{b:?}");
             assert_eq!(on.contains(&"FAROL_SHADOWS"), v.shadows, "{b:?}");
         }
         assert_eq!(Builtin::Skinned.interface().name, "lighting-skinned");
         assert_eq!(Builtin::DepthOnlySkinned.skinned(), Some(true));
-        assert_eq!(Builtin::Skybox.constants(), &[]);
+        assert_eq!(Builtin::Skybox.switches().count(), 0);
+        assert_eq!(
+            Builtin::SkinnedMapsClustered.switches().collect::<Vec<_>>(),
+            [
+                ("FAROL_MAPS", true),
+                ("FAROL_SHADOWS", true),
+                ("FAROL_SHAPED", true),
+                ("FAROL_SKINNING", true),
+                ("FAROL_CLUSTERED", true)
+            ]
+        );
     }
 
     #[test]
