@@ -19,6 +19,7 @@ pub mod formula64;
 pub mod probe;
 pub mod scene_oracle;
 pub mod scenes;
+pub mod texture64;
 
 use farol_core::uniforms::UniformBlock;
 use farol_core::{
@@ -214,21 +215,6 @@ pub fn record(world: &mut farol_core::World) -> RecordingRenderer {
         panic!("the frame refused a draw: {e}");
     }
     r
-}
-
-/// Whether every part of these draws is opaque (alpha blending of an
-/// alpha-1 colour, and the fixtures' textures are opaque), writes depth and
-/// colour, so that the nearest surface under a pixel is what it shows,
-/// whatever the order of the draws: where the end-to-end oracle
-/// ([`scene_oracle::SceneOracle`], which shades the nearest surface) applies.
-pub fn all_opaque(draws: &[RecordedDraw]) -> bool {
-    draws.iter().all(|d| {
-        let p = &d.parameters;
-        p.blend == farol_core::Blend::Alpha
-            && d.part.material.color().w == 1.0
-            && p.depth_write
-            && p.color_write
-    })
 }
 
 #[cfg(test)]

@@ -7,13 +7,23 @@
 //! each model's position, Euler angles and scale, the camera's position and
 //! orientation (or its framing of the models), the lights in world space — it
 //! builds every matrix in f64 here, puts the triangles and lights in eye
-//! space, casts a ray through each pixel centre, and shades the nearest hit
-//! with the independent f64 formula ([`crate::formula64`]). Only the mesh
-//! files' contents (the loader's output) and the texture sampler are shared
-//! with the engine.
+//! space and casts a ray through each pixel centre. Every surface the ray
+//! meets is then drawn as a GPU draws it: the parts in the frame's order
+//! (the opaque ones in the file's order, then the transparent ones, by the
+//! course's rule, far to near by their centres), each triangle in index
+//! order, with the depth test, the part's depth writes, its colour writes
+//! and its blend mode, into an RGBA8 pixel cleared to the file's colour and
+//! rounded to 8 bits after each layer. Each fragment is shaded with the
+//! independent f64 formula ([`crate::formula64`]) and textured by the
+//! oracle's own sampler ([`crate::texture64`]). Only the files' contents
+//! are shared with the engine: the scene and mesh loaders' output, the
+//! model's material keys applied by the scene loader, and the images'
+//! decoding.
 //!
 //! Scenes are taken at time 0 (orbits not advanced), with their one camera
-//! over the whole image.
+//! over the whole image. [`SceneOracle::new`] refuses, naming it, what it
+//! does not model (shadows, skinning, particles, sky boxes, cube and normal
+//! maps, render targets).
 
 use std::path::Path;
 
@@ -21,6 +31,7 @@ use farol_core::glam::Vec2;
 use farol_scene::{LightKindSection, SceneFile};
 
 use crate::formula64::{Light64, V3, V4, rgba8, shade64};
+use crate::texture64::Texture64;
 
 type M4 = [[f64; 4]; 4]; // column-major: m[column][row]
 
@@ -86,6 +97,43 @@ fn d3(v: [f32; 3]) -> V3 {
     v.map(f64::from)
 }
 
+fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// An orbit's turn after `time` seconds: `degrees_per_second · time` about
+/// its axis (unit length; +Y if it has none), right-handed (Rodrigues).
+fn orbit_turn(o: &farol_scene::OrbitSection, time: f64) -> M4 {
+    let axis = d3(o.axis);
+    let len = dot(axis, axis).sqrt();
+    let a = if len > 0.0 {
+        axis.map(|v| v / len)
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let (s, c) = (f64::from(o.degrees_per_second) * time)
+        .to_radians()
+        .sin_cos();
+    let mut m = scale([1.0; 3]);
+    for col in 0..3 {
+        for row in 0..3 {
+            // c·I + s·[a]× + (1 − c)·a aᵀ, entry (row, col).
+            let cross = match (row, col) {
+                (1, 0) => a[2],
+                (2, 0) => -a[1],
+                (0, 1) => -a[2],
+                (2, 1) => a[0],
+                (0, 2) => a[1],
+                (1, 2) => -a[0],
+                _ => 0.0,
+            };
+            let identity = if row == col { c } else { 0.0 };
+            m[col][row] = identity + s * cross + (1.0 - c) * a[row] * a[col];
+        }
+    }
+    m
+}
+
 fn sub(a: V3, b: V3) -> V3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
@@ -143,20 +191,57 @@ struct Triangle {
     draw: usize,
 }
 
+/// How a part's fragment meets the pixel under it (the course's three
+/// modes, colour and alpha alike).
+#[derive(Clone, Copy, PartialEq)]
+enum Blend {
+    /// `src·α + dst·(1 − α)`.
+    Alpha,
+    /// `src·α + dst`.
+    Add,
+    /// `dst·src`.
+    Mul,
+}
+
 struct Draw {
     culling: bool,
     lighting: bool,
     color: V4,
     shininess: f64,
-    texture: Option<farol_reference::Texture2D>,
+    texture: Option<Texture64>,
+    blend: Blend,
+    depth_write: bool,
+    color_write: bool,
+}
+
+/// One surface a ray meets: its part, triangle, depth and barycentrics.
+#[derive(Clone, Copy)]
+struct Hit {
+    /// The part's place in the frame's order.
+    rank: usize,
+    triangle: usize,
+    depth: f64,
+    u: f64,
+    v: f64,
+}
+
+/// What a ray leaves in its pixel: the colour, the parts whose fragments
+/// changed it (in order), and the nearest depth written.
+struct Pixel {
+    color: [u8; 4],
+    wrote: Vec<usize>,
+    depth: f64,
 }
 
 /// A scene file's expected image, computed from the file alone.
 pub struct SceneOracle {
     triangles: Vec<Triangle>,
     draws: Vec<Draw>,
+    /// Each draw's place in the frame's order.
+    rank: Vec<usize>,
     lights: Vec<Light64>,
     ambient: V3,
+    clear: [u8; 4],
     /// tan(fov/2) · aspect and tan(fov/2).
     half_extent: (f64, f64),
     near: f64,
@@ -169,34 +254,71 @@ impl SceneOracle {
     /// Reads `file` and computes everything from its statements (orbits at
     /// time 0, where they have not moved anything yet).
     pub fn new(file: &Path) -> Result<Self, String> {
+        Self::at(file, None, 0.0)
+    }
+
+    /// [`SceneOracle::new`], at `size` instead of the file's where given,
+    /// and `time` seconds in: each orbit turned by its rate times `time`
+    /// about its axis (a point or spot light's position, a directional
+    /// light's direction, the camera's position and its rotation with it).
+    pub fn at(file: &Path, size: Option<[u32; 2]>, time: f32) -> Result<Self, String> {
+        let time = f64::from(time);
         let scene = SceneFile::load(file).map_err(|e| e.to_string())?;
         let base = file.parent().unwrap_or(Path::new(""));
-        let [width, height] = scene.render.size;
+        let [width, height] = size.unwrap_or(scene.render.size);
         let aspect = f64::from(width) / f64::from(height);
         let c = &scene.camera;
         let half_v = (f64::from(c.fov_y) / 2.0).to_radians();
         let half_extent = (half_v.tan() * aspect, half_v.tan());
 
-        // Models: the file's meshes, their transforms built here.
+        // What the oracle does not model is refused, by name.
+        let w = &scene.world;
+        let unmodelled = [
+            (w.shadows || w.point_shadows, "shadow maps"),
+            (!scene.emitter.is_empty(), "emitters"),
+            (!scene.billboard.is_empty(), "billboards"),
+            (scene.model.iter().any(|m| m.skybox), "a sky box"),
+        ];
+        if let Some((_, what)) = unmodelled.iter().find(|(on, _)| *on) {
+            return Err(format!(
+                "{}: the end-to-end oracle does not model {what}",
+                file.display()
+            ));
+        }
+
+        // Models: the file's meshes with the model's material keys (the
+        // scene loader's), their transforms built here.
         let mut models = Vec::new();
         for m in &scene.model {
-            let mesh = farol_mesh_xml::load(&base.join(&m.mesh)).map_err(|e| e.to_string())?;
+            let mut mesh = farol_mesh_xml::load(&base.join(&m.mesh)).map_err(|e| e.to_string())?;
             let model = mul(
                 &translation(d3(m.position)),
                 &mul(&euler(m.euler), &scale(d3(m.scale))),
             );
-            let mut mesh = mesh;
+            let overrides = m.overrides();
             for part in &mut mesh.parts {
-                // The file's material states (colour and shininess are read
-                // from the model's own keys below).
-                if let Some(c) = m.culling {
-                    part.material.set_culling(c);
-                }
-                if let Some(l) = m.lighting {
-                    part.material.set_lighting(l);
+                overrides.apply_to(&mut part.material, base);
+                let mat = &part.material;
+                let unmodelled = [
+                    (mesh.skeleton.is_some(), "skinning"),
+                    (mat.normal_texture().is_some(), "normal maps"),
+                    (mat.reflect_texture().is_some(), "reflection"),
+                    (mat.refract_texture().is_some(), "refraction"),
+                    (
+                        mat.texture().is_some() && mat.image().is_none(),
+                        "a cube map or a render target as a colour texture",
+                    ),
+                ];
+                if let Some((_, what)) = unmodelled.iter().find(|(on, _)| *on) {
+                    return Err(format!(
+                        "{}: the end-to-end oracle does not model {what}",
+                        file.display()
+                    ));
                 }
             }
-            models.push((mesh, model, m.color, m.shininess));
+            let color_write = m.program != Some(farol_scene::ProgramSection::DepthOnly);
+            let lit = m.program != Some(farol_scene::ProgramSection::Unlit);
+            models.push((mesh, model, color_write, lit));
         }
 
         // The camera: its rotation from the file, its position from the file
@@ -257,32 +379,64 @@ impl SceneOracle {
                 position = std::array::from_fn(|k| centre[k] + back[k]);
             }
         }
+        let (mut position, mut rotation) = (position, rotation);
+        if let Some(o) = &c.orbit {
+            let turn = orbit_turn(o, time);
+            let centre = d3(o.center);
+            position = add(centre, vector(&turn, sub(position, centre)));
+            rotation = mul(&turn, &rotation);
+        }
         let view = rigid_inverse(&mul(&translation(position), &rotation));
 
         let mut draws = Vec::new();
         let mut triangles = Vec::new();
-        for (mesh, model, color, shininess) in &models {
+        // (transparent, centre's eye z, draw): the frame's order is sorted from it.
+        let mut order = Vec::new();
+        for (mesh, model, color_write, lit) in &models {
             let model_view = mul(&view, model);
             let nm = normal_matrix(&model_view);
             for part in &mesh.parts {
                 let m = &part.material;
                 let draw = draws.len();
                 let texture = match m.image() {
-                    Some(p) => {
-                        Some(farol_reference::Texture2D::load(p).map_err(|e| e.to_string())?)
-                    }
+                    Some(p) => Some(Texture64::load(p)?),
                     None => None,
                 };
+                let color = m.color().to_array().map(f64::from);
+                // The course's rule: a part is drawn after the opaque ones,
+                // far to near, when its colour has alpha below 1, its
+                // texture an alpha channel, or it writes no depth; never a
+                // depth-only part.
+                let transparent = *color_write
+                    && (color[3] < 1.0
+                        || texture.as_ref().is_some_and(|t| t.has_alpha)
+                        || !m.depth_write());
+                let v = part.buffer.vertices();
+                // The centre of its bounds, in eye space.
+                let (mut lo, mut hi) = ([f64::MAX; 3], [f64::MIN; 3]);
+                for vertex in v {
+                    let p = d3(vertex.position.to_array());
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(p[k]);
+                        hi[k] = hi[k].max(p[k]);
+                    }
+                }
+                let centre = point(&model_view, std::array::from_fn(|k| 0.5 * (lo[k] + hi[k])));
+                order.push((transparent, centre[2], draw));
                 draws.push(Draw {
                     culling: m.culling(),
-                    lighting: m.lighting(),
-                    color: color
-                        .map_or_else(|| m.color().to_array(), |c| c)
-                        .map(f64::from),
-                    shininess: f64::from(shininess.map_or(m.shininess(), |s| s as u8)),
+                    lighting: m.lighting() && *lit,
+                    color,
+                    shininess: f64::from(m.shininess()),
                     texture,
+                    blend: match m.blend() {
+                        farol_core::BlendMode::Alpha => Blend::Alpha,
+                        farol_core::BlendMode::Add => Blend::Add,
+                        farol_core::BlendMode::Mul => Blend::Mul,
+                    },
+                    depth_write: m.depth_write(),
+                    color_write: *color_write,
                 });
-                let v = part.buffer.vertices();
                 for tri in part.buffer.indices().chunks_exact(3) {
                     let at = |k: usize| &v[tri[k] as usize];
                     triangles.push(Triangle {
@@ -303,12 +457,19 @@ impl SceneOracle {
         }
         let mut lights = Vec::new();
         for l in &scene.light {
-            let direction = d3(l.direction.unwrap_or([0.0, 0.0, 1.0]));
+            let mut direction = d3(l.direction.unwrap_or([0.0, 0.0, 1.0]));
+            let mut position = d3(l.position.unwrap_or_default());
+            if let Some(o) = &l.orbit {
+                let turn = orbit_turn(o, time);
+                let centre = d3(o.center);
+                position = add(centre, vector(&turn, sub(position, centre)));
+                if l.kind == LightKindSection::Directional {
+                    direction = vector(&turn, direction);
+                }
+            }
             let (v, w) = match l.kind {
                 LightKindSection::Directional => (vector(&view, direction), 0.0),
-                LightKindSection::Point | LightKindSection::Spot => {
-                    (point(&view, d3(l.position.unwrap_or_default())), 1.0)
-                }
+                LightKindSection::Point | LightKindSection::Spot => (point(&view, position), 1.0),
             };
             let mut light = Light64::new(
                 [v[0], v[1], v[2], w],
@@ -330,11 +491,31 @@ impl SceneOracle {
             }
             lights.push(light);
         }
+        // The opaque parts in the file's order, then the transparent ones
+        // far first (eye space looks down −Z), ties in the file's order.
+        order.sort_by(|a, b| match (a.0, b.0) {
+            (false, false) => a.2.cmp(&b.2),
+            (true, true) => a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)),
+            (t, _) => {
+                if t {
+                    std::cmp::Ordering::Greater
+                } else {
+                    std::cmp::Ordering::Less
+                }
+            }
+        });
+        let mut rank = vec![0; draws.len()];
+        for (place, &(_, _, draw)) in order.iter().enumerate() {
+            rank[draw] = place;
+        }
+        let [r, g, b] = scene.render.clear;
         Ok(Self {
             triangles,
             draws,
+            rank,
             lights,
             ambient: d3(scene.world.ambient),
+            clear: rgba8([f64::from(r), f64::from(g), f64::from(b), 1.0]),
             half_extent,
             near: f64::from(c.near),
             far: f64::from(c.far),
@@ -343,20 +524,21 @@ impl SceneOracle {
         })
     }
 
-    /// `(draw, eye-space depth, colour)` of the nearest surface along the ray
-    /// through `(px, py)` (pixel units, top-left origin).
-    /// The eye-space direction through `(px, py)`, scaled so that its depth
-    /// along −Z is 1 (the ray parameter is then the depth).
+    /// The eye-space direction through `(px, py)` (pixel units, top-left
+    /// origin), scaled so that its depth along −Z is 1 (the ray parameter
+    /// is then the depth).
     fn direction(&self, px: f64, py: f64) -> V3 {
         let x = (2.0 * px / f64::from(self.width) - 1.0) * self.half_extent.0;
         let y = (1.0 - 2.0 * py / f64::from(self.height)) * self.half_extent.1;
         [x, y, -1.0]
     }
 
-    fn trace(&self, px: f64, py: f64) -> Option<(usize, f64, V4)> {
+    /// Every surface the ray through `(px, py)` meets between the near and
+    /// far planes, its back faces culled where its part culls them.
+    fn hits(&self, px: f64, py: f64) -> Vec<Hit> {
         let dir = self.direction(px, py);
-        let mut best: Option<(f64, &Triangle, f64, f64)> = None;
-        for t in &self.triangles {
+        let mut hits = Vec::new();
+        for (index, t) in self.triangles.iter().enumerate() {
             let [a, b, c] = t.eye;
             let n = cross(sub(b, a), sub(c, a));
             if self.draws[t.draw].culling && dot(n, a) >= 0.0 {
@@ -380,17 +562,38 @@ impl SceneOracle {
             if depth < self.near || depth > self.far {
                 continue;
             }
-            if best.is_none_or(|(d, ..)| depth < d) {
-                best = Some((depth, t, u, v));
-            }
+            hits.push(Hit {
+                rank: self.rank[t.draw],
+                triangle: index,
+                depth,
+                u,
+                v,
+            });
         }
-        let (depth, t, u, v) = best?;
+        // The frame's order: part by part, each triangle in index order.
+        hits.sort_by_key(|h| (h.rank, h.triangle));
+        // Two triangles of one part meeting on the ray (an edge through the
+        // pixel centre) make one fragment, as rasterization covers it once.
+        hits.dedup_by(|b, a| a.rank == b.rank && (a.depth - b.depth).abs() <= 1e-9 * a.depth);
+        hits
+    }
+
+    /// The fragment's colour at `hit`: the formula at the interpolated
+    /// eye-space position and normal, its base the part's colour times its
+    /// texture at the pixel's level of detail.
+    fn shade(&self, hit: &Hit, px: f64, py: f64) -> V4 {
+        let t = &self.triangles[hit.triangle];
+        let (u, v) = (hit.u, hit.v);
         let w = 1.0 - u - v;
         let lerp =
             |a: [V3; 3]| -> V3 { std::array::from_fn(|k| a[0][k] * w + a[1][k] * u + a[2][k] * v) };
         let draw = &self.draws[t.draw];
-        let uv_of = |u: f64, v: f64| {
-            t.uv[0] * (1.0 - u - v) as f32 + t.uv[1] * u as f32 + t.uv[2] * v as f32
+        let uv_of = |u: f64, v: f64| -> [f64; 2] {
+            std::array::from_fn(|k| {
+                f64::from(t.uv[0][k]) * (1.0 - u - v)
+                    + f64::from(t.uv[1][k]) * u
+                    + f64::from(t.uv[2][k]) * v
+            })
         };
         let uv = uv_of(u, v);
         let mut base = draw.color;
@@ -406,53 +609,96 @@ impl SceneOracle {
                 let q = cross(s, e1);
                 (det.abs() > 1e-15).then(|| uv_of(dot(s, p) / det, dot(dir, q) / det))
             };
+            let step = |to: [f64; 2]| [to[0] - uv[0], to[1] - uv[1]];
             let lod = match (on_plane(px + 1.0, py), on_plane(px, py + 1.0)) {
-                (Some(r), Some(d)) => tex.lod(r - uv, d - uv),
+                (Some(r), Some(d)) => tex.lod(step(r), step(d)),
                 _ => 0.0,
             };
-            let texel = tex.sample_lod(uv, lod).to_array();
+            let texel = tex.sample(uv, lod);
             for k in 0..4 {
-                base[k] *= f64::from(texel[k]);
+                base[k] *= texel[k];
             }
         }
         // Unlit: the formula without lights, the base colour.
         let lights = if draw.lighting { &self.lights[..] } else { &[] };
-        let color = shade64(
+        shade64(
             lerp(t.eye),
             lerp(t.normals),
             base,
             draw.shininess,
             self.ambient,
             lights,
-        );
-        Some((t.draw, depth, color))
+        )
     }
 
-    /// The expected image, row by row: `Some(rgba8)` for a pixel that and
-    /// whose eight neighbours (their centres one pixel away) see the same
-    /// draw at similar depths — away from silhouettes, where rasterization
-    /// coverage and a ray agree — `None` elsewhere.
+    /// What the ray through `(px, py)` leaves in its pixel: each surface it
+    /// meets drawn in the frame's order, with the depth test (less), the
+    /// part's depth and colour writes and its blend, the pixel stored in
+    /// 8 bits after each layer.
+    fn trace(&self, px: f64, py: f64) -> Pixel {
+        let unorm = |c: [u8; 4]| c.map(|v| f64::from(v) / 255.0);
+        let mut color = self.clear;
+        let mut depth = f64::INFINITY;
+        let mut pixel = Pixel {
+            color,
+            wrote: Vec::new(),
+            depth,
+        };
+        for hit in self.hits(px, py) {
+            if hit.depth >= depth {
+                continue;
+            }
+            let draw = &self.draws[self.triangles[hit.triangle].draw];
+            if draw.depth_write {
+                depth = hit.depth;
+            }
+            if !draw.color_write {
+                continue;
+            }
+            let src = self.shade(&hit, px, py).map(|c| c.clamp(0.0, 1.0));
+            let dst = unorm(color);
+            let a = src[3];
+            let out: V4 = std::array::from_fn(|k| match draw.blend {
+                Blend::Alpha => src[k] * a + dst[k] * (1.0 - a),
+                Blend::Add => src[k] * a + dst[k],
+                Blend::Mul => dst[k] * src[k],
+            });
+            color = rgba8(out);
+            pixel.wrote.push(self.triangles[hit.triangle].draw);
+            pixel.depth = pixel.depth.min(hit.depth);
+        }
+        pixel.color = color;
+        pixel
+    }
+
+    /// The expected image, row by row: `Some(rgba8)` for a pixel whose
+    /// eight neighbours (their centres one pixel away) saw the same parts
+    /// write colour, the nearest at a similar depth — away from
+    /// silhouettes, where rasterization coverage and a ray agree — `None`
+    /// elsewhere.
     pub fn expected(&self) -> Vec<Option<[u8; 4]>> {
         let (w, h) = (self.width as i64, self.height as i64);
         // One ray per pixel centre, with a border of one pixel around.
-        let grid: Vec<Option<(usize, f64, V4)>> = (-1..=h)
+        let grid: Vec<Pixel> = (-1..=h)
             .flat_map(|y| (-1..=w).map(move |x| (x, y)))
             .map(|(x, y)| self.trace(x as f64 + 0.5, y as f64 + 0.5))
             .collect();
-        let at = |x: i64, y: i64| grid[((y + 1) * (w + 2) + x + 1) as usize];
+        let at = |x: i64, y: i64| &grid[((y + 1) * (w + 2) + x + 1) as usize];
         (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
             .map(|(x, y)| {
-                let (draw, depth, color) = at(x, y)?;
+                let centre = at(x, y);
                 for dy in -1..=1 {
                     for dx in -1..=1 {
-                        let (d, z, _) = at(x + dx, y + dy)?;
-                        if d != draw || (z - depth).abs() > 0.1 * depth {
+                        let p = at(x + dx, y + dy);
+                        let far = centre.depth.is_finite()
+                            && (p.depth - centre.depth).abs() > 0.1 * centre.depth;
+                        if p.wrote != centre.wrote || far {
                             return None;
                         }
                     }
                 }
-                Some(rgba8(color))
+                Some(centre.color)
             })
             .collect()
     }

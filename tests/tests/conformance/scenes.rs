@@ -10,10 +10,12 @@
 //!   in the shadow scenes and p8; in p7, 12/255 on pixels a normal-mapped
 //!   draw wrote last (the minified bricks) and 2/255 on the rest; in the
 //!   particle scenes 2/255 plus 1/255 a blended layer after the first;
-//! - on the [`FILE_ORACLE_SCENES`] opaque ones without shadows or skinning,
-//!   within 2/255 of the independent f64 formula evaluated from the scene
-//!   file's own numbers, every matrix and light built in f64 by the test
-//!   (`scene_oracle`);
+//! - on the [`FILE_ORACLE_SCENES`] the end-to-end oracle models (all but
+//!   those with shadow maps, particles, a sky box, cube or normal maps, or
+//!   skinning), within 2/255 of the independent f64 formula evaluated from
+//!   the scene file's own numbers: every matrix, orbit and light built, the
+//!   draws ordered and blended, and the textures sampled in f64 by the test
+//!   (`scene_oracle`, `texture64`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
 //!   more than 2/255 apart; off the edge mask none more than half the
 //!   scene's widest bar apart (1/255; 2/255 in the shadow scenes, 6/255 in
@@ -44,7 +46,7 @@ use farol_conformance::compare::{
 };
 use farol_conformance::probe::Oracle;
 use farol_conformance::scene_oracle::SceneOracle;
-use farol_conformance::{all_opaque, bless, fixtures, record};
+use farol_conformance::{bless, fixtures, record};
 use farol_reference::ReferenceRenderer;
 
 #[test]
@@ -213,8 +215,9 @@ struct Row {
 const SCENE_COUNT: usize = 35;
 
 /// How many of them the end-to-end oracle (the file's own numbers) applies
-/// to: the opaque ones without shadows or skinning.
-const FILE_ORACLE_SCENES: usize = 19;
+/// to: those without shadow maps, particles, a sky box, cube or normal
+/// maps, or skinning.
+const FILE_ORACLE_SCENES: usize = 23;
 
 /// In the shadow scenes, at most one pixel in this many may differ by more
 /// than 8/255 between two GPUs (measured: one pixel of 76,800).
@@ -235,6 +238,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     let mut rows = Vec::new();
     let mut failures = Vec::new();
     let mut with_file_oracle = 0;
+    let mut unmodelled = Vec::new();
     for case in &files {
         let (name, file) = (case.name.clone(), &case.file);
         let load = || case.load();
@@ -318,14 +322,16 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             });
         }
         // End to end: the expected image from the file's own numbers, in
-        // f64, independent of core's matrices and uniforms (it shades the
-        // nearest surface: opaque scenes; without shadows, whose end-to-end
-        // check is tests/tests/conformance/practice8.rs's ray-cast shadow oracle, and
-        // without skinning, which the per-pixel oracle does on the CPU).
-        let skinned = recorded.draws.iter().any(|d| !d.bones.is_empty());
-        if all_opaque(&recorded.draws) && !recorded.has_shadows() && !skinned {
+        // f64, independent of core's matrices, uniforms, draw order and
+        // samplers, where the oracle models what the scene draws (it names
+        // what it does not: `unmodelled`).
+        let oracle = SceneOracle::at(file, case.size, case.time);
+        if let Err(why) = &oracle {
+            unmodelled.push(why.clone());
+        }
+        if let Ok(oracle) = oracle {
             with_file_oracle += 1;
-            let expected = SceneOracle::new(file).unwrap().expected();
+            let expected = oracle.expected();
             for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
                 let (d, image) = against_expected(img, &expected, 2);
                 if d.beyond > 0 || d.compared < 500 {
@@ -453,8 +459,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         );
     }
     println!(
-        "the per-pixel oracle ran on all {} scenes, the end-to-end oracle on the {with_file_oracle} opaque ones",
-        files.len()
+        "the per-pixel oracle ran on all {} scenes, the end-to-end oracle on {with_file_oracle}; not on:\n  {}",
+        files.len(),
+        unmodelled.join("\n  ")
     );
     assert!(
         renderers[0].problems().is_empty(),
@@ -463,11 +470,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     );
     assert_eq!(
         with_file_oracle, FILE_ORACLE_SCENES,
-        "the end-to-end oracle applies to all but the blending, transparent-order, depth-write, \
-         depth-only, particle, Practice-7, 8 and 9 scenes (whose pictures depend on the \
-         order of the draws, on cube maps the f64 oracle does not sample, on a shadow map: \
-         tests/tests/conformance/practice8.rs ray-casts those, or on skinning, which the per-pixel oracle \
-         does)"
+        "the end-to-end oracle applies to all but the four shadow scenes and Practices 6 to 9 \
+         (shadow maps: tests/tests/conformance/practice8.rs ray-casts those; particles; the \
+         sky box, cube and normal maps; skinning): {unmodelled:?}"
     );
     assert!(
         failures.is_empty(),
@@ -477,12 +482,17 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     );
 }
 
-/// The end-to-end oracle can fail: a world built with its (non-uniformly
-/// scaled) model turned by 3° more than the file says, or with the camera
-/// looking at a point 2 % away from the file's, does not pass against the
-/// file's own numbers.
+/// The end-to-end oracle can fail: the reference's image of a scene file
+/// edited by one deliberate mistake does not pass against the oracle of
+/// the file as written. Each mistake is one the oracle models: a model
+/// turned by 3° more than the file says; the camera looking at a point 2 %
+/// away from the file's; the light left where it was 2 s before (its orbit
+/// not advanced); every part blended by alpha (the add and multiply modes
+/// lost); back faces culled where the file turns culling off; the
+/// depth-only occluder drawn in colour; the checker sampled from the finer
+/// checker's image.
 #[test]
-fn the_file_oracle_sees_a_wrong_transform() {
+fn the_file_oracle_fails_on_seven_mistakes_in_the_file() {
     type Edit = fn(&mut farol_scene::SceneFile);
     let turn: Edit = |s| s.model[0].euler[2] += 3.0;
     let look_off: Edit = |s| {
@@ -490,25 +500,79 @@ fn the_file_oracle_sees_a_wrong_transform() {
             t[0] *= 1.02;
         }
     };
-    for (scene, what, edit) in [
-        ("scaled.toml", "a model turned 3° more", turn),
-        ("camera-moved.toml", "the camera looking 2 % off", look_off),
-    ] {
+    let alpha_only: Edit = |s| s.model[0].blend = Some(farol_scene::BlendSection::Alpha);
+    let culls: Edit = |s| s.model[0].culling = Some(true);
+    let draws_colour: Edit = |s| s.model[0].program = Some(farol_scene::ProgramSection::Lighting);
+    let other_image: Edit = |s| {
+        s.model[0].texture = Some(farol_scene::TextureKey::One("fine-checker.png".into()));
+    };
+    let same: Edit = |_| {};
+    // (scene, its time, the mistake, the edit, the time the mistaken world
+    // is drawn at, the least share of pixels it must put beyond 2/255, in
+    // thousandths)
+    let cases: [(&str, f32, &str, Edit, f32, usize); 7] = [
+        ("scaled.toml", 0.0, "a model turned 3° more", turn, 0.0, 50),
+        (
+            "camera-moved.toml",
+            0.0,
+            "the camera looking 2 % off",
+            look_off,
+            0.0,
+            50,
+        ),
+        (
+            "practice5.toml",
+            2.0,
+            "the orbit not advanced",
+            same,
+            0.0,
+            20,
+        ),
+        (
+            "blend-modes.toml",
+            0.0,
+            "alpha blending only",
+            alpha_only,
+            0.0,
+            20,
+        ),
+        ("culling-off.toml", 0.0, "back faces culled", culls, 0.0, 20),
+        (
+            "depth-only.toml",
+            0.0,
+            "the occluder drawn in colour",
+            draws_colour,
+            0.0,
+            20,
+        ),
+        (
+            "textured-lit.toml",
+            0.0,
+            "another image",
+            other_image,
+            0.0,
+            50,
+        ),
+    ];
+    for (scene, time, what, edit, wrong_time, least) in cases {
         let file = fixtures::scenes_dir().join(scene);
-        let expected = SceneOracle::new(&file).unwrap().expected();
-        let render = |edit: Edit| {
+        let expected = SceneOracle::at(&file, None, time).unwrap().expected();
+        let render = |edit: Edit, time: f32| {
             let mut s = farol_scene::SceneFile::load(&file).unwrap();
             edit(&mut s);
-            let mut scene = s.build(&file, 0.0).unwrap();
+            let mut scene = s.build(&file, time).unwrap();
             ReferenceRenderer::new(scene.width, scene.height)
                 .render(&mut scene.world)
                 .unwrap()
         };
-        let (right, _) = against_expected(&render(|_| {}), &expected, 2);
+        let (right, _) = against_expected(&render(|_| {}, time), &expected, 2);
         assert_eq!(right.beyond, 0, "{scene} as written: {right}");
-        let (wrong, _) = against_expected(&render(edit), &expected, 2);
+        let (wrong, _) = against_expected(&render(edit, wrong_time), &expected, 2);
         println!("{scene}, {what}: {wrong}");
-        assert!(wrong.beyond * 20 > wrong.compared, "{what}: only {wrong}");
+        assert!(
+            wrong.beyond * 1000 > least * wrong.compared,
+            "{what}: only {wrong}"
+        );
     }
 }
 
