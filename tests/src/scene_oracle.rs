@@ -21,9 +21,11 @@
 //! decoding.
 //!
 //! Scenes are taken at time 0 (orbits not advanced), with their one camera
-//! over the whole image. [`SceneOracle::new`] refuses, naming it, what it
-//! does not model (shadows, skinning, particles, sky boxes, cube and normal
-//! maps, render targets).
+//! over the whole image. A skeleton is posed from the mesh file's keys by
+//! the oracle's own key rule, slerp and hierarchy, and skinned from zero.
+//! [`SceneOracle::at`] refuses, naming it, what it does not model (shadow
+//! maps, particles, billboards, sky boxes, cube and normal maps, render
+//! targets).
 
 use std::path::Path;
 
@@ -184,6 +186,141 @@ fn normal_matrix(m: &M4) -> [V3; 3] {
     [col(0), col(1), col(2)]
 }
 
+type Quat64 = [f64; 4]; // x, y, z, w
+
+/// The course's key rule on one track: the first key at or after `frame`;
+/// exactly it when on it or when it is the first; else the mix of the key
+/// before and it by the fraction of the way; past the last key, the last;
+/// no keys, `none`.
+fn key_at<T: Copy>(keys: &[(f64, T)], frame: f64, none: T, mix: impl Fn(T, T, f64) -> T) -> T {
+    let Some(at) = keys.iter().position(|k| k.0 >= frame) else {
+        return keys.last().map_or(none, |k| k.1);
+    };
+    if keys[at].0 == frame || at == 0 {
+        return keys[at].1;
+    }
+    let (a, b) = (keys[at - 1], keys[at]);
+    mix(a.1, b.1, (frame - a.0) / (b.0 - a.0))
+}
+
+fn lerp3(a: V3, b: V3, t: f64) -> V3 {
+    std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t)
+}
+
+/// The short-arc spherical interpolation, unit quaternions in and out.
+fn slerp(a: Quat64, b: Quat64, t: f64) -> Quat64 {
+    let mut d: f64 = (0..4).map(|k| a[k] * b[k]).sum();
+    let b = if d < 0.0 {
+        d = -d;
+        b.map(|v| -v)
+    } else {
+        b
+    };
+    let (wa, wb) = if d > 1.0 - 1e-12 {
+        (1.0 - t, t)
+    } else {
+        let theta = d.acos();
+        let s = theta.sin();
+        (((1.0 - t) * theta).sin() / s, (t * theta).sin() / s)
+    };
+    let q: Quat64 = std::array::from_fn(|k| wa * a[k] + wb * b[k]);
+    let len = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    q.map(|v| v / len)
+}
+
+/// `T · R · S` for a bone's translation, rotation and scale.
+fn trs(t: V3, q: Quat64, s: V3) -> M4 {
+    let [x, y, z, w] = q;
+    let r = [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y + w * z),
+            2.0 * (x * z - w * y),
+        ],
+        [
+            2.0 * (x * y - w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z + w * x),
+        ],
+        [
+            2.0 * (x * z + w * y),
+            2.0 * (y * z - w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ];
+    let mut m = translation(t);
+    for c in 0..3 {
+        for row in 0..3 {
+            m[c][row] = r[c][row] * s[c];
+        }
+    }
+    m
+}
+
+/// Each bone's final matrix at `frame`, from the mesh file's keys:
+/// `global = global_parent · T·R·S`, `final = global · inverse_pose`.
+fn posed(skeleton: &farol_core::Skeleton, frame: f64) -> Vec<M4> {
+    let m4 = |m: &farol_core::glam::Mat4| -> M4 { m.to_cols_array_2d().map(|c| c.map(f64::from)) };
+    let mut globals: Vec<M4> = Vec::with_capacity(skeleton.bones.len());
+    for bone in &skeleton.bones {
+        let keys3 = |keys: &[farol_core::Keyframe<farol_core::glam::Vec3>]| -> Vec<(f64, V3)> {
+            keys.iter()
+                .map(|k| (f64::from(k.frame), d3(k.value.to_array())))
+                .collect()
+        };
+        let rotations: Vec<(f64, Quat64)> = bone
+            .rotations
+            .iter()
+            .map(|k| (f64::from(k.frame), k.value.to_array().map(f64::from)))
+            .collect();
+        let t = key_at(&keys3(&bone.positions), frame, [0.0; 3], lerp3);
+        let q = key_at(&rotations, frame, [0.0, 0.0, 0.0, 1.0], slerp);
+        let s = key_at(&keys3(&bone.scales), frame, [1.0; 3], lerp3);
+        let local = trs(t, q, s);
+        let parent = bone
+            .parent
+            .as_ref()
+            .and_then(|name| skeleton.bones.iter().position(|b| &b.name == name))
+            .and_then(|p| globals.get(p));
+        let global = match parent {
+            Some(g) => mul(g, &local),
+            None => local,
+        };
+        globals.push(global);
+    }
+    globals
+        .iter()
+        .zip(&skeleton.bones)
+        .map(|(g, b)| mul(g, &m4(&b.inverse_pose)))
+        .collect()
+}
+
+/// Linear blend skinning from zero: `S = Σ wᵢ · finalᵢ` over the vertex's
+/// bones (none: the identity), the position `S · p`, the normal by the
+/// inverse transpose of `S`'s upper 3 × 3.
+fn skin_vertex(bones: &[M4], skin: &farol_core::VertexSkin, p: V3, n: V3) -> (V3, V3) {
+    let mut s = [[0.0; 4]; 4];
+    let mut bound = false;
+    for (&index, &weight) in skin.indices.iter().zip(&skin.weights) {
+        let Some(b) = usize::try_from(index).ok().and_then(|i| bones.get(i)) else {
+            continue;
+        };
+        bound = true;
+        for c in 0..4 {
+            for r in 0..4 {
+                s[c][r] += f64::from(weight) * b[c][r];
+            }
+        }
+    }
+    if !bound {
+        return (p, n);
+    }
+    let cof = normal_matrix(&s);
+    let det = dot([s[0][0], s[0][1], s[0][2]], cof[0]);
+    let n = std::array::from_fn(|r| (cof[0][r] * n[0] + cof[1][r] * n[1] + cof[2][r] * n[2]) / det);
+    (point(&s, p), n)
+}
+
 struct Triangle {
     eye: [V3; 3],
     normals: [V3; 3],
@@ -300,7 +437,6 @@ impl SceneOracle {
                 overrides.apply_to(&mut part.material, base);
                 let mat = &part.material;
                 let unmodelled = [
-                    (mesh.skeleton.is_some(), "skinning"),
                     (mat.normal_texture().is_some(), "normal maps"),
                     (mat.reflect_texture().is_some(), "reflection"),
                     (mat.refract_texture().is_some(), "refraction"),
@@ -318,7 +454,21 @@ impl SceneOracle {
             }
             let color_write = m.program != Some(farol_scene::ProgramSection::DepthOnly);
             let lit = m.program != Some(farol_scene::ProgramSection::Unlit);
-            models.push((mesh, model, color_write, lit));
+            // Practice 9: the skeleton posed at the model's frame, `fps`
+            // frames a second from `frame` when it plays, wrapped past the
+            // last frame.
+            let bones = mesh.skeleton.as_ref().map(|sk| {
+                let last = f64::from(sk.last_frame);
+                let mut frame = f64::from(m.frame.unwrap_or(0.0));
+                if m.animate {
+                    frame += f64::from(m.fps.unwrap_or(16.0)) * time;
+                }
+                if m.animate && last > 0.0 {
+                    frame = frame.rem_euclid(last);
+                }
+                posed(sk, frame)
+            });
+            models.push((mesh, model, color_write, lit, bones));
         }
 
         // The camera: its rotation from the file, its position from the file
@@ -392,7 +542,7 @@ impl SceneOracle {
         let mut triangles = Vec::new();
         // (transparent, centre's eye z, draw): the frame's order is sorted from it.
         let mut order = Vec::new();
-        for (mesh, model, color_write, lit) in &models {
+        for (mesh, model, color_write, lit, bones) in &models {
             let model_view = mul(&view, model);
             let nm = normal_matrix(&model_view);
             for part in &mesh.parts {
@@ -437,19 +587,30 @@ impl SceneOracle {
                     depth_write: m.depth_write(),
                     color_write: *color_write,
                 });
+                // Object-space positions and normals, skinned where the
+                // buffer has bone influences and the mesh a skeleton.
+                let skinned: Vec<(V3, V3)> = v
+                    .iter()
+                    .enumerate()
+                    .map(|(i, vertex)| {
+                        let (p, n) = (d3(vertex.position.to_array()), d3(vertex.normal.to_array()));
+                        match (bones.as_deref(), part.buffer.skin()) {
+                            (Some(bones), Some(skin)) => skin_vertex(bones, &skin[i], p, n),
+                            _ => (p, n),
+                        }
+                    })
+                    .collect();
                 for tri in part.buffer.indices().chunks_exact(3) {
-                    let at = |k: usize| &v[tri[k] as usize];
+                    let at = |k: usize| skinned[tri[k] as usize];
                     triangles.push(Triangle {
-                        eye: std::array::from_fn(|k| {
-                            point(&model_view, d3(at(k).position.to_array()))
-                        }),
+                        eye: std::array::from_fn(|k| point(&model_view, at(k).0)),
                         normals: std::array::from_fn(|k| {
-                            let n = d3(at(k).normal.to_array());
+                            let n = at(k).1;
                             normalize(std::array::from_fn(|r| {
                                 nm[0][r] * n[0] + nm[1][r] * n[1] + nm[2][r] * n[2]
                             }))
                         }),
-                        uv: std::array::from_fn(|k| at(k).texcoord),
+                        uv: std::array::from_fn(|k| v[tri[k] as usize].texcoord),
                         draw,
                     });
                 }

@@ -11,9 +11,9 @@
 //!   draw wrote last (the minified bricks) and 2/255 on the rest; in the
 //!   particle scenes 2/255 plus 1/255 a blended layer after the first;
 //! - on the [`FILE_ORACLE_SCENES`] the end-to-end oracle models (all but
-//!   those with shadow maps, particles, a sky box, cube or normal maps, or
-//!   skinning), within 2/255 of the independent f64 formula evaluated from
-//!   the scene file's own numbers: every matrix, orbit and light built, the
+//!   those with shadow maps, particles, a sky box, cube or normal maps),
+//!   within 2/255 of the independent f64 formula evaluated from the scene
+//!   file's own numbers: every matrix, orbit, light and bone built, the
 //!   draws ordered and blended, and the textures sampled in f64 by the test
 //!   (`scene_oracle`, `texture64`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
@@ -215,9 +215,9 @@ struct Row {
 const SCENE_COUNT: usize = 35;
 
 /// How many of them the end-to-end oracle (the file's own numbers) applies
-/// to: those without shadow maps, particles, a sky box, cube or normal
-/// maps, or skinning.
-const FILE_ORACLE_SCENES: usize = 23;
+/// to: those without shadow maps, particles, a sky box, or cube or normal
+/// maps.
+const FILE_ORACLE_SCENES: usize = 25;
 
 /// In the shadow scenes, at most one pixel in this many may differ by more
 /// than 8/255 between two GPUs (measured: one pixel of 76,800).
@@ -470,9 +470,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     );
     assert_eq!(
         with_file_oracle, FILE_ORACLE_SCENES,
-        "the end-to-end oracle applies to all but the four shadow scenes and Practices 6 to 9 \
+        "the end-to-end oracle applies to all but the four shadow scenes and Practices 6 to 8 \
          (shadow maps: tests/tests/conformance/practice8.rs ray-casts those; particles; the \
-         sky box, cube and normal maps; skinning): {unmodelled:?}"
+         sky box, cube and normal maps): {unmodelled:?}"
     );
     assert!(
         failures.is_empty(),
@@ -490,9 +490,10 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
 /// not advanced); every part blended by alpha (the add and multiply modes
 /// lost); back faces culled where the file turns culling off; the
 /// depth-only occluder drawn in colour; the checker sampled from the finer
-/// checker's image.
+/// checker's image; Practice 9's skeleton held at frame 0 instead of played
+/// to frame 27.5.
 #[test]
-fn the_file_oracle_fails_on_seven_mistakes_in_the_file() {
+fn the_file_oracle_fails_on_eight_mistakes_in_the_file() {
     type Edit = fn(&mut farol_scene::SceneFile);
     let turn: Edit = |s| s.model[0].euler[2] += 3.0;
     let look_off: Edit = |s| {
@@ -504,13 +505,18 @@ fn the_file_oracle_fails_on_seven_mistakes_in_the_file() {
     let culls: Edit = |s| s.model[0].culling = Some(true);
     let draws_colour: Edit = |s| s.model[0].program = Some(farol_scene::ProgramSection::Lighting);
     let other_image: Edit = |s| {
-        s.model[0].texture = Some(farol_scene::TextureKey::One("fine-checker.png".into()));
+        s.model[0].texture = Some(farol_scene::TextureKey::One(
+            "meshes/fine-checker.png".into(),
+        ));
     };
     let same: Edit = |_| {};
     // (scene, its time, the mistake, the edit, the time the mistaken world
     // is drawn at, the least share of pixels it must put beyond 2/255, in
     // thousandths)
-    let cases: [(&str, f32, &str, Edit, f32, usize); 7] = [
+    let still: Edit = |s| s.model[0].animate = false;
+    let p9 = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p9/p9.toml");
+    let p9 = p9.to_str().unwrap();
+    let cases: [(&str, f32, &str, Edit, f32, usize); 8] = [
         ("scaled.toml", 0.0, "a model turned 3° more", turn, 0.0, 50),
         (
             "camera-moved.toml",
@@ -553,12 +559,25 @@ fn the_file_oracle_fails_on_seven_mistakes_in_the_file() {
             0.0,
             50,
         ),
+        (
+            p9,
+            27.5 / 16.0,
+            "the skeleton not played",
+            still,
+            27.5 / 16.0,
+            5,
+        ),
     ];
     for (scene, time, what, edit, wrong_time, least) in cases {
         let file = fixtures::scenes_dir().join(scene);
-        let expected = SceneOracle::at(&file, None, time).unwrap().expected();
+        // Practice 9 at the scenes test's size.
+        let size = (scene == p9).then_some([320, 240]);
+        let expected = SceneOracle::at(&file, size, time).unwrap().expected();
         let render = |edit: Edit, time: f32| {
             let mut s = farol_scene::SceneFile::load(&file).unwrap();
+            if let Some(size) = size {
+                s.render.size = size;
+            }
             edit(&mut s);
             let mut scene = s.build(&file, time).unwrap();
             ReferenceRenderer::new(scene.width, scene.height)
