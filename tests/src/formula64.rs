@@ -8,6 +8,7 @@
 //! diffuse = ambient, specular = 0
 //! for each light: L = light.vector.xyz, att = 1
 //!     if w == 1: L -= P, att = 1 / (1 + linearAtt·|L|)
+//!     att *= visibility (Practice 8: the share of the shadow map's taps lit)
 //!     NdotL = max(N · normalize(L), 0);  diffuse += NdotL · color · att
 //!     if shininess > 0 and NdotL > 0:
 //!         H = normalize(normalize(L) − normalize(P));  specular += max(N·H, 0)^shininess · att
@@ -33,6 +34,9 @@ pub struct Light64 {
     /// farol's spot cone: the eye-space axis (unit) and the cosines of the
     /// outer and inner half-angles.
     pub spot: Option<(V3, f64, f64)>,
+    /// Practice 8: the share of the shadow map's taps that see this light
+    /// (1: lit); its diffuse and specular are scaled by it.
+    pub visibility: f64,
 }
 
 impl Light64 {
@@ -44,6 +48,7 @@ impl Light64 {
             linear_attenuation,
             range: None,
             spot: None,
+            visibility: 1.0,
         }
     }
 }
@@ -93,6 +98,7 @@ pub fn shade64(p: V3, n: V3, base: V4, shininess: f64, ambient: V3, lights: &[Li
                 att *= t * t * (3.0 - 2.0 * t);
             }
         }
+        att *= light.visibility;
         let l = normalize(l);
         let n_dot_l = dot(n, l).max(0.0);
         for (d, c) in diffuse.iter_mut().zip(light.color) {

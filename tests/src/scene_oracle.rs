@@ -23,9 +23,11 @@
 //! Scenes are taken at time 0 (orbits not advanced), with their one camera
 //! over the whole image. A skeleton is posed from the mesh file's keys by
 //! the oracle's own key rule, slerp and hierarchy, and skinned from zero.
-//! [`SceneOracle::at`] refuses, naming it, what it does not model (shadow
-//! maps, particles, billboards, sky boxes, cube and normal maps, render
-//! targets).
+//! Practice 8's directional shadow map is rasterized by the oracle from the
+//! casters and looked up as the course does ([`ShadowMap64`]).
+//! [`SceneOracle::at`] refuses, naming it, what it does not model (the
+//! point light's shadow cube, particles, billboards, sky boxes, cube and
+//! normal maps, render targets).
 
 use std::path::Path;
 
@@ -321,6 +323,146 @@ fn skin_vertex(bones: &[M4], skin: &farol_core::VertexSkin, p: V3, n: V3) -> (V3
     (point(&s, p), n)
 }
 
+/// Practice 8's shadow map of the first directional light, the oracle's
+/// own: the course's depth camera (at `normalize(direction) · far / 2`,
+/// looking at the origin, Y up, or Z up when the light is straight above or
+/// below; `glm::ortho` of the file's box), every shadow-casting part's
+/// triangles rasterized into it at texel centres, nearest depth kept.
+struct ShadowMap64 {
+    size: usize,
+    /// Window depths, row 0 at the bottom; 1 where nothing was drawn.
+    depth: Vec<f64>,
+    /// World space to the map's `(s, t, depth)`: `bias · ortho · view`.
+    world_to_map: M4,
+    /// The light's index among the file's lights.
+    light: usize,
+    bias: f64,
+    slope_bias: f64,
+    pcf: i64,
+}
+
+/// A depth jump between neighbouring texels bigger than this marks a
+/// caster's silhouette in the map, where rasterizers' coverage differs.
+const SILHOUETTE: f64 = 2e-3;
+
+impl ShadowMap64 {
+    /// The depth camera's view for a light toward `direction`.
+    fn light_view(direction: V3, far: f64) -> M4 {
+        let d = normalize(direction);
+        let eye = d.map(|v| v * far * 0.5);
+        let up = if d[1].abs() > 0.999 {
+            [0.0, 0.0, 1.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        // look_at: forward f toward the origin, side s, up u; rows s, u, −f.
+        let f = normalize(eye.map(|v| -v));
+        let side = normalize(cross(f, up));
+        let u = cross(side, f);
+        let mut m = scale([1.0; 3]);
+        for c in 0..3 {
+            m[c][0] = side[c];
+            m[c][1] = u[c];
+            m[c][2] = -f[c];
+        }
+        m[3] = [-dot(side, eye), -dot(u, eye), dot(f, eye), 1.0];
+        m
+    }
+
+    /// `glm::ortho(l, r, b, t, n, f)`, then `x, y, z ↦ (x + 1) / 2` (the
+    /// course's bias matrix).
+    fn biased_ortho([l, r, b, t, n, f]: [f64; 6]) -> M4 {
+        let mut m = scale([
+            0.5 * 2.0 / (r - l),
+            0.5 * 2.0 / (t - b),
+            0.5 * -2.0 / (f - n),
+        ]);
+        m[3] = [
+            0.5 * -(r + l) / (r - l) + 0.5,
+            0.5 * -(t + b) / (t - b) + 0.5,
+            0.5 * -(f + n) / (f - n) + 0.5,
+            1.0,
+        ];
+        m
+    }
+
+    /// Rasterizes `casters` (world-space triangles, each with its part's
+    /// culling) at the texel centres: a texel takes the nearest depth in
+    /// `[0, 1]` of the front faces (counter-clockwise in the map) and of
+    /// the back faces of parts that do not cull.
+    fn rasterize(&mut self, casters: &[([V3; 3], bool)]) {
+        let n = self.size as f64;
+        for (tri, culls) in casters {
+            let m = tri.map(|p| point(&self.world_to_map, p));
+            let [a, b, c] = m.map(|p| [p[0] * n, p[1] * n, p[2]]);
+            let area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+            if area == 0.0 || (*culls && area < 0.0) {
+                continue;
+            }
+            let lo = |k: usize| a[k].min(b[k]).min(c[k]);
+            let hi = |k: usize| a[k].max(b[k]).max(c[k]);
+            let range = |k: usize| {
+                let first = ((lo(k) - 0.5).ceil().max(0.0)) as usize;
+                let last = ((hi(k) - 0.5).floor().min(n - 1.0)).max(-1.0);
+                first..(last + 1.0).max(0.0) as usize
+            };
+            for j in range(1) {
+                for i in range(0) {
+                    let (x, y) = (i as f64 + 0.5, j as f64 + 0.5);
+                    let edge =
+                        |p: V3, q: V3| (q[0] - p[0]) * (y - p[1]) - (x - p[0]) * (q[1] - p[1]);
+                    let (wa, wb, wc) = (edge(b, c) / area, edge(c, a) / area, edge(a, b) / area);
+                    if wa < 0.0 || wb < 0.0 || wc < 0.0 {
+                        continue;
+                    }
+                    let z = wa * a[2] + wb * b[2] + wc * c[2];
+                    let at = j * self.size + i;
+                    if (0.0..=1.0).contains(&z) && z < self.depth[at] {
+                        self.depth[at] = z;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The share of the taps around world point `world` that see the
+    /// light, with the course's bias plus the slope bias for `n_dot_l`,
+    /// and whether a tap is too close to call: its texel ambiguous (the
+    /// point near a texel's border), its depth a hair from the compare, or
+    /// on a caster's silhouette.
+    fn visibility(&self, world: V3, n_dot_l: f64) -> (f64, bool) {
+        let c = point(&self.world_to_map, world);
+        if !((0.0..=1.0).contains(&c[0]) && (0.0..=1.0).contains(&c[1]) && c[2] <= 1.0) {
+            return (1.0, false); // outside the map: lit
+        }
+        let b = self.bias
+            + self.slope_bias * ((1.0 - n_dot_l * n_dot_l).max(0.0).sqrt() / n_dot_l.max(0.1));
+        let n = self.size as i64;
+        let (sx, sy) = (c[0] * n as f64, c[1] * n as f64);
+        let near_border = |v: f64| (v - v.round()).abs() < 0.02;
+        let mut uncertain = near_border(sx) || near_border(sy);
+        let (tx, ty) = (sx.floor() as i64, sy.floor() as i64);
+        let depth =
+            |i: i64, j: i64| self.depth[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize];
+        let mut lit = 0.0;
+        for j in -self.pcf..=self.pcf {
+            for i in -self.pcf..=self.pcf {
+                let (x, y) = ((tx + i).clamp(0, n - 1), (ty + j).clamp(0, n - 1));
+                let stored = depth(x, y);
+                if stored >= c[2] - b {
+                    lit += 1.0;
+                }
+                uncertain |= (stored - (c[2] - b)).abs() < 1e-4;
+                for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1)] {
+                    uncertain |= (depth(x + dx, y + dy) - stored).abs() > SILHOUETTE;
+                }
+            }
+        }
+        let taps = (2 * self.pcf + 1) as f64;
+        (lit / (taps * taps), uncertain)
+    }
+}
+
 struct Triangle {
     eye: [V3; 3],
     normals: [V3; 3],
@@ -368,6 +510,8 @@ struct Pixel {
     color: [u8; 4],
     wrote: Vec<usize>,
     depth: f64,
+    /// A shadow tap too close to call (see [`ShadowMap64::visibility`]).
+    uncertain: bool,
 }
 
 /// A scene file's expected image, computed from the file alone.
@@ -379,6 +523,9 @@ pub struct SceneOracle {
     lights: Vec<Light64>,
     ambient: V3,
     clear: [u8; 4],
+    shadow: Option<ShadowMap64>,
+    /// Eye space to world space (the camera's placement).
+    eye_to_world: M4,
     /// tan(fov/2) · aspect and tan(fov/2).
     half_extent: (f64, f64),
     near: f64,
@@ -411,7 +558,7 @@ impl SceneOracle {
         // What the oracle does not model is refused, by name.
         let w = &scene.world;
         let unmodelled = [
-            (w.shadows || w.point_shadows, "shadow maps"),
+            (w.point_shadows, "the point light's shadow cube"),
             (!scene.emitter.is_empty(), "emitters"),
             (!scene.billboard.is_empty(), "billboards"),
             (scene.model.iter().any(|m| m.skybox), "a sky box"),
@@ -468,7 +615,7 @@ impl SceneOracle {
                 }
                 posed(sk, frame)
             });
-            models.push((mesh, model, color_write, lit, bones));
+            models.push((mesh, model, color_write, lit, bones, m.cast_shadows));
         }
 
         // The camera: its rotation from the file, its position from the file
@@ -542,7 +689,9 @@ impl SceneOracle {
         let mut triangles = Vec::new();
         // (transparent, centre's eye z, draw): the frame's order is sorted from it.
         let mut order = Vec::new();
-        for (mesh, model, color_write, lit, bones) in &models {
+        // Shadow casters' triangles in world space, with their parts' culling.
+        let mut casters = Vec::new();
+        for (mesh, model, color_write, lit, bones, casts) in &models {
             let model_view = mul(&view, model);
             let nm = normal_matrix(&model_view);
             for part in &mesh.parts {
@@ -602,6 +751,9 @@ impl SceneOracle {
                     .collect();
                 for tri in part.buffer.indices().chunks_exact(3) {
                     let at = |k: usize| skinned[tri[k] as usize];
+                    if *casts {
+                        casters.push(([0, 1, 2].map(|k| point(model, at(k).0)), m.culling()));
+                    }
                     triangles.push(Triangle {
                         eye: std::array::from_fn(|k| point(&model_view, at(k).0)),
                         normals: std::array::from_fn(|k| {
@@ -617,6 +769,8 @@ impl SceneOracle {
             }
         }
         let mut lights = Vec::new();
+        // The first directional light: its index and world direction.
+        let mut sun: Option<(usize, V3)> = None;
         for l in &scene.light {
             let mut direction = d3(l.direction.unwrap_or([0.0, 0.0, 1.0]));
             let mut position = d3(l.position.unwrap_or_default());
@@ -627,6 +781,9 @@ impl SceneOracle {
                 if l.kind == LightKindSection::Directional {
                     direction = vector(&turn, direction);
                 }
+            }
+            if l.kind == LightKindSection::Directional && sun.is_none() {
+                sun = Some((lights.len(), direction));
             }
             let (v, w) = match l.kind {
                 LightKindSection::Directional => (vector(&view, direction), 0.0),
@@ -669,8 +826,36 @@ impl SceneOracle {
         for (place, &(_, _, draw)) in order.iter().enumerate() {
             rank[draw] = place;
         }
+        // Practice 8: the first directional light's map, the course's
+        // defaults where the file names none.
+        let shadow = match sun {
+            Some((light, direction)) if w.shadows => {
+                let planes = w
+                    .depth_ortho
+                    .unwrap_or([-10.0, 10.0, -10.0, 10.0, 1.0, 100.0]);
+                let planes = planes.map(f64::from);
+                let size = w.shadow_map_size.unwrap_or(1024) as usize;
+                let mut map = ShadowMap64 {
+                    size,
+                    depth: vec![1.0; size * size],
+                    world_to_map: mul(
+                        &ShadowMap64::biased_ortho(planes),
+                        &ShadowMap64::light_view(direction, planes[5]),
+                    ),
+                    light,
+                    bias: f64::from(w.shadow_bias.unwrap_or(0.0009)),
+                    slope_bias: f64::from(w.shadow_slope_bias.unwrap_or(0.0)),
+                    pcf: i64::from(w.shadow_pcf.unwrap_or(0)),
+                };
+                map.rasterize(&casters);
+                Some(map)
+            }
+            _ => None,
+        };
         let [r, g, b] = scene.render.clear;
         Ok(Self {
+            shadow,
+            eye_to_world: mul(&translation(position), &rotation),
             triangles,
             draws,
             rank,
@@ -742,7 +927,7 @@ impl SceneOracle {
     /// The fragment's colour at `hit`: the formula at the interpolated
     /// eye-space position and normal, its base the part's colour times its
     /// texture at the pixel's level of detail.
-    fn shade(&self, hit: &Hit, px: f64, py: f64) -> V4 {
+    fn shade(&self, hit: &Hit, px: f64, py: f64) -> (V4, bool) {
         let t = &self.triangles[hit.triangle];
         let (u, v) = (hit.u, hit.v);
         let w = 1.0 - u - v;
@@ -781,14 +966,25 @@ impl SceneOracle {
             }
         }
         // Unlit: the formula without lights, the base colour.
-        let lights = if draw.lighting { &self.lights[..] } else { &[] };
-        shade64(
-            lerp(t.eye),
-            lerp(t.normals),
-            base,
-            draw.shininess,
-            self.ambient,
-            lights,
+        let mut lights = if draw.lighting {
+            self.lights.clone()
+        } else {
+            Vec::new()
+        };
+        let (p, n) = (lerp(t.eye), lerp(t.normals));
+        let mut uncertain = false;
+        if let Some(map) = &self.shadow
+            && let Some(light) = lights.get_mut(map.light)
+        {
+            let l = normalize([light.vector[0], light.vector[1], light.vector[2]]);
+            let n_dot_l = dot(normalize(n), l).max(0.0);
+            let (v, close) = map.visibility(point(&self.eye_to_world, p), n_dot_l);
+            light.visibility = v;
+            uncertain = close;
+        }
+        (
+            shade64(p, n, base, draw.shininess, self.ambient, &lights),
+            uncertain,
         )
     }
 
@@ -804,6 +1000,7 @@ impl SceneOracle {
             color,
             wrote: Vec::new(),
             depth,
+            uncertain: false,
         };
         for hit in self.hits(px, py) {
             if hit.depth >= depth {
@@ -816,7 +1013,9 @@ impl SceneOracle {
             if !draw.color_write {
                 continue;
             }
-            let src = self.shade(&hit, px, py).map(|c| c.clamp(0.0, 1.0));
+            let (src, uncertain) = self.shade(&hit, px, py);
+            let src = src.map(|c| c.clamp(0.0, 1.0));
+            pixel.uncertain |= uncertain;
             let dst = unorm(color);
             let a = src[3];
             let out: V4 = std::array::from_fn(|k| match draw.blend {
@@ -849,6 +1048,9 @@ impl SceneOracle {
             .flat_map(|y| (0..w).map(move |x| (x, y)))
             .map(|(x, y)| {
                 let centre = at(x, y);
+                if centre.uncertain {
+                    return None;
+                }
                 for dy in -1..=1 {
                     for dx in -1..=1 {
                         let p = at(x + dx, y + dy);

@@ -159,6 +159,7 @@ fn shade_agrees_with_an_independent_f64_formula() {
                 color: d3(l.color),
                 linear_attenuation: f64::from(l.linear_attenuation),
                 range: (l.range > 0.0).then_some(f64::from(l.range)),
+                visibility: 1.0,
                 spot: (l.cos_outer > farol_core::lighting::NO_CONE).then(|| {
                     (
                         d3(l.spot_direction),

@@ -11,11 +11,12 @@
 //!   draw wrote last (the minified bricks) and 2/255 on the rest; in the
 //!   particle scenes 2/255 plus 1/255 a blended layer after the first;
 //! - on the [`FILE_ORACLE_SCENES`] the end-to-end oracle models (all but
-//!   those with shadow maps, particles, a sky box, cube or normal maps),
-//!   within 2/255 of the independent f64 formula evaluated from the scene
-//!   file's own numbers: every matrix, orbit, light and bone built, the
-//!   draws ordered and blended, and the textures sampled in f64 by the test
-//!   (`scene_oracle`, `texture64`);
+//!   those with the point light's shadow cube, particles, a sky box, or cube
+//!   or normal maps), within the scene's bar of the independent f64 formula
+//!   evaluated from the scene file's own numbers: every matrix, orbit,
+//!   light and bone built, the draws ordered and blended, the textures
+//!   sampled and the directional light's shadow map rasterized and looked
+//!   up in f64 by the test (`scene_oracle`, `texture64`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
 //!   more than 2/255 apart; off the edge mask none more than half the
 //!   scene's widest bar apart (1/255; 2/255 in the shadow scenes, 6/255 in
@@ -215,9 +216,9 @@ struct Row {
 const SCENE_COUNT: usize = 35;
 
 /// How many of them the end-to-end oracle (the file's own numbers) applies
-/// to: those without shadow maps, particles, a sky box, or cube or normal
-/// maps.
-const FILE_ORACLE_SCENES: usize = 25;
+/// to: those without the point light's shadow cube, particles, a sky box,
+/// or cube or normal maps.
+const FILE_ORACLE_SCENES: usize = 30;
 
 /// In the shadow scenes, at most one pixel in this many may differ by more
 /// than 8/255 between two GPUs (measured: one pixel of 76,800).
@@ -333,7 +334,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
             with_file_oracle += 1;
             let expected = oracle.expected();
             for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
-                let (d, image) = against_expected(img, &expected, 2);
+                let (d, image) = against_expected(img, &expected, case.tolerance);
                 if d.beyond > 0 || d.compared < 500 {
                     save_evidence(&format!("{name}-{renderer}-vs-scene-oracle"), img, &image);
                     failures.push(format!("{name}: {renderer} vs the file's own numbers: {d}"));
@@ -470,9 +471,9 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     );
     assert_eq!(
         with_file_oracle, FILE_ORACLE_SCENES,
-        "the end-to-end oracle applies to all but the four shadow scenes and Practices 6 to 8 \
-         (shadow maps: tests/tests/conformance/practice8.rs ray-casts those; particles; the \
-         sky box, cube and normal maps): {unmodelled:?}"
+        "the end-to-end oracle applies to all but shadow-point and Practices 6 and 7 (the \
+         point light's shadow cube, particles, the sky box, cube and normal maps): \
+         {unmodelled:?}"
     );
     assert!(
         failures.is_empty(),
@@ -484,113 +485,148 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
 
 /// The end-to-end oracle can fail: the reference's image of a scene file
 /// edited by one deliberate mistake does not pass against the oracle of
-/// the file as written. Each mistake is one the oracle models: a model
-/// turned by 3° more than the file says; the camera looking at a point 2 %
-/// away from the file's; the light left where it was 2 s before (its orbit
-/// not advanced); every part blended by alpha (the add and multiply modes
-/// lost); back faces culled where the file turns culling off; the
-/// depth-only occluder drawn in colour; the checker sampled from the finer
-/// checker's image; Practice 9's skeleton held at frame 0 instead of played
-/// to frame 27.5.
+/// the file as written. Each mistake is one the oracle models (see
+/// `mistakes` for the list and what each must catch).
 #[test]
-fn the_file_oracle_fails_on_eight_mistakes_in_the_file() {
+fn the_file_oracle_fails_on_every_mistake_in_the_file() {
     type Edit = fn(&mut farol_scene::SceneFile);
-    let turn: Edit = |s| s.model[0].euler[2] += 3.0;
-    let look_off: Edit = |s| {
-        if let Some(t) = &mut s.camera.look_at {
-            t[0] *= 1.02;
-        }
+    /// A scene file, the mistake made in it, and the least share of the
+    /// compared pixels (per 100,000) it must put beyond the bar.
+    struct Mistake {
+        scene: PathBuf,
+        size: Option<[u32; 2]>,
+        time: f32,
+        what: &'static str,
+        edit: Edit,
+        /// The time the mistaken world is drawn at.
+        drawn_at: f32,
+        least: usize,
+    }
+    let practice = |p: &str| {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../practices")
+            .join(p)
     };
-    let alpha_only: Edit = |s| s.model[0].blend = Some(farol_scene::BlendSection::Alpha);
-    let culls: Edit = |s| s.model[0].culling = Some(true);
-    let draws_colour: Edit = |s| s.model[0].program = Some(farol_scene::ProgramSection::Lighting);
-    let other_image: Edit = |s| {
-        s.model[0].texture = Some(farol_scene::TextureKey::One(
-            "meshes/fine-checker.png".into(),
-        ));
+    let at = |scene: &str, what, edit, least| Mistake {
+        scene: fixtures::scenes_dir().join(scene),
+        size: None,
+        time: 0.0,
+        what,
+        edit,
+        drawn_at: 0.0,
+        least,
     };
-    let same: Edit = |_| {};
-    // (scene, its time, the mistake, the edit, the time the mistaken world
-    // is drawn at, the least share of pixels it must put beyond 2/255, in
-    // thousandths)
-    let still: Edit = |s| s.model[0].animate = false;
-    let p9 = Path::new(env!("CARGO_MANIFEST_DIR")).join("../practices/p9/p9.toml");
-    let p9 = p9.to_str().unwrap();
-    let cases: [(&str, f32, &str, Edit, f32, usize); 8] = [
-        ("scaled.toml", 0.0, "a model turned 3° more", turn, 0.0, 50),
-        (
+    let p8 = |what, edit, least| Mistake {
+        scene: practice("p8/p8.toml"),
+        size: Some([320, 240]),
+        time: 2.0,
+        what,
+        edit,
+        drawn_at: 2.0,
+        least,
+    };
+    let mistakes = [
+        at(
+            "scaled.toml",
+            "a model turned 3° more",
+            |s| s.model[0].euler[2] += 3.0,
+            5000,
+        ),
+        at(
             "camera-moved.toml",
-            0.0,
             "the camera looking 2 % off",
-            look_off,
-            0.0,
-            50,
+            |s| {
+                if let Some(t) = &mut s.camera.look_at {
+                    t[0] *= 1.02;
+                }
+            },
+            5000,
         ),
-        (
-            "practice5.toml",
-            2.0,
-            "the orbit not advanced",
-            same,
-            0.0,
-            20,
-        ),
-        (
+        Mistake {
+            time: 2.0,
+            ..at(
+                "practice5.toml",
+                "the light's orbit not advanced",
+                |_| {},
+                2000,
+            )
+        },
+        at(
             "blend-modes.toml",
-            0.0,
             "alpha blending only",
-            alpha_only,
-            0.0,
-            20,
+            |s| s.model[0].blend = Some(farol_scene::BlendSection::Alpha),
+            2000,
         ),
-        ("culling-off.toml", 0.0, "back faces culled", culls, 0.0, 20),
-        (
+        at(
+            "culling-off.toml",
+            "back faces culled",
+            |s| s.model[0].culling = Some(true),
+            2000,
+        ),
+        at(
             "depth-only.toml",
-            0.0,
             "the occluder drawn in colour",
-            draws_colour,
-            0.0,
-            20,
+            |s| s.model[0].program = Some(farol_scene::ProgramSection::Lighting),
+            2000,
         ),
-        (
+        at(
             "textured-lit.toml",
-            0.0,
             "another image",
-            other_image,
-            0.0,
-            50,
+            |s| {
+                s.model[0].texture = Some(farol_scene::TextureKey::One(
+                    "meshes/fine-checker.png".into(),
+                ));
+            },
+            5000,
         ),
-        (
-            p9,
-            27.5 / 16.0,
-            "the skeleton not played",
-            still,
-            27.5 / 16.0,
+        Mistake {
+            scene: practice("p9/p9.toml"),
+            size: Some([320, 240]),
+            time: 27.5 / 16.0,
+            what: "the skeleton held at frame 0, not played to 27.5",
+            edit: |s| s.model[0].animate = false,
+            drawn_at: 27.5 / 16.0,
+            least: 500,
+        },
+        p8("no shadow map", |s| s.world.shadows = false, 2000),
+        p8("no bias (acne)", |s| s.world.shadow_bias = Some(0.0), 2000),
+        at(
+            "shadow-pcf.toml",
+            "one tap, not 3 × 3",
+            |s| s.world.shadow_pcf = Some(0),
+            200,
+        ),
+        at(
+            "shadow-slope-bias.toml",
+            "no slope bias (acne at a grazing sun)",
+            |s| s.world.shadow_slope_bias = Some(0.0),
             5,
         ),
     ];
-    for (scene, time, what, edit, wrong_time, least) in cases {
-        let file = fixtures::scenes_dir().join(scene);
-        // Practice 9 at the scenes test's size.
-        let size = (scene == p9).then_some([320, 240]);
-        let expected = SceneOracle::at(&file, size, time).unwrap().expected();
+    for m in &mistakes {
+        let expected = SceneOracle::at(&m.scene, m.size, m.time)
+            .unwrap()
+            .expected();
         let render = |edit: Edit, time: f32| {
-            let mut s = farol_scene::SceneFile::load(&file).unwrap();
-            if let Some(size) = size {
+            let mut s = farol_scene::SceneFile::load(&m.scene).unwrap();
+            if let Some(size) = m.size {
                 s.render.size = size;
             }
             edit(&mut s);
-            let mut scene = s.build(&file, time).unwrap();
+            let mut scene = s.build(&m.scene, time).unwrap();
             ReferenceRenderer::new(scene.width, scene.height)
                 .render(&mut scene.world)
                 .unwrap()
         };
-        let (right, _) = against_expected(&render(|_| {}, time), &expected, 2);
-        assert_eq!(right.beyond, 0, "{scene} as written: {right}");
-        let (wrong, _) = against_expected(&render(edit, wrong_time), &expected, 2);
-        println!("{scene}, {what}: {wrong}");
+        let name = m.scene.file_name().unwrap().to_string_lossy();
+        let (right, _) = against_expected(&render(|_| {}, m.time), &expected, 2);
+        assert_eq!(right.beyond, 0, "{name} as written: {right}");
+        let (wrong, _) = against_expected(&render(m.edit, m.drawn_at), &expected, 2);
+        println!("{name}, {}: {wrong}", m.what);
         assert!(
-            wrong.beyond * 1000 > least * wrong.compared,
-            "{what}: only {wrong}"
+            wrong.beyond * 100_000 > m.least * wrong.compared,
+            "{}: only {wrong}",
+            m.what
         );
     }
 }
