@@ -24,10 +24,11 @@
 //! over the whole image. A skeleton is posed from the mesh file's keys by
 //! the oracle's own key rule, slerp and hierarchy, and skinned from zero.
 //! Practice 8's directional shadow map is rasterized by the oracle from the
-//! casters and looked up as the course does ([`ShadowMap64`]).
-//! [`SceneOracle::at`] refuses, naming it, what it does not model (the
-//! point light's shadow cube, particles, billboards, sky boxes, cube and
-//! normal maps, render targets).
+//! casters and looked up as the course does ([`ShadowMap64`]), and the
+//! point light's cube cast by rays from the light ([`ShadowCube64`]).
+//! [`SceneOracle::at`] refuses, naming it, what it does not model
+//! (particles, billboards, sky boxes, cube and normal maps, render
+//! targets).
 
 use std::path::Path;
 
@@ -463,6 +464,161 @@ impl ShadowMap64 {
     }
 }
 
+/// The point light's shadow cube, the oracle's own: six square faces in
+/// OpenGL's cube-map orientations, each texel holding the distance along
+/// its face's axis to the nearest caster the ray from the light through
+/// the texel's centre meets (within the cube's near and far; front faces,
+/// seen from the light, unless the part does not cull).
+struct ShadowCube64 {
+    size: usize,
+    /// Per face, row 0 at the bottom: the depth along the face's axis,
+    /// `f64::INFINITY` where nothing is.
+    depth: Vec<f64>,
+    position: V3,
+    /// The light's index among the file's lights.
+    light: usize,
+    near: f64,
+    far: f64,
+    bias: f64,
+    pcf: i64,
+}
+
+/// The cube faces in layer order (+X, −X, +Y, −Y, +Z, −Z): each face's
+/// axis (forward) and up, OpenGL's, so that its texel `(s, t)` in `[−1, 1]`
+/// looks along `forward + s · (forward × up) + t · up`.
+const CUBE: [(V3, V3); 6] = [
+    ([1.0, 0.0, 0.0], [0.0, -1.0, 0.0]),
+    ([-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]),
+    ([0.0, 1.0, 0.0], [0.0, 0.0, 1.0]),
+    ([0.0, -1.0, 0.0], [0.0, 0.0, -1.0]),
+    ([0.0, 0.0, 1.0], [0.0, -1.0, 0.0]),
+    ([0.0, 0.0, -1.0], [0.0, -1.0, 0.0]),
+];
+
+impl ShadowCube64 {
+    fn cast(&mut self, casters: &[([V3; 3], bool)]) {
+        let n = self.size;
+        for (face, &(forward, up)) in CUBE.iter().enumerate() {
+            let right = cross(forward, up);
+            for (tri, culls) in casters {
+                let rel = tri.map(|p| sub(p, self.position));
+                let e = cross(sub(rel[1], rel[0]), sub(rel[2], rel[0]));
+                if *culls && dot(e, rel[0]) >= 0.0 {
+                    continue; // a back face, seen from the light
+                }
+                // The texels the triangle may cover: its vertices' (s, t)
+                // when all lie in front of the light, else the whole face.
+                let mut range = (0..n, 0..n);
+                if rel.iter().all(|p| dot(*p, forward) > 1e-9) {
+                    let st = rel.map(|p| {
+                        let z = dot(p, forward);
+                        [dot(p, right) / z, dot(p, up) / z]
+                    });
+                    let span = |k: usize| {
+                        let lo = st.iter().map(|v| v[k]).fold(f64::MAX, f64::min);
+                        let hi = st.iter().map(|v| v[k]).fold(f64::MIN, f64::max);
+                        let texel =
+                            |v: f64| ((v + 1.0) * 0.5 * n as f64 - 0.5).clamp(-1.0, n as f64);
+                        let first = texel(lo).ceil().max(0.0) as usize;
+                        let last = (texel(hi).floor() + 1.0).clamp(0.0, n as f64) as usize;
+                        first..last.max(first)
+                    };
+                    range = (span(0), span(1));
+                }
+                for y in range.1.clone() {
+                    for x in range.0.clone() {
+                        let s = (x as f64 + 0.5) / n as f64 * 2.0 - 1.0;
+                        let t = (y as f64 + 0.5) / n as f64 * 2.0 - 1.0;
+                        let dir: V3 =
+                            std::array::from_fn(|k| forward[k] + s * right[k] + t * up[k]);
+                        // Möller–Trumbore from the light; the ray parameter
+                        // is the depth along the face's axis.
+                        let (e1, e2) = (sub(rel[1], rel[0]), sub(rel[2], rel[0]));
+                        let p = cross(dir, e2);
+                        let det = dot(e1, p);
+                        if det.abs() < 1e-15 {
+                            continue;
+                        }
+                        let o = rel[0].map(|v| -v);
+                        let u = dot(o, p) / det;
+                        let q = cross(o, e1);
+                        let v = dot(dir, q) / det;
+                        if !(0.0..=1.0).contains(&u) || v < 0.0 || u + v > 1.0 {
+                            continue;
+                        }
+                        let depth = dot(e2, q) / det;
+                        let at = (face * n + y) * n + x;
+                        if depth >= self.near && depth <= self.far && depth < self.depth[at] {
+                            self.depth[at] = depth;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The share of the taps that see the light from world point `world`
+    /// (the course's lookup: the face of the major axis, `(s, t)` on it,
+    /// the stored depth against the point's minus the bias), and whether a
+    /// tap is too close to call.
+    fn visibility(&self, world: V3) -> (f64, bool) {
+        let d = sub(world, self.position);
+        let a = d.map(f64::abs);
+        let (face, sc, tc, ma) = if a[0] >= a[1] && a[0] >= a[2] {
+            if d[0] >= 0.0 {
+                (0, -d[2], -d[1], a[0])
+            } else {
+                (1, d[2], -d[1], a[0])
+            }
+        } else if a[1] >= a[2] {
+            if d[1] >= 0.0 {
+                (2, d[0], d[2], a[1])
+            } else {
+                (3, d[0], -d[2], a[1])
+            }
+        } else if d[2] >= 0.0 {
+            (4, d[0], -d[1], a[2])
+        } else {
+            (5, -d[0], -d[1], a[2])
+        };
+        if !(ma > self.near && ma < self.far) {
+            return (1.0, false); // outside the cube's range: lit
+        }
+        let mut sorted = a;
+        sorted.sort_by(f64::total_cmp);
+        // Two axes nearly equal: the face is a rasterizer's call.
+        let mut uncertain = sorted[2] - sorted[1] < 1e-3 * ma;
+        let n = self.size as i64;
+        let (fx, fy) = (
+            (sc / ma + 1.0) * 0.5 * n as f64,
+            (tc / ma + 1.0) * 0.5 * n as f64,
+        );
+        uncertain |= (fx - fx.round()).abs() < 0.02 || (fy - fy.round()).abs() < 0.02;
+        let (x, y) = (fx.floor() as i64, fy.floor() as i64);
+        let depth = |i: i64, j: i64| {
+            self.depth[((face as i64 * n + j.clamp(0, n - 1)) * n + i.clamp(0, n - 1)) as usize]
+        };
+        let mut lit = 0.0;
+        for j in -self.pcf..=self.pcf {
+            for i in -self.pcf..=self.pcf {
+                let (tx, ty) = ((x + i).clamp(0, n - 1), (y + j).clamp(0, n - 1));
+                let stored = depth(tx, ty);
+                if stored >= ma - self.bias {
+                    lit += 1.0;
+                }
+                uncertain |= (stored - (ma - self.bias)).abs() < 1e-3;
+                for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1)] {
+                    let other = depth(tx + dx, ty + dy);
+                    uncertain |= other.is_finite() != stored.is_finite()
+                        || (other - stored).abs() > 0.02 * stored;
+                }
+            }
+        }
+        let taps = (2 * self.pcf + 1) as f64;
+        (lit / (taps * taps), uncertain)
+    }
+}
+
 struct Triangle {
     eye: [V3; 3],
     normals: [V3; 3],
@@ -524,6 +680,7 @@ pub struct SceneOracle {
     ambient: V3,
     clear: [u8; 4],
     shadow: Option<ShadowMap64>,
+    point_shadow: Option<ShadowCube64>,
     /// Eye space to world space (the camera's placement).
     eye_to_world: M4,
     /// tan(fov/2) · aspect and tan(fov/2).
@@ -558,7 +715,6 @@ impl SceneOracle {
         // What the oracle does not model is refused, by name.
         let w = &scene.world;
         let unmodelled = [
-            (w.point_shadows, "the point light's shadow cube"),
             (!scene.emitter.is_empty(), "emitters"),
             (!scene.billboard.is_empty(), "billboards"),
             (scene.model.iter().any(|m| m.skybox), "a sky box"),
@@ -771,6 +927,8 @@ impl SceneOracle {
         let mut lights = Vec::new();
         // The first directional light: its index and world direction.
         let mut sun: Option<(usize, V3)> = None;
+        // The first point light: its index and world position.
+        let mut bulb: Option<(usize, V3)> = None;
         for l in &scene.light {
             let mut direction = d3(l.direction.unwrap_or([0.0, 0.0, 1.0]));
             let mut position = d3(l.position.unwrap_or_default());
@@ -784,6 +942,9 @@ impl SceneOracle {
             }
             if l.kind == LightKindSection::Directional && sun.is_none() {
                 sun = Some((lights.len(), direction));
+            }
+            if l.kind == LightKindSection::Point && bulb.is_none() {
+                bulb = Some((lights.len(), position));
             }
             let (v, w) = match l.kind {
                 LightKindSection::Directional => (vector(&view, direction), 0.0),
@@ -852,9 +1013,29 @@ impl SceneOracle {
             }
             _ => None,
         };
+        let point_shadow = match bulb {
+            Some((light, position)) if w.shadows && w.point_shadows => {
+                let [near, far] = w.point_shadow_range.unwrap_or([0.1, 50.0]).map(f64::from);
+                let size = w.shadow_map_size.unwrap_or(1024) as usize;
+                let mut cube = ShadowCube64 {
+                    size,
+                    depth: vec![f64::INFINITY; 6 * size * size],
+                    position,
+                    light,
+                    near,
+                    far,
+                    bias: f64::from(w.point_shadow_bias.unwrap_or(0.05)),
+                    pcf: i64::from(w.shadow_pcf.unwrap_or(0)),
+                };
+                cube.cast(&casters);
+                Some(cube)
+            }
+            _ => None,
+        };
         let [r, g, b] = scene.render.clear;
         Ok(Self {
             shadow,
+            point_shadow,
             eye_to_world: mul(&translation(position), &rotation),
             triangles,
             draws,
@@ -981,6 +1162,13 @@ impl SceneOracle {
             let (v, close) = map.visibility(point(&self.eye_to_world, p), n_dot_l);
             light.visibility = v;
             uncertain = close;
+        }
+        if let Some(cube) = &self.point_shadow
+            && let Some(light) = lights.get_mut(cube.light)
+        {
+            let (v, close) = cube.visibility(point(&self.eye_to_world, p));
+            light.visibility *= v;
+            uncertain |= close;
         }
         (
             shade64(p, n, base, draw.shininess, self.ambient, &lights),

@@ -11,12 +11,12 @@
 //!   draw wrote last (the minified bricks) and 2/255 on the rest; in the
 //!   particle scenes 2/255 plus 1/255 a blended layer after the first;
 //! - on the [`FILE_ORACLE_SCENES`] the end-to-end oracle models (all but
-//!   those with the point light's shadow cube, particles, a sky box, or cube
-//!   or normal maps), within the scene's bar of the independent f64 formula
-//!   evaluated from the scene file's own numbers: every matrix, orbit,
-//!   light and bone built, the draws ordered and blended, the textures
-//!   sampled and the directional light's shadow map rasterized and looked
-//!   up in f64 by the test (`scene_oracle`, `texture64`);
+//!   those with particles, a sky box, or cube or normal maps), within the
+//!   scene's bar of the independent f64 formula evaluated from the scene
+//!   file's own numbers: every matrix, orbit, light and bone built, the
+//!   draws ordered and blended, the textures sampled and the shadow maps
+//!   (the directional light's, the point light's cube) made and looked up
+//!   in f64 by the test (`scene_oracle`, `texture64`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
 //!   more than 2/255 apart; off the edge mask none more than half the
 //!   scene's widest bar apart (1/255; 2/255 in the shadow scenes, 6/255 in
@@ -216,9 +216,8 @@ struct Row {
 const SCENE_COUNT: usize = 35;
 
 /// How many of them the end-to-end oracle (the file's own numbers) applies
-/// to: those without the point light's shadow cube, particles, a sky box,
-/// or cube or normal maps.
-const FILE_ORACLE_SCENES: usize = 30;
+/// to: those without particles, a sky box, or cube or normal maps.
+const FILE_ORACLE_SCENES: usize = 31;
 
 /// In the shadow scenes, at most one pixel in this many may differ by more
 /// than 8/255 between two GPUs (measured: one pixel of 76,800).
@@ -471,9 +470,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     );
     assert_eq!(
         with_file_oracle, FILE_ORACLE_SCENES,
-        "the end-to-end oracle applies to all but shadow-point and Practices 6 and 7 (the \
-         point light's shadow cube, particles, the sky box, cube and normal maps): \
-         {unmodelled:?}"
+        "the end-to-end oracle applies to all but Practices 6 and 7 (particles, the sky \
+         box, cube and normal maps): {unmodelled:?}"
     );
     assert!(
         failures.is_empty(),
@@ -595,6 +593,12 @@ fn the_file_oracle_fails_on_every_mistake_in_the_file() {
             "one tap, not 3 × 3",
             |s| s.world.shadow_pcf = Some(0),
             200,
+        ),
+        at(
+            "shadow-point.toml",
+            "no shadow cube for the point light",
+            |s| s.world.point_shadows = false,
+            500,
         ),
         at(
             "shadow-slope-bias.toml",
