@@ -24,8 +24,8 @@
 //! over the whole image. A skeleton is posed from the mesh file's keys by
 //! the oracle's own key rule, slerp and hierarchy, and skinned from zero.
 //! Practice 8's directional shadow map is rasterized by the oracle from the
-//! casters and looked up as the course does ([`ShadowMap64`]), and the
-//! point light's cube cast by rays from the light ([`ShadowCube64`]).
+//! casters and looked up as the course does (`ShadowMap64`), and the
+//! point light's cube cast by rays from the light (`ShadowCube64`).
 //! [`SceneOracle::at`] refuses, naming it, what it does not model
 //! (particles, billboards, sky boxes, cube and normal maps, render
 //! targets).
