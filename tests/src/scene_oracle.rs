@@ -16,9 +16,9 @@
 //! rounded to 8 bits after each layer. Each fragment is shaded with the
 //! independent f64 formula ([`crate::formula64`]) and textured by the
 //! oracle's own sampler ([`crate::texture64`]). Only the files' contents
-//! are shared with the engine: the scene and mesh loaders' output, the
-//! model's material keys applied by the scene loader, and the images'
-//! decoding.
+//! are shared with the engine: the scene and mesh loaders' output (with
+//! the tangents the mesh loader generates), the model's material keys
+//! applied by the scene loader, and the images' decoding.
 //!
 //! Scenes are taken at time 0 (orbits not advanced), with their one camera
 //! over the whole image. A skeleton is posed from the mesh file's keys by
@@ -26,8 +26,10 @@
 //! Practice 8's directional shadow map is rasterized by the oracle from the
 //! casters and looked up as the course does (`ShadowMap64`), and the
 //! point light's cube cast by rays from the light (`ShadowCube64`).
-//! [`SceneOracle::at`] refuses, naming it, what it does not model
-//! (particles, billboards, sky boxes, cube and normal maps, render
+//! Practice 7's sky box, cube maps (reflection, refraction) and normal
+//! maps are sampled by the oracle's own samplers; the normal map's frame
+//! takes the loader's MikkTSpace tangents. [`SceneOracle::at`] refuses,
+//! naming it, what it does not model (particles, billboards, render
 //! targets).
 
 use std::path::Path;
@@ -36,7 +38,7 @@ use farol_core::glam::Vec2;
 use farol_scene::{LightKindSection, SceneFile};
 
 use crate::formula64::{Light64, V3, V4, rgba8, shade64};
-use crate::texture64::Texture64;
+use crate::texture64::{Cube64, Texture64};
 
 type M4 = [[f64; 4]; 4]; // column-major: m[column][row]
 
@@ -619,9 +621,22 @@ impl ShadowCube64 {
     }
 }
 
+/// A sky box: drawn first, around the eye, over every pixel, with no depth
+/// test or write: its colour times the cube map along the direction from
+/// its centre (its object space: the model's rotation and scale undone).
+struct Sky {
+    color: V4,
+    cube: Cube64,
+    /// World directions to the sky's object space.
+    world_to_object: [V3; 3],
+    blend: Blend,
+}
+
 struct Triangle {
     eye: [V3; 3],
     normals: [V3; 3],
+    /// Eye-space tangents (the normal matrix's), for a normal map.
+    tangents: [V3; 3],
     uv: [Vec2; 3],
     draw: usize,
 }
@@ -644,9 +659,33 @@ struct Draw {
     color: V4,
     shininess: f64,
     texture: Option<Texture64>,
+    /// Practice 7: the normal map, the reflected and the refracted cube
+    /// maps, and the refraction's η.
+    normal_map: Option<Texture64>,
+    reflect: Option<Cube64>,
+    refract: Option<Cube64>,
+    refract_coef: f64,
     blend: Blend,
     depth_write: bool,
     color_write: bool,
+}
+
+/// `src` over `dst` by `blend` (the same factors for colour and alpha).
+fn blended(blend: Blend, src: V4, dst: V4) -> V4 {
+    let a = src[3];
+    std::array::from_fn(|k| match blend {
+        Blend::Alpha => src[k] * a + dst[k] * (1.0 - a),
+        Blend::Add => src[k] * a + dst[k],
+        Blend::Mul => dst[k] * src[k],
+    })
+}
+
+fn blend_of(b: farol_core::BlendMode) -> Blend {
+    match b {
+        farol_core::BlendMode::Alpha => Blend::Alpha,
+        farol_core::BlendMode::Add => Blend::Add,
+        farol_core::BlendMode::Mul => Blend::Mul,
+    }
 }
 
 /// One surface a ray meets: its part, triangle, depth and barycentrics.
@@ -668,6 +707,8 @@ struct Pixel {
     depth: f64,
     /// A shadow tap too close to call (see [`ShadowMap64::visibility`]).
     uncertain: bool,
+    /// The last part to write its colour is normal-mapped.
+    normal_mapped: bool,
 }
 
 /// A scene file's expected image, computed from the file alone.
@@ -679,6 +720,7 @@ pub struct SceneOracle {
     lights: Vec<Light64>,
     ambient: V3,
     clear: [u8; 4],
+    skies: Vec<Sky>,
     shadow: Option<ShadowMap64>,
     point_shadow: Option<ShadowCube64>,
     /// Eye space to world space (the camera's placement).
@@ -717,7 +759,6 @@ impl SceneOracle {
         let unmodelled = [
             (!scene.emitter.is_empty(), "emitters"),
             (!scene.billboard.is_empty(), "billboards"),
-            (scene.model.iter().any(|m| m.skybox), "a sky box"),
         ];
         if let Some((_, what)) = unmodelled.iter().find(|(on, _)| *on) {
             return Err(format!(
@@ -739,14 +780,20 @@ impl SceneOracle {
             for part in &mut mesh.parts {
                 overrides.apply_to(&mut part.material, base);
                 let mat = &part.material;
+                let cube = |t: Option<&farol_core::TextureSource>| {
+                    t.is_some() && !matches!(t, Some(farol_core::TextureSource::CubeMap(_)))
+                };
                 let unmodelled = [
-                    (mat.normal_texture().is_some(), "normal maps"),
-                    (mat.reflect_texture().is_some(), "reflection"),
-                    (mat.refract_texture().is_some(), "refraction"),
                     (
-                        mat.texture().is_some() && mat.image().is_none(),
+                        !m.skybox && mat.texture().is_some() && mat.image().is_none(),
                         "a cube map or a render target as a colour texture",
                     ),
+                    (
+                        m.skybox && cube(mat.texture()),
+                        "a sky box without a cube map",
+                    ),
+                    (cube(mat.reflect_texture()), "a render target reflected"),
+                    (cube(mat.refract_texture()), "a render target refracted"),
                 ];
                 if let Some((_, what)) = unmodelled.iter().find(|(on, _)| *on) {
                     return Err(format!(
@@ -771,7 +818,15 @@ impl SceneOracle {
                 }
                 posed(sk, frame)
             });
-            models.push((mesh, model, color_write, lit, bones, m.cast_shadows));
+            models.push((
+                mesh,
+                model,
+                color_write,
+                lit,
+                bones,
+                m.cast_shadows,
+                m.skybox,
+            ));
         }
 
         // The camera: its rotation from the file, its position from the file
@@ -847,9 +902,37 @@ impl SceneOracle {
         let mut order = Vec::new();
         // Shadow casters' triangles in world space, with their parts' culling.
         let mut casters = Vec::new();
-        for (mesh, model, color_write, lit, bones, casts) in &models {
+        let mut skies = Vec::new();
+        let cube_of = |t: Option<&farol_core::TextureSource>| match t {
+            Some(farol_core::TextureSource::CubeMap(faces)) => Cube64::load(&faces[..]).map(Some),
+            _ => Ok(None),
+        };
+        for (mesh, model, color_write, lit, bones, casts, skybox) in &models {
             let model_view = mul(&view, model);
             let nm = normal_matrix(&model_view);
+            if *skybox {
+                // Its rotation and scale (its position is the eye's): world
+                // directions to object ones by their inverse.
+                let m3: [V3; 3] = std::array::from_fn(|c| [model[c][0], model[c][1], model[c][2]]);
+                let cof = normal_matrix(model);
+                let det = dot(m3[0], cof[0]);
+                // inverse = cofactorᵀ / det: row r of the inverse is column r of the cofactors.
+                let world_to_object: [V3; 3] =
+                    std::array::from_fn(|c| std::array::from_fn(|r| cof[r][c] / det));
+                for part in &mesh.parts {
+                    let m = &part.material;
+                    let Some(cube) = cube_of(m.texture())? else {
+                        continue;
+                    };
+                    skies.push(Sky {
+                        color: m.color().to_array().map(f64::from),
+                        cube,
+                        world_to_object,
+                        blend: blend_of(m.blend()),
+                    });
+                }
+                continue;
+            }
             for part in &mesh.parts {
                 let m = &part.material;
                 let draw = draws.len();
@@ -884,11 +967,14 @@ impl SceneOracle {
                     color,
                     shininess: f64::from(m.shininess()),
                     texture,
-                    blend: match m.blend() {
-                        farol_core::BlendMode::Alpha => Blend::Alpha,
-                        farol_core::BlendMode::Add => Blend::Add,
-                        farol_core::BlendMode::Mul => Blend::Mul,
+                    normal_map: match m.normal_texture() {
+                        Some(p) => Some(Texture64::load(p)?),
+                        None => None,
                     },
+                    reflect: cube_of(m.reflect_texture())?,
+                    refract: cube_of(m.refract_texture())?,
+                    refract_coef: f64::from(m.refract_coef()),
+                    blend: blend_of(m.blend()),
                     depth_write: m.depth_write(),
                     color_write: *color_write,
                 });
@@ -919,6 +1005,17 @@ impl SceneOracle {
                             }))
                         }),
                         uv: std::array::from_fn(|k| v[tri[k] as usize].texcoord),
+                        // The loader's tangents (MikkTSpace), by the normal
+                        // matrix as the vertex stage turns them.
+                        tangents: std::array::from_fn(|k| {
+                            let t = part
+                                .buffer
+                                .tangents()
+                                .map_or([0.0; 3], |t| d3(t[tri[k] as usize].to_array()));
+                            std::array::from_fn(|r| {
+                                nm[0][r] * t[0] + nm[1][r] * t[1] + nm[2][r] * t[2]
+                            })
+                        }),
                         draw,
                     });
                 }
@@ -1034,6 +1131,7 @@ impl SceneOracle {
         };
         let [r, g, b] = scene.render.clear;
         Ok(Self {
+            skies,
             shadow,
             point_shadow,
             eye_to_world: mul(&translation(position), &rotation),
@@ -1123,28 +1221,42 @@ impl SceneOracle {
             })
         };
         let uv = uv_of(u, v);
+        // The steps of the texture coordinates to the next pixel right and
+        // down: where their rays meet this triangle's plane.
+        let on_plane = |px: f64, py: f64| {
+            let dir = self.direction(px, py);
+            let (e1, e2) = (sub(t.eye[1], t.eye[0]), sub(t.eye[2], t.eye[0]));
+            let p = cross(dir, e2);
+            let det = dot(e1, p);
+            let s = t.eye[0].map(|x| -x);
+            let q = cross(s, e1);
+            (det.abs() > 1e-15).then(|| uv_of(dot(s, p) / det, dot(dir, q) / det))
+        };
+        let step = |to: [f64; 2]| [to[0] - uv[0], to[1] - uv[1]];
+        let steps = on_plane(px + 1.0, py).zip(on_plane(px, py + 1.0));
+        // Each texture's level of detail, from its own size.
+        let sampled = |tex: &Texture64| {
+            let lod = steps.map_or(0.0, |(r, d)| tex.lod(step(r), step(d)));
+            tex.sample(uv, lod)
+        };
         let mut base = draw.color;
         if let Some(tex) = &draw.texture {
-            // The level of detail: where the rays one pixel right and one
-            // pixel down meet this triangle's plane.
-            let on_plane = |px: f64, py: f64| {
-                let dir = self.direction(px, py);
-                let (e1, e2) = (sub(t.eye[1], t.eye[0]), sub(t.eye[2], t.eye[0]));
-                let p = cross(dir, e2);
-                let det = dot(e1, p);
-                let s = t.eye[0].map(|x| -x);
-                let q = cross(s, e1);
-                (det.abs() > 1e-15).then(|| uv_of(dot(s, p) / det, dot(dir, q) / det))
-            };
-            let step = |to: [f64; 2]| [to[0] - uv[0], to[1] - uv[1]];
-            let lod = match (on_plane(px + 1.0, py), on_plane(px, py + 1.0)) {
-                (Some(r), Some(d)) => tex.lod(step(r), step(d)),
-                _ => 0.0,
-            };
-            let texel = tex.sample(uv, lod);
+            let texel = sampled(tex);
             for k in 0..4 {
                 base[k] *= texel[k];
             }
+        }
+        let (p, mut n) = (lerp(t.eye), normalize(lerp(t.normals)));
+        // Practice 7's normal map: the texel's tangent-space normal
+        // `2·rgb − 1` in the frame (T, B = N × T, N).
+        if let Some(map) = &draw.normal_map {
+            let tangent = normalize(lerp(t.tangents));
+            let bitangent = cross(n, tangent);
+            let texel = sampled(map);
+            let m = [0, 1, 2].map(|k| 2.0 * texel[k] - 1.0);
+            n = normalize(std::array::from_fn(|k| {
+                m[0] * tangent[k] + m[1] * bitangent[k] + m[2] * n[k]
+            }));
         }
         // Unlit: the formula without lights, the base colour.
         let mut lights = if draw.lighting {
@@ -1152,13 +1264,12 @@ impl SceneOracle {
         } else {
             Vec::new()
         };
-        let (p, n) = (lerp(t.eye), lerp(t.normals));
         let mut uncertain = false;
         if let Some(map) = &self.shadow
             && let Some(light) = lights.get_mut(map.light)
         {
             let l = normalize([light.vector[0], light.vector[1], light.vector[2]]);
-            let n_dot_l = dot(normalize(n), l).max(0.0);
+            let n_dot_l = dot(n, l).max(0.0);
             let (v, close) = map.visibility(point(&self.eye_to_world, p), n_dot_l);
             light.visibility = v;
             uncertain = close;
@@ -1170,10 +1281,37 @@ impl SceneOracle {
             light.visibility *= v;
             uncertain |= close;
         }
-        (
-            shade64(p, n, base, draw.shininess, self.ambient, &lights),
-            uncertain,
-        )
+        let mut color = shade64(p, n, base, draw.shininess, self.ambient, &lights);
+        // Practice 7's environment: the view vector reflected and refracted
+        // (GLSL's reflect and refract, written out), turned to world space,
+        // each cube's colour mixed in by its alpha.
+        let view = normalize(p);
+        let n_dot_v = dot(n, view);
+        let mut mix_in = |cube: &Cube64, d: V3| {
+            let r = cube.sample(vector(&self.eye_to_world, d));
+            for k in 0..3 {
+                color[k] += (r[k] - color[k]) * r[3];
+            }
+        };
+        if let Some(cube) = &draw.reflect {
+            mix_in(
+                cube,
+                std::array::from_fn(|k| view[k] - 2.0 * n_dot_v * n[k]),
+            );
+        }
+        if let Some(cube) = &draw.refract {
+            let eta = draw.refract_coef;
+            let k = 1.0 - eta * eta * (1.0 - n_dot_v * n_dot_v);
+            // Total internal reflection: nothing refracts.
+            if k >= 0.0 {
+                let d: V3 =
+                    std::array::from_fn(|c| eta * view[c] - (eta * n_dot_v + k.sqrt()) * n[c]);
+                if d != [0.0; 3] {
+                    mix_in(cube, d);
+                }
+            }
+        }
+        (color, uncertain)
     }
 
     /// What the ray through `(px, py)` leaves in its pixel: each surface it
@@ -1189,7 +1327,18 @@ impl SceneOracle {
             wrote: Vec::new(),
             depth,
             uncertain: false,
+            normal_mapped: false,
         };
+        // Skies first, over every pixel, with no depth test or write.
+        let dir = vector(&self.eye_to_world, self.direction(px, py));
+        for (k, sky) in self.skies.iter().enumerate() {
+            let object: V3 =
+                std::array::from_fn(|r| (0..3).map(|c| sky.world_to_object[c][r] * dir[c]).sum());
+            let texel = sky.cube.sample(object);
+            let src: V4 = std::array::from_fn(|c| (sky.color[c] * texel[c]).clamp(0.0, 1.0));
+            color = rgba8(blended(sky.blend, src, unorm(color)));
+            pixel.wrote.push(self.draws.len() + k);
+        }
         for hit in self.hits(px, py) {
             if hit.depth >= depth {
                 continue;
@@ -1204,14 +1353,8 @@ impl SceneOracle {
             let (src, uncertain) = self.shade(&hit, px, py);
             let src = src.map(|c| c.clamp(0.0, 1.0));
             pixel.uncertain |= uncertain;
-            let dst = unorm(color);
-            let a = src[3];
-            let out: V4 = std::array::from_fn(|k| match draw.blend {
-                Blend::Alpha => src[k] * a + dst[k] * (1.0 - a),
-                Blend::Add => src[k] * a + dst[k],
-                Blend::Mul => dst[k] * src[k],
-            });
-            color = rgba8(out);
+            color = rgba8(blended(draw.blend, src, unorm(color)));
+            pixel.normal_mapped = draw.normal_map.is_some();
             pixel.wrote.push(self.triangles[hit.triangle].draw);
             pixel.depth = pixel.depth.min(hit.depth);
         }
@@ -1225,6 +1368,16 @@ impl SceneOracle {
     /// silhouettes, where rasterization coverage and a ray agree — `None`
     /// elsewhere.
     pub fn expected(&self) -> Vec<Option<[u8; 4]>> {
+        self.expected_marked()
+            .into_iter()
+            .map(|p| p.map(|(c, _)| c))
+            .collect()
+    }
+
+    /// [`SceneOracle::expected`], each pixel marked when a normal-mapped
+    /// part wrote its colour last (Practice 7's bricks, whose minified
+    /// normal map the GPUs filter with their own approximations).
+    pub fn expected_marked(&self) -> Vec<Option<([u8; 4], bool)>> {
         let (w, h) = (self.width as i64, self.height as i64);
         // One ray per pixel centre, with a border of one pixel around.
         let grid: Vec<Pixel> = (-1..=h)
@@ -1249,7 +1402,7 @@ impl SceneOracle {
                         }
                     }
                 }
-                Some(centre.color)
+                Some((centre.color, centre.normal_mapped))
             })
             .collect()
     }

@@ -137,6 +137,133 @@ impl Texture64 {
     }
 }
 
+/// A cube map as a GPU samples it, the oracle's own: six faces from the
+/// course's files (left, right, front, back, top, bottom: −X, +X, +Z, −Z,
+/// +Y, −Y), not flipped (row 0 is the file's first), the face chosen by
+/// the GL specification's table (OpenGL 4.6, table 8.19), bilinear within
+/// it, and seamless: a texel past a face's edge is the neighbouring face's
+/// texel nearest its centre, and past a corner the mean of the three that
+/// meet there. One level, as farol keeps cube maps.
+pub struct Cube64 {
+    /// In layer order: +X, −X, +Y, −Y, +Z, −Z.
+    faces: Vec<Level>,
+}
+
+/// Layer `layer`'s major axis, then how `(sc, tc)` in `[−1, 1]` extend it
+/// to a direction: the inverse of the specification's table.
+fn face_direction(layer: usize, sc: f64, tc: f64) -> [f64; 3] {
+    match layer {
+        0 => [1.0, -tc, -sc],
+        1 => [-1.0, -tc, sc],
+        2 => [sc, 1.0, tc],
+        3 => [sc, -1.0, -tc],
+        4 => [sc, -tc, 1.0],
+        _ => [-sc, -tc, -1.0],
+    }
+}
+
+/// The specification's table: the layer a direction selects and its
+/// `(s, t)` in `[0, 1]`, `t = 0` the face image's first row.
+fn face_of(d: [f64; 3]) -> (usize, f64, f64) {
+    let a = d.map(f64::abs);
+    let (layer, sc, tc, ma) = if a[0] >= a[1] && a[0] >= a[2] {
+        if d[0] >= 0.0 {
+            (0, -d[2], -d[1], a[0])
+        } else {
+            (1, d[2], -d[1], a[0])
+        }
+    } else if a[1] >= a[2] {
+        if d[1] >= 0.0 {
+            (2, d[0], d[2], a[1])
+        } else {
+            (3, d[0], -d[2], a[1])
+        }
+    } else if d[2] >= 0.0 {
+        (4, d[0], -d[1], a[2])
+    } else {
+        (5, -d[0], -d[1], a[2])
+    };
+    (layer, (sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5)
+}
+
+impl Cube64 {
+    /// Decodes the six files, in the course's order.
+    pub fn load(files: &[std::path::PathBuf]) -> Result<Self, String> {
+        if files.len() != 6 {
+            return Err(format!("a cube map takes six images, not {}", files.len()));
+        }
+        // The course's order to the layers: left −X, right +X, front +Z,
+        // back −Z, top +Y, bottom −Y.
+        const LAYER_OF: [usize; 6] = [1, 0, 4, 5, 2, 3];
+        let mut faces: Vec<Option<Level>> = (0..6).map(|_| None).collect();
+        for (i, path) in files.iter().enumerate() {
+            let rgba = image::open(path)
+                .map_err(|e| format!("{}: {e}", path.display()))?
+                .to_rgba8();
+            let (width, height) = (rgba.width() as usize, rgba.height() as usize);
+            faces[LAYER_OF[i]] = Some(Level {
+                width,
+                height,
+                texels: rgba.pixels().map(|p| p.0).collect(),
+            });
+        }
+        Ok(Self {
+            faces: faces.into_iter().flatten().collect(),
+        })
+    }
+
+    /// Texel `(i, j)` of `layer`, where `i` or `j` may lie one past an edge.
+    fn texel(&self, layer: usize, i: i64, j: i64) -> [f64; 4] {
+        let n = self.faces[layer].width as i64;
+        let inside = |k: i64| (0..n).contains(&k);
+        let own = |i: i64, j: i64| {
+            let f = &self.faces[layer];
+            f.texels[(j.clamp(0, n - 1) * n + i.clamp(0, n - 1)) as usize]
+                .map(|c| f64::from(c) / 255.0)
+        };
+        let across = |i: i64, j: i64| {
+            let (s, t) = ((i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64);
+            let (other, s, t) = face_of(face_direction(layer, 2.0 * s - 1.0, 2.0 * t - 1.0));
+            let f = &self.faces[other];
+            let m = f.width as i64;
+            let at = |c: f64| ((c * m as f64).floor() as i64).clamp(0, m - 1);
+            f.texels[(at(t) * m + at(s)) as usize].map(|c| f64::from(c) / 255.0)
+        };
+        match (inside(i), inside(j)) {
+            (true, true) => own(i, j),
+            (false, false) => {
+                let (ci, cj) = (i.clamp(0, n - 1), j.clamp(0, n - 1));
+                let three = [own(ci, cj), across(i, cj), across(ci, j)];
+                std::array::from_fn(|k| (three[0][k] + three[1][k] + three[2][k]) / 3.0)
+            }
+            _ => across(i, j),
+        }
+    }
+
+    /// The filtered colour along direction `d` (zero: zero).
+    pub fn sample(&self, d: [f64; 3]) -> [f64; 4] {
+        if d == [0.0; 3] {
+            return [0.0; 4];
+        }
+        let (layer, s, t) = face_of(d);
+        let n = self.faces[layer].width as f64;
+        let (x, y) = (s * n - 0.5, t * n - 0.5);
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (i, j) = (x0 as i64, y0 as i64);
+        let mix = |a: [f64; 4], b: [f64; 4], f: f64| -> [f64; 4] {
+            std::array::from_fn(|k| a[k] + (b[k] - a[k]) * f)
+        };
+        let near = mix(self.texel(layer, i, j), self.texel(layer, i + 1, j), fx);
+        let far = mix(
+            self.texel(layer, i, j + 1),
+            self.texel(layer, i + 1, j + 1),
+            fx,
+        );
+        mix(near, far, fy)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -150,6 +277,17 @@ mod tests {
             width,
             height,
             texels,
+        }
+    }
+
+    #[test]
+    fn the_cube_table_and_its_inverse_agree() {
+        for layer in 0..6 {
+            for (sc, tc) in [(0.0, 0.0), (0.5, -0.25), (-0.9, 0.7)] {
+                let (back, s, t) = face_of(face_direction(layer, sc, tc));
+                assert_eq!(back, layer);
+                assert!((2.0 * s - 1.0 - sc).abs() < 1e-12 && (2.0 * t - 1.0 - tc).abs() < 1e-12);
+            }
         }
     }
 

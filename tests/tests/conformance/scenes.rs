@@ -11,12 +11,13 @@
 //!   draw wrote last (the minified bricks) and 2/255 on the rest; in the
 //!   particle scenes 2/255 plus 1/255 a blended layer after the first;
 //! - on the [`FILE_ORACLE_SCENES`] the end-to-end oracle models (all but
-//!   those with particles, a sky box, or cube or normal maps), within the
-//!   scene's bar of the independent f64 formula evaluated from the scene
-//!   file's own numbers: every matrix, orbit, light and bone built, the
-//!   draws ordered and blended, the textures sampled and the shadow maps
-//!   (the directional light's, the point light's cube) made and looked up
-//!   in f64 by the test (`scene_oracle`, `texture64`);
+//!   Practice 6's particles), within the scene's bars of the independent
+//!   f64 formula evaluated from the scene file's own numbers: every matrix,
+//!   orbit, light and bone built, the draws ordered and blended, the
+//!   textures, normal maps, sky box and cube maps sampled, reflection and
+//!   refraction traced, and the shadow maps (the directional light's, the
+//!   point light's cube) made and looked up in f64 by the test
+//!   (`scene_oracle`, `texture64`);
 //! - GPU backends with each other: at most 0.1 % of pixels with a channel
 //!   more than 2/255 apart; off the edge mask none more than half the
 //!   scene's widest bar apart (1/255; 2/255 in the shadow scenes, 6/255 in
@@ -216,8 +217,8 @@ struct Row {
 const SCENE_COUNT: usize = 35;
 
 /// How many of them the end-to-end oracle (the file's own numbers) applies
-/// to: those without particles, a sky box, or cube or normal maps.
-const FILE_ORACLE_SCENES: usize = 31;
+/// to: all but Practice 6's, whose particles it does not model.
+const FILE_ORACLE_SCENES: usize = 33;
 
 /// In the shadow scenes, at most one pixel in this many may differ by more
 /// than 8/255 between two GPUs (measured: one pixel of 76,800).
@@ -331,12 +332,32 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         }
         if let Ok(oracle) = oracle {
             with_file_oracle += 1;
-            let expected = oracle.expected();
+            // The scene's bar, and on the pixels a normal-mapped part
+            // wrote last its own (p7's minified bricks).
+            let marked = oracle.expected_marked();
+            let split = |bricks: bool| -> Vec<Option<[u8; 4]>> {
+                marked
+                    .iter()
+                    .map(|p| p.filter(|(_, n)| *n == bricks).map(|(c, _)| c))
+                    .collect()
+            };
+            let (rest, bricks) = (split(false), split(true));
             for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
-                let (d, image) = against_expected(img, &expected, case.tolerance);
+                let (d, image) = against_expected(img, &rest, case.tolerance);
+                let (b, bricks_image) = against_expected(img, &bricks, case.normal_mapped);
                 if d.beyond > 0 || d.compared < 500 {
                     save_evidence(&format!("{name}-{renderer}-vs-scene-oracle"), img, &image);
                     failures.push(format!("{name}: {renderer} vs the file's own numbers: {d}"));
+                }
+                if b.beyond > 0 {
+                    save_evidence(
+                        &format!("{name}-{renderer}-vs-scene-oracle-normal-mapped"),
+                        img,
+                        &bricks_image,
+                    );
+                    failures.push(format!(
+                        "{name}: {renderer} vs the file's own numbers, normal-mapped: {b}"
+                    ));
                 }
                 rows.push(Row {
                     scene: name.clone(),
@@ -344,6 +365,14 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                     diff: d,
                     max_off_edges: None,
                 });
+                if b.compared > 0 {
+                    rows.push(Row {
+                        scene: name.clone(),
+                        pair: format!("{renderer} vs file, n-mapped"),
+                        diff: b,
+                        max_off_edges: None,
+                    });
+                }
             }
         }
 
@@ -470,8 +499,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
     );
     assert_eq!(
         with_file_oracle, FILE_ORACLE_SCENES,
-        "the end-to-end oracle applies to all but Practices 6 and 7 (particles, the sky \
-         box, cube and normal maps): {unmodelled:?}"
+        "the end-to-end oracle applies to all but Practice 6 (particles): {unmodelled:?}"
     );
     assert!(
         failures.is_empty(),
@@ -585,6 +613,31 @@ fn the_file_oracle_fails_on_every_mistake_in_the_file() {
             edit: |s| s.model[0].animate = false,
             drawn_at: 27.5 / 16.0,
             least: 500,
+        },
+        Mistake {
+            scene: practice("p7/p7.toml"),
+            size: Some([320, 240]),
+            time: 1.0,
+            what: "the sky's front and back faces swapped",
+            edit: |s| {
+                let faces = ["left", "right", "back", "front", "top", "bottom"];
+                s.model[0].texture = Some(farol_scene::TextureKey::List(
+                    faces
+                        .map(|f| format!("../../data/sky_{f}.png").into())
+                        .to_vec(),
+                ));
+            },
+            drawn_at: 1.0,
+            least: 500,
+        },
+        Mistake {
+            scene: practice("p7/p7.toml"),
+            size: Some([320, 240]),
+            time: 1.0,
+            what: "refraction's η 1, not 0.98",
+            edit: |s| s.model[2].refract_coef = Some(1.0),
+            drawn_at: 1.0,
+            least: 200,
         },
         p8("no shadow map", |s| s.world.shadows = false, 2000),
         p8("no bias (acne)", |s| s.world.shadow_bias = Some(0.0), 2000),
