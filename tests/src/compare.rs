@@ -181,6 +181,32 @@ pub fn against_expected(
     (d, image)
 }
 
+/// [`against_expected`] with a bar a pixel: each expected pixel's colour
+/// and how far (/255) the actual one may be from it.
+pub fn against_each(
+    actual: &image::RgbaImage,
+    expected: &[Option<([u8; 4], u8)>],
+) -> (Difference, image::RgbaImage) {
+    let (w, h) = actual.dimensions();
+    assert_eq!(
+        expected.len(),
+        (w * h) as usize,
+        "images of different sizes"
+    );
+    let mut image = image::RgbaImage::new(w, h);
+    let mut d = Difference::default();
+    let mut sum = 0;
+    for (i, want) in expected.iter().enumerate() {
+        if let Some((want, bar)) = *want {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            image.put_pixel(x, y, image::Rgba(want));
+            accumulate(&mut d, &mut sum, actual.get_pixel(x, y).0, want, bar);
+        }
+    }
+    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
+    (d, image)
+}
+
 /// `image` with its red and blue channels swapped: what a shader edited to
 /// write `color.bgra` draws (the hot-reload tests' visible change).
 pub fn swap_red_blue(image: &image::RgbaImage) -> image::RgbaImage {

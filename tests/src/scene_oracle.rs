@@ -28,9 +28,12 @@
 //! point light's cube cast by rays from the light (`ShadowCube64`).
 //! Practice 7's sky box, cube maps (reflection, refraction) and normal
 //! maps are sampled by the oracle's own samplers; the normal map's frame
-//! takes the loader's MikkTSpace tangents. [`SceneOracle::at`] refuses,
-//! naming it, what it does not model (particles, billboards, render
-//! targets).
+//! takes the loader's MikkTSpace tangents. Practice 6's emitters: each
+//! particle's position, size, colour and spin are taken from the engine's
+//! simulation (seeded, advanced to the time by the scene loader); the
+//! oracle builds the camera-facing quads, orders them far to near and
+//! blends them itself. [`SceneOracle::at`] refuses, naming it, what it does
+//! not model (billboards, render targets).
 
 use std::path::Path;
 
@@ -638,6 +641,8 @@ struct Triangle {
     /// Eye-space tangents (the normal matrix's), for a normal map.
     tangents: [V3; 3],
     uv: [Vec2; 3],
+    /// The vertex colour (one a triangle): a particle's, or white.
+    color: V4,
     draw: usize,
 }
 
@@ -711,6 +716,18 @@ struct Pixel {
     normal_mapped: bool,
 }
 
+/// One expected pixel: its colour, whether a normal-mapped part wrote it
+/// last, and how many fragments blended into it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mark {
+    /// The RGBA8 colour.
+    pub color: [u8; 4],
+    /// A normal-mapped part wrote its colour last.
+    pub normal_mapped: bool,
+    /// How many fragments wrote its colour.
+    pub layers: usize,
+}
+
 /// A scene file's expected image, computed from the file alone.
 pub struct SceneOracle {
     triangles: Vec<Triangle>,
@@ -756,10 +773,7 @@ impl SceneOracle {
 
         // What the oracle does not model is refused, by name.
         let w = &scene.world;
-        let unmodelled = [
-            (!scene.emitter.is_empty(), "emitters"),
-            (!scene.billboard.is_empty(), "billboards"),
-        ];
+        let unmodelled = [(!scene.billboard.is_empty(), "billboards")];
         if let Some((_, what)) = unmodelled.iter().find(|(on, _)| *on) {
             return Err(format!(
                 "{}: the end-to-end oracle does not model {what}",
@@ -1005,6 +1019,10 @@ impl SceneOracle {
                             }))
                         }),
                         uv: std::array::from_fn(|k| v[tri[k] as usize].texcoord),
+                        color: part
+                            .buffer
+                            .colors()
+                            .map_or([1.0; 4], |c| c[tri[0] as usize].to_array().map(f64::from)),
                         // The loader's tangents (MikkTSpace), by the normal
                         // matrix as the vertex stage turns them.
                         tangents: std::array::from_fn(|k| {
@@ -1066,6 +1084,94 @@ impl SceneOracle {
                 ));
             }
             lights.push(light);
+        }
+        // Practice 6: each emitter one part, its particles' quads built here
+        // facing the camera, far to near by their centres. What is taken
+        // from the engine's simulation (seeded, advanced to `time`): each
+        // particle's position, size, colour (its faded alpha) and spin.
+        if !scene.emitter.is_empty() {
+            let built = scene.build(file, time as f32).map_err(|e| e.to_string())?;
+            let (right, up) = (
+                [rotation[0][0], rotation[0][1], rotation[0][2]],
+                [rotation[1][0], rotation[1][1], rotation[1][2]],
+            );
+            for (_, e) in built.world.entities() {
+                let Some(emitter) = e.as_emitter() else {
+                    continue;
+                };
+                let m = &emitter.material;
+                let draw = draws.len();
+                let texture = match m.image() {
+                    Some(p) => Some(Texture64::load(p)?),
+                    None => None,
+                };
+                // Far first: by the eye-space depth of each centre, ties in
+                // the order the particles were made.
+                let mut particles: Vec<(f64, usize)> = emitter
+                    .particles()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| (point(&view, d3(p.position.to_array()))[2], i))
+                    .collect();
+                particles.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let (mut lo, mut hi) = ([f64::MAX; 3], [f64::MIN; 3]);
+                for &(_, i) in &particles {
+                    let p = &emitter.particles()[i];
+                    let (s, c) = f64::from(p.spin).to_radians().sin_cos();
+                    let size = [f64::from(p.size.x), f64::from(p.size.y)];
+                    let x: V3 = std::array::from_fn(|k| (right[k] * c + up[k] * s) * size[0]);
+                    let y: V3 = std::array::from_fn(|k| (up[k] * c - right[k] * s) * size[1]);
+                    let centre = d3(p.position.to_array());
+                    // The unit quad's corners (±0.5) and their texture
+                    // coordinates, counter-clockwise from the bottom left.
+                    let corners = [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)].map(
+                        |(cx, cy): (f64, f64)| -> V3 {
+                            std::array::from_fn(|k| centre[k] + x[k] * cx + y[k] * cy)
+                        },
+                    );
+                    for c in &corners {
+                        for k in 0..3 {
+                            lo[k] = lo[k].min(c[k]);
+                            hi[k] = hi[k].max(c[k]);
+                        }
+                    }
+                    let uvs = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+                    let normal = vector(&view, normalize(cross(right, up)));
+                    for tri in [[0, 1, 2], [0, 2, 3]] {
+                        triangles.push(Triangle {
+                            eye: tri.map(|k| point(&view, corners[k])),
+                            normals: [normal; 3],
+                            tangents: [[0.0; 3]; 3],
+                            uv: tri.map(|k| Vec2::new(uvs[k][0], uvs[k][1])),
+                            color: p.color.to_array().map(f64::from),
+                            draw,
+                        });
+                    }
+                }
+                if particles.is_empty() {
+                    continue;
+                }
+                let centre = point(&view, std::array::from_fn(|k| 0.5 * (lo[k] + hi[k])));
+                let color = m.color().to_array().map(f64::from);
+                let transparent = color[3] < 1.0
+                    || texture.as_ref().is_some_and(|t| t.has_alpha)
+                    || !m.depth_write();
+                order.push((transparent, centre[2], draw));
+                draws.push(Draw {
+                    culling: m.culling(),
+                    lighting: m.lighting(),
+                    color,
+                    shininess: f64::from(m.shininess()),
+                    texture,
+                    normal_map: None,
+                    reflect: None,
+                    refract: None,
+                    refract_coef: 1.0,
+                    blend: blend_of(m.blend()),
+                    depth_write: m.depth_write(),
+                    color_write: true,
+                });
+            }
         }
         // The opaque parts in the file's order, then the transparent ones
         // far first (eye space looks down −Z), ties in the file's order.
@@ -1239,7 +1345,7 @@ impl SceneOracle {
             let lod = steps.map_or(0.0, |(r, d)| tex.lod(step(r), step(d)));
             tex.sample(uv, lod)
         };
-        let mut base = draw.color;
+        let mut base: V4 = std::array::from_fn(|k| draw.color[k] * t.color[k]);
         if let Some(tex) = &draw.texture {
             let texel = sampled(tex);
             for k in 0..4 {
@@ -1370,14 +1476,14 @@ impl SceneOracle {
     pub fn expected(&self) -> Vec<Option<[u8; 4]>> {
         self.expected_marked()
             .into_iter()
-            .map(|p| p.map(|(c, _)| c))
+            .map(|p| p.map(|m| m.color))
             .collect()
     }
 
     /// [`SceneOracle::expected`], each pixel marked when a normal-mapped
     /// part wrote its colour last (Practice 7's bricks, whose minified
     /// normal map the GPUs filter with their own approximations).
-    pub fn expected_marked(&self) -> Vec<Option<([u8; 4], bool)>> {
+    pub fn expected_marked(&self) -> Vec<Option<Mark>> {
         let (w, h) = (self.width as i64, self.height as i64);
         // One ray per pixel centre, with a border of one pixel around.
         let grid: Vec<Pixel> = (-1..=h)
@@ -1402,7 +1508,11 @@ impl SceneOracle {
                         }
                     }
                 }
-                Some((centre.color, centre.normal_mapped))
+                Some(Mark {
+                    color: centre.color,
+                    normal_mapped: centre.normal_mapped,
+                    layers: centre.wrote.len(),
+                })
             })
             .collect()
     }

@@ -10,10 +10,11 @@
 //!   in the shadow scenes and p8; in p7, 12/255 on pixels a normal-mapped
 //!   draw wrote last (the minified bricks) and 2/255 on the rest; in the
 //!   particle scenes 2/255 plus 1/255 a blended layer after the first;
-//! - on the [`FILE_ORACLE_SCENES`] the end-to-end oracle models (all but
-//!   Practice 6's particles), within the scene's bars of the independent
-//!   f64 formula evaluated from the scene file's own numbers: every matrix,
-//!   orbit, light and bone built, the draws ordered and blended, the
+//! - end to end, on every scene, within the scene's bars of the
+//!   independent f64 formula evaluated from the scene file's own numbers:
+//!   every matrix, orbit, light and bone built, Practice 6's particles'
+//!   quads built (their positions, sizes, colours and spins taken from the
+//!   engine's seeded simulation), the draws ordered and blended, the
 //!   textures, normal maps, sky box and cube maps sampled, reflection and
 //!   refraction traced, and the shadow maps (the directional light's, the
 //!   point light's cube) made and looked up in f64 by the test
@@ -44,7 +45,8 @@ use std::path::{Path, PathBuf};
 
 use farol_backends::{Backend, Headless};
 use farol_conformance::compare::{
-    Difference, OracleImage, against_expected, edge_mask, images, max_off_edges, save_evidence,
+    Difference, OracleImage, against_each, against_expected, edge_mask, images, max_off_edges,
+    save_evidence,
 };
 use farol_conformance::probe::Oracle;
 use farol_conformance::scene_oracle::SceneOracle;
@@ -216,10 +218,6 @@ struct Row {
 /// at two times each.
 const SCENE_COUNT: usize = 35;
 
-/// How many of them the end-to-end oracle (the file's own numbers) applies
-/// to: all but Practice 6's, whose particles it does not model.
-const FILE_ORACLE_SCENES: usize = 33;
-
 /// In the shadow scenes, at most one pixel in this many may differ by more
 /// than 8/255 between two GPUs (measured: one pixel of 76,800).
 const SHADOW_PAIR_OUTLIERS: usize = 25_000;
@@ -332,32 +330,30 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         }
         if let Ok(oracle) = oracle {
             with_file_oracle += 1;
-            // The scene's bar, and on the pixels a normal-mapped part
-            // wrote last its own (p7's minified bricks).
-            let marked = oracle.expected_marked();
-            let split = |bricks: bool| -> Vec<Option<[u8; 4]>> {
-                marked
-                    .iter()
-                    .map(|p| p.filter(|(_, n)| *n == bricks).map(|(c, _)| c))
-                    .collect()
-            };
-            let (rest, bricks) = (split(false), split(true));
+            // The scene's bar; on the pixels a normal-mapped part wrote
+            // last its own (p7's minified bricks); under blended particles
+            // 1/255 more a layer after the first, as against the formula.
+            let expected: Vec<Option<([u8; 4], u8)>> = oracle
+                .expected_marked()
+                .into_iter()
+                .map(|p| {
+                    p.map(|m| {
+                        let bar = if m.normal_mapped {
+                            case.normal_mapped
+                        } else if case.layered {
+                            case.tolerance + m.layers.saturating_sub(1).min(250) as u8
+                        } else {
+                            case.tolerance
+                        };
+                        (m.color, bar)
+                    })
+                })
+                .collect();
             for (renderer, img) in gpus.iter().copied().chain([("reference", &ref_img)]) {
-                let (d, image) = against_expected(img, &rest, case.tolerance);
-                let (b, bricks_image) = against_expected(img, &bricks, case.normal_mapped);
+                let (d, image) = against_each(img, &expected);
                 if d.beyond > 0 || d.compared < 500 {
                     save_evidence(&format!("{name}-{renderer}-vs-scene-oracle"), img, &image);
                     failures.push(format!("{name}: {renderer} vs the file's own numbers: {d}"));
-                }
-                if b.beyond > 0 {
-                    save_evidence(
-                        &format!("{name}-{renderer}-vs-scene-oracle-normal-mapped"),
-                        img,
-                        &bricks_image,
-                    );
-                    failures.push(format!(
-                        "{name}: {renderer} vs the file's own numbers, normal-mapped: {b}"
-                    ));
                 }
                 rows.push(Row {
                     scene: name.clone(),
@@ -365,14 +361,6 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                     diff: d,
                     max_off_edges: None,
                 });
-                if b.compared > 0 {
-                    rows.push(Row {
-                        scene: name.clone(),
-                        pair: format!("{renderer} vs file, n-mapped"),
-                        diff: b,
-                        max_off_edges: None,
-                    });
-                }
             }
         }
 
@@ -498,8 +486,8 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
         renderers[0].problems()
     );
     assert_eq!(
-        with_file_oracle, FILE_ORACLE_SCENES,
-        "the end-to-end oracle applies to all but Practice 6 (particles): {unmodelled:?}"
+        with_file_oracle, SCENE_COUNT,
+        "the end-to-end oracle applies to every scene: {unmodelled:?}"
     );
     assert!(
         failures.is_empty(),
@@ -636,6 +624,15 @@ fn the_file_oracle_fails_on_every_mistake_in_the_file() {
             time: 1.0,
             what: "refraction's η 1, not 0.98",
             edit: |s| s.model[2].refract_coef = Some(1.0),
+            drawn_at: 1.0,
+            least: 200,
+        },
+        Mistake {
+            scene: practice("p6/p6.toml"),
+            size: Some([320, 240]),
+            time: 1.0,
+            what: "the flame blended by alpha, not added",
+            edit: |s| s.emitter[1].material.blend = Some(farol_scene::BlendSection::Alpha),
             drawn_at: 1.0,
             least: 200,
         },
