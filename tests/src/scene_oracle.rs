@@ -306,7 +306,8 @@ fn posed(skeleton: &farol_core::Skeleton, frame: f64) -> Vec<M4> {
 /// Linear blend skinning from zero: `S = Σ wᵢ · finalᵢ` over the vertex's
 /// bones (none: the identity), the position `S · p`, the normal by the
 /// inverse transpose of `S`'s upper 3 × 3.
-fn skin_vertex(bones: &[M4], skin: &farol_core::VertexSkin, p: V3, n: V3) -> (V3, V3) {
+/// The tangent by `S`'s upper 3 × 3, as the vertex stage turns it.
+fn skin_vertex(bones: &[M4], skin: &farol_core::VertexSkin, p: V3, n: V3, t: V3) -> (V3, V3, V3) {
     let mut s = [[0.0; 4]; 4];
     let mut bound = false;
     for (&index, &weight) in skin.indices.iter().zip(&skin.weights) {
@@ -321,12 +322,12 @@ fn skin_vertex(bones: &[M4], skin: &farol_core::VertexSkin, p: V3, n: V3) -> (V3
         }
     }
     if !bound {
-        return (p, n);
+        return (p, n, t);
     }
     let cof = normal_matrix(&s);
     let det = dot([s[0][0], s[0][1], s[0][2]], cof[0]);
     let n = std::array::from_fn(|r| (cof[0][r] * n[0] + cof[1][r] * n[1] + cof[2][r] * n[2]) / det);
-    (point(&s, p), n)
+    (point(&s, p), n, vector(&s, t))
 }
 
 /// Practice 8's shadow map of the first directional light, the oracle's
@@ -624,22 +625,13 @@ impl ShadowCube64 {
     }
 }
 
-/// A sky box: drawn first, around the eye, over every pixel, with no depth
-/// test or write: its colour times the cube map along the direction from
-/// its centre (its object space: the model's rotation and scale undone).
-struct Sky {
-    color: V4,
-    cube: Cube64,
-    /// World directions to the sky's object space.
-    world_to_object: [V3; 3],
-    blend: Blend,
-}
-
 struct Triangle {
     eye: [V3; 3],
     normals: [V3; 3],
     /// Eye-space tangents (the normal matrix's), for a normal map.
     tangents: [V3; 3],
+    /// Object-space positions: a sky box's lookup direction.
+    object: [V3; 3],
     uv: [Vec2; 3],
     /// The vertex colour (one a triangle): a particle's, or white.
     color: V4,
@@ -670,9 +662,20 @@ struct Draw {
     reflect: Option<Cube64>,
     refract: Option<Cube64>,
     refract_coef: f64,
+    /// A sky box's cube map: the part is drawn first, with no depth test
+    /// or write and past the far plane, its colour times the cube along
+    /// the direction from its centre.
+    sky: Option<Cube64>,
     blend: Blend,
     depth_write: bool,
     color_write: bool,
+}
+
+/// `m` without its translation.
+fn rotation_of(m: &M4) -> M4 {
+    let mut r = *m;
+    r[3] = [0.0, 0.0, 0.0, 1.0];
+    r
 }
 
 /// `src` over `dst` by `blend` (the same factors for colour and alpha).
@@ -737,7 +740,6 @@ pub struct SceneOracle {
     lights: Vec<Light64>,
     ambient: V3,
     clear: [u8; 4],
-    skies: Vec<Sky>,
     shadow: Option<ShadowMap64>,
     point_shadow: Option<ShadowCube64>,
     /// Eye space to world space (the camera's placement).
@@ -793,6 +795,13 @@ impl SceneOracle {
             let overrides = m.overrides();
             for part in &mut mesh.parts {
                 overrides.apply_to(&mut part.material, base);
+                // The scene loader's rule: a normal map given by the scene
+                // needs the tangents its file may lack (MikkTSpace's, as the
+                // loader computes them).
+                if part.material.normal_texture().is_some() && part.buffer.tangents().is_none() {
+                    let with = farol_core::Buffer::clone(&part.buffer).with_computed_tangents();
+                    part.buffer = std::sync::Arc::new(with);
+                }
                 let mat = &part.material;
                 let cube = |t: Option<&farol_core::TextureSource>| {
                     t.is_some() && !matches!(t, Some(farol_core::TextureSource::CubeMap(_)))
@@ -912,11 +921,11 @@ impl SceneOracle {
 
         let mut draws = Vec::new();
         let mut triangles = Vec::new();
-        // (transparent, centre's eye z, draw): the frame's order is sorted from it.
+        // (0 sky, 1 opaque, 2 transparent; centre's eye z; draw): the
+        // frame's order is sorted from it.
         let mut order = Vec::new();
         // Shadow casters' triangles in world space, with their parts' culling.
         let mut casters = Vec::new();
-        let mut skies = Vec::new();
         let cube_of = |t: Option<&farol_core::TextureSource>| match t {
             Some(farol_core::TextureSource::CubeMap(faces)) => Cube64::load(&faces[..]).map(Some),
             _ => Ok(None),
@@ -925,25 +934,46 @@ impl SceneOracle {
             let model_view = mul(&view, model);
             let nm = normal_matrix(&model_view);
             if *skybox {
-                // Its rotation and scale (its position is the eye's): world
-                // directions to object ones by their inverse.
-                let m3: [V3; 3] = std::array::from_fn(|c| [model[c][0], model[c][1], model[c][2]]);
-                let cof = normal_matrix(model);
-                let det = dot(m3[0], cof[0]);
-                // inverse = cofactorᵀ / det: row r of the inverse is column r of the cofactors.
-                let world_to_object: [V3; 3] =
-                    std::array::from_fn(|c| std::array::from_fn(|r| cof[r][c] / det));
+                // Its rotation and scale, its position the eye's: in eye
+                // space the view's rotation alone.
+                let mut around_eye = *model;
+                around_eye[3] = [0.0, 0.0, 0.0, 1.0];
+                let to_eye = mul(&rotation_of(&view), &around_eye);
                 for part in &mesh.parts {
                     let m = &part.material;
                     let Some(cube) = cube_of(m.texture())? else {
                         continue;
                     };
-                    skies.push(Sky {
+                    let draw = draws.len();
+                    order.push((0, 0.0, draw));
+                    draws.push(Draw {
+                        culling: m.culling(),
+                        lighting: false,
                         color: m.color().to_array().map(f64::from),
-                        cube,
-                        world_to_object,
+                        shininess: 0.0,
+                        texture: None,
+                        normal_map: None,
+                        reflect: None,
+                        refract: None,
+                        refract_coef: 1.0,
+                        sky: Some(cube),
                         blend: blend_of(m.blend()),
+                        depth_write: false,
+                        color_write: true,
                     });
+                    let v = part.buffer.vertices();
+                    for tri in part.buffer.indices().chunks_exact(3) {
+                        let object = [0, 1, 2].map(|k| d3(v[tri[k] as usize].position.to_array()));
+                        triangles.push(Triangle {
+                            eye: object.map(|p| point(&to_eye, p)),
+                            normals: [[0.0, 0.0, 1.0]; 3],
+                            tangents: [[0.0; 3]; 3],
+                            object,
+                            uv: [Vec2::ZERO; 3],
+                            color: [1.0; 4],
+                            draw,
+                        });
+                    }
                 }
                 continue;
             }
@@ -974,7 +1004,7 @@ impl SceneOracle {
                     }
                 }
                 let centre = point(&model_view, std::array::from_fn(|k| 0.5 * (lo[k] + hi[k])));
-                order.push((transparent, centre[2], draw));
+                order.push((1 + u8::from(transparent), centre[2], draw));
                 draws.push(Draw {
                     culling: m.culling(),
                     lighting: m.lighting() && *lit,
@@ -988,20 +1018,23 @@ impl SceneOracle {
                     reflect: cube_of(m.reflect_texture())?,
                     refract: cube_of(m.refract_texture())?,
                     refract_coef: f64::from(m.refract_coef()),
+                    sky: None,
                     blend: blend_of(m.blend()),
                     depth_write: m.depth_write(),
                     color_write: *color_write,
                 });
                 // Object-space positions and normals, skinned where the
                 // buffer has bone influences and the mesh a skeleton.
-                let skinned: Vec<(V3, V3)> = v
+                let tangents = part.buffer.tangents();
+                let skinned: Vec<(V3, V3, V3)> = v
                     .iter()
                     .enumerate()
                     .map(|(i, vertex)| {
                         let (p, n) = (d3(vertex.position.to_array()), d3(vertex.normal.to_array()));
+                        let t = tangents.map_or([0.0; 3], |t| d3(t[i].to_array()));
                         match (bones.as_deref(), part.buffer.skin()) {
-                            (Some(bones), Some(skin)) => skin_vertex(bones, &skin[i], p, n),
-                            _ => (p, n),
+                            (Some(bones), Some(skin)) => skin_vertex(bones, &skin[i], p, n, t),
+                            _ => (p, n, t),
                         }
                     })
                     .collect();
@@ -1018,6 +1051,7 @@ impl SceneOracle {
                                 nm[0][r] * n[0] + nm[1][r] * n[1] + nm[2][r] * n[2]
                             }))
                         }),
+                        object: std::array::from_fn(|k| at(k).0),
                         uv: std::array::from_fn(|k| v[tri[k] as usize].texcoord),
                         color: part
                             .buffer
@@ -1026,10 +1060,7 @@ impl SceneOracle {
                         // The loader's tangents (MikkTSpace), by the normal
                         // matrix as the vertex stage turns them.
                         tangents: std::array::from_fn(|k| {
-                            let t = part
-                                .buffer
-                                .tangents()
-                                .map_or([0.0; 3], |t| d3(t[tri[k] as usize].to_array()));
+                            let t = at(k).2;
                             std::array::from_fn(|r| {
                                 nm[0][r] * t[0] + nm[1][r] * t[1] + nm[2][r] * t[2]
                             })
@@ -1142,6 +1173,7 @@ impl SceneOracle {
                             eye: tri.map(|k| point(&view, corners[k])),
                             normals: [normal; 3],
                             tangents: [[0.0; 3]; 3],
+                            object: tri.map(|k| corners[k]),
                             uv: tri.map(|k| Vec2::new(uvs[k][0], uvs[k][1])),
                             color: p.color.to_array().map(f64::from),
                             draw,
@@ -1156,7 +1188,7 @@ impl SceneOracle {
                 let transparent = color[3] < 1.0
                     || texture.as_ref().is_some_and(|t| t.has_alpha)
                     || !m.depth_write();
-                order.push((transparent, centre[2], draw));
+                order.push((1 + u8::from(transparent), centre[2], draw));
                 draws.push(Draw {
                     culling: m.culling(),
                     lighting: m.lighting(),
@@ -1167,6 +1199,7 @@ impl SceneOracle {
                     reflect: None,
                     refract: None,
                     refract_coef: 1.0,
+                    sky: None,
                     blend: blend_of(m.blend()),
                     depth_write: m.depth_write(),
                     color_write: true,
@@ -1175,16 +1208,12 @@ impl SceneOracle {
         }
         // The opaque parts in the file's order, then the transparent ones
         // far first (eye space looks down −Z), ties in the file's order.
-        order.sort_by(|a, b| match (a.0, b.0) {
-            (false, false) => a.2.cmp(&b.2),
-            (true, true) => a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)),
-            (t, _) => {
-                if t {
-                    std::cmp::Ordering::Greater
-                } else {
-                    std::cmp::Ordering::Less
-                }
-            }
+        order.sort_by(|a, b| {
+            a.0.cmp(&b.0).then(if a.0 == 2 {
+                a.1.total_cmp(&b.1).then(a.2.cmp(&b.2))
+            } else {
+                a.2.cmp(&b.2)
+            })
         });
         let mut rank = vec![0; draws.len()];
         for (place, &(_, _, draw)) in order.iter().enumerate() {
@@ -1237,7 +1266,6 @@ impl SceneOracle {
         };
         let [r, g, b] = scene.render.clear;
         Ok(Self {
-            skies,
             shadow,
             point_shadow,
             eye_to_world: mul(&translation(position), &rotation),
@@ -1290,7 +1318,9 @@ impl SceneOracle {
                 continue;
             }
             let depth = dot(e2, q) / det;
-            if depth < self.near || depth > self.far {
+            // A sky is drawn at the far plane whatever its size.
+            let past_far = depth > self.far && self.draws[t.draw].sky.is_none();
+            if depth < self.near || past_far {
                 continue;
             }
             hits.push(Hit {
@@ -1319,6 +1349,10 @@ impl SceneOracle {
         let lerp =
             |a: [V3; 3]| -> V3 { std::array::from_fn(|k| a[0][k] * w + a[1][k] * u + a[2][k] * v) };
         let draw = &self.draws[t.draw];
+        if let Some(cube) = &draw.sky {
+            let texel = cube.sample(lerp(t.object));
+            return (std::array::from_fn(|k| draw.color[k] * texel[k]), false);
+        }
         let uv_of = |u: f64, v: f64| -> [f64; 2] {
             std::array::from_fn(|k| {
                 f64::from(t.uv[0][k]) * (1.0 - u - v)
@@ -1435,21 +1469,12 @@ impl SceneOracle {
             uncertain: false,
             normal_mapped: false,
         };
-        // Skies first, over every pixel, with no depth test or write.
-        let dir = vector(&self.eye_to_world, self.direction(px, py));
-        for (k, sky) in self.skies.iter().enumerate() {
-            let object: V3 =
-                std::array::from_fn(|r| (0..3).map(|c| sky.world_to_object[c][r] * dir[c]).sum());
-            let texel = sky.cube.sample(object);
-            let src: V4 = std::array::from_fn(|c| (sky.color[c] * texel[c]).clamp(0.0, 1.0));
-            color = rgba8(blended(sky.blend, src, unorm(color)));
-            pixel.wrote.push(self.draws.len() + k);
-        }
         for hit in self.hits(px, py) {
-            if hit.depth >= depth {
+            let draw = &self.draws[self.triangles[hit.triangle].draw];
+            // A sky's test is `Always`.
+            if draw.sky.is_none() && hit.depth >= depth {
                 continue;
             }
-            let draw = &self.draws[self.triangles[hit.triangle].draw];
             if draw.depth_write {
                 depth = hit.depth;
             }

@@ -802,6 +802,14 @@ impl World {
             let Some(sky) = e.as_skybox() else {
                 continue;
             };
+            if sky.mesh.skeleton.is_some()
+                && sky.mesh.parts.iter().any(|p| p.buffer.skin().is_some())
+            {
+                return Err(crate::device::FrameError::SkinnedSky {
+                    sky: e.name.clone(),
+                }
+                .into());
+            }
             let t = &e.transform;
             self.state.model = Mat4::from_scale_rotation_translation(t.scale, t.rotation, eye);
             self.state.bone_matrices.clear();
@@ -838,7 +846,7 @@ impl World {
                 }
                 let decision =
                     Decision::memo(&mut decided, material, buffer, &self.state, pass, &*device)
-                        .map_err(|program| refused(&e.name, program))?;
+                        .map_err(|why| refused(&e.name, why))?;
                 let (uniforms, lights) = self.groups.record(&self.state, material);
                 device.draw(&decision.draw(buffer, uniforms, lights))?;
             }
@@ -859,7 +867,7 @@ impl World {
                 pose(e, &mut self.state.bone_matrices);
                 let decision =
                     Decision::memo(&mut decided, material, buffer, &self.state, pass, &*device)
-                        .map_err(|program| refused(&e.name, program))?;
+                        .map_err(|why| refused(&e.name, why))?;
                 let (uniforms, lights) = self.groups.record(&self.state, material);
                 device.draw(&decision.draw(buffer, uniforms, lights))?;
             }
@@ -1137,12 +1145,22 @@ fn draw_of<'a>(
     decision.draw(geometry, uniforms, lights)
 }
 
-/// The frame's refusal of model `model`'s skinned mesh under `program`.
+/// Why the frame refuses a draw ([`Decision::memo`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Refusal {
+    /// A posed skinned buffer under this program, which cannot skin.
+    CannotSkin(&'static str),
+    /// A built-in normal-mapped draw of a buffer without tangents.
+    NoTangents,
+}
+
+/// The frame's refusal of a draw of model `model`.
 #[cold]
-fn refused<E: From<crate::device::FrameError>>(model: &str, program: &'static str) -> E {
-    crate::device::FrameError::CannotSkin {
-        model: model.to_owned(),
-        program,
+fn refused<E: From<crate::device::FrameError>>(model: &str, why: Refusal) -> E {
+    let model = model.to_owned();
+    match why {
+        Refusal::CannotSkin(program) => crate::device::FrameError::CannotSkin { model, program },
+        Refusal::NoTangents => crate::device::FrameError::NoTangents { model },
     }
     .into()
 }
@@ -1161,6 +1179,9 @@ fn skins(geometry: &Buffer, state: &State) -> bool {
 struct Decision<'a> {
     material: *const Material,
     skinned: bool,
+    /// A built-in program reads the material's normal map (and so the
+    /// geometry's tangents).
+    normal_mapped: bool,
     program: crate::device::ProgramRef,
     textures: [crate::device::TextureBinding<'a>; crate::device::MAX_TEXTURES],
     parameters: crate::device::DrawParameters,
@@ -1179,17 +1200,26 @@ impl<'a> Decision<'a> {
         state: &State,
         pass: &Pass,
         device: &D,
-    ) -> Result<&'d Self, &'static str> {
+    ) -> Result<&'d Self, Refusal> {
         let skinned = skins(geometry, state);
         if !decided
             .as_ref()
             .is_some_and(|d| d.is_for(material, skinned))
         {
-            *decided = Some(Self::of(material, skinned, state, pass, &|h| {
-                device.program_interface(h)
-            })?);
+            *decided = Some(
+                Self::of(material, skinned, state, pass, &|h| {
+                    device.program_interface(h)
+                })
+                .map_err(Refusal::CannotSkin)?,
+            );
         }
-        Ok(decided.as_ref().expect("decided above"))
+        let decision = decided.as_ref().expect("decided above");
+        // A normal map turns the tangent frame: without tangents the
+        // shaders would read zeros and normalize them into NaN.
+        if decision.normal_mapped && geometry.tangents().is_none() {
+            return Err(Refusal::NoTangents);
+        }
+        Ok(decision)
     }
 
     /// What `material` decides in `pass`, drawing skinned geometry or not;
@@ -1237,9 +1267,12 @@ impl<'a> Decision<'a> {
                     crate::device::TextureBinding::TargetDepth(point.map);
             }
         }
+        let normal_mapped = material.normal_texture().is_some()
+            && matches!(program, crate::device::ProgramRef::Builtin(b) if b.maps() == Some(true));
         Ok(Self {
             material,
             skinned,
+            normal_mapped,
             program,
             textures,
             parameters: material.draw_parameters(pass.viewport, program),

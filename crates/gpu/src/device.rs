@@ -269,6 +269,28 @@ pub enum FrameError {
         /// interface's [`ProgramInterface::name`]).
         program: &'static str,
     },
+    /// A model drawn with a normal map whose buffer has no tangents: the
+    /// normal map's frame would be built from zeros (NaN normals).
+    #[error(
+        "model `{model}`: its material has a normal map, but a buffer it draws has no tangents \
+         (the normal map would turn its normals into NaN); give the mesh file `<tangents>` or \
+         compute them with `Buffer::with_computed_tangents`"
+    )]
+    NoTangents {
+        /// The model's name.
+        model: String,
+    },
+    /// A sky box whose mesh is skinned (a skeleton and buffers with bone
+    /// influences): a sky is drawn unposed around the camera, so it would
+    /// show its bind pose.
+    #[error(
+        "sky box `{sky}`: its mesh is skinned, but a sky box is drawn unposed around the camera \
+         (it would show its bind pose); give the sky a mesh without bones"
+    )]
+    SkinnedSky {
+        /// The sky box entity's name.
+        sky: String,
+    },
 }
 
 /// The course's name for a render target: colour and depth attachments a

@@ -8,6 +8,7 @@
 mod backend_gl;
 mod backend_wgpu;
 mod blending;
+mod combinations;
 mod cross_backend;
 mod cube_map;
 mod depth_texture;
