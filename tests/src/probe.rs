@@ -480,6 +480,10 @@ impl Oracle {
         let mut depth = f32::INFINITY;
         let mut color = self.clear;
         let mut last: Option<(usize, f32)> = None;
+        // A depth-only draw that hid what came after it: the pixel keeps
+        // the clear colour, and is claimed (an occluder that does not
+        // occlude is a mistake too).
+        let mut occluder: Option<(usize, f32, Vec3)> = None;
         let mut writers = Vec::new();
         let mut layers = 0;
         let mut ambiguous = false;
@@ -510,6 +514,7 @@ impl Oracle {
                 if !d.color_write {
                     if d.depth_write {
                         depth = t;
+                        occluder = Some((di, t, n.normalize_or_zero()));
                     }
                     continue;
                 }
@@ -536,7 +541,15 @@ impl Oracle {
                 }
             }
         }
-        let (draw, distance) = last?;
+        // No colour written but depth: the clear colour, under the occluder.
+        let (draw, distance) = match (last, occluder) {
+            (Some(l), _) => l,
+            (None, Some((o, t, n))) => {
+                face = n;
+                (o, t)
+            }
+            (None, None) => return None,
+        };
         Some(Hit {
             draw,
             distance,

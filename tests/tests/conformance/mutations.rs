@@ -78,6 +78,25 @@ fn attenuated(world: &mut World) {
     }
 }
 
+/// The unlit sphere of `unlit.toml` given the checker (the scene's unlit
+/// program then samples a texture).
+fn textured_unlit(world: &mut World) {
+    let checker = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/meshes/checker.png");
+    let ids: Vec<_> = world.entities().map(|(id, _)| id).collect();
+    for id in ids {
+        let Some(model) = world.get_mut(id).and_then(|e| e.as_model_mut()) else {
+            continue;
+        };
+        let mesh = std::sync::Arc::make_mut(&mut model.mesh);
+        for part in &mut mesh.parts {
+            if !part.material.lighting() {
+                part.material
+                    .set_texture(Some(farol_core::TextureSource::Image(checker.clone())));
+            }
+        }
+    }
+}
+
 const MUTATIONS: &[Mutation] = &[
     Mutation {
         name: "Phong instead of Blinn-Phong",
@@ -241,6 +260,50 @@ const MUTATIONS: &[Mutation] = &[
             "let b = u.shadowBias + u.shadowSlopeBias *",
             "let b = 0.0 * u.shadowBias + 0.0 * u.shadowSlopeBias *",
         ),
+    },
+    // The other built-in programs, one mistake each.
+    Mutation {
+        name: "unlit: the texture left out",
+        scene: "scenes/unlit.toml",
+        time: 0.0,
+        size: None,
+        tolerance: 2,
+        tweak: textured_unlit,
+        glsl: (
+            "unlit.frag",
+            "base *= texture(texSampler, ftex);",
+            "base *= vec4(1.0);",
+        ),
+        wgsl: ("base = base * texel;", "base = base * vec4<f32>(1.0);"),
+    },
+    Mutation {
+        name: "depth-only: the occluder pushed to the far plane",
+        scene: "scenes/depth-only.toml",
+        time: 0.0,
+        size: None,
+        tolerance: 2,
+        tweak: nothing,
+        glsl: (
+            "depth.vert",
+            "    gl_Position = mvp * vec4(vpos, 1.0);",
+            "    gl_Position = mvp * vec4(vpos, 1.0);\n    gl_Position.z = gl_Position.w;",
+        ),
+        wgsl: (
+            "let clip = u.mvp * vec4<f32>(vpos, 1.0);",
+            "var clip = u.mvp * vec4<f32>(vpos, 1.0);\n    clip.z = clip.w;",
+        ),
+    },
+    Mutation {
+        name: "sky box: looked up mirrored (-direction)",
+        scene: "../practices/p7/p7.toml",
+        time: 1.0,
+        size: Some([320, 240]),
+        // The scene's widest bar (its minified bricks'): the sky is far
+        // from them.
+        tolerance: 12,
+        tweak: nothing,
+        glsl: ("skybox.vert", "fobject = vpos;", "fobject = -vpos;"),
+        wgsl: ("out.fobject = vpos;", "out.fobject = -vpos;"),
     },
 ];
 
