@@ -116,10 +116,9 @@ fn after_version(text: &str, block: &str) -> String {
 }
 
 /// The `#define` lines a built-in program is compiled with besides core's:
-/// `FAROL_MAPS`, `FAROL_SHADOWS` ([`farol_gpu::Builtin::constants`]) and
-/// `FAROL_SKINNING` ([`farol_gpu::Builtin::skinned`]) and `FAROL_CLUSTERED`
-/// ([`farol_gpu::Builtin::clustered`]), 0 or 1, for the
-/// lighting program's variants, none for the others.
+/// each of its variant's switches ([`farol_gpu::Builtin::switches`]:
+/// `FAROL_MAPS`, `FAROL_SHADOWS`, `FAROL_SHAPED`, `FAROL_SKINNING`,
+/// `FAROL_CLUSTERED`), 0 or 1; none for the programs without variants.
 pub fn builtin_defines(program: farol_gpu::Builtin) -> String {
     program
         .switches()
