@@ -6,17 +6,21 @@
 //! them, the skinned tentacle posed at frame 27.5) and each pass (the
 //! camera's alone; with the directional light's shadow map, the model a
 //! caster; with the point light's cube too), and particles (an emitter's
-//! stream, lit and unlit) in each pass. Every cell is either drawn by all
-//! four renderers within its bars of the end-to-end oracle
-//! (`farol_conformance::scene_oracle`, from the scene file alone), or
-//! refused by all four with an error naming the model and the reason.
+//! stream, lit and unlit) in each pass; and each model cell once more with
+//! its camera drawing into a texture (render to texture), shown 1:1 on the
+//! screen by a quad. Every cell is either drawn by all four renderers within
+//! its bars of the end-to-end oracle (`farol_conformance::scene_oracle`,
+//! from the scene file alone: a texture shown 1:1 is the image the scene
+//! draws), or refused by all four with an error naming the model and the
+//! reason.
 //!
 //! What a scene file cannot write is crossed elsewhere: a user's program
 //! with skinned and unskinned data (`practice9.rs`, `uniform_arrays.rs`),
 //! with tangents and colour streams (`vertex_streams.rs`), cube maps and
-//! depth textures (`cube_map.rs`, `depth_texture.rs`); the render-to-texture
-//! pass (`render_to_texture.rs`); a normal map on a buffer without
-//! tangents, which only the library's API can make (below).
+//! depth textures (`cube_map.rs`, `depth_texture.rs`); a normal map on a
+//! buffer without tangents, which only the library's API can make (below).
+//! Particles are not drawn into a texture here: their blends leave alpha
+//! below 1 in it, which the quad showing it would blend again.
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
@@ -218,7 +222,7 @@ fn scene_text(dir: &Path, program: Program, data: Data, passes: Passes) -> Strin
 
 /// The cells: every program with each static or skinned kind of data,
 /// particles lit and unlit, each in the three sets of passes.
-fn cells() -> Vec<(Program, Data, Passes)> {
+fn cells() -> Vec<(Program, Data, Passes, bool)> {
     let mut cells = Vec::new();
     for passes in [Passes::Camera, Passes::Shadow, Passes::ShadowAndCube] {
         for program in [
@@ -230,11 +234,13 @@ fn cells() -> Vec<(Program, Data, Passes)> {
             Program::SkyBox,
         ] {
             for data in [Data::Static, Data::NoTexcoords, Data::Skinned] {
-                cells.push((program, data, passes));
+                for into_texture in [false, true] {
+                    cells.push((program, data, passes, into_texture));
+                }
             }
         }
         for program in [Program::Lighting, Program::Unlit] {
-            cells.push((program, Data::Streamed, passes));
+            cells.push((program, Data::Streamed, passes, false));
         }
     }
     cells
@@ -267,15 +273,29 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
     let mut table = String::new();
     let (mut drawn, mut refusals) = (0, 0);
     let mut failures = Vec::new();
-    for (program, data, passes) in cells() {
-        let cell = format!("{program:?} × {data:?} × {passes:?}");
+    for (program, data, passes, into_texture) in cells() {
+        let cell = format!(
+            "{program:?} × {data:?} × {passes:?}{}",
+            if into_texture {
+                " × into a texture"
+            } else {
+                ""
+            }
+        );
         let file = dir.join("cell.toml");
         std::fs::write(&file, scene_text(&dir, program, data, passes)).unwrap();
         let scene = farol_scene::SceneFile::load(&file).unwrap();
         if let Some(says) = refusal(program, data) {
             let errors = match scene.build(&file, time) {
                 Err(e) => vec![("the scene loader", e.to_string())],
-                Ok(_) => devices.refusals(|| scene.build(&file, time).unwrap().world),
+                Ok(_) => devices.refusals(|| {
+                    let world = scene.build(&file, time).unwrap().world;
+                    if into_texture {
+                        shown_from_a_texture(world)
+                    } else {
+                        world
+                    }
+                }),
             };
             for (by, e) in &errors {
                 if !says.iter().all(|s| e.contains(s)) {
@@ -290,7 +310,14 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
             refusals += 1;
             continue;
         }
-        let build = || scene.build(&file, time).unwrap().world;
+        let build = || {
+            let world = scene.build(&file, time).unwrap().world;
+            if into_texture {
+                shown_from_a_texture(world)
+            } else {
+                world
+            }
+        };
         let expected: Vec<Option<([u8; 4], u8)>> = SceneOracle::at(&file, None, time)
             .unwrap_or_else(|e| panic!("{cell}: {e}"))
             .expected_marked()
@@ -329,7 +356,7 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
                 .unwrap()
         };
         let with = farol_reference::ReferenceRenderer::new(W, H)
-            .render(&mut build())
+            .render(&mut scene.build(&file, time).unwrap().world)
             .unwrap();
         let shows = with
             .pixels()
@@ -349,7 +376,48 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
     let _ = std::fs::remove_dir_all(&dir);
     println!("{table}");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert_eq!((drawn, refusals), (54, 6), "the matrix's cells");
+    assert_eq!((drawn, refusals), (102, 12), "the matrix's cells");
+}
+
+/// `world` with its camera drawing into a texture of the screen's size, and
+/// a screen camera showing that texture 1:1 on an unlit quad (both far
+/// from the scene, out of its lights' and shadow maps' reach).
+fn shown_from_a_texture(mut world: farol_core::World) -> farol_core::World {
+    use farol_core::glam::{Vec2, Vec3, Vec4};
+    use farol_core::{Entity, Material, Mesh, RenderTarget, TextureSource};
+    let target = RenderTarget::new(W, H);
+    let camera = world
+        .entities()
+        .find(|(_, e)| e.as_camera().is_some())
+        .map(|(id, _)| id)
+        .unwrap();
+    world
+        .get_mut(camera)
+        .unwrap()
+        .as_camera_mut()
+        .unwrap()
+        .target = Some(target);
+    let far = Vec3::new(1000.0, 0.0, 0.0);
+    let mut screen = Entity::camera("screen", farol_conformance::scenes::ortho_camera(W, H));
+    screen.transform.position = far + Vec3::new(0.0, 0.0, 1.0);
+    world.add(screen);
+    let mut shows = Material::with_color(Vec4::ONE);
+    shows.set_lighting(false);
+    shows.set_texture(Some(TextureSource::Target(target)));
+    let mut mesh = Mesh::new();
+    mesh.add_buffer(
+        std::sync::Arc::new(farol_conformance::scenes::quad(
+            Vec2::splat(-1.0),
+            Vec2::splat(1.0),
+            0.0,
+        )),
+        shows,
+    );
+    let mut quad = Entity::model("the texture", std::sync::Arc::new(mesh));
+    quad.transform.position = far;
+    quad.as_model_mut().unwrap().cast_shadows = false;
+    world.add(quad);
+    world
 }
 
 /// The world of one box drawn with a normal map, its buffer with or
