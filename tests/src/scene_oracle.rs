@@ -666,6 +666,10 @@ struct Draw {
     /// or write and past the far plane, its colour times the cube along
     /// the direction from its centre.
     sky: Option<Cube64>,
+    /// Drawn by a program of the course's formula alone
+    /// ([`SceneOracle::with_course_program`]): its colour, lit, with no
+    /// texture, map or shadow.
+    course_only: bool,
     blend: Blend,
     depth_write: bool,
     color_write: bool,
@@ -742,6 +746,8 @@ pub struct SceneOracle {
     clear: [u8; 4],
     shadow: Option<ShadowMap64>,
     point_shadow: Option<ShadowCube64>,
+    /// Each `[[model]]`'s draws.
+    model_draws: Vec<std::ops::Range<usize>>,
     /// Eye space to world space (the camera's placement).
     eye_to_world: M4,
     /// tan(fov/2) · aspect and tan(fov/2).
@@ -930,7 +936,10 @@ impl SceneOracle {
             Some(farol_core::TextureSource::CubeMap(faces)) => Cube64::load(&faces[..]).map(Some),
             _ => Ok(None),
         };
+        // Each model's draws, for [`SceneOracle::with_course_program`].
+        let mut model_draws = Vec::new();
         for (mesh, model, color_write, lit, bones, casts, skybox) in &models {
+            let first = draws.len();
             let model_view = mul(&view, model);
             let nm = normal_matrix(&model_view);
             if *skybox {
@@ -957,6 +966,7 @@ impl SceneOracle {
                         refract: None,
                         refract_coef: 1.0,
                         sky: Some(cube),
+                        course_only: false,
                         blend: blend_of(m.blend()),
                         depth_write: false,
                         color_write: true,
@@ -975,6 +985,7 @@ impl SceneOracle {
                         });
                     }
                 }
+                model_draws.push(first..draws.len());
                 continue;
             }
             for part in &mesh.parts {
@@ -1019,6 +1030,7 @@ impl SceneOracle {
                     refract: cube_of(m.refract_texture())?,
                     refract_coef: f64::from(m.refract_coef()),
                     sky: None,
+                    course_only: false,
                     blend: blend_of(m.blend()),
                     depth_write: m.depth_write(),
                     color_write: *color_write,
@@ -1069,6 +1081,7 @@ impl SceneOracle {
                     });
                 }
             }
+            model_draws.push(first..draws.len());
         }
         let mut lights = Vec::new();
         // The first directional light: its index and world direction.
@@ -1200,6 +1213,7 @@ impl SceneOracle {
                     refract: None,
                     refract_coef: 1.0,
                     sky: None,
+                    course_only: false,
                     blend: blend_of(m.blend()),
                     depth_write: m.depth_write(),
                     color_write: true,
@@ -1266,6 +1280,7 @@ impl SceneOracle {
         };
         let [r, g, b] = scene.render.clear;
         Ok(Self {
+            model_draws,
             shadow,
             point_shadow,
             eye_to_world: mul(&translation(position), &rotation),
@@ -1281,6 +1296,17 @@ impl SceneOracle {
             width,
             height,
         })
+    }
+
+    /// The same scene with `[[model]]` number `model` drawn by a program of
+    /// the course's Practice-5 formula alone (a student's): its parts'
+    /// colour lit by every light, no texture, map or shadow read. Panics
+    /// for a model the file does not have.
+    pub fn with_course_program(mut self, model: usize) -> Self {
+        for draw in self.model_draws[model].clone() {
+            self.draws[draw].course_only = true;
+        }
+        self
     }
 
     /// The eye-space direction through `(px, py)` (pixel units, top-left
@@ -1360,6 +1386,15 @@ impl SceneOracle {
                     + f64::from(t.uv[2][k]) * v
             })
         };
+        if draw.course_only {
+            let base = std::array::from_fn(|k| draw.color[k] * t.color[k]);
+            let (p, n) = (lerp(t.eye), lerp(t.normals));
+            // The program lights whatever the material's `lighting` says.
+            return (
+                shade64(p, n, base, draw.shininess, self.ambient, &self.lights),
+                false,
+            );
+        }
         let uv = uv_of(u, v);
         // The steps of the texture coordinates to the next pixel right and
         // down: where their rays meet this triangle's plane.

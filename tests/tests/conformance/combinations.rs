@@ -1,7 +1,8 @@
 //! Every combination a scene file can write is drawn right or refused
 //! (the combination matrix): each program a model can be drawn with (the
 //! lighting program, with a normal map, past eight lights through the
-//! cluster grid; unlit; depth-only; the sky box) crossed with each kind of
+//! cluster grid; unlit; depth-only; the sky box; a user's program, a
+//! student's Practice 5 written from the brief) crossed with each kind of
 //! vertex data (a static box with texture coordinates, the same without
 //! them, the skinned tentacle posed at frame 27.5) and each pass (the
 //! camera's alone; with the directional light's shadow map, the model a
@@ -14,11 +15,13 @@
 //! draws), or refused by all four with an error naming the model and the
 //! reason.
 //!
-//! What a scene file cannot write is crossed elsewhere: a user's program
-//! with skinned and unskinned data (`practice9.rs`, `uniform_arrays.rs`),
-//! with tangents and colour streams (`vertex_streams.rs`), cube maps and
-//! depth textures (`cube_map.rs`, `depth_texture.rs`); a normal map on a
-//! buffer without tangents, which only the library's API can make (below).
+//! The user's program is given to the model through the API (a scene file
+//! names only the built-ins), and the oracle draws it by the formula alone
+//! (`SceneOracle::with_course_program`). Crossed elsewhere: users' programs
+//! that skin (`practice9.rs`, `uniform_arrays.rs`), read tangents and
+//! colour streams (`vertex_streams.rs`), cube maps and depth textures
+//! (`cube_map.rs`, `depth_texture.rs`); a normal map on a buffer without
+//! tangents, which only the library's API can make (below).
 //! Particles are not drawn into a texture here: their blends leave alpha
 //! below 1 in it, which the quad showing it would blend again.
 
@@ -46,6 +49,9 @@ enum Program {
     Unlit,
     DepthOnly,
     SkyBox,
+    /// A user's program: a student's Practice 5 ([`student`]), the course's
+    /// formula with no texture or shadow.
+    Users,
 }
 
 /// A cell's vertex data.
@@ -195,7 +201,7 @@ fn scene_text(dir: &Path, program: Program, data: Data, passes: Passes) -> Strin
                     sky.join(", ")
                 );
             }
-            Program::Lighting | Program::Clustered => {}
+            Program::Lighting | Program::Clustered | Program::Users => {}
         }
     }
     // The ground after the cell's model, so that a depth-only model hides
@@ -232,6 +238,7 @@ fn cells() -> Vec<(Program, Data, Passes, bool)> {
             Program::Unlit,
             Program::DepthOnly,
             Program::SkyBox,
+            Program::Users,
         ] {
             for data in [Data::Static, Data::NoTexcoords, Data::Skinned] {
                 for into_texture in [false, true] {
@@ -257,6 +264,7 @@ fn refusal(program: Program, data: Data) -> Option<[&'static str; 2]> {
             "has no texture coordinates to read a normal map",
         ]),
         (Program::SkyBox, Data::Skinned) => Some(["sky box `", "drawn unposed around the camera"]),
+        (Program::Users, Data::Skinned) => Some(["model `", "program `student` cannot skin"]),
         _ => None,
     }
 }
@@ -268,7 +276,8 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
     write_mesh(&dir, "ground.msh.xml", ground());
     write_mesh(&dir, "box.msh.xml", unit_box(true));
     write_mesh(&dir, "bare-box.msh.xml", unit_box(false));
-    let mut devices = Devices::new(W, H);
+    let mut devices = Devices::with_program(W, H, &student());
+    let handle = devices.handle();
     let time = 1.0;
     let mut table = String::new();
     let (mut drawn, mut refusals) = (0, 0);
@@ -289,7 +298,10 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
             let errors = match scene.build(&file, time) {
                 Err(e) => vec![("the scene loader", e.to_string())],
                 Ok(_) => devices.refusals(|| {
-                    let world = scene.build(&file, time).unwrap().world;
+                    let mut world = scene.build(&file, time).unwrap().world;
+                    if program == Program::Users {
+                        drawn_by(&mut world, handle);
+                    }
                     if into_texture {
                         shown_from_a_texture(world)
                     } else {
@@ -311,15 +323,22 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
             continue;
         }
         let build = || {
-            let world = scene.build(&file, time).unwrap().world;
+            let mut world = scene.build(&file, time).unwrap().world;
+            if program == Program::Users {
+                drawn_by(&mut world, handle);
+            }
             if into_texture {
                 shown_from_a_texture(world)
             } else {
                 world
             }
         };
-        let expected: Vec<Option<([u8; 4], u8)>> = SceneOracle::at(&file, None, time)
-            .unwrap_or_else(|e| panic!("{cell}: {e}"))
+        let mut oracle =
+            SceneOracle::at(&file, None, time).unwrap_or_else(|e| panic!("{cell}: {e}"));
+        if program == Program::Users {
+            oracle = oracle.with_course_program(0);
+        }
+        let expected: Vec<Option<([u8; 4], u8)>> = oracle
             .expected_marked()
             .into_iter()
             .map(|p| {
@@ -376,7 +395,213 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
     let _ = std::fs::remove_dir_all(&dir);
     println!("{table}");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert_eq!((drawn, refusals), (102, 12), "the matrix's cells");
+    assert_eq!((drawn, refusals), (114, 18), "the matrix's cells");
+}
+
+static STUDENT: farol_core::ProgramInterface = farol_core::ProgramInterface::new(
+    "student",
+    &[
+        farol_core::uniforms::UniformId::MVP,
+        farol_core::uniforms::UniformId::MODEL_VIEW,
+        farol_core::uniforms::UniformId::NORMAL_MATRIX,
+        farol_core::uniforms::UniformId::AMBIENT,
+        farol_core::uniforms::UniformId::NUM_LIGHTS,
+        farol_core::uniforms::UniformId::MATERIAL_COLOR,
+        farol_core::uniforms::UniformId::SHININESS,
+    ],
+    true,
+    &[],
+    &[
+        farol_core::Attribute::Position,
+        farol_core::Attribute::Normal,
+    ],
+    true,
+);
+
+const STUDENT_VERT: &str = "
+out vec3 fpos;
+out vec3 fnormal;
+void main() {
+    fpos = (modelView * vec4(vpos, 1.0)).xyz;
+    fnormal = normalize(normalMatrix * vnormal);
+    gl_Position = mvp * vec4(vpos, 1.0);
+}
+";
+
+const STUDENT_FRAG: &str = "
+in vec3 fpos;
+in vec3 fnormal;
+out vec4 fragColor;
+void main() {
+    vec3 N = normalize(fnormal);
+    vec3 diffuse = ambient;
+    float specular = 0.0;
+    for (int i = 0; i < numLights; ++i) {
+        vec3 L = lights[i].vector.xyz;
+        float att = 1.0;
+        if (lights[i].vector.w == 1.0) {
+            L -= fpos;
+            att = 1.0 / (1.0 + lights[i].linearAtt * length(L));
+        }
+        L = normalize(L);
+        float NdotL = max(dot(N, L), 0.0);
+        diffuse += NdotL * lights[i].color * att;
+        if (shininess > 0.0 && NdotL > 0.0) {
+            vec3 H = normalize(L - normalize(fpos));
+            specular += pow(max(dot(N, H), 0.0), shininess) * att;
+        }
+    }
+    fragColor = numLights > 0
+        ? materialColor * vec4(diffuse, 1.0) + vec4(vec3(specular), 0.0)
+        : materialColor;
+}
+";
+
+const STUDENT_WGSL: &str = "
+override flip_y: f32 = 1.0;
+struct Out {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) fpos: vec3<f32>,
+    @location(1) fnormal: vec3<f32>,
+}
+@vertex
+fn vs_main(@location(0) vpos: vec3<f32>, @location(2) vnormal: vec3<f32>) -> Out {
+    var out: Out;
+    out.fpos = (u.modelView * vec4<f32>(vpos, 1.0)).xyz;
+    out.fnormal = normalize(u.normalMatrix * vnormal);
+    let clip = u.mvp * vec4<f32>(vpos, 1.0);
+    out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
+    return out;
+}
+@fragment
+fn fs_main(in: Out) -> @location(0) vec4<f32> {
+    if (u.numLights == 0) {
+        return u.materialColor;
+    }
+    let N = normalize(in.fnormal);
+    var diffuse = u.ambient;
+    var specular = 0.0;
+    for (var i = 0; i < u.numLights; i++) {
+        var L = u.lights[i].vector.xyz;
+        var att = 1.0;
+        if (u.lights[i].vector.w == 1.0) {
+            L = L - in.fpos;
+            att = 1.0 / (1.0 + u.lights[i].linearAtt * length(L));
+        }
+        L = normalize(L);
+        let NdotL = max(dot(N, L), 0.0);
+        diffuse += NdotL * u.lights[i].color * att;
+        if (u.shininess > 0.0 && NdotL > 0.0) {
+            let H = normalize(L - normalize(in.fpos));
+            specular += pow(max(dot(N, H), 0.0), u.shininess) * att;
+        }
+    }
+    return u.materialColor * vec4<f32>(diffuse, 1.0) + vec4<f32>(vec3<f32>(specular), 0.0);
+}
+";
+
+/// A student's Practice 5 written from the brief's statement, as a user's
+/// program in its three forms: its declarations are its interface's
+/// (after `#version` in GLSL), the bodies the student's.
+fn student() -> farol_conformance::devices::UserProgram {
+    let leak = |s: String| -> &'static str { Box::leak(s.into_boxed_str()) };
+    farol_conformance::devices::UserProgram {
+        interface: &STUDENT,
+        vert: (
+            "student.vert",
+            leak(format!(
+                "#version 330 core\n{}{}{STUDENT_VERT}",
+                STUDENT.glsl_declarations(),
+                STUDENT.glsl_attributes()
+            )),
+        ),
+        frag: (
+            "student.frag",
+            leak(format!(
+                "#version 330 core\n{}{STUDENT_FRAG}",
+                STUDENT.glsl_declarations()
+            )),
+        ),
+        wgsl: (
+            "student.wgsl",
+            leak(format!("{}{STUDENT_WGSL}", STUDENT.wgsl_declarations())),
+        ),
+        cpu: || -> Box<dyn farol_reference::programs::CpuProgram> { Box::new(Student) },
+    }
+}
+
+/// The student's program on the CPU.
+#[derive(Debug)]
+struct Student;
+
+impl farol_reference::programs::CpuProgram for Student {
+    fn interface(&self) -> &'static farol_core::ProgramInterface {
+        &STUDENT
+    }
+    fn vertex(
+        &self,
+        u: &farol_core::uniforms::UniformBlock,
+        input: &farol_reference::programs::VertexInput,
+    ) -> farol_reference::programs::Varying {
+        use farol_core::uniforms::UniformId;
+        let p = input.vertex.position.extend(1.0);
+        farol_reference::programs::Varying {
+            clip: u.mat4(UniformId::MVP) * p,
+            eye: (u.mat4(UniformId::MODEL_VIEW) * p).truncate(),
+            normal: (u.mat3(UniformId::NORMAL_MATRIX) * input.vertex.normal).normalize(),
+            ..Default::default()
+        }
+    }
+    fn fragment(
+        &self,
+        r: &farol_reference::programs::Resources<'_>,
+        input: &farol_reference::programs::FragmentInput,
+    ) -> farol_core::glam::Vec4 {
+        use farol_core::uniforms::UniformId;
+        let u = r.uniforms;
+        let base = u.vec4(UniformId::MATERIAL_COLOR);
+        if r.lights.is_empty() {
+            return base;
+        }
+        let (n, p) = (input.normal.normalize(), input.eye);
+        let shininess = u.float(UniformId::SHININESS);
+        let mut diffuse = u.vec3(UniformId::AMBIENT);
+        let mut specular = 0.0;
+        for light in r.lights {
+            let mut l = light.vector.truncate();
+            let mut att = 1.0;
+            if light.vector.w == 1.0 {
+                l -= p;
+                att = 1.0 / (1.0 + light.linear_attenuation * l.length());
+            }
+            let l = l.normalize();
+            let n_dot_l = n.dot(l).max(0.0);
+            diffuse += n_dot_l * light.color * att;
+            if shininess > 0.0 && n_dot_l > 0.0 {
+                specular += n
+                    .dot((l - p.normalize()).normalize())
+                    .max(0.0)
+                    .powf(shininess)
+                    * att;
+            }
+        }
+        base * diffuse.extend(1.0) + farol_core::glam::Vec4::new(specular, specular, specular, 0.0)
+    }
+}
+
+/// `world`'s first model drawn by the user's program `handle`.
+fn drawn_by(world: &mut farol_core::World, handle: farol_core::ShaderHandle) {
+    let id = world
+        .entities()
+        .find(|(_, e)| e.as_model().is_some())
+        .map(|(id, _)| id)
+        .unwrap();
+    let model = world.get_mut(id).unwrap().as_model_mut().unwrap();
+    let mut mesh = farol_core::Mesh::clone(&model.mesh);
+    for part in &mut mesh.parts {
+        part.material.set_shader(Some(handle));
+    }
+    model.mesh = std::sync::Arc::new(mesh);
 }
 
 /// `world` with its camera drawing into a texture of the screen's size, and
