@@ -1,14 +1,8 @@
 //! `farol`: the command line of the farol engine.
 
-mod backend;
 #[cfg(feature = "bench")]
-mod bench;
-mod convert;
-mod demo;
-mod info;
-mod render;
-mod standins;
-mod viewer;
+use farol::bench;
+use farol::{backend, convert, demo, info, render, standins, viewer};
 
 use std::path::PathBuf;
 use std::process::ExitCode;

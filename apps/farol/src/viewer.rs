@@ -94,12 +94,21 @@ impl OrbitControl {
     }
 }
 
+/// The camera the window shows (and the controls move): the first that
+/// draws to the screen, not into a Framebuffer.
 fn camera_id(world: &World) -> Result<EntityId> {
+    let screen = |id: &&EntityId| {
+        world
+            .get(**id)
+            .and_then(|e| e.as_camera())
+            .is_some_and(|c| c.target.is_none())
+    };
     world
         .cameras()
-        .first()
+        .iter()
+        .find(screen)
         .copied()
-        .context("the scene has no camera")
+        .context("the scene has no camera that draws to the screen")
 }
 
 fn models_centre(world: &World) -> Vec3 {
