@@ -19,6 +19,12 @@
 //! - [`particles`]: the CPU's share of a frame of 10,000 particles
 //!   (simulate, write the stream, upload it) against a plain copy of the
 //!   stream's bytes.
+//! ```
+//! // The draw-bound scenario: 100 small models, each its own draw.
+//! let world = farol_bench::draw_bound(100);
+//! let models = world.entities().filter(|(_, e)| e.as_model().is_some()).count();
+//! assert_eq!(models, 100);
+//! ```
 
 pub mod bare;
 mod null;

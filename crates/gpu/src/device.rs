@@ -3,10 +3,13 @@
 //!
 //! A device makes resources — geometry from a [`Buffer`], textures from a
 //! [`TextureBinding`], render targets from a [`RenderTarget`], programs from
-//! a [`ProgramRef`] — on first sight and keeps them, and it runs two calls:
-//! [`Device::begin_pass`] (bind a target, clear it) and [`Device::draw`] (one
-//! draw with explicit [`DrawParameters`], as Fyrox's `DrawParameters` and
-//! three-d's `RenderStates`). Everything else — which passes a frame has,
+//! a [`ProgramRef`] — on first sight and keeps them, and it answers four
+//! calls: [`Device::begin_pass`] (bind a target, clear it), [`Device::draw`]
+//! (one draw with explicit [`DrawParameters`], as Fyrox's `DrawParameters`
+//! and three-d's `RenderStates`), [`Device::end_pass`] (where a device
+//! submits; by default nothing) and [`Device::program_interface`] (a user's
+//! program's interface, which the frame reads to refuse what it cannot
+//! draw). Everything else — which passes a frame has,
 //! what they clear, the order of the draws, which program and which states a
 //! material selects — is decided once, in core (`World::draw`).
 

@@ -13,6 +13,15 @@
 //! practices' knobs (emission, the skybox, shadows with their bias and filtering,
 //! animation play/pause and frame); and a plot of the last
 //! [`FRAME_HISTORY`] frame times.
+//! An edit, applied as the panel's widget would:
+//!
+//! ```
+//! use farol_core::glam::Vec3;
+//! let mut world = farol_core::World::new();
+//! let mut lab = farol_lab::Lab::new();
+//! lab.apply(&mut world, &farol_lab::Edit::Ambient(Vec3::splat(0.3)));
+//! assert_eq!(world.ambient(), Vec3::splat(0.3));
+//! ```
 
 use std::collections::HashMap;
 

@@ -22,6 +22,23 @@
 //! Speed: one pass of [quick-xml](quick_xml) events over the text, numbers parsed
 //! in place from the borrowed text with a correctly rounded fast path for
 //! `%f`-style floats (see `benches/load.rs`).
+//! ```
+//! let text = "<mesh><buffers><buffer>
+//!     <material><color>1,0.5,0.2,1</color><shininess>32</shininess></material>
+//!     <indices>0,1,2</indices>
+//!     <coords>-1,-1,0, 1,-1,0, 0,1,0</coords>
+//! </buffer></buffers></mesh>";
+//! let file = std::path::Path::new("triangle.msh.xml");
+//! let document = farol_mesh_xml::parse_document(text, file)?;
+//! let mesh = document.to_mesh(std::path::Path::new("."));
+//! assert_eq!((mesh.parts.len(), mesh.vertex_count()), (1, 3));
+//! assert_eq!(mesh.parts[0].material.shininess(), 32);
+//! // A mistake is an error naming the file, the line and what is wrong.
+//! let broken = text.replace("0,1,2", "0,1,7");
+//! let e = farol_mesh_xml::parse_document(&broken, file).unwrap_err().to_string();
+//! assert!(e.contains("triangle.msh.xml") && e.contains('7'), "{e}");
+//! # Ok::<(), farol_mesh_xml::LoadError>(())
+//! ```
 
 mod convert;
 mod document;

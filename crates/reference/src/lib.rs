@@ -20,6 +20,27 @@
 //! down; repeat wrap), colour writes, blending by the course's factors, and
 //! quantization to RGBA8 UNORM. Render targets are framebuffers of their own,
 //! sampled (one level, bilinear) once their pass has ended.
+//! ```
+//! use std::sync::Arc;
+//! use farol_core::glam::{Vec2, Vec3, Vec4};
+//! use farol_core::{Buffer, Camera, Entity, Light, Material, Mesh, Vertex, Viewport, World};
+//!
+//! // One triangle facing the camera, lit from the front.
+//! let v = |x: f32, y: f32| Vertex::new(Vec3::new(x, y, 0.0), Vec2::ZERO, Vec3::Z);
+//! let triangle = Buffer::new(vec![v(-1.0, -1.0), v(1.0, -1.0), v(0.0, 1.0)], vec![0, 1, 2])?;
+//! let mut mesh = Mesh::new();
+//! mesh.add_buffer(Arc::new(triangle), Material::with_color(Vec4::new(1.0, 0.5, 0.2, 1.0)));
+//! let mut world = World::new();
+//! world.add(Entity::model("triangle", Arc::new(mesh)));
+//! world.add(Entity::light("sun", Light::directional(Vec3::Z, Vec3::ONE)));
+//! let camera = Camera::perspective(60.0, 0.1, 10.0, Viewport::full(64, 48));
+//! world.add(Entity::camera("eye", camera).with_position(Vec3::new(0.0, 0.0, 3.0)));
+//!
+//! let image = farol_reference::ReferenceRenderer::new(64, 48).render(&mut world)?;
+//! assert_eq!(image.get_pixel(32, 24).0, [255, 128, 51, 255]);
+//! assert_eq!(image.get_pixel(0, 0).0, [0, 0, 0, 255]); // the clear colour
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod programs;
 mod raster;
