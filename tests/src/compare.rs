@@ -161,24 +161,8 @@ pub fn against_expected(
     expected: &[Option<[u8; 4]>],
     tolerance: u8,
 ) -> (Difference, image::RgbaImage) {
-    let (w, h) = actual.dimensions();
-    assert_eq!(
-        expected.len(),
-        (w * h) as usize,
-        "images of different sizes"
-    );
-    let mut image = image::RgbaImage::new(w, h);
-    let mut d = Difference::default();
-    let mut sum = 0;
-    for (i, want) in expected.iter().enumerate() {
-        if let Some(want) = *want {
-            let (x, y) = (i as u32 % w, i as u32 / w);
-            image.put_pixel(x, y, image::Rgba(want));
-            accumulate(&mut d, &mut sum, actual.get_pixel(x, y).0, want, tolerance);
-        }
-    }
-    d.mean = sum as f64 / (4 * d.compared.max(1)) as f64;
-    (d, image)
+    let each: Vec<_> = expected.iter().map(|p| p.map(|c| (c, tolerance))).collect();
+    against_each(actual, &each)
 }
 
 /// [`against_expected`] with a bar a pixel: each expected pixel's colour

@@ -570,23 +570,7 @@ impl ShadowCube64 {
     fn visibility(&self, world: V3) -> (f64, bool) {
         let d = sub(world, self.position);
         let a = d.map(f64::abs);
-        let (face, sc, tc, ma) = if a[0] >= a[1] && a[0] >= a[2] {
-            if d[0] >= 0.0 {
-                (0, -d[2], -d[1], a[0])
-            } else {
-                (1, d[2], -d[1], a[0])
-            }
-        } else if a[1] >= a[2] {
-            if d[1] >= 0.0 {
-                (2, d[0], d[2], a[1])
-            } else {
-                (3, d[0], -d[2], a[1])
-            }
-        } else if d[2] >= 0.0 {
-            (4, d[0], -d[1], a[2])
-        } else {
-            (5, -d[0], -d[1], a[2])
-        };
+        let (face, sc, tc, ma) = crate::texture64::cube_face(d);
         if !(ma > self.near && ma < self.far) {
             return (1.0, false); // outside the cube's range: lit
         }
@@ -733,6 +717,21 @@ pub struct Mark {
     pub normal_mapped: bool,
     /// How many fragments wrote its colour.
     pub layers: usize,
+}
+
+impl Mark {
+    /// Its bar (/255): `bar`, but `normal_mapped` on a pixel a
+    /// normal-mapped part wrote last, and, where `layered`, 1/255 more for
+    /// each fragment blended in after the first.
+    pub fn bar(&self, bar: u8, normal_mapped: u8, layered: bool) -> u8 {
+        if self.normal_mapped {
+            normal_mapped
+        } else if layered {
+            bar.saturating_add(self.layers.saturating_sub(1).min(255) as u8)
+        } else {
+            bar
+        }
+    }
 }
 
 /// A scene file's expected image, computed from the file alone.

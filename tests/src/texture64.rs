@@ -162,11 +162,14 @@ fn face_direction(layer: usize, sc: f64, tc: f64) -> [f64; 3] {
     }
 }
 
-/// The specification's table: the layer a direction selects and its
-/// `(s, t)` in `[0, 1]`, `t = 0` the face image's first row.
-fn face_of(d: [f64; 3]) -> (usize, f64, f64) {
+/// The specification's table (OpenGL 4.6, table 8.19): the layer a
+/// direction selects (+X, −X, +Y, −Y, +Z, −Z), its `sc` and `tc`, and the
+/// major axis's magnitude `ma` (the distance along the layer's axis). The
+/// oracle's one copy: its cube maps and the point light's shadow cube
+/// read it.
+pub fn cube_face(d: [f64; 3]) -> (usize, f64, f64, f64) {
     let a = d.map(f64::abs);
-    let (layer, sc, tc, ma) = if a[0] >= a[1] && a[0] >= a[2] {
+    if a[0] >= a[1] && a[0] >= a[2] {
         if d[0] >= 0.0 {
             (0, -d[2], -d[1], a[0])
         } else {
@@ -182,7 +185,13 @@ fn face_of(d: [f64; 3]) -> (usize, f64, f64) {
         (4, d[0], -d[1], a[2])
     } else {
         (5, -d[0], -d[1], a[2])
-    };
+    }
+}
+
+/// The layer a direction selects and its `(s, t)` in `[0, 1]`, `t = 0` the
+/// face image's first row.
+fn face_of(d: [f64; 3]) -> (usize, f64, f64) {
+    let (layer, sc, tc, ma) = cube_face(d);
     (layer, (sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5)
 }
 

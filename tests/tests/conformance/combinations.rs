@@ -294,20 +294,23 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
         let file = dir.join("cell.toml");
         std::fs::write(&file, scene_text(&dir, program, data, passes)).unwrap();
         let scene = farol_scene::SceneFile::load(&file).unwrap();
+        // The cell's world: the scene, its model drawn by the user's
+        // program where the cell says, drawn into a texture where it says.
+        let build = || {
+            let mut world = scene.build(&file, time).unwrap().world;
+            if program == Program::Users {
+                drawn_by(&mut world, handle);
+            }
+            if into_texture {
+                shown_from_a_texture(world)
+            } else {
+                world
+            }
+        };
         if let Some(says) = refusal(program, data) {
             let errors = match scene.build(&file, time) {
                 Err(e) => vec![("the scene loader", e.to_string())],
-                Ok(_) => devices.refusals(|| {
-                    let mut world = scene.build(&file, time).unwrap().world;
-                    if program == Program::Users {
-                        drawn_by(&mut world, handle);
-                    }
-                    if into_texture {
-                        shown_from_a_texture(world)
-                    } else {
-                        world
-                    }
-                }),
+                Ok(_) => devices.refusals(build),
             };
             for (by, e) in &errors {
                 if !says.iter().all(|s| e.contains(s)) {
@@ -322,17 +325,6 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
             refusals += 1;
             continue;
         }
-        let build = || {
-            let mut world = scene.build(&file, time).unwrap().world;
-            if program == Program::Users {
-                drawn_by(&mut world, handle);
-            }
-            if into_texture {
-                shown_from_a_texture(world)
-            } else {
-                world
-            }
-        };
         let mut oracle =
             SceneOracle::at(&file, None, time).unwrap_or_else(|e| panic!("{cell}: {e}"));
         if program == Program::Users {
@@ -342,16 +334,8 @@ fn every_combination_a_scene_can_write_is_drawn_right_or_refused() {
             .expected_marked()
             .into_iter()
             .map(|p| {
-                p.map(|m| {
-                    let bar = if m.normal_mapped {
-                        12 // the minified bricks' bar (scenes.rs, p7)
-                    } else if data == Data::Streamed {
-                        2 + m.layers.saturating_sub(1).min(250) as u8
-                    } else {
-                        2
-                    };
-                    (m.color, bar)
-                })
+                // The minified bricks' bar (scenes.rs, p7), 1/255 a particle layer.
+                p.map(|m| (m.color, m.bar(2, 12, data == Data::Streamed)))
             })
             .collect();
         let mut worst = Vec::new();

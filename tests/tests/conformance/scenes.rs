@@ -338,13 +338,7 @@ fn every_scene_matches_across_backends_the_reference_and_its_golden() {
                 .into_iter()
                 .map(|p| {
                     p.map(|m| {
-                        let bar = if m.normal_mapped {
-                            case.normal_mapped
-                        } else if case.layered {
-                            case.tolerance + m.layers.saturating_sub(1).min(250) as u8
-                        } else {
-                            case.tolerance
-                        };
+                        let bar = m.bar(case.tolerance, case.normal_mapped, case.layered);
                         (m.color, bar)
                     })
                 })
