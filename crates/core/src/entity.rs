@@ -225,6 +225,14 @@ impl Entity {
         }
     }
 
+    /// The sky box's model, to change (its materials, its mesh).
+    pub fn as_skybox_mut(&mut self) -> Option<&mut Model> {
+        match &mut self.kind {
+            EntityKind::Skybox(m) => Some(m),
+            _ => None,
+        }
+    }
+
     /// What the entity is.
     pub fn kind(&self) -> &EntityKind {
         &self.kind

@@ -1267,6 +1267,13 @@ impl<'a> Decision<'a> {
                     crate::device::TextureBinding::TargetDepth(point.map);
             }
         }
+        // Colour is written where the program's interface says it writes
+        // colour: a depth-only program, shipped or a user's, is masked.
+        let mut parameters = material.draw_parameters(pass.viewport, program);
+        parameters.color_write = match program {
+            crate::device::ProgramRef::Builtin(b) => b.interface().writes_color,
+            crate::device::ProgramRef::Custom(h) => interface(h).is_none_or(|i| i.writes_color),
+        };
         let normal_mapped = material.normal_texture().is_some()
             && matches!(program, crate::device::ProgramRef::Builtin(b) if b.maps() == Some(true));
         Ok(Self {
@@ -1275,7 +1282,7 @@ impl<'a> Decision<'a> {
             normal_mapped,
             program,
             textures,
-            parameters: material.draw_parameters(pass.viewport, program),
+            parameters,
             run: Draw::next_run(),
         })
     }

@@ -676,3 +676,110 @@ fn a_normal_map_without_tangents_is_refused_everywhere() {
         assert!(lit > 100, "{device}: {lit} lit pixels");
     }
 }
+
+static OCCLUDER: farol_core::ProgramInterface = farol_core::ProgramInterface::new(
+    "occluder",
+    &[farol_core::uniforms::UniformId::MVP],
+    false,
+    &[],
+    &[farol_core::Attribute::Position],
+    false,
+);
+
+/// A user's depth-only program (its interface writes no colour) whose
+/// fragment stage would write red.
+fn occluder() -> farol_conformance::devices::UserProgram {
+    farol_conformance::devices::UserProgram {
+        interface: &OCCLUDER,
+        vert: (
+            "occluder.vert",
+            "#version 330 core\nuniform mat4 mvp;\nin vec3 vpos;\nvoid main() { gl_Position = mvp * vec4(vpos, 1.0); }\n",
+        ),
+        frag: (
+            "occluder.frag",
+            "#version 330 core\nout vec4 fragColor;\nvoid main() { fragColor = vec4(1.0, 0.0, 0.0, 1.0); }\n",
+        ),
+        wgsl: (
+            "occluder.wgsl",
+            "struct Uniforms { mvp: mat4x4<f32>, }\n@group(0) @binding(0) var<uniform> u: Uniforms;\n\
+             override flip_y: f32 = 1.0;\n\
+             @vertex fn vs_main(@location(0) vpos: vec3<f32>) -> @builtin(position) vec4<f32> {\n\
+                 let c = u.mvp * vec4<f32>(vpos, 1.0);\n\
+                 return vec4<f32>(c.x, c.y * flip_y, 0.5 * (c.z + c.w), c.w);\n}\n\
+             @fragment fn fs_main() -> @location(0) vec4<f32> { return vec4<f32>(1.0, 0.0, 0.0, 1.0); }\n",
+        ),
+        cpu: || -> Box<dyn farol_reference::programs::CpuProgram> { Box::new(Occluder) },
+    }
+}
+
+#[derive(Debug)]
+struct Occluder;
+
+impl farol_reference::programs::CpuProgram for Occluder {
+    fn interface(&self) -> &'static farol_core::ProgramInterface {
+        &OCCLUDER
+    }
+    fn vertex(
+        &self,
+        u: &farol_core::uniforms::UniformBlock,
+        input: &farol_reference::programs::VertexInput,
+    ) -> farol_reference::programs::Varying {
+        farol_reference::programs::Varying {
+            clip: u.mat4(farol_core::uniforms::UniformId::MVP) * input.vertex.position.extend(1.0),
+            ..Default::default()
+        }
+    }
+    fn fragment(
+        &self,
+        _: &farol_reference::programs::Resources<'_>,
+        _: &farol_reference::programs::FragmentInput,
+    ) -> farol_core::glam::Vec4 {
+        farol_core::glam::Vec4::new(1.0, 0.0, 0.0, 1.0)
+    }
+}
+
+/// A user's program whose interface writes no colour is drawn as the
+/// built-in depth-only one is, on every device: its depth hides what is
+/// drawn after it, and its colour (red) is masked.
+#[test]
+fn a_users_depth_only_program_writes_depth_and_no_colour_everywhere() {
+    use farol_core::glam::{Vec3, Vec4};
+    use farol_core::{Camera, Entity, Light, Material, Mesh, Viewport, World};
+    let mut devices = Devices::with_program(W, H, &occluder());
+    let handle = devices.handle();
+    let world = || {
+        let mut world = World::new();
+        let camera = Camera::perspective(60.0, 0.1, 20.0, Viewport::full(W, H));
+        world.add(Entity::camera("eye", camera).with_position(Vec3::new(0.0, 0.0, 4.0)));
+        world.add(Entity::light("sun", Light::directional(Vec3::Z, Vec3::ONE)));
+        // The occluder first, in front; the lit box behind it after.
+        let mut hides = Material::with_color(Vec4::ONE);
+        hides.set_shader(Some(handle));
+        let mut mesh = Mesh::new();
+        mesh.add_buffer(std::sync::Arc::new(unit_box(true).to_buffer()), hides);
+        let front = farol_core::transform::Transform {
+            position: Vec3::new(0.0, 0.0, 1.5),
+            scale: Vec3::splat(0.3),
+            ..farol_core::transform::Transform::IDENTITY
+        };
+        world.add(Entity::model("occluder", std::sync::Arc::new(mesh)).with_transform(front));
+        let box_mesh = farol_mesh_xml::load(&data_dir().join("cube.msh.xml")).unwrap();
+        world.add(Entity::model("box", std::sync::Arc::new(box_mesh)));
+        world
+    };
+    for (device, img) in devices.render(world) {
+        let centre = img.get_pixel(W / 2, H / 2).0;
+        let red = img.pixels().filter(|p| p.0 == [255, 0, 0, 255]).count();
+        assert_eq!(red, 0, "{device}: the occluder wrote its colour");
+        assert_eq!(
+            centre,
+            [0, 0, 0, 255],
+            "{device}: the box shows through the occluder"
+        );
+        let lit = img.pixels().filter(|p| p.0 != [0, 0, 0, 255]).count();
+        assert!(
+            lit > 200,
+            "{device}: the box is not drawn around it ({lit} pixels)"
+        );
+    }
+}

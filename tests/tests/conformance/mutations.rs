@@ -15,9 +15,10 @@
 //! formula (`farol_conformance::probe`); the renderers under test do not
 //! know they are checked. wgpu-GL runs the same WGSL as wgpu-Vulkan, and is
 //! left out to keep the suite short. The reference's mistakes are those of
-//! the lighting program's formula and vertex stage: a custom program
-//! receives no shadow map, so the shadow and cube-face mistakes are the
-//! GPUs' alone.
+//! the lighting program's formula and vertex stage, and one in each other
+//! built-in (unlit, depth-only, the sky box), each given as a user's
+//! program: a custom program receives no shadow map, so the shadow and
+//! cube-face mistakes are the GPUs' alone.
 
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
@@ -651,4 +652,132 @@ fn every_mistake_in_a_cpu_program_fails_the_per_pixel_oracle_on_the_reference() 
         "CPU mistakes the oracle did not catch:\n{}",
         missed.join("\n")
     );
+}
+
+/// Which of the reference's other built-in programs a mutant stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Other {
+    Unlit,
+    DepthOnly,
+    Sky,
+}
+
+/// The reference's other built-in programs, each shipped CPU program with
+/// one mistake written over it (`mistaken`) or as shipped (the control):
+/// the unlit texture left out, the depth-only occluder pushed to the far
+/// plane, the sky looked up mirrored.
+#[derive(Debug)]
+struct OtherMutant {
+    program: Other,
+    mistaken: bool,
+}
+
+impl CpuProgram for OtherMutant {
+    fn interface(&self) -> &'static ProgramInterface {
+        match self.program {
+            Other::Unlit => &farol_core::program::UNLIT,
+            Other::DepthOnly => &farol_core::program::DEPTH_ONLY,
+            Other::Sky => &farol_core::program::SKYBOX,
+        }
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        use farol_reference::programs::{DepthOnly, Skybox, Unlit};
+        match (self.program, self.mistaken) {
+            (Other::Unlit, _) => Unlit.vertex(u, input),
+            (Other::DepthOnly, false) => DepthOnly.vertex(u, input),
+            (Other::DepthOnly, true) => {
+                let shipped = DepthOnly.vertex(u, input);
+                let c = shipped.clip;
+                Varying {
+                    clip: Vec4::new(c.x, c.y, c.w, c.w),
+                    ..shipped
+                }
+            }
+            (Other::Sky, false) => Skybox.vertex(u, input),
+            (Other::Sky, true) => {
+                let shipped = Skybox.vertex(u, input);
+                Varying {
+                    object: -shipped.object,
+                    ..shipped
+                }
+            }
+        }
+    }
+    fn fragment(&self, r: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        use farol_reference::programs::{DepthOnly, Skybox, Unlit};
+        match (self.program, self.mistaken) {
+            (Other::Unlit, true) => r.uniforms.vec4(UniformId::MATERIAL_COLOR) * input.color,
+            (Other::Unlit, false) => Unlit.fragment(r, input),
+            (Other::DepthOnly, _) => DepthOnly.fragment(r, input),
+            (Other::Sky, _) => Skybox.fragment(r, input),
+        }
+    }
+}
+
+#[test]
+fn every_mistake_in_another_cpu_program_fails_the_per_pixel_oracle_on_the_reference() {
+    let cases = [
+        (Other::Unlit, "unlit: the texture left out"),
+        (
+            Other::DepthOnly,
+            "depth-only: the occluder pushed to the far plane",
+        ),
+        (Other::Sky, "sky box: looked up mirrored (-direction)"),
+    ];
+    let mut missed = Vec::new();
+    for (program, name) in cases {
+        let m = MUTATIONS.iter().find(|m| m.name == name).unwrap();
+        let claims = claims_of(m);
+        let draw = |mistaken: bool| {
+            let (mut world, w, h) = world_of(m);
+            let mut reference = ReferenceRenderer::new(w, h);
+            let shader = reference.add_program(Box::new(OtherMutant { program, mistaken }));
+            // Given to the parts it stands for, a user's program in their
+            // place: the sky's, the unlit ones, the depth-only ones.
+            let ids: Vec<_> = world.entities().map(|(id, _)| id).collect();
+            for id in ids {
+                let e = world.get_mut(id).unwrap();
+                let model = if program == Other::Sky {
+                    e.as_skybox_mut()
+                } else {
+                    e.as_model_mut()
+                };
+                let Some(model) = model else { continue };
+                let mut mesh = farol_core::Mesh::clone(&model.mesh);
+                for part in &mut mesh.parts {
+                    let stands_for = match program {
+                        Other::Sky => true,
+                        Other::Unlit => !part.material.lighting(),
+                        Other::DepthOnly => {
+                            part.material.builtin_program() == Some(farol_core::Builtin::DepthOnly)
+                        }
+                    };
+                    if stands_for {
+                        part.material.set_shader(Some(shader));
+                    }
+                }
+                model.mesh = std::sync::Arc::new(mesh);
+            }
+            let img = reference.render(&mut world).unwrap();
+            claims.against(&img, m.tolerance, 0).0
+        };
+        let d = draw(false);
+        assert!(
+            d.beyond == 0 && d.compared >= 500,
+            "{name}: the shipped CPU program, given as a user's, fails the oracle: {d}"
+        );
+        let d = draw(true);
+        let caught = d.beyond > 0 || d.compared < 500;
+        println!(
+            "{name:<62} reference (CPU) {}/{} {:>5}/255 {}",
+            d.beyond,
+            d.compared,
+            d.max,
+            if caught { "caught" } else { "MISSED" }
+        );
+        if !caught {
+            missed.push(format!("{name}: {d}"));
+        }
+    }
+    assert!(missed.is_empty(), "{}", missed.join("\n"));
 }
