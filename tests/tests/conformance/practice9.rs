@@ -236,7 +236,7 @@ static FLAT: farol_core::ProgramInterface = farol_core::ProgramInterface::new(
     false,
     &[],
     &[farol_core::Attribute::Position],
-    false,
+    true,
 );
 
 #[derive(Debug)]
