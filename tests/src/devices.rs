@@ -113,3 +113,74 @@ impl Devices {
             .collect()
     }
 }
+
+/// A user's program that puts each vertex where `mvp` puts it and writes
+/// one colour, in its three forms: `interface` reads `mvp` and the position
+/// alone (and says whether it writes colour), `cpu` makes its CPU form, a
+/// [`Flat`] of the same interface and colour.
+pub fn flat_program(
+    interface: &'static farol_core::ProgramInterface,
+    color: [f32; 4],
+    cpu: fn() -> Box<dyn farol_reference::programs::CpuProgram>,
+) -> UserProgram {
+    let leak = |s: String| -> &'static str { Box::leak(s.into_boxed_str()) };
+    let [r, g, b, a] = color.map(|c| format!("{c:?}"));
+    UserProgram {
+        interface,
+        vert: (
+            "flat.vert",
+            "#version 330 core\nuniform mat4 mvp;\nin vec3 vpos;\nvoid main() {\n    gl_Position = mvp * vec4(vpos, 1.0);\n}\n",
+        ),
+        frag: (
+            "flat.frag",
+            leak(format!(
+                "#version 330 core\nout vec4 fragColor;\nvoid main() {{\n    fragColor = vec4({r}, {g}, {b}, {a});\n}}\n"
+            )),
+        ),
+        wgsl: (
+            "flat.wgsl",
+            leak(format!(
+                "struct Uniforms {{\n    mvp: mat4x4<f32>,\n}}\n@group(0) @binding(0) var<uniform> u: Uniforms;\n\
+                 override flip_y: f32 = 1.0;\n\n\
+                 @vertex\nfn vs_main(@location(0) vpos: vec3<f32>) -> @builtin(position) vec4<f32> {{\n    \
+                 let clip = u.mvp * vec4<f32>(vpos, 1.0);\n    \
+                 return vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);\n}}\n\n\
+                 @fragment\nfn fs_main() -> @location(0) vec4<f32> {{\n    return vec4<f32>({r}, {g}, {b}, {a});\n}}\n"
+            )),
+        ),
+        cpu,
+    }
+}
+
+/// [`flat_program`]'s CPU form: each vertex where `mvp` puts it, `color`
+/// everywhere.
+#[derive(Debug)]
+pub struct Flat {
+    /// The program's interface.
+    pub interface: &'static farol_core::ProgramInterface,
+    /// The colour it writes.
+    pub color: farol_core::glam::Vec4,
+}
+
+impl farol_reference::programs::CpuProgram for Flat {
+    fn interface(&self) -> &'static farol_core::ProgramInterface {
+        self.interface
+    }
+    fn vertex(
+        &self,
+        u: &farol_core::uniforms::UniformBlock,
+        input: &farol_reference::programs::VertexInput,
+    ) -> farol_reference::programs::Varying {
+        farol_reference::programs::Varying {
+            clip: u.mat4(farol_core::uniforms::UniformId::MVP) * input.vertex.position.extend(1.0),
+            ..Default::default()
+        }
+    }
+    fn fragment(
+        &self,
+        _: &farol_reference::programs::Resources<'_>,
+        _: &farol_reference::programs::FragmentInput,
+    ) -> farol_core::glam::Vec4 {
+        self.color
+    }
+}

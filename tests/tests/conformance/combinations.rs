@@ -514,7 +514,8 @@ fn student() -> farol_conformance::devices::UserProgram {
     }
 }
 
-/// The student's program on the CPU.
+/// The student's program on the CPU: its vertex stage, and the formula the
+/// mutation tests' control writes.
 #[derive(Debug)]
 struct Student;
 
@@ -533,6 +534,7 @@ impl farol_reference::programs::CpuProgram for Student {
             clip: u.mat4(UniformId::MVP) * p,
             eye: (u.mat4(UniformId::MODEL_VIEW) * p).truncate(),
             normal: (u.mat3(UniformId::NORMAL_MATRIX) * input.vertex.normal).normalize(),
+            color: input.color,
             ..Default::default()
         }
     }
@@ -541,35 +543,13 @@ impl farol_reference::programs::CpuProgram for Student {
         r: &farol_reference::programs::Resources<'_>,
         input: &farol_reference::programs::FragmentInput,
     ) -> farol_core::glam::Vec4 {
-        use farol_core::uniforms::UniformId;
-        let u = r.uniforms;
-        let base = u.vec4(UniformId::MATERIAL_COLOR);
-        if r.lights.is_empty() {
-            return base;
-        }
-        let (n, p) = (input.normal.normalize(), input.eye);
-        let shininess = u.float(UniformId::SHININESS);
-        let mut diffuse = u.vec3(UniformId::AMBIENT);
-        let mut specular = 0.0;
-        for light in r.lights {
-            let mut l = light.vector.truncate();
-            let mut att = 1.0;
-            if light.vector.w == 1.0 {
-                l -= p;
-                att = 1.0 / (1.0 + light.linear_attenuation * l.length());
-            }
-            let l = l.normalize();
-            let n_dot_l = n.dot(l).max(0.0);
-            diffuse += n_dot_l * light.color * att;
-            if shininess > 0.0 && n_dot_l > 0.0 {
-                specular += n
-                    .dot((l - p.normalize()).normalize())
-                    .max(0.0)
-                    .powf(shininess)
-                    * att;
-            }
-        }
-        base * diffuse.extend(1.0) + farol_core::glam::Vec4::new(specular, specular, specular, 0.0)
+        // The Practice-5 formula as the mutation tests write it, with no
+        // mistake (their control).
+        let formula = crate::mutations::Mutant {
+            mistake: crate::mutations::CpuMistake::None,
+            skinned: false,
+        };
+        formula.fragment(r, input)
     }
 }
 
@@ -689,53 +669,12 @@ static OCCLUDER: farol_core::ProgramInterface = farol_core::ProgramInterface::ne
 /// A user's depth-only program (its interface writes no colour) whose
 /// fragment stage would write red.
 fn occluder() -> farol_conformance::devices::UserProgram {
-    farol_conformance::devices::UserProgram {
-        interface: &OCCLUDER,
-        vert: (
-            "occluder.vert",
-            "#version 330 core\nuniform mat4 mvp;\nin vec3 vpos;\nvoid main() { gl_Position = mvp * vec4(vpos, 1.0); }\n",
-        ),
-        frag: (
-            "occluder.frag",
-            "#version 330 core\nout vec4 fragColor;\nvoid main() { fragColor = vec4(1.0, 0.0, 0.0, 1.0); }\n",
-        ),
-        wgsl: (
-            "occluder.wgsl",
-            "struct Uniforms { mvp: mat4x4<f32>, }\n@group(0) @binding(0) var<uniform> u: Uniforms;\n\
-             override flip_y: f32 = 1.0;\n\
-             @vertex fn vs_main(@location(0) vpos: vec3<f32>) -> @builtin(position) vec4<f32> {\n\
-                 let c = u.mvp * vec4<f32>(vpos, 1.0);\n\
-                 return vec4<f32>(c.x, c.y * flip_y, 0.5 * (c.z + c.w), c.w);\n}\n\
-             @fragment fn fs_main() -> @location(0) vec4<f32> { return vec4<f32>(1.0, 0.0, 0.0, 1.0); }\n",
-        ),
-        cpu: || -> Box<dyn farol_reference::programs::CpuProgram> { Box::new(Occluder) },
-    }
-}
-
-#[derive(Debug)]
-struct Occluder;
-
-impl farol_reference::programs::CpuProgram for Occluder {
-    fn interface(&self) -> &'static farol_core::ProgramInterface {
-        &OCCLUDER
-    }
-    fn vertex(
-        &self,
-        u: &farol_core::uniforms::UniformBlock,
-        input: &farol_reference::programs::VertexInput,
-    ) -> farol_reference::programs::Varying {
-        farol_reference::programs::Varying {
-            clip: u.mat4(farol_core::uniforms::UniformId::MVP) * input.vertex.position.extend(1.0),
-            ..Default::default()
-        }
-    }
-    fn fragment(
-        &self,
-        _: &farol_reference::programs::Resources<'_>,
-        _: &farol_reference::programs::FragmentInput,
-    ) -> farol_core::glam::Vec4 {
-        farol_core::glam::Vec4::new(1.0, 0.0, 0.0, 1.0)
-    }
+    farol_conformance::devices::flat_program(&OCCLUDER, [1.0, 0.0, 0.0, 1.0], || {
+        Box::new(farol_conformance::devices::Flat {
+            interface: &OCCLUDER,
+            color: farol_core::glam::Vec4::new(1.0, 0.0, 0.0, 1.0),
+        })
+    })
 }
 
 /// A user's program whose interface writes no colour is drawn as the

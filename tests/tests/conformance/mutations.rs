@@ -452,7 +452,7 @@ fn every_mistake_fails_the_per_pixel_oracle_and_the_shipped_programs_pass_it() {
 
 /// A mistake in a CPU program for the reference.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum CpuMistake {
+pub(crate) enum CpuMistake {
     /// None: the formula as the brief states it (the control).
     None,
     Phong,
@@ -473,9 +473,9 @@ enum CpuMistake {
 /// `skinned`: the skinned interface, the vertex skinned from zero (from the
 /// identity with [`CpuMistake::IdentitySkin`]).
 #[derive(Debug)]
-struct Mutant {
-    mistake: CpuMistake,
-    skinned: bool,
+pub(crate) struct Mutant {
+    pub(crate) mistake: CpuMistake,
+    pub(crate) skinned: bool,
 }
 
 impl CpuProgram for Mutant {

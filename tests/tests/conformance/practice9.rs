@@ -239,49 +239,15 @@ static FLAT: farol_core::ProgramInterface = farol_core::ProgramInterface::new(
     true,
 );
 
-#[derive(Debug)]
-struct Flat;
-
-impl farol_reference::programs::CpuProgram for Flat {
-    fn interface(&self) -> &'static farol_core::ProgramInterface {
-        &FLAT
-    }
-    fn vertex(
-        &self,
-        u: &farol_core::uniforms::UniformBlock,
-        input: &farol_reference::programs::VertexInput,
-    ) -> farol_reference::programs::Varying {
-        farol_reference::programs::Varying {
-            clip: u.mat4(farol_core::uniforms::UniformId::MVP) * input.vertex.position.extend(1.0),
-            ..Default::default()
-        }
-    }
-    fn fragment(
-        &self,
-        _: &farol_reference::programs::Resources<'_>,
-        _: &farol_reference::programs::FragmentInput,
-    ) -> farol_core::glam::Vec4 {
-        farol_core::glam::Vec4::ONE
-    }
+/// The program in its three forms: white.
+fn flat_program() -> farol_conformance::devices::UserProgram {
+    farol_conformance::devices::flat_program(&FLAT, [1.0; 4], || {
+        Box::new(farol_conformance::devices::Flat {
+            interface: &FLAT,
+            color: farol_core::glam::Vec4::ONE,
+        })
+    })
 }
-
-const FLAT_PROGRAM: farol_conformance::devices::UserProgram =
-    farol_conformance::devices::UserProgram {
-        interface: &FLAT,
-        vert: (
-            "flat.vert",
-            "#version 330 core\nuniform mat4 mvp;\nin vec3 vpos;\nvoid main() {\n    gl_Position = mvp * vec4(vpos, 1.0);\n}\n",
-        ),
-        frag: (
-            "flat.frag",
-            "#version 330 core\nout vec4 fragColor;\nvoid main() {\n    fragColor = vec4(1.0);\n}\n",
-        ),
-        wgsl: (
-            "flat.wgsl",
-            "struct Uniforms {\n    mvp: mat4x4<f32>,\n}\n@group(0) @binding(0) var<uniform> u: Uniforms;\n\n@vertex\nfn vs_main(@location(0) vpos: vec3<f32>) -> @builtin(position) vec4<f32> {\n    let clip = u.mvp * vec4<f32>(vpos, 1.0);\n    return vec4<f32>(clip.xy, 0.5 * (clip.z + clip.w), clip.w);\n}\n\n@fragment\nfn fs_main() -> @location(0) vec4<f32> {\n    return vec4<f32>(1.0);\n}\n",
-        ),
-        cpu: || -> Box<dyn farol_reference::programs::CpuProgram> { Box::new(Flat) },
-    };
 
 /// [`p9`] with every part of the tentacle drawn by the user's program
 /// registered as `handle`.
@@ -302,7 +268,7 @@ fn a_skinned_model_under_a_users_program_that_cannot_skin_is_refused_everywhere(
         .1
         .name
         .clone();
-    let mut devices = farol_conformance::devices::Devices::with_program(W, H, &FLAT_PROGRAM);
+    let mut devices = farol_conformance::devices::Devices::with_program(W, H, &flat_program());
     let handle = devices.handle();
     for (device, e) in devices.refusals(|| p9_shaded(27.5, true, handle)) {
         assert!(e.contains(&format!("model `{name}`")), "{device}: {e}");
