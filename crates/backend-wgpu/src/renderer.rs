@@ -120,13 +120,10 @@ impl Program {
         if let Self::Pending { file, source } = self {
             *self = Self::Ready(WgpuProgram::on_device(device, interface, file, source)?);
         }
-        match self {
-            Self::Ready(p) => Ok(p),
-            Self::Pending { file, .. } => Err(WgpuError::Shader {
-                file: file.clone(),
-                message: "not compiled".into(),
-            }),
-        }
+        let Self::Ready(p) = self else {
+            unreachable!("compiled above")
+        };
+        Ok(p)
     }
 
     /// The program, if it has been compiled.

@@ -285,10 +285,13 @@ impl Material {
             depth_write: self.depth_write,
             cull: if self.culling { Cull::Back } else { Cull::None },
             blend: self.blend.into(),
-            color_write: !matches!(
-                program,
-                ProgramRef::Builtin(Builtin::DepthOnly | Builtin::DepthOnlySkinned)
-            ),
+            // The program's interface says whether it writes colour; a
+            // user's program's is the device's, which the frame reads
+            // (`World::draw`).
+            color_write: match program {
+                ProgramRef::Builtin(b) => b.interface().writes_color,
+                ProgramRef::Custom(_) => true,
+            },
             ..DrawParameters::new(viewport)
         }
     }

@@ -1267,13 +1267,14 @@ impl<'a> Decision<'a> {
                     crate::device::TextureBinding::TargetDepth(point.map);
             }
         }
-        // Colour is written where the program's interface says it writes
-        // colour: a depth-only program, shipped or a user's, is masked.
+        // A user's depth-only program is masked as the shipped one is: its
+        // interface, the device's, says it writes no colour.
         let mut parameters = material.draw_parameters(pass.viewport, program);
-        parameters.color_write = match program {
-            crate::device::ProgramRef::Builtin(b) => b.interface().writes_color,
-            crate::device::ProgramRef::Custom(h) => interface(h).is_none_or(|i| i.writes_color),
-        };
+        if let crate::device::ProgramRef::Custom(h) = program
+            && let Some(i) = interface(h)
+        {
+            parameters.color_write = i.writes_color;
+        }
         let normal_mapped = material.normal_texture().is_some()
             && matches!(program, crate::device::ProgramRef::Builtin(b) if b.maps() == Some(true));
         Ok(Self {
