@@ -53,6 +53,24 @@ pub fn data(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// `WIDTHxHEIGHT` (or `WIDTHXHEIGHT`), each side 1 to 16384: the `--size`
+/// of the `farol` command line and of [`show`].
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or("expected WIDTHxHEIGHT, e.g. 800x600")?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| (1..=16384).contains(&n))
+    };
+    match (parse(w), parse(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => Err(format!("{s:?}: each side must be 1..=16384")),
+    }
+}
+
 /// Shows `world`: in a window titled `title` with the viewer's controls
 /// (drag to orbit, the wheel to zoom, `L` for the lab's panel, Esc to
 /// quit), or, with `--headless` or where there is no display, rendering
@@ -106,12 +124,7 @@ pub fn show(world: World, title: &str) -> Result<()> {
             }
             "--size" => {
                 let size = value("WIDTHxHEIGHT")?;
-                let parsed = size
-                    .split_once('x')
-                    .and_then(|(w, h)| Some((w.parse().ok()?, h.parse().ok()?)))
-                    .filter(|&(w, h): &(u32, u32)| w > 0 && h > 0);
-                options.size =
-                    parsed.with_context(|| format!("--size {size}: not WIDTHxHEIGHT"))?;
+                options.size = parse_size(&size).map_err(|e| anyhow::anyhow!("--size {e}"))?;
             }
             "--frames" => {
                 let n = value("a number")?;

@@ -24,7 +24,7 @@ struct ShowArgs {
     #[arg(long, value_enum, default_value_t = backend::Backend::DEFAULT)]
     backend: backend::Backend,
     /// Window or image size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "800x600", value_parser = parse_size)]
+    #[arg(long, default_value = "800x600", value_parser = farol::parse_size)]
     size: (u32, u32),
     /// Render offscreen (no window) to --out.
     #[arg(long)]
@@ -57,22 +57,6 @@ fn parse_time(s: &str) -> Result<f32, String> {
         Ok(t)
     } else {
         Err(format!("{s:?}: a time from 0 to 86400 seconds"))
-    }
-}
-
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or("expected WIDTHxHEIGHT, e.g. 800x600")?;
-    let parse = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .ok()
-            .filter(|&n| (1..=16384).contains(&n))
-    };
-    match (parse(w), parse(h)) {
-        (Some(w), Some(h)) => Ok((w, h)),
-        _ => Err(format!("{s:?}: each side must be 1..=16384")),
     }
 }
 
