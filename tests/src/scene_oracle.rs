@@ -1138,6 +1138,8 @@ impl SceneOracle {
                 [rotation[0][0], rotation[0][1], rotation[0][2]],
                 [rotation[1][0], rotation[1][1], rotation[1][2]],
             );
+            // Every quad faces the camera: its normal is the view axis.
+            let normal = vector(&view, normalize(cross(right, up)));
             for (_, e) in built.world.entities() {
                 let Some(emitter) = e.as_emitter() else {
                     continue;
@@ -1179,7 +1181,6 @@ impl SceneOracle {
                         }
                     }
                     let uvs = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-                    let normal = vector(&view, normalize(cross(right, up)));
                     for tri in [[0, 1, 2], [0, 2, 3]] {
                         triangles.push(Triangle {
                             eye: tri.map(|k| point(&view, corners[k])),
