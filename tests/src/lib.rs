@@ -143,7 +143,12 @@ impl Device for RecordingRenderer {
 pub fn material_of(draw: &Draw<'_>, uniforms: &UniformBlock) -> Material {
     let source = |b: &TextureBinding<'_>| match *b {
         TextureBinding::None => None,
-        TextureBinding::Image(path) => Some(TextureSource::Image(path.to_path_buf())),
+        TextureBinding::Image(farol_core::ImageRef::File(path)) => {
+            Some(TextureSource::Image(path.to_path_buf()))
+        }
+        TextureBinding::Image(farol_core::ImageRef::Pixels(p)) => {
+            Some(TextureSource::Pixels(std::sync::Arc::new(p.clone())))
+        }
         TextureBinding::Target(t) => Some(TextureSource::Target(t)),
         TextureBinding::TargetDepth(t) => Some(TextureSource::TargetDepth(t)),
         TextureBinding::Cube(faces) => Some(TextureSource::CubeMap(Box::new(faces.clone()))),
@@ -156,7 +161,10 @@ pub fn material_of(draw: &Draw<'_>, uniforms: &UniformBlock) -> Material {
         _ => source(&t[0]),
     });
     m.set_normal_texture(match t[1] {
-        TextureBinding::Image(path) => Some(path.to_path_buf()),
+        TextureBinding::Image(farol_core::ImageRef::File(path)) => Some(path.into()),
+        TextureBinding::Image(farol_core::ImageRef::Pixels(p)) => {
+            Some(std::sync::Arc::new(p.clone()).into())
+        }
         _ => None,
     });
     m.set_reflect_texture(source(&t[2]));

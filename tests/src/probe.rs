@@ -309,10 +309,11 @@ impl Oracle {
 
     /// [`Oracle::new`] for a camera that clears to `clear`.
     pub fn with_clear(draws: &[RecordedDraw], width: u32, height: u32, clear: Vec3) -> Self {
-        let mut textures: HashMap<PathBuf, Texture2D> = HashMap::new();
-        let mut flat = |p: &PathBuf| {
+        // By identity: every draw's material outlives the oracle's build.
+        let mut textures: HashMap<(u8, u64), Texture2D> = HashMap::new();
+        let mut flat = |p: farol_core::ImageRef<'_>| {
             textures
-                .entry(p.clone())
+                .entry(p.identity())
                 .or_insert_with(|| Texture2D::load(p).expect("test textures load"))
                 .clone()
         };
@@ -351,11 +352,8 @@ impl Oracle {
                     let normal_matrix = Mat3::from_mat4(model_view).inverse().transpose();
                     let b = &d.part.buffer;
                     let m = &d.part.material;
-                    let texture = match m.texture() {
-                        Some(TextureSource::Image(p)) => Some(flat(p)),
-                        _ => None,
-                    };
-                    let normal_map = m.normal_texture().map(&mut flat);
+                    let texture = m.image().map(&mut flat);
+                    let normal_map = m.normal_texture().map(|n| flat(n.as_ref()));
                     // Practice 9: a skinned draw's vertices through its
                     // bones first (core's skinning, from zero).
                     let skinned =

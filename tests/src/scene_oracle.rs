@@ -991,7 +991,7 @@ impl SceneOracle {
                 let m = &part.material;
                 let draw = draws.len();
                 let texture = match m.image() {
-                    Some(p) => Some(Texture64::load(p)?),
+                    Some(p) => Some(Texture64::of(p)?),
                     None => None,
                 };
                 let color = m.color().to_array().map(f64::from);
@@ -1022,7 +1022,7 @@ impl SceneOracle {
                     shininess: f64::from(m.shininess()),
                     texture,
                     normal_map: match m.normal_texture() {
-                        Some(p) => Some(Texture64::load(p)?),
+                        Some(p) => Some(Texture64::of(p.as_ref())?),
                         None => None,
                     },
                     reflect: cube_of(m.reflect_texture())?,
@@ -1147,7 +1147,7 @@ impl SceneOracle {
                 let m = &emitter.material;
                 let draw = draws.len();
                 let texture = match m.image() {
-                    Some(p) => Some(Texture64::load(p)?),
+                    Some(p) => Some(Texture64::of(p)?),
                     None => None,
                 };
                 // Far first: by the eye-space depth of each centre, ties in

@@ -99,6 +99,28 @@ impl Texture64 {
                 texels.push(rgba.get_pixel(x as u32, y as u32).0);
             }
         }
+        Ok(Self::from_bottom_up(width, height, texels, has_alpha))
+    }
+
+    /// Pixels a loader decoded into memory (a glTF's embedded image), row 0
+    /// the bottom row as farol stores them; transparent when any texel is
+    /// (what farol's rule for pixels says, checked here from the texels).
+    pub fn of_pixels(pixels: &farol_core::Pixels) -> Self {
+        let rgba = pixels.image();
+        let texels: Vec<[u8; 4]> = rgba.pixels().map(|p| p.0).collect();
+        let has_alpha = texels.iter().any(|t| t[3] != 255);
+        Self::from_bottom_up(rgba.width() as usize, rgba.height() as usize, texels, has_alpha)
+    }
+
+    /// [`Texture64::load`] for a file, [`Texture64::of_pixels`] for pixels.
+    pub fn of(image: farol_core::ImageRef<'_>) -> Result<Self, String> {
+        match image {
+            farol_core::ImageRef::File(path) => Self::load(path),
+            farol_core::ImageRef::Pixels(p) => Ok(Self::of_pixels(p)),
+        }
+    }
+
+    fn from_bottom_up(width: usize, height: usize, texels: Vec<[u8; 4]>, has_alpha: bool) -> Self {
         let mut levels = vec![Level {
             width,
             height,
@@ -108,7 +130,7 @@ impl Texture64 {
             let next = last.halved();
             levels.push(next);
         }
-        Ok(Self { levels, has_alpha })
+        Self { levels, has_alpha }
     }
 
     /// `λ` for a pixel whose texture coordinates step by `du_dx` to the

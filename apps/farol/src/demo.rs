@@ -283,7 +283,7 @@ mod tests {
         // Every texture the emitters read is in the folder.
         for (_, e) in world.entities() {
             if let Some(em) = e.as_emitter() {
-                assert!(em.material.image().unwrap().starts_with(&dir));
+                assert!(em.material.image().and_then(farol_core::ImageRef::path).unwrap().starts_with(&dir));
             }
         }
         // Without smoke.png the error names it.

@@ -162,8 +162,10 @@ fn material(e: &BufferElement, m: &Material, out: &mut impl Write) -> Result<()>
         mark(given.lighting.is_some())
     )?;
     texture(out, "texture", m.texture())?;
-    if let Some(p) = m.normal_texture() {
-        writeln!(out, "      normal_texture {}", shown(p))?;
+    match m.normal_texture() {
+        None => {}
+        Some(farol_core::Image2D::File(p)) => writeln!(out, "      normal_texture {}", shown(p))?,
+        Some(farol_core::Image2D::Pixels(p)) => writeln!(out, "      normal_texture {}", pixels(p))?,
     }
     texture(out, "reflect", m.reflect_texture())?;
     texture(out, "refract", m.refract_texture())?;
@@ -173,11 +175,18 @@ fn material(e: &BufferElement, m: &Material, out: &mut impl Write) -> Result<()>
     Ok(())
 }
 
+/// An image in memory: where it came from and its size.
+fn pixels(p: &farol_core::Pixels) -> String {
+    let (w, h) = p.image().dimensions();
+    format!("{} ({w}×{h}, in the file)", p.name())
+}
+
 fn texture(out: &mut impl Write, label: &str, t: Option<&TextureSource>) -> Result<()> {
     match t {
         None if label == "texture" => writeln!(out, "      texture        none")?,
         None => {}
         Some(TextureSource::Image(p)) => writeln!(out, "      {label:<14} {}", shown(p))?,
+        Some(TextureSource::Pixels(p)) => writeln!(out, "      {label:<14} {}", pixels(p))?,
         Some(TextureSource::Target(t)) => writeln!(
             out,
             "      {label:<14} render target {}×{}",

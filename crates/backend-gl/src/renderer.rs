@@ -263,11 +263,11 @@ impl GlRenderer {
             let gl = &self.gl;
             self.cache
                 .buffer(buffer, image, |b| GpuBuffer::new(gl.clone(), b))?;
-            if let Some(path) = image
-                && self.cache.get_texture(path).is_none()
+            if let Some(image) = image
+                && self.cache.get_texture(image).is_none()
             {
-                let t = GlTexture::load(gl.clone(), path)?;
-                self.cache.texture(path, |_| Some(t));
+                let t = GlTexture::load(gl.clone(), image)?;
+                self.cache.texture(image, |_| Some(t));
             }
         }
         Ok(())
@@ -312,13 +312,13 @@ impl GlRenderer {
                 .get(&t.id())
                 .and_then(TextureTarget::depth)
                 .unwrap_or(white),
-            SamplerRead::Image(path) => {
+            SamplerRead::Image(image) => {
                 let (gl, bound) = (&self.gl, &mut self.bound);
-                let loaded = self.cache.texture(path, |path| {
+                let loaded = self.cache.texture(image, |image| {
                     // Loading binds (then unbinds) the new texture.
                     bound.textures = [None; MAX_TEXTURES];
                     bound.draw = None;
-                    GlTexture::load(gl.clone(), path)
+                    GlTexture::load(gl.clone(), image)
                         .inspect_err(|e| log::warn!("{e}; drawing the material untextured"))
                         .ok()
                 });

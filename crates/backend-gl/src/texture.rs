@@ -1,6 +1,8 @@
 //! 2D textures from image files (PNG, JPEG, TGA).
 
 use std::path::Path;
+
+use farol_gpu::texture::ImageRef;
 use std::sync::Arc;
 
 use glow::HasContext;
@@ -33,9 +35,13 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, GlError> {
 }
 
 impl GlTexture {
-    /// Loads an image file; a missing or unreadable file is an error naming it.
-    pub fn load(gl: Arc<glow::Context>, path: &Path) -> Result<Self, GlError> {
-        let img = load_image(path)?;
+    /// Loads an image (a file or pixels in memory); a missing or unreadable
+    /// file is an error naming it.
+    pub fn load(gl: Arc<glow::Context>, image: ImageRef<'_>) -> Result<Self, GlError> {
+        let img = image.load().map_err(|e| GlError::Texture {
+            path: e.path,
+            reason: e.reason,
+        })?;
         Self::from_rgba(gl, &img)
     }
 

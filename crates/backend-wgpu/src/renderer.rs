@@ -3,7 +3,6 @@
 //! render pass per [`Pass`] is encoded and submitted.
 
 use std::collections::HashMap;
-use std::path::Path;
 use std::sync::Arc;
 
 use farol_gpu::uniforms::UniformBlock;
@@ -18,7 +17,8 @@ use crate::device::Gpu;
 use crate::error::WgpuError;
 use crate::program::{BindLayouts, PipelineKey, PipelineStates, WgpuProgram};
 use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
-use crate::texture::{load_image, upload, upload_cube};
+use crate::texture::{upload, upload_cube};
+use farol_gpu::texture::ImageRef;
 
 /// A texture as the programs read it: its own bind group (for a program
 /// with one sampler) and its view (for a group of several).
@@ -813,19 +813,22 @@ impl WgpuRenderer {
     pub fn upload(&mut self, mesh: &impl Upload) -> Result<(), WgpuError> {
         for (buffer, image) in mesh.parts() {
             self.mesh_for(buffer, image)?;
-            if let Some(path) = image
-                && self.cache.get_texture(path).is_none()
+            if let Some(image) = image
+                && self.cache.get_texture(image).is_none()
             {
-                let group = self.load_texture(path)?;
-                self.cache.texture(path, |_| group);
+                let group = self.load_texture(image)?;
+                self.cache.texture(image, |_| group);
             }
         }
         Ok(())
     }
 
-    fn load_texture(&self, path: &std::path::Path) -> Result<Sampled, WgpuError> {
-        let img = load_image(path)?;
-        let texture = upload(&self.device, &self.queue, &img, &path.to_string_lossy());
+    fn load_texture(&self, image: ImageRef<'_>) -> Result<Sampled, WgpuError> {
+        let img = image.load().map_err(|e| WgpuError::Texture {
+            path: e.path,
+            reason: e.reason,
+        })?;
+        let texture = upload(&self.device, &self.queue, &img, &image.name());
         let view = texture.create_view(&Default::default());
         Ok(Sampled {
             group: texture_group(&self.device, &self.layouts, &self.sampler, &view),
@@ -837,7 +840,7 @@ impl WgpuRenderer {
     fn mesh_for(
         &mut self,
         buffer: &Arc<Buffer>,
-        image: Option<&Path>,
+        image: Option<ImageRef<'_>>,
     ) -> Result<&GpuMesh, WgpuError> {
         let (device, queue) = (&self.device, &self.queue);
         let pending = Pending {
@@ -882,7 +885,7 @@ impl WgpuRenderer {
                     .unwrap_or_else(|| white.clone());
             }
             SamplerRead::Cube(faces) => return self.cube_for(faces),
-            SamplerRead::Image(path) => path,
+            SamplerRead::Image(image) => image,
         };
         if let Some(sampled) = self.cache.get_texture(path) {
             return sampled.clone();

@@ -1,6 +1,9 @@
 //! How a surface looks: colour, shininess, textures and render states.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+pub use farol_gpu::texture::{Image2D, ImageRef, Pixels};
 
 use glam::{Mat3, Vec4};
 
@@ -14,11 +17,14 @@ use crate::uniforms::UniformId;
 /// The texture unit the shipped programs sample the colour texture from.
 pub const COLOR_TEXTURE_UNIT: i32 = COLOR_SAMPLER.unit as i32;
 
-/// An image a material samples, named by path (backends load and cache it).
+/// An image a material samples: a file named by path, pixels in memory, a
+/// cube map's files or a render target (backends load and cache it).
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 pub enum TextureSource {
-    /// A 2D image.
+    /// A 2D image file.
     Image(PathBuf),
+    /// A 2D image already decoded in memory (a glTF file's embedded one).
+    Pixels(Arc<Pixels>),
     /// A cube map: left, right, front, back, top, bottom (the course's order).
     CubeMap(Box<[PathBuf; 6]>),
     /// The colour a pass rendered into a [`RenderTarget`] (the course's
@@ -62,7 +68,7 @@ pub struct Material {
     /// Whether the colour texture's file has an alpha channel (read from its
     /// header when the texture is set).
     texture_alpha: bool,
-    normal_texture: Option<PathBuf>,
+    normal_texture: Option<Image2D>,
     reflect_texture: Option<TextureSource>,
     refract_texture: Option<TextureSource>,
     refract_coef: f32,
@@ -132,20 +138,18 @@ impl Material {
     }
     /// The 2D image the colour texture is, if it is one (not a cube map or
     /// a render target).
-    pub fn image(&self) -> Option<&Path> {
+    pub fn image(&self) -> Option<ImageRef<'_>> {
         match &self.texture {
-            Some(TextureSource::Image(path)) => Some(path),
+            Some(TextureSource::Image(path)) => Some(ImageRef::File(path)),
+            Some(TextureSource::Pixels(p)) => Some(ImageRef::Pixels(p)),
             _ => None,
         }
     }
     /// Sets or clears the colour texture. A 2D image's header is read to
     /// learn whether it has an alpha channel ([`Material::is_transparent`]).
     pub fn set_texture(&mut self, texture: Option<TextureSource>) {
-        self.texture_alpha = match &texture {
-            Some(TextureSource::Image(path)) => crate::texture::has_alpha_channel(path),
-            _ => false,
-        };
         self.texture = texture;
+        self.texture_alpha = self.image().is_some_and(ImageRef::has_alpha);
     }
 
     /// Whether parts with this material are drawn after the opaque ones,
@@ -161,12 +165,12 @@ impl Material {
     }
     /// The normal map: a 2D image whose texels `rgb` are tangent-space
     /// normals `2·rgb − 1` (Practice 7; see [`crate::lighting::normal_mapped`]).
-    pub fn normal_texture(&self) -> Option<&PathBuf> {
+    pub fn normal_texture(&self) -> Option<&Image2D> {
         self.normal_texture.as_ref()
     }
-    /// Sets or clears the normal map.
-    pub fn set_normal_texture(&mut self, path: Option<PathBuf>) {
-        self.normal_texture = path;
+    /// Sets or clears the normal map: a file (`Some(path.into())`) or pixels.
+    pub fn set_normal_texture(&mut self, image: Option<Image2D>) {
+        self.normal_texture = image;
     }
     /// The reflection cube map (Practice 7), looked up by the reflected
     /// view direction in world space.
@@ -306,7 +310,8 @@ impl Material {
     pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
         fn binding(t: Option<&TextureSource>) -> TextureBinding<'_> {
             match t {
-                Some(TextureSource::Image(path)) => TextureBinding::Image(path),
+                Some(TextureSource::Image(path)) => TextureBinding::Image(ImageRef::File(path)),
+                Some(TextureSource::Pixels(p)) => TextureBinding::Image(ImageRef::Pixels(p)),
                 Some(TextureSource::Target(target)) => TextureBinding::Target(*target),
                 Some(TextureSource::TargetDepth(target)) => TextureBinding::TargetDepth(*target),
                 Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
@@ -316,8 +321,8 @@ impl Material {
         [
             binding(self.texture.as_ref()),
             self.normal_texture
-                .as_deref()
-                .map_or(TextureBinding::None, TextureBinding::Image),
+                .as_ref()
+                .map_or(TextureBinding::None, |n| TextureBinding::Image(n.as_ref())),
             binding(self.reflect_texture.as_ref()),
             binding(self.refract_texture.as_ref()),
             match &self.texture {
@@ -369,7 +374,9 @@ impl Material {
             0
         };
         let textured = match self.texture {
-            Some(TextureSource::Image(_) | TextureSource::Target(_)) => 1,
+            Some(TextureSource::Image(_) | TextureSource::Pixels(_) | TextureSource::Target(_)) => {
+                1
+            }
             Some(TextureSource::CubeMap(_)) => 2,
             _ => 0,
         };

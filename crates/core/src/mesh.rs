@@ -87,7 +87,7 @@ impl Mesh {
 }
 
 impl farol_gpu::Upload for Mesh {
-    fn parts(&self) -> impl Iterator<Item = (&Arc<Buffer>, Option<&std::path::Path>)> {
+    fn parts(&self) -> impl Iterator<Item = (&Arc<Buffer>, Option<farol_gpu::texture::ImageRef<'_>>)> {
         self.parts.iter().map(|p| (&p.buffer, p.material.image()))
     }
 }

@@ -161,7 +161,7 @@ pub fn billboard_matrix(view: &Mat4, position: Vec3, spin: f32, size: Vec2, scal
 pub fn texture_size(material: &Material) -> Vec2 {
     material
         .image()
-        .and_then(crate::texture::image_size)
+        .and_then(crate::material::ImageRef::size)
         .map_or(Vec2::ONE, |(w, h)| Vec2::new(w as f32, h as f32))
 }
 

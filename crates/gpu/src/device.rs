@@ -14,7 +14,6 @@
 //! material selects — is decided once, in core (`World::draw`).
 
 use std::ops::Range;
-use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -25,6 +24,7 @@ use crate::groups::DrawUniforms;
 use crate::lights::LightBuffers;
 use crate::program::{Builtin, ProgramInterface, SamplerKind};
 use crate::shader::ShaderHandle;
+use crate::texture::ImageRef;
 
 /// The largest render target (and shadow map) side farol makes: every device
 /// wgpu runs on takes 8192.
@@ -342,8 +342,9 @@ pub enum TextureBinding<'a> {
     /// load reads, warned once).
     #[default]
     None,
-    /// A 2D image file, loaded (and mipmapped) once per path.
-    Image(&'a Path),
+    /// A 2D image (a file or pixels in memory), loaded (and mipmapped) once
+    /// per path or pixels.
+    Image(ImageRef<'a>),
     /// A render target's colour, once a pass has drawn into it.
     Target(RenderTarget),
     /// A render target's depth (read by a depth sampler: nearest, one
@@ -363,7 +364,7 @@ impl TextureBinding<'_> {
     pub fn identity(&self) -> (u8, u64) {
         match *self {
             Self::None => (0, 0),
-            Self::Image(path) => (1, path.as_os_str().as_encoded_bytes().as_ptr() as u64),
+            Self::Image(image) => image.identity(),
             Self::Target(t) => (2, t.id().0),
             Self::TargetDepth(t) => (3, t.id().0),
             Self::Cube(faces) => (4, std::ptr::from_ref(faces) as u64),
@@ -375,8 +376,8 @@ impl TextureBinding<'_> {
 /// device follows ([`sampler_reads`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SamplerRead<'a> {
-    /// A 2D image file (white, for its kind, if it fails to load; warned once).
-    Image(&'a Path),
+    /// A 2D image (white, for its kind, if it fails to load; warned once).
+    Image(ImageRef<'a>),
     /// A render target's colour (white before its first pass).
     Target(RenderTarget),
     /// A render target's depth (depth 1 before its first pass).
@@ -407,7 +408,7 @@ pub enum SamplerRead<'a> {
 #[inline]
 pub fn sampler_reads<'a>(kind: SamplerKind, binding: &TextureBinding<'a>) -> SamplerRead<'a> {
     match (kind, *binding) {
-        (SamplerKind::Texture2D, TextureBinding::Image(path)) => SamplerRead::Image(path),
+        (SamplerKind::Texture2D, TextureBinding::Image(image)) => SamplerRead::Image(image),
         (SamplerKind::Texture2D, TextureBinding::Target(t)) => SamplerRead::Target(t),
         (SamplerKind::Cube, TextureBinding::Cube(faces)) => SamplerRead::Cube(faces),
         (SamplerKind::Depth, TextureBinding::TargetDepth(t)) => SamplerRead::TargetDepth(t),
@@ -478,9 +479,9 @@ pub type GeometryKey = (crate::geometry::BufferId, u64, usize);
 impl<'a> Draw<'a> {
     /// The 2D image on unit 0, if any: the colour texture.
     #[inline]
-    pub fn image(&self) -> Option<&'a Path> {
+    pub fn image(&self) -> Option<ImageRef<'a>> {
         match self.textures[0] {
-            TextureBinding::Image(path) => Some(path),
+            TextureBinding::Image(image) => Some(image),
             _ => None,
         }
     }
@@ -491,8 +492,12 @@ impl<'a> Draw<'a> {
         (
             self.geometry.id(),
             self.geometry.generation(),
-            self.image()
-                .map_or(0, |path| TextureBinding::Image(path).identity().1 as usize),
+            // Addresses stay below 2⁵⁶ and ids far below: the kind on top
+            // keeps a file's and pixels' keys apart.
+            self.image().map_or(0, |image| {
+                let (kind, n) = image.identity();
+                (n ^ (u64::from(kind) << 56)) as usize
+            }),
         )
     }
 
@@ -564,5 +569,5 @@ pub trait Frame {
 /// its first draw.
 pub trait Upload {
     /// Each part's buffer and colour image.
-    fn parts(&self) -> impl Iterator<Item = (&Arc<Buffer>, Option<&Path>)>;
+    fn parts(&self) -> impl Iterator<Item = (&Arc<Buffer>, Option<ImageRef<'_>>)>;
 }

@@ -19,10 +19,11 @@
 
 use std::collections::HashMap;
 use std::collections::hash_map::Entry;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{Arc, Weak};
 
 use crate::geometry::{Buffer, BufferId};
+use crate::texture::ImageRef;
 
 /// One uploaded buffer.
 #[derive(Debug)]
@@ -32,7 +33,7 @@ struct CachedBuffer<B> {
     generation: u64,
     gpu: B,
     /// The textures it has been drawn with (one, nearly always).
-    textures: Vec<PathBuf>,
+    textures: Vec<TextureKey>,
 }
 
 /// Hashes a [`BufferId`] (a number no other buffer has) with one multiply:
@@ -58,19 +59,44 @@ impl std::hash::Hasher for IdHasher {
 
 type IdMap<V> = HashMap<BufferId, V, std::hash::BuildHasherDefault<IdHasher>>;
 
+/// A texture as a buffer's record of what it was drawn with keeps it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum TextureKey {
+    File(PathBuf),
+    Pixels(u64),
+}
+
+impl TextureKey {
+    fn is(&self, image: ImageRef<'_>) -> bool {
+        match (self, image) {
+            (Self::File(a), ImageRef::File(b)) => a == b,
+            (Self::Pixels(a), ImageRef::Pixels(b)) => *a == b.id(),
+            _ => false,
+        }
+    }
+    fn of(image: ImageRef<'_>) -> Self {
+        match image {
+            ImageRef::File(path) => Self::File(path.to_path_buf()),
+            ImageRef::Pixels(p) => Self::Pixels(p.id()),
+        }
+    }
+}
+
 /// A backend's GPU copies: buffers of type `B` by [`BufferId`], textures of
-/// type `T` by path.
+/// type `T` by path (a file's) or id (pixels in memory).
 #[derive(Debug)]
 pub struct GpuCache<B, T> {
     buffers: IdMap<CachedBuffer<B>>,
-    textures: HashMap<PathBuf, T>,
+    files: HashMap<PathBuf, T>,
+    pixels: HashMap<u64, T>,
 }
 
 impl<B, T> Default for GpuCache<B, T> {
     fn default() -> Self {
         Self {
             buffers: IdMap::default(),
-            textures: HashMap::new(),
+            files: HashMap::new(),
+            pixels: HashMap::new(),
         }
     }
 }
@@ -83,7 +109,7 @@ impl<B, T> GpuCache<B, T> {
     pub fn buffer<E>(
         &mut self,
         buffer: &Arc<Buffer>,
-        texture: Option<&Path>,
+        texture: Option<ImageRef<'_>>,
         upload: impl FnOnce(&Buffer) -> Result<B, E>,
     ) -> Result<&B, E> {
         self.streamed(buffer, texture, upload, |_, _| Ok(()))
@@ -94,7 +120,7 @@ impl<B, T> GpuCache<B, T> {
     pub fn streamed<E>(
         &mut self,
         buffer: &Buffer,
-        texture: Option<&Path>,
+        texture: Option<ImageRef<'_>>,
         upload: impl FnOnce(&Buffer) -> Result<B, E>,
         rewrite: impl FnOnce(&mut B, &Buffer) -> Result<(), E>,
     ) -> Result<&B, E> {
@@ -115,26 +141,34 @@ impl<B, T> GpuCache<B, T> {
             }),
         };
         if let Some(texture) = texture
-            && !cached.textures.iter().any(|t| t == texture)
+            && !cached.textures.iter().any(|t| t.is(texture))
         {
-            cached.textures.push(texture.to_path_buf());
+            cached.textures.push(TextureKey::of(texture));
         }
         Ok(&cached.gpu)
     }
 
-    /// The texture at `path`, made by `load` on first sight.
-    pub fn texture(&mut self, path: &Path, load: impl FnOnce(&Path) -> T) -> &T {
-        if !self.textures.contains_key(path) {
-            let t = load(path);
-            self.textures.insert(path.to_path_buf(), t);
+    /// The texture of `image`, made by `load` on first sight.
+    pub fn texture<'i>(&mut self, image: ImageRef<'i>, load: impl FnOnce(ImageRef<'i>) -> T) -> &T {
+        match image {
+            ImageRef::File(path) => {
+                if !self.files.contains_key(path) {
+                    let t = load(image);
+                    self.files.insert(path.to_path_buf(), t);
+                }
+                // Present: inserted just above if it was not.
+                &self.files[path]
+            }
+            ImageRef::Pixels(p) => self.pixels.entry(p.id()).or_insert_with(|| load(image)),
         }
-        // Present: inserted just above if it was not.
-        &self.textures[path]
     }
 
-    /// The texture at `path`, if held.
-    pub fn get_texture(&self, path: &Path) -> Option<&T> {
-        self.textures.get(path)
+    /// The texture of `image`, if held.
+    pub fn get_texture(&self, image: ImageRef<'_>) -> Option<&T> {
+        match image {
+            ImageRef::File(path) => self.files.get(path),
+            ImageRef::Pixels(p) => self.pixels.get(&p.id()),
+        }
     }
 
     /// Frees the copies of buffers whose [`Buffer`] is gone and, if any went,
@@ -147,11 +181,17 @@ impl<B, T> GpuCache<B, T> {
         if freed_buffers == 0 {
             return (0, 0);
         }
-        let textures = self.textures.len();
+        let textures = self.texture_count();
         let held = &self.buffers;
-        self.textures
-            .retain(|path, _| held.values().any(|b| b.textures.iter().any(|t| t == path)));
-        (freed_buffers, textures - self.textures.len())
+        self.files.retain(|path, _| {
+            held.values()
+                .any(|b| b.textures.iter().any(|t| matches!(t, TextureKey::File(f) if f == path)))
+        });
+        self.pixels.retain(|id, _| {
+            held.values()
+                .any(|b| b.textures.iter().any(|t| *t == TextureKey::Pixels(*id)))
+        });
+        (freed_buffers, textures - self.texture_count())
     }
 
     /// Number of buffers held.
@@ -161,7 +201,7 @@ impl<B, T> GpuCache<B, T> {
 
     /// Number of textures held.
     pub fn texture_count(&self) -> usize {
-        self.textures.len()
+        self.files.len() + self.pixels.len()
     }
 }
 
@@ -169,6 +209,7 @@ impl<B, T> GpuCache<B, T> {
 mod tests {
     use super::*;
     use crate::geometry::Vertex;
+    use std::path::Path;
 
     fn buffer() -> Arc<Buffer> {
         Arc::new(Buffer::new(vec![Vertex::default(); 3], vec![0, 1, 2]).expect("a triangle"))
@@ -178,7 +219,7 @@ mod tests {
     fn copies_live_as_long_as_what_uses_them() {
         let mut cache: GpuCache<u32, &'static str> = GpuCache::default();
         let (a, b) = (buffer(), buffer());
-        let brick = Path::new("brick.png");
+        let brick = ImageRef::File(Path::new("brick.png"));
         for (buf, n) in [(&a, 1), (&b, 2)] {
             cache.texture(brick, |_| "brick");
             assert_eq!(
@@ -203,7 +244,9 @@ mod tests {
     fn a_shared_buffer_keeps_every_texture_it_is_drawn_with() {
         let mut cache: GpuCache<u32, &'static str> = GpuCache::default();
         let (shared, other) = (buffer(), buffer());
-        let (brick, wood) = (Path::new("brick.png"), Path::new("wood.png"));
+        let pixels = crate::texture::Pixels::from_top_down("mem", image::RgbaImage::new(1, 1))
+            .expect("one pixel");
+        let (brick, wood) = (ImageRef::File(Path::new("brick.png")), ImageRef::Pixels(&pixels));
         // Two meshes share a buffer under two materials, each frame.
         for _ in 0..3 {
             for t in [brick, wood] {

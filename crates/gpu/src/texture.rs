@@ -231,3 +231,206 @@ mod tests {
         assert_eq!(sizes, [(8, 2), (4, 1), (2, 1), (1, 1)]);
     }
 }
+
+/// A 2D image already decoded in memory (a glTF file's embedded image): RGBA8
+/// stored as every device uploads it, row 0 the image's bottom row. Each has
+/// an id no other has, by which devices keep their copy, as they keep a
+/// file's by its path.
+#[derive(Debug, Clone)]
+pub struct Pixels {
+    id: u64,
+    name: String,
+    image: image::RgbaImage,
+    alpha: bool,
+}
+
+impl PartialEq for Pixels {
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id
+    }
+}
+impl Eq for Pixels {}
+impl std::hash::Hash for Pixels {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.id.hash(state);
+    }
+}
+
+impl Pixels {
+    /// Pixels from an image whose row 0 is its top row (as decoders give
+    /// and as glTF's UVs address it): flipped as [`load_image`] flips a
+    /// file. `name` says where it came from in warnings and errors
+    /// (`"Box.glb: images[0]"`). An empty image is refused.
+    pub fn from_top_down(name: impl Into<String>, image: image::RgbaImage) -> Result<Self, TextureError> {
+        let name = name.into();
+        if image.width() == 0 || image.height() == 0 {
+            return Err(TextureError {
+                path: PathBuf::from(&name),
+                reason: "the image is empty (0 pixels)".into(),
+            });
+        }
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        let alpha = image.pixels().any(|p| p.0[3] < 255);
+        Ok(Self {
+            id: NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            name,
+            image: image::imageops::flip_vertical(&image),
+            alpha,
+        })
+    }
+
+    /// Decodes an encoded image (PNG, JPEG) held in memory with the limits
+    /// of [`load_image`]; `name` names it in the error.
+    pub fn decode(name: impl Into<String>, bytes: &[u8]) -> Result<Self, TextureError> {
+        let name = name.into();
+        let err = |reason: String| TextureError {
+            path: PathBuf::from(&name),
+            reason,
+        };
+        let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| err(format!("cannot read: {e}")))?;
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+        limits.max_image_height = Some(MAX_TEXTURE_SIDE);
+        limits.max_alloc = Some(MAX_TEXTURE_BYTES);
+        reader.limits(limits);
+        let img = reader
+            .decode()
+            .map_err(|e| err(format!("cannot decode: {e}")))?;
+        Self::from_top_down(name, img.to_rgba8())
+    }
+
+    /// The id devices key their copy by.
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+    /// Where it came from, for messages.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The pixels, row 0 the bottom row.
+    pub fn image(&self) -> &image::RgbaImage {
+        &self.image
+    }
+    /// Whether any pixel is not opaque (what a file's alpha channel says
+    /// for [`has_alpha_channel`]).
+    pub fn has_alpha(&self) -> bool {
+        self.alpha
+    }
+}
+
+/// A 2D image to sample, owned: a file, loaded by the device on first use,
+/// or pixels in memory.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum Image2D {
+    /// An image file.
+    File(PathBuf),
+    /// Pixels already decoded.
+    Pixels(std::sync::Arc<Pixels>),
+}
+
+impl Image2D {
+    /// It, borrowed.
+    pub fn as_ref(&self) -> ImageRef<'_> {
+        match self {
+            Self::File(path) => ImageRef::File(path),
+            Self::Pixels(p) => ImageRef::Pixels(p),
+        }
+    }
+}
+
+impl From<PathBuf> for Image2D {
+    fn from(path: PathBuf) -> Self {
+        Self::File(path)
+    }
+}
+
+impl From<&str> for Image2D {
+    fn from(path: &str) -> Self {
+        Self::File(PathBuf::from(path))
+    }
+}
+
+impl From<&Path> for Image2D {
+    fn from(path: &Path) -> Self {
+        Self::File(path.to_path_buf())
+    }
+}
+
+impl From<std::sync::Arc<Pixels>> for Image2D {
+    fn from(p: std::sync::Arc<Pixels>) -> Self {
+        Self::Pixels(p)
+    }
+}
+
+/// A 2D image to sample, borrowed: a file or pixels in memory.
+#[derive(Debug, Clone, Copy)]
+pub enum ImageRef<'a> {
+    /// An image file.
+    File(&'a Path),
+    /// Pixels already decoded.
+    Pixels(&'a Pixels),
+}
+
+impl PartialEq for ImageRef<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Self::File(a), Self::File(b)) => a == b,
+            (Self::Pixels(a), Self::Pixels(b)) => a.id == b.id,
+            _ => false,
+        }
+    }
+}
+impl Eq for ImageRef<'_> {}
+
+impl<'a> ImageRef<'a> {
+    /// Its pixels as devices upload them, row 0 the bottom row: a file
+    /// decoded by [`load_image`], or a copy of the pixels.
+    pub fn load(self) -> Result<image::RgbaImage, TextureError> {
+        match self {
+            Self::File(path) => load_image(path),
+            Self::Pixels(p) => Ok(p.image.clone()),
+        }
+    }
+    /// Whether it has alpha: a file's channel ([`has_alpha_channel`]), or
+    /// any pixel not opaque.
+    pub fn has_alpha(self) -> bool {
+        match self {
+            Self::File(path) => has_alpha_channel(path),
+            Self::Pixels(p) => p.alpha,
+        }
+    }
+    /// Its size in pixels: a file's from its header alone ([`image_size`];
+    /// `None` for a file that cannot be read), or the pixels'.
+    pub fn size(self) -> Option<(u32, u32)> {
+        match self {
+            Self::File(path) => image_size(path),
+            Self::Pixels(p) => Some(p.image.dimensions()),
+        }
+    }
+    /// The file, if it is one.
+    pub fn path(self) -> Option<&'a Path> {
+        match self {
+            Self::File(path) => Some(path),
+            Self::Pixels(_) => None,
+        }
+    }
+    /// How messages name it: the file's path, or the pixels' name.
+    pub fn name(self) -> std::borrow::Cow<'a, str> {
+        match self {
+            Self::File(path) => path.to_string_lossy(),
+            Self::Pixels(p) => std::borrow::Cow::Borrowed(p.name.as_str()),
+        }
+    }
+    /// A kind and a number, equal for the same image while what it borrows
+    /// lives: a file by its path's address, pixels by their id (never
+    /// compares paths' text).
+    #[inline]
+    pub fn identity(self) -> (u8, u64) {
+        match self {
+            Self::File(path) => (1, path.as_os_str().as_encoded_bytes().as_ptr() as u64),
+            Self::Pixels(p) => (5, p.id),
+        }
+    }
+}

@@ -56,7 +56,7 @@ impl MaterialElement {
             m.set_texture(texture_source(base_dir, t));
         }
         if let Some(n) = self.normal_texture.as_deref() {
-            m.set_normal_texture(Some(resolve_texture_path(base_dir, n)));
+            m.set_normal_texture(Some(resolve_texture_path(base_dir, n).into()));
         }
         if let Some(t) = self.reflect_texture.as_deref() {
             m.set_reflect_texture(texture_source(base_dir, t));
@@ -239,9 +239,16 @@ impl MeshDocument {
                 .to_string_lossy()
                 .into_owned()
         };
-        // A render target is made at run time and has no file to name.
+        // A render target is made at run time and has no file to name;
+        // pixels in memory have none either (save them first, and name the
+        // file: `farol convert` does).
+        fn unnamed<T>(what: &str) -> Option<T> {
+            log::warn!("{what} is pixels in memory, with no file to name: left out of the .msh.xml");
+            None
+        }
         let names = |t: Option<&TextureSource>| match t {
             None | Some(TextureSource::Target(_) | TextureSource::TargetDepth(_)) => None,
+            Some(TextureSource::Pixels(p)) => unnamed(p.name()),
             Some(TextureSource::Image(p)) => Some(vec![rel(p)]),
             Some(TextureSource::CubeMap(faces)) => Some(faces.iter().map(rel).collect()),
         };
@@ -258,7 +265,11 @@ impl MeshDocument {
                         texture: names(m.texture()),
                         color: Some(m.color().to_array()),
                         shininess: Some(m.shininess()),
-                        normal_texture: m.normal_texture().map(rel),
+                        normal_texture: match m.normal_texture() {
+                            None => None,
+                            Some(farol_core::Image2D::File(p)) => Some(rel(p)),
+                            Some(farol_core::Image2D::Pixels(p)) => unnamed(p.name()),
+                        },
                         reflect_texture: names(m.reflect_texture()),
                         refract_texture: names(m.refract_texture()),
                         refract_coef: (m.refract_texture().is_some()).then(|| m.refract_coef()),

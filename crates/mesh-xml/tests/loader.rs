@@ -99,7 +99,7 @@ fn current_layout_every_element() {
     );
     assert_eq!(
         mat.normal_texture(),
-        Some(&PathBuf::from("/assets/bricks_normal.jpg"))
+        Some(&PathBuf::from("/assets/bricks_normal.jpg").into())
     );
     assert!(
         matches!(mat.reflect_texture(), Some(TextureSource::CubeMap(f)) if f[5] == Path::new("/assets/d.png"))

@@ -90,7 +90,8 @@ pub struct ReferenceRenderer {
     blocks: Vec<(UniformBlock, GroupKeys)>,
     custom: Vec<Box<dyn CpuProgram>>,
     /// Loaded textures; `None` for one that failed (drawn untextured, warned once).
-    textures: HashMap<PathBuf, Option<Texture2D>>,
+    /// (Kept by the contract's cache, by path or pixels; never freed.)
+    textures: farol_gpu::GpuCache<(), Option<Texture2D>>,
     /// Loaded cube maps by their faces; `None` for one that failed.
     cubes: HashMap<[PathBuf; 6], Option<CubeTexture>>,
     /// Render targets' colour and depth.
@@ -111,7 +112,7 @@ impl ReferenceRenderer {
                 .map(|b| (UniformBlock::of(b.interface()), GroupKeys::default()))
                 .collect(),
             custom: Vec::new(),
-            textures: HashMap::new(),
+            textures: farol_gpu::GpuCache::default(),
             cubes: HashMap::new(),
             targets: HashMap::new(),
             target_textures: HashMap::new(),
@@ -160,13 +161,12 @@ impl ReferenceRenderer {
         self.framebuffer.draw_ids()
     }
 
-    fn load(&mut self, path: &std::path::Path) {
-        if !self.textures.contains_key(path) {
-            let t = Texture2D::load(path)
+    fn load(&mut self, image: farol_gpu::texture::ImageRef<'_>) {
+        self.textures.texture(image, |image| {
+            Texture2D::load(image)
                 .inspect_err(|e| eprintln!("farol-reference: {e}; drawing the material untextured"))
-                .ok();
-            self.textures.insert(path.to_path_buf(), t);
-        }
+                .ok()
+        });
     }
 }
 
@@ -200,7 +200,7 @@ impl Device for ReferenceRenderer {
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), ReferenceError> {
         for binding in &draw.textures {
             match binding {
-                TextureBinding::Image(path) => self.load(path),
+                TextureBinding::Image(image) => self.load(*image),
                 TextureBinding::Cube(faces) if !self.cubes.contains_key(*faces) => {
                     let c = CubeTexture::load(faces)
                         .inspect_err(|e| {
@@ -242,9 +242,9 @@ impl Device for ReferenceRenderer {
                 continue;
             };
             textures[unit] = match farol_gpu::device::sampler_reads(sampler.kind, binding) {
-                SamplerRead::Image(path) => self
+                SamplerRead::Image(image) => self
                     .textures
-                    .get(path)
+                    .get_texture(image)
                     .and_then(Option::as_ref)
                     .map(Sampled::Flat),
                 SamplerRead::Target(t) => self

@@ -1,7 +1,5 @@
 //! Textures as the GPU backends sample them.
 
-use std::path::Path;
-
 use farol_gpu::glam::{Vec2, Vec3, Vec4};
 
 /// An RGBA8 image stored bottom row first (flipped on load, as the course does)
@@ -18,9 +16,10 @@ pub struct Texture2D {
 }
 
 impl Texture2D {
-    /// Loads an image file as the backends do ([`farol_gpu::texture::load_image`]).
-    pub fn load(path: &Path) -> Result<Self, farol_gpu::texture::TextureError> {
-        Ok(Self::from_stored(farol_gpu::texture::load_image(path)?))
+    /// Loads an image (a file or pixels) as the backends do
+    /// ([`farol_gpu::texture::ImageRef::load`]).
+    pub fn load(image: farol_gpu::texture::ImageRef<'_>) -> Result<Self, farol_gpu::texture::TextureError> {
+        Ok(Self::from_stored(image.load()?))
     }
 
     /// From an image stored top row first.

@@ -1709,7 +1709,7 @@ mod tests {
         assert_eq!(cube(m(0).material.reflect_texture()), dir.join("l.png"));
         assert_eq!(cube(m(1).material.refract_texture()), dir.join("l.png"));
         assert_eq!(m(1).material.refract_coef(), 0.98);
-        assert_eq!(m(2).material.normal_texture(), Some(&dir.join("n.png")));
+        assert_eq!(m(2).material.normal_texture(), Some(&dir.join("n.png").into()));
         // Tangents computed for the normal-mapped one only.
         assert!(m(2).buffer.tangents().is_some());
         assert!(m(3).buffer.tangents().is_none());

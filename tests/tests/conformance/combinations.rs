@@ -621,7 +621,7 @@ fn normal_mapped_box(tangents: bool) -> farol_core::World {
         buffer
     };
     let mut material = farol_core::Material::with_color(farol_core::glam::Vec4::ONE);
-    material.set_normal_texture(Some(data_dir().join("bricks_normal.png")));
+    material.set_normal_texture(Some(data_dir().join("bricks_normal.png").into()));
     let mut mesh = Mesh::new();
     mesh.add_buffer(std::sync::Arc::new(buffer), material);
     let mut world = World::new();

@@ -307,7 +307,7 @@ fn lit_quad(texel: Option<[u8; 3]>, shininess: u8) -> World {
         image::RgbaImage::from_pixel(4, 4, image::Rgba([t[0], t[1], t[2], 255]))
             .save(&path)
             .unwrap();
-        m.set_normal_texture(Some(path));
+        m.set_normal_texture(Some(path.into()));
     }
     let mut mesh = Mesh::new();
     mesh.add_buffer(Arc::new(buffer), m);

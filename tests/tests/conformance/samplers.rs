@@ -204,3 +204,50 @@ fn an_empty_slot_and_a_binding_of_another_kind_read_white_on_every_device() {
         }
     }
 }
+
+/// A texture decoded into memory (as a glTF file's embedded image is) draws
+/// as the same image read from a file, on every device: the same rows the
+/// right way up (a checker of four colours, so a flip shows), the same
+/// mip chain, and alpha that makes the material transparent.
+#[test]
+fn pixels_in_memory_draw_as_their_file_does_on_every_device() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("pixels");
+    std::fs::create_dir_all(&dir).unwrap();
+    let top_down = image::RgbaImage::from_fn(8, 8, |x, y| match (x < 4, y < 4) {
+        (true, true) => image::Rgba([250, 20, 20, 255]),
+        (false, true) => image::Rgba([20, 250, 20, 255]),
+        (true, false) => image::Rgba([20, 20, 250, 128]),
+        (false, false) => image::Rgba([250, 250, 20, 255]),
+    });
+    let file = dir.join("checker.png");
+    top_down.save(&file).unwrap();
+    let pixels = Arc::new(farol_core::Pixels::from_top_down("checker in memory", top_down).unwrap());
+    assert!(pixels.has_alpha());
+    let make = |texture: TextureSource| {
+        move || {
+            let mut w = World::new();
+            w.add(
+                Entity::camera("cam", ortho_camera(SIZE, SIZE))
+                    .with_position(Vec3::new(0.0, 0.0, 5.0)),
+            );
+            let mut m = Material::new();
+            m.set_texture(Some(texture.clone()));
+            assert!(m.is_transparent(), "the checker has alpha below 1");
+            let mut mesh = Mesh::new();
+            mesh.add_buffer(Arc::new(quad(Vec2::splat(-1.0), Vec2::splat(1.0), 0.0)), m);
+            w.add(Entity::model("quad", Arc::new(mesh)));
+            w
+        }
+    };
+    let from_file = farol_conformance::render_everywhere(make(TextureSource::Image(file)), SIZE, SIZE);
+    let from_memory =
+        farol_conformance::render_everywhere(make(TextureSource::Pixels(pixels)), SIZE, SIZE);
+    for ((name, a), (_, b)) in from_file.iter().zip(&from_memory) {
+        assert_eq!(a.as_raw(), b.as_raw(), "{name}: pixels in memory draw as their file");
+        // The top-left quarter is the image's top-left: red.
+        let p = b.get_pixel(2, 2).0;
+        assert!(p[0] > 200 && p[1] < 60, "{name}: the top-left is red, not {p:?}");
+        let p = b.get_pixel(2, SIZE - 3).0;
+        assert!(p[2] > 100 && p[0] < 60, "{name}: the bottom-left is the half-clear blue, not {p:?}");
+    }
+}
