@@ -109,7 +109,12 @@ impl Texture64 {
         let rgba = pixels.image();
         let texels: Vec<[u8; 4]> = rgba.pixels().map(|p| p.0).collect();
         let has_alpha = texels.iter().any(|t| t[3] != 255);
-        Self::from_bottom_up(rgba.width() as usize, rgba.height() as usize, texels, has_alpha)
+        Self::from_bottom_up(
+            rgba.width() as usize,
+            rgba.height() as usize,
+            texels,
+            has_alpha,
+        )
     }
 
     /// [`Texture64::load`] for a file, [`Texture64::of_pixels`] for pixels.

@@ -180,8 +180,12 @@ pub fn use_course_data(file: &mut farol_scene::SceneFile, scene: &Path, dir: &Pa
     Ok(())
 }
 
-/// Loads a `.msh.xml` or an `.obj` file as a mesh.
+/// Loads a `.msh.xml`, a glTF (`.gltf`, `.glb`: its default scene) or an
+/// `.obj` file as a mesh.
 pub fn load_mesh(path: &Path) -> Result<Mesh> {
+    if farol_gltf::is_gltf(path) {
+        return Ok(farol_gltf::load(path, None)?.mesh);
+    }
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -283,7 +287,13 @@ mod tests {
         // Every texture the emitters read is in the folder.
         for (_, e) in world.entities() {
             if let Some(em) = e.as_emitter() {
-                assert!(em.material.image().and_then(farol_core::ImageRef::path).unwrap().starts_with(&dir));
+                assert!(
+                    em.material
+                        .image()
+                        .and_then(farol_core::ImageRef::path)
+                        .unwrap()
+                        .starts_with(&dir)
+                );
             }
         }
         // Without smoke.png the error names it.

@@ -1,4 +1,5 @@
-//! `farol info`: what a .msh.xml file holds, as the loader sees it.
+//! `farol info`: what a .msh.xml or glTF file holds, as the loader sees it
+//! (for glTF, what each node and material became).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -13,8 +14,56 @@ pub fn run(files: &[PathBuf], out: &mut impl Write) -> Result<()> {
         if i > 0 {
             writeln!(out)?;
         }
+        if farol_gltf::is_gltf(file) {
+            describe_gltf(file, out)?;
+            continue;
+        }
         let doc = load_document(file)?;
         describe(file, &doc, out)?;
+    }
+    Ok(())
+}
+
+/// A glTF file: totals, the mapping (each node and material, and what it
+/// became), each part, and what was not read.
+fn describe_gltf(file: &Path, out: &mut impl Write) -> Result<()> {
+    let imported = farol_gltf::load(file, None)?;
+    let mesh = &imported.mesh;
+    writeln!(out, "{}", file.display())?;
+    writeln!(
+        out,
+        "  format     glTF 2.0 (the default scene, node transforms baked)"
+    )?;
+    writeln!(
+        out,
+        "  total      {} part(s), {} vertices, {} triangles",
+        mesh.parts.len(),
+        mesh.vertex_count(),
+        mesh.triangle_count()
+    )?;
+    if let Some((lo, hi)) = mesh.bounds() {
+        writeln!(out, "  bounds     {lo} .. {hi} (size {})", hi - lo)?;
+    }
+    for line in &imported.mapping {
+        writeln!(out, "  mapping    {line}")?;
+    }
+    for (i, part) in mesh.parts.iter().enumerate() {
+        let b = &part.buffer;
+        writeln!(out, "  part {i}")?;
+        writeln!(
+            out,
+            "    vertices   {}\n    triangles  {}\n    tangents   {}",
+            b.vertices().len(),
+            b.triangle_count(),
+            if b.tangents().is_some() { "yes" } else { "no" }
+        )?;
+        texture(out, "texture", part.material.texture())?;
+        if let Some(farol_core::Image2D::Pixels(p)) = part.material.normal_texture() {
+            writeln!(out, "      normal_texture {}", pixels(p))?;
+        }
+    }
+    for w in &imported.warnings {
+        writeln!(out, "  not read   {w}")?;
     }
     Ok(())
 }
@@ -165,7 +214,9 @@ fn material(e: &BufferElement, m: &Material, out: &mut impl Write) -> Result<()>
     match m.normal_texture() {
         None => {}
         Some(farol_core::Image2D::File(p)) => writeln!(out, "      normal_texture {}", shown(p))?,
-        Some(farol_core::Image2D::Pixels(p)) => writeln!(out, "      normal_texture {}", pixels(p))?,
+        Some(farol_core::Image2D::Pixels(p)) => {
+            writeln!(out, "      normal_texture {}", pixels(p))?
+        }
     }
     texture(out, "reflect", m.reflect_texture())?;
     texture(out, "refract", m.refract_texture())?;

@@ -103,7 +103,7 @@ enum Command {
         practice: demo::Practice,
         #[command(flatten)]
         show: ShowArgs,
-        /// Show this .msh.xml instead of the practice's first model.
+        /// Show this .msh.xml or glTF file instead of the practice's first model.
         #[arg(long)]
         mesh: Option<PathBuf>,
         /// Use the course's own files from this folder (a course `data/`
@@ -117,16 +117,18 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..=4096))]
         count: Option<u32>,
     },
-    /// Show any .msh.xml or .obj file under a headlight and ambient 0.2.
+    /// Show any .msh.xml, glTF (.gltf, .glb) or .obj file under a headlight
+    /// and ambient 0.2.
     View {
         /// The mesh file.
         file: PathBuf,
         #[command(flatten)]
         show: ShowArgs,
     },
-    /// Describe .msh.xml files: per buffer, counts, attributes, material and textures.
+    /// Describe .msh.xml and glTF files: per buffer, counts, attributes,
+    /// material and textures (for glTF, what each node and material became).
     Info {
-        /// The .msh.xml files to describe.
+        /// The files to describe.
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },

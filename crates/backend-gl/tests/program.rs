@@ -251,7 +251,8 @@ fn missing_or_unreadable_texture_is_a_typed_error_naming_the_path() {
     let ctx = HeadlessGl::new().unwrap();
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
     let missing = dir.join("no-such-texture.png");
-    let err = GlTexture::load(ctx.gl.clone(), farol_gpu::texture::ImageRef::File(&missing)).unwrap_err();
+    let err =
+        GlTexture::load(ctx.gl.clone(), farol_gpu::texture::ImageRef::File(&missing)).unwrap_err();
     assert!(
         matches!(&err, GlError::Texture { path, .. } if path == &missing),
         "{err}"
@@ -259,7 +260,8 @@ fn missing_or_unreadable_texture_is_a_typed_error_naming_the_path() {
     assert!(err.to_string().contains("no-such-texture.png"));
     let garbage = dir.join("garbage.png");
     std::fs::write(&garbage, b"this is not an image").unwrap();
-    let err = GlTexture::load(ctx.gl.clone(), farol_gpu::texture::ImageRef::File(&garbage)).unwrap_err();
+    let err =
+        GlTexture::load(ctx.gl.clone(), farol_gpu::texture::ImageRef::File(&garbage)).unwrap_err();
     assert!(
         matches!(&err, GlError::Texture { path, .. } if path == &garbage),
         "{err}"

@@ -87,7 +87,9 @@ impl Mesh {
 }
 
 impl farol_gpu::Upload for Mesh {
-    fn parts(&self) -> impl Iterator<Item = (&Arc<Buffer>, Option<farol_gpu::texture::ImageRef<'_>>)> {
+    fn parts(
+        &self,
+    ) -> impl Iterator<Item = (&Arc<Buffer>, Option<farol_gpu::texture::ImageRef<'_>>)> {
         self.parts.iter().map(|p| (&p.buffer, p.material.image()))
     }
 }

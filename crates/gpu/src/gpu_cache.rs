@@ -184,12 +184,15 @@ impl<B, T> GpuCache<B, T> {
         let textures = self.texture_count();
         let held = &self.buffers;
         self.files.retain(|path, _| {
-            held.values()
-                .any(|b| b.textures.iter().any(|t| matches!(t, TextureKey::File(f) if f == path)))
+            held.values().any(|b| {
+                b.textures
+                    .iter()
+                    .any(|t| matches!(t, TextureKey::File(f) if f == path))
+            })
         });
         self.pixels.retain(|id, _| {
             held.values()
-                .any(|b| b.textures.iter().any(|t| *t == TextureKey::Pixels(*id)))
+                .any(|b| b.textures.contains(&TextureKey::Pixels(*id)))
         });
         (freed_buffers, textures - self.texture_count())
     }
@@ -246,7 +249,10 @@ mod tests {
         let (shared, other) = (buffer(), buffer());
         let pixels = crate::texture::Pixels::from_top_down("mem", image::RgbaImage::new(1, 1))
             .expect("one pixel");
-        let (brick, wood) = (ImageRef::File(Path::new("brick.png")), ImageRef::Pixels(&pixels));
+        let (brick, wood) = (
+            ImageRef::File(Path::new("brick.png")),
+            ImageRef::Pixels(&pixels),
+        );
         // Two meshes share a buffer under two materials, each frame.
         for _ in 0..3 {
             for t in [brick, wood] {

@@ -261,7 +261,10 @@ impl Pixels {
     /// and as glTF's UVs address it): flipped as [`load_image`] flips a
     /// file. `name` says where it came from in warnings and errors
     /// (`"Box.glb: images[0]"`). An empty image is refused.
-    pub fn from_top_down(name: impl Into<String>, image: image::RgbaImage) -> Result<Self, TextureError> {
+    pub fn from_top_down(
+        name: impl Into<String>,
+        image: image::RgbaImage,
+    ) -> Result<Self, TextureError> {
         let name = name.into();
         if image.width() == 0 || image.height() == 0 {
             return Err(TextureError {

@@ -243,7 +243,9 @@ impl MeshDocument {
         // pixels in memory have none either (save them first, and name the
         // file: `farol convert` does).
         fn unnamed<T>(what: &str) -> Option<T> {
-            log::warn!("{what} is pixels in memory, with no file to name: left out of the .msh.xml");
+            log::warn!(
+                "{what} is pixels in memory, with no file to name: left out of the .msh.xml"
+            );
             None
         }
         let names = |t: Option<&TextureSource>| match t {

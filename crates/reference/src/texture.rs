@@ -18,7 +18,9 @@ pub struct Texture2D {
 impl Texture2D {
     /// Loads an image (a file or pixels) as the backends do
     /// ([`farol_gpu::texture::ImageRef::load`]).
-    pub fn load(image: farol_gpu::texture::ImageRef<'_>) -> Result<Self, farol_gpu::texture::TextureError> {
+    pub fn load(
+        image: farol_gpu::texture::ImageRef<'_>,
+    ) -> Result<Self, farol_gpu::texture::TextureError> {
         Ok(Self::from_stored(image.load()?))
     }
 

@@ -62,6 +62,16 @@ pub enum SceneError {
         /// The loader's error.
         cause: farol_mesh_xml::LoadError,
     },
+    /// A glTF mesh did not load.
+    #[error("{}: model {index}: {cause}", file.display())]
+    Gltf {
+        /// The scene file.
+        file: PathBuf,
+        /// Which `[[model]]`, from 0.
+        index: usize,
+        /// The importer's error.
+        cause: farol_gltf::GltfError,
+    },
 }
 
 fn default_size() -> [u32; 2] {
@@ -400,8 +410,13 @@ impl EmitterSection {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSection {
-    /// The .msh.xml file, relative to the scene file.
+    /// The mesh file, relative to the scene file: the course's `.msh.xml`,
+    /// or glTF (`.gltf`, `.glb`).
     pub mesh: PathBuf,
+    /// For a glTF mesh, the file's scene or node to draw: a name, or
+    /// `scenes[i]` / `nodes[i]` (default: the file's default scene).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub part: Option<String>,
     /// Position.
     #[serde(default)]
     pub position: [f32; 3],
@@ -1172,15 +1187,38 @@ impl SceneFile {
         let mut variants: HashMap<(PathBuf, String), Arc<Mesh>> = HashMap::new();
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
-            let key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+            let mut key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+            if let Some(part) = &m.part {
+                // One glTF file's parts are different meshes.
+                key.as_mut_os_string().push(format!("#{part}"));
+            }
             let base = match loaded.get(&key) {
                 Some(mesh) => Arc::clone(mesh),
                 None => {
-                    let mesh = farol_mesh_xml::load(&path).map_err(|cause| SceneError::Mesh {
-                        file: file.to_path_buf(),
-                        index,
-                        cause,
-                    })?;
+                    let mesh = if farol_gltf::is_gltf(&path) {
+                        farol_gltf::load(&path, m.part.as_deref())
+                            .map_err(|cause| SceneError::Gltf {
+                                file: file.to_path_buf(),
+                                index,
+                                cause,
+                            })?
+                            .mesh
+                    } else if let Some(part) = &m.part {
+                        return Err(SceneError::Invalid {
+                            file: file.to_path_buf(),
+                            key: format!("model[{index}].part"),
+                            problem: format!(
+                                "{part:?}: only a glTF file has parts, and {} is not one",
+                                m.mesh.display()
+                            ),
+                        });
+                    } else {
+                        farol_mesh_xml::load(&path).map_err(|cause| SceneError::Mesh {
+                            file: file.to_path_buf(),
+                            index,
+                            cause,
+                        })?
+                    };
                     let mesh = Arc::new(mesh);
                     loaded.insert(key.clone(), Arc::clone(&mesh));
                     mesh
@@ -1709,7 +1747,10 @@ mod tests {
         assert_eq!(cube(m(0).material.reflect_texture()), dir.join("l.png"));
         assert_eq!(cube(m(1).material.refract_texture()), dir.join("l.png"));
         assert_eq!(m(1).material.refract_coef(), 0.98);
-        assert_eq!(m(2).material.normal_texture(), Some(&dir.join("n.png").into()));
+        assert_eq!(
+            m(2).material.normal_texture(),
+            Some(&dir.join("n.png").into())
+        );
         // Tangents computed for the normal-mapped one only.
         assert!(m(2).buffer.tangents().is_some());
         assert!(m(3).buffer.tangents().is_none());

@@ -139,7 +139,8 @@ fn textures_load_from_png_jpeg_and_tga_flipped() {
     assert_eq!(from_jpg.dimensions(), (8, 8));
     let ctx = HeadlessGl::new().unwrap();
     for path in [&png, &tga, &jpg] {
-        let t = farol_gl::GlTexture::load(ctx.gl.clone(), farol_core::ImageRef::File(path)).unwrap();
+        let t =
+            farol_gl::GlTexture::load(ctx.gl.clone(), farol_core::ImageRef::File(path)).unwrap();
         assert_eq!(t.size(), (8, 8), "{}", path.display());
     }
     assert!(ctx.debug.problems().is_empty());

@@ -221,7 +221,8 @@ fn pixels_in_memory_draw_as_their_file_does_on_every_device() {
     });
     let file = dir.join("checker.png");
     top_down.save(&file).unwrap();
-    let pixels = Arc::new(farol_core::Pixels::from_top_down("checker in memory", top_down).unwrap());
+    let pixels =
+        Arc::new(farol_core::Pixels::from_top_down("checker in memory", top_down).unwrap());
     assert!(pixels.has_alpha());
     let make = |texture: TextureSource| {
         move || {
@@ -239,15 +240,26 @@ fn pixels_in_memory_draw_as_their_file_does_on_every_device() {
             w
         }
     };
-    let from_file = farol_conformance::render_everywhere(make(TextureSource::Image(file)), SIZE, SIZE);
+    let from_file =
+        farol_conformance::render_everywhere(make(TextureSource::Image(file)), SIZE, SIZE);
     let from_memory =
         farol_conformance::render_everywhere(make(TextureSource::Pixels(pixels)), SIZE, SIZE);
     for ((name, a), (_, b)) in from_file.iter().zip(&from_memory) {
-        assert_eq!(a.as_raw(), b.as_raw(), "{name}: pixels in memory draw as their file");
+        assert_eq!(
+            a.as_raw(),
+            b.as_raw(),
+            "{name}: pixels in memory draw as their file"
+        );
         // The top-left quarter is the image's top-left: red.
         let p = b.get_pixel(2, 2).0;
-        assert!(p[0] > 200 && p[1] < 60, "{name}: the top-left is red, not {p:?}");
+        assert!(
+            p[0] > 200 && p[1] < 60,
+            "{name}: the top-left is red, not {p:?}"
+        );
         let p = b.get_pixel(2, SIZE - 3).0;
-        assert!(p[2] > 100 && p[0] < 60, "{name}: the bottom-left is the half-clear blue, not {p:?}");
+        assert!(
+            p[2] > 100 && p[0] < 60,
+            "{name}: the bottom-left is the half-clear blue, not {p:?}"
+        );
     }
 }

@@ -1,0 +1,562 @@
+//! glTF's nodes, primitives and materials as farol's mesh parts.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use farol_core::{Buffer, Material, Mesh, Pixels, TextureSource, Vertex};
+use gltf::accessor::DataType;
+
+use crate::accessor::{floats, integers};
+use crate::error::{ErrorKind, GltfError};
+use crate::source::Source;
+
+/// Extensions farol reads. Any other that a file requires is an error;
+/// one it only uses is a warning.
+pub const SUPPORTED_EXTENSIONS: [&str; 2] = ["KHR_texture_transform", "KHR_materials_unlit"];
+
+/// Extensions that change how geometry is stored: refused even when a file
+/// only uses them, since what it stores would be read wrong.
+pub const REFUSED_EXTENSIONS: [&str; 3] = [
+    "KHR_draco_mesh_compression",
+    "EXT_meshopt_compression",
+    "KHR_mesh_quantization",
+];
+
+/// The Blinn-Phong shininess farol gives a metallic-roughness material:
+/// with `α = roughness²` (the microfacet width), the exponent whose lobe
+/// is as wide, `2/α² − 2` (Walter et al. 2007), rounded and clamped to the
+/// course's 0..255. Roughness 1 (glTF's default) gives 0: no highlight.
+pub fn shininess_from_roughness(roughness: f32) -> u8 {
+    let alpha = roughness.clamp(0.0, 1.0).powi(2);
+    if alpha <= 0.0 {
+        return 255;
+    }
+    (2.0 / (alpha * alpha) - 2.0).round().clamp(0.0, 255.0) as u8
+}
+
+/// What importing found: the mesh, the warnings (each once) and the
+/// mapping, one line per glTF object, as `farol info` shows it.
+pub(crate) struct Import<'s> {
+    src: &'s Source,
+    pub mesh: Mesh,
+    pub warnings: Vec<String>,
+    pub mapping: Vec<String>,
+    materials: HashMap<Option<usize>, Material>,
+    images: HashMap<(usize, bool), Option<Arc<Pixels>>>,
+}
+
+impl<'s> Import<'s> {
+    pub fn new(src: &'s Source) -> Result<Self, GltfError> {
+        let mut import = Self {
+            src,
+            mesh: Mesh::new(),
+            warnings: Vec::new(),
+            mapping: Vec::new(),
+            materials: HashMap::new(),
+            images: HashMap::new(),
+        };
+        let doc = &src.document;
+        for (i, e) in doc.extensions_required().enumerate() {
+            if !SUPPORTED_EXTENSIONS.contains(&e) {
+                return Err(src.error(
+                    format!("extensionsRequired[{i}]"),
+                    ErrorKind::Extension(e.into()),
+                ));
+            }
+        }
+        for (i, e) in doc.extensions_used().enumerate() {
+            if REFUSED_EXTENSIONS.contains(&e) {
+                return Err(src.error(
+                    format!("extensionsUsed[{i}]"),
+                    ErrorKind::Extension(e.into()),
+                ));
+            }
+            if !SUPPORTED_EXTENSIONS.contains(&e) {
+                import.warn(format!(
+                    "extensionsUsed[{i}]: {e} is not read; drawn without it"
+                ));
+            }
+        }
+        Ok(import)
+    }
+
+    fn warn(&mut self, w: String) {
+        if !self.warnings.contains(&w) {
+            self.warnings.push(w);
+        }
+    }
+
+    /// Imports the nodes under `roots` with their global transforms.
+    pub fn nodes(&mut self, roots: Vec<(gltf::Node<'_>, Mat4)>) -> Result<(), GltfError> {
+        let mut stack = roots;
+        stack.reverse();
+        let mut seen = vec![false; self.src.document.nodes().len()];
+        while let Some((node, parent)) = stack.pop() {
+            let at = format!("nodes[{}]", node.index());
+            if std::mem::replace(&mut seen[node.index()], true) {
+                return Err(self.src.error(
+                    at,
+                    ErrorKind::Json(
+                        "the node is reached twice: the hierarchy is not a tree".into(),
+                    ),
+                ));
+            }
+            let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+            let global = parent * local;
+            if let Some(mesh) = node.mesh() {
+                let first = self.mesh.parts.len();
+                // A skinned mesh is placed by its joints, not its node (the
+                // spec): in the bind pose, as its vertices are.
+                let placed = if node.skin().is_some() {
+                    self.warn(format!(
+                        "{at}: skins are not imported yet: the mesh is drawn in its bind pose"
+                    ));
+                    Mat4::IDENTITY
+                } else {
+                    global
+                };
+                if mesh.weights().is_some()
+                    || mesh.primitives().any(|p| p.morph_targets().len() > 0)
+                {
+                    self.warn(format!(
+                        "meshes[{}]: morph targets are not implemented: drawn in the base pose",
+                        mesh.index()
+                    ));
+                }
+                for p in mesh.primitives() {
+                    self.primitive(&mesh, &p, placed)?;
+                }
+                self.mapping.push(format!(
+                    "{at} {:?} → parts {first}..{} (meshes[{}] {:?})",
+                    node.name().unwrap_or(""),
+                    self.mesh.parts.len(),
+                    mesh.index(),
+                    mesh.name().unwrap_or("")
+                ));
+            }
+            if node.camera().is_some() {
+                self.warn(format!("{at}: cameras are not imported yet"));
+            }
+            if node.light().is_some() {
+                self.warn(format!(
+                    "{at}: KHR_lights_punctual lights are not imported yet"
+                ));
+            }
+            for child in node.children().collect::<Vec<_>>().into_iter().rev() {
+                stack.push((child, global));
+            }
+        }
+        if self.src.document.animations().len() > 0 {
+            self.warn("animations are not imported yet: the file is drawn at rest".into());
+        }
+        if self.mesh.parts.is_empty() {
+            return Err(self.src.error("scene", ErrorKind::Empty));
+        }
+        Ok(())
+    }
+
+    fn primitive(
+        &mut self,
+        mesh: &gltf::Mesh<'_>,
+        p: &gltf::Primitive<'_>,
+        global: Mat4,
+    ) -> Result<(), GltfError> {
+        use gltf::mesh::Mode;
+        let at = format!("meshes[{}].primitives[{}]", mesh.index(), p.index());
+        let src = self.src;
+        let mode = match p.mode() {
+            Mode::Points => Some("POINTS"),
+            Mode::Lines => Some("LINES"),
+            Mode::LineLoop => Some("LINE_LOOP"),
+            Mode::LineStrip => Some("LINE_STRIP"),
+            _ => None,
+        };
+        if let Some(mode) = mode {
+            return Err(src.error(format!("{at}.mode"), ErrorKind::Mode(mode)));
+        }
+        let attribute = |name: &str| format!("{at}.attributes.{name}");
+        let positions_acc = p
+            .get(&gltf::Semantic::Positions)
+            .ok_or_else(|| src.error(&at, ErrorKind::NoPositions))?;
+        let positions: Vec<[f32; 3]> = floats(
+            src,
+            &attribute("POSITION"),
+            &positions_acc,
+            "POSITION",
+            "VEC3 of FLOAT",
+            &[DataType::F32],
+        )?;
+        if let Some((i, v)) = positions
+            .iter()
+            .flatten()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+        {
+            return Err(src.error(
+                attribute("POSITION"),
+                ErrorKind::NotFinite {
+                    index: i / 3,
+                    value: *v,
+                },
+            ));
+        }
+        let n = positions.len();
+        let count = |what: &str, got: usize| -> Result<(), GltfError> {
+            if got == n {
+                Ok(())
+            } else {
+                Err(src.error(
+                    attribute(what),
+                    ErrorKind::Count {
+                        what: what.into(),
+                        got,
+                        want: n,
+                    },
+                ))
+            }
+        };
+        let normals: Option<Vec<[f32; 3]>> = match p.get(&gltf::Semantic::Normals) {
+            Some(a) => Some(floats(
+                src,
+                &attribute("NORMAL"),
+                &a,
+                "NORMAL",
+                "VEC3 of FLOAT",
+                &[DataType::F32],
+            )?),
+            None => None,
+        };
+        let tangents: Option<Vec<[f32; 4]>> = match p.get(&gltf::Semantic::Tangents) {
+            Some(a) => Some(floats(
+                src,
+                &attribute("TANGENT"),
+                &a,
+                "TANGENT",
+                "VEC4 of FLOAT",
+                &[DataType::F32],
+            )?),
+            None => None,
+        };
+        let material = p.material();
+        let base = material.pbr_metallic_roughness().base_color_texture();
+        let set = base.as_ref().map_or(0, |t| {
+            t.texture_transform()
+                .and_then(|x| x.tex_coord())
+                .unwrap_or(t.tex_coord())
+        });
+        let uv_types = [DataType::F32, DataType::U8, DataType::U16];
+        let texcoords: Option<Vec<[f32; 2]>> = match p.get(&gltf::Semantic::TexCoords(set)) {
+            Some(a) => {
+                let name = format!("TEXCOORD_{set}");
+                let uv = floats(
+                    src,
+                    &attribute(&name),
+                    &a,
+                    "TEXCOORD",
+                    "VEC2 of FLOAT or normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+                    &uv_types,
+                )?;
+                if !matches!(a.data_type(), DataType::F32) && !a.normalized() {
+                    return Err(src.error(
+                        attribute(&name),
+                        ErrorKind::Type {
+                            what: "TEXCOORD",
+                            got: format!("{:?} not normalized", a.data_type()),
+                            want: "FLOAT or normalized integers",
+                        },
+                    ));
+                }
+                Some(uv)
+            }
+            None => None,
+        };
+        for (what, len) in [
+            ("NORMAL", normals.as_ref().map(Vec::len)),
+            ("TANGENT", tangents.as_ref().map(Vec::len)),
+        ] {
+            if let Some(len) = len {
+                count(what, len)?;
+            }
+        }
+        if let Some(uv) = &texcoords {
+            count(&format!("TEXCOORD_{set}"), uv.len())?;
+        }
+        if p.get(&gltf::Semantic::Colors(0)).is_some() {
+            self.warn(format!(
+                "{at}: COLOR_0 is not read: farol's materials colour a part as a whole"
+            ));
+        }
+        // Indices, and strips and fans as triangle lists.
+        let raw: Vec<u32> = match p.indices() {
+            Some(a) => integers::<1>(
+                src,
+                &format!("{at}.indices"),
+                &a,
+                "indices",
+                "SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
+                &[DataType::U8, DataType::U16, DataType::U32],
+            )?
+            .into_iter()
+            .map(|[i]| i)
+            .collect(),
+            None => (0..n as u32).collect(),
+        };
+        if let Some((k, &i)) = raw.iter().enumerate().find(|(_, i)| **i as usize >= n) {
+            return Err(src.error(
+                format!("{at}.indices"),
+                ErrorKind::Index {
+                    index: i,
+                    at: k,
+                    vertices: n,
+                },
+            ));
+        }
+        let mut indices = match p.mode() {
+            Mode::TriangleStrip => (0..raw.len().saturating_sub(2))
+                .flat_map(|i| {
+                    let (a, b) = if i % 2 == 0 { (1, 2) } else { (2, 1) };
+                    [raw[i], raw[i + a], raw[i + b]]
+                })
+                .collect(),
+            Mode::TriangleFan => (1..raw.len().saturating_sub(1))
+                .flat_map(|i| [raw[i], raw[i + 1], raw[0]])
+                .collect(),
+            _ => raw,
+        };
+        if indices.len() % 3 != 0 {
+            return Err(src.error(format!("{at}.indices"), ErrorKind::Triangles(indices.len())));
+        }
+        // The node's transform, baked into the vertices; a mirroring one
+        // turns the winding round (the spec), so front faces stay front.
+        let normal_matrix = Mat3::from_mat4(global).inverse().transpose();
+        if global.determinant() < 0.0 {
+            for t in indices.chunks_exact_mut(3) {
+                t.swap(1, 2);
+            }
+        }
+        let uv_transform = base.as_ref().and_then(|t| t.texture_transform()).map(|x| {
+            let (o, r, s) = (Vec2::from(x.offset()), x.rotation(), Vec2::from(x.scale()));
+            let (sin, cos) = r.sin_cos();
+            // T · R · S, the extension's order, rotation as it writes it.
+            Mat3::from_cols(
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(o.x, o.y, 1.0),
+            ) * Mat3::from_cols(Vec3::new(cos, -sin, 0.0), Vec3::new(sin, cos, 0.0), Vec3::Z)
+                * Mat3::from_scale(s)
+        });
+        let mut vertices: Vec<Vertex> = (0..n)
+            .map(|i| {
+                let mut uv = texcoords.as_ref().map_or(Vec2::ZERO, |t| Vec2::from(t[i]));
+                if let Some(m) = uv_transform {
+                    uv = (m * uv.extend(1.0)).truncate();
+                }
+                // glTF's v runs down the image from its top; farol stores
+                // images bottom row first, the course's way.
+                uv.y = 1.0 - uv.y;
+                Vertex::new(
+                    global.transform_point3(Vec3::from(positions[i])),
+                    uv,
+                    normals.as_ref().map_or(Vec3::ZERO, |nm| {
+                        (normal_matrix * Vec3::from(nm[i])).normalize_or_zero()
+                    }),
+                )
+            })
+            .collect();
+        let mut tangent_list: Option<Vec<Vec3>> = tangents.as_ref().map(|t| {
+            t.iter()
+                .map(|t| Mat3::from_mat4(global) * Vec3::new(t[0], t[1], t[2]))
+                .map(|t| t.normalize_or_zero())
+                .collect()
+        });
+        if tangents
+            .as_ref()
+            .is_some_and(|t| t.iter().any(|t| t[3] < 0.0))
+        {
+            self.warn(format!(
+                "{at}: TANGENT has mirrored (w = −1) tangents; farol's shaders take B = cross(N, T) for all"
+            ));
+        }
+        if normals.is_none() {
+            // The spec: flat normals where a primitive has none.
+            let mut flat = Vec::with_capacity(indices.len());
+            let mut flat_tangents = tangent_list
+                .as_ref()
+                .map(|_| Vec::with_capacity(indices.len()));
+            for t in indices.chunks_exact(3) {
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| vertices[i as usize]);
+                let normal = (b.position - a.position)
+                    .cross(c.position - a.position)
+                    .normalize_or_zero();
+                for &i in t {
+                    let mut v = vertices[i as usize];
+                    v.normal = normal;
+                    flat.push(v);
+                    if let (Some(out), Some(list)) = (&mut flat_tangents, &tangent_list) {
+                        out.push(list[i as usize]);
+                    }
+                }
+            }
+            indices = (0..flat.len() as u32).collect();
+            vertices = flat;
+            tangent_list = flat_tangents;
+        }
+        let material = self.material(&material, texcoords.is_some())?;
+        let mut buffer = Buffer::new(vertices, indices)
+            .map_err(|e| src.error(&at, ErrorKind::Json(e.to_string())))?;
+        buffer = match tangent_list {
+            Some(t) => buffer
+                .with_tangents(t)
+                .map_err(|e| src.error(attribute("TANGENT"), ErrorKind::Json(e.to_string())))?,
+            // MikkTSpace, as glTF asks, where a normal map needs tangents.
+            None if material.normal_texture().is_some() => buffer.with_computed_tangents(),
+            None => buffer,
+        };
+        self.mesh.add_buffer(Arc::new(buffer), material);
+        Ok(())
+    }
+
+    /// farol's material for glTF material `m` (`None`: the default one).
+    fn material(&mut self, m: &gltf::Material<'_>, has_uv: bool) -> Result<Material, GltfError> {
+        if let Some(done) = self.materials.get(&m.index()) {
+            return Ok(done.clone());
+        }
+        let at = m.index().map_or_else(
+            || "the default material".to_owned(),
+            |i| format!("materials[{i}]"),
+        );
+        let pbr = m.pbr_metallic_roughness();
+        let mut factor = Vec4::from(pbr.base_color_factor());
+        let opaque = match m.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => true,
+            gltf::material::AlphaMode::Blend => false,
+            gltf::material::AlphaMode::Mask => {
+                return Err(self.src.error(
+                    format!("{at}.alphaMode"),
+                    ErrorKind::Extension("alphaMode MASK (a cut-off by alpha)".into()),
+                ));
+            }
+        };
+        if opaque {
+            // OPAQUE: alpha is ignored (the spec), the texture's too.
+            factor.w = 1.0;
+        }
+        let mut out = Material::with_color(factor);
+        out.set_culling(!m.double_sided());
+        out.set_lighting(!m.unlit());
+        out.set_shininess(shininess_from_roughness(pbr.roughness_factor()));
+        if let Some(t) = pbr.base_color_texture() {
+            if has_uv {
+                let pixels = self.pixels(
+                    &t.texture(),
+                    opaque,
+                    &format!("{at}.pbrMetallicRoughness.baseColorTexture"),
+                )?;
+                out.set_texture(pixels.map(TextureSource::Pixels));
+            } else {
+                self.warn(format!(
+                    "{at}: the base colour texture has no TEXCOORD to read it by: not drawn"
+                ));
+            }
+        }
+        if let Some(n) = m.normal_texture() {
+            let base_set = pbr
+                .base_color_texture()
+                .map_or(n.tex_coord(), |t| t.tex_coord());
+            if !has_uv || n.tex_coord() != base_set {
+                self.warn(format!(
+                    "{at}: the normal texture reads TEXCOORD_{}, not the base colour's: not drawn",
+                    n.tex_coord()
+                ));
+            } else {
+                if (n.scale() - 1.0).abs() > 1e-6 {
+                    self.warn(format!(
+                        "{at}: normalTexture.scale {} is not applied: drawn at 1",
+                        n.scale()
+                    ));
+                }
+                let pixels = self.pixels(&n.texture(), true, &format!("{at}.normalTexture"))?;
+                out.set_normal_texture(pixels.map(Into::into));
+            }
+        }
+        if pbr.metallic_roughness_texture().is_some() {
+            self.warn(format!(
+                "{at}: the metallic-roughness texture is not read: its factors give the shininess"
+            ));
+        }
+        if m.emissive_texture().is_some() || m.emissive_factor() != [0.0; 3] {
+            self.warn(format!("{at}: emission is not drawn"));
+        }
+        if m.occlusion_texture().is_some() {
+            self.warn(format!("{at}: the occlusion texture is not drawn"));
+        }
+        self.mapping.push(format!(
+            "{at} {:?} → colour {:?}, shininess {} (roughness {}), {}, culling {}, lighting {}",
+            m.name().unwrap_or(""),
+            factor.to_array(),
+            out.shininess(),
+            pbr.roughness_factor(),
+            if opaque { "OPAQUE" } else { "BLEND (alpha)" },
+            out.culling(),
+            out.lighting()
+        ));
+        self.materials.insert(m.index(), out.clone());
+        Ok(out)
+    }
+
+    /// The decoded image of texture `t` (alpha forced to 1 when `opaque`);
+    /// `None`, with a warning, when it does not decode.
+    fn pixels(
+        &mut self,
+        t: &gltf::Texture<'_>,
+        opaque: bool,
+        at: &str,
+    ) -> Result<Option<Arc<Pixels>>, GltfError> {
+        let image = t.source();
+        let sampler = t.sampler();
+        let default_wrap = sampler.wrap_s() == gltf::texture::WrappingMode::Repeat
+            && sampler.wrap_t() == gltf::texture::WrappingMode::Repeat;
+        let default_filter = !matches!(
+            sampler.mag_filter(),
+            Some(gltf::texture::MagFilter::Nearest)
+        ) && matches!(
+            sampler.min_filter(),
+            None | Some(gltf::texture::MinFilter::LinearMipmapLinear)
+        );
+        if !default_wrap || !default_filter {
+            self.warn(format!(
+                "{at}: its sampler ({:?}/{:?}, {:?}/{:?}) is drawn with farol's repeat and trilinear filtering",
+                sampler.wrap_s(),
+                sampler.wrap_t(),
+                sampler.mag_filter(),
+                sampler.min_filter()
+            ));
+        }
+        let key = (image.index(), opaque);
+        if let Some(done) = self.images.get(&key) {
+            return Ok(done.clone());
+        }
+        let bytes = self.src.image_bytes(&image)?;
+        let name = format!("{}: images[{}]", self.src.file.display(), image.index());
+        let decoded = farol_core::Pixels::decode(name.clone(), &bytes).and_then(|p| {
+            if !opaque {
+                return Ok(p);
+            }
+            let mut img = image::imageops::flip_vertical(p.image());
+            for px in img.pixels_mut() {
+                px.0[3] = 255;
+            }
+            Pixels::from_top_down(name.clone(), img)
+        });
+        let pixels = match decoded {
+            Ok(p) => Some(Arc::new(p)),
+            Err(e) => {
+                self.warn(format!("{at}: {e}; drawn untextured"));
+                None
+            }
+        };
+        self.images.insert(key, pixels.clone());
+        Ok(pixels)
+    }
+}

@@ -1,0 +1,183 @@
+//! # farol-gltf
+//!
+//! glTF 2.0, what Blender exports and every engine loads, into farol's
+//! [`Mesh`]: `.gltf` with embedded or external buffers and images, and
+//! `.glb`. Every length in the file is checked before it is trusted, and
+//! anything wrong is a [`GltfError`] naming the file and the JSON path.
+//!
+//! What maps to what (`farol info FILE.glb` shows it for a file):
+//!
+//! | glTF | farol |
+//! |---|---|
+//! | the scene's nodes | one mesh, each node's global transform baked into its parts' vertices (a mirroring one turns the winding round) |
+//! | triangles, strips, fans | triangle lists; points and lines are an error naming the mode |
+//! | POSITION, NORMAL, TEXCOORD_n, TANGENT | vertices (every component type, normalized integers, sparse accessors, accessors with no view); no NORMAL: flat normals, as the spec asks |
+//! | `baseColorFactor` × `baseColorTexture` | the colour × the texture (`KHR_texture_transform` applied to the UVs) |
+//! | `normalTexture` | the normal map (MikkTSpace tangents where the file has none) |
+//! | alphaMode OPAQUE / BLEND | alpha forced to 1 / the course's alpha blend |
+//! | `doubleSided` | culling off |
+//! | `KHR_materials_unlit` | lighting off |
+//! | roughness | shininess, by [`shininess_from_roughness`] |
+//!
+//! Not yet read, each with one warning: skins (drawn in the bind pose),
+//! animations, cameras, `KHR_lights_punctual`, morph targets (the base
+//! pose), samplers other than repeat-trilinear, emission, occlusion,
+//! vertex colours. alphaMode MASK is an error. Draco, meshopt and
+//! quantized geometry are an error naming the extension; another
+//! extension is an error when the file requires it, a warning when it
+//! only uses it.
+//!
+//! glTF's UVs have their origin at the image's top left; farol stores
+//! images bottom row first as the course does, so `v` becomes `1 − v`.
+//! Colours and textures are drawn as they are, with no sRGB conversion
+//! (farol's target is RGBA8 UNORM, the course's).
+//!
+//! ```
+//! // A triangle, its buffer a data: URI.
+//! use base64::Engine;
+//! let mut bytes = Vec::new();
+//! for v in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+//!     bytes.extend(v.to_le_bytes());
+//! }
+//! let uri = base64::engine::general_purpose::STANDARD.encode(&bytes);
+//! let json = format!(r#"{{"asset": {{"version": "2.0"}}, "scene": 0,
+//!     "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0, "translation": [0, 0, -2]}}],
+//!     "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}}}]}}],
+//!     "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+//!         "min": [0, 0, 0], "max": [1, 1, 0]}}],
+//!     "bufferViews": [{{"buffer": 0, "byteLength": 36}}],
+//!     "buffers": [{{"byteLength": 36, "uri": "data:application/octet-stream;base64,{uri}"}}]}}"#);
+//! let file = std::path::Path::new("triangle.gltf");
+//! let imported = farol_gltf::parse(file, json.as_bytes(), None)?;
+//! assert_eq!(imported.mesh.vertex_count(), 3);
+//! assert_eq!(imported.mesh.parts[0].buffer.vertices()[1].position.z, -2.0);
+//! // A mistake names the file and the JSON path.
+//! let bad = json.replace(r#""count": 3"#, r#""count": 4"#);
+//! let e = farol_gltf::parse(file, bad.as_bytes(), None).unwrap_err().to_string();
+//! assert!(e.starts_with("triangle.gltf: meshes[0].primitives[0].attributes.POSITION (accessors[0])"), "{e}");
+//! # Ok::<(), farol_gltf::GltfError>(())
+//! ```
+
+mod accessor;
+mod error;
+mod import;
+mod source;
+
+use std::path::Path;
+
+use farol_core::Mesh;
+use farol_core::glam::Mat4;
+
+pub use accessor::MAX_ELEMENTS;
+pub use error::{ErrorKind, GltfError};
+pub use import::{REFUSED_EXTENSIONS, SUPPORTED_EXTENSIONS, shininess_from_roughness};
+pub use source::MAX_FILE_BYTES;
+
+/// A glTF file as farol draws it.
+#[derive(Debug, Clone)]
+pub struct Imported {
+    /// The scene's meshes as one mesh, in node order.
+    pub mesh: Mesh,
+    /// What was not read or was changed, each once (also logged).
+    pub warnings: Vec<String>,
+    /// One line per node and material: what it became.
+    pub mapping: Vec<String>,
+}
+
+/// Whether `path` names a glTF file (`.gltf` or `.glb`, any case).
+pub fn is_gltf(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// Loads `path` (`.gltf` or `.glb`): its default scene (or its first), or
+/// the scene or node named `part` (a name, or `scenes[i]` / `nodes[i]`).
+pub fn load(path: &Path, part: Option<&str>) -> Result<Imported, GltfError> {
+    let bytes = source::read_file(path, "file", path)?;
+    parse(path, &bytes, part)
+}
+
+/// [`load`] of a file's contents `bytes`; `file` names it in errors and is
+/// where external buffers and images are found beside.
+pub fn parse(file: &Path, bytes: &[u8], part: Option<&str>) -> Result<Imported, GltfError> {
+    let src = source::parse(file, bytes)?;
+    let mut import = import::Import::new(&src)?;
+    let doc = &src.document;
+    let roots: Vec<(gltf::Node<'_>, Mat4)> = match part {
+        None => match doc.default_scene().or_else(|| doc.scenes().next()) {
+            Some(scene) => scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect(),
+            // No scene: every root node (those no node names as a child).
+            None => {
+                let mut child = vec![false; doc.nodes().len()];
+                for n in doc.nodes() {
+                    for c in n.children() {
+                        child[c.index()] = true;
+                    }
+                }
+                doc.nodes()
+                    .filter(|n| !child[n.index()])
+                    .map(|n| (n, Mat4::IDENTITY))
+                    .collect()
+            }
+        },
+        Some(name) => {
+            let indexed = |prefix: &str| {
+                name.strip_prefix(prefix)
+                    .and_then(|r| r.strip_suffix(']'))
+                    .and_then(|i| i.parse::<usize>().ok())
+            };
+            if let Some(scene) = doc
+                .scenes()
+                .find(|s| s.name() == Some(name) || indexed("scenes[") == Some(s.index()))
+            {
+                scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect()
+            } else if let Some(node) = doc
+                .nodes()
+                .find(|n| n.name() == Some(name) || indexed("nodes[") == Some(n.index()))
+            {
+                // The node where its parents put it.
+                vec![(node.clone(), parent_transform(doc, node.index()))]
+            } else {
+                return Err(source::error(
+                    file,
+                    "scenes, nodes",
+                    ErrorKind::NoSuchPart(name.into()),
+                ));
+            }
+        }
+    };
+    import.nodes(roots)?;
+    for w in &import.warnings {
+        log::warn!("{}: {w}", file.display());
+    }
+    Ok(Imported {
+        mesh: import.mesh,
+        warnings: import.warnings,
+        mapping: import.mapping,
+    })
+}
+
+/// The product of node `index`'s ancestors' transforms (identity for a
+/// root).
+fn parent_transform(doc: &gltf::Document, index: usize) -> Mat4 {
+    let mut parent = vec![None; doc.nodes().len()];
+    for n in doc.nodes() {
+        for c in n.children() {
+            parent[c.index()] = Some(n.index());
+        }
+    }
+    let nodes: Vec<_> = doc.nodes().collect();
+    let mut m = Mat4::IDENTITY;
+    let mut at = parent[index];
+    let mut steps = 0;
+    while let Some(p) = at {
+        m = Mat4::from_cols_array_2d(&nodes[p].transform().matrix()) * m;
+        at = parent[p];
+        steps += 1;
+        if steps > nodes.len() {
+            break;
+        }
+    }
+    m
+}
