@@ -225,6 +225,27 @@ pub fn record(world: &mut farol_core::World) -> RecordingRenderer {
     r
 }
 
+/// Where tests record what they skipped: `farol-skipped/` in the build's
+/// target folder (`CARGO_TARGET_DIR`, else the workspace's `target/`).
+/// `cargo xtask test` empties it before the suite and counts it after.
+pub fn skipped_dir() -> std::path::PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(
+        || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target"),
+        std::path::PathBuf::from,
+    );
+    target.join("farol-skipped")
+}
+
+/// Says that a test skipped `what` and why: one `SKIPPED:` line, and a
+/// file in [`skipped_dir`] named `name` that `cargo xtask test` counts in
+/// its summary.
+pub fn skipped(name: &str, what: &str) {
+    eprintln!("SKIPPED: {what}");
+    let dir = skipped_dir();
+    let _ = std::fs::create_dir_all(&dir);
+    let _ = std::fs::write(dir.join(format!("{name}.txt")), what);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

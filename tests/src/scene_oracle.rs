@@ -792,7 +792,16 @@ impl SceneOracle {
         // scene loader's), their transforms built here.
         let mut models = Vec::new();
         for m in &scene.model {
-            let mut mesh = farol_mesh_xml::load(&base.join(&m.mesh)).map_err(|e| e.to_string())?;
+            let path = base.join(&m.mesh);
+            // (A glTF mesh: the importer's output, shared as the .msh.xml
+            // loader's is; its node transforms are baked into it.)
+            let mut mesh = if farol_gltf::is_gltf(&path) {
+                farol_gltf::load(&path, m.part.as_deref())
+                    .map_err(|e| e.to_string())?
+                    .mesh
+            } else {
+                farol_mesh_xml::load(&path).map_err(|e| e.to_string())?
+            };
             let model = mul(
                 &translation(d3(m.position)),
                 &mul(&euler(m.euler), &scale(d3(m.scale))),

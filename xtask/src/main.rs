@@ -362,8 +362,21 @@ fn test(extra: &[String]) -> Result {
     steps.time("fuzz targets built on stable", fuzz_compiles)?;
     let mut args = vec!["test", "--workspace"];
     args.extend(extra.iter().map(String::as_str));
+    // Tests that skip (the glTF samples, absent on a newcomer's machine)
+    // say so with a file here (farol_conformance::skipped).
+    let skipped_dir =
+        std::path::Path::new(&env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| "target".into()))
+            .join("farol-skipped");
+    let _ = std::fs::remove_dir_all(&skipped_dir);
     steps.time("test suite (build and run)", || run(&cargo, &args))?;
-    let skipped = steps.time("fuzz smokes", fuzz_smoke)?;
+    let mut skipped: Vec<String> = std::fs::read_dir(&skipped_dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| std::fs::read_to_string(e.path()).ok())
+        .collect();
+    skipped.sort();
+    skipped.extend(steps.time("fuzz smokes", fuzz_smoke)?);
     for s in &skipped {
         eprintln!("xtask: SKIPPED: {s}");
     }
@@ -533,7 +546,7 @@ fn backend_features() -> Result {
 /// The fuzz targets of `fuzz/`, each for a short run, when a nightly toolchain
 /// is there (cargo-fuzz needs one); otherwise skipped, loudly, and counted in
 /// the summary.
-const FUZZ_TARGETS: [&str; 2] = ["msh_xml", "scene_toml"];
+const FUZZ_TARGETS: [&str; 3] = ["msh_xml", "scene_toml", "gltf"];
 
 /// Seconds each fuzz target runs in `cargo xtask test`.
 const FUZZ_SMOKE_SECONDS: u32 = 60;

@@ -45,26 +45,36 @@ impl GlTexture {
         Self::from_rgba(gl, &img)
     }
 
-    /// Uploads RGBA8 pixels, bottom row first.
+    /// Uploads RGBA8 pixels, bottom row first, with the mip chain every
+    /// device uploads ([`farol_gpu::texture::mip_chain`], not
+    /// `glGenerateMipmap`, whose filter for a side that is not a power of two
+    /// is the driver's own).
     pub fn from_rgba(gl: Arc<glow::Context>, img: &image::RgbaImage) -> Result<Self, GlError> {
         let (w, h) = img.dimensions();
-        // SAFETY: a current context; the data is w × h × 4 bytes.
+        let levels = farol_gpu::texture::mip_chain(img.clone());
+        // SAFETY: a current context; each level's data is its w × h × 4 bytes.
         unsafe {
             let texture = gl.create_texture().map_err(GlError::Gl)?;
             gl.bind_texture(glow::TEXTURE_2D, Some(texture));
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
-            gl.tex_image_2d(
+            for (level, l) in levels.iter().enumerate() {
+                gl.tex_image_2d(
+                    glow::TEXTURE_2D,
+                    level as i32,
+                    glow::RGBA8 as i32,
+                    l.width() as i32,
+                    l.height() as i32,
+                    0,
+                    glow::RGBA,
+                    glow::UNSIGNED_BYTE,
+                    glow::PixelUnpackData::Slice(Some(l.as_raw())),
+                );
+            }
+            gl.tex_parameter_i32(
                 glow::TEXTURE_2D,
-                0,
-                glow::RGBA8 as i32,
-                w as i32,
-                h as i32,
-                0,
-                glow::RGBA,
-                glow::UNSIGNED_BYTE,
-                glow::PixelUnpackData::Slice(Some(img.as_raw())),
+                glow::TEXTURE_MAX_LEVEL,
+                levels.len() as i32 - 1,
             );
-            gl.generate_mipmap(glow::TEXTURE_2D);
             gl.tex_parameter_i32(
                 glow::TEXTURE_2D,
                 glow::TEXTURE_MIN_FILTER,

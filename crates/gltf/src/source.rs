@@ -115,6 +115,28 @@ pub(crate) fn parse(file: &Path, bytes: &[u8]) -> Result<Source, GltfError> {
     };
     let root: gltf::json::Root = gltf::json::deserialize::from_slice(json)
         .map_err(|e| error(file, "JSON", ErrorKind::Json(e.to_string())))?;
+    // gltf-json 1.4.1's validation reads the POSITION accessor by its
+    // index before it checks the index (and panics past the end): checked
+    // here first.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let position =
+                gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+            if let Some(index) = primitive.attributes.get(&position)
+                && index.value() >= root.accessors.len()
+            {
+                return Err(error(
+                    file,
+                    format!("meshes[{m}].primitives[{p}].attributes.POSITION"),
+                    ErrorKind::Json(format!(
+                        "accessor {}, past the file's {} accessors",
+                        index.value(),
+                        root.accessors.len()
+                    )),
+                ));
+            }
+        }
+    }
     let document = gltf::Document::from_json(root).map_err(|e| match e {
         gltf::Error::Validation(errors) => {
             let (path, what) = errors

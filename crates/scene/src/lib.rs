@@ -69,8 +69,8 @@ pub enum SceneError {
         file: PathBuf,
         /// Which `[[model]]`, from 0.
         index: usize,
-        /// The importer's error.
-        cause: farol_gltf::GltfError,
+        /// The importer's error (boxed: it is large).
+        cause: Box<farol_gltf::GltfError>,
     },
 }
 
@@ -1200,7 +1200,7 @@ impl SceneFile {
                             .map_err(|cause| SceneError::Gltf {
                                 file: file.to_path_buf(),
                                 index,
-                                cause,
+                                cause: Box::new(cause),
                             })?
                             .mesh
                     } else if let Some(part) = &m.part {

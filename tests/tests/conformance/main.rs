@@ -15,6 +15,7 @@ mod depth_texture;
 mod draw_states;
 mod eye_space;
 mod formula;
+mod gltf;
 mod hot_reload;
 mod layers;
 mod many_lights;

@@ -1,0 +1,710 @@
+//! glTF files these tests write themselves: one per feature of the mapping,
+//! and one per kind of bad input. Each checks what farol made of it against
+//! values computed here from the spec, not from the importer.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::{Path, PathBuf};
+
+use base64::Engine;
+use farol_core::TextureSource;
+use farol_gltf::{ErrorKind, parse};
+use serde_json::{Value, json};
+
+/// A glTF under construction: one binary buffer, its views and accessors.
+#[derive(Default)]
+struct Builder {
+    bin: Vec<u8>,
+    views: Vec<Value>,
+    accessors: Vec<Value>,
+}
+
+impl Builder {
+    fn view(&mut self, bytes: &[u8]) -> usize {
+        while !self.bin.len().is_multiple_of(4) {
+            self.bin.push(0);
+        }
+        self.views
+            .push(json!({"buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len()}));
+        self.bin.extend_from_slice(bytes);
+        self.views.len() - 1
+    }
+    fn accessor(
+        &mut self,
+        bytes: &[u8],
+        component: u32,
+        count: usize,
+        ty: &str,
+        extra: Value,
+    ) -> usize {
+        let view = self.view(bytes);
+        let mut a =
+            json!({"bufferView": view, "componentType": component, "count": count, "type": ty});
+        if let (Some(a), Value::Object(extra)) = (a.as_object_mut(), extra) {
+            a.extend(extra);
+        }
+        self.accessors.push(a);
+        self.accessors.len() - 1
+    }
+    fn vec3(&mut self, v: &[[f32; 3]]) -> usize {
+        let bytes: Vec<u8> = v.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
+        let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+        for p in v {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        self.accessor(&bytes, 5126, v.len(), "VEC3", json!({"min": lo, "max": hi}))
+    }
+    fn vec2(&mut self, v: &[[f32; 2]]) -> usize {
+        let bytes: Vec<u8> = v.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
+        self.accessor(&bytes, 5126, v.len(), "VEC2", json!({}))
+    }
+    fn indices_u16(&mut self, i: &[u16]) -> usize {
+        let bytes: Vec<u8> = i.iter().flat_map(|f| f.to_le_bytes()).collect();
+        self.accessor(&bytes, 5123, i.len(), "SCALAR", json!({}))
+    }
+    /// The document: `root`'s keys, with this builder's buffer (a data:
+    /// URI), views and accessors.
+    fn gltf(&self, root: Value) -> Value {
+        let uri = format!(
+            "data:application/octet-stream;base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(&self.bin)
+        );
+        let mut doc = json!({
+            "asset": {"version": "2.0"},
+            "buffers": [{"byteLength": self.bin.len(), "uri": uri}],
+            "bufferViews": self.views,
+            "accessors": self.accessors,
+        });
+        if let (Some(d), Value::Object(root)) = (doc.as_object_mut(), root) {
+            d.extend(root);
+        }
+        doc
+    }
+    /// The same document as a GLB: the buffer in its BIN chunk.
+    fn glb(&self, root: Value) -> Vec<u8> {
+        let mut doc = self.gltf(root);
+        doc["buffers"][0].as_object_mut().unwrap().remove("uri");
+        let mut json = serde_json::to_vec(&doc).unwrap();
+        while !json.len().is_multiple_of(4) {
+            json.push(b' ');
+        }
+        let mut bin = self.bin.clone();
+        while !bin.len().is_multiple_of(4) {
+            bin.push(0);
+        }
+        let total = 12 + 8 + json.len() + 8 + bin.len();
+        let mut out = Vec::new();
+        out.extend(b"glTF");
+        out.extend(2u32.to_le_bytes());
+        out.extend((total as u32).to_le_bytes());
+        out.extend((json.len() as u32).to_le_bytes());
+        out.extend(0x4E4F_534Au32.to_le_bytes());
+        out.extend(&json);
+        out.extend((bin.len() as u32).to_le_bytes());
+        out.extend(0x004E_4942u32.to_le_bytes());
+        out.extend(&bin);
+        out
+    }
+}
+
+fn file() -> &'static Path {
+    Path::new("fixture.gltf")
+}
+
+fn text(doc: &Value) -> Vec<u8> {
+    serde_json::to_vec(doc).unwrap()
+}
+
+/// One mesh of one primitive, under one node with `node`'s keys.
+fn scene(primitive: Value, node: Value, materials: Value) -> Value {
+    let mut n = json!({"mesh": 0});
+    if let (Some(n), Value::Object(node)) = (n.as_object_mut(), node) {
+        n.extend(node);
+    }
+    let mut root = json!({
+        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [n],
+        "meshes": [{"primitives": [primitive]}],
+    });
+    if materials.as_array().is_some_and(|m| !m.is_empty()) {
+        root["materials"] = materials;
+    }
+    root
+}
+
+const QUAD: [[f32; 3]; 4] = [
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [1.0, 1.0, 0.0],
+    [0.0, 1.0, 0.0],
+];
+
+/// The quad's positions, normals and two triangles' indices.
+fn quad(b: &mut Builder) -> (usize, usize, usize) {
+    let p = b.vec3(&QUAD);
+    let n = b.vec3(&[[0.0, 0.0, 1.0]; 4]);
+    let i = b.indices_u16(&[0, 1, 2, 0, 2, 3]);
+    (p, n, i)
+}
+
+fn with_buffer_bytes(d: &mut Value, edit: impl Fn(&mut Vec<u8>)) {
+    let uri = d["buffers"][0]["uri"].as_str().unwrap().to_owned();
+    let (head, data) = uri.split_once(',').unwrap();
+    let mut bytes = base64::engine::general_purpose::STANDARD
+        .decode(data)
+        .unwrap();
+    edit(&mut bytes);
+    d["buffers"][0]["uri"] = json!(format!(
+        "{head},{}",
+        base64::engine::general_purpose::STANDARD.encode(bytes)
+    ));
+}
+
+#[test]
+fn a_glb_and_the_same_gltf_give_the_same_mesh() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let root = scene(
+        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
+        json!({}),
+        json!([]),
+    );
+    let a = parse(file(), &text(&b.gltf(root.clone())), None).unwrap();
+    let g = parse(Path::new("fixture.glb"), &b.glb(root), None).unwrap();
+    assert_eq!(
+        a.mesh.parts[0].buffer.vertices(),
+        g.mesh.parts[0].buffer.vertices()
+    );
+    assert_eq!(a.mesh.parts[0].buffer.indices(), &[0, 1, 2, 0, 2, 3]);
+}
+
+#[test]
+fn strips_and_fans_become_the_spec_s_triangles_and_points_and_lines_are_refused() {
+    let mut b = Builder::default();
+    let (p, n, _) = quad(&mut b);
+    let strip = b.indices_u16(&[0, 1, 3, 2]);
+    let fan = b.indices_u16(&[0, 1, 2, 3]);
+    let at = |mode: u32, i: usize| json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i, "mode": mode});
+    // Strip 0 1 3 2, by the spec's rule {v_i, v_(i+1+i%2), v_(i+2−i%2)}:
+    // (0 1 3), (1 2 3).
+    let m = parse(
+        file(),
+        &text(&b.gltf(scene(at(5, strip), json!({}), json!([])))),
+        None,
+    )
+    .unwrap();
+    assert_eq!(m.mesh.parts[0].buffer.indices(), &[0, 1, 3, 1, 2, 3]);
+    // Fan 0 1 2 3, by {v_(i+1), v_(i+2), v_0}: (1 2 0), (2 3 0).
+    let m = parse(
+        file(),
+        &text(&b.gltf(scene(at(6, fan), json!({}), json!([])))),
+        None,
+    )
+    .unwrap();
+    assert_eq!(m.mesh.parts[0].buffer.indices(), &[1, 2, 0, 2, 3, 0]);
+    for (mode, name) in [
+        (0, "POINTS"),
+        (1, "LINES"),
+        (2, "LINE_LOOP"),
+        (3, "LINE_STRIP"),
+    ] {
+        let e = parse(
+            file(),
+            &text(&b.gltf(scene(at(mode, fan), json!({}), json!([])))),
+            None,
+        )
+        .unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Mode(name));
+        assert_eq!(e.at, "meshes[0].primitives[0].mode");
+        assert!(e.to_string().contains(name), "{e}");
+    }
+}
+
+#[test]
+fn every_component_type_is_read_by_the_spec_s_formulas() {
+    let mut b = Builder::default();
+    let (p, n, _) = quad(&mut b);
+    // Texture coordinates as normalized bytes and shorts: c/255, c/65535.
+    let uv8 = b.accessor(
+        &[0, 0, 255, 0, 255, 255, 51, 102],
+        5121,
+        4,
+        "VEC2",
+        json!({"normalized": true}),
+    );
+    let uv16: Vec<u8> = [0u16, 0, 65535, 0, 65535, 65535, 13107, 32768]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let uv16 = b.accessor(&uv16, 5123, 4, "VEC2", json!({"normalized": true}));
+    let i8 = b.accessor(&[0, 1, 2, 0, 2, 3], 5121, 6, "SCALAR", json!({}));
+    let i32: Vec<u8> = [0u32, 1, 2, 0, 2, 3]
+        .iter()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
+    let i32 = b.accessor(&i32, 5125, 6, "SCALAR", json!({}));
+    for (uv, want) in [
+        (uv8, [51.0 / 255.0, 102.0 / 255.0]),
+        (uv16, [13107.0 / 65535.0, 32768.0 / 65535.0]),
+    ] {
+        for indices in [i8, i32] {
+            let prim = json!({"attributes": {"POSITION": p, "NORMAL": n, "TEXCOORD_0": uv}, "indices": indices});
+            let m = parse(
+                file(),
+                &text(&b.gltf(scene(prim, json!({}), json!([])))),
+                None,
+            )
+            .unwrap();
+            let buffer = &m.mesh.parts[0].buffer;
+            assert_eq!(buffer.indices(), &[0, 1, 2, 0, 2, 3]);
+            let t = buffer.vertices()[3].texcoord;
+            // v becomes 1 − v: glTF's origin is the image's top left.
+            assert!(
+                (t.x - want[0]).abs() < 1e-6 && (t.y - (1.0 - want[1])).abs() < 1e-6,
+                "{t}"
+            );
+            assert_eq!(buffer.vertices()[2].texcoord.to_array(), [1.0, 0.0]);
+        }
+    }
+    // Integers that are not normalized are not texture coordinates.
+    let raw = b.accessor(&[0; 8], 5121, 4, "VEC2", json!({}));
+    let prim = json!({"attributes": {"POSITION": p, "TEXCOORD_0": raw}});
+    let e = parse(
+        file(),
+        &text(&b.gltf(scene(prim, json!({}), json!([])))),
+        None,
+    )
+    .unwrap_err();
+    assert!(e.at.contains("TEXCOORD_0"), "{e}");
+}
+
+#[test]
+fn a_sparse_accessor_and_one_with_no_view_read_as_the_spec_says() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let idx = b.view(
+        &[2u16, 0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect::<Vec<_>>(),
+    );
+    let val = b.view(
+        &[5.0f32, 6.0, 7.0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect::<Vec<_>>(),
+    );
+    let base_view = b.accessors[p]["bufferView"].clone();
+    let sparse = |base: Option<Value>| {
+        let mut a = json!({"componentType": 5126, "count": 4, "type": "VEC3",
+            "min": [0, 0, 0], "max": [5, 6, 7],
+            "sparse": {"count": 1, "indices": {"bufferView": idx, "componentType": 5123},
+                       "values": {"bufferView": val}}});
+        if let Some(v) = base {
+            a["bufferView"] = v;
+        }
+        a
+    };
+    b.accessors.push(sparse(Some(base_view)));
+    b.accessors.push(sparse(None));
+    let (on_view, zeros) = (b.accessors.len() - 2, b.accessors.len() - 1);
+    for (acc, base) in [(on_view, QUAD), (zeros, [[0.0; 3]; 4])] {
+        let root = scene(
+            json!({"attributes": {"POSITION": acc, "NORMAL": n}, "indices": i}),
+            json!({}),
+            json!([]),
+        );
+        let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+        let got: Vec<[f32; 3]> = m.mesh.parts[0]
+            .buffer
+            .vertices()
+            .iter()
+            .map(|v| v.position.to_array())
+            .collect();
+        let mut want = base.to_vec();
+        want[2] = [5.0, 6.0, 7.0];
+        assert_eq!(got, want, "accessors[{acc}]");
+    }
+}
+
+#[test]
+fn node_transforms_are_baked_and_a_mirror_turns_the_winding() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let prim = json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i});
+    // Parent: translate (10, 0, 0); child: the mesh, scaled by 2.
+    let doc = json!({
+        "scene": 0, "scenes": [{"nodes": [0]}],
+        "nodes": [{"translation": [10.0, 0.0, 0.0], "children": [1], "name": "parent"},
+                  {"mesh": 0, "scale": [2.0, 2.0, 2.0], "name": "child"}],
+        "meshes": [{"primitives": [prim.clone()]}],
+    });
+    let m = parse(file(), &text(&b.gltf(doc.clone())), None).unwrap();
+    let v = m.mesh.parts[0].buffer.vertices();
+    assert_eq!(v[2].position.to_array(), [12.0, 2.0, 0.0]);
+    assert_eq!(m.mesh.parts[0].buffer.indices(), &[0, 1, 2, 0, 2, 3]);
+    // A node by name, where its parent puts it; a name that is not there.
+    let child = parse(file(), &text(&b.gltf(doc.clone())), Some("child")).unwrap();
+    assert_eq!(
+        child.mesh.parts[0].buffer.vertices()[2].position.to_array(),
+        [12.0, 2.0, 0.0]
+    );
+    let e = parse(file(), &text(&b.gltf(doc)), Some("nobody")).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NoSuchPart("nobody".into()));
+    // A mirror (scale x by −1): the normal through the inverse transpose,
+    // and each triangle's winding reversed.
+    let mirrored = scene(prim, json!({"scale": [-1.0, 1.0, 1.0]}), json!([]));
+    let m = parse(file(), &text(&b.gltf(mirrored)), None).unwrap();
+    let buffer = &m.mesh.parts[0].buffer;
+    assert_eq!(buffer.indices(), &[0, 2, 1, 0, 3, 2]);
+    assert_eq!(buffer.vertices()[1].position.to_array(), [-1.0, 0.0, 0.0]);
+    assert_eq!(buffer.vertices()[1].normal.to_array(), [0.0, 0.0, 1.0]);
+}
+
+#[test]
+fn a_primitive_without_normals_gets_flat_ones() {
+    let mut b = Builder::default();
+    let p = b.vec3(&[
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ]);
+    let i = b.indices_u16(&[0, 1, 2, 0, 3, 1]);
+    let root = scene(
+        json!({"attributes": {"POSITION": p}, "indices": i}),
+        json!({}),
+        json!([]),
+    );
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    let buffer = &m.mesh.parts[0].buffer;
+    // Unwelded: three vertices a triangle, each with its face's normal.
+    assert_eq!(buffer.vertices().len(), 6);
+    let normals: Vec<[f32; 3]> = buffer
+        .vertices()
+        .iter()
+        .map(|v| v.normal.to_array())
+        .collect();
+    assert_eq!(normals[..3], [[0.0, 0.0, 1.0]; 3]);
+    // (0, 0, 1) − o × (1, 0, 0) − o: +y.
+    assert_eq!(normals[3..], [[0.0, 1.0, 0.0]; 3]);
+}
+
+/// A 2 × 2 PNG: red (alpha `alpha`), green on top; blue, white below.
+fn png(alpha: u8) -> Vec<u8> {
+    let img = image::RgbaImage::from_fn(2, 2, |x, y| match (x, y) {
+        (0, 0) => image::Rgba([255, 0, 0, alpha]),
+        (1, 0) => image::Rgba([0, 255, 0, 255]),
+        (0, 1) => image::Rgba([0, 0, 255, 255]),
+        _ => image::Rgba([255, 255, 255, 255]),
+    });
+    let mut out = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut out, image::ImageFormat::Png).unwrap();
+    out.into_inner()
+}
+
+fn textured(b: &mut Builder, material: Value, alpha: u8) -> Value {
+    let (p, n, i) = quad(b);
+    let uv = b.vec2(&[[0.0, 1.0], [1.0, 1.0], [1.0, 0.0], [0.0, 0.0]]);
+    let image = b.view(&png(alpha));
+    let mut root = scene(
+        json!({"attributes": {"POSITION": p, "NORMAL": n, "TEXCOORD_0": uv}, "indices": i, "material": 0}),
+        json!({}),
+        json!([material]),
+    );
+    root["images"] = json!([{"bufferView": image, "mimeType": "image/png"}]);
+    root["textures"] = json!([{"source": 0}]);
+    root
+}
+
+#[test]
+fn materials_map_onto_the_course_s_colour_texture_states_and_shininess() {
+    let mut b = Builder::default();
+    let material = json!({
+        "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1.0, 0.5], "baseColorTexture": {"index": 0},
+                                 "roughnessFactor": 0.5},
+        "normalTexture": {"index": 0},
+        "doubleSided": true, "alphaMode": "BLEND",
+        "extensions": {"KHR_materials_unlit": {}},
+    });
+    let mut root = textured(&mut b, material, 255);
+    root["extensionsUsed"] = json!(["KHR_materials_unlit"]);
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    let part = &m.mesh.parts[0];
+    let mat = &part.material;
+    assert_eq!(mat.color().to_array(), [0.5, 0.25, 1.0, 0.5]);
+    assert!(!mat.culling() && !mat.lighting() && mat.is_transparent());
+    // α = 0.5² = 0.25: 2/α² − 2 = 30.
+    assert_eq!(mat.shininess(), 30);
+    let Some(TextureSource::Pixels(pixels)) = mat.texture() else {
+        panic!("the base colour texture: {:?}", mat.texture())
+    };
+    // Stored bottom row first: row 0 is the PNG's second row (blue, white).
+    assert_eq!(pixels.image().get_pixel(0, 0).0, [0, 0, 255, 255]);
+    assert_eq!(pixels.image().get_pixel(0, 1).0, [255, 0, 0, 255]);
+    assert!(
+        mat.normal_texture().is_some() && part.buffer.tangents().is_some(),
+        "MikkTSpace tangents for the normal map"
+    );
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+}
+
+#[test]
+fn opaque_ignores_alpha_and_the_default_material_is_white_and_dull() {
+    let mut b = Builder::default();
+    let material = json!({"pbrMetallicRoughness": {"baseColorFactor": [1.0, 1.0, 1.0, 0.25], "baseColorTexture": {"index": 0}}});
+    let root = textured(&mut b, material, 10);
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    let mat = &m.mesh.parts[0].material;
+    assert!(
+        !mat.is_transparent(),
+        "OPAQUE: the factor's and the texture's alpha are ignored"
+    );
+    let Some(TextureSource::Pixels(pixels)) = mat.texture() else {
+        panic!("the base colour texture: {:?}", mat.texture())
+    };
+    assert!(pixels.image().pixels().all(|p| p.0[3] == 255));
+    assert!(mat.culling() && mat.lighting());
+    // No material: glTF's default, white, roughness 1 (no highlight).
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let root = scene(
+        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
+        json!({}),
+        json!([]),
+    );
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    let mat = &m.mesh.parts[0].material;
+    assert_eq!((mat.color().to_array(), mat.shininess()), ([1.0; 4], 0));
+    assert_eq!(farol_gltf::shininess_from_roughness(0.0), 255);
+}
+
+#[test]
+fn the_texture_transform_moves_the_uvs_before_they_are_flipped() {
+    let mut b = Builder::default();
+    let material = json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "extensions": {
+        "KHR_texture_transform": {"offset": [0.5, 0.25], "scale": [2.0, 3.0], "rotation": std::f32::consts::FRAC_PI_2}}}}});
+    let mut root = textured(&mut b, material, 255);
+    root["extensionsUsed"] = json!(["KHR_texture_transform"]);
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    // The extension's matrices, T · R · S with R's rows (cos, sin), (−sin,
+    // cos): (u, v) → (sx·u·cos + sy·v·sin + ox, −sx·u·sin + sy·v·cos + oy).
+    // Vertex 1 has (u, v) = (1, 1); at π/2, (3 + 0.5, −2 + 0.25) =
+    // (3.5, −1.75), then v → 1 − v = 2.75.
+    let t = m.mesh.parts[0].buffer.vertices()[1].texcoord;
+    assert!((t.x - 3.5).abs() < 1e-5 && (t.y - 2.75).abs() < 1e-5, "{t}");
+}
+
+#[test]
+fn extensions_are_read_warned_about_or_refused_by_name() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let base = scene(
+        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
+        json!({}),
+        json!([]),
+    );
+    let with = |key: &str, names: Value| {
+        let mut doc = b.gltf(base.clone());
+        doc[key] = names;
+        parse(file(), &text(&doc), None)
+    };
+    let m = with("extensionsUsed", json!(["EXT_unknown_thing"])).unwrap();
+    assert!(
+        m.warnings.iter().any(|w| w.contains("EXT_unknown_thing")),
+        "{:?}",
+        m.warnings
+    );
+    // (The schema's validation names it first.)
+    let e = with("extensionsRequired", json!(["EXT_unknown_thing"])).unwrap_err();
+    assert!(e.at.starts_with("extensionsRequired[0]"), "{e}");
+    assert!(e.to_string().contains("EXT_unknown_thing"), "{e}");
+    for refused in farol_gltf::REFUSED_EXTENSIONS {
+        let e = with("extensionsUsed", json!([refused])).unwrap_err();
+        assert!(e.to_string().contains(refused), "{e}");
+    }
+}
+
+/// A valid document's GLB, edited by `edit`: its error.
+fn broken_glb(edit: impl Fn(&mut Vec<u8>)) -> farol_gltf::GltfError {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let mut glb = b.glb(scene(
+        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
+        json!({}),
+        json!([]),
+    ));
+    parse(Path::new("bad.glb"), &glb, None).expect("the unedited file loads");
+    edit(&mut glb);
+    parse(Path::new("bad.glb"), &glb, None).expect_err("the edit is refused")
+}
+
+#[test]
+fn a_truncated_glb_and_wrong_chunk_lengths_are_refused_by_the_header_or_chunk() {
+    for (what, e) in [
+        ("truncated", broken_glb(|g| g.truncate(g.len() - 9))),
+        ("only a header", broken_glb(|g| g.truncate(10))),
+        (
+            "JSON chunk too long",
+            broken_glb(|g| g[12..16].copy_from_slice(&u32::MAX.to_le_bytes())),
+        ),
+        ("version 1", broken_glb(|g| g[4] = 1)),
+    ] {
+        assert!(matches!(e.kind, ErrorKind::Glb(_)), "{what}: {e}");
+        assert!(e.to_string().starts_with("bad.glb: GLB"), "{what}: {e}");
+    }
+    // The BIN chunk's length says more than the file holds (the header's
+    // total still agrees with the file).
+    let e = broken_glb(|g| {
+        let json_len = u32::from_le_bytes(g[12..16].try_into().unwrap()) as usize;
+        let bin = 20 + json_len;
+        g[bin..bin + 4].copy_from_slice(&1000u32.to_le_bytes());
+    });
+    assert_eq!(e.at, "GLB chunk 1", "{e}");
+}
+
+/// The fixture quad's document edited by `edit`, parsed: its error.
+fn broken(edit: impl Fn(&mut Value)) -> farol_gltf::GltfError {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let mut doc = b.gltf(scene(
+        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
+        json!({}),
+        json!([]),
+    ));
+    parse(file(), &text(&doc), None).expect("the unedited file loads");
+    edit(&mut doc);
+    parse(file(), &text(&doc), None).expect_err("the edit is refused")
+}
+
+#[test]
+fn bad_data_is_a_typed_error_naming_the_json_path() {
+    // An accessor past its view.
+    let e = broken(|d| d["accessors"][0]["byteOffset"] = json!(8));
+    assert!(matches!(e.kind, ErrorKind::OutOfBounds { .. }), "{e}");
+    assert!(e.at.contains("attributes.POSITION (accessors[0])"), "{e}");
+    // Data shorter than the buffer's byteLength says.
+    let e = broken(|d| {
+        let len = d["buffers"][0]["byteLength"].as_u64().unwrap();
+        d["buffers"][0]["byteLength"] = json!(len + 64);
+    });
+    assert_eq!(e.at, "buffers[0].byteLength", "{e}");
+    // An index past the vertex count (the third index, in view 2).
+    let e = broken(|d| {
+        let at = d["bufferViews"][2]["byteOffset"].as_u64().unwrap() as usize + 4;
+        with_buffer_bytes(d, |bytes| {
+            bytes[at..at + 2].copy_from_slice(&9u16.to_le_bytes())
+        });
+    });
+    assert_eq!(
+        e.kind,
+        ErrorKind::Index {
+            index: 9,
+            at: 2,
+            vertices: 4
+        },
+        "{e}"
+    );
+    assert!(e.at.starts_with("meshes[0].primitives[0].indices"), "{e}");
+    // A NaN position (vertex 1's x).
+    let e = broken(|d| {
+        with_buffer_bytes(d, |bytes| {
+            bytes[12..16].copy_from_slice(&f32::NAN.to_le_bytes())
+        })
+    });
+    assert!(
+        matches!(e.kind, ErrorKind::NotFinite { index: 1, .. }),
+        "{e}"
+    );
+    // Huge counts: refused from the count, before anything is allocated.
+    let e = broken(|d| d["accessors"][0]["count"] = json!(4_000_000_000u64));
+    assert!(
+        matches!(
+            e.kind,
+            ErrorKind::TooMany { .. } | ErrorKind::OutOfBounds { .. } | ErrorKind::Json(_)
+        ),
+        "{e}"
+    );
+    // (An accessor with no view: zeros, then its sparse values.)
+    let e = broken(|d| {
+        let a = &mut d["accessors"][0];
+        a.as_object_mut().unwrap().remove("bufferView");
+        a["count"] = json!(1u64 << 40);
+        a["sparse"] = json!({"count": 1, "indices": {"bufferView": 2, "componentType": 5123},
+                             "values": {"bufferView": 0}});
+    });
+    assert!(matches!(e.kind, ErrorKind::TooMany { .. }), "{e}");
+    // Bad base64 in a data: URI.
+    let e = broken(|d| {
+        d["buffers"][0]["uri"] = json!("data:application/octet-stream;base64,@@@not base64@@@")
+    });
+    assert!(matches!(e.kind, ErrorKind::Base64(_)), "{e}");
+    assert_eq!(e.at, "buffers[0].uri");
+    // A URI that leaves the file's folder, an absolute one, another scheme.
+    for uri in [
+        "../../etc/passwd",
+        "a/../../secret.bin",
+        "/etc/passwd",
+        "http://example.com/x.bin",
+        "%2E%2E/%2E%2E/etc/passwd",
+    ] {
+        let e = broken(|d| d["buffers"][0]["uri"] = json!(uri));
+        assert!(matches!(e.kind, ErrorKind::Uri { .. }), "{uri}: {e}");
+        assert_eq!(e.at, "buffers[0].uri", "{uri}");
+    }
+    // The schema: an accessor that does not exist.
+    let e = broken(|d| d["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = json!(99));
+    assert!(
+        matches!(e.kind, ErrorKind::Json(_)) && e.at.contains("NORMAL"),
+        "{e}"
+    );
+    // alphaMode MASK: not drawn yet, and said so.
+    let e = broken(|d| {
+        d["materials"] = json!([{"alphaMode": "MASK"}]);
+        d["meshes"][0]["primitives"][0]["material"] = json!(0);
+    });
+    assert_eq!(e.at, "materials[0].alphaMode", "{e}");
+}
+
+#[test]
+fn external_buffers_and_images_are_read_from_beside_the_file() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-external");
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    let mut b = Builder::default();
+    let mut root = textured(
+        &mut b,
+        json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}),
+        255,
+    );
+    std::fs::write(dir.join("sub/my image.png"), png(255)).unwrap();
+    root["images"] = json!([{"uri": "sub/my%20image.png"}]);
+    let mut doc = b.gltf(root);
+    std::fs::write(dir.join("data.bin"), &b.bin).unwrap();
+    doc["buffers"][0]["uri"] = json!("./sub/../data.bin");
+    let path = dir.join("external.gltf");
+    std::fs::write(&path, text(&doc)).unwrap();
+    let m = farol_gltf::load(&path, None).unwrap();
+    assert!(matches!(
+        m.mesh.parts[0].material.texture(),
+        Some(TextureSource::Pixels(_))
+    ));
+    std::fs::remove_file(dir.join("data.bin")).unwrap();
+    let e = farol_gltf::load(&path, None).unwrap_err();
+    assert!(
+        matches!(e.kind, ErrorKind::Read { .. }) && e.to_string().contains("data.bin"),
+        "{e}"
+    );
+}
+
+/// Found by the fuzz target: a POSITION naming an accessor past the end
+/// (gltf-json's own validation would index past its list).
+#[test]
+fn a_position_accessor_past_the_end_is_an_error_not_a_panic() {
+    let e = broken(|d| d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(99));
+    assert_eq!(e.at, "meshes[0].primitives[0].attributes.POSITION", "{e}");
+    let e = broken(|d| {
+        d.as_object_mut().unwrap().remove("accessors");
+    });
+    assert!(e.at.contains("POSITION"), "{e}");
+}
