@@ -138,10 +138,11 @@ fn bone_chain(n: usize) -> farol_core::Skeleton {
     use farol_core::glam::{Mat4, Quat, Vec3};
     use farol_core::{Bone, Keyframe};
     fn key<T>(frame: u32, value: T) -> Keyframe<T> {
-        Keyframe { frame, value }
+        Keyframe { frame: frame as f32, value }
     }
     farol_core::Skeleton {
         last_frame: 10,
+        fps: None,
         bones: (0..n)
             .map(|i| Bone {
                 name: format!("b{i}"),

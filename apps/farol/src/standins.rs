@@ -370,7 +370,7 @@ pub fn tentacle() -> Mesh {
     let mut material = Material::with_color(Vec4::new(0.55, 0.75, 0.45, 1.0));
     material.set_shininess(32);
     fn key<T>(frame: u32, value: T) -> Keyframe<T> {
-        Keyframe { frame, value }
+        Keyframe { frame: frame as f32, value }
     }
     let bones: Vec<Bone> = (0..TENTACLE_BONES)
         .map(|i| {
@@ -426,6 +426,7 @@ pub fn tentacle() -> Mesh {
     mesh.add_buffer(Arc::new(buffer), material);
     mesh.skeleton = Some(Skeleton {
         last_frame: 55,
+        fps: None,
         bones,
     });
     mesh

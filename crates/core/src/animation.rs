@@ -72,9 +72,9 @@ pub enum SkeletonError {
         /// `positions`, `rotations` or `scales`.
         track: &'static str,
         /// The earlier key's frame.
-        previous: u32,
+        previous: f32,
         /// The key that does not follow it.
-        frame: u32,
+        frame: f32,
     },
     /// More bones than the shader's `animMatrices` holds.
     #[error("the skeleton has {count} bones, but the skinning shader takes at most {MAX_BONES}")]
@@ -166,7 +166,7 @@ impl Skeleton {
             }
         }
         for bone in &self.bones {
-            let frames: [(&'static str, Vec<u32>); 3] = [
+            let frames: [(&'static str, Vec<f32>); 3] = [
                 (
                     "positions",
                     bone.positions.iter().map(|k| k.frame).collect(),
@@ -298,7 +298,7 @@ mod tests {
 
     fn keys3(k: &[(u32, Vec3)]) -> Vec<Keyframe<Vec3>> {
         k.iter()
-            .map(|&(frame, value)| Keyframe { frame, value })
+            .map(|&(frame, value)| Keyframe { frame: frame as f32, value })
             .collect()
     }
 
@@ -343,9 +343,9 @@ mod tests {
         // long way round would pass through 3.5 rad.
         let b = -Quat::from_rotation_y(0.8);
         let k = vec![
-            Keyframe { frame: 0, value: a },
+            Keyframe { frame: 0.0, value: a },
             Keyframe {
-                frame: 10,
+                frame: 10.0,
                 value: b,
             },
         ];
@@ -374,16 +374,17 @@ mod tests {
         child.positions = keys3(&[(0, Vec3::Y)]);
         child.rotations = vec![
             Keyframe {
-                frame: 0,
+                frame: 0.0,
                 value: Quat::IDENTITY,
             },
             Keyframe {
-                frame: 10,
+                frame: 10.0,
                 value: Quat::from_rotation_z(std::f32::consts::FRAC_PI_2),
             },
         ];
         let mut s = Skeleton {
             last_frame: 10,
+            fps: None,
             bones: vec![root, child],
         };
         // The bind pose is frame 0: its inverse undoes it.
@@ -413,6 +414,7 @@ mod tests {
         let check = |bones: Vec<Bone>| {
             Skeleton {
                 last_frame: 1,
+                fps: None,
                 bones,
             }
             .check()

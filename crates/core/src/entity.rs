@@ -43,18 +43,24 @@ pub const DEFAULT_FPS: f32 = 16.0;
 
 impl Model {
     /// A model drawing `mesh`, casting shadows, its animation (if its mesh
-    /// has a skeleton) at frame 0, not playing, at 16 fps.
+    /// has a skeleton) at frame 0, not playing, at its skeleton's rate
+    /// ([`crate::Skeleton::fps`]) or the course's 16 fps.
     pub fn new(mesh: Arc<Mesh>) -> Self {
         let parents = mesh
             .skeleton
             .as_ref()
             .map(crate::mesh::Skeleton::parent_indices)
             .unwrap_or_default();
+        let fps = mesh
+            .skeleton
+            .as_ref()
+            .and_then(|s| s.fps)
+            .unwrap_or(DEFAULT_FPS);
         Self {
             mesh,
             cast_shadows: true,
             animate: false,
-            fps: DEFAULT_FPS,
+            fps,
             frame: 0.0,
             parents,
             pose: Vec::new(),

@@ -33,6 +33,11 @@ pub struct Bone {
 pub struct Skeleton {
     /// Last frame of the animation.
     pub last_frame: u32,
+    /// The frames a second its keys are written at, when the file says
+    /// (glTF's keys are in seconds: farol writes them in milliseconds,
+    /// 1000); `None`, the course's files, which leave it to the model
+    /// ([`crate::DEFAULT_FPS`] unless set).
+    pub fps: Option<f32>,
     /// Bones, parents before children as the file lists them.
     pub bones: Vec<Bone>,
 }

@@ -1660,12 +1660,13 @@ mod tests {
         };
         mesh.skeleton = Some(Skeleton {
             last_frame: 10,
+            fps: None,
             bones: vec![Bone {
                 name: "root".into(),
                 parent: None,
                 inverse_pose: Mat4::IDENTITY,
                 positions: Vec::new(),
-                rotations: vec![turn(0, 0.0), turn(10, 1.0)],
+                rotations: vec![turn(0.0, 0.0), turn(10.0, 1.0)],
                 scales: Vec::new(),
             }],
         });
@@ -1724,7 +1725,7 @@ mod tests {
             parent: parent.map(Into::into),
             inverse_pose: Mat4::IDENTITY,
             positions: vec![crate::mesh::Keyframe {
-                frame: 0,
+                frame: 0.0,
                 value: Vec3::new(0.0, y, 0.0),
             }],
             rotations: Vec::new(),
@@ -1733,6 +1734,7 @@ mod tests {
         let mut mesh = Mesh::clone(&triangle_mesh(Vec4::ONE));
         mesh.skeleton = Some(Skeleton {
             last_frame: 1,
+            fps: None,
             bones: vec![
                 bone("a", None, 0.0),
                 bone("b", Some("a"), 1.0),

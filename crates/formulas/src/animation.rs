@@ -10,8 +10,9 @@ use glam::{Mat4, Quat, Vec3};
 /// One keyframe of a bone track.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Keyframe<T> {
-    /// Frame number.
-    pub frame: u32,
+    /// Frame number (the course's files write whole frames; glTF's keys,
+    /// in milliseconds, need not be).
+    pub frame: f32,
     /// The value at that frame.
     pub value: T,
 }
@@ -24,16 +25,17 @@ pub fn sample<T: Copy>(
     none: T,
     mix: impl Fn(T, T, f32) -> T,
 ) -> T {
-    let Some(at) = keys.iter().position(|k| k.frame as f32 >= frame) else {
+    // The first key at or past `frame` (keys are in order of frame).
+    let at = keys.partition_point(|k| k.frame < frame);
+    let Some(b) = keys.get(at) else {
         // Past the last key, the last (no keys: the default).
         return keys.last().map_or(none, |k| k.value);
     };
-    let b = &keys[at];
-    if b.frame as f32 == frame || at == 0 {
+    if b.frame == frame || at == 0 {
         return b.value;
     }
     let a = &keys[at - 1];
-    let t = (frame - a.frame as f32) / (b.frame as f32 - a.frame as f32);
+    let t = (frame - a.frame) / (b.frame - a.frame);
     mix(a.value, b.value, t)
 }
 

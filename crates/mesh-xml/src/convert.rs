@@ -143,7 +143,7 @@ impl BoneElement {
         let keys3 = |v: &[f32]| {
             v.chunks_exact(4)
                 .map(|k| Keyframe {
-                    frame: k[0] as u32,
+                    frame: (k[0] as u32) as f32, // whole frames, as the course reads them
                     value: Vec3::new(k[1], k[2], k[3]),
                 })
                 .collect()
@@ -161,7 +161,7 @@ impl BoneElement {
                 .rotations
                 .chunks_exact(5)
                 .map(|k| Keyframe {
-                    frame: k[0] as u32,
+                    frame: (k[0] as u32) as f32, // whole frames, as the course reads them
                     value: Quat::from_xyzw(k[2], k[3], k[4], k[1]),
                 })
                 .collect(),
@@ -182,6 +182,7 @@ impl MeshDocument {
         }
         let skeleton = Skeleton {
             last_frame: self.last_frame.unwrap_or(0),
+            fps: None,
             bones: self.bones.iter().map(BoneElement::to_bone).collect(),
         };
         skeleton.check().map_err(|e| ("bones", e))?;
@@ -223,6 +224,7 @@ impl MeshDocument {
         if self.last_frame.is_some() || !self.bones.is_empty() {
             mesh.skeleton = Some(Skeleton {
                 last_frame: self.last_frame.unwrap_or(0),
+                fps: None,
                 bones: self.bones.iter().map(BoneElement::to_bone).collect(),
             });
         }
@@ -305,19 +307,19 @@ impl MeshDocument {
                         positions: b
                             .positions
                             .iter()
-                            .flat_map(|k| [k.frame as f32, k.value.x, k.value.y, k.value.z])
+                            .flat_map(|k| [k.frame, k.value.x, k.value.y, k.value.z])
                             .collect(),
                         rotations: b
                             .rotations
                             .iter()
                             .flat_map(|k| {
-                                [k.frame as f32, k.value.w, k.value.x, k.value.y, k.value.z]
+                                [k.frame, k.value.w, k.value.x, k.value.y, k.value.z]
                             })
                             .collect(),
                         scales: b
                             .scales
                             .iter()
-                            .flat_map(|k| [k.frame as f32, k.value.x, k.value.y, k.value.z])
+                            .flat_map(|k| [k.frame, k.value.x, k.value.y, k.value.z])
                             .collect(),
                     })
                     .collect(),

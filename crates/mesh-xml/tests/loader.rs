@@ -113,10 +113,10 @@ fn current_layout_every_element() {
     assert_eq!(buf.skin().unwrap()[1].weights, [0.5, 0.5, 0.0, 0.0]);
     let skel = mesh.skeleton.as_ref().unwrap();
     assert_eq!(skel.last_frame, 30);
-    assert_eq!(skel.bones[0].positions[1].frame, 30);
+    assert_eq!(skel.bones[0].positions[1].frame, 30.0);
     assert_eq!(skel.bones[0].positions[1].value, Vec3::Y);
     let r = skel.bones[1].rotations[0];
-    assert_eq!(r.frame, 10);
+    assert_eq!(r.frame, 10.0);
     let half = std::f32::consts::FRAC_1_SQRT_2;
     assert!((r.value.w - half).abs() < 1e-7 && (r.value.y - half).abs() < 1e-7);
     assert_eq!(
