@@ -842,13 +842,14 @@ impl SceneOracle {
             let color_write = m.program != Some(farol_scene::ProgramSection::DepthOnly);
             let lit = m.program != Some(farol_scene::ProgramSection::Unlit);
             // Practice 9: the skeleton posed at the model's frame, `fps`
-            // frames a second from `frame` when it plays, wrapped past the
-            // last frame.
+            // frames a second (the file's, else the skeleton's own rate, a
+            // glTF's, else the course's 16) from `frame` when it plays,
+            // wrapped past the last frame.
             let bones = mesh.skeleton.as_ref().map(|sk| {
                 let last = f64::from(sk.last_frame);
                 let mut frame = f64::from(m.frame.unwrap_or(0.0));
                 if m.animate {
-                    frame += f64::from(m.fps.unwrap_or(16.0)) * time;
+                    frame += f64::from(m.fps.or(sk.fps).unwrap_or(16.0)) * time;
                 }
                 if m.animate && last > 0.0 {
                     frame = frame.rem_euclid(last);

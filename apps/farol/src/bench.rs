@@ -138,7 +138,10 @@ fn bone_chain(n: usize) -> farol_core::Skeleton {
     use farol_core::glam::{Mat4, Quat, Vec3};
     use farol_core::{Bone, Keyframe};
     fn key<T>(frame: u32, value: T) -> Keyframe<T> {
-        Keyframe { frame: frame as f32, value }
+        Keyframe {
+            frame: frame as f32,
+            value,
+        }
     }
     farol_core::Skeleton {
         last_frame: 10,

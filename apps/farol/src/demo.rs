@@ -229,7 +229,13 @@ pub fn view_world(path: &Path, size: (u32, u32)) -> Result<World> {
     let name = path
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    world.add(Entity::model(name, Arc::new(mesh)));
+    // A glTF file plays its first animation.
+    let plays = farol_gltf::is_gltf(path) && mesh.skeleton.is_some();
+    let mut model = Entity::model(name, Arc::new(mesh));
+    if let Some(m) = model.as_model_mut() {
+        m.animate = plays;
+    }
+    world.add(model);
     Ok(world)
 }
 

@@ -47,6 +47,27 @@ fn describe_gltf(file: &Path, out: &mut impl Write) -> Result<()> {
     for line in &imported.mapping {
         writeln!(out, "  mapping    {line}")?;
     }
+    if let Some(s) = &mesh.skeleton {
+        writeln!(
+            out,
+            "  skeleton   {} bone(s), {:.3} s ({} frames at {} a second)",
+            s.bones.len(),
+            s.last_frame as f32 / s.fps.unwrap_or(farol_core::DEFAULT_FPS),
+            s.last_frame,
+            s.fps.unwrap_or(farol_core::DEFAULT_FPS)
+        )?;
+        for bone in &s.bones {
+            writeln!(
+                out,
+                "    {:<16} parent {:<16} keys: {} position, {} rotation, {} scale",
+                bone.name,
+                bone.parent.as_deref().unwrap_or("-"),
+                bone.positions.len(),
+                bone.rotations.len(),
+                bone.scales.len()
+            )?;
+        }
+    }
     for (i, part) in mesh.parts.iter().enumerate() {
         let b = &part.buffer;
         writeln!(out, "  part {i}")?;

@@ -370,7 +370,10 @@ pub fn tentacle() -> Mesh {
     let mut material = Material::with_color(Vec4::new(0.55, 0.75, 0.45, 1.0));
     material.set_shininess(32);
     fn key<T>(frame: u32, value: T) -> Keyframe<T> {
-        Keyframe { frame: frame as f32, value }
+        Keyframe {
+            frame: frame as f32,
+            value,
+        }
     }
     let bones: Vec<Bone> = (0..TENTACLE_BONES)
         .map(|i| {

@@ -298,7 +298,10 @@ mod tests {
 
     fn keys3(k: &[(u32, Vec3)]) -> Vec<Keyframe<Vec3>> {
         k.iter()
-            .map(|&(frame, value)| Keyframe { frame: frame as f32, value })
+            .map(|&(frame, value)| Keyframe {
+                frame: frame as f32,
+                value,
+            })
             .collect()
     }
 
@@ -343,7 +346,10 @@ mod tests {
         // long way round would pass through 3.5 rad.
         let b = -Quat::from_rotation_y(0.8);
         let k = vec![
-            Keyframe { frame: 0.0, value: a },
+            Keyframe {
+                frame: 0.0,
+                value: a,
+            },
             Keyframe {
                 frame: 10.0,
                 value: b,

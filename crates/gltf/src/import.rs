@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-use farol_core::{Buffer, Material, Mesh, Pixels, TextureSource, Vertex};
+use farol_core::{Buffer, Material, Mesh, Pixels, TextureSource, Vertex, VertexSkin};
 use gltf::accessor::DataType;
 
 use crate::accessor::{floats, integers};
@@ -33,6 +33,17 @@ pub fn shininess_from_roughness(roughness: f32) -> u8 {
         return 255;
     }
     (2.0 / (alpha * alpha) - 2.0).round().clamp(0.0, 255.0) as u8
+}
+
+/// Where a mesh's vertices go.
+pub(crate) enum Placed {
+    /// Baked by its node's global transform.
+    Static(Mat4),
+    /// Skinned: the bone of each of its skin's joints.
+    Skinned(Vec<usize>),
+    /// On an animated node: to its bone, through `pre` (the bone's bind
+    /// pose) first.
+    Rigid { bone: usize, pre: Mat4 },
 }
 
 /// What importing found: the mesh, the warnings (each once) and the
@@ -87,8 +98,13 @@ impl<'s> Import<'s> {
         }
     }
 
-    /// Imports the nodes under `roots` with their global transforms.
-    pub fn nodes(&mut self, roots: Vec<(gltf::Node<'_>, Mat4)>) -> Result<(), GltfError> {
+    /// Imports the nodes under `roots` with their global transforms; the
+    /// skinned meshes and those on animated nodes through `rig`.
+    pub fn nodes(
+        &mut self,
+        roots: Vec<(gltf::Node<'_>, Mat4)>,
+        rig: Option<&crate::rig::Rig>,
+    ) -> Result<(), GltfError> {
         let mut stack = roots;
         stack.reverse();
         let mut seen = vec![false; self.src.document.nodes().len()];
@@ -106,15 +122,28 @@ impl<'s> Import<'s> {
             let global = parent * local;
             if let Some(mesh) = node.mesh() {
                 let first = self.mesh.parts.len();
-                // A skinned mesh is placed by its joints, not its node (the
-                // spec): in the bind pose, as its vertices are.
-                let placed = if node.skin().is_some() {
-                    self.warn(format!(
-                        "{at}: skins are not imported yet: the mesh is drawn in its bind pose"
-                    ));
-                    Mat4::IDENTITY
-                } else {
-                    global
+                let bone_of = |n: usize| rig.and_then(|r| r.bone_of.get(&n).copied());
+                let placed = match (node.skin(), bone_of(node.index())) {
+                    // A skinned mesh is placed by its joints, not its node
+                    // (the spec): its vertices in bind space.
+                    (Some(skin), _) => {
+                        let joints = skin
+                            .joints()
+                            .map(|j| bone_of(j.index()).unwrap_or(usize::MAX))
+                            .collect();
+                        Placed::Skinned(joints)
+                    }
+                    // On an animated node: rigidly to its bone (through the
+                    // bone's bind pose, where it is a joint too).
+                    (None, Some(bone)) => {
+                        let pose =
+                            rig.map_or(Mat4::IDENTITY, |r| r.skeleton.bones[bone].inverse_pose);
+                        Placed::Rigid {
+                            bone,
+                            pre: pose.inverse(),
+                        }
+                    }
+                    (None, None) => Placed::Static(global),
                 };
                 if mesh.weights().is_some()
                     || mesh.primitives().any(|p| p.morph_targets().len() > 0)
@@ -125,7 +154,7 @@ impl<'s> Import<'s> {
                     ));
                 }
                 for p in mesh.primitives() {
-                    self.primitive(&mesh, &p, placed)?;
+                    self.primitive(&mesh, &p, &placed)?;
                 }
                 self.mapping.push(format!(
                     "{at} {:?} → parts {first}..{} (meshes[{}] {:?})",
@@ -147,8 +176,8 @@ impl<'s> Import<'s> {
                 stack.push((child, global));
             }
         }
-        if self.src.document.animations().len() > 0 {
-            self.warn("animations are not imported yet: the file is drawn at rest".into());
+        if let Some(rig) = rig {
+            self.mesh.skeleton = Some(rig.skeleton.clone());
         }
         if self.mesh.parts.is_empty() {
             return Err(self.src.error("scene", ErrorKind::Empty));
@@ -160,9 +189,14 @@ impl<'s> Import<'s> {
         &mut self,
         mesh: &gltf::Mesh<'_>,
         p: &gltf::Primitive<'_>,
-        global: Mat4,
+        placed: &Placed,
     ) -> Result<(), GltfError> {
         use gltf::mesh::Mode;
+        let global = match placed {
+            Placed::Static(m) => *m,
+            Placed::Skinned(_) => Mat4::IDENTITY,
+            Placed::Rigid { pre, .. } => *pre,
+        };
         let at = format!("meshes[{}].primitives[{}]", mesh.index(), p.index());
         let src = self.src;
         let mode = match p.mode() {
@@ -378,12 +412,14 @@ impl<'s> Import<'s> {
                 "{at}: TANGENT has mirrored (w = −1) tangents; farol's shaders take B = cross(N, T) for all"
             ));
         }
+        let mut skin = self.skin(p, &at, n, placed)?;
         if normals.is_none() {
             // The spec: flat normals where a primitive has none.
             let mut flat = Vec::with_capacity(indices.len());
             let mut flat_tangents = tangent_list
                 .as_ref()
                 .map(|_| Vec::with_capacity(indices.len()));
+            let mut flat_skin = skin.as_ref().map(|_| Vec::with_capacity(indices.len()));
             for t in indices.chunks_exact(3) {
                 let [a, b, c] = [t[0], t[1], t[2]].map(|i| vertices[i as usize]);
                 let normal = (b.position - a.position)
@@ -396,11 +432,15 @@ impl<'s> Import<'s> {
                     if let (Some(out), Some(list)) = (&mut flat_tangents, &tangent_list) {
                         out.push(list[i as usize]);
                     }
+                    if let (Some(out), Some(list)) = (&mut flat_skin, &skin) {
+                        out.push(list[i as usize]);
+                    }
                 }
             }
             indices = (0..flat.len() as u32).collect();
             vertices = flat;
             tangent_list = flat_tangents;
+            skin = flat_skin;
         }
         let material = self.material(&material, texcoords.is_some())?;
         let mut buffer = Buffer::new(vertices, indices)
@@ -413,8 +453,105 @@ impl<'s> Import<'s> {
             None if material.normal_texture().is_some() => buffer.with_computed_tangents(),
             None => buffer,
         };
+        if let Some(skin) = skin {
+            buffer = buffer
+                .with_skin(skin)
+                .map_err(|e| src.error(attribute("JOINTS_0"), ErrorKind::Json(e.to_string())))?;
+        }
         self.mesh.add_buffer(Arc::new(buffer), material);
         Ok(())
+    }
+
+    /// Each vertex's bones: from JOINTS_0 and WEIGHTS_0 (joints mapped to
+    /// their bones) for a skinned mesh, its node's bone alone for a rigid
+    /// one, none for a static one.
+    fn skin(
+        &mut self,
+        p: &gltf::Primitive<'_>,
+        at: &str,
+        n: usize,
+        placed: &Placed,
+    ) -> Result<Option<Vec<VertexSkin>>, GltfError> {
+        let src = self.src;
+        match placed {
+            Placed::Static(_) => Ok(None),
+            Placed::Rigid { bone, .. } => Ok(Some(vec![
+                VertexSkin {
+                    indices: [*bone as i32, -1, -1, -1],
+                    weights: [1.0, 0.0, 0.0, 0.0]
+                };
+                n
+            ])),
+            Placed::Skinned(joints) => {
+                let (Some(j), Some(w)) = (
+                    p.get(&gltf::Semantic::Joints(0)),
+                    p.get(&gltf::Semantic::Weights(0)),
+                ) else {
+                    self.warn(format!("{at}: on a skinned node with no JOINTS_0 and WEIGHTS_0: drawn in its bind pose"));
+                    return Ok(None);
+                };
+                if p.get(&gltf::Semantic::Joints(1)).is_some() {
+                    self.warn(format!(
+                        "{at}: JOINTS_1 is not read: farol skins by four bones a vertex"
+                    ));
+                }
+                let ja = format!("{at}.attributes.JOINTS_0");
+                let jv: Vec<[u32; 4]> = integers(
+                    src,
+                    &ja,
+                    &j,
+                    "JOINTS_0",
+                    "VEC4 of UNSIGNED_BYTE or UNSIGNED_SHORT",
+                    &[DataType::U8, DataType::U16],
+                )?;
+                let wa = format!("{at}.attributes.WEIGHTS_0");
+                let wv: Vec<[f32; 4]> = floats(
+                    src,
+                    &wa,
+                    &w,
+                    "WEIGHTS_0",
+                    "VEC4 of FLOAT or normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+                    &[DataType::F32, DataType::U8, DataType::U16],
+                )?;
+                for (what, len) in [("JOINTS_0", jv.len()), ("WEIGHTS_0", wv.len())] {
+                    if len != n {
+                        return Err(src.error(
+                            format!("{at}.attributes.{what}"),
+                            ErrorKind::Count {
+                                what: what.into(),
+                                got: len,
+                                want: n,
+                            },
+                        ));
+                    }
+                }
+                let mut out = Vec::with_capacity(n);
+                for (v, (j, w)) in jv.iter().zip(&wv).enumerate() {
+                    let mut indices = [-1i32; 4];
+                    for k in 0..4 {
+                        if w[k] == 0.0 {
+                            continue;
+                        }
+                        let Some(&bone) = joints.get(j[k] as usize) else {
+                            return Err(src.error(
+                                &ja,
+                                ErrorKind::Index {
+                                    index: j[k],
+                                    at: v,
+                                    vertices: joints.len(),
+                                },
+                            ));
+                        };
+                        indices[k] = bone as i32;
+                    }
+                    out.push(VertexSkin {
+                        indices,
+                        weights: *w,
+                    });
+                }
+                Ok(Some(out))
+            }
+        }
     }
 
     /// farol's material for glTF material `m` (`None`: the default one).

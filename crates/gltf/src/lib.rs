@@ -61,6 +61,7 @@
 mod accessor;
 mod error;
 mod import;
+mod rig;
 mod source;
 
 use std::path::Path;
@@ -71,6 +72,7 @@ use farol_core::glam::Mat4;
 pub use accessor::MAX_ELEMENTS;
 pub use error::{ErrorKind, GltfError};
 pub use import::{REFUSED_EXTENSIONS, SUPPORTED_EXTENSIONS, shininess_from_roughness};
+pub use rig::FPS;
 pub use source::MAX_FILE_BYTES;
 
 /// A glTF file as farol draws it.
@@ -91,16 +93,51 @@ pub fn is_gltf(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
 }
 
+/// What to take from a file.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Options {
+    /// The scene or node: a name, or `scenes[i]` / `nodes[i]` (default: the
+    /// file's default scene, else its first).
+    pub part: Option<String>,
+    /// The animation: a name, or its index (default: the first).
+    pub animation: Option<String>,
+}
+
 /// Loads `path` (`.gltf` or `.glb`): its default scene (or its first), or
-/// the scene or node named `part` (a name, or `scenes[i]` / `nodes[i]`).
+/// the scene or node named `part` (a name, or `scenes[i]` / `nodes[i]`),
+/// with its first animation.
 pub fn load(path: &Path, part: Option<&str>) -> Result<Imported, GltfError> {
+    load_with(
+        path,
+        &Options {
+            part: part.map(str::to_owned),
+            animation: None,
+        },
+    )
+}
+
+/// [`load`] with the scene or node and the animation chosen.
+pub fn load_with(path: &Path, options: &Options) -> Result<Imported, GltfError> {
     let bytes = source::read_file(path, "file", path)?;
-    parse(path, &bytes, part)
+    parse_with(path, &bytes, options)
 }
 
 /// [`load`] of a file's contents `bytes`; `file` names it in errors and is
 /// where external buffers and images are found beside.
 pub fn parse(file: &Path, bytes: &[u8], part: Option<&str>) -> Result<Imported, GltfError> {
+    parse_with(
+        file,
+        bytes,
+        &Options {
+            part: part.map(str::to_owned),
+            animation: None,
+        },
+    )
+}
+
+/// [`parse`] with the scene or node and the animation chosen.
+pub fn parse_with(file: &Path, bytes: &[u8], options: &Options) -> Result<Imported, GltfError> {
+    let part = options.part.as_deref();
     let src = source::parse(file, bytes)?;
     let mut import = import::Import::new(&src)?;
     let doc = &src.document;
@@ -147,7 +184,42 @@ pub fn parse(file: &Path, bytes: &[u8], part: Option<&str>) -> Result<Imported, 
             }
         }
     };
-    import.nodes(roots)?;
+    // The skins of the meshes drawn, and the animation chosen.
+    let mut skins: Vec<gltf::Skin<'_>> = Vec::new();
+    let mut stack: Vec<gltf::Node<'_>> = roots.iter().map(|(n, _)| n.clone()).collect();
+    let mut seen = vec![false; doc.nodes().len()];
+    while let Some(n) = stack.pop() {
+        if std::mem::replace(&mut seen[n.index()], true) {
+            continue;
+        }
+        if let Some(s) = n.skin().filter(|_| n.mesh().is_some())
+            && !skins.iter().any(|k| k.index() == s.index())
+        {
+            skins.push(s);
+        }
+        stack.extend(n.children());
+    }
+    let animation = rig::animation(&src, options.animation.as_deref())?;
+    let rig = rig::build(&src, &skins, animation.as_ref())?;
+    if let Some(a) = &animation {
+        import.mapping.push(format!(
+            "animations[{}] {:?} → the skeleton's keys, {} channel(s), {:.3} s ({} animation(s) in the file)",
+            a.index(),
+            a.name().unwrap_or(""),
+            a.channels().count(),
+            rig.as_ref().map_or(0.0, |r| r.skeleton.last_frame as f32 / rig::FPS),
+            doc.animations().count()
+        ));
+    }
+    for s in &skins {
+        import.mapping.push(format!(
+            "skins[{}] {:?} → {} joint(s) as bones",
+            s.index(),
+            s.name().unwrap_or(""),
+            s.joints().count()
+        ));
+    }
+    import.nodes(roots, rig.as_ref())?;
     for w in &import.warnings {
         log::warn!("{}: {w}", file.display());
     }

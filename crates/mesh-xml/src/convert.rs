@@ -312,9 +312,7 @@ impl MeshDocument {
                         rotations: b
                             .rotations
                             .iter()
-                            .flat_map(|k| {
-                                [k.frame, k.value.w, k.value.x, k.value.y, k.value.z]
-                            })
+                            .flat_map(|k| [k.frame, k.value.w, k.value.x, k.value.y, k.value.z])
                             .collect(),
                         scales: b
                             .scales

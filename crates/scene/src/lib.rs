@@ -417,6 +417,10 @@ pub struct ModelSection {
     /// `scenes[i]` / `nodes[i]` (default: the file's default scene).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub part: Option<String>,
+    /// For a glTF mesh, the animation its skeleton plays: a name, or its
+    /// index (default: the file's first).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub animation: Option<String>,
     /// Position.
     #[serde(default)]
     pub position: [f32; 3],
@@ -464,7 +468,8 @@ pub struct ModelSection {
     /// Practice 9: whether its skeleton's animation plays (default false).
     #[serde(default)]
     pub animate: bool,
-    /// Frames a second while it plays (default the course's 16).
+    /// Frames a second while it plays (default: the mesh's own rate, a
+    /// glTF's in real time, else the course's 16).
     pub fps: Option<f32>,
     /// The animation frame it starts at (default 0).
     pub frame: Option<f32>,
@@ -1188,27 +1193,36 @@ impl SceneFile {
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
             let mut key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
-            if let Some(part) = &m.part {
-                // One glTF file's parts are different meshes.
-                key.as_mut_os_string().push(format!("#{part}"));
+            if m.part.is_some() || m.animation.is_some() {
+                // One glTF file's parts and animations are different meshes.
+                key.as_mut_os_string()
+                    .push(format!("#{:?}#{:?}", m.part, m.animation));
             }
             let base = match loaded.get(&key) {
                 Some(mesh) => Arc::clone(mesh),
                 None => {
                     let mesh = if farol_gltf::is_gltf(&path) {
-                        farol_gltf::load(&path, m.part.as_deref())
+                        let options = farol_gltf::Options {
+                            part: m.part.clone(),
+                            animation: m.animation.clone(),
+                        };
+                        farol_gltf::load_with(&path, &options)
                             .map_err(|cause| SceneError::Gltf {
                                 file: file.to_path_buf(),
                                 index,
                                 cause: Box::new(cause),
                             })?
                             .mesh
-                    } else if let Some(part) = &m.part {
+                    } else if let Some((key, value)) =
+                        [("part", &m.part), ("animation", &m.animation)]
+                            .into_iter()
+                            .find_map(|(k, v)| v.as_ref().map(|v| (k, v)))
+                    {
                         return Err(SceneError::Invalid {
                             file: file.to_path_buf(),
-                            key: format!("model[{index}].part"),
+                            key: format!("model[{index}].{key}"),
                             problem: format!(
-                                "{part:?}: only a glTF file has parts, and {} is not one",
+                                "{value:?}: only a glTF file has a {key} to choose, and {} is not one",
                                 m.mesh.display()
                             ),
                         });
@@ -1270,7 +1284,10 @@ impl SceneFile {
             if let Some(model) = entity.as_model_mut() {
                 model.cast_shadows = m.cast_shadows;
                 model.animate = m.animate;
-                model.fps = m.fps.unwrap_or(farol_core::DEFAULT_FPS);
+                // Unset: the skeleton's own rate (glTF's), else the course's.
+                if let Some(fps) = m.fps {
+                    model.fps = fps;
+                }
                 model.frame = m.frame.unwrap_or(0.0);
             }
             world.add(entity.with_transform(transform));

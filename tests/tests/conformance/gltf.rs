@@ -5,6 +5,8 @@
 //! folder is absent, as on a newcomer's machine, the test says SKIPPED
 //! and `cargo xtask test` counts it.
 
+#![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
+
 use std::path::PathBuf;
 
 use farol_backends::{Backend, Headless};
@@ -34,14 +36,15 @@ fn samples_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/gltf-samples")
 }
 
-/// A scene of the sample: framed by the camera from the front and a little
-/// above, ambient 0.2, a white directional light and a red point light.
+/// A scene of the sample, playing its first animation: framed by the
+/// camera from the front and a little above, ambient 0.2, a white
+/// directional light and a red point light.
 fn scene_text(gltf: &std::path::Path) -> String {
     format!(
         "[render]\nsize = [320, 240]\nclear = [0.1, 0.1, 0.15]\n\n\
          [camera]\neuler = [-20.0, 30.0, 0.0]\nfit = true\nfov_y = 60.0\nnear = 0.01\nfar = 1000.0\n\n\
          [world]\nambient = [0.2, 0.2, 0.2]\n\n\
-         [[model]]\nmesh = {gltf:?}\n\n\
+         [[model]]\nmesh = {gltf:?}\nanimate = true\n\n\
          [[light]]\nkind = \"directional\"\ndirection = [1.0, 1.0, 1.0]\ncolor = [1.0, 1.0, 1.0]\n\n\
          [[light]]\nkind = \"point\"\nposition = [1.0, 2.0, 3.0]\ncolor = [1.0, 0.4, 0.4]\nlinear_attenuation = 0.2\n"
     )
@@ -65,10 +68,12 @@ fn the_khronos_samples_draw_on_every_renderer_as_the_oracle_says() {
         let gltf = std::path::absolute(dir.join(name).join(format!("{name}.gltf"))).unwrap();
         let file = scenes.join(format!("{name}.toml"));
         std::fs::write(&file, scene_text(&gltf)).unwrap();
-        let load = || farol_scene::load(&file, 0.0).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // 1.1 s into the first animation, where a file has one.
+        let time = 1.1;
+        let load = || farol_scene::load(&file, time).unwrap_or_else(|e| panic!("{name}: {e}"));
         let s = load();
         let (w, h) = (s.width, s.height);
-        let oracle = SceneOracle::at(&file, None, 0.0).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let oracle = SceneOracle::at(&file, None, time).unwrap_or_else(|e| panic!("{name}: {e}"));
         let expected: Vec<Option<([u8; 4], u8)>> = oracle
             .expected_marked()
             .into_iter()
@@ -111,4 +116,337 @@ fn the_khronos_samples_draw_on_every_renderer_as_the_oracle_says() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The glTF spec's skinning, written here from the spec alone (its own JSON
+/// reading, f64 TRS, LINEAR keys with its own slerp, the node hierarchy,
+/// `jointMatrix = global(joint) · inverseBindMatrix`, `Σ wᵢ · jointMatrixᵢ
+/// · p`), for the samples' one skin and first animation.
+mod spec {
+    use base64::Engine;
+    use serde_json::Value;
+
+    type M = [[f64; 4]; 4];
+
+    fn mul(a: &M, b: &M) -> M {
+        let mut m = [[0.0; 4]; 4];
+        for c in 0..4 {
+            for r in 0..4 {
+                m[c][r] = (0..4).map(|k| a[k][r] * b[c][k]).sum();
+            }
+        }
+        m
+    }
+
+    /// Column-major TRS: T · R · S.
+    fn trs(t: [f64; 3], q: [f64; 4], s: [f64; 3]) -> M {
+        let [x, y, z, w] = q;
+        let r = [
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y + z * w),
+                2.0 * (x * z - y * w),
+            ],
+            [
+                2.0 * (x * y - z * w),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z + x * w),
+            ],
+            [
+                2.0 * (x * z + y * w),
+                2.0 * (y * z - x * w),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
+        ];
+        let mut m = [[0.0; 4]; 4];
+        for c in 0..3 {
+            for k in 0..3 {
+                m[c][k] = r[c][k] * s[c];
+            }
+        }
+        m[3] = [t[0], t[1], t[2], 1.0];
+        m
+    }
+
+    fn slerp(a: [f64; 4], b: [f64; 4], t: f64) -> [f64; 4] {
+        let mut d: f64 = (0..4).map(|i| a[i] * b[i]).sum();
+        let b = if d < 0.0 {
+            d = -d;
+            b.map(|v| -v)
+        } else {
+            b
+        };
+        let (wa, wb) = if d > 0.9995 {
+            (1.0 - t, t)
+        } else {
+            let th = d.acos();
+            (((1.0 - t) * th).sin() / th.sin(), (t * th).sin() / th.sin())
+        };
+        let q: [f64; 4] = std::array::from_fn(|i| wa * a[i] + wb * b[i]);
+        let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+        q.map(|v| v / n)
+    }
+
+    pub struct File {
+        json: Value,
+        buffers: Vec<Vec<u8>>,
+    }
+
+    impl File {
+        pub fn open(path: &std::path::Path) -> Self {
+            let json: Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+            let buffers = json["buffers"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|b| {
+                    let uri = b["uri"].as_str().unwrap();
+                    let (_, data) = uri
+                        .split_once(";base64,")
+                        .expect("the samples embed their buffers");
+                    base64::engine::general_purpose::STANDARD
+                        .decode(data)
+                        .unwrap()
+                })
+                .collect();
+            Self { json, buffers }
+        }
+
+        /// Accessor `i` as rows of f64 (floats, or unsigned bytes and shorts).
+        pub fn accessor(&self, i: usize) -> Vec<Vec<f64>> {
+            let a = &self.json["accessors"][i];
+            let view = &self.json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+            let n = match a["type"].as_str().unwrap() {
+                "SCALAR" => 1,
+                "VEC2" => 2,
+                "VEC3" => 3,
+                "VEC4" => 4,
+                "MAT4" => 16,
+                t => panic!("{t}"),
+            };
+            let (size, read): (usize, fn(&[u8]) -> f64) = match a["componentType"].as_u64().unwrap()
+            {
+                5126 => (4, |b| {
+                    f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                }),
+                5123 => (2, |b| f64::from(u16::from_le_bytes([b[0], b[1]]))),
+                5121 => (1, |b| f64::from(b[0])),
+                c => panic!("component type {c}"),
+            };
+            let data = &self.buffers[view["buffer"].as_u64().unwrap() as usize];
+            let start = view["byteOffset"].as_u64().unwrap_or(0) as usize
+                + a["byteOffset"].as_u64().unwrap_or(0) as usize;
+            let stride = view["byteStride"].as_u64().map_or(size * n, |s| s as usize);
+            (0..a["count"].as_u64().unwrap() as usize)
+                .map(|e| {
+                    (0..n)
+                        .map(|k| read(&data[start + e * stride + k * size..]))
+                        .collect()
+                })
+                .collect()
+        }
+
+        fn node_trs(&self, i: usize, t: f64) -> M {
+            let node = &self.json["nodes"][i];
+            if let Some(m) = node["matrix"].as_array() {
+                let f: Vec<f64> = m.iter().map(|v| v.as_f64().unwrap()).collect();
+                return std::array::from_fn(|c| std::array::from_fn(|r| f[4 * c + r]));
+            }
+            let get = |k: &str, d: &[f64]| -> Vec<f64> {
+                node[k].as_array().map_or(d.to_vec(), |a| {
+                    a.iter().map(|v| v.as_f64().unwrap()).collect()
+                })
+            };
+            let (mut tr, mut rot, mut sc) = (
+                get("translation", &[0.0; 3]),
+                get("rotation", &[0.0, 0.0, 0.0, 1.0]),
+                get("scale", &[1.0; 3]),
+            );
+            let anim = &self.json["animations"][0];
+            for c in anim["channels"].as_array().unwrap() {
+                if c["target"]["node"].as_u64() != Some(i as u64) {
+                    continue;
+                }
+                let s = &anim["samplers"][c["sampler"].as_u64().unwrap() as usize];
+                assert_eq!(s["interpolation"].as_str().unwrap_or("LINEAR"), "LINEAR");
+                let times: Vec<f64> = self
+                    .accessor(s["input"].as_u64().unwrap() as usize)
+                    .into_iter()
+                    .map(|r| r[0])
+                    .collect();
+                let values = self.accessor(s["output"].as_u64().unwrap() as usize);
+                // The keys around t (clamped at both ends), and the fraction.
+                let k = times.partition_point(|&k| k <= t);
+                let (a, b, f) = if k == 0 {
+                    (0, 0, 0.0)
+                } else if k == times.len() {
+                    (k - 1, k - 1, 0.0)
+                } else {
+                    (k - 1, k, (t - times[k - 1]) / (times[k] - times[k - 1]))
+                };
+                let lerp = |x: &[f64], y: &[f64]| -> Vec<f64> {
+                    x.iter().zip(y).map(|(x, y)| x + (y - x) * f).collect()
+                };
+                match c["target"]["path"].as_str().unwrap() {
+                    "translation" => tr = lerp(&values[a], &values[b]),
+                    "scale" => sc = lerp(&values[a], &values[b]),
+                    "rotation" => {
+                        let q = |v: &[f64]| [v[0], v[1], v[2], v[3]];
+                        rot = slerp(q(&values[a]), q(&values[b]), f).to_vec();
+                    }
+                    p => panic!("{p}"),
+                }
+            }
+            trs(
+                [tr[0], tr[1], tr[2]],
+                [rot[0], rot[1], rot[2], rot[3]],
+                [sc[0], sc[1], sc[2]],
+            )
+        }
+
+        fn global(&self, i: usize, t: f64) -> M {
+            let nodes = self.json["nodes"].as_array().unwrap();
+            let parent = nodes.iter().position(|n| {
+                n["children"]
+                    .as_array()
+                    .is_some_and(|c| c.iter().any(|c| c.as_u64() == Some(i as u64)))
+            });
+            let local = self.node_trs(i, t);
+            match parent {
+                Some(p) => mul(&self.global(p, t), &local),
+                None => local,
+            }
+        }
+
+        /// The first skinned node's mesh's index list.
+        pub fn indices(&self) -> Vec<usize> {
+            let nodes = self.json["nodes"].as_array().unwrap();
+            let node = nodes.iter().find(|n| n["skin"].is_u64()).unwrap();
+            let p = &self.json["meshes"][node["mesh"].as_u64().unwrap() as usize]["primitives"][0];
+            self.accessor(p["indices"].as_u64().unwrap() as usize)
+                .into_iter()
+                .map(|r| r[0] as usize)
+                .collect()
+        }
+
+        /// The skinned positions of the first skinned node's mesh at `t`
+        /// seconds, vertex by vertex of its POSITION accessor.
+        pub fn skinned(&self, t: f64) -> Vec<[f64; 3]> {
+            let nodes = self.json["nodes"].as_array().unwrap();
+            let node = nodes.iter().find(|n| n["skin"].is_u64()).unwrap();
+            let skin = &self.json["skins"][node["skin"].as_u64().unwrap() as usize];
+            let ibm = self.accessor(skin["inverseBindMatrices"].as_u64().unwrap() as usize);
+            let joints: Vec<M> = skin["joints"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .zip(&ibm)
+                .map(|(j, m)| {
+                    let m: M = std::array::from_fn(|c| std::array::from_fn(|r| m[4 * c + r]));
+                    mul(&self.global(j.as_u64().unwrap() as usize, t), &m)
+                })
+                .collect();
+            let attributes = &self.json["meshes"][node["mesh"].as_u64().unwrap() as usize]["primitives"]
+                [0]["attributes"];
+            let at = |k: &str| self.accessor(attributes[k].as_u64().unwrap() as usize);
+            let (p, j, w) = (at("POSITION"), at("JOINTS_0"), at("WEIGHTS_0"));
+            (0..p.len())
+                .map(|v| {
+                    let mut out = [0.0; 3];
+                    for k in 0..4 {
+                        let m = &joints[j[v][k] as usize];
+                        for r in 0..3 {
+                            out[r] += w[v][k]
+                                * (m[0][r] * p[v][0]
+                                    + m[1][r] * p[v][1]
+                                    + m[2][r] * p[v][2]
+                                    + m[3][r]);
+                        }
+                    }
+                    out
+                })
+                .collect()
+        }
+    }
+}
+
+/// SimpleSkin and RiggedSimple at three times: farol's pose (its skeleton
+/// from the importer, posed by core's key rule and skinned from zero, as
+/// every renderer draws it) against the spec's, computed above.
+#[test]
+fn skinned_samples_pose_as_the_spec_computes_at_three_times() {
+    let dir = samples_dir();
+    if !dir.is_dir() {
+        farol_conformance::skipped(
+            "gltf-skins",
+            "the glTF skinning check: ../shared/gltf-samples/ is absent",
+        );
+        return;
+    }
+    for name in ["SimpleSkin", "RiggedSimple"] {
+        let path = dir.join(name).join(format!("{name}.gltf"));
+        let spec = spec::File::open(&path);
+        let mesh = farol_gltf::load(&path, None).unwrap().mesh;
+        let skeleton = mesh.skeleton.as_ref().expect("a skeleton");
+        let buffer = &mesh.parts[0].buffer;
+        let skin = buffer.skin().expect("skinned vertices");
+        // A mesh without normals is unwelded (flat normals, the spec's rule):
+        // farol's vertex k is then the index list's k-th.
+        let indices = spec.indices();
+        let source = |k: usize| {
+            if buffer.vertices().len() == indices.len() {
+                indices[k]
+            } else {
+                k
+            }
+        };
+        // The worst vertex of `skeleton`'s pose at `t` against the spec's.
+        let worst_at = |skeleton: &farol_core::Skeleton, t: f64| {
+            let want = spec.skinned(t);
+            let pose = skeleton.pose((t * f64::from(farol_gltf::FPS)) as f32);
+            let mut worst = 0.0f64;
+            for (v, (vertex, s)) in buffer.vertices().iter().zip(skin).enumerate() {
+                let (got, _) =
+                    farol_core::animation::skin(s, &pose, vertex.position, vertex.normal);
+                let d = (0..3)
+                    .map(|k| (f64::from(got[k]) - want[source(v)][k]).abs())
+                    .fold(0.0, f64::max);
+                worst = worst.max(d);
+            }
+            worst
+        };
+        // The check fails on a deliberate mistake: the inverse bind
+        // matrices dropped (as the course's students' skinning from the
+        // identity does, in effect).
+        let mut wrong = skeleton.clone();
+        for b in &mut wrong.bones {
+            b.inverse_pose = farol_core::glam::Mat4::IDENTITY;
+        }
+        assert!(
+            worst_at(&wrong, 1.1) > 0.1,
+            "{name}: the check sees dropped bind matrices"
+        );
+        for t in [0.3f64, 1.1, 2.45] {
+            let want = spec.skinned(t);
+            assert!(
+                buffer.vertices().len() == want.len() || buffer.vertices().len() == indices.len(),
+                "{name}: vertex for vertex"
+            );
+            let pose = skeleton.pose((t * f64::from(farol_gltf::FPS)) as f32);
+            let mut worst = 0.0f64;
+            for (v, (vertex, s)) in buffer.vertices().iter().zip(skin).enumerate() {
+                let (got, _) =
+                    farol_core::animation::skin(s, &pose, vertex.position, vertex.normal);
+                let d = (0..3)
+                    .map(|k| (f64::from(got[k]) - want[source(v)][k]).abs())
+                    .fold(0.0, f64::max);
+                worst = worst.max(d);
+            }
+            assert!(
+                worst < 1e-4,
+                "{name} at {t} s: a vertex {worst} off the spec's"
+            );
+            eprintln!("{name} at {t} s: every vertex within {worst:.2e} of the spec's");
+        }
+    }
 }
