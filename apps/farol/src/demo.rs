@@ -201,31 +201,47 @@ pub fn load_mesh(path: &Path) -> Result<Mesh> {
 
 /// `farol view`'s world: the mesh, ambient 0.2, a white headlight (a directional
 /// light that follows the camera), the camera framing the mesh from its bounds.
+/// A glTF file brings its own: its first camera and its lights, where it has
+/// them, and it plays its first animation.
 pub fn view_world(path: &Path, size: (u32, u32)) -> Result<World> {
-    let mesh = load_mesh(path)?;
+    let (mesh, lights, cameras) = if farol_gltf::is_gltf(path) {
+        let imported = farol_gltf::load(path, None)?;
+        (imported.mesh, imported.lights, imported.cameras)
+    } else {
+        (load_mesh(path)?, Vec::new(), Vec::new())
+    };
     let bounds = mesh
         .bounds()
         .with_context(|| format!("{}: the mesh has no vertices", path.display()))?;
     let mut world = World::new();
     world.set_ambient(Vec3::splat(0.2));
-    let camera = Camera::perspective(60.0, 0.01, 1000.0, Viewport::full(size.0, size.1));
-    let rotation = Transform::rotation_from_euler(Vec3::new(-20.0, 30.0, 0.0));
-    let radius = 0.5 * (bounds.1 - bounds.0).length();
-    let mut camera = camera;
-    if let farol_core::Projection::Perspective { near, far, .. } = &mut camera.projection {
-        *near = (radius * 0.01).max(1e-4);
-        *far = radius * 100.0;
+    let mut camera = Camera::perspective(60.0, 0.01, 1000.0, Viewport::full(size.0, size.1));
+    let transform = if let Some(c) = cameras.first() {
+        camera.projection = c.projection;
+        c.transform
+    } else {
+        let rotation = Transform::rotation_from_euler(Vec3::new(-20.0, 30.0, 0.0));
+        let radius = 0.5 * (bounds.1 - bounds.0).length();
+        if let farol_core::Projection::Perspective { near, far, .. } = &mut camera.projection {
+            *near = (radius * 0.01).max(1e-4);
+            *far = radius * 100.0;
+        }
+        Transform {
+            position: camera.framing_position(rotation, bounds),
+            rotation,
+            scale: Vec3::ONE,
+        }
+    };
+    world.add(Entity::camera("camera", camera).with_transform(transform));
+    if lights.is_empty() {
+        world.add(Entity::light(
+            "headlight",
+            Light::directional(transform.rotation * Vec3::Z, Vec3::ONE),
+        ));
     }
-    let position = camera.framing_position(rotation, bounds);
-    world.add(Entity::camera("camera", camera).with_transform(Transform {
-        position,
-        rotation,
-        scale: Vec3::ONE,
-    }));
-    world.add(Entity::light(
-        "headlight",
-        Light::directional(rotation * Vec3::Z, Vec3::ONE),
-    ));
+    for l in lights {
+        world.add(Entity::light(l.name, l.light).with_position(l.position));
+    }
     let name = path
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());

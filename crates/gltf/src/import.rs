@@ -4,7 +4,9 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-use farol_core::{Buffer, Material, Mesh, Pixels, TextureSource, Vertex, VertexSkin};
+use farol_core::{
+    Buffer, Light, Material, Mesh, Pixels, Projection, TextureSource, Transform, Vertex, VertexSkin,
+};
 use gltf::accessor::DataType;
 
 use crate::accessor::{floats, integers};
@@ -13,7 +15,11 @@ use crate::source::Source;
 
 /// Extensions farol reads. Any other that a file requires is an error;
 /// one it only uses is a warning.
-pub const SUPPORTED_EXTENSIONS: [&str; 2] = ["KHR_texture_transform", "KHR_materials_unlit"];
+pub const SUPPORTED_EXTENSIONS: [&str; 3] = [
+    "KHR_texture_transform",
+    "KHR_materials_unlit",
+    "KHR_lights_punctual",
+];
 
 /// Extensions that change how geometry is stored: refused even when a file
 /// only uses them, since what it stores would be read wrong.
@@ -53,6 +59,8 @@ pub(crate) struct Import<'s> {
     pub mesh: Mesh,
     pub warnings: Vec<String>,
     pub mapping: Vec<String>,
+    pub lights: Vec<crate::PlacedLight>,
+    pub cameras: Vec<crate::PlacedCamera>,
     materials: HashMap<Option<usize>, Material>,
     images: HashMap<(usize, bool), Option<Arc<Pixels>>>,
 }
@@ -64,6 +72,8 @@ impl<'s> Import<'s> {
             mesh: Mesh::new(),
             warnings: Vec::new(),
             mapping: Vec::new(),
+            lights: Vec::new(),
+            cameras: Vec::new(),
             materials: HashMap::new(),
             images: HashMap::new(),
         };
@@ -164,13 +174,11 @@ impl<'s> Import<'s> {
                     mesh.name().unwrap_or("")
                 ));
             }
-            if node.camera().is_some() {
-                self.warn(format!("{at}: cameras are not imported yet"));
+            if let Some(camera) = node.camera() {
+                self.camera(&at, &camera, global);
             }
-            if node.light().is_some() {
-                self.warn(format!(
-                    "{at}: KHR_lights_punctual lights are not imported yet"
-                ));
+            if let Some(light) = node.light() {
+                self.light(&at, &light, global)?;
             }
             for child in node.children().collect::<Vec<_>>().into_iter().rev() {
                 stack.push((child, global));
@@ -459,6 +467,108 @@ impl<'s> Import<'s> {
                 .map_err(|e| src.error(attribute("JOINTS_0"), ErrorKind::Json(e.to_string())))?;
         }
         self.mesh.add_buffer(Arc::new(buffer), material);
+        Ok(())
+    }
+
+    /// A camera at `global`: perspective with glTF's vertical field of view
+    /// (its aspect ratio follows the viewport, as farol's cameras do; an
+    /// infinite far plane becomes 1000 × near), orthographic by its
+    /// half-widths.
+    fn camera(&mut self, at: &str, c: &gltf::Camera<'_>, global: Mat4) {
+        let projection = match c.projection() {
+            gltf::camera::Projection::Perspective(p) => Projection::Perspective {
+                fov_y_degrees: p.yfov().to_degrees(),
+                near: p.znear(),
+                far: p.zfar().unwrap_or(1000.0 * p.znear()),
+            },
+            gltf::camera::Projection::Orthographic(o) => {
+                Projection::Matrix(farol_core::glam::camera::rh::proj::opengl::orthographic(
+                    -o.xmag(),
+                    o.xmag(),
+                    -o.ymag(),
+                    o.ymag(),
+                    o.znear(),
+                    o.zfar(),
+                ))
+            }
+        };
+        let (_, rotation, position) = global.to_scale_rotation_translation();
+        self.mapping.push(format!(
+            "{at}: cameras[{}] {:?} → a camera",
+            c.index(),
+            c.name().unwrap_or("")
+        ));
+        self.cameras.push(crate::PlacedCamera {
+            name: c
+                .name()
+                .map_or_else(|| format!("cameras[{}]", c.index()), str::to_owned),
+            projection,
+            transform: Transform {
+                position,
+                rotation: rotation.normalize(),
+                scale: Vec3::ONE,
+            },
+        });
+    }
+
+    /// A `KHR_lights_punctual` light at `global`: its colour × intensity
+    /// (the course's lights have no units), its range as farol's range,
+    /// cone angles in degrees, shining along the node's −Z.
+    fn light(
+        &mut self,
+        at: &str,
+        l: &gltf::khr_lights_punctual::Light<'_>,
+        global: Mat4,
+    ) -> Result<(), GltfError> {
+        use gltf::khr_lights_punctual::Kind;
+        let color = Vec3::from(l.color()) * l.intensity();
+        let (_, rotation, position) = global.to_scale_rotation_translation();
+        let forward = (rotation * Vec3::NEG_Z).normalize();
+        let bad = |e: farol_core::LightError| {
+            self.src.error(
+                format!("extensions.KHR_lights_punctual.lights[{}]", l.index()),
+                ErrorKind::Json(e.to_string()),
+            )
+        };
+        let mut light = match l.kind() {
+            // farol's direction is the one toward the light.
+            Kind::Directional => Light::directional(-forward, color),
+            Kind::Point => Light::point(color, 0.0),
+            Kind::Spot {
+                inner_cone_angle,
+                outer_cone_angle,
+            } => Light::spot(
+                forward,
+                color,
+                0.0,
+                inner_cone_angle.to_degrees(),
+                outer_cone_angle.to_degrees(),
+            )
+            .map_err(bad)?,
+        };
+        if let (Some(r), false) = (l.range(), matches!(l.kind(), Kind::Directional)) {
+            light = light.with_range(r).map_err(bad)?;
+        }
+        if !matches!(l.kind(), Kind::Directional) {
+            self.warn(format!(
+                "{at}: glTF's inverse-square falloff is not the course's formula: the light is drawn with the course's (linear attenuation 0){}",
+                if l.range().is_some() { ", to its range" } else { "" }
+            ));
+        }
+        self.mapping.push(format!(
+            "{at}: KHR_lights_punctual lights[{}] {:?} → a {:?} light, colour {:?}",
+            l.index(),
+            l.name().unwrap_or(""),
+            light.kind,
+            color.to_array()
+        ));
+        self.lights.push(crate::PlacedLight {
+            name: l
+                .name()
+                .map_or_else(|| format!("lights[{}]", l.index()), str::to_owned),
+            light,
+            position,
+        });
         Ok(())
     }
 

@@ -75,11 +75,37 @@ pub use import::{REFUSED_EXTENSIONS, SUPPORTED_EXTENSIONS, shininess_from_roughn
 pub use rig::FPS;
 pub use source::MAX_FILE_BYTES;
 
+/// A `KHR_lights_punctual` light where its node puts it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedLight {
+    /// The light's name (or `lights[i]`).
+    pub name: String,
+    /// The light, in farol's terms.
+    pub light: farol_core::Light,
+    /// Its node's world position.
+    pub position: farol_core::glam::Vec3,
+}
+
+/// A camera where its node puts it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedCamera {
+    /// The camera's name (or `cameras[i]`).
+    pub name: String,
+    /// Its projection (a perspective's aspect follows the viewport).
+    pub projection: farol_core::Projection,
+    /// Its node's world position and orientation (looking along −Z).
+    pub transform: farol_core::Transform,
+}
+
 /// A glTF file as farol draws it.
 #[derive(Debug, Clone)]
 pub struct Imported {
     /// The scene's meshes as one mesh, in node order.
     pub mesh: Mesh,
+    /// The scene's lights (`KHR_lights_punctual`), in node order.
+    pub lights: Vec<PlacedLight>,
+    /// The scene's cameras, in node order.
+    pub cameras: Vec<PlacedCamera>,
     /// What was not read or was changed, each once (also logged).
     pub warnings: Vec<String>,
     /// One line per node and material: what it became.
@@ -225,6 +251,8 @@ pub fn parse_with(file: &Path, bytes: &[u8], options: &Options) -> Result<Import
     }
     Ok(Imported {
         mesh: import.mesh,
+        lights: import.lights,
+        cameras: import.cameras,
         warnings: import.warnings,
         mapping: import.mapping,
     })

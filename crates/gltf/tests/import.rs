@@ -708,3 +708,243 @@ fn a_position_accessor_past_the_end_is_an_error_not_a_panic() {
     });
     assert!(e.at.contains("POSITION"), "{e}");
 }
+
+fn floats_accessor(b: &mut Builder, v: &[f32], ty: &str, count: usize, extra: Value) -> usize {
+    let bytes: Vec<u8> = v.iter().flat_map(|f| f.to_le_bytes()).collect();
+    b.accessor(&bytes, 5126, count, ty, extra)
+}
+
+/// The quad on node 0, its translation driven by one channel of
+/// `interpolation` with keys at `times` and `values` (VEC3 each; three per
+/// key for CUBICSPLINE), in animation "move"; a second animation "other".
+fn animated(interpolation: &str, times: &[f32], values: &[f32]) -> Vec<u8> {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let t_max = times.iter().copied().fold(0.0f32, f32::max);
+    let input = floats_accessor(
+        &mut b,
+        times,
+        "SCALAR",
+        times.len(),
+        json!({"min": [0.0], "max": [t_max]}),
+    );
+    let output = floats_accessor(&mut b, values, "VEC3", values.len() / 3, json!({}));
+    let mut root = scene(
+        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
+        json!({}),
+        json!([]),
+    );
+    let anim = |name: &str| {
+        json!({"name": name, "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+        "samplers": [{"input": input, "output": output, "interpolation": interpolation}]})
+    };
+    root["animations"] = json!([anim("other"), anim("move")]);
+    text(&b.gltf(root))
+}
+
+/// Where node 0's bone puts the quad's first corner (0, 0, 0) at `seconds`.
+fn corner(m: &farol_gltf::Imported, seconds: f32) -> [f32; 3] {
+    let skeleton = m
+        .mesh
+        .skeleton
+        .as_ref()
+        .expect("an animated node is a bone");
+    let pose = skeleton.pose(seconds * farol_gltf::FPS);
+    let buffer = &m.mesh.parts[0].buffer;
+    let skin = &buffer.skin().expect("rigidly skinned")[0];
+    farol_core::animation::skin(skin, &pose, buffer.vertices()[0].position, Vec3::Z)
+        .0
+        .to_array()
+}
+
+use farol_core::glam::Vec3;
+
+#[test]
+fn linear_and_step_keys_play_in_seconds_and_an_animation_is_chosen_by_name() {
+    let times = [0.0, 1.0, 2.5];
+    let values = [0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 2.0, 3.0, 0.0];
+    let linear = parse(file(), &animated("LINEAR", &times, &values), None).unwrap();
+    let s = linear.mesh.skeleton.as_ref().unwrap();
+    assert_eq!((s.fps, s.last_frame), (Some(1000.0), 2500));
+    // Between keys, the spec's lerp: at 0.5 s halfway to (2, 0, 0); at 1.75
+    // s halfway from (2, 0, 0) to (2, 3, 0); past the end, the last key.
+    for (t, want) in [
+        (0.5, [1.0, 0.0, 0.0]),
+        (1.75, [2.0, 1.5, 0.0]),
+        (3.0, [2.0, 3.0, 0.0]),
+    ] {
+        let got = corner(&linear, t);
+        assert!(
+            (0..3).all(|k| (got[k] - want[k]).abs() < 1e-5),
+            "LINEAR at {t}: {got:?}"
+        );
+    }
+    // STEP: each key's value holds until the next key's time.
+    let step = parse(file(), &animated("STEP", &times, &values), None).unwrap();
+    for (t, want) in [
+        (0.5, [0.0; 3]),
+        (0.999, [0.0; 3]),
+        (1.0, [2.0, 0.0, 0.0]),
+        (2.4, [2.0, 0.0, 0.0]),
+        (2.5, [2.0, 3.0, 0.0]),
+    ] {
+        let got = corner(&step, t);
+        assert!(
+            (0..3).all(|k| (got[k] - want[k]).abs() < 1e-5),
+            "STEP at {t}: {got:?}"
+        );
+    }
+    // The file's animations by name or index; one that is not there.
+    let bytes = animated("LINEAR", &times, &values);
+    for choice in ["move", "1", "other", "0"] {
+        let options = farol_gltf::Options {
+            part: None,
+            animation: Some(choice.into()),
+        };
+        assert!(
+            farol_gltf::parse_with(file(), &bytes, &options).is_ok(),
+            "{choice}"
+        );
+    }
+    let options = farol_gltf::Options {
+        part: None,
+        animation: Some("dance".into()),
+    };
+    let e = farol_gltf::parse_with(file(), &bytes, &options).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NoSuchPart("dance".into()));
+}
+
+#[test]
+fn cubic_spline_keys_follow_the_spec_s_hermite_formula() {
+    // Keys at 0 and 2 s: (in-tangent, value, out-tangent) each.
+    let times = [0.0, 2.0];
+    let (p0, m0, p1, a1) = (
+        [0.0, 0.0, 0.0],
+        [3.0, 0.0, 1.0],
+        [4.0, 2.0, 0.0],
+        [0.0, -1.0, 2.0],
+    );
+    let values: Vec<f32> = [[9.0; 3], p0, m0, a1, p1, [9.0; 3]].concat();
+    let m = parse(file(), &animated("CUBICSPLINE", &times, &values), None).unwrap();
+    for t in [0.3f32, 1.0, 1.7] {
+        // The spec: s = t/Δ, p(s) = (2s³ − 3s² + 1)p₀ + (s³ − 2s² + s)Δ·b₀
+        // + (−2s³ + 3s²)p₁ + (s³ − s²)Δ·a₁.
+        let (dt, s) = (2.0, t / 2.0);
+        let (s2, s3) = (s * s, s * s * s);
+        let want: Vec<f32> = (0..3)
+            .map(|k| {
+                (2.0 * s3 - 3.0 * s2 + 1.0) * p0[k]
+                    + (s3 - 2.0 * s2 + s) * dt * m0[k]
+                    + (-2.0 * s3 + 3.0 * s2) * p1[k]
+                    + (s3 - s2) * dt * a1[k]
+            })
+            .collect();
+        let got = corner(&m, t);
+        assert!(
+            (0..3).all(|k| (got[k] - want[k]).abs() < 1e-4),
+            "at {t}: {got:?}, the spec's {want:?}"
+        );
+    }
+}
+
+#[test]
+fn more_joints_than_the_shader_takes_is_an_error_with_both_numbers() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let joints = b.accessor(&[0u8; 16], 5121, 4, "VEC4", json!({}));
+    let weights = floats_accessor(
+        &mut b,
+        &[1.0, 0.0, 0.0, 0.0].repeat(4),
+        "VEC4",
+        4,
+        json!({}),
+    );
+    let count = farol_core::uniforms::MAX_BONES + 6;
+    let mut nodes = vec![json!({"mesh": 0, "skin": 0})];
+    nodes.extend((0..count).map(|_| json!({})));
+    let root = json!({
+        "scene": 0, "scenes": [{"nodes": (0..=count).collect::<Vec<_>>()}], "nodes": nodes,
+        "meshes": [{"primitives": [{"attributes": {"POSITION": p, "NORMAL": n, "JOINTS_0": joints, "WEIGHTS_0": weights}, "indices": i}]}],
+        "skins": [{"joints": (1..=count).collect::<Vec<_>>()}],
+    });
+    let e = parse(file(), &text(&b.gltf(root)), None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&count.to_string()) && e.contains(&farol_core::uniforms::MAX_BONES.to_string()),
+        "{e}"
+    );
+}
+
+#[test]
+fn lights_and_cameras_come_where_their_nodes_put_them() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    // A quarter turn about +Y: the node's −Z looks along −X.
+    let turn = [
+        0.0,
+        std::f32::consts::FRAC_1_SQRT_2,
+        0.0,
+        std::f32::consts::FRAC_1_SQRT_2,
+    ];
+    let root = json!({
+        "scene": 0, "scenes": [{"nodes": [0, 1, 2, 3, 4]}],
+        "nodes": [{"mesh": 0},
+                  {"translation": [1.0, 2.0, 3.0], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+                  {"translation": [0.0, 5.0, 0.0], "rotation": turn, "extensions": {"KHR_lights_punctual": {"light": 1}}},
+                  {"rotation": turn, "extensions": {"KHR_lights_punctual": {"light": 2}}},
+                  {"translation": [0.0, 0.0, 10.0], "camera": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}]}],
+        "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 50.0}}],
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": {"KHR_lights_punctual": {"lights": [
+            {"type": "point", "color": [1.0, 0.5, 0.25], "intensity": 2.0, "range": 7.0},
+            {"type": "spot", "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.5}},
+            {"type": "directional", "color": [0.5, 0.5, 0.5]}]}},
+    });
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    let [point, spot, sun] = &m.lights[..] else {
+        panic!("three lights: {:?}", m.lights)
+    };
+    assert_eq!(point.light.kind, farol_core::LightKind::Point);
+    assert_eq!(
+        (point.position.to_array(), point.light.color.to_array()),
+        ([1.0, 2.0, 3.0], [2.0, 1.0, 0.5])
+    );
+    assert_eq!(point.light.range, Some(7.0));
+    assert_eq!(spot.light.kind, farol_core::LightKind::Spot);
+    assert!(
+        (spot.light.inner_angle - 0.2f32.to_degrees()).abs() < 1e-4
+            && (spot.light.outer_angle - 0.5f32.to_degrees()).abs() < 1e-4
+    );
+    assert!(
+        spot.light.direction.abs_diff_eq(Vec3::NEG_X, 1e-5),
+        "{}",
+        spot.light.direction
+    );
+    // farol's directional vector points toward the light: +X here.
+    assert!(
+        sun.light.direction.abs_diff_eq(Vec3::X, 1e-5),
+        "{}",
+        sun.light.direction
+    );
+    let [camera] = &m.cameras[..] else {
+        panic!("one camera")
+    };
+    assert_eq!(camera.transform.position.to_array(), [0.0, 0.0, 10.0]);
+    let farol_core::Projection::Perspective {
+        fov_y_degrees,
+        near,
+        far,
+    } = camera.projection
+    else {
+        panic!()
+    };
+    assert!((fov_y_degrees - 0.8f32.to_degrees()).abs() < 1e-4 && near == 0.1 && far == 50.0);
+    // The course's attenuation is not glTF's inverse square: said once.
+    assert!(
+        m.warnings.iter().any(|w| w.contains("inverse-square")),
+        "{:?}",
+        m.warnings
+    );
+}
