@@ -319,6 +319,39 @@ fn system_packages() -> Result {
     apt(&install)
 }
 
+/// The Khronos glTF-Validator's npm package the tests run on node (its
+/// version pinned), installed under `target/gltf-validator/` when npm is
+/// there and it is not; without npm, the test that needs it says SKIPPED.
+const GLTF_VALIDATOR: &str = "gltf-validator@2.0.0-dev.3.10";
+
+fn gltf_validator() -> Result {
+    let dir = std::path::Path::new("target/gltf-validator");
+    if dir.join("node_modules/gltf-validator").is_dir() {
+        return Ok(());
+    }
+    let has_npm = Command::new("npm")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_npm {
+        eprintln!("xtask: no npm: the glTF-Validator test will say SKIPPED");
+        return Ok(());
+    }
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    run(
+        "npm",
+        &[
+            "install",
+            "--silent",
+            "--no-audit",
+            "--no-fund",
+            "--prefix",
+            "target/gltf-validator",
+            GLTF_VALIDATOR,
+        ],
+    )
+}
+
 fn rust_components() -> Result {
     let has = |sub: &str| {
         Command::new(cargo())
@@ -335,6 +368,7 @@ fn rust_components() -> Result {
 fn test(extra: &[String]) -> Result {
     let mut steps = Steps::default();
     steps.time("system packages", system_packages)?;
+    steps.time("the glTF-Validator (npm)", gltf_validator)?;
     rust_components()?;
     disk_space();
     let cargo = cargo();

@@ -143,11 +143,13 @@ enum Command {
         #[arg(long, value_enum)]
         only: Vec<bench::Table>,
     },
-    /// Convert an OBJ file to the course's .msh.xml (smooth normals where it has none).
+    /// Convert an OBJ or glTF file to the course's .msh.xml (smooth normals
+    /// where an OBJ has none; a glTF's bones and images kept), or a .msh.xml
+    /// to a .glb.
     Convert {
-        /// The OBJ file.
+        /// The OBJ, glTF (.gltf, .glb) or .msh.xml file.
         input: PathBuf,
-        /// The .msh.xml file to write.
+        /// The .msh.xml or .glb file to write.
         output: PathBuf,
     },
     /// Render one frame of a scene file (TOML) headless, to a PNG.

@@ -60,6 +60,7 @@
 
 mod accessor;
 mod error;
+mod export;
 mod import;
 mod rig;
 mod source;
@@ -71,6 +72,7 @@ use farol_core::glam::Mat4;
 
 pub use accessor::MAX_ELEMENTS;
 pub use error::{ErrorKind, GltfError};
+pub use export::{ExportError, roughness_from_shininess, to_glb, write_glb};
 pub use import::{REFUSED_EXTENSIONS, SUPPORTED_EXTENSIONS, shininess_from_roughness};
 pub use rig::FPS;
 pub use source::MAX_FILE_BYTES;
@@ -233,7 +235,7 @@ pub fn parse_with(file: &Path, bytes: &[u8], options: &Options) -> Result<Import
             a.index(),
             a.name().unwrap_or(""),
             a.channels().count(),
-            rig.as_ref().map_or(0.0, |r| r.skeleton.last_frame as f32 / rig::FPS),
+            rig.as_ref().map_or(0.0, |r| r.skeleton.last_frame as f32 / r.skeleton.fps.unwrap_or(rig::FPS)),
             doc.animations().count()
         ));
     }

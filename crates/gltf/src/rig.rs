@@ -188,6 +188,16 @@ pub(crate) fn build(
         })
         .collect();
     let bone_of: HashMap<usize, usize> = order.iter().enumerate().map(|(b, &n)| (n, b)).collect();
+    // A file farol wrote says the course's rate and last frame (the way
+    // back to .msh.xml keeps its frames whole); any other plays in
+    // milliseconds.
+    let course = animation.and_then(|a| a.extras().as_ref()).and_then(|raw| {
+        let v: serde_json::Value = serde_json::from_str(raw.get()).ok()?;
+        let fps = v["farol"]["fps"].as_f64()? as f32;
+        let last = v["farol"]["lastFrame"].as_u64()? as u32;
+        (fps.is_finite() && fps > 0.0).then_some((fps, last))
+    });
+    let rate = course.map_or(FPS, |(fps, _)| fps);
     let mut last = 0.0f32;
     if let Some(a) = animation {
         for c in a.channels() {
@@ -236,7 +246,7 @@ pub(crate) fn build(
                     )?;
                     let v: Vec<Vec3> = v.into_iter().map(Vec3::from).collect();
                     check_len(src, &out, v.len(), times.len() * per_key)?;
-                    let keys = keys(&times, &v, sampler.interpolation(), |p| p);
+                    let keys = keys(&times, &v, sampler.interpolation(), rate, |p| p);
                     if c.target().property() == Property::Translation {
                         bones[bone].positions = keys;
                     } else {
@@ -262,15 +272,15 @@ pub(crate) fn build(
                     let v: Vec<Quat> = v.into_iter().map(Quat::from_array).collect();
                     check_len(src, &out, v.len(), times.len() * per_key)?;
                     bones[bone].rotations =
-                        keys(&times, &v, sampler.interpolation(), Quat::normalize);
+                        keys(&times, &v, sampler.interpolation(), rate, Quat::normalize);
                 }
                 Property::MorphTargetWeights => {}
             }
         }
     }
     let skeleton = Skeleton {
-        last_frame: (last * FPS).ceil() as u32,
-        fps: Some(FPS),
+        last_frame: course.map_or((last * FPS).ceil() as u32, |(_, l)| l),
+        fps: Some(rate),
         bones,
     };
     skeleton
@@ -294,8 +304,9 @@ fn check_len(src: &Source, at: &str, got: usize, want: usize) -> Result<(), Gltf
     }
 }
 
-/// A channel's keys as farol's (frames in milliseconds, interpolated by the
-/// course's rule): LINEAR as they are; STEP each value held to just before
+/// A channel's keys as farol's (frames at `rate` a second: milliseconds,
+/// or a farol-written file's course rate; interpolated by the course's
+/// rule): LINEAR as they are; STEP each value held to just before
 /// the next key; CUBICSPLINE (in-tangent, value, out-tangent per key)
 /// sampled every millisecond by the spec's Hermite formula, then `fix`ed
 /// (rotations normalized).
@@ -303,9 +314,18 @@ fn keys<T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f32, Output = T>>(
     times: &[f32],
     values: &[T],
     interpolation: Interpolation,
+    rate: f32,
     fix: impl Fn(T) -> T,
 ) -> Vec<Keyframe<T>> {
-    let frame = |t: f32| t * FPS;
+    // Whole frames stay whole (a course file's keys, there and back).
+    let frame = |t: f32| {
+        let f = t * rate;
+        if (f - f.round()).abs() < 1e-3 {
+            f.round()
+        } else {
+            f
+        }
+    };
     match interpolation {
         Interpolation::Linear => times
             .iter()
@@ -351,6 +371,7 @@ fn keys<T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f32, Output = T>>(
                     break;
                 };
                 let (t0, dt) = (times[k], t1 - times[k]);
+                // Every millisecond, whatever the rate.
                 let steps = ((dt * FPS).ceil() as usize).max(1);
                 for s in 1..steps {
                     let u = s as f32 / steps as f32;
