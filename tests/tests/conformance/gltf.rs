@@ -8,6 +8,7 @@
 #![allow(clippy::unwrap_used)] // a test that cannot unwrap has failed
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use farol_backends::{Backend, Headless};
 use farol_conformance::compare::against_each;
@@ -449,4 +450,184 @@ fn skinned_samples_pose_as_the_spec_computes_at_three_times() {
             eprintln!("{name} at {t} s: every vertex within {worst:.2e} of the spec's");
         }
     }
+}
+
+/// TextureCoordinateTest's four quads, seen square-on: at points inside
+/// each, every renderer draws the base colour × the texel the glTF spec
+/// says (UV origin at the image's top left), found here from the file's
+/// own positions and UVs and its image decoded here, unflipped. The same
+/// probes with `v` read bottom-up (the course's convention, the mistake an
+/// importer that forgets glTF's origin makes) do not match.
+#[test]
+fn texture_coordinates_keep_gltf_s_top_left_origin_on_every_renderer() {
+    use base64::Engine;
+    let dir = samples_dir();
+    if !dir.is_dir() {
+        farol_conformance::skipped(
+            "gltf-uv",
+            "the glTF UV orientation probes: ../shared/gltf-samples/ is absent",
+        );
+        return;
+    }
+    let path = dir.join("TextureCoordinateTest/TextureCoordinateTest.gltf");
+    let file = spec::File::open(&path);
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    let uri = json["images"][0]["uri"].as_str().unwrap();
+    let (_, data) = uri.split_once(";base64,").unwrap();
+    let image = image::load_from_memory(
+        &base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .unwrap(),
+    )
+    .unwrap()
+    .to_rgba8();
+    const SIZE: u32 = 480;
+    const HALF: f64 = 1.5;
+    let mesh = Arc::new(farol_gltf::load(&path, None).unwrap().mesh);
+    let world = || {
+        let mut w = farol_core::World::new();
+        let mut camera = farol_conformance::scenes::ortho_camera(SIZE, SIZE);
+        camera.projection = farol_core::Projection::Matrix(
+            farol_core::glam::camera::rh::proj::opengl::orthographic(
+                -1.5, 1.5, -1.5, 1.5, 0.1, 10.0,
+            ),
+        );
+        w.add(
+            farol_core::Entity::camera("cam", camera)
+                .with_position(farol_core::glam::Vec3::new(0.0, 0.0, 5.0)),
+        );
+        // No light: each pixel is the base colour × the texel.
+        w.add(farol_core::Entity::model("test", Arc::clone(&mesh)));
+        w
+    };
+    let images = farol_conformance::render_everywhere(world, SIZE, SIZE);
+    let mut checked = 0;
+    let mut flipped_off = 0;
+    for m in json["meshes"].as_array().unwrap() {
+        let p = &m["primitives"][0];
+        let Some(uv) = p["attributes"]["TEXCOORD_0"].as_u64() else {
+            continue;
+        };
+        let positions = file.accessor(p["attributes"]["POSITION"].as_u64().unwrap() as usize);
+        let uvs = file.accessor(uv as usize);
+        let factor = &json["materials"][p["material"].as_u64().unwrap() as usize]["pbrMetallicRoughness"]
+            ["baseColorFactor"];
+        let factor: Vec<f64> = factor
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        // An axis-aligned quad: u and v each linear in x and y, fitted
+        // from its corners (least squares on four points, exact here).
+        let fit = |k: usize| {
+            let n = positions.len() as f64;
+            let mean = |f: &dyn Fn(usize) -> f64| (0..positions.len()).map(f).sum::<f64>() / n;
+            let (mx, my, mt) = (
+                mean(&|i| positions[i][0]),
+                mean(&|i| positions[i][1]),
+                mean(&|i| uvs[i][k]),
+            );
+            let cov = |a: &dyn Fn(usize) -> f64, b: &dyn Fn(usize) -> f64| {
+                (0..positions.len()).map(|i| a(i) * b(i)).sum::<f64>()
+            };
+            let dx = |i: usize| positions[i][0] - mx;
+            let dy = |i: usize| positions[i][1] - my;
+            let dt = |i: usize| uvs[i][k] - mt;
+            let (sxx, syy, sxy, sxt, syt) = (
+                cov(&dx, &dx),
+                cov(&dy, &dy),
+                cov(&dx, &dy),
+                cov(&dx, &dt),
+                cov(&dy, &dt),
+            );
+            let det = sxx * syy - sxy * sxy;
+            let (a, b) = ((sxt * syy - syt * sxy) / det, (syt * sxx - sxt * sxy) / det);
+            move |x: f64, y: f64| mt + a * (x - mx) + b * (y - my)
+        };
+        let (u_at, v_at) = (fit(0), fit(1));
+        let (x0, x1) = (
+            positions.iter().map(|p| p[0]).fold(f64::MAX, f64::min),
+            positions.iter().map(|p| p[0]).fold(f64::MIN, f64::max),
+        );
+        let (y0, y1) = (
+            positions.iter().map(|p| p[1]).fold(f64::MAX, f64::min),
+            positions.iter().map(|p| p[1]).fold(f64::MIN, f64::max),
+        );
+        let (w, h) = (image.width() as i64, image.height() as i64);
+        // Texels a pixel spans: the neighbourhood that must be one colour.
+        let pixels_across = (x1 - x0) / (2.0 * HALF) * f64::from(SIZE);
+        let texels_across = (u_at(x1, y0) - u_at(x0, y0)).abs() * w as f64;
+        let reach = (2.0 * texels_across / pixels_across).ceil() as i64 + 2;
+        for i in 1..40 {
+            for j in 1..40 {
+                let x = x0 + (x1 - x0) * (f64::from(i) / 40.0);
+                let y = y0 + (y1 - y0) * (f64::from(j) / 40.0);
+                // The pixel whose centre is nearest.
+                let px = ((x + HALF) / (2.0 * HALF) * f64::from(SIZE)).floor() as u32;
+                let py = ((HALF - y) / (2.0 * HALF) * f64::from(SIZE)).floor() as u32;
+                let (cx, cy) = (
+                    (f64::from(px) + 0.5) / f64::from(SIZE) * 2.0 * HALF - HALF,
+                    HALF - (f64::from(py) + 0.5) / f64::from(SIZE) * 2.0 * HALF,
+                );
+                let texel_of = |v: f64| {
+                    let (tx, ty) = (
+                        (u_at(cx, cy) * w as f64).floor() as i64,
+                        (v * h as f64).floor() as i64,
+                    );
+                    // Only where the texel's neighbourhood is one colour
+                    // (no filtering between colours to model).
+                    let at = |dx: i64, dy: i64| {
+                        image
+                            .get_pixel(
+                                (tx + dx).clamp(0, w - 1) as u32,
+                                (ty + dy).clamp(0, h - 1) as u32,
+                            )
+                            .0
+                    };
+                    let c = at(0, 0);
+                    let uniform =
+                        (-reach..=reach).all(|dy| (-reach..=reach).all(|dx| at(dx, dy) == c));
+                    uniform.then_some(c)
+                };
+                let expect = |texel: [u8; 4]| -> [i32; 3] {
+                    std::array::from_fn(|k| {
+                        (factor[k] * f64::from(texel[k]) / 255.0 * 255.0).round() as i32
+                    })
+                };
+                let v = v_at(cx, cy);
+                if let Some(texel) = texel_of(v) {
+                    let want = expect(texel);
+                    for (name, img) in &images {
+                        let got = img.get_pixel(px, py).0;
+                        let off = (0..3)
+                            .map(|k| (i32::from(got[k]) - want[k]).abs())
+                            .max()
+                            .unwrap_or(0);
+                        assert!(
+                            off <= 3,
+                            "{name}: ({px}, {py}) is {got:?}, the spec's texel gives {want:?}"
+                        );
+                    }
+                    checked += 1;
+                }
+                // The mistake: v read from the bottom of the image.
+                if let Some(texel) = texel_of(1.0 - v) {
+                    let want = expect(texel);
+                    let got = images[3].1.get_pixel(px, py).0;
+                    if (0..3).any(|k| (i32::from(got[k]) - want[k]).abs() > 3) {
+                        flipped_off += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked >= 2000, "{checked} probes on uniform texels");
+    assert!(
+        flipped_off >= 20,
+        "the flipped reading differs at {flipped_off} probes"
+    );
+    eprintln!(
+        "{checked} probes match the spec's texel on every renderer; read flipped, {flipped_off} would not"
+    );
 }
