@@ -108,6 +108,9 @@ pub enum Table {
     /// 16 to 1,024 ranged point lights in one pass: frames, the grid's
     /// build, the first frame at a new count.
     ManyLights,
+    /// glTF: a large .glb's load against the gltf crate's own import, and
+    /// a glTF scene's first frame.
+    Gltf,
 }
 
 /// The p9 scene at `w × h`, frame 27.5, skinned or (`skinned` false) the
@@ -518,6 +521,108 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
                 ms(first.saturating_sub(steady))
             );
         }
+    }
+    if wanted(Table::Gltf) {
+        gltf_tables(quick, w, h)?;
+    }
+    Ok(())
+}
+
+/// The glTF tables: a .glb of at least 50 MB (a UV sphere farol writes)
+/// loaded by farol against the gltf crate's `import_slice` alone and with
+/// its `Reader` for the same attributes; then the first frame of a glTF
+/// scene (the Practice-8 stand-in's textured mesh as a .glb) against the
+/// same mesh from its .msh.xml.
+fn gltf_tables(quick: bool, w: u32, h: u32) -> Result<()> {
+    use std::time::Instant;
+    let sphere = farol_mesh_xml::synthetic::uv_sphere(1000, 1000).to_mesh(std::path::Path::new(""));
+    let (glb, _) = farol_gltf::to_glb(&sphere)?;
+    let file = std::path::Path::new("sphere.glb");
+    let runs = if quick { 2 } else { 7 };
+    let median = |f: &mut dyn FnMut() -> Result<()>| -> Result<Duration> {
+        let mut t = Vec::new();
+        for _ in 0..runs {
+            let start = Instant::now();
+            f()?;
+            t.push(start.elapsed());
+        }
+        t.sort();
+        Ok(t[t.len() / 2])
+    };
+    let farol = median(&mut || {
+        std::hint::black_box(farol_gltf::parse(file, &glb, None)?);
+        Ok(())
+    })?;
+    let import = median(&mut || {
+        std::hint::black_box(gltf::import_slice(&glb)?);
+        Ok(())
+    })?;
+    let read = median(&mut || {
+        let (doc, buffers, _) = gltf::import_slice(&glb)?;
+        for mesh in doc.meshes() {
+            for p in mesh.primitives() {
+                let r = p.reader(|b| Some(&buffers[b.index()]));
+                let positions: Vec<[f32; 3]> = r.read_positions().into_iter().flatten().collect();
+                let normals: Vec<[f32; 3]> = r.read_normals().into_iter().flatten().collect();
+                let uvs: Vec<[f32; 2]> = r.read_tex_coords(0).map(|t| t.into_f32().collect()).unwrap_or_default();
+                let indices: Vec<u32> = r.read_indices().map(|i| i.into_u32().collect()).unwrap_or_default();
+                std::hint::black_box((positions, normals, uvs, indices));
+            }
+        }
+        Ok(())
+    })?;
+    let mb = glb.len() as f64 / 1e6;
+    println!(
+        "\n## glTF: loading a {mb:.1} MB .glb ({} vertices, {} triangles), medians of {runs}\n",
+        sphere.vertex_count(),
+        sphere.triangle_count()
+    );
+    println!("| loader | ms | MB/s | against the gltf crate's import_slice |\n| --- | ---: | ---: | ---: |");
+    for (name, t) in [
+        ("farol_gltf::parse (a farol Mesh: vertices, indices, checked)", farol),
+        ("gltf::import_slice (JSON, validation, buffers)", import),
+        ("gltf::import_slice + its Reader (positions, normals, UVs, indices)", read),
+    ] {
+        println!("| {name} | {:.1} | {:.0} | {:.2} |", ms(t), mb / t.as_secs_f64(), ratio_of(t, import));
+    }
+    // A glTF scene's first frame: load, context, compile, upload, draw, readback.
+    let course = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scene.msh.xml");
+    let (scene_glb, _) = farol_gltf::to_glb(&farol_mesh_xml::load(&course)?)?;
+    println!("\n## glTF: the first frame of a scene ({w}×{h}): the Practice-8 stand-in's textured mesh, from its .glb and from its .msh.xml (load, context, compile, upload, draw, readback; medians of 3, interleaved)\n");
+    println!("| backend | .glb ms | .msh.xml ms | ratio |\n| --- | ---: | ---: | ---: |");
+    for backend in Backend::GPUS {
+        let frame = |mesh: farol_core::Mesh| -> Result<()> {
+            let mut world = World::new();
+            world.set_ambient(farol_core::glam::Vec3::splat(0.2));
+            let camera = farol_core::Camera::perspective(60.0, 0.1, 100.0, farol_core::Viewport::full(w, h));
+            let bounds = mesh.bounds().unwrap_or_default();
+            let rotation = farol_core::Transform::rotation_from_euler(farol_core::glam::Vec3::new(-20.0, 30.0, 0.0));
+            let position = camera.framing_position(rotation, bounds);
+            world.add(farol_core::Entity::camera("camera", camera).with_transform(farol_core::Transform { position, rotation, scale: farol_core::glam::Vec3::ONE }));
+            world.add(farol_core::Entity::light("sun", farol_core::Light::directional(farol_core::glam::Vec3::ONE, farol_core::glam::Vec3::ONE)));
+            world.add(farol_core::Entity::model("scene", std::sync::Arc::new(mesh)));
+            std::hint::black_box(Headless::new(backend, w, h)?.render(&mut world)?);
+            Ok(())
+        };
+        // Each side three times, in the order glb, xml, xml, glb, glb, xml
+        // (a process's first context pays what later ones do not): medians.
+        let (mut glbs, mut xmls) = (Vec::new(), Vec::new());
+        for glb_first in [true, false, true] {
+            for glb_now in [glb_first, !glb_first] {
+                let start = Instant::now();
+                if glb_now {
+                    frame(farol_gltf::parse(std::path::Path::new("scene.glb"), &scene_glb, None)?.mesh)?;
+                    glbs.push(start.elapsed());
+                } else {
+                    frame(farol_mesh_xml::load(&course)?)?;
+                    xmls.push(start.elapsed());
+                }
+            }
+        }
+        glbs.sort();
+        xmls.sort();
+        let (t_glb, t_xml) = (glbs[1], xmls[1]);
+        println!("| {} | {:.0} | {:.0} | {:.2} |", backend.label(), ms(t_glb), ms(t_xml), ratio_of(t_glb, t_xml));
     }
     Ok(())
 }
