@@ -564,8 +564,14 @@ fn gltf_tables(quick: bool, w: u32, h: u32) -> Result<()> {
                 let r = p.reader(|b| Some(&buffers[b.index()]));
                 let positions: Vec<[f32; 3]> = r.read_positions().into_iter().flatten().collect();
                 let normals: Vec<[f32; 3]> = r.read_normals().into_iter().flatten().collect();
-                let uvs: Vec<[f32; 2]> = r.read_tex_coords(0).map(|t| t.into_f32().collect()).unwrap_or_default();
-                let indices: Vec<u32> = r.read_indices().map(|i| i.into_u32().collect()).unwrap_or_default();
+                let uvs: Vec<[f32; 2]> = r
+                    .read_tex_coords(0)
+                    .map(|t| t.into_f32().collect())
+                    .unwrap_or_default();
+                let indices: Vec<u32> = r
+                    .read_indices()
+                    .map(|i| i.into_u32().collect())
+                    .unwrap_or_default();
                 std::hint::black_box((positions, normals, uvs, indices));
             }
         }
@@ -577,30 +583,63 @@ fn gltf_tables(quick: bool, w: u32, h: u32) -> Result<()> {
         sphere.vertex_count(),
         sphere.triangle_count()
     );
-    println!("| loader | ms | MB/s | against the gltf crate's import_slice |\n| --- | ---: | ---: | ---: |");
+    println!(
+        "| loader | ms | MB/s | against the gltf crate's import_slice |\n| --- | ---: | ---: | ---: |"
+    );
     for (name, t) in [
-        ("farol_gltf::parse (a farol Mesh: vertices, indices, checked)", farol),
+        (
+            "farol_gltf::parse (a farol Mesh: vertices, indices, checked)",
+            farol,
+        ),
         ("gltf::import_slice (JSON, validation, buffers)", import),
-        ("gltf::import_slice + its Reader (positions, normals, UVs, indices)", read),
+        (
+            "gltf::import_slice + its Reader (positions, normals, UVs, indices)",
+            read,
+        ),
     ] {
-        println!("| {name} | {:.1} | {:.0} | {:.2} |", ms(t), mb / t.as_secs_f64(), ratio_of(t, import));
+        println!(
+            "| {name} | {:.1} | {:.0} | {:.2} |",
+            ms(t),
+            mb / t.as_secs_f64(),
+            ratio_of(t, import)
+        );
     }
     // A glTF scene's first frame: load, context, compile, upload, draw, readback.
     let course = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scene.msh.xml");
     let (scene_glb, _) = farol_gltf::to_glb(&farol_mesh_xml::load(&course)?)?;
-    println!("\n## glTF: the first frame of a scene ({w}×{h}): the Practice-8 stand-in's textured mesh, from its .glb and from its .msh.xml (load, context, compile, upload, draw, readback; medians of 3, interleaved)\n");
+    println!(
+        "\n## glTF: the first frame of a scene ({w}×{h}): the Practice-8 stand-in's textured mesh, from its .glb and from its .msh.xml (load, context, compile, upload, draw, readback; medians of 3, interleaved)\n"
+    );
     println!("| backend | .glb ms | .msh.xml ms | ratio |\n| --- | ---: | ---: | ---: |");
     for backend in Backend::GPUS {
         let frame = |mesh: farol_core::Mesh| -> Result<()> {
             let mut world = World::new();
             world.set_ambient(farol_core::glam::Vec3::splat(0.2));
-            let camera = farol_core::Camera::perspective(60.0, 0.1, 100.0, farol_core::Viewport::full(w, h));
+            let camera =
+                farol_core::Camera::perspective(60.0, 0.1, 100.0, farol_core::Viewport::full(w, h));
             let bounds = mesh.bounds().unwrap_or_default();
-            let rotation = farol_core::Transform::rotation_from_euler(farol_core::glam::Vec3::new(-20.0, 30.0, 0.0));
+            let rotation = farol_core::Transform::rotation_from_euler(farol_core::glam::Vec3::new(
+                -20.0, 30.0, 0.0,
+            ));
             let position = camera.framing_position(rotation, bounds);
-            world.add(farol_core::Entity::camera("camera", camera).with_transform(farol_core::Transform { position, rotation, scale: farol_core::glam::Vec3::ONE }));
-            world.add(farol_core::Entity::light("sun", farol_core::Light::directional(farol_core::glam::Vec3::ONE, farol_core::glam::Vec3::ONE)));
-            world.add(farol_core::Entity::model("scene", std::sync::Arc::new(mesh)));
+            world.add(farol_core::Entity::camera("camera", camera).with_transform(
+                farol_core::Transform {
+                    position,
+                    rotation,
+                    scale: farol_core::glam::Vec3::ONE,
+                },
+            ));
+            world.add(farol_core::Entity::light(
+                "sun",
+                farol_core::Light::directional(
+                    farol_core::glam::Vec3::ONE,
+                    farol_core::glam::Vec3::ONE,
+                ),
+            ));
+            world.add(farol_core::Entity::model(
+                "scene",
+                std::sync::Arc::new(mesh),
+            ));
             std::hint::black_box(Headless::new(backend, w, h)?.render(&mut world)?);
             Ok(())
         };
@@ -611,7 +650,10 @@ fn gltf_tables(quick: bool, w: u32, h: u32) -> Result<()> {
             for glb_now in [glb_first, !glb_first] {
                 let start = Instant::now();
                 if glb_now {
-                    frame(farol_gltf::parse(std::path::Path::new("scene.glb"), &scene_glb, None)?.mesh)?;
+                    frame(
+                        farol_gltf::parse(std::path::Path::new("scene.glb"), &scene_glb, None)?
+                            .mesh,
+                    )?;
                     glbs.push(start.elapsed());
                 } else {
                     frame(farol_mesh_xml::load(&course)?)?;
@@ -622,7 +664,13 @@ fn gltf_tables(quick: bool, w: u32, h: u32) -> Result<()> {
         glbs.sort();
         xmls.sort();
         let (t_glb, t_xml) = (glbs[1], xmls[1]);
-        println!("| {} | {:.0} | {:.0} | {:.2} |", backend.label(), ms(t_glb), ms(t_xml), ratio_of(t_glb, t_xml));
+        println!(
+            "| {} | {:.0} | {:.0} | {:.2} |",
+            backend.label(),
+            ms(t_glb),
+            ms(t_xml),
+            ratio_of(t_glb, t_xml)
+        );
     }
     Ok(())
 }
