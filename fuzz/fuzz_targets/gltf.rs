@@ -15,7 +15,11 @@ fuzz_target!(|data: &[u8]| {
     for part in &imported.mesh.parts {
         let b = &part.buffer;
         assert_eq!(b.indices().len() % 3, 0);
-        assert!(b.indices().iter().all(|&i| (i as usize) < b.vertices().len()));
+        assert!(
+            b.indices()
+                .iter()
+                .all(|&i| (i as usize) < b.vertices().len())
+        );
         assert!(b.vertices().iter().all(|v| v.position.is_finite()));
     }
 });
