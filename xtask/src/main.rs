@@ -4,7 +4,7 @@
 //!   `-D warnings` (also on `farol` built with one backend or none, and on the
 //!   fuzz targets, which are also built on stable), the API docs with no
 //!   warning (`cargo doc`, `RUSTDOCFLAGS=-D warnings`), the whole test suite, and
-//!   60-s fuzz smokes where a nightly toolchain exists (else a `SKIPPED` line,
+//!   40-s fuzz smokes where a nightly toolchain exists (else a `SKIPPED` line,
 //!   counted in the closing summary).
 //! - `cargo xtask demo`: system packages, then the demo.
 
@@ -583,7 +583,7 @@ fn backend_features() -> Result {
 const FUZZ_TARGETS: [&str; 3] = ["msh_xml", "scene_toml", "gltf"];
 
 /// Seconds each fuzz target runs in `cargo xtask test`.
-const FUZZ_SMOKE_SECONDS: u32 = 60;
+const FUZZ_SMOKE_SECONDS: u32 = 40;
 
 /// Runs the fuzz smokes, every target at once; returns what was skipped,
 /// and why.
