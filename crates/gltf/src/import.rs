@@ -115,10 +115,13 @@ impl<'s> Import<'s> {
         roots: Vec<(gltf::Node<'_>, Mat4)>,
         rig: Option<&crate::rig::Rig>,
     ) -> Result<(), GltfError> {
-        let mut stack = roots;
+        // Each node with its parent's global transform and, under a bone,
+        // that bone and the (static) transforms from it down to the node.
+        let mut stack: Vec<(gltf::Node<'_>, Mat4, Option<(usize, Mat4)>)> =
+            roots.into_iter().map(|(n, m)| (n, m, None)).collect();
         stack.reverse();
         let mut seen = vec![false; self.src.document.nodes().len()];
-        while let Some((node, parent)) = stack.pop() {
+        while let Some((node, parent, under)) = stack.pop() {
             let at = format!("nodes[{}]", node.index());
             if std::mem::replace(&mut seen[node.index()], true) {
                 return Err(self.src.error(
@@ -130,10 +133,16 @@ impl<'s> Import<'s> {
             }
             let local = Mat4::from_cols_array_2d(&node.transform().matrix());
             let global = parent * local;
+            let bone_of = |n: usize| rig.and_then(|r| r.bone_of.get(&n).copied());
+            // The nearest bone at or above this node, and the transforms
+            // below it to here.
+            let under = match bone_of(node.index()) {
+                Some(bone) => Some((bone, Mat4::IDENTITY)),
+                None => under.map(|(bone, chain)| (bone, chain * local)),
+            };
             if let Some(mesh) = node.mesh() {
                 let first = self.mesh.parts.len();
-                let bone_of = |n: usize| rig.and_then(|r| r.bone_of.get(&n).copied());
-                let placed = match (node.skin(), bone_of(node.index())) {
+                let placed = match (node.skin(), under) {
                     // A skinned mesh is placed by its joints, not its node
                     // (the spec): its vertices in bind space.
                     (Some(skin), _) => {
@@ -143,14 +152,15 @@ impl<'s> Import<'s> {
                             .collect();
                         Placed::Skinned(joints)
                     }
-                    // On an animated node: rigidly to its bone (through the
-                    // bone's bind pose, where it is a joint too).
-                    (None, Some(bone)) => {
+                    // On or under an animated node: rigidly to the nearest
+                    // bone, through the transforms below it, and the bone's
+                    // bind pose undone (where it is a joint too).
+                    (None, Some((bone, chain))) => {
                         let pose =
                             rig.map_or(Mat4::IDENTITY, |r| r.skeleton.bones[bone].inverse_pose);
                         Placed::Rigid {
                             bone,
-                            pre: pose.inverse(),
+                            pre: pose.inverse() * chain,
                         }
                     }
                     (None, None) => Placed::Static(global),
@@ -181,7 +191,7 @@ impl<'s> Import<'s> {
                 self.light(&at, &light, global)?;
             }
             for child in node.children().collect::<Vec<_>>().into_iter().rev() {
-                stack.push((child, global));
+                stack.push((child, global, under));
             }
         }
         if let Some(rig) = rig {

@@ -948,3 +948,43 @@ fn lights_and_cameras_come_where_their_nodes_put_them() {
         m.warnings
     );
 }
+
+/// A mesh on a node under an animated one (a wheel on a moving car) moves
+/// with it: rigidly to the animated node's bone, through its own transform.
+#[test]
+fn a_mesh_under_an_animated_node_moves_with_it() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let input = floats_accessor(
+        &mut b,
+        &[0.0, 2.0],
+        "SCALAR",
+        2,
+        json!({"min": [0.0], "max": [2.0]}),
+    );
+    let output = floats_accessor(
+        &mut b,
+        &[0.0, 0.0, 0.0, 4.0, 0.0, 0.0],
+        "VEC3",
+        2,
+        json!({}),
+    );
+    let root = json!({
+        "scene": 0, "scenes": [{"nodes": [0]}],
+        "nodes": [{"children": [1], "name": "car"},
+                  {"mesh": 0, "translation": [0.0, 5.0, 0.0], "scale": [2.0, 2.0, 2.0], "name": "wheel"}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}]}],
+        "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                        "samplers": [{"input": input, "output": output}]}],
+    });
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    let skeleton = m.mesh.skeleton.as_ref().unwrap();
+    let buffer = &m.mesh.parts[0].buffer;
+    let skin = buffer.skin().expect("skinned rigidly to the car's bone");
+    // Vertex 2, (1, 1, 0): by the wheel's transform (×2, +5 up), then the
+    // car's translation, 2 at 1 s of 0 → 4 over 2 s.
+    let pose = skeleton.pose(1.0 * farol_gltf::FPS);
+    let got =
+        farol_core::animation::skin(&skin[2], &pose, buffer.vertices()[2].position, Vec3::Z).0;
+    assert!(got.abs_diff_eq(Vec3::new(4.0, 7.0, 0.0), 1e-5), "{got}");
+}
