@@ -41,6 +41,10 @@ pub fn shininess_from_roughness(roughness: f32) -> u8 {
     (2.0 / (alpha * alpha) - 2.0).round().clamp(0.0, 255.0) as u8
 }
 
+/// The nearest bone at or above a node, and the static transforms from it
+/// down to the node (`None`: under no bone).
+type Under = Option<(usize, Mat4)>;
+
 /// Where a mesh's vertices go.
 pub(crate) enum Placed {
     /// Baked by its node's global transform.
@@ -117,7 +121,7 @@ impl<'s> Import<'s> {
     ) -> Result<(), GltfError> {
         // Each node with its parent's global transform and, under a bone,
         // that bone and the (static) transforms from it down to the node.
-        let mut stack: Vec<(gltf::Node<'_>, Mat4, Option<(usize, Mat4)>)> =
+        let mut stack: Vec<(gltf::Node<'_>, Mat4, Under)> =
             roots.into_iter().map(|(n, m)| (n, m, None)).collect();
         stack.reverse();
         let mut seen = vec![false; self.src.document.nodes().len()];
