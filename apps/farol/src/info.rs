@@ -56,17 +56,7 @@ fn describe_gltf(file: &Path, out: &mut impl Write) -> Result<()> {
             s.last_frame,
             s.fps.unwrap_or(farol_core::DEFAULT_FPS)
         )?;
-        for bone in &s.bones {
-            writeln!(
-                out,
-                "    {:<16} parent {:<16} keys: {} position, {} rotation, {} scale",
-                bone.name,
-                bone.parent.as_deref().unwrap_or("-"),
-                bone.positions.len(),
-                bone.rotations.len(),
-                bone.scales.len()
-            )?;
-        }
+        bones(out, s, 16)?;
     }
     for (i, part) in mesh.parts.iter().enumerate() {
         let b = &part.buffer;
@@ -142,17 +132,23 @@ fn describe(file: &Path, doc: &MeshDocument, out: &mut impl Write) -> Result<()>
             skeleton.bones.len(),
             skeleton.last_frame
         )?;
-        for bone in &skeleton.bones {
-            writeln!(
-                out,
-                "    {:<12} parent {:<12} keys: {} position, {} rotation, {} scale",
-                bone.name,
-                bone.parent.as_deref().unwrap_or("-"),
-                bone.positions.len(),
-                bone.rotations.len(),
-                bone.scales.len()
-            )?;
-        }
+        bones(out, skeleton, 12)?;
+    }
+    Ok(())
+}
+
+/// Each bone: its name and parent in columns `width` wide, and its keys.
+fn bones(out: &mut impl Write, skeleton: &farol_core::Skeleton, width: usize) -> Result<()> {
+    for bone in &skeleton.bones {
+        writeln!(
+            out,
+            "    {:<width$} parent {:<width$} keys: {} position, {} rotation, {} scale",
+            bone.name,
+            bone.parent.as_deref().unwrap_or("-"),
+            bone.positions.len(),
+            bone.rotations.len(),
+            bone.scales.len()
+        )?;
     }
     Ok(())
 }

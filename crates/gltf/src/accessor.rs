@@ -86,17 +86,16 @@ fn elements<'a>(
     Ok((0..count).map(move |i| &data[offset + i * stride..offset + i * stride + elem]))
 }
 
-/// Reads accessor `a` (at JSON path `at`) as `N`-component floats: its
-/// type must have `N` components and one of `types`.
-pub(crate) fn floats<const N: usize>(
+/// Checks that accessor `a` has `N` components of one of `types` and at
+/// most [`MAX_ELEMENTS`] elements (before anything is allocated): its count.
+fn shape<const N: usize>(
     src: &Source,
     at: &str,
     a: &gltf::Accessor<'_>,
     what: &'static str,
     want: &'static str,
     types: &[DataType],
-) -> Result<Vec<[f32; N]>, GltfError> {
-    let at = &format!("{at} (accessors[{}])", a.index());
+) -> Result<usize, GltfError> {
     if dims(a.dimensions()) != N || !types.contains(&a.data_type()) {
         return Err(src.error(
             at,
@@ -118,6 +117,21 @@ pub(crate) fn floats<const N: usize>(
             },
         ));
     }
+    Ok(count)
+}
+
+/// Reads accessor `a` (at JSON path `at`) as `N`-component floats: its
+/// type must have `N` components and one of `types`.
+pub(crate) fn floats<const N: usize>(
+    src: &Source,
+    at: &str,
+    a: &gltf::Accessor<'_>,
+    what: &'static str,
+    want: &'static str,
+    types: &[DataType],
+) -> Result<Vec<[f32; N]>, GltfError> {
+    let at = &format!("{at} (accessors[{}])", a.index());
+    let count = shape::<N>(src, at, a, what, want, types)?;
     let (t, normalized) = (a.data_type(), a.normalized());
     let size = t.size();
     let mut out = vec![[0.0f32; N]; count];
@@ -227,27 +241,7 @@ pub(crate) fn integers<const N: usize>(
         let f = floats::<N>(src, at, a, what, want, types)?;
         return Ok(f.into_iter().map(|v| v.map(|c| c as u32)).collect());
     }
-    if dims(a.dimensions()) != N || !types.contains(&a.data_type()) {
-        return Err(src.error(
-            named,
-            ErrorKind::Type {
-                what,
-                got: type_name(a),
-                want,
-            },
-        ));
-    }
-    let count = a.count();
-    if count > MAX_ELEMENTS {
-        return Err(src.error(
-            named,
-            ErrorKind::TooMany {
-                what: "elements",
-                count: count as u64,
-                limit: MAX_ELEMENTS as u64,
-            },
-        ));
-    }
+    let count = shape::<N>(src, named, a, what, want, types)?;
     let mut out = vec![[0u32; N]; count];
     if let Some(view) = a.view() {
         let elem = 4 * N;

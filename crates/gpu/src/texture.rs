@@ -123,22 +123,29 @@ fn decode(path: &Path) -> Result<image::DynamicImage, TextureError> {
         path: path.to_path_buf(),
         reason,
     };
-    let mut reader = image::ImageReader::open(path)
-        .map_err(|e| err(format!("cannot open: {e}")))?
+    let reader = image::ImageReader::open(path).map_err(|e| err(format!("cannot open: {e}")))?;
+    let img = decode_limited(reader).map_err(err)?;
+    if img.width() == 0 || img.height() == 0 {
+        return Err(err("the image is empty (0 pixels)".into()));
+    }
+    Ok(img)
+}
+
+/// Decodes what `reader` reads, its format guessed, within the limits of
+/// [`load_image`] (checked against the header before any pixel is
+/// decoded); the error says why.
+fn decode_limited<R: std::io::BufRead + std::io::Seek>(
+    reader: image::ImageReader<R>,
+) -> Result<image::DynamicImage, String> {
+    let mut reader = reader
         .with_guessed_format()
-        .map_err(|e| err(format!("cannot read: {e}")))?;
+        .map_err(|e| format!("cannot read: {e}"))?;
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_TEXTURE_SIDE);
     limits.max_image_height = Some(MAX_TEXTURE_SIDE);
     limits.max_alloc = Some(MAX_TEXTURE_BYTES);
     reader.limits(limits);
-    let img = reader
-        .decode()
-        .map_err(|e| err(format!("cannot decode: {e}")))?;
-    if img.width() == 0 || img.height() == 0 {
-        return Err(err("the image is empty (0 pixels)".into()));
-    }
-    Ok(img)
+    reader.decode().map_err(|e| format!("cannot decode: {e}"))
 }
 
 /// Whether the image file at `path` has an alpha channel, from its header
@@ -290,17 +297,8 @@ impl Pixels {
             path: PathBuf::from(&name),
             reason,
         };
-        let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
-            .with_guessed_format()
-            .map_err(|e| err(format!("cannot read: {e}")))?;
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_TEXTURE_SIDE);
-        limits.max_image_height = Some(MAX_TEXTURE_SIDE);
-        limits.max_alloc = Some(MAX_TEXTURE_BYTES);
-        reader.limits(limits);
-        let img = reader
-            .decode()
-            .map_err(|e| err(format!("cannot decode: {e}")))?;
+        let img =
+            decode_limited(image::ImageReader::new(std::io::Cursor::new(bytes))).map_err(err)?;
         Self::from_top_down(name, img.to_rgba8())
     }
 
