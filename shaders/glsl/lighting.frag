@@ -120,6 +120,12 @@ void main() {
     }
 #endif
     vec3 V = normalize(fpos); // from the eye toward the fragment
+    // glTF's alpha mask: below the cut-off discarded (at the end, after
+    // every sample), the rest opaque.
+    bool cut = alphaCutoff >= 0.0 && base.a < alphaCutoff;
+    if (alphaCutoff >= 0.0) {
+        base.a = 1.0;
+    }
     vec4 color = base;
 #if FAROL_CLUSTERED
     bool lit = clusterLights > 0 || numLights > 0;
@@ -179,5 +185,8 @@ void main() {
         }
     }
 #endif
+    if (cut) {
+        discard;
+    }
     fragColor = color;
 }

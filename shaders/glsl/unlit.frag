@@ -14,5 +14,12 @@ void main() {
     if (useTexture == 1) {
         base *= texture(texSampler, ftex);
     }
+    // glTF's alpha mask: below the cut-off discarded, the rest opaque.
+    if (alphaCutoff >= 0.0) {
+        if (base.a < alphaCutoff) {
+            discard;
+        }
+        base.a = 1.0;
+    }
     fragColor = base;
 }

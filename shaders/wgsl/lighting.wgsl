@@ -173,6 +173,12 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     }
 #endif
     let V = normalize(in.fpos); // from the eye toward the fragment
+    // glTF's alpha mask: below the cut-off discarded (at the end, after
+    // every sample), the rest opaque.
+    let cut = u.alphaCutoff >= 0.0 && base.a < u.alphaCutoff;
+    if (u.alphaCutoff >= 0.0) {
+        base.a = 1.0;
+    }
     var color = base;
     if (u.numLights > 0 || u.clusterLights > 0) {
         var diffuse = u.ambient;
@@ -237,5 +243,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         }
     }
 #endif
+    if (cut) {
+        discard;
+    }
     return color;
 }

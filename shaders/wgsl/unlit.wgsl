@@ -45,5 +45,12 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     if (u.useTexture == 1) {
         base = base * texel;
     }
+    // glTF's alpha mask: below the cut-off discarded, the rest opaque.
+    if (u.alphaCutoff >= 0.0) {
+        if (base.a < u.alphaCutoff) {
+            discard;
+        }
+        base.a = 1.0;
+    }
     return base;
 }

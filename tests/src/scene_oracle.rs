@@ -657,6 +657,10 @@ struct Draw {
     blend: Blend,
     depth_write: bool,
     color_write: bool,
+    /// glTF's alpha mask: a fragment whose alpha (the base's: lighting
+    /// keeps it) is below it is discarded, depth and colour; the rest drawn
+    /// opaque.
+    alpha_cutoff: Option<f64>,
 }
 
 /// `m` without its translation.
@@ -976,6 +980,7 @@ impl SceneOracle {
                         refract_coef: 1.0,
                         sky: Some(cube),
                         course_only: false,
+                        alpha_cutoff: None,
                         blend: blend_of(m.blend()),
                         depth_write: false,
                         color_write: true,
@@ -1009,9 +1014,10 @@ impl SceneOracle {
                 // far to near, when its colour has alpha below 1, its
                 // texture an alpha channel, or it writes no depth; never a
                 // depth-only part.
+                // (A masked part's alpha cuts, it does not blend: opaque.)
                 let transparent = *color_write
-                    && (color[3] < 1.0
-                        || texture.as_ref().is_some_and(|t| t.has_alpha)
+                    && (m.alpha_cutoff().is_none()
+                        && (color[3] < 1.0 || texture.as_ref().is_some_and(|t| t.has_alpha))
                         || !m.depth_write());
                 let v = part.buffer.vertices();
                 // The centre of its bounds, in eye space.
@@ -1040,6 +1046,7 @@ impl SceneOracle {
                     refract_coef: f64::from(m.refract_coef()),
                     sky: None,
                     course_only: false,
+                    alpha_cutoff: m.alpha_cutoff().map(f64::from),
                     blend: blend_of(m.blend()),
                     depth_write: m.depth_write(),
                     color_write: *color_write,
@@ -1208,8 +1215,8 @@ impl SceneOracle {
                 }
                 let centre = point(&view, std::array::from_fn(|k| 0.5 * (lo[k] + hi[k])));
                 let color = m.color().to_array().map(f64::from);
-                let transparent = color[3] < 1.0
-                    || texture.as_ref().is_some_and(|t| t.has_alpha)
+                let transparent = m.alpha_cutoff().is_none()
+                    && (color[3] < 1.0 || texture.as_ref().is_some_and(|t| t.has_alpha))
                     || !m.depth_write();
                 order.push((1 + u8::from(transparent), centre[2], draw));
                 draws.push(Draw {
@@ -1224,6 +1231,7 @@ impl SceneOracle {
                     refract_coef: 1.0,
                     sky: None,
                     course_only: false,
+                    alpha_cutoff: m.alpha_cutoff().map(f64::from),
                     blend: blend_of(m.blend()),
                     depth_write: m.depth_write(),
                     color_write: true,
@@ -1520,13 +1528,23 @@ impl SceneOracle {
             if draw.sky.is_none() && hit.depth >= depth {
                 continue;
             }
+            if !draw.color_write {
+                if draw.depth_write {
+                    depth = hit.depth;
+                }
+                continue;
+            }
+            let (mut src, uncertain) = self.shade(&hit, px, py);
+            if let Some(cutoff) = draw.alpha_cutoff {
+                // Below the cut-off: discarded, depth and colour.
+                if src[3] < cutoff {
+                    continue;
+                }
+                src[3] = 1.0;
+            }
             if draw.depth_write {
                 depth = hit.depth;
             }
-            if !draw.color_write {
-                continue;
-            }
-            let (src, uncertain) = self.shade(&hit, px, py);
             let src = src.map(|c| c.clamp(0.0, 1.0));
             pixel.uncertain |= uncertain;
             color = rgba8(blended(draw.blend, src, unorm(color)));

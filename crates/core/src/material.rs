@@ -72,6 +72,7 @@ pub struct Material {
     reflect_texture: Option<TextureSource>,
     refract_texture: Option<TextureSource>,
     refract_coef: f32,
+    alpha_cutoff: Option<f32>,
     blend: BlendMode,
     culling: bool,
     depth_write: bool,
@@ -91,6 +92,7 @@ impl Default for Material {
             reflect_texture: None,
             refract_texture: None,
             refract_coef: 1.0,
+            alpha_cutoff: None,
             blend: BlendMode::Alpha,
             culling: true,
             depth_write: true,
@@ -161,7 +163,8 @@ impl Material {
     #[inline]
     pub fn is_transparent(&self) -> bool {
         self.program != Some(Builtin::DepthOnly)
-            && (self.color.w < 1.0 || self.texture_alpha || !self.depth_write)
+            && (self.alpha_cutoff.is_none() && (self.color.w < 1.0 || self.texture_alpha)
+                || !self.depth_write)
     }
     /// The normal map: a 2D image whose texels `rgb` are tangent-space
     /// normals `2·rgb − 1` (Practice 7; see [`crate::lighting::normal_mapped`]).
@@ -197,6 +200,17 @@ impl Material {
     /// Sets the refraction coefficient.
     pub fn set_refract_coef(&mut self, coef: f32) {
         self.refract_coef = coef;
+    }
+    /// glTF's alpha mask: fragments whose base alpha (colour × texture) is
+    /// below it are discarded, the rest drawn opaque. `None` (the course's
+    /// materials): no mask.
+    pub fn alpha_cutoff(&self) -> Option<f32> {
+        self.alpha_cutoff
+    }
+    /// Sets or clears the alpha mask ([`Material::alpha_cutoff`]). A
+    /// masked material is opaque: drawn with the opaque parts.
+    pub fn set_alpha_cutoff(&mut self, cutoff: Option<f32>) {
+        self.alpha_cutoff = cutoff.filter(|c| c.is_finite());
     }
     /// Blend mode.
     pub fn blend(&self) -> BlendMode {
@@ -393,6 +407,7 @@ impl Material {
         shader.write_int(UniformId::USE_REFLECT_TEXTURE, cube(&self.reflect_texture));
         shader.write_int(UniformId::USE_REFRACT_TEXTURE, cube(&self.refract_texture));
         shader.write_float(UniformId::REFRACT_COEF, self.refract_coef);
+        shader.write_float(UniformId::ALPHA_CUTOFF, self.alpha_cutoff.unwrap_or(-1.0));
     }
 
     /// Writes the uniforms that change with every draw: `mvp`, `modelView`,

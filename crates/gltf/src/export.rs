@@ -8,7 +8,7 @@
 //! | the colour, the texture | `baseColorFactor`, `baseColorTexture` (the image file's bytes, or pixels as PNG) |
 //! | the normal map | `normalTexture` |
 //! | shininess | roughness, the inverse of [`crate::shininess_from_roughness`] |
-//! | a transparent material | alphaMode BLEND (else OPAQUE) |
+//! | a transparent material, an alpha mask | alphaMode BLEND, MASK with its `alphaCutoff` (else OPAQUE) |
 //! | culling off / lighting off | `doubleSided` / `KHR_materials_unlit` |
 //! | the skeleton | a node per bone (its first keys as its rest pose), a skin of them all with the inverse poses, one animation of every track with more than one key (frames at the skeleton's rate, the course's 16 a second unless it says) |
 //!
@@ -246,6 +246,10 @@ pub fn to_glb(mesh: &Mesh) -> Result<(Vec<u8>, Vec<String>), ExportError> {
         }
         let mut material = json!({"pbrMetallicRoughness": pbr, "doubleSided": !m.culling(),
             "alphaMode": if m.is_transparent() { "BLEND" } else { "OPAQUE" }});
+        if let Some(cutoff) = m.alpha_cutoff() {
+            material["alphaMode"] = json!("MASK");
+            material["alphaCutoff"] = json!(cutoff);
+        }
         if let Some(n) = m.normal_texture() {
             let image = match n {
                 Image2D::File(p) => farol_core::ImageRef::File(p),

@@ -689,21 +689,19 @@ impl<'s> Import<'s> {
         );
         let pbr = m.pbr_metallic_roughness();
         let mut factor = Vec4::from(pbr.base_color_factor());
-        let opaque = match m.alpha_mode() {
-            gltf::material::AlphaMode::Opaque => true,
-            gltf::material::AlphaMode::Blend => false,
-            gltf::material::AlphaMode::Mask => {
-                return Err(self.src.error(
-                    format!("{at}.alphaMode"),
-                    ErrorKind::Extension("alphaMode MASK (a cut-off by alpha)".into()),
-                ));
-            }
+        // OPAQUE ignores alpha (the factor's and the texture's); MASK cuts
+        // by it (the texture's alpha kept for the test); BLEND blends.
+        let (opaque, cutoff) = match m.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => (true, None),
+            gltf::material::AlphaMode::Blend => (false, None),
+            gltf::material::AlphaMode::Mask => (false, Some(m.alpha_cutoff().unwrap_or(0.5))),
         };
         if opaque {
             // OPAQUE: alpha is ignored (the spec), the texture's too.
             factor.w = 1.0;
         }
         let mut out = Material::with_color(factor);
+        out.set_alpha_cutoff(cutoff);
         out.set_culling(!m.double_sided());
         out.set_lighting(!m.unlit());
         out.set_shininess(shininess_from_roughness(pbr.roughness_factor()));
@@ -758,7 +756,11 @@ impl<'s> Import<'s> {
             factor.to_array(),
             out.shininess(),
             pbr.roughness_factor(),
-            if opaque { "OPAQUE" } else { "BLEND (alpha)" },
+            match cutoff {
+                Some(c) => format!("MASK (cut-off {c})"),
+                None if opaque => "OPAQUE".to_owned(),
+                None => "BLEND (alpha)".to_owned(),
+            },
             out.culling(),
             out.lighting()
         ));

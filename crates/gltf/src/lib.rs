@@ -14,18 +14,19 @@
 //! | POSITION, NORMAL, TEXCOORD_n, TANGENT | vertices (every component type, normalized integers, sparse accessors, accessors with no view); no NORMAL: flat normals, as the spec asks |
 //! | `baseColorFactor` × `baseColorTexture` | the colour × the texture (`KHR_texture_transform` applied to the UVs) |
 //! | `normalTexture` | the normal map (MikkTSpace tangents where the file has none) |
-//! | alphaMode OPAQUE / BLEND | alpha forced to 1 / the course's alpha blend |
+//! | alphaMode OPAQUE / BLEND / MASK | alpha forced to 1 / the course's alpha blend / [`farol_core::Material::alpha_cutoff`], a discard on every renderer |
 //! | `doubleSided` | culling off |
 //! | `KHR_materials_unlit` | lighting off |
 //! | roughness | shininess, by [`shininess_from_roughness`] |
+//! | skins, animations (LINEAR, STEP, CUBICSPLINE) | the Practice 9 skeleton, keys at [`FPS`] frames a second |
+//! | `KHR_lights_punctual`, cameras | [`Imported::lights`], [`Imported::cameras`] |
 //!
-//! Not yet read, each with one warning: skins (drawn in the bind pose),
-//! animations, cameras, `KHR_lights_punctual`, morph targets (the base
-//! pose), samplers other than repeat-trilinear, emission, occlusion,
-//! vertex colours. alphaMode MASK is an error. Draco, meshopt and
-//! quantized geometry are an error naming the extension; another
-//! extension is an error when the file requires it, a warning when it
-//! only uses it.
+//! Not read yet, each with one warning: morph targets (the base pose),
+//! samplers other than repeat-trilinear, emission, occlusion, the
+//! metallic-roughness texture, vertex colours. Draco, meshopt and quantized
+//! geometry are an error naming the extension; another extension is an
+//! error when the file requires it, a warning when it only uses it. The
+//! whole table, each row with its test: `docs/gltf.md`.
 //!
 //! glTF's UVs have their origin at the image's top left; farol stores
 //! images bottom row first as the course does, so `v` becomes `1 − v`.

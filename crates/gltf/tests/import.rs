@@ -659,12 +659,28 @@ fn bad_data_is_a_typed_error_naming_the_json_path() {
         matches!(e.kind, ErrorKind::Json(_)) && e.at.contains("NORMAL"),
         "{e}"
     );
-    // alphaMode MASK: not drawn yet, and said so.
-    let e = broken(|d| {
-        d["materials"] = json!([{"alphaMode": "MASK"}]);
-        d["meshes"][0]["primitives"][0]["material"] = json!(0);
-    });
-    assert_eq!(e.at, "materials[0].alphaMode", "{e}");
+}
+
+#[test]
+fn alpha_mask_becomes_the_material_s_cut_off_and_is_opaque() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let prim = json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i, "material": 0});
+    for (material, want) in [
+        (json!({"alphaMode": "MASK", "alphaCutoff": 0.3}), Some(0.3)),
+        // The spec's default cut-off.
+        (json!({"alphaMode": "MASK"}), Some(0.5)),
+        (json!({"alphaMode": "BLEND"}), None),
+    ] {
+        let mut m = material.clone();
+        m["pbrMetallicRoughness"] = json!({"baseColorFactor": [1.0, 1.0, 1.0, 0.4]});
+        let root = scene(prim.clone(), json!({}), json!([m]));
+        let imported = parse(file(), &text(&b.gltf(root)), None).unwrap();
+        let mat = &imported.mesh.parts[0].material;
+        assert_eq!(mat.alpha_cutoff(), want, "{material}");
+        // A masked part cuts, it does not blend: drawn with the opaque ones.
+        assert_eq!(mat.is_transparent(), want.is_none(), "{material}");
+    }
 }
 
 #[test]

@@ -469,7 +469,7 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
 );
 
 /// The lighting program's uniforms, in its block's order.
-const LIGHTING_UNIFORMS: [UniformId; 28] = [
+const LIGHTING_UNIFORMS: [UniformId; 29] = [
     UniformId::MVP,
     UniformId::MODEL_VIEW,
     UniformId::NORMAL_MATRIX,
@@ -498,6 +498,7 @@ const LIGHTING_UNIFORMS: [UniformId; 28] = [
     UniformId::CLUSTER_LIGHTS,
     UniformId::CLUSTER_LIGHT_BASE,
     UniformId::CLUSTER_CELL_BASE,
+    UniformId::ALPHA_CUTOFF,
 ];
 
 /// The lighting program's samplers.
@@ -512,14 +513,14 @@ const LIGHTING_SAMPLERS: [SamplerDecl; 7] = [
 ];
 
 /// The lighting program's uniforms and, last, `animMatrices` (Practice 9).
-const SKINNED_UNIFORMS: [UniformId; 29] = {
-    let mut u = [UniformId::MVP; 29];
+const SKINNED_UNIFORMS: [UniformId; 30] = {
+    let mut u = [UniformId::MVP; 30];
     let mut i = 0;
     while i < LIGHTING_UNIFORMS.len() {
         u[i] = LIGHTING_UNIFORMS[i];
         i += 1;
     }
-    u[28] = UniformId::ANIM_MATRICES;
+    u[29] = UniformId::ANIM_MATRICES;
     u
 };
 
@@ -742,6 +743,7 @@ pub static UNLIT: ProgramInterface = ProgramInterface::new(
         UniformId::MVP,
         UniformId::MATERIAL_COLOR,
         UniformId::USE_TEXTURE,
+        UniformId::ALPHA_CUTOFF,
     ],
     false,
     &[COLOR_SAMPLER],
@@ -759,6 +761,7 @@ pub static UNLIT_SKINNED: ProgramInterface = ProgramInterface::new(
         UniformId::MVP,
         UniformId::MATERIAL_COLOR,
         UniformId::USE_TEXTURE,
+        UniformId::ALPHA_CUTOFF,
         UniformId::ANIM_MATRICES,
     ],
     false,

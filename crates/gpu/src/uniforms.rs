@@ -130,7 +130,7 @@ pub const MAX_BONES: usize = 64;
 
 /// The uniforms that are not per light, in [`UniformId`] order (the
 /// lighting program's block order), arrays last.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 29] = [
+pub const GLOBAL_UNIFORMS: [UniformDecl; 30] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -159,6 +159,7 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 29] = [
     decl("clusterLights", UniformType::Int, Frequency::Frame),
     decl("clusterLightBase", UniformType::Int, Frequency::Frame),
     decl("clusterCellBase", UniformType::Int, Frequency::Frame),
+    decl("alphaCutoff", UniformType::Float, Frequency::Material),
     UniformDecl {
         len: MAX_BONES,
         ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
@@ -316,9 +317,13 @@ impl UniformId {
     pub const CLUSTER_LIGHT_BASE: Self = Self(26);
     /// `int clusterCellBase`: the pass's first word in the cluster buffer.
     pub const CLUSTER_CELL_BASE: Self = Self(27);
+    /// `float alphaCutoff`: glTF's alpha mask; a fragment whose base alpha
+    /// is below it is discarded, and the rest drawn opaque (alpha 1). −1:
+    /// no mask, the course's materials.
+    pub const ALPHA_CUTOFF: Self = Self(28);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
     /// first element; a program lists this id to declare the whole array).
-    pub const ANIM_MATRICES: Self = Self(28);
+    pub const ANIM_MATRICES: Self = Self(29);
 
     /// Number of ids: every global (every element of an array) plus every
     /// field of every light.
@@ -526,7 +531,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 28 + MAX_BONES + MAX_LIGHTS * 7);
+        assert_eq!(UniformId::COUNT, 29 + MAX_BONES + MAX_LIGHTS * 7);
         assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
         assert_eq!(
             UniformId::from_name("animMatrices"),

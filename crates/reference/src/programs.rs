@@ -172,6 +172,27 @@ pub trait CpuProgram: std::fmt::Debug {
     fn vertex(&self, uniforms: &UniformBlock, input: &VertexInput) -> Varying;
     /// The fragment stage: the colour, before blending.
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4;
+    /// The fragment stage of a program that may discard (GLSL's and WGSL's
+    /// `discard`): `None` writes neither colour nor depth. By default
+    /// [`CpuProgram::fragment`], never discarding.
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
+        Some(self.fragment(resources, input))
+    }
+}
+
+/// glTF's alpha mask on a base colour, as the shipped programs apply it:
+/// with `alphaCutoff ≥ 0`, below it discarded (`None`), the rest opaque.
+fn masked(resources: &Resources<'_>, base: Vec4) -> Option<Vec4> {
+    let cutoff = resources.uniforms.float(UniformId::ALPHA_CUTOFF);
+    match cutoff >= 0.0 {
+        false => Some(base),
+        true if base.w < cutoff => None,
+        true => Some(base.truncate().extend(1.0)),
+    }
 }
 
 /// `shaders/*/lighting.*`: per-fragment Blinn-Phong in eye space, its
@@ -207,6 +228,14 @@ impl CpuProgram for LightingShadows {
         Lighting.vertex(u, input)
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        self.fragment_or_discard(resources, input)
+            .unwrap_or(Vec4::ZERO)
+    }
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
         lighting_fragment(resources, input, true)
     }
 }
@@ -276,6 +305,14 @@ impl CpuProgram for Skinned {
         Lighting.vertex(u, &skinned)
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        self.fragment_or_discard(resources, input)
+            .unwrap_or(Vec4::ZERO)
+    }
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
         lighting_fragment(resources, input, self.shadows)
     }
 }
@@ -318,13 +355,25 @@ impl CpuProgram for Lighting {
         }
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        self.fragment_or_discard(resources, input)
+            .unwrap_or(Vec4::ZERO)
+    }
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
         lighting_fragment(resources, input, false)
     }
 }
 
 /// The lighting program's fragment stage; `shadows`: the variant with the
 /// shadow map.
-fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: bool) -> Vec4 {
+fn lighting_fragment(
+    resources: &Resources<'_>,
+    input: &FragmentInput,
+    shadows: bool,
+) -> Option<Vec4> {
     let u = resources.uniforms;
     // Normalised by `shade` (and by `normal_mapped`), as the shaders do once.
     let mut normal = input.normal;
@@ -335,7 +384,7 @@ fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: 
     let fragment = Fragment {
         position: input.eye,
         normal,
-        base_color: base_color(resources, input, true),
+        base_color: masked(resources, base_color(resources, input, true))?,
     };
     let none = (usize::MAX, 1.0);
     let mut shadowed = [none; 2];
@@ -371,7 +420,7 @@ fn lighting_fragment(resources: &Resources<'_>, input: &FragmentInput, shadows: 
         .then(|| refract(v, normal, u.float(UniformId::REFRACT_COEF)))
         .filter(|d| *d != Vec3::ZERO) // total internal reflection: nothing refracts
         .map(|d| resources.sample_cube(REFRACT_SAMPLER.unit as usize, to_world * d));
-    environment(lit, reflection, refraction)
+    Some(environment(lit, reflection, refraction))
 }
 
 /// `shaders/*/unlit.*`: texture × colour.
@@ -392,7 +441,15 @@ impl CpuProgram for Unlit {
         }
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
-        base_color(resources, input, false)
+        self.fragment_or_discard(resources, input)
+            .unwrap_or(Vec4::ZERO)
+    }
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
+        masked(resources, base_color(resources, input, false))
     }
 }
 
@@ -414,6 +471,13 @@ impl CpuProgram for UnlitSkinned {
     }
     fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
         Unlit.fragment(resources, input)
+    }
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
+        Unlit.fragment_or_discard(resources, input)
     }
 }
 

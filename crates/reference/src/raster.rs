@@ -259,10 +259,12 @@ impl Framebuffer {
                 if !passes {
                     continue;
                 }
-                if params.depth_write {
-                    self.depth[i] = z;
-                }
                 if !params.color_write {
+                    // No fragment stage runs (the depth-only programs
+                    // discard nothing).
+                    if params.depth_write {
+                        self.depth[i] = z;
+                    }
                     continue;
                 }
                 // Perspective-correct weights.
@@ -290,10 +292,14 @@ impl Framebuffer {
                     extra: a.v.extra * q[0] + b.v.extra * q[1] + c.v.extra * q[2],
                     color: a.v.color,
                 };
-                let src = ctx
-                    .program
-                    .fragment(ctx.resources, &input)
-                    .clamp(Vec4::ZERO, Vec4::ONE);
+                // A discarded fragment writes neither depth nor colour.
+                let Some(src) = ctx.program.fragment_or_discard(ctx.resources, &input) else {
+                    continue;
+                };
+                if params.depth_write {
+                    self.depth[i] = z;
+                }
+                let src = src.clamp(Vec4::ZERO, Vec4::ONE);
                 let dst = Vec4::from_array(self.color[i].map(|c| f32::from(c) / 255.0));
                 // glBlendFunc's factors, the same for colour and alpha.
                 let out = match params.blend {

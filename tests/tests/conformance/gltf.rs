@@ -631,3 +631,110 @@ fn texture_coordinates_keep_gltf_s_top_left_origin_on_every_renderer() {
         "{checked} probes match the spec's texel on every renderer; read flipped, {flipped_off} would not"
     );
 }
+
+/// glTF's alphaMode MASK, on all four renderers against the end-to-end
+/// oracle: a quad whose texture's alpha is a checker of 0.2 and 0.9, cut
+/// at 0.5, in front of a red one. Where the alpha is below the cut-off the
+/// fragment is discarded, depth and colour (the red quad shows through);
+/// elsewhere it is drawn opaque. The file is one farol writes
+/// (`farol_gltf::to_glb`), so the test needs no sample; drawn without its
+/// mask, the reference fails the oracle.
+#[test]
+fn an_alpha_mask_cuts_on_every_renderer_as_the_oracle_says() {
+    use farol_core::glam::{Vec2, Vec4};
+    use farol_core::{Material, Mesh, TextureSource};
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-mask");
+    std::fs::create_dir_all(&dir).unwrap();
+    // Four cells of 16 × 16 texels: bilinear filtering mixes alphas only
+    // along their edges.
+    let checker = image::RgbaImage::from_fn(32, 32, |x, y| {
+        let a = if (x / 16 + y / 16) % 2 == 0 { 51 } else { 230 };
+        image::Rgba([40, 200, 240, a])
+    });
+    let pixels = farol_core::Pixels::from_top_down("checker", checker).unwrap();
+    let mut mesh = Mesh::new();
+    let back = farol_conformance::scenes::quad(Vec2::splat(-1.0), Vec2::splat(1.0), -0.5);
+    mesh.add_buffer(
+        Arc::new(back),
+        Material::with_color(Vec4::new(1.0, 0.0, 0.0, 1.0)),
+    );
+    let mut masked = Material::new();
+    masked.set_texture(Some(TextureSource::Pixels(Arc::new(pixels))));
+    masked.set_alpha_cutoff(Some(0.5));
+    let front = farol_conformance::scenes::quad(Vec2::splat(-0.8), Vec2::splat(0.8), 0.0);
+    mesh.add_buffer(Arc::new(front), masked);
+    let glb = dir.join("mask.glb");
+    farol_gltf::write_glb(&mesh, &glb).unwrap();
+    let file = dir.join("mask.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = 60.0\nnear = 0.1\nfar = 10.0\n\n\
+             [world]\nambient = [1.0, 1.0, 1.0]\n\n[[model]]\nmesh = {:?}\nculling = false\n",
+            glb
+        ),
+    )
+    .unwrap();
+    let load = || farol_scene::load(&file, 0.0).unwrap();
+    let s = load();
+    let (w, h) = (s.width, s.height);
+    let oracle = SceneOracle::at(&file, None, 0.0).unwrap();
+    let expected: Vec<Option<([u8; 4], u8)>> = oracle
+        .expected_marked()
+        .into_iter()
+        .map(|p| p.map(|m| (m.color, 2)))
+        .collect();
+    // The oracle itself: red through the cut texels, the texture's colour
+    // (opaque) on the others.
+    let red = expected
+        .iter()
+        .flatten()
+        .filter(|(c, _)| c[0] > 200 && c[2] < 50)
+        .count();
+    let cyan = expected
+        .iter()
+        .flatten()
+        .filter(|(c, _)| c[2] > 200 && c[0] < 80)
+        .count();
+    assert!(
+        red > 600 && cyan > 600,
+        "the oracle sees {red} red and {cyan} cyan pixels"
+    );
+    let mut renderers = Backend::GPUS.map(|b| Headless::new(b, w, h).unwrap());
+    let mut images: Vec<(&str, image::RgbaImage)> = renderers
+        .iter_mut()
+        .map(|r| (r.backend().label(), r.render(&mut load().world).unwrap()))
+        .collect();
+    images.push((
+        "reference",
+        ReferenceRenderer::new(w, h)
+            .render(&mut load().world)
+            .unwrap(),
+    ));
+    for (name, img) in &images {
+        let (d, want) = against_each(img, &expected);
+        if d.beyond > 0 || d.compared < 4000 {
+            farol_conformance::compare::save_evidence(&format!("gltf-mask-{name}"), img, &want);
+        }
+        assert!(d.beyond == 0 && d.compared >= 4000, "{name}: {d}");
+    }
+    // Without its mask the front quad blends its alpha: the oracle sees it.
+    let mut unmasked = load();
+    let ids: Vec<_> = unmasked.world.entities().map(|(id, _)| id).collect();
+    for id in ids {
+        if let Some(model) = unmasked.world.get_mut(id).and_then(|e| e.as_model_mut()) {
+            let mut m = Mesh::clone(&model.mesh);
+            for part in &mut m.parts {
+                part.material.set_alpha_cutoff(None);
+            }
+            model.mesh = Arc::new(m);
+        }
+    }
+    let wrong = ReferenceRenderer::new(w, h)
+        .render(&mut unmasked.world)
+        .unwrap();
+    assert!(
+        against_each(&wrong, &expected).0.beyond > 1000,
+        "the oracle sees a missing mask"
+    );
+}
