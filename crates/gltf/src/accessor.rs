@@ -133,20 +133,79 @@ pub(crate) fn floats<const N: usize>(
     let at = &format!("{at} (accessors[{}])", a.index());
     let count = shape::<N>(src, at, a, what, want, types)?;
     let (t, normalized) = (a.data_type(), a.normalized());
-    let size = t.size();
-    let mut out = vec![[0.0f32; N]; count];
+    read(src, at, a, count, |b| component(t, normalized, b))
+}
+
+/// Reads accessor `a` as unsigned integers of `N` components (indices,
+/// joints), of types U8, U16 or U32, not normalized, exactly (no f32 on
+/// the way).
+pub(crate) fn integers<const N: usize>(
+    src: &Source,
+    at: &str,
+    a: &gltf::Accessor<'_>,
+    what: &'static str,
+    want: &'static str,
+    types: &[DataType],
+) -> Result<Vec<[u32; N]>, GltfError> {
+    let named = &format!("{at} (accessors[{}])", a.index());
+    if a.normalized() {
+        return Err(src.error(
+            named,
+            ErrorKind::Type {
+                what,
+                got: type_name(a),
+                want,
+            },
+        ));
+    }
+    let count = shape::<N>(src, named, a, what, want, types)?;
+    let t = a.data_type();
+    if t == DataType::U32 && a.sparse().is_some() {
+        return Err(src.error(
+            format!("{named}.sparse"),
+            ErrorKind::Type {
+                what,
+                got: "sparse, of UNSIGNED_INT".into(),
+                want: "a sparse accessor of bytes or shorts",
+            },
+        ));
+    }
+    read(src, named, a, count, |b| match t {
+        DataType::U8 => u32::from(b[0]),
+        DataType::U16 => u32::from(u16::from_le_bytes([b[0], b[1]])),
+        // U32 (`shape` allowed no other).
+        _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+    })
+}
+
+/// The `count` elements of accessor `a` (its shape already checked), each
+/// component decoded from its bytes by `component`: zeros without a view,
+/// then its view's elements (strided), then its sparse substitutions, every
+/// byte range checked before it is read.
+fn read<T: Copy + Default, const N: usize>(
+    src: &Source,
+    at: &str,
+    a: &gltf::Accessor<'_>,
+    count: usize,
+    component: impl Fn(&[u8]) -> T,
+) -> Result<Vec<[T; N]>, GltfError> {
+    let size = a.data_type().size();
+    let elem = size * N;
+    let decode = |o: &mut [T; N], b: &[u8]| {
+        for (k, v) in o.iter_mut().enumerate() {
+            *v = component(&b[k * size..]);
+        }
+    };
+    let mut out = vec![[T::default(); N]; count];
     if let Some(view) = a.view() {
-        let elem = size * N;
-        // Each column of a matrix starts on 4 bytes; the attributes read
-        // here are vectors, whose elements are `elem` bytes.
+        // The attributes read here are vectors and scalars (and MAT4 of
+        // floats), whose elements are `elem` bytes, packed or strided.
         let stride = view.stride().unwrap_or(elem);
         for (o, b) in out
             .iter_mut()
             .zip(elements(src, at, &view, a.offset(), count, elem, stride)?)
         {
-            for (k, v) in o.iter_mut().enumerate() {
-                *v = component(t, normalized, &b[k * size..]);
-            }
+            decode(o, b);
         }
     }
     if let Some(sparse) = a.sparse() {
@@ -184,7 +243,6 @@ pub(crate) fn floats<const N: usize>(
         })
         .collect();
         let values = sparse.values();
-        let elem = size * N;
         let vals = elements(
             src,
             &format!("{at}.values"),
@@ -205,70 +263,8 @@ pub(crate) fn floats<const N: usize>(
                     },
                 ));
             };
-            for (c, v) in o.iter_mut().enumerate() {
-                *v = component(t, normalized, &b[c * size..]);
-            }
+            decode(o, b);
         }
-    }
-    Ok(out)
-}
-
-/// Reads accessor `a` as unsigned integers of `N` components (indices,
-/// joints), of types U8, U16 or U32, not normalized.
-pub(crate) fn integers<const N: usize>(
-    src: &Source,
-    at: &str,
-    a: &gltf::Accessor<'_>,
-    what: &'static str,
-    want: &'static str,
-    types: &[DataType],
-) -> Result<Vec<[u32; N]>, GltfError> {
-    let named = &format!("{at} (accessors[{}])", a.index());
-    if a.normalized() {
-        return Err(src.error(
-            named,
-            ErrorKind::Type {
-                what,
-                got: type_name(a),
-                want,
-            },
-        ));
-    }
-    // Integers of at most 32 bits, read through f32 only below 2²⁴: read
-    // them exactly instead.
-    let floats_ok = matches!(a.data_type(), DataType::U8 | DataType::U16);
-    if floats_ok {
-        let f = floats::<N>(src, at, a, what, want, types)?;
-        return Ok(f.into_iter().map(|v| v.map(|c| c as u32)).collect());
-    }
-    let count = shape::<N>(src, named, a, what, want, types)?;
-    let mut out = vec![[0u32; N]; count];
-    if let Some(view) = a.view() {
-        let elem = 4 * N;
-        let stride = view.stride().unwrap_or(elem);
-        for (o, b) in out.iter_mut().zip(elements(
-            src,
-            named,
-            &view,
-            a.offset(),
-            count,
-            elem,
-            stride,
-        )?) {
-            for (k, v) in o.iter_mut().enumerate() {
-                *v = u32::from_le_bytes([b[4 * k], b[4 * k + 1], b[4 * k + 2], b[4 * k + 3]]);
-            }
-        }
-    }
-    if a.sparse().is_some() {
-        return Err(src.error(
-            format!("{named}.sparse"),
-            ErrorKind::Type {
-                what,
-                got: "sparse, of UNSIGNED_INT".into(),
-                want: "a sparse accessor of bytes or shorts",
-            },
-        ));
     }
     Ok(out)
 }
