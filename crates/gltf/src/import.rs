@@ -802,17 +802,7 @@ impl<'s> Import<'s> {
         }
         let bytes = self.src.image_bytes(&image)?;
         let name = format!("{}: images[{}]", self.src.file.display(), image.index());
-        let decoded = farol_core::Pixels::decode(name.clone(), &bytes).and_then(|p| {
-            if !opaque {
-                return Ok(p);
-            }
-            let mut img = image::imageops::flip_vertical(p.image());
-            for px in img.pixels_mut() {
-                px.0[3] = 255;
-            }
-            Pixels::from_top_down(name.clone(), img)
-        });
-        let pixels = match decoded {
+        let pixels = match Pixels::decode(name, &bytes, opaque) {
             Ok(p) => Some(Arc::new(p)),
             Err(e) => {
                 self.warn(format!("{at}: {e}; drawn untextured"));

@@ -175,14 +175,9 @@ pub fn parse_with(file: &Path, bytes: &[u8], options: &Options) -> Result<Import
             Some(scene) => scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect(),
             // No scene: every root node (those no node names as a child).
             None => {
-                let mut child = vec![false; doc.nodes().len()];
-                for n in doc.nodes() {
-                    for c in n.children() {
-                        child[c.index()] = true;
-                    }
-                }
+                let parent = rig::parents(doc);
                 doc.nodes()
-                    .filter(|n| !child[n.index()])
+                    .filter(|n| parent[n.index()].is_none())
                     .map(|n| (n, Mat4::IDENTITY))
                     .collect()
             }
@@ -264,12 +259,7 @@ pub fn parse_with(file: &Path, bytes: &[u8], options: &Options) -> Result<Import
 /// The product of node `index`'s ancestors' transforms (identity for a
 /// root).
 fn parent_transform(doc: &gltf::Document, index: usize) -> Mat4 {
-    let mut parent = vec![None; doc.nodes().len()];
-    for n in doc.nodes() {
-        for c in n.children() {
-            parent[c.index()] = Some(n.index());
-        }
-    }
+    let parent = rig::parents(doc);
     let nodes: Vec<_> = doc.nodes().collect();
     let mut m = Mat4::IDENTITY;
     let mut at = parent[index];

@@ -290,16 +290,27 @@ impl Pixels {
     }
 
     /// Decodes an encoded image (PNG, JPEG) held in memory with the limits
-    /// of [`load_image`]; `name` names it in the error.
-    pub fn decode(name: impl Into<String>, bytes: &[u8]) -> Result<Self, TextureError> {
+    /// of [`load_image`]; `name` names it in the error. `opaque`: every
+    /// alpha set to 1 (for a material that ignores it, glTF's OPAQUE).
+    pub fn decode(
+        name: impl Into<String>,
+        bytes: &[u8],
+        opaque: bool,
+    ) -> Result<Self, TextureError> {
         let name = name.into();
         let err = |reason: String| TextureError {
             path: PathBuf::from(&name),
             reason,
         };
-        let img =
-            decode_limited(image::ImageReader::new(std::io::Cursor::new(bytes))).map_err(err)?;
-        Self::from_top_down(name, img.to_rgba8())
+        let mut img = decode_limited(image::ImageReader::new(std::io::Cursor::new(bytes)))
+            .map_err(err)?
+            .to_rgba8();
+        if opaque {
+            for px in img.pixels_mut() {
+                px.0[3] = 255;
+            }
+        }
+        Self::from_top_down(name, img)
     }
 
     /// The id devices key their copy by.
