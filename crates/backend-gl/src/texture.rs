@@ -34,6 +34,29 @@ pub fn load_image(path: &Path) -> Result<image::RgbaImage, GlError> {
     })
 }
 
+/// `glTexImage2D` of RGBA8 pixels into `target` (a 2D texture or a cube
+/// face) at mip `level`.
+///
+/// # Safety
+/// A current context, the texture bound to `target` and `UNPACK_ALIGNMENT`
+/// 1 (RGBA8 rows are packed).
+unsafe fn image_rgba8(gl: &glow::Context, target: u32, level: i32, img: &image::RgbaImage) {
+    // SAFETY: the caller's; the data is the image's w × h × 4 bytes.
+    unsafe {
+        gl.tex_image_2d(
+            target,
+            level,
+            glow::RGBA8 as i32,
+            img.width() as i32,
+            img.height() as i32,
+            0,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelUnpackData::Slice(Some(img.as_raw())),
+        );
+    }
+}
+
 impl GlTexture {
     /// Loads an image (a file or pixels in memory); a missing or unreadable
     /// file is an error naming it.
@@ -58,17 +81,7 @@ impl GlTexture {
             gl.bind_texture(glow::TEXTURE_2D, Some(texture));
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
             for (level, l) in levels.iter().enumerate() {
-                gl.tex_image_2d(
-                    glow::TEXTURE_2D,
-                    level as i32,
-                    glow::RGBA8 as i32,
-                    l.width() as i32,
-                    l.height() as i32,
-                    0,
-                    glow::RGBA,
-                    glow::UNSIGNED_BYTE,
-                    glow::PixelUnpackData::Slice(Some(l.as_raw())),
-                );
+                image_rgba8(&gl, glow::TEXTURE_2D, level as i32, l);
             }
             gl.tex_parameter_i32(
                 glow::TEXTURE_2D,
@@ -125,17 +138,7 @@ impl GlTexture {
             gl.bind_texture(glow::TEXTURE_CUBE_MAP, Some(texture));
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
             for (i, face) in layers.iter().enumerate() {
-                gl.tex_image_2d(
-                    glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32,
-                    0,
-                    glow::RGBA8 as i32,
-                    face.width() as i32,
-                    face.height() as i32,
-                    0,
-                    glow::RGBA,
-                    glow::UNSIGNED_BYTE,
-                    glow::PixelUnpackData::Slice(Some(face.as_raw())),
-                );
+                image_rgba8(&gl, glow::TEXTURE_CUBE_MAP_POSITIVE_X + i as u32, 0, face);
             }
             for (param, value) in [
                 (glow::TEXTURE_MIN_FILTER, glow::LINEAR),
