@@ -34,16 +34,7 @@ fn describe_gltf(file: &Path, out: &mut impl Write) -> Result<()> {
         out,
         "  format     glTF 2.0 (the default scene, node transforms baked)"
     )?;
-    writeln!(
-        out,
-        "  total      {} part(s), {} vertices, {} triangles",
-        mesh.parts.len(),
-        mesh.vertex_count(),
-        mesh.triangle_count()
-    )?;
-    if let Some((lo, hi)) = mesh.bounds() {
-        writeln!(out, "  bounds     {lo} .. {hi} (size {})", hi - lo)?;
-    }
+    totals(out, mesh, "part(s)")?;
     for line in &imported.mapping {
         writeln!(out, "  mapping    {line}")?;
     }
@@ -88,16 +79,7 @@ fn describe(file: &Path, doc: &MeshDocument, out: &mut impl Write) -> Result<()>
     };
     writeln!(out, "{}", file.display())?;
     writeln!(out, "  layout     {layout}")?;
-    writeln!(
-        out,
-        "  total      {} buffer(s), {} vertices, {} triangles",
-        mesh.parts.len(),
-        mesh.vertex_count(),
-        mesh.triangle_count()
-    )?;
-    if let Some((lo, hi)) = mesh.bounds() {
-        writeln!(out, "  bounds     {lo} .. {hi} (size {})", hi - lo)?;
-    }
+    totals(out, &mesh, "buffer(s)")?;
     if let Some(s) = &mesh.skeleton {
         let roots = s.bones.iter().filter(|b| b.parent.is_none()).count();
         writeln!(
@@ -133,6 +115,21 @@ fn describe(file: &Path, doc: &MeshDocument, out: &mut impl Write) -> Result<()>
             skeleton.last_frame
         )?;
         bones(out, skeleton, 12)?;
+    }
+    Ok(())
+}
+
+/// The mesh's `total` line (its parts counted as `parts`) and its bounds.
+fn totals(out: &mut impl Write, mesh: &farol_core::Mesh, parts: &str) -> Result<()> {
+    writeln!(
+        out,
+        "  total      {} {parts}, {} vertices, {} triangles",
+        mesh.parts.len(),
+        mesh.vertex_count(),
+        mesh.triangle_count()
+    )?;
+    if let Some((lo, hi)) = mesh.bounds() {
+        writeln!(out, "  bounds     {lo} .. {hi} (size {})", hi - lo)?;
     }
     Ok(())
 }
