@@ -43,9 +43,11 @@ use farol_scene::{LightKindSection, SceneFile};
 use crate::formula64::{Light64, V3, V4, rgba8, shade64};
 use crate::texture64::{Cube64, Texture64};
 
-type M4 = [[f64; 4]; 4]; // column-major: m[column][row]
+/// A 4 × 4 matrix in f64, column-major: `m[column][row]`.
+pub type M4 = [[f64; 4]; 4];
 
-fn mul(a: &M4, b: &M4) -> M4 {
+/// `a · b`.
+pub fn mul(a: &M4, b: &M4) -> M4 {
     let mut m = [[0.0; 4]; 4];
     for (c, col) in m.iter_mut().enumerate() {
         for (r, v) in col.iter_mut().enumerate() {
@@ -194,7 +196,8 @@ fn normal_matrix(m: &M4) -> [V3; 3] {
     [col(0), col(1), col(2)]
 }
 
-type Quat64 = [f64; 4]; // x, y, z, w
+/// A quaternion in f64: x, y, z, w.
+pub type Quat64 = [f64; 4];
 
 /// The course's key rule on one track: the first key at or after `frame`;
 /// exactly it when on it or when it is the first; else the mix of the key
@@ -216,7 +219,7 @@ fn lerp3(a: V3, b: V3, t: f64) -> V3 {
 }
 
 /// The short-arc spherical interpolation, unit quaternions in and out.
-fn slerp(a: Quat64, b: Quat64, t: f64) -> Quat64 {
+pub fn slerp(a: Quat64, b: Quat64, t: f64) -> Quat64 {
     let mut d: f64 = (0..4).map(|k| a[k] * b[k]).sum();
     let b = if d < 0.0 {
         d = -d;
@@ -237,7 +240,7 @@ fn slerp(a: Quat64, b: Quat64, t: f64) -> Quat64 {
 }
 
 /// `T · R · S` for a bone's translation, rotation and scale.
-fn trs(t: V3, q: Quat64, s: V3) -> M4 {
+pub fn trs(t: V3, q: Quat64, s: V3) -> M4 {
     let [x, y, z, w] = q;
     let r = [
         [

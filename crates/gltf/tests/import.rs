@@ -161,15 +161,20 @@ fn with_buffer_bytes(d: &mut Value, edit: impl Fn(&mut Vec<u8>)) {
     ));
 }
 
-#[test]
-fn a_glb_and_the_same_gltf_give_the_same_mesh() {
-    let mut b = Builder::default();
-    let (p, n, i) = quad(&mut b);
-    let root = scene(
+/// The quad as the one primitive of one node's mesh, no material.
+fn quad_scene(b: &mut Builder) -> Value {
+    let (p, n, i) = quad(b);
+    scene(
         json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
         json!({}),
         json!([]),
-    );
+    )
+}
+
+#[test]
+fn a_glb_and_the_same_gltf_give_the_same_mesh() {
+    let mut b = Builder::default();
+    let root = quad_scene(&mut b);
     let a = parse(file(), &text(&b.gltf(root.clone())), None).unwrap();
     let g = parse(Path::new("fixture.glb"), &b.glb(root), None).unwrap();
     assert_eq!(
@@ -468,12 +473,7 @@ fn opaque_ignores_alpha_and_the_default_material_is_white_and_dull() {
     assert!(mat.culling() && mat.lighting());
     // No material: glTF's default, white, roughness 1 (no highlight).
     let mut b = Builder::default();
-    let (p, n, i) = quad(&mut b);
-    let root = scene(
-        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
-        json!({}),
-        json!([]),
-    );
+    let root = quad_scene(&mut b);
     let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
     let mat = &m.mesh.parts[0].material;
     assert_eq!((mat.color().to_array(), mat.shininess()), ([1.0; 4], 0));
@@ -499,12 +499,7 @@ fn the_texture_transform_moves_the_uvs_before_they_are_flipped() {
 #[test]
 fn extensions_are_read_warned_about_or_refused_by_name() {
     let mut b = Builder::default();
-    let (p, n, i) = quad(&mut b);
-    let base = scene(
-        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
-        json!({}),
-        json!([]),
-    );
+    let base = quad_scene(&mut b);
     let with = |key: &str, names: Value| {
         let mut doc = b.gltf(base.clone());
         doc[key] = names;
@@ -529,12 +524,8 @@ fn extensions_are_read_warned_about_or_refused_by_name() {
 /// A valid document's GLB, edited by `edit`: its error.
 fn broken_glb(edit: impl Fn(&mut Vec<u8>)) -> farol_gltf::GltfError {
     let mut b = Builder::default();
-    let (p, n, i) = quad(&mut b);
-    let mut glb = b.glb(scene(
-        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
-        json!({}),
-        json!([]),
-    ));
+    let root = quad_scene(&mut b);
+    let mut glb = b.glb(root);
     parse(Path::new("bad.glb"), &glb, None).expect("the unedited file loads");
     edit(&mut glb);
     parse(Path::new("bad.glb"), &glb, None).expect_err("the edit is refused")
@@ -567,12 +558,8 @@ fn a_truncated_glb_and_wrong_chunk_lengths_are_refused_by_the_header_or_chunk() 
 /// The fixture quad's document edited by `edit`, parsed: its error.
 fn broken(edit: impl Fn(&mut Value)) -> farol_gltf::GltfError {
     let mut b = Builder::default();
-    let (p, n, i) = quad(&mut b);
-    let mut doc = b.gltf(scene(
-        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
-        json!({}),
-        json!([]),
-    ));
+    let root = quad_scene(&mut b);
+    let mut doc = b.gltf(root);
     parse(file(), &text(&doc), None).expect("the unedited file loads");
     edit(&mut doc);
     parse(file(), &text(&doc), None).expect_err("the edit is refused")
@@ -735,7 +722,7 @@ fn floats_accessor(b: &mut Builder, v: &[f32], ty: &str, count: usize, extra: Va
 /// key for CUBICSPLINE), in animation "move"; a second animation "other".
 fn animated(interpolation: &str, times: &[f32], values: &[f32]) -> Vec<u8> {
     let mut b = Builder::default();
-    let (p, n, i) = quad(&mut b);
+    let mut root = quad_scene(&mut b);
     let t_max = times.iter().copied().fold(0.0f32, f32::max);
     let input = floats_accessor(
         &mut b,
@@ -745,11 +732,6 @@ fn animated(interpolation: &str, times: &[f32], values: &[f32]) -> Vec<u8> {
         json!({"min": [0.0], "max": [t_max]}),
     );
     let output = floats_accessor(&mut b, values, "VEC3", values.len() / 3, json!({}));
-    let mut root = scene(
-        json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}),
-        json!({}),
-        json!([]),
-    );
     let anim = |name: &str| {
         json!({"name": name, "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
         "samplers": [{"input": input, "output": output, "interpolation": interpolation}]})

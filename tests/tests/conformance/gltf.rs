@@ -33,8 +33,15 @@ const SAMPLES: [(&str, u8); 6] = [
     ("TextureCoordinateTest", 12),
 ];
 
-fn samples_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/gltf-samples")
+/// `../shared/gltf-samples/`, or `None` where it is absent, after saying
+/// that test `name` skipped `what` ([`farol_conformance::skipped`]).
+fn samples_dir(name: &str, what: &str) -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/gltf-samples");
+    if !dir.is_dir() {
+        farol_conformance::skipped(name, &format!("{what}: ../shared/gltf-samples/ is absent"));
+        return None;
+    }
+    Some(dir)
 }
 
 /// A scene of the sample, playing its first animation: framed by the
@@ -53,14 +60,9 @@ fn scene_text(gltf: &std::path::Path) -> String {
 
 #[test]
 fn the_khronos_samples_draw_on_every_renderer_as_the_oracle_says() {
-    let dir = samples_dir();
-    if !dir.is_dir() {
-        farol_conformance::skipped(
-            "gltf-samples",
-            "the Khronos glTF samples: ../shared/gltf-samples/ is absent",
-        );
+    let Some(dir) = samples_dir("gltf-samples", "the Khronos glTF samples") else {
         return;
-    }
+    };
     let scenes = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-scenes");
     std::fs::create_dir_all(&scenes).unwrap();
     let mut renderers = Backend::GPUS.map(|b| Headless::new(b, 1, 1).unwrap());
@@ -119,74 +121,19 @@ fn the_khronos_samples_draw_on_every_renderer_as_the_oracle_says() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The glTF spec's skinning, written here from the spec alone (its own JSON
-/// reading, f64 TRS, LINEAR keys with its own slerp, the node hierarchy,
-/// `jointMatrix = global(joint) · inverseBindMatrix`, `Σ wᵢ · jointMatrixᵢ
-/// · p`), for the samples' one skin and first animation.
+/// The glTF spec's skinning, written here from the spec, sharing nothing
+/// with farol's importer or core's animation code: its own JSON and buffer
+/// reading, LINEAR keys, the node hierarchy, `jointMatrix = global(joint) ·
+/// inverseBindMatrix`, `Σ wᵢ · jointMatrixᵢ · p`, in f64 with the
+/// end-to-end oracle's matrix product, TRS and slerp; for the samples' one
+/// skin and first animation.
 mod spec {
     use base64::Engine;
     use serde_json::Value;
 
-    type M = [[f64; 4]; 4];
-
-    fn mul(a: &M, b: &M) -> M {
-        let mut m = [[0.0; 4]; 4];
-        for c in 0..4 {
-            for r in 0..4 {
-                m[c][r] = (0..4).map(|k| a[k][r] * b[c][k]).sum();
-            }
-        }
-        m
-    }
-
-    /// Column-major TRS: T · R · S.
-    fn trs(t: [f64; 3], q: [f64; 4], s: [f64; 3]) -> M {
-        let [x, y, z, w] = q;
-        let r = [
-            [
-                1.0 - 2.0 * (y * y + z * z),
-                2.0 * (x * y + z * w),
-                2.0 * (x * z - y * w),
-            ],
-            [
-                2.0 * (x * y - z * w),
-                1.0 - 2.0 * (x * x + z * z),
-                2.0 * (y * z + x * w),
-            ],
-            [
-                2.0 * (x * z + y * w),
-                2.0 * (y * z - x * w),
-                1.0 - 2.0 * (x * x + y * y),
-            ],
-        ];
-        let mut m = [[0.0; 4]; 4];
-        for c in 0..3 {
-            for k in 0..3 {
-                m[c][k] = r[c][k] * s[c];
-            }
-        }
-        m[3] = [t[0], t[1], t[2], 1.0];
-        m
-    }
-
-    fn slerp(a: [f64; 4], b: [f64; 4], t: f64) -> [f64; 4] {
-        let mut d: f64 = (0..4).map(|i| a[i] * b[i]).sum();
-        let b = if d < 0.0 {
-            d = -d;
-            b.map(|v| -v)
-        } else {
-            b
-        };
-        let (wa, wb) = if d > 0.9995 {
-            (1.0 - t, t)
-        } else {
-            let th = d.acos();
-            (((1.0 - t) * th).sin() / th.sin(), (t * th).sin() / th.sin())
-        };
-        let q: [f64; 4] = std::array::from_fn(|i| wa * a[i] + wb * b[i]);
-        let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
-        q.map(|v| v / n)
-    }
+    // The f64 matrix product, TRS and slerp of the end-to-end oracle:
+    // independent of core's animation code, as this check must be.
+    use farol_conformance::scene_oracle::{M4 as M, mul, slerp, trs};
 
     pub struct File {
         json: Value,
@@ -376,14 +323,9 @@ mod spec {
 /// every renderer draws it) against the spec's, computed above.
 #[test]
 fn skinned_samples_pose_as_the_spec_computes_at_three_times() {
-    let dir = samples_dir();
-    if !dir.is_dir() {
-        farol_conformance::skipped(
-            "gltf-skins",
-            "the glTF skinning check: ../shared/gltf-samples/ is absent",
-        );
+    let Some(dir) = samples_dir("gltf-skins", "the glTF skinning check") else {
         return;
-    }
+    };
     for name in ["SimpleSkin", "RiggedSimple"] {
         let path = dir.join(name).join(format!("{name}.gltf"));
         let spec = spec::File::open(&path);
@@ -461,14 +403,9 @@ fn skinned_samples_pose_as_the_spec_computes_at_three_times() {
 #[test]
 fn texture_coordinates_keep_gltf_s_top_left_origin_on_every_renderer() {
     use base64::Engine;
-    let dir = samples_dir();
-    if !dir.is_dir() {
-        farol_conformance::skipped(
-            "gltf-uv",
-            "the glTF UV orientation probes: ../shared/gltf-samples/ is absent",
-        );
+    let Some(dir) = samples_dir("gltf-uv", "the glTF UV orientation probes") else {
         return;
-    }
+    };
     let path = dir.join("TextureCoordinateTest/TextureCoordinateTest.gltf");
     let file = spec::File::open(&path);
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
@@ -700,17 +637,7 @@ fn an_alpha_mask_cuts_on_every_renderer_as_the_oracle_says() {
         red > 600 && cyan > 600,
         "the oracle sees {red} red and {cyan} cyan pixels"
     );
-    let mut renderers = Backend::GPUS.map(|b| Headless::new(b, w, h).unwrap());
-    let mut images: Vec<(&str, image::RgbaImage)> = renderers
-        .iter_mut()
-        .map(|r| (r.backend().label(), r.render(&mut load().world).unwrap()))
-        .collect();
-    images.push((
-        "reference",
-        ReferenceRenderer::new(w, h)
-            .render(&mut load().world)
-            .unwrap(),
-    ));
+    let images = farol_conformance::render_everywhere(|| load().world, w, h);
     for (name, img) in &images {
         let (d, want) = against_each(img, &expected);
         if d.beyond > 0 || d.compared < 4000 {
