@@ -143,10 +143,10 @@ impl Device for RecordingRenderer {
 pub fn material_of(draw: &Draw<'_>, uniforms: &UniformBlock) -> Material {
     let source = |b: &TextureBinding<'_>| match *b {
         TextureBinding::None => None,
-        TextureBinding::Image(farol_core::ImageRef::File(path)) => {
+        TextureBinding::Image(farol_core::ImageRef::File(path), _) => {
             Some(TextureSource::Image(path.to_path_buf()))
         }
-        TextureBinding::Image(farol_core::ImageRef::Pixels(p)) => {
+        TextureBinding::Image(farol_core::ImageRef::Pixels(p), _) => {
             Some(TextureSource::Pixels(std::sync::Arc::new(p.clone())))
         }
         TextureBinding::Target(t) => Some(TextureSource::Target(t)),
@@ -160,9 +160,15 @@ pub fn material_of(draw: &Draw<'_>, uniforms: &UniformBlock) -> Material {
         TextureBinding::Cube(_) => source(&t[4]),
         _ => source(&t[0]),
     });
+    let sampler = |b: &TextureBinding<'_>| match *b {
+        TextureBinding::Image(_, s) => s,
+        _ => farol_core::Sampler::COURSE,
+    };
+    m.set_sampler(sampler(&t[0]));
+    m.set_normal_sampler(sampler(&t[1]));
     m.set_normal_texture(match t[1] {
-        TextureBinding::Image(farol_core::ImageRef::File(path)) => Some(path.into()),
-        TextureBinding::Image(farol_core::ImageRef::Pixels(p)) => {
+        TextureBinding::Image(farol_core::ImageRef::File(path), _) => Some(path.into()),
+        TextureBinding::Image(farol_core::ImageRef::Pixels(p), _) => {
             Some(std::sync::Arc::new(p.clone()).into())
         }
         _ => None,

@@ -1009,7 +1009,7 @@ impl SceneOracle {
                 let m = &part.material;
                 let draw = draws.len();
                 let texture = match m.image() {
-                    Some(p) => Some(Texture64::of(p)?),
+                    Some(p) => Some(Texture64::of(p)?.with_sampler(m.sampler())),
                     None => None,
                 };
                 let color = m.color().to_array().map(f64::from);
@@ -1041,7 +1041,9 @@ impl SceneOracle {
                     shininess: f64::from(m.shininess()),
                     texture,
                     normal_map: match m.normal_texture() {
-                        Some(p) => Some(Texture64::of(p.as_ref())?),
+                        Some(p) => {
+                            Some(Texture64::of(p.as_ref())?.with_sampler(m.normal_sampler()))
+                        }
                         None => None,
                     },
                     reflect: cube_of(m.reflect_texture())?,
@@ -1167,7 +1169,7 @@ impl SceneOracle {
                 let m = &emitter.material;
                 let draw = draws.len();
                 let texture = match m.image() {
-                    Some(p) => Some(Texture64::of(p)?),
+                    Some(p) => Some(Texture64::of(p)?.with_sampler(m.sampler())),
                     None => None,
                 };
                 // Far first: by the eye-space depth of each centre, ties in
@@ -1430,9 +1432,13 @@ impl SceneOracle {
         };
         let step = |to: [f64; 2]| [to[0] - uv[0], to[1] - uv[1]];
         let steps = on_plane(px + 1.0, py).zip(on_plane(px, py + 1.0));
-        // Each texture's level of detail, from its own size.
+        // Each texture's level of detail, from its own size; a sample too
+        // close to call (a nearest filter's boundary) leaves the pixel
+        // uncompared.
+        let close_call = std::cell::Cell::new(false);
         let sampled = |tex: &Texture64| {
             let lod = steps.map_or(0.0, |(r, d)| tex.lod(step(r), step(d)));
+            close_call.set(close_call.get() | tex.too_close_to_call(uv, lod));
             tex.sample(uv, lod)
         };
         let mut base: V4 = std::array::from_fn(|k| draw.color[k] * t.color[k]);
@@ -1460,7 +1466,7 @@ impl SceneOracle {
         } else {
             Vec::new()
         };
-        let mut uncertain = false;
+        let mut uncertain = close_call.get();
         if let Some(map) = &self.shadow
             && let Some(light) = lights.get_mut(map.light)
         {

@@ -8,10 +8,13 @@
 //!   flips images on upload so that every device agrees).
 //! - Mip levels: each the 2 × 2 box mean of the one above, rounded to 8
 //!   bits as an RGBA8 level is stored, halving each side down to 1 × 1.
-//! - Filtering: the course's `LINEAR_MIPMAP_LINEAR` with `REPEAT`: bilinear
-//!   within a level, linear between the two levels around `λ = log2 ρ`, `ρ`
-//!   the longer of a pixel's two steps in level-0 texels; level 0 alone
-//!   when `λ ≤ 0` (magnified).
+//! - Filtering, by the material's sampler ([`Sampling`]; the course's is
+//!   `LINEAR_MIPMAP_LINEAR` with `REPEAT`): `λ = log2 ρ`, `ρ` the longer of
+//!   a pixel's two steps in level-0 texels; magnified where `λ ≤ 0` (level
+//!   0 by the magnification filter); else the minification filter on level
+//!   0 (no mipmaps), on the level nearest `λ`, or on the two around it
+//!   blended. Nearest: the texel holding the point; linear: the four around
+//!   it. Each texel index wrapped per axis (OpenGL 4.6, §8.14.2).
 
 use std::path::Path;
 
@@ -24,26 +27,103 @@ struct Level {
     texels: Vec<[u8; 4]>,
 }
 
+/// A wrap mode: what an index past the edge reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WrapMode {
+    /// Tiled.
+    Repeat,
+    /// Tiled, every other tile mirrored.
+    Mirrored,
+    /// The edge texel, outward.
+    Clamp,
+}
+
+impl WrapMode {
+    /// Index `i` in a row (or column) of `n` texels.
+    fn index(self, i: i64, n: usize) -> usize {
+        let n = n as i64;
+        let k = match self {
+            Self::Repeat => i.rem_euclid(n),
+            Self::Mirrored => {
+                // Period 2n: 0 … n−1, then n−1 … 0.
+                let m = i.rem_euclid(2 * n);
+                if m < n { m } else { 2 * n - 1 - m }
+            }
+            Self::Clamp => i.max(0).min(n - 1),
+        };
+        k as usize
+    }
+}
+
+/// A sampler as the oracle reads one: wrap per axis, whether each filter
+/// is linear, and the mipmap mode (`None`: level 0 alone; `Some(false)`:
+/// the nearest level; `Some(true)`: the two around `λ`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Sampling {
+    /// Along `u`, along `v`.
+    pub wrap: [WrapMode; 2],
+    /// Magnification linear (else nearest).
+    pub mag_linear: bool,
+    /// Minification linear within a level (else nearest).
+    pub min_linear: bool,
+    /// Between levels.
+    pub mip_linear: Option<bool>,
+}
+
+impl Sampling {
+    /// The course's: repeat, linear, linear between levels.
+    pub const COURSE: Self = Self {
+        wrap: [WrapMode::Repeat; 2],
+        mag_linear: true,
+        min_linear: true,
+        mip_linear: Some(true),
+    };
+
+    /// What a material's sampler asks for.
+    pub fn of(s: farol_core::Sampler) -> Self {
+        let wrap = |w: farol_core::Wrap| match w {
+            farol_core::Wrap::Repeat => WrapMode::Repeat,
+            farol_core::Wrap::MirroredRepeat => WrapMode::Mirrored,
+            farol_core::Wrap::ClampToEdge => WrapMode::Clamp,
+        };
+        let linear = |f: farol_core::Filter| f == farol_core::Filter::Linear;
+        Self {
+            wrap: [wrap(s.wrap_u), wrap(s.wrap_v)],
+            mag_linear: linear(s.mag),
+            min_linear: linear(s.min),
+            mip_linear: s.mipmap.map(linear),
+        }
+    }
+}
+
 impl Level {
-    fn texel(&self, i: i64, j: i64) -> Rgba {
-        let x = i.rem_euclid(self.width as i64) as usize;
-        let y = j.rem_euclid(self.height as i64) as usize;
+    fn texel(&self, i: i64, j: i64, wrap: [WrapMode; 2]) -> Rgba {
+        let x = wrap[0].index(i, self.width);
+        let y = wrap[1].index(j, self.height);
         self.texels[y * self.width + x].map(|c| f64::from(c) / 255.0)
     }
 
-    /// The bilinear blend of the four texels around `(u, v)`; texel centres
-    /// sit at half-integers of `u · width`, `v · height`.
-    fn bilinear(&self, u: f64, v: f64) -> Rgba {
-        let s = u * self.width as f64 - 0.5;
-        let t = v * self.height as f64 - 0.5;
+    /// The texel holding `(u, v)`, or the bilinear blend of the four texels
+    /// around it (texel centres at half-integers of `u · width`,
+    /// `v · height`).
+    fn filter(&self, u: f64, v: f64, linear: bool, wrap: [WrapMode; 2]) -> Rgba {
+        let (x, y) = (u * self.width as f64, v * self.height as f64);
+        if !linear {
+            return self.texel(x.floor() as i64, y.floor() as i64, wrap);
+        }
+        let (s, t) = (x - 0.5, y - 0.5);
         let (s0, t0) = (s.floor(), t.floor());
         let (fs, ft) = (s - s0, t - t0);
         let (i, j) = (s0 as i64, t0 as i64);
         let mix = |a: Rgba, b: Rgba, f: f64| -> Rgba {
             std::array::from_fn(|k| a[k] + (b[k] - a[k]) * f)
         };
-        let near = mix(self.texel(i, j), self.texel(i + 1, j), fs);
-        let far = mix(self.texel(i, j + 1), self.texel(i + 1, j + 1), fs);
+        let near = mix(self.texel(i, j, wrap), self.texel(i + 1, j, wrap), fs);
+        let far = mix(
+            self.texel(i, j + 1, wrap),
+            self.texel(i + 1, j + 1, wrap),
+            fs,
+        );
         mix(near, far, ft)
     }
 
@@ -81,6 +161,8 @@ impl Level {
 /// An image file as a GPU samples it (see the module's doc).
 pub struct Texture64 {
     levels: Vec<Level>,
+    /// How it is read ([`Sampling::COURSE`] unless set).
+    pub sampling: Sampling,
     /// Whether the file has an alpha channel (what makes a material that
     /// uses it transparent, by the course's rule).
     pub has_alpha: bool,
@@ -135,7 +217,17 @@ impl Texture64 {
             let next = last.halved();
             levels.push(next);
         }
-        Self { levels, has_alpha }
+        Self {
+            levels,
+            has_alpha,
+            sampling: Sampling::COURSE,
+        }
+    }
+
+    /// It, read through `sampler`.
+    pub fn with_sampler(mut self, sampler: farol_core::Sampler) -> Self {
+        self.sampling = Sampling::of(sampler);
+        self
     }
 
     /// `λ` for a pixel whose texture coordinates step by `du_dx` to the
@@ -146,21 +238,88 @@ impl Texture64 {
         len(du_dx).max(len(du_dy)).log2()
     }
 
+    /// Whether a sample at `(u, v)` and `lod` is too close to call: where
+    /// its sampler jumps (a nearest filter's texel boundary, a nearest
+    /// level's switch, or magnification's turning into a different
+    /// minification), a GPU's own rounding of the coordinates or of `λ`
+    /// may land on either side. (Within 1/32 of a texel, 0.05 of a level.)
+    pub fn too_close_to_call(&self, uv: [f64; 2], lod: f64) -> bool {
+        let sm = self.sampling;
+        let near = |x: f64, step: f64| (x - x.round()).abs() < step;
+        // Magnification turns into minification at λ = 0: a jump where
+        // their filters differ.
+        if sm.mag_linear != sm.min_linear && lod.abs() < 0.05 {
+            return true;
+        }
+        let magnified = lod.is_nan() || lod <= 0.0;
+        let linear = if magnified {
+            sm.mag_linear
+        } else {
+            sm.min_linear
+        };
+        let last = (self.levels.len() - 1) as f64;
+        let levels: Vec<usize> = match sm.mip_linear {
+            _ if magnified => vec![0],
+            None => vec![0],
+            Some(false) => {
+                let l = lod.min(last);
+                if near(l - 0.5, 0.05) && l < last {
+                    return true;
+                }
+                vec![l.round() as usize]
+            }
+            Some(true) => {
+                let l = lod.min(last);
+                // Nearest texels of two levels blended by λ's fraction: a
+                // GPU's λ (per 2 × 2 pixels, approximated) moves the blend.
+                if !linear && l < last {
+                    let (a, b) = (self.sample(uv, lod - 0.1), self.sample(uv, lod + 0.1));
+                    if (0..4).any(|k| (a[k] - b[k]).abs() > 8.0 / 255.0) {
+                        return true;
+                    }
+                }
+                vec![
+                    l.floor() as usize,
+                    (l.floor() as usize + 1).min(last as usize),
+                ]
+            }
+        };
+        !linear
+            && levels.into_iter().any(|l| {
+                let level = &self.levels[l];
+                near(uv[0] * level.width as f64, 1.0 / 32.0)
+                    || near(uv[1] * level.height as f64, 1.0 / 32.0)
+            })
+    }
+
     /// The filtered colour at `(u, v)` and level of detail `lod`.
     pub fn sample(&self, uv: [f64; 2], lod: f64) -> Rgba {
+        let sm = self.sampling;
+        let at =
+            |level: usize, linear: bool| self.levels[level].filter(uv[0], uv[1], linear, sm.wrap);
         if lod.is_nan() || lod <= 0.0 {
-            return self.levels[0].bilinear(uv[0], uv[1]);
+            return at(0, sm.mag_linear);
         }
-        let last = (self.levels.len() - 1) as f64;
-        let lod = lod.min(last);
-        let lo = lod.floor();
-        let frac = lod - lo;
-        let a = self.levels[lo as usize].bilinear(uv[0], uv[1]);
-        if frac == 0.0 {
-            return a;
+        let last = self.levels.len() - 1;
+        let lod = lod.min(last as f64);
+        let lo = lod.floor() as usize;
+        let frac = lod - lod.floor();
+        match sm.mip_linear {
+            None => at(0, sm.min_linear),
+            // The nearest level, a tie (`frac = ½`) going to the lower.
+            Some(false) => at(
+                if frac > 0.5 { (lo + 1).min(last) } else { lo },
+                sm.min_linear,
+            ),
+            Some(true) => {
+                let a = at(lo, sm.min_linear);
+                if frac == 0.0 {
+                    return a;
+                }
+                let b = at((lo + 1).min(last), sm.min_linear);
+                std::array::from_fn(|k| a[k] + (b[k] - a[k]) * frac)
+            }
         }
-        let b = self.levels[(lo as usize + 1).min(last as usize)].bilinear(uv[0], uv[1]);
-        std::array::from_fn(|k| a[k] + (b[k] - a[k]) * frac)
     }
 }
 
@@ -337,13 +496,32 @@ mod tests {
                 [0, 0, 255, 255]
             }
         });
-        assert_eq!(l.bilinear(0.25, 0.25), [1.0, 0.0, 0.0, 1.0]);
-        assert_eq!(l.bilinear(0.25, 0.75), [0.0, 0.0, 1.0, 1.0]);
+        let repeat = [WrapMode::Repeat; 2];
+        assert_eq!(l.filter(0.25, 0.25, true, repeat), [1.0, 0.0, 0.0, 1.0]);
+        assert_eq!(l.filter(0.25, 0.75, true, repeat), [0.0, 0.0, 1.0, 1.0]);
         // On the top edge, half of the top row and half of the wrapped bottom.
-        assert_eq!(l.bilinear(0.25, 1.0), [0.5, 0.0, 0.5, 1.0]);
+        assert_eq!(l.filter(0.25, 1.0, true, repeat), [0.5, 0.0, 0.5, 1.0]);
+        // Clamped, the top row alone; mirrored, the top row read again.
+        let clamp = [WrapMode::Repeat, WrapMode::Clamp];
+        assert_eq!(l.filter(0.25, 1.0, true, clamp), [0.0, 0.0, 1.0, 1.0]);
+        let mirror = [WrapMode::Repeat, WrapMode::Mirrored];
+        assert_eq!(l.filter(0.25, 1.0, true, mirror), [0.0, 0.0, 1.0, 1.0]);
+        // Nearest: the texel holding the point, whatever the blend would be.
+        assert_eq!(l.filter(0.25, 0.49, false, repeat), [1.0, 0.0, 0.0, 1.0]);
+        assert_eq!(l.filter(0.25, 0.51, false, repeat), [0.0, 0.0, 1.0, 1.0]);
         let m = level(2, 1, |x, _| [x as u8, 1, 2, 3]).halved();
         // (2 · (0 + 1) + 2) / 4 = 1: the one row read twice, rounded half up.
         assert_eq!(m.texels, [[1, 1, 2, 3]]);
         assert_eq!((m.width, m.height), (1, 1));
+    }
+
+    #[test]
+    fn wrap_indices_follow_the_specification() {
+        // n = 3, from i = −4: repeat 2 0 1 2 | 0 1 2 …; mirrored, period 6,
+        // 2 2 1 0 | 0 1 2 2 1 0; clamp 0 … | 0 1 2 2 ….
+        let idx = |w: WrapMode| (-4..6).map(|i| w.index(i, 3)).collect::<Vec<_>>();
+        assert_eq!(idx(WrapMode::Repeat), [2, 0, 1, 2, 0, 1, 2, 0, 1, 2]);
+        assert_eq!(idx(WrapMode::Mirrored), [2, 2, 1, 0, 0, 1, 2, 2, 1, 0]);
+        assert_eq!(idx(WrapMode::Clamp), [0, 0, 0, 0, 0, 1, 2, 2, 2, 2]);
     }
 }

@@ -15,7 +15,7 @@ use crate::error::GlError;
 use crate::program::GlProgram;
 use crate::reset::{ResetCause, ResetWatch};
 use crate::target::{OffscreenTarget, TextureTarget};
-use crate::texture::GlTexture;
+use crate::texture::{GlTexture, SamplerObjects};
 
 /// Draws `World`s with OpenGL: the built-in programs and custom ones by
 /// [`ShaderHandle`], buffers uploaded once per [`BufferId`](farol_gpu::geometry::BufferId),
@@ -38,6 +38,8 @@ pub struct GlRenderer {
     cubes: HashMap<[std::path::PathBuf; 6], Option<GlTexture>>,
     white: GlTexture,
     white_cube: GlTexture,
+    /// The sampler objects of materials' samplers other than the course's.
+    samplers: SamplerObjects,
     /// The framebuffer screen passes draw into (`None`: the default one) and its height.
     screen: Option<glow::Framebuffer>,
     screen_height: u32,
@@ -79,6 +81,9 @@ struct Bound {
     program: Option<glow::Program>,
     /// Per unit, the texture bound and the target it is bound to.
     textures: [Option<(u32, Option<glow::Texture>)>; MAX_TEXTURES],
+    /// Per unit, the sampler object bound (`Some(None)`: 0, the texture's
+    /// own parameters).
+    samplers: [Option<Option<glow::Sampler>>; MAX_TEXTURES],
     vao: Option<glow::VertexArray>,
     /// The geometry (id, generation, image address) whose vertex array is
     /// bound, and its index count.
@@ -117,6 +122,7 @@ impl GlRenderer {
         Ok(Self {
             white,
             white_cube,
+            samplers: SamplerObjects::new(gl.clone()),
             cubes: HashMap::new(),
             gl,
             programs_created: 0,
@@ -278,22 +284,25 @@ impl GlRenderer {
     /// when it failed to load, warned once), a render target's colour or
     /// depth (white before its first pass), a cube map, or white of the
     /// sampler's kind. `None` (nothing bound) only for an empty slot of a
-    /// built-in program, which never samples it.
+    /// built-in program, which never samples it. With it, the sampler
+    /// object an image's sampler needs (`None`: the texture's own, the
+    /// course's; every other read has its texture's own).
     fn texture_for(
         &mut self,
         binding: &TextureBinding<'_>,
         kind: SamplerKind,
         builtin: bool,
-    ) -> Option<glow::Texture> {
+    ) -> Result<(Option<glow::Texture>, Option<glow::Sampler>), GlError> {
         if builtin && *binding == TextureBinding::None {
-            return None;
+            return Ok((None, None));
         }
+        let mut object = None;
         let white = if kind == SamplerKind::Cube {
             self.white_cube.raw()
         } else {
             self.white.raw()
         };
-        Some(match sampler_reads(kind, binding) {
+        let texture = match sampler_reads(kind, binding) {
             SamplerRead::White => white,
             SamplerRead::Cube(faces) => {
                 if !self.cubes.contains_key(faces) {
@@ -312,7 +321,8 @@ impl GlRenderer {
                 .get(&t.id())
                 .and_then(TextureTarget::depth)
                 .unwrap_or(white),
-            SamplerRead::Image(image) => {
+            SamplerRead::Image(image, sampler) => {
+                object = self.samplers.get(sampler)?;
                 let (gl, bound) = (&self.gl, &mut self.bound);
                 let loaded = self.cache.texture(image, |image| {
                     // Loading binds (then unbinds) the new texture.
@@ -329,7 +339,8 @@ impl GlRenderer {
                 .get(&t.id())
                 .and_then(TextureTarget::color)
                 .unwrap_or(white),
-        })
+        };
+        Ok((Some(texture), object))
     }
 
     /// Rebuilds every built-in program from the sources `load` gives for
@@ -610,6 +621,7 @@ impl GlRenderer {
         // llvmpipe a bound (if unsampled) texture costs ~3 % of the
         // Practice-5 frame.
         let mut textures = [None; MAX_TEXTURES];
+        let mut samplers = [None; MAX_TEXTURES];
         for sampler in interface.samplers {
             let unit = sampler.unit as usize;
             if let Some(binding) = draw.textures.get(unit) {
@@ -619,7 +631,9 @@ impl GlRenderer {
                     glow::TEXTURE_2D
                 };
                 let builtin = matches!(draw.program, ProgramRef::Builtin(_));
-                textures[unit] = Some((target, self.texture_for(binding, sampler.kind, builtin)));
+                let (texture, object) = self.texture_for(binding, sampler.kind, builtin)?;
+                textures[unit] = Some((target, texture));
+                samplers[unit] = Some(object);
             }
         }
         let p = draw.parameters;
@@ -637,6 +651,12 @@ impl GlRenderer {
                     gl.active_texture(glow::TEXTURE0 + unit as u32);
                     gl.bind_texture(target, t);
                     b.textures[unit] = texture;
+                }
+                if let Some(object) = samplers[unit]
+                    && b.samplers[unit] != Some(object)
+                {
+                    gl.bind_sampler(unit as u32, object);
+                    b.samplers[unit] = Some(object);
                 }
             }
             if b.cull != Some(p.cull) {

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use farol_gpu::texture::ImageRef;
+use farol_gpu::texture::{Filter, ImageRef, Sampler, Wrap};
 use std::sync::Arc;
 
 use glow::HasContext;
@@ -183,5 +183,72 @@ impl Drop for GlTexture {
     fn drop(&mut self) {
         // SAFETY: the texture belongs to this context.
         unsafe { self.gl.delete_texture(self.texture) };
+    }
+}
+
+/// GL sampler objects (GL 3.3), one per [`Sampler`] a material asks for
+/// other than the course's, made on first use and kept for the renderer's
+/// life. The course's sampler is no object: a texture's own parameters
+/// ([`GlTexture::load`]) are the course's, so a unit reading it binds
+/// sampler 0.
+pub(crate) struct SamplerObjects {
+    gl: Arc<glow::Context>,
+    made: std::collections::HashMap<Sampler, glow::Sampler>,
+}
+
+impl SamplerObjects {
+    pub(crate) fn new(gl: Arc<glow::Context>) -> Self {
+        Self {
+            gl,
+            made: std::collections::HashMap::new(),
+        }
+    }
+
+    /// The object that reads as `sampler` says (`None`: the course's, the
+    /// texture's own parameters).
+    pub(crate) fn get(&mut self, sampler: Sampler) -> Result<Option<glow::Sampler>, GlError> {
+        if sampler == Sampler::COURSE {
+            return Ok(None);
+        }
+        if let Some(&s) = self.made.get(&sampler) {
+            return Ok(Some(s));
+        }
+        let wrap = |w: Wrap| match w {
+            Wrap::Repeat => glow::REPEAT,
+            Wrap::MirroredRepeat => glow::MIRRORED_REPEAT,
+            Wrap::ClampToEdge => glow::CLAMP_TO_EDGE,
+        };
+        let filter = |f: Filter| match f {
+            Filter::Nearest => glow::NEAREST,
+            Filter::Linear => glow::LINEAR,
+        };
+        let min = match (sampler.min, sampler.mipmap) {
+            (f, None) => filter(f),
+            (Filter::Nearest, Some(Filter::Nearest)) => glow::NEAREST_MIPMAP_NEAREST,
+            (Filter::Linear, Some(Filter::Nearest)) => glow::LINEAR_MIPMAP_NEAREST,
+            (Filter::Nearest, Some(Filter::Linear)) => glow::NEAREST_MIPMAP_LINEAR,
+            (Filter::Linear, Some(Filter::Linear)) => glow::LINEAR_MIPMAP_LINEAR,
+        };
+        let gl = &self.gl;
+        // SAFETY: a new object of the current context, set by plain calls.
+        let s = unsafe {
+            let s = gl.create_sampler().map_err(GlError::Gl)?;
+            gl.sampler_parameter_i32(s, glow::TEXTURE_WRAP_S, wrap(sampler.wrap_u) as i32);
+            gl.sampler_parameter_i32(s, glow::TEXTURE_WRAP_T, wrap(sampler.wrap_v) as i32);
+            gl.sampler_parameter_i32(s, glow::TEXTURE_MAG_FILTER, filter(sampler.mag) as i32);
+            gl.sampler_parameter_i32(s, glow::TEXTURE_MIN_FILTER, min as i32);
+            s
+        };
+        self.made.insert(sampler, s);
+        Ok(Some(s))
+    }
+}
+
+impl Drop for SamplerObjects {
+    fn drop(&mut self) {
+        for &s in self.made.values() {
+            // SAFETY: objects of this context, bound to no unit once dropped.
+            unsafe { self.gl.delete_sampler(s) };
+        }
     }
 }

@@ -18,10 +18,18 @@ use crate::error::WgpuError;
 use crate::program::{BindLayouts, PipelineKey, PipelineStates, WgpuProgram};
 use crate::target::{COLOR_FORMAT, DEPTH_FORMAT, OffscreenTarget};
 use crate::texture::{upload, upload_cube};
-use farol_gpu::texture::ImageRef;
+use farol_gpu::texture::{Filter, ImageRef, Sampler, Wrap};
 
 /// A texture as the programs read it: its own bind group (for a program
 /// with one sampler) and its view (for a group of several).
+/// A group of several samplers' key: the program's slot, each unit's view
+/// and each unit's sampler ([`Sampler::code`]).
+type CompositeKey = (
+    usize,
+    [Option<wgpu::TextureView>; MAX_TEXTURES],
+    [u8; MAX_TEXTURES],
+);
+
 #[derive(Clone)]
 struct Sampled {
     group: wgpu::BindGroup,
@@ -181,9 +189,15 @@ pub struct WgpuRenderer {
     /// Uploaded buffers and texture bind groups (a failed image: the
     /// untextured group, warned once).
     cache: GpuCache<GpuMesh, Sampled>,
-    /// Bind groups of the programs with several samplers, by program and
-    /// views (emptied when textures are freed).
-    composite: HashMap<(usize, [Option<wgpu::TextureView>; MAX_TEXTURES]), wgpu::BindGroup>,
+    /// Bind groups of the programs with several samplers, by program,
+    /// views and samplers (emptied when textures are freed).
+    composite: HashMap<CompositeKey, wgpu::BindGroup>,
+    /// The sampler objects of materials' samplers other than the course's
+    /// (which is `sampler`), made on first use.
+    samplers: HashMap<Sampler, wgpu::Sampler>,
+    /// An image's group through a sampler other than the course's, by its
+    /// view and the sampler (emptied with `composite`).
+    sampled_with: HashMap<(wgpu::TextureView, Sampler), Sampled>,
     /// Each such program's group when every unit it samples is empty (the
     /// white stand-ins), by slot: an untextured draw's, found without
     /// building and hashing its views.
@@ -649,6 +663,8 @@ impl WgpuRenderer {
             cubes: HashMap::new(),
             composite: HashMap::new(),
             untextured_composite: HashMap::new(),
+            samplers: HashMap::new(),
+            sampled_with: HashMap::new(),
             cache: GpuCache::default(),
             targets: HashMap::new(),
             uniform_buffer,
@@ -868,7 +884,7 @@ impl WgpuRenderer {
             SamplerKind::Cube => &self.white_cube,
             SamplerKind::Depth => &self.white_depth,
         };
-        let path = match sampler_reads(kind, binding) {
+        let (path, sampler) = match sampler_reads(kind, binding) {
             SamplerRead::White => return white.clone(),
             SamplerRead::TargetDepth(t) => {
                 return self
@@ -885,16 +901,80 @@ impl WgpuRenderer {
                     .unwrap_or_else(|| white.clone());
             }
             SamplerRead::Cube(faces) => return self.cube_for(faces),
-            SamplerRead::Image(image) => image,
+            SamplerRead::Image(image, sampler) => (image, sampler),
         };
-        if let Some(sampled) = self.cache.get_texture(path) {
+        let course = match self.cache.get_texture(path) {
+            Some(sampled) => sampled.clone(),
+            None => {
+                let sampled = self.load_texture(path).unwrap_or_else(|e| {
+                    log::warn!("{e}; drawing the material untextured");
+                    self.untextured.clone()
+                });
+                self.cache.texture(path, |_| sampled).clone()
+            }
+        };
+        if sampler == Sampler::COURSE {
+            return course;
+        }
+        self.through(course.view, sampler)
+    }
+
+    /// An image's view read through `sampler` (not the course's): its own
+    /// group, and a view of level 0 alone when the sampler reads no
+    /// mipmaps (so that the level of detail still tells magnification from
+    /// minification, which a clamp of it would not).
+    fn through(&mut self, view: wgpu::TextureView, sampler: Sampler) -> Sampled {
+        let key = (view, sampler);
+        if let Some(sampled) = self.sampled_with.get(&key) {
             return sampled.clone();
         }
-        let sampled = self.load_texture(path).unwrap_or_else(|e| {
-            log::warn!("{e}; drawing the material untextured");
-            self.untextured.clone()
-        });
-        self.cache.texture(path, |_| sampled).clone()
+        let view = match sampler.mipmap {
+            Some(_) => key.0.clone(),
+            None => key.0.texture().create_view(&wgpu::TextureViewDescriptor {
+                label: Some("farol level 0"),
+                mip_level_count: Some(1),
+                ..Default::default()
+            }),
+        };
+        let object = self.sampler_object(sampler).clone();
+        let sampled = Sampled {
+            group: texture_group(&self.device, &self.layouts, &object, &view),
+            view,
+        };
+        self.sampled_with.insert(key, sampled.clone());
+        sampled
+    }
+
+    /// The sampler object that reads as `sampler` says.
+    fn sampler_object(&mut self, sampler: Sampler) -> &wgpu::Sampler {
+        if sampler == Sampler::COURSE {
+            return &self.sampler;
+        }
+        let device = &self.device;
+        self.samplers.entry(sampler).or_insert_with(|| {
+            let wrap = |w: Wrap| match w {
+                Wrap::Repeat => wgpu::AddressMode::Repeat,
+                Wrap::MirroredRepeat => wgpu::AddressMode::MirrorRepeat,
+                Wrap::ClampToEdge => wgpu::AddressMode::ClampToEdge,
+            };
+            let filter = |f: Filter| match f {
+                Filter::Nearest => wgpu::FilterMode::Nearest,
+                Filter::Linear => wgpu::FilterMode::Linear,
+            };
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("farol material sampler"),
+                address_mode_u: wrap(sampler.wrap_u),
+                address_mode_v: wrap(sampler.wrap_v),
+                address_mode_w: wgpu::AddressMode::Repeat,
+                mag_filter: filter(sampler.mag),
+                min_filter: filter(sampler.min),
+                mipmap_filter: match sampler.mipmap {
+                    Some(Filter::Linear) => wgpu::MipmapFilterMode::Linear,
+                    _ => wgpu::MipmapFilterMode::Nearest,
+                },
+                ..Default::default()
+            })
+        })
     }
 
     /// A cube map's faces, loaded once (a white cube if they fail, warned).
@@ -943,24 +1023,34 @@ impl WgpuRenderer {
             return Some(group.clone());
         }
         let mut views: [Option<wgpu::TextureView>; MAX_TEXTURES] = Default::default();
+        let mut reads = [Sampler::COURSE; MAX_TEXTURES];
         for sampler in interface.samplers {
             let unit = sampler.unit as usize;
             if let Some(binding) = draw.textures.get(unit) {
                 views[unit] = Some(self.sampled_for(binding, sampler.kind).view);
+                if let SamplerRead::Image(_, s) = sampler_reads(sampler.kind, binding) {
+                    reads[unit] = s;
+                }
             }
         }
-        let key = (slot, views);
+        let key = (slot, views, reads.map(Sampler::code));
         if let Some(group) = self.composite.get(&key) {
             if untextured {
                 self.untextured_composite.insert(slot, group.clone());
             }
             return Some(group.clone());
         }
+        for &s in &reads {
+            self.sampler_object(s);
+        }
         let layout = self.composite_layout(slot)?;
         let mut entries = Vec::new();
         for sampler in interface.samplers {
             let unit = sampler.unit as usize;
             let sampler_object = match sampler.kind {
+                SamplerKind::Texture2D if reads[unit] != Sampler::COURSE => {
+                    self.samplers.get(&reads[unit])?
+                }
                 SamplerKind::Texture2D => &self.sampler,
                 SamplerKind::Cube => &self.cube_sampler,
                 SamplerKind::Depth => &self.depth_sampler,
@@ -1301,6 +1391,7 @@ impl WgpuRenderer {
             // Groups of several textures hold freed ones' views.
             self.composite.clear();
             self.untextured_composite.clear();
+            self.sampled_with.clear();
         }
     }
 

@@ -95,7 +95,9 @@ pub use farol_gpu::shader::{Location, Shader, ShaderHandle};
 pub use farol_gpu::uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};
 pub use light::{Light, LightError, LightKind};
 pub use lighting::{LightUniform, shade};
-pub use material::{BlendMode, Image2D, ImageRef, Material, Pixels, TextureSource};
+pub use material::{
+    BlendMode, Filter, Image2D, ImageRef, Material, Pixels, Sampler, TextureSource, Wrap,
+};
 pub use mesh::{
     Bone, Buffer, BufferError, Keyframe, Mesh, MeshPart, Skeleton, StreamIndices, Vertex,
     VertexSkin,

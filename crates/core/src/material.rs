@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-pub use farol_gpu::texture::{Image2D, ImageRef, Pixels};
+pub use farol_gpu::texture::{Filter, Image2D, ImageRef, Pixels, Sampler, Wrap};
 
 use glam::{Mat3, Vec4};
 
@@ -69,6 +69,8 @@ pub struct Material {
     /// header when the texture is set).
     texture_alpha: bool,
     normal_texture: Option<Image2D>,
+    sampler: Sampler,
+    normal_sampler: Sampler,
     reflect_texture: Option<TextureSource>,
     refract_texture: Option<TextureSource>,
     refract_coef: f32,
@@ -89,6 +91,8 @@ impl Default for Material {
             texture: None,
             texture_alpha: false,
             normal_texture: None,
+            sampler: Sampler::COURSE,
+            normal_sampler: Sampler::COURSE,
             reflect_texture: None,
             refract_texture: None,
             refract_coef: 1.0,
@@ -174,6 +178,24 @@ impl Material {
     /// Sets or clears the normal map: a file (`Some(path.into())`) or pixels.
     pub fn set_normal_texture(&mut self, image: Option<Image2D>) {
         self.normal_texture = image;
+    }
+    /// How the colour texture is sampled when it is a 2D image (wrap modes
+    /// and filters; [`Sampler::COURSE`] by default). Render targets and
+    /// cube maps keep their own.
+    pub fn sampler(&self) -> Sampler {
+        self.sampler
+    }
+    /// Sets how the colour texture is sampled.
+    pub fn set_sampler(&mut self, sampler: Sampler) {
+        self.sampler = sampler;
+    }
+    /// How the normal map is sampled ([`Sampler::COURSE`] by default).
+    pub fn normal_sampler(&self) -> Sampler {
+        self.normal_sampler
+    }
+    /// Sets how the normal map is sampled.
+    pub fn set_normal_sampler(&mut self, sampler: Sampler) {
+        self.normal_sampler = sampler;
     }
     /// The reflection cube map (Practice 7), looked up by the reflected
     /// view direction in world space.
@@ -322,10 +344,14 @@ impl Material {
     /// 5 and 6 are the frame's shadow maps, left empty here. A program reads the units
     /// it has samplers on.
     pub fn textures(&self) -> [TextureBinding<'_>; MAX_TEXTURES] {
-        fn binding(t: Option<&TextureSource>) -> TextureBinding<'_> {
+        fn binding(t: Option<&TextureSource>, sampler: Sampler) -> TextureBinding<'_> {
             match t {
-                Some(TextureSource::Image(path)) => TextureBinding::Image(ImageRef::File(path)),
-                Some(TextureSource::Pixels(p)) => TextureBinding::Image(ImageRef::Pixels(p)),
+                Some(TextureSource::Image(path)) => {
+                    TextureBinding::Image(ImageRef::File(path), sampler)
+                }
+                Some(TextureSource::Pixels(p)) => {
+                    TextureBinding::Image(ImageRef::Pixels(p), sampler)
+                }
                 Some(TextureSource::Target(target)) => TextureBinding::Target(*target),
                 Some(TextureSource::TargetDepth(target)) => TextureBinding::TargetDepth(*target),
                 Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
@@ -333,12 +359,14 @@ impl Material {
             }
         }
         [
-            binding(self.texture.as_ref()),
+            binding(self.texture.as_ref(), self.sampler),
             self.normal_texture
                 .as_ref()
-                .map_or(TextureBinding::None, |n| TextureBinding::Image(n.as_ref())),
-            binding(self.reflect_texture.as_ref()),
-            binding(self.refract_texture.as_ref()),
+                .map_or(TextureBinding::None, |n| {
+                    TextureBinding::Image(n.as_ref(), self.normal_sampler)
+                }),
+            binding(self.reflect_texture.as_ref(), Sampler::COURSE),
+            binding(self.refract_texture.as_ref(), Sampler::COURSE),
             match &self.texture {
                 Some(TextureSource::CubeMap(faces)) => TextureBinding::Cube(faces),
                 _ => TextureBinding::None,

@@ -6,6 +6,7 @@
 //! | each part | a primitive of one mesh, on one node |
 //! | positions, normals, texture coordinates, tangents | POSITION, NORMAL, TEXCOORD_0 (`v` → `1 − v`), TANGENT (`w = 1`) |
 //! | the colour, the texture | `baseColorFactor`, `baseColorTexture` (the image file's bytes, or pixels as PNG) |
+//! | the textures' samplers | `samplers` (wrap modes and filters, every field written) |
 //! | the normal map | `normalTexture` |
 //! | shininess | roughness, the inverse of [`crate::shininess_from_roughness`] |
 //! | a transparent material, an alpha mask | alphaMode BLEND, MASK with its `alphaCutoff` (else OPAQUE) |
@@ -19,7 +20,7 @@
 use std::path::Path;
 
 use farol_core::glam::{Quat, Vec3};
-use farol_core::{BlendMode, Image2D, Mesh, TextureSource};
+use farol_core::{BlendMode, Filter, Image2D, Mesh, Sampler, TextureSource, Wrap};
 use serde_json::{Value, json};
 
 /// A mesh could not be written.
@@ -48,6 +49,8 @@ struct Writer {
     accessors: Vec<Value>,
     images: Vec<Value>,
     textures: Vec<Value>,
+    /// Each distinct sampler once, in `samplers`' order.
+    samplers: Vec<Sampler>,
     warnings: Vec<String>,
 }
 
@@ -98,9 +101,13 @@ impl Writer {
         }
     }
 
-    /// The texture of an image: a file's bytes (PNG and JPEG as they are,
-    /// another format as PNG) or pixels as PNG.
-    fn texture(&mut self, image: farol_core::ImageRef<'_>) -> Result<usize, ExportError> {
+    /// The texture of an image read through `sampler`: a file's bytes (PNG
+    /// and JPEG as they are, another format as PNG) or pixels as PNG.
+    fn texture(
+        &mut self,
+        image: farol_core::ImageRef<'_>,
+        sampler: Sampler,
+    ) -> Result<usize, ExportError> {
         let err = |reason: String| ExportError {
             what: image.name().into_owned(),
             reason,
@@ -135,7 +142,15 @@ impl Writer {
         let view = self.view(&bytes, None);
         self.images
             .push(json!({"bufferView": view, "mimeType": mime}));
-        self.textures.push(json!({"source": self.images.len() - 1}));
+        let at = match self.samplers.iter().position(|&s| s == sampler) {
+            Some(at) => at,
+            None => {
+                self.samplers.push(sampler);
+                self.samplers.len() - 1
+            }
+        };
+        self.textures
+            .push(json!({"source": self.images.len() - 1, "sampler": at}));
         Ok(self.textures.len() - 1)
     }
 }
@@ -237,7 +252,7 @@ pub fn to_glb(mesh: &Mesh) -> Result<(Vec<u8>, Vec<String>), ExportError> {
             None => {}
             Some(TextureSource::Image(_) | TextureSource::Pixels(_)) => {
                 if let Some(image) = m.image() {
-                    pbr["baseColorTexture"] = json!({"index": w.texture(image)?});
+                    pbr["baseColorTexture"] = json!({"index": w.texture(image, m.sampler())?});
                 }
             }
             Some(_) => w.warn(format!(
@@ -255,7 +270,7 @@ pub fn to_glb(mesh: &Mesh) -> Result<(Vec<u8>, Vec<String>), ExportError> {
                 Image2D::File(p) => farol_core::ImageRef::File(p),
                 Image2D::Pixels(p) => farol_core::ImageRef::Pixels(p),
             };
-            material["normalTexture"] = json!({"index": w.texture(image)?});
+            material["normalTexture"] = json!({"index": w.texture(image, m.normal_sampler())?});
         }
         if !m.lighting() {
             material["extensions"] = json!({"KHR_materials_unlit": {}});
@@ -394,6 +409,12 @@ pub fn to_glb(mesh: &Mesh) -> Result<(Vec<u8>, Vec<String>), ExportError> {
     if !w.images.is_empty() {
         doc["images"] = json!(w.images);
         doc["textures"] = json!(w.textures);
+        doc["samplers"] = json!(
+            w.samplers
+                .iter()
+                .map(|&s| sampler_json(s))
+                .collect::<Vec<_>>()
+        );
     }
     if !skins.is_empty() {
         doc["skins"] = json!(skins);
@@ -441,4 +462,26 @@ pub fn write_glb(mesh: &Mesh, path: &Path) -> Result<Vec<String>, ExportError> {
         reason: e.to_string(),
     })?;
     Ok(warnings)
+}
+
+/// A sampler as glTF writes one (its GL enums), every field given.
+fn sampler_json(s: Sampler) -> Value {
+    let wrap = |w: Wrap| match w {
+        Wrap::Repeat => 10497,
+        Wrap::MirroredRepeat => 33648,
+        Wrap::ClampToEdge => 33071,
+    };
+    let min = match (s.min, s.mipmap) {
+        (Filter::Nearest, None) => 9728,
+        (Filter::Linear, None) => 9729,
+        (Filter::Nearest, Some(Filter::Nearest)) => 9984,
+        (Filter::Linear, Some(Filter::Nearest)) => 9985,
+        (Filter::Nearest, Some(Filter::Linear)) => 9986,
+        (Filter::Linear, Some(Filter::Linear)) => 9987,
+    };
+    let mag = match s.mag {
+        Filter::Nearest => 9728,
+        Filter::Linear => 9729,
+    };
+    json!({"magFilter": mag, "minFilter": min, "wrapS": wrap(s.wrap_u), "wrapT": wrap(s.wrap_v)})
 }

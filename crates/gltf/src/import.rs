@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use farol_core::glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use farol_core::{
-    Buffer, Light, Material, Mesh, Pixels, Projection, TextureSource, Transform, Vertex, VertexSkin,
+    Buffer, Filter, Light, Material, Mesh, Pixels, Projection, Sampler, TextureSource, Transform,
+    Vertex, VertexSkin, Wrap,
 };
 use gltf::accessor::DataType;
 
@@ -713,6 +714,7 @@ impl<'s> Import<'s> {
                     &format!("{at}.pbrMetallicRoughness.baseColorTexture"),
                 )?;
                 out.set_texture(pixels.map(TextureSource::Pixels));
+                out.set_sampler(sampler_of(&t.texture()));
             } else {
                 self.warn(format!(
                     "{at}: the base colour texture has no TEXCOORD to read it by: not drawn"
@@ -737,6 +739,7 @@ impl<'s> Import<'s> {
                 }
                 let pixels = self.pixels(&n.texture(), true, &format!("{at}.normalTexture"))?;
                 out.set_normal_texture(pixels.map(Into::into));
+                out.set_normal_sampler(sampler_of(&n.texture()));
             }
         }
         if pbr.metallic_roughness_texture().is_some() {
@@ -768,7 +771,8 @@ impl<'s> Import<'s> {
         Ok(out)
     }
 
-    /// The decoded image of texture `t` (alpha forced to 1 when `opaque`);
+    /// The decoded image of texture `t` (alpha forced to 1 when `opaque`;
+    /// its sampler is [`sampler_of`]'s);
     /// `None`, with a warning, when it does not decode.
     fn pixels(
         &mut self,
@@ -777,25 +781,6 @@ impl<'s> Import<'s> {
         at: &str,
     ) -> Result<Option<Arc<Pixels>>, GltfError> {
         let image = t.source();
-        let sampler = t.sampler();
-        let default_wrap = sampler.wrap_s() == gltf::texture::WrappingMode::Repeat
-            && sampler.wrap_t() == gltf::texture::WrappingMode::Repeat;
-        let default_filter = !matches!(
-            sampler.mag_filter(),
-            Some(gltf::texture::MagFilter::Nearest)
-        ) && matches!(
-            sampler.min_filter(),
-            None | Some(gltf::texture::MinFilter::LinearMipmapLinear)
-        );
-        if !default_wrap || !default_filter {
-            self.warn(format!(
-                "{at}: its sampler ({:?}/{:?}, {:?}/{:?}) is drawn with farol's repeat and trilinear filtering",
-                sampler.wrap_s(),
-                sampler.wrap_t(),
-                sampler.mag_filter(),
-                sampler.min_filter()
-            ));
-        }
         let key = (image.index(), opaque);
         if let Some(done) = self.images.get(&key) {
             return Ok(done.clone());
@@ -811,5 +796,37 @@ impl<'s> Import<'s> {
         };
         self.images.insert(key, pixels.clone());
         Ok(pixels)
+    }
+}
+
+/// A texture's sampler as farol's: wrap modes as they are; an absent
+/// `magFilter` linear and an absent `minFilter` the course's
+/// `LINEAR_MIPMAP_LINEAR` (the spec leaves both to the implementation);
+/// `NEAREST` and `LINEAR` minification read level 0 alone.
+pub(crate) fn sampler_of(t: &gltf::Texture<'_>) -> Sampler {
+    use gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let s = t.sampler();
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::Repeat => Wrap::Repeat,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+    };
+    let (min, mipmap) = match s.min_filter() {
+        None | Some(MinFilter::LinearMipmapLinear) => (Filter::Linear, Some(Filter::Linear)),
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+    };
+    Sampler {
+        wrap_u: wrap(s.wrap_s()),
+        wrap_v: wrap(s.wrap_t()),
+        mag: match s.mag_filter() {
+            Some(MagFilter::Nearest) => Filter::Nearest,
+            None | Some(MagFilter::Linear) => Filter::Linear,
+        },
+        min,
+        mipmap,
     }
 }

@@ -481,6 +481,65 @@ fn opaque_ignores_alpha_and_the_default_material_is_white_and_dull() {
 }
 
 #[test]
+fn samplers_become_the_material_s_wrap_modes_and_filters_and_are_written_back() {
+    use farol_core::{Filter, Sampler, Wrap};
+    let mut b = Builder::default();
+    let material = json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
+                          "normalTexture": {"index": 1}});
+    let mut root = textured(&mut b, material, 255);
+    // Texture 0: clamped along s, mirrored along t, nearest, no mipmaps;
+    // texture 1: no sampler (the spec's repeat, the course's filters).
+    root["samplers"] =
+        json!([{"wrapS": 33071, "wrapT": 33648, "magFilter": 9728, "minFilter": 9728}]);
+    root["textures"] = json!([{"source": 0, "sampler": 0}, {"source": 0}]);
+    let m = parse(file(), &text(&b.gltf(root)), None).unwrap();
+    let mat = &m.mesh.parts[0].material;
+    let clamped = Sampler {
+        wrap_u: Wrap::ClampToEdge,
+        wrap_v: Wrap::MirroredRepeat,
+        mag: Filter::Nearest,
+        min: Filter::Nearest,
+        mipmap: None,
+    };
+    assert_eq!(mat.sampler(), clamped);
+    assert_eq!(mat.normal_sampler(), Sampler::COURSE);
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    // Every minification filter, by the spec's enums.
+    for (min, expect) in [
+        (9729, (Filter::Linear, None)),
+        (9984, (Filter::Nearest, Some(Filter::Nearest))),
+        (9985, (Filter::Linear, Some(Filter::Nearest))),
+        (9986, (Filter::Nearest, Some(Filter::Linear))),
+        (9987, (Filter::Linear, Some(Filter::Linear))),
+    ] {
+        let mut b = Builder::default();
+        let material = json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}});
+        let mut root = textured(&mut b, material, 255);
+        root["samplers"] = json!([{"minFilter": min}]);
+        root["textures"] = json!([{"source": 0, "sampler": 0}]);
+        let s = parse(file(), &text(&b.gltf(root)), None)
+            .unwrap()
+            .mesh
+            .parts[0]
+            .material
+            .sampler();
+        assert_eq!((s.min, s.mipmap), expect, "minFilter {min}");
+        assert_eq!(
+            (s.mag, s.wrap_u, s.wrap_v),
+            (Filter::Linear, Wrap::Repeat, Wrap::Repeat)
+        );
+    }
+    // Written back as they were read.
+    let (glb, _) = farol_gltf::to_glb(&m.mesh).unwrap();
+    let back = parse(Path::new("back.glb"), &glb, None).unwrap();
+    let mat = &back.mesh.parts[0].material;
+    assert_eq!(
+        (mat.sampler(), mat.normal_sampler()),
+        (clamped, Sampler::COURSE)
+    );
+}
+
+#[test]
 fn the_texture_transform_moves_the_uvs_before_they_are_flipped() {
     let mut b = Builder::default();
     let material = json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "extensions": {

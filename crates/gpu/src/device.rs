@@ -24,7 +24,7 @@ use crate::groups::DrawUniforms;
 use crate::lights::LightBuffers;
 use crate::program::{Builtin, ProgramInterface, SamplerKind};
 use crate::shader::ShaderHandle;
-use crate::texture::ImageRef;
+use crate::texture::{ImageRef, Sampler};
 
 /// The largest render target (and shadow map) side farol makes: every device
 /// wgpu runs on takes 8192.
@@ -343,8 +343,9 @@ pub enum TextureBinding<'a> {
     #[default]
     None,
     /// A 2D image (a file or pixels in memory), loaded (and mipmapped) once
-    /// per path or pixels.
-    Image(ImageRef<'a>),
+    /// per path or pixels, read through a sampler ([`Sampler::COURSE`]
+    /// unless the material says otherwise).
+    Image(ImageRef<'a>, Sampler),
     /// A render target's colour, once a pass has drawn into it.
     Target(RenderTarget),
     /// A render target's depth (read by a depth sampler: nearest, one
@@ -364,7 +365,11 @@ impl TextureBinding<'_> {
     pub fn identity(&self) -> (u8, u64) {
         match *self {
             Self::None => (0, 0),
-            Self::Image(image) => image.identity(),
+            Self::Image(image, sampler) => {
+                let (kind, n) = image.identity();
+                // Addresses and ids stay below 2⁴⁸: the sampler above.
+                (kind, n ^ (u64::from(sampler.code()) << 48))
+            }
             Self::Target(t) => (2, t.id().0),
             Self::TargetDepth(t) => (3, t.id().0),
             Self::Cube(faces) => (4, std::ptr::from_ref(faces) as u64),
@@ -376,8 +381,9 @@ impl TextureBinding<'_> {
 /// device follows ([`sampler_reads`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SamplerRead<'a> {
-    /// A 2D image (white, for its kind, if it fails to load; warned once).
-    Image(ImageRef<'a>),
+    /// A 2D image (white, for its kind, if it fails to load; warned once),
+    /// and the sampler that reads it.
+    Image(ImageRef<'a>, Sampler),
     /// A render target's colour (white before its first pass).
     Target(RenderTarget),
     /// A render target's depth (depth 1 before its first pass).
@@ -408,7 +414,9 @@ pub enum SamplerRead<'a> {
 #[inline]
 pub fn sampler_reads<'a>(kind: SamplerKind, binding: &TextureBinding<'a>) -> SamplerRead<'a> {
     match (kind, *binding) {
-        (SamplerKind::Texture2D, TextureBinding::Image(image)) => SamplerRead::Image(image),
+        (SamplerKind::Texture2D, TextureBinding::Image(image, sampler)) => {
+            SamplerRead::Image(image, sampler)
+        }
         (SamplerKind::Texture2D, TextureBinding::Target(t)) => SamplerRead::Target(t),
         (SamplerKind::Cube, TextureBinding::Cube(faces)) => SamplerRead::Cube(faces),
         (SamplerKind::Depth, TextureBinding::TargetDepth(t)) => SamplerRead::TargetDepth(t),
@@ -481,7 +489,7 @@ impl<'a> Draw<'a> {
     #[inline]
     pub fn image(&self) -> Option<ImageRef<'a>> {
         match self.textures[0] {
-            TextureBinding::Image(image) => Some(image),
+            TextureBinding::Image(image, _) => Some(image),
             _ => None,
         }
     }

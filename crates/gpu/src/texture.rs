@@ -207,6 +207,43 @@ pub fn mip_chain(level0: image::RgbaImage) -> Vec<image::RgbaImage> {
 
 #[cfg(test)]
 mod tests {
+    use super::{Filter, Sampler, Wrap};
+
+    #[test]
+    fn wraps_read_the_specification_s_texels() {
+        let run = |w: Wrap| (-4..6).map(|i| w.texel(i, 3)).collect::<Vec<_>>();
+        assert_eq!(run(Wrap::Repeat), [2, 0, 1, 2, 0, 1, 2, 0, 1, 2]);
+        assert_eq!(run(Wrap::MirroredRepeat), [2, 2, 1, 0, 0, 1, 2, 2, 1, 0]);
+        assert_eq!(run(Wrap::ClampToEdge), [0, 0, 0, 0, 0, 1, 2, 2, 2, 2]);
+    }
+
+    #[test]
+    fn every_sampler_has_its_own_code_and_the_course_s_is_0() {
+        let wraps = [Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge];
+        let filters = [Filter::Nearest, Filter::Linear];
+        let mut codes = std::collections::HashSet::new();
+        for wrap_u in wraps {
+            for wrap_v in wraps {
+                for mag in filters {
+                    for min in filters {
+                        for mipmap in [None, Some(Filter::Nearest), Some(Filter::Linear)] {
+                            let s = Sampler {
+                                wrap_u,
+                                wrap_v,
+                                mag,
+                                min,
+                                mipmap,
+                            };
+                            assert!(codes.insert(s.code()), "{s:?}");
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(codes.len(), 3 * 3 * 2 * 2 * 3);
+        assert_eq!(Sampler::COURSE.code(), 0);
+    }
+
     use super::*;
 
     #[test]
@@ -236,6 +273,110 @@ mod tests {
         let chain = mip_chain(image::RgbaImage::new(8, 2));
         let sizes: Vec<_> = chain.iter().map(|l| l.dimensions()).collect();
         assert_eq!(sizes, [(8, 2), (4, 1), (2, 1), (1, 1)]);
+    }
+}
+
+/// How a sampler reads a 2D image beyond `[0, 1]`, per axis (GL's and
+/// glTF's wrap modes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Wrap {
+    /// The image tiles (the course's, and glTF's default).
+    #[default]
+    Repeat,
+    /// The image tiles, every other copy mirrored.
+    MirroredRepeat,
+    /// The edge texel extends.
+    ClampToEdge,
+}
+
+impl Wrap {
+    /// The texel column (or row) that integer coordinate `i` reads in a
+    /// level `size` texels across, by the GL specification's rule (OpenGL
+    /// 4.6, §8.14.2): `i mod size`; `(size − 1) − mirror((i mod 2·size) −
+    /// size)`, `mirror(a)` being `a` for `a ≥ 0` and `−(1 + a)` else;
+    /// `i` clamped to `[0, size − 1]`.
+    pub fn texel(self, i: i64, size: u32) -> u32 {
+        let n = i64::from(size.max(1));
+        let t = match self {
+            Self::Repeat => i.rem_euclid(n),
+            Self::MirroredRepeat => {
+                let a = i.rem_euclid(2 * n) - n;
+                (n - 1) - if a >= 0 { a } else { -(1 + a) }
+            }
+            Self::ClampToEdge => i.clamp(0, n - 1),
+        };
+        t as u32
+    }
+}
+
+/// How a sampler blends texels: within a level, or between levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Filter {
+    /// The nearest one.
+    Nearest,
+    /// A linear blend of the two (per axis) around.
+    #[default]
+    Linear,
+}
+
+/// How a 2D image is sampled: wrap modes and filters (a GL sampler object,
+/// a wgpu sampler, a glTF `samplers[i]`). Every device draws each of these
+/// states, and the reference by the GL specification's formulas (§8.14).
+///
+/// Level selection (`λ = log2 ρ`): magnified (`mag`, on level 0) where
+/// `λ ≤ 0`, minified (`min`) where `λ > 0`, with the levels `mipmap` says:
+/// none (level 0 alone), the nearest level, or the two around `λ` blended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Sampler {
+    /// Wrap along `u`.
+    pub wrap_u: Wrap,
+    /// Wrap along `v`.
+    pub wrap_v: Wrap,
+    /// The magnification filter.
+    pub mag: Filter,
+    /// The minification filter, within a level.
+    pub min: Filter,
+    /// Between levels: `None` reads level 0 alone.
+    pub mipmap: Option<Filter>,
+}
+
+impl Sampler {
+    /// The course's sampler, every 2D image's unless its material says
+    /// otherwise: repeat, `LINEAR` magnification, `LINEAR_MIPMAP_LINEAR`
+    /// minification (trilinear).
+    pub const COURSE: Self = Self {
+        wrap_u: Wrap::Repeat,
+        wrap_v: Wrap::Repeat,
+        mag: Filter::Linear,
+        min: Filter::Linear,
+        mipmap: Some(Filter::Linear),
+    };
+
+    /// A number that tells samplers apart, 0 for [`Sampler::COURSE`] (it
+    /// is folded into a binding's identity).
+    pub fn code(self) -> u8 {
+        let wrap = |w: Wrap| match w {
+            Wrap::Repeat => 0u8,
+            Wrap::MirroredRepeat => 1,
+            Wrap::ClampToEdge => 2,
+        };
+        let filter = |f: Filter| u8::from(f == Filter::Nearest);
+        let mipmap = match self.mipmap {
+            Some(Filter::Linear) => 0u8,
+            Some(Filter::Nearest) => 1,
+            None => 2,
+        };
+        wrap(self.wrap_u)
+            | wrap(self.wrap_v) << 2
+            | filter(self.mag) << 4
+            | filter(self.min) << 5
+            | mipmap << 6
+    }
+}
+
+impl Default for Sampler {
+    fn default() -> Self {
+        Self::COURSE
     }
 }
 

@@ -259,10 +259,25 @@ impl MeshDocument {
         let buffers = mesh
             .parts
             .iter()
-            .map(|part| {
+            .enumerate()
+            .map(|(i, part)| {
                 let b = &part.buffer;
                 let m = &part.material;
                 let v = b.vertices();
+                // States the course's format has no element for.
+                if let Some(cutoff) = m.alpha_cutoff() {
+                    log::warn!(
+                        "buffer {i}: its alpha cut-off ({cutoff}) has no element in a .msh.xml: left out"
+                    );
+                }
+                for (what, s) in [("texture", m.sampler()), ("normal map", m.normal_sampler())] {
+                    if s != farol_core::Sampler::COURSE {
+                        log::warn!(
+                            "buffer {i}: its {what}'s sampler ({s:?}) has no element in a .msh.xml: \
+                             left out (the course's repeat and trilinear filtering)"
+                        );
+                    }
+                }
                 BufferElement {
                     material_name: None,
                     material: MaterialElement {

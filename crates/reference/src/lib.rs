@@ -200,7 +200,7 @@ impl Device for ReferenceRenderer {
     fn draw(&mut self, draw: &Draw<'_>) -> Result<(), ReferenceError> {
         for binding in &draw.textures {
             match binding {
-                TextureBinding::Image(image) => self.load(*image),
+                TextureBinding::Image(image, _) => self.load(*image),
                 TextureBinding::Cube(faces) if !self.cubes.contains_key(*faces) => {
                     let c = CubeTexture::load(faces)
                         .inspect_err(|e| {
@@ -242,15 +242,16 @@ impl Device for ReferenceRenderer {
                 continue;
             };
             textures[unit] = match farol_gpu::device::sampler_reads(sampler.kind, binding) {
-                SamplerRead::Image(image) => self
+                SamplerRead::Image(image, s) => self
                     .textures
                     .get_texture(image)
                     .and_then(Option::as_ref)
-                    .map(Sampled::Flat),
+                    .map(|t| Sampled::Flat(t, s)),
+                // A target has one level, read as the GPUs read it.
                 SamplerRead::Target(t) => self
                     .target_textures
                     .get(&t.id())
-                    .map(|(c, _)| Sampled::Flat(c)),
+                    .map(|(c, _)| Sampled::Flat(c, farol_gpu::texture::Sampler::COURSE)),
                 SamplerRead::TargetDepth(t) => self
                     .target_textures
                     .get(&t.id())

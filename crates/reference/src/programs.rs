@@ -118,8 +118,8 @@ pub struct Resources<'a> {
 /// What a texture unit holds.
 #[derive(Debug, Clone, Copy)]
 pub enum Sampled<'a> {
-    /// A 2D texture.
-    Flat(&'a Texture2D),
+    /// A 2D texture, and the sampler that reads it.
+    Flat(&'a Texture2D, farol_gpu::texture::Sampler),
     /// A cube map.
     Cube(&'a CubeTexture),
     /// A render target's depth.
@@ -127,11 +127,14 @@ pub enum Sampled<'a> {
 }
 
 impl Resources<'_> {
-    /// Samples unit `unit` at the fragment's coordinates as a GPU's
-    /// mipmapped sampler does; white for an empty unit.
+    /// Samples unit `unit` at the fragment's coordinates as a GPU's sampler
+    /// does, through the unit's [`farol_gpu::texture::Sampler`]; white for
+    /// an empty unit.
     pub fn sample(&self, unit: usize, input: &FragmentInput) -> Vec4 {
         match self.textures[unit] {
-            Some(Sampled::Flat(t)) => t.sample_lod(input.uv, t.lod(input.uv_dx, input.uv_dy)),
+            Some(Sampled::Flat(t, sampler)) => {
+                t.sample_with(input.uv, t.lod(input.uv_dx, input.uv_dy), sampler)
+            }
             _ => Vec4::ONE,
         }
     }

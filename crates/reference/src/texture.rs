@@ -1,12 +1,12 @@
 //! Textures as the GPU backends sample them.
 
 use farol_gpu::glam::{Vec2, Vec3, Vec4};
+use farol_gpu::texture::{Filter, Sampler};
 
 /// An RGBA8 image stored bottom row first (flipped on load, as the course does)
-/// with its mip chain, sampled as the GPU backends' sampler does: `LINEAR`
-/// magnification (bilinear on level 0) and `LINEAR_MIPMAP_LINEAR`
-/// minification (bilinear on the two levels around the level of detail,
-/// blended), repeat wrap.
+/// with its mip chain, sampled as the GPU backends' samplers do: through a
+/// [`Sampler`] ([`Texture2D::sample_with`]), the course's by default
+/// (`LINEAR` magnification, `LINEAR_MIPMAP_LINEAR` minification, repeat).
 #[derive(Debug, Clone)]
 pub struct Texture2D {
     /// Level 0 first, then [`farol_gpu::texture::mip_chain`]'s levels: the
@@ -51,27 +51,46 @@ impl Texture2D {
     /// Bilinear sample of level 0, repeat wrap; texel centres at half-integers
     /// (what `LINEAR` magnification does).
     pub fn sample(&self, uv: Vec2) -> Vec4 {
-        bilinear(&self.levels[0], uv)
+        filtered(&self.levels[0], uv, Filter::Linear, Sampler::COURSE)
+    }
+
+    /// A sample at level of detail `lod` through the course's sampler
+    /// ([`Texture2D::sample_with`] with [`Sampler::COURSE`]).
+    pub fn sample_lod(&self, uv: Vec2, lod: f32) -> Vec4 {
+        self.sample_with(uv, lod, Sampler::COURSE)
     }
 
     /// A sample at level of detail `lod` (log2 of texels per pixel, see
-    /// [`Texture2D::lod`]): level 0 bilinear where `lod ≤ 0` (magnification),
-    /// else the two levels around `lod` bilinear, blended by its fraction
-    /// (`LINEAR_MIPMAP_LINEAR`), `lod` clamped to the last level.
-    pub fn sample_lod(&self, uv: Vec2, lod: f32) -> Vec4 {
-        // Magnified, or no level of detail (NaN from a degenerate step).
+    /// [`Texture2D::lod`]) through `sampler`, by the GL specification
+    /// (§8.14): magnified where `lod ≤ 0` (or NaN, from a degenerate step):
+    /// level 0 by its `mag` filter; minified else, by its `min` filter on
+    /// level 0 (no mipmaps), on the nearest level (`⌈lod + ½⌉ − 1`), or on
+    /// the two levels around `lod` blended by its fraction; `lod` clamped
+    /// to the last level. Coordinates wrap by
+    /// [`farol_gpu::texture::Wrap::texel`].
+    pub fn sample_with(&self, uv: Vec2, lod: f32, sampler: Sampler) -> Vec4 {
         if lod.is_nan() || lod <= 0.0 {
-            return self.sample(uv);
+            return filtered(&self.levels[0], uv, sampler.mag, sampler);
         }
         let last = (self.levels.len() - 1) as f32;
         let lod = lod.min(last);
-        let (lo, frac) = (lod.floor(), lod - lod.floor());
-        let a = bilinear(&self.levels[lo as usize], uv);
-        if frac == 0.0 {
-            return a;
+        match sampler.mipmap {
+            None => filtered(&self.levels[0], uv, sampler.min, sampler),
+            Some(Filter::Nearest) => {
+                let level = ((lod + 0.5).ceil() - 1.0).clamp(0.0, last) as usize;
+                filtered(&self.levels[level], uv, sampler.min, sampler)
+            }
+            Some(Filter::Linear) => {
+                let (lo, frac) = (lod.floor(), lod - lod.floor());
+                let a = filtered(&self.levels[lo as usize], uv, sampler.min, sampler);
+                if frac == 0.0 {
+                    return a;
+                }
+                let next = (lo as usize + 1).min(last as usize);
+                let b = filtered(&self.levels[next], uv, sampler.min, sampler);
+                a.lerp(b, frac)
+            }
         }
-        let b = bilinear(&self.levels[(lo as usize + 1).min(last as usize)], uv);
-        a.lerp(b, frac)
     }
 
     /// The level of detail of a pixel whose texture coordinates change by
@@ -225,18 +244,27 @@ impl CubeTexture {
 }
 
 /// Bilinear sample of one level, repeat wrap; texel centres at half-integers.
-fn bilinear(image: &image::RgbaImage, uv: Vec2) -> Vec4 {
+/// One level read at `uv` by `filter`, wrapped as `sampler` says: the
+/// nearest texel (`⌊u · width⌋`), or the bilinear blend of the four around
+/// (texel centres at half-integers).
+fn filtered(image: &image::RgbaImage, uv: Vec2, filter: Filter, sampler: Sampler) -> Vec4 {
     let (w, h) = image.dimensions();
-    bilinear_taps((w, h), uv, |i, j| {
-        let x = i.rem_euclid(i64::from(w)) as u32;
-        unorm(image, x, j.rem_euclid(i64::from(h)) as u32)
-    })
+    let texel = |i: i64, j: i64| {
+        unorm(
+            image,
+            sampler.wrap_u.texel(i, w),
+            sampler.wrap_v.texel(j, h),
+        )
+    };
+    match filter {
+        Filter::Nearest => texel(
+            (uv.x * w as f32).floor() as i64,
+            (uv.y * h as f32).floor() as i64,
+        ),
+        Filter::Linear => bilinear_taps((w, h), uv, texel),
+    }
 }
 
-/// The bilinear blend at `uv` (0..1 across a `size` image, texel centres at
-/// half-integers) of the four texels around it, each read by `texel(i, j)`:
-/// `i` and `j` may lie one past an edge, for `texel` to wrap (a 2D
-/// texture) or to cross to the next face (a cube map).
 fn bilinear_taps(size: (u32, u32), uv: Vec2, texel: impl Fn(i64, i64) -> Vec4) -> Vec4 {
     let s = uv.x * size.0 as f32 - 0.5;
     let t = uv.y * size.1 as f32 - 0.5;
@@ -286,6 +314,50 @@ mod tests {
         assert_eq!(
             t.sample(Vec2::new(0.25, 1.0)),
             Vec4::new(0.5, 0.0, 0.5, 1.0)
+        );
+    }
+
+    #[test]
+    fn samplers_wrap_and_filter_as_they_say() {
+        use farol_gpu::texture::{Filter, Wrap};
+        // Bottom row (after the flip) blue, top row red.
+        let img = image::RgbaImage::from_fn(2, 2, |_, y| {
+            if y == 0 {
+                image::Rgba([255, 0, 0, 255])
+            } else {
+                image::Rgba([0, 0, 255, 255])
+            }
+        });
+        let t = Texture2D::from_image(&img);
+        let (red, blue) = (Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(0.0, 0.0, 1.0, 1.0));
+        let with = |wrap_v, mag| Sampler {
+            wrap_v,
+            mag,
+            ..Sampler::COURSE
+        };
+        let at = |s: Sampler, v: f32| t.sample_with(Vec2::new(0.25, v), -1.0, s);
+        // On the top edge: clamped and mirrored read the top row alone.
+        assert_eq!(at(with(Wrap::ClampToEdge, Filter::Linear), 1.0), red);
+        assert_eq!(at(with(Wrap::MirroredRepeat, Filter::Linear), 1.0), red);
+        assert_eq!(
+            at(with(Wrap::Repeat, Filter::Linear), 1.0),
+            (red + blue) / 2.0
+        );
+        // Nearest: the texel holding the point.
+        assert_eq!(at(with(Wrap::Repeat, Filter::Nearest), 0.49), blue);
+        assert_eq!(at(with(Wrap::Repeat, Filter::Nearest), 0.51), red);
+        // Minified without mipmaps: level 0 by the min filter, not the mean.
+        let no_mips = Sampler {
+            min: Filter::Nearest,
+            mipmap: None,
+            ..Sampler::COURSE
+        };
+        assert_eq!(t.sample_with(Vec2::new(0.25, 0.25), 3.0, no_mips), blue);
+        // (The course's reads the 1 × 1 level: 255 / 2 rounded up, 128.)
+        let half = 128.0 / 255.0;
+        assert_eq!(
+            t.sample_with(Vec2::new(0.25, 0.25), 3.0, Sampler::COURSE),
+            Vec4::new(half, 0.0, half, 1.0)
         );
     }
 

@@ -17,16 +17,20 @@ use farol_reference::ReferenceRenderer;
 
 /// The six samples, by folder and file, each with its bar in 1/255.
 ///
-/// The two textured ones are minified (BoxTextured's 211 × 211 image on a
-/// box some 150 pixels wide): each GPU picks the mip level per 2 × 2 quad
-/// with its own approximations of the derivatives, the oracle by the exact
-/// ones, and the texels differ by up to 11/255 there (measured: 0.1–0.65 %
-/// of the pixels beyond 2/255, every GPU; the reference, which takes the
+/// TextureCoordinateTest is minified through the course's trilinear
+/// filter: each GPU picks the mip level per 2 × 2 quad with its own
+/// approximations of the derivatives, the oracle by the exact ones, and
+/// the texels differ by up to 11/255 there (the reference, which takes the
 /// oracle's level, is at 0). That is Practice 7's bar for its minified
-/// bricks (tests/tests/conformance/scenes.rs); the rest are held at 2/255.
+/// bricks (tests/tests/conformance/scenes.rs). BoxTextured's sampler is
+/// `NEAREST_MIPMAP_LINEAR`: the oracle leaves uncompared the pixels too
+/// close to call (a nearest texel's boundary; a blend of two levels' texels
+/// that λ ± 0.1 moves by over 8/255; `Texture64::too_close_to_call`),
+/// 1.5 % of them, and the rest are within 5/255 on every GPU (measured).
+/// The others are held at 2/255.
 const SAMPLES: [(&str, u8); 6] = [
     ("Box", 2),
-    ("BoxTextured", 12),
+    ("BoxTextured", 6),
     ("BoxAnimated", 2),
     ("SimpleSkin", 2),
     ("RiggedSimple", 2),
@@ -664,4 +668,172 @@ fn an_alpha_mask_cuts_on_every_renderer_as_the_oracle_says() {
         against_each(&wrong, &expected).0.beyond > 1000,
         "the oracle sees a missing mask"
     );
+}
+
+/// A quad from `(x0, y0)` to `(x1, y1)` at `z = 0`, facing +Z, its texture
+/// coordinates from `uv0` to `uv1`.
+fn uv_quad(lo: [f32; 2], hi: [f32; 2], uv0: f32, uv1: f32) -> farol_core::Buffer {
+    use farol_core::glam::{Vec2, Vec3};
+    let v = |x: f32, y: f32, u: f32, t: f32| {
+        farol_core::Vertex::new(Vec3::new(x, y, 0.0), Vec2::new(u, t), Vec3::Z)
+    };
+    farol_core::Buffer::new(
+        vec![
+            v(lo[0], lo[1], uv0, uv0),
+            v(hi[0], lo[1], uv1, uv0),
+            v(hi[0], hi[1], uv1, uv1),
+            v(lo[0], hi[1], uv0, uv1),
+        ],
+        vec![0, 1, 2, 0, 2, 3],
+    )
+    .unwrap()
+}
+
+#[test]
+fn samplers_wrap_and_filter_on_every_renderer_as_the_oracle_says() {
+    use farol_core::{Filter, Material, Mesh, Sampler, TextureSource, Wrap};
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-samplers");
+    std::fs::create_dir_all(&dir).unwrap();
+    // The camera sees [−1, 1]² at z = 0 over 96 × 96 pixels: 48 pixels a
+    // unit, so every quad's edges and texel boundaries below lie on pixel
+    // edges, never through a pixel's centre.
+    let px = |p: f32| p / 48.0;
+    // A 4 × 4 image of 16 colours, magnified 4 pixels a texel: UVs from
+    // −0.5 to 2 over 40 pixels show each wrap mode past both edges.
+    let colours = image::RgbaImage::from_fn(4, 4, |x, y| {
+        image::Rgba([(40 + 60 * x) as u8, (40 + 60 * y) as u8, 140, 255])
+    });
+    // A 60 × 60 checker of single texels over 40 pixels (λ = log2 1.5):
+    // minified, pixel centres a quarter texel from every boundary.
+    let checker = image::RgbaImage::from_fn(60, 60, |x, y| {
+        if (x + y) % 2 == 0 {
+            image::Rgba([250, 250, 250, 255])
+        } else {
+            image::Rgba([10, 10, 10, 255])
+        }
+    });
+    let pixels = |name: &str, img: &image::RgbaImage| {
+        Some(TextureSource::Pixels(Arc::new(
+            farol_core::Pixels::from_top_down(name, img.clone()).unwrap(),
+        )))
+    };
+    let sampler = |wrap_u, wrap_v, mag, min, mipmap| Sampler {
+        wrap_u,
+        wrap_v,
+        mag,
+        min,
+        mipmap,
+    };
+    use Filter::{Linear, Nearest};
+    let cases = [
+        // Top left: clamped along u, mirrored along v, nearest.
+        (
+            [-44.0, 4.0],
+            -0.5,
+            2.0,
+            &colours,
+            sampler(
+                Wrap::ClampToEdge,
+                Wrap::MirroredRepeat,
+                Nearest,
+                Nearest,
+                None,
+            ),
+        ),
+        // Top right: mirrored along u, clamped along v, bilinear.
+        (
+            [4.0, 4.0],
+            -0.5,
+            2.0,
+            &colours,
+            sampler(
+                Wrap::MirroredRepeat,
+                Wrap::ClampToEdge,
+                Linear,
+                Linear,
+                None,
+            ),
+        ),
+        // Bottom left: minified, level 0 alone, nearest (the checker kept).
+        (
+            [-44.0, -44.0],
+            0.0,
+            1.0,
+            &checker,
+            sampler(Wrap::Repeat, Wrap::Repeat, Linear, Nearest, None),
+        ),
+        // Bottom right: minified, the nearest level (1), bilinear.
+        (
+            [4.0, -44.0],
+            0.0,
+            1.0,
+            &checker,
+            sampler(Wrap::Repeat, Wrap::Repeat, Linear, Linear, Some(Nearest)),
+        ),
+    ];
+    let mut mesh = Mesh::new();
+    for (i, (at, uv0, uv1, img, s)) in cases.iter().enumerate() {
+        let mut m = Material::new();
+        m.set_texture(pixels(&format!("case {i}"), img));
+        m.set_sampler(*s);
+        let quad = uv_quad(
+            [px(at[0]), px(at[1])],
+            [px(at[0] + 40.0), px(at[1] + 40.0)],
+            *uv0,
+            *uv1,
+        );
+        mesh.add_buffer(Arc::new(quad), m);
+    }
+    let glb = dir.join("samplers.glb");
+    farol_gltf::write_glb(&mesh, &glb).unwrap();
+    let file = dir.join("samplers.toml");
+    // tan(fov / 2) = 1 / 3: the camera at z = 3 sees [−1, 1]².
+    let fov = 2.0 * (1.0f64 / 3.0).atan().to_degrees();
+    std::fs::write(
+        &file,
+        format!(
+            "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = {fov}\nnear = 0.1\nfar = 10.0\n\n\
+             [world]\nambient = [1.0, 1.0, 1.0]\n\n[[model]]\nmesh = {:?}\nculling = false\n",
+            glb
+        ),
+    )
+    .unwrap();
+    let load = || farol_scene::load(&file, 0.0).unwrap();
+    let s = load();
+    let (w, h) = (s.width, s.height);
+    let oracle = SceneOracle::at(&file, None, 0.0).unwrap();
+    let expected: Vec<Option<([u8; 4], u8)>> = oracle
+        .expected_marked()
+        .into_iter()
+        .map(|p| p.map(|m| (m.color, 2)))
+        .collect();
+    let images = farol_conformance::render_everywhere(|| load().world, w, h);
+    for (name, img) in &images {
+        let (d, want) = against_each(img, &expected);
+        if d.beyond > 0 || d.compared < 4 * 1500 {
+            farol_conformance::compare::save_evidence(&format!("gltf-samplers-{name}"), img, &want);
+        }
+        assert!(d.beyond == 0 && d.compared >= 4 * 1500, "{name}: {d}");
+    }
+    // Each quad drawn through the course's sampler instead is far off the
+    // oracle: it sees every sampler.
+    for case in 0..cases.len() {
+        let mut wrong = load();
+        let ids: Vec<_> = wrong.world.entities().map(|(id, _)| id).collect();
+        for id in ids {
+            if let Some(model) = wrong.world.get_mut(id).and_then(|e| e.as_model_mut()) {
+                let mut m = Mesh::clone(&model.mesh);
+                m.parts[case].material.set_sampler(Sampler::COURSE);
+                model.mesh = Arc::new(m);
+            }
+        }
+        let img = ReferenceRenderer::new(w, h)
+            .render(&mut wrong.world)
+            .unwrap();
+        let off = against_each(&img, &expected).0.beyond;
+        assert!(
+            off > 150,
+            "case {case} through the course's sampler: {off} pixels off"
+        );
+    }
 }
