@@ -28,6 +28,8 @@ pub mod backend;
 #[doc(hidden)]
 pub mod bench;
 #[doc(hidden)]
+pub mod check;
+#[doc(hidden)]
 pub mod convert;
 #[doc(hidden)]
 pub mod demo;

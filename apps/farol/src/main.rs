@@ -2,7 +2,7 @@
 
 #[cfg(feature = "bench")]
 use farol::bench;
-use farol::{backend, convert, demo, info, render, standins, viewer};
+use farol::{backend, check, convert, demo, info, render, standins, viewer};
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -174,6 +174,28 @@ enum Command {
         #[arg(long)]
         depth_map: Option<PathBuf>,
     },
+    /// Check a student's shaders against the formula: each scene drawn with
+    /// the shaders of DIR and by the CPU reference, compared pixel by
+    /// pixel; PNGs and a page per scene in --out, a table, a hint where a
+    /// known mistake fits. Exit status 0 when every scene passes, 1 if not.
+    Check {
+        /// The shader folder (laid out as farol's shaders/: glsl/, wgsl/; a
+        /// file it lacks is the shipped one).
+        #[arg(long, value_name = "DIR")]
+        shaders: PathBuf,
+        /// Scene files (default: the practices' and the conformance scenes
+        /// that show the known mistakes).
+        scenes: Vec<PathBuf>,
+        /// The backend (default: gl when DIR has glsl/, else wgpu).
+        #[arg(long, value_enum)]
+        backend: Option<backend::Backend>,
+        /// Where the images and pages go.
+        #[arg(long, default_value = "farol-check")]
+        out: PathBuf,
+        /// The time the given scenes are drawn at, in seconds.
+        #[arg(long, default_value_t = 0.0, value_parser = parse_time)]
+        time: f32,
+    },
     /// Write farol's stand-ins for the course's files (Practice 6's column,
     /// smoke and flame, Practice 7's sky and models, Practice 8's scene and
     /// texture) into DIR; `data/` holds these.
@@ -254,6 +276,26 @@ fn main() -> ExitCode {
             seed,
             depth_map,
         } => render::run(&scene, backend, &out, time, seed, depth_map.as_deref()),
+        Command::Check {
+            shaders,
+            scenes,
+            backend,
+            out,
+            time,
+        } => {
+            let opts = check::Options {
+                shaders,
+                scenes,
+                backend,
+                out,
+                time,
+            };
+            match check::run(&opts) {
+                Ok(true) => Ok(()),
+                Ok(false) => return ExitCode::FAILURE,
+                Err(e) => Err(e),
+            }
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -133,39 +133,76 @@ pub fn shade_some<'a>(
     lights: impl Iterator<Item = (usize, &'a LightUniform)>,
     shadows: &[(usize, f32)],
 ) -> Vec4 {
-    let p = fragment.position;
     let n = fragment.normal.normalize();
     let mut diffuse = ambient;
     let mut specular = 0.0f32;
     for (i, light) in lights {
-        let mut l = light.vector.truncate();
-        let mut att = 1.0;
-        if light.vector.w == 1.0 {
-            l -= p;
-            let distance = l.length();
-            att = 1.0 / (1.0 + light.linear_attenuation * distance);
-            if light.range > 0.0 {
-                att *= range_window(distance, light.range);
-            }
-            if light.cos_outer > NO_CONE {
-                let cos_theta = (-l.normalize()).dot(light.spot_direction);
-                att *= spot_factor(cos_theta, light.cos_outer, light.cos_inner);
-            }
-        }
-        for &(shadowed, visibility) in shadows {
-            if shadowed == i {
-                att *= visibility;
-            }
-        }
-        let l = l.normalize();
-        let n_dot_l = n.dot(l).max(0.0);
-        diffuse += n_dot_l * light.color * att;
-        if shininess > 0.0 && n_dot_l > 0.0 {
-            let h = (l - p.normalize()).normalize();
-            specular += n.dot(h).max(0.0).powf(shininess) * att;
-        }
+        let visibility = shadows
+            .iter()
+            .filter(|&&(shadowed, _)| shadowed == i)
+            .map(|&(_, v)| v)
+            .product::<f32>();
+        let t = light_terms(fragment.position, n, shininess, light, visibility);
+        diffuse += t.diffuse;
+        specular += t.specular;
     }
     fragment.base_color * diffuse.extend(1.0) + Vec4::new(specular, specular, specular, 0.0)
+}
+
+/// What one light adds to a fragment: its diffuse (`NdotL · color · att`)
+/// and its specular (`max(N·H, 0)^shininess · att`, 0 without a highlight),
+/// and the attenuation `att` they share (the distance's, the range's, the
+/// spot's and `visibility`, the shadow's). `n` is the unit normal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightTerms {
+    /// `max(N · normalize(L), 0)`.
+    pub n_dot_l: f32,
+    /// The attenuation.
+    pub att: f32,
+    /// Added to the diffuse sum.
+    pub diffuse: Vec3,
+    /// Added to the specular sum.
+    pub specular: f32,
+}
+
+/// [`LightTerms`] of `light` at eye-space point `p` with unit normal `n`
+/// (the loop body of [`shade_some`]: the formula's one copy).
+pub fn light_terms(
+    p: Vec3,
+    n: Vec3,
+    shininess: f32,
+    light: &LightUniform,
+    visibility: f32,
+) -> LightTerms {
+    let mut l = light.vector.truncate();
+    let mut att = 1.0;
+    if light.vector.w == 1.0 {
+        l -= p;
+        let distance = l.length();
+        att = 1.0 / (1.0 + light.linear_attenuation * distance);
+        if light.range > 0.0 {
+            att *= range_window(distance, light.range);
+        }
+        if light.cos_outer > NO_CONE {
+            let cos_theta = (-l.normalize()).dot(light.spot_direction);
+            att *= spot_factor(cos_theta, light.cos_outer, light.cos_inner);
+        }
+    }
+    att *= visibility;
+    let l = l.normalize();
+    let n_dot_l = n.dot(l).max(0.0);
+    let specular = if shininess > 0.0 && n_dot_l > 0.0 {
+        let h = (l - p.normalize()).normalize();
+        n.dot(h).max(0.0).powf(shininess) * att
+    } else {
+        0.0
+    };
+    LightTerms {
+        n_dot_l,
+        att,
+        diffuse: n_dot_l * light.color * att,
+        specular,
+    }
 }
 
 /// Practice 8: how much of the shadowed light reaches a fragment, from the

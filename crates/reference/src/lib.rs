@@ -58,7 +58,7 @@ use farol_gpu::{
 use farol_gpu::{GroupKeys, LightBases};
 
 use crate::programs::{CpuProgram, Resources, Sampled};
-pub use raster::Framebuffer;
+pub use raster::{Framebuffer, Probed};
 pub use texture::{CubeTexture, DepthTexture, Texture2D};
 
 /// Why the reference renderer could not draw.
@@ -137,6 +137,18 @@ impl ReferenceRenderer {
     ) -> Result<image::RgbaImage, ReferenceError> {
         frame.draw(self)?;
         Ok(self.framebuffer.to_image())
+    }
+
+    /// Keeps, from the next render on, the last fragment written at screen
+    /// pixel `(x, y)` (top-left origin): what `farol check` reports the
+    /// formula's terms from. `None` keeps none.
+    pub fn probe(&mut self, pixel: Option<(u32, u32)>) {
+        self.framebuffer.probe(pixel);
+    }
+
+    /// The last fragment written at the probed pixel in the last render.
+    pub fn probed(&self) -> Option<&Probed> {
+        self.framebuffer.probed()
     }
 
     /// A new `width × height` screen framebuffer (the loaded textures and

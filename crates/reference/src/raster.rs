@@ -32,6 +32,23 @@ pub struct Framebuffer {
     /// Which draw (since the last clear) last wrote each pixel; `u32::MAX` for none.
     draw_ids: Vec<u32>,
     draws: u32,
+    /// The pixel whose last written fragment is kept ([`Framebuffer::probe`]).
+    probe: Option<(u32, u32)>,
+    probed: Option<Probed>,
+}
+
+/// The last fragment written at a probed pixel: what its fragment stage
+/// read, as the formula's terms are computed from it.
+#[derive(Debug, Clone)]
+pub struct Probed {
+    /// The fragment stage's input.
+    pub input: FragmentInput,
+    /// The program's uniforms.
+    pub uniforms: farol_gpu::uniforms::UniformBlock,
+    /// The lights it read.
+    pub lights: Vec<farol_gpu::LightUniform>,
+    /// The colour it wrote, before blending.
+    pub color: Vec4,
 }
 
 /// `(b − a) × (p − a)` in window coordinates (y down).
@@ -78,7 +95,21 @@ impl Framebuffer {
             covered: vec![false; n],
             draw_ids: vec![u32::MAX; n],
             draws: 0,
+            probe: None,
+            probed: None,
         }
+    }
+
+    /// Keeps, from now on, the last fragment written at pixel `(x, y)`
+    /// (top-left origin); `None` keeps none.
+    pub fn probe(&mut self, pixel: Option<(u32, u32)>) {
+        self.probe = pixel;
+        self.probed = None;
+    }
+
+    /// The last fragment written at the probed pixel.
+    pub fn probed(&self) -> Option<&Probed> {
+        self.probed.as_ref()
     }
 
     /// The depth buffer, top row first.
@@ -311,6 +342,14 @@ impl Framebuffer {
                 self.color[i] = to_rgba8(out);
                 self.covered[i] = true;
                 self.draw_ids[i] = self.draws;
+                if self.probe == Some((x, y)) {
+                    self.probed = Some(Probed {
+                        input,
+                        uniforms: ctx.resources.uniforms.clone(),
+                        lights: ctx.resources.lights.to_vec(),
+                        color: src,
+                    });
+                }
             }
         }
     }

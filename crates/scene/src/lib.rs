@@ -641,7 +641,12 @@ impl LightSection {
         let direction = Vec3::from_array(self.direction.unwrap_or([0.0, 0.0, 1.0]));
         let at = Vec3::from_array(self.position.unwrap_or_default());
         let mut light = match self.kind {
-            LightKindSection::Directional => Light::directional(direction, color),
+            // Kept, as the course's Light keeps it; the formula ignores it
+            // on a directional light.
+            LightKindSection::Directional => Light {
+                linear_attenuation: self.linear_attenuation,
+                ..Light::directional(direction, color)
+            },
             LightKindSection::Point => Light::point(color, self.linear_attenuation),
             LightKindSection::Spot => Light {
                 kind: farol_core::LightKind::Spot,
