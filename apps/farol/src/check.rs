@@ -325,15 +325,23 @@ fn renderer(
     dir_name: &dyn Fn(&str) -> String,
     (w, h): (u32, u32),
 ) -> Result<Headless> {
-    let mut r = Headless::new(backend, w, h)?;
-    r.reload_builtins(&mut |file, shipped| {
-        Ok(match files.iter().find(|(f, _)| f == file) {
-            Some((_, text)) => (dir_name(file), text.clone()),
-            None => (file.to_owned(), shipped.to_owned()),
+    #[cfg(not(any(feature = "gl", feature = "wgpu")))]
+    {
+        let _ = (backend, files, dir_name, w, h);
+        bail!("farol check needs a GPU backend: build farol with the gl or wgpu feature");
+    }
+    #[cfg(any(feature = "gl", feature = "wgpu"))]
+    {
+        let mut r = Headless::new(backend, w, h)?;
+        r.reload_builtins(&mut |file, shipped| {
+            Ok(match files.iter().find(|(f, _)| f == file) {
+                Some((_, text)) => (dir_name(file), text.clone()),
+                None => (file.to_owned(), shipped.to_owned()),
+            })
         })
-    })
-    .map_err(|e| anyhow::anyhow!("{e}"))?;
-    Ok(r)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        Ok(r)
+    }
 }
 
 /// Per pixel, the largest channel difference.
