@@ -284,6 +284,8 @@ struct OracleDraw {
     tangents: Vec<Vec3>,
     cube: Option<CubeTexture>,
     normal_map: Option<Texture2D>,
+    /// The normal map's scale (glTF's `normalTexture.scale`).
+    normal_scale: f32,
     reflection: Option<CubeTexture>,
     refraction: Option<CubeTexture>,
     eta: f32,
@@ -413,6 +415,7 @@ impl Oracle {
                         tangents: vertices.iter().map(|v| normal_matrix * v.2).collect(),
                         cube: cube(m.texture()),
                         normal_map,
+                        normal_scale: m.normal_scale(),
                         reflection: cube(m.reflect_texture()),
                         refraction: cube(m.refract_texture()),
                         eta: m.refract_coef(),
@@ -605,7 +608,8 @@ impl Oracle {
         }
         let mut normal = lerp3(&d.normals);
         if let Some(map) = &d.normal_map {
-            normal = normal_mapped(normal, lerp3(&d.tangents), sample(map).truncate());
+            let texel = sample(map).truncate();
+            normal = normal_mapped(normal, lerp3(&d.tangents), texel, d.normal_scale);
         }
         let position = lerp3(&d.positions);
         let fragment = Fragment {

@@ -646,6 +646,8 @@ struct Draw {
     /// Practice 7: the normal map, the reflected and the refracted cube
     /// maps, and the refraction's η.
     normal_map: Option<Texture64>,
+    /// The normal map's `x` and `y` scale (glTF's `normalTexture.scale`).
+    normal_scale: f64,
     reflect: Option<Cube64>,
     refract: Option<Cube64>,
     refract_coef: f64,
@@ -978,6 +980,7 @@ impl SceneOracle {
                         shininess: 0.0,
                         texture: None,
                         normal_map: None,
+                        normal_scale: 1.0,
                         reflect: None,
                         refract: None,
                         refract_coef: 1.0,
@@ -1046,6 +1049,7 @@ impl SceneOracle {
                         }
                         None => None,
                     },
+                    normal_scale: f64::from(m.normal_scale()),
                     reflect: cube_of(m.reflect_texture())?,
                     refract: cube_of(m.refract_texture())?,
                     refract_coef: f64::from(m.refract_coef()),
@@ -1231,6 +1235,7 @@ impl SceneOracle {
                     shininess: f64::from(m.shininess()),
                     texture,
                     normal_map: None,
+                    normal_scale: 1.0,
                     reflect: None,
                     refract: None,
                     refract_coef: 1.0,
@@ -1450,12 +1455,14 @@ impl SceneOracle {
         }
         let (p, mut n) = (lerp(t.eye), normalize(lerp(t.normals)));
         // Practice 7's normal map: the texel's tangent-space normal
-        // `2·rgb − 1` in the frame (T, B = N × T, N).
+        // `2·rgb − 1` (glTF's scale on x and y) in the frame (T, B = N × T, N).
         if let Some(map) = &draw.normal_map {
             let tangent = normalize(lerp(t.tangents));
             let bitangent = cross(n, tangent);
             let texel = sampled(map);
-            let m = [0, 1, 2].map(|k| 2.0 * texel[k] - 1.0);
+            // `2·rgb − 1`, its x and y times the material's scale.
+            let s = [draw.normal_scale, draw.normal_scale, 1.0];
+            let m = [0, 1, 2].map(|k| (2.0 * texel[k] - 1.0) * s[k]);
             n = normalize(std::array::from_fn(|k| {
                 m[0] * tangent[k] + m[1] * bitangent[k] + m[2] * n[k]
             }));

@@ -71,6 +71,7 @@ pub struct Material {
     normal_texture: Option<Image2D>,
     sampler: Sampler,
     normal_sampler: Sampler,
+    normal_scale: f32,
     reflect_texture: Option<TextureSource>,
     refract_texture: Option<TextureSource>,
     refract_coef: f32,
@@ -93,6 +94,7 @@ impl Default for Material {
             normal_texture: None,
             sampler: Sampler::COURSE,
             normal_sampler: Sampler::COURSE,
+            normal_scale: 1.0,
             reflect_texture: None,
             refract_texture: None,
             refract_coef: 1.0,
@@ -188,6 +190,15 @@ impl Material {
     /// Sets how the colour texture is sampled.
     pub fn set_sampler(&mut self, sampler: Sampler) {
         self.sampler = sampler;
+    }
+    /// How far the normal map bends the normal: its `x` and `y` times this
+    /// (glTF's `normalTexture.scale`; 1, the course's maps, by default).
+    pub fn normal_scale(&self) -> f32 {
+        self.normal_scale
+    }
+    /// Sets the normal map's scale.
+    pub fn set_normal_scale(&mut self, scale: f32) {
+        self.normal_scale = scale;
     }
     /// How the normal map is sampled ([`Sampler::COURSE`] by default).
     pub fn normal_sampler(&self) -> Sampler {
@@ -436,6 +447,7 @@ impl Material {
         shader.write_int(UniformId::USE_REFRACT_TEXTURE, cube(&self.refract_texture));
         shader.write_float(UniformId::REFRACT_COEF, self.refract_coef);
         shader.write_float(UniformId::ALPHA_CUTOFF, self.alpha_cutoff.unwrap_or(-1.0));
+        shader.write_float(UniformId::NORMAL_SCALE, self.normal_scale);
     }
 
     /// Writes the uniforms that change with every draw: `mvp`, `modelView`,

@@ -23,7 +23,8 @@
 //!
 //! ```text
 //! normal map:  T = normalize(normalMatrix · tangent), B = cross(N, T),
-//!              n = 2 · rgb − 1,  N = normalize(n.x·T + n.y·B + n.z·N)
+//!              n = (2 · rgb − 1) · (s, s, 1),  N = normalize(n.x·T + n.y·B + n.z·N)
+//!              (s: normalScale, glTF's normalTexture.scale; 1 for the course's maps)
 //! base:        materialColor · vcolor · (texture(uv) or cube(object position))
 //! environment: I = normalize(P) (eye space: the eye is the origin)
 //!              c = mix(color, reflection.rgb, reflection.a)   reflection = cube(eyeToWorld · reflect(I, N))
@@ -336,14 +337,16 @@ pub fn point_shadow_visibility(
 }
 
 /// The normal a normal map gives: `normalize(n.x·T + n.y·B + n.z·N)` with
-/// `n = 2·texel − 1`, `N` the normalized `normal`, `T` the normalized
-/// `tangent` and `B = cross(N, T)`. (Some of the course's students multiply
-/// by the transpose of `(T, B, N)`, which turns the map the wrong way.)
-pub fn normal_mapped(normal: Vec3, tangent: Vec3, texel: Vec3) -> Vec3 {
+/// `n = (2·texel − 1) · (scale, scale, 1)` (glTF's `normalTexture.scale`;
+/// the course's maps are at 1), `N` the normalized `normal`, `T` the
+/// normalized `tangent` and `B = cross(N, T)`. (Some of the course's
+/// students multiply by the transpose of `(T, B, N)`, which turns the map
+/// the wrong way.)
+pub fn normal_mapped(normal: Vec3, tangent: Vec3, texel: Vec3, scale: f32) -> Vec3 {
     let n = normal.normalize();
     let t = tangent.normalize();
     let b = n.cross(t);
-    let m = 2.0 * texel - Vec3::ONE;
+    let m = (2.0 * texel - Vec3::ONE) * Vec3::new(scale, scale, 1.0);
     (m.x * t + m.y * b + m.z * n).normalize()
 }
 
@@ -551,10 +554,19 @@ mod tests {
     #[test]
     fn a_flat_normal_map_keeps_the_normal_and_a_tilted_one_turns_toward_the_tangent() {
         let (n, t) = (Vec3::new(0.0, 0.0, 2.0), Vec3::new(3.0, 0.0, 0.0));
-        assert!(normal_mapped(n, t, Vec3::new(0.5, 0.5, 1.0)).abs_diff_eq(Vec3::Z, 1e-6));
+        assert!(normal_mapped(n, t, Vec3::new(0.5, 0.5, 1.0), 1.0).abs_diff_eq(Vec3::Z, 1e-6));
         // (1, 0.5, 0.5) is +T; (0.5, 1, 0.5) is +B = cross(N, T) = +Y.
-        assert!(normal_mapped(n, t, Vec3::new(1.0, 0.5, 0.5)).abs_diff_eq(Vec3::X, 1e-6));
-        assert!(normal_mapped(n, t, Vec3::new(0.5, 1.0, 0.5)).abs_diff_eq(Vec3::Y, 1e-6));
+        assert!(normal_mapped(n, t, Vec3::new(1.0, 0.5, 0.5), 1.0).abs_diff_eq(Vec3::X, 1e-6));
+        assert!(normal_mapped(n, t, Vec3::new(0.5, 1.0, 0.5), 1.0).abs_diff_eq(Vec3::Y, 1e-6));
+        // The scale bends x and y only: (1, 0, 1) · (s, s, 1).
+        let bent = Vec3::new(1.0, 0.5, 1.0);
+        assert!(
+            normal_mapped(n, t, bent, 1.0).abs_diff_eq(Vec3::new(1.0, 0.0, 1.0).normalize(), 1e-6)
+        );
+        assert!(normal_mapped(n, t, bent, 0.0).abs_diff_eq(Vec3::Z, 1e-6));
+        assert!(
+            normal_mapped(n, t, bent, 2.0).abs_diff_eq(Vec3::new(2.0, 0.0, 1.0).normalize(), 1e-6)
+        );
     }
 
     #[test]

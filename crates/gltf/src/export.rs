@@ -7,7 +7,7 @@
 //! | positions, normals, texture coordinates, tangents | POSITION, NORMAL, TEXCOORD_0 (`v` → `1 − v`), TANGENT (`w = 1`) |
 //! | the colour, the texture | `baseColorFactor`, `baseColorTexture` (the image file's bytes, or pixels as PNG) |
 //! | the textures' samplers | `samplers` (wrap modes and filters, every field written) |
-//! | the normal map | `normalTexture` |
+//! | the normal map, its scale | `normalTexture`, its `scale` |
 //! | shininess | roughness, the inverse of [`crate::shininess_from_roughness`] |
 //! | a transparent material, an alpha mask | alphaMode BLEND, MASK with its `alphaCutoff` (else OPAQUE) |
 //! | culling off / lighting off | `doubleSided` / `KHR_materials_unlit` |
@@ -270,7 +270,8 @@ pub fn to_glb(mesh: &Mesh) -> Result<(Vec<u8>, Vec<String>), ExportError> {
                 Image2D::File(p) => farol_core::ImageRef::File(p),
                 Image2D::Pixels(p) => farol_core::ImageRef::Pixels(p),
             };
-            material["normalTexture"] = json!({"index": w.texture(image, m.normal_sampler())?});
+            material["normalTexture"] = json!({"index": w.texture(image, m.normal_sampler())?,
+                                               "scale": m.normal_scale()});
         }
         if !m.lighting() {
             material["extensions"] = json!({"KHR_materials_unlit": {}});

@@ -731,12 +731,7 @@ impl<'s> Import<'s> {
                     n.tex_coord()
                 ));
             } else {
-                if (n.scale() - 1.0).abs() > 1e-6 {
-                    self.warn(format!(
-                        "{at}: normalTexture.scale {} is not applied: drawn at 1",
-                        n.scale()
-                    ));
-                }
+                out.set_normal_scale(n.scale());
                 let pixels = self.pixels(&n.texture(), true, &format!("{at}.normalTexture"))?;
                 out.set_normal_texture(pixels.map(Into::into));
                 out.set_normal_sampler(sampler_of(&n.texture()));

@@ -429,7 +429,7 @@ fn materials_map_onto_the_course_s_colour_texture_states_and_shininess() {
     let material = json!({
         "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1.0, 0.5], "baseColorTexture": {"index": 0},
                                  "roughnessFactor": 0.5},
-        "normalTexture": {"index": 0},
+        "normalTexture": {"index": 0, "scale": 0.4},
         "doubleSided": true, "alphaMode": "BLEND",
         "extensions": {"KHR_materials_unlit": {}},
     });
@@ -452,6 +452,11 @@ fn materials_map_onto_the_course_s_colour_texture_states_and_shininess() {
         mat.normal_texture().is_some() && part.buffer.tangents().is_some(),
         "MikkTSpace tangents for the normal map"
     );
+    assert_eq!(mat.normal_scale(), 0.4);
+    // Written back with its scale.
+    let (glb, _) = farol_gltf::to_glb(&m.mesh).unwrap();
+    let back = parse(Path::new("back.glb"), &glb, None).unwrap();
+    assert_eq!(back.mesh.parts[0].material.normal_scale(), 0.4);
     assert!(m.warnings.is_empty(), "{:?}", m.warnings);
 }
 

@@ -469,7 +469,7 @@ pub static LIGHTING: ProgramInterface = ProgramInterface::new(
 );
 
 /// The lighting program's uniforms, in its block's order.
-const LIGHTING_UNIFORMS: [UniformId; 29] = [
+const LIGHTING_UNIFORMS: [UniformId; 30] = [
     UniformId::MVP,
     UniformId::MODEL_VIEW,
     UniformId::NORMAL_MATRIX,
@@ -479,6 +479,7 @@ const LIGHTING_UNIFORMS: [UniformId; 29] = [
     UniformId::SHININESS,
     UniformId::USE_TEXTURE,
     UniformId::USE_NORMAL_TEXTURE,
+    UniformId::NORMAL_SCALE,
     UniformId::USE_REFLECT_TEXTURE,
     UniformId::USE_REFRACT_TEXTURE,
     UniformId::REFRACT_COEF,
@@ -513,14 +514,13 @@ const LIGHTING_SAMPLERS: [SamplerDecl; 7] = [
 ];
 
 /// The lighting program's uniforms and, last, `animMatrices` (Practice 9).
-const SKINNED_UNIFORMS: [UniformId; 30] = {
-    let mut u = [UniformId::MVP; 30];
+const SKINNED_UNIFORMS: [UniformId; LIGHTING_UNIFORMS.len() + 1] = {
+    let mut u = [UniformId::ANIM_MATRICES; LIGHTING_UNIFORMS.len() + 1];
     let mut i = 0;
     while i < LIGHTING_UNIFORMS.len() {
         u[i] = LIGHTING_UNIFORMS[i];
         i += 1;
     }
-    u[29] = UniformId::ANIM_MATRICES;
     u
 };
 

@@ -130,7 +130,7 @@ pub const MAX_BONES: usize = 64;
 
 /// The uniforms that are not per light, in [`UniformId`] order (the
 /// lighting program's block order), arrays last.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 30] = [
+pub const GLOBAL_UNIFORMS: [UniformDecl; 31] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -160,6 +160,7 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 30] = [
     decl("clusterLightBase", UniformType::Int, Frequency::Frame),
     decl("clusterCellBase", UniformType::Int, Frequency::Frame),
     decl("alphaCutoff", UniformType::Float, Frequency::Material),
+    decl("normalScale", UniformType::Float, Frequency::Material),
     UniformDecl {
         len: MAX_BONES,
         ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
@@ -321,9 +322,13 @@ impl UniformId {
     /// is below it is discarded, and the rest drawn opaque (alpha 1). −1:
     /// no mask, the course's materials.
     pub const ALPHA_CUTOFF: Self = Self(28);
+    /// `float normalScale`: glTF's `normalTexture.scale`, multiplying the
+    /// normal map's `x` and `y` (`n = (2·texel − 1) · (s, s, 1)`); 1, the
+    /// course's maps.
+    pub const NORMAL_SCALE: Self = Self(29);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
     /// first element; a program lists this id to declare the whole array).
-    pub const ANIM_MATRICES: Self = Self(29);
+    pub const ANIM_MATRICES: Self = Self(30);
 
     /// Number of ids: every global (every element of an array) plus every
     /// field of every light.

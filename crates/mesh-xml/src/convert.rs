@@ -270,6 +270,12 @@ impl MeshDocument {
                         "buffer {i}: its alpha cut-off ({cutoff}) has no element in a .msh.xml: left out"
                     );
                 }
+                if m.normal_texture().is_some() && m.normal_scale() != 1.0 {
+                    log::warn!(
+                        "buffer {i}: its normal map's scale ({}) has no element in a .msh.xml: left out (drawn at 1)",
+                        m.normal_scale()
+                    );
+                }
                 for (what, s) in [("texture", m.sampler()), ("normal map", m.normal_sampler())] {
                     if s != farol_core::Sampler::COURSE {
                         log::warn!(

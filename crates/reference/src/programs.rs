@@ -382,7 +382,8 @@ fn lighting_fragment(
     let mut normal = input.normal;
     if u.int(UniformId::USE_NORMAL_TEXTURE) == 1 {
         let texel = resources.sample(NORMAL_SAMPLER.unit as usize, input);
-        normal = normal_mapped(normal, input.tangent, texel.truncate());
+        let scale = u.float(UniformId::NORMAL_SCALE);
+        normal = normal_mapped(normal, input.tangent, texel.truncate(), scale);
     }
     let fragment = Fragment {
         position: input.eye,

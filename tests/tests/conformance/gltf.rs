@@ -837,3 +837,84 @@ fn samplers_wrap_and_filter_on_every_renderer_as_the_oracle_says() {
         );
     }
 }
+
+#[test]
+fn a_normal_map_s_scale_bends_the_normal_on_every_renderer_as_the_oracle_says() {
+    use farol_core::{Material, Mesh};
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-normal-scale");
+    std::fs::create_dir_all(&dir).unwrap();
+    // An 8 × 8 map of normals tilted along x and y by the texel's place.
+    let map = image::RgbaImage::from_fn(8, 8, |x, y| {
+        image::Rgba([(40 + 25 * x) as u8, (215 - 25 * y) as u8, 200, 255])
+    });
+    let mut m = Material::with_color(farol_core::glam::Vec4::new(0.9, 0.8, 0.7, 1.0));
+    m.set_shininess(20);
+    m.set_normal_texture(Some(
+        Arc::new(farol_core::Pixels::from_top_down("tilted", map).unwrap()).into(),
+    ));
+    m.set_normal_scale(0.35);
+    let mut mesh = Mesh::new();
+    mesh.add_buffer(Arc::new(uv_quad([-0.9, -0.9], [0.9, 0.9], 0.0, 1.0)), m);
+    let glb = dir.join("normal-scale.glb");
+    farol_gltf::write_glb(&mesh, &glb).unwrap();
+    let file = dir.join("normal-scale.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = 45.0\nnear = 0.1\nfar = 10.0\n\n\
+             [world]\nambient = [0.1, 0.1, 0.1]\n\n[[model]]\nmesh = {:?}\n\n\
+             [[light]]\nkind = \"directional\"\ndirection = [0.6, 0.3, 1.0]\ncolor = [1.0, 1.0, 1.0]\n",
+            glb
+        ),
+    )
+    .unwrap();
+    let load = || farol_scene::load(&file, 0.0).unwrap();
+    let s = load();
+    let (w, h) = (s.width, s.height);
+    assert_eq!(
+        s.world
+            .entities()
+            .find_map(|(_, e)| e.as_model())
+            .unwrap()
+            .mesh
+            .parts[0]
+            .material
+            .normal_scale(),
+        0.35,
+        "the scale comes through the .glb"
+    );
+    let oracle = SceneOracle::at(&file, None, 0.0).unwrap();
+    // Magnified, bilinear: the normal-mapped bar is the plain one here.
+    let expected: Vec<Option<([u8; 4], u8)>> = oracle
+        .expected_marked()
+        .into_iter()
+        .map(|p| p.map(|m| (m.color, 2)))
+        .collect();
+    let images = farol_conformance::render_everywhere(|| load().world, w, h);
+    for (name, img) in &images {
+        let (d, want) = against_each(img, &expected);
+        if d.beyond > 0 || d.compared < 3000 {
+            farol_conformance::compare::save_evidence(
+                &format!("gltf-normal-scale-{name}"),
+                img,
+                &want,
+            );
+        }
+        assert!(d.beyond == 0 && d.compared >= 3000, "{name}: {d}");
+    }
+    // Drawn at scale 1 instead, the map is off the oracle: it sees the scale.
+    let mut unscaled = load();
+    let ids: Vec<_> = unscaled.world.entities().map(|(id, _)| id).collect();
+    for id in ids {
+        if let Some(model) = unscaled.world.get_mut(id).and_then(|e| e.as_model_mut()) {
+            let mut m = Mesh::clone(&model.mesh);
+            m.parts[0].material.set_normal_scale(1.0);
+            model.mesh = Arc::new(m);
+        }
+    }
+    let wrong = ReferenceRenderer::new(w, h)
+        .render(&mut unscaled.world)
+        .unwrap();
+    let off = against_each(&wrong, &expected).0.beyond;
+    assert!(off > 1000, "the map at scale 1: {off} pixels off");
+}

@@ -385,7 +385,7 @@ fn a_flat_normal_map_renders_as_none_and_a_tilted_one_as_the_formula() {
             &[sun],
         ))
     };
-    let expected = lit(normal_mapped(Vec3::Z, tangent, t));
+    let expected = lit(normal_mapped(Vec3::Z, tangent, t, 1.0));
     // The transposed (wrong) frame: (T·m, B·m, N·m).
     let (b, m) = (Vec3::Z.cross(tangent), 2.0 * t - Vec3::ONE);
     let wrong = lit(Vec3::new(tangent.dot(m), b.dot(m), Vec3::Z.dot(m)).normalize());

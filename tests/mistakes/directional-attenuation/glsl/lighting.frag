@@ -115,7 +115,7 @@ void main() {
     if (useNormalTexture == 1) {
         vec3 T = normalize(ftangent);
         vec3 B = cross(N, T);
-        vec3 n = 2.0 * texture(normalSampler, ftex).rgb - 1.0;
+        vec3 n = (2.0 * texture(normalSampler, ftex).rgb - 1.0) * vec3(normalScale, normalScale, 1.0);
         N = normalize(n.x * T + n.y * B + n.z * N);
     }
 #endif

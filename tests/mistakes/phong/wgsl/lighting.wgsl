@@ -168,7 +168,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     if (u.useNormalTexture == 1) {
         let T = normalize(in.ftangent);
         let B = cross(N, T);
-        let n = 2.0 * textureSample(normalImage, normalSampler, in.ftex).rgb - 1.0;
+        let n = (2.0 * textureSample(normalImage, normalSampler, in.ftex).rgb - 1.0) * vec3<f32>(u.normalScale, u.normalScale, 1.0);
         N = normalize(n.x * T + n.y * B + n.z * N);
     }
 #endif
