@@ -21,8 +21,9 @@ fn gl_type(t: UniformType) -> u32 {
 }
 
 /// The lighting program's members only its maps variant reads.
-const PRACTICE7_ONLY: [&str; 9] = [
+const PRACTICE7_ONLY: [&str; 10] = [
     "useNormalTexture",
+    "normalScale",
     "useReflectTexture",
     "useRefractTexture",
     "refractCoef",
