@@ -488,9 +488,11 @@ mod offsets {
     // (216..232), eyeToWorld (240..288) and the shadow map's shadowMatrix,
     // shadowLight, shadowBias, shadowSlopeBias, shadowPcf (288..368) and
     // the point light's pointShadowLight, pointShadowNear, pointShadowFar,
-    // pointShadowBias (368..384) and the light buffer's uniforms (384..496;
-    // clusterLights 0) stay zero: Practice 5 reads none.
-    pub const LIGHTS: usize = 496;
+    // pointShadowBias (368..384), the light buffer's uniforms (384..492;
+    // clusterLights 0), alphaCutoff (492; at 0 it cuts nothing, every alpha
+    // being at least 0, and the model is opaque) and normalScale (496)
+    // stay zero: Practice 5 reads none.
+    pub const LIGHTS: usize = 512;
     pub const LIGHT_STRIDE: usize = 64;
     /// In a light: `cosOuter` and `cosInner` (a light without a cone has
     /// both at `farol_core::lighting::NO_CONE`); `spotDirection` and `range`

@@ -479,7 +479,6 @@ const LIGHTING_UNIFORMS: [UniformId; 30] = [
     UniformId::SHININESS,
     UniformId::USE_TEXTURE,
     UniformId::USE_NORMAL_TEXTURE,
-    UniformId::NORMAL_SCALE,
     UniformId::USE_REFLECT_TEXTURE,
     UniformId::USE_REFRACT_TEXTURE,
     UniformId::REFRACT_COEF,
@@ -500,6 +499,7 @@ const LIGHTING_UNIFORMS: [UniformId; 30] = [
     UniformId::CLUSTER_LIGHT_BASE,
     UniformId::CLUSTER_CELL_BASE,
     UniformId::ALPHA_CUTOFF,
+    UniformId::NORMAL_SCALE,
 ];
 
 /// The lighting program's samplers.

@@ -536,7 +536,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 29 + MAX_BONES + MAX_LIGHTS * 7);
+        assert_eq!(UniformId::COUNT, 30 + MAX_BONES + MAX_LIGHTS * 7);
         assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
         assert_eq!(
             UniformId::from_name("animMatrices"),
@@ -593,21 +593,23 @@ mod tests {
         assert_eq!(at(UniformId::CLUSTER_DEPTH), Some(464));
         assert_eq!(at(UniformId::CLUSTER_LIGHTS), Some(480));
         assert_eq!(at(UniformId::CLUSTER_CELL_BASE), Some(488));
-        assert_eq!(l.lights_offset, 496);
+        assert_eq!(at(UniformId::ALPHA_CUTOFF), Some(492));
+        assert_eq!(at(UniformId::NORMAL_SCALE), Some(496));
+        assert_eq!(l.lights_offset, 512); // a struct array: 16-aligned
         // The light buffer's record: LightUniform, 64 bytes.
         assert_eq!(l.light_stride, 64);
         assert_eq!(
             l.light_stride,
             std::mem::size_of::<crate::lights::LightUniform>()
         );
-        let light1 = |field| at(UniformId::light(1, field)).map(|o| o - 496 - 64);
+        let light1 = |field| at(UniformId::light(1, field)).map(|o| o - 512 - 64);
         assert_eq!(light1(LightField::Color), Some(16));
         assert_eq!(light1(LightField::LinearAtt), Some(28));
         assert_eq!(light1(LightField::SpotDirection), Some(32));
         assert_eq!(light1(LightField::Range), Some(44));
         assert_eq!(light1(LightField::CosOuter), Some(48));
         assert_eq!(light1(LightField::CosInner), Some(52));
-        assert_eq!(l.size, 496 + 64 * MAX_LIGHTS);
+        assert_eq!(l.size, 512 + 64 * MAX_LIGHTS);
     }
 
     #[test]
