@@ -351,6 +351,49 @@ struct ShadowMap64 {
     pcf: i64,
 }
 
+/// A shadow caster's triangle in world space, with its part's culling and,
+/// for a part with an alpha mask, what cuts it.
+struct Caster {
+    tri: [V3; 3],
+    culls: bool,
+    mask: Option<CasterMask>,
+}
+
+/// A masked caster's cut: its texture coordinates, the alpha of its
+/// colour (the material's times the vertex's), its cut-off and its draw
+/// (whose texture it reads).
+struct CasterMask {
+    uv: [[f64; 2]; 3],
+    alpha: f64,
+    cutoff: f64,
+    draw: usize,
+}
+
+impl CasterMask {
+    /// Whether the point at barycentrics `w` is cut: its alpha, the
+    /// colour's times the texture's there (at the level of detail of the
+    /// steps to the barycentrics `next` of the next texels right and up),
+    /// below the cut-off, as the masked depth-only program cuts.
+    fn cuts(&self, draws: &[Draw], w: [f64; 3], next: Option<([f64; 3], [f64; 3])>) -> bool {
+        let uv_at = |w: [f64; 3]| -> [f64; 2] {
+            [0, 1].map(|k| w[0] * self.uv[0][k] + w[1] * self.uv[1][k] + w[2] * self.uv[2][k])
+        };
+        let uv = uv_at(w);
+        let mut alpha = self.alpha;
+        if let Some(tex) = &draws[self.draw].texture {
+            let lod = next.map_or(0.0, |(a, b)| {
+                let (ua, ub) = (uv_at(a), uv_at(b));
+                tex.lod(
+                    [ua[0] - uv[0], ua[1] - uv[1]],
+                    [ub[0] - uv[0], ub[1] - uv[1]],
+                )
+            });
+            alpha *= tex.sample(uv, lod)[3];
+        }
+        alpha < self.cutoff
+    }
+}
+
 /// A depth jump between neighbouring texels bigger than this marks a
 /// caster's silhouette in the map, where rasterizers' coverage differs.
 const SILHOUETTE: f64 = 2e-3;
@@ -399,10 +442,11 @@ impl ShadowMap64 {
     /// Rasterizes `casters` (world-space triangles, each with its part's
     /// culling) at the texel centres: a texel takes the nearest depth in
     /// `[0, 1]` of the front faces (counter-clockwise in the map) and of
-    /// the back faces of parts that do not cull.
-    fn rasterize(&mut self, casters: &[([V3; 3], bool)]) {
+    /// the back faces of parts that do not cull, a masked part's where its
+    /// mask does not cut.
+    fn rasterize(&mut self, casters: &[Caster], draws: &[Draw]) {
         let n = self.size as f64;
-        for (tri, culls) in casters {
+        for Caster { tri, culls, mask } in casters {
             let m = tri.map(|p| point(&self.world_to_map, p));
             let [a, b, c] = m.map(|p| [p[0] * n, p[1] * n, p[2]]);
             let area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
@@ -427,9 +471,23 @@ impl ShadowMap64 {
                     }
                     let z = wa * a[2] + wb * b[2] + wc * c[2];
                     let at = j * self.size + i;
-                    if (0.0..=1.0).contains(&z) && z < self.depth[at] {
-                        self.depth[at] = z;
+                    if !((0.0..=1.0).contains(&z) && z < self.depth[at]) {
+                        continue;
                     }
+                    if let Some(mask) = mask {
+                        // Barycentrics are affine in the map: one texel on.
+                        let step = |dx: f64, dy: f64| {
+                            let (x, y) = (x + dx, y + dy);
+                            let e = |p: V3, q: V3| {
+                                (q[0] - p[0]) * (y - p[1]) - (x - p[0]) * (q[1] - p[1])
+                            };
+                            [e(b, c) / area, e(c, a) / area, e(a, b) / area]
+                        };
+                        if mask.cuts(draws, [wa, wb, wc], Some((step(1.0, 0.0), step(0.0, 1.0)))) {
+                            continue;
+                        }
+                    }
+                    self.depth[at] = z;
                 }
             }
         }
@@ -505,11 +563,11 @@ const CUBE: [(V3, V3); 6] = [
 ];
 
 impl ShadowCube64 {
-    fn cast(&mut self, casters: &[([V3; 3], bool)]) {
+    fn cast(&mut self, casters: &[Caster], draws: &[Draw]) {
         let n = self.size;
         for (face, &(forward, up)) in CUBE.iter().enumerate() {
             let right = cross(forward, up);
-            for (tri, culls) in casters {
+            for Caster { tri, culls, mask } in casters {
                 let rel = tri.map(|p| sub(p, self.position));
                 let e = cross(sub(rel[1], rel[0]), sub(rel[2], rel[0]));
                 if *culls && dot(e, rel[0]) >= 0.0 {
@@ -557,9 +615,26 @@ impl ShadowCube64 {
                         }
                         let depth = dot(e2, q) / det;
                         let at = (face * n + y) * n + x;
-                        if depth >= self.near && depth <= self.far && depth < self.depth[at] {
-                            self.depth[at] = depth;
+                        if !(depth >= self.near && depth <= self.far && depth < self.depth[at]) {
+                            continue;
                         }
+                        if let Some(mask) = mask {
+                            // The barycentrics of the rays one texel on.
+                            let bary = |s: f64, t: f64| {
+                                let d: V3 =
+                                    std::array::from_fn(|k| forward[k] + s * right[k] + t * up[k]);
+                                let p = cross(d, e2);
+                                let det = dot(e1, p);
+                                let (u, v) = (dot(o, p) / det, dot(d, q) / det);
+                                [1.0 - u - v, u, v]
+                            };
+                            let texel = 2.0 / n as f64;
+                            let next = (bary(s + texel, t), bary(s, t + texel));
+                            if mask.cuts(draws, [1.0 - u - v, u, v], Some(next)) {
+                                continue;
+                            }
+                        }
+                        self.depth[at] = depth;
                     }
                 }
             }
@@ -778,6 +853,26 @@ impl SceneOracle {
     /// about its axis (a point or spot light's position, a directional
     /// light's direction, the camera's position and its rotation with it).
     pub fn at(file: &Path, size: Option<[u32; 2]>, time: f32) -> Result<Self, String> {
+        Self::build(file, size, time, true)
+    }
+
+    /// [`SceneOracle::at`] with masked parts casting whole shadows: the
+    /// mistake a depth-only program that ignores the mask makes (a test
+    /// shows its oracle failing with it).
+    pub fn with_whole_shadows(
+        file: &Path,
+        size: Option<[u32; 2]>,
+        time: f32,
+    ) -> Result<Self, String> {
+        Self::build(file, size, time, false)
+    }
+
+    fn build(
+        file: &Path,
+        size: Option<[u32; 2]>,
+        time: f32,
+        shadow_masks: bool,
+    ) -> Result<Self, String> {
         let time = f64::from(time);
         let scene = SceneFile::load(file).map_err(|e| e.to_string())?;
         let base = file.parent().unwrap_or(Path::new(""));
@@ -948,8 +1043,9 @@ impl SceneOracle {
         // (0 sky, 1 opaque, 2 transparent; centre's eye z; draw): the
         // frame's order is sorted from it.
         let mut order = Vec::new();
-        // Shadow casters' triangles in world space, with their parts' culling.
-        let mut casters = Vec::new();
+        // Shadow casters' triangles in world space, with their parts'
+        // culling and masks.
+        let mut casters: Vec<Caster> = Vec::new();
         let cube_of = |t: Option<&farol_core::TextureSource>| match t {
             Some(farol_core::TextureSource::CubeMap(faces)) => Cube64::load(&faces[..]).map(Some),
             _ => Ok(None),
@@ -1078,7 +1174,28 @@ impl SceneOracle {
                 for tri in part.buffer.indices().chunks_exact(3) {
                     let at = |k: usize| skinned[tri[k] as usize];
                     if *casts {
-                        casters.push(([0, 1, 2].map(|k| point(model, at(k).0)), m.culling()));
+                        // A masked part's shadow is cut as it is drawn.
+                        let mask =
+                            m.alpha_cutoff()
+                                .filter(|_| shadow_masks)
+                                .map(|cutoff| CasterMask {
+                                    uv: std::array::from_fn(|k| {
+                                        let t = v[tri[k] as usize].texcoord;
+                                        [f64::from(t.x), f64::from(t.y)]
+                                    }),
+                                    alpha: color[3]
+                                        * part
+                                            .buffer
+                                            .colors()
+                                            .map_or(1.0, |c| f64::from(c[tri[0] as usize].w)),
+                                    cutoff: f64::from(cutoff),
+                                    draw,
+                                });
+                        casters.push(Caster {
+                            tri: [0, 1, 2].map(|k| point(model, at(k).0)),
+                            culls: m.culling(),
+                            mask,
+                        });
                     }
                     triangles.push(Triangle {
                         eye: std::array::from_fn(|k| point(&model_view, at(k).0)),
@@ -1282,7 +1399,7 @@ impl SceneOracle {
                     slope_bias: f64::from(w.shadow_slope_bias.unwrap_or(0.0)),
                     pcf: i64::from(w.shadow_pcf.unwrap_or(0)),
                 };
-                map.rasterize(&casters);
+                map.rasterize(&casters, &draws);
                 Some(map)
             }
             _ => None,
@@ -1301,7 +1418,7 @@ impl SceneOracle {
                     bias: f64::from(w.point_shadow_bias.unwrap_or(0.05)),
                     pcf: i64::from(w.shadow_pcf.unwrap_or(0)),
                 };
-                cube.cast(&casters);
+                cube.cast(&casters, &draws);
                 Some(cube)
             }
             _ => None,

@@ -151,9 +151,10 @@ pub fn builtin_sources(program: farol_gpu::Builtin) -> (ShaderSource, ShaderSour
     match program {
         b if b.is_lighting() => (LIGHTING_VERT, LIGHTING_FRAG),
         farol_gpu::Builtin::Unlit | farol_gpu::Builtin::UnlitSkinned => (UNLIT_VERT, UNLIT_FRAG),
-        farol_gpu::Builtin::DepthOnly | farol_gpu::Builtin::DepthOnlySkinned => {
-            (DEPTH_VERT, DEPTH_FRAG)
-        }
+        farol_gpu::Builtin::DepthOnly
+        | farol_gpu::Builtin::DepthOnlySkinned
+        | farol_gpu::Builtin::DepthOnlyMasked
+        | farol_gpu::Builtin::DepthOnlyMaskedSkinned => (DEPTH_VERT, DEPTH_FRAG),
         farol_gpu::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
         _ => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }

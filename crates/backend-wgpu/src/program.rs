@@ -500,6 +500,14 @@ impl WgpuProgram {
             blend: states.blend,
             write_mask: states.write_mask,
         })];
+        // Into a target without colour, a program runs its fragment stage
+        // only if that stage can do anything but colour: one that samples
+        // (the masked depth-only program's cut), with no colour target.
+        let fragment_targets: &[Option<wgpu::ColorTargetState>] = match key.color {
+            true => &targets,
+            false => &[],
+        };
+        let fragment = key.color || !self.interface.samplers.is_empty();
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&self.file),
             layout: Some(layout),
@@ -515,14 +523,14 @@ impl WgpuProgram {
             primitive: states.primitive,
             depth_stencil: Some(states.depth_stencil.clone()),
             multisample: Default::default(),
-            fragment: key.color.then(|| wgpu::FragmentState {
+            fragment: fragment.then(|| wgpu::FragmentState {
                 module: &self.module,
                 entry_point: Some("fs_main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
                     constants: &constants,
                     ..Default::default()
                 },
-                targets: &targets,
+                targets: fragment_targets,
             }),
             multiview_mask: None,
             cache: None,

@@ -429,9 +429,10 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
     match program {
         b if b.is_lighting() => (crate::LIGHTING_WGSL_FILE, crate::LIGHTING_WGSL),
         Builtin::Unlit | Builtin::UnlitSkinned => (crate::UNLIT_WGSL_FILE, crate::UNLIT_WGSL),
-        Builtin::DepthOnly | Builtin::DepthOnlySkinned => {
-            (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL)
-        }
+        Builtin::DepthOnly
+        | Builtin::DepthOnlySkinned
+        | Builtin::DepthOnlyMasked
+        | Builtin::DepthOnlyMaskedSkinned => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
         _ => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }

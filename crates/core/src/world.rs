@@ -641,8 +641,9 @@ impl World {
 
     /// One pass of shadow casters into `pass`'s target and viewport, as the
     /// state's projection and view see them: every shadow-casting model's
-    /// parts with [`crate::program::Builtin::DepthOnly`], depth written, the
-    /// material's culling, no colour.
+    /// parts with [`crate::program::Builtin::DepthOnly`] (a masked part's
+    /// with [`crate::program::Builtin::DepthOnlyMasked`], cut as it is
+    /// drawn), depth written, the material's culling, no colour.
     fn caster_pass<D: Device>(&mut self, device: &mut D, pass: &Pass) -> Result<(), D::Error> {
         self.state.serial = State::next_serial();
         device.begin_pass(pass)?;
@@ -657,11 +658,11 @@ impl World {
             for part in &model.mesh.parts {
                 // A posed model's skinned buffer casts its shadow posed.
                 let skinned = skins(&part.buffer, &self.state);
-                let program = crate::device::ProgramRef::Builtin(if skinned {
-                    crate::program::Builtin::DepthOnlySkinned
-                } else {
-                    crate::program::Builtin::DepthOnly
-                });
+                // A masked part casts its shadow masked.
+                let masked = part.material.alpha_cutoff().is_some();
+                let program = crate::device::ProgramRef::Builtin(
+                    crate::program::Builtin::depth_only(masked, skinned),
+                );
                 let mut parameters = part.material.draw_parameters(pass.viewport, program);
                 parameters.depth_write = true;
                 parameters.blend = crate::device::Blend::Opaque;
@@ -671,7 +672,12 @@ impl World {
                     program,
                     uniforms,
                     lights,
-                    textures: Default::default(),
+                    // The colour texture's alpha, for a mask.
+                    textures: if masked {
+                        part.material.textures()
+                    } else {
+                        Default::default()
+                    },
                     geometry: &part.buffer,
                     indices: 0..part.buffer.indices().len() as u32,
                     instances: 1,

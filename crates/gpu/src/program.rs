@@ -819,6 +819,47 @@ pub static DEPTH_ONLY_SKINNED: ProgramInterface = ProgramInterface::new(
     false,
 );
 
+/// [`DEPTH_ONLY`] for a part with glTF's alpha mask (`Material::alpha_cutoff`):
+/// its base colour's alpha (`materialColor · vcolor`, times unit 0's texture
+/// when `useTexture` is 1) is cut as the lighting and unlit programs cut it,
+/// so a masked part casts a masked shadow. The same sources as
+/// [`DEPTH_ONLY`], with `FAROL_MASK` on.
+pub static DEPTH_ONLY_MASKED: ProgramInterface = ProgramInterface::new(
+    "depth-only-masked",
+    &[
+        UniformId::MVP,
+        UniformId::MATERIAL_COLOR,
+        UniformId::USE_TEXTURE,
+        UniformId::ALPHA_CUTOFF,
+    ],
+    false,
+    &[COLOR_SAMPLER],
+    &[Attribute::Position, Attribute::Texcoord, Attribute::Color],
+    false,
+);
+
+/// [`DEPTH_ONLY_MASKED`] skinned: `FAROL_MASK` and `FAROL_SKINNING` on.
+pub static DEPTH_ONLY_MASKED_SKINNED: ProgramInterface = ProgramInterface::new(
+    "depth-only-masked-skinned",
+    &[
+        UniformId::MVP,
+        UniformId::MATERIAL_COLOR,
+        UniformId::USE_TEXTURE,
+        UniformId::ALPHA_CUTOFF,
+        UniformId::ANIM_MATRICES,
+    ],
+    false,
+    &[COLOR_SAMPLER],
+    &[
+        Attribute::Position,
+        Attribute::Texcoord,
+        Attribute::BoneIndices,
+        Attribute::BoneWeights,
+        Attribute::Color,
+    ],
+    false,
+);
+
 /// The programs farol ships, which every device implements.
 ///
 /// The lighting program comes in variants of one source, by which parts
@@ -898,6 +939,10 @@ pub enum Builtin {
     DepthOnly,
     /// [`DEPTH_ONLY_SKINNED`].
     DepthOnlySkinned,
+    /// [`DEPTH_ONLY_MASKED`].
+    DepthOnlyMasked,
+    /// [`DEPTH_ONLY_MASKED_SKINNED`].
+    DepthOnlyMaskedSkinned,
     /// [`SKYBOX`].
     Skybox,
     /// [`DEPTH_VIEW`].
@@ -1068,7 +1113,7 @@ pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 24] = {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 30] = [
+    pub const ALL: [Builtin; 32] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -1097,6 +1142,8 @@ impl Builtin {
         Self::UnlitSkinned,
         Self::DepthOnly,
         Self::DepthOnlySkinned,
+        Self::DepthOnlyMasked,
+        Self::DepthOnlyMaskedSkinned,
         Self::Skybox,
         Self::DepthView,
     ];
@@ -1140,6 +1187,9 @@ impl Builtin {
             None => match self {
                 Self::Unlit | Self::UnlitSkinned => Some(Self::UnlitSkinned),
                 Self::DepthOnly | Self::DepthOnlySkinned => Some(Self::DepthOnlySkinned),
+                Self::DepthOnlyMasked | Self::DepthOnlyMaskedSkinned => {
+                    Some(Self::DepthOnlyMaskedSkinned)
+                }
                 _ => None,
             },
         }
@@ -1149,9 +1199,32 @@ impl Builtin {
     /// skins (`FAROL_SKINNING`); `None` for the others.
     pub fn skinned(self) -> Option<bool> {
         match self {
-            Self::Unlit | Self::DepthOnly => Some(false),
-            Self::UnlitSkinned | Self::DepthOnlySkinned => Some(true),
+            Self::Unlit | Self::DepthOnly | Self::DepthOnlyMasked => Some(false),
+            Self::UnlitSkinned | Self::DepthOnlySkinned | Self::DepthOnlyMaskedSkinned => {
+                Some(true)
+            }
             _ => self.variant().map(|v| v.skinned),
+        }
+    }
+
+    /// For the depth-only programs, whether this variant cuts by the
+    /// alpha mask (`FAROL_MASK`); `None` for the others.
+    pub fn masked(self) -> Option<bool> {
+        match self {
+            Self::DepthOnly | Self::DepthOnlySkinned => Some(false),
+            Self::DepthOnlyMasked | Self::DepthOnlyMaskedSkinned => Some(true),
+            _ => None,
+        }
+    }
+
+    /// The depth-only program a part casts its shadow with: masked when
+    /// its material has an alpha cut-off, skinned when its buffer is posed.
+    pub fn depth_only(masked: bool, skinned: bool) -> Self {
+        match (masked, skinned) {
+            (false, false) => Self::DepthOnly,
+            (false, true) => Self::DepthOnlySkinned,
+            (true, false) => Self::DepthOnlyMasked,
+            (true, true) => Self::DepthOnlyMaskedSkinned,
         }
     }
 
@@ -1190,6 +1263,8 @@ impl Builtin {
             Self::UnlitSkinned => &UNLIT_SKINNED,
             Self::DepthOnly => &DEPTH_ONLY,
             Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
+            Self::DepthOnlyMasked => &DEPTH_ONLY_MASKED,
+            Self::DepthOnlyMaskedSkinned => &DEPTH_ONLY_MASKED_SKINNED,
             Self::Skybox => &SKYBOX,
             Self::DepthView => &DEPTH_VIEW,
             _ if self.skinned() == Some(true) => &SKINNED_LIGHTING,
@@ -1253,7 +1328,8 @@ impl Builtin {
         });
         let skinning = self.skinned().map(|on| ("FAROL_SKINNING", on));
         let clustered = self.clustered().map(|on| ("FAROL_CLUSTERED", on));
-        lighting.chain(skinning).chain(clustered)
+        let masked = self.masked().map(|on| ("FAROL_MASK", on));
+        lighting.chain(skinning).chain(clustered).chain(masked)
     }
 
     /// The program named `name` ([`Builtin::name`]).

@@ -526,6 +526,50 @@ impl CpuProgram for DepthOnlySkinned {
     }
 }
 
+/// `shaders/*/depth.*` with `FAROL_MASK`: positions, texture coordinates and
+/// the vertex colour through, then the base colour's alpha cut by the
+/// material's cut-off ([`masked`]); its colour is never written. `skinned`:
+/// the position through the vertex's bones first.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct DepthOnlyMasked {
+    /// [`farol_gpu::Builtin::DepthOnlyMaskedSkinned`].
+    pub skinned: bool,
+}
+
+impl CpuProgram for DepthOnlyMasked {
+    fn interface(&self) -> &'static ProgramInterface {
+        if self.skinned {
+            &farol_gpu::program::DEPTH_ONLY_MASKED_SKINNED
+        } else {
+            &farol_gpu::program::DEPTH_ONLY_MASKED
+        }
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let v = &input.vertex;
+        let p = if self.skinned {
+            skin_matrix(u, input) * v.position.extend(1.0)
+        } else {
+            v.position.extend(1.0)
+        };
+        Varying {
+            clip: u.mat4(UniformId::MVP) * p,
+            uv: v.texcoord,
+            color: input.color,
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, _: &Resources<'_>, _: &FragmentInput) -> Vec4 {
+        Vec4::ZERO
+    }
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
+        masked(resources, base_color(resources, input, false)).map(|_| Vec4::ZERO)
+    }
+}
+
 /// `shaders/*/skybox.*`: the colour times the cube map on unit 4 at the
 /// object-space position, at the far plane.
 #[derive(Debug, Default, Clone, Copy)]
@@ -580,6 +624,8 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
         Builtin::DepthView => &DepthView,
         Builtin::DepthOnly => &DepthOnly,
         Builtin::DepthOnlySkinned => &DepthOnlySkinned,
+        Builtin::DepthOnlyMasked => &DepthOnlyMasked { skinned: false },
+        Builtin::DepthOnlyMaskedSkinned => &DepthOnlyMasked { skinned: true },
         Builtin::Skybox => &Skybox,
         // The lighting variants by their switches (the maps are branches on
         // uniforms here; the clustered ones read

@@ -290,9 +290,11 @@ impl Framebuffer {
                 if !passes {
                     continue;
                 }
-                if !params.color_write {
-                    // No fragment stage runs (the depth-only programs
-                    // discard nothing).
+                // Without colour, a fragment stage runs only where it can
+                // discard: a program that samples (the masked depth-only
+                // program's cut), as on the GPUs.
+                let samples = !ctx.program.interface().samplers.is_empty();
+                if !params.color_write && !samples {
                     if params.depth_write {
                         self.depth[i] = z;
                     }
@@ -329,6 +331,9 @@ impl Framebuffer {
                 };
                 if params.depth_write {
                     self.depth[i] = z;
+                }
+                if !params.color_write {
+                    continue;
                 }
                 let src = src.clamp(Vec4::ZERO, Vec4::ONE);
                 let dst = Vec4::from_array(self.color[i].map(|c| f32::from(c) / 255.0));

@@ -918,3 +918,91 @@ fn a_normal_map_s_scale_bends_the_normal_on_every_renderer_as_the_oracle_says() 
     let off = against_each(&wrong, &expected).0.beyond;
     assert!(off > 1000, "the map at scale 1: {off} pixels off");
 }
+
+#[test]
+fn a_masked_part_casts_a_masked_shadow_on_every_renderer_as_the_oracle_says() {
+    use farol_core::glam::{Vec2, Vec4};
+    use farol_core::{Material, Mesh, TextureSource};
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-mask-shadow");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A 4 × 4 grid of holes: alpha 0.1 and 0.9 cells, magnified.
+    let grid = image::RgbaImage::from_fn(32, 32, |x, y| {
+        let a = if (x / 8 + y / 8) % 2 == 0 { 25 } else { 230 };
+        image::Rgba([240, 200, 60, a])
+    });
+    let mut mesh = Mesh::new();
+    // The floor, z = −1 (the camera looks down at it along −z).
+    let floor = farol_conformance::scenes::quad(Vec2::splat(-2.0), Vec2::splat(2.0), -1.0);
+    mesh.add_buffer(
+        Arc::new(floor),
+        Material::with_color(Vec4::new(0.8, 0.8, 0.8, 1.0)),
+    );
+    // The masked screen above it, small in the frame, its shadow beside it.
+    let mut masked = Material::new();
+    masked.set_texture(Some(TextureSource::Pixels(Arc::new(
+        farol_core::Pixels::from_top_down("holes", grid).unwrap(),
+    ))));
+    masked.set_alpha_cutoff(Some(0.5));
+    masked.set_culling(false);
+    let screen = farol_conformance::scenes::quad(Vec2::new(-1.2, -0.6), Vec2::new(-0.2, 0.4), 0.0);
+    mesh.add_buffer(Arc::new(screen), masked);
+    let glb = dir.join("mask-shadow.glb");
+    farol_gltf::write_glb(&mesh, &glb).unwrap();
+    // A directional light's map, then a point light's cube.
+    let lights = [
+        (
+            "directional",
+            "depth_ortho = [-3.0, 3.0, -3.0, 3.0, 0.1, 20.0]\n",
+            "kind = \"directional\"\ndirection = [-1.0, 0.0, 1.0]",
+        ),
+        (
+            "point",
+            "point_shadows = true\n",
+            "kind = \"point\"\nposition = [1.5, 0.0, 1.5]",
+        ),
+    ];
+    for (kind, world, light) in lights {
+        let file = dir.join(format!("mask-shadow-{kind}.toml"));
+        std::fs::write(
+        &file,
+        format!(
+            "[render]\nsize = [128, 128]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 4.0]\nfov_y = 60.0\nnear = 0.1\nfar = 20.0\n\n\
+             [world]\nambient = [0.2, 0.2, 0.2]\nshadows = true\nshadow_map_size = 512\n{world}\n\
+             [[model]]\nmesh = {:?}\n\n\
+             [[light]]\n{light}\ncolor = [1.0, 1.0, 1.0]\n",
+            glb
+        ),
+    )
+    .unwrap();
+        let load = || farol_scene::load(&file, 0.0).unwrap();
+        let s = load();
+        let (w, h) = (s.width, s.height);
+        let marks = |o: SceneOracle| -> Vec<Option<([u8; 4], u8)>> {
+            o.expected_marked()
+                .into_iter()
+                .map(|p| p.map(|m| (m.color, 2)))
+                .collect()
+        };
+        let expected = marks(SceneOracle::at(&file, None, 0.0).unwrap());
+        let whole = marks(SceneOracle::with_whole_shadows(&file, None, 0.0).unwrap());
+        let images = farol_conformance::render_everywhere(|| load().world, w, h);
+        for (name, img) in &images {
+            let (d, want) = against_each(img, &expected);
+            if d.beyond > 0 || d.compared < 8000 {
+                farol_conformance::compare::save_evidence(
+                    &format!("gltf-mask-shadow-{name}"),
+                    img,
+                    &want,
+                );
+            }
+            assert!(d.beyond == 0 && d.compared >= 8000, "{name}: {d}");
+            // A whole shadow, the mask ignored in the depth pass, is not what
+            // any renderer draws: the oracle sees the holes in the shadow.
+            let off = against_each(img, &whole).0.beyond;
+            assert!(
+                off > 150,
+                "{kind}: {name} against whole shadows: {off} pixels off"
+            );
+        }
+    }
+}
