@@ -528,7 +528,7 @@ impl CpuProgram for DepthOnlySkinned {
 
 /// `shaders/*/depth.*` with `FAROL_MASK`: positions, texture coordinates and
 /// the vertex colour through, then the base colour's alpha cut by the
-/// material's cut-off ([`masked`]); its colour is never written. `skinned`:
+/// material's cut-off, as the lighting program cuts it; its colour is never written. `skinned`:
 /// the position through the vertex's bones first.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct DepthOnlyMasked {
