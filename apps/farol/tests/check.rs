@@ -1,5 +1,5 @@
-//! `farol check --shaders DIR`: the shipped shaders pass every scene on GL
-//! and wgpu-Vulkan; each of the course's known mistakes in
+//! `farol check --shaders DIR`: the shipped shaders pass every scene on GL,
+//! wgpu-Vulkan and wgpu-GL; each of the course's known mistakes in
 //! `tests/mistakes/` fails, and is named by its hint, on both; a broken
 //! shader is an error naming the student's file and line, not a panic.
 
@@ -55,7 +55,7 @@ const MISTAKES: [(&str, &str); 8] = [
 
 #[test]
 fn the_shipped_shaders_pass_every_scene() {
-    for backend in ["gl", "wgpu"] {
+    for backend in ["gl", "wgpu", "wgpu-gl"] {
         let out = tmp(&format!("check-shipped-{backend}"));
         let shaders = root().join("shaders");
         let (code, text) = check(&[
