@@ -580,12 +580,80 @@ fn texture_coordinates_keep_gltf_s_top_left_origin_on_every_renderer() {
 /// elsewhere it is drawn opaque. The file is one farol writes
 /// (`farol_gltf::to_glb`), so the test needs no sample; drawn without its
 /// mask, the reference fails the oracle.
+/// `mesh` written by farol's exporter to `NAME.glb` in the test's own
+/// folder, and a scene file `NAME.toml` there of `scene`'s text, `{mesh}`
+/// standing for the .glb's path: what the next tests draw (through the
+/// importer, as a user's file is).
+fn glb_scene(name: &str, mesh: &farol_core::Mesh, scene: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("gltf-{name}"));
+    std::fs::create_dir_all(&dir).unwrap();
+    let glb = dir.join(format!("{name}.glb"));
+    farol_gltf::write_glb(mesh, &glb).unwrap();
+    let file = dir.join(format!("{name}.toml"));
+    std::fs::write(&file, scene.replace("{mesh}", &format!("{glb:?}"))).unwrap();
+    file
+}
+
+/// An oracle's expected pixels, each held to `bar`.
+fn marks(oracle: SceneOracle, bar: u8) -> Vec<Option<([u8; 4], u8)>> {
+    oracle
+        .expected_marked()
+        .into_iter()
+        .map(|p| p.map(|m| (m.color, bar)))
+        .collect()
+}
+
+/// `file` drawn on all four renderers, each within `expected` on every
+/// pixel compared and comparing at least `min` (else the evidence is
+/// saved, as `gltf-LABEL-RENDERER`); the images, by renderer.
+fn everywhere_as_expected(
+    file: &std::path::Path,
+    expected: &[Option<([u8; 4], u8)>],
+    min: usize,
+    label: &str,
+) -> [(&'static str, image::RgbaImage); 4] {
+    let s = farol_scene::load(file, 0.0).unwrap();
+    let images = farol_conformance::render_everywhere(
+        || farol_scene::load(file, 0.0).unwrap().world,
+        s.width,
+        s.height,
+    );
+    for (name, img) in &images {
+        let (d, want) = against_each(img, expected);
+        if d.beyond > 0 || d.compared < min {
+            farol_conformance::compare::save_evidence(&format!("gltf-{label}-{name}"), img, &want);
+        }
+        assert!(d.beyond == 0 && d.compared >= min, "{label}: {name}: {d}");
+    }
+    images
+}
+
+/// `file` drawn by the reference with `edit` applied to every part's
+/// material of every model: a deliberate mistake.
+fn reference_with(
+    file: &std::path::Path,
+    edit: impl Fn(usize, &mut farol_core::Material),
+) -> image::RgbaImage {
+    let mut s = farol_scene::load(file, 0.0).unwrap();
+    let ids: Vec<_> = s.world.entities().map(|(id, _)| id).collect();
+    for id in ids {
+        if let Some(model) = s.world.get_mut(id).and_then(|e| e.as_model_mut()) {
+            let mut m = farol_core::Mesh::clone(&model.mesh);
+            for (i, part) in m.parts.iter_mut().enumerate() {
+                edit(i, &mut part.material);
+            }
+            model.mesh = Arc::new(m);
+        }
+    }
+    ReferenceRenderer::new(s.width, s.height)
+        .render(&mut s.world)
+        .unwrap()
+}
+
 #[test]
 fn an_alpha_mask_cuts_on_every_renderer_as_the_oracle_says() {
     use farol_core::glam::{Vec2, Vec4};
     use farol_core::{Material, Mesh, TextureSource};
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-mask");
-    std::fs::create_dir_all(&dir).unwrap();
     // Four cells of 16 × 16 texels: bilinear filtering mixes alphas only
     // along their edges.
     let checker = image::RgbaImage::from_fn(32, 32, |x, y| {
@@ -604,27 +672,13 @@ fn an_alpha_mask_cuts_on_every_renderer_as_the_oracle_says() {
     masked.set_alpha_cutoff(Some(0.5));
     let front = farol_conformance::scenes::quad(Vec2::splat(-0.8), Vec2::splat(0.8), 0.0);
     mesh.add_buffer(Arc::new(front), masked);
-    let glb = dir.join("mask.glb");
-    farol_gltf::write_glb(&mesh, &glb).unwrap();
-    let file = dir.join("mask.toml");
-    std::fs::write(
-        &file,
-        format!(
-            "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = 60.0\nnear = 0.1\nfar = 10.0\n\n\
-             [world]\nambient = [1.0, 1.0, 1.0]\n\n[[model]]\nmesh = {:?}\nculling = false\n",
-            glb
-        ),
-    )
-    .unwrap();
-    let load = || farol_scene::load(&file, 0.0).unwrap();
-    let s = load();
-    let (w, h) = (s.width, s.height);
-    let oracle = SceneOracle::at(&file, None, 0.0).unwrap();
-    let expected: Vec<Option<([u8; 4], u8)>> = oracle
-        .expected_marked()
-        .into_iter()
-        .map(|p| p.map(|m| (m.color, 2)))
-        .collect();
+    let file = glb_scene(
+        "mask",
+        &mesh,
+        "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = 60.0\nnear = 0.1\nfar = 10.0\n\n\
+         [world]\nambient = [1.0, 1.0, 1.0]\n\n[[model]]\nmesh = {mesh}\nculling = false\n",
+    );
+    let expected = marks(SceneOracle::at(&file, None, 0.0).unwrap(), 2);
     // The oracle itself: red through the cut texels, the texture's colour
     // (opaque) on the others.
     let red = expected
@@ -641,29 +695,9 @@ fn an_alpha_mask_cuts_on_every_renderer_as_the_oracle_says() {
         red > 600 && cyan > 600,
         "the oracle sees {red} red and {cyan} cyan pixels"
     );
-    let images = farol_conformance::render_everywhere(|| load().world, w, h);
-    for (name, img) in &images {
-        let (d, want) = against_each(img, &expected);
-        if d.beyond > 0 || d.compared < 4000 {
-            farol_conformance::compare::save_evidence(&format!("gltf-mask-{name}"), img, &want);
-        }
-        assert!(d.beyond == 0 && d.compared >= 4000, "{name}: {d}");
-    }
+    everywhere_as_expected(&file, &expected, 4000, "mask");
     // Without its mask the front quad blends its alpha: the oracle sees it.
-    let mut unmasked = load();
-    let ids: Vec<_> = unmasked.world.entities().map(|(id, _)| id).collect();
-    for id in ids {
-        if let Some(model) = unmasked.world.get_mut(id).and_then(|e| e.as_model_mut()) {
-            let mut m = Mesh::clone(&model.mesh);
-            for part in &mut m.parts {
-                part.material.set_alpha_cutoff(None);
-            }
-            model.mesh = Arc::new(m);
-        }
-    }
-    let wrong = ReferenceRenderer::new(w, h)
-        .render(&mut unmasked.world)
-        .unwrap();
+    let wrong = reference_with(&file, |_, m| m.set_alpha_cutoff(None));
     assert!(
         against_each(&wrong, &expected).0.beyond > 1000,
         "the oracle sees a missing mask"
@@ -692,8 +726,6 @@ fn uv_quad(lo: [f32; 2], hi: [f32; 2], uv0: f32, uv1: f32) -> farol_core::Buffer
 #[test]
 fn samplers_wrap_and_filter_on_every_renderer_as_the_oracle_says() {
     use farol_core::{Filter, Material, Mesh, Sampler, TextureSource, Wrap};
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-samplers");
-    std::fs::create_dir_all(&dir).unwrap();
     // The camera sees [−1, 1]² at z = 0 over 96 × 96 pixels: 48 pixels a
     // unit, so every quad's edges and texel boundaries below lie on pixel
     // edges, never through a pixel's centre.
@@ -784,52 +816,26 @@ fn samplers_wrap_and_filter_on_every_renderer_as_the_oracle_says() {
         );
         mesh.add_buffer(Arc::new(quad), m);
     }
-    let glb = dir.join("samplers.glb");
-    farol_gltf::write_glb(&mesh, &glb).unwrap();
-    let file = dir.join("samplers.toml");
     // tan(fov / 2) = 1 / 3: the camera at z = 3 sees [−1, 1]².
     let fov = 2.0 * (1.0f64 / 3.0).atan().to_degrees();
-    std::fs::write(
-        &file,
-        format!(
+    let file = glb_scene(
+        "samplers",
+        &mesh,
+        &format!(
             "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = {fov}\nnear = 0.1\nfar = 10.0\n\n\
-             [world]\nambient = [1.0, 1.0, 1.0]\n\n[[model]]\nmesh = {:?}\nculling = false\n",
-            glb
+             [world]\nambient = [1.0, 1.0, 1.0]\n\n[[model]]\nmesh = {{mesh}}\nculling = false\n"
         ),
-    )
-    .unwrap();
-    let load = || farol_scene::load(&file, 0.0).unwrap();
-    let s = load();
-    let (w, h) = (s.width, s.height);
-    let oracle = SceneOracle::at(&file, None, 0.0).unwrap();
-    let expected: Vec<Option<([u8; 4], u8)>> = oracle
-        .expected_marked()
-        .into_iter()
-        .map(|p| p.map(|m| (m.color, 2)))
-        .collect();
-    let images = farol_conformance::render_everywhere(|| load().world, w, h);
-    for (name, img) in &images {
-        let (d, want) = against_each(img, &expected);
-        if d.beyond > 0 || d.compared < 4 * 1500 {
-            farol_conformance::compare::save_evidence(&format!("gltf-samplers-{name}"), img, &want);
-        }
-        assert!(d.beyond == 0 && d.compared >= 4 * 1500, "{name}: {d}");
-    }
+    );
+    let expected = marks(SceneOracle::at(&file, None, 0.0).unwrap(), 2);
+    everywhere_as_expected(&file, &expected, 4 * 1500, "samplers");
     // Each quad drawn through the course's sampler instead is far off the
     // oracle: it sees every sampler.
     for case in 0..cases.len() {
-        let mut wrong = load();
-        let ids: Vec<_> = wrong.world.entities().map(|(id, _)| id).collect();
-        for id in ids {
-            if let Some(model) = wrong.world.get_mut(id).and_then(|e| e.as_model_mut()) {
-                let mut m = Mesh::clone(&model.mesh);
-                m.parts[case].material.set_sampler(Sampler::COURSE);
-                model.mesh = Arc::new(m);
+        let img = reference_with(&file, |i, m| {
+            if i == case {
+                m.set_sampler(Sampler::COURSE);
             }
-        }
-        let img = ReferenceRenderer::new(w, h)
-            .render(&mut wrong.world)
-            .unwrap();
+        });
         let off = against_each(&img, &expected).0.beyond;
         assert!(
             off > 150,
@@ -841,8 +847,6 @@ fn samplers_wrap_and_filter_on_every_renderer_as_the_oracle_says() {
 #[test]
 fn a_normal_map_s_scale_bends_the_normal_on_every_renderer_as_the_oracle_says() {
     use farol_core::{Material, Mesh};
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-normal-scale");
-    std::fs::create_dir_all(&dir).unwrap();
     // An 8 × 8 map of normals tilted along x and y by the texel's place.
     let map = image::RgbaImage::from_fn(8, 8, |x, y| {
         image::Rgba([(40 + 25 * x) as u8, (215 - 25 * y) as u8, 200, 255])
@@ -855,22 +859,14 @@ fn a_normal_map_s_scale_bends_the_normal_on_every_renderer_as_the_oracle_says() 
     m.set_normal_scale(0.35);
     let mut mesh = Mesh::new();
     mesh.add_buffer(Arc::new(uv_quad([-0.9, -0.9], [0.9, 0.9], 0.0, 1.0)), m);
-    let glb = dir.join("normal-scale.glb");
-    farol_gltf::write_glb(&mesh, &glb).unwrap();
-    let file = dir.join("normal-scale.toml");
-    std::fs::write(
-        &file,
-        format!(
-            "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = 45.0\nnear = 0.1\nfar = 10.0\n\n\
-             [world]\nambient = [0.1, 0.1, 0.1]\n\n[[model]]\nmesh = {:?}\n\n\
-             [[light]]\nkind = \"directional\"\ndirection = [0.6, 0.3, 1.0]\ncolor = [1.0, 1.0, 1.0]\n",
-            glb
-        ),
-    )
-    .unwrap();
-    let load = || farol_scene::load(&file, 0.0).unwrap();
-    let s = load();
-    let (w, h) = (s.width, s.height);
+    let file = glb_scene(
+        "normal-scale",
+        &mesh,
+        "[render]\nsize = [96, 96]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\nfov_y = 45.0\nnear = 0.1\nfar = 10.0\n\n\
+         [world]\nambient = [0.1, 0.1, 0.1]\n\n[[model]]\nmesh = {mesh}\n\n\
+         [[light]]\nkind = \"directional\"\ndirection = [0.6, 0.3, 1.0]\ncolor = [1.0, 1.0, 1.0]\n",
+    );
+    let s = farol_scene::load(&file, 0.0).unwrap();
     assert_eq!(
         s.world
             .entities()
@@ -883,38 +879,11 @@ fn a_normal_map_s_scale_bends_the_normal_on_every_renderer_as_the_oracle_says() 
         0.35,
         "the scale comes through the .glb"
     );
-    let oracle = SceneOracle::at(&file, None, 0.0).unwrap();
     // Magnified, bilinear: the normal-mapped bar is the plain one here.
-    let expected: Vec<Option<([u8; 4], u8)>> = oracle
-        .expected_marked()
-        .into_iter()
-        .map(|p| p.map(|m| (m.color, 2)))
-        .collect();
-    let images = farol_conformance::render_everywhere(|| load().world, w, h);
-    for (name, img) in &images {
-        let (d, want) = against_each(img, &expected);
-        if d.beyond > 0 || d.compared < 3000 {
-            farol_conformance::compare::save_evidence(
-                &format!("gltf-normal-scale-{name}"),
-                img,
-                &want,
-            );
-        }
-        assert!(d.beyond == 0 && d.compared >= 3000, "{name}: {d}");
-    }
+    let expected = marks(SceneOracle::at(&file, None, 0.0).unwrap(), 2);
+    everywhere_as_expected(&file, &expected, 3000, "normal-scale");
     // Drawn at scale 1 instead, the map is off the oracle: it sees the scale.
-    let mut unscaled = load();
-    let ids: Vec<_> = unscaled.world.entities().map(|(id, _)| id).collect();
-    for id in ids {
-        if let Some(model) = unscaled.world.get_mut(id).and_then(|e| e.as_model_mut()) {
-            let mut m = Mesh::clone(&model.mesh);
-            m.parts[0].material.set_normal_scale(1.0);
-            model.mesh = Arc::new(m);
-        }
-    }
-    let wrong = ReferenceRenderer::new(w, h)
-        .render(&mut unscaled.world)
-        .unwrap();
+    let wrong = reference_with(&file, |_, m| m.set_normal_scale(1.0));
     let off = against_each(&wrong, &expected).0.beyond;
     assert!(off > 1000, "the map at scale 1: {off} pixels off");
 }
@@ -923,8 +892,6 @@ fn a_normal_map_s_scale_bends_the_normal_on_every_renderer_as_the_oracle_says() 
 fn a_masked_part_casts_a_masked_shadow_on_every_renderer_as_the_oracle_says() {
     use farol_core::glam::{Vec2, Vec4};
     use farol_core::{Material, Mesh, TextureSource};
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("gltf-mask-shadow");
-    std::fs::create_dir_all(&dir).unwrap();
     // A 4 × 4 grid of holes: alpha 0.1 and 0.9 cells, magnified.
     let grid = image::RgbaImage::from_fn(32, 32, |x, y| {
         let a = if (x / 8 + y / 8) % 2 == 0 { 25 } else { 230 };
@@ -946,8 +913,6 @@ fn a_masked_part_casts_a_masked_shadow_on_every_renderer_as_the_oracle_says() {
     masked.set_culling(false);
     let screen = farol_conformance::scenes::quad(Vec2::new(-1.2, -0.6), Vec2::new(-0.2, 0.4), 0.0);
     mesh.add_buffer(Arc::new(screen), masked);
-    let glb = dir.join("mask-shadow.glb");
-    farol_gltf::write_glb(&mesh, &glb).unwrap();
     // A directional light's map, then a point light's cube.
     let lights = [
         (
@@ -962,42 +927,24 @@ fn a_masked_part_casts_a_masked_shadow_on_every_renderer_as_the_oracle_says() {
         ),
     ];
     for (kind, world, light) in lights {
-        let file = dir.join(format!("mask-shadow-{kind}.toml"));
-        std::fs::write(
-        &file,
-        format!(
-            "[render]\nsize = [128, 128]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 4.0]\nfov_y = 60.0\nnear = 0.1\nfar = 20.0\n\n\
-             [world]\nambient = [0.2, 0.2, 0.2]\nshadows = true\nshadow_map_size = 512\n{world}\n\
-             [[model]]\nmesh = {:?}\n\n\
-             [[light]]\n{light}\ncolor = [1.0, 1.0, 1.0]\n",
-            glb
-        ),
-    )
-    .unwrap();
-        let load = || farol_scene::load(&file, 0.0).unwrap();
-        let s = load();
-        let (w, h) = (s.width, s.height);
-        let marks = |o: SceneOracle| -> Vec<Option<([u8; 4], u8)>> {
-            o.expected_marked()
-                .into_iter()
-                .map(|p| p.map(|m| (m.color, 2)))
-                .collect()
-        };
-        let expected = marks(SceneOracle::at(&file, None, 0.0).unwrap());
-        let whole = marks(SceneOracle::with_whole_shadows(&file, None, 0.0).unwrap());
-        let images = farol_conformance::render_everywhere(|| load().world, w, h);
-        for (name, img) in &images {
-            let (d, want) = against_each(img, &expected);
-            if d.beyond > 0 || d.compared < 8000 {
-                farol_conformance::compare::save_evidence(
-                    &format!("gltf-mask-shadow-{name}"),
-                    img,
-                    &want,
-                );
-            }
-            assert!(d.beyond == 0 && d.compared >= 8000, "{name}: {d}");
-            // A whole shadow, the mask ignored in the depth pass, is not what
-            // any renderer draws: the oracle sees the holes in the shadow.
+        let file = glb_scene(
+            &format!("mask-shadow-{kind}"),
+            &mesh,
+            &format!(
+                "[render]\nsize = [128, 128]\nclear = [0.0, 0.0, 0.0]\n\n[camera]\nposition = [0.0, 0.0, 4.0]\nfov_y = 60.0\nnear = 0.1\nfar = 20.0\n\n\
+                 [world]\nambient = [0.2, 0.2, 0.2]\nshadows = true\nshadow_map_size = 512\n{world}\n\
+                 [[model]]\nmesh = {{mesh}}\n\n[[light]]\n{light}\ncolor = [1.0, 1.0, 1.0]\n"
+            ),
+        );
+        let expected = marks(SceneOracle::at(&file, None, 0.0).unwrap(), 2);
+        let whole = marks(
+            SceneOracle::with_whole_shadows(&file, None, 0.0).unwrap(),
+            2,
+        );
+        let label = format!("mask-shadow-{kind}");
+        for (name, img) in &everywhere_as_expected(&file, &expected, 8000, &label) {
+            // A whole shadow, the mask ignored in the depth pass, is not
+            // what any renderer draws: the oracle sees the holes in it.
             let off = against_each(img, &whole).0.beyond;
             assert!(
                 off > 150,
