@@ -1701,6 +1701,77 @@ impl SceneOracle {
             .collect()
     }
 
+    /// A debug view of the frame (`World::set_debug_view`), computed from
+    /// the oracle's own rays: at each pixel the nearest surface but a sky
+    /// box's, every part drawn opaque with the depth test, shown as
+    /// `view` says: `"normals"` its interpolated eye-space normal, `"world-
+    /// normals"` that normal turned to world space by the camera's
+    /// placement, each `n·½ + ½`; `"uvs"` its texture coordinates `(u, v,
+    /// 0)`; `"depth"` `(−P.z − near)/(far − near)` as grey. `None` near a
+    /// silhouette (a neighbour sees another part, or a depth far off) and
+    /// for a view it does not compute.
+    pub fn expected_view(&self, view: &str) -> Vec<Option<[u8; 4]>> {
+        let (w, h) = (self.width as i64, self.height as i64);
+        // The nearest non-sky hit through each pixel centre, a border of one.
+        let nearest = |px: f64, py: f64| -> Option<Hit> {
+            self.hits(px, py)
+                .into_iter()
+                .filter(|hit| self.draws[self.triangles[hit.triangle].draw].sky.is_none())
+                .min_by(|a, b| a.depth.total_cmp(&b.depth))
+        };
+        let grid: Vec<Option<Hit>> = (-1..=h)
+            .flat_map(|y| (-1..=w).map(move |x| (x, y)))
+            .map(|(x, y)| nearest(x as f64 + 0.5, y as f64 + 0.5))
+            .collect();
+        let at = |x: i64, y: i64| grid[((y + 1) * (w + 2) + x + 1) as usize].as_ref();
+        let shown = |v: V3| {
+            let n = normalize(v);
+            [n[0] * 0.5 + 0.5, n[1] * 0.5 + 0.5, n[2] * 0.5 + 0.5, 1.0]
+        };
+        (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let hit = at(x, y)?;
+                let t = &self.triangles[hit.triangle];
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let other = at(x + dx, y + dy)?;
+                        let same = self.triangles[other.triangle].draw == t.draw;
+                        if !same || (other.depth - hit.depth).abs() > 0.1 * hit.depth {
+                            return None;
+                        }
+                    }
+                }
+                let (u, v) = (hit.u, hit.v);
+                let wt = 1.0 - u - v;
+                let lerp = |a: [V3; 3]| -> V3 {
+                    std::array::from_fn(|k| a[0][k] * wt + a[1][k] * u + a[2][k] * v)
+                };
+                let c: V4 = match view {
+                    "normals" => shown(lerp(t.normals)),
+                    "world-normals" => {
+                        shown(vector(&self.eye_to_world, normalize(lerp(t.normals))))
+                    }
+                    "uvs" => {
+                        let uv = [0, 1].map(|k| {
+                            f64::from(t.uv[0][k]) * wt
+                                + f64::from(t.uv[1][k]) * u
+                                + f64::from(t.uv[2][k]) * v
+                        });
+                        [uv[0], uv[1], 0.0, 1.0]
+                    }
+                    "depth" => {
+                        let z = -lerp(t.eye)[2];
+                        let d = ((z - self.near) / (self.far - self.near)).clamp(0.0, 1.0);
+                        [d, d, d, 1.0]
+                    }
+                    _ => return None,
+                };
+                Some(rgba8(c.map(|k| k.clamp(0.0, 1.0))))
+            })
+            .collect()
+    }
+
     /// [`SceneOracle::expected`], each pixel marked when a normal-mapped
     /// part wrote its colour last (Practice 7's bricks, whose minified
     /// normal map the GPUs filter with their own approximations).

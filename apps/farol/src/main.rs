@@ -51,6 +51,16 @@ struct ShowArgs {
     shaders: Option<PathBuf>,
 }
 
+fn parse_view(s: &str) -> Result<farol_core::DebugView, String> {
+    farol_core::DebugView::from_name(s).ok_or_else(|| {
+        let names: Vec<_> = farol_core::DebugView::ALL
+            .iter()
+            .map(|v| v.name())
+            .collect();
+        format!("{s:?}: a view of {}", names.join(", "))
+    })
+}
+
 fn parse_time(s: &str) -> Result<f32, String> {
     let t: f32 = s.trim().parse().map_err(|e| format!("{s:?}: {e}"))?;
     if (0.0..=86_400.0).contains(&t) {
@@ -173,6 +183,10 @@ enum Command {
         /// depth as grey, one pixel a texel.
         #[arg(long)]
         depth_map: Option<PathBuf>,
+        /// Draw a debug view instead of the shading: normals, world-normals,
+        /// tangents, uvs, depth (linear, near black, far white) or overdraw.
+        #[arg(long, value_parser = parse_view)]
+        view: Option<farol_core::DebugView>,
     },
     /// Check a student's shaders against the formula: each scene drawn with
     /// the shaders of DIR and by the CPU reference, compared pixel by
@@ -275,7 +289,18 @@ fn main() -> ExitCode {
             time,
             seed,
             depth_map,
-        } => render::run(&scene, backend, &out, time, seed, depth_map.as_deref()),
+            view,
+        } => render::run(
+            &scene,
+            backend,
+            &out,
+            render::Options {
+                time,
+                seed,
+                depth_map: depth_map.as_deref(),
+                view,
+            },
+        ),
         Command::Check {
             shaders,
             scenes,

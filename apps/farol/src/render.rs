@@ -6,17 +6,28 @@ use anyhow::{Context, Result};
 
 use crate::backend::{self, Backend};
 
-/// Renders `scene` at `time` seconds with `backend` and writes `out`; `seed`
-/// replaces the scene's emitter seed. With `depth_map`, also writes the
-/// frame's shadow map there, its depth as grey, one pixel a texel.
-pub fn run(
-    scene: &Path,
-    backend: Backend,
-    out: &Path,
-    time: f32,
-    seed: Option<u64>,
-    depth_map: Option<&Path>,
-) -> Result<()> {
+/// How `farol render` draws its frame.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Options<'a> {
+    /// Animations advanced to this time, in seconds.
+    pub time: f32,
+    /// Replaces the scene's emitter seed.
+    pub seed: Option<u64>,
+    /// Also writes the frame's shadow map there, its depth as grey, one
+    /// pixel a texel.
+    pub depth_map: Option<&'a Path>,
+    /// Draws this debug view instead of the shading.
+    pub view: Option<farol_core::DebugView>,
+}
+
+/// Renders `scene` with `backend` as `options` say and writes `out`.
+pub fn run(scene: &Path, backend: Backend, out: &Path, options: Options<'_>) -> Result<()> {
+    let Options {
+        time,
+        seed,
+        depth_map,
+        view,
+    } = options;
     let mut file = farol_scene::SceneFile::load(scene)?;
     if let Some(seed) = seed {
         file.world.seed = seed;
@@ -52,6 +63,7 @@ pub fn run(
         );
     }
     let mut s = file.build(scene, time)?;
+    s.world.set_debug_view(view);
     let img = backend::render(backend, &mut s.world, s.width, s.height)?;
     img.save(out)
         .with_context(|| format!("cannot write {}", out.display()))?;

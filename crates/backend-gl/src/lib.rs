@@ -146,6 +146,17 @@ pub const DEPTH_VIEW_FRAG: ShaderSource = ShaderSource::new(
     include_str!("../../../shaders/glsl/depth_view.frag"),
 );
 
+/// The debug program's vertex stage, as shipped.
+pub const DEBUG_VERT: ShaderSource = ShaderSource::new(
+    "shaders/glsl/debug.vert",
+    include_str!("../../../shaders/glsl/debug.vert"),
+);
+/// The debug program's fragment stage, as shipped.
+pub const DEBUG_FRAG: ShaderSource = ShaderSource::new(
+    "shaders/glsl/debug.frag",
+    include_str!("../../../shaders/glsl/debug.frag"),
+);
+
 /// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
 pub fn builtin_sources(program: farol_gpu::Builtin) -> (ShaderSource, ShaderSource) {
     match program {
@@ -156,6 +167,7 @@ pub fn builtin_sources(program: farol_gpu::Builtin) -> (ShaderSource, ShaderSour
         | farol_gpu::Builtin::DepthOnlyMasked
         | farol_gpu::Builtin::DepthOnlyMaskedSkinned => (DEPTH_VERT, DEPTH_FRAG),
         farol_gpu::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
+        farol_gpu::Builtin::Debug | farol_gpu::Builtin::DebugSkinned => (DEBUG_VERT, DEBUG_FRAG),
         _ => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }
 }

@@ -108,6 +108,10 @@ pub const SKYBOX_WGSL_FILE: &str = "shaders/wgsl/skybox.wgsl";
 pub const DEPTH_VIEW_WGSL: &str = include_str!("../../../shaders/wgsl/depth_view.wgsl");
 /// Its file name, for errors.
 pub const DEPTH_VIEW_WGSL_FILE: &str = "shaders/wgsl/depth_view.wgsl";
+/// The debug program's WGSL, as shipped (`#if FAROL_SKINNING` unresolved).
+pub const DEBUG_WGSL: &str = include_str!("../../../shaders/wgsl/debug.wgsl");
+/// Its file, as errors name it.
+pub const DEBUG_WGSL_FILE: &str = "shaders/wgsl/debug.wgsl";
 
 /// `source` with `const MAX_LIGHTS: u32 = …;` and `const MAX_BONES: u32 =
 /// …;` from farol-core appended (WGSL declarations may come in any order).

@@ -434,6 +434,7 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
         | Builtin::DepthOnlyMasked
         | Builtin::DepthOnlyMaskedSkinned => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
+        Builtin::Debug | Builtin::DebugSkinned => (crate::DEBUG_WGSL_FILE, crate::DEBUG_WGSL),
         _ => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }
 }

@@ -89,7 +89,8 @@ pub use farol_gpu::glam;
 pub use farol_gpu::gpu_cache::GpuCache;
 pub use farol_gpu::groups::{DrawUniforms, GroupKeys, LightBases, UniformGroup};
 pub use farol_gpu::program::{
-    Attribute, Builtin, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind, VertexStream,
+    Attribute, Builtin, DebugView, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind,
+    VertexStream,
 };
 pub use farol_gpu::shader::{Location, Shader, ShaderHandle};
 pub use farol_gpu::uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};

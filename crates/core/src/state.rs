@@ -49,6 +49,9 @@ pub struct State {
     /// The camera pass's light buffer and cluster grid, when it draws with
     /// them ([`crate::clusters`]; [`crate::clusters::LightGrid::active`]).
     pub grid: crate::clusters::LightGrid,
+    /// The debug view every part is drawn with instead of its shading
+    /// ([`crate::world::World::set_debug_view`]); `None`: shaded.
+    pub debug_view: Option<crate::program::DebugView>,
 }
 
 impl State {
@@ -163,6 +166,15 @@ impl State {
         } else {
             shader.write_int(crate::uniforms::UniformId::CLUSTER_LIGHTS, 0);
         }
+        // The debug program's view and the camera's near and far planes.
+        if let Some(view) = self.debug_view {
+            shader.write_int(crate::uniforms::UniformId::DEBUG_VIEW, view.number());
+            let (near, far) = farol_formulas::transform::near_far(&self.projection);
+            shader.write_vec4(
+                crate::uniforms::UniformId::DEBUG_DEPTH,
+                glam::Vec4::new(near, far, 0.0, 0.0),
+            );
+        }
         // The buffers' first record and word for this pass
         // (`clusterLightBase`, `clusterCellBase`) are the device's to say:
         // crate::groups::GroupKeys::write writes them after this group.
@@ -196,6 +208,7 @@ impl Default for State {
             shadow: None,
             point_shadow: None,
             grid: crate::clusters::LightGrid::default(),
+            debug_view: None,
         }
     }
 }

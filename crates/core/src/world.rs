@@ -402,6 +402,18 @@ impl World {
     pub fn point_shadow_map(&self) -> Option<RenderTarget> {
         self.point_map
     }
+    /// Draws every part with the debug program
+    /// ([`crate::program::Builtin::Debug`]) showing `view` instead of its
+    /// shading: normals, tangents, texture coordinates, depth or overdraw
+    /// ([`crate::program::DebugView`]); sky boxes, which have no surface to
+    /// show, are left out. `None`: shaded, as the course draws.
+    pub fn set_debug_view(&mut self, view: Option<crate::program::DebugView>) {
+        self.state.debug_view = view;
+    }
+    /// The debug view the frame is drawn with, if any.
+    pub fn debug_view(&self) -> Option<crate::program::DebugView> {
+        self.state.debug_view
+    }
     /// Whether the frame ends by showing the shadow map over the first
     /// screen camera's viewport, its depth as grey ([`crate::program::Builtin::DepthView`]):
     /// the demo's depth-map key, `farol render --depth-map`.
@@ -801,7 +813,9 @@ impl World {
         device.begin_pass(pass)?;
         // Skies first, centred on the camera, at the far plane.
         let eye = self.state.eye_position();
-        for &id in self.skyboxes.iter().filter(|_| self.show_skybox) {
+        // (A debug view shows surfaces: a sky has none.)
+        let skies = self.show_skybox && self.state.debug_view.is_none();
+        for &id in self.skyboxes.iter().filter(|_| skies) {
             let Some(e) = self.position(id).map(|at| &self.entities[at].1) else {
                 continue;
             };
@@ -1244,6 +1258,47 @@ impl<'a> Decision<'a> {
         ) -> Option<&'static crate::program::ProgramInterface>,
     ) -> Result<Self, &'static str> {
         let mut program = material.program(state);
+        // A debug view draws every part but the sky box with the debug
+        // program: the geometry as the lighting program sees it.
+        if let Some(view) = state.debug_view
+            && program != crate::device::ProgramRef::Builtin(crate::program::Builtin::Skybox)
+        {
+            let debug = crate::program::Builtin::Debug;
+            let program = crate::device::ProgramRef::Builtin(if skinned {
+                debug.skinned_variant().unwrap_or(debug)
+            } else {
+                debug
+            });
+            let mut parameters = material.draw_parameters(pass.viewport, program);
+            parameters.color_write = true;
+            (
+                parameters.depth_test,
+                parameters.depth_write,
+                parameters.blend,
+            ) = if view == crate::program::DebugView::Overdraw {
+                // Every fragment counts: added, none hidden.
+                (
+                    crate::device::DepthTest::Always,
+                    false,
+                    crate::device::Blend::Add,
+                )
+            } else {
+                (
+                    crate::device::DepthTest::Less,
+                    true,
+                    crate::device::Blend::Opaque,
+                )
+            };
+            return Ok(Self {
+                material,
+                skinned,
+                normal_mapped: false,
+                program,
+                textures: Default::default(),
+                parameters,
+                run: Draw::next_run(),
+            });
+        }
         // A skinned buffer of a posed model: its program's skinned variant,
         // or a user's program that skins.
         match program {

@@ -13,6 +13,19 @@ pub struct Transform {
     pub scale: Vec3,
 }
 
+/// The near and far distances of an OpenGL projection matrix (clip depth
+/// `[−w, w]`): for a perspective one (`m[2][3] = −1`) `near = m[3][2] /
+/// (m[2][2] − 1)`, `far = m[3][2] / (m[2][2] + 1)`; for an orthographic one
+/// `near = (m[3][2] + 1) / m[2][2]`, `far = (m[3][2] − 1) / m[2][2]`.
+pub fn near_far(projection: &Mat4) -> (f32, f32) {
+    let (a, b) = (projection.z_axis.z, projection.w_axis.z);
+    if projection.z_axis.w != 0.0 {
+        (b / (a - 1.0), b / (a + 1.0))
+    } else {
+        ((b + 1.0) / a, (b - 1.0) / a)
+    }
+}
+
 impl Default for Transform {
     fn default() -> Self {
         Self::IDENTITY
@@ -67,6 +80,19 @@ impl Transform {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn near_and_far_come_back_from_either_projection() {
+        let p = glam::camera::rh::proj::opengl::perspective(1.0, 1.5, 0.25, 40.0);
+        let (n, f) = super::near_far(&p);
+        assert!(
+            (n - 0.25).abs() < 1e-5 && (f - 40.0).abs() < 1e-2,
+            "{n} {f}"
+        );
+        let o = glam::camera::rh::proj::opengl::orthographic(-1.0, 1.0, -1.0, 1.0, 0.5, 9.0);
+        let (n, f) = super::near_far(&o);
+        assert!((n - 0.5).abs() < 1e-5 && (f - 9.0).abs() < 1e-4, "{n} {f}");
+    }
+
     use super::*;
 
     fn close(a: Vec3, b: Vec3) -> bool {

@@ -59,7 +59,8 @@ pub use gpu_cache::GpuCache;
 pub use groups::{DrawUniforms, GroupKeys, LightBases, UniformGroup};
 pub use lights::{LightBuffers, LightUniform};
 pub use program::{
-    Attribute, Builtin, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind, VertexStream,
+    Attribute, Builtin, DebugView, LightingVariant, ProgramInterface, SamplerDecl, SamplerKind,
+    VertexStream,
 };
 pub use shader::{Location, Shader, ShaderHandle};
 pub use uniforms::{Frequency, MAX_LIGHTS, UniformId, UniformType};

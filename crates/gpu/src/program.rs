@@ -860,6 +860,117 @@ pub static DEPTH_ONLY_MASKED_SKINNED: ProgramInterface = ProgramInterface::new(
     false,
 );
 
+/// A debug view: what the debug program ([`DEBUG`]) shows of every part
+/// instead of its shading. Its `debugView` number is its place in
+/// [`DebugView::ALL`] plus one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DebugView {
+    /// The eye-space normal, `N·½ + ½`.
+    Normals,
+    /// The world-space normal, `(eyeToWorld · N)·½ + ½`.
+    WorldNormals,
+    /// The eye-space tangent, `T·½ + ½` (grey without tangents).
+    Tangents,
+    /// The texture coordinates, `(u, v, 0)`.
+    Uvs,
+    /// The linear depth, `(−P.z − near)/(far − near)`, as grey.
+    Depth,
+    /// How many fragments each pixel gets: one tenth of white each, added,
+    /// with no depth test.
+    Overdraw,
+}
+
+impl DebugView {
+    /// Every view, in `debugView`'s order.
+    pub const ALL: [Self; 6] = [
+        Self::Normals,
+        Self::WorldNormals,
+        Self::Tangents,
+        Self::Uvs,
+        Self::Depth,
+        Self::Overdraw,
+    ];
+
+    /// Its name on the command line (`farol render --view`) and in the lab.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Normals => "normals",
+            Self::WorldNormals => "world-normals",
+            Self::Tangents => "tangents",
+            Self::Uvs => "uvs",
+            Self::Depth => "depth",
+            Self::Overdraw => "overdraw",
+        }
+    }
+
+    /// The view of a name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.name() == name)
+    }
+
+    /// Its `debugView` number (1…).
+    pub fn number(self) -> i32 {
+        Self::ALL
+            .iter()
+            .position(|&v| v == self)
+            .map_or(0, |i| i as i32 + 1)
+    }
+}
+
+/// What the debug views draw every part with (`World::set_debug_view`):
+/// by `debugView`, the eye-space normal `N·½ + ½` (the lighting program's
+/// `normalize(normalMatrix · n)`, renormalised), the world-space normal
+/// (`eyeToWorld · N`), the eye-space tangent, the texture coordinates
+/// `(u, v, 0)`, the linear depth `(−P.z − near)/(far − near)` as grey
+/// (`debugDepth` = near, far), or one tenth of white a fragment (overdraw,
+/// drawn added with no depth test). Shipped as
+/// `shaders/{glsl,wgsl}/debug.*`.
+pub static DEBUG: ProgramInterface = ProgramInterface::new(
+    "debug",
+    &[
+        UniformId::MVP,
+        UniformId::MODEL_VIEW,
+        UniformId::NORMAL_MATRIX,
+        UniformId::EYE_TO_WORLD,
+        UniformId::DEBUG_VIEW,
+        UniformId::DEBUG_DEPTH,
+    ],
+    false,
+    &[],
+    &[
+        Attribute::Position,
+        Attribute::Normal,
+        Attribute::Texcoord,
+        Attribute::Tangent,
+    ],
+    true,
+);
+
+/// [`DEBUG`] skinned (`FAROL_SKINNING`): a posed model's views posed.
+pub static DEBUG_SKINNED: ProgramInterface = ProgramInterface::new(
+    "debug-skinned",
+    &[
+        UniformId::MVP,
+        UniformId::MODEL_VIEW,
+        UniformId::NORMAL_MATRIX,
+        UniformId::EYE_TO_WORLD,
+        UniformId::DEBUG_VIEW,
+        UniformId::DEBUG_DEPTH,
+        UniformId::ANIM_MATRICES,
+    ],
+    false,
+    &[],
+    &[
+        Attribute::Position,
+        Attribute::Normal,
+        Attribute::Texcoord,
+        Attribute::Tangent,
+        Attribute::BoneIndices,
+        Attribute::BoneWeights,
+    ],
+    true,
+);
+
 /// The programs farol ships, which every device implements.
 ///
 /// The lighting program comes in variants of one source, by which parts
@@ -943,6 +1054,10 @@ pub enum Builtin {
     DepthOnlyMasked,
     /// [`DEPTH_ONLY_MASKED_SKINNED`].
     DepthOnlyMaskedSkinned,
+    /// [`DEBUG`].
+    Debug,
+    /// [`DEBUG_SKINNED`].
+    DebugSkinned,
     /// [`SKYBOX`].
     Skybox,
     /// [`DEPTH_VIEW`].
@@ -1113,7 +1228,7 @@ pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 24] = {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 32] = [
+    pub const ALL: [Builtin; 34] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -1144,6 +1259,8 @@ impl Builtin {
         Self::DepthOnlySkinned,
         Self::DepthOnlyMasked,
         Self::DepthOnlyMaskedSkinned,
+        Self::Debug,
+        Self::DebugSkinned,
         Self::Skybox,
         Self::DepthView,
     ];
@@ -1190,6 +1307,7 @@ impl Builtin {
                 Self::DepthOnlyMasked | Self::DepthOnlyMaskedSkinned => {
                     Some(Self::DepthOnlyMaskedSkinned)
                 }
+                Self::Debug | Self::DebugSkinned => Some(Self::DebugSkinned),
                 _ => None,
             },
         }
@@ -1199,10 +1317,11 @@ impl Builtin {
     /// skins (`FAROL_SKINNING`); `None` for the others.
     pub fn skinned(self) -> Option<bool> {
         match self {
-            Self::Unlit | Self::DepthOnly | Self::DepthOnlyMasked => Some(false),
-            Self::UnlitSkinned | Self::DepthOnlySkinned | Self::DepthOnlyMaskedSkinned => {
-                Some(true)
-            }
+            Self::Unlit | Self::DepthOnly | Self::DepthOnlyMasked | Self::Debug => Some(false),
+            Self::UnlitSkinned
+            | Self::DepthOnlySkinned
+            | Self::DepthOnlyMaskedSkinned
+            | Self::DebugSkinned => Some(true),
             _ => self.variant().map(|v| v.skinned),
         }
     }
@@ -1265,6 +1384,8 @@ impl Builtin {
             Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
             Self::DepthOnlyMasked => &DEPTH_ONLY_MASKED,
             Self::DepthOnlyMaskedSkinned => &DEPTH_ONLY_MASKED_SKINNED,
+            Self::Debug => &DEBUG,
+            Self::DebugSkinned => &DEBUG_SKINNED,
             Self::Skybox => &SKYBOX,
             Self::DepthView => &DEPTH_VIEW,
             _ if self.skinned() == Some(true) => &SKINNED_LIGHTING,

@@ -130,7 +130,7 @@ pub const MAX_BONES: usize = 64;
 
 /// The uniforms that are not per light, in [`UniformId`] order (the
 /// lighting program's block order), arrays last.
-pub const GLOBAL_UNIFORMS: [UniformDecl; 31] = [
+pub const GLOBAL_UNIFORMS: [UniformDecl; 33] = [
     decl("mvp", UniformType::Mat4, Frequency::Draw),
     decl("modelView", UniformType::Mat4, Frequency::Draw),
     decl("normalMatrix", UniformType::Mat3, Frequency::Draw),
@@ -161,6 +161,8 @@ pub const GLOBAL_UNIFORMS: [UniformDecl; 31] = [
     decl("clusterCellBase", UniformType::Int, Frequency::Frame),
     decl("alphaCutoff", UniformType::Float, Frequency::Material),
     decl("normalScale", UniformType::Float, Frequency::Material),
+    decl("debugView", UniformType::Int, Frequency::Frame),
+    decl("debugDepth", UniformType::Vec4, Frequency::Camera),
     UniformDecl {
         len: MAX_BONES,
         ..decl("animMatrices", UniformType::Mat4, Frequency::Draw)
@@ -326,9 +328,17 @@ impl UniformId {
     /// normal map's `x` and `y` (`n = (2·texel − 1) · (s, s, 1)`); 1, the
     /// course's maps.
     pub const NORMAL_SCALE: Self = Self(29);
+    /// `int debugView`: what the debug program shows
+    /// ([`crate::program::DebugView::number`]: 1 eye-space normals, 2
+    /// world-space normals, 3 tangents, 4 texture coordinates, 5 linear
+    /// depth, 6 overdraw).
+    pub const DEBUG_VIEW: Self = Self(30);
+    /// `vec4 debugDepth`: the camera's near and far distances (then 0, 0), which the
+    /// depth view maps to black and white.
+    pub const DEBUG_DEPTH: Self = Self(31);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its
     /// first element; a program lists this id to declare the whole array).
-    pub const ANIM_MATRICES: Self = Self(30);
+    pub const ANIM_MATRICES: Self = Self(32);
 
     /// Number of ids: every global (every element of an array) plus every
     /// field of every light.
@@ -536,7 +546,7 @@ mod tests {
         for id in UniformId::all() {
             assert_eq!(UniformId::from_name(id.name()), Some(id), "{}", id.name());
         }
-        assert_eq!(UniformId::COUNT, 30 + MAX_BONES + MAX_LIGHTS * 7);
+        assert_eq!(UniformId::COUNT, 32 + MAX_BONES + MAX_LIGHTS * 7);
         assert_eq!(UniformId::anim_matrix(3).name(), "animMatrices[3]");
         assert_eq!(
             UniformId::from_name("animMatrices"),

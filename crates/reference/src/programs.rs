@@ -570,6 +570,57 @@ impl CpuProgram for DepthOnlyMasked {
     }
 }
 
+/// `shaders/*/debug.*`: the lighting program's vertex stage, then by
+/// `debugView` ([`farol_gpu::DebugView`]) the eye-space normal, the
+/// world-space normal, the tangent (each `v·½ + ½`, grey for a zero one),
+/// the texture coordinates, the linear depth or one tenth of white.
+/// `skinned`: posed first, as the lighting program poses.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Debug {
+    /// [`farol_gpu::Builtin::DebugSkinned`].
+    pub skinned: bool,
+}
+
+impl CpuProgram for Debug {
+    fn interface(&self) -> &'static ProgramInterface {
+        if self.skinned {
+            &farol_gpu::program::DEBUG_SKINNED
+        } else {
+            &farol_gpu::program::DEBUG
+        }
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        if self.skinned {
+            Skinned { shadows: false }.vertex(u, input)
+        } else {
+            Lighting.vertex(u, input)
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, input: &FragmentInput) -> Vec4 {
+        let u = resources.uniforms;
+        let shown = |v: Vec3| {
+            if v.length() > 0.0 {
+                v.normalize() * 0.5 + Vec3::splat(0.5)
+            } else {
+                Vec3::splat(0.5)
+            }
+        };
+        let n = input.normal.normalize();
+        let c = match u.int(UniformId::DEBUG_VIEW) {
+            1 => shown(n),
+            2 => shown(u.mat3(UniformId::EYE_TO_WORLD) * n),
+            3 => shown(input.tangent),
+            4 => input.uv.extend(0.0),
+            5 => {
+                let d = u.vec4(UniformId::DEBUG_DEPTH);
+                Vec3::splat(((-input.eye.z - d.x) / (d.y - d.x)).clamp(0.0, 1.0))
+            }
+            _ => Vec3::splat(0.1),
+        };
+        c.extend(1.0)
+    }
+}
+
 /// `shaders/*/skybox.*`: the colour times the cube map on unit 4 at the
 /// object-space position, at the far plane.
 #[derive(Debug, Default, Clone, Copy)]
@@ -626,6 +677,8 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
         Builtin::DepthOnlySkinned => &DepthOnlySkinned,
         Builtin::DepthOnlyMasked => &DepthOnlyMasked { skinned: false },
         Builtin::DepthOnlyMaskedSkinned => &DepthOnlyMasked { skinned: true },
+        Builtin::Debug => &Debug { skinned: false },
+        Builtin::DebugSkinned => &Debug { skinned: true },
         Builtin::Skybox => &Skybox,
         // The lighting variants by their switches (the maps are branches on
         // uniforms here; the clustered ones read

@@ -11,6 +11,7 @@ mod blending;
 mod combinations;
 mod cross_backend;
 mod cube_map;
+mod debug_views;
 mod depth_texture;
 mod draw_states;
 mod eye_space;

@@ -136,19 +136,6 @@ fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location
     return out;
 }
 
-// The inverse of a 3 × 3 matrix (WGSL has none): the adjugate over the
-// determinant, as glam's Mat3::inverse.
-fn inverse3(m: mat3x3<f32>) -> mat3x3<f32> {
-    let a = m[0];
-    let b = m[1];
-    let c = m[2];
-    let r0 = cross(b, c);
-    let r1 = cross(c, a);
-    let r2 = cross(a, b);
-    let inv_det = 1.0 / dot(r2, c);
-    return transpose(mat3x3<f32>(r0 * inv_det, r1 * inv_det, r2 * inv_det));
-}
-
 #include "shadow.wgsl"
 
 @fragment
