@@ -497,6 +497,11 @@ impl ViewerApp {
                 let show = !self.world.show_depth_map();
                 self.world.set_show_depth_map(show);
             }
+            // See inside the frame: the next debug view, then shaded.
+            Key::Character(c) if c.as_str() == "v" => {
+                let next = farol_lab::next_debug_view(self.world.debug_view());
+                self.world.set_debug_view(next);
+            }
             // Practice 9: the bones as lines.
             Key::Character(c) if c.as_str() == "b" => {
                 let show = !self.world.show_bones();

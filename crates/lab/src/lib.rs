@@ -145,6 +145,8 @@ pub enum Edit {
     AnimationFrame(EntityId, f32),
     /// A skinned model's frames a second (0 to 240).
     AnimationFps(EntityId, f32),
+    /// The debug view the frame is drawn with (`None`: shaded).
+    DebugView(Option<farol_core::DebugView>),
 }
 
 /// The panel: whether it shows, the frame times it plots, the textures it
@@ -277,6 +279,10 @@ impl Lab {
             }
             Edit::Skybox(on) => {
                 world.set_show_skybox(on);
+                true
+            }
+            Edit::DebugView(view) => {
+                world.set_debug_view(view);
                 true
             }
             Edit::MaterialColor(id, part, c) => material(world, id, part, |m| m.set_color(c)),
@@ -412,7 +418,7 @@ impl Lab {
                         let scroll = egui::ScrollArea::vertical().auto_shrink([false, true]);
                         scroll.show(ui, |ui| {
                             ui.heading("farol lab");
-                            ui.label("Tab or F1: hide · F12: screenshot");
+                            ui.label("Tab or F1: hide · F12: screenshot · V: debug view");
                             if let Some(m) = &self.message {
                                 ui.colored_label(Color32::from_rgb(255, 120, 100), m);
                             }
@@ -425,6 +431,7 @@ impl Lab {
                             materials_section(ui, &view, &mut edits);
                             camera_section(ui, &view, &mut edits);
                             practices_section(ui, &view, &mut edits);
+                            debug_section(ui, &view, &mut edits);
                         });
                     })
                     .response
@@ -710,6 +717,33 @@ fn camera_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
     });
 }
 
+/// See inside the frame: the debug views (V cycles through them).
+fn debug_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
+    ui.collapsing("Debug view (V)", |ui| {
+        let mut chosen = view.debug_view;
+        ui.radio_value(&mut chosen, None, "shaded");
+        for v in farol_core::DebugView::ALL {
+            ui.radio_value(&mut chosen, Some(v), v.name());
+        }
+        if chosen != view.debug_view {
+            edits.push(Edit::DebugView(chosen));
+        }
+    });
+}
+
+/// The debug view after `view` in [`farol_core::DebugView::ALL`], then
+/// shaded again: what the V key steps through.
+pub fn next_debug_view(view: Option<farol_core::DebugView>) -> Option<farol_core::DebugView> {
+    let all = farol_core::DebugView::ALL;
+    match view {
+        None => all.first().copied(),
+        Some(v) => all
+            .iter()
+            .position(|&w| w == v)
+            .and_then(|i| all.get(i + 1).copied()),
+    }
+}
+
 fn practices_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
     if !view.emitters.is_empty() {
         ui.collapsing("Emitters (P6)", |ui| {
@@ -851,6 +885,23 @@ mod tests {
         lab.record_frame(10.0);
         assert_eq!(lab.plotted.len(), 27, "at 250 ms the plot shows them all");
         assert_eq!(lab.plotted.iter().sum::<f32>(), 270.0);
+    }
+
+    #[test]
+    fn the_debug_view_is_an_edit_and_v_steps_through_every_view_then_shaded() {
+        let (mut w, _) = world();
+        let mut lab = Lab::new();
+        assert!(lab.apply(&mut w, &Edit::DebugView(Some(farol_core::DebugView::Depth))));
+        assert_eq!(w.debug_view(), Some(farol_core::DebugView::Depth));
+        let mut seen = Vec::new();
+        let mut v = next_debug_view(None);
+        while let Some(view) = v {
+            seen.push(view);
+            v = next_debug_view(v);
+        }
+        assert_eq!(seen, farol_core::DebugView::ALL);
+        assert!(lab.apply(&mut w, &Edit::DebugView(None)));
+        assert_eq!(w.debug_view(), None);
     }
 
     #[test]

@@ -28,6 +28,8 @@ pub(crate) struct View {
     pub shadow: ShadowSettings,
     /// The models with a skeleton.
     pub skinned: Vec<SkinnedView>,
+    /// The debug view the frame is drawn with (`None`: shaded).
+    pub debug_view: Option<farol_core::DebugView>,
 }
 
 /// A light as the panel shows it.
@@ -193,6 +195,7 @@ impl View {
         self.emitters.truncate(emitters);
         self.skinned.truncate(skinned);
         self.skybox = skybox.then(|| world.show_skybox());
+        self.debug_view = world.debug_view();
         self.shadows = world.shadows();
         self.shadow = world.shadow_settings();
     }
