@@ -4,7 +4,8 @@
 // world-space normal (eyeToWorld · N)·½ + ½, 3 the eye-space tangent T·½ + ½
 // (grey where a part has none), 4 the texture coordinates (u, v, 0), 5 the
 // linear depth (−P.z − near)/(far − near) as grey (debugDepth = near, far),
-// 6 one tenth of white (overdraw: drawn added, with no depth test).
+// 6 one tenth of white (overdraw: drawn added, with no depth test), 7 the
+// weight of bone debugDepth.z as grey (0 where a part is not posed).
 // Declared by farol at load, from the program's interface (farol_gpu::program,
 // ProgramInterface::glsl_declarations): its uniforms.
 
@@ -12,6 +13,7 @@ in vec3 fpos;
 in vec3 fnormal;
 in vec3 ftangent;
 in vec2 ftex;
+in float fweight;
 
 out vec4 fragColor;
 
@@ -34,6 +36,8 @@ void main() {
         c = vec3(ftex, 0.0);
     } else if (debugView == 5) {
         c = vec3(clamp((-fpos.z - debugDepth.x) / (debugDepth.y - debugDepth.x), 0.0, 1.0));
+    } else if (debugView == 7) {
+        c = vec3(fweight);
     } else {
         c = vec3(0.1);
     }

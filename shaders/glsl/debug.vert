@@ -12,6 +12,7 @@ out vec3 fpos;     // eye-space position P
 out vec3 fnormal;  // eye-space normal, normalized here and again per fragment
 out vec3 ftangent; // eye-space tangent (normal matrix)
 out vec2 ftex;
+out float fweight; // the weight of bone debugDepth.z (0 unposed)
 
 #include "skinning.glsl"
 
@@ -30,5 +31,15 @@ void main() {
     fnormal = normalize(normalMatrix * n);
     ftangent = normalMatrix * t;
     ftex = vtex;
+#if FAROL_SKINNING
+    fweight = 0.0;
+    for (int k = 0; k < 4; k++) {
+        if (vboneIndices[k] == int(debugDepth.z)) {
+            fweight += vboneWeights[k];
+        }
+    }
+#else
+    fweight = 0.0;
+#endif
     gl_Position = mvp * vec4(p, 1.0);
 }

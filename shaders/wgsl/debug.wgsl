@@ -4,7 +4,8 @@
 // normal (eyeToWorld · N)·½ + ½, 3 the eye-space tangent T·½ + ½ (grey where
 // a part has none), 4 the texture coordinates (u, v, 0), 5 the linear depth
 // (−P.z − near)/(far − near) as grey (debugDepth = near, far), 6 one tenth of
-// white (overdraw: drawn added, with no depth test). `#if FAROL_SKINNING`:
+// white (overdraw: drawn added, with no depth test), 7 the weight of bone
+// debugDepth.z as grey (0 where a part is not posed). `#if FAROL_SKINNING`:
 // the skinned variant (DEBUG_SKINNED), posed as the lighting program poses.
 // Its block `u` is declared by farol at load, from its interface
 // (farol_gpu::program::DEBUG, ProgramInterface::wgsl_declarations).
@@ -18,6 +19,8 @@ struct VertexOut {
     @location(1) fnormal: vec3<f32>,
     @location(2) ftex: vec2<f32>,
     @location(3) ftangent: vec3<f32>,
+    // The weight of bone debugDepth.z (0 unposed).
+    @location(4) fweight: f32,
 }
 
 #if FAROL_SKINNING
@@ -43,6 +46,14 @@ fn vs_main(@location(0) vpos: vec3<f32>, @location(1) vtex: vec2<f32>, @location
     out.fnormal = normalize(u.normalMatrix * n);
     out.ftangent = u.normalMatrix * t;
     out.ftex = vtex;
+    out.fweight = 0.0;
+#if FAROL_SKINNING
+    for (var k = 0; k < 4; k++) {
+        if (vboneIndices[k] == i32(u.debugDepth.z)) {
+            out.fweight += vboneWeights[k];
+        }
+    }
+#endif
     let clip = u.mvp * vec4<f32>(p, 1.0);
     // farol's projections use OpenGL's clip depth [-w, w]; wgpu's is [0, w].
     out.clip = vec4<f32>(clip.x, clip.y * flip_y, 0.5 * (clip.z + clip.w), clip.w);
@@ -70,6 +81,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         c = shown(in.ftangent);
     } else if (u.debugView == 4) {
         c = vec3<f32>(in.ftex, 0.0);
+    } else if (u.debugView == 7) {
+        c = vec3<f32>(in.fweight);
     } else if (u.debugView == 5) {
         c = vec3<f32>(clamp((-in.fpos.z - u.debugDepth.x) / (u.debugDepth.y - u.debugDepth.x), 0.0, 1.0));
     }

@@ -184,9 +184,13 @@ enum Command {
         #[arg(long)]
         depth_map: Option<PathBuf>,
         /// Draw a debug view instead of the shading: normals, world-normals,
-        /// tangents, uvs, depth (linear, near black, far white) or overdraw.
+        /// tangents, uvs, depth (linear, near black, far white), overdraw or
+        /// bone-weight.
         #[arg(long, value_parser = parse_view)]
         view: Option<farol_core::DebugView>,
+        /// The bone whose weight `--view bone-weight` shows (its index).
+        #[arg(long, default_value_t = 0)]
+        bone: u32,
     },
     /// Check a student's shaders against the formula: each scene drawn with
     /// the shaders of DIR and by the CPU reference, compared pixel by
@@ -290,6 +294,7 @@ fn main() -> ExitCode {
             seed,
             depth_map,
             view,
+            bone,
         } => render::run(
             &scene,
             backend,
@@ -299,6 +304,7 @@ fn main() -> ExitCode {
                 seed,
                 depth_map: depth_map.as_deref(),
                 view,
+                bone,
             },
         ),
         Command::Check {

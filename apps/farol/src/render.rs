@@ -18,6 +18,8 @@ pub struct Options<'a> {
     pub depth_map: Option<&'a Path>,
     /// Draws this debug view instead of the shading.
     pub view: Option<farol_core::DebugView>,
+    /// The bone the bone-weight view shows.
+    pub bone: u32,
 }
 
 /// Renders `scene` with `backend` as `options` say and writes `out`.
@@ -27,6 +29,7 @@ pub fn run(scene: &Path, backend: Backend, out: &Path, options: Options<'_>) -> 
         seed,
         depth_map,
         view,
+        bone,
     } = options;
     let mut file = farol_scene::SceneFile::load(scene)?;
     if let Some(seed) = seed {
@@ -64,6 +67,7 @@ pub fn run(scene: &Path, backend: Backend, out: &Path, options: Options<'_>) -> 
     }
     let mut s = file.build(scene, time)?;
     s.world.set_debug_view(view);
+    s.world.set_debug_bone(bone);
     let img = backend::render(backend, &mut s.world, s.width, s.height)?;
     img.save(out)
         .with_context(|| format!("cannot write {}", out.display()))?;

@@ -52,6 +52,8 @@ pub struct State {
     /// The debug view every part is drawn with instead of its shading
     /// ([`crate::world::World::set_debug_view`]); `None`: shaded.
     pub debug_view: Option<crate::program::DebugView>,
+    /// The bone the bone-weight view shows (its index in the skeleton).
+    pub debug_bone: u32,
 }
 
 impl State {
@@ -172,7 +174,7 @@ impl State {
             let (near, far) = farol_formulas::transform::near_far(&self.projection);
             shader.write_vec4(
                 crate::uniforms::UniformId::DEBUG_DEPTH,
-                glam::Vec4::new(near, far, 0.0, 0.0),
+                glam::Vec4::new(near, far, self.debug_bone as f32, 0.0),
             );
         }
         // The buffers' first record and word for this pass
@@ -209,6 +211,7 @@ impl Default for State {
             point_shadow: None,
             grid: crate::clusters::LightGrid::default(),
             debug_view: None,
+            debug_bone: 0,
         }
     }
 }

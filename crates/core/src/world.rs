@@ -410,6 +410,15 @@ impl World {
     pub fn set_debug_view(&mut self, view: Option<crate::program::DebugView>) {
         self.state.debug_view = view;
     }
+    /// The bone whose weight [`crate::program::DebugView::BoneWeight`]
+    /// shows, by its index in the skeleton (0 by default).
+    pub fn set_debug_bone(&mut self, bone: u32) {
+        self.state.debug_bone = bone;
+    }
+    /// The bone the bone-weight view shows.
+    pub fn debug_bone(&self) -> u32 {
+        self.state.debug_bone
+    }
     /// The debug view the frame is drawn with, if any.
     pub fn debug_view(&self) -> Option<crate::program::DebugView> {
         self.state.debug_view

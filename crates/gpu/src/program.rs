@@ -878,17 +878,21 @@ pub enum DebugView {
     /// How many fragments each pixel gets: one tenth of white each, added,
     /// with no depth test.
     Overdraw,
+    /// The weight of one bone (`World::set_debug_bone`) in each skinned
+    /// vertex, as grey (black where a part is not posed).
+    BoneWeight,
 }
 
 impl DebugView {
     /// Every view, in `debugView`'s order.
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Normals,
         Self::WorldNormals,
         Self::Tangents,
         Self::Uvs,
         Self::Depth,
         Self::Overdraw,
+        Self::BoneWeight,
     ];
 
     /// Its name on the command line (`farol render --view`) and in the lab.
@@ -900,6 +904,7 @@ impl DebugView {
             Self::Uvs => "uvs",
             Self::Depth => "depth",
             Self::Overdraw => "overdraw",
+            Self::BoneWeight => "bone-weight",
         }
     }
 

@@ -331,9 +331,10 @@ impl UniformId {
     /// `int debugView`: what the debug program shows
     /// ([`crate::program::DebugView::number`]: 1 eye-space normals, 2
     /// world-space normals, 3 tangents, 4 texture coordinates, 5 linear
-    /// depth, 6 overdraw).
+    /// depth, 6 overdraw, 7 a bone's weight).
     pub const DEBUG_VIEW: Self = Self(30);
-    /// `vec4 debugDepth`: the camera's near and far distances (then 0, 0), which the
+    /// `vec4 debugDepth`: the camera's near and far distances, the bone the
+    /// bone-weight view shows, then 0; near and far the
     /// depth view maps to black and white.
     pub const DEBUG_DEPTH: Self = Self(31);
     /// `mat4 animMatrices[MAX_BONES]`: each bone's skinning matrix (its

@@ -573,7 +573,8 @@ impl CpuProgram for DepthOnlyMasked {
 /// `shaders/*/debug.*`: the lighting program's vertex stage, then by
 /// `debugView` ([`farol_gpu::DebugView`]) the eye-space normal, the
 /// world-space normal, the tangent (each `v·½ + ½`, grey for a zero one),
-/// the texture coordinates, the linear depth or one tenth of white.
+/// the texture coordinates, the linear depth, one tenth of white, or the
+/// weight of bone `debugDepth.z`.
 /// `skinned`: posed first, as the lighting program poses.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Debug {
@@ -591,7 +592,16 @@ impl CpuProgram for Debug {
     }
     fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
         if self.skinned {
-            Skinned { shadows: false }.vertex(u, input)
+            // `extra.x`: the weight of bone `debugDepth.z`.
+            let bone = u.vec4(UniformId::DEBUG_DEPTH).z as i32;
+            let weight: f32 = (0..4)
+                .filter(|&k| input.skin.indices[k] == bone)
+                .map(|k| input.skin.weights[k])
+                .sum();
+            Varying {
+                extra: Vec4::new(weight, 0.0, 0.0, 0.0),
+                ..Skinned { shadows: false }.vertex(u, input)
+            }
         } else {
             Lighting.vertex(u, input)
         }
@@ -615,6 +625,7 @@ impl CpuProgram for Debug {
                 let d = u.vec4(UniformId::DEBUG_DEPTH);
                 Vec3::splat(((-input.eye.z - d.x) / (d.y - d.x)).clamp(0.0, 1.0))
             }
+            7 => Vec3::splat(input.extra.x),
             _ => Vec3::splat(0.1),
         };
         c.extend(1.0)

@@ -18,12 +18,18 @@ use farol_reference::ReferenceRenderer;
 /// The scenes: the bunny (Practice 5), a non-uniformly scaled sphere (the
 /// normal matrix), and Practice 7 (textures, tangents, a sky box), with
 /// their times and sizes.
-fn scenes() -> [(PathBuf, f32, Option<[u32; 2]>); 3] {
+fn scenes() -> [(PathBuf, f32, Option<[u32; 2]>); 4] {
     let tests = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     [
         (tests.join("scenes/practice5.toml"), 0.0, None),
         (tests.join("scenes/scaled.toml"), 0.0, None),
         (tests.join("../practices/p7/p7.toml"), 1.0, Some([320, 240])),
+        // Posed: the skinned debug program, and a bone's weights.
+        (
+            tests.join("../practices/p9/p9.toml"),
+            27.5 / 16.0,
+            Some([320, 240]),
+        ),
     ]
 }
 
@@ -53,6 +59,7 @@ fn every_view_draws_on_every_renderer_as_the_oracle_or_the_reference_says() {
             let make = || {
                 let mut s = load(&file, time, size);
                 s.world.set_debug_view(Some(view));
+                s.world.set_debug_bone(2);
                 s.world
             };
             let mut by_oracle = oracle.expected_view(view.name());
@@ -69,7 +76,20 @@ fn every_view_draws_on_every_renderer_as_the_oracle_or_the_reference_says() {
                 by_oracle.iter().map(|p| p.map(|c| (c, 2))).collect();
             let compared = expected.iter().flatten().count();
             assert!(compared > 1000, "{name} {}: {compared} pixels", view.name());
-            for (renderer, img) in farol_conformance::render_everywhere(make, w, h) {
+            let images = farol_conformance::render_everywhere(make, w, h);
+            if view == DebugView::BoneWeight && name == "p9" {
+                // The tentacle's third bone weighs on part of it, not all.
+                let grey: Vec<u8> = images[3].1.pixels().map(|p| p.0[0]).collect();
+                let (some, full) = (
+                    grey.iter().filter(|&&g| g > 25).count(),
+                    grey.iter().filter(|&&g| g > 230).count(),
+                );
+                assert!(
+                    some > 300 && full < some,
+                    "bone 2: {some} weighted, {full} full"
+                );
+            }
+            for (renderer, img) in images {
                 let (d, want) = against_each(&img, &expected);
                 let label = format!("debug-{name}-{}-{renderer}", view.name());
                 if d.beyond > 0 {
