@@ -5,7 +5,9 @@
 // (grey where a part has none), 4 the texture coordinates (u, v, 0), 5 the
 // linear depth (−P.z − near)/(far − near) as grey (debugDepth = near, far),
 // 6 one tenth of white (overdraw: drawn added, with no depth test), 7 the
-// weight of bone debugDepth.z as grey (0 where a part is not posed).
+// weight of bone debugDepth.z as grey (0 where a part is not posed), 8 the
+// shadow map's texel the pixel reads (shadowMatrix · P; the map debugDepth.w
+// texels a side) as a checker, dark red outside the map or without one.
 // Declared by farol at load, from the program's interface (farol_gpu::program,
 // ProgramInterface::glsl_declarations): its uniforms.
 
@@ -38,6 +40,14 @@ void main() {
         c = vec3(clamp((-fpos.z - debugDepth.x) / (debugDepth.y - debugDepth.x), 0.0, 1.0));
     } else if (debugView == 7) {
         c = vec3(fweight);
+    } else if (debugView == 8) {
+        vec4 m = shadowMatrix * vec4(fpos, 1.0);
+        vec2 st = m.xy / m.w;
+        c = vec3(0.4, 0.05, 0.05);
+        if (shadowLight >= 0 && all(greaterThanEqual(st, vec2(0.0))) && all(lessThan(st, vec2(1.0)))) {
+            ivec2 t = ivec2(floor(st * debugDepth.w));
+            c = (t.x + t.y) % 2 == 0 ? vec3(0.85) : vec3(0.35);
+        }
     } else {
         c = vec3(0.1);
     }

@@ -5,7 +5,9 @@
 // a part has none), 4 the texture coordinates (u, v, 0), 5 the linear depth
 // (−P.z − near)/(far − near) as grey (debugDepth = near, far), 6 one tenth of
 // white (overdraw: drawn added, with no depth test), 7 the weight of bone
-// debugDepth.z as grey (0 where a part is not posed). `#if FAROL_SKINNING`:
+// debugDepth.z as grey (0 where a part is not posed), 8 the shadow map's
+// texel the pixel reads (shadowMatrix · P; the map debugDepth.w texels a side)
+// as a checker, dark red outside the map or without one. `#if FAROL_SKINNING`:
 // the skinned variant (DEBUG_SKINNED), posed as the lighting program poses.
 // Its block `u` is declared by farol at load, from its interface
 // (farol_gpu::program::DEBUG, ProgramInterface::wgsl_declarations).
@@ -83,6 +85,18 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         c = vec3<f32>(in.ftex, 0.0);
     } else if (u.debugView == 7) {
         c = vec3<f32>(in.fweight);
+    } else if (u.debugView == 8) {
+        let m = u.shadowMatrix * vec4<f32>(in.fpos, 1.0);
+        let st = m.xy / m.w;
+        c = vec3<f32>(0.4, 0.05, 0.05);
+        if (u.shadowLight >= 0 && all(st >= vec2<f32>(0.0)) && all(st < vec2<f32>(1.0))) {
+            let t = vec2<i32>(floor(st * u.debugDepth.w));
+            if ((t.x + t.y) % 2 == 0) {
+                c = vec3<f32>(0.85);
+            } else {
+                c = vec3<f32>(0.35);
+            }
+        }
     } else if (u.debugView == 5) {
         c = vec3<f32>(clamp((-in.fpos.z - u.debugDepth.x) / (u.debugDepth.y - u.debugDepth.x), 0.0, 1.0));
     }

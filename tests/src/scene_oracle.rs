@@ -1707,9 +1707,12 @@ impl SceneOracle {
     /// `view` says: `"normals"` its interpolated eye-space normal, `"world-
     /// normals"` that normal turned to world space by the camera's
     /// placement, each `n·½ + ½`; `"uvs"` its texture coordinates `(u, v,
-    /// 0)`; `"depth"` `(−P.z − near)/(far − near)` as grey. `None` near a
-    /// silhouette (a neighbour sees another part, or a depth far off) and
-    /// for a view it does not compute.
+    /// 0)`; `"depth"` `(−P.z − near)/(far − near)` as grey;
+    /// `"shadow-texels"` the directional light's map texel the point reads,
+    /// a checker of 0.85 and 0.35 (0.4, 0.05, 0.05 outside the map or
+    /// without one). `None` near a silhouette (a neighbour sees another
+    /// part, or a depth far off), at a texel's edge, and for a view it does
+    /// not compute.
     pub fn expected_view(&self, view: &str) -> Vec<Option<[u8; 4]>> {
         let (w, h) = (self.width as i64, self.height as i64);
         // The nearest non-sky hit through each pixel centre, a border of one.
@@ -1765,6 +1768,27 @@ impl SceneOracle {
                         let d = ((z - self.near) / (self.far - self.near)).clamp(0.0, 1.0);
                         [d, d, d, 1.0]
                     }
+                    // The map's texel the point reads, a checker; too close
+                    // to a texel's edge to call: left out.
+                    "shadow-texels" => match &self.shadow {
+                        Some(map) => {
+                            let world = point(&self.eye_to_world, lerp(t.eye));
+                            let m = point(&map.world_to_map, world);
+                            let n = map.size as f64;
+                            let (x, y) = (m[0] * n, m[1] * n);
+                            let inside = (0.0..1.0).contains(&m[0]) && (0.0..1.0).contains(&m[1]);
+                            if !inside {
+                                [0.4, 0.05, 0.05, 1.0]
+                            } else if (x - x.round()).abs() < 0.02 || (y - y.round()).abs() < 0.02 {
+                                return None;
+                            } else if (x.floor() as i64 + y.floor() as i64) % 2 == 0 {
+                                [0.85, 0.85, 0.85, 1.0]
+                            } else {
+                                [0.35, 0.35, 0.35, 1.0]
+                            }
+                        }
+                        None => [0.4, 0.05, 0.05, 1.0],
+                    },
                     _ => return None,
                 };
                 Some(rgba8(c.map(|k| k.clamp(0.0, 1.0))))

@@ -174,7 +174,12 @@ impl State {
             let (near, far) = farol_formulas::transform::near_far(&self.projection);
             shader.write_vec4(
                 crate::uniforms::UniformId::DEBUG_DEPTH,
-                glam::Vec4::new(near, far, self.debug_bone as f32, 0.0),
+                glam::Vec4::new(
+                    near,
+                    far,
+                    self.debug_bone as f32,
+                    self.shadow.map_or(0.0, |s| s.settings.size as f32),
+                ),
             );
         }
         // The buffers' first record and word for this pass

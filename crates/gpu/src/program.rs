@@ -881,11 +881,14 @@ pub enum DebugView {
     /// The weight of one bone (`World::set_debug_bone`) in each skinned
     /// vertex, as grey (black where a part is not posed).
     BoneWeight,
+    /// The shadow map's texel each pixel reads (Practice 8), as a checker
+    /// of light and dark texels; dark red outside the map or without one.
+    ShadowTexels,
 }
 
 impl DebugView {
     /// Every view, in `debugView`'s order.
-    pub const ALL: [Self; 7] = [
+    pub const ALL: [Self; 8] = [
         Self::Normals,
         Self::WorldNormals,
         Self::Tangents,
@@ -893,6 +896,7 @@ impl DebugView {
         Self::Depth,
         Self::Overdraw,
         Self::BoneWeight,
+        Self::ShadowTexels,
     ];
 
     /// Its name on the command line (`farol render --view`) and in the lab.
@@ -905,6 +909,7 @@ impl DebugView {
             Self::Depth => "depth",
             Self::Overdraw => "overdraw",
             Self::BoneWeight => "bone-weight",
+            Self::ShadowTexels => "shadow-texels",
         }
     }
 
@@ -939,6 +944,8 @@ pub static DEBUG: ProgramInterface = ProgramInterface::new(
         UniformId::EYE_TO_WORLD,
         UniformId::DEBUG_VIEW,
         UniformId::DEBUG_DEPTH,
+        UniformId::SHADOW_MATRIX,
+        UniformId::SHADOW_LIGHT,
     ],
     false,
     &[],
@@ -961,6 +968,8 @@ pub static DEBUG_SKINNED: ProgramInterface = ProgramInterface::new(
         UniformId::EYE_TO_WORLD,
         UniformId::DEBUG_VIEW,
         UniformId::DEBUG_DEPTH,
+        UniformId::SHADOW_MATRIX,
+        UniformId::SHADOW_LIGHT,
         UniformId::ANIM_MATRICES,
     ],
     false,

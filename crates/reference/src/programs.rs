@@ -626,6 +626,23 @@ impl CpuProgram for Debug {
                 Vec3::splat(((-input.eye.z - d.x) / (d.y - d.x)).clamp(0.0, 1.0))
             }
             7 => Vec3::splat(input.extra.x),
+            8 => {
+                let m = u.mat4(UniformId::SHADOW_MATRIX) * input.eye.extend(1.0);
+                let st = m.truncate().truncate() / m.w;
+                let inside = u.int(UniformId::SHADOW_LIGHT) >= 0
+                    && st.cmpge(farol_gpu::glam::Vec2::ZERO).all()
+                    && st.cmplt(farol_gpu::glam::Vec2::ONE).all();
+                if inside {
+                    let t = (st * u.vec4(UniformId::DEBUG_DEPTH).w).floor();
+                    if (t.x as i64 + t.y as i64) % 2 == 0 {
+                        Vec3::splat(0.85)
+                    } else {
+                        Vec3::splat(0.35)
+                    }
+                } else {
+                    Vec3::new(0.4, 0.05, 0.05)
+                }
+            }
             _ => Vec3::splat(0.1),
         };
         c.extend(1.0)
