@@ -1731,67 +1731,86 @@ impl SceneOracle {
             let n = normalize(v);
             [n[0] * 0.5 + 0.5, n[1] * 0.5 + 0.5, n[2] * 0.5 + 0.5, 1.0]
         };
+        // The view's value through each pixel centre, the border included.
+        let value = |x: i64, y: i64| -> Option<[u8; 4]> {
+            let hit = at(x, y)?;
+            let t = &self.triangles[hit.triangle];
+            let (u, v) = (hit.u, hit.v);
+            let wt = 1.0 - u - v;
+            let lerp = |a: [V3; 3]| -> V3 {
+                std::array::from_fn(|k| a[0][k] * wt + a[1][k] * u + a[2][k] * v)
+            };
+            let c: V4 = match view {
+                "normals" => shown(lerp(t.normals)),
+                "world-normals" => shown(vector(&self.eye_to_world, normalize(lerp(t.normals)))),
+                "uvs" => {
+                    let uv = [0, 1].map(|k| {
+                        f64::from(t.uv[0][k]) * wt
+                            + f64::from(t.uv[1][k]) * u
+                            + f64::from(t.uv[2][k]) * v
+                    });
+                    [uv[0], uv[1], 0.0, 1.0]
+                }
+                "depth" => {
+                    let z = -lerp(t.eye)[2];
+                    let d = ((z - self.near) / (self.far - self.near)).clamp(0.0, 1.0);
+                    [d, d, d, 1.0]
+                }
+                // The map's texel the point reads, a checker; too close
+                // to a texel's edge to call: left out.
+                "shadow-texels" => match &self.shadow {
+                    Some(map) => {
+                        let world = point(&self.eye_to_world, lerp(t.eye));
+                        let m = point(&map.world_to_map, world);
+                        let n = map.size as f64;
+                        let (x, y) = (m[0] * n, m[1] * n);
+                        let inside = (0.0..1.0).contains(&m[0]) && (0.0..1.0).contains(&m[1]);
+                        if !inside {
+                            [0.4, 0.05, 0.05, 1.0]
+                        } else if (x - x.round()).abs() < 0.02 || (y - y.round()).abs() < 0.02 {
+                            return None;
+                        } else if (x.floor() as i64 + y.floor() as i64) % 2 == 0 {
+                            [0.85, 0.85, 0.85, 1.0]
+                        } else {
+                            [0.35, 0.35, 0.35, 1.0]
+                        }
+                    }
+                    None => [0.4, 0.05, 0.05, 1.0],
+                },
+                _ => return None,
+            };
+            Some(rgba8(c.map(|k| k.clamp(0.0, 1.0))))
+        };
+        let values: Vec<Option<[u8; 4]>> = (-1..=h)
+            .flat_map(|y| (-1..=w).map(move |x| (x, y)))
+            .map(|(x, y)| value(x, y))
+            .collect();
+        let value_at = |x: i64, y: i64| values[((y + 1) * (w + 2) + x + 1) as usize];
         (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
             .map(|(x, y)| {
                 let hit = at(x, y)?;
-                let t = &self.triangles[hit.triangle];
+                let centre = value_at(x, y)?;
+                let draw = self.triangles[hit.triangle].draw;
                 for dy in -1..=1 {
                     for dx in -1..=1 {
                         let other = at(x + dx, y + dy)?;
-                        let same = self.triangles[other.triangle].draw == t.draw;
+                        let same = self.triangles[other.triangle].draw == draw;
                         if !same || (other.depth - hit.depth).abs() > 0.1 * hit.depth {
+                            return None;
+                        }
+                        // A crease (a box's edge): where the rasterizer's
+                        // coverage and the ray may pick either face.
+                        // (The shadow texels' checker has its own edge rule.)
+                        let near = value_at(x + dx, y + dy)?;
+                        if view != "shadow-texels"
+                            && (0..4).any(|k| near[k].abs_diff(centre[k]) > 48)
+                        {
                             return None;
                         }
                     }
                 }
-                let (u, v) = (hit.u, hit.v);
-                let wt = 1.0 - u - v;
-                let lerp = |a: [V3; 3]| -> V3 {
-                    std::array::from_fn(|k| a[0][k] * wt + a[1][k] * u + a[2][k] * v)
-                };
-                let c: V4 = match view {
-                    "normals" => shown(lerp(t.normals)),
-                    "world-normals" => {
-                        shown(vector(&self.eye_to_world, normalize(lerp(t.normals))))
-                    }
-                    "uvs" => {
-                        let uv = [0, 1].map(|k| {
-                            f64::from(t.uv[0][k]) * wt
-                                + f64::from(t.uv[1][k]) * u
-                                + f64::from(t.uv[2][k]) * v
-                        });
-                        [uv[0], uv[1], 0.0, 1.0]
-                    }
-                    "depth" => {
-                        let z = -lerp(t.eye)[2];
-                        let d = ((z - self.near) / (self.far - self.near)).clamp(0.0, 1.0);
-                        [d, d, d, 1.0]
-                    }
-                    // The map's texel the point reads, a checker; too close
-                    // to a texel's edge to call: left out.
-                    "shadow-texels" => match &self.shadow {
-                        Some(map) => {
-                            let world = point(&self.eye_to_world, lerp(t.eye));
-                            let m = point(&map.world_to_map, world);
-                            let n = map.size as f64;
-                            let (x, y) = (m[0] * n, m[1] * n);
-                            let inside = (0.0..1.0).contains(&m[0]) && (0.0..1.0).contains(&m[1]);
-                            if !inside {
-                                [0.4, 0.05, 0.05, 1.0]
-                            } else if (x - x.round()).abs() < 0.02 || (y - y.round()).abs() < 0.02 {
-                                return None;
-                            } else if (x.floor() as i64 + y.floor() as i64) % 2 == 0 {
-                                [0.85, 0.85, 0.85, 1.0]
-                            } else {
-                                [0.35, 0.35, 0.35, 1.0]
-                            }
-                        }
-                        None => [0.4, 0.05, 0.05, 1.0],
-                    },
-                    _ => return None,
-                };
-                Some(rgba8(c.map(|k| k.clamp(0.0, 1.0))))
+                Some(centre)
             })
             .collect()
     }

@@ -31,7 +31,7 @@ fn scenes() -> [(PathBuf, f32, Option<[u32; 2]>); 5] {
             27.5 / 16.0,
             Some([320, 240]),
         ),
-        // A shadow map: its texels (that view alone, below).
+        // A shadow map: its texels.
         (tests.join("scenes/shadow-pcf.toml"), 0.0, None),
     ]
 }
@@ -59,12 +59,6 @@ fn every_view_draws_on_every_renderer_as_the_oracle_or_the_reference_says() {
             .map(Option::is_some)
             .collect();
         for view in DebugView::ALL {
-            // The shadow scene is here for its map's texels. (Its normals
-            // view has one pixel, where the reference's rasterization and
-            // the oracle's ray part ways, 128/255 off: not looked into yet.)
-            if name == "shadow-pcf" && view != DebugView::ShadowTexels {
-                continue;
-            }
             let make = || {
                 let mut s = load(&file, time, size);
                 s.world.set_debug_view(Some(view));
