@@ -258,15 +258,16 @@ impl Texture64 {
             sm.min_linear
         };
         let last = (self.levels.len() - 1) as f64;
-        let levels: Vec<usize> = match sm.mip_linear {
-            _ if magnified => vec![0],
-            None => vec![0],
+        // The one or two levels read (one given twice).
+        let levels: [usize; 2] = match sm.mip_linear {
+            _ if magnified => [0, 0],
+            None => [0, 0],
             Some(false) => {
                 let l = lod.min(last);
                 if near(l - 0.5, 0.05) && l < last {
                     return true;
                 }
-                vec![l.round() as usize]
+                [l.round() as usize; 2]
             }
             Some(true) => {
                 let l = lod.min(last);
@@ -278,7 +279,7 @@ impl Texture64 {
                         return true;
                     }
                 }
-                vec![
+                [
                     l.floor() as usize,
                     (l.floor() as usize + 1).min(last as usize),
                 ]

@@ -272,15 +272,24 @@ pub fn run(opts: &Options) -> Result<bool> {
             .collect::<Vec<_>>()
             .join(", ")
     );
+    // The student's programs, built once (a broken shader stops here), and
+    // each known mistake's, built the first time a hint needs it.
+    let own_dir = |f: &str| {
+        opts.shaders
+            .join(f.trim_start_matches("shaders/"))
+            .display()
+            .to_string()
+    };
+    let (student, changed) = renderer(backend, &theirs, &own_dir, (1, 1))?;
+    let mut renderers = Renderers {
+        backend,
+        student,
+        changed,
+        mistakes: MISTAKES.iter().map(|_| None).collect(),
+    };
     let mut verdicts = Vec::new();
     for (file, time, size, bar) in &scenes {
-        let v = check_scene(
-            backend,
-            (&opts.shaders, &theirs),
-            file,
-            (*time, *size, *bar),
-            &opts.out,
-        )?;
+        let v = check_scene(&mut renderers, file, (*time, *size, *bar), &opts.out)?;
         print_verdict(&v);
         verdicts.push(v);
     }
@@ -317,14 +326,15 @@ fn own_files(dir: &Path, lang: &str) -> Result<Vec<(String, String)>> {
 }
 
 /// A headless renderer of `backend` whose built-in programs are built from
-/// `files` (shipped path, text) over the shipped ones. A broken shader is
+/// `files` (shipped path, text) over the shipped ones, and which of `files`
+/// differ from the shipped text the reload hands over. A broken shader is
 /// the error naming its file and line.
 fn renderer(
     backend: Backend,
     files: &[(String, String)],
     dir_name: &dyn Fn(&str) -> String,
     (w, h): (u32, u32),
-) -> Result<Headless> {
+) -> Result<(Headless, Vec<String>)> {
     #[cfg(not(any(feature = "gl", feature = "wgpu")))]
     {
         let _ = (backend, files, dir_name, w, h);
@@ -333,14 +343,20 @@ fn renderer(
     #[cfg(any(feature = "gl", feature = "wgpu"))]
     {
         let mut r = Headless::new(backend, w, h)?;
+        let mut changed = Vec::new();
         r.reload_builtins(&mut |file, shipped| {
             Ok(match files.iter().find(|(f, _)| f == file) {
-                Some((_, text)) => (dir_name(file), text.clone()),
+                Some((_, text)) => {
+                    if text != shipped && !changed.iter().any(|c| c == file) {
+                        changed.push(file.to_owned());
+                    }
+                    (dir_name(file), text.clone())
+                }
                 None => (file.to_owned(), shipped.to_owned()),
             })
         })
         .map_err(|e| anyhow::anyhow!("{e}"))?;
-        Ok(r)
+        Ok((r, changed))
     }
 }
 
@@ -356,11 +372,20 @@ fn share_beyond(diff: &[u8], bar: u8) -> f64 {
     diff.iter().filter(|&&d| d > bar).count() as f64 / diff.len().max(1) as f64
 }
 
-/// Draws and compares one scene: `(dir, theirs)` the student's folder and
-/// files, `(time, size, bar)` how the scene is drawn and held.
-fn check_scene(
+/// The renderers a check draws with: the student's, which of the student's
+/// files differ from the shipped ones, and each known mistake's, in
+/// [`MISTAKES`]' order (`None` until a hint first needs it).
+struct Renderers {
     backend: Backend,
-    (dir, theirs): (&Path, &[(String, String)]),
+    student: Headless,
+    changed: Vec<String>,
+    mistakes: Vec<Option<Headless>>,
+}
+
+/// Draws and compares one scene, `(time, size, bar)` how it is drawn and
+/// held.
+fn check_scene(
+    renderers: &mut Renderers,
     file: &Path,
     (time, size, bar): (f32, Option<[u32; 2]>, u8),
     out: &Path,
@@ -372,13 +397,8 @@ fn check_scene(
     let build = || scene.build(file, time);
     let s = build()?;
     let (w, h) = (s.width, s.height);
-    // Errors name the student's file.
-    let own_dir = |f: &str| {
-        dir.join(f.trim_start_matches("shaders/"))
-            .display()
-            .to_string()
-    };
-    let mut gpu = renderer(backend, theirs, &own_dir, (w, h))?;
+    let gpu = &mut renderers.student;
+    gpu.set_size(w, h)?;
     let frame = gpu.render(&mut build()?.world)?;
     let mut reference = ReferenceRenderer::new(w, h);
     let expected = reference.render(&mut build()?.world)?;
@@ -417,28 +437,33 @@ fn check_scene(
     let mut hint = None;
     if !pass {
         let mut best = (f64::INFINITY, None);
-        for m in MISTAKES {
-            let changed = m.files.iter().any(|(f, _)| {
-                theirs
-                    .iter()
-                    .any(|(g, text)| g == f && Some(text.as_str()) != shipped(f))
-            });
-            if !changed {
-                continue;
-            }
-            let files: Vec<(String, String)> = m
+        for (m, made) in MISTAKES.iter().zip(&mut renderers.mistakes) {
+            if !m
                 .files
                 .iter()
-                .map(|(f, t)| ((*f).to_owned(), (*t).to_owned()))
-                .collect();
-            let name = |f: &str| {
-                format!(
-                    "tests/mistakes/{}/{}",
-                    m.slug,
-                    f.trim_start_matches("shaders/")
-                )
+                .any(|(f, _)| renderers.changed.iter().any(|c| c == f))
+            {
+                continue;
+            }
+            let r = match made {
+                Some(r) => r,
+                None => {
+                    let files: Vec<(String, String)> = m
+                        .files
+                        .iter()
+                        .map(|(f, t)| ((*f).to_owned(), (*t).to_owned()))
+                        .collect();
+                    let name = |f: &str| {
+                        format!(
+                            "tests/mistakes/{}/{}",
+                            m.slug,
+                            f.trim_start_matches("shaders/")
+                        )
+                    };
+                    made.insert(renderer(renderers.backend, &files, &name, (w, h))?.0)
+                }
             };
-            let mut r = renderer(backend, &files, &name, (w, h))?;
+            r.set_size(w, h)?;
             let theirs_frame = r.render(&mut build()?.world)?;
             let s = share_beyond(&differences(&frame, &theirs_frame), bar);
             if s < best.0 {
@@ -484,45 +509,6 @@ fn check_scene(
         .with_context(|| format!("cannot write {}", dir.join("index.html").display()))?;
     Ok(v)
 }
-
-/// The shipped text of a shader file a known mistake changes
-/// (`shaders/glsl/lighting.frag`).
-fn shipped(file: &str) -> Option<&'static str> {
-    let name = file.rsplit('/').next()?;
-    SHIPPED.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
-}
-
-/// The shipped sources of the files the known mistakes change.
-const SHIPPED: &[(&str, &str)] = &[
-    (
-        "lighting.frag",
-        include_str!("../../../shaders/glsl/lighting.frag"),
-    ),
-    (
-        "lighting.vert",
-        include_str!("../../../shaders/glsl/lighting.vert"),
-    ),
-    (
-        "skinning.glsl",
-        include_str!("../../../shaders/glsl/skinning.glsl"),
-    ),
-    (
-        "shadow.glsl",
-        include_str!("../../../shaders/glsl/shadow.glsl"),
-    ),
-    (
-        "lighting.wgsl",
-        include_str!("../../../shaders/wgsl/lighting.wgsl"),
-    ),
-    (
-        "skinning.wgsl",
-        include_str!("../../../shaders/wgsl/skinning.wgsl"),
-    ),
-    (
-        "shadow.wgsl",
-        include_str!("../../../shaders/wgsl/shadow.wgsl"),
-    ),
-];
 
 /// The formula's terms at a probed fragment: the ambient, and each light's
 /// diffuse and specular (before shadows), from its eye-space position and
