@@ -7,7 +7,10 @@
 // white (overdraw: drawn added, with no depth test), 7 the weight of bone
 // debugDepth.z as grey (0 where a part is not posed), 8 the shadow map's
 // texel the pixel reads (shadowMatrix · P; the map debugDepth.w texels a side)
-// as a checker, dark red outside the map or without one. `#if FAROL_SKINNING`:
+// as a checker, dark red outside the map or without one, 9 the number of
+// lights the pixel's cluster lists as a heat map (`#if FAROL_CLUSTERED`,
+// Builtin::DebugClustered: the cluster grid's buffers, which farol declares on
+// group 2; without it, the views' grey). `#if FAROL_SKINNING`:
 // the skinned variant (DEBUG_SKINNED), posed as the lighting program poses.
 // Its block `u` is declared by farol at load, from its interface
 // (farol_gpu::program::DEBUG, ProgramInterface::wgsl_declarations).
@@ -71,6 +74,22 @@ fn shown(v: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(0.5);
 }
 
+// cluster_of(P), the fragment's cluster.
+#include "clusters.wgsl"
+
+#if FAROL_CLUSTERED
+
+// farol_gpu::program::light_count_heat: black for none, then blue, green,
+// yellow and red at 64 (LIGHT_COUNT_RED) lights or more, on a log scale.
+fn heat(count: i32) -> vec3<f32> {
+    if (count == 0) {
+        return vec3<f32>(0.0);
+    }
+    let t = clamp(log2(1.0 + f32(count)) / log2(1.0 + 64.0), 0.0, 1.0);
+    return clamp(vec3<f32>(1.5) - abs(vec3<f32>(4.0 * t) - vec3<f32>(3.0, 2.0, 1.0)), vec3<f32>(0.0), vec3<f32>(1.0));
+}
+#endif
+
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let N = normalize(in.fnormal);
@@ -97,6 +116,14 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
                 c = vec3<f32>(0.35);
             }
         }
+#if FAROL_CLUSTERED
+    } else if (u.debugView == 9) {
+        var count = 0;
+        if (u.clusterLights > 0) {
+            count = i32(clusterBuffer[u.clusterCellBase + 2 * cluster_of(in.fpos) + 1]);
+        }
+        c = heat(count);
+#endif
     } else if (u.debugView == 5) {
         c = vec3<f32>(clamp((-in.fpos.z - u.debugDepth.x) / (u.debugDepth.y - u.debugDepth.x), 0.0, 1.0));
     }

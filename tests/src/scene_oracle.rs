@@ -818,6 +818,19 @@ impl Mark {
     }
 }
 
+/// A frame's cluster grid as data, for [`SceneOracle::expected_light_count`]:
+/// what the frame gave the shaders, read back after it
+/// (`farol_core::clusters::LightGrid`).
+#[derive(Debug, Clone)]
+pub struct ClusterData {
+    /// Tiles across, tiles up, depth slices (`clusterGrid`).
+    pub tiles: [u32; 3],
+    /// `ln(d₀)` and `slices / ln(d₁/d₀)`, the slices' span (`clusterDepth`).
+    pub depth: [f64; 2],
+    /// Per cluster `(first, count)`, then the lists of light indices.
+    pub cells: Vec<u32>,
+}
+
 /// A scene file's expected image, computed from the file alone.
 pub struct SceneOracle {
     triangles: Vec<Triangle>,
@@ -1714,7 +1727,28 @@ impl SceneOracle {
     /// part, or a depth far off), at a texel's edge, and for a view it does
     /// not compute.
     pub fn expected_view(&self, view: &str) -> Vec<Option<[u8; 4]>> {
+        self.view_of(view, None).unwrap_or_default()
+    }
+
+    /// The light-count view (`DebugView::LightCount`) of the frame whose
+    /// cluster grid `grid` holds, from the oracle's own rays: each pixel's
+    /// nearest surface point `P` (eye space), its cluster by the formula of
+    /// `farol_core::clusters`'s text written here again (the tile from
+    /// `P`'s place on the oracle's own screen, the slice from `ln(−P.z)`),
+    /// the number of lights `grid.cells` lists there, as the view's heat
+    /// colour written here again. `None` where the view does not say:
+    /// within 1/50 of a cluster's side of its edge, and at silhouettes.
+    ///
+    /// And the grid is held to what it promises: an `Err` names the first
+    /// pixel whose cluster leaves out a light that reaches its point (one
+    /// without a range, or within its range).
+    pub fn expected_light_count(&self, grid: &ClusterData) -> Result<Vec<Option<[u8; 4]>>, String> {
+        self.view_of("light-count", Some(grid))
+    }
+
+    fn view_of(&self, view: &str, clusters: Option<&ClusterData>) -> Result<Vec<Option<[u8; 4]>>, String> {
         let (w, h) = (self.width as i64, self.height as i64);
+        let broken: std::cell::RefCell<Option<String>> = std::cell::RefCell::new(None);
         // The nearest non-sky hit through each pixel centre, a border of one.
         let nearest = |px: f64, py: f64| -> Option<Hit> {
             self.hits(px, py)
@@ -1777,6 +1811,49 @@ impl SceneOracle {
                     }
                     None => [0.4, 0.05, 0.05, 1.0],
                 },
+                "light-count" => {
+                    let grid = clusters?;
+                    let p = lerp(t.eye);
+                    let depth = -p[2];
+                    // The tile: P's place across the screen, 0 to 1.
+                    let sx = (p[0] / (depth * self.half_extent.0)) * 0.5 + 0.5;
+                    let sy = (p[1] / (depth * self.half_extent.1)) * 0.5 + 0.5;
+                    let [tx, ty, slices] = grid.tiles.map(f64::from);
+                    let slice = (depth.ln() - grid.depth[0]) * grid.depth[1];
+                    let (fx, fy) = (sx * tx, sy * ty);
+                    let edge = |f: f64, n: f64| {
+                        let f = f.clamp(0.0, n);
+                        (f - f.round()).abs() < 0.02 && f > 0.02 && f < n - 0.02
+                    };
+                    if edge(fx, tx) || edge(fy, ty) || edge(slice, slices) {
+                        return None;
+                    }
+                    let cell = |f: f64, n: f64| (f.floor().max(0.0) as usize).min(n as usize - 1);
+                    let (x, y, s) = (cell(fx, tx), cell(fy, ty), cell(slice, slices));
+                    let c = (s * ty as usize + y) * tx as usize + x;
+                    let (first, count) = (grid.cells[2 * c] as usize, grid.cells[2 * c + 1] as usize);
+                    let listed = &grid.cells[first..first + count];
+                    for (i, light) in self.lights.iter().enumerate() {
+                        let reaches = light.vector[3] == 0.0
+                            || light.range.is_none_or(|r| {
+                                let d = sub(p, [light.vector[0], light.vector[1], light.vector[2]]);
+                                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() < r
+                            });
+                        if reaches && self.draws[t.draw].lighting && !listed.contains(&(i as u32)) {
+                            broken.borrow_mut().get_or_insert_with(|| {
+                                format!("cluster {c} (of the point {p:?}) leaves out light {i}, which reaches it")
+                            });
+                        }
+                    }
+                    if count == 0 {
+                        [0.0, 0.0, 0.0, 1.0]
+                    } else {
+                        // log2(1 + n) / log2(1 + 64) on the ramp of bands at 3, 2, 1.
+                        let t = ((1.0 + count as f64).log2() / 65f64.log2()).clamp(0.0, 1.0);
+                        let band = |b: f64| (1.5 - (4.0 * t - b).abs()).clamp(0.0, 1.0);
+                        [band(3.0), band(2.0), band(1.0), 1.0]
+                    }
+                }
                 _ => return None,
             };
             Some(rgba8(c.map(|k| k.clamp(0.0, 1.0))))
@@ -1786,7 +1863,7 @@ impl SceneOracle {
             .map(|(x, y)| value(x, y))
             .collect();
         let value_at = |x: i64, y: i64| values[((y + 1) * (w + 2) + x + 1) as usize];
-        (0..h)
+        let out = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
             .map(|(x, y)| {
                 let hit = at(x, y)?;
@@ -1803,7 +1880,7 @@ impl SceneOracle {
                         // coverage and the ray may pick either face.
                         // (The shadow texels' checker has its own edge rule.)
                         let near = value_at(x + dx, y + dy)?;
-                        if view != "shadow-texels"
+                        if !matches!(view, "shadow-texels" | "light-count")
                             && (0..4).any(|k| near[k].abs_diff(centre[k]) > 48)
                         {
                             return None;
@@ -1812,7 +1889,11 @@ impl SceneOracle {
                 }
                 Some(centre)
             })
-            .collect()
+            .collect();
+        match broken.into_inner() {
+            Some(e) => Err(e),
+            None => Ok(out),
+        }
     }
 
     /// [`SceneOracle::expected`], each pixel marked when a normal-mapped

@@ -91,8 +91,15 @@ pub const SHADOW_GLSL: ShaderSource = ShaderSource::new(
     include_str!("../../../shaders/glsl/shadow.glsl"),
 );
 
+/// The cluster lookup the clustered programs `#include "clusters.glsl"`:
+/// `shaders/glsl/clusters.glsl`.
+pub const CLUSTERS_GLSL: ShaderSource = ShaderSource::new(
+    "shaders/glsl/clusters.glsl",
+    include_str!("../../../shaders/glsl/clusters.glsl"),
+);
+
 /// Every file a shipped shader may `#include` ([`resolve_includes`]).
-pub static GLSL_INCLUDES: [ShaderSource; 2] = [SKINNING_GLSL, SHADOW_GLSL];
+pub static GLSL_INCLUDES: [ShaderSource; 3] = [SKINNING_GLSL, SHADOW_GLSL, CLUSTERS_GLSL];
 
 /// The lighting shader's vertex stage, as shipped.
 pub const LIGHTING_VERT: ShaderSource = ShaderSource::new(
@@ -167,7 +174,7 @@ pub fn builtin_sources(program: farol_gpu::Builtin) -> (ShaderSource, ShaderSour
         | farol_gpu::Builtin::DepthOnlyMasked
         | farol_gpu::Builtin::DepthOnlyMaskedSkinned => (DEPTH_VERT, DEPTH_FRAG),
         farol_gpu::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
-        farol_gpu::Builtin::Debug | farol_gpu::Builtin::DebugSkinned => (DEBUG_VERT, DEBUG_FRAG),
+        b if b.is_debug() => (DEBUG_VERT, DEBUG_FRAG),
         _ => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }
 }

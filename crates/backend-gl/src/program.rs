@@ -209,7 +209,7 @@ pub fn builtin_declarations(program: farol_gpu::Builtin, vertex: bool) -> String
     if vertex {
         declarations += &interface.glsl_attributes();
     } else if program.clustered() == Some(true) {
-        declarations += &farol_gpu::program::glsl_light_buffers();
+        declarations += &farol_gpu::program::glsl_light_buffers(interface.lights);
     }
     declarations
 }
@@ -410,10 +410,15 @@ impl GlProgram {
             }
             gl.use_program(None);
         }
-        // SAFETY: the program is linked.
+        // Either buffer (the light-count view reads the cluster buffer
+        // alone). SAFETY: the program is linked.
         let reads_light_buffers = unsafe {
-            gl.get_uniform_location(program, farol_gpu::program::LIGHT_BUFFER)
-                .is_some()
+            [
+                farol_gpu::program::LIGHT_BUFFER,
+                farol_gpu::program::CLUSTER_BUFFER,
+            ]
+            .iter()
+            .any(|name| gl.get_uniform_location(program, name).is_some())
         };
         // Drivers number locations densely from 0; the shadow covers core's
         // (a location beyond it, or a user's own uniform by name, is written
@@ -618,7 +623,7 @@ fn check_interface(
                 farol_gpu::program::CLUSTER_BUFFER => Some(glow::UNSIGNED_INT_SAMPLER_BUFFER),
                 _ => None,
             };
-            if let Some(ty) = buffer.filter(|_| interface.lights) {
+            if let Some(ty) = buffer.filter(|_| interface.reads_clusters()) {
                 if u.utype != ty {
                     return Err(err(
                         name,

@@ -103,7 +103,8 @@ fn each_builtin_program_declares_exactly_its_interface() {
                 };
                 (s.name.to_owned(), ty)
             }))
-            // The clustered variants' two buffer textures.
+            // The clustered variants' two buffer textures (the debug
+            // program's light count, the cluster buffer alone).
             .chain(
                 (builtin.clustered() == Some(true))
                     .then(|| {
@@ -119,7 +120,8 @@ fn each_builtin_program_declares_exactly_its_interface() {
                         ]
                     })
                     .into_iter()
-                    .flatten(),
+                    .flatten()
+                    .filter(|(name, _)| interface.lights || name != farol_core::program::LIGHT_BUFFER),
             )
             // The lighting program without maps does not use Practice 7's
             // members, without the shadow map Practice 8's, without the

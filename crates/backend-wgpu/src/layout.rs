@@ -320,7 +320,8 @@ fn image_matches(kind: SamplerKind, dim: ImageDimension, class: ImageClass) -> b
 }
 
 /// Group 1: each sampler of the interface and its texture, nothing else;
-/// group 2, for an interface with lights, the light buffers.
+/// group 2, for an interface that reads the cluster grid
+/// ([`ProgramInterface::reads_clusters`]), the light buffers.
 fn check_handles(
     module: &naga::Module,
     interface: &ProgramInterface,
@@ -335,7 +336,7 @@ fn check_handles(
                 farol_gpu::program::CLUSTER_BUFFER => 1,
                 _ => u32::MAX,
             };
-            if !interface.lights
+            if !interface.reads_clusters()
                 || var.binding
                     != Some(naga::ResourceBinding {
                         group: 2,

@@ -72,7 +72,7 @@ pub use wgpu;
 
 /// Every file a shipped WGSL shader may `#include` ([`builtin_text`]):
 /// `(file, text)`.
-pub const WGSL_INCLUDES: [(&str, &str); 2] = [
+pub const WGSL_INCLUDES: [(&str, &str); 3] = [
     (
         "shaders/wgsl/skinning.wgsl",
         include_str!("../../../shaders/wgsl/skinning.wgsl"),
@@ -80,6 +80,10 @@ pub const WGSL_INCLUDES: [(&str, &str); 2] = [
     (
         "shaders/wgsl/shadow.wgsl",
         include_str!("../../../shaders/wgsl/shadow.wgsl"),
+    ),
+    (
+        "shaders/wgsl/clusters.wgsl",
+        include_str!("../../../shaders/wgsl/clusters.wgsl"),
     ),
 ];
 

@@ -434,7 +434,7 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
         | Builtin::DepthOnlyMasked
         | Builtin::DepthOnlyMaskedSkinned => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
-        Builtin::Debug | Builtin::DebugSkinned => (crate::DEBUG_WGSL_FILE, crate::DEBUG_WGSL),
+        b if b.is_debug() => (crate::DEBUG_WGSL_FILE, crate::DEBUG_WGSL),
         _ => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }
 }
@@ -496,7 +496,7 @@ pub fn builtin_text(
     out.push_str("// farol: the declarations of the program's interface\n");
     out.push_str(&interface.wgsl_declarations());
     if program.clustered() == Some(true) {
-        out.push_str(&farol_gpu::program::wgsl_light_buffers());
+        out.push_str(&farol_gpu::program::wgsl_light_buffers(interface.lights));
     }
     Ok(out)
 }
@@ -527,6 +527,11 @@ fn builtin_slots(
                         ..v
                     })
                 }
+                // The light-count view without the grid: the views' grey.
+                None if b.clustered() == Some(true) && !light_buffers => match b {
+                    Builtin::DebugSkinnedClustered => Builtin::DebugSkinned,
+                    _ => Builtin::Debug,
+                },
                 _ => b,
             };
             let (shipped, text) = builtin_file(source_of);

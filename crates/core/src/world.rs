@@ -481,8 +481,12 @@ impl World {
         self.cluster_settings
     }
     /// Whether this frame's lights go through the light buffer: the
-    /// clustering mode for the enabled lights' count.
+    /// clustering mode for the enabled lights' count; always in the
+    /// light-count view, which shows the grid.
     fn clustered(&self) -> bool {
+        if self.state.debug_view == Some(crate::program::DebugView::LightCount) {
+            return true;
+        }
         match self.clustering {
             crate::clusters::Clustering::Auto => self.state.lights.len() > MAX_LIGHTS,
             crate::clusters::Clustering::Always => !self.state.lights.is_empty(),
@@ -1272,7 +1276,13 @@ impl<'a> Decision<'a> {
         if let Some(view) = state.debug_view
             && program != crate::device::ProgramRef::Builtin(crate::program::Builtin::Skybox)
         {
-            let debug = crate::program::Builtin::Debug;
+            // The light-count view reads the cluster grid (built for it
+            // whatever the frame's lights: World::clustered).
+            let debug = if view == crate::program::DebugView::LightCount {
+                crate::program::Builtin::DebugClustered
+            } else {
+                crate::program::Builtin::Debug
+            };
             let program = crate::device::ProgramRef::Builtin(if skinned {
                 debug.skinned_variant().unwrap_or(debug)
             } else {

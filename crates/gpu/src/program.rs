@@ -268,6 +268,13 @@ impl ProgramInterface {
         self.uses(UniformId::ANIM_MATRICES) && self.attributes.contains(&Attribute::BoneIndices)
     }
 
+    /// Whether its clustered variants may read the light buffers
+    /// ([`LIGHT_BUFFER`], [`CLUSTER_BUFFER`]): it declares where the pass's
+    /// part of the cluster buffer starts (`clusterCellBase`).
+    pub fn reads_clusters(&self) -> bool {
+        self.uses(UniformId::CLUSTER_CELL_BASE)
+    }
+
     /// Every uniform id it declares, every element of an array and light
     /// fields included, in block order.
     pub fn uniform_ids(&self) -> impl Iterator<Item = UniformId> + '_ {
@@ -672,13 +679,20 @@ fn light_field_reads(wgsl: bool) -> Vec<String> {
 /// The GLSL of the clustered variants' light buffers: `uniform samplerBuffer
 /// lightBuffer` (the pass's records, [`light_buffer_record`]), `uniform
 /// usamplerBuffer clusterBuffer` (per cluster `(first, count)`, then the
-/// lists) and `Light lightAt(int i)`, light `i` of the pass read from the
-/// buffer, each field from its lanes. Generated, as `struct Light` is.
-pub fn glsl_light_buffers() -> String {
+/// lists) and, for a program with the light record (`reader`, the lighting
+/// program's; the debug program counts lights and reads only the cluster
+/// buffer), the light buffer and `Light
+/// lightAt(int i)`, light `i` of the pass read from the buffer, each field
+/// from its lanes. Generated, as `struct Light` is.
+pub fn glsl_light_buffers(reader: bool) -> String {
+    let cells = format!("uniform usamplerBuffer {CLUSTER_BUFFER};\n");
+    if !reader {
+        return cells;
+    }
+    let buffers = format!("uniform samplerBuffer {LIGHT_BUFFER};\n{cells}");
     let fields = light_field_reads(false);
     format!(
-        "uniform samplerBuffer {LIGHT_BUFFER};\nuniform usamplerBuffer {CLUSTER_BUFFER};\n\
-         {light} lightAt(int i) {{\n    int t = 4 * (clusterLightBase + i);\n\
+        "{buffers}{light} lightAt(int i) {{\n    int t = 4 * (clusterLightBase + i);\n\
          \x20   vec4 t0 = texelFetch({LIGHT_BUFFER}, t);\n\
          \x20   vec4 t1 = texelFetch({LIGHT_BUFFER}, t + 1);\n\
          \x20   vec4 t2 = texelFetch({LIGHT_BUFFER}, t + 2);\n\
@@ -689,16 +703,20 @@ pub fn glsl_light_buffers() -> String {
     )
 }
 
-/// The WGSL of the clustered variants' light buffers: `lightBuffer` and
-/// `clusterBuffer`, read-only storage on group 2 (bindings 0 and 1), and
-/// `fn buffered_light(j: i32) -> Light`, record `j` of the buffer (see
-/// [`glsl_light_buffers`]).
-pub fn wgsl_light_buffers() -> String {
+/// The WGSL of the clustered variants' light buffers: `clusterBuffer`,
+/// read-only storage on group 2, binding 1, and for a program with the
+/// light record (`reader`) `lightBuffer` (binding 0) and `fn buffered_light(j:
+/// i32) -> Light`, record `j` of the buffer (see [`glsl_light_buffers`]).
+pub fn wgsl_light_buffers(reader: bool) -> String {
+    let cells = format!("@group(2) @binding(1) var<storage, read> {CLUSTER_BUFFER}: array<u32>;\n");
+    if !reader {
+        return cells;
+    }
+    let buffers =
+        format!("@group(2) @binding(0) var<storage, read> {LIGHT_BUFFER}: array<vec4<f32>>;\n{cells}");
     let fields = light_field_reads(true);
     format!(
-        "@group(2) @binding(0) var<storage, read> {LIGHT_BUFFER}: array<vec4<f32>>;\n\
-         @group(2) @binding(1) var<storage, read> {CLUSTER_BUFFER}: array<u32>;\n\
-         fn buffered_light(j: i32) -> {light} {{\n\
+        "{buffers}fn buffered_light(j: i32) -> {light} {{\n\
          \x20   let t0 = {LIGHT_BUFFER}[4 * j];\n\
          \x20   let t1 = {LIGHT_BUFFER}[4 * j + 1];\n\
          \x20   let t2 = {LIGHT_BUFFER}[4 * j + 2];\n\
@@ -884,11 +902,35 @@ pub enum DebugView {
     /// The shadow map's texel each pixel reads (Practice 8), as a checker
     /// of light and dark texels; dark red outside the map or without one.
     ShadowTexels,
+    /// How many lights the pixel's cluster lists (the lights its fragment
+    /// loops over, [`crate::LightBuffers::cluster_lights`]), as a heat map
+    /// ([`light_count_heat`]): black for none, then blue, green, yellow and red at
+    /// [`LIGHT_COUNT_RED`] or more. Drawn through the cluster grid
+    /// ([`Builtin::DebugClustered`]) whatever the frame's lights.
+    LightCount,
+}
+
+/// The light count the light-count view ([`DebugView::LightCount`]) shows
+/// as full red.
+pub const LIGHT_COUNT_RED: u32 = 64;
+
+/// The light-count view's colour for `count` lights: black for 0, else the
+/// ramp `r = clamp(1.5 − |4t − 3|), g = clamp(1.5 − |4t − 2|), b =
+/// clamp(1.5 − |4t − 1|)` at `t = clamp(log2(1 + count) / log2(1 +
+/// LIGHT_COUNT_RED))`, a scale on which 1, 8 and 64 lights are far apart.
+/// Written as `heat` in `shaders/{glsl,wgsl}/debug.*`.
+pub fn light_count_heat(count: u32) -> [f32; 3] {
+    if count == 0 {
+        return [0.0; 3];
+    }
+    let t = ((1.0 + count as f32).log2() / (1.0 + LIGHT_COUNT_RED as f32).log2()).clamp(0.0, 1.0);
+    let band = |c: f32| (1.5 - (4.0 * t - c).abs()).clamp(0.0, 1.0);
+    [band(3.0), band(2.0), band(1.0)]
 }
 
 impl DebugView {
     /// Every view, in `debugView`'s order.
-    pub const ALL: [Self; 8] = [
+    pub const ALL: [Self; 9] = [
         Self::Normals,
         Self::WorldNormals,
         Self::Tangents,
@@ -897,6 +939,7 @@ impl DebugView {
         Self::Overdraw,
         Self::BoneWeight,
         Self::ShadowTexels,
+        Self::LightCount,
     ];
 
     /// Its name on the command line (`farol render --view`) and in the lab.
@@ -910,6 +953,7 @@ impl DebugView {
             Self::Overdraw => "overdraw",
             Self::BoneWeight => "bone-weight",
             Self::ShadowTexels => "shadow-texels",
+            Self::LightCount => "light-count",
         }
     }
 
@@ -946,6 +990,11 @@ pub static DEBUG: ProgramInterface = ProgramInterface::new(
         UniformId::DEBUG_DEPTH,
         UniformId::SHADOW_MATRIX,
         UniformId::SHADOW_LIGHT,
+        UniformId::CLUSTER_PROJECTION,
+        UniformId::CLUSTER_GRID,
+        UniformId::CLUSTER_DEPTH,
+        UniformId::CLUSTER_LIGHTS,
+        UniformId::CLUSTER_CELL_BASE,
     ],
     false,
     &[],
@@ -970,6 +1019,11 @@ pub static DEBUG_SKINNED: ProgramInterface = ProgramInterface::new(
         UniformId::DEBUG_DEPTH,
         UniformId::SHADOW_MATRIX,
         UniformId::SHADOW_LIGHT,
+        UniformId::CLUSTER_PROJECTION,
+        UniformId::CLUSTER_GRID,
+        UniformId::CLUSTER_DEPTH,
+        UniformId::CLUSTER_LIGHTS,
+        UniformId::CLUSTER_CELL_BASE,
         UniformId::ANIM_MATRICES,
     ],
     false,
@@ -1072,6 +1126,11 @@ pub enum Builtin {
     Debug,
     /// [`DEBUG_SKINNED`].
     DebugSkinned,
+    /// [`DEBUG`] with the light buffer and cluster grid (`FAROL_CLUSTERED`):
+    /// the light-count view ([`DebugView::LightCount`]).
+    DebugClustered,
+    /// [`DEBUG_SKINNED`] with the light buffer and cluster grid.
+    DebugSkinnedClustered,
     /// [`SKYBOX`].
     Skybox,
     /// [`DEPTH_VIEW`].
@@ -1242,7 +1301,7 @@ pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 24] = {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 34] = [
+    pub const ALL: [Builtin; 36] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -1275,6 +1334,8 @@ impl Builtin {
         Self::DepthOnlyMaskedSkinned,
         Self::Debug,
         Self::DebugSkinned,
+        Self::DebugClustered,
+        Self::DebugSkinnedClustered,
         Self::Skybox,
         Self::DepthView,
     ];
@@ -1322,6 +1383,9 @@ impl Builtin {
                     Some(Self::DepthOnlyMaskedSkinned)
                 }
                 Self::Debug | Self::DebugSkinned => Some(Self::DebugSkinned),
+                Self::DebugClustered | Self::DebugSkinnedClustered => {
+                    Some(Self::DebugSkinnedClustered)
+                }
                 _ => None,
             },
         }
@@ -1331,11 +1395,16 @@ impl Builtin {
     /// skins (`FAROL_SKINNING`); `None` for the others.
     pub fn skinned(self) -> Option<bool> {
         match self {
-            Self::Unlit | Self::DepthOnly | Self::DepthOnlyMasked | Self::Debug => Some(false),
+            Self::Unlit
+            | Self::DepthOnly
+            | Self::DepthOnlyMasked
+            | Self::Debug
+            | Self::DebugClustered => Some(false),
             Self::UnlitSkinned
             | Self::DepthOnlySkinned
             | Self::DepthOnlyMaskedSkinned
-            | Self::DebugSkinned => Some(true),
+            | Self::DebugSkinned
+            | Self::DebugSkinnedClustered => Some(true),
             _ => self.variant().map(|v| v.skinned),
         }
     }
@@ -1371,7 +1440,11 @@ impl Builtin {
                 clustered: true,
                 ..v
             }),
-            None => self,
+            None => match self {
+                Self::Debug => Self::DebugClustered,
+                Self::DebugSkinned => Self::DebugSkinnedClustered,
+                _ => self,
+            },
         }
     }
 
@@ -1386,7 +1459,19 @@ impl Builtin {
     /// in GLSL, a `#if` farol-wgpu resolves: it adds bindings); `None` for
     /// the others.
     pub fn clustered(self) -> Option<bool> {
-        self.variant().map(|v| v.clustered)
+        match self {
+            Self::Debug | Self::DebugSkinned => Some(false),
+            Self::DebugClustered | Self::DebugSkinnedClustered => Some(true),
+            _ => self.variant().map(|v| v.clustered),
+        }
+    }
+
+    /// Whether this is the debug program ([`DEBUG`]), in any variant.
+    pub fn is_debug(self) -> bool {
+        matches!(
+            self,
+            Self::Debug | Self::DebugSkinned | Self::DebugClustered | Self::DebugSkinnedClustered
+        )
     }
 
     /// Its interface.
@@ -1398,8 +1483,8 @@ impl Builtin {
             Self::DepthOnlySkinned => &DEPTH_ONLY_SKINNED,
             Self::DepthOnlyMasked => &DEPTH_ONLY_MASKED,
             Self::DepthOnlyMaskedSkinned => &DEPTH_ONLY_MASKED_SKINNED,
-            Self::Debug => &DEBUG,
-            Self::DebugSkinned => &DEBUG_SKINNED,
+            Self::Debug | Self::DebugClustered => &DEBUG,
+            Self::DebugSkinned | Self::DebugSkinnedClustered => &DEBUG_SKINNED,
             Self::Skybox => &SKYBOX,
             Self::DepthView => &DEPTH_VIEW,
             _ if self.skinned() == Some(true) => &SKINNED_LIGHTING,
@@ -1416,9 +1501,13 @@ impl Builtin {
     /// (`lighting`, `lighting-maps`, …), the others' their interface's
     /// (`unlit`, `depth-only`, `skybox`, `depth-view`, …).
     pub fn name(self) -> &'static str {
-        LIGHTING_VARIANTS
-            .get(self.index())
-            .map_or(self.interface().name, |&(_, _, name)| name)
+        match self {
+            Self::DebugClustered => "debug-clustered",
+            Self::DebugSkinnedClustered => "debug-skinned-clustered",
+            _ => LIGHTING_VARIANTS
+                .get(self.index())
+                .map_or(self.interface().name, |&(_, _, name)| name),
+        }
     }
 
     /// For the lighting program, whether this variant compiles Practice 7's
@@ -1675,10 +1764,10 @@ mod tests {
         assert_eq!(p[0], glam::Vec4::new(1.0, 2.0, 3.0, 7.0));
         assert_eq!(p[2].w, 1.0);
         assert_eq!(
-            glsl_light_buffers().matches("return Light(vec4(t0.x, t0.y, t0.z, t2.w), vec3(t1.x, t1.y, t1.z), t1.w, vec3(t2.x, t2.y, t2.z), t0.w, t3.x, t3.y);").count(),
+            glsl_light_buffers(true).matches("return Light(vec4(t0.x, t0.y, t0.z, t2.w), vec3(t1.x, t1.y, t1.z), t1.w, vec3(t2.x, t2.y, t2.z), t0.w, t3.x, t3.y);").count(),
             1
         );
-        assert!(wgsl_light_buffers().contains("vec4<f32>(t0.x, t0.y, t0.z, t2.w)"));
+        assert!(wgsl_light_buffers(true).contains("vec4<f32>(t0.x, t0.y, t0.z, t2.w)"));
     }
 
     #[test]

@@ -573,8 +573,9 @@ impl CpuProgram for DepthOnlyMasked {
 /// `shaders/*/debug.*`: the lighting program's vertex stage, then by
 /// `debugView` ([`farol_gpu::DebugView`]) the eye-space normal, the
 /// world-space normal, the tangent (each `v·½ + ½`, grey for a zero one),
-/// the texture coordinates, the linear depth, one tenth of white, or the
-/// weight of bone `debugDepth.z`.
+/// the texture coordinates, the linear depth, one tenth of white, the
+/// weight of bone `debugDepth.z`, the shadow map's texels, or the light
+/// count of the fragment's cluster as a heat map.
 /// `skinned`: posed first, as the lighting program poses.
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Debug {
@@ -643,6 +644,23 @@ impl CpuProgram for Debug {
                     Vec3::new(0.4, 0.05, 0.05)
                 }
             }
+            // The light count of the fragment's cluster, read from the grid
+            // the draw hands over (none: the views' grey, as a device
+            // without the light buffers draws it).
+            9 => match resources.grid {
+                Some(grid) => {
+                    let cluster = farol_gpu::lights::cluster_at(
+                        &u.mat4(UniformId::CLUSTER_PROJECTION),
+                        u.vec4(UniformId::CLUSTER_GRID),
+                        u.vec4(UniformId::CLUSTER_DEPTH),
+                        input.eye,
+                    );
+                    Vec3::from(farol_gpu::program::light_count_heat(
+                        grid.cluster_lights(cluster).count() as u32,
+                    ))
+                }
+                None => Vec3::splat(0.1),
+            },
             _ => Vec3::splat(0.1),
         };
         c.extend(1.0)
@@ -705,8 +723,8 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
         Builtin::DepthOnlySkinned => &DepthOnlySkinned,
         Builtin::DepthOnlyMasked => &DepthOnlyMasked { skinned: false },
         Builtin::DepthOnlyMaskedSkinned => &DepthOnlyMasked { skinned: true },
-        Builtin::Debug => &Debug { skinned: false },
-        Builtin::DebugSkinned => &Debug { skinned: true },
+        Builtin::Debug | Builtin::DebugClustered => &Debug { skinned: false },
+        Builtin::DebugSkinned | Builtin::DebugSkinnedClustered => &Debug { skinned: true },
         Builtin::Skybox => &Skybox,
         // The lighting variants by their switches (the maps are branches on
         // uniforms here; the clustered ones read

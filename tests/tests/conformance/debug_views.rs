@@ -1,7 +1,7 @@
 //! The debug views (`World::set_debug_view`, `farol render --view`) on all
 //! four renderers: the normals in eye and in world space, the texture
-//! coordinates, the linear depth and the shadow map's texels held per pixel
-//! to the end-to-end
+//! coordinates, the linear depth, the shadow map's texels and the light
+//! count of each pixel's cluster held per pixel to the end-to-end
 //! oracle's own rays (`SceneOracle::expected_view`, which shares nothing
 //! with the debug program); the tangents, the overdraw and a bone's weight,
 //! which it does not compute, held to the reference's image. Each oracle view fails on
@@ -12,8 +12,9 @@
 use std::path::PathBuf;
 
 use farol_conformance::compare::against_each;
-use farol_conformance::scene_oracle::SceneOracle;
+use farol_conformance::scene_oracle::{ClusterData, SceneOracle};
 use farol_core::DebugView;
+use farol_core::clusters::ClusterSettings;
 use farol_reference::ReferenceRenderer;
 
 /// The scenes: the bunny (Practice 5), a non-uniformly scaled sphere (the
@@ -130,5 +131,84 @@ fn each_oracle_view_fails_on_another_quantity() {
             "{asked} against {}: {off} pixels off",
             wrong.name()
         );
+    }
+}
+
+/// The cluster grid of the frame `world` drew last, as data for the oracle.
+fn grid_of(world: &farol_core::World) -> ClusterData {
+    let g = &world.state().grid;
+    let (grid, depth) = (g.grid_uniform(), g.depth_uniform());
+    ClusterData {
+        tiles: [grid.x as u32, grid.y as u32, grid.z as u32],
+        depth: [f64::from(depth.x), f64::from(depth.y)],
+        cells: g.cells().to_vec(),
+    }
+}
+
+#[test]
+fn the_light_count_view_shows_each_pixels_cluster_on_every_renderer_as_the_oracle_says() {
+    let tests = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    // 96 ranged lights and a directional one (the grid the frame uses
+    // anyway); Practice 5's few unranged lights (a grid the view builds for
+    // itself: every lit cluster lists them all); no light at all (black).
+    for (scene, least_counts) in [("many-lights", 6), ("practice5", 1), ("no-lights", 1)] {
+        let file = tests.join(format!("scenes/{scene}.toml"));
+        let s = load(&file, 0.0, None);
+        let (w, h) = (s.width, s.height);
+        let make = |grid: ClusterSettings| {
+            let file = &file;
+            move || {
+                let mut s = load(file, 0.0, None);
+                s.world.set_debug_view(Some(DebugView::LightCount));
+                s.world.set_cluster_settings(grid);
+                s.world
+            }
+        };
+        let mut world = make(ClusterSettings::default())();
+        let reference = ReferenceRenderer::new(w, h).render(&mut world).unwrap();
+        let oracle = SceneOracle::at(&file, None, 0.0).unwrap();
+        let expected: Vec<Option<([u8; 4], u8)>> = oracle
+            .expected_light_count(&grid_of(&world))
+            .unwrap()
+            .into_iter()
+            .map(|p| p.map(|c| (c, 2)))
+            .collect();
+        let compared = expected.iter().flatten().count();
+        let mut colours: Vec<[u8; 4]> = expected.iter().flatten().map(|&(c, _)| c).collect();
+        colours.sort_unstable();
+        colours.dedup();
+        println!(
+            "{scene}: {compared} pixels compared, {} counts shown",
+            colours.len()
+        );
+        assert!(compared > 1500, "{scene}: {compared} pixels");
+        assert!(
+            colours.len() >= least_counts,
+            "{scene}: {} counts",
+            colours.len()
+        );
+        let mut images = Vec::from(farol_conformance::render_everywhere(
+            make(ClusterSettings::default()),
+            w,
+            h,
+        ));
+        // The frame the grid was read from is the reference's too.
+        images.push(("reference, the grid's frame", reference));
+        for (renderer, img) in images {
+            let (d, want) = against_each(&img, &expected);
+            let label = format!("debug-{scene}-light-count-{renderer}");
+            if d.beyond > 0 {
+                farol_conformance::compare::save_evidence(&label, &img, &want);
+            }
+            assert_eq!(d.beyond, 0, "{label}: {d}");
+        }
+        // The mistake: one cluster listing every light (the brute-force
+        // loop) shown where the default grid was asked for.
+        if scene == "many-lights" {
+            let mut wrong = make(ClusterSettings::BRUTE_FORCE)();
+            let img = ReferenceRenderer::new(w, h).render(&mut wrong).unwrap();
+            let off = against_each(&img, &expected).0.beyond;
+            assert!(off > 5000, "the brute-force grid: {off} pixels off");
+        }
     }
 }

@@ -78,20 +78,8 @@ fn add_light(light: Light, visibility: f32, P: vec3<f32>, N: vec3<f32>, V: vec3<
     }
 }
 
-#if FAROL_CLUSTERED
-// clusters::LightGrid::cluster_of: the fragment's tile and depth slice.
-fn cluster_of(P: vec3<f32>) -> i32 {
-    let c = u.clusterProjection * vec4<f32>(P, 1.0);
-    let ndc = c.xy / c.w;
-    let n = vec2<i32>(u.clusterGrid.xy);
-    let t = clamp(vec2<i32>(floor((ndc * 0.5 + 0.5) * u.clusterGrid.xy)), vec2<i32>(0), n - 1);
-    var s = 0;
-    if (-P.z > 0.0) {
-        s = clamp(i32(floor((log(-P.z) - u.clusterDepth.x) * u.clusterDepth.y)), 0, i32(u.clusterGrid.z) - 1);
-    }
-    return (s * n.y + t.y) * n.x + t.x;
-}
-#endif
+// cluster_of(P), the fragment's cluster (the clustered variants call it).
+#include "clusters.wgsl"
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,

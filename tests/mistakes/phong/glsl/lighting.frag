@@ -87,20 +87,8 @@ void addLight(Light light, float visibility, vec3 N, vec3 V, inout vec3 diffuse,
     }
 }
 
-#if FAROL_CLUSTERED
-// clusters::LightGrid::cluster_of: the fragment's tile and depth slice.
-int clusterOf(vec3 P) {
-    vec4 c = clusterProjection * vec4(P, 1.0);
-    vec2 ndc = c.xy / c.w;
-    ivec2 n = ivec2(clusterGrid.xy);
-    ivec2 t = clamp(ivec2(floor((ndc * 0.5 + 0.5) * clusterGrid.xy)), ivec2(0), n - 1);
-    int s = 0;
-    if (-P.z > 0.0) {
-        s = clamp(int(floor((log(-P.z) - clusterDepth.x) * clusterDepth.y)), 0, int(clusterGrid.z) - 1);
-    }
-    return (s * n.y + t.y) * n.x + t.x;
-}
-#endif
+// clusterOf(P), the fragment's cluster (the clustered variants call it).
+#include "clusters.glsl"
 
 void main() {
     vec4 base = materialColor * fcolor;
