@@ -4,8 +4,11 @@
 //! runs egui and paints others, the panel's pixels agree across the three
 //! backends, hiding it gives back the frame exactly, an edit made through
 //! the panel's model (a light's colour) changes the frame as the reference
-//! renders the edited world, and a shader reloaded in the window (hot
-//! reload) draws the next frame, a broken one refused.
+//! renders the edited world, a shader reloaded in the window (hot
+//! reload) draws the next frame, a broken one refused, and the comparison
+//! with the formula (`farol_lab::compare`) shows a dark heat map for the
+//! shipped shader, lights the sphere and nothing else for a known mistake
+//! saved into the window, and goes dark again when it is fixed.
 //!
 //! Without a display it re-runs itself under `xvfb-run -a`. It has its own
 //! `main` (no test harness) because winit wants its event loop on the main
@@ -21,7 +24,7 @@ use farol_conformance::compare;
 use farol_conformance::display::run_window_test;
 use farol_conformance::scenes;
 use farol_core::glam::Vec3;
-use farol_core::{Viewport, World};
+use farol_core::World;
 use farol_lab::Edit;
 use farol_lab::window::Overlay;
 use winit::application::ApplicationHandler;
@@ -49,7 +52,7 @@ fn main() -> ExitCode {
         "window_lab",
         |app: App| app.outcome,
         &format!(
-            "the lab's panel on each of {KINDS:?}: shown changes the window, hidden gives the frame back exactly, an edit renders as the reference's, a reloaded shader draws the next frame"
+            "the lab's panel on each of {KINDS:?}: shown changes the window, hidden gives the frame back exactly, an edit renders as the reference's, a reloaded shader draws the next frame, the heat map against the formula is dark for the shipped shader and lit on the sphere by a known mistake"
         ),
         KINDS.len(),
     )
@@ -84,13 +87,26 @@ fn frame(
     world: &mut World,
     read: bool,
 ) -> Result<Option<image::RgbaImage>, String> {
+    let capture = if read { Capture::Shown } else { Capture::No };
+    frame_capturing(open, overlay, world, capture)
+}
+
+/// [`frame`], reading back what `capture` says; the frame drawn where the
+/// viewer draws it (the whole window, or the comparison's corner).
+fn frame_capturing(
+    open: &mut WindowRenderer,
+    overlay: &mut Overlay,
+    world: &mut World,
+    capture: Capture,
+) -> Result<Option<image::RgbaImage>, String> {
     let size = open.window().inner_size();
     let camera = world.cameras()[0];
+    let viewport = overlay.lab.compare().viewport([size.width, size.height]);
     if let Some(c) = world.get_mut(camera).and_then(|e| e.as_camera_mut()) {
-        c.viewport = Viewport::full(size.width, size.height);
+        c.viewport = viewport;
     }
     overlay.run(open.window(), world, 1.0);
-    let capture = if read { Capture::Shown } else { Capture::No };
+    let read = capture != Capture::No;
     let shot = open
         .present(world, capture, &mut |target| overlay.paint(target))
         .map_err(|e| e.to_string())?
@@ -231,6 +247,43 @@ fn time_panel(
     Ok(())
 }
 
+/// The heat map's pixels share beyond the bar that a correct shader may
+/// leave lit (the window's frame against the reference's, both at the
+/// compared size: the conformance suite's 2/255, with a few edge pixels).
+const DARK: f64 = 0.01;
+
+/// Reloads the window's lighting shader from known mistake `slug`'s file
+/// (`tests/mistakes/SLUG/`), the rest as shipped.
+fn reload_mistake(open: &mut WindowRenderer, slug: &str) -> Result<usize, String> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mistakes").join(slug);
+    open.reload_builtins(&mut |file, text| {
+        let name = file.rsplit('/').next().unwrap_or(file);
+        let theirs = dir
+            .join(if name.ends_with(".wgsl") { "wgsl" } else { "glsl" })
+            .join(name);
+        match std::fs::read_to_string(&theirs) {
+            Ok(t) => Ok((theirs.display().to_string(), t)),
+            Err(_) => Ok((file.to_owned(), text.to_owned())),
+        }
+    })
+}
+
+/// The comparison's heat map after `shot` (the frame it was asked to read):
+/// it must have made a new one.
+fn compared<'o>(
+    overlay: &'o mut Overlay,
+    shot: &image::RgbaImage,
+    world: &mut World,
+) -> Result<&'o farol_lab::compare::Heat, String> {
+    if !overlay.lab.compare_frame(shot, world) {
+        return Err("the comparison made no new heat map for a changed frame".into());
+    }
+    if let Some(e) = overlay.lab.compare().error() {
+        return Err(e.to_owned());
+    }
+    overlay.lab.compare().heat().ok_or_else(|| "no heat map".to_owned())
+}
+
 /// Reloads the window's built-in programs with the lighting shader's last
 /// colour statement ending in `ending` instead of `color;`: `Ok(Err(..))`
 /// when the reload is refused (its message).
@@ -274,7 +327,14 @@ impl App {
         let name = self.name();
         let (open, overlay, world) = self.current.as_mut().ok_or("no window")?;
         self.frames += 1;
-        let shot = frame(open, overlay, world, true)?.ok_or("no frame read")?;
+        // The comparison's steps read the frame as drawn, the others what
+        // the window shows.
+        let capture = if matches!(self.frames, 11 | 13 | 15) {
+            Capture::Frame
+        } else {
+            Capture::Shown
+        };
+        let shot = frame_capturing(open, overlay, world, capture)?.ok_or("no frame read")?;
         if shot.dimensions() != size() {
             // The window manager has not given the size yet: draw on.
             return Ok(false);
@@ -425,6 +485,87 @@ impl App {
                 if std::env::var_os("FAROL_LAB_TIMING").is_some() {
                     time_panel(&name, open, overlay, world)?;
                 }
+                // Compare with the formula, live: the shipped shader back,
+                // and the heat map on.
+                reload(open, "color;")?.map_err(|e| format!("the shipped shader was refused: {e}"))?;
+                if !overlay.lab.apply(world, &Edit::Compare(true)) {
+                    return Err("the comparison did not turn on".into());
+                }
+            }
+            // The shipped shader's frame against the reference: dark.
+            11 => {
+                let heat = compared(overlay, &shot, world)?;
+                println!("window_lab: {name}: compare, the shipped shader: {}", heat.summary());
+                if heat.image.dimensions() != (size().0 / 2, size().1 / 2) {
+                    return Err(format!("compared at {:?}", heat.image.dimensions()));
+                }
+                if heat.share() > DARK {
+                    return Err(format!("the shipped shader's heat map is lit: {}", heat.summary()));
+                }
+                self.shown = Some(heat.image.clone());
+            }
+            // The window shows the heat map, over all of it; then a known
+            // mistake saved (hot reload).
+            12 => {
+                let heat = self.shown.take().ok_or("no heat map")?;
+                let wanted = image::imageops::resize(
+                    &heat,
+                    size().0,
+                    size().1,
+                    image::imageops::FilterType::Nearest,
+                );
+                let d = compare::images(&wanted, &shot, 3);
+                println!("window_lab: {name}: the window against the heat map: {d}");
+                if d.beyond * 100 > d.compared {
+                    return Err(format!("the window does not show the heat map: {d}"));
+                }
+                reload_mistake(open, "light-not-normalized")
+                    .map_err(|e| format!("the mistake was refused: {e}"))?;
+                overlay.lab.shaders_changed();
+            }
+            // The mistake lights the heat map where it changes the frame:
+            // on the sphere, and nowhere in the background.
+            13 => {
+                let [w, h] = [size().0 / 2, size().1 / 2];
+                let mut reference = farol_reference::ReferenceRenderer::new(w, h);
+                let formula = reference.render(world).map_err(|e| e.to_string())?;
+                let background = *formula.get_pixel(0, 0);
+                let heat = compared(overlay, &shot, world)?;
+                println!("window_lab: {name}: compare, light-not-normalized: {}", heat.summary());
+                let lit = |p: &image::Rgba<u8>| p.0[0] == 255 && p.0[2] == 0;
+                let sphere = formula.pixels().filter(|&&p| p != background).count();
+                let (mut on, mut off) = (0, 0);
+                for (p, f) in heat.image.pixels().zip(formula.pixels()) {
+                    if lit(p) {
+                        if *f == background {
+                            off += 1;
+                        } else {
+                            on += 1;
+                        }
+                    }
+                }
+                println!(
+                    "window_lab: {name}: the mistake lit {on} of the sphere's {sphere} pixels, {off} of the background's"
+                );
+                if on * 4 < sphere || off > 0 {
+                    return Err(format!(
+                        "the mistake lit {on} of {sphere} sphere pixels and {off} background ones"
+                    ));
+                }
+            }
+            // The student fixes the shader and saves: the map goes dark.
+            14 => {
+                reload(open, "color;")?
+                    .map_err(|e| format!("the fixed shader was refused: {e}"))?;
+                overlay.lab.shaders_changed();
+            }
+            15 => {
+                let heat = compared(overlay, &shot, world)?;
+                println!("window_lab: {name}: compare, fixed again: {}", heat.summary());
+                if heat.share() > DARK {
+                    return Err(format!("the fixed shader's heat map is lit: {}", heat.summary()));
+                }
+                overlay.lab.apply(world, &Edit::Compare(false));
                 return Ok(true);
             }
             _ => {}

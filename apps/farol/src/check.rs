@@ -16,6 +16,7 @@ use anyhow::{Context, Result, bail};
 use farol_backends::{Backend, Headless};
 use farol_core::glam::Vec3;
 use farol_core::uniforms::UniformId;
+use farol_lab::compare::{differences, heat_map};
 use farol_reference::ReferenceRenderer;
 
 /// A pixel differs when a channel is off by more than this (/255), unless
@@ -361,13 +362,6 @@ fn renderer(
 }
 
 /// Per pixel, the largest channel difference.
-fn differences(a: &image::RgbaImage, b: &image::RgbaImage) -> Vec<u8> {
-    a.pixels()
-        .zip(b.pixels())
-        .map(|(p, q)| (0..4).map(|k| p.0[k].abs_diff(q.0[k])).max().unwrap_or(0))
-        .collect()
-}
-
 fn share_beyond(diff: &[u8], bar: u8) -> f64 {
     diff.iter().filter(|&&d| d > bar).count() as f64 / diff.len().max(1) as f64
 }
@@ -486,7 +480,7 @@ fn check_scene(
         img.save(&p)
             .with_context(|| format!("cannot write {}", p.display()))
     };
-    let heat = heat_map(&expected, &diff, bar, w, h);
+    let heat = heat_map(&expected, &diff, bar);
     save(&frame, "frame.png")?;
     save(&expected, "reference.png")?;
     save(&heat, "heat.png")?;
@@ -542,22 +536,6 @@ fn terms_of(p: &farol_reference::Probed) -> String {
         );
     }
     s
-}
-
-/// The difference as a heat map: the reference dimmed to a fifth where
-/// within the bar, and from yellow to red beyond it by how far.
-fn heat_map(expected: &image::RgbaImage, diff: &[u8], bar: u8, w: u32, h: u32) -> image::RgbaImage {
-    image::RgbaImage::from_fn(w, h, |x, y| {
-        let d = diff[(y * w + x) as usize];
-        if d <= bar {
-            let p = expected.get_pixel(x, y).0;
-            image::Rgba([p[0] / 5, p[1] / 5, p[2] / 5, 255])
-        } else {
-            // 3/255 → yellow, 64/255 and more → red.
-            let t = (f32::from(d - bar) / 62.0).min(1.0);
-            image::Rgba([255, (255.0 * (1.0 - t)) as u8, 0, 255])
-        }
-    })
 }
 
 fn verdict_words(v: &Verdict) -> String {

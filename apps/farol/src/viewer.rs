@@ -136,9 +136,14 @@ fn follow_headlight(world: &mut World) {
 }
 
 fn set_viewport(world: &mut World, width: u32, height: u32) -> Result<()> {
+    place_camera(world, Viewport::full(width, height))
+}
+
+/// Gives the first camera `viewport`.
+fn place_camera(world: &mut World, viewport: Viewport) -> Result<()> {
     let id = camera_id(world)?;
     if let Some(c) = world.get_mut(id).and_then(|e| e.as_camera_mut()) {
-        c.viewport = Viewport::full(width, height);
+        c.viewport = viewport;
     }
     Ok(())
 }
@@ -375,7 +380,13 @@ impl ViewerApp {
             return Ok(false);
         };
         let size = backend.window().inner_size();
-        set_viewport(&mut self.world, size.width, size.height)?;
+        // The whole window, or the comparison's corner (farol_lab::compare).
+        let window = [size.width, size.height];
+        let viewport = self.overlay.as_ref().map_or(Viewport::full(size.width, size.height), |o| {
+            o.lab.compare().viewport(window)
+        });
+        place_camera(&mut self.world, viewport)?;
+        let comparing = self.overlay.as_ref().is_some_and(|o| o.lab.compare().on());
         if let Some(control) = self.control {
             let id = camera_id(&self.world)?;
             if let Some(e) = self.world.get_mut(id) {
@@ -400,7 +411,11 @@ impl ViewerApp {
         let overlay = &mut self.overlay;
         let drawn = backend.present(
             &mut self.world,
-            if capture { Capture::Frame } else { Capture::No },
+            if capture || comparing {
+                Capture::Frame
+            } else {
+                Capture::No
+            },
             &mut |target| {
                 if let Some(o) = overlay.as_mut() {
                     o.paint(target);
@@ -426,7 +441,17 @@ impl ViewerApp {
             self.title_clock = (now, self.frames);
         }
         if let Some(image) = shot {
-            self.save_screenshot(&image);
+            // Comparing, the window shows the heat map: F12 writes it.
+            let mut heat = None;
+            if let Some(o) = self.overlay.as_mut().filter(|_| comparing) {
+                o.lab.compare_frame(&image, &mut self.world);
+                if capture {
+                    heat = o.lab.compare().heat().map(|h| h.image.clone());
+                }
+            }
+            if capture {
+                self.save_screenshot(heat.as_ref().unwrap_or(&image));
+            }
         }
         Ok(self.options.frames.is_some_and(|n| self.frames >= n))
     }
@@ -447,6 +472,9 @@ impl ViewerApp {
             Ok(n) => {
                 println!("farol: {n} programs rebuilt from {}", dir.dir().display());
                 self.shader_error = None;
+                if let Some(o) = self.overlay.as_mut() {
+                    o.lab.shaders_changed();
+                }
                 None
             }
             Err(e) => {
@@ -501,6 +529,14 @@ impl ViewerApp {
             Key::Character(c) if c.as_str() == "v" => {
                 let next = farol_lab::next_debug_view(self.world.debug_view());
                 self.world.set_debug_view(next);
+            }
+            // Compare with the formula: the heat map of the frame against
+            // the reference's, live (farol_lab::compare).
+            Key::Character(c) if c.as_str() == "h" => {
+                if let Some(o) = self.overlay.as_mut() {
+                    let on = !o.lab.compare().on();
+                    o.lab.apply(&mut self.world, &farol_lab::Edit::Compare(on));
+                }
             }
             // Practice 9: the bones as lines.
             Key::Character(c) if c.as_str() == "b" => {

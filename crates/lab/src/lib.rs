@@ -25,6 +25,7 @@
 
 use std::collections::HashMap;
 
+pub mod compare;
 pub mod shaders;
 mod view;
 #[cfg(any(feature = "gl", feature = "wgpu"))]
@@ -147,6 +148,9 @@ pub enum Edit {
     AnimationFps(EntityId, f32),
     /// The debug view the frame is drawn with (`None`: shaded).
     DebugView(Option<farol_core::DebugView>),
+    /// The window shows the heat map of its frame against the formula's
+    /// (the reference's) instead of the frame ([`compare`]).
+    Compare(bool),
 }
 
 /// The panel: whether it shows, the frame times it plots, the textures it
@@ -176,6 +180,8 @@ pub struct Lab {
     /// `ui`.
     revision: u64,
     shown_revision: u64,
+    /// The live comparison with the formula.
+    compare: compare::LiveCompare,
 }
 
 impl Lab {
@@ -285,6 +291,11 @@ impl Lab {
                 world.set_debug_view(view);
                 true
             }
+            Edit::Compare(on) => {
+                self.compare.set_on(on);
+                self.revision += 1;
+                true
+            }
             Edit::MaterialColor(id, part, c) => material(world, id, part, |m| m.set_color(c)),
             Edit::MaterialShininess(id, part, s) => {
                 material(world, id, part, |m| m.set_shininess(s))
@@ -390,6 +401,28 @@ impl Lab {
         self.revision != self.shown_revision || self.view != self.shown
     }
 
+    /// The live comparison with the formula ([`compare`]).
+    pub fn compare(&self) -> &compare::LiveCompare {
+        &self.compare
+    }
+
+    /// Hands the window's captured frame to the comparison
+    /// ([`compare::LiveCompare::update`]); `true` when it made a new heat
+    /// map (the panel, which shows its figures, is then stale).
+    pub fn compare_frame(&mut self, shot: &image::RgbaImage, world: &mut World) -> bool {
+        let made = self.compare.update(shot, world);
+        if made {
+            self.revision += 1;
+        }
+        made
+    }
+
+    /// The shaders changed (hot reload): the next comparison draws the
+    /// reference again.
+    pub fn shaders_changed(&mut self) {
+        self.compare.invalidate();
+    }
+
     /// Builds the panel (when it shows) in `ui`'s left edge, applying every
     /// edit its widgets make to `world`. Returns the edits made, in order.
     /// The panel is built from `world`'s values as [`Lab::stale`] reads
@@ -418,7 +451,9 @@ impl Lab {
                         let scroll = egui::ScrollArea::vertical().auto_shrink([false, true]);
                         scroll.show(ui, |ui| {
                             ui.heading("farol lab");
-                            ui.label("Tab or F1: hide · F12: screenshot · V: debug view");
+                            ui.label(
+                                "Tab or F1: hide · F12: screenshot · V: debug view · H: heat map",
+                            );
                             if let Some(m) = &self.message {
                                 ui.colored_label(Color32::from_rgb(255, 120, 100), m);
                             }
@@ -432,6 +467,7 @@ impl Lab {
                             camera_section(ui, &view, &mut edits);
                             practices_section(ui, &view, &mut edits);
                             debug_section(ui, &view, &mut edits);
+                            compare_section(ui, &self.compare, &mut edits);
                         });
                     })
                     .response
@@ -728,6 +764,26 @@ fn debug_section(ui: &mut Ui, view: &View, edits: &mut Vec<Edit>) {
         if chosen != view.debug_view {
             edits.push(Edit::DebugView(chosen));
         }
+    });
+}
+
+/// Compare with the formula: the toggle (H), and the last heat map's
+/// figures.
+fn compare_section(ui: &mut Ui, compare: &compare::LiveCompare, edits: &mut Vec<Edit>) {
+    ui.collapsing("Compare with the formula (H)", |ui| {
+        let mut on = compare.on();
+        if ui
+            .checkbox(&mut on, "heat map against the reference")
+            .changed()
+        {
+            edits.push(Edit::Compare(on));
+        }
+        if let Some(e) = compare.error() {
+            ui.colored_label(Color32::from_rgb(255, 120, 100), e);
+        } else if let Some(h) = compare.heat() {
+            ui.label(h.summary());
+        }
+        ui.label("dark: within 2/255 of the formula; yellow to red: beyond");
     });
 }
 

@@ -58,6 +58,9 @@ pub struct Overlay {
     rerun: std::cell::Cell<bool>,
     /// How many runs ran egui.
     egui_runs: u64,
+    /// The comparison's heat map as egui's texture, and which heat map
+    /// ([`crate::compare::LiveCompare::made`]) it holds.
+    heat: Option<(u64, egui::TextureHandle)>,
 }
 
 impl Overlay {
@@ -87,6 +90,7 @@ impl Overlay {
             due: None,
             rerun: std::cell::Cell::new(true),
             egui_runs: 0,
+            heat: None,
         }
     }
 
@@ -171,8 +175,10 @@ impl Overlay {
     /// does not run an application that has nothing new to show.
     pub fn run(&mut self, window: &Window, world: &mut World, frame_ms: f32) {
         self.lab.record_frame(frame_ms);
-        self.shown = self.lab.visible();
+        let comparing = self.lab.compare().heat().is_some();
+        self.shown = self.lab.visible() || comparing;
         if !self.shown {
+            self.heat = None;
             return;
         }
         let now = std::time::Instant::now();
@@ -192,8 +198,39 @@ impl Overlay {
         let size = window.inner_size();
         self.laid_out = ([size.width, size.height], window.scale_factor());
         self.window = self.laid_out;
+        // The heat map, uploaded when a new one was made.
+        let compare = self.lab.compare();
+        match compare.heat() {
+            Some(h) if self.heat.as_ref().is_none_or(|(made, _)| *made != compare.made()) => {
+                let image = egui::ColorImage::from_rgba_unmultiplied(
+                    [h.image.width() as usize, h.image.height() as usize],
+                    h.image.as_raw(),
+                );
+                let options = egui::TextureOptions::NEAREST;
+                match &mut self.heat {
+                    Some((made, texture)) => {
+                        texture.set(image, options);
+                        *made = compare.made();
+                    }
+                    None => {
+                        let texture = self.ctx.load_texture("farol heat map", image, options);
+                        self.heat = Some((compare.made(), texture));
+                    }
+                }
+            }
+            Some(_) => {}
+            None => self.heat = None,
+        }
         let lab = &mut self.lab;
+        let heat = self.heat.as_ref().map(|(_, t)| t.id());
         let output = self.ctx.run_ui(input, |ui| {
+            // Under the panel, the whole window: the frame's place.
+            if let Some(id) = heat {
+                let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                ui.ctx()
+                    .layer_painter(egui::LayerId::background())
+                    .image(id, ui.ctx().content_rect(), uv, egui::Color32::WHITE);
+            }
             lab.ui(ui, world);
         });
         self.egui_runs += 1;
