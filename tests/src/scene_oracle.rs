@@ -1746,7 +1746,11 @@ impl SceneOracle {
         self.view_of("light-count", Some(grid))
     }
 
-    fn view_of(&self, view: &str, clusters: Option<&ClusterData>) -> Result<Vec<Option<[u8; 4]>>, String> {
+    fn view_of(
+        &self,
+        view: &str,
+        clusters: Option<&ClusterData>,
+    ) -> Result<Vec<Option<[u8; 4]>>, String> {
         let (w, h) = (self.width as i64, self.height as i64);
         let broken: std::cell::RefCell<Option<String>> = std::cell::RefCell::new(None);
         // The nearest non-sky hit through each pixel centre, a border of one.
@@ -1831,7 +1835,8 @@ impl SceneOracle {
                     let cell = |f: f64, n: f64| (f.floor().max(0.0) as usize).min(n as usize - 1);
                     let (x, y, s) = (cell(fx, tx), cell(fy, ty), cell(slice, slices));
                     let c = (s * ty as usize + y) * tx as usize + x;
-                    let (first, count) = (grid.cells[2 * c] as usize, grid.cells[2 * c + 1] as usize);
+                    let (first, count) =
+                        (grid.cells[2 * c] as usize, grid.cells[2 * c + 1] as usize);
                     let listed = &grid.cells[first..first + count];
                     for (i, light) in self.lights.iter().enumerate() {
                         let reaches = light.vector[3] == 0.0

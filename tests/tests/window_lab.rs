@@ -23,8 +23,8 @@ use farol_backends::{Backend, Capture, WindowRenderer};
 use farol_conformance::compare;
 use farol_conformance::display::run_window_test;
 use farol_conformance::scenes;
-use farol_core::glam::Vec3;
 use farol_core::World;
+use farol_core::glam::Vec3;
 use farol_lab::Edit;
 use farol_lab::window::Overlay;
 use winit::application::ApplicationHandler;
@@ -255,11 +255,17 @@ const DARK: f64 = 0.01;
 /// Reloads the window's lighting shader from known mistake `slug`'s file
 /// (`tests/mistakes/SLUG/`), the rest as shipped.
 fn reload_mistake(open: &mut WindowRenderer, slug: &str) -> Result<usize, String> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mistakes").join(slug);
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("mistakes")
+        .join(slug);
     open.reload_builtins(&mut |file, text| {
         let name = file.rsplit('/').next().unwrap_or(file);
         let theirs = dir
-            .join(if name.ends_with(".wgsl") { "wgsl" } else { "glsl" })
+            .join(if name.ends_with(".wgsl") {
+                "wgsl"
+            } else {
+                "glsl"
+            })
             .join(name);
         match std::fs::read_to_string(&theirs) {
             Ok(t) => Ok((theirs.display().to_string(), t)),
@@ -281,7 +287,11 @@ fn compared<'o>(
     if let Some(e) = overlay.lab.compare().error() {
         return Err(e.to_owned());
     }
-    overlay.lab.compare().heat().ok_or_else(|| "no heat map".to_owned())
+    overlay
+        .lab
+        .compare()
+        .heat()
+        .ok_or_else(|| "no heat map".to_owned())
 }
 
 /// Reloads the window's built-in programs with the lighting shader's last
@@ -487,7 +497,8 @@ impl App {
                 }
                 // Compare with the formula, live: the shipped shader back,
                 // and the heat map on.
-                reload(open, "color;")?.map_err(|e| format!("the shipped shader was refused: {e}"))?;
+                reload(open, "color;")?
+                    .map_err(|e| format!("the shipped shader was refused: {e}"))?;
                 if !overlay.lab.apply(world, &Edit::Compare(true)) {
                     return Err("the comparison did not turn on".into());
                 }
@@ -495,12 +506,18 @@ impl App {
             // The shipped shader's frame against the reference: dark.
             11 => {
                 let heat = compared(overlay, &shot, world)?;
-                println!("window_lab: {name}: compare, the shipped shader: {}", heat.summary());
+                println!(
+                    "window_lab: {name}: compare, the shipped shader: {}",
+                    heat.summary()
+                );
                 if heat.image.dimensions() != (size().0 / 2, size().1 / 2) {
                     return Err(format!("compared at {:?}", heat.image.dimensions()));
                 }
                 if heat.share() > DARK {
-                    return Err(format!("the shipped shader's heat map is lit: {}", heat.summary()));
+                    return Err(format!(
+                        "the shipped shader's heat map is lit: {}",
+                        heat.summary()
+                    ));
                 }
                 self.shown = Some(heat.image.clone());
             }
@@ -531,7 +548,10 @@ impl App {
                 let formula = reference.render(world).map_err(|e| e.to_string())?;
                 let background = *formula.get_pixel(0, 0);
                 let heat = compared(overlay, &shot, world)?;
-                println!("window_lab: {name}: compare, light-not-normalized: {}", heat.summary());
+                println!(
+                    "window_lab: {name}: compare, light-not-normalized: {}",
+                    heat.summary()
+                );
                 let lit = |p: &image::Rgba<u8>| p.0[0] == 255 && p.0[2] == 0;
                 let sphere = formula.pixels().filter(|&&p| p != background).count();
                 let (mut on, mut off) = (0, 0);
@@ -561,9 +581,15 @@ impl App {
             }
             15 => {
                 let heat = compared(overlay, &shot, world)?;
-                println!("window_lab: {name}: compare, fixed again: {}", heat.summary());
+                println!(
+                    "window_lab: {name}: compare, fixed again: {}",
+                    heat.summary()
+                );
                 if heat.share() > DARK {
-                    return Err(format!("the fixed shader's heat map is lit: {}", heat.summary()));
+                    return Err(format!(
+                        "the fixed shader's heat map is lit: {}",
+                        heat.summary()
+                    ));
                 }
                 overlay.lab.apply(world, &Edit::Compare(false));
                 return Ok(true);

@@ -184,8 +184,9 @@ enum Command {
         #[arg(long)]
         depth_map: Option<PathBuf>,
         /// Draw a debug view instead of the shading: normals, world-normals,
-        /// tangents, uvs, depth (linear, near black, far white), overdraw or
-        /// bone-weight.
+        /// tangents, uvs, depth (linear, near black, far white), overdraw,
+        /// bone-weight, shadow-texels, light-count (each pixel's cluster, as
+        /// a heat map) or wireframe (over the shading).
         #[arg(long, value_parser = parse_view)]
         view: Option<farol_core::DebugView>,
         /// The bone whose weight `--view bone-weight` shows (its index).

@@ -382,9 +382,12 @@ impl ViewerApp {
         let size = backend.window().inner_size();
         // The whole window, or the comparison's corner (farol_lab::compare).
         let window = [size.width, size.height];
-        let viewport = self.overlay.as_ref().map_or(Viewport::full(size.width, size.height), |o| {
-            o.lab.compare().viewport(window)
-        });
+        let viewport = self
+            .overlay
+            .as_ref()
+            .map_or(Viewport::full(size.width, size.height), |o| {
+                o.lab.compare().viewport(window)
+            });
         place_camera(&mut self.world, viewport)?;
         let comparing = self.overlay.as_ref().is_some_and(|o| o.lab.compare().on());
         if let Some(control) = self.control {

@@ -164,6 +164,17 @@ pub const DEBUG_FRAG: ShaderSource = ShaderSource::new(
     include_str!("../../../shaders/glsl/debug.frag"),
 );
 
+/// The wire program's vertex stage, as shipped.
+pub const WIRE_VERT: ShaderSource = ShaderSource::new(
+    "shaders/glsl/wire.vert",
+    include_str!("../../../shaders/glsl/wire.vert"),
+);
+/// The wire program's fragment stage, as shipped.
+pub const WIRE_FRAG: ShaderSource = ShaderSource::new(
+    "shaders/glsl/wire.frag",
+    include_str!("../../../shaders/glsl/wire.frag"),
+);
+
 /// The shipped GLSL stages of a built-in program: `(vertex, fragment)`.
 pub fn builtin_sources(program: farol_gpu::Builtin) -> (ShaderSource, ShaderSource) {
     match program {
@@ -175,6 +186,7 @@ pub fn builtin_sources(program: farol_gpu::Builtin) -> (ShaderSource, ShaderSour
         | farol_gpu::Builtin::DepthOnlyMaskedSkinned => (DEPTH_VERT, DEPTH_FRAG),
         farol_gpu::Builtin::Skybox => (SKYBOX_VERT, SKYBOX_FRAG),
         b if b.is_debug() => (DEBUG_VERT, DEBUG_FRAG),
+        farol_gpu::Builtin::Wire | farol_gpu::Builtin::WireSkinned => (WIRE_VERT, WIRE_FRAG),
         _ => (DEPTH_VIEW_VERT, DEPTH_VIEW_FRAG),
     }
 }

@@ -266,12 +266,35 @@ pub fn resolve_includes(
     }
     let mut out = String::with_capacity(source.text.len() + 1024);
     let mut k = 0;
+    // How deep in `#if` blocks the line is: an include there would have
+    // its `#line`s skipped with the block, and errors name wrong lines.
+    let mut depth = 0usize;
     for (n, line) in source.text.lines().enumerate() {
+        let directive = line.trim_start();
+        if ["#if", "#ifdef", "#ifndef"]
+            .iter()
+            .any(|d| directive.split_whitespace().next() == Some(d))
+        {
+            depth += 1;
+        } else if directive.split_whitespace().next() == Some("#endif") {
+            depth = depth.saturating_sub(1);
+        }
         let Some(name) = farol_gpu::program::include_name(line) else {
             out.push_str(line);
             out.push('\n');
             continue;
         };
+        if depth > 0 {
+            return Err(GlError::Compile {
+                file: source.file.to_string(),
+                stage: "include",
+                log: format!(
+                    "{}:{}: `#include \"{name}\"` inside an #if block: the driver skips the #line lines farol writes around it with the block, and its errors would name the wrong lines; include it outside (an unused function costs nothing)",
+                    source.file,
+                    n + 1
+                ),
+            });
+        }
         let shipped = crate::GLSL_INCLUDES
             .iter()
             .find(|s| s.file.rsplit('/').next() == Some(name))

@@ -121,7 +121,9 @@ fn each_builtin_program_declares_exactly_its_interface() {
                     })
                     .into_iter()
                     .flatten()
-                    .filter(|(name, _)| interface.lights || name != farol_core::program::LIGHT_BUFFER),
+                    .filter(|(name, _)| {
+                        interface.lights || name != farol_core::program::LIGHT_BUFFER
+                    }),
             )
             // The lighting program without maps does not use Practice 7's
             // members, without the shadow map Practice 8's, without the
@@ -283,4 +285,27 @@ fn missing_or_unreadable_texture_is_a_typed_error_naming_the_path() {
         renderer.upload(&mesh),
         Err(GlError::Texture { .. })
     ));
+}
+
+#[test]
+fn an_include_inside_an_if_block_is_refused_naming_the_file_and_line() {
+    // The driver would skip the `#line`s around it with the block: errors
+    // past it would name the wrong lines.
+    let text = "#version 330 core\n#if FAROL_SKINNING\n#include \"skinning.glsl\"\n#endif\nvoid main() {}\n";
+    let source = ShaderSource::owned("mine.vert".to_owned(), text.to_owned());
+    let err = farol_gl::resolve_includes(&source, &mut |s| Ok(s.clone())).unwrap_err();
+    let message = err.to_string();
+    assert!(
+        message.contains("mine.vert:3:") && message.contains("#if"),
+        "{message}"
+    );
+    // Outside the block it is resolved.
+    let text = "#version 330 core\n#include \"skinning.glsl\"\nvoid main() {}\n";
+    let source = ShaderSource::owned("mine.vert".to_owned(), text.to_owned());
+    let resolved = farol_gl::resolve_includes(&source, &mut |s| Ok(s.clone())).unwrap();
+    assert!(
+        resolved
+            .text
+            .contains("// farol: shaders/glsl/skinning.glsl")
+    );
 }

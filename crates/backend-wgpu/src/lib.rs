@@ -116,6 +116,10 @@ pub const DEPTH_VIEW_WGSL_FILE: &str = "shaders/wgsl/depth_view.wgsl";
 pub const DEBUG_WGSL: &str = include_str!("../../../shaders/wgsl/debug.wgsl");
 /// Its file, as errors name it.
 pub const DEBUG_WGSL_FILE: &str = "shaders/wgsl/debug.wgsl";
+/// The wire program's WGSL, as shipped (`#if FAROL_SKINNING` unresolved).
+pub const WIRE_WGSL: &str = include_str!("../../../shaders/wgsl/wire.wgsl");
+/// Its file, as errors name it.
+pub const WIRE_WGSL_FILE: &str = "shaders/wgsl/wire.wgsl";
 
 /// `source` with `const MAX_LIGHTS: u32 = …;` and `const MAX_BONES: u32 =
 /// …;` from farol-core appended (WGSL declarations may come in any order).

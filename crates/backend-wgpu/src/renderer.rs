@@ -435,6 +435,7 @@ pub fn builtin_file(program: Builtin) -> (&'static str, &'static str) {
         | Builtin::DepthOnlyMaskedSkinned => (crate::DEPTH_WGSL_FILE, crate::DEPTH_WGSL),
         Builtin::Skybox => (crate::SKYBOX_WGSL_FILE, crate::SKYBOX_WGSL),
         b if b.is_debug() => (crate::DEBUG_WGSL_FILE, crate::DEBUG_WGSL),
+        Builtin::Wire | Builtin::WireSkinned => (crate::WIRE_WGSL_FILE, crate::WIRE_WGSL),
         _ => (crate::DEPTH_VIEW_WGSL_FILE, crate::DEPTH_VIEW_WGSL),
     }
 }

@@ -73,6 +73,14 @@ pub struct World {
     bone_indices: Vec<u32>,
     bone_globals: Vec<Mat4>,
     bone_material: Material,
+    /// The wireframe view's copies of the drawn buffers
+    /// ([`Buffer::wireframe`]), by the buffer's id: the generation they were
+    /// made at and whether the buffer is alive; and what they draw with.
+    wires: std::collections::HashMap<
+        crate::mesh::BufferId,
+        (u64, std::sync::Weak<()>, std::sync::Arc<Buffer>),
+    >,
+    wire_material: Material,
     /// The uniform groups each draw carries, recorded from the state and
     /// the materials.
     groups: DrawGroups,
@@ -191,6 +199,15 @@ impl World {
                 m.set_lighting(false);
                 m.set_culling(false);
                 m.set_depth_write(false);
+                m
+            },
+            wires: std::collections::HashMap::new(),
+            wire_material: {
+                let mut m = Material::with_color(glam::Vec4::new(0.2, 1.0, 0.4, 1.0));
+                m.set_lighting(false);
+                m.set_culling(false);
+                m.set_depth_write(false);
+                m.set_builtin_program(Some(crate::program::Builtin::Wire));
                 m
             },
             groups: DrawGroups::default(),
@@ -827,7 +844,11 @@ impl World {
         // Skies first, centred on the camera, at the far plane.
         let eye = self.state.eye_position();
         // (A debug view shows surfaces: a sky has none.)
-        let skies = self.show_skybox && self.state.debug_view.is_none();
+        let skies = self.show_skybox
+            && self
+                .state
+                .debug_view
+                .is_none_or(|v| v == crate::program::DebugView::Wireframe);
         for &id in self.skyboxes.iter().filter(|_| skies) {
             let Some(e) = self.position(id).map(|at| &self.entities[at].1) else {
                 continue;
@@ -905,10 +926,74 @@ impl World {
                 device.draw(&decision.draw(buffer, uniforms, lights))?;
             }
         }
+        if self.state.debug_view == Some(crate::program::DebugView::Wireframe) {
+            self.draw_wires(pass, pass_index, device)?;
+        }
         if self.show_bones {
             self.draw_bones(pass, device)?;
         }
         device.end_pass(pass)
+    }
+
+    /// The wireframe view: every model part's triangle edges over the shaded
+    /// pass, drawn by the wire program ([`crate::program::WIRE`]) from the
+    /// part's wireframe copy (made once a buffer and generation, kept while
+    /// the buffer lives), posed as the part is.
+    fn draw_wires<D: Device>(
+        &mut self,
+        pass: &Pass,
+        pass_index: usize,
+        device: &mut D,
+    ) -> Result<(), D::Error> {
+        let mut decided: Option<Decision<'_>> = None;
+        for (_, e) in &self.entities {
+            // Models only: an emitter's or a billboard's stream is new
+            // every frame.
+            if e.as_model().is_none() {
+                continue;
+            }
+            let Some(model) = model_matrix(e, &self.state.view) else {
+                continue;
+            };
+            self.state.model = model;
+            pose(e, &mut self.state.bone_matrices);
+            for (buffer, material) in drawn_parts(e, pass_index) {
+                if samples_own_target(material, pass) {
+                    continue;
+                }
+                let wire = match self.wires.get(&buffer.id()) {
+                    Some((generation, _, wire)) if *generation == buffer.generation() => {
+                        std::sync::Arc::clone(wire)
+                    }
+                    _ => {
+                        let wire = std::sync::Arc::new(buffer.wireframe());
+                        self.wires
+                            .retain(|_, (_, alive, _)| alive.strong_count() > 0);
+                        self.wires.insert(
+                            buffer.id(),
+                            (
+                                buffer.generation(),
+                                buffer.liveness(),
+                                std::sync::Arc::clone(&wire),
+                            ),
+                        );
+                        wire
+                    }
+                };
+                let decision = Decision::memo(
+                    &mut decided,
+                    &self.wire_material,
+                    &wire,
+                    &self.state,
+                    pass,
+                    &*device,
+                )
+                .map_err(|why| refused(&e.name, why))?;
+                let (uniforms, lights) = self.groups.record(&self.state, &self.wire_material);
+                device.draw(&decision.draw(&wire, uniforms, lights))?;
+            }
+        }
+        Ok(())
     }
 
     /// Every skeleton's bones as camera-facing lines (thin quads), from each
@@ -1274,6 +1359,7 @@ impl<'a> Decision<'a> {
         // A debug view draws every part but the sky box with the debug
         // program: the geometry as the lighting program sees it.
         if let Some(view) = state.debug_view
+            && view != crate::program::DebugView::Wireframe
             && program != crate::device::ProgramRef::Builtin(crate::program::Builtin::Skybox)
         {
             // The light-count view reads the cluster grid (built for it

@@ -274,6 +274,45 @@ impl Buffer {
         Ok(self)
     }
 
+    /// The wireframe view's copy of this buffer ([`crate::program::WIRE`]):
+    /// a vertex per triangle corner, with the corner's position and bone
+    /// influences, and as its colour the corner's barycentric weights
+    /// (`(1, 0, 0)`, `(0, 1, 0)`, `(0, 0, 1)`, alpha 1), from which the wire
+    /// program finds each fragment's distance to the triangle's edges.
+    pub fn wireframe(&self) -> Self {
+        let corners = self.indices.len();
+        let mut vertices = Vec::with_capacity(corners);
+        let mut colors = Vec::with_capacity(corners);
+        let mut skin = self.skin.as_ref().map(|_| Vec::with_capacity(corners));
+        const WEIGHTS: [Vec4; 3] = [
+            Vec4::new(1.0, 0.0, 0.0, 1.0),
+            Vec4::new(0.0, 1.0, 0.0, 1.0),
+            Vec4::new(0.0, 0.0, 1.0, 1.0),
+        ];
+        for (k, &i) in self.indices.iter().enumerate() {
+            // In range: Buffer::new and rewrite check every index.
+            let i = i as usize;
+            vertices.push(self.vertices[i]);
+            colors.push(WEIGHTS[k % 3]);
+            if let (Some(out), Some(from)) = (skin.as_mut(), self.skin.as_ref()) {
+                out.push(from[i]);
+            }
+        }
+        Self {
+            id: next_buffer_id(),
+            generation: 0,
+            index_generation: 0,
+            alive: Arc::new(()),
+            bounds: self.bounds,
+            cover: std::sync::OnceLock::new(),
+            vertices,
+            indices: (0..corners as u32).collect(),
+            tangents: None,
+            skin,
+            colors,
+        }
+    }
+
     fn check_count(&self, attribute: &'static str, count: usize) -> Result<(), BufferError> {
         if count == self.vertices.len() {
             Ok(())
@@ -600,6 +639,45 @@ mod tests {
 
     fn v(x: f32, y: f32, z: f32) -> Vertex {
         Vertex::new(Vec3::new(x, y, z), Vec2::ZERO, Vec3::Z)
+    }
+
+    #[test]
+    fn the_wireframe_copy_has_a_vertex_per_corner_weighted_by_its_corner() {
+        let b = Buffer::new(
+            vec![
+                v(0.0, 0.0, 0.0),
+                v(1.0, 0.0, 0.0),
+                v(1.0, 1.0, 0.0),
+                v(0.0, 1.0, 0.0),
+            ],
+            vec![0, 1, 2, 0, 2, 3],
+        )
+        .unwrap()
+        .with_skin(vec![
+            VertexSkin {
+                indices: [1, -1, -1, -1],
+                weights: [1.0, 0.0, 0.0, 0.0]
+            };
+            4
+        ])
+        .unwrap();
+        let w = b.wireframe();
+        assert_ne!(w.id(), b.id());
+        assert_eq!(w.indices(), [0, 1, 2, 3, 4, 5]);
+        let corners: Vec<Vec3> = w.vertices().iter().map(|v| v.position).collect();
+        let expected: Vec<Vec3> = [0, 1, 2, 0, 2, 3]
+            .iter()
+            .map(|&i| b.vertices()[i].position)
+            .collect();
+        assert_eq!(corners, expected);
+        let weights = w.colors().unwrap();
+        for (k, c) in weights.iter().enumerate() {
+            let mut e = Vec4::new(0.0, 0.0, 0.0, 1.0);
+            e[k % 3] = 1.0;
+            assert_eq!(*c, e);
+        }
+        assert_eq!(w.skin().map(<[VertexSkin]>::len), Some(6));
+        assert_eq!(w.bounds(), b.bounds());
     }
 
     #[test]

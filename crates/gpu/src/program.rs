@@ -712,8 +712,9 @@ pub fn wgsl_light_buffers(reader: bool) -> String {
     if !reader {
         return cells;
     }
-    let buffers =
-        format!("@group(2) @binding(0) var<storage, read> {LIGHT_BUFFER}: array<vec4<f32>>;\n{cells}");
+    let buffers = format!(
+        "@group(2) @binding(0) var<storage, read> {LIGHT_BUFFER}: array<vec4<f32>>;\n{cells}"
+    );
     let fields = light_field_reads(true);
     format!(
         "{buffers}fn buffered_light(j: i32) -> {light} {{\n\
@@ -793,6 +794,50 @@ pub static UNLIT_SKINNED: ProgramInterface = ProgramInterface::new(
     ],
     true,
 );
+
+/// The wireframe debug view's program ([`DebugView::Wireframe`]): each
+/// part's triangles drawn again over the shaded frame from a copy of its
+/// buffer with a vertex per corner (`Buffer::wireframe`), whose colour is
+/// the corner's barycentric weights, `(1, 0, 0)`, `(0, 1, 0)`, `(0, 0, 1)`.
+/// The weights travel to the fragment stage linear on the screen
+/// (`noperspective`); a fragment less than one pixel from an edge (a
+/// weight below its change over a pixel, `fwidth`) is `materialColor`,
+/// the rest discarded. The clip position is pulled toward the eye by
+/// [`WIRE_DEPTH_BIAS`]` · w`, so that the edges pass the depth test
+/// (`LEQUAL`) over their own triangles and not behind others. Shipped as
+/// `shaders/{glsl,wgsl}/wire.*`.
+pub static WIRE: ProgramInterface = ProgramInterface::new(
+    "wire",
+    &[UniformId::MVP, UniformId::MATERIAL_COLOR],
+    false,
+    &[],
+    &[Attribute::Position, Attribute::Color],
+    true,
+);
+
+/// [`WIRE`] skinned (`FAROL_SKINNING`): a posed model's edges posed.
+pub static WIRE_SKINNED: ProgramInterface = ProgramInterface::new(
+    "wire-skinned",
+    &[
+        UniformId::MVP,
+        UniformId::MATERIAL_COLOR,
+        UniformId::ANIM_MATRICES,
+    ],
+    false,
+    &[],
+    &[
+        Attribute::Position,
+        Attribute::BoneIndices,
+        Attribute::BoneWeights,
+        Attribute::Color,
+    ],
+    true,
+);
+
+/// How far the wire program ([`WIRE`]) pulls its clip depth toward the eye,
+/// as a fraction of `w` (`clip.z −= WIRE_DEPTH_BIAS · clip.w`). Written as
+/// `2e-5` in `shaders/{glsl,wgsl}/wire.*` (the tests check).
+pub const WIRE_DEPTH_BIAS: f32 = 2e-5;
 
 /// Depth only: positions through `mvp`, no colour (a shadow map's pass, a
 /// depth pre-pass, an invisible occluder). Shipped as `shaders/{glsl,wgsl}/depth.*`.
@@ -908,6 +953,9 @@ pub enum DebugView {
     /// [`LIGHT_COUNT_RED`] or more. Drawn through the cluster grid
     /// ([`Builtin::DebugClustered`]) whatever the frame's lights.
     LightCount,
+    /// The shaded frame with every part's triangle edges drawn over it
+    /// ([`WIRE`]).
+    Wireframe,
 }
 
 /// The light count the light-count view ([`DebugView::LightCount`]) shows
@@ -930,7 +978,7 @@ pub fn light_count_heat(count: u32) -> [f32; 3] {
 
 impl DebugView {
     /// Every view, in `debugView`'s order.
-    pub const ALL: [Self; 9] = [
+    pub const ALL: [Self; 10] = [
         Self::Normals,
         Self::WorldNormals,
         Self::Tangents,
@@ -940,6 +988,7 @@ impl DebugView {
         Self::BoneWeight,
         Self::ShadowTexels,
         Self::LightCount,
+        Self::Wireframe,
     ];
 
     /// Its name on the command line (`farol render --view`) and in the lab.
@@ -954,6 +1003,7 @@ impl DebugView {
             Self::BoneWeight => "bone-weight",
             Self::ShadowTexels => "shadow-texels",
             Self::LightCount => "light-count",
+            Self::Wireframe => "wireframe",
         }
     }
 
@@ -1131,6 +1181,10 @@ pub enum Builtin {
     DebugClustered,
     /// [`DEBUG_SKINNED`] with the light buffer and cluster grid.
     DebugSkinnedClustered,
+    /// [`WIRE`].
+    Wire,
+    /// [`WIRE_SKINNED`].
+    WireSkinned,
     /// [`SKYBOX`].
     Skybox,
     /// [`DEPTH_VIEW`].
@@ -1301,7 +1355,7 @@ pub const LIGHTING_VARIANTS: [(Builtin, LightingVariant, &str); 24] = {
 
 impl Builtin {
     /// Every built-in program.
-    pub const ALL: [Builtin; 36] = [
+    pub const ALL: [Builtin; 38] = [
         Self::Lighting,
         Self::LightingMaps,
         Self::LightingShadows,
@@ -1336,6 +1390,8 @@ impl Builtin {
         Self::DebugSkinned,
         Self::DebugClustered,
         Self::DebugSkinnedClustered,
+        Self::Wire,
+        Self::WireSkinned,
         Self::Skybox,
         Self::DepthView,
     ];
@@ -1386,6 +1442,7 @@ impl Builtin {
                 Self::DebugClustered | Self::DebugSkinnedClustered => {
                     Some(Self::DebugSkinnedClustered)
                 }
+                Self::Wire | Self::WireSkinned => Some(Self::WireSkinned),
                 _ => None,
             },
         }
@@ -1399,12 +1456,14 @@ impl Builtin {
             | Self::DepthOnly
             | Self::DepthOnlyMasked
             | Self::Debug
-            | Self::DebugClustered => Some(false),
+            | Self::DebugClustered
+            | Self::Wire => Some(false),
             Self::UnlitSkinned
             | Self::DepthOnlySkinned
             | Self::DepthOnlyMaskedSkinned
             | Self::DebugSkinned
-            | Self::DebugSkinnedClustered => Some(true),
+            | Self::DebugSkinnedClustered
+            | Self::WireSkinned => Some(true),
             _ => self.variant().map(|v| v.skinned),
         }
     }
@@ -1485,6 +1544,8 @@ impl Builtin {
             Self::DepthOnlyMaskedSkinned => &DEPTH_ONLY_MASKED_SKINNED,
             Self::Debug | Self::DebugClustered => &DEBUG,
             Self::DebugSkinned | Self::DebugSkinnedClustered => &DEBUG_SKINNED,
+            Self::Wire => &WIRE,
+            Self::WireSkinned => &WIRE_SKINNED,
             Self::Skybox => &SKYBOX,
             Self::DepthView => &DEPTH_VIEW,
             _ if self.skinned() == Some(true) => &SKINNED_LIGHTING,

@@ -331,7 +331,7 @@ impl UniformId {
     /// `int debugView`: what the debug program shows
     /// ([`crate::program::DebugView::number`]: 1 eye-space normals, 2
     /// world-space normals, 3 tangents, 4 texture coordinates, 5 linear
-    /// depth, 6 overdraw, 7 a bone's weight, 8 the shadow map's texels, 9 the light count).
+    /// depth, 6 overdraw, 7 a bone's weight, 8 the shadow map's texels, 9 the light count; 10, the wireframe, draws shaded and through [`crate::program::WIRE`]).
     pub const DEBUG_VIEW: Self = Self(30);
     /// `vec4 debugDepth`: the camera's near and far distances, the bone the
     /// bone-weight view shows, and the shadow map's side in texels; near

@@ -201,7 +201,12 @@ impl Overlay {
         // The heat map, uploaded when a new one was made.
         let compare = self.lab.compare();
         match compare.heat() {
-            Some(h) if self.heat.as_ref().is_none_or(|(made, _)| *made != compare.made()) => {
+            Some(h)
+                if self
+                    .heat
+                    .as_ref()
+                    .is_none_or(|(made, _)| *made != compare.made()) =>
+            {
                 let image = egui::ColorImage::from_rgba_unmultiplied(
                     [h.image.width() as usize, h.image.height() as usize],
                     h.image.as_raw(),
@@ -227,9 +232,12 @@ impl Overlay {
             // Under the panel, the whole window: the frame's place.
             if let Some(id) = heat {
                 let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                ui.ctx()
-                    .layer_painter(egui::LayerId::background())
-                    .image(id, ui.ctx().content_rect(), uv, egui::Color32::WHITE);
+                ui.ctx().layer_painter(egui::LayerId::background()).image(
+                    id,
+                    ui.ctx().content_rect(),
+                    uv,
+                    egui::Color32::WHITE,
+                );
             }
             lab.ui(ui, world);
         });

@@ -94,6 +94,12 @@ pub struct FragmentInput {
     pub object: Vec3,
     /// The interpolated [`Varying::extra`].
     pub extra: Vec4,
+    /// [`Varying::extra`] interpolated linearly on the screen (GLSL's
+    /// `noperspective`, WGSL's `@interpolate(linear)`).
+    pub extra_linear: Vec4,
+    /// Its change across a pixel, `|d/dx| + |d/dy|` (GLSL's and WGSL's
+    /// `fwidth`: exact for a value linear on the screen).
+    pub extra_linear_width: Vec4,
     /// The triangle's flat [`Varying::color`].
     pub color: Vec4,
 }
@@ -667,6 +673,53 @@ impl CpuProgram for Debug {
     }
 }
 
+/// `shaders/*/wire.*`: a triangle's edges, from its corners' barycentric
+/// weights (the vertex colour of `Buffer::wireframe`'s copy) linear on the
+/// screen: within one pixel of an edge (a weight below its `fwidth`) the
+/// material's colour, elsewhere discarded; the clip depth pulled toward the
+/// eye by [`farol_gpu::program::WIRE_DEPTH_BIAS`]` · w`. `skinned`: posed first.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Wire {
+    /// [`farol_gpu::Builtin::WireSkinned`].
+    pub skinned: bool,
+}
+
+impl CpuProgram for Wire {
+    fn interface(&self) -> &'static ProgramInterface {
+        if self.skinned {
+            &farol_gpu::program::WIRE_SKINNED
+        } else {
+            &farol_gpu::program::WIRE
+        }
+    }
+    fn vertex(&self, u: &UniformBlock, input: &VertexInput) -> Varying {
+        let p = input.vertex.position.extend(1.0);
+        let p = if self.skinned {
+            skin_matrix(u, input) * p
+        } else {
+            p
+        };
+        let mut clip = u.mat4(UniformId::MVP) * p;
+        clip.z -= farol_gpu::program::WIRE_DEPTH_BIAS * clip.w;
+        Varying {
+            clip,
+            extra: input.color,
+            ..Varying::default()
+        }
+    }
+    fn fragment(&self, resources: &Resources<'_>, _: &FragmentInput) -> Vec4 {
+        resources.uniforms.vec4(UniformId::MATERIAL_COLOR)
+    }
+    fn fragment_or_discard(
+        &self,
+        resources: &Resources<'_>,
+        input: &FragmentInput,
+    ) -> Option<Vec4> {
+        let d = input.extra_linear.truncate() / input.extra_linear_width.truncate();
+        (d.min_element() < 1.0).then(|| self.fragment(resources, input))
+    }
+}
+
 /// `shaders/*/skybox.*`: the colour times the cube map on unit 4 at the
 /// object-space position, at the far plane.
 #[derive(Debug, Default, Clone, Copy)]
@@ -725,6 +778,8 @@ pub fn builtin(program: Builtin) -> &'static dyn CpuProgram {
         Builtin::DepthOnlyMaskedSkinned => &DepthOnlyMasked { skinned: true },
         Builtin::Debug | Builtin::DebugClustered => &Debug { skinned: false },
         Builtin::DebugSkinned | Builtin::DebugSkinnedClustered => &Debug { skinned: true },
+        Builtin::Wire => &Wire { skinned: false },
+        Builtin::WireSkinned => &Wire { skinned: true },
         Builtin::Skybox => &Skybox,
         // The lighting variants by their switches (the maps are branches on
         // uniforms here; the clustered ones read

@@ -314,6 +314,13 @@ impl Framebuffer {
                     let s = q[0] + q[1] + q[2];
                     (a.v.uv * q[0] + b.v.uv * q[1] + c.v.uv * q[2]) / s
                 };
+                // `extra` linear on the screen, and at the pixels right
+                // and below.
+                let linear_at = |p: Vec2| {
+                    let w = edges.map(|(e0, e1)| edge(e0, e1, p));
+                    (a.v.extra * w[0] + b.v.extra * w[1] + c.v.extra * w[2]) / area
+                };
+                let extra_linear = a.v.extra * l[0] + b.v.extra * l[1] + c.v.extra * l[2];
                 let input = FragmentInput {
                     eye: a.v.eye * q[0] + b.v.eye * q[1] + c.v.eye * q[2],
                     normal: a.v.normal * q[0] + b.v.normal * q[1] + c.v.normal * q[2],
@@ -323,6 +330,9 @@ impl Framebuffer {
                     tangent: a.v.tangent * q[0] + b.v.tangent * q[1] + c.v.tangent * q[2],
                     object: a.v.object * q[0] + b.v.object * q[1] + c.v.object * q[2],
                     extra: a.v.extra * q[0] + b.v.extra * q[1] + c.v.extra * q[2],
+                    extra_linear,
+                    extra_linear_width: (linear_at(p + Vec2::X) - extra_linear).abs()
+                        + (linear_at(p + Vec2::Y) - extra_linear).abs(),
                     color: a.v.color,
                 };
                 // A discarded fragment writes neither depth nor colour.
