@@ -204,16 +204,31 @@ pub fn load_mesh(path: &Path) -> Result<Mesh> {
 /// A glTF file brings its own: its first camera and its lights, where it has
 /// them, and it plays its first animation.
 pub fn view_world(path: &Path, size: (u32, u32)) -> Result<World> {
-    let (mesh, lights, cameras) = if farol_gltf::is_gltf(path) {
-        let imported = farol_gltf::load(path, None)?;
-        (imported.mesh, imported.lights, imported.cameras)
-    } else {
-        (load_mesh(path)?, Vec::new(), Vec::new())
-    };
-    let bounds = mesh
-        .bounds()
-        .with_context(|| format!("{}: the mesh has no vertices", path.display()))?;
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     let mut world = World::new();
+    // A glTF file's nodes as entities (where it allows: else one mesh).
+    let (mesh, lights, cameras) = if farol_gltf::is_gltf(path) {
+        let options = farol_gltf::Options {
+            nodes: true,
+            ..farol_gltf::Options::default()
+        };
+        let imported = farol_gltf::load_with(path, &options)?;
+        if imported.nodes.is_empty() {
+            (Some(imported.mesh), imported.lights, imported.cameras)
+        } else {
+            imported.spawn(&mut world, &name, Transform::IDENTITY);
+            (None, imported.lights, imported.cameras)
+        }
+    } else {
+        (Some(load_mesh(path)?), Vec::new(), Vec::new())
+    };
+    let bounds = match &mesh {
+        Some(mesh) => mesh.bounds(),
+        None => world.model_bounds(),
+    }
+    .with_context(|| format!("{}: the mesh has no vertices", path.display()))?;
     world.set_ambient(Vec3::splat(0.2));
     let mut camera = Camera::perspective(60.0, 0.01, 1000.0, Viewport::full(size.0, size.1));
     let transform = if let Some(c) = cameras.first() {
@@ -242,16 +257,15 @@ pub fn view_world(path: &Path, size: (u32, u32)) -> Result<World> {
     for l in lights {
         world.add(Entity::light(l.name, l.light).with_position(l.position));
     }
-    let name = path
-        .file_name()
-        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-    // A glTF file plays its first animation.
-    let plays = farol_gltf::is_gltf(path) && mesh.skeleton.is_some();
-    let mut model = Entity::model(name, Arc::new(mesh));
-    if let Some(m) = model.as_model_mut() {
-        m.animate = plays;
+    if let Some(mesh) = mesh {
+        // A glTF file plays its first animation.
+        let plays = farol_gltf::is_gltf(path) && mesh.skeleton.is_some();
+        let mut model = Entity::model(name, Arc::new(mesh));
+        if let Some(m) = model.as_model_mut() {
+            m.animate = plays;
+        }
+        world.add(model);
     }
-    world.add(model);
     Ok(world)
 }
 

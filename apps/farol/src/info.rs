@@ -28,14 +28,22 @@ pub fn run(files: &[PathBuf], out: &mut impl Write) -> Result<()> {
 /// became), each part, and what was not read.
 fn describe_gltf(file: &Path, out: &mut impl Write) -> Result<()> {
     let imported = farol_gltf::load(file, None)?;
+    // What a scene makes of it: its nodes as entities, where it allows.
+    let as_entities = farol_gltf::load_with(
+        file,
+        &farol_gltf::Options {
+            nodes: true,
+            ..farol_gltf::Options::default()
+        },
+    )?;
     let mesh = &imported.mesh;
     writeln!(out, "{}", file.display())?;
     writeln!(
         out,
-        "  format     glTF 2.0 (the default scene, node transforms baked)"
+        "  format     glTF 2.0 (the default scene; the parts below with node transforms baked)"
     )?;
     totals(out, mesh, "part(s)")?;
-    for line in &imported.mapping {
+    for line in &as_entities.mapping {
         writeln!(out, "  mapping    {line}")?;
     }
     if let Some(s) = &mesh.skeleton {

@@ -145,12 +145,18 @@ pub type UpdateFn = Box<dyn FnMut(&mut Entity, f32)>;
 pub struct Entity {
     /// Free-form name, for people and logs.
     pub name: String,
-    /// Position, rotation, scale.
+    /// Position, rotation, scale: in its parent's space when it has one
+    /// ([`crate::World::set_parent`]), else in the world's.
     pub transform: Transform,
     kind: EntityKind,
     update: Option<UpdateFn>,
     /// How fast the update hook's time runs (1: as given).
     speed: f32,
+    /// The entity it moves with ([`crate::World::set_parent`]).
+    pub(crate) parent: Option<EntityId>,
+    /// Its world matrix, as the frame last resolved it (the parents'
+    /// matrices times its own).
+    pub(crate) global: glam::Mat4,
 }
 
 impl fmt::Debug for Entity {
@@ -161,6 +167,7 @@ impl fmt::Debug for Entity {
             .field("kind", &self.kind)
             .field("has_update", &self.update.is_some())
             .field("speed", &self.speed)
+            .field("parent", &self.parent)
             .finish()
     }
 }
@@ -174,6 +181,8 @@ impl Entity {
             kind,
             update: None,
             speed: 1.0,
+            parent: None,
+            global: glam::Mat4::IDENTITY,
         }
     }
     /// A model entity.
@@ -207,6 +216,20 @@ impl Entity {
     pub fn with_position(mut self, position: Vec3) -> Self {
         self.transform.position = position;
         self
+    }
+    /// The entity it moves with ([`crate::World::set_parent`]), if any.
+    pub fn parent(&self) -> Option<EntityId> {
+        self.parent
+    }
+    /// Its world matrix in the frame: its transform's without a parent,
+    /// else as the world last resolved it through its parents (at the
+    /// start of each `World::draw` and simulation step).
+    #[inline]
+    pub(crate) fn world_matrix(&self) -> glam::Mat4 {
+        match self.parent {
+            None => self.transform.matrix(),
+            Some(_) => self.global,
+        }
     }
     /// Sets the whole transform.
     pub fn with_transform(mut self, transform: Transform) -> Self {

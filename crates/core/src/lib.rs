@@ -108,4 +108,4 @@ pub use random::Rng;
 pub use shadow::{DepthOrtho, ShadowError, ShadowFrame, ShadowSettings};
 pub use state::{ActiveLight, State};
 pub use transform::Transform;
-pub use world::{DrawGroups, World};
+pub use world::{DrawGroups, ParentError, World};

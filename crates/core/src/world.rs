@@ -140,6 +140,24 @@ impl DrawGroups {
     }
 }
 
+/// Why [`World::set_parent`] refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum ParentError {
+    /// The id names no entity of the world.
+    #[error("no entity {0:?} in the world")]
+    NoEntity(EntityId),
+    /// The parent is the child or one of its descendants.
+    #[error(
+        "entity {parent:?} cannot be the parent of {child:?}: it is {child:?} or moves with it"
+    )]
+    Cycle {
+        /// The child asked for.
+        child: EntityId,
+        /// The parent asked for.
+        parent: EntityId,
+    },
+}
+
 /// A world is the frame every device draws ([`World::draw`]).
 impl crate::device::Frame for World {
     fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
@@ -229,10 +247,99 @@ impl World {
         id
     }
 
+    /// Makes `child` move with `parent`: its transform is then in the
+    /// parent's space, and its world matrix the parent's world matrix times
+    /// its own ([`World::global_matrix`]), for every kind (a model, a light's
+    /// position, a camera, a billboard's place, an emitter's origin; a sky
+    /// box follows the eye, whatever its parent). `None` makes it a root
+    /// again. Refused when
+    /// either id is not in the world, or `parent` is `child` or one of its
+    /// descendants (a cycle).
+    pub fn set_parent(
+        &mut self,
+        child: EntityId,
+        parent: Option<EntityId>,
+    ) -> Result<(), ParentError> {
+        if self.position(child).is_none() {
+            return Err(ParentError::NoEntity(child));
+        }
+        if let Some(p) = parent {
+            if self.position(p).is_none() {
+                return Err(ParentError::NoEntity(p));
+            }
+            // Up from the parent: the child must not be there.
+            let mut at = Some(p);
+            while let Some(a) = at {
+                if a == child {
+                    return Err(ParentError::Cycle { child, parent: p });
+                }
+                at = self.get(a).and_then(|e| e.parent);
+            }
+        }
+        if let Some(e) = self.get_mut(child) {
+            e.parent = parent;
+        }
+        Ok(())
+    }
+
+    /// The entity `id` moves with ([`World::set_parent`]).
+    pub fn parent(&self, id: EntityId) -> Option<EntityId> {
+        self.get(id).and_then(|e| e.parent)
+    }
+
+    /// The entities that move with `id`, in insertion order.
+    pub fn children(&self, id: EntityId) -> impl Iterator<Item = EntityId> + '_ {
+        self.entities
+            .iter()
+            .filter(move |(_, e)| e.parent == Some(id))
+            .map(|(c, _)| *c)
+    }
+
+    /// Entity `id`'s world matrix: its parents' transforms, root first,
+    /// times its own (its own alone without a parent).
+    pub fn global_matrix(&self, id: EntityId) -> Option<Mat4> {
+        let e = self.get(id)?;
+        Some(self.chain(e))
+    }
+
+    /// `e`'s transform through its parents'.
+    fn chain(&self, e: &Entity) -> Mat4 {
+        let mut m = e.transform.matrix();
+        let mut at = e.parent;
+        // (set_parent refuses cycles; the count only guards the walk.)
+        let mut steps = 0;
+        while let Some(p) = at.and_then(|p| self.get(p)) {
+            m = p.transform.matrix() * m;
+            at = p.parent;
+            steps += 1;
+            if steps > self.entities.len() {
+                break;
+            }
+        }
+        m
+    }
+
+    /// Every parented entity's world matrix for the frame (`Entity::global`;
+    /// a root's is its transform's, read where it is used).
+    fn resolve_globals(&mut self) {
+        for i in 0..self.entities.len() {
+            if self.entities[i].1.parent.is_some() {
+                let global = self.chain(&self.entities[i].1);
+                self.entities[i].1.global = global;
+            }
+        }
+    }
+
     /// Removes an entity (and from the camera or light list), returning it.
+    /// Its children become roots, their transforms as they are.
     pub fn remove(&mut self, id: EntityId) -> Option<Entity> {
         let at = self.position(id)?;
         let (_, entity) = self.entities.remove(at);
+        for (_, e) in &mut self.entities {
+            if e.parent == Some(id) {
+                e.parent = None;
+            }
+        }
         self.cameras.retain(|&c| c != id);
         self.lights.retain(|&l| l != id);
         self.emitters.retain(|&e| e != id);
@@ -296,7 +403,7 @@ impl World {
     pub fn model_bounds(&self) -> Option<(Vec3, Vec3)> {
         crate::mesh::bounds(self.entities.iter().flat_map(|(_, e)| {
             let corners = e.as_model().and_then(|m| m.mesh.bounds()).map(|(lo, hi)| {
-                let m = e.transform.matrix();
+                let m = self.chain(e);
                 (0..8).map(move |c| {
                     let pick = |bit: usize, l: f32, h: f32| if c & bit == 0 { l } else { h };
                     m.transform_point3(Vec3::new(
@@ -333,6 +440,8 @@ impl World {
             }
         }
         self.time += f64::from(dt);
+        // Where each emitter is, through its parents, after the hooks.
+        self.resolve_globals();
         let rate = f64::from(self.step_rate);
         // A hair of slack so that 2.0 s at 60 Hz is 120 steps, not 119.
         let due = (self.time * rate + 1e-6).floor() as u64;
@@ -340,7 +449,7 @@ impl World {
         while self.steps < due {
             self.steps += 1;
             for (_, e) in &mut self.entities {
-                let origin = e.transform.position;
+                let origin = e.world_matrix().w_axis.truncate();
                 if let Some(emitter) = e.as_emitter_mut() {
                     emitter.update(step, origin);
                 }
@@ -543,6 +652,7 @@ impl World {
     /// 6. With [`World::set_show_depth_map`], the shadow map over the first
     ///    screen camera's viewport.
     pub fn draw<D: Device>(&mut self, device: &mut D) -> Result<(), D::Error> {
+        self.resolve_globals();
         self.collect_lights();
         self.state.ambient = self.ambient;
         // Each model's pose once a frame, for every pass: the first pass
@@ -606,7 +716,7 @@ impl World {
                     overlay_viewport = Some(camera.viewport);
                 }
                 self.state.projection = camera.projection_matrix();
-                self.state.view = entity.transform.matrix().inverse();
+                self.state.view = entity.world_matrix().inverse();
                 self.state.serial = State::next_serial();
                 self.write_streams(pass_index);
                 if self.clustered() {
@@ -695,7 +805,7 @@ impl World {
             let Some(model) = e.as_model().filter(|m| m.cast_shadows) else {
                 continue;
             };
-            self.state.model = e.transform.matrix();
+            self.state.model = e.world_matrix();
             pose(e, &mut self.state.bone_matrices);
             for part in &model.mesh.parts {
                 // A posed model's skinned buffer casts its shadow posed.
@@ -1009,7 +1119,7 @@ impl World {
                 continue;
             };
             skeleton.globals_into(model.frame, model.parents(), &mut self.bone_globals);
-            let to_eye = view * e.transform.matrix();
+            let to_eye = view * e.world_matrix();
             for (i, parent) in model.parents().iter().enumerate() {
                 let (Some(p), Some(child)) = (parent, self.bone_globals.get(i)) else {
                     continue;
@@ -1102,7 +1212,7 @@ impl World {
             if self.state.lights.len() < room {
                 self.state.lights.push(ActiveLight {
                     light: *light,
-                    position: entity.transform.position,
+                    position: entity.world_matrix().w_axis.truncate(),
                 });
             }
         }
@@ -1218,8 +1328,23 @@ fn samples_own_target(material: &Material, pass: &Pass) -> bool {
 #[inline]
 fn model_matrix(e: &crate::entity::Entity, view: &Mat4) -> Option<Mat4> {
     match e.kind() {
-        EntityKind::Model(_) => Some(e.transform.matrix()),
-        EntityKind::Billboard(b) => Some(b.model_matrix(view, &e.transform)),
+        EntityKind::Model(_) => Some(e.world_matrix()),
+        EntityKind::Billboard(b) => Some(match e.parent {
+            None => b.model_matrix(view, &e.transform),
+            // Its place and size through its parents (it faces the camera
+            // whatever their turn).
+            Some(_) => {
+                let (scale, rotation, position) = e.global.to_scale_rotation_translation();
+                b.model_matrix(
+                    view,
+                    &crate::transform::Transform {
+                        position,
+                        rotation,
+                        scale,
+                    },
+                )
+            }
+        }),
         EntityKind::Emitter(_) => Some(Mat4::IDENTITY),
         EntityKind::Empty
         | EntityKind::Camera(_)
@@ -1605,6 +1730,84 @@ mod tests {
         let mut mesh = Mesh::new();
         mesh.add_buffer(Arc::new(buffer), Material::with_color(color));
         Arc::new(mesh)
+    }
+
+    #[test]
+    fn a_child_moves_with_its_parents_in_every_kind_and_cycles_are_refused() {
+        use crate::transform::Transform;
+        let mut w = World::new();
+        let cam = w.add(camera());
+        // A root turned 90° about +Y at (1, 0, 0), a group under it moved
+        // 2 along its −Z, a model and a point light under that.
+        let root = w.add(
+            Entity::new("root", EntityKind::Empty).with_transform(Transform {
+                position: Vec3::X,
+                rotation: glam::Quat::from_rotation_y(std::f32::consts::FRAC_PI_2),
+                scale: Vec3::ONE,
+            }),
+        );
+        let group = w.add(Entity::new("group", EntityKind::Empty).with_position(-2.0 * Vec3::Z));
+        let model = w.add(
+            Entity::model("m", triangle_mesh(Vec4::ONE)).with_position(Vec3::new(0.0, 0.5, 0.0)),
+        );
+        let bulb = w.add(Entity::light("bulb", Light::point(Vec3::ONE, 0.0)));
+        w.set_parent(group, Some(root)).unwrap();
+        w.set_parent(model, Some(group)).unwrap();
+        w.set_parent(bulb, Some(group)).unwrap();
+        assert_eq!(w.parent(model), Some(group));
+        assert_eq!(w.children(group).collect::<Vec<_>>(), [model, bulb]);
+        // −Z turned 90° about +Y is −X: the group sits at (1 − 2, 0, 0).
+        let at = w.global_matrix(model).unwrap().w_axis.truncate();
+        assert!(at.abs_diff_eq(Vec3::new(-1.0, 0.5, 0.0), 1e-6), "{at}");
+        // Cycles and strangers are refused, and nothing changes.
+        assert_eq!(
+            w.set_parent(root, Some(model)),
+            Err(ParentError::Cycle {
+                child: root,
+                parent: model
+            })
+        );
+        assert_eq!(
+            w.set_parent(root, Some(root)).unwrap_err(),
+            ParentError::Cycle {
+                child: root,
+                parent: root
+            }
+        );
+        let gone = EntityId(999);
+        assert_eq!(
+            w.set_parent(model, Some(gone)),
+            Err(ParentError::NoEntity(gone))
+        );
+        assert_eq!(w.parent(root), None);
+        // The frame draws the model and places the light through both.
+        let mut r = Recorder::default();
+        w.draw(&mut r).unwrap();
+        let view = w.get(cam).unwrap().transform.matrix().inverse();
+        let model_view = r.draws[0].mat4(UniformId::MODEL_VIEW);
+        let expected = view * w.global_matrix(model).unwrap();
+        assert!(
+            model_view.abs_diff_eq(expected, 1e-6),
+            "{model_view} {expected}"
+        );
+        let light = r.draws[0].lights().next().unwrap();
+        let eye = view.transform_point3(Vec3::new(-1.0, 0.0, 0.0));
+        assert!(
+            light.vector.truncate().abs_diff_eq(eye, 1e-6),
+            "{:?}",
+            light.vector
+        );
+        // Moving the root moves them; removing the group makes its children
+        // roots, where their own transforms put them.
+        w.get_mut(root).unwrap().transform.position = Vec3::new(0.0, 3.0, 0.0);
+        let at = w.global_matrix(model).unwrap().w_axis.truncate();
+        assert!(at.abs_diff_eq(Vec3::new(-2.0, 3.5, 0.0), 1e-6), "{at}");
+        w.remove(group);
+        assert_eq!(w.parent(model), None);
+        assert_eq!(
+            w.global_matrix(model).unwrap().w_axis.truncate(),
+            Vec3::new(0.0, 0.5, 0.0)
+        );
     }
 
     #[test]

@@ -42,6 +42,22 @@ pub fn shininess_from_roughness(roughness: f32) -> u8 {
     (2.0 / (alpha * alpha) - 2.0).round().clamp(0.0, 255.0) as u8
 }
 
+/// `m` as a translation, rotation and positive scale, where it is one
+/// (within 1e-5 of each entry, recomposed).
+fn trs(m: &Mat4) -> Option<Transform> {
+    if m.determinant() <= 0.0 || m.row(3) != farol_core::glam::Vec4::W {
+        return None;
+    }
+    let (scale, rotation, position) = m.to_scale_rotation_translation();
+    let back = Mat4::from_scale_rotation_translation(scale, rotation, position);
+    let size = m.to_cols_array().iter().fold(1.0f32, |a, v| a.max(v.abs()));
+    back.abs_diff_eq(*m, 1e-5 * size).then_some(Transform {
+        position,
+        rotation,
+        scale,
+    })
+}
+
 /// The nearest bone at or above a node, and the static transforms from it
 /// down to the node (`None`: under no bone).
 type Under = Option<(usize, Mat4)>;
@@ -66,6 +82,9 @@ pub(crate) struct Import<'s> {
     pub mapping: Vec<String>,
     pub lights: Vec<crate::PlacedLight>,
     pub cameras: Vec<crate::PlacedCamera>,
+    /// The nodes as entities hold them (`Options::nodes`, where the file
+    /// allows), parents first.
+    pub node_table: Vec<crate::Node>,
     materials: HashMap<Option<usize>, Material>,
     images: HashMap<(usize, bool), Option<Arc<Pixels>>>,
 }
@@ -79,6 +98,7 @@ impl<'s> Import<'s> {
             mapping: Vec::new(),
             lights: Vec::new(),
             cameras: Vec::new(),
+            node_table: Vec::new(),
             materials: HashMap::new(),
             images: HashMap::new(),
         };
@@ -119,14 +139,38 @@ impl<'s> Import<'s> {
         &mut self,
         roots: Vec<(gltf::Node<'_>, Mat4)>,
         rig: Option<&crate::rig::Rig>,
+        as_entities: bool,
     ) -> Result<(), GltfError> {
+        // Entities where asked and the file allows: no skin or animation
+        // (their nodes are bones), every node (and a chosen node's
+        // ancestors, folded into its root) a translation, rotation and
+        // positive scale.
+        let entities = as_entities && rig.is_none() && {
+            let mut all = Vec::new();
+            let mut stack: Vec<gltf::Node<'_>> = roots.iter().map(|(n, _)| n.clone()).collect();
+            let mut seen = vec![false; self.src.document.nodes().len()];
+            while let Some(n) = stack.pop() {
+                if !std::mem::replace(&mut seen[n.index()], true) {
+                    all.push(Mat4::from_cols_array_2d(&n.transform().matrix()));
+                    stack.extend(n.children());
+                }
+            }
+            all.extend(roots.iter().map(|(_, m)| *m));
+            all.iter().all(|m| trs(m).is_some())
+        };
+        if as_entities && !entities {
+            self.mapping.push(
+                "nodes → one mesh, baked: the file has skins or an animation (its nodes are bones), or a node no translation, rotation and positive scale can hold".into(),
+            );
+        }
         // Each node with its parent's global transform and, under a bone,
-        // that bone and the (static) transforms from it down to the node.
-        let mut stack: Vec<(gltf::Node<'_>, Mat4, Under)> =
-            roots.into_iter().map(|(n, m)| (n, m, None)).collect();
+        // that bone and the (static) transforms from it down to the node;
+        // and its parent's place in the node table.
+        let mut stack: Vec<(gltf::Node<'_>, Mat4, Under, Option<usize>)> =
+            roots.into_iter().map(|(n, m)| (n, m, None, None)).collect();
         stack.reverse();
         let mut seen = vec![false; self.src.document.nodes().len()];
-        while let Some((node, parent, under)) = stack.pop() {
+        while let Some((node, parent, under, parent_row)) = stack.pop() {
             let at = format!("nodes[{}]", node.index());
             if std::mem::replace(&mut seen[node.index()], true) {
                 return Err(self.src.error(
@@ -138,6 +182,23 @@ impl<'s> Import<'s> {
             }
             let local = Mat4::from_cols_array_2d(&node.transform().matrix());
             let global = parent * local;
+            // A root takes its ancestors above the chosen node.
+            let row = entities.then(|| {
+                let own = if parent_row.is_none() {
+                    parent * local
+                } else {
+                    local
+                };
+                self.node_table.push(crate::Node {
+                    name: node
+                        .name()
+                        .map_or_else(|| format!("nodes[{}]", node.index()), str::to_owned),
+                    parent: parent_row,
+                    transform: trs(&own).unwrap_or(Transform::IDENTITY),
+                    mesh: None,
+                });
+                self.node_table.len() - 1
+            });
             let bone_of = |n: usize| rig.and_then(|r| r.bone_of.get(&n).copied());
             // The nearest bone at or above this node, and the transforms
             // below it to here.
@@ -168,8 +229,12 @@ impl<'s> Import<'s> {
                             pre: pose.inverse() * chain,
                         }
                     }
+                    // An entity's mesh in its own space, the rest baked.
+                    (None, None) if row.is_some() => Placed::Static(Mat4::IDENTITY),
                     (None, None) => Placed::Static(global),
                 };
+                // An entity's parts go to its own mesh.
+                let baked = row.map(|_| std::mem::take(&mut self.mesh));
                 if mesh.weights().is_some()
                     || mesh.primitives().any(|p| p.morph_targets().len() > 0)
                 {
@@ -181,12 +246,32 @@ impl<'s> Import<'s> {
                 for p in mesh.primitives() {
                     self.primitive(&mesh, &p, &placed)?;
                 }
+                match (row, baked) {
+                    (Some(row), Some(baked)) => {
+                        let own = std::mem::replace(&mut self.mesh, baked);
+                        self.mapping.push(format!(
+                            "{at} {:?} → entity {row}, {} part(s) (meshes[{}] {:?}), under {}",
+                            node.name().unwrap_or(""),
+                            own.parts.len(),
+                            mesh.index(),
+                            mesh.name().unwrap_or(""),
+                            parent_row.map_or("the root".to_owned(), |p| format!("entity {p}"))
+                        ));
+                        self.node_table[row].mesh = Some(own);
+                    }
+                    _ => self.mapping.push(format!(
+                        "{at} {:?} → parts {first}..{} (meshes[{}] {:?})",
+                        node.name().unwrap_or(""),
+                        self.mesh.parts.len(),
+                        mesh.index(),
+                        mesh.name().unwrap_or("")
+                    )),
+                }
+            } else if let Some(row) = row {
                 self.mapping.push(format!(
-                    "{at} {:?} → parts {first}..{} (meshes[{}] {:?})",
+                    "{at} {:?} → entity {row}, empty, under {}",
                     node.name().unwrap_or(""),
-                    self.mesh.parts.len(),
-                    mesh.index(),
-                    mesh.name().unwrap_or("")
+                    parent_row.map_or("the root".to_owned(), |p| format!("entity {p}"))
                 ));
             }
             if let Some(camera) = node.camera() {
@@ -196,13 +281,20 @@ impl<'s> Import<'s> {
                 self.light(&at, &light, global)?;
             }
             for child in node.children().collect::<Vec<_>>().into_iter().rev() {
-                stack.push((child, global, under));
+                stack.push((child, global, under, row));
             }
         }
         if let Some(rig) = rig {
             self.mesh.skeleton = Some(rig.skeleton.clone());
         }
-        if self.mesh.parts.is_empty() {
+        let parts = self.mesh.parts.len()
+            + self
+                .node_table
+                .iter()
+                .filter_map(|n| n.mesh.as_ref())
+                .map(|m| m.parts.len())
+                .sum::<usize>();
+        if parts == 0 {
             return Err(self.src.error("scene", ErrorKind::Empty));
         }
         Ok(())

@@ -9,6 +9,7 @@
 //!
 //! | glTF | farol |
 //! |---|---|
+//! | the scene's nodes, with [`Options::nodes`] | an entity per node ([`Imported::nodes`], [`Imported::spawn`]), its own transform and mesh, parented as in the file; where the file has skins or an animation, or a node no translation, rotation and positive scale holds, baked as below |
 //! | the scene's nodes | one mesh, each node's global transform baked into its parts' vertices (a mirroring one turns the winding round) |
 //! | triangles, strips, fans | triangle lists; points and lines are an error naming the mode |
 //! | POSITION, NORMAL, TEXCOORD_n, TANGENT | vertices (every component type, normalized integers, sparse accessors, accessors with no view); no NORMAL: flat normals, as the spec asks |
@@ -100,11 +101,34 @@ pub struct PlacedCamera {
     pub transform: farol_core::Transform,
 }
 
+/// A node of the scene as an entity holds it ([`Options::nodes`]).
+#[derive(Debug, Clone)]
+pub struct Node {
+    /// Its name, or `nodes[i]`.
+    pub name: String,
+    /// Its parent's place in [`Imported::nodes`] (`None`: a root of the
+    /// scene or node chosen).
+    pub parent: Option<usize>,
+    /// Its translation, rotation and scale, in its parent's space (a root's
+    /// with its ancestors' above the chosen node).
+    pub transform: farol_core::Transform,
+    /// Its primitives, in its own space (`None`: a node without a mesh).
+    pub mesh: Option<farol_core::Mesh>,
+}
+
 /// A glTF file as farol draws it.
 #[derive(Debug, Clone)]
 pub struct Imported {
-    /// The scene's meshes as one mesh, in node order.
+    /// The scene's meshes as one mesh, in node order, each node's global
+    /// transform baked in; empty when the nodes came as [`Imported::nodes`].
     pub mesh: Mesh,
+    /// With [`Options::nodes`], for a file without skins or animation
+    /// whose every node is a translation, rotation and positive scale: its
+    /// nodes, parents first, each with its own transform and mesh (the
+    /// hierarchy kept: [`Imported::spawn`] makes them entities). Else
+    /// empty, and the nodes are baked into [`Imported::mesh`] (the mapping
+    /// says why).
+    pub nodes: Vec<Node>,
     /// The scene's lights (`KHR_lights_punctual`), in node order.
     pub lights: Vec<PlacedLight>,
     /// The scene's cameras, in node order.
@@ -130,6 +154,54 @@ pub struct Options {
     pub part: Option<String>,
     /// The animation: a name, or its index (default: the first).
     pub animation: Option<String>,
+    /// The nodes as entities ([`Imported::nodes`]) where the file allows,
+    /// instead of one baked mesh.
+    pub nodes: bool,
+}
+
+impl Imported {
+    /// Adds the file to `world` under a new root entity named `name`,
+    /// placed by `transform`: one entity per node ([`Imported::nodes`]), a
+    /// model where it has a mesh and an empty entity where not, each
+    /// parented as in the file ([`farol_core::World::set_parent`]); or, for
+    /// a baked file, one model of [`Imported::mesh`]. Returns the root, and
+    /// the model entities in node order.
+    pub fn spawn(
+        &self,
+        world: &mut farol_core::World,
+        name: &str,
+        transform: farol_core::Transform,
+    ) -> (farol_core::EntityId, Vec<farol_core::EntityId>) {
+        use farol_core::{Entity, EntityKind};
+        let root = world.add(Entity::new(name, EntityKind::Empty).with_transform(transform));
+        let mut models = Vec::new();
+        if self.nodes.is_empty() {
+            let id = world.add(Entity::model(name, std::sync::Arc::new(self.mesh.clone())));
+            // Both ids were just added: this cannot be refused.
+            let _ = world.set_parent(id, Some(root));
+            models.push(id);
+            return (root, models);
+        }
+        let mut ids: Vec<farol_core::EntityId> = Vec::with_capacity(self.nodes.len());
+        for node in &self.nodes {
+            let entity = match &node.mesh {
+                Some(mesh) => Entity::model(&node.name, std::sync::Arc::new(mesh.clone())),
+                None => Entity::new(&node.name, EntityKind::Empty),
+            };
+            let id = world.add(entity.with_transform(node.transform));
+            // Parents come first, so every parent's id is made.
+            let parent = node
+                .parent
+                .and_then(|p| ids.get(p).copied())
+                .unwrap_or(root);
+            let _ = world.set_parent(id, Some(parent));
+            if node.mesh.is_some() {
+                models.push(id);
+            }
+            ids.push(id);
+        }
+        (root, models)
+    }
 }
 
 /// Loads `path` (`.gltf` or `.glb`): its default scene (or its first), or
@@ -140,7 +212,7 @@ pub fn load(path: &Path, part: Option<&str>) -> Result<Imported, GltfError> {
         path,
         &Options {
             part: part.map(str::to_owned),
-            animation: None,
+            ..Options::default()
         },
     )
 }
@@ -159,7 +231,7 @@ pub fn parse(file: &Path, bytes: &[u8], part: Option<&str>) -> Result<Imported, 
         bytes,
         &Options {
             part: part.map(str::to_owned),
-            animation: None,
+            ..Options::default()
         },
     )
 }
@@ -243,12 +315,13 @@ pub fn parse_with(file: &Path, bytes: &[u8], options: &Options) -> Result<Import
             s.joints().count()
         ));
     }
-    import.nodes(roots, rig.as_ref())?;
+    import.nodes(roots, rig.as_ref(), options.nodes)?;
     for w in &import.warnings {
         log::warn!("{}: {w}", file.display());
     }
     Ok(Imported {
         mesh: import.mesh,
+        nodes: import.node_table,
         lights: import.lights,
         cameras: import.cameras,
         warnings: import.warnings,

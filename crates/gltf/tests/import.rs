@@ -862,6 +862,7 @@ fn linear_and_step_keys_play_in_seconds_and_an_animation_is_chosen_by_name() {
         let options = farol_gltf::Options {
             part: None,
             animation: Some(choice.into()),
+            nodes: false,
         };
         assert!(
             farol_gltf::parse_with(file(), &bytes, &options).is_ok(),
@@ -871,6 +872,7 @@ fn linear_and_step_keys_play_in_seconds_and_an_animation_is_chosen_by_name() {
     let options = farol_gltf::Options {
         part: None,
         animation: Some("dance".into()),
+        nodes: false,
     };
     let e = farol_gltf::parse_with(file(), &bytes, &options).unwrap_err();
     assert_eq!(e.kind, ErrorKind::NoSuchPart("dance".into()));
@@ -1049,4 +1051,81 @@ fn a_mesh_under_an_animated_node_moves_with_it() {
     let got =
         farol_core::animation::skin(&skin[2], &pose, buffer.vertices()[2].position, Vec3::Z).0;
     assert!(got.abs_diff_eq(Vec3::new(4.0, 7.0, 0.0), 1e-5), "{got}");
+}
+
+#[test]
+fn with_nodes_each_node_is_an_entity_with_its_own_transform_and_parent() {
+    let mut b = Builder::default();
+    let (p, n, i) = quad(&mut b);
+    let prim = json!({"attributes": {"POSITION": p, "NORMAL": n}, "indices": i});
+    // A parent moved and turned 90° about +Y; under it a scaled child with
+    // a moved grandchild, and an empty node.
+    let h = std::f32::consts::FRAC_1_SQRT_2;
+    let doc = json!({
+        "scene": 0, "scenes": [{"nodes": [0]}],
+        "nodes": [{"translation": [10.0, 0.0, 0.0], "rotation": [0.0, h, 0.0, h], "children": [1, 2], "name": "parent"},
+                  {"mesh": 0, "scale": [2.0, 2.0, 2.0], "children": [3], "name": "child"},
+                  {"translation": [0.0, 1.0, 0.0], "name": "empty"},
+                  {"mesh": 0, "translation": [0.0, 0.0, 1.0], "name": "grandchild"}],
+        "meshes": [{"primitives": [prim.clone()]}],
+    });
+    let options = farol_gltf::Options {
+        nodes: true,
+        ..Default::default()
+    };
+    let m = farol_gltf::parse_with(file(), &text(&b.gltf(doc.clone())), &options).unwrap();
+    assert!(m.mesh.parts.is_empty(), "nothing baked");
+    let rows: Vec<(&str, Option<usize>, bool)> = m
+        .nodes
+        .iter()
+        .map(|n| (n.name.as_str(), n.parent, n.mesh.is_some()))
+        .collect();
+    assert_eq!(
+        rows,
+        [
+            ("parent", None, false),
+            ("child", Some(0), true),
+            ("grandchild", Some(1), true),
+            ("empty", Some(0), false)
+        ]
+    );
+    assert_eq!(m.nodes[1].transform.scale.to_array(), [2.0, 2.0, 2.0]);
+    assert_eq!(m.nodes[3].transform.position.to_array(), [0.0, 1.0, 0.0]);
+    // A node's mesh is in its own space: the file's vertices as they are.
+    let own = &m.nodes[2].mesh.as_ref().unwrap().parts[0].buffer;
+    assert_eq!(own.vertices()[2].position.to_array(), [1.0, 1.0, 0.0]);
+    // As entities, each vertex lands where the baked import puts it.
+    let baked = farol_gltf::parse(file(), &text(&b.gltf(doc)), None).unwrap();
+    let mut world = farol_core::World::new();
+    let (root, models) = m.spawn(&mut world, "file", farol_core::Transform::IDENTITY);
+    assert_eq!(models.len(), 2);
+    // The child under the parent node's (empty) entity, under the root.
+    let parent = world.parent(models[0]).unwrap();
+    assert_eq!(world.get(parent).unwrap().name, "parent");
+    assert_eq!(world.parent(parent), Some(root));
+    assert_eq!(world.parent(models[1]), Some(models[0]));
+    for (k, &id) in models.iter().enumerate() {
+        let global = world.global_matrix(id).unwrap();
+        let local = world.get(id).unwrap().as_model().unwrap().mesh.parts[0]
+            .buffer
+            .clone();
+        let placed = &baked.mesh.parts[k].buffer;
+        for (v, w) in local.vertices().iter().zip(placed.vertices()) {
+            let at = global.transform_point3(v.position);
+            assert!(
+                at.abs_diff_eq(w.position, 1e-5),
+                "node {k}: {at} and baked {}",
+                w.position
+            );
+        }
+    }
+    // A mirror, which no positive scale holds: baked, and the mapping says why.
+    let mirrored = scene(prim, json!({"scale": [-1.0, 1.0, 1.0]}), json!([]));
+    let m = farol_gltf::parse_with(file(), &text(&b.gltf(mirrored)), &options).unwrap();
+    assert!(m.nodes.is_empty() && !m.mesh.parts.is_empty());
+    assert!(
+        m.mapping.iter().any(|l| l.contains("baked")),
+        "{:?}",
+        m.mapping
+    );
 }

@@ -1197,6 +1197,58 @@ impl SceneFile {
         let mut variants: HashMap<(PathBuf, String), Arc<Mesh>> = HashMap::new();
         for (index, m) in self.model.iter().enumerate() {
             let path = base_dir.join(&m.mesh);
+            let transform = Transform {
+                position: Vec3::from_array(m.position),
+                rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
+                scale: Vec3::from_array(m.scale),
+            };
+            // A glTF file's nodes as entities, where it allows
+            // (farol_gltf::Imported::nodes): each node's mesh made as a
+            // model's, under a root the model's transform places.
+            if farol_gltf::is_gltf(&path) && !m.skybox {
+                let options = farol_gltf::Options {
+                    part: m.part.clone(),
+                    animation: m.animation.clone(),
+                    nodes: true,
+                };
+                let mut imported =
+                    farol_gltf::load_with(&path, &options).map_err(|cause| SceneError::Gltf {
+                        file: file.to_path_buf(),
+                        index,
+                        cause: Box::new(cause),
+                    })?;
+                if !imported.nodes.is_empty() {
+                    let overrides = m.overrides();
+                    for mesh in imported.nodes.iter_mut().filter_map(|n| n.mesh.as_mut()) {
+                        for part in &mut mesh.parts {
+                            overrides.apply_to(&mut part.material, base_dir);
+                            if let Some(p) = m.program {
+                                part.material.set_builtin_program(Some(p.into()));
+                            }
+                            if part.material.normal_texture().is_some()
+                                && part.buffer.tangents().is_none()
+                            {
+                                let with = Buffer::clone(&part.buffer).with_computed_tangents();
+                                part.buffer = Arc::new(with);
+                            }
+                        }
+                        check_variant(mesh, m, index, &path, file)?;
+                    }
+                    let name = m.mesh.display().to_string();
+                    let (_, models) = imported.spawn(&mut world, &name, transform);
+                    for id in models {
+                        if let Some(model) = world.get_mut(id).and_then(|e| e.as_model_mut()) {
+                            model.cast_shadows = m.cast_shadows;
+                            model.animate = m.animate;
+                            if let Some(fps) = m.fps {
+                                model.fps = fps;
+                            }
+                            model.frame = m.frame.unwrap_or(0.0);
+                        }
+                    }
+                    continue;
+                }
+            }
             let mut key = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
             if m.part.is_some() || m.animation.is_some() {
                 // One glTF file's parts and animations are different meshes.
@@ -1210,6 +1262,7 @@ impl SceneFile {
                         let options = farol_gltf::Options {
                             part: m.part.clone(),
                             animation: m.animation.clone(),
+                            nodes: false,
                         };
                         farol_gltf::load_with(&path, &options)
                             .map_err(|cause| SceneError::Gltf {
@@ -1274,11 +1327,6 @@ impl SceneFile {
                     variants.insert(variant, Arc::clone(&mesh));
                     mesh
                 }
-            };
-            let transform = Transform {
-                position: Vec3::from_array(m.position),
-                rotation: Transform::rotation_from_euler(Vec3::from_array(m.euler)),
-                scale: Vec3::from_array(m.scale),
             };
             let name = m.mesh.display().to_string();
             let mut entity = if m.skybox {

@@ -80,6 +80,20 @@ fn the_khronos_samples_draw_on_every_renderer_as_the_oracle_says() {
         let load = || farol_scene::load(&file, time).unwrap_or_else(|e| panic!("{name}: {e}"));
         let s = load();
         let (w, h) = (s.width, s.height);
+        // A file without a rig comes as entities, one a node, parented as
+        // the file says under the model's root (the oracle draws the baked
+        // mesh: the hierarchy is held to it); one with a rig as one model.
+        let parented = s
+            .world
+            .entities()
+            .filter(|(_, e)| e.parent().is_some())
+            .count();
+        let rigged = matches!(name, "SimpleSkin" | "BoxAnimated" | "RiggedSimple");
+        eprintln!("{name}: {parented} parented entities");
+        assert!(
+            if rigged { parented == 0 } else { parented >= 2 },
+            "{name}: {parented} parented entities"
+        );
         let oracle = SceneOracle::at(&file, None, time).unwrap_or_else(|e| panic!("{name}: {e}"));
         let expected: Vec<Option<([u8; 4], u8)>> = oracle
             .expected_marked()
