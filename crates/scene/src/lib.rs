@@ -789,7 +789,9 @@ impl SceneFile {
     /// colour, attenuation, range, position or direction, and each model's
     /// material (its first part's colour, shininess, blend mode, culling,
     /// depth writes and lighting) and animation. Entities are matched to
-    /// sections in the order [`SceneFile::build`] adds them.
+    /// sections in the order [`SceneFile::build`] adds them, a glTF file's
+    /// node entities as one section by their root (its first model speaks
+    /// for them).
     pub fn with_world(&self, world: &World) -> SceneFile {
         let mut out = self.clone();
         out.world.ambient = world.ambient().to_array();
@@ -798,9 +800,28 @@ impl SceneFile {
         out.world.shadow_bias = Some(s.bias);
         out.world.shadow_slope_bias = Some(s.slope_bias);
         out.world.shadow_pcf = Some(s.pcf);
-        let models = world
-            .entities()
-            .filter_map(|(_, e)| e.as_model().or_else(|| e.as_skybox()));
+        // Each section's entity: a model (or sky box), or the root of a
+        // glTF file's node entities, whose first model stands for it.
+        let first_model = |id: farol_core::EntityId| -> Option<&farol_core::Model> {
+            let mut stack = vec![id];
+            while let Some(at) = stack.pop() {
+                if let Some(m) = world.get(at).and_then(|e| e.as_model()) {
+                    return Some(m);
+                }
+                let children: Vec<_> = world.children(at).collect();
+                stack.extend(children.into_iter().rev());
+            }
+            None
+        };
+        let models = world.entities().filter_map(|(id, e)| {
+            if e.parent().is_some() {
+                return None;
+            }
+            match e.kind() {
+                farol_core::EntityKind::Empty => first_model(id),
+                _ => e.as_model().or_else(|| e.as_skybox()),
+            }
+        });
         for (section, model) in out.model.iter_mut().zip(models) {
             if let Some(part) = model.mesh.parts.first() {
                 let m = &part.material;

@@ -967,3 +967,66 @@ fn a_masked_part_casts_a_masked_shadow_on_every_renderer_as_the_oracle_says() {
         }
     }
 }
+
+#[test]
+fn a_saved_scene_matches_a_gltf_model_s_node_entities_to_its_one_section() {
+    use farol_core::glam::{Vec2, Vec4};
+    use farol_core::{Material, Mesh};
+    let mut mesh = Mesh::new();
+    let quad = farol_conformance::scenes::quad(Vec2::splat(-0.5), Vec2::splat(0.5), 0.0);
+    mesh.add_buffer(
+        Arc::new(quad),
+        Material::with_color(Vec4::new(0.2, 0.4, 0.8, 1.0)),
+    );
+    let quad_xml = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenes/meshes/quad.msh.xml");
+    let file = glb_scene(
+        "saved",
+        &mesh,
+        &format!(
+            "[render]\nsize = [32, 32]\n\n[camera]\nposition = [0.0, 0.0, 3.0]\n\n[[model]]\nmesh = {{mesh}}\n\n[[model]]\nmesh = {quad_xml:?}\nposition = [1.0, 0.0, 0.0]\n"
+        ),
+    );
+    // The .glb given a second node of the same mesh, one up.
+    let glb = file.with_extension("glb");
+    let bytes = std::fs::read(&glb).unwrap();
+    let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let mut doc: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    doc["nodes"] = serde_json::json!([{"mesh": 0}, {"mesh": 0, "translation": [0.0, 1.0, 0.0]}]);
+    doc["scenes"] = serde_json::json!([{"nodes": [0, 1]}]);
+    let mut json = serde_json::to_vec(&doc).unwrap();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let bin = &bytes[20 + json_len..];
+    let mut out = Vec::new();
+    out.extend_from_slice(&bytes[..8]);
+    out.extend(((12 + 8 + json.len() + bin.len()) as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(&json);
+    out.extend(bin);
+    std::fs::write(&glb, out).unwrap();
+    let scene = farol_scene::SceneFile::load(&file).unwrap();
+    let mut world = scene.build(&file, 0.0).unwrap().world;
+    // The .glb's two nodes: a root and two model entities; then the quad.
+    let models: Vec<_> = world
+        .entities()
+        .filter(|(_, e)| e.as_model().is_some())
+        .map(|(id, e)| (id, e.parent().is_some()))
+        .collect();
+    assert_eq!(
+        models.iter().map(|m| m.1).collect::<Vec<_>>(),
+        [true, true, false]
+    );
+    // The quad's colour edited: the second section takes it, the first
+    // keeps the .glb's.
+    let red = Vec4::new(1.0, 0.0, 0.0, 1.0);
+    let quad_id = models[2].0;
+    let model = world.get_mut(quad_id).unwrap().as_model_mut().unwrap();
+    let mut edited = (*model.mesh).clone();
+    edited.parts[0].material.set_color(red);
+    model.mesh = Arc::new(edited);
+    let saved = scene.with_world(&world);
+    assert_eq!(saved.model[1].color, Some(red.to_array()));
+    assert_eq!(saved.model[0].color, Some([0.2, 0.4, 0.8, 1.0]));
+}
