@@ -994,7 +994,7 @@ fn a_saved_scene_matches_a_gltf_model_s_node_entities_to_its_one_section() {
     doc["nodes"] = serde_json::json!([{"mesh": 0}, {"mesh": 0, "translation": [0.0, 1.0, 0.0]}]);
     doc["scenes"] = serde_json::json!([{"nodes": [0, 1]}]);
     let mut json = serde_json::to_vec(&doc).unwrap();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let bin = &bytes[20 + json_len..];
