@@ -31,8 +31,9 @@ out vec4 fragColor;
 
 #if FAROL_CLUSTERED
 
-// farol_gpu::program::light_count_heat: black for none, then blue, green,
-// yellow and red at 64 (LIGHT_COUNT_RED) lights or more, on a log scale.
+// farol_gpu::program::light_count_heat: black for none, then from blue
+// through green, yellow and red to dark red at 64 (LIGHT_COUNT_RED) lights or
+// more, on a log scale.
 vec3 heat(int count) {
     if (count == 0) {
         return vec3(0.0);

@@ -79,8 +79,9 @@ fn shown(v: vec3<f32>) -> vec3<f32> {
 
 #if FAROL_CLUSTERED
 
-// farol_gpu::program::light_count_heat: black for none, then blue, green,
-// yellow and red at 64 (LIGHT_COUNT_RED) lights or more, on a log scale.
+// farol_gpu::program::light_count_heat: black for none, then from blue
+// through green, yellow and red to dark red at 64 (LIGHT_COUNT_RED) lights or
+// more, on a log scale.
 fn heat(count: i32) -> vec3<f32> {
     if (count == 0) {
         return vec3<f32>(0.0);

@@ -949,8 +949,8 @@ pub enum DebugView {
     ShadowTexels,
     /// How many lights the pixel's cluster lists (the lights its fragment
     /// loops over, [`crate::LightBuffers::cluster_lights`]), as a heat map
-    /// ([`light_count_heat`]): black for none, then blue, green, yellow and red at
-    /// [`LIGHT_COUNT_RED`] or more. Drawn through the cluster grid
+    /// ([`light_count_heat`]): black for none, then from blue through
+    /// green, yellow and red to dark red at [`LIGHT_COUNT_RED`] or more. Drawn through the cluster grid
     /// ([`Builtin::DebugClustered`]) whatever the frame's lights.
     LightCount,
     /// The shaded frame with every part's triangle edges drawn over it
@@ -958,8 +958,8 @@ pub enum DebugView {
     Wireframe,
 }
 
-/// The light count the light-count view ([`DebugView::LightCount`]) shows
-/// as full red.
+/// The light count from which the light-count view
+/// ([`DebugView::LightCount`]) shows the ramp's end, dark red (0.5, 0, 0).
 pub const LIGHT_COUNT_RED: u32 = 64;
 
 /// The light-count view's colour for `count` lights: black for 0, else the

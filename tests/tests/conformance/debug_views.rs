@@ -412,3 +412,20 @@ fn the_wire_depth_bias_is_written_once_in_the_contract_and_read_by_both_shaders(
     assert!(farol_gl::WIRE_VERT.text.contains(&statement), "{statement}");
     assert!(farol_wgpu::WIRE_WGSL.contains(&statement), "{statement}");
 }
+
+#[test]
+fn the_light_count_ramp_is_the_contract_s_in_both_shaders() {
+    // The shaders write LIGHT_COUNT_RED as a literal: held to the constant.
+    let red = format!(
+        "log2(1.0 + {:.1})",
+        farol_core::program::LIGHT_COUNT_RED as f32
+    );
+    assert!(farol_gl::DEBUG_FRAG.text.contains(&red), "{red}");
+    assert!(farol_wgpu::DEBUG_WGSL.contains(&red), "{red}");
+    // The ramp's ends and middle, as the heat map shows them.
+    use farol_core::program::light_count_heat;
+    assert_eq!(light_count_heat(0), [0.0; 3]);
+    assert_eq!(light_count_heat(64), [0.5, 0.0, 0.0]);
+    let [r, g, b] = light_count_heat(7);
+    assert!(g == 1.0 && r < 0.6 && b < 0.6, "{r} {g} {b}");
+}
