@@ -1241,18 +1241,7 @@ impl SceneFile {
                 if !imported.nodes.is_empty() {
                     let overrides = m.overrides();
                     for mesh in imported.nodes.iter_mut().filter_map(|n| n.mesh.as_mut()) {
-                        for part in &mut mesh.parts {
-                            overrides.apply_to(&mut part.material, base_dir);
-                            if let Some(p) = m.program {
-                                part.material.set_builtin_program(Some(p.into()));
-                            }
-                            if part.material.normal_texture().is_some()
-                                && part.buffer.tangents().is_none()
-                            {
-                                let with = Buffer::clone(&part.buffer).with_computed_tangents();
-                                part.buffer = Arc::new(with);
-                            }
-                        }
+                        override_parts(mesh, &overrides, m.program, base_dir);
                         check_variant(mesh, m, index, &path, file)?;
                     }
                     let name = m.mesh.display().to_string();
@@ -1329,19 +1318,7 @@ impl SceneFile {
                         base
                     } else {
                         let mut mesh = Mesh::clone(&base);
-                        for part in &mut mesh.parts {
-                            overrides.apply_to(&mut part.material, base_dir);
-                            if let Some(p) = m.program {
-                                part.material.set_builtin_program(Some(p.into()));
-                            }
-                            // A normal map given here needs tangents the file may lack.
-                            if part.material.normal_texture().is_some()
-                                && part.buffer.tangents().is_none()
-                            {
-                                let with = Buffer::clone(&part.buffer).with_computed_tangents();
-                                part.buffer = Arc::new(with);
-                            }
-                        }
+                        override_parts(&mut mesh, &overrides, m.program, base_dir);
                         Arc::new(mesh)
                     };
                     check_variant(&mesh, m, index, &path, file)?;
@@ -1462,6 +1439,26 @@ impl SceneFile {
 /// map's faces square and one size (from their headers, naming the model,
 /// its mesh, the element and the face), and a normal map the scene gives
 /// read through texture coordinates the mesh has.
+/// A `[[model]]`'s material overrides and program on every part of `mesh`
+/// (a normal map given here computes the tangents the file may lack).
+fn override_parts(
+    mesh: &mut Mesh,
+    overrides: &farol_mesh_xml::MaterialElement,
+    program: Option<ProgramSection>,
+    base_dir: &Path,
+) {
+    for part in &mut mesh.parts {
+        overrides.apply_to(&mut part.material, base_dir);
+        if let Some(p) = program {
+            part.material.set_builtin_program(Some(p.into()));
+        }
+        if part.material.normal_texture().is_some() && part.buffer.tangents().is_none() {
+            let with = Buffer::clone(&part.buffer).with_computed_tangents();
+            part.buffer = Arc::new(with);
+        }
+    }
+}
+
 fn check_variant(
     mesh: &Mesh,
     m: &ModelSection,
