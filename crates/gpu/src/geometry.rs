@@ -123,19 +123,14 @@ pub struct Buffer {
 }
 
 impl Clone for Buffer {
+    /// A new buffer (its own id) with the same contents.
     fn clone(&self) -> Self {
         Self {
-            id: next_buffer_id(),
-            generation: 0,
-            index_generation: 0,
-            alive: Arc::new(()),
-            bounds: self.bounds,
             cover: self.cover.clone(),
-            vertices: self.vertices.clone(),
-            indices: self.indices.clone(),
             tangents: self.tangents.clone(),
             skin: self.skin.clone(),
             colors: self.colors.clone(),
+            ..Self::fresh(self.vertices.clone(), self.indices.clone(), self.bounds)
         }
     }
 }
@@ -143,40 +138,35 @@ impl Clone for Buffer {
 impl Default for Buffer {
     /// An empty buffer (a stream before its first write).
     fn default() -> Self {
+        Self::fresh(Vec::new(), Vec::new(), None)
+    }
+}
+
+impl Buffer {
+    /// A new buffer, its own id at generation 0, of `vertices` and
+    /// `indices` (already checked) within `bounds`, and no other attribute.
+    fn fresh(vertices: Vec<Vertex>, indices: Vec<u32>, bounds: Option<(Vec3, Vec3)>) -> Self {
         Self {
             id: next_buffer_id(),
             generation: 0,
             index_generation: 0,
             alive: Arc::new(()),
-            bounds: None,
-            cover: std::sync::OnceLock::new(),
-            vertices: Vec::new(),
-            indices: Vec::new(),
-            tangents: None,
-            skin: None,
-            colors: Vec::new(),
-        }
-    }
-}
-
-impl Buffer {
-    /// Builds a buffer, checking that the indices form whole triangles and stay
-    /// in range.
-    pub fn new(vertices: Vec<Vertex>, indices: Vec<u32>) -> Result<Self, BufferError> {
-        check_indices(&indices, vertices.len())?;
-        Ok(Self {
-            id: next_buffer_id(),
-            generation: 0,
-            index_generation: 0,
-            alive: Arc::new(()),
-            bounds: bounds(vertices.iter().map(|v| v.position)),
+            bounds,
             cover: std::sync::OnceLock::new(),
             vertices,
             indices,
             tangents: None,
             skin: None,
             colors: Vec::new(),
-        })
+        }
+    }
+
+    /// Builds a buffer, checking that the indices form whole triangles and stay
+    /// in range.
+    pub fn new(vertices: Vec<Vertex>, indices: Vec<u32>) -> Result<Self, BufferError> {
+        check_indices(&indices, vertices.len())?;
+        let bounds = bounds(vertices.iter().map(|v| v.position));
+        Ok(Self::fresh(vertices, indices, bounds))
     }
 
     /// Adds per-vertex tangents.
@@ -299,17 +289,9 @@ impl Buffer {
             }
         }
         Self {
-            id: next_buffer_id(),
-            generation: 0,
-            index_generation: 0,
-            alive: Arc::new(()),
-            bounds: self.bounds,
-            cover: std::sync::OnceLock::new(),
-            vertices,
-            indices: (0..corners as u32).collect(),
-            tangents: None,
             skin,
             colors,
+            ..Self::fresh(vertices, (0..corners as u32).collect(), self.bounds)
         }
     }
 

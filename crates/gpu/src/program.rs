@@ -520,16 +520,26 @@ const LIGHTING_SAMPLERS: [SamplerDecl; 7] = [
     POINT_SHADOW_SAMPLER,
 ];
 
-/// The lighting program's uniforms and, last, `animMatrices` (Practice 9).
-const SKINNED_UNIFORMS: [UniformId; LIGHTING_UNIFORMS.len() + 1] = {
-    let mut u = [UniformId::ANIM_MATRICES; LIGHTING_UNIFORMS.len() + 1];
+/// A program's uniforms, `uniforms`, and last `animMatrices`: its skinned
+/// variant's (Practice 9), whose block keeps every other member's offset.
+/// `N` is `uniforms.len() + 1` (checked when the constant is made).
+const fn and_anim_matrices<const N: usize>(uniforms: &[UniformId]) -> [UniformId; N] {
+    assert!(
+        N == uniforms.len() + 1,
+        "N must be one more than the uniforms"
+    );
+    let mut u = [UniformId::ANIM_MATRICES; N];
     let mut i = 0;
-    while i < LIGHTING_UNIFORMS.len() {
-        u[i] = LIGHTING_UNIFORMS[i];
+    while i < uniforms.len() {
+        u[i] = uniforms[i];
         i += 1;
     }
     u
-};
+}
+
+/// The lighting program's uniforms and, last, `animMatrices` (Practice 9).
+const SKINNED_UNIFORMS: [UniformId; LIGHTING_UNIFORMS.len() + 1] =
+    and_anim_matrices(&LIGHTING_UNIFORMS);
 
 /// The lighting program skinned (Practice 9): [`LIGHTING`] with
 /// `animMatrices[MAX_BONES]` and the bone influences, each vertex's
@@ -1031,21 +1041,7 @@ impl DebugView {
 /// `shaders/{glsl,wgsl}/debug.*`.
 pub static DEBUG: ProgramInterface = ProgramInterface::new(
     "debug",
-    &[
-        UniformId::MVP,
-        UniformId::MODEL_VIEW,
-        UniformId::NORMAL_MATRIX,
-        UniformId::EYE_TO_WORLD,
-        UniformId::DEBUG_VIEW,
-        UniformId::DEBUG_DEPTH,
-        UniformId::SHADOW_MATRIX,
-        UniformId::SHADOW_LIGHT,
-        UniformId::CLUSTER_PROJECTION,
-        UniformId::CLUSTER_GRID,
-        UniformId::CLUSTER_DEPTH,
-        UniformId::CLUSTER_LIGHTS,
-        UniformId::CLUSTER_CELL_BASE,
-    ],
+    &DEBUG_UNIFORMS,
     false,
     &[],
     &[
@@ -1057,25 +1053,33 @@ pub static DEBUG: ProgramInterface = ProgramInterface::new(
     true,
 );
 
+/// The debug program's uniforms: the lighting program's matrices, the
+/// views' own, the shadow map's (its texels) and the cluster grid's (the
+/// light count).
+const DEBUG_UNIFORMS: [UniformId; 13] = [
+    UniformId::MVP,
+    UniformId::MODEL_VIEW,
+    UniformId::NORMAL_MATRIX,
+    UniformId::EYE_TO_WORLD,
+    UniformId::DEBUG_VIEW,
+    UniformId::DEBUG_DEPTH,
+    UniformId::SHADOW_MATRIX,
+    UniformId::SHADOW_LIGHT,
+    UniformId::CLUSTER_PROJECTION,
+    UniformId::CLUSTER_GRID,
+    UniformId::CLUSTER_DEPTH,
+    UniformId::CLUSTER_LIGHTS,
+    UniformId::CLUSTER_CELL_BASE,
+];
+
+/// [`DEBUG_UNIFORMS`] and, last, `animMatrices`.
+const DEBUG_SKINNED_UNIFORMS: [UniformId; DEBUG_UNIFORMS.len() + 1] =
+    and_anim_matrices(&DEBUG_UNIFORMS);
+
 /// [`DEBUG`] skinned (`FAROL_SKINNING`): a posed model's views posed.
 pub static DEBUG_SKINNED: ProgramInterface = ProgramInterface::new(
     "debug-skinned",
-    &[
-        UniformId::MVP,
-        UniformId::MODEL_VIEW,
-        UniformId::NORMAL_MATRIX,
-        UniformId::EYE_TO_WORLD,
-        UniformId::DEBUG_VIEW,
-        UniformId::DEBUG_DEPTH,
-        UniformId::SHADOW_MATRIX,
-        UniformId::SHADOW_LIGHT,
-        UniformId::CLUSTER_PROJECTION,
-        UniformId::CLUSTER_GRID,
-        UniformId::CLUSTER_DEPTH,
-        UniformId::CLUSTER_LIGHTS,
-        UniformId::CLUSTER_CELL_BASE,
-        UniformId::ANIM_MATRICES,
-    ],
+    &DEBUG_SKINNED_UNIFORMS,
     false,
     &[],
     &[
