@@ -5,7 +5,6 @@ use glam::{Mat4, Vec3, Vec4};
 
 use crate::lighting::LightUniform;
 use crate::shader::Shader;
-use crate::uniforms::{LightField, UniformId};
 
 /// What kind of light this is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -212,8 +211,8 @@ impl Light {
         }
     }
 
-    /// Writes `lights[index]` (eye-space vector, colour, linear attenuation) for
-    /// the camera's `view`. `position` is the light entity's world position.
+    /// Writes `lights[index]`, its [`Light::eye_space`] record, for the
+    /// camera's `view`. `position` is the light entity's world position.
     pub fn prepare<S: Shader + ?Sized>(
         &self,
         index: usize,
@@ -221,20 +220,7 @@ impl Light {
         view: &Mat4,
         shader: &mut S,
     ) {
-        let u = self.eye_space(position, view);
-        shader.write_vec4(UniformId::light(index, LightField::Vector), u.vector);
-        shader.write_vec3(UniformId::light(index, LightField::Color), u.color);
-        shader.write_float(
-            UniformId::light(index, LightField::LinearAtt),
-            u.linear_attenuation,
-        );
-        shader.write_vec3(
-            UniformId::light(index, LightField::SpotDirection),
-            u.spot_direction,
-        );
-        shader.write_float(UniformId::light(index, LightField::Range), u.range);
-        shader.write_float(UniformId::light(index, LightField::CosOuter), u.cos_outer);
-        shader.write_float(UniformId::light(index, LightField::CosInner), u.cos_inner);
+        shader.write_light(index, &self.eye_space(position, view));
     }
 }
 
@@ -256,6 +242,8 @@ fn cone_cos(degrees: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use glam::Quat;
+
+    use crate::uniforms::{LightField, UniformId};
 
     use super::*;
     use crate::state::State;
@@ -419,5 +407,39 @@ mod tests {
             block.vec4(UniformId::light(1, LightField::Vector)),
             Vec4::ZERO
         );
+    }
+
+    #[test]
+    fn prepare_writes_every_field_a_spot_has_by_the_shaders_names() {
+        let mut block = crate::uniforms::UniformBlock::new();
+        let view = view();
+        let mut l = Light::spot(
+            Vec3::new(0.0, -1.0, 0.0),
+            Vec3::new(0.5, 0.25, 1.0),
+            0.1,
+            20.0,
+            30.0,
+        )
+        .unwrap();
+        l.range = Some(7.5);
+        l.prepare(3, Vec3::new(1.0, 4.0, 0.0), &view, &mut block);
+        // Read back by the names `struct Light` has in GLSL and WGSL, not
+        // through the record's generated list.
+        let at = |field: &str| UniformId::from_name(&format!("lights[3].{field}")).unwrap();
+        let axis = (view * Vec4::new(0.0, -1.0, 0.0, 0.0))
+            .truncate()
+            .normalize();
+        close(
+            block.vec4(at("vector")),
+            (view * Vec4::new(1.0, 4.0, 0.0, 1.0))
+                .truncate()
+                .extend(1.0),
+        );
+        assert_eq!(block.vec3(at("color")), Vec3::new(0.5, 0.25, 1.0));
+        assert_eq!(block.float(at("linearAtt")), 0.1);
+        assert!((block.vec3(at("spotDirection")) - axis).length() < 1e-6);
+        assert_eq!(block.float(at("range")), 7.5);
+        assert!((block.float(at("cosOuter")) - 30f32.to_radians().cos()).abs() < 1e-6);
+        assert!((block.float(at("cosInner")) - 20f32.to_radians().cos()).abs() < 1e-6);
     }
 }

@@ -2,38 +2,14 @@
 //! it, a pass's buffers as a draw carries them, and the one rule that finds a
 //! fragment's cluster.
 
-use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
 
-/// One light as the shader receives it: already in eye space.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
-pub struct LightUniform {
-    /// `(direction toward the light, 0)` for directional lights, `(position, 1)`
-    /// for point lights; both in eye space.
-    pub vector: Vec4,
-    /// RGB colour.
-    pub color: Vec3,
-    /// Linear attenuation `k` in `1 / (1 + k · d)`.
-    pub linear_attenuation: f32,
-    /// A spot light's axis (the way it shines), eye space, unit length;
-    /// zero for the others.
-    pub spot_direction: Vec3,
-    /// The range, 0 for none (`range_window`).
-    pub range: f32,
-    /// `cos` of a spot's outer half-angle; [`NO_CONE`] for a light without
-    /// a cone.
-    pub cos_outer: f32,
-    /// `cos` of a spot's inner half-angle.
-    pub cos_inner: f32,
-    /// Padding to the GPU struct's 64 bytes (the light buffer's record).
-    pub pad: [f32; 2],
-}
+pub use crate::uniforms::{LightUniform, NO_CONE};
 
 impl Default for LightUniform {
     /// A black directional light along +Z, without a cone or a range.
     fn default() -> Self {
-        Self::new(Vec4::Z, Vec3::ZERO, 0.0)
+        Self::UNSHAPED
     }
 }
 
@@ -45,11 +21,7 @@ impl LightUniform {
             vector,
             color,
             linear_attenuation,
-            spot_direction: Vec3::ZERO,
-            range: 0.0,
-            cos_outer: NO_CONE,
-            cos_inner: NO_CONE,
-            pad: [0.0; 2],
+            ..Self::UNSHAPED
         }
     }
 
@@ -62,10 +34,6 @@ impl LightUniform {
         self.vector.w == 1.0 && (self.range > 0.0 || self.cos_outer > NO_CONE)
     }
 }
-
-/// [`LightUniform::cos_outer`] of a light without a cone (point,
-/// directional): below every cosine, so no shader mistakes it for a spot.
-pub const NO_CONE: f32 = -2.0;
 
 /// A pass's light buffer and cluster buffer, for the draws of a clustered
 /// program (`clusters`): what a device binds, as data.

@@ -2,7 +2,7 @@
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
-use crate::uniforms::{UniformBlock, UniformId};
+use crate::uniforms::{LightUniform, LightValueOf, UniformBlock, UniformId};
 
 /// Where a backend keeps one uniform: a GL uniform location, a byte offset in a
 /// uniform buffer, an index in a CPU table. Opaque to core.
@@ -92,6 +92,18 @@ pub trait Shader {
     fn write_mat4(&mut self, id: UniformId, value: &Mat4) {
         if let Some(l) = self.uniform_location(id) {
             self.set_mat4(l, value);
+        }
+    }
+    /// Sets `lights[index]`, every field of the record, those the program
+    /// uses ([`LightUniform::fields`]).
+    fn write_light(&mut self, index: usize, light: &LightUniform) {
+        for (field, value) in light.fields() {
+            let id = UniformId::light(index, field);
+            match value {
+                LightValueOf::Float(v) => self.write_float(id, v),
+                LightValueOf::Vec3(v) => self.write_vec3(id, v),
+                LightValueOf::Vec4(v) => self.write_vec4(id, v),
+            }
         }
     }
     /// Says which group the writes that follow belong to

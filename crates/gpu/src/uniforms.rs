@@ -14,6 +14,8 @@
 use std::fmt;
 use std::sync::LazyLock;
 
+use glam::{Vec3, Vec4};
+
 /// How many lights a shader can take at once.
 ///
 /// 16 covers every course exercise (the demo uses 2) with room for light-scaling
@@ -197,48 +199,155 @@ pub const LIGHT_ARRAY: &str = "lights";
 /// The name of the light struct type.
 pub const LIGHT_STRUCT: &str = "Light";
 
-/// The fields of `struct Light`, in order.
-pub const LIGHT_FIELDS: [UniformDecl; 7] = [
-    decl("vector", UniformType::Vec4, Frequency::Frame),
-    decl("color", UniformType::Vec3, Frequency::Frame),
-    decl("linearAtt", UniformType::Float, Frequency::Frame),
-    decl("spotDirection", UniformType::Vec3, Frequency::Frame),
-    decl("range", UniformType::Float, Frequency::Frame),
-    decl("cosOuter", UniformType::Float, Frequency::Frame),
-    decl("cosInner", UniformType::Float, Frequency::Frame),
-];
+/// Declares the light record once, field by field: `Variant field: type =
+/// default, "glslName";`, after the padding's length in `f32`s. From the one list come
+/// [`LightUniform`] (the record, 64 bytes), [`LightField`] and its
+/// [`LightField::ALL`], [`LIGHT_FIELDS`] (`struct Light` in both shading
+/// languages, the `lights[i]` uniforms and the light buffer's record are
+/// generated from it), [`LightUniform::UNSHAPED`], the writes of
+/// `lights[i]` ([`LightUniform::fields`]) and the read back
+/// ([`UniformBlock::lights`]). A field's type is `f32`, `Vec3` or `Vec4`
+/// ([`LightValue`]).
+macro_rules! light_record {
+    (padding: $pad:literal; $(
+        $(#[doc = $doc:literal])*
+        $variant:ident $field:ident: $rust:ty = $default:expr, $glsl:literal;
+    )*) => {
+        /// One light as the shader receives it: already in eye space. Its
+        /// fields, their order and their names in the shaders are declared
+        /// once, in `light_record!` (`crates/gpu/src/uniforms.rs`).
+        #[repr(C)]
+        #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct LightUniform {
+            $( $(#[doc = $doc])* pub $field: $rust, )*
+            /// Padding to the GPU struct's 64 bytes (the light buffer's record).
+            pub pad: [f32; $pad],
+        }
 
-/// A field of `struct Light`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum LightField {
-    /// Eye-space vector: `(direction, 0)` for directional, `(position, 1)` for point.
-    Vector = 0,
-    /// Colour (RGB).
-    Color = 1,
-    /// Linear attenuation factor (constant is 1, quadratic 0).
-    LinearAtt = 2,
-    /// A spot light's axis, eye space (zero for the others).
-    SpotDirection = 3,
-    /// The light's range, 0 for none (`lighting::range_window`).
-    Range = 4,
-    /// `cos` of a spot's outer half-angle ([`NO_CONE`](crate::lights::NO_CONE)
-    /// without a cone).
-    CosOuter = 5,
-    /// `cos` of a spot's inner half-angle.
-    CosInner = 6,
+        /// A field of `struct Light`, in the record's order.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        pub enum LightField {
+            $( $(#[doc = $doc])* $variant, )*
+        }
+
+        impl LightField {
+            /// Every field, in [`LIGHT_FIELDS`] order.
+            pub const ALL: [LightField; [$(stringify!($variant)),*].len()] =
+                [$(LightField::$variant),*];
+        }
+
+        /// The fields of `struct Light`, in order.
+        pub const LIGHT_FIELDS: [UniformDecl; LightField::ALL.len()] = [
+            $( decl($glsl, <$rust as LightValue>::TYPE, Frequency::Frame), )*
+        ];
+
+        impl LightUniform {
+            /// Every field at its default: the course's black directional
+            /// light along +Z, without a cone or a range.
+            pub const UNSHAPED: Self = Self {
+                $( $field: $default, )*
+                pad: [0.0; $pad],
+            };
+
+            /// Each field's value, in [`LIGHT_FIELDS`] order: what
+            /// `lights[i]` is written from ([`crate::shader::Shader::write_light`]).
+            pub fn fields(&self) -> [(LightField, LightValueOf); LightField::ALL.len()] {
+                [$( (LightField::$variant, LightValue::of(self.$field)), )*]
+            }
+        }
+
+        impl UniformBlock {
+            /// Light `index` as the block holds it (`lights[index]`).
+            pub fn light(&self, index: usize) -> LightUniform {
+                LightUniform {
+                    $( $field: LightValue::read(self, UniformId::light(index, LightField::$variant)), )*
+                    pad: [0.0; $pad],
+                }
+            }
+        }
+    };
 }
 
-impl LightField {
-    /// Every field, in [`LIGHT_FIELDS`] order.
-    pub const ALL: [LightField; 7] = [
-        LightField::Vector,
-        LightField::Color,
-        LightField::LinearAtt,
-        LightField::SpotDirection,
-        LightField::Range,
-        LightField::CosOuter,
-        LightField::CosInner,
-    ];
+/// A type a field of the light record may have: its uniform type, its
+/// value as the writes take it, and its read from a [`UniformBlock`].
+pub trait LightValue: Copy {
+    /// The field's GLSL/WGSL type.
+    const TYPE: UniformType;
+    /// The value, tagged with its type.
+    fn of(self) -> LightValueOf;
+    /// The value the block holds at `id`.
+    fn read(block: &UniformBlock, id: UniformId) -> Self;
+}
+
+/// A light field's value, tagged with its type ([`LightUniform::fields`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LightValueOf {
+    /// A `float`.
+    Float(f32),
+    /// A `vec3`.
+    Vec3(glam::Vec3),
+    /// A `vec4`.
+    Vec4(glam::Vec4),
+}
+
+impl LightValue for f32 {
+    const TYPE: UniformType = UniformType::Float;
+    fn of(self) -> LightValueOf {
+        LightValueOf::Float(self)
+    }
+    fn read(block: &UniformBlock, id: UniformId) -> Self {
+        block.float(id)
+    }
+}
+
+impl LightValue for glam::Vec3 {
+    const TYPE: UniformType = UniformType::Vec3;
+    fn of(self) -> LightValueOf {
+        LightValueOf::Vec3(self)
+    }
+    fn read(block: &UniformBlock, id: UniformId) -> Self {
+        block.vec3(id)
+    }
+}
+
+impl LightValue for glam::Vec4 {
+    const TYPE: UniformType = UniformType::Vec4;
+    fn of(self) -> LightValueOf {
+        LightValueOf::Vec4(self)
+    }
+    fn read(block: &UniformBlock, id: UniformId) -> Self {
+        block.vec4(id)
+    }
+}
+
+/// [`LightUniform::cos_outer`] of a light without a cone (point,
+/// directional): below every cosine, so no shader mistakes it for a spot.
+pub const NO_CONE: f32 = -2.0;
+
+// The light record: to add a field, add its line here (and take it from
+// the padding: the record stays 64 bytes, and a test holds its offsets to the block's),
+// then use it in the formula (`farol_formulas::lighting::shade_some`, the
+// shaders' `addLight` / `add_light`) and give it the scene's value
+// (`Light::eye_space`). See ARCHITECTURE.md, "Add a light kind or a light field".
+light_record! {
+    padding: 2;
+    /// `(direction toward the light, 0)` for directional lights, `(position, 1)`
+    /// for point lights; both in eye space.
+    Vector vector: Vec4 = Vec4::Z, "vector";
+    /// RGB colour.
+    Color color: Vec3 = Vec3::ZERO, "color";
+    /// Linear attenuation `k` in `1 / (1 + k · d)` (constant 1, quadratic 0).
+    LinearAtt linear_attenuation: f32 = 0.0, "linearAtt";
+    /// A spot light's axis (the way it shines), eye space, unit length;
+    /// zero for the others.
+    SpotDirection spot_direction: Vec3 = Vec3::ZERO, "spotDirection";
+    /// The range, 0 for none (`range_window`).
+    Range range: f32 = 0.0, "range";
+    /// `cos` of a spot's outer half-angle; [`NO_CONE`] for a light without
+    /// a cone.
+    CosOuter cos_outer: f32 = NO_CONE, "cosOuter";
+    /// `cos` of a spot's inner half-angle.
+    CosInner cos_inner: f32 = NO_CONE, "cosInner";
 }
 
 /// Identifies one uniform of the layout: a global or a field of `lights[i]`.
@@ -610,10 +719,7 @@ mod tests {
         assert_eq!(l.lights_offset, 512); // a struct array: 16-aligned
         // The light buffer's record: LightUniform, 64 bytes.
         assert_eq!(l.light_stride, 64);
-        assert_eq!(
-            l.light_stride,
-            std::mem::size_of::<crate::lights::LightUniform>()
-        );
+        assert_eq!(l.light_stride, std::mem::size_of::<LightUniform>());
         let light1 = |field| at(UniformId::light(1, field)).map(|o| o - 512 - 64);
         assert_eq!(light1(LightField::Color), Some(16));
         assert_eq!(light1(LightField::LinearAtt), Some(28));
@@ -736,17 +842,8 @@ impl UniformBlock {
         glam::Mat4::from_cols_array(&std::array::from_fn(|i| f32::from_bits(w[i])))
     }
     /// The eye-space lights the block holds: `lights[0..numLights]`.
-    pub fn lights(&self) -> impl Iterator<Item = crate::lights::LightUniform> + '_ {
+    pub fn lights(&self) -> impl Iterator<Item = LightUniform> + '_ {
         let n = self.int(UniformId::NUM_LIGHTS).clamp(0, MAX_LIGHTS as i32) as usize;
-        (0..n).map(|i| crate::lights::LightUniform {
-            vector: self.vec4(UniformId::light(i, LightField::Vector)),
-            color: self.vec3(UniformId::light(i, LightField::Color)),
-            linear_attenuation: self.float(UniformId::light(i, LightField::LinearAtt)),
-            spot_direction: self.vec3(UniformId::light(i, LightField::SpotDirection)),
-            range: self.float(UniformId::light(i, LightField::Range)),
-            cos_outer: self.float(UniformId::light(i, LightField::CosOuter)),
-            cos_inner: self.float(UniformId::light(i, LightField::CosInner)),
-            pad: [0.0; 2],
-        })
+        (0..n).map(|i| self.light(i))
     }
 }
