@@ -120,12 +120,14 @@ pub enum EntityKind {
     Empty,
     /// A mesh to draw.
     Model(Model),
-    /// A viewpoint to draw from.
-    Camera(Camera),
+    /// A viewpoint to draw from (boxed, as the billboard and the emitter
+    /// are: the frame walks every entity, and the kinds a world holds by
+    /// the thousand, models, stay small; BENCHMARKS.md, "Draw-bound").
+    Camera(Box<Camera>),
     /// A light source.
     Light(Light),
     /// A quad that faces the camera (Practice 6).
-    Billboard(Billboard),
+    Billboard(Box<Billboard>),
     /// A source of particles (Practice 6; boxed: it is far larger than the
     /// other kinds).
     Emitter(Box<Emitter>),
@@ -142,18 +144,34 @@ pub type UpdateFn = Box<dyn FnMut(&mut Entity, f32)>;
 
 /// A thing in the world: a name, a transform, what it is, and an optional
 /// per-frame update hook.
+///
+/// Laid out in the order the frame reads it (`repr(C)`): its parent, its
+/// transform and its kind first, in the first two of its three cache lines,
+/// its name and hook last.
+#[repr(C)]
 pub struct Entity {
-    /// Free-form name, for people and logs.
-    pub name: String,
+    /// The entity it moves with and its world matrix
+    /// ([`crate::World::set_parent`]): boxed, since most entities have no
+    /// parent and the frame walks every entity (an entity of 384 bytes
+    /// became one of 192 with this and the boxed kinds; BENCHMARKS.md,
+    /// "Draw-bound").
+    pub(crate) parent: Option<Box<Parented>>,
+    /// How fast the update hook's time runs (1: as given).
+    speed: f32,
     /// Position, rotation, scale: in its parent's space when it has one
     /// ([`crate::World::set_parent`]), else in the world's.
     pub transform: Transform,
     kind: EntityKind,
+    /// Free-form name, for people and logs.
+    pub name: String,
     update: Option<UpdateFn>,
-    /// How fast the update hook's time runs (1: as given).
-    speed: f32,
-    /// The entity it moves with ([`crate::World::set_parent`]).
-    pub(crate) parent: Option<EntityId>,
+}
+
+/// An entity's parent and its world matrix through it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Parented {
+    /// The entity it moves with.
+    pub(crate) id: EntityId,
     /// Its world matrix, as the frame last resolved it (the parents'
     /// matrices times its own).
     pub(crate) global: glam::Mat4,
@@ -167,7 +185,7 @@ impl fmt::Debug for Entity {
             .field("kind", &self.kind)
             .field("has_update", &self.update.is_some())
             .field("speed", &self.speed)
-            .field("parent", &self.parent)
+            .field("parent", &self.parent())
             .finish()
     }
 }
@@ -182,7 +200,6 @@ impl Entity {
             update: None,
             speed: 1.0,
             parent: None,
-            global: glam::Mat4::IDENTITY,
         }
     }
     /// A model entity.
@@ -191,7 +208,7 @@ impl Entity {
     }
     /// A camera entity.
     pub fn camera(name: impl Into<String>, camera: Camera) -> Self {
-        Self::new(name, EntityKind::Camera(camera))
+        Self::new(name, EntityKind::Camera(Box::new(camera)))
     }
     /// A light entity.
     pub fn light(name: impl Into<String>, light: Light) -> Self {
@@ -200,7 +217,7 @@ impl Entity {
 
     /// A billboard entity.
     pub fn billboard(name: impl Into<String>, billboard: Billboard) -> Self {
-        Self::new(name, EntityKind::Billboard(billboard))
+        Self::new(name, EntityKind::Billboard(Box::new(billboard)))
     }
     /// A particle-emitter entity.
     pub fn emitter(name: impl Into<String>, emitter: Emitter) -> Self {
@@ -219,16 +236,16 @@ impl Entity {
     }
     /// The entity it moves with ([`crate::World::set_parent`]), if any.
     pub fn parent(&self) -> Option<EntityId> {
-        self.parent
+        self.parent.as_ref().map(|p| p.id)
     }
     /// Its world matrix in the frame: its transform's without a parent,
     /// else as the world last resolved it through its parents (at the
     /// start of each `World::draw` and simulation step).
     #[inline]
     pub(crate) fn world_matrix(&self) -> glam::Mat4 {
-        match self.parent {
+        match &self.parent {
             None => self.transform.matrix(),
-            Some(_) => self.global,
+            Some(p) => p.global,
         }
     }
     /// Sets the whole transform.
@@ -432,5 +449,19 @@ mod tests {
             assert!(forward.dot(to_centre) > 1.0 - 1e-5);
             assert!(((e.transform.position - centre).length() - 25.0).abs() < 1e-3);
         }
+    }
+}
+#[cfg(test)]
+mod size {
+    /// The frame walks every entity: the kinds held by the thousand stay
+    /// inline, the rest (and the parent) boxed, so an entity is three cache
+    /// lines (it was six; BENCHMARKS.md, "Draw-bound").
+    #[test]
+    fn an_entity_is_at_most_three_cache_lines() {
+        assert!(
+            std::mem::size_of::<super::Entity>() <= 192,
+            "{}",
+            std::mem::size_of::<super::Entity>()
+        );
     }
 }

@@ -31,6 +31,10 @@ pub struct World {
     /// Whether this frame's poses are computed (by its first pass, as it
     /// walks the entities: [`crate::entity::Model::refresh_pose`]).
     poses_fresh: bool,
+    /// Whether an entity may have a parent (set by [`World::set_parent`],
+    /// cleared by the frame's walk when none has): a world of roots walks
+    /// no entity to resolve matrices.
+    parented: bool,
     ambient: Vec3,
     state: State,
     warned_too_many_lights: bool,
@@ -187,6 +191,7 @@ impl World {
             skyboxes: Vec::new(),
             lit_boxes: Vec::new(),
             poses_fresh: false,
+            parented: false,
             ambient: Vec3::ZERO,
             state: State::default(),
             warned_too_many_lights: false,
@@ -273,25 +278,31 @@ impl World {
                 if a == child {
                     return Err(ParentError::Cycle { child, parent: p });
                 }
-                at = self.get(a).and_then(|e| e.parent);
+                at = self.get(a).and_then(|e| e.parent());
             }
         }
         if let Some(e) = self.get_mut(child) {
-            e.parent = parent;
+            e.parent = parent.map(|id| {
+                Box::new(crate::entity::Parented {
+                    id,
+                    global: Mat4::IDENTITY,
+                })
+            });
         }
+        self.parented |= parent.is_some();
         Ok(())
     }
 
     /// The entity `id` moves with ([`World::set_parent`]).
     pub fn parent(&self, id: EntityId) -> Option<EntityId> {
-        self.get(id).and_then(|e| e.parent)
+        self.get(id).and_then(|e| e.parent())
     }
 
     /// The entities that move with `id`, in insertion order.
     pub fn children(&self, id: EntityId) -> impl Iterator<Item = EntityId> + '_ {
         self.entities
             .iter()
-            .filter(move |(_, e)| e.parent == Some(id))
+            .filter(move |(_, e)| e.parent() == Some(id))
             .map(|(c, _)| *c)
     }
 
@@ -305,12 +316,12 @@ impl World {
     /// `e`'s transform through its parents'.
     fn chain(&self, e: &Entity) -> Mat4 {
         let mut m = e.transform.matrix();
-        let mut at = e.parent;
+        let mut at = e.parent();
         // (set_parent refuses cycles; the count only guards the walk.)
         let mut steps = 0;
         while let Some(p) = at.and_then(|p| self.get(p)) {
             m = p.transform.matrix() * m;
-            at = p.parent;
+            at = p.parent();
             steps += 1;
             if steps > self.entities.len() {
                 break;
@@ -322,12 +333,20 @@ impl World {
     /// Every parented entity's world matrix for the frame (`Entity::global`;
     /// a root's is its transform's, read where it is used).
     fn resolve_globals(&mut self) {
+        if !self.parented {
+            return;
+        }
+        let mut any = false;
         for i in 0..self.entities.len() {
             if self.entities[i].1.parent.is_some() {
                 let global = self.chain(&self.entities[i].1);
-                self.entities[i].1.global = global;
+                if let Some(p) = &mut self.entities[i].1.parent {
+                    p.global = global;
+                }
+                any = true;
             }
         }
+        self.parented = any;
     }
 
     /// Removes an entity (and from the camera or light list), returning it.
@@ -336,7 +355,7 @@ impl World {
         let at = self.position(id)?;
         let (_, entity) = self.entities.remove(at);
         for (_, e) in &mut self.entities {
-            if e.parent == Some(id) {
+            if e.parent() == Some(id) {
                 e.parent = None;
             }
         }
@@ -1329,12 +1348,12 @@ fn samples_own_target(material: &Material, pass: &Pass) -> bool {
 fn model_matrix(e: &crate::entity::Entity, view: &Mat4) -> Option<Mat4> {
     match e.kind() {
         EntityKind::Model(_) => Some(e.world_matrix()),
-        EntityKind::Billboard(b) => Some(match e.parent {
+        EntityKind::Billboard(b) => Some(match &e.parent {
             None => b.model_matrix(view, &e.transform),
             // Its place and size through its parents (it faces the camera
             // whatever their turn).
-            Some(_) => {
-                let (scale, rotation, position) = e.global.to_scale_rotation_translation();
+            Some(p) => {
+                let (scale, rotation, position) = p.global.to_scale_rotation_translation();
                 b.model_matrix(
                     view,
                     &crate::transform::Transform {
