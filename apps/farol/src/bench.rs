@@ -184,9 +184,18 @@ fn p8_world(w: u32, h: u32, shadows: bool, pcf: u32, bulb: bool) -> Result<World
 }
 
 /// Runs the scenarios (`only` those, if any) and prints Markdown tables.
-pub fn run(quick: bool, only: &[Table]) -> Result<()> {
+pub fn run(quick: bool, only: &[Table], backends: &[Backend]) -> Result<()> {
     farol_bench::steady_allocator();
     let wanted = |t: Table| only.is_empty() || only.contains(&t);
+    let gpus: Vec<Backend> = Backend::GPUS
+        .into_iter()
+        .filter(|b| backends.is_empty() || backends.contains(b))
+        .collect();
+    if gpus.is_empty() {
+        anyhow::bail!(
+            "--backend: the tables compare GPU backends (gl, wgpu, wgpu-gl), and none was named"
+        );
+    }
     let frames = if quick { 40 } else { 300 };
     let (w, h) = (800, 600);
     println!("# farol bench{}\n", if quick { " (quick)" } else { "" });
@@ -228,7 +237,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | p10 ratio |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let o = overhead(backend, &|| practice5(w, h), (w, h), frames)?;
             println!(
                 "| {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} |",
@@ -260,7 +269,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | farol ms/frame | bare ms/frame | farol / bare (mean) | farol first | bare first | farol ns/draw | bare ns/draw |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let o = overhead(
                 backend,
                 &|| Ok(draw_bound(models)),
@@ -295,7 +304,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | no shadows | shadows (the course's) | shadows, PCF 3 × 3 | no shadows, a bulb too | both shadowed (the bulb's cube: 6 passes) |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: |");
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = [
                 p8_world(w, h, false, 0, false)?,
@@ -338,7 +347,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
              without its skeleton (the plain lighting program), interleaved frame by frame.\n"
         );
         println!("| backend | unskinned | skinned |\n| --- | ---: | ---: |");
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = [p9_world(w, h, false)?, p9_world(w, h, true)?];
             let times = interleave(worlds.len(), 3, frames / 2, |i| farol.frame(&mut worlds[i]))?;
@@ -363,7 +372,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             print!(" {n} |");
         }
         println!("\n| --- |{}", " ---: |".repeat(counts.len()));
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let mut farol = Headless::new(backend, w, h)?;
             let mut worlds: Vec<_> = counts
                 .iter()
@@ -395,7 +404,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "| backend | 16, lights[] | 16, buffer | 64 | 256 | 1,024 | first frame: 16 | first frame: 1,024 |"
         );
         println!("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = vec![with_ranged_lights(w, h, 16)?];
             let mut always = with_ranged_lights(w, h, 16)?;
@@ -423,7 +432,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
              fragment looping over all. Per-frame medians, interleaved as above.\n"
         );
         println!("| backend | 16 | 64 | 256 | 1,024 |\n| --- | ---: | ---: | ---: | ---: |");
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let mut farol = Headless::new(backend, w, h)?;
             let mut worlds = counts
                 .iter()
@@ -501,7 +510,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
             "\n## Time to first frame ({w}×{h}): context or device, compile, upload, draw, readback\n"
         );
         println!("| backend | ms |\n| --- | ---: |");
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let t = first_frame(backend, w, h)?;
             println!("| {} | {:.0} |", backend.label(), ms(t));
         }
@@ -511,7 +520,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
         println!(
             "| backend | first Practice-7 frame, ms | its steady frame, ms | hitch, ms |\n| --- | ---: | ---: | ---: |"
         );
-        for backend in Backend::GPUS {
+        for &backend in &gpus {
             let (first, steady) = variant_hitch(backend, w, h)?;
             println!(
                 "| {} | {:.0} | {:.1} | {:.0} |",
@@ -523,7 +532,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
         }
     }
     if wanted(Table::Gltf) {
-        gltf_tables(quick, w, h)?;
+        gltf_tables(quick, w, h, &gpus)?;
     }
     Ok(())
 }
@@ -533,7 +542,7 @@ pub fn run(quick: bool, only: &[Table]) -> Result<()> {
 /// its `Reader` for the same attributes; then the first frame of a glTF
 /// scene (the Practice-8 stand-in's textured mesh as a .glb) against the
 /// same mesh from its .msh.xml.
-fn gltf_tables(quick: bool, w: u32, h: u32) -> Result<()> {
+fn gltf_tables(quick: bool, w: u32, h: u32, gpus: &[Backend]) -> Result<()> {
     use std::time::Instant;
     let sphere = farol_mesh_xml::synthetic::uv_sphere(1000, 1000).to_mesh(std::path::Path::new(""));
     let (glb, _) = farol_gltf::to_glb(&sphere)?;
@@ -611,7 +620,7 @@ fn gltf_tables(quick: bool, w: u32, h: u32) -> Result<()> {
         "\n## glTF: the first frame of a scene ({w}×{h}): the Practice-8 stand-in's textured mesh, from its .glb and from its .msh.xml (load, context, compile, upload, draw, readback; medians of 3, interleaved)\n"
     );
     println!("| backend | .glb ms | .msh.xml ms | ratio |\n| --- | ---: | ---: | ---: |");
-    for backend in Backend::GPUS {
+    for &backend in gpus {
         let frame = |mesh: farol_core::Mesh| -> Result<()> {
             let mut world = World::new();
             world.set_ambient(farol_core::glam::Vec3::splat(0.2));

@@ -152,6 +152,9 @@ enum Command {
         /// Only these tables (repeatable); all of them when not given.
         #[arg(long, value_enum)]
         only: Vec<bench::Table>,
+        /// Only these GPU backends (repeatable); all three when not given.
+        #[arg(long, value_enum)]
+        backend: Vec<backend::Backend>,
     },
     /// Convert an OBJ or glTF file to the course's .msh.xml (smooth normals
     /// where an OBJ has none; a glTF's bones and images kept), or a .msh.xml
@@ -249,7 +252,11 @@ fn main() -> ExitCode {
         Command::Info { files } => info::run(&files, &mut std::io::stdout().lock()),
         Command::Convert { input, output } => convert::run(&input, &output),
         #[cfg(feature = "bench")]
-        Command::Bench { quick, only } => bench::run(quick, &only),
+        Command::Bench {
+            quick,
+            only,
+            backend,
+        } => bench::run(quick, &only, &backend),
         Command::Demo {
             practice,
             show,
