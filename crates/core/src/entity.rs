@@ -122,7 +122,7 @@ pub enum EntityKind {
     Model(Model),
     /// A viewpoint to draw from (boxed, as the billboard and the emitter
     /// are: the frame walks every entity, and the kinds a world holds by
-    /// the thousand, models, stay small; BENCHMARKS.md, "Draw-bound").
+    /// the thousand, models, stay small; BENCHMARKS.md, "Draw-bound: the entity walk").
     Camera(Box<Camera>),
     /// A light source.
     Light(Light),
@@ -154,7 +154,7 @@ pub struct Entity {
     /// ([`crate::World::set_parent`]): boxed, since most entities have no
     /// parent and the frame walks every entity (an entity of 384 bytes
     /// became one of 192 with this and the boxed kinds; BENCHMARKS.md,
-    /// "Draw-bound").
+    /// "Draw-bound: the entity walk").
     pub(crate) parent: Option<Box<Parented>>,
     /// How fast the update hook's time runs (1: as given).
     speed: f32,
@@ -450,18 +450,16 @@ mod tests {
             assert!(((e.transform.position - centre).length() - 25.0).abs() < 1e-3);
         }
     }
-}
-#[cfg(test)]
-mod size {
+
     /// The frame walks every entity: the kinds held by the thousand stay
     /// inline, the rest (and the parent) boxed, so an entity is three cache
-    /// lines (it was six; BENCHMARKS.md, "Draw-bound").
+    /// lines (it was six; BENCHMARKS.md, "Draw-bound: the entity walk").
     #[test]
     fn an_entity_is_at_most_three_cache_lines() {
         assert!(
-            std::mem::size_of::<super::Entity>() <= 192,
+            std::mem::size_of::<Entity>() <= 192,
             "{}",
-            std::mem::size_of::<super::Entity>()
+            std::mem::size_of::<Entity>()
         );
     }
 }

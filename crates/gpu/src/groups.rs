@@ -19,23 +19,7 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::shader::{Location, Shader};
 use crate::uniforms::UniformId;
-
-/// One recorded uniform value.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Value {
-    /// An `int`.
-    Int(i32),
-    /// A `float`.
-    Float(f32),
-    /// A `vec3`.
-    Vec3(Vec3),
-    /// A `vec4`.
-    Vec4(Vec4),
-    /// A `mat3`.
-    Mat3(Mat3),
-    /// A `mat4`.
-    Mat4(Mat4),
-}
+pub use crate::uniforms::Value;
 
 pub use crate::shader::Group;
 
@@ -102,19 +86,12 @@ impl UniformGroup {
             .find_map(|&(i, v)| (i == id).then_some(v))
     }
 
-    /// Replays every value into `shader`: its `write_*` for each, then
+    /// Replays every value into `shader` ([`Shader::write_value`]), then
     /// [`Shader::write_draw_matrices`] for the draw matrices.
     #[inline]
     pub fn write_to<S: Shader + ?Sized>(&self, shader: &mut S) {
         for &(id, value) in &self.values {
-            match value {
-                Value::Int(v) => shader.write_int(id, v),
-                Value::Float(v) => shader.write_float(id, v),
-                Value::Vec3(v) => shader.write_vec3(id, v),
-                Value::Vec4(v) => shader.write_vec4(id, v),
-                Value::Mat3(v) => shader.write_mat3(id, &v),
-                Value::Mat4(v) => shader.write_mat4(id, &v),
-            }
+            shader.write_value(id, value);
         }
         if let Some(m) = &self.matrices {
             shader.write_draw_matrices(&m.mvp, &m.model_view, &m.normal);

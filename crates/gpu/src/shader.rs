@@ -2,7 +2,7 @@
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
-use crate::uniforms::{LightUniform, LightValueOf, UniformBlock, UniformId};
+use crate::uniforms::{LightUniform, UniformBlock, UniformId, Value};
 
 /// Where a backend keeps one uniform: a GL uniform location, a byte offset in a
 /// uniform buffer, an index in a CPU table. Opaque to core.
@@ -94,16 +94,24 @@ pub trait Shader {
             self.set_mat4(l, value);
         }
     }
+    /// Sets a value of core's layout by its type's `write_*`, if the
+    /// program uses it.
+    #[inline]
+    fn write_value(&mut self, id: UniformId, value: Value) {
+        match value {
+            Value::Int(v) => self.write_int(id, v),
+            Value::Float(v) => self.write_float(id, v),
+            Value::Vec3(v) => self.write_vec3(id, v),
+            Value::Vec4(v) => self.write_vec4(id, v),
+            Value::Mat3(v) => self.write_mat3(id, &v),
+            Value::Mat4(v) => self.write_mat4(id, &v),
+        }
+    }
     /// Sets `lights[index]`, every field of the record, those the program
     /// uses ([`LightUniform::fields`]).
     fn write_light(&mut self, index: usize, light: &LightUniform) {
         for (field, value) in light.fields() {
-            let id = UniformId::light(index, field);
-            match value {
-                LightValueOf::Float(v) => self.write_float(id, v),
-                LightValueOf::Vec3(v) => self.write_vec3(id, v),
-                LightValueOf::Vec4(v) => self.write_vec4(id, v),
-            }
+            self.write_value(UniformId::light(index, field), value);
         }
     }
     /// Says which group the writes that follow belong to

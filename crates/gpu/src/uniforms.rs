@@ -14,7 +14,7 @@
 use std::fmt;
 use std::sync::LazyLock;
 
-use glam::{Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec3, Vec4};
 
 /// How many lights a shader can take at once.
 ///
@@ -251,7 +251,7 @@ macro_rules! light_record {
 
             /// Each field's value, in [`LIGHT_FIELDS`] order: what
             /// `lights[i]` is written from ([`crate::shader::Shader::write_light`]).
-            pub fn fields(&self) -> [(LightField, LightValueOf); LightField::ALL.len()] {
+            pub fn fields(&self) -> [(LightField, Value); LightField::ALL.len()] {
                 [$( (LightField::$variant, LightValue::of(self.$field)), )*]
             }
         }
@@ -274,46 +274,53 @@ pub trait LightValue: Copy {
     /// The field's GLSL/WGSL type.
     const TYPE: UniformType;
     /// The value, tagged with its type.
-    fn of(self) -> LightValueOf;
+    fn of(self) -> Value;
     /// The value the block holds at `id`.
     fn read(block: &UniformBlock, id: UniformId) -> Self;
 }
 
-/// A light field's value, tagged with its type ([`LightUniform::fields`]).
+/// One uniform's value, tagged with its type: what a [`crate::groups::UniformGroup`]
+/// records and [`crate::shader::Shader::write_value`] writes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum LightValueOf {
+pub enum Value {
+    /// An `int`.
+    Int(i32),
     /// A `float`.
     Float(f32),
     /// A `vec3`.
-    Vec3(glam::Vec3),
+    Vec3(Vec3),
     /// A `vec4`.
-    Vec4(glam::Vec4),
+    Vec4(Vec4),
+    /// A `mat3`.
+    Mat3(Mat3),
+    /// A `mat4`.
+    Mat4(Mat4),
 }
 
 impl LightValue for f32 {
     const TYPE: UniformType = UniformType::Float;
-    fn of(self) -> LightValueOf {
-        LightValueOf::Float(self)
+    fn of(self) -> Value {
+        Value::Float(self)
     }
     fn read(block: &UniformBlock, id: UniformId) -> Self {
         block.float(id)
     }
 }
 
-impl LightValue for glam::Vec3 {
+impl LightValue for Vec3 {
     const TYPE: UniformType = UniformType::Vec3;
-    fn of(self) -> LightValueOf {
-        LightValueOf::Vec3(self)
+    fn of(self) -> Value {
+        Value::Vec3(self)
     }
     fn read(block: &UniformBlock, id: UniformId) -> Self {
         block.vec3(id)
     }
 }
 
-impl LightValue for glam::Vec4 {
+impl LightValue for Vec4 {
     const TYPE: UniformType = UniformType::Vec4;
-    fn of(self) -> LightValueOf {
-        LightValueOf::Vec4(self)
+    fn of(self) -> Value {
+        Value::Vec4(self)
     }
     fn read(block: &UniformBlock, id: UniformId) -> Self {
         block.vec4(id)
